@@ -1,0 +1,29 @@
+# model/: the TransMoMo network, skeleton maths, pre/post-processing, training and evaluation.
+# No protobuf and no gRPC in here.
+add_subdirectory(mocap)
+
+find_package(OpenMP REQUIRED)
+
+add_library(transmomo_model STATIC
+  learning_space.cc
+  model_file.cc
+  network.cc
+  perturbation.cc
+  safetensors.cc
+  synthetic_motion.cc
+)
+target_include_directories(transmomo_model PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(transmomo_model PUBLIC ${TORCH_LIBRARIES} absl::status absl::statusor
+  absl::strings PRIVATE nlohmann_json::nlohmann_json)
+target_compile_options(transmomo_model PUBLIC ${TORCH_CXX_FLAGS} PRIVATE ${TRANSMOMO_WARNINGS})
+
+add_library(transmomo_training STATIC
+  training/batch_queue.cc
+  training/losses.cc
+  training/mocap_corpus.cc
+  training/mocap_sampler.cc
+  training/trainer.cc
+)
+target_link_libraries(transmomo_training PUBLIC transmomo_model transmomo_mocap
+  PRIVATE OpenMP::OpenMP_CXX)
+target_compile_options(transmomo_training PRIVATE ${TRANSMOMO_WARNINGS})

@@ -1,0 +1,29 @@
+// resample.h: frame-rate conversion of per-frame float data (e.g. joint
+// positions) by linear interpolation in time.
+//
+// Output frame k lies at time k / dst_fps (seconds from the first source
+// frame); source frame i lies at i / src_fps. Output frames cover the source
+// duration (num_frames - 1) / src_fps inclusively, so
+//   count = floor((num_frames - 1) * dst_fps / src_fps + 1e-6) + 1
+// (e.g. 121 frames 120 -> 30 fps: 31 frames; 61 frames 60 -> 30: 31).
+// Each output value is (1 - a) * v[i] + a * v[i + 1] with i = floor(t * src_fps),
+// a = t * src_fps - i. Interpolating positions (after FK) is what TransMoMo
+// consumes; rotations are never interpolated here.
+#ifndef TRANSMOMO_MODEL_MOCAP_RESAMPLE_H_
+#define TRANSMOMO_MODEL_MOCAP_RESAMPLE_H_
+
+#include <vector>
+
+namespace transmomo::mocap {
+
+int ResampledFrameCount(int num_frames, double src_fps, double dst_fps);
+
+// `frames` holds num_frames * values_per_frame values, frame-major. Returns
+// ResampledFrameCount(...) * values_per_frame values. If src_fps == dst_fps
+// (within 1e-9) the input is returned unchanged.
+std::vector<float> ResampleLinear(const std::vector<float>& frames, int values_per_frame,
+                                  double src_fps, double dst_fps);
+
+}  // namespace transmomo::mocap
+
+#endif  // TRANSMOMO_MODEL_MOCAP_RESAMPLE_H_

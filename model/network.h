@@ -1,0 +1,119 @@
+// The TransMoMo network in LibTorch: motion, structure (body) and view encoders, the decoder,
+// and the temporal patch discriminator, layer for layer as the authors' implementation
+// (../shared/notes/model-reference.md §2).
+//
+// Shapes (B = batch, T = frames, a multiple of 8 and at least 24):
+//   network input       [B, 30, T]   15 "joints" x (x, y) in the normalized learning space,
+//                                    channel = 2 * joint + coord, joint 14 = root velocity
+//   motion code         [B, 128, T/8]
+//   body code           [B, 256]     (per-step sequence [B, 256, T'] for the triplet loss)
+//   view code           [B, 8]       (per-step sequence [B, 8, T'])
+//   decoder output      [B, 45, T]   15 x (horizontal, depth, vertical), channel = 3 * joint + axis
+#ifndef TRANSMOMO_MODEL_NETWORK_H_
+#define TRANSMOMO_MODEL_NETWORK_H_
+
+#include <torch/torch.h>
+
+namespace transmomo {
+
+inline constexpr int kInputChannels = 30;      // 15 x 2
+inline constexpr int kStructureChannels = 28;  // body/view encoders skip the velocity
+inline constexpr int kOutputChannels = 45;     // 15 x 3
+inline constexpr int kMotionCodeChannels = 128;
+inline constexpr int kBodyCodeChannels = 256;
+inline constexpr int kViewCodeChannels = 8;
+inline constexpr int kTemporalDownsampling = 8;
+inline constexpr int kMinFrames = 24;  // the shortest length the encoders accept
+
+// Motion encoder E_m: 3 x [ReflectionPad(3), Conv1d(k8, s2), LeakyReLU(0.2)], channels 30-64-128-128.
+class MotionEncoderImpl : public torch::nn::Module {
+ public:
+  MotionEncoderImpl();
+  torch::Tensor forward(const torch::Tensor& x);  // [B,30,T] -> [B,128,T/8]
+
+ private:
+  torch::nn::Conv1d conv0_{nullptr}, conv1_{nullptr}, conv2_{nullptr};
+};
+TORCH_MODULE(MotionEncoder);
+
+// A static (pooled) encoder, used for the body code (average pooling, channels 28-64-128-256)
+// and the view code (max pooling, channels 28-64-32-8):
+// 3 x [ReflectionPad(2), Conv1d(k7, s1), LeakyReLU(0.2), Pool(2, 2)], then pooling over time.
+class StaticEncoderImpl : public torch::nn::Module {
+ public:
+  enum class Pooling { kAverage, kMax };
+  StaticEncoderImpl(std::array<int64_t, 4> channels, Pooling pooling);
+
+  // x: [B,30,T] or [B,28,T] (only the first 28 channels are read).
+  // Returns the per-step code [B, C, T'] (T' = 6 at T = 64).
+  torch::Tensor ForwardSequence(const torch::Tensor& x);
+  // Pools a per-step code over time: [B, C, T'] -> [B, C].
+  torch::Tensor Pool(const torch::Tensor& sequence) const;
+  torch::Tensor forward(const torch::Tensor& x) { return Pool(ForwardSequence(x)); }
+
+ private:
+  Pooling pooling_;
+  torch::nn::Conv1d conv0_{nullptr}, conv1_{nullptr}, conv2_{nullptr};
+};
+TORCH_MODULE(StaticEncoder);
+
+// Decoder: concat(motion, body, view broadcast over time) [B,392,L], then
+// 3 x [Upsample(x2 nearest), ReflectionPad(3), Conv1d(k7)], channels 392-256-128-45,
+// Dropout(0.2) + LeakyReLU after the first two convs; the last conv is linear.
+class DecoderImpl : public torch::nn::Module {
+ public:
+  DecoderImpl();
+  // motion [B,128,L], body [B,256], view [B,8] -> [B,45,8L]. L >= 3.
+  // Computed with two exact reformulations that cut the arithmetic to about 0.37x:
+  // (1) the body and view channels are constant over time, and stay constant through nearest
+  //     upsampling and reflection padding, so their part of the first convolution is a
+  //     per-channel bias computed once; (2) a kernel-7 convolution after 2x nearest upsampling
+  //     is, away from the 3 samples at each end, two kernel-4 convolutions (one per output
+  //     phase) on the un-upsampled input; the end samples are computed directly.
+  torch::Tensor forward(const torch::Tensor& motion, const torch::Tensor& body,
+                        const torch::Tensor& view);
+  // The same function computed literally as the reference does (for tests and benchmarks).
+  torch::Tensor ForwardReference(const torch::Tensor& motion, const torch::Tensor& body,
+                                 const torch::Tensor& view);
+
+ private:
+  torch::nn::Conv1d conv0_{nullptr}, conv1_{nullptr}, conv2_{nullptr};
+  torch::nn::Dropout dropout_{nullptr};
+};
+TORCH_MODULE(Decoder);
+
+// Temporal patch discriminator (LSGAN): 3 x [ReflectionPad(3), Conv1d(k8, s2), LeakyReLU(0.2)],
+// channels 30-64-96-128, then Linear(128 -> 1) per time step. [B,30,T] -> logits [B, T/8].
+class DiscriminatorImpl : public torch::nn::Module {
+ public:
+  DiscriminatorImpl();
+  torch::Tensor forward(const torch::Tensor& x);
+
+ private:
+  torch::nn::Conv1d conv0_{nullptr}, conv1_{nullptr}, conv2_{nullptr};
+  torch::nn::Linear head_{nullptr};
+};
+TORCH_MODULE(Discriminator);
+
+// The auto-encoder: the three encoders and the decoder (1,513,365 parameters).
+class AutoEncoderImpl : public torch::nn::Module {
+ public:
+  AutoEncoderImpl();
+  MotionEncoder motion_encoder{nullptr};
+  StaticEncoder body_encoder{nullptr};
+  StaticEncoder view_encoder{nullptr};
+  Decoder decoder{nullptr};
+};
+TORCH_MODULE(AutoEncoder);
+
+// Kaiming-normal (fan-in, a = 0) weights and zero biases for every Conv1d/Linear, as the
+// reference's weights_init('kaiming').
+void InitKaiming(torch::nn::Module& module);
+// N(0, 0.02) weights and zero biases (the reference re-initialises the discriminator so).
+void InitGaussian(torch::nn::Module& module, double stddev = 0.02);
+
+int64_t CountParameters(const torch::nn::Module& module);
+
+}  // namespace transmomo
+
+#endif  // TRANSMOMO_MODEL_NETWORK_H_

@@ -1,0 +1,91 @@
+// One TransMoMo training step (auto-encoder update, then discriminator update) with every loss
+// of ../shared/notes/model-reference.md §3.3, the two Adam optimizers of §3.4 and a StepLR
+// schedule, plus the optional cross-motion structure loss (issue 13). Its whole state
+// (weights, optimizer moments, step, random generators) goes into a checkpoint file so that a
+// resumed run takes exactly the step an uninterrupted one would.
+#ifndef TRANSMOMO_MODEL_TRAINING_TRAINER_H_
+#define TRANSMOMO_MODEL_TRAINING_TRAINER_H_
+
+#include <map>
+#include <memory>
+#include <string>
+
+#include <torch/torch.h>
+
+#include "absl/status/status.h"
+#include "model/model_file.h"
+
+namespace transmomo {
+
+struct LossWeights {
+  double recon = 10;        // reconstruction of x and x_s
+  double cross = 4;         // cross reconstruction x <-> x_s (limb-scaled copy)
+  double inv_view_ls = 2;   // view code invariant to limb scaling
+  double inv_motion_ls = 2; // motion code invariant to limb scaling
+  double inv_body_rot = 2;  // body code invariant to rotation
+  double inv_motion_rot = 2;// motion code invariant to rotation
+  double gan = 2;           // adversarial (generator side; the discriminator loss uses it too)
+  double triplet_body = 10;
+  double triplet_view = 10;
+  double cross_motion = 4;     // decode(motion(x), body(y'), view(x)) = x'   (issue 13)
+  double cross_motion_inv = 2; // body(x') = body(y')                         (issue 13)
+};
+
+struct TrainOptions {
+  LossWeights weights;
+  bool use_cross = true;        // the paper's ablation switches (Table 2)
+  bool use_triplet = true;
+  bool use_adversarial = true;
+  bool use_cross_motion = true; // needs batches with a same-body pair (mocap)
+  double lr = 2e-4;
+  double weight_decay = 1e-4;
+  int64_t total_steps = 20000;
+  int64_t lr_step = 0;          // StepLR period; 0 = total_steps / 10 (the paper's 20k of 200k)
+  double lr_gamma = 0.5;
+  int num_views = 3;            // K rotations per step
+};
+
+// One batch, every tensor [B, 30, T] in the learning space.
+struct TrainBatch {
+  torch::Tensor x;   // source windows
+  torch::Tensor xs;  // x limb-scaled (x')
+  torch::Tensor ys;  // another window of the same body, limb-scaled with the same factors (y');
+                     // undefined when the data has no same-body pairs (2D-only data)
+};
+
+using LossValues = std::map<std::string, double>;
+
+class Trainer {
+ public:
+  Trainer(ModelBundle* model, const TrainOptions& options, uint64_t seed);
+
+  // Runs one step and returns the loss terms (unweighted) and "total" (weighted sum).
+  LossValues Step(const TrainBatch& batch);
+  // Losses of a batch without updating anything (eval mode, no dropout).
+  LossValues Evaluate(const TrainBatch& batch);
+
+  int64_t step() const { return step_; }
+  double learning_rate() const;
+  const TrainOptions& options() const { return options_; }
+
+  // Writes model, optimizer moments, step and generator states atomically to `path`.
+  absl::Status SaveCheckpoint(const std::string& path) const;
+  // Restores everything SaveCheckpoint wrote (the model must have the same architecture).
+  absl::Status LoadCheckpoint(const std::string& path);
+
+ private:
+  struct Forward;
+  Forward RunForward(const TrainBatch& batch, const torch::Tensor& yaws);
+  void UpdateLearningRate();
+
+  ModelBundle* model_;
+  TrainOptions options_;
+  std::unique_ptr<torch::optim::Adam> ae_opt_;
+  std::unique_ptr<torch::optim::Adam> disc_opt_;
+  mutable torch::Generator generator_;  // get_state() is non-const in LibTorch
+  int64_t step_ = 0;
+};
+
+}  // namespace transmomo
+
+#endif  // TRANSMOMO_MODEL_TRAINING_TRAINER_H_

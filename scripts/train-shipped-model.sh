@@ -1,0 +1,14 @@
+#!/usr/bin/env bash
+# Trains (or resumes) the shipped model: CMU and Bandai Namco clips only, the recipe recorded
+# in model/MODEL.md. Usage: scripts/train-shipped-model.sh [RUN_DIR] [extra transmomo-train flags]
+# Runs under nice with passive OpenMP waiting so that builds on the same two cores stay usable.
+set -euo pipefail
+root="$(cd "$(dirname "$0")/.." && pwd)"
+data="${TRANSMOMO_DATA:-$root/../shared/data}/mocap"
+run="${1:-$root/runs/shipped}"
+shift || true
+mkdir -p "$run"
+export OMP_WAIT_POLICY=PASSIVE
+exec nice -n 19 "${TRANSMOMO_TRAIN_BIN:-$root/build/bin/transmomo-train}" \
+  --data "$data/cmu_daz_przestr,$data/cmu_daz_salsa_beemsoft,$data/cmu_iclone_ccrig,$data/cmu_fairmotion,$data/bandai_namco_ds1" \
+  --out "$run" --steps 30000 --batch 64 --threads 2 --seed 1 --resume "$@"

@@ -1,0 +1,15 @@
+# Unit tests (GoogleTest, run with ctest). They need no data from ../shared; the tests that use
+# real data read TRANSMOMO_DATA (default ../shared/data) and skip when it is absent.
+include(GoogleTest)
+add_subdirectory(mocap)
+
+add_executable(model_tests
+  learning_space_test.cc
+  network_test.cc
+  perturbation_test.cc
+  safetensors_test.cc
+  trainer_test.cc
+)
+target_link_libraries(model_tests PRIVATE transmomo_training GTest::gtest_main)
+target_compile_options(model_tests PRIVATE ${TRANSMOMO_WARNINGS})
+gtest_discover_tests(model_tests DISCOVERY_TIMEOUT 60)

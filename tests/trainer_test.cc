@@ -1,0 +1,179 @@
+// Training on tiny synthetic data: the loss falls, checkpoints resume exactly, the sampler keeps
+// one body per pair, and the cross-motion loss behaves (zero for a perfect decode, gradient
+// reaching the body encoder).
+#include "model/training/trainer.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "model/perturbation.h"
+#include "model/synthetic_motion.h"
+#include "model/training/batch_queue.h"
+#include "model/training/losses.h"
+#include "model/training/mocap_sampler.h"
+
+namespace transmomo {
+namespace {
+
+std::vector<Clip3d> TinyClips() {
+  std::vector<Clip3d> clips;
+  BodyShape tall, small;
+  small.lengths = {0.2, 0.15, 0.25, 0.22, 0.42, 0.09, 0.36, 0.34};
+  int i = 0;
+  for (const auto& [shape, id] : {std::pair{tall, "tall"}, std::pair{small, "small"}}) {
+    for (auto style : {SyntheticStyle::kWalk, SyntheticStyle::kWave, SyntheticStyle::kDance}) {
+      SyntheticOptions o;
+      o.style = style;
+      o.frames = 96;
+      o.phase = 0.3 * i;
+      Clip3d c;
+      c.name = std::string(id) + std::to_string(i++);
+      c.performer = id;
+      c.skeleton_id = id;
+      c.frames = o.frames;
+      c.xyz = SynthesizeMotion(shape, o);
+      clips.push_back(std::move(c));
+    }
+  }
+  return clips;
+}
+
+TrainOptions SmallOptions() {
+  TrainOptions o;
+  o.total_steps = 1000;
+  o.lr = 1e-3;
+  return o;
+}
+
+TEST(MocapSamplerTest, PairsShareTheBodyAndTheLimbFactors) {
+  MocapSampler sampler(TinyClips(), SamplerOptions{}, 3);
+  auto raw = sampler.SampleRaw(16, 0);
+  ASSERT_EQ(raw.x.sizes(), torch::IntArrayRef({16, 64, 15, 2}));
+  // Same body: the 3D bone lengths of x and y are equal, so the robust heights of the two
+  // windows agree up to foreshortening; the limb factors are one set per pair by construction.
+  auto hx = RobustBodyHeight(raw.x), hy = RobustBodyHeight(raw.y);
+  EXPECT_LT(((hx - hy).abs() / hx).max().item<float>(), 0.25);
+  // Deterministic per index, different across indices.
+  auto again = sampler.SampleRaw(16, 0);
+  EXPECT_TRUE(torch::equal(again.x, raw.x));
+  EXPECT_TRUE(torch::equal(again.limb_factors, raw.limb_factors));
+  EXPECT_FALSE(torch::equal(sampler.SampleRaw(16, 1).x, raw.x));
+}
+
+TEST(MocapSamplerTest, SameBodyPairsComeFromTheSameSkeleton) {
+  // With one clip per skeleton, y must come from x's own clip: its 3D limb lengths are x's.
+  auto clips = TinyClips();
+  std::vector<Clip3d> two = {clips[0], clips[3]};  // tall walk, small walk
+  MocapSampler sampler(two, SamplerOptions{}, 9);
+  auto raw = sampler.SampleRaw(32, 5);
+  auto hx = RobustBodyHeight(raw.x), hy = RobustBodyHeight(raw.y);
+  // Tall is ~1.6 m, small ~1.3 m: a mixed pair would differ by ~20 %.
+  EXPECT_LT(((hx - hy).abs() / hx).max().item<float>(), 0.1);
+}
+
+TEST(TrainerTest, TotalLossFallsOnTinyData) {
+  torch::set_num_threads(2);
+  MocapSampler sampler(TinyClips(), SamplerOptions{}, 1);
+  ModelBundle model = NewModel(1);
+  model.stats = sampler.ComputeStats(512);
+  Trainer trainer(&model, SmallOptions(), 1);
+  const auto fixed = sampler.Sample(16, 123456, model.stats);
+  const double before = trainer.Evaluate(fixed)["recon"];
+  double first = 0, last = 0;
+  for (int i = 0; i < 50; ++i) {
+    auto losses = trainer.Step(sampler.Sample(16, i, model.stats));
+    ASSERT_TRUE(std::isfinite(losses["total"]));
+    if (i < 5) first += losses["total"] / 5;
+    if (i >= 45) last += losses["total"] / 5;
+  }
+  EXPECT_LT(last, 0.8 * first);
+  EXPECT_LT(trainer.Evaluate(fixed)["recon"], 0.8 * before);
+  EXPECT_EQ(trainer.step(), 50);
+}
+
+TEST(TrainerTest, ResumeGivesTheSameNextStepAsAnUninterruptedRun) {
+  MocapSampler sampler(TinyClips(), SamplerOptions{}, 2);
+  const NormStats stats = sampler.ComputeStats(256);
+  const std::string path =
+      (std::filesystem::temp_directory_path() / "transmomo_resume.safetensors").string();
+  LossValues uninterrupted, resumed;
+  {
+    ModelBundle model = NewModel(4);
+    model.stats = stats;
+    Trainer trainer(&model, SmallOptions(), 4);
+    for (int i = 0; i < 3; ++i) trainer.Step(sampler.Sample(8, i, stats));
+    ASSERT_TRUE(trainer.SaveCheckpoint(path).ok());
+    uninterrupted = trainer.Step(sampler.Sample(8, 3, stats));
+    uninterrupted.merge(trainer.Step(sampler.Sample(8, 4, stats)));
+  }
+  {
+    ModelBundle model = NewModel(99);  // different weights: all must come from the checkpoint
+    Trainer trainer(&model, SmallOptions(), 99);
+    auto s = trainer.LoadCheckpoint(path);
+    ASSERT_TRUE(s.ok()) << s;
+    EXPECT_EQ(trainer.step(), 3);
+    resumed = trainer.Step(sampler.Sample(8, 3, stats));
+    auto second = trainer.Step(sampler.Sample(8, 4, stats));
+    for (const auto& [k, v] : second) resumed.insert({k, v});
+  }
+  for (const auto& [name, value] : uninterrupted) {
+    EXPECT_DOUBLE_EQ(resumed[name], value) << name;
+  }
+  std::filesystem::remove(path);
+}
+
+TEST(TrainerTest, AblationSwitchesRemoveTheirTerms) {
+  MocapSampler sampler(TinyClips(), SamplerOptions{}, 2);
+  ModelBundle model = NewModel(4);
+  model.stats = sampler.ComputeStats(256);
+  TrainOptions o = SmallOptions();
+  o.use_cross = o.use_triplet = o.use_adversarial = o.use_cross_motion = false;
+  Trainer trainer(&model, o, 4);
+  auto losses = trainer.Step(sampler.Sample(8, 0, model.stats));
+  for (const char* name : {"cross", "triplet_body", "triplet_view", "gan", "disc", "cross_motion"}) {
+    EXPECT_EQ(losses.count(name), 0u) << name;
+  }
+  EXPECT_EQ(losses.count("recon"), 1u);
+}
+
+TEST(TrainerTest, CrossMotionLossReachesTheBodyEncoder) {
+  MocapSampler sampler(TinyClips(), SamplerOptions{}, 2);
+  ModelBundle model = NewModel(4);
+  model.stats = sampler.ComputeStats(256);
+  TrainOptions o = SmallOptions();
+  o.weights = LossWeights{};
+  // Only the cross-motion terms: every other weight zero.
+  o.weights.recon = o.weights.cross = o.weights.inv_view_ls = o.weights.inv_motion_ls = 0;
+  o.weights.inv_body_rot = o.weights.inv_motion_rot = o.weights.gan = 0;
+  o.weights.triplet_body = o.weights.triplet_view = 0;
+  Trainer trainer(&model, o, 4);
+  auto before = model.autoencoder->body_encoder->parameters()[0].clone();
+  auto losses = trainer.Step(sampler.Sample(8, 0, model.stats));
+  EXPECT_GT(losses["cross_motion"], 0);
+  EXPECT_FALSE(torch::equal(before, model.autoencoder->body_encoder->parameters()[0]));
+}
+
+TEST(TrainerTest, CrossMotionLossIsZeroForAPerfectDecode) {
+  // The loss compares decode(m(x), b(y'), v(x)) with x': a decode that returns x' exactly
+  // (depth anywhere) scores zero. Check the loss function on that exact target.
+  MocapSampler sampler(TinyClips(), SamplerOptions{}, 2);
+  auto batch = sampler.Sample(4, 0, NormStats::Identity());
+  auto xs = batch.xs;  // [B, 30, T]
+  auto as3d = xs.view({4, 15, 2, 64});
+  auto exact = torch::stack({as3d.select(2, 0), torch::randn({4, 15, 64}), as3d.select(2, 1)}, 2)
+                   .view({4, 45, 64});
+  EXPECT_NEAR(L1(ProjectLearning(exact), xs).item<double>(), 0.0, 1e-7);
+}
+
+TEST(BatchQueueTest, DeliversBatchesInIndexOrder) {
+  MocapSampler sampler(TinyClips(), SamplerOptions{}, 2);
+  const NormStats stats = NormStats::Identity();
+  BatchQueue queue([&](uint64_t i) { return sampler.Sample(2, i, stats); }, 10, 2);
+  for (uint64_t i = 10; i < 14; ++i) {
+    EXPECT_TRUE(torch::equal(queue.Next().x, sampler.Sample(2, i, stats).x)) << i;
+  }
+}
+
+}  // namespace
+}  // namespace transmomo

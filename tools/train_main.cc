@@ -1,0 +1,233 @@
+// transmomo-train: trains the TransMoMo network on motion capture, in C++.
+//
+//   transmomo-train --data DIR[,DIR...] --out runs/NAME [--steps 20000] [--batch 64]
+//                   [--threads 2] [--seed 1] [--resume] [--no_cross] [--no_triplet]
+//                   [--no_adversarial] [--no_cross_motion] [--exclude PATTERN,...]
+//
+// Writes into --out: checkpoint.safetensors (everything needed to resume, written atomically
+// every --checkpoint_every steps and on SIGINT/SIGTERM), model.safetensors (the inference
+// bundle, at the end), loss.csv and loss.png. --resume continues exactly where the checkpoint
+// stopped (same batches, same random draws).
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <thread>
+
+#include "absl/flags/flag.h"
+#include "absl/flags/parse.h"
+#include "absl/flags/usage.h"
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
+#include "absl/strings/str_join.h"
+#include "absl/strings/str_split.h"
+#include "absl/time/clock.h"
+#include "absl/time/time.h"
+#include "model/training/batch_queue.h"
+#include "model/training/mocap_corpus.h"
+#include "model/training/mocap_sampler.h"
+#include "model/training/trainer.h"
+#include "spdlog/spdlog.h"
+#include "tools/loss_log.h"
+
+ABSL_FLAG(std::vector<std::string>, data, {}, "motion-capture folders (comma-separated)");
+ABSL_FLAG(std::vector<std::string>, exclude, {}, "skip files whose path contains one of these");
+ABSL_FLAG(std::string, out, "", "run folder for checkpoints, logs and the final model");
+ABSL_FLAG(int64_t, steps, 20000, "total training steps (the learning-rate schedule spans them)");
+ABSL_FLAG(int64_t, batch, 64, "batch size");
+ABSL_FLAG(int, threads, 2, "LibTorch intra-op threads");
+ABSL_FLAG(uint64_t, seed, 1, "seed of the initialisation, the data stream and the split");
+ABSL_FLAG(bool, resume, false, "continue from --out/checkpoint.safetensors");
+ABSL_FLAG(bool, no_cross, false, "drop the cross-reconstruction loss (ablation)");
+ABSL_FLAG(bool, no_triplet, false, "drop the triplet losses (ablation)");
+ABSL_FLAG(bool, no_adversarial, false, "drop the adversarial loss (ablation)");
+ABSL_FLAG(bool, no_cross_motion, false, "drop the cross-motion structure loss (issue 13)");
+ABSL_FLAG(double, lr, 2e-4, "initial learning rate (Adam)");
+ABSL_FLAG(int64_t, lr_step, 0, "StepLR period in steps; 0 = steps / 10");
+ABSL_FLAG(double, validation_fraction, 0.1, "share of frames (whole performers) held out");
+ABSL_FLAG(int64_t, log_every, 50, "steps between progress lines and CSV rows");
+ABSL_FLAG(int64_t, validate_every, 500, "steps between validation passes");
+ABSL_FLAG(int64_t, checkpoint_every, 500, "steps between checkpoints");
+ABSL_FLAG(int64_t, stats_windows, 20000, "windows used for the learning-space statistics");
+ABSL_FLAG(std::string, model_version, "", "version string stored in the model (default derived)");
+
+namespace transmomo {
+namespace {
+
+std::atomic<bool> g_stop{false};
+void OnSignal(int) { g_stop = true; }
+
+const std::vector<std::string> kColumns = {
+    "total", "recon", "cross", "cross_motion", "cross_motion_inv", "inv_view_ls", "inv_motion_ls",
+    "inv_body_rot", "inv_motion_rot", "triplet_body", "triplet_view", "gan", "disc", "lr",
+    "steps_per_s", "val_recon", "val_cross", "val_cross_motion"};
+
+std::string FormatLosses(const LossValues& v) {
+  std::vector<std::string> parts;
+  for (const char* k : {"total", "recon", "cross", "cross_motion", "triplet_body", "gan", "disc"}) {
+    auto it = v.find(k);
+    if (it != v.end()) parts.push_back(absl::StrFormat("%s %.4f", k, it->second));
+  }
+  return absl::StrJoin(parts, " ");
+}
+
+int Run() {
+  const std::string out = absl::GetFlag(FLAGS_out);
+  if (out.empty() || absl::GetFlag(FLAGS_data).empty()) {
+    spdlog::error("--data and --out are required (see --help)");
+    return 2;
+  }
+  std::filesystem::create_directories(out);
+  torch::set_num_threads(absl::GetFlag(FLAGS_threads));
+  const uint64_t seed = absl::GetFlag(FLAGS_seed);
+  const int64_t batch = absl::GetFlag(FLAGS_batch);
+  const int64_t total_steps = absl::GetFlag(FLAGS_steps);
+
+  const auto t_load = absl::Now();
+  CorpusReport report;
+  auto clips = LoadMocapCorpus(absl::GetFlag(FLAGS_data), absl::GetFlag(FLAGS_exclude), &report);
+  if (!clips.ok()) {
+    spdlog::error("{}", clips.status().ToString());
+    return 1;
+  }
+  for (const auto& f : report.failures) spdlog::warn("skipped {}", f);
+  for (const auto& f : report.duplicates) spdlog::info("duplicate take skipped: {}", f);
+  std::vector<Clip3d> train, validation;
+  SplitByPerformer(*clips, absl::GetFlag(FLAGS_validation_fraction), seed, &train, &validation);
+  std::set<std::string> val_performers;
+  for (const auto& c : validation) val_performers.insert(c.performer);
+  MocapSampler train_sampler(std::move(train), SamplerOptions{}, seed);
+  MocapSampler val_sampler(std::move(validation), SamplerOptions{}, seed + 1);
+  spdlog::info("loaded {} clips of {} files in {:.1f} s: train {} clips / {} frames, validation {} "
+               "clips / {} frames (performers: {})",
+               report.loaded, report.files, absl::ToDoubleSeconds(absl::Now() - t_load),
+               train_sampler.num_clips(), train_sampler.num_frames(), val_sampler.num_clips(),
+               val_sampler.num_frames(), absl::StrJoin(val_performers, " "));
+
+  TrainOptions options;
+  options.total_steps = total_steps;
+  options.lr = absl::GetFlag(FLAGS_lr);
+  options.lr_step = absl::GetFlag(FLAGS_lr_step);
+  options.use_cross = !absl::GetFlag(FLAGS_no_cross);
+  options.use_triplet = !absl::GetFlag(FLAGS_no_triplet);
+  options.use_adversarial = !absl::GetFlag(FLAGS_no_adversarial);
+  options.use_cross_motion = !absl::GetFlag(FLAGS_no_cross_motion);
+
+  const std::string ckpt = out + "/checkpoint.safetensors";
+  ModelBundle model = NewModel(seed);
+  Trainer trainer(&model, options, seed);
+  double wall_before = 0;
+  if (absl::GetFlag(FLAGS_resume) && std::filesystem::exists(ckpt)) {
+    if (auto s = trainer.LoadCheckpoint(ckpt); !s.ok()) {
+      spdlog::error("cannot resume: {}", s.ToString());
+      return 1;
+    }
+    if (auto it = model.metadata.find("wall_time_s"); it != model.metadata.end()) {
+      wall_before = std::stod(it->second);
+    }
+    spdlog::info("resumed from {} at step {}", ckpt, trainer.step());
+  } else {
+    if (absl::GetFlag(FLAGS_resume)) spdlog::warn("--resume: no {}, starting fresh", ckpt);
+    model.stats = train_sampler.ComputeStats(absl::GetFlag(FLAGS_stats_windows));
+  }
+  model.metadata["training_data"] = absl::StrJoin(absl::GetFlag(FLAGS_data), ",");
+  model.metadata["training_excluded"] = absl::StrJoin(absl::GetFlag(FLAGS_exclude), ",");
+  model.metadata["validation_performers"] = absl::StrJoin(val_performers, " ");
+  model.metadata["train_options"] = absl::StrFormat(
+      "steps=%d batch=%d lr=%g lr_step=%d seed=%d cross=%d triplet=%d adversarial=%d "
+      "cross_motion=%d",
+      total_steps, batch, options.lr, trainer.options().lr_step, seed, options.use_cross,
+      options.use_triplet, options.use_adversarial, options.use_cross_motion);
+
+  // Fixed validation batches.
+  std::vector<TrainBatch> val_batches;
+  if (val_sampler.num_clips() > 0) {
+    for (int i = 0; i < 4; ++i) val_batches.push_back(val_sampler.Sample(64, 1000000 + i, model.stats));
+  }
+  auto validate = [&]() {
+    LossValues mean;
+    for (const auto& b : val_batches) {
+      for (const auto& [k, v] : trainer.Evaluate(b)) mean[k] += v / val_batches.size();
+    }
+    return mean;
+  };
+
+  LossLog log(out + "/loss.csv", kColumns, trainer.step());
+  std::signal(SIGINT, OnSignal);
+  std::signal(SIGTERM, OnSignal);
+  const NormStats stats = model.stats;
+  BatchQueue queue([&](uint64_t i) { return train_sampler.Sample(batch, i, stats); },
+                   static_cast<uint64_t>(trainer.step()));
+
+  auto t0 = std::chrono::steady_clock::now();
+  auto t_window = t0;
+  int64_t window_steps = 0;
+  LossValues window_mean;
+  auto save = [&](bool final_model) {
+    const double wall = wall_before +
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    model.metadata["wall_time_s"] = absl::StrFormat("%.0f", wall);
+    model.metadata["steps"] = std::to_string(trainer.step());
+    if (auto s = trainer.SaveCheckpoint(ckpt); !s.ok()) spdlog::error("checkpoint: {}", s.ToString());
+    if (auto s = log.Plot(out + "/loss.png", {"total", "recon", "cross", "cross_motion", "val_recon",
+                                              "val_cross"});
+        !s.ok()) {
+      spdlog::warn("loss plot: {}", s.ToString());
+    }
+    if (final_model) {
+      ModelBundle shipped = model;
+      if (model.metadata.count("model_version") == 0 || !absl::GetFlag(FLAGS_model_version).empty()) {
+        shipped.metadata["model_version"] = absl::GetFlag(FLAGS_model_version).empty()
+            ? absl::StrCat("transmomo-", trainer.step(), "steps-seed", seed)
+            : absl::GetFlag(FLAGS_model_version);
+      }
+      if (auto s = SaveModel(out + "/model.safetensors", shipped); !s.ok()) {
+        spdlog::error("model: {}", s.ToString());
+      }
+    }
+  };
+
+  while (trainer.step() < total_steps && !g_stop) {
+    TrainBatch b = queue.Next();
+    LossValues losses = trainer.Step(b);
+    for (const auto& [k, v] : losses) window_mean[k] += v;
+    ++window_steps;
+    const int64_t step = trainer.step();
+    if (step % absl::GetFlag(FLAGS_log_every) == 0 || step == total_steps) {
+      auto now = std::chrono::steady_clock::now();
+      const double rate = window_steps / std::chrono::duration<double>(now - t_window).count();
+      for (auto& [k, v] : window_mean) v /= window_steps;
+      window_mean["lr"] = trainer.learning_rate();
+      window_mean["steps_per_s"] = rate;
+      if (step % absl::GetFlag(FLAGS_validate_every) == 0 && !val_batches.empty()) {
+        auto val = validate();
+        window_mean["val_recon"] = val["recon"];
+        window_mean["val_cross"] = val.count("cross") ? val["cross"] : NAN;
+        window_mean["val_cross_motion"] = val.count("cross_motion") ? val["cross_motion"] : NAN;
+        spdlog::info("validation at {}: {}", step, FormatLosses(val));
+      }
+      const double eta_min = (total_steps - step) / std::max(rate, 1e-9) / 60.0;
+      spdlog::info("step {}/{} {:.2f} steps/s ETA {:.0f} min lr {:.2e} | {}", step, total_steps, rate,
+                   eta_min, trainer.learning_rate(), FormatLosses(window_mean));
+      if (auto s = log.Append(step, window_mean); !s.ok()) spdlog::warn("{}", s.ToString());
+      window_mean.clear();
+      window_steps = 0;
+      t_window = now;
+    }
+    if (step % absl::GetFlag(FLAGS_checkpoint_every) == 0) save(false);
+  }
+  const bool done = trainer.step() >= total_steps;
+  save(done);
+  spdlog::info("{} at step {}; checkpoint {}", done ? "finished" : "stopped", trainer.step(), ckpt);
+  return 0;
+}
+
+}  // namespace
+}  // namespace transmomo
+
+int main(int argc, char** argv) {
+  absl::SetProgramUsageMessage("Trains the TransMoMo network on motion capture (see --help).");
+  absl::ParseCommandLine(argc, argv);
+  return transmomo::Run();
+}
