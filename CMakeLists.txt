@@ -28,6 +28,11 @@ find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 
 add_subdirectory(model)
 add_subdirectory(tools)
+# The service: label-map rendering (no LibTorch), the gRPC API, the server and the client CLI.
+add_subdirectory(render)
+add_subdirectory(proto)
+add_subdirectory(server)
+add_subdirectory(client)
 if(TRANSMOMO_BUILD_BENCH)
   find_package(benchmark CONFIG REQUIRED)
   add_subdirectory(bench)

@@ -5,10 +5,12 @@ add_subdirectory(mocap)
 find_package(OpenMP REQUIRED)
 
 add_library(transmomo_model STATIC
+  keypoint_preparation.cc
   learning_space.cc
   model_file.cc
   network.cc
   perturbation.cc
+  retargeter.cc
   safetensors.cc
   synthetic_motion.cc
 )

@@ -11,4 +11,4 @@ mkdir -p "$run"
 export OMP_WAIT_POLICY=PASSIVE
 exec nice -n 19 "${TRANSMOMO_TRAIN_BIN:-$root/build/bin/transmomo-train}" \
   --data "$data/cmu_daz_przestr,$data/cmu_daz_salsa_beemsoft,$data/cmu_iclone_ccrig,$data/cmu_fairmotion,$data/bandai_namco_ds1" \
-  --out "$run" --steps 30000 --batch 64 --threads 2 --seed 1 --resume "$@"
+  --out "$run" --steps 20000 --lr_step 5000 --batch 64 --threads 2 --seed 1 --resume "$@"

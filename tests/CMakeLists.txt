@@ -2,11 +2,13 @@
 # real data read TRANSMOMO_DATA (default ../shared/data) and skip when it is absent.
 include(GoogleTest)
 add_subdirectory(mocap)
+add_subdirectory(service)
 
 add_executable(model_tests
   learning_space_test.cc
   network_test.cc
   perturbation_test.cc
+  retargeter_test.cc
   safetensors_test.cc
   trainer_test.cc
 )

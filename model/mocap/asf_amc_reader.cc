@@ -89,7 +89,8 @@ class AsfParser {
       return HandleLine(line, t);
     });
     if (!s.ok()) return s;
-    if (in_bone_) return Error(last_line_, "':bonedata' ends inside a 'begin' block (missing 'end')");
+    if (in_bone_)
+      return Error(last_line_, "':bonedata' ends inside a 'begin' block (missing 'end')");
     if (asf_.bones.empty()) return Error(last_line_, "no bones in ':bonedata'");
     return Order();
   }
@@ -108,8 +109,8 @@ class AsfParser {
     }
     for (size_t k = 0; k < count; ++k) {
       if (!ParseDouble(t[first + k], &out[k])) {
-        return Error(line, absl::StrCat("'", t[0], "': expected a number, found '", t[first + k],
-                                        "'"));
+        return Error(line,
+                     absl::StrCat("'", t[0], "': expected a number, found '", t[first + k], "'"));
       }
     }
     return absl::OkStatus();
@@ -122,12 +123,18 @@ class AsfParser {
       if (section_ == Section::kBonedata && in_bone_) {
         return Error(line, absl::StrCat("'", t[0], "' inside a bone 'begin' block"));
       }
-      if (key == "units") section_ = Section::kUnits;
-      else if (key == "documentation") section_ = Section::kDocumentation;
-      else if (key == "root") section_ = Section::kRoot;
-      else if (key == "bonedata") section_ = Section::kBonedata;
-      else if (key == "hierarchy") section_ = Section::kHierarchy;
-      else section_ = Section::kOther;  // :version, :name, ... (values on the same line)
+      if (key == "units")
+        section_ = Section::kUnits;
+      else if (key == "documentation")
+        section_ = Section::kDocumentation;
+      else if (key == "root")
+        section_ = Section::kRoot;
+      else if (key == "bonedata")
+        section_ = Section::kBonedata;
+      else if (key == "hierarchy")
+        section_ = Section::kHierarchy;
+      else
+        section_ = Section::kOther;  // :version, :name, ... (values on the same line)
       return absl::OkStatus();
     }
     const std::string key = absl::AsciiStrToLower(t[0]);
@@ -149,7 +156,8 @@ class AsfParser {
     return absl::OkStatus();
   }
 
-  absl::Status HandleUnits(int line, const std::string& key, const std::vector<absl::string_view>& t) {
+  absl::Status HandleUnits(int line, const std::string& key,
+                           const std::vector<absl::string_view>& t) {
     if (t.size() < 2) return Error(line, absl::StrCat("':units' entry '", t[0], "' has no value"));
     if (key == "mass") return ParseNumbers(line, t, 1, 1, &asf_.mass_unit);
     if (key == "length") {
@@ -159,22 +167,26 @@ class AsfParser {
     }
     if (key == "angle") {
       const std::string v = absl::AsciiStrToLower(t[1]);
-      if (v == "deg" || v == "degree" || v == "degrees") asf_.angles_in_degrees = true;
-      else if (v == "rad" || v == "radian" || v == "radians") asf_.angles_in_degrees = false;
-      else return Error(line, absl::StrCat("':units angle' must be deg or rad, found '", t[1], "'"));
+      if (v == "deg" || v == "degree" || v == "degrees")
+        asf_.angles_in_degrees = true;
+      else if (v == "rad" || v == "radian" || v == "radians")
+        asf_.angles_in_degrees = false;
+      else
+        return Error(line, absl::StrCat("':units angle' must be deg or rad, found '", t[1], "'"));
       return absl::OkStatus();
     }
     return absl::OkStatus();  // other unit entries are irrelevant to FK
   }
 
-  absl::Status HandleRoot(int line, const std::string& key, const std::vector<absl::string_view>& t) {
+  absl::Status HandleRoot(int line, const std::string& key,
+                          const std::vector<absl::string_view>& t) {
     if (key == "order") {
       asf_.root_order.clear();
       for (size_t k = 1; k < t.size(); ++k) {
         std::optional<AsfDof> d = DofFromName(t[k]);
         if (!d.has_value() || *d == AsfDof::kL) {
-          return Error(line, absl::StrCat("root order: expected TX TY TZ RX RY RZ, found '", t[k],
-                                          "'"));
+          return Error(line,
+                       absl::StrCat("root order: expected TX TY TZ RX RY RZ, found '", t[k], "'"));
         }
         asf_.root_order.push_back(*d);
       }
@@ -198,7 +210,8 @@ class AsfParser {
     return Error(line, absl::StrCat("unknown ':root' entry '", t[0], "'"));
   }
 
-  absl::Status HandleBone(int line, const std::string& key, const std::vector<absl::string_view>& t) {
+  absl::Status HandleBone(int line, const std::string& key,
+                          const std::vector<absl::string_view>& t) {
     if (key == "begin") {
       if (in_bone_) return Error(line, "'begin' inside a bone block");
       in_bone_ = true;
@@ -211,12 +224,14 @@ class AsfParser {
     if (!in_bone_) return Error(line, absl::StrCat("expected 'begin', found '", t[0], "'"));
     if (key == "end") {
       in_bone_ = false;
-      if (bone_.name.empty()) return Error(line, absl::StrCat("bone at line ", bone_line_, " has no name"));
+      if (bone_.name.empty())
+        return Error(line, absl::StrCat("bone at line ", bone_line_, " has no name"));
       if (!has_direction_ || !has_length_) {
         return Error(line, absl::StrCat("bone '", bone_.name, "' needs direction and length"));
       }
       for (const AsfBone& b : asf_.bones) {
-        if (b.name == bone_.name) return Error(line, absl::StrCat("duplicate bone '", bone_.name, "'"));
+        if (b.name == bone_.name)
+          return Error(line, absl::StrCat("duplicate bone '", bone_.name, "'"));
       }
       if (bone_.name == "root") return Error(line, "a bone cannot be named 'root'");
       asf_.bones.push_back(std::move(bone_));
@@ -275,7 +290,7 @@ class AsfParser {
 
   // Depth-first order from the root following ":hierarchy"; sets parents.
   absl::StatusOr<AsfSkeleton> Order() {
-    std::vector<int> parent_of(asf_.bones.size(), -2);  // -2 = not yet attached
+    std::vector<int> parent_of(asf_.bones.size(), -2);              // -2 = not yet attached
     std::vector<std::vector<int>> children(asf_.bones.size() + 1);  // slot 0 = root
     for (const HierarchyLine& h : hierarchy_) {
       int p = 0;
@@ -315,7 +330,8 @@ class AsfParser {
     }
     if (!orphans.empty()) {
       return absl::InvalidArgumentError(absl::StrCat(
-          source_, ": bones not connected to the root in ':hierarchy': ", absl::StrJoin(orphans, ", ")));
+          source_,
+          ": bones not connected to the root in ':hierarchy': ", absl::StrJoin(orphans, ", ")));
     }
     return out;
   }
@@ -364,7 +380,8 @@ absl::StatusOr<AmcMotion> ParseAmc(absl::string_view text, const AsfSkeleton& as
   const int num_segments = static_cast<int>(asf.bones.size()) + 1;
   std::vector<int> dof_count(num_segments);
   dof_count[0] = static_cast<int>(asf.root_order.size());
-  for (size_t b = 0; b < asf.bones.size(); ++b) dof_count[b + 1] = static_cast<int>(asf.bones[b].dofs.size());
+  for (size_t b = 0; b < asf.bones.size(); ++b)
+    dof_count[b + 1] = static_cast<int>(asf.bones[b].dofs.size());
   amc.column_of_segment.resize(num_segments);
   for (int s = 0; s < num_segments; ++s) {
     amc.column_of_segment[s] = amc.values_per_frame;
@@ -378,7 +395,8 @@ absl::StatusOr<AmcMotion> ParseAmc(absl::string_view text, const AsfSkeleton& as
   absl::Status status =
       ForEachLine(text, [&](int line, const std::vector<absl::string_view>& t) -> absl::Status {
         if (t[0][0] == ':') {
-          if (amc.num_frames > 0) return error(line, absl::StrCat("'", t[0], "' after the first frame"));
+          if (amc.num_frames > 0)
+            return error(line, absl::StrCat("'", t[0], "' after the first frame"));
           if (absl::EqualsIgnoreCase(t[0], ":DEGREES")) amc.angles_in_degrees = true;
           if (absl::EqualsIgnoreCase(t[0], ":RADIANS")) amc.angles_in_degrees = false;
           return absl::OkStatus();
@@ -401,22 +419,24 @@ absl::StatusOr<AmcMotion> ParseAmc(absl::string_view text, const AsfSkeleton& as
         int segment = 0;
         if (t[0] != "root") {
           const int b = asf.FindBone(t[0]);
-          if (b < 0) return error(line, absl::StrCat("unknown segment '", t[0], "' (not in the ASF)"));
+          if (b < 0)
+            return error(line, absl::StrCat("unknown segment '", t[0], "' (not in the ASF)"));
           segment = b + 1;
         }
-        if (seen[segment]) return error(line, absl::StrCat("segment '", t[0], "' twice in a frame"));
+        if (seen[segment])
+          return error(line, absl::StrCat("segment '", t[0], "' twice in a frame"));
         seen[segment] = 1;
         if (static_cast<int>(t.size()) - 1 != dof_count[segment]) {
-          return error(line, absl::StrCat("segment '", t[0], "' has ", t.size() - 1,
-                                          " values, the ASF declares ", dof_count[segment],
-                                          " dofs"));
+          return error(line,
+                       absl::StrCat("segment '", t[0], "' has ", t.size() - 1,
+                                    " values, the ASF declares ", dof_count[segment], " dofs"));
         }
         double* out = &amc.values[static_cast<size_t>(amc.num_frames - 1) * amc.values_per_frame +
                                   amc.column_of_segment[segment]];
         for (size_t k = 1; k < t.size(); ++k) {
           if (!ParseDouble(t[k], &out[k - 1])) {
-            return error(line, absl::StrCat("segment '", t[0], "': '", t[k],
-                                            "' is not a finite number"));
+            return error(line,
+                         absl::StrCat("segment '", t[0], "': '", t[k], "' is not a finite number"));
           }
         }
         return absl::OkStatus();

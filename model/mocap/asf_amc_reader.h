@@ -30,10 +30,10 @@
 #define TRANSMOMO_MODEL_MOCAP_ASF_AMC_READER_H_
 
 #include <string>
-#include "absl/strings/string_view.h"
 #include <vector>
 
 #include "absl/status/statusor.h"
+#include "absl/strings/string_view.h"
 #include "model/mocap/math3d.h"
 #include "model/mocap/motion_clip.h"
 
@@ -58,8 +58,8 @@ struct AsfSkeleton {
   bool angles_in_degrees = true;   // ":units angle"
   std::vector<AsfDof> root_order;  // e.g. TX TY TZ RX RY RZ
   std::string root_axis_order = "XYZ";
-  Vec3 root_position;              // must be 0 (non-zero is rejected by the conversion)
-  Vec3 root_orientation;           // degrees; must be 0
+  Vec3 root_position;     // must be 0 (non-zero is rejected by the conversion)
+  Vec3 root_orientation;  // degrees; must be 0
   // Bones ordered so that parents precede children (depth-first from the root
   // in ":hierarchy" order); bones not reachable from the root are an error.
   std::vector<AsfBone> bones;
@@ -79,7 +79,8 @@ struct AmcMotion {
   std::vector<double> values;
 };
 
-absl::StatusOr<AsfSkeleton> ParseAsf(absl::string_view text, absl::string_view source_name = "<asf>");
+absl::StatusOr<AsfSkeleton> ParseAsf(absl::string_view text,
+                                     absl::string_view source_name = "<asf>");
 absl::StatusOr<AsfSkeleton> ReadAsfFile(const std::string& path);
 absl::StatusOr<AmcMotion> ParseAmc(absl::string_view text, const AsfSkeleton& asf,
                                    absl::string_view source_name = "<amc>");

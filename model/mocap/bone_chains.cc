@@ -6,11 +6,16 @@
 namespace transmomo::mocap {
 
 std::vector<ChainScale> ChainScalesFor(const LimbScales& s) {
-  return {{kRShoulder, kRElbow, s.r_upper_arm}, {kRElbow, kRWrist, s.r_forearm},
-          {kLShoulder, kLElbow, s.l_upper_arm}, {kLElbow, kLWrist, s.l_forearm},
-          {kRHip, kRKnee, s.r_thigh},           {kRKnee, kRAnkle, s.r_shin},
-          {kLHip, kLKnee, s.l_thigh},           {kLKnee, kLAnkle, s.l_shin},
-          {kMidHip, kNeck, s.spine},            {kNeck, kNose, s.neck_head}};
+  return {{kRShoulder, kRElbow, s.r_upper_arm},
+          {kRElbow, kRWrist, s.r_forearm},
+          {kLShoulder, kLElbow, s.l_upper_arm},
+          {kLElbow, kLWrist, s.l_forearm},
+          {kRHip, kRKnee, s.r_thigh},
+          {kRKnee, kRAnkle, s.r_shin},
+          {kLHip, kLKnee, s.l_thigh},
+          {kLKnee, kLAnkle, s.l_shin},
+          {kMidHip, kNeck, s.spine},
+          {kNeck, kNose, s.neck_head}};
 }
 
 absl::Status ScaleBoneChains(const JointMap15& map, const std::vector<ChainScale>& scales,
@@ -36,10 +41,10 @@ absl::Status ScaleBoneChains(const JointMap15& map, const std::vector<ChainScale
     }
     std::vector<int> chain = clip->skeleton.ChainBelow(from, to);
     if (chain.empty()) {
-      return absl::InvalidArgumentError(absl::StrCat(
-          "chain ", Joint15Name(s.from15), "->", Joint15Name(s.to15), ": '",
-          clip->skeleton.joints[from].name, "' is not an ancestor of '",
-          clip->skeleton.joints[to].name, "'"));
+      return absl::InvalidArgumentError(
+          absl::StrCat("chain ", Joint15Name(s.from15), "->", Joint15Name(s.to15), ": '",
+                       clip->skeleton.joints[from].name, "' is not an ancestor of '",
+                       clip->skeleton.joints[to].name, "'"));
     }
     for (int j : chain) factor[j] *= s.factor;
   }

@@ -32,8 +32,7 @@ std::optional<BvhChannel> ChannelFromName(absl::string_view name) {
 }
 
 bool IsPosition(BvhChannel c) {
-  return c == BvhChannel::kXposition || c == BvhChannel::kYposition ||
-         c == BvhChannel::kZposition;
+  return c == BvhChannel::kXposition || c == BvhChannel::kYposition || c == BvhChannel::kZposition;
 }
 // 0 = X, 1 = Y, 2 = Z for both position and rotation channels.
 int AxisOf(BvhChannel c) {
@@ -150,9 +149,9 @@ class BvhParser {
         absl::string_view count_tok = scanner_.NextToken();
         int count = 0;
         if (!ParseInt(count_tok, &count) || count < 0 || count > 6) {
-          return Error(scanner_.token_line(),
-                       absl::StrCat("CHANNELS: expected a channel count 0..6, found '", count_tok,
-                                    "'"));
+          return Error(
+              scanner_.token_line(),
+              absl::StrCat("CHANNELS: expected a channel count 0..6, found '", count_tok, "'"));
         }
         bool seen[6] = {false, false, false, false, false, false};
         for (int k = 0; k < count; ++k) {
@@ -167,8 +166,8 @@ class BvhParser {
                                       ch_tok, "'"));
           }
           if (seen[static_cast<int>(*ch)]) {
-            return Error(scanner_.token_line(),
-                         absl::StrCat("CHANNELS of '", joint().name, "': duplicate '", ch_tok, "'"));
+            return Error(scanner_.token_line(), absl::StrCat("CHANNELS of '", joint().name,
+                                                             "': duplicate '", ch_tok, "'"));
           }
           seen[static_cast<int>(*ch)] = true;
           joint().channels.push_back(*ch);
@@ -210,8 +209,8 @@ class BvhParser {
                                           ") has no OFFSET"));
         }
         if (!is_end_site && !has_channels) {
-          return Error(line, absl::StrCat("joint '", joint().name, "' (opened at line ",
-                                          open_line, ") has no CHANNELS"));
+          return Error(line, absl::StrCat("joint '", joint().name, "' (opened at line ", open_line,
+                                          ") has no CHANNELS"));
         }
         return absl::OkStatus();
       } else {
@@ -238,7 +237,8 @@ class BvhParser {
     }
     tok = scanner_.NextToken();
     if (!absl::EqualsIgnoreCase(tok, "Frame")) {
-      return Error(scanner_.token_line(), absl::StrCat("expected 'Frame Time:', found '", tok, "'"));
+      return Error(scanner_.token_line(),
+                   absl::StrCat("expected 'Frame Time:', found '", tok, "'"));
     }
     tok = scanner_.NextTokenOnLine();
     if (absl::EqualsIgnoreCase(tok, "Time:")) {
@@ -246,7 +246,8 @@ class BvhParser {
     } else if (absl::StartsWithIgnoreCase(tok, "Time:")) {
       value_tok = tok.substr(5);
     } else {
-      return Error(scanner_.line(), absl::StrCat("expected 'Frame Time:', found 'Frame ", tok, "'"));
+      return Error(scanner_.line(),
+                   absl::StrCat("expected 'Frame Time:', found 'Frame ", tok, "'"));
     }
     if (!ParseDouble(value_tok, &data_.frame_time_s) || data_.frame_time_s <= 0) {
       return Error(scanner_.line(), absl::StrCat("expected a positive frame time (seconds) after "
@@ -293,8 +294,8 @@ class BvhParser {
                                             absl::string_view(start, tok_end - start), "'"));
           }
           if (count == nc) {
-            return Error(line,
-                         absl::StrCat("frame ", frame, " has more than the ", nc, " values declared"));
+            return Error(
+                line, absl::StrCat("frame ", frame, " has more than the ", nc, " values declared"));
           }
           data_.values.push_back(v);
           ++count;
@@ -310,8 +311,8 @@ class BvhParser {
       p = eol + 1;
     }
     if (frame != data_.num_frames) {
-      return Error(line, absl::StrCat("'Frames: ", data_.num_frames, "' but only ", frame,
-                                      " frame rows"));
+      return Error(
+          line, absl::StrCat("'Frames: ", data_.num_frames, "' but only ", frame, " frame rows"));
     }
     return absl::OkStatus();
   }

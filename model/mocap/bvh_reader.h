@@ -17,10 +17,10 @@
 #define TRANSMOMO_MODEL_MOCAP_BVH_READER_H_
 
 #include <string>
-#include "absl/strings/string_view.h"
 #include <vector>
 
 #include "absl/status/statusor.h"
+#include "absl/strings/string_view.h"
 #include "model/mocap/math3d.h"
 #include "model/mocap/motion_clip.h"
 
@@ -29,11 +29,11 @@ namespace transmomo::mocap {
 enum class BvhChannel { kXposition, kYposition, kZposition, kXrotation, kYrotation, kZrotation };
 
 struct BvhJoint {
-  std::string name;           // End Sites are named "<parent>_End"
-  int parent = -1;            // index into BvhData::joints, -1 for ROOT
-  Vec3 offset;                // OFFSET, file units
+  std::string name;                  // End Sites are named "<parent>_End"
+  int parent = -1;                   // index into BvhData::joints, -1 for ROOT
+  Vec3 offset;                       // OFFSET, file units
   std::vector<BvhChannel> channels;  // in file order
-  int first_channel = 0;      // column of channels[0] within a frame row
+  int first_channel = 0;             // column of channels[0] within a frame row
   bool is_end_site = false;
 };
 
@@ -41,7 +41,7 @@ struct BvhData {
   std::vector<BvhJoint> joints;  // file order: parents precede children
   int num_channels = 0;          // values per frame row
   int num_frames = 0;
-  double frame_time_s = 0.0;     // "Frame Time:", seconds
+  double frame_time_s = 0.0;  // "Frame Time:", seconds
   // Raw channel values, [frame * num_channels + column]: positions in file
   // units, rotations in degrees.
   std::vector<double> values;

@@ -9,8 +9,8 @@
 #include <system_error>
 
 #include "absl/status/status.h"
-#include "absl/strings/str_cat.h"
 #include "absl/strings/match.h"
+#include "absl/strings/str_cat.h"
 #include "absl/strings/str_split.h"
 #include "model/mocap/asf_amc_reader.h"
 #include "model/mocap/file_util.h"
@@ -43,9 +43,9 @@ absl::StatusOr<std::string> FindAsfFor(const std::string& amc_path) {
     }
   }
   if (asfs.size() == 1) return asfs[0];
-  return absl::NotFoundError(absl::StrCat(
-      amc_path, ": cannot find its .asf (looked for ", subject, ".asf, then for a single .asf in ",
-      dir.string(), ", found ", asfs.size(), "); set LoadOptions::asf_path"));
+  return absl::NotFoundError(absl::StrCat(amc_path, ": cannot find its .asf (looked for ", subject,
+                                          ".asf, then for a single .asf in ", dir.string(),
+                                          ", found ", asfs.size(), "); set LoadOptions::asf_path"));
 }
 
 double AnkleToHead(const Skeleton& s, const JointMap15& m) {
@@ -113,14 +113,14 @@ Vec3 ToWorldMeters(const ClipInfo& info, const Vec3& p_file) {
 std::string ComputeSkeletonId(const Skeleton& skeleton, const JointMap15& map,
                               double meters_per_unit) {
   static constexpr int kSegments[][2] = {
-      {kRShoulder, kRElbow}, {kRElbow, kRWrist},      {kLShoulder, kLElbow}, {kLElbow, kLWrist},
-      {kRHip, kRKnee},       {kRKnee, kRAnkle},       {kLHip, kLKnee},       {kLKnee, kLAnkle},
-      {kRHip, kRShoulder},   {kLHip, kLShoulder},     {kRHip, kLHip},        {kRShoulder, kLShoulder},
+      {kRShoulder, kRElbow}, {kRElbow, kRWrist},  {kLShoulder, kLElbow}, {kLElbow, kLWrist},
+      {kRHip, kRKnee},       {kRKnee, kRAnkle},   {kLHip, kLKnee},       {kLKnee, kLAnkle},
+      {kRHip, kRShoulder},   {kLHip, kLShoulder}, {kRHip, kLHip},        {kRShoulder, kLShoulder},
       {kNose, kRShoulder},   {kNose, kLShoulder}};
   std::string key;
   for (const auto& seg : kSegments) {
-    const double len_m = skeleton.TreePathLength(map.source[seg[0]], map.source[seg[1]]) *
-                         meters_per_unit;
+    const double len_m =
+        skeleton.TreePathLength(map.source[seg[0]], map.source[seg[1]]) * meters_per_unit;
     absl::StrAppend(&key, static_cast<int64_t>(std::llround(len_m * 1000.0)), ",");
   }
   uint64_t h = 1469598103934665603ull;  // FNV-1a 64
@@ -196,10 +196,10 @@ absl::StatusOr<MotionClip> LoadMotionClip(const std::string& path, const LoadOpt
 
   const int drop = options.leading_frames_to_drop.has_value()
                        ? std::max(0, *options.leading_frames_to_drop)
-                       : DefaultLeadingFramesToDrop(path, family);
+                       : DefaultLeadingFramesToDrop(path, clip.skeleton, family);
   if (clip.num_frames <= drop) {
-    return absl::InvalidArgumentError(absl::StrCat(path, ": ", clip.num_frames,
-                                                   " frame(s), none left after dropping ", drop));
+    return absl::InvalidArgumentError(
+        absl::StrCat(path, ": ", clip.num_frames, " frame(s), none left after dropping ", drop));
   }
   DropLeadingFrames(drop, &clip);
   if (!options.leading_frames_to_drop.has_value() && options.drop_leading_glitches) {
@@ -229,9 +229,9 @@ absl::StatusOr<Clip15> MotionClipToClip15(const MotionClip& clip, const LoadOpti
   out.meters_per_unit = info.meters_per_unit;
   out.ankle_to_head_m = AnkleToHead(clip.skeleton, *map) * info.meters_per_unit;
   for (int k = 0; k < kNumJoints15; ++k) {
-    const bool midpoint = (k == kNeck || k == kMidHip) &&
-                          (options.center_mode == CenterJointMode::kMidpoints ||
-                           map->source[k] < 0);
+    const bool midpoint =
+        (k == kNeck || k == kMidHip) &&
+        (options.center_mode == CenterJointMode::kMidpoints || map->source[k] < 0);
     if (!midpoint) out.source_joints[k] = clip.skeleton.joints[map->source[k]].name;
   }
   std::vector<float> positions(static_cast<size_t>(clip.num_frames) * kNumJoints15 * 3);

@@ -8,7 +8,11 @@
 // true fps, dropped T-pose frame, unit) -> FK -> pick 15 joints
 // (joint_mapping.h) -> metres, up axis -> +Y -> resample positions linearly in
 // time (resample.h). World axes: right-handed; Y up; the file's horizontal
-// axes are kept (no facing normalization, no centering).
+// axes are kept (no facing normalization, no centering, no re-grounding).
+//
+// Speed: files are read whole and numbers parsed with std::from_chars; all 253
+// clips of shared/data/mocap (75k BVH frames) load to Clip15 in about 1 s
+// (Release build, one core); see RealDataTest.LoadsEverythingQuickly...
 #ifndef TRANSMOMO_MODEL_MOCAP_CLIP_LOADER_H_
 #define TRANSMOMO_MODEL_MOCAP_CLIP_LOADER_H_
 

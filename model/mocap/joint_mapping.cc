@@ -14,8 +14,8 @@ namespace transmomo::mocap {
 namespace {
 
 constexpr absl::string_view kJoint15Names[kNumJoints15] = {
-    "Nose",   "Neck",   "RShoulder", "RElbow", "RWrist", "LShoulder", "LElbow", "LWrist",
-    "MidHip", "RHip",   "RKnee",     "RAnkle", "LHip",   "LKnee",     "LAnkle",
+    "Nose",   "Neck", "RShoulder", "RElbow", "RWrist", "LShoulder", "LElbow", "LWrist",
+    "MidHip", "RHip", "RKnee",     "RAnkle", "LHip",   "LKnee",     "LAnkle",
 };
 
 // A body part's base names (already normalized), best first. A base marked
@@ -28,20 +28,20 @@ struct Base {
   bool needs_child = false;
 };
 
-constexpr Base kShoulderBases[] = {{"arm"},      {"uparm"},     {"upperarm"},
-                                   {"shldr"},    {"shldrbend"}, {"shoulderbend"},
-                                   {"humerus"},  {"shoulder", true}};
-constexpr Base kElbowBases[] = {{"forearm"}, {"lowarm"}, {"lowerarm"}, {"forearmbend"},
-                                {"radius"},  {"elbow"}};
+constexpr Base kShoulderBases[] = {{"arm"},     {"uparm"},         {"upperarm"},
+                                   {"shldr"},   {"shldrbend"},     {"shoulderbend"},
+                                   {"humerus"}, {"shoulder", true}};
+constexpr Base kElbowBases[] = {{"forearm"},     {"lowarm"}, {"lowerarm"},
+                                {"forearmbend"}, {"radius"}, {"elbow"}};
 constexpr Base kWristBases[] = {{"wrist"}, {"hand"}};
-constexpr Base kHipBases[] = {{"upleg"},    {"upperleg"}, {"thigh"},
-                              {"thighbend"}, {"femur"},   {"hip", true}};
+constexpr Base kHipBases[] = {{"upleg"},     {"upperleg"}, {"thigh"},
+                              {"thighbend"}, {"femur"},    {"hip", true}};
 constexpr Base kKneeBases[] = {{"leg"},  {"lowleg"}, {"lowerleg"}, {"shin"},
                                {"calf"}, {"knee"},   {"tibia"},    {"shinbend"}};
 constexpr Base kAnkleBases[] = {{"foot"}, {"ankle"}};
 constexpr absl::string_view kHeadNames[] = {"head"};
-constexpr absl::string_view kNeckNames[] = {"neck", "lowerneck", "necklower", "necktwist01",
-                                           "neck01", "neck1"};
+constexpr absl::string_view kNeckNames[] = {"neck",        "lowerneck", "necklower",
+                                            "necktwist01", "neck01",    "neck1"};
 constexpr absl::string_view kMidHipNames[] = {"hips", "hip", "pelvis", "root"};
 
 // Joint indices (non End Site) whose normalized name equals `name`.
@@ -146,26 +146,28 @@ absl::StatusOr<JointMap15> MapJoints15(const Skeleton& skeleton) {
         ". The file's joints: ", skeleton.JointNamesForError()));
   }
   // Each limb must run down the hierarchy, and no source joint may serve twice.
-  constexpr int kChains[][3] = {{kRShoulder, kRElbow, kRWrist}, {kLShoulder, kLElbow, kLWrist},
-                                {kRHip, kRKnee, kRAnkle},       {kLHip, kLKnee, kLAnkle}};
+  constexpr int kChains[][3] = {{kRShoulder, kRElbow, kRWrist},
+                                {kLShoulder, kLElbow, kLWrist},
+                                {kRHip, kRKnee, kRAnkle},
+                                {kLHip, kLKnee, kLAnkle}};
   for (const auto& chain : kChains) {
     for (int k = 0; k + 1 < 3; ++k) {
       const int a = map.source[chain[k]];
       const int b = map.source[chain[k + 1]];
       if (!skeleton.IsAncestor(a, b)) {
-        return absl::InvalidArgumentError(absl::StrCat(
-            "joint mapping is not a chain: ", kJoint15Names[chain[k]], " <- '",
-            skeleton.joints[a].name, "' is not an ancestor of ", kJoint15Names[chain[k + 1]],
-            " <- '", skeleton.joints[b].name, "'"));
+        return absl::InvalidArgumentError(
+            absl::StrCat("joint mapping is not a chain: ", kJoint15Names[chain[k]], " <- '",
+                         skeleton.joints[a].name, "' is not an ancestor of ",
+                         kJoint15Names[chain[k + 1]], " <- '", skeleton.joints[b].name, "'"));
       }
     }
   }
   for (int a = 0; a < kNumJoints15; ++a) {
     for (int b = a + 1; b < kNumJoints15; ++b) {
       if (map.source[a] >= 0 && map.source[a] == map.source[b]) {
-        return absl::InvalidArgumentError(absl::StrCat(
-            "joint mapping uses '", skeleton.joints[map.source[a]].name, "' for both ",
-            kJoint15Names[a], " and ", kJoint15Names[b]));
+        return absl::InvalidArgumentError(
+            absl::StrCat("joint mapping uses '", skeleton.joints[map.source[a]].name, "' for both ",
+                         kJoint15Names[a], " and ", kJoint15Names[b]));
       }
     }
   }

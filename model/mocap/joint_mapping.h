@@ -29,10 +29,10 @@
 
 #include <array>
 #include <string>
-#include "absl/strings/string_view.h"
 #include <vector>
 
 #include "absl/status/statusor.h"
+#include "absl/strings/string_view.h"
 #include "model/mocap/math3d.h"
 #include "model/mocap/skeleton.h"
 

@@ -34,16 +34,22 @@ Mat3 RotationAboutAxis(int axis, double degrees) {
   Mat3 r;
   switch (axis) {
     case 0:  // X
-      r.m[1][1] = c; r.m[1][2] = -s;
-      r.m[2][1] = s; r.m[2][2] = c;
+      r.m[1][1] = c;
+      r.m[1][2] = -s;
+      r.m[2][1] = s;
+      r.m[2][2] = c;
       break;
     case 1:  // Y
-      r.m[0][0] = c; r.m[0][2] = s;
-      r.m[2][0] = -s; r.m[2][2] = c;
+      r.m[0][0] = c;
+      r.m[0][2] = s;
+      r.m[2][0] = -s;
+      r.m[2][2] = c;
       break;
     default:  // Z
-      r.m[0][0] = c; r.m[0][1] = -s;
-      r.m[1][0] = s; r.m[1][1] = c;
+      r.m[0][0] = c;
+      r.m[0][1] = -s;
+      r.m[1][0] = s;
+      r.m[1][1] = c;
       break;
   }
   return r;

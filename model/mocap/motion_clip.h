@@ -25,15 +25,15 @@ namespace transmomo::mocap {
 // Where a clip came from and how to read its numbers. Filled by the readers
 // (format fields) and completed by LoadMotionClip (dataset rules).
 struct ClipInfo {
-  std::string source_path;       // file the motion was read from (.bvh or .amc)
-  std::string name;              // file stem, e.g. "07_01" or "dataset-1_walk_normal_001"
-  std::string family;            // skeleton family, see source_rules.h (e.g. "cmu_daz")
-  std::string performer;         // e.g. "cmu/07", "bandai/happy", "xia"
-  double meters_per_unit = 1.0;  // multiply file lengths by this to get metres
-  double file_frame_time_s = 0;  // frame time written in the file (s)
+  std::string source_path;         // file the motion was read from (.bvh or .amc)
+  std::string name;                // file stem, e.g. "07_01" or "dataset-1_walk_normal_001"
+  std::string family;              // skeleton family, see source_rules.h (e.g. "cmu_daz")
+  std::string performer;           // e.g. "cmu/07", "bandai/happy", "xia"
+  double meters_per_unit = 1.0;    // multiply file lengths by this to get metres
+  double file_frame_time_s = 0;    // frame time written in the file (s)
   int dropped_leading_frames = 0;  // frames removed from the start (T-pose rule)
-  int up_axis = 1;               // detected up axis of the file: 0 X, 1 Y, 2 Z
-  int up_sign = 1;               // +1 or -1 (the up direction is up_sign * axis)
+  int up_axis = 1;                 // detected up axis of the file: 0 X, 1 Y, 2 Z
+  int up_sign = 1;                 // +1 or -1 (the up direction is up_sign * axis)
 };
 
 struct MotionClip {

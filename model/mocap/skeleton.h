@@ -10,17 +10,17 @@
 #define TRANSMOMO_MODEL_MOCAP_SKELETON_H_
 
 #include <string>
-#include "absl/strings/string_view.h"
 #include <vector>
 
+#include "absl/strings/string_view.h"
 #include "model/mocap/math3d.h"
 
 namespace transmomo::mocap {
 
 struct Joint {
   std::string name;
-  int parent = -1;       // index into Skeleton::joints; -1 for the root only
-  Vec3 offset;           // rest translation from the parent, file units
+  int parent = -1;  // index into Skeleton::joints; -1 for the root only
+  Vec3 offset;      // rest translation from the parent, file units
   bool is_end_site = false;
 };
 

@@ -134,12 +134,18 @@ double DefaultSourceFps(const std::string& path, double file_fps) {
   return file_fps;
 }
 
-int DefaultLeadingFramesToDrop(const std::string& path, SkeletonFamily family) {
-  if (family == SkeletonFamily::kCmuDaz) return 5;
-  if (!FolderContains(path, "cmu")) return 0;
-  if (family == SkeletonFamily::kCgspeedMotionBuilder) return 1;
-  if (family == SkeletonFamily::kCharacterCreator) return 1;
-  return 0;
+int DefaultLeadingFramesToDrop(const std::string& path, const Skeleton& skeleton,
+                               SkeletonFamily family) {
+  switch (family) {
+    case SkeletonFamily::kCmuDaz:
+      return 5;
+    case SkeletonFamily::kCgspeedMotionBuilder:
+      return FolderContains(path, "cmu") || skeleton.FindJoint("LFingers") >= 0 ? 1 : 0;
+    case SkeletonFamily::kCharacterCreator:
+      return FolderContains(path, "cmu") ? 1 : 0;
+    default:
+      return 0;
+  }
 }
 
 std::string PerformerFromPath(const std::string& path) {

@@ -10,7 +10,7 @@
 //                          (Hips/LHipJoint/LowerBack...) keep CMU ASF units;
 //                          Xia (deep-motion-editing) uses the same skeleton.
 //   cmu_daz                0.01: cgspeed DAZ-friendly BVH (hip/abdomen/lShldr...),
-//                          DAZ figure in cm (ankle-to-head 1.4 m). A DAZ skeleton
+//                          DAZ figure in cm (ankle-to-head 1.57 m). A DAZ skeleton
 //                          under 10 units ankle-to-head is the beemsoft salsa
 //                          "_scaled" variant, which is exactly the same figure
 //                          divided by 128: 1.28, so both share one skeleton.
@@ -21,8 +21,9 @@
 //
 // Frame rate: 1 / the file's Frame Time, snapped to the nearest integer when
 // within 0.02% of it (files print 6-7 digits: 0.0083333 s = 120.0005 fps,
-// 0.016667 s = 59.9988 fps; 29.97 stays 29.97), except for CMU clips (a path component
-// containing "cmu", case-insensitive, and a file stem "<subject>_<trial>...")
+// 0.016667 s = 59.9988 fps; 29.97 stays 29.97), except for CMU clips (a path
+// component containing "cmu", case-insensitive, and a file stem
+// "<subject>_<trial>...")
 // that claim 120 fps although CMU captured that subject/trial at 60 fps
 // (subjects 33 34 42 60 61 62 74 75 77 79 80 87 88 89 and trial 136_19, per the
 // CMU trial list "CMU data.csv"): those play at 60 fps. This fixes the salsa
@@ -32,16 +33,20 @@
 //   cmu_daz: 5. cgspeed's DAZ-friendly files start with the rest T-pose at
 //     frame 0 and the next 4 frames still converge from it (per-frame motion
 //     decays 8 -> 1 cm at 120 fps); frame 5 on is clean.
-//   cgspeed_motionbuilder under a "cmu" path (e.g. cmu_fairmotion 01_01.bvh):
-//     1, frame 0 is a T-pose. Xia files use the same skeleton but start
-//     directly with motion (their path has no "cmu"): 0.
+//   cgspeed_motionbuilder: 1 for cgspeed's CMU conversions (recognized by their
+//     "LFingers"/"RFingers" joints, or a "cmu" path; e.g. cmu_fairmotion
+//     01_01.bvh), whose frame 0 is a T-pose. The Xia retargets share the
+//     skeleton but say "LeftHandIndex1" and start directly with motion: 0.
 //   character_creator under a "cmu" path (cmu_iclone_ccrig): 1, as the data
 //     README says (in these files frame 0 actually equals frame 1 within 1 mm,
 //     so dropping it is harmless).
 //   others: 0.
 // The loader then also drops leading glitch frames (LoadOptions::
 // drop_leading_glitches): two CMU DAZ clips (07_12, 09_10) start with junk
-// frames (root 1 m below the floor) that end with a >2 m jump.
+// frames that end with a >2 m jump (the T-pose rule already covers them).
+// Note: in those two clips the whole take also sits ~0.9 m too low (root
+// height ~-10 cm instead of ~+85 cm); nothing re-grounds clips.
+//
 // Performer: "cmu/<subject, 2+ digits>" for CMU clips (07_01 -> cmu/07,
 // 005_02 -> cmu/05, 60_01_scaled -> cmu/60); Bandai Namco
 // "dataset-1_<content>_<style>_<take>" -> "bandai/<style>" (the actor of a clip
@@ -53,8 +58,8 @@
 
 #include <optional>
 #include <string>
-#include "absl/strings/string_view.h"
 
+#include "absl/strings/string_view.h"
 #include "model/mocap/skeleton.h"
 
 namespace transmomo::mocap {
@@ -92,7 +97,8 @@ double SnapFrameRate(double fps);
 double DefaultSourceFps(const std::string& path, double file_fps);
 
 // Number of leading frames to drop (see above).
-int DefaultLeadingFramesToDrop(const std::string& path, SkeletonFamily family);
+int DefaultLeadingFramesToDrop(const std::string& path, const Skeleton& skeleton,
+                               SkeletonFamily family);
 
 std::string PerformerFromPath(const std::string& path);
 

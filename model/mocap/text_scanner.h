@@ -6,6 +6,7 @@
 #define TRANSMOMO_MODEL_MOCAP_TEXT_SCANNER_H_
 
 #include <cstddef>
+
 #include "absl/strings/string_view.h"
 
 namespace transmomo::mocap {

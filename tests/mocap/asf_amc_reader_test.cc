@@ -129,8 +129,8 @@ TEST(AsfAmcReaderTest, RadiansAreHonoured) {
   absl::StatusOr<AsfSkeleton> asf = ParseAsf(asf_text);
   ASSERT_TRUE(asf.ok()) << asf.status();
   EXPECT_NEAR(asf->bones[0].axis.y, 90.0, 1e-9);
-  absl::StatusOr<AmcMotion> amc = ParseAmc(
-      ":RADIANS\n1\nroot 1 2 3 0 0 0\nlfemur 1.5707963267948966 0 0\nltibia 0\n", *asf);
+  absl::StatusOr<AmcMotion> amc =
+      ParseAmc(":RADIANS\n1\nroot 1 2 3 0 0 0\nlfemur 1.5707963267948966 0 0\nltibia 0\n", *asf);
   ASSERT_TRUE(amc.ok()) << amc.status();
   absl::StatusOr<MotionClip> clip = AsfAmcToMotionClip(*asf, *amc);
   ASSERT_TRUE(clip.ok());
@@ -144,8 +144,9 @@ TEST(AsfAmcReaderTest, ErrorsNameTheLine) {
     absl::StatusOr<AmcMotion> amc = ParseAmc(text, *asf);
     return amc.ok() ? std::string("ok") : std::string(amc.status().message());
   };
-  EXPECT_NE(amc_error("1\nroot 1 2 3 0 0 0\nlfemur 0 0\n").find("<amc>:3: segment 'lfemur' has 2 "
-                                                                  "values, the ASF declares 3"),
+  EXPECT_NE(amc_error("1\nroot 1 2 3 0 0 0\nlfemur 0 0\n")
+                .find("<amc>:3: segment 'lfemur' has 2 "
+                      "values, the ASF declares 3"),
             std::string::npos);
   EXPECT_NE(amc_error("1\nrfemur 0 0 0\n").find("<amc>:2: unknown segment 'rfemur'"),
             std::string::npos);

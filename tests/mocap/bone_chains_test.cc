@@ -14,8 +14,10 @@ namespace {
 // DAZ-style humanoid with a clavicle and buttock joint in the chains, posed
 // with several non-zero rotations in frame 1.
 MotionClip PosedClip() {
-  testing::Convention c{"l", "r", "l", "r", {"hip"}, {"{}Buttock", "{}Thigh"}, "{}Shin",
-                        "{}Foot", {"abdomen", "chest"}, "neck", "head", {"{}Collar", "{}Shldr"},
+  testing::Convention c{"l",         "r",      "l",
+                        "r",         {"hip"},  {"{}Buttock", "{}Thigh"},
+                        "{}Shin",    "{}Foot", {"abdomen", "chest"},
+                        "neck",      "head",   {"{}Collar", "{}Shldr"},
                         "{}ForeArm", "{}Hand", ""};
   const int channels = testing::HumanoidChannels(c);
   std::vector<std::string> rows;
@@ -68,8 +70,8 @@ TEST(BoneChainsTest, ScalesOnlyTheChosenChainsAndKeepsDirections) {
       testing::ExpectNear(b[j] - b[i], a[j] - a[i], 1e-9);
     }
     // Unaffected joints do not move at all; the root trajectory is kept.
-    for (int k : {kNose, kNeck, kRShoulder, kRElbow, kLShoulder, kLElbow, kLWrist, kMidHip,
-                  kRHip, kRKnee, kRAnkle, kLHip}) {
+    for (int k : {kNose, kNeck, kRShoulder, kRElbow, kLShoulder, kLElbow, kLWrist, kMidHip, kRHip,
+                  kRKnee, kRAnkle, kLHip}) {
       testing::ExpectNear(b[k], a[k], 1e-9);
     }
     // The shin moves rigidly with the knee.
@@ -92,7 +94,8 @@ TEST(BoneChainsTest, SpineChainAndFactorsMultiply) {
   MotionClip scaled = clip;
   // hip -> neck covers abdomen, chest, neck; twice: 1.2 * 1.5.
   ASSERT_TRUE(ScaleBoneChains(*map, {{kMidHip, kNeck, 1.2}, {kMidHip, kNeck, 1.5}}, &scaled).ok());
-  const auto src_a = Extract15(*map, ComputeGlobalPositions(clip, 1), CenterJointMode::kSourceJoints);
+  const auto src_a =
+      Extract15(*map, ComputeGlobalPositions(clip, 1), CenterJointMode::kSourceJoints);
   const auto src_b =
       Extract15(*map, ComputeGlobalPositions(scaled, 1), CenterJointMode::kSourceJoints);
   EXPECT_NEAR(Norm(src_b[kNeck] - src_b[kMidHip]), 1.8 * Norm(src_a[kNeck] - src_a[kMidHip]), 1e-9);

@@ -86,10 +86,10 @@ TEST(BvhReaderTest, ForwardKinematicsOfAKnownPose) {
   // Frame 1: root Rz(90) maps (x,y,z) -> (-y,x,z); LeftUpLeg Xrotation 90
   // maps (x,y,z) -> (x,-z,y).
   p = ComputeGlobalPositions(*clip, 1);
-  ExpectNear(p[1], {1 - 10, 2, 3});          // Rz90 (0,10,0) = (-10,0,0)
-  ExpectNear(p[2], {1 - 15, 2, 3});          // + Rz90 (0,5,0)
-  ExpectNear(p[3], {1, 4, 3});               // Rz90 (2,0,0) = (0,2,0)
-  ExpectNear(p[4], {1, 4, 3 - 4}, 1e-9);     // Rz90 Rx90 (0,-4,0) = Rz90 (0,0,-4)
+  ExpectNear(p[1], {1 - 10, 2, 3});       // Rz90 (0,10,0) = (-10,0,0)
+  ExpectNear(p[2], {1 - 15, 2, 3});       // + Rz90 (0,5,0)
+  ExpectNear(p[3], {1, 4, 3});            // Rz90 (2,0,0) = (0,2,0)
+  ExpectNear(p[4], {1, 4, 3 - 4}, 1e-9);  // Rz90 Rx90 (0,-4,0) = Rz90 (0,0,-4)
   ExpectNear(p[5], {1, 4, 3 - 8}, 1e-9);
 }
 
@@ -235,8 +235,7 @@ TEST(BvhReaderTest, StrictValidationNamesTheLineAndTheProblem) {
       {"missing offset", "HIERARCHY\nROOT A\n{\n CHANNELS 1 Zrotation\n}\nMOTION\n",
        "<bvh>:5: 'A' (opened at line 2) has no OFFSET"},
       {"bad offset", "HIERARCHY\nROOT A\n{\n OFFSET 0 zero 0\n", "<bvh>:4: OFFSET of 'A'"},
-      {"unclosed", "HIERARCHY\nROOT A\n{\n OFFSET 0 0 0\n CHANNELS 1 Zrotation\n",
-       "missing '}'"},
+      {"unclosed", "HIERARCHY\nROOT A\n{\n OFFSET 0 0 0\n CHANNELS 1 Zrotation\n", "missing '}'"},
       {"no hierarchy", "ROOT A\n", "<bvh>:1: expected 'HIERARCHY', found 'ROOT'"},
       {"junk token", "HIERARCHY\nROOT A\n{\n OFFSET 0 0 0\n CHANNEL 1 Zrotation\n}\n",
        "<bvh>:5: unexpected 'CHANNEL' in 'A'"},

@@ -17,14 +17,18 @@ namespace {
 using ::transmomo::mocap::testing::Convention;
 
 Convention MotionBuilder() {
-  return {"Left", "Right", "L", "R", {"Hips"}, {"{2}HipJoint", "{}UpLeg"}, "{}Leg", "{}Foot",
-          {"LowerBack", "Spine", "Spine1"}, "Neck", "Head", {"{}Shoulder", "{}Arm"},
-          "{}ForeArm", "{}Hand", ""};
+  return {"Left",      "Right",  "L",
+          "R",         {"Hips"}, {"{2}HipJoint", "{}UpLeg"},
+          "{}Leg",     "{}Foot", {"LowerBack", "Spine", "Spine1"},
+          "Neck",      "Head",   {"{}Shoulder", "{}Arm"},
+          "{}ForeArm", "{}Hand", "{}FingerBase"};
 }
 Convention Daz() {
-  return {"l", "r", "l", "r", {"hip"}, {"{}Buttock", "{}Thigh"}, "{}Shin", "{}Foot",
-          {"abdomen", "chest"}, "neck", "head", {"{}Collar", "{}Shldr"}, "{}ForeArm", "{}Hand",
-          ""};
+  return {"l",         "r",      "l",
+          "r",         {"hip"},  {"{}Buttock", "{}Thigh"},
+          "{}Shin",    "{}Foot", {"abdomen", "chest"},
+          "neck",      "head",   {"{}Collar", "{}Shldr"},
+          "{}ForeArm", "{}Hand", ""};
 }
 
 // Rows of `frames` frames; `root(f)` gives the 6 root values of frame f.
@@ -71,9 +75,9 @@ TEST(ClipLoaderTest, CmuSixtyFpsRule) {
   EXPECT_EQ(DefaultSourceFps("/d/other/60/60_01.bvh", 120.0), 120.0);
 
   const auto dir = testing::MakeTempDir();
-  const std::string path =
-      testing::WriteFile(dir / "cmu_salsa" / "60" / "60_01_scaled.bvh",
-                         Bvh(Daz(), 121, 120, [](int f) { return absl::StrCat(f, " 95 0 0 0 0"); }));
+  const std::string path = testing::WriteFile(
+      dir / "cmu_salsa" / "60" / "60_01_scaled.bvh",
+      Bvh(Daz(), 121, 120, [](int f) { return absl::StrCat(f, " 95 0 0 0 0"); }));
   LoadOptions options;
   options.leading_frames_to_drop = 0;
   absl::StatusOr<Clip15> clip = LoadClip15(path, options);
@@ -81,7 +85,7 @@ TEST(ClipLoaderTest, CmuSixtyFpsRule) {
   EXPECT_NEAR(clip->file_fps, 120.0, 1e-3);
   EXPECT_EQ(clip->source_fps, 60.0);
   EXPECT_EQ(clip->num_frames, ResampledFrameCount(121, 60, 30));  // 61
-  EXPECT_NEAR(clip->At(1, kMidHip).x, 0.02, 1e-6);  // every 2nd source frame
+  EXPECT_NEAR(clip->At(1, kMidHip).x, 0.02, 1e-6);                // every 2nd source frame
   EXPECT_EQ(clip->performer, "cmu/60");
 
   options.source_fps = 120.0;  // the caller knows better
@@ -100,7 +104,8 @@ TEST(ClipLoaderTest, LeadingFrameRules) {
   const std::string mb = Bvh(MotionBuilder(), 20, 120, StandStill);
   const std::string cmu_mb = testing::WriteFile(dir / "cmu_fm" / "01_01.bvh", mb);
   const std::string xia_mb = testing::WriteFile(dir / "xia" / "angry_13_000.bvh", mb);
-  const std::string daz = testing::WriteFile(dir / "any" / "x.bvh", Bvh(Daz(), 20, 120, StandStill));
+  const std::string daz =
+      testing::WriteFile(dir / "any" / "x.bvh", Bvh(Daz(), 20, 120, StandStill));
   LoadOptions options;
   options.target_fps = 0;
   auto dropped = [&](const std::string& path) {
@@ -110,7 +115,10 @@ TEST(ClipLoaderTest, LeadingFrameRules) {
   };
   EXPECT_EQ(dropped(cmu_mb), 1);  // cgspeed MotionBuilder CMU: T-pose frame 0
   EXPECT_EQ(dropped(xia_mb), 0);  // same names, not CMU
-  EXPECT_EQ(dropped(daz), 5);     // cgspeed DAZ: T-pose + 4 converging frames
+  const std::string cgspeed_elsewhere = testing::WriteFile(
+      dir / "takes" / "86_01.bvh", absl::StrReplaceAll(mb, {{"LeftFingerBase", "LFingers"}}));
+  EXPECT_EQ(dropped(cgspeed_elsewhere), 1);  // cgspeed's "LFingers" joint
+  EXPECT_EQ(dropped(daz), 5);                // cgspeed DAZ: T-pose + 4 converging frames
   options.leading_frames_to_drop = 3;
   EXPECT_EQ(dropped(cmu_mb), 3);
   EXPECT_EQ(dropped(daz), 3);
@@ -127,8 +135,8 @@ TEST(ClipLoaderTest, LeadingFrameRules) {
   options.drop_leading_glitches = false;
   EXPECT_EQ(dropped(glitch), 0);
   // Too short after the rule.
-  const std::string tiny = testing::WriteFile(dir / "cmu_fm" / "02_01.bvh",
-                                              Bvh(MotionBuilder(), 1, 120, StandStill));
+  const std::string tiny =
+      testing::WriteFile(dir / "cmu_fm" / "02_01.bvh", Bvh(MotionBuilder(), 1, 120, StandStill));
   EXPECT_EQ(LoadClip15(tiny, {}).status().code(), absl::StatusCode::kInvalidArgument);
 }
 
@@ -148,14 +156,16 @@ TEST(ClipLoaderTest, UnitsFamiliesAndSkeletonId) {
   EXPECT_EQ(a->source_joints[kLShoulder], "lShldr");
   EXPECT_EQ(a->source_joints[kNeck], "");  // midpoint by default
 
-  const std::string mb = testing::WriteFile(dir / "mb.bvh", Bvh(MotionBuilder(), 2, 120, StandStill));
+  const std::string mb =
+      testing::WriteFile(dir / "mb.bvh", Bvh(MotionBuilder(), 2, 120, StandStill));
   absl::StatusOr<Clip15> b = LoadClip15(mb, options);
   ASSERT_TRUE(b.ok());
   EXPECT_EQ(b->family, "cgspeed_motionbuilder");
   EXPECT_NEAR(b->meters_per_unit, 0.0254 / 0.45, 1e-12);
 
-  Convention blender = {"L", "R", "L", "R", {"hips"}, {"thigh.{}"}, "shin.{}", "foot.{}",
-                        {"spine"}, "neck", "head", {"upper_arm.{}"}, "forearm.{}", "hand.{}", ""};
+  Convention blender = {"L",          "R",       "L",       "R",    {"hips"}, {"thigh.{}"},
+                        "shin.{}",    "foot.{}", {"spine"}, "neck", "head",   {"upper_arm.{}"},
+                        "forearm.{}", "hand.{}", ""};
   const std::string unknown = testing::WriteFile(dir / "u.bvh", Bvh(blender, 2, 30, StandStill));
   absl::StatusOr<Clip15> u = LoadClip15(unknown, options);
   ASSERT_TRUE(u.ok());
@@ -171,8 +181,8 @@ TEST(ClipLoaderTest, UnitsFamiliesAndSkeletonId) {
   absl::StatusOr<Clip15> same = LoadClip15(testing::WriteFile(dir / "same.bvh", other), options);
   ASSERT_TRUE(same.ok());
   EXPECT_EQ(same->skeleton_id, a->skeleton_id);
-  std::string longer = absl::StrReplaceAll(Bvh(Daz(), 2, 120, StandStill),
-                                           {{"OFFSET 0 -40 0", "OFFSET 0 -41 0"}});
+  std::string longer =
+      absl::StrReplaceAll(Bvh(Daz(), 2, 120, StandStill), {{"OFFSET 0 -40 0", "OFFSET 0 -41 0"}});
   absl::StatusOr<Clip15> diff = LoadClip15(testing::WriteFile(dir / "diff.bvh", longer), options);
   ASSERT_TRUE(diff.ok());
   EXPECT_NE(diff->skeleton_id, a->skeleton_id);
@@ -215,8 +225,8 @@ TEST(ClipLoaderTest, ZUpFilesAreTurnedYUp) {
 
 TEST(ClipLoaderTest, ListClipFilesIsRecursiveAndSorted) {
   const auto dir = testing::MakeTempDir();
-  for (const char* f : {"b.bvh", "sub/A.BVH", "sub/c.amc", "sub/c.asf", "notes.txt",
-                        "z/deeper/e.bvh", "a.bvhx"}) {
+  for (const char* f :
+       {"b.bvh", "sub/A.BVH", "sub/c.amc", "sub/c.asf", "notes.txt", "z/deeper/e.bvh", "a.bvhx"}) {
     testing::WriteFile(dir / f, "x");
   }
   absl::StatusOr<std::vector<std::string>> files = ListClipFiles(dir.string());

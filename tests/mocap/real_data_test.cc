@@ -20,14 +20,13 @@ namespace {
 
 std::string MocapDir() {
   const char* env = std::getenv("TRANSMOMO_DATA");
-  return std::string(env != nullptr && *env != '\0' ? env : TRANSMOMO_DEFAULT_DATA_DIR) +
-         "/mocap";
+  return std::string(env != nullptr && *env != '\0' ? env : TRANSMOMO_DEFAULT_DATA_DIR) + "/mocap";
 }
 
-#define SKIP_WITHOUT_DATA()                                                                  \
-  if (!std::filesystem::is_directory(MocapDir())) {                                          \
-    GTEST_SKIP() << "real mocap data not found at " << MocapDir()                            \
-                 << " (set TRANSMOMO_DATA to the shared/data folder to run this test)";      \
+#define SKIP_WITHOUT_DATA()                                                             \
+  if (!std::filesystem::is_directory(MocapDir())) {                                     \
+    GTEST_SKIP() << "real mocap data not found at " << MocapDir()                       \
+                 << " (set TRANSMOMO_DATA to the shared/data folder to run this test)"; \
   }
 
 struct Sample {
@@ -88,7 +87,7 @@ TEST(RealDataTest, OneClipPerFamilyIsPlausible) {
 
     // Bone lengths constant over frames (1 mm).
     constexpr int kBones[][2] = {{kRShoulder, kRElbow}, {kRElbow, kRWrist}, {kLShoulder, kLElbow},
-                                 {kLElbow, kLWrist},    {kRHip, kRKnee},     {kRKnee, kRAnkle},
+                                 {kLElbow, kLWrist},    {kRHip, kRKnee},    {kRKnee, kRAnkle},
                                  {kLHip, kLKnee},       {kLKnee, kLAnkle}};
     for (const auto& b : kBones) {
       double lo = 1e9, hi = -1e9;
@@ -123,10 +122,11 @@ TEST(RealDataTest, OneClipPerFamilyIsPlausible) {
       if (Dot(toes, hips) > 0) ++agree_hips;
       if (Dot(toes, shoulders) > 0) ++agree_shoulders;
     }
-    std::printf("%-22s %5d frames, ankle-to-head %.3f m, median head height %.3f m, facing "
-                "agrees with toes: hips %.1f%%, shoulders %.1f%%\n",
-                clip->family.c_str(), clip->num_frames, clip->ankle_to_head_m, median,
-                100.0 * agree_hips / mc->num_frames, 100.0 * agree_shoulders / mc->num_frames);
+    std::printf(
+        "%-22s %5d frames, ankle-to-head %.3f m, median head height %.3f m, facing "
+        "agrees with toes: hips %.1f%%, shoulders %.1f%%\n",
+        clip->family.c_str(), clip->num_frames, clip->ankle_to_head_m, median,
+        100.0 * agree_hips / mc->num_frames, 100.0 * agree_shoulders / mc->num_frames);
     EXPECT_GE(agree_hips, 0.95 * mc->num_frames);
     EXPECT_GE(agree_shoulders, 0.85 * mc->num_frames);
   }
@@ -204,8 +204,9 @@ TEST(RealDataTest, LoadsEverythingQuicklyAndSharesSkeletons) {
   EXPECT_EQ(by_folder["bandai_namco_ds1"].clips, 174);
   EXPECT_EQ(by_folder["bandai_namco_ds1"].skeletons.size(), 1u);  // "proportion-aligned"
   EXPECT_EQ(by_folder["cmu_daz_przestr"].skeletons.size(), 1u);
-  EXPECT_EQ(by_folder["cmu_daz_salsa_beemsoft"].skeletons, 
-            (std::map<std::string, int>{{by_folder["cmu_daz_przestr"].skeletons.begin()->first, 6}}));
+  EXPECT_EQ(
+      by_folder["cmu_daz_salsa_beemsoft"].skeletons,
+      (std::map<std::string, int>{{by_folder["cmu_daz_przestr"].skeletons.begin()->first, 6}}));
   EXPECT_EQ(by_folder["cmu_iclone_ccrig"].skeletons.size(), 1u);
   EXPECT_EQ(by_folder["xia_deep_motion_editing"].skeletons.size(), 1u);
   EXPECT_LT(seconds, 60.0) << "loading should take seconds, not minutes";

@@ -62,8 +62,9 @@ TEST(ResampleTest, InterpolatesBetweenFrames) {
 
 // A one-joint-moving humanoid: the root slides along +X by 1 unit per frame.
 std::string SlidingHumanoid(int frames, double frame_time) {
-  testing::Convention c{"Left", "Right", "L", "R", {"Hips"}, {"{}UpLeg"}, "{}Leg", "{}Foot",
-                        {"Spine"}, "Neck", "Head", {"{}Arm"}, "{}ForeArm", "{}Hand", ""};
+  testing::Convention c{"Left",      "Right",   "L",         "R",       {"Hips"},
+                        {"{}UpLeg"}, "{}Leg",   "{}Foot",    {"Spine"}, "Neck",
+                        "Head",      {"{}Arm"}, "{}ForeArm", "{}Hand",  ""};
   const int channels = testing::HumanoidChannels(c);
   std::vector<std::string> rows;
   for (int f = 0; f < frames; ++f) {
@@ -81,8 +82,8 @@ TEST(ResampleTest, LoadClip15ResamplesPositionsAfterFk) {
   for (const auto& [fps, frames, expected] :
        std::vector<std::tuple<double, int, int>>{{120, 121, 31}, {60, 61, 31}, {120, 122, 31}}) {
     SCOPED_TRACE(absl::StrCat(fps, " fps, ", frames, " frames"));
-    const std::string path = testing::WriteFile(dir / absl::StrCat("slide_", frames, "_", fps, ".bvh"),
-                                                SlidingHumanoid(frames, 1.0 / fps));
+    const std::string path = testing::WriteFile(
+        dir / absl::StrCat("slide_", frames, "_", fps, ".bvh"), SlidingHumanoid(frames, 1.0 / fps));
     absl::StatusOr<Clip15> clip = LoadClip15(path, options);
     ASSERT_TRUE(clip.ok()) << clip.status();
     EXPECT_EQ(clip->num_frames, expected);

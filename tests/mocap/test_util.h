@@ -49,15 +49,15 @@ struct Convention {
   std::string side_left2 = "L";
   std::string side_right2 = "R";
   std::vector<std::string> root_chain;  // unsided, e.g. {"Hips"}; [0] is the ROOT
-  std::vector<std::string> hip_chain;  // sided joints from the root to the hip joint,
-                                       // the last one is the hip (thigh) joint
-  std::string knee, ankle;             // sided
-  std::vector<std::string> spine;      // unsided joints from the root up to the neck base
-  std::string neck, head;              // unsided ("" to omit the neck)
-  std::vector<std::string> arm_chain;  // sided joints from the last spine joint to the
-                                       // shoulder (upper-arm) joint, last = shoulder
-  std::string elbow, wrist;            // sided
-  std::string hand;                    // sided joint below the wrist ("" = none)
+  std::vector<std::string> hip_chain;   // sided joints from the root to the hip joint,
+                                        // the last one is the hip (thigh) joint
+  std::string knee, ankle;              // sided
+  std::vector<std::string> spine;       // unsided joints from the root up to the neck base
+  std::string neck, head;               // unsided ("" to omit the neck)
+  std::vector<std::string> arm_chain;   // sided joints from the last spine joint to the
+                                        // shoulder (upper-arm) joint, last = shoulder
+  std::string elbow, wrist;             // sided
+  std::string hand;                     // sided joint below the wrist ("" = none)
 };
 
 // A T-pose humanoid in cm, Y up, facing +Z, person's left = +X. Root: 6
@@ -101,7 +101,8 @@ inline std::string HumanoidBvh(const Convention& c, int frames = 1, double frame
   for (bool left : {true, false}) {
     const double sx = left ? 1.0 : -1.0;
     std::string arm;
-    for (size_t i = 0; i < c.arm_chain.size(); ++i) arm += open(side(c.arm_chain[i], left), sx * 8, 0, 0);
+    for (size_t i = 0; i < c.arm_chain.size(); ++i)
+      arm += open(side(c.arm_chain[i], left), sx * 8, 0, 0);
     arm += open(side(c.elbow, left), sx * 28, 0, 0);
     arm += open(side(c.wrist, left), sx * 25, 0, 0);
     if (!c.hand.empty()) arm += open(side(c.hand, left), sx * 3, 0, 0);

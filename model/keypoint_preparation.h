@@ -1,0 +1,48 @@
+// Cleaning a detector's 2D keypoints before the network: missing joints (absent, or confidence
+// under a threshold) are filled by linear interpolation over time (held constant before the
+// first and after the last observation), an optional Gaussian temporal smoothing (sigma 2
+// frames, as the paper's S1.1) is applied, and neck and mid-hip are recomputed as midpoints.
+// Every frame is kept.
+#ifndef TRANSMOMO_MODEL_KEYPOINT_PREPARATION_H_
+#define TRANSMOMO_MODEL_KEYPOINT_PREPARATION_H_
+
+#include <cstdint>
+#include <vector>
+
+#include <torch/torch.h>
+
+#include "absl/status/statusor.h"
+
+namespace transmomo {
+
+// A 2D sequence of our 15 joints as a detector gives it.
+struct Keypoints2d {
+  int64_t frames = 0;
+  std::vector<float> xy;          // [frames, 15, 2] pixels, x right, y down
+  std::vector<float> confidence;  // [frames, 15] in [0, 1]; empty means every point is valid
+};
+
+struct PrepareOptions {
+  float min_confidence = 0.05f;   // points under it are missing; (0, 0) points are missing too
+  double smoothing_sigma = 0.0;   // frames; 0 = off, 2 = the paper's setting
+  double min_valid_fraction = 0.0;// reject when fewer frames than this have the whole torso
+};
+
+struct PreparedKeypoints {
+  torch::Tensor joints;  // [frames, 15, 2] pixels, complete, midpoints recomputed
+  int64_t filled_points = 0;  // how many (frame, joint) points were filled in
+};
+
+// Fails (InvalidArgument, with the reason) on an empty sequence, a size mismatch, non-finite
+// values, a joint never observed in any frame, or too few frames with the whole torso
+// (both shoulders and both hips).
+absl::StatusOr<PreparedKeypoints> PrepareKeypoints(const Keypoints2d& input,
+                                                   const PrepareOptions& options = {});
+
+// Gaussian smoothing along time of [T, ...] with reflected edges (scipy's gaussian_filter1d
+// with truncate 4): a (2 * ceil(4 sigma) + 1)-tap kernel.
+torch::Tensor GaussianSmoothTime(const torch::Tensor& x, double sigma);
+
+}  // namespace transmomo
+
+#endif  // TRANSMOMO_MODEL_KEYPOINT_PREPARATION_H_

@@ -1,0 +1,138 @@
+// Encode / decode / retarget on pixels; see retargeter.h.
+#include "model/retargeter.h"
+
+#include <algorithm>
+
+#include "model/learning_space.h"
+#include "model/perturbation.h"
+#include "model/skeleton.h"
+
+namespace transmomo {
+namespace {
+
+// Runs fn over windows of a time axis of `length` steps: cores of `core` steps with `context`
+// steps each side (clipped at the true ends), concatenating the cores of the outputs.
+// fn(begin, end) returns [1, C, (end - begin) * ratio]; everything is a multiple of `align`.
+torch::Tensor Windowed(int64_t length, int64_t core, int64_t context, int64_t ratio,
+                       const std::function<torch::Tensor(int64_t, int64_t)>& fn) {
+  std::vector<torch::Tensor> parts;
+  for (int64_t s = 0; s < length; s += core) {
+    const int64_t e = std::min(length, s + core);
+    const int64_t a = std::max<int64_t>(0, s - context), b = std::min(length, e + context);
+    auto out = fn(a, b);
+    parts.push_back(out.narrow(2, (s - a) * ratio, (e - s) * ratio));
+  }
+  return torch::cat(parts, 2);
+}
+
+}  // namespace
+
+Retargeter::Retargeter(ModelBundle model, RetargeterOptions options)
+    : model_(std::move(model)), options_(options), version_(model_.version()) {
+  model_.autoencoder->eval();
+  model_.discriminator->eval();
+}
+
+int64_t Retargeter::PaddedLength(int64_t frames) {
+  return std::max<int64_t>(kMinFrames, (frames + 7) / 8 * 8);
+}
+
+torch::Tensor Retargeter::PadTime(const torch::Tensor& x, int64_t length) {
+  const int64_t t = x.size(0);
+  if (length <= t) return x;
+  std::vector<int64_t> idx(length);
+  const int64_t period = std::max<int64_t>(1, 2 * (t - 1));
+  for (int64_t n = 0; n < length; ++n) {
+    int64_t m = t == 1 ? 0 : n % period;
+    idx[n] = m < t ? m : period - m;  // ... t-2, t-1, t-2, ... 1, 0, 1, ...
+  }
+  return x.index_select(0, torch::tensor(idx, torch::kLong));
+}
+
+torch::Tensor Retargeter::ToNetwork(const torch::Tensor& joints,
+                                    SequencePlacement* placement) const {
+  const int64_t t = joints.size(0);
+  auto batch = joints.to(torch::kFloat32).unsqueeze(0);  // [1, T, 15, 2]
+  auto scale = RobustBodyHeight(batch);
+  Placement p;
+  auto x = ToLearningSpaceWithScale(PadTime(joints, PaddedLength(t)).unsqueeze(0), scale,
+                                    model_.stats, &p);
+  placement->scale = p.scale.item<float>();
+  placement->start_x = p.start[0][0].item<float>();
+  placement->start_y = p.start[0][1].item<float>();
+  return x;
+}
+
+torch::Tensor Retargeter::EncodeMotion(const torch::Tensor& x) const {
+  auto& enc = *model_.autoencoder->motion_encoder;
+  const int64_t tp = x.size(2);
+  if (tp <= options_.max_single_pass_frames) return enc.forward(x);
+  const int64_t c = options_.window_context_frames;
+  return Windowed(tp / 8, options_.window_core_frames / 8, c / 8, 1, [&](int64_t a, int64_t b) {
+    return enc.forward(x.narrow(2, 8 * a, 8 * (b - a)));
+  });
+}
+
+torch::Tensor Retargeter::DecodeLearning(const torch::Tensor& motion, const torch::Tensor& body,
+                                         const torch::Tensor& view) const {
+  auto& dec = *model_.autoencoder->decoder;
+  auto b = body.view({1, kBodyCodeChannels}), v = view.view({1, kViewCodeChannels});
+  const int64_t l = motion.size(-1);
+  auto m = motion.view({1, kMotionCodeChannels, l});
+  if (8 * l <= options_.max_single_pass_frames) return dec.forward(m, b, v);
+  const int64_t c = options_.window_context_frames;
+  return Windowed(l, options_.window_core_frames / 8, c / 8, 8, [&](int64_t a, int64_t e) {
+    return dec.forward(m.narrow(2, a, e - a), b, v);
+  });
+}
+
+EncodedSequence Retargeter::EncodeStructure(const torch::Tensor& joints) const {
+  torch::InferenceMode guard;
+  EncodedSequence out;
+  out.frames = joints.size(0);
+  auto x = ToNetwork(joints, &out.placement);
+  out.body = model_.autoencoder->body_encoder->forward(x).squeeze(0);
+  out.view = model_.autoencoder->view_encoder->forward(x).squeeze(0);
+  return out;
+}
+
+EncodedSequence Retargeter::Encode(const torch::Tensor& joints) const {
+  torch::InferenceMode guard;
+  EncodedSequence out;
+  out.frames = joints.size(0);
+  auto x = ToNetwork(joints, &out.placement);
+  out.motion = EncodeMotion(x).squeeze(0);
+  out.body = model_.autoencoder->body_encoder->forward(x).squeeze(0);
+  out.view = model_.autoencoder->view_encoder->forward(x).squeeze(0);
+  return out;
+}
+
+DecodedSequence Retargeter::Decode(const torch::Tensor& motion, const torch::Tensor& body,
+                                   const torch::Tensor& view, const SequencePlacement& placement,
+                                   int64_t frames, double yaw) const {
+  torch::InferenceMode guard;
+  auto out = DecodeLearning(motion, body, view);  // [1, 45, 8L]
+  out = out.narrow(2, 0, std::min<int64_t>(frames, out.size(2)));
+  auto local3d = Destandardize3d(out, model_.stats) * placement.scale;  // [1, T, 15, 3]
+  // The velocity of frame 0 is 0 by definition (Localize): the first hip sits at `start`.
+  local3d.select(1, 0).select(1, kNumJoints - 1).zero_();
+  auto start3 = torch::tensor({placement.start_x, 0.0f, placement.start_y}).view({1, 3});
+  auto start2 = torch::tensor({placement.start_x, placement.start_y}).view({1, 2});
+  DecodedSequence result;
+  result.joints3d = Globalize(local3d, start3).squeeze(0);
+  auto rotated = yaw == 0 ? local3d
+                          : RotateYaw(local3d, torch::tensor({static_cast<float>(yaw)}));
+  result.joints2d = Globalize(ProjectOrthographic(rotated), start2).squeeze(0);
+  return result;
+}
+
+DecodedSequence Retargeter::Retarget(const EncodedSequence& source, const EncodedSequence& target,
+                                     const torch::Tensor& view, double yaw) const {
+  return Decode(source.motion, target.body, view, target.placement, source.frames, yaw);
+}
+
+torch::Tensor Retargeter::Interpolate(const torch::Tensor& a, const torch::Tensor& b, double w) {
+  return a * (1 - w) + b * w;
+}
+
+}  // namespace transmomo

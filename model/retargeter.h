@@ -1,0 +1,93 @@
+// The operations the service offers, on prepared keypoints in pixels: encode a sequence into
+// motion / body / view codes and its placement, decode any mix of codes to 3D and to 2D at any
+// yaw, retarget the motion of one sequence onto the body (and by default the view) of another,
+// and interpolate codes. Any length of 1 frame or more is accepted: sequences are padded by
+// reflection to a valid length (a multiple of 8, at least 24) and cropped back; sequences longer
+// than `max_single_pass_frames` run in windows with 48 frames of context each side, with the body
+// and view codes computed once for the whole clip, which reproduces the single pass.
+//
+// Thread-safe: every method is const and runs under torch::InferenceMode.
+#ifndef TRANSMOMO_MODEL_RETARGETER_H_
+#define TRANSMOMO_MODEL_RETARGETER_H_
+
+#include <optional>
+
+#include <torch/torch.h>
+
+#include "model/model_file.h"
+
+namespace transmomo {
+
+struct RetargeterOptions {
+  int64_t max_single_pass_frames = 2048;  // longer inputs are windowed
+  int64_t window_core_frames = 512;       // frames produced per window (a multiple of 8)
+  int64_t window_context_frames = 48;     // extra frames each side (>= 45, a multiple of 8)
+};
+
+// A sequence's placement in its own picture: body height and first-frame mid-hip, pixels.
+struct SequencePlacement {
+  float scale = 1;             // robust body height, pixels
+  float start_x = 0, start_y = 0;  // mid-hip of the first frame, pixels
+};
+
+struct EncodedSequence {
+  torch::Tensor motion;  // [128, ceil(padded frames / 8)]
+  torch::Tensor body;    // [256]
+  torch::Tensor view;    // [8]
+  SequencePlacement placement;
+  int64_t frames = 0;    // frames of the input (the decode is cropped to it)
+};
+
+struct DecodedSequence {
+  torch::Tensor joints3d;  // [frames, 15, 3] pixels: (x right, depth, y down), hip-anchored
+  torch::Tensor joints2d;  // [frames, 15, 2] pixels: the 3D sequence projected at the yaw
+};
+
+// Yaw, in radians, about the vertical axis of the decoded 3D body, applied before projection.
+// Positive turns the body clockwise seen from above (see perturbation.h).
+class Retargeter {
+ public:
+  explicit Retargeter(ModelBundle model, RetargeterOptions options = {});
+
+  const ModelBundle& model() const { return model_; }
+  const std::string& version() const { return version_; }
+
+  // joints: [T, 15, 2] pixels, complete (PrepareKeypoints), T >= 1.
+  EncodedSequence Encode(const torch::Tensor& joints) const;
+  // Only the body and view codes and the placement (what an actor profile keeps).
+  EncodedSequence EncodeStructure(const torch::Tensor& joints) const;
+
+  // Decodes motion [128, L] with body [256] and view [8], cropped to `frames` (<= 8L), placed
+  // with `placement`, projected at `yaw`.
+  DecodedSequence Decode(const torch::Tensor& motion, const torch::Tensor& body,
+                         const torch::Tensor& view, const SequencePlacement& placement,
+                         int64_t frames, double yaw = 0) const;
+
+  // Motion of `source` on the body of `target`, seen with `view` (the target's by default),
+  // placed in the target's picture (its scale and first-frame hip), in its pixels.
+  DecodedSequence Retarget(const EncodedSequence& source, const EncodedSequence& target,
+                           const torch::Tensor& view, double yaw = 0) const;
+
+  // Linear interpolation of two codes of the same shape: (1 - w) a + w b.
+  static torch::Tensor Interpolate(const torch::Tensor& a, const torch::Tensor& b, double w);
+
+  // The padded length used for T frames: max(24, T rounded up to a multiple of 8).
+  static int64_t PaddedLength(int64_t frames);
+  // Pads [T, ...] along time to `length` by reflection (repeated for very short inputs).
+  static torch::Tensor PadTime(const torch::Tensor& x, int64_t length);
+
+ private:
+  torch::Tensor ToNetwork(const torch::Tensor& joints, SequencePlacement* placement) const;
+  torch::Tensor EncodeMotion(const torch::Tensor& x) const;          // [1,30,Tp] -> [1,128,Tp/8]
+  torch::Tensor DecodeLearning(const torch::Tensor& motion, const torch::Tensor& body,
+                               const torch::Tensor& view) const;    // -> [1,45,8L]
+
+  // LibTorch forward() is non-const; in eval mode under InferenceMode it mutates nothing.
+  mutable ModelBundle model_;
+  RetargeterOptions options_;
+  std::string version_;
+};
+
+}  // namespace transmomo
+
+#endif  // TRANSMOMO_MODEL_RETARGETER_H_
