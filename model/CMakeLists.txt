@@ -29,3 +29,13 @@ add_library(transmomo_training STATIC
 target_link_libraries(transmomo_training PUBLIC transmomo_model transmomo_mocap
   PRIVATE OpenMP::OpenMP_CXX)
 target_compile_options(transmomo_training PRIVATE ${TRANSMOMO_WARNINGS})
+
+# The ground-truth retargeting benchmark (transmomo-eval's engine).
+add_library(transmomo_evaluation STATIC
+  evaluation/baselines.cc
+  evaluation/benchmark.cc
+  evaluation/characters.cc
+  evaluation/metrics.cc
+)
+target_link_libraries(transmomo_evaluation PUBLIC transmomo_training transmomo_mocap)
+target_compile_options(transmomo_evaluation PRIVATE ${TRANSMOMO_WARNINGS})

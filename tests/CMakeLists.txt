@@ -5,6 +5,7 @@ add_subdirectory(mocap)
 add_subdirectory(service)
 
 add_executable(model_tests
+  evaluation_test.cc
   learning_space_test.cc
   network_test.cc
   perturbation_test.cc
@@ -12,6 +13,6 @@ add_executable(model_tests
   safetensors_test.cc
   trainer_test.cc
 )
-target_link_libraries(model_tests PRIVATE transmomo_training GTest::gtest_main)
+target_link_libraries(model_tests PRIVATE transmomo_evaluation GTest::gtest_main)
 target_compile_options(model_tests PRIVATE ${TRANSMOMO_WARNINGS})
 gtest_discover_tests(model_tests DISCOVERY_TIMEOUT 60)

@@ -1,0 +1,67 @@
+// The ground-truth retargeting benchmark (the paper's Table 1 protocol on our mocap):
+// every motion is played on every benchmark character (characters.h) and seen from one random
+// yaw per motion, shared by all characters (orthographic, no pitch). For characters c1 != c2 and
+// motions i, j: source = c1 doing i, target = c2 doing j, prediction = retarget(motion of the
+// source, body of the target, view of the source), truth = c2 doing i in i's view. Full-length
+// clips, every frame. Errors: metrics.h. Baselines in the same run: baselines.h.
+#ifndef TRANSMOMO_MODEL_EVALUATION_BENCHMARK_H_
+#define TRANSMOMO_MODEL_EVALUATION_BENCHMARK_H_
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include <torch/torch.h>
+
+#include "absl/status/statusor.h"
+#include "model/evaluation/characters.h"
+#include "model/evaluation/metrics.h"
+#include "model/retargeter.h"
+
+namespace transmomo {
+
+struct BenchmarkMotion {
+  std::string name;       // clip path
+  std::string performer;
+  double yaw = 0;         // radians, the view of this motion
+  std::vector<torch::Tensor> views;  // per character: [T, 15, 2], metres, image axes (y down)
+  std::vector<double> heights;       // per character: rest ankle-to-head height, metres
+};
+
+// Loads each clip, plays it on every character, projects it at a seeded yaw per motion.
+// Clips that fail to load are reported in `failures` and skipped.
+absl::StatusOr<std::vector<BenchmarkMotion>> BuildBenchmark(
+    const std::vector<std::string>& clip_paths, const std::vector<CharacterShape>& characters,
+    uint64_t seed, std::vector<std::string>* failures);
+
+struct MethodResult {
+  ErrorSums all, same_motion, different_motion;
+};
+
+struct BenchmarkResult {
+  int64_t pairs = 0;
+  std::map<std::string, MethodResult> methods;  // "transmomo", "limb_norm", "edn_global", "identity"
+};
+
+struct BenchmarkOptions {
+  int64_t max_pairs = 2000;  // pairs sampled (seeded) when there are more
+  uint64_t seed = 123;
+};
+
+// One evaluated pair, for figures.
+struct PairPrediction {
+  int c1, c2, i, j;
+  torch::Tensor source, target, prediction, truth;  // [T, 15, 2]
+};
+
+// Runs the benchmark; `retargeter` may be null (baselines only).
+BenchmarkResult RunBenchmark(const std::vector<BenchmarkMotion>& motions,
+                             const Retargeter* retargeter, const BenchmarkOptions& options);
+
+// The learned prediction for one pair (for figures and tests).
+torch::Tensor PredictPair(const Retargeter& retargeter, const BenchmarkMotion& source_motion,
+                          int c1, const BenchmarkMotion& target_motion, int c2);
+
+}  // namespace transmomo
+
+#endif  // TRANSMOMO_MODEL_EVALUATION_BENCHMARK_H_

@@ -1,0 +1,37 @@
+// Benchmark characters: the same joint rotations played on skeletons with other bone lengths
+// per limb group (the way Mixamo's characters differ), so that "motion of A on the body of B"
+// has a ground truth: forward kinematics of A's rotations on B's bones.
+#ifndef TRANSMOMO_MODEL_EVALUATION_CHARACTERS_H_
+#define TRANSMOMO_MODEL_EVALUATION_CHARACTERS_H_
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include "absl/status/statusor.h"
+#include "model/mocap/clip_loader.h"
+#include "model/mocap/motion_clip.h"
+
+namespace transmomo {
+
+// Bone-length factors per limb group, in skeleton.h's group order: neck(+head), shoulders
+// (half width), arms, forearms, spine, pelvis (half width), thighs, shins.
+struct CharacterShape {
+  std::string name;
+  std::array<double, 8> factors = {1, 1, 1, 1, 1, 1, 1, 1};
+};
+
+// The source's own skeleton first, then 8 presets from mild to extreme (long legs, short arms,
+// child-like, tall and thin, short and broad, long torso, long arms, extreme), each jittered by
+// up to +-5 % per group with `seed`.
+std::vector<CharacterShape> BenchmarkCharacters(uint64_t seed);
+
+// Plays `clip` on the character: scales the bone chains of each group (shoulders and pelvis
+// from the lowest common ancestor of the two sides) and runs FK, 15-joint mapping and
+// resampling (30 fps). Positions in metres, Y up.
+absl::StatusOr<mocap::Clip15> PlayOnCharacter(const mocap::MotionClip& clip,
+                                              const CharacterShape& shape);
+
+}  // namespace transmomo
+
+#endif  // TRANSMOMO_MODEL_EVALUATION_CHARACTERS_H_

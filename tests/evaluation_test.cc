@@ -1,0 +1,233 @@
+// The ground-truth benchmark: characters are FK with their bones, the identity baseline is exact
+// for identical characters, limb normalization is exact for planar poses facing the camera, and
+// the metric matches a hand computation.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include "model/evaluation/baselines.h"
+#include "model/evaluation/benchmark.h"
+#include "model/evaluation/characters.h"
+#include "model/evaluation/metrics.h"
+#include "model/perturbation.h"
+#include "model/mocap/clip_loader.h"
+#include "model/skeleton.h"
+
+namespace transmomo {
+namespace {
+
+// A small MotionBuilder-named skeleton (cm-like units) with an animated right knee.
+std::string WriteFixture(const std::string& name, int frames) {
+  std::string bvh = R"(HIERARCHY
+ROOT Hips
+{
+  OFFSET 0 0 0
+  CHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation
+  JOINT LeftUpLeg
+  {
+    OFFSET 10 0 0
+    CHANNELS 3 Zrotation Xrotation Yrotation
+    JOINT LeftLeg
+    {
+      OFFSET 0 -40 0
+      CHANNELS 3 Zrotation Xrotation Yrotation
+      JOINT LeftFoot
+      {
+        OFFSET 0 -40 0
+        CHANNELS 3 Zrotation Xrotation Yrotation
+        End Site
+        {
+          OFFSET 0 0 10
+        }
+      }
+    }
+  }
+  JOINT RightUpLeg
+  {
+    OFFSET -10 0 0
+    CHANNELS 3 Zrotation Xrotation Yrotation
+    JOINT RightLeg
+    {
+      OFFSET 0 -40 0
+      CHANNELS 3 Zrotation Xrotation Yrotation
+      JOINT RightFoot
+      {
+        OFFSET 0 -40 0
+        CHANNELS 3 Zrotation Xrotation Yrotation
+        End Site
+        {
+          OFFSET 0 0 10
+        }
+      }
+    }
+  }
+  JOINT Spine
+  {
+    OFFSET 0 10 0
+    CHANNELS 3 Zrotation Xrotation Yrotation
+    JOINT Neck
+    {
+      OFFSET 0 40 0
+      CHANNELS 3 Zrotation Xrotation Yrotation
+      JOINT Head
+      {
+        OFFSET 0 10 0
+        CHANNELS 3 Zrotation Xrotation Yrotation
+        End Site
+        {
+          OFFSET 0 10 0
+        }
+      }
+    }
+    JOINT LeftShoulder
+    {
+      OFFSET 5 35 0
+      CHANNELS 3 Zrotation Xrotation Yrotation
+      JOINT LeftArm
+      {
+        OFFSET 15 0 0
+        CHANNELS 3 Zrotation Xrotation Yrotation
+        JOINT LeftForeArm
+        {
+          OFFSET 0 -30 0
+          CHANNELS 3 Zrotation Xrotation Yrotation
+          JOINT LeftHand
+          {
+            OFFSET 0 -25 0
+            CHANNELS 3 Zrotation Xrotation Yrotation
+            End Site
+            {
+              OFFSET 0 -5 0
+            }
+          }
+        }
+      }
+    }
+    JOINT RightShoulder
+    {
+      OFFSET -5 35 0
+      CHANNELS 3 Zrotation Xrotation Yrotation
+      JOINT RightArm
+      {
+        OFFSET -15 0 0
+        CHANNELS 3 Zrotation Xrotation Yrotation
+        JOINT RightForeArm
+        {
+          OFFSET 0 -30 0
+          CHANNELS 3 Zrotation Xrotation Yrotation
+          JOINT RightHand
+          {
+            OFFSET 0 -25 0
+            CHANNELS 3 Zrotation Xrotation Yrotation
+            End Site
+            {
+              OFFSET 0 -5 0
+            }
+          }
+        }
+      }
+    }
+  }
+}
+MOTION
+)";
+  bvh += "Frames: " + std::to_string(frames) + "\nFrame Time: 0.0333333\n";
+  // Channels: root 6, then 3 per joint in file order: LUpLeg LLeg LFoot RUpLeg RLeg RFoot Spine
+  // Neck Head LShoulder LArm LForeArm LHand RShoulder RArm RForeArm RHand = 17 joints.
+  for (int f = 0; f < frames; ++f) {
+    std::string row = "0 90 " + std::to_string(0.5 * f) + " 0 0 0";
+    for (int j = 0; j < 17; ++j) {
+      const bool right_knee = (j == 4);
+      row += right_knee ? " 0 " + std::to_string(30.0 * std::sin(0.2 * f)) + " 0" : " 0 0 0";
+    }
+    bvh += row + "\n";
+  }
+  auto path = std::filesystem::temp_directory_path() / name;
+  std::ofstream(path) << bvh;
+  return path.string();
+}
+
+TEST(CharactersTest, GroundTruthIsForwardKinematicsWithTheCharactersBones) {
+  const std::string path = WriteFixture("eval_fixture.bvh", 40);
+  auto clip = mocap::LoadMotionClip(path);
+  ASSERT_TRUE(clip.ok()) << clip.status();
+  CharacterShape original, long_thighs;
+  long_thighs.factors[6] = 2.0;  // thighs x2
+  auto a = PlayOnCharacter(*clip, original);
+  auto b = PlayOnCharacter(*clip, long_thighs);
+  ASSERT_TRUE(a.ok()) << a.status();
+  ASSERT_TRUE(b.ok()) << b.status();
+  ASSERT_EQ(a->num_frames, b->num_frames);
+  for (int f : {0, 7, 20}) {
+    for (int side : {0, 1}) {
+      const int hip = side ? kRHip : kLHip, knee = side ? kRKnee : kLKnee;
+      const int ankle = side ? kRAnkle : kLAnkle;
+      for (int d = 0; d < 3; ++d) {
+        const double thigh_a = a->At(f, knee)[d] - a->At(f, hip)[d];
+        const double thigh_b = b->At(f, knee)[d] - b->At(f, hip)[d];
+        EXPECT_NEAR(thigh_b, 2 * thigh_a, 1e-5) << "frame " << f << " axis " << d;
+        // The shin keeps its length and (same rotations) its direction.
+        EXPECT_NEAR(b->At(f, ankle)[d] - b->At(f, knee)[d], a->At(f, ankle)[d] - a->At(f, knee)[d],
+                    1e-5);
+      }
+    }
+    // Hand check of the rest pose at frame 0: the left thigh points straight down, 40 units.
+    const double unit = a->meters_per_unit;
+    EXPECT_NEAR(a->At(0, kLKnee).y - a->At(0, kLHip).y, -40 * unit, 1e-5);
+    EXPECT_NEAR(a->At(0, kLKnee).x - a->At(0, kLHip).x, 0, 1e-6);
+  }
+  // Upper body untouched.
+  EXPECT_NEAR(b->At(5, kNose).y - b->At(5, kNeck).y, a->At(5, kNose).y - a->At(5, kNeck).y, 1e-6);
+}
+
+TEST(BenchmarkTest, IdentityScoresZeroForIdenticalCharacters) {
+  const std::string path = WriteFixture("eval_fixture2.bvh", 40);
+  std::vector<CharacterShape> same = {CharacterShape{"a"}, CharacterShape{"b"}};
+  std::vector<std::string> failures;
+  auto motions = BuildBenchmark({path, path}, same, 5, &failures);
+  ASSERT_TRUE(motions.ok()) << motions.status();
+  auto result = RunBenchmark(*motions, nullptr, BenchmarkOptions{});
+  EXPECT_EQ(result.pairs, 2 * 2 * 2);  // ordered character pairs (2) x motions^2 (4)
+  EXPECT_EQ(result.methods["identity"].same_motion.mse(), 0.0);
+  EXPECT_GT(result.methods["identity"].all.count, 0);
+}
+
+TEST(BaselinesTest, LimbNormalizationIsExactForPlanarPosesFacingTheCamera) {
+  // Poses in the image plane: projected limb lengths are the true lengths in every frame.
+  auto group = torch::tensor({{1.2f, 0.8f, 1.5f, 0.7f, 1.1f, 1.3f, 0.6f, 1.4f}});
+  auto factors = GroupToLimbFactors(group);
+  // Use a motion where every limb keeps a constant length: rotate a fixed planar skeleton.
+  const float rest[kNumJoints][2] = {{0, -60}, {0, -50}, {-15, -50}, {-15, -25}, {-15, 0},
+                                     {15, -50}, {15, -25}, {15, 0},    {0, 0},     {-8, 0},
+                                     {-8, 40},  {-8, 80},  {8, 0},     {8, 40},    {8, 80}};
+  auto sk = torch::empty({20, kNumJoints, 2});
+  for (int f = 0; f < 20; ++f) {
+    const float a = 0.05f * f;
+    for (int j = 0; j < kNumJoints; ++j) {
+      sk[f][j][0] = std::cos(a) * rest[j][0] - std::sin(a) * rest[j][1] + 3 * f;
+      sk[f][j][1] = std::sin(a) * rest[j][0] + std::cos(a) * rest[j][1];
+    }
+  }
+  auto target_body = ScaleLimbs(sk.unsqueeze(0), factors).squeeze(0);
+  auto truth = target_body;  // the target's body doing the source's motion (same frames here)
+  auto prediction = LimbNormalization(sk, target_body.flip(0));  // target shows other frames
+  EXPECT_LT((prediction - truth).abs().max().item<float>(), 1e-3);
+}
+
+TEST(MetricsTest, MatchesAHandComputation) {
+  auto truth = torch::zeros({2, kNumJoints, 2});
+  auto pred = torch::zeros({2, kNumJoints, 2});
+  pred[1][kNose][0] = 3.0;   // one coordinate off by 3 in frame 1
+  pred[0].select(1, 1) += 5; // frame 0 shifted as a whole: removed by hip alignment
+  ErrorSums e = HipAlignedErrors(pred, truth, /*height=*/2.0);
+  EXPECT_DOUBLE_EQ(e.count, 2 * 15 * 2);
+  EXPECT_DOUBLE_EQ(e.squared, 1.5 * 1.5);
+  EXPECT_DOUBLE_EQ(e.absolute, 1.5);
+  EXPECT_DOUBLE_EQ(e.mse(), 2.25 / 60);
+  EXPECT_DOUBLE_EQ(e.mae(), 1.5 / 60);
+}
+
+}  // namespace
+}  // namespace transmomo

@@ -1,0 +1,172 @@
+// transmomo-eval: the ground-truth retargeting benchmark (paper Tables 1-2 protocol on mocap).
+//
+//   transmomo-eval --data DIR[,DIR...] [--split validation|all] [--model FILE]
+//                  [--max_pairs 2000] [--seed 123] [--json OUT.json] [--figure OUT.png]
+//
+// --split validation reproduces transmomo-train's held-out performers (same --data, --exclude,
+// --split_seed and --validation_fraction as the training run); --split all uses every clip, for
+// folders the model has never seen. Prints a markdown table; --json writes
+// {"pairs": N, "methods": {"transmomo": {"mse": .., "mae": ..}, "limb_norm": .., ...}}.
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "absl/flags/flag.h"
+#include "absl/flags/parse.h"
+#include "absl/flags/usage.h"
+#include "absl/strings/str_format.h"
+#include "model/evaluation/benchmark.h"
+#include "model/model_file.h"
+#include "model/safetensors.h"
+#include "model/skeleton.h"
+#include "model/training/mocap_corpus.h"
+#include "tools/pose_drawing.h"
+
+ABSL_FLAG(std::vector<std::string>, data, {}, "folders of BVH / ASF-AMC clips (comma-separated)");
+ABSL_FLAG(std::vector<std::string>, exclude, {}, "skip files whose path contains one of these");
+ABSL_FLAG(std::string, split, "validation", "validation (the trainer's held-out performers) or all");
+ABSL_FLAG(uint64_t, split_seed, 1, "the training run's --seed (for --split validation)");
+ABSL_FLAG(double, validation_fraction, 0.1, "the training run's --validation_fraction");
+ABSL_FLAG(std::string, model, "", "model file (default: $TRANSMOMO_MODEL or the shipped weights)");
+ABSL_FLAG(bool, baselines_only, false, "evaluate only the rule-based baselines");
+ABSL_FLAG(int64_t, max_pairs, 2000, "pairs sampled when there are more");
+ABSL_FLAG(uint64_t, seed, 123, "seed of the views, characters and pair sampling");
+ABSL_FLAG(std::string, json, "", "write the results as JSON here");
+ABSL_FLAG(std::string, figure, "", "write the paper's Fig. 11 style grid here (PNG)");
+ABSL_FLAG(int, threads, 1, "LibTorch threads");
+
+namespace transmomo {
+namespace {
+
+std::string DefaultModelPath() {
+  if (const char* env = std::getenv("TRANSMOMO_MODEL")) return env;
+  return TRANSMOMO_DEFAULT_MODEL;
+}
+
+// Inputs on the diagonal, prediction (colour) over ground truth (grey) off it.
+void WriteFigure(const std::string& path, const std::vector<BenchmarkMotion>& motions,
+                 const Retargeter& retargeter) {
+  const std::vector<int> chars = {0, 3, 4, 8};
+  const int n = static_cast<int>(std::min<size_t>(chars.size(), motions.size()));
+  const int cell = 220;
+  cv::Mat img(n * cell, n * cell, CV_8UC3, cv::Scalar(255, 255, 255));
+  for (int r = 0; r < n; ++r) {
+    for (int c = 0; c < n; ++c) {
+      const auto& src = motions[r];
+      const int frame = static_cast<int>(src.views[chars[r]].size(0) / 2);
+      torch::Tensor shown, truth;
+      if (r == c) {
+        shown = src.views[chars[r]][frame];
+      } else {
+        shown = PredictPair(retargeter, src, chars[r], motions[c], chars[c])[frame];
+        truth = src.views[chars[c]][frame];
+      }
+      const double height = src.heights[chars[c]];
+      auto place = [&](const torch::Tensor& pose) {
+        auto p = (pose - pose[kMidHip]) * (0.6 * cell / height);
+        p.select(1, 0) += c * cell + cell / 2;
+        p.select(1, 1) += r * cell + cell * 0.45;
+        return p.contiguous();
+      };
+      cv::Mat roi = img;
+      if (truth.defined()) DrawStickFigure(&roi, place(truth).data_ptr<float>(), 5, true);
+      DrawStickFigure(&roi, place(shown).data_ptr<float>(), 2, false);
+      cv::rectangle(img, {c * cell, r * cell}, {(c + 1) * cell - 1, (r + 1) * cell - 1},
+                    cv::Scalar(230, 230, 230));
+    }
+  }
+  std::vector<uchar> png;
+  cv::imencode(".png", img, png);
+  WriteFileAtomically(path, std::string(png.begin(), png.end())).IgnoreError();
+}
+
+int Run() {
+  torch::set_num_threads(absl::GetFlag(FLAGS_threads));
+  if (absl::GetFlag(FLAGS_data).empty()) {
+    std::fprintf(stderr, "--data is required\n");
+    return 2;
+  }
+  CorpusReport report;
+  auto clips = LoadMocapCorpus(absl::GetFlag(FLAGS_data), absl::GetFlag(FLAGS_exclude), &report);
+  if (!clips.ok()) {
+    std::fprintf(stderr, "%s\n", clips.status().ToString().c_str());
+    return 1;
+  }
+  std::vector<Clip3d> chosen = *clips;
+  if (absl::GetFlag(FLAGS_split) == "validation") {
+    std::vector<Clip3d> train;
+    chosen.clear();
+    SplitByPerformer(*clips, absl::GetFlag(FLAGS_validation_fraction),
+                     absl::GetFlag(FLAGS_split_seed), &train, &chosen);
+  } else if (absl::GetFlag(FLAGS_split) != "all") {
+    std::fprintf(stderr, "--split must be validation or all\n");
+    return 2;
+  }
+  std::vector<std::string> paths;
+  for (const auto& c : chosen) paths.push_back(c.name);
+  std::vector<std::string> failures;
+  const uint64_t seed = absl::GetFlag(FLAGS_seed);
+  auto motions = BuildBenchmark(paths, BenchmarkCharacters(seed), seed, &failures);
+  for (const auto& f : failures) std::fprintf(stderr, "skipped %s\n", f.c_str());
+  if (!motions.ok()) {
+    std::fprintf(stderr, "%s\n", motions.status().ToString().c_str());
+    return 1;
+  }
+  std::unique_ptr<Retargeter> retargeter;
+  std::string version = "none";
+  if (!absl::GetFlag(FLAGS_baselines_only)) {
+    const std::string path = absl::GetFlag(FLAGS_model).empty() ? DefaultModelPath()
+                                                                 : absl::GetFlag(FLAGS_model);
+    auto model = LoadModel(path);
+    if (!model.ok()) {
+      std::fprintf(stderr, "%s\n", model.status().ToString().c_str());
+      return 1;
+    }
+    version = model->version();
+    retargeter = std::make_unique<Retargeter>(std::move(*model));
+  }
+  BenchmarkOptions options;
+  options.max_pairs = absl::GetFlag(FLAGS_max_pairs);
+  options.seed = seed;
+  const BenchmarkResult result = RunBenchmark(*motions, retargeter.get(), options);
+
+  nlohmann::json j;
+  j["pairs"] = result.pairs;
+  j["motions"] = motions->size();
+  j["characters"] = (*motions)[0].views.size();
+  j["model_version"] = version;
+  j["split"] = absl::GetFlag(FLAGS_split);
+  j["unit"] = "target character height (rest ankle-to-head)";
+  std::printf("| method | MSE | MAE | MSE same motion | MSE different motion |\n|---|---|---|---|---|\n");
+  for (const auto& [name, r] : result.methods) {
+    j["methods"][name] = {{"mse", r.all.mse()},
+                          {"mae", r.all.mae()},
+                          {"mse_same_motion", r.same_motion.mse()},
+                          {"mse_different_motion", r.different_motion.mse()}};
+    std::printf("| %s | %.6f | %.5f | %.6f | %.6f |\n", name.c_str(), r.all.mse(), r.all.mae(),
+                r.same_motion.mse(), r.different_motion.mse());
+  }
+  std::printf("\n%lld pairs, %zu motions x %zu characters, model %s\n",
+              static_cast<long long>(result.pairs), motions->size(), (*motions)[0].views.size(),
+              version.c_str());
+  if (!absl::GetFlag(FLAGS_json).empty()) {
+    std::ofstream(absl::GetFlag(FLAGS_json)) << j.dump(2) << "\n";
+  }
+  if (!absl::GetFlag(FLAGS_figure).empty() && retargeter) {
+    WriteFigure(absl::GetFlag(FLAGS_figure), *motions, *retargeter);
+  }
+  return 0;
+}
+
+}  // namespace
+}  // namespace transmomo
+
+int main(int argc, char** argv) {
+  absl::SetProgramUsageMessage("Ground-truth retargeting benchmark (see --help).");
+  absl::ParseCommandLine(argc, argv);
+  return transmomo::Run();
+}
