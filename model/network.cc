@@ -26,27 +26,6 @@ torch::Tensor Upsample2(const torch::Tensor& x) {
       {x.size(0), x.size(1), 2 * x.size(2)});
 }
 
-// conv1d(reflect_pad3(upsample2(x)), weight, bias) for kernel 7, computed polyphase; see
-// DecoderImpl::forward. x [B, C, L] with L >= 3 -> [B, O, 2L].
-torch::Tensor UpsampleConv7(const torch::Tensor& x, const torch::Tensor& weight,
-                            const torch::Tensor& bias) {
-  using torch::indexing::Slice;
-  const int64_t b = x.size(0), l = x.size(2), o = weight.size(0);
-  auto w = [&](int k) { return weight.narrow(2, k, 1); };
-  auto even = torch::cat({w(0), w(1) + w(2), w(3) + w(4), w(5) + w(6)}, 2);  // x[i-2 .. i+1]
-  auto odd = torch::cat({w(0) + w(1), w(2) + w(3), w(4) + w(5), w(6)}, 2);   // x[i-1 .. i+2]
-  auto padded = F::pad(x, F::PadFuncOptions({2, 2}));  // values at the ends are replaced below
-  auto p0 = F::conv1d(padded.narrow(2, 0, l + 3), even, F::Conv1dFuncOptions().bias(bias));
-  auto p1 = F::conv1d(padded.narrow(2, 1, l + 3), odd, F::Conv1dFuncOptions().bias(bias));
-  auto interleaved = torch::stack({p0, p1}, 3).view({b, o, 2 * l});
-  // The first and last 3 outputs see the reflection padding of the upsampled signal.
-  auto head_in = ReflectPad(Upsample2(x.narrow(2, 0, 3)), 3).narrow(2, 0, 9);
-  auto tail_in = ReflectPad(Upsample2(x.narrow(2, l - 3, 3)), 3).narrow(2, 3, 9);
-  auto head = F::conv1d(head_in, weight, F::Conv1dFuncOptions().bias(bias));
-  auto tail = F::conv1d(tail_in, weight, F::Conv1dFuncOptions().bias(bias));
-  return torch::cat({head, interleaved.narrow(2, 3, 2 * l - 6), tail}, 2);
-}
-
 }  // namespace
 
 MotionEncoderImpl::MotionEncoderImpl() {
@@ -91,17 +70,69 @@ DecoderImpl::DecoderImpl() {
   dropout_ = register_module("dropout", torch::nn::Dropout(0.2));
 }
 
+DecoderImpl::UpsampleConvKernels DecoderImpl::Kernels(const torch::Tensor& weight,
+                                                     const torch::Tensor& bias) {
+  auto w = [&](int k) { return weight.narrow(2, k, 1); };
+  UpsampleConvKernels k;
+  k.even = torch::cat({w(0), w(1) + w(2), w(3) + w(4), w(5) + w(6)}, 2);  // x[i-2 .. i+1]
+  k.odd = torch::cat({w(0) + w(1), w(2) + w(3), w(4) + w(5), w(6)}, 2);   // x[i-1 .. i+2]
+  k.full = weight;
+  k.bias = bias;
+  return k;
+}
+
+// conv1d(reflect_pad3(upsample2(x)), full, bias) computed polyphase: x [B, C, L], L >= 3 ->
+// [B, O, 2L]. Output 2i uses x[i-2 .. i+1] with the even kernel, output 2i+1 uses x[i-1 .. i+2]
+// with the odd kernel; the first and last 3 outputs see the reflection padding of the upsampled
+// signal, which no padding of x reproduces, so they are computed directly.
+torch::Tensor DecoderImpl::UpsampleConv(const torch::Tensor& x, const UpsampleConvKernels& k) {
+  const int64_t b = x.size(0), l = x.size(2), o = k.full.size(0);
+  auto padded = F::pad(x, F::PadFuncOptions({2, 2}));  // values at the ends are replaced below
+  auto p0 = F::conv1d(padded.narrow(2, 0, l + 3), k.even, F::Conv1dFuncOptions().bias(k.bias));
+  auto p1 = F::conv1d(padded.narrow(2, 1, l + 3), k.odd, F::Conv1dFuncOptions().bias(k.bias));
+  auto interleaved = torch::stack({p0, p1}, 3).view({b, o, 2 * l});
+  auto head_in = ReflectPad(Upsample2(x.narrow(2, 0, 3)), 3).narrow(2, 0, 9);
+  auto tail_in = ReflectPad(Upsample2(x.narrow(2, l - 3, 3)), 3).narrow(2, 3, 9);
+  auto head = F::conv1d(head_in, k.full, F::Conv1dFuncOptions().bias(k.bias));
+  auto tail = F::conv1d(tail_in, k.full, F::Conv1dFuncOptions().bias(k.bias));
+  return torch::cat({head, interleaved.narrow(2, 3, 2 * l - 6), tail}, 2);
+}
+
+void DecoderImpl::PrepareInference() {
+  torch::NoGradGuard no_grad;
+  const int64_t m = kMotionCodeChannels;
+  const auto& w0 = conv0_->weight;
+  k0_ = Kernels(w0.narrow(1, 0, m).contiguous(), conv0_->bias);
+  k1_ = Kernels(conv1_->weight, conv1_->bias);
+  k2_ = Kernels(conv2_->weight, conv2_->bias);
+  for (auto* k : {&k0_, &k1_, &k2_}) {
+    k->even = k->even.contiguous().clone();
+    k->odd = k->odd.contiguous().clone();
+    k->full = k->full.contiguous().clone();
+    k->bias = k->bias.clone();
+  }
+  code_matrix_ = w0.narrow(1, m, w0.size(1) - m).sum(2).t().contiguous().clone();
+  prepared_ = true;
+}
+
 torch::Tensor DecoderImpl::forward(const torch::Tensor& motion, const torch::Tensor& body,
                                    const torch::Tensor& view) {
+  const bool cached = prepared_ && !is_training();
+  // Below 16 code steps (128 frames) at inference, the literal form's 3 convolutions cost less
+  // than the reformulation's 12 smaller ones (measured at batch 1, one thread).
+  if (cached && motion.size(0) == 1 && motion.size(2) < 16) return ForwardReference(motion, body, view);
   const int64_t m = motion.size(1);
   const auto& w0 = conv0_->weight;  // [256, 392, 7]
-  // Constant channels: sum the kernel over time once, apply to the codes -> [B, 256].
+  // Constant channels: the kernel summed over time, applied to the codes -> [B, 256].
   auto constant = torch::cat({body, view}, 1);
-  auto code_bias = torch::matmul(constant, w0.narrow(1, m, w0.size(1) - m).sum(2).t());
-  auto x = UpsampleConv7(motion, w0.narrow(1, 0, m), conv0_->bias) + code_bias.unsqueeze(2);
+  auto code_bias = torch::matmul(
+      constant, cached ? code_matrix_ : w0.narrow(1, m, w0.size(1) - m).sum(2).t());
+  auto x = UpsampleConv(motion, cached ? k0_ : Kernels(w0.narrow(1, 0, m), conv0_->bias)) +
+           code_bias.unsqueeze(2);
   x = LeakyRelu(dropout_->forward(x));
-  x = LeakyRelu(dropout_->forward(UpsampleConv7(x, conv1_->weight, conv1_->bias)));
-  return UpsampleConv7(x, conv2_->weight, conv2_->bias);
+  x = UpsampleConv(x, cached ? k1_ : Kernels(conv1_->weight, conv1_->bias));
+  x = LeakyRelu(dropout_->forward(x));
+  return UpsampleConv(x, cached ? k2_ : Kernels(conv2_->weight, conv2_->bias));
 }
 
 torch::Tensor DecoderImpl::ForwardReference(const torch::Tensor& motion, const torch::Tensor& body,

@@ -76,9 +76,25 @@ class DecoderImpl : public torch::nn::Module {
   torch::Tensor ForwardReference(const torch::Tensor& motion, const torch::Tensor& body,
                                  const torch::Tensor& view);
 
+  // Derives the reformulated kernels once from the current weights, for inference: later
+  // forward() calls in eval mode use them instead of re-deriving them per call. Call again
+  // after the weights change; training mode never uses them.
+  void PrepareInference();
+
  private:
+  // Kernels of one upsample-conv layer: the even/odd phase kernels [O, C, 4], the full
+  // kernel [O, C, 7] for the end samples, and the bias [O].
+  struct UpsampleConvKernels {
+    torch::Tensor even, odd, full, bias;
+  };
+  static UpsampleConvKernels Kernels(const torch::Tensor& weight, const torch::Tensor& bias);
+  static torch::Tensor UpsampleConv(const torch::Tensor& x, const UpsampleConvKernels& k);
+
   torch::nn::Conv1d conv0_{nullptr}, conv1_{nullptr}, conv2_{nullptr};
   torch::nn::Dropout dropout_{nullptr};
+  bool prepared_ = false;
+  UpsampleConvKernels k0_, k1_, k2_;
+  torch::Tensor code_matrix_;  // [264, 256]: summed conv0 kernel of the body/view channels
 };
 TORCH_MODULE(Decoder);
 

@@ -31,6 +31,7 @@ Retargeter::Retargeter(ModelBundle model, RetargeterOptions options)
     : model_(std::move(model)), options_(options), version_(model_.version()) {
   model_.autoencoder->eval();
   model_.discriminator->eval();
+  model_.autoencoder->decoder->PrepareInference();
 }
 
 int64_t Retargeter::PaddedLength(int64_t frames) {
@@ -96,12 +97,13 @@ EncodedSequence Retargeter::EncodeStructure(const torch::Tensor& joints) const {
   return out;
 }
 
-EncodedSequence Retargeter::Encode(const torch::Tensor& joints) const {
+EncodedSequence Retargeter::Encode(const torch::Tensor& joints, bool with_structure) const {
   torch::InferenceMode guard;
   EncodedSequence out;
   out.frames = joints.size(0);
   auto x = ToNetwork(joints, &out.placement);
   out.motion = EncodeMotion(x).squeeze(0);
+  if (!with_structure) return out;
   out.body = model_.autoencoder->body_encoder->forward(x).squeeze(0);
   out.view = model_.autoencoder->view_encoder->forward(x).squeeze(0);
   return out;

@@ -52,8 +52,9 @@ class Retargeter {
   const ModelBundle& model() const { return model_; }
   const std::string& version() const { return version_; }
 
-  // joints: [T, 15, 2] pixels, complete (PrepareKeypoints), T >= 1.
-  EncodedSequence Encode(const torch::Tensor& joints) const;
+  // joints: [T, 15, 2] pixels, complete (PrepareKeypoints), T >= 1. With with_structure false
+  // only the motion code and the placement are computed (a retarget onto cached target codes).
+  EncodedSequence Encode(const torch::Tensor& joints, bool with_structure = true) const;
   // Only the body and view codes and the placement (what an actor profile keeps).
   EncodedSequence EncodeStructure(const torch::Tensor& joints) const;
 

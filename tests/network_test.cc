@@ -70,6 +70,22 @@ TEST(NetworkTest, FastDecoderEqualsTheLiteralReference) {
   }
 }
 
+TEST(NetworkTest, PreparedInferenceKernelsGiveTheSameDecode) {
+  ModelBundle m = NewModel(10);
+  m.autoencoder->eval();
+  torch::NoGradGuard no_grad;
+  auto& dec = *m.autoencoder->decoder;
+  dec.PrepareInference();
+  for (int64_t l : {3, 16, 40}) {
+    auto motion = torch::randn({1, 128, l}), body = torch::randn({1, 256}),
+         view = torch::randn({1, 8});
+    auto ref = dec.ForwardReference(motion, body, view);
+    EXPECT_LT((dec.forward(motion, body, view) - ref).abs().max().item<float>(),
+              1e-4 * (1 + ref.abs().max().item<float>()))
+        << "L=" << l;
+  }
+}
+
 TEST(NetworkTest, FastDecoderGradientsEqualTheReference) {
   ModelBundle m = NewModel(9);
   m.autoencoder->eval();

@@ -38,6 +38,7 @@ ABSL_FLAG(uint64_t, seed, 123, "seed of the views, characters and pair sampling"
 ABSL_FLAG(std::string, json, "", "write the results as JSON here");
 ABSL_FLAG(std::string, figure, "", "write the paper's Fig. 11 style grid here (PNG)");
 ABSL_FLAG(int, threads, 1, "LibTorch threads");
+ABSL_FLAG(std::string, protocol, "source-view", "source-view (the paper's), target-view, novel-view");
 
 namespace transmomo {
 namespace {
@@ -130,6 +131,12 @@ int Run() {
     retargeter = std::make_unique<Retargeter>(std::move(*model));
   }
   BenchmarkOptions options;
+  auto protocol = ParseProtocol(absl::GetFlag(FLAGS_protocol));
+  if (!protocol.ok()) {
+    std::fprintf(stderr, "%s\n", protocol.status().ToString().c_str());
+    return 2;
+  }
+  options.protocol = *protocol;
   options.max_pairs = absl::GetFlag(FLAGS_max_pairs);
   options.seed = seed;
   const BenchmarkResult result = RunBenchmark(*motions, retargeter.get(), options);
@@ -140,6 +147,7 @@ int Run() {
   j["characters"] = (*motions)[0].views.size();
   j["model_version"] = version;
   j["split"] = absl::GetFlag(FLAGS_split);
+  j["protocol"] = ProtocolName(options.protocol);
   j["unit"] = "target character height (rest ankle-to-head)";
   std::printf("| method | MSE | MAE | MSE same motion | MSE different motion |\n|---|---|---|---|---|\n");
   for (const auto& [name, r] : result.methods) {
@@ -150,9 +158,9 @@ int Run() {
     std::printf("| %s | %.6f | %.5f | %.6f | %.6f |\n", name.c_str(), r.all.mse(), r.all.mae(),
                 r.same_motion.mse(), r.different_motion.mse());
   }
-  std::printf("\n%lld pairs, %zu motions x %zu characters, model %s\n",
-              static_cast<long long>(result.pairs), motions->size(), (*motions)[0].views.size(),
-              version.c_str());
+  std::printf("\n%s protocol, %lld pairs, %zu motions x %zu characters, model %s\n",
+              ProtocolName(options.protocol).c_str(), static_cast<long long>(result.pairs),
+              motions->size(), (*motions)[0].views.size(), version.c_str());
   if (!absl::GetFlag(FLAGS_json).empty()) {
     std::ofstream(absl::GetFlag(FLAGS_json)) << j.dump(2) << "\n";
   }

@@ -7,10 +7,51 @@
 #include "absl/strings/str_cat.h"
 #include "model/evaluation/baselines.h"
 #include "model/mocap/clip_loader.h"
+#include "model/perturbation.h"
 #include "model/skeleton.h"
 #include "model/training/mocap_sampler.h"
 
 namespace transmomo {
+
+torch::Tensor ProjectAtYaw(const torch::Tensor& positions, double yaw) {
+  auto p = positions.contiguous();
+  auto out = torch::empty({p.size(0), kNumJoints, 2});
+  ProjectWindow(p.data_ptr<float>(), p.size(0), yaw, 0.0, false, out.data_ptr<float>());
+  return out;
+}
+
+absl::StatusOr<Protocol> ParseProtocol(const std::string& name) {
+  if (name == "source-view") return Protocol::kSourceView;
+  if (name == "target-view") return Protocol::kTargetView;
+  if (name == "novel-view") return Protocol::kNovelView;
+  return absl::InvalidArgumentError(
+      absl::StrCat("unknown protocol '", name, "' (source-view, target-view, novel-view)"));
+}
+
+std::string ProtocolName(Protocol protocol) {
+  switch (protocol) {
+    case Protocol::kSourceView: return "source-view";
+    case Protocol::kTargetView: return "target-view";
+    case Protocol::kNovelView: return "novel-view";
+  }
+  return "?";
+}
+
+torch::Tensor OracleLimbNormalization(const torch::Tensor& source3d, const torch::Tensor& target3d,
+                                      double yaw) {
+  auto group_lengths = [](const torch::Tensor& j) {
+    auto sum = torch::zeros({kNumLimbGroups}), count = torch::zeros({kNumLimbGroups});
+    for (const auto& limb : kLimbs) {
+      auto len = (j.select(1, limb.child) - j.select(1, limb.parent)).norm(2, -1).mean();
+      sum[limb.group] += len;
+      count[limb.group] += 1;
+    }
+    return sum / count;
+  };
+  auto ratio = group_lengths(target3d) / group_lengths(source3d).clamp_min(1e-6);
+  auto scaled = ScaleLimbs(source3d.unsqueeze(0), GroupToLimbFactors(ratio.unsqueeze(0)));
+  return ProjectAtYaw(scaled.squeeze(0), yaw);
+}
 
 absl::StatusOr<std::vector<BenchmarkMotion>> BuildBenchmark(
     const std::vector<std::string>& clip_paths, const std::vector<CharacterShape>& characters,
@@ -37,9 +78,10 @@ absl::StatusOr<std::vector<BenchmarkMotion>> BuildBenchmark(
         ok = false;
         break;
       }
-      auto view = torch::empty({c->num_frames, kNumJoints, 2});
-      ProjectWindow(c->positions.data(), c->num_frames, yaw, 0.0, false, view.data_ptr<float>());
-      m.views.push_back(view);
+      auto positions =
+          torch::from_blob(c->positions.data(), {c->num_frames, kNumJoints, 3}).clone();
+      m.views.push_back(ProjectAtYaw(positions, yaw));
+      m.positions.push_back(positions);
       m.heights.push_back(c->ankle_to_head_m);
     }
     if (ok && !m.views.empty() && m.views[0].size(0) > 0) motions.push_back(std::move(m));
@@ -77,12 +119,17 @@ BenchmarkResult RunBenchmark(const std::vector<BenchmarkMotion>& motions,
   BenchmarkResult result;
   result.pairs = static_cast<int64_t>(pairs.size());
   torch::InferenceMode guard;
+  const bool novel = options.protocol == Protocol::kNovelView;
+  const bool target_view = options.protocol != Protocol::kSourceView;
+  const double kDeg = 3.14159265358979323846 / 180.0;
   for (const auto& [c1, c2, i, j] : pairs) {
     const auto& source = motions[i].views[c1];
     const auto& target = motions[j].views[c2];
-    const auto& truth = motions[i].views[c2];
     const double height = motions[i].heights[c2];
-    std::map<std::string, torch::Tensor> predictions;
+    // (name, prediction, truth) triples of this pair.
+    std::vector<std::tuple<std::string, torch::Tensor, torch::Tensor>> scored;
+    const EncodedSequence* src = nullptr;
+    const EncodedSequence* tgt = nullptr;
     if (retargeter != nullptr) {
       auto s = sources.find({c1, i});
       if (s == sources.end()) s = sources.emplace(std::make_pair(c1, i), retargeter->Encode(source)).first;
@@ -90,12 +137,44 @@ BenchmarkResult RunBenchmark(const std::vector<BenchmarkMotion>& motions,
       if (t == targets.end()) {
         t = targets.emplace(std::make_pair(c2, j), retargeter->EncodeStructure(target)).first;
       }
-      predictions["transmomo"] = retargeter->Retarget(s->second, t->second, s->second.view).joints2d;
+      src = &s->second;
+      tgt = &t->second;
     }
-    predictions["limb_norm"] = LimbNormalization(source, target);
-    predictions["edn_global"] = EdnGlobalNormalization(source, target);
-    predictions["identity"] = source;
-    for (const auto& [name, pred] : predictions) {
+    if (!novel) {
+      const auto truth = target_view ? ProjectAtYaw(motions[i].positions[c2], motions[j].yaw)
+                                     : motions[i].views[c2];
+      if (src != nullptr) {
+        scored.emplace_back("transmomo",
+                            retargeter->Retarget(*src, *tgt, target_view ? tgt->view : src->view)
+                                .joints2d,
+                            truth);
+      }
+      scored.emplace_back("limb_norm", LimbNormalization(source, target), truth);
+      scored.emplace_back("edn_global", EdnGlobalNormalization(source, target), truth);
+      scored.emplace_back("identity", source, truth);
+      if (target_view) {
+        scored.emplace_back("oracle_ln",
+                            OracleLimbNormalization(motions[i].positions[c1],
+                                                    motions[i].positions[c2], motions[j].yaw),
+                            truth);
+      }
+    } else {
+      for (double deg : kNovelViewDegrees) {
+        const double yaw = motions[j].yaw + deg * kDeg;
+        const auto truth = ProjectAtYaw(motions[i].positions[c2], yaw);
+        const std::string suffix = absl::StrCat("@", static_cast<int>(deg));
+        if (src != nullptr) {
+          auto pred = retargeter->Retarget(*src, *tgt, tgt->view, deg * kDeg).joints2d;
+          scored.emplace_back("transmomo" + suffix, pred, truth);
+          scored.emplace_back("transmomo", pred, truth);
+        }
+        auto oracle = OracleLimbNormalization(motions[i].positions[c1], motions[i].positions[c2], yaw);
+        scored.emplace_back("oracle_ln" + suffix, oracle, truth);
+        scored.emplace_back("oracle_ln", oracle, truth);
+        scored.emplace_back("limb_norm" + suffix, LimbNormalization(source, target), truth);
+      }
+    }
+    for (const auto& [name, pred, truth] : scored) {
       const ErrorSums e = HipAlignedErrors(pred, truth, height);
       auto& r = result.methods[name];
       r.all.Add(e);

@@ -1,9 +1,17 @@
 // The ground-truth retargeting benchmark (the paper's Table 1 protocol on our mocap):
 // every motion is played on every benchmark character (characters.h) and seen from one random
 // yaw per motion, shared by all characters (orthographic, no pitch). For characters c1 != c2 and
-// motions i, j: source = c1 doing i, target = c2 doing j, prediction = retarget(motion of the
-// source, body of the target, view of the source), truth = c2 doing i in i's view. Full-length
-// clips, every frame. Errors: metrics.h. Baselines in the same run: baselines.h.
+// motions i, j: source = c1 doing i, target = c2 doing j. Protocols:
+//   source-view (the paper's): prediction = retarget(motion of the source, body of the target,
+//     view of the source); truth = c2 doing i in i's view;
+//   target-view (what the service returns by default): the prediction uses the target's view
+//     code; truth = c2 doing i in j's view; the rule-based baselines keep the source's view;
+//   novel-view: the target-view retarget turned by 0, 45, 90, 135, 180 degrees (Decode's yaw)
+//     against the truth at j's yaw plus that angle.
+// An "oracle_ln" ceiling is reported in the view-changing protocols: the source's 3D limbs
+// rescaled to the target's true 3D lengths and projected at the true yaw (it knows the answer's
+// camera and the true lengths, so it is not a method). Full-length clips, every frame.
+// Errors: metrics.h. Baselines: baselines.h.
 #ifndef TRANSMOMO_MODEL_EVALUATION_BENCHMARK_H_
 #define TRANSMOMO_MODEL_EVALUATION_BENCHMARK_H_
 
@@ -24,9 +32,20 @@ struct BenchmarkMotion {
   std::string name;       // clip path
   std::string performer;
   double yaw = 0;         // radians, the view of this motion
-  std::vector<torch::Tensor> views;  // per character: [T, 15, 2], metres, image axes (y down)
+  std::vector<torch::Tensor> positions;  // per character: [T, 15, 3], metres, Y up
+  std::vector<torch::Tensor> views;  // per character: [T, 15, 2] seen at `yaw`, metres, y down
   std::vector<double> heights;       // per character: rest ankle-to-head height, metres
 };
+
+// [T, 15, 3] (metres, Y up) seen at `yaw` (ProjectWindow, no pitch): [T, 15, 2].
+torch::Tensor ProjectAtYaw(const torch::Tensor& positions, double yaw);
+
+enum class Protocol { kSourceView, kTargetView, kNovelView };
+absl::StatusOr<Protocol> ParseProtocol(const std::string& name);  // "source-view", ...
+std::string ProtocolName(Protocol protocol);
+
+// The novel-view protocol's offsets from the target's yaw, degrees.
+inline constexpr double kNovelViewDegrees[] = {0, 45, 90, 135, 180};
 
 // Loads each clip, plays it on every character, projects it at a seeded yaw per motion.
 // Clips that fail to load are reported in `failures` and skipped.
@@ -40,13 +59,21 @@ struct MethodResult {
 
 struct BenchmarkResult {
   int64_t pairs = 0;
-  std::map<std::string, MethodResult> methods;  // "transmomo", "limb_norm", "edn_global", "identity"
+  // "transmomo", "limb_norm", "edn_global", "identity", and "oracle_ln" in the view-changing
+  // protocols; in novel-view, "transmomo@45" etc. per offset ("transmomo" is their mean).
+  std::map<std::string, MethodResult> methods;
 };
 
 struct BenchmarkOptions {
   int64_t max_pairs = 2000;  // pairs sampled (seeded) when there are more
   uint64_t seed = 123;
+  Protocol protocol = Protocol::kSourceView;
 };
+
+// The oracle-view limb normalization: [T, 15, 3] source positions rescaled per limb group to
+// the target's time-mean 3D lengths (left and right averaged), then seen at `yaw`.
+torch::Tensor OracleLimbNormalization(const torch::Tensor& source3d, const torch::Tensor& target3d,
+                                      double yaw);
 
 // One evaluated pair, for figures.
 struct PairPrediction {

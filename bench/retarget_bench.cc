@@ -1,0 +1,64 @@
+// BM_Retarget/<T>: one retarget at batch 1 from pixels to pixels (source motion code, target
+// body and view codes, decode, placement), one LibTorch thread, as the reference's measurement
+// (the authors' PyTorch code: 1.2 ms at T=64, 2.9 ms at T=256, 7.8 ms at T=1024).
+// BM_RetargetCached/<T>: the same with the target's codes cached (an actor profile).
+#include <benchmark/benchmark.h>
+
+#include "model/retargeter.h"
+#include "model/skeleton.h"
+#include "model/synthetic_motion.h"
+
+namespace transmomo {
+namespace {
+
+torch::Tensor Pixels(int64_t frames, SyntheticStyle style) {
+  SyntheticOptions o;
+  o.style = style;
+  o.frames = frames;
+  auto xyz = SynthesizeMotion(BodyShape{}, o);
+  auto t = torch::from_blob(xyz.data(), {frames, kNumJoints, 3}).clone();
+  return torch::stack({t.select(2, 0) * 300 + 640, 600 - t.select(2, 1) * 300}, 2);
+}
+
+const Retargeter& SharedRetargeter() {
+  static const Retargeter* r = [] {
+    ModelBundle m = NewModel(1);
+    m.stats.std = torch::full({15, 2}, 0.2);
+    return new Retargeter(std::move(m));
+  }();
+  return *r;
+}
+
+void BM_Retarget(benchmark::State& state) {
+  torch::set_num_threads(1);
+  const Retargeter& r = SharedRetargeter();
+  auto source = Pixels(state.range(0), SyntheticStyle::kDance);
+  auto target = Pixels(state.range(0), SyntheticStyle::kWalk);
+  const auto warm = r.EncodeStructure(target);
+  for (int i = 0; i < 3; ++i) r.Retarget(r.Encode(source, false), warm, warm.view);
+  for (auto _ : state) {
+    auto src = r.Encode(source, /*with_structure=*/false);
+    auto tgt = r.EncodeStructure(target);
+    auto out = r.Retarget(src, tgt, tgt.view);
+    benchmark::DoNotOptimize(out.joints2d.data_ptr<float>());
+  }
+  state.SetItemsProcessed(state.iterations() * state.range(0));
+}
+BENCHMARK(BM_Retarget)->Arg(64)->Arg(256)->Arg(1024)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_RetargetCached(benchmark::State& state) {
+  torch::set_num_threads(1);
+  const Retargeter& r = SharedRetargeter();
+  auto source = Pixels(state.range(0), SyntheticStyle::kDance);
+  const auto target = r.EncodeStructure(Pixels(state.range(0), SyntheticStyle::kWalk));
+  for (int i = 0; i < 3; ++i) r.Retarget(r.Encode(source, false), target, target.view);
+  for (auto _ : state) {
+    auto out = r.Retarget(r.Encode(source, /*with_structure=*/false), target, target.view);
+    benchmark::DoNotOptimize(out.joints2d.data_ptr<float>());
+  }
+  state.SetItemsProcessed(state.iterations() * state.range(0));
+}
+BENCHMARK(BM_RetargetCached)->Arg(64)->Arg(256)->Arg(1024)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+}  // namespace
+}  // namespace transmomo

@@ -1,0 +1,35 @@
+// Random-weights model files for tests; see test_model.h.
+#include "tests/service/test_model.h"
+
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+
+#include "model/model_file.h"
+
+namespace transmomo::testing {
+
+std::string MakeTempDir(const std::string& tag) {
+  std::string pattern =
+      (std::filesystem::temp_directory_path() / ("transmomo-" + tag + "-XXXXXX")).string();
+  if (mkdtemp(pattern.data()) == nullptr) {
+    std::perror("mkdtemp");
+    std::abort();
+  }
+  return pattern;
+}
+
+std::string MakeTestModelFile(const std::string& version, uint64_t seed) {
+  ModelBundle bundle = NewModel(seed);
+  bundle.metadata["model_version"] = version;
+  const std::string path = MakeTempDir("model") + "/model.safetensors";
+  if (auto s = SaveModel(path, bundle); !s.ok()) {
+    std::fprintf(stderr, "SaveModel: %s\n", s.ToString().c_str());
+    std::abort();
+  }
+  return path;
+}
+
+}  // namespace transmomo::testing
