@@ -51,6 +51,8 @@ ABSL_FLAG(int64_t, validate_every, 500, "steps between validation passes");
 ABSL_FLAG(int64_t, checkpoint_every, 500, "steps between checkpoints");
 ABSL_FLAG(int64_t, stats_windows, 20000, "windows used for the learning-space statistics");
 ABSL_FLAG(std::string, model_version, "", "version string stored in the model (default derived)");
+ABSL_FLAG(std::string, export_model, "",
+          "write the inference bundle of --out/checkpoint.safetensors to this file and exit");
 
 namespace transmomo {
 namespace {
@@ -72,8 +74,34 @@ std::string FormatLosses(const LossValues& v) {
   return absl::StrJoin(parts, " ");
 }
 
+std::string DefaultVersion(int64_t step, uint64_t seed) {
+  return absl::StrCat("transmomo-", step, "steps-seed", seed);
+}
+
+// --export_model: the checkpoint's model without optimizer state, versioned by its step.
+int Export(const std::string& checkpoint, const std::string& path) {
+  auto model = LoadModel(checkpoint);
+  if (!model.ok()) {
+    spdlog::error("{}", model.status().ToString());
+    return 1;
+  }
+  const std::string steps = model->metadata.count("steps") ? model->metadata["steps"] : "0";
+  model->metadata["model_version"] = absl::GetFlag(FLAGS_model_version).empty()
+      ? DefaultVersion(std::stoll(steps), absl::GetFlag(FLAGS_seed))
+      : absl::GetFlag(FLAGS_model_version);
+  if (auto s = SaveModel(path, *model); !s.ok()) {
+    spdlog::error("{}", s.ToString());
+    return 1;
+  }
+  spdlog::info("wrote {} ({}, {} steps)", path, model->metadata["model_version"], steps);
+  return 0;
+}
+
 int Run() {
   const std::string out = absl::GetFlag(FLAGS_out);
+  if (!absl::GetFlag(FLAGS_export_model).empty()) {
+    return Export(out + "/checkpoint.safetensors", absl::GetFlag(FLAGS_export_model));
+  }
   if (out.empty() || absl::GetFlag(FLAGS_data).empty()) {
     spdlog::error("--data and --out are required (see --help)");
     return 2;
@@ -179,7 +207,7 @@ int Run() {
       ModelBundle shipped = model;
       if (model.metadata.count("model_version") == 0 || !absl::GetFlag(FLAGS_model_version).empty()) {
         shipped.metadata["model_version"] = absl::GetFlag(FLAGS_model_version).empty()
-            ? absl::StrCat("transmomo-", trainer.step(), "steps-seed", seed)
+            ? DefaultVersion(trainer.step(), seed)
             : absl::GetFlag(FLAGS_model_version);
       }
       if (auto s = SaveModel(out + "/model.safetensors", shipped); !s.ok()) {
