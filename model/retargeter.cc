@@ -27,6 +27,26 @@ torch::Tensor Windowed(int64_t length, int64_t core, int64_t context, int64_t ra
 
 }  // namespace
 
+torch::Tensor MakeBonesRigid(const torch::Tensor& joints3d) {
+  const int64_t b = joints3d.size(0), t = joints3d.size(1);
+  auto flat = joints3d.reshape({b * t, 1, kNumJoints, 3});
+  std::vector<torch::Tensor> lengths;
+  for (const auto& limb : kLimbs) {
+    lengths.push_back((flat.select(2, limb.child) - flat.select(2, limb.parent)).norm(2, -1));
+  }
+  auto len = torch::cat(lengths, 1).view({b, t, kNumLimbs});  // per frame
+  auto median = std::get<0>(len.median(1));                   // [B, 14]
+  auto group_sum = torch::zeros({b, kNumLimbGroups}, len.options());
+  auto group_n = torch::zeros({kNumLimbGroups}, len.options());
+  for (int l = 0; l < kNumLimbs; ++l) {
+    group_sum.select(1, kLimbs[l].group) += median.select(1, l);
+    group_n[kLimbs[l].group] += 1;
+  }
+  auto wanted = GroupToLimbFactors(group_sum / group_n);  // [B, 14]
+  auto factors = (wanted.unsqueeze(1) / len.clamp_min(1e-6)).reshape({b * t, kNumLimbs});
+  return ScaleLimbs(flat, factors).view(joints3d.sizes());
+}
+
 Retargeter::Retargeter(ModelBundle model, RetargeterOptions options)
     : model_(std::move(model)), options_(options), version_(model_.version()) {
   model_.autoencoder->eval();
@@ -118,6 +138,14 @@ DecodedSequence Retargeter::Decode(const torch::Tensor& motion, const torch::Ten
   auto local3d = Destandardize3d(out, model_.stats) * placement.scale;  // [1, T, 15, 3]
   // The velocity of frame 0 is 0 by definition (Localize): the first hip sits at `start`.
   local3d.select(1, 0).select(1, kNumJoints - 1).zero_();
+  if (options_.rigid_bones) {
+    // Hip-relative 15-joint layout (hip at the origin), made rigid, back to the local layout.
+    auto joints = torch::cat({local3d.narrow(2, 0, kMidHip), torch::zeros_like(local3d.narrow(2, 0, 1)),
+                              local3d.narrow(2, kMidHip, 6)}, 2);
+    auto rigid = MakeBonesRigid(joints);
+    local3d = torch::cat({rigid.narrow(2, 0, kMidHip), rigid.narrow(2, kMidHip + 1, 6),
+                          local3d.narrow(2, kNumJoints - 1, 1)}, 2);
+  }
   auto start3 = torch::tensor({placement.start_x, 0.0f, placement.start_y}).view({1, 3});
   auto start2 = torch::tensor({placement.start_x, placement.start_y}).view({1, 2});
   DecodedSequence result;

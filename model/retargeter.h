@@ -22,7 +22,14 @@ struct RetargeterOptions {
   int64_t max_single_pass_frames = 2048;  // longer inputs are windowed
   int64_t window_core_frames = 512;       // frames produced per window (a multiple of 8)
   int64_t window_context_frames = 48;     // extra frames each side (>= 45, a multiple of 8)
+  // Post-processing: give every decoded 3D bone one length over the whole clip (the median of
+  // its decoded lengths, left and right averaged), keeping each frame's bone directions.
+  bool rigid_bones = false;
 };
+
+// Rescales the bones of 3D joints [B, T, 15, 3] so that each limb group has one length per
+// sequence: the median over frames of its lengths, left and right averaged. Directions kept.
+torch::Tensor MakeBonesRigid(const torch::Tensor& joints3d);
 
 // A sequence's placement in its own picture: body height and first-frame mid-hip, pixels.
 struct SequencePlacement {

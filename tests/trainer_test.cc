@@ -8,6 +8,7 @@
 #include <filesystem>
 
 #include "model/perturbation.h"
+#include "model/skeleton.h"
 #include "model/synthetic_motion.h"
 #include "model/training/batch_queue.h"
 #include "model/training/losses.h"
@@ -59,6 +60,37 @@ TEST(MocapSamplerTest, PairsShareTheBodyAndTheLimbFactors) {
   EXPECT_TRUE(torch::equal(again.x, raw.x));
   EXPECT_TRUE(torch::equal(again.limb_factors, raw.limb_factors));
   EXPECT_FALSE(torch::equal(sampler.SampleRaw(16, 1).x, raw.x));
+}
+
+TEST(MocapSamplerTest, SecondViewIsTheSameWindowTurned) {
+  // xv is x's window from another yaw: same vertical coordinates up to pitch, same body height
+  // in 3D; with pitch fixed at 0 the vertical coordinates are identical.
+  SamplerOptions o;
+  o.pitch_min_deg = o.pitch_max_deg = 0;
+  MocapSampler sampler(TinyClips(), o, 4);
+  auto raw = sampler.SampleRaw(8, 2);
+  EXPECT_TRUE(torch::allclose(raw.x.select(3, 1), raw.xv.select(3, 1), 1e-5, 1e-5));
+  EXPECT_FALSE(torch::allclose(raw.x.select(3, 0), raw.xv.select(3, 0), 1e-3, 1e-3));
+  // The pair window y shares xv's body-relative view: a synthetic figure facing one way shows
+  // the same left-right order of the shoulders in xv and y.
+  auto side = [](const torch::Tensor& j) {
+    return (j.select(2, kRShoulder).select(2, 0) - j.select(2, kLShoulder).select(2, 0)).mean(1).sign();
+  };
+  EXPECT_TRUE(torch::equal(side(raw.xv), side(raw.y)));
+}
+
+TEST(MocapSamplerTest, WindowHeadingTurnsTheBodyToFaceTheCamera) {
+  // A figure facing +X (heading pi/2 in SyntheticOptions) is turned to face +Z: its right
+  // shoulder then lies at -X.
+  SyntheticOptions o;
+  o.style = SyntheticStyle::kWave;
+  o.frames = 10;
+  o.heading = std::acos(-1.0) / 2;
+  auto xyz = SynthesizeMotion(BodyShape{}, o);
+  std::vector<float> out(10 * 15 * 2);
+  ProjectWindow(xyz.data(), 10, WindowHeading(xyz.data(), 10, false), 0, false, out.data());
+  EXPECT_LT(out[kRShoulder * 2], out[kLShoulder * 2]);
+  EXPECT_NEAR(out[kRShoulder * 2] - out[kLShoulder * 2], -0.36, 1e-3);  // full shoulder width
 }
 
 TEST(MocapSamplerTest, SameBodyPairsComeFromTheSameSkeleton) {
@@ -128,10 +160,11 @@ TEST(TrainerTest, AblationSwitchesRemoveTheirTerms) {
   ModelBundle model = NewModel(4);
   model.stats = sampler.ComputeStats(256);
   TrainOptions o = SmallOptions();
-  o.use_cross = o.use_triplet = o.use_adversarial = o.use_cross_motion = false;
+  o.use_cross = o.use_triplet = o.use_adversarial = o.use_cross_motion = o.use_cross_view = false;
   Trainer trainer(&model, o, 4);
   auto losses = trainer.Step(sampler.Sample(8, 0, model.stats));
-  for (const char* name : {"cross", "triplet_body", "triplet_view", "gan", "disc", "cross_motion"}) {
+  for (const char* name : {"cross", "triplet_body", "triplet_view", "gan", "disc", "cross_motion",
+                           "cross_view", "inv_motion_view"}) {
     EXPECT_EQ(losses.count(name), 0u) << name;
   }
   EXPECT_EQ(losses.count("recon"), 1u);
@@ -147,6 +180,7 @@ TEST(TrainerTest, CrossMotionLossReachesTheBodyEncoder) {
   o.weights.recon = o.weights.cross = o.weights.inv_view_ls = o.weights.inv_motion_ls = 0;
   o.weights.inv_body_rot = o.weights.inv_motion_rot = o.weights.gan = 0;
   o.weights.triplet_body = o.weights.triplet_view = 0;
+  o.weights.cross_view = o.weights.inv_motion_view = 0;
   Trainer trainer(&model, o, 4);
   auto before = model.autoencoder->body_encoder->parameters()[0].clone();
   auto losses = trainer.Step(sampler.Sample(8, 0, model.stats));

@@ -38,6 +38,7 @@ ABSL_FLAG(uint64_t, seed, 123, "seed of the views, characters and pair sampling"
 ABSL_FLAG(std::string, json, "", "write the results as JSON here");
 ABSL_FLAG(std::string, figure, "", "write the paper's Fig. 11 style grid here (PNG)");
 ABSL_FLAG(int, threads, 1, "LibTorch threads");
+ABSL_FLAG(bool, rigid_bones, false, "post-process decoded bones to one length per clip");
 ABSL_FLAG(std::string, protocol, "source-view", "source-view (the paper's), target-view, novel-view");
 
 namespace transmomo {
@@ -128,7 +129,9 @@ int Run() {
       return 1;
     }
     version = model->version();
-    retargeter = std::make_unique<Retargeter>(std::move(*model));
+    RetargeterOptions ropts;
+    ropts.rigid_bones = absl::GetFlag(FLAGS_rigid_bones);
+    retargeter = std::make_unique<Retargeter>(std::move(*model), ropts);
   }
   BenchmarkOptions options;
   auto protocol = ParseProtocol(absl::GetFlag(FLAGS_protocol));

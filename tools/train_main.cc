@@ -43,6 +43,7 @@ ABSL_FLAG(bool, no_cross, false, "drop the cross-reconstruction loss (ablation)"
 ABSL_FLAG(bool, no_triplet, false, "drop the triplet losses (ablation)");
 ABSL_FLAG(bool, no_adversarial, false, "drop the adversarial loss (ablation)");
 ABSL_FLAG(bool, no_cross_motion, false, "drop the cross-motion structure loss (issue 13)");
+ABSL_FLAG(bool, no_cross_view, false, "drop the cross-view losses (true second views from mocap)");
 ABSL_FLAG(double, lr, 2e-4, "initial learning rate (Adam)");
 ABSL_FLAG(int64_t, lr_step, 0, "StepLR period in steps; 0 = steps / 10");
 ABSL_FLAG(double, validation_fraction, 0.1, "share of frames (whole performers) held out");
@@ -61,13 +62,15 @@ std::atomic<bool> g_stop{false};
 void OnSignal(int) { g_stop = true; }
 
 const std::vector<std::string> kColumns = {
-    "total", "recon", "cross", "cross_motion", "cross_motion_inv", "inv_view_ls", "inv_motion_ls",
+    "total", "recon", "cross", "cross_motion", "cross_motion_inv", "cross_view", "inv_motion_view",
+    "inv_view_ls", "inv_motion_ls",
     "inv_body_rot", "inv_motion_rot", "triplet_body", "triplet_view", "gan", "disc", "lr",
-    "steps_per_s", "val_recon", "val_cross", "val_cross_motion"};
+    "steps_per_s", "val_recon", "val_cross", "val_cross_motion", "val_cross_view"};
 
 std::string FormatLosses(const LossValues& v) {
   std::vector<std::string> parts;
-  for (const char* k : {"total", "recon", "cross", "cross_motion", "triplet_body", "gan", "disc"}) {
+  for (const char* k :
+       {"total", "recon", "cross", "cross_motion", "cross_view", "triplet_body", "gan", "disc"}) {
     auto it = v.find(k);
     if (it != v.end()) parts.push_back(absl::StrFormat("%s %.4f", k, it->second));
   }
@@ -141,6 +144,7 @@ int Run() {
   options.use_triplet = !absl::GetFlag(FLAGS_no_triplet);
   options.use_adversarial = !absl::GetFlag(FLAGS_no_adversarial);
   options.use_cross_motion = !absl::GetFlag(FLAGS_no_cross_motion);
+  options.use_cross_view = !absl::GetFlag(FLAGS_no_cross_view);
 
   const std::string ckpt = out + "/checkpoint.safetensors";
   ModelBundle model = NewModel(seed);
@@ -164,9 +168,10 @@ int Run() {
   model.metadata["validation_performers"] = absl::StrJoin(val_performers, " ");
   model.metadata["train_options"] = absl::StrFormat(
       "steps=%d batch=%d lr=%g lr_step=%d seed=%d cross=%d triplet=%d adversarial=%d "
-      "cross_motion=%d",
+      "cross_motion=%d cross_view=%d",
       total_steps, batch, options.lr, trainer.options().lr_step, seed, options.use_cross,
-      options.use_triplet, options.use_adversarial, options.use_cross_motion);
+      options.use_triplet, options.use_adversarial, options.use_cross_motion,
+      options.use_cross_view);
 
   // Fixed validation batches.
   std::vector<TrainBatch> val_batches;
@@ -198,8 +203,8 @@ int Run() {
     model.metadata["wall_time_s"] = absl::StrFormat("%.0f", wall);
     model.metadata["steps"] = std::to_string(trainer.step());
     if (auto s = trainer.SaveCheckpoint(ckpt); !s.ok()) spdlog::error("checkpoint: {}", s.ToString());
-    if (auto s = log.Plot(out + "/loss.png", {"total", "recon", "cross", "cross_motion", "val_recon",
-                                              "val_cross"});
+    if (auto s = log.Plot(out + "/loss.png", {"total", "recon", "cross", "cross_motion", "cross_view",
+                                              "val_recon", "val_cross_view"});
         !s.ok()) {
       spdlog::warn("loss plot: {}", s.ToString());
     }
@@ -233,6 +238,7 @@ int Run() {
         window_mean["val_recon"] = val["recon"];
         window_mean["val_cross"] = val.count("cross") ? val["cross"] : NAN;
         window_mean["val_cross_motion"] = val.count("cross_motion") ? val["cross_motion"] : NAN;
+        window_mean["val_cross_view"] = val.count("cross_view") ? val["cross_view"] : NAN;
         spdlog::info("validation at {}: {}", step, FormatLosses(val));
       }
       const double eta_min = (total_steps - step) / std::max(rate, 1e-9) / 60.0;

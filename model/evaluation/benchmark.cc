@@ -2,6 +2,7 @@
 #include "model/evaluation/benchmark.h"
 
 #include <algorithm>
+#include <cmath>
 #include <random>
 
 #include "absl/strings/str_cat.h"
@@ -53,6 +54,23 @@ torch::Tensor OracleLimbNormalization(const torch::Tensor& source3d, const torch
   return ProjectAtYaw(scaled.squeeze(0), yaw);
 }
 
+// Turns positions [T, 15, 3] about +Y by `angle` (ProjectWindow's yaw convention).
+torch::Tensor RotateAboutUp(const torch::Tensor& p, double angle) {
+  const float c = static_cast<float>(std::cos(angle)), s = static_cast<float>(std::sin(angle));
+  auto x = p.select(2, 0), y = p.select(2, 1), z = p.select(2, 2);
+  return torch::stack({c * x + s * z, y, -s * x + c * z}, 2);
+}
+
+// The rotation about +Y that makes the clip's mean facing +Z (toward the camera at yaw 0):
+// its time-mean right-pointing axis ((RShoulder - LShoulder) + (RHip - LHip)) / 2, the body
+// axis of the reference's get_body_basis, is turned to -X.
+double CanonicalHeading(const torch::Tensor& p) {
+  auto right = ((p.select(1, kRShoulder) - p.select(1, kLShoulder)) +
+                (p.select(1, kRHip) - p.select(1, kLHip))).mean(0) * 0.5;
+  const double x = right[0].item<double>(), z = right[2].item<double>();
+  return std::atan2(z, x) + 3.14159265358979323846;
+}
+
 absl::StatusOr<std::vector<BenchmarkMotion>> BuildBenchmark(
     const std::vector<std::string>& clip_paths, const std::vector<CharacterShape>& characters,
     uint64_t seed, std::vector<std::string>* failures) {
@@ -71,6 +89,7 @@ absl::StatusOr<std::vector<BenchmarkMotion>> BuildBenchmark(
     m.performer = clip->info.performer;
     m.yaw = yaw;
     bool ok = true;
+    double heading = 0;  // shared by all characters: the same root rotations
     for (const auto& shape : characters) {
       auto c = PlayOnCharacter(*clip, shape);
       if (!c.ok()) {
@@ -80,6 +99,10 @@ absl::StatusOr<std::vector<BenchmarkMotion>> BuildBenchmark(
       }
       auto positions =
           torch::from_blob(c->positions.data(), {c->num_frames, kNumJoints, 3}).clone();
+      // Clips come with arbitrary world headings; yaws are relative to the body's mean facing,
+      // so that "the view of clip j" means the same thing for every motion.
+      if (m.positions.empty()) heading = CanonicalHeading(positions);
+      positions = RotateAboutUp(positions, heading);
       m.views.push_back(ProjectAtYaw(positions, yaw));
       m.positions.push_back(positions);
       m.heights.push_back(c->ankle_to_head_m);

@@ -1,6 +1,7 @@
 // The ground-truth retargeting benchmark (the paper's Table 1 protocol on our mocap):
-// every motion is played on every benchmark character (characters.h) and seen from one random
-// yaw per motion, shared by all characters (orthographic, no pitch). For characters c1 != c2 and
+// every motion is played on every benchmark character (characters.h), turned so that the body's
+// mean facing is +Z (toward the camera at yaw 0), and seen from one random yaw per motion,
+// shared by all characters (orthographic, no pitch). For characters c1 != c2 and
 // motions i, j: source = c1 doing i, target = c2 doing j. Protocols:
 //   source-view (the paper's): prediction = retarget(motion of the source, body of the target,
 //     view of the source); truth = c2 doing i in i's view;
@@ -32,7 +33,7 @@ struct BenchmarkMotion {
   std::string name;       // clip path
   std::string performer;
   double yaw = 0;         // radians, the view of this motion
-  std::vector<torch::Tensor> positions;  // per character: [T, 15, 3], metres, Y up
+  std::vector<torch::Tensor> positions;  // per character: [T, 15, 3], metres, Y up, facing +Z
   std::vector<torch::Tensor> views;  // per character: [T, 15, 2] seen at `yaw`, metres, y down
   std::vector<double> heights;       // per character: rest ankle-to-head height, metres
 };

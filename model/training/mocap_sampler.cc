@@ -40,6 +40,17 @@ void ProjectWindow(const float* xyz, int64_t frames, double yaw, double pitch, b
   }
 }
 
+double WindowHeading(const float* xyz, int64_t frames, bool mirror) {
+  double x = 0, z = 0;
+  for (int64_t t = 0; t < frames; ++t) {
+    const float* p = xyz + t * kNumJoints * 3;
+    x += (p[kRShoulder * 3] - p[kLShoulder * 3]) + (p[kRHip * 3] - p[kLHip * 3]);
+    z += (p[kRShoulder * 3 + 2] - p[kLShoulder * 3 + 2]) + (p[kRHip * 3 + 2] - p[kLHip * 3 + 2]);
+  }
+  if (mirror) z = -z;  // mirroring negates X and swaps sides: the right axis becomes (x, -z)
+  return std::atan2(z, x) + kPi;
+}
+
 torch::Tensor ScaleRootTrajectory(const torch::Tensor& joints, const torch::Tensor& ratio) {
   auto root = joints.narrow(2, kMidHip, 1);            // [B, T, 1, 2]
   auto start = root.narrow(1, 0, 1);                   // [B, 1, 1, 2]
@@ -71,27 +82,39 @@ MocapSampler::RawBatch MocapSampler::SampleRaw(int64_t batch, uint64_t index) co
   RawBatch raw;
   raw.x = torch::empty({batch, t, kNumJoints, 2});
   raw.y = torch::empty({batch, t, kNumJoints, 2});
+  raw.xv = torch::empty({batch, t, kNumJoints, 2});
   auto group = torch::empty({batch, kNumLimbGroups});
   auto group_a = group.accessor<float, 2>();
-  auto draw_view = [&](const Clip3d& clip, int64_t start, float* out) {
+  struct View {
+    double yaw, pitch;  // body-relative yaw, camera pitch (radians)
+  };
+  auto random_view = [&] {
     const double yaw = 2 * kPi * unit(rng);
     const double pitch =
         (options_.pitch_min_deg + (options_.pitch_max_deg - options_.pitch_min_deg) * unit(rng)) *
         kPi / 180.0;
-    const bool mirror = options_.mirror && unit(rng) < 0.5;
-    ProjectWindow(clip.xyz.data() + start * kNumJoints * 3, t, yaw, pitch, mirror, out);
+    return View{yaw, pitch};
+  };
+  auto draw = [&](const Clip3d& clip, int64_t start, const View& view, bool mirror, float* out) {
+    const float* xyz = clip.xyz.data() + start * kNumJoints * 3;
+    ProjectWindow(xyz, t, WindowHeading(xyz, t, mirror) + view.yaw, view.pitch, mirror, out);
   };
   for (int64_t b = 0; b < batch; ++b) {
     const int64_t r = static_cast<int64_t>(unit(rng) * static_cast<double>(cumulative_.back()));
     const size_t c = std::upper_bound(cumulative_.begin(), cumulative_.end(), r) - cumulative_.begin();
     const Clip3d& clip = clips_[c];
     const int64_t start = r - (c == 0 ? 0 : cumulative_[c - 1]);
-    draw_view(clip, start, raw.x[b].data_ptr<float>());
+    const View view_a = random_view(), view_b = random_view();
+    const bool mirror = options_.mirror && unit(rng) < 0.5;
+    draw(clip, start, view_a, mirror, raw.x[b].data_ptr<float>());
+    draw(clip, start, view_b, mirror, raw.xv[b].data_ptr<float>());
     const auto& same = same_body_[c];
     const Clip3d& other = clips_[same[static_cast<size_t>(unit(rng) * same.size()) % same.size()]];
     const int64_t other_start =
         static_cast<int64_t>(unit(rng) * static_cast<double>(other.frames - t + 1));
-    draw_view(other, std::min(other_start, other.frames - t), raw.y[b].data_ptr<float>());
+    const bool other_mirror = options_.mirror && unit(rng) < 0.5;
+    draw(other, std::min(other_start, other.frames - t), view_b, other_mirror,
+         raw.y[b].data_ptr<float>());
     const double global = options_.limb_lo + (options_.limb_hi - options_.limb_lo) * unit(rng);
     for (int g = 0; g < kNumLimbGroups; ++g) {
       group_a[b][g] = static_cast<float>(
@@ -103,7 +126,8 @@ MocapSampler::RawBatch MocapSampler::SampleRaw(int64_t batch, uint64_t index) co
 }
 
 void PerturbedLocal(const MocapSampler::RawBatch& raw, torch::Tensor* x_local,
-                    torch::Tensor* xs_local, torch::Tensor* ys_local) {
+                    torch::Tensor* xs_local, torch::Tensor* ys_local, torch::Tensor* xv_local) {
+  // Returns the plain sequence's height.
   auto perturb = [&](const torch::Tensor& joints, torch::Tensor* plain, torch::Tensor* scaled) {
     auto h = RobustBodyHeight(joints);
     auto s = ScaleLimbs(joints, raw.limb_factors);
@@ -111,17 +135,26 @@ void PerturbedLocal(const MocapSampler::RawBatch& raw, torch::Tensor* x_local,
     s = ScaleRootTrajectory(s, hs / h);
     if (plain != nullptr) *plain = Localize(joints / h.view({-1, 1, 1, 1}));
     *scaled = Localize(s / hs.view({-1, 1, 1, 1}));
+    return h;
   };
-  perturb(raw.x, x_local, xs_local);
+  auto h = perturb(raw.x, x_local, xs_local);
   if (ys_local != nullptr) perturb(raw.y, nullptr, ys_local);
+  // The other view of the same window is in x's body heights: the decoder, given x's motion
+  // and body, must produce it at x's scale.
+  if (xv_local != nullptr) *xv_local = Localize(raw.xv / h.view({-1, 1, 1, 1}));
 }
 
 TrainBatch MocapSampler::Sample(int64_t batch, uint64_t index, const NormStats& stats) const {
   torch::NoGradGuard no_grad;
   RawBatch raw = SampleRaw(batch, index);
-  torch::Tensor x, xs, ys;
-  PerturbedLocal(raw, &x, &xs, &ys);
-  return {Standardize(x, stats), Standardize(xs, stats), Standardize(ys, stats)};
+  torch::Tensor x, xs, ys, xv;
+  PerturbedLocal(raw, &x, &xs, &ys, &xv);
+  TrainBatch out;
+  out.x = Standardize(x, stats);
+  out.xs = Standardize(xs, stats);
+  out.ys = Standardize(ys, stats);
+  out.xv = Standardize(xv, stats);
+  return out;
 }
 
 NormStats MocapSampler::ComputeStats(int64_t windows) const {

@@ -1,7 +1,9 @@
 // Turns 3D motion-capture clips into 2D training batches: random 64-frame windows seen by an
-// orthographic camera at a random yaw (full circle) and a small pitch, optionally mirrored,
-// limb-scaled (the x -> x' perturbation), plus a second window of the same body (same bone
-// lengths, another motion and view) limb-scaled with the same factors (y', issue 13).
+// orthographic camera at a random yaw (full circle, relative to the window's mean facing) and a
+// small pitch, optionally mirrored, limb-scaled (the x -> x' perturbation), plus
+//   xv: the same window seen from a second view b (the truth of a view change), and
+//   y': a window of the same body (same bone lengths, another motion) seen from view b,
+//       limb-scaled with x''s factors (the cross-motion and cross-view targets).
 //
 // Every batch is a pure function of (seed, batch index): a resumed run draws exactly the
 // batches an uninterrupted one would, whatever thread produces them.
@@ -43,6 +45,12 @@ struct SamplerOptions {
 void ProjectWindow(const float* xyz, int64_t frames, double yaw, double pitch, bool mirror,
                    float* out);
 
+// The yaw that turns a window [T, 15, 3] (mirrored first if `mirror`) so that its mean facing is
+// +Z, toward a camera at yaw 0: its time-mean right-pointing axis
+// ((RShoulder - LShoulder) + (RHip - LHip)) / 2 goes to -X. ProjectWindow(yaw = heading + a)
+// then shows the body from the body-relative view a.
+double WindowHeading(const float* xyz, int64_t frames, bool mirror);
+
 // Scales the root's displacement from its first-frame position by ratio [B]: joints
 // [B, T, 15, 2]. Used after ScaleLimbs so that a bigger body also travels proportionally farther
 // (its velocity in body heights stays that of the unscaled motion).
@@ -52,10 +60,11 @@ class MocapSampler {
  public:
   MocapSampler(std::vector<Clip3d> clips, SamplerOptions options, uint64_t seed);
 
-  // Raw windows for batch `index`: x, y [B, T, 15, 2] (metres, image axes) where y is another
-  // window of a clip with the same skeleton_id; limb factors [B, 14].
+  // Raw windows for batch `index`: x, xv, y [B, T, 15, 2] (metres, image axes) where xv is x's
+  // window from view b and y another window of a clip with the same skeleton_id, from view b;
+  // limb factors [B, 14].
   struct RawBatch {
-    torch::Tensor x, y, limb_factors;
+    torch::Tensor x, xv, y, limb_factors;
   };
   RawBatch SampleRaw(int64_t batch, uint64_t index) const;
 
@@ -77,10 +86,11 @@ class MocapSampler {
   int64_t total_frames_ = 0;
 };
 
-// Localized, height-normalized joints of x and x' for a raw batch: what ToLearningSpace feeds
-// to Standardize. Exposed for ComputeStats and tests.
+// Localized, height-normalized joints of x, x', y' and xv (xv in x's body heights) for a raw
+// batch: what ToLearningSpace feeds to Standardize. Null outputs are skipped.
 void PerturbedLocal(const MocapSampler::RawBatch& raw, torch::Tensor* x_local,
-                    torch::Tensor* xs_local, torch::Tensor* ys_local);
+                    torch::Tensor* xs_local, torch::Tensor* ys_local,
+                    torch::Tensor* xv_local = nullptr);
 
 // Splits clips by performer: a seeded, reproducible choice of whole performers whose clips
 // total about `fraction` of the frames goes to validation (at least one performer).

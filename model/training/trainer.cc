@@ -97,6 +97,7 @@ Trainer::Forward Trainer::RunForward(const TrainBatch& batch, const torch::Tenso
   const int64_t b = batch.x.size(0);
   const int64_t k = yaws.size(0);
   const bool cms = options_.use_cross_motion && batch.ys.defined();
+  const bool cvw = options_.use_cross_view && batch.ys.defined() && batch.xv.defined();
   Forward f;
   auto add = [&](const std::string& name, double weight, const torch::Tensor& loss) {
     f.values[name] = loss.item<double>();
@@ -105,10 +106,10 @@ Trainer::Forward Trainer::RunForward(const TrainBatch& batch, const torch::Tenso
 
   // Encoders, batched: x and x' (and y' for the body code).
   auto pair = torch::cat({batch.x, batch.xs}, 0);
-  auto motion = ae.motion_encoder->forward(pair);
+  auto motion = ae.motion_encoder->forward(cvw ? torch::cat({pair, batch.xv}, 0) : pair);
   auto body_seq = ae.body_encoder->ForwardSequence(cms ? torch::cat({pair, batch.ys}, 0) : pair);
   auto body = ae.body_encoder->Pool(body_seq);
-  auto view_seq = ae.view_encoder->ForwardSequence(pair);
+  auto view_seq = ae.view_encoder->ForwardSequence(cvw ? torch::cat({pair, batch.ys}, 0) : pair);
   auto view = ae.view_encoder->Pool(view_seq);
   auto m = motion.narrow(0, 0, b), ms = motion.narrow(0, b, b);
   auto bd = body.narrow(0, 0, b), bs = body.narrow(0, b, b);
@@ -126,6 +127,11 @@ Trainer::Forward Trainer::RunForward(const TrainBatch& batch, const torch::Tenso
     db.push_back(body.narrow(0, 2 * b, b));
     dv.push_back(v);
   }
+  if (cvw) {
+    dm.push_back(m);
+    db.push_back(bd);
+    dv.push_back(view.narrow(0, 2 * b, b));
+  }
   auto decoded = ae.decoder->forward(torch::cat(dm, 0), torch::cat(db, 0), torch::cat(dv, 0));
   auto projected = ProjectLearning(decoded);
   auto part = [&](int i) { return projected.narrow(0, i * b, b); };
@@ -138,6 +144,12 @@ Trainer::Forward Trainer::RunForward(const TrainBatch& batch, const torch::Tenso
   if (cms) {
     add("cross_motion", w.cross_motion, L1(part(next), batch.xs));
     add("cross_motion_inv", w.cross_motion_inv, L1(body.narrow(0, 2 * b, b), bs));
+    ++next;
+  }
+  if (cvw) {
+    add("cross_view", w.cross_view, L1(part(next), batch.xv));
+    add("inv_motion_view", w.inv_motion_view, L1(motion.narrow(0, 2 * b, b), m));
+    ++next;
   }
   add("inv_view_ls", w.inv_view_ls, L1(v, vs));
   add("inv_motion_ls", w.inv_motion_ls, L1(m, ms));

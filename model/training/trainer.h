@@ -29,6 +29,8 @@ struct LossWeights {
   double triplet_view = 10;
   double cross_motion = 4;     // decode(motion(x), body(y'), view(x)) = x'   (issue 13)
   double cross_motion_inv = 2; // body(x') = body(y')                         (issue 13)
+  double cross_view = 4;       // decode(motion(x), body(x), view(y')) = x seen from y''s view
+  double inv_motion_view = 2;  // motion(x seen from another view) = motion(x)
 };
 
 struct TrainOptions {
@@ -37,6 +39,7 @@ struct TrainOptions {
   bool use_triplet = true;
   bool use_adversarial = true;
   bool use_cross_motion = true; // needs batches with a same-body pair (mocap)
+  bool use_cross_view = true;   // needs batches with a second true view (mocap)
   double lr = 2e-4;
   double weight_decay = 1e-4;
   int64_t total_steps = 20000;
@@ -49,8 +52,9 @@ struct TrainOptions {
 struct TrainBatch {
   torch::Tensor x;   // source windows
   torch::Tensor xs;  // x limb-scaled (x')
-  torch::Tensor ys;  // another window of the same body, limb-scaled with the same factors (y');
-                     // undefined when the data has no same-body pairs (2D-only data)
+  torch::Tensor ys;  // another window of the same body, limb-scaled with the same factors (y'),
+                     // seen from view b; undefined when the data has no same-body pairs (2D-only)
+  torch::Tensor xv;  // x's window seen from view b, in x's body heights; undefined for 2D data
 };
 
 using LossValues = std::map<std::string, double>;
