@@ -8,7 +8,7 @@ packages=(
   libtorch-dev
   libopenblas0-openmp          # without it LibTorch runs on the reference BLAS (10x slower)
   libgrpc++-dev protobuf-compiler-grpc libprotobuf-dev protobuf-compiler grpc-proto
-  libopencv-dev libabsl-dev libspdlog-dev nlohmann-json3-dev
+  libopencv-dev libabsl-dev libspdlog-dev nlohmann-json3-dev libsqlite3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   openssl
 )

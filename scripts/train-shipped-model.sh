@@ -8,6 +8,14 @@ data="${TRANSMOMO_DATA:-$root/../shared/data}/mocap"
 run="${1:-$root/runs/shipped}"
 shift || true
 mkdir -p "$run"
+# A fresh machine resumes from the committed training checkpoint (weights, optimizer moments,
+# step and random state), so successive sessions continue one run.
+committed="$root/model/weights/training-checkpoint.safetensors"
+if [ ! -f "$run/checkpoint.safetensors" ] && [ -f "$committed" ]; then
+  cp "$committed" "$run/checkpoint.safetensors"
+  [ -f "$root/model/weights/loss.csv" ] && cp "$root/model/weights/loss.csv" "$run/loss.csv"
+  echo "resuming from the committed checkpoint $committed"
+fi
 export OMP_WAIT_POLICY=PASSIVE
 exec nice -n 19 "${TRANSMOMO_TRAIN_BIN:-$root/build/bin/transmomo-train}" \
   --data "$data/cmu_daz_przestr,$data/cmu_daz_salsa_beemsoft,$data/cmu_iclone_ccrig,$data/cmu_fairmotion,$data/bandai_namco_ds1" \

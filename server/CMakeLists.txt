@@ -1,1 +1,43 @@
-# Placeholder until the service lands (issue 5).
+# server/: the transmomo.v1.Retargeter gRPC server.
+#   transmomo_profile_store  actor ids + profile stores (memory, SQLite, LRU cache); no torch
+#   transmomo_engine         the model behind plain C++ types (the only LibTorch code here)
+#   transmomo_service        proto conversion + validation, the gRPC service, server lifecycle
+#   transmomo-server         the executable (build/bin)
+find_package(SQLite3 REQUIRED)
+
+add_library(transmomo_profile_store STATIC
+  actor_id.cc
+  cached_profile_store.cc
+  memory_profile_store.cc
+  sqlite_profile_store.cc
+)
+target_include_directories(transmomo_profile_store PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(transmomo_profile_store PUBLIC absl::status absl::statusor absl::strings
+  absl::synchronization PRIVATE SQLite::SQLite3)
+target_compile_options(transmomo_profile_store PRIVATE ${TRANSMOMO_WARNINGS})
+
+add_library(transmomo_engine STATIC engine.cc)
+target_include_directories(transmomo_engine PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(transmomo_engine PUBLIC absl::status absl::statusor absl::time
+  absl::synchronization PRIVATE transmomo_model)
+target_compile_options(transmomo_engine PRIVATE ${TRANSMOMO_WARNINGS})
+
+add_library(transmomo_service STATIC
+  joint_layouts.cc
+  proto_conversion.cc
+  retargeter_service.cc
+  server.cc
+  yaw_projection.cc
+)
+target_include_directories(transmomo_service PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(transmomo_service PUBLIC transmomo_proto transmomo_engine
+  transmomo_profile_store transmomo_render gRPC::grpc++ gRPC::grpc++_reflection spdlog::spdlog
+  absl::strings absl::time)
+target_compile_options(transmomo_service PRIVATE ${TRANSMOMO_WARNINGS})
+
+add_executable(transmomo-server server_main.cc)
+target_link_libraries(transmomo-server PRIVATE transmomo_service absl::flags absl::flags_parse
+  absl::flags_usage spdlog::spdlog)
+target_compile_definitions(transmomo-server PRIVATE
+  TRANSMOMO_DEFAULT_MODEL="${PROJECT_SOURCE_DIR}/model/weights/transmomo.safetensors")
+target_compile_options(transmomo-server PRIVATE ${TRANSMOMO_WARNINGS})

@@ -14,6 +14,7 @@
 #include "model/perturbation.h"
 #include "model/mocap/clip_loader.h"
 #include "model/skeleton.h"
+#include "model/synthetic_motion.h"
 
 namespace transmomo {
 namespace {
@@ -192,6 +193,46 @@ TEST(BenchmarkTest, IdentityScoresZeroForIdenticalCharacters) {
   EXPECT_EQ(result.pairs, 2 * 2 * 2);  // ordered character pairs (2) x motions^2 (4)
   EXPECT_EQ(result.methods["identity"].same_motion.mse(), 0.0);
   EXPECT_GT(result.methods["identity"].all.count, 0);
+}
+
+TEST(ProtocolTest, TargetViewTruthEqualsSourceViewTruthWhenTheViewsAgree) {
+  const std::string path = WriteFixture("eval_fixture3.bvh", 40);
+  std::vector<std::string> failures;
+  auto motions = BuildBenchmark({path, path}, BenchmarkCharacters(1), 5, &failures);
+  ASSERT_TRUE(motions.ok()) << motions.status();
+  auto& m = *motions;
+  ASSERT_NE(m[0].yaw, m[1].yaw);
+  // Different views: the target-view truth differs from the source-view one...
+  EXPECT_FALSE(torch::allclose(TruthFor(Protocol::kTargetView, m, 2, 0, 1),
+                               TruthFor(Protocol::kSourceView, m, 2, 0, 1), 1e-4, 1e-4));
+  // ...and equals it once the target shares the source's view.
+  m[1].yaw = m[0].yaw;
+  EXPECT_TRUE(torch::allclose(TruthFor(Protocol::kTargetView, m, 2, 0, 1),
+                              TruthFor(Protocol::kSourceView, m, 2, 0, 1), 1e-5, 1e-5));
+}
+
+TEST(ProtocolTest, ABodyFacingTheCameraTurnedNinetyDegreesShowsItsSide) {
+  SyntheticOptions o;
+  o.style = SyntheticStyle::kWave;
+  o.frames = 12;
+  o.heading = 0.7;  // any world heading: canonicalization turns it to face the camera
+  auto xyz = SynthesizeMotion(BodyShape{}, o);
+  auto p = torch::from_blob(xyz.data(), {12, kNumJoints, 3}).clone();
+  const double heading = CanonicalHeading(p);
+  auto width = [](const torch::Tensor& v) {
+    return (v.select(1, kRShoulder).select(1, 0) - v.select(1, kLShoulder).select(1, 0)).mean();
+  };
+  auto front = ProjectAtYaw(p, heading);
+  auto side = ProjectAtYaw(p, heading + std::acos(-1.0) / 2);
+  // Facing the camera: full shoulder width (0.36 m), the person's right on the image left.
+  EXPECT_NEAR(width(front).item<float>(), -0.36f, 1e-3);
+  // Turned 90 degrees: the shoulders overlap in the image (a side view).
+  EXPECT_NEAR(width(side).item<float>(), 0.0f, 0.02f);  // the wave sways the torso a little
+  // The nose then points sideways: its horizontal offset from the neck grows.
+  auto nose_dx = [](const torch::Tensor& v) {
+    return (v.select(1, kNose).select(1, 0) - v.select(1, kNeck).select(1, 0)).abs().mean();
+  };
+  EXPECT_GT(nose_dx(side).item<float>(), nose_dx(front).item<float>() + 0.01f);
 }
 
 TEST(BaselinesTest, LimbNormalizationIsExactForPlanarPosesFacingTheCamera) {

@@ -54,6 +54,8 @@ torch::Tensor OracleLimbNormalization(const torch::Tensor& source3d, const torch
   return ProjectAtYaw(scaled.squeeze(0), yaw);
 }
 
+namespace {
+
 // Turns positions [T, 15, 3] about +Y by `angle` (ProjectWindow's yaw convention).
 torch::Tensor RotateAboutUp(const torch::Tensor& p, double angle) {
   const float c = static_cast<float>(std::cos(angle)), s = static_cast<float>(std::sin(angle));
@@ -64,11 +66,20 @@ torch::Tensor RotateAboutUp(const torch::Tensor& p, double angle) {
 // The rotation about +Y that makes the clip's mean facing +Z (toward the camera at yaw 0):
 // its time-mean right-pointing axis ((RShoulder - LShoulder) + (RHip - LHip)) / 2, the body
 // axis of the reference's get_body_basis, is turned to -X.
+}  // namespace
+
 double CanonicalHeading(const torch::Tensor& p) {
   auto right = ((p.select(1, kRShoulder) - p.select(1, kLShoulder)) +
                 (p.select(1, kRHip) - p.select(1, kLHip))).mean(0) * 0.5;
   const double x = right[0].item<double>(), z = right[2].item<double>();
   return std::atan2(z, x) + 3.14159265358979323846;
+}
+
+torch::Tensor TruthFor(Protocol protocol, const std::vector<BenchmarkMotion>& motions, int c2,
+                       int i, int j, double extra_yaw) {
+  if (protocol == Protocol::kSourceView && extra_yaw == 0) return motions[i].views[c2];
+  const double yaw = (protocol == Protocol::kSourceView ? motions[i].yaw : motions[j].yaw) + extra_yaw;
+  return ProjectAtYaw(motions[i].positions[c2], yaw);
 }
 
 absl::StatusOr<std::vector<BenchmarkMotion>> BuildBenchmark(
@@ -164,8 +175,7 @@ BenchmarkResult RunBenchmark(const std::vector<BenchmarkMotion>& motions,
       tgt = &t->second;
     }
     if (!novel) {
-      const auto truth = target_view ? ProjectAtYaw(motions[i].positions[c2], motions[j].yaw)
-                                     : motions[i].views[c2];
+      const auto truth = TruthFor(options.protocol, motions, c2, i, j);
       if (src != nullptr) {
         scored.emplace_back("transmomo",
                             retargeter->Retarget(*src, *tgt, target_view ? tgt->view : src->view)
@@ -184,7 +194,7 @@ BenchmarkResult RunBenchmark(const std::vector<BenchmarkMotion>& motions,
     } else {
       for (double deg : kNovelViewDegrees) {
         const double yaw = motions[j].yaw + deg * kDeg;
-        const auto truth = ProjectAtYaw(motions[i].positions[c2], yaw);
+        const auto truth = TruthFor(options.protocol, motions, c2, i, j, deg * kDeg);
         const std::string suffix = absl::StrCat("@", static_cast<int>(deg));
         if (src != nullptr) {
           auto pred = retargeter->Retarget(*src, *tgt, tgt->view, deg * kDeg).joints2d;

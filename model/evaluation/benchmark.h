@@ -82,6 +82,14 @@ struct PairPrediction {
   torch::Tensor source, target, prediction, truth;  // [T, 15, 2]
 };
 
+// The truth of pair (c2 doing i; target motion j) under `protocol`, turned further by
+// `extra_yaw` radians (novel-view offsets): [T_i, 15, 2].
+torch::Tensor TruthFor(Protocol protocol, const std::vector<BenchmarkMotion>& motions, int c2,
+                       int i, int j, double extra_yaw = 0);
+
+// Rotation about +Y that makes positions [T, 15, 3] face +Z on average (see benchmark.cc).
+double CanonicalHeading(const torch::Tensor& positions);
+
 // Runs the benchmark; `retargeter` may be null (baselines only).
 BenchmarkResult RunBenchmark(const std::vector<BenchmarkMotion>& motions,
                              const Retargeter* retargeter, const BenchmarkOptions& options);

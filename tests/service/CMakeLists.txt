@@ -1,1 +1,34 @@
-# Placeholder until the service lands (issue 5).
+# Service tests: label-map goldens (render_tests, no LibTorch) and in-process gRPC tests of the
+# server (service_tests) with a random-weights model made at test time.
+# Golden PNGs: tests/service/golden/; regenerate with TRANSMOMO_UPDATE_GOLDEN=1 build/bin/render_tests.
+add_executable(render_tests render_golden_test.cc)
+target_link_libraries(render_tests PRIVATE transmomo_render GTest::gtest_main)
+target_compile_definitions(render_tests PRIVATE
+  TRANSMOMO_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden")
+target_compile_options(render_tests PRIVATE ${TRANSMOMO_WARNINGS})
+gtest_discover_tests(render_tests DISCOVERY_TIMEOUT 60)
+
+# The one LibTorch TU of the fixtures (NewModel + SaveModel).
+add_library(transmomo_service_test_support STATIC test_model.cc test_clips.cc test_server.cc)
+target_include_directories(transmomo_service_test_support PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(transmomo_service_test_support PUBLIC transmomo_service
+  PRIVATE transmomo_model)
+
+add_executable(service_tests
+  conversion_test.cc
+  restart_test.cc
+  service_rpc_test.cc
+  store_test.cc
+  streaming_test.cc
+  validation_test.cc
+)
+target_link_libraries(service_tests PRIVATE transmomo_service_test_support transmomo_service
+  transmomo_health_proto GTest::gtest_main)
+target_compile_options(service_tests PRIVATE ${TRANSMOMO_WARNINGS})
+gtest_discover_tests(service_tests DISCOVERY_TIMEOUT 60)
+
+# The client's clip files (no gRPC, no LibTorch).
+add_executable(client_tests clip_io_test.cc)
+target_link_libraries(client_tests PRIVATE transmomo_clip_io GTest::gtest_main)
+target_compile_options(client_tests PRIVATE ${TRANSMOMO_WARNINGS})
+gtest_discover_tests(client_tests DISCOVERY_TIMEOUT 60)

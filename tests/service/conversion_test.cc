@@ -1,8 +1,8 @@
 // The conversion layer and the engine below the gRPC edge: joint layout conversion, the
 // per-frame yaw projection against the model's own Decode(yaw), deadlines before inference.
-#include <cmath>
-
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 #include "server/engine.h"
 #include "server/joint_layouts.h"

@@ -1,14 +1,14 @@
 // Golden-file tests of the label maps (render/): fixed poses drawn at small sizes are compared
 // pixel-exactly with the PNGs in tests/service/golden/. To regenerate after an intended
 // change, run   TRANSMOMO_UPDATE_GOLDEN=1 build/bin/render_tests   and review the new PNGs.
+#include <gtest/gtest.h>
+
 #include <array>
 #include <cstdlib>
 #include <fstream>
+#include <opencv2/core.hpp>
 #include <sstream>
 #include <string>
-
-#include <gtest/gtest.h>
-#include <opencv2/core.hpp>
 
 #include "render/label_map.h"
 #include "render/png.h"
@@ -18,8 +18,8 @@ namespace {
 
 // A standing figure in a 200 x 300 frame, pixels.
 std::array<float, 30> StandingPose() {
-  return {100, 40,  100, 80,  75,  82,  60, 125, 50, 165, 125, 82,  140, 125, 150, 165,
-          100, 170, 88,  170, 86,  225, 85, 280, 112, 170, 114, 225, 115, 280};
+  return {100, 40,  100, 80, 75,  82, 60,  125, 50,  165, 125, 82,  140, 125, 150,
+          165, 100, 170, 88, 170, 86, 225, 85,  280, 112, 170, 114, 225, 115, 280};
 }
 
 std::string ReadFile(const std::string& path) {
@@ -64,8 +64,7 @@ TEST(RenderGoldenTest, EdnScaledDown) {
 
 TEST(RenderGoldenTest, ClassIndex) {
   const auto pose = StandingPose();
-  CheckGolden(RenderClassIndexMap(pose.data(), CanvasFor(200, 300, 100, 150)),
-              "class_100x150.png");
+  CheckGolden(RenderClassIndexMap(pose.data(), CanvasFor(200, 300, 100, 150)), "class_100x150.png");
 }
 
 TEST(RenderTest, EdnColoursAreReversedTriplesInThePng) {
@@ -78,9 +77,9 @@ TEST(RenderTest, EdnColoursAreReversedTriplesInThePng) {
   auto img = DecodePng(*png);  // OpenCV decodes to BGR
   ASSERT_TRUE(img.ok());
   const cv::Vec3b bgr = img->at<cv::Vec3b>(50, 50);
-  EXPECT_EQ(bgr[2], 85);   // R
-  EXPECT_EQ(bgr[1], 0);    // G
-  EXPECT_EQ(bgr[0], 255);  // B
+  EXPECT_EQ(bgr[2], 85);                                          // R
+  EXPECT_EQ(bgr[1], 0);                                           // G
+  EXPECT_EQ(bgr[0], 255);                                         // B
   EXPECT_EQ(img->at<cv::Vec3b>(5, 5), cv::Vec3b(255, 255, 255));  // white canvas
   EXPECT_EQ(img->at<cv::Vec3b>(50, 50 + kJointRadius + 1), cv::Vec3b(255, 255, 255));
 }
@@ -104,7 +103,7 @@ TEST(RenderTest, LimbAlphaBlendsOverWhite) {
   pose[2] = 80, pose[3] = 50;  // neck
   cv::Mat img = RenderEdnLabelMap(pose.data(), CanvasFor(100, 100, 100, 100));
   const cv::Vec3b mid = img.at<cv::Vec3b>(50, 50);  // on the limb, away from the discs
-  EXPECT_EQ(mid, cv::Vec3b(255, 102, 153));          // [255, 0, 85] blended: 255, 102, 153
+  EXPECT_EQ(mid, cv::Vec3b(255, 102, 153));         // [255, 0, 85] blended: 255, 102, 153
 }
 
 }  // namespace

@@ -1,8 +1,8 @@
 // Durable profiles: actors created on a server with an SQLite store are all back, with the
 // same codes, after the server is stopped and a new one is started on the same file.
-#include <filesystem>
-
 #include <gtest/gtest.h>
+
+#include <filesystem>
 
 #include "tests/service/test_clips.h"
 #include "tests/service/test_model.h"
@@ -41,8 +41,7 @@ TEST(RestartTest, ProfilesSurviveARestart) {
     for (const char* id : {"alice", "bob", "carol.2", "dave_x"}) {
       v1::CreateActorRequest req;
       req.set_actor_id(id);
-      *req.mutable_sequence() =
-          MakeSequence(id[0] == 'b' ? Figure::kDancer : Figure::kWalker, 40);
+      *req.mutable_sequence() = MakeSequence(id[0] == 'b' ? Figure::kDancer : Figure::kWalker, 40);
       v1::CreateActorResponse resp;
       grpc::ClientContext ctx;
       SetDeadline(&ctx);

@@ -1,8 +1,8 @@
 // In-process tests of every RPC of transmomo.v1.Retargeter over loopback: the happy path and
 // each error code, with a random-weights model made at test time.
-#include <cmath>
-
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 #include "grpc/health/v1/health.grpc.pb.h"
 #include "render/png.h"
@@ -153,7 +153,7 @@ TEST_F(ServiceTest, RetargetOntoActorAndInlineTarget) {
     auto s = stub_->Retarget(&ctx, req, &resp);
     ASSERT_TRUE(s.ok()) << s.error_message();
     EXPECT_EQ(resp.model_version(), "test-model-1");
-    EXPECT_EQ(resp.joints2d().frames(), 37);  // the source's length
+    EXPECT_EQ(resp.joints2d().frames(), 37);                    // the source's length
     EXPECT_EQ(resp.joints2d().width(), mode == 0 ? 640 : 800);  // the target's frame
     EXPECT_EQ(resp.joints2d().fps(), 30);
     EXPECT_EQ(resp.joints3d().frames(), 37);
@@ -284,7 +284,8 @@ TEST_F(ServiceTest, InvalidActorIdsAreRejected) {
 }
 
 TEST_F(ServiceTest, ListActorsPages) {
-  for (int i = 0; i < 5; ++i) ASSERT_TRUE(CreateActor("actor-" + std::to_string(i), Fig::kWalker).ok());
+  for (int i = 0; i < 5; ++i)
+    ASSERT_TRUE(CreateActor("actor-" + std::to_string(i), Fig::kWalker).ok());
   std::vector<std::string> ids;
   std::string token;
   int pages = 0;
@@ -413,7 +414,9 @@ TEST_F(ServiceTest, RenderViewErrors) {
       {[](v1::RenderViewRequest* r) { r->set_width(8); }, grpc::INVALID_ARGUMENT, "width"},
       {[](v1::RenderViewRequest* r) { r->set_height(5000); }, grpc::INVALID_ARGUMENT, "height"},
       {[](v1::RenderViewRequest* r) { r->add_yaws(NAN); }, grpc::INVALID_ARGUMENT, "yaws[0]"},
-      {[](v1::RenderViewRequest* r) { for (int i = 0; i < 5; ++i) r->add_yaws(0); },
+      {[](v1::RenderViewRequest* r) {
+         for (int i = 0; i < 5; ++i) r->add_yaws(0);
+       },
        grpc::INVALID_ARGUMENT, "yaws"},
       {[](v1::RenderViewRequest* r) {
          r->mutable_retarget()->set_actor_id("ghost");

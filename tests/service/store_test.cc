@@ -89,7 +89,8 @@ TEST(StoreTest, BadSpecs) {
 TEST(ActorIdTest, Rules) {
   for (const char* ok : {"a", "A.b-c_9", "x.", "0"}) EXPECT_TRUE(ValidateActorId(ok).ok()) << ok;
   EXPECT_TRUE(ValidateActorId(std::string(128, 'z')).ok());
-  for (const std::string& bad : std::vector<std::string>{"", ".a", "a b", "a/b", "é", std::string(129, 'z')}) {
+  for (const std::string& bad :
+       std::vector<std::string>{"", ".a", "a b", "a/b", "é", std::string(129, 'z')}) {
     auto s = ValidateActorId(bad);
     EXPECT_EQ(s.code(), absl::StatusCode::kInvalidArgument) << bad;
     EXPECT_EQ(s.message().substr(0, 8), "actor_id") << s.message();

@@ -1,10 +1,11 @@
 // RenderView over loopback TCP: a slow reader holds the server back (flow control: the server
 // never runs ahead of the client by more than the transport's buffers), and cancellation
 // stops the server's loop at once.
-#include <chrono>
-#include <thread>
-
 #include <gtest/gtest.h>
+
+#include <chrono>
+#include <iostream>
+#include <thread>
 
 #include "tests/service/test_clips.h"
 #include "tests/service/test_model.h"
@@ -13,7 +14,7 @@
 namespace transmomo::testing {
 namespace {
 
-constexpr int kFrames = 3000;
+constexpr int kFrames = 1000;
 
 // Small client receive windows so that the transport buffers stay small and fixed.
 grpc::ChannelArguments SmallWindows() {
@@ -64,8 +65,11 @@ TEST_F(StreamingTest, SlowReaderHoldsTheServerBack) {
   ASSERT_TRUE(reader->Read(&msg));
   const size_t frame_bytes = msg.png().size();
   // The reader pauses: the server must stall well before the end of the video.
-  const int64_t stalled = WaitUntilStable([&] { return Streamed(); }, std::chrono::milliseconds(400));
+  const int64_t stalled =
+      WaitUntilStable([&] { return Streamed(); }, std::chrono::milliseconds(400));
   EXPECT_LT(stalled, kFrames / 2) << "frames of " << frame_bytes << " bytes";
+  std::cerr << "server stalled at frame " << stalled << " of " << kFrames << " (" << frame_bytes
+            << " bytes per frame)\n";
   // Reading on lets it continue, and every frame arrives in order.
   int read = 1;
   while (reader->Read(&msg)) {
@@ -73,8 +77,8 @@ TEST_F(StreamingTest, SlowReaderHoldsTheServerBack) {
     ++read;
     if (read == 200) {
       // A second pause mid-stream: again the server waits for us.
-      const int64_t again = WaitUntilStable([&] { return Streamed(); },
-                                            std::chrono::milliseconds(300));
+      const int64_t again =
+          WaitUntilStable([&] { return Streamed(); }, std::chrono::milliseconds(300));
       EXPECT_LT(again, read + kFrames / 2);
     }
   }
@@ -101,8 +105,8 @@ TEST_F(StreamingTest, CancellationStopsTheServer) {
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
   }
   EXPECT_EQ(counters.renders_cancelled.load(), 1);
-  const int64_t final_count = WaitUntilStable([&] { return Streamed(); },
-                                              std::chrono::milliseconds(200));
+  const int64_t final_count =
+      WaitUntilStable([&] { return Streamed(); }, std::chrono::milliseconds(200));
   EXPECT_LT(final_count, kFrames / 2);
   EXPECT_EQ(counters.renders_finished.load(), 0);
 }

@@ -65,7 +65,8 @@ v1::KeypointSequence MakeBody25Sequence(Figure figure, int frames) {
 
 v1::KeypointSequence MakeCoco17Sequence(Figure figure, int frames) {
   // COCO index -> our joint (eyes and ears are put at the nose).
-  static constexpr std::array<int, 17> kOurs = {0, 0, 0, 0, 0, 5, 2, 6, 3, 7, 4, 12, 9, 13, 10, 14, 11};
+  static constexpr std::array<int, 17> kOurs = {0, 0, 0,  0, 0,  5,  2,  6, 3,
+                                                7, 4, 12, 9, 13, 10, 14, 11};
   auto s = Base(frames, v1::JOINT_LAYOUT_COCO17, 17);
   const auto xy = Pixels(figure, frames);
   for (int f = 0; f < frames; ++f) {

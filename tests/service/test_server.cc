@@ -1,11 +1,11 @@
 // In-process test server; see test_server.h.
 #include "tests/service/test_server.h"
 
+#include <spdlog/spdlog.h>
+
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
-
-#include <spdlog/spdlog.h>
 
 namespace transmomo::testing {
 
@@ -35,9 +35,7 @@ void TestServer::Stop() {
   if (server_ != nullptr) server_->Shutdown(absl::Seconds(2));
 }
 
-std::string TestServer::address() const {
-  return "127.0.0.1:" + std::to_string(server_->port());
-}
+std::string TestServer::address() const { return "127.0.0.1:" + std::to_string(server_->port()); }
 
 std::shared_ptr<grpc::Channel> TestServer::channel(const grpc::ChannelArguments& args) {
   return grpc::CreateCustomChannel(address(), grpc::InsecureChannelCredentials(), args);

@@ -3,10 +3,10 @@
 #ifndef TRANSMOMO_TESTS_SERVICE_TEST_SERVER_H_
 #define TRANSMOMO_TESTS_SERVICE_TEST_SERVER_H_
 
+#include <grpcpp/grpcpp.h>
+
 #include <memory>
 #include <string>
-
-#include <grpcpp/grpcpp.h>
 
 #include "server/server.h"
 #include "transmomo/v1/retargeter.grpc.pb.h"

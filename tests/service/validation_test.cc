@@ -2,11 +2,11 @@
 // wrong joint count, NaN / infinite coordinates, zero frames, more frames than the limit,
 // frame size zero, fps, confidence range, unknown actor (NOT_FOUND), oversized messages
 // (RESOURCE_EXHAUSTED).
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <functional>
 #include <limits>
-
-#include <gtest/gtest.h>
 
 #include "tests/service/test_clips.h"
 #include "tests/service/test_model.h"
@@ -58,15 +58,18 @@ TEST_F(ValidationTest, SourceErrorsNameTheField) {
       {"wrong joint count", [](auto* s) { s->set_joints(17); }, "source.joints", "15 joints"},
       {"body25 with 15 joints", [](auto* s) { s->set_layout(v1::JOINT_LAYOUT_BODY25); },
        "source.joints", "25 joints"},
-      {"no layout", [](auto* s) { s->set_layout(v1::JOINT_LAYOUT_UNSPECIFIED); },
-       "source.layout", "JOINT_LAYOUT"},
+      {"no layout", [](auto* s) { s->set_layout(v1::JOINT_LAYOUT_UNSPECIFIED); }, "source.layout",
+       "JOINT_LAYOUT"},
       {"NaN", [nan](auto* s) { s->set_data(3 * 20 + 1, nan); }, "source.data", "NaN"},
       {"infinite", [inf](auto* s) { s->set_data(3 * 5, inf); }, "source.data", "infinite"},
-      {"zero frames", [](auto* s) { s->set_frames(0); s->clear_data(); }, "source.frames",
-       "zero frames"},
+      {"zero frames",
+       [](auto* s) {
+         s->set_frames(0);
+         s->clear_data();
+       },
+       "source.frames", "zero frames"},
       {"too many frames", [](auto* s) { s->set_frames(501); }, "source.frames", "500"},
-      {"data size", [](auto* s) { s->mutable_data()->RemoveLast(); }, "source.data",
-       "floats"},
+      {"data size", [](auto* s) { s->mutable_data()->RemoveLast(); }, "source.data", "floats"},
       {"frame width zero", [](auto* s) { s->set_width(0); }, "source.width", "width"},
       {"frame height zero", [](auto* s) { s->set_height(0); }, "source.height", "height"},
       {"fps zero", [](auto* s) { s->set_fps(0); }, "source.fps", "> 0"},
@@ -90,8 +93,8 @@ TEST_F(ValidationTest, SourceErrorsNameTheField) {
 }
 
 TEST_F(ValidationTest, NaNMessageSaysWhere) {
-  const grpc::Status s = RetargetWithSource(
-      [](auto* seq) { seq->set_data((3 * 15 + 7) * 3, std::nanf("")); });
+  const grpc::Status s =
+      RetargetWithSource([](auto* seq) { seq->set_data((3 * 15 + 7) * 3, std::nanf("")); });
   EXPECT_EQ(s.error_message(), "source.data: frame 3 joint 7 x is NaN");
 }
 

@@ -1,0 +1,99 @@
+// transmomo: the command-line client of the transmomo.v1.Retargeter service.
+//
+//   transmomo [--server HOST:PORT] [--deadline_ms MS] SUBCOMMAND ...
+//     health [SERVICE]
+//     encode CLIP [--out CODES.json]
+//     decode CODES.json [--yaw RAD] [--out OUT.json]
+//     retarget SOURCE_CLIP (--actor ID | --target CLIP) [--view target|source|yaw] [--yaw RAD]
+//              --out OUT.json
+//     render CLIP [--actor ID | --target CLIP] --out DIR [--width W --height H]
+//            [--format edn|class] [--yaws A,B,...]        writes DIR/000000.png, ...
+//     actor create ID CLIP [--overwrite] | actor get ID | actor list [--page_size N] |
+//     actor delete ID
+// CLIP: our JSON clip file (docs/api.md) or an OpenPose JSON folder (--clip_width,
+// --clip_height, --clip_fps give its frame size and rate). Flags may come anywhere.
+// Exit code 0 on success, 1 on an error from the server or a file, 2 on a usage error.
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "absl/flags/flag.h"
+#include "absl/flags/parse.h"
+#include "absl/flags/usage.h"
+#include "absl/strings/numbers.h"
+#include "absl/strings/str_split.h"
+#include "client/commands.h"
+
+ABSL_FLAG(std::string, server, "localhost:50051", "server address HOST:PORT");
+ABSL_FLAG(int, deadline_ms, 120000, "deadline of every call, milliseconds");
+ABSL_FLAG(std::string, out, "",
+          "output file (JSON) or folder (render); JSON goes to stdout without it");
+ABSL_FLAG(std::string, actor, "", "target actor id (retarget, render)");
+ABSL_FLAG(std::string, target, "", "target clip (retarget, render) instead of --actor");
+ABSL_FLAG(std::string, view, "target", "view of a retarget: target, source or yaw");
+ABSL_FLAG(double, yaw, 0, "yaw in radians (decode; retarget with --view yaw)");
+ABSL_FLAG(std::string, yaws, "", "render turntable: comma-separated yaws in radians");
+ABSL_FLAG(int, width, 0, "render width in pixels (16..4096); 0 = the frame width");
+ABSL_FLAG(int, height, 0, "render height in pixels (16..4096); 0 = the frame height");
+ABSL_FLAG(std::string, format, "edn", "render label format: edn or class");
+ABSL_FLAG(bool, overwrite, false, "actor create: replace an existing actor");
+ABSL_FLAG(int, page_size, 0, "actor list: page size (0 = the server's default)");
+ABSL_FLAG(double, smoothing_sigma, 0, "Gaussian smoothing of the input keypoints, frames");
+ABSL_FLAG(int, clip_width, 0, "frame width of OpenPose folders (0 = guess)");
+ABSL_FLAG(int, clip_height, 0, "frame height of OpenPose folders (0 = guess)");
+ABSL_FLAG(double, clip_fps, 30, "frame rate of OpenPose folders");
+ABSL_FLAG(bool, quiet, false, "no progress or notes on stderr");
+
+int main(int argc, char** argv) {
+  absl::SetProgramUsageMessage(
+      "transmomo [--server HOST:PORT] health|encode|decode|retarget|render|actor ...");
+  std::vector<char*> positional = absl::ParseCommandLine(argc, argv);
+  std::vector<std::string> args(positional.begin() + 1, positional.end());
+  if (args.empty()) {
+    std::cerr << "transmomo: usage: transmomo [--server HOST:PORT] "
+                 "health|encode|decode|retarget|render|actor ... (--help for flags)\n";
+    return 2;
+  }
+  transmomo::client::CliOptions o;
+  o.server = absl::GetFlag(FLAGS_server);
+  o.deadline_ms = absl::GetFlag(FLAGS_deadline_ms);
+  o.out = absl::GetFlag(FLAGS_out);
+  o.actor = absl::GetFlag(FLAGS_actor);
+  o.target = absl::GetFlag(FLAGS_target);
+  o.view = absl::GetFlag(FLAGS_view);
+  o.yaw = absl::GetFlag(FLAGS_yaw);
+  for (absl::string_view y : absl::StrSplit(absl::GetFlag(FLAGS_yaws), ',', absl::SkipEmpty())) {
+    double v;
+    if (!absl::SimpleAtod(y, &v)) {
+      std::cerr << "transmomo: usage: --yaws must be numbers separated by commas\n";
+      return 2;
+    }
+    o.yaws.push_back(v);
+  }
+  o.width = absl::GetFlag(FLAGS_width);
+  o.height = absl::GetFlag(FLAGS_height);
+  o.format = absl::GetFlag(FLAGS_format);
+  o.overwrite = absl::GetFlag(FLAGS_overwrite);
+  o.page_size = absl::GetFlag(FLAGS_page_size);
+  o.smoothing_sigma = absl::GetFlag(FLAGS_smoothing_sigma);
+  o.clip_width = absl::GetFlag(FLAGS_clip_width);
+  o.clip_height = absl::GetFlag(FLAGS_clip_height);
+  o.clip_fps = absl::GetFlag(FLAGS_clip_fps);
+  o.quiet = absl::GetFlag(FLAGS_quiet);
+  if (o.deadline_ms <= 0) {
+    std::cerr << "transmomo: usage: --deadline_ms must be > 0\n";
+    return 2;
+  }
+
+  const std::string cmd = args[0];
+  const std::vector<std::string> rest(args.begin() + 1, args.end());
+  using namespace transmomo::client;  // NOLINT: the subcommand table
+  if (cmd == "health") return RunHealth(o, rest);
+  if (cmd == "encode") return RunEncode(o, rest);
+  if (cmd == "decode") return RunDecode(o, rest);
+  if (cmd == "retarget") return RunRetarget(o, rest);
+  if (cmd == "render") return RunRender(o, rest);
+  if (cmd == "actor") return RunActor(o, rest);
+  std::cerr << "transmomo: usage: unknown subcommand \"" << cmd << "\"\n";
+  return 2;
+}

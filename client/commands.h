@@ -1,0 +1,42 @@
+// The transmomo CLI's subcommands. Each returns the process exit code: 0 on success, 1 when the
+// server (or a file) reports an error, 2 on a usage error. Errors go to stderr as
+// "transmomo: CODE_NAME: message".
+#ifndef TRANSMOMO_CLIENT_COMMANDS_H_
+#define TRANSMOMO_CLIENT_COMMANDS_H_
+
+#include <string>
+#include <vector>
+
+namespace transmomo::client {
+
+// Options from the command line (flags in client_main.cc).
+struct CliOptions {
+  std::string server = "localhost:50051";
+  int deadline_ms = 120000;
+  std::string out;
+  std::string actor;
+  std::string target;
+  std::string view = "target";  // target | source | yaw
+  double yaw = 0;
+  std::vector<double> yaws;    // render turntable
+  int width = 0, height = 0;   // render size; 0 = the frame size
+  std::string format = "edn";  // edn | class
+  bool overwrite = false;
+  int page_size = 0;
+  double smoothing_sigma = 0;
+  int clip_width = 0, clip_height = 0;  // for OpenPose folders
+  double clip_fps = 30;
+  bool quiet = false;
+};
+
+// args: the positional arguments after the subcommand name.
+int RunHealth(const CliOptions& o, const std::vector<std::string>& args);
+int RunEncode(const CliOptions& o, const std::vector<std::string>& args);
+int RunDecode(const CliOptions& o, const std::vector<std::string>& args);
+int RunRetarget(const CliOptions& o, const std::vector<std::string>& args);
+int RunRender(const CliOptions& o, const std::vector<std::string>& args);
+int RunActor(const CliOptions& o, const std::vector<std::string>& args);
+
+}  // namespace transmomo::client
+
+#endif  // TRANSMOMO_CLIENT_COMMANDS_H_

@@ -1,0 +1,112 @@
+// Client-side proto <-> JSON; see proto_json.h.
+#include "client/proto_json.h"
+
+#include "absl/strings/str_cat.h"
+
+namespace transmomo::client {
+
+void ClipToProto(const ClipFile& clip, v1::KeypointSequence* out) {
+  v1::JointLayout layout = v1::JOINT_LAYOUT_UNSPECIFIED;
+  if (clip.layout == "transmomo15") layout = v1::JOINT_LAYOUT_TRANSMOMO15;
+  if (clip.layout == "body25") layout = v1::JOINT_LAYOUT_BODY25;
+  if (clip.layout == "coco17") layout = v1::JOINT_LAYOUT_COCO17;
+  out->set_layout(layout);
+  out->set_frames(static_cast<int32_t>(clip.frames));
+  out->set_joints(clip.joints);
+  out->mutable_data()->Assign(clip.data.begin(), clip.data.end());
+  out->set_width(clip.width);
+  out->set_height(clip.height);
+  out->set_fps(clip.fps);
+}
+
+ClipFile ClipFromProto(const v1::KeypointSequence& seq) {
+  ClipFile c;
+  c.layout = seq.layout() == v1::JOINT_LAYOUT_BODY25   ? "body25"
+             : seq.layout() == v1::JOINT_LAYOUT_COCO17 ? "coco17"
+                                                       : "transmomo15";
+  c.joints = seq.joints();
+  c.width = seq.width();
+  c.height = seq.height();
+  c.fps = seq.fps();
+  c.frames = seq.frames();
+  c.data.assign(seq.data().begin(), seq.data().end());
+  return c;
+}
+
+nlohmann::json CodesToJson(const v1::Codes& codes) {
+  nlohmann::json steps = nlohmann::json::array();
+  const auto& m = codes.motion();
+  for (int l = 0; l < m.length(); ++l) {
+    steps.push_back(
+        std::vector<float>(m.values().begin() + l * 128, m.values().begin() + (l + 1) * 128));
+  }
+  return {{"format", kCodesFormat},
+          {"motion", {{"frames", m.frames()}, {"length", m.length()}, {"values", steps}}},
+          {"body", std::vector<float>(codes.body().begin(), codes.body().end())},
+          {"view", std::vector<float>(codes.view().begin(), codes.view().end())},
+          {"placement",
+           {{"scale", codes.placement().scale()},
+            {"start_x", codes.placement().start_x()},
+            {"start_y", codes.placement().start_y()}}},
+          {"width", codes.width()},
+          {"height", codes.height()},
+          {"fps", codes.fps()}};
+}
+
+absl::StatusOr<v1::Codes> CodesFromJson(const nlohmann::json& j, const std::string& origin) {
+  try {
+    if (j.value("format", "") != kCodesFormat) {
+      return absl::InvalidArgumentError(
+          absl::StrCat(origin, ": \"format\" must be \"", kCodesFormat, "\""));
+    }
+    v1::Codes c;
+    const auto& m = j.at("motion");
+    c.mutable_motion()->set_frames(m.at("frames").get<int>());
+    c.mutable_motion()->set_length(m.at("length").get<int>());
+    for (const auto& step : m.at("values")) {
+      for (const auto& v : step) c.mutable_motion()->add_values(v.get<float>());
+    }
+    for (const auto& v : j.at("body")) c.add_body(v.get<float>());
+    for (const auto& v : j.at("view")) c.add_view(v.get<float>());
+    const auto& p = j.at("placement");
+    c.mutable_placement()->set_scale(p.at("scale").get<float>());
+    c.mutable_placement()->set_start_x(p.at("start_x").get<float>());
+    c.mutable_placement()->set_start_y(p.at("start_y").get<float>());
+    c.set_width(j.at("width").get<int>());
+    c.set_height(j.at("height").get<int>());
+    c.set_fps(j.at("fps").get<double>());
+    return c;
+  } catch (const std::exception& e) {
+    return absl::InvalidArgumentError(absl::StrCat(origin, ": ", e.what()));
+  }
+}
+
+nlohmann::json Sequence3dToJson(const v1::Sequence3d& seq) {
+  nlohmann::json frames = nlohmann::json::array();
+  const int j = seq.joints();
+  for (int f = 0; f < seq.frames(); ++f) {
+    nlohmann::json joints = nlohmann::json::array();
+    for (int k = 0; k < j; ++k) {
+      const float* p = &seq.data()[(f * j + k) * 3];
+      joints.push_back({p[0], p[1], p[2]});
+    }
+    frames.push_back(std::move(joints));
+  }
+  return frames;
+}
+
+nlohmann::json ProfileSummaryJson(const v1::ActorProfile& p) {
+  return {{"actor_id", p.actor_id()},
+          {"model_version", p.model_version()},
+          {"width", p.width()},
+          {"height", p.height()},
+          {"fps", p.fps()},
+          {"frames", p.frames()},
+          {"created_unix_ms", p.created_unix_ms()},
+          {"placement",
+           {{"scale", p.placement().scale()},
+            {"start_x", p.placement().start_x()},
+            {"start_y", p.placement().start_y()}}}};
+}
+
+}  // namespace transmomo::client

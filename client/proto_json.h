@@ -1,0 +1,32 @@
+// The client's conversions between files and the wire API: clips <-> KeypointSequence,
+// codes <-> the "transmomo.codes/1" JSON (docs/api.md), 3D sequences and profiles -> JSON.
+#ifndef TRANSMOMO_CLIENT_PROTO_JSON_H_
+#define TRANSMOMO_CLIENT_PROTO_JSON_H_
+
+#include <nlohmann/json.hpp>
+
+#include "absl/status/statusor.h"
+#include "client/clip_io.h"
+#include "transmomo/v1/retargeter.pb.h"
+
+namespace transmomo::client {
+
+inline constexpr char kCodesFormat[] = "transmomo.codes/1";
+
+void ClipToProto(const ClipFile& clip, v1::KeypointSequence* out);
+ClipFile ClipFromProto(const v1::KeypointSequence& seq);
+
+// {"format": "transmomo.codes/1", "motion": {"frames", "length", "values": [[128] x length]},
+//  "body": [256], "view": [8], "placement": {"scale", "start_x", "start_y"},
+//  "width", "height", "fps"}
+nlohmann::json CodesToJson(const v1::Codes& codes);
+absl::StatusOr<v1::Codes> CodesFromJson(const nlohmann::json& j, const std::string& origin);
+
+// [[[x, depth, y] x 15] x frames]
+nlohmann::json Sequence3dToJson(const v1::Sequence3d& seq);
+// A profile without its codes (id, frame, placement, frames, created, model version).
+nlohmann::json ProfileSummaryJson(const v1::ActorProfile& p);
+
+}  // namespace transmomo::client
+
+#endif  // TRANSMOMO_CLIENT_PROTO_JSON_H_

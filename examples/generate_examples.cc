@@ -1,0 +1,102 @@
+// transmomo-make-examples: writes the example clips of examples/ in our JSON format
+// (client/clip_io.h) from the project's own procedural motion (model/synthetic_motion.h),
+// seen by a pinhole camera into a 1280x720 frame at 30 fps:
+//   walker.json  a tall, long-legged figure walking across the frame (TRANSMOMO15 layout)
+//   dancer.json  a shorter, stockier figure dancing on the spot (BODY_25 layout, the extra
+//                10 joints missing, a few wrist points dropped like a detector would)
+// Deterministic: rerunning reproduces the committed files byte for byte.
+//   build/bin/transmomo-make-examples --out_dir examples
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "absl/flags/flag.h"
+#include "absl/flags/parse.h"
+#include "client/clip_io.h"
+#include "model/synthetic_motion.h"
+
+ABSL_FLAG(std::string, out_dir, "examples", "folder to write walker.json and dancer.json into");
+
+namespace {
+
+constexpr int kWidth = 1280, kHeight = 720;
+constexpr double kFps = 30;
+// Camera on +Z looking at the origin (image x = world +X, image y = world -Y).
+constexpr double kCameraDistance = 6.0;  // metres
+constexpr double kCameraHeight = 1.0;    // metres
+constexpr double kFocal = 1410.0;        // pixels: a 1.7 m figure at 6 m is ~400 px tall
+
+// xyz: [frames, 15, 3] metres (Y up). Returns [frames, joints, 3] (x, y, c) pixels.
+std::vector<float> Project(const std::vector<float>& xyz, int64_t frames, int joints,
+                           double offset_x, double offset_z, unsigned seed) {
+  std::vector<float> out(frames * joints * 3, 0.f);
+  unsigned state = seed;
+  for (int64_t f = 0; f < frames; ++f) {
+    for (int j = 0; j < 15; ++j) {
+      const float* p = &xyz[(f * 15 + j) * 3];
+      const double depth = kCameraDistance - (p[2] + offset_z);
+      float* q = &out[(f * joints + j) * 3];
+      q[0] = static_cast<float>(kWidth / 2.0 + kFocal * (p[0] + offset_x) / depth);
+      q[1] = static_cast<float>(kHeight / 2.0 - kFocal * (p[1] - kCameraHeight) / depth);
+      state = state * 1103515245u + 12345u;  // a detector-like confidence in [0.8, 1)
+      q[2] = 0.8f + 0.2f * static_cast<float>((state >> 16) & 0x7fff) / 32768.f;
+    }
+  }
+  return out;
+}
+
+bool Write(const transmomo::client::ClipFile& clip, const std::string& path) {
+  auto s =
+      transmomo::client::WriteTextFile(path, transmomo::client::ClipToJson(clip).dump() + "\n");
+  if (!s.ok()) {
+    std::fprintf(stderr, "%s\n", s.ToString().c_str());
+    return false;
+  }
+  std::printf("wrote %s (%lld frames, %s)\n", path.c_str(), static_cast<long long>(clip.frames),
+              clip.layout.c_str());
+  return true;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  absl::ParseCommandLine(argc, argv);
+  const std::string dir = absl::GetFlag(FLAGS_out_dir);
+
+  transmomo::SyntheticOptions walk;
+  walk.style = transmomo::SyntheticStyle::kWalk;
+  walk.frames = 96;
+  walk.fps = kFps;
+  walk.tempo = 0.9;
+  walk.heading = 1.25;  // walking to the right, slightly towards the camera
+  transmomo::BodyShape tall;
+  tall.lengths = {0.26, 0.19, 0.32, 0.29, 0.52, 0.11, 0.49, 0.47};
+  transmomo::client::ClipFile walker;
+  walker.layout = "transmomo15";
+  walker.joints = 15;
+  walker.width = kWidth, walker.height = kHeight, walker.fps = kFps;
+  walker.frames = walk.frames;
+  walker.data = Project(transmomo::SynthesizeMotion(tall, walk), walk.frames, 15, -1.7, 0, 7);
+
+  transmomo::SyntheticOptions dance;
+  dance.style = transmomo::SyntheticStyle::kDance;
+  dance.frames = 120;
+  dance.fps = kFps;
+  dance.tempo = 0.75;
+  dance.heading = 0.35;
+  transmomo::BodyShape stocky;
+  stocky.lengths = {0.21, 0.22, 0.26, 0.24, 0.44, 0.14, 0.39, 0.37};
+  transmomo::client::ClipFile dancer;
+  dancer.layout = "body25";
+  dancer.joints = 25;
+  dancer.width = kWidth, dancer.height = kHeight, dancer.fps = kFps;
+  dancer.frames = dance.frames;
+  dancer.data = Project(transmomo::SynthesizeMotion(stocky, dance), dance.frames, 25, 0.2, 0, 11);
+  for (int64_t f = 40; f < 44; ++f) {  // a detector missing the left wrist for 4 frames
+    float* q = &dancer.data[(f * 25 + 7) * 3];
+    q[0] = q[1] = q[2] = 0.f;
+  }
+  const bool ok = Write(walker, dir + "/walker.json") && Write(dancer, dir + "/dancer.json");
+  return ok ? 0 : 1;
+}

@@ -1,0 +1,57 @@
+// Label maps of one 15-joint 2D pose (our joints: the first 15 of OpenPose BODY_25), drawn with
+// OpenCV for pose-to-image networks:
+//  * EDN: the Everybody Dance Now format (carolineec/EverybodyDanceNow renderpose25) restricted
+//    to our 15 joints: white canvas; a disc of radius 8 px at every joint in the joint's
+//    colour; then each of the 14 BODY_25 limbs between our joints as a filled ellipse
+//    (half-length = limb length / 2, half-width 4 px) in the colour of the limb's first joint,
+//    alpha-blended 0.4 old + 0.6 new. Integer truncation of centres, axes and angle as EDN.
+//  * Class index: single channel, 0 background, limb i of model/skeleton.h kLimbs (neck,
+//    r_shoulder, ... l_shin) filled with value i + 1 (same ellipses, no blending, later limbs
+//    drawn over earlier ones).
+//
+// Colour channels (BGR/RGB): the EDN colour triples are written into the OpenCV image as
+// OpenCV's (B, G, R), exactly as EDN's code does. cv::imencode writes OpenCV images as RGB
+// PNGs, so the PNG holds each triple reversed (joint 0 is RGB (85, 0, 255)), which is also what
+// EDN's own saved label PNGs contain after their BGR -> RGB conversion.
+//
+// OpenCV only: no LibTorch, no gRPC.
+#ifndef TRANSMOMO_RENDER_LABEL_MAP_H_
+#define TRANSMOMO_RENDER_LABEL_MAP_H_
+
+#include <array>
+#include <opencv2/core.hpp>
+#include <utility>
+
+namespace transmomo::render {
+
+inline constexpr int kPoseJoints = 15;
+inline constexpr int kStickHalfWidth = 4;  // pixels of the output image
+inline constexpr int kJointRadius = 8;     // pixels of the output image
+inline constexpr double kLimbAlpha = 0.6;
+
+// EDN colour triples of our 15 joints, as written in EDN's code (OpenCV B, G, R order).
+extern const std::array<cv::Vec3b, kPoseJoints> kEdnJointColours;
+// The 14 BODY_25 limbs whose both ends are among our joints, in EDN's drawing order.
+extern const std::array<std::pair<int, int>, 14> kEdnLimbs;
+
+// Where to draw: the output size and the mapping from the pose's frame pixels to it.
+struct Canvas {
+  int width = 0;  // output pixels
+  int height = 0;
+  float scale_x = 1;  // output x = pose x * scale_x
+  float scale_y = 1;  // output y = pose y * scale_y
+};
+
+// A canvas of `out_w` x `out_h` for poses in a `frame_w` x `frame_h` frame.
+Canvas CanvasFor(int frame_w, int frame_h, int out_w, int out_h);
+
+// pose: [15 x (x, y)] pixels of the pose's frame, row-major (pose[2 * j], pose[2 * j + 1]).
+// Points that are not finite or further than 1e6 px away are not drawn (nor their limbs).
+// Returns CV_8UC3 (EDN triples in OpenCV BGR order, see above), canvas.height x canvas.width.
+cv::Mat RenderEdnLabelMap(const float* pose, const Canvas& canvas);
+// Returns CV_8UC1 class-index map, canvas.height x canvas.width.
+cv::Mat RenderClassIndexMap(const float* pose, const Canvas& canvas);
+
+}  // namespace transmomo::render
+
+#endif  // TRANSMOMO_RENDER_LABEL_MAP_H_

@@ -1,0 +1,65 @@
+// The service's plain (no LibTorch, no protobuf) value types at the model boundary:
+// a 15-joint keypoint clip, codes, placement, decoded sequences.
+#ifndef TRANSMOMO_SERVER_CLIP_H_
+#define TRANSMOMO_SERVER_CLIP_H_
+
+#include <cstdint>
+#include <vector>
+
+namespace transmomo::server {
+
+inline constexpr int kJoints = 15;  // our joints: the first 15 of OpenPose BODY_25
+inline constexpr int kMotionChannels = 128;
+inline constexpr int kBodyChannels = 256;
+inline constexpr int kViewChannels = 8;
+
+// A 2D sequence of our 15 joints in pixels of a width x height frame (x right, y down).
+struct Clip {
+  int64_t frames = 0;
+  std::vector<float> xy;          // [frames, 15, 2] pixels
+  std::vector<float> confidence;  // [frames, 15] in [0, 1]
+  int width = 0, height = 0;      // frame, pixels
+  double fps = 0;
+};
+
+// Cleaned keypoints: complete (missing points filled), neck / mid-hip recomputed.
+struct PreparedClip {
+  int64_t frames = 0;
+  std::vector<float> xy;      // [frames, 15, 2] pixels
+  int64_t filled_points = 0;  // (frame, joint) points filled in
+  int width = 0, height = 0;
+  double fps = 0;
+};
+
+// A sequence's placement in its picture (see model/retargeter.h SequencePlacement).
+struct Placement {
+  float scale = 1;                 // robust body height, pixels
+  float start_x = 0, start_y = 0;  // first-frame mid-hip, pixels
+};
+
+struct MotionCode {
+  int64_t frames = 0;         // frames it decodes to
+  int64_t length = 0;         // L steps (one per 8 padded frames)
+  std::vector<float> values;  // [L, 128], time-major
+};
+
+// Codes and the frame they refer to; any part may come from a different sequence.
+struct Codes {
+  MotionCode motion;        // empty for structure-only encodes (actor profiles)
+  std::vector<float> body;  // [256]
+  std::vector<float> view;  // [8]
+  Placement placement;
+  int width = 0, height = 0;  // frame of the placement, pixels
+  double fps = 0;
+};
+
+// A decoded sequence in pixels of its frame.
+struct Decoded {
+  int64_t frames = 0;
+  std::vector<float> joints3d;  // [frames, 15, 3]: (x right, depth, y down), unrotated
+  std::vector<float> joints2d;  // [frames, 15, 2]: projection at the requested yaw
+};
+
+}  // namespace transmomo::server
+
+#endif  // TRANSMOMO_SERVER_CLIP_H_

@@ -1,0 +1,202 @@
+// The LibTorch side of the service; see engine.h. The only server TU that includes torch.
+#include "server/engine.h"
+
+#include <torch/torch.h>
+
+#include <exception>
+#include <utility>
+
+#include "absl/strings/str_cat.h"
+#include "model/keypoint_preparation.h"
+#include "model/model_file.h"
+#include "model/retargeter.h"
+#include "model/synthetic_motion.h"
+#include "server/slot_pool.h"
+
+namespace transmomo::server {
+
+struct Engine::Impl {
+  Impl(ModelBundle bundle, EngineOptions o)
+      : retargeter(std::move(bundle)), options(o), slots(o.slots) {}
+  transmomo::Retargeter retargeter;
+  EngineOptions options;
+  mutable SlotPool slots;
+};
+
+namespace {
+
+torch::Tensor FromVector(const std::vector<float>& v, std::vector<int64_t> shape) {
+  return torch::from_blob(const_cast<float*>(v.data()), shape, torch::kFloat32).clone();
+}
+
+std::vector<float> ToVector(const torch::Tensor& t) {
+  auto c = t.to(torch::kFloat32).contiguous();
+  return std::vector<float>(c.data_ptr<float>(), c.data_ptr<float>() + c.numel());
+}
+
+Placement FromModel(const SequencePlacement& p) { return {p.scale, p.start_x, p.start_y}; }
+SequencePlacement ToModel(const Placement& p) { return {p.scale, p.start_x, p.start_y}; }
+
+torch::Tensor MotionTensor(const MotionCode& m) {  // [L, 128] time-major -> [128, L]
+  return FromVector(m.values, {m.length, kMotionChannels}).t().contiguous();
+}
+
+Decoded FromModel(const DecodedSequence& d) {
+  Decoded out;
+  out.frames = d.joints2d.size(0);
+  out.joints3d = ToVector(d.joints3d);
+  out.joints2d = ToVector(d.joints2d);
+  return out;
+}
+
+// Runs fn() (returning a StatusOr) in an inference slot with the deadline checked before and
+// after, LibTorch intra-op threads set for this thread, exceptions turned into INTERNAL.
+template <typename Fn>
+auto RunModel(const Engine::Impl& impl, absl::Time deadline, const char* what, Fn fn)
+    -> decltype(fn()) {
+  if (absl::Now() > deadline) {
+    return absl::DeadlineExceededError(absl::StrCat(what, ": deadline passed before inference"));
+  }
+  if (auto s = impl.slots.Acquire(deadline); !s.ok()) {
+    return absl::DeadlineExceededError(absl::StrCat(what, ": ", s.message()));
+  }
+  SlotLease lease(&impl.slots);
+  thread_local int configured_threads = 0;
+  if (configured_threads != impl.options.threads_per_slot) {
+    at::set_num_threads(impl.options.threads_per_slot);
+    configured_threads = impl.options.threads_per_slot;
+  }
+  const absl::Time start = absl::Now();
+  try {
+    torch::InferenceMode guard;
+    auto result = fn();
+    if (absl::Now() > deadline) {
+      return absl::DeadlineExceededError(
+          absl::StrCat(what, ": deadline passed during inference (",
+                       absl::ToInt64Milliseconds(absl::Now() - start), " ms)"));
+    }
+    return result;
+  } catch (const std::exception& e) {
+    return absl::InternalError(absl::StrCat(what, ": model error: ", e.what()));
+  }
+}
+
+}  // namespace
+
+Engine::Engine(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+Engine::~Engine() = default;
+
+absl::StatusOr<std::unique_ptr<Engine>> Engine::Load(const std::string& model_path,
+                                                     const EngineOptions& options) {
+  if (options.slots < 1 || options.threads_per_slot < 1) {
+    return absl::InvalidArgumentError("slots and threads_per_slot must be >= 1");
+  }
+  auto bundle = LoadModel(model_path);
+  if (!bundle.ok()) {
+    return absl::Status(bundle.status().code(), absl::StrCat("loading model ", model_path, ": ",
+                                                             bundle.status().message()));
+  }
+  try {
+    at::set_num_interop_threads(1);  // eager mode never uses the inter-op pool
+  } catch (const std::exception&) {
+    // Already set (a second engine in the same process): keep it.
+  }
+  return std::unique_ptr<Engine>(new Engine(std::make_unique<Impl>(*std::move(bundle), options)));
+}
+
+const std::string& Engine::model_version() const { return impl_->retargeter.version(); }
+
+absl::StatusOr<PreparedClip> Engine::Prepare(const Clip& clip, double smoothing_sigma) const {
+  Keypoints2d in;
+  in.frames = clip.frames;
+  in.xy = clip.xy;
+  in.confidence = clip.confidence;
+  PrepareOptions options;
+  options.smoothing_sigma = smoothing_sigma;
+  absl::StatusOr<PreparedKeypoints> prepared;
+  try {
+    torch::InferenceMode guard;
+    prepared = PrepareKeypoints(in, options);
+  } catch (const std::exception& e) {
+    return absl::InternalError(absl::StrCat("keypoint cleaning failed: ", e.what()));
+  }
+  if (!prepared.ok()) return prepared.status();
+  PreparedClip out;
+  out.frames = clip.frames;
+  out.xy = ToVector(prepared->joints);
+  out.filled_points = prepared->filled_points;
+  out.width = clip.width;
+  out.height = clip.height;
+  out.fps = clip.fps;
+  return out;
+}
+
+absl::StatusOr<Codes> Engine::Encode(const PreparedClip& clip, bool structure_only,
+                                     absl::Time deadline) const {
+  return RunModel(*impl_, deadline, "encode", [&]() -> absl::StatusOr<Codes> {
+    auto joints = FromVector(clip.xy, {clip.frames, kJoints, 2});
+    auto e = structure_only ? impl_->retargeter.EncodeStructure(joints)
+                            : impl_->retargeter.Encode(joints);
+    Codes out;
+    if (!structure_only) {
+      out.motion.frames = e.frames;
+      out.motion.length = e.motion.size(1);
+      out.motion.values = ToVector(e.motion.t());
+    }
+    out.body = ToVector(e.body);
+    out.view = ToVector(e.view);
+    out.placement = FromModel(e.placement);
+    out.width = clip.width;
+    out.height = clip.height;
+    out.fps = clip.fps;
+    return out;
+  });
+}
+
+absl::StatusOr<Decoded> Engine::Decode(const Codes& codes, double yaw, absl::Time deadline) const {
+  return RunModel(*impl_, deadline, "decode", [&]() -> absl::StatusOr<Decoded> {
+    auto d = impl_->retargeter.Decode(MotionTensor(codes.motion),
+                                      FromVector(codes.body, {kBodyChannels}),
+                                      FromVector(codes.view, {kViewChannels}),
+                                      ToModel(codes.placement), codes.motion.frames, yaw);
+    return FromModel(d);
+  });
+}
+
+absl::StatusOr<Decoded> Engine::Retarget(const PreparedClip& source, const Codes& target,
+                                         ViewChoice view, double yaw, absl::Time deadline) const {
+  return RunModel(*impl_, deadline, "retarget", [&]() -> absl::StatusOr<Decoded> {
+    auto src = impl_->retargeter.Encode(FromVector(source.xy, {source.frames, kJoints, 2}));
+    EncodedSequence tgt;
+    tgt.body = FromVector(target.body, {kBodyChannels});
+    tgt.view = FromVector(target.view, {kViewChannels});
+    tgt.placement = ToModel(target.placement);
+    const torch::Tensor& v = view == ViewChoice::kTarget ? tgt.view : src.view;
+    return FromModel(impl_->retargeter.Retarget(src, tgt, v, yaw));
+  });
+}
+
+absl::Status Engine::WarmUp(int iterations) const {
+  SyntheticOptions so;
+  so.frames = 64;
+  const std::vector<float> xyz = SynthesizeMotion(BodyShape{}, so);  // [64, 15, 3] metres, Y up
+  PreparedClip clip;
+  clip.frames = so.frames;
+  clip.width = 1280, clip.height = 720, clip.fps = so.fps;
+  clip.xy.resize(so.frames * kJoints * 2);
+  for (int64_t i = 0; i < so.frames * kJoints; ++i) {
+    clip.xy[2 * i] = 640.f + 230.f * xyz[3 * i];
+    clip.xy[2 * i + 1] = 620.f - 230.f * xyz[3 * i + 1];
+  }
+  for (int i = 0; i < iterations; ++i) {
+    auto codes = Encode(clip, /*structure_only=*/false, absl::InfiniteFuture());
+    if (!codes.ok()) return codes.status();
+    auto decoded = Decode(*codes, 0.5, absl::InfiniteFuture());
+    if (!decoded.ok()) return decoded.status();
+    auto retargeted = Retarget(clip, *codes, ViewChoice::kTarget, 0, absl::InfiniteFuture());
+    if (!retargeted.ok()) return retargeted.status();
+  }
+  return absl::OkStatus();
+}
+
+}  // namespace transmomo::server

@@ -1,0 +1,73 @@
+// Server lifecycle; see server.h.
+#include "server/server.h"
+
+#include <grpcpp/ext/proto_server_reflection_plugin.h>
+#include <grpcpp/health_check_service_interface.h>
+#include <grpcpp/security/server_credentials.h>
+#include <grpcpp/server_builder.h>
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+
+#include "absl/strings/str_cat.h"
+#include "absl/time/clock.h"
+
+namespace transmomo::server {
+
+absl::StatusOr<std::unique_ptr<TransmomoServer>> TransmomoServer::Start(
+    const ServerOptions& options) {
+  std::unique_ptr<TransmomoServer> s(new TransmomoServer());
+  auto engine = Engine::Load(options.model_path, options.engine);
+  if (!engine.ok()) return engine.status();
+  s->engine_ = *std::move(engine);
+  spdlog::info("model {} (version {}), {} inference slot(s) x {} LibTorch thread(s)",
+               options.model_path, s->engine_->model_version(), options.engine.slots,
+               options.engine.threads_per_slot);
+  auto store = OpenProfileStore(options.store, options.profile_cache);
+  if (!store.ok()) return store.status();
+  s->store_ = *std::move(store);
+  spdlog::info("actor profiles: {}", s->store_->Describe());
+  s->service_ =
+      std::make_unique<RetargeterService>(s->engine_.get(), s->store_.get(), options.limits);
+
+  grpc::EnableDefaultHealthCheckService(true);
+  grpc::reflection::InitProtoReflectionServerBuilderPlugin();
+  grpc::ServerBuilder builder;
+  builder.AddListeningPort(options.listen, grpc::InsecureServerCredentials(), &s->port_);
+  builder.RegisterService(s->service_.get());
+  builder.SetMaxReceiveMessageSize(options.max_message_bytes);
+  builder.SetMaxSendMessageSize(options.max_message_bytes);
+  s->server_ = builder.BuildAndStart();
+  if (s->server_ == nullptr || s->port_ == 0) {
+    return absl::UnavailableError(absl::StrCat("cannot listen on ", options.listen));
+  }
+  auto* health = s->server_->GetHealthCheckService();
+  health->SetServingStatus(false);
+  health->SetServingStatus(kServiceName, false);
+  spdlog::info("listening on {} (port {}); warming up", options.listen, s->port_);
+
+  const absl::Time warm_start = absl::Now();
+  if (auto w = s->engine_->WarmUp(options.warmup_iterations); !w.ok()) {
+    s->Shutdown(absl::ZeroDuration());
+    return absl::Status(w.code(), absl::StrCat("warm-up failed: ", w.message()));
+  }
+  health->SetServingStatus(true);
+  health->SetServingStatus(kServiceName, true);
+  spdlog::info("SERVING (warm-up {} ms)", absl::ToInt64Milliseconds(absl::Now() - warm_start));
+  return s;
+}
+
+void TransmomoServer::Shutdown(absl::Duration drain) {
+  if (stopped_ || server_ == nullptr) return;
+  stopped_ = true;
+  server_->GetHealthCheckService()->Shutdown();  // health checks now answer NOT_SERVING
+  spdlog::info("shutting down: draining in-flight calls for up to {} ms",
+               absl::ToInt64Milliseconds(drain));
+  server_->Shutdown(absl::ToChronoTime(absl::Now() + drain));
+  server_->Wait();
+  spdlog::info("stopped");
+}
+
+TransmomoServer::~TransmomoServer() { Shutdown(absl::Seconds(1)); }
+
+}  // namespace transmomo::server

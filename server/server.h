@@ -1,0 +1,63 @@
+// The transmomo gRPC server's lifecycle: loads the model and the profile store, starts the
+// gRPC server (sync API) with the Retargeter service, the standard health service and server
+// reflection, warms the model up, then reports SERVING; Shutdown reports NOT_SERVING, drains
+// in-flight calls until a deadline and stops. Used by transmomo-server and by the tests.
+#ifndef TRANSMOMO_SERVER_SERVER_H_
+#define TRANSMOMO_SERVER_SERVER_H_
+
+#include <grpcpp/server.h>
+
+#include <memory>
+#include <string>
+
+#include "absl/status/statusor.h"
+#include "absl/time/time.h"
+#include "server/engine.h"
+#include "server/profile_store.h"
+#include "server/request_limits.h"
+#include "server/retargeter_service.h"
+
+namespace transmomo::server {
+
+inline constexpr char kServiceName[] = "transmomo.v1.Retargeter";
+
+struct ServerOptions {
+  std::string listen = "0.0.0.0:50051";                // HOST:PORT; port 0 picks a free port
+  std::string model_path;                              // model file (model/model_file.h format)
+  std::string store = "sqlite:transmomo-profiles.db";  // "memory" | "sqlite:PATH"
+  size_t profile_cache = 256;                          // LRU entries in front of the durable store
+  EngineOptions engine;
+  RequestLimits limits;
+  int max_message_bytes = 64 << 20;  // receive and send limit per message
+  int warmup_iterations = 3;
+};
+
+class TransmomoServer {
+ public:
+  // Everything up to SERVING; fails on a bad model file, store or listen address.
+  static absl::StatusOr<std::unique_ptr<TransmomoServer>> Start(const ServerOptions& options);
+  ~TransmomoServer();
+
+  int port() const { return port_; }
+  const Engine& engine() const { return *engine_; }
+  RetargeterService& service() { return *service_; }
+  ProfileStore& store() { return *store_; }
+
+  // NOT_SERVING, then gRPC Shutdown with `drain` as the deadline for in-flight calls (those
+  // left are cancelled), then waits for the server to stop. Idempotent.
+  void Shutdown(absl::Duration drain);
+
+ private:
+  TransmomoServer() = default;
+
+  std::unique_ptr<Engine> engine_;
+  std::unique_ptr<ProfileStore> store_;
+  std::unique_ptr<RetargeterService> service_;
+  std::unique_ptr<grpc::Server> server_;
+  int port_ = 0;
+  bool stopped_ = false;
+};
+
+}  // namespace transmomo::server
+
+#endif  // TRANSMOMO_SERVER_SERVER_H_

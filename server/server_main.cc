@@ -1,0 +1,128 @@
+// transmomo-server: the TransMoMo retargeting gRPC server.
+//
+//   transmomo-server --listen 0.0.0.0:50051 --store sqlite:transmomo-profiles.db
+//                    --model model/weights/transmomo.safetensors
+//
+// Flags (dashes and underscores are interchangeable in flag names):
+//   --listen HOST:PORT        default 0.0.0.0:50051
+//   --model FILE              default: $TRANSMOMO_MODEL, else the shipped weights
+//   --store sqlite:PATH|memory  default sqlite:transmomo-profiles.db (in the working folder)
+//   --slots N --threads_per_slot N   concurrent model calls x LibTorch threads (<= cores)
+//   --max_frames N --max_message_bytes N --drain_seconds S --warmup N --log_level LEVEL
+//   --insecure-no-auth        accepted; there is no authentication yet, so it changes nothing
+// SIGTERM / SIGINT: NOT_SERVING, drain in-flight calls for --drain_seconds, then exit 0.
+#include <spdlog/spdlog.h>
+
+#include <csignal>
+#include <cstdlib>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "absl/flags/flag.h"
+#include "absl/flags/parse.h"
+#include "absl/flags/usage.h"
+#include "server/server.h"
+
+#ifndef TRANSMOMO_DEFAULT_MODEL
+#define TRANSMOMO_DEFAULT_MODEL "model/weights/transmomo.safetensors"
+#endif
+
+ABSL_FLAG(std::string, listen, "0.0.0.0:50051", "HOST:PORT to listen on");
+ABSL_FLAG(std::string, model, "",
+          "model file; default $TRANSMOMO_MODEL, else " TRANSMOMO_DEFAULT_MODEL);
+ABSL_FLAG(std::string, store, "sqlite:transmomo-profiles.db",
+          "actor profile store: sqlite:PATH (durable) or memory");
+ABSL_FLAG(int, slots, 0, "concurrent inference calls; 0 = cores / threads_per_slot");
+ABSL_FLAG(int, threads_per_slot, 1, "LibTorch intra-op threads per inference call");
+ABSL_FLAG(int64_t, max_frames, 20000, "most frames accepted in one sequence");
+ABSL_FLAG(int, max_message_bytes, 64 << 20, "largest request or response message, bytes");
+ABSL_FLAG(int, profile_cache, 256, "actor profiles kept in the LRU cache");
+ABSL_FLAG(double, drain_seconds, 10, "on SIGTERM/SIGINT, how long in-flight calls may finish");
+ABSL_FLAG(int, warmup, 3, "warm-up passes before reporting SERVING");
+ABSL_FLAG(std::string, log_level, "info", "trace, debug, info, warn, error");
+ABSL_FLAG(bool, insecure_no_auth, false,
+          "serve without authentication (the only mode today; reserved for when auth exists)");
+
+namespace {
+
+// absl flags use underscores; accept the documented dashed spellings (--insecure-no-auth).
+std::vector<char*> NormalizeFlagNames(int argc, char** argv, std::vector<std::string>* storage) {
+  storage->reserve(argc);
+  std::vector<char*> out;
+  for (int i = 0; i < argc; ++i) {
+    std::string a = argv[i];
+    if (i > 0 && a.size() > 2 && a.rfind("--", 0) == 0) {
+      for (size_t k = 2; k < a.size() && a[k] != '='; ++k) {
+        if (a[k] == '-') a[k] = '_';
+      }
+    }
+    storage->push_back(a);
+  }
+  for (auto& s : *storage) out.push_back(s.data());
+  return out;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  absl::SetProgramUsageMessage(
+      "transmomo-server --listen HOST:PORT --model FILE --store sqlite:PATH|memory");
+  std::vector<std::string> storage;
+  std::vector<char*> args = NormalizeFlagNames(argc, argv, &storage);
+  absl::ParseCommandLine(static_cast<int>(args.size()), args.data());
+  spdlog::set_level(spdlog::level::from_str(absl::GetFlag(FLAGS_log_level)));
+
+  // Block the stop signals in every thread; the main thread waits for them with sigwait.
+  sigset_t stop_signals;
+  sigemptyset(&stop_signals);
+  sigaddset(&stop_signals, SIGTERM);
+  sigaddset(&stop_signals, SIGINT);
+  pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);
+
+  transmomo::server::ServerOptions options;
+  options.listen = absl::GetFlag(FLAGS_listen);
+  options.model_path = absl::GetFlag(FLAGS_model);
+  if (options.model_path.empty()) {
+    const char* env = std::getenv("TRANSMOMO_MODEL");
+    options.model_path = env != nullptr && *env != '\0' ? env : TRANSMOMO_DEFAULT_MODEL;
+  }
+  options.store = absl::GetFlag(FLAGS_store);
+  options.profile_cache = static_cast<size_t>(std::max(0, absl::GetFlag(FLAGS_profile_cache)));
+  const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  options.engine.threads_per_slot = absl::GetFlag(FLAGS_threads_per_slot);
+  options.engine.slots = absl::GetFlag(FLAGS_slots);
+  if (options.engine.threads_per_slot < 1) {
+    spdlog::error("--threads_per_slot must be >= 1");
+    return 2;
+  }
+  if (options.engine.slots == 0) {
+    options.engine.slots = std::max(1, cores / options.engine.threads_per_slot);
+  }
+  if (options.engine.slots < 1 || options.engine.slots * options.engine.threads_per_slot > cores) {
+    spdlog::error("--slots {} x --threads_per_slot {} must be >= 1 and <= the {} cores",
+                  options.engine.slots, options.engine.threads_per_slot, cores);
+    return 2;
+  }
+  options.limits.max_frames = absl::GetFlag(FLAGS_max_frames);
+  options.max_message_bytes = absl::GetFlag(FLAGS_max_message_bytes);
+  options.warmup_iterations = absl::GetFlag(FLAGS_warmup);
+  if (options.limits.max_frames < 1 || options.max_message_bytes < 1024) {
+    spdlog::error("--max_frames must be >= 1 and --max_message_bytes >= 1024");
+    return 2;
+  }
+  if (!absl::GetFlag(FLAGS_insecure_no_auth)) {
+    spdlog::info("no authentication is implemented yet: serving without it");
+  }
+
+  auto server = transmomo::server::TransmomoServer::Start(options);
+  if (!server.ok()) {
+    spdlog::error("{}", server.status().ToString());
+    return 1;
+  }
+  int sig = 0;
+  sigwait(&stop_signals, &sig);
+  spdlog::info("received {}", sig == SIGTERM ? "SIGTERM" : "SIGINT");
+  (*server)->Shutdown(absl::Seconds(absl::GetFlag(FLAGS_drain_seconds)));
+  return 0;
+}

@@ -1,0 +1,50 @@
+// A counting semaphore of inference slots with deadline-aware acquisition: at most `slots`
+// model calls run at once (slots x LibTorch threads per slot <= cores). Plain C++ + Abseil.
+#ifndef TRANSMOMO_SERVER_SLOT_POOL_H_
+#define TRANSMOMO_SERVER_SLOT_POOL_H_
+
+#include "absl/status/status.h"
+#include "absl/synchronization/mutex.h"
+#include "absl/time/time.h"
+
+namespace transmomo::server {
+
+class SlotPool {
+ public:
+  explicit SlotPool(int slots) : free_(slots) {}
+
+  // Waits for a free slot until `deadline`; DEADLINE_EXCEEDED if none frees up in time.
+  absl::Status Acquire(absl::Time deadline) {
+    absl::MutexLock lock(&mu_);
+    auto ready = [this]() ABSL_SHARED_LOCKS_REQUIRED(mu_) { return free_ > 0; };
+    if (!mu_.AwaitWithDeadline(absl::Condition(&ready), deadline)) {
+      return absl::DeadlineExceededError("deadline passed while waiting for an inference slot");
+    }
+    --free_;
+    return absl::OkStatus();
+  }
+  void Release() {
+    absl::MutexLock lock(&mu_);
+    ++free_;
+  }
+
+ private:
+  absl::Mutex mu_;
+  int free_ ABSL_GUARDED_BY(mu_);
+};
+
+// Holds a slot for its lifetime (after a successful Acquire).
+class SlotLease {
+ public:
+  explicit SlotLease(SlotPool* pool) : pool_(pool) {}
+  ~SlotLease() { pool_->Release(); }
+  SlotLease(const SlotLease&) = delete;
+  SlotLease& operator=(const SlotLease&) = delete;
+
+ private:
+  SlotPool* pool_;
+};
+
+}  // namespace transmomo::server
+
+#endif  // TRANSMOMO_SERVER_SLOT_POOL_H_
