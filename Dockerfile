@@ -1,0 +1,33 @@
+# transmomo-server image: multi-stage on Debian 12.
+#   build stage: the -dev packages and the same CMake build as CI (scripts/build.sh);
+#   runtime stage: runtime libraries only, the server, the client and the shipped model,
+#   a non-root user, thread settings from the CPU limit, and a health check.
+# Build: podman build -t transmomo . (or docker build); run: podman run -p 50051:50051 transmomo
+FROM debian:12 AS build
+WORKDIR /src
+COPY scripts/install-deps.sh scripts/install-deps.sh
+RUN scripts/install-deps.sh && rm -rf /var/lib/apt/lists/*
+COPY . .
+RUN cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DTRANSMOMO_BUILD_TESTS=OFF \
+      -DTRANSMOMO_BUILD_BENCH=OFF \
+ && cmake --build build -j"$(nproc)" --target transmomo-server transmomo
+
+FROM debian:12 AS runtime
+RUN apt-get update \
+ && DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends \
+      libtorch1.13 libopenblas0-openmp libgrpc++1.51 libprotobuf32 libabsl20220623 \
+      libopencv-core406 libopencv-imgproc406 libopencv-imgcodecs406 libspdlog1.10 \
+      libsqlite3-0 ca-certificates \
+ && rm -rf /var/lib/apt/lists/* \
+ && useradd --system --uid 10001 --home-dir /var/lib/transmomo --create-home transmomo
+COPY --from=build /src/build/bin/transmomo-server /src/build/bin/transmomo /usr/local/bin/
+COPY --from=build /src/model/weights/transmomo.safetensors /opt/transmomo/transmomo.safetensors
+COPY deploy/entrypoint.sh /usr/local/bin/transmomo-entrypoint
+ENV TRANSMOMO_MODEL=/opt/transmomo/transmomo.safetensors
+USER transmomo
+WORKDIR /var/lib/transmomo
+EXPOSE 50051
+HEALTHCHECK --interval=10s --timeout=3s --start-period=30s \
+  CMD ["transmomo", "--server", "127.0.0.1:50051", "--deadline_ms", "2000", "health"]
+ENTRYPOINT ["/usr/local/bin/transmomo-entrypoint"]
+CMD ["--listen", "0.0.0.0:50051", "--store", "sqlite:/var/lib/transmomo/transmomo-profiles.db", "--insecure-no-auth"]
