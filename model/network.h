@@ -80,6 +80,8 @@ class DecoderImpl : public torch::nn::Module {
   // forward() calls in eval mode use them instead of re-deriving them per call. Call again
   // after the weights change; training mode never uses them.
   void PrepareInference();
+  // Dropout probability used in training mode (the reference's 0.2).
+  void SetDropout(double p) { dropout_->options.p(p); }
 
  private:
   // Kernels of one upsample-conv layer: the even/odd phase kernels [O, C, 4], the full

@@ -5,6 +5,7 @@ add_subdirectory(mocap)
 add_subdirectory(service)
 
 add_executable(model_tests
+  distributed_test.cc
   evaluation_test.cc
   learning_space_test.cc
   network_test.cc

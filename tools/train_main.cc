@@ -8,6 +8,11 @@
 // every --checkpoint_every steps and on SIGINT/SIGTERM), model.safetensors (the inference
 // bundle, at the end), loss.csv and loss.png. --resume continues exactly where the checkpoint
 // stopped (same batches, same random draws).
+//
+// Data-parallel: start one process per rank with MASTER_ADDR, MASTER_PORT, RANK and WORLD_SIZE
+// set (as torchrun and Kubeflow's PyTorchJob do); --batch is per process, gradients are averaged
+// over c10d/Gloo every step, rank 0 alone writes, and --resume needs every rank to see --out.
+// TRANSMOMO_DIST_TIMEOUT_S (default 120) bounds every collective: a dead rank stops the others.
 #include <atomic>
 #include <chrono>
 #include <csignal>
@@ -25,6 +30,7 @@
 #include "absl/time/clock.h"
 #include "absl/time/time.h"
 #include "model/training/batch_queue.h"
+#include "model/training/distributed.h"
 #include "model/training/mocap_corpus.h"
 #include "model/training/mocap_sampler.h"
 #include "model/training/trainer.h"
@@ -35,7 +41,7 @@ ABSL_FLAG(std::vector<std::string>, data, {}, "motion-capture folders (comma-sep
 ABSL_FLAG(std::vector<std::string>, exclude, {}, "skip files whose path contains one of these");
 ABSL_FLAG(std::string, out, "", "run folder for checkpoints, logs and the final model");
 ABSL_FLAG(int64_t, steps, 20000, "total training steps (the learning-rate schedule spans them)");
-ABSL_FLAG(int64_t, batch, 64, "batch size");
+ABSL_FLAG(int64_t, batch, 64, "batch size per process (data-parallel: the global batch is batch x WORLD_SIZE)");
 ABSL_FLAG(int, threads, 2, "LibTorch intra-op threads");
 ABSL_FLAG(uint64_t, seed, 1, "seed of the initialisation, the data stream and the split");
 ABSL_FLAG(bool, resume, false, "continue from --out/checkpoint.safetensors");
@@ -65,7 +71,7 @@ const std::vector<std::string> kColumns = {
     "total", "recon", "cross", "cross_motion", "cross_motion_inv", "cross_view", "inv_motion_view",
     "inv_view_ls", "inv_motion_ls",
     "inv_body_rot", "inv_motion_rot", "triplet_body", "triplet_view", "gan", "disc", "lr",
-    "steps_per_s", "val_recon", "val_cross", "val_cross_motion", "val_cross_view"};
+    "steps_per_s", "comm_ms_per_step", "val_recon", "val_cross", "val_cross_motion", "val_cross_view"};
 
 std::string FormatLosses(const LossValues& v) {
   std::vector<std::string> parts;
@@ -112,6 +118,31 @@ int Run() {
   std::filesystem::create_directories(out);
   torch::set_num_threads(absl::GetFlag(FLAGS_threads));
   const uint64_t seed = absl::GetFlag(FLAGS_seed);
+
+  // Data-parallel when started by torchrun / a PyTorchJob (MASTER_ADDR, MASTER_PORT, RANK,
+  // WORLD_SIZE): each rank draws its own data stream, gradients are averaged every step, and
+  // rank 0 alone writes checkpoints, logs and the loss curve.
+  auto dist_config = DistributedConfigFromEnvironment();
+  if (!dist_config.ok()) {
+    spdlog::error("{}", dist_config.status().ToString());
+    return 2;
+  }
+  std::unique_ptr<GradientAverager> group;
+  double comm_seconds = 0;  // time spent averaging gradients since the last progress line
+  int rank = 0, world = 1;
+  if (dist_config->has_value()) {
+    auto g = GradientAverager::Connect(**dist_config);
+    if (!g.ok()) {
+      spdlog::error("{}", g.status().ToString());
+      return 1;
+    }
+    group = std::move(*g);
+    rank = group->rank();
+    world = group->world_size();
+    spdlog::info("rank {} of {} joined the group at {}:{}", rank, world,
+                 (*dist_config)->master_addr, (*dist_config)->master_port);
+  }
+  const bool leader = rank == 0;
   const int64_t batch = absl::GetFlag(FLAGS_batch);
   const int64_t total_steps = absl::GetFlag(FLAGS_steps);
 
@@ -128,7 +159,8 @@ int Run() {
   SplitByPerformer(*clips, absl::GetFlag(FLAGS_validation_fraction), seed, &train, &validation);
   std::set<std::string> val_performers;
   for (const auto& c : validation) val_performers.insert(c.performer);
-  MocapSampler train_sampler(std::move(train), SamplerOptions{}, seed);
+  MocapSampler train_sampler(std::move(train), SamplerOptions{},
+                             seed + 7919 * static_cast<uint64_t>(rank));
   MocapSampler val_sampler(std::move(validation), SamplerOptions{}, seed + 1);
   spdlog::info("loaded {} clips of {} files in {:.1f} s: train {} clips / {} frames, validation {} "
                "clips / {} frames (performers: {})",
@@ -163,6 +195,34 @@ int Run() {
     if (absl::GetFlag(FLAGS_resume)) spdlog::warn("--resume: no {}, starting fresh", ckpt);
     model.stats = train_sampler.ComputeStats(absl::GetFlag(FLAGS_stats_windows));
   }
+  if (group) {
+    try {
+      // Every rank starts from rank 0's weights and statistics, and must be at its step.
+      auto params = model.autoencoder->parameters();
+      auto disc = model.discriminator->parameters();
+      params.insert(params.end(), disc.begin(), disc.end());
+      params.push_back(model.stats.mean);
+      params.push_back(model.stats.std);
+      group->Broadcast(params);
+      auto step = torch::tensor({static_cast<double>(trainer.step())}, torch::kFloat64)
+                      .to(torch::kFloat32);
+      auto leader_step = step.clone();
+      group->Broadcast({leader_step});
+      if (!torch::equal(step, leader_step)) {
+        spdlog::error("rank {} is at step {} but rank 0 at {}: every rank must resume from the same "
+                      "checkpoint (share --out)", rank, trainer.step(), leader_step.item<float>());
+        return 1;
+      }
+    } catch (const std::exception& e) {
+      spdlog::error("rank {}: initial broadcast failed: {}", rank, e.what());
+      return 1;
+    }
+    trainer.set_gradient_hook([&](const std::vector<torch::Tensor>& p) {
+      const auto t = std::chrono::steady_clock::now();
+      group->AverageGradients(p);
+      comm_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+    });
+  }
   model.metadata["training_data"] = absl::StrJoin(absl::GetFlag(FLAGS_data), ",");
   model.metadata["training_excluded"] = absl::StrJoin(absl::GetFlag(FLAGS_exclude), ",");
   model.metadata["validation_performers"] = absl::StrJoin(val_performers, " ");
@@ -186,7 +246,8 @@ int Run() {
     return mean;
   };
 
-  LossLog log(out + "/loss.csv", kColumns, trainer.step());
+  LossLog log(leader ? out + "/loss.csv" : out + "/loss.rank" + std::to_string(rank) + ".csv",
+              kColumns, trainer.step());
   std::signal(SIGINT, OnSignal);
   std::signal(SIGTERM, OnSignal);
   const NormStats stats = model.stats;
@@ -198,6 +259,7 @@ int Run() {
   int64_t window_steps = 0;
   LossValues window_mean;
   auto save = [&](bool final_model) {
+    if (!leader) return;
     const double wall = wall_before +
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     model.metadata["wall_time_s"] = absl::StrFormat("%.0f", wall);
@@ -223,16 +285,27 @@ int Run() {
 
   while (trainer.step() < total_steps && !g_stop) {
     TrainBatch b = queue.Next();
-    LossValues losses = trainer.Step(b);
+    LossValues losses;
+    try {
+      losses = trainer.Step(b);
+    } catch (const c10::Error& e) {
+      spdlog::error("rank {}: step {} failed (did another rank stop?): {}", rank, trainer.step(),
+                    e.what_without_backtrace());
+      return 1;
+    }
     for (const auto& [k, v] : losses) window_mean[k] += v;
     ++window_steps;
     const int64_t step = trainer.step();
-    if (step % absl::GetFlag(FLAGS_log_every) == 0 || step == total_steps) {
+    if (leader && (step % absl::GetFlag(FLAGS_log_every) == 0 || step == total_steps)) {
       auto now = std::chrono::steady_clock::now();
       const double rate = window_steps / std::chrono::duration<double>(now - t_window).count();
       for (auto& [k, v] : window_mean) v /= window_steps;
       window_mean["lr"] = trainer.learning_rate();
       window_mean["steps_per_s"] = rate;
+      if (group) {
+        window_mean["comm_ms_per_step"] = 1000 * comm_seconds / window_steps;
+        comm_seconds = 0;
+      }
       if (step % absl::GetFlag(FLAGS_validate_every) == 0 && !val_batches.empty()) {
         auto val = validate();
         window_mean["val_recon"] = val["recon"];
@@ -242,7 +315,11 @@ int Run() {
         spdlog::info("validation at {}: {}", step, FormatLosses(val));
       }
       const double eta_min = (total_steps - step) / std::max(rate, 1e-9) / 60.0;
-      spdlog::info("step {}/{} {:.2f} steps/s ETA {:.0f} min lr {:.2e} | {}", step, total_steps, rate,
+      spdlog::info("step {}/{} {:.2f} steps/s ({:.0f} samples/s{}) ETA {:.0f} min lr {:.2e} | {}",
+                   step, total_steps, rate, rate * batch * world,
+                   group ? absl::StrFormat(", all-reduce %.1f ms/step",
+                                           window_mean["comm_ms_per_step"])
+                         : std::string(),
                    eta_min, trainer.learning_rate(), FormatLosses(window_mean));
       if (auto s = log.Append(step, window_mean); !s.ok()) spdlog::warn("{}", s.ToString());
       window_mean.clear();

@@ -187,6 +187,7 @@ LossValues Trainer::Step(const TrainBatch& batch) {
   UpdateLearningRate();
   model_->autoencoder->train();
   model_->discriminator->train();
+  model_->autoencoder->decoder->SetDropout(options_.dropout ? 0.2 : 0.0);
   const double kPi = std::acos(-1.0);
   const double unit = kPi / (options_.num_views + 1);
   auto eps = torch::randn({1}, generator_) * unit;
@@ -199,6 +200,7 @@ LossValues Trainer::Step(const TrainBatch& batch) {
   Forward f = RunForward(batch, yaws);
   f.total.backward();
   for (auto& p : model_->discriminator->parameters()) p.requires_grad_(true);
+  if (gradient_hook_) gradient_hook_(model_->autoencoder->parameters());
   ae_opt_->step();
 
   // Discriminator update on the same (detached) rotated reconstructions.
@@ -208,6 +210,7 @@ LossValues Trainer::Step(const TrainBatch& batch) {
     auto loss = options_.weights.gan *
                 LsganDiscriminator(disc.forward(f.fakes.detach()), disc.forward(f.reals));
     loss.backward();
+    if (gradient_hook_) gradient_hook_(model_->discriminator->parameters());
     disc_opt_->step();
     f.values["disc"] = loss.item<double>();
   }

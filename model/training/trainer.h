@@ -6,6 +6,7 @@
 #ifndef TRANSMOMO_MODEL_TRAINING_TRAINER_H_
 #define TRANSMOMO_MODEL_TRAINING_TRAINER_H_
 
+#include <functional>
 #include <map>
 #include <memory>
 #include <string>
@@ -46,6 +47,7 @@ struct TrainOptions {
   int64_t lr_step = 0;          // StepLR period; 0 = total_steps / 10 (the paper's 20k of 200k)
   double lr_gamma = 0.5;
   int num_views = 3;            // K rotations per step
+  bool dropout = true;          // the decoder's Dropout(0.2); off only for exactness tests
 };
 
 // One batch, every tensor [B, 30, T] in the learning space.
@@ -68,6 +70,11 @@ class Trainer {
   // Losses of a batch without updating anything (eval mode, no dropout).
   LossValues Evaluate(const TrainBatch& batch);
 
+  // Called with a network's parameters after each backward pass and before its optimizer
+  // step (data-parallel training averages the gradients across processes here).
+  using GradientHook = std::function<void(const std::vector<torch::Tensor>& parameters)>;
+  void set_gradient_hook(GradientHook hook) { gradient_hook_ = std::move(hook); }
+
   int64_t step() const { return step_; }
   double learning_rate() const;
   const TrainOptions& options() const { return options_; }
@@ -87,6 +94,7 @@ class Trainer {
   std::unique_ptr<torch::optim::Adam> ae_opt_;
   std::unique_ptr<torch::optim::Adam> disc_opt_;
   mutable torch::Generator generator_;  // get_state() is non-const in LibTorch
+  GradientHook gradient_hook_;
   int64_t step_ = 0;
 };
 
