@@ -2,7 +2,8 @@
 #   build stage: the -dev packages and the same CMake build as CI (scripts/build.sh);
 #   runtime stage: runtime libraries only, the server, the client and the shipped model,
 #   a non-root user, thread settings from the CPU limit, and a health check.
-# Build: podman build -t transmomo . (or docker build); run: podman run -p 50051:50051 transmomo
+# Build: podman build --target runtime -t transmomo . (or docker build); run:
+#   podman run -p 50051:50051 transmomo. The "training" stage adds transmomo-train.
 FROM debian:12 AS build
 WORKDIR /src
 COPY scripts/install-deps.sh scripts/install-deps.sh
@@ -10,7 +11,7 @@ RUN scripts/install-deps.sh && rm -rf /var/lib/apt/lists/*
 COPY . .
 RUN cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DTRANSMOMO_BUILD_TESTS=OFF \
       -DTRANSMOMO_BUILD_BENCH=OFF \
- && cmake --build build -j"$(nproc)" --target transmomo-server transmomo
+ && cmake --build build -j"$(nproc)" --target transmomo-server transmomo transmomo-train
 
 FROM debian:12 AS runtime
 RUN apt-get update \
@@ -31,3 +32,9 @@ HEALTHCHECK --interval=10s --timeout=3s --start-period=30s \
   CMD ["transmomo", "--server", "127.0.0.1:50051", "--deadline_ms", "2000", "health"]
 ENTRYPOINT ["/usr/local/bin/transmomo-entrypoint"]
 CMD ["--listen", "0.0.0.0:50051", "--store", "sqlite:/var/lib/transmomo/transmomo-profiles.db", "--insecure-no-auth"]
+
+# Training image (deploy/training-job.yaml): the runtime plus transmomo-train.
+FROM runtime AS training
+COPY --from=build /src/build/bin/transmomo-train /usr/local/bin/
+ENTRYPOINT []
+CMD ["transmomo-train", "--help"]
