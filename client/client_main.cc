@@ -26,6 +26,8 @@
 
 ABSL_FLAG(std::string, server, "localhost:50051", "server address HOST:PORT");
 ABSL_FLAG(int, deadline_ms, 120000, "deadline of every call, milliseconds");
+ABSL_FLAG(int64_t, render_deadline_ms, 0,
+          "deadline of a render, milliseconds; 0 = --deadline_ms + 100 ms per frame");
 ABSL_FLAG(std::string, out, "",
           "output file (JSON) or folder (render); JSON goes to stdout without it");
 ABSL_FLAG(std::string, actor, "", "target actor id (retarget, render)");
@@ -57,6 +59,7 @@ int main(int argc, char** argv) {
   transmomo::client::CliOptions o;
   o.server = absl::GetFlag(FLAGS_server);
   o.deadline_ms = absl::GetFlag(FLAGS_deadline_ms);
+  o.render_deadline_ms = absl::GetFlag(FLAGS_render_deadline_ms);
   o.out = absl::GetFlag(FLAGS_out);
   o.actor = absl::GetFlag(FLAGS_actor);
   o.target = absl::GetFlag(FLAGS_target);
@@ -80,8 +83,8 @@ int main(int argc, char** argv) {
   o.clip_height = absl::GetFlag(FLAGS_clip_height);
   o.clip_fps = absl::GetFlag(FLAGS_clip_fps);
   o.quiet = absl::GetFlag(FLAGS_quiet);
-  if (o.deadline_ms <= 0) {
-    std::cerr << "transmomo: usage: --deadline_ms must be > 0\n";
+  if (o.deadline_ms <= 0 || o.render_deadline_ms < 0) {
+    std::cerr << "transmomo: usage: --deadline_ms must be > 0 and --render_deadline_ms >= 0\n";
     return 2;
   }
 

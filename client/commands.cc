@@ -21,49 +21,11 @@
 namespace transmomo::client {
 namespace {
 
-const char* CodeName(grpc::StatusCode c) {
-  switch (c) {
-    case grpc::OK:
-      return "OK";
-    case grpc::CANCELLED:
-      return "CANCELLED";
-    case grpc::UNKNOWN:
-      return "UNKNOWN";
-    case grpc::INVALID_ARGUMENT:
-      return "INVALID_ARGUMENT";
-    case grpc::DEADLINE_EXCEEDED:
-      return "DEADLINE_EXCEEDED";
-    case grpc::NOT_FOUND:
-      return "NOT_FOUND";
-    case grpc::ALREADY_EXISTS:
-      return "ALREADY_EXISTS";
-    case grpc::PERMISSION_DENIED:
-      return "PERMISSION_DENIED";
-    case grpc::RESOURCE_EXHAUSTED:
-      return "RESOURCE_EXHAUSTED";
-    case grpc::FAILED_PRECONDITION:
-      return "FAILED_PRECONDITION";
-    case grpc::ABORTED:
-      return "ABORTED";
-    case grpc::OUT_OF_RANGE:
-      return "OUT_OF_RANGE";
-    case grpc::UNIMPLEMENTED:
-      return "UNIMPLEMENTED";
-    case grpc::INTERNAL:
-      return "INTERNAL";
-    case grpc::UNAVAILABLE:
-      return "UNAVAILABLE";
-    case grpc::DATA_LOSS:
-      return "DATA_LOSS";
-    case grpc::UNAUTHENTICATED:
-      return "UNAUTHENTICATED";
-    default:
-      return "UNKNOWN_CODE";
-  }
-}
-
 int Fail(const grpc::Status& s) {
-  std::cerr << "transmomo: " << CodeName(s.error_code()) << ": " << s.error_message() << "\n";
+  // grpc::StatusCode and absl::StatusCode share their numbers.
+  std::cerr << "transmomo: "
+            << absl::StatusCodeToString(static_cast<absl::StatusCode>(s.error_code())) << ": "
+            << s.error_message() << "\n";
   return 1;
 }
 int Fail(const absl::Status& s) {
@@ -83,9 +45,10 @@ std::shared_ptr<grpc::Channel> Channel(const CliOptions& o) {
 }
 
 // Every call gets a deadline.
-void SetDeadline(const CliOptions& o, grpc::ClientContext* ctx) {
-  ctx->set_deadline(std::chrono::system_clock::now() + std::chrono::milliseconds(o.deadline_ms));
+void SetDeadline(int64_t ms, grpc::ClientContext* ctx) {
+  ctx->set_deadline(std::chrono::system_clock::now() + std::chrono::milliseconds(ms));
 }
+void SetDeadline(const CliOptions& o, grpc::ClientContext* ctx) { SetDeadline(o.deadline_ms, ctx); }
 
 absl::StatusOr<v1::KeypointSequence> LoadSequence(const CliOptions& o, const std::string& path) {
   OpenPoseOptions op;
@@ -111,7 +74,7 @@ int Emit(const CliOptions& o, const nlohmann::json& j, bool pretty = false) {
 
 nlohmann::json PosesJson(const v1::KeypointSequence& seq, const v1::Sequence3d& joints3d,
                          const std::string& model_version) {
-  nlohmann::json j = ClipToJson(ClipFromProto(seq), 3);
+  nlohmann::json j = ClipToJson(ClipFileFromProto(seq), 3);
   j["model_version"] = model_version;
   j["joints3d"] = Sequence3dToJson(joints3d);
   return j;
@@ -147,6 +110,11 @@ absl::StatusOr<v1::RetargetRequest> BuildRetarget(const CliOptions& o, const std
 }
 
 }  // namespace
+
+int64_t RenderDeadlineMs(const CliOptions& o, int64_t frames) {
+  if (o.render_deadline_ms > 0) return o.render_deadline_ms;
+  return o.deadline_ms + kRenderMsPerFrame * std::max<int64_t>(frames, 0);
+}
 
 int RunHealth(const CliOptions& o, const std::vector<std::string>& args) {
   auto stub = grpc::health::v1::Health::NewStub(Channel(o));
@@ -239,6 +207,10 @@ int RunRender(const CliOptions& o, const std::vector<std::string>& args) {
   } else {
     return Usage("--format must be edn or class");
   }
+  // A render streams every frame: its deadline grows with the video's length.
+  const int64_t frames =
+      req.has_sequence() ? req.sequence().frames() : req.retarget().source().frames();
+  const int64_t deadline_ms = RenderDeadlineMs(o, frames);
   std::error_code ec;
   std::filesystem::create_directories(o.out, ec);
   if (ec)
@@ -246,7 +218,7 @@ int RunRender(const CliOptions& o, const std::vector<std::string>& args) {
 
   auto stub = v1::Retargeter::NewStub(Channel(o));
   grpc::ClientContext ctx;
-  SetDeadline(o, &ctx);
+  SetDeadline(deadline_ms, &ctx);
   auto reader = stub->RenderView(&ctx, req);
   v1::RenderViewResponse msg;
   int64_t written = 0;

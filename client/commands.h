@@ -4,6 +4,7 @@
 #ifndef TRANSMOMO_CLIENT_COMMANDS_H_
 #define TRANSMOMO_CLIENT_COMMANDS_H_
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -13,6 +14,7 @@ namespace transmomo::client {
 struct CliOptions {
   std::string server = "localhost:50051";
   int deadline_ms = 120000;
+  int64_t render_deadline_ms = 0;  // render; 0 = RenderDeadlineMs's default
   std::string out;
   std::string actor;
   std::string target;
@@ -28,6 +30,11 @@ struct CliOptions {
   double clip_fps = 30;
   bool quiet = false;
 };
+
+// The deadline of a render of `frames` frames: --render_deadline_ms if set, else --deadline_ms
+// plus kRenderMsPerFrame per frame.
+inline constexpr int64_t kRenderMsPerFrame = 100;
+int64_t RenderDeadlineMs(const CliOptions& o, int64_t frames);
 
 // args: the positional arguments after the subcommand name.
 int RunHealth(const CliOptions& o, const std::vector<std::string>& args);

@@ -5,12 +5,37 @@
 
 namespace transmomo::client {
 
+namespace {
+
+struct LayoutEntry {
+  const char* name;
+  v1::JointLayout layout;
+};
+// The one table of layout names.
+constexpr LayoutEntry kLayouts[] = {
+    {"transmomo15", v1::JOINT_LAYOUT_TRANSMOMO15},
+    {"body25", v1::JOINT_LAYOUT_BODY25},
+    {"coco17", v1::JOINT_LAYOUT_COCO17},
+};
+
+}  // namespace
+
+v1::JointLayout LayoutFromName(const std::string& name) {
+  for (const auto& e : kLayouts) {
+    if (name == e.name) return e.layout;
+  }
+  return v1::JOINT_LAYOUT_UNSPECIFIED;
+}
+
+std::string LayoutName(v1::JointLayout layout) {
+  for (const auto& e : kLayouts) {
+    if (layout == e.layout) return e.name;
+  }
+  return "";
+}
+
 void ClipToProto(const ClipFile& clip, v1::KeypointSequence* out) {
-  v1::JointLayout layout = v1::JOINT_LAYOUT_UNSPECIFIED;
-  if (clip.layout == "transmomo15") layout = v1::JOINT_LAYOUT_TRANSMOMO15;
-  if (clip.layout == "body25") layout = v1::JOINT_LAYOUT_BODY25;
-  if (clip.layout == "coco17") layout = v1::JOINT_LAYOUT_COCO17;
-  out->set_layout(layout);
+  out->set_layout(LayoutFromName(clip.layout));
   out->set_frames(static_cast<int32_t>(clip.frames));
   out->set_joints(clip.joints);
   out->mutable_data()->Assign(clip.data.begin(), clip.data.end());
@@ -19,11 +44,10 @@ void ClipToProto(const ClipFile& clip, v1::KeypointSequence* out) {
   out->set_fps(clip.fps);
 }
 
-ClipFile ClipFromProto(const v1::KeypointSequence& seq) {
+ClipFile ClipFileFromProto(const v1::KeypointSequence& seq) {
   ClipFile c;
-  c.layout = seq.layout() == v1::JOINT_LAYOUT_BODY25   ? "body25"
-             : seq.layout() == v1::JOINT_LAYOUT_COCO17 ? "coco17"
-                                                       : "transmomo15";
+  c.layout = LayoutName(seq.layout());
+  if (c.layout.empty()) c.layout = "transmomo15";  // the server's outputs are always ours
   c.joints = seq.joints();
   c.width = seq.width();
   c.height = seq.height();

@@ -13,8 +13,14 @@ namespace transmomo::client {
 
 inline constexpr char kCodesFormat[] = "transmomo.codes/1";
 
+// The layout names of our clip files ("transmomo15", "body25", "coco17") <-> the wire enum:
+// JOINT_LAYOUT_UNSPECIFIED for an unknown name, "" for an unknown value.
+v1::JointLayout LayoutFromName(const std::string& name);
+std::string LayoutName(v1::JointLayout layout);
+
 void ClipToProto(const ClipFile& clip, v1::KeypointSequence* out);
-ClipFile ClipFromProto(const v1::KeypointSequence& seq);
+// (Not ClipFromProto: the server has a function of that name for its own types.)
+ClipFile ClipFileFromProto(const v1::KeypointSequence& seq);
 
 // {"format": "transmomo.codes/1", "motion": {"frames", "length", "values": [[128] x length]},
 //  "body": [256], "view": [8], "placement": {"scale", "start_x", "start_y"},

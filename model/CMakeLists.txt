@@ -21,6 +21,7 @@ target_compile_options(transmomo_model PUBLIC ${TORCH_CXX_FLAGS} PRIVATE ${TRANS
 
 add_library(transmomo_training STATIC
   training/batch_queue.cc
+  training/distributed.cc
   training/losses.cc
   training/mocap_corpus.cc
   training/mocap_sampler.cc

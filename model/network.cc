@@ -48,7 +48,9 @@ StaticEncoderImpl::StaticEncoderImpl(std::array<int64_t, 4> channels, Pooling po
 }
 
 torch::Tensor StaticEncoderImpl::ForwardSequence(const torch::Tensor& x) {
-  auto y = x.size(1) == kStructureChannels ? x : x.narrow(1, 0, kStructureChannels);
+  auto y = x.size(1) == kStructureChannels
+               ? x
+               : x.split_with_sizes({kStructureChannels, x.size(1) - kStructureChannels}, 1)[0];
   auto pool = [this](const torch::Tensor& t) {
     return pooling_ == Pooling::kAverage ? F::avg_pool1d(t, F::AvgPool1dFuncOptions(2).stride(2))
                                          : F::max_pool1d(t, F::MaxPool1dFuncOptions(2).stride(2));
@@ -73,9 +75,12 @@ DecoderImpl::DecoderImpl() {
 DecoderImpl::UpsampleConvKernels DecoderImpl::Kernels(const torch::Tensor& weight,
                                                      const torch::Tensor& bias) {
   auto w = [&](int k) { return weight.narrow(2, k, 1); };
+  auto zero = torch::zeros_like(w(0));
+  auto even = torch::cat({w(0), w(1) + w(2), w(3) + w(4), w(5) + w(6), zero}, 2);  // x[i-2 .. i+1]
+  auto odd = torch::cat({zero, w(0) + w(1), w(2) + w(3), w(4) + w(5), w(6)}, 2);   // x[i-1 .. i+2]
   UpsampleConvKernels k;
-  k.even = torch::cat({w(0), w(1) + w(2), w(3) + w(4), w(5) + w(6)}, 2);  // x[i-2 .. i+1]
-  k.odd = torch::cat({w(0) + w(1), w(2) + w(3), w(4) + w(5), w(6)}, 2);   // x[i-1 .. i+2]
+  k.phases = torch::cat({even, odd}, 0);
+  k.phase_bias = torch::cat({bias, bias}, 0);
   k.full = weight;
   k.bias = bias;
   return k;
@@ -83,19 +88,23 @@ DecoderImpl::UpsampleConvKernels DecoderImpl::Kernels(const torch::Tensor& weigh
 
 // conv1d(reflect_pad3(upsample2(x)), full, bias) computed polyphase: x [B, C, L], L >= 3 ->
 // [B, O, 2L]. Output 2i uses x[i-2 .. i+1] with the even kernel, output 2i+1 uses x[i-1 .. i+2]
-// with the odd kernel; the first and last 3 outputs see the reflection padding of the upsampled
-// signal, which no padding of x reproduces, so they are computed directly.
+// with the odd kernel (one convolution computes both); the first and last 3 outputs see the
+// reflection padding of the upsampled signal, which no padding of x reproduces, so they are
+// computed directly. Splits, not narrows, cut the tensors: their backward passes are one
+// concatenation instead of a zero-filled full-size gradient per slice.
 torch::Tensor DecoderImpl::UpsampleConv(const torch::Tensor& x, const UpsampleConvKernels& k) {
   const int64_t b = x.size(0), l = x.size(2), o = k.full.size(0);
   auto padded = F::pad(x, F::PadFuncOptions({2, 2}));  // values at the ends are replaced below
-  auto p0 = F::conv1d(padded.narrow(2, 0, l + 3), k.even, F::Conv1dFuncOptions().bias(k.bias));
-  auto p1 = F::conv1d(padded.narrow(2, 1, l + 3), k.odd, F::Conv1dFuncOptions().bias(k.bias));
-  auto interleaved = torch::stack({p0, p1}, 3).view({b, o, 2 * l});
-  auto head_in = ReflectPad(Upsample2(x.narrow(2, 0, 3)), 3).narrow(2, 0, 9);
-  auto tail_in = ReflectPad(Upsample2(x.narrow(2, l - 3, 3)), 3).narrow(2, 3, 9);
+  auto both = F::conv1d(padded, k.phases, F::Conv1dFuncOptions().bias(k.phase_bias));  // [B,2O,L]
+  auto interleaved = both.view({b, 2, o, l}).permute({0, 2, 3, 1}).reshape({b, o, 2 * l});
+  auto ends = x.split_with_sizes({3, l - 3}, 2);
+  auto last = x.split_with_sizes({l - 3, 3}, 2);
+  auto head_in = ReflectPad(Upsample2(ends[0]), 3).split_with_sizes({9, 3}, 2)[0];
+  auto tail_in = ReflectPad(Upsample2(last[1]), 3).split_with_sizes({3, 9}, 2)[1];
   auto head = F::conv1d(head_in, k.full, F::Conv1dFuncOptions().bias(k.bias));
   auto tail = F::conv1d(tail_in, k.full, F::Conv1dFuncOptions().bias(k.bias));
-  return torch::cat({head, interleaved.narrow(2, 3, 2 * l - 6), tail}, 2);
+  auto middle = interleaved.split_with_sizes({3, 2 * l - 6, 3}, 2)[1];
+  return torch::cat({head, middle, tail}, 2);
 }
 
 void DecoderImpl::PrepareInference() {
@@ -106,8 +115,8 @@ void DecoderImpl::PrepareInference() {
   k1_ = Kernels(conv1_->weight, conv1_->bias);
   k2_ = Kernels(conv2_->weight, conv2_->bias);
   for (auto* k : {&k0_, &k1_, &k2_}) {
-    k->even = k->even.contiguous().clone();
-    k->odd = k->odd.contiguous().clone();
+    k->phases = k->phases.contiguous().clone();
+    k->phase_bias = k->phase_bias.clone();
     k->full = k->full.contiguous().clone();
     k->bias = k->bias.clone();
   }

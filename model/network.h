@@ -84,10 +84,11 @@ class DecoderImpl : public torch::nn::Module {
   void SetDropout(double p) { dropout_->options.p(p); }
 
  private:
-  // Kernels of one upsample-conv layer: the even/odd phase kernels [O, C, 4], the full
-  // kernel [O, C, 7] for the end samples, and the bias [O].
+  // Kernels of one upsample-conv layer: both output phases as one kernel [2O, C, 5] (even
+  // outputs on taps 0..3, odd outputs on taps 1..4) with its bias [2O], and the full kernel
+  // [O, C, 7] with its bias [O] for the end samples.
   struct UpsampleConvKernels {
-    torch::Tensor even, odd, full, bias;
+    torch::Tensor phases, phase_bias, full, bias;
   };
   static UpsampleConvKernels Kernels(const torch::Tensor& weight, const torch::Tensor& bias);
   static torch::Tensor UpsampleConv(const torch::Tensor& x, const UpsampleConvKernels& k);

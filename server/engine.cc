@@ -3,6 +3,8 @@
 
 #include <torch/torch.h>
 
+#include <algorithm>
+#include <cmath>
 #include <exception>
 #include <utility>
 
@@ -11,6 +13,7 @@
 #include "model/model_file.h"
 #include "model/retargeter.h"
 #include "model/synthetic_motion.h"
+#include "server/public_error.h"
 #include "server/slot_pool.h"
 
 namespace transmomo::server {
@@ -49,16 +52,34 @@ Decoded FromModel(const DecodedSequence& d) {
   return out;
 }
 
-// Runs fn() (returning a StatusOr) in an inference slot with the deadline checked before and
-// after, LibTorch intra-op threads set for this thread, exceptions turned into INTERNAL.
-template <typename Fn>
-auto RunModel(const Engine::Impl& impl, absl::Time deadline, const char* what, Fn fn)
-    -> decltype(fn()) {
-  if (absl::Now() > deadline) {
-    return absl::DeadlineExceededError(absl::StrCat(what, ": deadline passed before inference"));
+bool AllFinite(const std::vector<float>& v) {
+  return std::all_of(v.begin(), v.end(), [](float x) { return std::isfinite(x); });
+}
+
+absl::Status NonFinite(const char* what) {
+  return ClientVisible(
+      absl::InternalError(absl::StrCat(what, ": the model produced non-finite values")));
+}
+
+absl::Status Stopped(const CallContext& call, const char* what, const char* when) {
+  if (call.is_cancelled && call.is_cancelled()) {
+    return absl::CancelledError(absl::StrCat(what, ": cancelled by the client ", when));
   }
-  if (auto s = impl.slots.Acquire(deadline); !s.ok()) {
-    return absl::DeadlineExceededError(absl::StrCat(what, ": ", s.message()));
+  if (absl::Now() > call.deadline) {
+    return absl::DeadlineExceededError(absl::StrCat(what, ": deadline passed ", when));
+  }
+  return absl::OkStatus();
+}
+
+// Runs fn() (returning a StatusOr) in an inference slot with the deadline and cancellation
+// checked before, while waiting for the slot and after, LibTorch intra-op threads set for this
+// thread, exceptions turned into INTERNAL.
+template <typename Fn>
+auto RunModel(const Engine::Impl& impl, const CallContext& call, const char* what, Fn fn)
+    -> decltype(fn()) {
+  if (auto s = Stopped(call, what, "before inference"); !s.ok()) return s;
+  if (auto s = impl.slots.Acquire(call.deadline, call.is_cancelled); !s.ok()) {
+    return absl::Status(s.code(), absl::StrCat(what, ": ", s.message()));
   }
   SlotLease lease(&impl.slots);
   thread_local int configured_threads = 0;
@@ -70,11 +91,9 @@ auto RunModel(const Engine::Impl& impl, absl::Time deadline, const char* what, F
   try {
     torch::InferenceMode guard;
     auto result = fn();
-    if (absl::Now() > deadline) {
-      return absl::DeadlineExceededError(
-          absl::StrCat(what, ": deadline passed during inference (",
-                       absl::ToInt64Milliseconds(absl::Now() - start), " ms)"));
-    }
+    const std::string when =
+        absl::StrCat("during inference (", absl::ToInt64Milliseconds(absl::Now() - start), " ms)");
+    if (auto s = Stopped(call, what, when.c_str()); !s.ok()) return s;
     return result;
   } catch (const std::exception& e) {
     return absl::InternalError(absl::StrCat(what, ": model error: ", e.what()));
@@ -132,8 +151,8 @@ absl::StatusOr<PreparedClip> Engine::Prepare(const Clip& clip, double smoothing_
 }
 
 absl::StatusOr<Codes> Engine::Encode(const PreparedClip& clip, bool structure_only,
-                                     absl::Time deadline) const {
-  return RunModel(*impl_, deadline, "encode", [&]() -> absl::StatusOr<Codes> {
+                                     const CallContext& call) const {
+  return RunModel(*impl_, call, "encode", [&]() -> absl::StatusOr<Codes> {
     auto joints = FromVector(clip.xy, {clip.frames, kJoints, 2});
     auto e = structure_only ? impl_->retargeter.EncodeStructure(joints)
                             : impl_->retargeter.Encode(joints);
@@ -149,31 +168,49 @@ absl::StatusOr<Codes> Engine::Encode(const PreparedClip& clip, bool structure_on
     out.width = clip.width;
     out.height = clip.height;
     out.fps = clip.fps;
+    if (!AllFinite(out.motion.values) || !AllFinite(out.body) || !AllFinite(out.view) ||
+        !std::isfinite(out.placement.scale) || !std::isfinite(out.placement.start_x) ||
+        !std::isfinite(out.placement.start_y)) {
+      return NonFinite("encode");
+    }
     return out;
   });
 }
 
-absl::StatusOr<Decoded> Engine::Decode(const Codes& codes, double yaw, absl::Time deadline) const {
-  return RunModel(*impl_, deadline, "decode", [&]() -> absl::StatusOr<Decoded> {
+absl::StatusOr<Decoded> Engine::Decode(const Codes& codes, double yaw,
+                                       const CallContext& call) const {
+  return RunModel(*impl_, call, "decode", [&]() -> absl::StatusOr<Decoded> {
     auto d = impl_->retargeter.Decode(MotionTensor(codes.motion),
                                       FromVector(codes.body, {kBodyChannels}),
                                       FromVector(codes.view, {kViewChannels}),
                                       ToModel(codes.placement), codes.motion.frames, yaw);
-    return FromModel(d);
+    Decoded out = FromModel(d);
+    if (!AllFinite(out.joints2d) || !AllFinite(out.joints3d)) return NonFinite("decode");
+    return out;
   });
 }
 
 absl::StatusOr<Decoded> Engine::Retarget(const PreparedClip& source, const Codes& target,
-                                         ViewChoice view, double yaw, absl::Time deadline) const {
-  return RunModel(*impl_, deadline, "retarget", [&]() -> absl::StatusOr<Decoded> {
-    auto src = impl_->retargeter.Encode(FromVector(source.xy, {source.frames, kJoints, 2}));
+                                         ViewChoice view, double yaw,
+                                         const CallContext& call) const {
+  return RunModel(*impl_, call, "retarget", [&]() -> absl::StatusOr<Decoded> {
+    // The source's body code is never used; its view code only for ViewChoice::kSource.
+    auto src = impl_->retargeter.Encode(FromVector(source.xy, {source.frames, kJoints, 2}),
+                                        /*with_structure=*/view == ViewChoice::kSource);
     EncodedSequence tgt;
     tgt.body = FromVector(target.body, {kBodyChannels});
     tgt.view = FromVector(target.view, {kViewChannels});
     tgt.placement = ToModel(target.placement);
     const torch::Tensor& v = view == ViewChoice::kTarget ? tgt.view : src.view;
-    return FromModel(impl_->retargeter.Retarget(src, tgt, v, yaw));
+    Decoded out = FromModel(impl_->retargeter.Retarget(src, tgt, v, yaw));
+    if (!AllFinite(out.joints2d) || !AllFinite(out.joints3d)) return NonFinite("retarget");
+    return out;
   });
+}
+
+std::unique_ptr<SlotLease> Engine::HoldSlotForTesting() const {
+  (void)impl_->slots.Acquire(absl::InfiniteFuture());
+  return std::make_unique<SlotLease>(&impl_->slots);
 }
 
 absl::Status Engine::WarmUp(int iterations) const {
@@ -189,11 +226,11 @@ absl::Status Engine::WarmUp(int iterations) const {
     clip.xy[2 * i + 1] = 620.f - 230.f * xyz[3 * i + 1];
   }
   for (int i = 0; i < iterations; ++i) {
-    auto codes = Encode(clip, /*structure_only=*/false, absl::InfiniteFuture());
+    auto codes = Encode(clip, /*structure_only=*/false, CallContext());
     if (!codes.ok()) return codes.status();
-    auto decoded = Decode(*codes, 0.5, absl::InfiniteFuture());
+    auto decoded = Decode(*codes, 0.5, CallContext());
     if (!decoded.ok()) return decoded.status();
-    auto retargeted = Retarget(clip, *codes, ViewChoice::kTarget, 0, absl::InfiniteFuture());
+    auto retargeted = Retarget(clip, *codes, ViewChoice::kTarget, 0, CallContext());
     if (!retargeted.ok()) return retargeted.status();
   }
   return absl::OkStatus();

@@ -1,12 +1,14 @@
 // The model behind the service: transmomo::Retargeter (LibTorch) wrapped in plain C++ types so
 // that no gRPC or conversion code includes <torch/torch.h>. Bounded inference slots, LibTorch
-// intra-op threads per slot, torch::InferenceMode, deadlines checked before and after each
-// model call, and a warm-up.
+// intra-op threads per slot, torch::InferenceMode, the call's deadline and cancellation checked
+// before, while waiting for a slot, and after each model call, non-finite outputs refused, and a
+// warm-up.
 //
 // Thread-safe: every method is const (the Retargeter is).
 #ifndef TRANSMOMO_SERVER_ENGINE_H_
 #define TRANSMOMO_SERVER_ENGINE_H_
 
+#include <functional>
 #include <memory>
 #include <string>
 
@@ -20,6 +22,15 @@ struct EngineOptions {
   int slots = 1;             // concurrent model calls
   int threads_per_slot = 1;  // LibTorch intra-op threads of each call
 };
+
+// When a model call must give up: its deadline, and (optional) a check that its caller went
+// away (the gRPC call was cancelled). DEADLINE_EXCEEDED / CANCELLED accordingly.
+struct CallContext {
+  absl::Time deadline = absl::InfiniteFuture();
+  std::function<bool()> is_cancelled;  // empty = never cancelled
+};
+
+class SlotLease;
 
 // Which view code a retarget decodes with.
 enum class ViewChoice { kTarget, kSource };
@@ -38,18 +49,27 @@ class Engine {
   // tensor arithmetic, so it runs outside the inference slots.
   absl::StatusOr<PreparedClip> Prepare(const Clip& clip, double smoothing_sigma) const;
 
+  // Model calls below: INTERNAL "<what>: the model produced non-finite values" (marked
+  // client-visible, see public_error.h) when an output is NaN or infinite; a LibTorch exception
+  // is INTERNAL with its text, for the server log only.
+
   // Codes of a prepared clip; `structure_only` skips the motion code (actor profiles).
   absl::StatusOr<Codes> Encode(const PreparedClip& clip, bool structure_only,
-                               absl::Time deadline) const;
+                               const CallContext& call) const;
 
   // Decodes codes.motion with codes.body / codes.view, placed with codes.placement,
   // projected at `yaw` radians. Shapes must be valid (the conversion layer checks them).
-  absl::StatusOr<Decoded> Decode(const Codes& codes, double yaw, absl::Time deadline) const;
+  absl::StatusOr<Decoded> Decode(const Codes& codes, double yaw, const CallContext& call) const;
 
   // Motion of `source` on the body of `target` (its body code and placement), with the view
-  // code of the target or the source, projected at `yaw`; in the target's pixels.
+  // code of the target or the source, projected at `yaw`; in the target's pixels. The source's
+  // body and view encoders run only for ViewChoice::kSource.
   absl::StatusOr<Decoded> Retarget(const PreparedClip& source, const Codes& target, ViewChoice view,
-                                   double yaw, absl::Time deadline) const;
+                                   double yaw, const CallContext& call) const;
+
+  // Takes an inference slot and holds it until the lease is destroyed (blocks while none is
+  // free). For tests of callers waiting for a slot.
+  std::unique_ptr<SlotLease> HoldSlotForTesting() const;
 
   // Runs `iterations` encode + decode passes on a synthetic clip (first calls are slow).
   absl::Status WarmUp(int iterations) const;

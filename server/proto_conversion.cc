@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <string>
+#include <tuple>
 
 #include "absl/strings/str_cat.h"
 #include "server/joint_layouts.h"
@@ -50,13 +51,39 @@ absl::Status CheckFrame(int width, int height, double fps, absl::string_view fie
 }
 
 absl::Status CheckFloats(const google::protobuf::RepeatedField<float>& v, size_t expected,
-                         absl::string_view field) {
+                         absl::string_view field, const RequestLimits& limits) {
   if (static_cast<size_t>(v.size()) != expected) {
     return Invalid(field, absl::StrCat("expected ", expected, " floats, got ", v.size()));
   }
   for (int i = 0; i < v.size(); ++i) {
     if (!std::isfinite(v[i])) {
       return Invalid(field, absl::StrCat("value ", i, " is ", NonFiniteName(v[i])));
+    }
+    if (std::abs(v[i]) > limits.max_code_magnitude) {
+      return Invalid(
+          field, absl::StrCat("value ", i, " = ", v[i], " is outside [-", limits.max_code_magnitude,
+                              ", ", limits.max_code_magnitude, "]"));
+    }
+  }
+  return absl::OkStatus();
+}
+
+// A placement in a width x height frame: scale in (0, max_placement_scale], the start within
+// max_coordinate_factor frame sizes of the origin.
+absl::Status CheckPlacement(const v1::Placement& p, int width, int height, absl::string_view field,
+                            const RequestLimits& limits) {
+  if (!(p.scale() > 0 && p.scale() <= limits.max_placement_scale)) {
+    return Invalid(
+        absl::StrCat(field, ".scale"),
+        absl::StrCat("must be in (0, ", limits.max_placement_scale, "] pixels, got ", p.scale()));
+  }
+  for (auto [name, v, size] :
+       {std::tuple{"start_x", p.start_x(), width}, std::tuple{"start_y", p.start_y(), height}}) {
+    const double bound = limits.max_coordinate_factor * size;
+    if (!(std::abs(v) <= bound)) {
+      return Invalid(absl::StrCat(field, ".", name),
+                     absl::StrCat("must be finite and within +-", bound, " pixels (",
+                                  limits.max_coordinate_factor, " x the frame), got ", v));
     }
   }
   return absl::OkStatus();
@@ -85,7 +112,7 @@ absl::Status CheckMotion(const v1::MotionCode& m, absl::string_view field,
         absl::StrCat("must be in [1, min(8 x length, ", limits.max_frames, ")], got ", m.frames()));
   }
   return CheckFloats(m.values(), static_cast<size_t>(m.length()) * kMotionChannels,
-                     absl::StrCat(field, ".values"));
+                     absl::StrCat(field, ".values"), limits);
 }
 
 std::vector<float> Lerp(const google::protobuf::RepeatedField<float>& a,
@@ -96,6 +123,20 @@ std::vector<float> Lerp(const google::protobuf::RepeatedField<float>& a,
     out[i] = static_cast<float>((1 - w) * a[i] + w * (*b)[i]);
   }
   return out;
+}
+
+// The fields v1::Codes and v1::ActorProfile share: body, view, placement and frame.
+template <typename Message>
+void SetStructure(const std::vector<float>& body, const std::vector<float>& view,
+                  const Placement& placement, int width, int height, double fps, Message* out) {
+  out->mutable_body()->Assign(body.begin(), body.end());
+  out->mutable_view()->Assign(view.begin(), view.end());
+  out->mutable_placement()->set_scale(placement.scale);
+  out->mutable_placement()->set_start_x(placement.start_x);
+  out->mutable_placement()->set_start_y(placement.start_y);
+  out->set_width(width);
+  out->set_height(height);
+  out->set_fps(fps);
 }
 
 }  // namespace
@@ -136,6 +177,16 @@ absl::StatusOr<Clip> ClipFromProto(const v1::KeypointSequence& seq, absl::string
           absl::StrCat(field, ".data"),
           absl::StrCat("frame ", f, " joint ", j, " ", kCoord[d], " is ", NonFiniteName(v)));
     }
+    if (d < 2) {
+      const double bound = limits.max_coordinate_factor * (d == 0 ? seq.width() : seq.height());
+      if (std::abs(v) > bound) {
+        return Invalid(
+            absl::StrCat(field, ".data"),
+            absl::StrCat("frame ", f, " joint ", j, " ", kCoord[d], " = ", v, " is outside +-",
+                         bound, " pixels (", limits.max_coordinate_factor, " x the frame ",
+                         d == 0 ? "width" : "height", ")"));
+      }
+    }
     if (d == 2 && (v < 0 || v > 1)) {
       return Invalid(
           absl::StrCat(field, ".data"),
@@ -170,16 +221,13 @@ absl::StatusOr<Codes> DecodeCodesFromProto(const v1::DecodeRequest& request,
   if (!request.has_codes()) return Invalid("codes", "required");
   if (!a.has_motion()) return Invalid("codes.motion", "required");
   if (auto s = CheckMotion(a.motion(), "codes.motion", limits); !s.ok()) return s;
-  if (auto s = CheckFloats(a.body(), kBodyChannels, "codes.body"); !s.ok()) return s;
-  if (auto s = CheckFloats(a.view(), kViewChannels, "codes.view"); !s.ok()) return s;
-  const v1::Placement& p = a.placement();
-  if (!(p.scale() > 0) || !std::isfinite(p.scale())) {
-    return Invalid("codes.placement.scale", absl::StrCat("must be > 0, got ", p.scale()));
-  }
-  if (!std::isfinite(p.start_x()) || !std::isfinite(p.start_y())) {
-    return Invalid("codes.placement", "start_x and start_y must be finite");
-  }
+  if (auto s = CheckFloats(a.body(), kBodyChannels, "codes.body", limits); !s.ok()) return s;
+  if (auto s = CheckFloats(a.view(), kViewChannels, "codes.view", limits); !s.ok()) return s;
   if (auto s = CheckFrame(a.width(), a.height(), a.fps(), "codes", limits); !s.ok()) return s;
+  const v1::Placement& p = a.placement();
+  if (auto s = CheckPlacement(p, a.width(), a.height(), "codes.placement", limits); !s.ok()) {
+    return s;
+  }
   if (auto s = ValidateYaw(request.yaw(), "yaw"); !s.ok()) return s;
   if (auto s = CheckWeight(request.motion_weight(), "motion_weight"); !s.ok()) return s;
   if (auto s = CheckWeight(request.body_weight(), "body_weight"); !s.ok()) return s;
@@ -188,6 +236,16 @@ absl::StatusOr<Codes> DecodeCodesFromProto(const v1::DecodeRequest& request,
   const v1::Codes& b = request.blend_with();
   const bool blend_motion = request.has_blend_with() && b.has_motion();
   const bool blend_body = b.body_size() > 0, blend_view = b.view_size() > 0;
+  // A weight without its part would be silently ignored: refuse it.
+  for (auto [name, weight, present] : {std::tuple{"motion", request.motion_weight(), blend_motion},
+                                       std::tuple{"body", request.body_weight(), blend_body},
+                                       std::tuple{"view", request.view_weight(), blend_view}}) {
+    if (weight != 0 && !present) {
+      return Invalid(absl::StrCat(name, "_weight"),
+                     absl::StrCat(weight, " given but blend_with.", name,
+                                  " is absent (nothing to blend with)"));
+    }
+  }
   if (blend_motion) {
     if (auto s = CheckMotion(b.motion(), "blend_with.motion", limits); !s.ok()) return s;
     if (b.motion().length() != a.motion().length()) {
@@ -197,10 +255,14 @@ absl::StatusOr<Codes> DecodeCodesFromProto(const v1::DecodeRequest& request,
     }
   }
   if (blend_body) {
-    if (auto s = CheckFloats(b.body(), kBodyChannels, "blend_with.body"); !s.ok()) return s;
+    if (auto s = CheckFloats(b.body(), kBodyChannels, "blend_with.body", limits); !s.ok()) {
+      return s;
+    }
   }
   if (blend_view) {
-    if (auto s = CheckFloats(b.view(), kViewChannels, "blend_with.view"); !s.ok()) return s;
+    if (auto s = CheckFloats(b.view(), kViewChannels, "blend_with.view", limits); !s.ok()) {
+      return s;
+    }
   }
   Codes out;
   out.motion.frames = a.motion().frames();
@@ -246,26 +308,12 @@ void CodesToProto(const Codes& codes, v1::Codes* out) {
     m->set_length(static_cast<int32_t>(codes.motion.length));
     m->mutable_values()->Assign(codes.motion.values.begin(), codes.motion.values.end());
   }
-  out->mutable_body()->Assign(codes.body.begin(), codes.body.end());
-  out->mutable_view()->Assign(codes.view.begin(), codes.view.end());
-  out->mutable_placement()->set_scale(codes.placement.scale);
-  out->mutable_placement()->set_start_x(codes.placement.start_x);
-  out->mutable_placement()->set_start_y(codes.placement.start_y);
-  out->set_width(codes.width);
-  out->set_height(codes.height);
-  out->set_fps(codes.fps);
+  SetStructure(codes.body, codes.view, codes.placement, codes.width, codes.height, codes.fps, out);
 }
 
 void ProfileToProto(const ActorProfile& p, v1::ActorProfile* out) {
   out->set_actor_id(p.id);
-  out->mutable_body()->Assign(p.body.begin(), p.body.end());
-  out->mutable_view()->Assign(p.view.begin(), p.view.end());
-  out->mutable_placement()->set_scale(p.placement.scale);
-  out->mutable_placement()->set_start_x(p.placement.start_x);
-  out->mutable_placement()->set_start_y(p.placement.start_y);
-  out->set_width(p.width);
-  out->set_height(p.height);
-  out->set_fps(p.fps);
+  SetStructure(p.body, p.view, p.placement, p.width, p.height, p.fps, out);
   out->set_frames(static_cast<int32_t>(p.frames));
   out->set_created_unix_ms(p.created_unix_ms);
   out->set_model_version(p.model_version);

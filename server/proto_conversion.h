@@ -15,7 +15,8 @@
 namespace transmomo::server {
 
 // A keypoint sequence in any accepted layout -> our 15 joints. Checks layout and joint count,
-// frames (>= 1, <= limits.max_frames), data size, frame size, fps, finite coordinates and
+// frames (>= 1, <= limits.max_frames), data size, frame size, fps, finite coordinates within
+// limits.max_coordinate_factor frame sizes (|x| <= factor x width, |y| <= factor x height) and
 // confidences in [0, 1].
 absl::StatusOr<Clip> ClipFromProto(const v1::KeypointSequence& seq, absl::string_view field,
                                    const RequestLimits& limits);
@@ -25,7 +26,10 @@ absl::Status ValidateSmoothing(double sigma, absl::string_view field, const Requ
 // A finite yaw (radians).
 absl::Status ValidateYaw(double yaw, absl::string_view field);
 
-// The codes of a DecodeRequest, validated, with the interpolation applied.
+// The codes of a DecodeRequest, validated (shapes, finite values of at most
+// limits.max_code_magnitude, placement scale in (0, limits.max_placement_scale], start within
+// max_coordinate_factor frame sizes, weights in [0, 1] and only for parts present in
+// blend_with), with the interpolation applied.
 absl::StatusOr<Codes> DecodeCodesFromProto(const v1::DecodeRequest& request,
                                            const RequestLimits& limits);
 

@@ -3,10 +3,15 @@
 
 #include <spdlog/spdlog.h>
 
+#include <atomic>
 #include <chrono>
 #include <cmath>
+#include <optional>
 #include <string>
+#include <tuple>
+#include <utility>
 
+#include "absl/strings/cord.h"
 #include "absl/strings/escaping.h"
 #include "absl/strings/str_cat.h"
 #include "absl/time/clock.h"
@@ -20,8 +25,8 @@
 namespace transmomo::server {
 namespace {
 
-// The call's deadline (InfiniteFuture when the client set none).
-absl::Time Deadline(const grpc::ServerContext* ctx) {
+// The client's deadline, or InfiniteFuture when it set none.
+absl::Time ClientDeadline(const grpc::ServerContext* ctx) {
   const auto d = ctx->deadline();
   if (d >= std::chrono::system_clock::time_point::max() - std::chrono::hours(24 * 365)) {
     return absl::InfiniteFuture();
@@ -29,21 +34,74 @@ absl::Time Deadline(const grpc::ServerContext* ctx) {
   return absl::FromChrono(d);
 }
 
-// Prefixes a status message with the field it concerns, keeping the code.
+// Prefixes a status message with the field it concerns, keeping the code and the payloads.
 absl::Status WithField(const absl::Status& s, absl::string_view field) {
   if (s.ok()) return s;
-  return absl::Status(s.code(), absl::StrCat(field, ": ", s.message()));
+  absl::Status out(s.code(), absl::StrCat(field, ": ", s.message()));
+  s.ForEachPayload(
+      [&out](absl::string_view url, const absl::Cord& payload) { out.SetPayload(url, payload); });
+  return out;
 }
 
-// Logs the outcome of an RPC and converts its status.
-grpc::Status Finish(const char* rpc, const absl::Status& s, absl::Time start) {
-  const int64_t ms = absl::ToInt64Milliseconds(absl::Now() - start);
-  if (s.ok()) {
-    spdlog::debug("{} OK in {} ms", rpc, ms);
-  } else {
-    spdlog::info("{} failed in {} ms: {}", rpc, ms, s.ToString());
+// The stopping reason of a RenderView loop, or OK to go on.
+absl::Status RenderStopped(const CallContext& call, int64_t t, int64_t frames) {
+  if (call.is_cancelled()) {
+    return absl::CancelledError(
+        absl::StrCat("cancelled by the client after ", t, " of ", frames, " frames"));
   }
-  return ToGrpcStatus(s);
+  if (absl::Now() > call.deadline) {
+    return absl::DeadlineExceededError(
+        absl::StrCat("deadline passed after ", t, " of ", frames, " frames"));
+  }
+  return absl::OkStatus();
+}
+
+// A slot of the RenderView limit, released on destruction.
+class RenderSlot {
+ public:
+  explicit RenderSlot(std::atomic<int>* in_flight) : in_flight_(in_flight) {}
+  ~RenderSlot() {
+    if (held_) in_flight_->fetch_sub(1);
+  }
+  RenderSlot(const RenderSlot&) = delete;
+  RenderSlot& operator=(const RenderSlot&) = delete;
+  bool TryAcquire(int limit) {
+    if (in_flight_->fetch_add(1) < limit) return held_ = true;
+    in_flight_->fetch_sub(1);
+    return false;
+  }
+
+ private:
+  std::atomic<int>* in_flight_;
+  bool held_ = false;
+};
+
+// A stored profile's codes and frame must be usable as they are: DATA_LOSS otherwise (a
+// damaged store), naming the actor.
+absl::Status CheckStoredProfile(const ActorProfile& p, const std::string& field) {
+  auto corrupt = [&](const std::string& what) {
+    return absl::DataLossError(
+        absl::StrCat(field, ": the stored profile of actor \"", p.id, "\" is corrupt: ", what));
+  };
+  if (p.body.size() != kBodyChannels) {
+    return corrupt(absl::StrCat("body has ", p.body.size(), " values, expected ", kBodyChannels));
+  }
+  if (p.view.size() != kViewChannels) {
+    return corrupt(absl::StrCat("view has ", p.view.size(), " values, expected ", kViewChannels));
+  }
+  for (const auto* codes : {&p.body, &p.view}) {
+    for (float v : *codes) {
+      if (!std::isfinite(v)) return corrupt("its codes are not finite");
+    }
+  }
+  if (!(p.placement.scale > 0) || !std::isfinite(p.placement.scale) ||
+      !std::isfinite(p.placement.start_x) || !std::isfinite(p.placement.start_y)) {
+    return corrupt("its placement is not finite or not positive");
+  }
+  if (p.width <= 0 || p.height <= 0 || !(p.fps > 0) || !std::isfinite(p.fps)) {
+    return corrupt(absl::StrCat("its frame is ", p.width, " x ", p.height, " at ", p.fps, " fps"));
+  }
+  return absl::OkStatus();
 }
 
 constexpr char kPageTokenPrefix[] = "after:";
@@ -67,19 +125,50 @@ RetargeterService::RetargeterService(const Engine* engine, ProfileStore* store,
                                      RequestLimits limits)
     : engine_(engine), store_(store), limits_(limits) {}
 
+CallContext RetargeterService::Call(grpc::ServerContext* ctx) const {
+  CallContext call;
+  call.deadline = ClientDeadline(ctx);
+  if (call.deadline == absl::InfiniteFuture()) {
+    call.deadline = absl::Now() + absl::Milliseconds(limits_.max_deadline_ms);
+  }
+  call.is_cancelled = [ctx] { return ctx->IsCancelled(); };
+  return call;
+}
+
+grpc::Status RetargeterService::Finish(const char* rpc, const absl::Status& s, absl::Time start) {
+  const int64_t ms = absl::ToInt64Milliseconds(absl::Now() - start);
+  if (s.ok()) {
+    spdlog::debug("{} OK in {} ms", rpc, ms);
+  } else if (HidesMessage(s)) {
+    spdlog::error("{} failed in {} ms: {}", rpc, ms, s.ToString());  // the client gets less
+  } else {
+    spdlog::info("{} failed in {} ms: {}", rpc, ms, s.ToString());
+  }
+  if (absl::IsCancelled(s)) counters_.calls_cancelled.fetch_add(1);
+  if (absl::IsDeadlineExceeded(s)) counters_.calls_past_deadline.fetch_add(1);
+  return ToGrpcStatus(s);
+}
+
+absl::StatusOr<PreparedClip> RetargeterService::PrepareSequence(
+    const v1::KeypointSequence& seq, double smoothing_sigma, const std::string& field,
+    const std::string& sigma_field) const {
+  auto clip = ClipFromProto(seq, field, limits_);
+  if (!clip.ok()) return clip.status();
+  if (auto s = ValidateSmoothing(smoothing_sigma, sigma_field, limits_); !s.ok()) return s;
+  auto prepared = engine_->Prepare(*clip, smoothing_sigma);
+  if (!prepared.ok()) return WithField(prepared.status(), field);
+  return prepared;
+}
+
 grpc::Status RetargeterService::Encode(grpc::ServerContext* ctx, const v1::EncodeRequest* req,
                                        v1::EncodeResponse* resp) {
   const absl::Time start = absl::Now();
   auto run = [&]() -> absl::Status {
     if (!req->has_sequence()) return absl::InvalidArgumentError("sequence: required");
-    auto clip = ClipFromProto(req->sequence(), "sequence", limits_);
-    if (!clip.ok()) return clip.status();
-    if (auto s = ValidateSmoothing(req->smoothing_sigma(), "smoothing_sigma", limits_); !s.ok()) {
-      return s;
-    }
-    auto prepared = engine_->Prepare(*clip, req->smoothing_sigma());
-    if (!prepared.ok()) return WithField(prepared.status(), "sequence");
-    auto codes = engine_->Encode(*prepared, /*structure_only=*/false, Deadline(ctx));
+    auto prepared =
+        PrepareSequence(req->sequence(), req->smoothing_sigma(), "sequence", "smoothing_sigma");
+    if (!prepared.ok()) return prepared.status();
+    auto codes = engine_->Encode(*prepared, /*structure_only=*/false, Call(ctx));
     if (!codes.ok()) return codes.status();
     resp->set_model_version(engine_->model_version());
     CodesToProto(*codes, resp->mutable_codes());
@@ -95,7 +184,7 @@ grpc::Status RetargeterService::Decode(grpc::ServerContext* ctx, const v1::Decod
   auto run = [&]() -> absl::Status {
     auto codes = DecodeCodesFromProto(*req, limits_);
     if (!codes.ok()) return codes.status();
-    auto decoded = engine_->Decode(*codes, req->yaw(), Deadline(ctx));
+    auto decoded = engine_->Decode(*codes, req->yaw(), Call(ctx));
     if (!decoded.ok()) return decoded.status();
     resp->set_model_version(engine_->model_version());
     PosesToProto(decoded->frames, decoded->joints2d, codes->width, codes->height, codes->fps,
@@ -117,15 +206,16 @@ absl::StatusOr<ActorProfile> RetargeterService::LoadUsableActor(const std::strin
         "\" but this server runs \"", engine_->model_version(),
         "\"; its codes cannot be used: re-create it with CreateActor (overwrite = true)"));
   }
+  if (auto s = CheckStoredProfile(*profile, field); !s.ok()) return s;
   return profile;
 }
 
-absl::StatusOr<RetargeterService::RetargetResult> RetargeterService::DoRetarget(
-    const v1::RetargetRequest& req, const std::string& prefix, absl::Time deadline) {
-  if (!req.has_source())
+absl::StatusOr<RetargeterService::RetargetPlan> RetargeterService::PlanRetarget(
+    const v1::RetargetRequest& req, const std::string& prefix) {
+  if (!req.has_source()) {
     return absl::InvalidArgumentError(absl::StrCat(prefix, "source: required"));
-  auto source = ClipFromProto(req.source(), prefix + "source", limits_);
-  if (!source.ok()) return source.status();
+  }
+  // Cheap checks first: nothing is cleaned or loaded for a request with a bad field.
   if (auto s = ValidateSmoothing(req.smoothing_sigma(), prefix + "smoothing_sigma", limits_);
       !s.ok()) {
     return s;
@@ -140,44 +230,56 @@ absl::StatusOr<RetargeterService::RetargetResult> RetargeterService::DoRetarget(
     return absl::InvalidArgumentError(absl::StrCat(
         prefix, "yaw: only used with view = VIEW_MODE_YAW (got ", v1::ViewMode_Name(mode), ")"));
   }
-
-  RetargetResult result;
-  Codes target;
-  switch (req.target_case()) {
-    case v1::RetargetRequest::kActorId: {
-      auto profile = LoadUsableActor(req.actor_id(), prefix + "actor_id");
-      if (!profile.ok()) return profile.status();
-      target = ProfileCodes(*profile);
-      break;
-    }
-    case v1::RetargetRequest::kTargetSequence: {
-      auto clip = ClipFromProto(req.target_sequence(), prefix + "target_sequence", limits_);
-      if (!clip.ok()) return clip.status();
-      auto prepared = engine_->Prepare(*clip, req.smoothing_sigma());
-      if (!prepared.ok()) return WithField(prepared.status(), prefix + "target_sequence");
-      auto codes = engine_->Encode(*prepared, /*structure_only=*/true, deadline);
-      if (!codes.ok()) return codes.status();
-      target = *std::move(codes);
-      result.target_filled = prepared->filled_points;
-      break;
-    }
-    default:
-      return absl::InvalidArgumentError(
-          absl::StrCat(prefix, "target: set actor_id or target_sequence"));
+  if (req.target_case() == v1::RetargetRequest::TARGET_NOT_SET) {
+    return absl::InvalidArgumentError(
+        absl::StrCat(prefix, "target: set actor_id or target_sequence"));
   }
-  auto prepared = engine_->Prepare(*source, req.smoothing_sigma());
-  if (!prepared.ok()) return WithField(prepared.status(), prefix + "source");
-  const double yaw = mode == v1::VIEW_MODE_YAW ? req.yaw() : 0.0;
-  const ViewChoice view = mode == v1::VIEW_MODE_TARGET ? ViewChoice::kTarget : ViewChoice::kSource;
-  auto decoded = engine_->Retarget(*prepared, target, view, yaw, deadline);
+  RetargetPlan plan;
+  auto source = PrepareSequence(req.source(), req.smoothing_sigma(), prefix + "source",
+                                prefix + "smoothing_sigma");
+  if (!source.ok()) return source.status();
+  plan.source = *std::move(source);
+  if (req.target_case() == v1::RetargetRequest::kActorId) {
+    auto profile = LoadUsableActor(req.actor_id(), prefix + "actor_id");
+    if (!profile.ok()) return profile.status();
+    plan.target = ProfileCodes(*profile);
+    plan.width = plan.target.width;
+    plan.height = plan.target.height;
+  } else {
+    auto target = PrepareSequence(req.target_sequence(), req.smoothing_sigma(),
+                                  prefix + "target_sequence", prefix + "smoothing_sigma");
+    if (!target.ok()) return target.status();
+    plan.inline_target = true;
+    plan.target_clip = *std::move(target);
+    plan.width = plan.target_clip.width;
+    plan.height = plan.target_clip.height;
+  }
+  plan.yaw = mode == v1::VIEW_MODE_YAW ? req.yaw() : 0.0;
+  plan.view = mode == v1::VIEW_MODE_TARGET ? ViewChoice::kTarget : ViewChoice::kSource;
+  return plan;
+}
+
+absl::StatusOr<RetargeterService::RetargetResult> RetargeterService::RunRetarget(
+    const RetargetPlan& plan, const CallContext& call) {
+  RetargetResult result;
+  const Codes* target = &plan.target;
+  Codes encoded;
+  if (plan.inline_target) {
+    auto codes = engine_->Encode(plan.target_clip, /*structure_only=*/true, call);
+    if (!codes.ok()) return codes.status();
+    encoded = *std::move(codes);
+    target = &encoded;
+    result.target_filled = plan.target_clip.filled_points;
+  }
+  auto decoded = engine_->Retarget(plan.source, *target, plan.view, plan.yaw, call);
   if (!decoded.ok()) return decoded.status();
   result.decoded = *std::move(decoded);
-  result.width = target.width;
-  result.height = target.height;
-  result.fps = source->fps;
-  result.yaw = yaw;
-  result.start_x = target.placement.start_x;
-  result.source_filled = prepared->filled_points;
+  result.width = target->width;
+  result.height = target->height;
+  result.fps = plan.source.fps;
+  result.yaw = plan.yaw;
+  result.start_x = target->placement.start_x;
+  result.source_filled = plan.source.filled_points;
   return result;
 }
 
@@ -185,7 +287,9 @@ grpc::Status RetargeterService::Retarget(grpc::ServerContext* ctx, const v1::Ret
                                          v1::RetargetResponse* resp) {
   const absl::Time start = absl::Now();
   auto run = [&]() -> absl::Status {
-    auto r = DoRetarget(*req, "", Deadline(ctx));
+    auto plan = PlanRetarget(*req, "");
+    if (!plan.ok()) return plan.status();
+    auto r = RunRetarget(*plan, Call(ctx));
     if (!r.ok()) return r.status();
     resp->set_model_version(engine_->model_version());
     PosesToProto(r->decoded.frames, r->decoded.joints2d, r->width, r->height, r->fps,
@@ -201,7 +305,7 @@ grpc::Status RetargeterService::Retarget(grpc::ServerContext* ctx, const v1::Ret
 absl::Status RetargeterService::RenderViewImpl(grpc::ServerContext* ctx,
                                                const v1::RenderViewRequest& req,
                                                grpc::ServerWriter<v1::RenderViewResponse>* writer) {
-  const absl::Time deadline = Deadline(ctx);
+  // Everything is validated before the model runs.
   for (int i = 0; i < req.yaws_size(); ++i) {
     if (auto s = ValidateYaw(req.yaws(i), absl::StrCat("yaws[", i, "]")); !s.ok()) return s;
   }
@@ -211,48 +315,25 @@ absl::Status RetargeterService::RenderViewImpl(grpc::ServerContext* ctx,
   if (format != v1::LABEL_FORMAT_EDN && format != v1::LABEL_FORMAT_CLASS_INDEX) {
     return absl::InvalidArgumentError(absl::StrCat("format: unknown value ", req.format()));
   }
-
-  // The poses to draw: [frames, 15, 2] in a width x height frame.
+  std::optional<PreparedClip> sequence;  // kSequence
+  std::optional<RetargetPlan> plan;      // kRetarget
   int64_t frames = 0;
-  std::vector<float> poses, joints3d;
   int frame_w = 0, frame_h = 0;
-  double fps = 0, base_yaw = 0;
-  float yaw_axis_x = 0;
-  int64_t filled = 0;
   switch (req.input_case()) {
     case v1::RenderViewRequest::kSequence: {
-      auto clip = ClipFromProto(req.sequence(), "sequence", limits_);
-      if (!clip.ok()) return clip.status();
-      auto prepared = engine_->Prepare(*clip, 0);
-      if (!prepared.ok()) return WithField(prepared.status(), "sequence");
-      frames = prepared->frames;
-      frame_w = prepared->width, frame_h = prepared->height, fps = prepared->fps;
-      filled = prepared->filled_points;
-      if (yaws.empty()) {
-        poses = prepared->xy;
-      } else {
-        auto codes = engine_->Encode(*prepared, /*structure_only=*/false, deadline);
-        if (!codes.ok()) return codes.status();
-        auto decoded = engine_->Decode(*codes, 0, deadline);
-        if (!decoded.ok()) return decoded.status();
-        joints3d = std::move(decoded->joints3d);
-        yaw_axis_x = codes->placement.start_x;
-      }
+      auto prepared = PrepareSequence(req.sequence(), 0, "sequence", "smoothing_sigma");
+      if (!prepared.ok()) return prepared.status();
+      sequence = *std::move(prepared);
+      frames = sequence->frames;
+      frame_w = sequence->width, frame_h = sequence->height;
       break;
     }
     case v1::RenderViewRequest::kRetarget: {
-      auto r = DoRetarget(req.retarget(), "retarget.", deadline);
-      if (!r.ok()) return r.status();
-      frames = r->decoded.frames;
-      frame_w = r->width, frame_h = r->height, fps = r->fps;
-      filled = r->source_filled;
-      base_yaw = r->yaw;
-      yaw_axis_x = r->start_x;
-      if (yaws.empty()) {
-        poses = std::move(r->decoded.joints2d);
-      } else {
-        joints3d = std::move(r->decoded.joints3d);
-      }
+      auto p = PlanRetarget(req.retarget(), "retarget.");
+      if (!p.ok()) return p.status();
+      plan = *std::move(p);
+      frames = plan->source.frames;  // a retarget has the source's length
+      frame_w = plan->width, frame_h = plan->height;
       break;
     }
     default:
@@ -272,6 +353,52 @@ absl::Status RetargeterService::RenderViewImpl(grpc::ServerContext* ctx,
           limits_.min_render_size, ", ", limits_.max_render_size, "]"));
     }
   }
+  if (static_cast<int64_t>(out_w) * out_h > limits_.max_render_pixels) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "width: ", out_w, " x ", out_h, " = ", static_cast<int64_t>(out_w) * out_h,
+        " pixels per frame is more than the server's limit of ", limits_.max_render_pixels));
+  }
+  RenderSlot render_slot(&renders_in_flight_);
+  if (!render_slot.TryAcquire(limits_.max_concurrent_renders)) {
+    counters_.renders_refused.fetch_add(1);
+    return absl::ResourceExhaustedError(
+        absl::StrCat("the server is already rendering ", limits_.max_concurrent_renders,
+                     " videos (--max_concurrent_renders); retry later"));
+  }
+  counters_.renders_admitted.fetch_add(1);
+
+  // The poses to draw: [frames, 15, 2] in a frame_w x frame_h frame.
+  const CallContext call = Call(ctx);
+  std::vector<float> poses, joints3d;
+  double fps = 0, base_yaw = 0;
+  float yaw_axis_x = 0;
+  int64_t filled = 0;
+  if (sequence.has_value()) {
+    fps = sequence->fps;
+    filled = sequence->filled_points;
+    if (yaws.empty()) {
+      poses = sequence->xy;
+    } else {
+      auto codes = engine_->Encode(*sequence, /*structure_only=*/false, call);
+      if (!codes.ok()) return codes.status();
+      auto decoded = engine_->Decode(*codes, 0, call);
+      if (!decoded.ok()) return decoded.status();
+      joints3d = std::move(decoded->joints3d);
+      yaw_axis_x = codes->placement.start_x;
+    }
+  } else {
+    auto r = RunRetarget(*plan, call);
+    if (!r.ok()) return r.status();
+    fps = r->fps;
+    filled = r->source_filled;
+    base_yaw = r->yaw;
+    yaw_axis_x = r->start_x;
+    if (yaws.empty()) {
+      poses = std::move(r->decoded.joints2d);
+    } else {
+      joints3d = std::move(r->decoded.joints3d);
+    }
+  }
   std::vector<double> frame_yaws(frames, base_yaw);
   if (!yaws.empty()) {
     for (int64_t t = 0; t < frames; ++t) frame_yaws[t] = base_yaw + TurntableYaw(yaws, t, frames);
@@ -288,14 +415,9 @@ absl::Status RetargeterService::RenderViewImpl(grpc::ServerContext* ctx,
   msg.set_format(format);
   msg.set_filled_points(static_cast<int32_t>(filled));
   for (int64_t t = 0; t < frames; ++t) {
-    if (ctx->IsCancelled()) {
-      counters_.renders_cancelled.fetch_add(1);
-      return absl::CancelledError(
-          absl::StrCat("cancelled by the client after ", t, " of ", frames, " frames"));
-    }
-    if (absl::Now() > deadline) {
-      return absl::DeadlineExceededError(
-          absl::StrCat("deadline passed after ", t, " of ", frames, " frames"));
+    if (auto s = RenderStopped(call, t, frames); !s.ok()) {
+      if (absl::IsCancelled(s)) counters_.renders_cancelled.fetch_add(1);
+      return s;
     }
     const float* pose = &poses[t * kJoints * 2];
     const cv::Mat image = format == v1::LABEL_FORMAT_CLASS_INDEX
@@ -332,14 +454,10 @@ grpc::Status RetargeterService::CreateActor(grpc::ServerContext* ctx,
   auto run = [&]() -> absl::Status {
     if (auto s = ValidateActorId(req->actor_id()); !s.ok()) return s;
     if (!req->has_sequence()) return absl::InvalidArgumentError("sequence: required");
-    auto clip = ClipFromProto(req->sequence(), "sequence", limits_);
-    if (!clip.ok()) return clip.status();
-    if (auto s = ValidateSmoothing(req->smoothing_sigma(), "smoothing_sigma", limits_); !s.ok()) {
-      return s;
-    }
-    auto prepared = engine_->Prepare(*clip, req->smoothing_sigma());
-    if (!prepared.ok()) return WithField(prepared.status(), "sequence");
-    auto codes = engine_->Encode(*prepared, /*structure_only=*/true, Deadline(ctx));
+    auto prepared =
+        PrepareSequence(req->sequence(), req->smoothing_sigma(), "sequence", "smoothing_sigma");
+    if (!prepared.ok()) return prepared.status();
+    auto codes = engine_->Encode(*prepared, /*structure_only=*/true, Call(ctx));
     if (!codes.ok()) return codes.status();
     ActorProfile p;
     p.id = req->actor_id();

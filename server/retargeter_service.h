@@ -4,7 +4,12 @@
 //
 // RenderView writes one PNG frame per message with the blocking ServerWriter::Write, so a slow
 // reader blocks the handler (HTTP/2 flow control) instead of making it buffer the video, and
-// it checks ServerContext::IsCancelled() before every frame.
+// it checks ServerContext::IsCancelled() before every frame. Every request is validated in full
+// before the model runs. At most limits.max_concurrent_renders RenderView calls run at once
+// (others get RESOURCE_EXHAUSTED), and a frame has at most limits.max_render_pixels pixels.
+//
+// Model calls honour the call's deadline (limits.max_deadline_ms for calls without one) and its
+// cancellation, also while waiting for an inference slot.
 #ifndef TRANSMOMO_SERVER_RETARGETER_SERVICE_H_
 #define TRANSMOMO_SERVER_RETARGETER_SERVICE_H_
 
@@ -22,9 +27,13 @@ namespace transmomo::server {
 
 // Counters for monitoring (and tests).
 struct ServiceCounters {
-  std::atomic<int64_t> frames_streamed{0};    // RenderView frames written
-  std::atomic<int64_t> renders_cancelled{0};  // RenderView calls stopped by cancellation
-  std::atomic<int64_t> renders_finished{0};   // RenderView calls that wrote every frame
+  std::atomic<int64_t> frames_streamed{0};      // RenderView frames written
+  std::atomic<int64_t> renders_cancelled{0};    // RenderView calls stopped by cancellation
+  std::atomic<int64_t> renders_finished{0};     // RenderView calls that wrote every frame
+  std::atomic<int64_t> renders_refused{0};      // RenderView calls over max_concurrent_renders
+  std::atomic<int64_t> renders_admitted{0};     // RenderView calls that took a render slot
+  std::atomic<int64_t> calls_cancelled{0};      // RPCs that ended with CANCELLED
+  std::atomic<int64_t> calls_past_deadline{0};  // RPCs that ended with DEADLINE_EXCEEDED
 };
 
 class RetargeterService final : public v1::Retargeter::Service {
@@ -52,6 +61,16 @@ class RetargeterService final : public v1::Retargeter::Service {
   const ServiceCounters& counters() const { return counters_; }
 
  private:
+  // A validated retarget with its inputs cleaned, before any model call.
+  struct RetargetPlan {
+    PreparedClip source;
+    bool inline_target = false;  // target_clip is encoded at run time
+    PreparedClip target_clip;    // inline_target
+    Codes target;                // from an actor profile (!inline_target)
+    int width = 0, height = 0;   // the target's frame
+    ViewChoice view = ViewChoice::kTarget;
+    double yaw = 0;  // the projection's yaw (VIEW_MODE_YAW), else 0
+  };
   struct RetargetResult {
     Decoded decoded;            // in the target's pixels
     int width = 0, height = 0;  // target frame
@@ -60,16 +79,27 @@ class RetargeterService final : public v1::Retargeter::Service {
     float start_x = 0;          // target's first-frame hip x (the yaw axis)
     int64_t source_filled = 0, target_filled = 0;
   };
-  absl::StatusOr<RetargetResult> DoRetarget(const v1::RetargetRequest& req,
-                                            const std::string& prefix, absl::Time deadline);
+  // Fields of `req` are named with `prefix` ("" or "retarget.").
+  absl::StatusOr<RetargetPlan> PlanRetarget(const v1::RetargetRequest& req,
+                                            const std::string& prefix);
+  absl::StatusOr<RetargetResult> RunRetarget(const RetargetPlan& plan, const CallContext& call);
+  // ClipFromProto + ValidateSmoothing + Engine::Prepare, errors prefixed with `field`.
+  absl::StatusOr<PreparedClip> PrepareSequence(const v1::KeypointSequence& seq,
+                                               double smoothing_sigma, const std::string& field,
+                                               const std::string& sigma_field) const;
   absl::StatusOr<ActorProfile> LoadUsableActor(const std::string& id, const std::string& field);
   absl::Status RenderViewImpl(grpc::ServerContext* ctx, const v1::RenderViewRequest& req,
                               grpc::ServerWriter<v1::RenderViewResponse>* writer);
+  // The call's deadline (limits_.max_deadline_ms from now if it has none) and cancellation.
+  CallContext Call(grpc::ServerContext* ctx) const;
+  // Logs the outcome of an RPC, counts it and converts its status.
+  grpc::Status Finish(const char* rpc, const absl::Status& s, absl::Time start);
 
   const Engine* engine_;
   ProfileStore* store_;
   const RequestLimits limits_;
   ServiceCounters counters_;
+  std::atomic<int> renders_in_flight_{0};
 };
 
 }  // namespace transmomo::server

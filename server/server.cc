@@ -30,6 +30,17 @@ absl::StatusOr<std::unique_ptr<TransmomoServer>> TransmomoServer::Start(
   s->service_ =
       std::make_unique<RetargeterService>(s->engine_.get(), s->store_.get(), options.limits);
 
+  // Warm up before the port opens: from the first connection on, the health service can only
+  // answer SERVING for a warm model. (gRPC's default health service starts with "" SERVING, so
+  // opening the port first would report SERVING for a moment before warm-up.)
+  spdlog::info("warming up ({} pass(es))", options.warmup_iterations);
+  const absl::Time warm_start = absl::Now();
+  if (auto w = s->engine_->WarmUp(options.warmup_iterations); !w.ok()) {
+    return absl::Status(w.code(), absl::StrCat("warm-up failed: ", w.message()));
+  }
+  const int64_t warm_ms = absl::ToInt64Milliseconds(absl::Now() - warm_start);
+  spdlog::info("warm-up done in {} ms; opening the port", warm_ms);
+
   grpc::EnableDefaultHealthCheckService(true);
   grpc::reflection::InitProtoReflectionServerBuilderPlugin();
   grpc::ServerBuilder builder;
@@ -42,18 +53,9 @@ absl::StatusOr<std::unique_ptr<TransmomoServer>> TransmomoServer::Start(
     return absl::UnavailableError(absl::StrCat("cannot listen on ", options.listen));
   }
   auto* health = s->server_->GetHealthCheckService();
-  health->SetServingStatus(false);
-  health->SetServingStatus(kServiceName, false);
-  spdlog::info("listening on {} (port {}); warming up", options.listen, s->port_);
-
-  const absl::Time warm_start = absl::Now();
-  if (auto w = s->engine_->WarmUp(options.warmup_iterations); !w.ok()) {
-    s->Shutdown(absl::ZeroDuration());
-    return absl::Status(w.code(), absl::StrCat("warm-up failed: ", w.message()));
-  }
   health->SetServingStatus(true);
   health->SetServingStatus(kServiceName, true);
-  spdlog::info("SERVING (warm-up {} ms)", absl::ToInt64Milliseconds(absl::Now() - warm_start));
+  spdlog::info("SERVING on {} (port {}; warm-up {} ms)", options.listen, s->port_, warm_ms);
   return s;
 }
 

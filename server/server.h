@@ -1,7 +1,8 @@
-// The transmomo gRPC server's lifecycle: loads the model and the profile store, starts the
-// gRPC server (sync API) with the Retargeter service, the standard health service and server
-// reflection, warms the model up, then reports SERVING; Shutdown reports NOT_SERVING, drains
-// in-flight calls until a deadline and stops. Used by transmomo-server and by the tests.
+// The transmomo gRPC server's lifecycle: loads the model and the profile store, warms the model
+// up, then starts the gRPC server (sync API) with the Retargeter service, the standard health
+// service and server reflection, reporting SERVING (the port is closed during warm-up); Shutdown
+// reports NOT_SERVING, drains in-flight calls until a deadline and stops. Used by transmomo-server
+// and by the tests.
 #ifndef TRANSMOMO_SERVER_SERVER_H_
 #define TRANSMOMO_SERVER_SERVER_H_
 

@@ -9,6 +9,8 @@
 //   --store sqlite:PATH|memory  default sqlite:transmomo-profiles.db (in the working folder)
 //   --slots N --threads_per_slot N   concurrent model calls x LibTorch threads (<= cores)
 //   --max_frames N --max_message_bytes N --drain_seconds S --warmup N --log_level LEVEL
+//   --max_deadline_ms MS      deadline of calls that set none (default 300000)
+//   --max_concurrent_renders N  RenderView calls at once (default 2 x cores)
 //   --insecure-no-auth        accepted; there is no authentication yet, so it changes nothing
 // SIGTERM / SIGINT: NOT_SERVING, drain in-flight calls for --drain_seconds, then exit 0.
 #include <spdlog/spdlog.h>
@@ -40,7 +42,11 @@ ABSL_FLAG(int, max_message_bytes, 64 << 20, "largest request or response message
 ABSL_FLAG(int, profile_cache, 256, "actor profiles kept in the LRU cache");
 ABSL_FLAG(double, drain_seconds, 10, "on SIGTERM/SIGINT, how long in-flight calls may finish");
 ABSL_FLAG(int, warmup, 3, "warm-up passes before reporting SERVING");
-ABSL_FLAG(std::string, log_level, "info", "trace, debug, info, warn, error");
+ABSL_FLAG(std::string, log_level, "info", "trace, debug, info, warn, error, critical, off");
+ABSL_FLAG(int64_t, max_deadline_ms, 300000,
+          "deadline of calls that set none, milliseconds (their wait for a slot included)");
+ABSL_FLAG(int, max_concurrent_renders, 0,
+          "RenderView calls at once (more get RESOURCE_EXHAUSTED); 0 = 2 x cores");
 ABSL_FLAG(bool, insecure_no_auth, false,
           "serve without authentication (the only mode today; reserved for when auth exists)");
 
@@ -71,7 +77,14 @@ int main(int argc, char** argv) {
   std::vector<std::string> storage;
   std::vector<char*> args = NormalizeFlagNames(argc, argv, &storage);
   absl::ParseCommandLine(static_cast<int>(args.size()), args.data());
-  spdlog::set_level(spdlog::level::from_str(absl::GetFlag(FLAGS_log_level)));
+  const std::string log_level = absl::GetFlag(FLAGS_log_level);
+  const spdlog::level::level_enum level = spdlog::level::from_str(log_level);
+  if (level == spdlog::level::off && log_level != "off") {  // from_str's answer to unknown names
+    spdlog::error("--log_level \"{}\" is not one of trace, debug, info, warn, error, critical, off",
+                  log_level);
+    return 2;
+  }
+  spdlog::set_level(level);
 
   // Block the stop signals in every thread; the main thread waits for them with sigwait.
   sigset_t stop_signals;
@@ -109,6 +122,13 @@ int main(int argc, char** argv) {
   options.warmup_iterations = absl::GetFlag(FLAGS_warmup);
   if (options.limits.max_frames < 1 || options.max_message_bytes < 1024) {
     spdlog::error("--max_frames must be >= 1 and --max_message_bytes >= 1024");
+    return 2;
+  }
+  options.limits.max_deadline_ms = absl::GetFlag(FLAGS_max_deadline_ms);
+  options.limits.max_concurrent_renders = absl::GetFlag(FLAGS_max_concurrent_renders);
+  if (options.limits.max_concurrent_renders == 0) options.limits.max_concurrent_renders = 2 * cores;
+  if (options.limits.max_deadline_ms < 1 || options.limits.max_concurrent_renders < 1) {
+    spdlog::error("--max_deadline_ms and --max_concurrent_renders must be >= 1");
     return 2;
   }
   if (!absl::GetFlag(FLAGS_insecure_no_auth)) {

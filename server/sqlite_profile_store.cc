@@ -7,6 +7,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/synchronization/mutex.h"
+#include "server/clip.h"
 #include "server/profile_store.h"
 
 namespace transmomo::server {
@@ -41,18 +42,45 @@ class Statement {
   int rc_;
 };
 
-std::vector<float> ReadFloats(sqlite3_stmt* s, int col) {
+// A column as text; NULL (or a value SQLite cannot convert) gives nullptr.
+const char* ReadText(sqlite3_stmt* s, int col) {
+  return reinterpret_cast<const char*>(sqlite3_column_text(s, col));
+}
+
+absl::Status Corrupt(absl::string_view id, absl::string_view what) {
+  return absl::DataLossError(
+      absl::StrCat("the stored profile of actor \"", id, "\" is corrupt: ", what));
+}
+
+// A float32 BLOB of exactly `expected` values.
+absl::StatusOr<std::vector<float>> ReadFloats(sqlite3_stmt* s, int col, size_t expected,
+                                              absl::string_view id, absl::string_view name) {
+  if (sqlite3_column_type(s, col) != SQLITE_BLOB) {
+    return Corrupt(id, absl::StrCat(name, " is not a BLOB"));
+  }
   const int bytes = sqlite3_column_bytes(s, col);
-  std::vector<float> v(bytes / sizeof(float));
-  if (bytes > 0) std::memcpy(v.data(), sqlite3_column_blob(s, col), v.size() * sizeof(float));
+  if (bytes < 0 || static_cast<size_t>(bytes) != expected * sizeof(float)) {
+    return Corrupt(id, absl::StrCat(name, " has ", bytes, " bytes, expected ",
+                                    expected * sizeof(float), " (", expected, " floats)"));
+  }
+  std::vector<float> v(expected);
+  const void* blob = sqlite3_column_blob(s, col);
+  if (blob == nullptr) return Corrupt(id, absl::StrCat(name, " cannot be read"));
+  std::memcpy(v.data(), blob, bytes);
   return v;
 }
 
-ActorProfile ReadRow(sqlite3_stmt* s) {
+absl::StatusOr<ActorProfile> ReadRow(sqlite3_stmt* s) {
   ActorProfile p;
-  p.id = reinterpret_cast<const char*>(sqlite3_column_text(s, 0));
-  p.body = ReadFloats(s, 1);
-  p.view = ReadFloats(s, 2);
+  const char* id = ReadText(s, 0);
+  if (id == nullptr) return Corrupt("?", "its id is NULL");
+  p.id = id;
+  auto body = ReadFloats(s, 1, kBodyChannels, p.id, "body");
+  if (!body.ok()) return body.status();
+  p.body = *std::move(body);
+  auto view = ReadFloats(s, 2, kViewChannels, p.id, "view");
+  if (!view.ok()) return view.status();
+  p.view = *std::move(view);
   p.placement.scale = static_cast<float>(sqlite3_column_double(s, 3));
   p.placement.start_x = static_cast<float>(sqlite3_column_double(s, 4));
   p.placement.start_y = static_cast<float>(sqlite3_column_double(s, 5));
@@ -61,7 +89,9 @@ ActorProfile ReadRow(sqlite3_stmt* s) {
   p.fps = sqlite3_column_double(s, 8);
   p.frames = sqlite3_column_int64(s, 9);
   p.created_unix_ms = sqlite3_column_int64(s, 10);
-  p.model_version = reinterpret_cast<const char*>(sqlite3_column_text(s, 11));
+  const char* version = ReadText(s, 11);
+  if (version == nullptr) return Corrupt(p.id, "model_version is NULL");
+  p.model_version = version;
   return p;
 }
 
@@ -77,12 +107,17 @@ class SqliteProfileStore : public ProfileStore {
     if (!st.ok()) return Error("prepare get");
     sqlite3_bind_text(st.get(), 1, id.data(), static_cast<int>(id.size()), SQLITE_TRANSIENT);
     const int rc = sqlite3_step(st.get());
-    if (rc == SQLITE_ROW) return ReadRow(st.get());
+    if (rc == SQLITE_ROW) return ReadRow(st.get());  // DATA_LOSS for a corrupt row
     if (rc == SQLITE_DONE) return absl::NotFoundError(absl::StrCat("no actor \"", id, "\""));
     return Error("get");
   }
 
   absl::Status Put(const ActorProfile& p, bool overwrite, bool* replaced) override {
+    if (p.body.size() != kBodyChannels || p.view.size() != kViewChannels) {
+      return absl::InvalidArgumentError(absl::StrCat(
+          "profile of actor \"", p.id, "\": body and view must have ", kBodyChannels, " and ",
+          kViewChannels, " floats, got ", p.body.size(), " and ", p.view.size()));
+    }
     absl::MutexLock lock(&mu_);
     if (!Exec("BEGIN IMMEDIATE")) return Error("begin");
     bool exists = false;
@@ -149,7 +184,11 @@ class SqliteProfileStore : public ProfileStore {
     sqlite3_bind_int(st.get(), 2, limit);
     std::vector<ActorProfile> out;
     int rc;
-    while ((rc = sqlite3_step(st.get())) == SQLITE_ROW) out.push_back(ReadRow(st.get()));
+    while ((rc = sqlite3_step(st.get())) == SQLITE_ROW) {
+      auto p = ReadRow(st.get());
+      if (!p.ok()) return p.status();
+      out.push_back(*std::move(p));
+    }
     if (rc != SQLITE_DONE) return Error("list");
     return out;
   }

@@ -111,9 +111,13 @@ Trainer::Forward Trainer::RunForward(const TrainBatch& batch, const torch::Tenso
   auto body = ae.body_encoder->Pool(body_seq);
   auto view_seq = ae.view_encoder->ForwardSequence(cvw ? torch::cat({pair, batch.ys}, 0) : pair);
   auto view = ae.view_encoder->Pool(view_seq);
-  auto m = motion.narrow(0, 0, b), ms = motion.narrow(0, b, b);
-  auto bd = body.narrow(0, 0, b), bs = body.narrow(0, b, b);
-  auto v = view.narrow(0, 0, b), vs = view.narrow(0, b, b);
+  // split (not narrow): one concatenation in the backward pass instead of a zero-filled
+  // full-size gradient per slice.
+  auto motions = motion.split(b, 0), bodies = body.split(b, 0), views = view.split(b, 0);
+  auto body_seqs = body_seq.split(b, 0), view_seqs = view_seq.split(b, 0);
+  auto m = motions[0], ms = motions[1];
+  auto bd = bodies[0], bs = bodies[1];
+  auto v = views[0], vs = views[1];
 
   // Decoder, batched: self (x, x'), cross (x' from x's motion, x from x''s motion), cross-motion.
   std::vector<torch::Tensor> dm{m, ms}, db{bd, bs}, dv{v, vs};
@@ -124,17 +128,17 @@ Trainer::Forward Trainer::RunForward(const TrainBatch& batch, const torch::Tenso
   }
   if (cms) {
     dm.push_back(m);
-    db.push_back(body.narrow(0, 2 * b, b));
+    db.push_back(bodies[2]);
     dv.push_back(v);
   }
   if (cvw) {
     dm.push_back(m);
     db.push_back(bd);
-    dv.push_back(view.narrow(0, 2 * b, b));
+    dv.push_back(views[2]);
   }
   auto decoded = ae.decoder->forward(torch::cat(dm, 0), torch::cat(db, 0), torch::cat(dv, 0));
-  auto projected = ProjectLearning(decoded);
-  auto part = [&](int i) { return projected.narrow(0, i * b, b); };
+  auto projected = ProjectLearning(decoded).split(b, 0);
+  auto part = [&](int i) { return projected[i]; };
   add("recon", w.recon, 0.5 * L1(part(0), batch.x) + 0.5 * L1(part(1), batch.xs));
   int next = 2;
   if (options_.use_cross) {
@@ -143,37 +147,37 @@ Trainer::Forward Trainer::RunForward(const TrainBatch& batch, const torch::Tenso
   }
   if (cms) {
     add("cross_motion", w.cross_motion, L1(part(next), batch.xs));
-    add("cross_motion_inv", w.cross_motion_inv, L1(body.narrow(0, 2 * b, b), bs));
+    add("cross_motion_inv", w.cross_motion_inv, L1(bodies[2], bs));
     ++next;
   }
   if (cvw) {
     add("cross_view", w.cross_view, L1(part(next), batch.xv));
-    add("inv_motion_view", w.inv_motion_view, L1(motion.narrow(0, 2 * b, b), m));
+    add("inv_motion_view", w.inv_motion_view, L1(motions[2], m));
     ++next;
   }
   add("inv_view_ls", w.inv_view_ls, L1(v, vs));
   add("inv_motion_ls", w.inv_motion_ls, L1(m, ms));
   if (options_.use_triplet) {
     add("triplet_body", w.triplet_body,
-        TemporalTripletLoss(body_seq.narrow(0, 0, b), body_seq.narrow(0, b, b)));
+        TemporalTripletLoss(body_seqs[0], body_seqs[1]));
   }
 
   // Rotations of the 3D reconstructions of x and x' (K views each), re-encoded.
-  auto recon3d = decoded.narrow(0, 0, 2 * b);
+  auto recon3d = decoded.split_with_sizes({2 * b, decoded.size(0) - 2 * b}, 0)[0];
   auto rotated = RotateAndProject(recon3d, yaws, model_->stats);  // [2BK, 30, T]
-  auto rot_motion = ae.motion_encoder->forward(rotated);
-  auto rot_body = ae.body_encoder->forward(rotated);
-  auto rep = [k](const torch::Tensor& t) { return t.repeat_interleave(k, 0); };
   const int64_t bk = b * k;
+  auto rot_motion = ae.motion_encoder->forward(rotated).split(bk, 0);
+  auto rot_body = ae.body_encoder->forward(rotated).split(bk, 0);
+  auto rep = [k](const torch::Tensor& t) { return t.repeat_interleave(k, 0); };
   add("inv_motion_rot", w.inv_motion_rot,
-      0.5 * L1(rot_motion.narrow(0, 0, bk), rep(m)) + 0.5 * L1(rot_motion.narrow(0, bk, bk), rep(ms)));
+      0.5 * L1(rot_motion[0], rep(m)) + 0.5 * L1(rot_motion[1], rep(ms)));
   add("inv_body_rot", w.inv_body_rot,
-      0.5 * L1(rot_body.narrow(0, 0, bk), rep(bd)) + 0.5 * L1(rot_body.narrow(0, bk, bk), rep(bs)));
-  f.fakes = rotated.narrow(0, 0, bk);
+      0.5 * L1(rot_body[0], rep(bd)) + 0.5 * L1(rot_body[1], rep(bs)));
+  f.fakes = rotated.split(bk, 0)[0];
   if (options_.use_triplet) {
     auto rot_view_seq = ae.view_encoder->ForwardSequence(f.fakes);
     add("triplet_view", w.triplet_view,
-        TemporalTripletLoss(rep(view_seq.narrow(0, 0, b)), rot_view_seq));
+        TemporalTripletLoss(rep(view_seqs[0]), rot_view_seq));
   }
   if (options_.use_adversarial) {
     add("gan", w.gan, LsganGenerator(model_->discriminator->forward(f.fakes)));

@@ -22,8 +22,9 @@ add_executable(service_tests
   streaming_test.cc
   validation_test.cc
 )
+find_package(SQLite3 REQUIRED)  # store_test damages rows with the C API
 target_link_libraries(service_tests PRIVATE transmomo_service_test_support transmomo_service
-  transmomo_health_proto GTest::gtest_main)
+  transmomo_health_proto SQLite::SQLite3 GTest::gtest_main)
 target_compile_options(service_tests PRIVATE ${TRANSMOMO_WARNINGS})
 gtest_discover_tests(service_tests DISCOVERY_TIMEOUT 60)
 

@@ -1,11 +1,27 @@
 // In-process tests of every RPC of transmomo.v1.Retargeter over loopback: the happy path and
 // each error code, with a random-weights model made at test time.
 #include <gtest/gtest.h>
+#include <netinet/in.h>
+#include <spdlog/sinks/base_sink.h>
+#include <spdlog/spdlog.h>
+#include <sqlite3.h>
+#include <sys/socket.h>
+#include <unistd.h>
 
+#include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <condition_variable>
+#include <functional>
+#include <limits>
+#include <mutex>
+#include <thread>
+#include <utility>
 
+#include "absl/time/clock.h"
 #include "grpc/health/v1/health.grpc.pb.h"
 #include "render/png.h"
+#include "server/slot_pool.h"
 #include "tests/service/test_clips.h"
 #include "tests/service/test_model.h"
 #include "tests/service/test_server.h"
@@ -14,6 +30,54 @@ namespace transmomo::testing {
 namespace {
 
 using Fig = Figure;
+
+// One random-weights model for the fixtures below.
+const std::string& Model() {
+  static const std::string* model = new std::string(MakeTestModelFile());
+  return *model;
+}
+
+// Polls `done` until it holds or `timeout` passes.
+bool WaitFor(const std::function<bool()>& done, absl::Duration timeout) {
+  const absl::Time end = absl::Now() + timeout;
+  while (!done()) {
+    if (absl::Now() > end) return false;
+    absl::SleepFor(absl::Milliseconds(10));
+  }
+  return true;
+}
+
+// Runs rpc(ctx) with no client deadline (so that only the server's deadline can end it); a
+// watchdog cancels it after 30 s so that a broken server cannot hang the test.
+grpc::Status WithoutDeadline(const std::function<grpc::Status(grpc::ClientContext*)>& rpc) {
+  grpc::ClientContext ctx;
+  std::mutex mu;
+  std::condition_variable cv;
+  bool done = false;
+  std::thread watchdog([&] {
+    std::unique_lock<std::mutex> lock(mu);
+    if (!cv.wait_for(lock, std::chrono::seconds(30), [&] { return done; })) ctx.TryCancel();
+  });
+  grpc::Status s = rpc(&ctx);
+  {
+    std::lock_guard<std::mutex> lock(mu);
+    done = true;
+  }
+  cv.notify_all();
+  watchdog.join();
+  return s;
+}
+
+// Drains a RenderView stream; returns its status and the frames read.
+grpc::Status ReadAll(v1::Retargeter::Stub* stub, grpc::ClientContext* ctx,
+                     const v1::RenderViewRequest& req, int* frames = nullptr) {
+  auto reader = stub->RenderView(ctx, req);
+  v1::RenderViewResponse msg;
+  int n = 0;
+  while (reader->Read(&msg)) ++n;
+  if (frames != nullptr) *frames = n;
+  return reader->Finish();
+}
 
 class ServiceTest : public ::testing::Test {
  protected:
@@ -213,16 +277,6 @@ TEST_F(ServiceTest, RetargetWithoutTargetIsInvalid) {
   EXPECT_NE(s.error_message().find("target"), std::string::npos);
 }
 
-TEST_F(ServiceTest, ExpiredDeadlineIsDeadlineExceeded) {
-  v1::EncodeRequest req;
-  *req.mutable_sequence() = MakeSequence(Fig::kWalker, 2000);
-  v1::EncodeResponse resp;
-  grpc::ClientContext ctx;
-  ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::milliseconds(1));
-  auto s = stub_->Encode(&ctx, req, &resp);
-  EXPECT_EQ(s.error_code(), grpc::DEADLINE_EXCEEDED);
-}
-
 TEST_F(ServiceTest, ActorLifecycle) {
   v1::CreateActorResponse created;
   ASSERT_TRUE(CreateActor("walker.v2", Fig::kWalker, false, &created).ok());
@@ -414,6 +468,13 @@ TEST_F(ServiceTest, RenderViewErrors) {
       {[](v1::RenderViewRequest* r) { r->set_width(8); }, grpc::INVALID_ARGUMENT, "width"},
       {[](v1::RenderViewRequest* r) { r->set_height(5000); }, grpc::INVALID_ARGUMENT, "height"},
       {[](v1::RenderViewRequest* r) { r->add_yaws(NAN); }, grpc::INVALID_ARGUMENT, "yaws[0]"},
+      {[](v1::RenderViewRequest* r) { r->set_format(static_cast<v1::LabelFormat>(7)); },
+       grpc::INVALID_ARGUMENT, "format"},
+      {[](v1::RenderViewRequest* r) {
+         r->set_width(4096);
+         r->set_height(4096);
+       },
+       grpc::INVALID_ARGUMENT, "width: 4096 x 4096"},
       {[](v1::RenderViewRequest* r) {
          for (int i = 0; i < 5; ++i) r->add_yaws(0);
        },
@@ -438,6 +499,440 @@ TEST_F(ServiceTest, RenderViewErrors) {
     EXPECT_EQ(s.error_code(), c.code) << c.field << ": " << s.error_message();
     EXPECT_EQ(s.error_message().rfind(c.field, 0), 0u) << s.error_message();
   }
+}
+
+// ---- Field errors of Encode, CreateActor and Decode -----------------------------------------
+
+struct FieldCase {
+  const char* name;
+  std::function<void(v1::KeypointSequence*)> edit;
+  const char* message_start;
+};
+
+std::vector<FieldCase> SequenceCases() {
+  return {
+      {"joints", [](auto* s) { s->set_joints(17); }, "sequence.joints"},
+      {"layout", [](auto* s) { s->set_layout(v1::JOINT_LAYOUT_UNSPECIFIED); }, "sequence.layout"},
+      {"NaN", [](auto* s) { s->set_data(4, std::nanf("")); }, "sequence.data: frame 0 joint 1 y"},
+      {"zero frames",
+       [](auto* s) {
+         s->set_frames(0);
+         s->clear_data();
+       },
+       "sequence.frames"},
+      {"width", [](auto* s) { s->set_width(0); }, "sequence.width"},
+      {"fps", [](auto* s) { s->set_fps(0); }, "sequence.fps"},
+      {"huge x", [](auto* s) { s->set_data(3 * (15 + 2), 1e6f); },
+       "sequence.data: frame 1 joint 2 x = 1e+06 is outside"},
+  };
+}
+
+TEST_F(ServiceTest, EncodeAndCreateActorNameTheSequenceField) {
+  for (const auto& c : SequenceCases()) {
+    v1::EncodeRequest ereq;
+    *ereq.mutable_sequence() = MakeSequence(Fig::kWalker, 32);
+    c.edit(ereq.mutable_sequence());
+    v1::EncodeResponse eresp;
+    grpc::ClientContext ectx;
+    SetDeadline(&ectx);
+    auto s = stub_->Encode(&ectx, ereq, &eresp);
+    EXPECT_EQ(s.error_code(), grpc::INVALID_ARGUMENT) << c.name << ": " << s.error_message();
+    EXPECT_EQ(s.error_message().rfind(c.message_start, 0), 0u)
+        << c.name << ": " << s.error_message();
+
+    v1::CreateActorRequest creq;
+    creq.set_actor_id("x");
+    *creq.mutable_sequence() = MakeSequence(Fig::kWalker, 32);
+    c.edit(creq.mutable_sequence());
+    v1::CreateActorResponse cresp;
+    grpc::ClientContext cctx;
+    SetDeadline(&cctx);
+    s = stub_->CreateActor(&cctx, creq, &cresp);
+    EXPECT_EQ(s.error_code(), grpc::INVALID_ARGUMENT) << c.name << ": " << s.error_message();
+    EXPECT_EQ(s.error_message().rfind(c.message_start, 0), 0u)
+        << c.name << ": " << s.error_message();
+  }
+  v1::CreateActorRequest req;
+  req.set_actor_id("x");
+  *req.mutable_sequence() = MakeSequence(Fig::kWalker, 32);
+  req.set_smoothing_sigma(11);
+  v1::CreateActorResponse resp;
+  grpc::ClientContext ctx;
+  SetDeadline(&ctx);
+  auto s = stub_->CreateActor(&ctx, req, &resp);
+  EXPECT_EQ(s.error_code(), grpc::INVALID_ARGUMENT);
+  EXPECT_EQ(s.error_message().rfind("smoothing_sigma", 0), 0u) << s.error_message();
+}
+
+// Valid codes of 24 frames: zeros in a 640x480 frame.
+v1::DecodeRequest ZeroCodes() {
+  v1::DecodeRequest req;
+  v1::Codes* c = req.mutable_codes();
+  c->mutable_motion()->set_frames(24);
+  c->mutable_motion()->set_length(3);
+  c->mutable_motion()->mutable_values()->Resize(3 * 128, 0.f);
+  c->mutable_body()->Resize(256, 0.f);
+  c->mutable_view()->Resize(8, 0.f);
+  c->mutable_placement()->set_scale(300);
+  c->mutable_placement()->set_start_x(320);
+  c->mutable_placement()->set_start_y(300);
+  c->set_width(640);
+  c->set_height(480);
+  c->set_fps(30);
+  return req;
+}
+
+TEST_F(ServiceTest, DecodeErrorsNameTheField) {
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  const float inf = std::numeric_limits<float>::infinity();
+  struct Case {
+    const char* name;
+    std::function<void(v1::DecodeRequest*)> edit;
+    const char* message_start;
+  };
+  const std::vector<Case> cases = {
+      {"motion NaN", [&](auto* r) { r->mutable_codes()->mutable_motion()->set_values(5, nan); },
+       "codes.motion.values: value 5 is NaN"},
+      {"motion count", [](auto* r) { r->mutable_codes()->mutable_motion()->add_values(0); },
+       "codes.motion.values: expected 384 floats"},
+      {"motion length", [](auto* r) { r->mutable_codes()->mutable_motion()->set_length(2); },
+       "codes.motion.length"},
+      {"motion frames", [](auto* r) { r->mutable_codes()->mutable_motion()->set_frames(0); },
+       "codes.motion.frames"},
+      {"body NaN", [&](auto* r) { r->mutable_codes()->set_body(0, nan); }, "codes.body: value 0"},
+      {"body count", [](auto* r) { r->mutable_codes()->mutable_body()->RemoveLast(); },
+       "codes.body: expected 256 floats"},
+      {"body magnitude", [](auto* r) { r->mutable_codes()->set_body(3, 1e5f); },
+       "codes.body: value 3 = 100000 is outside"},
+      {"view infinite", [&](auto* r) { r->mutable_codes()->set_view(7, inf); },
+       "codes.view: value 7 is infinite"},
+      {"view count", [](auto* r) { r->mutable_codes()->add_view(0); },
+       "codes.view: expected 8 floats"},
+      {"scale zero", [](auto* r) { r->mutable_codes()->mutable_placement()->set_scale(0); },
+       "codes.placement.scale"},
+      {"scale negative", [](auto* r) { r->mutable_codes()->mutable_placement()->set_scale(-1); },
+       "codes.placement.scale"},
+      {"scale huge", [](auto* r) { r->mutable_codes()->mutable_placement()->set_scale(2e6f); },
+       "codes.placement.scale"},
+      {"start huge", [](auto* r) { r->mutable_codes()->mutable_placement()->set_start_x(1e7f); },
+       "codes.placement.start_x"},
+      {"frame", [](auto* r) { r->mutable_codes()->set_width(0); }, "codes.width"},
+      {"yaw", [&](auto* r) { r->set_yaw(nan); }, "yaw"},
+      {"weight > 1", [](auto* r) { r->set_motion_weight(1.5); }, "motion_weight: must be in"},
+      {"weight < 0", [](auto* r) { r->set_body_weight(-0.1); }, "body_weight: must be in"},
+      {"weight without its part", [](auto* r) { r->set_view_weight(0.5); },
+       "view_weight: 0.5 given but blend_with.view is absent"},
+      {"blend length",
+       [](auto* r) {
+         auto* m = r->mutable_blend_with()->mutable_motion();
+         m->set_frames(32);
+         m->set_length(4);
+         m->mutable_values()->Resize(4 * 128, 0.f);
+         r->set_motion_weight(0.5);
+       },
+       "blend_with.motion.length: must equal codes.motion.length (3), got 4"},
+      {"blend body NaN",
+       [&](auto* r) {
+         r->mutable_blend_with()->mutable_body()->Resize(256, 0.f);
+         r->mutable_blend_with()->set_body(1, nan);
+         r->set_body_weight(0.5);
+       },
+       "blend_with.body: value 1 is NaN"},
+  };
+  {
+    v1::DecodeResponse resp;
+    grpc::ClientContext ctx;
+    SetDeadline(&ctx);
+    auto s = stub_->Decode(&ctx, ZeroCodes(), &resp);
+    ASSERT_TRUE(s.ok()) << "the base request: " << s.error_message();
+  }
+  for (const auto& c : cases) {
+    v1::DecodeRequest req = ZeroCodes();
+    c.edit(&req);
+    v1::DecodeResponse resp;
+    grpc::ClientContext ctx;
+    SetDeadline(&ctx);
+    auto s = stub_->Decode(&ctx, req, &resp);
+    EXPECT_EQ(s.error_code(), grpc::INVALID_ARGUMENT) << c.name << ": " << s.error_message();
+    EXPECT_EQ(s.error_message().rfind(c.message_start, 0), 0u)
+        << c.name << ": " << s.error_message();
+  }
+}
+
+// ---- Deadlines and cancellation, proven on the server side ----------------------------------
+
+// One inference slot, held by the test (standing in for a long call), and a 500 ms deadline
+// for calls that set none.
+class SlotWaitTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    auto options = TestServerOptions(Model());
+    options.engine.slots = 1;
+    options.limits.max_deadline_ms = 500;
+    options.limits.max_concurrent_renders = 1;
+    server_ = std::make_unique<TestServer>(options);
+    stub_ = server_->stub();
+    lease_ = server_->server().engine().HoldSlotForTesting();
+  }
+  const server::ServiceCounters& counters() { return server_->server().service().counters(); }
+  static v1::EncodeRequest Encode() {
+    v1::EncodeRequest req;
+    *req.mutable_sequence() = MakeSequence(Fig::kWalker, 32);
+    return req;
+  }
+  static v1::RenderViewRequest RetargetRender() {
+    v1::RenderViewRequest req;
+    *req.mutable_retarget()->mutable_source() = MakeSequence(Fig::kDancer, 16);
+    *req.mutable_retarget()->mutable_target_sequence() = MakeSequence(Fig::kWalker, 16);
+    req.set_width(64);
+    req.set_height(64);
+    return req;
+  }
+
+  std::unique_ptr<TestServer> server_;
+  std::unique_ptr<v1::Retargeter::Stub> stub_;
+  std::unique_ptr<server::SlotLease> lease_;
+};
+
+TEST_F(SlotWaitTest, ServerDeadlineEndsTheWaitForASlot) {
+  // No client deadline: only the server's own (--max_deadline_ms) can end the call, so the
+  // status and its message come from the server.
+  v1::EncodeResponse resp;
+  const absl::Time start = absl::Now();
+  auto s = WithoutDeadline(
+      [&](grpc::ClientContext* ctx) { return stub_->Encode(ctx, Encode(), &resp); });
+  EXPECT_EQ(s.error_code(), grpc::DEADLINE_EXCEEDED) << s.error_message();
+  EXPECT_NE(s.error_message().find("deadline passed while waiting for an inference slot"),
+            std::string::npos)
+      << s.error_message();
+  EXPECT_GE(absl::Now() - start, absl::Milliseconds(450));
+  EXPECT_LT(absl::Now() - start, absl::Seconds(10));
+}
+
+TEST_F(SlotWaitTest, ClientDeadlineEndsTheServersWait) {
+  const int64_t before = counters().calls_past_deadline.load();
+  v1::EncodeResponse resp;
+  grpc::ClientContext ctx;
+  SetDeadline(&ctx, 0.3);
+  auto s = stub_->Encode(&ctx, Encode(), &resp);
+  EXPECT_EQ(s.error_code(), grpc::DEADLINE_EXCEEDED);
+  // The handler itself gave up at the deadline (the slot is still held, so it did not run).
+  EXPECT_TRUE(
+      WaitFor([&] { return counters().calls_past_deadline.load() > before; }, absl::Seconds(2)));
+}
+
+TEST_F(SlotWaitTest, CancelledCallStopsWaitingPromptly) {
+  const int64_t before = counters().calls_cancelled.load();
+  v1::EncodeResponse resp;
+  grpc::ClientContext ctx;
+  SetDeadline(&ctx, 60);
+  grpc::Status s;
+  std::thread call([&] { s = stub_->Encode(&ctx, Encode(), &resp); });
+  absl::SleepFor(absl::Milliseconds(200));  // it is waiting for the slot by now
+  const absl::Time cancelled = absl::Now();
+  ctx.TryCancel();
+  call.join();
+  EXPECT_EQ(s.error_code(), grpc::CANCELLED);
+  // The server's handler returned CANCELLED well before any deadline (the slot is still held).
+  EXPECT_TRUE(
+      WaitFor([&] { return counters().calls_cancelled.load() > before; }, absl::Seconds(2)));
+  EXPECT_LT(absl::Now() - cancelled, absl::Seconds(2));
+}
+
+TEST_F(SlotWaitTest, RenderViewIsValidatedBeforeInference) {
+  // The slot is held: a request that reached the model would wait and time out instead.
+  for (auto [edit, field] :
+       std::vector<std::pair<std::function<void(v1::RenderViewRequest*)>, std::string>>{
+           {[](auto* r) { r->set_width(8); }, "width"},
+           {[](auto* r) { r->set_height(5000); }, "height"},
+           {[](auto* r) {
+              for (int i = 0; i < 17; ++i) r->add_yaws(0.1 * i);
+            },
+            "yaws"},
+           {[](auto* r) {
+              r->set_width(0);
+              r->mutable_retarget()->mutable_target_sequence()->set_width(5000);
+            },
+            "width: 0 means the frame size"},
+       }) {
+    v1::RenderViewRequest req = RetargetRender();
+    edit(&req);
+    grpc::ClientContext ctx;
+    SetDeadline(&ctx, 5);
+    auto s = ReadAll(stub_.get(), &ctx, req);
+    EXPECT_EQ(s.error_code(), grpc::INVALID_ARGUMENT) << field << ": " << s.error_message();
+    EXPECT_EQ(s.error_message().rfind(field, 0), 0u) << s.error_message();
+  }
+}
+
+TEST_F(SlotWaitTest, RendersOverTheLimitAreRefused) {
+  // Render A takes the only render slot, then waits for the (held) inference slot.
+  grpc::ClientContext a_ctx;
+  SetDeadline(&a_ctx, 60);
+  grpc::Status a_status;
+  int a_frames = 0;
+  std::thread a([&] { a_status = ReadAll(stub_.get(), &a_ctx, RetargetRender(), &a_frames); });
+  // Only once A holds the render slot may B try (else B could take it first).
+  ASSERT_TRUE(WaitFor([&] { return counters().renders_admitted.load() == 1; }, absl::Seconds(10)))
+      << (a_ctx.TryCancel(), lease_.reset(), a.join(), a_status.error_message());
+  v1::RenderViewRequest small;  // needs no model
+  *small.mutable_sequence() = MakeSequence(Fig::kWalker, 3);
+  grpc::Status b;
+  const bool refused = WaitFor(
+      [&] {
+        grpc::ClientContext ctx;
+        SetDeadline(&ctx, 5);
+        b = ReadAll(stub_.get(), &ctx, small);
+        return b.error_code() == grpc::RESOURCE_EXHAUSTED;
+      },
+      absl::Seconds(10));
+  if (!refused) {  // never leave thread `a` running: cancel it, then report both statuses
+    a_ctx.TryCancel();
+    lease_.reset();
+    a.join();
+    FAIL() << "B was never refused; last B: " << b.error_message()
+           << "; A: " << a_status.error_code() << " " << a_status.error_message();
+  }
+  EXPECT_NE(b.error_message().find("--max_concurrent_renders"), std::string::npos)
+      << b.error_message();
+  lease_.reset();  // A runs and finishes; its render slot frees up
+  a.join();
+  EXPECT_TRUE(a_status.ok()) << a_status.error_message();
+  EXPECT_EQ(a_frames, 16);
+  grpc::ClientContext ctx;
+  SetDeadline(&ctx, 10);
+  EXPECT_TRUE(ReadAll(stub_.get(), &ctx, small).ok());
+}
+
+// ---- A damaged store -------------------------------------------------------------------------
+
+TEST(DamagedStoreTest, CorruptProfileIsDataLossNamingTheActor) {
+  auto options = TestServerOptions(Model());
+  const std::string db_path = MakeTempDir("damaged") + "/p.db";
+  options.store = "sqlite:" + db_path;
+  options.profile_cache = 0;  // every read goes to the database
+  TestServer server(options);
+  auto stub = server.stub();
+  {
+    v1::CreateActorRequest req;
+    req.set_actor_id("broken");
+    *req.mutable_sequence() = MakeSequence(Fig::kWalker, 32);
+    v1::CreateActorResponse resp;
+    grpc::ClientContext ctx;
+    SetDeadline(&ctx);
+    ASSERT_TRUE(stub->CreateActor(&ctx, req, &resp).ok());
+  }
+  sqlite3* db = nullptr;
+  ASSERT_EQ(sqlite3_open(db_path.c_str(), &db), SQLITE_OK);
+  ASSERT_EQ(sqlite3_exec(db, "UPDATE actor_profiles SET body = zeroblob(40) WHERE id = 'broken'",
+                         nullptr, nullptr, nullptr),
+            SQLITE_OK);
+  sqlite3_close(db);
+
+  v1::RetargetRequest req;
+  *req.mutable_source() = MakeSequence(Fig::kDancer, 32);
+  req.set_actor_id("broken");
+  v1::RetargetResponse resp;
+  grpc::ClientContext ctx;
+  SetDeadline(&ctx);
+  auto s = stub->Retarget(&ctx, req, &resp);
+  EXPECT_EQ(s.error_code(), grpc::DATA_LOSS) << s.error_message();
+  EXPECT_EQ(s.error_message().rfind("actor_id", 0), 0u) << s.error_message();
+  EXPECT_NE(s.error_message().find("\"broken\""), std::string::npos) << s.error_message();
+  EXPECT_EQ(s.error_message().find(db_path), std::string::npos) << s.error_message();
+
+  v1::GetActorRequest get;
+  get.set_actor_id("broken");
+  v1::GetActorResponse got;
+  grpc::ClientContext gctx;
+  SetDeadline(&gctx);
+  EXPECT_EQ(stub->GetActor(&gctx, get, &got).error_code(), grpc::DATA_LOSS);
+}
+
+// ---- Health during start-up ------------------------------------------------------------------
+
+// Records when the server logs the end of its warm-up.
+class WarmUpWatch : public spdlog::sinks::base_sink<std::mutex> {
+ public:
+  std::atomic<int64_t> done_unix_ns{0};
+
+ protected:
+  void sink_it_(const spdlog::details::log_msg& msg) override {
+    const std::string text(msg.payload.data(), msg.payload.size());
+    if (text.find("warm-up done") != std::string::npos) {
+      done_unix_ns = absl::ToUnixNanos(absl::Now());
+    }
+  }
+  void flush_() override {}
+};
+
+int FreePort() {
+  const int fd = socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in addr{};
+  addr.sin_family = AF_INET;
+  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  addr.sin_port = 0;
+  socklen_t len = sizeof(addr);
+  if (bind(fd, reinterpret_cast<sockaddr*>(&addr), sizeof(addr)) != 0 ||
+      getsockname(fd, reinterpret_cast<sockaddr*>(&addr), &len) != 0) {
+    close(fd);
+    return 0;
+  }
+  close(fd);
+  return ntohs(addr.sin_port);
+}
+
+TEST(StartUpTest, HealthAnswersOnlyAfterWarmUp) {
+  auto options = TestServerOptions(Model());
+  const int port = FreePort();
+  ASSERT_GT(port, 0);
+  options.listen = "127.0.0.1:" + std::to_string(port);
+  options.warmup_iterations = 3;
+  auto watch = std::make_shared<WarmUpWatch>();
+  auto logger = spdlog::default_logger();
+  const auto level = logger->level();
+  std::vector<spdlog::level::level_enum> sink_levels;
+  for (auto& sink : logger->sinks()) {
+    sink_levels.push_back(sink->level());
+    sink->set_level(std::max(sink->level(), level));  // keep the console as quiet as before
+  }
+  logger->sinks().push_back(watch);
+  logger->set_level(spdlog::level::info);
+
+  std::unique_ptr<TestServer> server;
+  std::thread start([&] { server = std::make_unique<TestServer>(options); });
+  int64_t first_answer_ns = 0;
+  std::vector<grpc::health::v1::HealthCheckResponse::ServingStatus> first;
+  const absl::Time give_up = absl::Now() + absl::Seconds(120);
+  while (first.size() < 2 && absl::Now() < give_up) {
+    first.clear();
+    grpc::ChannelArguments args;
+    args.SetInt(GRPC_ARG_USE_LOCAL_SUBCHANNEL_POOL, 1);  // no shared reconnect back-off
+    auto health = grpc::health::v1::Health::NewStub(
+        grpc::CreateCustomChannel(options.listen, grpc::InsecureChannelCredentials(), args));
+    for (const char* service : {"", "transmomo.v1.Retargeter"}) {
+      grpc::health::v1::HealthCheckRequest req;
+      req.set_service(service);
+      grpc::health::v1::HealthCheckResponse resp;
+      grpc::ClientContext ctx;
+      SetDeadline(&ctx, 0.2);
+      if (!health->Check(&ctx, req, &resp).ok()) break;
+      if (first_answer_ns == 0) first_answer_ns = absl::ToUnixNanos(absl::Now());
+      first.push_back(resp.status());
+    }
+    if (first.size() < 2) absl::SleepFor(absl::Milliseconds(5));
+  }
+  start.join();
+  logger->sinks().pop_back();
+  for (size_t i = 0; i < sink_levels.size(); ++i) logger->sinks()[i]->set_level(sink_levels[i]);
+  logger->set_level(level);
+
+  ASSERT_EQ(first.size(), 2u);
+  ASSERT_GT(watch->done_unix_ns.load(), 0);
+  // The first answer of the health service came after the warm-up, and said SERVING.
+  EXPECT_GE(first_answer_ns, watch->done_unix_ns.load());
+  EXPECT_EQ(first[0], grpc::health::v1::HealthCheckResponse::SERVING);
+  EXPECT_EQ(first[1], grpc::health::v1::HealthCheckResponse::SERVING);
 }
 
 }  // namespace

@@ -75,6 +75,10 @@ TEST_F(ValidationTest, SourceErrorsNameTheField) {
       {"fps zero", [](auto* s) { s->set_fps(0); }, "source.fps", "> 0"},
       {"fps negative", [](auto* s) { s->set_fps(-30); }, "source.fps", "> 0"},
       {"confidence > 1", [](auto* s) { s->set_data(2, 1.5f); }, "source.data", "[0, 1]"},
+      {"x far outside the frame", [](auto* s) { s->set_data(3 * 16, 1e7f); }, "source.data",
+       "frame 1 joint 1 x = 1e+07 is outside +-6400 pixels"},
+      {"y far outside the frame", [](auto* s) { s->set_data(3 * 16 + 1, -5000.f); }, "source.data",
+       "10 x the frame height"},
       {"confidence < 0", [](auto* s) { s->set_data(5, -0.1f); }, "source.data", "[0, 1]"},
       {"joint never seen",
        [](auto* s) {
