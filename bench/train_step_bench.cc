@@ -1,6 +1,7 @@
 // BM_TrainStep: one full training step (every loss, auto-encoder and discriminator updates) at
 // batch 64, T = 64, 2 LibTorch threads. Reference on this machine (the authors' PyTorch step):
-// 0.51 s.
+// 0.51 s. BM_TrainStep runs the shipped recipe (the paper's losses plus the cross-motion and
+// cross-view terms); BM_TrainStepPaperLosses the paper's losses alone, the reference's work.
 #include <benchmark/benchmark.h>
 
 #include "model/synthetic_motion.h"
@@ -27,13 +28,14 @@ std::vector<Clip3d> BenchClips() {
   return clips;
 }
 
-void BM_TrainStep(benchmark::State& state) {
+void RunTrainSteps(benchmark::State& state, bool extra_losses) {
   torch::set_num_threads(2);
   MocapSampler sampler(BenchClips(), SamplerOptions{}, 1);
   ModelBundle model = NewModel(1);
   model.stats = sampler.ComputeStats(512);
   TrainOptions options;
   options.total_steps = 200000;
+  options.use_cross_motion = options.use_cross_view = extra_losses;
   Trainer trainer(&model, options, 1);
   std::vector<TrainBatch> batches;
   for (int i = 0; i < 4; ++i) batches.push_back(sampler.Sample(64, i, model.stats));
@@ -45,7 +47,10 @@ void BM_TrainStep(benchmark::State& state) {
   }
   state.SetItemsProcessed(state.iterations() * 64);
 }
+void BM_TrainStep(benchmark::State& state) { RunTrainSteps(state, true); }
+void BM_TrainStepPaperLosses(benchmark::State& state) { RunTrainSteps(state, false); }
 BENCHMARK(BM_TrainStep)->Unit(benchmark::kMillisecond)->MinTime(5.0)->UseRealTime();
+BENCHMARK(BM_TrainStepPaperLosses)->Unit(benchmark::kMillisecond)->MinTime(5.0)->UseRealTime();
 
 }  // namespace
 }  // namespace transmomo

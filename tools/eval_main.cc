@@ -37,6 +37,8 @@ ABSL_FLAG(int64_t, max_pairs, 2000, "pairs sampled when there are more");
 ABSL_FLAG(uint64_t, seed, 123, "seed of the views, characters and pair sampling");
 ABSL_FLAG(std::string, json, "", "write the results as JSON here");
 ABSL_FLAG(std::string, figure, "", "write the paper's Fig. 11 style grid here (PNG)");
+ABSL_FLAG(std::string, curve, "",
+          "novel-view protocol: write the error-against-yaw curve here (PNG)");
 ABSL_FLAG(int, threads, 1, "LibTorch threads");
 ABSL_FLAG(bool, rigid_bones, false, "post-process decoded bones to one length per clip");
 ABSL_FLAG(std::string, protocol, "source-view", "source-view (the paper's), target-view, novel-view");
@@ -80,6 +82,50 @@ void WriteFigure(const std::string& path, const std::vector<BenchmarkMotion>& mo
       cv::rectangle(img, {c * cell, r * cell}, {(c + 1) * cell - 1, (r + 1) * cell - 1},
                     cv::Scalar(230, 230, 230));
     }
+  }
+  std::vector<uchar> png;
+  cv::imencode(".png", img, png);
+  WriteFileAtomically(path, std::string(png.begin(), png.end())).IgnoreError();
+}
+
+// MSE against the yaw offset for each method measured at every offset (novel-view protocol).
+void WriteCurve(const std::string& path, const BenchmarkResult& result) {
+  const int w = 640, h = 400, left = 80, right = 150, top = 20, bottom = 50;
+  cv::Mat img(h, w, CV_8UC3, cv::Scalar(255, 255, 255));
+  std::vector<std::string> methods;
+  double hi = 0;
+  for (const char* m : {"transmomo", "limb_norm", "oracle_ln"}) {
+    if (!result.methods.count(std::string(m) + "@0")) continue;
+    methods.push_back(m);
+    for (double deg : kNovelViewDegrees) {
+      hi = std::max(hi, result.methods.at(absl::StrFormat("%s@%d", m, static_cast<int>(deg))).all.mse());
+    }
+  }
+  if (hi <= 0) return;
+  auto px = [&](double deg) { return static_cast<int>(left + (w - left - right) * deg / 180.0); };
+  auto py = [&](double v) { return static_cast<int>(top + (h - top - bottom) * (1 - v / hi)); };
+  cv::rectangle(img, {left, top}, {w - right, h - bottom}, cv::Scalar(0, 0, 0));
+  for (double deg : kNovelViewDegrees) {
+    cv::putText(img, absl::StrFormat("%d", static_cast<int>(deg)), {px(deg) - 10, h - bottom + 18},
+                cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(0, 0, 0));
+  }
+  cv::putText(img, "yaw from the target's view (degrees)", {left + 60, h - 12},
+              cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(0, 0, 0));
+  cv::putText(img, absl::StrFormat("MSE (max %.4f)", hi), {5, top + 12}, cv::FONT_HERSHEY_SIMPLEX,
+              0.4, cv::Scalar(0, 0, 0));
+  const cv::Scalar colours[] = {{40, 40, 220}, {220, 90, 30}, {40, 160, 40}};
+  for (size_t i = 0; i < methods.size(); ++i) {
+    cv::Point prev(-1, -1);
+    for (double deg : kNovelViewDegrees) {
+      const double v =
+          result.methods.at(absl::StrFormat("%s@%d", methods[i], static_cast<int>(deg))).all.mse();
+      cv::Point p(px(deg), py(v));
+      cv::circle(img, p, 3, colours[i], -1, cv::LINE_AA);
+      if (prev.x >= 0) cv::line(img, prev, p, colours[i], 2, cv::LINE_AA);
+      prev = p;
+    }
+    cv::putText(img, methods[i], {w - right + 10, top + 20 + 20 * static_cast<int>(i)},
+                cv::FONT_HERSHEY_SIMPLEX, 0.5, colours[i]);
   }
   std::vector<uchar> png;
   cv::imencode(".png", img, png);
@@ -166,6 +212,9 @@ int Run() {
               motions->size(), (*motions)[0].views.size(), version.c_str());
   if (!absl::GetFlag(FLAGS_json).empty()) {
     std::ofstream(absl::GetFlag(FLAGS_json)) << j.dump(2) << "\n";
+  }
+  if (!absl::GetFlag(FLAGS_curve).empty() && options.protocol == Protocol::kNovelView) {
+    WriteCurve(absl::GetFlag(FLAGS_curve), result);
   }
   if (!absl::GetFlag(FLAGS_figure).empty() && retargeter) {
     WriteFigure(absl::GetFlag(FLAGS_figure), *motions, *retargeter);
