@@ -188,6 +188,20 @@ TEST(TrainerTest, CrossMotionLossReachesTheBodyEncoder) {
   EXPECT_FALSE(torch::equal(before, model.autoencoder->body_encoder->parameters()[0]));
 }
 
+TEST(TrainerTest, EvaluationReportsTheSameVersusDifferentMotionDiagnostic) {
+  MocapSampler sampler(TinyClips(), SamplerOptions{}, 2);
+  ModelBundle model = NewModel(4);
+  model.stats = sampler.ComputeStats(256);
+  Trainer trainer(&model, SmallOptions(), 4);
+  auto values = trainer.Evaluate(sampler.Sample(8, 0, model.stats));
+  ASSERT_EQ(values.count("retarget_mse_same_motion"), 1u);
+  ASSERT_EQ(values.count("retarget_mse_different_motion"), 1u);
+  EXPECT_GT(values["retarget_mse_same_motion"], 0);
+  EXPECT_TRUE(std::isfinite(values["retarget_mse_different_motion"]));
+  // Training steps never spend time on it.
+  EXPECT_EQ(trainer.Step(sampler.Sample(8, 1, model.stats)).count("retarget_mse_same_motion"), 0u);
+}
+
 TEST(TrainerTest, CrossMotionLossIsZeroForAPerfectDecode) {
   // The loss compares decode(m(x), b(y'), v(x)) with x': a decode that returns x' exactly
   // (depth anywhere) scores zero. Check the loss function on that exact target.

@@ -71,7 +71,7 @@ const std::vector<std::string> kColumns = {
     "total", "recon", "cross", "cross_motion", "cross_motion_inv", "cross_view", "inv_motion_view",
     "inv_view_ls", "inv_motion_ls",
     "inv_body_rot", "inv_motion_rot", "triplet_body", "triplet_view", "gan", "disc", "lr",
-    "steps_per_s", "comm_ms_per_step", "val_recon", "val_cross", "val_cross_motion", "val_cross_view"};
+    "steps_per_s", "comm_ms_per_step", "val_mse_same_motion", "val_mse_different_motion", "val_recon", "val_cross", "val_cross_motion", "val_cross_view"};
 
 std::string FormatLosses(const LossValues& v) {
   std::vector<std::string> parts;
@@ -313,6 +313,14 @@ int Run() {
         window_mean["val_cross_motion"] = val.count("cross_motion") ? val["cross_motion"] : NAN;
         window_mean["val_cross_view"] = val.count("cross_view") ? val["cross_view"] : NAN;
         spdlog::info("validation at {}: {}", step, FormatLosses(val));
+        if (val.count("retarget_mse_same_motion")) {
+          // Issue 13: the body code should not care which motion the target shows.
+          spdlog::info("validation at {}: retarget MSE (body heights) with a same-motion target "
+                       "{:.5f}, with a different-motion target {:.5f}",
+                       step, val["retarget_mse_same_motion"], val["retarget_mse_different_motion"]);
+          window_mean["val_mse_same_motion"] = val["retarget_mse_same_motion"];
+          window_mean["val_mse_different_motion"] = val["retarget_mse_different_motion"];
+        }
       }
       const double eta_min = (total_steps - step) / std::max(rate, 1e-9) / 60.0;
       spdlog::info("step {}/{} {:.2f} steps/s ({:.0f} samples/s{}) ETA {:.0f} min lr {:.2e} | {}",

@@ -6,7 +6,9 @@
 #include <cmath>
 
 #include "absl/strings/str_cat.h"
+#include "model/learning_space.h"
 #include "model/perturbation.h"
+#include "model/skeleton.h"
 #include "model/training/losses.h"
 
 namespace transmomo {
@@ -144,6 +146,18 @@ Trainer::Forward Trainer::RunForward(const TrainBatch& batch, const torch::Tenso
   if (options_.use_cross) {
     add("cross", w.cross, 0.5 * L1(part(2), batch.xs) + 0.5 * L1(part(3), batch.x));
     next = 4;
+  }
+  if (cms && !model_->autoencoder->is_training() && options_.use_cross) {
+    // Issue 13's diagnostic, in the benchmark's unit (MSE in body heights, hip-aligned: the
+    // localized joints are hip-relative, the hip itself counts with zero error): the retarget
+    // of x's motion onto x''s body with a same-motion target (x') and a different-motion one (y').
+    auto mse = [&](const torch::Tensor& pred) {
+      auto d = (Destandardize2d(pred, model_->stats) - Destandardize2d(batch.xs, model_->stats))
+                   .narrow(2, 0, kNumJoints - 1);
+      return d.pow(2).sum().item<double>() / (static_cast<double>(d.numel()) * 15.0 / 14.0);
+    };
+    f.values["retarget_mse_same_motion"] = mse(part(2));
+    f.values["retarget_mse_different_motion"] = mse(part(next));
   }
   if (cms) {
     add("cross_motion", w.cross_motion, L1(part(next), batch.xs));
