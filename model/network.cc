@@ -182,28 +182,33 @@ AutoEncoderImpl::AutoEncoderImpl() {
   decoder = register_module("decoder", Decoder());
 }
 
-void InitKaiming(torch::nn::Module& module) {
+namespace {
+
+// Zero biases; `init` for every other parameter (the Conv1d/Linear weights).
+template <typename Init>
+void InitWeights(torch::nn::Module& module, Init init) {
   torch::NoGradGuard no_grad;
   for (auto& item : module.named_parameters(/*recurse=*/true)) {
-    auto& p = item.value();
-    if (item.key().size() >= 4 && item.key().substr(item.key().size() - 4) == "bias") {
-      p.zero_();
+    const std::string& name = item.key();
+    const bool bias = name.size() >= 4 && name.compare(name.size() - 4, 4, "bias") == 0;
+    if (bias) {
+      item.value().zero_();
     } else {
-      torch::nn::init::kaiming_normal_(p, /*a=*/0.0, torch::kFanIn, torch::kLeakyReLU);
+      init(item.value());
     }
   }
 }
 
+}  // namespace
+
+void InitKaiming(torch::nn::Module& module) {
+  InitWeights(module, [](torch::Tensor& w) {
+    torch::nn::init::kaiming_normal_(w, /*a=*/0.0, torch::kFanIn, torch::kLeakyReLU);
+  });
+}
+
 void InitGaussian(torch::nn::Module& module, double stddev) {
-  torch::NoGradGuard no_grad;
-  for (auto& item : module.named_parameters(/*recurse=*/true)) {
-    auto& p = item.value();
-    if (item.key().size() >= 4 && item.key().substr(item.key().size() - 4) == "bias") {
-      p.zero_();
-    } else {
-      p.normal_(0.0, stddev);
-    }
-  }
+  InitWeights(module, [stddev](torch::Tensor& w) { w.normal_(0.0, stddev); });
 }
 
 int64_t CountParameters(const torch::nn::Module& module) {

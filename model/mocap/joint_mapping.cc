@@ -13,10 +13,6 @@
 namespace transmomo::mocap {
 namespace {
 
-constexpr absl::string_view kJoint15Names[kNumJoints15] = {
-    "Nose",   "Neck", "RShoulder", "RElbow", "RWrist", "LShoulder", "LElbow", "LWrist",
-    "MidHip", "RHip", "RKnee",     "RAnkle", "LHip",   "LKnee",     "LAnkle",
-};
 
 // A body part's base names (already normalized), best first. A base marked
 // `needs_child` is only accepted when the next joint of the limb (elbow for
@@ -88,7 +84,8 @@ int FindAny(const std::vector<std::string>& normalized, const Skeleton& sk,
 
 absl::string_view Joint15Name(int joint15) {
   if (joint15 < 0 || joint15 >= kNumJoints15) return "?";
-  return kJoint15Names[joint15];
+  const std::string_view name = ::transmomo::kJointNames[joint15];
+  return absl::string_view(name.data(), name.size());
 }
 
 std::string NormalizeJointName(absl::string_view name) {
@@ -138,7 +135,7 @@ absl::StatusOr<JointMap15> MapJoints15(const Skeleton& skeleton) {
   std::vector<absl::string_view> missing;
   for (int k = 0; k < kNumJoints15; ++k) {
     if (k == kNeck || k == kMidHip) continue;
-    if (map.source[k] < 0) missing.push_back(kJoint15Names[k]);
+    if (map.source[k] < 0) missing.push_back(Joint15Name(k));
   }
   if (!missing.empty()) {
     return absl::NotFoundError(absl::StrCat(
@@ -156,9 +153,9 @@ absl::StatusOr<JointMap15> MapJoints15(const Skeleton& skeleton) {
       const int b = map.source[chain[k + 1]];
       if (!skeleton.IsAncestor(a, b)) {
         return absl::InvalidArgumentError(
-            absl::StrCat("joint mapping is not a chain: ", kJoint15Names[chain[k]], " <- '",
+            absl::StrCat("joint mapping is not a chain: ", Joint15Name(chain[k]), " <- '",
                          skeleton.joints[a].name, "' is not an ancestor of ",
-                         kJoint15Names[chain[k + 1]], " <- '", skeleton.joints[b].name, "'"));
+                         Joint15Name(chain[k + 1]), " <- '", skeleton.joints[b].name, "'"));
       }
     }
   }
@@ -167,7 +164,7 @@ absl::StatusOr<JointMap15> MapJoints15(const Skeleton& skeleton) {
       if (map.source[a] >= 0 && map.source[a] == map.source[b]) {
         return absl::InvalidArgumentError(
             absl::StrCat("joint mapping uses '", skeleton.joints[map.source[a]].name, "' for both ",
-                         kJoint15Names[a], " and ", kJoint15Names[b]));
+                         Joint15Name(a), " and ", Joint15Name(b)));
       }
     }
   }

@@ -35,28 +35,29 @@
 #include "absl/strings/string_view.h"
 #include "model/mocap/math3d.h"
 #include "model/mocap/skeleton.h"
+#include "model/skeleton.h"
 
 namespace transmomo::mocap {
 
-inline constexpr int kNumJoints15 = 15;
-
-enum Joint15 : int {
-  kNose = 0,
-  kNeck = 1,
-  kRShoulder = 2,
-  kRElbow = 3,
-  kRWrist = 4,
-  kLShoulder = 5,
-  kLElbow = 6,
-  kLWrist = 7,
-  kMidHip = 8,
-  kRHip = 9,
-  kRKnee = 10,
-  kRAnkle = 11,
-  kLHip = 12,
-  kLKnee = 13,
-  kLAnkle = 14,
-};
+// Our 15 joints are the model's (model/skeleton.h, header-only and LibTorch-free): one
+// definition for the whole project.
+inline constexpr int kNumJoints15 = ::transmomo::kNumJoints;
+using Joint15 = ::transmomo::Joint;
+using ::transmomo::kLAnkle;
+using ::transmomo::kLElbow;
+using ::transmomo::kLHip;
+using ::transmomo::kLKnee;
+using ::transmomo::kLShoulder;
+using ::transmomo::kLWrist;
+using ::transmomo::kMidHip;
+using ::transmomo::kNeck;
+using ::transmomo::kNose;
+using ::transmomo::kRAnkle;
+using ::transmomo::kRElbow;
+using ::transmomo::kRHip;
+using ::transmomo::kRKnee;
+using ::transmomo::kRShoulder;
+using ::transmomo::kRWrist;
 
 // "Nose", "Neck", "RShoulder", ... (OpenPose spelling).
 absl::string_view Joint15Name(int joint15);
