@@ -18,6 +18,7 @@
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 #include <thread>
 
 #include "absl/flags/flag.h"
@@ -246,8 +247,8 @@ int Run() {
     return mean;
   };
 
-  LossLog log(leader ? out + "/loss.csv" : out + "/loss.rank" + std::to_string(rank) + ".csv",
-              kColumns, trainer.step());
+  std::optional<LossLog> log;  // rank 0 alone writes the log and the curve
+  if (leader) log.emplace(out + "/loss.csv", kColumns, trainer.step());
   std::signal(SIGINT, OnSignal);
   std::signal(SIGTERM, OnSignal);
   const NormStats stats = model.stats;
@@ -265,7 +266,7 @@ int Run() {
     model.metadata["wall_time_s"] = absl::StrFormat("%.0f", wall);
     model.metadata["steps"] = std::to_string(trainer.step());
     if (auto s = trainer.SaveCheckpoint(ckpt); !s.ok()) spdlog::error("checkpoint: {}", s.ToString());
-    if (auto s = log.Plot(out + "/loss.png", {"total", "recon", "cross", "cross_motion", "cross_view",
+    if (auto s = log->Plot(out + "/loss.png", {"total", "recon", "cross", "cross_motion", "cross_view",
                                               "val_recon", "val_cross_view"});
         !s.ok()) {
       spdlog::warn("loss plot: {}", s.ToString());
@@ -329,7 +330,7 @@ int Run() {
                                            window_mean["comm_ms_per_step"])
                          : std::string(),
                    eta_min, trainer.learning_rate(), FormatLosses(window_mean));
-      if (auto s = log.Append(step, window_mean); !s.ok()) spdlog::warn("{}", s.ToString());
+      if (auto s = log->Append(step, window_mean); !s.ok()) spdlog::warn("{}", s.ToString());
       window_mean.clear();
       window_steps = 0;
       t_window = now;
