@@ -9,13 +9,8 @@ target_link_libraries(transmomo-train PRIVATE transmomo_training transmomo_tool_
   absl::flags absl::flags_parse absl::flags_usage absl::time spdlog::spdlog)
 target_compile_options(transmomo-train PRIVATE ${TRANSMOMO_WARNINGS})
 
-add_library(transmomo_figures STATIC pose_drawing.cc)
-target_include_directories(transmomo_figures PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(transmomo_figures PUBLIC ${OpenCV_LIBS})
-target_compile_options(transmomo_figures PRIVATE ${TRANSMOMO_WARNINGS})
-
 add_executable(transmomo-eval eval_main.cc)
-target_link_libraries(transmomo-eval PRIVATE transmomo_evaluation transmomo_figures
+target_link_libraries(transmomo-eval PRIVATE transmomo_evaluation transmomo_render
   absl::flags absl::flags_parse absl::flags_usage nlohmann_json::nlohmann_json)
 target_compile_definitions(transmomo-eval PRIVATE
   TRANSMOMO_DEFAULT_MODEL="${PROJECT_SOURCE_DIR}/model/weights/transmomo.safetensors")

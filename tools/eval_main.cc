@@ -24,7 +24,7 @@
 #include "model/safetensors.h"
 #include "model/skeleton.h"
 #include "model/training/mocap_corpus.h"
-#include "tools/pose_drawing.h"
+#include "render/pose_drawing.h"
 
 ABSL_FLAG(std::vector<std::string>, data, {}, "folders of BVH / ASF-AMC clips (comma-separated)");
 ABSL_FLAG(std::vector<std::string>, exclude, {}, "skip files whose path contains one of these");

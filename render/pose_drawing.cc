@@ -1,14 +1,24 @@
 // Stick figures; see pose_drawing.h.
-#include "tools/pose_drawing.h"
+#include "render/pose_drawing.h"
 
+#include <cmath>
 #include <opencv2/imgproc.hpp>
 
 #include "model/skeleton.h"
 
 namespace transmomo {
+namespace {
+
+bool Drawable(const float* pose, int joint) {
+  return std::isfinite(pose[2 * joint]) && std::isfinite(pose[2 * joint + 1]) &&
+         std::abs(pose[2 * joint]) < 1e6f && std::abs(pose[2 * joint + 1]) < 1e6f;
+}
+
+}  // namespace
 
 void DrawStickFigure(cv::Mat* canvas, const float* pose, int thickness, bool faded) {
   for (const auto& limb : kLimbs) {
+    if (!Drawable(pose, limb.parent) || !Drawable(pose, limb.child)) continue;
     const int side_joint = limb.child;
     cv::Scalar colour;
     if (faded) {
@@ -26,6 +36,7 @@ void DrawStickFigure(cv::Mat* canvas, const float* pose, int thickness, bool fad
     cv::Point b(static_cast<int>(pose[2 * limb.child]), static_cast<int>(pose[2 * limb.child + 1]));
     cv::line(*canvas, a, b, colour, thickness, cv::LINE_AA);
   }
+  if (!Drawable(pose, kNose)) return;
   cv::circle(*canvas,
              cv::Point(static_cast<int>(pose[2 * kNose]), static_cast<int>(pose[2 * kNose + 1])),
              thickness + 2, faded ? cv::Scalar(190, 190, 190) : cv::Scalar(40, 160, 40), -1,

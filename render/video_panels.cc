@@ -1,0 +1,134 @@
+// Panel videos; see video_panels.h.
+#include "render/video_panels.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <opencv2/imgproc.hpp>
+
+#include "absl/strings/str_cat.h"
+#include "model/skeleton.h"
+#include "render/pose_drawing.h"
+
+namespace transmomo::render {
+namespace {
+
+constexpr int kTitleBand = 28;        // pixels at the top of a panel for its title
+constexpr float kMarginFraction = 0.06f;  // of the panel's smaller side, around the figure
+
+int Columns(int panels, const PanelLayout& layout) {
+  return layout.columns > 0 ? std::min(layout.columns, std::max(panels, 1)) : std::max(panels, 1);
+}
+
+struct Box {
+  float x0 = std::numeric_limits<float>::max(), y0 = x0;
+  float x1 = std::numeric_limits<float>::lowest(), y1 = x1;
+  bool empty() const { return x0 > x1; }
+};
+
+Box Bounds(const PanelTrack& track) {
+  Box b;
+  for (size_t i = 0; i + 1 < track.xy.size(); i += 2) {
+    const float x = track.xy[i], y = track.xy[i + 1];
+    if (!std::isfinite(x) || !std::isfinite(y)) continue;
+    b.x0 = std::min(b.x0, x), b.x1 = std::max(b.x1, x);
+    b.y0 = std::min(b.y0, y), b.y1 = std::max(b.y1, y);
+  }
+  return b;
+}
+
+}  // namespace
+
+cv::Size PanelVideoSize(int panels, const PanelLayout& layout) {
+  const int columns = Columns(panels, layout);
+  const int rows = (std::max(panels, 1) + columns - 1) / columns;
+  return cv::Size(columns * layout.panel_width, rows * layout.panel_height);
+}
+
+std::vector<PanelFit> FitPanels(const std::vector<PanelTrack>& tracks, const PanelLayout& layout) {
+  const float margin = kMarginFraction * std::min(layout.panel_width, layout.panel_height);
+  const float avail_w = layout.panel_width - 2 * margin;
+  const float avail_h = layout.panel_height - kTitleBand - 2 * margin;
+  std::vector<Box> boxes;
+  std::vector<float> scales;
+  for (const PanelTrack& t : tracks) {
+    boxes.push_back(Bounds(t));
+    const Box& b = boxes.back();
+    float s = 1;
+    if (!b.empty()) {
+      // A figure standing still has a zero-width box in one axis: guard the division.
+      s = std::min(avail_w / std::max(b.x1 - b.x0, 1.0f), avail_h / std::max(b.y1 - b.y0, 1.0f));
+    }
+    scales.push_back(s);
+  }
+  if (layout.shared_scale && !scales.empty()) {
+    const float s = *std::min_element(scales.begin(), scales.end());
+    std::fill(scales.begin(), scales.end(), s);
+  }
+  std::vector<PanelFit> fits;
+  for (size_t i = 0; i < tracks.size(); ++i) {
+    PanelFit f;
+    f.scale = scales[i];
+    if (!boxes[i].empty()) {
+      const float cx = 0.5f * (boxes[i].x0 + boxes[i].x1), cy = 0.5f * (boxes[i].y0 + boxes[i].y1);
+      f.offset_x = 0.5f * layout.panel_width - cx * f.scale;
+      f.offset_y = kTitleBand + 0.5f * (layout.panel_height - kTitleBand) - cy * f.scale;
+    }
+    fits.push_back(f);
+  }
+  return fits;
+}
+
+cv::Mat ComposePanelFrame(const std::vector<PanelTrack>& tracks, const std::vector<PanelFit>& fits,
+                          const PanelLayout& layout, int64_t t) {
+  const cv::Size size = PanelVideoSize(static_cast<int>(tracks.size()), layout);
+  cv::Mat frame(size, CV_8UC3, cv::Scalar(255, 255, 255));
+  const int columns = Columns(static_cast<int>(tracks.size()), layout);
+  const int thickness = std::max(2, layout.panel_height / 120);
+  for (size_t i = 0; i < tracks.size(); ++i) {
+    const PanelTrack& track = tracks[i];
+    const int px = static_cast<int>(i) % columns * layout.panel_width;
+    const int py = static_cast<int>(i) / columns * layout.panel_height;
+    cv::Mat panel = frame(cv::Rect(px, py, layout.panel_width, layout.panel_height));
+    if (track.frames > 0) {
+      const int64_t f = t % track.frames;
+      float pose[2 * kNumJoints];
+      for (int j = 0; j < kNumJoints; ++j) {
+        pose[2 * j] = track.xy[(f * kNumJoints + j) * 2] * fits[i].scale + fits[i].offset_x;
+        pose[2 * j + 1] = track.xy[(f * kNumJoints + j) * 2 + 1] * fits[i].scale + fits[i].offset_y;
+      }
+      DrawStickFigure(&panel, pose, thickness, /*faded=*/false);
+    }
+    cv::putText(panel, track.title, cv::Point(8, kTitleBand - 8), cv::FONT_HERSHEY_SIMPLEX, 0.6,
+                cv::Scalar(40, 40, 40), 1, cv::LINE_AA);
+    // Panel borders: a light grey line on the right and bottom edges.
+    cv::rectangle(panel, cv::Rect(0, 0, layout.panel_width, layout.panel_height),
+                  cv::Scalar(210, 210, 210), 1);
+  }
+  const std::string stamp = absl::StrCat(t);
+  cv::putText(frame, stamp, cv::Point(size.width - 12 * static_cast<int>(stamp.size()) - 8,
+                                      size.height - 10),
+              cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(120, 120, 120), 1, cv::LINE_AA);
+  return frame;
+}
+
+absl::Status WritePanelVideo(const std::vector<PanelTrack>& tracks, const PanelLayout& layout,
+                             VideoFileWriter* writer) {
+  if (tracks.empty()) return absl::InvalidArgumentError("a video needs at least one panel");
+  int64_t frames = 0;
+  for (const PanelTrack& t : tracks) {
+    if (t.frames < 1 || t.xy.size() != static_cast<size_t>(t.frames) * kNumJoints * 2) {
+      return absl::InvalidArgumentError(absl::StrCat("panel \"", t.title, "\": ", t.xy.size(),
+                                                     " numbers for ", t.frames,
+                                                     " frames of 15 joints (x, y)"));
+    }
+    frames = std::max(frames, t.frames);
+  }
+  const std::vector<PanelFit> fits = FitPanels(tracks, layout);
+  for (int64_t t = 0; t < frames; ++t) {
+    if (auto s = writer->Write(ComposePanelFrame(tracks, fits, layout, t)); !s.ok()) return s;
+  }
+  return writer->Finish();
+}
+
+}  // namespace transmomo::render

@@ -1,0 +1,62 @@
+// Skeleton videos made of panels: each panel draws one 15-joint 2D sequence as a stick figure
+// (render/pose_drawing.h) with a title; panels sit in a grid. This is what the client's video
+// commands compose: one panel (a skeleton video), source | target | result side by side (the
+// paper's Fig. 6), a row of novel views (Fig. 7) and a grid of interpolated codes (Fig. 8).
+//
+// Units: a track's points are pixels of its own frame (x right, y down); NaN marks a missing
+// point. Each track is fitted to its panel by a uniform scale and a shift that keep every point
+// of every frame inside the panel (below the title band), so a figure that walks across its
+// frame also walks across its panel. The video lasts as long as the longest track; shorter
+// tracks loop.
+#ifndef TRANSMOMO_RENDER_VIDEO_PANELS_H_
+#define TRANSMOMO_RENDER_VIDEO_PANELS_H_
+
+#include <cstdint>
+#include <opencv2/core.hpp>
+#include <string>
+#include <vector>
+
+#include "absl/status/status.h"
+#include "render/video_writer.h"
+
+namespace transmomo::render {
+
+struct PanelTrack {
+  std::string title;
+  int64_t frames = 0;
+  std::vector<float> xy;  // [frames, 15, 2], pixels of the track's frame; NaN = missing
+};
+
+struct PanelLayout {
+  int panel_width = 360;   // pixels, even
+  int panel_height = 480;  // pixels, even
+  int columns = 0;         // panels per row; 0 = all in one row
+  // One scale for every panel (views or blends of one body keep their relative size) instead
+  // of each track filling its own panel.
+  bool shared_scale = false;
+};
+
+// Where a track lands in its panel: panel pixel = point * scale + offset.
+struct PanelFit {
+  float scale = 1;
+  float offset_x = 0, offset_y = 0;
+};
+
+// Video size of `panels` panels in `layout`: columns x rows panels.
+cv::Size PanelVideoSize(int panels, const PanelLayout& layout);
+
+// Fits of every track (see the header); a track without any finite point gets scale 1.
+std::vector<PanelFit> FitPanels(const std::vector<PanelTrack>& tracks, const PanelLayout& layout);
+
+// Frame `t` of the video (BGR, PanelVideoSize): track i shows its frame t mod its length.
+cv::Mat ComposePanelFrame(const std::vector<PanelTrack>& tracks, const std::vector<PanelFit>& fits,
+                          const PanelLayout& layout, int64_t t);
+
+// Checks the tracks (non-empty, xy sized frames x 30), then writes every frame to `writer`
+// (opened with PanelVideoSize) and finishes it.
+absl::Status WritePanelVideo(const std::vector<PanelTrack>& tracks, const PanelLayout& layout,
+                             VideoFileWriter* writer);
+
+}  // namespace transmomo::render
+
+#endif  // TRANSMOMO_RENDER_VIDEO_PANELS_H_
