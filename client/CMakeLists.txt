@@ -1,16 +1,17 @@
 # client/: the `transmomo` CLI. No LibTorch and nothing from model/ that pulls it in.
-#   transmomo_clip_io          our JSON clip format and OpenPose folders (nlohmann-json)
-#   transmomo_client_commands  the subcommands over gRPC
+#   transmomo_clip_io          clip files: our JSON format, and detector formats via formats/
+#   transmomo_client_commands  the subcommands (over gRPC; convert and video skeleton are local)
 add_library(transmomo_clip_io STATIC clip_io.cc)
 target_include_directories(transmomo_clip_io PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(transmomo_clip_io PUBLIC nlohmann_json::nlohmann_json absl::status
-  absl::statusor absl::strings)
+target_link_libraries(transmomo_clip_io PUBLIC transmomo_formats nlohmann_json::nlohmann_json
+  absl::status absl::statusor absl::strings)
 target_compile_options(transmomo_clip_io PRIVATE ${TRANSMOMO_WARNINGS})
 
-add_library(transmomo_client_commands STATIC commands.cc proto_json.cc)
+add_library(transmomo_client_commands STATIC command_support.cc commands.cc proto_json.cc
+  sequence_output.cc video_commands.cc)
 target_include_directories(transmomo_client_commands PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(transmomo_client_commands PUBLIC transmomo_clip_io transmomo_proto
-  transmomo_health_proto gRPC::grpc++ absl::str_format)
+  transmomo_health_proto transmomo_render gRPC::grpc++ absl::str_format)
 target_compile_options(transmomo_client_commands PRIVATE ${TRANSMOMO_WARNINGS})
 
 add_executable(transmomo client_main.cc)

@@ -3,15 +3,25 @@
 //   transmomo [--server HOST:PORT] [--deadline_ms MS] SUBCOMMAND ...
 //     health [SERVICE]
 //     encode CLIP [--out CODES.json]
-//     decode CODES.json [--yaw RAD] [--out OUT.json]
+//     decode CODES.json [--yaw RAD] [--out OUT]
 //     retarget SOURCE_CLIP (--actor ID | --target CLIP) [--view target|source|yaw] [--yaw RAD]
-//              --out OUT.json
+//              [--out OUT]
 //     render CLIP [--actor ID | --target CLIP] --out DIR [--width W --height H]
 //            [--format edn|class] [--yaws A,B,...]        writes DIR/000000.png, ...
 //     actor create ID CLIP [--overwrite] | actor get ID | actor list [--page_size N] |
 //     actor delete ID
-// CLIP: our JSON clip file (docs/api.md) or an OpenPose JSON folder (--clip_width,
-// --clip_height, --clip_fps give its frame size and rate). Flags may come anywhere.
+//     convert CLIP --out OUT                               (local, no server)
+//     video skeleton CLIP --out V.mp4                      (local, no server)
+//     (every video command also writes a still: --out V.png, --sheet_frames N)
+//     video side-by-side SOURCE (--target CLIP | --actor ID) --out V.mp4
+//     video turntable CLIP [--target CLIP | --actor ID] [--views N] --out V.mp4
+//     video interpolate CLIP_A CLIP_B [--steps N] --out V.mp4
+// CLIP: our JSON clip file, an OpenPose JSON folder (BODY_25, BODY_25B, COCO-18), a COCO
+// keypoint results JSON (Detectron2, MMPose), a MediaPipe Pose JSON, or a NumPy .npy
+// [15, 2, T] array (docs/formats.md). --clip_width/--clip_height/--clip_fps give the frame of
+// formats that do not carry it; --layout overrides the detected layout; --person picks another
+// detected person to follow. OUT by its name: .json, .npy, .mp4/.avi (skeleton video), a folder
+// (OpenPose JSON per frame), or - / nothing for stdout. Flags may come anywhere.
 // Exit code 0 on success, 1 on an error from the server or a file, 2 on a usage error.
 #include <iostream>
 #include <string>
@@ -41,19 +51,30 @@ ABSL_FLAG(std::string, format, "edn", "render label format: edn or class");
 ABSL_FLAG(bool, overwrite, false, "actor create: replace an existing actor");
 ABSL_FLAG(int, page_size, 0, "actor list: page size (0 = the server's default)");
 ABSL_FLAG(double, smoothing_sigma, 0, "Gaussian smoothing of the input keypoints, frames");
-ABSL_FLAG(int, clip_width, 0, "frame width of OpenPose folders (0 = guess)");
-ABSL_FLAG(int, clip_height, 0, "frame height of OpenPose folders (0 = guess)");
-ABSL_FLAG(double, clip_fps, 30, "frame rate of OpenPose folders");
+ABSL_FLAG(int, clip_width, 0, "frame width of inputs that do not carry one (0 = guess)");
+ABSL_FLAG(int, clip_height, 0, "frame height of inputs that do not carry one (0 = guess)");
+ABSL_FLAG(double, clip_fps, 30, "frame rate of inputs that do not carry one");
+ABSL_FLAG(std::string, layout, "auto",
+          "joint layout of OpenPose / NumPy inputs: auto, body25, body25b, coco18, coco17, "
+          "mediapipe33, transmomo15");
+ABSL_FLAG(int, person, 0, "which detected person to follow: 0 = the main one, 1 = the next, ...");
+ABSL_FLAG(int, views, 8, "video turntable: number of views around the circle (1..36)");
+ABSL_FLAG(int, steps, 3, "video interpolate: steps from A to B on each axis (2..8)");
+ABSL_FLAG(int, panel_width, 360, "video: width of each panel, pixels (even)");
+ABSL_FLAG(int, panel_height, 480, "video: height of each panel, pixels (even)");
+ABSL_FLAG(int, sheet_frames, 4, "video written as .png: number of frames shown (1..64)");
 ABSL_FLAG(bool, quiet, false, "no progress or notes on stderr");
 
 int main(int argc, char** argv) {
   absl::SetProgramUsageMessage(
-      "transmomo [--server HOST:PORT] health|encode|decode|retarget|render|actor ...");
+      "transmomo [--server HOST:PORT] health|encode|decode|retarget|render|actor|convert|video "
+      "...");
   std::vector<char*> positional = absl::ParseCommandLine(argc, argv);
   std::vector<std::string> args(positional.begin() + 1, positional.end());
   if (args.empty()) {
-    std::cerr << "transmomo: usage: transmomo [--server HOST:PORT] "
-                 "health|encode|decode|retarget|render|actor ... (--help for flags)\n";
+    std::cerr
+        << "transmomo: usage: transmomo [--server HOST:PORT] "
+           "health|encode|decode|retarget|render|actor|convert|video ... (--help for flags)\n";
     return 2;
   }
   transmomo::client::CliOptions o;
@@ -82,6 +103,13 @@ int main(int argc, char** argv) {
   o.clip_width = absl::GetFlag(FLAGS_clip_width);
   o.clip_height = absl::GetFlag(FLAGS_clip_height);
   o.clip_fps = absl::GetFlag(FLAGS_clip_fps);
+  o.layout = absl::GetFlag(FLAGS_layout);
+  o.person = absl::GetFlag(FLAGS_person);
+  o.views = absl::GetFlag(FLAGS_views);
+  o.steps = absl::GetFlag(FLAGS_steps);
+  o.panel_width = absl::GetFlag(FLAGS_panel_width);
+  o.panel_height = absl::GetFlag(FLAGS_panel_height);
+  o.sheet_frames = absl::GetFlag(FLAGS_sheet_frames);
   o.quiet = absl::GetFlag(FLAGS_quiet);
   if (o.deadline_ms <= 0 || o.render_deadline_ms < 0) {
     std::cerr << "transmomo: usage: --deadline_ms must be > 0 and --render_deadline_ms >= 0\n";
@@ -97,6 +125,8 @@ int main(int argc, char** argv) {
   if (cmd == "retarget") return RunRetarget(o, rest);
   if (cmd == "render") return RunRender(o, rest);
   if (cmd == "actor") return RunActor(o, rest);
+  if (cmd == "convert") return RunConvert(o, rest);
+  if (cmd == "video") return RunVideo(o, rest);
   std::cerr << "transmomo: usage: unknown subcommand \"" << cmd << "\"\n";
   return 2;
 }

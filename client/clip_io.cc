@@ -1,19 +1,36 @@
-// Clip files; see clip_io.h.
+// Clip files: the dispatcher over formats/ and our JSON format; see clip_io.h.
 #include "client/clip_io.h"
 
-#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
+#include <optional>
 
+#include "absl/strings/ascii.h"
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
+#include "formats/coco_results.h"
+#include "formats/file_io.h"
+#include "formats/keypoint_layouts.h"
+#include "formats/mediapipe_json.h"
+#include "formats/npy_reader.h"
+#include "formats/npy_writer.h"
+#include "formats/openpose_reader.h"
+#include "formats/openpose_writer.h"
 
 namespace transmomo::client {
 namespace fs = std::filesystem;
 
 namespace {
+
+constexpr char kLayoutNames[] =
+    "\"transmomo15\", \"body25\", \"body25b\", \"coco18\", \"coco17\" or \"mediapipe33\"";
+
+constexpr char kAcceptedFormats[] =
+    "accepted: our JSON {\"format\": \"transmomo.keypoints/1\", ...}; an OpenPose output folder "
+    "or one OpenPose frame file {\"people\": [...]}; COCO keypoint results [{\"image_id\", "
+    "\"keypoints\", \"score\"}, ...]; MediaPipe Pose landmarks {\"frames\": [...]} or [frame, "
+    "...]; a NumPy .npy file [15, 2, T], [T, 15, 2] or [T, 15, 3]";
 
 double Round(double v, int decimals) {
   const double k = std::pow(10.0, decimals);
@@ -24,31 +41,93 @@ absl::Status Bad(const std::string& origin, const std::string& what) {
   return absl::InvalidArgumentError(absl::StrCat(origin, ": ", what));
 }
 
+absl::StatusOr<formats::ReadOptions> ToReadOptions(const LoadOptions& o) {
+  formats::ReadOptions r;
+  r.width = o.width, r.height = o.height, r.fps = o.fps;
+  r.tracking.person = o.person;
+  if (o.person < 0) return absl::InvalidArgumentError("person must be 0 or more");
+  if (!o.layout.empty() && !absl::EqualsIgnoreCase(o.layout, "auto")) {
+    r.layout = formats::LayoutFromName(o.layout);
+    if (!r.layout) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("unknown layout \"", o.layout, "\"; use \"auto\", ", kLayoutNames));
+    }
+  }
+  return r;
+}
+
+absl::StatusOr<ClipFile> Converted(absl::StatusOr<formats::KeypointClip> clip) {
+  if (!clip.ok()) return clip.status();
+  return FromKeypointClip(*clip);
+}
+
 }  // namespace
 
 int LayoutJoints(const std::string& layout) {
-  if (layout == "transmomo15") return 15;
-  if (layout == "body25") return 25;
-  if (layout == "coco17") return 17;
-  return 0;
+  const std::optional<formats::KeypointLayout> l = formats::LayoutFromName(layout);
+  return l ? formats::JointCount(*l) : 0;
+}
+
+absl::Status ValidateClip(const ClipFile& clip) {
+  const int joints = LayoutJoints(clip.layout);
+  if (joints == 0) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("unknown layout \"", clip.layout, "\"; known: ", kLayoutNames));
+  }
+  if (clip.joints != joints) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("layout ", clip.layout, " has ", joints, " joints, not ", clip.joints));
+  }
+  if (clip.frames < 0 || clip.data.size() != static_cast<size_t>(clip.frames) * joints * 3) {
+    return absl::InvalidArgumentError(absl::StrCat("clip data holds ", clip.data.size(),
+                                                   " numbers, not ", clip.frames, " frames of ",
+                                                   joints, " joints x 3"));
+  }
+  return absl::OkStatus();
+}
+
+ClipFile FromKeypointClip(const formats::KeypointClip& k) {
+  ClipFile c;
+  c.layout = formats::LayoutName(k.layout);
+  c.joints = formats::JointCount(k.layout);
+  c.width = k.width, c.height = k.height;
+  c.fps = k.fps;
+  c.frames = k.frames;
+  c.data = k.data;
+  c.untracked_frames = k.untracked_frames;
+  c.multi_person_frames = k.multi_person_frames;
+  return c;
+}
+
+absl::StatusOr<formats::KeypointClip> ToKeypointClip(const ClipFile& c) {
+  if (absl::Status s = ValidateClip(c); !s.ok()) return s;
+  formats::KeypointClip k;
+  k.layout = *formats::LayoutFromName(c.layout);
+  k.width = c.width, k.height = c.height;
+  k.fps = c.fps;
+  k.frames = c.frames;
+  k.data = c.data;
+  k.untracked_frames = c.untracked_frames;
+  k.multi_person_frames = c.multi_person_frames;
+  return k;
+}
+
+ClipFile ToOurJoints(const ClipFile& clip) {
+  absl::StatusOr<formats::KeypointClip> k = ToKeypointClip(clip);
+  if (!k.ok()) {
+    ClipFile empty;
+    empty.width = clip.width, empty.height = clip.height, empty.fps = clip.fps;
+    return empty;
+  }
+  return FromKeypointClip(formats::ToOurJoints(*k));
 }
 
 absl::StatusOr<nlohmann::json> ReadJsonFile(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) return absl::NotFoundError(absl::StrCat("cannot open ", path));
-  try {
-    return nlohmann::json::parse(in);
-  } catch (const std::exception& e) {
-    return absl::InvalidArgumentError(absl::StrCat(path, ": not valid JSON: ", e.what()));
-  }
+  return formats::ReadJsonFile(path);
 }
 
 absl::Status WriteTextFile(const std::string& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary);
-  out << text;
-  out.close();
-  if (!out) return absl::UnavailableError(absl::StrCat("cannot write ", path));
-  return absl::OkStatus();
+  return formats::WriteFileAtomically(path, text);
 }
 
 absl::StatusOr<ClipFile> ParseClipJson(const nlohmann::json& j, const std::string& origin) {
@@ -60,9 +139,8 @@ absl::StatusOr<ClipFile> ParseClipJson(const nlohmann::json& j, const std::strin
     ClipFile c;
     c.layout = j.value("layout", "");
     c.joints = LayoutJoints(c.layout);
-    if (c.joints == 0) {
-      return Bad(origin, "\"layout\" must be \"transmomo15\", \"body25\" or \"coco17\"");
-    }
+    if (c.joints == 0) return Bad(origin, absl::StrCat("\"layout\" must be ", kLayoutNames));
+    c.layout = formats::LayoutName(*formats::LayoutFromName(c.layout));  // canonical spelling
     c.width = j.at("width").get<int>();
     c.height = j.at("height").get<int>();
     c.fps = j.at("fps").get<double>();
@@ -90,84 +168,48 @@ absl::StatusOr<ClipFile> ParseClipJson(const nlohmann::json& j, const std::strin
   }
 }
 
-absl::StatusOr<ClipFile> LoadOpenPoseFolder(const std::string& dir, const OpenPoseOptions& o) {
-  std::vector<fs::path> files;
-  std::error_code ec;
-  for (const auto& entry : fs::directory_iterator(dir, ec)) {
-    const std::string name = entry.path().filename().string();
-    if (entry.is_regular_file() && absl::EndsWith(name, ".json")) files.push_back(entry.path());
-  }
-  if (ec) return absl::NotFoundError(absl::StrCat("cannot list ", dir, ": ", ec.message()));
-  // Prefer OpenPose's own naming when both kinds are present.
-  std::vector<fs::path> keypoint_files;
-  for (const auto& f : files) {
-    if (absl::EndsWith(f.filename().string(), "_keypoints.json")) keypoint_files.push_back(f);
-  }
-  if (!keypoint_files.empty()) files = keypoint_files;
-  std::sort(files.begin(), files.end());
-  if (files.empty()) return Bad(dir, "no *.json files (an OpenPose output folder was expected)");
-
-  ClipFile c;
-  c.layout = "body25";
-  c.joints = 25;
-  c.fps = o.fps;
-  c.frames = static_cast<int64_t>(files.size());
-  c.data.assign(c.frames * 25 * 3, 0.f);
-  float max_x = 0, max_y = 0;
-  for (size_t f = 0; f < files.size(); ++f) {
-    auto j = ReadJsonFile(files[f].string());
-    if (!j.ok()) return j.status();
-    try {
-      const auto& people = j->at("people");
-      double best_area = -1;
-      const nlohmann::json* best = nullptr;
-      for (const auto& person : people) {
-        const auto& k = person.at("pose_keypoints_2d");
-        if (k.size() != 75) {
-          return Bad(files[f].string(), absl::StrCat("pose_keypoints_2d has ", k.size(),
-                                                     " numbers; only BODY_25 (75) is supported"));
-        }
-        float x0 = 1e30f, y0 = 1e30f, x1 = -1e30f, y1 = -1e30f;
-        for (int i = 0; i < 25; ++i) {
-          if (k[3 * i + 2].get<float>() <= 0) continue;
-          const float x = k[3 * i].get<float>(), y = k[3 * i + 1].get<float>();
-          x0 = std::min(x0, x), x1 = std::max(x1, x), y0 = std::min(y0, y), y1 = std::max(y1, y);
-        }
-        const double area = x1 >= x0 ? double(x1 - x0) * (y1 - y0) : 0;
-        if (area > best_area) best_area = area, best = &k;
-      }
-      if (best == nullptr) continue;  // no people: every point missing
-      for (int i = 0; i < 75; ++i) c.data[f * 75 + i] = (*best)[i].get<float>();
-      for (int i = 0; i < 25; ++i) {
-        if (c.data[f * 75 + 3 * i + 2] <= 0) continue;
-        max_x = std::max(max_x, c.data[f * 75 + 3 * i]);
-        max_y = std::max(max_y, c.data[f * 75 + 3 * i + 1]);
-      }
-    } catch (const std::exception& e) {
-      return Bad(files[f].string(), e.what());
+absl::StatusOr<ClipFile> ParseAnyClipJson(const nlohmann::json& j, const std::string& origin,
+                                          const LoadOptions& options) {
+  if (j.is_object() && j.contains("format")) return ParseClipJson(j, origin);
+  absl::StatusOr<formats::ReadOptions> r = ToReadOptions(options);
+  if (!r.ok()) return r.status();
+  try {
+    if (formats::LooksLikeCocoResults(j))
+      return Converted(formats::ParseCocoResults(j, origin, *r));
+    if (formats::LooksLikeOpenPoseFrame(j)) {
+      absl::StatusOr<formats::Candidates> people = formats::ParseOpenPoseFrame(j, origin);
+      if (!people.ok()) return people.status();
+      return Converted(formats::ClipFromOpenPoseFrames({*people}, {origin}, *r));
     }
+    if (formats::LooksLikeMediaPipe(j))
+      return Converted(formats::ParseMediaPipeJson(j, origin, *r));
+  } catch (const std::exception& e) {  // a JSON value of an unexpected type
+    return Bad(origin, e.what());
   }
-  c.width = o.width, c.height = o.height;
-  if (c.width <= 0 || c.height <= 0) {
-    static constexpr int kSizes[][2] = {{640, 480}, {1280, 720}, {1920, 1080}, {3840, 2160}};
-    c.width = static_cast<int>(std::ceil(max_x)) + 1;
-    c.height = static_cast<int>(std::ceil(max_y)) + 1;
-    for (const auto& s : kSizes) {
-      if (max_x < s[0] && max_y < s[1]) {
-        c.width = s[0], c.height = s[1];
-        break;
-      }
-    }
-  }
-  return c;
+  return Bad(origin, absl::StrCat("unrecognized keypoint file; ", kAcceptedFormats));
 }
 
-absl::StatusOr<ClipFile> LoadClip(const std::string& path, const OpenPoseOptions& openpose) {
+absl::StatusOr<ClipFile> LoadOpenPoseFolder(const std::string& dir, const LoadOptions& options) {
+  absl::StatusOr<formats::ReadOptions> r = ToReadOptions(options);
+  if (!r.ok()) return r.status();
+  try {
+    return Converted(formats::ReadOpenPoseFolder(dir, *r));
+  } catch (const std::exception& e) {
+    return Bad(dir, e.what());
+  }
+}
+
+absl::StatusOr<ClipFile> LoadClip(const std::string& path, const LoadOptions& options) {
   std::error_code ec;
-  if (fs::is_directory(path, ec)) return LoadOpenPoseFolder(path, openpose);
-  auto j = ReadJsonFile(path);
+  if (fs::is_directory(path, ec)) return LoadOpenPoseFolder(path, options);
+  if (absl::EndsWithIgnoreCase(path, ".npy")) {
+    absl::StatusOr<formats::ReadOptions> r = ToReadOptions(options);
+    if (!r.ok()) return r.status();
+    return Converted(formats::ReadNpy(path, *r));
+  }
+  absl::StatusOr<nlohmann::json> j = ReadJsonFile(path);
   if (!j.ok()) return j.status();
-  return ParseClipJson(*j, path);
+  return ParseAnyClipJson(*j, path, options);
 }
 
 nlohmann::json ClipToJson(const ClipFile& clip, int decimals) {
@@ -183,6 +225,20 @@ nlohmann::json ClipToJson(const ClipFile& clip, int decimals) {
   return nlohmann::json{{"format", kClipFormat}, {"layout", clip.layout},
                         {"width", clip.width},   {"height", clip.height},
                         {"fps", clip.fps},       {"frames", std::move(frames)}};
+}
+
+absl::Status WriteOpenPoseFolder(const ClipFile& clip, const std::string& dir, bool overwrite) {
+  absl::StatusOr<formats::KeypointClip> k = ToKeypointClip(clip);
+  if (!k.ok()) return k.status();
+  formats::OpenPoseWriteOptions o;
+  o.overwrite = overwrite;
+  return formats::WriteOpenPoseFolder(*k, dir, o);
+}
+
+absl::Status WriteNpy(const ClipFile& clip, const std::string& path) {
+  absl::StatusOr<formats::KeypointClip> k = ToKeypointClip(clip);
+  if (!k.ok()) return k.status();
+  return formats::WriteNpy(*k, path);
 }
 
 }  // namespace transmomo::client

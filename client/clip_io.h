@@ -1,15 +1,24 @@
-// Keypoint clips on disk, for the client (no LibTorch, no gRPC):
+// Keypoint clips on disk, for the client (no LibTorch, no gRPC): LoadClip reads every format
+// below into a ClipFile; the writers turn one into OpenPose JSON or NumPy files. The parsing
+// itself lives in formats/ (one file per format); this is the dispatcher the CLI calls.
+//
+// Readable formats (x, y in pixels of the W x H frame, x right, y down; c = confidence in
+// [0, 1]):
 //  * our JSON format "transmomo.keypoints/1" (docs/api.md):
-//      {"format": "transmomo.keypoints/1", "layout": "transmomo15" | "body25" | "coco17",
+//      {"format": "transmomo.keypoints/1", "layout": <a layout name, see ClipFile::layout>,
 //       "width": W, "height": H, "fps": F,
 //       "frames": [[[x, y, c], ... one per joint], ... one per frame]}
-//    x, y in pixels of the W x H frame (x right, y down), c = confidence in [0, 1];
 //    other top-level keys are ignored (outputs add "model_version", "joints3d", ...);
-//  * an OpenPose JSON folder: one "*_keypoints.json" (or "*.json") file per frame, in name
-//    order, people[i].pose_keypoints_2d in BODY_25 (75 numbers); the largest person (bounding
-//    box of confident points) of each frame is taken, a frame without people is all missing.
-//    OpenPose files carry no frame size or rate: they come from OpenPoseOptions, else the size
-//    is the smallest of 640x480, 1280x720, 1920x1080, 3840x2160 holding every point.
+//  * an OpenPose JSON folder (formats/openpose_reader.h): one "*_keypoints.json" (or
+//    "*.json") file per frame in natural name order, BODY_25 or BODY_25B (auto-detected) or
+//    COCO-18; a single OpenPose frame file is a one-frame clip;
+//  * COCO keypoint results of Detectron2 / MMPose (formats/coco_results.h), coco17;
+//  * MediaPipe Pose landmark dumps (formats/mediapipe_json.h), mediapipe33;
+//  * NumPy .npy joint arrays [15, 2, T], [T, 15, 2], [T, 15, 3] (formats/npy_reader.h).
+// Detector files with several people per frame follow one person (formats/person_tracking.h,
+// LoadOptions::person). Files without a frame size or rate get LoadOptions' (the size is
+// guessed from the points when not given, formats/frame_size.h). A loaded detector file keeps
+// its own layout; ToOurJoints converts any clip to our 15 joints.
 #ifndef TRANSMOMO_CLIENT_CLIP_IO_H_
 #define TRANSMOMO_CLIENT_CLIP_IO_H_
 
@@ -18,38 +27,76 @@
 #include <string>
 #include <vector>
 
+#include "absl/status/status.h"
 #include "absl/status/statusor.h"
+#include "formats/keypoint_clip.h"
 
 namespace transmomo::client {
 
 inline constexpr char kClipFormat[] = "transmomo.keypoints/1";
 
 struct ClipFile {
-  std::string layout = "transmomo15";  // "transmomo15" | "body25" | "coco17"
-  int joints = 15;                     // 15 | 25 | 17
-  int width = 0, height = 0;           // frame, pixels
+  // "transmomo15" | "body25" | "body25b" | "coco18" | "coco17" | "mediapipe33"
+  // (formats/keypoint_layouts.h).
+  std::string layout = "transmomo15";
+  int joints = 15;            // 15 | 25 | 25 | 18 | 17 | 33
+  int width = 0, height = 0;  // frame, pixels
   double fps = 0;
   int64_t frames = 0;
   std::vector<float> data;  // [frames, joints, 3] (x, y, confidence), frame-major
+  // Detector files only (0 otherwise): frames where the followed person was not found, and
+  // frames where the detector saw two or more people.
+  int64_t untracked_frames = 0;
+  int64_t multi_person_frames = 0;
 };
 
-struct OpenPoseOptions {
-  int width = 0, height = 0;  // 0 = inferred (see above)
-  double fps = 30;
+struct LoadOptions {
+  int width = 0, height = 0;    // frame size, pixels, for files without one (0 = guessed)
+  double fps = 30;              // frame rate for files without one
+  std::string layout = "auto";  // "auto" or a layout name (see ClipFile::layout)
+  int person = 0;               // which person of multi-person files (0 = the main one)
 };
+using OpenPoseOptions = LoadOptions;  // the former name
 
 // Joints of a layout name, or 0 for an unknown name.
 int LayoutJoints(const std::string& layout);
 
-// A file in our JSON format, or an OpenPose folder.
-absl::StatusOr<ClipFile> LoadClip(const std::string& path, const OpenPoseOptions& openpose);
+// InvalidArgument unless the layout is known, `joints` matches it and `data` holds
+// frames * joints * 3 numbers.
+absl::Status ValidateClip(const ClipFile& clip);
+
+ClipFile FromKeypointClip(const formats::KeypointClip& clip);
+// InvalidArgument when ValidateClip fails.
+absl::StatusOr<formats::KeypointClip> ToKeypointClip(const ClipFile& clip);
+
+// The clip in our 15 joints (layout "transmomo15"; formats::ToTransmomo15). A clip failing
+// ValidateClip (never one that LoadClip or ParseClipJson returned) gives a clip of 0 frames.
+ClipFile ToOurJoints(const ClipFile& clip);
+
+// Any format above: a folder is read as OpenPose output, a ".npy" file as NumPy, any other
+// file as JSON, told apart by its content. An unknown JSON shape is an InvalidArgument that
+// lists the accepted formats.
+absl::StatusOr<ClipFile> LoadClip(const std::string& path, const LoadOptions& options);
+// Our JSON format only.
 absl::StatusOr<ClipFile> ParseClipJson(const nlohmann::json& j, const std::string& origin);
-absl::StatusOr<ClipFile> LoadOpenPoseFolder(const std::string& dir, const OpenPoseOptions& o);
+// Any JSON format above (our format, COCO results, an OpenPose frame, MediaPipe).
+absl::StatusOr<ClipFile> ParseAnyClipJson(const nlohmann::json& j, const std::string& origin,
+                                          const LoadOptions& options);
+absl::StatusOr<ClipFile> LoadOpenPoseFolder(const std::string& dir, const LoadOptions& options);
 
 // Our JSON format; coordinates rounded to `decimals` (confidence to 3 decimals).
 nlohmann::json ClipToJson(const ClipFile& clip, int decimals = 2);
 
+// OpenPose BODY_25 JSON, one file per frame, "<folder name>_<frame>_keypoints.json"
+// (formats/openpose_writer.h); AlreadyExists when frame files are there and !overwrite.
+absl::Status WriteOpenPoseFolder(const ClipFile& clip, const std::string& dir, bool overwrite);
+// NumPy [15, 2, T] float32, pixels (formats/npy_writer.h).
+absl::Status WriteNpy(const ClipFile& clip, const std::string& path);
+// Both convert the clip with ToOurJoints first and fail with InvalidArgument when
+// ValidateClip does.
+
 absl::StatusOr<nlohmann::json> ReadJsonFile(const std::string& path);
+// Writes the file atomically (a temporary beside it, then a rename).
 absl::Status WriteTextFile(const std::string& path, const std::string& text);
 
 }  // namespace transmomo::client

@@ -14,51 +14,14 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "client/clip_io.h"
+#include "client/command_support.h"
 #include "client/proto_json.h"
+#include "client/sequence_output.h"
 #include "grpc/health/v1/health.grpc.pb.h"
 #include "transmomo/v1/retargeter.grpc.pb.h"
 
 namespace transmomo::client {
 namespace {
-
-int Fail(const grpc::Status& s) {
-  // grpc::StatusCode and absl::StatusCode share their numbers.
-  std::cerr << "transmomo: "
-            << absl::StatusCodeToString(static_cast<absl::StatusCode>(s.error_code())) << ": "
-            << s.error_message() << "\n";
-  return 1;
-}
-int Fail(const absl::Status& s) {
-  std::cerr << "transmomo: " << absl::StatusCodeToString(s.code()) << ": " << s.message() << "\n";
-  return 1;
-}
-int Usage(const std::string& what) {
-  std::cerr << "transmomo: usage: " << what << "\n";
-  return 2;
-}
-
-std::shared_ptr<grpc::Channel> Channel(const CliOptions& o) {
-  grpc::ChannelArguments args;
-  args.SetMaxReceiveMessageSize(512 << 20);
-  args.SetMaxSendMessageSize(512 << 20);
-  return grpc::CreateCustomChannel(o.server, grpc::InsecureChannelCredentials(), args);
-}
-
-// Every call gets a deadline.
-void SetDeadline(int64_t ms, grpc::ClientContext* ctx) {
-  ctx->set_deadline(std::chrono::system_clock::now() + std::chrono::milliseconds(ms));
-}
-void SetDeadline(const CliOptions& o, grpc::ClientContext* ctx) { SetDeadline(o.deadline_ms, ctx); }
-
-absl::StatusOr<v1::KeypointSequence> LoadSequence(const CliOptions& o, const std::string& path) {
-  OpenPoseOptions op;
-  op.width = o.clip_width, op.height = o.clip_height, op.fps = o.clip_fps;
-  auto clip = LoadClip(path, op);
-  if (!clip.ok()) return clip.status();
-  v1::KeypointSequence seq;
-  ClipToProto(*clip, &seq);
-  return seq;
-}
 
 // Writes JSON to --out, or stdout without it; indented when `pretty` (small summaries).
 int Emit(const CliOptions& o, const nlohmann::json& j, bool pretty = false) {
@@ -78,35 +41,6 @@ nlohmann::json PosesJson(const v1::KeypointSequence& seq, const v1::Sequence3d& 
   j["model_version"] = model_version;
   j["joints3d"] = Sequence3dToJson(joints3d);
   return j;
-}
-
-absl::StatusOr<v1::RetargetRequest> BuildRetarget(const CliOptions& o, const std::string& source) {
-  v1::RetargetRequest req;
-  auto src = LoadSequence(o, source);
-  if (!src.ok()) return src.status();
-  *req.mutable_source() = *std::move(src);
-  if (!o.actor.empty() == !o.target.empty()) {
-    return absl::InvalidArgumentError("give exactly one of --actor ID and --target CLIP");
-  }
-  if (!o.actor.empty()) {
-    req.set_actor_id(o.actor);
-  } else {
-    auto tgt = LoadSequence(o, o.target);
-    if (!tgt.ok()) return tgt.status();
-    *req.mutable_target_sequence() = *std::move(tgt);
-  }
-  if (o.view == "target") {
-    req.set_view(v1::VIEW_MODE_TARGET);
-  } else if (o.view == "source") {
-    req.set_view(v1::VIEW_MODE_SOURCE);
-  } else if (o.view == "yaw") {
-    req.set_view(v1::VIEW_MODE_YAW);
-    req.set_yaw(o.yaw);
-  } else {
-    return absl::InvalidArgumentError("--view must be target, source or yaw");
-  }
-  req.set_smoothing_sigma(o.smoothing_sigma);
-  return req;
 }
 
 }  // namespace
@@ -148,7 +82,8 @@ int RunEncode(const CliOptions& o, const std::vector<std::string>& args) {
 }
 
 int RunDecode(const CliOptions& o, const std::vector<std::string>& args) {
-  if (args.size() != 1) return Usage("transmomo decode CODES.json [--yaw RAD] [--out OUT.json]");
+  if (args.size() != 1)
+    return Usage("transmomo decode CODES.json [--yaw RAD] [--out OUT.json|.npy|.mp4|DIR]");
   auto j = ReadJsonFile(args[0]);
   if (!j.ok()) return Fail(j.status());
   auto codes = CodesFromJson(*j, args[0]);
@@ -161,12 +96,16 @@ int RunDecode(const CliOptions& o, const std::vector<std::string>& args) {
   SetDeadline(o, &ctx);
   v1::DecodeResponse resp;
   if (auto s = stub->Decode(&ctx, req, &resp); !s.ok()) return Fail(s);
-  return Emit(o, PosesJson(resp.joints2d(), resp.joints3d(), resp.model_version()));
+  const absl::Status written =
+      WriteSequenceOutput(o, ClipFileFromProto(resp.joints2d()),
+                          PosesJson(resp.joints2d(), resp.joints3d(), resp.model_version()));
+  return written.ok() ? 0 : Fail(written);
 }
 
 int RunRetarget(const CliOptions& o, const std::vector<std::string>& args) {
   if (args.size() != 1) {
-    return Usage("transmomo retarget SOURCE_CLIP (--actor ID | --target CLIP) --out OUT.json");
+    return Usage(
+        "transmomo retarget SOURCE_CLIP (--actor ID | --target CLIP) --out OUT.json|.npy|.mp4|DIR");
   }
   auto req = BuildRetarget(o, args[0]);
   if (!req.ok()) return Fail(req.status());
@@ -178,7 +117,8 @@ int RunRetarget(const CliOptions& o, const std::vector<std::string>& args) {
   nlohmann::json j = PosesJson(resp.joints2d(), resp.joints3d(), resp.model_version());
   j["source_filled_points"] = resp.source_filled_points();
   j["target_filled_points"] = resp.target_filled_points();
-  return Emit(o, j);
+  const absl::Status written = WriteSequenceOutput(o, ClipFileFromProto(resp.joints2d()), j);
+  return written.ok() ? 0 : Fail(written);
 }
 
 int RunRender(const CliOptions& o, const std::vector<std::string>& args) {

@@ -28,6 +28,12 @@ struct CliOptions {
   double smoothing_sigma = 0;
   int clip_width = 0, clip_height = 0;  // for OpenPose folders
   double clip_fps = 30;
+  std::string layout = "auto";                // layout of OpenPose / NumPy inputs (clip_io.h)
+  int person = 0;                             // which detected person to follow (0 = the main one)
+  int views = 8;                              // video turntable: yaws around the circle
+  int steps = 3;                              // video interpolate: grid size
+  int panel_width = 360, panel_height = 480;  // video panels, pixels
+  int sheet_frames = 4;                       // a video written as .png: frames shown
   bool quiet = false;
 };
 
@@ -43,6 +49,10 @@ int RunDecode(const CliOptions& o, const std::vector<std::string>& args);
 int RunRetarget(const CliOptions& o, const std::vector<std::string>& args);
 int RunRender(const CliOptions& o, const std::vector<std::string>& args);
 int RunActor(const CliOptions& o, const std::vector<std::string>& args);
+// Local (no server): any input format to any output (sequence_output.h).
+int RunConvert(const CliOptions& o, const std::vector<std::string>& args);
+// Skeleton videos: "skeleton" is local; side-by-side, turntable and interpolate call the server.
+int RunVideo(const CliOptions& o, const std::vector<std::string>& args);
 
 }  // namespace transmomo::client
 

@@ -13,9 +13,9 @@ struct LayoutEntry {
 };
 // The one table of layout names.
 constexpr LayoutEntry kLayouts[] = {
-    {"transmomo15", v1::JOINT_LAYOUT_TRANSMOMO15},
-    {"body25", v1::JOINT_LAYOUT_BODY25},
-    {"coco17", v1::JOINT_LAYOUT_COCO17},
+    {"transmomo15", v1::JOINT_LAYOUT_TRANSMOMO15}, {"body25", v1::JOINT_LAYOUT_BODY25},
+    {"coco17", v1::JOINT_LAYOUT_COCO17},           {"body25b", v1::JOINT_LAYOUT_BODY25B},
+    {"coco18", v1::JOINT_LAYOUT_COCO18},           {"mediapipe33", v1::JOINT_LAYOUT_MEDIAPIPE33},
 };
 
 }  // namespace

@@ -13,7 +13,8 @@ namespace transmomo::client {
 
 inline constexpr char kCodesFormat[] = "transmomo.codes/1";
 
-// The layout names of our clip files ("transmomo15", "body25", "coco17") <-> the wire enum:
+// The layout names of our clip files (formats/keypoint_layouts.h: "transmomo15", "body25",
+// "body25b", "coco18", "coco17", "mediapipe33") <-> the wire enum:
 // JOINT_LAYOUT_UNSPECIFIED for an unknown name, "" for an unknown value.
 v1::JointLayout LayoutFromName(const std::string& name);
 std::string LayoutName(v1::JointLayout layout);

@@ -32,15 +32,15 @@ void DrawStickFigure(cv::Mat* canvas, const float* pose, int thickness, bool fad
     } else {
       colour = cv::Scalar(40, 160, 40);
     }
-    cv::Point a(static_cast<int>(pose[2 * limb.parent]), static_cast<int>(pose[2 * limb.parent + 1]));
+    cv::Point a(static_cast<int>(pose[2 * limb.parent]),
+                static_cast<int>(pose[2 * limb.parent + 1]));
     cv::Point b(static_cast<int>(pose[2 * limb.child]), static_cast<int>(pose[2 * limb.child + 1]));
     cv::line(*canvas, a, b, colour, thickness, cv::LINE_AA);
   }
   if (!Drawable(pose, kNose)) return;
-  cv::circle(*canvas,
-             cv::Point(static_cast<int>(pose[2 * kNose]), static_cast<int>(pose[2 * kNose + 1])),
-             thickness + 2, faded ? cv::Scalar(190, 190, 190) : cv::Scalar(40, 160, 40), -1,
-             cv::LINE_AA);
+  cv::circle(
+      *canvas, cv::Point(static_cast<int>(pose[2 * kNose]), static_cast<int>(pose[2 * kNose + 1])),
+      thickness + 2, faded ? cv::Scalar(190, 190, 190) : cv::Scalar(40, 160, 40), -1, cv::LINE_AA);
 }
 
 }  // namespace transmomo

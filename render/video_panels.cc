@@ -13,7 +13,7 @@
 namespace transmomo::render {
 namespace {
 
-constexpr int kTitleBand = 28;        // pixels at the top of a panel for its title
+constexpr int kTitleBand = 28;            // pixels at the top of a panel for its title
 constexpr float kMarginFraction = 0.06f;  // of the panel's smaller side, around the figure
 
 int Columns(int panels, const PanelLayout& layout) {
@@ -106,14 +106,16 @@ cv::Mat ComposePanelFrame(const std::vector<PanelTrack>& tracks, const std::vect
                   cv::Scalar(210, 210, 210), 1);
   }
   const std::string stamp = absl::StrCat(t);
-  cv::putText(frame, stamp, cv::Point(size.width - 12 * static_cast<int>(stamp.size()) - 8,
-                                      size.height - 10),
+  cv::putText(frame, stamp,
+              cv::Point(size.width - 12 * static_cast<int>(stamp.size()) - 8, size.height - 10),
               cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(120, 120, 120), 1, cv::LINE_AA);
   return frame;
 }
 
-absl::Status WritePanelVideo(const std::vector<PanelTrack>& tracks, const PanelLayout& layout,
-                             VideoFileWriter* writer) {
+namespace {
+
+// The video's length, after checking every track.
+absl::StatusOr<int64_t> VideoFrames(const std::vector<PanelTrack>& tracks) {
   if (tracks.empty()) return absl::InvalidArgumentError("a video needs at least one panel");
   int64_t frames = 0;
   for (const PanelTrack& t : tracks) {
@@ -124,6 +126,36 @@ absl::Status WritePanelVideo(const std::vector<PanelTrack>& tracks, const PanelL
     }
     frames = std::max(frames, t.frames);
   }
+  return frames;
+}
+
+}  // namespace
+
+absl::StatusOr<cv::Mat> ComposeContactSheet(const std::vector<PanelTrack>& tracks,
+                                            const PanelLayout& layout, int samples) {
+  auto frames = VideoFrames(tracks);
+  if (!frames.ok()) return frames.status();
+  if (samples < 1 || samples > 64) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("sheet samples ", samples, " must lie in [1, 64]"));
+  }
+  samples = static_cast<int>(std::min<int64_t>(samples, *frames));
+  const std::vector<PanelFit> fits = FitPanels(tracks, layout);
+  std::vector<cv::Mat> rows;
+  for (int k = 0; k < samples; ++k) {
+    const int64_t t = samples == 1 ? 0 : k * (*frames - 1) / (samples - 1);
+    rows.push_back(ComposePanelFrame(tracks, fits, layout, t));
+  }
+  cv::Mat sheet;
+  cv::vconcat(rows, sheet);
+  return sheet;
+}
+
+absl::Status WritePanelVideo(const std::vector<PanelTrack>& tracks, const PanelLayout& layout,
+                             VideoFileWriter* writer) {
+  auto frame_count = VideoFrames(tracks);
+  if (!frame_count.ok()) return frame_count.status();
+  const int64_t frames = *frame_count;
   const std::vector<PanelFit> fits = FitPanels(tracks, layout);
   for (int64_t t = 0; t < frames; ++t) {
     if (auto s = writer->Write(ComposePanelFrame(tracks, fits, layout, t)); !s.ok()) return s;

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "absl/status/status.h"
+#include "absl/status/statusor.h"
 #include "render/video_writer.h"
 
 namespace transmomo::render {
@@ -56,6 +57,12 @@ cv::Mat ComposePanelFrame(const std::vector<PanelTrack>& tracks, const std::vect
 // (opened with PanelVideoSize) and finishes it.
 absl::Status WritePanelVideo(const std::vector<PanelTrack>& tracks, const PanelLayout& layout,
                              VideoFileWriter* writer);
+
+// A still of the video for documents and reviews: `samples` frames spread evenly over the
+// video's length (first and last included), stacked top to bottom, each with its frame number.
+// Returns BGR, width PanelVideoSize().width, height samples x PanelVideoSize().height.
+absl::StatusOr<cv::Mat> ComposeContactSheet(const std::vector<PanelTrack>& tracks,
+                                            const PanelLayout& layout, int samples);
 
 }  // namespace transmomo::render
 

@@ -39,12 +39,12 @@ absl::StatusOr<std::unique_ptr<VideoFileWriter>> VideoFileWriter::Open(const std
         absl::StrCat(path, ": a video file must end in .mp4 or .avi"));
   }
   if (width < 16 || width > 4096 || height < 16 || height > 4096 || width % 2 || height % 2) {
-    return absl::InvalidArgumentError(absl::StrCat(
-        path, ": video size ", width, "x", height, " must be even and within 16..4096 pixels"));
+    return absl::InvalidArgumentError(absl::StrCat(path, ": video size ", width, "x", height,
+                                                   " must be even and within 16..4096 pixels"));
   }
   if (!(fps > 0 && fps <= 240)) {
-    return absl::InvalidArgumentError(absl::StrCat(path, ": video fps ", fps,
-                                                   " must lie in (0, 240]"));
+    return absl::InvalidArgumentError(
+        absl::StrCat(path, ": video fps ", fps, " must lie in (0, 240]"));
   }
   const fs::path target(path);
   if (target.has_parent_path()) {
@@ -61,9 +61,8 @@ absl::StatusOr<std::unique_ptr<VideoFileWriter>> VideoFileWriter::Open(const std
           .string();
   std::unique_ptr<VideoFileWriter> w(new VideoFileWriter(path, temp, width, height));
   if (!w->writer_.open(temp, cv::CAP_FFMPEG, fourcc, fps, cv::Size(width, height), true)) {
-    return absl::UnavailableError(
-        absl::StrCat("cannot open a ", ext, " video writer for ", path,
-                     " (this OpenCV build lacks the FFmpeg encoder?)"));
+    return absl::UnavailableError(absl::StrCat("cannot open a ", ext, " video writer for ", path,
+                                               " (this OpenCV build lacks the FFmpeg encoder?)"));
   }
   return w;
 }
@@ -99,8 +98,8 @@ absl::Status VideoFileWriter::Finish() {
   if (ec) {
     std::error_code ignored;
     fs::remove(temp_path_, ignored);
-    return absl::UnavailableError(absl::StrCat("cannot move the video to ", path_, ": ",
-                                               ec.message()));
+    return absl::UnavailableError(
+        absl::StrCat("cannot move the video to ", path_, ": ", ec.message()));
   }
   finished_ = true;
   return absl::OkStatus();

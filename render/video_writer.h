@@ -22,8 +22,8 @@ class VideoFileWriter {
  public:
   // width, height: pixels, each in [16, 4096] and even (MPEG-4 needs even sizes);
   // fps in (0, 240].
-  static absl::StatusOr<std::unique_ptr<VideoFileWriter>> Open(const std::string& path,
-                                                               int width, int height, double fps);
+  static absl::StatusOr<std::unique_ptr<VideoFileWriter>> Open(const std::string& path, int width,
+                                                               int height, double fps);
   ~VideoFileWriter();
   VideoFileWriter(const VideoFileWriter&) = delete;
   VideoFileWriter& operator=(const VideoFileWriter&) = delete;

@@ -23,7 +23,6 @@ target_link_libraries(transmomo_engine PUBLIC absl::status absl::statusor absl::
 target_compile_options(transmomo_engine PRIVATE ${TRANSMOMO_WARNINGS})
 
 add_library(transmomo_service STATIC
-  joint_layouts.cc
   proto_conversion.cc
   retargeter_service.cc
   server.cc
@@ -31,7 +30,7 @@ add_library(transmomo_service STATIC
 )
 target_include_directories(transmomo_service PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(transmomo_service PUBLIC transmomo_proto transmomo_engine
-  transmomo_profile_store transmomo_render gRPC::grpc++ gRPC::grpc++_reflection spdlog::spdlog
+  transmomo_profile_store transmomo_render transmomo_formats gRPC::grpc++ gRPC::grpc++_reflection spdlog::spdlog
   absl::strings absl::time)
 target_compile_options(transmomo_service PRIVATE ${TRANSMOMO_WARNINGS})
 

@@ -6,7 +6,7 @@
 #include <tuple>
 
 #include "absl/strings/str_cat.h"
-#include "server/joint_layouts.h"
+#include "formats/keypoint_layouts.h"
 
 namespace transmomo::server {
 namespace {
@@ -17,18 +17,27 @@ absl::Status Invalid(absl::string_view field, absl::string_view what) {
 
 const char* NonFiniteName(float v) { return std::isnan(v) ? "NaN" : "infinite"; }
 
-absl::StatusOr<Layout> LayoutFromProto(v1::JointLayout layout, absl::string_view field) {
+using formats::KeypointLayout;
+
+absl::StatusOr<KeypointLayout> LayoutFromProto(v1::JointLayout layout, absl::string_view field) {
   switch (layout) {
     case v1::JOINT_LAYOUT_TRANSMOMO15:
-      return Layout::kTransmomo15;
+      return KeypointLayout::kTransmomo15;
     case v1::JOINT_LAYOUT_BODY25:
-      return Layout::kBody25;
+      return KeypointLayout::kBody25;
     case v1::JOINT_LAYOUT_COCO17:
-      return Layout::kCoco17;
+      return KeypointLayout::kCoco17;
+    case v1::JOINT_LAYOUT_BODY25B:
+      return KeypointLayout::kBody25B;
+    case v1::JOINT_LAYOUT_COCO18:
+      return KeypointLayout::kCoco18;
+    case v1::JOINT_LAYOUT_MEDIAPIPE33:
+      return KeypointLayout::kMediaPipe33;
     default:
-      return Invalid(field,
-                     "must be JOINT_LAYOUT_TRANSMOMO15, JOINT_LAYOUT_BODY25 or "
-                     "JOINT_LAYOUT_COCO17");
+      return Invalid(field, absl::StrCat("unknown layout ", static_cast<int>(layout),
+                                         "; use JOINT_LAYOUT_TRANSMOMO15, JOINT_LAYOUT_BODY25, "
+                                         "JOINT_LAYOUT_BODY25B, JOINT_LAYOUT_COCO18, "
+                                         "JOINT_LAYOUT_COCO17 or JOINT_LAYOUT_MEDIAPIPE33"));
   }
 }
 
@@ -145,11 +154,11 @@ absl::StatusOr<Clip> ClipFromProto(const v1::KeypointSequence& seq, absl::string
                                    const RequestLimits& limits) {
   auto layout = LayoutFromProto(seq.layout(), absl::StrCat(field, ".layout"));
   if (!layout.ok()) return layout.status();
-  const int joints = JointCount(*layout);
+  const int joints = formats::JointCount(*layout);
   if (seq.joints() != joints) {
     return Invalid(absl::StrCat(field, ".joints"),
-                   absl::StrCat("layout ", LayoutName(*layout), " has ", joints, " joints, got ",
-                                seq.joints()));
+                   absl::StrCat("layout ", v1::JointLayout_Name(seq.layout()), " has ", joints,
+                                " joints, got ", seq.joints()));
   }
   if (seq.frames() <= 0) {
     return Invalid(absl::StrCat(field, ".frames"),
@@ -198,7 +207,14 @@ absl::StatusOr<Clip> ClipFromProto(const v1::KeypointSequence& seq, absl::string
   clip.width = seq.width();
   clip.height = seq.height();
   clip.fps = seq.fps();
-  ConvertToOurJoints(*layout, clip.frames, seq.data().data(), &clip.xy, &clip.confidence);
+  const std::vector<float> ours = formats::ToTransmomo15(*layout, clip.frames, seq.data().data());
+  clip.xy.resize(static_cast<size_t>(clip.frames) * kJoints * 2);
+  clip.confidence.resize(static_cast<size_t>(clip.frames) * kJoints);
+  for (int64_t i = 0; i < clip.frames * kJoints; ++i) {
+    clip.xy[2 * i] = ours[3 * i];
+    clip.xy[2 * i + 1] = ours[3 * i + 1];
+    clip.confidence[i] = ours[3 * i + 2];
+  }
   return clip;
 }
 

@@ -1,6 +1,7 @@
 # Unit tests (GoogleTest, run with ctest). They need no data from ../shared; the tests that use
 # real data read TRANSMOMO_DATA (default ../shared/data) and skip when it is absent.
 include(GoogleTest)
+add_subdirectory(formats)
 add_subdirectory(mocap)
 add_subdirectory(service)
 

@@ -15,6 +15,7 @@ target_link_libraries(transmomo_service_test_support PUBLIC transmomo_service
   PRIVATE transmomo_model)
 
 add_executable(service_tests
+  client_commands_test.cc
   conversion_test.cc
   restart_test.cc
   service_rpc_test.cc
@@ -24,7 +25,7 @@ add_executable(service_tests
 )
 find_package(SQLite3 REQUIRED)  # store_test damages rows with the C API
 target_link_libraries(service_tests PRIVATE transmomo_service_test_support transmomo_service
-  transmomo_health_proto SQLite::SQLite3 GTest::gtest_main)
+  transmomo_client_commands transmomo_health_proto SQLite::SQLite3 GTest::gtest_main)
 target_compile_options(service_tests PRIVATE ${TRANSMOMO_WARNINGS})
 gtest_discover_tests(service_tests DISCOVERY_TIMEOUT 60)
 

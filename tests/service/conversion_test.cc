@@ -7,7 +7,6 @@
 #include <thread>
 
 #include "server/engine.h"
-#include "server/joint_layouts.h"
 #include "server/proto_conversion.h"
 #include "server/slot_pool.h"
 #include "server/status_util.h"
@@ -18,27 +17,64 @@
 namespace transmomo::server {
 namespace {
 
-TEST(JointLayoutTest, Coco17DerivesNeckAndMidHip) {
-  std::vector<float> coco(17 * 3);
-  for (int c = 0; c < 17; ++c) coco[3 * c] = 10.f * c, coco[3 * c + 1] = c, coco[3 * c + 2] = 0.5f;
-  coco[5 * 3 + 2] = 0.2f;  // l_shoulder less confident
-  std::vector<float> xy, conf;
-  ConvertToOurJoints(Layout::kCoco17, 1, coco.data(), &xy, &conf);
-  EXPECT_FLOAT_EQ(xy[2 * 1], 55.f);    // neck = mid(l_shoulder 5, r_shoulder 6)
-  EXPECT_FLOAT_EQ(conf[1], 0.2f);      // the smaller confidence
-  EXPECT_FLOAT_EQ(xy[2 * 8], 115.f);   // mid-hip = mid(11, 12)
-  EXPECT_FLOAT_EQ(xy[2 * 2], 60.f);    // RShoulder = COCO 6
-  EXPECT_FLOAT_EQ(xy[2 * 14], 150.f);  // LAnkle = COCO 15
+// One frame of `joints` points where point i sits at (10 i + 5, i + 1), confidence 0.9.
+v1::KeypointSequence NumberedFrame(v1::JointLayout layout, int joints) {
+  v1::KeypointSequence seq;
+  seq.set_layout(layout);
+  seq.set_frames(1);
+  seq.set_joints(joints);
+  seq.set_width(640);
+  seq.set_height(480);
+  seq.set_fps(30);
+  for (int i = 0; i < joints; ++i) {
+    seq.add_data(10.f * i + 5);
+    seq.add_data(i + 1.f);
+    seq.add_data(0.9f);
+  }
+  return seq;
 }
 
-TEST(JointLayoutTest, Body25KeepsTheFirst15) {
-  std::vector<float> b25(25 * 3);
-  for (int j = 0; j < 25; ++j) b25[3 * j] = j, b25[3 * j + 1] = -j, b25[3 * j + 2] = 1;
-  std::vector<float> xy, conf;
-  ConvertToOurJoints(Layout::kBody25, 1, b25.data(), &xy, &conf);
-  ASSERT_EQ(xy.size(), 30u);
-  EXPECT_EQ(xy[2 * 14], 14);
-  EXPECT_EQ(xy[2 * 14 + 1], -14);
+struct WireLayoutCase {
+  v1::JointLayout layout;
+  int joints;
+  int r_shoulder;            // the layout's index of our joint 2
+  int l_ankle;               // ... of our joint 14
+  int mid_hip_a, mid_hip_b;  // mid-hip: one index (b < 0) or the midpoint of two
+};
+
+class WireLayoutTest : public ::testing::TestWithParam<WireLayoutCase> {};
+
+// The server maps every wire layout through formats/keypoint_layouts (its own tests check
+// each table entry); here: the enum reaches the right table and the joint count is enforced.
+TEST_P(WireLayoutTest, MapsToOurJoints) {
+  const WireLayoutCase c = GetParam();
+  auto clip = ClipFromProto(NumberedFrame(c.layout, c.joints), "source", {});
+  ASSERT_TRUE(clip.ok()) << clip.status();
+  EXPECT_FLOAT_EQ(clip->xy[2 * 2], 10.f * c.r_shoulder + 5);
+  EXPECT_FLOAT_EQ(clip->xy[2 * 14], 10.f * c.l_ankle + 5);
+  const float mid = c.mid_hip_b < 0 ? 10.f * c.mid_hip_a + 5
+                                    : 0.5f * (10.f * c.mid_hip_a + 5 + 10.f * c.mid_hip_b + 5);
+  EXPECT_FLOAT_EQ(clip->xy[2 * 8], mid);
+  EXPECT_FLOAT_EQ(clip->confidence[8], 0.9f);
+  auto wrong = ClipFromProto(NumberedFrame(c.layout, c.joints + 1), "source", {});
+  ASSERT_FALSE(wrong.ok());
+  EXPECT_NE(wrong.status().message().find("source.joints"), std::string::npos);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Layouts, WireLayoutTest,
+    ::testing::Values(WireLayoutCase{v1::JOINT_LAYOUT_TRANSMOMO15, 15, 2, 14, 8, -1},
+                      WireLayoutCase{v1::JOINT_LAYOUT_BODY25, 25, 2, 14, 8, -1},
+                      WireLayoutCase{v1::JOINT_LAYOUT_BODY25B, 25, 6, 15, 11, 12},
+                      WireLayoutCase{v1::JOINT_LAYOUT_COCO18, 18, 2, 13, 8, 11},
+                      WireLayoutCase{v1::JOINT_LAYOUT_COCO17, 17, 6, 15, 11, 12},
+                      WireLayoutCase{v1::JOINT_LAYOUT_MEDIAPIPE33, 33, 12, 27, 23, 24}));
+
+TEST(WireLayoutTest, UnknownLayoutNamesTheChoices) {
+  auto clip = ClipFromProto(NumberedFrame(static_cast<v1::JointLayout>(42), 15), "source", {});
+  ASSERT_FALSE(clip.ok());
+  EXPECT_NE(clip.status().message().find("JOINT_LAYOUT_MEDIAPIPE33"), std::string::npos)
+      << clip.status();
 }
 
 TEST(TurntableTest, YawIndexing) {

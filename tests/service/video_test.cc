@@ -16,10 +16,10 @@ namespace {
 namespace fs = std::filesystem;
 
 fs::path TempDir() {
-  const fs::path d = fs::temp_directory_path() /
-                     ("transmomo-video-test-" + std::to_string(::testing::UnitTest::GetInstance()
-                                                                   ->random_seed()) +
-                      "-" + ::testing::UnitTest::GetInstance()->current_test_info()->name());
+  const fs::path d =
+      fs::temp_directory_path() /
+      ("transmomo-video-test-" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) +
+       "-" + ::testing::UnitTest::GetInstance()->current_test_info()->name());
   fs::remove_all(d);
   fs::create_directories(d);
   return d;
@@ -27,9 +27,9 @@ fs::path TempDir() {
 
 // A figure 200 px tall whose arms swing, walking right by 2 px a frame, in a 640x480 frame.
 PanelTrack Walker(const std::string& title, int frames, float x0 = 200) {
-  static const float kPose[15][2] = {{0, -190}, {0, -160}, {-25, -160}, {-35, -120}, {-40, -80},
-                                     {25, -160},  {35, -120},  {40, -80},  {0, -90},   {-15, -90},
-                                     {-18, -45},  {-20, 0},    {15, -90},  {18, -45},  {20, 0}};
+  static const float kPose[15][2] = {{0, -190},  {0, -160},  {-25, -160}, {-35, -120}, {-40, -80},
+                                     {25, -160}, {35, -120}, {40, -80},   {0, -90},    {-15, -90},
+                                     {-18, -45}, {-20, 0},   {15, -90},   {18, -45},   {20, 0}};
   PanelTrack t;
   t.title = title;
   t.frames = frames;
@@ -165,6 +165,24 @@ TEST(VideoPanelsTest, DrawsTheFigureAndSkipsMissingJoints) {
   };
   EXPECT_GT(coloured(with), 500);
   EXPECT_EQ(coloured(without), 0);
+}
+
+TEST(VideoPanelsTest, ContactSheetStacksEvenlySpacedFrames) {
+  PanelLayout layout;
+  layout.panel_width = 100, layout.panel_height = 150;
+  const std::vector<PanelTrack> tracks = {Walker("a", 31), Walker("b", 31)};
+  auto sheet = ComposeContactSheet(tracks, layout, 4);
+  ASSERT_TRUE(sheet.ok()) << sheet.status();
+  EXPECT_EQ(sheet->cols, 200);
+  EXPECT_EQ(sheet->rows, 4 * 150);
+  // Row 2 is frame 20 (0, 10, 20, 30): the same pixels as composing that frame alone.
+  const cv::Mat frame20 = ComposePanelFrame(tracks, FitPanels(tracks, layout), layout, 20);
+  EXPECT_EQ(cv::norm((*sheet)(cv::Rect(0, 300, 200, 150)), frame20, cv::NORM_INF), 0);
+  // Never more rows than frames; bad counts refused.
+  auto short_sheet = ComposeContactSheet({Walker("a", 2)}, layout, 8);
+  ASSERT_TRUE(short_sheet.ok());
+  EXPECT_EQ(short_sheet->rows, 2 * 150);
+  EXPECT_FALSE(ComposeContactSheet(tracks, layout, 0).ok());
 }
 
 TEST(VideoPanelsTest, RefusesMisshapenTracks) {

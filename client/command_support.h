@@ -1,0 +1,40 @@
+// What every CLI subcommand shares: error printing ("transmomo: CODE_NAME: message"), the
+// channel and per-call deadlines, loading clips with the command line's options, and the
+// Retarget request the flags describe.
+#ifndef TRANSMOMO_CLIENT_COMMAND_SUPPORT_H_
+#define TRANSMOMO_CLIENT_COMMAND_SUPPORT_H_
+
+#include <grpcpp/grpcpp.h>
+
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include "absl/status/status.h"
+#include "absl/status/statusor.h"
+#include "client/clip_io.h"
+#include "client/commands.h"
+#include "transmomo/v1/retargeter.grpc.pb.h"
+
+namespace transmomo::client {
+
+// Print the error; return exit code 1 (2 for Usage).
+int Fail(const grpc::Status& s);
+int Fail(const absl::Status& s);
+int Usage(const std::string& what);
+
+std::shared_ptr<grpc::Channel> Channel(const CliOptions& o);
+void SetDeadline(int64_t ms, grpc::ClientContext* ctx);
+void SetDeadline(const CliOptions& o, grpc::ClientContext* ctx);  // --deadline_ms
+
+// A clip file (any format clip_io reads) with --clip_width/--clip_height/--clip_fps,
+// --layout and --person.
+absl::StatusOr<ClipFile> LoadClipFile(const CliOptions& o, const std::string& path);
+absl::StatusOr<v1::KeypointSequence> LoadSequence(const CliOptions& o, const std::string& path);
+
+// Source from `source`, target from --actor or --target, view from --view/--yaw.
+absl::StatusOr<v1::RetargetRequest> BuildRetarget(const CliOptions& o, const std::string& source);
+
+}  // namespace transmomo::client
+
+#endif  // TRANSMOMO_CLIENT_COMMAND_SUPPORT_H_

@@ -1,0 +1,108 @@
+// Sequence outputs; see sequence_output.h.
+#include "client/sequence_output.h"
+
+#include <cmath>
+#include <filesystem>
+#include <iostream>
+#include <limits>
+
+#include "absl/strings/ascii.h"
+#include "absl/strings/match.h"
+#include "absl/strings/str_cat.h"
+#include "formats/keypoint_layouts.h"
+#include "render/png.h"
+#include "render/video_writer.h"
+
+namespace transmomo::client {
+namespace fs = std::filesystem;
+
+absl::StatusOr<OutputKind> OutputKindFor(const std::string& out) {
+  if (out.empty() || out == "-") return OutputKind::kStdout;
+  const std::string ext = absl::AsciiStrToLower(fs::path(out).extension().string());
+  if (absl::EndsWith(out, "/") || fs::is_directory(out) || ext.empty()) {
+    return OutputKind::kOpenPoseFolder;
+  }
+  if (ext == ".json") return OutputKind::kJson;
+  if (ext == ".npy") return OutputKind::kNpy;
+  if (render::IsVideoPath(out)) return OutputKind::kVideo;
+  if (ext == ".png") return OutputKind::kSheet;
+  return absl::InvalidArgumentError(absl::StrCat(
+      "--out ", out, ": unknown output \"", ext,
+      "\"; use NAME.json (our JSON), NAME.npy ([15, 2, T] NumPy), NAME.mp4 or NAME.avi "
+      "(skeleton video), NAME.png (still of the video), a folder (OpenPose JSON per frame) or - "
+      "(stdout)"));
+}
+
+render::PanelTrack TrackFromClip(const ClipFile& clip, const std::string& title) {
+  const ClipFile ours = ToOurJoints(clip);
+  render::PanelTrack t;
+  t.title = title;
+  t.frames = ours.frames;
+  t.xy.resize(static_cast<size_t>(ours.frames) * 15 * 2);
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  for (int64_t i = 0; i < ours.frames * 15; ++i) {
+    const float* p = &ours.data[i * 3];
+    const bool missing = formats::IsMissing(p[0], p[1], p[2]);
+    t.xy[i * 2] = missing ? nan : p[0];
+    t.xy[i * 2 + 1] = missing ? nan : p[1];
+  }
+  return t;
+}
+
+absl::Status WriteTracksVideo(const CliOptions& o, const std::vector<render::PanelTrack>& tracks,
+                              int columns, bool shared_scale, double fps) {
+  render::PanelLayout layout;
+  layout.panel_width = o.panel_width;
+  layout.panel_height = o.panel_height;
+  layout.columns = columns;
+  layout.shared_scale = shared_scale;
+  const cv::Size size = render::PanelVideoSize(static_cast<int>(tracks.size()), layout);
+  if (absl::EndsWithIgnoreCase(o.out, ".png")) {
+    auto sheet = render::ComposeContactSheet(tracks, layout, o.sheet_frames);
+    if (!sheet.ok()) return sheet.status();
+    auto png = render::EncodePng(*sheet, 6);
+    if (!png.ok()) return png.status();
+    if (auto s = WriteTextFile(o.out, *png); !s.ok()) return s;
+    if (!o.quiet) {
+      std::cerr << "wrote " << o.out << " (" << sheet->cols << "x" << sheet->rows << ")\n";
+    }
+    return absl::OkStatus();
+  }
+  auto writer = render::VideoFileWriter::Open(o.out, size.width, size.height, fps);
+  if (!writer.ok()) return writer.status();
+  if (auto s = render::WritePanelVideo(tracks, layout, writer->get()); !s.ok()) return s;
+  if (!o.quiet) {
+    std::cerr << "wrote " << o.out << " (" << (*writer)->frames_written() << " frames, "
+              << size.width << "x" << size.height << ", " << fps << " fps)\n";
+  }
+  return absl::OkStatus();
+}
+
+absl::Status WriteSequenceOutput(const CliOptions& o, const ClipFile& clip,
+                                 const nlohmann::json& json) {
+  auto kind = OutputKindFor(o.out);
+  if (!kind.ok()) return kind.status();
+  switch (*kind) {
+    case OutputKind::kStdout:
+      std::cout << json.dump() << "\n";
+      return absl::OkStatus();
+    case OutputKind::kJson:
+      if (auto s = WriteTextFile(o.out, json.dump() + "\n"); !s.ok()) return s;
+      break;
+    case OutputKind::kNpy:
+      if (auto s = WriteNpy(ToOurJoints(clip), o.out); !s.ok()) return s;
+      break;
+    case OutputKind::kOpenPoseFolder:
+      if (auto s = WriteOpenPoseFolder(ToOurJoints(clip), o.out, o.overwrite); !s.ok()) return s;
+      break;
+    case OutputKind::kVideo:
+    case OutputKind::kSheet: {
+      const double fps = clip.fps > 0 && clip.fps <= 240 ? clip.fps : 30;
+      return WriteTracksVideo(o, {TrackFromClip(clip, "")}, 1, false, fps);
+    }
+  }
+  if (!o.quiet) std::cerr << "wrote " << o.out << "\n";
+  return absl::OkStatus();
+}
+
+}  // namespace transmomo::client

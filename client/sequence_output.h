@@ -1,0 +1,45 @@
+// Where a command's --out sends a 2D keypoint sequence, chosen by the name:
+//   "" or "-"      our JSON ("transmomo.keypoints/1") on stdout
+//   NAME.json      our JSON file
+//   NAME.npy       NumPy array [15, 2, T] float32, pixels (the reference implementation's layout)
+//   NAME.mp4/.avi  a skeleton video (one panel, the clip's frame rate)
+//   NAME.png       a still of that video: --sheet_frames frames, evenly spaced, top to bottom
+//   a folder       OpenPose JSON, one BODY_25 file per frame (NAME_000000000000_keypoints.json)
+//                  for EDN / pix2pixHD pipelines: an existing directory, a name ending in "/",
+//                  or a name without an extension
+// Any other extension is refused with the list above. Nothing is written under the final name
+// until the output is complete.
+#ifndef TRANSMOMO_CLIENT_SEQUENCE_OUTPUT_H_
+#define TRANSMOMO_CLIENT_SEQUENCE_OUTPUT_H_
+
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "absl/status/status.h"
+#include "client/clip_io.h"
+#include "client/commands.h"
+#include "render/video_panels.h"
+
+namespace transmomo::client {
+
+enum class OutputKind { kStdout, kJson, kNpy, kVideo, kSheet, kOpenPoseFolder };
+
+absl::StatusOr<OutputKind> OutputKindFor(const std::string& out);
+
+// clip: any layout clip_io knows (converted to our 15 joints where the format needs it).
+// json: the document for the JSON outputs (ClipToJson(clip) plus extra keys).
+// Reports "wrote ..." on stderr unless o.quiet.
+absl::Status WriteSequenceOutput(const CliOptions& o, const ClipFile& clip,
+                                 const nlohmann::json& json);
+
+// The clip as a panel of a skeleton video: our 15 joints, missing points NaN.
+render::PanelTrack TrackFromClip(const ClipFile& clip, const std::string& title);
+
+// A video of `tracks` at --out (.mp4/.avi, or a still .png) with --panel_width x
+// --panel_height panels.
+absl::Status WriteTracksVideo(const CliOptions& o, const std::vector<render::PanelTrack>& tracks,
+                              int columns, bool shared_scale, double fps);
+
+}  // namespace transmomo::client
+
+#endif  // TRANSMOMO_CLIENT_SEQUENCE_OUTPUT_H_

@@ -1,0 +1,228 @@
+// The CLI's local commands (convert, video skeleton) and its videos made through the server
+// (side-by-side, turntable, interpolate); see commands.h.
+#include <algorithm>
+#include <cmath>
+#include <iostream>
+
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
+#include "client/clip_io.h"
+#include "client/command_support.h"
+#include "client/commands.h"
+#include "client/proto_json.h"
+#include "client/sequence_output.h"
+
+namespace transmomo::client {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+double VideoFps(double fps) { return fps > 0 && fps <= 240 ? fps : 30; }
+
+// The retargeted (or decoded) poses the server returned, as a panel.
+render::PanelTrack TrackFromProto(const v1::KeypointSequence& seq, const std::string& title) {
+  return TrackFromClip(ClipFileFromProto(seq), title);
+}
+
+absl::Status RequireVideoOut(const CliOptions& o) {
+  auto kind = OutputKindFor(o.out);
+  if (!kind.ok()) return kind.status();
+  if (*kind != OutputKind::kVideo && *kind != OutputKind::kSheet) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "--out must name a video file (.mp4 or .avi) or a still (.png), got \"", o.out, "\""));
+  }
+  return absl::OkStatus();
+}
+
+std::string Degrees(double radians) { return absl::StrFormat("%.0f deg", radians * 180 / kPi); }
+
+// Encodes `seq` on the server.
+absl::StatusOr<v1::Codes> Encode(const CliOptions& o, v1::Retargeter::Stub* stub,
+                                 const v1::KeypointSequence& seq) {
+  v1::EncodeRequest req;
+  *req.mutable_sequence() = seq;
+  req.set_smoothing_sigma(o.smoothing_sigma);
+  grpc::ClientContext ctx;
+  SetDeadline(o, &ctx);
+  v1::EncodeResponse resp;
+  if (auto s = stub->Encode(&ctx, req, &resp); !s.ok()) {
+    return absl::Status(static_cast<absl::StatusCode>(s.error_code()), s.error_message());
+  }
+  return resp.codes();
+}
+
+absl::StatusOr<v1::DecodeResponse> Decode(const CliOptions& o, v1::Retargeter::Stub* stub,
+                                          const v1::DecodeRequest& req) {
+  grpc::ClientContext ctx;
+  SetDeadline(o, &ctx);
+  v1::DecodeResponse resp;
+  if (auto s = stub->Decode(&ctx, req, &resp); !s.ok()) {
+    return absl::Status(static_cast<absl::StatusCode>(s.error_code()), s.error_message());
+  }
+  return resp;
+}
+
+absl::StatusOr<v1::RetargetResponse> Retarget(const CliOptions& o, v1::Retargeter::Stub* stub,
+                                              const v1::RetargetRequest& req) {
+  grpc::ClientContext ctx;
+  SetDeadline(o, &ctx);
+  v1::RetargetResponse resp;
+  if (auto s = stub->Retarget(&ctx, req, &resp); !s.ok()) {
+    return absl::Status(static_cast<absl::StatusCode>(s.error_code()), s.error_message());
+  }
+  return resp;
+}
+
+// source | target | result (the paper's Fig. 6); source | result for an actor.
+absl::Status SideBySide(const CliOptions& o, const std::string& source) {
+  auto req = BuildRetarget(o, source);
+  if (!req.ok()) return req.status();
+  auto stub = v1::Retargeter::NewStub(Channel(o));
+  auto resp = Retarget(o, stub.get(), *req);
+  if (!resp.ok()) return resp.status();
+  std::vector<render::PanelTrack> tracks;
+  tracks.push_back(TrackFromProto(req->source(), "source (motion)"));
+  if (req->has_target_sequence()) {
+    tracks.push_back(TrackFromProto(req->target_sequence(), "target (body)"));
+  }
+  tracks.push_back(TrackFromProto(
+      resp->joints2d(), o.actor.empty() ? "result" : absl::StrCat("result on ", o.actor)));
+  return WriteTracksVideo(o, tracks, 0, /*shared_scale=*/false, VideoFps(req->source().fps()));
+}
+
+// The clip (or its retarget) at --views yaws around the full circle (Fig. 7).
+absl::Status Turntable(const CliOptions& o, const std::string& clip) {
+  if (o.views < 1 || o.views > 36) {
+    return absl::InvalidArgumentError(absl::StrCat("--views must lie in [1, 36], got ", o.views));
+  }
+  auto stub = v1::Retargeter::NewStub(Channel(o));
+  std::vector<render::PanelTrack> tracks;
+  double fps = 30;
+  const bool retarget = !o.actor.empty() || !o.target.empty();
+  v1::RetargetRequest rreq;
+  v1::DecodeRequest dreq;
+  if (retarget) {
+    auto r = BuildRetarget(o, clip);
+    if (!r.ok()) return r.status();
+    rreq = *std::move(r);
+    rreq.set_view(v1::VIEW_MODE_YAW);
+    fps = rreq.source().fps();
+  } else {
+    auto seq = LoadSequence(o, clip);
+    if (!seq.ok()) return seq.status();
+    auto codes = Encode(o, stub.get(), *seq);
+    if (!codes.ok()) return codes.status();
+    *dreq.mutable_codes() = *std::move(codes);
+    fps = seq->fps();
+  }
+  for (int k = 0; k < o.views; ++k) {
+    const double yaw = 2 * kPi * k / o.views;
+    if (retarget) {
+      rreq.set_yaw(yaw);
+      auto resp = Retarget(o, stub.get(), rreq);
+      if (!resp.ok()) return resp.status();
+      tracks.push_back(TrackFromProto(resp->joints2d(), Degrees(yaw)));
+    } else {
+      dreq.set_yaw(yaw);
+      auto resp = Decode(o, stub.get(), dreq);
+      if (!resp.ok()) return resp.status();
+      tracks.push_back(TrackFromProto(resp->joints2d(), Degrees(yaw)));
+    }
+  }
+  const int columns = std::min(o.views, 4);
+  return WriteTracksVideo(o, tracks, columns, /*shared_scale=*/true, VideoFps(fps));
+}
+
+// A --steps x --steps grid: motion blended from A to B down the rows, body across the columns,
+// A's view (Fig. 8). Both clips are cut to the shorter one's frames (motion codes must match).
+absl::Status Interpolate(const CliOptions& o, const std::string& a, const std::string& b) {
+  if (o.steps < 2 || o.steps > 8) {
+    return absl::InvalidArgumentError(absl::StrCat("--steps must lie in [2, 8], got ", o.steps));
+  }
+  auto sa = LoadSequence(o, a);
+  if (!sa.ok()) return sa.status();
+  auto sb = LoadSequence(o, b);
+  if (!sb.ok()) return sb.status();
+  const int frames = std::min(sa->frames(), sb->frames());
+  for (v1::KeypointSequence* s : {&*sa, &*sb}) {
+    if (s->frames() == frames) continue;
+    if (!o.quiet) {
+      std::cerr << "transmomo: note: cutting a clip from " << s->frames() << " to " << frames
+                << " frames (interpolated motions need equal lengths)\n";
+    }
+    s->mutable_data()->Truncate(frames * s->joints() * 3);
+    s->set_frames(frames);
+  }
+  auto stub = v1::Retargeter::NewStub(Channel(o));
+  auto ca = Encode(o, stub.get(), *sa);
+  if (!ca.ok()) return ca.status();
+  auto cb = Encode(o, stub.get(), *sb);
+  if (!cb.ok()) return cb.status();
+  v1::DecodeRequest req;
+  *req.mutable_codes() = *ca;
+  *req.mutable_blend_with()->mutable_motion() = cb->motion();
+  *req.mutable_blend_with()->mutable_body() = cb->body();
+  std::vector<render::PanelTrack> tracks;
+  for (int row = 0; row < o.steps; ++row) {
+    for (int col = 0; col < o.steps; ++col) {
+      const double wm = static_cast<double>(row) / (o.steps - 1);
+      const double wb = static_cast<double>(col) / (o.steps - 1);
+      req.set_motion_weight(wm);
+      req.set_body_weight(wb);
+      auto resp = Decode(o, stub.get(), req);
+      if (!resp.ok()) return resp.status();
+      tracks.push_back(
+          TrackFromProto(resp->joints2d(), absl::StrFormat("motion %.2f body %.2f", wm, wb)));
+    }
+  }
+  return WriteTracksVideo(o, tracks, o.steps, /*shared_scale=*/true, VideoFps(sa->fps()));
+}
+
+}  // namespace
+
+int RunConvert(const CliOptions& o, const std::vector<std::string>& args) {
+  if (args.size() != 1 || o.out.empty()) {
+    return Usage(
+        "transmomo convert INPUT --out OUTPUT   (INPUT: our JSON, OpenPose folder, COCO results "
+        "JSON, MediaPipe JSON, .npy; OUTPUT: .json, .npy, .mp4/.avi, or a folder for OpenPose "
+        "JSON)");
+  }
+  auto clip = LoadClipFile(o, args[0]);
+  if (!clip.ok()) return Fail(clip.status());
+  const ClipFile ours = ToOurJoints(*clip);
+  if (auto s = WriteSequenceOutput(o, ours, ClipToJson(ours)); !s.ok()) return Fail(s);
+  return 0;
+}
+
+int RunVideo(const CliOptions& o, const std::vector<std::string>& args) {
+  const std::string usage =
+      "transmomo video skeleton CLIP --out V.mp4 | "
+      "video side-by-side SOURCE (--target CLIP | --actor ID) --out V.mp4 | "
+      "video turntable CLIP [--target CLIP | --actor ID] [--views N] --out V.mp4 | "
+      "video interpolate CLIP_A CLIP_B [--steps N] --out V.mp4";
+  if (args.empty()) return Usage(usage);
+  const std::string& kind = args[0];
+  const bool known = (kind == "skeleton" || kind == "side-by-side" || kind == "turntable")
+                         ? args.size() == 2
+                         : kind == "interpolate" && args.size() == 3;
+  if (!known) return Usage(usage);
+  if (auto s = RequireVideoOut(o); !s.ok()) return Fail(s);
+  if (o.panel_width < 16 || o.panel_height < 16 || o.panel_width % 2 || o.panel_height % 2) {
+    return Usage("--panel_width and --panel_height must be even and at least 16");
+  }
+  absl::Status s;
+  if (kind == "skeleton") {
+    auto clip = LoadClipFile(o, args[1]);
+    if (!clip.ok()) return Fail(clip.status());
+    s = WriteTracksVideo(o, {TrackFromClip(*clip, "")}, 1, false, VideoFps(clip->fps));
+  } else if (kind == "side-by-side") {
+    s = SideBySide(o, args[1]);
+  } else if (kind == "turntable") {
+    s = Turntable(o, args[1]);
+  } else {
+    s = Interpolate(o, args[1], args[2]);
+  }
+  return s.ok() ? 0 : Fail(s);
+}
+
+}  // namespace transmomo::client

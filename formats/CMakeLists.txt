@@ -1,0 +1,28 @@
+# formats/: pose-detector keypoint files in and out (no LibTorch, gRPC or protobuf), for the
+# client CLI and the server.
+#   keypoint_layouts  detector layouts and the conversion to our 15 joints
+#   person_tracking   the main person of multi-person detections over time
+#   keypoint_clip     the clip struct, read options, tracking + frame size for readers
+#   frame_size        the frame-size guess for files that record none
+#   file_io           whole-file reads, atomic writes, natural file-name order
+#   openpose_*        OpenPose JSON folders (BODY_25, BODY_25B, COCO-18) in and out
+#   coco_results      COCO keypoint results arrays (Detectron2, MMPose)
+#   mediapipe_json    MediaPipe Pose landmark dumps
+#   npy_*             NumPy .npy joint arrays in and out
+add_library(transmomo_formats STATIC
+  coco_results.cc
+  file_io.cc
+  frame_size.cc
+  keypoint_clip.cc
+  keypoint_layouts.cc
+  mediapipe_json.cc
+  npy_reader.cc
+  npy_writer.cc
+  openpose_reader.cc
+  openpose_writer.cc
+  person_tracking.cc
+)
+target_include_directories(transmomo_formats PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(transmomo_formats PUBLIC nlohmann_json::nlohmann_json absl::status
+  absl::statusor absl::strings absl::str_format)
+target_compile_options(transmomo_formats PRIVATE ${TRANSMOMO_WARNINGS})

@@ -1,0 +1,54 @@
+// Clip checks and assembly from tracked candidates; see keypoint_clip.h.
+#include "formats/keypoint_clip.h"
+
+#include <utility>
+
+#include "absl/strings/str_cat.h"
+#include "formats/frame_size.h"
+
+namespace transmomo::formats {
+
+absl::Status ValidateClip(const KeypointClip& clip) {
+  const int joints = JointCount(clip.layout);
+  if (clip.frames < 0 || clip.data.size() != static_cast<size_t>(clip.frames) * joints * 3) {
+    return absl::InvalidArgumentError(absl::StrCat("clip data holds ", clip.data.size(),
+                                                   " numbers; ", clip.frames, " frames of ", joints,
+                                                   " joints need ", clip.frames * joints * 3));
+  }
+  if (clip.width <= 0 || clip.height <= 0 || !(clip.fps > 0)) {
+    return absl::InvalidArgumentError(absl::StrCat("clip frame size ", clip.width, "x", clip.height,
+                                                   " and rate ", clip.fps, " must be positive"));
+  }
+  return absl::OkStatus();
+}
+
+absl::StatusOr<KeypointClip> ClipFromCandidates(KeypointLayout layout,
+                                                const std::vector<Candidates>& frames,
+                                                const ReadOptions& options) {
+  const int joints = JointCount(layout);
+  absl::StatusOr<TrackedPerson> tracked = TrackPerson(frames, joints, options.tracking);
+  if (!tracked.ok()) return tracked.status();
+  KeypointClip clip;
+  clip.layout = layout;
+  clip.frames = static_cast<int64_t>(frames.size());
+  clip.data = std::move(tracked->data);
+  clip.untracked_frames = tracked->untracked_frames;
+  clip.multi_person_frames = tracked->multi_person_frames;
+  clip.fps = options.fps > 0 ? options.fps : 30;
+  if (options.width > 0 && options.height > 0) {
+    clip.width = options.width, clip.height = options.height;
+  } else {
+    const FrameSize size = InferFrameSize(clip.data.data(), clip.frames, joints);
+    clip.width = size.width, clip.height = size.height;
+  }
+  return clip;
+}
+
+KeypointClip ToOurJoints(const KeypointClip& clip) {
+  KeypointClip out = clip;
+  out.layout = KeypointLayout::kTransmomo15;
+  out.data = ToTransmomo15(clip.layout, clip.frames, clip.data.data());
+  return out;
+}
+
+}  // namespace transmomo::formats

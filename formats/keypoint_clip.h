@@ -1,0 +1,53 @@
+// A 2D keypoint sequence as read from a detector file, the options every reader takes, and
+// the step every multi-person reader shares (tracking, then frame size and rate).
+#ifndef TRANSMOMO_FORMATS_KEYPOINT_CLIP_H_
+#define TRANSMOMO_FORMATS_KEYPOINT_CLIP_H_
+
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include "absl/status/status.h"
+#include "absl/status/statusor.h"
+#include "formats/keypoint_layouts.h"
+#include "formats/person_tracking.h"
+
+namespace transmomo::formats {
+
+struct KeypointClip {
+  KeypointLayout layout = KeypointLayout::kTransmomo15;
+  int width = 0, height = 0;  // video frame, pixels
+  double fps = 0;             // frames per second
+  int64_t frames = 0;
+  std::vector<float> data;  // [frames, JointCount(layout), 3] (x, y, confidence), pixels
+  // Frames where the followed person was not found (files of one person: frames without any
+  // point), and frames where the detector saw two or more people.
+  int64_t untracked_frames = 0;
+  int64_t multi_person_frames = 0;
+};
+
+struct ReadOptions {
+  // Frame size in pixels for files that do not record one (0 = InferFrameSize()), and the
+  // size that normalized coordinates (MediaPipe) refer to when the file lacks it.
+  int width = 0, height = 0;
+  double fps = 30;                       // frames per second for files that do not record one
+  std::optional<KeypointLayout> layout;  // nullopt = the reader decides (auto-detect)
+  TrackingOptions tracking;              // which person of multi-person files
+};
+
+// InvalidArgument unless data holds frames * JointCount(layout) * 3 numbers and the frame
+// size and rate are positive.
+absl::Status ValidateClip(const KeypointClip& clip);
+
+// Tracks options.tracking's person through `frames` (each candidate [JointCount(layout), 3])
+// and fills the frame size (options' when both are > 0, else InferFrameSize()) and rate.
+absl::StatusOr<KeypointClip> ClipFromCandidates(KeypointLayout layout,
+                                                const std::vector<Candidates>& frames,
+                                                const ReadOptions& options);
+
+// The same clip with layout kTransmomo15 (ToTransmomo15 of the data).
+KeypointClip ToOurJoints(const KeypointClip& clip);
+
+}  // namespace transmomo::formats
+
+#endif  // TRANSMOMO_FORMATS_KEYPOINT_CLIP_H_

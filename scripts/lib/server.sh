@@ -1,0 +1,41 @@
+# Sourced by the scripts that need a running transmomo-server (run-example.sh,
+# openpose-to-video.sh): start_server starts build/bin/transmomo-server with $model on
+# 127.0.0.1:$port in a temporary working folder (so its default SQLite store lands there) and
+# waits until it reports SERVING; stop_server stops it with SIGTERM. Sets $client (the CLI with
+# --server) and $work. Needs: $root, $model, $port.
+start_server() {
+  local server_bin="$root/build/bin/transmomo-server"
+  client=("$root/build/bin/transmomo" --server "127.0.0.1:$port")
+  work="$(mktemp -d "${TMPDIR:-/tmp}/transmomo-server.XXXXXX")"
+  echo "server: working folder $work (log: $work/server.log)"
+  (cd "$work" && exec env TRANSMOMO_MODEL="$model" "$server_bin" --listen "127.0.0.1:$port" \
+     --insecure-no-auth) >"$work/server.log" 2>&1 &
+  server_pid=$!
+  trap stop_server EXIT
+  echo -n "server: waiting for SERVING"
+  for _ in $(seq 1 120); do
+    if ! kill -0 "$server_pid" 2>/dev/null; then
+      echo; echo "server: the server exited:" >&2; cat "$work/server.log" >&2; exit 1
+    fi
+    if "${client[@]}" --deadline_ms 1000 health >/dev/null 2>&1; then break; fi
+    echo -n "."
+    sleep 1
+  done
+  echo
+  "${client[@]}" --deadline_ms 2000 health
+}
+
+# Stops the server; returns non-zero when it did not exit cleanly.
+stop_server() {
+  trap - EXIT
+  if kill -0 "$server_pid" 2>/dev/null; then
+    kill -TERM "$server_pid"
+    if wait "$server_pid"; then
+      echo "server: stopped cleanly"
+    else
+      local rc=$?
+      echo "server: exited with status $rc (log: $work/server.log)" >&2
+      return 1
+    fi
+  fi
+}

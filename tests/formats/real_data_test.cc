@@ -1,0 +1,193 @@
+// Real OpenPose output from $TRANSMOMO_DATA/keypoints2d (default <source>/../shared/data):
+// frame counts, layout detection (BODY_25 vs BODY_25B), and that the tracked person is the
+// main one and never jumps between people. Skips when the data folder is absent.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "formats/file_io.h"
+#include "formats/openpose_reader.h"
+#include "tests/formats/test_util.h"
+
+namespace transmomo::formats {
+namespace {
+
+std::string KeypointsDir(const std::string& relative) {
+  return testing::DataDir() + "/keypoints2d/" + relative;
+}
+
+#define SKIP_WITHOUT(dir)                                                               \
+  if (!std::filesystem::is_directory(dir)) {                                            \
+    GTEST_SKIP() << "real keypoint data not found at " << (dir)                         \
+                 << " (set TRANSMOMO_DATA to the shared/data folder to run this test)"; \
+  }
+
+constexpr char kTallMan[] = "chriswu_2d_motion_retargeting/examples/tall_man";
+constexpr char kTreadmill27[] =
+    "deep_motion_editing_treadmill/style_transfer/data/treadmill/json_inputs/27";
+constexpr char kPose2SimCam01[] =
+    "pose2sim_demo/Pose2Sim/S00_Demo_BatchSession/S00_P00_SingleParticipant/"
+    "S00_P00_T01_BalancingTrial/pose/cam01_json";
+
+struct Box {
+  double x0 = 1e30, y0 = 1e30, x1 = -1e30, y1 = -1e30;
+  double height() const { return y1 - y0; }
+};
+
+// Box of the confident points of frame f, joints [0, joints) of our 15.
+Box OurBox(const std::vector<float>& ours, int64_t f) {
+  Box b;
+  for (int j = 0; j < kOurJoints; ++j) {
+    const float* p = &ours[(f * kOurJoints + j) * 3];
+    if (IsMissing(p[0], p[1], p[2])) continue;
+    b.x0 = std::min<double>(b.x0, p[0]), b.x1 = std::max<double>(b.x1, p[0]);
+    b.y0 = std::min<double>(b.y0, p[1]), b.y1 = std::max<double>(b.y1, p[1]);
+  }
+  return b;
+}
+
+// Largest mid-hip move between consecutive frames that both have it, over the median height of
+// the person's box.
+double LargestMidHipJump(const KeypointClip& clip) {
+  const std::vector<float> ours = ToOurJoints(clip).data;
+  std::vector<double> heights;
+  for (int64_t f = 0; f < clip.frames; ++f) {
+    const Box b = OurBox(ours, f);
+    if (b.x1 >= b.x0) heights.push_back(b.height());
+  }
+  if (heights.empty()) return 1e30;
+  std::nth_element(heights.begin(), heights.begin() + heights.size() / 2, heights.end());
+  const double height = heights[heights.size() / 2];
+  double largest = 0;
+  for (int64_t f = 1; f < clip.frames; ++f) {
+    const float* a = &ours[((f - 1) * kOurJoints + 8) * 3];
+    const float* b = &ours[(f * kOurJoints + 8) * 3];
+    if (IsMissing(a[0], a[1], a[2]) || IsMissing(b[0], b[1], b[2])) continue;
+    largest = std::max(largest, std::hypot(double(a[0]) - b[0], double(a[1]) - b[1]) / height);
+  }
+  return largest;
+}
+
+TEST(RealDataTest, TallManIsOnePersonBody25) {
+  const std::string dir = KeypointsDir(kTallMan);
+  SKIP_WITHOUT(dir);
+  absl::StatusOr<KeypointClip> clip = ReadOpenPoseFolder(dir, {});
+  ASSERT_TRUE(clip.ok()) << clip.status();
+  EXPECT_EQ(clip->layout, KeypointLayout::kBody25);
+  EXPECT_EQ(clip->frames, 135);
+  EXPECT_EQ(clip->multi_person_frames, 0);
+  EXPECT_EQ(clip->untracked_frames, 0);
+  EXPECT_LT(LargestMidHipJump(*clip), 0.1);
+  std::printf("tall_man: %lld frames, %dx%d guessed, largest mid-hip step %.3f body heights\n",
+              static_cast<long long>(clip->frames), clip->width, clip->height,
+              LargestMidHipJump(*clip));
+}
+
+TEST(RealDataTest, Treadmill27FollowsTheWalker) {
+  const std::string dir = KeypointsDir(kTreadmill27);
+  SKIP_WITHOUT(dir);
+  absl::StatusOr<KeypointClip> clip = ReadOpenPoseFolder(dir, {});
+  ASSERT_TRUE(clip.ok()) << clip.status();
+  EXPECT_EQ(clip->layout, KeypointLayout::kBody25);
+  EXPECT_EQ(clip->frames, 90);
+  EXPECT_GE(clip->multi_person_frames, 10);  // 2-3 detections in some frames
+  EXPECT_LE(clip->untracked_frames, 2);
+  const double jump = LargestMidHipJump(*clip);
+  EXPECT_LT(jump, 0.15);
+  std::printf(
+      "treadmill 27: %lld frames, %lld with several people, %lld untracked, largest "
+      "mid-hip step %.3f body heights\n",
+      static_cast<long long>(clip->frames), static_cast<long long>(clip->multi_person_frames),
+      static_cast<long long>(clip->untracked_frames), jump);
+}
+
+TEST(RealDataTest, Pose2SimIsBody25BAndFollowsTheMainPerson) {
+  const std::string dir = KeypointsDir(kPose2SimCam01);
+  SKIP_WITHOUT(dir);
+  absl::StatusOr<KeypointClip> clip = ReadOpenPoseFolder(dir, {});
+  ASSERT_TRUE(clip.ok()) << clip.status();
+  EXPECT_EQ(clip->layout, KeypointLayout::kBody25B);
+  EXPECT_EQ(clip->frames, 100);
+  EXPECT_GE(clip->multi_person_frames, 90);  // a second person in most frames
+  EXPECT_LE(clip->untracked_frames, 2);
+  EXPECT_EQ(clip->width, 1080);  // the video is 1080x1920 (portrait)
+  EXPECT_EQ(clip->height, 1920);
+  // The second person stands at the far left (x < 120 px) and is about 460 px tall; the
+  // participant is about 800 px tall, right of x = 250.
+  const std::vector<float> ours = ToOurJoints(*clip).data;
+  int checked = 0;
+  for (int64_t f = 0; f < clip->frames; ++f) {
+    const Box b = OurBox(ours, f);
+    if (b.x1 < b.x0) continue;
+    ++checked;
+    EXPECT_GT(b.x1, 300) << "frame " << f;
+  }
+  EXPECT_GE(checked, 98);
+  const double jump = LargestMidHipJump(*clip);
+  EXPECT_LT(jump, 0.15);
+
+  ReadOptions second;
+  second.tracking.person = 1;
+  absl::StatusOr<KeypointClip> other = ReadOpenPoseFolder(dir, second);
+  ASSERT_TRUE(other.ok()) << other.status();
+  const std::vector<float> theirs = ToOurJoints(*other).data;
+  for (int64_t f = 0; f < other->frames; ++f) {
+    const Box b = OurBox(theirs, f);
+    if (b.x1 >= b.x0) {
+      EXPECT_LT(b.x1, 130) << "frame " << f;
+    }
+  }
+  EXPECT_LE(other->untracked_frames, 2);
+  std::printf("pose2sim cam01, person 1: %lld untracked\n",
+              static_cast<long long>(other->untracked_frames));
+  std::printf(
+      "pose2sim cam01: %lld frames, %lld with several people, %lld untracked, largest "
+      "mid-hip step %.3f body heights\n",
+      static_cast<long long>(clip->frames), static_cast<long long>(clip->multi_person_frames),
+      static_cast<long long>(clip->untracked_frames), jump);
+}
+
+TEST(RealDataTest, EveryCameraAndClipLoads) {
+  const std::string root = testing::DataDir() + "/keypoints2d";
+  SKIP_WITHOUT(root);
+  const std::string p2s =
+      "pose2sim_demo/Pose2Sim/S00_Demo_BatchSession/S00_P00_SingleParticipant/"
+      "S00_P00_T01_BalancingTrial/pose/";
+  struct Case {
+    std::string dir;
+    KeypointLayout layout;
+    int64_t frames;
+  };
+  const Case cases[] = {
+      {"chriswu_2d_motion_retargeting/examples/small_man", KeypointLayout::kBody25, 121},
+      {"chriswu_2d_motion_retargeting/examples/model", KeypointLayout::kBody25, 121},
+      {"deep_motion_editing_treadmill/style_transfer/data/treadmill/json_inputs/32",
+       KeypointLayout::kBody25, 90},
+      {p2s + "cam02_json", KeypointLayout::kBody25B, 100},
+      {p2s + "cam03_json", KeypointLayout::kBody25B, 100},
+      {p2s + "cam04_json", KeypointLayout::kBody25B, 100},
+  };
+  for (const Case& c : cases) {
+    const std::string dir = KeypointsDir(c.dir);
+    if (!std::filesystem::is_directory(dir)) continue;
+    SCOPED_TRACE(dir);
+    absl::StatusOr<KeypointClip> clip = ReadOpenPoseFolder(dir, {});
+    ASSERT_TRUE(clip.ok()) << clip.status();
+    EXPECT_EQ(clip->layout, c.layout);
+    EXPECT_EQ(clip->frames, c.frames);
+    EXPECT_LT(LargestMidHipJump(*clip), 0.15);
+    EXPECT_LE(clip->untracked_frames, 2);
+    std::printf("%s: %lld frames, %s, %lld with several people, %lld untracked\n", c.dir.c_str(),
+                static_cast<long long>(clip->frames), LayoutName(clip->layout),
+                static_cast<long long>(clip->multi_person_frames),
+                static_cast<long long>(clip->untracked_frames));
+  }
+}
+
+}  // namespace
+}  // namespace transmomo::formats
