@@ -73,7 +73,8 @@ absl::StatusOr<v1::RetargetResponse> Retarget(const CliOptions& o, v1::Retargete
   return resp;
 }
 
-// source | target | result (the paper's Fig. 6); source | result for an actor.
+// source | target | result (the paper's Fig. 6); source | result for an actor. As long as
+// the result (the source's length).
 absl::Status SideBySide(const CliOptions& o, const std::string& source) {
   auto req = BuildRetarget(o, source);
   if (!req.ok()) return req.status();
@@ -83,7 +84,11 @@ absl::Status SideBySide(const CliOptions& o, const std::string& source) {
   std::vector<render::PanelTrack> tracks;
   tracks.push_back(TrackFromProto(req->source(), "source (motion)"));
   if (req->has_target_sequence()) {
-    tracks.push_back(TrackFromProto(req->target_sequence(), "target (body)"));
+    // The video lasts as long as the result: a longer target is cut, a shorter one loops.
+    render::PanelTrack target = TrackFromProto(req->target_sequence(), "target (body)");
+    target.frames = std::min<int64_t>(target.frames, resp->joints2d().frames());
+    target.xy.resize(static_cast<size_t>(target.frames) * 15 * 2);
+    tracks.push_back(std::move(target));
   }
   tracks.push_back(TrackFromProto(
       resp->joints2d(), o.actor.empty() ? "result" : absl::StrCat("result on ", o.actor)));
@@ -172,7 +177,7 @@ absl::Status Interpolate(const CliOptions& o, const std::string& a, const std::s
       auto resp = Decode(o, stub.get(), req);
       if (!resp.ok()) return resp.status();
       tracks.push_back(
-          TrackFromProto(resp->joints2d(), absl::StrFormat("motion %.2f body %.2f", wm, wb)));
+          TrackFromProto(resp->joints2d(), absl::StrFormat("motion %.2f, body %.2f", wm, wb)));
     }
   }
   return WriteTracksVideo(o, tracks, o.steps, /*shared_scale=*/true, VideoFps(sa->fps()));

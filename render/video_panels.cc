@@ -99,7 +99,14 @@ cv::Mat ComposePanelFrame(const std::vector<PanelTrack>& tracks, const std::vect
       }
       DrawStickFigure(&panel, pose, thickness, /*faded=*/false);
     }
-    cv::putText(panel, track.title, cv::Point(8, kTitleBand - 8), cv::FONT_HERSHEY_SIMPLEX, 0.6,
+    // The title shrinks to fit its panel.
+    int baseline = 0;
+    const int text_w =
+        cv::getTextSize(track.title, cv::FONT_HERSHEY_SIMPLEX, 0.6, 1, &baseline).width;
+    const double font = text_w > layout.panel_width - 16
+                            ? 0.6 * (layout.panel_width - 16) / std::max(text_w, 1)
+                            : 0.6;
+    cv::putText(panel, track.title, cv::Point(8, kTitleBand - 8), cv::FONT_HERSHEY_SIMPLEX, font,
                 cv::Scalar(40, 40, 40), 1, cv::LINE_AA);
     // Panel borders: a light grey line on the right and bottom edges.
     cv::rectangle(panel, cv::Rect(0, 0, layout.panel_width, layout.panel_height),

@@ -74,12 +74,12 @@ class ClientCommandsTest : public ::testing::Test {
 std::string* ClientCommandsTest::model_ = nullptr;
 TestServer* ClientCommandsTest::server_ = nullptr;
 
-TEST_F(ClientCommandsTest, SideBySideHasThreePanelsAndTheSourceLength) {
+TEST_F(ClientCommandsTest, SideBySideHasThreePanelsAndTheResultsLength) {
   options_.target = target_;
   options_.out = (dir_ / "side.mp4").string();
   ASSERT_EQ(client::RunVideo(options_, {"side-by-side", source_}), 0);
   const VideoFacts v = Inspect(options_.out);
-  EXPECT_EQ(v.frames, 50);  // the longest panel: the target (40-frame panels loop)
+  EXPECT_EQ(v.frames, 40);  // the result's length (the 50-frame target is cut)
   EXPECT_EQ(v.width, 3 * 120);
   EXPECT_EQ(v.height, 160);
 }
