@@ -18,7 +18,7 @@ RUN apt-get update \
  && DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends \
       libtorch1.13 libopenblas0-openmp libgrpc++1.51 libprotobuf32 libabsl20220623 \
       libopencv-core406 libopencv-imgproc406 libopencv-imgcodecs406 libspdlog1.10 \
-      libsqlite3-0 ca-certificates \
+      libopencv-videoio406 libsqlite3-0 libhiredis0.14 ca-certificates \
  && rm -rf /var/lib/apt/lists/* \
  && useradd --system --uid 10001 --home-dir /var/lib/transmomo --create-home transmomo
 COPY --from=build /src/build/bin/transmomo-server /src/build/bin/transmomo /usr/local/bin/

@@ -7,7 +7,8 @@ target_link_libraries(transmomo_clip_io PUBLIC transmomo_formats nlohmann_json::
   absl::status absl::statusor absl::strings)
 target_compile_options(transmomo_clip_io PRIVATE ${TRANSMOMO_WARNINGS})
 
-add_library(transmomo_client_commands STATIC command_support.cc commands.cc proto_json.cc
+add_library(transmomo_client_commands STATIC bench_command.cc channel_config.cc command_support.cc
+  commands.cc proto_json.cc
   sequence_output.cc video_commands.cc)
 target_include_directories(transmomo_client_commands PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(transmomo_client_commands PUBLIC transmomo_clip_io transmomo_proto

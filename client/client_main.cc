@@ -16,6 +16,8 @@
 //     video side-by-side SOURCE (--target CLIP | --actor ID) --out V.mp4
 //     video turntable CLIP [--target CLIP | --actor ID] [--views N] --out V.mp4
 //     video interpolate CLIP_A CLIP_B [--steps N] --out V.mp4
+//     bench SOURCE_CLIP [--target CLIP] [--callers N] (--seconds S | --calls N) [--mix ...]
+//           [--json]                                   load figures as JSON (bench_command.cc)
 // CLIP: our JSON clip file, an OpenPose JSON folder (BODY_25, BODY_25B, COCO-18), a COCO
 // keypoint results JSON (Detectron2, MMPose), a MediaPipe Pose JSON, or a NumPy .npy
 // [15, 2, T] array (docs/formats.md). --clip_width/--clip_height/--clip_fps give the frame of
@@ -32,9 +34,12 @@
 #include "absl/flags/usage.h"
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_split.h"
+#include "client/channel_config.h"
 #include "client/commands.h"
 
-ABSL_FLAG(std::string, server, "localhost:50051", "server address HOST:PORT");
+ABSL_FLAG(std::string, server, "localhost:50051",
+          "server HOST:PORT; replicas A:P,B:Q (IP addresses) or dns:///NAME:PORT, balanced "
+          "round robin with retries (client/channel_config.h)");
 ABSL_FLAG(int, deadline_ms, 120000, "deadline of every call, milliseconds");
 ABSL_FLAG(int64_t, render_deadline_ms, 0,
           "deadline of a render, milliseconds; 0 = --deadline_ms + 100 ms per frame");
@@ -63,6 +68,12 @@ ABSL_FLAG(int, steps, 3, "video interpolate: steps from A to B on each axis (2..
 ABSL_FLAG(int, panel_width, 360, "video: width of each panel, pixels (even)");
 ABSL_FLAG(int, panel_height, 480, "video: height of each panel, pixels (even)");
 ABSL_FLAG(int, sheet_frames, 4, "video written as .png: number of frames shown (1..64)");
+ABSL_FLAG(int, callers, 4, "bench: concurrent callers (1..256)");
+ABSL_FLAG(double, seconds, 0, "bench: run for this long (or --calls)");
+ABSL_FLAG(int64_t, calls, 0, "bench: make this many calls in all (or --seconds)");
+ABSL_FLAG(std::string, mix, "retarget=6,render=1,actor=3", "bench: weights of the calls");
+ABSL_FLAG(int, render_frames, 8, "bench: frames of each RenderView call");
+ABSL_FLAG(bool, json, false, "bench: print the figures as one JSON line");
 ABSL_FLAG(bool, quiet, false, "no progress or notes on stderr");
 
 int main(int argc, char** argv) {
@@ -72,9 +83,9 @@ int main(int argc, char** argv) {
   std::vector<char*> positional = absl::ParseCommandLine(argc, argv);
   std::vector<std::string> args(positional.begin() + 1, positional.end());
   if (args.empty()) {
-    std::cerr
-        << "transmomo: usage: transmomo [--server HOST:PORT] "
-           "health|encode|decode|retarget|render|actor|convert|video ... (--help for flags)\n";
+    std::cerr << "transmomo: usage: transmomo [--server HOST:PORT] "
+                 "health|encode|decode|retarget|render|actor|convert|video|bench ... (--help for "
+                 "flags)\n";
     return 2;
   }
   transmomo::client::CliOptions o;
@@ -110,7 +121,17 @@ int main(int argc, char** argv) {
   o.panel_width = absl::GetFlag(FLAGS_panel_width);
   o.panel_height = absl::GetFlag(FLAGS_panel_height);
   o.sheet_frames = absl::GetFlag(FLAGS_sheet_frames);
+  o.callers = absl::GetFlag(FLAGS_callers);
+  o.seconds = absl::GetFlag(FLAGS_seconds);
+  o.calls = absl::GetFlag(FLAGS_calls);
+  o.mix = absl::GetFlag(FLAGS_mix);
+  o.render_frames = absl::GetFlag(FLAGS_render_frames);
+  o.json = absl::GetFlag(FLAGS_json);
   o.quiet = absl::GetFlag(FLAGS_quiet);
+  if (auto target = transmomo::client::GrpcTarget(o.server); !target.ok()) {
+    std::cerr << "transmomo: usage: " << target.status().message() << "\n";
+    return 2;
+  }
   if (o.deadline_ms <= 0 || o.render_deadline_ms < 0) {
     std::cerr << "transmomo: usage: --deadline_ms must be > 0 and --render_deadline_ms >= 0\n";
     return 2;
@@ -127,6 +148,7 @@ int main(int argc, char** argv) {
   if (cmd == "actor") return RunActor(o, rest);
   if (cmd == "convert") return RunConvert(o, rest);
   if (cmd == "video") return RunVideo(o, rest);
+  if (cmd == "bench") return RunBench(o, rest);
   std::cerr << "transmomo: usage: unknown subcommand \"" << cmd << "\"\n";
   return 2;
 }

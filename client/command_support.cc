@@ -4,6 +4,7 @@
 #include <chrono>
 #include <iostream>
 
+#include "client/channel_config.h"
 #include "client/proto_json.h"
 
 namespace transmomo::client {
@@ -30,7 +31,14 @@ std::shared_ptr<grpc::Channel> Channel(const CliOptions& o) {
   grpc::ChannelArguments args;
   args.SetMaxReceiveMessageSize(512 << 20);
   args.SetMaxSendMessageSize(512 << 20);
-  return grpc::CreateCustomChannel(o.server, grpc::InsecureChannelCredentials(), args);
+  args.SetServiceConfigJSON(ServiceConfigJson());
+  // A request must stay buffered to be retried: room for the largest sequences.
+  args.SetInt(GRPC_ARG_PER_RPC_RETRY_BUFFER_SIZE, 64 << 20);
+  // client_main checks GrpcTarget when it parses the flags; an invalid value that still
+  // reaches here gets a channel that fails every call with UNAVAILABLE.
+  auto target = GrpcTarget(o.server);
+  return grpc::CreateCustomChannel(target.ok() ? *target : o.server,
+                                   grpc::InsecureChannelCredentials(), args);
 }
 
 void SetDeadline(int64_t ms, grpc::ClientContext* ctx) {

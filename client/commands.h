@@ -34,6 +34,12 @@ struct CliOptions {
   int steps = 3;                              // video interpolate: grid size
   int panel_width = 360, panel_height = 480;  // video panels, pixels
   int sheet_frames = 4;                       // a video written as .png: frames shown
+  int callers = 4;                            // bench: concurrent callers
+  double seconds = 0;                         // bench: run time (or --calls)
+  int64_t calls = 0;                          // bench: total calls (or --seconds)
+  std::string mix = "retarget=6,render=1,actor=3";  // bench: weights of the calls
+  int render_frames = 8;                            // bench: frames of each RenderView
+  bool json = false;                                // bench: one-line JSON
   bool quiet = false;
 };
 
@@ -51,6 +57,8 @@ int RunRender(const CliOptions& o, const std::vector<std::string>& args);
 int RunActor(const CliOptions& o, const std::vector<std::string>& args);
 // Local (no server): any input format to any output (sequence_output.h).
 int RunConvert(const CliOptions& o, const std::vector<std::string>& args);
+// Load: concurrent callers, JSON figures (bench_command.cc).
+int RunBench(const CliOptions& o, const std::vector<std::string>& args);
 // Skeleton videos: "skeleton" is local; side-by-side, turntable and interpolate call the server.
 int RunVideo(const CliOptions& o, const std::vector<std::string>& args);
 

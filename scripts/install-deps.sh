@@ -9,9 +9,11 @@ packages=(
   libopenblas0-openmp          # without it LibTorch runs on the reference BLAS (10x slower)
   libgrpc++-dev protobuf-compiler-grpc libprotobuf-dev protobuf-compiler grpc-proto
   libopencv-dev libabsl-dev libspdlog-dev nlohmann-json3-dev libsqlite3-dev
+  libhiredis-dev redis-server  # the shared actor-profile store (--store redis:HOST:PORT)
   libgloo-dev                  # c10d ProcessGroupGloo headers (data-parallel training)
   libgtest-dev libgmock-dev libbenchmark-dev
   openssl
+  python3                      # scripts (free ports, small checks)
 )
 
 SUDO=""

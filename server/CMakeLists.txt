@@ -1,19 +1,25 @@
 # server/: the transmomo.v1.Retargeter gRPC server.
-#   transmomo_profile_store  actor ids + profile stores (memory, SQLite, LRU cache); no torch
+#   transmomo_profile_store  actor ids + profile stores (memory, SQLite, Redis, LRU cache); no torch
 #   transmomo_engine         the model behind plain C++ types (the only LibTorch code here)
 #   transmomo_service        proto conversion + validation, the gRPC service, server lifecycle
 #   transmomo-server         the executable (build/bin)
 find_package(SQLite3 REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(HIREDIS REQUIRED IMPORTED_TARGET GLOBAL hiredis)  # PkgConfig::HIREDIS
 
 add_library(transmomo_profile_store STATIC
   actor_id.cc
   cached_profile_store.cc
   memory_profile_store.cc
+  profile_codec.cc
+  profile_store.cc
+  redis_profile_store.cc
   sqlite_profile_store.cc
 )
 target_include_directories(transmomo_profile_store PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(transmomo_profile_store PUBLIC absl::status absl::statusor absl::strings
-  absl::synchronization PRIVATE SQLite::SQLite3)
+  absl::synchronization absl::time PRIVATE SQLite::SQLite3 PkgConfig::HIREDIS
+  nlohmann_json::nlohmann_json)
 target_compile_options(transmomo_profile_store PRIVATE ${TRANSMOMO_WARNINGS})
 
 add_library(transmomo_engine STATIC engine.cc)

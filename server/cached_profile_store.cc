@@ -1,14 +1,21 @@
-// LRU cache of profiles in front of a durable store; see profile_store.h. Reads hit the cache
-// first; writes go to the backing store first and update the cache only once it succeeded.
+// LRU cache of profiles in front of a durable store, each entry served for a bounded time; see
+// profile_store.h. Reads hit the cache first; writes go to the backing store first and update
+// the cache only once it succeeded.
 //
-// Consistency: `rw_` orders cache fills against writes. Put and Delete hold it exclusively
-// across the backing write and the cache update; a Get that misses holds it shared across the
-// backing read and the cache insert, so no write can land between the two (a Delete or an
-// overwriting Put is never undone by a stale fill). Cache hits only take `mu_`.
+// Consistency within this process: `rw_` orders cache fills against writes. Put and Delete hold
+// it exclusively across the backing write and the cache update; a Get that misses holds it
+// shared across the backing read and the cache insert, so no write can land between the two (a
+// Delete or an overwriting Put is never undone by a stale fill). Cache hits only take `mu_`.
+//
+// Writes by others (other replicas on the same Redis): an entry expires `ttl` after the clock
+// reading taken just *before* the backing read or write that produced it. Any change made by
+// someone else after that reading is at least as late, so the entry is gone by `ttl` after the
+// change; a change before it was already visible to that read (or was overwritten by that write).
 #include <list>
 #include <optional>
 #include <unordered_map>
 
+#include "absl/strings/str_cat.h"
 #include "absl/synchronization/mutex.h"
 #include "server/profile_store.h"
 
@@ -17,23 +24,28 @@ namespace {
 
 class CachedProfileStore : public ProfileStore {
  public:
-  CachedProfileStore(std::unique_ptr<ProfileStore> backing, size_t capacity)
-      : backing_(std::move(backing)), capacity_(capacity) {}
+  CachedProfileStore(std::unique_ptr<ProfileStore> backing, size_t capacity, absl::Duration ttl,
+                     std::function<absl::Time()> clock)
+      : backing_(std::move(backing)), capacity_(capacity), ttl_(ttl), clock_(std::move(clock)) {}
 
   absl::StatusOr<ActorProfile> Get(absl::string_view id) override {
     if (auto hit = Lookup(id); hit.has_value()) return *std::move(hit);
     absl::ReaderMutexLock fill_lock(&rw_);  // excludes writers until the fill is done
+    const absl::Time read_at = clock_();
     auto p = backing_->Get(id);
-    if (p.ok()) Remember(*p);
+    if (p.ok()) Remember(*p, read_at);
     return p;
   }
   absl::Status Put(const ActorProfile& profile, bool overwrite, bool* replaced) override {
     absl::WriterMutexLock write_lock(&rw_);
+    const absl::Time written_at = clock_();
     auto s = backing_->Put(profile, overwrite, replaced);
     if (s.ok()) {
-      Remember(profile);
-    } else if (!absl::IsAlreadyExists(s)) {
-      Forget(profile.id);  // the store's state is unknown: never serve a cached copy
+      Remember(profile, written_at);
+    } else {
+      // Unknown state (a failed write), or ALREADY_EXISTS: the id may have been re-created
+      // elsewhere. Forgetting is always safe.
+      Forget(profile.id);
     }
     return s;
   }
@@ -46,29 +58,48 @@ class CachedProfileStore : public ProfileStore {
   absl::StatusOr<std::vector<ActorProfile>> List(absl::string_view after_id, int limit) override {
     return backing_->List(after_id, limit);
   }
-  std::string Describe() const override { return backing_->Describe() + " (LRU cache)"; }
+  std::string Describe() const override {
+    std::string out = absl::StrCat(backing_->Describe(), " (LRU cache of ", capacity_, " profiles");
+    if (ttl_ != absl::InfiniteDuration()) {
+      absl::StrAppend(&out, ", each served for at most ", absl::FormatDuration(ttl_));
+    }
+    return out + ")";
+  }
 
  private:
+  struct Entry {
+    ActorProfile profile;
+    absl::Time expires;  // served while clock_() < expires
+  };
+
   std::optional<ActorProfile> Lookup(absl::string_view id) {
+    const absl::Time now = clock_();
     absl::MutexLock lock(&mu_);
     auto it = index_.find(std::string(id));
     if (it == index_.end()) return std::nullopt;
+    if (now >= it->second->expires) {
+      lru_.erase(it->second);
+      index_.erase(it);
+      return std::nullopt;
+    }
     lru_.splice(lru_.begin(), lru_, it->second);
-    return *it->second;
+    return it->second->profile;
   }
-  void Remember(const ActorProfile& p) {
+  // `read_at`: the clock just before the backing call that produced `p`.
+  void Remember(const ActorProfile& p, absl::Time read_at) {
     if (capacity_ == 0) return;
+    const absl::Time expires = read_at + ttl_;
     absl::MutexLock lock(&mu_);
     auto it = index_.find(p.id);
     if (it != index_.end()) {
-      *it->second = p;
+      *it->second = Entry{p, expires};
       lru_.splice(lru_.begin(), lru_, it->second);
       return;
     }
-    lru_.push_front(p);
+    lru_.push_front(Entry{p, expires});
     index_[p.id] = lru_.begin();
     if (lru_.size() > capacity_) {
-      index_.erase(lru_.back().id);
+      index_.erase(lru_.back().profile.id);
       lru_.pop_back();
     }
   }
@@ -82,17 +113,20 @@ class CachedProfileStore : public ProfileStore {
 
   std::unique_ptr<ProfileStore> backing_;
   const size_t capacity_;
+  const absl::Duration ttl_;
+  const std::function<absl::Time()> clock_;
   absl::Mutex rw_;  // writers exclusive; cache fills shared (see the file comment)
   absl::Mutex mu_;  // the cache itself
-  std::list<ActorProfile> lru_ ABSL_GUARDED_BY(mu_);  // most recent first
-  std::unordered_map<std::string, std::list<ActorProfile>::iterator> index_ ABSL_GUARDED_BY(mu_);
+  std::list<Entry> lru_ ABSL_GUARDED_BY(mu_);  // most recent first
+  std::unordered_map<std::string, std::list<Entry>::iterator> index_ ABSL_GUARDED_BY(mu_);
 };
 
 }  // namespace
 
 std::unique_ptr<ProfileStore> NewCachedProfileStore(std::unique_ptr<ProfileStore> backing,
-                                                    size_t capacity) {
-  return std::make_unique<CachedProfileStore>(std::move(backing), capacity);
+                                                    size_t capacity, absl::Duration ttl,
+                                                    std::function<absl::Time()> clock) {
+  return std::make_unique<CachedProfileStore>(std::move(backing), capacity, ttl, std::move(clock));
 }
 
 }  // namespace transmomo::server

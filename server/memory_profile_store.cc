@@ -57,17 +57,4 @@ std::unique_ptr<ProfileStore> NewMemoryProfileStore() {
   return std::make_unique<MemoryProfileStore>();
 }
 
-absl::StatusOr<std::unique_ptr<ProfileStore>> OpenProfileStore(absl::string_view spec,
-                                                               size_t cache_capacity) {
-  if (spec == "memory") return NewMemoryProfileStore();
-  constexpr absl::string_view kSqlite = "sqlite:";
-  if (spec.substr(0, kSqlite.size()) == kSqlite && spec.size() > kSqlite.size()) {
-    auto store = OpenSqliteProfileStore(std::string(spec.substr(kSqlite.size())));
-    if (!store.ok()) return store.status();
-    return NewCachedProfileStore(*std::move(store), cache_capacity);
-  }
-  return absl::InvalidArgumentError(
-      absl::StrCat("--store: \"", spec, "\" is neither \"memory\" nor \"sqlite:PATH\""));
-}
-
 }  // namespace transmomo::server

@@ -23,7 +23,7 @@ absl::StatusOr<std::unique_ptr<TransmomoServer>> TransmomoServer::Start(
   spdlog::info("model {} (version {}), {} inference slot(s) x {} LibTorch thread(s)",
                options.model_path, s->engine_->model_version(), options.engine.slots,
                options.engine.threads_per_slot);
-  auto store = OpenProfileStore(options.store, options.profile_cache);
+  auto store = OpenProfileStore(options.store, options.profile_cache, options.profile_cache_ttl);
   if (!store.ok()) return store.status();
   s->store_ = *std::move(store);
   spdlog::info("actor profiles: {}", s->store_->Describe());

@@ -9,6 +9,7 @@
 #include <grpcpp/server.h>
 
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "absl/status/statusor.h"
@@ -25,8 +26,11 @@ inline constexpr char kServiceName[] = "transmomo.v1.Retargeter";
 struct ServerOptions {
   std::string listen = "0.0.0.0:50051";                // HOST:PORT; port 0 picks a free port
   std::string model_path;                              // model file (model/model_file.h format)
-  std::string store = "sqlite:transmomo-profiles.db";  // "memory" | "sqlite:PATH"
+  std::string store = "sqlite:transmomo-profiles.db";  // "memory" | "sqlite:PATH" | "redis:..."
   size_t profile_cache = 256;                          // LRU entries in front of the durable store
+  // How long a cached profile may be served (the staleness bound with several replicas on one
+  // Redis); unset: forever for SQLite, kDefaultRedisCacheTtl for Redis; zero: no cache.
+  std::optional<absl::Duration> profile_cache_ttl;
   EngineOptions engine;
   RequestLimits limits;
   int max_message_bytes = 64 << 20;  // receive and send limit per message

@@ -6,7 +6,9 @@
 // Flags (dashes and underscores are interchangeable in flag names):
 //   --listen HOST:PORT        default 0.0.0.0:50051
 //   --model FILE              default: $TRANSMOMO_MODEL, else the shipped weights
-//   --store sqlite:PATH|memory  default sqlite:transmomo-profiles.db (in the working folder)
+//   --store sqlite:PATH|redis:HOST:PORT[/PREFIX]|memory  default sqlite:transmomo-profiles.db
+//                               (in the working folder); redis: shared by every replica
+//   --profile_cache_ttl_ms MS  how long cached profiles are served (default 2000 redis, inf sqlite)
 //   --slots N --threads_per_slot N   concurrent model calls x LibTorch threads (<= cores)
 //   --max_frames N --max_message_bytes N --drain_seconds S --warmup N --log_level LEVEL
 //   --max_deadline_ms MS      deadline of calls that set none (default 300000)
@@ -34,12 +36,17 @@ ABSL_FLAG(std::string, listen, "0.0.0.0:50051", "HOST:PORT to listen on");
 ABSL_FLAG(std::string, model, "",
           "model file; default $TRANSMOMO_MODEL, else " TRANSMOMO_DEFAULT_MODEL);
 ABSL_FLAG(std::string, store, "sqlite:transmomo-profiles.db",
-          "actor profile store: sqlite:PATH (durable) or memory");
+          "actor profile store: sqlite:PATH (durable, one host), redis:HOST:PORT[/PREFIX] "
+          "(shared by replicas) or memory");
 ABSL_FLAG(int, slots, 0, "concurrent inference calls; 0 = cores / threads_per_slot");
 ABSL_FLAG(int, threads_per_slot, 1, "LibTorch intra-op threads per inference call");
 ABSL_FLAG(int64_t, max_frames, 20000, "most frames accepted in one sequence");
 ABSL_FLAG(int, max_message_bytes, 64 << 20, "largest request or response message, bytes");
 ABSL_FLAG(int, profile_cache, 256, "actor profiles kept in the LRU cache");
+ABSL_FLAG(int64_t, profile_cache_ttl_ms, -1,
+          "how long a cached actor profile may be served, milliseconds (with several replicas on "
+          "one Redis: how stale a replica may be); -1 = 2000 for redis, forever for sqlite; "
+          "0 = no cache");
 ABSL_FLAG(double, drain_seconds, 10, "on SIGTERM/SIGINT, how long in-flight calls may finish");
 ABSL_FLAG(int, warmup, 3, "warm-up passes before reporting SERVING");
 ABSL_FLAG(std::string, log_level, "info", "trace, debug, info, warn, error, critical, off");
@@ -73,7 +80,8 @@ std::vector<char*> NormalizeFlagNames(int argc, char** argv, std::vector<std::st
 
 int main(int argc, char** argv) {
   absl::SetProgramUsageMessage(
-      "transmomo-server --listen HOST:PORT --model FILE --store sqlite:PATH|memory");
+      "transmomo-server --listen HOST:PORT --model FILE "
+      "--store sqlite:PATH|redis:HOST:PORT|memory");
   std::vector<std::string> storage;
   std::vector<char*> args = NormalizeFlagNames(argc, argv, &storage);
   absl::ParseCommandLine(static_cast<int>(args.size()), args.data());
@@ -102,6 +110,12 @@ int main(int argc, char** argv) {
   }
   options.store = absl::GetFlag(FLAGS_store);
   options.profile_cache = static_cast<size_t>(std::max(0, absl::GetFlag(FLAGS_profile_cache)));
+  if (const int64_t ttl_ms = absl::GetFlag(FLAGS_profile_cache_ttl_ms); ttl_ms >= 0) {
+    options.profile_cache_ttl = absl::Milliseconds(ttl_ms);
+  } else if (ttl_ms != -1) {
+    spdlog::error("--profile_cache_ttl_ms must be >= 0, or -1 for the store's default");
+    return 2;
+  }
   const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   options.engine.threads_per_slot = absl::GetFlag(FLAGS_threads_per_slot);
   options.engine.slots = absl::GetFlag(FLAGS_slots);

@@ -15,17 +15,20 @@ target_link_libraries(transmomo_service_test_support PUBLIC transmomo_service
   PRIVATE transmomo_model)
 
 add_executable(service_tests
+  channel_config_test.cc
   client_commands_test.cc
   conversion_test.cc
+  redis_test_server.cc
   restart_test.cc
   service_rpc_test.cc
   store_test.cc
   streaming_test.cc
   validation_test.cc
 )
-find_package(SQLite3 REQUIRED)  # store_test damages rows with the C API
+find_package(SQLite3 REQUIRED)  # store_test damages rows with the C API (and Redis values with hiredis)
 target_link_libraries(service_tests PRIVATE transmomo_service_test_support transmomo_service
-  transmomo_client_commands transmomo_health_proto SQLite::SQLite3 GTest::gtest_main)
+  transmomo_client_commands transmomo_health_proto SQLite::SQLite3 PkgConfig::HIREDIS
+  nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_options(service_tests PRIVATE ${TRANSMOMO_WARNINGS})
 gtest_discover_tests(service_tests DISCOVERY_TIMEOUT 60)
 

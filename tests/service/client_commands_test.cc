@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <opencv2/videoio.hpp>
 #include <string>
 
@@ -158,6 +159,53 @@ TEST_F(ClientCommandsTest, ConvertNeedsNoServer) {
   auto back = client::LoadClip((dir_ / "walker.npy").string(), load);
   ASSERT_TRUE(back.ok()) << back.status();
   EXPECT_EQ(back->frames, 50);
+}
+
+TEST_F(ClientCommandsTest, BenchReportsEveryCallAndCleansUp) {
+  options_.callers = 2;
+  options_.calls = 24;
+  options_.target = target_;
+  options_.json = true;
+  ::testing::internal::CaptureStdout();
+  const int rc = client::RunBench(options_, {source_});
+  const std::string out = ::testing::internal::GetCapturedStdout();
+  ASSERT_EQ(rc, 0) << out;
+  const nlohmann::json j = nlohmann::json::parse(out);
+  EXPECT_EQ(j["calls"], 24);
+  EXPECT_EQ(j["ok"], 24);
+  EXPECT_TRUE(j["errors"].empty());
+  EXPECT_GT(j["latency_ms"]["p99"].get<double>(), 0);
+  EXPECT_GE(j["latency_ms"]["p99"].get<double>(), j["latency_ms"]["p50"].get<double>());
+  int64_t by_method = 0;
+  for (const auto& [name, m] : j["by_method"].items()) by_method += m["calls"].get<int64_t>();
+  EXPECT_EQ(by_method, 24);
+  // The bench actor is gone afterwards.
+  auto stub = server_->stub();
+  grpc::ClientContext ctx;
+  SetDeadline(&ctx);
+  v1::ListActorsResponse list;
+  ASSERT_TRUE(stub->ListActors(&ctx, v1::ListActorsRequest(), &list).ok());
+  EXPECT_EQ(list.actors_size(), 0);
+}
+
+TEST_F(ClientCommandsTest, BenchRefusesBadOptions) {
+  options_.calls = 5;
+  options_.mix = "retarget=1,teleport=2";
+  EXPECT_EQ(client::RunBench(options_, {source_}), 1);
+  options_.mix = "retarget=1";
+  options_.seconds = 1;  // both --seconds and --calls
+  EXPECT_EQ(client::RunBench(options_, {source_}), 2);
+}
+
+// A replica list with a dead address: round robin and retries still answer every call.
+TEST_F(ClientCommandsTest, DeadReplicaIsAbsorbedByRetries) {
+  const std::string dead = "127.0.0.1:1";  // nothing listens on port 1
+  options_.server = dead + "," + server_->address();
+  options_.target = target_;
+  options_.out = (dir_ / "r.json").string();
+  for (int i = 0; i < 6; ++i) {
+    ASSERT_EQ(client::RunRetarget(options_, {source_}), 0) << "call " << i;
+  }
 }
 
 }  // namespace

@@ -1,13 +1,25 @@
-// Profile stores (memory, SQLite, LRU cache) against the same contract, and actor id rules.
+// Profile stores (memory, SQLite, Redis, LRU cache) against the same contract; the Redis store
+// across replicas, outages and damaged values; the cache's bounded staleness; the profile codec;
+// actor id rules. The Redis tests run a throw-away redis-server and skip without one.
 #include <gtest/gtest.h>
 #include <sqlite3.h>
 
+#include <algorithm>
 #include <atomic>
+#include <cfloat>
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <nlohmann/json.hpp>
 #include <random>
 #include <thread>
 
+#include "absl/strings/match.h"
+#include "absl/strings/str_cat.h"
 #include "server/actor_id.h"
+#include "server/profile_codec.h"
 #include "server/profile_store.h"
+#include "tests/service/redis_test_server.h"
 #include "tests/service/test_model.h"
 
 namespace transmomo::server {
@@ -25,15 +37,39 @@ ActorProfile Profile(const std::string& id, float v) {
   return p;
 }
 
+constexpr char kNoRedis[] =
+    "redis-server is not installed (scripts/install-deps.sh installs it; CI runs these tests)";
+
+bool HaveRedis() { return !testing::RedisTestServer::FindBinary().empty(); }
+
+// The Redis store of a test server on this machine (default key prefix).
+RedisStoreOptions LocalRedis(int port, absl::Duration timeout = absl::Seconds(1)) {
+  RedisStoreOptions o;
+  o.host = "127.0.0.1";
+  o.port = port;
+  o.timeout = timeout;
+  return o;
+}
+
+std::string RedisSpec(int port) { return absl::StrCat("redis:127.0.0.1:", port); }
+
 class StoreContractTest : public ::testing::TestWithParam<std::string> {
  protected:
   void SetUp() override {
     std::string spec = GetParam();
     if (spec == "sqlite") spec = "sqlite:" + testing::MakeTempDir("store") + "/p.db";
+    if (spec == "redis") {
+      if (!HaveRedis()) GTEST_SKIP() << kNoRedis;
+      auto r = testing::RedisTestServer::Start();
+      ASSERT_TRUE(r.ok()) << r.status();
+      redis_ = *std::move(r);
+      spec = RedisSpec(redis_->port());
+    }
     auto s = OpenProfileStore(spec, /*cache_capacity=*/2);
     ASSERT_TRUE(s.ok()) << s.status();
     store_ = *std::move(s);
   }
+  std::unique_ptr<testing::RedisTestServer> redis_;
   std::unique_ptr<ProfileStore> store_;
 };
 
@@ -69,7 +105,50 @@ TEST_P(StoreContractTest, PutGetListDelete) {
   EXPECT_EQ(store_->Get("b").status().code(), absl::StatusCode::kNotFound);
 }
 
-INSTANTIATE_TEST_SUITE_P(Stores, StoreContractTest, ::testing::Values("memory", "sqlite"));
+TEST_P(StoreContractTest, ListWalksIdsInByteOrder) {
+  const std::vector<std::string> ids = {"b", "a-1", "a", "B", "a.", "0", "a_"};
+  for (const auto& id : ids) ASSERT_TRUE(store_->Put(Profile(id, 1), false, nullptr).ok()) << id;
+  std::vector<std::string> want = ids;
+  std::sort(want.begin(), want.end());  // std::string compares bytes
+  std::vector<std::string> got;
+  std::string after;
+  for (int page = 0; page < 10; ++page) {
+    auto rows = store_->List(after, 2);
+    ASSERT_TRUE(rows.ok()) << rows.status();
+    if (rows->empty()) break;
+    for (const auto& p : *rows) got.push_back(p.id);
+    after = rows->back().id;
+  }
+  EXPECT_EQ(got, want);
+  EXPECT_TRUE(store_->List("", 0)->empty());
+  EXPECT_TRUE(store_->List(want.back(), 5)->empty());
+}
+
+TEST_P(StoreContractTest, CodesComeBackBitForBit) {
+  ActorProfile p = Profile("bits", 1);
+  const std::vector<float> awkward = {
+      0.1f, -0.0f, 1e-40f /* subnormal */, FLT_MAX, -FLT_MIN, 1.f / 3.f, 16777217.f};
+  for (size_t i = 0; i < awkward.size(); ++i) p.body[i] = awkward[i];
+  p.view[7] = 0.2f;
+  p.placement = {0.1f, -1e-30f, 123456.789f};
+  p.fps = 1.0 / 3.0;
+  p.frames = std::numeric_limits<int64_t>::max();
+  p.created_unix_ms = -1;
+  ASSERT_TRUE(store_->Put(p, false, nullptr).ok());
+  auto got = store_->List("", 1);  // past any cache
+  ASSERT_TRUE(got.ok()) << got.status();
+  ASSERT_EQ(got->size(), 1u);
+  const ActorProfile& q = (*got)[0];
+  EXPECT_EQ(q, p);
+  ASSERT_EQ(q.body.size(), p.body.size());
+  EXPECT_EQ(std::memcmp(q.body.data(), p.body.data(), p.body.size() * sizeof(float)), 0);
+  EXPECT_TRUE(std::signbit(q.body[1]));  // -0 stays -0
+}
+
+std::string ParamName(const ::testing::TestParamInfo<std::string>& info) { return info.param; }
+
+INSTANTIATE_TEST_SUITE_P(Stores, StoreContractTest, ::testing::Values("memory", "sqlite", "redis"),
+                         ParamName);
 
 TEST(StoreTest, SqliteReopensWithTheSameProfiles) {
   const std::string spec = "sqlite:" + testing::MakeTempDir("reopen") + "/p.db";
@@ -87,15 +166,32 @@ TEST(StoreTest, SqliteReopensWithTheSameProfiles) {
 
 // Writers (overwriting Puts, Deletes) and readers (Gets that fill the cache) race on the same
 // ids; once the writers are done the cache must agree with the database: a Delete or an
-// overwrite is never undone by a cache fill that read the row before it.
-TEST(StoreTest, CacheAgreesWithTheDatabaseAfterConcurrentWrites) {
-  const std::string path = testing::MakeTempDir("race") + "/p.db";
-  auto cached = OpenProfileStore("sqlite:" + path, /*cache_capacity=*/8);
-  ASSERT_TRUE(cached.ok()) << cached.status();
-  auto direct = OpenSqliteProfileStore(path);  // the same file without a cache
+// overwrite is never undone by a cache fill that read the row before it. (The cache never
+// expires here, so only the ordering of fills against writes keeps it right.)
+class CacheRaceTest : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(CacheRaceTest, CacheAgreesWithTheDatabaseAfterConcurrentWrites) {
+  std::unique_ptr<testing::RedisTestServer> redis;
+  std::string spec;
+  absl::StatusOr<std::unique_ptr<ProfileStore>> direct;  // the same data without a cache
+  if (GetParam() == "sqlite") {
+    const std::string path = testing::MakeTempDir("race") + "/p.db";
+    spec = "sqlite:" + path;
+    direct = OpenSqliteProfileStore(path);
+  } else {
+    if (!HaveRedis()) GTEST_SKIP() << kNoRedis;
+    auto r = testing::RedisTestServer::Start();
+    ASSERT_TRUE(r.ok()) << r.status();
+    redis = *std::move(r);
+    spec = RedisSpec(redis->port());
+    direct = OpenRedisProfileStore(LocalRedis(redis->port()));
+  }
   ASSERT_TRUE(direct.ok()) << direct.status();
+  auto cached = OpenProfileStore(spec, /*cache_capacity=*/8, absl::InfiniteDuration());
+  ASSERT_TRUE(cached.ok()) << cached.status();
   const std::vector<std::string> ids = {"a", "b", "c"};
-  for (int round = 0; round < 40; ++round) {
+  const int rounds = GetParam() == "redis" ? 12 : 40;  // a Redis round trip per call: slower
+  for (int round = 0; round < rounds; ++round) {
     std::atomic<bool> writing{true};
     std::vector<std::thread> threads;
     for (int w = 0; w < 2; ++w) {
@@ -132,6 +228,8 @@ TEST(StoreTest, CacheAgreesWithTheDatabaseAfterConcurrentWrites) {
   }
 }
 
+INSTANTIATE_TEST_SUITE_P(Stores, CacheRaceTest, ::testing::Values("sqlite", "redis"), ParamName);
+
 // Rows damaged behind the store's back (wrong BLOB sizes, wrong types) are DATA_LOSS naming
 // the actor, never a crash or a profile with the wrong number of codes.
 TEST(StoreTest, CorruptRowsAreDataLoss) {
@@ -165,7 +263,446 @@ TEST(StoreTest, CorruptRowsAreDataLoss) {
 TEST(StoreTest, BadSpecs) {
   EXPECT_EQ(OpenProfileStore("redis://x").status().code(), absl::StatusCode::kInvalidArgument);
   EXPECT_EQ(OpenProfileStore("sqlite:").status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_EQ(OpenProfileStore("postgres:x").status().code(), absl::StatusCode::kInvalidArgument);
   EXPECT_FALSE(OpenProfileStore("sqlite:/no/such/dir/p.db").ok());
+}
+
+TEST(StoreTest, SqliteCacheNeverExpiresUnlessToldAndTtlZeroMeansNoCache) {
+  const std::string spec = "sqlite:" + testing::MakeTempDir("ttl") + "/p.db";
+  auto kept = OpenProfileStore(spec);
+  ASSERT_TRUE(kept.ok()) << kept.status();
+  EXPECT_TRUE(absl::StrContains((*kept)->Describe(), "LRU cache of 256")) << (*kept)->Describe();
+  EXPECT_FALSE(absl::StrContains((*kept)->Describe(), "at most")) << (*kept)->Describe();
+  auto bounded = OpenProfileStore(spec, 256, absl::Milliseconds(1500));
+  ASSERT_TRUE(bounded.ok());
+  EXPECT_TRUE(absl::StrContains((*bounded)->Describe(), "at most 1.5s")) << (*bounded)->Describe();
+  auto none = OpenProfileStore(spec, 256, absl::ZeroDuration());
+  ASSERT_TRUE(none.ok());
+  EXPECT_EQ((*none)->Describe(), spec);
+}
+
+TEST(RedisSpecTest, Parses) {
+  auto a = ParseRedisSpec("redis:cache.internal:6379");
+  ASSERT_TRUE(a.ok()) << a.status();
+  EXPECT_EQ(a->host, "cache.internal");
+  EXPECT_EQ(a->port, 6379);
+  EXPECT_EQ(a->prefix, "transmomo");
+  EXPECT_EQ(a->timeout, absl::Seconds(2));
+  auto b = ParseRedisSpec("redis://10.0.0.7:7000/team-a:v1");
+  ASSERT_TRUE(b.ok()) << b.status();
+  EXPECT_EQ(b->host, "10.0.0.7");
+  EXPECT_EQ(b->port, 7000);
+  EXPECT_EQ(b->prefix, "team-a:v1");
+  auto c = ParseRedisSpec("redis:[::1]:1");
+  ASSERT_TRUE(c.ok()) << c.status();
+  EXPECT_EQ(c->host, "::1");
+  EXPECT_EQ(c->port, 1);
+}
+
+TEST(RedisSpecTest, RefusesMalformedSpecs) {
+  for (const char* bad :
+       {"redis:", "redis:host", "redis://host:", "redis:host:0", "redis:host:65536",
+        "redis:host:12x", "redis:host:+1", "redis::6379", "redis:host:6379/", "redis:h:1/a b",
+        "redis://user:pw@host:6379", "redis:::1:6379", "redis:[::1]6379"}) {
+    auto s = ParseRedisSpec(bad);
+    EXPECT_EQ(s.status().code(), absl::StatusCode::kInvalidArgument) << bad;
+    EXPECT_TRUE(absl::StartsWith(s.status().message(), "--store: ")) << s.status();
+    EXPECT_EQ(OpenProfileStore(bad).status().code(), absl::StatusCode::kInvalidArgument) << bad;
+  }
+  EXPECT_EQ(ParseRedisSpec("sqlite:x").status().code(), absl::StatusCode::kInvalidArgument);
+}
+
+// A fake clock for the cache: tests move it by hand.
+struct FakeClock {
+  absl::Time now = absl::FromUnixSeconds(1700000000);
+  std::function<absl::Time()> Fn() {
+    return [this] { return now; };
+  }
+};
+
+// The cache in front of a store that someone else also writes to (here: straight into the
+// memory store behind it).
+TEST(CachedStoreTest, EntriesAreServedForAtMostTtlAfterTheyWereCached) {
+  auto memory = NewMemoryProfileStore();
+  ProfileStore* behind = memory.get();
+  FakeClock clock;
+  const absl::Duration ttl = absl::Seconds(2);
+  auto cached = NewCachedProfileStore(std::move(memory), 8, ttl, clock.Fn());
+  ASSERT_TRUE(cached->Put(Profile("a", 1), false, nullptr).ok());  // cached at t0
+  ASSERT_TRUE(behind->Put(Profile("a", 2), true, nullptr).ok());   // changed elsewhere
+  clock.now += ttl - absl::Milliseconds(1);
+  EXPECT_EQ(cached->Get("a")->body[0], 1);  // still the cached copy
+  clock.now += absl::Milliseconds(1);
+  EXPECT_EQ(cached->Get("a")->body[0], 2);  // ttl after caching: read again (and cached)
+  ASSERT_TRUE(behind->Delete("a").ok());
+  clock.now += ttl - absl::Milliseconds(1);
+  EXPECT_TRUE(cached->Get("a").ok());
+  clock.now += absl::Milliseconds(1);
+  EXPECT_EQ(cached->Get("a").status().code(), absl::StatusCode::kNotFound);
+  // Its own writes are seen at once, whatever the clock says.
+  ASSERT_TRUE(cached->Put(Profile("b", 3), false, nullptr).ok());
+  ASSERT_TRUE(cached->Put(Profile("b", 4), true, nullptr).ok());
+  EXPECT_EQ(cached->Get("b")->body[0], 4);
+  ASSERT_TRUE(cached->Delete("b").ok());
+  EXPECT_EQ(cached->Get("b").status().code(), absl::StatusCode::kNotFound);
+  // ALREADY_EXISTS means someone re-created the id: the cached copy is dropped.
+  ASSERT_TRUE(cached->Put(Profile("c", 5), false, nullptr).ok());
+  ASSERT_TRUE(behind->Put(Profile("c", 6), true, nullptr).ok());
+  EXPECT_EQ(cached->Put(Profile("c", 7), false, nullptr).code(), absl::StatusCode::kAlreadyExists);
+  EXPECT_EQ(cached->Get("c")->body[0], 6);
+}
+
+TEST(CachedStoreTest, InfiniteTtlKeepsEntriesUntilEvicted) {
+  auto memory = NewMemoryProfileStore();
+  ProfileStore* behind = memory.get();
+  FakeClock clock;
+  auto cached = NewCachedProfileStore(std::move(memory), 2, absl::InfiniteDuration(), clock.Fn());
+  ASSERT_TRUE(cached->Put(Profile("a", 1), false, nullptr).ok());
+  ASSERT_TRUE(behind->Put(Profile("a", 2), true, nullptr).ok());
+  clock.now += absl::Hours(24 * 365);
+  EXPECT_EQ(cached->Get("a")->body[0], 1);
+  for (const char* id : {"x", "y"}) ASSERT_TRUE(cached->Put(Profile(id, 0), false, nullptr).ok());
+  EXPECT_EQ(cached->Get("a")->body[0], 2);  // evicted (capacity 2), so read again
+}
+
+TEST(ProfileStoreCodecTest, RoundTripsAndSaysWhatItIs) {
+  const ActorProfile p = Profile("bob", 0.25f);
+  auto bytes = EncodeProfile(p);
+  ASSERT_TRUE(bytes.ok()) << bytes.status();
+  const auto j = nlohmann::json::parse(*bytes);
+  EXPECT_EQ(j.at("format"), "transmomo.actor_profile");
+  EXPECT_EQ(j.at("version"), 1);
+  EXPECT_EQ(j.at("id"), "bob");
+  auto back = DecodeProfile("bob", *bytes);
+  ASSERT_TRUE(back.ok()) << back.status();
+  EXPECT_EQ(*back, p);
+}
+
+TEST(ProfileStoreCodecTest, RefusesProfilesNoStoreShouldHold) {
+  ActorProfile short_body = Profile("a", 1);
+  short_body.body.resize(255);
+  EXPECT_EQ(EncodeProfile(short_body).status().code(), absl::StatusCode::kInvalidArgument);
+  ActorProfile nan_fps = Profile("a", 1);
+  nan_fps.fps = std::nan("");
+  EXPECT_EQ(EncodeProfile(nan_fps).status().code(), absl::StatusCode::kInvalidArgument);
+  ActorProfile not_utf8 = Profile("a", 1);
+  not_utf8.model_version = "\xff\xfe";
+  EXPECT_EQ(EncodeProfile(not_utf8).status().code(), absl::StatusCode::kInvalidArgument);
+}
+
+TEST(ProfileStoreCodecTest, DamagedValuesAreDataLossNamingTheActor) {
+  const std::string good = *EncodeProfile(Profile("bob", 1));
+  auto with = [&](const char* field, nlohmann::json value) {
+    auto j = nlohmann::json::parse(good);
+    j[field] = std::move(value);
+    return j.dump();
+  };
+  auto without = [&](const char* field) {
+    auto j = nlohmann::json::parse(good);
+    j.erase(field);
+    return j.dump();
+  };
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"garbage", "not a profile {"},
+      {"not an object", "[1, 2]"},
+      {"empty", ""},
+      {"other format", with("format", "something.else")},
+      {"newer version", with("version", 2)},
+      {"other id", with("id", "alice")},
+      {"short body", with("body_f32le", "AAAAAAAAAAAAAAAA")},  // 12 bytes: 3 floats
+      {"odd view", with("view_f32le", "AQIDBAU=")},            // 5 bytes
+      {"bad base64", with("body_f32le", "%%%")},
+      {"body is numbers", with("body_f32le", nlohmann::json::array({1, 2}))},
+      {"width is text", with("width", "1280")},
+      {"width too big", with("width", 1LL << 40)},
+      {"frames too big", with("frames", std::numeric_limits<uint64_t>::max())},
+      {"fps missing", without("fps")},
+      {"placement missing", without("placement")},
+      {"placement is a number", with("placement", 3)},
+      {"model_version missing", without("model_version")},
+  };
+  for (const auto& [name, bytes] : cases) {
+    auto p = DecodeProfile("bob", bytes);
+    EXPECT_EQ(p.status().code(), absl::StatusCode::kDataLoss) << name << ": " << p.status();
+    EXPECT_TRUE(absl::StrContains(p.status().message(), "\"bob\"")) << name << ": " << p.status();
+  }
+}
+
+// The Redis store against a throw-away redis-server (skipped without one).
+class RedisStoreTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    if (!HaveRedis()) GTEST_SKIP() << kNoRedis;
+    auto r = testing::RedisTestServer::Start();
+    ASSERT_TRUE(r.ok()) << r.status();
+    redis_ = *std::move(r);
+  }
+  // A "replica": its own store instance (connection pool) on the same Redis.
+  std::unique_ptr<ProfileStore> Replica(absl::Duration timeout = absl::Seconds(1)) {
+    auto s = OpenRedisProfileStore(LocalRedis(redis_->port(), timeout));
+    EXPECT_TRUE(s.ok()) << s.status();
+    return s.ok() ? *std::move(s) : nullptr;
+  }
+  std::string Address() const { return absl::StrCat("127.0.0.1:", redis_->port()); }
+  std::vector<std::string> Redis(const std::vector<std::string>& args) {
+    auto r = redis_->Command(args);
+    EXPECT_TRUE(r.ok()) << r.status();
+    return r.ok() ? *r : std::vector<std::string>{};
+  }
+
+  std::unique_ptr<testing::RedisTestServer> redis_;
+};
+
+TEST_F(RedisStoreTest, ReplicasSeeEachOthersWrites) {
+  auto one = Replica(), two = Replica();
+  ASSERT_TRUE(one && two);
+  ASSERT_TRUE(one->Put(Profile("a", 1), false, nullptr).ok());
+  auto a = two->Get("a");
+  ASSERT_TRUE(a.ok()) << a.status();
+  EXPECT_EQ(*a, Profile("a", 1));
+  EXPECT_EQ(two->Put(Profile("a", 2), false, nullptr).code(), absl::StatusCode::kAlreadyExists);
+  bool replaced = false;
+  ASSERT_TRUE(two->Put(Profile("a", 3), true, &replaced).ok());
+  EXPECT_TRUE(replaced);
+  EXPECT_EQ(one->Get("a")->body[0], 3);
+  ASSERT_TRUE(two->Put(Profile("b", 4), false, &replaced).ok());
+  EXPECT_FALSE(replaced);
+  auto rows = one->List("", 10);
+  ASSERT_TRUE(rows.ok()) << rows.status();
+  ASSERT_EQ(rows->size(), 2u);
+  EXPECT_EQ((*rows)[1], Profile("b", 4));
+  ASSERT_TRUE(one->Delete("b").ok());
+  EXPECT_EQ(two->Get("b").status().code(), absl::StatusCode::kNotFound);
+  EXPECT_EQ(two->Delete("b").code(), absl::StatusCode::kNotFound);
+  // The data model: one value key per profile and the id index.
+  EXPECT_EQ(Redis({"EXISTS", "transmomo:profile:a"}), std::vector<std::string>{"1"});
+  EXPECT_EQ(Redis({"ZRANGE", "transmomo:ids", "0", "-1", "WITHSCORES"}),
+            (std::vector<std::string>{"a", "0"}));
+  EXPECT_EQ(Redis({"EXISTS", "transmomo:profile:b"}), std::vector<std::string>{"0"});
+}
+
+// The documented bound, both sides of it: a replica's cache may serve a profile that another
+// replica replaced or deleted, but never `ttl` or more after the change.
+TEST_F(RedisStoreTest, ACachedReplicaServesAnotherOnesChangeForLessThanTheTtl) {
+  FakeClock clock;
+  const absl::Duration ttl = absl::Seconds(2);
+  auto one = NewCachedProfileStore(Replica(), 16, ttl, clock.Fn());
+  auto two = NewCachedProfileStore(Replica(), 16, ttl, clock.Fn());
+  ASSERT_TRUE(one->Put(Profile("a", 1), false, nullptr).ok());
+  EXPECT_EQ(two->Get("a")->body[0], 1);  // two caches it now
+
+  clock.now += absl::Milliseconds(500);
+  ASSERT_TRUE(one->Put(Profile("a", 2), true, nullptr).ok());  // the change
+  EXPECT_EQ(one->Get("a")->body[0], 2);                        // its own write, at once
+  clock.now += ttl - absl::Milliseconds(501);
+  EXPECT_EQ(two->Get("a")->body[0], 1);  // stale, within the bound
+  clock.now += absl::Milliseconds(1);
+  EXPECT_EQ(two->Get("a")->body[0], 2);  // ttl after two cached it (< ttl after the change)
+
+  clock.now += absl::Seconds(10);
+  EXPECT_EQ(two->Get("a")->body[0], 2);  // cached again, now
+  ASSERT_TRUE(one->Delete("a").ok());    // the change, at the same moment
+  EXPECT_EQ(one->Get("a").status().code(), absl::StatusCode::kNotFound);
+  clock.now += ttl - absl::Milliseconds(1);
+  EXPECT_TRUE(two->Get("a").ok());  // still served: the staleness the bound allows
+  auto rows = two->List("", 10);    // List always asks Redis
+  ASSERT_TRUE(rows.ok()) << rows.status();
+  EXPECT_TRUE(rows->empty());
+  clock.now += absl::Milliseconds(1);
+  EXPECT_EQ(two->Get("a").status().code(), absl::StatusCode::kNotFound);  // ttl after the delete
+}
+
+TEST_F(RedisStoreTest, OpenProfileStoreGivesRedisACacheWithTheDefaultTtl) {
+  auto cached = OpenProfileStore(RedisSpec(redis_->port()));
+  ASSERT_TRUE(cached.ok()) << cached.status();
+  EXPECT_EQ((*cached)->Describe(),
+            absl::StrCat("redis:", Address(),
+                         "/transmomo (LRU cache of 256 profiles, each served "
+                         "for at most 2s)"));
+  auto uncached = OpenProfileStore(RedisSpec(redis_->port()), 256, absl::ZeroDuration());
+  ASSERT_TRUE(uncached.ok());
+  EXPECT_EQ((*uncached)->Describe(), absl::StrCat("redis:", Address(), "/transmomo"));
+}
+
+TEST_F(RedisStoreTest, KeyPrefixesSeparateStoresOnOneRedis) {
+  auto alpha = OpenProfileStore(absl::StrCat("redis:127.0.0.1:", redis_->port(), "/alpha"));
+  auto beta = OpenProfileStore(absl::StrCat("redis://127.0.0.1:", redis_->port(), "/beta"));
+  ASSERT_TRUE(alpha.ok() && beta.ok());
+  ASSERT_TRUE((*alpha)->Put(Profile("a", 1), false, nullptr).ok());
+  EXPECT_EQ((*beta)->Get("a").status().code(), absl::StatusCode::kNotFound);
+  EXPECT_TRUE((*beta)->List("", 10)->empty());
+  ASSERT_TRUE((*beta)->Put(Profile("a", 2), false, nullptr).ok());
+  EXPECT_EQ((*alpha)->Get("a")->body[0], 1);
+  EXPECT_EQ(Redis({"ZRANGE", "alpha:ids", "0", "-1"}), std::vector<std::string>{"a"});
+  EXPECT_EQ(Redis({"EXISTS", "beta:profile:a"}), std::vector<std::string>{"1"});
+}
+
+// Put with overwrite = false is one atomic check-and-set, and Delete one atomic step, across
+// replicas: of many racing creates exactly one wins, of many racing deletes exactly one
+// succeeds, and the id index always matches the values.
+TEST_F(RedisStoreTest, RacingCreatesAndDeletesThroughTwoReplicasAreAtomic) {
+  auto one = Replica(), two = Replica();
+  ASSERT_TRUE(one && two);
+  constexpr int kIds = 20, kThreads = 6;
+  auto id_of = [](int k) { return absl::StrCat("id", k); };
+  std::vector<std::atomic<int>> wins(kIds), winner(kIds);
+  std::vector<std::thread> threads;
+  for (int t = 0; t < kThreads; ++t) {
+    threads.emplace_back([&, t] {
+      ProfileStore* store = t % 2 ? one.get() : two.get();
+      for (int k = 0; k < kIds; ++k) {
+        auto s = store->Put(Profile(id_of(k), static_cast<float>(t)), false, nullptr);
+        if (s.ok()) {
+          wins[k].fetch_add(1);
+          winner[k] = t;
+        } else {
+          EXPECT_EQ(s.code(), absl::StatusCode::kAlreadyExists) << s;
+        }
+      }
+    });
+  }
+  for (auto& t : threads) t.join();
+  for (int k = 0; k < kIds; ++k) {
+    EXPECT_EQ(wins[k].load(), 1) << id_of(k);
+    EXPECT_EQ(one->Get(id_of(k))->body[0], static_cast<float>(winner[k].load())) << id_of(k);
+  }
+  EXPECT_EQ(Redis({"ZCARD", "transmomo:ids"}), std::vector<std::string>{"20"});
+  EXPECT_EQ(Redis({"KEYS", "transmomo:profile:*"}).size(), 20u);
+
+  threads.clear();
+  std::vector<std::atomic<int>> deletes(kIds);
+  for (int t = 0; t < kThreads; ++t) {
+    threads.emplace_back([&, t] {
+      ProfileStore* store = t % 2 ? one.get() : two.get();
+      for (int k = 0; k < kIds; ++k) {
+        auto s = store->Delete(id_of(k));
+        if (s.ok()) {
+          deletes[k].fetch_add(1);
+        } else {
+          EXPECT_EQ(s.code(), absl::StatusCode::kNotFound) << s;
+        }
+      }
+    });
+  }
+  for (auto& t : threads) t.join();
+  for (int k = 0; k < kIds; ++k) EXPECT_EQ(deletes[k].load(), 1) << id_of(k);
+  EXPECT_EQ(Redis({"ZCARD", "transmomo:ids"}), std::vector<std::string>{"0"});
+  EXPECT_TRUE(Redis({"KEYS", "transmomo:*"}).empty());
+}
+
+// Redis killed: every call is UNAVAILABLE naming the address, promptly; Redis back on the same
+// port: the same store instance works again, without being reopened.
+TEST_F(RedisStoreTest, UnavailableWhileRedisIsDownThenWorksAgainWithoutReopening) {
+  const absl::Duration timeout = absl::Seconds(1);
+  auto store = Replica(timeout);
+  ASSERT_TRUE(store);
+  ASSERT_TRUE(store->Put(Profile("a", 1), false, nullptr).ok());
+  ASSERT_TRUE(store->Get("a").ok());
+  redis_->Kill();
+  auto expect_unavailable = [&](const absl::Status& s, const char* op) {
+    EXPECT_EQ(s.code(), absl::StatusCode::kUnavailable) << op << ": " << s;
+    EXPECT_TRUE(absl::StrContains(s.message(), Address())) << op << ": " << s;
+  };
+  for (int round = 0; round < 2; ++round) {
+    absl::Time start = absl::Now();
+    expect_unavailable(store->Get("a").status(), "get");
+    expect_unavailable(store->Put(Profile("b", 2), false, nullptr), "put");
+    expect_unavailable(store->List("", 10).status(), "list");
+    expect_unavailable(store->Delete("a"), "delete");
+    EXPECT_LT(absl::Now() - start, timeout + absl::Milliseconds(500));
+  }
+
+  ASSERT_TRUE(redis_->Restart().ok());
+  // The new server is empty (no persistence in the test): the old profile is gone.
+  EXPECT_EQ(store->Get("a").status().code(), absl::StatusCode::kNotFound);
+  ASSERT_TRUE(store->Put(Profile("b", 2), false, nullptr).ok());
+  EXPECT_EQ(store->Get("b")->body[0], 2);
+  EXPECT_EQ(store->List("", 10)->size(), 1u);
+
+  // Restarted with no call in between: the idle connection to the old server is noticed and
+  // dropped, so not even the first call after the restart fails.
+  ASSERT_TRUE(redis_->Restart().ok());
+  EXPECT_EQ(store->Get("b").status().code(), absl::StatusCode::kNotFound);
+  EXPECT_TRUE(store->Put(Profile("c", 3), false, nullptr).ok());
+}
+
+// A Redis that accepts connections but never answers (stopped): UNAVAILABLE after the timeout,
+// not a hang; once it answers again, so does the store.
+TEST_F(RedisStoreTest, AHungRedisIsUnavailableAfterTheTimeout) {
+  const absl::Duration timeout = absl::Milliseconds(300);
+  auto store = Replica(timeout);
+  ASSERT_TRUE(store);
+  ASSERT_TRUE(store->Put(Profile("a", 1), false, nullptr).ok());
+  redis_->Pause();
+  for (const char* op : {"get", "list"}) {
+    const absl::Time start = absl::Now();
+    const absl::Status s = op[0] == 'g' ? store->Get("a").status() : store->List("", 5).status();
+    const absl::Duration took = absl::Now() - start;
+    EXPECT_EQ(s.code(), absl::StatusCode::kUnavailable) << op << ": " << s;
+    EXPECT_TRUE(absl::StrContains(s.message(), Address())) << s;
+    EXPECT_TRUE(absl::StrContains(s.message(), "no answer within 300ms")) << s;
+    EXPECT_GE(took, timeout - absl::Milliseconds(50)) << op;
+    EXPECT_LT(took, timeout + absl::Seconds(1)) << op;
+  }
+  redis_->Resume();
+  auto a = store->Get("a");
+  ASSERT_TRUE(a.ok()) << a.status();
+  EXPECT_EQ(*a, Profile("a", 1));
+}
+
+TEST_F(RedisStoreTest, OpeningFailsWhenRedisIsDown) {
+  const std::string spec = RedisSpec(redis_->port());
+  redis_->Kill();
+  const absl::Time start = absl::Now();
+  auto store = OpenProfileStore(spec);
+  EXPECT_LT(absl::Now() - start, absl::Seconds(3));
+  ASSERT_FALSE(store.ok());
+  EXPECT_EQ(store.status().code(), absl::StatusCode::kUnavailable) << store.status();
+  EXPECT_TRUE(absl::StrContains(store.status().message(), Address())) << store.status();
+}
+
+// Values damaged behind the store's back are DATA_LOSS naming the actor, never a crash or a
+// profile with the wrong number of codes.
+TEST_F(RedisStoreTest, DamagedValuesAreDataLoss) {
+  auto store = Replica();
+  ASSERT_TRUE(store);
+  for (const char* id : {"garbage", "short-body", "list-value", "other-id", "fine"}) {
+    ASSERT_TRUE(store->Put(Profile(id, 1), false, nullptr).ok()) << id;
+  }
+  auto j = nlohmann::json::parse(*EncodeProfile(Profile("short-body", 1)));
+  j["body_f32le"] = "AAAAAAAAAAAAAAAA";  // 3 floats
+  Redis({"SET", "transmomo:profile:garbage", "\x01\x02 not a profile"});
+  Redis({"SET", "transmomo:profile:short-body", j.dump()});
+  Redis({"DEL", "transmomo:profile:list-value"});
+  Redis({"RPUSH", "transmomo:profile:list-value", "x"});
+  Redis({"SET", "transmomo:profile:other-id", *EncodeProfile(Profile("fine", 1))});
+  for (const char* id : {"garbage", "short-body", "list-value", "other-id"}) {
+    auto p = store->Get(id);
+    EXPECT_EQ(p.status().code(), absl::StatusCode::kDataLoss) << id << ": " << p.status();
+    EXPECT_TRUE(absl::StrContains(p.status().message(), absl::StrCat("\"", id, "\"")))
+        << p.status();
+  }
+  EXPECT_TRUE(store->Get("fine").ok());
+  auto first = store->List("", 1);  // "fine" sorts first
+  ASSERT_TRUE(first.ok()) << first.status();
+  EXPECT_EQ((*first)[0].id, "fine");
+  auto rest = store->List("fine", 10);
+  EXPECT_EQ(rest.status().code(), absl::StatusCode::kDataLoss);
+  EXPECT_TRUE(absl::StrContains(rest.status().message(), "\"garbage\"")) << rest.status();
+
+  // A value deleted by hand but still indexed: Get says NOT_FOUND, List DATA_LOSS, and Delete
+  // repairs the index.
+  Redis({"DEL", "transmomo:profile:fine"});
+  EXPECT_EQ(store->Get("fine").status().code(), absl::StatusCode::kNotFound);
+  auto listed = store->List("", 1);
+  EXPECT_EQ(listed.status().code(), absl::StatusCode::kDataLoss) << listed.status();
+  EXPECT_TRUE(absl::StrContains(listed.status().message(), "\"fine\"")) << listed.status();
+  EXPECT_EQ(store->Delete("fine").code(), absl::StatusCode::kNotFound);
+  EXPECT_EQ(Redis({"ZSCORE", "transmomo:ids", "fine"}), std::vector<std::string>{"(nil)"});
+  // Damaged values can be replaced or deleted like any other.
+  EXPECT_TRUE(store->Put(Profile("garbage", 2), true, nullptr).ok());
+  EXPECT_EQ(store->Get("garbage")->body[0], 2);
+  EXPECT_TRUE(store->Delete("list-value").ok());
 }
 
 TEST(ActorIdTest, Rules) {
