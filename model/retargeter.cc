@@ -102,9 +102,28 @@ torch::Tensor Retargeter::DecodeLearning(const torch::Tensor& motion, const torc
   auto m = motion.view({1, kMotionCodeChannels, l});
   if (8 * l <= options_.max_single_pass_frames) return dec.forward(m, b, v);
   const int64_t c = options_.window_context_frames;
-  return Windowed(l, options_.window_core_frames / 8, c / 8, 8, [&](int64_t a, int64_t e) {
-    return dec.forward(m.narrow(2, a, e - a), b, v);
-  });
+  return Windowed(l, options_.window_core_frames / 8, c / 8, 8,
+                  [&](int64_t a, int64_t e) { return dec.forward(m.narrow(2, a, e - a), b, v); });
+}
+
+void Retargeter::StructureCodes(const torch::Tensor& x, torch::Tensor* body,
+                                torch::Tensor* view) const {
+  auto& ae = *model_.autoencoder;
+  const int64_t t = x.size(2), w = options_.structure_window_frames;
+  if (w <= 0 || t <= w) {
+    *body = ae.body_encoder->forward(x).squeeze(0);
+    *view = ae.view_encoder->forward(x).squeeze(0);
+    return;
+  }
+  std::vector<torch::Tensor> windows;
+  for (int64_t a = 0;; a += w / 2) {
+    const int64_t start = std::min(a, t - w);
+    windows.push_back(x.narrow(2, start, w));
+    if (start == t - w) break;
+  }
+  const auto batch = torch::cat(windows, 0);  // [N, C, w]
+  *body = ae.body_encoder->forward(batch).mean(0);
+  *view = ae.view_encoder->forward(batch).mean(0);
 }
 
 EncodedSequence Retargeter::EncodeStructure(const torch::Tensor& joints) const {
@@ -112,8 +131,7 @@ EncodedSequence Retargeter::EncodeStructure(const torch::Tensor& joints) const {
   EncodedSequence out;
   out.frames = joints.size(0);
   auto x = ToNetwork(joints, &out.placement);
-  out.body = model_.autoencoder->body_encoder->forward(x).squeeze(0);
-  out.view = model_.autoencoder->view_encoder->forward(x).squeeze(0);
+  StructureCodes(x, &out.body, &out.view);
   return out;
 }
 
@@ -124,8 +142,7 @@ EncodedSequence Retargeter::Encode(const torch::Tensor& joints, bool with_struct
   auto x = ToNetwork(joints, &out.placement);
   out.motion = EncodeMotion(x).squeeze(0);
   if (!with_structure) return out;
-  out.body = model_.autoencoder->body_encoder->forward(x).squeeze(0);
-  out.view = model_.autoencoder->view_encoder->forward(x).squeeze(0);
+  StructureCodes(x, &out.body, &out.view);
   return out;
 }
 
@@ -140,18 +157,20 @@ DecodedSequence Retargeter::Decode(const torch::Tensor& motion, const torch::Ten
   local3d.select(1, 0).select(1, kNumJoints - 1).zero_();
   if (options_.rigid_bones) {
     // Hip-relative 15-joint layout (hip at the origin), made rigid, back to the local layout.
-    auto joints = torch::cat({local3d.narrow(2, 0, kMidHip), torch::zeros_like(local3d.narrow(2, 0, 1)),
-                              local3d.narrow(2, kMidHip, 6)}, 2);
+    auto joints =
+        torch::cat({local3d.narrow(2, 0, kMidHip), torch::zeros_like(local3d.narrow(2, 0, 1)),
+                    local3d.narrow(2, kMidHip, 6)},
+                   2);
     auto rigid = MakeBonesRigid(joints);
     local3d = torch::cat({rigid.narrow(2, 0, kMidHip), rigid.narrow(2, kMidHip + 1, 6),
-                          local3d.narrow(2, kNumJoints - 1, 1)}, 2);
+                          local3d.narrow(2, kNumJoints - 1, 1)},
+                         2);
   }
   auto start3 = torch::tensor({placement.start_x, 0.0f, placement.start_y}).view({1, 3});
   auto start2 = torch::tensor({placement.start_x, placement.start_y}).view({1, 2});
   DecodedSequence result;
   result.joints3d = Globalize(local3d, start3).squeeze(0);
-  auto rotated = yaw == 0 ? local3d
-                          : RotateYaw(local3d, torch::tensor({static_cast<float>(yaw)}));
+  auto rotated = yaw == 0 ? local3d : RotateYaw(local3d, torch::tensor({static_cast<float>(yaw)}));
   result.joints2d = Globalize(ProjectOrthographic(rotated), start2).squeeze(0);
   return result;
 }

@@ -10,9 +10,9 @@
 #ifndef TRANSMOMO_MODEL_RETARGETER_H_
 #define TRANSMOMO_MODEL_RETARGETER_H_
 
-#include <optional>
-
 #include <torch/torch.h>
+
+#include <optional>
 
 #include "model/model_file.h"
 
@@ -25,6 +25,12 @@ struct RetargeterOptions {
   // Post-processing: give every decoded 3D bone one length over the whole clip (the median of
   // its decoded lengths, left and right averaged), keeping each frame's bone directions.
   bool rigid_bones = false;
+  // Body and view codes of clips longer than this many frames (a multiple of 8, >= 24; 0 = off):
+  // the mean of the codes of windows of this length (half-overlapping, the last one ending at
+  // the clip's end) instead of one pooling over the whole clip. The encoders were trained on
+  // 64-frame windows; the view code's max pooling over a long clip sees a maximum over far
+  // more frames than it ever did in training. Off by default (the reference pools globally).
+  int64_t structure_window_frames = 0;
 };
 
 // Rescales the bones of 3D joints [B, T, 15, 3] so that each limb group has one length per
@@ -33,7 +39,7 @@ torch::Tensor MakeBonesRigid(const torch::Tensor& joints3d);
 
 // A sequence's placement in its own picture: body height and first-frame mid-hip, pixels.
 struct SequencePlacement {
-  float scale = 1;             // robust body height, pixels
+  float scale = 1;                 // robust body height, pixels
   float start_x = 0, start_y = 0;  // mid-hip of the first frame, pixels
 };
 
@@ -42,7 +48,7 @@ struct EncodedSequence {
   torch::Tensor body;    // [256]
   torch::Tensor view;    // [8]
   SequencePlacement placement;
-  int64_t frames = 0;    // frames of the input (the decode is cropped to it)
+  int64_t frames = 0;  // frames of the input (the decode is cropped to it)
 };
 
 struct DecodedSequence {
@@ -86,9 +92,11 @@ class Retargeter {
 
  private:
   torch::Tensor ToNetwork(const torch::Tensor& joints, SequencePlacement* placement) const;
-  torch::Tensor EncodeMotion(const torch::Tensor& x) const;          // [1,30,Tp] -> [1,128,Tp/8]
+  torch::Tensor EncodeMotion(const torch::Tensor& x) const;  // [1,30,Tp] -> [1,128,Tp/8]
+  // Body [256] and view [8] codes of network input x [1, 30, Tp] (structure_window_frames).
+  void StructureCodes(const torch::Tensor& x, torch::Tensor* body, torch::Tensor* view) const;
   torch::Tensor DecodeLearning(const torch::Tensor& motion, const torch::Tensor& body,
-                               const torch::Tensor& view) const;    // -> [1,45,8L]
+                               const torch::Tensor& view) const;  // -> [1,45,8L]
 
   // LibTorch forward() is non-const; in eval mode under InferenceMode it mutates nothing.
   mutable ModelBundle model_;

@@ -75,6 +75,33 @@ TEST(RetargeterTest, WindowedEqualsSinglePassAwayFromTheEnds) {
   EXPECT_LT(diff.max().item<float>() / scale, 1e-4);
 }
 
+TEST(RetargeterTest, StructureWindowsAverageTheCodesOfWindows) {
+  RetargeterOptions windowed;
+  windowed.structure_window_frames = 64;
+  Retargeter a = MakeRetargeter(windowed), whole = MakeRetargeter();
+  // Up to the window length both pool over the whole clip.
+  auto short_clip = DancePixels(64);
+  EXPECT_TRUE(
+      torch::equal(a.EncodeStructure(short_clip).view, whole.EncodeStructure(short_clip).view));
+  // 160 frames: windows at 0, 32, 64, 96 (the last one ends at the clip's end).
+  auto clip = DancePixels(160);
+  auto ea = a.EncodeStructure(clip);
+  torch::Tensor body = torch::zeros({256}), view = torch::zeros({8});
+  for (int64_t start : {0, 32, 64, 96}) {
+    auto e = whole.EncodeStructure(clip.narrow(0, start, 64));
+    body += e.body / 4;
+    view += e.view / 4;
+  }
+  // A window encoded on its own is normalized with its own body height, not the clip's, so the
+  // match is close, not exact; it is much closer than the whole-clip pooling is.
+  auto pooled = whole.EncodeStructure(clip);
+  const float to_mean = (ea.view - view).abs().max().item<float>();
+  const float to_pooled = (ea.view - pooled.view).abs().max().item<float>();
+  EXPECT_LT(to_mean, 0.25f * to_pooled) << to_mean << " vs " << to_pooled;
+  EXPECT_LT((ea.body - body).abs().max().item<float>(),
+            0.25f * (ea.body - pooled.body).abs().max().item<float>() + 1e-6f);
+}
+
 TEST(RetargeterTest, InferenceIsDeterministic) {
   Retargeter r = MakeRetargeter();
   auto joints = DancePixels(77);

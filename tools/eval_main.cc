@@ -10,7 +10,6 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
-
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -28,7 +27,8 @@
 
 ABSL_FLAG(std::vector<std::string>, data, {}, "folders of BVH / ASF-AMC clips (comma-separated)");
 ABSL_FLAG(std::vector<std::string>, exclude, {}, "skip files whose path contains one of these");
-ABSL_FLAG(std::string, split, "validation", "validation (the trainer's held-out performers) or all");
+ABSL_FLAG(std::string, split, "validation",
+          "validation (the trainer's held-out performers) or all");
 ABSL_FLAG(uint64_t, split_seed, 1, "the training run's --seed (for --split validation)");
 ABSL_FLAG(double, validation_fraction, 0.1, "the training run's --validation_fraction");
 ABSL_FLAG(std::string, model, "", "model file (default: $TRANSMOMO_MODEL or the shipped weights)");
@@ -41,7 +41,10 @@ ABSL_FLAG(std::string, curve, "",
           "novel-view protocol: write the error-against-yaw curve here (PNG)");
 ABSL_FLAG(int, threads, 1, "LibTorch threads");
 ABSL_FLAG(bool, rigid_bones, false, "post-process decoded bones to one length per clip");
-ABSL_FLAG(std::string, protocol, "source-view", "source-view (the paper's), target-view, novel-view");
+ABSL_FLAG(int64_t, structure_window, 0,
+          "body/view codes as the mean over windows of this many frames (0 = whole clip)");
+ABSL_FLAG(std::string, protocol, "source-view",
+          "source-view (the paper's), target-view, novel-view");
 
 namespace transmomo {
 namespace {
@@ -98,7 +101,8 @@ void WriteCurve(const std::string& path, const BenchmarkResult& result) {
     if (!result.methods.count(std::string(m) + "@0")) continue;
     methods.push_back(m);
     for (double deg : kNovelViewDegrees) {
-      hi = std::max(hi, result.methods.at(absl::StrFormat("%s@%d", m, static_cast<int>(deg))).all.mse());
+      hi = std::max(
+          hi, result.methods.at(absl::StrFormat("%s@%d", m, static_cast<int>(deg))).all.mse());
     }
   }
   if (hi <= 0) return;
@@ -167,8 +171,8 @@ int Run() {
   std::unique_ptr<Retargeter> retargeter;
   std::string version = "none";
   if (!absl::GetFlag(FLAGS_baselines_only)) {
-    const std::string path = absl::GetFlag(FLAGS_model).empty() ? DefaultModelPath()
-                                                                 : absl::GetFlag(FLAGS_model);
+    const std::string path =
+        absl::GetFlag(FLAGS_model).empty() ? DefaultModelPath() : absl::GetFlag(FLAGS_model);
     auto model = LoadModel(path);
     if (!model.ok()) {
       std::fprintf(stderr, "%s\n", model.status().ToString().c_str());
@@ -177,6 +181,7 @@ int Run() {
     version = model->version();
     RetargeterOptions ropts;
     ropts.rigid_bones = absl::GetFlag(FLAGS_rigid_bones);
+    ropts.structure_window_frames = absl::GetFlag(FLAGS_structure_window);
     retargeter = std::make_unique<Retargeter>(std::move(*model), ropts);
   }
   BenchmarkOptions options;
@@ -198,7 +203,8 @@ int Run() {
   j["split"] = absl::GetFlag(FLAGS_split);
   j["protocol"] = ProtocolName(options.protocol);
   j["unit"] = "target character height (rest ankle-to-head)";
-  std::printf("| method | MSE | MAE | MSE same motion | MSE different motion |\n|---|---|---|---|---|\n");
+  std::printf(
+      "| method | MSE | MAE | MSE same motion | MSE different motion |\n|---|---|---|---|---|\n");
   for (const auto& [name, r] : result.methods) {
     j["methods"][name] = {{"mse", r.all.mse()},
                           {"mae", r.all.mae()},
