@@ -105,14 +105,15 @@ nlohmann::json Summary(const std::vector<Sample>& samples, double seconds) {
 
 class Caller {
  public:
-  Caller(const CliOptions& o, const v1::RetargetRequest& retarget,
-         const v1::RenderViewRequest& render, const Mix& mix, int index)
+  Caller(const CliOptions& o, const std::shared_ptr<grpc::Channel>& channel,
+         const v1::RetargetRequest& retarget, const v1::RenderViewRequest& render, const Mix& mix,
+         int index)
       : o_(o),
         retarget_(retarget),
         render_(render),
         mix_(mix),
         rng_(1000 + index),
-        stub_(v1::Retargeter::NewStub(Channel(o))) {}
+        stub_(v1::Retargeter::NewStub(channel)) {}
 
   // One call of the mix; returns its sample.
   Sample CallOnce() {
@@ -193,7 +194,9 @@ int RunBench(const CliOptions& o, const std::vector<std::string>& args) {
                                          std::chrono::duration_cast<std::chrono::milliseconds>(
                                              std::chrono::system_clock::now().time_since_epoch())
                                              .count());
-  auto stub = v1::Retargeter::NewStub(Channel(o));
+  auto channel = Channel(o);
+  if (!channel.ok()) return Fail(channel.status());
+  auto stub = v1::Retargeter::NewStub(*channel);
   {
     v1::CreateActorRequest req;
     req.set_actor_id(actor);
@@ -217,6 +220,12 @@ int RunBench(const CliOptions& o, const std::vector<std::string>& args) {
     src->set_frames(frames);
   }
 
+  std::vector<std::shared_ptr<grpc::Channel>> channels;  // one per caller
+  for (int i = 0; i < o.callers; ++i) {
+    auto c = Channel(o);
+    if (!c.ok()) return Fail(c.status());
+    channels.push_back(*std::move(c));
+  }
   std::vector<std::vector<Sample>> per_caller(o.callers);
   std::atomic<int64_t> issued{0};
   const auto start = Clock::now();
@@ -224,7 +233,7 @@ int RunBench(const CliOptions& o, const std::vector<std::string>& args) {
   std::vector<std::thread> threads;
   for (int i = 0; i < o.callers; ++i) {
     threads.emplace_back([&, i] {
-      Caller caller(o, *retarget, render, *mix, i);
+      Caller caller(o, channels[i], *retarget, render, *mix, i);
       while (true) {
         if (o.calls > 0 ? issued.fetch_add(1) >= o.calls : Clock::now() >= end) break;
         per_caller[i].push_back(caller.CallOnce());

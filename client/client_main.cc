@@ -1,6 +1,7 @@
 // transmomo: the command-line client of the transmomo.v1.Retargeter service.
 //
-//   transmomo [--server HOST:PORT] [--deadline_ms MS] SUBCOMMAND ...
+//   transmomo [--server HOST:PORT] [--deadline_ms MS] [--api-key KEY] [--tls-ca PEM
+//             [--tls-cert PEM --tls-key PEM] [--tls-server-name NAME]] SUBCOMMAND ...
 //     health [SERVICE]
 //     encode CLIP [--out CODES.json]
 //     decode CODES.json [--yaw RAD] [--out OUT]
@@ -24,9 +25,13 @@
 // formats that do not carry it; --layout overrides the detected layout; --person picks another
 // detected person to follow. OUT by its name: .json, .npy, .mp4/.avi (skeleton video), a folder
 // (OpenPose JSON per frame), or - / nothing for stdout. Flags may come anywhere.
+// The API key (--api-key, else $TRANSMOMO_API_KEY) goes with every call as
+// "authorization: Bearer KEY"; --tls-ca switches the channel to TLS. Dashes and underscores
+// are interchangeable in flag names.
 // Exit code 0 on success, 1 on an error from the server or a file, 2 on a usage error.
 #include <iostream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "absl/flags/flag.h"
@@ -35,12 +40,21 @@
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_split.h"
 #include "client/channel_config.h"
+#include "client/command_support.h"
 #include "client/commands.h"
 
 ABSL_FLAG(std::string, server, "localhost:50051",
           "server HOST:PORT; replicas A:P,B:Q (IP addresses) or dns:///NAME:PORT, balanced "
           "round robin with retries (client/channel_config.h)");
 ABSL_FLAG(int, deadline_ms, 120000, "deadline of every call, milliseconds");
+ABSL_FLAG(std::string, api_key, "",
+          "API key sent with every call (authorization: Bearer KEY); default $TRANSMOMO_API_KEY");
+ABSL_FLAG(std::string, tls_ca, "",
+          "PEM CA certificates that sign the server's certificate: connect with TLS");
+ABSL_FLAG(std::string, tls_cert, "", "PEM client certificate chain for mTLS (with --tls-key)");
+ABSL_FLAG(std::string, tls_key, "", "PEM private key of --tls-cert");
+ABSL_FLAG(std::string, tls_server_name, "",
+          "name the server's certificate must carry, when it is not the --server host");
 ABSL_FLAG(int64_t, render_deadline_ms, 0,
           "deadline of a render, milliseconds; 0 = --deadline_ms + 100 ms per frame");
 ABSL_FLAG(std::string, out, "",
@@ -76,11 +90,38 @@ ABSL_FLAG(int, render_frames, 8, "bench: frames of each RenderView call");
 ABSL_FLAG(bool, json, false, "bench: print the figures as one JSON line");
 ABSL_FLAG(bool, quiet, false, "no progress or notes on stderr");
 
+namespace {
+
+// absl flags use underscores; accept the dashed spellings too (--api-key). Arguments after
+// "--" are positional and stay as they are.
+std::vector<char*> NormalizeFlagNames(int argc, char** argv, std::vector<std::string>* storage) {
+  storage->reserve(argc);
+  bool flags_done = false;
+  for (int i = 0; i < argc; ++i) {
+    std::string a = argv[i];
+    if (a == "--") flags_done = true;
+    if (i > 0 && !flags_done && a.size() > 2 && a.rfind("--", 0) == 0) {
+      for (size_t k = 2; k < a.size() && a[k] != '='; ++k) {
+        if (a[k] == '-') a[k] = '_';
+      }
+    }
+    storage->push_back(std::move(a));
+  }
+  std::vector<char*> out;
+  for (auto& s : *storage) out.push_back(s.data());
+  return out;
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   absl::SetProgramUsageMessage(
       "transmomo [--server HOST:PORT] health|encode|decode|retarget|render|actor|convert|video "
       "...");
-  std::vector<char*> positional = absl::ParseCommandLine(argc, argv);
+  std::vector<std::string> storage;
+  std::vector<char*> normalized = NormalizeFlagNames(argc, argv, &storage);
+  std::vector<char*> positional =
+      absl::ParseCommandLine(static_cast<int>(normalized.size()), normalized.data());
   std::vector<std::string> args(positional.begin() + 1, positional.end());
   if (args.empty()) {
     std::cerr << "transmomo: usage: transmomo [--server HOST:PORT] "
@@ -91,6 +132,11 @@ int main(int argc, char** argv) {
   transmomo::client::CliOptions o;
   o.server = absl::GetFlag(FLAGS_server);
   o.deadline_ms = absl::GetFlag(FLAGS_deadline_ms);
+  o.api_key = absl::GetFlag(FLAGS_api_key);
+  o.tls_ca = absl::GetFlag(FLAGS_tls_ca);
+  o.tls_cert = absl::GetFlag(FLAGS_tls_cert);
+  o.tls_key = absl::GetFlag(FLAGS_tls_key);
+  o.tls_server_name = absl::GetFlag(FLAGS_tls_server_name);
   o.render_deadline_ms = absl::GetFlag(FLAGS_render_deadline_ms);
   o.out = absl::GetFlag(FLAGS_out);
   o.actor = absl::GetFlag(FLAGS_actor);
@@ -130,6 +176,14 @@ int main(int argc, char** argv) {
   o.quiet = absl::GetFlag(FLAGS_quiet);
   if (auto target = transmomo::client::GrpcTarget(o.server); !target.ok()) {
     std::cerr << "transmomo: usage: " << target.status().message() << "\n";
+    return 2;
+  }
+  if (auto key = transmomo::client::ApiKey(o); !key.ok()) {
+    std::cerr << "transmomo: usage: " << key.status().message() << "\n";
+    return 2;
+  }
+  if (auto creds = transmomo::client::ChannelCredentials(o); !creds.ok()) {
+    std::cerr << "transmomo: usage: " << creds.status().message() << "\n";
     return 2;
   }
   if (o.deadline_ms <= 0 || o.render_deadline_ms < 0) {

@@ -1,6 +1,6 @@
 // What every CLI subcommand shares: error printing ("transmomo: CODE_NAME: message"), the
-// channel and per-call deadlines, loading clips with the command line's options, and the
-// Retarget request the flags describe.
+// channel (TLS and the API key from the flags) and per-call deadlines, loading clips with the
+// command line's options, and the Retarget request the flags describe.
 #ifndef TRANSMOMO_CLIENT_COMMAND_SUPPORT_H_
 #define TRANSMOMO_CLIENT_COMMAND_SUPPORT_H_
 
@@ -23,7 +23,18 @@ int Fail(const grpc::Status& s);
 int Fail(const absl::Status& s);
 int Usage(const std::string& what);
 
-std::shared_ptr<grpc::Channel> Channel(const CliOptions& o);
+// The API key to send: --api-key, else $TRANSMOMO_API_KEY, else "" (none); surrounding spaces
+// dropped. INVALID_ARGUMENT for a key gRPC metadata cannot carry (not printable ASCII).
+absl::StatusOr<std::string> ApiKey(const CliOptions& o);
+// Plain text without TLS flags; TLS with --tls-ca (else gRPC's default roots) when --tls-ca or
+// --tls-cert is given, presenting --tls-cert/--tls-key (which go together) for mTLS.
+// INVALID_ARGUMENT naming the flag for a file that cannot be read or half a key pair, and for
+// --tls-server-name without TLS.
+absl::StatusOr<std::shared_ptr<grpc::ChannelCredentials>> ChannelCredentials(const CliOptions& o);
+// The channel to --server with those credentials (and --tls-server-name), the service config
+// of channel_config.h, 512 MiB message limits, and the API key (if any) on every call as
+// "authorization: Bearer KEY". Errors as ApiKey's and ChannelCredentials'.
+absl::StatusOr<std::shared_ptr<grpc::Channel>> Channel(const CliOptions& o);
 void SetDeadline(int64_t ms, grpc::ClientContext* ctx);
 void SetDeadline(const CliOptions& o, grpc::ClientContext* ctx);  // --deadline_ms
 

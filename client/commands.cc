@@ -51,7 +51,9 @@ int64_t RenderDeadlineMs(const CliOptions& o, int64_t frames) {
 }
 
 int RunHealth(const CliOptions& o, const std::vector<std::string>& args) {
-  auto stub = grpc::health::v1::Health::NewStub(Channel(o));
+  auto channel = Channel(o);
+  if (!channel.ok()) return Fail(channel.status());
+  auto stub = grpc::health::v1::Health::NewStub(*channel);
   grpc::ClientContext ctx;
   SetDeadline(o, &ctx);
   grpc::health::v1::HealthCheckRequest req;
@@ -70,7 +72,9 @@ int RunEncode(const CliOptions& o, const std::vector<std::string>& args) {
   if (!seq.ok()) return Fail(seq.status());
   *req.mutable_sequence() = *std::move(seq);
   req.set_smoothing_sigma(o.smoothing_sigma);
-  auto stub = v1::Retargeter::NewStub(Channel(o));
+  auto channel = Channel(o);
+  if (!channel.ok()) return Fail(channel.status());
+  auto stub = v1::Retargeter::NewStub(*channel);
   grpc::ClientContext ctx;
   SetDeadline(o, &ctx);
   v1::EncodeResponse resp;
@@ -91,7 +95,9 @@ int RunDecode(const CliOptions& o, const std::vector<std::string>& args) {
   v1::DecodeRequest req;
   *req.mutable_codes() = *std::move(codes);
   req.set_yaw(o.yaw);
-  auto stub = v1::Retargeter::NewStub(Channel(o));
+  auto channel = Channel(o);
+  if (!channel.ok()) return Fail(channel.status());
+  auto stub = v1::Retargeter::NewStub(*channel);
   grpc::ClientContext ctx;
   SetDeadline(o, &ctx);
   v1::DecodeResponse resp;
@@ -109,7 +115,9 @@ int RunRetarget(const CliOptions& o, const std::vector<std::string>& args) {
   }
   auto req = BuildRetarget(o, args[0]);
   if (!req.ok()) return Fail(req.status());
-  auto stub = v1::Retargeter::NewStub(Channel(o));
+  auto channel = Channel(o);
+  if (!channel.ok()) return Fail(channel.status());
+  auto stub = v1::Retargeter::NewStub(*channel);
   grpc::ClientContext ctx;
   SetDeadline(o, &ctx);
   v1::RetargetResponse resp;
@@ -156,7 +164,9 @@ int RunRender(const CliOptions& o, const std::vector<std::string>& args) {
   if (ec)
     return Fail(absl::UnavailableError(absl::StrCat("cannot create ", o.out, ": ", ec.message())));
 
-  auto stub = v1::Retargeter::NewStub(Channel(o));
+  auto channel = Channel(o);
+  if (!channel.ok()) return Fail(channel.status());
+  auto stub = v1::Retargeter::NewStub(*channel);
   grpc::ClientContext ctx;
   SetDeadline(deadline_ms, &ctx);
   auto reader = stub->RenderView(&ctx, req);
@@ -194,7 +204,9 @@ int RunActor(const CliOptions& o, const std::vector<std::string>& args) {
   const std::string usage =
       "transmomo actor create ID CLIP [--overwrite] | get ID | list [--page_size N] | delete ID";
   if (args.empty()) return Usage(usage);
-  auto stub = v1::Retargeter::NewStub(Channel(o));
+  auto channel = Channel(o);
+  if (!channel.ok()) return Fail(channel.status());
+  auto stub = v1::Retargeter::NewStub(*channel);
   const std::string& verb = args[0];
   if (verb == "create" && args.size() == 3) {
     v1::CreateActorRequest req;

@@ -78,7 +78,9 @@ absl::StatusOr<v1::RetargetResponse> Retarget(const CliOptions& o, v1::Retargete
 absl::Status SideBySide(const CliOptions& o, const std::string& source) {
   auto req = BuildRetarget(o, source);
   if (!req.ok()) return req.status();
-  auto stub = v1::Retargeter::NewStub(Channel(o));
+  auto channel = Channel(o);
+  if (!channel.ok()) return channel.status();
+  auto stub = v1::Retargeter::NewStub(*channel);
   auto resp = Retarget(o, stub.get(), *req);
   if (!resp.ok()) return resp.status();
   std::vector<render::PanelTrack> tracks;
@@ -100,7 +102,9 @@ absl::Status Turntable(const CliOptions& o, const std::string& clip) {
   if (o.views < 1 || o.views > 36) {
     return absl::InvalidArgumentError(absl::StrCat("--views must lie in [1, 36], got ", o.views));
   }
-  auto stub = v1::Retargeter::NewStub(Channel(o));
+  auto channel = Channel(o);
+  if (!channel.ok()) return channel.status();
+  auto stub = v1::Retargeter::NewStub(*channel);
   std::vector<render::PanelTrack> tracks;
   double fps = 30;
   const bool retarget = !o.actor.empty() || !o.target.empty();
@@ -158,7 +162,9 @@ absl::Status Interpolate(const CliOptions& o, const std::string& a, const std::s
     s->mutable_data()->Truncate(frames * s->joints() * 3);
     s->set_frames(frames);
   }
-  auto stub = v1::Retargeter::NewStub(Channel(o));
+  auto channel = Channel(o);
+  if (!channel.ok()) return channel.status();
+  auto stub = v1::Retargeter::NewStub(*channel);
   auto ca = Encode(o, stub.get(), *sa);
   if (!ca.ok()) return ca.status();
   auto cb = Encode(o, stub.get(), *sb);

@@ -1,10 +1,12 @@
 # server/: the transmomo.v1.Retargeter gRPC server.
 #   transmomo_profile_store  actor ids + profile stores (memory, SQLite, Redis, LRU cache); no torch
+#   transmomo_api_keys       the --api-keys file and key -> tenant (no gRPC; OpenSSL SHA-256)
 #   transmomo_engine         the model behind plain C++ types (the only LibTorch code here)
 #   transmomo_service        proto conversion + validation, the gRPC service, server lifecycle
 #   transmomo-server         the executable (build/bin)
 find_package(SQLite3 REQUIRED)
 find_package(PkgConfig REQUIRED)
+find_package(OpenSSL REQUIRED)  # OpenSSL::Crypto: SHA-256 of API keys, PEM checks of TLS files
 pkg_check_modules(HIREDIS REQUIRED IMPORTED_TARGET GLOBAL hiredis)  # PkgConfig::HIREDIS
 
 add_library(transmomo_profile_store STATIC
@@ -22,6 +24,12 @@ target_link_libraries(transmomo_profile_store PUBLIC absl::status absl::statusor
   nlohmann_json::nlohmann_json)
 target_compile_options(transmomo_profile_store PRIVATE ${TRANSMOMO_WARNINGS})
 
+add_library(transmomo_api_keys STATIC api_keys.cc)
+target_include_directories(transmomo_api_keys PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(transmomo_api_keys PUBLIC absl::status absl::statusor absl::strings
+  PRIVATE OpenSSL::Crypto)
+target_compile_options(transmomo_api_keys PRIVATE ${TRANSMOMO_WARNINGS})
+
 add_library(transmomo_engine STATIC engine.cc)
 target_include_directories(transmomo_engine PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(transmomo_engine PUBLIC absl::status absl::statusor absl::time
@@ -31,13 +39,14 @@ target_compile_options(transmomo_engine PRIVATE ${TRANSMOMO_WARNINGS})
 add_library(transmomo_service STATIC
   proto_conversion.cc
   retargeter_service.cc
+  security_flags.cc
   server.cc
   yaw_projection.cc
 )
 target_include_directories(transmomo_service PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(transmomo_service PUBLIC transmomo_proto transmomo_engine
-  transmomo_profile_store transmomo_render transmomo_formats gRPC::grpc++ gRPC::grpc++_reflection spdlog::spdlog
-  absl::strings absl::time)
+  transmomo_profile_store transmomo_api_keys transmomo_render transmomo_formats gRPC::grpc++
+  gRPC::grpc++_reflection spdlog::spdlog absl::strings absl::time PRIVATE OpenSSL::Crypto)
 target_compile_options(transmomo_service PRIVATE ${TRANSMOMO_WARNINGS})
 
 add_executable(transmomo-server server_main.cc)

@@ -25,4 +25,12 @@ absl::Status ValidateActorId(absl::string_view id, absl::string_view field) {
   return absl::OkStatus();
 }
 
+std::string TenantPrefix(absl::string_view tenant) {
+  return tenant.empty() ? std::string() : absl::StrCat(tenant, "/");
+}
+
+std::string StoreId(absl::string_view tenant, absl::string_view actor_id) {
+  return absl::StrCat(TenantPrefix(tenant), actor_id);
+}
+
 }  // namespace transmomo::server

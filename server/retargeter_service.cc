@@ -11,9 +11,12 @@
 #include <tuple>
 #include <utility>
 
+#include "absl/strings/ascii.h"
 #include "absl/strings/cord.h"
 #include "absl/strings/escaping.h"
+#include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
+#include "absl/strings/str_replace.h"
 #include "absl/time/clock.h"
 #include "render/label_map.h"
 #include "render/png.h"
@@ -38,6 +41,20 @@ absl::Time ClientDeadline(const grpc::ServerContext* ctx) {
 absl::Status WithField(const absl::Status& s, absl::string_view field) {
   if (s.ok()) return s;
   absl::Status out(s.code(), absl::StrCat(field, ": ", s.message()));
+  s.ForEachPayload(
+      [&out](absl::string_view url, const absl::Cord& payload) { out.SetPayload(url, payload); });
+  return out;
+}
+
+// A store's status about `store_id` in the caller's terms: the quoted store id becomes the quoted
+// actor id, so that no message shows the namespace (a missing actor of another tenant reads
+// exactly like an id that never existed).
+absl::Status InCallerTerms(const absl::Status& s, const std::string& store_id,
+                           const std::string& actor_id) {
+  if (s.ok() || store_id == actor_id) return s;
+  absl::Status out(s.code(),
+                   absl::StrReplaceAll(s.message(), {{absl::StrCat("\"", store_id, "\""),
+                                                      absl::StrCat("\"", actor_id, "\"")}}));
   s.ForEachPayload(
       [&out](absl::string_view url, const absl::Cord& payload) { out.SetPayload(url, payload); });
   return out;
@@ -122,8 +139,34 @@ absl::StatusOr<std::string> ParsePageToken(const std::string& token) {
 }  // namespace
 
 RetargeterService::RetargeterService(const Engine* engine, ProfileStore* store,
-                                     RequestLimits limits)
-    : engine_(engine), store_(store), limits_(limits) {}
+                                     RequestLimits limits, std::shared_ptr<const ApiKeys> api_keys)
+    : engine_(engine), store_(store), limits_(limits), api_keys_(std::move(api_keys)) {}
+
+absl::StatusOr<std::string> RetargeterService::Authenticate(const grpc::ServerContext& ctx) const {
+  if (api_keys_ == nullptr) return std::string();
+  const auto& metadata = ctx.client_metadata();
+  std::optional<absl::string_view> key;
+  if (auto it = metadata.find(kAuthorizationHeader); it != metadata.end()) {
+    const absl::string_view value(it->second.data(), it->second.size());
+    constexpr absl::string_view kScheme = "bearer ";  // case-insensitive (RFC 7235)
+    if (value.size() > kScheme.size() &&
+        absl::EqualsIgnoreCase(value.substr(0, kScheme.size()), kScheme)) {
+      key = absl::StripAsciiWhitespace(value.substr(kScheme.size()));
+    }
+  }
+  if (!key.has_value()) {
+    if (auto it = metadata.find(kApiKeyHeader); it != metadata.end()) {
+      key = absl::StripAsciiWhitespace(absl::string_view(it->second.data(), it->second.size()));
+    }
+  }
+  if (!key.has_value() || key->empty()) {
+    return absl::UnauthenticatedError(
+        "missing API key: send the metadata \"authorization: Bearer KEY\" or \"x-api-key: KEY\"");
+  }
+  auto tenant = api_keys_->TenantOf(*key);
+  if (!tenant.has_value()) return absl::UnauthenticatedError("unknown API key");
+  return *std::move(tenant);
+}
 
 CallContext RetargeterService::Call(grpc::ServerContext* ctx) const {
   CallContext call;
@@ -146,6 +189,7 @@ grpc::Status RetargeterService::Finish(const char* rpc, const absl::Status& s, a
   }
   if (absl::IsCancelled(s)) counters_.calls_cancelled.fetch_add(1);
   if (absl::IsDeadlineExceeded(s)) counters_.calls_past_deadline.fetch_add(1);
+  if (absl::IsUnauthenticated(s)) counters_.calls_unauthenticated.fetch_add(1);
   return ToGrpcStatus(s);
 }
 
@@ -164,6 +208,7 @@ grpc::Status RetargeterService::Encode(grpc::ServerContext* ctx, const v1::Encod
                                        v1::EncodeResponse* resp) {
   const absl::Time start = absl::Now();
   auto run = [&]() -> absl::Status {
+    if (auto tenant = Authenticate(*ctx); !tenant.ok()) return tenant.status();
     if (!req->has_sequence()) return absl::InvalidArgumentError("sequence: required");
     auto prepared =
         PrepareSequence(req->sequence(), req->smoothing_sigma(), "sequence", "smoothing_sigma");
@@ -182,6 +227,7 @@ grpc::Status RetargeterService::Decode(grpc::ServerContext* ctx, const v1::Decod
                                        v1::DecodeResponse* resp) {
   const absl::Time start = absl::Now();
   auto run = [&]() -> absl::Status {
+    if (auto tenant = Authenticate(*ctx); !tenant.ok()) return tenant.status();
     auto codes = DecodeCodesFromProto(*req, limits_);
     if (!codes.ok()) return codes.status();
     auto decoded = engine_->Decode(*codes, req->yaw(), Call(ctx));
@@ -196,10 +242,13 @@ grpc::Status RetargeterService::Decode(grpc::ServerContext* ctx, const v1::Decod
 }
 
 absl::StatusOr<ActorProfile> RetargeterService::LoadUsableActor(const std::string& id,
-                                                                const std::string& field) {
+                                                                const std::string& field,
+                                                                const std::string& tenant) {
   if (auto s = ValidateActorId(id, field); !s.ok()) return s;
-  auto profile = store_->Get(id);
-  if (!profile.ok()) return WithField(profile.status(), field);
+  const std::string store_id = StoreId(tenant, id);
+  auto profile = store_->Get(store_id);
+  if (!profile.ok()) return WithField(InCallerTerms(profile.status(), store_id, id), field);
+  profile->id = id;  // the caller's name for it, in every message below
   if (profile->model_version != engine_->model_version()) {
     return absl::FailedPreconditionError(absl::StrCat(
         field, ": actor \"", id, "\" was made by model version \"", profile->model_version,
@@ -211,7 +260,7 @@ absl::StatusOr<ActorProfile> RetargeterService::LoadUsableActor(const std::strin
 }
 
 absl::StatusOr<RetargeterService::RetargetPlan> RetargeterService::PlanRetarget(
-    const v1::RetargetRequest& req, const std::string& prefix) {
+    const v1::RetargetRequest& req, const std::string& prefix, const std::string& tenant) {
   if (!req.has_source()) {
     return absl::InvalidArgumentError(absl::StrCat(prefix, "source: required"));
   }
@@ -240,7 +289,7 @@ absl::StatusOr<RetargeterService::RetargetPlan> RetargeterService::PlanRetarget(
   if (!source.ok()) return source.status();
   plan.source = *std::move(source);
   if (req.target_case() == v1::RetargetRequest::kActorId) {
-    auto profile = LoadUsableActor(req.actor_id(), prefix + "actor_id");
+    auto profile = LoadUsableActor(req.actor_id(), prefix + "actor_id", tenant);
     if (!profile.ok()) return profile.status();
     plan.target = ProfileCodes(*profile);
     plan.width = plan.target.width;
@@ -287,7 +336,9 @@ grpc::Status RetargeterService::Retarget(grpc::ServerContext* ctx, const v1::Ret
                                          v1::RetargetResponse* resp) {
   const absl::Time start = absl::Now();
   auto run = [&]() -> absl::Status {
-    auto plan = PlanRetarget(*req, "");
+    auto tenant = Authenticate(*ctx);
+    if (!tenant.ok()) return tenant.status();
+    auto plan = PlanRetarget(*req, "", *tenant);
     if (!plan.ok()) return plan.status();
     auto r = RunRetarget(*plan, Call(ctx));
     if (!r.ok()) return r.status();
@@ -304,7 +355,8 @@ grpc::Status RetargeterService::Retarget(grpc::ServerContext* ctx, const v1::Ret
 
 absl::Status RetargeterService::RenderViewImpl(grpc::ServerContext* ctx,
                                                const v1::RenderViewRequest& req,
-                                               grpc::ServerWriter<v1::RenderViewResponse>* writer) {
+                                               grpc::ServerWriter<v1::RenderViewResponse>* writer,
+                                               const std::string& tenant) {
   // Everything is validated before the model runs.
   for (int i = 0; i < req.yaws_size(); ++i) {
     if (auto s = ValidateYaw(req.yaws(i), absl::StrCat("yaws[", i, "]")); !s.ok()) return s;
@@ -329,7 +381,7 @@ absl::Status RetargeterService::RenderViewImpl(grpc::ServerContext* ctx,
       break;
     }
     case v1::RenderViewRequest::kRetarget: {
-      auto p = PlanRetarget(req.retarget(), "retarget.");
+      auto p = PlanRetarget(req.retarget(), "retarget.", tenant);
       if (!p.ok()) return p.status();
       plan = *std::move(p);
       frames = plan->source.frames;  // a retarget has the source's length
@@ -444,7 +496,9 @@ grpc::Status RetargeterService::RenderView(grpc::ServerContext* ctx,
                                            const v1::RenderViewRequest* req,
                                            grpc::ServerWriter<v1::RenderViewResponse>* writer) {
   const absl::Time start = absl::Now();
-  return Finish("RenderView", RenderViewImpl(ctx, *req, writer), start);
+  auto tenant = Authenticate(*ctx);
+  if (!tenant.ok()) return Finish("RenderView", tenant.status(), start);
+  return Finish("RenderView", RenderViewImpl(ctx, *req, writer, *tenant), start);
 }
 
 grpc::Status RetargeterService::CreateActor(grpc::ServerContext* ctx,
@@ -452,6 +506,8 @@ grpc::Status RetargeterService::CreateActor(grpc::ServerContext* ctx,
                                             v1::CreateActorResponse* resp) {
   const absl::Time start = absl::Now();
   auto run = [&]() -> absl::Status {
+    auto tenant = Authenticate(*ctx);
+    if (!tenant.ok()) return tenant.status();
     if (auto s = ValidateActorId(req->actor_id()); !s.ok()) return s;
     if (!req->has_sequence()) return absl::InvalidArgumentError("sequence: required");
     auto prepared =
@@ -460,7 +516,7 @@ grpc::Status RetargeterService::CreateActor(grpc::ServerContext* ctx,
     auto codes = engine_->Encode(*prepared, /*structure_only=*/true, Call(ctx));
     if (!codes.ok()) return codes.status();
     ActorProfile p;
-    p.id = req->actor_id();
+    p.id = StoreId(*tenant, req->actor_id());
     p.body = codes->body;
     p.view = codes->view;
     p.placement = codes->placement;
@@ -472,8 +528,9 @@ grpc::Status RetargeterService::CreateActor(grpc::ServerContext* ctx,
     p.model_version = engine_->model_version();
     bool replaced = false;
     if (auto s = store_->Put(p, req->overwrite(), &replaced); !s.ok()) {
-      return WithField(s, "actor_id");
+      return WithField(InCallerTerms(s, p.id, req->actor_id()), "actor_id");
     }
+    p.id = req->actor_id();
     resp->set_model_version(engine_->model_version());
     ProfileToProto(p, resp->mutable_profile());
     resp->set_filled_points(static_cast<int32_t>(prepared->filled_points));
@@ -487,9 +544,13 @@ grpc::Status RetargeterService::GetActor(grpc::ServerContext* ctx, const v1::Get
                                          v1::GetActorResponse* resp) {
   const absl::Time start = absl::Now();
   auto run = [&]() -> absl::Status {
+    auto tenant = Authenticate(*ctx);
+    if (!tenant.ok()) return tenant.status();
     if (auto s = ValidateActorId(req->actor_id()); !s.ok()) return s;
-    auto p = store_->Get(req->actor_id());
-    if (!p.ok()) return WithField(p.status(), "actor_id");
+    const std::string store_id = StoreId(*tenant, req->actor_id());
+    auto p = store_->Get(store_id);
+    if (!p.ok()) return WithField(InCallerTerms(p.status(), store_id, req->actor_id()), "actor_id");
+    p->id = req->actor_id();
     resp->set_model_version(engine_->model_version());
     ProfileToProto(*p, resp->mutable_profile());
     return absl::OkStatus();
@@ -497,11 +558,62 @@ grpc::Status RetargeterService::GetActor(grpc::ServerContext* ctx, const v1::Get
   return Finish("GetActor", run(), start);
 }
 
+absl::StatusOr<std::vector<ActorProfile>> RetargeterService::ListPage(const std::string& tenant,
+                                                                      const std::string& after,
+                                                                      int size, bool* more) {
+  // One extra profile tells whether another page follows.
+  std::vector<ActorProfile> page;
+  if (!tenant.empty()) {
+    // The tenant's store ids are contiguous in byte order: from PREFIX + after up to the first id
+    // without the prefix.
+    const std::string prefix = TenantPrefix(tenant);
+    auto rows = store_->List(prefix + after, size + 1);
+    if (!rows.ok()) {
+      if (absl::IsDataLoss(rows.status())) {
+        // The rows read past the tenant's last id belong to others: name none of them.
+        spdlog::error("ListActors of tenant {}: {}", tenant, rows.status().ToString());
+        return absl::DataLossError("a stored actor profile is corrupt (the server's log names it)");
+      }
+      return rows.status();
+    }
+    for (ActorProfile& p : *rows) {
+      if (!absl::StartsWith(p.id, prefix)) break;
+      p.id.erase(0, prefix.size());
+      page.push_back(std::move(p));
+    }
+  } else {
+    // No authentication: the ids without a namespace. A namespaced id "T/..." skips the whole
+    // run of T's ids at once: "T/\x7f" sorts after all of them (id characters are below 0x7f).
+    std::string cursor = after;
+    while (static_cast<int>(page.size()) <= size) {
+      auto rows = store_->List(cursor, size + 1);
+      if (!rows.ok()) return rows.status();
+      bool skipped = false;
+      for (ActorProfile& p : *rows) {
+        if (const size_t slash = p.id.find('/'); slash != std::string::npos) {
+          cursor = p.id.substr(0, slash + 1) + "\x7f";
+          skipped = true;
+          break;
+        }
+        cursor = p.id;
+        page.push_back(std::move(p));
+        if (static_cast<int>(page.size()) > size) break;
+      }
+      if (!skipped && static_cast<int>(rows->size()) <= size) break;  // the store has no more
+    }
+  }
+  *more = static_cast<int>(page.size()) > size;
+  if (*more) page.resize(size);
+  return page;
+}
+
 grpc::Status RetargeterService::ListActors(grpc::ServerContext* ctx,
                                            const v1::ListActorsRequest* req,
                                            v1::ListActorsResponse* resp) {
   const absl::Time start = absl::Now();
   auto run = [&]() -> absl::Status {
+    auto tenant = Authenticate(*ctx);
+    if (!tenant.ok()) return tenant.status();
     if (req->page_size() < 0 || req->page_size() > limits_.max_page_size) {
       return absl::InvalidArgumentError(absl::StrCat(
           "page_size: must be in [0, ", limits_.max_page_size, "], got ", req->page_size()));
@@ -513,11 +625,9 @@ grpc::Status RetargeterService::ListActors(grpc::ServerContext* ctx,
       if (!parsed.ok()) return parsed.status();
       after = *parsed;
     }
-    // One extra row tells whether another page follows.
-    auto rows = store_->List(after, size + 1);
+    bool more = false;
+    auto rows = ListPage(*tenant, after, size, &more);
     if (!rows.ok()) return rows.status();
-    const bool more = static_cast<int>(rows->size()) > size;
-    if (more) rows->resize(size);
     resp->set_model_version(engine_->model_version());
     for (const auto& p : *rows) ProfileToProto(p, resp->add_actors());
     if (more) resp->set_next_page_token(MakePageToken(rows->back().id));
@@ -531,8 +641,13 @@ grpc::Status RetargeterService::DeleteActor(grpc::ServerContext* ctx,
                                             v1::DeleteActorResponse* resp) {
   const absl::Time start = absl::Now();
   auto run = [&]() -> absl::Status {
+    auto tenant = Authenticate(*ctx);
+    if (!tenant.ok()) return tenant.status();
     if (auto s = ValidateActorId(req->actor_id()); !s.ok()) return s;
-    if (auto s = store_->Delete(req->actor_id()); !s.ok()) return WithField(s, "actor_id");
+    const std::string store_id = StoreId(*tenant, req->actor_id());
+    if (auto s = store_->Delete(store_id); !s.ok()) {
+      return WithField(InCallerTerms(s, store_id, req->actor_id()), "actor_id");
+    }
     resp->set_model_version(engine_->model_version());
     return absl::OkStatus();
   };

@@ -10,14 +10,27 @@
 //
 // Model calls honour the call's deadline (limits.max_deadline_ms for calls without one) and its
 // cancellation, also while waiting for an inference slot.
+//
+// Authentication (with `api_keys`): every RPC first reads the caller's key from the metadata
+// "authorization: Bearer KEY" (else "x-api-key: KEY") and answers UNAUTHENTICATED ("missing API
+// key" / "unknown API key", never echoing the key) without one of the known keys. The key's
+// tenant is the caller's actor namespace: its actors are stored under "TENANT/ID"
+// (actor_id.h), and no RPC reaches another namespace: another tenant's actor is NOT_FOUND with
+// the message of an id that never existed, ListActors lists the caller's actors only (ids
+// without the prefix; page tokens are read within the caller's namespace). Without `api_keys`
+// every caller is the tenant "" (actor ids stored as they are; ListActors skips namespaced ids).
 #ifndef TRANSMOMO_SERVER_RETARGETER_SERVICE_H_
 #define TRANSMOMO_SERVER_RETARGETER_SERVICE_H_
 
 #include <atomic>
 #include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
 
 #include "absl/status/statusor.h"
 #include "server/actor_profile.h"
+#include "server/api_keys.h"
 #include "server/engine.h"
 #include "server/profile_store.h"
 #include "server/request_limits.h"
@@ -27,19 +40,25 @@ namespace transmomo::server {
 
 // Counters for monitoring (and tests).
 struct ServiceCounters {
-  std::atomic<int64_t> frames_streamed{0};      // RenderView frames written
-  std::atomic<int64_t> renders_cancelled{0};    // RenderView calls stopped by cancellation
-  std::atomic<int64_t> renders_finished{0};     // RenderView calls that wrote every frame
-  std::atomic<int64_t> renders_refused{0};      // RenderView calls over max_concurrent_renders
-  std::atomic<int64_t> renders_admitted{0};     // RenderView calls that took a render slot
-  std::atomic<int64_t> calls_cancelled{0};      // RPCs that ended with CANCELLED
-  std::atomic<int64_t> calls_past_deadline{0};  // RPCs that ended with DEADLINE_EXCEEDED
+  std::atomic<int64_t> frames_streamed{0};        // RenderView frames written
+  std::atomic<int64_t> renders_cancelled{0};      // RenderView calls stopped by cancellation
+  std::atomic<int64_t> renders_finished{0};       // RenderView calls that wrote every frame
+  std::atomic<int64_t> renders_refused{0};        // RenderView calls over max_concurrent_renders
+  std::atomic<int64_t> renders_admitted{0};       // RenderView calls that took a render slot
+  std::atomic<int64_t> calls_cancelled{0};        // RPCs that ended with CANCELLED
+  std::atomic<int64_t> calls_past_deadline{0};    // RPCs that ended with DEADLINE_EXCEEDED
+  std::atomic<int64_t> calls_unauthenticated{0};  // RPCs refused with UNAUTHENTICATED
 };
 
 class RetargeterService final : public v1::Retargeter::Service {
  public:
-  // `engine` and `store` must outlive the service.
-  RetargeterService(const Engine* engine, ProfileStore* store, RequestLimits limits);
+  // `engine` and `store` must outlive the service. `api_keys` null: no authentication.
+  RetargeterService(const Engine* engine, ProfileStore* store, RequestLimits limits,
+                    std::shared_ptr<const ApiKeys> api_keys = nullptr);
+
+  // Metadata keys that carry the API key: "authorization: Bearer KEY" or "x-api-key: KEY".
+  static constexpr char kAuthorizationHeader[] = "authorization";
+  static constexpr char kApiKeyHeader[] = "x-api-key";
 
   grpc::Status Encode(grpc::ServerContext* ctx, const v1::EncodeRequest* req,
                       v1::EncodeResponse* resp) override;
@@ -79,17 +98,29 @@ class RetargeterService final : public v1::Retargeter::Service {
     float start_x = 0;          // target's first-frame hip x (the yaw axis)
     int64_t source_filled = 0, target_filled = 0;
   };
-  // Fields of `req` are named with `prefix` ("" or "retarget.").
+  // The caller's tenant ("" without authentication), or UNAUTHENTICATED. The one place that
+  // reads the key from the call's metadata.
+  absl::StatusOr<std::string> Authenticate(const grpc::ServerContext& ctx) const;
+  // Fields of `req` are named with `prefix` ("" or "retarget."); an actor target is looked up
+  // in the namespace of `tenant`.
   absl::StatusOr<RetargetPlan> PlanRetarget(const v1::RetargetRequest& req,
-                                            const std::string& prefix);
+                                            const std::string& prefix, const std::string& tenant);
   absl::StatusOr<RetargetResult> RunRetarget(const RetargetPlan& plan, const CallContext& call);
   // ClipFromProto + ValidateSmoothing + Engine::Prepare, errors prefixed with `field`.
   absl::StatusOr<PreparedClip> PrepareSequence(const v1::KeypointSequence& seq,
                                                double smoothing_sigma, const std::string& field,
                                                const std::string& sigma_field) const;
-  absl::StatusOr<ActorProfile> LoadUsableActor(const std::string& id, const std::string& field);
+  absl::StatusOr<ActorProfile> LoadUsableActor(const std::string& id, const std::string& field,
+                                               const std::string& tenant);
   absl::Status RenderViewImpl(grpc::ServerContext* ctx, const v1::RenderViewRequest& req,
-                              grpc::ServerWriter<v1::RenderViewResponse>* writer);
+                              grpc::ServerWriter<v1::RenderViewResponse>* writer,
+                              const std::string& tenant);
+  // One page of ListActors in the namespace of `tenant`: up to `size` profiles after the actor
+  // id `after` ("" = from the first), ids without the namespace prefix; *more tells whether
+  // another page follows.
+  absl::StatusOr<std::vector<ActorProfile>> ListPage(const std::string& tenant,
+                                                     const std::string& after, int size,
+                                                     bool* more);
   // The call's deadline (limits_.max_deadline_ms from now if it has none) and cancellation.
   CallContext Call(grpc::ServerContext* ctx) const;
   // Logs the outcome of an RPC, counts it and converts its status.
@@ -98,6 +129,7 @@ class RetargeterService final : public v1::Retargeter::Service {
   const Engine* engine_;
   ProfileStore* store_;
   const RequestLimits limits_;
+  const std::shared_ptr<const ApiKeys> api_keys_;
   ServiceCounters counters_;
   std::atomic<int> renders_in_flight_{0};
 };

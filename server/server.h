@@ -3,6 +3,11 @@
 // service and server reflection, reporting SERVING (the port is closed during warm-up); Shutdown
 // reports NOT_SERVING, drains in-flight calls until a deadline and stops. Used by transmomo-server
 // and by the tests.
+//
+// Security: the port speaks TLS with options.tls (mTLS with a client CA), plain text without;
+// options.api_keys turns on API keys and tenants (retargeter_service.h), null leaves every
+// caller the tenant "". The health service and reflection need no key. ApplySecurityFlags
+// (security_flags.h) fills both from transmomo-server's flags.
 #ifndef TRANSMOMO_SERVER_SERVER_H_
 #define TRANSMOMO_SERVER_SERVER_H_
 
@@ -14,6 +19,7 @@
 
 #include "absl/status/statusor.h"
 #include "absl/time/time.h"
+#include "server/api_keys.h"
 #include "server/engine.h"
 #include "server/profile_store.h"
 #include "server/request_limits.h"
@@ -22,6 +28,13 @@
 namespace transmomo::server {
 
 inline constexpr char kServiceName[] = "transmomo.v1.Retargeter";
+
+// TLS of the listening port, as PEM text.
+struct TlsOptions {
+  std::string cert_chain;   // the server's certificate chain; empty (with private_key): plain text
+  std::string private_key;  // its key
+  std::string client_ca;    // set: clients must present a certificate signed by these roots (mTLS)
+};
 
 struct ServerOptions {
   std::string listen = "0.0.0.0:50051";                // HOST:PORT; port 0 picks a free port
@@ -35,11 +48,15 @@ struct ServerOptions {
   RequestLimits limits;
   int max_message_bytes = 64 << 20;  // receive and send limit per message
   int warmup_iterations = 3;
+  // Null: no authentication, every caller is the tenant "" (the tests' default).
+  std::shared_ptr<const ApiKeys> api_keys;
+  TlsOptions tls;
 };
 
 class TransmomoServer {
  public:
-  // Everything up to SERVING; fails on a bad model file, store or listen address.
+  // Everything up to SERVING; fails on a bad model file, store or listen address, and
+  // (INVALID_ARGUMENT) on half a TLS key pair or a client CA without one.
   static absl::StatusOr<std::unique_ptr<TransmomoServer>> Start(const ServerOptions& options);
   ~TransmomoServer();
 

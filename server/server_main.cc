@@ -1,7 +1,8 @@
 // transmomo-server: the TransMoMo retargeting gRPC server.
 //
 //   transmomo-server --listen 0.0.0.0:50051 --store sqlite:transmomo-profiles.db
-//                    --model model/weights/transmomo.safetensors
+//                    --model model/weights/transmomo.safetensors --api-keys keys.txt
+//                    --tls-cert server.pem --tls-key server.key
 //
 // Flags (dashes and underscores are interchangeable in flag names):
 //   --listen HOST:PORT        default 0.0.0.0:50051
@@ -13,7 +14,12 @@
 //   --max_frames N --max_message_bytes N --drain_seconds S --warmup N --log_level LEVEL
 //   --max_deadline_ms MS      deadline of calls that set none (default 300000)
 //   --max_concurrent_renders N  RenderView calls at once (default 2 x cores)
-//   --insecure-no-auth        accepted; there is no authentication yet, so it changes nothing
+//   --api-keys FILE           lines "KEY TENANT" or "sha256:HEX TENANT" (server/api_keys.h):
+//                               every Retargeter call needs a key; each tenant its own actors
+//   --insecure-no-auth        no authentication (every caller is one tenant); one of the two
+//                               is required
+//   --tls-cert PEM --tls-key PEM   TLS on the port; --tls-client-ca PEM: require client
+//                               certificates signed by it (mTLS)
 // SIGTERM / SIGINT: NOT_SERVING, drain in-flight calls for --drain_seconds, then exit 0.
 #include <spdlog/spdlog.h>
 
@@ -26,6 +32,7 @@
 #include "absl/flags/flag.h"
 #include "absl/flags/parse.h"
 #include "absl/flags/usage.h"
+#include "server/security_flags.h"
 #include "server/server.h"
 
 #ifndef TRANSMOMO_DEFAULT_MODEL
@@ -54,8 +61,17 @@ ABSL_FLAG(int64_t, max_deadline_ms, 300000,
           "deadline of calls that set none, milliseconds (their wait for a slot included)");
 ABSL_FLAG(int, max_concurrent_renders, 0,
           "RenderView calls at once (more get RESOURCE_EXHAUSTED); 0 = 2 x cores");
+ABSL_FLAG(std::string, api_keys, "",
+          "API key file: lines \"KEY TENANT\" or \"sha256:HEX TENANT\" (# comments); every "
+          "Retargeter call then needs \"authorization: Bearer KEY\" or \"x-api-key: KEY\", and "
+          "each tenant sees only its own actors");
 ABSL_FLAG(bool, insecure_no_auth, false,
-          "serve without authentication (the only mode today; reserved for when auth exists)");
+          "serve without authentication: every caller can read and change every actor profile "
+          "(required unless --api-keys is given)");
+ABSL_FLAG(std::string, tls_cert, "", "PEM certificate chain of the server: TLS (with --tls-key)");
+ABSL_FLAG(std::string, tls_key, "", "PEM private key of --tls-cert");
+ABSL_FLAG(std::string, tls_client_ca, "",
+          "PEM CA certificates: clients must present a certificate signed by one (mTLS)");
 
 namespace {
 
@@ -81,7 +97,8 @@ std::vector<char*> NormalizeFlagNames(int argc, char** argv, std::vector<std::st
 int main(int argc, char** argv) {
   absl::SetProgramUsageMessage(
       "transmomo-server --listen HOST:PORT --model FILE "
-      "--store sqlite:PATH|redis:HOST:PORT|memory");
+      "--store sqlite:PATH|redis:HOST:PORT|memory (--api-keys FILE | --insecure-no-auth) "
+      "[--tls-cert PEM --tls-key PEM [--tls-client-ca PEM]]");
   std::vector<std::string> storage;
   std::vector<char*> args = NormalizeFlagNames(argc, argv, &storage);
   absl::ParseCommandLine(static_cast<int>(args.size()), args.data());
@@ -145,8 +162,24 @@ int main(int argc, char** argv) {
     spdlog::error("--max_deadline_ms and --max_concurrent_renders must be >= 1");
     return 2;
   }
-  if (!absl::GetFlag(FLAGS_insecure_no_auth)) {
-    spdlog::info("no authentication is implemented yet: serving without it");
+  transmomo::server::SecurityFlags security;
+  security.api_keys_file = absl::GetFlag(FLAGS_api_keys);
+  security.insecure_no_auth = absl::GetFlag(FLAGS_insecure_no_auth);
+  security.tls_cert_file = absl::GetFlag(FLAGS_tls_cert);
+  security.tls_key_file = absl::GetFlag(FLAGS_tls_key);
+  security.tls_client_ca_file = absl::GetFlag(FLAGS_tls_client_ca);
+  if (auto s = transmomo::server::ApplySecurityFlags(security, &options); !s.ok()) {
+    spdlog::error("{}", std::string(s.message()));
+    return 2;
+  }
+  if (options.api_keys == nullptr) {
+    spdlog::warn(
+        "AUTHENTICATION IS OFF (--insecure-no-auth): every caller can read and change every "
+        "actor profile; serve only on a trusted network, or pass --api-keys FILE");
+  } else if (options.tls.cert_chain.empty()) {
+    spdlog::warn(
+        "API keys travel in plain text without --tls-cert and --tls-key: anyone on the network "
+        "path can read them");
   }
 
   auto server = transmomo::server::TransmomoServer::Start(options);

@@ -13,7 +13,8 @@
 
 namespace transmomo::testing {
 
-// Test defaults: memory store, 1 slot x 1 thread, 1 warm-up pass, limits as the server's.
+// Test defaults: memory store, 1 slot x 1 thread, 1 warm-up pass, limits as the server's;
+// no authentication (every caller the tenant "") and plain text, as ServerOptions' own defaults.
 server::ServerOptions TestServerOptions(const std::string& model_path);
 
 class TestServer {
