@@ -1,0 +1,47 @@
+#!/usr/bin/env bash
+# Soak check (CI): one transmomo-server (SQLite store, API keys on, room for 8 renders at once),
+# 8 concurrent callers for SECONDS (default 60) with the client's bench (Retarget, RenderView
+# and actor calls); passes when no call failed and the server's resident memory at the end is within 10 % of its value
+# after a warm-up run of the same load. Prints both bench results and the memory figures.
+#
+# Usage: scripts/soak-test.sh [SECONDS]   (needs a build)
+set -euo pipefail
+root="$(cd "$(dirname "$0")/.." && pwd)"
+seconds="${1:-60}"
+bin="$root/build/bin"
+model="${TRANSMOMO_MODEL:-$root/model/weights/transmomo.safetensors}"
+work="$(mktemp -d "${TMPDIR:-/tmp}/transmomo-soak.XXXXXX")"
+port="$(python3 -c 'import socket; s=socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])')"
+key="soak-$(od -An -N8 -tx8 /dev/urandom | tr -d ' ')"
+echo "$key soak" >"$work/keys"
+(cd "$work" && exec "$bin/transmomo-server" --listen "127.0.0.1:$port" --model "$model" \
+   --api-keys "$work/keys" --warmup 1 --max_concurrent_renders 8) >"$work/server.log" 2>&1 &
+server_pid=$!
+trap 'kill -TERM $server_pid 2>/dev/null || true; wait 2>/dev/null || true' EXIT
+client=("$bin/transmomo" --server "127.0.0.1:$port" --api-key "$key")
+for _ in $(seq 1 120); do
+  "${client[@]}" --deadline_ms 1000 health >/dev/null 2>&1 && break
+  sleep 0.5
+done
+rss_kib() { awk '/^VmRSS:/ {print $2}' "/proc/$server_pid/status"; }
+load=(bench "$root/examples/dancer.json" --target "$root/examples/walker.json" --callers 8
+      --mix retarget=6,render=1,actor=3 --json --quiet)
+"${client[@]}" "${load[@]}" --seconds 10 >"$work/warmup.json"
+after_warmup=$(rss_kib)
+status=0
+"${client[@]}" "${load[@]}" --seconds "$seconds" >"$work/soak.json" || status=$?
+at_end=$(rss_kib)
+echo "soak: warm-up: $(cat "$work/warmup.json")"
+echo "soak: run:     $(cat "$work/soak.json")"
+growth=$(python3 -c "print(f'{100.0 * ($at_end - $after_warmup) / $after_warmup:.1f}')")
+echo "soak: server RSS after warm-up ${after_warmup} KiB, at the end ${at_end} KiB (${growth} %)"
+if [ "$status" -ne 0 ]; then
+  echo "soak: FAILED: calls failed (log: $work/server.log)" >&2
+  exit 1
+fi
+if python3 -c "import sys; sys.exit(0 if abs($at_end - $after_warmup) <= 0.10 * $after_warmup else 1)"; then
+  echo "soak: passed: zero failed calls, memory within 10 %"
+else
+  echo "soak: FAILED: memory changed by ${growth} % (more than 10 %)" >&2
+  exit 1
+fi
