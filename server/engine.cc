@@ -20,7 +20,7 @@ namespace transmomo::server {
 
 struct Engine::Impl {
   Impl(ModelBundle bundle, EngineOptions o)
-      : retargeter(std::move(bundle)), options(o), slots(o.slots) {}
+      : retargeter(std::move(bundle)), options(o), slots(o.slots, o.max_queued_calls) {}
   transmomo::Retargeter retargeter;
   EngineOptions options;
   mutable SlotPool slots;

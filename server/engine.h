@@ -21,6 +21,8 @@ namespace transmomo::server {
 struct EngineOptions {
   int slots = 1;             // concurrent model calls
   int threads_per_slot = 1;  // LibTorch intra-op threads of each call
+  // Calls that may wait for a slot; one more gets RESOURCE_EXHAUSTED at once (< 0: unbounded).
+  int max_queued_calls = -1;
 };
 
 // When a model call must give up: its deadline, and (optional) a check that its caller went

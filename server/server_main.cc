@@ -47,6 +47,9 @@ ABSL_FLAG(std::string, store, "sqlite:transmomo-profiles.db",
           "(shared by replicas) or memory");
 ABSL_FLAG(int, slots, 0, "concurrent inference calls; 0 = cores / threads_per_slot");
 ABSL_FLAG(int, threads_per_slot, 1, "LibTorch intra-op threads per inference call");
+ABSL_FLAG(int, max_queued_calls, 0,
+          "calls that may wait for an inference slot; more get RESOURCE_EXHAUSTED at once "
+          "(0 = 4 x slots, -1 = unbounded)");
 ABSL_FLAG(int64_t, max_frames, 20000, "most frames accepted in one sequence");
 ABSL_FLAG(int, max_message_bytes, 64 << 20, "largest request or response message, bytes");
 ABSL_FLAG(int, profile_cache, 256, "actor profiles kept in the LRU cache");
@@ -146,6 +149,13 @@ int main(int argc, char** argv) {
   if (options.engine.slots < 1 || options.engine.slots * options.engine.threads_per_slot > cores) {
     spdlog::error("--slots {} x --threads_per_slot {} must be >= 1 and <= the {} cores",
                   options.engine.slots, options.engine.threads_per_slot, cores);
+    return 2;
+  }
+  options.engine.max_queued_calls = absl::GetFlag(FLAGS_max_queued_calls);
+  if (options.engine.max_queued_calls == 0)
+    options.engine.max_queued_calls = 4 * options.engine.slots;
+  if (options.engine.max_queued_calls < -1) {
+    spdlog::error("--max_queued_calls must be >= -1");
     return 2;
   }
   options.limits.max_frames = absl::GetFlag(FLAGS_max_frames);

@@ -175,6 +175,32 @@ TEST(SlotPoolTest, WaitEndsAtTheDeadlineOrOnCancellation) {
   EXPECT_TRUE(pool.Acquire(absl::Now() + absl::Milliseconds(100)).ok());
 }
 
+TEST(SlotPoolTest, FullQueueIsRefusedAtOnce) {
+  SlotPool pool(1, /*max_waiting=*/1);
+  ASSERT_TRUE(pool.Acquire(absl::InfiniteFuture()).ok());  // the slot is taken
+  std::atomic<bool> waiter_done{false};
+  absl::Status waiter_status;
+  std::thread waiter([&] {  // the one allowed waiter
+    waiter_status = pool.Acquire(absl::Now() + absl::Seconds(10));
+    waiter_done = true;
+  });
+  while (pool.waiting() < 1) absl::SleepFor(absl::Milliseconds(1));
+  const absl::Time start = absl::Now();
+  const absl::Status refused = pool.Acquire(absl::Now() + absl::Seconds(10));
+  EXPECT_EQ(refused.code(), absl::StatusCode::kResourceExhausted) << refused;
+  EXPECT_LT(absl::Now() - start, absl::Milliseconds(500));  // at once, not at the deadline
+  EXPECT_NE(refused.message().find("--max_queued_calls"), std::string::npos);
+  EXPECT_FALSE(waiter_done.load());
+  pool.Release();  // the waiter gets the slot
+  waiter.join();
+  EXPECT_TRUE(waiter_status.ok()) << waiter_status;
+  // A deadline that has already passed is refused before any waiting.
+  pool.Release();
+  EXPECT_EQ(pool.Acquire(absl::Now() - absl::Milliseconds(1)).code(),
+            absl::StatusCode::kDeadlineExceeded);
+  EXPECT_TRUE(pool.Acquire(absl::InfiniteFuture()).ok());
+}
+
 TEST(StatusUtilTest, InternalDetailsStayOnTheServer) {
   const auto s = ToGrpcStatus(
       absl::InternalError("profile store /srv/secret/p.db: get: database disk image is malformed"));

@@ -694,6 +694,31 @@ class SlotWaitTest : public ::testing::Test {
   std::unique_ptr<server::SlotLease> lease_;
 };
 
+// Admission control: with the slot busy and no room to wait (--max_queued_calls 0 waiters),
+// a call is refused at once instead of waiting for its deadline.
+TEST(AdmissionTest, FullQueueAnswersResourceExhaustedAtOnce) {
+  auto options = TestServerOptions(Model());
+  options.engine.slots = 1;
+  options.engine.max_queued_calls = 0;
+  TestServer server(options);
+  auto lease = server.server().engine().HoldSlotForTesting();
+  auto stub = server.stub();
+  v1::EncodeRequest req;
+  *req.mutable_sequence() = MakeSequence(Fig::kWalker, 32);
+  v1::EncodeResponse resp;
+  grpc::ClientContext ctx;
+  SetDeadline(&ctx, 30);
+  const absl::Time start = absl::Now();
+  const grpc::Status s = stub->Encode(&ctx, req, &resp);
+  EXPECT_EQ(s.error_code(), grpc::RESOURCE_EXHAUSTED) << s.error_message();
+  EXPECT_NE(s.error_message().find("--max_queued_calls"), std::string::npos) << s.error_message();
+  EXPECT_LT(absl::Now() - start, absl::Seconds(5));  // not the 30 s deadline
+  lease.reset();  // the slot frees: the same call goes through
+  grpc::ClientContext again;
+  SetDeadline(&again, 30);
+  EXPECT_TRUE(stub->Encode(&again, req, &resp).ok());
+}
+
 TEST_F(SlotWaitTest, ServerDeadlineEndsTheWaitForASlot) {
   // No client deadline: only the server's own (--max_deadline_ms) can end the call, so the
   // status and its message come from the server.
