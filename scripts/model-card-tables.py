@@ -13,7 +13,7 @@ NAMES = {
     "limb_norm": "limb normalization (LN)",
     "edn_global": "EDN global normalization",
     "identity": "identity (copy the source)",
-    "oracle_limb_norm": "oracle-view LN: given the true yaw and 3D lengths (a ceiling, not a method)",
+    "oracle_ln": "oracle-view LN: given the true yaw and 3D lengths (a ceiling, not a method)",
 }
 
 
@@ -28,7 +28,7 @@ def table(j):
           f"model `{j['model_version']}`\n")
     print("| method | MSE | MAE | MSE, target shows the same motion | MSE, another motion |")
     print("|---|---|---|---|---|")
-    for key in ["transmomo", "limb_norm", "edn_global", "identity", "oracle_limb_norm"]:
+    for key in ["transmomo", "limb_norm", "edn_global", "identity", "oracle_ln"]:
         if key in m:
             r = m[key]
             print(f"| {NAMES[key]} | {r['mse']:.5f} | {r['mae']:.4f} | "
@@ -49,5 +49,5 @@ print("|---|---|---|")
 angles = sorted({int(k.split("@")[1]) for k in nv if "@" in k})
 for a in angles:
     t = nv.get(f"transmomo@{a}", {}).get("mse")
-    o = nv.get(f"oracle_limb_norm@{a}", {}).get("mse")
+    o = nv.get(f"oracle_ln@{a}", {}).get("mse")
     print(f"| {a} | {t:.5f} | {o:.6f} |" if o is not None else f"| {a} | {t:.5f} | |")
