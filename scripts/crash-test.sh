@@ -11,7 +11,9 @@ rounds="${1:-3}"
 bin="$root/build/bin"
 model="${TRANSMOMO_MODEL:-$root/model/weights/transmomo.safetensors}"
 work="$(mktemp -d "${TMPDIR:-/tmp}/transmomo-crash.XXXXXX")"
-port="$(python3 -c 'import socket; s=socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])')"
+# shellcheck source=lib/server.sh
+source "$root/scripts/lib/server.sh"
+port="$(free_port)"
 client=("$bin/transmomo" --server "127.0.0.1:$port" --quiet)
 server_pid=""
 trap '[ -n "$server_pid" ] && kill -KILL $server_pid 2>/dev/null; true' EXIT
@@ -20,10 +22,7 @@ start() {
   "$bin/transmomo-server" --listen "127.0.0.1:$port" --model "$model" \
     --store "sqlite:$work/profiles.db" --warmup 1 --insecure-no-auth >>"$work/server.log" 2>&1 &
   server_pid=$!
-  for _ in $(seq 1 120); do
-    "${client[@]}" --deadline_ms 1000 health >/dev/null 2>&1 && return 0
-    sleep 0.25
-  done
+  wait_serving "127.0.0.1:$port" && return 0
   echo "crash-test: the server did not come up (log: $work/server.log)" >&2
   exit 1
 }

@@ -21,7 +21,8 @@ cleanup() {
 }
 trap cleanup EXIT
 
-free_port() { python3 -c 'import socket; s=socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])'; }
+# shellcheck source=lib/server.sh
+source "$root/scripts/lib/server.sh"
 
 redis_port="$(free_port)"
 redis-server --port "$redis_port" --bind 127.0.0.1 --save "" --appendonly no \
@@ -43,11 +44,7 @@ for i in 1 2 3; do
 done
 replica2_pid="${pids[2]}"
 for port in "${ports[@]}"; do
-  for _ in $(seq 1 120); do
-    "$bin/transmomo" --server "127.0.0.1:$port" --deadline_ms 1000 health >/dev/null 2>&1 && break
-    sleep 0.5
-  done
-  "$bin/transmomo" --server "127.0.0.1:$port" --deadline_ms 2000 health >/dev/null
+  wait_serving "127.0.0.1:$port" || { echo "scale-out: replica on $port never served (logs in $work)" >&2; exit 1; }
 done
 echo "scale-out: redis on $redis_port, replicas on ${ports[*]} (logs in $work)"
 

@@ -11,7 +11,9 @@ seconds="${1:-60}"
 bin="$root/build/bin"
 model="${TRANSMOMO_MODEL:-$root/model/weights/transmomo.safetensors}"
 work="$(mktemp -d "${TMPDIR:-/tmp}/transmomo-soak.XXXXXX")"
-port="$(python3 -c 'import socket; s=socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])')"
+# shellcheck source=lib/server.sh
+source "$root/scripts/lib/server.sh"
+port="$(free_port)"
 key="soak-$(od -An -N8 -tx8 /dev/urandom | tr -d ' ')"
 echo "$key soak" >"$work/keys"
 (cd "$work" && exec "$bin/transmomo-server" --listen "127.0.0.1:$port" --model "$model" \
@@ -19,10 +21,7 @@ echo "$key soak" >"$work/keys"
 server_pid=$!
 trap 'kill -TERM $server_pid 2>/dev/null || true; wait 2>/dev/null || true' EXIT
 client=("$bin/transmomo" --server "127.0.0.1:$port" --api-key "$key")
-for _ in $(seq 1 120); do
-  "${client[@]}" --deadline_ms 1000 health >/dev/null 2>&1 && break
-  sleep 0.5
-done
+wait_serving "127.0.0.1:$port" || { echo "soak: the server never served (log: $work/server.log)" >&2; exit 1; }
 rss_kib() { awk '/^VmRSS:/ {print $2}' "/proc/$server_pid/status"; }
 load=(bench "$root/examples/dancer.json" --target "$root/examples/walker.json" --callers 8
       --mix retarget=6,render=1,actor=3 --json --quiet)

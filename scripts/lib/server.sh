@@ -3,6 +3,21 @@
 # 127.0.0.1:$port in a temporary working folder (so its default SQLite store lands there) and
 # waits until it reports SERVING; stop_server stops it with SIGTERM. Sets $client (the CLI with
 # --server) and $work. Needs: $root, $model, $port.
+# Also for scripts that run their own servers: free_port prints a free loopback TCP port;
+# wait_serving ADDR polls the health service of ADDR for up to 60 s (status 1 if it never
+# answers SERVING). Both need only $root.
+
+free_port() {
+  python3 -c 'import socket; s=socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])'
+}
+
+wait_serving() {
+  for _ in $(seq 1 240); do
+    "$root/build/bin/transmomo" --server "$1" --deadline_ms 1000 health >/dev/null 2>&1 && return 0
+    sleep 0.25
+  done
+  return 1
+}
 start_server() {
   local server_bin="$root/build/bin/transmomo-server"
   client=("$root/build/bin/transmomo" --server "127.0.0.1:$port")
