@@ -17,6 +17,11 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
+// grpc::StatusCode and absl::StatusCode share their numbers.
+absl::Status FromGrpc(const grpc::Status& s) {
+  return absl::Status(static_cast<absl::StatusCode>(s.error_code()), s.error_message());
+}
+
 double VideoFps(double fps) { return fps > 0 && fps <= 240 ? fps : 30; }
 
 // The retargeted (or decoded) poses the server returned, as a panel.
@@ -46,7 +51,7 @@ absl::StatusOr<v1::Codes> Encode(const CliOptions& o, v1::Retargeter::Stub* stub
   SetDeadline(o, &ctx);
   v1::EncodeResponse resp;
   if (auto s = stub->Encode(&ctx, req, &resp); !s.ok()) {
-    return absl::Status(static_cast<absl::StatusCode>(s.error_code()), s.error_message());
+    return FromGrpc(s);
   }
   return resp.codes();
 }
@@ -57,7 +62,7 @@ absl::StatusOr<v1::DecodeResponse> Decode(const CliOptions& o, v1::Retargeter::S
   SetDeadline(o, &ctx);
   v1::DecodeResponse resp;
   if (auto s = stub->Decode(&ctx, req, &resp); !s.ok()) {
-    return absl::Status(static_cast<absl::StatusCode>(s.error_code()), s.error_message());
+    return FromGrpc(s);
   }
   return resp;
 }
@@ -68,7 +73,7 @@ absl::StatusOr<v1::RetargetResponse> Retarget(const CliOptions& o, v1::Retargete
   SetDeadline(o, &ctx);
   v1::RetargetResponse resp;
   if (auto s = stub->Retarget(&ctx, req, &resp); !s.ok()) {
-    return absl::Status(static_cast<absl::StatusCode>(s.error_code()), s.error_message());
+    return FromGrpc(s);
   }
   return resp;
 }
