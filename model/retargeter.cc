@@ -27,24 +27,40 @@ torch::Tensor Windowed(int64_t length, int64_t core, int64_t context, int64_t ra
 
 }  // namespace
 
-torch::Tensor MakeBonesRigid(const torch::Tensor& joints3d) {
-  const int64_t b = joints3d.size(0), t = joints3d.size(1);
-  auto flat = joints3d.reshape({b * t, 1, kNumJoints, 3});
+namespace {
+
+// Limb lengths [B, T, 14] of joints [B, T, 15, D].
+torch::Tensor LimbLengthsPerFrame(const torch::Tensor& joints) {
   std::vector<torch::Tensor> lengths;
   for (const auto& limb : kLimbs) {
-    lengths.push_back((flat.select(2, limb.child) - flat.select(2, limb.parent)).norm(2, -1));
+    lengths.push_back((joints.select(2, limb.child) - joints.select(2, limb.parent)).norm(2, -1));
   }
-  auto len = torch::cat(lengths, 1).view({b, t, kNumLimbs});  // per frame
-  auto median = std::get<0>(len.median(1));                   // [B, 14]
-  auto group_sum = torch::zeros({b, kNumLimbGroups}, len.options());
-  auto group_n = torch::zeros({kNumLimbGroups}, len.options());
+  return torch::stack(lengths, 2);
+}
+
+}  // namespace
+
+torch::Tensor MedianGroupLengths(const torch::Tensor& joints) {
+  auto median = std::get<0>(LimbLengthsPerFrame(joints).median(1));  // [B, 14]
+  auto group_sum = torch::zeros({joints.size(0), kNumLimbGroups}, median.options());
+  auto group_n = torch::zeros({kNumLimbGroups}, median.options());
   for (int l = 0; l < kNumLimbs; ++l) {
     group_sum.select(1, kLimbs[l].group) += median.select(1, l);
     group_n[kLimbs[l].group] += 1;
   }
-  auto wanted = GroupToLimbFactors(group_sum / group_n);  // [B, 14]
+  return group_sum / group_n;
+}
+
+torch::Tensor SetLimbLengths(const torch::Tensor& joints, const torch::Tensor& group_lengths) {
+  const int64_t b = joints.size(0), t = joints.size(1), d = joints.size(3);
+  auto len = LimbLengthsPerFrame(joints);                  // [B, T, 14]
+  auto wanted = GroupToLimbFactors(group_lengths);         // [B, 14]
   auto factors = (wanted.unsqueeze(1) / len.clamp_min(1e-6)).reshape({b * t, kNumLimbs});
-  return ScaleLimbs(flat, factors).view(joints3d.sizes());
+  return ScaleLimbs(joints.reshape({b * t, 1, kNumJoints, d}), factors).view(joints.sizes());
+}
+
+torch::Tensor MakeBonesRigid(const torch::Tensor& joints3d) {
+  return SetLimbLengths(joints3d, MedianGroupLengths(joints3d));
 }
 
 Retargeter::Retargeter(ModelBundle model, RetargeterOptions options)
@@ -126,16 +142,22 @@ void Retargeter::StructureCodes(const torch::Tensor& x, torch::Tensor* body,
   *view = ae.view_encoder->forward(batch).mean(0);
 }
 
-EncodedSequence Retargeter::EncodeStructure(const torch::Tensor& joints) const {
+EncodedSequence Retargeter::EncodeStructure(const torch::Tensor& joints,
+                                            bool with_limb_lengths) const {
   torch::InferenceMode guard;
   EncodedSequence out;
   out.frames = joints.size(0);
   auto x = ToNetwork(joints, &out.placement);
   StructureCodes(x, &out.body, &out.view);
+  if (with_limb_lengths) {
+    out.limb_lengths =
+        ReconstructionLimbLengths(EncodeMotion(x).squeeze(0), out.body, out.view, out.frames);
+  }
   return out;
 }
 
-EncodedSequence Retargeter::Encode(const torch::Tensor& joints, bool with_structure) const {
+EncodedSequence Retargeter::Encode(const torch::Tensor& joints, bool with_structure,
+                                   bool with_limb_lengths) const {
   torch::InferenceMode guard;
   EncodedSequence out;
   out.frames = joints.size(0);
@@ -143,7 +165,44 @@ EncodedSequence Retargeter::Encode(const torch::Tensor& joints, bool with_struct
   out.motion = EncodeMotion(x).squeeze(0);
   if (!with_structure) return out;
   StructureCodes(x, &out.body, &out.view);
+  if (with_limb_lengths) {
+    out.limb_lengths = ReconstructionLimbLengths(out.motion, out.body, out.view, out.frames);
+  }
   return out;
+}
+
+torch::Tensor Retargeter::ReconstructionLimbLengths(const torch::Tensor& motion,
+                                                    const torch::Tensor& body,
+                                                    const torch::Tensor& view,
+                                                    int64_t frames) const {
+  SequencePlacement unit;  // scale 1: body heights
+  auto joints3d = Decode(motion, body, view, unit, frames).joints3d;  // [T, 15, 3]
+  return MedianGroupLengths(joints3d.unsqueeze(0)).squeeze(0);
+}
+
+DecodedSequence Retargeter::RetargetLiftedLimbs(const torch::Tensor& source_joints,
+                                                const EncodedSequence& source,
+                                                const EncodedSequence& target) const {
+  torch::InferenceMode guard;
+  TORCH_CHECK(source.limb_lengths.defined() && target.limb_lengths.defined(),
+              "RetargetLiftedLimbs needs the limb lengths of both sequences");
+  const float size_ratio = target.placement.scale / source.placement.scale;
+  // Pixels of the source -> pixels of the target, per limb group.
+  auto ratio = (target.limb_lengths / source.limb_lengths.clamp_min(1e-6)) * size_ratio;
+  auto src = source_joints.to(torch::kFloat32).unsqueeze(0);  // [1, T, 15, 2]
+  auto scaled = ScaleLimbs(src, GroupToLimbFactors(ratio.unsqueeze(0)));  // the hip stays
+  auto hip = src.narrow(2, kMidHip, 1);                                   // [1, T, 1, 2]
+  auto start = torch::tensor({target.placement.start_x, target.placement.start_y}).view({1, 1, 1, 2});
+  auto new_hip = start + (hip - hip.narrow(1, 0, 1)) * size_ratio;
+  DecodedSequence result;
+  result.joints2d = (scaled - hip + new_hip).squeeze(0);
+  // 3D: the source's reconstruction in the target's placement, with the target's lengths.
+  auto rec = Decode(source.motion, source.body, source.view, target.placement, source.frames);
+  result.joints3d =
+      SetLimbLengths(rec.joints3d.unsqueeze(0),
+                     (target.limb_lengths * target.placement.scale).unsqueeze(0))
+          .squeeze(0);
+  return result;
 }
 
 DecodedSequence Retargeter::Decode(const torch::Tensor& motion, const torch::Tensor& body,

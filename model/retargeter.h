@@ -37,6 +37,14 @@ struct RetargeterOptions {
 // sequence: the median over frames of its lengths, left and right averaged. Directions kept.
 torch::Tensor MakeBonesRigid(const torch::Tensor& joints3d);
 
+// Per-limb-group lengths [B, 8] of joints [B, T, 15, D] (D = 2 or 3): the median over frames of
+// each limb's length, left and right averaged. Units of the input.
+torch::Tensor MedianGroupLengths(const torch::Tensor& joints);
+
+// Joints [B, T, 15, D] with every frame's limb directions kept and the limb lengths set to
+// `group_lengths` [B, 8] (propagated from the mid-hip outward; the mid-hip does not move).
+torch::Tensor SetLimbLengths(const torch::Tensor& joints, const torch::Tensor& group_lengths);
+
 // A sequence's placement in its own picture: body height and first-frame mid-hip, pixels.
 struct SequencePlacement {
   float scale = 1;                 // robust body height, pixels
@@ -49,6 +57,10 @@ struct EncodedSequence {
   torch::Tensor view;    // [8]
   SequencePlacement placement;
   int64_t frames = 0;  // frames of the input (the decode is cropped to it)
+  // Per-limb-group 3D lengths [8] of the network's decoded reconstruction of this sequence
+  // (MedianGroupLengths), in body heights (pixels / placement.scale): the body's 3D
+  // proportions as the network sees them. Set only when asked for (with_limb_lengths).
+  torch::Tensor limb_lengths;
 };
 
 struct DecodedSequence {
@@ -67,9 +79,12 @@ class Retargeter {
 
   // joints: [T, 15, 2] pixels, complete (PrepareKeypoints), T >= 1. With with_structure false
   // only the motion code and the placement are computed (a retarget onto cached target codes).
-  EncodedSequence Encode(const torch::Tensor& joints, bool with_structure = true) const;
-  // Only the body and view codes and the placement (what an actor profile keeps).
-  EncodedSequence EncodeStructure(const torch::Tensor& joints) const;
+  // With with_limb_lengths (and structure) also `limb_lengths` (one more decode).
+  EncodedSequence Encode(const torch::Tensor& joints, bool with_structure = true,
+                         bool with_limb_lengths = false) const;
+  // Only the body and view codes and the placement (what an actor profile keeps), and with
+  // with_limb_lengths the limb lengths (costs a motion encode and a decode).
+  EncodedSequence EncodeStructure(const torch::Tensor& joints, bool with_limb_lengths = false) const;
 
   // Decodes motion [128, L] with body [256] and view [8], cropped to `frames` (<= 8L), placed
   // with `placement`, projected at `yaw`.
@@ -81,6 +96,17 @@ class Retargeter {
   // placed in the target's picture (its scale and first-frame hip), in its pixels.
   DecodedSequence Retarget(const EncodedSequence& source, const EncodedSequence& target,
                            const torch::Tensor& view, double yaw = 0) const;
+
+  // Lifted limb normalization: the source's own prepared 2D joints [T, 15, 2] (pixels, those it
+  // was encoded from), every limb scaled by (target / source) 3D length of its group
+  // (`limb_lengths` of both), the hip path scaled by target / source body scale and started at
+  // the target's first-frame hip. It keeps the source's view and every detail of its 2D motion;
+  // the network supplies the two bodies' 3D proportions, which 2D limb lengths alone get wrong
+  // whenever a limb is foreshortened. joints3d: the source's decoded reconstruction with the
+  // target's limb lengths, in the target's placement.
+  DecodedSequence RetargetLiftedLimbs(const torch::Tensor& source_joints,
+                                      const EncodedSequence& source,
+                                      const EncodedSequence& target) const;
 
   // Linear interpolation of two codes of the same shape: (1 - w) a + w b.
   static torch::Tensor Interpolate(const torch::Tensor& a, const torch::Tensor& b, double w);
@@ -97,6 +123,9 @@ class Retargeter {
   void StructureCodes(const torch::Tensor& x, torch::Tensor* body, torch::Tensor* view) const;
   torch::Tensor DecodeLearning(const torch::Tensor& motion, const torch::Tensor& body,
                                const torch::Tensor& view) const;  // -> [1,45,8L]
+  // limb_lengths of a sequence from its codes (decodes the reconstruction once).
+  torch::Tensor ReconstructionLimbLengths(const torch::Tensor& motion, const torch::Tensor& body,
+                                          const torch::Tensor& view, int64_t frames) const;
 
   // LibTorch forward() is non-const; in eval mode under InferenceMode it mutates nothing.
   mutable ModelBundle model_;

@@ -128,6 +128,75 @@ TEST(RetargeterTest, DecodeIsPlacedAtTheTargetAndYawZeroMatchesThe3dProjection) 
                               1e-3, 1e-2));
 }
 
+TEST(LimbLengthsTest, MedianGroupLengthsAndSetLimbLengthsByHand) {
+  // A T-pose-like figure where every limb has length 1 but the right thigh is 3 in frame 0 only:
+  // the median over three frames ignores it; left and right thighs average.
+  auto frame = torch::zeros({kNumJoints, 2});
+  for (int j : {kNeck, kNose, kRShoulder, kRElbow, kRWrist, kLShoulder, kLElbow, kLWrist, kRHip,
+                kRKnee, kRAnkle, kLHip, kLKnee, kLAnkle}) {  // parents first
+    frame[j] = frame[kParents[j]] + torch::tensor({0.6f, 0.8f});  // every limb of length 1
+  }
+  auto joints = frame.unsqueeze(0).repeat({3, 1, 1}).unsqueeze(0);  // [1, 3, 15, 2]
+  joints[0][0].narrow(0, kRKnee, 2) += torch::tensor({1.2f, 1.6f});  // r_thigh 3 in frame 0
+  auto lengths = MedianGroupLengths(joints);
+  ASSERT_EQ(lengths.sizes(), torch::IntArrayRef({1, kNumLimbGroups}));
+  EXPECT_TRUE(torch::allclose(lengths, torch::ones({1, kNumLimbGroups}), 1e-5, 1e-5)) << lengths;
+
+  // Setting group lengths 1..8: each limb gets its group's length, directions unchanged.
+  auto wanted = torch::arange(1, kNumLimbGroups + 1, torch::kFloat32).unsqueeze(0);
+  auto out = SetLimbLengths(joints.narrow(1, 1, 2), wanted);
+  for (const auto& limb : kLimbs) {
+    auto v = out[0][0][limb.child] - out[0][0][limb.parent];
+    EXPECT_NEAR(v.norm().item<float>(), limb.group + 1, 1e-4);
+    EXPECT_NEAR((v / v.norm())[0].item<float>(), 0.6f, 1e-5);
+  }
+  EXPECT_TRUE(torch::equal(out[0][0][kMidHip], joints[0][1][kMidHip]));  // the root stays
+}
+
+TEST(RetargeterTest, LiftedLimbsScalesTheSourcesOwn2dLimbsByTheLengthRatio) {
+  Retargeter r = MakeRetargeter();
+  const auto joints = DancePixels(40);
+  auto source = r.Encode(joints, /*with_structure=*/true, /*with_limb_lengths=*/true);
+  ASSERT_TRUE(source.limb_lengths.defined());
+  ASSERT_EQ(source.limb_lengths.sizes(), torch::IntArrayRef({kNumLimbGroups}));
+  EXPECT_TRUE((source.limb_lengths > 0).all().item<bool>());
+  // Onto itself: the source comes back exactly.
+  auto same = r.RetargetLiftedLimbs(joints, source, source);
+  EXPECT_TRUE(torch::allclose(same.joints2d, joints, 1e-4, 1e-3));
+  ASSERT_EQ(same.joints3d.sizes(), torch::IntArrayRef({40, 15, 3}));
+
+  // A target whose arms are twice as long (3D) and whose picture is 1.5x larger, elsewhere:
+  // arm limbs come out 2 x 1.5 = 3x the source's 2D limbs, others 1.5x; the hip path starts at
+  // the target's first hip and moves 1.5x as far.
+  EncodedSequence target = source;
+  target.limb_lengths = source.limb_lengths.clone();
+  target.limb_lengths[2] *= 2;  // "arms"
+  target.placement.scale = source.placement.scale * 1.5f;
+  target.placement.start_x = 100;
+  target.placement.start_y = 50;
+  auto out = r.RetargetLiftedLimbs(joints, source, target).joints2d;
+  for (const auto& limb : kLimbs) {
+    auto before = (joints.select(1, limb.child) - joints.select(1, limb.parent)).norm(2, -1);
+    auto after = (out.select(1, limb.child) - out.select(1, limb.parent)).norm(2, -1);
+    const float factor = limb.group == 2 ? 3.0f : 1.5f;
+    EXPECT_TRUE(torch::allclose(after, before * factor, 1e-3, 1e-2)) << "limb " << limb.child;
+  }
+  auto hip = out.select(1, kMidHip), src_hip = joints.select(1, kMidHip);
+  EXPECT_NEAR(hip[0][0].item<float>(), 100, 1e-3);
+  EXPECT_NEAR(hip[0][1].item<float>(), 50, 1e-3);
+  EXPECT_TRUE(torch::allclose(hip - hip[0], (src_hip - src_hip[0]) * 1.5, 1e-3, 1e-2));
+}
+
+TEST(RetargeterTest, LimbLengthsOnlyWhenAskedFor) {
+  Retargeter r = MakeRetargeter();
+  EXPECT_FALSE(r.Encode(DancePixels(32)).limb_lengths.defined());
+  EXPECT_FALSE(r.EncodeStructure(DancePixels(32)).limb_lengths.defined());
+  auto a = r.EncodeStructure(DancePixels(32), /*with_limb_lengths=*/true);
+  auto b = r.Encode(DancePixels(32), true, true);
+  ASSERT_TRUE(a.limb_lengths.defined());
+  EXPECT_TRUE(torch::allclose(a.limb_lengths, b.limb_lengths, 1e-5, 1e-6));
+}
+
 TEST(KeypointPreparationTest, FillsMissingJointsByInterpolation) {
   Keypoints2d k;
   k.frames = 5;

@@ -41,6 +41,9 @@ ABSL_FLAG(std::string, curve, "",
           "novel-view protocol: write the error-against-yaw curve here (PNG)");
 ABSL_FLAG(int, threads, 1, "LibTorch threads");
 ABSL_FLAG(bool, rigid_bones, false, "post-process decoded bones to one length per clip");
+ABSL_FLAG(bool, diagnostics, false,
+          "source-view: also score the diag_* rows (the lifted limb normalization with one input "
+          "replaced by the truth)");
 ABSL_FLAG(int64_t, structure_window, 0,
           "body/view codes as the mean over windows of this many frames (0 = whole clip)");
 ABSL_FLAG(std::string, protocol, "source-view",
@@ -193,6 +196,7 @@ int Run() {
   options.protocol = *protocol;
   options.max_pairs = absl::GetFlag(FLAGS_max_pairs);
   options.seed = seed;
+  options.diagnostics = absl::GetFlag(FLAGS_diagnostics);
   const BenchmarkResult result = RunBenchmark(*motions, retargeter.get(), options);
 
   nlohmann::json j;

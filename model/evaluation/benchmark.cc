@@ -56,6 +56,14 @@ torch::Tensor OracleLimbNormalization(const torch::Tensor& source3d, const torch
 
 namespace {
 
+// Mocap positions [T, 15, 3] (x, y up, z) seen by the camera of `yaw` as (u, depth, v), the
+// decoder's layout, with (u, v) = ProjectAtYaw's 2D.
+torch::Tensor SourceIn3d(const torch::Tensor& p, double yaw) {
+  const float c = static_cast<float>(std::cos(yaw)), s = static_cast<float>(std::sin(yaw));
+  auto x = p.select(2, 0), y = p.select(2, 1), z = p.select(2, 2);
+  return torch::stack({c * x + s * z, -s * x + c * z, -y}, 2);
+}
+
 // Turns positions [T, 15, 3] about +Y by `angle` (ProjectWindow's yaw convention).
 torch::Tensor RotateAboutUp(const torch::Tensor& p, double angle) {
   const float c = static_cast<float>(std::cos(angle)), s = static_cast<float>(std::sin(angle));
@@ -150,6 +158,10 @@ BenchmarkResult RunBenchmark(const std::vector<BenchmarkMotion>& motions,
   }
   // Codes are computed once per (character, motion).
   std::map<std::pair<int, int>, EncodedSequence> sources, targets;
+  // The lifted limb normalization needs the limb lengths of sources and targets.
+  const bool lifted = retargeter != nullptr && options.protocol == Protocol::kSourceView;
+  const bool diagnose = lifted && options.diagnostics;
+  std::map<std::pair<int, int>, torch::Tensor> source_recon3d;  // diagnostics
   BenchmarkResult result;
   result.pairs = static_cast<int64_t>(pairs.size());
   torch::InferenceMode guard;
@@ -166,10 +178,14 @@ BenchmarkResult RunBenchmark(const std::vector<BenchmarkMotion>& motions,
     const EncodedSequence* tgt = nullptr;
     if (retargeter != nullptr) {
       auto s = sources.find({c1, i});
-      if (s == sources.end()) s = sources.emplace(std::make_pair(c1, i), retargeter->Encode(source)).first;
+      if (s == sources.end()) {
+        s = sources.emplace(std::make_pair(c1, i), retargeter->Encode(source, true, lifted)).first;
+      }
       auto t = targets.find({c2, j});
       if (t == targets.end()) {
-        t = targets.emplace(std::make_pair(c2, j), retargeter->EncodeStructure(target)).first;
+        t = targets
+                .emplace(std::make_pair(c2, j), retargeter->EncodeStructure(target, lifted))
+                .first;
       }
       src = &s->second;
       tgt = &t->second;
@@ -181,6 +197,40 @@ BenchmarkResult RunBenchmark(const std::vector<BenchmarkMotion>& motions,
                             retargeter->Retarget(*src, *tgt, target_view ? tgt->view : src->view)
                                 .joints2d,
                             truth);
+      }
+      if (lifted) {
+        scored.emplace_back("transmomo_lifted",
+                            retargeter->RetargetLiftedLimbs(source, *src, *tgt).joints2d, truth);
+      }
+      if (diagnose) {
+        // Which input of the lifted limb normalization carries its error: the decoded source
+        // (its 3D directions) with the target's true lengths, and the true source 3D with the
+        // decoded target lengths; and the plain retarget's 3D with the decoded target lengths.
+        auto key_s = std::make_pair(c1, i);
+        if (!source_recon3d.count(key_s)) {
+          SequencePlacement unit;  // body heights of the source
+          source_recon3d[key_s] =
+              retargeter->Decode(src->motion, src->body, src->view, unit, src->frames).joints3d;
+        }
+        const double s_scale = src->placement.scale, t_scale = tgt->placement.scale;
+        auto project = [](const torch::Tensor& j3) {
+          return torch::stack({j3.select(2, 0), j3.select(2, 2)}, 2);
+        };
+        auto with_lengths = [&](const torch::Tensor& j3, const torch::Tensor& lengths) {
+          return project(SetLimbLengths(j3.unsqueeze(0), lengths.unsqueeze(0)).squeeze(0));
+        };
+        auto true_lengths = MedianGroupLengths(motions[j].positions[c2].unsqueeze(0)).squeeze(0);
+        scored.emplace_back("diag_decoded_source_true_lengths",
+                            with_lengths(source_recon3d[key_s] * s_scale, true_lengths), truth);
+        scored.emplace_back("diag_true_source_decoded_lengths",
+                            with_lengths(SourceIn3d(motions[i].positions[c1], motions[i].yaw),
+                                         tgt->limb_lengths * t_scale),
+                            truth);
+        scored.emplace_back(
+            "diag_retarget3d_decoded_lengths",
+            with_lengths(retargeter->Retarget(*src, *tgt, src->view).joints3d,
+                         tgt->limb_lengths * t_scale),
+            truth);
       }
       scored.emplace_back("limb_norm", LimbNormalization(source, target), truth);
       scored.emplace_back("edn_global", EdnGlobalNormalization(source, target), truth);

@@ -69,6 +69,10 @@ struct BenchmarkOptions {
   int64_t max_pairs = 2000;  // pairs sampled (seeded) when there are more
   uint64_t seed = 123;
   Protocol protocol = Protocol::kSourceView;
+  // Source-view protocol: also score diagnostics of the lifted limb normalization
+  // ("transmomo_lifted", Retargeter::RetargetLiftedLimbs, always scored there): "diag_*" rows
+  // that swap one of its inputs for the truth (see benchmark.cc).
+  bool diagnostics = false;
 };
 
 // The oracle-view limb normalization: [T, 15, 3] source positions rescaled per limb group to
