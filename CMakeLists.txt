@@ -15,6 +15,7 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
 option(TRANSMOMO_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(TRANSMOMO_BUILD_BENCH "Build the Google Benchmark binary" ON)
+option(TRANSMOMO_FUZZ "Build the libFuzzer targets of fuzz/ (clang; scripts/fuzz.sh)" OFF)
 
 # Warnings for our own targets only (third-party headers are system includes).
 set(TRANSMOMO_WARNINGS -Wall -Wextra -Wno-unused-parameter)
@@ -25,6 +26,7 @@ find_package(spdlog CONFIG REQUIRED)
 find_package(nlohmann_json CONFIG REQUIRED)
 find_package(Torch REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(prometheus-cpp CONFIG REQUIRED)  # the server's /metrics (server/metrics.h)
 
 add_subdirectory(model)
 add_subdirectory(tools)
@@ -43,4 +45,7 @@ if(TRANSMOMO_BUILD_TESTS)
   enable_testing()
   find_package(GTest CONFIG REQUIRED)
   add_subdirectory(tests)
+endif()
+if(TRANSMOMO_FUZZ)
+  add_subdirectory(fuzz)
 endif()

@@ -4,7 +4,9 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <optional>
+#include <utility>
 
 #include "absl/strings/ascii.h"
 #include "absl/strings/match.h"
@@ -141,8 +143,16 @@ absl::StatusOr<ClipFile> ParseClipJson(const nlohmann::json& j, const std::strin
     c.joints = LayoutJoints(c.layout);
     if (c.joints == 0) return Bad(origin, absl::StrCat("\"layout\" must be ", kLayoutNames));
     c.layout = formats::LayoutName(*formats::LayoutFromName(c.layout));  // canonical spelling
-    c.width = j.at("width").get<int>();
-    c.height = j.at("height").get<int>();
+    for (auto [key, out] : {std::pair{"width", &c.width}, std::pair{"height", &c.height}}) {
+      // Checked first: nlohmann's get<int>() of a number beyond int is undefined behaviour.
+      const nlohmann::json& v = j.at(key);
+      const double d = v.is_number() ? v.get<double>() : std::nan("");
+      if (!(d >= std::numeric_limits<int>::min() && d <= std::numeric_limits<int>::max())) {
+        return Bad(origin, absl::StrCat("\"", key, "\" must be a number of pixels, got ",
+                                        v.is_number() ? v.dump() : v.type_name()));
+      }
+      *out = static_cast<int>(d);
+    }
     c.fps = j.at("fps").get<double>();
     const auto& frames = j.at("frames");
     if (!frames.is_array()) return Bad(origin, "\"frames\" must be an array");

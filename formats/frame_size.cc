@@ -21,7 +21,10 @@ FrameSize InferFrameSize(const float* data, int64_t frames, int joints) {
   for (const FrameSize& s : kSizes) {
     if (max_x < s.width && max_y < s.height) return s;
   }
-  return {static_cast<int>(std::ceil(max_x)) + 1, static_cast<int>(std::ceil(max_y)) + 1};
+  // Capped before the int conversion, which would overflow for points far out (or infinite).
+  constexpr float kLargest = kMaxInferredFrameSize - 1;
+  const float x = std::min(std::ceil(max_x), kLargest), y = std::min(std::ceil(max_y), kLargest);
+  return {static_cast<int>(x) + 1, static_cast<int>(y) + 1};
 }
 
 }  // namespace transmomo::formats

@@ -2,6 +2,7 @@
 #include "formats/mediapipe_json.h"
 
 #include <algorithm>
+#include <limits>
 #include <vector>
 
 #include "absl/strings/str_cat.h"
@@ -98,8 +99,13 @@ class Parser {
   int width_, height_;
 };
 
+// 0 when absent, not a number or beyond int (get<int>() of such a number is undefined).
 int IntField(const nlohmann::json& j, const char* key) {
-  return j.is_object() && j.contains(key) && j[key].is_number() ? j[key].get<int>() : 0;
+  if (!j.is_object() || !j.contains(key) || !j[key].is_number()) return 0;
+  const double v = j[key].get<double>();
+  return v >= std::numeric_limits<int>::min() && v <= std::numeric_limits<int>::max()
+             ? static_cast<int>(v)
+             : 0;
 }
 
 }  // namespace

@@ -7,7 +7,10 @@
 namespace transmomo::server {
 
 absl::Status ValidateActorId(absl::string_view id, absl::string_view field) {
-  if (id.empty()) return absl::InvalidArgumentError(absl::StrCat(field, ": must not be empty"));
+  if (id.empty()) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        field, ": must not be empty (1-", kMaxActorIdLength, " characters of [A-Za-z0-9._-])"));
+  }
   if (id.size() > kMaxActorIdLength) {
     return absl::InvalidArgumentError(
         absl::StrCat(field, ": ", id.size(), " characters, at most ", kMaxActorIdLength));

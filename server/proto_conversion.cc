@@ -54,7 +54,8 @@ absl::Status CheckFrame(int width, int height, double fps, absl::string_view fie
                                 "] pixels, got ", height));
   }
   if (!(fps > 0) || !std::isfinite(fps)) {
-    return Invalid(absl::StrCat(field, ".fps"), absl::StrCat("must be > 0, got ", fps));
+    return Invalid(absl::StrCat(field, ".fps"),
+                   absl::StrCat("must be finite and > 0 (frames per second), got ", fps));
   }
   return absl::OkStatus();
 }
@@ -66,7 +67,9 @@ absl::Status CheckFloats(const google::protobuf::RepeatedField<float>& v, size_t
   }
   for (int i = 0; i < v.size(); ++i) {
     if (!std::isfinite(v[i])) {
-      return Invalid(field, absl::StrCat("value ", i, " is ", NonFiniteName(v[i])));
+      return Invalid(field, absl::StrCat("value ", i, " is ", NonFiniteName(v[i]),
+                                         "; codes must be finite (send them as Encode returned "
+                                         "them)"));
     }
     if (std::abs(v[i]) > limits.max_code_magnitude) {
       return Invalid(
@@ -167,7 +170,7 @@ absl::StatusOr<Clip> ClipFromProto(const v1::KeypointSequence& seq, absl::string
   if (seq.frames() > limits.max_frames) {
     return Invalid(absl::StrCat(field, ".frames"),
                    absl::StrCat(seq.frames(), " frames is more than the server's limit of ",
-                                limits.max_frames, " (--max_frames)"));
+                                limits.max_frames, " (--max_frames); split the clip"));
   }
   const int64_t expected = static_cast<int64_t>(seq.frames()) * joints * 3;
   if (seq.data_size() != expected) {
@@ -184,7 +187,9 @@ absl::StatusOr<Clip> ClipFromProto(const v1::KeypointSequence& seq, absl::string
     if (!std::isfinite(v)) {
       return Invalid(
           absl::StrCat(field, ".data"),
-          absl::StrCat("frame ", f, " joint ", j, " ", kCoord[d], " is ", NonFiniteName(v)));
+          absl::StrCat("frame ", f, " joint ", j, " ", kCoord[d], " is ", NonFiniteName(v),
+                       "; send finite numbers (a point the detector missed as x = y = "
+                       "confidence = 0)"));
     }
     if (d < 2) {
       const double bound = limits.max_coordinate_factor * (d == 0 ? seq.width() : seq.height());
@@ -259,7 +264,8 @@ absl::StatusOr<Codes> DecodeCodesFromProto(const v1::DecodeRequest& request,
     if (weight != 0 && !present) {
       return Invalid(absl::StrCat(name, "_weight"),
                      absl::StrCat(weight, " given but blend_with.", name,
-                                  " is absent (nothing to blend with)"));
+                                  " is absent (nothing to blend with); set blend_with.", name,
+                                  " or leave ", name, "_weight at 0"));
     }
   }
   if (blend_motion) {

@@ -131,7 +131,9 @@ absl::StatusOr<std::string> ParsePageToken(const std::string& token) {
   std::string raw;
   if (!absl::WebSafeBase64Unescape(token, &raw) || raw.rfind(kPageTokenPrefix, 0) != 0 ||
       !ValidateActorId(raw.substr(sizeof(kPageTokenPrefix) - 1)).ok()) {
-    return absl::InvalidArgumentError("page_token: not a token returned by ListActors");
+    return absl::InvalidArgumentError(
+        "page_token: not a token returned by ListActors; pass the previous response's "
+        "next_page_token unchanged, or leave it empty for the first page");
   }
   return raw.substr(sizeof(kPageTokenPrefix) - 1);
 }
@@ -273,7 +275,9 @@ absl::StatusOr<RetargeterService::RetargetPlan> RetargeterService::PlanRetarget(
   const v1::ViewMode mode =
       req.view() == v1::VIEW_MODE_UNSPECIFIED ? v1::VIEW_MODE_TARGET : req.view();
   if (!v1::ViewMode_IsValid(mode)) {
-    return absl::InvalidArgumentError(absl::StrCat(prefix, "view: unknown value ", req.view()));
+    return absl::InvalidArgumentError(
+        absl::StrCat(prefix, "view: unknown value ", req.view(),
+                     "; use VIEW_MODE_TARGET, VIEW_MODE_SOURCE or VIEW_MODE_YAW"));
   }
   if (mode != v1::VIEW_MODE_YAW && req.yaw() != 0) {
     return absl::InvalidArgumentError(absl::StrCat(
@@ -365,7 +369,9 @@ absl::Status RetargeterService::RenderViewImpl(grpc::ServerContext* ctx,
   const v1::LabelFormat format =
       req.format() == v1::LABEL_FORMAT_UNSPECIFIED ? v1::LABEL_FORMAT_EDN : req.format();
   if (format != v1::LABEL_FORMAT_EDN && format != v1::LABEL_FORMAT_CLASS_INDEX) {
-    return absl::InvalidArgumentError(absl::StrCat("format: unknown value ", req.format()));
+    return absl::InvalidArgumentError(
+        absl::StrCat("format: unknown value ", req.format(),
+                     "; use LABEL_FORMAT_EDN or LABEL_FORMAT_CLASS_INDEX"));
   }
   std::optional<PreparedClip> sequence;  // kSequence
   std::optional<RetargetPlan> plan;      // kRetarget

@@ -4,6 +4,7 @@ include(GoogleTest)
 add_subdirectory(formats)
 add_subdirectory(mocap)
 add_subdirectory(service)
+add_subdirectory(fuzz)  # replays tests/fuzz/regressions/ through the fuzz/ targets
 
 add_executable(model_tests
   distributed_test.cc

@@ -403,9 +403,11 @@ absl::StatusOr<AmcMotion> ParseAmc(absl::string_view text, const AsfSkeleton& as
         }
         int frame_number = 0;
         if (t.size() == 1 && ParseInt(t[0], &frame_number)) {
-          if (amc.num_frames > 0 && frame_number != last_frame_number + 1) {
-            return error(line, absl::StrCat("expected frame number ", last_frame_number + 1,
-                                            ", found ", frame_number));
+          // int64_t: the frame after INT_MAX must not overflow.
+          if (amc.num_frames > 0 && frame_number != int64_t{last_frame_number} + 1) {
+            return error(line,
+                         absl::StrCat("expected frame number ", int64_t{last_frame_number} + 1,
+                                      ", found ", frame_number));
           }
           last_frame_number = frame_number;
           ++amc.num_frames;

@@ -2,6 +2,7 @@
 // conversion. See bvh_reader.h for the conventions.
 #include "model/mocap/bvh_reader.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstring>
@@ -266,7 +267,9 @@ class BvhParser {
 
   absl::Status ParseRows(absl::string_view rows, int line) {
     const int nc = data_.num_channels;
-    data_.values.reserve(static_cast<size_t>(data_.num_frames) * nc);
+    // Each value takes at least 2 bytes ("0 "): a huge 'Frames:' must not reserve more than the
+    // rows can hold (it is refused below, as a row count mismatch).
+    data_.values.reserve(std::min(static_cast<size_t>(data_.num_frames) * nc, rows.size() / 2 + 1));
     const char* p = rows.data();
     const char* const end = p + rows.size();
     int frame = 0;

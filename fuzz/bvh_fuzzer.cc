@@ -1,0 +1,62 @@
+// libFuzzer target "bvh": Biovision BVH files (model/mocap/bvh_reader.h) all the way to the
+// training clip: ParseBvh, BvhToMotionClip (FK setup, position-channel mode detection) and
+// MotionClipToClip15 (15-joint mapping, FK of every frame, resampling to 30 fps). Input: the
+// file's bytes.
+//
+// Invariants: a parse refusal is INVALID_ARGUMENT naming the file; an accepted file has one
+// row of num_channels values per declared frame, parents before children and channel columns
+// within the row; later refusals are INVALID_ARGUMENT, UNIMPLEMENTED or NOT_FOUND (joints that
+// cannot be mapped); a Clip15 has 15 x 3 positions per frame.
+#include "fuzz/fuzz_support.h"
+#include "model/mocap/bvh_reader.h"
+#include "model/mocap/clip_loader.h"
+
+namespace {
+
+void CheckLaterRefusal(const absl::Status& s) {
+  FUZZ_CHECK(absl::IsInvalidArgument(s) || absl::IsUnimplemented(s) || absl::IsNotFound(s),
+             s.ToString());
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  namespace fuzz = transmomo::fuzz;
+  namespace mocap = transmomo::mocap;
+  fuzz::SetOutcome(false);
+  absl::StatusOr<mocap::BvhData> bvh =
+      mocap::ParseBvh(fuzz::ToAbsl(fuzz::AsText(data, size)), "fuzz.bvh");
+  if (!bvh.ok()) {
+    fuzz::CheckReaderRefusal(bvh.status());
+    FUZZ_CHECK(bvh.status().message().substr(0, 8) == "fuzz.bvh", bvh.status().ToString());
+    return 0;
+  }
+  FUZZ_CHECK(bvh->values.size() == static_cast<size_t>(bvh->num_frames) * bvh->num_channels,
+             absl::StrCat(bvh->values.size(), " values"));
+  FUZZ_CHECK(bvh->frame_time_s > 0 && std::isfinite(bvh->frame_time_s), "frame time");
+  FUZZ_CHECK(!bvh->joints.empty() && bvh->joints[0].parent == -1, "root");
+  for (size_t i = 0; i < bvh->joints.size(); ++i) {
+    const mocap::BvhJoint& joint = bvh->joints[i];
+    FUZZ_CHECK(i == 0 || (joint.parent >= 0 && static_cast<size_t>(joint.parent) < i),
+               absl::StrCat("joint ", i, " parent ", joint.parent));
+    FUZZ_CHECK(joint.first_channel >= 0 && joint.first_channel + joint.channels.size() <=
+                                               static_cast<size_t>(bvh->num_channels),
+               absl::StrCat("joint ", i, " channels"));
+  }
+  absl::StatusOr<mocap::MotionClip> clip = mocap::BvhToMotionClip(*bvh);
+  if (!clip.ok()) {
+    CheckLaterRefusal(clip.status());
+    return 0;
+  }
+  FUZZ_CHECK(clip->num_frames == bvh->num_frames, "MotionClip frames");
+  absl::StatusOr<mocap::Clip15> clip15 = mocap::MotionClipToClip15(*clip);
+  if (!clip15.ok()) {
+    CheckLaterRefusal(clip15.status());
+    return 0;
+  }
+  FUZZ_CHECK(clip15->num_frames >= 0 &&
+                 clip15->positions.size() == static_cast<size_t>(clip15->num_frames) * 15 * 3,
+             "Clip15 size");
+  fuzz::SetOutcome(true);
+  return 0;
+}

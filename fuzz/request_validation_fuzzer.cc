@@ -1,0 +1,304 @@
+// libFuzzer target "request_validation": the server's request checks that need no model, on any
+// request of the transmomo.v1.Retargeter API.
+//
+// Input: either a first line naming the message ("RetargetRequest", "EncodeRequest",
+// "DecodeRequest", "RenderViewRequest", "CreateActorRequest", "GetActorRequest",
+// "ListActorsRequest", "DeleteActorRequest") followed by the message in protobuf text format
+// (how the seeds in tests/fuzz/regressions/request_validation/ are written), or a first byte
+// below 0x20 whose value modulo 8 picks the message in that order, followed by its binary wire
+// encoding (what the server receives).
+//
+// Every field goes through the conversion / validation function the service calls on it
+// (server/proto_conversion.h, server/actor_id.h), with the server's default limits and with
+// tight ones. The RPC-level checks written inline in server/retargeter_service.cc (view mode,
+// yaw without VIEW_MODE_YAW, render sizes and pixels, yaws per frame, page size and page token)
+// are in an anonymous namespace or need the model: they are tested by
+// tests/service/validation_test.cc, not here.
+//
+// Invariants checked (a failure aborts): every error is INVALID_ARGUMENT and its message starts
+// with the field's path; an accepted sequence gives a clip of the promised sizes with finite
+// pixels within the coordinate bound and confidences in [0, 1]; accepted codes have the right
+// sizes and finite values within the magnitude limit; an accepted actor id obeys the id rules
+// (re-checked here independently) and its store id stays within the tenant's namespace.
+#include <google/protobuf/io/tokenizer.h>
+#include <google/protobuf/text_format.h>
+
+#include <cmath>
+#include <string>
+#include <string_view>
+
+#include "absl/strings/match.h"
+#include "absl/strings/str_cat.h"
+#include "fuzz/fuzz_support.h"
+#include "server/actor_id.h"
+#include "server/proto_conversion.h"
+#include "transmomo/v1/retargeter.pb.h"
+
+namespace transmomo::fuzz {
+namespace {
+
+namespace v1 = ::transmomo::v1;
+using server::RequestLimits;
+
+// Text-format syntax errors are an expected refusal: no log line per input.
+class SilentErrors : public google::protobuf::io::ErrorCollector {
+ public:
+  void AddError(int, google::protobuf::io::ColumnNumber, const std::string&) override {}
+  void AddWarning(int, google::protobuf::io::ColumnNumber, const std::string&) override {}
+};
+
+RequestLimits TightLimits() {
+  RequestLimits l;
+  l.max_frames = 16;
+  l.max_smoothing_sigma = 2;
+  l.max_frame_size = 64;
+  l.max_coordinate_factor = 1.5;
+  l.max_code_magnitude = 3;
+  l.max_placement_scale = 100;
+  return l;
+}
+
+// OK, or INVALID_ARGUMENT naming `field` first ("field: ..." or "field.sub: ...").
+void CheckRefusal(const absl::Status& s, absl::string_view field) {
+  if (s.ok()) return;
+  FUZZ_CHECK(s.code() == absl::StatusCode::kInvalidArgument, s.ToString());
+  const absl::string_view msg = s.message();
+  FUZZ_CHECK(absl::StartsWith(msg, absl::StrCat(field, ": ")) ||
+                 absl::StartsWith(msg, absl::StrCat(field, ".")),
+             absl::StrCat("message does not start with \"", field, "\": ", msg));
+}
+
+// Runs ClipFromProto; true when the sequence is accepted.
+bool CheckSequence(const v1::KeypointSequence& seq, absl::string_view field,
+                   const RequestLimits& limits) {
+  absl::StatusOr<server::Clip> clip = server::ClipFromProto(seq, field, limits);
+  CheckRefusal(clip.status(), field);
+  if (!clip.ok()) return false;
+  FUZZ_CHECK(clip->frames >= 1 && clip->frames <= limits.max_frames, "frames");
+  FUZZ_CHECK(clip->width >= 1 && clip->width <= limits.max_frame_size, "width");
+  FUZZ_CHECK(clip->height >= 1 && clip->height <= limits.max_frame_size, "height");
+  FUZZ_CHECK(clip->fps > 0 && std::isfinite(clip->fps), "fps");
+  const size_t points = static_cast<size_t>(clip->frames) * server::kJoints;
+  FUZZ_CHECK(clip->xy.size() == 2 * points, "xy size");
+  FUZZ_CHECK(clip->confidence.size() == points, "confidence size");
+  for (size_t i = 0; i < points; ++i) {
+    const float x = clip->xy[2 * i], y = clip->xy[2 * i + 1], c = clip->confidence[i];
+    FUZZ_CHECK(std::isfinite(x) && std::isfinite(y), absl::StrCat("point ", i, " not finite"));
+    // ToTransmomo15 takes joints or midpoints of joints: still within the bound.
+    FUZZ_CHECK(std::abs(x) <= limits.max_coordinate_factor * clip->width &&
+                   std::abs(y) <= limits.max_coordinate_factor * clip->height,
+               absl::StrCat("point ", i, " outside the coordinate bound: ", x, ", ", y));
+    FUZZ_CHECK(c >= 0 && c <= 1, absl::StrCat("confidence ", i, " = ", c));
+  }
+  return true;
+}
+
+bool IsIdChar(char c) {
+  return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '.' ||
+         c == '_' || c == '-';
+}
+
+bool CheckActorId(const std::string& id, absl::string_view field) {
+  const absl::Status s = server::ValidateActorId(id, field);
+  CheckRefusal(s, field);
+  if (!s.ok()) return false;
+  FUZZ_CHECK(!id.empty() && id.size() <= server::kMaxActorIdLength, "id length");
+  FUZZ_CHECK(id[0] != '.', "id starts with '.'");
+  for (char c : id) FUZZ_CHECK(IsIdChar(c), absl::StrCat("id character ", static_cast<int>(c)));
+  const std::string store_id = server::StoreId("tenant", id);
+  FUZZ_CHECK(absl::StartsWith(store_id, server::TenantPrefix("tenant")) &&
+                 store_id.find('/', 7) == std::string::npos,
+             "store id leaves the tenant's namespace");
+  FUZZ_CHECK(server::StoreId("", id) == id, "tenant \"\" store id");
+  return true;
+}
+
+bool CheckSmoothing(double sigma, absl::string_view field, const RequestLimits& limits) {
+  const absl::Status s = server::ValidateSmoothing(sigma, field, limits);
+  CheckRefusal(s, field);
+  FUZZ_CHECK(!s.ok() || (sigma >= 0 && sigma <= limits.max_smoothing_sigma), "sigma accepted");
+  return s.ok();
+}
+
+bool CheckYaw(double yaw, absl::string_view field) {
+  const absl::Status s = server::ValidateYaw(yaw, field);
+  CheckRefusal(s, field);
+  FUZZ_CHECK(s.ok() == std::isfinite(yaw), "yaw");
+  return s.ok();
+}
+
+bool CheckCodesValues(const std::vector<float>& v, size_t expected, const char* what,
+                      const RequestLimits& limits) {
+  FUZZ_CHECK(v.size() == expected, absl::StrCat(what, " size ", v.size()));
+  for (float x : v) {
+    // A blend (1 - w) a + w b of two values within the bound stays within it (to rounding).
+    FUZZ_CHECK(std::isfinite(x) && std::abs(x) <= limits.max_code_magnitude * (1 + 1e-6),
+               absl::StrCat(what, " value ", x));
+  }
+  return true;
+}
+
+bool CheckDecode(const v1::DecodeRequest& req, const RequestLimits& limits) {
+  absl::StatusOr<server::Codes> codes = server::DecodeCodesFromProto(req, limits);
+  if (!codes.ok()) {
+    FUZZ_CHECK(codes.status().code() == absl::StatusCode::kInvalidArgument,
+               codes.status().ToString());
+    const absl::string_view msg = codes.status().message();
+    bool named = false;
+    for (const char* field :
+         {"codes", "blend_with", "yaw", "motion_weight", "body_weight", "view_weight"}) {
+      named = named || absl::StartsWith(msg, field);
+    }
+    FUZZ_CHECK(named, absl::StrCat("message names no field: ", msg));
+    return false;
+  }
+  FUZZ_CHECK(codes->motion.length >= 3, "motion length");
+  FUZZ_CHECK(codes->motion.frames >= 1 && codes->motion.frames <= 8 * codes->motion.length &&
+                 codes->motion.frames <= limits.max_frames,
+             "motion frames");
+  CheckCodesValues(codes->motion.values,
+                   static_cast<size_t>(codes->motion.length) * server::kMotionChannels, "motion",
+                   limits);
+  CheckCodesValues(codes->body, server::kBodyChannels, "body", limits);
+  CheckCodesValues(codes->view, server::kViewChannels, "view", limits);
+  FUZZ_CHECK(codes->placement.scale > 0 && codes->placement.scale <= limits.max_placement_scale,
+             "placement scale");
+  FUZZ_CHECK(std::isfinite(codes->placement.start_x) && std::isfinite(codes->placement.start_y),
+             "placement start");
+  FUZZ_CHECK(codes->width >= 1 && codes->height >= 1 && codes->fps > 0, "codes frame");
+  FUZZ_CHECK(std::isfinite(req.yaw()), "yaw accepted");
+  // The response side of Decode: codes back to the wire.
+  v1::Codes back;
+  server::CodesToProto(*codes, &back);
+  FUZZ_CHECK(back.motion().values_size() == static_cast<int>(codes->motion.values.size()),
+             "CodesToProto");
+  return true;
+}
+
+// The model-free checks of PlanRetarget (RetargetRequest, and RenderView's retarget).
+bool CheckRetarget(const v1::RetargetRequest& req, const std::string& prefix,
+                   const RequestLimits& limits) {
+  bool ok = CheckSmoothing(req.smoothing_sigma(), prefix + "smoothing_sigma", limits);
+  ok &= CheckYaw(req.yaw(), prefix + "yaw");
+  ok &= req.has_source() && CheckSequence(req.source(), prefix + "source", limits);
+  switch (req.target_case()) {
+    case v1::RetargetRequest::kActorId:
+      ok &= CheckActorId(req.actor_id(), prefix + "actor_id");
+      break;
+    case v1::RetargetRequest::kTargetSequence:
+      ok &= CheckSequence(req.target_sequence(), prefix + "target_sequence", limits);
+      break;
+    default:
+      ok = false;
+  }
+  return ok;
+}
+
+enum Kind { kRetarget, kEncode, kDecode, kRenderView, kCreate, kGet, kList, kDelete, kKinds };
+constexpr const char* kNames[kKinds] = {
+    "RetargetRequest",    "EncodeRequest",   "DecodeRequest",     "RenderViewRequest",
+    "CreateActorRequest", "GetActorRequest", "ListActorsRequest", "DeleteActorRequest"};
+
+template <typename Message>
+bool Parse(std::string_view payload, bool text, Message* m) {
+  if (!text) return m->ParseFromArray(payload.data(), static_cast<int>(payload.size()));
+  google::protobuf::TextFormat::Parser parser;
+  SilentErrors errors;
+  parser.RecordErrorsTo(&errors);
+  return parser.ParseFromString(std::string(payload), m);
+}
+
+// Parses the payload as request kind `kind` and runs its checks; false when the request is
+// refused (or is no such message).
+bool Run(Kind kind, std::string_view payload, bool text, const RequestLimits& limits) {
+  switch (kind) {
+    case kRetarget: {
+      v1::RetargetRequest req;
+      return Parse(payload, text, &req) && CheckRetarget(req, "", limits);
+    }
+    case kEncode: {
+      v1::EncodeRequest req;
+      if (!Parse(payload, text, &req)) return false;
+      bool ok = req.has_sequence() && CheckSequence(req.sequence(), "sequence", limits);
+      return CheckSmoothing(req.smoothing_sigma(), "smoothing_sigma", limits) && ok;
+    }
+    case kDecode: {
+      v1::DecodeRequest req;
+      return Parse(payload, text, &req) && CheckDecode(req, limits);
+    }
+    case kRenderView: {
+      v1::RenderViewRequest req;
+      if (!Parse(payload, text, &req)) return false;
+      bool ok = true;
+      for (int i = 0; i < req.yaws_size(); ++i) {
+        ok &= CheckYaw(req.yaws(i), absl::StrCat("yaws[", i, "]"));
+      }
+      if (req.has_sequence()) {
+        ok &= CheckSequence(req.sequence(), "sequence", limits);
+      } else if (req.has_retarget()) {
+        ok &= CheckRetarget(req.retarget(), "retarget.", limits);
+      } else {
+        ok = false;
+      }
+      return ok;
+    }
+    case kCreate: {
+      v1::CreateActorRequest req;
+      if (!Parse(payload, text, &req)) return false;
+      bool ok = CheckActorId(req.actor_id(), "actor_id");
+      ok &= req.has_sequence() && CheckSequence(req.sequence(), "sequence", limits);
+      return CheckSmoothing(req.smoothing_sigma(), "smoothing_sigma", limits) && ok;
+    }
+    case kGet: {
+      v1::GetActorRequest req;
+      return Parse(payload, text, &req) && CheckActorId(req.actor_id(), "actor_id");
+    }
+    case kList: {
+      // page_size and page_token are checked inline in the service (see the top comment).
+      v1::ListActorsRequest req;
+      return Parse(payload, text, &req) && req.page_size() >= 0 &&
+             req.page_size() <= limits.max_page_size;
+    }
+    case kDelete: {
+      v1::DeleteActorRequest req;
+      return Parse(payload, text, &req) && CheckActorId(req.actor_id(), "actor_id");
+    }
+    default:
+      return false;
+  }
+}
+
+}  // namespace
+}  // namespace transmomo::fuzz
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  using namespace transmomo::fuzz;  // NOLINT(build/namespaces)
+  const std::string_view input = AsText(data, size);
+  if (input.empty()) {
+    SetOutcome(false);
+    return 0;
+  }
+  Kind kind = kKinds;
+  std::string_view payload;
+  bool text = false;
+  if (static_cast<unsigned char>(input[0]) < 0x20) {
+    kind = static_cast<Kind>(static_cast<unsigned char>(input[0]) % kKinds);
+    payload = input.substr(1);
+  } else {
+    const size_t eol = input.find('\n');
+    const std::string_view name = input.substr(0, eol);
+    for (int k = 0; k < kKinds; ++k) {
+      if (name == kNames[k]) kind = static_cast<Kind>(k);
+    }
+    payload = eol == std::string_view::npos ? std::string_view() : input.substr(eol + 1);
+    text = true;
+  }
+  if (kind == kKinds) {
+    SetOutcome(false);
+    return 0;
+  }
+  const bool accepted = Run(kind, payload, text, transmomo::server::RequestLimits{});
+  Run(kind, payload, text, TightLimits());
+  SetOutcome(accepted);
+  return 0;
+}
