@@ -6,7 +6,9 @@
 #    persistence on a volume; replace with a managed Redis by changing --store.
 #  * transmomo: the replicas. CPU requests = limits (the entrypoint sizes the inference slots
 #    and thread pools to the limit), gRPC startup/readiness/liveness probes on the standard
-#    health service (SERVING only after the model warmed up; NOT_SERVING while draining).
+#    health service (SERVING only after the model warmed up; NOT_SERVING while draining),
+#    Prometheus metrics on port 9464 (GET /metrics; the prometheus.io/* annotations let an
+#    annotation-based scrape config find them; docs/api.md lists the metrics).
 #  * transmomo (headless Service): one DNS name with every ready replica's address, for
 #    client-side round robin: transmomo --server dns:///transmomo.<namespace>.svc:50051 ...
 #  * HorizontalPodAutoscaler (CPU) and a PodDisruptionBudget (at most one replica down in a
@@ -78,6 +80,10 @@ spec:
   template:
     metadata:
       labels: {app: transmomo}
+      annotations:
+        prometheus.io/scrape: "true"
+        prometheus.io/port: "9464"
+        prometheus.io/path: /metrics
     spec:
       terminationGracePeriodSeconds: 30  # > --drain_seconds: in-flight calls finish
       securityContext:
@@ -91,9 +97,11 @@ spec:
             - --store=redis:transmomo-redis:6379
             - --profile_cache_ttl_ms=2000
             - --drain_seconds=20
+            - --metrics_port=9464
             - --insecure-no-auth
           ports:
             - {name: grpc, containerPort: 50051}
+            - {name: metrics, containerPort: 9464}
           resources:
             requests: {cpu: "2", memory: 2Gi}
             limits: {cpu: "2", memory: 2Gi}

@@ -2,6 +2,8 @@
 #   transmomo_profile_store  actor ids + profile stores (memory, SQLite, Redis, LRU cache); no torch
 #   transmomo_api_keys       the --api-keys file and key -> tenant (no gRPC; OpenSSL SHA-256)
 #   transmomo_engine         the model behind plain C++ types (the only LibTorch code here)
+#   transmomo_metrics        Prometheus metric families (prometheus-cpp core) and the HTTP /metrics
+#                            endpoint (no gRPC)
 #   transmomo_service        proto conversion + validation, the gRPC service, server lifecycle
 #   transmomo-server         the executable (build/bin)
 find_package(SQLite3 REQUIRED)
@@ -36,7 +38,14 @@ target_link_libraries(transmomo_engine PUBLIC absl::status absl::statusor absl::
   absl::synchronization PRIVATE transmomo_model)
 target_compile_options(transmomo_engine PRIVATE ${TRANSMOMO_WARNINGS})
 
+add_library(transmomo_metrics STATIC metrics.cc metrics_exposer.cc)
+target_include_directories(transmomo_metrics PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(transmomo_metrics PUBLIC prometheus-cpp::core absl::status absl::strings
+  absl::time PRIVATE Threads::Threads)
+target_compile_options(transmomo_metrics PRIVATE ${TRANSMOMO_WARNINGS})
+
 add_library(transmomo_service STATIC
+  metrics_interceptor.cc
   proto_conversion.cc
   retargeter_service.cc
   security_flags.cc
@@ -45,9 +54,11 @@ add_library(transmomo_service STATIC
 )
 target_include_directories(transmomo_service PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(transmomo_service PUBLIC transmomo_proto transmomo_engine
-  transmomo_profile_store transmomo_api_keys transmomo_render transmomo_formats gRPC::grpc++
-  gRPC::grpc++_reflection spdlog::spdlog absl::strings absl::time PRIVATE OpenSSL::Crypto)
+  transmomo_profile_store transmomo_api_keys transmomo_metrics transmomo_render transmomo_formats
+  gRPC::grpc++ gRPC::grpc++_reflection spdlog::spdlog absl::strings absl::time
+  PRIVATE OpenSSL::Crypto)
 target_compile_options(transmomo_service PRIVATE ${TRANSMOMO_WARNINGS})
+target_compile_definitions(transmomo_service PRIVATE TRANSMOMO_VERSION="${PROJECT_VERSION}")
 
 add_executable(transmomo-server server_main.cc)
 target_link_libraries(transmomo-server PRIVATE transmomo_service absl::flags absl::flags_parse

@@ -11,6 +11,9 @@
 // reading taken just *before* the backing read or write that produced it. Any change made by
 // someone else after that reading is at least as late, so the entry is gone by `ttl` after the
 // change; a change before it was already visible to that read (or was overwritten by that write).
+//
+// cache_stats(): hits and misses of Get, and evictions for the capacity (relaxed atomics).
+#include <atomic>
 #include <list>
 #include <optional>
 #include <unordered_map>
@@ -29,7 +32,11 @@ class CachedProfileStore : public ProfileStore {
       : backing_(std::move(backing)), capacity_(capacity), ttl_(ttl), clock_(std::move(clock)) {}
 
   absl::StatusOr<ActorProfile> Get(absl::string_view id) override {
-    if (auto hit = Lookup(id); hit.has_value()) return *std::move(hit);
+    if (auto hit = Lookup(id); hit.has_value()) {
+      hits_.fetch_add(1, std::memory_order_relaxed);
+      return *std::move(hit);
+    }
+    misses_.fetch_add(1, std::memory_order_relaxed);
     absl::ReaderMutexLock fill_lock(&rw_);  // excludes writers until the fill is done
     const absl::Time read_at = clock_();
     auto p = backing_->Get(id);
@@ -64,6 +71,13 @@ class CachedProfileStore : public ProfileStore {
       absl::StrAppend(&out, ", each served for at most ", absl::FormatDuration(ttl_));
     }
     return out + ")";
+  }
+  std::optional<ProfileCacheStats> cache_stats() const override {
+    ProfileCacheStats stats;
+    stats.hits = hits_.load(std::memory_order_relaxed);
+    stats.misses = misses_.load(std::memory_order_relaxed);
+    stats.evictions = evictions_.load(std::memory_order_relaxed);
+    return stats;
   }
 
  private:
@@ -101,6 +115,7 @@ class CachedProfileStore : public ProfileStore {
     if (lru_.size() > capacity_) {
       index_.erase(lru_.back().profile.id);
       lru_.pop_back();
+      evictions_.fetch_add(1, std::memory_order_relaxed);
     }
   }
   void Forget(absl::string_view id) {
@@ -119,6 +134,7 @@ class CachedProfileStore : public ProfileStore {
   absl::Mutex mu_;  // the cache itself
   std::list<Entry> lru_ ABSL_GUARDED_BY(mu_);  // most recent first
   std::unordered_map<std::string, std::list<Entry>::iterator> index_ ABSL_GUARDED_BY(mu_);
+  std::atomic<int64_t> hits_{0}, misses_{0}, evictions_{0};
 };
 
 }  // namespace

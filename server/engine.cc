@@ -24,6 +24,7 @@ struct Engine::Impl {
   transmomo::Retargeter retargeter;
   EngineOptions options;
   mutable SlotPool slots;
+  InferenceObserver observer;  // may be empty
 };
 
 namespace {
@@ -91,11 +92,14 @@ auto RunModel(const Engine::Impl& impl, const CallContext& call, const char* wha
   try {
     torch::InferenceMode guard;
     auto result = fn();
+    const absl::Duration took = absl::Now() - start;
+    if (impl.observer) impl.observer(what, took);
     const std::string when =
-        absl::StrCat("during inference (", absl::ToInt64Milliseconds(absl::Now() - start), " ms)");
+        absl::StrCat("during inference (", absl::ToInt64Milliseconds(took), " ms)");
     if (auto s = Stopped(call, what, when.c_str()); !s.ok()) return s;
     return result;
   } catch (const std::exception& e) {
+    if (impl.observer) impl.observer(what, absl::Now() - start);
     return absl::InternalError(absl::StrCat(what, ": model error: ", e.what()));
   }
 }
@@ -206,6 +210,18 @@ absl::StatusOr<Decoded> Engine::Retarget(const PreparedClip& source, const Codes
     if (!AllFinite(out.joints2d) || !AllFinite(out.joints3d)) return NonFinite("retarget");
     return out;
   });
+}
+
+SlotUsage Engine::slot_usage() const {
+  SlotUsage u;
+  u.slots = impl_->slots.slots();
+  u.in_use = impl_->slots.in_use();
+  u.waiting = impl_->slots.waiting();
+  return u;
+}
+
+void Engine::SetInferenceObserver(InferenceObserver observer) {
+  impl_->observer = std::move(observer);
 }
 
 std::unique_ptr<SlotLease> Engine::HoldSlotForTesting() const {

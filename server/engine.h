@@ -2,9 +2,10 @@
 // that no gRPC or conversion code includes <torch/torch.h>. Bounded inference slots, LibTorch
 // intra-op threads per slot, torch::InferenceMode, the call's deadline and cancellation checked
 // before, while waiting for a slot, and after each model call, non-finite outputs refused, and a
-// warm-up.
+// warm-up. For monitoring: the slots' use (slot_usage) and an observer told the duration of
+// every model call (SetInferenceObserver), both plain C++.
 //
-// Thread-safe: every method is const (the Retargeter is).
+// Thread-safe: every method but SetInferenceObserver is const (the Retargeter is).
 #ifndef TRANSMOMO_SERVER_ENGINE_H_
 #define TRANSMOMO_SERVER_ENGINE_H_
 
@@ -13,6 +14,7 @@
 #include <string>
 
 #include "absl/status/statusor.h"
+#include "absl/strings/string_view.h"
 #include "absl/time/time.h"
 #include "server/clip.h"
 
@@ -36,6 +38,17 @@ class SlotLease;
 
 // Which view code a retarget decodes with.
 enum class ViewChoice { kTarget, kSource };
+
+// The inference slots at one moment.
+struct SlotUsage {
+  int slots = 0;    // configured (EngineOptions::slots)
+  int in_use = 0;   // held by a model call
+  int waiting = 0;  // calls waiting for one (the admission queue)
+};
+
+// Told about every model call that ran: "encode", "decode" or "retarget", and the time it took
+// inside its inference slot (the wait for the slot not included; failed calls included).
+using InferenceObserver = std::function<void(absl::string_view operation, absl::Duration took)>;
 
 class Engine {
  public:
@@ -75,6 +88,12 @@ class Engine {
 
   // Runs `iterations` encode + decode passes on a synthetic clip (first calls are slow).
   absl::Status WarmUp(int iterations) const;
+
+  SlotUsage slot_usage() const;
+
+  // Replaces the observer (empty: none). Not thread-safe with model calls: set it before the
+  // engine serves (after WarmUp, so that warm-up passes are not reported).
+  void SetInferenceObserver(InferenceObserver observer);
 
   struct Impl;  // the LibTorch state (engine.cc)
 

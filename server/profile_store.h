@@ -6,6 +6,7 @@
 #ifndef TRANSMOMO_SERVER_PROFILE_STORE_H_
 #define TRANSMOMO_SERVER_PROFILE_STORE_H_
 
+#include <cstdint>
 #include <functional>
 #include <memory>
 #include <optional>
@@ -20,6 +21,13 @@
 #include "server/actor_profile.h"
 
 namespace transmomo::server {
+
+// What an LRU cache in front of a store did since it was made (for monitoring).
+struct ProfileCacheStats {
+  int64_t hits = 0;       // Gets served from the cache
+  int64_t misses = 0;     // Gets that read the backing store (an expired entry is a miss)
+  int64_t evictions = 0;  // entries dropped to stay within the capacity
+};
 
 class ProfileStore {
  public:
@@ -36,6 +44,8 @@ class ProfileStore {
   virtual absl::StatusOr<std::vector<ActorProfile>> List(absl::string_view after_id, int limit) = 0;
   // For logs: "memory", "sqlite:PATH", "redis:HOST:PORT/PREFIX".
   virtual std::string Describe() const = 0;
+  // The cache's figures for a cached store (NewCachedProfileStore); nullopt without a cache.
+  virtual std::optional<ProfileCacheStats> cache_stats() const { return std::nullopt; }
 };
 
 std::unique_ptr<ProfileStore> NewMemoryProfileStore();

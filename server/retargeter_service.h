@@ -78,6 +78,8 @@ class RetargeterService final : public v1::Retargeter::Service {
                            v1::DeleteActorResponse* resp) override;
 
   const ServiceCounters& counters() const { return counters_; }
+  // RenderView calls holding a render slot now (a refused call counts for an instant).
+  int renders_in_flight() const { return renders_in_flight_.load(); }
 
  private:
   // A validated retarget with its inputs cleaned, before any model call.

@@ -9,9 +9,16 @@
 
 #include <chrono>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "absl/strings/str_cat.h"
 #include "absl/time/clock.h"
+#include "server/metrics_interceptor.h"
+
+#ifndef TRANSMOMO_VERSION
+#define TRANSMOMO_VERSION "unknown"
+#endif
 
 namespace transmomo::server {
 
@@ -79,8 +86,15 @@ absl::StatusOr<std::unique_ptr<TransmomoServer>> TransmomoServer::Start(
   spdlog::info("warm-up done in {} ms; opening the port", warm_ms);
 
   grpc::EnableDefaultHealthCheckService(true);
-  grpc::reflection::InitProtoReflectionServerBuilderPlugin();
+  grpc::reflection::InitProtoReflectionServerBuilderPlugin();  // before the builder exists
   grpc::ServerBuilder builder;
+  if (!options.metrics_listen.empty()) {
+    // Before the port opens, so that every call is counted.
+    if (auto m = s->StartMetrics(options.metrics_listen); !m.ok()) return m;
+    std::vector<std::unique_ptr<grpc::experimental::ServerInterceptorFactoryInterface>> creators;
+    creators.push_back(NewMetricsInterceptorFactory(s->metrics_.get(), kServiceName));
+    builder.experimental().SetInterceptorCreators(std::move(creators));
+  }
   builder.AddListeningPort(options.listen, *credentials, &s->port_);
   builder.RegisterService(s->service_.get());
   builder.SetMaxReceiveMessageSize(options.max_message_bytes);
@@ -99,6 +113,35 @@ absl::StatusOr<std::unique_ptr<TransmomoServer>> TransmomoServer::Start(
   return s;
 }
 
+absl::Status TransmomoServer::StartMetrics(const std::string& listen) {
+  const Engine* engine = engine_.get();
+  ProfileStore* store = store_.get();
+  const RetargeterService* service = service_.get();
+  MetricSources sources;
+  sources.inference_slots = [engine] { return engine->slot_usage().slots; };
+  sources.inference_slots_in_use = [engine] { return engine->slot_usage().in_use; };
+  sources.admission_queue_depth = [engine] { return engine->slot_usage().waiting; };
+  sources.renders_in_flight = [service] { return service->renders_in_flight(); };
+  sources.frames_streamed = [service] { return service->counters().frames_streamed.load(); };
+  if (store->cache_stats().has_value()) {  // a cached store has stats from the start
+    sources.profile_cache_hits = [store] { return store->cache_stats()->hits; };
+    sources.profile_cache_misses = [store] { return store->cache_stats()->misses; };
+    sources.profile_cache_evictions = [store] { return store->cache_stats()->evictions; };
+  }
+  metrics_ = std::make_unique<ServerMetrics>(BuildInfo{TRANSMOMO_VERSION, engine_->model_version()},
+                                             std::move(sources));
+  ServerMetrics* metrics = metrics_.get();
+  engine_->SetInferenceObserver([metrics](absl::string_view operation, absl::Duration took) {
+    metrics->RecordInference(operation, took);
+  });
+  auto exposer = MetricsExposer::Start(listen, *metrics_);
+  if (!exposer.ok()) return exposer.status();
+  exposer_ = *std::move(exposer);
+  metrics_port_ = exposer_->port();
+  spdlog::info("metrics on http://{}/metrics (port {})", listen, metrics_port_);
+  return absl::OkStatus();
+}
+
 void TransmomoServer::Shutdown(absl::Duration drain) {
   if (stopped_ || server_ == nullptr) return;
   stopped_ = true;
@@ -107,9 +150,14 @@ void TransmomoServer::Shutdown(absl::Duration drain) {
                absl::ToInt64Milliseconds(drain));
   server_->Shutdown(absl::ToChronoTime(absl::Now() + drain));
   server_->Wait();
+  exposer_.reset();
+  metrics_port_ = 0;
   spdlog::info("stopped");
 }
 
-TransmomoServer::~TransmomoServer() { Shutdown(absl::Seconds(1)); }
+TransmomoServer::~TransmomoServer() {
+  Shutdown(absl::Seconds(1));
+  if (engine_ != nullptr) engine_->SetInferenceObserver(nullptr);  // metrics_ goes first
+}
 
 }  // namespace transmomo::server

@@ -8,6 +8,11 @@
 // options.api_keys turns on API keys and tenants (retargeter_service.h), null leaves every
 // caller the tenant "". The health service and reflection need no key. ApplySecurityFlags
 // (security_flags.h) fills both from transmomo-server's flags.
+//
+// Metrics (options.metrics_listen set): Prometheus text format on http://HOST:PORT/metrics
+// (metrics.h lists the families), served from the end of warm-up until Shutdown; per-RPC figures
+// come from a gRPC interceptor (metrics_interceptor.h), model call times from the engine's
+// inference observer, the rest is read at scrape time.
 #ifndef TRANSMOMO_SERVER_SERVER_H_
 #define TRANSMOMO_SERVER_SERVER_H_
 
@@ -21,6 +26,8 @@
 #include "absl/time/time.h"
 #include "server/api_keys.h"
 #include "server/engine.h"
+#include "server/metrics.h"
+#include "server/metrics_exposer.h"
 #include "server/profile_store.h"
 #include "server/request_limits.h"
 #include "server/retargeter_service.h"
@@ -51,6 +58,9 @@ struct ServerOptions {
   // Null: no authentication, every caller is the tenant "" (the tests' default).
   std::shared_ptr<const ApiKeys> api_keys;
   TlsOptions tls;
+  // IPV4:PORT or [IPV6]:PORT of the HTTP /metrics endpoint (port 0 picks a free port; see
+  // metrics_exposer.h); empty: no metrics.
+  std::string metrics_listen;
 };
 
 class TransmomoServer {
@@ -61,22 +71,34 @@ class TransmomoServer {
   ~TransmomoServer();
 
   int port() const { return port_; }
+  // The /metrics endpoint's port; 0 without metrics (or after Shutdown).
+  int metrics_port() const { return metrics_port_; }
+  // Null without metrics.
+  const ServerMetrics* metrics() const { return metrics_.get(); }
   const Engine& engine() const { return *engine_; }
   RetargeterService& service() { return *service_; }
   ProfileStore& store() { return *store_; }
 
   // NOT_SERVING, then gRPC Shutdown with `drain` as the deadline for in-flight calls (those
-  // left are cancelled), then waits for the server to stop. Idempotent.
+  // left are cancelled), then waits for the server to stop, then stops serving metrics (they
+  // stay scrapable while draining). Idempotent.
   void Shutdown(absl::Duration drain);
 
  private:
   TransmomoServer() = default;
+  // The metrics, the engine's inference observer and the /metrics endpoint on `listen`.
+  absl::Status StartMetrics(const std::string& listen);
 
   std::unique_ptr<Engine> engine_;
   std::unique_ptr<ProfileStore> store_;
   std::unique_ptr<RetargeterService> service_;
+  // Declared after what its scrape-time figures read and before what feeds or serves it, so
+  // that it is destroyed after the gRPC server and the HTTP endpoint.
+  std::unique_ptr<ServerMetrics> metrics_;
   std::unique_ptr<grpc::Server> server_;
+  std::unique_ptr<MetricsExposer> exposer_;
   int port_ = 0;
+  int metrics_port_ = 0;
   bool stopped_ = false;
 };
 

@@ -20,6 +20,8 @@
 //                               is required
 //   --tls-cert PEM --tls-key PEM   TLS on the port; --tls-client-ca PEM: require client
 //                               certificates signed by it (mTLS)
+//   --metrics_port N          Prometheus /metrics over HTTP (default 9464; 0 = off)
+//   --metrics_address ADDR    the address it binds, IPv4 or IPv6 (default 0.0.0.0)
 // SIGTERM / SIGINT: NOT_SERVING, drain in-flight calls for --drain_seconds, then exit 0.
 #include <spdlog/spdlog.h>
 
@@ -32,6 +34,7 @@
 #include "absl/flags/flag.h"
 #include "absl/flags/parse.h"
 #include "absl/flags/usage.h"
+#include "absl/strings/str_cat.h"
 #include "server/security_flags.h"
 #include "server/server.h"
 
@@ -75,6 +78,11 @@ ABSL_FLAG(std::string, tls_cert, "", "PEM certificate chain of the server: TLS (
 ABSL_FLAG(std::string, tls_key, "", "PEM private key of --tls-cert");
 ABSL_FLAG(std::string, tls_client_ca, "",
           "PEM CA certificates: clients must present a certificate signed by one (mTLS)");
+ABSL_FLAG(int, metrics_port, 9464,
+          "port of the Prometheus metrics, GET http://ADDRESS:PORT/metrics (0 = no metrics)");
+ABSL_FLAG(std::string, metrics_address, "0.0.0.0",
+          "address the metrics port binds: IPv4 (0.0.0.0: every interface, 127.0.0.1: this "
+          "host) or IPv6 ([::] or ::)");
 
 namespace {
 
@@ -101,7 +109,7 @@ int main(int argc, char** argv) {
   absl::SetProgramUsageMessage(
       "transmomo-server --listen HOST:PORT --model FILE "
       "--store sqlite:PATH|redis:HOST:PORT|memory (--api-keys FILE | --insecure-no-auth) "
-      "[--tls-cert PEM --tls-key PEM [--tls-client-ca PEM]]");
+      "[--tls-cert PEM --tls-key PEM [--tls-client-ca PEM]] [--metrics_port N]");
   std::vector<std::string> storage;
   std::vector<char*> args = NormalizeFlagNames(argc, argv, &storage);
   absl::ParseCommandLine(static_cast<int>(args.size()), args.data());
@@ -171,6 +179,18 @@ int main(int argc, char** argv) {
   if (options.limits.max_deadline_ms < 1 || options.limits.max_concurrent_renders < 1) {
     spdlog::error("--max_deadline_ms and --max_concurrent_renders must be >= 1");
     return 2;
+  }
+  const int metrics_port = absl::GetFlag(FLAGS_metrics_port);
+  if (metrics_port < 0 || metrics_port > 65535) {
+    spdlog::error("--metrics_port must be in [0, 65535] (0 = no metrics)");
+    return 2;
+  }
+  if (metrics_port != 0) {
+    std::string address = absl::GetFlag(FLAGS_metrics_address);
+    if (address.find(':') != std::string::npos && address.front() != '[') {
+      address = absl::StrCat("[", address, "]");  // IPv6
+    }
+    options.metrics_listen = absl::StrCat(address, ":", metrics_port);
   }
   transmomo::server::SecurityFlags security;
   security.api_keys_file = absl::GetFlag(FLAGS_api_keys);

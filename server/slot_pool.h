@@ -50,10 +50,17 @@ class SlotPool {
     absl::MutexLock lock(&mu_);
     ++free_;
   }
+  // Calls waiting for a slot now (the admission queue's depth).
   int waiting() const {
     absl::MutexLock lock(&mu_);
     return waiting_;
   }
+  // Slots held now.
+  int in_use() const {
+    absl::MutexLock lock(&mu_);
+    return slots_ - free_;
+  }
+  int slots() const { return slots_; }
 
  private:
   absl::Status Wait(absl::Time deadline, const std::function<bool()>& is_cancelled)

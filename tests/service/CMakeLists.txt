@@ -19,6 +19,7 @@ add_executable(service_tests
   channel_config_test.cc
   client_commands_test.cc
   conversion_test.cc
+  metrics_test.cc
   redis_test_server.cc
   restart_test.cc
   service_rpc_test.cc
@@ -31,6 +32,7 @@ target_link_libraries(service_tests PRIVATE transmomo_service_test_support trans
   transmomo_client_commands transmomo_health_proto SQLite::SQLite3 PkgConfig::HIREDIS
   nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_options(service_tests PRIVATE ${TRANSMOMO_WARNINGS})
+target_compile_definitions(service_tests PRIVATE TRANSMOMO_VERSION="${PROJECT_VERSION}")  # build info
 gtest_discover_tests(service_tests DISCOVERY_TIMEOUT 60)
 
 # The client's clip files (no gRPC, no LibTorch).
