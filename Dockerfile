@@ -3,22 +3,27 @@
 #   runtime stage: runtime libraries only, the server, the client and the shipped model,
 #   a non-root user, thread settings from the CPU limit, and a health check.
 # Build: podman build --target runtime -t transmomo . (or docker build); run:
-#   podman run -p 50051:50051 transmomo. The "training" stage adds transmomo-train.
+#   podman run -p 50051:50051 -p 9464:9464 transmomo. The "training" stage adds transmomo-train.
+# CI builds and runs this file with podman: scripts/container-test.sh.
 FROM debian:12 AS build
 WORKDIR /src
 COPY scripts/install-deps.sh scripts/install-deps.sh
-RUN scripts/install-deps.sh && rm -rf /var/lib/apt/lists/*
+RUN scripts/install-deps.sh --build && rm -rf /var/lib/apt/lists/*
 COPY . .
+# TARGETS: the runtime stage needs transmomo-server and transmomo; the training stage also
+# transmomo-train (CI builds only the runtime, with --build-arg TARGETS="transmomo-server transmomo").
+ARG TARGETS="transmomo-server transmomo transmomo-train"
 RUN cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DTRANSMOMO_BUILD_TESTS=OFF \
       -DTRANSMOMO_BUILD_BENCH=OFF \
- && cmake --build build -j"$(nproc)" --target transmomo-server transmomo transmomo-train
+ && cmake --build build -j"$(nproc)" --target ${TARGETS}
 
 FROM debian:12 AS runtime
 RUN apt-get update \
  && DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends \
       libtorch1.13 libopenblas0-openmp libgrpc++1.51 libprotobuf32 libabsl20220623 \
       libopencv-core406 libopencv-imgproc406 libopencv-imgcodecs406 libspdlog1.10 \
-      libopencv-videoio406 libsqlite3-0 libhiredis0.14 ca-certificates \
+      libopencv-videoio406 libsqlite3-0 libhiredis0.14 libprometheus-cpp-core1.0 \
+      ca-certificates \
  && rm -rf /var/lib/apt/lists/* \
  && useradd --system --uid 10001 --home-dir /var/lib/transmomo --create-home transmomo
 COPY --from=build /src/build/bin/transmomo-server /src/build/bin/transmomo /usr/local/bin/
@@ -27,7 +32,7 @@ COPY deploy/entrypoint.sh /usr/local/bin/transmomo-entrypoint
 ENV TRANSMOMO_MODEL=/opt/transmomo/transmomo.safetensors
 USER transmomo
 WORKDIR /var/lib/transmomo
-EXPOSE 50051
+EXPOSE 50051 9464
 HEALTHCHECK --interval=10s --timeout=3s --start-period=30s \
   CMD ["transmomo", "--server", "127.0.0.1:50051", "--deadline_ms", "2000", "health"]
 ENTRYPOINT ["/usr/local/bin/transmomo-entrypoint"]

@@ -19,7 +19,7 @@ server_pid=""
 trap '[ -n "$server_pid" ] && kill -KILL $server_pid 2>/dev/null; true' EXIT
 
 start() {
-  "$bin/transmomo-server" --listen "127.0.0.1:$port" --model "$model" \
+  "$bin/transmomo-server" --listen "127.0.0.1:$port" --model "$model" --metrics_port 0 \
     --store "sqlite:$work/profiles.db" --warmup 1 --insecure-no-auth >>"$work/server.log" 2>&1 &
   server_pid=$!
   wait_serving "127.0.0.1:$port" && return 0

@@ -1,20 +1,36 @@
 #!/usr/bin/env bash
 # Installs every Debian 12 package the project needs to build, test and run.
-# Idempotent; needs root (or sudo). Usage: scripts/install-deps.sh
+# Idempotent; needs root (or sudo).
+# Usage: scripts/install-deps.sh          everything: build, tests, CI checks (fuzzing, container)
+#        scripts/install-deps.sh --build  only what compiling the project needs (the Dockerfile's
+#                                         build stage)
 set -euo pipefail
 
-packages=(
+build_packages=(
   build-essential cmake pkg-config git ca-certificates
   libtorch-dev
   libopenblas0-openmp          # without it LibTorch runs on the reference BLAS (10x slower)
   libgrpc++-dev protobuf-compiler-grpc libprotobuf-dev protobuf-compiler grpc-proto
   libopencv-dev libabsl-dev libspdlog-dev nlohmann-json3-dev libsqlite3-dev
-  libhiredis-dev redis-server  # the shared actor-profile store (--store redis:HOST:PORT)
+  libhiredis-dev               # the shared actor-profile store (--store redis:HOST:PORT)
+  prometheus-cpp-dev           # /metrics (--metrics_port)
   libgloo-dev                  # c10d ProcessGroupGloo headers (data-parallel training)
   libgtest-dev libgmock-dev libbenchmark-dev
-  openssl
-  python3                      # scripts (free ports, small checks)
 )
+check_packages=(
+  redis-server                 # tests and the scale-out check run a real Redis
+  openssl                      # TLS tests make throw-away certificates
+  python3                      # scripts (free ports, small checks)
+  clang-14 libclang-rt-14-dev  # libFuzzer targets (-DTRANSMOMO_FUZZ=ON, scripts/fuzz.sh)
+  podman buildah debootstrap runc  # CI builds and runs the Dockerfile (scripts/container-test.sh)
+)
+
+packages=("${build_packages[@]}")
+case "${1:-}" in
+  --build) ;;
+  "") packages+=("${check_packages[@]}") ;;
+  *) echo "install-deps: unknown argument '$1' (use --build or nothing)" >&2; exit 2 ;;
+esac
 
 SUDO=""
 if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi

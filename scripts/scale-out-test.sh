@@ -38,6 +38,7 @@ for i in 1 2 3; do
   port="$(free_port)"
   ports+=("$port")
   "$bin/transmomo-server" --listen "127.0.0.1:$port" --model "$model" \
+    --metrics_address 127.0.0.1 --metrics_port "$(free_port)" \
     --store "redis:127.0.0.1:$redis_port" --slots 1 --threads_per_slot 1 --warmup 1 \
     --insecure-no-auth >"$work/server$i.log" 2>&1 &
   pids+=($!)

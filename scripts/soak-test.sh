@@ -16,7 +16,7 @@ source "$root/scripts/lib/server.sh"
 port="$(free_port)"
 key="soak-$(od -An -N8 -tx8 /dev/urandom | tr -d ' ')"
 echo "$key soak" >"$work/keys"
-(cd "$work" && exec "$bin/transmomo-server" --listen "127.0.0.1:$port" --model "$model" \
+(cd "$work" && exec "$bin/transmomo-server" --listen "127.0.0.1:$port" --model "$model" --metrics_port 0 \
    --api-keys "$work/keys" --warmup 1 --max_concurrent_renders 8) >"$work/server.log" 2>&1 &
 server_pid=$!
 trap 'kill -TERM $server_pid 2>/dev/null || true; wait 2>/dev/null || true' EXIT

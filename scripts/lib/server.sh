@@ -23,7 +23,7 @@ start_server() {
   client=("$root/build/bin/transmomo" --server "127.0.0.1:$port")
   work="$(mktemp -d "${TMPDIR:-/tmp}/transmomo-server.XXXXXX")"
   echo "server: working folder $work (log: $work/server.log)"
-  (cd "$work" && exec env TRANSMOMO_MODEL="$model" "$server_bin" --listen "127.0.0.1:$port" \
+  (cd "$work" && exec env TRANSMOMO_MODEL="$model" "$server_bin" --listen "127.0.0.1:$port" --metrics_port 0 \
      --insecure-no-auth) >"$work/server.log" 2>&1 &
   server_pid=$!
   trap stop_server EXIT
