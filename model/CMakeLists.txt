@@ -20,11 +20,13 @@ target_link_libraries(transmomo_model PUBLIC ${TORCH_LIBRARIES} absl::status abs
 target_compile_options(transmomo_model PUBLIC ${TORCH_CXX_FLAGS} PRIVATE ${TRANSMOMO_WARNINGS})
 
 add_library(transmomo_training STATIC
+  training/batch_mix.cc
   training/batch_queue.cc
   training/distributed.cc
   training/losses.cc
   training/mocap_corpus.cc
   training/mocap_sampler.cc
+  training/sequence_sampler.cc
   training/trainer.cc
 )
 target_link_libraries(transmomo_training PUBLIC transmomo_model transmomo_mocap

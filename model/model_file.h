@@ -4,6 +4,17 @@
 //
 // Tensor names: "autoencoder.<parameter>", "discriminator.<parameter>", "norm.mean", "norm.std".
 // Loading checks every name and shape and says exactly what differs.
+//
+// Metadata is a free string map (the safetensors "__metadata__" object): readers keep every key
+// and need none but "format", so new keys never break older files or older readers. Keys the
+// trainer writes (tools/training_run.h):
+//   model_version, steps (of this run), wall_time_s, training_data (every --data entry),
+//   training_excluded, validation_performers, train_options;
+//   training_data_2d (the --data entries that gave 2D sequences), training_data_2d_sequences,
+//   training_data_2d_frames (frames at 30 fps);
+//   a fine-tuned model (--init) adds its lineage: init_model_version, init_model_file,
+//   init_model_steps, init_model_training_data, and lineage (the versions it descends from,
+//   oldest first, ", "-separated).
 #ifndef TRANSMOMO_MODEL_MODEL_FILE_H_
 #define TRANSMOMO_MODEL_MODEL_FILE_H_
 

@@ -15,7 +15,11 @@ add_executable(model_tests
   retargeter_test.cc
   safetensors_test.cc
   trainer_test.cc
+  training_2d_test.cc
 )
-target_link_libraries(model_tests PRIVATE transmomo_evaluation GTest::gtest_main)
+target_link_libraries(model_tests PRIVATE transmomo_evaluation transmomo_training_run
+  GTest::gtest_main)
+target_compile_definitions(model_tests PRIVATE
+  TRANSMOMO_SHIPPED_MODEL="${PROJECT_SOURCE_DIR}/model/weights/transmomo.safetensors")
 target_compile_options(model_tests PRIVATE ${TRANSMOMO_WARNINGS})
 gtest_discover_tests(model_tests DISCOVERY_TIMEOUT 60)

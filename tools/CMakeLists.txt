@@ -4,9 +4,19 @@ target_include_directories(transmomo_tool_support PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(transmomo_tool_support PUBLIC transmomo_model ${OpenCV_LIBS} absl::strings)
 target_compile_options(transmomo_tool_support PRIVATE ${TRANSMOMO_WARNINGS})
 
+# The trainer's work (data discovery incl. 2D detector output, runs, fine-tuning, export) as a
+# library, so that tests drive it without the binary. 2D files are read through the client's
+# clip dispatcher (transmomo_clip_io: formats/ only, no gRPC).
+add_library(transmomo_training_run STATIC training_data.cc training_run.cc)
+target_include_directories(transmomo_training_run PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(transmomo_training_run PUBLIC transmomo_training transmomo_tool_support
+  transmomo_clip_io absl::status absl::statusor absl::strings absl::str_format absl::time
+  spdlog::spdlog)
+target_compile_options(transmomo_training_run PRIVATE ${TRANSMOMO_WARNINGS})
+
 add_executable(transmomo-train train_main.cc)
-target_link_libraries(transmomo-train PRIVATE transmomo_training transmomo_tool_support
-  absl::flags absl::flags_parse absl::flags_usage absl::time spdlog::spdlog)
+target_link_libraries(transmomo-train PRIVATE transmomo_training_run
+  absl::flags absl::flags_parse absl::flags_usage nlohmann_json::nlohmann_json spdlog::spdlog)
 target_compile_options(transmomo-train PRIVATE ${TRANSMOMO_WARNINGS})
 
 add_executable(transmomo-eval eval_main.cc)

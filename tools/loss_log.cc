@@ -20,11 +20,23 @@ LossLog::LossLog(std::string path, std::vector<std::string> columns, long keep_u
     : path_(std::move(path)), columns_(std::move(columns)) {
   std::ifstream in(path_);
   std::string line;
-  if (!std::getline(in, line)) return;
+  if (!std::getline(in, line)) {
+    Rewrite().IgnoreError();  // a new (or empty) file starts with the header
+    return;
+  }
   std::vector<std::string> header = absl::StrSplit(line, ',');
+  bool first_is_row = false;
+  if (header.empty() || header[0] != "step") {
+    // Written before the header fix: rows only, in this column order (columns are only ever
+    // appended to the list), so the cells map by position.
+    header = {"step"};
+    header.insert(header.end(), columns_.begin(), columns_.end());
+    first_is_row = true;
+  }
   std::map<std::string, size_t> index;
   for (size_t i = 0; i < header.size(); ++i) index[header[i]] = i;
-  while (std::getline(in, line)) {
+  while (first_is_row || std::getline(in, line)) {
+    first_is_row = false;
     std::vector<std::string> cells = absl::StrSplit(line, ',');
     if (cells.empty() || cells[0].empty()) continue;
     const long step = std::stol(cells[0]);

@@ -14,7 +14,9 @@ namespace transmomo {
 class LossLog {
  public:
   // Opens `path`, keeping existing rows with step <= keep_up_to (all columns are fixed by
-  // `columns`; a file with other columns is rewritten with these).
+  // `columns`; a file with other columns is rewritten with these), and writes the header.
+  // A file without a header line (written by older builds) is read as rows in the order of
+  // `columns`.
   LossLog(std::string path, std::vector<std::string> columns, long keep_up_to);
 
   absl::Status Append(long step, const std::map<std::string, double>& values);

@@ -157,7 +157,7 @@ TrainBatch MocapSampler::Sample(int64_t batch, uint64_t index, const NormStats& 
   return out;
 }
 
-NormStats MocapSampler::ComputeStats(int64_t windows) const {
+torch::Tensor MocapSampler::StatsFrames(int64_t windows) const {
   torch::NoGradGuard no_grad;
   std::vector<torch::Tensor> all;
   const int64_t chunk = 256;
@@ -169,7 +169,12 @@ NormStats MocapSampler::ComputeStats(int64_t windows) const {
     all.push_back(x.flatten(0, 1));
     all.push_back(xs.flatten(0, 1));
   }
-  auto data = torch::cat(all, 0);  // [N, 15, 2]
+  return torch::cat(all, 0);  // [N, 15, 2]
+}
+
+NormStats MocapSampler::ComputeStats(int64_t windows) const {
+  torch::NoGradGuard no_grad;
+  auto data = StatsFrames(windows);
   NormStats stats;
   stats.mean = data.mean(0);
   stats.std = data.std(0).clamp_min(1e-4);

@@ -73,6 +73,9 @@ class MocapSampler {
 
   // Learning-space statistics from `windows` random windows (x and x').
   NormStats ComputeStats(int64_t windows) const;
+  // The localized frames [2 * windows * T, 15, 2] that ComputeStats averages (x and x'), from
+  // batch indices never used by training (the top of the range).
+  torch::Tensor StatsFrames(int64_t windows) const;
 
   int64_t num_clips() const { return static_cast<int64_t>(clips_.size()); }
   int64_t num_frames() const { return total_frames_; }

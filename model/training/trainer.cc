@@ -98,13 +98,21 @@ Trainer::Forward Trainer::RunForward(const TrainBatch& batch, const torch::Tenso
   const auto& w = options_.weights;
   const int64_t b = batch.x.size(0);
   const int64_t k = yaws.size(0);
-  const bool cms = options_.use_cross_motion && batch.ys.defined();
-  const bool cvw = options_.use_cross_view && batch.ys.defined() && batch.xv.defined();
+  // Rows [0, p) carry mocap pairs (ys, and xv when defined); the rest are 2D-only (batch_mix.h).
+  const int64_t p = batch.ys.defined() ? batch.ys.size(0) : 0;
+  TORCH_CHECK(p <= b, "TrainBatch: ys has ", p, " rows, x only ", b);
+  TORCH_CHECK(!batch.xv.defined() || batch.xv.size(0) == p,
+              "TrainBatch: xv must have as many rows as ys (", p, "), has ", batch.xv.size(0));
+  const bool cms = options_.use_cross_motion && p > 0;
+  const bool cvw = options_.use_cross_view && p > 0 && batch.xv.defined();
   Forward f;
   auto add = [&](const std::string& name, double weight, const torch::Tensor& loss) {
     f.values[name] = loss.item<double>();
     f.total = f.total.defined() ? f.total + weight * loss : weight * loss;
   };
+  // The mocap rows; all of them (the tensor itself, so that a mocap-only batch runs exactly the
+  // graph it always did) when every row is paired.
+  auto paired = [p, b](const torch::Tensor& t) { return p == b ? t : t.narrow(0, 0, p); };
 
   // Encoders, batched: x and x' (and y' for the body code).
   auto pair = torch::cat({batch.x, batch.xs}, 0);
@@ -114,7 +122,7 @@ Trainer::Forward Trainer::RunForward(const TrainBatch& batch, const torch::Tenso
   auto view_seq = ae.view_encoder->ForwardSequence(cvw ? torch::cat({pair, batch.ys}, 0) : pair);
   auto view = ae.view_encoder->Pool(view_seq);
   // split (not narrow): one concatenation in the backward pass instead of a zero-filled
-  // full-size gradient per slice.
+  // full-size gradient per slice. Chunks of b rows: x, x', then the p paired rows.
   auto motions = motion.split(b, 0), bodies = body.split(b, 0), views = view.split(b, 0);
   auto body_seqs = body_seq.split(b, 0), view_seqs = view_seq.split(b, 0);
   auto m = motions[0], ms = motions[1];
@@ -123,23 +131,28 @@ Trainer::Forward Trainer::RunForward(const TrainBatch& batch, const torch::Tenso
 
   // Decoder, batched: self (x, x'), cross (x' from x's motion, x from x''s motion), cross-motion.
   std::vector<torch::Tensor> dm{m, ms}, db{bd, bs}, dv{v, vs};
+  std::vector<int64_t> rows{b, b};
   if (options_.use_cross) {
     dm.insert(dm.end(), {m, ms});
     db.insert(db.end(), {bs, bd});
     dv.insert(dv.end(), {vs, v});
+    rows.insert(rows.end(), {b, b});
   }
   if (cms) {
-    dm.push_back(m);
+    dm.push_back(paired(m));
     db.push_back(bodies[2]);
-    dv.push_back(v);
+    dv.push_back(paired(v));
+    rows.push_back(p);
   }
   if (cvw) {
-    dm.push_back(m);
-    db.push_back(bd);
+    dm.push_back(paired(m));
+    db.push_back(paired(bd));
     dv.push_back(views[2]);
+    rows.push_back(p);
   }
   auto decoded = ae.decoder->forward(torch::cat(dm, 0), torch::cat(db, 0), torch::cat(dv, 0));
-  auto projected = ProjectLearning(decoded).split(b, 0);
+  auto projected = p == b || p == 0 ? ProjectLearning(decoded).split(b, 0)
+                                    : ProjectLearning(decoded).split_with_sizes(rows, 0);
   auto part = [&](int i) { return projected[i]; };
   add("recon", w.recon, 0.5 * L1(part(0), batch.x) + 0.5 * L1(part(1), batch.xs));
   int next = 2;
@@ -147,26 +160,33 @@ Trainer::Forward Trainer::RunForward(const TrainBatch& batch, const torch::Tenso
     add("cross", w.cross, 0.5 * L1(part(2), batch.xs) + 0.5 * L1(part(3), batch.x));
     next = 4;
   }
+  if (!model_->autoencoder->is_training()) {
+    // Reconstruction error of x in body heights (stats-independent, so comparable across
+    // models): mean distance of the 14 hip-relative joints, the velocity row left out.
+    auto d = (Destandardize2d(part(0), model_->stats) - Destandardize2d(batch.x, model_->stats))
+                 .narrow(2, 0, kNumJoints - 1);
+    f.values["recon_error_bh"] = d.norm(2, -1).mean().item<double>();
+  }
   if (cms && !model_->autoencoder->is_training() && options_.use_cross) {
     // Issue 13's diagnostic, in the benchmark's unit (MSE in body heights, hip-aligned: the
     // localized joints are hip-relative, the hip itself counts with zero error): the retarget
     // of x's motion onto x''s body with a same-motion target (x') and a different-motion one (y').
+    auto xs_truth = Destandardize2d(paired(batch.xs), model_->stats);
     auto mse = [&](const torch::Tensor& pred) {
-      auto d = (Destandardize2d(pred, model_->stats) - Destandardize2d(batch.xs, model_->stats))
-                   .narrow(2, 0, kNumJoints - 1);
+      auto d = (Destandardize2d(pred, model_->stats) - xs_truth).narrow(2, 0, kNumJoints - 1);
       return d.pow(2).sum().item<double>() / (static_cast<double>(d.numel()) * 15.0 / 14.0);
     };
-    f.values["retarget_mse_same_motion"] = mse(part(2));
+    f.values["retarget_mse_same_motion"] = mse(paired(part(2)));
     f.values["retarget_mse_different_motion"] = mse(part(next));
   }
   if (cms) {
-    add("cross_motion", w.cross_motion, L1(part(next), batch.xs));
-    add("cross_motion_inv", w.cross_motion_inv, L1(bodies[2], bs));
+    add("cross_motion", w.cross_motion, L1(part(next), paired(batch.xs)));
+    add("cross_motion_inv", w.cross_motion_inv, L1(bodies[2], paired(bs)));
     ++next;
   }
   if (cvw) {
     add("cross_view", w.cross_view, L1(part(next), batch.xv));
-    add("inv_motion_view", w.inv_motion_view, L1(motions[2], m));
+    add("inv_motion_view", w.inv_motion_view, L1(motions[2], paired(m)));
     ++next;
   }
   add("inv_view_ls", w.inv_view_ls, L1(v, vs));

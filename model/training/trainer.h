@@ -50,13 +50,30 @@ struct TrainOptions {
   bool dropout = true;          // the decoder's Dropout(0.2); off only for exactness tests
 };
 
-// One batch, every tensor [B, 30, T] in the learning space.
+// One batch, every tensor [B, 30, T] in the learning space (standardized, T = 64 frames).
+// Rows [0, P) may carry mocap-only targets (P = ys.size(0), 0 when ys is undefined); rows
+// [P, B) are 2D-only samples (batch_mix.h puts the mocap rows first).
+//
+// Which losses a 2D-only sample gets. Defined from the 2D input x alone (its limb-scaled copy
+// x' is made from x; the rotations R_k turn the network's OWN 3D decode, so they need no
+// truth), computed on all B rows:
+//   recon, cross (cross reconstruction x <-> x'), inv_view_ls, inv_motion_ls (limb-scaling
+//   invariance), triplet_body, inv_motion_rot, inv_body_rot, triplet_view (rotation
+//   invariance and the view triplet on R_k of the decode), gan and disc (adversarial: real = x).
+//   These are the paper's losses, so a 2D-only run trains exactly the paper's objective.
+// Need mocap, computed on rows [0, P) only:
+//   cross_motion, cross_motion_inv (issue 13): y' is another window of the SAME performer,
+//     which a video does not give;
+//   cross_view, inv_motion_view: xv is the same window seen from a true second camera.
+//   The eval-only retarget_mse_* diagnostics use y' too.
 struct TrainBatch {
-  torch::Tensor x;   // source windows
-  torch::Tensor xs;  // x limb-scaled (x')
-  torch::Tensor ys;  // another window of the same body, limb-scaled with the same factors (y'),
-                     // seen from view b; undefined when the data has no same-body pairs (2D-only)
-  torch::Tensor xv;  // x's window seen from view b, in x's body heights; undefined for 2D data
+  torch::Tensor x;   // source windows [B, 30, T]
+  torch::Tensor xs;  // x limb-scaled (x') [B, 30, T]
+  torch::Tensor ys;  // [P, 30, T]: another window of the same body as x's first P rows,
+                     // limb-scaled with the same factors (y'), seen from view b; undefined when
+                     // no row has a same-body pair (2D-only)
+  torch::Tensor xv;  // [P, 30, T]: x's first P windows seen from view b, in x's body heights;
+                     // undefined for 2D-only batches
 };
 
 using LossValues = std::map<std::string, double>;
@@ -67,7 +84,9 @@ class Trainer {
 
   // Runs one step and returns the loss terms (unweighted) and "total" (weighted sum).
   LossValues Step(const TrainBatch& batch);
-  // Losses of a batch without updating anything (eval mode, no dropout).
+  // Losses of a batch without updating anything (eval mode, no dropout), plus diagnostics:
+  // "recon_error_bh" (mean 2D distance between x and its reconstruction over the 14
+  // hip-relative joints, in body heights) and, with mocap rows, "retarget_mse_*".
   LossValues Evaluate(const TrainBatch& batch);
 
   // Called with a network's parameters after each backward pass and before its optimizer

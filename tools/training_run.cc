@@ -1,0 +1,503 @@
+// transmomo-train's run, export and 2D evaluation; see training_run.h.
+#include "tools/training_run.h"
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <set>
+
+#include <torch/torch.h>
+
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
+#include "absl/strings/str_join.h"
+#include "absl/time/clock.h"
+#include "absl/time/time.h"
+#include "model/model_file.h"
+#include "model/training/batch_mix.h"
+#include "model/training/batch_queue.h"
+#include "model/training/distributed.h"
+#include "model/training/mocap_corpus.h"
+#include "model/training/mocap_sampler.h"
+#include "model/training/sequence_sampler.h"
+#include "model/training/trainer.h"
+#include "spdlog/spdlog.h"
+#include "tools/loss_log.h"
+#include "tools/training_data.h"
+
+namespace transmomo {
+namespace {
+
+constexpr int64_t kFineTuneSteps = 500;
+constexpr double kFineTuneLr = 5e-5;
+constexpr int64_t kDefaultSteps = 20000;
+constexpr double kDefaultLr = 2e-4;
+// Seed offsets of the 2D sampler (distinct from the mocap sampler's stream).
+constexpr uint64_t kSeed2d = 104729;
+constexpr uint64_t kFixedBatchIndex = 1000000;  // fixed validation / evaluation batches
+constexpr int64_t kFixedBatchRows = 64;
+
+const std::vector<std::string> kColumns = {
+    "total", "recon", "cross", "cross_motion", "cross_motion_inv", "cross_view", "inv_motion_view",
+    "inv_view_ls", "inv_motion_ls",
+    "inv_body_rot", "inv_motion_rot", "triplet_body", "triplet_view", "gan", "disc", "lr",
+    "steps_per_s", "comm_ms_per_step", "val_mse_same_motion", "val_mse_different_motion",
+    "val_recon", "val_cross", "val_cross_motion", "val_cross_view", "val_recon_error_bh",
+    "fit2d_recon", "fit2d_cross", "fit2d_recon_error_bh"};
+
+std::string FormatLosses(const LossValues& v) {
+  std::vector<std::string> parts;
+  for (const char* k : {"total", "recon", "cross", "cross_motion", "cross_view", "triplet_body",
+                        "gan", "disc", "recon_error_bh"}) {
+    auto it = v.find(k);
+    if (it != v.end()) parts.push_back(absl::StrFormat("%s %.4f", k, it->second));
+  }
+  return absl::StrJoin(parts, " ");
+}
+
+Data2dOptions To2dOptions(const TrainingRunOptions& o) {
+  Data2dOptions d;
+  d.default_fps = o.data_2d_fps;
+  d.fps_by_path = o.data_2d_fps_by_path;
+  d.prepare.prepare.smoothing_sigma = o.data_2d_smoothing;
+  d.prepare.prepare.min_valid_fraction = o.data_2d_min_valid;
+  d.window = SamplerOptions{}.window;
+  return d;
+}
+
+void LogData2d(const TrainingData& data) {
+  const Data2dReport& r = data.report_2d;
+  if (r.sequences == 0 && r.excluded == 0) return;
+  for (const auto& s : r.skipped_invalid) spdlog::warn("2D sequence skipped: {}", s);
+  for (const auto& s : r.skipped_short) {
+    spdlog::info("2D sequence shorter than a window, skipped: {}", s);
+  }
+  spdlog::info("2D sequences: {} found, {} used ({} frames at 30 fps, {} points filled in, {} "
+               "frames without the person), {} skipped as unusable, {} skipped as shorter than "
+               "a window, {} excluded; {} JSON files below --data hold no keypoints",
+               r.sequences, r.used, r.frames, r.filled_points, r.untracked_frames,
+               r.skipped_invalid.size(), r.skipped_short.size(), r.excluded, r.ignored_files);
+}
+
+void CopyParameters(torch::nn::Module& from, torch::nn::Module& to) {
+  torch::NoGradGuard no_grad;
+  auto src = from.named_parameters(true);
+  for (auto& item : to.named_parameters(true)) item.value().copy_(src[item.key()]);
+}
+
+absl::Status Validate(const TrainingRunOptions& o) {
+  if (o.out.empty() || o.data.empty()) {
+    return absl::InvalidArgumentError("--data and --out are required (see --help)");
+  }
+  if (!(o.data_2d_fraction >= 0 && o.data_2d_fraction <= 1)) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("--data_2d_fraction must be in [0, 1], not ", o.data_2d_fraction));
+  }
+  if (!(o.data_2d_fps > 0)) return absl::InvalidArgumentError("--data_2d_fps must be positive");
+  if (!(o.data_2d_smoothing >= 0)) {
+    return absl::InvalidArgumentError("--data_2d_smoothing must be 0 or more");
+  }
+  if (!(o.data_2d_min_valid >= 0 && o.data_2d_min_valid <= 1)) {
+    return absl::InvalidArgumentError("--data_2d_min_valid must be in [0, 1]");
+  }
+  if (o.batch < 1) return absl::InvalidArgumentError("--batch must be at least 1");
+  if (o.steps && *o.steps < 0) return absl::InvalidArgumentError("--steps must be 0 or more");
+  return absl::OkStatus();
+}
+
+LossValues MeanOver(Trainer& trainer, const std::vector<TrainBatch>& batches) {
+  LossValues mean;
+  for (const auto& b : batches) {
+    for (const auto& [k, v] : trainer.Evaluate(b)) mean[k] += v / batches.size();
+  }
+  return mean;
+}
+
+}  // namespace
+
+std::string DefaultModelVersion(const std::map<std::string, std::string>& metadata,
+                                int64_t steps, uint64_t seed) {
+  auto it = metadata.find("init_model_version");
+  if (it != metadata.end()) return absl::StrCat(it->second, "-ft", steps, "steps-seed", seed);
+  return absl::StrCat("transmomo-", steps, "steps-seed", seed);
+}
+
+absl::Status ExportModel(const std::string& checkpoint, const std::string& path,
+                         const std::string& model_version, uint64_t seed) {
+  auto model = LoadModel(checkpoint);
+  if (!model.ok()) return model.status();
+  const std::string steps = model->metadata.count("steps") ? model->metadata["steps"] : "0";
+  model->metadata["model_version"] = model_version.empty()
+      ? DefaultModelVersion(model->metadata, std::stoll(steps), seed)
+      : model_version;
+  if (auto s = SaveModel(path, *model); !s.ok()) return s;
+  spdlog::info("wrote {} ({}, {} steps)", path, model->metadata["model_version"], steps);
+  return absl::OkStatus();
+}
+
+absl::StatusOr<std::map<std::string, double>> Evaluate2d(const std::string& model_file,
+                                                         const TrainingRunOptions& options,
+                                                         int batches) {
+  auto model = LoadModel(model_file);
+  if (!model.ok()) return model.status();
+  auto data = FindTrainingData(options.data, options.exclude, To2dOptions(options));
+  if (!data.ok()) return data.status();
+  LogData2d(*data);
+  if (data->clips_2d.empty()) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("no usable 2D sequence in ", absl::StrJoin(options.data, ", ")));
+  }
+  const int64_t sequences = static_cast<int64_t>(data->clips_2d.size());
+  Sequence2dSampler sampler(std::move(data->clips_2d), SamplerOptions{}, options.seed + kSeed2d);
+  TrainOptions train_options;
+  train_options.use_cross = options.use_cross;
+  train_options.use_triplet = options.use_triplet;
+  train_options.use_adversarial = options.use_adversarial;
+  if (!model->has_discriminator) train_options.use_adversarial = false;
+  Trainer trainer(&*model, train_options, options.seed);
+  std::vector<TrainBatch> fixed;
+  for (int i = 0; i < batches; ++i) {
+    fixed.push_back(sampler.Sample(kFixedBatchRows, kFixedBatchIndex + i, model->stats));
+  }
+  auto mean = MeanOver(trainer, fixed);
+  std::map<std::string, double> out(mean.begin(), mean.end());
+  out["windows"] = static_cast<double>(batches * kFixedBatchRows);
+  out["sequences"] = static_cast<double>(sequences);
+  return out;
+}
+
+absl::Status RunTraining(const TrainingRunOptions& o, const std::atomic<bool>* stop) {
+  if (auto s = Validate(o); !s.ok()) return s;
+  const std::string& out = o.out;
+  std::filesystem::create_directories(out);
+  torch::set_num_threads(o.threads);
+  const uint64_t seed = o.seed;
+
+  // Data-parallel when started by torchrun / a PyTorchJob (MASTER_ADDR, MASTER_PORT, RANK,
+  // WORLD_SIZE): each rank draws its own data stream, gradients are averaged every step, and
+  // rank 0 alone writes checkpoints, logs and the loss curve.
+  auto dist_config = DistributedConfigFromEnvironment();
+  if (!dist_config.ok()) return dist_config.status();
+  std::unique_ptr<GradientAverager> group;
+  double comm_seconds = 0;  // time spent averaging gradients since the last progress line
+  int rank = 0, world = 1;
+  if (dist_config->has_value()) {
+    auto g = GradientAverager::Connect(**dist_config);
+    if (!g.ok()) return g.status();
+    group = std::move(*g);
+    rank = group->rank();
+    world = group->world_size();
+    spdlog::info("rank {} of {} joined the group at {}:{}", rank, world,
+                 (*dist_config)->master_addr, (*dist_config)->master_port);
+  }
+  const bool leader = rank == 0;
+  const int64_t batch = o.batch;
+
+  // Fine-tuning: the init model, read first so that a bad file fails before the data loads.
+  std::optional<ModelBundle> init;
+  if (!o.init.empty()) {
+    auto loaded = LoadModel(o.init);
+    if (!loaded.ok()) {
+      return absl::Status(loaded.status().code(),
+                          absl::StrCat("--init: ", loaded.status().message()));
+    }
+    init = *std::move(loaded);
+  }
+  const bool fine_tune = init.has_value();
+  const int64_t total_steps = o.steps.value_or(fine_tune ? kFineTuneSteps : kDefaultSteps);
+
+  const auto t_load = absl::Now();
+  auto data = FindTrainingData(o.data, o.exclude, To2dOptions(o));
+  if (!data.ok()) return data.status();
+  LogData2d(*data);
+  std::unique_ptr<MocapSampler> train_sampler, val_sampler;
+  std::set<std::string> val_performers;
+  if (!data->mocap_folders.empty()) {
+    CorpusReport report;
+    auto clips = LoadMocapCorpus(data->mocap_folders, o.exclude, &report);
+    if (!clips.ok()) return clips.status();
+    for (const auto& f : report.failures) spdlog::warn("skipped {}", f);
+    for (const auto& f : report.duplicates) spdlog::info("duplicate take skipped: {}", f);
+    std::vector<Clip3d> train, validation;
+    SplitByPerformer(*clips, o.validation_fraction, seed, &train, &validation);
+    for (const auto& c : validation) val_performers.insert(c.performer);
+    train_sampler = std::make_unique<MocapSampler>(std::move(train), SamplerOptions{},
+                                                   seed + 7919 * static_cast<uint64_t>(rank));
+    val_sampler = std::make_unique<MocapSampler>(std::move(validation), SamplerOptions{}, seed + 1);
+    spdlog::info("loaded {} clips of {} files in {:.1f} s: train {} clips / {} frames, validation "
+                 "{} clips / {} frames (performers: {})",
+                 report.loaded, report.files, absl::ToDoubleSeconds(absl::Now() - t_load),
+                 train_sampler->num_clips(), train_sampler->num_frames(),
+                 val_sampler->num_clips(), val_sampler->num_frames(),
+                 absl::StrJoin(val_performers, " "));
+    if (train_sampler->num_clips() == 0) {
+      return absl::InvalidArgumentError(absl::StrCat(
+          "no training mocap clip has a full window (", SamplerOptions{}.window, " frames)"));
+    }
+  }
+  std::unique_ptr<Sequence2dSampler> seq_sampler;
+  const int64_t sequences_2d = static_cast<int64_t>(data->clips_2d.size());
+  if (!data->clips_2d.empty()) {
+    seq_sampler = std::make_unique<Sequence2dSampler>(
+        std::move(data->clips_2d), SamplerOptions{},
+        seed + kSeed2d + 7919 * static_cast<uint64_t>(rank));
+  }
+  if (!train_sampler && !seq_sampler) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "nothing to train on in ", absl::StrJoin(o.data, ", "), " (everything excluded?)"));
+  }
+  MixedSampler mix(train_sampler.get(), seq_sampler.get(), o.data_2d_fraction);
+  const int64_t rows_2d = mix.Rows2d(batch);
+  spdlog::info("every batch: {} mocap rows + {} 2D rows (2D rows get the paper's losses only; "
+               "cross-motion / cross-view use the mocap rows)", batch - rows_2d, rows_2d);
+  if (mix.has_mocap() && mix.has_2d() && (rows_2d == 0 || rows_2d == batch)) {
+    spdlog::warn("--data_2d_fraction {} with a batch of {}: the {} data is not used",
+                 o.data_2d_fraction, batch, rows_2d == 0 ? "2D" : "mocap");
+  }
+
+  TrainOptions options;
+  options.total_steps = total_steps;
+  options.lr = o.lr.value_or(fine_tune ? kFineTuneLr : kDefaultLr);
+  options.lr_step = o.lr_step.value_or(fine_tune ? total_steps : 0);
+  options.use_cross = o.use_cross;
+  options.use_triplet = o.use_triplet;
+  options.use_adversarial = o.use_adversarial;
+  options.use_cross_motion = o.use_cross_motion;
+  options.use_cross_view = o.use_cross_view;
+
+  const std::string ckpt = out + "/checkpoint.safetensors";
+  ModelBundle model = NewModel(seed);
+  if (fine_tune) {
+    CopyParameters(*init->autoencoder, *model.autoencoder);
+    if (init->has_discriminator) {
+      CopyParameters(*init->discriminator, *model.discriminator);
+    } else {
+      spdlog::warn("--init {} holds no discriminator: it starts from its random initialisation",
+                   o.init);
+    }
+    model.stats = {init->stats.mean.clone(), init->stats.std.clone()};
+    // Lineage (model_file.h); everything else of the init's metadata describes another run.
+    const auto& im = init->metadata;
+    auto get = [&](const char* k) { return im.count(k) ? im.at(k) : std::string(); };
+    model.metadata["init_model_version"] = init->version();
+    model.metadata["init_model_file"] = o.init;
+    model.metadata["init_model_steps"] = get("steps");
+    model.metadata["init_model_training_data"] = get("training_data");
+    model.metadata["lineage"] = get("lineage").empty()
+        ? init->version() : absl::StrCat(get("lineage"), ", ", init->version());
+  }
+  Trainer trainer(&model, options, seed);
+  double wall_before = 0;
+  bool resumed = false;
+  if (o.resume && std::filesystem::exists(ckpt)) {
+    if (auto s = trainer.LoadCheckpoint(ckpt); !s.ok()) {
+      return absl::Status(s.code(), absl::StrCat("cannot resume: ", s.message()));
+    }
+    if (auto it = model.metadata.find("wall_time_s"); it != model.metadata.end()) {
+      wall_before = std::stod(it->second);
+    }
+    resumed = true;
+    spdlog::info("resumed from {} at step {}", ckpt, trainer.step());
+  } else {
+    if (o.resume) spdlog::warn("--resume: no {}, starting fresh", ckpt);
+    if (fine_tune) {
+      spdlog::info("fine-tuning {} ({}): its weights and learning-space statistics, lr {:g}, "
+                   "{} steps, lr halved every {} steps", o.init, init->version(), options.lr,
+                   total_steps, trainer.options().lr_step);
+    } else {
+      model.stats = mix.ComputeStats(o.stats_windows);
+    }
+  }
+  if (group) {
+    try {
+      // Every rank starts from rank 0's weights and statistics, and must be at its step.
+      auto params = model.autoencoder->parameters();
+      auto disc = model.discriminator->parameters();
+      params.insert(params.end(), disc.begin(), disc.end());
+      params.push_back(model.stats.mean);
+      params.push_back(model.stats.std);
+      group->Broadcast(params);
+      auto step = torch::tensor({static_cast<double>(trainer.step())}, torch::kFloat64)
+                      .to(torch::kFloat32);
+      auto leader_step = step.clone();
+      group->Broadcast({leader_step});
+      if (!torch::equal(step, leader_step)) {
+        return absl::FailedPreconditionError(absl::StrFormat(
+            "rank %d is at step %d but rank 0 at %g: every rank must resume from the same "
+            "checkpoint (share --out)", rank, trainer.step(), leader_step.item<float>()));
+      }
+    } catch (const std::exception& e) {
+      return absl::UnavailableError(
+          absl::StrFormat("rank %d: initial broadcast failed: %s", rank, e.what()));
+    }
+    trainer.set_gradient_hook([&](const std::vector<torch::Tensor>& p) {
+      const auto t = std::chrono::steady_clock::now();
+      group->AverageGradients(p);
+      comm_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+    });
+  }
+  model.metadata["training_data"] = absl::StrJoin(o.data, ",");
+  model.metadata["training_excluded"] = absl::StrJoin(o.exclude, ",");
+  model.metadata["validation_performers"] = absl::StrJoin(val_performers, " ");
+  if (seq_sampler) {
+    model.metadata["training_data_2d"] = absl::StrJoin(data->folders_2d, ",");
+    model.metadata["training_data_2d_sequences"] = std::to_string(sequences_2d);
+    model.metadata["training_data_2d_frames"] = std::to_string(seq_sampler->num_frames());
+  }
+  model.metadata["train_options"] = absl::StrFormat(
+      "steps=%d batch=%d lr=%g lr_step=%d seed=%d cross=%d triplet=%d adversarial=%d "
+      "cross_motion=%d cross_view=%d",
+      total_steps, batch, options.lr, trainer.options().lr_step, seed, options.use_cross,
+      options.use_triplet, options.use_adversarial, options.use_cross_motion,
+      options.use_cross_view);
+  if (seq_sampler) {
+    std::vector<std::string> rules;
+    for (const auto& [pattern, fps] : o.data_2d_fps_by_path) {
+      rules.push_back(absl::StrFormat("%s=%g", pattern, fps));
+    }
+    absl::StrAppendFormat(&model.metadata["train_options"],
+                          " data_2d_fraction=%g rows_2d=%d data_2d_fps=%g data_2d_fps_by_path=%s "
+                          "smoothing=%g min_valid=%g", o.data_2d_fraction, rows_2d, o.data_2d_fps,
+                          absl::StrJoin(rules, ";"), o.data_2d_smoothing, o.data_2d_min_valid);
+  }
+  if (fine_tune) absl::StrAppend(&model.metadata["train_options"], " init=", o.init);
+
+  // Fixed validation batches: held-out mocap performers, and (in-sample) 2D windows.
+  std::vector<TrainBatch> val_batches, fit2d_batches;
+  if (val_sampler && val_sampler->num_clips() > 0) {
+    for (int i = 0; i < 4; ++i) {
+      val_batches.push_back(
+          val_sampler->Sample(kFixedBatchRows, kFixedBatchIndex + i, model.stats));
+    }
+  }
+  if (seq_sampler && leader) {
+    // Rank 0's 2D sampler has Evaluate2d's seed: these are the windows it evaluates.
+    for (int i = 0; i < 4; ++i) {
+      fit2d_batches.push_back(
+          seq_sampler->Sample(kFixedBatchRows, kFixedBatchIndex + i, model.stats));
+    }
+  }
+  auto validate = [&](int64_t step, LossValues* row) {
+    if (!val_batches.empty()) {
+      auto val = MeanOver(trainer, val_batches);
+      (*row)["val_recon"] = val["recon"];
+      (*row)["val_cross"] = val.count("cross") ? val["cross"] : NAN;
+      (*row)["val_cross_motion"] = val.count("cross_motion") ? val["cross_motion"] : NAN;
+      (*row)["val_cross_view"] = val.count("cross_view") ? val["cross_view"] : NAN;
+      (*row)["val_recon_error_bh"] = val["recon_error_bh"];
+      spdlog::info("validation at {}: {}", step, FormatLosses(val));
+      if (val.count("retarget_mse_same_motion")) {
+        // Issue 13: the body code should not care which motion the target shows.
+        spdlog::info("validation at {}: retarget MSE (body heights) with a same-motion target "
+                     "{:.5f}, with a different-motion target {:.5f}",
+                     step, val["retarget_mse_same_motion"], val["retarget_mse_different_motion"]);
+        (*row)["val_mse_same_motion"] = val["retarget_mse_same_motion"];
+        (*row)["val_mse_different_motion"] = val["retarget_mse_different_motion"];
+      }
+    }
+    if (!fit2d_batches.empty()) {
+      auto fit = MeanOver(trainer, fit2d_batches);
+      (*row)["fit2d_recon"] = fit["recon"];
+      (*row)["fit2d_cross"] = fit.count("cross") ? fit["cross"] : NAN;
+      (*row)["fit2d_recon_error_bh"] = fit["recon_error_bh"];
+      spdlog::info("2D training windows (fixed batches) at {}: {}", step, FormatLosses(fit));
+    }
+  };
+
+  std::optional<LossLog> log;  // rank 0 alone writes the log and the curve
+  if (leader) log.emplace(out + "/loss.csv", kColumns, trainer.step());
+  if (leader && fine_tune && !resumed && trainer.step() == 0) {
+    LossValues before;
+    spdlog::info("before fine-tuning:");
+    validate(0, &before);
+    if (auto s = log->Append(0, before); !s.ok()) spdlog::warn("{}", s.ToString());
+  }
+  const NormStats stats = model.stats;
+  BatchQueue queue([&](uint64_t i) { return mix.Sample(batch, i, stats); },
+                   static_cast<uint64_t>(trainer.step()));
+
+  auto t0 = std::chrono::steady_clock::now();
+  auto t_window = t0;
+  int64_t window_steps = 0;
+  LossValues window_mean;
+  auto save = [&](bool final_model) {
+    if (!leader) return;
+    const double wall = wall_before +
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    model.metadata["wall_time_s"] = absl::StrFormat("%.0f", wall);
+    model.metadata["steps"] = std::to_string(trainer.step());
+    if (auto s = trainer.SaveCheckpoint(ckpt); !s.ok()) {
+      spdlog::error("checkpoint: {}", s.ToString());
+    }
+    if (auto s = log->Plot(out + "/loss.png", {"total", "recon", "cross", "cross_motion",
+                                              "cross_view", "val_recon", "val_cross_view",
+                                              "fit2d_recon"});
+        !s.ok()) {
+      spdlog::warn("loss plot: {}", s.ToString());
+    }
+    if (final_model) {
+      ModelBundle shipped = model;
+      if (model.metadata.count("model_version") == 0 || !o.model_version.empty()) {
+        shipped.metadata["model_version"] = o.model_version.empty()
+            ? DefaultModelVersion(model.metadata, trainer.step(), seed)
+            : o.model_version;
+      }
+      if (auto s = SaveModel(out + "/model.safetensors", shipped); !s.ok()) {
+        spdlog::error("model: {}", s.ToString());
+      }
+    }
+  };
+
+  while (trainer.step() < total_steps && !(stop != nullptr && *stop)) {
+    TrainBatch b = queue.Next();
+    LossValues losses;
+    try {
+      losses = trainer.Step(b);
+    } catch (const c10::Error& e) {
+      return absl::InternalError(
+          absl::StrFormat("rank %d: step %d failed (did another rank stop?): %s", rank,
+                          trainer.step(), e.what_without_backtrace()));
+    }
+    if (!std::isfinite(losses["total"])) {
+      // Never overwrite the last good checkpoint with non-finite weights.
+      return absl::InternalError(absl::StrFormat(
+          "step %d: the loss is not finite (%s); the checkpoint of the last saved step is kept",
+          trainer.step(), FormatLosses(losses)));
+    }
+    for (const auto& [k, v] : losses) window_mean[k] += v;
+    ++window_steps;
+    const int64_t step = trainer.step();
+    if (leader && (step % o.log_every == 0 || step == total_steps)) {
+      auto now = std::chrono::steady_clock::now();
+      const double rate = window_steps / std::chrono::duration<double>(now - t_window).count();
+      for (auto& [k, v] : window_mean) v /= window_steps;
+      window_mean["lr"] = trainer.learning_rate();
+      window_mean["steps_per_s"] = rate;
+      if (group) {
+        window_mean["comm_ms_per_step"] = 1000 * comm_seconds / window_steps;
+        comm_seconds = 0;
+      }
+      if (step % o.validate_every == 0 || step == total_steps) validate(step, &window_mean);
+      const double eta_min = (total_steps - step) / std::max(rate, 1e-9) / 60.0;
+      spdlog::info("step {}/{} {:.2f} steps/s ({:.0f} samples/s{}) ETA {:.0f} min lr {:.2e} | {}",
+                   step, total_steps, rate, rate * batch * world,
+                   group ? absl::StrFormat(", all-reduce %.1f ms/step",
+                                           window_mean["comm_ms_per_step"])
+                         : std::string(),
+                   eta_min, trainer.learning_rate(), FormatLosses(window_mean));
+      if (auto s = log->Append(step, window_mean); !s.ok()) spdlog::warn("{}", s.ToString());
+      window_mean.clear();
+      window_steps = 0;
+      t_window = now;
+    }
+    if (step % o.checkpoint_every == 0) save(false);
+  }
+  const bool done = trainer.step() >= total_steps;
+  save(done);
+  spdlog::info("{} at step {}; checkpoint {}", done ? "finished" : "stopped", trainer.step(), ckpt);
+  return absl::OkStatus();
+}
+
+}  // namespace transmomo
