@@ -4,9 +4,11 @@
 # it changed elsewhere).
 #  * transmomo-redis: Redis (Deployment + Service) holding the actor profiles, with append-only
 #    persistence on a volume; replace with a managed Redis by changing --store.
+#  * transmomo-api-keys, transmomo-tls: Secrets with the tenants' hashed API keys and the
+#    server's TLS certificate, key and CA, mounted read-only (--api-keys, --tls-cert, --tls-key).
 #  * transmomo: the replicas. CPU requests = limits (the entrypoint sizes the inference slots
-#    and thread pools to the limit), gRPC startup/readiness/liveness probes on the standard
-#    health service (SERVING only after the model warmed up; NOT_SERVING while draining),
+#    and thread pools to the limit), startup/readiness/liveness probes on the standard gRPC
+#    health service over TLS (SERVING only after the model warmed up; NOT_SERVING while draining),
 #    Prometheus metrics on port 9464 (GET /metrics; the prometheus.io/* annotations let an
 #    annotation-based scrape config find them; docs/api.md lists the metrics).
 #  * transmomo (headless Service): one DNS name with every ready replica's address, for
@@ -66,6 +68,33 @@ spec:
   ports:
     - {name: redis, port: 6379, targetPort: 6379}
 ---
+# API keys of the tenants (server --api-keys): one "sha256:HEX TENANT" a line (the hash of the
+# key, so the Secret never holds a usable key; `printf %s KEY | sha256sum`). Replace the example.
+apiVersion: v1
+kind: Secret
+metadata:
+  name: transmomo-api-keys
+type: Opaque
+stringData:
+  api-keys: |
+    # sha256:HEX TENANT   (the example below is the key "test": replace it)
+    sha256:9f86d081884c7d659a2feaa0c55ad015a3bf4f1b2b0b822cd15d6c15b0f00a08 example-tenant
+---
+# The server's TLS certificate (server --tls-cert / --tls-key) and the CA that signed it (ca.crt,
+# used by the probes and given to clients as --tls-ca): create it with
+#   kubectl create secret generic transmomo-tls --from-file=tls.crt --from-file=tls.key --from-file=ca.crt
+# or let cert-manager write it (a kubernetes.io/tls Secret with ca.crt). The certificate must
+# name "transmomo" (the probes' --tls-server-name) and the Service's DNS name.
+apiVersion: v1
+kind: Secret
+metadata:
+  name: transmomo-tls
+type: kubernetes.io/tls
+stringData:
+  tls.crt: "REPLACE: PEM certificate"
+  tls.key: "REPLACE: PEM private key"
+  ca.crt: "REPLACE: PEM CA certificate"
+---
 apiVersion: apps/v1
 kind: Deployment
 metadata:
@@ -89,6 +118,7 @@ spec:
       securityContext:
         runAsNonRoot: true
         runAsUser: 10001
+        fsGroup: 10001  # the mounted Secrets are group-readable
       containers:
         - name: server
           image: transmomo:latest
@@ -98,27 +128,42 @@ spec:
             - --profile_cache_ttl_ms=2000
             - --drain_seconds=20
             - --metrics_port=9464
-            - --insecure-no-auth
+            - --api-keys=/etc/transmomo/keys/api-keys
+            - --tls-cert=/etc/transmomo/tls/tls.crt
+            - --tls-key=/etc/transmomo/tls/tls.key
+          volumeMounts:
+            - {name: api-keys, mountPath: /etc/transmomo/keys, readOnly: true}
+            - {name: tls, mountPath: /etc/transmomo/tls, readOnly: true}
           ports:
             - {name: grpc, containerPort: 50051}
             - {name: metrics, containerPort: 9464}
           resources:
             requests: {cpu: "2", memory: 2Gi}
             limits: {cpu: "2", memory: 2Gi}
+          # The kubelet's own gRPC probe speaks plain text only, so with TLS on the probes run the
+          # client in the image against the gRPC health service (open without an API key).
           startupProbe:   # model load + warm-up
-            grpc: {port: 50051}
+            exec: {command: ["transmomo", "--server", "127.0.0.1:50051", "--tls-ca", "/etc/transmomo/tls/ca.crt", "--tls-server-name", "transmomo", "--deadline_ms", "2000", "health"]}
             periodSeconds: 2
+            timeoutSeconds: 3
             failureThreshold: 60
           readinessProbe:
-            grpc: {port: 50051}
+            exec: {command: ["transmomo", "--server", "127.0.0.1:50051", "--tls-ca", "/etc/transmomo/tls/ca.crt", "--tls-server-name", "transmomo", "--deadline_ms", "2000", "health"]}
             periodSeconds: 5
+            timeoutSeconds: 3
           livenessProbe:
-            grpc: {port: 50051}
+            exec: {command: ["transmomo", "--server", "127.0.0.1:50051", "--tls-ca", "/etc/transmomo/tls/ca.crt", "--tls-server-name", "transmomo", "--deadline_ms", "2000", "health"]}
             periodSeconds: 10
+            timeoutSeconds: 3
             failureThreshold: 3
           securityContext:
             allowPrivilegeEscalation: false
             readOnlyRootFilesystem: true
+      volumes:
+        - name: api-keys
+          secret: {secretName: transmomo-api-keys, defaultMode: 288}  # 0440, group = fsGroup
+        - name: tls
+          secret: {secretName: transmomo-tls, defaultMode: 288}  # 0440, group = fsGroup
 ---
 apiVersion: v1
 kind: Service
