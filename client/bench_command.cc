@@ -7,7 +7,8 @@
 //   transmomo bench SOURCE_CLIP [--target CLIP] [--callers N] [--seconds S | --calls N]
 //                   [--mix retarget=6,render=1,actor=3] [--render_frames F]
 // Before the run it creates an actor "bench-<pid>-<time>" from --target (else from the source)
-// and deletes it afterwards. Calls: retarget = Retarget onto that actor; render = RenderView of
+// and deletes it afterwards. Calls: retarget = Retarget onto that actor (always the decoder
+// method: --method does not apply, so figures stay comparable); render = RenderView of
 // that retarget cut to its first --render_frames frames (every frame read); actor = GetActor or
 // ListActors (alternating).
 #include <unistd.h>
@@ -209,6 +210,7 @@ int RunBench(const CliOptions& o, const std::vector<std::string>& args) {
   CliOptions with_actor = o;
   with_actor.target.clear();
   with_actor.actor = actor;
+  with_actor.method = "decoder";  // the bench measures the decoder method whatever --method says
   auto retarget = BuildRetarget(with_actor, args[0]);
   if (!retarget.ok()) return Fail(retarget.status());
   v1::RenderViewRequest render;

@@ -5,16 +5,18 @@
 //     health [SERVICE]
 //     encode CLIP [--out CODES.json]
 //     decode CODES.json [--yaw RAD] [--out OUT]
-//     retarget SOURCE_CLIP (--actor ID | --target CLIP) [--view target|source|yaw] [--yaw RAD]
-//              [--out OUT]
-//     render CLIP [--actor ID | --target CLIP] --out DIR [--width W --height H]
-//            [--format edn|class] [--yaws A,B,...]        writes DIR/000000.png, ...
+//     retarget SOURCE_CLIP (--actor ID | --target CLIP) [--method decoder|lifted]
+//              [--view target|source|yaw] [--yaw RAD] [--out OUT]
+//     render CLIP [--actor ID | --target CLIP [--method decoder|lifted]] --out DIR
+//            [--width W --height H] [--format edn|class] [--yaws A,B,...]
+//                                                      writes DIR/000000.png, ...
 //     actor create ID CLIP [--overwrite] | actor get ID | actor list [--page_size N] |
 //     actor delete ID
 //     convert CLIP --out OUT                               (local, no server)
 //     video skeleton CLIP --out V.mp4                      (local, no server)
 //     (every video command also writes a still: --out V.png, --sheet_frames N)
-//     video side-by-side SOURCE (--target CLIP | --actor ID) --out V.mp4
+//     video side-by-side SOURCE (--target CLIP | --actor ID) [--method decoder|lifted]
+//           --out V.mp4
 //     video turntable CLIP [--target CLIP | --actor ID] [--views N] --out V.mp4
 //     video interpolate CLIP_A CLIP_B [--steps N] --out V.mp4
 //     bench SOURCE_CLIP [--target CLIP] [--callers N] (--seconds S | --calls N) [--mix ...]
@@ -61,7 +63,13 @@ ABSL_FLAG(std::string, out, "",
           "output file (JSON) or folder (render); JSON goes to stdout without it");
 ABSL_FLAG(std::string, actor, "", "target actor id (retarget, render)");
 ABSL_FLAG(std::string, target, "", "target clip (retarget, render) instead of --actor");
-ABSL_FLAG(std::string, view, "target", "view of a retarget: target, source or yaw");
+ABSL_FLAG(std::string, view, "",
+          "view of a retarget: target, source or yaw; default the target's (--method decoder), "
+          "the source's (--method lifted, its only view)");
+ABSL_FLAG(std::string, method, "decoder",
+          "retarget method (retarget, render, video side-by-side): decoder (the paper's: motion of "
+          "the source decoded with the target's body) or lifted (the source's own 2D limbs scaled "
+          "to the target's 3D limb lengths; keeps the source's view)");
 ABSL_FLAG(double, yaw, 0, "yaw in radians (decode; retarget with --view yaw)");
 ABSL_FLAG(std::string, yaws, "", "render turntable: comma-separated yaws in radians");
 ABSL_FLAG(int, width, 0, "render width in pixels (16..4096); 0 = the frame width");
@@ -142,6 +150,7 @@ int main(int argc, char** argv) {
   o.actor = absl::GetFlag(FLAGS_actor);
   o.target = absl::GetFlag(FLAGS_target);
   o.view = absl::GetFlag(FLAGS_view);
+  o.method = absl::GetFlag(FLAGS_method);
   o.yaw = absl::GetFlag(FLAGS_yaw);
   for (absl::string_view y : absl::StrSplit(absl::GetFlag(FLAGS_yaws), ',', absl::SkipEmpty())) {
     double v;

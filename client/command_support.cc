@@ -190,7 +190,9 @@ absl::StatusOr<v1::RetargetRequest> BuildRetarget(const CliOptions& o, const std
     if (!tgt.ok()) return tgt.status();
     *req.mutable_target_sequence() = *std::move(tgt);
   }
-  if (o.view == "target") {
+  if (o.view.empty()) {
+    // VIEW_MODE_UNSPECIFIED: the server picks the method's own default.
+  } else if (o.view == "target") {
     req.set_view(v1::VIEW_MODE_TARGET);
   } else if (o.view == "source") {
     req.set_view(v1::VIEW_MODE_SOURCE);
@@ -200,8 +202,28 @@ absl::StatusOr<v1::RetargetRequest> BuildRetarget(const CliOptions& o, const std
   } else {
     return absl::InvalidArgumentError("--view must be target, source or yaw");
   }
+  if (o.method == "decoder") {
+    req.set_method(v1::RETARGET_METHOD_DECODER);
+  } else if (o.method == "lifted") {
+    req.set_method(v1::RETARGET_METHOD_LIFTED_LIMBS);
+  } else {
+    return absl::InvalidArgumentError("--method must be decoder or lifted");
+  }
   req.set_smoothing_sigma(o.smoothing_sigma);
   return req;
+}
+
+absl::Status CheckMethodUsed(const v1::RetargetRequest& req, v1::RetargetMethod used) {
+  if (req.method() != v1::RETARGET_METHOD_LIFTED_LIMBS || used == req.method()) {
+    return absl::OkStatus();
+  }
+  return absl::FailedPreconditionError(
+      "the server answered --method lifted with the decoder method: it is older than "
+      "RetargetRequest.method and ignores it; upgrade the server, or use --method decoder");
+}
+
+const char* MethodName(v1::RetargetMethod method) {
+  return method == v1::RETARGET_METHOD_LIFTED_LIMBS ? "lifted" : "decoder";
 }
 
 }  // namespace transmomo::client

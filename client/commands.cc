@@ -111,7 +111,8 @@ int RunDecode(const CliOptions& o, const std::vector<std::string>& args) {
 int RunRetarget(const CliOptions& o, const std::vector<std::string>& args) {
   if (args.size() != 1) {
     return Usage(
-        "transmomo retarget SOURCE_CLIP (--actor ID | --target CLIP) --out OUT.json|.npy|.mp4|DIR");
+        "transmomo retarget SOURCE_CLIP (--actor ID | --target CLIP) [--method decoder|lifted] "
+        "--out OUT.json|.npy|.mp4|DIR");
   }
   auto req = BuildRetarget(o, args[0]);
   if (!req.ok()) return Fail(req.status());
@@ -122,7 +123,9 @@ int RunRetarget(const CliOptions& o, const std::vector<std::string>& args) {
   SetDeadline(o, &ctx);
   v1::RetargetResponse resp;
   if (auto s = stub->Retarget(&ctx, *req, &resp); !s.ok()) return Fail(s);
+  if (auto s = CheckMethodUsed(*req, resp.method()); !s.ok()) return Fail(s);
   nlohmann::json j = PosesJson(resp.joints2d(), resp.joints3d(), resp.model_version());
+  j["method"] = MethodName(resp.method());
   j["source_filled_points"] = resp.source_filled_points();
   j["target_filled_points"] = resp.target_filled_points();
   const absl::Status written = WriteSequenceOutput(o, ClipFileFromProto(resp.joints2d()), j);
@@ -132,11 +135,12 @@ int RunRetarget(const CliOptions& o, const std::vector<std::string>& args) {
 int RunRender(const CliOptions& o, const std::vector<std::string>& args) {
   if (args.size() != 1 || o.out.empty()) {
     return Usage(
-        "transmomo render CLIP [--actor ID | --target CLIP] --out DIR "
+        "transmomo render CLIP [--actor ID | --target CLIP [--method decoder|lifted]] --out DIR "
         "[--width W --height H --format edn|class --yaws A,B,...]");
   }
   v1::RenderViewRequest req;
   if (o.actor.empty() && o.target.empty()) {
+    if (o.method != "decoder") return Usage("--method is for a retarget (--actor or --target)");
     auto seq = LoadSequence(o, args[0]);
     if (!seq.ok()) return Fail(seq.status());
     *req.mutable_sequence() = *std::move(seq);
@@ -174,6 +178,13 @@ int RunRender(const CliOptions& o, const std::vector<std::string>& args) {
   int64_t written = 0;
   const bool tty = isatty(STDERR_FILENO) != 0;
   while (reader->Read(&msg)) {
+    if (req.has_retarget() && written == 0) {
+      if (auto s = CheckMethodUsed(req.retarget(), msg.method()); !s.ok()) {
+        ctx.TryCancel();
+        reader->Finish();
+        return Fail(s);
+      }
+    }
     const std::string path =
         (std::filesystem::path(o.out) / absl::StrFormat("%06d.png", msg.frame_index())).string();
     if (auto s = WriteTextFile(path, msg.png()); !s.ok()) {

@@ -23,7 +23,8 @@ struct CliOptions {
   std::string out;
   std::string actor;
   std::string target;
-  std::string view = "target";  // target | source | yaw
+  std::string view;                // target | source | yaw; "" = the method's default view
+  std::string method = "decoder";  // decoder | lifted (retarget, render, video side-by-side)
   double yaw = 0;
   std::vector<double> yaws;    // render turntable
   int width = 0, height = 0;   // render size; 0 = the frame size

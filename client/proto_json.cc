@@ -1,6 +1,8 @@
 // Client-side proto <-> JSON; see proto_json.h.
 #include "client/proto_json.h"
 
+#include <vector>
+
 #include "absl/strings/str_cat.h"
 
 namespace transmomo::client {
@@ -130,7 +132,8 @@ nlohmann::json ProfileSummaryJson(const v1::ActorProfile& p) {
           {"placement",
            {{"scale", p.placement().scale()},
             {"start_x", p.placement().start_x()},
-            {"start_y", p.placement().start_y()}}}};
+            {"start_y", p.placement().start_y()}}},
+          {"limb_lengths", std::vector<float>(p.limb_lengths().begin(), p.limb_lengths().end())}};
 }
 
 }  // namespace transmomo::client

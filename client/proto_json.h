@@ -31,7 +31,8 @@ absl::StatusOr<v1::Codes> CodesFromJson(const nlohmann::json& j, const std::stri
 
 // [[[x, depth, y] x 15] x frames]
 nlohmann::json Sequence3dToJson(const v1::Sequence3d& seq);
-// A profile without its codes (id, frame, placement, frames, created, model version).
+// A profile without its codes (id, frame, placement, frames, created, model version) but with
+// its limb lengths ([] for an actor created before them: re-create it for --method lifted).
 nlohmann::json ProfileSummaryJson(const v1::ActorProfile& p);
 
 }  // namespace transmomo::client

@@ -88,6 +88,7 @@ absl::Status SideBySide(const CliOptions& o, const std::string& source) {
   auto stub = v1::Retargeter::NewStub(*channel);
   auto resp = Retarget(o, stub.get(), *req);
   if (!resp.ok()) return resp.status();
+  if (auto s = CheckMethodUsed(*req, resp->method()); !s.ok()) return s;
   std::vector<render::PanelTrack> tracks;
   tracks.push_back(TrackFromProto(req->source(), "source (motion)"));
   if (req->has_target_sequence()) {
@@ -113,6 +114,11 @@ absl::Status Turntable(const CliOptions& o, const std::string& clip) {
   std::vector<render::PanelTrack> tracks;
   double fps = 30;
   const bool retarget = !o.actor.empty() || !o.target.empty();
+  if (o.method == "lifted") {
+    return absl::InvalidArgumentError(
+        "--method lifted keeps the source's view, so it cannot turn; video turntable uses the "
+        "decoder (leave out --method)");
+  }
   v1::RetargetRequest rreq;
   v1::DecodeRequest dreq;
   if (retarget) {
@@ -213,7 +219,8 @@ int RunConvert(const CliOptions& o, const std::vector<std::string>& args) {
 int RunVideo(const CliOptions& o, const std::vector<std::string>& args) {
   const std::string usage =
       "transmomo video skeleton CLIP --out V.mp4 | "
-      "video side-by-side SOURCE (--target CLIP | --actor ID) --out V.mp4 | "
+      "video side-by-side SOURCE (--target CLIP | --actor ID) [--method decoder|lifted] "
+      "--out V.mp4 | "
       "video turntable CLIP [--target CLIP | --actor ID] [--views N] --out V.mp4 | "
       "video interpolate CLIP_A CLIP_B [--steps N] --out V.mp4";
   if (args.empty()) return Usage(usage);

@@ -12,6 +12,7 @@ inline constexpr int kJoints = 15;  // our joints: the first 15 of OpenPose BODY
 inline constexpr int kMotionChannels = 128;
 inline constexpr int kBodyChannels = 256;
 inline constexpr int kViewChannels = 8;
+inline constexpr int kLimbGroups = 8;  // limb-length groups of model/skeleton.h
 
 // A 2D sequence of our 15 joints in pixels of a width x height frame (x right, y down).
 struct Clip {
@@ -51,6 +52,9 @@ struct Codes {
   Placement placement;
   int width = 0, height = 0;  // frame of the placement, pixels
   double fps = 0;
+  // The body's 3D limb lengths as the network decodes them, one per limb group of
+  // model/skeleton.h (left and right averaged), in body heights (pixels / placement.scale).
+  std::vector<float> limb_lengths;  // [8] body heights; empty unless computed
 };
 
 // A decoded sequence in pixels of its frame.

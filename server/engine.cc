@@ -155,12 +155,14 @@ absl::StatusOr<PreparedClip> Engine::Prepare(const Clip& clip, double smoothing_
 }
 
 absl::StatusOr<Codes> Engine::Encode(const PreparedClip& clip, bool structure_only,
-                                     const CallContext& call) const {
+                                     const CallContext& call, bool with_limb_lengths) const {
   return RunModel(*impl_, call, "encode", [&]() -> absl::StatusOr<Codes> {
     auto joints = FromVector(clip.xy, {clip.frames, kJoints, 2});
-    auto e = structure_only ? impl_->retargeter.EncodeStructure(joints)
-                            : impl_->retargeter.Encode(joints);
+    auto e = structure_only
+                 ? impl_->retargeter.EncodeStructure(joints, with_limb_lengths)
+                 : impl_->retargeter.Encode(joints, /*with_structure=*/true, with_limb_lengths);
     Codes out;
+    if (with_limb_lengths) out.limb_lengths = ToVector(e.limb_lengths);
     if (!structure_only) {
       out.motion.frames = e.frames;
       out.motion.length = e.motion.size(1);
@@ -173,8 +175,8 @@ absl::StatusOr<Codes> Engine::Encode(const PreparedClip& clip, bool structure_on
     out.height = clip.height;
     out.fps = clip.fps;
     if (!AllFinite(out.motion.values) || !AllFinite(out.body) || !AllFinite(out.view) ||
-        !std::isfinite(out.placement.scale) || !std::isfinite(out.placement.start_x) ||
-        !std::isfinite(out.placement.start_y)) {
+        !AllFinite(out.limb_lengths) || !std::isfinite(out.placement.scale) ||
+        !std::isfinite(out.placement.start_x) || !std::isfinite(out.placement.start_y)) {
       return NonFinite("encode");
     }
     return out;
@@ -207,6 +209,26 @@ absl::StatusOr<Decoded> Engine::Retarget(const PreparedClip& source, const Codes
     tgt.placement = ToModel(target.placement);
     const torch::Tensor& v = view == ViewChoice::kTarget ? tgt.view : src.view;
     Decoded out = FromModel(impl_->retargeter.Retarget(src, tgt, v, yaw));
+    if (!AllFinite(out.joints2d) || !AllFinite(out.joints3d)) return NonFinite("retarget");
+    return out;
+  });
+}
+
+absl::StatusOr<Decoded> Engine::RetargetLiftedLimbs(const PreparedClip& source, const Codes& target,
+                                                    const CallContext& call) const {
+  if (target.limb_lengths.size() != kLimbGroups) {
+    return absl::FailedPreconditionError(
+        absl::StrCat("retarget: a lifted-limbs retarget needs the target's ", kLimbGroups,
+                     " limb lengths, got ", target.limb_lengths.size()));
+  }
+  return RunModel(*impl_, call, "retarget", [&]() -> absl::StatusOr<Decoded> {
+    const torch::Tensor joints = FromVector(source.xy, {source.frames, kJoints, 2});
+    auto src = impl_->retargeter.Encode(joints, /*with_structure=*/true,
+                                        /*with_limb_lengths=*/true);
+    EncodedSequence tgt;
+    tgt.placement = ToModel(target.placement);
+    tgt.limb_lengths = FromVector(target.limb_lengths, {kLimbGroups});
+    Decoded out = FromModel(impl_->retargeter.RetargetLiftedLimbs(joints, src, tgt));
     if (!AllFinite(out.joints2d) || !AllFinite(out.joints3d)) return NonFinite("retarget");
     return out;
   });

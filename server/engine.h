@@ -68,9 +68,11 @@ class Engine {
   // client-visible, see public_error.h) when an output is NaN or infinite; a LibTorch exception
   // is INTERNAL with its text, for the server log only.
 
-  // Codes of a prepared clip; `structure_only` skips the motion code (actor profiles).
+  // Codes of a prepared clip; `structure_only` skips the motion code (actor profiles). With
+  // `with_limb_lengths` also Codes::limb_lengths (the model decodes the clip's reconstruction
+  // once more; a structure-only encode then also runs the motion encoder).
   absl::StatusOr<Codes> Encode(const PreparedClip& clip, bool structure_only,
-                               const CallContext& call) const;
+                               const CallContext& call, bool with_limb_lengths = false) const;
 
   // Decodes codes.motion with codes.body / codes.view, placed with codes.placement,
   // projected at `yaw` radians. Shapes must be valid (the conversion layer checks them).
@@ -81,6 +83,17 @@ class Engine {
   // body and view encoders run only for ViewChoice::kSource.
   absl::StatusOr<Decoded> Retarget(const PreparedClip& source, const Codes& target, ViewChoice view,
                                    double yaw, const CallContext& call) const;
+
+  // Lifted limb normalization (transmomo::Retargeter::RetargetLiftedLimbs): the source's own
+  // prepared 2D keypoints with every limb scaled by target / source 3D limb length of its group
+  // (the source's computed here, the target's from target.limb_lengths) times target / source
+  // body height, the hip path scaled by the height ratio and started at the target's
+  // first-frame hip; in the target's pixels, the source's view (joints2d is not a projection of
+  // joints3d: joints3d is the source's 3D reconstruction with the target's limb lengths).
+  // FAILED_PRECONDITION when target.limb_lengths is not 8 values (before any model call).
+  // Reported to the observer as "retarget".
+  absl::StatusOr<Decoded> RetargetLiftedLimbs(const PreparedClip& source, const Codes& target,
+                                              const CallContext& call) const;
 
   // Takes an inference slot and holds it until the lease is destroyed (blocks while none is
   // free). For tests of callers waiting for a slot.

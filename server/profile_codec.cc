@@ -115,6 +115,17 @@ absl::StatusOr<std::string> EncodeProfile(const ActorProfile& p) {
     return absl::InvalidArgumentError(
         absl::StrCat("profile of actor \"", p.id, "\": placement and fps must be finite"));
   }
+  if (!p.limb_lengths.empty() && p.limb_lengths.size() != kLimbGroups) {
+    return absl::InvalidArgumentError(absl::StrCat("profile of actor \"", p.id,
+                                                   "\": limb_lengths must have ", kLimbGroups,
+                                                   " floats or none, got ", p.limb_lengths.size()));
+  }
+  for (float v : p.limb_lengths) {
+    if (!std::isfinite(v)) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("profile of actor \"", p.id, "\": limb_lengths must be finite"));
+    }
+  }
   Json j;
   j["format"] = kProfileFormat;
   j["version"] = kProfileFormatVersion;
@@ -130,6 +141,7 @@ absl::StatusOr<std::string> EncodeProfile(const ActorProfile& p) {
   j["frames"] = p.frames;
   j["created_unix_ms"] = p.created_unix_ms;
   j["model_version"] = p.model_version;
+  if (!p.limb_lengths.empty()) j["limb_lengths_f32le"] = PackFloats(p.limb_lengths);
   try {
     return j.dump();
   } catch (const Json::exception& e) {  // text that is not UTF-8
@@ -205,6 +217,11 @@ absl::StatusOr<ActorProfile> DecodeProfile(absl::string_view id, absl::string_vi
   auto model_version = r.String("model_version");
   if (!model_version.ok()) return model_version.status();
   p.model_version = *std::move(model_version);
+  if (j.contains("limb_lengths_f32le")) {  // absent in values written before it existed
+    auto limb_lengths = r.Floats("limb_lengths_f32le", kLimbGroups);
+    if (!limb_lengths.ok()) return limb_lengths.status();
+    p.limb_lengths = *std::move(limb_lengths);
+  }
   return p;
 }
 

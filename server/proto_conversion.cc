@@ -339,6 +339,7 @@ void ProfileToProto(const ActorProfile& p, v1::ActorProfile* out) {
   out->set_frames(static_cast<int32_t>(p.frames));
   out->set_created_unix_ms(p.created_unix_ms);
   out->set_model_version(p.model_version);
+  out->mutable_limb_lengths()->Assign(p.limb_lengths.begin(), p.limb_lengths.end());
 }
 
 Codes ProfileCodes(const ActorProfile& p) {
@@ -349,6 +350,7 @@ Codes ProfileCodes(const ActorProfile& p) {
   c.width = p.width;
   c.height = p.height;
   c.fps = p.fps;
+  c.limb_lengths = p.limb_lengths;
   return c;
 }
 

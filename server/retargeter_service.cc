@@ -106,7 +106,11 @@ absl::Status CheckStoredProfile(const ActorProfile& p, const std::string& field)
   if (p.view.size() != kViewChannels) {
     return corrupt(absl::StrCat("view has ", p.view.size(), " values, expected ", kViewChannels));
   }
-  for (const auto* codes : {&p.body, &p.view}) {
+  if (!p.limb_lengths.empty() && p.limb_lengths.size() != kLimbGroups) {
+    return corrupt(absl::StrCat("limb_lengths has ", p.limb_lengths.size(), " values, expected ",
+                                kLimbGroups, " or none"));
+  }
+  for (const auto* codes : {&p.body, &p.view, &p.limb_lengths}) {
     for (float v : *codes) {
       if (!std::isfinite(v)) return corrupt("its codes are not finite");
     }
@@ -272,12 +276,35 @@ absl::StatusOr<RetargeterService::RetargetPlan> RetargeterService::PlanRetarget(
     return s;
   }
   if (auto s = ValidateYaw(req.yaw(), prefix + "yaw"); !s.ok()) return s;
-  const v1::ViewMode mode =
-      req.view() == v1::VIEW_MODE_UNSPECIFIED ? v1::VIEW_MODE_TARGET : req.view();
+  const v1::RetargetMethod method =
+      req.method() == v1::RETARGET_METHOD_UNSPECIFIED ? v1::RETARGET_METHOD_DECODER : req.method();
+  if (!v1::RetargetMethod_IsValid(method)) {
+    return absl::InvalidArgumentError(
+        absl::StrCat(prefix, "method: unknown value ", req.method(),
+                     "; use RETARGET_METHOD_DECODER or RETARGET_METHOD_LIFTED_LIMBS"));
+  }
+  const bool lifted = method == v1::RETARGET_METHOD_LIFTED_LIMBS;
+  // Unset: the target's view for the decoder, the source's for lifted limbs (its only one).
+  const v1::ViewMode mode = req.view() != v1::VIEW_MODE_UNSPECIFIED ? req.view()
+                            : lifted                                ? v1::VIEW_MODE_SOURCE
+                                                                    : v1::VIEW_MODE_TARGET;
   if (!v1::ViewMode_IsValid(mode)) {
     return absl::InvalidArgumentError(
         absl::StrCat(prefix, "view: unknown value ", req.view(),
                      "; use VIEW_MODE_TARGET, VIEW_MODE_SOURCE or VIEW_MODE_YAW"));
+  }
+  if (lifted && mode != v1::VIEW_MODE_SOURCE) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        prefix, "view: method RETARGET_METHOD_LIFTED_LIMBS keeps the source's view (got ",
+        v1::ViewMode_Name(mode),
+        "); use VIEW_MODE_SOURCE or leave view unset, or use RETARGET_METHOD_DECODER to change "
+        "the view"));
+  }
+  if (lifted && req.yaw() != 0) {
+    return absl::InvalidArgumentError(
+        absl::StrCat(prefix, "yaw: method RETARGET_METHOD_LIFTED_LIMBS keeps the source's view, ",
+                     "so yaw must be 0 (got ", req.yaw(),
+                     "); use RETARGET_METHOD_DECODER with VIEW_MODE_YAW to turn it"));
   }
   if (mode != v1::VIEW_MODE_YAW && req.yaw() != 0) {
     return absl::InvalidArgumentError(absl::StrCat(
@@ -295,6 +322,12 @@ absl::StatusOr<RetargeterService::RetargetPlan> RetargeterService::PlanRetarget(
   if (req.target_case() == v1::RetargetRequest::kActorId) {
     auto profile = LoadUsableActor(req.actor_id(), prefix + "actor_id", tenant);
     if (!profile.ok()) return profile.status();
+    if (lifted && profile->limb_lengths.empty()) {
+      return absl::FailedPreconditionError(absl::StrCat(
+          prefix, "actor_id: actor \"", profile->id,
+          "\" was created by an older server without limb lengths; create it again (CreateActor "
+          "with overwrite) to retarget onto it with RETARGET_METHOD_LIFTED_LIMBS"));
+    }
     plan.target = ProfileCodes(*profile);
     plan.width = plan.target.width;
     plan.height = plan.target.height;
@@ -309,6 +342,7 @@ absl::StatusOr<RetargeterService::RetargetPlan> RetargeterService::PlanRetarget(
   }
   plan.yaw = mode == v1::VIEW_MODE_YAW ? req.yaw() : 0.0;
   plan.view = mode == v1::VIEW_MODE_TARGET ? ViewChoice::kTarget : ViewChoice::kSource;
+  plan.lifted_limbs = lifted;
   return plan;
 }
 
@@ -318,13 +352,16 @@ absl::StatusOr<RetargeterService::RetargetResult> RetargeterService::RunRetarget
   const Codes* target = &plan.target;
   Codes encoded;
   if (plan.inline_target) {
-    auto codes = engine_->Encode(plan.target_clip, /*structure_only=*/true, call);
+    auto codes = engine_->Encode(plan.target_clip, /*structure_only=*/true, call,
+                                 /*with_limb_lengths=*/plan.lifted_limbs);
     if (!codes.ok()) return codes.status();
     encoded = *std::move(codes);
     target = &encoded;
     result.target_filled = plan.target_clip.filled_points;
   }
-  auto decoded = engine_->Retarget(plan.source, *target, plan.view, plan.yaw, call);
+  auto decoded = plan.lifted_limbs
+                     ? engine_->RetargetLiftedLimbs(plan.source, *target, call)
+                     : engine_->Retarget(plan.source, *target, plan.view, plan.yaw, call);
   if (!decoded.ok()) return decoded.status();
   result.decoded = *std::move(decoded);
   result.width = target->width;
@@ -352,6 +389,8 @@ grpc::Status RetargeterService::Retarget(grpc::ServerContext* ctx, const v1::Ret
     Joints3dToProto(r->decoded.frames, r->decoded.joints3d, resp->mutable_joints3d());
     resp->set_source_filled_points(static_cast<int32_t>(r->source_filled));
     resp->set_target_filled_points(static_cast<int32_t>(r->target_filled));
+    resp->set_method(plan->lifted_limbs ? v1::RETARGET_METHOD_LIFTED_LIMBS
+                                        : v1::RETARGET_METHOD_DECODER);
     return absl::OkStatus();
   };
   return Finish("Retarget", run(), start);
@@ -472,6 +511,10 @@ absl::Status RetargeterService::RenderViewImpl(grpc::ServerContext* ctx,
   msg.set_fps(fps);
   msg.set_format(format);
   msg.set_filled_points(static_cast<int32_t>(filled));
+  if (plan.has_value()) {
+    msg.set_method(plan->lifted_limbs ? v1::RETARGET_METHOD_LIFTED_LIMBS
+                                      : v1::RETARGET_METHOD_DECODER);
+  }
   for (int64_t t = 0; t < frames; ++t) {
     if (auto s = RenderStopped(call, t, frames); !s.ok()) {
       if (absl::IsCancelled(s)) counters_.renders_cancelled.fetch_add(1);
@@ -519,7 +562,9 @@ grpc::Status RetargeterService::CreateActor(grpc::ServerContext* ctx,
     auto prepared =
         PrepareSequence(req->sequence(), req->smoothing_sigma(), "sequence", "smoothing_sigma");
     if (!prepared.ok()) return prepared.status();
-    auto codes = engine_->Encode(*prepared, /*structure_only=*/true, Call(ctx));
+    // The limb lengths too, for RETARGET_METHOD_LIFTED_LIMBS retargets onto it.
+    auto codes = engine_->Encode(*prepared, /*structure_only=*/true, Call(ctx),
+                                 /*with_limb_lengths=*/true);
     if (!codes.ok()) return codes.status();
     ActorProfile p;
     p.id = StoreId(*tenant, req->actor_id());
@@ -532,6 +577,7 @@ grpc::Status RetargeterService::CreateActor(grpc::ServerContext* ctx,
     p.frames = prepared->frames;
     p.created_unix_ms = absl::ToUnixMillis(absl::Now());
     p.model_version = engine_->model_version();
+    p.limb_lengths = codes->limb_lengths;
     bool replaced = false;
     if (auto s = store_->Put(p, req->overwrite(), &replaced); !s.ok()) {
       return WithField(InCallerTerms(s, p.id, req->actor_id()), "actor_id");

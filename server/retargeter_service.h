@@ -91,6 +91,9 @@ class RetargeterService final : public v1::Retargeter::Service {
     int width = 0, height = 0;   // the target's frame
     ViewChoice view = ViewChoice::kTarget;
     double yaw = 0;  // the projection's yaw (VIEW_MODE_YAW), else 0
+    // RETARGET_METHOD_LIFTED_LIMBS (Engine::RetargetLiftedLimbs; view kSource, yaw 0, a target
+    // with limb lengths) instead of the decoder (Engine::Retarget).
+    bool lifted_limbs = false;
   };
   struct RetargetResult {
     Decoded decoded;            // in the target's pixels

@@ -1,6 +1,7 @@
 // SQLite profile store (libsqlite3, one connection under a mutex, WAL journal); see
 // profile_store.h. Each write is one transaction; codes are float32 BLOBs (host byte order,
-// little-endian on every supported machine).
+// little-endian on every supported machine). The column limb_lengths came later: NULL for a
+// profile without them, and a database made before it gets it (ALTER TABLE) when opened.
 #include <sqlite3.h>
 
 #include <cstring>
@@ -20,10 +21,13 @@ constexpr char kSchema[] =
     " scale REAL NOT NULL, start_x REAL NOT NULL, start_y REAL NOT NULL,"
     " width INTEGER NOT NULL, height INTEGER NOT NULL, fps REAL NOT NULL,"
     " frames INTEGER NOT NULL, created_unix_ms INTEGER NOT NULL,"
-    " model_version TEXT NOT NULL)";
+    " model_version TEXT NOT NULL, limb_lengths BLOB)";
+// Databases made before the limb_lengths column (kSchema creates nothing for them).
+constexpr char kHasLimbLengths[] = "SELECT limb_lengths FROM actor_profiles LIMIT 0";
+constexpr char kAddLimbLengths[] = "ALTER TABLE actor_profiles ADD COLUMN limb_lengths BLOB";
 constexpr char kColumns[] =
     "id, body, view, scale, start_x, start_y, width, height, fps, frames, created_unix_ms, "
-    "model_version";
+    "model_version, limb_lengths";
 
 // A prepared statement, finalized on destruction.
 class Statement {
@@ -92,6 +96,11 @@ absl::StatusOr<ActorProfile> ReadRow(sqlite3_stmt* s) {
   const char* version = ReadText(s, 11);
   if (version == nullptr) return Corrupt(p.id, "model_version is NULL");
   p.model_version = version;
+  if (sqlite3_column_type(s, 12) != SQLITE_NULL) {  // NULL: a profile without limb lengths
+    auto limb_lengths = ReadFloats(s, 12, kLimbGroups, p.id, "limb_lengths");
+    if (!limb_lengths.ok()) return limb_lengths.status();
+    p.limb_lengths = *std::move(limb_lengths);
+  }
   return p;
 }
 
@@ -118,6 +127,11 @@ class SqliteProfileStore : public ProfileStore {
           "profile of actor \"", p.id, "\": body and view must have ", kBodyChannels, " and ",
           kViewChannels, " floats, got ", p.body.size(), " and ", p.view.size()));
     }
+    if (!p.limb_lengths.empty() && p.limb_lengths.size() != kLimbGroups) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("profile of actor \"", p.id, "\": limb_lengths must have ", kLimbGroups,
+                       " floats or none, got ", p.limb_lengths.size()));
+    }
     absl::MutexLock lock(&mu_);
     if (!Exec("BEGIN IMMEDIATE")) return Error("begin");
     bool exists = false;
@@ -136,7 +150,7 @@ class SqliteProfileStore : public ProfileStore {
     }
     {
       Statement st(db_, absl::StrCat("INSERT OR REPLACE INTO actor_profiles (", kColumns,
-                                     ") VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)")
+                                     ") VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)")
                             .c_str());
       if (!st.ok()) return Rollback("prepare insert");
       sqlite3_stmt* s = st.get();
@@ -155,6 +169,13 @@ class SqliteProfileStore : public ProfileStore {
       sqlite3_bind_int64(s, 11, p.created_unix_ms);
       sqlite3_bind_text(s, 12, p.model_version.data(), static_cast<int>(p.model_version.size()),
                         SQLITE_TRANSIENT);
+      if (p.limb_lengths.empty()) {
+        sqlite3_bind_null(s, 13);
+      } else {
+        sqlite3_bind_blob(s, 13, p.limb_lengths.data(),
+                          static_cast<int>(p.limb_lengths.size() * sizeof(float)),
+                          SQLITE_TRANSIENT);
+      }
       if (sqlite3_step(s) != SQLITE_DONE) return Rollback("insert");
     }
     if (!Exec("COMMIT")) return Rollback("commit");
@@ -232,6 +253,20 @@ absl::StatusOr<std::unique_ptr<ProfileStore>> OpenSqliteProfileStore(const std::
       sqlite3_free(err);
       sqlite3_close(db);
       return absl::UnavailableError(absl::StrCat("profile store ", path, ": ", msg));
+    }
+  }
+  auto has_limb_lengths = [db] { return Statement(db, kHasLimbLengths).ok(); };
+  if (!has_limb_lengths()) {
+    // A database from before the column. Another process may add it at the same moment (then
+    // this ALTER fails as a duplicate column, and the column is there).
+    char* err = nullptr;
+    const bool altered = sqlite3_exec(db, kAddLimbLengths, nullptr, nullptr, &err) == SQLITE_OK;
+    std::string msg = err != nullptr ? err : "unknown error";
+    sqlite3_free(err);
+    if (!altered && !has_limb_lengths()) {
+      sqlite3_close(db);
+      return absl::UnavailableError(
+          absl::StrCat("profile store ", path, ": adding the limb_lengths column: ", msg));
     }
   }
   return std::unique_ptr<ProfileStore>(new SqliteProfileStore(db, path));

@@ -19,6 +19,7 @@ add_executable(service_tests
   channel_config_test.cc
   client_commands_test.cc
   conversion_test.cc
+  lifted_limbs_test.cc
   metrics_test.cc
   redis_test_server.cc
   restart_test.cc

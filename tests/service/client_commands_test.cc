@@ -1,7 +1,8 @@
 // The CLI's commands end to end against an in-process server (random-weights model): the
 // videos (side-by-side, turntable, interpolate) open again with OpenCV with the right frame
-// count and size, and a retarget written as .npy / an OpenPose folder reads back to the same
-// sequence as its JSON output.
+// count and size, a retarget written as .npy / an OpenPose folder reads back to the same
+// sequence as its JSON output, and --method lifted reaches the server (retarget, render,
+// side-by-side) and is refused where it cannot apply.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -11,6 +12,7 @@
 #include <string>
 
 #include "client/clip_io.h"
+#include "client/command_support.h"
 #include "client/commands.h"
 #include "client/proto_json.h"
 #include "tests/service/test_clips.h"
@@ -145,6 +147,96 @@ TEST_F(ClientCommandsTest, RetargetOutputsReadBackAlike) {
       ASSERT_NEAR(c.data[i + d], a.data[i + d], 2e-3) << "openpose point " << i / 3;
     }
   }
+}
+
+// --method lifted of a clip onto itself: the JSON output says the method and is the clip itself
+// (the lifted method keeps the source's own keypoints when the bodies are equal; the file keeps
+// 3 decimals). The default (--method decoder) gives something else.
+TEST_F(ClientCommandsTest, RetargetWithMethodLiftedOntoItselfGivesTheSourceBack) {
+  options_.target = source_;
+  options_.method = "lifted";
+  options_.out = (dir_ / "lifted.json").string();
+  ASSERT_EQ(client::RunRetarget(options_, {source_}), 0);
+  auto json = client::ReadJsonFile(options_.out);
+  ASSERT_TRUE(json.ok()) << json.status();
+  EXPECT_EQ(json->at("method"), "lifted");
+  client::LoadOptions load;
+  auto result = client::LoadClip(options_.out, load);
+  auto source = client::LoadClip(source_, load);
+  ASSERT_TRUE(result.ok()) << result.status();
+  ASSERT_TRUE(source.ok()) << source.status();
+  ASSERT_EQ(result->frames, 40);
+  ASSERT_EQ(result->data.size(), source->data.size());
+  auto max_diff = [&](const client::ClipFile& a) {
+    float m = 0;
+    for (size_t i = 0; i < a.data.size(); i += 3) {
+      const int joint = static_cast<int>(i / 3 % 15);
+      if (joint == 1 || joint == 8) continue;  // neck, mid-hip: recomputed by the cleaning
+      for (int d = 0; d < 2; ++d) m = std::max(m, std::abs(a.data[i + d] - source->data[i + d]));
+    }
+    return m;
+  };
+  EXPECT_LT(max_diff(*result), 2e-3f);
+
+  options_.method = "decoder";
+  options_.out = (dir_ / "decoder.json").string();
+  ASSERT_EQ(client::RunRetarget(options_, {source_}), 0);
+  json = client::ReadJsonFile(options_.out);
+  ASSERT_TRUE(json.ok()) << json.status();
+  EXPECT_EQ(json->at("method"), "decoder");
+  auto decoded = client::LoadClip(options_.out, load);
+  ASSERT_TRUE(decoded.ok());
+  EXPECT_GT(max_diff(*decoded), 1.f);
+}
+
+TEST_F(ClientCommandsTest, MethodLiftedRendersAndMakesASideBySide) {
+  options_.target = target_;
+  options_.method = "lifted";
+  options_.out = (dir_ / "frames").string();
+  options_.width = 64, options_.height = 48;
+  ASSERT_EQ(client::RunRender(options_, {source_}), 0);
+  EXPECT_TRUE(fs::exists(dir_ / "frames" / "000039.png"));
+  EXPECT_FALSE(fs::exists(dir_ / "frames" / "000040.png"));
+  options_.out = (dir_ / "side.mp4").string();
+  ASSERT_EQ(client::RunVideo(options_, {"side-by-side", source_}), 0);
+  const VideoFacts v = Inspect(options_.out);
+  EXPECT_EQ(v.frames, 40);
+  EXPECT_EQ(v.width, 3 * 120);
+}
+
+TEST_F(ClientCommandsTest, MethodLiftedIsRefusedWhereItCannotApply) {
+  options_.target = target_;
+  options_.out = (dir_ / "r.json").string();
+  options_.method = "sideways";  // not a method
+  EXPECT_EQ(client::RunRetarget(options_, {source_}), 1);
+  options_.method = "lifted";
+  options_.view = "target";  // the server: it keeps the source's view
+  EXPECT_EQ(client::RunRetarget(options_, {source_}), 1);
+  options_.view = "source";  // the one view it has
+  EXPECT_EQ(client::RunRetarget(options_, {source_}), 0);
+  options_.view.clear();
+  options_.out = (dir_ / "turn.mp4").string();  // a turntable turns: not with lifted limbs
+  EXPECT_EQ(client::RunVideo(options_, {"turntable", source_}), 1);
+  EXPECT_FALSE(fs::exists(options_.out));
+  options_.target.clear();  // a plain render is no retarget
+  options_.out = (dir_ / "frames").string();
+  EXPECT_EQ(client::RunRender(options_, {source_}), 2);
+}
+
+// A server older than RetargetRequest.method ignores it and answers with the decoder (method
+// unset in the response): a lifted request must not take that for its answer.
+TEST(CheckMethodUsedTest, LiftedAnsweredByTheDecoderIsAnError) {
+  v1::RetargetRequest req;
+  req.set_method(v1::RETARGET_METHOD_LIFTED_LIMBS);
+  EXPECT_EQ(client::CheckMethodUsed(req, v1::RETARGET_METHOD_UNSPECIFIED).code(),
+            absl::StatusCode::kFailedPrecondition);
+  EXPECT_EQ(client::CheckMethodUsed(req, v1::RETARGET_METHOD_DECODER).code(),
+            absl::StatusCode::kFailedPrecondition);
+  EXPECT_TRUE(client::CheckMethodUsed(req, v1::RETARGET_METHOD_LIFTED_LIMBS).ok());
+  req.set_method(v1::RETARGET_METHOD_DECODER);
+  EXPECT_TRUE(client::CheckMethodUsed(req, v1::RETARGET_METHOD_UNSPECIFIED).ok());
+  req.clear_method();
+  EXPECT_TRUE(client::CheckMethodUsed(req, v1::RETARGET_METHOD_UNSPECIFIED).ok());
 }
 
 TEST_F(ClientCommandsTest, ConvertNeedsNoServer) {

@@ -1,6 +1,8 @@
 // Profile stores (memory, SQLite, Redis, LRU cache) against the same contract; the Redis store
 // across replicas, outages and damaged values; the cache's bounded staleness; the profile codec;
-// actor id rules. The Redis tests run a throw-away redis-server and skip without one.
+// limb lengths (optional: profiles stored before them, JSON or an SQLite table without the
+// column, still load); actor id rules. The Redis tests run a throw-away redis-server and skip
+// without one.
 #include <gtest/gtest.h>
 #include <sqlite3.h>
 
@@ -14,6 +16,7 @@
 #include <random>
 #include <thread>
 
+#include "absl/strings/escaping.h"
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
 #include "server/actor_id.h"
@@ -145,6 +148,29 @@ TEST_P(StoreContractTest, CodesComeBackBitForBit) {
   EXPECT_TRUE(std::signbit(q.body[1]));  // -0 stays -0
 }
 
+// Limb lengths come back bit for bit, and a profile without them comes back without them.
+TEST_P(StoreContractTest, LimbLengthsComeBackBitForBitOrNotAtAll) {
+  ActorProfile with = Profile("with", 1);
+  with.limb_lengths = {0.1f, 0.2f, 1e-40f, 1.f / 3.f, -0.0f, 0.25f, 0.5f, FLT_MAX};
+  const ActorProfile without = Profile("without", 2);
+  ASSERT_TRUE(store_->Put(with, false, nullptr).ok());
+  ASSERT_TRUE(store_->Put(without, false, nullptr).ok());
+  auto rows = store_->List("", 10);  // past any cache
+  ASSERT_TRUE(rows.ok()) << rows.status();
+  ASSERT_EQ(rows->size(), 2u);
+  EXPECT_EQ((*rows)[0], with);
+  ASSERT_EQ((*rows)[0].limb_lengths.size(), 8u);
+  EXPECT_EQ(std::memcmp((*rows)[0].limb_lengths.data(), with.limb_lengths.data(), 8 * 4), 0);
+  EXPECT_TRUE(std::signbit((*rows)[0].limb_lengths[4]));
+  EXPECT_EQ((*rows)[1], without);
+  EXPECT_TRUE((*rows)[1].limb_lengths.empty());
+  // Overwritten without them: gone (not left from the previous value).
+  ActorProfile replaced = Profile("with", 3);
+  ASSERT_TRUE(store_->Put(replaced, true, nullptr).ok());
+  EXPECT_TRUE(store_->Get("with")->limb_lengths.empty());
+  EXPECT_TRUE(store_->List("", 1)->at(0).limb_lengths.empty());
+}
+
 std::string ParamName(const ::testing::TestParamInfo<std::string>& info) { return info.param; }
 
 INSTANTIATE_TEST_SUITE_P(Stores, StoreContractTest, ::testing::Values("memory", "sqlite", "redis"),
@@ -162,6 +188,57 @@ TEST(StoreTest, SqliteReopensWithTheSameProfiles) {
   auto p = (*s)->Get("x");
   ASSERT_TRUE(p.ok());
   EXPECT_EQ(*p, Profile("x", 1.5f));
+}
+
+// A database made before the limb_lengths column: it opens (the column is added), its
+// profiles load without limb lengths, new ones keep theirs, and it reopens the same.
+TEST(StoreTest, SqliteFromBeforeLimbLengthsOpensAndKeepsItsProfiles) {
+  const std::string path = testing::MakeTempDir("old-sqlite") + "/p.db";
+  const ActorProfile old_profile = Profile("old", 1.5f);
+  {
+    sqlite3* db = nullptr;
+    ASSERT_EQ(sqlite3_open(path.c_str(), &db), SQLITE_OK);
+    ASSERT_EQ(sqlite3_exec(db,
+                           "CREATE TABLE actor_profiles ("
+                           " id TEXT PRIMARY KEY NOT NULL,"
+                           " body BLOB NOT NULL, view BLOB NOT NULL,"
+                           " scale REAL NOT NULL, start_x REAL NOT NULL, start_y REAL NOT NULL,"
+                           " width INTEGER NOT NULL, height INTEGER NOT NULL, fps REAL NOT NULL,"
+                           " frames INTEGER NOT NULL, created_unix_ms INTEGER NOT NULL,"
+                           " model_version TEXT NOT NULL)",
+                           nullptr, nullptr, nullptr),
+              SQLITE_OK)
+        << sqlite3_errmsg(db);
+    sqlite3_stmt* st = nullptr;
+    ASSERT_EQ(sqlite3_prepare_v2(db,
+                                 "INSERT INTO actor_profiles VALUES "
+                                 "(?, ?, ?, 300.5, 12.25, -3, 1280, 720, 29.97, 77, "
+                                 "1700000000123, 'm1')",
+                                 -1, &st, nullptr),
+              SQLITE_OK);
+    sqlite3_bind_text(st, 1, "old", -1, SQLITE_STATIC);
+    sqlite3_bind_blob(st, 2, old_profile.body.data(), 256 * 4, SQLITE_STATIC);
+    sqlite3_bind_blob(st, 3, old_profile.view.data(), 8 * 4, SQLITE_STATIC);
+    ASSERT_EQ(sqlite3_step(st), SQLITE_DONE) << sqlite3_errmsg(db);
+    sqlite3_finalize(st);
+    sqlite3_close(db);
+  }
+  ActorProfile fresh = Profile("fresh", 2);
+  fresh.limb_lengths.assign(8, 0.125f);
+  for (int open = 0; open < 2; ++open) {
+    auto store = OpenSqliteProfileStore(path);
+    ASSERT_TRUE(store.ok()) << store.status();
+    auto p = (*store)->Get("old");
+    ASSERT_TRUE(p.ok()) << p.status();
+    EXPECT_EQ(*p, old_profile);
+    EXPECT_TRUE(p->limb_lengths.empty());
+    if (open == 0) {
+      ASSERT_TRUE((*store)->Put(fresh, false, nullptr).ok());
+    }
+    auto q = (*store)->Get("fresh");
+    ASSERT_TRUE(q.ok()) << q.status();
+    EXPECT_EQ(*q, fresh);
+  }
 }
 
 // Writers (overwriting Puts, Deletes) and readers (Gets that fill the cache) race on the same
@@ -236,18 +313,20 @@ TEST(StoreTest, CorruptRowsAreDataLoss) {
   const std::string path = testing::MakeTempDir("corrupt") + "/p.db";
   auto store = OpenSqliteProfileStore(path);
   ASSERT_TRUE(store.ok()) << store.status();
-  for (const char* id : {"short-body", "odd-view", "text-body", "fine"}) {
+  for (const char* id : {"short-body", "odd-view", "text-body", "odd-limbs", "fine"}) {
     ASSERT_TRUE((*store)->Put(Profile(id, 1), false, nullptr).ok());
   }
   sqlite3* db = nullptr;
   ASSERT_EQ(sqlite3_open(path.c_str(), &db), SQLITE_OK);
-  for (const char* sql : {"UPDATE actor_profiles SET body = zeroblob(12) WHERE id = 'short-body'",
-                          "UPDATE actor_profiles SET view = x'0102030405' WHERE id = 'odd-view'",
-                          "UPDATE actor_profiles SET body = 'not a blob' WHERE id = 'text-body'"}) {
+  for (const char* sql :
+       {"UPDATE actor_profiles SET body = zeroblob(12) WHERE id = 'short-body'",
+        "UPDATE actor_profiles SET view = x'0102030405' WHERE id = 'odd-view'",
+        "UPDATE actor_profiles SET body = 'not a blob' WHERE id = 'text-body'",
+        "UPDATE actor_profiles SET limb_lengths = x'010203' WHERE id = 'odd-limbs'"}) {
     ASSERT_EQ(sqlite3_exec(db, sql, nullptr, nullptr, nullptr), SQLITE_OK) << sqlite3_errmsg(db);
   }
   sqlite3_close(db);
-  for (const char* id : {"short-body", "odd-view", "text-body"}) {
+  for (const char* id : {"short-body", "odd-view", "text-body", "odd-limbs"}) {
     auto p = (*store)->Get(id);
     EXPECT_EQ(p.status().code(), absl::StatusCode::kDataLoss) << id << ": " << p.status();
     EXPECT_NE(p.status().message().find(id), absl::string_view::npos) << p.status();
@@ -257,6 +336,9 @@ TEST(StoreTest, CorruptRowsAreDataLoss) {
   // Profiles of the wrong shape are refused on the way in.
   ActorProfile bad = Profile("bad", 1);
   bad.body.resize(3);
+  EXPECT_EQ((*store)->Put(bad, false, nullptr).code(), absl::StatusCode::kInvalidArgument);
+  bad = Profile("bad", 1);
+  bad.limb_lengths.assign(7, 1.f);
   EXPECT_EQ((*store)->Put(bad, false, nullptr).code(), absl::StatusCode::kInvalidArgument);
 }
 
@@ -378,6 +460,42 @@ TEST(ProfileStoreCodecTest, RoundTripsAndSaysWhatItIs) {
   EXPECT_EQ(*back, p);
 }
 
+TEST(ProfileStoreCodecTest, RoundTripsLimbLengths) {
+  ActorProfile p = Profile("bob", 0.25f);
+  p.limb_lengths = {0.05f, 0.1f, 0.15f, 0.14f, 0.3f, 0.06f, 0.25f, 1e-40f};
+  auto bytes = EncodeProfile(p);
+  ASSERT_TRUE(bytes.ok()) << bytes.status();
+  EXPECT_EQ(nlohmann::json::parse(*bytes).at("version"), 1);  // an optional field, same version
+  auto back = DecodeProfile("bob", *bytes);
+  ASSERT_TRUE(back.ok()) << back.status();
+  EXPECT_EQ(*back, p);
+  EXPECT_EQ(back->limb_lengths[7], 1e-40f);
+  // Without limb lengths the field is left out: the value is what older servers wrote.
+  auto plain = EncodeProfile(Profile("bob", 0.25f));
+  ASSERT_TRUE(plain.ok());
+  EXPECT_FALSE(nlohmann::json::parse(*plain).contains("limb_lengths_f32le"));
+}
+
+// A value exactly as servers wrote it before limb lengths (typed out, not made by
+// EncodeProfile): it loads, with no limb lengths.
+TEST(ProfileStoreCodecTest, OldValuesWithoutLimbLengthsLoad) {
+  const std::string body = absl::Base64Escape(std::string(256 * 4, '\0'));
+  const std::string view = absl::Base64Escape(std::string(8 * 4, '\0'));
+  const std::string old = absl::StrCat(
+      R"({"format": "transmomo.actor_profile", "version": 1, "id": "bob", "body_f32le": ")", body,
+      R"(", "view_f32le": ")", view,
+      R"(", "placement": {"scale": 300.5, "start_x": 12.25, "start_y": -3}, "width": 1280, )"
+      R"("height": 720, "fps": 29.97, "frames": 77, "created_unix_ms": 1700000000123, )"
+      R"("model_version": "m1"})");
+  auto p = DecodeProfile("bob", old);
+  ASSERT_TRUE(p.ok()) << p.status();
+  EXPECT_TRUE(p->limb_lengths.empty());
+  EXPECT_EQ(p->body, std::vector<float>(256, 0.f));
+  EXPECT_EQ(p->placement.scale, 300.5f);
+  EXPECT_EQ(p->frames, 77);
+  EXPECT_EQ(p->model_version, "m1");
+}
+
 TEST(ProfileStoreCodecTest, RefusesProfilesNoStoreShouldHold) {
   ActorProfile short_body = Profile("a", 1);
   short_body.body.resize(255);
@@ -388,6 +506,13 @@ TEST(ProfileStoreCodecTest, RefusesProfilesNoStoreShouldHold) {
   ActorProfile not_utf8 = Profile("a", 1);
   not_utf8.model_version = "\xff\xfe";
   EXPECT_EQ(EncodeProfile(not_utf8).status().code(), absl::StatusCode::kInvalidArgument);
+  ActorProfile short_limbs = Profile("a", 1);
+  short_limbs.limb_lengths.assign(3, 1.f);
+  EXPECT_EQ(EncodeProfile(short_limbs).status().code(), absl::StatusCode::kInvalidArgument);
+  ActorProfile nan_limbs = Profile("a", 1);
+  nan_limbs.limb_lengths.assign(8, 1.f);
+  nan_limbs.limb_lengths[5] = std::nanf("");
+  EXPECT_EQ(EncodeProfile(nan_limbs).status().code(), absl::StatusCode::kInvalidArgument);
 }
 
 TEST(ProfileStoreCodecTest, DamagedValuesAreDataLossNamingTheActor) {
@@ -420,6 +545,9 @@ TEST(ProfileStoreCodecTest, DamagedValuesAreDataLossNamingTheActor) {
       {"placement missing", without("placement")},
       {"placement is a number", with("placement", 3)},
       {"model_version missing", without("model_version")},
+      {"short limb lengths", with("limb_lengths_f32le", "AAAAAAAAAAAAAAAA")},  // 3 floats
+      {"limb lengths are numbers", with("limb_lengths_f32le", nlohmann::json::array({1, 2}))},
+      {"limb lengths null", with("limb_lengths_f32le", nullptr)},
   };
   for (const auto& [name, bytes] : cases) {
     auto p = DecodeProfile("bob", bytes);

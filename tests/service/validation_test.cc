@@ -8,7 +8,9 @@
 //    frame size, frame rate, finite numbers, coordinates within 10 frame sizes, confidence in
 //    [0, 1], and the model's cleaning (a joint never seen, no visible torso);
 //  * Retarget: source and target required, view mode, yaw only with VIEW_MODE_YAW, finite yaw,
-//    smoothing sigma in [0, 10];
+//    smoothing sigma in [0, 10]; the method (known values; RETARGET_METHOD_LIFTED_LIMBS keeps
+//    the source's view: no VIEW_MODE_TARGET or VIEW_MODE_YAW, yaw 0, and an actor target must
+//    have limb lengths, FAILED_PRECONDITION for one created by an older server);
 //  * actor ids (actor_id of every RPC): empty, too long, leading '.', "../x", '/', NUL, non-ASCII;
 //    unknown (NOT_FOUND), existing without overwrite (ALREADY_EXISTS), made by another model
 //    (FAILED_PRECONDITION);
@@ -50,7 +52,8 @@ class ValidationTest : public ::testing::Test {
     options.max_message_bytes = 256 << 10;
     server_ = std::make_unique<TestServer>(options);
     stub_ = server_->stub();
-    // "existing": a usable actor; "old-model": one made by another model.
+    // "existing": a usable actor without limb lengths (as an older server stored it);
+    // "old-model": one made by another model.
     server::ActorProfile p;
     p.id = "existing";
     p.body.assign(256, 0.f);
@@ -187,6 +190,7 @@ constexpr auto kInvalid = grpc::INVALID_ARGUMENT;
 TEST_F(ValidationTest, BaseRequestsAreAccepted) {
   EXPECT_TRUE(Retarget([](auto*) {}).ok());
   EXPECT_TRUE(Retarget([](auto* r) { r->set_actor_id("existing"); }).ok());
+  EXPECT_TRUE(Retarget([](auto* r) { r->set_method(v1::RETARGET_METHOD_LIFTED_LIMBS); }).ok());
   EXPECT_TRUE(Encode([](auto*) {}).ok());
   EXPECT_TRUE(Decode([](auto*) {}).ok());
   EXPECT_TRUE(RenderView([](auto*) {}).ok());
@@ -309,6 +313,45 @@ TEST_F(ValidationTest, EveryRuleNamesTheFieldAndTheFix) {
          });
        },
        kInvalid, "yaw", "must be finite (radians)"},
+      {"method unknown",
+       [&] { return Retarget([](auto* r) { r->set_method(static_cast<v1::RetargetMethod>(9)); }); },
+       kInvalid, "method", "use RETARGET_METHOD_DECODER or RETARGET_METHOD_LIFTED_LIMBS"},
+      {"lifted limbs with the target's view",
+       [&] {
+         return Retarget([](auto* r) {
+           r->set_method(v1::RETARGET_METHOD_LIFTED_LIMBS);
+           r->set_view(v1::VIEW_MODE_TARGET);
+         });
+       },
+       kInvalid, "view",
+       "keeps the source's view (got VIEW_MODE_TARGET); use VIEW_MODE_SOURCE or leave view unset"},
+      {"lifted limbs with VIEW_MODE_YAW",
+       [&] {
+         return Retarget([](auto* r) {
+           r->set_method(v1::RETARGET_METHOD_LIFTED_LIMBS);
+           r->set_view(v1::VIEW_MODE_YAW);
+           r->set_yaw(0.5);
+         });
+       },
+       kInvalid, "view", "keeps the source's view (got VIEW_MODE_YAW); use VIEW_MODE_SOURCE"},
+      {"lifted limbs with a yaw",
+       [&] {
+         return Retarget([](auto* r) {
+           r->set_method(v1::RETARGET_METHOD_LIFTED_LIMBS);
+           r->set_yaw(0.5);
+         });
+       },
+       kInvalid, "yaw", "keeps the source's view, so yaw must be 0 (got 0.5)"},
+      {"lifted limbs onto an actor without limb lengths",
+       [&] {
+         return Retarget([](auto* r) {
+           r->set_method(v1::RETARGET_METHOD_LIFTED_LIMBS);
+           r->set_actor_id("existing");
+         });
+       },
+       grpc::FAILED_PRECONDITION, "actor_id",
+       "actor \"existing\" was created by an older server without limb lengths; create it again "
+       "(CreateActor with overwrite)"},
       {"smoothing negative", [&] { return Retarget([](auto* r) { r->set_smoothing_sigma(-1); }); },
        kInvalid, "smoothing_sigma", "must be in [0, 10] frames"},
       {"smoothing over the limit",
@@ -525,6 +568,15 @@ TEST_F(ValidationTest, EveryRuleNamesTheFieldAndTheFix) {
          });
        },
        kInvalid, "retarget.source.fps", "must be finite and > 0"},
+      {"render retarget method",
+       [&] {
+         return RenderView([](auto* r) {
+           *r->mutable_retarget()->mutable_source() = MakeSequence(Figure::kDancer, 8);
+           r->mutable_retarget()->set_actor_id("existing");
+           r->mutable_retarget()->set_method(static_cast<v1::RetargetMethod>(-1));
+         });
+       },
+       kInvalid, "retarget.method", "use RETARGET_METHOD_DECODER or RETARGET_METHOD_LIFTED_LIMBS"},
       {"render retarget smoothing",
        [&] {
          return RenderView([](auto* r) {
