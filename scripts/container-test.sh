@@ -77,7 +77,7 @@ fi
 apt_cache=()
 [ -d /var/cache/apt/archives ] && apt_cache=(-v /var/cache/apt/archives:/var/cache/apt/archives)
 start=$(date +%s)
-podman build --isolation chroot --pull=never --target runtime \
+podman build --isolation chroot --pull=never --format docker --target runtime \
   --build-arg TARGETS="transmomo-server transmomo" "${apt_cache[@]}" \
   -t "$image" -f Dockerfile . >"$cache/build.log" 2>&1 ||
   { tail -40 "$cache/build.log" >&2; echo "container-test: image build failed ($cache/build.log)" >&2; exit 1; }
@@ -134,7 +134,7 @@ grep -q 'transmomo_rpc_total{.*method="Retarget"' <<<"$metrics" || fail "/metric
 echo "container-test: /metrics counts the calls"
 podman healthcheck run "$name" >/dev/null || fail "the image's HEALTHCHECK"
 echo "container-test: HEALTHCHECK passes"
-podman stop -t 10 "$name" >/dev/null
+podman stop -t 30 "$name" >/dev/null
 status=$(podman inspect "$name" --format '{{.State.ExitCode}}')
 [ "$status" = 0 ] || fail "the server exited with status $status on SIGTERM"
 echo "container-test: OK (stopped cleanly)"
