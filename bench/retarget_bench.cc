@@ -2,38 +2,24 @@
 // body and view codes, decode, placement), one LibTorch thread, as the reference's measurement
 // (the authors' PyTorch code: 1.2 ms at T=64, 2.9 ms at T=256, 7.8 ms at T=1024).
 // BM_RetargetCached/<T>: the same with the target's codes cached (an actor profile).
+// The side-by-side figures against the PyTorch reference: scripts/bench-compare.sh.
 #include <benchmark/benchmark.h>
 
-#include "model/retargeter.h"
-#include "model/skeleton.h"
-#include "model/synthetic_motion.h"
+#include "bench/bench_fixtures.h"
 
 namespace transmomo {
 namespace {
 
-torch::Tensor Pixels(int64_t frames, SyntheticStyle style) {
-  SyntheticOptions o;
-  o.style = style;
-  o.frames = frames;
-  auto xyz = SynthesizeMotion(BodyShape{}, o);
-  auto t = torch::from_blob(xyz.data(), {frames, kNumJoints, 3}).clone();
-  return torch::stack({t.select(2, 0) * 300 + 640, 600 - t.select(2, 1) * 300}, 2);
-}
-
 const Retargeter& SharedRetargeter() {
-  static const Retargeter* r = [] {
-    ModelBundle m = NewModel(1);
-    m.stats.std = torch::full({15, 2}, 0.2);
-    return new Retargeter(std::move(m));
-  }();
+  static const Retargeter* r = new Retargeter(BenchRetargetModel());
   return *r;
 }
 
 void BM_Retarget(benchmark::State& state) {
   torch::set_num_threads(1);
   const Retargeter& r = SharedRetargeter();
-  auto source = Pixels(state.range(0), SyntheticStyle::kDance);
-  auto target = Pixels(state.range(0), SyntheticStyle::kWalk);
+  auto source = BenchPixels(state.range(0), SyntheticStyle::kDance);
+  auto target = BenchPixels(state.range(0), SyntheticStyle::kWalk);
   const auto warm = r.EncodeStructure(target);
   for (int i = 0; i < 3; ++i) r.Retarget(r.Encode(source, false), warm, warm.view);
   for (auto _ : state) {
@@ -49,8 +35,8 @@ BENCHMARK(BM_Retarget)->Arg(64)->Arg(256)->Arg(1024)->Unit(benchmark::kMilliseco
 void BM_RetargetCached(benchmark::State& state) {
   torch::set_num_threads(1);
   const Retargeter& r = SharedRetargeter();
-  auto source = Pixels(state.range(0), SyntheticStyle::kDance);
-  const auto target = r.EncodeStructure(Pixels(state.range(0), SyntheticStyle::kWalk));
+  auto source = BenchPixels(state.range(0), SyntheticStyle::kDance);
+  const auto target = r.EncodeStructure(BenchPixels(state.range(0), SyntheticStyle::kWalk));
   for (int i = 0; i < 3; ++i) r.Retarget(r.Encode(source, false), target, target.view);
   for (auto _ : state) {
     auto out = r.Retarget(r.Encode(source, /*with_structure=*/false), target, target.view);

@@ -2,6 +2,8 @@
 #include "render/label_map.h"
 
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <opencv2/imgproc.hpp>
 #include <vector>
 
@@ -64,16 +66,37 @@ std::array<Point, kPoseJoints> MapPose(const float* pose, const Canvas& c) {
   return out;
 }
 
-// EDN's limb ellipse polygon (cv2.ellipse2Poly with int() truncation of centre, axes, angle).
-std::vector<cv::Point> LimbPolygon(const Point& a, const Point& b) {
+// EDN's limb ellipse polygon (cv2.ellipse2Poly with int() truncation of centre, axes, angle)
+// into *poly (its capacity is reused).
+void LimbPolygon(const Point& a, const Point& b, std::vector<cv::Point>* poly) {
   const double mx = 0.5 * (a.x + b.x), my = 0.5 * (a.y + b.y);
   const double length = std::hypot(a.x - b.x, a.y - b.y);
   const double angle = std::atan2(a.y - b.y, a.x - b.x) * 180.0 / M_PI;
-  std::vector<cv::Point> poly;
   cv::ellipse2Poly(cv::Point(static_cast<int>(mx), static_cast<int>(my)),
                    cv::Size(static_cast<int>(length / 2), kStickHalfWidth), static_cast<int>(angle),
-                   0, 360, 1, poly);
-  return poly;
+                   0, 360, 1, *poly);
+}
+
+// Per-thread scratch of the drawing, reused from frame to frame.
+struct DrawScratch {
+  std::vector<cv::Point> poly, shifted;
+  std::vector<uint8_t> mask;
+};
+
+DrawScratch& Scratch() {
+  thread_local DrawScratch scratch;
+  return scratch;
+}
+
+// *image as a rows x cols image of `type` filled with `value`, reusing its buffer if it has
+// that size and type already.
+void Blank(int rows, int cols, int type, uint8_t value, cv::Mat* image) {
+  image->create(rows, cols, type);
+  if (image->isContinuous()) {
+    std::memset(image->data, value, image->total() * image->elemSize());
+  } else {
+    image->setTo(cv::Scalar::all(value));
+  }
 }
 
 }  // namespace
@@ -87,8 +110,9 @@ Canvas CanvasFor(int frame_w, int frame_h, int out_w, int out_h) {
   return c;
 }
 
-cv::Mat RenderEdnLabelMap(const float* pose, const Canvas& canvas) {
-  cv::Mat img(canvas.height, canvas.width, CV_8UC3, cv::Scalar(255, 255, 255));
+void RenderEdnLabelMap(const float* pose, const Canvas& canvas, cv::Mat* image) {
+  Blank(canvas.height, canvas.width, CV_8UC3, 255, image);
+  cv::Mat& img = *image;
   const auto pts = MapPose(pose, canvas);
   for (int j = 0; j < kPoseJoints; ++j) {
     if (!pts[j].ok) continue;
@@ -96,33 +120,61 @@ cv::Mat RenderEdnLabelMap(const float* pose, const Canvas& canvas) {
     cv::circle(img, cv::Point(static_cast<int>(pts[j].x), static_cast<int>(pts[j].y)), kJointRadius,
                cv::Scalar(col[0], col[1], col[2]), cv::FILLED);
   }
+  DrawScratch& s = Scratch();
   const cv::Rect frame(0, 0, img.cols, img.rows);
   for (const auto& [a, b] : kEdnLimbs) {
     if (!pts[a].ok || !pts[b].ok) continue;
-    const auto poly = LimbPolygon(pts[a], pts[b]);
-    // Blending the whole canvas with an unchanged copy leaves pixels outside the polygon as
-    // they were, so only its bounding box is blended.
-    const cv::Rect box = cv::boundingRect(poly) & frame;
+    LimbPolygon(pts[a], pts[b], &s.poly);
+    // EDN fills the polygon into a copy of the canvas and blends the whole canvas with it:
+    // cv::addWeighted(canvas, 0.4, copy, 0.6). Outside the polygon that is 0.4 v + 0.6 v,
+    // which rounds back to v; inside it is round(0.4 v + 0.6 c) = (4 v + 6 c + 5) / 10 in
+    // integers (the exact value is a multiple of 0.2, never a tie, so float rounding cannot
+    // change it; tests check both against cv::addWeighted for every v and c). So only the
+    // polygon's pixels are blended: the polygon is filled into a mask of its bounding box
+    // (clipped to the canvas), the same rasterization cv::fillConvexPoly does on the canvas.
+    const cv::Rect box = cv::boundingRect(s.poly) & frame;
     if (box.area() == 0) continue;
-    cv::Mat roi = img(box);
-    cv::Mat drawn = roi.clone();
-    std::vector<cv::Point> shifted(poly.size());
-    for (size_t i = 0; i < poly.size(); ++i) shifted[i] = poly[i] - box.tl();
+    s.shifted.resize(s.poly.size());
+    for (size_t i = 0; i < s.poly.size(); ++i) s.shifted[i] = s.poly[i] - box.tl();
+    s.mask.assign(static_cast<size_t>(box.area()), 0);
+    cv::Mat mask(box.height, box.width, CV_8UC1, s.mask.data());
+    cv::fillConvexPoly(mask, s.shifted, cv::Scalar(1));
     const cv::Vec3b& col = kEdnJointColours[a];
-    cv::fillConvexPoly(drawn, shifted, cv::Scalar(col[0], col[1], col[2]));
-    cv::addWeighted(roi, 1.0 - kLimbAlpha, drawn, kLimbAlpha, 0.0, roi);
+    const int add[3] = {6 * col[0] + 5, 6 * col[1] + 5, 6 * col[2] + 5};
+    for (int y = 0; y < box.height; ++y) {
+      const uint8_t* m = mask.ptr<uint8_t>(y);
+      uint8_t* p = img.ptr<uint8_t>(box.y + y) + 3 * box.x;
+      for (int x = 0; x < box.width; ++x, p += 3) {
+        if (m[x] == 0) continue;
+        p[0] = static_cast<uint8_t>((4 * p[0] + add[0]) / 10);
+        p[1] = static_cast<uint8_t>((4 * p[1] + add[1]) / 10);
+        p[2] = static_cast<uint8_t>((4 * p[2] + add[2]) / 10);
+      }
+    }
   }
+}
+
+cv::Mat RenderEdnLabelMap(const float* pose, const Canvas& canvas) {
+  cv::Mat img;
+  RenderEdnLabelMap(pose, canvas, &img);
   return img;
 }
 
-cv::Mat RenderClassIndexMap(const float* pose, const Canvas& canvas) {
-  cv::Mat img(canvas.height, canvas.width, CV_8UC1, cv::Scalar(0));
+void RenderClassIndexMap(const float* pose, const Canvas& canvas, cv::Mat* image) {
+  Blank(canvas.height, canvas.width, CV_8UC1, 0, image);
   const auto pts = MapPose(pose, canvas);
+  DrawScratch& s = Scratch();
   for (int l = 0; l < kNumLimbs; ++l) {
     const auto& limb = kLimbs[l];
     if (!pts[limb.parent].ok || !pts[limb.child].ok) continue;
-    cv::fillConvexPoly(img, LimbPolygon(pts[limb.parent], pts[limb.child]), cv::Scalar(l + 1));
+    LimbPolygon(pts[limb.parent], pts[limb.child], &s.poly);
+    cv::fillConvexPoly(*image, s.poly, cv::Scalar(l + 1));
   }
+}
+
+cv::Mat RenderClassIndexMap(const float* pose, const Canvas& canvas) {
+  cv::Mat img;
+  RenderClassIndexMap(pose, canvas, &img);
   return img;
 }
 

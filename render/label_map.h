@@ -51,6 +51,10 @@ Canvas CanvasFor(int frame_w, int frame_h, int out_w, int out_h);
 cv::Mat RenderEdnLabelMap(const float* pose, const Canvas& canvas);
 // Returns CV_8UC1 class-index map, canvas.height x canvas.width.
 cv::Mat RenderClassIndexMap(const float* pose, const Canvas& canvas);
+// The same drawn into *image, whose buffer is reused when it already has the canvas's size
+// and type (one image per thread or stream: no allocation per frame).
+void RenderEdnLabelMap(const float* pose, const Canvas& canvas, cv::Mat* image);
+void RenderClassIndexMap(const float* pose, const Canvas& canvas, cv::Mat* image);
 
 }  // namespace transmomo::render
 

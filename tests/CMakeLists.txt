@@ -23,3 +23,13 @@ target_compile_definitions(model_tests PRIVATE
   TRANSMOMO_SHIPPED_MODEL="${PROJECT_SOURCE_DIR}/model/weights/transmomo.safetensors")
 target_compile_options(model_tests PRIVATE ${TRANSMOMO_WARNINGS})
 gtest_discover_tests(model_tests DISCOVERY_TIMEOUT 60)
+
+# The side-by-side comparison with the eager-PyTorch reference (scripts/bench-compare.sh
+# --smoke: one call per case, tiny T): the JSON parses and has every key. It checks the
+# harness, not the speed. Needs Debian's python3-torch (scripts/install-deps.sh installs it).
+if(TARGET transmomo-bench-compare)
+  add_test(NAME bench_compare_smoke
+    COMMAND ${PROJECT_SOURCE_DIR}/bench/compare_smoke_test.sh
+      $<TARGET_FILE:transmomo-bench-compare>)
+  set_tests_properties(bench_compare_smoke PROPERTIES TIMEOUT 600 LABELS bench)
+endif()

@@ -1,0 +1,195 @@
+// Label maps of RenderView (render/label_map.h, render/png.h, render/png_stream.h):
+//   BM_DrawLabelMap/<format>/<width>/<height>: drawing only (format 0 = EDN, 1 = class index);
+//   BM_EncodePng/<format>/<width>/<height>:    PNG encoding only, of frames drawn beforehand;
+//   BM_RenderFrame/<format>/<width>/<height>:  both, what RenderView does per frame;
+//   BM_RenderFrameReused/...:                  both into an image and a PNG string reused
+//                                              from frame to frame;
+//   BM_StreamPngFrames/.../<threads>:          256 frames through render::StreamPngFrames on
+//                                              1 or 2 worker threads (frames/s to one caller).
+// All but BM_StreamPngFrames run on one thread. items_per_second is frames/s; png_bytes is the
+// mean PNG size. The poses are 64 frames of the synthetic dance in a 1280 x 720 frame, cycled,
+// as a RenderView of a clip.
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <string>
+#include <vector>
+
+#include "model/skeleton.h"
+#include "model/synthetic_motion.h"
+#include "render/label_map.h"
+#include "render/png.h"
+#include "render/png_stream.h"
+
+namespace transmomo::render {
+namespace {
+
+constexpr int kFrameW = 1280, kFrameH = 720, kPoses = 64;
+
+// [kPoses, 15, 2] pixels of a kFrameW x kFrameH frame.
+const std::vector<float>& DancePoses() {
+  static const std::vector<float>* poses = [] {
+    SyntheticOptions o;
+    o.style = SyntheticStyle::kDance;
+    o.frames = kPoses;
+    const std::vector<float> xyz = SynthesizeMotion(BodyShape{}, o);
+    auto* out = new std::vector<float>(kPoses * kNumJoints * 2);
+    for (int i = 0; i < kPoses * kNumJoints; ++i) {
+      (*out)[2 * i] = xyz[3 * i] * 300 + 640;
+      (*out)[2 * i + 1] = 600 - xyz[3 * i + 1] * 300;
+    }
+    return out;
+  }();
+  return *poses;
+}
+
+cv::Mat Draw(bool class_index, const float* pose, const Canvas& canvas) {
+  return class_index ? RenderClassIndexMap(pose, canvas) : RenderEdnLabelMap(pose, canvas);
+}
+
+void SetLabel(benchmark::State& state) {
+  state.SetLabel(state.range(0) == 1 ? "class_index" : "edn");
+}
+
+void BM_DrawLabelMap(benchmark::State& state) {
+  const bool class_index = state.range(0) == 1;
+  const Canvas canvas = CanvasFor(kFrameW, kFrameH, state.range(1), state.range(2));
+  const std::vector<float>& poses = DancePoses();
+  int64_t i = 0;
+  for (auto _ : state) {
+    cv::Mat m = Draw(class_index, &poses[(i++ % kPoses) * kNumJoints * 2], canvas);
+    benchmark::DoNotOptimize(m.data);
+  }
+  state.SetItemsProcessed(state.iterations());
+  SetLabel(state);
+}
+
+void BM_EncodePng(benchmark::State& state) {
+  const bool class_index = state.range(0) == 1;
+  const Canvas canvas = CanvasFor(kFrameW, kFrameH, state.range(1), state.range(2));
+  const std::vector<float>& poses = DancePoses();
+  std::vector<cv::Mat> frames;
+  for (int p = 0; p < kPoses; ++p) {
+    frames.push_back(Draw(class_index, &poses[p * kNumJoints * 2], canvas));
+  }
+  int64_t i = 0, bytes = 0;
+  for (auto _ : state) {
+    auto png = EncodePng(frames[i++ % kPoses]);
+    if (!png.ok()) {
+      state.SkipWithError(std::string(png.status().message()).c_str());
+      break;
+    }
+    bytes += static_cast<int64_t>(png->size());
+    benchmark::DoNotOptimize(png->data());
+  }
+  state.SetItemsProcessed(state.iterations());
+  state.counters["png_bytes"] =
+      benchmark::Counter(static_cast<double>(bytes) / static_cast<double>(std::max<int64_t>(1, i)));
+  SetLabel(state);
+}
+
+void BM_RenderFrame(benchmark::State& state) {
+  const bool class_index = state.range(0) == 1;
+  const Canvas canvas = CanvasFor(kFrameW, kFrameH, state.range(1), state.range(2));
+  const std::vector<float>& poses = DancePoses();
+  int64_t i = 0, bytes = 0;
+  for (auto _ : state) {
+    auto png = EncodePng(Draw(class_index, &poses[(i++ % kPoses) * kNumJoints * 2], canvas));
+    if (!png.ok()) {
+      state.SkipWithError(std::string(png.status().message()).c_str());
+      break;
+    }
+    bytes += static_cast<int64_t>(png->size());
+    benchmark::DoNotOptimize(png->data());
+  }
+  state.SetItemsProcessed(state.iterations());
+  state.counters["png_bytes"] =
+      benchmark::Counter(static_cast<double>(bytes) / static_cast<double>(std::max<int64_t>(1, i)));
+  SetLabel(state);
+}
+
+// BM_RenderFrame with the image and PNG buffers reused from frame to frame (one per stream).
+void BM_RenderFrameReused(benchmark::State& state) {
+  const bool class_index = state.range(0) == 1;
+  const Canvas canvas = CanvasFor(kFrameW, kFrameH, state.range(1), state.range(2));
+  const std::vector<float>& poses = DancePoses();
+  cv::Mat image;
+  std::string png;
+  int64_t i = 0, bytes = 0;
+  for (auto _ : state) {
+    const float* pose = &poses[(i++ % kPoses) * kNumJoints * 2];
+    if (class_index) {
+      RenderClassIndexMap(pose, canvas, &image);
+    } else {
+      RenderEdnLabelMap(pose, canvas, &image);
+    }
+    if (auto s = EncodePngTo(image, &png); !s.ok()) {
+      state.SkipWithError(std::string(s.message()).c_str());
+      break;
+    }
+    bytes += static_cast<int64_t>(png.size());
+    benchmark::DoNotOptimize(png.data());
+  }
+  state.SetItemsProcessed(state.iterations());
+  state.counters["png_bytes"] =
+      benchmark::Counter(static_cast<double>(bytes) / static_cast<double>(std::max<int64_t>(1, i)));
+  SetLabel(state);
+}
+
+// BM_StreamPngFrames/<format>/<width>/<height>/<threads>: RenderView's loop as
+// render::StreamPngFrames runs it, 256 frames per iteration to a writer that only takes the
+// bytes; items_per_second is frames/s to one caller (wall clock, all threads), without gRPC.
+void BM_StreamPngFrames(benchmark::State& state) {
+  const bool class_index = state.range(0) == 1;
+  const Canvas canvas = CanvasFor(kFrameW, kFrameH, state.range(1), state.range(2));
+  const PngStreamOptions options{static_cast<int>(state.range(3)), 8};
+  const std::vector<float>& poses = DancePoses();
+  constexpr int64_t kFrames = 256;
+  int64_t bytes = 0;
+  for (auto _ : state) {
+    auto s = StreamPngFrames(
+        kFrames, options,
+        [&](int64_t t, cv::Mat* image) {
+          const float* pose = &poses[(t % kPoses) * kNumJoints * 2];
+          if (class_index) {
+            RenderClassIndexMap(pose, canvas, image);
+          } else {
+            RenderEdnLabelMap(pose, canvas, image);
+          }
+        },
+        [&](int64_t, std::string* png) {
+          bytes += static_cast<int64_t>(png->size());
+          return absl::OkStatus();
+        });
+    if (!s.ok()) {
+      state.SkipWithError(std::string(s.message()).c_str());
+      break;
+    }
+  }
+  state.SetItemsProcessed(state.iterations() * kFrames);
+  state.counters["png_bytes"] =
+      benchmark::Counter(static_cast<double>(bytes) /
+                         static_cast<double>(std::max<int64_t>(1, state.iterations() * kFrames)));
+  SetLabel(state);
+}
+
+void Sizes(benchmark::internal::Benchmark* b) {
+  for (int format : {0, 1}) {
+    b->Args({format, 512, 512});
+    b->Args({format, 1024, 512});
+  }
+  b->ArgNames({"format", "width", "height"})->Unit(benchmark::kMicrosecond);
+}
+
+BENCHMARK(BM_DrawLabelMap)->Apply(Sizes);
+BENCHMARK(BM_EncodePng)->Apply(Sizes);
+BENCHMARK(BM_RenderFrame)->Apply(Sizes);
+BENCHMARK(BM_RenderFrameReused)->Apply(Sizes);
+BENCHMARK(BM_StreamPngFrames)
+    ->ArgsProduct({{0, 1}, {512, 1024}, {512}, {1, 2}})
+    ->ArgNames({"format", "width", "height", "threads"})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+}  // namespace
+}  // namespace transmomo::render
