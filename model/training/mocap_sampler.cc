@@ -23,6 +23,36 @@ uint64_t SplitMix64(uint64_t x) {
 
 }  // namespace
 
+std::mt19937_64 BatchRng(uint64_t seed, uint64_t index) {
+  return std::mt19937_64(SplitMix64(seed ^ SplitMix64(index)));
+}
+
+void DrawGroupFactors(const SamplerOptions& options, std::mt19937_64* rng, float* out) {
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  const double span = options.limb_hi - options.limb_lo;
+  const double global = options.limb_lo + span * unit(*rng);
+  for (int g = 0; g < kNumLimbGroups; ++g) {
+    out[g] = static_cast<float>(global * (options.limb_lo + span * unit(*rng)));
+  }
+}
+
+torch::Tensor StatsFramesOf(
+    int64_t windows, const std::function<MocapSampler::RawBatch(int64_t, uint64_t)>& sample_raw) {
+  torch::NoGradGuard no_grad;
+  std::vector<torch::Tensor> all;
+  const int64_t chunk = 256;
+  for (int64_t i = 0; i * chunk < windows; ++i) {
+    // Indices from the top of the range, never used by training batches.
+    MocapSampler::RawBatch raw =
+        sample_raw(std::min(chunk, windows - i * chunk), ~static_cast<uint64_t>(i));
+    torch::Tensor x, xs;
+    PerturbedLocal(raw, &x, &xs, nullptr);
+    all.push_back(x.flatten(0, 1));
+    all.push_back(xs.flatten(0, 1));
+  }
+  return torch::cat(all, 0);  // [N, 15, 2]
+}
+
 void ProjectWindow(const float* xyz, int64_t frames, double yaw, double pitch, bool mirror,
                    float* out) {
   const double cy = std::cos(yaw), sy = std::sin(yaw);
@@ -76,7 +106,7 @@ MocapSampler::MocapSampler(std::vector<Clip3d> clips, SamplerOptions options, ui
 
 MocapSampler::RawBatch MocapSampler::SampleRaw(int64_t batch, uint64_t index) const {
   TORCH_CHECK(!clips_.empty(), "no clip has at least ", options_.window, " frames");
-  std::mt19937_64 rng(SplitMix64(seed_ ^ SplitMix64(index)));
+  std::mt19937_64 rng = BatchRng(seed_, index);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   const int64_t t = options_.window;
   RawBatch raw;
@@ -84,7 +114,6 @@ MocapSampler::RawBatch MocapSampler::SampleRaw(int64_t batch, uint64_t index) co
   raw.y = torch::empty({batch, t, kNumJoints, 2});
   raw.xv = torch::empty({batch, t, kNumJoints, 2});
   auto group = torch::empty({batch, kNumLimbGroups});
-  auto group_a = group.accessor<float, 2>();
   struct View {
     double yaw, pitch;  // body-relative yaw, camera pitch (radians)
   };
@@ -115,11 +144,7 @@ MocapSampler::RawBatch MocapSampler::SampleRaw(int64_t batch, uint64_t index) co
     const bool other_mirror = options_.mirror && unit(rng) < 0.5;
     draw(other, std::min(other_start, other.frames - t), view_b, other_mirror,
          raw.y[b].data_ptr<float>());
-    const double global = options_.limb_lo + (options_.limb_hi - options_.limb_lo) * unit(rng);
-    for (int g = 0; g < kNumLimbGroups; ++g) {
-      group_a[b][g] = static_cast<float>(
-          global * (options_.limb_lo + (options_.limb_hi - options_.limb_lo) * unit(rng)));
-    }
+    DrawGroupFactors(options_, &rng, group[b].data_ptr<float>());
   }
   raw.limb_factors = GroupToLimbFactors(group);
   return raw;
@@ -158,18 +183,7 @@ TrainBatch MocapSampler::Sample(int64_t batch, uint64_t index, const NormStats& 
 }
 
 torch::Tensor MocapSampler::StatsFrames(int64_t windows) const {
-  torch::NoGradGuard no_grad;
-  std::vector<torch::Tensor> all;
-  const int64_t chunk = 256;
-  for (int64_t i = 0; i * chunk < windows; ++i) {
-    // Indices from the top of the range, never used by training batches.
-    RawBatch raw = SampleRaw(std::min(chunk, windows - i * chunk), ~static_cast<uint64_t>(i));
-    torch::Tensor x, xs;
-    PerturbedLocal(raw, &x, &xs, nullptr);
-    all.push_back(x.flatten(0, 1));
-    all.push_back(xs.flatten(0, 1));
-  }
-  return torch::cat(all, 0);  // [N, 15, 2]
+  return StatsFramesOf(windows, [this](int64_t b, uint64_t i) { return SampleRaw(b, i); });
 }
 
 NormStats MocapSampler::ComputeStats(int64_t windows) const {

@@ -11,6 +11,8 @@
 #define TRANSMOMO_MODEL_TRAINING_MOCAP_SAMPLER_H_
 
 #include <cstdint>
+#include <functional>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -88,6 +90,18 @@ class MocapSampler {
   uint64_t seed_;
   int64_t total_frames_ = 0;
 };
+
+// Shared by the mocap and the 2D samplers (sequence_sampler.h):
+// the random stream of batch `index` of a sampler seeded with `seed` (SplitMix64-mixed).
+std::mt19937_64 BatchRng(uint64_t seed, uint64_t index);
+// One window's 8 limb-group factors: a global and a local factor per group, each
+// U(options.limb_lo, options.limb_hi), multiplied (paper §3.1); written to out[0..7].
+void DrawGroupFactors(const SamplerOptions& options, std::mt19937_64* rng, float* out);
+// The localized frames [2 * windows * T, 15, 2] (x and x') of raw batches drawn by
+// `sample_raw(batch, index)` in chunks of 256 from the top of the index range, which training
+// batches never use: what the learning-space statistics average.
+torch::Tensor StatsFramesOf(
+    int64_t windows, const std::function<MocapSampler::RawBatch(int64_t, uint64_t)>& sample_raw);
 
 // Localized, height-normalized joints of x, x', y' and xv (xv in x's body heights) for a raw
 // batch: what ToLearningSpace feeds to Standardize. Null outputs are skipped.

@@ -12,17 +12,6 @@
 #include "model/skeleton.h"
 
 namespace transmomo {
-namespace {
-
-uint64_t SplitMix64(uint64_t x) {
-  x += 0x9e3779b97f4a7c15ULL;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
-  return x ^ (x >> 31);
-}
-
-}  // namespace
-
 absl::StatusOr<Clip2d> PrepareTrainingClip(const Keypoints2d& input, double fps,
                                            const Clip2dOptions& options) {
   if (!(fps > 0) || !(options.target_fps > 0)) {
@@ -74,13 +63,12 @@ Sequence2dSampler::Sequence2dSampler(std::vector<Clip2d> clips, SamplerOptions o
 
 MocapSampler::RawBatch Sequence2dSampler::SampleRaw(int64_t batch, uint64_t index) const {
   TORCH_CHECK(!clips_.empty(), "no 2D sequence has at least ", options_.window, " frames");
-  std::mt19937_64 rng(SplitMix64(seed_ ^ SplitMix64(index)));
+  std::mt19937_64 rng = BatchRng(seed_, index);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   const int64_t t = options_.window;
   MocapSampler::RawBatch raw;
   raw.x = torch::empty({batch, t, kNumJoints, 2});
   auto group = torch::empty({batch, kNumLimbGroups});
-  auto group_a = group.accessor<float, 2>();
   for (int64_t b = 0; b < batch; ++b) {
     const int64_t r = static_cast<int64_t>(unit(rng) * static_cast<double>(cumulative_.back()));
     const size_t c =
@@ -98,11 +86,7 @@ MocapSampler::RawBatch Sequence2dSampler::SampleRaw(int64_t batch, uint64_t inde
         out[(f * kNumJoints + j) * 2 + 1] = p[1];
       }
     }
-    const double global = options_.limb_lo + (options_.limb_hi - options_.limb_lo) * unit(rng);
-    for (int g = 0; g < kNumLimbGroups; ++g) {
-      group_a[b][g] = static_cast<float>(
-          global * (options_.limb_lo + (options_.limb_hi - options_.limb_lo) * unit(rng)));
-    }
+    DrawGroupFactors(options_, &rng, group[b].data_ptr<float>());
   }
   raw.limb_factors = GroupToLimbFactors(group);
   return raw;
@@ -120,18 +104,7 @@ TrainBatch Sequence2dSampler::Sample(int64_t batch, uint64_t index, const NormSt
 }
 
 torch::Tensor Sequence2dSampler::StatsFrames(int64_t windows) const {
-  torch::NoGradGuard no_grad;
-  std::vector<torch::Tensor> all;
-  const int64_t chunk = 256;
-  for (int64_t i = 0; i * chunk < windows; ++i) {
-    MocapSampler::RawBatch raw = SampleRaw(std::min(chunk, windows - i * chunk),
-                                           ~static_cast<uint64_t>(i));
-    torch::Tensor x, xs;
-    PerturbedLocal(raw, &x, &xs, nullptr);
-    all.push_back(x.flatten(0, 1));
-    all.push_back(xs.flatten(0, 1));
-  }
-  return torch::cat(all, 0);
+  return StatsFramesOf(windows, [this](int64_t b, uint64_t i) { return SampleRaw(b, i); });
 }
 
 NormStats Sequence2dSampler::ComputeStats(int64_t windows) const {
