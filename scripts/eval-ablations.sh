@@ -9,8 +9,9 @@
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 cd "$root"
-d="${TRANSMOMO_DATA:-$root/../shared/data}/mocap"
-data="$d/cmu_daz_przestr,$d/cmu_daz_salsa_beemsoft,$d/cmu_iclone_ccrig,$d/cmu_fairmotion,$d/bandai_namco_ds1"
+# shellcheck source=lib/training-data.sh
+source "$root/scripts/lib/training-data.sh"
+data="$(shipped_mocap_data)"
 steps="${1:-2000}"
 shift || true
 variants=("$@")

@@ -12,7 +12,9 @@
 # each), TRANSMOMO_TRAIN_BIN.
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
-data="${TRANSMOMO_DATA:-$root/../shared/data}/mocap"
+# shellcheck source=lib/training-data.sh
+source "$root/scripts/lib/training-data.sh"
+data="$(shipped_mocap_data)"
 steps="${1:-2000}"
 shift || true
 variants=("$@")
@@ -42,7 +44,7 @@ for v in "${variants[@]}"; do
   echo "$(date +%T) start $v ($steps steps) -> $run"
   # shellcheck disable=SC2086
   nice -n 19 "$bin" \
-    --data "$data/cmu_daz_przestr,$data/cmu_daz_salsa_beemsoft,$data/cmu_iclone_ccrig,$data/cmu_fairmotion,$data/bandai_namco_ds1" \
+    --data "$data" \
     --out "$run" --steps "$steps" --lr_step $((steps / 4)) --batch 64 --threads 1 --seed 1 \
     --model_version "ablation-$v-${steps}steps-seed1" --resume $extra >"$run.log" 2>&1 &
   running=$((running + 1))

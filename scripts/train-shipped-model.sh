@@ -4,7 +4,9 @@
 # Runs under nice with passive OpenMP waiting so that builds on the same two cores stay usable.
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
-data="${TRANSMOMO_DATA:-$root/../shared/data}/mocap"
+# shellcheck source=lib/training-data.sh
+source "$root/scripts/lib/training-data.sh"
+data="$(shipped_mocap_data)"
 run="${1:-$root/runs/shipped}"
 shift || true
 mkdir -p "$run"
@@ -18,5 +20,5 @@ if [ ! -f "$run/checkpoint.safetensors" ] && [ -f "$committed" ]; then
 fi
 export OMP_WAIT_POLICY=PASSIVE
 exec nice -n 19 "${TRANSMOMO_TRAIN_BIN:-$root/build/bin/transmomo-train}" \
-  --data "$data/cmu_daz_przestr,$data/cmu_daz_salsa_beemsoft,$data/cmu_iclone_ccrig,$data/cmu_fairmotion,$data/bandai_namco_ds1" \
+  --data "$data" \
   --out "$run" --steps 20000 --lr_step 5000 --batch 64 --threads 2 --seed 1 --resume "$@"
