@@ -515,20 +515,24 @@ absl::Status RetargeterService::RenderViewImpl(grpc::ServerContext* ctx,
     msg.set_method(plan->lifted_limbs ? v1::RETARGET_METHOD_LIFTED_LIMBS
                                       : v1::RETARGET_METHOD_DECODER);
   }
+  // One image and one PNG buffer for the whole stream: no per-frame allocation of an
+  // out_w x out_h image, which under many concurrent renders fragments the heap (glibc raises
+  // its mmap threshold after the first large free, so big per-frame buffers stay resident).
+  cv::Mat image;
   for (int64_t t = 0; t < frames; ++t) {
     if (auto s = RenderStopped(call, t, frames); !s.ok()) {
       if (absl::IsCancelled(s)) counters_.renders_cancelled.fetch_add(1);
       return s;
     }
     const float* pose = &poses[t * kJoints * 2];
-    const cv::Mat image = format == v1::LABEL_FORMAT_CLASS_INDEX
-                              ? render::RenderClassIndexMap(pose, canvas)
-                              : render::RenderEdnLabelMap(pose, canvas);
-    auto png = render::EncodePng(image);
-    if (!png.ok()) return png.status();
+    if (format == v1::LABEL_FORMAT_CLASS_INDEX) {
+      render::RenderClassIndexMap(pose, canvas, &image);
+    } else {
+      render::RenderEdnLabelMap(pose, canvas, &image);
+    }
+    if (auto s = render::EncodePngTo(image, msg.mutable_png()); !s.ok()) return s;
     msg.set_frame_index(static_cast<int32_t>(t));
     msg.set_yaw(frame_yaws[t]);
-    *msg.mutable_png() = *std::move(png);
     // Blocks while the client's flow-control window is full: one frame in flight at a time.
     if (!writer->Write(msg)) {
       counters_.renders_cancelled.fetch_add(1);
