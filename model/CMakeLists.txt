@@ -7,16 +7,23 @@ find_package(OpenMP REQUIRED)
 add_library(transmomo_model STATIC
   keypoint_preparation.cc
   learning_space.cc
+  learning_space_buffers.cc
   model_file.cc
   network.cc
   perturbation.cc
   retargeter.cc
   safetensors.cc
   synthetic_motion.cc
+  time_major_network.cc
 )
-target_include_directories(transmomo_model PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(transmomo_model PUBLIC ${PROJECT_SOURCE_DIR}
+  PRIVATE ${TRANSMOMO_DNNL_INCLUDE})
+# oneDNN's sgemm (time_major_network.cc): Debian's libdnnl-dev, the same libdnnl.so.2 that
+# LibTorch's convolutions run on.
+find_library(TRANSMOMO_DNNL NAMES dnnl REQUIRED)
+find_path(TRANSMOMO_DNNL_INCLUDE dnnl.h REQUIRED)
 target_link_libraries(transmomo_model PUBLIC ${TORCH_LIBRARIES} absl::status absl::statusor
-  absl::strings PRIVATE nlohmann_json::nlohmann_json)
+  absl::strings PRIVATE nlohmann_json::nlohmann_json ${TRANSMOMO_DNNL})
 target_compile_options(transmomo_model PUBLIC ${TORCH_CXX_FLAGS} PRIVATE ${TRANSMOMO_WARNINGS})
 
 add_library(transmomo_training STATIC

@@ -4,8 +4,10 @@
 #include <algorithm>
 
 #include "model/learning_space.h"
+#include "model/learning_space_buffers.h"
 #include "model/perturbation.h"
 #include "model/skeleton.h"
+#include "model/time_major_network.h"
 
 namespace transmomo {
 namespace {
@@ -68,6 +70,73 @@ Retargeter::Retargeter(ModelBundle model, RetargeterOptions options)
   model_.autoencoder->eval();
   model_.discriminator->eval();
   model_.autoencoder->decoder->PrepareInference();
+  fast_network_ = std::make_shared<const TimeMajorNetwork>(model_.autoencoder);
+  flat_stats_ = std::make_shared<const FlatStats>(FlatStats::From(model_.stats));
+}
+
+bool Retargeter::EncodesFast(int64_t frames) const {
+  const int64_t tp = PaddedLength(frames), w = options_.structure_window_frames;
+  return options_.fast_path && tp <= options_.max_single_pass_frames && (w <= 0 || tp <= w);
+}
+
+bool Retargeter::DecodesFast(int64_t code_steps) const {
+  return options_.fast_path && !options_.rigid_bones &&
+         8 * code_steps <= options_.max_single_pass_frames;
+}
+
+void Retargeter::EncodeFast(const torch::Tensor& joints, EncodedSequence* out, bool motion,
+                            bool structure) const {
+  const int64_t t = joints.size(0), tp = PaddedLength(t), l = tp / 8;
+  const auto pixels = joints.to(torch::kFloat32).contiguous();
+  const float* p = pixels.data_ptr<float>();
+  const float scale = BodyHeight(p, t);
+  out->placement.scale = scale;
+  out->placement.start_x = p[2 * kMidHip];
+  out->placement.start_y = p[2 * kMidHip + 1];
+  thread_local std::vector<float> x, rows;
+  x.resize(tp * kInputChannels);
+  ToLearningSpaceRows(p, t, tp, scale, *flat_stats_, x.data());
+  if (motion) {
+    rows.resize(l * kMotionCodeChannels);
+    fast_network_->EncodeMotion(x.data(), tp, rows.data());
+    // [L, 128] -> the [128, L] of EncodedSequence.
+    out->motion = torch::empty({kMotionCodeChannels, l});
+    float* m = out->motion.data_ptr<float>();
+    for (int64_t i = 0; i < l; ++i) {
+      for (int64_t c = 0; c < kMotionCodeChannels; ++c) m[c * l + i] = rows[i * kMotionCodeChannels + c];
+    }
+  }
+  if (structure) {
+    out->body = torch::empty({kBodyCodeChannels});
+    out->view = torch::empty({kViewCodeChannels});
+    fast_network_->EncodeStructure(x.data(), tp, out->body.data_ptr<float>(),
+                                   out->view.data_ptr<float>());
+  }
+}
+
+DecodedSequence Retargeter::DecodeFast(const torch::Tensor& motion, const torch::Tensor& body,
+                                       const torch::Tensor& view,
+                                       const SequencePlacement& placement, int64_t frames,
+                                       double yaw) const {
+  const int64_t l = motion.size(-1);
+  const auto m = motion.to(torch::kFloat32).reshape({kMotionCodeChannels, l}).contiguous();
+  const auto b = body.to(torch::kFloat32).contiguous(), v = view.to(torch::kFloat32).contiguous();
+  thread_local std::vector<float> rows, decoded;
+  rows.resize(l * kMotionCodeChannels);
+  const float* mp = m.data_ptr<float>();
+  for (int64_t c = 0; c < kMotionCodeChannels; ++c) {
+    for (int64_t i = 0; i < l; ++i) rows[i * kMotionCodeChannels + c] = mp[c * l + i];
+  }
+  decoded.resize(8 * l * kOutputChannels);
+  fast_network_->Decode(rows.data(), l, b.data_ptr<float>(), v.data_ptr<float>(), decoded.data());
+  const int64_t f = std::min<int64_t>(frames, 8 * l);
+  DecodedSequence result;
+  result.joints3d = torch::empty({f, kNumJoints, 3});
+  result.joints2d = torch::empty({f, kNumJoints, 2});
+  FromDecodedRows(decoded.data(), f, *flat_stats_, placement.scale, placement.start_x,
+                  placement.start_y, yaw, result.joints3d.data_ptr<float>(),
+                  result.joints2d.data_ptr<float>());
+  return result;
 }
 
 int64_t Retargeter::PaddedLength(int64_t frames) {
@@ -147,6 +216,14 @@ EncodedSequence Retargeter::EncodeStructure(const torch::Tensor& joints,
   torch::InferenceMode guard;
   EncodedSequence out;
   out.frames = joints.size(0);
+  if (EncodesFast(out.frames)) {
+    EncodeFast(joints, &out, /*motion=*/with_limb_lengths, /*structure=*/true);
+    if (with_limb_lengths) {
+      out.limb_lengths = ReconstructionLimbLengths(out.motion, out.body, out.view, out.frames);
+      out.motion = torch::Tensor();  // EncodeStructure returns no motion code
+    }
+    return out;
+  }
   auto x = ToNetwork(joints, &out.placement);
   StructureCodes(x, &out.body, &out.view);
   if (with_limb_lengths) {
@@ -161,6 +238,13 @@ EncodedSequence Retargeter::Encode(const torch::Tensor& joints, bool with_struct
   torch::InferenceMode guard;
   EncodedSequence out;
   out.frames = joints.size(0);
+  if (EncodesFast(out.frames)) {
+    EncodeFast(joints, &out, /*motion=*/true, /*structure=*/with_structure);
+    if (with_structure && with_limb_lengths) {
+      out.limb_lengths = ReconstructionLimbLengths(out.motion, out.body, out.view, out.frames);
+    }
+    return out;
+  }
   auto x = ToNetwork(joints, &out.placement);
   out.motion = EncodeMotion(x).squeeze(0);
   if (!with_structure) return out;
@@ -209,6 +293,7 @@ DecodedSequence Retargeter::Decode(const torch::Tensor& motion, const torch::Ten
                                    const torch::Tensor& view, const SequencePlacement& placement,
                                    int64_t frames, double yaw) const {
   torch::InferenceMode guard;
+  if (DecodesFast(motion.size(-1))) return DecodeFast(motion, body, view, placement, frames, yaw);
   auto out = DecodeLearning(motion, body, view);  // [1, 45, 8L]
   out = out.narrow(2, 0, std::min<int64_t>(frames, out.size(2)));
   auto local3d = Destandardize3d(out, model_.stats) * placement.scale;  // [1, T, 15, 3]

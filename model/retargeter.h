@@ -12,6 +12,7 @@
 
 #include <torch/torch.h>
 
+#include <memory>
 #include <optional>
 
 #include "model/model_file.h"
@@ -31,7 +32,14 @@ struct RetargeterOptions {
   // 64-frame windows; the view code's max pooling over a long clip sees a maximum over far
   // more frames than it ever did in training. Off by default (the reference pools globally).
   int64_t structure_window_frames = 0;
+  // Single-pass calls (not windowed, no rigid_bones) run on TimeMajorNetwork and the plain-loop
+  // learning-space passes instead of the LibTorch modules: the same results up to float
+  // rounding, several times fewer operator calls. false: always the LibTorch modules.
+  bool fast_path = true;
 };
+
+class TimeMajorNetwork;
+struct FlatStats;
 
 // Rescales the bones of 3D joints [B, T, 15, 3] so that each limb group has one length per
 // sequence: the median over frames of its lengths, left and right averaged. Directions kept.
@@ -127,10 +135,22 @@ class Retargeter {
   torch::Tensor ReconstructionLimbLengths(const torch::Tensor& motion, const torch::Tensor& body,
                                           const torch::Tensor& view, int64_t frames) const;
 
+  // The fast path (options_.fast_path): the motion code and/or the body and view codes of
+  // joints [T, 15, 2] pixels, and the placement, into *out.
+  void EncodeFast(const torch::Tensor& joints, EncodedSequence* out, bool motion,
+                  bool structure) const;
+  bool EncodesFast(int64_t frames) const;
+  bool DecodesFast(int64_t code_steps) const;
+  DecodedSequence DecodeFast(const torch::Tensor& motion, const torch::Tensor& body,
+                             const torch::Tensor& view, const SequencePlacement& placement,
+                             int64_t frames, double yaw) const;
+
   // LibTorch forward() is non-const; in eval mode under InferenceMode it mutates nothing.
   mutable ModelBundle model_;
   RetargeterOptions options_;
   std::string version_;
+  std::shared_ptr<const TimeMajorNetwork> fast_network_;
+  std::shared_ptr<const FlatStats> flat_stats_;
 };
 
 }  // namespace transmomo

@@ -10,6 +10,7 @@ build_packages=(
   build-essential cmake pkg-config git ca-certificates
   libtorch-dev
   libopenblas0-openmp          # without it LibTorch runs on the reference BLAS (10x slower)
+  libdnnl-dev                  # oneDNN's sgemm for the inference fast path (model/time_major_network.cc)
   libgrpc++-dev protobuf-compiler-grpc libprotobuf-dev protobuf-compiler grpc-proto
   libopencv-dev libabsl-dev libspdlog-dev nlohmann-json3-dev libsqlite3-dev
   libhiredis-dev               # the shared actor-profile store (--store redis:HOST:PORT)

@@ -14,6 +14,7 @@ add_executable(model_tests
   perturbation_test.cc
   retargeter_test.cc
   safetensors_test.cc
+  time_major_network_test.cc
   trainer_test.cc
   training_2d_test.cc
 )

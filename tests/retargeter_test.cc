@@ -75,6 +75,39 @@ TEST(RetargeterTest, WindowedEqualsSinglePassAwayFromTheEnds) {
   EXPECT_LT(diff.max().item<float>() / scale, 1e-4);
 }
 
+TEST(RetargeterTest, FastPathEqualsTheLibTorchModules) {
+  RetargeterOptions slow_options;
+  slow_options.fast_path = false;
+  Retargeter fast = MakeRetargeter(), slow = MakeRetargeter(slow_options);
+  const auto target = DancePixels(90, 1.3) * 0.7 + 40;
+  auto max_diff = [](const torch::Tensor& a, const torch::Tensor& b) {
+    EXPECT_EQ(a.sizes(), b.sizes());
+    return (a - b).abs().max().item<float>();
+  };
+  for (int64_t t : {1, 5, 24, 37, 64, 200}) {
+    SCOPED_TRACE("T=" + std::to_string(t));
+    const auto source = DancePixels(t);
+    auto ef = fast.Encode(source, true, true), es = slow.Encode(source, true, true);
+    EXPECT_NEAR(ef.placement.scale, es.placement.scale, 1e-4 * es.placement.scale);
+    EXPECT_EQ(ef.placement.start_x, es.placement.start_x);
+    EXPECT_EQ(ef.placement.start_y, es.placement.start_y);
+    EXPECT_LT(max_diff(ef.motion, es.motion), 1e-4);
+    EXPECT_LT(max_diff(ef.body, es.body), 1e-4);
+    EXPECT_LT(max_diff(ef.view, es.view), 1e-4);
+    EXPECT_LT(max_diff(ef.limb_lengths, es.limb_lengths), 1e-4);
+    auto tf = fast.EncodeStructure(target, true), ts = slow.EncodeStructure(target, true);
+    EXPECT_FALSE(tf.motion.defined());
+    EXPECT_LT(max_diff(tf.body, ts.body), 1e-4);
+    EXPECT_LT(max_diff(tf.limb_lengths, ts.limb_lengths), 1e-4);
+    for (double yaw : {0.0, 0.7}) {
+      // Both decode the same codes (the slow path's), so only the decoders are compared.
+      auto rf = fast.Retarget(es, ts, ts.view, yaw), rs = slow.Retarget(es, ts, ts.view, yaw);
+      EXPECT_LT(max_diff(rf.joints3d, rs.joints3d) / ts.placement.scale, 1e-4) << "yaw " << yaw;
+      EXPECT_LT(max_diff(rf.joints2d, rs.joints2d) / ts.placement.scale, 1e-4) << "yaw " << yaw;
+    }
+  }
+}
+
 TEST(RetargeterTest, StructureWindowsAverageTheCodesOfWindows) {
   RetargeterOptions windowed;
   windowed.structure_window_frames = 64;

@@ -1,0 +1,79 @@
+// The trained auto-encoder's inference pass on plain float buffers in time-major layout
+// ([time, channels], row-major), one oneDNN sgemm per convolution and no LibTorch
+// operator calls: the fast path of Retargeter for batch-1 calls, where LibTorch's per-operator
+// cost (dispatch, allocation, re-layout) is most of the time at short lengths.
+//
+// Why time-major: a convolution of stride s and kernel K over rows of C channels reads, for
+// output t, the K * C contiguous floats that start at row s * t, so its im2col matrix is a row
+// copy; and the two output phases of a polyphase upsample-convolution, written as 2O columns
+// per input row, are already the interleaved [2L, O] output. The same exact reformulations as
+// DecoderImpl::forward are used (body and view codes as a bias of the first decoder layer;
+// polyphase kernels away from the 3 samples at each end), so the results equal the network's
+// forward() up to float rounding (tests/model/time_major_network_test.cc checks this).
+//
+// Shapes (Tp = padded frames, a multiple of 8 and at least 24; L = Tp / 8):
+//   input   x      [Tp, 30]   learning space, channel = 2 * joint + coord (network.h)
+//   motion  code   [L, 128]
+//   body    code   [256], view code [8]
+//   decoded        [8L, 45]   channel = 3 * joint + axis (horizontal, depth, vertical)
+//
+// Thread-safe: the weights are read-only after construction; scratch buffers are per thread.
+#ifndef TRANSMOMO_MODEL_TIME_MAJOR_NETWORK_H_
+#define TRANSMOMO_MODEL_TIME_MAJOR_NETWORK_H_
+
+#include <cstdint>
+#include <vector>
+
+#include "model/network.h"
+
+namespace transmomo {
+
+class TimeMajorNetwork {
+ public:
+  // Copies and re-lays out the weights of `net` (any mode; dropout is not applied).
+  explicit TimeMajorNetwork(AutoEncoder& net);
+
+  // x [tp, 30] -> motion [tp / 8, 128]. tp: a multiple of 8, >= 24.
+  void EncodeMotion(const float* x, int64_t tp, float* motion) const;
+  // x [tp, 30] -> body [256] (average pooling) and view [8] (max pooling); either may be null.
+  void EncodeStructure(const float* x, int64_t tp, float* body, float* view) const;
+  // motion [l, 128], body [256], view [8] -> decoded [8l, 45]. l >= 3.
+  void Decode(const float* motion, int64_t l, const float* body, const float* view,
+              float* decoded) const;
+
+ private:
+  // One convolution: weights as [K * C, O] (row k * C + c, column o), bias [O].
+  struct Conv {
+    int64_t in = 0, out = 0, kernel = 0, stride = 1;
+    std::vector<float> weight, bias;
+  };
+  // An upsample(x2)-reflect(3)-conv(7) layer: both phases as a 5-tap [5C, 2O] kernel with bias
+  // [2O], and the plain kernel [7C, O] for the 3 outputs at each end.
+  struct UpsampleConv {
+    Conv phases, full;
+  };
+  static Conv MakeConv(const torch::Tensor& weight, const torch::Tensor& bias, int64_t stride);
+  static UpsampleConv MakeUpsampleConv(const torch::Tensor& weight, const torch::Tensor& bias);
+
+  // Rows [0, rows) of `in` (rows x conv.in) -> `out` (out_rows x conv.out), where `in` already
+  // holds any padding; out_rows = (rows - kernel) / stride + 1. With `extra_bias` (size out) it
+  // is added to the bias. leaky: apply LeakyReLU(0.2).
+  static void RunConv(const Conv& conv, const float* in, int64_t rows, float* out, bool leaky,
+                      const float* extra_bias = nullptr);
+  // x [l, C] -> [2l, O] (see DecoderImpl::UpsampleConv).
+  static void RunUpsampleConv(const UpsampleConv& layer, const float* x, int64_t l, float* out,
+                              bool leaky, const float* extra_bias = nullptr);
+  // A static encoder: 3 x [reflect(2), conv(7), leaky, pool(2)] then pooling over time.
+  void StaticEncode(const Conv (&convs)[3], bool average, const float* x, int64_t tp,
+                    float* code) const;
+
+  Conv motion_[3];
+  Conv body_[3];
+  Conv view_[3];
+  UpsampleConv decoder_[3];
+  std::vector<float> code_matrix_;  // [264, 256]: conv0's body/view kernel summed over taps
+};
+
+}  // namespace transmomo
+
+#endif  // TRANSMOMO_MODEL_TIME_MAJOR_NETWORK_H_
