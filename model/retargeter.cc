@@ -27,6 +27,16 @@ torch::Tensor Windowed(int64_t length, int64_t core, int64_t context, int64_t ra
   return torch::cat(parts, 2);
 }
 
+// The same windows for the fast path: fn(a, b, s, e) computes steps [a, b) (the core [s, e)
+// with its context) and keeps the core.
+void ForEachWindow(int64_t length, int64_t core, int64_t context,
+                   const std::function<void(int64_t, int64_t, int64_t, int64_t)>& fn) {
+  for (int64_t s = 0; s < length; s += core) {
+    const int64_t e = std::min(length, s + core);
+    fn(std::max<int64_t>(0, s - context), std::min(length, e + context), s, e);
+  }
+}
+
 }  // namespace
 
 namespace {
@@ -76,12 +86,11 @@ Retargeter::Retargeter(ModelBundle model, RetargeterOptions options)
 
 bool Retargeter::EncodesFast(int64_t frames) const {
   const int64_t tp = PaddedLength(frames), w = options_.structure_window_frames;
-  return options_.fast_path && tp <= options_.max_single_pass_frames && (w <= 0 || tp <= w);
+  return options_.fast_path && (w <= 0 || tp <= w);
 }
 
-bool Retargeter::DecodesFast(int64_t code_steps) const {
-  return options_.fast_path && !options_.rigid_bones &&
-         8 * code_steps <= options_.max_single_pass_frames;
+bool Retargeter::DecodesFast(int64_t /*code_steps*/) const {
+  return options_.fast_path && !options_.rigid_bones;
 }
 
 void Retargeter::EncodeFast(const torch::Tensor& joints, EncodedSequence* out, bool motion,
@@ -98,7 +107,20 @@ void Retargeter::EncodeFast(const torch::Tensor& joints, EncodedSequence* out, b
   ToLearningSpaceRows(p, t, tp, scale, *flat_stats_, x.data());
   if (motion) {
     rows.resize(l * kMotionCodeChannels);
-    fast_network_->EncodeMotion(x.data(), tp, rows.data());
+    if (tp <= options_.max_single_pass_frames) {
+      fast_network_->EncodeMotion(x.data(), tp, rows.data());
+    } else {
+      thread_local std::vector<float> window;
+      ForEachWindow(l, options_.window_core_frames / 8, options_.window_context_frames / 8,
+                    [&](int64_t a, int64_t b, int64_t s, int64_t e) {
+                      window.resize((b - a) * kMotionCodeChannels);
+                      fast_network_->EncodeMotion(x.data() + 8 * a * kInputChannels, 8 * (b - a),
+                                                  window.data());
+                      std::copy(window.begin() + (s - a) * kMotionCodeChannels,
+                                window.begin() + (e - a) * kMotionCodeChannels,
+                                rows.begin() + s * kMotionCodeChannels);
+                    });
+    }
     // [L, 128] -> the [128, L] of EncodedSequence.
     out->motion = torch::empty({kMotionCodeChannels, l});
     float* m = out->motion.data_ptr<float>();
@@ -128,7 +150,22 @@ DecodedSequence Retargeter::DecodeFast(const torch::Tensor& motion, const torch:
     for (int64_t i = 0; i < l; ++i) rows[i * kMotionCodeChannels + c] = mp[c * l + i];
   }
   decoded.resize(8 * l * kOutputChannels);
-  fast_network_->Decode(rows.data(), l, b.data_ptr<float>(), v.data_ptr<float>(), decoded.data());
+  if (8 * l <= options_.max_single_pass_frames) {
+    fast_network_->Decode(rows.data(), l, b.data_ptr<float>(), v.data_ptr<float>(),
+                          decoded.data());
+  } else {
+    thread_local std::vector<float> window;
+    ForEachWindow(l, options_.window_core_frames / 8, options_.window_context_frames / 8,
+                  [&](int64_t a, int64_t e2, int64_t s, int64_t e) {
+                    window.resize(8 * (e2 - a) * kOutputChannels);
+                    fast_network_->Decode(rows.data() + a * kMotionCodeChannels, e2 - a,
+                                          b.data_ptr<float>(), v.data_ptr<float>(),
+                                          window.data());
+                    std::copy(window.begin() + 8 * (s - a) * kOutputChannels,
+                              window.begin() + 8 * (e - a) * kOutputChannels,
+                              decoded.begin() + 8 * s * kOutputChannels);
+                  });
+  }
   const int64_t f = std::min<int64_t>(frames, 8 * l);
   DecodedSequence result;
   result.joints3d = torch::empty({f, kNumJoints, 3});

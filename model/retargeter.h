@@ -32,9 +32,10 @@ struct RetargeterOptions {
   // 64-frame windows; the view code's max pooling over a long clip sees a maximum over far
   // more frames than it ever did in training. Off by default (the reference pools globally).
   int64_t structure_window_frames = 0;
-  // Single-pass calls (not windowed, no rigid_bones) run on TimeMajorNetwork and the plain-loop
-  // learning-space passes instead of the LibTorch modules: the same results up to float
-  // rounding, several times fewer operator calls. false: always the LibTorch modules.
+  // Encode and decode run on TimeMajorNetwork and the plain-loop learning-space passes (with
+  // the same windows) instead of the LibTorch modules: the same results up to float rounding,
+  // several times fewer operator calls. Not with rigid_bones or structure_window_frames (those
+  // stay on the modules). false: always the LibTorch modules.
   bool fast_path = true;
 };
 

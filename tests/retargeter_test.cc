@@ -108,6 +108,26 @@ TEST(RetargeterTest, FastPathEqualsTheLibTorchModules) {
   }
 }
 
+TEST(RetargeterTest, FastPathWindowsLikeTheLibTorchModules) {
+  RetargeterOptions fast_options;
+  fast_options.max_single_pass_frames = 256;
+  fast_options.window_core_frames = 128;
+  RetargeterOptions slow_options = fast_options;
+  slow_options.fast_path = false;
+  Retargeter fast = MakeRetargeter(fast_options), slow = MakeRetargeter(slow_options);
+  auto joints = DancePixels(1000);
+  auto ef = fast.Encode(joints), es = slow.Encode(joints);
+  EXPECT_LT((ef.motion - es.motion).abs().max().item<float>(), 1e-4);
+  auto df = fast.Decode(es.motion, es.body, es.view, es.placement, es.frames);
+  auto ds = slow.Decode(es.motion, es.body, es.view, es.placement, es.frames);
+  // Joints relative to the hip to 1e-4 body heights; the hip path integrates 1,000 frames of
+  // float rounding (the fast path accumulates in double), so it is held to 1e-3.
+  auto rel = [](const torch::Tensor& j) { return j - j.narrow(1, kMidHip, 1); };
+  const float scale = es.placement.scale;
+  EXPECT_LT((rel(df.joints2d) - rel(ds.joints2d)).abs().max().item<float>() / scale, 1e-4);
+  EXPECT_LT((df.joints2d - ds.joints2d).abs().max().item<float>() / scale, 1e-3);
+}
+
 TEST(RetargeterTest, StructureWindowsAverageTheCodesOfWindows) {
   RetargeterOptions windowed;
   windowed.structure_window_frames = 64;
