@@ -1,0 +1,89 @@
+#!/usr/bin/env bash
+# The serving figures of issue 8 in one run, beside the eager-PyTorch reference measured in the
+# same run (before and after the server load, on the same machine):
+#   - end to end through gRPC on loopback, one caller, T = 64 retargets onto a cached actor
+#     (the client's bench), against the reference's in-process retarget at T = 64, 1 thread;
+#   - 16 callers, the same calls, against the reference's batch-64 throughput (T = 64, 2 threads).
+# The server runs the shipped model with its defaults (2 inference slots on 2 cores) and
+# --max_queued_calls 64 (16 callers must be able to wait); the client shares the machine.
+# Prints one JSON object; the stricter of the two reference measurements is used for each ratio
+# (the faster retarget, the higher throughput).
+#
+# Usage: scripts/bench-serving.sh [SECONDS per load run, default 10]   (needs a build and
+#        Debian's python3-torch; stop other CPU-heavy work first)
+set -euo pipefail
+root="$(cd "$(dirname "$0")/.." && pwd)"
+seconds="${1:-10}"
+bin="$root/build/bin"
+model="${TRANSMOMO_MODEL:-$root/model/weights/transmomo.safetensors}"
+python=/usr/bin/python3
+work="$(mktemp -d "${TMPDIR:-/tmp}/transmomo-bench-serving.XXXXXX")"
+# shellcheck source=lib/server.sh
+source "$root/scripts/lib/server.sh"
+
+export OMP_NUM_THREADS=2 MKL_NUM_THREADS=2 OPENBLAS_NUM_THREADS=2
+protocol=(--frames=64 --batch=64 --threads=1,2 --train_batch=8 --train_threads=2 --warmup=3
+          --min_reps=10 --max_reps=200 --min_time_s=1 --train_warmup=0 --train_reps=1)
+"$bin/transmomo-bench-compare" --write_inputs="$work/inputs.safetensors" "${protocol[@]}"
+reference() {
+  "$python" "$root/bench/reference/transmomo_reference.py" --inputs="$work/inputs.safetensors" \
+    "${protocol[@]}" > "$1"
+}
+reference "$work/reference_before.json"
+
+# A 64-frame source (the first 64 frames of the example dance) and the example walker as actor.
+"$python" - "$root/examples/dancer.json" "$work/dancer64.json" <<'EOF'
+import json, sys
+clip = json.load(open(sys.argv[1]))
+clip["frames"] = clip["frames"][:64]
+json.dump(clip, open(sys.argv[2], "w"))
+EOF
+port="$(free_port)"
+(cd "$work" && exec "$bin/transmomo-server" --listen "127.0.0.1:$port" --model "$model" \
+   --metrics_port 0 --insecure-no-auth --warmup 1 --max_queued_calls 64) >"$work/server.log" 2>&1 &
+server_pid=$!
+trap 'kill -TERM $server_pid 2>/dev/null || true; wait 2>/dev/null || true' EXIT
+wait_serving "127.0.0.1:$port" || { echo "bench-serving: no server (log: $work/server.log)" >&2; exit 1; }
+client=("$bin/transmomo" --server "127.0.0.1:$port")
+"${client[@]}" actor create bench-walker "$root/examples/walker.json" >/dev/null
+for callers in 1 16; do
+  "${client[@]}" bench "$work/dancer64.json" --actor bench-walker --callers "$callers" \
+    --mix retarget=1 --seconds "$seconds" --json --quiet > "$work/callers$callers.json"
+done
+kill -TERM "$server_pid"; wait "$server_pid" 2>/dev/null || true
+trap - EXIT
+reference "$work/reference_after.json"
+
+"$python" - "$work" <<'EOF'
+import json, os, sys
+work = sys.argv[1]
+load = lambda name: json.load(open(os.path.join(work, name)))
+refs = [load("reference_before.json"), load("reference_after.json")]
+ref_ms = [r["retarget_ms"]["threads=1"]["T=64"]["median_ms"] for r in refs]
+ref_rate = [r["batch_throughput"]["threads=2"]["seq_per_s"] for r in refs]
+one, many = load("callers1.json"), load("callers16.json")
+r1, r16 = one["by_method"]["Retarget"], many["by_method"]["Retarget"]
+strict_ms, strict_rate = min(ref_ms), max(ref_rate)
+out = {
+    "reference": {"retarget_T64_1thread_median_ms": ref_ms,
+                  "batch64_T64_2threads_seq_per_s": ref_rate},
+    "ours": {
+        "one_caller": {"calls": r1["calls"], "errors": r1["errors"],
+                       "latency_ms": r1["latency_ms"], "calls_per_s": r1["throughput_per_s"]},
+        "sixteen_callers": {"calls": r16["calls"], "errors": r16["errors"],
+                            "latency_ms": r16["latency_ms"],
+                            "calls_per_s": r16["throughput_per_s"]},
+    },
+    "targets": [
+        {"what": "one caller, T=64, p50 RPC latency / reference in-process retarget (<= 1)",
+         "ratio": r1["latency_ms"]["p50"] / strict_ms, "limit": 1.0,
+         "met": r1["latency_ms"]["p50"] <= strict_ms and not r1["errors"]},
+        {"what": "16 callers, T=64, cached target: calls/s / reference batch-64 seq/s (>= 2)",
+         "ratio": r16["throughput_per_s"] / strict_rate, "limit": 2.0,
+         "met": r16["throughput_per_s"] >= 2 * strict_rate and not r16["errors"]},
+    ],
+    "load_average": open("/proc/loadavg").read().split()[:3],
+}
+print(json.dumps(out, indent=1))
+EOF
+rm -rf "$work"
