@@ -84,6 +84,15 @@ Retargeter::Retargeter(ModelBundle model, RetargeterOptions options)
   flat_stats_ = std::make_shared<const FlatStats>(FlatStats::From(model_.stats));
 }
 
+namespace {
+
+// The fast path's per-thread buffers are kept between calls only up to 4 MB each.
+void TrimBuffer(std::vector<float>* v) {
+  if (v->capacity() > (size_t{1} << 20)) std::vector<float>().swap(*v);
+}
+
+}  // namespace
+
 bool Retargeter::EncodesFast(int64_t frames) const {
   const int64_t tp = PaddedLength(frames), w = options_.structure_window_frames;
   return options_.fast_path && (w <= 0 || tp <= w);
@@ -134,6 +143,8 @@ void Retargeter::EncodeFast(const torch::Tensor& joints, EncodedSequence* out, b
     fast_network_->EncodeStructure(x.data(), tp, out->body.data_ptr<float>(),
                                    out->view.data_ptr<float>());
   }
+  TrimBuffer(&x);
+  TrimBuffer(&rows);
 }
 
 DecodedSequence Retargeter::DecodeFast(const torch::Tensor& motion, const torch::Tensor& body,
@@ -173,6 +184,8 @@ DecodedSequence Retargeter::DecodeFast(const torch::Tensor& motion, const torch:
   FromDecodedRows(decoded.data(), f, *flat_stats_, placement.scale, placement.start_x,
                   placement.start_y, yaw, result.joints3d.data_ptr<float>(),
                   result.joints2d.data_ptr<float>());
+  TrimBuffer(&rows);
+  TrimBuffer(&decoded);
   return result;
 }
 

@@ -13,7 +13,8 @@ namespace {
 
 constexpr float kSlope = 0.2f;
 
-// Per-thread scratch space, grown on demand and reused across calls (no allocation once warm).
+// Per-thread scratch space, grown on demand and reused across calls (no allocation once warm
+// for clips up to about 1,000 frames; see kKeptScratchFloats).
 struct Scratch {
   std::vector<float> columns;  // im2col matrix of the current convolution
   std::vector<float> a, b;     // ping-pong layer buffers (with padding rows)
@@ -24,6 +25,17 @@ struct Scratch {
 Scratch& ThreadScratch() {
   thread_local Scratch scratch;
   return scratch;
+}
+
+// Scratch is kept between calls only up to this size per buffer: a 20,000-frame clip needs
+// about 16 MB for one im2col matrix, which a pool of server threads should not each keep.
+constexpr size_t kKeptScratchFloats = size_t{1} << 20;  // 4 MB
+
+void TrimScratch() {
+  Scratch& s = ThreadScratch();
+  for (auto* v : {&s.columns, &s.a, &s.b, &s.edge_in, &s.edge_out, &s.decoder0, &s.decoder1}) {
+    if (v->capacity() > kKeptScratchFloats) std::vector<float>().swap(*v);
+  }
 }
 
 float* Ensure(std::vector<float>* v, int64_t n) {
@@ -192,6 +204,7 @@ void TimeMajorNetwork::EncodeMotion(const float* x, int64_t tp, float* motion) c
     const int64_t out_rows = (n + 2 * kPad - conv.kernel) / conv.stride + 1;
     if (i == 2) {
       RunConv(conv, in, n + 2 * kPad, motion, /*leaky=*/true);
+      TrimScratch();
       return;
     }
     std::vector<float>* next_buf = (i == 0) ? &s.b : &s.a;
@@ -230,6 +243,7 @@ void TimeMajorNetwork::StaticEncode(const Conv (&convs)[3], bool average, const 
         }
         code[j] = average ? acc / static_cast<float>(pooled) : acc;
       }
+      TrimScratch();
       return;
     }
     float* next = Ensure(&s.a, (pooled + 2 * kPad) * conv.out);
@@ -261,6 +275,7 @@ void TimeMajorNetwork::Decode(const float* motion, int64_t l, const float* body,
   RunUpsampleConv(decoder_[0], motion, l, y0, /*leaky=*/true, code_bias.data());
   RunUpsampleConv(decoder_[1], y0, 2 * l, y1, /*leaky=*/true);
   RunUpsampleConv(decoder_[2], y1, 4 * l, decoded, /*leaky=*/false);
+  TrimScratch();
 }
 
 }  // namespace transmomo
