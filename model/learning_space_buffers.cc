@@ -86,8 +86,7 @@ void ToLearningSpaceRows(const float* joints, int64_t t, int64_t padded, float s
 }
 
 void FromDecodedRows(const float* decoded, int64_t frames, const FlatStats& stats, float scale,
-                     float start_x, float start_y, double yaw, float* joints3d,
-                     float* joints2d) {
+                     float start_x, float start_y, double yaw, float* joints3d, float* joints2d) {
   const float c = static_cast<float>(std::cos(yaw)), s = static_cast<float>(std::sin(yaw));
   const bool turned = yaw != 0;
   // Hip paths, accumulated in double as ATen's cumsum does for float.

@@ -34,8 +34,7 @@ void ToLearningSpaceRows(const float* joints, int64_t t, int64_t padded, float s
 // (start_x, start_y). joints3d [frames, 15, 3] (x, depth, y) and joints2d [frames, 15, 2], the
 // 3D body turned by `yaw` radians about the vertical axis and projected orthographically.
 void FromDecodedRows(const float* decoded, int64_t frames, const FlatStats& stats, float scale,
-                     float start_x, float start_y, double yaw, float* joints3d,
-                     float* joints2d);
+                     float start_x, float start_y, double yaw, float* joints3d, float* joints2d);
 
 }  // namespace transmomo
 

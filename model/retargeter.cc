@@ -134,7 +134,9 @@ void Retargeter::EncodeFast(const torch::Tensor& joints, EncodedSequence* out, b
     out->motion = torch::empty({kMotionCodeChannels, l});
     float* m = out->motion.data_ptr<float>();
     for (int64_t i = 0; i < l; ++i) {
-      for (int64_t c = 0; c < kMotionCodeChannels; ++c) m[c * l + i] = rows[i * kMotionCodeChannels + c];
+      for (int64_t c = 0; c < kMotionCodeChannels; ++c) {
+        m[c * l + i] = rows[i * kMotionCodeChannels + c];
+      }
     }
   }
   if (structure) {

@@ -140,9 +140,8 @@ void TimeMajorNetwork::RunConv(const Conv& conv, const float* in, int64_t rows, 
   }
   // oneDNN's sgemm (row-major): its JIT kernels for this CPU are about 2.5x faster on these
   // shapes than OpenBLAS's (measured: BM_Retarget/64 1.02 -> 0.37 ms, /1024 8.7 -> 4.8 ms).
-  const dnnl_status_t status =
-      dnnl_sgemm('N', 'N', out_rows, conv.out, width, 1.0f, columns, width, conv.weight.data(),
-                 conv.out, 0.0f, out, conv.out);
+  const dnnl_status_t status = dnnl_sgemm('N', 'N', out_rows, conv.out, width, 1.0f, columns, width,
+                                          conv.weight.data(), conv.out, 0.0f, out, conv.out);
   TORCH_CHECK(status == dnnl_success, "dnnl_sgemm failed with status ", static_cast<int>(status));
   const int64_t o = conv.out;
   const float* bias = conv.bias.data();
@@ -252,14 +251,13 @@ void TimeMajorNetwork::StaticEncode(const Conv (&convs)[3], bool average, const 
   }
 }
 
-void TimeMajorNetwork::EncodeStructure(const float* x, int64_t tp, float* body,
-                                       float* view) const {
+void TimeMajorNetwork::EncodeStructure(const float* x, int64_t tp, float* body, float* view) const {
   if (body != nullptr) StaticEncode(body_, /*average=*/true, x, tp, body);
   if (view != nullptr) StaticEncode(view_, /*average=*/false, x, tp, view);
 }
 
-void TimeMajorNetwork::Decode(const float* motion, int64_t l, const float* body,
-                              const float* view, float* decoded) const {
+void TimeMajorNetwork::Decode(const float* motion, int64_t l, const float* body, const float* view,
+                              float* decoded) const {
   // The body and view channels of conv0, summed over its taps: one bias per output channel.
   const int64_t o0 = decoder_[0].full.out;
   std::vector<float> code_bias(o0, 0.f);
