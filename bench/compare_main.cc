@@ -32,6 +32,8 @@
 #include "model/learning_space.h"
 #include "model/perturbation.h"
 #include "model/safetensors.h"
+#include "model/skeleton.h"
+#include "model/time_major_network.h"
 #include "nlohmann/json.hpp"
 
 ABSL_FLAG(std::string, write_inputs, "", "write the shared inputs to this safetensors file, exit");
@@ -186,11 +188,13 @@ int TimeOurs(const std::string& path, const std::vector<int64_t>& frames,
        "with 48 frames of context (the service's default)."},
       {"retarget_network_ms",
        "the network alone on prepared learning-space tensors [1,30,T] (as batch_throughput, "
-       "one pass at every T): what the reference's retarget_network_ms times"},
+       "one pass at every T): what the reference's retarget_network_ms times, on "
+       "TimeMajorNetwork (the service's fast path; the layout change to time-major included)"},
       {"batch_throughput",
        "network only on learning-space input [B,30,T]: motion encoder(source) + body "
        "encoder(target) + view encoder(source) + decoder (the inference reformulation, "
-       "PrepareInference) + drop depth, InferenceMode; sequences/s = B / time of one call"},
+       "PrepareInference) + drop depth, the LibTorch modules batched, InferenceMode; "
+       "sequences/s = B / time of one call"},
       {"train_step_ms",
        "Trainer::Step on a batch [B,30,64] (auto-encoder update with every loss, then the "
        "discriminator update; Adam, StepLR), the shipped recipe: the paper's losses plus the "
@@ -209,9 +213,42 @@ int TimeOurs(const std::string& path, const std::vector<int64_t>& frames,
   const Retargeter r(BenchRetargetModel());
   out["parameters"] = {{"autoencoder", CountParameters(*r.model().autoencoder)},
                        {"discriminator", CountParameters(*r.model().discriminator)}};
-  AutoEncoder ae = r.model().autoencoder;  // shares the eval-mode, prepared modules
-  // cross2d(source, target, source) of the reference: [B,30,T] x2 -> [B,30,T].
+  AutoEncoder ae = r.model().autoencoder;  // shares the eval-mode modules
+  const TimeMajorNetwork net(ae);          // what Retargeter's fast path runs
+  // cross2d(source, target, source) of the reference on one sequence: [30,T] x2 -> [30,T],
+  // on TimeMajorNetwork (the service's path): the inputs laid out time-major, the motion,
+  // body and view encoders, the decoder, and the depth dropped back into [30,T].
+  auto cross2d_one = [&](const float* source, const float* target, int64_t t, float* out) {
+    thread_local std::vector<float> xs, xt, motion, decoded;
+    xs.resize(t * kInputChannels), xt.resize(t * kInputChannels);
+    for (int64_t c = 0; c < kInputChannels; ++c) {
+      for (int64_t i = 0; i < t; ++i) {
+        xs[i * kInputChannels + c] = source[c * t + i];
+        xt[i * kInputChannels + c] = target[c * t + i];
+      }
+    }
+    motion.resize((t / 8) * kMotionCodeChannels), decoded.resize(t * kOutputChannels);
+    float body[kBodyCodeChannels], view[kViewCodeChannels];
+    net.EncodeMotion(xs.data(), t, motion.data());
+    net.EncodeStructure(xt.data(), t, body, nullptr);
+    net.EncodeStructure(xs.data(), t, nullptr, view);
+    net.Decode(motion.data(), t / 8, body, view, decoded.data());
+    for (int64_t j = 0; j < kNumJoints; ++j) {
+      for (int64_t i = 0; i < t; ++i) {
+        out[(2 * j) * t + i] = decoded[i * kOutputChannels + 3 * j];
+        out[(2 * j + 1) * t + i] = decoded[i * kOutputChannels + 3 * j + 2];
+      }
+    }
+  };
+  // [1,30,T] x2 -> [1,30,T] on TimeMajorNetwork.
   auto cross2d = [&](const torch::Tensor& source, const torch::Tensor& target) {
+    auto y = torch::empty_like(source);
+    cross2d_one(source.data_ptr<float>(), target.data_ptr<float>(), source.size(2),
+                y.data_ptr<float>());
+  };
+  // A batch [B,30,T] x2 -> [B,30,T] through the LibTorch modules (batched convolutions; the
+  // training path): faster per sequence than B single-sequence passes.
+  auto cross2d_batched = [&](const torch::Tensor& source, const torch::Tensor& target) {
     torch::InferenceMode guard;
     auto motion = ae->motion_encoder->forward(source);
     auto body = ae->body_encoder->forward(target);
@@ -250,7 +287,7 @@ int TimeOurs(const std::string& path, const std::vector<int64_t>& frames,
     Json tp{{"batch", source.size(0)}, {"T", source.size(2)}};
     for (int64_t n : threads) {
       at::set_num_threads(static_cast<int>(n));
-      Json timing = TimeCalls([&] { cross2d(source, target); }, p);
+      Json timing = TimeCalls([&] { cross2d_batched(source, target); }, p);
       timing["seq_per_s"] = 1000.0 * source.size(0) / timing["median_ms"].get<double>();
       timing["seq_per_s_best"] = 1000.0 * source.size(0) / timing["min_ms"].get<double>();
       tp[absl::StrCat("threads=", n)] = timing;
