@@ -12,6 +12,7 @@
 //   --profile_cache_ttl_ms MS  how long cached profiles are served (default 2000 redis, inf sqlite)
 //   --slots N --threads_per_slot N   concurrent model calls x LibTorch threads (<= cores)
 //   --max_frames N --max_message_bytes N --drain_seconds S --warmup N --log_level LEVEL
+//   --min_pollers N --max_pollers N   gRPC threads kept ready for calls
 //   --max_deadline_ms MS      deadline of calls that set none (default 300000)
 //   --max_concurrent_renders N  RenderView calls at once (default 2 x cores)
 //   --api-keys FILE           lines "KEY TENANT" or "sha256:HEX TENANT" (server/api_keys.h):
@@ -56,6 +57,8 @@ ABSL_FLAG(int, max_queued_calls, 0,
           "(0 = 4 x slots, -1 = unbounded)");
 ABSL_FLAG(int64_t, max_frames, 20000, "most frames accepted in one sequence");
 ABSL_FLAG(int, max_message_bytes, 64 << 20, "largest request or response message, bytes");
+ABSL_FLAG(int, min_pollers, 16, "gRPC threads kept ready for calls (about the expected callers)");
+ABSL_FLAG(int, max_pollers, 32, "most gRPC threads polling for calls at once (>= --min_pollers)");
 ABSL_FLAG(int, profile_cache, 256, "actor profiles kept in the LRU cache");
 ABSL_FLAG(int64_t, profile_cache_ttl_ms, -1,
           "how long a cached actor profile may be served, milliseconds (with several replicas on "
@@ -174,6 +177,12 @@ int main(int argc, char** argv) {
   options.limits.max_frames = absl::GetFlag(FLAGS_max_frames);
   options.max_message_bytes = absl::GetFlag(FLAGS_max_message_bytes);
   options.warmup_iterations = absl::GetFlag(FLAGS_warmup);
+  options.min_pollers = absl::GetFlag(FLAGS_min_pollers);
+  options.max_pollers = absl::GetFlag(FLAGS_max_pollers);
+  if (options.min_pollers < 1 || options.max_pollers < options.min_pollers) {
+    spdlog::error("--min_pollers must be >= 1 and --max_pollers >= --min_pollers");
+    return 2;
+  }
   if (options.limits.max_frames < 1 || options.max_message_bytes < 1024) {
     spdlog::error("--max_frames must be >= 1 and --max_message_bytes >= 1024");
     return 2;
