@@ -11,6 +11,7 @@
 #
 # Usage: scripts/bench-serving.sh [SECONDS per load run, default 10]   (needs a build and
 #        Debian's python3-torch; stop other CPU-heavy work first)
+# Env: TRANSMOMO_SERVER_FLAGS: more server flags (e.g. "--min_pollers 16 --max_pollers 32").
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 seconds="${1:-10}"
@@ -40,7 +41,8 @@ json.dump(clip, open(sys.argv[2], "w"))
 EOF
 port="$(free_port)"
 (cd "$work" && exec "$bin/transmomo-server" --listen "127.0.0.1:$port" --model "$model" \
-   --metrics_port 0 --insecure-no-auth --warmup 1 --max_queued_calls 64) >"$work/server.log" 2>&1 &
+   --metrics_port 0 --insecure-no-auth --warmup 1 --max_queued_calls 64 \
+   ${TRANSMOMO_SERVER_FLAGS:-}) >"$work/server.log" 2>&1 &
 server_pid=$!
 trap 'kill -TERM $server_pid 2>/dev/null || true; wait 2>/dev/null || true' EXIT
 wait_serving "127.0.0.1:$port" || { echo "bench-serving: no server (log: $work/server.log)" >&2; exit 1; }

@@ -54,12 +54,12 @@ struct ServerOptions {
   EngineOptions engine;
   RequestLimits limits;
   int max_message_bytes = 64 << 20;  // receive and send limit per message
-  // gRPC sync-server threads kept polling for calls (at least / at most). Keeping as many
-  // ready as there are concurrent callers avoids creating and ending a thread per burst:
-  // 16 callers on 2 cores, T=64 retargets: 1,624-1,763 calls/s with gRPC's 1 / 2, 1,958-2,150
-  // with 16 / 32 (docs/performance.md).
-  int min_pollers = 16;
-  int max_pollers = 32;
+  // gRPC sync-server threads kept polling for calls (at least / at most); the defaults are
+  // gRPC's. Many ready pollers avoid a thread created per burst under many callers, and cost a
+  // single caller latency (16 / 32 on 2 cores, T=64 retargets: 16 callers 1,624-1,763 ->
+  // 1,954-2,309 calls/s; one caller p50 0.64-0.71 -> 0.83-1.21 ms; docs/performance.md).
+  int min_pollers = 1;
+  int max_pollers = 2;
   int warmup_iterations = 3;
   // Null: no authentication, every caller is the tenant "" (the tests' default).
   std::shared_ptr<const ApiKeys> api_keys;

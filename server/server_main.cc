@@ -57,8 +57,9 @@ ABSL_FLAG(int, max_queued_calls, 0,
           "(0 = 4 x slots, -1 = unbounded)");
 ABSL_FLAG(int64_t, max_frames, 20000, "most frames accepted in one sequence");
 ABSL_FLAG(int, max_message_bytes, 64 << 20, "largest request or response message, bytes");
-ABSL_FLAG(int, min_pollers, 16, "gRPC threads kept ready for calls (about the expected callers)");
-ABSL_FLAG(int, max_pollers, 32, "most gRPC threads polling for calls at once (>= --min_pollers)");
+ABSL_FLAG(int, min_pollers, 1,
+          "gRPC threads kept ready for calls (gRPC's default; near the callers for throughput)");
+ABSL_FLAG(int, max_pollers, 2, "most gRPC threads polling for calls at once (>= --min_pollers)");
 ABSL_FLAG(int, profile_cache, 256, "actor profiles kept in the LRU cache");
 ABSL_FLAG(int64_t, profile_cache_ttl_ms, -1,
           "how long a cached actor profile may be served, milliseconds (with several replicas on "
