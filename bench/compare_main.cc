@@ -221,12 +221,8 @@ int TimeOurs(const std::string& path, const std::vector<int64_t>& frames,
   auto cross2d_one = [&](const float* source, const float* target, int64_t t, float* out) {
     thread_local std::vector<float> xs, xt, motion, decoded;
     xs.resize(t * kInputChannels), xt.resize(t * kInputChannels);
-    for (int64_t c = 0; c < kInputChannels; ++c) {
-      for (int64_t i = 0; i < t; ++i) {
-        xs[i * kInputChannels + c] = source[c * t + i];
-        xt[i * kInputChannels + c] = target[c * t + i];
-      }
-    }
+    TransposeInto(source, kInputChannels, t, xs.data());
+    TransposeInto(target, kInputChannels, t, xt.data());
     motion.resize((t / 8) * kMotionCodeChannels), decoded.resize(t * kOutputChannels);
     float body[kBodyCodeChannels], view[kViewCodeChannels];
     net.EncodeMotion(xs.data(), t, motion.data());

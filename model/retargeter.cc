@@ -12,29 +12,26 @@
 namespace transmomo {
 namespace {
 
-// Runs fn over windows of a time axis of `length` steps: cores of `core` steps with `context`
-// steps each side (clipped at the true ends), concatenating the cores of the outputs.
-// fn(begin, end) returns [1, C, (end - begin) * ratio]; everything is a multiple of `align`.
-torch::Tensor Windowed(int64_t length, int64_t core, int64_t context, int64_t ratio,
-                       const std::function<torch::Tensor(int64_t, int64_t)>& fn) {
-  std::vector<torch::Tensor> parts;
-  for (int64_t s = 0; s < length; s += core) {
-    const int64_t e = std::min(length, s + core);
-    const int64_t a = std::max<int64_t>(0, s - context), b = std::min(length, e + context);
-    auto out = fn(a, b);
-    parts.push_back(out.narrow(2, (s - a) * ratio, (e - s) * ratio));
-  }
-  return torch::cat(parts, 2);
-}
-
-// The same windows for the fast path: fn(a, b, s, e) computes steps [a, b) (the core [s, e)
-// with its context) and keeps the core.
+// The windows of a time axis of `length` steps: cores [s, e) of `core` steps with `context`
+// steps each side, clipped at the true ends: fn(a, b, s, e) computes steps [a, b) and keeps
+// the core.
 void ForEachWindow(int64_t length, int64_t core, int64_t context,
                    const std::function<void(int64_t, int64_t, int64_t, int64_t)>& fn) {
   for (int64_t s = 0; s < length; s += core) {
     const int64_t e = std::min(length, s + core);
     fn(std::max<int64_t>(0, s - context), std::min(length, e + context), s, e);
   }
+}
+
+// ForEachWindow on tensors, concatenating the cores of the outputs: fn(a, b) returns
+// [1, C, (b - a) * ratio].
+torch::Tensor Windowed(int64_t length, int64_t core, int64_t context, int64_t ratio,
+                       const std::function<torch::Tensor(int64_t, int64_t)>& fn) {
+  std::vector<torch::Tensor> parts;
+  ForEachWindow(length, core, context, [&](int64_t a, int64_t b, int64_t s, int64_t e) {
+    parts.push_back(fn(a, b).narrow(2, (s - a) * ratio, (e - s) * ratio));
+  });
+  return torch::cat(parts, 2);
 }
 
 }  // namespace
@@ -84,15 +81,6 @@ Retargeter::Retargeter(ModelBundle model, RetargeterOptions options)
   flat_stats_ = std::make_shared<const FlatStats>(FlatStats::From(model_.stats));
 }
 
-namespace {
-
-// The fast path's per-thread buffers are kept between calls only up to 4 MB each.
-void TrimBuffer(std::vector<float>* v) {
-  if (v->capacity() > (size_t{1} << 20)) std::vector<float>().swap(*v);
-}
-
-}  // namespace
-
 bool Retargeter::EncodesFast(int64_t frames) const {
   const int64_t tp = PaddedLength(frames), w = options_.structure_window_frames;
   return options_.fast_path && (w <= 0 || tp <= w);
@@ -130,14 +118,8 @@ void Retargeter::EncodeFast(const torch::Tensor& joints, EncodedSequence* out, b
                                 rows.begin() + s * kMotionCodeChannels);
                     });
     }
-    // [L, 128] -> the [128, L] of EncodedSequence.
-    out->motion = torch::empty({kMotionCodeChannels, l});
-    float* m = out->motion.data_ptr<float>();
-    for (int64_t i = 0; i < l; ++i) {
-      for (int64_t c = 0; c < kMotionCodeChannels; ++c) {
-        m[c * l + i] = rows[i * kMotionCodeChannels + c];
-      }
-    }
+    out->motion = torch::empty({kMotionCodeChannels, l});  // EncodedSequence's [128, L]
+    TransposeInto(rows.data(), l, kMotionCodeChannels, out->motion.data_ptr<float>());
   }
   if (structure) {
     out->body = torch::empty({kBodyCodeChannels});
@@ -145,8 +127,8 @@ void Retargeter::EncodeFast(const torch::Tensor& joints, EncodedSequence* out, b
     fast_network_->EncodeStructure(x.data(), tp, out->body.data_ptr<float>(),
                                    out->view.data_ptr<float>());
   }
-  TrimBuffer(&x);
-  TrimBuffer(&rows);
+  TrimScratchBuffer(&x);
+  TrimScratchBuffer(&rows);
 }
 
 DecodedSequence Retargeter::DecodeFast(const torch::Tensor& motion, const torch::Tensor& body,
@@ -158,10 +140,7 @@ DecodedSequence Retargeter::DecodeFast(const torch::Tensor& motion, const torch:
   const auto b = body.to(torch::kFloat32).contiguous(), v = view.to(torch::kFloat32).contiguous();
   thread_local std::vector<float> rows, decoded;
   rows.resize(l * kMotionCodeChannels);
-  const float* mp = m.data_ptr<float>();
-  for (int64_t c = 0; c < kMotionCodeChannels; ++c) {
-    for (int64_t i = 0; i < l; ++i) rows[i * kMotionCodeChannels + c] = mp[c * l + i];
-  }
+  TransposeInto(m.data_ptr<float>(), kMotionCodeChannels, l, rows.data());
   decoded.resize(8 * l * kOutputChannels);
   if (8 * l <= options_.max_single_pass_frames) {
     fast_network_->Decode(rows.data(), l, b.data_ptr<float>(), v.data_ptr<float>(),
@@ -186,8 +165,8 @@ DecodedSequence Retargeter::DecodeFast(const torch::Tensor& motion, const torch:
   FromDecodedRows(decoded.data(), f, *flat_stats_, placement.scale, placement.start_x,
                   placement.start_y, yaw, result.joints3d.data_ptr<float>(),
                   result.joints2d.data_ptr<float>());
-  TrimBuffer(&rows);
-  TrimBuffer(&decoded);
+  TrimScratchBuffer(&rows);
+  TrimScratchBuffer(&decoded);
   return result;
 }
 

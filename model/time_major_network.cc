@@ -27,14 +27,10 @@ Scratch& ThreadScratch() {
   return scratch;
 }
 
-// Scratch is kept between calls only up to this size per buffer: a 20,000-frame clip needs
-// about 16 MB for one im2col matrix, which a pool of server threads should not each keep.
-constexpr size_t kKeptScratchFloats = size_t{1} << 20;  // 4 MB
-
 void TrimScratch() {
   Scratch& s = ThreadScratch();
   for (auto* v : {&s.columns, &s.a, &s.b, &s.edge_in, &s.edge_out, &s.decoder0, &s.decoder1}) {
-    if (v->capacity() > kKeptScratchFloats) std::vector<float>().swap(*v);
+    TrimScratchBuffer(v);
   }
 }
 

@@ -21,12 +21,29 @@
 #ifndef TRANSMOMO_MODEL_TIME_MAJOR_NETWORK_H_
 #define TRANSMOMO_MODEL_TIME_MAJOR_NETWORK_H_
 
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
 #include "model/network.h"
 
 namespace transmomo {
+
+// Per-thread float buffers of the fast path are kept between calls only up to this size: a
+// 20,000-frame clip needs about 16 MB for one im2col matrix, which a pool of server threads
+// should not each keep.
+inline constexpr size_t kKeptScratchFloats = size_t{1} << 20;  // 4 MB
+// Frees *buffer when its capacity is above kKeptScratchFloats.
+inline void TrimScratchBuffer(std::vector<float>* buffer) {
+  if (buffer->capacity() > kKeptScratchFloats) std::vector<float>().swap(*buffer);
+}
+// in [rows, cols] -> out [cols, rows], both row-major (between the channel-major tensors of the
+// Retargeter interface and the time-major buffers here).
+inline void TransposeInto(const float* in, int64_t rows, int64_t cols, float* out) {
+  for (int64_t r = 0; r < rows; ++r) {
+    for (int64_t c = 0; c < cols; ++c) out[c * rows + r] = in[r * cols + c];
+  }
+}
 
 class TimeMajorNetwork {
  public:
