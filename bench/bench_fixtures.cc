@@ -15,12 +15,7 @@ std::vector<Clip3d> BenchClips() {
     SyntheticOptions o;
     o.style = style;
     o.frames = 300;
-    Clip3d c;
-    c.name = "bench" + std::to_string(i++);
-    c.performer = c.skeleton_id = "bench";
-    c.frames = o.frames;
-    c.xyz = SynthesizeMotion(BodyShape{}, o);
-    clips.push_back(std::move(c));
+    clips.push_back(SyntheticClip(BodyShape{}, o, "bench" + std::to_string(i++), "bench"));
   }
   return clips;
 }

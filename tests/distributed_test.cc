@@ -36,12 +36,7 @@ std::vector<Clip3d> Clips() {
     SyntheticOptions o;
     o.style = style;
     o.frames = 80;
-    Clip3d c;
-    c.name = "c" + std::to_string(i++);
-    c.performer = c.skeleton_id = "one";
-    c.frames = o.frames;
-    c.xyz = SynthesizeMotion(BodyShape{}, o);
-    clips.push_back(std::move(c));
+    clips.push_back(SyntheticClip(BodyShape{}, o, "c" + std::to_string(i++), "one"));
   }
   return clips;
 }

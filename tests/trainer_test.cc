@@ -28,13 +28,7 @@ std::vector<Clip3d> TinyClips() {
       o.style = style;
       o.frames = 96;
       o.phase = 0.3 * i;
-      Clip3d c;
-      c.name = std::string(id) + std::to_string(i++);
-      c.performer = id;
-      c.skeleton_id = id;
-      c.frames = o.frames;
-      c.xyz = SynthesizeMotion(shape, o);
-      clips.push_back(std::move(c));
+      clips.push_back(SyntheticClip(shape, o, std::string(id) + std::to_string(i++), id));
     }
   }
   return clips;

@@ -196,12 +196,7 @@ std::vector<Clip3d> MocapClips() {
     SyntheticOptions o;
     o.style = style;
     o.frames = 96;
-    Clip3d c;
-    c.name = absl::StrCat("c", i++);
-    c.performer = c.skeleton_id = "one";
-    c.frames = o.frames;
-    c.xyz = SynthesizeMotion(BodyShape{}, o);
-    clips.push_back(std::move(c));
+    clips.push_back(SyntheticClip(BodyShape{}, o, absl::StrCat("c", i++), "one"));
   }
   return clips;
 }

@@ -23,6 +23,16 @@ uint64_t SplitMix64(uint64_t x) {
 
 }  // namespace
 
+Clip3d SyntheticClip(const BodyShape& body, const SyntheticOptions& options, std::string name,
+                     const std::string& performer) {
+  Clip3d c;
+  c.name = std::move(name);
+  c.performer = c.skeleton_id = performer;
+  c.frames = options.frames;
+  c.xyz = SynthesizeMotion(body, options);
+  return c;
+}
+
 std::mt19937_64 BatchRng(uint64_t seed, uint64_t index) {
   return std::mt19937_64(SplitMix64(seed ^ SplitMix64(index)));
 }

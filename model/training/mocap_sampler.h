@@ -19,6 +19,7 @@
 #include <torch/torch.h>
 
 #include "model/learning_space.h"
+#include "model/synthetic_motion.h"
 #include "model/training/trainer.h"
 
 namespace transmomo {
@@ -31,6 +32,11 @@ struct Clip3d {
   int64_t frames = 0;
   std::vector<float> xyz;   // [frames, 15, 3], metres, Y up, at 30 fps; neck/mid-hip midpoints
 };
+
+// A synthetic clip (SynthesizeMotion) of `body` performing `options`, named `name`; `performer`
+// is also its skeleton id (one body). For tests and benchmarks that need training data.
+Clip3d SyntheticClip(const BodyShape& body, const SyntheticOptions& options, std::string name,
+                     const std::string& performer);
 
 struct SamplerOptions {
   int64_t window = 64;        // frames per training window
