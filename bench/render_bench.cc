@@ -47,8 +47,25 @@ cv::Mat Draw(bool class_index, const float* pose, const Canvas& canvas) {
   return class_index ? RenderClassIndexMap(pose, canvas) : RenderEdnLabelMap(pose, canvas);
 }
 
+// The same into *image (its buffer reused).
+void DrawInto(bool class_index, const float* pose, const Canvas& canvas, cv::Mat* image) {
+  if (class_index) {
+    RenderClassIndexMap(pose, canvas, image);
+  } else {
+    RenderEdnLabelMap(pose, canvas, image);
+  }
+}
+
 void SetLabel(benchmark::State& state) {
   state.SetLabel(state.range(0) == 1 ? "class_index" : "edn");
+}
+
+// The counters of the PNG cases: frames/s, the mean PNG size over `frames` frames, the label.
+void FinishPngCase(benchmark::State& state, int64_t bytes, int64_t frames) {
+  state.SetItemsProcessed(state.iterations());
+  state.counters["png_bytes"] = benchmark::Counter(
+      static_cast<double>(bytes) / static_cast<double>(std::max<int64_t>(1, frames)));
+  SetLabel(state);
 }
 
 void BM_DrawLabelMap(benchmark::State& state) {
@@ -82,10 +99,7 @@ void BM_EncodePng(benchmark::State& state) {
     bytes += static_cast<int64_t>(png->size());
     benchmark::DoNotOptimize(png->data());
   }
-  state.SetItemsProcessed(state.iterations());
-  state.counters["png_bytes"] =
-      benchmark::Counter(static_cast<double>(bytes) / static_cast<double>(std::max<int64_t>(1, i)));
-  SetLabel(state);
+  FinishPngCase(state, bytes, i);
 }
 
 void BM_RenderFrame(benchmark::State& state) {
@@ -102,10 +116,7 @@ void BM_RenderFrame(benchmark::State& state) {
     bytes += static_cast<int64_t>(png->size());
     benchmark::DoNotOptimize(png->data());
   }
-  state.SetItemsProcessed(state.iterations());
-  state.counters["png_bytes"] =
-      benchmark::Counter(static_cast<double>(bytes) / static_cast<double>(std::max<int64_t>(1, i)));
-  SetLabel(state);
+  FinishPngCase(state, bytes, i);
 }
 
 // BM_RenderFrame with the image and PNG buffers reused from frame to frame (one per stream).
@@ -117,12 +128,7 @@ void BM_RenderFrameReused(benchmark::State& state) {
   std::string png;
   int64_t i = 0, bytes = 0;
   for (auto _ : state) {
-    const float* pose = &poses[(i++ % kPoses) * kNumJoints * 2];
-    if (class_index) {
-      RenderClassIndexMap(pose, canvas, &image);
-    } else {
-      RenderEdnLabelMap(pose, canvas, &image);
-    }
+    DrawInto(class_index, &poses[(i++ % kPoses) * kNumJoints * 2], canvas, &image);
     if (auto s = EncodePngTo(image, &png); !s.ok()) {
       state.SkipWithError(std::string(s.message()).c_str());
       break;
@@ -130,10 +136,7 @@ void BM_RenderFrameReused(benchmark::State& state) {
     bytes += static_cast<int64_t>(png.size());
     benchmark::DoNotOptimize(png.data());
   }
-  state.SetItemsProcessed(state.iterations());
-  state.counters["png_bytes"] =
-      benchmark::Counter(static_cast<double>(bytes) / static_cast<double>(std::max<int64_t>(1, i)));
-  SetLabel(state);
+  FinishPngCase(state, bytes, i);
 }
 
 // BM_StreamPngFrames/<format>/<width>/<height>/<threads>: RenderView's loop as
@@ -150,12 +153,7 @@ void BM_StreamPngFrames(benchmark::State& state) {
     auto s = StreamPngFrames(
         kFrames, options,
         [&](int64_t t, cv::Mat* image) {
-          const float* pose = &poses[(t % kPoses) * kNumJoints * 2];
-          if (class_index) {
-            RenderClassIndexMap(pose, canvas, image);
-          } else {
-            RenderEdnLabelMap(pose, canvas, image);
-          }
+          DrawInto(class_index, &poses[(t % kPoses) * kNumJoints * 2], canvas, image);
         },
         [&](int64_t, std::string* png) {
           bytes += static_cast<int64_t>(png->size());

@@ -25,6 +25,12 @@ torch::Tensor DancePixels(int64_t frames, double phase = 0) {
   return torch::stack({x, y}, 2);
 }
 
+// Joints [T, 15, D] relative to each frame's mid-hip (comparisons that leave out the root path,
+// which integrates float rounding over the whole clip).
+torch::Tensor HipRelative(const torch::Tensor& joints) {
+  return joints - joints.narrow(1, kMidHip, 1);
+}
+
 Retargeter MakeRetargeter(RetargeterOptions options = {}) {
   ModelBundle m = NewModel(3);
   m.stats.mean = torch::zeros({15, 2});
@@ -68,9 +74,7 @@ TEST(RetargeterTest, WindowedEqualsSinglePassAwayFromTheEnds) {
   EXPECT_LT((ea.motion - eb.motion).abs().max().item<float>(), 1e-4);
   auto da = a.Decode(ea.motion, ea.body, ea.view, ea.placement, ea.frames);
   auto db = b.Decode(eb.motion, eb.body, eb.view, eb.placement, eb.frames);
-  // Joint positions relative to the hip (the root trajectory integrates tiny float differences).
-  auto rel = [](const torch::Tensor& j) { return j - j.narrow(1, kMidHip, 1); };
-  auto diff = (rel(da.joints2d) - rel(db.joints2d)).abs().narrow(0, 48, 1000 - 96);
+  auto diff = (HipRelative(da.joints2d) - HipRelative(db.joints2d)).abs().narrow(0, 48, 1000 - 96);
   const float scale = ea.placement.scale;
   EXPECT_LT(diff.max().item<float>() / scale, 1e-4);
 }
@@ -122,9 +126,9 @@ TEST(RetargeterTest, FastPathWindowsLikeTheLibTorchModules) {
   auto ds = slow.Decode(es.motion, es.body, es.view, es.placement, es.frames);
   // Joints relative to the hip to 1e-4 body heights; the hip path integrates 1,000 frames of
   // float rounding (the fast path accumulates in double), so it is held to 1e-3.
-  auto rel = [](const torch::Tensor& j) { return j - j.narrow(1, kMidHip, 1); };
   const float scale = es.placement.scale;
-  EXPECT_LT((rel(df.joints2d) - rel(ds.joints2d)).abs().max().item<float>() / scale, 1e-4);
+  EXPECT_LT((HipRelative(df.joints2d) - HipRelative(ds.joints2d)).abs().max().item<float>() / scale,
+            1e-4);
   EXPECT_LT((df.joints2d - ds.joints2d).abs().max().item<float>() / scale, 1e-3);
 }
 
@@ -176,9 +180,8 @@ TEST(RetargeterTest, DecodeIsPlacedAtTheTargetAndYawZeroMatchesThe3dProjection) 
   EXPECT_TRUE(torch::allclose(proj, out.joints2d, 1e-4, 1e-3));
   // Yaw pi is a mirror of the horizontal offsets about the hip.
   auto turned = r.Retarget(src, tgt, tgt.view, std::acos(-1.0));
-  auto rel = [](const torch::Tensor& j) { return j - j.narrow(1, kMidHip, 1); };
-  EXPECT_TRUE(torch::allclose(rel(turned.joints2d).select(2, 0), -rel(out.joints2d).select(2, 0),
-                              1e-3, 1e-2));
+  EXPECT_TRUE(torch::allclose(HipRelative(turned.joints2d).select(2, 0),
+                              -HipRelative(out.joints2d).select(2, 0), 1e-3, 1e-2));
 }
 
 TEST(LimbLengthsTest, MedianGroupLengthsAndSetLimbLengthsByHand) {
