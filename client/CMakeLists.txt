@@ -12,6 +12,7 @@ add_library(transmomo_client_commands STATIC bench_command.cc channel_config.cc 
   sequence_output.cc video_commands.cc)
 target_include_directories(transmomo_client_commands PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(transmomo_client_commands PUBLIC transmomo_clip_io transmomo_proto
+  absl::synchronization
   transmomo_health_proto transmomo_render gRPC::grpc++ absl::str_format)
 target_compile_options(transmomo_client_commands PRIVATE ${TRANSMOMO_WARNINGS})
 

@@ -1,5 +1,5 @@
 // `transmomo bench`: a load generator against a running service (or several replicas), for
-// soak and scale-out tests. N caller threads, each on its own channel, issue a weighted mix of
+// soak and scale-out tests. N closed-loop callers, each on its own channel, issue a weighted mix of
 // calls for a fixed time or call count; the result is JSON on stdout: calls, errors by status
 // code, latency percentiles and throughput, overall and per method. Exit code 0 when every call
 // succeeded, 1 otherwise (so a CI step fails on any error).
@@ -26,6 +26,7 @@
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_split.h"
+#include "absl/synchronization/mutex.h"
 #include "client/command_support.h"
 #include "client/commands.h"
 
@@ -104,73 +105,135 @@ nlohmann::json Summary(const std::vector<Sample>& samples, double seconds) {
   return j;
 }
 
+// One closed-loop caller on gRPC's callback API: it issues a call of the mix, and when that
+// call completes it records the sample and issues the next, until the run ends. The callers
+// need no threads of their own (gRPC's callback threads run the completions), so the load
+// generator takes less of the CPU it shares with a server on the same machine than one
+// blocking thread per caller did (docs/performance.md). A caller's samples are touched only by
+// its own completions, which never overlap.
 class Caller {
  public:
+  // `keep_going` says whether to issue another call; `done` is told once the last completed.
   Caller(const CliOptions& o, const std::shared_ptr<grpc::Channel>& channel,
          const v1::RetargetRequest& retarget, const v1::RenderViewRequest& render, const Mix& mix,
-         int index)
+         int index, std::function<bool()> keep_going, std::function<void()> done)
       : o_(o),
         retarget_(retarget),
         render_(render),
         mix_(mix),
         rng_(1000 + index),
-        stub_(v1::Retargeter::NewStub(channel)) {}
+        stub_(v1::Retargeter::NewStub(channel)),
+        keep_going_(std::move(keep_going)),
+        done_(std::move(done)) {
+    get_actor_.set_actor_id(retarget_.actor_id());
+    list_actors_.set_page_size(10);
+  }
 
-  // One call of the mix; returns its sample.
-  Sample CallOnce() {
+  // Issues the first call (or reports done at once if there is none to make).
+  void Start() { Next(); }
+  const std::vector<Sample>& samples() const { return samples_; }
+
+ private:
+  // The state of one call in flight.
+  struct Pending {
+    Method method = kRetarget;
+    Clock::time_point start;
+    grpc::ClientContext ctx;
+    v1::RetargetResponse retarget;
+    v1::GetActorResponse get_actor;
+    v1::ListActorsResponse list_actors;
+  };
+
+  // Reads every frame of a RenderView stream, then completes like a unary call.
+  class RenderReader final : public grpc::ClientReadReactor<v1::RenderViewResponse> {
+   public:
+    RenderReader(Caller* caller, std::unique_ptr<Pending> call)
+        : caller_(caller), call_(std::move(call)) {
+      caller_->stub_->async()->RenderView(&call_->ctx, &caller_->render_, this);
+      StartRead(&frame_);
+      StartCall();
+    }
+    void OnReadDone(bool ok) override {
+      if (ok) StartRead(&frame_);
+    }
+    void OnDone(const grpc::Status& status) override {
+      caller_->Completed(std::move(call_), status);
+      delete this;
+    }
+
+   private:
+    Caller* caller_;
+    std::unique_ptr<Pending> call_;
+    v1::RenderViewResponse frame_;
+  };
+
+  void Next() {
+    if (!keep_going_()) {
+      done_();
+      return;
+    }
+    auto call = std::make_unique<Pending>();
     const int total = mix_.retarget + mix_.render + mix_.actor;
     const int pick = std::uniform_int_distribution<int>(0, total - 1)(rng_);
-    const auto start = Clock::now();
-    grpc::ClientContext ctx;
-    grpc::Status status;
-    Method method;
     if (pick < mix_.retarget) {
-      method = kRetarget;
-      SetDeadline(o_, &ctx);
-      v1::RetargetResponse resp;
-      status = stub_->Retarget(&ctx, retarget_, &resp);
+      call->method = kRetarget;
     } else if (pick < mix_.retarget + mix_.render) {
-      method = kRender;
-      SetDeadline(RenderDeadlineMs(o_, o_.render_frames), &ctx);
-      auto reader = stub_->RenderView(&ctx, render_);
-      v1::RenderViewResponse msg;
-      while (reader->Read(&msg)) {
-      }
-      status = reader->Finish();
-    } else if (actor_turn_++ % 2 == 0) {
-      method = kGetActor;
-      SetDeadline(o_, &ctx);
-      v1::GetActorRequest req;
-      req.set_actor_id(retarget_.actor_id());
-      v1::GetActorResponse resp;
-      status = stub_->GetActor(&ctx, req, &resp);
+      call->method = kRender;
     } else {
-      method = kListActors;
-      SetDeadline(o_, &ctx);
-      v1::ListActorsRequest req;
-      req.set_page_size(10);
-      v1::ListActorsResponse resp;
-      status = stub_->ListActors(&ctx, req, &resp);
+      call->method = actor_turn_++ % 2 == 0 ? kGetActor : kListActors;
     }
-    const double ms = std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+    if (call->method == kRender) {
+      SetDeadline(RenderDeadlineMs(o_, o_.render_frames), &call->ctx);
+    } else {
+      SetDeadline(o_, &call->ctx);
+    }
+    call->start = Clock::now();
+    Pending* p = call.release();  // owned by the completion from here on
+    auto complete = [this, p](grpc::Status status) {
+      Completed(std::unique_ptr<Pending>(p), status);
+    };
+    switch (p->method) {
+      case kRetarget:
+        stub_->async()->Retarget(&p->ctx, &retarget_, &p->retarget, std::move(complete));
+        break;
+      case kRender:
+        new RenderReader(this, std::unique_ptr<Pending>(p));  // deletes itself when done
+        break;
+      case kGetActor:
+        stub_->async()->GetActor(&p->ctx, &get_actor_, &p->get_actor, std::move(complete));
+        break;
+      default:
+        stub_->async()->ListActors(&p->ctx, &list_actors_, &p->list_actors, std::move(complete));
+        break;
+    }
+  }
+
+  void Completed(std::unique_ptr<Pending> call, const grpc::Status& status) {
+    const double ms = std::chrono::duration<double, std::milli>(Clock::now() - call->start).count();
     if (!status.ok() && !o_.quiet) {
       std::lock_guard<std::mutex> lock(log_mu_);
-      std::cerr << "bench: " << kMethodNames[method] << ": "
+      std::cerr << "bench: " << kMethodNames[call->method] << ": "
                 << absl::StatusCodeToString(static_cast<absl::StatusCode>(status.error_code()))
                 << ": " << status.error_message() << "\n";
     }
-    return {method, status.error_code(), ms};
+    samples_.push_back({call->method, status.error_code(), ms});
+    call.reset();
+    Next();
   }
 
- private:
   static std::mutex log_mu_;
   const CliOptions& o_;
   const v1::RetargetRequest& retarget_;
   const v1::RenderViewRequest& render_;
+  v1::GetActorRequest get_actor_;
+  v1::ListActorsRequest list_actors_;
   Mix mix_;
   std::mt19937 rng_;
   int actor_turn_ = 0;
   std::unique_ptr<v1::Retargeter::Stub> stub_;
+  std::function<bool()> keep_going_;
+  std::function<void()> done_;
+  std::vector<Sample> samples_;
 };
 std::mutex Caller::log_mu_;
 
@@ -228,21 +291,29 @@ int RunBench(const CliOptions& o, const std::vector<std::string>& args) {
     if (!c.ok()) return Fail(c.status());
     channels.push_back(*std::move(c));
   }
-  std::vector<std::vector<Sample>> per_caller(o.callers);
   std::atomic<int64_t> issued{0};
+  absl::Mutex mu;
+  int running = o.callers;
   const auto start = Clock::now();
   const auto end = start + std::chrono::milliseconds(static_cast<int64_t>(o.seconds * 1000));
-  std::vector<std::thread> threads;
+  auto keep_going = [&] {
+    return o.calls > 0 ? issued.fetch_add(1) < o.calls : Clock::now() < end;
+  };
+  auto done = [&] {
+    absl::MutexLock lock(&mu);
+    --running;
+  };
+  std::vector<std::unique_ptr<Caller>> callers;
   for (int i = 0; i < o.callers; ++i) {
-    threads.emplace_back([&, i] {
-      Caller caller(o, channels[i], *retarget, render, *mix, i);
-      while (true) {
-        if (o.calls > 0 ? issued.fetch_add(1) >= o.calls : Clock::now() >= end) break;
-        per_caller[i].push_back(caller.CallOnce());
-      }
-    });
+    callers.push_back(
+        std::make_unique<Caller>(o, channels[i], *retarget, render, *mix, i, keep_going, done));
   }
-  for (std::thread& t : threads) t.join();
+  for (auto& caller : callers) caller->Start();
+  {
+    absl::MutexLock lock(&mu);
+    mu.Await(absl::Condition(
+        +[](int* n) { return *n == 0; }, &running));
+  }
   const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
 
   {
@@ -258,7 +329,7 @@ int RunBench(const CliOptions& o, const std::vector<std::string>& args) {
   }
 
   std::vector<Sample> all;
-  for (const auto& v : per_caller) all.insert(all.end(), v.begin(), v.end());
+  for (const auto& c : callers) all.insert(all.end(), c->samples().begin(), c->samples().end());
   nlohmann::json j = Summary(all, seconds);
   j["server"] = o.server;
   j["callers"] = o.callers;

@@ -45,6 +45,7 @@ target_link_libraries(transmomo_metrics PUBLIC prometheus-cpp::core absl::status
 target_compile_options(transmomo_metrics PRIVATE ${TRANSMOMO_WARNINGS})
 
 add_library(transmomo_service STATIC
+  call_executor.cc
   metrics_interceptor.cc
   proto_conversion.cc
   retargeter_service.cc

@@ -151,6 +151,36 @@ void SetStructure(const std::vector<float>& body, const std::vector<float>& view
   out->set_fps(fps);
 }
 
+// The first problem of one keypoint (x, y, confidence) of frame `f`, joint `j`, checked in
+// that order: finite, then within +-bound pixels (x, y) or [0, 1] (confidence).
+absl::Status BadPoint(const float* point, int64_t f, int j, const double bound[2],
+                      absl::string_view field, const RequestLimits& limits) {
+  static constexpr const char* kCoord[] = {"x", "y", "confidence"};
+  for (int d = 0; d < 3; ++d) {
+    const float v = point[d];
+    if (!std::isfinite(v)) {
+      return Invalid(
+          absl::StrCat(field, ".data"),
+          absl::StrCat("frame ", f, " joint ", j, " ", kCoord[d], " is ", NonFiniteName(v),
+                       "; send finite numbers (a point the detector missed as x = y = "
+                       "confidence = 0)"));
+    }
+    if (d < 2 && std::abs(v) > bound[d]) {
+      return Invalid(
+          absl::StrCat(field, ".data"),
+          absl::StrCat("frame ", f, " joint ", j, " ", kCoord[d], " = ", v, " is outside +-",
+                       bound[d], " pixels (", limits.max_coordinate_factor, " x the frame ",
+                       d == 0 ? "width" : "height", ")"));
+    }
+    if (d == 2 && (v < 0 || v > 1)) {
+      return Invalid(
+          absl::StrCat(field, ".data"),
+          absl::StrCat("frame ", f, " joint ", j, " confidence ", v, " is outside [0, 1]"));
+    }
+  }
+  return absl::InternalError("BadPoint called for a valid point");
+}
+
 }  // namespace
 
 absl::StatusOr<Clip> ClipFromProto(const v1::KeypointSequence& seq, absl::string_view field,
@@ -179,32 +209,17 @@ absl::StatusOr<Clip> ClipFromProto(const v1::KeypointSequence& seq, absl::string
                                 " x 3 = ", expected, " floats, got ", seq.data_size()));
   }
   if (auto s = CheckFrame(seq.width(), seq.height(), seq.fps(), field, limits); !s.ok()) return s;
-  static constexpr const char* kCoord[] = {"x", "y", "confidence"};
-  for (int64_t i = 0; i < expected; ++i) {
-    const float v = seq.data(static_cast<int>(i));
-    const int64_t f = i / (joints * 3);
-    const int j = static_cast<int>(i / 3 % joints), d = static_cast<int>(i % 3);
-    if (!std::isfinite(v)) {
-      return Invalid(
-          absl::StrCat(field, ".data"),
-          absl::StrCat("frame ", f, " joint ", j, " ", kCoord[d], " is ", NonFiniteName(v),
-                       "; send finite numbers (a point the detector missed as x = y = "
-                       "confidence = 0)"));
-    }
-    if (d < 2) {
-      const double bound = limits.max_coordinate_factor * (d == 0 ? seq.width() : seq.height());
-      if (std::abs(v) > bound) {
-        return Invalid(
-            absl::StrCat(field, ".data"),
-            absl::StrCat("frame ", f, " joint ", j, " ", kCoord[d], " = ", v, " is outside +-",
-                         bound, " pixels (", limits.max_coordinate_factor, " x the frame ",
-                         d == 0 ? "width" : "height", ")"));
-      }
-    }
-    if (d == 2 && (v < 0 || v > 1)) {
-      return Invalid(
-          absl::StrCat(field, ".data"),
-          absl::StrCat("frame ", f, " joint ", j, " confidence ", v, " is outside [0, 1]"));
+  // One pass with the bounds computed once; the message is built only for the first bad value.
+  const float* data = seq.data().data();
+  const double bound[2] = {limits.max_coordinate_factor * seq.width(),
+                           limits.max_coordinate_factor * seq.height()};
+  for (int64_t i = 0; i < expected; i += 3) {
+    const float x = data[i], y = data[i + 1], c = data[i + 2];
+    const bool fine = std::isfinite(x) && std::isfinite(y) && std::isfinite(c) &&
+                      std::abs(x) <= bound[0] && std::abs(y) <= bound[1] && c >= 0 && c <= 1;
+    if (!fine) {
+      return BadPoint(data + i, i / 3 / joints, static_cast<int>(i / 3 % joints), bound, field,
+                      limits);
     }
   }
   Clip clip;

@@ -29,7 +29,7 @@ namespace transmomo::server {
 namespace {
 
 // The client's deadline, or InfiniteFuture when it set none.
-absl::Time ClientDeadline(const grpc::ServerContext* ctx) {
+absl::Time ClientDeadline(const grpc::ServerContextBase* ctx) {
   const auto d = ctx->deadline();
   if (d >= std::chrono::system_clock::time_point::max() - std::chrono::hours(24 * 365)) {
     return absl::InfiniteFuture();
@@ -145,10 +145,17 @@ absl::StatusOr<std::string> ParsePageToken(const std::string& token) {
 }  // namespace
 
 RetargeterService::RetargeterService(const Engine* engine, ProfileStore* store,
-                                     RequestLimits limits, std::shared_ptr<const ApiKeys> api_keys)
-    : engine_(engine), store_(store), limits_(limits), api_keys_(std::move(api_keys)) {}
+                                     RequestLimits limits, std::shared_ptr<const ApiKeys> api_keys,
+                                     int max_queued_calls)
+    : engine_(engine),
+      store_(store),
+      limits_(limits),
+      api_keys_(std::move(api_keys)),
+      executor_(engine->slot_usage().slots, max_queued_calls, /*max_inline=*/1,
+                [engine] { return engine->slot_usage().waiting; }) {}
 
-absl::StatusOr<std::string> RetargeterService::Authenticate(const grpc::ServerContext& ctx) const {
+absl::StatusOr<std::string> RetargeterService::Authenticate(
+    const grpc::ServerContextBase& ctx) const {
   if (api_keys_ == nullptr) return std::string();
   const auto& metadata = ctx.client_metadata();
   std::optional<absl::string_view> key;
@@ -174,7 +181,7 @@ absl::StatusOr<std::string> RetargeterService::Authenticate(const grpc::ServerCo
   return *std::move(tenant);
 }
 
-CallContext RetargeterService::Call(grpc::ServerContext* ctx) const {
+CallContext RetargeterService::Call(grpc::ServerContextBase* ctx) const {
   CallContext call;
   call.deadline = ClientDeadline(ctx);
   if (call.deadline == absl::InfiniteFuture()) {
@@ -199,6 +206,36 @@ grpc::Status RetargeterService::Finish(const char* rpc, const absl::Status& s, a
   return ToGrpcStatus(s);
 }
 
+grpc::ServerUnaryReactor* RetargeterService::RunOnExecutor(grpc::CallbackServerContext* ctx,
+                                                           const char* rpc,
+                                                           std::function<absl::Status()> work) {
+  const absl::Time start = absl::Now();
+  grpc::ServerUnaryReactor* reactor = ctx->DefaultReactor();
+  CallExecutor::Task task = [this, ctx, rpc, start, reactor, work = std::move(work)] {
+    // A queued call may have waited: its deadline or its client may be gone.
+    absl::Status s;
+    // (gRPC also marks a call past its deadline cancelled: the deadline is the first reason.)
+    if (absl::Now() >= Call(ctx).deadline) {
+      s = absl::DeadlineExceededError("deadline passed while queued for a model worker");
+    } else if (ctx->IsCancelled()) {
+      s = absl::CancelledError("cancelled by the client while queued for a model worker");
+    } else {
+      s = work();
+    }
+    reactor->Finish(Finish(rpc, s, start));
+  };
+  if (executor_.TryRunInline(task)) return reactor;
+  if (!executor_.TrySubmit(std::move(task))) {
+    reactor->Finish(Finish(
+        rpc,
+        absl::ResourceExhaustedError(absl::StrCat(
+            "all ", executor_.capacity(), " model workers are busy and ", executor_.max_queued(),
+            " calls already wait for one (--max_queued_calls); retry later")),
+        start));
+  }
+  return reactor;
+}
+
 absl::StatusOr<PreparedClip> RetargeterService::PrepareSequence(
     const v1::KeypointSequence& seq, double smoothing_sigma, const std::string& field,
     const std::string& sigma_field) const {
@@ -210,41 +247,45 @@ absl::StatusOr<PreparedClip> RetargeterService::PrepareSequence(
   return prepared;
 }
 
-grpc::Status RetargeterService::Encode(grpc::ServerContext* ctx, const v1::EncodeRequest* req,
-                                       v1::EncodeResponse* resp) {
-  const absl::Time start = absl::Now();
-  auto run = [&]() -> absl::Status {
-    if (auto tenant = Authenticate(*ctx); !tenant.ok()) return tenant.status();
-    if (!req->has_sequence()) return absl::InvalidArgumentError("sequence: required");
-    auto prepared =
-        PrepareSequence(req->sequence(), req->smoothing_sigma(), "sequence", "smoothing_sigma");
-    if (!prepared.ok()) return prepared.status();
-    auto codes = engine_->Encode(*prepared, /*structure_only=*/false, Call(ctx));
-    if (!codes.ok()) return codes.status();
-    resp->set_model_version(engine_->model_version());
-    CodesToProto(*codes, resp->mutable_codes());
-    resp->set_filled_points(static_cast<int32_t>(prepared->filled_points));
-    return absl::OkStatus();
-  };
-  return Finish("Encode", run(), start);
+absl::Status RetargeterService::EncodeImpl(grpc::ServerContextBase* ctx,
+                                           const v1::EncodeRequest* req, v1::EncodeResponse* resp) {
+  if (auto tenant = Authenticate(*ctx); !tenant.ok()) return tenant.status();
+  if (!req->has_sequence()) return absl::InvalidArgumentError("sequence: required");
+  auto prepared =
+      PrepareSequence(req->sequence(), req->smoothing_sigma(), "sequence", "smoothing_sigma");
+  if (!prepared.ok()) return prepared.status();
+  auto codes = engine_->Encode(*prepared, /*structure_only=*/false, Call(ctx));
+  if (!codes.ok()) return codes.status();
+  resp->set_model_version(engine_->model_version());
+  CodesToProto(*codes, resp->mutable_codes());
+  resp->set_filled_points(static_cast<int32_t>(prepared->filled_points));
+  return absl::OkStatus();
 }
 
-grpc::Status RetargeterService::Decode(grpc::ServerContext* ctx, const v1::DecodeRequest* req,
-                                       v1::DecodeResponse* resp) {
-  const absl::Time start = absl::Now();
-  auto run = [&]() -> absl::Status {
-    if (auto tenant = Authenticate(*ctx); !tenant.ok()) return tenant.status();
-    auto codes = DecodeCodesFromProto(*req, limits_);
-    if (!codes.ok()) return codes.status();
-    auto decoded = engine_->Decode(*codes, req->yaw(), Call(ctx));
-    if (!decoded.ok()) return decoded.status();
-    resp->set_model_version(engine_->model_version());
-    PosesToProto(decoded->frames, decoded->joints2d, codes->width, codes->height, codes->fps,
-                 resp->mutable_joints2d());
-    Joints3dToProto(decoded->frames, decoded->joints3d, resp->mutable_joints3d());
-    return absl::OkStatus();
-  };
-  return Finish("Decode", run(), start);
+grpc::ServerUnaryReactor* RetargeterService::Encode(grpc::CallbackServerContext* ctx,
+                                                    const v1::EncodeRequest* req,
+                                                    v1::EncodeResponse* resp) {
+  return RunOnExecutor(ctx, "Encode", [=] { return EncodeImpl(ctx, req, resp); });
+}
+
+absl::Status RetargeterService::DecodeImpl(grpc::ServerContextBase* ctx,
+                                           const v1::DecodeRequest* req, v1::DecodeResponse* resp) {
+  if (auto tenant = Authenticate(*ctx); !tenant.ok()) return tenant.status();
+  auto codes = DecodeCodesFromProto(*req, limits_);
+  if (!codes.ok()) return codes.status();
+  auto decoded = engine_->Decode(*codes, req->yaw(), Call(ctx));
+  if (!decoded.ok()) return decoded.status();
+  resp->set_model_version(engine_->model_version());
+  PosesToProto(decoded->frames, decoded->joints2d, codes->width, codes->height, codes->fps,
+               resp->mutable_joints2d());
+  Joints3dToProto(decoded->frames, decoded->joints3d, resp->mutable_joints3d());
+  return absl::OkStatus();
+}
+
+grpc::ServerUnaryReactor* RetargeterService::Decode(grpc::CallbackServerContext* ctx,
+                                                    const v1::DecodeRequest* req,
+                                                    v1::DecodeResponse* resp) {
+  return RunOnExecutor(ctx, "Decode", [=] { return DecodeImpl(ctx, req, resp); });
 }
 
 absl::StatusOr<ActorProfile> RetargeterService::LoadUsableActor(const std::string& id,
@@ -373,27 +414,30 @@ absl::StatusOr<RetargeterService::RetargetResult> RetargeterService::RunRetarget
   return result;
 }
 
-grpc::Status RetargeterService::Retarget(grpc::ServerContext* ctx, const v1::RetargetRequest* req,
-                                         v1::RetargetResponse* resp) {
-  const absl::Time start = absl::Now();
-  auto run = [&]() -> absl::Status {
-    auto tenant = Authenticate(*ctx);
-    if (!tenant.ok()) return tenant.status();
-    auto plan = PlanRetarget(*req, "", *tenant);
-    if (!plan.ok()) return plan.status();
-    auto r = RunRetarget(*plan, Call(ctx));
-    if (!r.ok()) return r.status();
-    resp->set_model_version(engine_->model_version());
-    PosesToProto(r->decoded.frames, r->decoded.joints2d, r->width, r->height, r->fps,
-                 resp->mutable_joints2d());
-    Joints3dToProto(r->decoded.frames, r->decoded.joints3d, resp->mutable_joints3d());
-    resp->set_source_filled_points(static_cast<int32_t>(r->source_filled));
-    resp->set_target_filled_points(static_cast<int32_t>(r->target_filled));
-    resp->set_method(plan->lifted_limbs ? v1::RETARGET_METHOD_LIFTED_LIMBS
-                                        : v1::RETARGET_METHOD_DECODER);
-    return absl::OkStatus();
-  };
-  return Finish("Retarget", run(), start);
+absl::Status RetargeterService::RetargetImpl(grpc::ServerContextBase* ctx,
+                                             const v1::RetargetRequest* req,
+                                             v1::RetargetResponse* resp) {
+  auto tenant = Authenticate(*ctx);
+  if (!tenant.ok()) return tenant.status();
+  auto plan = PlanRetarget(*req, "", *tenant);
+  if (!plan.ok()) return plan.status();
+  auto r = RunRetarget(*plan, Call(ctx));
+  if (!r.ok()) return r.status();
+  resp->set_model_version(engine_->model_version());
+  PosesToProto(r->decoded.frames, r->decoded.joints2d, r->width, r->height, r->fps,
+               resp->mutable_joints2d());
+  Joints3dToProto(r->decoded.frames, r->decoded.joints3d, resp->mutable_joints3d());
+  resp->set_source_filled_points(static_cast<int32_t>(r->source_filled));
+  resp->set_target_filled_points(static_cast<int32_t>(r->target_filled));
+  resp->set_method(plan->lifted_limbs ? v1::RETARGET_METHOD_LIFTED_LIMBS
+                                      : v1::RETARGET_METHOD_DECODER);
+  return absl::OkStatus();
+}
+
+grpc::ServerUnaryReactor* RetargeterService::Retarget(grpc::CallbackServerContext* ctx,
+                                                      const v1::RetargetRequest* req,
+                                                      v1::RetargetResponse* resp) {
+  return RunOnExecutor(ctx, "Retarget", [=] { return RetargetImpl(ctx, req, resp); });
 }
 
 absl::Status RetargeterService::RenderViewImpl(grpc::ServerContext* ctx,

@@ -1,6 +1,15 @@
-// The gRPC service transmomo.v1.Retargeter (sync API). Thin: each RPC converts its request
+// The gRPC service transmomo.v1.Retargeter. Thin: each RPC converts its request
 // (proto_conversion.h), calls the engine (engine.h) and the profile store (profile_store.h),
 // converts the result back, and turns absl::Status into grpc::Status at the edge.
+//
+// Threads: the model RPCs (Encode, Decode, Retarget) use gRPC's callback API and run on a
+// CallExecutor (call_executor.h) of one worker per inference slot, so that gRPC's few callback
+// threads never block on a model call (with the sync API every call paid for hand-offs between
+// gRPC's poller threads and for threads created and destroyed under load). The executor's
+// queue is their admission control: with every worker busy and --max_queued_calls calls
+// waiting, the next is refused at once with RESOURCE_EXHAUSTED; a call that waited past its
+// deadline or whose client cancelled is answered so without running. RenderView (a blocking
+// stream) and the actor RPCs (profile store I/O) stay on the sync API's thread pool.
 //
 // RenderView writes one PNG frame per message with the blocking ServerWriter::Write, so a slow
 // reader blocks the handler (HTTP/2 flow control) instead of making it buffer the video, and
@@ -24,6 +33,7 @@
 
 #include <atomic>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -31,6 +41,7 @@
 #include "absl/status/statusor.h"
 #include "server/actor_profile.h"
 #include "server/api_keys.h"
+#include "server/call_executor.h"
 #include "server/engine.h"
 #include "server/profile_store.h"
 #include "server/request_limits.h"
@@ -50,22 +61,30 @@ struct ServiceCounters {
   std::atomic<int64_t> calls_unauthenticated{0};  // RPCs refused with UNAUTHENTICATED
 };
 
-class RetargeterService final : public v1::Retargeter::Service {
+// The model RPCs on the callback API, the others on the sync API.
+using RetargeterServiceBase =
+    v1::Retargeter::WithCallbackMethod_Encode<v1::Retargeter::WithCallbackMethod_Decode<
+        v1::Retargeter::WithCallbackMethod_Retarget<v1::Retargeter::Service>>>;
+
+class RetargeterService final : public RetargeterServiceBase {
  public:
   // `engine` and `store` must outlive the service. `api_keys` null: no authentication.
+  // `max_queued_calls`: model calls that may wait for a worker (< 0: unbounded). Destroy the
+  // service only after the server has stopped (its workers finish every accepted call).
   RetargeterService(const Engine* engine, ProfileStore* store, RequestLimits limits,
-                    std::shared_ptr<const ApiKeys> api_keys = nullptr);
+                    std::shared_ptr<const ApiKeys> api_keys = nullptr, int max_queued_calls = -1);
 
   // Metadata keys that carry the API key: "authorization: Bearer KEY" or "x-api-key: KEY".
   static constexpr char kAuthorizationHeader[] = "authorization";
   static constexpr char kApiKeyHeader[] = "x-api-key";
 
-  grpc::Status Encode(grpc::ServerContext* ctx, const v1::EncodeRequest* req,
-                      v1::EncodeResponse* resp) override;
-  grpc::Status Decode(grpc::ServerContext* ctx, const v1::DecodeRequest* req,
-                      v1::DecodeResponse* resp) override;
-  grpc::Status Retarget(grpc::ServerContext* ctx, const v1::RetargetRequest* req,
-                        v1::RetargetResponse* resp) override;
+  grpc::ServerUnaryReactor* Encode(grpc::CallbackServerContext* ctx, const v1::EncodeRequest* req,
+                                   v1::EncodeResponse* resp) override;
+  grpc::ServerUnaryReactor* Decode(grpc::CallbackServerContext* ctx, const v1::DecodeRequest* req,
+                                   v1::DecodeResponse* resp) override;
+  grpc::ServerUnaryReactor* Retarget(grpc::CallbackServerContext* ctx,
+                                     const v1::RetargetRequest* req,
+                                     v1::RetargetResponse* resp) override;
   grpc::Status RenderView(grpc::ServerContext* ctx, const v1::RenderViewRequest* req,
                           grpc::ServerWriter<v1::RenderViewResponse>* writer) override;
   grpc::Status CreateActor(grpc::ServerContext* ctx, const v1::CreateActorRequest* req,
@@ -80,6 +99,8 @@ class RetargeterService final : public v1::Retargeter::Service {
   const ServiceCounters& counters() const { return counters_; }
   // RenderView calls holding a render slot now (a refused call counts for an instant).
   int renders_in_flight() const { return renders_in_flight_.load(); }
+  // Model calls waiting for a worker now (part of the admission queue).
+  int calls_queued() const { return executor_.queued(); }
 
  private:
   // A validated retarget with its inputs cleaned, before any model call.
@@ -103,9 +124,20 @@ class RetargeterService final : public v1::Retargeter::Service {
     float start_x = 0;          // target's first-frame hip x (the yaw axis)
     int64_t source_filled = 0, target_filled = 0;
   };
+  // The bodies of the model RPCs, run on the executor.
+  absl::Status EncodeImpl(grpc::ServerContextBase* ctx, const v1::EncodeRequest* req,
+                          v1::EncodeResponse* resp);
+  absl::Status DecodeImpl(grpc::ServerContextBase* ctx, const v1::DecodeRequest* req,
+                          v1::DecodeResponse* resp);
+  absl::Status RetargetImpl(grpc::ServerContextBase* ctx, const v1::RetargetRequest* req,
+                            v1::RetargetResponse* resp);
+  // Queues `work` (an RPC's body) on the executor and finishes the call's reactor with its
+  // status (Finish below); RESOURCE_EXHAUSTED at once when the queue is full.
+  grpc::ServerUnaryReactor* RunOnExecutor(grpc::CallbackServerContext* ctx, const char* rpc,
+                                          std::function<absl::Status()> work);
   // The caller's tenant ("" without authentication), or UNAUTHENTICATED. The one place that
   // reads the key from the call's metadata.
-  absl::StatusOr<std::string> Authenticate(const grpc::ServerContext& ctx) const;
+  absl::StatusOr<std::string> Authenticate(const grpc::ServerContextBase& ctx) const;
   // Fields of `req` are named with `prefix` ("" or "retarget."); an actor target is looked up
   // in the namespace of `tenant`.
   absl::StatusOr<RetargetPlan> PlanRetarget(const v1::RetargetRequest& req,
@@ -127,7 +159,7 @@ class RetargeterService final : public v1::Retargeter::Service {
                                                      const std::string& after, int size,
                                                      bool* more);
   // The call's deadline (limits_.max_deadline_ms from now if it has none) and cancellation.
-  CallContext Call(grpc::ServerContext* ctx) const;
+  CallContext Call(grpc::ServerContextBase* ctx) const;
   // Logs the outcome of an RPC, counts it and converts its status.
   grpc::Status Finish(const char* rpc, const absl::Status& s, absl::Time start);
 
@@ -137,6 +169,7 @@ class RetargeterService final : public v1::Retargeter::Service {
   const std::shared_ptr<const ApiKeys> api_keys_;
   ServiceCounters counters_;
   std::atomic<int> renders_in_flight_{0};
+  CallExecutor executor_;  // last: its workers stop (finishing queued calls) first
 };
 
 }  // namespace transmomo::server

@@ -53,8 +53,8 @@ ABSL_FLAG(std::string, store, "sqlite:transmomo-profiles.db",
 ABSL_FLAG(int, slots, 0, "concurrent inference calls; 0 = cores / threads_per_slot");
 ABSL_FLAG(int, threads_per_slot, 1, "LibTorch intra-op threads per inference call");
 ABSL_FLAG(int, max_queued_calls, 0,
-          "calls that may wait for an inference slot; more get RESOURCE_EXHAUSTED at once "
-          "(0 = 4 x slots, -1 = unbounded)");
+          "model calls that may wait for a worker (and for an inference slot); more get "
+          "RESOURCE_EXHAUSTED at once (0 = 4 x slots, -1 = unbounded)");
 ABSL_FLAG(int64_t, max_frames, 20000, "most frames accepted in one sequence");
 ABSL_FLAG(int, max_message_bytes, 64 << 20, "largest request or response message, bytes");
 ABSL_FLAG(int, min_pollers, 1,

@@ -16,6 +16,7 @@ target_link_libraries(transmomo_service_test_support PUBLIC transmomo_service
 
 add_executable(service_tests
   auth_test.cc
+  call_executor_test.cc
   channel_config_test.cc
   client_commands_test.cc
   conversion_test.cc

@@ -713,10 +713,89 @@ TEST(AdmissionTest, FullQueueAnswersResourceExhaustedAtOnce) {
   EXPECT_EQ(s.error_code(), grpc::RESOURCE_EXHAUSTED) << s.error_message();
   EXPECT_NE(s.error_message().find("--max_queued_calls"), std::string::npos) << s.error_message();
   EXPECT_LT(absl::Now() - start, absl::Seconds(5));  // not the 30 s deadline
-  lease.reset();  // the slot frees: the same call goes through
+  lease.reset();                                     // the slot frees: the same call goes through
   grpc::ClientContext again;
   SetDeadline(&again, 30);
   EXPECT_TRUE(stub->Encode(&again, req, &resp).ok());
+}
+
+// The model workers' queue (server/call_executor.h): one slot, held; call A runs and waits for
+// it, B waits for a worker, and with --max_queued_calls 2 (A and B wait) C is refused at once.
+// Both A and B go through once the slot frees.
+TEST(AdmissionTest, ModelCallsBeyondTheWorkerQueueAreRefusedAtOnce) {
+  auto options = TestServerOptions(Model());
+  options.engine.slots = 1;
+  options.engine.max_queued_calls = 2;
+  TestServer server(options);
+  auto lease = server.server().engine().HoldSlotForTesting();
+  auto stub = server.stub();
+  v1::EncodeRequest req;
+  *req.mutable_sequence() = MakeSequence(Fig::kWalker, 32);
+  grpc::Status a, b;
+  std::thread call_a([&] {
+    grpc::ClientContext ctx;
+    SetDeadline(&ctx, 30);
+    v1::EncodeResponse resp;
+    a = stub->Encode(&ctx, req, &resp);
+  });
+  ASSERT_TRUE(WaitFor([&] { return server.server().engine().slot_usage().waiting == 1; },
+                      absl::Seconds(10)));
+  std::thread call_b([&] {
+    grpc::ClientContext ctx;
+    SetDeadline(&ctx, 30);
+    v1::EncodeResponse resp;
+    b = stub->Encode(&ctx, req, &resp);
+  });
+  ASSERT_TRUE(
+      WaitFor([&] { return server.server().service().calls_queued() == 1; }, absl::Seconds(10)));
+  grpc::ClientContext ctx;
+  SetDeadline(&ctx, 30);
+  v1::EncodeResponse resp;
+  const absl::Time start = absl::Now();
+  const grpc::Status c = stub->Encode(&ctx, req, &resp);
+  EXPECT_EQ(c.error_code(), grpc::RESOURCE_EXHAUSTED) << c.error_message();
+  EXPECT_NE(c.error_message().find("model workers are busy"), std::string::npos)
+      << c.error_message();
+  EXPECT_LT(absl::Now() - start, absl::Seconds(5));
+  lease.reset();
+  call_a.join();
+  call_b.join();
+  EXPECT_TRUE(a.ok()) << a.error_message();
+  EXPECT_TRUE(b.ok()) << b.error_message();
+}
+
+// A call that waited in the workers' queue past its deadline ends as DEADLINE_EXCEEDED on the
+// server too (counted), once a worker reaches it.
+TEST(AdmissionTest, AQueuedCallPastItsDeadlineEndsAsDeadlineExceeded) {
+  auto options = TestServerOptions(Model());
+  options.engine.slots = 1;
+  options.engine.max_queued_calls = 4;
+  TestServer server(options);
+  auto lease = server.server().engine().HoldSlotForTesting();
+  auto stub = server.stub();
+  v1::EncodeRequest req;
+  *req.mutable_sequence() = MakeSequence(Fig::kWalker, 32);
+  grpc::Status a;
+  std::thread call_a([&] {
+    grpc::ClientContext ctx;
+    SetDeadline(&ctx, 30);
+    v1::EncodeResponse resp;
+    a = stub->Encode(&ctx, req, &resp);
+  });
+  ASSERT_TRUE(WaitFor([&] { return server.server().engine().slot_usage().waiting == 1; },
+                      absl::Seconds(10)));
+  const int64_t before = server.server().service().counters().calls_past_deadline.load();
+  grpc::ClientContext ctx;
+  SetDeadline(&ctx, 0.3);
+  v1::EncodeResponse resp;
+  EXPECT_EQ(stub->Encode(&ctx, req, &resp).error_code(), grpc::DEADLINE_EXCEEDED);
+  absl::SleepFor(absl::Milliseconds(400));
+  lease.reset();  // A runs; then the queued call starts, sees its deadline gone
+  call_a.join();
+  EXPECT_TRUE(a.ok()) << a.error_message();
+  EXPECT_TRUE(WaitFor(
+      [&] { return server.server().service().counters().calls_past_deadline.load() > before; },
+      absl::Seconds(5)));
 }
 
 TEST_F(SlotWaitTest, ServerDeadlineEndsTheWaitForASlot) {

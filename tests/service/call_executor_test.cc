@@ -1,0 +1,119 @@
+// CallExecutor (server/call_executor.h): inline runs, the bounded queue and its refusals, FIFO
+// order, and the destructor finishing queued tasks. Plain threads; no gRPC.
+#include "server/call_executor.h"
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <thread>
+#include <vector>
+
+#include "absl/synchronization/mutex.h"
+#include "absl/synchronization/notification.h"
+#include "absl/time/clock.h"
+
+namespace transmomo::server {
+namespace {
+
+// Waits (up to 10 s) until `done` holds.
+bool Eventually(const std::function<bool()>& done) {
+  const absl::Time until = absl::Now() + absl::Seconds(10);
+  while (!done()) {
+    if (absl::Now() > until) return false;
+    absl::SleepFor(absl::Milliseconds(1));
+  }
+  return true;
+}
+
+TEST(CallExecutorTest, AnIdleExecutorRunsTheTaskOnTheCallingThread) {
+  CallExecutor executor(/*capacity=*/2, /*max_queued=*/0);
+  std::thread::id ran_on;
+  EXPECT_TRUE(executor.TryRunInline([&] { ran_on = std::this_thread::get_id(); }));
+  EXPECT_EQ(ran_on, std::this_thread::get_id());
+  EXPECT_EQ(executor.running(), 0);
+}
+
+TEST(CallExecutorTest, OnlyMaxInlineTasksRunInlineAtOnce) {
+  CallExecutor executor(/*capacity=*/2, /*max_queued=*/4, /*max_inline=*/1);
+  absl::Notification inside, release;
+  std::thread first([&] {
+    EXPECT_TRUE(executor.TryRunInline([&] {
+      inside.Notify();
+      release.WaitForNotification();
+    }));
+  });
+  inside.WaitForNotification();
+  // Capacity is free but one task already runs inline: the second goes to a worker.
+  EXPECT_FALSE(executor.TryRunInline([] { ADD_FAILURE() << "ran inline"; }));
+  absl::Notification ran;
+  std::thread::id worker;
+  EXPECT_TRUE(executor.TrySubmit([&] {
+    worker = std::this_thread::get_id();
+    ran.Notify();
+  }));
+  EXPECT_TRUE(ran.WaitForNotificationWithTimeout(absl::Seconds(10)));
+  EXPECT_NE(worker, std::this_thread::get_id());
+  release.Notify();
+  first.join();
+}
+
+TEST(CallExecutorTest, AFullQueueRefusesAtOnceAndQueuedTasksRunInOrder) {
+  CallExecutor executor(/*capacity=*/1, /*max_queued=*/2);
+  absl::Notification started, release;
+  ASSERT_TRUE(executor.TrySubmit([&] {
+    started.Notify();
+    release.WaitForNotification();
+  }));
+  started.WaitForNotification();
+  EXPECT_EQ(executor.running(), 1);
+  absl::Mutex mu;
+  std::vector<int> order;
+  for (int i = 0; i < 2; ++i) {
+    EXPECT_TRUE(executor.TrySubmit([&, i] {
+      absl::MutexLock lock(&mu);
+      order.push_back(i);
+    })) << i;
+  }
+  EXPECT_EQ(executor.queued(), 2);
+  EXPECT_FALSE(executor.TrySubmit([] { ADD_FAILURE() << "a refused task ran"; }));
+  // Capacity is taken and tasks wait: an inline run would overtake them, so it is refused.
+  EXPECT_FALSE(executor.TryRunInline([] { ADD_FAILURE() << "ran inline"; }));
+  release.Notify();
+  EXPECT_TRUE(Eventually([&] {
+    absl::MutexLock lock(&mu);
+    return order.size() == 2;
+  }));
+  EXPECT_EQ(order, (std::vector<int>{0, 1}));
+  EXPECT_TRUE(Eventually([&] { return executor.running() == 0 && executor.queued() == 0; }));
+  EXPECT_TRUE(executor.TryRunInline([] {}));
+}
+
+TEST(CallExecutorTest, ZeroMaxQueuedStillStartsATaskWhenAWorkerIsFree) {
+  CallExecutor executor(/*capacity=*/1, /*max_queued=*/0);
+  ASSERT_TRUE(Eventually([&] { return executor.TrySubmit([] {}); }));
+  absl::Notification started, release;
+  ASSERT_TRUE(Eventually([&] {
+    return executor.TrySubmit([&] {
+      started.Notify();
+      release.WaitForNotification();
+    });
+  }));
+  started.WaitForNotification();
+  EXPECT_FALSE(executor.TrySubmit([] {}));  // the only worker is busy and none may wait
+  release.Notify();
+}
+
+TEST(CallExecutorTest, TheDestructorRunsEveryQueuedTask) {
+  std::atomic<int> ran{0};
+  {
+    CallExecutor executor(/*capacity=*/1, /*max_queued=*/-1);
+    absl::Notification release;
+    ASSERT_TRUE(executor.TrySubmit([&] { release.WaitForNotification(); }));
+    for (int i = 0; i < 50; ++i) ASSERT_TRUE(executor.TrySubmit([&] { ran.fetch_add(1); }));
+    release.Notify();
+  }
+  EXPECT_EQ(ran.load(), 50);
+}
+
+}  // namespace
+}  // namespace transmomo::server
