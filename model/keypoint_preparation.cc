@@ -2,15 +2,15 @@
 #include "model/keypoint_preparation.h"
 
 #include <cmath>
+#include <utility>
 
 #include "absl/strings/str_cat.h"
 #include "model/skeleton.h"
 
 namespace transmomo {
 
-torch::Tensor GaussianSmoothTime(const torch::Tensor& x, double sigma) {
-  if (sigma <= 0 || x.size(0) < 2) return x;
-  const int64_t t = x.size(0);
+void GaussianSmoothRows(std::vector<float>* rows, int64_t frames, int64_t width, double sigma) {
+  if (sigma <= 0 || frames < 2) return;
   const int64_t radius = static_cast<int64_t>(std::ceil(4.0 * sigma));
   std::vector<float> kernel(2 * radius + 1);
   double sum = 0;
@@ -20,34 +20,55 @@ torch::Tensor GaussianSmoothTime(const torch::Tensor& x, double sigma) {
   }
   for (auto& k : kernel) k = static_cast<float>(k / sum);
   // scipy 'reflect' (half-sample symmetric): ... x1 x0 | x0 x1 ... ; repeated for short inputs.
-  auto reflect = [t](int64_t n) {
-    const int64_t period = 2 * t;
+  auto reflect = [frames](int64_t n) {
+    const int64_t period = 2 * frames;
     n = ((n % period) + period) % period;
-    return n < t ? n : period - 1 - n;
+    return n < frames ? n : period - 1 - n;
   };
-  auto flat = x.reshape({t, -1}).contiguous();
-  auto out = torch::zeros_like(flat);
-  for (int64_t i = -radius; i <= radius; ++i) {
-    std::vector<int64_t> idx(t);
-    for (int64_t f = 0; f < t; ++f) idx[f] = reflect(f + i);
-    out += kernel[i + radius] * flat.index_select(0, torch::tensor(idx, torch::kLong));
+  const std::vector<float>& in = *rows;
+  std::vector<float> out(in.size(), 0.0f);
+  for (int64_t i = -radius; i <= radius; ++i) {  // tap by tap, as the tensor version summed
+    const float k = kernel[i + radius];
+    for (int64_t f = 0; f < frames; ++f) {
+      const float* src = in.data() + reflect(f + i) * width;
+      float* dst = out.data() + f * width;
+      for (int64_t c = 0; c < width; ++c) dst[c] += k * src[c];
+    }
   }
-  return out.view(x.sizes());
+  *rows = std::move(out);
+}
+
+torch::Tensor GaussianSmoothTime(const torch::Tensor& x, double sigma) {
+  if (sigma <= 0 || x.size(0) < 2) return x;
+  const int64_t t = x.size(0);
+  auto flat = x.reshape({t, -1}).to(torch::kFloat32).contiguous();
+  std::vector<float> rows(flat.data_ptr<float>(), flat.data_ptr<float>() + flat.numel());
+  GaussianSmoothRows(&rows, t, flat.size(1), sigma);
+  return torch::from_blob(rows.data(), flat.sizes(), torch::kFloat32).clone().view(x.sizes());
 }
 
 absl::StatusOr<PreparedKeypoints> PrepareKeypoints(const Keypoints2d& input,
                                                    const PrepareOptions& options) {
+  auto rows = PrepareKeypointRows(input, options);
+  if (!rows.ok()) return rows.status();
+  PreparedKeypoints out;
+  out.joints =
+      torch::from_blob(rows->xy.data(), {input.frames, kNumJoints, 2}, torch::kFloat32).clone();
+  out.filled_points = rows->filled_points;
+  return out;
+}
+
+absl::StatusOr<PreparedKeypointRows> PrepareKeypointRows(const Keypoints2d& input,
+                                                         const PrepareOptions& options) {
   const int64_t t = input.frames;
   if (t <= 0) return absl::InvalidArgumentError("the sequence has no frames");
   if (input.xy.size() != static_cast<size_t>(t * kNumJoints * 2)) {
-    return absl::InvalidArgumentError(absl::StrCat("expected ", t * kNumJoints * 2,
-                                                   " coordinates (frames x 15 x 2), got ",
-                                                   input.xy.size()));
+    return absl::InvalidArgumentError(absl::StrCat(
+        "expected ", t * kNumJoints * 2, " coordinates (frames x 15 x 2), got ", input.xy.size()));
   }
   if (!input.confidence.empty() && input.confidence.size() != static_cast<size_t>(t * kNumJoints)) {
-    return absl::InvalidArgumentError(absl::StrCat("expected ", t * kNumJoints,
-                                                   " confidences (frames x 15), got ",
-                                                   input.confidence.size()));
+    return absl::InvalidArgumentError(absl::StrCat(
+        "expected ", t * kNumJoints, " confidences (frames x 15), got ", input.confidence.size()));
   }
   std::vector<float> xy = input.xy;
   std::vector<char> valid(t * kNumJoints);
@@ -55,8 +76,8 @@ absl::StatusOr<PreparedKeypoints> PrepareKeypoints(const Keypoints2d& input,
     for (int j = 0; j < kNumJoints; ++j) {
       const float x = xy[(f * kNumJoints + j) * 2], y = xy[(f * kNumJoints + j) * 2 + 1];
       if (!std::isfinite(x) || !std::isfinite(y)) {
-        return absl::InvalidArgumentError(absl::StrCat("frame ", f, " joint ", std::string(kJointNames[j]),
-                                                       ": coordinates are not finite"));
+        return absl::InvalidArgumentError(absl::StrCat(
+            "frame ", f, " joint ", std::string(kJointNames[j]), ": coordinates are not finite"));
       }
       const float c = input.confidence.empty() ? 1.0f : input.confidence[f * kNumJoints + j];
       valid[f * kNumJoints + j] = c >= options.min_confidence && !(x == 0 && y == 0);
@@ -70,15 +91,16 @@ absl::StatusOr<PreparedKeypoints> PrepareKeypoints(const Keypoints2d& input,
     torso_frames += v[kRShoulder] && v[kLShoulder] && v[kRHip] && v[kLHip];
   }
   if (torso_frames == 0 || torso_frames < options.min_valid_fraction * t) {
-    return absl::InvalidArgumentError(absl::StrCat(
-        "only ", torso_frames, " of ", t,
-        " frames show both shoulders and both hips; the body cannot be placed"));
+    return absl::InvalidArgumentError(
+        absl::StrCat("only ", torso_frames, " of ", t,
+                     " frames show both shoulders and both hips; the body cannot be placed"));
   }
-  PreparedKeypoints out;
+  PreparedKeypointRows out;
   for (int j = 0; j < kNumJoints; ++j) {
     if (j == kNeck || j == kMidHip) continue;
     std::vector<int64_t> seen;
-    for (int64_t f = 0; f < t; ++f) if (valid[f * kNumJoints + j]) seen.push_back(f);
+    for (int64_t f = 0; f < t; ++f)
+      if (valid[f * kNumJoints + j]) seen.push_back(f);
     if (seen.empty()) {
       return absl::InvalidArgumentError(
           absl::StrCat("joint ", std::string(kJointNames[j]), " is missing in every frame"));
@@ -89,19 +111,24 @@ absl::StatusOr<PreparedKeypoints> PrepareKeypoints(const Keypoints2d& input,
       ++out.filled_points;
       while (k + 1 < seen.size() && seen[k + 1] < f) ++k;
       int64_t a = seen[k], b = seen[std::min(k + 1, seen.size() - 1)];
-      if (a > f) b = a;                 // before the first observation
-      if (b < f) a = b;                 // after the last
+      if (a > f) b = a;  // before the first observation
+      if (b < f) a = b;  // after the last
       const float w = (b == a) ? 0.0f : static_cast<float>(f - a) / static_cast<float>(b - a);
       for (int d = 0; d < 2; ++d) {
-        xy[(f * kNumJoints + j) * 2 + d] = (1 - w) * xy[(a * kNumJoints + j) * 2 + d] +
-                                           w * xy[(b * kNumJoints + j) * 2 + d];
+        xy[(f * kNumJoints + j) * 2 + d] =
+            (1 - w) * xy[(a * kNumJoints + j) * 2 + d] + w * xy[(b * kNumJoints + j) * 2 + d];
       }
     }
   }
-  auto joints = torch::from_blob(xy.data(), {t, kNumJoints, 2}, torch::kFloat32).clone();
-  joints.select(1, kNeck).copy_(0.5 * (joints.select(1, kRShoulder) + joints.select(1, kLShoulder)));
-  joints.select(1, kMidHip).copy_(0.5 * (joints.select(1, kRHip) + joints.select(1, kLHip)));
-  out.joints = GaussianSmoothTime(joints, options.smoothing_sigma);
+  for (int64_t f = 0; f < t; ++f) {
+    float* p = xy.data() + f * kNumJoints * 2;
+    for (int d = 0; d < 2; ++d) {
+      p[kNeck * 2 + d] = 0.5f * (p[kRShoulder * 2 + d] + p[kLShoulder * 2 + d]);
+      p[kMidHip * 2 + d] = 0.5f * (p[kRHip * 2 + d] + p[kLHip * 2 + d]);
+    }
+  }
+  GaussianSmoothRows(&xy, t, kNumJoints * 2, options.smoothing_sigma);
+  out.xy = std::move(xy);
   return out;
 }
 

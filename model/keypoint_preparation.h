@@ -6,10 +6,10 @@
 #ifndef TRANSMOMO_MODEL_KEYPOINT_PREPARATION_H_
 #define TRANSMOMO_MODEL_KEYPOINT_PREPARATION_H_
 
+#include <torch/torch.h>
+
 #include <cstdint>
 #include <vector>
-
-#include <torch/torch.h>
 
 #include "absl/status/statusor.h"
 
@@ -23,13 +23,19 @@ struct Keypoints2d {
 };
 
 struct PrepareOptions {
-  float min_confidence = 0.05f;   // points under it are missing; (0, 0) points are missing too
-  double smoothing_sigma = 0.0;   // frames; 0 = off, 2 = the paper's setting
-  double min_valid_fraction = 0.0;// reject when fewer frames than this have the whole torso
+  float min_confidence = 0.05f;     // points under it are missing; (0, 0) points are missing too
+  double smoothing_sigma = 0.0;     // frames; 0 = off, 2 = the paper's setting
+  double min_valid_fraction = 0.0;  // reject when fewer frames than this have the whole torso
 };
 
 struct PreparedKeypoints {
-  torch::Tensor joints;  // [frames, 15, 2] pixels, complete, midpoints recomputed
+  torch::Tensor joints;       // [frames, 15, 2] pixels, complete, midpoints recomputed
+  int64_t filled_points = 0;  // how many (frame, joint) points were filled in
+};
+
+// The same as plain floats (no tensor operations: the server prepares every request with it).
+struct PreparedKeypointRows {
+  std::vector<float> xy;      // [frames, 15, 2] pixels, complete, midpoints recomputed
   int64_t filled_points = 0;  // how many (frame, joint) points were filled in
 };
 
@@ -38,10 +44,15 @@ struct PreparedKeypoints {
 // (both shoulders and both hips).
 absl::StatusOr<PreparedKeypoints> PrepareKeypoints(const Keypoints2d& input,
                                                    const PrepareOptions& options = {});
+// The same in plain loops; PrepareKeypoints is this plus one tensor copy.
+absl::StatusOr<PreparedKeypointRows> PrepareKeypointRows(const Keypoints2d& input,
+                                                         const PrepareOptions& options = {});
 
 // Gaussian smoothing along time of [T, ...] with reflected edges (scipy's gaussian_filter1d
 // with truncate 4): a (2 * ceil(4 sigma) + 1)-tap kernel.
 torch::Tensor GaussianSmoothTime(const torch::Tensor& x, double sigma);
+// The same on `frames` rows of `width` floats each, in place.
+void GaussianSmoothRows(std::vector<float>* rows, int64_t frames, int64_t width, double sigma);
 
 }  // namespace transmomo
 

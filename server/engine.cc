@@ -136,17 +136,11 @@ absl::StatusOr<PreparedClip> Engine::Prepare(const Clip& clip, double smoothing_
   in.confidence = clip.confidence;
   PrepareOptions options;
   options.smoothing_sigma = smoothing_sigma;
-  absl::StatusOr<PreparedKeypoints> prepared;
-  try {
-    torch::InferenceMode guard;
-    prepared = PrepareKeypoints(in, options);
-  } catch (const std::exception& e) {
-    return absl::InternalError(absl::StrCat("keypoint cleaning failed: ", e.what()));
-  }
+  auto prepared = PrepareKeypointRows(in, options);  // plain loops, no tensor operations
   if (!prepared.ok()) return prepared.status();
   PreparedClip out;
   out.frames = clip.frames;
-  out.xy = ToVector(prepared->joints);
+  out.xy = std::move(prepared->xy);
   out.filled_points = prepared->filled_points;
   out.width = clip.width;
   out.height = clip.height;

@@ -61,7 +61,7 @@ class Engine {
 
   // Cleans keypoints (model/keypoint_preparation.h): fills missing points, optional Gaussian
   // smoothing of `smoothing_sigma` frames. INVALID_ARGUMENT with the reason. Cheap O(frames)
-  // tensor arithmetic, so it runs outside the inference slots.
+  // loops (no tensor operations), so it runs outside the inference slots.
   absl::StatusOr<PreparedClip> Prepare(const Clip& clip, double smoothing_sigma) const;
 
   // Model calls below: INTERNAL "<what>: the model produced non-finite values" (marked

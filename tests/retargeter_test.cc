@@ -189,10 +189,10 @@ TEST(LimbLengthsTest, MedianGroupLengthsAndSetLimbLengthsByHand) {
   // the median over three frames ignores it; left and right thighs average.
   auto frame = torch::zeros({kNumJoints, 2});
   for (int j : {kNeck, kNose, kRShoulder, kRElbow, kRWrist, kLShoulder, kLElbow, kLWrist, kRHip,
-                kRKnee, kRAnkle, kLHip, kLKnee, kLAnkle}) {  // parents first
+                kRKnee, kRAnkle, kLHip, kLKnee, kLAnkle}) {       // parents first
     frame[j] = frame[kParents[j]] + torch::tensor({0.6f, 0.8f});  // every limb of length 1
   }
-  auto joints = frame.unsqueeze(0).repeat({3, 1, 1}).unsqueeze(0);  // [1, 3, 15, 2]
+  auto joints = frame.unsqueeze(0).repeat({3, 1, 1}).unsqueeze(0);   // [1, 3, 15, 2]
   joints[0][0].narrow(0, kRKnee, 2) += torch::tensor({1.2f, 1.6f});  // r_thigh 3 in frame 0
   auto lengths = MedianGroupLengths(joints);
   ASSERT_EQ(lengths.sizes(), torch::IntArrayRef({1, kNumLimbGroups}));
@@ -306,6 +306,55 @@ TEST(KeypointPreparationTest, GaussianSmoothingKeepsConstantsAndLength) {
   auto s = GaussianSmoothTime(step, 2.0);
   EXPECT_NEAR(s[19].item<float>() + s[20].item<float>(), 1.0f, 1e-5);  // symmetric
   EXPECT_GT(s[19].item<float>(), 0.3f);
+}
+
+// The plain-loop smoothing against a direct evaluation of scipy's gaussian_filter1d (mode
+// 'reflect', truncate 4) on a clip shorter than the kernel's radius (reflected more than once).
+TEST(KeypointPreparationTest, GaussianSmoothRowsIsScipysReflectFilter) {
+  const int64_t frames = 5, width = 2;
+  const double sigma = 2.0;  // radius 8 > frames
+  std::vector<float> rows = {0, 10, 1, 11, 4, 9, 9, 3, 16, 0};
+  const std::vector<float> in = rows;
+  GaussianSmoothRows(&rows, frames, width, sigma);
+  auto reflect = [&](int64_t n) {  // half-sample symmetric, by repeated mirroring
+    while (n < 0 || n >= frames) n = n < 0 ? -n - 1 : 2 * frames - n - 1;
+    return n;
+  };
+  for (int64_t f = 0; f < frames; ++f) {
+    for (int64_t c = 0; c < width; ++c) {
+      double num = 0, den = 0;
+      for (int64_t i = -8; i <= 8; ++i) {
+        const double k = std::exp(-0.5 * i * i / (sigma * sigma));
+        num += k * in[reflect(f + i) * width + c];
+        den += k;
+      }
+      EXPECT_NEAR(rows[f * width + c], num / den, 1e-4) << "frame " << f << " column " << c;
+    }
+  }
+}
+
+// PrepareKeypoints is PrepareKeypointRows plus a tensor copy: the same numbers and counts.
+TEST(KeypointPreparationTest, RowsAndTensorPreparationAgree) {
+  Keypoints2d k;
+  k.frames = 12;
+  for (int64_t f = 0; f < k.frames; ++f) {
+    for (int j = 0; j < kNumJoints; ++j) {
+      k.xy.push_back(100.0f + 3.0f * j + f);
+      k.xy.push_back(200.0f - 2.0f * j + 0.5f * f);
+      k.confidence.push_back((f + j) % 5 == 0 && j != kRHip ? 0.0f : 0.9f);
+    }
+  }
+  PrepareOptions options;
+  options.smoothing_sigma = 1.5;
+  auto rows = PrepareKeypointRows(k, options);
+  auto tensor = PrepareKeypoints(k, options);
+  ASSERT_TRUE(rows.ok()) << rows.status();
+  ASSERT_TRUE(tensor.ok()) << tensor.status();
+  EXPECT_GT(rows->filled_points, 0);
+  EXPECT_EQ(rows->filled_points, tensor->filled_points);
+  auto t = tensor->joints.contiguous();
+  ASSERT_EQ(t.numel(), static_cast<int64_t>(rows->xy.size()));
+  EXPECT_TRUE(std::equal(rows->xy.begin(), rows->xy.end(), t.data_ptr<float>()));
 }
 
 }  // namespace
