@@ -29,8 +29,11 @@ struct Engine::Impl {
 
 namespace {
 
+// A tensor over `v`'s floats without a copy. Model calls only read their inputs (transmomo::
+// Retargeter's methods are const on theirs), and every tensor made here lives only inside the
+// model call that reads it, while `v` (the request's prepared clip or codes) outlives it.
 torch::Tensor FromVector(const std::vector<float>& v, std::vector<int64_t> shape) {
-  return torch::from_blob(const_cast<float*>(v.data()), shape, torch::kFloat32).clone();
+  return torch::from_blob(const_cast<float*>(v.data()), shape, torch::kFloat32);
 }
 
 std::vector<float> ToVector(const torch::Tensor& t) {
