@@ -1,8 +1,9 @@
 # transmomo-bench: Google Benchmark binary (BM_Retarget/<T>, BM_RetargetCached/<T>, BM_TrainStep,
 # BM_DrawLabelMap, BM_EncodePng, BM_RenderFrame).
-add_executable(transmomo-bench retarget_bench.cc train_step_bench.cc render_bench.cc)
-target_link_libraries(transmomo-bench PRIVATE transmomo_training transmomo_render benchmark::benchmark
-  benchmark::benchmark_main)
+add_executable(transmomo-bench bench_main.cc retarget_bench.cc train_step_bench.cc
+  render_bench.cc)
+target_link_libraries(transmomo-bench PRIVATE transmomo_training transmomo_render
+  benchmark::benchmark)
 target_compile_options(transmomo-bench PRIVATE ${TRANSMOMO_WARNINGS})
 
 # Inputs and set-ups shared by transmomo-bench and transmomo-bench-compare (bench_fixtures.h).

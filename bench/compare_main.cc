@@ -34,6 +34,7 @@
 #include "model/safetensors.h"
 #include "model/skeleton.h"
 #include "model/time_major_network.h"
+#include "model/training/heap_settings.h"
 #include "nlohmann/json.hpp"
 
 ABSL_FLAG(std::string, write_inputs, "", "write the shared inputs to this safetensors file, exit");
@@ -313,6 +314,8 @@ int TimeOurs(const std::string& path, const std::vector<int64_t>& frames,
 }  // namespace transmomo
 
 int main(int argc, char** argv) {
+  // As transmomo-train runs (the training step's case); see model/training/heap_settings.h.
+  transmomo::RestartWithTrainingHeapSettings(argv);
   absl::ParseCommandLine(argc, argv);
   const auto frames = transmomo::ParseInts(absl::GetFlag(FLAGS_frames), "frames");
   const auto threads = transmomo::ParseInts(absl::GetFlag(FLAGS_threads), "threads");

@@ -5,6 +5,7 @@ add_subdirectory(mocap)
 find_package(OpenMP REQUIRED)
 
 add_library(transmomo_model STATIC
+  fast_dropout.cc
   keypoint_preparation.cc
   learning_space.cc
   learning_space_buffers.cc
@@ -30,6 +31,7 @@ add_library(transmomo_training STATIC
   training/batch_mix.cc
   training/batch_queue.cc
   training/distributed.cc
+  training/heap_settings.cc
   training/losses.cc
   training/mocap_corpus.cc
   training/mocap_sampler.cc

@@ -1,6 +1,8 @@
 // Layer definitions of the TransMoMo network; see network.h.
 #include "model/network.h"
 
+#include "model/fast_dropout.h"
+
 namespace transmomo {
 namespace {
 
@@ -22,8 +24,9 @@ torch::Tensor LeakyRelu(const torch::Tensor& x) {
 
 // Nearest-neighbour upsampling by 2 along time: [B,C,L] -> [B,C,2L].
 torch::Tensor Upsample2(const torch::Tensor& x) {
-  return x.unsqueeze(3).expand({x.size(0), x.size(1), x.size(2), 2}).reshape(
-      {x.size(0), x.size(1), 2 * x.size(2)});
+  return x.unsqueeze(3)
+      .expand({x.size(0), x.size(1), x.size(2), 2})
+      .reshape({x.size(0), x.size(1), 2 * x.size(2)});
 }
 
 }  // namespace
@@ -73,7 +76,7 @@ DecoderImpl::DecoderImpl() {
 }
 
 DecoderImpl::UpsampleConvKernels DecoderImpl::Kernels(const torch::Tensor& weight,
-                                                     const torch::Tensor& bias) {
+                                                      const torch::Tensor& bias) {
   auto w = [&](int k) { return weight.narrow(2, k, 1); };
   auto zero = torch::zeros_like(w(0));
   auto even = torch::cat({w(0), w(1) + w(2), w(3) + w(4), w(5) + w(6), zero}, 2);  // x[i-2 .. i+1]
@@ -124,23 +127,28 @@ void DecoderImpl::PrepareInference() {
   prepared_ = true;
 }
 
+torch::Tensor DecoderImpl::Dropout(const torch::Tensor& x) const {
+  return dropout_->is_training() ? FastDropout(x, dropout_->options.p()) : x;
+}
+
 torch::Tensor DecoderImpl::forward(const torch::Tensor& motion, const torch::Tensor& body,
                                    const torch::Tensor& view) {
   const bool cached = prepared_ && !is_training();
   // Below 16 code steps (128 frames) at inference, the literal form's 3 convolutions cost less
   // than the reformulation's 12 smaller ones (measured at batch 1, one thread).
-  if (cached && motion.size(0) == 1 && motion.size(2) < 16) return ForwardReference(motion, body, view);
+  if (cached && motion.size(0) == 1 && motion.size(2) < 16)
+    return ForwardReference(motion, body, view);
   const int64_t m = motion.size(1);
   const auto& w0 = conv0_->weight;  // [256, 392, 7]
   // Constant channels: the kernel summed over time, applied to the codes -> [B, 256].
   auto constant = torch::cat({body, view}, 1);
-  auto code_bias = torch::matmul(
-      constant, cached ? code_matrix_ : w0.narrow(1, m, w0.size(1) - m).sum(2).t());
+  auto code_bias =
+      torch::matmul(constant, cached ? code_matrix_ : w0.narrow(1, m, w0.size(1) - m).sum(2).t());
   auto x = UpsampleConv(motion, cached ? k0_ : Kernels(w0.narrow(1, 0, m), conv0_->bias)) +
            code_bias.unsqueeze(2);
-  x = LeakyRelu(dropout_->forward(x));
+  x = LeakyRelu(Dropout(x));
   x = UpsampleConv(x, cached ? k1_ : Kernels(conv1_->weight, conv1_->bias));
-  x = LeakyRelu(dropout_->forward(x));
+  x = LeakyRelu(Dropout(x));
   return UpsampleConv(x, cached ? k2_ : Kernels(conv2_->weight, conv2_->bias));
 }
 
@@ -150,8 +158,8 @@ torch::Tensor DecoderImpl::ForwardReference(const torch::Tensor& motion, const t
   auto x = torch::cat({motion, body.unsqueeze(2).expand({b, body.size(1), l}),
                        view.unsqueeze(2).expand({b, view.size(1), l})},
                       1);
-  x = LeakyRelu(dropout_->forward(conv0_->forward(ReflectPad(Upsample2(x), 3))));
-  x = LeakyRelu(dropout_->forward(conv1_->forward(ReflectPad(Upsample2(x), 3))));
+  x = LeakyRelu(Dropout(conv0_->forward(ReflectPad(Upsample2(x), 3))));
+  x = LeakyRelu(Dropout(conv1_->forward(ReflectPad(Upsample2(x), 3))));
   return conv2_->forward(ReflectPad(Upsample2(x), 3));
 }
 
@@ -165,7 +173,7 @@ DiscriminatorImpl::DiscriminatorImpl() {
 torch::Tensor DiscriminatorImpl::forward(const torch::Tensor& x) {
   auto y = LeakyRelu(conv0_->forward(ReflectPad(x, 3)));
   y = LeakyRelu(conv1_->forward(ReflectPad(y, 3)));
-  y = LeakyRelu(conv2_->forward(ReflectPad(y, 3)));      // [B,128,T/8]
+  y = LeakyRelu(conv2_->forward(ReflectPad(y, 3)));     // [B,128,T/8]
   return head_->forward(y.transpose(1, 2)).squeeze(2);  // [B,T/8]
 }
 

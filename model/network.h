@@ -25,7 +25,8 @@ inline constexpr int kViewCodeChannels = 8;
 inline constexpr int kTemporalDownsampling = 8;
 inline constexpr int kMinFrames = 24;  // the shortest length the encoders accept
 
-// Motion encoder E_m: 3 x [ReflectionPad(3), Conv1d(k8, s2), LeakyReLU(0.2)], channels 30-64-128-128.
+// Motion encoder E_m: 3 x [ReflectionPad(3), Conv1d(k8, s2), LeakyReLU(0.2)], channels
+// 30-64-128-128.
 class MotionEncoderImpl : public torch::nn::Module {
  public:
   MotionEncoderImpl();
@@ -80,7 +81,7 @@ class DecoderImpl : public torch::nn::Module {
   // forward() calls in eval mode use them instead of re-deriving them per call. Call again
   // after the weights change; training mode never uses them.
   void PrepareInference();
-  // Dropout probability used in training mode (the reference's 0.2).
+  // Dropout probability used in training mode (the reference's 0.2; FastDropout's masks).
   void SetDropout(double p) { dropout_->options.p(p); }
 
  private:
@@ -92,6 +93,8 @@ class DecoderImpl : public torch::nn::Module {
   };
   static UpsampleConvKernels Kernels(const torch::Tensor& weight, const torch::Tensor& bias);
   static torch::Tensor UpsampleConv(const torch::Tensor& x, const UpsampleConvKernels& k);
+  // dropout_'s probability, applied by FastDropout (fast_dropout.h) in training mode.
+  torch::Tensor Dropout(const torch::Tensor& x) const;
 
   torch::nn::Conv1d conv0_{nullptr}, conv1_{nullptr}, conv2_{nullptr};
   torch::nn::Dropout dropout_{nullptr};

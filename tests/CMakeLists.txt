@@ -10,6 +10,7 @@ add_executable(model_tests
   distributed_test.cc
   evaluation_test.cc
   learning_space_test.cc
+  fast_dropout_test.cc
   network_test.cc
   perturbation_test.cc
   retargeter_test.cc

@@ -37,6 +37,7 @@
 #include "absl/flags/flag.h"
 #include "absl/flags/parse.h"
 #include "absl/flags/usage.h"
+#include "model/training/heap_settings.h"
 #include "spdlog/spdlog.h"
 #include "tools/training_data.h"
 #include "tools/training_run.h"
@@ -50,7 +51,8 @@ ABSL_FLAG(std::string, out, "", "run folder for checkpoints, logs and the final 
 ABSL_FLAG(std::optional<int64_t>, steps, std::nullopt,
           "total training steps (the learning-rate schedule spans them); default 20000, "
           "500 with --init");
-ABSL_FLAG(int64_t, batch, 64, "batch size per process (data-parallel: the global batch is batch x WORLD_SIZE)");
+ABSL_FLAG(int64_t, batch, 64,
+          "batch size per process (data-parallel: the global batch is batch x WORLD_SIZE)");
 ABSL_FLAG(int, threads, 2, "LibTorch intra-op threads");
 ABSL_FLAG(uint64_t, seed, 1, "seed of the initialisation, the data stream and the split");
 ABSL_FLAG(bool, resume, false, "continue from --out/checkpoint.safetensors");
@@ -144,8 +146,11 @@ int EvaluateOnly(const TrainingRunOptions& o) {
   }
   const std::string path = absl::GetFlag(FLAGS_eval_json);
   if (!path.empty()) {
-    nlohmann::json doc = {{"model", model}, {"data", o.data}, {"exclude", o.exclude},
-                          {"seed", o.seed}, {"losses", j}};
+    nlohmann::json doc = {{"model", model},
+                          {"data", o.data},
+                          {"exclude", o.exclude},
+                          {"seed", o.seed},
+                          {"losses", j}};
     std::ofstream(path) << doc.dump(2) << "\n";
   }
   return 0;
@@ -187,9 +192,16 @@ int Run() {
 }  // namespace transmomo
 
 int main(int argc, char** argv) {
+  // glibc's allocator tunables for training (heap_settings.h): first, before any allocation.
+  const bool heap_settings = transmomo::RestartWithTrainingHeapSettings(argv);
   absl::SetProgramUsageMessage(
       "Trains or fine-tunes the TransMoMo network on motion capture and 2D keypoints (see "
       "--help).");
   absl::ParseCommandLine(argc, argv);
+  if (!heap_settings) {
+    spdlog::warn(
+        "glibc's default heap settings (TRANSMOMO_DEFAULT_HEAP=1, or the restart "
+        "failed): steps may be slower");
+  }
   return transmomo::Run();
 }
