@@ -55,9 +55,9 @@ struct ServerOptions {
   RequestLimits limits;
   int max_message_bytes = 64 << 20;  // receive and send limit per message
   // gRPC sync-server threads kept polling for calls (at least / at most); the defaults are
-  // gRPC's. Many ready pollers avoid a thread created per burst under many callers, and cost a
-  // single caller latency (16 / 32 on 2 cores, T=64 retargets: 16 callers 1,624-1,763 ->
-  // 1,954-2,309 calls/s; one caller p50 0.64-0.71 -> 0.83-1.21 ms; docs/performance.md).
+  // gRPC's. They serve RenderView and the actor RPCs; the model RPCs are on the callback API
+  // (retargeter_service.h). Measured when Retarget was still on the sync API: 16 / 32 gave 16
+  // callers 15-30 % more calls/s and one caller 20-70 % more latency (docs/performance.md).
   int min_pollers = 1;
   int max_pollers = 2;
   int warmup_iterations = 3;

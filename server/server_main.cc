@@ -12,7 +12,7 @@
 //   --profile_cache_ttl_ms MS  how long cached profiles are served (default 2000 redis, inf sqlite)
 //   --slots N --threads_per_slot N   concurrent model calls x LibTorch threads (<= cores)
 //   --max_frames N --max_message_bytes N --drain_seconds S --warmup N --log_level LEVEL
-//   --min_pollers N --max_pollers N   gRPC threads kept ready for calls
+//   --min_pollers N --max_pollers N   gRPC sync threads (RenderView, actor calls)
 //   --max_deadline_ms MS      deadline of calls that set none (default 300000)
 //   --max_concurrent_renders N  RenderView calls at once (default 2 x cores)
 //   --api-keys FILE           lines "KEY TENANT" or "sha256:HEX TENANT" (server/api_keys.h):
@@ -58,8 +58,9 @@ ABSL_FLAG(int, max_queued_calls, 0,
 ABSL_FLAG(int64_t, max_frames, 20000, "most frames accepted in one sequence");
 ABSL_FLAG(int, max_message_bytes, 64 << 20, "largest request or response message, bytes");
 ABSL_FLAG(int, min_pollers, 1,
-          "gRPC threads kept ready for calls (gRPC's default; near the callers for throughput)");
-ABSL_FLAG(int, max_pollers, 2, "most gRPC threads polling for calls at once (>= --min_pollers)");
+          "gRPC sync-API threads kept ready for RenderView and actor calls (gRPC's default)");
+ABSL_FLAG(int, max_pollers, 2,
+          "most gRPC sync-API threads polling for calls at once (>= --min_pollers)");
 ABSL_FLAG(int, profile_cache, 256, "actor profiles kept in the LRU cache");
 ABSL_FLAG(int64_t, profile_cache_ttl_ms, -1,
           "how long a cached actor profile may be served, milliseconds (with several replicas on "
