@@ -6,8 +6,8 @@
 #   - 16 callers, the same calls, against the reference's batch-64 throughput (T = 64, 2 threads).
 # The server runs the shipped model with its defaults (2 inference slots on 2 cores) and
 # --max_queued_calls 64 (16 callers must be able to wait); the client shares the machine.
-# Prints one JSON object; the stricter of the two reference measurements is used for each ratio
-# (the faster retarget, the higher throughput).
+# Prints one JSON object; the strictest of three reference measurements (before, after, and with
+# glibc's heap tunables) is used for each ratio (the faster retarget, the higher throughput).
 #
 # Usage: scripts/bench-serving.sh [SECONDS per load run, default 10]   (needs a build and
 #        Debian's python3-torch; stop other CPU-heavy work first)
@@ -31,6 +31,11 @@ reference() {
     "${protocol[@]}" > "$1"
 }
 reference "$work/reference_before.json"
+# The reference once more with glibc's heap tunables (model/training/heap_settings.h): its
+# batch rate has a slow and a fast mode that depend on whether its buffers stay in the heap,
+# and with the tunables it stays in the fast one (docs/performance.md).
+MALLOC_MMAP_THRESHOLD_=1073741824 MALLOC_TRIM_THRESHOLD_=1073741824 MALLOC_TOP_PAD_=268435456 \
+  reference "$work/reference_heap.json"
 
 # A 64-frame source (the first 64 frames of the example dance) and the example walker as actor.
 "$python" - "$root/examples/dancer.json" "$work/dancer64.json" <<'EOF'
@@ -60,13 +65,14 @@ reference "$work/reference_after.json"
 import json, os, sys
 work = sys.argv[1]
 load = lambda name: json.load(open(os.path.join(work, name)))
-refs = [load("reference_before.json"), load("reference_after.json")]
+refs = [load("reference_before.json"), load("reference_after.json"), load("reference_heap.json")]
 ref_ms = [r["retarget_ms"]["threads=1"]["T=64"]["median_ms"] for r in refs]
 ref_rate = [r["batch_throughput"]["threads=2"]["seq_per_s"] for r in refs]
 one, many = load("callers1.json"), load("callers16.json")
 r1, r16 = one["by_method"]["Retarget"], many["by_method"]["Retarget"]
 strict_ms, strict_rate = min(ref_ms), max(ref_rate)
 out = {
+    # [before the load, after it, with the heap tunables]
     "reference": {"retarget_T64_1thread_median_ms": ref_ms,
                   "batch64_T64_2threads_seq_per_s": ref_rate},
     "ours": {
