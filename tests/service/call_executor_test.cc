@@ -11,19 +11,13 @@
 #include "absl/synchronization/mutex.h"
 #include "absl/synchronization/notification.h"
 #include "absl/time/clock.h"
+#include "tests/service/wait_for.h"
 
 namespace transmomo::server {
 namespace {
 
-// Waits (up to 10 s) until `done` holds.
-bool Eventually(const std::function<bool()>& done) {
-  const absl::Time until = absl::Now() + absl::Seconds(10);
-  while (!done()) {
-    if (absl::Now() > until) return false;
-    absl::SleepFor(absl::Milliseconds(1));
-  }
-  return true;
-}
+using transmomo::testing::WaitFor;
+constexpr absl::Duration kWait = absl::Seconds(10);
 
 TEST(CallExecutorTest, AnIdleExecutorRunsTheTaskOnTheCallingThread) {
   CallExecutor executor(/*capacity=*/2, /*max_queued=*/0);
@@ -79,25 +73,29 @@ TEST(CallExecutorTest, AFullQueueRefusesAtOnceAndQueuedTasksRunInOrder) {
   // Capacity is taken and tasks wait: an inline run would overtake them, so it is refused.
   EXPECT_FALSE(executor.TryRunInline([] { ADD_FAILURE() << "ran inline"; }));
   release.Notify();
-  EXPECT_TRUE(Eventually([&] {
-    absl::MutexLock lock(&mu);
-    return order.size() == 2;
-  }));
+  EXPECT_TRUE(WaitFor(
+      [&] {
+        absl::MutexLock lock(&mu);
+        return order.size() == 2;
+      },
+      kWait));
   EXPECT_EQ(order, (std::vector<int>{0, 1}));
-  EXPECT_TRUE(Eventually([&] { return executor.running() == 0 && executor.queued() == 0; }));
+  EXPECT_TRUE(WaitFor([&] { return executor.running() == 0 && executor.queued() == 0; }, kWait));
   EXPECT_TRUE(executor.TryRunInline([] {}));
 }
 
 TEST(CallExecutorTest, ZeroMaxQueuedStillStartsATaskWhenAWorkerIsFree) {
   CallExecutor executor(/*capacity=*/1, /*max_queued=*/0);
-  ASSERT_TRUE(Eventually([&] { return executor.TrySubmit([] {}); }));
+  ASSERT_TRUE(WaitFor([&] { return executor.TrySubmit([] {}); }, kWait));
   absl::Notification started, release;
-  ASSERT_TRUE(Eventually([&] {
-    return executor.TrySubmit([&] {
-      started.Notify();
-      release.WaitForNotification();
-    });
-  }));
+  ASSERT_TRUE(WaitFor(
+      [&] {
+        return executor.TrySubmit([&] {
+          started.Notify();
+          release.WaitForNotification();
+        });
+      },
+      kWait));
   started.WaitForNotification();
   EXPECT_FALSE(executor.TrySubmit([] {}));  // the only worker is busy and none may wait
   release.Notify();

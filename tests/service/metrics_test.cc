@@ -34,6 +34,7 @@
 #include "tests/service/test_clips.h"
 #include "tests/service/test_model.h"
 #include "tests/service/test_server.h"
+#include "tests/service/wait_for.h"
 
 namespace transmomo::testing {
 namespace {
@@ -122,14 +123,7 @@ std::string InferenceCount(const std::string& operation) {
 }
 
 // Polls `done` until it holds or 30 s pass (waiting for a state, never asserting a duration).
-bool Eventually(const std::function<bool()>& done) {
-  const absl::Time end = absl::Now() + absl::Seconds(30);
-  while (!done()) {
-    if (absl::Now() > end) return false;
-    absl::SleepFor(absl::Milliseconds(10));
-  }
-  return true;
-}
+bool Eventually(const std::function<bool()>& done) { return WaitFor(done, absl::Seconds(30)); }
 
 // ---- The metric module, no gRPC and no HTTP -----------------------------------------------
 

@@ -25,6 +25,7 @@
 #include "tests/service/test_clips.h"
 #include "tests/service/test_model.h"
 #include "tests/service/test_server.h"
+#include "tests/service/wait_for.h"
 
 namespace transmomo::testing {
 namespace {
@@ -35,16 +36,6 @@ using Fig = Figure;
 const std::string& Model() {
   static const std::string* model = new std::string(MakeTestModelFile());
   return *model;
-}
-
-// Polls `done` until it holds or `timeout` passes.
-bool WaitFor(const std::function<bool()>& done, absl::Duration timeout) {
-  const absl::Time end = absl::Now() + timeout;
-  while (!done()) {
-    if (absl::Now() > end) return false;
-    absl::SleepFor(absl::Milliseconds(10));
-  }
-  return true;
 }
 
 // Runs rpc(ctx) with no client deadline (so that only the server's deadline can end it); a
@@ -694,70 +685,73 @@ class SlotWaitTest : public ::testing::Test {
   std::unique_ptr<server::SlotLease> lease_;
 };
 
-// Admission control: with the slot busy and no room to wait (--max_queued_calls 0 waiters),
-// a call is refused at once instead of waiting for its deadline.
-TEST(AdmissionTest, FullQueueAnswersResourceExhaustedAtOnce) {
-  auto options = TestServerOptions(Model());
-  options.engine.slots = 1;
-  options.engine.max_queued_calls = 0;
-  TestServer server(options);
-  auto lease = server.server().engine().HoldSlotForTesting();
-  auto stub = server.stub();
-  v1::EncodeRequest req;
-  *req.mutable_sequence() = MakeSequence(Fig::kWalker, 32);
-  v1::EncodeResponse resp;
-  grpc::ClientContext ctx;
-  SetDeadline(&ctx, 30);
+// Admission control, with one inference slot held by the test (standing in for a long call)
+// and Encode calls of a 32-frame walk.
+class AdmissionTest : public ::testing::Test {
+ protected:
+  void Start(int max_queued_calls) {
+    auto options = TestServerOptions(Model());
+    options.engine.slots = 1;
+    options.engine.max_queued_calls = max_queued_calls;
+    server_ = std::make_unique<TestServer>(options);
+    stub_ = server_->stub();
+    lease_ = server_->server().engine().HoldSlotForTesting();
+    *request_.mutable_sequence() = MakeSequence(Fig::kWalker, 32);
+  }
+  grpc::Status Encode(double deadline_seconds = 30) {
+    grpc::ClientContext ctx;
+    SetDeadline(&ctx, deadline_seconds);
+    v1::EncodeResponse resp;
+    return stub_->Encode(&ctx, request_, &resp);
+  }
+  // An Encode call on its own thread; its status lands in *status.
+  std::thread EncodeInBackground(grpc::Status* status) {
+    return std::thread([this, status] { *status = Encode(); });
+  }
+  // Waits until `n` calls wait for the held slot.
+  bool SlotWaitersReach(int n) {
+    return WaitFor([&] { return server_->server().engine().slot_usage().waiting == n; },
+                   absl::Seconds(10));
+  }
+  const server::ServiceCounters& counters() { return server_->server().service().counters(); }
+
+  std::unique_ptr<TestServer> server_;
+  std::unique_ptr<v1::Retargeter::Stub> stub_;
+  std::unique_ptr<server::SlotLease> lease_;
+  v1::EncodeRequest request_;
+};
+
+// With the slot busy and no room to wait (--max_queued_calls 0 waiters), a call is refused at
+// once instead of waiting for its deadline.
+TEST_F(AdmissionTest, FullQueueAnswersResourceExhaustedAtOnce) {
+  Start(/*max_queued_calls=*/0);
   const absl::Time start = absl::Now();
-  const grpc::Status s = stub->Encode(&ctx, req, &resp);
+  const grpc::Status s = Encode();
   EXPECT_EQ(s.error_code(), grpc::RESOURCE_EXHAUSTED) << s.error_message();
   EXPECT_NE(s.error_message().find("--max_queued_calls"), std::string::npos) << s.error_message();
   EXPECT_LT(absl::Now() - start, absl::Seconds(5));  // not the 30 s deadline
-  lease.reset();                                     // the slot frees: the same call goes through
-  grpc::ClientContext again;
-  SetDeadline(&again, 30);
-  EXPECT_TRUE(stub->Encode(&again, req, &resp).ok());
+  lease_.reset();                                    // the slot frees: the same call goes through
+  EXPECT_TRUE(Encode().ok());
 }
 
-// The model workers' queue (server/call_executor.h): one slot, held; call A runs and waits for
-// it, B waits for a worker, and with --max_queued_calls 2 (A and B wait) C is refused at once.
-// Both A and B go through once the slot frees.
-TEST(AdmissionTest, ModelCallsBeyondTheWorkerQueueAreRefusedAtOnce) {
-  auto options = TestServerOptions(Model());
-  options.engine.slots = 1;
-  options.engine.max_queued_calls = 2;
-  TestServer server(options);
-  auto lease = server.server().engine().HoldSlotForTesting();
-  auto stub = server.stub();
-  v1::EncodeRequest req;
-  *req.mutable_sequence() = MakeSequence(Fig::kWalker, 32);
+// The model workers' queue (server/call_executor.h): call A runs and waits for the slot, B
+// waits for a worker, and with --max_queued_calls 2 (A and B wait) C is refused at once. Both A
+// and B go through once the slot frees.
+TEST_F(AdmissionTest, ModelCallsBeyondTheWorkerQueueAreRefusedAtOnce) {
+  Start(/*max_queued_calls=*/2);
   grpc::Status a, b;
-  std::thread call_a([&] {
-    grpc::ClientContext ctx;
-    SetDeadline(&ctx, 30);
-    v1::EncodeResponse resp;
-    a = stub->Encode(&ctx, req, &resp);
-  });
-  ASSERT_TRUE(WaitFor([&] { return server.server().engine().slot_usage().waiting == 1; },
-                      absl::Seconds(10)));
-  std::thread call_b([&] {
-    grpc::ClientContext ctx;
-    SetDeadline(&ctx, 30);
-    v1::EncodeResponse resp;
-    b = stub->Encode(&ctx, req, &resp);
-  });
+  std::thread call_a = EncodeInBackground(&a);
+  ASSERT_TRUE(SlotWaitersReach(1));
+  std::thread call_b = EncodeInBackground(&b);
   ASSERT_TRUE(
-      WaitFor([&] { return server.server().service().calls_queued() == 1; }, absl::Seconds(10)));
-  grpc::ClientContext ctx;
-  SetDeadline(&ctx, 30);
-  v1::EncodeResponse resp;
+      WaitFor([&] { return server_->server().service().calls_queued() == 1; }, absl::Seconds(10)));
   const absl::Time start = absl::Now();
-  const grpc::Status c = stub->Encode(&ctx, req, &resp);
+  const grpc::Status c = Encode();
   EXPECT_EQ(c.error_code(), grpc::RESOURCE_EXHAUSTED) << c.error_message();
   EXPECT_NE(c.error_message().find("model workers are busy"), std::string::npos)
       << c.error_message();
   EXPECT_LT(absl::Now() - start, absl::Seconds(5));
-  lease.reset();
+  lease_.reset();
   call_a.join();
   call_b.join();
   EXPECT_TRUE(a.ok()) << a.error_message();
@@ -766,36 +760,19 @@ TEST(AdmissionTest, ModelCallsBeyondTheWorkerQueueAreRefusedAtOnce) {
 
 // A call that waited in the workers' queue past its deadline ends as DEADLINE_EXCEEDED on the
 // server too (counted), once a worker reaches it.
-TEST(AdmissionTest, AQueuedCallPastItsDeadlineEndsAsDeadlineExceeded) {
-  auto options = TestServerOptions(Model());
-  options.engine.slots = 1;
-  options.engine.max_queued_calls = 4;
-  TestServer server(options);
-  auto lease = server.server().engine().HoldSlotForTesting();
-  auto stub = server.stub();
-  v1::EncodeRequest req;
-  *req.mutable_sequence() = MakeSequence(Fig::kWalker, 32);
+TEST_F(AdmissionTest, AQueuedCallPastItsDeadlineEndsAsDeadlineExceeded) {
+  Start(/*max_queued_calls=*/4);
   grpc::Status a;
-  std::thread call_a([&] {
-    grpc::ClientContext ctx;
-    SetDeadline(&ctx, 30);
-    v1::EncodeResponse resp;
-    a = stub->Encode(&ctx, req, &resp);
-  });
-  ASSERT_TRUE(WaitFor([&] { return server.server().engine().slot_usage().waiting == 1; },
-                      absl::Seconds(10)));
-  const int64_t before = server.server().service().counters().calls_past_deadline.load();
-  grpc::ClientContext ctx;
-  SetDeadline(&ctx, 0.3);
-  v1::EncodeResponse resp;
-  EXPECT_EQ(stub->Encode(&ctx, req, &resp).error_code(), grpc::DEADLINE_EXCEEDED);
+  std::thread call_a = EncodeInBackground(&a);
+  ASSERT_TRUE(SlotWaitersReach(1));
+  const int64_t before = counters().calls_past_deadline.load();
+  EXPECT_EQ(Encode(/*deadline_seconds=*/0.3).error_code(), grpc::DEADLINE_EXCEEDED);
   absl::SleepFor(absl::Milliseconds(400));
-  lease.reset();  // A runs; then the queued call starts, sees its deadline gone
+  lease_.reset();  // A runs; then the queued call starts, sees its deadline gone
   call_a.join();
   EXPECT_TRUE(a.ok()) << a.error_message();
-  EXPECT_TRUE(WaitFor(
-      [&] { return server.server().service().counters().calls_past_deadline.load() > before; },
-      absl::Seconds(5)));
+  EXPECT_TRUE(
+      WaitFor([&] { return counters().calls_past_deadline.load() > before; }, absl::Seconds(5)));
 }
 
 TEST_F(SlotWaitTest, ServerDeadlineEndsTheWaitForASlot) {
