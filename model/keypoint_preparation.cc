@@ -58,7 +58,7 @@ absl::StatusOr<PreparedKeypoints> PrepareKeypoints(const Keypoints2d& input,
   return out;
 }
 
-absl::StatusOr<PreparedKeypointRows> PrepareKeypointRows(const Keypoints2d& input,
+absl::StatusOr<PreparedKeypointRows> PrepareKeypointRows(Keypoints2d input,
                                                          const PrepareOptions& options) {
   const int64_t t = input.frames;
   if (t <= 0) return absl::InvalidArgumentError("the sequence has no frames");
@@ -70,7 +70,7 @@ absl::StatusOr<PreparedKeypointRows> PrepareKeypointRows(const Keypoints2d& inpu
     return absl::InvalidArgumentError(absl::StrCat(
         "expected ", t * kNumJoints, " confidences (frames x 15), got ", input.confidence.size()));
   }
-  std::vector<float> xy = input.xy;
+  std::vector<float> xy = std::move(input.xy);
   std::vector<char> valid(t * kNumJoints);
   for (int64_t f = 0; f < t; ++f) {
     for (int j = 0; j < kNumJoints; ++j) {

@@ -44,8 +44,9 @@ struct PreparedKeypointRows {
 // (both shoulders and both hips).
 absl::StatusOr<PreparedKeypoints> PrepareKeypoints(const Keypoints2d& input,
                                                    const PrepareOptions& options = {});
-// The same in plain loops; PrepareKeypoints is this plus one tensor copy.
-absl::StatusOr<PreparedKeypointRows> PrepareKeypointRows(const Keypoints2d& input,
+// The same in plain loops; PrepareKeypoints is this plus one tensor copy. Takes `input` by
+// value: a caller that moves it in lends its coordinates to the result without a copy.
+absl::StatusOr<PreparedKeypointRows> PrepareKeypointRows(Keypoints2d input,
                                                          const PrepareOptions& options = {});
 
 // Gaussian smoothing along time of [T, ...] with reflected edges (scipy's gaussian_filter1d

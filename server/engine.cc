@@ -139,7 +139,8 @@ absl::StatusOr<PreparedClip> Engine::Prepare(const Clip& clip, double smoothing_
   in.confidence = clip.confidence;
   PrepareOptions options;
   options.smoothing_sigma = smoothing_sigma;
-  auto prepared = PrepareKeypointRows(in, options);  // plain loops, no tensor operations
+  // Plain loops, no tensor operations; `in`'s coordinates become the result's.
+  auto prepared = PrepareKeypointRows(std::move(in), options);
   if (!prepared.ok()) return prepared.status();
   PreparedClip out;
   out.frames = clip.frames;
