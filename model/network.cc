@@ -55,8 +55,12 @@ torch::Tensor StaticEncoderImpl::ForwardSequence(const torch::Tensor& x) {
                ? x
                : x.split_with_sizes({kStructureChannels, x.size(1) - kStructureChannels}, 1)[0];
   auto pool = [this](const torch::Tensor& t) {
-    return pooling_ == Pooling::kAverage ? F::avg_pool1d(t, F::AvgPool1dFuncOptions(2).stride(2))
-                                         : F::max_pool1d(t, F::MaxPool1dFuncOptions(2).stride(2));
+    // Average pooling as the mean of each pair of steps (a trailing odd step is dropped, as
+    // avg_pool1d does): LibTorch's avg_pool kernels on [B, C, 1, L] cost several times more.
+    const int64_t n = t.size(2) / 2;
+    return pooling_ == Pooling::kAverage
+               ? t.narrow(2, 0, 2 * n).reshape({t.size(0), t.size(1), n, 2}).mean(3)
+               : F::max_pool1d(t, F::MaxPool1dFuncOptions(2).stride(2));
   };
   y = pool(LeakyRelu(conv0_->forward(ReflectPad(y, 2))));
   y = pool(LeakyRelu(conv1_->forward(ReflectPad(y, 2))));
@@ -75,37 +79,97 @@ DecoderImpl::DecoderImpl() {
   dropout_ = register_module("dropout", torch::nn::Dropout(0.2));
 }
 
+namespace {
+
+// Which input sample of x (relative to the first of the 3 samples an end output reads) tap k of
+// output n sees in conv7(reflect_pad3(upsample2(x))), for x of length l: the padded index is
+// n + k - 3, reflected into [0, 2l), then halved by the nearest-neighbour upsampling.
+int64_t EndSample(int64_t n, int64_t k, int64_t l) {
+  int64_t j = n + k - 3;
+  if (j < 0) j = -j;
+  if (j >= 2 * l) j = 2 * (2 * l - 1) - j;
+  return j / 2;
+}
+
+// Constant 0/1 matrices that turn a [O, C, 7] kernel into the reformulated ones by one matrix
+// product over the taps: [7, 8] for the even and odd phase kernels (4 taps each), and [7, 9]
+// for the head and the tail, column 3t + s = output t's weight on end sample s.
+struct TapSelections {
+  torch::Tensor phases, head, tail;
+};
+
+const TapSelections& Selections() {
+  static const TapSelections selections = [] {
+    TapSelections t;
+    t.phases = torch::zeros({7, 8});
+    for (int64_t k = 0; k < 7; ++k) {
+      t.phases[k][(k + 1) / 2] = 1.0;      // even output 2i: taps on x[i-2 .. i+1]
+      t.phases[k][4 + k / 2] = 1.0;        // odd output 2i+1: taps on x[i-1 .. i+2]
+    }
+    constexpr int64_t kLength = 8;  // any length >= 3 gives the same relative pattern
+    t.head = torch::zeros({7, 9});
+    t.tail = torch::zeros({7, 9});
+    for (int64_t out = 0; out < 3; ++out) {
+      for (int64_t k = 0; k < 7; ++k) {
+        t.head[k][3 * out + EndSample(out, k, kLength)] += 1.0;
+        const int64_t n = 2 * kLength - 3 + out;
+        t.tail[k][3 * out + EndSample(n, k, kLength) - (kLength - 3)] += 1.0;
+      }
+    }
+    return t;
+  }();
+  return selections;
+}
+
+// [O, C, 7] x [7, 9] -> the end outputs as one matrix [3O, 3C]: row 3-major (t, o), column
+// (c, s), so that [B, C*3] end samples times its transpose give [B, 3 (t), O].
+torch::Tensor EndMatrix(const torch::Tensor& weight, const torch::Tensor& selection) {
+  const int64_t o = weight.size(0), c = weight.size(1);
+  return torch::matmul(weight, selection)
+      .view({o, c, 3, 3})
+      .permute({2, 0, 1, 3})
+      .reshape({3 * o, 3 * c});
+}
+
+}  // namespace
+
 DecoderImpl::UpsampleConvKernels DecoderImpl::Kernels(const torch::Tensor& weight,
                                                       const torch::Tensor& bias) {
-  auto w = [&](int k) { return weight.narrow(2, k, 1); };
-  auto zero = torch::zeros_like(w(0));
-  auto even = torch::cat({w(0), w(1) + w(2), w(3) + w(4), w(5) + w(6), zero}, 2);  // x[i-2 .. i+1]
-  auto odd = torch::cat({zero, w(0) + w(1), w(2) + w(3), w(4) + w(5), w(6)}, 2);   // x[i-1 .. i+2]
+  const auto& sel = Selections();
+  auto phases = torch::matmul(weight, sel.phases).split(4, 2);  // [O, C, 4] x 2
   UpsampleConvKernels k;
-  k.phases = torch::cat({even, odd}, 0);
-  k.phase_bias = torch::cat({bias, bias}, 0);
-  k.full = weight;
+  k.even = phases[0];
+  k.odd = phases[1];
+  k.head = EndMatrix(weight, sel.head);
+  k.tail = EndMatrix(weight, sel.tail);
   k.bias = bias;
+  k.end_bias = bias.repeat({3});
   return k;
 }
 
 // conv1d(reflect_pad3(upsample2(x)), full, bias) computed polyphase: x [B, C, L], L >= 3 ->
 // [B, O, 2L]. Output 2i uses x[i-2 .. i+1] with the even kernel, output 2i+1 uses x[i-1 .. i+2]
-// with the odd kernel (one convolution computes both); the first and last 3 outputs see the
-// reflection padding of the upsampled signal, which no padding of x reproduces, so they are
-// computed directly. Splits, not narrows, cut the tensors: their backward passes are one
-// concatenation instead of a zero-filled full-size gradient per slice.
+// with the odd kernel (two 4-tap convolutions on zero-padded x). The first and last 3 outputs
+// see the reflection padding of the upsampled signal, which no padding of x reproduces; each
+// group of 3 is a linear function of 3 samples of x, computed as one matrix product (a
+// convolution of 3 outputs costs as much as the whole layer's). Splits, not narrows, cut the
+// tensors: their backward passes are one concatenation instead of a zero-filled full-size
+// gradient per slice.
 torch::Tensor DecoderImpl::UpsampleConv(const torch::Tensor& x, const UpsampleConvKernels& k) {
-  const int64_t b = x.size(0), l = x.size(2), o = k.full.size(0);
-  auto padded = F::pad(x, F::PadFuncOptions({2, 2}));  // values at the ends are replaced below
-  auto both = F::conv1d(padded, k.phases, F::Conv1dFuncOptions().bias(k.phase_bias));  // [B,2O,L]
-  auto interleaved = both.view({b, 2, o, l}).permute({0, 2, 3, 1}).reshape({b, o, 2 * l});
-  auto ends = x.split_with_sizes({3, l - 3}, 2);
-  auto last = x.split_with_sizes({l - 3, 3}, 2);
-  auto head_in = ReflectPad(Upsample2(ends[0]), 3).split_with_sizes({9, 3}, 2)[0];
-  auto tail_in = ReflectPad(Upsample2(last[1]), 3).split_with_sizes({3, 9}, 2)[1];
-  auto head = F::conv1d(head_in, k.full, F::Conv1dFuncOptions().bias(k.bias));
-  auto tail = F::conv1d(tail_in, k.full, F::Conv1dFuncOptions().bias(k.bias));
+  const int64_t b = x.size(0), c = x.size(1), l = x.size(2), o = k.even.size(0);
+  auto conv = [&](int64_t left, int64_t right, const torch::Tensor& kernel) {
+    return F::conv1d(F::pad(x, F::PadFuncOptions({left, right})), kernel,
+                     F::Conv1dFuncOptions().bias(k.bias));  // [B, O, L]
+  };
+  // Values at the ends are wrong here (zero padding) and are replaced below.
+  auto interleaved = torch::stack({conv(2, 1, k.even), conv(1, 2, k.odd)}, 3).view({b, o, 2 * l});
+  auto end = [&](const torch::Tensor& samples, const torch::Tensor& matrix) {  // [B, C, 3]
+    return torch::addmm(k.end_bias, samples.reshape({b, 3 * c}), matrix.t())
+        .view({b, 3, o})
+        .transpose(1, 2);  // [B, O, 3]
+  };
+  auto head = end(x.split_with_sizes({3, l - 3}, 2)[0], k.head);
+  auto tail = end(x.split_with_sizes({l - 3, 3}, 2)[1], k.tail);
   auto middle = interleaved.split_with_sizes({3, 2 * l - 6, 3}, 2)[1];
   return torch::cat({head, middle, tail}, 2);
 }
@@ -118,10 +182,9 @@ void DecoderImpl::PrepareInference() {
   k1_ = Kernels(conv1_->weight, conv1_->bias);
   k2_ = Kernels(conv2_->weight, conv2_->bias);
   for (auto* k : {&k0_, &k1_, &k2_}) {
-    k->phases = k->phases.contiguous().clone();
-    k->phase_bias = k->phase_bias.clone();
-    k->full = k->full.contiguous().clone();
-    k->bias = k->bias.clone();
+    for (auto* t : {&k->even, &k->odd, &k->head, &k->tail, &k->bias, &k->end_bias}) {
+      *t = t->contiguous().clone();
+    }
   }
   code_matrix_ = w0.narrow(1, m, w0.size(1) - m).sum(2).t().contiguous().clone();
   prepared_ = true;
@@ -174,7 +237,9 @@ torch::Tensor DiscriminatorImpl::forward(const torch::Tensor& x) {
   auto y = LeakyRelu(conv0_->forward(ReflectPad(x, 3)));
   y = LeakyRelu(conv1_->forward(ReflectPad(y, 3)));
   y = LeakyRelu(conv2_->forward(ReflectPad(y, 3)));     // [B,128,T/8]
-  return head_->forward(y.transpose(1, 2)).squeeze(2);  // [B,T/8]
+  // Contiguous first: LibTorch 1.13's matmul does not fold a transposed 3-D input that requires
+  // grad into one matrix product and falls back to a batched product per row instead.
+  return head_->forward(y.transpose(1, 2).contiguous()).squeeze(2);  // [B,T/8]
 }
 
 AutoEncoderImpl::AutoEncoderImpl() {

@@ -70,7 +70,8 @@ class DecoderImpl : public torch::nn::Module {
   //     upsampling and reflection padding, so their part of the first convolution is a
   //     per-channel bias computed once; (2) a kernel-7 convolution after 2x nearest upsampling
   //     is, away from the 3 samples at each end, two kernel-4 convolutions (one per output
-  //     phase) on the un-upsampled input; the end samples are computed directly.
+  //     phase) on the un-upsampled input; the 3 outputs at each end are one matrix product on
+  //     the 3 input samples they read.
   torch::Tensor forward(const torch::Tensor& motion, const torch::Tensor& body,
                         const torch::Tensor& view);
   // The same function computed literally as the reference does (for tests and benchmarks).
@@ -85,11 +86,11 @@ class DecoderImpl : public torch::nn::Module {
   void SetDropout(double p) { dropout_->options.p(p); }
 
  private:
-  // Kernels of one upsample-conv layer: both output phases as one kernel [2O, C, 5] (even
-  // outputs on taps 0..3, odd outputs on taps 1..4) with its bias [2O], and the full kernel
-  // [O, C, 7] with its bias [O] for the end samples.
+  // Kernels of one upsample-conv layer, derived from its [O, C, 7] kernel: the even and odd
+  // output phases [O, C, 4] each with the layer's bias [O], and the first and last 3 outputs as
+  // matrices [3O, 3C] on the first and last 3 input samples, with the bias repeated [3O].
   struct UpsampleConvKernels {
-    torch::Tensor phases, phase_bias, full, bias;
+    torch::Tensor even, odd, head, tail, bias, end_bias;
   };
   static UpsampleConvKernels Kernels(const torch::Tensor& weight, const torch::Tensor& bias);
   static torch::Tensor UpsampleConv(const torch::Tensor& x, const UpsampleConvKernels& k);

@@ -11,6 +11,7 @@ add_executable(model_tests
   evaluation_test.cc
   learning_space_test.cc
   fast_dropout_test.cc
+  losses_test.cc
   network_test.cc
   perturbation_test.cc
   retargeter_test.cc

@@ -87,16 +87,56 @@ TEST(NetworkTest, PreparedInferenceKernelsGiveTheSameDecode) {
 }
 
 TEST(NetworkTest, FastDecoderGradientsEqualTheReference) {
+  // Every parameter's gradient and the codes' gradients, at lengths where the end outputs
+  // overlap (3), touch the middle (4, 5) and leave a long middle (17).
   ModelBundle m = NewModel(9);
   m.autoencoder->eval();
-  auto motion = torch::randn({2, 128, 8}), body = torch::randn({2, 256}), view = torch::randn({2, 8});
   auto& dec = *m.autoencoder->decoder;
-  dec.forward(motion, body, view).pow(2).sum().backward();
-  auto fast = dec.parameters()[0].grad().clone();
-  dec.zero_grad();
-  dec.ForwardReference(motion, body, view).pow(2).sum().backward();
-  auto ref = dec.parameters()[0].grad();
-  EXPECT_LT((fast - ref).abs().max().item<float>(), 1e-3 * (1 + ref.abs().max().item<float>()));
+  for (int64_t l : {3, 4, 5, 17}) {
+    auto motion = torch::randn({2, 128, l}).requires_grad_(true);
+    auto body = torch::randn({2, 256}).requires_grad_(true);
+    auto view = torch::randn({2, 8}).requires_grad_(true);
+    std::vector<torch::Tensor> inputs{motion, body, view};
+    for (const auto& p : dec.parameters()) inputs.push_back(p);
+    auto weights = torch::randn({2, 45, 8 * l});  // a loss whose gradient is not uniform
+    auto fast = torch::autograd::grad({(dec.forward(motion, body, view) * weights).sum()}, inputs);
+    auto ref =
+        torch::autograd::grad({(dec.ForwardReference(motion, body, view) * weights).sum()}, inputs);
+    ASSERT_EQ(fast.size(), ref.size());
+    for (size_t i = 0; i < fast.size(); ++i) {
+      EXPECT_LT((fast[i] - ref[i]).abs().max().item<float>(),
+                1e-4 * (1 + ref[i].abs().max().item<float>()))
+          << "L=" << l << " input " << i;
+    }
+  }
+}
+
+TEST(NetworkTest, StaticEncoderIsTheLiteralAvgPoolNetwork) {
+  // The body encoder pools pairs of steps with a reshape-and-mean; the reference uses
+  // avg_pool1d(2, 2), which drops a trailing odd step (T = 64: 62 -> 31 -> 29 -> 14 -> 12 -> 6).
+  namespace F = torch::nn::functional;
+  ModelBundle m = NewModel(11);
+  auto& enc = *m.autoencoder->body_encoder;
+  auto params = enc.named_parameters();
+  auto x = torch::randn({3, kInputChannels, 64}).requires_grad_(true);
+  auto literal = x.narrow(1, 0, kStructureChannels);
+  for (int i = 0; i < 3; ++i) {
+    const std::string conv = "conv" + std::to_string(i);
+    literal = F::conv1d(F::pad(literal, F::PadFuncOptions({2, 2}).mode(torch::kReflect)),
+                        params[conv + ".weight"], F::Conv1dFuncOptions().bias(params[conv + ".bias"]));
+    literal = F::avg_pool1d(F::leaky_relu(literal, F::LeakyReLUFuncOptions().negative_slope(0.2)),
+                            F::AvgPool1dFuncOptions(2).stride(2));
+  }
+  auto ours = enc.ForwardSequence(x);
+  ASSERT_EQ(ours.sizes(), literal.sizes());
+  EXPECT_LT((ours - literal).abs().max().item<float>(), 1e-5);
+  auto weights = torch::randn_like(literal);
+  auto g_ours = torch::autograd::grad({(ours * weights).sum()}, {x, params["conv0.weight"]});
+  auto g_literal = torch::autograd::grad({(literal * weights).sum()}, {x, params["conv0.weight"]});
+  for (int i = 0; i < 2; ++i) {
+    EXPECT_LT((g_ours[i] - g_literal[i]).abs().max().item<float>(),
+              1e-5 * (1 + g_literal[i].abs().max().item<float>()));
+  }
 }
 
 TEST(NetworkTest, SeededInitialisationIsReproducible) {

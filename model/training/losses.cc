@@ -12,9 +12,15 @@ torch::Tensor TemporalTripletLoss(const torch::Tensor& a, const torch::Tensor& b
   namespace F = torch::nn::functional;
   auto na = F::normalize(a, F::NormalizeFuncOptions().dim(1).eps(1e-8));
   auto nb = F::normalize(b, F::NormalizeFuncOptions().dim(1).eps(1e-8));
-  auto s_aa = torch::bmm(na.transpose(1, 2), na);  // [B, T', T']
-  auto s_bb = torch::bmm(nb.transpose(1, 2), nb);
-  auto s_ab = torch::bmm(na.transpose(1, 2), nb);
+  // Cosine similarities of every pair of steps, [B, T', T']. Broadcast products summed over the
+  // channels rather than bmm: for T' x T' matrices LibTorch's CPU bmm loops over the batch with a
+  // tensor view per item, which cost more than the rest of the loss together.
+  auto similarity = [](const torch::Tensor& u, const torch::Tensor& v) {
+    return (u.unsqueeze(3) * v.unsqueeze(2)).sum(1);
+  };
+  auto s_aa = similarity(na, na);
+  auto s_bb = similarity(nb, nb);
+  auto s_ab = similarity(na, nb);
   auto d1 = (s_ab - s_aa).flatten(1);
   auto d2 = (s_ab.transpose(1, 2) - s_bb).flatten(1);
   auto diff = torch::cat({d1, d2}, 0);  // [2B, T'^2]

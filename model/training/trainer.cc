@@ -68,7 +68,7 @@ struct Trainer::Forward {
   LossValues values;
   torch::Tensor total;
   torch::Tensor fakes;   // rotated reconstructions R_k(D(m, b, v)) [B*K, 30, T], for D
-  torch::Tensor reals;   // x repeated K times
+  torch::Tensor reals;   // x, the real windows [B, 30, T]
 };
 
 Trainer::Trainer(ModelBundle* model, const TrainOptions& options, uint64_t seed)
@@ -215,7 +215,9 @@ Trainer::Forward Trainer::RunForward(const TrainBatch& batch, const torch::Tenso
   }
   if (options_.use_adversarial) {
     add("gan", w.gan, LsganGenerator(model_->discriminator->forward(f.fakes)));
-    f.reals = rep(batch.x);
+    // The real windows once, not repeated K times like the fakes: the mean of K identical
+    // copies is the mean of one, in value and in gradient.
+    f.reals = batch.x;
   }
   f.values["total"] = f.total.item<double>();
   return f;
