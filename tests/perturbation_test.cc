@@ -76,5 +76,24 @@ TEST(PerturbationTest, RotateAndProjectAtZeroYawEqualsDroppingDepth) {
   EXPECT_TRUE(torch::allclose(three[5], ProjectLearning(x3d)[1], 1e-4, 1e-5));
 }
 
+TEST(PerturbationTest, RotateAndProjectIsTheLiteralTurnAndProjection) {
+  // Destandardize, repeat per view, turn, project, standardize, as the reference writes it;
+  // RotateAndProject computes the same affine map as one product (values and gradients).
+  torch::manual_seed(5);
+  NormStats stats{torch::randn({15, 2}), torch::rand({15, 2}) + 0.5};
+  auto x3d = torch::randn({3, 45, 16}).requires_grad_(true);
+  auto yaws = torch::tensor({0.4f, 1.3f, -2.0f, 3.0f});
+  auto local = Destandardize3d(x3d, stats);  // [B, T, 15, 3]
+  auto turned = RotateYaw(local.repeat_interleave(4, 0), yaws.repeat({3}));
+  auto literal = Standardize(ProjectOrthographic(turned), stats);  // [B * K, 30, T]
+  auto ours = RotateAndProject(x3d, yaws, stats);
+  ASSERT_EQ(ours.sizes(), literal.sizes());
+  EXPECT_TRUE(torch::allclose(ours, literal, 1e-4, 1e-5));
+  auto weights = torch::randn_like(literal);
+  auto g_ours = torch::autograd::grad({(ours * weights).sum()}, {x3d})[0];
+  auto g_literal = torch::autograd::grad({(literal * weights).sum()}, {x3d})[0];
+  EXPECT_TRUE(torch::allclose(g_ours, g_literal, 1e-4, 1e-5));
+}
+
 }  // namespace
 }  // namespace transmomo
