@@ -95,12 +95,12 @@ TimeMajorNetwork::UpsampleConv TimeMajorNetwork::MakeUpsampleConv(const torch::T
                                                                   const torch::Tensor& bias) {
   torch::NoGradGuard no_grad;
   auto w = [&](int k) { return weight.narrow(2, k, 1); };
-  auto zero = torch::zeros_like(w(0));
-  // 5 taps over x[i-2 .. i+2]: the even output 2i reads taps 0..3, the odd output 2i+1 taps 1..4.
-  auto even = torch::cat({w(0), w(1) + w(2), w(3) + w(4), w(5) + w(6), zero}, 2);
-  auto odd = torch::cat({zero, w(0) + w(1), w(2) + w(3), w(4) + w(5), w(6)}, 2);
+  // 4 taps each: the even output 2i reads x[i-2 .. i+1], the odd output 2i+1 x[i-1 .. i+2].
+  auto even = torch::cat({w(0), w(1) + w(2), w(3) + w(4), w(5) + w(6)}, 2);
+  auto odd = torch::cat({w(0) + w(1), w(2) + w(3), w(4) + w(5), w(6)}, 2);
   UpsampleConv layer;
-  layer.phases = MakeConv(torch::cat({even, odd}, 0), torch::cat({bias, bias}, 0), 1);
+  layer.even = MakeConv(even, bias, 1);
+  layer.odd = MakeConv(odd, bias, 1);
   layer.full = MakeConv(weight, bias, 1);
   return layer;
 }
@@ -139,9 +139,12 @@ void TimeMajorNetwork::RunConv(const Conv& conv, const float* in, int64_t rows, 
   const dnnl_status_t status = dnnl_sgemm('N', 'N', out_rows, conv.out, width, 1.0f, columns, width,
                                           conv.weight.data(), conv.out, 0.0f, out, conv.out);
   TORCH_CHECK(status == dnnl_success, "dnnl_sgemm failed with status ", static_cast<int>(status));
-  const int64_t o = conv.out;
-  const float* bias = conv.bias.data();
-  for (int64_t t = 0; t < out_rows; ++t) {
+  AddBiasAndActivate(conv.bias.data(), extra_bias, out_rows, conv.out, leaky, out);
+}
+
+void TimeMajorNetwork::AddBiasAndActivate(const float* bias, const float* extra_bias, int64_t rows,
+                                          int64_t o, bool leaky, float* out) {
+  for (int64_t t = 0; t < rows; ++t) {
     float* r = out + t * o;
     if (extra_bias != nullptr) {
       for (int64_t i = 0; i < o; ++i) r[i] += bias[i] + extra_bias[i];
@@ -159,20 +162,26 @@ void TimeMajorNetwork::RunUpsampleConv(const UpsampleConv& layer, const float* x
   const int64_t c = layer.full.in, o = layer.full.out;
   Scratch& s = ThreadScratch();
   // The interior: x padded with 2 rows each side (their values only reach the end outputs,
-  // which are replaced below); phase row i = [even output 2i | odd output 2i+1] = rows 2i, 2i+1.
+  // which are replaced below). Window r of the padded rows (rows r .. r+3, contiguous) is what
+  // even output 2r reads and what odd output 2(r-1)+1 reads, so one im2col of l+1 windows serves
+  // both phases, and each phase's product writes every other output row (ldc = 2O).
   float* padded = Ensure(&s.edge_in, (l + 4) * c);
   std::memset(padded, 0, 2 * c * sizeof(float));
   std::memcpy(padded + 2 * c, x, l * c * sizeof(float));
   std::memset(padded + (l + 2) * c, 0, 2 * c * sizeof(float));
-  std::vector<float> both_bias;
-  const float* phase_extra = nullptr;
-  if (extra_bias != nullptr) {
-    both_bias.resize(2 * o);
-    std::copy(extra_bias, extra_bias + o, both_bias.begin());
-    std::copy(extra_bias, extra_bias + o, both_bias.begin() + o);
-    phase_extra = both_bias.data();
+  const int64_t width = 4 * c;
+  float* columns = Ensure(&s.columns, (l + 1) * width);
+  for (int64_t r = 0; r <= l; ++r) {
+    std::memcpy(columns + r * width, padded + r * c, width * sizeof(float));
   }
-  RunConv(layer.phases, padded, l + 4, out, leaky, phase_extra);
+  for (int phase = 0; phase < 2; ++phase) {
+    const Conv& conv = phase == 0 ? layer.even : layer.odd;
+    const dnnl_status_t status =
+        dnnl_sgemm('N', 'N', l, o, width, 1.0f, columns + phase * width, width,
+                   conv.weight.data(), o, 0.0f, out + phase * o, 2 * o);
+    TORCH_CHECK(status == dnnl_success, "dnnl_sgemm failed with status ", static_cast<int>(status));
+  }
+  AddBiasAndActivate(layer.even.bias.data(), extra_bias, 2 * l, o, leaky, out);
   // The 3 outputs at each end see the reflection padding of the upsampled signal: the 9 input
   // rows they read are [x1 x1 x0 x0 x0 x1 x1 x2 x2] and [a a b b c c c b b] (a, b, c = the last 3).
   const int64_t head[9] = {1, 1, 0, 0, 0, 1, 1, 2, 2};

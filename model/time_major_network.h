@@ -5,8 +5,8 @@
 //
 // Why time-major: a convolution of stride s and kernel K over rows of C channels reads, for
 // output t, the K * C contiguous floats that start at row s * t, so its im2col matrix is a row
-// copy; and the two output phases of a polyphase upsample-convolution, written as 2O columns
-// per input row, are already the interleaved [2L, O] output. The same exact reformulations as
+// copy; and each output phase of a polyphase upsample-convolution is one product that writes
+// every other row of the [2L, O] output (leading dimension 2O), so no interleaving copy. The same exact reformulations as
 // DecoderImpl::forward are used (body and view codes as a bias of the first decoder layer;
 // polyphase kernels away from the 3 samples at each end), so the results equal the network's
 // forward() up to float rounding (tests/model/time_major_network_test.cc checks this).
@@ -64,10 +64,10 @@ class TimeMajorNetwork {
     int64_t in = 0, out = 0, kernel = 0, stride = 1;
     std::vector<float> weight, bias;
   };
-  // An upsample(x2)-reflect(3)-conv(7) layer: both phases as a 5-tap [5C, 2O] kernel with bias
-  // [2O], and the plain kernel [7C, O] for the 3 outputs at each end.
+  // An upsample(x2)-reflect(3)-conv(7) layer: the even and odd output phases as 4-tap [4C, O]
+  // kernels, and the plain kernel [7C, O] for the 3 outputs at each end (all with its bias).
   struct UpsampleConv {
-    Conv phases, full;
+    Conv even, odd, full;
   };
   static Conv MakeConv(const torch::Tensor& weight, const torch::Tensor& bias, int64_t stride);
   static UpsampleConv MakeUpsampleConv(const torch::Tensor& weight, const torch::Tensor& bias);
@@ -77,6 +77,9 @@ class TimeMajorNetwork {
   // is added to the bias. leaky: apply LeakyReLU(0.2).
   static void RunConv(const Conv& conv, const float* in, int64_t rows, float* out, bool leaky,
                       const float* extra_bias = nullptr);
+  // out (rows x o) += bias (+ extra_bias), then LeakyReLU(0.2) if leaky.
+  static void AddBiasAndActivate(const float* bias, const float* extra_bias, int64_t rows,
+                                 int64_t o, bool leaky, float* out);
   // x [l, C] -> [2l, O] (see DecoderImpl::UpsampleConv).
   static void RunUpsampleConv(const UpsampleConv& layer, const float* x, int64_t l, float* out,
                               bool leaky, const float* extra_bias = nullptr);
