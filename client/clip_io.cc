@@ -147,13 +147,18 @@ absl::StatusOr<ClipFile> ParseClipJson(const nlohmann::json& j, const std::strin
       // Checked first: nlohmann's get<int>() of a number beyond int is undefined behaviour.
       const nlohmann::json& v = j.at(key);
       const double d = v.is_number() ? v.get<double>() : std::nan("");
-      if (!(d >= std::numeric_limits<int>::min() && d <= std::numeric_limits<int>::max())) {
-        return Bad(origin, absl::StrCat("\"", key, "\" must be a number of pixels, got ",
+      if (!(d >= 1 && d <= std::numeric_limits<int>::max())) {
+        return Bad(origin, absl::StrCat("\"", key, "\" must be a positive number of pixels, got ",
                                         v.is_number() ? v.dump() : v.type_name()));
       }
       *out = static_cast<int>(d);
     }
-    c.fps = j.at("fps").get<double>();
+    const nlohmann::json& fps = j.at("fps");
+    c.fps = fps.is_number() ? fps.get<double>() : std::nan("");
+    if (!(std::isfinite(c.fps) && c.fps > 0)) {
+      return Bad(origin, absl::StrCat("\"fps\" must be a finite number of frames per second > 0, got ",
+                                      fps.is_number() ? fps.dump() : fps.type_name()));
+    }
     const auto& frames = j.at("frames");
     if (!frames.is_array()) return Bad(origin, "\"frames\" must be an array");
     c.frames = static_cast<int64_t>(frames.size());

@@ -52,6 +52,19 @@ TEST(ClipIoTest, OurFormatErrors) {
   EXPECT_NE(bad.status().message().find("25 joints"), std::string::npos) << bad.status();
   j["layout"] = "mystery";
   EXPECT_FALSE(ParseClipJson(j, "clip.json").ok());
+  // Frame size and rate: the server refuses them, so reading the file does too, and says why.
+  j["layout"] = "coco17";
+  j["frames"] = nlohmann::json::array();
+  ASSERT_TRUE(ParseClipJson(j, "clip.json").ok()) << ParseClipJson(j, "clip.json").status();
+  for (const auto& [key, value] : std::vector<std::pair<std::string, nlohmann::json>>{
+           {"width", 0}, {"height", -4}, {"fps", 0}, {"fps", -3.5}, {"fps", "30"}}) {
+    nlohmann::json k = j;
+    k[key] = value;
+    auto refused = ParseClipJson(k, "clip.json");
+    ASSERT_FALSE(refused.ok()) << key << " " << value.dump();
+    EXPECT_NE(refused.status().message().find("\"" + key + "\" must be"), std::string::npos)
+        << refused.status();
+  }
   j["format"] = "other";
   EXPECT_FALSE(ParseClipJson(j, "clip.json").ok());
 }
