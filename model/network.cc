@@ -121,8 +121,9 @@ const TapSelections& Selections() {
   return selections;
 }
 
-// [O, C, 7] x [7, 9] -> the end outputs as one matrix [3O, 3C]: row 3-major (t, o), column
-// (c, s), so that [B, C*3] end samples times its transpose give [B, 3 (t), O].
+// [O, C, 7] x [7, 9] -> the 3 end outputs as one matrix [3O, 3C]: rows (t, o) with t major,
+// columns (c, s) with c major, so that end samples [B, C * 3] times its transpose give
+// [B, 3 (t), O].
 torch::Tensor EndMatrix(const torch::Tensor& weight, const torch::Tensor& selection) {
   const int64_t o = weight.size(0), c = weight.size(1);
   return torch::matmul(weight, selection)
@@ -151,8 +152,8 @@ DecoderImpl::UpsampleConvKernels DecoderImpl::Kernels(const torch::Tensor& weigh
 // [B, O, 2L]. Output 2i uses x[i-2 .. i+1] with the even kernel, output 2i+1 uses x[i-1 .. i+2]
 // with the odd kernel (two 4-tap convolutions on zero-padded x). The first and last 3 outputs
 // see the reflection padding of the upsampled signal, which no padding of x reproduces; each
-// group of 3 is a linear function of 3 samples of x, computed as one matrix product (a
-// convolution of 3 outputs costs as much as the whole layer's). Splits, not narrows, cut the
+// group of 3 is a linear function of 3 samples of x, computed as one matrix product (run as a
+// convolution, those 3 outputs cost about as much as the whole interior). Splits, not narrows, cut the
 // tensors: their backward passes are one concatenation instead of a zero-filled full-size
 // gradient per slice.
 torch::Tensor DecoderImpl::UpsampleConv(const torch::Tensor& x, const UpsampleConvKernels& k) {
