@@ -156,8 +156,9 @@ absl::StatusOr<ClipFile> ParseClipJson(const nlohmann::json& j, const std::strin
     const nlohmann::json& fps = j.at("fps");
     c.fps = fps.is_number() ? fps.get<double>() : std::nan("");
     if (!(std::isfinite(c.fps) && c.fps > 0)) {
-      return Bad(origin, absl::StrCat("\"fps\" must be a finite number of frames per second > 0, got ",
-                                      fps.is_number() ? fps.dump() : fps.type_name()));
+      return Bad(origin,
+                 absl::StrCat("\"fps\" must be a finite number of frames per second > 0, got ",
+                              fps.is_number() ? fps.dump() : fps.type_name()));
     }
     const auto& frames = j.at("frames");
     if (!frames.is_array()) return Bad(origin, "\"frames\" must be an array");

@@ -103,8 +103,8 @@ const TapSelections& Selections() {
     TapSelections t;
     t.phases = torch::zeros({7, 8});
     for (int64_t k = 0; k < 7; ++k) {
-      t.phases[k][(k + 1) / 2] = 1.0;      // even output 2i: taps on x[i-2 .. i+1]
-      t.phases[k][4 + k / 2] = 1.0;        // odd output 2i+1: taps on x[i-1 .. i+2]
+      t.phases[k][(k + 1) / 2] = 1.0;  // even output 2i: taps on x[i-2 .. i+1]
+      t.phases[k][4 + k / 2] = 1.0;    // odd output 2i+1: taps on x[i-1 .. i+2]
     }
     constexpr int64_t kLength = 8;  // any length >= 3 gives the same relative pattern
     t.head = torch::zeros({7, 9});
@@ -153,8 +153,8 @@ DecoderImpl::UpsampleConvKernels DecoderImpl::Kernels(const torch::Tensor& weigh
 // with the odd kernel (two 4-tap convolutions on zero-padded x). The first and last 3 outputs
 // see the reflection padding of the upsampled signal, which no padding of x reproduces; each
 // group of 3 is a linear function of 3 samples of x, computed as one matrix product (run as a
-// convolution, those 3 outputs cost about as much as the whole interior). Splits, not narrows, cut the
-// tensors: their backward passes are one concatenation instead of a zero-filled full-size
+// convolution, those 3 outputs cost about as much as the whole interior). Splits, not narrows, cut
+// the tensors: their backward passes are one concatenation instead of a zero-filled full-size
 // gradient per slice.
 torch::Tensor DecoderImpl::UpsampleConv(const torch::Tensor& x, const UpsampleConvKernels& k) {
   const int64_t b = x.size(0), c = x.size(1), l = x.size(2), o = k.even.size(0);

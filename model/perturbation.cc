@@ -106,10 +106,11 @@ torch::Tensor RotateAndProject(const torch::Tensor& x3d, const torch::Tensor& ya
   auto weight = (c * sel[0].to(opts) + s * sel[1].to(opts) + sel[2].to(opts))
                     .view({k * 2 * kNumJoints, 3 * kNumJoints, 1});
   // (cos + sin - 1) m / s on the x rows, 0 on the y rows: [K, 30].
-  auto x_offset = torch::stack({stats.mean.select(1, 0) / stats.std.select(1, 0),
-                                torch::zeros({kNumJoints})}, 1)
-                      .to(opts)
-                      .view({1, 2 * kNumJoints});
+  auto x_offset =
+      torch::stack({stats.mean.select(1, 0) / stats.std.select(1, 0), torch::zeros({kNumJoints})},
+                   1)
+          .to(opts)
+          .view({1, 2 * kNumJoints});
   auto bias = ((c + s - 1).view({k, 1}) * x_offset).view({k * 2 * kNumJoints});
   return torch::nn::functional::conv1d(x3d, weight,
                                        torch::nn::functional::Conv1dFuncOptions().bias(bias))

@@ -177,8 +177,8 @@ void TimeMajorNetwork::RunUpsampleConv(const UpsampleConv& layer, const float* x
   for (int phase = 0; phase < 2; ++phase) {
     const Conv& conv = phase == 0 ? layer.even : layer.odd;
     const dnnl_status_t status =
-        dnnl_sgemm('N', 'N', l, o, width, 1.0f, columns + phase * width, width,
-                   conv.weight.data(), o, 0.0f, out + phase * o, 2 * o);
+        dnnl_sgemm('N', 'N', l, o, width, 1.0f, columns + phase * width, width, conv.weight.data(),
+                   o, 0.0f, out + phase * o, 2 * o);
     TORCH_CHECK(status == dnnl_success, "dnnl_sgemm failed with status ", static_cast<int>(status));
   }
   AddBiasAndActivate(layer.even.bias.data(), extra_bias, 2 * l, o, leaky, out);

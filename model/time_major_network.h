@@ -6,10 +6,10 @@
 // Why time-major: a convolution of stride s and kernel K over rows of C channels reads, for
 // output t, the K * C contiguous floats that start at row s * t, so its im2col matrix is a row
 // copy; and each output phase of a polyphase upsample-convolution is one product that writes
-// every other row of the [2L, O] output (leading dimension 2O), so no interleaving copy. The same exact reformulations as
-// DecoderImpl::forward are used (body and view codes as a bias of the first decoder layer;
-// polyphase kernels away from the 3 samples at each end), so the results equal the network's
-// forward() up to float rounding (tests/model/time_major_network_test.cc checks this).
+// every other row of the [2L, O] output (leading dimension 2O), so no interleaving copy. The same
+// exact reformulations as DecoderImpl::forward are used (body and view codes as a bias of the first
+// decoder layer; polyphase kernels away from the 3 samples at each end), so the results equal the
+// network's forward() up to float rounding (tests/model/time_major_network_test.cc checks this).
 //
 // Shapes (Tp = padded frames, a multiple of 8 and at least 24; L = Tp / 8):
 //   input   x      [Tp, 30]   learning space, channel = 2 * joint + coord (network.h)

@@ -122,8 +122,9 @@ TEST(NetworkTest, StaticEncoderIsTheLiteralAvgPoolNetwork) {
   auto literal = x.narrow(1, 0, kStructureChannels);
   for (int i = 0; i < 3; ++i) {
     const std::string conv = "conv" + std::to_string(i);
-    literal = F::conv1d(F::pad(literal, F::PadFuncOptions({2, 2}).mode(torch::kReflect)),
-                        params[conv + ".weight"], F::Conv1dFuncOptions().bias(params[conv + ".bias"]));
+    literal =
+        F::conv1d(F::pad(literal, F::PadFuncOptions({2, 2}).mode(torch::kReflect)),
+                  params[conv + ".weight"], F::Conv1dFuncOptions().bias(params[conv + ".bias"]));
     literal = F::avg_pool1d(F::leaky_relu(literal, F::LeakyReLUFuncOptions().negative_slope(0.2)),
                             F::AvgPool1dFuncOptions(2).stride(2));
   }
