@@ -134,13 +134,18 @@ torch::Tensor EndMatrix(const torch::Tensor& weight, const torch::Tensor& select
 
 }  // namespace
 
+std::array<torch::Tensor, 2> UpsampleConvPhaseKernels(const torch::Tensor& weight) {
+  auto phases = torch::matmul(weight, Selections().phases).split(4, 2);
+  return {phases[0], phases[1]};
+}
+
 DecoderImpl::UpsampleConvKernels DecoderImpl::Kernels(const torch::Tensor& weight,
                                                       const torch::Tensor& bias) {
   const auto& sel = Selections();
-  auto phases = torch::matmul(weight, sel.phases).split(4, 2);  // [O, C, 4] x 2
+  auto [even, odd] = UpsampleConvPhaseKernels(weight);
   UpsampleConvKernels k;
-  k.even = phases[0];
-  k.odd = phases[1];
+  k.even = even;
+  k.odd = odd;
   k.head = EndMatrix(weight, sel.head);
   k.tail = EndMatrix(weight, sel.tail);
   k.bias = bias;

@@ -14,6 +14,8 @@
 
 #include <torch/torch.h>
 
+#include <array>
+
 namespace transmomo {
 
 inline constexpr int kInputChannels = 30;      // 15 x 2
@@ -104,6 +106,11 @@ class DecoderImpl : public torch::nn::Module {
   torch::Tensor code_matrix_;  // [264, 256]: summed conv0 kernel of the body/view channels
 };
 TORCH_MODULE(Decoder);
+
+// The polyphase kernels of an upsample(x2)-reflect(3)-conv(7) layer's [O, C, 7] kernel, away
+// from the 3 outputs at each end: {even, odd}, [O, C, 4] each; output 2i reads x[i-2 .. i+1]
+// with the even kernel, output 2i+1 reads x[i-1 .. i+2] with the odd one. Differentiable.
+std::array<torch::Tensor, 2> UpsampleConvPhaseKernels(const torch::Tensor& weight);
 
 // Temporal patch discriminator (LSGAN): 3 x [ReflectionPad(3), Conv1d(k8, s2), LeakyReLU(0.2)],
 // channels 30-64-96-128, then Linear(128 -> 1) per time step. [B,30,T] -> logits [B, T/8].

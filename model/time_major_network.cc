@@ -94,10 +94,7 @@ TimeMajorNetwork::Conv TimeMajorNetwork::MakeConv(const torch::Tensor& weight,
 TimeMajorNetwork::UpsampleConv TimeMajorNetwork::MakeUpsampleConv(const torch::Tensor& weight,
                                                                   const torch::Tensor& bias) {
   torch::NoGradGuard no_grad;
-  auto w = [&](int k) { return weight.narrow(2, k, 1); };
-  // 4 taps each: the even output 2i reads x[i-2 .. i+1], the odd output 2i+1 x[i-1 .. i+2].
-  auto even = torch::cat({w(0), w(1) + w(2), w(3) + w(4), w(5) + w(6)}, 2);
-  auto odd = torch::cat({w(0) + w(1), w(2) + w(3), w(4) + w(5), w(6)}, 2);
+  auto [even, odd] = UpsampleConvPhaseKernels(weight);
   UpsampleConv layer;
   layer.even = MakeConv(even, bias, 1);
   layer.odd = MakeConv(odd, bias, 1);
