@@ -11,6 +11,7 @@
 #include "absl/status/status.h"
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
 #include "absl/strings/str_split.h"
 #include "model/mocap/asf_amc_reader.h"
 #include "model/mocap/file_util.h"
@@ -217,6 +218,12 @@ absl::StatusOr<Clip15> MotionClipToClip15(const MotionClip& clip, const LoadOpti
   if (clip.num_frames <= 0 || !(clip.frame_time_s > 0)) {
     return absl::InvalidArgumentError(absl::StrCat(info.source_path, ": clip has no frames"));
   }
+  if (!(clip.fps() >= kMinSourceFps)) {
+    return absl::InvalidArgumentError(absl::StrFormat(
+        "%s: a frame time of %g s (%g fps) is slower than the %g fps motion capture is recorded "
+        "at (BVH 'Frame Time:' is seconds per frame)",
+        info.source_path, clip.frame_time_s, clip.fps(), kMinSourceFps));
+  }
   Clip15 out;
   out.source_path = info.source_path;
   out.name = info.name;
@@ -249,7 +256,10 @@ absl::StatusOr<Clip15> MotionClipToClip15(const MotionClip& clip, const LoadOpti
   }
   if (options.target_fps > 0) {
     out.fps = options.target_fps;
-    out.positions = ResampleLinear(positions, kNumJoints15 * 3, out.source_fps, out.fps);
+    absl::StatusOr<std::vector<float>> resampled =
+        ResampleLinear(positions, kNumJoints15 * 3, out.source_fps, out.fps);
+    if (!resampled.ok()) return WithPath(resampled.status(), info.source_path);
+    out.positions = *std::move(resampled);
   } else {
     out.fps = out.source_fps;
     out.positions = std::move(positions);

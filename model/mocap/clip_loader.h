@@ -29,6 +29,11 @@
 
 namespace transmomo::mocap {
 
+// The slowest source rate MotionClipToClip15 accepts, in frames per second: a slower one is a
+// wrong frame time (motion capture runs at 24-480 fps), and resampling it to 30 fps would
+// invent almost every frame. Such clips are refused (INVALID_ARGUMENT), not upsampled.
+inline constexpr double kMinSourceFps = 1.0;
+
 struct LoadOptions {
   // Output rate of Clip15::positions; <= 0 keeps the source rate.
   double target_fps = 30.0;

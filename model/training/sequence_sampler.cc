@@ -29,7 +29,10 @@ absl::StatusOr<Clip2d> PrepareTrainingClip(const Keypoints2d& input, double fps,
   std::vector<float> xy(joints.data_ptr<float>(), joints.data_ptr<float>() + joints.numel());
   Clip2d clip;
   clip.filled_points = prepared->filled_points;
-  clip.xy = mocap::ResampleLinear(xy, kNumJoints * 2, fps, options.target_fps);
+  absl::StatusOr<std::vector<float>> resampled =
+      mocap::ResampleLinear(xy, kNumJoints * 2, fps, options.target_fps);
+  if (!resampled.ok()) return resampled.status();
+  clip.xy = *std::move(resampled);
   clip.frames = static_cast<int64_t>(clip.xy.size()) / (kNumJoints * 2);
   for (float v : clip.xy) {
     if (!std::isfinite(v)) return absl::InvalidArgumentError("prepared coordinates are not finite");
