@@ -158,18 +158,20 @@ void TimeMajorNetwork::RunUpsampleConv(const UpsampleConv& layer, const float* x
                                        float* out, bool leaky, const float* extra_bias) {
   const int64_t c = layer.full.in, o = layer.full.out;
   Scratch& s = ThreadScratch();
-  // The interior: x padded with 2 rows each side (their values only reach the end outputs,
-  // which are replaced below). Window r of the padded rows (rows r .. r+3, contiguous) is what
+  // The interior: x padded with 2 zero rows each side (their values only reach the end
+  // outputs, which are replaced below). Window r of the padded rows (x rows r-2 .. r+1) is what
   // even output 2r reads and what odd output 2(r-1)+1 reads, so one im2col of l+1 windows serves
-  // both phases, and each phase's product writes every other output row (ldc = 2O).
-  float* padded = Ensure(&s.edge_in, (l + 4) * c);
-  std::memset(padded, 0, 2 * c * sizeof(float));
-  std::memcpy(padded + 2 * c, x, l * c * sizeof(float));
-  std::memset(padded + (l + 2) * c, 0, 2 * c * sizeof(float));
+  // both phases, and each phase's product writes every other output row (ldc = 2O). The
+  // windows are copied from x directly; rows outside x are zeros.
   const int64_t width = 4 * c;
   float* columns = Ensure(&s.columns, (l + 1) * width);
   for (int64_t r = 0; r <= l; ++r) {
-    std::memcpy(columns + r * width, padded + r * c, width * sizeof(float));
+    float* window = columns + r * width;
+    const int64_t first = std::max<int64_t>(r - 2, 0), last = std::min<int64_t>(r + 1, l - 1);
+    const int64_t lead = first - (r - 2);  // zero rows before x starts
+    std::memset(window, 0, lead * c * sizeof(float));
+    std::memcpy(window + lead * c, x + first * c, (last - first + 1) * c * sizeof(float));
+    std::memset(window + (lead + last - first + 1) * c, 0, (r + 1 - last) * c * sizeof(float));
   }
   for (int phase = 0; phase < 2; ++phase) {
     const Conv& conv = phase == 0 ? layer.even : layer.odd;
@@ -183,7 +185,7 @@ void TimeMajorNetwork::RunUpsampleConv(const UpsampleConv& layer, const float* x
   // rows they read are [x1 x1 x0 x0 x0 x1 x1 x2 x2] and [a a b b c c c b b] (a, b, c = the last 3).
   const int64_t head[9] = {1, 1, 0, 0, 0, 1, 1, 2, 2};
   const int64_t tail[9] = {l - 3, l - 3, l - 2, l - 2, l - 1, l - 1, l - 1, l - 2, l - 2};
-  float* edge = Ensure(&s.edge_in, 9 * c);  // the padded copy is no longer needed
+  float* edge = Ensure(&s.edge_in, 9 * c);
   float* edge_out = Ensure(&s.edge_out, 3 * o);
   for (const auto* rows : {head, tail}) {
     for (int j = 0; j < 9; ++j) std::memcpy(edge + j * c, x + rows[j] * c, c * sizeof(float));
