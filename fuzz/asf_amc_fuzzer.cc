@@ -6,7 +6,9 @@
 // Invariants: parse refusals are INVALID_ARGUMENT naming the file; an accepted skeleton has
 // parents before children; an accepted motion has values_per_frame values per frame and one
 // start column per segment within the row; later refusals are INVALID_ARGUMENT, UNIMPLEMENTED
-// or NOT_FOUND; a Clip15 has 15 x 3 positions per frame.
+// or NOT_FOUND; a Clip15 has 15 x 3 finite positions per frame.
+#include <cmath>
+
 #include "fuzz/fuzz_support.h"
 #include "model/mocap/asf_amc_reader.h"
 #include "model/mocap/clip_loader.h"
@@ -63,6 +65,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   }
   FUZZ_CHECK(clip15->positions.size() == static_cast<size_t>(clip15->num_frames) * 15 * 3,
              "Clip15 size");
+  for (float v : clip15->positions) FUZZ_CHECK(std::isfinite(v), "Clip15 position not finite");
   fuzz::SetOutcome(true);
   return 0;
 }

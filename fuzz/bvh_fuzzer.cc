@@ -6,7 +6,9 @@
 // Invariants: a parse refusal is INVALID_ARGUMENT naming the file; an accepted file has one
 // row of num_channels values per declared frame, parents before children and channel columns
 // within the row; later refusals are INVALID_ARGUMENT, UNIMPLEMENTED or NOT_FOUND (joints that
-// cannot be mapped); a Clip15 has 15 x 3 positions per frame.
+// cannot be mapped); a Clip15 has 15 x 3 finite positions per frame.
+#include <cmath>
+
 #include "fuzz/fuzz_support.h"
 #include "model/mocap/bvh_reader.h"
 #include "model/mocap/clip_loader.h"
@@ -57,6 +59,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   FUZZ_CHECK(clip15->num_frames >= 0 &&
                  clip15->positions.size() == static_cast<size_t>(clip15->num_frames) * 15 * 3,
              "Clip15 size");
+  for (float v : clip15->positions) FUZZ_CHECK(std::isfinite(v), "Clip15 position not finite");
   fuzz::SetOutcome(true);
   return 0;
 }

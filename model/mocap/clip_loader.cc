@@ -252,6 +252,13 @@ absl::StatusOr<Clip15> MotionClipToClip15(const MotionClip& clip, const LoadOpti
       dst[3 * k] = static_cast<float>(w.x);
       dst[3 * k + 1] = static_cast<float>(w.y);
       dst[3 * k + 2] = static_cast<float>(w.z);
+      if (!std::isfinite(dst[3 * k]) || !std::isfinite(dst[3 * k + 1]) ||
+          !std::isfinite(dst[3 * k + 2])) {
+        return absl::InvalidArgumentError(absl::StrFormat(
+            "%s: frame %d: joint %s is at (%g, %g, %g) m, beyond what a float holds (check the "
+            "OFFSET and position channel values)",
+            info.source_path, f, Joint15Name(k), w.x, w.y, w.z));
+      }
     }
   }
   if (options.target_fps > 0) {

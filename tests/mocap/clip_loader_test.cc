@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include "absl/status/status.h"
+#include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_replace.h"
 #include "model/mocap/resample.h"
@@ -221,6 +223,27 @@ TEST(ClipLoaderTest, ZUpFilesAreTurnedYUp) {
   info.up_axis = 1;
   info.up_sign = -1;
   testing::ExpectNear(ToWorldMeters(info, {0, -1, 0}), {0, 2, 0});
+}
+
+TEST(ClipLoaderTest, RefusesPositionsBeyondFloatRange) {
+  // The root 1e41 cm (1e39 m) along X: finite in the file's doubles, infinite as the float
+  // positions training reads. Refused, naming the file, the frame and a joint.
+  const auto dir = testing::MakeTempDir();
+  const std::string path = testing::WriteFile(
+      dir / "far.bvh", Bvh(Daz(), 4, 30, [](int) { return std::string("1e41 95 0 0 0 0"); }));
+  LoadOptions options;
+  options.meters_per_unit = 0.01;
+  options.leading_frames_to_drop = 0;
+  absl::StatusOr<Clip15> clip = LoadClip15(path, options);
+  ASSERT_TRUE(absl::IsInvalidArgument(clip.status())) << clip.status();
+  EXPECT_TRUE(absl::StrContains(clip.status().message(), path + ": frame 0: joint "))
+      << clip.status();
+  EXPECT_TRUE(absl::StrContains(clip.status().message(), "beyond what a float holds"))
+      << clip.status();
+  // 1e39 cm (1e37 m) still fits a float and loads.
+  const std::string near = testing::WriteFile(
+      dir / "near.bvh", Bvh(Daz(), 4, 30, [](int) { return std::string("1e39 95 0 0 0 0"); }));
+  EXPECT_TRUE(LoadClip15(near, options).ok()) << LoadClip15(near, options).status();
 }
 
 TEST(ClipLoaderTest, ListClipFilesIsRecursiveAndSorted) {
