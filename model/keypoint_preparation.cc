@@ -5,6 +5,8 @@
 #include <utility>
 
 #include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
+#include "model/learning_space_buffers.h"
 #include "model/skeleton.h"
 
 namespace transmomo {
@@ -128,6 +130,14 @@ absl::StatusOr<PreparedKeypointRows> PrepareKeypointRows(Keypoints2d input,
     }
   }
   GaussianSmoothRows(&xy, t, kNumJoints * 2, options.smoothing_sigma);
+  // BodyHeight clamps at 1e-6; compare before the clamp matters.
+  if (const float height = BodyHeight(xy.data(), t); !(height >= options.min_body_height)) {
+    return absl::InvalidArgumentError(absl::StrFormat(
+        "the body is %.3g tall in the sequence's units (nose-neck + spine + thigh + shin, 90th "
+        "percentile over the frames), under the minimum of %.3g: its keypoints (nearly) all lie "
+        "at one point, as a failed detection gives",
+        height <= 1e-6f ? 0.0f : height, options.min_body_height));
+  }
   out.xy = std::move(xy);
   return out;
 }

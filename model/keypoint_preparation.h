@@ -26,6 +26,11 @@ struct PrepareOptions {
   float min_confidence = 0.05f;     // points under it are missing; (0, 0) points are missing too
   double smoothing_sigma = 0.0;     // frames; 0 = off, 2 = the paper's setting
   double min_valid_fraction = 0.0;  // reject when fewer frames than this have the whole torso
+  // Input units (pixels): reject a body whose robust height (BodyHeight of the prepared joints:
+  // nose-neck + spine + thigh + shin, 90th percentile over frames) is under this, i.e. whose
+  // keypoints (nearly) all lie at one point, as a failed detection gives. Normalizing such a
+  // body divides by almost zero. The server sets it from the frame size.
+  double min_body_height = 1e-4;
 };
 
 struct PreparedKeypoints {
@@ -40,8 +45,8 @@ struct PreparedKeypointRows {
 };
 
 // Fails (InvalidArgument, with the reason) on an empty sequence, a size mismatch, non-finite
-// values, a joint never observed in any frame, or too few frames with the whole torso
-// (both shoulders and both hips).
+// values, a joint never observed in any frame, too few frames with the whole torso
+// (both shoulders and both hips), or a body under min_body_height.
 absl::StatusOr<PreparedKeypoints> PrepareKeypoints(const Keypoints2d& input,
                                                    const PrepareOptions& options = {});
 // The same in plain loops; PrepareKeypoints is this plus one tensor copy. Takes `input` by

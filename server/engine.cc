@@ -139,6 +139,7 @@ absl::StatusOr<PreparedClip> Engine::Prepare(const Clip& clip, double smoothing_
   in.confidence = clip.confidence;
   PrepareOptions options;
   options.smoothing_sigma = smoothing_sigma;
+  options.min_body_height = kMinBodyHeightFraction * std::max(clip.width, clip.height);
   // Plain loops, no tensor operations; `in`'s coordinates become the result's.
   auto prepared = PrepareKeypointRows(std::move(in), options);
   if (!prepared.ok()) return prepared.status();

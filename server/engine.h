@@ -36,6 +36,12 @@ struct CallContext {
 
 class SlotLease;
 
+// The smallest body Prepare accepts, as a fraction of the frame's larger side (6.4 px in a
+// 1280 x 720 frame): the robust height (nose-neck + spine + thigh + shin) of a real person is
+// far larger in any frame a pose detector works on; a smaller one is a collapsed detection
+// (every keypoint at one point), which the model would blow up by the inverse of its height.
+inline constexpr double kMinBodyHeightFraction = 1.0 / 200;
+
 // Which view code a retarget decodes with.
 enum class ViewChoice { kTarget, kSource };
 
@@ -60,8 +66,9 @@ class Engine {
   const std::string& model_version() const;
 
   // Cleans keypoints (model/keypoint_preparation.h): fills missing points, optional Gaussian
-  // smoothing of `smoothing_sigma` frames. INVALID_ARGUMENT with the reason. Cheap O(frames)
-  // loops (no tensor operations), so it runs outside the inference slots.
+  // smoothing of `smoothing_sigma` frames. INVALID_ARGUMENT with the reason, e.g. for a body
+  // under kMinBodyHeightFraction of the frame's larger side. Cheap O(frames) loops (no tensor
+  // operations), so it runs outside the inference slots.
   absl::StatusOr<PreparedClip> Prepare(const Clip& clip, double smoothing_sigma) const;
 
   // Model calls below: INTERNAL "<what>: the model produced non-finite values" (marked

@@ -5,8 +5,11 @@
 
 #include <gtest/gtest.h>
 
+#include "absl/status/status.h"
+#include "absl/strings/str_format.h"
 #include "model/keypoint_preparation.h"
 #include "model/learning_space.h"
+#include "model/learning_space_buffers.h"
 #include "model/skeleton.h"
 #include "model/synthetic_motion.h"
 
@@ -296,6 +299,39 @@ TEST(KeypointPreparationTest, RejectsUnusableInput) {
   EXPECT_FALSE(PrepareKeypoints(k).ok());
   k.xy.resize(10);
   EXPECT_FALSE(PrepareKeypoints(k).ok());
+}
+
+TEST(KeypointPreparationTest, RejectsABodyCollapsedToAPoint) {
+  // Every keypoint of every frame at one pixel, as a failed detection gives.
+  Keypoints2d point;
+  point.frames = 4;
+  for (int i = 0; i < 4 * 15; ++i) point.xy.insert(point.xy.end(), {300.f, 200.f});
+  auto p = PrepareKeypointRows(point);
+  ASSERT_TRUE(absl::IsInvalidArgument(p.status())) << p.status();
+  EXPECT_NE(p.status().message().find("the body is 0 tall"), std::string::npos) << p.status();
+  EXPECT_NE(p.status().message().find("all lie at one point"), std::string::npos) << p.status();
+
+  // A dancer passes a minimum just under its robust height and fails one just over it; the
+  // tensor preparation says the same.
+  auto dance = DancePixels(16).contiguous();
+  Keypoints2d k;
+  k.frames = 16;
+  k.xy.assign(dance.data_ptr<float>(), dance.data_ptr<float>() + dance.numel());
+  auto prepared = PrepareKeypointRows(k);
+  ASSERT_TRUE(prepared.ok()) << prepared.status();
+  const float height = BodyHeight(prepared->xy.data(), 16);
+  ASSERT_GT(height, 100.f);  // a person ~ 300 px tall
+  PrepareOptions options;
+  options.min_body_height = 0.99 * height;
+  EXPECT_TRUE(PrepareKeypointRows(k, options).ok());
+  EXPECT_TRUE(PrepareKeypoints(k, options).ok());
+  options.min_body_height = 1.01 * height;
+  p = PrepareKeypointRows(k, options);
+  ASSERT_TRUE(absl::IsInvalidArgument(p.status())) << p.status();
+  EXPECT_NE(p.status().message().find(absl::StrFormat("the body is %.3g tall", height)),
+            std::string::npos)
+      << p.status();
+  EXPECT_FALSE(PrepareKeypoints(k, options).ok());
 }
 
 TEST(KeypointPreparationTest, GaussianSmoothingKeepsConstantsAndLength) {

@@ -266,6 +266,16 @@ TEST_F(ValidationTest, EveryRuleNamesTheFieldAndTheFix) {
          });
        },
        kInvalid, "source", "joint RWrist is missing in every frame"},
+      {"every keypoint at one point",
+       [&] {
+         return Source([](auto* s) {
+           for (int i = 0; i < s->frames() * 15; ++i) {
+             s->set_data(3 * i, 320.f);
+             s->set_data(3 * i + 1, 240.f);
+           }
+         });
+       },
+       kInvalid, "source", "the body is 0 tall in the sequence's units"},
       {"no frame shows the torso",
        [&] {
          return Source([](auto* s) {
