@@ -22,9 +22,9 @@ absl::StatusOr<std::vector<float>> ResampleLinear(const std::vector<float>& fram
                                                   int values_per_frame, double src_fps,
                                                   double dst_fps) {
   if (!(src_fps > 0) || !std::isfinite(src_fps) || !(dst_fps > 0) || !std::isfinite(dst_fps)) {
-    return absl::InvalidArgumentError(absl::StrFormat(
-        "frame rates must be positive and finite (source %g fps, target %g fps)", src_fps,
-        dst_fps));
+    return absl::InvalidArgumentError(
+        absl::StrFormat("frame rates must be positive and finite (source %g fps, target %g fps)",
+                        src_fps, dst_fps));
   }
   if (values_per_frame <= 0) return std::vector<float>();
   const int64_t n = static_cast<int64_t>(frames.size() / values_per_frame);
