@@ -130,7 +130,7 @@ absl::StatusOr<PreparedKeypointRows> PrepareKeypointRows(Keypoints2d input,
     }
   }
   GaussianSmoothRows(&xy, t, kNumJoints * 2, options.smoothing_sigma);
-  // BodyHeight clamps at 1e-6; compare before the clamp matters.
+  // BodyHeight clamps at 1e-6: a body collapsed to one point reads 1e-6, reported as 0.
   if (const float height = BodyHeight(xy.data(), t); !(height >= options.min_body_height)) {
     return absl::InvalidArgumentError(absl::StrFormat(
         "the body is %.3g tall in the sequence's units (nose-neck + spine + thigh + shin, 90th "
