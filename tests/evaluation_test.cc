@@ -183,6 +183,19 @@ TEST(CharactersTest, GroundTruthIsForwardKinematicsWithTheCharactersBones) {
   EXPECT_NEAR(b->At(5, kNose).y - b->At(5, kNeck).y, a->At(5, kNose).y - a->At(5, kNeck).y, 1e-6);
 }
 
+TEST(BenchmarkTest, ClipsArePlayedAtTheAskedFrameRate) {
+  // 40 frames at 30 fps span 39/30 s: 40 frames at 30 fps, 79 at 60, 20 at 15.
+  const std::string path = WriteFixture("eval_fixture_fps.bvh", 40);
+  std::vector<CharacterShape> one = {CharacterShape{"a"}};
+  for (const auto& [fps, frames] : std::vector<std::pair<double, int64_t>>{{30, 40}, {60, 79},
+                                                                           {15, 20}}) {
+    std::vector<std::string> failures;
+    auto motions = BuildBenchmark({path}, one, 5, &failures, fps);
+    ASSERT_TRUE(motions.ok()) << motions.status();
+    EXPECT_EQ((*motions)[0].views[0].size(0), frames) << fps << " fps";
+  }
+}
+
 TEST(BenchmarkTest, IdentityScoresZeroForIdenticalCharacters) {
   const std::string path = WriteFixture("eval_fixture2.bvh", 40);
   std::vector<CharacterShape> same = {CharacterShape{"a"}, CharacterShape{"b"}};

@@ -39,6 +39,9 @@ ABSL_FLAG(std::string, json, "", "write the results as JSON here");
 ABSL_FLAG(std::string, figure, "", "write the paper's Fig. 11 style grid here (PNG)");
 ABSL_FLAG(std::string, curve, "",
           "novel-view protocol: write the error-against-yaw curve here (PNG)");
+ABSL_FLAG(double, fps, 30.0,
+          "frame rate the clips are played at (the model is trained at 30; other rates show "
+          "what a video at that rate gets)");
 ABSL_FLAG(int, threads, 1, "LibTorch threads");
 ABSL_FLAG(bool, rigid_bones, false, "post-process decoded bones to one length per clip");
 ABSL_FLAG(bool, diagnostics, false,
@@ -165,7 +168,12 @@ int Run() {
   for (const auto& c : chosen) paths.push_back(c.name);
   std::vector<std::string> failures;
   const uint64_t seed = absl::GetFlag(FLAGS_seed);
-  auto motions = BuildBenchmark(paths, BenchmarkCharacters(seed), seed, &failures);
+  const double fps = absl::GetFlag(FLAGS_fps);
+  if (!(fps >= 1 && fps <= 480)) {
+    std::fprintf(stderr, "--fps must lie in [1, 480], got %g\n", fps);
+    return 2;
+  }
+  auto motions = BuildBenchmark(paths, BenchmarkCharacters(seed), seed, &failures, fps);
   for (const auto& f : failures) std::fprintf(stderr, "skipped %s\n", f.c_str());
   if (!motions.ok()) {
     std::fprintf(stderr, "%s\n", motions.status().ToString().c_str());

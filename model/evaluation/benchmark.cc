@@ -92,7 +92,7 @@ torch::Tensor TruthFor(Protocol protocol, const std::vector<BenchmarkMotion>& mo
 
 absl::StatusOr<std::vector<BenchmarkMotion>> BuildBenchmark(
     const std::vector<std::string>& clip_paths, const std::vector<CharacterShape>& characters,
-    uint64_t seed, std::vector<std::string>* failures) {
+    uint64_t seed, std::vector<std::string>* failures, double fps) {
   std::vector<BenchmarkMotion> motions;
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> yaw_dist(0, 2 * 3.14159265358979323846);
@@ -110,7 +110,7 @@ absl::StatusOr<std::vector<BenchmarkMotion>> BuildBenchmark(
     bool ok = true;
     double heading = 0;  // shared by all characters: the same root rotations
     for (const auto& shape : characters) {
-      auto c = PlayOnCharacter(*clip, shape);
+      auto c = PlayOnCharacter(*clip, shape, fps);
       if (!c.ok()) {
         failures->push_back(absl::StrCat(path, " (", shape.name, "): ", c.status().message()));
         ok = false;

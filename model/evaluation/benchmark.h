@@ -48,11 +48,12 @@ std::string ProtocolName(Protocol protocol);
 // The novel-view protocol's offsets from the target's yaw, degrees.
 inline constexpr double kNovelViewDegrees[] = {0, 45, 90, 135, 180};
 
-// Loads each clip, plays it on every character, projects it at a seeded yaw per motion.
-// Clips that fail to load are reported in `failures` and skipped.
+// Loads each clip, plays it on every character at `fps` (30, the model's training rate, by
+// default), projects it at a seeded yaw per motion. Clips that fail to load are reported in
+// `failures` and skipped.
 absl::StatusOr<std::vector<BenchmarkMotion>> BuildBenchmark(
     const std::vector<std::string>& clip_paths, const std::vector<CharacterShape>& characters,
-    uint64_t seed, std::vector<std::string>* failures);
+    uint64_t seed, std::vector<std::string>* failures, double fps = 30.0);
 
 struct MethodResult {
   ErrorSums all, same_motion, different_motion;

@@ -41,7 +41,7 @@ std::vector<CharacterShape> BenchmarkCharacters(uint64_t seed) {
 }
 
 absl::StatusOr<mocap::Clip15> PlayOnCharacter(const mocap::MotionClip& clip,
-                                              const CharacterShape& shape) {
+                                              const CharacterShape& shape, double fps) {
   auto map = mocap::MapJoints15(clip.skeleton);
   if (!map.ok()) return map.status();
   mocap::MotionClip scaled = clip;
@@ -76,7 +76,9 @@ absl::StatusOr<mocap::Clip15> PlayOnCharacter(const mocap::MotionClip& clip,
   if (f[5] != 1.0) {
     if (auto s = widen(mocap::kRHip, mocap::kLHip, f[5]); !s.ok()) return s;
   }
-  return mocap::MotionClipToClip15(scaled);
+  mocap::LoadOptions options;
+  options.target_fps = fps;
+  return mocap::MotionClipToClip15(scaled, options);
 }
 
 }  // namespace transmomo

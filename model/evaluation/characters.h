@@ -28,9 +28,9 @@ std::vector<CharacterShape> BenchmarkCharacters(uint64_t seed);
 
 // Plays `clip` on the character: scales the bone chains of each group (shoulders and pelvis
 // from the lowest common ancestor of the two sides) and runs FK, 15-joint mapping and
-// resampling (30 fps). Positions in metres, Y up.
+// resampling to `fps` (the model's 30 by default). Positions in metres, Y up.
 absl::StatusOr<mocap::Clip15> PlayOnCharacter(const mocap::MotionClip& clip,
-                                              const CharacterShape& shape);
+                                              const CharacterShape& shape, double fps = 30.0);
 
 }  // namespace transmomo
 
