@@ -7,6 +7,7 @@ find_package(OpenMP REQUIRED)
 add_library(transmomo_model STATIC
   fast_dropout.cc
   keypoint_preparation.cc
+  network_rate.cc
   learning_space.cc
   learning_space_buffers.cc
   model_file.cc

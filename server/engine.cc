@@ -11,6 +11,7 @@
 #include "absl/strings/str_cat.h"
 #include "model/keypoint_preparation.h"
 #include "model/model_file.h"
+#include "model/network_rate.h"
 #include "model/retargeter.h"
 #include "model/synthetic_motion.h"
 #include "server/public_error.h"
@@ -157,8 +158,11 @@ absl::StatusOr<Codes> Engine::Encode(const PreparedClip& clip, bool structure_on
                                      const CallContext& call, bool with_limb_lengths) const {
   return RunModel(*impl_, call, "encode", [&]() -> absl::StatusOr<Codes> {
     auto joints = FromVector(clip.xy, {clip.frames, kJoints, 2});
+    // Structure codes (actor profiles) of a slow clip come from it at the network's rate; a
+    // motion code stays at the clip's own rate, since Decode turns it back into clip frames.
     auto e = structure_only
-                 ? impl_->retargeter.EncodeStructure(joints, with_limb_lengths)
+                 ? impl_->retargeter.EncodeStructure(
+                       NetworkRate(clip.frames, clip.fps).ToNetwork(joints), with_limb_lengths)
                  : impl_->retargeter.Encode(joints, /*with_structure=*/true, with_limb_lengths);
     Codes out;
     if (with_limb_lengths) out.limb_lengths = ToVector(e.limb_lengths);
@@ -199,15 +203,21 @@ absl::StatusOr<Decoded> Engine::Retarget(const PreparedClip& source, const Codes
                                          ViewChoice view, double yaw,
                                          const CallContext& call) const {
   return RunModel(*impl_, call, "retarget", [&]() -> absl::StatusOr<Decoded> {
-    // The source's body code is never used; its view code only for ViewChoice::kSource.
-    auto src = impl_->retargeter.Encode(FromVector(source.xy, {source.frames, kJoints, 2}),
-                                        /*with_structure=*/view == ViewChoice::kSource);
+    // The source's body code is never used; its view code only for ViewChoice::kSource. A slow
+    // source runs at the network's rate and its result comes back to the source's frames.
+    const NetworkRate rate(source.frames, source.fps);
+    auto src =
+        impl_->retargeter.Encode(rate.ToNetwork(FromVector(source.xy, {source.frames, kJoints, 2})),
+                                 /*with_structure=*/view == ViewChoice::kSource);
     EncodedSequence tgt;
     tgt.body = FromVector(target.body, {kBodyChannels});
     tgt.view = FromVector(target.view, {kViewChannels});
     tgt.placement = ToModel(target.placement);
     const torch::Tensor& v = view == ViewChoice::kTarget ? tgt.view : src.view;
-    Decoded out = FromModel(impl_->retargeter.Retarget(src, tgt, v, yaw));
+    DecodedSequence d = impl_->retargeter.Retarget(src, tgt, v, yaw);
+    d.joints2d = rate.FromNetwork(d.joints2d);
+    d.joints3d = rate.FromNetwork(d.joints3d);
+    Decoded out = FromModel(d);
     if (!AllFinite(out.joints2d) || !AllFinite(out.joints3d)) return NonFinite("retarget");
     return out;
   });
@@ -221,13 +231,17 @@ absl::StatusOr<Decoded> Engine::RetargetLiftedLimbs(const PreparedClip& source, 
                      " limb lengths, got ", target.limb_lengths.size()));
   }
   return RunModel(*impl_, call, "retarget", [&]() -> absl::StatusOr<Decoded> {
-    const torch::Tensor joints = FromVector(source.xy, {source.frames, kJoints, 2});
+    const NetworkRate rate(source.frames, source.fps);
+    const torch::Tensor joints = rate.ToNetwork(FromVector(source.xy, {source.frames, kJoints, 2}));
     auto src = impl_->retargeter.Encode(joints, /*with_structure=*/true,
                                         /*with_limb_lengths=*/true);
     EncodedSequence tgt;
     tgt.placement = ToModel(target.placement);
     tgt.limb_lengths = FromVector(target.limb_lengths, {kLimbGroups});
-    Decoded out = FromModel(impl_->retargeter.RetargetLiftedLimbs(joints, src, tgt));
+    DecodedSequence d = impl_->retargeter.RetargetLiftedLimbs(joints, src, tgt);
+    d.joints2d = rate.FromNetwork(d.joints2d);
+    d.joints3d = rate.FromNetwork(d.joints3d);
+    Decoded out = FromModel(d);
     if (!AllFinite(out.joints2d) || !AllFinite(out.joints3d)) return NonFinite("retarget");
     return out;
   });

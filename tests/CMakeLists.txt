@@ -14,6 +14,7 @@ add_executable(model_tests
   losses_test.cc
   network_test.cc
   perturbation_test.cc
+  network_rate_test.cc
   retargeter_test.cc
   safetensors_test.cc
   time_major_network_test.cc

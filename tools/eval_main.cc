@@ -42,6 +42,9 @@ ABSL_FLAG(std::string, curve, "",
 ABSL_FLAG(double, fps, 30.0,
           "frame rate the clips are played at (the model is trained at 30; other rates show "
           "what a video at that rate gets)");
+ABSL_FLAG(double, min_native_fps, transmomo::kMinNativeFps,
+          "clips slower than this go through the network at 30 fps and back, as the service "
+          "runs them (0: every clip at its own rate)");
 ABSL_FLAG(int, threads, 1, "LibTorch threads");
 ABSL_FLAG(bool, rigid_bones, false, "post-process decoded bones to one length per clip");
 ABSL_FLAG(bool, diagnostics, false,
@@ -205,6 +208,7 @@ int Run() {
   options.max_pairs = absl::GetFlag(FLAGS_max_pairs);
   options.seed = seed;
   options.diagnostics = absl::GetFlag(FLAGS_diagnostics);
+  options.min_native_fps = absl::GetFlag(FLAGS_min_native_fps);
   const BenchmarkResult result = RunBenchmark(*motions, retargeter.get(), options);
 
   nlohmann::json j;

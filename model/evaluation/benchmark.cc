@@ -105,6 +105,7 @@ absl::StatusOr<std::vector<BenchmarkMotion>> BuildBenchmark(
     }
     BenchmarkMotion m;
     m.name = path;
+    m.fps = fps;
     m.performer = clip->info.performer;
     m.yaw = yaw;
     bool ok = true;
@@ -172,6 +173,11 @@ BenchmarkResult RunBenchmark(const std::vector<BenchmarkMotion>& motions,
     const auto& source = motions[i].views[c1];
     const auto& target = motions[j].views[c2];
     const double height = motions[i].heights[c2];
+    // Slow clips go through the network at its training rate (network_rate.h); `back` returns
+    // a network-rate result of the source to the source's frames.
+    const NetworkRate source_rate(source.size(0), motions[i].fps, options.min_native_fps);
+    const NetworkRate target_rate(target.size(0), motions[j].fps, options.min_native_fps);
+    auto back = [&](const torch::Tensor& x) { return source_rate.FromNetwork(x); };
     // (name, prediction, truth) triples of this pair.
     std::vector<std::tuple<std::string, torch::Tensor, torch::Tensor>> scored;
     const EncodedSequence* src = nullptr;
@@ -179,12 +185,16 @@ BenchmarkResult RunBenchmark(const std::vector<BenchmarkMotion>& motions,
     if (retargeter != nullptr) {
       auto s = sources.find({c1, i});
       if (s == sources.end()) {
-        s = sources.emplace(std::make_pair(c1, i), retargeter->Encode(source, true, lifted)).first;
+        s = sources
+                .emplace(std::make_pair(c1, i),
+                         retargeter->Encode(source_rate.ToNetwork(source), true, lifted))
+                .first;
       }
       auto t = targets.find({c2, j});
       if (t == targets.end()) {
         t = targets
-                .emplace(std::make_pair(c2, j), retargeter->EncodeStructure(target, lifted))
+                .emplace(std::make_pair(c2, j),
+                         retargeter->EncodeStructure(target_rate.ToNetwork(target), lifted))
                 .first;
       }
       src = &s->second;
@@ -193,14 +203,17 @@ BenchmarkResult RunBenchmark(const std::vector<BenchmarkMotion>& motions,
     if (!novel) {
       const auto truth = TruthFor(options.protocol, motions, c2, i, j);
       if (src != nullptr) {
-        scored.emplace_back("transmomo",
-                            retargeter->Retarget(*src, *tgt, target_view ? tgt->view : src->view)
-                                .joints2d,
-                            truth);
+        scored.emplace_back(
+            "transmomo",
+            back(retargeter->Retarget(*src, *tgt, target_view ? tgt->view : src->view).joints2d),
+            truth);
       }
       if (lifted) {
-        scored.emplace_back("transmomo_lifted",
-                            retargeter->RetargetLiftedLimbs(source, *src, *tgt).joints2d, truth);
+        scored.emplace_back(
+            "transmomo_lifted",
+            back(retargeter->RetargetLiftedLimbs(source_rate.ToNetwork(source), *src, *tgt)
+                     .joints2d),
+            truth);
       }
       if (diagnose) {
         // Which input of the lifted limb normalization carries its error: the decoded source
@@ -221,16 +234,16 @@ BenchmarkResult RunBenchmark(const std::vector<BenchmarkMotion>& motions,
         };
         auto true_lengths = MedianGroupLengths(motions[j].positions[c2].unsqueeze(0)).squeeze(0);
         scored.emplace_back("diag_decoded_source_true_lengths",
-                            with_lengths(source_recon3d[key_s] * s_scale, true_lengths), truth);
+                            back(with_lengths(source_recon3d[key_s] * s_scale, true_lengths)),
+                            truth);
         scored.emplace_back("diag_true_source_decoded_lengths",
                             with_lengths(SourceIn3d(motions[i].positions[c1], motions[i].yaw),
                                          tgt->limb_lengths * t_scale),
                             truth);
-        scored.emplace_back(
-            "diag_retarget3d_decoded_lengths",
-            with_lengths(retargeter->Retarget(*src, *tgt, src->view).joints3d,
-                         tgt->limb_lengths * t_scale),
-            truth);
+        scored.emplace_back("diag_retarget3d_decoded_lengths",
+                            back(with_lengths(retargeter->Retarget(*src, *tgt, src->view).joints3d,
+                                              tgt->limb_lengths * t_scale)),
+                            truth);
       }
       scored.emplace_back("limb_norm", LimbNormalization(source, target), truth);
       scored.emplace_back("edn_global", EdnGlobalNormalization(source, target), truth);
@@ -247,7 +260,7 @@ BenchmarkResult RunBenchmark(const std::vector<BenchmarkMotion>& motions,
         const auto truth = TruthFor(options.protocol, motions, c2, i, j, deg * kDeg);
         const std::string suffix = absl::StrCat("@", static_cast<int>(deg));
         if (src != nullptr) {
-          auto pred = retargeter->Retarget(*src, *tgt, tgt->view, deg * kDeg).joints2d;
+          auto pred = back(retargeter->Retarget(*src, *tgt, tgt->view, deg * kDeg).joints2d);
           scored.emplace_back("transmomo" + suffix, pred, truth);
           scored.emplace_back("transmomo", pred, truth);
         }

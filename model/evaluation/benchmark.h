@@ -16,15 +16,16 @@
 #ifndef TRANSMOMO_MODEL_EVALUATION_BENCHMARK_H_
 #define TRANSMOMO_MODEL_EVALUATION_BENCHMARK_H_
 
+#include <torch/torch.h>
+
 #include <map>
 #include <string>
 #include <vector>
 
-#include <torch/torch.h>
-
 #include "absl/status/statusor.h"
 #include "model/evaluation/characters.h"
 #include "model/evaluation/metrics.h"
+#include "model/network_rate.h"
 #include "model/retargeter.h"
 
 namespace transmomo {
@@ -32,6 +33,7 @@ namespace transmomo {
 struct BenchmarkMotion {
   std::string name;       // clip path
   std::string performer;
+  double fps = 30;        // the rate the clip is played at (BuildBenchmark's fps)
   double yaw = 0;         // radians, the view of this motion
   std::vector<torch::Tensor> positions;  // per character: [T, 15, 3], metres, Y up, facing +Z
   std::vector<torch::Tensor> views;  // per character: [T, 15, 2] seen at `yaw`, metres, y down
@@ -74,6 +76,9 @@ struct BenchmarkOptions {
   // ("transmomo_lifted", Retargeter::RetargetLiftedLimbs, always scored there): "diag_*" rows
   // that swap one of its inputs for the truth (see benchmark.cc).
   bool diagnostics = false;
+  // Clips slower than this go through the network at its training rate, as the service runs
+  // them (network_rate.h); 0 runs every clip at its own rate.
+  double min_native_fps = kMinNativeFps;
 };
 
 // The oracle-view limb normalization: [T, 15, 3] source positions rescaled per limb group to

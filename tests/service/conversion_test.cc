@@ -119,6 +119,50 @@ TEST_F(EngineTest, PerFrameProjectionMatchesDecodeAtYaw) {
   }
 }
 
+// A 15 fps source is retargeted at the network's 30 fps (model/network_rate.h): the result
+// has the source's frames, and they are the even frames of the same motion given at 30 fps
+// (its midpoints in between), for both methods.
+TEST_F(EngineTest, SlowSourceRunsAtTheNetworksRateAndComesBackWhole) {
+  auto target = engine_->Encode(clip_, /*structure_only=*/true, CallContext(),
+                                /*with_limb_lengths=*/true);
+  ASSERT_TRUE(target.ok()) << target.status();
+  PreparedClip slow = clip_;
+  slow.fps = 15;
+  PreparedClip at30 = clip_;
+  at30.fps = 30;
+  at30.frames = 2 * clip_.frames - 1;
+  at30.xy.assign(at30.frames * 30, 0.f);
+  for (int64_t f = 0; f < at30.frames; ++f) {
+    for (int i = 0; i < 30; ++i) {
+      const float a = clip_.xy[(f / 2) * 30 + i];
+      at30.xy[f * 30 + i] = f % 2 == 0 ? a : 0.5f * (a + clip_.xy[(f / 2 + 1) * 30 + i]);
+    }
+  }
+  for (bool lifted : {false, true}) {
+    SCOPED_TRACE(lifted ? "lifted limbs" : "decoder");
+    auto run = [&](const PreparedClip& source) {
+      return lifted ? engine_->RetargetLiftedLimbs(source, *target, CallContext())
+                    : engine_->Retarget(source, *target, ViewChoice::kTarget, 0, CallContext());
+    };
+    auto a = run(slow);
+    auto b = run(at30);
+    ASSERT_TRUE(a.ok()) << a.status();
+    ASSERT_TRUE(b.ok()) << b.status();
+    ASSERT_EQ(a->frames, clip_.frames);
+    ASSERT_EQ(b->frames, at30.frames);
+    for (int64_t f = 0; f < a->frames; ++f) {
+      for (int i = 0; i < 30; ++i) {
+        ASSERT_NEAR(a->joints2d[f * 30 + i], b->joints2d[2 * f * 30 + i], 1e-3)
+            << "frame " << f << " value " << i;
+      }
+      for (int i = 0; i < 45; ++i) {
+        ASSERT_NEAR(a->joints3d[f * 45 + i], b->joints3d[2 * f * 45 + i], 1e-3)
+            << "frame " << f << " value " << i;
+      }
+    }
+  }
+}
+
 TEST_F(EngineTest, DeadlineCheckedBeforeInference) {
   auto codes = engine_->Encode(clip_, false, CallContext{absl::Now() - absl::Seconds(1), {}});
   EXPECT_EQ(codes.status().code(), absl::StatusCode::kDeadlineExceeded);
