@@ -7,11 +7,11 @@ find_package(OpenMP REQUIRED)
 add_library(transmomo_model STATIC
   fast_dropout.cc
   keypoint_preparation.cc
-  network_rate.cc
   learning_space.cc
   learning_space_buffers.cc
   model_file.cc
   network.cc
+  network_rate.cc
   perturbation.cc
   retargeter.cc
   safetensors.cc
@@ -25,7 +25,7 @@ target_include_directories(transmomo_model PUBLIC ${PROJECT_SOURCE_DIR}
 find_library(TRANSMOMO_DNNL NAMES dnnl REQUIRED)
 find_path(TRANSMOMO_DNNL_INCLUDE dnnl.h REQUIRED)
 target_link_libraries(transmomo_model PUBLIC ${TORCH_LIBRARIES} absl::status absl::statusor
-  absl::strings PRIVATE nlohmann_json::nlohmann_json ${TRANSMOMO_DNNL})
+  absl::strings PRIVATE transmomo_mocap nlohmann_json::nlohmann_json ${TRANSMOMO_DNNL})
 target_compile_options(transmomo_model PUBLIC ${TORCH_CXX_FLAGS} PRIVATE ${TRANSMOMO_WARNINGS})
 
 add_library(transmomo_training STATIC

@@ -4,24 +4,30 @@
 #include <cmath>
 #include <vector>
 
-namespace transmomo {
+#include "model/mocap/resample.h"
 
-torch::Tensor ResampleJoints(const torch::Tensor& joints, double src_fps, double dst_fps,
-                             int64_t out_frames) {
-  const int64_t t = joints.size(0);
-  // Position of each output frame in input frames, as double: k * src / dst.
-  auto position = torch::arange(out_frames, torch::kFloat64) * (src_fps / dst_fps);
-  position = position.clamp_max(static_cast<double>(t - 1));
-  auto lower = (position + 1e-9).floor().clamp_max(static_cast<double>(t - 1));
-  auto weight = (position - lower).clamp_min(0.0).to(joints.scalar_type());
-  auto i0 = lower.to(torch::kLong);
-  auto i1 = (i0 + 1).clamp_max(t - 1);
-  auto a = joints.index_select(0, i0), b = joints.index_select(0, i1);
-  std::vector<int64_t> shape(joints.dim(), 1);
+namespace transmomo {
+namespace {
+
+// joints [T, 15, D] at src_fps -> [out_frames, 15, D] at dst_fps, by the project's linear-in-time
+// resampler (model/mocap/resample.h); the rates put the last frames together, so it gives
+// exactly out_frames.
+torch::Tensor Resample(const torch::Tensor& joints, double src_fps, double dst_fps,
+                       int64_t out_frames) {
+  const auto in = joints.to(torch::kFloat32).contiguous();
+  const int64_t per_frame = in.numel() / in.size(0);
+  absl::StatusOr<std::vector<float>> out = mocap::ResampleLinear(
+      std::vector<float>(in.data_ptr<float>(), in.data_ptr<float>() + in.numel()),
+      static_cast<int>(per_frame), src_fps, dst_fps);
+  TORCH_CHECK(out.ok(), out.status().ToString());
+  TORCH_CHECK(static_cast<int64_t>(out->size()) == out_frames * per_frame, "resampled to ",
+              out->size() / per_frame, " frames, expected ", out_frames);
+  std::vector<int64_t> shape = in.sizes().vec();
   shape[0] = out_frames;
-  weight = weight.view(shape);
-  return a + weight * (b - a);
+  return torch::from_blob(out->data(), shape, torch::kFloat32).clone().to(joints.scalar_type());
 }
+
+}  // namespace
 
 NetworkRate::NetworkRate(int64_t frames, double fps, double min_native_fps)
     : frames_(frames),
@@ -37,12 +43,12 @@ NetworkRate::NetworkRate(int64_t frames, double fps, double min_native_fps)
 
 torch::Tensor NetworkRate::ToNetwork(const torch::Tensor& joints) const {
   if (!converted_) return joints;
-  return ResampleJoints(joints, fps_, network_fps_, network_frames_);
+  return Resample(joints, fps_, network_fps_, network_frames_);
 }
 
 torch::Tensor NetworkRate::FromNetwork(const torch::Tensor& joints) const {
   if (!converted_) return joints;
-  return ResampleJoints(joints, network_fps_, fps_, frames_);
+  return Resample(joints, network_fps_, fps_, frames_);
 }
 
 }  // namespace transmomo

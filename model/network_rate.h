@@ -1,8 +1,8 @@
 // network_rate.h: running the network at the frame rate it was trained at. The motion encoder
 // and the decoder learned motion sampled at kNetworkFps (64-frame windows of 30 fps mocap), and
 // their error grows on slower clips. A clip slower than kMinNativeFps is therefore resampled up
-// to kNetworkFps (linearly in time) before the network, and the result is resampled back to the
-// clip's own frames.
+// to kNetworkFps (linearly in time, mocap::ResampleLinear) before the network, and the result is
+// resampled back to the clip's own frames.
 //
 // Measured on the ground-truth benchmark (transmomo-eval --fps F --min_native_fps 0 or 29,
 // the shipped model, the same 2,000 pairs at every rate), decoder MSE at the clip's rate ->
@@ -26,11 +26,6 @@ namespace transmomo {
 inline constexpr double kNetworkFps = 30.0;
 // Clips at this rate or faster go to the network as they are (29.97 fps video included).
 inline constexpr double kMinNativeFps = 29.0;
-
-// Linear-in-time resampling of joints [T, 15, D] at src_fps to `out_frames` frames at dst_fps;
-// output k lies at k / dst_fps seconds, held at the last input frame past the end.
-torch::Tensor ResampleJoints(const torch::Tensor& joints, double src_fps, double dst_fps,
-                             int64_t out_frames);
 
 // How one clip goes through the network.
 class NetworkRate {

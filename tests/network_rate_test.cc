@@ -26,13 +26,18 @@ TEST(NetworkRateTest, OnlyClipsSlowerThanTheMinimumAreConverted) {
   EXPECT_EQ(NetworkRate(10, 60, 500).network_frames(), 6);  // 0.15 s = 4.5 intervals at 30
 }
 
-TEST(NetworkRateTest, ResampleJointsInterpolatesLinearlyAndHoldsTheEnd) {
-  // One joint, D = 1: values 0, 10, 20, 40 at 30 fps, read at 45 fps (positions 0, 2/3, 4/3..).
-  auto x = torch::tensor({0.f, 10.f, 20.f, 40.f}).view({4, 1, 1});
-  auto y = ResampleJoints(x, 30, 45, 7);
-  ASSERT_EQ(y.sizes(), (std::vector<int64_t>{7, 1, 1}));
-  const std::vector<float> want = {0, 20.f / 3, 40.f / 3, 20, 20 + 40.f / 3, 40, 40};
-  for (int k = 0; k < 7; ++k) EXPECT_NEAR(y[k][0][0].item<float>(), want[k], 1e-5) << k;
+TEST(NetworkRateTest, NetworkFramesInterpolateTheClipLinearly) {
+  // One joint, D = 1: values f^2 at 24 fps. 10 frames -> 12 network frames, frame m at clip
+  // position 9m/11; network frame 1 lies between 0 and 1 (weight 9/11), frame 11 on the last.
+  auto x = (torch::arange(10, torch::kFloat32).pow(2)).view({10, 1, 1});
+  const NetworkRate film(10, 24);
+  auto y = film.ToNetwork(x);
+  ASSERT_EQ(y.sizes(), (std::vector<int64_t>{12, 1, 1}));
+  EXPECT_NEAR(y[0][0][0].item<float>(), 0, 1e-5);
+  EXPECT_NEAR(y[1][0][0].item<float>(), 9.f / 11, 1e-5);
+  const float p = 9.f * 6 / 11;  // network frame 6: between clip frames 4 and 5
+  EXPECT_NEAR(y[6][0][0].item<float>(), 16 + (p - 4) * 9, 1e-4);
+  EXPECT_NEAR(y[11][0][0].item<float>(), 81, 1e-4);
 }
 
 TEST(NetworkRateTest, RoundTripsAreExactWhereTheyCanBe) {
