@@ -9,6 +9,7 @@ add_library(transmomo_model STATIC
   keypoint_preparation.cc
   learning_space.cc
   learning_space_buffers.cc
+  lifting.cc
   model_file.cc
   network.cc
   network_rate.cc
@@ -49,6 +50,7 @@ add_library(transmomo_evaluation STATIC
   evaluation/benchmark.cc
   evaluation/characters.cc
   evaluation/metrics.cc
+  evaluation/still_rules.cc
 )
 target_link_libraries(transmomo_evaluation PUBLIC transmomo_training transmomo_mocap)
 target_compile_options(transmomo_evaluation PRIVATE ${TRANSMOMO_WARNINGS})

@@ -10,6 +10,7 @@ add_executable(model_tests
   distributed_test.cc
   evaluation_test.cc
   learning_space_test.cc
+  lifting_test.cc
   fast_dropout_test.cc
   losses_test.cc
   network_test.cc
@@ -17,6 +18,7 @@ add_executable(model_tests
   network_rate_test.cc
   retargeter_test.cc
   safetensors_test.cc
+  still_rules_test.cc
   time_major_network_test.cc
   trainer_test.cc
   training_2d_test.cc

@@ -53,7 +53,16 @@ ABSL_FLAG(bool, diagnostics, false,
 ABSL_FLAG(int64_t, structure_window, 0,
           "body/view codes as the mean over windows of this many frames (0 = whole clip)");
 ABSL_FLAG(std::string, protocol, "source-view",
-          "source-view (the paper's), target-view, novel-view");
+          "source-view (the paper's), target-view, novel-view, reference-still (the target is "
+          "one frame of its clip)");
+ABSL_FLAG(std::string, still_frame, "middle",
+          "reference-still: which frame of the target clip is the still (middle or random)");
+ABSL_FLAG(std::string, truth, "target-body",
+          "target-body (motion i on the target's body) or source-performer (c2 on the source "
+          "performer's skeleton, which differs from the target's body when the performers do)");
+ABSL_FLAG(std::string, characters, "default",
+          "benchmark character set: default (8 jittered presets) or limb-groups (one to three "
+          "limb groups rescaled, and a child)");
 
 namespace transmomo {
 namespace {
@@ -176,7 +185,12 @@ int Run() {
     std::fprintf(stderr, "--fps must lie in [1, 480], got %g\n", fps);
     return 2;
   }
-  auto motions = BuildBenchmark(paths, BenchmarkCharacters(seed), seed, &failures, fps);
+  auto characters = CharacterSet(absl::GetFlag(FLAGS_characters), seed);
+  if (!characters.ok()) {
+    std::fprintf(stderr, "--characters: %s\n", characters.status().message().data());
+    return 2;
+  }
+  auto motions = BuildBenchmark(paths, *characters, seed, &failures, fps);
   for (const auto& f : failures) std::fprintf(stderr, "skipped %s\n", f.c_str());
   if (!motions.ok()) {
     std::fprintf(stderr, "%s\n", motions.status().ToString().c_str());
@@ -209,6 +223,22 @@ int Run() {
   options.seed = seed;
   options.diagnostics = absl::GetFlag(FLAGS_diagnostics);
   options.min_native_fps = absl::GetFlag(FLAGS_min_native_fps);
+  if (absl::GetFlag(FLAGS_truth) != "target-body" &&
+      absl::GetFlag(FLAGS_truth) != "source-performer") {
+    std::fprintf(stderr, "--truth must be target-body or source-performer, got '%s'\n",
+                 absl::GetFlag(FLAGS_truth).c_str());
+    return 2;
+  }
+  options.truth_on_target_body = absl::GetFlag(FLAGS_truth) == "target-body";
+  if (absl::GetFlag(FLAGS_still_frame) == "middle") {
+    options.still_frame = BenchmarkOptions::StillFrame::kMiddle;
+  } else if (absl::GetFlag(FLAGS_still_frame) == "random") {
+    options.still_frame = BenchmarkOptions::StillFrame::kRandom;
+  } else {
+    std::fprintf(stderr, "--still_frame must be middle or random, got '%s'\n",
+                 absl::GetFlag(FLAGS_still_frame).c_str());
+    return 2;
+  }
   const BenchmarkResult result = RunBenchmark(*motions, retargeter.get(), options);
 
   nlohmann::json j;
@@ -218,6 +248,9 @@ int Run() {
   j["model_version"] = version;
   j["split"] = absl::GetFlag(FLAGS_split);
   j["protocol"] = ProtocolName(options.protocol);
+  j["character_set"] = absl::GetFlag(FLAGS_characters);
+  j["truth"] = absl::GetFlag(FLAGS_truth);
+  if (options.protocol == Protocol::kReferenceStill) j["still_frame"] = absl::GetFlag(FLAGS_still_frame);
   j["unit"] = "target character height (rest ankle-to-head)";
   std::printf(
       "| method | MSE | MAE | MSE same motion | MSE different motion |\n|---|---|---|---|---|\n");

@@ -5,10 +5,7 @@
 #include "model/skeleton.h"
 
 namespace transmomo {
-namespace {
-
-// Per-group length [8]: max over time of the 2D limb lengths, max over the group's limbs.
-torch::Tensor GroupLengths(const torch::Tensor& joints) {
+torch::Tensor MaxGroupLengths2d(const torch::Tensor& joints) {
   auto lengths = torch::zeros({kNumLimbGroups});
   for (int l = 0; l < kNumLimbs; ++l) {
     auto v = joints.select(1, kLimbs[l].child) - joints.select(1, kLimbs[l].parent);
@@ -18,10 +15,8 @@ torch::Tensor GroupLengths(const torch::Tensor& joints) {
   return lengths;
 }
 
-}  // namespace
-
 torch::Tensor LimbNormalization(const torch::Tensor& source, const torch::Tensor& target) {
-  auto ratio = GroupLengths(target) / GroupLengths(source).clamp_min(1e-3);  // [8]
+  auto ratio = MaxGroupLengths2d(target) / MaxGroupLengths2d(source).clamp_min(1e-3);  // [8]
   auto factors = GroupToLimbFactors(ratio.unsqueeze(0));                      // [1, 14]
   return ScaleLimbs(source.unsqueeze(0), factors).squeeze(0);
 }

@@ -14,6 +14,10 @@
 
 namespace transmomo {
 
+// LN's per-group lengths [8] of joints [T, 15, 2]: the maximum over time and over the group's
+// limbs of the 2D limb lengths.
+torch::Tensor MaxGroupLengths2d(const torch::Tensor& joints);
+
 torch::Tensor LimbNormalization(const torch::Tensor& source, const torch::Tensor& target);
 torch::Tensor EdnGlobalNormalization(const torch::Tensor& source, const torch::Tensor& target);
 

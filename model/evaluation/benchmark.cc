@@ -7,6 +7,8 @@
 
 #include "absl/strings/str_cat.h"
 #include "model/evaluation/baselines.h"
+#include "model/evaluation/still_rules.h"
+#include "model/lifting.h"
 #include "model/mocap/clip_loader.h"
 #include "model/perturbation.h"
 #include "model/skeleton.h"
@@ -25,8 +27,9 @@ absl::StatusOr<Protocol> ParseProtocol(const std::string& name) {
   if (name == "source-view") return Protocol::kSourceView;
   if (name == "target-view") return Protocol::kTargetView;
   if (name == "novel-view") return Protocol::kNovelView;
-  return absl::InvalidArgumentError(
-      absl::StrCat("unknown protocol '", name, "' (source-view, target-view, novel-view)"));
+  if (name == "reference-still") return Protocol::kReferenceStill;
+  return absl::InvalidArgumentError(absl::StrCat(
+      "unknown protocol '", name, "' (source-view, target-view, novel-view, reference-still)"));
 }
 
 std::string ProtocolName(Protocol protocol) {
@@ -34,6 +37,7 @@ std::string ProtocolName(Protocol protocol) {
     case Protocol::kSourceView: return "source-view";
     case Protocol::kTargetView: return "target-view";
     case Protocol::kNovelView: return "novel-view";
+    case Protocol::kReferenceStill: return "reference-still";
   }
   return "?";
 }
@@ -83,11 +87,24 @@ double CanonicalHeading(const torch::Tensor& p) {
   return std::atan2(z, x) + 3.14159265358979323846;
 }
 
+int64_t StillFrameIndex(BenchmarkOptions::StillFrame how, int64_t frames, uint64_t seed,
+                        int motion) {
+  if (how == BenchmarkOptions::StillFrame::kMiddle) return frames / 2;
+  std::mt19937_64 rng(seed * 1000003ull + static_cast<uint64_t>(motion));
+  return std::uniform_int_distribution<int64_t>(0, frames - 1)(rng);
+}
+
 torch::Tensor TruthFor(Protocol protocol, const std::vector<BenchmarkMotion>& motions, int c2,
-                       int i, int j, double extra_yaw) {
-  if (protocol == Protocol::kSourceView && extra_yaw == 0) return motions[i].views[c2];
-  const double yaw = (protocol == Protocol::kSourceView ? motions[i].yaw : motions[j].yaw) + extra_yaw;
-  return ProjectAtYaw(motions[i].positions[c2], yaw);
+                       int i, int j, double extra_yaw, bool on_target_body) {
+  const bool source_view = protocol == Protocol::kSourceView || protocol == Protocol::kReferenceStill;
+  const bool same_body = !on_target_body || motions[i].skeleton_id == motions[j].skeleton_id;
+  if (source_view && extra_yaw == 0 && same_body) return motions[i].views[c2];
+  const double yaw = (source_view ? motions[i].yaw : motions[j].yaw) + extra_yaw;
+  if (same_body) return ProjectAtYaw(motions[i].positions[c2], yaw);
+  auto ratio = motions[j].group_lengths[c2] / motions[i].group_lengths[c2];
+  auto moved = ScaleLimbs(motions[i].positions[c2].unsqueeze(0),
+                                   GroupToLimbFactors(ratio.unsqueeze(0)));
+  return ProjectAtYaw(moved.squeeze(0), yaw);
 }
 
 absl::StatusOr<std::vector<BenchmarkMotion>> BuildBenchmark(
@@ -126,6 +143,8 @@ absl::StatusOr<std::vector<BenchmarkMotion>> BuildBenchmark(
       m.views.push_back(ProjectAtYaw(positions, yaw));
       m.positions.push_back(positions);
       m.heights.push_back(c->ankle_to_head_m);
+      if (m.skeleton_id.empty()) m.skeleton_id = c->skeleton_id;
+      m.group_lengths.push_back(MedianGroupLengths(positions.unsqueeze(0)).squeeze(0));
     }
     if (ok && !m.views.empty() && m.views[0].size(0) > 0) motions.push_back(std::move(m));
   }
@@ -157,22 +176,33 @@ BenchmarkResult RunBenchmark(const std::vector<BenchmarkMotion>& motions,
     pairs.resize(options.max_pairs);
     std::sort(pairs.begin(), pairs.end());
   }
-  // Codes are computed once per (character, motion).
-  std::map<std::pair<int, int>, EncodedSequence> sources, targets;
+  const bool novel = options.protocol == Protocol::kNovelView;
+  const bool still = options.protocol == Protocol::kReferenceStill;
+  const bool target_view = options.protocol == Protocol::kTargetView || novel;
+  // The target as the methods see it: the whole clip, or one frame of it.
+  auto target_of = [&](int c2, int j) {
+    const auto& clip = motions[j].views[c2];
+    if (!still) return clip;
+    return clip.narrow(0, StillFrameIndex(options.still_frame, clip.size(0), options.seed, j), 1);
+  };
+  // Codes and reconstructions are computed once per (character, motion).
+  struct Encoded {
+    EncodedSequence codes;
+    torch::Tensor recon3d;  // the network's reconstruction [T, 15, 3] (x, depth, y), metres
+  };
+  std::map<std::pair<int, int>, Encoded> sources, targets;
   // The lifted limb normalization needs the limb lengths of sources and targets.
-  const bool lifted = retargeter != nullptr && options.protocol == Protocol::kSourceView;
-  const bool diagnose = lifted && options.diagnostics;
-  std::map<std::pair<int, int>, torch::Tensor> source_recon3d;  // diagnostics
+  const bool lifted = retargeter != nullptr && !novel;
+  const bool diagnose = lifted && options.diagnostics && !target_view && !still;
   BenchmarkResult result;
   result.pairs = static_cast<int64_t>(pairs.size());
   torch::InferenceMode guard;
-  const bool novel = options.protocol == Protocol::kNovelView;
-  const bool target_view = options.protocol != Protocol::kSourceView;
   const double kDeg = 3.14159265358979323846 / 180.0;
   for (const auto& [c1, c2, i, j] : pairs) {
     const auto& source = motions[i].views[c1];
-    const auto& target = motions[j].views[c2];
-    const double height = motions[i].heights[c2];
+    const auto target = target_of(c2, j);
+    const bool on_target_body = options.truth_on_target_body;
+    const double height = motions[on_target_body ? j : i].heights[c2];  // the truth's body
     // Slow clips go through the network at its training rate (network_rate.h); `back` returns
     // a network-rate result of the source to the source's frames.
     const NetworkRate source_rate(source.size(0), motions[i].fps, options.min_native_fps);
@@ -180,52 +210,86 @@ BenchmarkResult RunBenchmark(const std::vector<BenchmarkMotion>& motions,
     auto back = [&](const torch::Tensor& x) { return source_rate.FromNetwork(x); };
     // (name, prediction, truth) triples of this pair.
     std::vector<std::tuple<std::string, torch::Tensor, torch::Tensor>> scored;
-    const EncodedSequence* src = nullptr;
-    const EncodedSequence* tgt = nullptr;
+    const Encoded* src = nullptr;
+    const Encoded* tgt = nullptr;
     if (retargeter != nullptr) {
+      auto reconstruct = [&](const EncodedSequence& e, const NetworkRate& rate) {
+        return rate.FromNetwork(
+            retargeter->Decode(e.motion, e.body, e.view, e.placement, e.frames).joints3d);
+      };
       auto s = sources.find({c1, i});
       if (s == sources.end()) {
-        s = sources
-                .emplace(std::make_pair(c1, i),
-                         retargeter->Encode(source_rate.ToNetwork(source), true, lifted))
-                .first;
+        Encoded e{retargeter->Encode(source_rate.ToNetwork(source), true, lifted), {}};
+        if (lifted) e.recon3d = reconstruct(e.codes, source_rate);
+        s = sources.emplace(std::make_pair(c1, i), std::move(e)).first;
       }
       auto t = targets.find({c2, j});
       if (t == targets.end()) {
-        t = targets
-                .emplace(std::make_pair(c2, j),
-                         retargeter->EncodeStructure(target_rate.ToNetwork(target), lifted))
-                .first;
+        Encoded e{retargeter->Encode(target_rate.ToNetwork(target), true, lifted), {}};
+        if (lifted) e.recon3d = reconstruct(e.codes, target_rate);
+        t = targets.emplace(std::make_pair(c2, j), std::move(e)).first;
       }
       src = &s->second;
       tgt = &t->second;
     }
     if (!novel) {
-      const auto truth = TruthFor(options.protocol, motions, c2, i, j);
+      const auto truth = TruthFor(options.protocol, motions, c2, i, j, 0, on_target_body);
       if (src != nullptr) {
-        scored.emplace_back(
-            "transmomo",
-            back(retargeter->Retarget(*src, *tgt, target_view ? tgt->view : src->view).joints2d),
-            truth);
+        const auto& view = target_view ? tgt->codes.view : src->codes.view;
+        scored.emplace_back("transmomo",
+                            back(retargeter->Retarget(src->codes, tgt->codes, view).joints2d),
+                            truth);
       }
       if (lifted) {
-        scored.emplace_back(
-            "transmomo_lifted",
-            back(retargeter->RetargetLiftedLimbs(source_rate.ToNetwork(source), *src, *tgt)
-                     .joints2d),
-            truth);
+        if (!target_view) {
+          scored.emplace_back("transmomo_lifted",
+                              back(retargeter
+                                       ->RetargetLiftedLimbs(source_rate.ToNetwork(source),
+                                                             src->codes, tgt->codes)
+                                       .joints2d),
+                              truth);
+        }
+        for (auto [how, tag] : {std::pair{LengthEstimate::kDecoded3d, "dec"},
+                                std::pair{LengthEstimate::kFused, "fused"},
+                                std::pair{LengthEstimate::kFusedFloor2d, "floor"}}) {
+          auto ls = EstimateGroupLengths(source, src->recon3d, how);
+          auto lt = EstimateGroupLengths(target, tgt->recon3d, how);
+          auto lifted_s = LiftRigid(source, src->recon3d, ls);
+          if (!target_view) {
+            auto ratio = lt / ls.clamp_min(1e-6);
+            scored.emplace_back(absl::StrCat("x_ratio_", tag),
+                                ScaleLimbs(source.unsqueeze(0),
+                                           GroupToLimbFactors(ratio.unsqueeze(0)))
+                                    .squeeze(0),
+                                truth);
+            auto ln_ratio = MaxGroupLengths2d(target) / MaxGroupLengths2d(source).clamp_min(1e-6);
+            scored.emplace_back(absl::StrCat("x_geo_", tag),
+                                ScaleLimbs(source.unsqueeze(0),
+                                           GroupToLimbFactors((ratio * ln_ratio).sqrt().unsqueeze(0)))
+                                    .squeeze(0),
+                                truth);
+            scored.emplace_back(absl::StrCat("x_rigid_", tag),
+                                RescaleTurnProject(lifted_s, lt, 0), truth);
+          } else {
+            auto lifted_t = LiftRigid(target, tgt->recon3d, lt);
+            const double yaw = YawBetweenFacings(MeanFacing(lifted_s), MeanFacing(lifted_t));
+            scored.emplace_back(absl::StrCat("x_turn_", tag), RescaleTurnProject(lifted_s, lt, yaw),
+                                truth);
+            if (how == LengthEstimate::kFused) {
+              const double truth_yaw = motions[j].yaw - motions[i].yaw;
+              scored.emplace_back("x_turn_oracle_p", RescaleTurnProject(lifted_s, lt, truth_yaw),
+                                  truth);
+              scored.emplace_back("x_turn_oracle_m", RescaleTurnProject(lifted_s, lt, -truth_yaw),
+                                  truth);
+            }
+          }
+        }
       }
       if (diagnose) {
         // Which input of the lifted limb normalization carries its error: the decoded source
         // (its 3D directions) with the target's true lengths, and the true source 3D with the
-        // decoded target lengths; and the plain retarget's 3D with the decoded target lengths.
-        auto key_s = std::make_pair(c1, i);
-        if (!source_recon3d.count(key_s)) {
-          SequencePlacement unit;  // body heights of the source
-          source_recon3d[key_s] =
-              retargeter->Decode(src->motion, src->body, src->view, unit, src->frames).joints3d;
-        }
-        const double s_scale = src->placement.scale, t_scale = tgt->placement.scale;
+        // decoded target lengths.
+        const double t_scale = tgt->codes.placement.scale;
         auto project = [](const torch::Tensor& j3) {
           return torch::stack({j3.select(2, 0), j3.select(2, 2)}, 2);
         };
@@ -233,38 +297,48 @@ BenchmarkResult RunBenchmark(const std::vector<BenchmarkMotion>& motions,
           return project(SetLimbLengths(j3.unsqueeze(0), lengths.unsqueeze(0)).squeeze(0));
         };
         auto true_lengths = MedianGroupLengths(motions[j].positions[c2].unsqueeze(0)).squeeze(0);
+        auto true_source = MedianGroupLengths(motions[i].positions[c1].unsqueeze(0)).squeeze(0);
+        scored.emplace_back(
+            "diag_true_ratio",
+            ScaleLimbs(source.unsqueeze(0),
+                       GroupToLimbFactors((true_lengths / true_source).unsqueeze(0)))
+                .squeeze(0),
+            truth);
         scored.emplace_back("diag_decoded_source_true_lengths",
-                            back(with_lengths(source_recon3d[key_s] * s_scale, true_lengths)),
-                            truth);
+                            with_lengths(src->recon3d, true_lengths), truth);
         scored.emplace_back("diag_true_source_decoded_lengths",
                             with_lengths(SourceIn3d(motions[i].positions[c1], motions[i].yaw),
-                                         tgt->limb_lengths * t_scale),
-                            truth);
-        scored.emplace_back("diag_retarget3d_decoded_lengths",
-                            back(with_lengths(retargeter->Retarget(*src, *tgt, src->view).joints3d,
-                                              tgt->limb_lengths * t_scale)),
+                                         tgt->codes.limb_lengths * t_scale),
                             truth);
       }
       scored.emplace_back("limb_norm", LimbNormalization(source, target), truth);
       scored.emplace_back("edn_global", EdnGlobalNormalization(source, target), truth);
       scored.emplace_back("identity", source, truth);
+      if (still) {
+        scored.emplace_back("musepose_rule", MusePoseAlign(source, target[0]), truth);
+        scored.emplace_back("unianimate_rule", UniAnimateAlign(source, target[0]), truth);
+      }
       if (target_view) {
         scored.emplace_back("oracle_ln",
                             OracleLimbNormalization(motions[i].positions[c1],
-                                                    motions[i].positions[c2], motions[j].yaw),
+                                                    motions[on_target_body ? j : i].positions[c2],
+                                                    motions[j].yaw),
                             truth);
       }
     } else {
       for (double deg : kNovelViewDegrees) {
         const double yaw = motions[j].yaw + deg * kDeg;
-        const auto truth = TruthFor(options.protocol, motions, c2, i, j, deg * kDeg);
+        const auto truth = TruthFor(options.protocol, motions, c2, i, j, deg * kDeg, on_target_body);
         const std::string suffix = absl::StrCat("@", static_cast<int>(deg));
         if (src != nullptr) {
-          auto pred = back(retargeter->Retarget(*src, *tgt, tgt->view, deg * kDeg).joints2d);
+          auto pred =
+              back(retargeter->Retarget(src->codes, tgt->codes, tgt->codes.view, deg * kDeg)
+                       .joints2d);
           scored.emplace_back("transmomo" + suffix, pred, truth);
           scored.emplace_back("transmomo", pred, truth);
         }
-        auto oracle = OracleLimbNormalization(motions[i].positions[c1], motions[i].positions[c2], yaw);
+        auto oracle = OracleLimbNormalization(motions[i].positions[c1],
+                                              motions[on_target_body ? j : i].positions[c2], yaw);
         scored.emplace_back("oracle_ln" + suffix, oracle, truth);
         scored.emplace_back("oracle_ln", oracle, truth);
         scored.emplace_back("limb_norm" + suffix, LimbNormalization(source, target), truth);

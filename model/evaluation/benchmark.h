@@ -8,7 +8,10 @@
 //   target-view (what the service returns by default): the prediction uses the target's view
 //     code; truth = c2 doing i in j's view; the rule-based baselines keep the source's view;
 //   novel-view: the target-view retarget turned by 0, 45, 90, 135, 180 degrees (Decode's yaw)
-//     against the truth at j's yaw plus that angle.
+//     against the truth at j's yaw plus that angle;
+//   reference-still (what people who animate a photo have): the target is one frame of c2
+//     doing j (BenchmarkOptions::still_frame), the truth as in source-view; the still rules of
+//     video pipelines (still_rules.h) are scored beside LN from the still.
 // An "oracle_ln" ceiling is reported in the view-changing protocols: the source's 3D limbs
 // rescaled to the target's true 3D lengths and projected at the true yaw (it knows the answer's
 // camera and the true lengths, so it is not a method). Full-length clips, every frame.
@@ -38,12 +41,16 @@ struct BenchmarkMotion {
   std::vector<torch::Tensor> positions;  // per character: [T, 15, 3], metres, Y up, facing +Z
   std::vector<torch::Tensor> views;  // per character: [T, 15, 2] seen at `yaw`, metres, y down
   std::vector<double> heights;       // per character: rest ankle-to-head height, metres
+  // Equal for motions whose performers have the same skeleton (mocap::Clip15::skeleton_id of
+  // the original character).
+  std::string skeleton_id;
+  std::vector<torch::Tensor> group_lengths;  // per character: [8] median 3D lengths, metres
 };
 
 // [T, 15, 3] (metres, Y up) seen at `yaw` (ProjectWindow, no pitch): [T, 15, 2].
 torch::Tensor ProjectAtYaw(const torch::Tensor& positions, double yaw);
 
-enum class Protocol { kSourceView, kTargetView, kNovelView };
+enum class Protocol { kSourceView, kTargetView, kNovelView, kReferenceStill };
 absl::StatusOr<Protocol> ParseProtocol(const std::string& name);  // "source-view", ...
 std::string ProtocolName(Protocol protocol);
 
@@ -79,7 +86,17 @@ struct BenchmarkOptions {
   // Clips slower than this go through the network at its training rate, as the service runs
   // them (network_rate.h); 0 runs every clip at its own rate.
   double min_native_fps = kMinNativeFps;
+  // Reference-still protocol: which frame of the target clip is the still.
+  enum class StillFrame { kMiddle, kRandom };
+  StillFrame still_frame = StillFrame::kMiddle;
+  // The truth on the target's body (TruthFor); false: on the source performer's skeleton with
+  // the target character's changes, which no method can see when the performers differ.
+  bool truth_on_target_body = true;
 };
+
+// The still's frame index in a clip of `frames` frames (kRandom: seeded by seed and the clip).
+int64_t StillFrameIndex(BenchmarkOptions::StillFrame how, int64_t frames, uint64_t seed,
+                        int motion);
 
 // The oracle-view limb normalization: [T, 15, 3] source positions rescaled per limb group to
 // the target's time-mean 3D lengths (left and right averaged), then seen at `yaw`.
@@ -93,9 +110,10 @@ struct PairPrediction {
 };
 
 // The truth of pair (c2 doing i; target motion j) under `protocol`, turned further by
-// `extra_yaw` radians (novel-view offsets): [T_i, 15, 2].
+// `extra_yaw` radians (novel-view offsets): [T_i, 15, 2], on the target's body.
+// With on_target_body false: c2 doing i as it is (the source performer's proportions).
 torch::Tensor TruthFor(Protocol protocol, const std::vector<BenchmarkMotion>& motions, int c2,
-                       int i, int j, double extra_yaw = 0);
+                       int i, int j, double extra_yaw = 0, bool on_target_body = true);
 
 // Rotation about +Y that makes positions [T, 15, 3] face +Z on average (see benchmark.cc).
 double CanonicalHeading(const torch::Tensor& positions);

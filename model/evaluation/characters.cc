@@ -40,6 +40,29 @@ std::vector<CharacterShape> BenchmarkCharacters(uint64_t seed) {
   return presets;
 }
 
+std::vector<CharacterShape> LimbGroupCharacters() {
+  //                     neck  shld  arm   fore  spine pelv  thigh shin
+  return {
+      {"original", {1, 1, 1, 1, 1, 1, 1, 1}},
+      {"legs_long", {1, 1, 1, 1, 1, 1, 1.35, 1.35}},
+      {"arms_short", {1, 1, 0.65, 0.65, 1, 1, 1, 1}},
+      {"torso_long", {1, 1, 1, 1, 1.4, 1, 1, 1}},
+      {"head_big", {1.5, 1, 1, 1, 1, 1, 1, 1}},
+      {"shoulders_broad_hips_narrow", {1, 1.45, 1, 1, 1, 0.7, 1, 1}},
+      {"legs_short_arms_long", {1, 1, 1.3, 1.3, 1, 1, 0.7, 0.7}},
+      {"hips_wide_torso_short", {1, 1, 1, 1, 0.75, 1.4, 1, 1}},
+      {"child", {1.2, 0.75, 0.7, 0.7, 0.7, 0.8, 0.65, 0.65}},
+  };
+}
+
+absl::StatusOr<std::vector<CharacterShape>> CharacterSet(const std::string& name,
+                                                         uint64_t seed) {
+  if (name == "default") return BenchmarkCharacters(seed);
+  if (name == "limb-groups") return LimbGroupCharacters();
+  return absl::InvalidArgumentError(
+      absl::StrCat("unknown character set '", name, "' (default, limb-groups)"));
+}
+
 absl::StatusOr<mocap::Clip15> PlayOnCharacter(const mocap::MotionClip& clip,
                                               const CharacterShape& shape, double fps) {
   auto map = mocap::MapJoints15(clip.skeleton);

@@ -26,6 +26,16 @@ struct CharacterShape {
 // up to +-5 % per group with `seed`.
 std::vector<CharacterShape> BenchmarkCharacters(uint64_t seed);
 
+// A second set, each variant a change of one to three limb groups of the performer's own
+// skeleton (LN's own model of a body change): the source's own skeleton first, then long legs,
+// short arms, long torso, big neck and head, broad shoulders with narrow hips, short legs with
+// long arms, wide hips with a short torso, and a child-like body (all groups). Factors in
+// [0.6, 1.5], not jittered.
+std::vector<CharacterShape> LimbGroupCharacters();
+
+// The character set named `name`: "default" (BenchmarkCharacters(seed)) or "limb-groups".
+absl::StatusOr<std::vector<CharacterShape>> CharacterSet(const std::string& name, uint64_t seed);
+
 // Plays `clip` on the character: scales the bone chains of each group (shoulders and pelvis
 // from the lowest common ancestor of the two sides) and runs FK, 15-joint mapping and
 // resampling to `fps` (the model's 30 by default). Positions in metres, Y up.

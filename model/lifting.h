@@ -1,0 +1,62 @@
+// Lifting a sequence's own 2D keypoints to 3D with the network's depth, and retargeting on the
+// lifted skeleton: the 2D stays exactly the detector's (the network's reconstruction of it is
+// off by about 0.0006 body heights squared), the network supplies what 2D lacks, the depth of
+// every limb and so its true length and the body's facing.
+//
+// Shapes and units: joints2d [T, 15, 2] (x right, y down) and the network's reconstruction
+// recon3d [T, 15, 3] (x right, depth, y down) of the same sequence, in one unit (pixels, or body
+// heights); group lengths [8] in that unit (skeleton.h's limb-group order).
+//
+// Plain LibTorch tensors on the CPU, no network calls: Retargeter (retargeter.h) decodes the
+// reconstructions and calls these.
+#ifndef TRANSMOMO_MODEL_LIFTING_H_
+#define TRANSMOMO_MODEL_LIFTING_H_
+
+#include <torch/torch.h>
+
+namespace transmomo {
+
+// How a sequence's 3D limb-group lengths are estimated.
+enum class LengthEstimate {
+  // Median over frames of the reconstruction's 3D limb lengths (left and right averaged).
+  kDecoded3d,
+  // Median over frames of sqrt(|2D limb|^2 + depth^2): the exact 2D limb with the depth
+  // difference of the reconstruction's limb; left and right averaged.
+  kFused,
+  // kFused, raised to at least the 90th percentile over frames of the 2D length (a 3D limb
+  // is never shorter than its projection), left and right by maximum of that floor.
+  kFusedFloor2d,
+};
+
+// Per-frame limb vectors [T, 14, D] of joints [T, 15, D] (child - parent).
+torch::Tensor LimbVectors(const torch::Tensor& joints);
+
+// Group lengths [8] of one sequence (see LengthEstimate).
+torch::Tensor EstimateGroupLengths(const torch::Tensor& joints2d, const torch::Tensor& recon3d,
+                                   LengthEstimate how);
+
+// The sequence in 3D [T, 15, 3] (x, depth, y): x and y exactly joints2d; the depth of each limb
+// from the root outward, depth(child) = depth(parent) + sign(reconstruction's limb depth) *
+// sqrt(max(0, L^2 - |2D limb|^2)) with L the limb's group length, so that every limb is
+// `group_lengths` long where its projection allows (longer projections keep depth 0). The
+// mid-hip has depth 0.
+torch::Tensor LiftRigid(const torch::Tensor& joints2d, const torch::Tensor& recon3d,
+                        const torch::Tensor& group_lengths);
+
+// The mean facing of a 3D sequence [T, 15, 3] (x, depth, y), radians: the angle atan2(depth, x)
+// of its time-mean right-pointing axis ((RShoulder - LShoulder) + (RHip - LHip)) / 2. Turning
+// the body by yaw a (perturbation.h's RotateYaw) changes it by -a.
+double MeanFacing(const torch::Tensor& joints3d);
+
+// The yaw that turns a body of facing `from` to facing `to`, wrapped to (-pi, pi].
+double YawBetweenFacings(double from, double to);
+
+// Lifted skeleton [T, 15, 3] with every limb set to `group_lengths` (directions kept), turned
+// about the vertical axis through each frame's mid-hip by `yaw` and projected orthographically:
+// [T, 15, 2], mid-hips where the lifted skeleton's are.
+torch::Tensor RescaleTurnProject(const torch::Tensor& lifted3d, const torch::Tensor& group_lengths,
+                                 double yaw);
+
+}  // namespace transmomo
+
+#endif  // TRANSMOMO_MODEL_LIFTING_H_
