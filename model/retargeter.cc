@@ -5,6 +5,7 @@
 
 #include "model/learning_space.h"
 #include "model/learning_space_buffers.h"
+#include "model/lifting.h"
 #include "model/perturbation.h"
 #include "model/skeleton.h"
 #include "model/time_major_network.h"
@@ -250,7 +251,7 @@ EncodedSequence Retargeter::EncodeStructure(const torch::Tensor& joints,
   if (EncodesFast(out.frames)) {
     EncodeFast(joints, &out, /*motion=*/with_limb_lengths, /*structure=*/true);
     if (with_limb_lengths) {
-      out.limb_lengths = ReconstructionLimbLengths(out.motion, out.body, out.view, out.frames);
+      SetLiftGeometry(joints, &out);
       out.motion = torch::Tensor();  // EncodeStructure returns no motion code
     }
     return out;
@@ -258,8 +259,9 @@ EncodedSequence Retargeter::EncodeStructure(const torch::Tensor& joints,
   auto x = ToNetwork(joints, &out.placement);
   StructureCodes(x, &out.body, &out.view);
   if (with_limb_lengths) {
-    out.limb_lengths =
-        ReconstructionLimbLengths(EncodeMotion(x).squeeze(0), out.body, out.view, out.frames);
+    out.motion = EncodeMotion(x).squeeze(0);
+    SetLiftGeometry(joints, &out);
+    out.motion = torch::Tensor();
   }
   return out;
 }
@@ -271,28 +273,29 @@ EncodedSequence Retargeter::Encode(const torch::Tensor& joints, bool with_struct
   out.frames = joints.size(0);
   if (EncodesFast(out.frames)) {
     EncodeFast(joints, &out, /*motion=*/true, /*structure=*/with_structure);
-    if (with_structure && with_limb_lengths) {
-      out.limb_lengths = ReconstructionLimbLengths(out.motion, out.body, out.view, out.frames);
-    }
+    if (with_structure && with_limb_lengths) SetLiftGeometry(joints, &out);
     return out;
   }
   auto x = ToNetwork(joints, &out.placement);
   out.motion = EncodeMotion(x).squeeze(0);
   if (!with_structure) return out;
   StructureCodes(x, &out.body, &out.view);
-  if (with_limb_lengths) {
-    out.limb_lengths = ReconstructionLimbLengths(out.motion, out.body, out.view, out.frames);
-  }
+  if (with_limb_lengths) SetLiftGeometry(joints, &out);
   return out;
 }
 
-torch::Tensor Retargeter::ReconstructionLimbLengths(const torch::Tensor& motion,
-                                                    const torch::Tensor& body,
-                                                    const torch::Tensor& view,
-                                                    int64_t frames) const {
-  SequencePlacement unit;  // scale 1: body heights
-  auto joints3d = Decode(motion, body, view, unit, frames).joints3d;  // [T, 15, 3]
-  return MedianGroupLengths(joints3d.unsqueeze(0)).squeeze(0);
+void Retargeter::SetLiftGeometry(const torch::Tensor& joints, EncodedSequence* e) const {
+  // The reconstruction in the sequence's own pixels, aligned with `joints`.
+  auto recon = Decode(e->motion, e->body, e->view, e->placement, e->frames).joints3d;
+  const float scale = e->placement.scale;
+  e->limb_lengths = MedianGroupLengths(recon.unsqueeze(0)).squeeze(0) / scale;
+  const auto j2 = joints.to(torch::kFloat32);
+  auto lengths = EstimateGroupLengths(j2, recon, LengthEstimate::kFusedFloor2d);
+  auto depth_lengths = EstimateGroupLengths(j2, recon, LengthEstimate::kFused);
+  e->lift.lengths = lengths / scale;
+  e->lift.depth_lengths = depth_lengths / scale;
+  e->lift.facing = MeanFacing(LiftRigid(j2, recon, depth_lengths));
+  e->lift.recon3d = recon;
 }
 
 DecodedSequence Retargeter::RetargetLiftedLimbs(const torch::Tensor& source_joints,
@@ -317,6 +320,51 @@ DecodedSequence Retargeter::RetargetLiftedLimbs(const torch::Tensor& source_join
       SetLimbLengths(rec.joints3d.unsqueeze(0),
                      (target.limb_lengths * target.placement.scale).unsqueeze(0))
           .squeeze(0);
+  return result;
+}
+
+DecodedSequence Retargeter::RetargetLifted3d(const torch::Tensor& source_joints,
+                                             const EncodedSequence& source,
+                                             const EncodedSequence& target, bool turn_to_target,
+                                             double yaw) const {
+  torch::InferenceMode guard;
+  TORCH_CHECK(source.lift.recon3d.defined() && source.lift.lengths.defined() &&
+                  target.lift.lengths.defined() && target.lift.depth_lengths.defined(),
+              "RetargetLifted3d needs the lift geometry of both sequences");
+  const float s_scale = source.placement.scale, t_scale = target.placement.scale;
+  const float size_ratio = t_scale / s_scale;
+  const auto src = source_joints.to(torch::kFloat32);  // [T, 15, 2] source pixels
+  const auto& recon = source.lift.recon3d;
+  const auto& lengths = turn_to_target ? source.lift.depth_lengths : source.lift.lengths;
+  const auto& wanted = turn_to_target ? target.lift.depth_lengths : target.lift.lengths;
+  // Lifted in the source's pixels, rescaled to the target's lengths in target pixels.
+  auto lifted = LiftRigid(src, recon, source.lift.depth_lengths * s_scale);
+  const double turn =
+      (turn_to_target ? YawBetweenFacings(source.lift.facing, target.lift.facing) : 0.0) + yaw;
+  torch::Tensor local;  // [T, 15, 3] about each frame's mid-hip, target pixels
+  if (turn_to_target) {
+    local = SetLimbLengths(lifted.unsqueeze(0), (wanted * t_scale).view({1, kNumLimbGroups}))
+                .squeeze(0);
+  } else {
+    // The source's view: each limb scaled by the length ratio (the 2D exactly so).
+    auto ratio = (wanted / lengths.clamp_min(1e-6)) * size_ratio;
+    local = ScaleLimbs(lifted.unsqueeze(0), GroupToLimbFactors(ratio.view({1, kNumLimbGroups})))
+                .squeeze(0);
+  }
+  local = local - local.narrow(1, kMidHip, 1);
+  // The hip path (x, depth, y): the source's 2D hip with the reconstruction's hip depth,
+  // relative to its first frame, in target pixels.
+  auto hip2 = src.select(1, kMidHip);
+  auto path = torch::stack({hip2.select(1, 0), recon.select(1, kMidHip).select(1, 1),
+                            hip2.select(1, 1)},
+                           1);
+  path = (path - path.narrow(0, 0, 1)) * size_ratio;  // [T, 3]
+  auto body = local + path.unsqueeze(1);
+  if (turn != 0) body = RotateYaw(body.unsqueeze(0), torch::tensor({static_cast<float>(turn)})).squeeze(0);
+  auto start = torch::tensor({target.placement.start_x, 0.0f, target.placement.start_y});
+  DecodedSequence result;
+  result.joints3d = body + start.view({1, 1, 3});
+  result.joints2d = ProjectOrthographic(result.joints3d);
   return result;
 }
 

@@ -70,6 +70,16 @@ struct EncodedSequence {
   // (MedianGroupLengths), in body heights (pixels / placement.scale): the body's 3D
   // proportions as the network sees them. Set only when asked for (with_limb_lengths).
   torch::Tensor limb_lengths;
+  // What the lifted-3D retarget needs (lifting.h), set with limb_lengths, in body heights:
+  // lengths [8] (LengthEstimate::kFusedFloor2d: what the limbs are rescaled by in the
+  // source's view), depth_lengths [8] (kFused: the lift's depth and the rescale when the view
+  // turns), facing (MeanFacing of the lifted sequence, radians) and, not kept in actor
+  // profiles, the reconstruction recon3d [T, 15, 3] (x, depth, y) in the sequence's pixels.
+  struct Lift {
+    torch::Tensor lengths, depth_lengths;
+    double facing = 0;
+    torch::Tensor recon3d;
+  } lift;
 };
 
 struct DecodedSequence {
@@ -88,11 +98,12 @@ class Retargeter {
 
   // joints: [T, 15, 2] pixels, complete (PrepareKeypoints), T >= 1. With with_structure false
   // only the motion code and the placement are computed (a retarget onto cached target codes).
-  // With with_limb_lengths (and structure) also `limb_lengths` (one more decode).
+  // With with_limb_lengths (and structure) also `limb_lengths` and `lift` (one more decode).
   EncodedSequence Encode(const torch::Tensor& joints, bool with_structure = true,
                          bool with_limb_lengths = false) const;
   // Only the body and view codes and the placement (what an actor profile keeps), and with
-  // with_limb_lengths the limb lengths (costs a motion encode and a decode).
+  // with_limb_lengths the limb lengths and the lift geometry (costs a motion encode and a
+  // decode).
   EncodedSequence EncodeStructure(const torch::Tensor& joints, bool with_limb_lengths = false) const;
 
   // Decodes motion [128, L] with body [256] and view [8], cropped to `frames` (<= 8L), placed
@@ -117,6 +128,20 @@ class Retargeter {
                                       const EncodedSequence& source,
                                       const EncodedSequence& target) const;
 
+  // Lifted 3D retarget (lifting.h): the source's own prepared 2D joints [T, 15, 2] (pixels, those
+  // it was encoded from) lifted to 3D with the depth of its reconstruction, every limb set to the
+  // target's length (target.lift; the source's computed at Encode with_limb_lengths), turned
+  // about the vertical axis and projected, in the target's pixels. With `turn_to_target` the
+  // body turns from the source's facing to the target's (the target's view; lengths from
+  // depth_lengths) and then by `yaw`; without, it keeps the source's view (lengths from
+  // `lengths`; the 2D is then the source's limbs scaled by the length ratio, exactly) turned
+  // by `yaw`. The hip path is scaled by target / source body height, turned with the body (its
+  // depth from the reconstruction) and started at the target's first-frame hip. joints3d: the
+  // lifted, rescaled and turned 3D (x, depth, y), joints2d its projection.
+  DecodedSequence RetargetLifted3d(const torch::Tensor& source_joints,
+                                   const EncodedSequence& source, const EncodedSequence& target,
+                                   bool turn_to_target, double yaw = 0) const;
+
   // Linear interpolation of two codes of the same shape: (1 - w) a + w b.
   static torch::Tensor Interpolate(const torch::Tensor& a, const torch::Tensor& b, double w);
 
@@ -132,9 +157,9 @@ class Retargeter {
   void StructureCodes(const torch::Tensor& x, torch::Tensor* body, torch::Tensor* view) const;
   torch::Tensor DecodeLearning(const torch::Tensor& motion, const torch::Tensor& body,
                                const torch::Tensor& view) const;  // -> [1,45,8L]
-  // limb_lengths of a sequence from its codes (decodes the reconstruction once).
-  torch::Tensor ReconstructionLimbLengths(const torch::Tensor& motion, const torch::Tensor& body,
-                                          const torch::Tensor& view, int64_t frames) const;
+  // limb_lengths and lift of e from its codes (motion, body, view, placement) and the joints
+  // [T, 15, 2] pixels it was encoded from (decodes the reconstruction once).
+  void SetLiftGeometry(const torch::Tensor& joints, EncodedSequence* e) const;
 
   // The fast path (options_.fast_path): the motion code and/or the body and view codes of
   // joints [T, 15, 2] pixels, and the placement, into *out.

@@ -185,14 +185,13 @@ BenchmarkResult RunBenchmark(const std::vector<BenchmarkMotion>& motions,
     if (!still) return clip;
     return clip.narrow(0, StillFrameIndex(options.still_frame, clip.size(0), options.seed, j), 1);
   };
-  // Codes and reconstructions are computed once per (character, motion).
+  // Codes are computed once per (character, motion).
   struct Encoded {
     EncodedSequence codes;
-    torch::Tensor recon3d;  // the network's reconstruction [T, 15, 3] (x, depth, y), metres
   };
   std::map<std::pair<int, int>, Encoded> sources, targets;
-  // The lifted limb normalization needs the limb lengths of sources and targets.
-  const bool lifted = retargeter != nullptr && !novel;
+  // The lifted methods need the limb lengths and lift geometry of sources and targets.
+  const bool lifted = retargeter != nullptr;
   const bool diagnose = lifted && options.diagnostics && !target_view && !still;
   BenchmarkResult result;
   result.pairs = static_cast<int64_t>(pairs.size());
@@ -213,20 +212,14 @@ BenchmarkResult RunBenchmark(const std::vector<BenchmarkMotion>& motions,
     const Encoded* src = nullptr;
     const Encoded* tgt = nullptr;
     if (retargeter != nullptr) {
-      auto reconstruct = [&](const EncodedSequence& e, const NetworkRate& rate) {
-        return rate.FromNetwork(
-            retargeter->Decode(e.motion, e.body, e.view, e.placement, e.frames).joints3d);
-      };
       auto s = sources.find({c1, i});
       if (s == sources.end()) {
-        Encoded e{retargeter->Encode(source_rate.ToNetwork(source), true, lifted), {}};
-        if (lifted) e.recon3d = reconstruct(e.codes, source_rate);
+        Encoded e{retargeter->Encode(source_rate.ToNetwork(source), true, lifted)};
         s = sources.emplace(std::make_pair(c1, i), std::move(e)).first;
       }
       auto t = targets.find({c2, j});
       if (t == targets.end()) {
-        Encoded e{retargeter->Encode(target_rate.ToNetwork(target), true, lifted), {}};
-        if (lifted) e.recon3d = reconstruct(e.codes, target_rate);
+        Encoded e{retargeter->Encode(target_rate.ToNetwork(target), true, lifted)};
         t = targets.emplace(std::make_pair(c2, j), std::move(e)).first;
       }
       src = &s->second;
@@ -249,40 +242,19 @@ BenchmarkResult RunBenchmark(const std::vector<BenchmarkMotion>& motions,
                                        .joints2d),
                               truth);
         }
-        for (auto [how, tag] : {std::pair{LengthEstimate::kDecoded3d, "dec"},
-                                std::pair{LengthEstimate::kFused, "fused"},
-                                std::pair{LengthEstimate::kFusedFloor2d, "floor"}}) {
-          auto ls = EstimateGroupLengths(source, src->recon3d, how);
-          auto lt = EstimateGroupLengths(target, tgt->recon3d, how);
-          auto lifted_s = LiftRigid(source, src->recon3d, ls);
-          if (!target_view) {
-            auto ratio = lt / ls.clamp_min(1e-6);
-            scored.emplace_back(absl::StrCat("x_ratio_", tag),
-                                ScaleLimbs(source.unsqueeze(0),
-                                           GroupToLimbFactors(ratio.unsqueeze(0)))
-                                    .squeeze(0),
-                                truth);
-            auto ln_ratio = MaxGroupLengths2d(target) / MaxGroupLengths2d(source).clamp_min(1e-6);
-            scored.emplace_back(absl::StrCat("x_geo_", tag),
-                                ScaleLimbs(source.unsqueeze(0),
-                                           GroupToLimbFactors((ratio * ln_ratio).sqrt().unsqueeze(0)))
-                                    .squeeze(0),
-                                truth);
-            scored.emplace_back(absl::StrCat("x_rigid_", tag),
-                                RescaleTurnProject(lifted_s, lt, 0), truth);
-          } else {
-            auto lifted_t = LiftRigid(target, tgt->recon3d, lt);
-            const double yaw = YawBetweenFacings(MeanFacing(lifted_s), MeanFacing(lifted_t));
-            scored.emplace_back(absl::StrCat("x_turn_", tag), RescaleTurnProject(lifted_s, lt, yaw),
-                                truth);
-            if (how == LengthEstimate::kFused) {
-              const double truth_yaw = motions[j].yaw - motions[i].yaw;
-              scored.emplace_back("x_turn_oracle_p", RescaleTurnProject(lifted_s, lt, truth_yaw),
-                                  truth);
-              scored.emplace_back("x_turn_oracle_m", RescaleTurnProject(lifted_s, lt, -truth_yaw),
-                                  truth);
-            }
-          }
+        // The service's default method: the source's 2D lifted with the network's depth.
+        const auto lifted3d = [&](double extra_yaw) {
+          return back(retargeter
+                          ->RetargetLifted3d(source_rate.ToNetwork(source), src->codes,
+                                             tgt->codes, target_view, extra_yaw)
+                          .joints2d);
+        };
+        scored.emplace_back("transmomo_lifted3d", lifted3d(0), truth);
+        if (target_view && options.diagnostics) {
+          // The lifted-3D retarget turned by the true view difference instead of the facings'.
+          const double turn = YawBetweenFacings(src->codes.lift.facing, tgt->codes.lift.facing);
+          const double true_turn = motions[i].yaw - motions[j].yaw;
+          scored.emplace_back("diag_lifted3d_true_turn", lifted3d(true_turn - turn), truth);
         }
       }
       if (diagnose) {
@@ -305,7 +277,7 @@ BenchmarkResult RunBenchmark(const std::vector<BenchmarkMotion>& motions,
                 .squeeze(0),
             truth);
         scored.emplace_back("diag_decoded_source_true_lengths",
-                            with_lengths(src->recon3d, true_lengths), truth);
+                            back(with_lengths(src->codes.lift.recon3d, true_lengths)), truth);
         scored.emplace_back("diag_true_source_decoded_lengths",
                             with_lengths(SourceIn3d(motions[i].positions[c1], motions[i].yaw),
                                          tgt->codes.limb_lengths * t_scale),
@@ -336,6 +308,12 @@ BenchmarkResult RunBenchmark(const std::vector<BenchmarkMotion>& motions,
                        .joints2d);
           scored.emplace_back("transmomo" + suffix, pred, truth);
           scored.emplace_back("transmomo", pred, truth);
+          auto lifted3d = back(retargeter
+                                   ->RetargetLifted3d(source_rate.ToNetwork(source), src->codes,
+                                                      tgt->codes, true, deg * kDeg)
+                                   .joints2d);
+          scored.emplace_back("transmomo_lifted3d" + suffix, lifted3d, truth);
+          scored.emplace_back("transmomo_lifted3d", lifted3d, truth);
         }
         auto oracle = OracleLimbNormalization(motions[i].positions[c1],
                                               motions[on_target_body ? j : i].positions[c2], yaw);
