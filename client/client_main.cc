@@ -5,9 +5,9 @@
 //     health [SERVICE]
 //     encode CLIP [--out CODES.json]
 //     decode CODES.json [--yaw RAD] [--out OUT]
-//     retarget SOURCE_CLIP (--actor ID | --target CLIP) [--method decoder|lifted]
+//     retarget SOURCE_CLIP (--actor ID | --target CLIP) [--method auto|lifted3d|decoder|lifted]
 //              [--view target|source|yaw] [--yaw RAD] [--out OUT]
-//     render CLIP [--actor ID | --target CLIP [--method decoder|lifted]] --out DIR
+//     render CLIP [--actor ID | --target CLIP [--method auto|lifted3d|decoder|lifted]] --out DIR
 //            [--width W --height H] [--format edn|class] [--yaws A,B,...]
 //                                                      writes DIR/000000.png, ...
 //     actor create ID CLIP [--overwrite] | actor get ID | actor list [--page_size N] |
@@ -15,7 +15,7 @@
 //     convert CLIP --out OUT                               (local, no server)
 //     video skeleton CLIP --out V.mp4                      (local, no server)
 //     (every video command also writes a still: --out V.png, --sheet_frames N)
-//     video side-by-side SOURCE (--target CLIP | --actor ID) [--method decoder|lifted]
+//     video side-by-side SOURCE (--target CLIP | --actor ID) [--method auto|lifted3d|decoder|lifted]
 //           --out V.mp4
 //     video turntable CLIP [--target CLIP | --actor ID] [--views N] --out V.mp4
 //     video interpolate CLIP_A CLIP_B [--steps N] --out V.mp4
@@ -65,12 +65,14 @@ ABSL_FLAG(std::string, out, "",
 ABSL_FLAG(std::string, actor, "", "target actor id (retarget, render)");
 ABSL_FLAG(std::string, target, "", "target clip (retarget, render) instead of --actor");
 ABSL_FLAG(std::string, view, "",
-          "view of a retarget: target, source or yaw; default the target's (--method decoder), "
-          "the source's (--method lifted, its only view)");
-ABSL_FLAG(std::string, method, "decoder",
-          "retarget method (retarget, render, video side-by-side): decoder (the paper's: motion of "
-          "the source decoded with the target's body) or lifted (the source's own 2D limbs scaled "
-          "to the target's 3D limb lengths; keeps the source's view)");
+          "view of a retarget: target, source or yaw; default the target's (the source's with "
+          "--method lifted, its only view)");
+ABSL_FLAG(std::string, method, "auto",
+          "retarget method (retarget, render, video side-by-side): auto (the server picks the "
+          "best for the view: lifted3d, or decoder for --view yaw), lifted3d (the source's own 2D "
+          "lifted with the network's depth, limbs set to the target's 3D lengths, turned to the "
+          "view), decoder (the paper's: motion of the source decoded with the target's body) or "
+          "lifted (the source's 2D limbs scaled to the target's decoded 3D lengths; source view)");
 ABSL_FLAG(double, yaw, 0, "yaw in radians (decode; retarget with --view yaw)");
 ABSL_FLAG(std::string, yaws, "", "render turntable: comma-separated yaws in radians");
 ABSL_FLAG(int, width, 0, "render width in pixels (16..4096); 0 = the frame width");

@@ -202,28 +202,37 @@ absl::StatusOr<v1::RetargetRequest> BuildRetarget(const CliOptions& o, const std
   } else {
     return absl::InvalidArgumentError("--view must be target, source or yaw");
   }
-  if (o.method == "decoder") {
+  if (o.method == "auto") {
+    // RETARGET_METHOD_UNSPECIFIED: the server picks the best method for the view.
+  } else if (o.method == "lifted3d") {
+    req.set_method(v1::RETARGET_METHOD_LIFTED_3D);
+  } else if (o.method == "decoder") {
     req.set_method(v1::RETARGET_METHOD_DECODER);
   } else if (o.method == "lifted") {
     req.set_method(v1::RETARGET_METHOD_LIFTED_LIMBS);
   } else {
-    return absl::InvalidArgumentError("--method must be decoder or lifted");
+    return absl::InvalidArgumentError("--method must be auto, lifted3d, decoder or lifted");
   }
   req.set_smoothing_sigma(o.smoothing_sigma);
   return req;
 }
 
 absl::Status CheckMethodUsed(const v1::RetargetRequest& req, v1::RetargetMethod used) {
-  if (req.method() != v1::RETARGET_METHOD_LIFTED_LIMBS || used == req.method()) {
+  if (req.method() == v1::RETARGET_METHOD_UNSPECIFIED || used == req.method()) {
     return absl::OkStatus();
   }
-  return absl::FailedPreconditionError(
-      "the server answered --method lifted with the decoder method: it is older than "
-      "RetargetRequest.method and ignores it; upgrade the server, or use --method decoder");
+  return absl::FailedPreconditionError(absl::StrCat(
+      "the server answered --method ", MethodName(req.method()), " with the ", MethodName(used),
+      " method: it is older than that method and ignores it; upgrade the server, or use "
+      "--method auto"));
 }
 
 const char* MethodName(v1::RetargetMethod method) {
-  return method == v1::RETARGET_METHOD_LIFTED_LIMBS ? "lifted" : "decoder";
+  switch (method) {
+    case v1::RETARGET_METHOD_LIFTED_3D: return "lifted3d";
+    case v1::RETARGET_METHOD_LIFTED_LIMBS: return "lifted";
+    default: return "decoder";
+  }
 }
 
 }  // namespace transmomo::client

@@ -45,14 +45,16 @@ absl::StatusOr<v1::KeypointSequence> LoadSequence(const CliOptions& o, const std
 
 // Source from `source`, target from --actor or --target, view from --view/--yaw (unset
 // without --view: the target's view for the decoder, the source's for lifted limbs), method
-// from --method (decoder: RETARGET_METHOD_DECODER, lifted: RETARGET_METHOD_LIFTED_LIMBS).
+// from --method (auto: unset, the server's pick; lifted3d: RETARGET_METHOD_LIFTED_3D; decoder:
+// RETARGET_METHOD_DECODER; lifted: RETARGET_METHOD_LIFTED_LIMBS).
 absl::StatusOr<v1::RetargetRequest> BuildRetarget(const CliOptions& o, const std::string& source);
 
 // The result of `req` must have been made by the method it asked for: a server older than
 // RetargetRequest.method ignores it and answers with the decoder (`used` unset), which is
 // FAILED_PRECONDITION for a lifted-limbs request.
 absl::Status CheckMethodUsed(const v1::RetargetRequest& req, v1::RetargetMethod used);
-// "decoder" or "lifted", as --method spells it.
+// "lifted3d", "decoder" or "lifted", as --method spells it (unset: "decoder", what a server
+// older than RetargetRequest.method always used).
 const char* MethodName(v1::RetargetMethod method);
 
 }  // namespace transmomo::client

@@ -111,7 +111,7 @@ int RunDecode(const CliOptions& o, const std::vector<std::string>& args) {
 int RunRetarget(const CliOptions& o, const std::vector<std::string>& args) {
   if (args.size() != 1) {
     return Usage(
-        "transmomo retarget SOURCE_CLIP (--actor ID | --target CLIP) [--method decoder|lifted] "
+        "transmomo retarget SOURCE_CLIP (--actor ID | --target CLIP) [--method auto|lifted3d|decoder|lifted] "
         "--out OUT.json|.npy|.mp4|DIR");
   }
   auto req = BuildRetarget(o, args[0]);
@@ -135,12 +135,12 @@ int RunRetarget(const CliOptions& o, const std::vector<std::string>& args) {
 int RunRender(const CliOptions& o, const std::vector<std::string>& args) {
   if (args.size() != 1 || o.out.empty()) {
     return Usage(
-        "transmomo render CLIP [--actor ID | --target CLIP [--method decoder|lifted]] --out DIR "
+        "transmomo render CLIP [--actor ID | --target CLIP [--method auto|lifted3d|decoder|lifted]] --out DIR "
         "[--width W --height H --format edn|class --yaws A,B,...]");
   }
   v1::RenderViewRequest req;
   if (o.actor.empty() && o.target.empty()) {
-    if (o.method != "decoder") return Usage("--method is for a retarget (--actor or --target)");
+    if (o.method != "auto") return Usage("--method is for a retarget (--actor or --target)");
     auto seq = LoadSequence(o, args[0]);
     if (!seq.ok()) return Fail(seq.status());
     *req.mutable_sequence() = *std::move(seq);

@@ -24,13 +24,16 @@ struct ActorProfile {
   // 3D limb lengths [8] in body heights (Codes::limb_lengths), what a lifted-limbs retarget
   // needs; empty for a profile stored by a server older than that method.
   std::vector<float> limb_lengths;
+  // What a lifted-3D retarget needs (Codes::lift); empty for a profile stored by a server
+  // older than that method.
+  LiftGeometry lift;
 
   bool operator==(const ActorProfile& o) const {
     return id == o.id && body == o.body && view == o.view && placement.scale == o.placement.scale &&
            placement.start_x == o.placement.start_x && placement.start_y == o.placement.start_y &&
            width == o.width && height == o.height && fps == o.fps && frames == o.frames &&
            created_unix_ms == o.created_unix_ms && model_version == o.model_version &&
-           limb_lengths == o.limb_lengths;
+           limb_lengths == o.limb_lengths && lift == o.lift;
   }
 };
 

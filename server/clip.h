@@ -44,6 +44,18 @@ struct MotionCode {
   std::vector<float> values;  // [L, 128], time-major
 };
 
+// What a lifted-3D retarget needs of a body (model/retargeter.h, EncodedSequence::lift): limb
+// lengths in the source's view and when the view turns, and the body's mean facing.
+struct LiftGeometry {
+  std::vector<float> lengths;        // [8] body heights; empty unless computed
+  std::vector<float> depth_lengths;  // [8] body heights
+  float facing = 0;                  // radians (model/lifting.h MeanFacing)
+  bool empty() const { return lengths.empty(); }
+  bool operator==(const LiftGeometry& o) const {
+    return lengths == o.lengths && depth_lengths == o.depth_lengths && facing == o.facing;
+  }
+};
+
 // Codes and the frame they refer to; any part may come from a different sequence.
 struct Codes {
   MotionCode motion;        // empty for structure-only encodes (actor profiles)
@@ -55,6 +67,7 @@ struct Codes {
   // The body's 3D limb lengths as the network decodes them, one per limb group of
   // model/skeleton.h (left and right averaged), in body heights (pixels / placement.scale).
   std::vector<float> limb_lengths;  // [8] body heights; empty unless computed
+  LiftGeometry lift;                // computed with limb_lengths
 };
 
 // A decoded sequence in pixels of its frame.

@@ -165,7 +165,12 @@ absl::StatusOr<Codes> Engine::Encode(const PreparedClip& clip, bool structure_on
                        NetworkRate(clip.frames, clip.fps).ToNetwork(joints), with_limb_lengths)
                  : impl_->retargeter.Encode(joints, /*with_structure=*/true, with_limb_lengths);
     Codes out;
-    if (with_limb_lengths) out.limb_lengths = ToVector(e.limb_lengths);
+    if (with_limb_lengths) {
+      out.limb_lengths = ToVector(e.limb_lengths);
+      out.lift.lengths = ToVector(e.lift.lengths);
+      out.lift.depth_lengths = ToVector(e.lift.depth_lengths);
+      out.lift.facing = static_cast<float>(e.lift.facing);
+    }
     if (!structure_only) {
       out.motion.frames = e.frames;
       out.motion.length = e.motion.size(1);
@@ -178,7 +183,9 @@ absl::StatusOr<Codes> Engine::Encode(const PreparedClip& clip, bool structure_on
     out.height = clip.height;
     out.fps = clip.fps;
     if (!AllFinite(out.motion.values) || !AllFinite(out.body) || !AllFinite(out.view) ||
-        !AllFinite(out.limb_lengths) || !std::isfinite(out.placement.scale) ||
+        !AllFinite(out.limb_lengths) || !AllFinite(out.lift.lengths) ||
+        !AllFinite(out.lift.depth_lengths) || !std::isfinite(out.lift.facing) ||
+        !std::isfinite(out.placement.scale) ||
         !std::isfinite(out.placement.start_x) || !std::isfinite(out.placement.start_y)) {
       return NonFinite("encode");
     }
@@ -239,6 +246,35 @@ absl::StatusOr<Decoded> Engine::RetargetLiftedLimbs(const PreparedClip& source, 
     tgt.placement = ToModel(target.placement);
     tgt.limb_lengths = FromVector(target.limb_lengths, {kLimbGroups});
     DecodedSequence d = impl_->retargeter.RetargetLiftedLimbs(joints, src, tgt);
+    d.joints2d = rate.FromNetwork(d.joints2d);
+    d.joints3d = rate.FromNetwork(d.joints3d);
+    Decoded out = FromModel(d);
+    if (!AllFinite(out.joints2d) || !AllFinite(out.joints3d)) return NonFinite("retarget");
+    return out;
+  });
+}
+
+absl::StatusOr<Decoded> Engine::RetargetLifted3d(const PreparedClip& source, const Codes& target,
+                                                 bool turn_to_target, double yaw,
+                                                 const CallContext& call) const {
+  if (target.lift.lengths.size() != kLimbGroups ||
+      target.lift.depth_lengths.size() != kLimbGroups) {
+    return absl::FailedPreconditionError(absl::StrCat(
+        "retarget: a lifted-3D retarget needs the target's lift geometry (", kLimbGroups,
+        " + ", kLimbGroups, " lengths), got ", target.lift.lengths.size(), " + ",
+        target.lift.depth_lengths.size()));
+  }
+  return RunModel(*impl_, call, "retarget", [&]() -> absl::StatusOr<Decoded> {
+    const NetworkRate rate(source.frames, source.fps);
+    const torch::Tensor joints = rate.ToNetwork(FromVector(source.xy, {source.frames, kJoints, 2}));
+    auto src = impl_->retargeter.Encode(joints, /*with_structure=*/true,
+                                        /*with_limb_lengths=*/true);
+    EncodedSequence tgt;
+    tgt.placement = ToModel(target.placement);
+    tgt.lift.lengths = FromVector(target.lift.lengths, {kLimbGroups});
+    tgt.lift.depth_lengths = FromVector(target.lift.depth_lengths, {kLimbGroups});
+    tgt.lift.facing = target.lift.facing;
+    DecodedSequence d = impl_->retargeter.RetargetLifted3d(joints, src, tgt, turn_to_target, yaw);
     d.joints2d = rate.FromNetwork(d.joints2d);
     d.joints3d = rate.FromNetwork(d.joints3d);
     Decoded out = FromModel(d);

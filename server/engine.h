@@ -102,6 +102,16 @@ class Engine {
   absl::StatusOr<Decoded> RetargetLiftedLimbs(const PreparedClip& source, const Codes& target,
                                               const CallContext& call) const;
 
+  // Lifted 3D retarget (transmomo::Retargeter::RetargetLifted3d): the source's own prepared 2D
+  // lifted with its reconstruction's depth, limbs set to the target's lengths (target.lift),
+  // turned from the source's facing to the target's when `turn_to_target` (the target's view),
+  // then by `yaw` radians; in the target's pixels; joints2d is the projection of joints3d.
+  // FAILED_PRECONDITION when target.lift is not 8 + 8 lengths (before any model call).
+  // Reported to the observer as "retarget".
+  absl::StatusOr<Decoded> RetargetLifted3d(const PreparedClip& source, const Codes& target,
+                                           bool turn_to_target, double yaw,
+                                           const CallContext& call) const;
+
   // Takes an inference slot and holds it until the lease is destroyed (blocks while none is
   // free). For tests of callers waiting for a slot.
   std::unique_ptr<SlotLease> HoldSlotForTesting() const;

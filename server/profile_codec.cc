@@ -126,6 +126,21 @@ absl::StatusOr<std::string> EncodeProfile(const ActorProfile& p) {
           absl::StrCat("profile of actor \"", p.id, "\": limb_lengths must be finite"));
     }
   }
+  if (!p.lift.empty() &&
+      (p.lift.lengths.size() != kLimbGroups || p.lift.depth_lengths.size() != kLimbGroups)) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("profile of actor \"", p.id, "\": the lift lengths must have ", kLimbGroups,
+                     " floats each or none, got ", p.lift.lengths.size(), " and ",
+                     p.lift.depth_lengths.size()));
+  }
+  bool lift_finite = std::isfinite(p.lift.facing);
+  for (const auto* values : {&p.lift.lengths, &p.lift.depth_lengths}) {
+    for (float v : *values) lift_finite = lift_finite && std::isfinite(v);
+  }
+  if (!lift_finite) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("profile of actor \"", p.id, "\": the lift geometry must be finite"));
+  }
   Json j;
   j["format"] = kProfileFormat;
   j["version"] = kProfileFormatVersion;
@@ -142,6 +157,11 @@ absl::StatusOr<std::string> EncodeProfile(const ActorProfile& p) {
   j["created_unix_ms"] = p.created_unix_ms;
   j["model_version"] = p.model_version;
   if (!p.limb_lengths.empty()) j["limb_lengths_f32le"] = PackFloats(p.limb_lengths);
+  if (!p.lift.empty()) {
+    j["lift"] = {{"lengths_f32le", PackFloats(p.lift.lengths)},
+                 {"depth_lengths_f32le", PackFloats(p.lift.depth_lengths)},
+                 {"facing", p.lift.facing}};
+  }
   try {
     return j.dump();
   } catch (const Json::exception& e) {  // text that is not UTF-8
@@ -221,6 +241,19 @@ absl::StatusOr<ActorProfile> DecodeProfile(absl::string_view id, absl::string_vi
     auto limb_lengths = r.Floats("limb_lengths_f32le", kLimbGroups);
     if (!limb_lengths.ok()) return limb_lengths.status();
     p.limb_lengths = *std::move(limb_lengths);
+  }
+  if (j.contains("lift")) {  // absent in values written before it existed
+    if (!j["lift"].is_object()) return Corrupt(id, "\"lift\" is not an object");
+    FieldReader lift(id, j["lift"]);
+    auto lengths = lift.Floats("lengths_f32le", kLimbGroups);
+    if (!lengths.ok()) return lengths.status();
+    auto depth_lengths = lift.Floats("depth_lengths_f32le", kLimbGroups);
+    if (!depth_lengths.ok()) return depth_lengths.status();
+    auto facing = lift.Number("facing");
+    if (!facing.ok()) return facing.status();
+    p.lift.lengths = *std::move(lengths);
+    p.lift.depth_lengths = *std::move(depth_lengths);
+    p.lift.facing = static_cast<float>(*facing);
   }
   return p;
 }

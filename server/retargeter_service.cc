@@ -110,7 +110,14 @@ absl::Status CheckStoredProfile(const ActorProfile& p, const std::string& field)
     return corrupt(absl::StrCat("limb_lengths has ", p.limb_lengths.size(), " values, expected ",
                                 kLimbGroups, " or none"));
   }
-  for (const auto* codes : {&p.body, &p.view, &p.limb_lengths}) {
+  if (!p.lift.empty() &&
+      (p.lift.lengths.size() != kLimbGroups || p.lift.depth_lengths.size() != kLimbGroups)) {
+    return corrupt(absl::StrCat("its lift lengths have ", p.lift.lengths.size(), " and ",
+                                p.lift.depth_lengths.size(), " values, expected ", kLimbGroups));
+  }
+  if (!std::isfinite(p.lift.facing)) return corrupt("its facing is not finite");
+  for (const auto* codes :
+       {&p.body, &p.view, &p.limb_lengths, &p.lift.lengths, &p.lift.depth_lengths}) {
     for (float v : *codes) {
       if (!std::isfinite(v)) return corrupt("its codes are not finite");
     }
@@ -317,23 +324,31 @@ absl::StatusOr<RetargeterService::RetargetPlan> RetargeterService::PlanRetarget(
     return s;
   }
   if (auto s = ValidateYaw(req.yaw(), prefix + "yaw"); !s.ok()) return s;
-  const v1::RetargetMethod method =
-      req.method() == v1::RETARGET_METHOD_UNSPECIFIED ? v1::RETARGET_METHOD_DECODER : req.method();
-  if (!v1::RetargetMethod_IsValid(method)) {
-    return absl::InvalidArgumentError(
-        absl::StrCat(prefix, "method: unknown value ", req.method(),
-                     "; use RETARGET_METHOD_DECODER or RETARGET_METHOD_LIFTED_LIMBS"));
+  if (!v1::RetargetMethod_IsValid(req.method())) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        prefix, "method: unknown value ", req.method(),
+        "; use RETARGET_METHOD_LIFTED_3D, RETARGET_METHOD_DECODER or RETARGET_METHOD_LIFTED_LIMBS"));
   }
-  const bool lifted = method == v1::RETARGET_METHOD_LIFTED_LIMBS;
-  // Unset: the target's view for the decoder, the source's for lifted limbs (its only one).
+  const bool method_asked = req.method() != v1::RETARGET_METHOD_UNSPECIFIED;
+  // Unset: the target's view, or the source's for lifted limbs (its only one).
   const v1::ViewMode mode = req.view() != v1::VIEW_MODE_UNSPECIFIED ? req.view()
-                            : lifted                                ? v1::VIEW_MODE_SOURCE
-                                                                    : v1::VIEW_MODE_TARGET;
+                            : req.method() == v1::RETARGET_METHOD_LIFTED_LIMBS
+                                ? v1::VIEW_MODE_SOURCE
+                                : v1::VIEW_MODE_TARGET;
   if (!v1::ViewMode_IsValid(mode)) {
     return absl::InvalidArgumentError(
         absl::StrCat(prefix, "view: unknown value ", req.view(),
                      "; use VIEW_MODE_TARGET, VIEW_MODE_SOURCE or VIEW_MODE_YAW"));
   }
+  // Unset method: the one closest to the truth on the ground-truth benchmark for the view
+  // (docs/api.md): the lifted 3D retarget in the target's and the source's view, the decoder
+  // for a turn by `yaw` (the lifted depth is less accurate seen from the side).
+  v1::RetargetMethod method = req.method();
+  if (!method_asked) {
+    method = mode == v1::VIEW_MODE_YAW ? v1::RETARGET_METHOD_DECODER
+                                       : v1::RETARGET_METHOD_LIFTED_3D;
+  }
+  const bool lifted = method == v1::RETARGET_METHOD_LIFTED_LIMBS;
   if (lifted && mode != v1::VIEW_MODE_SOURCE) {
     return absl::InvalidArgumentError(absl::StrCat(
         prefix, "view: method RETARGET_METHOD_LIFTED_LIMBS keeps the source's view (got ",
@@ -369,6 +384,15 @@ absl::StatusOr<RetargeterService::RetargetPlan> RetargeterService::PlanRetarget(
           "\" was created by an older server without limb lengths; create it again (CreateActor "
           "with overwrite) to retarget onto it with RETARGET_METHOD_LIFTED_LIMBS"));
     }
+    if (method == v1::RETARGET_METHOD_LIFTED_3D && profile->lift.empty()) {
+      if (method_asked) {
+        return absl::FailedPreconditionError(absl::StrCat(
+            prefix, "actor_id: actor \"", profile->id,
+            "\" was created by an older server without its lift geometry; create it again "
+            "(CreateActor with overwrite) to retarget onto it with RETARGET_METHOD_LIFTED_3D"));
+      }
+      method = v1::RETARGET_METHOD_DECODER;  // the default falls back; the response says so
+    }
     plan.target = ProfileCodes(*profile);
     plan.width = plan.target.width;
     plan.height = plan.target.height;
@@ -383,7 +407,7 @@ absl::StatusOr<RetargeterService::RetargetPlan> RetargeterService::PlanRetarget(
   }
   plan.yaw = mode == v1::VIEW_MODE_YAW ? req.yaw() : 0.0;
   plan.view = mode == v1::VIEW_MODE_TARGET ? ViewChoice::kTarget : ViewChoice::kSource;
-  plan.lifted_limbs = lifted;
+  plan.method = method;
   return plan;
 }
 
@@ -394,15 +418,25 @@ absl::StatusOr<RetargeterService::RetargetResult> RetargeterService::RunRetarget
   Codes encoded;
   if (plan.inline_target) {
     auto codes = engine_->Encode(plan.target_clip, /*structure_only=*/true, call,
-                                 /*with_limb_lengths=*/plan.lifted_limbs);
+                                 /*with_limb_lengths=*/plan.method !=
+                                     v1::RETARGET_METHOD_DECODER);
     if (!codes.ok()) return codes.status();
     encoded = *std::move(codes);
     target = &encoded;
     result.target_filled = plan.target_clip.filled_points;
   }
-  auto decoded = plan.lifted_limbs
-                     ? engine_->RetargetLiftedLimbs(plan.source, *target, call)
-                     : engine_->Retarget(plan.source, *target, plan.view, plan.yaw, call);
+  absl::StatusOr<Decoded> decoded;
+  switch (plan.method) {
+    case v1::RETARGET_METHOD_LIFTED_LIMBS:
+      decoded = engine_->RetargetLiftedLimbs(plan.source, *target, call);
+      break;
+    case v1::RETARGET_METHOD_LIFTED_3D:
+      decoded = engine_->RetargetLifted3d(plan.source, *target, plan.view == ViewChoice::kTarget,
+                                          plan.yaw, call);
+      break;
+    default:
+      decoded = engine_->Retarget(plan.source, *target, plan.view, plan.yaw, call);
+  }
   if (!decoded.ok()) return decoded.status();
   result.decoded = *std::move(decoded);
   result.width = target->width;
@@ -429,8 +463,7 @@ absl::Status RetargeterService::RetargetImpl(grpc::ServerContextBase* ctx,
   Joints3dToProto(r->decoded.frames, r->decoded.joints3d, resp->mutable_joints3d());
   resp->set_source_filled_points(static_cast<int32_t>(r->source_filled));
   resp->set_target_filled_points(static_cast<int32_t>(r->target_filled));
-  resp->set_method(plan->lifted_limbs ? v1::RETARGET_METHOD_LIFTED_LIMBS
-                                      : v1::RETARGET_METHOD_DECODER);
+  resp->set_method(plan->method);
   return absl::OkStatus();
 }
 
@@ -556,8 +589,7 @@ absl::Status RetargeterService::RenderViewImpl(grpc::ServerContext* ctx,
   msg.set_format(format);
   msg.set_filled_points(static_cast<int32_t>(filled));
   if (plan.has_value()) {
-    msg.set_method(plan->lifted_limbs ? v1::RETARGET_METHOD_LIFTED_LIMBS
-                                      : v1::RETARGET_METHOD_DECODER);
+    msg.set_method(plan->method);
   }
   // One image and one PNG buffer for the whole stream: no per-frame allocation of an
   // out_w x out_h image, which under many concurrent renders fragments the heap (glibc raises
@@ -610,7 +642,7 @@ grpc::Status RetargeterService::CreateActor(grpc::ServerContext* ctx,
     auto prepared =
         PrepareSequence(req->sequence(), req->smoothing_sigma(), "sequence", "smoothing_sigma");
     if (!prepared.ok()) return prepared.status();
-    // The limb lengths too, for RETARGET_METHOD_LIFTED_LIMBS retargets onto it.
+    // The limb lengths and lift geometry too, for the lifted methods' retargets onto it.
     auto codes = engine_->Encode(*prepared, /*structure_only=*/true, Call(ctx),
                                  /*with_limb_lengths=*/true);
     if (!codes.ok()) return codes.status();
@@ -626,6 +658,7 @@ grpc::Status RetargeterService::CreateActor(grpc::ServerContext* ctx,
     p.created_unix_ms = absl::ToUnixMillis(absl::Now());
     p.model_version = engine_->model_version();
     p.limb_lengths = codes->limb_lengths;
+    p.lift = codes->lift;
     bool replaced = false;
     if (auto s = store_->Put(p, req->overwrite(), &replaced); !s.ok()) {
       return WithField(InCallerTerms(s, p.id, req->actor_id()), "actor_id");

@@ -112,9 +112,10 @@ class RetargeterService final : public RetargeterServiceBase {
     int width = 0, height = 0;   // the target's frame
     ViewChoice view = ViewChoice::kTarget;
     double yaw = 0;  // the projection's yaw (VIEW_MODE_YAW), else 0
-    // RETARGET_METHOD_LIFTED_LIMBS (Engine::RetargetLiftedLimbs; view kSource, yaw 0, a target
-    // with limb lengths) instead of the decoder (Engine::Retarget).
-    bool lifted_limbs = false;
+    // Never UNSPECIFIED: RETARGET_METHOD_LIFTED_3D (Engine::RetargetLifted3d; a target with its
+    // lift geometry), RETARGET_METHOD_DECODER (Engine::Retarget) or
+    // RETARGET_METHOD_LIFTED_LIMBS (Engine::RetargetLiftedLimbs; view kSource, yaw 0).
+    v1::RetargetMethod method = v1::RETARGET_METHOD_DECODER;
   };
   struct RetargetResult {
     Decoded decoded;            // in the target's pixels

@@ -39,3 +39,11 @@ if(TARGET transmomo-bench-compare)
       $<TARGET_FILE:transmomo-bench-compare>)
   set_tests_properties(bench_compare_smoke PROPERTIES TIMEOUT 600 LABELS bench)
 endif()
+
+# The accuracy gate: transmomo-eval with the shipped weights on 200 pairs of the real mocap per
+# protocol and character set; fails when a method's ratio to its rule baseline rises more than
+# 5 % above model/weights/eval/accuracy-gate.json. Skips without the data, except where
+# TRANSMOMO_REQUIRE_DATA=1 (CI), where it fails.
+add_test(NAME accuracy_gate
+  COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/accuracy-gate.py $<TARGET_FILE:transmomo-eval>)
+set_tests_properties(accuracy_gate PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 1200 LABELS accuracy)

@@ -1,0 +1,90 @@
+#!/usr/bin/env python3
+"""The accuracy gate: runs transmomo-eval with the shipped weights on a few pairs of the real
+mocap, for every protocol and both character sets, and compares each method's MSE ratio to its
+rule baseline with the committed values (model/weights/eval/accuracy-gate.json, also printed in
+model/MODEL.md). Fails when a ratio rises above its committed value by more than 5 %.
+
+Usage: scripts/accuracy-gate.py EVAL_BIN [--data DIR] [--write]
+  --data DIR   the mocap folder (default $TRANSMOMO_DATA/mocap, TRANSMOMO_DATA defaulting to
+               ../shared/data); without it the gate skips (exit 77) unless
+               TRANSMOMO_REQUIRE_DATA=1 (CI), where it fails.
+  --write      measure and write the committed values instead of checking them.
+The ratios: transmomo_lifted3d (the service's default) and transmomo (the decoder) over LN in
+the source-view, target-view and novel-view protocols; over the best still rule (LN from the
+still, MusePose's, UniAnimate's) in the reference-still protocol."""
+import json
+import os
+import subprocess
+import sys
+import tempfile
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+GATE = os.path.join(ROOT, "model", "weights", "eval", "accuracy-gate.json")
+FOLDERS = ["cmu_daz_przestr", "cmu_daz_salsa_beemsoft", "cmu_iclone_ccrig", "cmu_fairmotion",
+           "bandai_namco_ds1"]
+PROTOCOLS = ["source-view", "target-view", "reference-still", "novel-view"]
+CHARACTERS = ["default", "limb-groups"]
+PAIRS = 200
+TOLERANCE = 1.05
+STILL_RULES = ["limb_norm", "musepose_rule", "unianimate_rule"]
+
+
+def ratios(eval_bin, data, protocol, characters):
+    with tempfile.NamedTemporaryFile(suffix=".json") as out:
+        subprocess.run([eval_bin, "--data", ",".join(os.path.join(data, f) for f in FOLDERS),
+                        "--protocol", protocol, "--characters", characters,
+                        "--max_pairs", str(PAIRS), "--threads", "2", "--json", out.name],
+                       check=True, stdout=subprocess.DEVNULL)
+        m = json.load(open(out.name))["methods"]
+    if protocol == "reference-still":
+        base = min(m[r]["mse"] for r in STILL_RULES)
+    elif protocol == "novel-view":  # every offset has as many frames: the mean is the MSE
+        offsets = [k for k in m if k.startswith("limb_norm@")]
+        base = sum(m[k]["mse"] for k in offsets) / len(offsets)
+    else:
+        base = m["limb_norm"]["mse"]
+    return {k: m[k]["mse"] / base for k in ["transmomo_lifted3d", "transmomo"]}
+
+
+def main():
+    args = sys.argv[1:]
+    if not args:
+        print(__doc__)
+        return 2
+    eval_bin = args[0]
+    write = "--write" in args
+    data = None
+    if "--data" in args:
+        data = args[args.index("--data") + 1]
+    else:
+        root = os.environ.get("TRANSMOMO_DATA", os.path.join(ROOT, "..", "shared", "data"))
+        data = os.path.join(root, "mocap")
+    if not os.path.isdir(os.path.join(data, FOLDERS[0])):
+        msg = f"accuracy gate: no mocap at {data}"
+        if os.environ.get("TRANSMOMO_REQUIRE_DATA") == "1":
+            print(msg + " and TRANSMOMO_REQUIRE_DATA=1: failing")
+            return 1
+        print(msg + ": skipped")
+        return 77
+    measured = {f"{p}/{c}": ratios(eval_bin, data, p, c) for p in PROTOCOLS for c in CHARACTERS}
+    if write:
+        with open(GATE, "w") as f:
+            json.dump({"pairs": PAIRS, "tolerance": TOLERANCE, "ratios": measured}, f, indent=2)
+            f.write("\n")
+        print(f"wrote {GATE}")
+    committed = json.load(open(GATE))["ratios"]
+    failed = 0
+    print("| protocol / characters | method | ratio | committed | limit |")
+    print("|---|---|---|---|---|")
+    for key, got in measured.items():
+        for method, ratio in got.items():
+            want = committed[key][method]
+            bad = ratio > want * TOLERANCE
+            failed += bad
+            print(f"| {key} | {method} | {ratio:.3f} | {want:.3f} | {want * TOLERANCE:.3f}"
+                  f"{' FAILED' if bad else ''} |")
+    return 1 if failed else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
