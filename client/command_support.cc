@@ -218,6 +218,8 @@ absl::StatusOr<v1::RetargetRequest> BuildRetarget(const CliOptions& o, const std
 }
 
 absl::Status CheckMethodUsed(const v1::RetargetRequest& req, v1::RetargetMethod used) {
+  // A server older than the field leaves it unset: it always used the decoder.
+  if (used == v1::RETARGET_METHOD_UNSPECIFIED) used = v1::RETARGET_METHOD_DECODER;
   if (req.method() == v1::RETARGET_METHOD_UNSPECIFIED || used == req.method()) {
     return absl::OkStatus();
   }

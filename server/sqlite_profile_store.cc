@@ -1,10 +1,13 @@
 // SQLite profile store (libsqlite3, one connection under a mutex, WAL journal); see
 // profile_store.h. Each write is one transaction; codes are float32 BLOBs (host byte order,
-// little-endian on every supported machine). The column limb_lengths came later: NULL for a
-// profile without them, and a database made before it gets it (ALTER TABLE) when opened.
+// little-endian on every supported machine). The columns limb_lengths and lift came later: NULL
+// for a profile without them, and a database made before them gets them (ALTER TABLE) when
+// opened. lift holds LiftGeometry as 17 floats: lengths [8], depth_lengths [8], facing.
 #include <sqlite3.h>
 
 #include <cstring>
+#include <string>
+#include <vector>
 
 #include "absl/strings/str_cat.h"
 #include "absl/synchronization/mutex.h"
@@ -21,13 +24,13 @@ constexpr char kSchema[] =
     " scale REAL NOT NULL, start_x REAL NOT NULL, start_y REAL NOT NULL,"
     " width INTEGER NOT NULL, height INTEGER NOT NULL, fps REAL NOT NULL,"
     " frames INTEGER NOT NULL, created_unix_ms INTEGER NOT NULL,"
-    " model_version TEXT NOT NULL, limb_lengths BLOB)";
-// Databases made before the limb_lengths column (kSchema creates nothing for them).
-constexpr char kHasLimbLengths[] = "SELECT limb_lengths FROM actor_profiles LIMIT 0";
-constexpr char kAddLimbLengths[] = "ALTER TABLE actor_profiles ADD COLUMN limb_lengths BLOB";
+    " model_version TEXT NOT NULL, limb_lengths BLOB, lift BLOB)";
+// Columns that databases made before them lack (kSchema creates nothing for those).
+constexpr const char* kLaterColumns[] = {"limb_lengths", "lift"};
 constexpr char kColumns[] =
     "id, body, view, scale, start_x, start_y, width, height, fps, frames, created_unix_ms, "
-    "model_version, limb_lengths";
+    "model_version, limb_lengths, lift";
+constexpr size_t kLiftFloats = 2 * kLimbGroups + 1;
 
 // A prepared statement, finalized on destruction.
 class Statement {
@@ -101,6 +104,13 @@ absl::StatusOr<ActorProfile> ReadRow(sqlite3_stmt* s) {
     if (!limb_lengths.ok()) return limb_lengths.status();
     p.limb_lengths = *std::move(limb_lengths);
   }
+  if (sqlite3_column_type(s, 13) != SQLITE_NULL) {  // NULL: a profile without lift geometry
+    auto lift = ReadFloats(s, 13, kLiftFloats, p.id, "lift");
+    if (!lift.ok()) return lift.status();
+    p.lift.lengths.assign(lift->begin(), lift->begin() + kLimbGroups);
+    p.lift.depth_lengths.assign(lift->begin() + kLimbGroups, lift->begin() + 2 * kLimbGroups);
+    p.lift.facing = (*lift)[2 * kLimbGroups];
+  }
   return p;
 }
 
@@ -132,6 +142,18 @@ class SqliteProfileStore : public ProfileStore {
           absl::StrCat("profile of actor \"", p.id, "\": limb_lengths must have ", kLimbGroups,
                        " floats or none, got ", p.limb_lengths.size()));
     }
+    if (!p.lift.empty() &&
+        (p.lift.lengths.size() != kLimbGroups || p.lift.depth_lengths.size() != kLimbGroups)) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("profile of actor \"", p.id, "\": the lift lengths must have ", kLimbGroups,
+                       " floats each or none"));
+    }
+    std::vector<float> lift;
+    if (!p.lift.empty()) {
+      lift = p.lift.lengths;
+      lift.insert(lift.end(), p.lift.depth_lengths.begin(), p.lift.depth_lengths.end());
+      lift.push_back(p.lift.facing);
+    }
     absl::MutexLock lock(&mu_);
     if (!Exec("BEGIN IMMEDIATE")) return Error("begin");
     bool exists = false;
@@ -150,7 +172,7 @@ class SqliteProfileStore : public ProfileStore {
     }
     {
       Statement st(db_, absl::StrCat("INSERT OR REPLACE INTO actor_profiles (", kColumns,
-                                     ") VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)")
+                                     ") VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)")
                             .c_str());
       if (!st.ok()) return Rollback("prepare insert");
       sqlite3_stmt* s = st.get();
@@ -174,6 +196,12 @@ class SqliteProfileStore : public ProfileStore {
       } else {
         sqlite3_bind_blob(s, 13, p.limb_lengths.data(),
                           static_cast<int>(p.limb_lengths.size() * sizeof(float)),
+                          SQLITE_TRANSIENT);
+      }
+      if (lift.empty()) {
+        sqlite3_bind_null(s, 14);
+      } else {
+        sqlite3_bind_blob(s, 14, lift.data(), static_cast<int>(lift.size() * sizeof(float)),
                           SQLITE_TRANSIENT);
       }
       if (sqlite3_step(s) != SQLITE_DONE) return Rollback("insert");
@@ -255,18 +283,23 @@ absl::StatusOr<std::unique_ptr<ProfileStore>> OpenSqliteProfileStore(const std::
       return absl::UnavailableError(absl::StrCat("profile store ", path, ": ", msg));
     }
   }
-  auto has_limb_lengths = [db] { return Statement(db, kHasLimbLengths).ok(); };
-  if (!has_limb_lengths()) {
+  for (const char* column : kLaterColumns) {
+    auto has_column = [db, column] {
+      return Statement(db, absl::StrCat("SELECT ", column, " FROM actor_profiles LIMIT 0").c_str())
+          .ok();
+    };
+    if (has_column()) continue;
     // A database from before the column. Another process may add it at the same moment (then
     // this ALTER fails as a duplicate column, and the column is there).
     char* err = nullptr;
-    const bool altered = sqlite3_exec(db, kAddLimbLengths, nullptr, nullptr, &err) == SQLITE_OK;
+    const std::string alter = absl::StrCat("ALTER TABLE actor_profiles ADD COLUMN ", column, " BLOB");
+    const bool altered = sqlite3_exec(db, alter.c_str(), nullptr, nullptr, &err) == SQLITE_OK;
     std::string msg = err != nullptr ? err : "unknown error";
     sqlite3_free(err);
-    if (!altered && !has_limb_lengths()) {
+    if (!altered && !has_column()) {
       sqlite3_close(db);
       return absl::UnavailableError(
-          absl::StrCat("profile store ", path, ": adding the limb_lengths column: ", msg));
+          absl::StrCat("profile store ", path, ": adding the ", column, " column: ", msg));
     }
   }
   return std::unique_ptr<ProfileStore>(new SqliteProfileStore(db, path));

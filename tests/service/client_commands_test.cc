@@ -237,6 +237,11 @@ TEST(CheckMethodUsedTest, LiftedAnsweredByTheDecoderIsAnError) {
   EXPECT_TRUE(client::CheckMethodUsed(req, v1::RETARGET_METHOD_UNSPECIFIED).ok());
   req.clear_method();
   EXPECT_TRUE(client::CheckMethodUsed(req, v1::RETARGET_METHOD_UNSPECIFIED).ok());
+  EXPECT_TRUE(client::CheckMethodUsed(req, v1::RETARGET_METHOD_LIFTED_3D).ok());  // auto
+  req.set_method(v1::RETARGET_METHOD_LIFTED_3D);
+  EXPECT_EQ(client::CheckMethodUsed(req, v1::RETARGET_METHOD_DECODER).code(),
+            absl::StatusCode::kFailedPrecondition);
+  EXPECT_TRUE(client::CheckMethodUsed(req, v1::RETARGET_METHOD_LIFTED_3D).ok());
 }
 
 TEST_F(ClientCommandsTest, ConvertNeedsNoServer) {

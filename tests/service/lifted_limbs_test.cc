@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "absl/strings/str_cat.h"
 #include "model/skeleton.h"
 #include "server/profile_codec.h"
 #include "tests/service/test_clips.h"
@@ -165,13 +166,115 @@ TEST_F(LiftedLimbsTest, OntoItselfGivesTheSourceKeypointsBack) {
     EXPECT_EQ(decoded.method(), v1::RETARGET_METHOD_DECODER);
     EXPECT_GT(MaxAbsDiff(Xy(decoded.joints2d()), want), 1.f);
   }
-  // An unset method is the decoder, as before the field existed.
+  // An unset method is the lifted 3D retarget for the target's and the source's view, and the
+  // decoder for a turn by yaw; the response says which.
   v1::RetargetRequest req = Lifted(clip);
   req.clear_method();
   req.set_actor_id("self");
+  for (auto [view, method] :
+       {std::pair{v1::VIEW_MODE_UNSPECIFIED, v1::RETARGET_METHOD_LIFTED_3D},
+        std::pair{v1::VIEW_MODE_TARGET, v1::RETARGET_METHOD_LIFTED_3D},
+        std::pair{v1::VIEW_MODE_SOURCE, v1::RETARGET_METHOD_LIFTED_3D},
+        std::pair{v1::VIEW_MODE_YAW, v1::RETARGET_METHOD_DECODER}}) {
+    req.set_view(view);
+    req.set_yaw(view == v1::VIEW_MODE_YAW ? 0.5 : 0.0);
+    v1::RetargetResponse resp;
+    auto s = Retarget(req, &resp);
+    ASSERT_TRUE(s.ok()) << s.error_message();
+    EXPECT_EQ(resp.method(), method) << v1::ViewMode_Name(view);
+  }
+}
+
+// The lifted 3D retarget onto the same clip in the source's view: every length ratio is 1 and
+// the hip path starts where it did, so the 2D is the cleaned source. In both views joints2d is
+// the projection of joints3d (in the target's view the limbs are set to the estimated 3D
+// lengths, so a frame whose 2D limb is longer than that estimate differs from the source).
+TEST_F(LiftedLimbsTest, Lifted3dOntoItselfGivesTheSourceKeypointsBack) {
+  const v1::KeypointSequence clip = MakeSequence(Fig::kDancer, 40);
+  ASSERT_TRUE(CreateActor("self", clip).ok());
+  const std::vector<float> want = Cleaned(clip);
+  for (auto view : {v1::VIEW_MODE_SOURCE, v1::VIEW_MODE_TARGET}) {
+    for (bool inline_target : {false, true}) {
+      SCOPED_TRACE(absl::StrCat(v1::ViewMode_Name(view), inline_target ? " inline" : " actor"));
+      v1::RetargetRequest req;
+      *req.mutable_source() = clip;
+      req.set_method(v1::RETARGET_METHOD_LIFTED_3D);
+      req.set_view(view);
+      if (inline_target) {
+        *req.mutable_target_sequence() = clip;
+      } else {
+        req.set_actor_id("self");
+      }
+      v1::RetargetResponse resp;
+      auto s = Retarget(req, &resp);
+      ASSERT_TRUE(s.ok()) << s.error_message();
+      EXPECT_EQ(resp.method(), v1::RETARGET_METHOD_LIFTED_3D);
+      const std::vector<float> got = Xy(resp.joints2d());
+      if (view == v1::VIEW_MODE_SOURCE) EXPECT_LT(MaxAbsDiff(got, want), 1e-2f);
+      ASSERT_EQ(resp.joints3d().data_size(), 40 * 15 * 3);
+      for (int i = 0; i < 40 * 15; ++i) {
+        ASSERT_NEAR(resp.joints3d().data(3 * i), got[2 * i], 1e-3f);
+        ASSERT_NEAR(resp.joints3d().data(3 * i + 2), got[2 * i + 1], 1e-3f);
+      }
+    }
+  }
+}
+
+// Longer target limbs in the stored lift geometry: in the source's view exactly those 2D limbs
+// come out longer, by those factors; every other limb keeps the source's length.
+TEST_F(LiftedLimbsTest, Lifted3dScalesTheLimbsByTheStoredLengthRatio) {
+  const v1::KeypointSequence clip = MakeSequence(Fig::kDancer, 40);
+  ASSERT_TRUE(CreateActor("self", clip).ok());
+  auto tall = server_->server().store().Get("self");
+  ASSERT_TRUE(tall.ok()) << tall.status();
+  ASSERT_EQ(tall->lift.lengths.size(), 8u);
+  tall->id = "long-armed";
+  tall->lift.lengths[2] *= 2.f;  // arms
+  ASSERT_TRUE(server_->server().store().Put(*tall, false, nullptr).ok());
+  v1::RetargetRequest req;
+  *req.mutable_source() = clip;
+  req.set_method(v1::RETARGET_METHOD_LIFTED_3D);
+  req.set_view(v1::VIEW_MODE_SOURCE);
+  req.set_actor_id("long-armed");
+  v1::RetargetResponse resp;
+  auto s = Retarget(req, &resp);
+  ASSERT_TRUE(s.ok()) << s.error_message();
+  const std::vector<float> source = Cleaned(clip), out = Xy(resp.joints2d());
+  auto length = [](const std::vector<float>& xy, int t, const Limb& limb) {
+    const float* f = &xy[t * 30];
+    return std::hypot(f[2 * limb.child] - f[2 * limb.parent],
+                      f[2 * limb.child + 1] - f[2 * limb.parent + 1]);
+  };
+  for (int t = 0; t < 40; t += 13) {
+    for (const auto& limb : kLimbs) {
+      const float want = length(source, t, limb) * (limb.group == 2 ? 2.f : 1.f);
+      EXPECT_NEAR(length(out, t, limb), want, 1e-2f + 1e-3f * want) << "limb group " << limb.group;
+    }
+  }
+}
+
+// An actor stored without the lift geometry: the default falls back to the decoder (and says
+// so), an explicit RETARGET_METHOD_LIFTED_3D is FAILED_PRECONDITION saying to create it again.
+TEST_F(LiftedLimbsTest, ActorStoredBeforeTheLiftGeometryFallsBackOrNeedsCreatingAgain) {
+  const v1::KeypointSequence clip = MakeSequence(Fig::kWalker, 32);
+  ASSERT_TRUE(CreateActor("veteran", clip).ok());
+  auto old = server_->server().store().Get("veteran");
+  ASSERT_TRUE(old.ok());
+  old->lift = {};
+  ASSERT_TRUE(server_->server().store().Put(*old, /*overwrite=*/true, nullptr).ok());
+  v1::RetargetRequest req;
+  *req.mutable_source() = MakeSequence(Fig::kDancer, 32);
+  req.set_actor_id("veteran");
   v1::RetargetResponse resp;
   ASSERT_TRUE(Retarget(req, &resp).ok());
   EXPECT_EQ(resp.method(), v1::RETARGET_METHOD_DECODER);
+  req.set_method(v1::RETARGET_METHOD_LIFTED_3D);
+  grpc::Status s = Retarget(req, &resp);
+  EXPECT_EQ(s.error_code(), grpc::FAILED_PRECONDITION) << s.error_message();
+  EXPECT_EQ(s.error_message(),
+            "actor_id: actor \"veteran\" was created by an older server without its lift "
+            "geometry; create it again (CreateActor with overwrite) to retarget onto it with "
+            "RETARGET_METHOD_LIFTED_3D");
 }
 
 // A target whose network-decoded upper arms are twice and thighs 1.5 times the source's (its

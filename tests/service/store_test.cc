@@ -152,6 +152,9 @@ TEST_P(StoreContractTest, CodesComeBackBitForBit) {
 TEST_P(StoreContractTest, LimbLengthsComeBackBitForBitOrNotAtAll) {
   ActorProfile with = Profile("with", 1);
   with.limb_lengths = {0.1f, 0.2f, 1e-40f, 1.f / 3.f, -0.0f, 0.25f, 0.5f, FLT_MAX};
+  with.lift.lengths = {0.11f, 0.21f, 0.31f, 0.41f, 0.51f, 0.61f, 0.71f, 0.81f};
+  with.lift.depth_lengths = {0.12f, 0.22f, 0.32f, 0.42f, 0.52f, 0.62f, 0.72f, 0.82f};
+  with.lift.facing = -2.75f;
   const ActorProfile without = Profile("without", 2);
   ASSERT_TRUE(store_->Put(with, false, nullptr).ok());
   ASSERT_TRUE(store_->Put(without, false, nullptr).ok());
@@ -168,6 +171,7 @@ TEST_P(StoreContractTest, LimbLengthsComeBackBitForBitOrNotAtAll) {
   ActorProfile replaced = Profile("with", 3);
   ASSERT_TRUE(store_->Put(replaced, true, nullptr).ok());
   EXPECT_TRUE(store_->Get("with")->limb_lengths.empty());
+  EXPECT_TRUE(store_->Get("with")->lift.empty());
   EXPECT_TRUE(store_->List("", 1)->at(0).limb_lengths.empty());
 }
 

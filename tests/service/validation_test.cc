@@ -325,7 +325,7 @@ TEST_F(ValidationTest, EveryRuleNamesTheFieldAndTheFix) {
        kInvalid, "yaw", "must be finite (radians)"},
       {"method unknown",
        [&] { return Retarget([](auto* r) { r->set_method(static_cast<v1::RetargetMethod>(9)); }); },
-       kInvalid, "method", "use RETARGET_METHOD_DECODER or RETARGET_METHOD_LIFTED_LIMBS"},
+       kInvalid, "method", "RETARGET_METHOD_DECODER or RETARGET_METHOD_LIFTED_LIMBS"},
       {"lifted limbs with the target's view",
        [&] {
          return Retarget([](auto* r) {
@@ -586,7 +586,7 @@ TEST_F(ValidationTest, EveryRuleNamesTheFieldAndTheFix) {
            r->mutable_retarget()->set_method(static_cast<v1::RetargetMethod>(-1));
          });
        },
-       kInvalid, "retarget.method", "use RETARGET_METHOD_DECODER or RETARGET_METHOD_LIFTED_LIMBS"},
+       kInvalid, "retarget.method", "RETARGET_METHOD_DECODER or RETARGET_METHOD_LIFTED_LIMBS"},
       {"render retarget smoothing",
        [&] {
          return RenderView([](auto* r) {

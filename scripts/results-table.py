@@ -1,0 +1,65 @@
+#!/usr/bin/env python3
+"""Prints the model card's main results table (markdown): transmomo-eval on the held-out
+performers for the source-view, target-view and reference-still protocols and both character
+sets, MSE of the service's default method (lifted 3D), the decoder, the lifted limbs, and the
+rule baselines, with the default's ratio to the best rule.
+
+Usage: scripts/results-table.py EVAL_BIN [--data MOCAP_DIR] [--pairs 2000]
+                                [--truth target-body|source-performer] [--json-dir DIR]
+(MOCAP_DIR default: $TRANSMOMO_DATA/mocap, TRANSMOMO_DATA defaulting to ../shared/data.)"""
+import json
+import os
+import subprocess
+import sys
+import tempfile
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+FOLDERS = ["cmu_daz_przestr", "cmu_daz_salsa_beemsoft", "cmu_iclone_ccrig", "cmu_fairmotion",
+           "bandai_namco_ds1"]
+PROTOCOLS = ["source-view", "target-view", "reference-still"]
+CHARACTERS = ["default", "limb-groups"]
+RULES = {"source-view": ["limb_norm"], "target-view": ["limb_norm"],
+         "reference-still": ["limb_norm", "musepose_rule", "unianimate_rule"]}
+
+
+def flag(args, name, default):
+    return args[args.index(name) + 1] if name in args else default
+
+
+def main():
+    args = sys.argv[1:]
+    if not args:
+        print(__doc__)
+        return 2
+    eval_bin = args[0]
+    data = flag(args, "--data", os.path.join(
+        os.environ.get("TRANSMOMO_DATA", os.path.join(ROOT, "..", "shared", "data")), "mocap"))
+    pairs = flag(args, "--pairs", "2000")
+    truth = flag(args, "--truth", "target-body")
+    json_dir = flag(args, "--json-dir", None)
+    print(f"{pairs} pairs per row, truth `{truth}`; MSE in target body heights squared\n")
+    print("| protocol | characters | **lifted 3D (default)** | decoder | lifted limbs | LN | "
+          "MusePose rule | UniAnimate rule | default / best rule |")
+    print("|---|---|---|---|---|---|---|---|---|")
+    for p in PROTOCOLS:
+        for c in CHARACTERS:
+            with tempfile.NamedTemporaryFile(suffix=".json") as out:
+                subprocess.run([eval_bin, "--data", ",".join(os.path.join(data, f) for f in FOLDERS),
+                                "--protocol", p, "--characters", c, "--truth", truth,
+                                "--max_pairs", pairs, "--threads", "2", "--json", out.name],
+                               check=True, stdout=subprocess.DEVNULL)
+                j = json.load(open(out.name))
+            if json_dir:
+                with open(os.path.join(json_dir, f"{p}.{c}.json"), "w") as f:
+                    json.dump(j, f, indent=2)
+            m = j["methods"]
+            cell = lambda k: f"{m[k]['mse']:.5f}" if k in m else "-"
+            best = min(m[r]["mse"] for r in RULES[p])
+            print(f"| {p} | {c} | **{cell('transmomo_lifted3d')}** | {cell('transmomo')} | "
+                  f"{cell('transmomo_lifted')} | {cell('limb_norm')} | {cell('musepose_rule')} | "
+                  f"{cell('unianimate_rule')} | {m['transmomo_lifted3d']['mse'] / best:.2f}x |")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
