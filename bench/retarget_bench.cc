@@ -2,6 +2,11 @@
 // body and view codes, decode, placement), one LibTorch thread, as the reference's measurement
 // (the authors' PyTorch code: 1.2 ms at T=64, 2.9 ms at T=256, 7.8 ms at T=1024).
 // BM_RetargetCached/<T>: the same with the target's codes cached (an actor profile).
+// BM_RetargetLifted3d/<T>: the service's default for the target's view, the lifted 3D retarget
+// (Retargeter::RetargetLifted3d) with the target encoded in the call, like BM_Retarget: the
+// source's codes and reconstruction, the target's structure codes and reconstruction, the
+// lift geometry of both and the turned projection. BM_RetargetLifted3dCached/<T>: the target's
+// lift geometry cached (an actor profile).
 // The side-by-side figures against the PyTorch reference: scripts/bench-compare.sh.
 #include <benchmark/benchmark.h>
 
@@ -45,6 +50,44 @@ void BM_RetargetCached(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * state.range(0));
 }
 BENCHMARK(BM_RetargetCached)->Arg(64)->Arg(256)->Arg(1024)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_RetargetLifted3d(benchmark::State& state) {
+  torch::set_num_threads(1);
+  const Retargeter& r = SharedRetargeter();
+  auto source = BenchPixels(state.range(0), SyntheticStyle::kDance);
+  auto target = BenchPixels(state.range(0), SyntheticStyle::kWalk);
+  const auto warm = r.EncodeStructure(target, /*with_limb_lengths=*/true);
+  for (int i = 0; i < 3; ++i) r.RetargetLifted3d(source, r.Encode(source, true, true), warm, true);
+  for (auto _ : state) {
+    auto src = r.Encode(source, /*with_structure=*/true, /*with_limb_lengths=*/true);
+    auto tgt = r.EncodeStructure(target, /*with_limb_lengths=*/true);
+    auto out = r.RetargetLifted3d(source, src, tgt, /*turn_to_target=*/true);
+    benchmark::DoNotOptimize(out.joints2d.data_ptr<float>());
+  }
+  state.SetItemsProcessed(state.iterations() * state.range(0));
+}
+BENCHMARK(BM_RetargetLifted3d)->Arg(64)->Arg(256)->Arg(1024)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_RetargetLifted3dCached(benchmark::State& state) {
+  torch::set_num_threads(1);
+  const Retargeter& r = SharedRetargeter();
+  auto source = BenchPixels(state.range(0), SyntheticStyle::kDance);
+  const auto target =
+      r.EncodeStructure(BenchPixels(state.range(0), SyntheticStyle::kWalk), true);
+  for (int i = 0; i < 3; ++i) r.RetargetLifted3d(source, r.Encode(source, true, true), target, true);
+  for (auto _ : state) {
+    auto src = r.Encode(source, /*with_structure=*/true, /*with_limb_lengths=*/true);
+    auto out = r.RetargetLifted3d(source, src, target, /*turn_to_target=*/true);
+    benchmark::DoNotOptimize(out.joints2d.data_ptr<float>());
+  }
+  state.SetItemsProcessed(state.iterations() * state.range(0));
+}
+BENCHMARK(BM_RetargetLifted3dCached)
+    ->Arg(64)
+    ->Arg(256)
+    ->Arg(1024)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 }  // namespace
 }  // namespace transmomo
