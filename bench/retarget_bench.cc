@@ -66,15 +66,20 @@ void BM_RetargetLifted3d(benchmark::State& state) {
   }
   state.SetItemsProcessed(state.iterations() * state.range(0));
 }
-BENCHMARK(BM_RetargetLifted3d)->Arg(64)->Arg(256)->Arg(1024)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_RetargetLifted3d)
+    ->Arg(64)
+    ->Arg(256)
+    ->Arg(1024)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 void BM_RetargetLifted3dCached(benchmark::State& state) {
   torch::set_num_threads(1);
   const Retargeter& r = SharedRetargeter();
   auto source = BenchPixels(state.range(0), SyntheticStyle::kDance);
-  const auto target =
-      r.EncodeStructure(BenchPixels(state.range(0), SyntheticStyle::kWalk), true);
-  for (int i = 0; i < 3; ++i) r.RetargetLifted3d(source, r.Encode(source, true, true), target, true);
+  const auto target = r.EncodeStructure(BenchPixels(state.range(0), SyntheticStyle::kWalk), true);
+  for (int i = 0; i < 3; ++i)
+    r.RetargetLifted3d(source, r.Encode(source, true, true), target, true);
   for (auto _ : state) {
     auto src = r.Encode(source, /*with_structure=*/true, /*with_limb_lengths=*/true);
     auto out = r.RetargetLifted3d(source, src, target, /*turn_to_target=*/true);

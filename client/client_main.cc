@@ -15,7 +15,8 @@
 //     convert CLIP --out OUT                               (local, no server)
 //     video skeleton CLIP --out V.mp4                      (local, no server)
 //     (every video command also writes a still: --out V.png, --sheet_frames N)
-//     video side-by-side SOURCE (--target CLIP | --actor ID) [--method auto|lifted3d|decoder|lifted]
+//     video side-by-side SOURCE (--target CLIP | --actor ID) [--method
+//     auto|lifted3d|decoder|lifted]
 //           --out V.mp4
 //     video turntable CLIP [--target CLIP | --actor ID] [--views N] --out V.mp4
 //     video interpolate CLIP_A CLIP_B [--steps N] --out V.mp4

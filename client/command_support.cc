@@ -231,9 +231,12 @@ absl::Status CheckMethodUsed(const v1::RetargetRequest& req, v1::RetargetMethod 
 
 const char* MethodName(v1::RetargetMethod method) {
   switch (method) {
-    case v1::RETARGET_METHOD_LIFTED_3D: return "lifted3d";
-    case v1::RETARGET_METHOD_LIFTED_LIMBS: return "lifted";
-    default: return "decoder";
+    case v1::RETARGET_METHOD_LIFTED_3D:
+      return "lifted3d";
+    case v1::RETARGET_METHOD_LIFTED_LIMBS:
+      return "lifted";
+    default:
+      return "decoder";
   }
 }
 

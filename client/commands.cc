@@ -111,7 +111,8 @@ int RunDecode(const CliOptions& o, const std::vector<std::string>& args) {
 int RunRetarget(const CliOptions& o, const std::vector<std::string>& args) {
   if (args.size() != 1) {
     return Usage(
-        "transmomo retarget SOURCE_CLIP (--actor ID | --target CLIP) [--method auto|lifted3d|decoder|lifted] "
+        "transmomo retarget SOURCE_CLIP (--actor ID | --target CLIP) [--method "
+        "auto|lifted3d|decoder|lifted] "
         "--out OUT.json|.npy|.mp4|DIR");
   }
   auto req = BuildRetarget(o, args[0]);
@@ -135,7 +136,8 @@ int RunRetarget(const CliOptions& o, const std::vector<std::string>& args) {
 int RunRender(const CliOptions& o, const std::vector<std::string>& args) {
   if (args.size() != 1 || o.out.empty()) {
     return Usage(
-        "transmomo render CLIP [--actor ID | --target CLIP [--method auto|lifted3d|decoder|lifted]] --out DIR "
+        "transmomo render CLIP [--actor ID | --target CLIP [--method "
+        "auto|lifted3d|decoder|lifted]] --out DIR "
         "[--width W --height H --format edn|class --yaws A,B,...]");
   }
   v1::RenderViewRequest req;

@@ -219,7 +219,8 @@ int RunConvert(const CliOptions& o, const std::vector<std::string>& args) {
 int RunVideo(const CliOptions& o, const std::vector<std::string>& args) {
   const std::string usage =
       "transmomo video skeleton CLIP --out V.mp4 | "
-      "video side-by-side SOURCE (--target CLIP | --actor ID) [--method auto|lifted3d|decoder|lifted] "
+      "video side-by-side SOURCE (--target CLIP | --actor ID) [--method "
+      "auto|lifted3d|decoder|lifted] "
       "--out V.mp4 | "
       "video turntable CLIP [--target CLIP | --actor ID] [--views N] --out V.mp4 | "
       "video interpolate CLIP_A CLIP_B [--steps N] --out V.mp4";

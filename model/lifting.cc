@@ -33,16 +33,15 @@ torch::Tensor GroupMax(const torch::Tensor& per_limb) {
 }
 
 // Per-frame depth differences [T, 14] of the reconstruction's limbs.
-torch::Tensor LimbDepths(const torch::Tensor& recon3d) {
-  return LimbVectors(recon3d).select(2, 1);
-}
+torch::Tensor LimbDepths(const torch::Tensor& recon3d) { return LimbVectors(recon3d).select(2, 1); }
 
 }  // namespace
 
 torch::Tensor LimbVectors(const torch::Tensor& joints) {
   std::vector<torch::Tensor> v;
   v.reserve(kNumLimbs);
-  for (const auto& limb : kLimbs) v.push_back(joints.select(1, limb.child) - joints.select(1, limb.parent));
+  for (const auto& limb : kLimbs)
+    v.push_back(joints.select(1, limb.child) - joints.select(1, limb.parent));
   return torch::stack(v, 1);
 }
 
@@ -68,7 +67,7 @@ torch::Tensor LiftRigid(const torch::Tensor& joints2d, const torch::Tensor& reco
   const auto j2 = joints2d.to(torch::kFloat32);
   const int64_t t = j2.size(0);
   auto dz = LimbDepths(recon3d.to(torch::kFloat32).narrow(0, 0, t));  // [T, 14]
-  auto l2 = LimbVectors(j2).norm(2, -1);                               // [T, 14]
+  auto l2 = LimbVectors(j2).norm(2, -1);                              // [T, 14]
   auto lengths = GroupToLimbFactors(group_lengths.to(torch::kFloat32).view({1, kNumLimbGroups}));
   auto depth_abs = (lengths.square() - l2.square()).clamp_min(0).sqrt();  // [T, 14]
   auto limb_depth = torch::where(dz < 0, -depth_abs, depth_abs);

@@ -355,12 +355,12 @@ DecodedSequence Retargeter::RetargetLifted3d(const torch::Tensor& source_joints,
   // The hip path (x, depth, y): the source's 2D hip with the reconstruction's hip depth,
   // relative to its first frame, in target pixels.
   auto hip2 = src.select(1, kMidHip);
-  auto path = torch::stack({hip2.select(1, 0), recon.select(1, kMidHip).select(1, 1),
-                            hip2.select(1, 1)},
-                           1);
+  auto path = torch::stack(
+      {hip2.select(1, 0), recon.select(1, kMidHip).select(1, 1), hip2.select(1, 1)}, 1);
   path = (path - path.narrow(0, 0, 1)) * size_ratio;  // [T, 3]
   auto body = local + path.unsqueeze(1);
-  if (turn != 0) body = RotateYaw(body.unsqueeze(0), torch::tensor({static_cast<float>(turn)})).squeeze(0);
+  if (turn != 0)
+    body = RotateYaw(body.unsqueeze(0), torch::tensor({static_cast<float>(turn)})).squeeze(0);
   auto start = torch::tensor({target.placement.start_x, 0.0f, target.placement.start_y});
   DecodedSequence result;
   result.joints3d = body + start.view({1, 1, 3});

@@ -185,8 +185,8 @@ absl::StatusOr<Codes> Engine::Encode(const PreparedClip& clip, bool structure_on
     if (!AllFinite(out.motion.values) || !AllFinite(out.body) || !AllFinite(out.view) ||
         !AllFinite(out.limb_lengths) || !AllFinite(out.lift.lengths) ||
         !AllFinite(out.lift.depth_lengths) || !std::isfinite(out.lift.facing) ||
-        !std::isfinite(out.placement.scale) ||
-        !std::isfinite(out.placement.start_x) || !std::isfinite(out.placement.start_y)) {
+        !std::isfinite(out.placement.scale) || !std::isfinite(out.placement.start_x) ||
+        !std::isfinite(out.placement.start_y)) {
       return NonFinite("encode");
     }
     return out;
@@ -259,10 +259,10 @@ absl::StatusOr<Decoded> Engine::RetargetLifted3d(const PreparedClip& source, con
                                                  const CallContext& call) const {
   if (target.lift.lengths.size() != kLimbGroups ||
       target.lift.depth_lengths.size() != kLimbGroups) {
-    return absl::FailedPreconditionError(absl::StrCat(
-        "retarget: a lifted-3D retarget needs the target's lift geometry (", kLimbGroups,
-        " + ", kLimbGroups, " lengths), got ", target.lift.lengths.size(), " + ",
-        target.lift.depth_lengths.size()));
+    return absl::FailedPreconditionError(
+        absl::StrCat("retarget: a lifted-3D retarget needs the target's lift geometry (",
+                     kLimbGroups, " + ", kLimbGroups, " lengths), got ", target.lift.lengths.size(),
+                     " + ", target.lift.depth_lengths.size()));
   }
   return RunModel(*impl_, call, "retarget", [&]() -> absl::StatusOr<Decoded> {
     const NetworkRate rate(source.frames, source.fps);

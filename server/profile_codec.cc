@@ -128,10 +128,9 @@ absl::StatusOr<std::string> EncodeProfile(const ActorProfile& p) {
   }
   if (!p.lift.empty() &&
       (p.lift.lengths.size() != kLimbGroups || p.lift.depth_lengths.size() != kLimbGroups)) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("profile of actor \"", p.id, "\": the lift lengths must have ", kLimbGroups,
-                     " floats each or none, got ", p.lift.lengths.size(), " and ",
-                     p.lift.depth_lengths.size()));
+    return absl::InvalidArgumentError(absl::StrCat(
+        "profile of actor \"", p.id, "\": the lift lengths must have ", kLimbGroups,
+        " floats each or none, got ", p.lift.lengths.size(), " and ", p.lift.depth_lengths.size()));
   }
   bool lift_finite = std::isfinite(p.lift.facing);
   for (const auto* values : {&p.lift.lengths, &p.lift.depth_lengths}) {

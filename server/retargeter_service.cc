@@ -325,9 +325,10 @@ absl::StatusOr<RetargeterService::RetargetPlan> RetargeterService::PlanRetarget(
   }
   if (auto s = ValidateYaw(req.yaw(), prefix + "yaw"); !s.ok()) return s;
   if (!v1::RetargetMethod_IsValid(req.method())) {
-    return absl::InvalidArgumentError(absl::StrCat(
-        prefix, "method: unknown value ", req.method(),
-        "; use RETARGET_METHOD_LIFTED_3D, RETARGET_METHOD_DECODER or RETARGET_METHOD_LIFTED_LIMBS"));
+    return absl::InvalidArgumentError(
+        absl::StrCat(prefix, "method: unknown value ", req.method(),
+                     "; use RETARGET_METHOD_LIFTED_3D, RETARGET_METHOD_DECODER or "
+                     "RETARGET_METHOD_LIFTED_LIMBS"));
   }
   const bool method_asked = req.method() != v1::RETARGET_METHOD_UNSPECIFIED;
   // Unset: the target's view, or the source's for lifted limbs (its only one).
@@ -345,8 +346,8 @@ absl::StatusOr<RetargeterService::RetargetPlan> RetargeterService::PlanRetarget(
   // for a turn by `yaw` (the lifted depth is less accurate seen from the side).
   v1::RetargetMethod method = req.method();
   if (!method_asked) {
-    method = mode == v1::VIEW_MODE_YAW ? v1::RETARGET_METHOD_DECODER
-                                       : v1::RETARGET_METHOD_LIFTED_3D;
+    method =
+        mode == v1::VIEW_MODE_YAW ? v1::RETARGET_METHOD_DECODER : v1::RETARGET_METHOD_LIFTED_3D;
   }
   const bool lifted = method == v1::RETARGET_METHOD_LIFTED_LIMBS;
   if (lifted && mode != v1::VIEW_MODE_SOURCE) {
@@ -418,8 +419,7 @@ absl::StatusOr<RetargeterService::RetargetResult> RetargeterService::RunRetarget
   Codes encoded;
   if (plan.inline_target) {
     auto codes = engine_->Encode(plan.target_clip, /*structure_only=*/true, call,
-                                 /*with_limb_lengths=*/plan.method !=
-                                     v1::RETARGET_METHOD_DECODER);
+                                 /*with_limb_lengths=*/plan.method != v1::RETARGET_METHOD_DECODER);
     if (!codes.ok()) return codes.status();
     encoded = *std::move(codes);
     target = &encoded;

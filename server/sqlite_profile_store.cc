@@ -144,9 +144,9 @@ class SqliteProfileStore : public ProfileStore {
     }
     if (!p.lift.empty() &&
         (p.lift.lengths.size() != kLimbGroups || p.lift.depth_lengths.size() != kLimbGroups)) {
-      return absl::InvalidArgumentError(
-          absl::StrCat("profile of actor \"", p.id, "\": the lift lengths must have ", kLimbGroups,
-                       " floats each or none"));
+      return absl::InvalidArgumentError(absl::StrCat("profile of actor \"", p.id,
+                                                     "\": the lift lengths must have ", kLimbGroups,
+                                                     " floats each or none"));
     }
     std::vector<float> lift;
     if (!p.lift.empty()) {
@@ -292,7 +292,8 @@ absl::StatusOr<std::unique_ptr<ProfileStore>> OpenSqliteProfileStore(const std::
     // A database from before the column. Another process may add it at the same moment (then
     // this ALTER fails as a duplicate column, and the column is there).
     char* err = nullptr;
-    const std::string alter = absl::StrCat("ALTER TABLE actor_profiles ADD COLUMN ", column, " BLOB");
+    const std::string alter =
+        absl::StrCat("ALTER TABLE actor_profiles ADD COLUMN ", column, " BLOB");
     const bool altered = sqlite3_exec(db, alter.c_str(), nullptr, nullptr, &err) == SQLITE_OK;
     std::string msg = err != nullptr ? err : "unknown error";
     sqlite3_free(err);

@@ -33,8 +33,8 @@ torch::Tensor Project(const torch::Tensor& p3) { return ProjectOrthographic(p3);
 TEST(LiftingTest, FusedLengthsOfTheTrueDepthAreTheBodysLengths) {
   const BodyShape body;
   auto truth = Dance(0.7, body);
-  for (auto how : {LengthEstimate::kDecoded3d, LengthEstimate::kFused,
-                   LengthEstimate::kFusedFloor2d}) {
+  for (auto how :
+       {LengthEstimate::kDecoded3d, LengthEstimate::kFused, LengthEstimate::kFusedFloor2d}) {
     auto lengths = EstimateGroupLengths(Project(truth), truth, how);
     for (int g = 0; g < kNumLimbGroups; ++g) {
       EXPECT_NEAR(lengths[g].item<double>(), body.lengths[g], 1e-4) << "group " << g;
@@ -69,8 +69,8 @@ TEST(LiftingTest, TurningByTheYawBetweenFacingsMatchesTheOtherView) {
   auto a = Dance(0.3), b = Dance(2.0);
   const double yaw = YawBetweenFacings(MeanFacing(a), MeanFacing(b));
   auto hip = a.narrow(1, kMidHip, 1);
-  auto turned = RotateYaw((a - hip).unsqueeze(0), torch::tensor({static_cast<float>(yaw)}))
-                    .squeeze(0) + hip;
+  auto turned =
+      RotateYaw((a - hip).unsqueeze(0), torch::tensor({static_cast<float>(yaw)})).squeeze(0) + hip;
   EXPECT_NEAR(MeanFacing(turned), MeanFacing(b), 1e-4);
   EXPECT_NEAR(std::abs(yaw), 1.7, 1e-3);
 }
@@ -91,11 +91,10 @@ TEST(LiftingTest, RescaleTurnProjectIsTheTurnedProjectionWithNewLengths) {
   auto longer = lengths.clone();
   longer[6] *= 1.3;
   const double yaw = 0.9;
-  auto scaled = ScaleLimbs(truth.unsqueeze(0),
-                           GroupToLimbFactors((longer / lengths).unsqueeze(0)));
+  auto scaled = ScaleLimbs(truth.unsqueeze(0), GroupToLimbFactors((longer / lengths).unsqueeze(0)));
   auto hip = scaled.narrow(2, kMidHip, 1);
-  auto expected = Project(
-      RotateYaw(scaled - hip, torch::tensor({static_cast<float>(yaw)})) + hip).squeeze(0);
+  auto expected =
+      Project(RotateYaw(scaled - hip, torch::tensor({static_cast<float>(yaw)})) + hip).squeeze(0);
   auto got = RescaleTurnProject(lifted, longer, yaw);
   EXPECT_TRUE(torch::allclose(got, expected, 0, 2e-3))
       << (got - expected).abs().max().item<double>();

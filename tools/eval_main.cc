@@ -250,7 +250,8 @@ int Run() {
   j["protocol"] = ProtocolName(options.protocol);
   j["character_set"] = absl::GetFlag(FLAGS_characters);
   j["truth"] = absl::GetFlag(FLAGS_truth);
-  if (options.protocol == Protocol::kReferenceStill) j["still_frame"] = absl::GetFlag(FLAGS_still_frame);
+  if (options.protocol == Protocol::kReferenceStill)
+    j["still_frame"] = absl::GetFlag(FLAGS_still_frame);
   j["unit"] = "target character height (rest ankle-to-head)";
   std::printf(
       "| method | MSE | MAE | MSE same motion | MSE different motion |\n|---|---|---|---|---|\n");

@@ -37,7 +37,8 @@ std::string ProtocolName(Protocol protocol) {
     case Protocol::kSourceView: return "source-view";
     case Protocol::kTargetView: return "target-view";
     case Protocol::kNovelView: return "novel-view";
-    case Protocol::kReferenceStill: return "reference-still";
+    case Protocol::kReferenceStill:
+      return "reference-still";
   }
   return "?";
 }
@@ -96,14 +97,15 @@ int64_t StillFrameIndex(BenchmarkOptions::StillFrame how, int64_t frames, uint64
 
 torch::Tensor TruthFor(Protocol protocol, const std::vector<BenchmarkMotion>& motions, int c2,
                        int i, int j, double extra_yaw, bool on_target_body) {
-  const bool source_view = protocol == Protocol::kSourceView || protocol == Protocol::kReferenceStill;
+  const bool source_view =
+      protocol == Protocol::kSourceView || protocol == Protocol::kReferenceStill;
   const bool same_body = !on_target_body || motions[i].skeleton_id == motions[j].skeleton_id;
   if (source_view && extra_yaw == 0 && same_body) return motions[i].views[c2];
   const double yaw = (source_view ? motions[i].yaw : motions[j].yaw) + extra_yaw;
   if (same_body) return ProjectAtYaw(motions[i].positions[c2], yaw);
   auto ratio = motions[j].group_lengths[c2] / motions[i].group_lengths[c2];
-  auto moved = ScaleLimbs(motions[i].positions[c2].unsqueeze(0),
-                                   GroupToLimbFactors(ratio.unsqueeze(0)));
+  auto moved =
+      ScaleLimbs(motions[i].positions[c2].unsqueeze(0), GroupToLimbFactors(ratio.unsqueeze(0)));
   return ProjectAtYaw(moved.squeeze(0), yaw);
 }
 
@@ -229,24 +231,23 @@ BenchmarkResult RunBenchmark(const std::vector<BenchmarkMotion>& motions,
       const auto truth = TruthFor(options.protocol, motions, c2, i, j, 0, on_target_body);
       if (src != nullptr) {
         const auto& view = target_view ? tgt->codes.view : src->codes.view;
-        scored.emplace_back("transmomo",
-                            back(retargeter->Retarget(src->codes, tgt->codes, view).joints2d),
-                            truth);
+        scored.emplace_back(
+            "transmomo", back(retargeter->Retarget(src->codes, tgt->codes, view).joints2d), truth);
       }
       if (lifted) {
         if (!target_view) {
-          scored.emplace_back("transmomo_lifted",
-                              back(retargeter
-                                       ->RetargetLiftedLimbs(source_rate.ToNetwork(source),
-                                                             src->codes, tgt->codes)
-                                       .joints2d),
-                              truth);
+          scored.emplace_back(
+              "transmomo_lifted",
+              back(retargeter
+                       ->RetargetLiftedLimbs(source_rate.ToNetwork(source), src->codes, tgt->codes)
+                       .joints2d),
+              truth);
         }
         // The service's default method: the source's 2D lifted with the network's depth.
         const auto lifted3d = [&](double extra_yaw) {
           return back(retargeter
-                          ->RetargetLifted3d(source_rate.ToNetwork(source), src->codes,
-                                             tgt->codes, target_view, extra_yaw)
+                          ->RetargetLifted3d(source_rate.ToNetwork(source), src->codes, tgt->codes,
+                                             target_view, extra_yaw)
                           .joints2d);
         };
         scored.emplace_back("transmomo_lifted3d", lifted3d(0), truth);
@@ -291,21 +292,21 @@ BenchmarkResult RunBenchmark(const std::vector<BenchmarkMotion>& motions,
         scored.emplace_back("unianimate_rule", UniAnimateAlign(source, target[0]), truth);
       }
       if (target_view) {
-        scored.emplace_back("oracle_ln",
-                            OracleLimbNormalization(motions[i].positions[c1],
-                                                    motions[on_target_body ? j : i].positions[c2],
-                                                    motions[j].yaw),
-                            truth);
+        scored.emplace_back(
+            "oracle_ln",
+            OracleLimbNormalization(motions[i].positions[c1],
+                                    motions[on_target_body ? j : i].positions[c2], motions[j].yaw),
+            truth);
       }
     } else {
       for (double deg : kNovelViewDegrees) {
         const double yaw = motions[j].yaw + deg * kDeg;
-        const auto truth = TruthFor(options.protocol, motions, c2, i, j, deg * kDeg, on_target_body);
+        const auto truth =
+            TruthFor(options.protocol, motions, c2, i, j, deg * kDeg, on_target_body);
         const std::string suffix = absl::StrCat("@", static_cast<int>(deg));
         if (src != nullptr) {
-          auto pred =
-              back(retargeter->Retarget(src->codes, tgt->codes, tgt->codes.view, deg * kDeg)
-                       .joints2d);
+          auto pred = back(
+              retargeter->Retarget(src->codes, tgt->codes, tgt->codes.view, deg * kDeg).joints2d);
           scored.emplace_back("transmomo" + suffix, pred, truth);
           scored.emplace_back("transmomo", pred, truth);
           auto lifted3d = back(retargeter

@@ -55,8 +55,7 @@ std::vector<CharacterShape> LimbGroupCharacters() {
   };
 }
 
-absl::StatusOr<std::vector<CharacterShape>> CharacterSet(const std::string& name,
-                                                         uint64_t seed) {
+absl::StatusOr<std::vector<CharacterShape>> CharacterSet(const std::string& name, uint64_t seed) {
   if (name == "default") return BenchmarkCharacters(seed);
   if (name == "limb-groups") return LimbGroupCharacters();
   return absl::InvalidArgumentError(

@@ -74,8 +74,8 @@ torch::Tensor MusePoseAlign(const torch::Tensor& source, const torch::Tensor& st
       Rebuild(q[el], p[wr], p[el], arm_lower, q[wr]);
     }
     Rebuild(p[kNeck], p[kMidHip], p[kNeck], body_len, q[kMidHip]);
-    for (auto [hip, knee, ankle] : {std::make_tuple(kRHip, kRKnee, kRAnkle),
-                                    std::make_tuple(kLHip, kLKnee, kLAnkle)}) {
+    for (auto [hip, knee, ankle] :
+         {std::make_tuple(kRHip, kRKnee, kRAnkle), std::make_tuple(kLHip, kLKnee, kLAnkle)}) {
       Rebuild(p[kNeck], p[hip], p[kNeck], body_len, q[hip]);
       Rebuild(q[hip], p[knee], p[hip], leg_upper, q[knee]);
       Rebuild(q[knee], p[ankle], p[knee], leg_lower, q[ankle]);
@@ -91,7 +91,7 @@ torch::Tensor UniAnimateAlign(const torch::Tensor& source, const torch::Tensor& 
   const int64_t t = source.size(0);
   auto frame = Prepare(source[std::min(calibration_frame, t - 1)]);
   const auto* f = reinterpret_cast<const float(*)[2]>(frame.data_ptr<float>());
-  auto mid_y = [](const float (*p)[2], int a, int b) { return 0.5 * (p[a][1] + p[b][1]); };
+  auto mid_y = [](const float(*p)[2], int a, int b) { return 0.5 * (p[a][1] + p[b][1]); };
   const double x_ratio =
       Ratio(r[kLShoulder][0] - r[kRShoulder][0], f[kLShoulder][0] - f[kRShoulder][0]);
   const double y_ratio = Ratio(mid_y(r, kRHip, kLHip) - mid_y(r, kRShoulder, kLShoulder),
@@ -106,12 +106,11 @@ torch::Tensor UniAnimateAlign(const torch::Tensor& source, const torch::Tensor& 
     double ratio;
   };
   std::vector<Step> steps;
-  for (auto [a, b] : {std::pair{kNeck, kNose}, std::pair{kNeck, kRShoulder},
-                      std::pair{kNeck, kLShoulder}, std::pair{kRShoulder, kRElbow},
-                      std::pair{kRElbow, kRWrist}, std::pair{kLShoulder, kLElbow},
-                      std::pair{kLElbow, kLWrist}, std::pair{kRHip, kRKnee},
-                      std::pair{kRKnee, kRAnkle}, std::pair{kLHip, kLKnee},
-                      std::pair{kLKnee, kLAnkle}}) {
+  for (auto [a, b] :
+       {std::pair{kNeck, kNose}, std::pair{kNeck, kRShoulder}, std::pair{kNeck, kLShoulder},
+        std::pair{kRShoulder, kRElbow}, std::pair{kRElbow, kRWrist}, std::pair{kLShoulder, kLElbow},
+        std::pair{kLElbow, kLWrist}, std::pair{kRHip, kRKnee}, std::pair{kRKnee, kRAnkle},
+        std::pair{kLHip, kLKnee}, std::pair{kLKnee, kLAnkle}}) {
     steps.push_back({a, b, SegmentRatio(r, g, a, b)});
   }
   auto* o = reinterpret_cast<float(*)[kNumJoints][2]>(out.data_ptr<float>());

@@ -171,11 +171,10 @@ TEST_F(LiftedLimbsTest, OntoItselfGivesTheSourceKeypointsBack) {
   v1::RetargetRequest req = Lifted(clip);
   req.clear_method();
   req.set_actor_id("self");
-  for (auto [view, method] :
-       {std::pair{v1::VIEW_MODE_UNSPECIFIED, v1::RETARGET_METHOD_LIFTED_3D},
-        std::pair{v1::VIEW_MODE_TARGET, v1::RETARGET_METHOD_LIFTED_3D},
-        std::pair{v1::VIEW_MODE_SOURCE, v1::RETARGET_METHOD_LIFTED_3D},
-        std::pair{v1::VIEW_MODE_YAW, v1::RETARGET_METHOD_DECODER}}) {
+  for (auto [view, method] : {std::pair{v1::VIEW_MODE_UNSPECIFIED, v1::RETARGET_METHOD_LIFTED_3D},
+                              std::pair{v1::VIEW_MODE_TARGET, v1::RETARGET_METHOD_LIFTED_3D},
+                              std::pair{v1::VIEW_MODE_SOURCE, v1::RETARGET_METHOD_LIFTED_3D},
+                              std::pair{v1::VIEW_MODE_YAW, v1::RETARGET_METHOD_DECODER}}) {
     req.set_view(view);
     req.set_yaw(view == v1::VIEW_MODE_YAW ? 0.5 : 0.0);
     v1::RetargetResponse resp;
