@@ -366,6 +366,7 @@ Codes ProfileCodes(const ActorProfile& p) {
   c.height = p.height;
   c.fps = p.fps;
   c.limb_lengths = p.limb_lengths;
+  c.lift = p.lift;
   return c;
 }
 
