@@ -209,7 +209,9 @@ TEST_F(LiftedLimbsTest, Lifted3dOntoItselfGivesTheSourceKeypointsBack) {
       ASSERT_TRUE(s.ok()) << s.error_message();
       EXPECT_EQ(resp.method(), v1::RETARGET_METHOD_LIFTED_3D);
       const std::vector<float> got = Xy(resp.joints2d());
-      if (view == v1::VIEW_MODE_SOURCE) EXPECT_LT(MaxAbsDiff(got, want), 1e-2f);
+      if (view == v1::VIEW_MODE_SOURCE) {
+        EXPECT_LT(MaxAbsDiff(got, want), 1e-2f);
+      }
       ASSERT_EQ(resp.joints3d().data_size(), 40 * 15 * 3);
       for (int i = 0; i < 40 * 15; ++i) {
         ASSERT_NEAR(resp.joints3d().data(3 * i), got[2 * i], 1e-3f);
