@@ -2,10 +2,10 @@
 #include "model/lifting.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <vector>
 
-#include "model/perturbation.h"
-#include "model/retargeter.h"
 #include "model/skeleton.h"
 
 namespace transmomo {
@@ -13,80 +13,109 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-// Group means [8] of per-limb values [14].
-torch::Tensor GroupMean(const torch::Tensor& per_limb) {
-  auto sum = torch::zeros({kNumLimbGroups}), count = torch::zeros({kNumLimbGroups});
-  for (int l = 0; l < kNumLimbs; ++l) {
-    sum[kLimbs[l].group] += per_limb[l];
-    count[kLimbs[l].group] += 1;
-  }
-  return sum / count;
+// Contiguous float32 copy (or the tensor itself) for raw access.
+torch::Tensor Floats(const torch::Tensor& x) { return x.to(torch::kFloat32).contiguous(); }
+
+// The k-th smallest (0-based) of `v`, reordering it.
+float KthSmallest(std::vector<float>* v, size_t k) {
+  std::nth_element(v->begin(), v->begin() + k, v->end());
+  return (*v)[k];
 }
 
-// Group maxima [8] of per-limb values [14].
-torch::Tensor GroupMax(const torch::Tensor& per_limb) {
-  auto out = torch::zeros({kNumLimbGroups});
+// The limb lengths of group g: the group's length for every limb of it.
+std::array<float, kNumLimbs> PerLimb(const torch::Tensor& group_lengths) {
+  const auto g = Floats(group_lengths);
+  const float* p = g.data_ptr<float>();
+  std::array<float, kNumLimbs> out;
+  for (int l = 0; l < kNumLimbs; ++l) out[l] = p[kLimbs[l].group];
+  return out;
+}
+
+}  // namespace
+
+GroupLengthEstimates EstimateGroupLengths(const torch::Tensor& joints2d,
+                                          const torch::Tensor& recon3d) {
+  const auto j2 = Floats(joints2d), r3 = Floats(recon3d);
+  const int64_t t = std::min(j2.size(0), r3.size(0));
+  const float* p2 = j2.data_ptr<float>();
+  const float* p3 = r3.data_ptr<float>();
+  // torch::median's lower median and kthvalue's 90th percentile, over frames.
+  const size_t median = static_cast<size_t>((t - 1) / 2);
+  const size_t p90 = static_cast<size_t>(std::clamp<int64_t>((9 * t + 9) / 10, 1, t) - 1);
+  std::array<double, kNumLimbGroups> sum{}, sum3d{}, count{};
+  std::array<float, kNumLimbGroups> floor{};
+  std::vector<float> fused(t), flat(t), decoded(t);
   for (int l = 0; l < kNumLimbs; ++l) {
-    out[kLimbs[l].group] = torch::maximum(out[kLimbs[l].group], per_limb[l]);
+    const int a = kLimbs[l].parent, b = kLimbs[l].child, g = kLimbs[l].group;
+    for (int64_t f = 0; f < t; ++f) {
+      const float* q = p2 + f * kNumJoints * 2;
+      const float* r = p3 + f * kNumJoints * 3;
+      const float dx = q[2 * b] - q[2 * a], dy = q[2 * b + 1] - q[2 * a + 1];
+      const float rx = r[3 * b] - r[3 * a], dz = r[3 * b + 1] - r[3 * a + 1];
+      const float ry = r[3 * b + 2] - r[3 * a + 2];
+      flat[f] = std::sqrt(dx * dx + dy * dy);
+      fused[f] = std::sqrt(flat[f] * flat[f] + dz * dz);
+      decoded[f] = std::sqrt(rx * rx + dz * dz + ry * ry);
+    }
+    sum[g] += KthSmallest(&fused, median);
+    sum3d[g] += KthSmallest(&decoded, median);
+    count[g] += 1;
+    floor[g] = std::max(floor[g], KthSmallest(&flat, p90));
+  }
+  GroupLengthEstimates out{torch::empty({kNumLimbGroups}), torch::empty({kNumLimbGroups}),
+                           torch::empty({kNumLimbGroups})};
+  float* decoded_out = out.decoded.data_ptr<float>();
+  float* fused_out = out.fused.data_ptr<float>();
+  float* floored_out = out.floored.data_ptr<float>();
+  for (int g = 0; g < kNumLimbGroups; ++g) {
+    decoded_out[g] = static_cast<float>(sum3d[g] / count[g]);
+    fused_out[g] = static_cast<float>(sum[g] / count[g]);
+    floored_out[g] = std::max(fused_out[g], floor[g]);
   }
   return out;
 }
 
-// Per-frame depth differences [T, 14] of the reconstruction's limbs.
-torch::Tensor LimbDepths(const torch::Tensor& recon3d) { return LimbVectors(recon3d).select(2, 1); }
-
-}  // namespace
-
-torch::Tensor LimbVectors(const torch::Tensor& joints) {
-  std::vector<torch::Tensor> v;
-  v.reserve(kNumLimbs);
-  for (const auto& limb : kLimbs)
-    v.push_back(joints.select(1, limb.child) - joints.select(1, limb.parent));
-  return torch::stack(v, 1);
-}
-
-torch::Tensor EstimateGroupLengths(const torch::Tensor& joints2d, const torch::Tensor& recon3d,
-                                   LengthEstimate how) {
-  const auto j2 = joints2d.to(torch::kFloat32);
-  const auto r3 = recon3d.to(torch::kFloat32);
-  if (how == LengthEstimate::kDecoded3d) {
-    return GroupMean(std::get<0>(LimbVectors(r3).norm(2, -1).median(0)));
-  }
-  const int64_t t = std::min(j2.size(0), r3.size(0));
-  auto l2 = LimbVectors(j2.narrow(0, 0, t)).norm(2, -1);  // [T, 14]
-  auto dz = LimbDepths(r3.narrow(0, 0, t));               // [T, 14]
-  auto fused = GroupMean(std::get<0>((l2.square() + dz.square()).sqrt().median(0)));
-  if (how == LengthEstimate::kFused) return fused;
-  const int64_t k = std::clamp<int64_t>((9 * t + 9) / 10, 1, t);  // the 90th percentile
-  auto floor = GroupMax(std::get<0>(l2.kthvalue(k, 0)));
-  return torch::maximum(fused, floor);
-}
-
 torch::Tensor LiftRigid(const torch::Tensor& joints2d, const torch::Tensor& recon3d,
                         const torch::Tensor& group_lengths) {
-  const auto j2 = joints2d.to(torch::kFloat32);
+  const auto j2 = Floats(joints2d), r3 = Floats(recon3d);
   const int64_t t = j2.size(0);
-  auto dz = LimbDepths(recon3d.to(torch::kFloat32).narrow(0, 0, t));  // [T, 14]
-  auto l2 = LimbVectors(j2).norm(2, -1);                              // [T, 14]
-  auto lengths = GroupToLimbFactors(group_lengths.to(torch::kFloat32).view({1, kNumLimbGroups}));
-  auto depth_abs = (lengths.square() - l2.square()).clamp_min(0).sqrt();  // [T, 14]
-  auto limb_depth = torch::where(dz < 0, -depth_abs, depth_abs);
-  std::vector<torch::Tensor> depth(kNumJoints);
-  depth[kMidHip] = torch::zeros({t});
-  for (int j : kTopologicalOrder) {
-    if (j == kMidHip) continue;
-    depth[j] = depth[kParents[j]] + limb_depth.select(1, LimbEndingAt(j));
+  const auto length = PerLimb(group_lengths);
+  auto out = torch::empty({t, kNumJoints, 3});
+  const float* p2 = j2.data_ptr<float>();
+  const float* p3 = r3.data_ptr<float>();
+  float* o = out.data_ptr<float>();
+  for (int64_t f = 0; f < t; ++f) {
+    const float* q = p2 + f * kNumJoints * 2;
+    const float* r = p3 + f * kNumJoints * 3;
+    float* w = o + f * kNumJoints * 3;
+    for (int j : kTopologicalOrder) {
+      w[3 * j] = q[2 * j];
+      w[3 * j + 2] = q[2 * j + 1];
+      if (j == kMidHip) {
+        w[3 * j + 1] = 0;
+        continue;
+      }
+      const int a = kParents[j], l = LimbEndingAt(j);
+      const float dx = q[2 * j] - q[2 * a], dy = q[2 * j + 1] - q[2 * a + 1];
+      const float dz = r[3 * j + 1] - r[3 * a + 1];
+      const float depth = std::sqrt(std::max(0.f, length[l] * length[l] - (dx * dx + dy * dy)));
+      w[3 * j + 1] = w[3 * a + 1] + (dz < 0 ? -depth : depth);
+    }
   }
-  auto d = torch::stack(depth, 1);  // [T, 15]
-  return torch::stack({j2.select(2, 0), d, j2.select(2, 1)}, 2);
+  return out;
 }
 
 double MeanFacing(const torch::Tensor& joints3d) {
-  auto p = joints3d.to(torch::kFloat64);
-  auto right = ((p.select(1, kRShoulder) - p.select(1, kLShoulder)) +
-                (p.select(1, kRHip) - p.select(1, kLHip)))
-                   .mean(0);
-  return std::atan2(right[1].item<double>(), right[0].item<double>());
+  const auto p = Floats(joints3d);
+  const int64_t t = p.size(0);
+  const float* x = p.data_ptr<float>();
+  double h = 0, d = 0;
+  for (int64_t f = 0; f < t; ++f) {
+    const float* w = x + f * kNumJoints * 3;
+    h += (w[3 * kRShoulder] - w[3 * kLShoulder]) + (w[3 * kRHip] - w[3 * kLHip]);
+    d += (w[3 * kRShoulder + 1] - w[3 * kLShoulder + 1]) + (w[3 * kRHip + 1] - w[3 * kLHip + 1]);
+  }
+  return std::atan2(d, h);
 }
 
 double YawBetweenFacings(double from, double to) {
@@ -96,14 +125,48 @@ double YawBetweenFacings(double from, double to) {
   return a;
 }
 
-torch::Tensor RescaleTurnProject(const torch::Tensor& lifted3d, const torch::Tensor& group_lengths,
-                                 double yaw) {
-  auto scaled = SetLimbLengths(lifted3d.unsqueeze(0),
-                               group_lengths.to(torch::kFloat32).view({1, kNumLimbGroups}));
-  auto hip = scaled.narrow(2, kMidHip, 1);
-  auto local = scaled - hip;
-  if (yaw != 0) local = RotateYaw(local, torch::tensor({static_cast<float>(yaw)}));
-  return ProjectOrthographic(local + hip).squeeze(0);
+void RetargetLifted(const torch::Tensor& lifted3d, const torch::Tensor& lengths, LimbChange change,
+                    const torch::Tensor& hip_path, double yaw, const float start[3],
+                    torch::Tensor* joints3d, torch::Tensor* joints2d) {
+  const auto in = Floats(lifted3d), path = Floats(hip_path);
+  const int64_t t = in.size(0);
+  const auto wanted = PerLimb(lengths);
+  *joints3d = torch::empty({t, kNumJoints, 3});
+  *joints2d = torch::empty({t, kNumJoints, 2});
+  const float c = static_cast<float>(std::cos(yaw)), s = static_cast<float>(std::sin(yaw));
+  const float* p = in.data_ptr<float>();
+  const float* h = path.data_ptr<float>();
+  float* o3 = joints3d->data_ptr<float>();
+  float* o2 = joints2d->data_ptr<float>();
+  for (int64_t f = 0; f < t; ++f) {
+    const float* q = p + f * kNumJoints * 3;
+    float local[kNumJoints][3];  // about this frame's mid-hip, limbs changed
+    for (int j : kTopologicalOrder) {
+      if (j == kMidHip) {
+        local[j][0] = local[j][1] = local[j][2] = 0;
+        continue;
+      }
+      const int a = kParents[j], l = LimbEndingAt(j);
+      float v[3];
+      for (int d = 0; d < 3; ++d) v[d] = q[3 * j + d] - q[3 * a + d];
+      float factor = wanted[l];
+      if (change == LimbChange::kSetLength) {
+        // SetLimbLengths' factor: wanted / max(length, 1e-6).
+        factor /= std::max(std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]), 1e-6f);
+      }
+      for (int d = 0; d < 3; ++d) local[j][d] = local[a][d] + factor * v[d];
+    }
+    for (int j = 0; j < kNumJoints; ++j) {
+      const float x = local[j][0] + h[3 * f], z = local[j][1] + h[3 * f + 1];
+      const float y = local[j][2] + h[3 * f + 2];
+      float* w = o3 + (f * kNumJoints + j) * 3;
+      w[0] = c * x + s * z + start[0];
+      w[1] = -s * x + c * z + start[1];
+      w[2] = y + start[2];
+      o2[(f * kNumJoints + j) * 2] = w[0];
+      o2[(f * kNumJoints + j) * 2 + 1] = w[2];
+    }
+  }
 }
 
 }  // namespace transmomo

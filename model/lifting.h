@@ -7,8 +7,8 @@
 // recon3d [T, 15, 3] (x right, depth, y down) of the same sequence, in one unit (pixels, or body
 // heights); group lengths [8] in that unit (skeleton.h's limb-group order).
 //
-// Plain LibTorch tensors on the CPU, no network calls: Retargeter (retargeter.h) decodes the
-// reconstructions and calls these.
+// LibTorch tensors at the boundary, plain loops inside (a few microseconds at T = 64), no
+// network calls: Retargeter (retargeter.h) decodes the reconstructions and calls these.
 #ifndef TRANSMOMO_MODEL_LIFTING_H_
 #define TRANSMOMO_MODEL_LIFTING_H_
 
@@ -16,24 +16,22 @@
 
 namespace transmomo {
 
-// How a sequence's 3D limb-group lengths are estimated.
-enum class LengthEstimate {
-  // Median over frames of the reconstruction's 3D limb lengths (left and right averaged).
-  kDecoded3d,
+// A sequence's 3D limb-group lengths [8], three estimates from one pass.
+struct GroupLengthEstimates {
+  // Median over frames of the reconstruction's 3D limb lengths, left and right averaged
+  // (MedianGroupLengths of recon3d, retargeter.h).
+  torch::Tensor decoded;
   // Median over frames of sqrt(|2D limb|^2 + depth^2): the exact 2D limb with the depth
   // difference of the reconstruction's limb; left and right averaged.
-  kFused,
-  // kFused, raised to at least the 90th percentile over frames of the 2D length (a 3D limb
-  // is never shorter than its projection), left and right by maximum of that floor.
-  kFusedFloor2d,
+  torch::Tensor fused;
+  // `fused`, raised to at least the 90th percentile over frames of the 2D length (a 3D limb is
+  // never shorter than its projection), left and right by maximum of that floor.
+  torch::Tensor floored;
 };
 
-// Per-frame limb vectors [T, 14, D] of joints [T, 15, D] (child - parent).
-torch::Tensor LimbVectors(const torch::Tensor& joints);
-
-// Group lengths [8] of one sequence (see LengthEstimate).
-torch::Tensor EstimateGroupLengths(const torch::Tensor& joints2d, const torch::Tensor& recon3d,
-                                   LengthEstimate how);
+// The estimates of one sequence; frames beyond the shorter of the two inputs are not used.
+GroupLengthEstimates EstimateGroupLengths(const torch::Tensor& joints2d,
+                                          const torch::Tensor& recon3d);
 
 // The sequence in 3D [T, 15, 3] (x, depth, y): x and y exactly joints2d; the depth of each limb
 // from the root outward, depth(child) = depth(parent) + sign(reconstruction's limb depth) *
@@ -51,11 +49,20 @@ double MeanFacing(const torch::Tensor& joints3d);
 // The yaw that turns a body of facing `from` to facing `to`, wrapped to (-pi, pi].
 double YawBetweenFacings(double from, double to);
 
-// Lifted skeleton [T, 15, 3] with every limb set to `group_lengths` (directions kept), turned
-// about the vertical axis through each frame's mid-hip by `yaw` and projected orthographically:
-// [T, 15, 2], mid-hips where the lifted skeleton's are.
-torch::Tensor RescaleTurnProject(const torch::Tensor& lifted3d, const torch::Tensor& group_lengths,
-                                 double yaw);
+// How RetargetLifted changes each limb of the lifted skeleton.
+enum class LimbChange {
+  kSetLength,  // every limb of group g gets length lengths[g] (its direction kept)
+  kScale,      // every limb of group g is multiplied by lengths[g]
+};
+
+// The lifted skeleton lifted3d [T, 15, 3] with its limbs changed by `lengths` [8] (LimbChange),
+// each frame's body about its mid-hip moved along `hip_path` [T, 3] (x, depth, y; the path's
+// offset from the body's first-frame mid-hip), turned about the vertical axis through the first
+// frame's mid-hip by `yaw` (RotateYaw's convention) and placed with that mid-hip at `start`
+// (x, depth, y). joints3d [T, 15, 3] and its orthographic projection joints2d [T, 15, 2].
+void RetargetLifted(const torch::Tensor& lifted3d, const torch::Tensor& lengths, LimbChange change,
+                    const torch::Tensor& hip_path, double yaw, const float start[3],
+                    torch::Tensor* joints3d, torch::Tensor* joints2d);
 
 }  // namespace transmomo
 

@@ -288,13 +288,12 @@ void Retargeter::SetLiftGeometry(const torch::Tensor& joints, EncodedSequence* e
   // The reconstruction in the sequence's own pixels, aligned with `joints`.
   auto recon = Decode(e->motion, e->body, e->view, e->placement, e->frames).joints3d;
   const float scale = e->placement.scale;
-  e->limb_lengths = MedianGroupLengths(recon.unsqueeze(0)).squeeze(0) / scale;
-  const auto j2 = joints.to(torch::kFloat32);
-  auto lengths = EstimateGroupLengths(j2, recon, LengthEstimate::kFusedFloor2d);
-  auto depth_lengths = EstimateGroupLengths(j2, recon, LengthEstimate::kFused);
-  e->lift.lengths = lengths / scale;
-  e->lift.depth_lengths = depth_lengths / scale;
-  e->lift.facing = MeanFacing(LiftRigid(j2, recon, depth_lengths));
+  const auto lengths = EstimateGroupLengths(joints, recon);
+  e->limb_lengths = lengths.decoded / scale;
+  e->lift.lengths = lengths.floored / scale;
+  e->lift.depth_lengths = lengths.fused / scale;
+  e->lift.lifted3d = LiftRigid(joints, recon, lengths.fused);
+  e->lift.facing = MeanFacing(e->lift.lifted3d);
   e->lift.recon3d = recon;
 }
 
@@ -326,45 +325,34 @@ DecodedSequence Retargeter::RetargetLiftedLimbs(const torch::Tensor& source_join
 DecodedSequence Retargeter::RetargetLifted3d(const torch::Tensor& source_joints,
                                              const EncodedSequence& source,
                                              const EncodedSequence& target, bool turn_to_target,
-                                             double yaw) const {
+                                             double yaw) {
   torch::InferenceMode guard;
-  TORCH_CHECK(source.lift.recon3d.defined() && source.lift.lengths.defined() &&
-                  target.lift.lengths.defined() && target.lift.depth_lengths.defined(),
+  TORCH_CHECK(source.lift.recon3d.defined() && source.lift.lifted3d.defined() &&
+                  source.lift.lengths.defined() && target.lift.lengths.defined() &&
+                  target.lift.depth_lengths.defined(),
               "RetargetLifted3d needs the lift geometry of both sequences");
   const float s_scale = source.placement.scale, t_scale = target.placement.scale;
   const float size_ratio = t_scale / s_scale;
-  const auto src = source_joints.to(torch::kFloat32);  // [T, 15, 2] source pixels
-  const auto& recon = source.lift.recon3d;
-  const auto& lengths = turn_to_target ? source.lift.depth_lengths : source.lift.lengths;
-  const auto& wanted = turn_to_target ? target.lift.depth_lengths : target.lift.lengths;
-  // Lifted in the source's pixels, rescaled to the target's lengths in target pixels.
-  auto lifted = LiftRigid(src, recon, source.lift.depth_lengths * s_scale);
-  const double turn =
-      (turn_to_target ? YawBetweenFacings(source.lift.facing, target.lift.facing) : 0.0) + yaw;
-  torch::Tensor local;  // [T, 15, 3] about each frame's mid-hip, target pixels
-  if (turn_to_target) {
-    local = SetLimbLengths(lifted.unsqueeze(0), (wanted * t_scale).view({1, kNumLimbGroups}))
-                .squeeze(0);
-  } else {
-    // The source's view: each limb scaled by the length ratio (the 2D exactly so).
-    auto ratio = (wanted / lengths.clamp_min(1e-6)) * size_ratio;
-    local = ScaleLimbs(lifted.unsqueeze(0), GroupToLimbFactors(ratio.view({1, kNumLimbGroups})))
-                .squeeze(0);
-  }
-  local = local - local.narrow(1, kMidHip, 1);
+  // Target's view: every limb set to the target's length in its pixels; source's view: every
+  // limb scaled by the length ratio (its 2D then exactly so).
+  const auto lengths = turn_to_target
+                           ? target.lift.depth_lengths * t_scale
+                           : target.lift.lengths / source.lift.lengths.clamp_min(1e-6) * size_ratio;
   // The hip path (x, depth, y): the source's 2D hip with the reconstruction's hip depth,
   // relative to its first frame, in target pixels.
+  const auto src = source_joints.to(torch::kFloat32);  // [T, 15, 2] source pixels
   auto hip2 = src.select(1, kMidHip);
   auto path = torch::stack(
-      {hip2.select(1, 0), recon.select(1, kMidHip).select(1, 1), hip2.select(1, 1)}, 1);
+      {hip2.select(1, 0), source.lift.recon3d.select(1, kMidHip).select(1, 1), hip2.select(1, 1)},
+      1);
   path = (path - path.narrow(0, 0, 1)) * size_ratio;  // [T, 3]
-  auto body = local + path.unsqueeze(1);
-  if (turn != 0)
-    body = RotateYaw(body.unsqueeze(0), torch::tensor({static_cast<float>(turn)})).squeeze(0);
-  auto start = torch::tensor({target.placement.start_x, 0.0f, target.placement.start_y});
+  const double turn =
+      (turn_to_target ? YawBetweenFacings(source.lift.facing, target.lift.facing) : 0.0) + yaw;
+  const float start[3] = {target.placement.start_x, 0.0f, target.placement.start_y};
   DecodedSequence result;
-  result.joints3d = body + start.view({1, 1, 3});
-  result.joints2d = ProjectOrthographic(result.joints3d);
+  RetargetLifted(source.lift.lifted3d, lengths,
+                 turn_to_target ? LimbChange::kSetLength : LimbChange::kScale, path, turn, start,
+                 &result.joints3d, &result.joints2d);
   return result;
 }
 

@@ -71,14 +71,15 @@ struct EncodedSequence {
   // proportions as the network sees them. Set only when asked for (with_limb_lengths).
   torch::Tensor limb_lengths;
   // What the lifted-3D retarget needs (lifting.h), set with limb_lengths, in body heights:
-  // lengths [8] (LengthEstimate::kFusedFloor2d: what the limbs are rescaled by in the
-  // source's view), depth_lengths [8] (kFused: the lift's depth and the rescale when the view
-  // turns), facing (MeanFacing of the lifted sequence, radians) and, not kept in actor
-  // profiles, the reconstruction recon3d [T, 15, 3] (x, depth, y) in the sequence's pixels.
+  // lengths [8] (GroupLengthEstimates::floored: what the limbs are rescaled by in the source's
+  // view), depth_lengths [8] (fused: the lift's depth and the rescale when the view turns),
+  // facing (MeanFacing of the lifted sequence, radians) and, not kept in actor profiles, in the
+  // sequence's pixels: the reconstruction recon3d [T, 15, 3] (x, depth, y) and the lifted
+  // sequence lifted3d [T, 15, 3] (LiftRigid with depth_lengths).
   struct Lift {
     torch::Tensor lengths, depth_lengths;
     double facing = 0;
-    torch::Tensor recon3d;
+    torch::Tensor recon3d, lifted3d;
   } lift;
 };
 
@@ -138,9 +139,11 @@ class Retargeter {
   // by `yaw`. The hip path is scaled by target / source body height, turned with the body (its
   // depth from the reconstruction) and started at the target's first-frame hip. joints3d: the
   // lifted, rescaled and turned 3D (x, depth, y), joints2d its projection.
-  DecodedSequence RetargetLifted3d(const torch::Tensor& source_joints,
-                                   const EncodedSequence& source, const EncodedSequence& target,
-                                   bool turn_to_target, double yaw = 0) const;
+  // No network call: the source's lift (its recon3d and lifted3d) was made by Encode.
+  static DecodedSequence RetargetLifted3d(const torch::Tensor& source_joints,
+                                          const EncodedSequence& source,
+                                          const EncodedSequence& target, bool turn_to_target,
+                                          double yaw = 0);
 
   // Linear interpolation of two codes of the same shape: (1 - w) a + w b.
   static torch::Tensor Interpolate(const torch::Tensor& a, const torch::Tensor& b, double w);

@@ -8,6 +8,7 @@
 #include <cmath>
 
 #include "model/perturbation.h"
+#include "model/retargeter.h"
 #include "model/skeleton.h"
 #include "model/synthetic_motion.h"
 
@@ -33,11 +34,10 @@ torch::Tensor Project(const torch::Tensor& p3) { return ProjectOrthographic(p3);
 TEST(LiftingTest, FusedLengthsOfTheTrueDepthAreTheBodysLengths) {
   const BodyShape body;
   auto truth = Dance(0.7, body);
-  for (auto how :
-       {LengthEstimate::kDecoded3d, LengthEstimate::kFused, LengthEstimate::kFusedFloor2d}) {
-    auto lengths = EstimateGroupLengths(Project(truth), truth, how);
+  const auto lengths = EstimateGroupLengths(Project(truth), truth);
+  for (const auto& estimate : {lengths.decoded, lengths.fused, lengths.floored}) {
     for (int g = 0; g < kNumLimbGroups; ++g) {
-      EXPECT_NEAR(lengths[g].item<double>(), body.lengths[g], 1e-4) << "group " << g;
+      EXPECT_NEAR(estimate[g].item<double>(), body.lengths[g], 1e-4) << "group " << g;
     }
   }
 }
@@ -46,10 +46,38 @@ TEST(LiftingTest, TheFloorRaisesLengthsThatTheReconstructionMakesTooShort) {
   auto truth = Dance(0.0);
   auto flat = truth.clone();
   flat.select(2, 1).zero_();  // a "reconstruction" with no depth at all
-  auto fused = EstimateGroupLengths(Project(truth), flat, LengthEstimate::kFused);
-  auto floor = EstimateGroupLengths(Project(truth), flat, LengthEstimate::kFusedFloor2d);
-  EXPECT_TRUE((floor >= fused - 1e-6).all().item<bool>());
-  EXPECT_GT((floor - fused).max().item<double>(), 1e-3);
+  const auto lengths = EstimateGroupLengths(Project(truth), flat);
+  EXPECT_TRUE((lengths.floored >= lengths.fused - 1e-6).all().item<bool>());
+  EXPECT_GT((lengths.floored - lengths.fused).max().item<double>(), 1e-3);
+}
+
+// The estimates are torch's lower median and 90th percentile (kthvalue) over frames, group
+// means (fused, decoded) and group maxima (the floor), as a tensor computation gives them.
+TEST(LiftingTest, EstimatesMatchTheTensorMedianAndPercentile) {
+  auto truth = Dance(0.5);
+  torch::manual_seed(3);
+  auto recon = truth + 0.05 * torch::randn(truth.sizes());
+  auto j2 = Project(truth);
+  auto limb = [](const torch::Tensor& x, int l) {
+    return x.select(1, kLimbs[l].child) - x.select(1, kLimbs[l].parent);
+  };
+  const int64_t t = j2.size(0);
+  torch::Tensor fused = torch::zeros({kNumLimbGroups}), n = torch::zeros({kNumLimbGroups}),
+                floor = torch::zeros({kNumLimbGroups});
+  for (int l = 0; l < kNumLimbs; ++l) {
+    auto l2 = limb(j2, l).norm(2, -1);
+    auto dz = limb(recon, l).select(1, 1);
+    fused[kLimbs[l].group] += std::get<0>((l2.square() + dz.square()).sqrt().median(0));
+    n[kLimbs[l].group] += 1;
+    auto p90 = std::get<0>(l2.kthvalue((9 * t + 9) / 10, 0));
+    floor[kLimbs[l].group] = torch::maximum(floor[kLimbs[l].group], p90);
+  }
+  fused /= n;
+  const auto got = EstimateGroupLengths(j2, recon);
+  EXPECT_TRUE(
+      torch::allclose(got.decoded, MedianGroupLengths(recon.unsqueeze(0)).squeeze(0), 1e-5, 1e-6));
+  EXPECT_TRUE(torch::allclose(got.fused, fused, 1e-5, 1e-6));
+  EXPECT_TRUE(torch::allclose(got.floored, torch::maximum(fused, floor), 1e-5, 1e-6));
 }
 
 TEST(LiftingTest, LiftRigidRecoversTheTrueDepthFromItsSigns) {
@@ -80,24 +108,37 @@ TEST(LiftingTest, YawBetweenFacingsWraps) {
   EXPECT_NEAR(YawBetweenFacings(-3.0, 3.0), 2 * kPi - 6.0, 1e-9);
 }
 
-TEST(LiftingTest, RescaleTurnProjectIsTheTurnedProjectionWithNewLengths) {
+TEST(LiftingTest, RetargetLiftedIsTheTurnedProjectionWithNewLengths) {
   const BodyShape body;
   auto truth = Dance(0.4, body);
   auto lengths = torch::tensor(std::vector<float>(body.lengths.begin(), body.lengths.end()));
   auto lifted = LiftRigid(Project(truth), truth, lengths);
-  // Same lengths, no turn: the input 2D comes back.
-  EXPECT_TRUE(torch::allclose(RescaleTurnProject(lifted, lengths, 0), Project(truth), 0, 1e-4));
-  // Longer thighs and a turn: equal to scaling the true 3D, turning it about the hip, projecting.
+  auto hip = truth.narrow(1, kMidHip, 1);  // [T, 1, 3]
+  // The hip path of the true 3D (its depth too), from its first frame; placed at that frame.
+  auto path = (hip - hip.narrow(0, 0, 1)).squeeze(1);
+  const float start[3] = {hip[0][0][0].item<float>(), hip[0][0][1].item<float>(),
+                          hip[0][0][2].item<float>()};
+  torch::Tensor got3, got2;
+  // Same lengths, no turn: the input 2D comes back, and its 3D (with the true depth).
+  RetargetLifted(lifted, lengths, LimbChange::kSetLength, path, 0, start, &got3, &got2);
+  EXPECT_TRUE(torch::allclose(got2, Project(truth), 0, 1e-4));
+  EXPECT_TRUE(torch::allclose(got3, truth, 0, 2e-3)) << (got3 - truth).abs().max().item<double>();
+  // Longer thighs and a turn: equal to scaling the true 3D, turning it about the first frame's
+  // hip, projecting; by setting the lengths or by scaling by their ratio alike.
   auto longer = lengths.clone();
   longer[6] *= 1.3;
   const double yaw = 0.9;
   auto scaled = ScaleLimbs(truth.unsqueeze(0), GroupToLimbFactors((longer / lengths).unsqueeze(0)));
-  auto hip = scaled.narrow(2, kMidHip, 1);
+  auto hip0 = scaled.narrow(2, kMidHip, 1).narrow(1, 0, 1);
   auto expected =
-      Project(RotateYaw(scaled - hip, torch::tensor({static_cast<float>(yaw)})) + hip).squeeze(0);
-  auto got = RescaleTurnProject(lifted, longer, yaw);
-  EXPECT_TRUE(torch::allclose(got, expected, 0, 2e-3))
-      << (got - expected).abs().max().item<double>();
+      Project(RotateYaw(scaled - hip0, torch::tensor({static_cast<float>(yaw)})) + hip0).squeeze(0);
+  RetargetLifted(lifted, longer, LimbChange::kSetLength, path, yaw, start, &got3, &got2);
+  EXPECT_TRUE(torch::allclose(got2, expected, 0, 2e-3))
+      << (got2 - expected).abs().max().item<double>();
+  RetargetLifted(lifted, longer / lengths, LimbChange::kScale, path, yaw, start, &got3, &got2);
+  EXPECT_TRUE(torch::allclose(got2, expected, 0, 2e-3))
+      << (got2 - expected).abs().max().item<double>();
+  EXPECT_TRUE(torch::allclose(got2, Project(got3), 0, 1e-6));
 }
 
 }  // namespace
