@@ -230,6 +230,29 @@ absl::StatusOr<Decoded> Engine::Retarget(const PreparedClip& source, const Codes
   });
 }
 
+namespace {
+
+// The lifted methods' common part, run in an inference slot: the source at the network's rate,
+// encoded with its lift geometry; `lifted` makes the result from (those joints, the source's
+// codes); the result back at the source's frames, refused when not finite.
+template <typename Fn>
+absl::StatusOr<Decoded> RunLifted(const Engine::Impl& impl, const Retargeter& retargeter,
+                                  const PreparedClip& source, const CallContext& call, Fn lifted) {
+  return RunModel(impl, call, "retarget", [&]() -> absl::StatusOr<Decoded> {
+    const NetworkRate rate(source.frames, source.fps);
+    const torch::Tensor joints = rate.ToNetwork(FromVector(source.xy, {source.frames, kJoints, 2}));
+    auto src = retargeter.Encode(joints, /*with_structure=*/true, /*with_limb_lengths=*/true);
+    DecodedSequence d = lifted(joints, src);
+    d.joints2d = rate.FromNetwork(d.joints2d);
+    d.joints3d = rate.FromNetwork(d.joints3d);
+    Decoded out = FromModel(d);
+    if (!AllFinite(out.joints2d) || !AllFinite(out.joints3d)) return NonFinite("retarget");
+    return out;
+  });
+}
+
+}  // namespace
+
 absl::StatusOr<Decoded> Engine::RetargetLiftedLimbs(const PreparedClip& source, const Codes& target,
                                                     const CallContext& call) const {
   if (target.limb_lengths.size() != kLimbGroups) {
@@ -237,21 +260,14 @@ absl::StatusOr<Decoded> Engine::RetargetLiftedLimbs(const PreparedClip& source, 
         absl::StrCat("retarget: a lifted-limbs retarget needs the target's ", kLimbGroups,
                      " limb lengths, got ", target.limb_lengths.size()));
   }
-  return RunModel(*impl_, call, "retarget", [&]() -> absl::StatusOr<Decoded> {
-    const NetworkRate rate(source.frames, source.fps);
-    const torch::Tensor joints = rate.ToNetwork(FromVector(source.xy, {source.frames, kJoints, 2}));
-    auto src = impl_->retargeter.Encode(joints, /*with_structure=*/true,
-                                        /*with_limb_lengths=*/true);
-    EncodedSequence tgt;
-    tgt.placement = ToModel(target.placement);
-    tgt.limb_lengths = FromVector(target.limb_lengths, {kLimbGroups});
-    DecodedSequence d = impl_->retargeter.RetargetLiftedLimbs(joints, src, tgt);
-    d.joints2d = rate.FromNetwork(d.joints2d);
-    d.joints3d = rate.FromNetwork(d.joints3d);
-    Decoded out = FromModel(d);
-    if (!AllFinite(out.joints2d) || !AllFinite(out.joints3d)) return NonFinite("retarget");
-    return out;
-  });
+  EncodedSequence tgt;
+  tgt.placement = ToModel(target.placement);
+  tgt.limb_lengths = FromVector(target.limb_lengths, {kLimbGroups});
+  const Retargeter& r = impl_->retargeter;
+  return RunLifted(*impl_, r, source, call,
+                   [&](const torch::Tensor& joints, const EncodedSequence& src) {
+                     return r.RetargetLiftedLimbs(joints, src, tgt);
+                   });
 }
 
 absl::StatusOr<Decoded> Engine::RetargetLifted3d(const PreparedClip& source, const Codes& target,
@@ -264,23 +280,15 @@ absl::StatusOr<Decoded> Engine::RetargetLifted3d(const PreparedClip& source, con
                      kLimbGroups, " + ", kLimbGroups, " lengths), got ", target.lift.lengths.size(),
                      " + ", target.lift.depth_lengths.size()));
   }
-  return RunModel(*impl_, call, "retarget", [&]() -> absl::StatusOr<Decoded> {
-    const NetworkRate rate(source.frames, source.fps);
-    const torch::Tensor joints = rate.ToNetwork(FromVector(source.xy, {source.frames, kJoints, 2}));
-    auto src = impl_->retargeter.Encode(joints, /*with_structure=*/true,
-                                        /*with_limb_lengths=*/true);
-    EncodedSequence tgt;
-    tgt.placement = ToModel(target.placement);
-    tgt.lift.lengths = FromVector(target.lift.lengths, {kLimbGroups});
-    tgt.lift.depth_lengths = FromVector(target.lift.depth_lengths, {kLimbGroups});
-    tgt.lift.facing = target.lift.facing;
-    DecodedSequence d = impl_->retargeter.RetargetLifted3d(joints, src, tgt, turn_to_target, yaw);
-    d.joints2d = rate.FromNetwork(d.joints2d);
-    d.joints3d = rate.FromNetwork(d.joints3d);
-    Decoded out = FromModel(d);
-    if (!AllFinite(out.joints2d) || !AllFinite(out.joints3d)) return NonFinite("retarget");
-    return out;
-  });
+  EncodedSequence tgt;
+  tgt.placement = ToModel(target.placement);
+  tgt.lift.lengths = FromVector(target.lift.lengths, {kLimbGroups});
+  tgt.lift.depth_lengths = FromVector(target.lift.depth_lengths, {kLimbGroups});
+  tgt.lift.facing = target.lift.facing;
+  return RunLifted(*impl_, impl_->retargeter, source, call,
+                   [&](const torch::Tensor& joints, const EncodedSequence& src) {
+                     return Retargeter::RetargetLifted3d(joints, src, tgt, turn_to_target, yaw);
+                   });
 }
 
 SlotUsage Engine::slot_usage() const {
