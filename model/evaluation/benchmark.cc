@@ -188,10 +188,7 @@ BenchmarkResult RunBenchmark(const std::vector<BenchmarkMotion>& motions,
     return clip.narrow(0, StillFrameIndex(options.still_frame, clip.size(0), options.seed, j), 1);
   };
   // Codes are computed once per (character, motion).
-  struct Encoded {
-    EncodedSequence codes;
-  };
-  std::map<std::pair<int, int>, Encoded> sources, targets;
+  std::map<std::pair<int, int>, EncodedSequence> sources, targets;
   // The lifted methods need the limb lengths and lift geometry of sources and targets.
   const bool lifted = retargeter != nullptr;
   const bool diagnose = lifted && options.diagnostics && !target_view && !still;
@@ -203,7 +200,8 @@ BenchmarkResult RunBenchmark(const std::vector<BenchmarkMotion>& motions,
     const auto& source = motions[i].views[c1];
     const auto target = target_of(c2, j);
     const bool on_target_body = options.truth_on_target_body;
-    const double height = motions[on_target_body ? j : i].heights[c2];  // the truth's body
+    const int truth_body = on_target_body ? j : i;  // the motion whose c2 body the truth has
+    const double height = motions[truth_body].heights[c2];
     // Slow clips go through the network at its training rate (network_rate.h); `back` returns
     // a network-rate result of the source to the source's frames.
     const NetworkRate source_rate(source.size(0), motions[i].fps, options.min_native_fps);
@@ -211,18 +209,22 @@ BenchmarkResult RunBenchmark(const std::vector<BenchmarkMotion>& motions,
     auto back = [&](const torch::Tensor& x) { return source_rate.FromNetwork(x); };
     // (name, prediction, truth) triples of this pair.
     std::vector<std::tuple<std::string, torch::Tensor, torch::Tensor>> scored;
-    const Encoded* src = nullptr;
-    const Encoded* tgt = nullptr;
+    const EncodedSequence* src = nullptr;
+    const EncodedSequence* tgt = nullptr;
     if (retargeter != nullptr) {
       auto s = sources.find({c1, i});
       if (s == sources.end()) {
-        Encoded e{retargeter->Encode(source_rate.ToNetwork(source), true, lifted)};
-        s = sources.emplace(std::make_pair(c1, i), std::move(e)).first;
+        s = sources
+                .emplace(std::make_pair(c1, i),
+                         retargeter->Encode(source_rate.ToNetwork(source), true, lifted))
+                .first;
       }
       auto t = targets.find({c2, j});
       if (t == targets.end()) {
-        Encoded e{retargeter->Encode(target_rate.ToNetwork(target), true, lifted)};
-        t = targets.emplace(std::make_pair(c2, j), std::move(e)).first;
+        t = targets
+                .emplace(std::make_pair(c2, j),
+                         retargeter->Encode(target_rate.ToNetwork(target), true, lifted))
+                .first;
       }
       src = &s->second;
       tgt = &t->second;
@@ -230,30 +232,29 @@ BenchmarkResult RunBenchmark(const std::vector<BenchmarkMotion>& motions,
     if (!novel) {
       const auto truth = TruthFor(options.protocol, motions, c2, i, j, 0, on_target_body);
       if (src != nullptr) {
-        const auto& view = target_view ? tgt->codes.view : src->codes.view;
-        scored.emplace_back(
-            "transmomo", back(retargeter->Retarget(src->codes, tgt->codes, view).joints2d), truth);
+        const auto& view = target_view ? tgt->view : src->view;
+        scored.emplace_back("transmomo", back(retargeter->Retarget(*src, *tgt, view).joints2d),
+                            truth);
       }
       if (lifted) {
         if (!target_view) {
           scored.emplace_back(
               "transmomo_lifted",
-              back(retargeter
-                       ->RetargetLiftedLimbs(source_rate.ToNetwork(source), src->codes, tgt->codes)
+              back(retargeter->RetargetLiftedLimbs(source_rate.ToNetwork(source), *src, *tgt)
                        .joints2d),
               truth);
         }
         // The service's default method: the source's 2D lifted with the network's depth.
         const auto lifted3d = [&](double extra_yaw) {
           return back(retargeter
-                          ->RetargetLifted3d(source_rate.ToNetwork(source), src->codes, tgt->codes,
-                                             target_view, extra_yaw)
+                          ->RetargetLifted3d(source_rate.ToNetwork(source), *src, *tgt, target_view,
+                                             extra_yaw)
                           .joints2d);
         };
         scored.emplace_back("transmomo_lifted3d", lifted3d(0), truth);
         if (target_view && options.diagnostics) {
           // The lifted-3D retarget turned by the true view difference instead of the facings'.
-          const double turn = YawBetweenFacings(src->codes.lift.facing, tgt->codes.lift.facing);
+          const double turn = YawBetweenFacings(src->lift.facing, tgt->lift.facing);
           const double true_turn = motions[i].yaw - motions[j].yaw;
           scored.emplace_back("diag_lifted3d_true_turn", lifted3d(true_turn - turn), truth);
         }
@@ -262,7 +263,7 @@ BenchmarkResult RunBenchmark(const std::vector<BenchmarkMotion>& motions,
         // Which input of the lifted limb normalization carries its error: the decoded source
         // (its 3D directions) with the target's true lengths, and the true source 3D with the
         // decoded target lengths.
-        const double t_scale = tgt->codes.placement.scale;
+        const double t_scale = tgt->placement.scale;
         auto project = [](const torch::Tensor& j3) {
           return torch::stack({j3.select(2, 0), j3.select(2, 2)}, 2);
         };
@@ -278,10 +279,10 @@ BenchmarkResult RunBenchmark(const std::vector<BenchmarkMotion>& motions,
                 .squeeze(0),
             truth);
         scored.emplace_back("diag_decoded_source_true_lengths",
-                            back(with_lengths(src->codes.lift.recon3d, true_lengths)), truth);
+                            back(with_lengths(src->lift.recon3d, true_lengths)), truth);
         scored.emplace_back("diag_true_source_decoded_lengths",
                             with_lengths(SourceIn3d(motions[i].positions[c1], motions[i].yaw),
-                                         tgt->codes.limb_lengths * t_scale),
+                                         tgt->limb_lengths * t_scale),
                             truth);
       }
       scored.emplace_back("limb_norm", LimbNormalization(source, target), truth);
@@ -294,8 +295,8 @@ BenchmarkResult RunBenchmark(const std::vector<BenchmarkMotion>& motions,
       if (target_view) {
         scored.emplace_back(
             "oracle_ln",
-            OracleLimbNormalization(motions[i].positions[c1],
-                                    motions[on_target_body ? j : i].positions[c2], motions[j].yaw),
+            OracleLimbNormalization(motions[i].positions[c1], motions[truth_body].positions[c2],
+                                    motions[j].yaw),
             truth);
       }
     } else {
@@ -305,19 +306,18 @@ BenchmarkResult RunBenchmark(const std::vector<BenchmarkMotion>& motions,
             TruthFor(options.protocol, motions, c2, i, j, deg * kDeg, on_target_body);
         const std::string suffix = absl::StrCat("@", static_cast<int>(deg));
         if (src != nullptr) {
-          auto pred = back(
-              retargeter->Retarget(src->codes, tgt->codes, tgt->codes.view, deg * kDeg).joints2d);
+          auto pred = back(retargeter->Retarget(*src, *tgt, tgt->view, deg * kDeg).joints2d);
           scored.emplace_back("transmomo" + suffix, pred, truth);
           scored.emplace_back("transmomo", pred, truth);
-          auto lifted3d = back(retargeter
-                                   ->RetargetLifted3d(source_rate.ToNetwork(source), src->codes,
-                                                      tgt->codes, true, deg * kDeg)
-                                   .joints2d);
+          auto lifted3d = back(
+              retargeter
+                  ->RetargetLifted3d(source_rate.ToNetwork(source), *src, *tgt, true, deg * kDeg)
+                  .joints2d);
           scored.emplace_back("transmomo_lifted3d" + suffix, lifted3d, truth);
           scored.emplace_back("transmomo_lifted3d", lifted3d, truth);
         }
         auto oracle = OracleLimbNormalization(motions[i].positions[c1],
-                                              motions[on_target_body ? j : i].positions[c2], yaw);
+                                              motions[truth_body].positions[c2], yaw);
         scored.emplace_back("oracle_ln" + suffix, oracle, truth);
         scored.emplace_back("oracle_ln", oracle, truth);
         scored.emplace_back("limb_norm" + suffix, LimbNormalization(source, target), truth);
