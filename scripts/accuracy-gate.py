@@ -14,14 +14,11 @@ the source-view, target-view and novel-view protocols; over the best still rule 
 still, MusePose's, UniAnimate's) in the reference-still protocol."""
 import json
 import os
-import subprocess
 import sys
-import tempfile
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+from eval_runs import ROOT, default_mocap_dir, has_mocap, run_eval
+
 GATE = os.path.join(ROOT, "model", "weights", "eval", "accuracy-gate.json")
-FOLDERS = ["cmu_daz_przestr", "cmu_daz_salsa_beemsoft", "cmu_iclone_ccrig", "cmu_fairmotion",
-           "bandai_namco_ds1"]
 PROTOCOLS = ["source-view", "target-view", "reference-still", "novel-view"]
 CHARACTERS = ["default", "limb-groups"]
 PAIRS = 200
@@ -30,12 +27,7 @@ STILL_RULES = ["limb_norm", "musepose_rule", "unianimate_rule"]
 
 
 def ratios(eval_bin, data, protocol, characters):
-    with tempfile.NamedTemporaryFile(suffix=".json") as out:
-        subprocess.run([eval_bin, "--data", ",".join(os.path.join(data, f) for f in FOLDERS),
-                        "--protocol", protocol, "--characters", characters,
-                        "--max_pairs", str(PAIRS), "--threads", "2", "--json", out.name],
-                       check=True, stdout=subprocess.DEVNULL)
-        m = json.load(open(out.name))["methods"]
+    m = run_eval(eval_bin, data, protocol, characters, PAIRS)["methods"]
     if protocol == "reference-still":
         base = min(m[r]["mse"] for r in STILL_RULES)
     elif protocol == "novel-view":  # every offset has as many frames: the mean is the MSE
@@ -53,13 +45,8 @@ def main():
         return 2
     eval_bin = args[0]
     write = "--write" in args
-    data = None
-    if "--data" in args:
-        data = args[args.index("--data") + 1]
-    else:
-        root = os.environ.get("TRANSMOMO_DATA", os.path.join(ROOT, "..", "shared", "data"))
-        data = os.path.join(root, "mocap")
-    if not os.path.isdir(os.path.join(data, FOLDERS[0])):
+    data = args[args.index("--data") + 1] if "--data" in args else default_mocap_dir()
+    if not has_mocap(data):
         msg = f"accuracy gate: no mocap at {data}"
         if os.environ.get("TRANSMOMO_REQUIRE_DATA") == "1":
             print(msg + " and TRANSMOMO_REQUIRE_DATA=1: failing")

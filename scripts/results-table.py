@@ -9,13 +9,10 @@ Usage: scripts/results-table.py EVAL_BIN [--data MOCAP_DIR] [--pairs 2000]
 (MOCAP_DIR default: $TRANSMOMO_DATA/mocap, TRANSMOMO_DATA defaulting to ../shared/data.)"""
 import json
 import os
-import subprocess
 import sys
-import tempfile
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-FOLDERS = ["cmu_daz_przestr", "cmu_daz_salsa_beemsoft", "cmu_iclone_ccrig", "cmu_fairmotion",
-           "bandai_namco_ds1"]
+from eval_runs import default_mocap_dir, run_eval
+
 PROTOCOLS = ["source-view", "target-view", "reference-still"]
 CHARACTERS = ["default", "limb-groups"]
 RULES = {"source-view": ["limb_norm"], "target-view": ["limb_norm"],
@@ -32,8 +29,7 @@ def main():
         print(__doc__)
         return 2
     eval_bin = args[0]
-    data = flag(args, "--data", os.path.join(
-        os.environ.get("TRANSMOMO_DATA", os.path.join(ROOT, "..", "shared", "data")), "mocap"))
+    data = flag(args, "--data", default_mocap_dir())
     pairs = flag(args, "--pairs", "2000")
     truth = flag(args, "--truth", "target-body")
     json_dir = flag(args, "--json-dir", None)
@@ -43,12 +39,7 @@ def main():
     print("|---|---|---|---|---|---|---|---|---|")
     for p in PROTOCOLS:
         for c in CHARACTERS:
-            with tempfile.NamedTemporaryFile(suffix=".json") as out:
-                subprocess.run([eval_bin, "--data", ",".join(os.path.join(data, f) for f in FOLDERS),
-                                "--protocol", p, "--characters", c, "--truth", truth,
-                                "--max_pairs", pairs, "--threads", "2", "--json", out.name],
-                               check=True, stdout=subprocess.DEVNULL)
-                j = json.load(open(out.name))
+            j = run_eval(eval_bin, data, p, c, pairs, truth)
             if json_dir:
                 with open(os.path.join(json_dir, f"{p}.{c}.json"), "w") as f:
                     json.dump(j, f, indent=2)
