@@ -3,7 +3,9 @@
 #ifndef TRANSMOMO_SERVER_CLIP_H_
 #define TRANSMOMO_SERVER_CLIP_H_
 
+#include <cmath>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 namespace transmomo::server {
@@ -55,6 +57,23 @@ struct LiftGeometry {
     return lengths == o.lengths && depth_lengths == o.depth_lengths && facing == o.facing;
   }
 };
+
+// What is wrong with `lift` for storing or using it, "" when nothing: lengths other than none or
+// kLimbGroups + kLimbGroups, or a value that is not finite.
+inline std::string LiftGeometryProblem(const LiftGeometry& lift) {
+  if (lift.empty() && lift.depth_lengths.empty()) return "";
+  const size_t n = kLimbGroups;
+  if (lift.lengths.size() != n || lift.depth_lengths.size() != n) {
+    return "its lift lengths have " + std::to_string(lift.lengths.size()) + " and " +
+           std::to_string(lift.depth_lengths.size()) + " values, expected " + std::to_string(n) +
+           " each or none";
+  }
+  bool finite = std::isfinite(lift.facing);
+  for (const auto* values : {&lift.lengths, &lift.depth_lengths}) {
+    for (float v : *values) finite = finite && std::isfinite(v);
+  }
+  return finite ? "" : "its lift geometry is not finite";
+}
 
 // Codes and the frame they refer to; any part may come from a different sequence.
 struct Codes {

@@ -126,19 +126,8 @@ absl::StatusOr<std::string> EncodeProfile(const ActorProfile& p) {
           absl::StrCat("profile of actor \"", p.id, "\": limb_lengths must be finite"));
     }
   }
-  if (!p.lift.empty() &&
-      (p.lift.lengths.size() != kLimbGroups || p.lift.depth_lengths.size() != kLimbGroups)) {
-    return absl::InvalidArgumentError(absl::StrCat(
-        "profile of actor \"", p.id, "\": the lift lengths must have ", kLimbGroups,
-        " floats each or none, got ", p.lift.lengths.size(), " and ", p.lift.depth_lengths.size()));
-  }
-  bool lift_finite = std::isfinite(p.lift.facing);
-  for (const auto* values : {&p.lift.lengths, &p.lift.depth_lengths}) {
-    for (float v : *values) lift_finite = lift_finite && std::isfinite(v);
-  }
-  if (!lift_finite) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("profile of actor \"", p.id, "\": the lift geometry must be finite"));
+  if (const std::string problem = LiftGeometryProblem(p.lift); !problem.empty()) {
+    return absl::InvalidArgumentError(absl::StrCat("profile of actor \"", p.id, "\": ", problem));
   }
   Json j;
   j["format"] = kProfileFormat;

@@ -110,14 +110,10 @@ absl::Status CheckStoredProfile(const ActorProfile& p, const std::string& field)
     return corrupt(absl::StrCat("limb_lengths has ", p.limb_lengths.size(), " values, expected ",
                                 kLimbGroups, " or none"));
   }
-  if (!p.lift.empty() &&
-      (p.lift.lengths.size() != kLimbGroups || p.lift.depth_lengths.size() != kLimbGroups)) {
-    return corrupt(absl::StrCat("its lift lengths have ", p.lift.lengths.size(), " and ",
-                                p.lift.depth_lengths.size(), " values, expected ", kLimbGroups));
+  if (const std::string problem = LiftGeometryProblem(p.lift); !problem.empty()) {
+    return corrupt(problem);
   }
-  if (!std::isfinite(p.lift.facing)) return corrupt("its facing is not finite");
-  for (const auto* codes :
-       {&p.body, &p.view, &p.limb_lengths, &p.lift.lengths, &p.lift.depth_lengths}) {
+  for (const auto* codes : {&p.body, &p.view, &p.limb_lengths}) {
     for (float v : *codes) {
       if (!std::isfinite(v)) return corrupt("its codes are not finite");
     }

@@ -513,6 +513,20 @@ TEST(ProfileStoreCodecTest, RefusesProfilesNoStoreShouldHold) {
   ActorProfile short_limbs = Profile("a", 1);
   short_limbs.limb_lengths.assign(3, 1.f);
   EXPECT_EQ(EncodeProfile(short_limbs).status().code(), absl::StatusCode::kInvalidArgument);
+  ActorProfile short_lift = Profile("a", 1);
+  short_lift.lift.lengths.assign(8, 1.f);
+  short_lift.lift.depth_lengths.assign(3, 1.f);
+  auto refused = EncodeProfile(short_lift);
+  EXPECT_EQ(refused.status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_EQ(
+      refused.status().message(),
+      "profile of actor \"a\": its lift lengths have 8 and 3 values, expected 8 each or none");
+  ActorProfile nan_facing = Profile("a", 1);
+  nan_facing.lift.lengths.assign(8, 1.f);
+  nan_facing.lift.depth_lengths.assign(8, 1.f);
+  nan_facing.lift.facing = std::nanf("");
+  EXPECT_EQ(EncodeProfile(nan_facing).status().message(),
+            "profile of actor \"a\": its lift geometry is not finite");
   ActorProfile nan_limbs = Profile("a", 1);
   nan_limbs.limb_lengths.assign(8, 1.f);
   nan_limbs.limb_lengths[5] = std::nanf("");
