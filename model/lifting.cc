@@ -125,6 +125,21 @@ double YawBetweenFacings(double from, double to) {
   return a;
 }
 
+torch::Tensor HipPath(const torch::Tensor& joints2d, const torch::Tensor& recon3d, float scale) {
+  const auto j2 = Floats(joints2d), r3 = Floats(recon3d);
+  const int64_t t = std::min(j2.size(0), r3.size(0));
+  auto out = torch::empty({t, 3});
+  const float* p2 = j2.data_ptr<float>() + 2 * kMidHip;
+  const float* p3 = r3.data_ptr<float>() + 3 * kMidHip;
+  float* o = out.data_ptr<float>();
+  for (int64_t f = 0; f < t; ++f) {
+    o[3 * f] = (p2[f * kNumJoints * 2] - p2[0]) * scale;
+    o[3 * f + 1] = (p3[f * kNumJoints * 3 + 1] - p3[1]) * scale;
+    o[3 * f + 2] = (p2[f * kNumJoints * 2 + 1] - p2[1]) * scale;
+  }
+  return out;
+}
+
 void RetargetLifted(const torch::Tensor& lifted3d, const torch::Tensor& lengths, LimbChange change,
                     const torch::Tensor& hip_path, double yaw, const float start[3],
                     torch::Tensor* joints3d, torch::Tensor* joints2d) {

@@ -49,6 +49,10 @@ double MeanFacing(const torch::Tensor& joints3d);
 // The yaw that turns a body of facing `from` to facing `to`, wrapped to (-pi, pi].
 double YawBetweenFacings(double from, double to);
 
+// The mid-hip's path [T, 3] (x, depth, y) for RetargetLifted: x and y of joints2d's mid-hip,
+// the depth of recon3d's, relative to frame 0 and multiplied by `scale` (a change of units).
+torch::Tensor HipPath(const torch::Tensor& joints2d, const torch::Tensor& recon3d, float scale);
+
 // How RetargetLifted changes each limb of the lifted skeleton.
 enum class LimbChange {
   kSetLength,  // every limb of group g gets length lengths[g] (its direction kept)

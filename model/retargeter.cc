@@ -340,12 +340,7 @@ DecodedSequence Retargeter::RetargetLifted3d(const torch::Tensor& source_joints,
                            : target.lift.lengths / source.lift.lengths.clamp_min(1e-6) * size_ratio;
   // The hip path (x, depth, y): the source's 2D hip with the reconstruction's hip depth,
   // relative to its first frame, in target pixels.
-  const auto src = source_joints.to(torch::kFloat32);  // [T, 15, 2] source pixels
-  auto hip2 = src.select(1, kMidHip);
-  auto path = torch::stack(
-      {hip2.select(1, 0), source.lift.recon3d.select(1, kMidHip).select(1, 1), hip2.select(1, 1)},
-      1);
-  path = (path - path.narrow(0, 0, 1)) * size_ratio;  // [T, 3]
+  const auto path = HipPath(source_joints, source.lift.recon3d, size_ratio);  // [T, 3]
   const double turn =
       (turn_to_target ? YawBetweenFacings(source.lift.facing, target.lift.facing) : 0.0) + yaw;
   const float start[3] = {target.placement.start_x, 0.0f, target.placement.start_y};

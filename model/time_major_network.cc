@@ -18,8 +18,7 @@ constexpr float kSlope = 0.2f;
 struct Scratch {
   std::vector<float> columns;  // im2col matrix of the current convolution
   std::vector<float> a, b;     // ping-pong layer buffers (with padding rows)
-  std::vector<float> edge_in, edge_out;
-  std::vector<float> decoder0, decoder1;  // the decoder's first two layer outputs
+  std::vector<float> decoder0, decoder1, decoder2;  // the decoder's layer outputs
 };
 
 Scratch& ThreadScratch() {
@@ -29,7 +28,7 @@ Scratch& ThreadScratch() {
 
 void TrimScratch() {
   Scratch& s = ThreadScratch();
-  for (auto* v : {&s.columns, &s.a, &s.b, &s.edge_in, &s.edge_out, &s.decoder0, &s.decoder1}) {
+  for (auto* v : {&s.columns, &s.a, &s.b, &s.decoder0, &s.decoder1, &s.decoder2}) {
     TrimScratchBuffer(v);
   }
 }
@@ -98,7 +97,6 @@ TimeMajorNetwork::UpsampleConv TimeMajorNetwork::MakeUpsampleConv(const torch::T
   UpsampleConv layer;
   layer.even = MakeConv(even, bias, 1);
   layer.odd = MakeConv(odd, bias, 1);
-  layer.full = MakeConv(weight, bias, 1);
   return layer;
 }
 
@@ -141,58 +139,89 @@ void TimeMajorNetwork::RunConv(const Conv& conv, const float* in, int64_t rows, 
 
 void TimeMajorNetwork::AddBiasAndActivate(const float* bias, const float* extra_bias, int64_t rows,
                                           int64_t o, bool leaky, float* out) {
+  thread_local std::vector<float> summed;
+  if (extra_bias != nullptr) {
+    summed.resize(o);
+    for (int64_t i = 0; i < o; ++i) summed[i] = bias[i] + extra_bias[i];
+    bias = summed.data();
+  }
   for (int64_t t = 0; t < rows; ++t) {
     float* r = out + t * o;
-    if (extra_bias != nullptr) {
-      for (int64_t i = 0; i < o; ++i) r[i] += bias[i] + extra_bias[i];
+    if (leaky) {
+      // LeakyReLU as max(v, 0.2 v): branch-free, so the compiler vectorizes it (a compare and
+      // branch per element cost more than the bias itself on random signs).
+      for (int64_t i = 0; i < o; ++i) {
+        const float v = r[i] + bias[i];
+        r[i] = std::max(v, kSlope * v);
+      }
     } else {
       for (int64_t i = 0; i < o; ++i) r[i] += bias[i];
-    }
-    if (leaky) {
-      for (int64_t i = 0; i < o; ++i) r[i] = r[i] > 0 ? r[i] : kSlope * r[i];
     }
   }
 }
 
 void TimeMajorNetwork::RunUpsampleConv(const UpsampleConv& layer, const float* x, int64_t l,
                                        float* out, bool leaky, const float* extra_bias) {
-  const int64_t c = layer.full.in, o = layer.full.out;
+  const int64_t c = layer.even.in, o = layer.even.out;
   Scratch& s = ThreadScratch();
-  // The interior: x padded with 2 zero rows each side (their values only reach the end
-  // outputs, which are replaced below). Window r of the padded rows (x rows r-2 .. r+1) is what
-  // even output 2r reads and what odd output 2(r-1)+1 reads, so one im2col of l+1 windows serves
-  // both phases, and each phase's product writes every other output row (ldc = 2O). The
-  // windows are copied from x directly; rows outside x are zeros.
+  // x padded by symmetry, 2 rows each side: x1 x0 | x0 .. x(l-1) | x(l-1) x(l-2). Window r of
+  // the padded rows (x rows r-2 .. r+1) is what even output 2r reads and what odd output
+  // 2(r-1)+1 reads, so one im2col of l+1 windows serves both phases, and each phase's product
+  // writes every other output row (ldc = 2O).
+  //
+  // That is exact but for 4 outputs. The upsampled signal u (u[2i] = u[2i+1] = x[i]),
+  // reflection-padded by 3, has u[-2] = x1 and u[2l+1] = x(l-2), where the padding above gives
+  // x0 and x(l-1); so output 0 lacks W1 d, output 1 W0 d (d = x1 - x0, taps 1 and 0 on u[-2]),
+  // output 2l-2 W6 e and output 2l-1 W5 e (e = x(l-2) - x(l-1), taps 6 and 5 on u[2l+1]). With
+  // the phase kernels E = [W0, W1+W2, W3+W4, W5+W6] and O = [W0+W1, W2+W3, W4+W5, W6], and the
+  // rows h = [d, 0, 0, 0], t = [0, 0, 0, e]: W0 d = E h, W1 d = O h - E h, W6 e = O t,
+  // W5 e = E t - O t. So h and t ride along in the two products as extra rows (the even one
+  // reads [h, t, windows 0 .. l-1], the odd one [windows 1 .. l, h, t]), where the weights are
+  // streamed anyway: 4 more rows instead of separate small products (oneDNN takes about 8 us for
+  // a [1, 128] x [128, 512] product, slower than these rows).
+  auto padded = [&](int64_t i) { return x + (i < 0 ? -1 - i : (i >= l ? 2 * l - 1 - i : i)) * c; };
   const int64_t width = 4 * c;
-  float* columns = Ensure(&s.columns, (l + 1) * width);
-  for (int64_t r = 0; r <= l; ++r) {
-    float* window = columns + r * width;
-    const int64_t first = std::max<int64_t>(r - 2, 0), last = std::min<int64_t>(r + 1, l - 1);
-    const int64_t lead = first - (r - 2);  // zero rows before x starts
-    std::memset(window, 0, lead * c * sizeof(float));
-    std::memcpy(window + lead * c, x + first * c, (last - first + 1) * c * sizeof(float));
-    std::memset(window + (lead + last - first + 1) * c, 0, (r + 1 - last) * c * sizeof(float));
+  float* columns = Ensure(&s.columns, (l + 5) * width);
+  float* h = columns;
+  float* t = columns + width;
+  std::memset(h, 0, 2 * width * sizeof(float));
+  for (int64_t i = 0; i < c; ++i) {
+    h[i] = x[c + i] - x[i];
+    t[3 * c + i] = x[(l - 2) * c + i] - x[(l - 1) * c + i];
   }
+  float* windows = columns + 2 * width;
+  for (int64_t r = 0; r <= l; ++r) {
+    float* window = windows + r * width;
+    for (int64_t j = 0; j < 4; ++j) {
+      std::memcpy(window + j * c, padded(r - 2 + j), c * sizeof(float));
+    }
+  }
+  std::memcpy(windows + (l + 1) * width, columns, 2 * width * sizeof(float));
+  // Even: [h, t, windows 0 .. l-1] -> rows -4, -2, 0, 2, .., 2l-2. Odd: [windows 1 .. l, h, t]
+  // -> rows 1, 3, .., 2l-1, 2l+1, 2l+3.
   for (int phase = 0; phase < 2; ++phase) {
     const Conv& conv = phase == 0 ? layer.even : layer.odd;
-    const dnnl_status_t status =
-        dnnl_sgemm('N', 'N', l, o, width, 1.0f, columns + phase * width, width, conv.weight.data(),
-                   o, 0.0f, out + phase * o, 2 * o);
+    const float* a = phase == 0 ? columns : windows + width;
+    float* c_rows = phase == 0 ? out - 4 * o : out + o;
+    const dnnl_status_t status = dnnl_sgemm('N', 'N', l + 2, o, width, 1.0f, a, width,
+                                            conv.weight.data(), o, 0.0f, c_rows, 2 * o);
     TORCH_CHECK(status == dnnl_success, "dnnl_sgemm failed with status ", static_cast<int>(status));
   }
-  AddBiasAndActivate(layer.even.bias.data(), extra_bias, 2 * l, o, leaky, out);
-  // The 3 outputs at each end see the reflection padding of the upsampled signal: the 9 input
-  // rows they read are [x1 x1 x0 x0 x0 x1 x1 x2 x2] and [a a b b c c c b b] (a, b, c = the last 3).
-  const int64_t head[9] = {1, 1, 0, 0, 0, 1, 1, 2, 2};
-  const int64_t tail[9] = {l - 3, l - 3, l - 2, l - 2, l - 1, l - 1, l - 1, l - 2, l - 2};
-  float* edge = Ensure(&s.edge_in, 9 * c);
-  float* edge_out = Ensure(&s.edge_out, 3 * o);
-  for (const auto* rows : {head, tail}) {
-    for (int j = 0; j < 9; ++j) std::memcpy(edge + j * c, x + rows[j] * c, c * sizeof(float));
-    RunConv(layer.full, edge, 9, edge_out, leaky, extra_bias);
-    float* dst = out + (rows == head ? 0 : 2 * l - 3) * o;
-    std::memcpy(dst, edge_out, 3 * o * sizeof(float));
+  const float* e_h = out - 4 * o;
+  const float* e_t = out - 2 * o;
+  const float* o_h = out + (2 * l + 1) * o;
+  const float* o_t = out + (2 * l + 3) * o;
+  float* first = out;
+  float* second = out + o;
+  float* before_last = out + (2 * l - 2) * o;
+  float* last = out + (2 * l - 1) * o;
+  for (int64_t i = 0; i < o; ++i) {
+    first[i] += o_h[i] - e_h[i];
+    second[i] += e_h[i];
+    before_last[i] += o_t[i];
+    last[i] += e_t[i] - o_t[i];
   }
+  AddBiasAndActivate(layer.even.bias.data(), extra_bias, 2 * l, o, leaky, out);
 }
 
 void TimeMajorNetwork::EncodeMotion(const float* x, int64_t tp, float* motion) const {
@@ -263,7 +292,7 @@ void TimeMajorNetwork::EncodeStructure(const float* x, int64_t tp, float* body, 
 void TimeMajorNetwork::Decode(const float* motion, int64_t l, const float* body, const float* view,
                               float* decoded) const {
   // The body and view channels of conv0, summed over its taps: one bias per output channel.
-  const int64_t o0 = decoder_[0].full.out;
+  const int64_t o0 = decoder_[0].even.out;
   std::vector<float> code_bias(o0, 0.f);
   for (int64_t j = 0; j < kBodyCodeChannels + kViewCodeChannels; ++j) {
     const float v = j < kBodyCodeChannels ? body[j] : view[j - kBodyCodeChannels];
@@ -272,11 +301,15 @@ void TimeMajorNetwork::Decode(const float* motion, int64_t l, const float* body,
   }
   // Layer outputs: [2l, 256] and [4l, 128], in buffers that the layers themselves do not use.
   Scratch& s = ThreadScratch();
-  float* y0 = Ensure(&s.decoder0, 2 * l * o0);
-  float* y1 = Ensure(&s.decoder1, 4 * l * decoder_[1].full.out);
+  // Each layer's output has kUpsampleMargin spare rows each side (RunUpsampleConv).
+  const int64_t o1 = decoder_[1].even.out, o2 = decoder_[2].even.out;
+  float* y0 = Ensure(&s.decoder0, (2 * l + 2 * kUpsampleMargin) * o0) + kUpsampleMargin * o0;
+  float* y1 = Ensure(&s.decoder1, (4 * l + 2 * kUpsampleMargin) * o1) + kUpsampleMargin * o1;
+  float* y2 = Ensure(&s.decoder2, (8 * l + 2 * kUpsampleMargin) * o2) + kUpsampleMargin * o2;
   RunUpsampleConv(decoder_[0], motion, l, y0, /*leaky=*/true, code_bias.data());
   RunUpsampleConv(decoder_[1], y0, 2 * l, y1, /*leaky=*/true);
-  RunUpsampleConv(decoder_[2], y1, 4 * l, decoded, /*leaky=*/false);
+  RunUpsampleConv(decoder_[2], y1, 4 * l, y2, /*leaky=*/false);
+  std::memcpy(decoded, y2, 8 * l * o2 * sizeof(float));
   TrimScratch();
 }
 

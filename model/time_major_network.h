@@ -6,10 +6,13 @@
 // Why time-major: a convolution of stride s and kernel K over rows of C channels reads, for
 // output t, the K * C contiguous floats that start at row s * t, so its im2col matrix is a row
 // copy; and each output phase of a polyphase upsample-convolution is one product that writes
-// every other row of the [2L, O] output (leading dimension 2O), so no interleaving copy. The same
-// exact reformulations as DecoderImpl::forward are used (body and view codes as a bias of the first
-// decoder layer; polyphase kernels away from the 3 samples at each end), so the results equal the
-// network's forward() up to float rounding (tests/model/time_major_network_test.cc checks this).
+// every other row of the [2L, O] output (leading dimension 2O), so no interleaving copy. The
+// reformulations are exact: body and view codes as a bias of the first decoder layer, as in
+// DecoderImpl::forward; polyphase kernels for every output, on x padded by symmetry, which gets
+// all but 2 outputs at each end right, and those 4 are fixed by 4 extra rows in the same products
+// (the reflection padding of the upsampled signal differs there in one sample). The results
+// equal the network's forward() up to float rounding (tests/time_major_network_test.cc checks
+// this).
 //
 // Shapes (Tp = padded frames, a multiple of 8 and at least 24; L = Tp / 8):
 //   input   x      [Tp, 30]   learning space, channel = 2 * joint + coord (network.h)
@@ -65,10 +68,12 @@ class TimeMajorNetwork {
     std::vector<float> weight, bias;
   };
   // An upsample(x2)-reflect(3)-conv(7) layer: the even and odd output phases as 4-tap [4C, O]
-  // kernels, and the plain kernel [7C, O] for the 3 outputs at each end (all with its bias).
+  // kernels (see RunUpsampleConv for how they also give the outputs at the ends).
   struct UpsampleConv {
-    Conv even, odd, full;
+    Conv even, odd;
   };
+  // Spare rows each side of an upsample layer's output buffer.
+  static constexpr int64_t kUpsampleMargin = 4;
   static Conv MakeConv(const torch::Tensor& weight, const torch::Tensor& bias, int64_t stride);
   static UpsampleConv MakeUpsampleConv(const torch::Tensor& weight, const torch::Tensor& bias);
 
@@ -80,7 +85,8 @@ class TimeMajorNetwork {
   // out (rows x o) += bias (+ extra_bias), then LeakyReLU(0.2) if leaky.
   static void AddBiasAndActivate(const float* bias, const float* extra_bias, int64_t rows,
                                  int64_t o, bool leaky, float* out);
-  // x [l, C] -> [2l, O] (see DecoderImpl::UpsampleConv).
+  // x [l, C] -> out [2l, O] (see DecoderImpl::UpsampleConv). `out` must have kUpsampleMargin
+  // writable rows before it and after its 2l rows (scratch space of the end outputs).
   static void RunUpsampleConv(const UpsampleConv& layer, const float* x, int64_t l, float* out,
                               bool leaky, const float* extra_bias = nullptr);
   // A static encoder: 3 x [reflect(2), conv(7), leaky, pool(2)] then pooling over time.

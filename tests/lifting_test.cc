@@ -116,6 +116,9 @@ TEST(LiftingTest, RetargetLiftedIsTheTurnedProjectionWithNewLengths) {
   auto hip = truth.narrow(1, kMidHip, 1);  // [T, 1, 3]
   // The hip path of the true 3D (its depth too), from its first frame; placed at that frame.
   auto path = (hip - hip.narrow(0, 0, 1)).squeeze(1);
+  // HipPath builds it from the 2D and the 3D's depth, in any unit.
+  EXPECT_TRUE(torch::allclose(HipPath(Project(truth), truth, 1.0f), path, 0, 1e-5));
+  EXPECT_TRUE(torch::allclose(HipPath(Project(truth), truth, 2.5f), path * 2.5, 0, 1e-5));
   const float start[3] = {hip[0][0][0].item<float>(), hip[0][0][1].item<float>(),
                           hip[0][0][2].item<float>()};
   torch::Tensor got3, got2;
