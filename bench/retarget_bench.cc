@@ -4,9 +4,9 @@
 // BM_RetargetCached/<T>: the same with the target's codes cached (an actor profile).
 // BM_RetargetLifted3d/<T>: the service's default for the target's view, the lifted 3D retarget
 // (Retargeter::RetargetLifted3d) with the target encoded in the call, like BM_Retarget: the
-// source's codes and reconstruction, the target's structure codes and reconstruction, the
-// lift geometry of both and the turned projection. BM_RetargetLifted3dCached/<T>: the target's
-// lift geometry cached (an actor profile).
+// codes and reconstructions of both sequences in one batched pass (EncodeWithLift, as the
+// service runs an inline target), the lift geometry of both and the turned projection.
+// BM_RetargetLifted3dCached/<T>: the target's lift geometry cached (an actor profile).
 // The side-by-side figures against the PyTorch reference: scripts/bench-compare.sh.
 #include <benchmark/benchmark.h>
 
@@ -56,12 +56,13 @@ void BM_RetargetLifted3d(benchmark::State& state) {
   const Retargeter& r = SharedRetargeter();
   auto source = BenchPixels(state.range(0), SyntheticStyle::kDance);
   auto target = BenchPixels(state.range(0), SyntheticStyle::kWalk);
-  const auto warm = r.EncodeStructure(target, /*with_limb_lengths=*/true);
-  for (int i = 0; i < 3; ++i) r.RetargetLifted3d(source, r.Encode(source, true, true), warm, true);
+  for (int i = 0; i < 3; ++i) {
+    auto both = r.EncodeWithLift({source, target});
+    r.RetargetLifted3d(source, both[0], both[1], true);
+  }
   for (auto _ : state) {
-    auto src = r.Encode(source, /*with_structure=*/true, /*with_limb_lengths=*/true);
-    auto tgt = r.EncodeStructure(target, /*with_limb_lengths=*/true);
-    auto out = r.RetargetLifted3d(source, src, tgt, /*turn_to_target=*/true);
+    auto both = r.EncodeWithLift({source, target});  // one batched pass for both sequences
+    auto out = r.RetargetLifted3d(source, both[0], both[1], /*turn_to_target=*/true);
     benchmark::DoNotOptimize(out.joints2d.data_ptr<float>());
   }
   state.SetItemsProcessed(state.iterations() * state.range(0));

@@ -286,7 +286,11 @@ EncodedSequence Retargeter::Encode(const torch::Tensor& joints, bool with_struct
 
 void Retargeter::SetLiftGeometry(const torch::Tensor& joints, EncodedSequence* e) const {
   // The reconstruction in the sequence's own pixels, aligned with `joints`.
-  auto recon = Decode(e->motion, e->body, e->view, e->placement, e->frames).joints3d;
+  SetLiftGeometry(joints, Decode(e->motion, e->body, e->view, e->placement, e->frames).joints3d, e);
+}
+
+void Retargeter::SetLiftGeometry(const torch::Tensor& joints, const torch::Tensor& recon,
+                                 EncodedSequence* e) {
   const float scale = e->placement.scale;
   const auto lengths = EstimateGroupLengths(joints, recon);
   e->limb_lengths = lengths.decoded / scale;
@@ -295,6 +299,63 @@ void Retargeter::SetLiftGeometry(const torch::Tensor& joints, EncodedSequence* e
   e->lift.lifted3d = LiftRigid(joints, recon, lengths.fused);
   e->lift.facing = MeanFacing(e->lift.lifted3d);
   e->lift.recon3d = recon;
+}
+
+std::vector<EncodedSequence> Retargeter::EncodeWithLift(
+    const std::vector<torch::Tensor>& sequences) const {
+  torch::InferenceMode guard;
+  const size_t n = sequences.size();
+  std::vector<EncodedSequence> out(n);
+  // The batch: sequences that one fast encode and one fast decode take whole.
+  std::vector<size_t> batch;
+  for (size_t i = 0; i < n; ++i) {
+    const int64_t frames = sequences[i].size(0), tp = PaddedLength(frames);
+    if (EncodesFast(frames) && DecodesFast(tp / 8) && tp <= options_.max_single_pass_frames) {
+      batch.push_back(i);
+    } else {
+      out[i] = Encode(sequences[i], /*with_structure=*/true, /*with_limb_lengths=*/true);
+    }
+  }
+  if (batch.empty()) return out;
+  const size_t m = batch.size();
+  std::vector<torch::Tensor> pixels(m);
+  std::vector<std::vector<float>> x(m), motion_rows(m), decoded(m);
+  std::vector<TimeMajorNetwork::EncodeJob> encode(m);
+  std::vector<TimeMajorNetwork::DecodeJob> decode(m);
+  for (size_t b = 0; b < m; ++b) {
+    EncodedSequence& e = out[batch[b]];
+    pixels[b] = sequences[batch[b]].to(torch::kFloat32).contiguous();
+    const float* p = pixels[b].data_ptr<float>();
+    const int64_t t = pixels[b].size(0), tp = PaddedLength(t), l = tp / 8;
+    e.frames = t;
+    e.placement.scale = BodyHeight(p, t);
+    e.placement.start_x = p[2 * kMidHip];
+    e.placement.start_y = p[2 * kMidHip + 1];
+    x[b].resize(tp * kInputChannels);
+    ToLearningSpaceRows(p, t, tp, e.placement.scale, *flat_stats_, x[b].data());
+    motion_rows[b].resize(l * kMotionCodeChannels);
+    e.body = torch::empty({kBodyCodeChannels});
+    e.view = torch::empty({kViewCodeChannels});
+    encode[b] = {x[b].data(), tp, motion_rows[b].data(), e.body.data_ptr<float>(),
+                 e.view.data_ptr<float>()};
+    decoded[b].resize(tp * kOutputChannels);
+    decode[b] = {motion_rows[b].data(), l, e.body.data_ptr<float>(), e.view.data_ptr<float>(),
+                 decoded[b].data()};
+  }
+  fast_network_->Encode(encode.data(), static_cast<int64_t>(m));
+  fast_network_->Decode(decode.data(), static_cast<int64_t>(m));
+  for (size_t b = 0; b < m; ++b) {
+    EncodedSequence& e = out[batch[b]];
+    const int64_t l = decode[b].l, f = std::min<int64_t>(e.frames, 8 * l);
+    e.motion = torch::empty({kMotionCodeChannels, l});  // EncodedSequence's [128, L]
+    TransposeInto(motion_rows[b].data(), l, kMotionCodeChannels, e.motion.data_ptr<float>());
+    auto recon = torch::empty({f, kNumJoints, 3});
+    auto projected = torch::empty({f, kNumJoints, 2});
+    FromDecodedRows(decoded[b].data(), f, *flat_stats_, e.placement.scale, e.placement.start_x,
+                    e.placement.start_y, 0.0, recon.data_ptr<float>(), projected.data_ptr<float>());
+    SetLiftGeometry(pixels[b], recon, &e);
+  }
+  return out;
 }
 
 DecodedSequence Retargeter::RetargetLiftedLimbs(const torch::Tensor& source_joints,

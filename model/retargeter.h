@@ -14,6 +14,7 @@
 
 #include <memory>
 #include <optional>
+#include <vector>
 
 #include "model/model_file.h"
 
@@ -107,6 +108,13 @@ class Retargeter {
   // decode).
   EncodedSequence EncodeStructure(const torch::Tensor& joints, bool with_limb_lengths = false) const;
 
+  // Encode(sequence, /*with_structure=*/true, /*with_limb_lengths=*/true) of each sequence, the
+  // network's passes shared by the sequences on the fast path that fit one pass
+  // (TimeMajorNetwork's batches: each layer one product over all their rows). A lifted 3D
+  // retarget onto an inline target needs exactly this of both: at T = 64 about 1.4x the cost
+  // of one sequence instead of 2x (BM_RetargetLifted3d against BM_RetargetLifted3dCached).
+  std::vector<EncodedSequence> EncodeWithLift(const std::vector<torch::Tensor>& sequences) const;
+
   // Decodes motion [128, L] with body [256] and view [8], cropped to `frames` (<= 8L), placed
   // with `placement`, projected at `yaw`.
   DecodedSequence Decode(const torch::Tensor& motion, const torch::Tensor& body,
@@ -163,6 +171,9 @@ class Retargeter {
   // limb_lengths and lift of e from its codes (motion, body, view, placement) and the joints
   // [T, 15, 2] pixels it was encoded from (decodes the reconstruction once).
   void SetLiftGeometry(const torch::Tensor& joints, EncodedSequence* e) const;
+  // The same from the reconstruction recon3d [T, 15, 3] (pixels) already decoded.
+  static void SetLiftGeometry(const torch::Tensor& joints, const torch::Tensor& recon3d,
+                              EncodedSequence* e);
 
   // The fast path (options_.fast_path): the motion code and/or the body and view codes of
   // joints [T, 15, 2] pixels, and the placement, into *out.

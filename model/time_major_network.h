@@ -53,11 +53,34 @@ class TimeMajorNetwork {
   // Copies and re-lays out the weights of `net` (any mode; dropout is not applied).
   explicit TimeMajorNetwork(AutoEncoder& net);
 
-  // x [tp, 30] -> motion [tp / 8, 128]. tp: a multiple of 8, >= 24.
+  // One sequence of an encoder pass: its input and where each code goes (null: not wanted).
+  struct EncodeJob {
+    const float* x = nullptr;  // [tp, 30]
+    int64_t tp = 0;            // a multiple of 8, >= 24
+    float* motion = nullptr;   // [tp / 8, 128]
+    float* body = nullptr;     // [256] (average pooling)
+    float* view = nullptr;     // [8] (max pooling)
+  };
+  // One sequence of a decoder pass.
+  struct DecodeJob {
+    const float* motion = nullptr;  // [l, 128]
+    int64_t l = 0;                  // >= 3
+    const float* body = nullptr;    // [256]
+    const float* view = nullptr;    // [8]
+    float* decoded = nullptr;       // [8l, 45]
+  };
+  // Several sequences in one pass: each layer is one product over the rows of all of them, so
+  // its weights are streamed once and the products are taller (two T = 64 sequences cost about
+  // 1.4x one). A code that any job wants is computed for all of them (the others' copies are
+  // dropped). Results equal one pass per sequence up to float rounding.
+  void Encode(const EncodeJob* jobs, int64_t count) const;
+  void Decode(const DecodeJob* jobs, int64_t count) const;
+
+  // One sequence: x [tp, 30] -> motion [tp / 8, 128].
   void EncodeMotion(const float* x, int64_t tp, float* motion) const;
-  // x [tp, 30] -> body [256] (average pooling) and view [8] (max pooling); either may be null.
+  // One sequence: x [tp, 30] -> body [256] and view [8]; either may be null.
   void EncodeStructure(const float* x, int64_t tp, float* body, float* view) const;
-  // motion [l, 128], body [256], view [8] -> decoded [8l, 45]. l >= 3.
+  // One sequence: motion [l, 128], body [256], view [8] -> decoded [8l, 45].
   void Decode(const float* motion, int64_t l, const float* body, const float* view,
               float* decoded) const;
 
@@ -72,30 +95,40 @@ class TimeMajorNetwork {
   struct UpsampleConv {
     Conv even, odd;
   };
-  // Spare rows each side of an upsample layer's output buffer.
-  static constexpr int64_t kUpsampleMargin = 4;
+  // Spare rows each side of each sequence's rows in an upsample layer's output buffer.
+  static constexpr int64_t kUpsampleMargin = 5;
+  // One sequence's rows in a layer's buffer: row i at data + i * stride (floats).
+  struct Segment {
+    const float* data = nullptr;
+    int64_t rows = 0;
+  };
   static Conv MakeConv(const torch::Tensor& weight, const torch::Tensor& bias, int64_t stride);
   static UpsampleConv MakeUpsampleConv(const torch::Tensor& weight, const torch::Tensor& bias);
 
-  // Rows [0, rows) of `in` (rows x conv.in) -> `out` (out_rows x conv.out), where `in` already
-  // holds any padding; out_rows = (rows - kernel) / stride + 1. With `extra_bias` (size out) it
-  // is added to the bias. leaky: apply LeakyReLU(0.2).
-  static void RunConv(const Conv& conv, const float* in, int64_t rows, float* out, bool leaky,
-                      const float* extra_bias = nullptr);
+  // The convolution with reflection padding `pad` of every segment (rows of conv.in floats at
+  // `stride` floats apart), as one product: out [sum of output rows, O], segment by segment;
+  // (*out_segments)[i] gets segment i's rows in `out`. LeakyReLU(0.2) if leaky.
+  static void RunConv(const Conv& conv, int64_t pad, const std::vector<Segment>& in, int64_t stride,
+                      bool leaky, float* out, std::vector<Segment>* out_segments);
   // out (rows x o) += bias (+ extra_bias), then LeakyReLU(0.2) if leaky.
   static void AddBiasAndActivate(const float* bias, const float* extra_bias, int64_t rows,
                                  int64_t o, bool leaky, float* out);
-  // x [l, C] -> out [2l, O] (see DecoderImpl::UpsampleConv). `out` must have kUpsampleMargin
-  // writable rows before it and after its 2l rows (scratch space of the end outputs).
-  static void RunUpsampleConv(const UpsampleConv& layer, const float* x, int64_t l, float* out,
-                              bool leaky, const float* extra_bias = nullptr);
-  // A static encoder: 3 x [reflect(2), conv(7), leaky, pool(2)] then pooling over time.
-  void StaticEncode(const Conv (&convs)[3], bool average, const float* x, int64_t tp,
-                    float* code) const;
+  // Every segment x [l, C] -> [2l, O] (see DecoderImpl::UpsampleConv), as two products. `out`
+  // holds the outputs one after another, each with kUpsampleMargin spare rows on both sides
+  // (UpsampleRows floats in all); extra_biases[i] (null, or [O]) is added to segment i's.
+  static void RunUpsampleConv(const UpsampleConv& layer, const std::vector<Segment>& in, bool leaky,
+                              const std::vector<const float*>& extra_biases, float* out,
+                              std::vector<Segment>* out_segments);
+  static int64_t UpsampleRows(const std::vector<Segment>& in);
+  // The static encoders' layers 1 and 2 after the first layer's pooled output `pooled` (rows
+  // of convs[0].out floats): pooling over time into code(i) for segment i.
+  void StaticEncodeRest(const Conv (&convs)[3], bool average, const std::vector<Segment>& pooled,
+                        const std::vector<float*>& codes) const;
 
   Conv motion_[3];
   Conv body_[3];
   Conv view_[3];
+  Conv structure0_;  // body_[0] and view_[0] side by side: [7 * 28, 64 + 64]
   UpsampleConv decoder_[3];
   std::vector<float> code_matrix_;  // [264, 256]: conv0's body/view kernel summed over taps
 };

@@ -154,6 +154,42 @@ absl::StatusOr<PreparedClip> Engine::Prepare(const Clip& clip, double smoothing_
   return out;
 }
 
+namespace {
+
+// The service's codes of a model encoding of `clip`: the motion code unless structure_only,
+// the limb lengths and lift geometry with with_limb_lengths; INTERNAL when any is not finite.
+absl::StatusOr<Codes> CodesOf(const EncodedSequence& e, const PreparedClip& clip,
+                              bool structure_only, bool with_limb_lengths) {
+  Codes out;
+  if (with_limb_lengths) {
+    out.limb_lengths = ToVector(e.limb_lengths);
+    out.lift.lengths = ToVector(e.lift.lengths);
+    out.lift.depth_lengths = ToVector(e.lift.depth_lengths);
+    out.lift.facing = static_cast<float>(e.lift.facing);
+  }
+  if (!structure_only) {
+    out.motion.frames = e.frames;
+    out.motion.length = e.motion.size(1);
+    out.motion.values = ToVector(e.motion.t());
+  }
+  out.body = ToVector(e.body);
+  out.view = ToVector(e.view);
+  out.placement = FromModel(e.placement);
+  out.width = clip.width;
+  out.height = clip.height;
+  out.fps = clip.fps;
+  if (!AllFinite(out.motion.values) || !AllFinite(out.body) || !AllFinite(out.view) ||
+      !AllFinite(out.limb_lengths) || !AllFinite(out.lift.lengths) ||
+      !AllFinite(out.lift.depth_lengths) || !std::isfinite(out.lift.facing) ||
+      !std::isfinite(out.placement.scale) || !std::isfinite(out.placement.start_x) ||
+      !std::isfinite(out.placement.start_y)) {
+    return NonFinite("encode");
+  }
+  return out;
+}
+
+}  // namespace
+
 absl::StatusOr<Codes> Engine::Encode(const PreparedClip& clip, bool structure_only,
                                      const CallContext& call, bool with_limb_lengths) const {
   return RunModel(*impl_, call, "encode", [&]() -> absl::StatusOr<Codes> {
@@ -164,32 +200,7 @@ absl::StatusOr<Codes> Engine::Encode(const PreparedClip& clip, bool structure_on
                  ? impl_->retargeter.EncodeStructure(
                        NetworkRate(clip.frames, clip.fps).ToNetwork(joints), with_limb_lengths)
                  : impl_->retargeter.Encode(joints, /*with_structure=*/true, with_limb_lengths);
-    Codes out;
-    if (with_limb_lengths) {
-      out.limb_lengths = ToVector(e.limb_lengths);
-      out.lift.lengths = ToVector(e.lift.lengths);
-      out.lift.depth_lengths = ToVector(e.lift.depth_lengths);
-      out.lift.facing = static_cast<float>(e.lift.facing);
-    }
-    if (!structure_only) {
-      out.motion.frames = e.frames;
-      out.motion.length = e.motion.size(1);
-      out.motion.values = ToVector(e.motion.t());
-    }
-    out.body = ToVector(e.body);
-    out.view = ToVector(e.view);
-    out.placement = FromModel(e.placement);
-    out.width = clip.width;
-    out.height = clip.height;
-    out.fps = clip.fps;
-    if (!AllFinite(out.motion.values) || !AllFinite(out.body) || !AllFinite(out.view) ||
-        !AllFinite(out.limb_lengths) || !AllFinite(out.lift.lengths) ||
-        !AllFinite(out.lift.depth_lengths) || !std::isfinite(out.lift.facing) ||
-        !std::isfinite(out.placement.scale) || !std::isfinite(out.placement.start_x) ||
-        !std::isfinite(out.placement.start_y)) {
-      return NonFinite("encode");
-    }
-    return out;
+    return CodesOf(e, clip, structure_only, with_limb_lengths);
   });
 }
 
@@ -289,6 +300,31 @@ absl::StatusOr<Decoded> Engine::RetargetLifted3d(const PreparedClip& source, con
                    [&](const torch::Tensor& joints, const EncodedSequence& src) {
                      return Retargeter::RetargetLifted3d(joints, src, tgt, turn_to_target, yaw);
                    });
+}
+
+absl::StatusOr<Decoded> Engine::RetargetLifted3dInline(const PreparedClip& source,
+                                                       const PreparedClip& target,
+                                                       bool turn_to_target, double yaw,
+                                                       const CallContext& call,
+                                                       Codes* target_codes) const {
+  return RunModel(*impl_, call, "retarget", [&]() -> absl::StatusOr<Decoded> {
+    const NetworkRate rate(source.frames, source.fps);
+    const torch::Tensor joints = rate.ToNetwork(FromVector(source.xy, {source.frames, kJoints, 2}));
+    const torch::Tensor target_joints =
+        NetworkRate(target.frames, target.fps)
+            .ToNetwork(FromVector(target.xy, {target.frames, kJoints, 2}));
+    // Both sequences' codes and reconstructions in one batched pass.
+    auto both = impl_->retargeter.EncodeWithLift({joints, target_joints});
+    auto codes = CodesOf(both[1], target, /*structure_only=*/true, /*with_limb_lengths=*/true);
+    if (!codes.ok()) return codes.status();
+    *target_codes = *std::move(codes);
+    DecodedSequence d = Retargeter::RetargetLifted3d(joints, both[0], both[1], turn_to_target, yaw);
+    d.joints2d = rate.FromNetwork(d.joints2d);
+    d.joints3d = rate.FromNetwork(d.joints3d);
+    Decoded out = FromModel(d);
+    if (!AllFinite(out.joints2d) || !AllFinite(out.joints3d)) return NonFinite("retarget");
+    return out;
+  });
 }
 
 SlotUsage Engine::slot_usage() const {

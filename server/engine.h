@@ -112,6 +112,16 @@ class Engine {
                                            bool turn_to_target, double yaw,
                                            const CallContext& call) const;
 
+  // RetargetLifted3d onto an inline target clip, in one inference slot: both sequences'
+  // codes and reconstructions in one batched pass of the network (Retargeter::EncodeWithLift),
+  // about 0.9x the cost of Encode(target, structure_only, with_limb_lengths) followed by
+  // RetargetLifted3d. *target_codes gets the target's codes as that Encode gives them.
+  // Reported to the observer as "retarget".
+  absl::StatusOr<Decoded> RetargetLifted3dInline(const PreparedClip& source,
+                                                 const PreparedClip& target, bool turn_to_target,
+                                                 double yaw, const CallContext& call,
+                                                 Codes* target_codes) const;
+
   // Takes an inference slot and holds it until the lease is destroyed (blocks while none is
   // free). For tests of callers waiting for a slot.
   std::unique_ptr<SlotLease> HoldSlotForTesting() const;

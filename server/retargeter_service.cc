@@ -413,25 +413,33 @@ absl::StatusOr<RetargeterService::RetargetResult> RetargeterService::RunRetarget
   RetargetResult result;
   const Codes* target = &plan.target;
   Codes encoded;
-  if (plan.inline_target) {
-    auto codes = engine_->Encode(plan.target_clip, /*structure_only=*/true, call,
-                                 /*with_limb_lengths=*/plan.method != v1::RETARGET_METHOD_DECODER);
-    if (!codes.ok()) return codes.status();
-    encoded = *std::move(codes);
-    target = &encoded;
-    result.target_filled = plan.target_clip.filled_points;
-  }
   absl::StatusOr<Decoded> decoded;
-  switch (plan.method) {
-    case v1::RETARGET_METHOD_LIFTED_LIMBS:
-      decoded = engine_->RetargetLiftedLimbs(plan.source, *target, call);
-      break;
-    case v1::RETARGET_METHOD_LIFTED_3D:
-      decoded = engine_->RetargetLifted3d(plan.source, *target, plan.view == ViewChoice::kTarget,
-                                          plan.yaw, call);
-      break;
-    default:
-      decoded = engine_->Retarget(plan.source, *target, plan.view, plan.yaw, call);
+  if (plan.inline_target) result.target_filled = plan.target_clip.filled_points;
+  if (plan.inline_target && plan.method == v1::RETARGET_METHOD_LIFTED_3D) {
+    // Both sequences through the network in one pass.
+    decoded = engine_->RetargetLifted3dInline(
+        plan.source, plan.target_clip, plan.view == ViewChoice::kTarget, plan.yaw, call, &encoded);
+    target = &encoded;
+  } else {
+    if (plan.inline_target) {
+      auto codes =
+          engine_->Encode(plan.target_clip, /*structure_only=*/true, call,
+                          /*with_limb_lengths=*/plan.method != v1::RETARGET_METHOD_DECODER);
+      if (!codes.ok()) return codes.status();
+      encoded = *std::move(codes);
+      target = &encoded;
+    }
+    switch (plan.method) {
+      case v1::RETARGET_METHOD_LIFTED_LIMBS:
+        decoded = engine_->RetargetLiftedLimbs(plan.source, *target, call);
+        break;
+      case v1::RETARGET_METHOD_LIFTED_3D:
+        decoded = engine_->RetargetLifted3d(plan.source, *target, plan.view == ViewChoice::kTarget,
+                                            plan.yaw, call);
+        break;
+      default:
+        decoded = engine_->Retarget(plan.source, *target, plan.view, plan.yaw, call);
+    }
   }
   if (!decoded.ok()) return decoded.status();
   result.decoded = *std::move(decoded);

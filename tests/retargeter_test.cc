@@ -256,6 +256,33 @@ TEST(RetargeterTest, LimbLengthsOnlyWhenAskedFor) {
   EXPECT_TRUE(torch::allclose(a.limb_lengths, b.limb_lengths, 1e-5, 1e-6));
 }
 
+TEST(RetargeterTest, EncodeWithLiftEqualsOneEncodePerSequence) {
+  // Lengths in one batch (64, 24, 41 frames) and one beyond a single pass (windowed alone).
+  RetargeterOptions options;
+  options.max_single_pass_frames = 96;
+  options.window_core_frames = 48;
+  options.window_context_frames = 24;
+  Retargeter r = MakeRetargeter(options);
+  const std::vector<torch::Tensor> clips = {DancePixels(64), DancePixels(24, 0.5) * 0.8,
+                                            DancePixels(41, 1.0), DancePixels(130, 1.5)};
+  const auto batch = r.EncodeWithLift(clips);
+  ASSERT_EQ(batch.size(), clips.size());
+  for (size_t i = 0; i < clips.size(); ++i) {
+    SCOPED_TRACE(absl::StrFormat("clip %d (%d frames)", i, clips[i].size(0)));
+    const auto one = r.Encode(clips[i], /*with_structure=*/true, /*with_limb_lengths=*/true);
+    const auto& got = batch[i];
+    EXPECT_EQ(got.frames, one.frames);
+    EXPECT_FLOAT_EQ(got.placement.scale, one.placement.scale);
+    EXPECT_TRUE(torch::allclose(got.motion, one.motion, 1e-4, 1e-5));
+    EXPECT_TRUE(torch::allclose(got.body, one.body, 1e-4, 1e-5));
+    EXPECT_TRUE(torch::allclose(got.view, one.view, 1e-4, 1e-5));
+    EXPECT_TRUE(torch::allclose(got.limb_lengths, one.limb_lengths, 1e-4, 1e-3));
+    EXPECT_TRUE(torch::allclose(got.lift.lengths, one.lift.lengths, 1e-4, 1e-3));
+    EXPECT_TRUE(torch::allclose(got.lift.recon3d, one.lift.recon3d, 1e-4, 1e-2));
+    EXPECT_NEAR(got.lift.facing, one.lift.facing, 1e-4);
+  }
+}
+
 TEST(KeypointPreparationTest, FillsMissingJointsByInterpolation) {
   Keypoints2d k;
   k.frames = 5;

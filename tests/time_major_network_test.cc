@@ -90,5 +90,56 @@ TEST(TimeMajorNetworkTest, ShortestDecodeHasEveryEndSampleRight) {
   EXPECT_LT(RelativeError(decoded, ref.squeeze(0).t()), 1e-5);
 }
 
+TEST(TimeMajorNetworkTest, ABatchEqualsOnePassPerSequence) {
+  // Sequences of different lengths (the shortest, a window's worth, an odd multiple of 8) in
+  // one pass: each sequence's codes and decode as alone; a code one job does not want is left
+  // untouched in its buffer.
+  ModelBundle m = NewModel(23);
+  m.autoencoder->eval();
+  TimeMajorNetwork fast(m.autoencoder);
+  torch::InferenceMode guard;
+  torch::manual_seed(3);
+  const std::vector<int64_t> lengths = {64, 24, 136};
+  const int64_t n = static_cast<int64_t>(lengths.size());
+  std::vector<std::vector<float>> x, motion(n), body(n), view(n), decoded(n);
+  std::vector<TimeMajorNetwork::EncodeJob> encode(n);
+  for (int64_t i = 0; i < n; ++i) {
+    x.push_back(TimeMajor(torch::randn({1, kInputChannels, lengths[i]})));
+    motion[i].assign((lengths[i] / 8) * kMotionCodeChannels, 0.f);
+    body[i].assign(kBodyCodeChannels, 0.f);
+    view[i].assign(kViewCodeChannels, -7.f);
+    encode[i].x = x[i].data(), encode[i].tp = lengths[i], encode[i].motion = motion[i].data();
+    encode[i].body = body[i].data();
+    encode[i].view = i == 1 ? nullptr : view[i].data();
+  }
+  fast.Encode(encode.data(), n);
+  std::vector<TimeMajorNetwork::DecodeJob> decode(n);
+  for (int64_t i = 0; i < n; ++i) {
+    decoded[i].assign(lengths[i] * kOutputChannels, 0.f);
+    decode[i].motion = motion[i].data(), decode[i].l = lengths[i] / 8;
+    decode[i].body = body[i].data(), decode[i].view = view[i].data();
+    decode[i].decoded = decoded[i].data();
+  }
+  fast.Decode(decode.data(), n);
+  auto tensor = [](std::vector<float>& v) {
+    return torch::from_blob(v.data(), {static_cast<int64_t>(v.size())}, torch::kFloat32);
+  };
+  for (int64_t i = 0; i < n; ++i) {
+    std::vector<float> m1(motion[i].size()), b1(kBodyCodeChannels), v1(kViewCodeChannels);
+    fast.EncodeMotion(x[i].data(), lengths[i], m1.data());
+    fast.EncodeStructure(x[i].data(), lengths[i], b1.data(), v1.data());
+    EXPECT_LT(RelativeError(m1, tensor(motion[i])), 1e-6) << "motion " << i;
+    EXPECT_LT(RelativeError(b1, tensor(body[i])), 1e-6) << "body " << i;
+    if (i == 1) {
+      EXPECT_EQ(view[i], std::vector<float>(kViewCodeChannels, -7.f)) << "an unwanted view code";
+    } else {
+      EXPECT_LT(RelativeError(v1, tensor(view[i])), 1e-6) << "view " << i;
+    }
+    std::vector<float> d1(decoded[i].size());
+    fast.Decode(motion[i].data(), lengths[i] / 8, body[i].data(), view[i].data(), d1.data());
+    EXPECT_LT(RelativeError(d1, tensor(decoded[i])), 1e-6) << "decode " << i;
+  }
+}
+
 }  // namespace
 }  // namespace transmomo

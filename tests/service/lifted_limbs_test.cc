@@ -193,6 +193,7 @@ TEST_F(LiftedLimbsTest, Lifted3dOntoItselfGivesTheSourceKeypointsBack) {
   ASSERT_TRUE(CreateActor("self", clip).ok());
   const std::vector<float> want = Cleaned(clip);
   for (auto view : {v1::VIEW_MODE_SOURCE, v1::VIEW_MODE_TARGET}) {
+    std::vector<float> onto_actor;  // an inline target (one batched pass) gives the same
     for (bool inline_target : {false, true}) {
       SCOPED_TRACE(absl::StrCat(v1::ViewMode_Name(view), inline_target ? " inline" : " actor"));
       v1::RetargetRequest req;
@@ -211,6 +212,11 @@ TEST_F(LiftedLimbsTest, Lifted3dOntoItselfGivesTheSourceKeypointsBack) {
       const std::vector<float> got = Xy(resp.joints2d());
       if (view == v1::VIEW_MODE_SOURCE) {
         EXPECT_LT(MaxAbsDiff(got, want), 1e-2f);
+      }
+      if (inline_target) {
+        EXPECT_LT(MaxAbsDiff(got, onto_actor), 1e-2f);
+      } else {
+        onto_actor = got;
       }
       ASSERT_EQ(resp.joints3d().data_size(), 40 * 15 * 3);
       for (int i = 0; i < 40 * 15; ++i) {

@@ -302,8 +302,9 @@ TEST(MetricsServerTest, ScrapeCountsExactlyTheCallsMade) {
   EXPECT_EQ(Sample(text, RpcCount("Retarget")), 3);
   EXPECT_EQ(Sample(text, "transmomo_rpc_duration_seconds_bucket{method=\"Retarget\",le=\"+Inf\"}"),
             3);
-  // Each OK inline retarget: one encode of the target, one retarget; the refused one none.
-  EXPECT_EQ(Sample(text, InferenceCount("encode")), 2);
+  // Each OK inline retarget (the lifted 3D method by default): one retarget pass that encodes
+  // both sequences, no separate encode; the refused one none.
+  EXPECT_FALSE(absl::StrContains(text, InferenceCount("encode"))) << text;
   EXPECT_EQ(Sample(text, InferenceCount("retarget")), 2);
 
   // An actor, then a retarget onto it: its profile comes from the cache (written by Put).
@@ -338,7 +339,7 @@ TEST(MetricsServerTest, ScrapeCountsExactlyTheCallsMade) {
   EXPECT_EQ(Sample(text, "transmomo_profile_cache_hits_total"), 1);
   EXPECT_EQ(Sample(text, "transmomo_profile_cache_misses_total"), 1);
   EXPECT_EQ(Sample(text, "transmomo_profile_cache_evictions_total"), 0);
-  EXPECT_EQ(Sample(text, InferenceCount("encode")), 3);    // + CreateActor's
+  EXPECT_EQ(Sample(text, InferenceCount("encode")), 1);    // CreateActor's
   EXPECT_EQ(Sample(text, InferenceCount("retarget")), 3);  // + the actor retarget
 
   // A RenderView of 5 frames of a sequence (no model call) streams 5 frames.
