@@ -28,6 +28,7 @@ find_package(Torch REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 find_package(prometheus-cpp CONFIG REQUIRED)  # the server's /metrics (server/metrics.h)
 
+add_subdirectory(common)
 add_subdirectory(model)
 add_subdirectory(tools)
 # The service: label-map rendering (no LibTorch), the gRPC API, the server and the client CLI.

@@ -29,6 +29,7 @@
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "bench/bench_fixtures.h"
+#include "common/program_usage.h"
 #include "model/learning_space.h"
 #include "model/perturbation.h"
 #include "model/safetensors.h"
@@ -316,6 +317,9 @@ int TimeOurs(const std::string& path, const std::vector<int64_t>& frames,
 int main(int argc, char** argv) {
   // As transmomo-train runs (the training step's case); see model/training/heap_settings.h.
   transmomo::RestartWithTrainingHeapSettings(argv);
+  transmomo::SetProgramUsage(
+      "transmomo-bench-compare [--frames ...] [--threads ...]: our side of "
+      "scripts/bench-compare.sh (one JSON object of timings on stdout).");
   absl::ParseCommandLine(argc, argv);
   const auto frames = transmomo::ParseInts(absl::GetFlag(FLAGS_frames), "frames");
   const auto threads = transmomo::ParseInts(absl::GetFlag(FLAGS_threads), "threads");

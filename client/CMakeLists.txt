@@ -17,6 +17,6 @@ target_link_libraries(transmomo_client_commands PUBLIC transmomo_clip_io transmo
 target_compile_options(transmomo_client_commands PRIVATE ${TRANSMOMO_WARNINGS})
 
 add_executable(transmomo client_main.cc)
-target_link_libraries(transmomo PRIVATE transmomo_client_commands absl::flags absl::flags_parse
+target_link_libraries(transmomo PRIVATE transmomo_common transmomo_client_commands absl::flags absl::flags_parse
   absl::flags_usage absl::strings)
 target_compile_options(transmomo PRIVATE ${TRANSMOMO_WARNINGS})

@@ -46,6 +46,7 @@
 #include "client/channel_config.h"
 #include "client/command_support.h"
 #include "client/commands.h"
+#include "common/program_usage.h"
 
 ABSL_FLAG(std::string, server, "localhost:50051",
           "server HOST:PORT; replicas A:P,B:Q (IP addresses) or dns:///NAME:PORT, balanced "
@@ -131,7 +132,7 @@ int main(int argc, char** argv) {
   // would run the deadlock detector's graph bookkeeping: measured at about 7 % of the server's
   // CPU under 16 callers.
   absl::SetMutexDeadlockDetectionMode(absl::OnDeadlockCycle::kIgnore);
-  absl::SetProgramUsageMessage(
+  transmomo::SetProgramUsage(
       "transmomo [--server HOST:PORT] health|encode|decode|retarget|render|actor|convert|video "
       "...");
   std::vector<std::string> storage;

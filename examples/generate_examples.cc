@@ -14,6 +14,7 @@
 #include "absl/flags/flag.h"
 #include "absl/flags/parse.h"
 #include "client/clip_io.h"
+#include "common/program_usage.h"
 #include "model/synthetic_motion.h"
 
 ABSL_FLAG(std::string, out_dir, "examples", "folder to write walker.json and dancer.json into");
@@ -61,6 +62,9 @@ bool Write(const transmomo::client::ClipFile& clip, const std::string& path) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  transmomo::SetProgramUsage(
+      "transmomo-make-examples [--out_dir DIR]: writes the synthetic example clips walker.json "
+      "and dancer.json into DIR.");
   absl::ParseCommandLine(argc, argv);
   const std::string dir = absl::GetFlag(FLAGS_out_dir);
 

@@ -62,7 +62,7 @@ target_compile_options(transmomo_service PRIVATE ${TRANSMOMO_WARNINGS})
 target_compile_definitions(transmomo_service PRIVATE TRANSMOMO_VERSION="${PROJECT_VERSION}")
 
 add_executable(transmomo-server server_main.cc)
-target_link_libraries(transmomo-server PRIVATE transmomo_service absl::flags absl::flags_parse
+target_link_libraries(transmomo-server PRIVATE transmomo_common transmomo_service absl::flags absl::flags_parse
   absl::flags_usage spdlog::spdlog)
 target_compile_definitions(transmomo-server PRIVATE
   TRANSMOMO_DEFAULT_MODEL="${PROJECT_SOURCE_DIR}/model/weights/transmomo.safetensors")

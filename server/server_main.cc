@@ -37,6 +37,7 @@
 #include "absl/flags/usage.h"
 #include "absl/strings/str_cat.h"
 #include "absl/synchronization/mutex.h"
+#include "common/program_usage.h"
 #include "server/security_flags.h"
 #include "server/server.h"
 
@@ -116,7 +117,7 @@ int main(int argc, char** argv) {
   // would run the deadlock detector's graph bookkeeping: measured at about 7 % of the server's
   // CPU under 16 callers.
   absl::SetMutexDeadlockDetectionMode(absl::OnDeadlockCycle::kIgnore);
-  absl::SetProgramUsageMessage(
+  transmomo::SetProgramUsage(
       "transmomo-server --listen HOST:PORT --model FILE "
       "--store sqlite:PATH|redis:HOST:PORT|memory (--api-keys FILE | --insecure-no-auth) "
       "[--tls-cert PEM --tls-key PEM [--tls-client-ca PEM]] [--metrics_port N]");

@@ -47,3 +47,18 @@ endif()
 add_test(NAME accuracy_gate
   COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/accuracy-gate.py $<TARGET_FILE:transmomo-eval>)
 set_tests_properties(accuracy_gate PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 1200 LABELS accuracy)
+
+# --help of every binary prints its usage line and its own flags (exit code aside: Abseil's
+# --help exits with 1), one flag of each named here.
+foreach(pair "transmomo-server:--listen" "transmomo:--server" "transmomo-train:--steps"
+             "transmomo-eval:--protocol" "transmomo-make-examples:--out_dir"
+             "transmomo-bench-compare:--frames")
+  string(REPLACE ":" ";" parts "${pair}")
+  list(GET parts 0 binary)
+  list(GET parts 1 flag)
+  if(TARGET ${binary})
+    add_test(NAME help_${binary} COMMAND $<TARGET_FILE:${binary}> --help)
+    set_tests_properties(help_${binary} PROPERTIES
+      PASS_REGULAR_EXPRESSION "^${binary}: ${binary} .*Flags from .*\n +${flag} ")
+  endif()
+endforeach()

@@ -15,12 +15,12 @@ target_link_libraries(transmomo_training_run PUBLIC transmomo_training transmomo
 target_compile_options(transmomo_training_run PRIVATE ${TRANSMOMO_WARNINGS})
 
 add_executable(transmomo-train train_main.cc)
-target_link_libraries(transmomo-train PRIVATE transmomo_training_run
+target_link_libraries(transmomo-train PRIVATE transmomo_common transmomo_training_run
   absl::flags absl::flags_parse absl::flags_usage nlohmann_json::nlohmann_json spdlog::spdlog)
 target_compile_options(transmomo-train PRIVATE ${TRANSMOMO_WARNINGS})
 
 add_executable(transmomo-eval eval_main.cc)
-target_link_libraries(transmomo-eval PRIVATE transmomo_evaluation transmomo_render
+target_link_libraries(transmomo-eval PRIVATE transmomo_common transmomo_evaluation transmomo_render
   absl::flags absl::flags_parse absl::flags_usage nlohmann_json::nlohmann_json)
 target_compile_definitions(transmomo-eval PRIVATE
   TRANSMOMO_DEFAULT_MODEL="${PROJECT_SOURCE_DIR}/model/weights/transmomo.safetensors")

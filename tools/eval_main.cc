@@ -18,6 +18,7 @@
 #include "absl/flags/parse.h"
 #include "absl/flags/usage.h"
 #include "absl/strings/str_format.h"
+#include "common/program_usage.h"
 #include "model/evaluation/benchmark.h"
 #include "model/model_file.h"
 #include "model/safetensors.h"
@@ -282,7 +283,9 @@ int Run() {
 }  // namespace transmomo
 
 int main(int argc, char** argv) {
-  absl::SetProgramUsageMessage("Ground-truth retargeting benchmark (see --help).");
+  transmomo::SetProgramUsage(
+      "transmomo-eval [--data DIRS] [--model FILE] [--protocol P] [--characters SET] ...: the "
+      "ground-truth retargeting benchmark (JSON on stdout; docs in model/MODEL.md).");
   absl::ParseCommandLine(argc, argv);
   return transmomo::Run();
 }

@@ -37,6 +37,7 @@
 #include "absl/flags/flag.h"
 #include "absl/flags/parse.h"
 #include "absl/flags/usage.h"
+#include "common/program_usage.h"
 #include "model/training/heap_settings.h"
 #include "spdlog/spdlog.h"
 #include "tools/training_data.h"
@@ -194,9 +195,10 @@ int Run() {
 int main(int argc, char** argv) {
   // glibc's allocator tunables for training (heap_settings.h): first, before any allocation.
   const bool heap_settings = transmomo::RestartWithTrainingHeapSettings(argv);
-  absl::SetProgramUsageMessage(
-      "Trains or fine-tunes the TransMoMo network on motion capture and 2D keypoints (see "
-      "--help).");
+  transmomo::SetProgramUsage(
+      "transmomo-train --out RUN_DIR [flags]: trains or fine-tunes the TransMoMo network on "
+      "motion capture and 2D keypoints, resuming RUN_DIR's checkpoint when it has one "
+      "(model/MODEL.md, docs/fine-tuning.md).");
   absl::ParseCommandLine(argc, argv);
   if (!heap_settings) {
     spdlog::warn(
