@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The side-by-side comparison with the reference implementation (issue 8): runs the TransMoMo
+# The side-by-side comparison with the reference implementation: runs the TransMoMo
 # network in eager PyTorch (bench/reference/transmomo_reference.py, Debian's python3-torch) and
 # our C++ path (build/bin/transmomo-bench-compare) on the same inputs, the same thread settings
 # and the same timing protocol, and prints one JSON object

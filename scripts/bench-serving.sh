@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The serving figures of issue 8 in one run, beside the eager-PyTorch reference measured in the
+# The serving figures in one run, beside the eager-PyTorch reference measured in the
 # same run (before and after the server load, on the same machine):
 #   - end to end through gRPC on loopback, one caller, T = 64 retargets onto a cached actor
 #     (the client's bench), against the reference's in-process retarget at T = 64, 1 thread;

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# CI check of the shipped image (issue 7): builds the real Dockerfile with podman, starts the
+# CI check of the shipped image: builds the real Dockerfile with podman, starts the
 # container with its published port, waits until the server inside reports SERVING, and calls it
 # with the host's client: CreateActor, Retarget and RenderView (label-map frames written and
 # counted), the /metrics endpoint, the image's HEALTHCHECK, and that it runs as a non-root user.

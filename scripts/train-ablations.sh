@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Trains the ablation set of the paper's Table 2 and of issue 13 at one shorter, equal budget:
+# Trains the ablation set of the paper's Table 2 and of the cross-motion structure loss at one shorter, equal budget:
 #   paper            the paper's losses alone (recon, cross, adversarial, triplet, invariance)
 #   paper-no-cross   ... without cross reconstruction
 #   paper-no-triplet ... without the triplet losses

@@ -1,4 +1,4 @@
-// Training and fine-tuning from unlabeled 2D detector output (issue 11): preparation of 2D
+// Training and fine-tuning from unlabeled 2D detector output: preparation of 2D
 // sequences (missing people and joints filled, resampling, validity rule), 2D and mixed
 // batches, which losses a 2D row gets, and whole runs (tools/training_run.h) on OpenPose JSON
 // folders written here, mixed with BVH fixtures, fine-tuned from a weights file, and rejected

@@ -60,7 +60,7 @@ ABSL_FLAG(bool, resume, false, "continue from --out/checkpoint.safetensors");
 ABSL_FLAG(bool, no_cross, false, "drop the cross-reconstruction loss (ablation)");
 ABSL_FLAG(bool, no_triplet, false, "drop the triplet losses (ablation)");
 ABSL_FLAG(bool, no_adversarial, false, "drop the adversarial loss (ablation)");
-ABSL_FLAG(bool, no_cross_motion, false, "drop the cross-motion structure loss (issue 13)");
+ABSL_FLAG(bool, no_cross_motion, false, "drop the cross-motion structure loss");
 ABSL_FLAG(bool, no_cross_view, false, "drop the cross-view losses (true second views from mocap)");
 ABSL_FLAG(std::optional<double>, lr, std::nullopt,
           "initial learning rate (Adam); default 2e-4, 5e-5 with --init");

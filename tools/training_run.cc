@@ -389,7 +389,7 @@ absl::Status RunTraining(const TrainingRunOptions& o, const std::atomic<bool>* s
       (*row)["val_recon_error_bh"] = val["recon_error_bh"];
       spdlog::info("validation at {}: {}", step, FormatLosses(val));
       if (val.count("retarget_mse_same_motion")) {
-        // Issue 13: the body code should not care which motion the target shows.
+        // The cross-motion term: the body code should not care which motion the target shows.
         spdlog::info("validation at {}: retarget MSE (body heights) with a same-motion target "
                      "{:.5f}, with a different-motion target {:.5f}",
                      step, val["retarget_mse_same_motion"], val["retarget_mse_different_motion"]);

@@ -168,7 +168,7 @@ Trainer::Forward Trainer::RunForward(const TrainBatch& batch, const torch::Tenso
     f.values["recon_error_bh"] = d.norm(2, -1).mean().item<double>();
   }
   if (cms && !model_->autoencoder->is_training() && options_.use_cross) {
-    // Issue 13's diagnostic, in the benchmark's unit (MSE in body heights, hip-aligned: the
+    // The cross-motion diagnostic, in the benchmark's unit (MSE in body heights, hip-aligned: the
     // localized joints are hip-relative, the hip itself counts with zero error): the retarget
     // of x's motion onto x''s body with a same-motion target (x') and a different-motion one (y').
     auto xs_truth = Destandardize2d(paired(batch.xs), model_->stats);

@@ -1,6 +1,6 @@
 // One TransMoMo training step (auto-encoder update, then discriminator update) with every loss
 // of ../shared/notes/model-reference.md §3.3, the two Adam optimizers of §3.4 and a StepLR
-// schedule, plus the optional cross-motion structure loss (issue 13). Its whole state
+// schedule, plus the optional cross-motion structure loss. Its whole state
 // (weights, optimizer moments, step, random generators) goes into a checkpoint file so that a
 // resumed run takes exactly the step an uninterrupted one would.
 #ifndef TRANSMOMO_MODEL_TRAINING_TRAINER_H_
@@ -28,8 +28,8 @@ struct LossWeights {
   double gan = 2;           // adversarial (generator side; the discriminator loss uses it too)
   double triplet_body = 10;
   double triplet_view = 10;
-  double cross_motion = 4;     // decode(motion(x), body(y'), view(x)) = x'   (issue 13)
-  double cross_motion_inv = 2; // body(x') = body(y')                         (issue 13)
+  double cross_motion = 4;     // decode(motion(x), body(y'), view(x)) = x'
+  double cross_motion_inv = 2; // body(x') = body(y')
   double cross_view = 4;       // decode(motion(x), body(x), view(y')) = x seen from y''s view
   double inv_motion_view = 2;  // motion(x seen from another view) = motion(x)
 };
@@ -62,7 +62,7 @@ struct TrainOptions {
 //   invariance and the view triplet on R_k of the decode), gan and disc (adversarial: real = x).
 //   These are the paper's losses, so a 2D-only run trains exactly the paper's objective.
 // Need mocap, computed on rows [0, P) only:
-//   cross_motion, cross_motion_inv (issue 13): y' is another window of the SAME performer,
+//   cross_motion, cross_motion_inv: y' is another window of the SAME performer,
 //     which a video does not give;
 //   cross_view, inv_motion_view: xv is the same window seen from a true second camera.
 //   The eval-only retarget_mse_* diagnostics use y' too.
