@@ -26,7 +26,7 @@ find_package(spdlog CONFIG REQUIRED)
 find_package(nlohmann_json CONFIG REQUIRED)
 find_package(Torch REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
-find_package(prometheus-cpp CONFIG REQUIRED)  # the server's /metrics (server/metrics.h)
+find_package(prometheus-cpp CONFIG REQUIRED)  # the server's /metrics (server/metrics/metrics.h)
 
 add_subdirectory(common)
 add_subdirectory(model)

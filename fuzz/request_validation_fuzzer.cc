@@ -9,10 +9,10 @@
 // encoding (what the server receives).
 //
 // Every field goes through the conversion / validation function the service calls on it
-// (server/proto_conversion.h, server/actor_id.h), with the server's default limits and with
-// tight ones. The RPC-level checks written inline in server/retargeter_service.cc (view mode,
-// yaw without VIEW_MODE_YAW, render sizes and pixels, yaws per frame, page size and page token)
-// are in an anonymous namespace or need the model: they are tested by
+// (server/api/proto_conversion.h, server/store/actor_id.h), with the server's default limits and
+// with tight ones. The RPC-level checks written inline in server/api/retargeter_service.cc (view
+// mode, yaw without VIEW_MODE_YAW, render sizes and pixels, yaws per frame, page size and page
+// token) are in an anonymous namespace or need the model: they are tested by
 // tests/service/validation_test.cc, not here.
 //
 // Invariants checked (a failure aborts): every error is INVALID_ARGUMENT and its message starts
@@ -30,8 +30,8 @@
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
 #include "fuzz/fuzz_support.h"
-#include "server/actor_id.h"
-#include "server/proto_conversion.h"
+#include "server/api/proto_conversion.h"
+#include "server/store/actor_id.h"
 #include "transmomo/v1/retargeter.pb.h"
 
 namespace transmomo::fuzz {

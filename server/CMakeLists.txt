@@ -1,24 +1,27 @@
-# server/: the transmomo.v1.Retargeter gRPC server.
-#   transmomo_profile_store  actor ids + profile stores (memory, SQLite, Redis, LRU cache); no torch
-#   transmomo_api_keys       the --api-keys file and key -> tenant (no gRPC; OpenSSL SHA-256)
-#   transmomo_engine         the model behind plain C++ types (the only LibTorch code here)
-#   transmomo_metrics        Prometheus metric families (prometheus-cpp core) and the HTTP /metrics
-#                            endpoint (no gRPC)
-#   transmomo_service        proto conversion + validation, the gRPC service, server lifecycle
-#   transmomo-server         the executable (build/bin)
+# server/: the transmomo.v1.Retargeter gRPC server, one folder per library.
+#   common/   the plain types every library shares (Clip, ActorProfile, limits, client-visible
+#             errors); headers only
+#   store/    transmomo_profile_store: actor ids + profile stores (memory, SQLite, Redis, LRU
+#             cache); no torch, no gRPC
+#   auth/     transmomo_api_keys: the --api-keys file and key -> tenant (no gRPC; OpenSSL SHA-256)
+#   engine/   transmomo_engine: the model behind plain C++ types (the only LibTorch code here)
+#   metrics/  transmomo_metrics: Prometheus metric families (prometheus-cpp core) and the HTTP
+#             /metrics endpoint (no gRPC)
+#   api/      transmomo_service: proto conversion + validation, the gRPC service, server lifecycle
+#   server_main.cc  transmomo-server, the executable (build/bin)
 find_package(SQLite3 REQUIRED)
 find_package(PkgConfig REQUIRED)
 find_package(OpenSSL REQUIRED)  # OpenSSL::Crypto: SHA-256 of API keys, PEM checks of TLS files
 pkg_check_modules(HIREDIS REQUIRED IMPORTED_TARGET GLOBAL hiredis)  # PkgConfig::HIREDIS
 
 add_library(transmomo_profile_store STATIC
-  actor_id.cc
-  cached_profile_store.cc
-  memory_profile_store.cc
-  profile_codec.cc
-  profile_store.cc
-  redis_profile_store.cc
-  sqlite_profile_store.cc
+  store/actor_id.cc
+  store/cached_profile_store.cc
+  store/memory_profile_store.cc
+  store/profile_codec.cc
+  store/profile_store.cc
+  store/redis_profile_store.cc
+  store/sqlite_profile_store.cc
 )
 target_include_directories(transmomo_profile_store PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(transmomo_profile_store PUBLIC absl::status absl::statusor absl::strings
@@ -26,32 +29,32 @@ target_link_libraries(transmomo_profile_store PUBLIC absl::status absl::statusor
   nlohmann_json::nlohmann_json)
 target_compile_options(transmomo_profile_store PRIVATE ${TRANSMOMO_WARNINGS})
 
-add_library(transmomo_api_keys STATIC api_keys.cc)
+add_library(transmomo_api_keys STATIC auth/api_keys.cc)
 target_include_directories(transmomo_api_keys PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(transmomo_api_keys PUBLIC absl::status absl::statusor absl::strings
   PRIVATE OpenSSL::Crypto)
 target_compile_options(transmomo_api_keys PRIVATE ${TRANSMOMO_WARNINGS})
 
-add_library(transmomo_engine STATIC engine.cc)
+add_library(transmomo_engine STATIC engine/engine.cc)
 target_include_directories(transmomo_engine PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(transmomo_engine PUBLIC absl::status absl::statusor absl::time
   absl::synchronization PRIVATE transmomo_model)
 target_compile_options(transmomo_engine PRIVATE ${TRANSMOMO_WARNINGS})
 
-add_library(transmomo_metrics STATIC metrics.cc metrics_exposer.cc)
+add_library(transmomo_metrics STATIC metrics/metrics.cc metrics/metrics_exposer.cc)
 target_include_directories(transmomo_metrics PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(transmomo_metrics PUBLIC prometheus-cpp::core absl::status absl::strings
   absl::time PRIVATE Threads::Threads)
 target_compile_options(transmomo_metrics PRIVATE ${TRANSMOMO_WARNINGS})
 
 add_library(transmomo_service STATIC
-  call_executor.cc
-  metrics_interceptor.cc
-  proto_conversion.cc
-  retargeter_service.cc
-  security_flags.cc
-  server.cc
-  yaw_projection.cc
+  api/call_executor.cc
+  api/metrics_interceptor.cc
+  api/proto_conversion.cc
+  api/retargeter_service.cc
+  api/security_flags.cc
+  api/server.cc
+  api/yaw_projection.cc
 )
 target_include_directories(transmomo_service PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(transmomo_service PUBLIC transmomo_proto transmomo_engine

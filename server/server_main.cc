@@ -15,7 +15,7 @@
 //   --min_pollers N --max_pollers N   gRPC sync threads (RenderView, actor calls)
 //   --max_deadline_ms MS      deadline of calls that set none (default 300000)
 //   --max_concurrent_renders N  RenderView calls at once (default 2 x cores)
-//   --api-keys FILE           lines "KEY TENANT" or "sha256:HEX TENANT" (server/api_keys.h):
+//   --api-keys FILE           lines "KEY TENANT" or "sha256:HEX TENANT" (server/auth/api_keys.h):
 //                               every Retargeter call needs a key; each tenant its own actors
 //   --insecure-no-auth        no authentication (every caller is one tenant); one of the two
 //                               is required
@@ -38,8 +38,8 @@
 #include "absl/strings/str_cat.h"
 #include "absl/synchronization/mutex.h"
 #include "common/program_usage.h"
-#include "server/security_flags.h"
-#include "server/server.h"
+#include "server/api/security_flags.h"
+#include "server/api/server.h"
 
 #ifndef TRANSMOMO_DEFAULT_MODEL
 #define TRANSMOMO_DEFAULT_MODEL "model/weights/transmomo.safetensors"

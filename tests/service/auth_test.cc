@@ -1,9 +1,9 @@
-// Transport security, API keys and tenant isolation: the API key file parser (server/api_keys.h)
-// and transmomo-server's security flags (server/security_flags.h) on their own; in-process
-// servers with API keys (UNAUTHENTICATED on every Retargeter RPC, the health service open,
-// tenants that cannot see each other's actors), the CLI sending its key from --api-key or
-// $TRANSMOMO_API_KEY, and TLS / mTLS servers with a throw-away CA made by the `openssl` CLI
-// (those tests are skipped where it is missing).
+// Transport security, API keys and tenant isolation: the API key file parser
+// (server/auth/api_keys.h) and transmomo-server's security flags (server/api/security_flags.h) on
+// their own; in-process servers with API keys (UNAUTHENTICATED on every Retargeter RPC, the health
+// service open, tenants that cannot see each other's actors), the CLI sending its key from
+// --api-key or $TRANSMOMO_API_KEY, and TLS / mTLS servers with a throw-away CA made by the
+// `openssl` CLI (those tests are skipped where it is missing).
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -29,9 +29,9 @@
 #include "client/commands.h"
 #include "client/proto_json.h"
 #include "grpc/health/v1/health.grpc.pb.h"
-#include "server/actor_id.h"
-#include "server/api_keys.h"
-#include "server/security_flags.h"
+#include "server/api/security_flags.h"
+#include "server/auth/api_keys.h"
+#include "server/store/actor_id.h"
 #include "tests/service/test_clips.h"
 #include "tests/service/test_model.h"
 #include "tests/service/test_server.h"

@@ -1,6 +1,6 @@
-// CallExecutor (server/call_executor.h): inline runs, the bounded queue and its refusals, FIFO
+// CallExecutor (server/api/call_executor.h): inline runs, the bounded queue and its refusals, FIFO
 // order, and the destructor finishing queued tasks. Plain threads; no gRPC.
-#include "server/call_executor.h"
+#include "server/api/call_executor.h"
 
 #include <gtest/gtest.h>
 

@@ -6,11 +6,11 @@
 #include <cmath>
 #include <thread>
 
-#include "server/engine.h"
-#include "server/proto_conversion.h"
-#include "server/slot_pool.h"
-#include "server/status_util.h"
-#include "server/yaw_projection.h"
+#include "server/api/proto_conversion.h"
+#include "server/api/status_util.h"
+#include "server/api/yaw_projection.h"
+#include "server/engine/engine.h"
+#include "server/engine/slot_pool.h"
 #include "tests/service/test_clips.h"
 #include "tests/service/test_model.h"
 

@@ -13,7 +13,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "model/skeleton.h"
-#include "server/profile_codec.h"
+#include "server/store/profile_codec.h"
 #include "tests/service/test_clips.h"
 #include "tests/service/test_model.h"
 #include "tests/service/test_server.h"

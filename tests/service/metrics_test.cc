@@ -4,7 +4,7 @@
 // code (UNAUTHENTICATED from the key check, RESOURCE_EXHAUSTED from admission control included),
 // latency and inference histograms, profile cache hits and misses, slot and queue gauges,
 // RenderView frames, and the build info.
-#include "server/metrics.h"
+#include "server/metrics/metrics.h"
 
 #include <arpa/inet.h>
 #include <gtest/gtest.h>
@@ -28,9 +28,9 @@
 #include "absl/strings/str_cat.h"
 #include "absl/time/clock.h"
 #include "grpc/health/v1/health.grpc.pb.h"
-#include "server/api_keys.h"
-#include "server/metrics_exposer.h"
-#include "server/slot_pool.h"
+#include "server/auth/api_keys.h"
+#include "server/engine/slot_pool.h"
+#include "server/metrics/metrics_exposer.h"
 #include "tests/service/test_clips.h"
 #include "tests/service/test_model.h"
 #include "tests/service/test_server.h"

@@ -21,7 +21,7 @@
 #include "absl/time/clock.h"
 #include "grpc/health/v1/health.grpc.pb.h"
 #include "render/png.h"
-#include "server/slot_pool.h"
+#include "server/engine/slot_pool.h"
 #include "tests/service/test_clips.h"
 #include "tests/service/test_model.h"
 #include "tests/service/test_server.h"
@@ -734,7 +734,7 @@ TEST_F(AdmissionTest, FullQueueAnswersResourceExhaustedAtOnce) {
   EXPECT_TRUE(Encode().ok());
 }
 
-// The model workers' queue (server/call_executor.h): call A runs and waits for the slot, B
+// The model workers' queue (server/api/call_executor.h): call A runs and waits for the slot, B
 // waits for a worker, and with --max_queued_calls 2 (A and B wait) C is refused at once. Both A
 // and B go through once the slot frees.
 TEST_F(AdmissionTest, ModelCallsBeyondTheWorkerQueueAreRefusedAtOnce) {

@@ -19,9 +19,9 @@
 #include "absl/strings/escaping.h"
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
-#include "server/actor_id.h"
-#include "server/profile_codec.h"
-#include "server/profile_store.h"
+#include "server/store/actor_id.h"
+#include "server/store/profile_codec.h"
+#include "server/store/profile_store.h"
 #include "tests/service/redis_test_server.h"
 #include "tests/service/test_model.h"
 

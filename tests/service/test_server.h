@@ -8,7 +8,7 @@
 #include <memory>
 #include <string>
 
-#include "server/server.h"
+#include "server/api/server.h"
 #include "transmomo/v1/retargeter.grpc.pb.h"
 
 namespace transmomo::testing {

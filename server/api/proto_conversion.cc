@@ -1,0 +1,373 @@
+// Proto <-> plain types with validation; see proto_conversion.h.
+#include "server/api/proto_conversion.h"
+
+#include <cmath>
+#include <string>
+#include <tuple>
+
+#include "absl/strings/str_cat.h"
+#include "formats/keypoint_layouts.h"
+
+namespace transmomo::server {
+namespace {
+
+absl::Status Invalid(absl::string_view field, absl::string_view what) {
+  return absl::InvalidArgumentError(absl::StrCat(field, ": ", what));
+}
+
+const char* NonFiniteName(float v) { return std::isnan(v) ? "NaN" : "infinite"; }
+
+using formats::KeypointLayout;
+
+absl::StatusOr<KeypointLayout> LayoutFromProto(v1::JointLayout layout, absl::string_view field) {
+  switch (layout) {
+    case v1::JOINT_LAYOUT_TRANSMOMO15:
+      return KeypointLayout::kTransmomo15;
+    case v1::JOINT_LAYOUT_BODY25:
+      return KeypointLayout::kBody25;
+    case v1::JOINT_LAYOUT_COCO17:
+      return KeypointLayout::kCoco17;
+    case v1::JOINT_LAYOUT_BODY25B:
+      return KeypointLayout::kBody25B;
+    case v1::JOINT_LAYOUT_COCO18:
+      return KeypointLayout::kCoco18;
+    case v1::JOINT_LAYOUT_MEDIAPIPE33:
+      return KeypointLayout::kMediaPipe33;
+    default:
+      return Invalid(field, absl::StrCat("unknown layout ", static_cast<int>(layout),
+                                         "; use JOINT_LAYOUT_TRANSMOMO15, JOINT_LAYOUT_BODY25, "
+                                         "JOINT_LAYOUT_BODY25B, JOINT_LAYOUT_COCO18, "
+                                         "JOINT_LAYOUT_COCO17 or JOINT_LAYOUT_MEDIAPIPE33"));
+  }
+}
+
+absl::Status CheckFrame(int width, int height, double fps, absl::string_view field,
+                        const RequestLimits& limits) {
+  if (width <= 0 || width > limits.max_frame_size) {
+    return Invalid(absl::StrCat(field, ".width"),
+                   absl::StrCat("frame width must be in [1, ", limits.max_frame_size,
+                                "] pixels, got ", width));
+  }
+  if (height <= 0 || height > limits.max_frame_size) {
+    return Invalid(absl::StrCat(field, ".height"),
+                   absl::StrCat("frame height must be in [1, ", limits.max_frame_size,
+                                "] pixels, got ", height));
+  }
+  if (!(fps > 0) || !std::isfinite(fps)) {
+    return Invalid(absl::StrCat(field, ".fps"),
+                   absl::StrCat("must be finite and > 0 (frames per second), got ", fps));
+  }
+  return absl::OkStatus();
+}
+
+absl::Status CheckFloats(const google::protobuf::RepeatedField<float>& v, size_t expected,
+                         absl::string_view field, const RequestLimits& limits) {
+  if (static_cast<size_t>(v.size()) != expected) {
+    return Invalid(field, absl::StrCat("expected ", expected, " floats, got ", v.size()));
+  }
+  for (int i = 0; i < v.size(); ++i) {
+    if (!std::isfinite(v[i])) {
+      return Invalid(field, absl::StrCat("value ", i, " is ", NonFiniteName(v[i]),
+                                         "; codes must be finite (send them as Encode returned "
+                                         "them)"));
+    }
+    if (std::abs(v[i]) > limits.max_code_magnitude) {
+      return Invalid(
+          field, absl::StrCat("value ", i, " = ", v[i], " is outside [-", limits.max_code_magnitude,
+                              ", ", limits.max_code_magnitude, "]"));
+    }
+  }
+  return absl::OkStatus();
+}
+
+// A placement in a width x height frame: scale in (0, max_placement_scale], the start within
+// max_coordinate_factor frame sizes of the origin.
+absl::Status CheckPlacement(const v1::Placement& p, int width, int height, absl::string_view field,
+                            const RequestLimits& limits) {
+  if (!(p.scale() > 0 && p.scale() <= limits.max_placement_scale)) {
+    return Invalid(
+        absl::StrCat(field, ".scale"),
+        absl::StrCat("must be in (0, ", limits.max_placement_scale, "] pixels, got ", p.scale()));
+  }
+  for (auto [name, v, size] :
+       {std::tuple{"start_x", p.start_x(), width}, std::tuple{"start_y", p.start_y(), height}}) {
+    const double bound = limits.max_coordinate_factor * size;
+    if (!(std::abs(v) <= bound)) {
+      return Invalid(absl::StrCat(field, ".", name),
+                     absl::StrCat("must be finite and within +-", bound, " pixels (",
+                                  limits.max_coordinate_factor, " x the frame), got ", v));
+    }
+  }
+  return absl::OkStatus();
+}
+
+absl::Status CheckWeight(double w, absl::string_view field) {
+  if (!(w >= 0 && w <= 1)) return Invalid(field, absl::StrCat("must be in [0, 1], got ", w));
+  return absl::OkStatus();
+}
+
+absl::Status CheckMotion(const v1::MotionCode& m, absl::string_view field,
+                         const RequestLimits& limits) {
+  if (m.length() < 3) {
+    return Invalid(absl::StrCat(field, ".length"),
+                   absl::StrCat("must be >= 3 (24 frames), got ", m.length()));
+  }
+  if (m.length() > (limits.max_frames + 7) / 8 + 3) {
+    return Invalid(absl::StrCat(field, ".length"),
+                   absl::StrCat(m.length(), " steps is more than the server's limit of ",
+                                limits.max_frames, " frames (--max_frames)"));
+  }
+  if (m.frames() < 1 || m.frames() > 8 * static_cast<int64_t>(m.length()) ||
+      m.frames() > limits.max_frames) {
+    return Invalid(
+        absl::StrCat(field, ".frames"),
+        absl::StrCat("must be in [1, min(8 x length, ", limits.max_frames, ")], got ", m.frames()));
+  }
+  return CheckFloats(m.values(), static_cast<size_t>(m.length()) * kMotionChannels,
+                     absl::StrCat(field, ".values"), limits);
+}
+
+std::vector<float> Lerp(const google::protobuf::RepeatedField<float>& a,
+                        const google::protobuf::RepeatedField<float>* b, double w) {
+  std::vector<float> out(a.begin(), a.end());
+  if (b == nullptr || w == 0) return out;
+  for (size_t i = 0; i < out.size(); ++i) {
+    out[i] = static_cast<float>((1 - w) * a[i] + w * (*b)[i]);
+  }
+  return out;
+}
+
+// The fields v1::Codes and v1::ActorProfile share: body, view, placement and frame.
+template <typename Message>
+void SetStructure(const std::vector<float>& body, const std::vector<float>& view,
+                  const Placement& placement, int width, int height, double fps, Message* out) {
+  out->mutable_body()->Assign(body.begin(), body.end());
+  out->mutable_view()->Assign(view.begin(), view.end());
+  out->mutable_placement()->set_scale(placement.scale);
+  out->mutable_placement()->set_start_x(placement.start_x);
+  out->mutable_placement()->set_start_y(placement.start_y);
+  out->set_width(width);
+  out->set_height(height);
+  out->set_fps(fps);
+}
+
+// The first problem of one keypoint (x, y, confidence) of frame `f`, joint `j`, checked in
+// that order: finite, then within +-bound pixels (x, y) or [0, 1] (confidence).
+absl::Status BadPoint(const float* point, int64_t f, int j, const double bound[2],
+                      absl::string_view field, const RequestLimits& limits) {
+  static constexpr const char* kCoord[] = {"x", "y", "confidence"};
+  for (int d = 0; d < 3; ++d) {
+    const float v = point[d];
+    if (!std::isfinite(v)) {
+      return Invalid(
+          absl::StrCat(field, ".data"),
+          absl::StrCat("frame ", f, " joint ", j, " ", kCoord[d], " is ", NonFiniteName(v),
+                       "; send finite numbers (a point the detector missed as x = y = "
+                       "confidence = 0)"));
+    }
+    if (d < 2 && std::abs(v) > bound[d]) {
+      return Invalid(
+          absl::StrCat(field, ".data"),
+          absl::StrCat("frame ", f, " joint ", j, " ", kCoord[d], " = ", v, " is outside +-",
+                       bound[d], " pixels (", limits.max_coordinate_factor, " x the frame ",
+                       d == 0 ? "width" : "height", ")"));
+    }
+    if (d == 2 && (v < 0 || v > 1)) {
+      return Invalid(
+          absl::StrCat(field, ".data"),
+          absl::StrCat("frame ", f, " joint ", j, " confidence ", v, " is outside [0, 1]"));
+    }
+  }
+  return absl::InternalError("BadPoint called for a valid point");
+}
+
+}  // namespace
+
+absl::StatusOr<Clip> ClipFromProto(const v1::KeypointSequence& seq, absl::string_view field,
+                                   const RequestLimits& limits) {
+  auto layout = LayoutFromProto(seq.layout(), absl::StrCat(field, ".layout"));
+  if (!layout.ok()) return layout.status();
+  const int joints = formats::JointCount(*layout);
+  if (seq.joints() != joints) {
+    return Invalid(absl::StrCat(field, ".joints"),
+                   absl::StrCat("layout ", v1::JointLayout_Name(seq.layout()), " has ", joints,
+                                " joints, got ", seq.joints()));
+  }
+  if (seq.frames() <= 0) {
+    return Invalid(absl::StrCat(field, ".frames"),
+                   absl::StrCat("must be >= 1, got ", seq.frames(), " (zero frames)"));
+  }
+  if (seq.frames() > limits.max_frames) {
+    return Invalid(absl::StrCat(field, ".frames"),
+                   absl::StrCat(seq.frames(), " frames is more than the server's limit of ",
+                                limits.max_frames, " (--max_frames); split the clip"));
+  }
+  const int64_t expected = static_cast<int64_t>(seq.frames()) * joints * 3;
+  if (seq.data_size() != expected) {
+    return Invalid(absl::StrCat(field, ".data"),
+                   absl::StrCat("expected frames x joints x 3 = ", seq.frames(), " x ", joints,
+                                " x 3 = ", expected, " floats, got ", seq.data_size()));
+  }
+  if (auto s = CheckFrame(seq.width(), seq.height(), seq.fps(), field, limits); !s.ok()) return s;
+  // One pass with the bounds computed once; the message is built only for the first bad value.
+  const float* data = seq.data().data();
+  const double bound[2] = {limits.max_coordinate_factor * seq.width(),
+                           limits.max_coordinate_factor * seq.height()};
+  for (int64_t i = 0; i < expected; i += 3) {
+    const float x = data[i], y = data[i + 1], c = data[i + 2];
+    const bool fine = std::isfinite(x) && std::isfinite(y) && std::isfinite(c) &&
+                      std::abs(x) <= bound[0] && std::abs(y) <= bound[1] && c >= 0 && c <= 1;
+    if (!fine) {
+      return BadPoint(data + i, i / 3 / joints, static_cast<int>(i / 3 % joints), bound, field,
+                      limits);
+    }
+  }
+  Clip clip;
+  clip.frames = seq.frames();
+  clip.width = seq.width();
+  clip.height = seq.height();
+  clip.fps = seq.fps();
+  const std::vector<float> ours = formats::ToTransmomo15(*layout, clip.frames, seq.data().data());
+  clip.xy.resize(static_cast<size_t>(clip.frames) * kJoints * 2);
+  clip.confidence.resize(static_cast<size_t>(clip.frames) * kJoints);
+  for (int64_t i = 0; i < clip.frames * kJoints; ++i) {
+    clip.xy[2 * i] = ours[3 * i];
+    clip.xy[2 * i + 1] = ours[3 * i + 1];
+    clip.confidence[i] = ours[3 * i + 2];
+  }
+  return clip;
+}
+
+absl::Status ValidateSmoothing(double sigma, absl::string_view field, const RequestLimits& limits) {
+  if (!(sigma >= 0 && sigma <= limits.max_smoothing_sigma)) {
+    return Invalid(field, absl::StrCat("must be in [0, ", limits.max_smoothing_sigma,
+                                       "] frames, got ", sigma));
+  }
+  return absl::OkStatus();
+}
+
+absl::Status ValidateYaw(double yaw, absl::string_view field) {
+  if (!std::isfinite(yaw)) return Invalid(field, "must be finite (radians)");
+  return absl::OkStatus();
+}
+
+absl::StatusOr<Codes> DecodeCodesFromProto(const v1::DecodeRequest& request,
+                                           const RequestLimits& limits) {
+  const v1::Codes& a = request.codes();
+  if (!request.has_codes()) return Invalid("codes", "required");
+  if (!a.has_motion()) return Invalid("codes.motion", "required");
+  if (auto s = CheckMotion(a.motion(), "codes.motion", limits); !s.ok()) return s;
+  if (auto s = CheckFloats(a.body(), kBodyChannels, "codes.body", limits); !s.ok()) return s;
+  if (auto s = CheckFloats(a.view(), kViewChannels, "codes.view", limits); !s.ok()) return s;
+  if (auto s = CheckFrame(a.width(), a.height(), a.fps(), "codes", limits); !s.ok()) return s;
+  const v1::Placement& p = a.placement();
+  if (auto s = CheckPlacement(p, a.width(), a.height(), "codes.placement", limits); !s.ok()) {
+    return s;
+  }
+  if (auto s = ValidateYaw(request.yaw(), "yaw"); !s.ok()) return s;
+  if (auto s = CheckWeight(request.motion_weight(), "motion_weight"); !s.ok()) return s;
+  if (auto s = CheckWeight(request.body_weight(), "body_weight"); !s.ok()) return s;
+  if (auto s = CheckWeight(request.view_weight(), "view_weight"); !s.ok()) return s;
+
+  const v1::Codes& b = request.blend_with();
+  const bool blend_motion = request.has_blend_with() && b.has_motion();
+  const bool blend_body = b.body_size() > 0, blend_view = b.view_size() > 0;
+  // A weight without its part would be silently ignored: refuse it.
+  for (auto [name, weight, present] : {std::tuple{"motion", request.motion_weight(), blend_motion},
+                                       std::tuple{"body", request.body_weight(), blend_body},
+                                       std::tuple{"view", request.view_weight(), blend_view}}) {
+    if (weight != 0 && !present) {
+      return Invalid(absl::StrCat(name, "_weight"),
+                     absl::StrCat(weight, " given but blend_with.", name,
+                                  " is absent (nothing to blend with); set blend_with.", name,
+                                  " or leave ", name, "_weight at 0"));
+    }
+  }
+  if (blend_motion) {
+    if (auto s = CheckMotion(b.motion(), "blend_with.motion", limits); !s.ok()) return s;
+    if (b.motion().length() != a.motion().length()) {
+      return Invalid("blend_with.motion.length",
+                     absl::StrCat("must equal codes.motion.length (", a.motion().length(),
+                                  "), got ", b.motion().length()));
+    }
+  }
+  if (blend_body) {
+    if (auto s = CheckFloats(b.body(), kBodyChannels, "blend_with.body", limits); !s.ok()) {
+      return s;
+    }
+  }
+  if (blend_view) {
+    if (auto s = CheckFloats(b.view(), kViewChannels, "blend_with.view", limits); !s.ok()) {
+      return s;
+    }
+  }
+  Codes out;
+  out.motion.frames = a.motion().frames();
+  out.motion.length = a.motion().length();
+  out.motion.values = Lerp(a.motion().values(), blend_motion ? &b.motion().values() : nullptr,
+                           request.motion_weight());
+  out.body = Lerp(a.body(), blend_body ? &b.body() : nullptr, request.body_weight());
+  out.view = Lerp(a.view(), blend_view ? &b.view() : nullptr, request.view_weight());
+  out.placement = {p.scale(), p.start_x(), p.start_y()};
+  out.width = a.width();
+  out.height = a.height();
+  out.fps = a.fps();
+  return out;
+}
+
+void PosesToProto(int64_t frames, const std::vector<float>& xy, int width, int height, double fps,
+                  v1::KeypointSequence* out) {
+  out->set_layout(v1::JOINT_LAYOUT_TRANSMOMO15);
+  out->set_frames(static_cast<int32_t>(frames));
+  out->set_joints(kJoints);
+  out->set_width(width);
+  out->set_height(height);
+  out->set_fps(fps);
+  auto* data = out->mutable_data();
+  data->Resize(static_cast<int>(frames * kJoints * 3), 0.f);
+  for (int64_t i = 0; i < frames * kJoints; ++i) {
+    data->Set(static_cast<int>(3 * i), xy[2 * i]);
+    data->Set(static_cast<int>(3 * i + 1), xy[2 * i + 1]);
+    data->Set(static_cast<int>(3 * i + 2), 1.f);
+  }
+}
+
+void Joints3dToProto(int64_t frames, const std::vector<float>& xyz, v1::Sequence3d* out) {
+  out->set_frames(static_cast<int32_t>(frames));
+  out->set_joints(kJoints);
+  out->mutable_data()->Assign(xyz.begin(), xyz.end());
+}
+
+void CodesToProto(const Codes& codes, v1::Codes* out) {
+  if (codes.motion.length > 0) {
+    auto* m = out->mutable_motion();
+    m->set_frames(static_cast<int32_t>(codes.motion.frames));
+    m->set_length(static_cast<int32_t>(codes.motion.length));
+    m->mutable_values()->Assign(codes.motion.values.begin(), codes.motion.values.end());
+  }
+  SetStructure(codes.body, codes.view, codes.placement, codes.width, codes.height, codes.fps, out);
+}
+
+void ProfileToProto(const ActorProfile& p, v1::ActorProfile* out) {
+  out->set_actor_id(p.id);
+  SetStructure(p.body, p.view, p.placement, p.width, p.height, p.fps, out);
+  out->set_frames(static_cast<int32_t>(p.frames));
+  out->set_created_unix_ms(p.created_unix_ms);
+  out->set_model_version(p.model_version);
+  out->mutable_limb_lengths()->Assign(p.limb_lengths.begin(), p.limb_lengths.end());
+}
+
+Codes ProfileCodes(const ActorProfile& p) {
+  Codes c;
+  c.body = p.body;
+  c.view = p.view;
+  c.placement = p.placement;
+  c.width = p.width;
+  c.height = p.height;
+  c.fps = p.fps;
+  c.limb_lengths = p.limb_lengths;
+  c.lift = p.lift;
+  return c;
+}
+
+}  // namespace transmomo::server

@@ -1,0 +1,48 @@
+// The conversion layer between the wire API (transmomo.v1 protos) and the service's plain
+// types (server/common/clip.h, server/common/actor_profile.h), with request validation: every error
+// is INVALID_ARGUMENT and its message starts with the offending field's path (e.g. "source.data:
+// frame 3 joint 7 x is NaN"). No LibTorch here.
+#ifndef TRANSMOMO_SERVER_API_PROTO_CONVERSION_H_
+#define TRANSMOMO_SERVER_API_PROTO_CONVERSION_H_
+
+#include "absl/status/statusor.h"
+#include "absl/strings/string_view.h"
+#include "server/common/actor_profile.h"
+#include "server/common/clip.h"
+#include "server/common/request_limits.h"
+#include "transmomo/v1/retargeter.pb.h"
+
+namespace transmomo::server {
+
+// A keypoint sequence in any accepted layout -> our 15 joints. Checks layout and joint count,
+// frames (>= 1, <= limits.max_frames), data size, frame size, fps, finite coordinates within
+// limits.max_coordinate_factor frame sizes (|x| <= factor x width, |y| <= factor x height) and
+// confidences in [0, 1].
+absl::StatusOr<Clip> ClipFromProto(const v1::KeypointSequence& seq, absl::string_view field,
+                                   const RequestLimits& limits);
+
+// Smoothing sigma in [0, limits.max_smoothing_sigma] frames.
+absl::Status ValidateSmoothing(double sigma, absl::string_view field, const RequestLimits& limits);
+// A finite yaw (radians).
+absl::Status ValidateYaw(double yaw, absl::string_view field);
+
+// The codes of a DecodeRequest, validated (shapes, finite values of at most
+// limits.max_code_magnitude, placement scale in (0, limits.max_placement_scale], start within
+// max_coordinate_factor frame sizes, weights in [0, 1] and only for parts present in
+// blend_with), with the interpolation applied.
+absl::StatusOr<Codes> DecodeCodesFromProto(const v1::DecodeRequest& request,
+                                           const RequestLimits& limits);
+
+// Poses [frames, 15, 2] pixels -> a TRANSMOMO15 sequence with confidence 1.
+void PosesToProto(int64_t frames, const std::vector<float>& xy, int width, int height, double fps,
+                  v1::KeypointSequence* out);
+// Joints [frames, 15, 3] -> Sequence3d.
+void Joints3dToProto(int64_t frames, const std::vector<float>& xyz, v1::Sequence3d* out);
+void CodesToProto(const Codes& codes, v1::Codes* out);
+void ProfileToProto(const ActorProfile& profile, v1::ActorProfile* out);
+// The structure part of a profile as codes (no motion), with its limb lengths (if any).
+Codes ProfileCodes(const ActorProfile& profile);
+
+}  // namespace transmomo::server
+
+#endif  // TRANSMOMO_SERVER_API_PROTO_CONVERSION_H_

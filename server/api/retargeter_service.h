@@ -1,0 +1,178 @@
+// The gRPC service transmomo.v1.Retargeter. Thin: each RPC converts its request
+// (proto_conversion.h), calls the engine (engine.h) and the profile store (profile_store.h),
+// converts the result back, and turns absl::Status into grpc::Status at the edge.
+//
+// Threads: the model RPCs (Encode, Decode, Retarget) use gRPC's callback API and run on a
+// CallExecutor (call_executor.h) of one worker per inference slot, so that gRPC's few callback
+// threads never block on a model call (with the sync API every call paid for hand-offs between
+// gRPC's poller threads and for threads created and destroyed under load). The executor's
+// queue is their admission control: with every worker busy and --max_queued_calls calls
+// waiting, the next is refused at once with RESOURCE_EXHAUSTED; a call that waited past its
+// deadline or whose client cancelled is answered so without running. RenderView (a blocking
+// stream) and the actor RPCs (profile store I/O) stay on the sync API's thread pool.
+//
+// RenderView writes one PNG frame per message with the blocking ServerWriter::Write, so a slow
+// reader blocks the handler (HTTP/2 flow control) instead of making it buffer the video, and
+// it checks ServerContext::IsCancelled() before every frame. Every request is validated in full
+// before the model runs. At most limits.max_concurrent_renders RenderView calls run at once
+// (others get RESOURCE_EXHAUSTED), and a frame has at most limits.max_render_pixels pixels.
+//
+// Model calls honour the call's deadline (limits.max_deadline_ms for calls without one) and its
+// cancellation, also while waiting for an inference slot.
+//
+// Authentication (with `api_keys`): every RPC first reads the caller's key from the metadata
+// "authorization: Bearer KEY" (else "x-api-key: KEY") and answers UNAUTHENTICATED ("missing API
+// key" / "unknown API key", never echoing the key) without one of the known keys. The key's
+// tenant is the caller's actor namespace: its actors are stored under "TENANT/ID"
+// (actor_id.h), and no RPC reaches another namespace: another tenant's actor is NOT_FOUND with
+// the message of an id that never existed, ListActors lists the caller's actors only (ids
+// without the prefix; page tokens are read within the caller's namespace). Without `api_keys`
+// every caller is the tenant "" (actor ids stored as they are; ListActors skips namespaced ids).
+#ifndef TRANSMOMO_SERVER_API_RETARGETER_SERVICE_H_
+#define TRANSMOMO_SERVER_API_RETARGETER_SERVICE_H_
+
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "absl/status/statusor.h"
+#include "server/api/call_executor.h"
+#include "server/auth/api_keys.h"
+#include "server/common/actor_profile.h"
+#include "server/common/request_limits.h"
+#include "server/engine/engine.h"
+#include "server/store/profile_store.h"
+#include "transmomo/v1/retargeter.grpc.pb.h"
+
+namespace transmomo::server {
+
+// Counters for monitoring (and tests).
+struct ServiceCounters {
+  std::atomic<int64_t> frames_streamed{0};        // RenderView frames written
+  std::atomic<int64_t> renders_cancelled{0};      // RenderView calls stopped by cancellation
+  std::atomic<int64_t> renders_finished{0};       // RenderView calls that wrote every frame
+  std::atomic<int64_t> renders_refused{0};        // RenderView calls over max_concurrent_renders
+  std::atomic<int64_t> renders_admitted{0};       // RenderView calls that took a render slot
+  std::atomic<int64_t> calls_cancelled{0};        // RPCs that ended with CANCELLED
+  std::atomic<int64_t> calls_past_deadline{0};    // RPCs that ended with DEADLINE_EXCEEDED
+  std::atomic<int64_t> calls_unauthenticated{0};  // RPCs refused with UNAUTHENTICATED
+};
+
+// The model RPCs on the callback API, the others on the sync API.
+using RetargeterServiceBase =
+    v1::Retargeter::WithCallbackMethod_Encode<v1::Retargeter::WithCallbackMethod_Decode<
+        v1::Retargeter::WithCallbackMethod_Retarget<v1::Retargeter::Service>>>;
+
+class RetargeterService final : public RetargeterServiceBase {
+ public:
+  // `engine` and `store` must outlive the service. `api_keys` null: no authentication.
+  // `max_queued_calls`: model calls that may wait for a worker (< 0: unbounded). Destroy the
+  // service only after the server has stopped (its workers finish every accepted call).
+  RetargeterService(const Engine* engine, ProfileStore* store, RequestLimits limits,
+                    std::shared_ptr<const ApiKeys> api_keys = nullptr, int max_queued_calls = -1);
+
+  // Metadata keys that carry the API key: "authorization: Bearer KEY" or "x-api-key: KEY".
+  static constexpr char kAuthorizationHeader[] = "authorization";
+  static constexpr char kApiKeyHeader[] = "x-api-key";
+
+  grpc::ServerUnaryReactor* Encode(grpc::CallbackServerContext* ctx, const v1::EncodeRequest* req,
+                                   v1::EncodeResponse* resp) override;
+  grpc::ServerUnaryReactor* Decode(grpc::CallbackServerContext* ctx, const v1::DecodeRequest* req,
+                                   v1::DecodeResponse* resp) override;
+  grpc::ServerUnaryReactor* Retarget(grpc::CallbackServerContext* ctx,
+                                     const v1::RetargetRequest* req,
+                                     v1::RetargetResponse* resp) override;
+  grpc::Status RenderView(grpc::ServerContext* ctx, const v1::RenderViewRequest* req,
+                          grpc::ServerWriter<v1::RenderViewResponse>* writer) override;
+  grpc::Status CreateActor(grpc::ServerContext* ctx, const v1::CreateActorRequest* req,
+                           v1::CreateActorResponse* resp) override;
+  grpc::Status GetActor(grpc::ServerContext* ctx, const v1::GetActorRequest* req,
+                        v1::GetActorResponse* resp) override;
+  grpc::Status ListActors(grpc::ServerContext* ctx, const v1::ListActorsRequest* req,
+                          v1::ListActorsResponse* resp) override;
+  grpc::Status DeleteActor(grpc::ServerContext* ctx, const v1::DeleteActorRequest* req,
+                           v1::DeleteActorResponse* resp) override;
+
+  const ServiceCounters& counters() const { return counters_; }
+  // RenderView calls holding a render slot now (a refused call counts for an instant).
+  int renders_in_flight() const { return renders_in_flight_.load(); }
+  // Model calls waiting for a worker now (part of the admission queue).
+  int calls_queued() const { return executor_.queued(); }
+
+ private:
+  // A validated retarget with its inputs cleaned, before any model call.
+  struct RetargetPlan {
+    PreparedClip source;
+    bool inline_target = false;  // target_clip is encoded at run time
+    PreparedClip target_clip;    // inline_target
+    Codes target;                // from an actor profile (!inline_target)
+    int width = 0, height = 0;   // the target's frame
+    ViewChoice view = ViewChoice::kTarget;
+    double yaw = 0;  // the projection's yaw (VIEW_MODE_YAW), else 0
+    // Never UNSPECIFIED: RETARGET_METHOD_LIFTED_3D (Engine::RetargetLifted3d; a target with its
+    // lift geometry), RETARGET_METHOD_DECODER (Engine::Retarget) or
+    // RETARGET_METHOD_LIFTED_LIMBS (Engine::RetargetLiftedLimbs; view kSource, yaw 0).
+    v1::RetargetMethod method = v1::RETARGET_METHOD_DECODER;
+  };
+  struct RetargetResult {
+    Decoded decoded;            // in the target's pixels
+    int width = 0, height = 0;  // target frame
+    double fps = 0;             // source fps
+    double yaw = 0;             // yaw the 2D projection was made at
+    float start_x = 0;          // target's first-frame hip x (the yaw axis)
+    int64_t source_filled = 0, target_filled = 0;
+  };
+  // The bodies of the model RPCs, run on the executor.
+  absl::Status EncodeImpl(grpc::ServerContextBase* ctx, const v1::EncodeRequest* req,
+                          v1::EncodeResponse* resp);
+  absl::Status DecodeImpl(grpc::ServerContextBase* ctx, const v1::DecodeRequest* req,
+                          v1::DecodeResponse* resp);
+  absl::Status RetargetImpl(grpc::ServerContextBase* ctx, const v1::RetargetRequest* req,
+                            v1::RetargetResponse* resp);
+  // Queues `work` (an RPC's body) on the executor and finishes the call's reactor with its
+  // status (Finish below); RESOURCE_EXHAUSTED at once when the queue is full.
+  grpc::ServerUnaryReactor* RunOnExecutor(grpc::CallbackServerContext* ctx, const char* rpc,
+                                          std::function<absl::Status()> work);
+  // The caller's tenant ("" without authentication), or UNAUTHENTICATED. The one place that
+  // reads the key from the call's metadata.
+  absl::StatusOr<std::string> Authenticate(const grpc::ServerContextBase& ctx) const;
+  // Fields of `req` are named with `prefix` ("" or "retarget."); an actor target is looked up
+  // in the namespace of `tenant`.
+  absl::StatusOr<RetargetPlan> PlanRetarget(const v1::RetargetRequest& req,
+                                            const std::string& prefix, const std::string& tenant);
+  absl::StatusOr<RetargetResult> RunRetarget(const RetargetPlan& plan, const CallContext& call);
+  // ClipFromProto + ValidateSmoothing + Engine::Prepare, errors prefixed with `field`.
+  absl::StatusOr<PreparedClip> PrepareSequence(const v1::KeypointSequence& seq,
+                                               double smoothing_sigma, const std::string& field,
+                                               const std::string& sigma_field) const;
+  absl::StatusOr<ActorProfile> LoadUsableActor(const std::string& id, const std::string& field,
+                                               const std::string& tenant);
+  absl::Status RenderViewImpl(grpc::ServerContext* ctx, const v1::RenderViewRequest& req,
+                              grpc::ServerWriter<v1::RenderViewResponse>* writer,
+                              const std::string& tenant);
+  // One page of ListActors in the namespace of `tenant`: up to `size` profiles after the actor
+  // id `after` ("" = from the first), ids without the namespace prefix; *more tells whether
+  // another page follows.
+  absl::StatusOr<std::vector<ActorProfile>> ListPage(const std::string& tenant,
+                                                     const std::string& after, int size,
+                                                     bool* more);
+  // The call's deadline (limits_.max_deadline_ms from now if it has none) and cancellation.
+  CallContext Call(grpc::ServerContextBase* ctx) const;
+  // Logs the outcome of an RPC, counts it and converts its status.
+  grpc::Status Finish(const char* rpc, const absl::Status& s, absl::Time start);
+
+  const Engine* engine_;
+  ProfileStore* store_;
+  const RequestLimits limits_;
+  const std::shared_ptr<const ApiKeys> api_keys_;
+  ServiceCounters counters_;
+  std::atomic<int> renders_in_flight_{0};
+  CallExecutor executor_;  // last: its workers stop (finishing queued calls) first
+};
+
+}  // namespace transmomo::server
+
+#endif  // TRANSMOMO_SERVER_API_RETARGETER_SERVICE_H_

@@ -1,0 +1,101 @@
+// The service's plain (no LibTorch, no protobuf) value types at the model boundary:
+// a 15-joint keypoint clip, codes, placement, decoded sequences.
+#ifndef TRANSMOMO_SERVER_COMMON_CLIP_H_
+#define TRANSMOMO_SERVER_COMMON_CLIP_H_
+
+#include <cmath>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace transmomo::server {
+
+inline constexpr int kJoints = 15;  // our joints: the first 15 of OpenPose BODY_25
+inline constexpr int kMotionChannels = 128;
+inline constexpr int kBodyChannels = 256;
+inline constexpr int kViewChannels = 8;
+inline constexpr int kLimbGroups = 8;  // limb-length groups of model/skeleton.h
+
+// A 2D sequence of our 15 joints in pixels of a width x height frame (x right, y down).
+struct Clip {
+  int64_t frames = 0;
+  std::vector<float> xy;          // [frames, 15, 2] pixels
+  std::vector<float> confidence;  // [frames, 15] in [0, 1]
+  int width = 0, height = 0;      // frame, pixels
+  double fps = 0;
+};
+
+// Cleaned keypoints: complete (missing points filled), neck / mid-hip recomputed.
+struct PreparedClip {
+  int64_t frames = 0;
+  std::vector<float> xy;      // [frames, 15, 2] pixels
+  int64_t filled_points = 0;  // (frame, joint) points filled in
+  int width = 0, height = 0;
+  double fps = 0;
+};
+
+// A sequence's placement in its picture (see model/retargeter.h SequencePlacement).
+struct Placement {
+  float scale = 1;                 // robust body height, pixels
+  float start_x = 0, start_y = 0;  // first-frame mid-hip, pixels
+};
+
+struct MotionCode {
+  int64_t frames = 0;         // frames it decodes to
+  int64_t length = 0;         // L steps (one per 8 padded frames)
+  std::vector<float> values;  // [L, 128], time-major
+};
+
+// What a lifted-3D retarget needs of a body (model/retargeter.h, EncodedSequence::lift): limb
+// lengths in the source's view and when the view turns, and the body's mean facing.
+struct LiftGeometry {
+  std::vector<float> lengths;        // [8] body heights; empty unless computed
+  std::vector<float> depth_lengths;  // [8] body heights
+  float facing = 0;                  // radians (model/lifting.h MeanFacing)
+  bool empty() const { return lengths.empty(); }
+  bool operator==(const LiftGeometry& o) const {
+    return lengths == o.lengths && depth_lengths == o.depth_lengths && facing == o.facing;
+  }
+};
+
+// What is wrong with `lift` for storing or using it, "" when nothing: lengths other than none or
+// kLimbGroups + kLimbGroups, or a value that is not finite.
+inline std::string LiftGeometryProblem(const LiftGeometry& lift) {
+  if (lift.empty() && lift.depth_lengths.empty()) return "";
+  const size_t n = kLimbGroups;
+  if (lift.lengths.size() != n || lift.depth_lengths.size() != n) {
+    return "its lift lengths have " + std::to_string(lift.lengths.size()) + " and " +
+           std::to_string(lift.depth_lengths.size()) + " values, expected " + std::to_string(n) +
+           " each or none";
+  }
+  bool finite = std::isfinite(lift.facing);
+  for (const auto* values : {&lift.lengths, &lift.depth_lengths}) {
+    for (float v : *values) finite = finite && std::isfinite(v);
+  }
+  return finite ? "" : "its lift geometry is not finite";
+}
+
+// Codes and the frame they refer to; any part may come from a different sequence.
+struct Codes {
+  MotionCode motion;        // empty for structure-only encodes (actor profiles)
+  std::vector<float> body;  // [256]
+  std::vector<float> view;  // [8]
+  Placement placement;
+  int width = 0, height = 0;  // frame of the placement, pixels
+  double fps = 0;
+  // The body's 3D limb lengths as the network decodes them, one per limb group of
+  // model/skeleton.h (left and right averaged), in body heights (pixels / placement.scale).
+  std::vector<float> limb_lengths;  // [8] body heights; empty unless computed
+  LiftGeometry lift;                // computed with limb_lengths
+};
+
+// A decoded sequence in pixels of its frame.
+struct Decoded {
+  int64_t frames = 0;
+  std::vector<float> joints3d;  // [frames, 15, 3]: (x right, depth, y down), unrotated
+  std::vector<float> joints2d;  // [frames, 15, 2]: projection at the requested yaw
+};
+
+}  // namespace transmomo::server
+
+#endif  // TRANSMOMO_SERVER_COMMON_CLIP_H_

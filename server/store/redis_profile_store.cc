@@ -1,0 +1,346 @@
+// Redis actor profile store (hiredis, synchronous, a small pool of connections) and the
+// "redis:HOST:PORT[/PREFIX]" spec; see profile_store.h for the data model and guarantees.
+//
+// Connections: a call takes an idle connection (one the server has closed, e.g. because it
+// restarted, is noticed without a round trip and dropped) or opens a new one, and gives it back
+// afterwards. A connection with an I/O error or a timeout is freed, never reused, and the idle
+// ones are dropped with it (they talk to the same, apparently broken, server); so the first call
+// after Redis is back connects anew.
+#include <hiredis/hiredis.h>
+#include <sys/socket.h>
+#include <sys/types.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <vector>
+
+#include "absl/strings/ascii.h"
+#include "absl/strings/match.h"
+#include "absl/strings/numbers.h"
+#include "absl/strings/str_cat.h"
+#include "absl/strings/strip.h"
+#include "absl/synchronization/mutex.h"
+#include "absl/time/time.h"
+#include "server/store/profile_codec.h"
+#include "server/store/profile_store.h"
+
+namespace transmomo::server {
+namespace {
+
+// KEYS[1] profile key, KEYS[2] id index; ARGV[1] value, ARGV[2] "1" to overwrite, ARGV[3] id.
+// -1: refused (exists, no overwrite); 0: created; 1: replaced. The index is written first: ZADD
+// is the only call that can fail (the index key holding another type), and then nothing at all
+// has been written.
+constexpr char kPutScript[] = R"lua(
+local existed = redis.call('EXISTS', KEYS[1])
+if existed == 1 and ARGV[2] ~= '1' then return -1 end
+redis.call('ZADD', KEYS[2], 0, ARGV[3])
+redis.call('SET', KEYS[1], ARGV[1])
+return existed
+)lua";
+
+// KEYS[1] profile key, KEYS[2] id index; ARGV[1] id. The number of values deleted (0 or 1). The
+// index entry goes first for the same reason as in kPutScript (and is removed even when the
+// value was already gone, which repairs an index damaged by hand).
+constexpr char kDeleteScript[] = R"lua(
+redis.call('ZREM', KEYS[2], ARGV[1])
+return redis.call('DEL', KEYS[1])
+)lua";
+
+// KEYS[1] id index; ARGV[1] ZRANGEBYLEX min, ARGV[2] limit, ARGV[3] profile key prefix. Pairs
+// id, value (nil for a missing value or one that is not a string), read in one atomic step so
+// that a concurrent Delete cannot fall between the index and the values.
+constexpr char kListScript[] = R"lua(
+local ids = redis.call('ZRANGEBYLEX', KEYS[1], ARGV[1], '+', 'LIMIT', 0, tonumber(ARGV[2]))
+local out = {}
+for i, id in ipairs(ids) do
+  local value = redis.pcall('GET', ARGV[3] .. id)
+  if type(value) ~= 'string' then value = false end
+  out[2 * i - 1] = id
+  out[2 * i] = value
+end
+return out
+)lua";
+
+struct ContextDeleter {
+  void operator()(redisContext* c) const { redisFree(c); }
+};
+using Context = std::unique_ptr<redisContext, ContextDeleter>;
+struct ReplyDeleter {
+  void operator()(redisReply* r) const { freeReplyObject(r); }
+};
+using Reply = std::unique_ptr<redisReply, ReplyDeleter>;
+
+absl::string_view Text(const redisReply& r) { return absl::string_view(r.str, r.len); }
+
+// Whether an idle connection is still open: its server may have closed it since (a restart).
+// Idle connections have no unread replies, so any readable byte or end of file means broken.
+bool StillOpen(const redisContext& c) {
+  if (c.err != 0 || c.fd < 0) return false;
+  char byte;
+  const ssize_t n = recv(c.fd, &byte, 1, MSG_PEEK | MSG_DONTWAIT);
+  return n < 0 && (errno == EAGAIN || errno == EWOULDBLOCK);
+}
+
+absl::Status Corrupt(absl::string_view id, absl::string_view what) {
+  return absl::DataLossError(
+      absl::StrCat("the stored profile of actor \"", id, "\" is corrupt: ", what));
+}
+
+std::string Address(const RedisStoreOptions& o) {
+  return o.host.find(':') != std::string::npos ? absl::StrCat("[", o.host, "]:", o.port)
+                                               : absl::StrCat(o.host, ":", o.port);
+}
+
+class RedisProfileStore : public ProfileStore {
+ public:
+  explicit RedisProfileStore(RedisStoreOptions options)
+      : options_(std::move(options)),
+        address_(Address(options_)),
+        ids_key_(absl::StrCat(options_.prefix, ":ids")),
+        profile_key_prefix_(absl::StrCat(options_.prefix, ":profile:")) {}
+
+  absl::Status Ping() {
+    auto r = Run({"PING"}, "ping");
+    if (!r.ok()) return r.status();
+    if ((*r)->type == REDIS_REPLY_ERROR) return ReplyError(**r, "ping");
+    return absl::OkStatus();
+  }
+
+  absl::StatusOr<ActorProfile> Get(absl::string_view id) override {
+    auto r = Run({"GET", ProfileKey(id)}, "get");
+    if (!r.ok()) return r.status();
+    const redisReply& reply = **r;
+    switch (reply.type) {
+      case REDIS_REPLY_NIL:
+        return absl::NotFoundError(absl::StrCat("no actor \"", id, "\""));
+      case REDIS_REPLY_STRING:
+        return DecodeProfile(id, Text(reply));
+      case REDIS_REPLY_ERROR:
+        if (absl::StartsWith(Text(reply), "WRONGTYPE")) {
+          return Corrupt(id, "its Redis key holds something other than a string");
+        }
+        return ReplyError(reply, "get");
+      default:
+        return Unexpected(reply, "get");
+    }
+  }
+
+  absl::Status Put(const ActorProfile& p, bool overwrite, bool* replaced) override {
+    auto value = EncodeProfile(p);  // INVALID_ARGUMENT for the wrong code sizes
+    if (!value.ok()) return value.status();
+    auto r = Run(
+        {"EVAL", kPutScript, "2", ProfileKey(p.id), ids_key_, *value, overwrite ? "1" : "0", p.id},
+        "put");
+    if (!r.ok()) return r.status();
+    const redisReply& reply = **r;
+    if (reply.type == REDIS_REPLY_ERROR) return ReplyError(reply, "put");
+    if (reply.type != REDIS_REPLY_INTEGER || reply.integer < -1 || reply.integer > 1) {
+      return Unexpected(reply, "put");
+    }
+    if (reply.integer == -1) {
+      return absl::AlreadyExistsError(
+          absl::StrCat("actor \"", p.id, "\" already exists (set overwrite to replace it)"));
+    }
+    if (replaced != nullptr) *replaced = reply.integer == 1;
+    return absl::OkStatus();
+  }
+
+  absl::Status Delete(absl::string_view id) override {
+    auto r = Run({"EVAL", kDeleteScript, "2", ProfileKey(id), ids_key_, std::string(id)}, "delete");
+    if (!r.ok()) return r.status();
+    const redisReply& reply = **r;
+    if (reply.type == REDIS_REPLY_ERROR) return ReplyError(reply, "delete");
+    if (reply.type != REDIS_REPLY_INTEGER) return Unexpected(reply, "delete");
+    if (reply.integer == 0) return absl::NotFoundError(absl::StrCat("no actor \"", id, "\""));
+    return absl::OkStatus();
+  }
+
+  absl::StatusOr<std::vector<ActorProfile>> List(absl::string_view after_id, int limit) override {
+    std::vector<ActorProfile> out;
+    if (limit <= 0) return out;
+    const std::string min = after_id.empty() ? "-" : absl::StrCat("(", after_id);
+    auto r =
+        Run({"EVAL", kListScript, "1", ids_key_, min, absl::StrCat(limit), profile_key_prefix_},
+            "list");
+    if (!r.ok()) return r.status();
+    const redisReply& reply = **r;
+    if (reply.type == REDIS_REPLY_ERROR) return ReplyError(reply, "list");
+    if (reply.type != REDIS_REPLY_ARRAY || reply.elements % 2 != 0)
+      return Unexpected(reply, "list");
+    for (size_t i = 0; i < reply.elements; i += 2) {
+      const redisReply& id = *reply.element[i];
+      const redisReply& value = *reply.element[i + 1];
+      if (id.type != REDIS_REPLY_STRING) return Unexpected(reply, "list");
+      if (value.type != REDIS_REPLY_STRING) {
+        return Corrupt(Text(id),
+                       absl::StrCat("it is listed in ", ids_key_, " but has no string value"));
+      }
+      auto p = DecodeProfile(Text(id), Text(value));
+      if (!p.ok()) return p.status();
+      out.push_back(*std::move(p));
+    }
+    return out;
+  }
+
+  std::string Describe() const override {
+    return absl::StrCat("redis:", address_, "/", options_.prefix);
+  }
+
+ private:
+  std::string ProfileKey(absl::string_view id) const {
+    return absl::StrCat(profile_key_prefix_, id);
+  }
+
+  absl::Status Unavailable(absl::string_view what, absl::string_view detail) const {
+    return absl::UnavailableError(
+        absl::StrCat("redis at ", address_, " is unavailable (", what, "): ", detail));
+  }
+
+  // An error reply: UNAVAILABLE where Redis says it cannot serve now, else INTERNAL.
+  absl::Status ReplyError(const redisReply& r, absl::string_view what) const {
+    const absl::string_view msg = Text(r);
+    for (absl::string_view transient :
+         {"LOADING", "BUSY", "MASTERDOWN", "READONLY", "TRYAGAIN", "CLUSTERDOWN", "MISCONF"}) {
+      if (absl::StartsWith(msg, transient)) return Unavailable(what, msg);
+    }
+    return absl::InternalError(absl::StrCat("redis at ", address_, ": ", what, ": ", msg));
+  }
+  absl::Status Unexpected(const redisReply& r, absl::string_view what) const {
+    return absl::InternalError(
+        absl::StrCat("redis at ", address_, ": ", what, ": unexpected reply of type ", r.type));
+  }
+
+  absl::StatusOr<Context> Connect() const {
+    const timeval tv = absl::ToTimeval(options_.timeout);
+    Context c(redisConnectWithTimeout(options_.host.c_str(), options_.port, tv));
+    if (c == nullptr) return Unavailable("connect", "cannot allocate a connection");
+    if (c->err != 0) return Unavailable("connect", c->errstr);
+    if (redisSetTimeout(c.get(), tv) != REDIS_OK) return Unavailable("connect", c->errstr);
+    return c;
+  }
+
+  absl::StatusOr<Context> Acquire() {
+    {
+      absl::MutexLock lock(&mu_);
+      while (!idle_.empty()) {
+        Context c = std::move(idle_.back());
+        idle_.pop_back();
+        if (StillOpen(*c)) return c;  // else freed here
+      }
+    }
+    return Connect();
+  }
+
+  void Release(Context c) {
+    if (c->err != 0) return;
+    absl::MutexLock lock(&mu_);
+    if (idle_.size() < options_.max_idle_connections) idle_.push_back(std::move(c));
+  }
+
+  // One command. An error reply is returned as a reply; no reply at all (I/O error, timeout,
+  // closed connection) is UNAVAILABLE.
+  absl::StatusOr<Reply> Run(const std::vector<std::string>& args, absl::string_view what) {
+    auto c = Acquire();
+    if (!c.ok()) return c.status();
+    std::vector<const char*> argv;
+    std::vector<size_t> argv_len;
+    for (const auto& a : args) {
+      argv.push_back(a.data());
+      argv_len.push_back(a.size());
+    }
+    Reply reply(static_cast<redisReply*>(
+        redisCommandArgv(c->get(), static_cast<int>(args.size()), argv.data(), argv_len.data())));
+    if (reply == nullptr) {
+      const redisContext& ctx = **c;
+      std::string detail = ctx.errstr[0] != '\0' ? ctx.errstr : "no reply";
+      if (ctx.err == REDIS_ERR_IO && absl::StrContains(detail, "temporarily unavailable")) {
+        detail = absl::StrCat("no answer within ", absl::FormatDuration(options_.timeout));
+      }
+      std::vector<Context> dropped;  // freed outside the lock
+      {
+        absl::MutexLock lock(&mu_);
+        dropped.swap(idle_);
+      }
+      return Unavailable(what, detail);  // *c is freed, never reused
+    }
+    Release(*std::move(c));
+    return reply;
+  }
+
+  const RedisStoreOptions options_;
+  const std::string address_;             // HOST:PORT, for messages
+  const std::string ids_key_;             // PREFIX:ids
+  const std::string profile_key_prefix_;  // PREFIX:profile:
+  absl::Mutex mu_;
+  std::vector<Context> idle_ ABSL_GUARDED_BY(mu_);
+};
+
+absl::Status BadSpec(absl::string_view spec, absl::string_view why) {
+  return absl::InvalidArgumentError(absl::StrCat("--store: \"", spec, "\": ", why,
+                                                 " (expected redis:HOST:PORT or redis://HOST:PORT, "
+                                                 "optionally followed by /PREFIX)"));
+}
+
+}  // namespace
+
+absl::StatusOr<RedisStoreOptions> ParseRedisSpec(absl::string_view spec) {
+  absl::string_view rest = spec;
+  if (!absl::ConsumePrefix(&rest, "redis://") && !absl::ConsumePrefix(&rest, "redis:")) {
+    return BadSpec(spec, "not a redis spec");
+  }
+  RedisStoreOptions o;
+  if (const size_t slash = rest.find('/'); slash != absl::string_view::npos) {
+    const absl::string_view prefix = rest.substr(slash + 1);
+    if (prefix.empty()) return BadSpec(spec, "the key prefix after '/' is empty");
+    for (char ch : prefix) {
+      if (ch <= ' ' || ch >= 127) return BadSpec(spec, "the key prefix must be printable ASCII");
+    }
+    o.prefix = std::string(prefix);
+    rest = rest.substr(0, slash);
+  }
+  absl::string_view host, port;
+  if (absl::StartsWith(rest, "[")) {  // [IPv6]:PORT
+    const size_t close = rest.find(']');
+    if (close == absl::string_view::npos || rest.substr(close + 1, 1) != ":") {
+      return BadSpec(spec, "a bracketed host must be followed by :PORT");
+    }
+    host = rest.substr(1, close - 1);
+    port = rest.substr(close + 2);
+  } else {
+    const size_t colon = rest.rfind(':');
+    if (colon == absl::string_view::npos) return BadSpec(spec, "the port is missing");
+    host = rest.substr(0, colon);
+    port = rest.substr(colon + 1);
+    if (absl::StrContains(host, ':')) return BadSpec(spec, "put an IPv6 host in brackets");
+  }
+  if (host.empty()) return BadSpec(spec, "the host is empty");
+  if (absl::StrContains(host, '@'))
+    return BadSpec(spec, "user names and passwords are not supported");
+  const bool digits = !port.empty() && std::all_of(port.begin(), port.end(), [](char ch) {
+    return absl::ascii_isdigit(static_cast<unsigned char>(ch));
+  });
+  int port_number = 0;
+  if (!digits || !absl::SimpleAtoi(port, &port_number) || port_number < 1 || port_number > 65535) {
+    return BadSpec(spec, absl::StrCat("the port \"", port, "\" is not a number in [1, 65535]"));
+  }
+  o.host = std::string(host);
+  o.port = port_number;
+  return o;
+}
+
+absl::StatusOr<std::unique_ptr<ProfileStore>> OpenRedisProfileStore(
+    const RedisStoreOptions& options) {
+  if (options.host.empty() || options.port < 1 || options.port > 65535 || options.prefix.empty()) {
+    return absl::InvalidArgumentError(
+        "redis profile store: host, port (1..65535) and key prefix must be set");
+  }
+  auto store = std::make_unique<RedisProfileStore>(options);
+  if (auto s = store->Ping(); !s.ok()) {
+    return absl::Status(s.code(), absl::StrCat("cannot open the profile store ", store->Describe(),
+                                               ": ", s.message()));
+  }
+  return std::unique_ptr<ProfileStore>(std::move(store));
+}
+
+}  // namespace transmomo::server
