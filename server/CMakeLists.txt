@@ -3,6 +3,10 @@
 #             errors); headers only
 #   store/    transmomo_profile_store: actor ids + profile stores (memory, SQLite, Redis, LRU
 #             cache); no torch, no gRPC
+#   actors/   transmomo_actors: the actor RPCs' logic on plain types (profiles in the caller's
+#             namespace, pages); no gRPC
+#   handlers/ transmomo_handlers: Retarget's and RenderView's work on plain types (a plan run on
+#             the engine, the frame loop, turntable projection); no gRPC
 #   auth/     transmomo_api_keys: the --api-keys file and key -> tenant (no gRPC; OpenSSL SHA-256)
 #   engine/   transmomo_engine: the model behind plain C++ types (the only LibTorch code here)
 #   metrics/  transmomo_metrics: Prometheus metric families (prometheus-cpp core) and the HTTP
@@ -29,6 +33,19 @@ target_link_libraries(transmomo_profile_store PUBLIC absl::status absl::statusor
   nlohmann_json::nlohmann_json)
 target_compile_options(transmomo_profile_store PRIVATE ${TRANSMOMO_WARNINGS})
 
+add_library(transmomo_actors STATIC actors/actor_library.cc)
+target_include_directories(transmomo_actors PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(transmomo_actors PUBLIC transmomo_profile_store absl::status absl::statusor
+  absl::strings PRIVATE absl::time spdlog::spdlog)
+target_compile_options(transmomo_actors PRIVATE ${TRANSMOMO_WARNINGS})
+
+add_library(transmomo_handlers STATIC handlers/render_frames.cc handlers/retarget_runner.cc
+  handlers/yaw_projection.cc)
+target_include_directories(transmomo_handlers PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(transmomo_handlers PUBLIC transmomo_engine absl::status absl::statusor
+  PRIVATE transmomo_render absl::strings absl::time)
+target_compile_options(transmomo_handlers PRIVATE ${TRANSMOMO_WARNINGS})
+
 add_library(transmomo_api_keys STATIC auth/api_keys.cc)
 target_include_directories(transmomo_api_keys PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(transmomo_api_keys PUBLIC absl::status absl::statusor absl::strings
@@ -54,11 +71,11 @@ add_library(transmomo_service STATIC
   api/retargeter_service.cc
   api/security_flags.cc
   api/server.cc
-  api/yaw_projection.cc
+  api/request_planning.cc
 )
 target_include_directories(transmomo_service PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(transmomo_service PUBLIC transmomo_proto transmomo_engine
-  transmomo_profile_store transmomo_api_keys transmomo_metrics transmomo_render transmomo_formats
+  transmomo_actors transmomo_handlers transmomo_profile_store transmomo_api_keys transmomo_metrics transmomo_render transmomo_formats
   gRPC::grpc++ gRPC::grpc++_reflection spdlog::spdlog absl::strings absl::time
   PRIVATE OpenSSL::Crypto)
 target_compile_options(transmomo_service PRIVATE ${TRANSMOMO_WARNINGS})

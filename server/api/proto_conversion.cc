@@ -370,4 +370,27 @@ Codes ProfileCodes(const ActorProfile& p) {
   return c;
 }
 
+RetargetMethod MethodFromProto(v1::RetargetMethod method) {
+  switch (method) {
+    case v1::RETARGET_METHOD_LIFTED_LIMBS:
+      return RetargetMethod::kLiftedLimbs;
+    case v1::RETARGET_METHOD_LIFTED_3D:
+      return RetargetMethod::kLifted3d;
+    default:
+      return RetargetMethod::kDecoder;
+  }
+}
+
+v1::RetargetMethod MethodToProto(RetargetMethod method) {
+  switch (method) {
+    case RetargetMethod::kLiftedLimbs:
+      return v1::RETARGET_METHOD_LIFTED_LIMBS;
+    case RetargetMethod::kLifted3d:
+      return v1::RETARGET_METHOD_LIFTED_3D;
+    case RetargetMethod::kDecoder:
+      break;
+  }
+  return v1::RETARGET_METHOD_DECODER;
+}
+
 }  // namespace transmomo::server

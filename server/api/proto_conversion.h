@@ -10,6 +10,7 @@
 #include "server/common/actor_profile.h"
 #include "server/common/clip.h"
 #include "server/common/request_limits.h"
+#include "server/handlers/retarget_runner.h"
 #include "transmomo/v1/retargeter.pb.h"
 
 namespace transmomo::server {
@@ -20,6 +21,11 @@ namespace transmomo::server {
 // confidences in [0, 1].
 absl::StatusOr<Clip> ClipFromProto(const v1::KeypointSequence& seq, absl::string_view field,
                                    const RequestLimits& limits);
+
+// The method of a plan from a request's (not UNSPECIFIED: PlanRetarget resolves that first),
+// and the response's method of a plan's.
+RetargetMethod MethodFromProto(v1::RetargetMethod method);
+v1::RetargetMethod MethodToProto(RetargetMethod method);
 
 // Smoothing sigma in [0, limits.max_smoothing_sigma] frames.
 absl::Status ValidateSmoothing(double sigma, absl::string_view field, const RequestLimits& limits);

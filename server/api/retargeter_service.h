@@ -1,5 +1,6 @@
-// The gRPC service transmomo.v1.Retargeter. Thin: each RPC converts its request
-// (proto_conversion.h), calls the engine (engine.h) and the profile store (profile_store.h),
+// The gRPC service transmomo.v1.Retargeter. Thin: each RPC authenticates the caller, turns its
+// request into our types (proto_conversion.h; request_planning.cc for Retarget and RenderView),
+// runs the plain C++ work (server/handlers/ on the engine, server/actors/ on the profile store),
 // converts the result back, and turns absl::Status into grpc::Status at the edge.
 //
 // Threads: the model RPCs (Encode, Decode, Retarget) use gRPC's callback API and run on a
@@ -35,15 +36,18 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "absl/status/statusor.h"
+#include "server/actors/actor_library.h"
 #include "server/api/call_executor.h"
 #include "server/auth/api_keys.h"
 #include "server/common/actor_profile.h"
 #include "server/common/request_limits.h"
 #include "server/engine/engine.h"
+#include "server/handlers/retarget_runner.h"
 #include "server/store/profile_store.h"
 #include "transmomo/v1/retargeter.grpc.pb.h"
 
@@ -103,28 +107,6 @@ class RetargeterService final : public RetargeterServiceBase {
   int calls_queued() const { return executor_.queued(); }
 
  private:
-  // A validated retarget with its inputs cleaned, before any model call.
-  struct RetargetPlan {
-    PreparedClip source;
-    bool inline_target = false;  // target_clip is encoded at run time
-    PreparedClip target_clip;    // inline_target
-    Codes target;                // from an actor profile (!inline_target)
-    int width = 0, height = 0;   // the target's frame
-    ViewChoice view = ViewChoice::kTarget;
-    double yaw = 0;  // the projection's yaw (VIEW_MODE_YAW), else 0
-    // Never UNSPECIFIED: RETARGET_METHOD_LIFTED_3D (Engine::RetargetLifted3d; a target with its
-    // lift geometry), RETARGET_METHOD_DECODER (Engine::Retarget) or
-    // RETARGET_METHOD_LIFTED_LIMBS (Engine::RetargetLiftedLimbs; view kSource, yaw 0).
-    v1::RetargetMethod method = v1::RETARGET_METHOD_DECODER;
-  };
-  struct RetargetResult {
-    Decoded decoded;            // in the target's pixels
-    int width = 0, height = 0;  // target frame
-    double fps = 0;             // source fps
-    double yaw = 0;             // yaw the 2D projection was made at
-    float start_x = 0;          // target's first-frame hip x (the yaw axis)
-    int64_t source_filled = 0, target_filled = 0;
-  };
   // The bodies of the model RPCs, run on the executor.
   absl::Status EncodeImpl(grpc::ServerContextBase* ctx, const v1::EncodeRequest* req,
                           v1::EncodeResponse* resp);
@@ -139,33 +121,37 @@ class RetargeterService final : public RetargeterServiceBase {
   // The caller's tenant ("" without authentication), or UNAUTHENTICATED. The one place that
   // reads the key from the call's metadata.
   absl::StatusOr<std::string> Authenticate(const grpc::ServerContextBase& ctx) const;
-  // Fields of `req` are named with `prefix` ("" or "retarget."); an actor target is looked up
-  // in the namespace of `tenant`.
+  // The plan of a request (request_planning.cc): every field checked, the source and an inline
+  // target cleaned, an actor target loaded. Fields of `req` are named with `prefix` ("" or
+  // "retarget."); an actor target is looked up in the namespace of `tenant`.
   absl::StatusOr<RetargetPlan> PlanRetarget(const v1::RetargetRequest& req,
                                             const std::string& prefix, const std::string& tenant);
-  absl::StatusOr<RetargetResult> RunRetarget(const RetargetPlan& plan, const CallContext& call);
+  // A validated RenderView request: exactly one of sequence (cleaned) and plan, the turntable
+  // yaws, the label format, the frame and the output size.
+  struct RenderRequestPlan {
+    std::optional<PreparedClip> sequence;
+    std::optional<RetargetPlan> plan;
+    std::vector<double> yaws;
+    v1::LabelFormat format = v1::LABEL_FORMAT_EDN;
+    int64_t frames = 0;
+    int frame_w = 0, frame_h = 0, out_w = 0, out_h = 0;
+  };
+  absl::StatusOr<RenderRequestPlan> PlanRender(const v1::RenderViewRequest& req,
+                                               const std::string& tenant);
   // ClipFromProto + ValidateSmoothing + Engine::Prepare, errors prefixed with `field`.
   absl::StatusOr<PreparedClip> PrepareSequence(const v1::KeypointSequence& seq,
                                                double smoothing_sigma, const std::string& field,
                                                const std::string& sigma_field) const;
-  absl::StatusOr<ActorProfile> LoadUsableActor(const std::string& id, const std::string& field,
-                                               const std::string& tenant);
   absl::Status RenderViewImpl(grpc::ServerContext* ctx, const v1::RenderViewRequest& req,
                               grpc::ServerWriter<v1::RenderViewResponse>* writer,
                               const std::string& tenant);
-  // One page of ListActors in the namespace of `tenant`: up to `size` profiles after the actor
-  // id `after` ("" = from the first), ids without the namespace prefix; *more tells whether
-  // another page follows.
-  absl::StatusOr<std::vector<ActorProfile>> ListPage(const std::string& tenant,
-                                                     const std::string& after, int size,
-                                                     bool* more);
   // The call's deadline (limits_.max_deadline_ms from now if it has none) and cancellation.
   CallContext Call(grpc::ServerContextBase* ctx) const;
   // Logs the outcome of an RPC, counts it and converts its status.
   grpc::Status Finish(const char* rpc, const absl::Status& s, absl::Time start);
 
   const Engine* engine_;
-  ProfileStore* store_;
+  ActorLibrary actors_;  // the actor RPCs and actor targets, in the caller's namespace
   const RequestLimits limits_;
   const std::shared_ptr<const ApiKeys> api_keys_;
   ServiceCounters counters_;

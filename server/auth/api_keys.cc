@@ -173,4 +173,24 @@ size_t ApiKeys::tenant_count() const {
   return tenants.size();
 }
 
+absl::StatusOr<std::string> ApiKeys::TenantOfCaller(const absl::string_view* authorization,
+                                                    const absl::string_view* x_api_key) const {
+  std::optional<absl::string_view> key;
+  if (authorization != nullptr) {
+    constexpr absl::string_view kScheme = "bearer ";  // case-insensitive (RFC 7235)
+    if (authorization->size() > kScheme.size() &&
+        absl::EqualsIgnoreCase(authorization->substr(0, kScheme.size()), kScheme)) {
+      key = absl::StripAsciiWhitespace(authorization->substr(kScheme.size()));
+    }
+  }
+  if (!key.has_value() && x_api_key != nullptr) key = absl::StripAsciiWhitespace(*x_api_key);
+  if (!key.has_value() || key->empty()) {
+    return absl::UnauthenticatedError(
+        "missing API key: send the metadata \"authorization: Bearer KEY\" or \"x-api-key: KEY\"");
+  }
+  auto tenant = TenantOf(*key);
+  if (!tenant.has_value()) return absl::UnauthenticatedError("unknown API key");
+  return *std::move(tenant);
+}
+
 }  // namespace transmomo::server

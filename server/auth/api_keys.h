@@ -49,6 +49,13 @@ class ApiKeys {
   // The tenant of `key`, or nullopt for an unknown key.
   std::optional<std::string> TenantOf(absl::string_view key) const;
 
+  // The caller's tenant from its request headers: the key of "authorization: Bearer KEY"
+  // (the scheme in any case), else of "x-api-key: KEY" (null: header absent; surrounding
+  // whitespace ignored). UNAUTHENTICATED "missing API key: ..." without a key, "unknown API
+  // key" for one not in the file (the key itself is never echoed).
+  absl::StatusOr<std::string> TenantOfCaller(const absl::string_view* authorization,
+                                             const absl::string_view* x_api_key) const;
+
   size_t key_count() const { return entries_.size(); }
   size_t tenant_count() const;
 

@@ -37,6 +37,20 @@ target_compile_options(service_tests PRIVATE ${TRANSMOMO_WARNINGS})
 target_compile_definitions(service_tests PRIVATE TRANSMOMO_VERSION="${PROJECT_VERSION}")  # build info
 gtest_discover_tests(service_tests DISCOVERY_TIMEOUT 60)
 
+# The actor RPCs' logic on plain types, without gRPC (server/actors/).
+add_executable(actors_tests actor_library_test.cc)
+target_link_libraries(actors_tests PRIVATE transmomo_actors GTest::gtest_main)
+target_compile_options(actors_tests PRIVATE ${TRANSMOMO_WARNINGS})
+gtest_discover_tests(actors_tests DISCOVERY_TIMEOUT 60)
+
+# Retarget's and RenderView's work on plain types, without gRPC (server/handlers/), on an
+# engine with a random-weights model.
+add_executable(handlers_tests handlers_test.cc test_model.cc)
+target_include_directories(handlers_tests PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(handlers_tests PRIVATE transmomo_handlers transmomo_model GTest::gtest_main)
+target_compile_options(handlers_tests PRIVATE ${TRANSMOMO_WARNINGS})
+gtest_discover_tests(handlers_tests DISCOVERY_TIMEOUT 60)
+
 # The client's clip files (no gRPC, no LibTorch).
 add_executable(client_tests clip_io_test.cc)
 target_link_libraries(client_tests PRIVATE transmomo_clip_io GTest::gtest_main)

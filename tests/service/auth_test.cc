@@ -14,6 +14,7 @@
 #include <functional>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <string>
@@ -87,6 +88,27 @@ TEST(ApiKeysTest, ReadsPlainAndHashedKeysBesideCommentsAndBlankLines) {
   EXPECT_EQ(keys->TenantOf("alice"), std::nullopt);  // a tenant name is not a key
   // The hash line is not a key itself.
   EXPECT_EQ(keys->TenantOf("sha256:" + server::HashApiKeyHex("bob-key-1")), std::nullopt);
+}
+
+TEST(ApiKeysTest, TenantOfCallerReadsEitherHeaderAndNeverEchoesTheKey) {
+  auto keys = ApiKeys::Parse("alice-key alice\nbob-key bob\n", "keys.txt");
+  ASSERT_TRUE(keys.ok()) << keys.status();
+  auto tenant = [&](std::optional<absl::string_view> authorization,
+                    std::optional<absl::string_view> x_api_key) {
+    return keys->TenantOfCaller(authorization ? &*authorization : nullptr,
+                                x_api_key ? &*x_api_key : nullptr);
+  };
+  EXPECT_EQ(*tenant("Bearer alice-key", std::nullopt), "alice");
+  EXPECT_EQ(*tenant("bEaReR   alice-key ", std::nullopt), "alice");  // scheme in any case
+  EXPECT_EQ(*tenant(std::nullopt, " bob-key"), "bob");
+  EXPECT_EQ(*tenant("Basic abc", "bob-key"), "bob");           // not a bearer token: x-api-key
+  EXPECT_EQ(*tenant("Bearer alice-key", "bob-key"), "alice");  // authorization first
+  const auto missing = tenant(std::nullopt, std::nullopt);
+  EXPECT_EQ(missing.status().code(), absl::StatusCode::kUnauthenticated);
+  EXPECT_TRUE(absl::StartsWith(missing.status().message(), "missing API key"));
+  EXPECT_EQ(tenant("Bearer ", std::nullopt).status().code(), absl::StatusCode::kUnauthenticated);
+  const auto unknown = tenant("Bearer mallory-key", std::nullopt);
+  EXPECT_EQ(unknown.status().message(), "unknown API key");
 }
 
 TEST(ApiKeysTest, HashIsSha256InLowercaseHex) {

@@ -8,9 +8,9 @@
 
 #include "server/api/proto_conversion.h"
 #include "server/api/status_util.h"
-#include "server/api/yaw_projection.h"
 #include "server/engine/engine.h"
 #include "server/engine/slot_pool.h"
+#include "server/handlers/yaw_projection.h"
 #include "tests/service/test_clips.h"
 #include "tests/service/test_model.h"
 

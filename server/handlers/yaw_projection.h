@@ -2,8 +2,8 @@
 // Retargeter::Decode's projection at a constant yaw: the body is rotated about the vertical
 // line through the first-frame mid-hip (start_x, depth 0), h' = cos(a) (h - start_x) + sin(a) d
 // + start_x, and depth is dropped.
-#ifndef TRANSMOMO_SERVER_API_YAW_PROJECTION_H_
-#define TRANSMOMO_SERVER_API_YAW_PROJECTION_H_
+#ifndef TRANSMOMO_SERVER_HANDLERS_YAW_PROJECTION_H_
+#define TRANSMOMO_SERVER_HANDLERS_YAW_PROJECTION_H_
 
 #include <cstdint>
 #include <vector>
@@ -20,4 +20,4 @@ double TurntableYaw(const std::vector<double>& yaws, int64_t t, int64_t frames);
 
 }  // namespace transmomo::server
 
-#endif  // TRANSMOMO_SERVER_API_YAW_PROJECTION_H_
+#endif  // TRANSMOMO_SERVER_HANDLERS_YAW_PROJECTION_H_

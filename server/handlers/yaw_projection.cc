@@ -1,5 +1,5 @@
 // Per-frame yaw projection; see yaw_projection.h.
-#include "server/api/yaw_projection.h"
+#include "server/handlers/yaw_projection.h"
 
 #include <cmath>
 

@@ -1,0 +1,77 @@
+// The actor RPCs' logic on plain C++ types, without gRPC or protobuf: actor profiles in the
+// caller's namespace (tenant) of a ProfileStore, for CreateActor, GetActor, ListActors,
+// DeleteActor and the actor targets of Retarget and RenderView.
+//
+// Namespaces: a tenant's actor "ID" is stored under "TENANT/ID" (store/actor_id.h); the tenant
+// "" (no authentication) stores ids as they are and never sees namespaced ones. No operation
+// reaches another namespace, and no message names one: a store's message about "TENANT/ID"
+// reads "ID", so another tenant's actor is NOT_FOUND exactly like an id that never existed.
+// Every error names the request field it concerns ("actor_id: ...").
+#ifndef TRANSMOMO_SERVER_ACTORS_ACTOR_LIBRARY_H_
+#define TRANSMOMO_SERVER_ACTORS_ACTOR_LIBRARY_H_
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "absl/status/status.h"
+#include "absl/status/statusor.h"
+#include "absl/strings/string_view.h"
+#include "server/common/actor_profile.h"
+#include "server/common/clip.h"
+#include "server/store/profile_store.h"
+
+namespace transmomo::server {
+
+// `s` with its message prefixed by the field it concerns, keeping its code and payloads.
+absl::Status WithField(const absl::Status& s, absl::string_view field);
+
+// DATA_LOSS naming the actor (and `field`) when a stored profile's codes, lift geometry,
+// placement or frame cannot be used as they are (a damaged store).
+absl::Status CheckStoredProfile(const ActorProfile& p, absl::string_view field);
+
+class ActorLibrary {
+ public:
+  // `store` must outlive the library. `model_version`: the codes this server can use.
+  // Page sizes of List: 0 asks for `default_page_size`, at most `max_page_size`.
+  ActorLibrary(ProfileStore* store, std::string model_version, int default_page_size,
+               int max_page_size);
+
+  // Stores the profile of actor `id` made from `codes` (an Encode with structure_only and
+  // limb lengths of a `frames`-frame clip), replacing an existing one only with `overwrite`
+  // (*replaced says which). Returns it under the caller's id.
+  absl::StatusOr<ActorProfile> Create(const std::string& tenant, const std::string& id,
+                                      const Codes& codes, int64_t frames, bool overwrite,
+                                      bool* replaced);
+  // The stored profile as it is (any model version), under the caller's id.
+  absl::StatusOr<ActorProfile> Get(const std::string& tenant, const std::string& id) const;
+  // The profile of a retarget target (`field` names it in errors): FAILED_PRECONDITION when
+  // another model version made it (re-create it), DATA_LOSS when it is damaged.
+  absl::StatusOr<ActorProfile> LoadUsable(const std::string& tenant, const std::string& id,
+                                          const std::string& field) const;
+  absl::Status Delete(const std::string& tenant, const std::string& id);
+
+  struct Page {
+    std::vector<ActorProfile> actors;  // in id order, under the caller's ids
+    std::string next_page_token;       // "" after the last page
+  };
+  // One page of the tenant's actors, after the one `page_token` names ("" = from the first).
+  absl::StatusOr<Page> List(const std::string& tenant, int page_size,
+                            const std::string& page_token) const;
+
+  const std::string& model_version() const { return model_version_; }
+
+ private:
+  // Up to `size` profiles after the actor id `after`; *more tells whether another page follows.
+  absl::StatusOr<std::vector<ActorProfile>> ListAfter(const std::string& tenant,
+                                                      const std::string& after, int size,
+                                                      bool* more) const;
+
+  ProfileStore* store_;
+  const std::string model_version_;
+  const int default_page_size_, max_page_size_;
+};
+
+}  // namespace transmomo::server
+
+#endif  // TRANSMOMO_SERVER_ACTORS_ACTOR_LIBRARY_H_

@@ -1,0 +1,54 @@
+// RenderView's work on plain C++ types, without gRPC or protobuf: the poses to draw (a clip's,
+// or a retarget's, optionally turned per frame), then the frame loop: one label map per frame
+// drawn and PNG-encoded, handed to the caller's writer in order, with the call's cancellation
+// and deadline checked before every frame.
+#ifndef TRANSMOMO_SERVER_HANDLERS_RENDER_FRAMES_H_
+#define TRANSMOMO_SERVER_HANDLERS_RENDER_FRAMES_H_
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "absl/status/status.h"
+#include "absl/status/statusor.h"
+#include "server/engine/engine.h"
+#include "server/handlers/retarget_runner.h"
+
+namespace transmomo::server {
+
+// The label map's format (transmomo.v1.LabelFormat without UNSPECIFIED; render/label_map.h).
+enum class LabelFormat { kEdn, kClassIndex };
+
+// What RenderView draws, frame by frame: a clip's own cleaned 2D, or the result of a
+// retarget plan, and with turntable `yaws` (radians, spread over the frames: TurntableYaw) the
+// 3D of either (a clip's own reconstruction) turned per frame and projected.
+struct RenderPoses {
+  std::vector<float> poses;        // (frames, 15, 2), pixels of the clip's or target's frame
+  std::vector<double> frame_yaws;  // per frame: the projection's yaw in radians
+  double fps = 0;
+  int64_t filled_points = 0;  // points the cleaning filled in (the source's)
+};
+// Exactly one of `sequence` and `plan` is set; at most one yaw per frame.
+absl::StatusOr<RenderPoses> PosesToDraw(const Engine& engine, const PreparedClip* sequence,
+                                        const RetargetPlan* plan, const std::vector<double>& yaws,
+                                        const CallContext& call);
+
+struct RenderJob {
+  std::vector<float> poses;  // (frames, 15, 2), pixels of a frame_w x frame_h frame
+  int64_t frames = 0;
+  int frame_w = 0, frame_h = 0;  // the poses' frame
+  int out_w = 0, out_h = 0;      // the PNGs' size (the frame scaled to fit, centred)
+  LabelFormat format = LabelFormat::kEdn;
+};
+
+// Draws and encodes frame t into *png, then calls write(t); a false return means the reader
+// went away: CANCELLED ("the client went away after t of N frames"). CANCELLED or
+// DEADLINE_EXCEEDED when `call` says so before a frame. One image and one PNG buffer serve the
+// whole stream (no per-frame allocation of an out_w x out_h image).
+absl::Status RenderFrames(const RenderJob& job, const CallContext& call, std::string* png,
+                          const std::function<bool(int64_t t)>& write);
+
+}  // namespace transmomo::server
+
+#endif  // TRANSMOMO_SERVER_HANDLERS_RENDER_FRAMES_H_

@@ -1,0 +1,52 @@
+// A retarget plan run on the engine; see retarget_runner.h.
+#include "server/handlers/retarget_runner.h"
+
+#include <utility>
+
+namespace transmomo::server {
+
+absl::StatusOr<RetargetResult> RunRetarget(const Engine& engine, const RetargetPlan& plan,
+                                           const CallContext& call) {
+  RetargetResult result;
+  const Codes* target = &plan.target;
+  Codes encoded;
+  absl::StatusOr<Decoded> decoded;
+  if (plan.inline_target) result.target_filled = plan.target_clip.filled_points;
+  if (plan.inline_target && plan.method == RetargetMethod::kLifted3d) {
+    // Both sequences through the network in one pass.
+    decoded = engine.RetargetLifted3dInline(
+        plan.source, plan.target_clip, plan.view == ViewChoice::kTarget, plan.yaw, call, &encoded);
+    target = &encoded;
+  } else {
+    if (plan.inline_target) {
+      auto codes = engine.Encode(plan.target_clip, /*structure_only=*/true, call,
+                                 /*with_limb_lengths=*/plan.method != RetargetMethod::kDecoder);
+      if (!codes.ok()) return codes.status();
+      encoded = *std::move(codes);
+      target = &encoded;
+    }
+    switch (plan.method) {
+      case RetargetMethod::kLiftedLimbs:
+        decoded = engine.RetargetLiftedLimbs(plan.source, *target, call);
+        break;
+      case RetargetMethod::kLifted3d:
+        decoded = engine.RetargetLifted3d(plan.source, *target, plan.view == ViewChoice::kTarget,
+                                          plan.yaw, call);
+        break;
+      case RetargetMethod::kDecoder:
+        decoded = engine.Retarget(plan.source, *target, plan.view, plan.yaw, call);
+        break;
+    }
+  }
+  if (!decoded.ok()) return decoded.status();
+  result.decoded = *std::move(decoded);
+  result.width = target->width;
+  result.height = target->height;
+  result.fps = plan.source.fps;
+  result.yaw = plan.yaw;
+  result.start_x = target->placement.start_x;
+  result.source_filled = plan.source.filled_points;
+  return result;
+}
+
+}  // namespace transmomo::server

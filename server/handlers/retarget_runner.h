@@ -1,0 +1,53 @@
+// Retarget's model work on plain C++ types, without gRPC or protobuf: a validated plan (the
+// cleaned source, the target as an actor profile's codes or a cleaned clip, the view, the
+// method) run on the Engine. Retarget and the retarget input of RenderView both run it; the gRPC
+// layer (server/api/) makes the plan from a request and the response from the result.
+#ifndef TRANSMOMO_SERVER_HANDLERS_RETARGET_RUNNER_H_
+#define TRANSMOMO_SERVER_HANDLERS_RETARGET_RUNNER_H_
+
+#include <cstdint>
+
+#include "absl/status/statusor.h"
+#include "server/common/clip.h"
+#include "server/engine/engine.h"
+
+namespace transmomo::server {
+
+// How a retarget makes its result (transmomo.v1.RetargetMethod without UNSPECIFIED; docs/api.md).
+enum class RetargetMethod {
+  kDecoder,      // Engine::Retarget: the network's decode in the chosen view
+  kLiftedLimbs,  // Engine::RetargetLiftedLimbs: the source's 2D, limbs by 3D ratios; its view
+  kLifted3d,     // Engine::RetargetLifted3d(Inline): the source's 2D lifted, target's lengths
+};
+
+// A validated retarget with its inputs cleaned, before any model call.
+struct RetargetPlan {
+  PreparedClip source;
+  bool inline_target = false;  // target_clip is encoded at run time
+  PreparedClip target_clip;    // inline_target
+  Codes target;                // from an actor profile (!inline_target)
+  int width = 0, height = 0;   // the target's frame, pixels
+  ViewChoice view = ViewChoice::kTarget;
+  double yaw = 0;  // the projection's yaw in radians (a turn), else 0
+  // kLifted3d needs a target with its lift geometry; kLiftedLimbs view kSource and yaw 0.
+  RetargetMethod method = RetargetMethod::kDecoder;
+};
+
+struct RetargetResult {
+  Decoded decoded;            // (T, 15, 2) and (T, 15, 3), the target's pixels, T = source frames
+  int width = 0, height = 0;  // target frame
+  double fps = 0;             // source fps
+  double yaw = 0;             // yaw the 2D projection was made at
+  float start_x = 0;          // target's first-frame hip x (the yaw axis)
+  int64_t source_filled = 0, target_filled = 0;  // points the cleaning filled in
+};
+
+// Runs `plan` on `engine` within `call`'s deadline and cancellation. An inline target of the
+// lifted 3D method shares the source's network pass (Engine::RetargetLifted3dInline); any other
+// inline target is encoded first.
+absl::StatusOr<RetargetResult> RunRetarget(const Engine& engine, const RetargetPlan& plan,
+                                           const CallContext& call);
+
+}  // namespace transmomo::server
+
+#endif  // TRANSMOMO_SERVER_HANDLERS_RETARGET_RUNNER_H_

@@ -1,0 +1,145 @@
+// ActorLibrary (server/actors/actor_library.h) on a memory store, without gRPC: profiles in
+// the caller's namespace, messages that never show another namespace, the usable-target checks
+// (model version, damaged profiles), paging with tokens and its refusals.
+#include "server/actors/actor_library.h"
+
+#include <gtest/gtest.h>
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "absl/strings/match.h"
+
+namespace transmomo::server {
+namespace {
+
+// Codes as Engine::Encode(structure_only, with_limb_lengths) gives them, marked by `mark`.
+Codes SomeCodes(float mark) {
+  Codes c;
+  c.body.assign(kBodyChannels, mark);
+  c.view.assign(kViewChannels, -mark);
+  c.limb_lengths.assign(kLimbGroups, 0.2f);
+  c.lift.lengths.assign(kLimbGroups, 0.2f);
+  c.lift.depth_lengths.assign(kLimbGroups, 0.19f);
+  c.lift.facing = 0.5f;
+  c.placement.scale = 300;
+  c.placement.start_x = 640;
+  c.placement.start_y = 500;
+  c.width = 1280;
+  c.height = 720;
+  c.fps = 30;
+  return c;
+}
+
+class ActorLibraryTest : public ::testing::Test {
+ protected:
+  std::unique_ptr<ProfileStore> store_ = NewMemoryProfileStore();
+  ActorLibrary actors_{store_.get(), "model-a", /*default_page_size=*/3, /*max_page_size=*/10};
+
+  void Create(const std::string& tenant, const std::string& id, float mark = 1) {
+    bool replaced = true;
+    auto p = actors_.Create(tenant, id, SomeCodes(mark), 40, /*overwrite=*/false, &replaced);
+    ASSERT_TRUE(p.ok()) << p.status();
+    EXPECT_FALSE(replaced);
+  }
+};
+
+TEST_F(ActorLibraryTest, CreateStoresUnderTheNamespaceAndAnswersInTheCallersIds) {
+  Create("acme", "dancer", 1.5f);
+  auto got = actors_.Get("acme", "dancer");
+  ASSERT_TRUE(got.ok()) << got.status();
+  EXPECT_EQ(got->id, "dancer");
+  EXPECT_EQ(got->body, std::vector<float>(kBodyChannels, 1.5f));
+  EXPECT_EQ(got->model_version, "model-a");
+  EXPECT_EQ(got->frames, 40);
+  EXPECT_EQ(got->lift, SomeCodes(1.5f).lift);
+  EXPECT_GT(got->created_unix_ms, 0);
+  EXPECT_TRUE(store_->Get("acme/dancer").ok());  // stored under TENANT/ID
+  // Another tenant, or none: exactly the answer for an id that never existed.
+  for (const std::string tenant : {"other", ""}) {
+    auto miss = actors_.Get(tenant, "dancer");
+    EXPECT_EQ(miss.status().code(), absl::StatusCode::kNotFound);
+    EXPECT_EQ(miss.status().message(), "actor_id: no actor \"dancer\"");
+  }
+}
+
+TEST_F(ActorLibraryTest, ASecondCreateNeedsOverwriteAndNamesNoNamespace) {
+  Create("acme", "dancer", 1);
+  bool replaced = false;
+  auto again = actors_.Create("acme", "dancer", SomeCodes(2), 40, /*overwrite=*/false, &replaced);
+  EXPECT_EQ(again.status().code(), absl::StatusCode::kAlreadyExists);
+  EXPECT_TRUE(absl::StartsWith(again.status().message(), "actor_id: ")) << again.status();
+  EXPECT_FALSE(absl::StrContains(again.status().message(), "acme")) << again.status();
+  auto replace = actors_.Create("acme", "dancer", SomeCodes(2), 40, /*overwrite=*/true, &replaced);
+  ASSERT_TRUE(replace.ok()) << replace.status();
+  EXPECT_TRUE(replaced);
+  EXPECT_EQ(actors_.Get("acme", "dancer")->body[0], 2);
+  EXPECT_EQ(actors_.Create("acme", "bad id!", SomeCodes(1), 40, false, &replaced).status().code(),
+            absl::StatusCode::kInvalidArgument);
+}
+
+TEST_F(ActorLibraryTest, LoadUsableRefusesAnotherModelsAndDamagedProfiles) {
+  Create("", "walker");
+  EXPECT_TRUE(actors_.LoadUsable("", "walker", "actor_id").ok());
+  ActorLibrary newer(store_.get(), "model-b", 3, 10);
+  auto stale = newer.LoadUsable("", "walker", "retarget.actor_id");
+  EXPECT_EQ(stale.status().code(), absl::StatusCode::kFailedPrecondition);
+  EXPECT_TRUE(absl::StartsWith(stale.status().message(), "retarget.actor_id: actor \"walker\""))
+      << stale.status();
+  EXPECT_TRUE(newer.Get("", "walker").ok());  // Get shows it whatever made it
+  // A profile damaged in the store: DATA_LOSS naming the actor by the caller's id.
+  ActorProfile damaged = *actors_.Get("", "walker");
+  damaged.id = "t/broken";
+  damaged.body.resize(3);
+  ASSERT_TRUE(store_->Put(damaged, false, nullptr).ok());
+  auto bad = actors_.LoadUsable("t", "broken", "actor_id");
+  EXPECT_EQ(bad.status().code(), absl::StatusCode::kDataLoss);
+  EXPECT_EQ(bad.status().message(),
+            "actor_id: the stored profile of actor \"broken\" is corrupt: body has 3 values, "
+            "expected 256");
+}
+
+TEST_F(ActorLibraryTest, PagesWalkOneNamespaceWithTokens) {
+  for (const std::string id : {"e", "a", "d", "b", "c"}) Create("acme", id);
+  for (const std::string id : {"a", "z"}) Create("zeta", id);
+  for (const std::string id : {"m", "n"}) Create("", id);
+  std::vector<std::string> seen;
+  std::string token;
+  int pages = 0;
+  do {
+    auto page = actors_.List("acme", 2, token);
+    ASSERT_TRUE(page.ok()) << page.status();
+    for (const auto& p : page->actors) seen.push_back(p.id);
+    token = page->next_page_token;
+    ++pages;
+  } while (!token.empty() && pages < 10);
+  EXPECT_EQ(seen, (std::vector<std::string>{"a", "b", "c", "d", "e"}));
+  EXPECT_EQ(pages, 3);
+  // No namespace: only the ids stored without one; page size 0 is the default (3).
+  auto plain = actors_.List("", 0, "");
+  ASSERT_TRUE(plain.ok()) << plain.status();
+  ASSERT_EQ(plain->actors.size(), 2u);
+  EXPECT_EQ(plain->actors[0].id, "m");
+  EXPECT_TRUE(plain->next_page_token.empty());
+  EXPECT_EQ(actors_.List("acme", 11, "").status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_EQ(actors_.List("acme", -1, "").status().code(), absl::StatusCode::kInvalidArgument);
+  auto forged = actors_.List("acme", 2, "not-a-token");
+  EXPECT_EQ(forged.status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_TRUE(absl::StartsWith(forged.status().message(), "page_token: ")) << forged.status();
+}
+
+TEST_F(ActorLibraryTest, DeleteRemovesOnlyInTheCallersNamespace) {
+  Create("acme", "dancer");
+  Create("zeta", "dancer");
+  EXPECT_EQ(actors_.Delete("other", "dancer").code(), absl::StatusCode::kNotFound);
+  ASSERT_TRUE(actors_.Delete("acme", "dancer").ok());
+  EXPECT_EQ(actors_.Get("acme", "dancer").status().code(), absl::StatusCode::kNotFound);
+  EXPECT_TRUE(actors_.Get("zeta", "dancer").ok());
+  const absl::Status again = actors_.Delete("acme", "dancer");
+  EXPECT_EQ(again.code(), absl::StatusCode::kNotFound);
+  EXPECT_EQ(again.message(), "actor_id: no actor \"dancer\"");
+}
+
+}  // namespace
+}  // namespace transmomo::server

@@ -1,0 +1,144 @@
+// Retarget's and RenderView's work on plain types (server/handlers/), without gRPC, on an
+// engine with a random-weights model: a plan run on the engine (an inline lifted 3D target in
+// one pass equals encoding it first), the poses RenderView draws, and the frame loop's PNGs,
+// writer refusal, cancellation and deadline.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "absl/time/clock.h"
+#include "server/engine/engine.h"
+#include "server/handlers/render_frames.h"
+#include "server/handlers/retarget_runner.h"
+#include "tests/service/test_model.h"
+
+namespace transmomo::server {
+namespace {
+
+// A person about 300 px tall swaying in a 640 x 480 frame, arms swinging with `phase`:
+// (frames, 15, 2) in BODY_25's first 15 joints.
+Clip Person(int64_t frames, float scale, double phase) {
+  const float base[kJoints][2] = {{0, -150},  {0, -120},  {-30, -120}, {-40, -80}, {-45, -40},
+                                  {30, -120}, {40, -80},  {45, -40},   {0, -20},   {-15, -20},
+                                  {-17, 50},  {-18, 120}, {15, -20},   {17, 50},   {18, 120}};
+  Clip c;
+  c.frames = frames;
+  c.width = 640, c.height = 480, c.fps = 30;
+  for (int64_t t = 0; t < frames; ++t) {
+    const float sway = 10 * static_cast<float>(std::sin(0.2 * t + phase));
+    for (int j = 0; j < kJoints; ++j) {
+      float dx = base[j][0], dy = base[j][1];
+      if (j == 4 || j == 7) dx += (j == 4 ? -1 : 1) * sway;  // wrists
+      c.xy.push_back(320 + sway + scale * dx);
+      c.xy.push_back(300 + scale * dy);
+      c.confidence.push_back(1);
+    }
+  }
+  return c;
+}
+
+class HandlersTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    auto engine = Engine::Load(testing::MakeTestModelFile(), EngineOptions());
+    ASSERT_TRUE(engine.ok()) << engine.status();
+    engine_ = engine->release();
+  }
+  static PreparedClip Prepared(int64_t frames, float scale, double phase) {
+    auto p = engine_->Prepare(Person(frames, scale, phase), 0);
+    EXPECT_TRUE(p.ok()) << p.status();
+    return *p;
+  }
+  static const Engine* engine_;
+};
+const Engine* HandlersTest::engine_ = nullptr;
+
+float MaxAbsDiff(const std::vector<float>& a, const std::vector<float>& b) {
+  EXPECT_EQ(a.size(), b.size());
+  float m = 0;
+  for (size_t i = 0; i < a.size() && i < b.size(); ++i) m = std::max(m, std::abs(a[i] - b[i]));
+  return m;
+}
+
+TEST_F(HandlersTest, AnInlineLifted3dTargetInOnePassEqualsEncodingItFirst) {
+  RetargetPlan plan;
+  plan.source = Prepared(48, 1.0f, 0.0);
+  plan.inline_target = true;
+  plan.target_clip = Prepared(40, 1.2f, 1.0);
+  plan.width = 640, plan.height = 480;
+  plan.method = RetargetMethod::kLifted3d;
+  for (ViewChoice view : {ViewChoice::kTarget, ViewChoice::kSource}) {
+    plan.view = view;
+    auto got = RunRetarget(*engine_, plan, CallContext());
+    ASSERT_TRUE(got.ok()) << got.status();
+    EXPECT_EQ(got->decoded.frames, 48);
+    EXPECT_EQ(got->width, 640);
+    EXPECT_EQ(got->fps, 30);
+    auto target = engine_->Encode(plan.target_clip, /*structure_only=*/true, CallContext(),
+                                  /*with_limb_lengths=*/true);
+    ASSERT_TRUE(target.ok()) << target.status();
+    EXPECT_FLOAT_EQ(got->start_x, target->placement.start_x);
+    auto want = engine_->RetargetLifted3d(plan.source, *target, view == ViewChoice::kTarget, 0,
+                                          CallContext());
+    ASSERT_TRUE(want.ok()) << want.status();
+    EXPECT_LT(MaxAbsDiff(got->decoded.joints2d, want->joints2d), 0.05f);
+  }
+  // The decoder onto the same inline target: the source's length in the target's frame.
+  plan.method = RetargetMethod::kDecoder;
+  auto decoded = RunRetarget(*engine_, plan, CallContext());
+  ASSERT_TRUE(decoded.ok()) << decoded.status();
+  EXPECT_EQ(decoded->decoded.joints2d.size(), 48u * kJoints * 2);
+}
+
+TEST_F(HandlersTest, PosesToDrawAreTheClipsOwnOrTurnedPerFrame) {
+  const PreparedClip clip = Prepared(30, 1.0f, 0.5);
+  auto own = PosesToDraw(*engine_, &clip, nullptr, {}, CallContext());
+  ASSERT_TRUE(own.ok()) << own.status();
+  EXPECT_EQ(own->poses, clip.xy);
+  EXPECT_EQ(own->frame_yaws, std::vector<double>(30, 0.0));
+  auto turned = PosesToDraw(*engine_, &clip, nullptr, {0.0, 3.0}, CallContext());
+  ASSERT_TRUE(turned.ok()) << turned.status();
+  ASSERT_EQ(turned->frame_yaws.size(), 30u);
+  EXPECT_EQ(turned->frame_yaws.front(), 0.0);
+  EXPECT_NEAR(turned->frame_yaws.back(), 3.0, 1e-9);
+  EXPECT_EQ(turned->poses.size(), clip.xy.size());
+}
+
+TEST_F(HandlersTest, RenderFramesWritesOnePngPerFrameAndStopsWhenTold) {
+  RenderJob job;
+  job.poses = Prepared(5, 1.0f, 0.0).xy;
+  job.frames = 5;
+  job.frame_w = 640, job.frame_h = 480, job.out_w = 320, job.out_h = 240;
+  std::string png;
+  std::vector<std::string> written;
+  auto all = RenderFrames(job, CallContext(), &png, [&](int64_t t) {
+    EXPECT_EQ(t, static_cast<int64_t>(written.size()));
+    written.push_back(png);
+    return true;
+  });
+  ASSERT_TRUE(all.ok()) << all;
+  ASSERT_EQ(written.size(), 5u);
+  for (const auto& frame : written) EXPECT_EQ(frame.substr(0, 4), "\x89PNG");
+  EXPECT_NE(written[0], written[4]);  // the figure moves
+  // The reader goes away at frame 2.
+  auto gone = RenderFrames(job, CallContext(), &png, [](int64_t t) { return t < 2; });
+  EXPECT_EQ(gone.code(), absl::StatusCode::kCancelled);
+  EXPECT_EQ(gone.message(), "the client went away after 2 of 5 frames");
+  // Cancelled, or past the deadline, before any frame: nothing is written.
+  int calls = 0;
+  CallContext cancelled;
+  cancelled.is_cancelled = [] { return true; };
+  EXPECT_EQ(RenderFrames(job, cancelled, &png, [&](int64_t) { return ++calls > 0; }).code(),
+            absl::StatusCode::kCancelled);
+  CallContext late;
+  late.deadline = absl::Now() - absl::Seconds(1);
+  EXPECT_EQ(RenderFrames(job, late, &png, [&](int64_t) { return ++calls > 0; }).code(),
+            absl::StatusCode::kDeadlineExceeded);
+  EXPECT_EQ(calls, 0);
+}
+
+}  // namespace
+}  // namespace transmomo::server
