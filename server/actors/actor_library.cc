@@ -90,6 +90,19 @@ absl::Status CheckStoredProfile(const ActorProfile& p, absl::string_view field) 
   return absl::OkStatus();
 }
 
+Codes ProfileCodes(const ActorProfile& p) {
+  Codes c;
+  c.body = p.body;
+  c.view = p.view;
+  c.placement = p.placement;
+  c.width = p.width;
+  c.height = p.height;
+  c.fps = p.fps;
+  c.limb_lengths = p.limb_lengths;
+  c.lift = p.lift;
+  return c;
+}
+
 ActorLibrary::ActorLibrary(ProfileStore* store, std::string model_version, int default_page_size,
                            int max_page_size)
     : store_(store),

@@ -30,6 +30,9 @@ absl::Status WithField(const absl::Status& s, absl::string_view field);
 // placement or frame cannot be used as they are (a damaged store).
 absl::Status CheckStoredProfile(const ActorProfile& p, absl::string_view field);
 
+// The codes of a stored profile, as a retarget onto it uses them (no motion code).
+Codes ProfileCodes(const ActorProfile& profile);
+
 class ActorLibrary {
  public:
   // `store` must outlive the library. `model_version`: the codes this server can use.

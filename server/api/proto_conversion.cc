@@ -357,19 +357,6 @@ void ProfileToProto(const ActorProfile& p, v1::ActorProfile* out) {
   out->mutable_limb_lengths()->Assign(p.limb_lengths.begin(), p.limb_lengths.end());
 }
 
-Codes ProfileCodes(const ActorProfile& p) {
-  Codes c;
-  c.body = p.body;
-  c.view = p.view;
-  c.placement = p.placement;
-  c.width = p.width;
-  c.height = p.height;
-  c.fps = p.fps;
-  c.limb_lengths = p.limb_lengths;
-  c.lift = p.lift;
-  return c;
-}
-
 RetargetMethod MethodFromProto(v1::RetargetMethod method) {
   switch (method) {
     case v1::RETARGET_METHOD_LIFTED_LIMBS:

@@ -46,8 +46,6 @@ void PosesToProto(int64_t frames, const std::vector<float>& xy, int width, int h
 void Joints3dToProto(int64_t frames, const std::vector<float>& xyz, v1::Sequence3d* out);
 void CodesToProto(const Codes& codes, v1::Codes* out);
 void ProfileToProto(const ActorProfile& profile, v1::ActorProfile* out);
-// The structure part of a profile as codes (no motion), with its limb lengths (if any).
-Codes ProfileCodes(const ActorProfile& profile);
 
 }  // namespace transmomo::server
 
