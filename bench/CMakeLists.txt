@@ -2,8 +2,9 @@
 # BM_DrawLabelMap, BM_EncodePng, BM_RenderFrame).
 add_executable(transmomo-bench bench_main.cc retarget_bench.cc train_step_bench.cc
   render_bench.cc)
+find_package(PNG REQUIRED)  # BM_RenderFrameLibpng: the packaged PNG encoder beside ours
 target_link_libraries(transmomo-bench PRIVATE transmomo_training transmomo_render
-  benchmark::benchmark)
+  benchmark::benchmark PNG::PNG)
 target_compile_options(transmomo-bench PRIVATE ${TRANSMOMO_WARNINGS})
 
 # Inputs and set-ups shared by transmomo-bench and transmomo-bench-compare (bench_fixtures.h).

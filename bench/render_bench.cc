@@ -1,8 +1,10 @@
 // Label maps of RenderView (render/label_map.h, render/png.h, render/png_stream.h):
 //   BM_DrawLabelMap/<format>/<width>/<height>: drawing only (format 0 = EDN, 1 = class index);
 //   BM_EncodePng/<format>/<width>/<height>:    PNG encoding only, of frames drawn beforehand;
-//   BM_RenderFrame/<format>/<width>/<height>:  both, what RenderView does per frame;
-//   BM_RenderFrameReused/...:                  both into an image and a PNG string reused
+//   BM_RenderFrame/<format>/<width>/<height>/<level>: both, what RenderView does per frame,
+//                                              with our encoder (level -1) or zlib level 1;
+//   BM_RenderFrameLibpng/...:                  BM_RenderFrame with libpng + zlib set for label
+//   maps; BM_RenderFrameReused/...:                  both into an image and a PNG string reused
 //                                              from frame to frame;
 //   BM_StreamPngFrames/.../<threads>:          256 frames through render::StreamPngFrames on
 //                                              1 or 2 worker threads (frames/s to one caller).
@@ -10,6 +12,7 @@
 // mean PNG size. The poses are 64 frames of the synthetic dance in a 1280 x 720 frame, cycled,
 // as a RenderView of a clip.
 #include <benchmark/benchmark.h>
+#include <png.h>
 
 #include <algorithm>
 #include <string>
@@ -102,13 +105,66 @@ void BM_EncodePng(benchmark::State& state) {
   FinishPngCase(state, bytes, i);
 }
 
-void BM_RenderFrame(benchmark::State& state) {
+// libpng + zlib set for label maps (filter None on every row, zlib level 1, default strategy:
+// the fastest of filter None / Up / Sub with Z_RLE or the default strategy at levels 1-6 on
+// these frames), BGR rows written as RGB: the packaged alternative to our encoder, for
+// BM_RenderFrameLibpng.
+void WritePngBytes(png_structp png, png_bytep data, png_size_t n) {
+  static_cast<std::string*>(png_get_io_ptr(png))->append(reinterpret_cast<char*>(data), n);
+}
+bool EncodeWithLibpng(const cv::Mat& image, std::string* out) {
+  out->clear();
+  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
+  png_infop info = png_create_info_struct(png);
+  if (setjmp(png_jmpbuf(png))) {
+    png_destroy_write_struct(&png, &info);
+    return false;
+  }
+  png_set_write_fn(png, out, WritePngBytes, nullptr);
+  png_set_IHDR(png, info, image.cols, image.rows, 8,
+               image.channels() == 3 ? PNG_COLOR_TYPE_RGB : PNG_COLOR_TYPE_GRAY, PNG_INTERLACE_NONE,
+               PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+  png_set_compression_level(png, 1);
+  png_set_filter(png, 0, PNG_FILTER_NONE);
+  png_write_info(png, info);
+  if (image.channels() == 3) png_set_bgr(png);
+  for (int r = 0; r < image.rows; ++r) {
+    png_write_row(png, const_cast<png_bytep>(image.ptr<uint8_t>(r)));
+  }
+  png_write_end(png, nullptr);
+  png_destroy_write_struct(&png, &info);
+  return true;
+}
+
+// BM_RenderFrameLibpng/<format>/<width>/<height>: BM_RenderFrame with EncodeWithLibpng.
+void BM_RenderFrameLibpng(benchmark::State& state) {
   const bool class_index = state.range(0) == 1;
   const Canvas canvas = CanvasFor(kFrameW, kFrameH, state.range(1), state.range(2));
   const std::vector<float>& poses = DancePoses();
   int64_t i = 0, bytes = 0;
+  std::string png;
   for (auto _ : state) {
-    auto png = EncodePng(Draw(class_index, &poses[(i++ % kPoses) * kNumJoints * 2], canvas));
+    if (!EncodeWithLibpng(Draw(class_index, &poses[(i++ % kPoses) * kNumJoints * 2], canvas),
+                          &png)) {
+      state.SkipWithError("libpng failed");
+      break;
+    }
+    bytes += static_cast<int64_t>(png.size());
+    benchmark::DoNotOptimize(png.data());
+  }
+  FinishPngCase(state, bytes, i);
+}
+
+// BM_RenderFrame/<format>/<width>/<height>/<level>: level -1 is our label-map encoder
+// (kLabelMapPng), 1 libpng + zlib at level 1 through OpenCV (the packaged alternative).
+void BM_RenderFrame(benchmark::State& state) {
+  const bool class_index = state.range(0) == 1;
+  const Canvas canvas = CanvasFor(kFrameW, kFrameH, state.range(1), state.range(2));
+  const int level = static_cast<int>(state.range(3));
+  const std::vector<float>& poses = DancePoses();
+  int64_t i = 0, bytes = 0;
+  for (auto _ : state) {
+    auto png = EncodePng(Draw(class_index, &poses[(i++ % kPoses) * kNumJoints * 2], canvas), level);
     if (!png.ok()) {
       state.SkipWithError(std::string(png.status().message()).c_str());
       break;
@@ -181,8 +237,12 @@ void Sizes(benchmark::internal::Benchmark* b) {
 
 BENCHMARK(BM_DrawLabelMap)->Apply(Sizes);
 BENCHMARK(BM_EncodePng)->Apply(Sizes);
-BENCHMARK(BM_RenderFrame)->Apply(Sizes);
+BENCHMARK(BM_RenderFrame)
+    ->ArgsProduct({{0, 1}, {512, 1024}, {512}, {kLabelMapPng, 1}})
+    ->ArgNames({"format", "width", "height", "level"})
+    ->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_RenderFrameReused)->Apply(Sizes);
+BENCHMARK(BM_RenderFrameLibpng)->Apply(Sizes);
 BENCHMARK(BM_StreamPngFrames)
     ->ArgsProduct({{0, 1}, {512, 1024}, {512}, {1, 2}})
     ->ArgNames({"format", "width", "height", "threads"})
