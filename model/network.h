@@ -16,16 +16,9 @@
 
 #include <array>
 
-namespace transmomo {
+#include "model/code_sizes.h"  // kInputChannels, kMotionCodeChannels, ...
 
-inline constexpr int kInputChannels = 30;      // 15 x 2
-inline constexpr int kStructureChannels = 28;  // body/view encoders skip the velocity
-inline constexpr int kOutputChannels = 45;     // 15 x 3
-inline constexpr int kMotionCodeChannels = 128;
-inline constexpr int kBodyCodeChannels = 256;
-inline constexpr int kViewCodeChannels = 8;
-inline constexpr int kTemporalDownsampling = 8;
-inline constexpr int kMinFrames = 24;  // the shortest length the encoders accept
+namespace transmomo {
 
 // Motion encoder E_m: 3 x [ReflectionPad(3), Conv1d(k8, s2), LeakyReLU(0.2)], channels
 // 30-64-128-128.

@@ -22,9 +22,11 @@
 #include <opencv2/core.hpp>
 #include <utility>
 
+#include "model/skeleton.h"
+
 namespace transmomo::render {
 
-inline constexpr int kPoseJoints = 15;
+inline constexpr int kPoseJoints = kNumJoints;  // model/skeleton.h (plain, no LibTorch)
 inline constexpr int kStickHalfWidth = 4;  // pixels of the output image
 inline constexpr int kJointRadius = 8;     // pixels of the output image
 inline constexpr double kLimbAlpha = 0.6;

@@ -8,13 +8,17 @@
 #include <string>
 #include <vector>
 
+#include "model/code_sizes.h"
+#include "model/skeleton.h"
+
 namespace transmomo::server {
 
-inline constexpr int kJoints = 15;  // our joints: the first 15 of OpenPose BODY_25
-inline constexpr int kMotionChannels = 128;
-inline constexpr int kBodyChannels = 256;
-inline constexpr int kViewChannels = 8;
-inline constexpr int kLimbGroups = 8;  // limb-length groups of model/skeleton.h
+// The model's sizes (model/skeleton.h, model/code_sizes.h: plain headers, no LibTorch).
+inline constexpr int kJoints = kNumJoints;  // our joints: the first 15 of OpenPose BODY_25
+inline constexpr int kMotionChannels = kMotionCodeChannels;
+inline constexpr int kBodyChannels = kBodyCodeChannels;
+inline constexpr int kViewChannels = kViewCodeChannels;
+inline constexpr int kLimbGroups = kNumLimbGroups;  // limb-length groups
 
 // A 2D sequence of our 15 joints in pixels of a width x height frame (x right, y down).
 struct Clip {
