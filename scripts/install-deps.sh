@@ -17,6 +17,7 @@ build_packages=(
   prometheus-cpp-dev           # /metrics (--metrics_port)
   libgloo-dev                  # c10d ProcessGroupGloo headers (data-parallel training)
   libgtest-dev libgmock-dev libbenchmark-dev
+  libpng-dev                   # BM_RenderFrameLibpng: the packaged PNG encoder beside ours
 )
 check_packages=(
   redis-server                 # tests and the scale-out check run a real Redis
