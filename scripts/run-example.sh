@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# The README's main job, in one command: installs the Debian packages, builds, starts
+# The README's main job, in one command: installs the Debian packages it needs, builds the
+# server and the client (nothing else), starts
 # transmomo-server with the shipped model and its default embedded SQLite store in a temporary
 # working folder, waits until it reports SERVING, creates the actor "walker" from
 # examples/walker.json, retargets examples/dancer.json onto it (out/retarget.json), renders the
@@ -17,8 +18,8 @@ port="${TRANSMOMO_PORT:-50551}"
 model="${TRANSMOMO_MODEL:-$root/model/weights/transmomo.safetensors}"
 
 if [ "${TRANSMOMO_SKIP_BUILD:-0}" != 1 ]; then
-  scripts/install-deps.sh
-  scripts/build.sh
+  scripts/install-deps.sh --build  # what compiling needs; the tests' extra tools are not used here
+  scripts/build.sh transmomo-server transmomo  # only what the main job runs
 fi
 if [ ! -f "$model" ]; then
   echo "run-example: no model file at $model (set TRANSMOMO_MODEL to one)" >&2
