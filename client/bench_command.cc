@@ -1,8 +1,9 @@
 // `transmomo bench`: a load generator against a running service (or several replicas), for
 // soak and scale-out tests. N closed-loop callers, each on its own channel, issue a weighted mix of
 // calls for a fixed time or call count; the result is JSON on stdout: calls, errors by status
-// code, latency percentiles and throughput, overall and per method. Exit code 0 when every call
-// succeeded, 1 otherwise (so a CI step fails on any error).
+// code, latency percentiles and throughput, overall and per method; on stderr one line per
+// method and failing status code (its count and its first message), never one per call. Exit
+// code 0 when every call succeeded, 1 otherwise (so a CI step fails on any error).
 //
 //   transmomo bench SOURCE_CLIP [--target CLIP] [--callers N] [--seconds S | --calls N]
 //                   [--mix retarget=6,render=1,actor=3] [--render_frames F]
@@ -18,7 +19,6 @@
 #include <chrono>
 #include <iostream>
 #include <map>
-#include <mutex>
 #include <nlohmann/json.hpp>
 #include <random>
 #include <thread>
@@ -132,6 +132,10 @@ class Caller {
   // Issues the first call (or reports done at once if there is none to make).
   void Start() { Next(); }
   const std::vector<Sample>& samples() const { return samples_; }
+  // The first message of each (method, status code) that failed.
+  const std::map<std::pair<int, grpc::StatusCode>, std::string>& first_errors() const {
+    return first_errors_;
+  }
 
  private:
   // The state of one call in flight.
@@ -210,18 +214,15 @@ class Caller {
 
   void Completed(std::unique_ptr<Pending> call, const grpc::Status& status) {
     const double ms = std::chrono::duration<double, std::milli>(Clock::now() - call->start).count();
-    if (!status.ok() && !o_.quiet) {
-      std::lock_guard<std::mutex> lock(log_mu_);
-      std::cerr << "bench: " << kMethodNames[call->method] << ": "
-                << absl::StatusCodeToString(static_cast<absl::StatusCode>(status.error_code()))
-                << ": " << status.error_message() << "\n";
+    if (!status.ok()) {
+      first_errors_.emplace(std::pair{static_cast<int>(call->method), status.error_code()},
+                            status.error_message());
     }
     samples_.push_back({call->method, status.error_code(), ms});
     call.reset();
     Next();
   }
 
-  static std::mutex log_mu_;
   const CliOptions& o_;
   const v1::RetargetRequest& retarget_;
   const v1::RenderViewRequest& render_;
@@ -234,8 +235,8 @@ class Caller {
   std::function<bool()> keep_going_;
   std::function<void()> done_;
   std::vector<Sample> samples_;
+  std::map<std::pair<int, grpc::StatusCode>, std::string> first_errors_;
 };
-std::mutex Caller::log_mu_;
 
 }  // namespace
 
@@ -329,7 +330,25 @@ int RunBench(const CliOptions& o, const std::vector<std::string>& args) {
   }
 
   std::vector<Sample> all;
-  for (const auto& c : callers) all.insert(all.end(), c->samples().begin(), c->samples().end());
+  std::map<std::pair<int, grpc::StatusCode>, std::string> first_errors;
+  for (const auto& c : callers) {
+    all.insert(all.end(), c->samples().begin(), c->samples().end());
+    first_errors.insert(c->first_errors().begin(), c->first_errors().end());
+  }
+  if (!o.quiet) {
+    // One line per method and status code, never one per call.
+    for (const auto& [key, message] : first_errors) {
+      int64_t failed = 0, calls = 0;
+      for (const Sample& s : all) {
+        if (s.method != key.first) continue;
+        ++calls;
+        if (s.code == key.second) ++failed;
+      }
+      std::cerr << "bench: " << kMethodNames[key.first] << " "
+                << absl::StatusCodeToString(static_cast<absl::StatusCode>(key.second)) << ": "
+                << failed << " of " << calls << " calls, first: " << message << "\n";
+    }
+  }
   nlohmann::json j = Summary(all, seconds);
   j["server"] = o.server;
   j["callers"] = o.callers;

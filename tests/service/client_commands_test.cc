@@ -6,11 +6,14 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <opencv2/videoio.hpp>
 #include <string>
 
+#include "absl/strings/match.h"
+#include "absl/strings/str_cat.h"
 #include "client/clip_io.h"
 #include "client/command_support.h"
 #include "client/commands.h"
@@ -256,6 +259,37 @@ TEST_F(ClientCommandsTest, ConvertNeedsNoServer) {
   auto back = client::LoadClip((dir_ / "walker.npy").string(), load);
   ASSERT_TRUE(back.ok()) << back.status();
   EXPECT_EQ(back->frames, 50);
+}
+
+TEST_F(ClientCommandsTest, BenchSummarizesFailuresOneLinePerMethodAndCode) {
+  // A server that refuses every RenderView (no render slots): each one fails the same way.
+  server::ServerOptions refusing = TestServerOptions(*model_);
+  refusing.limits.max_concurrent_renders = 0;
+  TestServer other(refusing);
+  options_.server = other.address();
+  options_.quiet = false;
+  options_.callers = 2;
+  options_.calls = 20;
+  options_.mix = "retarget=1,render=1";
+  options_.target = target_;
+  options_.json = true;
+  ::testing::internal::CaptureStdout();
+  ::testing::internal::CaptureStderr();
+  const int rc = client::RunBench(options_, {source_});
+  const std::string err = ::testing::internal::GetCapturedStderr();
+  const std::string out = ::testing::internal::GetCapturedStdout();
+  EXPECT_EQ(rc, 1) << out;
+  const nlohmann::json j = nlohmann::json::parse(out);
+  const int64_t renders = j["by_method"]["RenderView"]["calls"].get<int64_t>();
+  ASSERT_GT(renders, 0) << out;
+  EXPECT_EQ(j["errors"]["RESOURCE_EXHAUSTED"].get<int64_t>(), renders);
+  EXPECT_EQ(j["by_method"]["Retarget"]["ok"], j["by_method"]["Retarget"]["calls"]);
+  // Exactly one stderr line for them, with the count and the server's message.
+  EXPECT_EQ(std::count(err.begin(), err.end(), '\n'), 1) << err;
+  EXPECT_TRUE(absl::StrContains(err, absl::StrCat("bench: RenderView RESOURCE_EXHAUSTED: ", renders,
+                                                  " of ", renders, " calls, first: ")))
+      << err;
+  EXPECT_TRUE(absl::StrContains(err, "--max_concurrent_renders")) << err;
 }
 
 TEST_F(ClientCommandsTest, BenchReportsEveryCallAndCleansUp) {
