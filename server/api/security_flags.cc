@@ -7,14 +7,12 @@
 #include <openssl/pem.h>
 #include <openssl/x509.h>
 
-#include <cerrno>
-#include <cstdio>
-#include <cstring>
 #include <memory>
 #include <utility>
 
 #include "absl/status/statusor.h"
 #include "absl/strings/str_cat.h"
+#include "server/auth/api_keys.h"
 
 namespace transmomo::server {
 namespace {
@@ -38,19 +36,7 @@ std::string Named(const char* flag, const std::string& path) {
 }
 
 absl::StatusOr<std::string> ReadWholeFile(const char* flag, const std::string& path) {
-  std::FILE* f = std::fopen(path.c_str(), "rb");
-  if (f == nullptr) {
-    return absl::InvalidArgumentError(
-        absl::StrCat(Named(flag, path), ": cannot read: ", std::strerror(errno)));
-  }
-  std::string text;
-  char buf[4096];
-  size_t n;
-  while ((n = std::fread(buf, 1, sizeof(buf), f)) > 0) text.append(buf, n);
-  const bool failed = std::ferror(f) != 0;
-  std::fclose(f);
-  if (failed) return absl::InvalidArgumentError(absl::StrCat(Named(flag, path), ": cannot read"));
-  return text;
+  return ReadSecretFile(path, Named(flag, path));
 }
 
 Bio MemoryBio(const std::string& pem) {

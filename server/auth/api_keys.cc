@@ -132,11 +132,10 @@ absl::StatusOr<ApiKeys> ApiKeys::Parse(absl::string_view text, absl::string_view
   return keys;
 }
 
-absl::StatusOr<ApiKeys> ApiKeys::Load(const std::string& path) {
+absl::StatusOr<std::string> ReadSecretFile(const std::string& path, absl::string_view name) {
   std::FILE* f = std::fopen(path.c_str(), "rb");
   if (f == nullptr) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("cannot read the API key file ", path, ": ", std::strerror(errno)));
+    return absl::InvalidArgumentError(absl::StrCat(name, ": cannot read: ", std::strerror(errno)));
   }
   std::string text;
   char buf[4096];
@@ -147,10 +146,16 @@ absl::StatusOr<ApiKeys> ApiKeys::Load(const std::string& path) {
   OPENSSL_cleanse(buf, sizeof(buf));
   if (failed) {
     OPENSSL_cleanse(text.data(), text.size());
-    return absl::InvalidArgumentError(absl::StrCat("cannot read the API key file ", path));
+    return absl::InvalidArgumentError(absl::StrCat(name, ": cannot read"));
   }
-  auto keys = Parse(text, path);
-  OPENSSL_cleanse(text.data(), text.size());
+  return text;
+}
+
+absl::StatusOr<ApiKeys> ApiKeys::Load(const std::string& path) {
+  auto text = ReadSecretFile(path, absl::StrCat("the API key file ", path));
+  if (!text.ok()) return text.status();
+  auto keys = Parse(*text, path);
+  OPENSSL_cleanse(text->data(), text->size());
   return keys;
 }
 

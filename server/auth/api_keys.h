@@ -37,6 +37,10 @@ KeyHash HashApiKey(absl::string_view key);
 // The same as 64 lowercase hex digits, as written after "sha256:" in the file.
 std::string HashApiKeyHex(absl::string_view key);
 
+// The whole of a file that holds secrets (API keys, TLS private keys): the read buffer is wiped
+// after use. INVALID_ARGUMENT "NAME: cannot read: REASON" (NAME names the file in messages).
+absl::StatusOr<std::string> ReadSecretFile(const std::string& path, absl::string_view name);
+
 class ApiKeys {
  public:
   // `text`: the file's contents; `name` prefixes every error ("NAME line 3: ...").
