@@ -38,7 +38,6 @@
 #include <vector>
 
 #include "absl/flags/flag.h"
-#include "absl/flags/parse.h"
 #include "absl/flags/usage.h"
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_split.h"
@@ -103,43 +102,15 @@ ABSL_FLAG(int, render_frames, 8, "bench: frames of each RenderView call");
 ABSL_FLAG(bool, json, false, "bench: print the figures as one JSON line");
 ABSL_FLAG(bool, quiet, false, "no progress or notes on stderr");
 
-namespace {
-
-// absl flags use underscores; accept the dashed spellings too (--api-key). Arguments after
-// "--" are positional and stay as they are.
-std::vector<char*> NormalizeFlagNames(int argc, char** argv, std::vector<std::string>* storage) {
-  storage->reserve(argc);
-  bool flags_done = false;
-  for (int i = 0; i < argc; ++i) {
-    std::string a = argv[i];
-    if (a == "--") flags_done = true;
-    if (i > 0 && !flags_done && a.size() > 2 && a.rfind("--", 0) == 0) {
-      for (size_t k = 2; k < a.size() && a[k] != '='; ++k) {
-        if (a[k] == '-') a[k] = '_';
-      }
-    }
-    storage->push_back(std::move(a));
-  }
-  std::vector<char*> out;
-  for (auto& s : *storage) out.push_back(s.data());
-  return out;
-}
-
-}  // namespace
-
 int main(int argc, char** argv) {
   // Debian builds Abseil without NDEBUG, so every absl::Mutex lock (gRPC takes many per call)
   // would run the deadlock detector's graph bookkeeping: measured at about 7 % of the server's
   // CPU under 16 callers.
   absl::SetMutexDeadlockDetectionMode(absl::OnDeadlockCycle::kIgnore);
-  transmomo::SetProgramUsage(
+  std::vector<std::string> args = transmomo::ParseProgramFlags(
+      argc, argv,
       "transmomo [--server HOST:PORT] health|encode|decode|retarget|render|actor|convert|video "
       "...");
-  std::vector<std::string> storage;
-  std::vector<char*> normalized = NormalizeFlagNames(argc, argv, &storage);
-  std::vector<char*> positional =
-      absl::ParseCommandLine(static_cast<int>(normalized.size()), normalized.data());
-  std::vector<std::string> args(positional.begin() + 1, positional.end());
   if (args.empty()) {
     std::cerr << "transmomo: usage: transmomo [--server HOST:PORT] "
                  "health|encode|decode|retarget|render|actor|convert|video|bench ... (--help for "

@@ -33,7 +33,6 @@
 #include <vector>
 
 #include "absl/flags/flag.h"
-#include "absl/flags/parse.h"
 #include "absl/flags/usage.h"
 #include "absl/strings/str_cat.h"
 #include "absl/synchronization/mutex.h"
@@ -91,39 +90,16 @@ ABSL_FLAG(std::string, metrics_address, "0.0.0.0",
           "address the metrics port binds: IPv4 (0.0.0.0: every interface, 127.0.0.1: this "
           "host) or IPv6 ([::] or ::)");
 
-namespace {
-
-// absl flags use underscores; accept the documented dashed spellings (--insecure-no-auth).
-std::vector<char*> NormalizeFlagNames(int argc, char** argv, std::vector<std::string>* storage) {
-  storage->reserve(argc);
-  std::vector<char*> out;
-  for (int i = 0; i < argc; ++i) {
-    std::string a = argv[i];
-    if (i > 0 && a.size() > 2 && a.rfind("--", 0) == 0) {
-      for (size_t k = 2; k < a.size() && a[k] != '='; ++k) {
-        if (a[k] == '-') a[k] = '_';
-      }
-    }
-    storage->push_back(a);
-  }
-  for (auto& s : *storage) out.push_back(s.data());
-  return out;
-}
-
-}  // namespace
-
 int main(int argc, char** argv) {
   // Debian builds Abseil without NDEBUG, so every absl::Mutex lock (gRPC takes many per call)
   // would run the deadlock detector's graph bookkeeping: measured at about 7 % of the server's
   // CPU under 16 callers.
   absl::SetMutexDeadlockDetectionMode(absl::OnDeadlockCycle::kIgnore);
-  transmomo::SetProgramUsage(
+  transmomo::ParseProgramFlags(
+      argc, argv,
       "transmomo-server --listen HOST:PORT --model FILE "
       "--store sqlite:PATH|redis:HOST:PORT|memory (--api-keys FILE | --insecure-no-auth) "
       "[--tls-cert PEM --tls-key PEM [--tls-client-ca PEM]] [--metrics_port N]");
-  std::vector<std::string> storage;
-  std::vector<char*> args = NormalizeFlagNames(argc, argv, &storage);
-  absl::ParseCommandLine(static_cast<int>(args.size()), args.data());
   const std::string log_level = absl::GetFlag(FLAGS_log_level);
   const spdlog::level::level_enum level = spdlog::level::from_str(log_level);
   if (level == spdlog::level::off && log_level != "off") {  // from_str's answer to unknown names
