@@ -355,6 +355,12 @@ void ProfileToProto(const ActorProfile& p, v1::ActorProfile* out) {
   out->set_created_unix_ms(p.created_unix_ms);
   out->set_model_version(p.model_version);
   out->mutable_limb_lengths()->Assign(p.limb_lengths.begin(), p.limb_lengths.end());
+  if (!p.lift.empty()) {
+    v1::LiftGeometry* lift = out->mutable_lift();
+    lift->mutable_lengths()->Assign(p.lift.lengths.begin(), p.lift.lengths.end());
+    lift->mutable_depth_lengths()->Assign(p.lift.depth_lengths.begin(), p.lift.depth_lengths.end());
+    lift->set_facing(p.lift.facing);
+  }
 }
 
 RetargetMethod MethodFromProto(v1::RetargetMethod method) {

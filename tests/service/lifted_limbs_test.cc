@@ -128,6 +128,16 @@ TEST_F(LiftedLimbsTest, CreateActorStoresEightPositiveLimbLengths) {
   SetDeadline(&ctx);
   ASSERT_TRUE(stub_->GetActor(&ctx, get, &got).ok());
   EXPECT_EQ(got.profile().limb_lengths_size(), 8);
+  // The lift geometry shows too, as stored.
+  ASSERT_TRUE(got.profile().has_lift());
+  EXPECT_EQ(std::vector<float>(got.profile().lift().lengths().begin(),
+                               got.profile().lift().lengths().end()),
+            stored->lift.lengths);
+  EXPECT_EQ(std::vector<float>(got.profile().lift().depth_lengths().begin(),
+                               got.profile().lift().depth_lengths().end()),
+            stored->lift.depth_lengths);
+  EXPECT_EQ(got.profile().lift().facing(), stored->lift.facing);
+  EXPECT_EQ(got.profile().lift().lengths_size(), 8);
 }
 
 // Same body, same picture: every limb ratio is 1 and the hip path starts where it did, so the
