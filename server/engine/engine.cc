@@ -66,6 +66,16 @@ absl::Status NonFinite(const char* what) {
       absl::InternalError(absl::StrCat(what, ": the model produced non-finite values")));
 }
 
+// A result of the network's rate back at the clip's own frames (`rate`); INTERNAL as `what`
+// when it is not finite.
+absl::StatusOr<Decoded> AtClipRate(const NetworkRate& rate, DecodedSequence d, const char* what) {
+  d.joints2d = rate.FromNetwork(d.joints2d);
+  d.joints3d = rate.FromNetwork(d.joints3d);
+  Decoded out = FromModel(d);
+  if (!AllFinite(out.joints2d) || !AllFinite(out.joints3d)) return NonFinite(what);
+  return out;
+}
+
 absl::Status Stopped(const CallContext& call, const char* what, const char* when) {
   if (call.is_cancelled && call.is_cancelled()) {
     return absl::CancelledError(absl::StrCat(what, ": cancelled by the client ", when));
@@ -232,12 +242,7 @@ absl::StatusOr<Decoded> Engine::Retarget(const PreparedClip& source, const Codes
     tgt.view = FromVector(target.view, {kViewChannels});
     tgt.placement = ToModel(target.placement);
     const torch::Tensor& v = view == ViewChoice::kTarget ? tgt.view : src.view;
-    DecodedSequence d = impl_->retargeter.Retarget(src, tgt, v, yaw);
-    d.joints2d = rate.FromNetwork(d.joints2d);
-    d.joints3d = rate.FromNetwork(d.joints3d);
-    Decoded out = FromModel(d);
-    if (!AllFinite(out.joints2d) || !AllFinite(out.joints3d)) return NonFinite("retarget");
-    return out;
+    return AtClipRate(rate, impl_->retargeter.Retarget(src, tgt, v, yaw), "retarget");
   });
 }
 
@@ -253,12 +258,7 @@ absl::StatusOr<Decoded> RunLifted(const Engine::Impl& impl, const Retargeter& re
     const NetworkRate rate(source.frames, source.fps);
     const torch::Tensor joints = rate.ToNetwork(FromVector(source.xy, {source.frames, kJoints, 2}));
     auto src = retargeter.Encode(joints, /*with_structure=*/true, /*with_limb_lengths=*/true);
-    DecodedSequence d = lifted(joints, src);
-    d.joints2d = rate.FromNetwork(d.joints2d);
-    d.joints3d = rate.FromNetwork(d.joints3d);
-    Decoded out = FromModel(d);
-    if (!AllFinite(out.joints2d) || !AllFinite(out.joints3d)) return NonFinite("retarget");
-    return out;
+    return AtClipRate(rate, lifted(joints, src), "retarget");
   });
 }
 
@@ -318,12 +318,9 @@ absl::StatusOr<Decoded> Engine::RetargetLifted3dInline(const PreparedClip& sourc
     auto codes = CodesOf(both[1], target, /*structure_only=*/true, /*with_limb_lengths=*/true);
     if (!codes.ok()) return codes.status();
     *target_codes = *std::move(codes);
-    DecodedSequence d = Retargeter::RetargetLifted3d(joints, both[0], both[1], turn_to_target, yaw);
-    d.joints2d = rate.FromNetwork(d.joints2d);
-    d.joints3d = rate.FromNetwork(d.joints3d);
-    Decoded out = FromModel(d);
-    if (!AllFinite(out.joints2d) || !AllFinite(out.joints3d)) return NonFinite("retarget");
-    return out;
+    return AtClipRate(
+        rate, Retargeter::RetargetLifted3d(joints, both[0], both[1], turn_to_target, yaw),
+        "retarget");
   });
 }
 
