@@ -95,14 +95,8 @@ void Retargeter::EncodeFast(const torch::Tensor& joints, EncodedSequence* out, b
                             bool structure) const {
   const int64_t t = joints.size(0), tp = PaddedLength(t), l = tp / 8;
   const auto pixels = joints.to(torch::kFloat32).contiguous();
-  const float* p = pixels.data_ptr<float>();
-  const float scale = BodyHeight(p, t);
-  out->placement.scale = scale;
-  out->placement.start_x = p[2 * kMidHip];
-  out->placement.start_y = p[2 * kMidHip + 1];
   thread_local std::vector<float> x, rows;
-  x.resize(tp * kInputChannels);
-  ToLearningSpaceRows(p, t, tp, scale, *flat_stats_, x.data());
+  FastInput(pixels.data_ptr<float>(), t, &out->placement, &x);
   if (motion) {
     rows.resize(l * kMotionCodeChannels);
     if (tp <= options_.max_single_pass_frames) {
@@ -159,15 +153,31 @@ DecodedSequence Retargeter::DecodeFast(const torch::Tensor& motion, const torch:
                               decoded.begin() + 8 * s * kOutputChannels);
                   });
   }
-  const int64_t f = std::min<int64_t>(frames, 8 * l);
-  DecodedSequence result;
-  result.joints3d = torch::empty({f, kNumJoints, 3});
-  result.joints2d = torch::empty({f, kNumJoints, 2});
-  FromDecodedRows(decoded.data(), f, *flat_stats_, placement.scale, placement.start_x,
-                  placement.start_y, yaw, result.joints3d.data_ptr<float>(),
-                  result.joints2d.data_ptr<float>());
+  DecodedSequence result = FastOutput(decoded.data(), std::min<int64_t>(frames, 8 * l), placement,
+                                      yaw);
   TrimScratchBuffer(&rows);
   TrimScratchBuffer(&decoded);
+  return result;
+}
+
+void Retargeter::FastInput(const float* pixels, int64_t frames, SequencePlacement* placement,
+                           std::vector<float>* x) const {
+  const int64_t tp = PaddedLength(frames);
+  placement->scale = BodyHeight(pixels, frames);
+  placement->start_x = pixels[2 * kMidHip];
+  placement->start_y = pixels[2 * kMidHip + 1];
+  x->resize(tp * kInputChannels);
+  ToLearningSpaceRows(pixels, frames, tp, placement->scale, *flat_stats_, x->data());
+}
+
+DecodedSequence Retargeter::FastOutput(const float* decoded, int64_t frames,
+                                       const SequencePlacement& placement, double yaw) const {
+  DecodedSequence result;
+  result.joints3d = torch::empty({frames, kNumJoints, 3});
+  result.joints2d = torch::empty({frames, kNumJoints, 2});
+  FromDecodedRows(decoded, frames, *flat_stats_, placement.scale, placement.start_x,
+                  placement.start_y, yaw, result.joints3d.data_ptr<float>(),
+                  result.joints2d.data_ptr<float>());
   return result;
 }
 
@@ -325,14 +335,9 @@ std::vector<EncodedSequence> Retargeter::EncodeWithLift(
   for (size_t b = 0; b < m; ++b) {
     EncodedSequence& e = out[batch[b]];
     pixels[b] = sequences[batch[b]].to(torch::kFloat32).contiguous();
-    const float* p = pixels[b].data_ptr<float>();
     const int64_t t = pixels[b].size(0), tp = PaddedLength(t), l = tp / 8;
     e.frames = t;
-    e.placement.scale = BodyHeight(p, t);
-    e.placement.start_x = p[2 * kMidHip];
-    e.placement.start_y = p[2 * kMidHip + 1];
-    x[b].resize(tp * kInputChannels);
-    ToLearningSpaceRows(p, t, tp, e.placement.scale, *flat_stats_, x[b].data());
+    FastInput(pixels[b].data_ptr<float>(), t, &e.placement, &x[b]);
     motion_rows[b].resize(l * kMotionCodeChannels);
     e.body = torch::empty({kBodyCodeChannels});
     e.view = torch::empty({kViewCodeChannels});
@@ -349,11 +354,7 @@ std::vector<EncodedSequence> Retargeter::EncodeWithLift(
     const int64_t l = decode[b].l, f = std::min<int64_t>(e.frames, 8 * l);
     e.motion = torch::empty({kMotionCodeChannels, l});  // EncodedSequence's [128, L]
     TransposeInto(motion_rows[b].data(), l, kMotionCodeChannels, e.motion.data_ptr<float>());
-    auto recon = torch::empty({f, kNumJoints, 3});
-    auto projected = torch::empty({f, kNumJoints, 2});
-    FromDecodedRows(decoded[b].data(), f, *flat_stats_, e.placement.scale, e.placement.start_x,
-                    e.placement.start_y, 0.0, recon.data_ptr<float>(), projected.data_ptr<float>());
-    SetLiftGeometry(pixels[b], recon, &e);
+    SetLiftGeometry(pixels[b], FastOutput(decoded[b].data(), f, e.placement, 0.0).joints3d, &e);
   }
   return out;
 }

@@ -179,6 +179,12 @@ class Retargeter {
   // joints [T, 15, 2] pixels, and the placement, into *out.
   void EncodeFast(const torch::Tensor& joints, EncodedSequence* out, bool motion,
                   bool structure) const;
+  // The fast path's ends: pixels [frames, 15, 2] -> the placement and the learning-space rows
+  // x [PaddedLength(frames), 30]; decoded rows [frames, 45] -> joints placed in pixels.
+  void FastInput(const float* pixels, int64_t frames, SequencePlacement* placement,
+                 std::vector<float>* x) const;
+  DecodedSequence FastOutput(const float* decoded, int64_t frames,
+                             const SequencePlacement& placement, double yaw) const;
   bool EncodesFast(int64_t frames) const;
   bool DecodesFast(int64_t code_steps) const;
   DecodedSequence DecodeFast(const torch::Tensor& motion, const torch::Tensor& body,

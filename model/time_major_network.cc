@@ -38,6 +38,8 @@ float* Ensure(std::vector<float>* v, int64_t n) {
 
 // Row i of a sequence of n rows reflection-padded (the edge row not repeated), i in [-n+1, 2n-1).
 int64_t Reflect(int64_t i, int64_t n) { return i < 0 ? -i : (i >= n ? 2 * (n - 1) - i : i); }
+// The same padded by symmetry (the edge row repeated: -1 -> 0, -2 -> 1, n -> n-1), i in [-n, 2n).
+int64_t Symmetric(int64_t i, int64_t n) { return i < 0 ? -1 - i : (i >= n ? 2 * n - 1 - i : i); }
 
 void Sgemm(int64_t m, int64_t n, int64_t k, const float* a, int64_t lda, const float* b,
            int64_t ldb, float beta, float* c, int64_t ldc) {
@@ -228,9 +230,8 @@ void TimeMajorNetwork::RunUpsampleConv(const UpsampleConv& layer, const std::vec
     float* windows = block + 2 * width;
     for (int64_t r = 0; r <= l; ++r) {
       for (int64_t j = 0; j < 4; ++j) {
-        const int64_t i = r - 2 + j;  // symmetric padding: -1 -> 0, -2 -> 1, l -> l-1, ...
-        std::memcpy(windows + r * width + j * c,
-                    x + (i < 0 ? -1 - i : (i >= l ? 2 * l - 1 - i : i)) * c, c * sizeof(float));
+        std::memcpy(windows + r * width + j * c, x + Symmetric(r - 2 + j, l) * c,
+                    c * sizeof(float));
       }
     }
     std::memcpy(windows + (l + 1) * width, block, 2 * width * sizeof(float));
