@@ -5,18 +5,11 @@
 
 #include <atomic>
 #include <chrono>
-#include <cmath>
 #include <optional>
 #include <string>
-#include <tuple>
 #include <utility>
 
-#include "absl/strings/ascii.h"
-#include "absl/strings/cord.h"
-#include "absl/strings/escaping.h"
-#include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
-#include "absl/strings/str_replace.h"
 #include "absl/time/clock.h"
 #include "server/actors/actor_library.h"
 #include "server/api/proto_conversion.h"
@@ -82,6 +75,18 @@ absl::StatusOr<std::string> RetargeterService::Authenticate(
                                    x_api_key ? &*x_api_key : nullptr);
 }
 
+absl::Status RetargeterService::Authorized(const grpc::ServerContextBase& ctx,
+                                           const RpcBody& body) const {
+  auto tenant = Authenticate(ctx);
+  return tenant.ok() ? body(*tenant) : tenant.status();
+}
+
+grpc::Status RetargeterService::Serve(grpc::ServerContextBase* ctx, const char* rpc,
+                                      const RpcBody& body) {
+  const absl::Time start = absl::Now();
+  return Finish(rpc, Authorized(*ctx, body), start);
+}
+
 CallContext RetargeterService::Call(grpc::ServerContextBase* ctx) const {
   CallContext call;
   call.deadline = ClientDeadline(ctx);
@@ -109,7 +114,7 @@ grpc::Status RetargeterService::Finish(const char* rpc, const absl::Status& s, a
 
 grpc::ServerUnaryReactor* RetargeterService::RunOnExecutor(grpc::CallbackServerContext* ctx,
                                                            const char* rpc,
-                                                           std::function<absl::Status()> work) {
+                                                           RpcBody work) {
   const absl::Time start = absl::Now();
   grpc::ServerUnaryReactor* reactor = ctx->DefaultReactor();
   CallExecutor::Task task = [this, ctx, rpc, start, reactor, work = std::move(work)] {
@@ -121,7 +126,7 @@ grpc::ServerUnaryReactor* RetargeterService::RunOnExecutor(grpc::CallbackServerC
     } else if (ctx->IsCancelled()) {
       s = absl::CancelledError("cancelled by the client while queued for a model worker");
     } else {
-      s = work();
+      s = Authorized(*ctx, work);
     }
     reactor->Finish(Finish(rpc, s, start));
   };
@@ -137,9 +142,8 @@ grpc::ServerUnaryReactor* RetargeterService::RunOnExecutor(grpc::CallbackServerC
   return reactor;
 }
 
-absl::Status RetargeterService::EncodeImpl(grpc::ServerContextBase* ctx,
+absl::Status RetargeterService::EncodeImpl(grpc::ServerContextBase* ctx, const std::string& tenant,
                                            const v1::EncodeRequest* req, v1::EncodeResponse* resp) {
-  if (auto tenant = Authenticate(*ctx); !tenant.ok()) return tenant.status();
   if (!req->has_sequence()) return absl::InvalidArgumentError("sequence: required");
   auto prepared =
       PrepareSequence(req->sequence(), req->smoothing_sigma(), "sequence", "smoothing_sigma");
@@ -155,12 +159,11 @@ absl::Status RetargeterService::EncodeImpl(grpc::ServerContextBase* ctx,
 grpc::ServerUnaryReactor* RetargeterService::Encode(grpc::CallbackServerContext* ctx,
                                                     const v1::EncodeRequest* req,
                                                     v1::EncodeResponse* resp) {
-  return RunOnExecutor(ctx, "Encode", [=] { return EncodeImpl(ctx, req, resp); });
+  return RunOnExecutor(ctx, "Encode", [=](const std::string& tenant) { return EncodeImpl(ctx, tenant, req, resp); });
 }
 
-absl::Status RetargeterService::DecodeImpl(grpc::ServerContextBase* ctx,
+absl::Status RetargeterService::DecodeImpl(grpc::ServerContextBase* ctx, const std::string& tenant,
                                            const v1::DecodeRequest* req, v1::DecodeResponse* resp) {
-  if (auto tenant = Authenticate(*ctx); !tenant.ok()) return tenant.status();
   auto codes = DecodeCodesFromProto(*req, limits_);
   if (!codes.ok()) return codes.status();
   auto decoded = engine_->Decode(*codes, req->yaw(), Call(ctx));
@@ -175,15 +178,13 @@ absl::Status RetargeterService::DecodeImpl(grpc::ServerContextBase* ctx,
 grpc::ServerUnaryReactor* RetargeterService::Decode(grpc::CallbackServerContext* ctx,
                                                     const v1::DecodeRequest* req,
                                                     v1::DecodeResponse* resp) {
-  return RunOnExecutor(ctx, "Decode", [=] { return DecodeImpl(ctx, req, resp); });
+  return RunOnExecutor(ctx, "Decode", [=](const std::string& tenant) { return DecodeImpl(ctx, tenant, req, resp); });
 }
 
-absl::Status RetargeterService::RetargetImpl(grpc::ServerContextBase* ctx,
+absl::Status RetargeterService::RetargetImpl(grpc::ServerContextBase* ctx, const std::string& tenant,
                                              const v1::RetargetRequest* req,
                                              v1::RetargetResponse* resp) {
-  auto tenant = Authenticate(*ctx);
-  if (!tenant.ok()) return tenant.status();
-  auto plan = PlanRetarget(*req, "", *tenant);
+  auto plan = PlanRetarget(*req, "", tenant);
   if (!plan.ok()) return plan.status();
   auto r = RunRetarget(*engine_, *plan, Call(ctx));
   if (!r.ok()) return r.status();
@@ -200,7 +201,7 @@ absl::Status RetargeterService::RetargetImpl(grpc::ServerContextBase* ctx,
 grpc::ServerUnaryReactor* RetargeterService::Retarget(grpc::CallbackServerContext* ctx,
                                                       const v1::RetargetRequest* req,
                                                       v1::RetargetResponse* resp) {
-  return RunOnExecutor(ctx, "Retarget", [=] { return RetargetImpl(ctx, req, resp); });
+  return RunOnExecutor(ctx, "Retarget", [=](const std::string& tenant) { return RetargetImpl(ctx, tenant, req, resp); });
 }
 
 absl::Status RetargeterService::RenderViewImpl(grpc::ServerContext* ctx,
@@ -264,19 +265,15 @@ absl::Status RetargeterService::RenderViewImpl(grpc::ServerContext* ctx,
 grpc::Status RetargeterService::RenderView(grpc::ServerContext* ctx,
                                            const v1::RenderViewRequest* req,
                                            grpc::ServerWriter<v1::RenderViewResponse>* writer) {
-  const absl::Time start = absl::Now();
-  auto tenant = Authenticate(*ctx);
-  if (!tenant.ok()) return Finish("RenderView", tenant.status(), start);
-  return Finish("RenderView", RenderViewImpl(ctx, *req, writer, *tenant), start);
+  return Serve(ctx, "RenderView", [&](const std::string& tenant) {
+    return RenderViewImpl(ctx, *req, writer, tenant);
+  });
 }
 
 grpc::Status RetargeterService::CreateActor(grpc::ServerContext* ctx,
                                             const v1::CreateActorRequest* req,
                                             v1::CreateActorResponse* resp) {
-  const absl::Time start = absl::Now();
-  auto run = [&]() -> absl::Status {
-    auto tenant = Authenticate(*ctx);
-    if (!tenant.ok()) return tenant.status();
+  return Serve(ctx, "CreateActor", [&](const std::string& tenant) -> absl::Status {
     if (auto s = ValidateActorId(req->actor_id()); !s.ok()) return s;
     if (!req->has_sequence()) return absl::InvalidArgumentError("sequence: required");
     auto prepared =
@@ -287,7 +284,7 @@ grpc::Status RetargeterService::CreateActor(grpc::ServerContext* ctx,
                                  /*with_limb_lengths=*/true);
     if (!codes.ok()) return codes.status();
     bool replaced = false;
-    auto p = actors_.Create(*tenant, req->actor_id(), *codes, prepared->frames, req->overwrite(),
+    auto p = actors_.Create(tenant, req->actor_id(), *codes, prepared->frames, req->overwrite(),
                             &replaced);
     if (!p.ok()) return p.status();
     resp->set_model_version(engine_->model_version());
@@ -295,54 +292,41 @@ grpc::Status RetargeterService::CreateActor(grpc::ServerContext* ctx,
     resp->set_filled_points(static_cast<int32_t>(prepared->filled_points));
     resp->set_replaced(replaced);
     return absl::OkStatus();
-  };
-  return Finish("CreateActor", run(), start);
+  });
 }
 
 grpc::Status RetargeterService::GetActor(grpc::ServerContext* ctx, const v1::GetActorRequest* req,
                                          v1::GetActorResponse* resp) {
-  const absl::Time start = absl::Now();
-  auto run = [&]() -> absl::Status {
-    auto tenant = Authenticate(*ctx);
-    if (!tenant.ok()) return tenant.status();
-    auto p = actors_.Get(*tenant, req->actor_id());
+  return Serve(ctx, "GetActor", [&](const std::string& tenant) -> absl::Status {
+    auto p = actors_.Get(tenant, req->actor_id());
     if (!p.ok()) return p.status();
     resp->set_model_version(engine_->model_version());
     ProfileToProto(*p, resp->mutable_profile());
     return absl::OkStatus();
-  };
-  return Finish("GetActor", run(), start);
+  });
 }
 
 grpc::Status RetargeterService::ListActors(grpc::ServerContext* ctx,
                                            const v1::ListActorsRequest* req,
                                            v1::ListActorsResponse* resp) {
-  const absl::Time start = absl::Now();
-  auto run = [&]() -> absl::Status {
-    auto tenant = Authenticate(*ctx);
-    if (!tenant.ok()) return tenant.status();
-    auto page = actors_.List(*tenant, req->page_size(), req->page_token());
+  return Serve(ctx, "ListActors", [&](const std::string& tenant) -> absl::Status {
+    auto page = actors_.List(tenant, req->page_size(), req->page_token());
     if (!page.ok()) return page.status();
     resp->set_model_version(engine_->model_version());
     for (const auto& p : page->actors) ProfileToProto(p, resp->add_actors());
     resp->set_next_page_token(page->next_page_token);
     return absl::OkStatus();
-  };
-  return Finish("ListActors", run(), start);
+  });
 }
 
 grpc::Status RetargeterService::DeleteActor(grpc::ServerContext* ctx,
                                             const v1::DeleteActorRequest* req,
                                             v1::DeleteActorResponse* resp) {
-  const absl::Time start = absl::Now();
-  auto run = [&]() -> absl::Status {
-    auto tenant = Authenticate(*ctx);
-    if (!tenant.ok()) return tenant.status();
-    if (auto s = actors_.Delete(*tenant, req->actor_id()); !s.ok()) return s;
+  return Serve(ctx, "DeleteActor", [&](const std::string& tenant) -> absl::Status {
+    if (auto s = actors_.Delete(tenant, req->actor_id()); !s.ok()) return s;
     resp->set_model_version(engine_->model_version());
     return absl::OkStatus();
-  };
-  return Finish("DeleteActor", run(), start);
+  });
 }
 
 }  // namespace transmomo::server

@@ -108,16 +108,25 @@ class RetargeterService final : public RetargeterServiceBase {
 
  private:
   // The bodies of the model RPCs, run on the executor.
-  absl::Status EncodeImpl(grpc::ServerContextBase* ctx, const v1::EncodeRequest* req,
+  absl::Status EncodeImpl(grpc::ServerContextBase* ctx, const std::string& tenant,
+                          const v1::EncodeRequest* req,
                           v1::EncodeResponse* resp);
-  absl::Status DecodeImpl(grpc::ServerContextBase* ctx, const v1::DecodeRequest* req,
+  absl::Status DecodeImpl(grpc::ServerContextBase* ctx, const std::string& tenant,
+                          const v1::DecodeRequest* req,
                           v1::DecodeResponse* resp);
-  absl::Status RetargetImpl(grpc::ServerContextBase* ctx, const v1::RetargetRequest* req,
+  absl::Status RetargetImpl(grpc::ServerContextBase* ctx, const std::string& tenant,
+                            const v1::RetargetRequest* req,
                             v1::RetargetResponse* resp);
-  // Queues `work` (an RPC's body) on the executor and finishes the call's reactor with its
-  // status (Finish below); RESOURCE_EXHAUSTED at once when the queue is full.
+  // An RPC's body, given the caller's tenant.
+  using RpcBody = std::function<absl::Status(const std::string& tenant)>;
+  // Queues `work` on the executor, where it runs Authorized, and finishes the call's reactor
+  // with its status (Finish below); RESOURCE_EXHAUSTED at once when the queue is full.
   grpc::ServerUnaryReactor* RunOnExecutor(grpc::CallbackServerContext* ctx, const char* rpc,
-                                          std::function<absl::Status()> work);
+                                          RpcBody work);
+  // A sync-API RPC: Authorized, then Finish.
+  grpc::Status Serve(grpc::ServerContextBase* ctx, const char* rpc, const RpcBody& body);
+  // body(the caller's tenant), or Authenticate's UNAUTHENTICATED without running it.
+  absl::Status Authorized(const grpc::ServerContextBase& ctx, const RpcBody& body) const;
   // The caller's tenant ("" without authentication), or UNAUTHENTICATED. The one place that
   // reads the key from the call's metadata.
   absl::StatusOr<std::string> Authenticate(const grpc::ServerContextBase& ctx) const;
