@@ -29,7 +29,11 @@ find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 find_package(prometheus-cpp CONFIG REQUIRED)  # the server's /metrics (server/metrics/metrics.h)
 
 add_subdirectory(common)
+# The serving network (model/), and beside it what trains and judges it.
 add_subdirectory(model)
+add_subdirectory(mocap)
+add_subdirectory(training)
+add_subdirectory(evaluation)
 add_subdirectory(tools)
 # The service: label-map rendering (no LibTorch), the gRPC API, the server and the client CLI.
 add_subdirectory(render)

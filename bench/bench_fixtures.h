@@ -13,8 +13,8 @@
 #include "model/model_file.h"
 #include "model/retargeter.h"
 #include "model/synthetic_motion.h"
-#include "model/training/mocap_sampler.h"
-#include "model/training/trainer.h"
+#include "training/mocap_sampler.h"
+#include "training/trainer.h"
 
 namespace transmomo {
 

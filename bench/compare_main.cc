@@ -35,8 +35,8 @@
 #include "model/safetensors.h"
 #include "model/skeleton.h"
 #include "model/time_major_network.h"
-#include "model/training/heap_settings.h"
 #include "nlohmann/json.hpp"
+#include "training/heap_settings.h"
 
 ABSL_FLAG(std::string, write_inputs, "", "write the shared inputs to this safetensors file, exit");
 ABSL_FLAG(std::string, inputs, "", "time our path on the inputs in this file (--write_inputs)");
@@ -315,7 +315,7 @@ int TimeOurs(const std::string& path, const std::vector<int64_t>& frames,
 }  // namespace transmomo
 
 int main(int argc, char** argv) {
-  // As transmomo-train runs (the training step's case); see model/training/heap_settings.h.
+  // As transmomo-train runs (the training step's case); see training/heap_settings.h.
   transmomo::RestartWithTrainingHeapSettings(argv);
   transmomo::SetProgramUsage(
       "transmomo-bench-compare [--frames ...] [--threads ...]: our side of "

@@ -1,5 +1,5 @@
 // libFuzzer target "asf_amc": Acclaim ASF skeletons and AMC motions
-// (model/mocap/asf_amc_reader.h) all the way to the training clip: ParseAsf, ParseAmc,
+// (mocap/asf_amc_reader.h) all the way to the training clip: ParseAsf, ParseAmc,
 // AsfAmcToMotionClip and MotionClipToClip15. Input: the ASF file, a line "---", the AMC file
 // (fuzz_support.h; without the line, only the ASF is read).
 //
@@ -10,8 +10,8 @@
 #include <cmath>
 
 #include "fuzz/fuzz_support.h"
-#include "model/mocap/asf_amc_reader.h"
-#include "model/mocap/clip_loader.h"
+#include "mocap/asf_amc_reader.h"
+#include "mocap/clip_loader.h"
 
 namespace {
 

@@ -1,4 +1,4 @@
-// libFuzzer target "bvh": Biovision BVH files (model/mocap/bvh_reader.h) all the way to the
+// libFuzzer target "bvh": Biovision BVH files (mocap/bvh_reader.h) all the way to the
 // training clip: ParseBvh, BvhToMotionClip (FK setup, position-channel mode detection) and
 // MotionClipToClip15 (15-joint mapping, FK of every frame, resampling to 30 fps). Input: the
 // file's bytes.
@@ -10,8 +10,8 @@
 #include <cmath>
 
 #include "fuzz/fuzz_support.h"
-#include "model/mocap/bvh_reader.h"
-#include "model/mocap/clip_loader.h"
+#include "mocap/bvh_reader.h"
+#include "mocap/clip_loader.h"
 
 namespace {
 

@@ -1,9 +1,7 @@
-# model/: the TransMoMo network, skeleton maths, pre/post-processing, training and evaluation.
-# No protobuf and no gRPC in here.
-add_subdirectory(mocap)
-
-find_package(OpenMP REQUIRED)
-
+# model/: the serving network: skeleton maths, the TransMoMo network and its weights file,
+# pre/post-processing, lifting and the perturbations the decoder's yaw shares with training.
+# Training (training/), mocap reading (mocap/) and evaluation (evaluation/) are libraries of
+# their own that build on this one; the server links none of them. No protobuf or gRPC here.
 add_library(transmomo_model STATIC
   fast_dropout.cc
   keypoint_preparation.cc
@@ -26,31 +24,6 @@ target_include_directories(transmomo_model PUBLIC ${PROJECT_SOURCE_DIR}
 find_library(TRANSMOMO_DNNL NAMES dnnl REQUIRED)
 find_path(TRANSMOMO_DNNL_INCLUDE dnnl.h REQUIRED)
 target_link_libraries(transmomo_model PUBLIC ${TORCH_LIBRARIES} absl::status absl::statusor
-  absl::strings PRIVATE transmomo_mocap nlohmann_json::nlohmann_json ${TRANSMOMO_DNNL})
+  absl::strings PRIVATE transmomo_resample nlohmann_json::nlohmann_json ${TRANSMOMO_DNNL})
 target_compile_options(transmomo_model PUBLIC ${TORCH_CXX_FLAGS} PRIVATE ${TRANSMOMO_WARNINGS})
 
-add_library(transmomo_training STATIC
-  training/batch_mix.cc
-  training/batch_queue.cc
-  training/distributed.cc
-  training/heap_settings.cc
-  training/losses.cc
-  training/mocap_corpus.cc
-  training/mocap_sampler.cc
-  training/sequence_sampler.cc
-  training/trainer.cc
-)
-target_link_libraries(transmomo_training PUBLIC transmomo_model transmomo_mocap
-  PRIVATE OpenMP::OpenMP_CXX)
-target_compile_options(transmomo_training PRIVATE ${TRANSMOMO_WARNINGS})
-
-# The ground-truth retargeting benchmark (transmomo-eval's engine).
-add_library(transmomo_evaluation STATIC
-  evaluation/baselines.cc
-  evaluation/benchmark.cc
-  evaluation/characters.cc
-  evaluation/metrics.cc
-  evaluation/still_rules.cc
-)
-target_link_libraries(transmomo_evaluation PUBLIC transmomo_training transmomo_mocap)
-target_compile_options(transmomo_evaluation PRIVATE ${TRANSMOMO_WARNINGS})

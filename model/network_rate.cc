@@ -4,21 +4,21 @@
 #include <cmath>
 #include <vector>
 
-#include "model/mocap/resample.h"
+#include "common/resample.h"
 
 namespace transmomo {
 namespace {
 
 // joints [T, 15, D] at src_fps -> [out_frames, 15, D] at dst_fps, by the project's linear-in-time
-// resampler (model/mocap/resample.h); the rates put the last frames together, so it gives
+// resampler (common/resample.h); the rates put the last frames together, so it gives
 // exactly out_frames.
 torch::Tensor Resample(const torch::Tensor& joints, double src_fps, double dst_fps,
                        int64_t out_frames) {
   const auto in = joints.to(torch::kFloat32).contiguous();
   const int64_t per_frame = in.numel() / in.size(0);
-  absl::StatusOr<std::vector<float>> out = mocap::ResampleLinear(
-      std::vector<float>(in.data_ptr<float>(), in.data_ptr<float>() + in.numel()),
-      static_cast<int>(per_frame), src_fps, dst_fps);
+  absl::StatusOr<std::vector<float>> out =
+      ResampleLinear(std::vector<float>(in.data_ptr<float>(), in.data_ptr<float>() + in.numel()),
+                     static_cast<int>(per_frame), src_fps, dst_fps);
   TORCH_CHECK(out.ok(), out.status().ToString());
   TORCH_CHECK(static_cast<int64_t>(out->size()) == out_frames * per_frame, "resampled to ",
               out->size() / per_frame, " frames, expected ", out_frames);

@@ -1,7 +1,7 @@
 // network_rate.h: running the network at the frame rate it was trained at. The motion encoder
 // and the decoder learned motion sampled at kNetworkFps (64-frame windows of 30 fps mocap), and
 // their error grows on slower clips. A clip slower than kMinNativeFps is therefore resampled up
-// to kNetworkFps (linearly in time, mocap::ResampleLinear) before the network, and the result is
+// to kNetworkFps (linearly in time, ResampleLinear) before the network, and the result is
 // resampled back to the clip's own frames.
 //
 // Measured on the ground-truth benchmark (transmomo-eval --fps F --min_native_fps 0 or 29,

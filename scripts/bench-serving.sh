@@ -31,7 +31,7 @@ reference() {
     "${protocol[@]}" > "$1"
 }
 reference "$work/reference_before.json"
-# The reference once more with glibc's heap tunables (model/training/heap_settings.h): its
+# The reference once more with glibc's heap tunables (training/heap_settings.h): its
 # batch rate has a slow and a fast mode that depend on whether its buffers stay in the heap,
 # and with the tunables it stays in the fast one (docs/performance.md).
 MALLOC_MMAP_THRESHOLD_=1073741824 MALLOC_TRIM_THRESHOLD_=1073741824 MALLOC_TOP_PAD_=268435456 \

@@ -62,3 +62,13 @@ foreach(pair "transmomo-server:--listen" "transmomo:--server" "transmomo-train:-
       PASS_REGULAR_EXPRESSION "^${binary}: ${binary} .*Flags from .*\n +${flag} ")
   endif()
 endforeach()
+
+# Layering: the server links the serving network only (no training, mocap reading or
+# evaluation), and the client links no LibTorch.
+add_test(NAME server_links_no_training_mocap_or_evaluation
+  COMMAND ${PROJECT_SOURCE_DIR}/tests/layering/check_links.sh
+    ${CMAKE_BINARY_DIR}/server/CMakeFiles/transmomo-server.dir/link.txt
+    "libtransmomo_(training|mocap|evaluation|training_run)\\.a")
+add_test(NAME client_links_no_libtorch
+  COMMAND ${PROJECT_SOURCE_DIR}/tests/layering/check_links.sh
+    ${CMAKE_BINARY_DIR}/client/CMakeFiles/transmomo.dir/link.txt "libtorch|libc10|transmomo_model")

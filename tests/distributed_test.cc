@@ -1,6 +1,6 @@
 // Data-parallel training with c10d/Gloo: two ranks on loopback hold identical weights after
 // every step, and match a single process trained on the combined batch.
-#include "model/training/distributed.h"
+#include "training/distributed.h"
 
 #include <gtest/gtest.h>
 #include <netinet/in.h>
@@ -10,8 +10,8 @@
 #include <thread>
 
 #include "model/synthetic_motion.h"
-#include "model/training/mocap_sampler.h"
-#include "model/training/trainer.h"
+#include "training/mocap_sampler.h"
+#include "training/trainer.h"
 
 namespace transmomo {
 namespace {

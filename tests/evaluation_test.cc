@@ -7,12 +7,12 @@
 #include <filesystem>
 #include <fstream>
 
-#include "model/evaluation/baselines.h"
-#include "model/evaluation/benchmark.h"
-#include "model/evaluation/characters.h"
-#include "model/evaluation/metrics.h"
+#include "evaluation/baselines.h"
+#include "evaluation/benchmark.h"
+#include "evaluation/characters.h"
+#include "evaluation/metrics.h"
+#include "mocap/clip_loader.h"
 #include "model/perturbation.h"
-#include "model/mocap/clip_loader.h"
 #include "model/skeleton.h"
 #include "model/synthetic_motion.h"
 

@@ -1,5 +1,5 @@
 // Loss functions against literal computations (model-reference.md §3.3).
-#include "model/training/losses.h"
+#include "training/losses.h"
 
 #include <gtest/gtest.h>
 

@@ -1,7 +1,7 @@
-// The video pipelines' still-alignment rules (model/evaluation/still_rules.h) on a synthetic
+// The video pipelines' still-alignment rules (evaluation/still_rules.h) on a synthetic
 // walk: a still that is the calibration frame changes nothing; a still whose limbs are longer
 // makes the calibration frame into that still; a zero-length segment is not turned into inf.
-#include "model/evaluation/still_rules.h"
+#include "evaluation/still_rules.h"
 
 #include <gtest/gtest.h>
 

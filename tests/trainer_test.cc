@@ -1,7 +1,7 @@
 // Training on tiny synthetic data: the loss falls, checkpoints resume exactly, the sampler keeps
 // one body per pair, and the cross-motion loss behaves (zero for a perfect decode, gradient
 // reaching the body encoder).
-#include "model/training/trainer.h"
+#include "training/trainer.h"
 
 #include <gtest/gtest.h>
 
@@ -10,9 +10,9 @@
 #include "model/perturbation.h"
 #include "model/skeleton.h"
 #include "model/synthetic_motion.h"
-#include "model/training/batch_queue.h"
-#include "model/training/losses.h"
-#include "model/training/mocap_sampler.h"
+#include "training/batch_queue.h"
+#include "training/losses.h"
+#include "training/mocap_sampler.h"
 
 namespace transmomo {
 namespace {

@@ -14,18 +14,18 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_split.h"
-#include "model/mocap/resample.h"
+#include "common/resample.h"
 #include "model/model_file.h"
 #include "model/skeleton.h"
 #include "model/synthetic_motion.h"
-#include "model/training/batch_mix.h"
-#include "model/training/mocap_sampler.h"
-#include "model/training/sequence_sampler.h"
-#include "model/training/trainer.h"
 #include "tests/mocap/test_util.h"
 #include "tools/loss_log.h"
 #include "tools/training_data.h"
 #include "tools/training_run.h"
+#include "training/batch_mix.h"
+#include "training/mocap_sampler.h"
+#include "training/sequence_sampler.h"
+#include "training/trainer.h"
 
 namespace transmomo {
 namespace {
@@ -207,7 +207,7 @@ TEST(PrepareTrainingClipTest, FillsMissingPointsAndResamplesToTheTrainingRate) {
   k.confidence[7 * kNumJoints + kLWrist] = 0;
   auto clip = PrepareTrainingClip(k, 60);
   ASSERT_TRUE(clip.ok()) << clip.status();
-  EXPECT_EQ(clip->frames, mocap::ResampledFrameCount(121, 60, 30));  // 61
+  EXPECT_EQ(clip->frames, ResampledFrameCount(121, 60, 30));  // 61
   EXPECT_EQ(clip->filled_points, 13 + 1);  // neck and mid-hip are recomputed, not filled
   for (float v : clip->xy) ASSERT_TRUE(std::isfinite(v));
 }

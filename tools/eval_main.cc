@@ -19,12 +19,12 @@
 #include "absl/flags/usage.h"
 #include "absl/strings/str_format.h"
 #include "common/program_usage.h"
-#include "model/evaluation/benchmark.h"
+#include "evaluation/benchmark.h"
 #include "model/model_file.h"
 #include "model/safetensors.h"
 #include "model/skeleton.h"
-#include "model/training/mocap_corpus.h"
 #include "render/pose_drawing.h"
+#include "training/mocap_corpus.h"
 
 ABSL_FLAG(std::vector<std::string>, data, {}, "folders of BVH / ASF-AMC clips (comma-separated)");
 ABSL_FLAG(std::vector<std::string>, exclude, {}, "skip files whose path contains one of these");

@@ -38,10 +38,10 @@
 #include "absl/flags/parse.h"
 #include "absl/flags/usage.h"
 #include "common/program_usage.h"
-#include "model/training/heap_settings.h"
 #include "spdlog/spdlog.h"
 #include "tools/training_data.h"
 #include "tools/training_run.h"
+#include "training/heap_settings.h"
 
 ABSL_FLAG(std::vector<std::string>, data, {},
           "training data (comma-separated): motion-capture folders and 2D keypoint sequences (an "

@@ -17,7 +17,7 @@
 #include "formats/file_io.h"
 #include "formats/mediapipe_json.h"
 #include "formats/openpose_reader.h"
-#include "model/mocap/clip_loader.h"
+#include "mocap/clip_loader.h"
 #include "model/skeleton.h"
 
 namespace transmomo {

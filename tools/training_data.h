@@ -24,7 +24,7 @@
 #include <vector>
 
 #include "absl/status/statusor.h"
-#include "model/training/sequence_sampler.h"
+#include "training/sequence_sampler.h"
 
 namespace transmomo {
 

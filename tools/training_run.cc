@@ -1,6 +1,8 @@
 // transmomo-train's run, export and 2D evaluation; see training_run.h.
 #include "tools/training_run.h"
 
+#include <torch/torch.h>
+
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -8,24 +10,22 @@
 #include <optional>
 #include <set>
 
-#include <torch/torch.h>
-
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_join.h"
 #include "absl/time/clock.h"
 #include "absl/time/time.h"
 #include "model/model_file.h"
-#include "model/training/batch_mix.h"
-#include "model/training/batch_queue.h"
-#include "model/training/distributed.h"
-#include "model/training/mocap_corpus.h"
-#include "model/training/mocap_sampler.h"
-#include "model/training/sequence_sampler.h"
-#include "model/training/trainer.h"
 #include "spdlog/spdlog.h"
 #include "tools/loss_log.h"
 #include "tools/training_data.h"
+#include "training/batch_mix.h"
+#include "training/batch_queue.h"
+#include "training/distributed.h"
+#include "training/mocap_corpus.h"
+#include "training/mocap_sampler.h"
+#include "training/sequence_sampler.h"
+#include "training/trainer.h"
 
 namespace transmomo {
 namespace {

@@ -9,7 +9,7 @@
 //
 // Batches: with both kinds of data, round(data_2d_fraction x batch) rows of every batch are 2D
 // windows and the rest mocap (batch_mix.h); with one kind, every row. The losses a 2D row gets
-// are listed in model/training/trainer.h (the paper's; the cross-motion and cross-view terms
+// are listed in training/trainer.h (the paper's; the cross-motion and cross-view terms
 // need mocap and use the mocap rows only).
 //
 // Fine-tuning (init): the auto-encoder, the discriminator (when the file holds one; otherwise

@@ -1,13 +1,13 @@
 // asf_amc_reader_test.cc: ASF/AMC parsing and Acclaim FK (L = C M C^-1) on a
 // tiny hand-written skeleton with a hand-computed answer.
-#include "model/mocap/asf_amc_reader.h"
+#include "mocap/asf_amc_reader.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "model/mocap/clip_loader.h"
-#include "model/mocap/motion_clip.h"
+#include "mocap/clip_loader.h"
+#include "mocap/motion_clip.h"
 #include "tests/mocap/test_util.h"
 
 namespace transmomo::mocap {

@@ -1,11 +1,11 @@
 // bone_chains_test.cc: scaling a limb chain changes exactly the intended bone
 // lengths, keeps every bone direction, the rotations and the root trajectory.
-#include "model/mocap/bone_chains.h"
+#include "mocap/bone_chains.h"
 
 #include <gtest/gtest.h>
 
 #include "absl/strings/str_cat.h"
-#include "model/mocap/bvh_reader.h"
+#include "mocap/bvh_reader.h"
 #include "tests/mocap/test_util.h"
 
 namespace transmomo::mocap {

@@ -1,14 +1,14 @@
 // bvh_reader_test.cc: BVH parsing, validation errors, rotation order, position
 // channels (6-channel non-root joints, replace vs add) and FK on hand-written
 // fixtures whose answers are worked out by hand in the comments.
-#include "model/mocap/bvh_reader.h"
+#include "mocap/bvh_reader.h"
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
 
 #include "absl/strings/str_cat.h"
-#include "model/mocap/motion_clip.h"
+#include "mocap/motion_clip.h"
 #include "tests/mocap/test_util.h"
 
 namespace transmomo::mocap {

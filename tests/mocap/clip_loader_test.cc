@@ -1,7 +1,7 @@
 // clip_loader_test.cc: the dataset rules (performer, CMU 60-fps rule, T-pose
 // and glitch frames, units, up axis, skeleton_id) and clip listing, on tiny
 // fixture files written to a temp dir.
-#include "model/mocap/clip_loader.h"
+#include "mocap/clip_loader.h"
 
 #include <gtest/gtest.h>
 
@@ -9,8 +9,8 @@
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_replace.h"
-#include "model/mocap/resample.h"
-#include "model/mocap/source_rules.h"
+#include "common/resample.h"
+#include "mocap/source_rules.h"
 #include "tests/mocap/test_util.h"
 
 namespace transmomo::mocap {

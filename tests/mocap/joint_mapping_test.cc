@@ -1,13 +1,13 @@
 // joint_mapping_test.cc: every supported naming convention maps to the right
 // 15 joints (tiny generated BVH skeletons), person's left stays left, and an
 // unmappable skeleton fails listing exactly the missing joints.
-#include "model/mocap/joint_mapping.h"
+#include "mocap/joint_mapping.h"
 
 #include <gtest/gtest.h>
 
 #include "absl/strings/str_replace.h"
-#include "model/mocap/bvh_reader.h"
-#include "model/mocap/clip_loader.h"
+#include "mocap/bvh_reader.h"
+#include "mocap/clip_loader.h"
 #include "tests/mocap/test_util.h"
 
 namespace transmomo::mocap {

@@ -13,7 +13,7 @@
 #include <map>
 
 #include "absl/strings/match.h"
-#include "model/mocap/clip_loader.h"
+#include "mocap/clip_loader.h"
 
 namespace transmomo::mocap {
 namespace {

@@ -1,6 +1,6 @@
 // resample_test.cc: frame counts and interpolated values of the linear-in-time
 // resampler, alone and through LoadClip15 (120 -> 30 and 60 -> 30 fps).
-#include "model/mocap/resample.h"
+#include "common/resample.h"
 
 #include <gtest/gtest.h>
 
@@ -11,7 +11,7 @@
 #include "absl/status/status.h"
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
-#include "model/mocap/clip_loader.h"
+#include "mocap/clip_loader.h"
 #include "tests/mocap/test_util.h"
 
 namespace transmomo::mocap {

@@ -13,7 +13,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_replace.h"
-#include "model/mocap/math3d.h"
+#include "mocap/math3d.h"
 
 namespace transmomo::mocap::testing {
 

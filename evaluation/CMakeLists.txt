@@ -1,0 +1,11 @@
+# evaluation/: transmomo_evaluation, the ground-truth retargeting benchmark (transmomo-eval's
+# engine): rendered mocap characters, the per-limb baselines and still rules, the metrics.
+add_library(transmomo_evaluation STATIC
+  baselines.cc
+  benchmark.cc
+  characters.cc
+  metrics.cc
+  still_rules.cc
+)
+target_link_libraries(transmomo_evaluation PUBLIC transmomo_training transmomo_mocap)
+target_compile_options(transmomo_evaluation PRIVATE ${TRANSMOMO_WARNINGS})

@@ -1,0 +1,341 @@
+// The ground-truth benchmark; see benchmark.h.
+#include "evaluation/benchmark.h"
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+
+#include "absl/strings/str_cat.h"
+#include "evaluation/baselines.h"
+#include "evaluation/still_rules.h"
+#include "mocap/clip_loader.h"
+#include "model/lifting.h"
+#include "model/perturbation.h"
+#include "model/skeleton.h"
+#include "training/mocap_sampler.h"
+
+namespace transmomo {
+
+torch::Tensor ProjectAtYaw(const torch::Tensor& positions, double yaw) {
+  auto p = positions.contiguous();
+  auto out = torch::empty({p.size(0), kNumJoints, 2});
+  ProjectWindow(p.data_ptr<float>(), p.size(0), yaw, 0.0, false, out.data_ptr<float>());
+  return out;
+}
+
+absl::StatusOr<Protocol> ParseProtocol(const std::string& name) {
+  if (name == "source-view") return Protocol::kSourceView;
+  if (name == "target-view") return Protocol::kTargetView;
+  if (name == "novel-view") return Protocol::kNovelView;
+  if (name == "reference-still") return Protocol::kReferenceStill;
+  return absl::InvalidArgumentError(absl::StrCat(
+      "unknown protocol '", name, "' (source-view, target-view, novel-view, reference-still)"));
+}
+
+std::string ProtocolName(Protocol protocol) {
+  switch (protocol) {
+    case Protocol::kSourceView:
+      return "source-view";
+    case Protocol::kTargetView:
+      return "target-view";
+    case Protocol::kNovelView:
+      return "novel-view";
+    case Protocol::kReferenceStill:
+      return "reference-still";
+  }
+  return "?";
+}
+
+torch::Tensor OracleLimbNormalization(const torch::Tensor& source3d, const torch::Tensor& target3d,
+                                      double yaw) {
+  auto group_lengths = [](const torch::Tensor& j) {
+    auto sum = torch::zeros({kNumLimbGroups}), count = torch::zeros({kNumLimbGroups});
+    for (const auto& limb : kLimbs) {
+      auto len = (j.select(1, limb.child) - j.select(1, limb.parent)).norm(2, -1).mean();
+      sum[limb.group] += len;
+      count[limb.group] += 1;
+    }
+    return sum / count;
+  };
+  auto ratio = group_lengths(target3d) / group_lengths(source3d).clamp_min(1e-6);
+  auto scaled = ScaleLimbs(source3d.unsqueeze(0), GroupToLimbFactors(ratio.unsqueeze(0)));
+  return ProjectAtYaw(scaled.squeeze(0), yaw);
+}
+
+namespace {
+
+// Mocap positions [T, 15, 3] (x, y up, z) seen by the camera of `yaw` as (u, depth, v), the
+// decoder's layout, with (u, v) = ProjectAtYaw's 2D.
+torch::Tensor SourceIn3d(const torch::Tensor& p, double yaw) {
+  const float c = static_cast<float>(std::cos(yaw)), s = static_cast<float>(std::sin(yaw));
+  auto x = p.select(2, 0), y = p.select(2, 1), z = p.select(2, 2);
+  return torch::stack({c * x + s * z, -s * x + c * z, -y}, 2);
+}
+
+// Turns positions [T, 15, 3] about +Y by `angle` (ProjectWindow's yaw convention).
+torch::Tensor RotateAboutUp(const torch::Tensor& p, double angle) {
+  const float c = static_cast<float>(std::cos(angle)), s = static_cast<float>(std::sin(angle));
+  auto x = p.select(2, 0), y = p.select(2, 1), z = p.select(2, 2);
+  return torch::stack({c * x + s * z, y, -s * x + c * z}, 2);
+}
+
+// The rotation about +Y that makes the clip's mean facing +Z (toward the camera at yaw 0):
+// its time-mean right-pointing axis ((RShoulder - LShoulder) + (RHip - LHip)) / 2, the body
+// axis of the reference's get_body_basis, is turned to -X.
+}  // namespace
+
+double CanonicalHeading(const torch::Tensor& p) {
+  auto right = ((p.select(1, kRShoulder) - p.select(1, kLShoulder)) +
+                (p.select(1, kRHip) - p.select(1, kLHip)))
+                   .mean(0) *
+               0.5;
+  const double x = right[0].item<double>(), z = right[2].item<double>();
+  return std::atan2(z, x) + 3.14159265358979323846;
+}
+
+int64_t StillFrameIndex(BenchmarkOptions::StillFrame how, int64_t frames, uint64_t seed,
+                        int motion) {
+  if (how == BenchmarkOptions::StillFrame::kMiddle) return frames / 2;
+  std::mt19937_64 rng(seed * 1000003ull + static_cast<uint64_t>(motion));
+  return std::uniform_int_distribution<int64_t>(0, frames - 1)(rng);
+}
+
+torch::Tensor TruthFor(Protocol protocol, const std::vector<BenchmarkMotion>& motions, int c2,
+                       int i, int j, double extra_yaw, bool on_target_body) {
+  const bool source_view =
+      protocol == Protocol::kSourceView || protocol == Protocol::kReferenceStill;
+  const bool same_body = !on_target_body || motions[i].skeleton_id == motions[j].skeleton_id;
+  if (source_view && extra_yaw == 0 && same_body) return motions[i].views[c2];
+  const double yaw = (source_view ? motions[i].yaw : motions[j].yaw) + extra_yaw;
+  if (same_body) return ProjectAtYaw(motions[i].positions[c2], yaw);
+  auto ratio = motions[j].group_lengths[c2] / motions[i].group_lengths[c2];
+  auto moved =
+      ScaleLimbs(motions[i].positions[c2].unsqueeze(0), GroupToLimbFactors(ratio.unsqueeze(0)));
+  return ProjectAtYaw(moved.squeeze(0), yaw);
+}
+
+absl::StatusOr<std::vector<BenchmarkMotion>> BuildBenchmark(
+    const std::vector<std::string>& clip_paths, const std::vector<CharacterShape>& characters,
+    uint64_t seed, std::vector<std::string>* failures, double fps) {
+  std::vector<BenchmarkMotion> motions;
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> yaw_dist(0, 2 * 3.14159265358979323846);
+  for (const auto& path : clip_paths) {
+    const double yaw = yaw_dist(rng);  // drawn for every listed clip: stable if one fails
+    auto clip = mocap::LoadMotionClip(path);
+    if (!clip.ok()) {
+      failures->push_back(absl::StrCat(path, ": ", clip.status().message()));
+      continue;
+    }
+    BenchmarkMotion m;
+    m.name = path;
+    m.fps = fps;
+    m.performer = clip->info.performer;
+    m.yaw = yaw;
+    bool ok = true;
+    double heading = 0;  // shared by all characters: the same root rotations
+    for (const auto& shape : characters) {
+      auto c = PlayOnCharacter(*clip, shape, fps);
+      if (!c.ok()) {
+        failures->push_back(absl::StrCat(path, " (", shape.name, "): ", c.status().message()));
+        ok = false;
+        break;
+      }
+      auto positions =
+          torch::from_blob(c->positions.data(), {c->num_frames, kNumJoints, 3}).clone();
+      // Clips come with arbitrary world headings; yaws are relative to the body's mean facing,
+      // so that "the view of clip j" means the same thing for every motion.
+      if (m.positions.empty()) heading = CanonicalHeading(positions);
+      positions = RotateAboutUp(positions, heading);
+      m.views.push_back(ProjectAtYaw(positions, yaw));
+      m.positions.push_back(positions);
+      m.heights.push_back(c->ankle_to_head_m);
+      if (m.skeleton_id.empty()) m.skeleton_id = c->skeleton_id;
+      m.group_lengths.push_back(MedianGroupLengths(positions.unsqueeze(0)).squeeze(0));
+    }
+    if (ok && !m.views.empty() && m.views[0].size(0) > 0) motions.push_back(std::move(m));
+  }
+  if (motions.empty()) return absl::NotFoundError("no benchmark clip could be loaded");
+  return motions;
+}
+
+torch::Tensor PredictPair(const Retargeter& retargeter, const BenchmarkMotion& source_motion,
+                          int c1, const BenchmarkMotion& target_motion, int c2) {
+  auto src = retargeter.Encode(source_motion.views[c1]);
+  auto tgt = retargeter.EncodeStructure(target_motion.views[c2]);
+  return retargeter.Retarget(src, tgt, src.view).joints2d;
+}
+
+BenchmarkResult RunBenchmark(const std::vector<BenchmarkMotion>& motions,
+                             const Retargeter* retargeter, const BenchmarkOptions& options) {
+  const int nc = static_cast<int>(motions[0].views.size());
+  const int nm = static_cast<int>(motions.size());
+  // All (c1, c2, i, j) with c1 != c2, sampled down to max_pairs.
+  std::vector<std::array<int, 4>> pairs;
+  for (int c1 = 0; c1 < nc; ++c1)
+    for (int c2 = 0; c2 < nc; ++c2)
+      if (c1 != c2)
+        for (int i = 0; i < nm; ++i)
+          for (int j = 0; j < nm; ++j) pairs.push_back({c1, c2, i, j});
+  std::mt19937_64 rng(options.seed);
+  if (static_cast<int64_t>(pairs.size()) > options.max_pairs) {
+    std::shuffle(pairs.begin(), pairs.end(), rng);
+    pairs.resize(options.max_pairs);
+    std::sort(pairs.begin(), pairs.end());
+  }
+  const bool novel = options.protocol == Protocol::kNovelView;
+  const bool still = options.protocol == Protocol::kReferenceStill;
+  const bool target_view = options.protocol == Protocol::kTargetView || novel;
+  // The target as the methods see it: the whole clip, or one frame of it.
+  auto target_of = [&](int c2, int j) {
+    const auto& clip = motions[j].views[c2];
+    if (!still) return clip;
+    return clip.narrow(0, StillFrameIndex(options.still_frame, clip.size(0), options.seed, j), 1);
+  };
+  // Codes are computed once per (character, motion).
+  std::map<std::pair<int, int>, EncodedSequence> sources, targets;
+  // The lifted methods need the limb lengths and lift geometry of sources and targets.
+  const bool lifted = retargeter != nullptr;
+  const bool diagnose = lifted && options.diagnostics && !target_view && !still;
+  BenchmarkResult result;
+  result.pairs = static_cast<int64_t>(pairs.size());
+  torch::InferenceMode guard;
+  const double kDeg = 3.14159265358979323846 / 180.0;
+  for (const auto& [c1, c2, i, j] : pairs) {
+    const auto& source = motions[i].views[c1];
+    const auto target = target_of(c2, j);
+    const bool on_target_body = options.truth_on_target_body;
+    const int truth_body = on_target_body ? j : i;  // the motion whose c2 body the truth has
+    const double height = motions[truth_body].heights[c2];
+    // Slow clips go through the network at its training rate (network_rate.h); `back` returns
+    // a network-rate result of the source to the source's frames.
+    const NetworkRate source_rate(source.size(0), motions[i].fps, options.min_native_fps);
+    const NetworkRate target_rate(target.size(0), motions[j].fps, options.min_native_fps);
+    auto back = [&](const torch::Tensor& x) { return source_rate.FromNetwork(x); };
+    // (name, prediction, truth) triples of this pair.
+    std::vector<std::tuple<std::string, torch::Tensor, torch::Tensor>> scored;
+    const EncodedSequence* src = nullptr;
+    const EncodedSequence* tgt = nullptr;
+    if (retargeter != nullptr) {
+      auto s = sources.find({c1, i});
+      if (s == sources.end()) {
+        s = sources
+                .emplace(std::make_pair(c1, i),
+                         retargeter->Encode(source_rate.ToNetwork(source), true, lifted))
+                .first;
+      }
+      auto t = targets.find({c2, j});
+      if (t == targets.end()) {
+        t = targets
+                .emplace(std::make_pair(c2, j),
+                         retargeter->Encode(target_rate.ToNetwork(target), true, lifted))
+                .first;
+      }
+      src = &s->second;
+      tgt = &t->second;
+    }
+    if (!novel) {
+      const auto truth = TruthFor(options.protocol, motions, c2, i, j, 0, on_target_body);
+      if (src != nullptr) {
+        const auto& view = target_view ? tgt->view : src->view;
+        scored.emplace_back("transmomo", back(retargeter->Retarget(*src, *tgt, view).joints2d),
+                            truth);
+      }
+      if (lifted) {
+        if (!target_view) {
+          scored.emplace_back(
+              "transmomo_lifted",
+              back(retargeter->RetargetLiftedLimbs(source_rate.ToNetwork(source), *src, *tgt)
+                       .joints2d),
+              truth);
+        }
+        // The service's default method: the source's 2D lifted with the network's depth.
+        const auto lifted3d = [&](double extra_yaw) {
+          return back(retargeter
+                          ->RetargetLifted3d(source_rate.ToNetwork(source), *src, *tgt, target_view,
+                                             extra_yaw)
+                          .joints2d);
+        };
+        scored.emplace_back("transmomo_lifted3d", lifted3d(0), truth);
+        if (target_view && options.diagnostics) {
+          // The lifted-3D retarget turned by the true view difference instead of the facings'.
+          const double turn = YawBetweenFacings(src->lift.facing, tgt->lift.facing);
+          const double true_turn = motions[i].yaw - motions[j].yaw;
+          scored.emplace_back("diag_lifted3d_true_turn", lifted3d(true_turn - turn), truth);
+        }
+      }
+      if (diagnose) {
+        // Which input of the lifted limb normalization carries its error: the decoded source
+        // (its 3D directions) with the target's true lengths, and the true source 3D with the
+        // decoded target lengths.
+        const double t_scale = tgt->placement.scale;
+        auto project = [](const torch::Tensor& j3) {
+          return torch::stack({j3.select(2, 0), j3.select(2, 2)}, 2);
+        };
+        auto with_lengths = [&](const torch::Tensor& j3, const torch::Tensor& lengths) {
+          return project(SetLimbLengths(j3.unsqueeze(0), lengths.unsqueeze(0)).squeeze(0));
+        };
+        auto true_lengths = MedianGroupLengths(motions[j].positions[c2].unsqueeze(0)).squeeze(0);
+        auto true_source = MedianGroupLengths(motions[i].positions[c1].unsqueeze(0)).squeeze(0);
+        scored.emplace_back(
+            "diag_true_ratio",
+            ScaleLimbs(source.unsqueeze(0),
+                       GroupToLimbFactors((true_lengths / true_source).unsqueeze(0)))
+                .squeeze(0),
+            truth);
+        scored.emplace_back("diag_decoded_source_true_lengths",
+                            back(with_lengths(src->lift.recon3d, true_lengths)), truth);
+        scored.emplace_back("diag_true_source_decoded_lengths",
+                            with_lengths(SourceIn3d(motions[i].positions[c1], motions[i].yaw),
+                                         tgt->limb_lengths * t_scale),
+                            truth);
+      }
+      scored.emplace_back("limb_norm", LimbNormalization(source, target), truth);
+      scored.emplace_back("edn_global", EdnGlobalNormalization(source, target), truth);
+      scored.emplace_back("identity", source, truth);
+      if (still) {
+        scored.emplace_back("musepose_rule", MusePoseAlign(source, target[0]), truth);
+        scored.emplace_back("unianimate_rule", UniAnimateAlign(source, target[0]), truth);
+      }
+      if (target_view) {
+        scored.emplace_back(
+            "oracle_ln",
+            OracleLimbNormalization(motions[i].positions[c1], motions[truth_body].positions[c2],
+                                    motions[j].yaw),
+            truth);
+      }
+    } else {
+      for (double deg : kNovelViewDegrees) {
+        const double yaw = motions[j].yaw + deg * kDeg;
+        const auto truth =
+            TruthFor(options.protocol, motions, c2, i, j, deg * kDeg, on_target_body);
+        const std::string suffix = absl::StrCat("@", static_cast<int>(deg));
+        if (src != nullptr) {
+          auto pred = back(retargeter->Retarget(*src, *tgt, tgt->view, deg * kDeg).joints2d);
+          scored.emplace_back("transmomo" + suffix, pred, truth);
+          scored.emplace_back("transmomo", pred, truth);
+          auto lifted3d = back(
+              retargeter
+                  ->RetargetLifted3d(source_rate.ToNetwork(source), *src, *tgt, true, deg * kDeg)
+                  .joints2d);
+          scored.emplace_back("transmomo_lifted3d" + suffix, lifted3d, truth);
+          scored.emplace_back("transmomo_lifted3d", lifted3d, truth);
+        }
+        auto oracle = OracleLimbNormalization(motions[i].positions[c1],
+                                              motions[truth_body].positions[c2], yaw);
+        scored.emplace_back("oracle_ln" + suffix, oracle, truth);
+        scored.emplace_back("oracle_ln", oracle, truth);
+        scored.emplace_back("limb_norm" + suffix, LimbNormalization(source, target), truth);
+      }
+    }
+    for (const auto& [name, pred, truth] : scored) {
+      const ErrorSums e = HipAlignedErrors(pred, truth, height);
+      auto& r = result.methods[name];
+      r.all.Add(e);
+      (i == j ? r.same_motion : r.different_motion).Add(e);
+    }
+  }
+  return result;
+}
+
+}  // namespace transmomo
