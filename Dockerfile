@@ -23,6 +23,7 @@ RUN apt-get update \
       libtorch1.13 libopenblas0-openmp libgrpc++1.51 libprotobuf32 libabsl20220623 \
       libopencv-core406 libopencv-imgproc406 libopencv-imgcodecs406 libspdlog1.10 \
       libopencv-videoio406 libsqlite3-0 libhiredis0.14 libprometheus-cpp-core1.0 \
+      libmicrohttpd12 \
       ca-certificates \
  && rm -rf /var/lib/apt/lists/* \
  && useradd --system --uid 10001 --home-dir /var/lib/transmomo --create-home transmomo

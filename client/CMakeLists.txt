@@ -1,19 +1,27 @@
 # client/: the `transmomo` CLI. No LibTorch and nothing from model/ that pulls it in.
 #   transmomo_clip_io          clip files: our JSON format, and detector formats via formats/
-#   transmomo_client_commands  the subcommands (over gRPC; convert and video skeleton are local)
+#   transmomo_client           the client library (retargeter_client.h): channel, deadline, API
+#                              key, TLS and retries in one place, a StatusOr call per RPC
+#   transmomo_client_commands  the subcommands, on transmomo_client (convert and video skeleton
+#                              are local)
 add_library(transmomo_clip_io STATIC clip_io.cc)
 target_include_directories(transmomo_clip_io PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(transmomo_clip_io PUBLIC transmomo_formats nlohmann_json::nlohmann_json
   absl::status absl::statusor absl::strings)
 target_compile_options(transmomo_clip_io PRIVATE ${TRANSMOMO_WARNINGS})
 
-add_library(transmomo_client_commands STATIC bench_command.cc channel_config.cc command_support.cc
+add_library(transmomo_client STATIC channel_config.cc retargeter_client.cc)
+target_include_directories(transmomo_client PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(transmomo_client PUBLIC transmomo_proto transmomo_health_proto gRPC::grpc++
+  absl::status absl::statusor absl::time PRIVATE absl::strings)
+target_compile_options(transmomo_client PRIVATE ${TRANSMOMO_WARNINGS})
+
+add_library(transmomo_client_commands STATIC bench_command.cc command_support.cc
   commands.cc proto_json.cc
   sequence_output.cc video_commands.cc)
 target_include_directories(transmomo_client_commands PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(transmomo_client_commands PUBLIC transmomo_clip_io transmomo_proto
-  absl::synchronization
-  transmomo_health_proto transmomo_render gRPC::grpc++ absl::str_format)
+target_link_libraries(transmomo_client_commands PUBLIC transmomo_client transmomo_clip_io
+  transmomo_render absl::synchronization absl::str_format)
 target_compile_options(transmomo_client_commands PRIVATE ${TRANSMOMO_WARNINGS})
 
 add_executable(transmomo client_main.cc)

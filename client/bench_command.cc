@@ -81,14 +81,22 @@ double Percentile(std::vector<double> v, double q) {
   return v[i];
 }
 
+nlohmann::json Percentiles(const std::vector<double>& ms) {
+  return {{"p50", Percentile(ms, 0.5)},
+          {"p90", Percentile(ms, 0.9)},
+          {"p99", Percentile(ms, 0.99)},
+          {"max", ms.empty() ? 0 : *std::max_element(ms.begin(), ms.end())}};
+}
+
 nlohmann::json Summary(const std::vector<Sample>& samples, double seconds) {
-  std::vector<double> ms;
+  std::vector<double> ms, ok_ms;
   std::map<std::string, int64_t> errors;
   int64_t ok = 0;
   for (const Sample& s : samples) {
     ms.push_back(s.ms);
     if (s.code == grpc::StatusCode::OK) {
       ++ok;
+      ok_ms.push_back(s.ms);
     } else {
       ++errors[absl::StatusCodeToString(static_cast<absl::StatusCode>(s.code))];
     }
@@ -97,11 +105,10 @@ nlohmann::json Summary(const std::vector<Sample>& samples, double seconds) {
   j["calls"] = samples.size();
   j["ok"] = ok;
   j["errors"] = errors;
-  j["latency_ms"] = {{"p50", Percentile(ms, 0.5)},
-                     {"p90", Percentile(ms, 0.9)},
-                     {"p99", Percentile(ms, 0.99)},
-                     {"max", ms.empty() ? 0 : *std::max_element(ms.begin(), ms.end())}};
+  j["latency_ms"] = Percentiles(ms);        // every call
+  j["ok_latency_ms"] = Percentiles(ok_ms);  // the calls served
   j["throughput_per_s"] = seconds > 0 ? samples.size() / seconds : 0;
+  j["goodput_per_s"] = seconds > 0 ? ok / seconds : 0;
   return j;
 }
 
@@ -114,15 +121,15 @@ nlohmann::json Summary(const std::vector<Sample>& samples, double seconds) {
 class Caller {
  public:
   // `keep_going` says whether to issue another call; `done` is told once the last completed.
-  Caller(const CliOptions& o, const std::shared_ptr<grpc::Channel>& channel,
-         const v1::RetargetRequest& retarget, const v1::RenderViewRequest& render, const Mix& mix,
-         int index, std::function<bool()> keep_going, std::function<void()> done)
+  Caller(const CliOptions& o, RetargeterClient client, const v1::RetargetRequest& retarget,
+         const v1::RenderViewRequest& render, const Mix& mix, int index,
+         std::function<bool()> keep_going, std::function<void()> done)
       : o_(o),
         retarget_(retarget),
         render_(render),
         mix_(mix),
         rng_(1000 + index),
-        stub_(v1::Retargeter::NewStub(channel)),
+        client_(std::move(client)),
         keep_going_(std::move(keep_going)),
         done_(std::move(done)) {
     get_actor_.set_actor_id(retarget_.actor_id());
@@ -153,7 +160,7 @@ class Caller {
    public:
     RenderReader(Caller* caller, std::unique_ptr<Pending> call)
         : caller_(caller), call_(std::move(call)) {
-      caller_->stub_->async()->RenderView(&call_->ctx, &caller_->render_, this);
+      caller_->client_.stub()->async()->RenderView(&call_->ctx, &caller_->render_, this);
       StartRead(&frame_);
       StartCall();
     }
@@ -186,11 +193,10 @@ class Caller {
     } else {
       call->method = actor_turn_++ % 2 == 0 ? kGetActor : kListActors;
     }
-    if (call->method == kRender) {
-      SetDeadline(RenderDeadlineMs(o_, o_.render_frames), &call->ctx);
-    } else {
-      SetDeadline(o_, &call->ctx);
-    }
+    client_.PrepareContext(&call->ctx,
+                           call->method == kRender
+                               ? absl::Milliseconds(RenderDeadlineMs(o_, o_.render_frames))
+                               : absl::ZeroDuration());
     call->start = Clock::now();
     Pending* p = call.release();  // owned by the completion from here on
     auto complete = [this, p](grpc::Status status) {
@@ -198,16 +204,17 @@ class Caller {
     };
     switch (p->method) {
       case kRetarget:
-        stub_->async()->Retarget(&p->ctx, &retarget_, &p->retarget, std::move(complete));
+        client_.stub()->async()->Retarget(&p->ctx, &retarget_, &p->retarget, std::move(complete));
         break;
       case kRender:
         new RenderReader(this, std::unique_ptr<Pending>(p));  // deletes itself when done
         break;
       case kGetActor:
-        stub_->async()->GetActor(&p->ctx, &get_actor_, &p->get_actor, std::move(complete));
+        client_.stub()->async()->GetActor(&p->ctx, &get_actor_, &p->get_actor, std::move(complete));
         break;
       default:
-        stub_->async()->ListActors(&p->ctx, &list_actors_, &p->list_actors, std::move(complete));
+        client_.stub()->async()->ListActors(&p->ctx, &list_actors_, &p->list_actors,
+                                            std::move(complete));
         break;
     }
   }
@@ -231,7 +238,7 @@ class Caller {
   Mix mix_;
   std::mt19937 rng_;
   int actor_turn_ = 0;
-  std::unique_ptr<v1::Retargeter::Stub> stub_;
+  RetargeterClient client_;
   std::function<bool()> keep_going_;
   std::function<void()> done_;
   std::vector<Sample> samples_;
@@ -246,7 +253,7 @@ int RunBench(const CliOptions& o, const std::vector<std::string>& args) {
         "transmomo bench SOURCE_CLIP [--target CLIP] [--callers N] [--seconds S | --calls N] "
         "[--mix retarget=6,render=1,actor=3] [--render_frames F]");
   }
-  if (o.callers < 1 || o.callers > 256) return Usage("--callers must lie in [1, 256]");
+  if (o.callers < 1 || o.callers > 1024) return Usage("--callers must lie in [1, 1024]");
   if ((o.seconds > 0) == (o.calls > 0)) return Usage("give one of --seconds S and --calls N");
   if (o.render_frames < 1) return Usage("--render_frames must be >= 1");
   auto mix = ParseMix(o.mix);
@@ -259,17 +266,13 @@ int RunBench(const CliOptions& o, const std::vector<std::string>& args) {
                                          std::chrono::duration_cast<std::chrono::milliseconds>(
                                              std::chrono::system_clock::now().time_since_epoch())
                                              .count());
-  auto channel = Channel(o);
-  if (!channel.ok()) return Fail(channel.status());
-  auto stub = v1::Retargeter::NewStub(*channel);
+  auto client = Connect(o);
+  if (!client.ok()) return Fail(client.status());
   {
     v1::CreateActorRequest req;
     req.set_actor_id(actor);
     *req.mutable_sequence() = *target;
-    grpc::ClientContext ctx;
-    SetDeadline(o, &ctx);
-    v1::CreateActorResponse resp;
-    if (auto s = stub->CreateActor(&ctx, req, &resp); !s.ok()) return Fail(s);
+    if (auto resp = client->CreateActor(req); !resp.ok()) return Fail(resp.status());
   }
   CliOptions with_actor = o;
   with_actor.target.clear();
@@ -286,11 +289,11 @@ int RunBench(const CliOptions& o, const std::vector<std::string>& args) {
     src->set_frames(frames);
   }
 
-  std::vector<std::shared_ptr<grpc::Channel>> channels;  // one per caller
+  std::vector<RetargeterClient> clients;  // one channel per caller
   for (int i = 0; i < o.callers; ++i) {
-    auto c = Channel(o);
+    auto c = Connect(o);
     if (!c.ok()) return Fail(c.status());
-    channels.push_back(*std::move(c));
+    clients.push_back(*std::move(c));
   }
   std::atomic<int64_t> issued{0};
   absl::Mutex mu;
@@ -307,7 +310,7 @@ int RunBench(const CliOptions& o, const std::vector<std::string>& args) {
   std::vector<std::unique_ptr<Caller>> callers;
   for (int i = 0; i < o.callers; ++i) {
     callers.push_back(
-        std::make_unique<Caller>(o, channels[i], *retarget, render, *mix, i, keep_going, done));
+        std::make_unique<Caller>(o, clients[i], *retarget, render, *mix, i, keep_going, done));
   }
   for (auto& caller : callers) caller->Start();
   {
@@ -317,16 +320,9 @@ int RunBench(const CliOptions& o, const std::vector<std::string>& args) {
   }
   const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
 
-  {
-    v1::DeleteActorRequest req;
-    req.set_actor_id(actor);
-    grpc::ClientContext ctx;
-    SetDeadline(o, &ctx);
-    v1::DeleteActorResponse resp;
-    if (auto s = stub->DeleteActor(&ctx, req, &resp); !s.ok() && !o.quiet) {
-      std::cerr << "bench: could not delete the actor " << actor << ": " << s.error_message()
-                << "\n";
-    }
+  if (auto resp = client->DeleteActor(actor); !resp.ok() && !o.quiet) {
+    std::cerr << "bench: could not delete the actor " << actor << ": " << resp.status().message()
+              << "\n";
   }
 
   std::vector<Sample> all;

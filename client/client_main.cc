@@ -42,7 +42,6 @@
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_split.h"
 #include "absl/synchronization/mutex.h"
-#include "client/channel_config.h"
 #include "client/command_support.h"
 #include "client/commands.h"
 #include "common/program_usage.h"
@@ -94,7 +93,7 @@ ABSL_FLAG(int, steps, 3, "video interpolate: steps from A to B on each axis (2..
 ABSL_FLAG(int, panel_width, 360, "video: width of each panel, pixels (even)");
 ABSL_FLAG(int, panel_height, 480, "video: height of each panel, pixels (even)");
 ABSL_FLAG(int, sheet_frames, 4, "video written as .png: number of frames shown (1..64)");
-ABSL_FLAG(int, callers, 4, "bench: concurrent callers (1..256)");
+ABSL_FLAG(int, callers, 4, "bench: concurrent callers (1..1024)");
 ABSL_FLAG(double, seconds, 0, "bench: run for this long (or --calls)");
 ABSL_FLAG(int64_t, calls, 0, "bench: make this many calls in all (or --seconds)");
 ABSL_FLAG(std::string, mix, "retarget=6,render=1,actor=3", "bench: weights of the calls");
@@ -163,16 +162,9 @@ int main(int argc, char** argv) {
   o.render_frames = absl::GetFlag(FLAGS_render_frames);
   o.json = absl::GetFlag(FLAGS_json);
   o.quiet = absl::GetFlag(FLAGS_quiet);
-  if (auto target = transmomo::client::GrpcTarget(o.server); !target.ok()) {
-    std::cerr << "transmomo: usage: " << target.status().message() << "\n";
-    return 2;
-  }
-  if (auto key = transmomo::client::ApiKey(o); !key.ok()) {
-    std::cerr << "transmomo: usage: " << key.status().message() << "\n";
-    return 2;
-  }
-  if (auto creds = transmomo::client::ChannelCredentials(o); !creds.ok()) {
-    std::cerr << "transmomo: usage: " << creds.status().message() << "\n";
+  // The connection flags (--server, --api-key, TLS) are checked before any subcommand runs.
+  if (auto client = transmomo::client::Connect(o); !client.ok()) {
+    std::cerr << "transmomo: usage: " << client.status().message() << "\n";
     return 2;
   }
   if (o.deadline_ms <= 0 || o.render_deadline_ms < 0) {

@@ -1,10 +1,8 @@
 // What every CLI subcommand shares: error printing ("transmomo: CODE_NAME: message"), the
-// channel (TLS and the API key from the flags) and per-call deadlines, loading clips with the
-// command line's options, and the Retarget request the flags describe.
+// client library (retargeter_client.h) set up from the flags, loading clips with the command
+// line's options, and the Retarget request the flags describe.
 #ifndef TRANSMOMO_CLIENT_COMMAND_SUPPORT_H_
 #define TRANSMOMO_CLIENT_COMMAND_SUPPORT_H_
-
-#include <grpcpp/grpcpp.h>
 
 #include <cstdint>
 #include <memory>
@@ -14,29 +12,18 @@
 #include "absl/status/statusor.h"
 #include "client/clip_io.h"
 #include "client/commands.h"
+#include "client/retargeter_client.h"
 #include "transmomo/v1/retargeter.grpc.pb.h"
 
 namespace transmomo::client {
 
 // Print the error; return exit code 1 (2 for Usage).
-int Fail(const grpc::Status& s);
 int Fail(const absl::Status& s);
 int Usage(const std::string& what);
 
-// The API key to send: --api-key, else $TRANSMOMO_API_KEY, else "" (none); surrounding spaces
-// dropped. INVALID_ARGUMENT for a key gRPC metadata cannot carry (not printable ASCII).
-absl::StatusOr<std::string> ApiKey(const CliOptions& o);
-// Plain text without TLS flags; TLS with --tls-ca (else gRPC's default roots) when --tls-ca or
-// --tls-cert is given, presenting --tls-cert/--tls-key (which go together) for mTLS.
-// INVALID_ARGUMENT naming the flag for a file that cannot be read or half a key pair, and for
-// --tls-server-name without TLS.
-absl::StatusOr<std::shared_ptr<grpc::ChannelCredentials>> ChannelCredentials(const CliOptions& o);
-// The channel to --server with those credentials (and --tls-server-name), the service config
-// of channel_config.h, 512 MiB message limits, and the API key (if any) on every call as
-// "authorization: Bearer KEY". Errors as ApiKey's and ChannelCredentials'.
-absl::StatusOr<std::shared_ptr<grpc::Channel>> Channel(const CliOptions& o);
-void SetDeadline(int64_t ms, grpc::ClientContext* ctx);
-void SetDeadline(const CliOptions& o, grpc::ClientContext* ctx);  // --deadline_ms
+// The client library's options from the command line's flags, and a client with them.
+ClientOptions ClientOptionsOf(const CliOptions& o);
+absl::StatusOr<RetargeterClient> Connect(const CliOptions& o);
 
 // A clip file (any format clip_io reads) with --clip_width/--clip_height/--clip_fps,
 // --layout and --person.

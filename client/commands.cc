@@ -1,24 +1,20 @@
 // The CLI subcommands; see commands.h.
 #include "client/commands.h"
 
-#include <grpcpp/grpcpp.h>
 #include <unistd.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
-#include <memory>
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "client/clip_io.h"
 #include "client/command_support.h"
 #include "client/proto_json.h"
+#include "client/retargeter_client.h"
 #include "client/sequence_output.h"
-#include "grpc/health/v1/health.grpc.pb.h"
-#include "transmomo/v1/retargeter.grpc.pb.h"
 
 namespace transmomo::client {
 namespace {
@@ -51,18 +47,12 @@ int64_t RenderDeadlineMs(const CliOptions& o, int64_t frames) {
 }
 
 int RunHealth(const CliOptions& o, const std::vector<std::string>& args) {
-  auto channel = Channel(o);
-  if (!channel.ok()) return Fail(channel.status());
-  auto stub = grpc::health::v1::Health::NewStub(*channel);
-  grpc::ClientContext ctx;
-  SetDeadline(o, &ctx);
-  grpc::health::v1::HealthCheckRequest req;
-  if (!args.empty()) req.set_service(args[0]);
-  grpc::health::v1::HealthCheckResponse resp;
-  const grpc::Status s = stub->Check(&ctx, req, &resp);
-  if (!s.ok()) return Fail(s);
-  std::cout << grpc::health::v1::HealthCheckResponse::ServingStatus_Name(resp.status()) << "\n";
-  return resp.status() == grpc::health::v1::HealthCheckResponse::SERVING ? 0 : 1;
+  auto client = Connect(o);
+  if (!client.ok()) return Fail(client.status());
+  auto status = client->Health(args.empty() ? "" : args[0]);
+  if (!status.ok()) return Fail(status.status());
+  std::cout << grpc::health::v1::HealthCheckResponse::ServingStatus_Name(*status) << "\n";
+  return *status == grpc::health::v1::HealthCheckResponse::SERVING ? 0 : 1;
 }
 
 int RunEncode(const CliOptions& o, const std::vector<std::string>& args) {
@@ -72,16 +62,13 @@ int RunEncode(const CliOptions& o, const std::vector<std::string>& args) {
   if (!seq.ok()) return Fail(seq.status());
   *req.mutable_sequence() = *std::move(seq);
   req.set_smoothing_sigma(o.smoothing_sigma);
-  auto channel = Channel(o);
-  if (!channel.ok()) return Fail(channel.status());
-  auto stub = v1::Retargeter::NewStub(*channel);
-  grpc::ClientContext ctx;
-  SetDeadline(o, &ctx);
-  v1::EncodeResponse resp;
-  if (auto s = stub->Encode(&ctx, req, &resp); !s.ok()) return Fail(s);
-  nlohmann::json j = CodesToJson(resp.codes());
-  j["model_version"] = resp.model_version();
-  j["filled_points"] = resp.filled_points();
+  auto client = Connect(o);
+  if (!client.ok()) return Fail(client.status());
+  auto resp = client->Encode(req);
+  if (!resp.ok()) return Fail(resp.status());
+  nlohmann::json j = CodesToJson(resp->codes());
+  j["model_version"] = resp->model_version();
+  j["filled_points"] = resp->filled_points();
   return Emit(o, j);
 }
 
@@ -95,16 +82,13 @@ int RunDecode(const CliOptions& o, const std::vector<std::string>& args) {
   v1::DecodeRequest req;
   *req.mutable_codes() = *std::move(codes);
   req.set_yaw(o.yaw);
-  auto channel = Channel(o);
-  if (!channel.ok()) return Fail(channel.status());
-  auto stub = v1::Retargeter::NewStub(*channel);
-  grpc::ClientContext ctx;
-  SetDeadline(o, &ctx);
-  v1::DecodeResponse resp;
-  if (auto s = stub->Decode(&ctx, req, &resp); !s.ok()) return Fail(s);
+  auto client = Connect(o);
+  if (!client.ok()) return Fail(client.status());
+  auto resp = client->Decode(req);
+  if (!resp.ok()) return Fail(resp.status());
   const absl::Status written =
-      WriteSequenceOutput(o, ClipFileFromProto(resp.joints2d()),
-                          PosesJson(resp.joints2d(), resp.joints3d(), resp.model_version()));
+      WriteSequenceOutput(o, ClipFileFromProto(resp->joints2d()),
+                          PosesJson(resp->joints2d(), resp->joints3d(), resp->model_version()));
   return written.ok() ? 0 : Fail(written);
 }
 
@@ -117,19 +101,16 @@ int RunRetarget(const CliOptions& o, const std::vector<std::string>& args) {
   }
   auto req = BuildRetarget(o, args[0]);
   if (!req.ok()) return Fail(req.status());
-  auto channel = Channel(o);
-  if (!channel.ok()) return Fail(channel.status());
-  auto stub = v1::Retargeter::NewStub(*channel);
-  grpc::ClientContext ctx;
-  SetDeadline(o, &ctx);
-  v1::RetargetResponse resp;
-  if (auto s = stub->Retarget(&ctx, *req, &resp); !s.ok()) return Fail(s);
-  if (auto s = CheckMethodUsed(*req, resp.method()); !s.ok()) return Fail(s);
-  nlohmann::json j = PosesJson(resp.joints2d(), resp.joints3d(), resp.model_version());
-  j["method"] = MethodName(resp.method());
-  j["source_filled_points"] = resp.source_filled_points();
-  j["target_filled_points"] = resp.target_filled_points();
-  const absl::Status written = WriteSequenceOutput(o, ClipFileFromProto(resp.joints2d()), j);
+  auto client = Connect(o);
+  if (!client.ok()) return Fail(client.status());
+  auto resp = client->Retarget(*req);
+  if (!resp.ok()) return Fail(resp.status());
+  if (auto s = CheckMethodUsed(*req, resp->method()); !s.ok()) return Fail(s);
+  nlohmann::json j = PosesJson(resp->joints2d(), resp->joints3d(), resp->model_version());
+  j["method"] = MethodName(resp->method());
+  j["source_filled_points"] = resp->source_filled_points();
+  j["target_filled_points"] = resp->target_filled_points();
+  const absl::Status written = WriteSequenceOutput(o, ClipFileFromProto(resp->joints2d()), j);
   return written.ok() ? 0 : Fail(written);
 }
 
@@ -170,31 +151,20 @@ int RunRender(const CliOptions& o, const std::vector<std::string>& args) {
   if (ec)
     return Fail(absl::UnavailableError(absl::StrCat("cannot create ", o.out, ": ", ec.message())));
 
-  auto channel = Channel(o);
-  if (!channel.ok()) return Fail(channel.status());
-  auto stub = v1::Retargeter::NewStub(*channel);
-  grpc::ClientContext ctx;
-  SetDeadline(deadline_ms, &ctx);
-  auto reader = stub->RenderView(&ctx, req);
-  v1::RenderViewResponse msg;
+  auto client = Connect(o);
+  if (!client.ok()) return Fail(client.status());
   int64_t written = 0;
+  std::string model_version;
   const bool tty = isatty(STDERR_FILENO) != 0;
-  while (reader->Read(&msg)) {
+  auto write_frame = [&](const v1::RenderViewResponse& msg) -> absl::Status {
     if (req.has_retarget() && written == 0) {
-      if (auto s = CheckMethodUsed(req.retarget(), msg.method()); !s.ok()) {
-        ctx.TryCancel();
-        reader->Finish();
-        return Fail(s);
-      }
+      if (auto s = CheckMethodUsed(req.retarget(), msg.method()); !s.ok()) return s;
     }
     const std::string path =
         (std::filesystem::path(o.out) / absl::StrFormat("%06d.png", msg.frame_index())).string();
-    if (auto s = WriteTextFile(path, msg.png()); !s.ok()) {
-      ctx.TryCancel();
-      reader->Finish();
-      return Fail(s);
-    }
+    if (auto s = WriteTextFile(path, msg.png()); !s.ok()) return s;
     ++written;
+    model_version = msg.model_version();
     if (!o.quiet) {  // a live counter on a terminal, a line per 10% otherwise
       const int64_t total = std::max(1, msg.total_frames());
       if (tty) {
@@ -203,11 +173,14 @@ int RunRender(const CliOptions& o, const std::vector<std::string>& args) {
         std::cerr << "render: " << written << "/" << total << " frames\n";
       }
     }
-  }
+    return absl::OkStatus();
+  };
+  const absl::Status streamed =
+      client->RenderView(req, absl::Milliseconds(deadline_ms), write_frame);
   if (!o.quiet && tty && written > 0) std::cerr << "\n";
-  if (auto s = reader->Finish(); !s.ok()) return Fail(s);
+  if (!streamed.ok()) return Fail(streamed);
   if (!o.quiet) {
-    std::cerr << "wrote " << written << " frames to " << o.out << " (model " << msg.model_version()
+    std::cerr << "wrote " << written << " frames to " << o.out << " (model " << model_version
               << ")\n";
   }
   return 0;
@@ -217,9 +190,8 @@ int RunActor(const CliOptions& o, const std::vector<std::string>& args) {
   const std::string usage =
       "transmomo actor create ID CLIP [--overwrite] | get ID | list [--page_size N] | delete ID";
   if (args.empty()) return Usage(usage);
-  auto channel = Channel(o);
-  if (!channel.ok()) return Fail(channel.status());
-  auto stub = v1::Retargeter::NewStub(*channel);
+  auto client = Connect(o);
+  if (!client.ok()) return Fail(client.status());
   const std::string& verb = args[0];
   if (verb == "create" && args.size() == 3) {
     v1::CreateActorRequest req;
@@ -229,47 +201,27 @@ int RunActor(const CliOptions& o, const std::vector<std::string>& args) {
     *req.mutable_sequence() = *std::move(seq);
     req.set_overwrite(o.overwrite);
     req.set_smoothing_sigma(o.smoothing_sigma);
-    grpc::ClientContext ctx;
-    SetDeadline(o, &ctx);
-    v1::CreateActorResponse resp;
-    if (auto s = stub->CreateActor(&ctx, req, &resp); !s.ok()) return Fail(s);
-    nlohmann::json j = ProfileSummaryJson(resp.profile());
-    j["filled_points"] = resp.filled_points();
-    j["replaced"] = resp.replaced();
+    auto resp = client->CreateActor(req);
+    if (!resp.ok()) return Fail(resp.status());
+    nlohmann::json j = ProfileSummaryJson(resp->profile());
+    j["filled_points"] = resp->filled_points();
+    j["replaced"] = resp->replaced();
     return Emit(o, j, /*pretty=*/true);
   }
   if (verb == "get" && args.size() == 2) {
-    v1::GetActorRequest req;
-    req.set_actor_id(args[1]);
-    grpc::ClientContext ctx;
-    SetDeadline(o, &ctx);
-    v1::GetActorResponse resp;
-    if (auto s = stub->GetActor(&ctx, req, &resp); !s.ok()) return Fail(s);
-    return Emit(o, ProfileSummaryJson(resp.profile()), /*pretty=*/true);
+    auto resp = client->GetActor(args[1]);
+    if (!resp.ok()) return Fail(resp.status());
+    return Emit(o, ProfileSummaryJson(resp->profile()), /*pretty=*/true);
   }
   if (verb == "list" && args.size() == 1) {
+    auto actors = client->ListAllActors(o.page_size);
+    if (!actors.ok()) return Fail(actors.status());
     nlohmann::json all = nlohmann::json::array();
-    std::string token;
-    do {  // every page (each call with its own deadline)
-      v1::ListActorsRequest req;
-      req.set_page_size(o.page_size);
-      req.set_page_token(token);
-      grpc::ClientContext ctx;
-      SetDeadline(o, &ctx);
-      v1::ListActorsResponse resp;
-      if (auto s = stub->ListActors(&ctx, req, &resp); !s.ok()) return Fail(s);
-      for (const auto& p : resp.actors()) all.push_back(ProfileSummaryJson(p));
-      token = resp.next_page_token();
-    } while (!token.empty());
+    for (const auto& p : *actors) all.push_back(ProfileSummaryJson(p));
     return Emit(o, all, /*pretty=*/true);
   }
   if (verb == "delete" && args.size() == 2) {
-    v1::DeleteActorRequest req;
-    req.set_actor_id(args[1]);
-    grpc::ClientContext ctx;
-    SetDeadline(o, &ctx);
-    v1::DeleteActorResponse resp;
-    if (auto s = stub->DeleteActor(&ctx, req, &resp); !s.ok()) return Fail(s);
+    if (auto resp = client->DeleteActor(args[1]); !resp.ok()) return Fail(resp.status());
     if (!o.quiet) std::cerr << "deleted " << args[1] << "\n";
     return 0;
   }

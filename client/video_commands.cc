@@ -17,11 +17,6 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-// grpc::StatusCode and absl::StatusCode share their numbers.
-absl::Status FromGrpc(const grpc::Status& s) {
-  return absl::Status(static_cast<absl::StatusCode>(s.error_code()), s.error_message());
-}
-
 double VideoFps(double fps) { return fps > 0 && fps <= 240 ? fps : 30; }
 
 // The retargeted (or decoded) poses the server returned, as a panel.
@@ -42,40 +37,14 @@ absl::Status RequireVideoOut(const CliOptions& o) {
 std::string Degrees(double radians) { return absl::StrFormat("%.0f deg", radians * 180 / kPi); }
 
 // Encodes `seq` on the server.
-absl::StatusOr<v1::Codes> Encode(const CliOptions& o, v1::Retargeter::Stub* stub,
+absl::StatusOr<v1::Codes> Encode(const CliOptions& o, const RetargeterClient& client,
                                  const v1::KeypointSequence& seq) {
   v1::EncodeRequest req;
   *req.mutable_sequence() = seq;
   req.set_smoothing_sigma(o.smoothing_sigma);
-  grpc::ClientContext ctx;
-  SetDeadline(o, &ctx);
-  v1::EncodeResponse resp;
-  if (auto s = stub->Encode(&ctx, req, &resp); !s.ok()) {
-    return FromGrpc(s);
-  }
-  return resp.codes();
-}
-
-absl::StatusOr<v1::DecodeResponse> Decode(const CliOptions& o, v1::Retargeter::Stub* stub,
-                                          const v1::DecodeRequest& req) {
-  grpc::ClientContext ctx;
-  SetDeadline(o, &ctx);
-  v1::DecodeResponse resp;
-  if (auto s = stub->Decode(&ctx, req, &resp); !s.ok()) {
-    return FromGrpc(s);
-  }
-  return resp;
-}
-
-absl::StatusOr<v1::RetargetResponse> Retarget(const CliOptions& o, v1::Retargeter::Stub* stub,
-                                              const v1::RetargetRequest& req) {
-  grpc::ClientContext ctx;
-  SetDeadline(o, &ctx);
-  v1::RetargetResponse resp;
-  if (auto s = stub->Retarget(&ctx, req, &resp); !s.ok()) {
-    return FromGrpc(s);
-  }
-  return resp;
+  auto resp = client.Encode(req);
+  if (!resp.ok()) return resp.status();
+  return resp->codes();
 }
 
 // source | target | result (the paper's Fig. 6); source | result for an actor. As long as
@@ -83,10 +52,9 @@ absl::StatusOr<v1::RetargetResponse> Retarget(const CliOptions& o, v1::Retargete
 absl::Status SideBySide(const CliOptions& o, const std::string& source) {
   auto req = BuildRetarget(o, source);
   if (!req.ok()) return req.status();
-  auto channel = Channel(o);
-  if (!channel.ok()) return channel.status();
-  auto stub = v1::Retargeter::NewStub(*channel);
-  auto resp = Retarget(o, stub.get(), *req);
+  auto client = Connect(o);
+  if (!client.ok()) return client.status();
+  auto resp = client->Retarget(*req);
   if (!resp.ok()) return resp.status();
   if (auto s = CheckMethodUsed(*req, resp->method()); !s.ok()) return s;
   std::vector<render::PanelTrack> tracks;
@@ -108,9 +76,8 @@ absl::Status Turntable(const CliOptions& o, const std::string& clip) {
   if (o.views < 1 || o.views > 36) {
     return absl::InvalidArgumentError(absl::StrCat("--views must lie in [1, 36], got ", o.views));
   }
-  auto channel = Channel(o);
-  if (!channel.ok()) return channel.status();
-  auto stub = v1::Retargeter::NewStub(*channel);
+  auto client = Connect(o);
+  if (!client.ok()) return client.status();
   std::vector<render::PanelTrack> tracks;
   double fps = 30;
   const bool retarget = !o.actor.empty() || !o.target.empty();
@@ -130,7 +97,7 @@ absl::Status Turntable(const CliOptions& o, const std::string& clip) {
   } else {
     auto seq = LoadSequence(o, clip);
     if (!seq.ok()) return seq.status();
-    auto codes = Encode(o, stub.get(), *seq);
+    auto codes = Encode(o, *client, *seq);
     if (!codes.ok()) return codes.status();
     *dreq.mutable_codes() = *std::move(codes);
     fps = seq->fps();
@@ -139,12 +106,12 @@ absl::Status Turntable(const CliOptions& o, const std::string& clip) {
     const double yaw = 2 * kPi * k / o.views;
     if (retarget) {
       rreq.set_yaw(yaw);
-      auto resp = Retarget(o, stub.get(), rreq);
+      auto resp = client->Retarget(rreq);
       if (!resp.ok()) return resp.status();
       tracks.push_back(TrackFromProto(resp->joints2d(), Degrees(yaw)));
     } else {
       dreq.set_yaw(yaw);
-      auto resp = Decode(o, stub.get(), dreq);
+      auto resp = client->Decode(dreq);
       if (!resp.ok()) return resp.status();
       tracks.push_back(TrackFromProto(resp->joints2d(), Degrees(yaw)));
     }
@@ -173,12 +140,11 @@ absl::Status Interpolate(const CliOptions& o, const std::string& a, const std::s
     s->mutable_data()->Truncate(frames * s->joints() * 3);
     s->set_frames(frames);
   }
-  auto channel = Channel(o);
-  if (!channel.ok()) return channel.status();
-  auto stub = v1::Retargeter::NewStub(*channel);
-  auto ca = Encode(o, stub.get(), *sa);
+  auto client = Connect(o);
+  if (!client.ok()) return client.status();
+  auto ca = Encode(o, *client, *sa);
   if (!ca.ok()) return ca.status();
-  auto cb = Encode(o, stub.get(), *sb);
+  auto cb = Encode(o, *client, *sb);
   if (!cb.ok()) return cb.status();
   v1::DecodeRequest req;
   *req.mutable_codes() = *ca;
@@ -191,7 +157,7 @@ absl::Status Interpolate(const CliOptions& o, const std::string& a, const std::s
       const double wb = static_cast<double>(col) / (o.steps - 1);
       req.set_motion_weight(wm);
       req.set_body_weight(wb);
-      auto resp = Decode(o, stub.get(), req);
+      auto resp = client->Decode(req);
       if (!resp.ok()) return resp.status();
       tracks.push_back(
           TrackFromProto(resp->joints2d(), absl::StrFormat("motion %.2f, body %.2f", wm, wb)));

@@ -14,7 +14,8 @@ build_packages=(
   libgrpc++-dev protobuf-compiler-grpc libprotobuf-dev protobuf-compiler grpc-proto
   libopencv-dev libabsl-dev libspdlog-dev nlohmann-json3-dev libsqlite3-dev
   libhiredis-dev               # the shared actor-profile store (--store redis:HOST:PORT)
-  prometheus-cpp-dev           # /metrics (--metrics_port)
+  prometheus-cpp-dev           # the metric families of /metrics
+  libmicrohttpd-dev            # the /metrics HTTP endpoint (--metrics_port)
   libgloo-dev                  # c10d ProcessGroupGloo headers (data-parallel training)
   libgtest-dev libgmock-dev libbenchmark-dev
   libpng-dev                   # BM_RenderFrameLibpng: the packaged PNG encoder beside ours

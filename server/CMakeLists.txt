@@ -10,13 +10,14 @@
 #   auth/     transmomo_api_keys: the --api-keys file and key -> tenant (no gRPC; OpenSSL SHA-256)
 #   engine/   transmomo_engine: the model behind plain C++ types (the only LibTorch code here)
 #   metrics/  transmomo_metrics: Prometheus metric families (prometheus-cpp core) and the HTTP
-#             /metrics endpoint (no gRPC)
+#             /metrics endpoint (libmicrohttpd; no gRPC)
 #   api/      transmomo_service: proto conversion + validation, the gRPC service, server lifecycle
 #   server_main.cc  transmomo-server, the executable (build/bin)
 find_package(SQLite3 REQUIRED)
 find_package(PkgConfig REQUIRED)
 find_package(OpenSSL REQUIRED)  # OpenSSL::Crypto: SHA-256 of API keys, PEM checks of TLS files
 pkg_check_modules(HIREDIS REQUIRED IMPORTED_TARGET GLOBAL hiredis)  # PkgConfig::HIREDIS
+pkg_check_modules(MICROHTTPD REQUIRED IMPORTED_TARGET libmicrohttpd)  # /metrics over HTTP
 
 add_library(transmomo_profile_store STATIC
   store/actor_id.cc
@@ -61,7 +62,7 @@ target_compile_options(transmomo_engine PRIVATE ${TRANSMOMO_WARNINGS})
 add_library(transmomo_metrics STATIC metrics/metrics.cc metrics/metrics_exposer.cc)
 target_include_directories(transmomo_metrics PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(transmomo_metrics PUBLIC prometheus-cpp::core absl::status absl::strings
-  absl::time PRIVATE Threads::Threads)
+  absl::time PRIVATE PkgConfig::MICROHTTPD)
 target_compile_options(transmomo_metrics PRIVATE ${TRANSMOMO_WARNINGS})
 
 add_library(transmomo_service STATIC

@@ -1,33 +1,26 @@
-// GET /metrics over HTTP; see metrics_exposer.h.
+// GET /metrics over HTTP, served by libmicrohttpd; see metrics_exposer.h.
 #include "server/metrics/metrics_exposer.h"
 
 #include <arpa/inet.h>
+#include <microhttpd.h>
 #include <netinet/in.h>
-#include <poll.h>
-#include <sys/eventfd.h>
 #include <sys/socket.h>
 #include <unistd.h>
 
-#include <algorithm>
 #include <cerrno>
 #include <cstdint>
 #include <cstring>
-#include <utility>
-#include <vector>
+#include <string>
 
-#include "absl/strings/match.h"
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
-#include "absl/strings/str_split.h"
 #include "absl/strings/string_view.h"
-#include "absl/time/clock.h"
 
 namespace transmomo::server {
 namespace {
 
-constexpr absl::Duration kRequestTimeout = absl::Seconds(2);  // to send the request head
-constexpr absl::Duration kSendTimeout = absl::Seconds(5);     // to take the answer
-constexpr size_t kMaxRequestBytes = 8192;                     // the request head
+constexpr unsigned kConnectionTimeoutSeconds = 5;  // idle time before a connection is closed
+constexpr unsigned kConnectionLimit = 64;          // connections served at once
 constexpr char kContentType[] = "text/plain; version=0.0.4; charset=utf-8";
 
 // The socket address of "IPV4:PORT" or "[IPV6]:PORT".
@@ -63,31 +56,36 @@ absl::Status ParseListen(const std::string& listen, sockaddr_storage* addr, sock
   return absl::OkStatus();
 }
 
-enum class Wait { kReady, kStop, kTimeout };
-
-// Waits until `fd` has one of `events`, the exposer is stopped (`wake_fd` readable) or
-// `deadline` passes.
-Wait WaitFor(int fd, short events, int wake_fd, absl::Time deadline) {
-  while (true) {
-    const absl::Duration left = deadline - absl::Now();
-    if (left <= absl::ZeroDuration()) return Wait::kTimeout;
-    const int timeout_ms =
-        left == absl::InfiniteDuration()
-            ? -1
-            : static_cast<int>(std::min<int64_t>(absl::ToInt64Milliseconds(left) + 1, 60000));
-    pollfd fds[2] = {{fd, events, 0}, {wake_fd, POLLIN, 0}};
-    const int n = poll(fds, 2, timeout_ms);
-    if (n < 0 && errno == EINTR) continue;
-    if (n < 0 || fds[1].revents != 0) return Wait::kStop;
-    if (fds[0].revents != 0) return Wait::kReady;
-  }
+// Queues a response of `body` with `status`; HEAD gets the headers only (libmicrohttpd drops
+// the body of a HEAD answer itself).
+MHD_Result Reply(MHD_Connection* connection, unsigned status, const char* content_type,
+                 const std::string& body, const char* allow = nullptr) {
+  MHD_Response* response = MHD_create_response_from_buffer(
+      body.size(), const_cast<char*>(body.data()), MHD_RESPMEM_MUST_COPY);
+  if (response == nullptr) return MHD_NO;
+  MHD_add_response_header(response, MHD_HTTP_HEADER_CONTENT_TYPE, content_type);
+  MHD_add_response_header(response, MHD_HTTP_HEADER_CONNECTION, "close");
+  if (allow != nullptr) MHD_add_response_header(response, MHD_HTTP_HEADER_ALLOW, allow);
+  const MHD_Result queued = MHD_queue_response(connection, status, response);
+  MHD_destroy_response(response);
+  return queued;
 }
 
-std::string Response(absl::string_view status, absl::string_view content_type,
-                     absl::string_view extra_headers, const std::string& body, bool head) {
-  return absl::StrCat("HTTP/1.1 ", status, "\r\nContent-Type: ", content_type,
-                      "\r\nContent-Length: ", body.size(), "\r\n", extra_headers,
-                      "Connection: close\r\n\r\n", head ? "" : body);
+// libmicrohttpd's access handler: called once the request head is in (GET and HEAD carry no
+// body, so the first call answers).
+MHD_Result Handle(void* metrics, MHD_Connection* connection, const char* url, const char* method,
+                  const char* version, const char* upload_data, size_t* upload_data_size,
+                  void** request_state) {
+  const absl::string_view m(method);
+  if (m != MHD_HTTP_METHOD_GET && m != MHD_HTTP_METHOD_HEAD) {
+    return Reply(connection, MHD_HTTP_METHOD_NOT_ALLOWED, "text/plain", "only GET /metrics\n",
+                 "GET, HEAD");
+  }
+  if (absl::string_view(url) != "/metrics") {  // libmicrohttpd strips the query string
+    return Reply(connection, MHD_HTTP_NOT_FOUND, "text/plain", "not found: GET /metrics\n");
+  }
+  return Reply(connection, MHD_HTTP_OK, kContentType,
+               static_cast<const ServerMetrics*>(metrics)->TextExposition());
 }
 
 }  // namespace
@@ -97,6 +95,8 @@ absl::StatusOr<std::unique_ptr<MetricsExposer>> MetricsExposer::Start(
   sockaddr_storage addr;
   socklen_t addr_len = 0;
   if (auto s = ParseListen(listen, &addr, &addr_len); !s.ok()) return s;
+  // The socket is bound here, so that a bad or busy address is a clear error with its errno;
+  // libmicrohttpd serves it and closes it when stopped.
   const int fd = socket(addr.ss_family, SOCK_STREAM | SOCK_CLOEXEC, 0);
   if (fd < 0) return absl::UnavailableError(absl::StrCat("metrics: socket: ", strerror(errno)));
   const int one = 1;
@@ -113,88 +113,28 @@ absl::StatusOr<std::unique_ptr<MetricsExposer>> MetricsExposer::Start(
   const int port =
       ntohs(bound.ss_family == AF_INET6 ? reinterpret_cast<const sockaddr_in6*>(&bound)->sin6_port
                                         : reinterpret_cast<const sockaddr_in*>(&bound)->sin_port);
-  const int wake = eventfd(0, EFD_CLOEXEC);
-  if (wake < 0) {
-    const int err = errno;
+  std::unique_ptr<MetricsExposer> out(new MetricsExposer(&metrics, port));
+  // One internal thread polls every connection (a scrape is a few KB of text). Its stack is
+  // the process default, so it starts beside LibTorch's static TLS.
+  out->daemon_ = MHD_start_daemon(MHD_USE_INTERNAL_POLLING_THREAD | MHD_USE_POLL |
+                                      (bound.ss_family == AF_INET6 ? MHD_USE_IPv6 : 0),
+                                  0, nullptr, nullptr, &Handle,
+                                  const_cast<ServerMetrics*>(&metrics), MHD_OPTION_LISTEN_SOCKET,
+                                  fd, MHD_OPTION_CONNECTION_TIMEOUT, kConnectionTimeoutSeconds,
+                                  MHD_OPTION_CONNECTION_LIMIT, kConnectionLimit, MHD_OPTION_END);
+  if (out->daemon_ == nullptr) {
     close(fd);
-    return absl::UnavailableError(absl::StrCat("metrics: eventfd: ", strerror(err)));
+    return absl::UnavailableError(
+        absl::StrCat("cannot serve metrics on ", listen, ": libmicrohttpd did not start"));
   }
-  std::unique_ptr<MetricsExposer> out(new MetricsExposer(&metrics, fd, wake, port));
-  out->thread_ = std::thread([e = out.get()] { e->Serve(); });
   return out;
 }
 
-MetricsExposer::MetricsExposer(const ServerMetrics* metrics, int listen_fd, int wake_fd, int port)
-    : metrics_(metrics), listen_fd_(listen_fd), wake_fd_(wake_fd), port_(port) {}
+MetricsExposer::MetricsExposer(const ServerMetrics* metrics, int port)
+    : metrics_(metrics), port_(port) {}
 
 MetricsExposer::~MetricsExposer() {
-  const uint64_t one = 1;
-  (void)!write(wake_fd_, &one, sizeof(one));
-  if (thread_.joinable()) thread_.join();
-  close(listen_fd_);
-  close(wake_fd_);
-}
-
-void MetricsExposer::Serve() {
-  while (true) {
-    if (WaitFor(listen_fd_, POLLIN, wake_fd_, absl::InfiniteFuture()) != Wait::kReady) return;
-    const int connection = accept4(listen_fd_, nullptr, nullptr, SOCK_CLOEXEC | SOCK_NONBLOCK);
-    if (connection < 0) {
-      // Out of descriptors and the like: try again a little later rather than spin.
-      if (errno != EINTR && errno != EAGAIN && errno != ECONNABORTED) {
-        absl::SleepFor(absl::Milliseconds(50));
-      }
-      continue;
-    }
-    Answer(connection);
-    shutdown(connection, SHUT_WR);
-    close(connection);
-  }
-}
-
-void MetricsExposer::Answer(int connection) {
-  // The request head, up to its blank line.
-  std::string request;
-  const absl::Time read_deadline = absl::Now() + kRequestTimeout;
-  while (request.find("\r\n\r\n") == std::string::npos) {
-    if (request.size() > kMaxRequestBytes) return;
-    if (WaitFor(connection, POLLIN, wake_fd_, read_deadline) != Wait::kReady) return;
-    char buf[2048];
-    const ssize_t n = recv(connection, buf, sizeof(buf), 0);
-    if (n < 0 && (errno == EAGAIN || errno == EINTR)) continue;
-    if (n <= 0) return;  // closed or failed before a whole head
-    request.append(buf, static_cast<size_t>(n));
-  }
-
-  // "METHOD TARGET HTTP/1.x".
-  const std::string line = request.substr(0, request.find("\r\n"));
-  const std::vector<absl::string_view> parts = absl::StrSplit(line, ' ');
-  std::string response;
-  if (parts.size() != 3 || !absl::StartsWith(parts[2], "HTTP/1.")) {
-    response = Response("400 Bad Request", "text/plain", "", "bad request\n", false);
-  } else if (parts[0] != "GET" && parts[0] != "HEAD") {
-    response = Response("405 Method Not Allowed", "text/plain", "Allow: GET, HEAD\r\n",
-                        "only GET /metrics\n", false);
-  } else if (parts[1].substr(0, parts[1].find('?')) != "/metrics") {
-    response = Response("404 Not Found", "text/plain", "", "not found: GET /metrics\n",
-                        parts[0] == "HEAD");
-  } else {
-    response = Response("200 OK", kContentType, "", metrics_->TextExposition(), parts[0] == "HEAD");
-  }
-
-  const absl::Time send_deadline = absl::Now() + kSendTimeout;
-  size_t sent = 0;
-  while (sent < response.size()) {
-    const ssize_t n =
-        send(connection, response.data() + sent, response.size() - sent, MSG_NOSIGNAL);
-    if (n > 0) {
-      sent += static_cast<size_t>(n);
-    } else if (n < 0 && (errno == EAGAIN || errno == EINTR)) {
-      if (WaitFor(connection, POLLOUT, wake_fd_, send_deadline) != Wait::kReady) return;
-    } else {
-      return;  // the client went away
-    }
-  }
+  if (daemon_ != nullptr) MHD_stop_daemon(daemon_);  // closes the connections and the socket
 }
 
 }  // namespace transmomo::server

@@ -3,19 +3,20 @@
 // other methods 405. HOST is an IPv4 address (0.0.0.0: every interface) or an IPv6 one in
 // brackets ([::]); port 0 picks a free port, which port() reports. No gRPC here.
 //
-// A small HTTP/1.x server of its own on one thread (not prometheus-cpp's civetweb Exposer,
-// whose threads have a fixed 100 KB stack: less than the static TLS of a process with LibTorch
-// and OpenBLAS, so it cannot start them here). One connection at a time: each has 2 s to send
-// its request and 5 s to take the answer, then it is closed (Connection: close).
+// Served by libmicrohttpd (Debian's libmicrohttpd12) on one internal polling thread, up to 64
+// connections at once, each closed after 5 s idle and after its answer (Connection: close).
+// Not prometheus-cpp's civetweb Exposer: its threads have a fixed 100 KB stack, less than the
+// static TLS of a process with LibTorch and OpenBLAS, so it cannot start them here.
 #ifndef TRANSMOMO_SERVER_METRICS_METRICS_EXPOSER_H_
 #define TRANSMOMO_SERVER_METRICS_METRICS_EXPOSER_H_
 
 #include <memory>
 #include <string>
-#include <thread>
 
 #include "absl/status/statusor.h"
 #include "server/metrics/metrics.h"
+
+struct MHD_Daemon;
 
 namespace transmomo::server {
 
@@ -26,7 +27,7 @@ class MetricsExposer {
   // cannot be bound (in use, not an address of this host).
   static absl::StatusOr<std::unique_ptr<MetricsExposer>> Start(const std::string& listen,
                                                                const ServerMetrics& metrics);
-  // Stops serving: ends the connection being served and closes the port.
+  // Stops serving: ends the connections being served and closes the port.
   ~MetricsExposer();
   MetricsExposer(const MetricsExposer&) = delete;
   MetricsExposer& operator=(const MetricsExposer&) = delete;
@@ -34,15 +35,11 @@ class MetricsExposer {
   int port() const { return port_; }
 
  private:
-  MetricsExposer(const ServerMetrics* metrics, int listen_fd, int wake_fd, int port);
-  void Serve();
-  void Answer(int connection);
+  MetricsExposer(const ServerMetrics* metrics, int port);
 
   const ServerMetrics* const metrics_;
-  const int listen_fd_;
-  const int wake_fd_;  // an eventfd: written once to stop Serve()
   const int port_;
-  std::thread thread_;
+  MHD_Daemon* daemon_ = nullptr;
 };
 
 }  // namespace transmomo::server

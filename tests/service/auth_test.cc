@@ -751,29 +751,31 @@ TEST_F(AuthTest, CliSendsTheKeyFromTheFlagOrTheEnvironment) {
   EXPECT_EQ(client::RunActor(o, {"get", "cli-walker"}), 1);
   // A key gRPC metadata cannot carry is a usage error before any call.
   o.api_key = "two words";
-  EXPECT_FALSE(client::ApiKey(o).ok());
+  EXPECT_FALSE(client::ApiKey(client::ClientOptionsOf(o)).ok());
   EXPECT_EQ(client::RunActor(o, {"get", "cli-walker"}), 1);
   o.api_key.clear();
-  auto from_env = client::ApiKey(o);
+  auto from_env = client::ApiKey(client::ClientOptionsOf(o));
   ASSERT_TRUE(from_env.ok());
   EXPECT_EQ(*from_env, kErinKey);  // trimmed
   unsetenv("TRANSMOMO_API_KEY");
-  EXPECT_EQ(*client::ApiKey(o), "");
+  EXPECT_EQ(*client::ApiKey(client::ClientOptionsOf(o)), "");
 }
 
 TEST(CliTlsOptionsTest, ChannelCredentialsRefuseHalfAKeyPairAndUnreadableFiles) {
   client::CliOptions o;
-  ASSERT_TRUE(client::ChannelCredentials(o).ok());  // plain text
+  ASSERT_TRUE(client::ChannelCredentials(client::ClientOptionsOf(o)).ok());  // plain text
   o.tls_server_name = "localhost";
-  EXPECT_TRUE(absl::StrContains(client::ChannelCredentials(o).status().message(),
-                                "--tls-server-name needs TLS"));
+  EXPECT_TRUE(
+      absl::StrContains(client::ChannelCredentials(client::ClientOptionsOf(o)).status().message(),
+                        "--tls-server-name needs TLS"));
   o.tls_server_name.clear();
   o.tls_cert = "/nonexistent/client.pem";
-  EXPECT_TRUE(absl::StrContains(client::ChannelCredentials(o).status().message(),
-                                "--tls-cert and --tls-key go together"));
+  EXPECT_TRUE(
+      absl::StrContains(client::ChannelCredentials(client::ClientOptionsOf(o)).status().message(),
+                        "--tls-cert and --tls-key go together"));
   o.tls_cert.clear();
   o.tls_ca = "/nonexistent/ca.pem";
-  auto s = client::ChannelCredentials(o);
+  auto s = client::ChannelCredentials(client::ClientOptionsOf(o));
   ASSERT_FALSE(s.ok());
   EXPECT_TRUE(absl::StrContains(s.status().message(), "--tls-ca /nonexistent/ca.pem: cannot read"))
       << s.status();

@@ -217,7 +217,11 @@ TEST(MetricsExposerTest, ServesTheTextFormatOnAnEphemeralPort) {
   const HttpResponse post = HttpRequest(port, "POST /metrics HTTP/1.1");
   EXPECT_EQ(post.status_line, "HTTP/1.1 405 Method Not Allowed");
   EXPECT_TRUE(absl::StrContains(post.head, "Allow: GET, HEAD")) << post.head;
-  EXPECT_EQ(HttpRequest(port, "nonsense").status_line, "HTTP/1.1 400 Bad Request");
+  // A request that is not HTTP gets no metrics (libmicrohttpd closes the connection), and the
+  // endpoint goes on serving.
+  const std::string nonsense = HttpRequest(port, "nonsense").status_line;
+  EXPECT_TRUE(nonsense.empty() || absl::StartsWith(nonsense, "HTTP/1.1 4")) << nonsense;
+  EXPECT_EQ(HttpRequest(port, "GET /metrics HTTP/1.1").status_line, "HTTP/1.1 200 OK");
 
   // Stopped: the port is closed.
   exposer->reset();

@@ -1,0 +1,185 @@
+// The client library (client/retargeter_client.h) against an in-process server with a
+// random-weights model: every RPC answers with the server's result or its status (code and
+// message), ListAllActors walks every page, RenderView hands each frame to the sink in order
+// and a sink's error cancels the stream, and Connect refuses options that cannot make a channel.
+#include "client/retargeter_client.h"
+
+#include <gtest/gtest.h>
+
+#include <string>
+#include <vector>
+
+#include "absl/strings/match.h"
+#include "absl/strings/str_cat.h"
+#include "tests/service/test_clips.h"
+#include "tests/service/test_model.h"
+#include "tests/service/test_server.h"
+
+namespace transmomo::testing {
+namespace {
+
+using client::ClientOptions;
+using client::RetargeterClient;
+
+class RetargeterClientTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    model_ = new std::string(MakeTestModelFile());
+    server_ = new TestServer(TestServerOptions(*model_));
+  }
+  static void TearDownTestSuite() {
+    delete server_;
+    server_ = nullptr;
+  }
+
+  static RetargeterClient Client() {
+    ClientOptions options;
+    options.server = server_->address();
+    options.deadline = absl::Seconds(60);
+    auto client = RetargeterClient::Connect(options);
+    EXPECT_TRUE(client.ok()) << client.status();
+    return *std::move(client);
+  }
+
+  static v1::CreateActorRequest Create(const std::string& id) {
+    v1::CreateActorRequest req;
+    req.set_actor_id(id);
+    *req.mutable_sequence() = MakeSequence(Figure::kWalker, 30);
+    return req;
+  }
+
+  static std::string* model_;
+  static TestServer* server_;
+};
+
+std::string* RetargeterClientTest::model_ = nullptr;
+TestServer* RetargeterClientTest::server_ = nullptr;
+
+TEST_F(RetargeterClientTest, CallsAnswerWithTheServersResultsAndStatuses) {
+  const RetargeterClient client = Client();
+  auto health = client.Health();
+  ASSERT_TRUE(health.ok()) << health.status();
+  EXPECT_EQ(*health, grpc::health::v1::HealthCheckResponse::SERVING);
+
+  v1::EncodeRequest encode;
+  *encode.mutable_sequence() = MakeSequence(Figure::kDancer, 40);
+  auto codes = client.Encode(encode);
+  ASSERT_TRUE(codes.ok()) << codes.status();
+  EXPECT_EQ(codes->codes().motion().frames(), 40);
+
+  v1::DecodeRequest decode;
+  *decode.mutable_codes() = codes->codes();
+  auto decoded = client.Decode(decode);
+  ASSERT_TRUE(decoded.ok()) << decoded.status();
+  EXPECT_EQ(decoded->joints2d().frames(), 40);
+
+  ASSERT_TRUE(client.CreateActor(Create("client-walker")).ok());
+  v1::RetargetRequest retarget;
+  *retarget.mutable_source() = MakeSequence(Figure::kDancer, 40);
+  retarget.set_actor_id("client-walker");
+  auto result = client.Retarget(retarget);
+  ASSERT_TRUE(result.ok()) << result.status();
+  EXPECT_EQ(result->joints2d().frames(), 40);
+  auto got = client.GetActor("client-walker");
+  ASSERT_TRUE(got.ok()) << got.status();
+  EXPECT_EQ(got->profile().actor_id(), "client-walker");
+
+  // The server's refusals come back with their code and message.
+  auto again = client.CreateActor(Create("client-walker"));
+  EXPECT_EQ(again.status().code(), absl::StatusCode::kAlreadyExists) << again.status();
+  ASSERT_TRUE(client.DeleteActor("client-walker").ok());
+  auto gone = client.GetActor("client-walker");
+  EXPECT_EQ(gone.status().code(), absl::StatusCode::kNotFound) << gone.status();
+  EXPECT_TRUE(absl::StrContains(gone.status().message(), "client-walker")) << gone.status();
+  retarget.set_actor_id("client-walker");
+  EXPECT_EQ(client.Retarget(retarget).status().code(), absl::StatusCode::kNotFound);
+}
+
+TEST_F(RetargeterClientTest, ListAllActorsWalksEveryPage) {
+  const RetargeterClient client = Client();
+  for (int i = 0; i < 5; ++i) {
+    ASSERT_TRUE(client.CreateActor(Create(absl::StrCat("page-actor-", i))).ok());
+  }
+  v1::ListActorsRequest first;
+  first.set_page_size(2);
+  auto page = client.ListActors(first);
+  ASSERT_TRUE(page.ok()) << page.status();
+  EXPECT_EQ(page->actors_size(), 2);
+  EXPECT_FALSE(page->next_page_token().empty());
+
+  auto all = client.ListAllActors(/*page_size=*/2);
+  ASSERT_TRUE(all.ok()) << all.status();
+  std::vector<std::string> ids;
+  for (const v1::ActorProfile& p : *all) {
+    if (absl::StartsWith(p.actor_id(), "page-actor-")) ids.push_back(p.actor_id());
+  }
+  EXPECT_EQ(ids.size(), 5u);
+  for (int i = 0; i < 5; ++i) ASSERT_TRUE(client.DeleteActor(absl::StrCat("page-actor-", i)).ok());
+}
+
+TEST_F(RetargeterClientTest, RenderViewStreamsFramesInOrderAndASinkErrorCancels) {
+  const RetargeterClient client = Client();
+  v1::RenderViewRequest req;
+  *req.mutable_sequence() = MakeSequence(Figure::kDancer, 6);
+  req.set_width(64);
+  req.set_height(64);
+  std::vector<int> indices;
+  const absl::Status streamed =
+      client.RenderView(req, absl::ZeroDuration(), [&](const v1::RenderViewResponse& frame) {
+        indices.push_back(frame.frame_index());
+        EXPECT_FALSE(frame.png().empty());
+        return absl::OkStatus();
+      });
+  ASSERT_TRUE(streamed.ok()) << streamed;
+  EXPECT_EQ(indices, (std::vector<int>{0, 1, 2, 3, 4, 5}));
+
+  int seen = 0;
+  const absl::Status stopped =
+      client.RenderView(req, absl::ZeroDuration(), [&](const v1::RenderViewResponse&) {
+        ++seen;
+        return absl::DataLossError("disk full");
+      });
+  EXPECT_EQ(stopped.code(), absl::StatusCode::kDataLoss) << stopped;
+  EXPECT_EQ(seen, 1);
+
+  // A server-side refusal arrives as the stream's status.
+  req.set_width(-1);
+  const absl::Status refused = client.RenderView(
+      req, absl::ZeroDuration(), [](const v1::RenderViewResponse&) { return absl::OkStatus(); });
+  EXPECT_EQ(refused.code(), absl::StatusCode::kInvalidArgument) << refused;
+}
+
+TEST_F(RetargeterClientTest, ADeadlineTooShortIsDeadlineExceeded) {
+  ClientOptions options;
+  options.server = server_->address();
+  options.deadline = absl::Microseconds(1);
+  auto client = RetargeterClient::Connect(options);
+  ASSERT_TRUE(client.ok()) << client.status();
+  v1::EncodeRequest encode;
+  *encode.mutable_sequence() = MakeSequence(Figure::kDancer, 40);
+  EXPECT_EQ(client->Encode(encode).status().code(), absl::StatusCode::kDeadlineExceeded);
+}
+
+TEST(RetargeterClientConnectTest, RefusesOptionsThatCannotMakeAChannel) {
+  ClientOptions options;
+  options.server = "";
+  EXPECT_EQ(RetargeterClient::Connect(options).status().code(), absl::StatusCode::kInvalidArgument);
+  options.server = "localhost:1";
+  options.api_key = "two words";
+  auto key = RetargeterClient::Connect(options);
+  EXPECT_EQ(key.status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_TRUE(absl::StrContains(key.status().message(), "--api-key")) << key.status();
+  options.api_key.clear();
+  options.tls_cert = "/nonexistent/client.pem";
+  EXPECT_TRUE(absl::StrContains(RetargeterClient::Connect(options).status().message(),
+                                "--tls-cert and --tls-key go together"));
+  // A server nobody listens on: the channel is made, the call is UNAVAILABLE.
+  options.tls_cert.clear();
+  options.deadline = absl::Seconds(5);
+  auto nobody = RetargeterClient::Connect(options);
+  ASSERT_TRUE(nobody.ok()) << nobody.status();
+  EXPECT_EQ(nobody->GetActor("x").status().code(), absl::StatusCode::kUnavailable);
+}
+
+}  // namespace
+}  // namespace transmomo::testing
