@@ -14,7 +14,7 @@
 //   --max_frames N --max_message_bytes N --drain_seconds S --warmup N --log_level LEVEL
 //   --min_pollers N --max_pollers N   gRPC sync threads (RenderView, actor calls)
 //   --max_deadline_ms MS      deadline of calls that set none (default 300000)
-//   --max_concurrent_renders N  RenderView calls at once (default 2 x cores)
+//   --max_concurrent_renders N  RenderView calls at once (default 16 x cores)
 //   --api-keys FILE           lines "KEY TENANT" or "sha256:HEX TENANT" (server/auth/api_keys.h):
 //                               every Retargeter call needs a key; each tenant its own actors
 //   --insecure-no-auth        no authentication (every caller is one tenant); one of the two
@@ -52,9 +52,11 @@ ABSL_FLAG(std::string, store, "sqlite:transmomo-profiles.db",
           "(shared by replicas) or memory");
 ABSL_FLAG(int, slots, 0, "concurrent inference calls; 0 = cores / threads_per_slot");
 ABSL_FLAG(int, threads_per_slot, 1, "LibTorch intra-op threads per inference call");
-ABSL_FLAG(int, max_queued_calls, 0,
-          "model calls that may wait for a worker (and for an inference slot); more get "
-          "RESOURCE_EXHAUSTED at once (0 = 4 x slots, -1 = unbounded)");
+ABSL_FLAG(int, max_queued_calls, 1024,
+          "admitted model calls that may wait at once (for a worker or an inference slot), a "
+          "bound on the memory queued requests hold; below it a call is admitted while it can "
+          "still be served within its deadline, else refused with RESOURCE_EXHAUSTED at once "
+          "(-1 = unbounded)");
 ABSL_FLAG(int64_t, max_frames, 20000, "most frames accepted in one sequence");
 ABSL_FLAG(int, max_message_bytes, 64 << 20, "largest request or response message, bytes");
 ABSL_FLAG(int, min_pollers, 1,
@@ -72,7 +74,8 @@ ABSL_FLAG(std::string, log_level, "info", "trace, debug, info, warn, error, crit
 ABSL_FLAG(int64_t, max_deadline_ms, 300000,
           "deadline of calls that set none, milliseconds (their wait for a slot included)");
 ABSL_FLAG(int, max_concurrent_renders, 0,
-          "RenderView calls at once (more get RESOURCE_EXHAUSTED); 0 = 2 x cores");
+          "RenderView calls streaming at once, a bound on the threads and memory they hold (more "
+          "get RESOURCE_EXHAUSTED); 0 = 16 x cores");
 ABSL_FLAG(std::string, api_keys, "",
           "API key file: lines \"KEY TENANT\" or \"sha256:HEX TENANT\" (# comments); every "
           "Retargeter call then needs \"authorization: Bearer KEY\" or \"x-api-key: KEY\", and "
@@ -147,8 +150,6 @@ int main(int argc, char** argv) {
     return 2;
   }
   options.engine.max_queued_calls = absl::GetFlag(FLAGS_max_queued_calls);
-  if (options.engine.max_queued_calls == 0)
-    options.engine.max_queued_calls = 4 * options.engine.slots;
   if (options.engine.max_queued_calls < -1) {
     spdlog::error("--max_queued_calls must be >= -1");
     return 2;
@@ -168,7 +169,8 @@ int main(int argc, char** argv) {
   }
   options.limits.max_deadline_ms = absl::GetFlag(FLAGS_max_deadline_ms);
   options.limits.max_concurrent_renders = absl::GetFlag(FLAGS_max_concurrent_renders);
-  if (options.limits.max_concurrent_renders == 0) options.limits.max_concurrent_renders = 2 * cores;
+  if (options.limits.max_concurrent_renders == 0)
+    options.limits.max_concurrent_renders = 16 * cores;
   if (options.limits.max_deadline_ms < 1 || options.limits.max_concurrent_renders < 1) {
     spdlog::error("--max_deadline_ms and --max_concurrent_renders must be >= 1");
     return 2;

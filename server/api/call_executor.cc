@@ -1,4 +1,4 @@
-// Inline runs, worker threads and a bounded FIFO; see call_executor.h.
+// Inline runs, worker threads and a FIFO; see call_executor.h.
 #include "server/api/call_executor.h"
 
 #include <algorithm>
@@ -6,12 +6,8 @@
 
 namespace transmomo::server {
 
-CallExecutor::CallExecutor(int capacity, int max_queued, int max_inline,
-                           std::function<int()> also_waiting)
-    : capacity_(std::max(1, capacity)),
-      max_queued_(max_queued),
-      max_inline_(std::max(0, max_inline)),
-      also_waiting_(std::move(also_waiting)) {
+CallExecutor::CallExecutor(int capacity, int max_inline)
+    : capacity_(std::max(1, capacity)), max_inline_(std::max(0, max_inline)) {
   threads_.reserve(capacity_);
   for (int i = 0; i < capacity_; ++i) threads_.emplace_back([this] { WorkLoop(); });
 }
@@ -44,13 +40,15 @@ bool CallExecutor::TryRunInline(const Task& task) {
   return true;
 }
 
-bool CallExecutor::TrySubmit(Task task) {
-  absl::MutexLock lock(&mu_);
-  int waiting_after = static_cast<int>(tasks_.size()) + 1 - StartableNow();
-  if (also_waiting_ && max_queued_ >= 0) waiting_after += also_waiting_();
-  if (stopping_ || (max_queued_ >= 0 && waiting_after > max_queued_)) return false;
-  tasks_.push_back(std::move(task));
-  return true;
+void CallExecutor::Submit(Task task) {
+  {
+    absl::MutexLock lock(&mu_);
+    if (!stopping_) {
+      tasks_.push_back(std::move(task));
+      return;
+    }
+  }
+  task();  // the workers are stopping (which the service never asks): run it here
 }
 
 int CallExecutor::queued() const {

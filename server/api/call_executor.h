@@ -1,16 +1,15 @@
 // Runs the model work of callback-API RPCs with at most `capacity` tasks at once (one per
-// inference slot), a bounded FIFO in front of them (admission control), and as few thread
-// hand-offs as possible:
+// inference slot), a FIFO in front of them, and as few thread hand-offs as possible. It admits
+// nothing itself: a call is admitted before it is given here (Engine::Admit, the server's one
+// admission gate, which counts queued tasks among its waiters).
 //   - TryRunInline runs a task at once on the calling thread (one of gRPC's callback threads)
 //     when capacity is free, nothing is queued and fewer than `max_inline` tasks already run
 //     inline. A lightly loaded server so answers a call on the thread that received it: a
 //     hand-off to another thread costs more than a whole T = 64 retarget on this VM (measured:
 //     0.2-0.3 ms of CPU and 0.25 ms of latency per call, docs/performance.md).
-//   - Otherwise TrySubmit queues it for `capacity` worker threads; it is refused at once
-//     (false) when it could not start now and `max_queued` tasks already wait, and the caller
-//     answers RESOURCE_EXHAUSTED. max_inline = 1 keeps gRPC's other callback thread free to
-//     take new calls and queue or refuse them while one computes, so under load the queue and
-//     its bound stay real.
+//   - Otherwise Submit queues it for `capacity` worker threads. max_inline = 1 keeps gRPC's
+//     other callback thread free to take new calls and admit, queue or refuse them while one
+//     computes.
 // Tasks start in FIFO order among queued ones; an inline run never overtakes a queued task.
 // Plain C++ + Abseil, no gRPC.
 //
@@ -32,13 +31,9 @@ class CallExecutor {
  public:
   using Task = std::function<void()>;
 
-  // `capacity` >= 1 tasks at once (and as many worker threads); `max_queued` < 0: no bound on
-  // waiting tasks; `max_inline` >= 0 tasks run by TryRunInline at once. `also_waiting`
-  // (optional) counts calls that wait elsewhere and share the bound (the engine's waiters for an
-  // inference slot), so that max_queued bounds every waiting call; it is called with the
-  // executor's lock held and must not call back into the executor.
-  CallExecutor(int capacity, int max_queued, int max_inline = 1,
-               std::function<int()> also_waiting = {});
+  // `capacity` >= 1 tasks at once (and as many worker threads); `max_inline` >= 0 tasks run by
+  // TryRunInline at once.
+  explicit CallExecutor(int capacity, int max_inline = 1);
   ~CallExecutor();
   CallExecutor(const CallExecutor&) = delete;
   CallExecutor& operator=(const CallExecutor&) = delete;
@@ -47,24 +42,21 @@ class CallExecutor {
   // (see above).
   bool TryRunInline(const Task& task);
 
-  // Queues `task` for a worker; false (and `task` dropped unrun) when it could not start now
-  // and max_queued calls already wait (queued tasks plus also_waiting()).
-  bool TrySubmit(Task task);
+  // Queues `task` for a worker (runs it on this thread once the destructor has begun).
+  void Submit(Task task);
 
   // Tasks waiting to start now (part of the admission queue's depth).
   int queued() const;
   // Tasks running now (inline or on a worker).
   int running() const;
   int capacity() const { return capacity_; }
-  int max_queued() const { return max_queued_; }
 
  private:
   void WorkLoop();
   // Queued tasks that a worker can start right now.
   int StartableNow() const ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_);
 
-  const int capacity_, max_queued_, max_inline_;
-  const std::function<int()> also_waiting_;
+  const int capacity_, max_inline_;
   mutable absl::Mutex mu_;
   std::deque<Task> tasks_ ABSL_GUARDED_BY(mu_);
   int running_ ABSL_GUARDED_BY(mu_) = 0;

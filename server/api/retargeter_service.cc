@@ -52,14 +52,12 @@ class RenderSlot {
 }  // namespace
 
 RetargeterService::RetargeterService(const Engine* engine, ProfileStore* store,
-                                     RequestLimits limits, std::shared_ptr<const ApiKeys> api_keys,
-                                     int max_queued_calls)
+                                     RequestLimits limits, std::shared_ptr<const ApiKeys> api_keys)
     : engine_(engine),
       actors_(store, engine->model_version(), limits.default_page_size, limits.max_page_size),
       limits_(limits),
       api_keys_(std::move(api_keys)),
-      executor_(engine->slot_usage().slots, max_queued_calls, /*max_inline=*/1,
-                [engine] { return engine->slot_usage().waiting; }) {}
+      executor_(engine->slot_usage().slots, /*max_inline=*/1) {}
 
 absl::StatusOr<std::string> RetargeterService::Authenticate(
     const grpc::ServerContextBase& ctx) const {
@@ -113,42 +111,41 @@ grpc::Status RetargeterService::Finish(const char* rpc, const absl::Status& s, a
 }
 
 grpc::ServerUnaryReactor* RetargeterService::RunOnExecutor(grpc::CallbackServerContext* ctx,
-                                                           const char* rpc,
-                                                           RpcBody work) {
+                                                           const char* rpc, ModelRpcBody work) {
   const absl::Time start = absl::Now();
   grpc::ServerUnaryReactor* reactor = ctx->DefaultReactor();
-  CallExecutor::Task task = [this, ctx, rpc, start, reactor, work = std::move(work)] {
+  CallContext call = Call(ctx);
+  auto admission = engine_->Admit(call.deadline);
+  if (!admission.ok()) {
+    reactor->Finish(Finish(rpc, admission.status(), start));
+    return reactor;
+  }
+  call.admission = *std::move(admission);
+  CallExecutor::Task task = [this, ctx, rpc, start, reactor, call = std::move(call),
+                             work = std::move(work)] {
     // A queued call may have waited: its deadline or its client may be gone.
     absl::Status s;
     // (gRPC also marks a call past its deadline cancelled: the deadline is the first reason.)
-    if (absl::Now() >= Call(ctx).deadline) {
+    if (absl::Now() >= call.deadline) {
       s = absl::DeadlineExceededError("deadline passed while queued for a model worker");
     } else if (ctx->IsCancelled()) {
       s = absl::CancelledError("cancelled by the client while queued for a model worker");
     } else {
-      s = Authorized(*ctx, work);
+      s = Authorized(*ctx, [&](const std::string& tenant) { return work(tenant, call); });
     }
     reactor->Finish(Finish(rpc, s, start));
   };
-  if (executor_.TryRunInline(task)) return reactor;
-  if (!executor_.TrySubmit(std::move(task))) {
-    reactor->Finish(Finish(
-        rpc,
-        absl::ResourceExhaustedError(absl::StrCat(
-            "all ", executor_.capacity(), " model workers are busy and ", executor_.max_queued(),
-            " calls already wait for one (--max_queued_calls); retry later")),
-        start));
-  }
+  if (!executor_.TryRunInline(task)) executor_.Submit(std::move(task));
   return reactor;
 }
 
-absl::Status RetargeterService::EncodeImpl(grpc::ServerContextBase* ctx, const std::string& tenant,
-                                           const v1::EncodeRequest* req, v1::EncodeResponse* resp) {
+absl::Status RetargeterService::EncodeImpl(const CallContext& call, const v1::EncodeRequest* req,
+                                           v1::EncodeResponse* resp) {
   if (!req->has_sequence()) return absl::InvalidArgumentError("sequence: required");
   auto prepared =
       PrepareSequence(req->sequence(), req->smoothing_sigma(), "sequence", "smoothing_sigma");
   if (!prepared.ok()) return prepared.status();
-  auto codes = engine_->Encode(*prepared, /*structure_only=*/false, Call(ctx));
+  auto codes = engine_->Encode(*prepared, /*structure_only=*/false, call);
   if (!codes.ok()) return codes.status();
   resp->set_model_version(engine_->model_version());
   CodesToProto(*codes, resp->mutable_codes());
@@ -159,14 +156,16 @@ absl::Status RetargeterService::EncodeImpl(grpc::ServerContextBase* ctx, const s
 grpc::ServerUnaryReactor* RetargeterService::Encode(grpc::CallbackServerContext* ctx,
                                                     const v1::EncodeRequest* req,
                                                     v1::EncodeResponse* resp) {
-  return RunOnExecutor(ctx, "Encode", [=](const std::string& tenant) { return EncodeImpl(ctx, tenant, req, resp); });
+  return RunOnExecutor(ctx, "Encode", [=](const std::string&, const CallContext& call) {
+    return EncodeImpl(call, req, resp);
+  });
 }
 
-absl::Status RetargeterService::DecodeImpl(grpc::ServerContextBase* ctx, const std::string& tenant,
-                                           const v1::DecodeRequest* req, v1::DecodeResponse* resp) {
+absl::Status RetargeterService::DecodeImpl(const CallContext& call, const v1::DecodeRequest* req,
+                                           v1::DecodeResponse* resp) {
   auto codes = DecodeCodesFromProto(*req, limits_);
   if (!codes.ok()) return codes.status();
-  auto decoded = engine_->Decode(*codes, req->yaw(), Call(ctx));
+  auto decoded = engine_->Decode(*codes, req->yaw(), call);
   if (!decoded.ok()) return decoded.status();
   resp->set_model_version(engine_->model_version());
   PosesToProto(decoded->frames, decoded->joints2d, codes->width, codes->height, codes->fps,
@@ -178,15 +177,17 @@ absl::Status RetargeterService::DecodeImpl(grpc::ServerContextBase* ctx, const s
 grpc::ServerUnaryReactor* RetargeterService::Decode(grpc::CallbackServerContext* ctx,
                                                     const v1::DecodeRequest* req,
                                                     v1::DecodeResponse* resp) {
-  return RunOnExecutor(ctx, "Decode", [=](const std::string& tenant) { return DecodeImpl(ctx, tenant, req, resp); });
+  return RunOnExecutor(ctx, "Decode", [=](const std::string&, const CallContext& call) {
+    return DecodeImpl(call, req, resp);
+  });
 }
 
-absl::Status RetargeterService::RetargetImpl(grpc::ServerContextBase* ctx, const std::string& tenant,
+absl::Status RetargeterService::RetargetImpl(const CallContext& call, const std::string& tenant,
                                              const v1::RetargetRequest* req,
                                              v1::RetargetResponse* resp) {
   auto plan = PlanRetarget(*req, "", tenant);
   if (!plan.ok()) return plan.status();
-  auto r = RunRetarget(*engine_, *plan, Call(ctx));
+  auto r = RunRetarget(*engine_, *plan, call);
   if (!r.ok()) return r.status();
   resp->set_model_version(engine_->model_version());
   PosesToProto(r->decoded.frames, r->decoded.joints2d, r->width, r->height, r->fps,
@@ -201,7 +202,9 @@ absl::Status RetargeterService::RetargetImpl(grpc::ServerContextBase* ctx, const
 grpc::ServerUnaryReactor* RetargeterService::Retarget(grpc::CallbackServerContext* ctx,
                                                       const v1::RetargetRequest* req,
                                                       v1::RetargetResponse* resp) {
-  return RunOnExecutor(ctx, "Retarget", [=](const std::string& tenant) { return RetargetImpl(ctx, tenant, req, resp); });
+  return RunOnExecutor(ctx, "Retarget", [=](const std::string& tenant, const CallContext& call) {
+    return RetargetImpl(call, tenant, req, resp);
+  });
 }
 
 absl::Status RetargeterService::RenderViewImpl(grpc::ServerContext* ctx,

@@ -73,10 +73,10 @@ using RetargeterServiceBase =
 class RetargeterService final : public RetargeterServiceBase {
  public:
   // `engine` and `store` must outlive the service. `api_keys` null: no authentication.
-  // `max_queued_calls`: model calls that may wait for a worker (< 0: unbounded). Destroy the
-  // service only after the server has stopped (its workers finish every accepted call).
+  // Admission is the engine's (Engine::Admit). Destroy the service only after the server has
+  // stopped (its workers finish every accepted call).
   RetargeterService(const Engine* engine, ProfileStore* store, RequestLimits limits,
-                    std::shared_ptr<const ApiKeys> api_keys = nullptr, int max_queued_calls = -1);
+                    std::shared_ptr<const ApiKeys> api_keys = nullptr);
 
   // Metadata keys that carry the API key: "authorization: Bearer KEY" or "x-api-key: KEY".
   static constexpr char kAuthorizationHeader[] = "authorization";
@@ -103,26 +103,27 @@ class RetargeterService final : public RetargeterServiceBase {
   const ServiceCounters& counters() const { return counters_; }
   // RenderView calls holding a render slot now (a refused call counts for an instant).
   int renders_in_flight() const { return renders_in_flight_.load(); }
-  // Model calls waiting for a worker now (part of the admission queue).
+  // Admitted model calls waiting for a worker thread now (counted among the engine's waiters).
   int calls_queued() const { return executor_.queued(); }
 
  private:
   // The bodies of the model RPCs, run on the executor.
-  absl::Status EncodeImpl(grpc::ServerContextBase* ctx, const std::string& tenant,
-                          const v1::EncodeRequest* req,
+  absl::Status EncodeImpl(const CallContext& call, const v1::EncodeRequest* req,
                           v1::EncodeResponse* resp);
-  absl::Status DecodeImpl(grpc::ServerContextBase* ctx, const std::string& tenant,
-                          const v1::DecodeRequest* req,
+  absl::Status DecodeImpl(const CallContext& call, const v1::DecodeRequest* req,
                           v1::DecodeResponse* resp);
-  absl::Status RetargetImpl(grpc::ServerContextBase* ctx, const std::string& tenant,
-                            const v1::RetargetRequest* req,
-                            v1::RetargetResponse* resp);
+  absl::Status RetargetImpl(const CallContext& call, const std::string& tenant,
+                            const v1::RetargetRequest* req, v1::RetargetResponse* resp);
   // An RPC's body, given the caller's tenant.
   using RpcBody = std::function<absl::Status(const std::string& tenant)>;
-  // Queues `work` on the executor, where it runs Authorized, and finishes the call's reactor
-  // with its status (Finish below); RESOURCE_EXHAUSTED at once when the queue is full.
+  // A model RPC's body, given the caller's tenant and the call (its deadline, cancellation and
+  // admission).
+  using ModelRpcBody = std::function<absl::Status(const std::string& tenant, const CallContext&)>;
+  // Admits the call (Engine::Admit: RESOURCE_EXHAUSTED at once when it cannot be served within
+  // its deadline), runs `work` on the executor after Authorized, and finishes the call's
+  // reactor with its status (Finish below).
   grpc::ServerUnaryReactor* RunOnExecutor(grpc::CallbackServerContext* ctx, const char* rpc,
-                                          RpcBody work);
+                                          ModelRpcBody work);
   // A sync-API RPC: Authorized, then Finish.
   grpc::Status Serve(grpc::ServerContextBase* ctx, const char* rpc, const RpcBody& body);
   // body(the caller's tenant), or Authenticate's UNAUTHENTICATED without running it.

@@ -65,9 +65,8 @@ absl::StatusOr<std::unique_ptr<TransmomoServer>> TransmomoServer::Start(
   if (!store.ok()) return store.status();
   s->store_ = *std::move(store);
   spdlog::info("actor profiles: {}", s->store_->Describe());
-  s->service_ =
-      std::make_unique<RetargeterService>(s->engine_.get(), s->store_.get(), options.limits,
-                                          options.api_keys, options.engine.max_queued_calls);
+  s->service_ = std::make_unique<RetargeterService>(s->engine_.get(), s->store_.get(),
+                                                    options.limits, options.api_keys);
   if (options.api_keys != nullptr) {
     spdlog::info("authentication: {} API key(s) of {} tenant(s)", options.api_keys->key_count(),
                  options.api_keys->tenant_count());
@@ -125,9 +124,8 @@ absl::Status TransmomoServer::StartMetrics(const std::string& listen) {
   MetricSources sources;
   sources.inference_slots = [engine] { return engine->slot_usage().slots; };
   sources.inference_slots_in_use = [engine] { return engine->slot_usage().in_use; };
-  sources.admission_queue_depth = [engine, service] {
-    return engine->slot_usage().waiting + service->calls_queued();
-  };
+  // Admitted calls not yet in a slot, those queued for a worker thread included.
+  sources.admission_queue_depth = [engine] { return engine->slot_usage().waiting; };
   sources.renders_in_flight = [service] { return service->renders_in_flight(); };
   sources.frames_streamed = [service] { return service->counters().frames_streamed.load(); };
   if (store->cache_stats().has_value()) {  // a cached store has stats from the start

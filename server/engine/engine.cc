@@ -93,7 +93,8 @@ template <typename Fn>
 auto RunModel(const Engine::Impl& impl, const CallContext& call, const char* what, Fn fn)
     -> decltype(fn()) {
   if (auto s = Stopped(call, what, "before inference"); !s.ok()) return s;
-  if (auto s = impl.slots.Acquire(call.deadline, call.is_cancelled); !s.ok()) {
+  if (auto s = impl.slots.Acquire(call.deadline, call.is_cancelled, call.admission.get());
+      !s.ok()) {
     return absl::Status(s.code(), absl::StrCat(what, ": ", s.message()));
   }
   SlotLease lease(&impl.slots);
@@ -334,6 +335,12 @@ SlotUsage Engine::slot_usage() const {
 
 void Engine::SetInferenceObserver(InferenceObserver observer) {
   impl_->observer = std::move(observer);
+}
+
+absl::StatusOr<std::shared_ptr<Admission>> Engine::Admit(absl::Time deadline) const {
+  auto admission = impl_->slots.Admit(deadline);
+  if (!admission.ok()) return admission.status();
+  return std::shared_ptr<Admission>(*std::move(admission));
 }
 
 std::unique_ptr<SlotLease> Engine::HoldSlotForTesting() const {

@@ -23,18 +23,24 @@ namespace transmomo::server {
 struct EngineOptions {
   int slots = 1;             // concurrent model calls
   int threads_per_slot = 1;  // LibTorch intra-op threads of each call
-  // Calls that may wait for a slot; one more gets RESOURCE_EXHAUSTED at once (< 0: unbounded).
+  // Calls that may wait for a slot, a bound on the memory queued requests hold; one more gets
+  // RESOURCE_EXHAUSTED at once (< 0: unbounded). Below it, admission is by deadline
+  // (slot_pool.h).
   int max_queued_calls = -1;
 };
 
 // When a model call must give up: its deadline, and (optional) a check that its caller went
 // away (the gRPC call was cancelled). DEADLINE_EXCEEDED / CANCELLED accordingly.
+class Admission;
+class SlotLease;
+
 struct CallContext {
   absl::Time deadline = absl::InfiniteFuture();
   std::function<bool()> is_cancelled;  // empty = never cancelled
+  // From Admit: the call was admitted ahead of its first model call and waits in its place.
+  // Null: each model call is admitted when it asks for a slot.
+  std::shared_ptr<Admission> admission;
 };
-
-class SlotLease;
 
 // The smallest body Prepare accepts, as a fraction of the frame's larger side (6.4 px in a
 // 1280 x 720 frame): the robust height (nose-neck + spine + thigh + shin) of a real person is
@@ -121,6 +127,12 @@ class Engine {
                                                  const PreparedClip& target, bool turn_to_target,
                                                  double yaw, const CallContext& call,
                                                  Codes* target_codes) const;
+
+  // The server's one admission gate (slot_pool.h): admits a call that must end by `deadline`
+  // ahead of its model calls (pass it in CallContext::admission), or RESOURCE_EXHAUSTED at once
+  // when the calls waiting before it would not leave it time to run (or max_queued_calls
+  // wait); DEADLINE_EXCEEDED for a deadline already passed.
+  absl::StatusOr<std::shared_ptr<Admission>> Admit(absl::Time deadline) const;
 
   // Takes an inference slot and holds it until the lease is destroyed (blocks while none is
   // free). For tests of callers waiting for a slot.

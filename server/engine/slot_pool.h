@@ -1,21 +1,51 @@
-// A counting semaphore of inference slots with deadline- and cancellation-aware acquisition: at
-// most `slots` model calls run at once (slots x LibTorch threads per slot <= cores), and at most
-// `max_waiting` calls wait for one: the next is refused at once with RESOURCE_EXHAUSTED
-// (admission control: a full server says so instead of piling up work it cannot finish in
-// time). Plain C++ + Abseil.
+// The server's one admission gate: a counting semaphore of inference slots (at most `slots`
+// model calls run at once; slots x LibTorch threads per slot <= cores) that admits a call only
+// while it can still be served within its deadline.
+//
+// A call is admitted once, either ahead of time (Admit: a unary RPC before it queues for a
+// worker thread) or when it first asks for a slot (Acquire without an Admission). It is refused
+// at once with RESOURCE_EXHAUSTED when
+//   - the calls already waiting, each taking the recent mean time between two slots freeing
+//     up while calls wait (the served rate under load, with everything else the process and
+//     the machine do), then its own model call (the recent mean time a slot is held), would not
+//     leave it time to run before its deadline; or
+//   - `max_waiting` calls already wait (a bound on the memory queued requests hold).
+// An admitted call waits in FIFO order among the waiters until its deadline, and is never
+// refused afterwards. The means are exponentially weighted (weight 1/16); before the first
+// measurement they are 0 (every call is admitted). Plain C++ + Abseil.
 #ifndef TRANSMOMO_SERVER_ENGINE_SLOT_POOL_H_
 #define TRANSMOMO_SERVER_ENGINE_SLOT_POOL_H_
 
 #include <algorithm>
 #include <functional>
+#include <memory>
+#include <utility>
 
 #include "absl/status/status.h"
+#include "absl/status/statusor.h"
 #include "absl/strings/str_cat.h"
 #include "absl/synchronization/mutex.h"
 #include "absl/time/clock.h"
 #include "absl/time/time.h"
 
 namespace transmomo::server {
+
+class SlotPool;
+
+// A call admitted by SlotPool::Admit: it counts among the waiters from then until its first
+// slot (Acquire with it) or until it is destroyed unused (the call gave up while queued).
+class Admission {
+ public:
+  ~Admission();
+  Admission(const Admission&) = delete;
+  Admission& operator=(const Admission&) = delete;
+
+ private:
+  friend class SlotPool;
+  explicit Admission(SlotPool* pool) : pool_(pool) {}
+  SlotPool* const pool_;
+  bool waiting_ = true;  // guarded by pool_->mu_
+};
 
 class SlotPool {
  public:
@@ -24,33 +54,53 @@ class SlotPool {
 
   // max_waiting < 0: no bound on the waiters.
   explicit SlotPool(int slots, int max_waiting = -1)
-      : slots_(slots), max_waiting_(max_waiting), free_(slots) {}
+      : slots_(std::max(1, slots)), max_waiting_(max_waiting), free_(slots_) {}
+
+  // Admits a call that must end by `deadline` ahead of its first Acquire (see the top).
+  // DEADLINE_EXCEEDED if the deadline has passed.
+  absl::StatusOr<std::unique_ptr<Admission>> Admit(absl::Time deadline) {
+    absl::MutexLock lock(&mu_);
+    if (auto s = AdmitLocked(deadline); !s.ok()) return s;
+    ++waiting_;
+    return std::unique_ptr<Admission>(new Admission(this));
+  }
 
   // Takes a free slot, or waits for one until `deadline`, in steps of kCancelPollInterval so
-  // that `is_cancelled` (optional) is seen promptly. RESOURCE_EXHAUSTED at once when no slot is
-  // free and max_waiting calls already wait; DEADLINE_EXCEEDED if the deadline has passed or no
-  // slot frees up in time; CANCELLED once is_cancelled() is true.
-  absl::Status Acquire(absl::Time deadline, const std::function<bool()>& is_cancelled = {}) {
+  // that `is_cancelled` (optional) is seen promptly. A call without `admission`, or whose
+  // admission has had its slot already, is admitted here first (RESOURCE_EXHAUSTED as above,
+  // DEADLINE_EXCEEDED for a deadline already passed); an unused admission waits in its place.
+  // DEADLINE_EXCEEDED if no slot frees up in time; CANCELLED once is_cancelled() is true.
+  absl::Status Acquire(absl::Time deadline, const std::function<bool()>& is_cancelled = {},
+                       Admission* admission = nullptr) {
     absl::MutexLock lock(&mu_);
-    if (absl::Now() >= deadline) {
-      return absl::DeadlineExceededError("deadline passed before an inference slot was asked for");
+    const bool admitted = admission != nullptr && admission->waiting_;
+    if (admitted) {
+      admission->waiting_ = false;  // from here this wait counts it
+    } else {
+      if (auto s = AdmitLocked(deadline); !s.ok()) return s;
+      ++waiting_;
     }
-    if (free_ == 0 && max_waiting_ >= 0 && waiting_ >= max_waiting_) {
-      return absl::ResourceExhaustedError(
-          absl::StrCat("all ", slots_, " inference slots are busy and ", waiting_,
-                       " calls already wait for one (--max_queued_calls); retry later"));
-    }
-    ++waiting_;
     const absl::Status s = Wait(deadline, is_cancelled);
     --waiting_;
     if (s.ok()) --free_;
     return s;
   }
-  void Release() {
+  // Gives back a slot that was held for `held` (which feeds the means).
+  void Release(absl::Duration held = absl::ZeroDuration()) {
     absl::MutexLock lock(&mu_);
     ++free_;
+    const absl::Time now = absl::Now();
+    if (held > absl::ZeroDuration()) {
+      mean_hold_ += (held - mean_hold_) / 16;
+      // Calls wait: the time since the last slot freed up is the served rate's. (Not more than
+      // this call's hold: the first release after an idle spell says nothing of the rate.)
+      if (waiting_ > 0) {
+        mean_interval_ += (std::min(now - last_release_, held) - mean_interval_) / 16;
+      }
+    }
+    last_release_ = now;
   }
-  // Calls waiting for a slot now (the admission queue's depth).
+  // Calls admitted and waiting for a slot now (the admission queue's depth).
   int waiting() const {
     absl::MutexLock lock(&mu_);
     return waiting_;
@@ -61,8 +111,47 @@ class SlotPool {
     return slots_ - free_;
   }
   int slots() const { return slots_; }
+  // The recent mean time a model call holds its slot, and between two slots freeing up while
+  // calls wait.
+  absl::Duration mean_hold() const {
+    absl::MutexLock lock(&mu_);
+    return mean_hold_;
+  }
+  absl::Duration mean_interval() const {
+    absl::MutexLock lock(&mu_);
+    return mean_interval_;
+  }
 
  private:
+  friend class Admission;
+
+  // The admission rule at the top, for one more call.
+  absl::Status AdmitLocked(absl::Time deadline) const ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_) {
+    const absl::Time now = absl::Now();
+    if (now >= deadline) {
+      return absl::DeadlineExceededError("deadline passed before an inference slot was asked for");
+    }
+    if (free_ > waiting_) return absl::OkStatus();  // a slot is free for it now
+    if (max_waiting_ >= 0 && waiting_ >= max_waiting_) {
+      return absl::ResourceExhaustedError(
+          absl::StrCat("all ", slots_, " inference slots are busy and ", waiting_,
+                       " calls already wait for one (--max_queued_calls); retry later"));
+    }
+    // The calls ahead of it (one slot frees up per interval), then its own model call.
+    const absl::Duration interval = std::max(mean_interval_, mean_hold_ / slots_);
+    const absl::Duration expected = interval * (waiting_ - free_ + 1) + mean_hold_;
+    if (now + expected > deadline) {
+      return absl::ResourceExhaustedError(absl::StrCat(
+          "the server cannot serve this call within its deadline: ", waiting_, " calls wait for ",
+          slots_, " inference slots, one freeing up every ",
+          absl::FormatDuration(absl::Trunc(interval, absl::Microseconds(10))), " (about ",
+          absl::FormatDuration(absl::Trunc(expected, absl::Milliseconds(1))), " for this one, ",
+          absl::FormatDuration(absl::Trunc(deadline - now, absl::Milliseconds(1))),
+          " left); retry later or with a longer deadline"));
+    }
+    return absl::OkStatus();
+  }
+
   absl::Status Wait(absl::Time deadline, const std::function<bool()>& is_cancelled)
       ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_) {
     auto ready = [this]() ABSL_SHARED_LOCKS_REQUIRED(mu_) { return free_ > 0; };
@@ -83,18 +172,27 @@ class SlotPool {
   mutable absl::Mutex mu_;
   int free_ ABSL_GUARDED_BY(mu_);
   int waiting_ ABSL_GUARDED_BY(mu_) = 0;
+  absl::Duration mean_hold_ ABSL_GUARDED_BY(mu_) = absl::ZeroDuration();
+  absl::Duration mean_interval_ ABSL_GUARDED_BY(mu_) = absl::ZeroDuration();
+  absl::Time last_release_ ABSL_GUARDED_BY(mu_) = absl::InfinitePast();
 };
 
-// Holds a slot for its lifetime (after a successful Acquire).
+inline Admission::~Admission() {
+  absl::MutexLock lock(&pool_->mu_);
+  if (waiting_) --pool_->waiting_;
+}
+
+// Holds a slot for its lifetime (after a successful Acquire), and reports how long.
 class SlotLease {
  public:
-  explicit SlotLease(SlotPool* pool) : pool_(pool) {}
-  ~SlotLease() { pool_->Release(); }
+  explicit SlotLease(SlotPool* pool) : pool_(pool), start_(absl::Now()) {}
+  ~SlotLease() { pool_->Release(absl::Now() - start_); }
   SlotLease(const SlotLease&) = delete;
   SlotLease& operator=(const SlotLease&) = delete;
 
  private:
   SlotPool* pool_;
+  absl::Time start_;
 };
 
 }  // namespace transmomo::server

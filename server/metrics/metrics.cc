@@ -20,8 +20,9 @@ class ServerMetrics::ScrapeTimeFigures : public prometheus::Collectable {
     Add("transmomo_inference_slots_in_use", "Inference slots held by a model call now",
         prometheus::MetricType::Gauge, std::move(sources.inference_slots_in_use));
     Add("transmomo_admission_queue_depth",
-        "Calls waiting for a model worker or an inference slot now (more than "
-        "--max_queued_calls are refused with RESOURCE_EXHAUSTED)",
+        "Admitted calls waiting for a model worker or an inference slot now (at most "
+        "--max_queued_calls; a call that cannot be served within its deadline is refused "
+        "with RESOURCE_EXHAUSTED)",
         prometheus::MetricType::Gauge, std::move(sources.admission_queue_depth));
     Add("transmomo_renders_in_flight", "RenderView calls holding a render slot now",
         prometheus::MetricType::Gauge, std::move(sources.renders_in_flight));

@@ -1,5 +1,6 @@
-// CallExecutor (server/api/call_executor.h): inline runs, the bounded queue and its refusals, FIFO
-// order, and the destructor finishing queued tasks. Plain threads; no gRPC.
+// CallExecutor (server/api/call_executor.h): inline runs, FIFO order of queued tasks, and the
+// destructor finishing queued tasks. Plain threads; no gRPC. (Admission is SlotPool's, tested
+// in conversion_test.cc.)
 #include "server/api/call_executor.h"
 
 #include <gtest/gtest.h>
@@ -20,7 +21,7 @@ using transmomo::testing::WaitFor;
 constexpr absl::Duration kWait = absl::Seconds(10);
 
 TEST(CallExecutorTest, AnIdleExecutorRunsTheTaskOnTheCallingThread) {
-  CallExecutor executor(/*capacity=*/2, /*max_queued=*/0);
+  CallExecutor executor(/*capacity=*/2);
   std::thread::id ran_on;
   EXPECT_TRUE(executor.TryRunInline([&] { ran_on = std::this_thread::get_id(); }));
   EXPECT_EQ(ran_on, std::this_thread::get_id());
@@ -28,7 +29,7 @@ TEST(CallExecutorTest, AnIdleExecutorRunsTheTaskOnTheCallingThread) {
 }
 
 TEST(CallExecutorTest, OnlyMaxInlineTasksRunInlineAtOnce) {
-  CallExecutor executor(/*capacity=*/2, /*max_queued=*/4, /*max_inline=*/1);
+  CallExecutor executor(/*capacity=*/2, /*max_inline=*/1);
   absl::Notification inside, release;
   std::thread first([&] {
     EXPECT_TRUE(executor.TryRunInline([&] {
@@ -41,73 +42,55 @@ TEST(CallExecutorTest, OnlyMaxInlineTasksRunInlineAtOnce) {
   EXPECT_FALSE(executor.TryRunInline([] { ADD_FAILURE() << "ran inline"; }));
   absl::Notification ran;
   std::thread::id worker;
-  EXPECT_TRUE(executor.TrySubmit([&] {
+  executor.Submit([&] {
     worker = std::this_thread::get_id();
     ran.Notify();
-  }));
+  });
   EXPECT_TRUE(ran.WaitForNotificationWithTimeout(absl::Seconds(10)));
   EXPECT_NE(worker, std::this_thread::get_id());
   release.Notify();
   first.join();
 }
 
-TEST(CallExecutorTest, AFullQueueRefusesAtOnceAndQueuedTasksRunInOrder) {
-  CallExecutor executor(/*capacity=*/1, /*max_queued=*/2);
+TEST(CallExecutorTest, QueuedTasksRunInOrderAndAreNotOvertakenInline) {
+  CallExecutor executor(/*capacity=*/1);
   absl::Notification started, release;
-  ASSERT_TRUE(executor.TrySubmit([&] {
+  executor.Submit([&] {
     started.Notify();
     release.WaitForNotification();
-  }));
+  });
   started.WaitForNotification();
   EXPECT_EQ(executor.running(), 1);
   absl::Mutex mu;
   std::vector<int> order;
-  for (int i = 0; i < 2; ++i) {
-    EXPECT_TRUE(executor.TrySubmit([&, i] {
+  for (int i = 0; i < 3; ++i) {
+    executor.Submit([&, i] {
       absl::MutexLock lock(&mu);
       order.push_back(i);
-    })) << i;
+    });
   }
-  EXPECT_EQ(executor.queued(), 2);
-  EXPECT_FALSE(executor.TrySubmit([] { ADD_FAILURE() << "a refused task ran"; }));
+  EXPECT_EQ(executor.queued(), 3);
   // Capacity is taken and tasks wait: an inline run would overtake them, so it is refused.
   EXPECT_FALSE(executor.TryRunInline([] { ADD_FAILURE() << "ran inline"; }));
   release.Notify();
   EXPECT_TRUE(WaitFor(
       [&] {
         absl::MutexLock lock(&mu);
-        return order.size() == 2;
+        return order.size() == 3;
       },
       kWait));
-  EXPECT_EQ(order, (std::vector<int>{0, 1}));
+  EXPECT_EQ(order, (std::vector<int>{0, 1, 2}));
   EXPECT_TRUE(WaitFor([&] { return executor.running() == 0 && executor.queued() == 0; }, kWait));
   EXPECT_TRUE(executor.TryRunInline([] {}));
-}
-
-TEST(CallExecutorTest, ZeroMaxQueuedStillStartsATaskWhenAWorkerIsFree) {
-  CallExecutor executor(/*capacity=*/1, /*max_queued=*/0);
-  ASSERT_TRUE(WaitFor([&] { return executor.TrySubmit([] {}); }, kWait));
-  absl::Notification started, release;
-  ASSERT_TRUE(WaitFor(
-      [&] {
-        return executor.TrySubmit([&] {
-          started.Notify();
-          release.WaitForNotification();
-        });
-      },
-      kWait));
-  started.WaitForNotification();
-  EXPECT_FALSE(executor.TrySubmit([] {}));  // the only worker is busy and none may wait
-  release.Notify();
 }
 
 TEST(CallExecutorTest, TheDestructorRunsEveryQueuedTask) {
   std::atomic<int> ran{0};
   {
-    CallExecutor executor(/*capacity=*/1, /*max_queued=*/-1);
+    CallExecutor executor(/*capacity=*/1);
     absl::Notification release;
-    ASSERT_TRUE(executor.TrySubmit([&] { release.WaitForNotification(); }));
-    for (int i = 0; i < 50; ++i) ASSERT_TRUE(executor.TrySubmit([&] { ran.fetch_add(1); }));
+    executor.Submit([&] { release.WaitForNotification(); });
+    for (int i = 0; i < 50; ++i) executor.Submit([&] { ran.fetch_add(1); });
     release.Notify();
   }
   EXPECT_EQ(ran.load(), 50);

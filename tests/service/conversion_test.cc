@@ -164,7 +164,8 @@ TEST_F(EngineTest, SlowSourceRunsAtTheNetworksRateAndComesBackWhole) {
 }
 
 TEST_F(EngineTest, DeadlineCheckedBeforeInference) {
-  auto codes = engine_->Encode(clip_, false, CallContext{absl::Now() - absl::Seconds(1), {}});
+  auto codes =
+      engine_->Encode(clip_, false, CallContext{absl::Now() - absl::Seconds(1), {}, nullptr});
   EXPECT_EQ(codes.status().code(), absl::StatusCode::kDeadlineExceeded);
   EXPECT_NE(codes.status().message().find("before inference"), std::string::npos);
 }
@@ -192,8 +193,8 @@ TEST_F(EngineTest, NonFiniteModelOutputIsInternal) {
 }
 
 TEST_F(EngineTest, CancelledBeforeInference) {
-  auto codes =
-      engine_->Encode(clip_, false, CallContext{absl::InfiniteFuture(), [] { return true; }});
+  auto codes = engine_->Encode(clip_, false,
+                               CallContext{absl::InfiniteFuture(), [] { return true; }, nullptr});
   EXPECT_EQ(codes.status().code(), absl::StatusCode::kCancelled) << codes.status();
 }
 
@@ -243,6 +244,59 @@ TEST(SlotPoolTest, FullQueueIsRefusedAtOnce) {
   EXPECT_EQ(pool.Acquire(absl::Now() - absl::Milliseconds(1)).code(),
             absl::StatusCode::kDeadlineExceeded);
   EXPECT_TRUE(pool.Acquire(absl::InfiniteFuture()).ok());
+}
+
+// Admission by deadline: once model calls are known to hold a slot for about 100 ms, a call
+// whose deadline is shorter than the wait ahead of it plus its own run is refused at once, and
+// a call with time to spare is admitted and waits; an admission made ahead counts once among
+// the waiters, and gives its place back when dropped unused.
+TEST(SlotPoolTest, AdmitsByDeadlineAndCountsAnAdmissionOnce) {
+  SlotPool pool(1);
+  for (int i = 0; i < 64; ++i) {  // the mean converges on 100 ms
+    ASSERT_TRUE(pool.Acquire(absl::InfiniteFuture()).ok());
+    pool.Release(absl::Milliseconds(100));
+  }
+  EXPECT_GT(pool.mean_hold(), absl::Milliseconds(95));
+  EXPECT_LE(pool.mean_hold(), absl::Milliseconds(100));
+  // A free slot admits any call that has time left, however short.
+  ASSERT_TRUE(pool.Acquire(absl::Now() + absl::Milliseconds(5)).ok());  // the slot is taken
+
+  // Busy: a wait of ~100 ms (the running call) and its own ~100 ms do not fit in 150 ms.
+  const absl::Time start = absl::Now();
+  const absl::Status late = pool.Acquire(absl::Now() + absl::Milliseconds(150));
+  EXPECT_EQ(late.code(), absl::StatusCode::kResourceExhausted) << late;
+  EXPECT_NE(late.message().find("within its deadline"), std::string::npos) << late;
+  EXPECT_LT(absl::Now() - start, absl::Milliseconds(100));  // at once
+  auto refused = pool.Admit(absl::Now() + absl::Milliseconds(150));
+  EXPECT_EQ(refused.status().code(), absl::StatusCode::kResourceExhausted);
+  EXPECT_EQ(pool.waiting(), 0);
+
+  // 10 s leaves time: admitted ahead, counted once from Admit through its wait.
+  auto admitted = pool.Admit(absl::Now() + absl::Seconds(10));
+  ASSERT_TRUE(admitted.ok()) << admitted.status();
+  EXPECT_EQ(pool.waiting(), 1);
+  // With one call waiting, a third needs ~300 ms: 250 ms is refused, 10 s admitted.
+  EXPECT_EQ(pool.Admit(absl::Now() + absl::Milliseconds(250)).status().code(),
+            absl::StatusCode::kResourceExhausted);
+  {
+    auto dropped = pool.Admit(absl::Now() + absl::Seconds(10));
+    ASSERT_TRUE(dropped.ok());
+    EXPECT_EQ(pool.waiting(), 2);
+  }
+  EXPECT_EQ(pool.waiting(), 1);  // the dropped admission gave its place back
+  absl::Status waited;
+  std::thread waiter(
+      [&] { waited = pool.Acquire(absl::Now() + absl::Seconds(10), {}, admitted->get()); });
+  absl::SleepFor(absl::Milliseconds(50));
+  EXPECT_EQ(pool.waiting(), 1);  // still one: the admission waits in its own place
+  pool.Release(absl::Milliseconds(100));
+  waiter.join();
+  EXPECT_TRUE(waited.ok()) << waited;
+  EXPECT_EQ(pool.waiting(), 0);
+  admitted->reset();  // used: dropping it changes nothing
+  EXPECT_EQ(pool.waiting(), 0);
+  EXPECT_EQ(pool.in_use(), 1);
+  pool.Release(absl::Milliseconds(100));
 }
 
 TEST(StatusUtilTest, InternalDetailsStayOnTheServer) {

@@ -734,9 +734,9 @@ TEST_F(AdmissionTest, FullQueueAnswersResourceExhaustedAtOnce) {
   EXPECT_TRUE(Encode().ok());
 }
 
-// The model workers' queue (server/api/call_executor.h): call A runs and waits for the slot, B
-// waits for a worker, and with --max_queued_calls 2 (A and B wait) C is refused at once. Both A
-// and B go through once the slot frees.
+// One bound over both queues: call A runs and waits for the slot, B is admitted and waits for a
+// worker (server/api/call_executor.h), and with --max_queued_calls 2 (A and B wait) C is
+// refused at once. Both A and B go through once the slot frees.
 TEST_F(AdmissionTest, ModelCallsBeyondTheWorkerQueueAreRefusedAtOnce) {
   Start(/*max_queued_calls=*/2);
   grpc::Status a, b;
@@ -748,8 +748,7 @@ TEST_F(AdmissionTest, ModelCallsBeyondTheWorkerQueueAreRefusedAtOnce) {
   const absl::Time start = absl::Now();
   const grpc::Status c = Encode();
   EXPECT_EQ(c.error_code(), grpc::RESOURCE_EXHAUSTED) << c.error_message();
-  EXPECT_NE(c.error_message().find("model workers are busy"), std::string::npos)
-      << c.error_message();
+  EXPECT_NE(c.error_message().find("--max_queued_calls"), std::string::npos) << c.error_message();
   EXPECT_LT(absl::Now() - start, absl::Seconds(5));
   lease_.reset();
   call_a.join();
