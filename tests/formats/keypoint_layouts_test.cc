@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <limits>
 #include <vector>
@@ -41,6 +42,22 @@ void ExpectJoint(const std::vector<float>& out, int ours, int a, int b = -1) {
   }
 }
 
+// Where one of our 15 joints comes from in a layout: source joint `a`, or the midpoint of `a`
+// and `b` (b >= 0). Implicit from an int, so that a table reads {0, 17, {11, 12}, ...}.
+struct Source {
+  Source(int a) : a(a) {}  // NOLINT(google-explicit-constructor)
+  Source(int a, int b) : a(a), b(b) {}
+  int a;
+  int b = -1;
+};
+
+// Converts the hand-made frame of `layout` and checks our joint j against sources[j].
+void ExpectMapping(KeypointLayout layout, const std::array<Source, 15>& sources) {
+  const std::vector<float> in = HandMadeFrame(layout);
+  const std::vector<float> out = ToTransmomo15(layout, 1, in.data());
+  for (int ours = 0; ours < 15; ++ours) ExpectJoint(out, ours, sources[ours].a, sources[ours].b);
+}
+
 TEST(KeypointLayoutsTest, NamesCountsAndParsing) {
   const int counts[] = {15, 25, 25, 18, 17, 33};
   const char* names[] = {"transmomo15", "body25", "body25b", "coco18", "coco17", "mediapipe33"};
@@ -75,23 +92,8 @@ TEST(KeypointLayoutsTest, OursAndBody25AreTheFirst15Joints) {
 }
 
 TEST(KeypointLayoutsTest, Body25B) {
-  const std::vector<float> in = HandMadeFrame(KeypointLayout::kBody25B);
-  const std::vector<float> out = ToTransmomo15(KeypointLayout::kBody25B, 1, in.data());
-  ExpectJoint(out, 0, 0);
-  ExpectJoint(out, 1, 17);
-  ExpectJoint(out, 2, 6);
-  ExpectJoint(out, 3, 8);
-  ExpectJoint(out, 4, 10);
-  ExpectJoint(out, 5, 5);
-  ExpectJoint(out, 6, 7);
-  ExpectJoint(out, 7, 9);
-  ExpectJoint(out, 8, 11, 12);
-  ExpectJoint(out, 9, 12);
-  ExpectJoint(out, 10, 14);
-  ExpectJoint(out, 11, 16);
-  ExpectJoint(out, 12, 11);
-  ExpectJoint(out, 13, 13);
-  ExpectJoint(out, 14, 15);
+  ExpectMapping(KeypointLayout::kBody25B,
+                {0, 17, 6, 8, 10, 5, 7, 9, {11, 12}, 12, 14, 16, 11, 13, 15});
 }
 
 TEST(KeypointLayoutsTest, Coco18) {
@@ -103,43 +105,13 @@ TEST(KeypointLayoutsTest, Coco18) {
 }
 
 TEST(KeypointLayoutsTest, Coco17) {
-  const std::vector<float> in = HandMadeFrame(KeypointLayout::kCoco17);
-  const std::vector<float> out = ToTransmomo15(KeypointLayout::kCoco17, 1, in.data());
-  ExpectJoint(out, 0, 0);
-  ExpectJoint(out, 1, 5, 6);
-  ExpectJoint(out, 2, 6);
-  ExpectJoint(out, 3, 8);
-  ExpectJoint(out, 4, 10);
-  ExpectJoint(out, 5, 5);
-  ExpectJoint(out, 6, 7);
-  ExpectJoint(out, 7, 9);
-  ExpectJoint(out, 8, 11, 12);
-  ExpectJoint(out, 9, 12);
-  ExpectJoint(out, 10, 14);
-  ExpectJoint(out, 11, 16);
-  ExpectJoint(out, 12, 11);
-  ExpectJoint(out, 13, 13);
-  ExpectJoint(out, 14, 15);
+  ExpectMapping(KeypointLayout::kCoco17,
+                {0, {5, 6}, 6, 8, 10, 5, 7, 9, {11, 12}, 12, 14, 16, 11, 13, 15});
 }
 
 TEST(KeypointLayoutsTest, MediaPipe33) {
-  const std::vector<float> in = HandMadeFrame(KeypointLayout::kMediaPipe33);
-  const std::vector<float> out = ToTransmomo15(KeypointLayout::kMediaPipe33, 1, in.data());
-  ExpectJoint(out, 0, 0);
-  ExpectJoint(out, 1, 11, 12);
-  ExpectJoint(out, 2, 12);
-  ExpectJoint(out, 3, 14);
-  ExpectJoint(out, 4, 16);
-  ExpectJoint(out, 5, 11);
-  ExpectJoint(out, 6, 13);
-  ExpectJoint(out, 7, 15);
-  ExpectJoint(out, 8, 23, 24);
-  ExpectJoint(out, 9, 24);
-  ExpectJoint(out, 10, 26);
-  ExpectJoint(out, 11, 28);
-  ExpectJoint(out, 12, 23);
-  ExpectJoint(out, 13, 25);
-  ExpectJoint(out, 14, 27);
+  ExpectMapping(KeypointLayout::kMediaPipe33,
+                {0, {11, 12}, 12, 14, 16, 11, 13, 15, {23, 24}, 24, 26, 28, 23, 25, 27});
 }
 
 TEST(KeypointLayoutsTest, DerivedJointIsMissingWhenAnEndIsMissing) {
