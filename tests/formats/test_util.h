@@ -3,34 +3,21 @@
 #ifndef TRANSMOMO_TESTS_FORMATS_TEST_UTIL_H_
 #define TRANSMOMO_TESTS_FORMATS_TEST_UTIL_H_
 
-#include <gtest/gtest.h>
-#include <unistd.h>
-
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <string>
 #include <vector>
+
+#include "tests/temp_files.h"
 
 namespace transmomo::formats::testing {
 
 // A fresh, empty folder, unique per test and process.
 inline std::filesystem::path MakeTempDir() {
-  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() /
-                                    ("transmomo-formats-" + std::string(info->test_suite_name()) +
-                                     "-" + info->name() + "-" + std::to_string(::getpid()));
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
-  return dir;
+  return ::transmomo::testing::MakeTempDir("transmomo-formats-");
 }
 
-inline std::string WriteFile(const std::filesystem::path& path, const std::string& bytes) {
-  std::filesystem::create_directories(path.parent_path());
-  std::ofstream out(path, std::ios::binary);
-  out << bytes;
-  return path.string();
-}
+using ::transmomo::testing::WriteFile;
 
 // A standing figure of `joints` points (x0 + 10 j, y0 + 20 j), all with `confidence`.
 inline std::vector<float> Figure(int joints, float x0, float y0, float scale = 1,

@@ -7,32 +7,22 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
-#include <fstream>
 #include <string>
 #include <vector>
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_replace.h"
 #include "mocap/math3d.h"
+#include "tests/temp_files.h"
 
 namespace transmomo::mocap::testing {
 
-// A fresh, empty directory under the GoogleTest temp dir, unique per test.
+// A fresh, empty folder, unique per test and process.
 inline std::filesystem::path MakeTempDir() {
-  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  std::filesystem::path dir = std::filesystem::path(::testing::TempDir()) /
-                              absl::StrCat("mocap_", info->test_suite_name(), "_", info->name());
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
-  return dir;
+  return ::transmomo::testing::MakeTempDir("transmomo-mocap-");
 }
 
-inline std::string WriteFile(const std::filesystem::path& path, const std::string& text) {
-  std::filesystem::create_directories(path.parent_path());
-  std::ofstream out(path, std::ios::binary);
-  out << text;
-  return path.string();
-}
+using ::transmomo::testing::WriteFile;
 
 inline void ExpectNear(const Vec3& a, const Vec3& b, double tol = 1e-9) {
   EXPECT_NEAR(a.x, b.x, tol);
