@@ -1,6 +1,20 @@
 # Unit tests (GoogleTest, run with ctest). They need no data from ../shared; the tests that use
 # real data read TRANSMOMO_DATA (default ../shared/data) and skip when it is absent.
 include(GoogleTest)
+
+# transmomo_data_tests(NAME LIBRARY SOURCE...): the GoogleTest binary NAME of LIBRARY's unit
+# tests, registered with ctest; its real-data tests read TRANSMOMO_DATA, defaulting to
+# TRANSMOMO_DEFAULT_DATA_DIR (<source>/../shared/data).
+function(transmomo_data_tests name library)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE ${library} GTest::gtest_main)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
+  target_compile_options(${name} PRIVATE ${TRANSMOMO_WARNINGS})
+  target_compile_definitions(${name} PRIVATE
+    TRANSMOMO_DEFAULT_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endfunction()
+
 add_subdirectory(formats)
 add_subdirectory(mocap)
 add_subdirectory(service)
