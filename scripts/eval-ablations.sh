@@ -12,17 +12,13 @@ cd "$root"
 # shellcheck source=lib/training-data.sh
 source "$root/scripts/lib/training-data.sh"
 data="$(shipped_mocap_data)"
-steps="${1:-2000}"
-shift || true
-variants=("$@")
-[ ${#variants[@]} -eq 0 ] && variants=(paper shipped paper-no-cross paper-no-triplet paper-no-adv)
-runs="${ABLATION_ROOT:-$root/runs/ablation}"
+ablation_args "$@"
 train="${TRANSMOMO_TRAIN_BIN:-$root/build/bin/transmomo-train}"
 eval_bin="${TRANSMOMO_EVAL_BIN:-$root/build/bin/transmomo-eval}"
 out="$root/model/weights/eval/ablation"
 mkdir -p "$out"
 for v in "${variants[@]}"; do
-  run="$runs/$v-$steps"
+  run="$ablation_root/$v-$steps"
   if ! grep -q "step $steps/$steps" "$run.log" 2>/dev/null; then
     echo "eval-ablations: $v has not finished $steps steps ($run.log); skipped"
     continue

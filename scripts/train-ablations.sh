@@ -15,11 +15,7 @@ root="$(cd "$(dirname "$0")/.." && pwd)"
 # shellcheck source=lib/training-data.sh
 source "$root/scripts/lib/training-data.sh"
 data="$(shipped_mocap_data)"
-steps="${1:-2000}"
-shift || true
-variants=("$@")
-[ ${#variants[@]} -eq 0 ] && variants=(paper shipped paper-no-cross paper-no-triplet paper-no-adv)
-out_root="${ABLATION_ROOT:-$root/runs/ablation}"
+ablation_args "$@"
 parallel="${PARALLEL:-2}"
 bin="${TRANSMOMO_TRAIN_BIN:-$root/build/bin/transmomo-train}"
 
@@ -39,7 +35,7 @@ export OMP_WAIT_POLICY=PASSIVE
 running=0
 for v in "${variants[@]}"; do
   extra="$(flags_of "$v")"
-  run="$out_root/$v-$steps"
+  run="$ablation_root/$v-$steps"
   mkdir -p "$run"
   echo "$(date +%T) start $v ($steps steps) -> $run"
   # shellcheck disable=SC2086
