@@ -10,17 +10,8 @@
 #include <cmath>
 
 #include "fuzz/fuzz_support.h"
+#include "fuzz/mocap_fuzz_support.h"
 #include "mocap/bvh_reader.h"
-#include "mocap/clip_loader.h"
-
-namespace {
-
-void CheckLaterRefusal(const absl::Status& s) {
-  FUZZ_CHECK(absl::IsInvalidArgument(s) || absl::IsUnimplemented(s) || absl::IsNotFound(s),
-             s.ToString());
-}
-
-}  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   namespace fuzz = transmomo::fuzz;
@@ -47,19 +38,10 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   }
   absl::StatusOr<mocap::MotionClip> clip = mocap::BvhToMotionClip(*bvh);
   if (!clip.ok()) {
-    CheckLaterRefusal(clip.status());
+    fuzz::CheckLaterRefusal(clip.status());
     return 0;
   }
   FUZZ_CHECK(clip->num_frames == bvh->num_frames, "MotionClip frames");
-  absl::StatusOr<mocap::Clip15> clip15 = mocap::MotionClipToClip15(*clip);
-  if (!clip15.ok()) {
-    CheckLaterRefusal(clip15.status());
-    return 0;
-  }
-  FUZZ_CHECK(clip15->num_frames >= 0 &&
-                 clip15->positions.size() == static_cast<size_t>(clip15->num_frames) * 15 * 3,
-             "Clip15 size");
-  for (float v : clip15->positions) FUZZ_CHECK(std::isfinite(v), "Clip15 position not finite");
-  fuzz::SetOutcome(true);
+  fuzz::SetOutcome(fuzz::CheckClip15(*clip));
   return 0;
 }
