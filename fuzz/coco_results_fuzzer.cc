@@ -6,22 +6,8 @@
 #include "fuzz/fuzz_support.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
-  namespace fuzz = transmomo::fuzz;
   namespace formats = transmomo::formats;
-  std::string_view input = fuzz::AsText(data, size);
-  const formats::ReadOptions options = fuzz::TakeOptionsLine(&input);
-  nlohmann::json j;
-  if (!fuzz::ParseJson(input, &j)) {
-    fuzz::SetOutcome(false);
-    return 0;
-  }
-  (void)formats::LooksLikeCocoResults(j);
-  absl::StatusOr<formats::KeypointClip> clip = formats::ParseCocoResults(j, "fuzz.json", options);
-  if (clip.ok()) {
-    fuzz::CheckKeypointClip(*clip, formats::KeypointLayout::kCoco17, /*confidence_01=*/true);
-  } else {
-    fuzz::CheckReaderRefusal(clip.status());
-  }
-  fuzz::SetOutcome(clip.ok());
-  return 0;
+  return transmomo::fuzz::FuzzJsonKeypointReader(data, size, formats::LooksLikeCocoResults,
+                                                 formats::ParseCocoResults,
+                                                 formats::KeypointLayout::kCoco17);
 }

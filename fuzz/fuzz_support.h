@@ -2,7 +2,8 @@
 // reported and aborted on, so that libFuzzer and the replay driver see a crash), the outcome of
 // the last input (accepted or refused; tests/fuzz/replay_main.cc checks it against the file
 // names of the regression folders), the optional "@ ..." options line of the keypoint-file
-// targets, and the splitting of multi-file inputs at "---" lines. Header-only: each target is
+// targets, the splitting of multi-file inputs at "---" lines, and the whole body of the
+// single-file JSON reader targets. Header-only: each target is
 // one .cc file built twice, by fuzz/CMakeLists.txt (clang, libFuzzer) and tests/fuzz (replay).
 #ifndef TRANSMOMO_FUZZ_FUZZ_SUPPORT_H_
 #define TRANSMOMO_FUZZ_FUZZ_SUPPORT_H_
@@ -128,6 +129,32 @@ inline void CheckKeypointClip(const formats::KeypointClip& clip, formats::Keypoi
 // messages name the file except for the tracking and options errors of ClipFromCandidates).
 inline void CheckReaderRefusal(const absl::Status& s) {
   FUZZ_CHECK(s.code() == absl::StatusCode::kInvalidArgument, s.ToString());
+}
+
+// The whole of a target for a reader of one JSON keypoint file (coco_results, mediapipe_json):
+// the options line, then the JSON (text that is not JSON is refused), `looks_like(j)` (must
+// not crash) and `parse(j, "fuzz.json", options)`, whose clip must pass CheckKeypointClip in
+// `layout` with confidences in [0, 1] and at least `min_frames` frames, and whose refusal
+// must pass CheckReaderRefusal.
+template <typename LooksLike, typename Parse>
+int FuzzJsonKeypointReader(const uint8_t* data, size_t size, LooksLike looks_like, Parse parse,
+                           formats::KeypointLayout layout, int64_t min_frames = 1) {
+  std::string_view input = AsText(data, size);
+  const formats::ReadOptions options = TakeOptionsLine(&input);
+  nlohmann::json j;
+  if (!ParseJson(input, &j)) {
+    SetOutcome(false);
+    return 0;
+  }
+  (void)looks_like(j);
+  absl::StatusOr<formats::KeypointClip> clip = parse(j, "fuzz.json", options);
+  if (clip.ok()) {
+    CheckKeypointClip(*clip, layout, /*confidence_01=*/true, min_frames);
+  } else {
+    CheckReaderRefusal(clip.status());
+  }
+  SetOutcome(clip.ok());
+  return 0;
 }
 
 }  // namespace transmomo::fuzz
