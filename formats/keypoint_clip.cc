@@ -22,6 +22,17 @@ absl::Status ValidateClip(const KeypointClip& clip) {
   return absl::OkStatus();
 }
 
+void SetRateAndFrameSize(const ReadOptions& options, KeypointClip* clip) {
+  clip->fps = options.fps > 0 ? options.fps : 30;
+  if (options.width > 0 && options.height > 0) {
+    clip->width = options.width, clip->height = options.height;
+  } else {
+    const FrameSize size =
+        InferFrameSize(clip->data.data(), clip->frames, JointCount(clip->layout));
+    clip->width = size.width, clip->height = size.height;
+  }
+}
+
 absl::StatusOr<KeypointClip> ClipFromCandidates(KeypointLayout layout,
                                                 const std::vector<Candidates>& frames,
                                                 const ReadOptions& options) {
@@ -34,13 +45,7 @@ absl::StatusOr<KeypointClip> ClipFromCandidates(KeypointLayout layout,
   clip.data = std::move(tracked->data);
   clip.untracked_frames = tracked->untracked_frames;
   clip.multi_person_frames = tracked->multi_person_frames;
-  clip.fps = options.fps > 0 ? options.fps : 30;
-  if (options.width > 0 && options.height > 0) {
-    clip.width = options.width, clip.height = options.height;
-  } else {
-    const FrameSize size = InferFrameSize(clip.data.data(), clip.frames, joints);
-    clip.width = size.width, clip.height = size.height;
-  }
+  SetRateAndFrameSize(options, &clip);
   return clip;
 }
 

@@ -39,8 +39,12 @@ struct ReadOptions {
 // size and rate are positive.
 absl::Status ValidateClip(const KeypointClip& clip);
 
+// Sets the clip's rate (options.fps when > 0, else 30) and frame size (options' when both are
+// > 0, else InferFrameSize() of its data), for the readers of files that do not record them.
+void SetRateAndFrameSize(const ReadOptions& options, KeypointClip* clip);
+
 // Tracks options.tracking's person through `frames` (each candidate [JointCount(layout), 3])
-// and fills the frame size (options' when both are > 0, else InferFrameSize()) and rate.
+// and fills the frame size and rate (SetRateAndFrameSize).
 absl::StatusOr<KeypointClip> ClipFromCandidates(KeypointLayout layout,
                                                 const std::vector<Candidates>& frames,
                                                 const ReadOptions& options);

@@ -11,7 +11,6 @@
 #include "absl/strings/str_join.h"
 #include "absl/strings/str_split.h"
 #include "formats/file_io.h"
-#include "formats/frame_size.h"
 
 namespace transmomo::formats {
 namespace {
@@ -209,13 +208,7 @@ absl::StatusOr<KeypointClip> ParseNpyClip(std::string_view bytes, const std::str
       p[0] = static_cast<float>(x), p[1] = static_cast<float>(y), p[2] = static_cast<float>(c);
     }
   }
-  clip.fps = options.fps > 0 ? options.fps : 30;
-  if (options.width > 0 && options.height > 0) {
-    clip.width = options.width, clip.height = options.height;
-  } else {
-    const FrameSize size = InferFrameSize(clip.data.data(), clip.frames, kOurJoints);
-    clip.width = size.width, clip.height = size.height;
-  }
+  SetRateAndFrameSize(options, &clip);
   for (int64_t t = 0; t < frames; ++t) {
     bool any = false;
     for (int j = 0; j < kOurJoints && !any; ++j) {
