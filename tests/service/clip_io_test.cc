@@ -23,6 +23,14 @@ std::string TempDir(const std::string& tag) {
   return dir.string();
 }
 
+// One person of an OpenPose frame file: 25 BODY_25 points (x0 + scale i, 10 + scale i), 0.9.
+nlohmann::json OpenPosePerson(float x0, float scale) {
+  std::vector<float> k(75, 0.f);
+  for (int i = 0; i < 25; ++i)
+    k[3 * i] = x0 + scale * i, k[3 * i + 1] = 10 + scale * i, k[3 * i + 2] = 0.9f;
+  return nlohmann::json{{"pose_keypoints_2d", k}};
+}
+
 TEST(ClipIoTest, OurFormatRoundTrips) {
   ClipFile c;
   c.layout = "coco17";
@@ -71,14 +79,8 @@ TEST(ClipIoTest, OurFormatErrors) {
 
 TEST(ClipIoTest, OpenPoseFolderTakesTheMainPerson) {
   const std::string dir = TempDir("openpose");
-  auto person = [](float x0, float scale) {
-    std::vector<float> k(75, 0.f);
-    for (int i = 0; i < 25; ++i)
-      k[3 * i] = x0 + scale * i, k[3 * i + 1] = 10 + scale * i, k[3 * i + 2] = 0.9f;
-    return nlohmann::json{{"pose_keypoints_2d", k}};
-  };
   std::ofstream(dir + "/clip_000000000000_keypoints.json")
-      << nlohmann::json{{"people", {person(0, 1), person(100, 20)}}}.dump();
+      << nlohmann::json{{"people", {OpenPosePerson(0, 1), OpenPosePerson(100, 20)}}}.dump();
   std::ofstream(dir + "/clip_000000000001_keypoints.json")
       << nlohmann::json{{"people", nlohmann::json::array()}}.dump();
   std::ofstream(dir + "/notes.json") << "{}";  // ignored: *_keypoints.json files exist
@@ -265,15 +267,9 @@ TEST(ClipIoTest, LoadClipDispatchesOnContent) {
 
 TEST(ClipIoTest, LoadOptionsLayoutAndPerson) {
   const std::string dir = TempDir("options");
-  auto person = [](float x0, float scale) {
-    std::vector<float> k(75, 0.f);
-    for (int i = 0; i < 25; ++i)
-      k[3 * i] = x0 + scale * i, k[3 * i + 1] = 10 + scale * i, k[3 * i + 2] = 0.9f;
-    return nlohmann::json{{"pose_keypoints_2d", k}};
-  };
   for (int f = 0; f < 3; ++f) {
-    std::ofstream(dir + "/c_00000000000" + std::to_string(f) + "_keypoints.json")
-        << nlohmann::json{{"people", {person(0 + f, 2), person(300 + f, 20)}}}.dump();
+    std::ofstream(dir + "/c_00000000000" + std::to_string(f) + "_keypoints.json") << nlohmann::json{
+        {"people", {OpenPosePerson(0 + f, 2), OpenPosePerson(300 + f, 20)}}}.dump();
   }
   LoadOptions o;
   o.person = 1;
