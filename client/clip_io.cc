@@ -34,6 +34,18 @@ constexpr char kAcceptedFormats[] =
     "\"keypoints\", \"score\"}, ...]; MediaPipe Pose landmarks {\"frames\": [...]} or [frame, "
     "...]; a NumPy .npy file [15, 2, T], [T, 15, 2] or [T, 15, 3]";
 
+// The fields that ClipFile and formats::KeypointClip share (all but the layout and joint count),
+// copied from `from` to `to`, either way.
+template <typename From, typename To>
+void CopySharedFields(const From& from, To* to) {
+  to->width = from.width, to->height = from.height;
+  to->fps = from.fps;
+  to->frames = from.frames;
+  to->data = from.data;
+  to->untracked_frames = from.untracked_frames;
+  to->multi_person_frames = from.multi_person_frames;
+}
+
 double Round(double v, int decimals) {
   const double k = std::pow(10.0, decimals);
   return std::round(v * k) / k;
@@ -92,12 +104,7 @@ ClipFile FromKeypointClip(const formats::KeypointClip& k) {
   ClipFile c;
   c.layout = formats::LayoutName(k.layout);
   c.joints = formats::JointCount(k.layout);
-  c.width = k.width, c.height = k.height;
-  c.fps = k.fps;
-  c.frames = k.frames;
-  c.data = k.data;
-  c.untracked_frames = k.untracked_frames;
-  c.multi_person_frames = k.multi_person_frames;
+  CopySharedFields(k, &c);
   return c;
 }
 
@@ -105,12 +112,7 @@ absl::StatusOr<formats::KeypointClip> ToKeypointClip(const ClipFile& c) {
   if (absl::Status s = ValidateClip(c); !s.ok()) return s;
   formats::KeypointClip k;
   k.layout = *formats::LayoutFromName(c.layout);
-  k.width = c.width, k.height = c.height;
-  k.fps = c.fps;
-  k.frames = c.frames;
-  k.data = c.data;
-  k.untracked_frames = c.untracked_frames;
-  k.multi_person_frames = c.multi_person_frames;
+  CopySharedFields(c, &k);
   return k;
 }
 
