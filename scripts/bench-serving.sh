@@ -15,12 +15,10 @@
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 seconds="${1:-10}"
-bin="$root/build/bin"
-model="${TRANSMOMO_MODEL:-$root/model/weights/transmomo.safetensors}"
 python=/usr/bin/python3
-work="$(mktemp -d "${TMPDIR:-/tmp}/transmomo-bench-serving.XXXXXX")"
 # shellcheck source=lib/server.sh
 source "$root/scripts/lib/server.sh"
+check_setup bench-serving
 
 export OMP_NUM_THREADS=2 MKL_NUM_THREADS=2 OPENBLAS_NUM_THREADS=2
 protocol=(--frames=64 --batch=64 --threads=1,2 --train_batch=8 --train_threads=2 --warmup=3

@@ -8,11 +8,9 @@
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 rounds="${1:-3}"
-bin="$root/build/bin"
-model="${TRANSMOMO_MODEL:-$root/model/weights/transmomo.safetensors}"
-work="$(mktemp -d "${TMPDIR:-/tmp}/transmomo-crash.XXXXXX")"
 # shellcheck source=lib/server.sh
 source "$root/scripts/lib/server.sh"
+check_setup crash
 port="$(free_port)"
 client=("$bin/transmomo" --server "127.0.0.1:$port" --quiet)
 server_pid=""

@@ -11,18 +11,15 @@
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 seconds="${1:-20}"
-bin="$root/build/bin"
-model="${TRANSMOMO_MODEL:-$root/model/weights/transmomo.safetensors}"
-work="$(mktemp -d "${TMPDIR:-/tmp}/transmomo-scale-out.XXXXXX")"
+# shellcheck source=lib/server.sh
+source "$root/scripts/lib/server.sh"
+check_setup scale-out
 pids=()
 cleanup() {
   for p in "${pids[@]}"; do kill -TERM "$p" 2>/dev/null || true; done
   wait 2>/dev/null || true
 }
 trap cleanup EXIT
-
-# shellcheck source=lib/server.sh
-source "$root/scripts/lib/server.sh"
 
 redis_port="$(free_port)"
 redis-server --port "$redis_port" --bind 127.0.0.1 --save "" --appendonly no \

@@ -13,11 +13,9 @@
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 seconds="${1:-60}"
-bin="$root/build/bin"
-model="${TRANSMOMO_MODEL:-$root/model/weights/transmomo.safetensors}"
-work="$(mktemp -d "${TMPDIR:-/tmp}/transmomo-soak.XXXXXX")"
 # shellcheck source=lib/server.sh
 source "$root/scripts/lib/server.sh"
+check_setup soak
 port="$(free_port)"
 key="soak-$(od -An -N8 -tx8 /dev/urandom | tr -d ' ')"
 echo "$key soak" >"$work/keys"

@@ -5,7 +5,15 @@
 # --server) and $work. Needs: $root, $model, $port.
 # Also for scripts that run their own servers: free_port prints a free loopback TCP port;
 # wait_serving ADDR polls the health service of ADDR for up to 60 s (status 1 if it never
-# answers SERVING). Both need only $root.
+# answers SERVING). Both need only $root. check_setup NAME sets what such a check starts from:
+# $bin (build/bin), $model ($TRANSMOMO_MODEL, default the shipped weights) and $work (a new
+# folder transmomo-NAME.XXXXXX under $TMPDIR).
+
+check_setup() {
+  bin="$root/build/bin"
+  model="${TRANSMOMO_MODEL:-$root/model/weights/transmomo.safetensors}"
+  work="$(mktemp -d "${TMPDIR:-/tmp}/transmomo-$1.XXXXXX")"
+}
 
 free_port() {
   python3 -c 'import socket; s=socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])'
