@@ -16,7 +16,7 @@ import json
 import os
 import sys
 
-from eval_runs import ROOT, default_mocap_dir, has_mocap, run_eval
+from eval_runs import ROOT, eval_command_line, has_mocap, run_eval
 
 GATE = os.path.join(ROOT, "model", "weights", "eval", "accuracy-gate.json")
 PROTOCOLS = ["source-view", "target-view", "reference-still", "novel-view"]
@@ -39,13 +39,11 @@ def ratios(eval_bin, data, protocol, characters):
 
 
 def main():
-    args = sys.argv[1:]
-    if not args:
-        print(__doc__)
+    command_line = eval_command_line(__doc__)
+    if command_line is None:
         return 2
-    eval_bin = args[0]
+    eval_bin, data, args = command_line
     write = "--write" in args
-    data = args[args.index("--data") + 1] if "--data" in args else default_mocap_dir()
     if not has_mocap(data):
         msg = f"accuracy gate: no mocap at {data}"
         if os.environ.get("TRANSMOMO_REQUIRE_DATA") == "1":

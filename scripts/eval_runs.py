@@ -1,9 +1,11 @@
 """Runs transmomo-eval on the held-out performers of the shipped model's mocap (the five folders
-it was trained on) and returns its JSON; shared by scripts/accuracy-gate.py and
+it was trained on) and returns its JSON, and reads the command line the two callers share
+(EVAL_BIN [--data MOCAP_DIR] ...); shared by scripts/accuracy-gate.py and
 scripts/results-table.py."""
 import json
 import os
 import subprocess
+import sys
 import tempfile
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
@@ -15,6 +17,21 @@ def default_mocap_dir():
     """$TRANSMOMO_DATA/mocap, TRANSMOMO_DATA defaulting to ../shared/data."""
     return os.path.join(
         os.environ.get("TRANSMOMO_DATA", os.path.join(ROOT, "..", "shared", "data")), "mocap")
+
+
+def flag(args, name, default):
+    """The value after `name` in args, or `default` without it."""
+    return args[args.index(name) + 1] if name in args else default
+
+
+def eval_command_line(usage):
+    """(EVAL_BIN, the mocap folder of --data or default_mocap_dir(), the arguments) of the
+    command line; None after printing `usage` when there are no arguments."""
+    args = sys.argv[1:]
+    if not args:
+        print(usage)
+        return None
+    return args[0], flag(args, "--data", default_mocap_dir()), args
 
 
 def has_mocap(data):

@@ -11,7 +11,7 @@ import json
 import os
 import sys
 
-from eval_runs import default_mocap_dir, run_eval
+from eval_runs import eval_command_line, flag, run_eval
 
 PROTOCOLS = ["source-view", "target-view", "reference-still"]
 CHARACTERS = ["default", "limb-groups"]
@@ -19,17 +19,11 @@ RULES = {"source-view": ["limb_norm"], "target-view": ["limb_norm"],
          "reference-still": ["limb_norm", "musepose_rule", "unianimate_rule"]}
 
 
-def flag(args, name, default):
-    return args[args.index(name) + 1] if name in args else default
-
-
 def main():
-    args = sys.argv[1:]
-    if not args:
-        print(__doc__)
+    command_line = eval_command_line(__doc__)
+    if command_line is None:
         return 2
-    eval_bin = args[0]
-    data = flag(args, "--data", default_mocap_dir())
+    eval_bin, data, args = command_line
     pairs = flag(args, "--pairs", "2000")
     truth = flag(args, "--truth", "target-body")
     json_dir = flag(args, "--json-dir", None)
