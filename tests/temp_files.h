@@ -12,13 +12,13 @@
 
 namespace transmomo::testing {
 
-// A fresh, empty folder "<prefix><suite>-<test>-<pid>" under the system temp folder, unique
+// A fresh, empty folder "transmomo-<suite>-<test>-<pid>" under the system temp folder, unique
 // per test and process.
-inline std::filesystem::path MakeTempDir(const std::string& prefix) {
+inline std::filesystem::path MakeTempDir() {
   const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  const std::filesystem::path dir =
-      std::filesystem::temp_directory_path() /
-      (prefix + info->test_suite_name() + "-" + info->name() + "-" + std::to_string(::getpid()));
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() /
+                                    ("transmomo-" + std::string(info->test_suite_name()) + "-" +
+                                     info->name() + "-" + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   return dir;

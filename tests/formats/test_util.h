@@ -12,11 +12,7 @@
 
 namespace transmomo::formats::testing {
 
-// A fresh, empty folder, unique per test and process.
-inline std::filesystem::path MakeTempDir() {
-  return ::transmomo::testing::MakeTempDir("transmomo-formats-");
-}
-
+using ::transmomo::testing::MakeTempDir;
 using ::transmomo::testing::WriteFile;
 
 // A standing figure of `joints` points (x0 + 10 j, y0 + 20 j), all with `confidence`.

@@ -17,11 +17,7 @@
 
 namespace transmomo::mocap::testing {
 
-// A fresh, empty folder, unique per test and process.
-inline std::filesystem::path MakeTempDir() {
-  return ::transmomo::testing::MakeTempDir("transmomo-mocap-");
-}
-
+using ::transmomo::testing::MakeTempDir;
 using ::transmomo::testing::WriteFile;
 
 inline void ExpectNear(const Vec3& a, const Vec3& b, double tol = 1e-9) {
