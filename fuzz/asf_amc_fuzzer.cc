@@ -18,8 +18,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::vector<std::string_view> parts = fuzz::SplitParts(fuzz::AsText(data, size));
   absl::StatusOr<mocap::AsfSkeleton> asf = mocap::ParseAsf(fuzz::ToAbsl(parts[0]), "fuzz.asf");
   if (!asf.ok()) {
-    fuzz::CheckReaderRefusal(asf.status());
-    FUZZ_CHECK(asf.status().message().substr(0, 8) == "fuzz.asf", asf.status().ToString());
+    fuzz::CheckFileRefusal(asf.status(), "fuzz.asf");
     return 0;
   }
   for (size_t b = 0; b < asf->bones.size(); ++b) {
@@ -32,8 +31,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   }
   absl::StatusOr<mocap::AmcMotion> amc = mocap::ParseAmc(fuzz::ToAbsl(parts[1]), *asf, "fuzz.amc");
   if (!amc.ok()) {
-    fuzz::CheckReaderRefusal(amc.status());
-    FUZZ_CHECK(amc.status().message().substr(0, 8) == "fuzz.amc", amc.status().ToString());
+    fuzz::CheckFileRefusal(amc.status(), "fuzz.amc");
     return 0;
   }
   FUZZ_CHECK(amc->values.size() == static_cast<size_t>(amc->num_frames) * amc->values_per_frame,

@@ -20,8 +20,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   absl::StatusOr<mocap::BvhData> bvh =
       mocap::ParseBvh(fuzz::ToAbsl(fuzz::AsText(data, size)), "fuzz.bvh");
   if (!bvh.ok()) {
-    fuzz::CheckReaderRefusal(bvh.status());
-    FUZZ_CHECK(bvh.status().message().substr(0, 8) == "fuzz.bvh", bvh.status().ToString());
+    fuzz::CheckFileRefusal(bvh.status(), "fuzz.bvh");
     return 0;
   }
   FUZZ_CHECK(bvh->values.size() == static_cast<size_t>(bvh->num_frames) * bvh->num_channels,

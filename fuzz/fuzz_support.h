@@ -131,6 +131,12 @@ inline void CheckReaderRefusal(const absl::Status& s) {
   FUZZ_CHECK(s.code() == absl::StatusCode::kInvalidArgument, s.ToString());
 }
 
+// A refusal of a reader whose message starts with the name of the file it read, `origin`.
+inline void CheckFileRefusal(const absl::Status& s, std::string_view origin) {
+  CheckReaderRefusal(s);
+  FUZZ_CHECK(s.message().substr(0, origin.size()) == ToAbsl(origin), s.ToString());
+}
+
 // The whole of a target for a reader of one JSON keypoint file (coco_results, mediapipe_json):
 // the options line, then the JSON (text that is not JSON is refused), `looks_like(j)` (must
 // not crash) and `parse(j, "fuzz.json", options)`, whose clip must pass CheckKeypointClip in

@@ -29,9 +29,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     (void)formats::LooksLikeOpenPoseFrame(j);
     absl::StatusOr<formats::Candidates> people = formats::ParseOpenPoseFrame(j, origin);
     if (!people.ok()) {
-      fuzz::CheckReaderRefusal(people.status());
-      FUZZ_CHECK(people.status().message().substr(0, origin.size()) == origin,
-                 std::string(people.status().message()));
+      fuzz::CheckFileRefusal(people.status(), origin);
       fuzz::SetOutcome(false);
       return 0;
     }
