@@ -47,6 +47,32 @@ std::vector<float> Project(const std::vector<float>& xyz, int64_t frames, int jo
   return out;
 }
 
+transmomo::SyntheticOptions Motion(transmomo::SyntheticStyle style, int64_t frames, double tempo,
+                                   double heading) {
+  transmomo::SyntheticOptions o;
+  o.style = style;
+  o.frames = frames;
+  o.fps = kFps;
+  o.tempo = tempo;
+  o.heading = heading;
+  return o;
+}
+
+// A figure of `body` moving as `motion`, filmed from offset_x metres beside the camera axis, as
+// a clip of `layout` (`joints` points, those beyond our 15 missing).
+transmomo::client::ClipFile Film(const transmomo::BodyShape& body,
+                                 const transmomo::SyntheticOptions& motion, const char* layout,
+                                 int joints, double offset_x, unsigned seed) {
+  transmomo::client::ClipFile clip;
+  clip.layout = layout;
+  clip.joints = joints;
+  clip.width = kWidth, clip.height = kHeight, clip.fps = kFps;
+  clip.frames = motion.frames;
+  clip.data =
+      Project(transmomo::SynthesizeMotion(body, motion), motion.frames, joints, offset_x, 0, seed);
+  return clip;
+}
+
 bool Write(const transmomo::client::ClipFile& clip, const std::string& path) {
   auto s =
       transmomo::client::WriteTextFile(path, transmomo::client::ClipToJson(clip).dump() + "\n");
@@ -68,35 +94,16 @@ int main(int argc, char** argv) {
   absl::ParseCommandLine(argc, argv);
   const std::string dir = absl::GetFlag(FLAGS_out_dir);
 
-  transmomo::SyntheticOptions walk;
-  walk.style = transmomo::SyntheticStyle::kWalk;
-  walk.frames = 96;
-  walk.fps = kFps;
-  walk.tempo = 0.9;
-  walk.heading = 1.25;  // walking to the right, slightly towards the camera
-  transmomo::BodyShape tall;
-  tall.lengths = {0.26, 0.19, 0.32, 0.29, 0.52, 0.11, 0.49, 0.47};
-  transmomo::client::ClipFile walker;
-  walker.layout = "transmomo15";
-  walker.joints = 15;
-  walker.width = kWidth, walker.height = kHeight, walker.fps = kFps;
-  walker.frames = walk.frames;
-  walker.data = Project(transmomo::SynthesizeMotion(tall, walk), walk.frames, 15, -1.7, 0, 7);
-
-  transmomo::SyntheticOptions dance;
-  dance.style = transmomo::SyntheticStyle::kDance;
-  dance.frames = 120;
-  dance.fps = kFps;
-  dance.tempo = 0.75;
-  dance.heading = 0.35;
-  transmomo::BodyShape stocky;
-  stocky.lengths = {0.21, 0.22, 0.26, 0.24, 0.44, 0.14, 0.39, 0.37};
-  transmomo::client::ClipFile dancer;
-  dancer.layout = "body25";
-  dancer.joints = 25;
-  dancer.width = kWidth, dancer.height = kHeight, dancer.fps = kFps;
-  dancer.frames = dance.frames;
-  dancer.data = Project(transmomo::SynthesizeMotion(stocky, dance), dance.frames, 25, 0.2, 0, 11);
+  const transmomo::BodyShape tall{{0.26, 0.19, 0.32, 0.29, 0.52, 0.11, 0.49, 0.47}};
+  const transmomo::BodyShape stocky{{0.21, 0.22, 0.26, 0.24, 0.44, 0.14, 0.39, 0.37}};
+  const transmomo::client::ClipFile walker =
+      Film(tall,
+           // walking to the right, slightly towards the camera
+           Motion(transmomo::SyntheticStyle::kWalk, 96, /*tempo=*/0.9, /*heading=*/1.25),
+           "transmomo15", 15, /*offset_x=*/-1.7, /*seed=*/7);
+  transmomo::client::ClipFile dancer =
+      Film(stocky, Motion(transmomo::SyntheticStyle::kDance, 120, /*tempo=*/0.75, /*heading=*/0.35),
+           "body25", 25, /*offset_x=*/0.2, /*seed=*/11);
   for (int64_t f = 40; f < 44; ++f) {  // a detector missing the left wrist for 4 frames
     float* q = &dancer.data[(f * 25 + 7) * 3];
     q[0] = q[1] = q[2] = 0.f;
