@@ -18,6 +18,8 @@
 #include <string>
 #include <vector>
 
+#include "absl/status/status.h"
+#include "absl/status/statusor.h"
 #include "model/skeleton.h"
 #include "model/synthetic_motion.h"
 #include "render/label_map.h"
@@ -71,6 +73,31 @@ void FinishPngCase(benchmark::State& state, int64_t bytes, int64_t frames) {
   SetLabel(state);
 }
 
+// The loop of the PNG cases: make_png(i, &png) makes the PNG of the i-th frame into `png` (an
+// error ends the case with its message); then FinishPngCase.
+template <typename MakePng>
+void RunPngCase(benchmark::State& state, MakePng make_png) {
+  std::string png;
+  int64_t i = 0, bytes = 0;
+  for (auto _ : state) {
+    if (const absl::Status s = make_png(i++, &png); !s.ok()) {
+      state.SkipWithError(std::string(s.message()).c_str());
+      break;
+    }
+    bytes += static_cast<int64_t>(png.size());
+    benchmark::DoNotOptimize(png.data());
+  }
+  FinishPngCase(state, bytes, i);
+}
+
+// EncodePng of `image` into *png (a new string each time, as RenderView's frames are).
+absl::Status EncodeNew(const cv::Mat& image, int level, std::string* png) {
+  absl::StatusOr<std::string> encoded = EncodePng(image, level);
+  if (!encoded.ok()) return encoded.status();
+  *png = *std::move(encoded);
+  return absl::OkStatus();
+}
+
 void BM_DrawLabelMap(benchmark::State& state) {
   const bool class_index = state.range(0) == 1;
   const Canvas canvas = CanvasFor(kFrameW, kFrameH, state.range(1), state.range(2));
@@ -92,17 +119,9 @@ void BM_EncodePng(benchmark::State& state) {
   for (int p = 0; p < kPoses; ++p) {
     frames.push_back(Draw(class_index, &poses[p * kNumJoints * 2], canvas));
   }
-  int64_t i = 0, bytes = 0;
-  for (auto _ : state) {
-    auto png = EncodePng(frames[i++ % kPoses]);
-    if (!png.ok()) {
-      state.SkipWithError(std::string(png.status().message()).c_str());
-      break;
-    }
-    bytes += static_cast<int64_t>(png->size());
-    benchmark::DoNotOptimize(png->data());
-  }
-  FinishPngCase(state, bytes, i);
+  RunPngCase(state, [&](int64_t i, std::string* png) {
+    return EncodeNew(frames[i % kPoses], kLabelMapPng, png);
+  });
 }
 
 // libpng + zlib set for label maps (filter None on every row, zlib level 1, default strategy:
@@ -141,18 +160,11 @@ void BM_RenderFrameLibpng(benchmark::State& state) {
   const bool class_index = state.range(0) == 1;
   const Canvas canvas = CanvasFor(kFrameW, kFrameH, state.range(1), state.range(2));
   const std::vector<float>& poses = DancePoses();
-  int64_t i = 0, bytes = 0;
-  std::string png;
-  for (auto _ : state) {
-    if (!EncodeWithLibpng(Draw(class_index, &poses[(i++ % kPoses) * kNumJoints * 2], canvas),
-                          &png)) {
-      state.SkipWithError("libpng failed");
-      break;
-    }
-    bytes += static_cast<int64_t>(png.size());
-    benchmark::DoNotOptimize(png.data());
-  }
-  FinishPngCase(state, bytes, i);
+  RunPngCase(state, [&](int64_t i, std::string* png) {
+    return EncodeWithLibpng(Draw(class_index, &poses[(i % kPoses) * kNumJoints * 2], canvas), png)
+               ? absl::OkStatus()
+               : absl::InternalError("libpng failed");
+  });
 }
 
 // BM_RenderFrame/<format>/<width>/<height>/<level>: level -1 is our label-map encoder
@@ -162,17 +174,9 @@ void BM_RenderFrame(benchmark::State& state) {
   const Canvas canvas = CanvasFor(kFrameW, kFrameH, state.range(1), state.range(2));
   const int level = static_cast<int>(state.range(3));
   const std::vector<float>& poses = DancePoses();
-  int64_t i = 0, bytes = 0;
-  for (auto _ : state) {
-    auto png = EncodePng(Draw(class_index, &poses[(i++ % kPoses) * kNumJoints * 2], canvas), level);
-    if (!png.ok()) {
-      state.SkipWithError(std::string(png.status().message()).c_str());
-      break;
-    }
-    bytes += static_cast<int64_t>(png->size());
-    benchmark::DoNotOptimize(png->data());
-  }
-  FinishPngCase(state, bytes, i);
+  RunPngCase(state, [&](int64_t i, std::string* png) {
+    return EncodeNew(Draw(class_index, &poses[(i % kPoses) * kNumJoints * 2], canvas), level, png);
+  });
 }
 
 // BM_RenderFrame with the image and PNG buffers reused from frame to frame (one per stream).
@@ -181,18 +185,10 @@ void BM_RenderFrameReused(benchmark::State& state) {
   const Canvas canvas = CanvasFor(kFrameW, kFrameH, state.range(1), state.range(2));
   const std::vector<float>& poses = DancePoses();
   cv::Mat image;
-  std::string png;
-  int64_t i = 0, bytes = 0;
-  for (auto _ : state) {
-    DrawInto(class_index, &poses[(i++ % kPoses) * kNumJoints * 2], canvas, &image);
-    if (auto s = EncodePngTo(image, &png); !s.ok()) {
-      state.SkipWithError(std::string(s.message()).c_str());
-      break;
-    }
-    bytes += static_cast<int64_t>(png.size());
-    benchmark::DoNotOptimize(png.data());
-  }
-  FinishPngCase(state, bytes, i);
+  RunPngCase(state, [&](int64_t i, std::string* png) {
+    DrawInto(class_index, &poses[(i % kPoses) * kNumJoints * 2], canvas, &image);
+    return EncodePngTo(image, png);
+  });
 }
 
 // BM_StreamPngFrames/<format>/<width>/<height>/<threads>: RenderView's loop as
