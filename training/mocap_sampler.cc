@@ -63,6 +63,27 @@ torch::Tensor StatsFramesOf(
   return torch::cat(all, 0);  // [N, 15, 2]
 }
 
+TrainBatch StandardizedLocal(const MocapSampler::RawBatch& raw, const NormStats& stats,
+                             bool with_targets) {
+  torch::Tensor x, xs, ys, xv;
+  PerturbedLocal(raw, &x, &xs, with_targets ? &ys : nullptr, with_targets ? &xv : nullptr);
+  TrainBatch out;
+  out.x = Standardize(x, stats);
+  out.xs = Standardize(xs, stats);
+  if (with_targets) {
+    out.ys = Standardize(ys, stats);
+    out.xv = Standardize(xv, stats);
+  }
+  return out;
+}
+
+NormStats StatsOfFrames(const torch::Tensor& frames) {
+  NormStats stats;
+  stats.mean = frames.mean(0);
+  stats.std = frames.std(0).clamp_min(1e-4);
+  return stats;
+}
+
 void ProjectWindow(const float* xyz, int64_t frames, double yaw, double pitch, bool mirror,
                    float* out) {
   const double cy = std::cos(yaw), sy = std::sin(yaw);
@@ -182,15 +203,7 @@ void PerturbedLocal(const MocapSampler::RawBatch& raw, torch::Tensor* x_local,
 
 TrainBatch MocapSampler::Sample(int64_t batch, uint64_t index, const NormStats& stats) const {
   torch::NoGradGuard no_grad;
-  RawBatch raw = SampleRaw(batch, index);
-  torch::Tensor x, xs, ys, xv;
-  PerturbedLocal(raw, &x, &xs, &ys, &xv);
-  TrainBatch out;
-  out.x = Standardize(x, stats);
-  out.xs = Standardize(xs, stats);
-  out.ys = Standardize(ys, stats);
-  out.xv = Standardize(xv, stats);
-  return out;
+  return StandardizedLocal(SampleRaw(batch, index), stats, /*with_targets=*/true);
 }
 
 torch::Tensor MocapSampler::StatsFrames(int64_t windows) const {
@@ -199,11 +212,7 @@ torch::Tensor MocapSampler::StatsFrames(int64_t windows) const {
 
 NormStats MocapSampler::ComputeStats(int64_t windows) const {
   torch::NoGradGuard no_grad;
-  auto data = StatsFrames(windows);
-  NormStats stats;
-  stats.mean = data.mean(0);
-  stats.std = data.std(0).clamp_min(1e-4);
-  return stats;
+  return StatsOfFrames(StatsFrames(windows));
 }
 
 void SplitByPerformer(const std::vector<Clip3d>& clips, double fraction, uint64_t seed,

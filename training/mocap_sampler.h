@@ -108,12 +108,19 @@ void DrawGroupFactors(const SamplerOptions& options, std::mt19937_64* rng, float
 // batches never use: what the learning-space statistics average.
 torch::Tensor StatsFramesOf(
     int64_t windows, const std::function<MocapSampler::RawBatch(int64_t, uint64_t)>& sample_raw);
+// Statistics of localized frames [N, 15, 2]: per-joint mean and std (std at least 1e-4), what
+// the samplers' ComputeStats give for their StatsFrames.
+NormStats StatsOfFrames(const torch::Tensor& frames);
 
 // Localized, height-normalized joints of x, x', y' and xv (xv in x's body heights) for a raw
 // batch: what ToLearningSpace feeds to Standardize. Null outputs are skipped.
 void PerturbedLocal(const MocapSampler::RawBatch& raw, torch::Tensor* x_local,
                     torch::Tensor* xs_local, torch::Tensor* ys_local,
                     torch::Tensor* xv_local = nullptr);
+// The training batch of a raw batch: PerturbedLocal's x and x' (and y' and xv when
+// `with_targets`), standardized with `stats`.
+TrainBatch StandardizedLocal(const MocapSampler::RawBatch& raw, const NormStats& stats,
+                             bool with_targets);
 
 // Splits clips by performer: a seeded, reproducible choice of whole performers whose clips
 // total about `fraction` of the frames goes to validation (at least one performer).

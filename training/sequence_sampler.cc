@@ -96,13 +96,7 @@ MocapSampler::RawBatch Sequence2dSampler::SampleRaw(int64_t batch, uint64_t inde
 
 TrainBatch Sequence2dSampler::Sample(int64_t batch, uint64_t index, const NormStats& stats) const {
   torch::NoGradGuard no_grad;
-  MocapSampler::RawBatch raw = SampleRaw(batch, index);
-  torch::Tensor x, xs;
-  PerturbedLocal(raw, &x, &xs, nullptr);
-  TrainBatch out;
-  out.x = Standardize(x, stats);
-  out.xs = Standardize(xs, stats);
-  return out;
+  return StandardizedLocal(SampleRaw(batch, index), stats, /*with_targets=*/false);
 }
 
 torch::Tensor Sequence2dSampler::StatsFrames(int64_t windows) const {
@@ -111,13 +105,6 @@ torch::Tensor Sequence2dSampler::StatsFrames(int64_t windows) const {
 
 NormStats Sequence2dSampler::ComputeStats(int64_t windows) const {
   return StatsOfFrames(StatsFrames(windows));
-}
-
-NormStats StatsOfFrames(const torch::Tensor& frames) {
-  NormStats stats;
-  stats.mean = frames.mean(0);
-  stats.std = frames.std(0).clamp_min(1e-4);
-  return stats;
 }
 
 }  // namespace transmomo

@@ -83,10 +83,6 @@ class Sequence2dSampler {
   int64_t short_clips_ = 0;
 };
 
-// Statistics of localized frames [N, 15, 2]: per-joint mean and std (std at least 1e-4), as
-// MocapSampler::ComputeStats computes them.
-NormStats StatsOfFrames(const torch::Tensor& frames);
-
 }  // namespace transmomo
 
 #endif  // TRANSMOMO_TRAINING_SEQUENCE_SAMPLER_H_
