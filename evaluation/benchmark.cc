@@ -196,6 +196,16 @@ BenchmarkResult RunBenchmark(const std::vector<BenchmarkMotion>& motions,
   std::map<std::pair<int, int>, EncodedSequence> sources, targets;
   // The lifted methods need the limb lengths and lift geometry of sources and targets.
   const bool lifted = retargeter != nullptr;
+  // The codes of `joints` (at the network rate) under `key`, encoded on first use.
+  auto encoded = [&](std::map<std::pair<int, int>, EncodedSequence>* cache, std::pair<int, int> key,
+                     const NetworkRate& rate,
+                     const torch::Tensor& joints) -> const EncodedSequence& {
+    auto it = cache->find(key);
+    if (it == cache->end()) {
+      it = cache->emplace(key, retargeter->Encode(rate.ToNetwork(joints), true, lifted)).first;
+    }
+    return it->second;
+  };
   const bool diagnose = lifted && options.diagnostics && !target_view && !still;
   BenchmarkResult result;
   result.pairs = static_cast<int64_t>(pairs.size());
@@ -217,22 +227,8 @@ BenchmarkResult RunBenchmark(const std::vector<BenchmarkMotion>& motions,
     const EncodedSequence* src = nullptr;
     const EncodedSequence* tgt = nullptr;
     if (retargeter != nullptr) {
-      auto s = sources.find({c1, i});
-      if (s == sources.end()) {
-        s = sources
-                .emplace(std::make_pair(c1, i),
-                         retargeter->Encode(source_rate.ToNetwork(source), true, lifted))
-                .first;
-      }
-      auto t = targets.find({c2, j});
-      if (t == targets.end()) {
-        t = targets
-                .emplace(std::make_pair(c2, j),
-                         retargeter->Encode(target_rate.ToNetwork(target), true, lifted))
-                .first;
-      }
-      src = &s->second;
-      tgt = &t->second;
+      src = &encoded(&sources, {c1, i}, source_rate, source);
+      tgt = &encoded(&targets, {c2, j}, target_rate, target);
     }
     if (!novel) {
       const auto truth = TruthFor(options.protocol, motions, c2, i, j, 0, on_target_body);
