@@ -12,6 +12,7 @@
 #include "model/synthetic_motion.h"
 #include "training/mocap_sampler.h"
 #include "training/trainer.h"
+#include "tests/synthetic_clips.h"
 
 namespace transmomo {
 namespace {
@@ -29,18 +30,6 @@ int FreePort() {
   return ntohs(addr.sin_port);
 }
 
-std::vector<Clip3d> Clips() {
-  std::vector<Clip3d> clips;
-  int i = 0;
-  for (auto style : {SyntheticStyle::kWalk, SyntheticStyle::kDance}) {
-    SyntheticOptions o;
-    o.style = style;
-    o.frames = 80;
-    clips.push_back(SyntheticClip(BodyShape{}, o, "c" + std::to_string(i++), "one"));
-  }
-  return clips;
-}
-
 TrainBatch Half(const TrainBatch& b, int rank, int64_t n) {
   return {b.x.narrow(0, rank * n, n), b.xs.narrow(0, rank * n, n), b.ys.narrow(0, rank * n, n),
           b.xv.narrow(0, rank * n, n)};
@@ -48,7 +37,8 @@ TrainBatch Half(const TrainBatch& b, int rank, int64_t n) {
 
 TEST(DistributedTest, TwoRanksMatchASingleProcessOnTheCombinedBatch) {
   torch::set_num_threads(1);
-  MocapSampler sampler(Clips(), SamplerOptions{}, 7);
+  MocapSampler sampler(testing::SyntheticClips({SyntheticStyle::kWalk, SyntheticStyle::kDance}, 80),
+                       SamplerOptions{}, 7);
   const NormStats stats = sampler.ComputeStats(256);
   std::vector<TrainBatch> batches;
   for (int i = 0; i < 3; ++i) batches.push_back(sampler.Sample(8, i, stats));

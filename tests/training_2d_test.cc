@@ -19,6 +19,7 @@
 #include "model/skeleton.h"
 #include "model/synthetic_motion.h"
 #include "tests/mocap/test_util.h"
+#include "tests/synthetic_clips.h"
 #include "tools/loss_log.h"
 #include "tools/training_data.h"
 #include "tools/training_run.h"
@@ -190,15 +191,7 @@ std::vector<Clip2d> TwoClips() {
 }
 
 std::vector<Clip3d> MocapClips() {
-  std::vector<Clip3d> clips;
-  int i = 0;
-  for (auto style : {SyntheticStyle::kWalk, SyntheticStyle::kWave}) {
-    SyntheticOptions o;
-    o.style = style;
-    o.frames = 96;
-    clips.push_back(SyntheticClip(BodyShape{}, o, absl::StrCat("c", i++), "one"));
-  }
-  return clips;
+  return testing::SyntheticClips({SyntheticStyle::kWalk, SyntheticStyle::kWave}, 96);
 }
 
 TEST(PrepareTrainingClipTest, FillsMissingPointsAndResamplesToTheTrainingRate) {
