@@ -34,6 +34,15 @@ torch::Tensor HipRelative(const torch::Tensor& joints) {
   return joints - joints.narrow(1, kMidHip, 1);
 }
 
+// Options under which a clip of 1,000 frames goes through windows: single passes up to 256
+// frames, windows of 128 core frames.
+RetargeterOptions Windowed() {
+  RetargeterOptions options;
+  options.max_single_pass_frames = 256;
+  options.window_core_frames = 128;
+  return options;
+}
+
 Retargeter MakeRetargeter(RetargeterOptions options = {}) {
   ModelBundle m = NewModel(3);
   m.stats.mean = torch::zeros({15, 2});
@@ -66,12 +75,9 @@ TEST(RetargeterTest, EveryLengthComesBackWithEveryFrame) {
 }
 
 TEST(RetargeterTest, WindowedEqualsSinglePassAwayFromTheEnds) {
-  RetargeterOptions windowed;
-  windowed.max_single_pass_frames = 256;
-  windowed.window_core_frames = 128;
   RetargeterOptions single;
   single.max_single_pass_frames = 100000;
-  Retargeter a = MakeRetargeter(windowed), b = MakeRetargeter(single);
+  Retargeter a = MakeRetargeter(Windowed()), b = MakeRetargeter(single);
   auto joints = DancePixels(1000);
   auto ea = a.Encode(joints), eb = b.Encode(joints);
   EXPECT_LT((ea.motion - eb.motion).abs().max().item<float>(), 1e-4);
@@ -116,9 +122,7 @@ TEST(RetargeterTest, FastPathEqualsTheLibTorchModules) {
 }
 
 TEST(RetargeterTest, FastPathWindowsLikeTheLibTorchModules) {
-  RetargeterOptions fast_options;
-  fast_options.max_single_pass_frames = 256;
-  fast_options.window_core_frames = 128;
+  const RetargeterOptions fast_options = Windowed();
   RetargeterOptions slow_options = fast_options;
   slow_options.fast_path = false;
   Retargeter fast = MakeRetargeter(fast_options), slow = MakeRetargeter(slow_options);
