@@ -73,6 +73,16 @@ double LargestMidHipJump(const KeypointClip& clip) {
   return largest;
 }
 
+// Prints how the person was followed through `clip`: frames, frames with several people,
+// untracked frames and the largest mid-hip step (`jump`).
+void PrintTracking(const char* name, const KeypointClip& clip, double jump) {
+  std::printf(
+      "%s: %lld frames, %lld with several people, %lld untracked, largest mid-hip step %.3f "
+      "body heights\n",
+      name, static_cast<long long>(clip.frames), static_cast<long long>(clip.multi_person_frames),
+      static_cast<long long>(clip.untracked_frames), jump);
+}
+
 TEST(RealDataTest, TallManIsOnePersonBody25) {
   const std::string dir = KeypointsDir(kTallMan);
   SKIP_WITHOUT(dir);
@@ -99,11 +109,7 @@ TEST(RealDataTest, Treadmill27FollowsTheWalker) {
   EXPECT_LE(clip->untracked_frames, 2);
   const double jump = LargestMidHipJump(*clip);
   EXPECT_LT(jump, 0.15);
-  std::printf(
-      "treadmill 27: %lld frames, %lld with several people, %lld untracked, largest "
-      "mid-hip step %.3f body heights\n",
-      static_cast<long long>(clip->frames), static_cast<long long>(clip->multi_person_frames),
-      static_cast<long long>(clip->untracked_frames), jump);
+  PrintTracking("treadmill 27", *clip, jump);
 }
 
 TEST(RealDataTest, Pose2SimIsBody25BAndFollowsTheMainPerson) {
@@ -145,11 +151,7 @@ TEST(RealDataTest, Pose2SimIsBody25BAndFollowsTheMainPerson) {
   EXPECT_LE(other->untracked_frames, 2);
   std::printf("pose2sim cam01, person 1: %lld untracked\n",
               static_cast<long long>(other->untracked_frames));
-  std::printf(
-      "pose2sim cam01: %lld frames, %lld with several people, %lld untracked, largest "
-      "mid-hip step %.3f body heights\n",
-      static_cast<long long>(clip->frames), static_cast<long long>(clip->multi_person_frames),
-      static_cast<long long>(clip->untracked_frames), jump);
+  PrintTracking("pose2sim cam01", *clip, jump);
 }
 
 TEST(RealDataTest, EveryCameraAndClipLoads) {
