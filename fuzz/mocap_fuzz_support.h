@@ -8,7 +8,7 @@
 
 #include "absl/status/status.h"
 #include "fuzz/fuzz_support.h"
-#include "model/mocap/clip_loader.h"
+#include "mocap/clip_loader.h"
 
 namespace transmomo::fuzz {
 

@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "model/synthetic_motion.h"
-#include "model/training/mocap_sampler.h"
+#include "training/mocap_sampler.h"
 
 namespace transmomo::testing {
 
