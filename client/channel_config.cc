@@ -74,10 +74,11 @@ std::string ServiceConfigJson() {
     names.push_back(absl::StrCat(R"({"service":")", m[0], R"(","method":")", m[1], R"("})"));
   }
   return absl::StrCat(
-      R"({"loadBalancingConfig":[{"round_robin":{}}],"methodConfig":[{"name":[)",
+      R"({"loadBalancingConfig":[{"round_robin":{}}],)",
+      R"("retryThrottling":{"maxTokens":10,"tokenRatio":0.1},"methodConfig":[{"name":[)",
       absl::StrJoin(names, ","),
-      R"(],"retryPolicy":{"maxAttempts":4,"initialBackoff":"0.05s","maxBackoff":"1s",)",
-      R"("backoffMultiplier":2,"retryableStatusCodes":["UNAVAILABLE"]}}]})");
+      R"(],"retryPolicy":{"maxAttempts":5,"initialBackoff":"0.05s","maxBackoff":"1s",)",
+      R"("backoffMultiplier":2,"retryableStatusCodes":["UNAVAILABLE","RESOURCE_EXHAUSTED"]}}]})");
 }
 
 }  // namespace transmomo::client

@@ -9,9 +9,14 @@
 //                                 balanced round robin over all of them).
 // The service config selects the round_robin policy and retries calls that are safe to repeat
 // (Encode, Decode, Retarget, RenderView before its first frame, GetActor, ListActors, Health)
-// up to 4 attempts on UNAVAILABLE, with exponential backoff from 50 ms: a replica that dies
-// mid-call is absorbed by another. CreateActor and DeleteActor are not retried (a retry after
-// an unseen success would answer ALREADY_EXISTS / NOT_FOUND).
+// up to 5 attempts on UNAVAILABLE and RESOURCE_EXHAUSTED, within the call's deadline: gRPC
+// waits a random time up to a backoff that doubles from 50 ms (at most 1 s), or the server's
+// retry pushback (grpc-retry-pushback-ms) when it sends one, and each attempt goes to the next
+// replica. A replica that dies mid-call, or one too busy to serve a call within its deadline,
+// is so absorbed by another. Retries are throttled per channel (gRPC's retryThrottling: 10
+// tokens, a failure takes 1, a success gives 0.1 back, no retries below 5), so that clients of
+// an overloaded service do not multiply its load. CreateActor and DeleteActor are not retried (a
+// retry after an unseen success would answer ALREADY_EXISTS / NOT_FOUND).
 #ifndef TRANSMOMO_CLIENT_CHANNEL_CONFIG_H_
 #define TRANSMOMO_CLIENT_CHANNEL_CONFIG_H_
 

@@ -1,12 +1,27 @@
 // Shared pieces of the subcommands; see command_support.h.
 #include "client/command_support.h"
 
+#include <initializer_list>
 #include <iostream>
+#include <utility>
 
 #include "absl/strings/str_cat.h"
 #include "client/proto_json.h"
 
 namespace transmomo::client {
+namespace {
+
+// The value `name` stands for among `choices`, or INVALID_ARGUMENT `error`.
+template <typename T>
+absl::StatusOr<T> Choice(const std::string& name, const char* error,
+                         std::initializer_list<std::pair<const char*, T>> choices) {
+  for (const auto& [text, value] : choices) {
+    if (name == text) return value;
+  }
+  return absl::InvalidArgumentError(error);
+}
+
+}  // namespace
 
 int Fail(const absl::Status& s) {
   std::cerr << "transmomo: " << absl::StatusCodeToString(s.code()) << ": " << s.message() << "\n";
@@ -71,29 +86,24 @@ absl::StatusOr<v1::RetargetRequest> BuildRetarget(const CliOptions& o, const std
     if (!tgt.ok()) return tgt.status();
     *req.mutable_target_sequence() = *std::move(tgt);
   }
-  if (o.view.empty()) {
-    // VIEW_MODE_UNSPECIFIED: the server picks the method's own default.
-  } else if (o.view == "target") {
-    req.set_view(v1::VIEW_MODE_TARGET);
-  } else if (o.view == "source") {
-    req.set_view(v1::VIEW_MODE_SOURCE);
-  } else if (o.view == "yaw") {
-    req.set_view(v1::VIEW_MODE_YAW);
-    req.set_yaw(o.yaw);
-  } else {
-    return absl::InvalidArgumentError("--view must be target, source or yaw");
-  }
-  if (o.method == "auto") {
-    // RETARGET_METHOD_UNSPECIFIED: the server picks the best method for the view.
-  } else if (o.method == "lifted3d") {
-    req.set_method(v1::RETARGET_METHOD_LIFTED_3D);
-  } else if (o.method == "decoder") {
-    req.set_method(v1::RETARGET_METHOD_DECODER);
-  } else if (o.method == "lifted") {
-    req.set_method(v1::RETARGET_METHOD_LIFTED_LIMBS);
-  } else {
-    return absl::InvalidArgumentError("--method must be auto, lifted3d, decoder or lifted");
-  }
+  // "" (no --view): VIEW_MODE_UNSPECIFIED, the server picks the method's own default.
+  auto view = Choice<v1::ViewMode>(o.view, "--view must be target, source or yaw",
+                                   {{"", v1::VIEW_MODE_UNSPECIFIED},
+                                    {"target", v1::VIEW_MODE_TARGET},
+                                    {"source", v1::VIEW_MODE_SOURCE},
+                                    {"yaw", v1::VIEW_MODE_YAW}});
+  if (!view.ok()) return view.status();
+  req.set_view(*view);
+  if (*view == v1::VIEW_MODE_YAW) req.set_yaw(o.yaw);
+  // auto: RETARGET_METHOD_UNSPECIFIED, the server picks the best method for the view.
+  auto method =
+      Choice<v1::RetargetMethod>(o.method, "--method must be auto, lifted3d, decoder or lifted",
+                                 {{"auto", v1::RETARGET_METHOD_UNSPECIFIED},
+                                  {"lifted3d", v1::RETARGET_METHOD_LIFTED_3D},
+                                  {"decoder", v1::RETARGET_METHOD_DECODER},
+                                  {"lifted", v1::RETARGET_METHOD_LIFTED_LIMBS}});
+  if (!method.ok()) return method.status();
+  req.set_method(*method);
   req.set_smoothing_sigma(o.smoothing_sigma);
   return req;
 }

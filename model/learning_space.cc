@@ -75,7 +75,7 @@ torch::Tensor Destandardize3d(const torch::Tensor& x, const NormStats& stats) {
 }
 
 torch::Tensor ToLearningSpaceWithScale(const torch::Tensor& joints, const torch::Tensor& scale,
-                                       const NormStats& stats, Placement* placement) {
+                                       const NormStats& stats, PlacementTensors* placement) {
   if (placement != nullptr) {
     placement->scale = scale;
     placement->start = joints.select(1, 0).select(1, kMidHip);
@@ -85,19 +85,19 @@ torch::Tensor ToLearningSpaceWithScale(const torch::Tensor& joints, const torch:
 }
 
 torch::Tensor ToLearningSpace(const torch::Tensor& joints, const NormStats& stats,
-                              Placement* placement) {
+                              PlacementTensors* placement) {
   return ToLearningSpaceWithScale(joints, RobustBodyHeight(joints), stats, placement);
 }
 
 torch::Tensor FromLearningSpace2d(const torch::Tensor& x, const NormStats& stats,
-                                  const Placement& placement) {
+                                  const PlacementTensors& placement) {
   auto scale = placement.scale.view({-1, 1, 1, 1});
   auto local = Destandardize2d(x, stats) * scale;
   return Globalize(local, placement.start);
 }
 
 torch::Tensor FromLearningSpace3d(const torch::Tensor& x, const NormStats& stats,
-                                  const Placement& placement) {
+                                  const PlacementTensors& placement) {
   auto scale = placement.scale.view({-1, 1, 1, 1});
   auto local = Destandardize3d(x, stats) * scale;  // (horizontal, depth, vertical)
   auto start = placement.start;

@@ -33,8 +33,8 @@ struct NormStats {
   torch::Tensor Std3d() const;
 };
 
-// Where a sequence sits in its own frame: what FromLearningSpace needs to go back.
-struct Placement {
+// Placement (placement.h) of a batch, as tensors: what FromLearningSpace needs to go back.
+struct PlacementTensors {
   torch::Tensor scale;  // [B]     body height, in input units (pixels)
   torch::Tensor start;  // [B, 2]  mid-hip position of the first frame, in input units
 };
@@ -61,17 +61,18 @@ torch::Tensor Destandardize3d(const torch::Tensor& x, const NormStats& stats);
 // Full forward pass: joints [B, T, 15, 2] in input units (midpoints recomputed) -> [B, 30, T].
 // `placement` (optional) receives the scale and first-frame hip.
 torch::Tensor ToLearningSpace(const torch::Tensor& joints, const NormStats& stats,
-                              Placement* placement = nullptr);
+                              PlacementTensors* placement = nullptr);
 // Same with a given scale [B] (e.g. the target's), instead of the sequence's own.
 torch::Tensor ToLearningSpaceWithScale(const torch::Tensor& joints, const torch::Tensor& scale,
-                                       const NormStats& stats, Placement* placement = nullptr);
+                                       const NormStats& stats,
+                                       PlacementTensors* placement = nullptr);
 
 // Inverse passes back to input units: [B, 30, T] -> [B, T, 15, 2]; [B, 45, T] -> [B, T, 15, 3]
 // (horizontal, depth, vertical; `start` [B, 2] is (horizontal, vertical), depth starts at 0).
 torch::Tensor FromLearningSpace2d(const torch::Tensor& x, const NormStats& stats,
-                                  const Placement& placement);
+                                  const PlacementTensors& placement);
 torch::Tensor FromLearningSpace3d(const torch::Tensor& x, const NormStats& stats,
-                                  const Placement& placement);
+                                  const PlacementTensors& placement);
 
 }  // namespace transmomo
 

@@ -95,12 +95,13 @@ void Retargeter::EncodeFast(const torch::Tensor& joints, EncodedSequence* out, b
                             bool structure) const {
   const int64_t t = joints.size(0), tp = PaddedLength(t), l = tp / 8;
   const auto pixels = joints.to(torch::kFloat32).contiguous();
-  thread_local std::vector<float> x, rows;
+  thread_local std::vector<float> x;
   FastInput(pixels.data_ptr<float>(), t, &out->placement, &x);
   if (motion) {
-    rows.resize(l * kMotionCodeChannels);
+    out->motion = torch::empty({l, kMotionCodeChannels});  // EncodedSequence's [L, 128]
+    float* rows = out->motion.data_ptr<float>();
     if (tp <= options_.max_single_pass_frames) {
-      fast_network_->EncodeMotion(x.data(), tp, rows.data());
+      fast_network_->EncodeMotion(x.data(), tp, rows);
     } else {
       thread_local std::vector<float> window;
       ForEachWindow(l, options_.window_core_frames / 8, options_.window_context_frames / 8,
@@ -110,11 +111,9 @@ void Retargeter::EncodeFast(const torch::Tensor& joints, EncodedSequence* out, b
                                                   window.data());
                       std::copy(window.begin() + (s - a) * kMotionCodeChannels,
                                 window.begin() + (e - a) * kMotionCodeChannels,
-                                rows.begin() + s * kMotionCodeChannels);
+                                rows + s * kMotionCodeChannels);
                     });
     }
-    out->motion = torch::empty({kMotionCodeChannels, l});  // EncodedSequence's [128, L]
-    TransposeInto(rows.data(), l, kMotionCodeChannels, out->motion.data_ptr<float>());
   }
   if (structure) {
     out->body = torch::empty({kBodyCodeChannels});
@@ -123,44 +122,38 @@ void Retargeter::EncodeFast(const torch::Tensor& joints, EncodedSequence* out, b
                                    out->view.data_ptr<float>());
   }
   TrimScratchBuffer(&x);
-  TrimScratchBuffer(&rows);
 }
 
 DecodedSequence Retargeter::DecodeFast(const torch::Tensor& motion, const torch::Tensor& body,
-                                       const torch::Tensor& view,
-                                       const SequencePlacement& placement, int64_t frames,
-                                       double yaw) const {
-  const int64_t l = motion.size(-1);
-  const auto m = motion.to(torch::kFloat32).reshape({kMotionCodeChannels, l}).contiguous();
+                                       const torch::Tensor& view, const Placement& placement,
+                                       int64_t frames, double yaw) const {
+  const int64_t l = motion.size(0);
+  const auto m = motion.to(torch::kFloat32).reshape({l, kMotionCodeChannels}).contiguous();
+  const float* rows = m.data_ptr<float>();  // time-major, as the network takes it
   const auto b = body.to(torch::kFloat32).contiguous(), v = view.to(torch::kFloat32).contiguous();
-  thread_local std::vector<float> rows, decoded;
-  rows.resize(l * kMotionCodeChannels);
-  TransposeInto(m.data_ptr<float>(), kMotionCodeChannels, l, rows.data());
+  thread_local std::vector<float> decoded;
   decoded.resize(8 * l * kOutputChannels);
   if (8 * l <= options_.max_single_pass_frames) {
-    fast_network_->Decode(rows.data(), l, b.data_ptr<float>(), v.data_ptr<float>(),
-                          decoded.data());
+    fast_network_->Decode(rows, l, b.data_ptr<float>(), v.data_ptr<float>(), decoded.data());
   } else {
     thread_local std::vector<float> window;
     ForEachWindow(l, options_.window_core_frames / 8, options_.window_context_frames / 8,
                   [&](int64_t a, int64_t e2, int64_t s, int64_t e) {
                     window.resize(8 * (e2 - a) * kOutputChannels);
-                    fast_network_->Decode(rows.data() + a * kMotionCodeChannels, e2 - a,
-                                          b.data_ptr<float>(), v.data_ptr<float>(),
-                                          window.data());
+                    fast_network_->Decode(rows + a * kMotionCodeChannels, e2 - a,
+                                          b.data_ptr<float>(), v.data_ptr<float>(), window.data());
                     std::copy(window.begin() + 8 * (s - a) * kOutputChannels,
                               window.begin() + 8 * (e - a) * kOutputChannels,
                               decoded.begin() + 8 * s * kOutputChannels);
                   });
   }
-  DecodedSequence result = FastOutput(decoded.data(), std::min<int64_t>(frames, 8 * l), placement,
-                                      yaw);
-  TrimScratchBuffer(&rows);
+  DecodedSequence result =
+      FastOutput(decoded.data(), std::min<int64_t>(frames, 8 * l), placement, yaw);
   TrimScratchBuffer(&decoded);
   return result;
 }
 
-void Retargeter::FastInput(const float* pixels, int64_t frames, SequencePlacement* placement,
+void Retargeter::FastInput(const float* pixels, int64_t frames, Placement* placement,
                            std::vector<float>* x) const {
   const int64_t tp = PaddedLength(frames);
   placement->scale = BodyHeight(pixels, frames);
@@ -171,7 +164,7 @@ void Retargeter::FastInput(const float* pixels, int64_t frames, SequencePlacemen
 }
 
 DecodedSequence Retargeter::FastOutput(const float* decoded, int64_t frames,
-                                       const SequencePlacement& placement, double yaw) const {
+                                       const Placement& placement, double yaw) const {
   DecodedSequence result;
   result.joints3d = torch::empty({frames, kNumJoints, 3});
   result.joints2d = torch::empty({frames, kNumJoints, 2});
@@ -197,12 +190,11 @@ torch::Tensor Retargeter::PadTime(const torch::Tensor& x, int64_t length) {
   return x.index_select(0, torch::tensor(idx, torch::kLong));
 }
 
-torch::Tensor Retargeter::ToNetwork(const torch::Tensor& joints,
-                                    SequencePlacement* placement) const {
+torch::Tensor Retargeter::ToNetwork(const torch::Tensor& joints, Placement* placement) const {
   const int64_t t = joints.size(0);
   auto batch = joints.to(torch::kFloat32).unsqueeze(0);  // [1, T, 15, 2]
   auto scale = RobustBodyHeight(batch);
-  Placement p;
+  PlacementTensors p;
   auto x = ToLearningSpaceWithScale(PadTime(joints, PaddedLength(t)).unsqueeze(0), scale,
                                     model_.stats, &p);
   placement->scale = p.scale.item<float>();
@@ -225,8 +217,8 @@ torch::Tensor Retargeter::DecodeLearning(const torch::Tensor& motion, const torc
                                          const torch::Tensor& view) const {
   auto& dec = *model_.autoencoder->decoder;
   auto b = body.view({1, kBodyCodeChannels}), v = view.view({1, kViewCodeChannels});
-  const int64_t l = motion.size(-1);
-  auto m = motion.view({1, kMotionCodeChannels, l});
+  const int64_t l = motion.size(0);  // [L, 128] -> the modules' [1, 128, L]
+  auto m = motion.t().reshape({1, kMotionCodeChannels, l});
   if (8 * l <= options_.max_single_pass_frames) return dec.forward(m, b, v);
   const int64_t c = options_.window_context_frames;
   return Windowed(l, options_.window_core_frames / 8, c / 8, 8,
@@ -269,7 +261,7 @@ EncodedSequence Retargeter::EncodeStructure(const torch::Tensor& joints,
   auto x = ToNetwork(joints, &out.placement);
   StructureCodes(x, &out.body, &out.view);
   if (with_limb_lengths) {
-    out.motion = EncodeMotion(x).squeeze(0);
+    out.motion = EncodeMotion(x).squeeze(0).t().contiguous();
     SetLiftGeometry(joints, &out);
     out.motion = torch::Tensor();
   }
@@ -287,7 +279,7 @@ EncodedSequence Retargeter::Encode(const torch::Tensor& joints, bool with_struct
     return out;
   }
   auto x = ToNetwork(joints, &out.placement);
-  out.motion = EncodeMotion(x).squeeze(0);
+  out.motion = EncodeMotion(x).squeeze(0).t().contiguous();
   if (!with_structure) return out;
   StructureCodes(x, &out.body, &out.view);
   if (with_limb_lengths) SetLiftGeometry(joints, &out);
@@ -329,7 +321,7 @@ std::vector<EncodedSequence> Retargeter::EncodeWithLift(
   if (batch.empty()) return out;
   const size_t m = batch.size();
   std::vector<torch::Tensor> pixels(m);
-  std::vector<std::vector<float>> x(m), motion_rows(m), decoded(m);
+  std::vector<std::vector<float>> x(m), decoded(m);
   std::vector<TimeMajorNetwork::EncodeJob> encode(m);
   std::vector<TimeMajorNetwork::DecodeJob> decode(m);
   for (size_t b = 0; b < m; ++b) {
@@ -338,13 +330,13 @@ std::vector<EncodedSequence> Retargeter::EncodeWithLift(
     const int64_t t = pixels[b].size(0), tp = PaddedLength(t), l = tp / 8;
     e.frames = t;
     FastInput(pixels[b].data_ptr<float>(), t, &e.placement, &x[b]);
-    motion_rows[b].resize(l * kMotionCodeChannels);
+    e.motion = torch::empty({l, kMotionCodeChannels});  // EncodedSequence's [L, 128]
     e.body = torch::empty({kBodyCodeChannels});
     e.view = torch::empty({kViewCodeChannels});
-    encode[b] = {x[b].data(), tp, motion_rows[b].data(), e.body.data_ptr<float>(),
+    encode[b] = {x[b].data(), tp, e.motion.data_ptr<float>(), e.body.data_ptr<float>(),
                  e.view.data_ptr<float>()};
     decoded[b].resize(tp * kOutputChannels);
-    decode[b] = {motion_rows[b].data(), l, e.body.data_ptr<float>(), e.view.data_ptr<float>(),
+    decode[b] = {e.motion.data_ptr<float>(), l, e.body.data_ptr<float>(), e.view.data_ptr<float>(),
                  decoded[b].data()};
   }
   fast_network_->Encode(encode.data(), static_cast<int64_t>(m));
@@ -352,8 +344,6 @@ std::vector<EncodedSequence> Retargeter::EncodeWithLift(
   for (size_t b = 0; b < m; ++b) {
     EncodedSequence& e = out[batch[b]];
     const int64_t l = decode[b].l, f = std::min<int64_t>(e.frames, 8 * l);
-    e.motion = torch::empty({kMotionCodeChannels, l});  // EncodedSequence's [128, L]
-    TransposeInto(motion_rows[b].data(), l, kMotionCodeChannels, e.motion.data_ptr<float>());
     SetLiftGeometry(pixels[b], FastOutput(decoded[b].data(), f, e.placement, 0.0).joints3d, &e);
   }
   return out;
@@ -414,10 +404,10 @@ DecodedSequence Retargeter::RetargetLifted3d(const torch::Tensor& source_joints,
 }
 
 DecodedSequence Retargeter::Decode(const torch::Tensor& motion, const torch::Tensor& body,
-                                   const torch::Tensor& view, const SequencePlacement& placement,
+                                   const torch::Tensor& view, const Placement& placement,
                                    int64_t frames, double yaw) const {
   torch::InferenceMode guard;
-  if (DecodesFast(motion.size(-1))) return DecodeFast(motion, body, view, placement, frames, yaw);
+  if (DecodesFast(motion.size(0))) return DecodeFast(motion, body, view, placement, frames, yaw);
   auto out = DecodeLearning(motion, body, view);  // [1, 45, 8L]
   out = out.narrow(2, 0, std::min<int64_t>(frames, out.size(2)));
   auto local3d = Destandardize3d(out, model_.stats) * placement.scale;  // [1, T, 15, 3]

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "model/model_file.h"
+#include "model/placement.h"
 
 namespace transmomo {
 
@@ -55,17 +56,13 @@ torch::Tensor MedianGroupLengths(const torch::Tensor& joints);
 // `group_lengths` [B, 8] (propagated from the mid-hip outward; the mid-hip does not move).
 torch::Tensor SetLimbLengths(const torch::Tensor& joints, const torch::Tensor& group_lengths);
 
-// A sequence's placement in its own picture: body height and first-frame mid-hip, pixels.
-struct SequencePlacement {
-  float scale = 1;                 // robust body height, pixels
-  float start_x = 0, start_y = 0;  // mid-hip of the first frame, pixels
-};
-
 struct EncodedSequence {
-  torch::Tensor motion;  // [128, ceil(padded frames / 8)]
+  // [L, 128], L = ceil(padded frames / 8), time-major (step l's 128 channels contiguous): the
+  // serving network's layout, and the service's and the proto's.
+  torch::Tensor motion;
   torch::Tensor body;    // [256]
   torch::Tensor view;    // [8]
-  SequencePlacement placement;
+  Placement placement;
   int64_t frames = 0;  // frames of the input (the decode is cropped to it)
   // Per-limb-group 3D lengths [8] of the network's decoded reconstruction of this sequence
   // (MedianGroupLengths), in body heights (pixels / placement.scale): the body's 3D
@@ -115,11 +112,11 @@ class Retargeter {
   // of one sequence instead of 2x (BM_RetargetLifted3d against BM_RetargetLifted3dCached).
   std::vector<EncodedSequence> EncodeWithLift(const std::vector<torch::Tensor>& sequences) const;
 
-  // Decodes motion [128, L] with body [256] and view [8], cropped to `frames` (<= 8L), placed
+  // Decodes motion [L, 128] with body [256] and view [8], cropped to `frames` (<= 8L), placed
   // with `placement`, projected at `yaw`.
   DecodedSequence Decode(const torch::Tensor& motion, const torch::Tensor& body,
-                         const torch::Tensor& view, const SequencePlacement& placement,
-                         int64_t frames, double yaw = 0) const;
+                         const torch::Tensor& view, const Placement& placement, int64_t frames,
+                         double yaw = 0) const;
 
   // Motion of `source` on the body of `target`, seen with `view` (the target's by default),
   // placed in the target's picture (its scale and first-frame hip), in its pixels.
@@ -162,7 +159,7 @@ class Retargeter {
   static torch::Tensor PadTime(const torch::Tensor& x, int64_t length);
 
  private:
-  torch::Tensor ToNetwork(const torch::Tensor& joints, SequencePlacement* placement) const;
+  torch::Tensor ToNetwork(const torch::Tensor& joints, Placement* placement) const;
   torch::Tensor EncodeMotion(const torch::Tensor& x) const;  // [1,30,Tp] -> [1,128,Tp/8]
   // Body [256] and view [8] codes of network input x [1, 30, Tp] (structure_window_frames).
   void StructureCodes(const torch::Tensor& x, torch::Tensor* body, torch::Tensor* view) const;
@@ -181,15 +178,15 @@ class Retargeter {
                   bool structure) const;
   // The fast path's ends: pixels [frames, 15, 2] -> the placement and the learning-space rows
   // x [PaddedLength(frames), 30]; decoded rows [frames, 45] -> joints placed in pixels.
-  void FastInput(const float* pixels, int64_t frames, SequencePlacement* placement,
+  void FastInput(const float* pixels, int64_t frames, Placement* placement,
                  std::vector<float>* x) const;
-  DecodedSequence FastOutput(const float* decoded, int64_t frames,
-                             const SequencePlacement& placement, double yaw) const;
+  DecodedSequence FastOutput(const float* decoded, int64_t frames, const Placement& placement,
+                             double yaw) const;
   bool EncodesFast(int64_t frames) const;
   bool DecodesFast(int64_t code_steps) const;
   DecodedSequence DecodeFast(const torch::Tensor& motion, const torch::Tensor& body,
-                             const torch::Tensor& view, const SequencePlacement& placement,
-                             int64_t frames, double yaw) const;
+                             const torch::Tensor& view, const Placement& placement, int64_t frames,
+                             double yaw) const;
 
   // LibTorch forward() is non-const; in eval mode under InferenceMode it mutates nothing.
   mutable ModelBundle model_;

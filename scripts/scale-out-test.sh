@@ -14,36 +14,12 @@ seconds="${1:-20}"
 # shellcheck source=lib/server.sh
 source "$root/scripts/lib/server.sh"
 check_setup scale-out
-pids=()
-cleanup() {
-  for p in "${pids[@]}"; do kill -TERM "$p" 2>/dev/null || true; done
-  wait 2>/dev/null || true
-}
-trap cleanup EXIT
-
-redis_port="$(free_port)"
-redis-server --port "$redis_port" --bind 127.0.0.1 --save "" --appendonly no \
-  >"$work/redis.log" 2>&1 &
-pids+=($!)
-for _ in $(seq 1 50); do
-  redis-cli -p "$redis_port" ping >/dev/null 2>&1 && break
-  sleep 0.1
-done
-
-ports=()
-for i in 1 2 3; do
-  port="$(free_port)"
-  ports+=("$port")
-  "$bin/transmomo-server" --listen "127.0.0.1:$port" --model "$model" \
-    --metrics_address 127.0.0.1 --metrics_port "$(free_port)" \
-    --store "redis:127.0.0.1:$redis_port" --slots 1 --threads_per_slot 1 --warmup 1 \
-    --insecure-no-auth >"$work/server$i.log" 2>&1 &
-  pids+=($!)
-done
-replica2_pid="${pids[2]}"
-for port in "${ports[@]}"; do
-  wait_serving "127.0.0.1:$port" || { echo "scale-out: replica on $port never served (logs in $work)" >&2; exit 1; }
-done
+# shellcheck source=lib/replicas.sh
+source "$root/scripts/lib/replicas.sh"
+trap stop_all EXIT
+start_redis
+for i in 0 1 2; do start_replica "$i"; done
+replica2_pid="${replica_pids[1]}"
 echo "scale-out: redis on $redis_port, replicas on ${ports[*]} (logs in $work)"
 
 c() { "$bin/transmomo" --quiet --server "$@"; }
@@ -54,14 +30,19 @@ for i in 1 2; do
 done
 echo "scale-out: an actor created through replica 1 retargets through replicas 2 and 3"
 
-all="127.0.0.1:${ports[0]},127.0.0.1:${ports[1]},127.0.0.1:${ports[2]}"
-"$bin/transmomo" --server "$all" bench "$root/examples/dancer.json" \
+"$bin/transmomo" --server "$(replicas_target)" bench "$root/examples/dancer.json" \
   --target "$root/examples/walker.json" --callers 4 --seconds "$seconds" \
   --mix retarget=6,actor=3 --json >"$work/bench.json" &
 bench_pid=$!
 sleep $((seconds / 3))
+# The replica to kill must have been serving the load, else its death proves nothing.
+served="$(served_calls 1 Retarget)"
 kill -KILL "$replica2_pid"
-echo "scale-out: replica 2 (port ${ports[1]}) killed with SIGKILL during the run"
+echo "scale-out: replica 2 (port ${ports[1]}) killed with SIGKILL during the run, after serving $served retargets"
+if [ "$served" -lt 1 ]; then
+  echo "scale-out: FAILED: replica 2 had served no retarget before it was killed" >&2
+  exit 1
+fi
 status=0
 wait "$bench_pid" || status=$?
 cat "$work/bench.json"

@@ -22,6 +22,7 @@ pkg_check_modules(MICROHTTPD REQUIRED IMPORTED_TARGET libmicrohttpd)  # /metrics
 add_library(transmomo_profile_store STATIC
   store/actor_id.cc
   store/cached_profile_store.cc
+  store/keypoint_pack.cc
   store/memory_profile_store.cc
   store/profile_codec.cc
   store/profile_store.cc

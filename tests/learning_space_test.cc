@@ -29,7 +29,7 @@ TEST(LearningSpaceTest, RoundTripBackToPixels) {
   NormStats stats{torch::randn({15, 2}) * 0.1, torch::rand({15, 2}) + 0.1};
   for (int64_t t : {1, 2, 64, 1000}) {
     auto joints = StickFigure(t);
-    Placement placement;
+    PlacementTensors placement;
     auto x = ToLearningSpace(joints, stats, &placement);
     ASSERT_EQ(x.sizes(), torch::IntArrayRef({1, 30, t}));
     auto back = FromLearningSpace2d(x, stats, placement);

@@ -66,7 +66,7 @@ TEST(RetargeterTest, EveryLengthComesBackWithEveryFrame) {
   auto target = r.EncodeStructure(DancePixels(64, 1.0));
   for (int64_t t : {1, 2, 7, 23, 24, 25, 63, 100, 1001, 5000}) {
     auto src = r.Encode(DancePixels(t));
-    EXPECT_EQ(src.motion.size(1), Retargeter::PaddedLength(t) / 8);
+    EXPECT_EQ(src.motion.size(0), Retargeter::PaddedLength(t) / 8);
     auto out = r.Retarget(src, target, target.view);
     ASSERT_EQ(out.joints2d.sizes(), torch::IntArrayRef({t, 15, 2})) << "T=" << t;
     ASSERT_EQ(out.joints3d.sizes(), torch::IntArrayRef({t, 15, 3})) << "T=" << t;

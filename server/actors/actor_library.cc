@@ -13,6 +13,7 @@
 #include "absl/strings/str_replace.h"
 #include "absl/time/clock.h"
 #include "server/store/actor_id.h"
+#include "server/store/keypoint_pack.h"
 
 namespace transmomo::server {
 namespace {
@@ -90,43 +91,50 @@ absl::Status CheckStoredProfile(const ActorProfile& p, absl::string_view field) 
   return absl::OkStatus();
 }
 
+namespace {
+
+// The body of `from` (ActorProfile or Codes: what a profile keeps of a sequence's codes) into
+// `to`: body and view codes, placement and its frame, limb lengths, lift geometry.
+template <typename From, typename To>
+void CopyBody(const From& from, To* to) {
+  to->body = from.body;
+  to->view = from.view;
+  to->placement = from.placement;
+  to->width = from.width;
+  to->height = from.height;
+  to->fps = from.fps;
+  to->limb_lengths = from.limb_lengths;
+  to->lift = from.lift;
+}
+
+}  // namespace
+
 Codes ProfileCodes(const ActorProfile& p) {
   Codes c;
-  c.body = p.body;
-  c.view = p.view;
-  c.placement = p.placement;
-  c.width = p.width;
-  c.height = p.height;
-  c.fps = p.fps;
-  c.limb_lengths = p.limb_lengths;
-  c.lift = p.lift;
+  CopyBody(p, &c);
   return c;
 }
 
 ActorLibrary::ActorLibrary(ProfileStore* store, std::string model_version, int default_page_size,
-                           int max_page_size)
+                           int max_page_size, Reencoder reencode)
     : store_(store),
       model_version_(std::move(model_version)),
       default_page_size_(default_page_size),
-      max_page_size_(max_page_size) {}
+      max_page_size_(max_page_size),
+      reencode_(std::move(reencode)) {}
 
 absl::StatusOr<ActorProfile> ActorLibrary::Create(const std::string& tenant, const std::string& id,
                                                   const Codes& codes, int64_t frames,
-                                                  bool overwrite, bool* replaced) {
+                                                  bool overwrite, bool* replaced,
+                                                  std::string keypoints) {
   if (auto s = ValidateActorId(id); !s.ok()) return s;
   ActorProfile p;
   p.id = StoreId(tenant, id);
-  p.body = codes.body;
-  p.view = codes.view;
-  p.placement = codes.placement;
-  p.width = codes.width;
-  p.height = codes.height;
-  p.fps = codes.fps;
+  CopyBody(codes, &p);
   p.frames = frames;
   p.created_unix_ms = absl::ToUnixMillis(absl::Now());
   p.model_version = model_version_;
-  p.limb_lengths = codes.limb_lengths;
-  p.lift = codes.lift;
+  p.keypoints = std::move(keypoints);
   if (auto s = store_->Put(p, overwrite, replaced); !s.ok()) {
     return WithField(InCallerTerms(s, p.id, id), "actor_id");
   }
@@ -151,15 +159,61 @@ absl::StatusOr<ActorProfile> ActorLibrary::LoadUsable(const std::string& tenant,
   const std::string store_id = StoreId(tenant, id);
   auto profile = store_->Get(store_id);
   if (!profile.ok()) return WithField(InCallerTerms(profile.status(), store_id, id), field);
-  profile->id = id;  // the caller's name for it, in every message below
-  if (profile->model_version != model_version_) {
+  const bool stale = profile->model_version != model_version_;
+  const bool incomplete = profile->limb_lengths.empty() || profile->lift.empty();
+  if ((stale || incomplete) && reencode_ && !profile->keypoints.empty()) {
+    return Reencode(*std::move(profile), store_id, id, field);
+  }
+  if (stale) {
     return absl::FailedPreconditionError(absl::StrCat(
         field, ": actor \"", id, "\" was made by model version \"", profile->model_version,
         "\" but this server runs \"", model_version_,
-        "\"; its codes cannot be used: re-create it with CreateActor (overwrite = true)"));
+        "\", and it keeps no keypoints to be made again from (it was stored by an older server); "
+        "re-create it with CreateActor (overwrite = true)"));
   }
+  profile->id = id;  // the caller's name for it, in every message below
   if (auto s = CheckStoredProfile(*profile, field); !s.ok()) return s;
   return profile;
+}
+
+absl::StatusOr<ActorProfile> ActorLibrary::Reencode(ActorProfile p, const std::string& store_id,
+                                                    const std::string& id,
+                                                    const std::string& field) const {
+  const std::string from = p.model_version;
+  PreparedClip clip;
+  auto xy = UnpackKeypoints(p.keypoints, &clip.frames);
+  if (!xy.ok()) {
+    return WithField(absl::DataLossError(absl::StrCat("the stored profile of actor \"", id,
+                                                      "\" is corrupt: ", xy.status().message())),
+                     field);
+  }
+  clip.xy = *std::move(xy);
+  clip.width = p.width;
+  clip.height = p.height;
+  clip.fps = p.fps;
+  auto codes = reencode_(clip);
+  if (!codes.ok()) {
+    return WithField(
+        absl::Status(codes.status().code(), absl::StrCat("actor \"", id,
+                                                         "\" could not be made again from "
+                                                         "its stored keypoints: ",
+                                                         codes.status().message())),
+        field);
+  }
+  CopyBody(*codes, &p);
+  p.model_version = model_version_;
+  p.id = store_id;
+  const absl::Status stored = store_->Put(p, /*overwrite=*/true, nullptr);
+  p.id = id;  // the caller's name for it from here
+  if (auto s = stored; !s.ok()) {
+    spdlog::warn("actor profile {}: made again for model {} but not stored: {}", store_id,
+                 model_version_, s.ToString());
+  }
+  reencoded_.fetch_add(1);
+  spdlog::info("actor profile {} made again from its keypoints: model {} -> {}", store_id, from,
+               model_version_);
+  if (auto s = CheckStoredProfile(p, field); !s.ok()) return s;
+  return p;
 }
 
 absl::Status ActorLibrary::Delete(const std::string& tenant, const std::string& id) {

@@ -10,7 +10,9 @@
 #ifndef TRANSMOMO_SERVER_ACTORS_ACTOR_LIBRARY_H_
 #define TRANSMOMO_SERVER_ACTORS_ACTOR_LIBRARY_H_
 
+#include <atomic>
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -35,21 +37,32 @@ Codes ProfileCodes(const ActorProfile& profile);
 
 class ActorLibrary {
  public:
+  // Makes a profile's codes again from the cleaned clip it was made from, with this server's
+  // model (an Encode with structure_only and limb lengths).
+  using Reencoder = std::function<absl::StatusOr<Codes>(const PreparedClip& clip)>;
+
   // `store` must outlive the library. `model_version`: the codes this server can use.
-  // Page sizes of List: 0 asks for `default_page_size`, at most `max_page_size`.
+  // Page sizes of List: 0 asks for `default_page_size`, at most `max_page_size`. `reencode`
+  // (optional): how LoadUsable brings a profile with stored keypoints up to this model.
   ActorLibrary(ProfileStore* store, std::string model_version, int default_page_size,
-               int max_page_size);
+               int max_page_size, Reencoder reencode = {});
 
   // Stores the profile of actor `id` made from `codes` (an Encode with structure_only and
   // limb lengths of a `frames`-frame clip), replacing an existing one only with `overwrite`
-  // (*replaced says which). Returns it under the caller's id.
+  // (*replaced says which). `keypoints`: that clip's cleaned keypoints, packed
+  // (store/keypoint_pack.h), kept so that another model version can make the profile again.
+  // Returns it under the caller's id.
   absl::StatusOr<ActorProfile> Create(const std::string& tenant, const std::string& id,
                                       const Codes& codes, int64_t frames, bool overwrite,
-                                      bool* replaced);
+                                      bool* replaced, std::string keypoints = {});
   // The stored profile as it is (any model version), under the caller's id.
   absl::StatusOr<ActorProfile> Get(const std::string& tenant, const std::string& id) const;
-  // The profile of a retarget target (`field` names it in errors): FAILED_PRECONDITION when
-  // another model version made it (re-create it), DATA_LOSS when it is damaged.
+  // The profile of a retarget target (`field` names it in errors). A profile made by another
+  // model version, or without the lifted methods' limb lengths and lift geometry, is made
+  // again from its stored keypoints with the Reencoder (logged, counted in reencoded()) and
+  // stored so (a failed store is logged; the call is served). FAILED_PRECONDITION when
+  // another model version made it and it cannot be made again (no keypoints: stored by an
+  // older server; no Reencoder); DATA_LOSS when it is damaged.
   absl::StatusOr<ActorProfile> LoadUsable(const std::string& tenant, const std::string& id,
                                           const std::string& field) const;
   absl::Status Delete(const std::string& tenant, const std::string& id);
@@ -63,6 +76,8 @@ class ActorLibrary {
                             const std::string& page_token) const;
 
   const std::string& model_version() const { return model_version_; }
+  // Profiles LoadUsable has made again since the library was made.
+  int64_t reencoded() const { return reencoded_.load(); }
 
  private:
   // Up to `size` profiles after the actor id `after`; *more tells whether another page follows.
@@ -70,9 +85,16 @@ class ActorLibrary {
                                                       const std::string& after, int size,
                                                       bool* more) const;
 
+  // `p` (stored as `store_id`, the caller's `id`) made again with reencode_ and stored; errors
+  // name `field` and `id`.
+  absl::StatusOr<ActorProfile> Reencode(ActorProfile p, const std::string& store_id,
+                                        const std::string& id, const std::string& field) const;
+
   ProfileStore* store_;
   const std::string model_version_;
   const int default_page_size_, max_page_size_;
+  const Reencoder reencode_;
+  mutable std::atomic<int64_t> reencoded_{0};
 };
 
 }  // namespace transmomo::server

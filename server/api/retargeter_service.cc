@@ -16,6 +16,7 @@
 #include "server/api/status_util.h"
 #include "server/handlers/render_frames.h"
 #include "server/store/actor_id.h"
+#include "server/store/keypoint_pack.h"
 
 namespace transmomo::server {
 namespace {
@@ -54,7 +55,14 @@ class RenderSlot {
 RetargeterService::RetargeterService(const Engine* engine, ProfileStore* store,
                                      RequestLimits limits, std::shared_ptr<const ApiKeys> api_keys)
     : engine_(engine),
-      actors_(store, engine->model_version(), limits.default_page_size, limits.max_page_size),
+      actors_(store, engine->model_version(), limits.default_page_size, limits.max_page_size,
+              [engine, limits](const PreparedClip& clip) {
+                // A profile made again on its first use: as CreateActor encodes it.
+                CallContext call;
+                call.deadline = absl::Now() + absl::Milliseconds(limits.max_deadline_ms);
+                return engine->Encode(clip, /*structure_only=*/true, call,
+                                      /*with_limb_lengths=*/true);
+              }),
       limits_(limits),
       api_keys_(std::move(api_keys)),
       executor_(engine->slot_usage().slots, /*max_inline=*/1) {}
@@ -286,9 +294,12 @@ grpc::Status RetargeterService::CreateActor(grpc::ServerContext* ctx,
     auto codes = engine_->Encode(*prepared, /*structure_only=*/true, Call(ctx),
                                  /*with_limb_lengths=*/true);
     if (!codes.ok()) return codes.status();
+    // The cleaned keypoints too, so that another model version can make the profile again.
+    auto keypoints = PackKeypoints(prepared->xy, prepared->frames);
+    if (!keypoints.ok()) return keypoints.status();
     bool replaced = false;
     auto p = actors_.Create(tenant, req->actor_id(), *codes, prepared->frames, req->overwrite(),
-                            &replaced);
+                            &replaced, *std::move(keypoints));
     if (!p.ok()) return p.status();
     resp->set_model_version(engine_->model_version());
     ProfileToProto(*p, resp->mutable_profile());

@@ -105,6 +105,8 @@ class RetargeterService final : public RetargeterServiceBase {
   int renders_in_flight() const { return renders_in_flight_.load(); }
   // Admitted model calls waiting for a worker thread now (counted among the engine's waiters).
   int calls_queued() const { return executor_.queued(); }
+  // Actor profiles made again from their keypoints for this model (ActorLibrary::LoadUsable).
+  int64_t profiles_reencoded() const { return actors_.reencoded(); }
 
  private:
   // The bodies of the model RPCs, run on the executor.

@@ -128,6 +128,7 @@ absl::Status TransmomoServer::StartMetrics(const std::string& listen) {
   sources.admission_queue_depth = [engine] { return engine->slot_usage().waiting; };
   sources.renders_in_flight = [service] { return service->renders_in_flight(); };
   sources.frames_streamed = [service] { return service->counters().frames_streamed.load(); };
+  sources.profiles_reencoded = [service] { return service->profiles_reencoded(); };
   if (store->cache_stats().has_value()) {  // a cached store has stats from the start
     sources.profile_cache_hits = [store] { return store->cache_stats()->hits; };
     sources.profile_cache_misses = [store] { return store->cache_stats()->misses; };

@@ -27,13 +27,17 @@ struct ActorProfile {
   // What a lifted-3D retarget needs (Codes::lift); empty for a profile stored by a server
   // older than that method.
   LiftGeometry lift;
+  // The cleaned keypoints it was made from, packed (store/keypoint_pack.h), so that a server
+  // with another model version can make it again; empty for a profile stored by a server older
+  // than that (it cannot be re-encoded).
+  std::string keypoints;
 
   bool operator==(const ActorProfile& o) const {
     return id == o.id && body == o.body && view == o.view && placement.scale == o.placement.scale &&
            placement.start_x == o.placement.start_x && placement.start_y == o.placement.start_y &&
            width == o.width && height == o.height && fps == o.fps && frames == o.frames &&
            created_unix_ms == o.created_unix_ms && model_version == o.model_version &&
-           limb_lengths == o.limb_lengths && lift == o.lift;
+           limb_lengths == o.limb_lengths && lift == o.lift && keypoints == o.keypoints;
   }
 };
 

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "model/code_sizes.h"
+#include "model/placement.h"
 #include "model/skeleton.h"
 
 namespace transmomo::server {
@@ -38,11 +39,7 @@ struct PreparedClip {
   double fps = 0;
 };
 
-// A sequence's placement in its picture (see model/retargeter.h SequencePlacement).
-struct Placement {
-  float scale = 1;                 // robust body height, pixels
-  float start_x = 0, start_y = 0;  // first-frame mid-hip, pixels
-};
+// Placement: the model's one type (model/placement.h), transmomo::Placement.
 
 struct MotionCode {
   int64_t frames = 0;         // frames it decodes to

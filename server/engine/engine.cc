@@ -42,11 +42,8 @@ std::vector<float> ToVector(const torch::Tensor& t) {
   return std::vector<float>(c.data_ptr<float>(), c.data_ptr<float>() + c.numel());
 }
 
-Placement FromModel(const SequencePlacement& p) { return {p.scale, p.start_x, p.start_y}; }
-SequencePlacement ToModel(const Placement& p) { return {p.scale, p.start_x, p.start_y}; }
-
-torch::Tensor MotionTensor(const MotionCode& m) {  // [L, 128] time-major -> [128, L]
-  return FromVector(m.values, {m.length, kMotionChannels}).t().contiguous();
+torch::Tensor MotionTensor(const MotionCode& m) {  // [L, 128] time-major, as the model's
+  return FromVector(m.values, {m.length, kMotionChannels});
 }
 
 Decoded FromModel(const DecodedSequence& d) {
@@ -180,12 +177,12 @@ absl::StatusOr<Codes> CodesOf(const EncodedSequence& e, const PreparedClip& clip
   }
   if (!structure_only) {
     out.motion.frames = e.frames;
-    out.motion.length = e.motion.size(1);
-    out.motion.values = ToVector(e.motion.t());
+    out.motion.length = e.motion.size(0);
+    out.motion.values = ToVector(e.motion);
   }
   out.body = ToVector(e.body);
   out.view = ToVector(e.view);
-  out.placement = FromModel(e.placement);
+  out.placement = e.placement;
   out.width = clip.width;
   out.height = clip.height;
   out.fps = clip.fps;
@@ -218,10 +215,9 @@ absl::StatusOr<Codes> Engine::Encode(const PreparedClip& clip, bool structure_on
 absl::StatusOr<Decoded> Engine::Decode(const Codes& codes, double yaw,
                                        const CallContext& call) const {
   return RunModel(*impl_, call, "decode", [&]() -> absl::StatusOr<Decoded> {
-    auto d = impl_->retargeter.Decode(MotionTensor(codes.motion),
-                                      FromVector(codes.body, {kBodyChannels}),
-                                      FromVector(codes.view, {kViewChannels}),
-                                      ToModel(codes.placement), codes.motion.frames, yaw);
+    auto d = impl_->retargeter.Decode(
+        MotionTensor(codes.motion), FromVector(codes.body, {kBodyChannels}),
+        FromVector(codes.view, {kViewChannels}), codes.placement, codes.motion.frames, yaw);
     Decoded out = FromModel(d);
     if (!AllFinite(out.joints2d) || !AllFinite(out.joints3d)) return NonFinite("decode");
     return out;
@@ -241,7 +237,7 @@ absl::StatusOr<Decoded> Engine::Retarget(const PreparedClip& source, const Codes
     EncodedSequence tgt;
     tgt.body = FromVector(target.body, {kBodyChannels});
     tgt.view = FromVector(target.view, {kViewChannels});
-    tgt.placement = ToModel(target.placement);
+    tgt.placement = target.placement;
     const torch::Tensor& v = view == ViewChoice::kTarget ? tgt.view : src.view;
     return AtClipRate(rate, impl_->retargeter.Retarget(src, tgt, v, yaw), "retarget");
   });
@@ -273,7 +269,7 @@ absl::StatusOr<Decoded> Engine::RetargetLiftedLimbs(const PreparedClip& source, 
                      " limb lengths, got ", target.limb_lengths.size()));
   }
   EncodedSequence tgt;
-  tgt.placement = ToModel(target.placement);
+  tgt.placement = target.placement;
   tgt.limb_lengths = FromVector(target.limb_lengths, {kLimbGroups});
   const Retargeter& r = impl_->retargeter;
   return RunLifted(*impl_, r, source, call,
@@ -293,7 +289,7 @@ absl::StatusOr<Decoded> Engine::RetargetLifted3d(const PreparedClip& source, con
                      " + ", target.lift.depth_lengths.size()));
   }
   EncodedSequence tgt;
-  tgt.placement = ToModel(target.placement);
+  tgt.placement = target.placement;
   tgt.lift.lengths = FromVector(target.lift.lengths, {kLimbGroups});
   tgt.lift.depth_lengths = FromVector(target.lift.depth_lengths, {kLimbGroups});
   tgt.lift.facing = target.lift.facing;

@@ -36,6 +36,10 @@ class ServerMetrics::ScrapeTimeFigures : public prometheus::Collectable {
     Add("transmomo_profile_cache_evictions_total",
         "Actor profiles dropped from the LRU cache to stay within --profile_cache",
         prometheus::MetricType::Counter, std::move(sources.profile_cache_evictions));
+    Add("transmomo_profiles_reencoded_total",
+        "Actor profiles made again from their stored keypoints with this server's model (they "
+        "were made by another model version, or before the lifted methods' geometry)",
+        prometheus::MetricType::Counter, std::move(sources.profiles_reencoded));
   }
 
   std::vector<prometheus::MetricFamily> Collect() const override {

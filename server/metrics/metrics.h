@@ -57,6 +57,7 @@ struct MetricSources {
   std::function<int64_t()> profile_cache_hits;
   std::function<int64_t()> profile_cache_misses;
   std::function<int64_t()> profile_cache_evictions;
+  std::function<int64_t()> profiles_reencoded;  // a counter
 };
 
 // Upper bounds (seconds) of the latency histograms' buckets: 1 ms to 10 s.

@@ -150,6 +150,7 @@ absl::StatusOr<std::string> EncodeProfile(const ActorProfile& p) {
                  {"depth_lengths_f32le", PackFloats(p.lift.depth_lengths)},
                  {"facing", p.lift.facing}};
   }
+  if (!p.keypoints.empty()) j["keypoints_b64"] = absl::Base64Escape(p.keypoints);
   try {
     return j.dump();
   } catch (const Json::exception& e) {  // text that is not UTF-8
@@ -242,6 +243,13 @@ absl::StatusOr<ActorProfile> DecodeProfile(absl::string_view id, absl::string_vi
     p.lift.lengths = *std::move(lengths);
     p.lift.depth_lengths = *std::move(depth_lengths);
     p.lift.facing = static_cast<float>(*facing);
+  }
+  if (j.contains("keypoints_b64")) {  // absent in values written before it existed
+    auto text = r.String("keypoints_b64");
+    if (!text.ok()) return text.status();
+    if (!absl::Base64Unescape(*text, &p.keypoints)) {
+      return Corrupt(id, "\"keypoints_b64\" is not base64");
+    }
   }
   return p;
 }

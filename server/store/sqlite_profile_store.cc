@@ -1,8 +1,9 @@
 // SQLite profile store (libsqlite3, one connection under a mutex, WAL journal); see
 // profile_store.h. Each write is one transaction; codes are float32 BLOBs (host byte order,
-// little-endian on every supported machine). The columns limb_lengths and lift came later: NULL
-// for a profile without them, and a database made before them gets them (ALTER TABLE) when
-// opened. lift holds LiftGeometry as 17 floats: lengths [8], depth_lengths [8], facing.
+// little-endian on every supported machine). The columns limb_lengths, lift and keypoints came
+// later: NULL for a profile without them, and a database made before them gets them (ALTER
+// TABLE) when opened. lift holds LiftGeometry as 17 floats: lengths [8], depth_lengths [8],
+// facing; keypoints the packed cleaned keypoints (keypoint_pack.h).
 #include <sqlite3.h>
 
 #include <cstring>
@@ -24,12 +25,12 @@ constexpr char kSchema[] =
     " scale REAL NOT NULL, start_x REAL NOT NULL, start_y REAL NOT NULL,"
     " width INTEGER NOT NULL, height INTEGER NOT NULL, fps REAL NOT NULL,"
     " frames INTEGER NOT NULL, created_unix_ms INTEGER NOT NULL,"
-    " model_version TEXT NOT NULL, limb_lengths BLOB, lift BLOB)";
+    " model_version TEXT NOT NULL, limb_lengths BLOB, lift BLOB, keypoints BLOB)";
 // Columns that databases made before them lack (kSchema creates nothing for those).
-constexpr const char* kLaterColumns[] = {"limb_lengths", "lift"};
+constexpr const char* kLaterColumns[] = {"limb_lengths", "lift", "keypoints"};
 constexpr char kColumns[] =
     "id, body, view, scale, start_x, start_y, width, height, fps, frames, created_unix_ms, "
-    "model_version, limb_lengths, lift";
+    "model_version, limb_lengths, lift, keypoints";
 constexpr size_t kLiftFloats = 2 * kLimbGroups + 1;
 
 // A prepared statement, finalized on destruction.
@@ -111,6 +112,13 @@ absl::StatusOr<ActorProfile> ReadRow(sqlite3_stmt* s) {
     p.lift.depth_lengths.assign(lift->begin() + kLimbGroups, lift->begin() + 2 * kLimbGroups);
     p.lift.facing = (*lift)[2 * kLimbGroups];
   }
+  if (sqlite3_column_type(s, 14) != SQLITE_NULL) {  // NULL: a profile without keypoints
+    if (sqlite3_column_type(s, 14) != SQLITE_BLOB) return Corrupt(p.id, "keypoints is not a BLOB");
+    const void* blob = sqlite3_column_blob(s, 14);
+    const int bytes = sqlite3_column_bytes(s, 14);
+    if (blob == nullptr || bytes <= 0) return Corrupt(p.id, "keypoints cannot be read");
+    p.keypoints.assign(static_cast<const char*>(blob), static_cast<size_t>(bytes));
+  }
   return p;
 }
 
@@ -172,7 +180,7 @@ class SqliteProfileStore : public ProfileStore {
     }
     {
       Statement st(db_, absl::StrCat("INSERT OR REPLACE INTO actor_profiles (", kColumns,
-                                     ") VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)")
+                                     ") VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)")
                             .c_str());
       if (!st.ok()) return Rollback("prepare insert");
       sqlite3_stmt* s = st.get();
@@ -202,6 +210,12 @@ class SqliteProfileStore : public ProfileStore {
         sqlite3_bind_null(s, 14);
       } else {
         sqlite3_bind_blob(s, 14, lift.data(), static_cast<int>(lift.size() * sizeof(float)),
+                          SQLITE_TRANSIENT);
+      }
+      if (p.keypoints.empty()) {
+        sqlite3_bind_null(s, 15);
+      } else {
+        sqlite3_bind_blob(s, 15, p.keypoints.data(), static_cast<int>(p.keypoints.size()),
                           SQLITE_TRANSIENT);
       }
       if (sqlite3_step(s) != SQLITE_DONE) return Rollback("insert");

@@ -23,6 +23,7 @@ add_executable(service_tests
   conversion_test.cc
   lifted_limbs_test.cc
   metrics_test.cc
+  model_upgrade_test.cc
   redis_test_server.cc
   restart_test.cc
   service_rpc_test.cc

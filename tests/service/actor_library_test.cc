@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "absl/strings/match.h"
+#include "server/store/keypoint_pack.h"
 
 namespace transmomo::server {
 namespace {
@@ -98,6 +99,57 @@ TEST_F(ActorLibraryTest, LoadUsableRefusesAnotherModelsAndDamagedProfiles) {
   EXPECT_EQ(bad.status().message(),
             "actor_id: the stored profile of actor \"broken\" is corrupt: body has 3 values, "
             "expected 256");
+}
+
+// A profile with stored keypoints that another model made, or that lacks the lifted methods'
+// geometry, is made again with the Reencoder from those keypoints (in the profile's frame),
+// stored for this model and counted; a Reencoder's error names the field and the actor.
+TEST_F(ActorLibraryTest, LoadUsableMakesAProfileAgainFromItsKeypoints) {
+  std::vector<float> xy(40 * kJoints * 2, 320.f);
+  xy[1] = 200.f;
+  bool replaced = false;
+  ASSERT_TRUE(
+      actors_.Create("acme", "walker", SomeCodes(1), 40, false, &replaced, *PackKeypoints(xy, 40))
+          .ok());
+  int calls = 0;
+  PreparedClip seen;
+  ActorLibrary newer(store_.get(), "model-b", 3, 10, [&](const PreparedClip& clip) {
+    ++calls;
+    seen = clip;
+    return absl::StatusOr<Codes>(SomeCodes(7));
+  });
+  auto made = newer.LoadUsable("acme", "walker", "actor_id");
+  ASSERT_TRUE(made.ok()) << made.status();
+  EXPECT_EQ(made->id, "walker");
+  EXPECT_EQ(made->model_version, "model-b");
+  EXPECT_EQ(made->body, std::vector<float>(kBodyChannels, 7.f));
+  EXPECT_EQ(calls, 1);
+  EXPECT_EQ(seen.frames, 40);
+  EXPECT_EQ(seen.width, 1280);
+  ASSERT_EQ(seen.xy.size(), xy.size());
+  EXPECT_NEAR(seen.xy[1], 200.f, 0.01f);
+  EXPECT_NEAR(seen.xy[2], 320.f, 0.01f);
+  EXPECT_EQ(newer.reencoded(), 1);
+  EXPECT_EQ(store_->Get("acme/walker")->model_version, "model-b");  // stored so
+  ASSERT_TRUE(newer.LoadUsable("acme", "walker", "actor_id").ok());
+  EXPECT_EQ(calls, 1);  // once
+
+  // Same model, no lift geometry (stored before the lifted methods): made again too.
+  ActorProfile old = *store_->Get("acme/walker");
+  old.lift = LiftGeometry();
+  ASSERT_TRUE(store_->Put(old, true, nullptr).ok());
+  ASSERT_TRUE(newer.LoadUsable("acme", "walker", "actor_id").ok());
+  EXPECT_EQ(calls, 2);
+  EXPECT_FALSE(store_->Get("acme/walker")->lift.empty());
+
+  ActorLibrary failing(store_.get(), "model-c", 3, 10, [](const PreparedClip&) {
+    return absl::StatusOr<Codes>(absl::UnavailableError("no slot"));
+  });
+  auto refused = failing.LoadUsable("acme", "walker", "retarget.actor_id");
+  EXPECT_EQ(refused.status().code(), absl::StatusCode::kUnavailable);
+  EXPECT_TRUE(absl::StartsWith(refused.status().message(), "retarget.actor_id: actor \"walker\""))
+      << refused.status();
+  EXPECT_EQ(refused.status().message().find("acme"), std::string::npos) << refused.status();
 }
 
 TEST_F(ActorLibraryTest, PagesWalkOneNamespaceWithTokens) {

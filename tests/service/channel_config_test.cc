@@ -36,6 +36,9 @@ TEST(ServiceConfigTest, RoundRobinAndRetriesOnlyForRepeatableCalls) {
   EXPECT_TRUE(j["loadBalancingConfig"][0].contains("round_robin"));
   const auto& method = j["methodConfig"][0];
   EXPECT_EQ(method["retryPolicy"]["retryableStatusCodes"][0], "UNAVAILABLE");
+  EXPECT_EQ(method["retryPolicy"]["retryableStatusCodes"][1], "RESOURCE_EXHAUSTED");
+  EXPECT_EQ(method["retryPolicy"]["maxAttempts"], 5);
+  EXPECT_EQ(j["retryThrottling"]["maxTokens"], 10);
   std::vector<std::string> names;
   for (const auto& n : method["name"]) names.push_back(n["method"]);
   EXPECT_NE(std::find(names.begin(), names.end(), "Retarget"), names.end());

@@ -18,6 +18,7 @@
 #include "client/command_support.h"
 #include "client/commands.h"
 #include "client/proto_json.h"
+#include "tests/service/shared_server_test.h"
 #include "tests/service/test_clips.h"
 #include "tests/service/test_model.h"
 #include "tests/service/test_server.h"
@@ -26,17 +27,8 @@ namespace transmomo::testing {
 namespace {
 namespace fs = std::filesystem;
 
-class ClientCommandsTest : public ::testing::Test {
+class ClientCommandsTest : public SharedServerTest {
  protected:
-  static void SetUpTestSuite() {
-    model_ = new std::string(MakeTestModelFile());
-    server_ = new TestServer(TestServerOptions(*model_));
-  }
-  static void TearDownTestSuite() {
-    delete server_;
-    server_ = nullptr;
-  }
-
   void SetUp() override {
     dir_ = fs::temp_directory_path() /
            ("transmomo-client-test-" + std::to_string(getpid()) + "-" +
@@ -70,15 +62,10 @@ class ClientCommandsTest : public ::testing::Test {
     return v;
   }
 
-  static std::string* model_;
-  static TestServer* server_;
   fs::path dir_;
   std::string source_, target_;
   client::CliOptions options_;
 };
-
-std::string* ClientCommandsTest::model_ = nullptr;
-TestServer* ClientCommandsTest::server_ = nullptr;
 
 TEST_F(ClientCommandsTest, SideBySideHasThreePanelsAndTheResultsLength) {
   options_.target = target_;

@@ -1,5 +1,6 @@
 // Durable profiles: actors created on a server with an SQLite store are all back, with the
-// same codes, after the server is stopped and a new one is started on the same file.
+// same codes, after the server is stopped and a new one is started on the same file. (A
+// restart with another model: model_upgrade_test.cc.)
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -75,43 +76,6 @@ TEST(RestartTest, ProfilesSurviveARestart) {
   SetDeadline(&ctx);
   auto s = stub->Retarget(&ctx, req, &resp);
   EXPECT_TRUE(s.ok()) << s.error_message();
-}
-
-TEST(RestartTest, AnotherModelRefusesOldProfiles) {
-  const std::string db = MakeTempDir("restart2") + "/profiles.db";
-  auto options = TestServerOptions(MakeTestModelFile("model-A", 1));
-  options.store = "sqlite:" + db;
-  {
-    TestServer server(options);
-    v1::CreateActorRequest req;
-    req.set_actor_id("alice");
-    *req.mutable_sequence() = MakeSequence(Figure::kWalker, 40);
-    v1::CreateActorResponse resp;
-    grpc::ClientContext ctx;
-    SetDeadline(&ctx);
-    ASSERT_TRUE(server.stub()->CreateActor(&ctx, req, &resp).ok());
-  }
-  options.model_path = MakeTestModelFile("model-B", 2);
-  TestServer server(options);
-  v1::RetargetRequest req;
-  *req.mutable_source() = MakeSequence(Figure::kDancer, 24);
-  req.set_actor_id("alice");
-  v1::RetargetResponse resp;
-  grpc::ClientContext ctx;
-  SetDeadline(&ctx);
-  auto s = server.stub()->Retarget(&ctx, req, &resp);
-  EXPECT_EQ(s.error_code(), grpc::FAILED_PRECONDITION);
-  EXPECT_NE(s.error_message().find("model-A"), std::string::npos) << s.error_message();
-  // Overwriting re-creates it with the current model.
-  v1::CreateActorRequest create;
-  create.set_actor_id("alice");
-  create.set_overwrite(true);
-  *create.mutable_sequence() = MakeSequence(Figure::kWalker, 40);
-  v1::CreateActorResponse created;
-  grpc::ClientContext ctx2;
-  SetDeadline(&ctx2);
-  ASSERT_TRUE(server.stub()->CreateActor(&ctx2, create, &created).ok());
-  EXPECT_EQ(created.profile().model_version(), "model-B");
 }
 
 }  // namespace

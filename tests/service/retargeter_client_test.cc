@@ -1,16 +1,21 @@
 // The client library (client/retargeter_client.h) against an in-process server with a
 // random-weights model: every RPC answers with the server's result or its status (code and
 // message), ListAllActors walks every page, RenderView hands each frame to the sink in order
-// and a sink's error cancels the stream, and Connect refuses options that cannot make a channel.
+// and a sink's error cancels the stream, RESOURCE_EXHAUSTED is retried within the deadline, and
+// Connect refuses options that cannot make a channel.
 #include "client/retargeter_client.h"
 
 #include <gtest/gtest.h>
 
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
+#include "absl/time/clock.h"
+#include "server/engine/slot_pool.h"
+#include "tests/service/shared_server_test.h"
 #include "tests/service/test_clips.h"
 #include "tests/service/test_model.h"
 #include "tests/service/test_server.h"
@@ -21,17 +26,8 @@ namespace {
 using client::ClientOptions;
 using client::RetargeterClient;
 
-class RetargeterClientTest : public ::testing::Test {
+class RetargeterClientTest : public SharedServerTest {
  protected:
-  static void SetUpTestSuite() {
-    model_ = new std::string(MakeTestModelFile());
-    server_ = new TestServer(TestServerOptions(*model_));
-  }
-  static void TearDownTestSuite() {
-    delete server_;
-    server_ = nullptr;
-  }
-
   static RetargeterClient Client() {
     ClientOptions options;
     options.server = server_->address();
@@ -47,13 +43,7 @@ class RetargeterClientTest : public ::testing::Test {
     *req.mutable_sequence() = MakeSequence(Figure::kWalker, 30);
     return req;
   }
-
-  static std::string* model_;
-  static TestServer* server_;
 };
-
-std::string* RetargeterClientTest::model_ = nullptr;
-TestServer* RetargeterClientTest::server_ = nullptr;
 
 TEST_F(RetargeterClientTest, CallsAnswerWithTheServersResultsAndStatuses) {
   const RetargeterClient client = Client();
@@ -149,15 +139,54 @@ TEST_F(RetargeterClientTest, RenderViewStreamsFramesInOrderAndASinkErrorCancels)
   EXPECT_EQ(refused.code(), absl::StatusCode::kInvalidArgument) << refused;
 }
 
-TEST_F(RetargeterClientTest, ADeadlineTooShortIsDeadlineExceeded) {
+// The options' deadline bounds each call: with the server's one slot held, a call with a
+// 200 ms deadline ends DEADLINE_EXCEEDED after about that long.
+TEST_F(RetargeterClientTest, TheOptionsDeadlineBoundsEachCall) {
   ClientOptions options;
   options.server = server_->address();
-  options.deadline = absl::Microseconds(1);
+  options.deadline = absl::Milliseconds(200);
   auto client = RetargeterClient::Connect(options);
   ASSERT_TRUE(client.ok()) << client.status();
   v1::EncodeRequest encode;
   *encode.mutable_sequence() = MakeSequence(Figure::kDancer, 40);
+  auto lease = server_->server().engine().HoldSlotForTesting();
+  const absl::Time start = absl::Now();
   EXPECT_EQ(client->Encode(encode).status().code(), absl::StatusCode::kDeadlineExceeded);
+  EXPECT_GE(absl::Now() - start, absl::Milliseconds(150));
+  EXPECT_LT(absl::Now() - start, absl::Seconds(5));
+}
+
+// A server too busy to admit a call (its one slot held, no room to wait) answers
+// RESOURCE_EXHAUSTED; the client's retry policy tries again with backoff within the deadline,
+// and the call is served once the slot frees, where a bare stub fails at once.
+TEST(RetargeterClientRetryTest, ResourceExhaustedIsRetriedWithinTheDeadline) {
+  const std::string model = MakeTestModelFile();
+  server::ServerOptions options = TestServerOptions(model);
+  options.engine.slots = 1;
+  options.engine.max_queued_calls = 0;
+  TestServer busy(options);
+  auto lease = busy.server().engine().HoldSlotForTesting();
+  v1::EncodeRequest encode;
+  *encode.mutable_sequence() = MakeSequence(Figure::kDancer, 40);
+  {
+    grpc::ClientContext ctx;
+    SetDeadline(&ctx, 30);
+    v1::EncodeResponse resp;
+    EXPECT_EQ(busy.stub()->Encode(&ctx, encode, &resp).error_code(), grpc::RESOURCE_EXHAUSTED);
+  }
+  ClientOptions client_options;
+  client_options.server = busy.address();
+  client_options.deadline = absl::Seconds(30);
+  auto client = RetargeterClient::Connect(client_options);
+  ASSERT_TRUE(client.ok()) << client.status();
+  std::thread release([&] {
+    absl::SleepFor(absl::Milliseconds(30));
+    lease.reset();
+  });
+  auto codes = client->Encode(encode);
+  release.join();
+  ASSERT_TRUE(codes.ok()) << codes.status();
+  EXPECT_EQ(codes->codes().motion().frames(), 40);
 }
 
 TEST(RetargeterClientConnectTest, RefusesOptionsThatCannotMakeAChannel) {
