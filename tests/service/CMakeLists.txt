@@ -12,7 +12,7 @@ gtest_discover_tests(render_tests DISCOVERY_TIMEOUT 60)
 add_library(transmomo_service_test_support STATIC test_model.cc test_clips.cc test_server.cc)
 target_include_directories(transmomo_service_test_support PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(transmomo_service_test_support PUBLIC transmomo_service
-  PRIVATE transmomo_model)
+  PRIVATE transmomo_model GTest::gtest)
 
 add_executable(service_tests
   auth_test.cc

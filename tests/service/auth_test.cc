@@ -299,53 +299,29 @@ struct Rpc {
   std::function<grpc::Status(v1::Retargeter::Stub*, grpc::ClientContext*)> call;
 };
 
+// The unary RPC `method` as an Rpc named `name`.
+template <typename Request, typename Response>
+Rpc UnaryRpc(const char* name,
+             grpc::Status (v1::Retargeter::Stub::*method)(grpc::ClientContext*, const Request&,
+                                                          Response*)) {
+  return {name, [method](v1::Retargeter::Stub* s, grpc::ClientContext* c) {
+            Response r;
+            return (s->*method)(c, Request(), &r);
+          }};
+}
+
 std::vector<Rpc> AllRpcs() {
   using Stub = v1::Retargeter::Stub;
-  using Ctx = grpc::ClientContext;
   return {
-      {"Encode",
-       [](Stub* s, Ctx* c) {
-         v1::EncodeResponse r;
-         return s->Encode(c, v1::EncodeRequest(), &r);
-       }},
-      {"Decode",
-       [](Stub* s, Ctx* c) {
-         v1::DecodeResponse r;
-         return s->Decode(c, v1::DecodeRequest(), &r);
-       }},
-      {"Retarget",
-       [](Stub* s, Ctx* c) {
-         v1::RetargetResponse r;
-         return s->Retarget(c, v1::RetargetRequest(), &r);
-       }},
+      UnaryRpc("Encode", &Stub::Encode),
+      UnaryRpc("Decode", &Stub::Decode),
+      UnaryRpc("Retarget", &Stub::Retarget),
       {"RenderView",
-       [](Stub* s, Ctx* c) {
-         auto reader = s->RenderView(c, v1::RenderViewRequest());
-         v1::RenderViewResponse msg;
-         while (reader->Read(&msg)) {
-         }
-         return reader->Finish();
-       }},
-      {"CreateActor",
-       [](Stub* s, Ctx* c) {
-         v1::CreateActorResponse r;
-         return s->CreateActor(c, v1::CreateActorRequest(), &r);
-       }},
-      {"GetActor",
-       [](Stub* s, Ctx* c) {
-         v1::GetActorResponse r;
-         return s->GetActor(c, v1::GetActorRequest(), &r);
-       }},
-      {"ListActors",
-       [](Stub* s, Ctx* c) {
-         v1::ListActorsResponse r;
-         return s->ListActors(c, v1::ListActorsRequest(), &r);
-       }},
-      {"DeleteActor",
-       [](Stub* s, Ctx* c) {
-         v1::DeleteActorResponse r;
-         return s->DeleteActor(c, v1::DeleteActorRequest(), &r);
-       }},
+       [](Stub* s, grpc::ClientContext* c) { return ReadAll(s, c, v1::RenderViewRequest()); }},
+      UnaryRpc("CreateActor", &Stub::CreateActor),
+      UnaryRpc("GetActor", &Stub::GetActor),
+      UnaryRpc("ListActors", &Stub::ListActors),
+      UnaryRpc("DeleteActor", &Stub::DeleteActor),
   };
 }
 

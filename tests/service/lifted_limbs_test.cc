@@ -22,6 +22,7 @@ namespace transmomo::testing {
 namespace {
 
 using Fig = Figure;
+using Stub = v1::Retargeter::Stub;
 
 // What the server's cleaning makes of a MakeSequence clip (nothing missing, no smoothing): the
 // same points with neck and mid-hip recomputed as midpoints. [frames, 15, 2].
@@ -73,20 +74,10 @@ class LiftedLimbsTest : public ::testing::Test {
 
   grpc::Status CreateActor(const std::string& id, const v1::KeypointSequence& seq,
                            v1::CreateActorResponse* out = nullptr) {
-    v1::CreateActorRequest req;
-    req.set_actor_id(id);
-    *req.mutable_sequence() = seq;
-    v1::CreateActorResponse resp;
-    grpc::ClientContext ctx;
-    SetDeadline(&ctx);
-    auto s = stub_->CreateActor(&ctx, req, &resp);
-    if (out != nullptr) *out = resp;
-    return s;
+    return transmomo::testing::CreateActor(stub_.get(), id, seq, /*overwrite=*/false, out);
   }
   grpc::Status Retarget(const v1::RetargetRequest& req, v1::RetargetResponse* resp) {
-    grpc::ClientContext ctx;
-    SetDeadline(&ctx);
-    return stub_->Retarget(&ctx, req, resp);
+    return Call(stub_.get(), &Stub::Retarget, req, resp);
   }
   static v1::RetargetRequest Lifted(const v1::KeypointSequence& source) {
     v1::RetargetRequest req;
@@ -94,14 +85,18 @@ class LiftedLimbsTest : public ::testing::Test {
     req.set_method(v1::RETARGET_METHOD_LIFTED_LIMBS);
     return req;
   }
+  // The target of `req`: `clip` inline, or else the actor `actor_id` (made of it).
+  static void SetTarget(bool inline_target, const v1::KeypointSequence& clip,
+                        const std::string& actor_id, v1::RetargetRequest* req) {
+    if (inline_target) {
+      *req->mutable_target_sequence() = clip;
+    } else {
+      req->set_actor_id(actor_id);
+    }
+  }
   // Every message of a RenderView; its status.
   grpc::Status Render(const v1::RenderViewRequest& req, std::vector<v1::RenderViewResponse>* out) {
-    grpc::ClientContext ctx;
-    SetDeadline(&ctx);
-    auto reader = stub_->RenderView(&ctx, req);
-    v1::RenderViewResponse msg;
-    while (reader->Read(&msg)) out->push_back(msg);
-    return reader->Finish();
+    return RenderAll(stub_.get(), req, out);
   }
 
   static std::string* model_;
@@ -124,9 +119,7 @@ TEST_F(LiftedLimbsTest, CreateActorStoresEightPositiveLimbLengths) {
   v1::GetActorRequest get;
   get.set_actor_id("dancer");
   v1::GetActorResponse got;
-  grpc::ClientContext ctx;
-  SetDeadline(&ctx);
-  ASSERT_TRUE(stub_->GetActor(&ctx, get, &got).ok());
+  ASSERT_TRUE(Call(stub_.get(), &Stub::GetActor, get, &got).ok());
   EXPECT_EQ(got.profile().limb_lengths_size(), 8);
   // The lift geometry shows too, as stored.
   ASSERT_TRUE(got.profile().has_lift());
@@ -150,11 +143,7 @@ TEST_F(LiftedLimbsTest, OntoItselfGivesTheSourceKeypointsBack) {
   for (const bool inline_target : {true, false}) {
     SCOPED_TRACE(inline_target ? "inline target" : "actor");
     v1::RetargetRequest req = Lifted(clip);
-    if (inline_target) {
-      *req.mutable_target_sequence() = clip;
-    } else {
-      req.set_actor_id("self");
-    }
+    SetTarget(inline_target, clip, "self", &req);
     v1::RetargetResponse resp;
     auto s = Retarget(req, &resp);
     ASSERT_TRUE(s.ok()) << s.error_message();
@@ -210,11 +199,7 @@ TEST_F(LiftedLimbsTest, Lifted3dOntoItselfGivesTheSourceKeypointsBack) {
       *req.mutable_source() = clip;
       req.set_method(v1::RETARGET_METHOD_LIFTED_3D);
       req.set_view(view);
-      if (inline_target) {
-        *req.mutable_target_sequence() = clip;
-      } else {
-        req.set_actor_id("self");
-      }
+      SetTarget(inline_target, clip, "self", &req);
       v1::RetargetResponse resp;
       auto s = Retarget(req, &resp);
       ASSERT_TRUE(s.ok()) << s.error_message();
@@ -451,14 +436,10 @@ TEST_F(LiftedLimbsTest, ActorStoredBeforeLimbLengthsNeedsCreatingAgain) {
   req.set_method(v1::RETARGET_METHOD_DECODER);
   EXPECT_TRUE(Retarget(req, &resp).ok());
 
-  v1::CreateActorRequest again;
-  again.set_actor_id("veteran");
-  *again.mutable_sequence() = clip;
-  again.set_overwrite(true);
   v1::CreateActorResponse created;
-  grpc::ClientContext ctx;
-  SetDeadline(&ctx);
-  ASSERT_TRUE(stub_->CreateActor(&ctx, again, &created).ok());
+  ASSERT_TRUE(
+      transmomo::testing::CreateActor(stub_.get(), "veteran", clip, /*overwrite=*/true, &created)
+          .ok());
   EXPECT_EQ(created.profile().limb_lengths_size(), 8);
   req.set_method(v1::RETARGET_METHOD_LIFTED_LIMBS);
   s = Retarget(req, &resp);

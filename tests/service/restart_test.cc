@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <string>
+#include <vector>
 
 #include "tests/service/test_clips.h"
 #include "tests/service/test_model.h"
@@ -11,21 +13,22 @@
 namespace transmomo::testing {
 namespace {
 
-std::vector<v1::ActorProfile> ListAll(v1::Retargeter::Stub* stub) {
+using Stub = v1::Retargeter::Stub;
+
+std::vector<v1::ActorProfile> ListAll(Stub* stub) {
   std::vector<v1::ActorProfile> out;
-  std::string token;
-  do {
-    v1::ListActorsRequest req;
-    req.set_page_size(2);
-    req.set_page_token(token);
-    v1::ListActorsResponse resp;
-    grpc::ClientContext ctx;
-    SetDeadline(&ctx);
-    EXPECT_TRUE(stub->ListActors(&ctx, req, &resp).ok());
-    out.insert(out.end(), resp.actors().begin(), resp.actors().end());
-    token = resp.next_page_token();
-  } while (!token.empty());
+  for (const auto& page : ListActorPages(stub, 2)) {
+    out.insert(out.end(), page.actors().begin(), page.actors().end());
+  }
   return out;
+}
+
+// Retarget of a 24-frame dancer onto the actor `actor_id`.
+grpc::Status RetargetOnto(Stub* stub, const std::string& actor_id) {
+  v1::RetargetRequest req;
+  *req.mutable_source() = MakeSequence(Figure::kDancer, 24);
+  req.set_actor_id(actor_id);
+  return Call(stub, &Stub::Retarget, req);
 }
 
 TEST(RestartTest, ProfilesSurviveARestart) {
@@ -39,20 +42,13 @@ TEST(RestartTest, ProfilesSurviveARestart) {
     TestServer server(options);
     auto stub = server.stub();
     for (const char* id : {"alice", "bob", "carol.2", "dave_x"}) {
-      v1::CreateActorRequest req;
-      req.set_actor_id(id);
-      *req.mutable_sequence() = MakeSequence(id[0] == 'b' ? Figure::kDancer : Figure::kWalker, 40);
-      v1::CreateActorResponse resp;
-      grpc::ClientContext ctx;
-      SetDeadline(&ctx);
-      ASSERT_TRUE(stub->CreateActor(&ctx, req, &resp).ok());
+      ASSERT_TRUE(CreateActor(stub.get(), id,
+                              MakeSequence(id[0] == 'b' ? Figure::kDancer : Figure::kWalker, 40))
+                      .ok());
     }
     v1::DeleteActorRequest del;
     del.set_actor_id("dave_x");
-    v1::DeleteActorResponse dresp;
-    grpc::ClientContext ctx;
-    SetDeadline(&ctx);
-    ASSERT_TRUE(stub->DeleteActor(&ctx, del, &dresp).ok());
+    ASSERT_TRUE(Call(stub.get(), &Stub::DeleteActor, del).ok());
     before = ListAll(stub.get());
     server.Stop();
   }
@@ -67,13 +63,7 @@ TEST(RestartTest, ProfilesSurviveARestart) {
     EXPECT_EQ(after[i].SerializeAsString(), before[i].SerializeAsString()) << after[i].actor_id();
   }
   // And they are usable: a retarget onto a restored actor works.
-  v1::RetargetRequest req;
-  *req.mutable_source() = MakeSequence(Figure::kDancer, 24);
-  req.set_actor_id("carol.2");
-  v1::RetargetResponse resp;
-  grpc::ClientContext ctx;
-  SetDeadline(&ctx);
-  auto s = stub->Retarget(&ctx, req, &resp);
+  auto s = RetargetOnto(stub.get(), "carol.2");
   EXPECT_TRUE(s.ok()) << s.error_message();
 }
 
@@ -83,34 +73,19 @@ TEST(RestartTest, AnotherModelRefusesOldProfiles) {
   options.store = "sqlite:" + db;
   {
     TestServer server(options);
-    v1::CreateActorRequest req;
-    req.set_actor_id("alice");
-    *req.mutable_sequence() = MakeSequence(Figure::kWalker, 40);
-    v1::CreateActorResponse resp;
-    grpc::ClientContext ctx;
-    SetDeadline(&ctx);
-    ASSERT_TRUE(server.stub()->CreateActor(&ctx, req, &resp).ok());
+    ASSERT_TRUE(CreateActor(server.stub().get(), "alice", MakeSequence(Figure::kWalker, 40)).ok());
   }
   options.model_path = MakeTestModelFile("model-B", 2);
   TestServer server(options);
-  v1::RetargetRequest req;
-  *req.mutable_source() = MakeSequence(Figure::kDancer, 24);
-  req.set_actor_id("alice");
-  v1::RetargetResponse resp;
-  grpc::ClientContext ctx;
-  SetDeadline(&ctx);
-  auto s = server.stub()->Retarget(&ctx, req, &resp);
+  auto stub = server.stub();
+  auto s = RetargetOnto(stub.get(), "alice");
   EXPECT_EQ(s.error_code(), grpc::FAILED_PRECONDITION);
   EXPECT_NE(s.error_message().find("model-A"), std::string::npos) << s.error_message();
   // Overwriting re-creates it with the current model.
-  v1::CreateActorRequest create;
-  create.set_actor_id("alice");
-  create.set_overwrite(true);
-  *create.mutable_sequence() = MakeSequence(Figure::kWalker, 40);
   v1::CreateActorResponse created;
-  grpc::ClientContext ctx2;
-  SetDeadline(&ctx2);
-  ASSERT_TRUE(server.stub()->CreateActor(&ctx2, create, &created).ok());
+  ASSERT_TRUE(CreateActor(stub.get(), "alice", MakeSequence(Figure::kWalker, 40),
+                          /*overwrite=*/true, &created)
+                  .ok());
   EXPECT_EQ(created.profile().model_version(), "model-B");
 }
 

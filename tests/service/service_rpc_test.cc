@@ -15,8 +15,10 @@
 #include <functional>
 #include <limits>
 #include <mutex>
+#include <string>
 #include <thread>
 #include <utility>
+#include <vector>
 
 #include "absl/time/clock.h"
 #include "grpc/health/v1/health.grpc.pb.h"
@@ -31,6 +33,7 @@ namespace transmomo::testing {
 namespace {
 
 using Fig = Figure;
+using Stub = v1::Retargeter::Stub;
 
 // One random-weights model for the fixtures below.
 const std::string& Model() {
@@ -59,15 +62,12 @@ grpc::Status WithoutDeadline(const std::function<grpc::Status(grpc::ClientContex
   return s;
 }
 
-// Drains a RenderView stream; returns its status and the frames read.
-grpc::Status ReadAll(v1::Retargeter::Stub* stub, grpc::ClientContext* ctx,
-                     const v1::RenderViewRequest& req, int* frames = nullptr) {
-  auto reader = stub->RenderView(ctx, req);
-  v1::RenderViewResponse msg;
-  int n = 0;
-  while (reader->Read(&msg)) ++n;
-  if (frames != nullptr) *frames = n;
-  return reader->Finish();
+// Retarget of the 32-frame dancer onto the actor `actor_id` ("": no target at all).
+grpc::Status RetargetDancerOnto(Stub* stub, const std::string& actor_id) {
+  v1::RetargetRequest req;
+  *req.mutable_source() = MakeSequence(Fig::kDancer, 32);
+  if (!actor_id.empty()) req.set_actor_id(actor_id);  // an empty one would still pick the oneof
+  return Call(stub, &Stub::Retarget, req);
 }
 
 class ServiceTest : public ::testing::Test {
@@ -80,16 +80,7 @@ class ServiceTest : public ::testing::Test {
 
   grpc::Status CreateActor(const std::string& id, Fig fig, bool overwrite = false,
                            v1::CreateActorResponse* out = nullptr) {
-    v1::CreateActorRequest req;
-    req.set_actor_id(id);
-    *req.mutable_sequence() = MakeSequence(fig, 48);
-    req.set_overwrite(overwrite);
-    v1::CreateActorResponse resp;
-    grpc::ClientContext ctx;
-    SetDeadline(&ctx);
-    auto s = stub_->CreateActor(&ctx, req, &resp);
-    if (out != nullptr) *out = resp;
-    return s;
+    return transmomo::testing::CreateActor(stub_.get(), id, MakeSequence(fig, 48), overwrite, out);
   }
 
   static std::string* model_;
@@ -116,9 +107,7 @@ TEST_F(ServiceTest, EncodeGivesCodesOfTheDocumentedShapes) {
   *req.mutable_sequence() = MakeSequence(Fig::kWalker, 50);
   req.mutable_sequence()->set_data(3 * 7 + 2, 0.f);  // one missing point, filled
   v1::EncodeResponse resp;
-  grpc::ClientContext ctx;
-  SetDeadline(&ctx);
-  ASSERT_TRUE(stub_->Encode(&ctx, req, &resp).ok());
+  ASSERT_TRUE(Call(stub_.get(), &Stub::Encode, req, &resp).ok());
   EXPECT_EQ(resp.model_version(), "test-model-1");
   EXPECT_EQ(resp.filled_points(), 1);
   EXPECT_EQ(resp.codes().motion().frames(), 50);
@@ -135,9 +124,7 @@ TEST_F(ServiceTest, EncodeAcceptsBody25AndCoco17) {
     v1::EncodeRequest req;
     *req.mutable_sequence() = seq;
     v1::EncodeResponse resp;
-    grpc::ClientContext ctx;
-    SetDeadline(&ctx);
-    auto s = stub_->Encode(&ctx, req, &resp);
+    auto s = Call(stub_.get(), &Stub::Encode, req, &resp);
     ASSERT_TRUE(s.ok()) << s.error_message();
     EXPECT_EQ(resp.codes().motion().frames(), 30);
   }
@@ -147,17 +134,9 @@ TEST_F(ServiceTest, DecodeRoundTripsAndInterpolates) {
   v1::EncodeRequest ereq;
   *ereq.mutable_sequence() = MakeSequence(Fig::kWalker, 40);
   v1::EncodeResponse a, b;
-  {
-    grpc::ClientContext ctx;
-    SetDeadline(&ctx);
-    ASSERT_TRUE(stub_->Encode(&ctx, ereq, &a).ok());
-  }
+  ASSERT_TRUE(Call(stub_.get(), &Stub::Encode, ereq, &a).ok());
   *ereq.mutable_sequence() = MakeSequence(Fig::kDancer, 40);
-  {
-    grpc::ClientContext ctx;
-    SetDeadline(&ctx);
-    ASSERT_TRUE(stub_->Encode(&ctx, ereq, &b).ok());
-  }
+  ASSERT_TRUE(Call(stub_.get(), &Stub::Encode, ereq, &b).ok());
   v1::DecodeRequest req;
   *req.mutable_codes() = a.codes();
   *req.mutable_codes()->mutable_body() = b.codes().body();  // a mix: motion of a, body of b
@@ -165,9 +144,7 @@ TEST_F(ServiceTest, DecodeRoundTripsAndInterpolates) {
   req.set_view_weight(0.5);
   req.set_yaw(0.3);
   v1::DecodeResponse resp;
-  grpc::ClientContext ctx;
-  SetDeadline(&ctx);
-  auto s = stub_->Decode(&ctx, req, &resp);
+  auto s = Call(stub_.get(), &Stub::Decode, req, &resp);
   ASSERT_TRUE(s.ok()) << s.error_message();
   EXPECT_EQ(resp.model_version(), "test-model-1");
   EXPECT_EQ(resp.joints2d().frames(), 40);
@@ -182,11 +159,7 @@ TEST_F(ServiceTest, DecodeRoundTripsAndInterpolates) {
 }
 
 TEST_F(ServiceTest, DecodeRejectsBadCodes) {
-  v1::DecodeRequest req;
-  grpc::ClientContext ctx;
-  SetDeadline(&ctx);
-  v1::DecodeResponse resp;
-  auto s = stub_->Decode(&ctx, req, &resp);
+  auto s = Call(stub_.get(), &Stub::Decode, v1::DecodeRequest());
   EXPECT_EQ(s.error_code(), grpc::INVALID_ARGUMENT);
   EXPECT_NE(s.error_message().find("codes"), std::string::npos) << s.error_message();
 }
@@ -203,9 +176,7 @@ TEST_F(ServiceTest, RetargetOntoActorAndInlineTarget) {
       req.mutable_target_sequence()->set_width(800);
     }
     v1::RetargetResponse resp;
-    grpc::ClientContext ctx;
-    SetDeadline(&ctx);
-    auto s = stub_->Retarget(&ctx, req, &resp);
+    auto s = Call(stub_.get(), &Stub::Retarget, req, &resp);
     ASSERT_TRUE(s.ok()) << s.error_message();
     EXPECT_EQ(resp.model_version(), "test-model-1");
     EXPECT_EQ(resp.joints2d().frames(), 37);                    // the source's length
@@ -225,9 +196,7 @@ TEST_F(ServiceTest, RetargetViewModes) {
     req.set_view(view);
     req.set_yaw(view == v1::VIEW_MODE_YAW ? 1.0 : 0.0);
     v1::RetargetResponse resp;
-    grpc::ClientContext ctx;
-    SetDeadline(&ctx);
-    auto s = stub_->Retarget(&ctx, req, &resp);
+    auto s = Call(stub_.get(), &Stub::Retarget, req, &resp);
     ASSERT_TRUE(s.ok()) << s.error_message();
     outs.emplace_back(resp.joints2d().data().begin(), resp.joints2d().data().end());
   }
@@ -236,34 +205,20 @@ TEST_F(ServiceTest, RetargetViewModes) {
   // yaw without VIEW_MODE_YAW is refused.
   req.set_view(v1::VIEW_MODE_TARGET);
   req.set_yaw(0.5);
-  v1::RetargetResponse resp;
-  grpc::ClientContext ctx;
-  SetDeadline(&ctx);
-  auto s = stub_->Retarget(&ctx, req, &resp);
+  auto s = Call(stub_.get(), &Stub::Retarget, req);
   EXPECT_EQ(s.error_code(), grpc::INVALID_ARGUMENT);
   EXPECT_NE(s.error_message().find("yaw"), std::string::npos);
 }
 
 TEST_F(ServiceTest, RetargetUnknownActorIsNotFound) {
-  v1::RetargetRequest req;
-  *req.mutable_source() = MakeSequence(Fig::kDancer, 32);
-  req.set_actor_id("nobody");
-  v1::RetargetResponse resp;
-  grpc::ClientContext ctx;
-  SetDeadline(&ctx);
-  auto s = stub_->Retarget(&ctx, req, &resp);
+  auto s = RetargetDancerOnto(stub_.get(), "nobody");
   EXPECT_EQ(s.error_code(), grpc::NOT_FOUND);
   EXPECT_NE(s.error_message().find("actor_id"), std::string::npos) << s.error_message();
   EXPECT_NE(s.error_message().find("nobody"), std::string::npos) << s.error_message();
 }
 
 TEST_F(ServiceTest, RetargetWithoutTargetIsInvalid) {
-  v1::RetargetRequest req;
-  *req.mutable_source() = MakeSequence(Fig::kDancer, 32);
-  v1::RetargetResponse resp;
-  grpc::ClientContext ctx;
-  SetDeadline(&ctx);
-  auto s = stub_->Retarget(&ctx, req, &resp);
+  auto s = RetargetDancerOnto(stub_.get(), "");
   EXPECT_EQ(s.error_code(), grpc::INVALID_ARGUMENT);
   EXPECT_NE(s.error_message().find("target"), std::string::npos);
 }
@@ -287,35 +242,19 @@ TEST_F(ServiceTest, ActorLifecycle) {
   v1::GetActorRequest get;
   get.set_actor_id("walker.v2");
   v1::GetActorResponse got;
-  {
-    grpc::ClientContext ctx;
-    SetDeadline(&ctx);
-    ASSERT_TRUE(stub_->GetActor(&ctx, get, &got).ok());
-  }
+  ASSERT_TRUE(Call(stub_.get(), &Stub::GetActor, get, &got).ok());
   EXPECT_EQ(got.model_version(), "test-model-1");
   EXPECT_EQ(got.profile().body(0), replaced.profile().body(0));
 
   v1::DeleteActorRequest del;
   del.set_actor_id("walker.v2");
   v1::DeleteActorResponse deleted;
-  {
-    grpc::ClientContext ctx;
-    SetDeadline(&ctx);
-    ASSERT_TRUE(stub_->DeleteActor(&ctx, del, &deleted).ok());
-    EXPECT_EQ(deleted.model_version(), "test-model-1");
-  }
-  {
-    grpc::ClientContext ctx;
-    SetDeadline(&ctx);
-    EXPECT_EQ(stub_->DeleteActor(&ctx, del, &deleted).error_code(), grpc::NOT_FOUND);
-  }
-  {
-    grpc::ClientContext ctx;
-    SetDeadline(&ctx);
-    auto s = stub_->GetActor(&ctx, get, &got);
-    EXPECT_EQ(s.error_code(), grpc::NOT_FOUND);
-    EXPECT_NE(s.error_message().find("actor_id"), std::string::npos);
-  }
+  ASSERT_TRUE(Call(stub_.get(), &Stub::DeleteActor, del, &deleted).ok());
+  EXPECT_EQ(deleted.model_version(), "test-model-1");
+  EXPECT_EQ(Call(stub_.get(), &Stub::DeleteActor, del, &deleted).error_code(), grpc::NOT_FOUND);
+  auto s = Call(stub_.get(), &Stub::GetActor, get, &got);
+  EXPECT_EQ(s.error_code(), grpc::NOT_FOUND);
+  EXPECT_NE(s.error_message().find("actor_id"), std::string::npos);
 }
 
 TEST_F(ServiceTest, InvalidActorIdsAreRejected) {
@@ -332,62 +271,34 @@ TEST_F(ServiceTest, ListActorsPages) {
   for (int i = 0; i < 5; ++i)
     ASSERT_TRUE(CreateActor("actor-" + std::to_string(i), Fig::kWalker).ok());
   std::vector<std::string> ids;
-  std::string token;
-  int pages = 0;
-  do {
-    v1::ListActorsRequest req;
-    req.set_page_size(2);
-    req.set_page_token(token);
-    v1::ListActorsResponse resp;
-    grpc::ClientContext ctx;
-    SetDeadline(&ctx);
-    ASSERT_TRUE(stub_->ListActors(&ctx, req, &resp).ok());
-    EXPECT_EQ(resp.model_version(), "test-model-1");
-    EXPECT_LE(resp.actors_size(), 2);
-    for (const auto& a : resp.actors()) ids.push_back(a.actor_id());
-    token = resp.next_page_token();
-    ++pages;
-  } while (!token.empty());
-  EXPECT_EQ(pages, 3);
+  const std::vector<v1::ListActorsResponse> pages = ListActorPages(stub_.get(), 2);
+  for (const auto& page : pages) {
+    EXPECT_EQ(page.model_version(), "test-model-1");
+    EXPECT_LE(page.actors_size(), 2);
+    for (const auto& a : page.actors()) ids.push_back(a.actor_id());
+  }
+  EXPECT_EQ(pages.size(), 3u);
   EXPECT_EQ(ids, (std::vector<std::string>{"actor-0", "actor-1", "actor-2", "actor-3", "actor-4"}));
 
   for (int bad : {-1, 1001}) {
     v1::ListActorsRequest req;
     req.set_page_size(bad);
-    v1::ListActorsResponse resp;
-    grpc::ClientContext ctx;
-    SetDeadline(&ctx);
-    auto s = stub_->ListActors(&ctx, req, &resp);
+    auto s = Call(stub_.get(), &Stub::ListActors, req);
     EXPECT_EQ(s.error_code(), grpc::INVALID_ARGUMENT);
     EXPECT_EQ(s.error_message().rfind("page_size", 0), 0u);
   }
   v1::ListActorsRequest req;
   req.set_page_token("garbage!");
-  v1::ListActorsResponse resp;
-  grpc::ClientContext ctx;
-  SetDeadline(&ctx);
-  auto s = stub_->ListActors(&ctx, req, &resp);
+  auto s = Call(stub_.get(), &Stub::ListActors, req);
   EXPECT_EQ(s.error_code(), grpc::INVALID_ARGUMENT);
   EXPECT_EQ(s.error_message().rfind("page_token", 0), 0u);
 }
 
 TEST_F(ServiceTest, ProfileOfAnotherModelVersionIsRefused) {
   // A profile written by "old-model" into this server's store.
-  server::ActorProfile p;
-  p.id = "old";
-  p.body.assign(256, 0.1f);
-  p.view.assign(8, 0.1f);
-  p.placement = {300, 200, 300};
-  p.width = 640, p.height = 480, p.fps = 30, p.frames = 48;
-  p.model_version = "old-model";
-  ASSERT_TRUE(server_->server().store().Put(p, false, nullptr).ok());
-  v1::RetargetRequest req;
-  *req.mutable_source() = MakeSequence(Fig::kDancer, 32);
-  req.set_actor_id("old");
-  v1::RetargetResponse resp;
-  grpc::ClientContext ctx;
-  SetDeadline(&ctx);
-  auto s = stub_->Retarget(&ctx, req, &resp);
+  ASSERT_TRUE(
+      server_->server().store().Put(StoredProfile("old", "old-model"), false, nullptr).ok());
+  auto s = RetargetDancerOnto(stub_.get(), "old");
   EXPECT_EQ(s.error_code(), grpc::FAILED_PRECONDITION);
   EXPECT_NE(s.error_message().find("re-create"), std::string::npos) << s.error_message();
   EXPECT_NE(s.error_message().find("old-model"), std::string::npos) << s.error_message();
@@ -402,13 +313,11 @@ TEST_F(ServiceTest, RenderViewStreamsPngFrames) {
   req.set_height(96);
   req.add_yaws(0);
   req.add_yaws(M_PI / 2);  // turntable: frames 0-5 at 0, 6-11 at pi/2
-  grpc::ClientContext ctx;
-  SetDeadline(&ctx);
-  auto reader = stub_->RenderView(&ctx, req);
-  v1::RenderViewResponse msg;
-  int n = 0;
-  while (reader->Read(&msg)) {
-    EXPECT_EQ(msg.frame_index(), n);
+  std::vector<v1::RenderViewResponse> frames;
+  auto s = RenderAll(stub_.get(), req, &frames);
+  for (size_t n = 0; n < frames.size(); ++n) {
+    const v1::RenderViewResponse& msg = frames[n];
+    EXPECT_EQ(msg.frame_index(), static_cast<int>(n));
     EXPECT_EQ(msg.total_frames(), 12);
     EXPECT_EQ(msg.model_version(), "test-model-1");
     EXPECT_NEAR(msg.yaw(), n < 6 ? 0 : M_PI / 2, 1e-9);
@@ -417,23 +326,18 @@ TEST_F(ServiceTest, RenderViewStreamsPngFrames) {
     EXPECT_EQ(img->cols, 128);
     EXPECT_EQ(img->rows, 96);
     EXPECT_EQ(img->channels(), 3);
-    ++n;
   }
-  auto s = reader->Finish();
   ASSERT_TRUE(s.ok()) << s.error_message();
-  EXPECT_EQ(n, 12);
+  EXPECT_EQ(frames.size(), 12u);
 }
 
 TEST_F(ServiceTest, RenderViewClassIndexOfASequence) {
   v1::RenderViewRequest req;
   *req.mutable_sequence() = MakeSequence(Fig::kWalker, 3);
   req.set_format(v1::LABEL_FORMAT_CLASS_INDEX);
-  grpc::ClientContext ctx;
-  SetDeadline(&ctx);
-  auto reader = stub_->RenderView(&ctx, req);
-  v1::RenderViewResponse msg;
-  int n = 0;
-  while (reader->Read(&msg)) {
+  std::vector<v1::RenderViewResponse> frames;
+  auto s = RenderAll(stub_.get(), req, &frames);
+  for (const v1::RenderViewResponse& msg : frames) {
     auto img = render::DecodePng(msg.png());
     ASSERT_TRUE(img.ok());
     EXPECT_EQ(img->channels(), 1);
@@ -442,10 +346,9 @@ TEST_F(ServiceTest, RenderViewClassIndexOfASequence) {
     cv::minMaxLoc(*img, &lo, &hi);
     EXPECT_EQ(lo, 0);
     EXPECT_EQ(hi, 14);
-    ++n;
   }
-  EXPECT_TRUE(reader->Finish().ok());
-  EXPECT_EQ(n, 3);
+  EXPECT_TRUE(s.ok()) << s.error_message();
+  EXPECT_EQ(frames.size(), 3u);
 }
 
 TEST_F(ServiceTest, RenderViewErrors) {
@@ -482,11 +385,7 @@ TEST_F(ServiceTest, RenderViewErrors) {
     c.edit(&req);
     grpc::ClientContext ctx;
     SetDeadline(&ctx);
-    auto reader = stub_->RenderView(&ctx, req);
-    v1::RenderViewResponse msg;
-    while (reader->Read(&msg)) {
-    }
-    auto s = reader->Finish();
+    auto s = ReadAll(stub_.get(), &ctx, req);
     EXPECT_EQ(s.error_code(), c.code) << c.field << ": " << s.error_message();
     EXPECT_EQ(s.error_message().rfind(c.field, 0), 0u) << s.error_message();
   }
@@ -523,10 +422,7 @@ TEST_F(ServiceTest, EncodeAndCreateActorNameTheSequenceField) {
     v1::EncodeRequest ereq;
     *ereq.mutable_sequence() = MakeSequence(Fig::kWalker, 32);
     c.edit(ereq.mutable_sequence());
-    v1::EncodeResponse eresp;
-    grpc::ClientContext ectx;
-    SetDeadline(&ectx);
-    auto s = stub_->Encode(&ectx, ereq, &eresp);
+    auto s = Call(stub_.get(), &Stub::Encode, ereq);
     EXPECT_EQ(s.error_code(), grpc::INVALID_ARGUMENT) << c.name << ": " << s.error_message();
     EXPECT_EQ(s.error_message().rfind(c.message_start, 0), 0u)
         << c.name << ": " << s.error_message();
@@ -535,10 +431,7 @@ TEST_F(ServiceTest, EncodeAndCreateActorNameTheSequenceField) {
     creq.set_actor_id("x");
     *creq.mutable_sequence() = MakeSequence(Fig::kWalker, 32);
     c.edit(creq.mutable_sequence());
-    v1::CreateActorResponse cresp;
-    grpc::ClientContext cctx;
-    SetDeadline(&cctx);
-    s = stub_->CreateActor(&cctx, creq, &cresp);
+    s = Call(stub_.get(), &Stub::CreateActor, creq);
     EXPECT_EQ(s.error_code(), grpc::INVALID_ARGUMENT) << c.name << ": " << s.error_message();
     EXPECT_EQ(s.error_message().rfind(c.message_start, 0), 0u)
         << c.name << ": " << s.error_message();
@@ -547,29 +440,15 @@ TEST_F(ServiceTest, EncodeAndCreateActorNameTheSequenceField) {
   req.set_actor_id("x");
   *req.mutable_sequence() = MakeSequence(Fig::kWalker, 32);
   req.set_smoothing_sigma(11);
-  v1::CreateActorResponse resp;
-  grpc::ClientContext ctx;
-  SetDeadline(&ctx);
-  auto s = stub_->CreateActor(&ctx, req, &resp);
+  auto s = Call(stub_.get(), &Stub::CreateActor, req);
   EXPECT_EQ(s.error_code(), grpc::INVALID_ARGUMENT);
   EXPECT_EQ(s.error_message().rfind("smoothing_sigma", 0), 0u) << s.error_message();
 }
 
-// Valid codes of 24 frames: zeros in a 640x480 frame.
-v1::DecodeRequest ZeroCodes() {
+// A Decode of ZeroCodes().
+v1::DecodeRequest ZeroDecode() {
   v1::DecodeRequest req;
-  v1::Codes* c = req.mutable_codes();
-  c->mutable_motion()->set_frames(24);
-  c->mutable_motion()->set_length(3);
-  c->mutable_motion()->mutable_values()->Resize(3 * 128, 0.f);
-  c->mutable_body()->Resize(256, 0.f);
-  c->mutable_view()->Resize(8, 0.f);
-  c->mutable_placement()->set_scale(300);
-  c->mutable_placement()->set_start_x(320);
-  c->mutable_placement()->set_start_y(300);
-  c->set_width(640);
-  c->set_height(480);
-  c->set_fps(30);
+  *req.mutable_codes() = ZeroCodes();
   return req;
 }
 
@@ -631,19 +510,13 @@ TEST_F(ServiceTest, DecodeErrorsNameTheField) {
        "blend_with.body: value 1 is NaN"},
   };
   {
-    v1::DecodeResponse resp;
-    grpc::ClientContext ctx;
-    SetDeadline(&ctx);
-    auto s = stub_->Decode(&ctx, ZeroCodes(), &resp);
+    auto s = Call(stub_.get(), &Stub::Decode, ZeroDecode());
     ASSERT_TRUE(s.ok()) << "the base request: " << s.error_message();
   }
   for (const auto& c : cases) {
-    v1::DecodeRequest req = ZeroCodes();
+    v1::DecodeRequest req = ZeroDecode();
     c.edit(&req);
-    v1::DecodeResponse resp;
-    grpc::ClientContext ctx;
-    SetDeadline(&ctx);
-    auto s = stub_->Decode(&ctx, req, &resp);
+    auto s = Call(stub_.get(), &Stub::Decode, req);
     EXPECT_EQ(s.error_code(), grpc::INVALID_ARGUMENT) << c.name << ": " << s.error_message();
     EXPECT_EQ(s.error_message().rfind(c.message_start, 0), 0u)
         << c.name << ": " << s.error_message();
@@ -699,10 +572,7 @@ class AdmissionTest : public ::testing::Test {
     *request_.mutable_sequence() = MakeSequence(Fig::kWalker, 32);
   }
   grpc::Status Encode(double deadline_seconds = 30) {
-    grpc::ClientContext ctx;
-    SetDeadline(&ctx, deadline_seconds);
-    v1::EncodeResponse resp;
-    return stub_->Encode(&ctx, request_, &resp);
+    return Call(stub_.get(), &Stub::Encode, request_, nullptr, deadline_seconds);
   }
   // An Encode call on its own thread; its status lands in *status.
   std::thread EncodeInBackground(grpc::Status* status) {
@@ -791,10 +661,7 @@ TEST_F(SlotWaitTest, ServerDeadlineEndsTheWaitForASlot) {
 
 TEST_F(SlotWaitTest, ClientDeadlineEndsTheServersWait) {
   const int64_t before = counters().calls_past_deadline.load();
-  v1::EncodeResponse resp;
-  grpc::ClientContext ctx;
-  SetDeadline(&ctx, 0.3);
-  auto s = stub_->Encode(&ctx, Encode(), &resp);
+  auto s = Call(stub_.get(), &Stub::Encode, Encode(), nullptr, 0.3);
   EXPECT_EQ(s.error_code(), grpc::DEADLINE_EXCEEDED);
   // The handler itself gave up at the deadline (the slot is still held, so it did not run).
   EXPECT_TRUE(
@@ -893,15 +760,7 @@ TEST(DamagedStoreTest, CorruptProfileIsDataLossNamingTheActor) {
   options.profile_cache = 0;  // every read goes to the database
   TestServer server(options);
   auto stub = server.stub();
-  {
-    v1::CreateActorRequest req;
-    req.set_actor_id("broken");
-    *req.mutable_sequence() = MakeSequence(Fig::kWalker, 32);
-    v1::CreateActorResponse resp;
-    grpc::ClientContext ctx;
-    SetDeadline(&ctx);
-    ASSERT_TRUE(stub->CreateActor(&ctx, req, &resp).ok());
-  }
+  ASSERT_TRUE(CreateActor(stub.get(), "broken", MakeSequence(Fig::kWalker, 32)).ok());
   sqlite3* db = nullptr;
   ASSERT_EQ(sqlite3_open(db_path.c_str(), &db), SQLITE_OK);
   ASSERT_EQ(sqlite3_exec(db, "UPDATE actor_profiles SET body = zeroblob(40) WHERE id = 'broken'",
@@ -909,13 +768,7 @@ TEST(DamagedStoreTest, CorruptProfileIsDataLossNamingTheActor) {
             SQLITE_OK);
   sqlite3_close(db);
 
-  v1::RetargetRequest req;
-  *req.mutable_source() = MakeSequence(Fig::kDancer, 32);
-  req.set_actor_id("broken");
-  v1::RetargetResponse resp;
-  grpc::ClientContext ctx;
-  SetDeadline(&ctx);
-  auto s = stub->Retarget(&ctx, req, &resp);
+  auto s = RetargetDancerOnto(stub.get(), "broken");
   EXPECT_EQ(s.error_code(), grpc::DATA_LOSS) << s.error_message();
   EXPECT_EQ(s.error_message().rfind("actor_id", 0), 0u) << s.error_message();
   EXPECT_NE(s.error_message().find("\"broken\""), std::string::npos) << s.error_message();
@@ -923,10 +776,7 @@ TEST(DamagedStoreTest, CorruptProfileIsDataLossNamingTheActor) {
 
   v1::GetActorRequest get;
   get.set_actor_id("broken");
-  v1::GetActorResponse got;
-  grpc::ClientContext gctx;
-  SetDeadline(&gctx);
-  EXPECT_EQ(stub->GetActor(&gctx, get, &got).error_code(), grpc::DATA_LOSS);
+  EXPECT_EQ(Call(stub.get(), &Stub::GetActor, get).error_code(), grpc::DATA_LOSS);
 }
 
 // ---- Health during start-up ------------------------------------------------------------------

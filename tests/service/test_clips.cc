@@ -79,4 +79,20 @@ v1::KeypointSequence MakeCoco17Sequence(Figure figure, int frames) {
   return s;
 }
 
+v1::Codes ZeroCodes() {
+  v1::Codes c;
+  c.mutable_motion()->set_frames(24);
+  c.mutable_motion()->set_length(3);
+  c.mutable_motion()->mutable_values()->Resize(3 * 128, 0.f);
+  c.mutable_body()->Resize(256, 0.f);
+  c.mutable_view()->Resize(8, 0.f);
+  c.mutable_placement()->set_scale(300);
+  c.mutable_placement()->set_start_x(320);
+  c.mutable_placement()->set_start_y(300);
+  c.set_width(640);
+  c.set_height(480);
+  c.set_fps(30);
+  return c;
+}
+
 }  // namespace transmomo::testing

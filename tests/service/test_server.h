@@ -1,5 +1,7 @@
 // An in-process transmomo server on 127.0.0.1 (a free port) for the service tests, with a
-// random-weights model, plus client stubs on a loopback channel.
+// random-weights model, plus client stubs on a loopback channel and short-hands for the calls
+// the tests make again and again: a unary call with a deadline, a drained RenderView, creating
+// an actor, every page of ListActors, and a profile as the store holds it.
 #ifndef TRANSMOMO_TESTS_SERVICE_TEST_SERVER_H_
 #define TRANSMOMO_TESTS_SERVICE_TEST_SERVER_H_
 
@@ -7,8 +9,11 @@
 
 #include <memory>
 #include <string>
+#include <type_traits>
+#include <vector>
 
 #include "server/api/server.h"
+#include "server/common/actor_profile.h"
 #include "transmomo/v1/retargeter.grpc.pb.h"
 
 namespace transmomo::testing {
@@ -34,6 +39,43 @@ class TestServer {
 
 // A ClientContext deadline `seconds` from now.
 void SetDeadline(grpc::ClientContext* ctx, double seconds = 60);
+
+// The unary RPC `method` of `stub` (&v1::Retargeter::Stub::Encode, ...) with `request` and a
+// deadline `seconds` from now; the answer lands in *response where one is given. (The types
+// come from `method` alone, so that a nullptr response needs no cast.)
+template <typename Request, typename Response>
+grpc::Status Call(v1::Retargeter::Stub* stub,
+                  grpc::Status (v1::Retargeter::Stub::*method)(grpc::ClientContext*, const Request&,
+                                                               Response*),
+                  const std::common_type_t<Request>& request,
+                  std::common_type_t<Response>* response = nullptr, double seconds = 60) {
+  grpc::ClientContext ctx;
+  SetDeadline(&ctx, seconds);
+  Response ignored;
+  return (stub->*method)(&ctx, request, response != nullptr ? response : &ignored);
+}
+
+// Drains a RenderView stream started with `ctx`; returns its status and the frames read.
+grpc::Status ReadAll(v1::Retargeter::Stub* stub, grpc::ClientContext* ctx,
+                     const v1::RenderViewRequest& req, int* frames = nullptr);
+
+// Every message of a RenderView with a deadline `seconds` from now, into *out where one is
+// given; returns the stream's status.
+grpc::Status RenderAll(v1::Retargeter::Stub* stub, const v1::RenderViewRequest& req,
+                       std::vector<v1::RenderViewResponse>* out, double seconds = 60);
+
+// CreateActor of `id` from `sequence`; the answer lands in *out where one is given.
+grpc::Status CreateActor(v1::Retargeter::Stub* stub, const std::string& id,
+                         const v1::KeypointSequence& sequence, bool overwrite = false,
+                         v1::CreateActorResponse* out = nullptr);
+
+// Every page of ListActors with `page_size`, following the page tokens to the end. A failed
+// call fails the test (EXPECT) and ends the list.
+std::vector<v1::ListActorsResponse> ListActorPages(v1::Retargeter::Stub* stub, int page_size);
+
+// A profile as the store holds it, made without the model and without limb lengths (as a
+// server older than them stored it): zero codes of a 32-frame 640x480 clip at 30 fps.
+server::ActorProfile StoredProfile(const std::string& id, const std::string& model_version);
 
 }  // namespace transmomo::testing
 

@@ -43,6 +43,8 @@ namespace {
 constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
 constexpr float kInf = std::numeric_limits<float>::infinity();
 
+using Stub = v1::Retargeter::Stub;
+
 class ValidationTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() { model_ = new std::string(MakeTestModelFile()); }
@@ -54,17 +56,12 @@ class ValidationTest : public ::testing::Test {
     stub_ = server_->stub();
     // "existing": a usable actor without limb lengths (as an older server stored it);
     // "old-model": one made by another model.
-    server::ActorProfile p;
-    p.id = "existing";
-    p.body.assign(256, 0.f);
-    p.view.assign(8, 0.f);
-    p.placement = {300, 320, 300};
-    p.width = 640, p.height = 480, p.fps = 30, p.frames = 32;
-    p.model_version = server_->server().engine().model_version();
-    ASSERT_TRUE(server_->server().store().Put(p, false, nullptr).ok());
-    p.id = "old-model";
-    p.model_version = "some-other-model";
-    ASSERT_TRUE(server_->server().store().Put(p, false, nullptr).ok());
+    auto& store = server_->server().store();
+    ASSERT_TRUE(store
+                    .Put(StoredProfile("existing", server_->server().engine().model_version()),
+                         false, nullptr)
+                    .ok());
+    ASSERT_TRUE(store.Put(StoredProfile("old-model", "some-other-model"), false, nullptr).ok());
   }
 
   template <typename Request>
@@ -76,10 +73,7 @@ class ValidationTest : public ::testing::Test {
     *req.mutable_source() = MakeSequence(Figure::kDancer, 32);
     *req.mutable_target_sequence() = MakeSequence(Figure::kWalker, 32);
     edit(&req);
-    v1::RetargetResponse resp;
-    grpc::ClientContext ctx;
-    SetDeadline(&ctx);
-    return stub_->Retarget(&ctx, req, &resp);
+    return Call(stub_.get(), &Stub::Retarget, req);
   }
   grpc::Status Source(const Edit<v1::KeypointSequence>& edit) {
     return Retarget([&](auto* r) { edit(r->mutable_source()); });
@@ -88,34 +82,13 @@ class ValidationTest : public ::testing::Test {
     v1::EncodeRequest req;
     *req.mutable_sequence() = MakeSequence(Figure::kWalker, 32);
     edit(&req);
-    v1::EncodeResponse resp;
-    grpc::ClientContext ctx;
-    SetDeadline(&ctx);
-    return stub_->Encode(&ctx, req, &resp);
-  }
-  static v1::Codes ValidCodes() {
-    v1::Codes c;
-    c.mutable_motion()->set_frames(24);
-    c.mutable_motion()->set_length(3);
-    c.mutable_motion()->mutable_values()->Resize(3 * 128, 0.f);
-    c.mutable_body()->Resize(256, 0.f);
-    c.mutable_view()->Resize(8, 0.f);
-    c.mutable_placement()->set_scale(300);
-    c.mutable_placement()->set_start_x(320);
-    c.mutable_placement()->set_start_y(300);
-    c.set_width(640);
-    c.set_height(480);
-    c.set_fps(30);
-    return c;
+    return Call(stub_.get(), &Stub::Encode, req);
   }
   grpc::Status Decode(const Edit<v1::DecodeRequest>& edit) {
     v1::DecodeRequest req;
-    *req.mutable_codes() = ValidCodes();
+    *req.mutable_codes() = ZeroCodes();
     edit(&req);
-    v1::DecodeResponse resp;
-    grpc::ClientContext ctx;
-    SetDeadline(&ctx);
-    return stub_->Decode(&ctx, req, &resp);
+    return Call(stub_.get(), &Stub::Decode, req);
   }
   grpc::Status Codes(const Edit<v1::Codes>& edit) {
     return Decode([&](auto* r) { edit(r->mutable_codes()); });
@@ -126,47 +99,29 @@ class ValidationTest : public ::testing::Test {
     req.set_width(64);
     req.set_height(48);
     edit(&req);
-    grpc::ClientContext ctx;
-    SetDeadline(&ctx);
-    auto reader = stub_->RenderView(&ctx, req);
-    v1::RenderViewResponse msg;
-    while (reader->Read(&msg)) {
-    }
-    return reader->Finish();
+    return RenderAll(stub_.get(), req, nullptr);
   }
   grpc::Status CreateActor(const Edit<v1::CreateActorRequest>& edit) {
     v1::CreateActorRequest req;
     req.set_actor_id("new-actor");
     *req.mutable_sequence() = MakeSequence(Figure::kWalker, 32);
     edit(&req);
-    v1::CreateActorResponse resp;
-    grpc::ClientContext ctx;
-    SetDeadline(&ctx);
-    return stub_->CreateActor(&ctx, req, &resp);
+    return Call(stub_.get(), &Stub::CreateActor, req);
   }
   grpc::Status GetActor(const std::string& id) {
     v1::GetActorRequest req;
     req.set_actor_id(id);
-    v1::GetActorResponse resp;
-    grpc::ClientContext ctx;
-    SetDeadline(&ctx);
-    return stub_->GetActor(&ctx, req, &resp);
+    return Call(stub_.get(), &Stub::GetActor, req);
   }
   grpc::Status DeleteActor(const std::string& id) {
     v1::DeleteActorRequest req;
     req.set_actor_id(id);
-    v1::DeleteActorResponse resp;
-    grpc::ClientContext ctx;
-    SetDeadline(&ctx);
-    return stub_->DeleteActor(&ctx, req, &resp);
+    return Call(stub_.get(), &Stub::DeleteActor, req);
   }
   grpc::Status ListActors(const Edit<v1::ListActorsRequest>& edit) {
     v1::ListActorsRequest req;
     edit(&req);
-    v1::ListActorsResponse resp;
-    grpc::ClientContext ctx;
-    SetDeadline(&ctx);
-    return stub_->ListActors(&ctx, req, &resp);
+    return Call(stub_.get(), &Stub::ListActors, req);
   }
 
   static std::string* model_;
@@ -503,7 +458,7 @@ TEST_F(ValidationTest, EveryRuleNamesTheFieldAndTheFix) {
       {"blend motion invalid",
        [&] {
          return Decode([](auto* r) {
-           *r->mutable_blend_with()->mutable_motion() = ValidCodes().motion();
+           *r->mutable_blend_with()->mutable_motion() = ZeroCodes().motion();
            r->mutable_blend_with()->mutable_motion()->set_frames(0);
          });
        },
