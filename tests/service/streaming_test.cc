@@ -48,19 +48,26 @@ int64_t WaitUntilStable(F value, std::chrono::milliseconds quiet) {
 class StreamingTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() { model_ = new std::string(MakeTestModelFile()); }
-  void SetUp() override { server_ = std::make_unique<TestServer>(TestServerOptions(*model_)); }
+  void SetUp() override {
+    server_ = std::make_unique<TestServer>(TestServerOptions(*model_));
+    stub_ = v1::Retargeter::NewStub(server_->channel(SmallWindows()));
+  }
   int64_t Streamed() { return server_->server().service().counters().frames_streamed.load(); }
+  // Starts BigRender() on a small-window channel with ctx_, a 120 s deadline.
+  std::unique_ptr<grpc::ClientReader<v1::RenderViewResponse>> StartBigRender() {
+    SetDeadline(&ctx_, 120);
+    return stub_->RenderView(&ctx_, BigRender());
+  }
 
   static std::string* model_;
   std::unique_ptr<TestServer> server_;
+  std::unique_ptr<v1::Retargeter::Stub> stub_;
+  grpc::ClientContext ctx_;
 };
 std::string* StreamingTest::model_ = nullptr;
 
 TEST_F(StreamingTest, SlowReaderHoldsTheServerBack) {
-  auto stub = v1::Retargeter::NewStub(server_->channel(SmallWindows()));
-  grpc::ClientContext ctx;
-  SetDeadline(&ctx, 120);
-  auto reader = stub->RenderView(&ctx, BigRender());
+  auto reader = StartBigRender();
   v1::RenderViewResponse msg;
   ASSERT_TRUE(reader->Read(&msg));
   const size_t frame_bytes = msg.png().size();
@@ -89,13 +96,10 @@ TEST_F(StreamingTest, SlowReaderHoldsTheServerBack) {
 }
 
 TEST_F(StreamingTest, CancellationStopsTheServer) {
-  auto stub = v1::Retargeter::NewStub(server_->channel(SmallWindows()));
-  grpc::ClientContext ctx;
-  SetDeadline(&ctx, 120);
-  auto reader = stub->RenderView(&ctx, BigRender());
+  auto reader = StartBigRender();
   v1::RenderViewResponse msg;
   for (int i = 0; i < 5; ++i) ASSERT_TRUE(reader->Read(&msg));
-  ctx.TryCancel();
+  ctx_.TryCancel();
   while (reader->Read(&msg)) {
   }
   EXPECT_EQ(reader->Finish().error_code(), grpc::CANCELLED);
