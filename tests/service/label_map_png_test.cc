@@ -133,36 +133,43 @@ TEST(LabelMapBlendTest, IntegerBlendIsAddWeightedForEveryValue) {
   }
 }
 
+// A label map format: its two drawing calls (render/label_map.h) and the literal drawing they
+// must equal.
+struct LabelMapFormat {
+  cv::Mat (*render)(const float* pose, const Canvas& canvas);
+  void (*render_into)(const float* pose, const Canvas& canvas, cv::Mat* image);
+  cv::Mat (*reference)(const float* pose, const Canvas& canvas);
+};
+
+// Every pose of RandomPoses(40, 640, 480, seed), drawn at w x h both into a new image and into
+// *reused, is the literal drawing, pixel for pixel.
+void ExpectLiteralDrawings(const LabelMapFormat& format, int w, int h, int seed, cv::Mat* reused) {
+  const Canvas canvas = CanvasFor(640, 480, w, h);
+  int frame = 0;
+  for (const auto& pose : RandomPoses(40, 640, 480, seed)) {
+    const cv::Mat expected = format.reference(pose.data(), canvas);
+    EXPECT_EQ(DifferentPixels(format.render(pose.data(), canvas), expected), 0)
+        << w << "x" << h << " pose " << frame;
+    format.render_into(pose.data(), canvas, reused);
+    EXPECT_EQ(DifferentPixels(*reused, expected), 0) << w << "x" << h << " pose " << frame;
+    ++frame;
+  }
+}
+
 TEST(LabelMapEquivalenceTest, EdnIsTheLiteralDrawing) {
   for (const auto& [w, h] : {std::pair{512, 512}, std::pair{1024, 512}, std::pair{64, 96},
                              std::pair{37, 211}, std::pair{16, 16}}) {
-    const Canvas canvas = CanvasFor(640, 480, w, h);
-    cv::Mat reused;  // drawn into again and again, across sizes
-    int frame = 0;
-    for (const auto& pose : RandomPoses(40, 640, 480, 7 + w)) {
-      const cv::Mat expected = ReferenceEdn(pose.data(), canvas);
-      EXPECT_EQ(DifferentPixels(RenderEdnLabelMap(pose.data(), canvas), expected), 0)
-          << w << "x" << h << " pose " << frame;
-      RenderEdnLabelMap(pose.data(), canvas, &reused);
-      EXPECT_EQ(DifferentPixels(reused, expected), 0) << w << "x" << h << " pose " << frame;
-      ++frame;
-    }
+    cv::Mat reused;  // drawn into again and again, across the poses
+    ExpectLiteralDrawings({RenderEdnLabelMap, RenderEdnLabelMap, ReferenceEdn}, w, h, 7 + w,
+                          &reused);
   }
 }
 
 TEST(LabelMapEquivalenceTest, ClassIndexIsTheLiteralDrawing) {
-  cv::Mat reused;
+  cv::Mat reused;  // drawn into again and again, across sizes
   for (const auto& [w, h] : {std::pair{512, 512}, std::pair{1024, 512}, std::pair{37, 211}}) {
-    const Canvas canvas = CanvasFor(640, 480, w, h);
-    int frame = 0;
-    for (const auto& pose : RandomPoses(40, 640, 480, 11 + w)) {
-      const cv::Mat expected = ReferenceClassIndex(pose.data(), canvas);
-      EXPECT_EQ(DifferentPixels(RenderClassIndexMap(pose.data(), canvas), expected), 0)
-          << w << "x" << h << " pose " << frame;
-      RenderClassIndexMap(pose.data(), canvas, &reused);
-      EXPECT_EQ(DifferentPixels(reused, expected), 0) << w << "x" << h << " pose " << frame;
-      ++frame;
-    }
+    ExpectLiteralDrawings({RenderClassIndexMap, RenderClassIndexMap, ReferenceClassIndex}, w, h,
+                          11 + w, &reused);
   }
 }
 
