@@ -18,6 +18,7 @@
 #include <set>
 #include <sstream>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "absl/strings/ascii.h"
@@ -368,6 +369,19 @@ class AuthTest : public ::testing::Test {
     if (!key.empty()) ctx->AddMetadata("authorization", "Bearer " + key);
   }
 
+  // The unary RPC `method` with `req`, called with `key` (WithKey); the answer lands in *resp
+  // where one is given.
+  template <typename Request, typename Response>
+  static grpc::Status CallAs(
+      const std::string& key,
+      grpc::Status (v1::Retargeter::Stub::*method)(grpc::ClientContext*, const Request&, Response*),
+      const std::common_type_t<Request>& req, std::common_type_t<Response>* resp = nullptr) {
+    grpc::ClientContext ctx;
+    WithKey(&ctx, key);
+    Response ignored;
+    return (server_->stub().get()->*method)(&ctx, req, resp != nullptr ? resp : &ignored);
+  }
+
   static grpc::Status CreateActor(const std::string& key, const std::string& id, Figure figure,
                                   int frames, bool overwrite = false,
                                   v1::CreateActorResponse* out = nullptr) {
@@ -375,22 +389,15 @@ class AuthTest : public ::testing::Test {
     req.set_actor_id(id);
     *req.mutable_sequence() = MakeSequence(figure, frames);
     req.set_overwrite(overwrite);
-    grpc::ClientContext ctx;
-    WithKey(&ctx, key);
-    v1::CreateActorResponse resp;
-    grpc::Status s = server_->stub()->CreateActor(&ctx, req, &resp);
-    if (out != nullptr) *out = resp;
-    return s;
+    return CallAs(key, &v1::Retargeter::Stub::CreateActor, req, out);
   }
 
   static grpc::Status GetActor(const std::string& key, const std::string& id,
                                v1::ActorProfile* out = nullptr) {
     v1::GetActorRequest req;
     req.set_actor_id(id);
-    grpc::ClientContext ctx;
-    WithKey(&ctx, key);
     v1::GetActorResponse resp;
-    grpc::Status s = server_->stub()->GetActor(&ctx, req, &resp);
+    grpc::Status s = CallAs(key, &v1::Retargeter::Stub::GetActor, req, &resp);
     if (out != nullptr) *out = resp.profile();
     return s;
   }
@@ -398,20 +405,14 @@ class AuthTest : public ::testing::Test {
   static grpc::Status DeleteActor(const std::string& key, const std::string& id) {
     v1::DeleteActorRequest req;
     req.set_actor_id(id);
-    grpc::ClientContext ctx;
-    WithKey(&ctx, key);
-    v1::DeleteActorResponse resp;
-    return server_->stub()->DeleteActor(&ctx, req, &resp);
+    return CallAs(key, &v1::Retargeter::Stub::DeleteActor, req);
   }
 
   static grpc::Status RetargetOnto(const std::string& key, const std::string& id) {
     v1::RetargetRequest req;
     *req.mutable_source() = MakeSequence(Figure::kDancer, 16);
     req.set_actor_id(id);
-    grpc::ClientContext ctx;
-    WithKey(&ctx, key);
-    v1::RetargetResponse resp;
-    return server_->stub()->Retarget(&ctx, req, &resp);
+    return CallAs(key, &v1::Retargeter::Stub::Retarget, req);
   }
 
   static grpc::Status RenderOnto(const std::string& key, const std::string& id, int* frames) {
@@ -438,10 +439,8 @@ class AuthTest : public ::testing::Test {
       v1::ListActorsRequest req;
       req.set_page_size(page_size);
       req.set_page_token(token);
-      grpc::ClientContext ctx;
-      WithKey(&ctx, key);
       v1::ListActorsResponse resp;
-      const grpc::Status s = server_->stub()->ListActors(&ctx, req, &resp);
+      const grpc::Status s = CallAs(key, &v1::Retargeter::Stub::ListActors, req, &resp);
       EXPECT_TRUE(s.ok()) << s.error_message();
       if (!s.ok()) break;
       for (const auto& p : resp.actors()) all.push_back(p);

@@ -67,13 +67,20 @@ class ValidationTest : public ::testing::Test {
   template <typename Request>
   using Edit = std::function<void(Request*)>;
 
+  // Sends `req` changed by `edit` with the unary RPC `method`; returns the status.
+  template <typename Request, typename Response>
+  grpc::Status Send(grpc::Status (Stub::*method)(grpc::ClientContext*, const Request&, Response*),
+                    Request req, const Edit<Request>& edit) {
+    edit(&req);
+    return Call(stub_.get(), method, req);
+  }
+
   // Each sends its RPC's base request (valid) changed by `edit` and returns the status.
   grpc::Status Retarget(const Edit<v1::RetargetRequest>& edit) {
     v1::RetargetRequest req;
     *req.mutable_source() = MakeSequence(Figure::kDancer, 32);
     *req.mutable_target_sequence() = MakeSequence(Figure::kWalker, 32);
-    edit(&req);
-    return Call(stub_.get(), &Stub::Retarget, req);
+    return Send(&Stub::Retarget, req, edit);
   }
   grpc::Status Source(const Edit<v1::KeypointSequence>& edit) {
     return Retarget([&](auto* r) { edit(r->mutable_source()); });
@@ -81,14 +88,12 @@ class ValidationTest : public ::testing::Test {
   grpc::Status Encode(const Edit<v1::EncodeRequest>& edit) {
     v1::EncodeRequest req;
     *req.mutable_sequence() = MakeSequence(Figure::kWalker, 32);
-    edit(&req);
-    return Call(stub_.get(), &Stub::Encode, req);
+    return Send(&Stub::Encode, req, edit);
   }
   grpc::Status Decode(const Edit<v1::DecodeRequest>& edit) {
     v1::DecodeRequest req;
     *req.mutable_codes() = ZeroCodes();
-    edit(&req);
-    return Call(stub_.get(), &Stub::Decode, req);
+    return Send(&Stub::Decode, req, edit);
   }
   grpc::Status Codes(const Edit<v1::Codes>& edit) {
     return Decode([&](auto* r) { edit(r->mutable_codes()); });
@@ -105,8 +110,7 @@ class ValidationTest : public ::testing::Test {
     v1::CreateActorRequest req;
     req.set_actor_id("new-actor");
     *req.mutable_sequence() = MakeSequence(Figure::kWalker, 32);
-    edit(&req);
-    return Call(stub_.get(), &Stub::CreateActor, req);
+    return Send(&Stub::CreateActor, req, edit);
   }
   grpc::Status GetActor(const std::string& id) {
     v1::GetActorRequest req;
@@ -119,9 +123,7 @@ class ValidationTest : public ::testing::Test {
     return Call(stub_.get(), &Stub::DeleteActor, req);
   }
   grpc::Status ListActors(const Edit<v1::ListActorsRequest>& edit) {
-    v1::ListActorsRequest req;
-    edit(&req);
-    return Call(stub_.get(), &Stub::ListActors, req);
+    return Send(&Stub::ListActors, v1::ListActorsRequest(), edit);
   }
 
   static std::string* model_;
