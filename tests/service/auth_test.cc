@@ -434,19 +434,14 @@ class AuthTest : public ::testing::Test {
   static std::vector<v1::ActorProfile> ListAll(const std::string& key, int page_size,
                                                std::vector<std::string>* tokens = nullptr) {
     std::vector<v1::ActorProfile> all;
-    std::string token;
-    do {
-      v1::ListActorsRequest req;
-      req.set_page_size(page_size);
-      req.set_page_token(token);
-      v1::ListActorsResponse resp;
-      const grpc::Status s = CallAs(key, &v1::Retargeter::Stub::ListActors, req, &resp);
-      EXPECT_TRUE(s.ok()) << s.error_message();
-      if (!s.ok()) break;
-      for (const auto& p : resp.actors()) all.push_back(p);
-      token = resp.next_page_token();
+    const auto list = [&key](const v1::ListActorsRequest& req, v1::ListActorsResponse* resp) {
+      return CallAs(key, &v1::Retargeter::Stub::ListActors, req, resp);
+    };
+    for (const auto& page : ListActorPages(list, page_size)) {
+      for (const auto& p : page.actors()) all.push_back(p);
+      const std::string& token = page.next_page_token();
       if (tokens != nullptr && !token.empty()) tokens->push_back(token);
-    } while (!token.empty());
+    }
     return all;
   }
 

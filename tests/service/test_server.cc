@@ -81,6 +81,14 @@ grpc::Status CreateActor(v1::Retargeter::Stub* stub, const std::string& id,
 }
 
 std::vector<v1::ListActorsResponse> ListActorPages(v1::Retargeter::Stub* stub, int page_size) {
+  return ListActorPages(
+      [stub](const v1::ListActorsRequest& req, v1::ListActorsResponse* resp) {
+        return Call(stub, &v1::Retargeter::Stub::ListActors, req, resp);
+      },
+      page_size);
+}
+
+std::vector<v1::ListActorsResponse> ListActorPages(const ListActorsCall& list, int page_size) {
   std::vector<v1::ListActorsResponse> pages;
   std::string token;
   do {
@@ -88,7 +96,7 @@ std::vector<v1::ListActorsResponse> ListActorPages(v1::Retargeter::Stub* stub, i
     req.set_page_size(page_size);
     req.set_page_token(token);
     v1::ListActorsResponse resp;
-    const grpc::Status s = Call(stub, &v1::Retargeter::Stub::ListActors, req, &resp);
+    const grpc::Status s = list(req, &resp);
     EXPECT_TRUE(s.ok()) << "ListActors: " << s.error_message();
     if (!s.ok()) break;
     token = resp.next_page_token();

@@ -7,6 +7,7 @@
 
 #include <grpcpp/grpcpp.h>
 
+#include <functional>
 #include <memory>
 #include <string>
 #include <type_traits>
@@ -69,8 +70,12 @@ grpc::Status CreateActor(v1::Retargeter::Stub* stub, const std::string& id,
                          const v1::KeypointSequence& sequence, bool overwrite = false,
                          v1::CreateActorResponse* out = nullptr);
 
-// Every page of ListActors with `page_size`, following the page tokens to the end. A failed
-// call fails the test (EXPECT) and ends the list.
+// Every page of ListActors with `page_size`, following the page tokens to the end, each page
+// asked for with `list` (or with Call on `stub`). A failed call fails the test (EXPECT) and
+// ends the list.
+using ListActorsCall =
+    std::function<grpc::Status(const v1::ListActorsRequest&, v1::ListActorsResponse*)>;
+std::vector<v1::ListActorsResponse> ListActorPages(const ListActorsCall& list, int page_size);
 std::vector<v1::ListActorsResponse> ListActorPages(v1::Retargeter::Stub* stub, int page_size);
 
 // A profile as the store holds it, made without the model and without limb lengths (as a
