@@ -18,6 +18,7 @@
 #include <set>
 #include <sstream>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "absl/strings/ascii.h"
@@ -299,53 +300,29 @@ struct Rpc {
   std::function<grpc::Status(v1::Retargeter::Stub*, grpc::ClientContext*)> call;
 };
 
+// The unary RPC `method` as an Rpc named `name`.
+template <typename Request, typename Response>
+Rpc UnaryRpc(const char* name,
+             grpc::Status (v1::Retargeter::Stub::*method)(grpc::ClientContext*, const Request&,
+                                                          Response*)) {
+  return {name, [method](v1::Retargeter::Stub* s, grpc::ClientContext* c) {
+            Response r;
+            return (s->*method)(c, Request(), &r);
+          }};
+}
+
 std::vector<Rpc> AllRpcs() {
   using Stub = v1::Retargeter::Stub;
-  using Ctx = grpc::ClientContext;
   return {
-      {"Encode",
-       [](Stub* s, Ctx* c) {
-         v1::EncodeResponse r;
-         return s->Encode(c, v1::EncodeRequest(), &r);
-       }},
-      {"Decode",
-       [](Stub* s, Ctx* c) {
-         v1::DecodeResponse r;
-         return s->Decode(c, v1::DecodeRequest(), &r);
-       }},
-      {"Retarget",
-       [](Stub* s, Ctx* c) {
-         v1::RetargetResponse r;
-         return s->Retarget(c, v1::RetargetRequest(), &r);
-       }},
+      UnaryRpc("Encode", &Stub::Encode),
+      UnaryRpc("Decode", &Stub::Decode),
+      UnaryRpc("Retarget", &Stub::Retarget),
       {"RenderView",
-       [](Stub* s, Ctx* c) {
-         auto reader = s->RenderView(c, v1::RenderViewRequest());
-         v1::RenderViewResponse msg;
-         while (reader->Read(&msg)) {
-         }
-         return reader->Finish();
-       }},
-      {"CreateActor",
-       [](Stub* s, Ctx* c) {
-         v1::CreateActorResponse r;
-         return s->CreateActor(c, v1::CreateActorRequest(), &r);
-       }},
-      {"GetActor",
-       [](Stub* s, Ctx* c) {
-         v1::GetActorResponse r;
-         return s->GetActor(c, v1::GetActorRequest(), &r);
-       }},
-      {"ListActors",
-       [](Stub* s, Ctx* c) {
-         v1::ListActorsResponse r;
-         return s->ListActors(c, v1::ListActorsRequest(), &r);
-       }},
-      {"DeleteActor",
-       [](Stub* s, Ctx* c) {
-         v1::DeleteActorResponse r;
-         return s->DeleteActor(c, v1::DeleteActorRequest(), &r);
-       }},
+       [](Stub* s, grpc::ClientContext* c) { return ReadAll(s, c, v1::RenderViewRequest()); }},
+      UnaryRpc("CreateActor", &Stub::CreateActor),
+      UnaryRpc("GetActor", &Stub::GetActor),
+      UnaryRpc("ListActors", &Stub::ListActors),
+      UnaryRpc("DeleteActor", &Stub::DeleteActor),
   };
 }
 
@@ -392,6 +369,19 @@ class AuthTest : public ::testing::Test {
     if (!key.empty()) ctx->AddMetadata("authorization", "Bearer " + key);
   }
 
+  // The unary RPC `method` with `req`, called with `key` (WithKey); the answer lands in *resp
+  // where one is given.
+  template <typename Request, typename Response>
+  static grpc::Status CallAs(
+      const std::string& key,
+      grpc::Status (v1::Retargeter::Stub::*method)(grpc::ClientContext*, const Request&, Response*),
+      const std::common_type_t<Request>& req, std::common_type_t<Response>* resp = nullptr) {
+    grpc::ClientContext ctx;
+    WithKey(&ctx, key);
+    Response ignored;
+    return (server_->stub().get()->*method)(&ctx, req, resp != nullptr ? resp : &ignored);
+  }
+
   static grpc::Status CreateActor(const std::string& key, const std::string& id, Figure figure,
                                   int frames, bool overwrite = false,
                                   v1::CreateActorResponse* out = nullptr) {
@@ -399,22 +389,15 @@ class AuthTest : public ::testing::Test {
     req.set_actor_id(id);
     *req.mutable_sequence() = MakeSequence(figure, frames);
     req.set_overwrite(overwrite);
-    grpc::ClientContext ctx;
-    WithKey(&ctx, key);
-    v1::CreateActorResponse resp;
-    grpc::Status s = server_->stub()->CreateActor(&ctx, req, &resp);
-    if (out != nullptr) *out = resp;
-    return s;
+    return CallAs(key, &v1::Retargeter::Stub::CreateActor, req, out);
   }
 
   static grpc::Status GetActor(const std::string& key, const std::string& id,
                                v1::ActorProfile* out = nullptr) {
     v1::GetActorRequest req;
     req.set_actor_id(id);
-    grpc::ClientContext ctx;
-    WithKey(&ctx, key);
     v1::GetActorResponse resp;
-    grpc::Status s = server_->stub()->GetActor(&ctx, req, &resp);
+    grpc::Status s = CallAs(key, &v1::Retargeter::Stub::GetActor, req, &resp);
     if (out != nullptr) *out = resp.profile();
     return s;
   }
@@ -422,20 +405,14 @@ class AuthTest : public ::testing::Test {
   static grpc::Status DeleteActor(const std::string& key, const std::string& id) {
     v1::DeleteActorRequest req;
     req.set_actor_id(id);
-    grpc::ClientContext ctx;
-    WithKey(&ctx, key);
-    v1::DeleteActorResponse resp;
-    return server_->stub()->DeleteActor(&ctx, req, &resp);
+    return CallAs(key, &v1::Retargeter::Stub::DeleteActor, req);
   }
 
   static grpc::Status RetargetOnto(const std::string& key, const std::string& id) {
     v1::RetargetRequest req;
     *req.mutable_source() = MakeSequence(Figure::kDancer, 16);
     req.set_actor_id(id);
-    grpc::ClientContext ctx;
-    WithKey(&ctx, key);
-    v1::RetargetResponse resp;
-    return server_->stub()->Retarget(&ctx, req, &resp);
+    return CallAs(key, &v1::Retargeter::Stub::Retarget, req);
   }
 
   static grpc::Status RenderOnto(const std::string& key, const std::string& id, int* frames) {
@@ -457,21 +434,14 @@ class AuthTest : public ::testing::Test {
   static std::vector<v1::ActorProfile> ListAll(const std::string& key, int page_size,
                                                std::vector<std::string>* tokens = nullptr) {
     std::vector<v1::ActorProfile> all;
-    std::string token;
-    do {
-      v1::ListActorsRequest req;
-      req.set_page_size(page_size);
-      req.set_page_token(token);
-      grpc::ClientContext ctx;
-      WithKey(&ctx, key);
-      v1::ListActorsResponse resp;
-      const grpc::Status s = server_->stub()->ListActors(&ctx, req, &resp);
-      EXPECT_TRUE(s.ok()) << s.error_message();
-      if (!s.ok()) break;
-      for (const auto& p : resp.actors()) all.push_back(p);
-      token = resp.next_page_token();
+    const auto list = [&key](const v1::ListActorsRequest& req, v1::ListActorsResponse* resp) {
+      return CallAs(key, &v1::Retargeter::Stub::ListActors, req, resp);
+    };
+    for (const auto& page : ListActorPages(list, page_size)) {
+      for (const auto& p : page.actors()) all.push_back(p);
+      const std::string& token = page.next_page_token();
       if (tokens != nullptr && !token.empty()) tokens->push_back(token);
-    } while (!token.empty());
+    }
     return all;
   }
 

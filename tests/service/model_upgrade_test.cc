@@ -27,22 +27,15 @@ v1::KeypointSequence ActorClip(const std::string& id) {
   return MakeSequence(id.rfind("bob", 0) == 0 ? Figure::kDancer : Figure::kWalker, 40);
 }
 
+using Stub = v1::Retargeter::Stub;
+
 grpc::Status Create(TestServer& server, const std::string& id, bool overwrite = false) {
-  v1::CreateActorRequest req;
-  req.set_actor_id(id);
-  *req.mutable_sequence() = ActorClip(id);
-  req.set_overwrite(overwrite);
-  v1::CreateActorResponse resp;
-  grpc::ClientContext ctx;
-  SetDeadline(&ctx);
-  return server.stub()->CreateActor(&ctx, req, &resp);
+  return CreateActor(server.stub().get(), id, ActorClip(id), overwrite);
 }
 
 grpc::Status Retarget(TestServer& server, const v1::RetargetRequest& req,
                       v1::RetargetResponse* resp) {
-  grpc::ClientContext ctx;
-  SetDeadline(&ctx);
-  return server.stub()->Retarget(&ctx, req, resp);
+  return Call(server.stub().get(), &Stub::Retarget, req, resp);
 }
 
 v1::RetargetRequest OntoActor(const std::string& id) {
@@ -56,9 +49,7 @@ std::string ModelOf(TestServer& server, const std::string& id) {
   v1::GetActorRequest req;
   req.set_actor_id(id);
   v1::GetActorResponse resp;
-  grpc::ClientContext ctx;
-  SetDeadline(&ctx);
-  if (!server.stub()->GetActor(&ctx, req, &resp).ok()) return "(none)";
+  if (!Call(server.stub().get(), &Stub::GetActor, req, &resp).ok()) return "(none)";
   return resp.profile().model_version();
 }
 
