@@ -17,9 +17,7 @@ source "$root/scripts/lib/server.sh"
 check_setup rolling-restart
 # shellcheck source=lib/replicas.sh
 source "$root/scripts/lib/replicas.sh"
-trap stop_all EXIT
-start_redis
-for i in 0 1 2; do start_replica "$i"; done
+start_replicas 3
 echo "rolling-restart: redis on $redis_port, replicas on ${ports[*]} (logs in $work)"
 
 "$bin/transmomo" --server "$(replicas_target)" bench "$root/examples/dancer.json" \

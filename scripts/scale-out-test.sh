@@ -16,9 +16,7 @@ source "$root/scripts/lib/server.sh"
 check_setup scale-out
 # shellcheck source=lib/replicas.sh
 source "$root/scripts/lib/replicas.sh"
-trap stop_all EXIT
-start_redis
-for i in 0 1 2; do start_replica "$i"; done
+start_replicas 3
 replica2_pid="${replica_pids[1]}"
 echo "scale-out: redis on $redis_port, replicas on ${ports[*]} (logs in $work)"
 

@@ -5,6 +5,7 @@
 #                        ${metrics_ports[I]} (both picked on first start and kept on restarts),
 #                        sharing that Redis, one slot; its pid in ${replica_pids[I]} and $pids
 #   served_calls I M     the OK calls of method M replica I has answered (its /metrics)
+#   start_replicas N     start_redis, then replicas 0..N-1, all stopped when the script exits
 #   replicas_target      the client's --server value for every replica
 # Logs land in $work/redis.log and $work/serverI.log (appended across restarts).
 pids=()
@@ -50,6 +51,13 @@ alt = r'transmomo_rpc_total\{[^}]*method="%s"[^}]*code="OK"[^}]*\} (\S+)' % sys.
 values = re.findall(pattern, text) + re.findall(alt, text)
 print(int(float(values[0])) if values else 0)
 PY
+}
+
+start_replicas() {
+  trap stop_all EXIT
+  start_redis
+  local i
+  for ((i = 0; i < $1; ++i)); do start_replica "$i"; done
 }
 
 replicas_target() {

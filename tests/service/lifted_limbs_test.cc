@@ -14,6 +14,7 @@
 #include "absl/strings/str_cat.h"
 #include "model/skeleton.h"
 #include "server/store/profile_codec.h"
+#include "tests/service/shared_server_test.h"
 #include "tests/service/test_clips.h"
 #include "tests/service/test_model.h"
 #include "tests/service/test_server.h"
@@ -64,14 +65,8 @@ float LimbLength(const std::vector<float>& xy, int frame, const Limb& limb) {
                     p[2 * limb.child + 1] - p[2 * limb.parent + 1]);
 }
 
-class LiftedLimbsTest : public ::testing::Test {
+class LiftedLimbsTest : public FreshServerTest {
  protected:
-  static void SetUpTestSuite() { model_ = new std::string(MakeTestModelFile()); }
-  void SetUp() override {
-    server_ = std::make_unique<TestServer>(TestServerOptions(*model_));
-    stub_ = server_->stub();
-  }
-
   grpc::Status CreateActor(const std::string& id, const v1::KeypointSequence& seq,
                            v1::CreateActorResponse* out = nullptr) {
     return transmomo::testing::CreateActor(stub_.get(), id, seq, /*overwrite=*/false, out);
@@ -98,12 +93,7 @@ class LiftedLimbsTest : public ::testing::Test {
   grpc::Status Render(const v1::RenderViewRequest& req, std::vector<v1::RenderViewResponse>* out) {
     return RenderAll(stub_.get(), req, out);
   }
-
-  static std::string* model_;
-  std::unique_ptr<TestServer> server_;
-  std::unique_ptr<v1::Retargeter::Stub> stub_;
 };
-std::string* LiftedLimbsTest::model_ = nullptr;
 
 TEST_F(LiftedLimbsTest, CreateActorStoresEightPositiveLimbLengths) {
   v1::CreateActorResponse created;
@@ -263,6 +253,7 @@ TEST_F(LiftedLimbsTest, ActorStoredBeforeTheLiftGeometryFallsBackOrNeedsCreating
   auto old = server_->server().store().Get("veteran");
   ASSERT_TRUE(old.ok());
   old->lift = {};
+  old->keypoints.clear();  // nor the keypoints (model_upgrade_test.cc: with them it is made again)
   ASSERT_TRUE(server_->server().store().Put(*old, /*overwrite=*/true, nullptr).ok());
   v1::RetargetRequest req;
   *req.mutable_source() = MakeSequence(Fig::kDancer, 32);
@@ -407,6 +398,7 @@ TEST_F(LiftedLimbsTest, ActorStoredBeforeLimbLengthsNeedsCreatingAgain) {
   ASSERT_TRUE(bytes.ok()) << bytes.status();
   nlohmann::json old = nlohmann::json::parse(*bytes);
   ASSERT_EQ(old.erase("limb_lengths_f32le"), 1u);
+  ASSERT_EQ(old.erase("keypoints_b64"), 1u);  // nor keypoints, which came after them
   auto decoded = server::DecodeProfile("veteran", old.dump());
   ASSERT_TRUE(decoded.ok()) << decoded.status();
   EXPECT_TRUE(decoded->limb_lengths.empty());

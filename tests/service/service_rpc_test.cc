@@ -24,6 +24,7 @@
 #include "grpc/health/v1/health.grpc.pb.h"
 #include "render/png.h"
 #include "server/engine/slot_pool.h"
+#include "tests/service/shared_server_test.h"
 #include "tests/service/test_clips.h"
 #include "tests/service/test_model.h"
 #include "tests/service/test_server.h"
@@ -70,24 +71,13 @@ grpc::Status RetargetDancerOnto(Stub* stub, const std::string& actor_id) {
   return Call(stub, &Stub::Retarget, req);
 }
 
-class ServiceTest : public ::testing::Test {
+class ServiceTest : public FreshServerTest {
  protected:
-  static void SetUpTestSuite() { model_ = new std::string(MakeTestModelFile()); }
-  void SetUp() override {
-    server_ = std::make_unique<TestServer>(TestServerOptions(*model_));
-    stub_ = server_->stub();
-  }
-
   grpc::Status CreateActor(const std::string& id, Fig fig, bool overwrite = false,
                            v1::CreateActorResponse* out = nullptr) {
     return transmomo::testing::CreateActor(stub_.get(), id, MakeSequence(fig, 48), overwrite, out);
   }
-
-  static std::string* model_;
-  std::unique_ptr<TestServer> server_;
-  std::unique_ptr<v1::Retargeter::Stub> stub_;
 };
-std::string* ServiceTest::model_ = nullptr;
 
 TEST_F(ServiceTest, HealthIsServingAfterWarmUp) {
   auto health = grpc::health::v1::Health::NewStub(server_->channel());

@@ -1,11 +1,13 @@
-// SharedServerTest: a GoogleTest fixture whose suite shares one in-process server
-// (TestServerOptions: memory store, one slot) on a random-weights model file, both made once
-// per suite. Derive a suite from it and reach the server through server_.
+// GoogleTest fixtures with in-process servers (TestServerOptions: memory store, one slot) on a
+// random-weights model file made once per suite:
+//   SharedServerTest  one server for the whole suite (server_)
+//   FreshServerTest   a new server, and a stub on it, for every test (server_, stub_)
 #ifndef TRANSMOMO_TESTS_SERVICE_SHARED_SERVER_TEST_H_
 #define TRANSMOMO_TESTS_SERVICE_SHARED_SERVER_TEST_H_
 
 #include <gtest/gtest.h>
 
+#include <memory>
 #include <string>
 
 #include "tests/service/test_model.h"
@@ -28,6 +30,23 @@ class SharedServerTest : public ::testing::Test {
 
   static inline std::string* model_ = nullptr;  // the model file's path
   static inline TestServer* server_ = nullptr;
+};
+
+class FreshServerTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() { model_ = new std::string(MakeTestModelFile()); }
+  static void TearDownTestSuite() {
+    delete model_;
+    model_ = nullptr;
+  }
+  void SetUp() override {
+    server_ = std::make_unique<TestServer>(TestServerOptions(*model_));
+    stub_ = server_->stub();
+  }
+
+  static inline std::string* model_ = nullptr;  // the model file's path
+  std::unique_ptr<TestServer> server_;
+  std::unique_ptr<v1::Retargeter::Stub> stub_;
 };
 
 }  // namespace transmomo::testing

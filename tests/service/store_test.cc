@@ -37,6 +37,8 @@ ActorProfile Profile(const std::string& id, float v) {
   p.width = 1280, p.height = 720, p.fps = 29.97, p.frames = 77;
   p.created_unix_ms = 1700000000123;
   p.model_version = "m1";
+  // Packed keypoints are opaque bytes to a store: every byte value must come back.
+  for (int i = 0; i < 300; ++i) p.keypoints.push_back(static_cast<char>((i * 37 + 11) & 0xff));
   return p;
 }
 
@@ -198,7 +200,11 @@ TEST(StoreTest, SqliteReopensWithTheSameProfiles) {
 // profiles load without limb lengths, new ones keep theirs, and it reopens the same.
 TEST(StoreTest, SqliteFromBeforeLimbLengthsOpensAndKeepsItsProfiles) {
   const std::string path = testing::MakeTempDir("old-sqlite") + "/p.db";
-  const ActorProfile old_profile = Profile("old", 1.5f);
+  const ActorProfile old_profile = [] {
+    ActorProfile p = Profile("old", 1.5f);
+    p.keypoints.clear();  // a row from before that column too
+    return p;
+  }();
   {
     sqlite3* db = nullptr;
     ASSERT_EQ(sqlite3_open(path.c_str(), &db), SQLITE_OK);
@@ -494,6 +500,7 @@ TEST(ProfileStoreCodecTest, OldValuesWithoutLimbLengthsLoad) {
   auto p = DecodeProfile("bob", old);
   ASSERT_TRUE(p.ok()) << p.status();
   EXPECT_TRUE(p->limb_lengths.empty());
+  EXPECT_TRUE(p->keypoints.empty());  // nor keypoints to be made again from
   EXPECT_EQ(p->body, std::vector<float>(256, 0.f));
   EXPECT_EQ(p->placement.scale, 300.5f);
   EXPECT_EQ(p->frames, 77);
