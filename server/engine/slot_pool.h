@@ -49,6 +49,10 @@ class Admission {
 
 class SlotPool {
  public:
+  // Admission asks for this many times the expected time before the deadline: the estimate
+  // leaves out the time a call spends in gRPC before and after its model call, which under
+  // overload is of the same order.
+  static constexpr double kDeadlineMargin = 1.5;
   // How often a waiter looks at its cancellation check.
   static constexpr absl::Duration kCancelPollInterval = absl::Milliseconds(20);
 
@@ -140,7 +144,7 @@ class SlotPool {
     // The calls ahead of it (one slot frees up per interval), then its own model call.
     const absl::Duration interval = std::max(mean_interval_, mean_hold_ / slots_);
     const absl::Duration expected = interval * (waiting_ - free_ + 1) + mean_hold_;
-    if (now + expected > deadline) {
+    if (now + expected * kDeadlineMargin > deadline) {
       return absl::ResourceExhaustedError(absl::StrCat(
           "the server cannot serve this call within its deadline: ", waiting_, " calls wait for ",
           slots_, " inference slots, one freeing up every ",
