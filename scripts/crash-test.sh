@@ -1,13 +1,15 @@
 #!/usr/bin/env bash
 # Durability check (CI): a transmomo-server with its SQLite store (WAL, synchronous=FULL) is
-# killed with SIGKILL while a client creates actor profiles one after another; after a restart
-# on the same database every profile whose CreateActor was acknowledged must be there and read
-# back whole (no DATA_LOSS), and the store must accept new writes. Prints the counts.
+# killed with SIGKILL at a random instant while 4 concurrent writers create actor profiles,
+# round after round. After every restart on the same database every profile whose CreateActor
+# was acknowledged so far must be listed; at the end each must read back whole (no DATA_LOSS),
+# and the store must accept new writes. Prints the counts.
 #
-# Usage: scripts/crash-test.sh [ROUNDS]   (default 3 kill/restart rounds; needs a build)
+# Usage: scripts/crash-test.sh [ROUNDS]   (default 20 kill/restart rounds; needs a build)
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
-rounds="${1:-3}"
+rounds="${1:-20}"
+writers=4
 # shellcheck source=lib/server.sh
 source "$root/scripts/lib/server.sh"
 check_setup crash
@@ -26,34 +28,52 @@ start() {
 }
 
 : >"$work/acknowledged"
+# Every acknowledged profile must be listed by the server running now.
+check_listed() {
+  "${client[@]}" actor list >"$work/list.json"
+  python3 - "$work/list.json" "$work/acknowledged" <<'PY'
+import json, sys
+listed = {p["actor_id"] for p in json.load(open(sys.argv[1]))}
+lost = [i for i in open(sys.argv[2]).read().split() if i not in listed]
+if lost:
+    sys.exit(f"crash-test: acknowledged profiles lost: {lost[:10]} ({len(lost)} in all)")
+PY
+}
 n=0
 for round in $(seq 1 "$rounds"); do
   start
-  # Create profiles until the server dies under the client; record each acknowledged id.
-  (
-    i=0
-    while true; do
-      id="r${round}-a$i"
-      if "${client[@]}" --deadline_ms 5000 actor create "$id" "$root/examples/walker.json" \
-           >/dev/null 2>&1; then
-        echo "$id" >>"$work/acknowledged"
-      else
-        break
-      fi
-      i=$((i + 1))
-    done
-  ) &
-  creator=$!
-  sleep 2
+  check_listed
+  # Writers create profiles until the server dies under them; each records its acknowledged ids.
+  creators=()
+  for w in $(seq 1 "$writers"); do
+    (
+      i=0
+      while true; do
+        id="r${round}-w${w}-a$i"
+        if "${client[@]}" --deadline_ms 5000 actor create "$id" "$root/examples/walker.json" \
+             >/dev/null 2>&1; then
+          echo "$id" >>"$work/acknowledged.w$w"
+        else
+          break
+        fi
+        i=$((i + 1))
+      done
+    ) &
+    creators+=($!)
+  done
+  # A random instant between 0.3 and 1.5 s into the writes.
+  sleep "$(python3 -c 'import random; print(round(random.uniform(0.3, 1.5), 2))')"
   kill -KILL "$server_pid"
   wait "$server_pid" 2>/dev/null || true
-  wait "$creator" || true
+  for c in "${creators[@]}"; do wait "$c" || true; done
+  cat "$work"/acknowledged.w* >>"$work/acknowledged" 2>/dev/null || true
+  rm -f "$work"/acknowledged.w*
   n=$(wc -l <"$work/acknowledged")
   echo "crash-test: round $round: server killed with SIGKILL; $n profiles acknowledged so far"
 done
 
 start
-"${client[@]}" actor list >"$work/list.json"
+check_listed
 missing=0
 while read -r id; do
   if ! "${client[@]}" actor get "$id" >/dev/null 2>"$work/get.err"; then
