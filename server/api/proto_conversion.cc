@@ -374,6 +374,19 @@ RetargetMethod MethodFromProto(v1::RetargetMethod method) {
   }
 }
 
+ViewMode ViewModeFromProto(v1::ViewMode mode) {
+  switch (mode) {
+    case v1::VIEW_MODE_TARGET:
+      return ViewMode::kTarget;
+    case v1::VIEW_MODE_SOURCE:
+      return ViewMode::kSource;
+    case v1::VIEW_MODE_YAW:
+      return ViewMode::kYaw;
+    default:
+      return ViewMode::kUnspecified;
+  }
+}
+
 v1::RetargetMethod MethodToProto(RetargetMethod method) {
   switch (method) {
     case RetargetMethod::kLiftedLimbs:

@@ -1,7 +1,8 @@
 // RetargeterService's request plans: a Retarget request (or RenderView's retarget input) and a
-// RenderView request checked field by field and turned into plans of cleaned keypoints and
-// codes (RetargetPlan: server/handlers/retarget_runner.h) before any model call; see
-// retargeter_service.h.
+// RenderView request checked field by field, their clips cleaned, and turned into plans
+// (RetargetPlan: server/handlers/retarget_runner.h) by the planning handlers
+// (server/handlers/retarget_planning.h) before any model call; see retargeter_service.h.
+#include <optional>
 #include <tuple>
 #include <utility>
 
@@ -9,6 +10,7 @@
 #include "server/actors/actor_library.h"
 #include "server/api/proto_conversion.h"
 #include "server/api/retargeter_service.h"
+#include "server/handlers/retarget_planning.h"
 
 namespace transmomo::server {
 
@@ -41,86 +43,32 @@ absl::StatusOr<RetargetPlan> RetargeterService::PlanRetarget(const v1::RetargetR
                      "; use RETARGET_METHOD_LIFTED_3D, RETARGET_METHOD_DECODER or "
                      "RETARGET_METHOD_LIFTED_LIMBS"));
   }
-  const bool method_asked = req.method() != v1::RETARGET_METHOD_UNSPECIFIED;
-  // Unset: the target's view, or the source's for lifted limbs (its only one).
-  const v1::ViewMode mode = req.view() != v1::VIEW_MODE_UNSPECIFIED ? req.view()
-                            : req.method() == v1::RETARGET_METHOD_LIFTED_LIMBS
-                                ? v1::VIEW_MODE_SOURCE
-                                : v1::VIEW_MODE_TARGET;
-  if (!v1::ViewMode_IsValid(mode)) {
+  if (!v1::ViewMode_IsValid(req.view())) {
     return absl::InvalidArgumentError(
         absl::StrCat(prefix, "view: unknown value ", req.view(),
                      "; use VIEW_MODE_TARGET, VIEW_MODE_SOURCE or VIEW_MODE_YAW"));
   }
-  // Unset method: the one closest to the truth on the ground-truth benchmark for the view
-  // (docs/api.md): the lifted 3D retarget in the target's and the source's view, the decoder
-  // for a turn by `yaw` (the lifted depth is less accurate seen from the side).
-  v1::RetargetMethod method = req.method();
-  if (!method_asked) {
-    method =
-        mode == v1::VIEW_MODE_YAW ? v1::RETARGET_METHOD_DECODER : v1::RETARGET_METHOD_LIFTED_3D;
-  }
-  const bool lifted = method == v1::RETARGET_METHOD_LIFTED_LIMBS;
-  if (lifted && mode != v1::VIEW_MODE_SOURCE) {
-    return absl::InvalidArgumentError(absl::StrCat(
-        prefix, "view: method RETARGET_METHOD_LIFTED_LIMBS keeps the source's view (got ",
-        v1::ViewMode_Name(mode),
-        "); use VIEW_MODE_SOURCE or leave view unset, or use RETARGET_METHOD_DECODER to change "
-        "the view"));
-  }
-  if (lifted && req.yaw() != 0) {
-    return absl::InvalidArgumentError(
-        absl::StrCat(prefix, "yaw: method RETARGET_METHOD_LIFTED_LIMBS keeps the source's view, ",
-                     "so yaw must be 0 (got ", req.yaw(),
-                     "); use RETARGET_METHOD_DECODER with VIEW_MODE_YAW to turn it"));
-  }
-  if (mode != v1::VIEW_MODE_YAW && req.yaw() != 0) {
-    return absl::InvalidArgumentError(absl::StrCat(
-        prefix, "yaw: only used with view = VIEW_MODE_YAW (got ", v1::ViewMode_Name(mode), ")"));
-  }
+  auto choice =
+      ChooseViewAndMethod(ViewModeFromProto(req.view()),
+                          req.method() == v1::RETARGET_METHOD_UNSPECIFIED
+                              ? std::nullopt
+                              : std::optional<RetargetMethod>(MethodFromProto(req.method())),
+                          req.yaw(), prefix);
+  if (!choice.ok()) return choice.status();
   if (req.target_case() == v1::RetargetRequest::TARGET_NOT_SET) {
     return absl::InvalidArgumentError(
         absl::StrCat(prefix, "target: set actor_id or target_sequence"));
   }
-  RetargetPlan plan;
   auto source = PrepareSequence(req.source(), req.smoothing_sigma(), prefix + "source",
                                 prefix + "smoothing_sigma");
   if (!source.ok()) return source.status();
-  plan.source = *std::move(source);
   if (req.target_case() == v1::RetargetRequest::kActorId) {
-    auto profile = actors_.LoadUsable(tenant, req.actor_id(), prefix + "actor_id");
-    if (!profile.ok()) return profile.status();
-    if (lifted && profile->limb_lengths.empty()) {
-      return absl::FailedPreconditionError(absl::StrCat(
-          prefix, "actor_id: actor \"", profile->id,
-          "\" was created by an older server without limb lengths; create it again (CreateActor "
-          "with overwrite) to retarget onto it with RETARGET_METHOD_LIFTED_LIMBS"));
-    }
-    if (method == v1::RETARGET_METHOD_LIFTED_3D && profile->lift.empty()) {
-      if (method_asked) {
-        return absl::FailedPreconditionError(absl::StrCat(
-            prefix, "actor_id: actor \"", profile->id,
-            "\" was created by an older server without its lift geometry; create it again "
-            "(CreateActor with overwrite) to retarget onto it with RETARGET_METHOD_LIFTED_3D"));
-      }
-      method = v1::RETARGET_METHOD_DECODER;  // the default falls back; the response says so
-    }
-    plan.target = ProfileCodes(*profile);
-    plan.width = plan.target.width;
-    plan.height = plan.target.height;
-  } else {
-    auto target = PrepareSequence(req.target_sequence(), req.smoothing_sigma(),
-                                  prefix + "target_sequence", prefix + "smoothing_sigma");
-    if (!target.ok()) return target.status();
-    plan.inline_target = true;
-    plan.target_clip = *std::move(target);
-    plan.width = plan.target_clip.width;
-    plan.height = plan.target_clip.height;
+    return PlanOntoActor(*choice, *std::move(source), actors_, tenant, req.actor_id(), prefix);
   }
-  plan.yaw = mode == v1::VIEW_MODE_YAW ? req.yaw() : 0.0;
-  plan.view = mode == v1::VIEW_MODE_TARGET ? ViewChoice::kTarget : ViewChoice::kSource;
-  plan.method = MethodFromProto(method);
-  return plan;
+  auto target = PrepareSequence(req.target_sequence(), req.smoothing_sigma(),
+                                prefix + "target_sequence", prefix + "smoothing_sigma");
+  if (!target.ok()) return target.status();
+  return PlanOntoClip(*choice, *std::move(source), *std::move(target));
 }
 
 absl::StatusOr<RetargeterService::RenderRequestPlan> RetargeterService::PlanRender(

@@ -12,6 +12,7 @@
 #include "absl/time/clock.h"
 #include "server/engine/engine.h"
 #include "server/handlers/render_frames.h"
+#include "server/handlers/retarget_planning.h"
 #include "server/handlers/retarget_runner.h"
 #include "tests/service/test_model.h"
 
@@ -138,6 +139,88 @@ TEST_F(HandlersTest, RenderFramesWritesOnePngPerFrameAndStopsWhenTold) {
   EXPECT_EQ(RenderFrames(job, late, &png, [&](int64_t) { return ++calls > 0; }).code(),
             absl::StatusCode::kDeadlineExceeded);
   EXPECT_EQ(calls, 0);
+}
+
+// The view and method a request gets, and the combinations refused before any clip is cleaned.
+TEST(RetargetPlanningTest, ViewAndMethodDefaultsAndRefusals) {
+  auto plain = ChooseViewAndMethod(ViewMode::kUnspecified, std::nullopt, 0, "");
+  ASSERT_TRUE(plain.ok()) << plain.status();
+  EXPECT_EQ(plain->view, ViewMode::kTarget);
+  EXPECT_EQ(plain->method, RetargetMethod::kLifted3d);
+  EXPECT_FALSE(plain->method_asked);
+  auto turn = ChooseViewAndMethod(ViewMode::kYaw, std::nullopt, 0.5, "");
+  ASSERT_TRUE(turn.ok()) << turn.status();
+  EXPECT_EQ(turn->method, RetargetMethod::kDecoder);  // the default for a turn
+  EXPECT_EQ(turn->yaw, 0.5);
+  auto lifted = ChooseViewAndMethod(ViewMode::kUnspecified, RetargetMethod::kLiftedLimbs, 0, "");
+  ASSERT_TRUE(lifted.ok()) << lifted.status();
+  EXPECT_EQ(lifted->view, ViewMode::kSource);  // its only view
+  EXPECT_TRUE(lifted->method_asked);
+
+  auto wrong_view =
+      ChooseViewAndMethod(ViewMode::kTarget, RetargetMethod::kLiftedLimbs, 0, "retarget.");
+  EXPECT_EQ(wrong_view.status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_EQ(wrong_view.status().message().rfind(
+                "retarget.view: method RETARGET_METHOD_LIFTED_LIMBS keeps the source's view "
+                "(got VIEW_MODE_TARGET)",
+                0),
+            0u)
+      << wrong_view.status();
+  auto turned_lifted = ChooseViewAndMethod(ViewMode::kSource, RetargetMethod::kLiftedLimbs, 1, "");
+  EXPECT_EQ(turned_lifted.status().message().rfind("yaw: method RETARGET_METHOD_LIFTED_LIMBS", 0),
+            0u)
+      << turned_lifted.status();
+  auto stray_yaw = ChooseViewAndMethod(ViewMode::kTarget, std::nullopt, 1, "");
+  EXPECT_EQ(stray_yaw.status().message(),
+            "yaw: only used with view = VIEW_MODE_YAW (got VIEW_MODE_TARGET)");
+}
+
+// Onto an actor: the profile's frame and codes; the default lifted 3D falls back to the decoder
+// for a profile without lift geometry, an asked-for one and lifted limbs without limb lengths
+// are FAILED_PRECONDITION; an inline clip is encoded when the plan runs.
+TEST_F(HandlersTest, PlansOntoAnActorFallBackOrRefuseWhereTheProfileLacksGeometry) {
+  auto store = NewMemoryProfileStore();
+  ActorLibrary actors(store.get(), engine_->model_version(), 10, 100);
+  auto codes = engine_->Encode(Prepared(40, 1.1f, 0.3), /*structure_only=*/true, CallContext(),
+                               /*with_limb_lengths=*/true);
+  ASSERT_TRUE(codes.ok()) << codes.status();
+  bool replaced = false;
+  ASSERT_TRUE(actors.Create("", "full", *codes, 40, false, &replaced).ok());
+  Codes bare = *codes;
+  bare.lift = LiftGeometry();
+  bare.limb_lengths.clear();
+  ASSERT_TRUE(actors.Create("", "bare", bare, 40, false, &replaced).ok());
+
+  const ViewAndMethod by_default =
+      *ChooseViewAndMethod(ViewMode::kUnspecified, std::nullopt, 0, "");
+  auto full = PlanOntoActor(by_default, Prepared(32, 1, 0), actors, "", "full", "");
+  ASSERT_TRUE(full.ok()) << full.status();
+  EXPECT_EQ(full->method, RetargetMethod::kLifted3d);
+  EXPECT_FALSE(full->inline_target);
+  EXPECT_EQ(full->width, 640);
+  EXPECT_EQ(full->target.body, codes->body);
+  auto fallback = PlanOntoActor(by_default, Prepared(32, 1, 0), actors, "", "bare", "");
+  ASSERT_TRUE(fallback.ok()) << fallback.status();
+  EXPECT_EQ(fallback->method, RetargetMethod::kDecoder);
+
+  const ViewAndMethod asked =
+      *ChooseViewAndMethod(ViewMode::kUnspecified, RetargetMethod::kLifted3d, 0, "");
+  auto refused = PlanOntoActor(asked, Prepared(32, 1, 0), actors, "", "bare", "retarget.");
+  EXPECT_EQ(refused.status().code(), absl::StatusCode::kFailedPrecondition);
+  EXPECT_EQ(refused.status().message().rfind("retarget.actor_id: actor \"bare\"", 0), 0u)
+      << refused.status();
+  const ViewAndMethod limbs =
+      *ChooseViewAndMethod(ViewMode::kUnspecified, RetargetMethod::kLiftedLimbs, 0, "");
+  EXPECT_EQ(PlanOntoActor(limbs, Prepared(32, 1, 0), actors, "", "bare", "").status().code(),
+            absl::StatusCode::kFailedPrecondition);
+  EXPECT_EQ(PlanOntoActor(by_default, Prepared(32, 1, 0), actors, "", "nobody", "").status().code(),
+            absl::StatusCode::kNotFound);
+
+  const RetargetPlan onto_clip =
+      PlanOntoClip(by_default, Prepared(32, 1, 0), Prepared(40, 1.2f, 1));
+  EXPECT_TRUE(onto_clip.inline_target);
+  EXPECT_EQ(onto_clip.target_clip.frames, 40);
+  EXPECT_EQ(onto_clip.view, ViewChoice::kTarget);
 }
 
 }  // namespace
