@@ -69,6 +69,7 @@ target_compile_options(transmomo_metrics PRIVATE ${TRANSMOMO_WARNINGS})
 
 add_library(transmomo_service STATIC
   api/call_executor.cc
+  api/enum_conversion.cc
   api/metrics_interceptor.cc
   api/proto_conversion.cc
   api/retargeter_service.cc

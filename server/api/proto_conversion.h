@@ -10,8 +10,6 @@
 #include "server/common/actor_profile.h"
 #include "server/common/clip.h"
 #include "server/common/request_limits.h"
-#include "server/handlers/retarget_planning.h"
-#include "server/handlers/retarget_runner.h"
 #include "transmomo/v1/retargeter.pb.h"
 
 namespace transmomo::server {
@@ -22,13 +20,6 @@ namespace transmomo::server {
 // confidences in [0, 1].
 absl::StatusOr<Clip> ClipFromProto(const v1::KeypointSequence& seq, absl::string_view field,
                                    const RequestLimits& limits);
-
-// The method of a plan from a request's (not UNSPECIFIED: PlanRetarget resolves that first),
-// and the response's method of a plan's.
-RetargetMethod MethodFromProto(v1::RetargetMethod method);
-// The view mode of a valid v1::ViewMode (an unknown value is VIEW_MODE_UNSPECIFIED's).
-ViewMode ViewModeFromProto(v1::ViewMode mode);
-v1::RetargetMethod MethodToProto(RetargetMethod method);
 
 // Smoothing sigma in [0, limits.max_smoothing_sigma] frames.
 absl::Status ValidateSmoothing(double sigma, absl::string_view field, const RequestLimits& limits);

@@ -8,6 +8,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "server/actors/actor_library.h"
+#include "server/api/enum_conversion.h"
 #include "server/api/proto_conversion.h"
 #include "server/api/retargeter_service.h"
 #include "server/handlers/retarget_planning.h"

@@ -12,6 +12,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/time/clock.h"
 #include "server/actors/actor_library.h"
+#include "server/api/enum_conversion.h"
 #include "server/api/proto_conversion.h"
 #include "server/api/status_util.h"
 #include "server/handlers/render_frames.h"
