@@ -1,42 +1,45 @@
 // Enum conversions between the API and the handlers; see enum_conversion.h.
 #include "server/api/enum_conversion.h"
 
+#include <utility>
+
 namespace transmomo::server {
+namespace {
+
+// Each plain value beside its API value; the first row is what an unknown value maps to.
+constexpr std::pair<v1::RetargetMethod, RetargetMethod> kMethods[] = {
+    {v1::RETARGET_METHOD_DECODER, RetargetMethod::kDecoder},
+    {v1::RETARGET_METHOD_LIFTED_LIMBS, RetargetMethod::kLiftedLimbs},
+    {v1::RETARGET_METHOD_LIFTED_3D, RetargetMethod::kLifted3d},
+};
+constexpr std::pair<v1::ViewMode, ViewMode> kViewModes[] = {
+    {v1::VIEW_MODE_UNSPECIFIED, ViewMode::kUnspecified},
+    {v1::VIEW_MODE_TARGET, ViewMode::kTarget},
+    {v1::VIEW_MODE_SOURCE, ViewMode::kSource},
+    {v1::VIEW_MODE_YAW, ViewMode::kYaw},
+};
+
+}  // namespace
 
 RetargetMethod MethodFromProto(v1::RetargetMethod method) {
-  switch (method) {
-    case v1::RETARGET_METHOD_LIFTED_LIMBS:
-      return RetargetMethod::kLiftedLimbs;
-    case v1::RETARGET_METHOD_LIFTED_3D:
-      return RetargetMethod::kLifted3d;
-    default:
-      return RetargetMethod::kDecoder;
+  for (const auto& [api, plain] : kMethods) {
+    if (api == method) return plain;
   }
-}
-
-ViewMode ViewModeFromProto(v1::ViewMode mode) {
-  switch (mode) {
-    case v1::VIEW_MODE_TARGET:
-      return ViewMode::kTarget;
-    case v1::VIEW_MODE_SOURCE:
-      return ViewMode::kSource;
-    case v1::VIEW_MODE_YAW:
-      return ViewMode::kYaw;
-    default:
-      return ViewMode::kUnspecified;
-  }
+  return kMethods[0].second;
 }
 
 v1::RetargetMethod MethodToProto(RetargetMethod method) {
-  switch (method) {
-    case RetargetMethod::kLiftedLimbs:
-      return v1::RETARGET_METHOD_LIFTED_LIMBS;
-    case RetargetMethod::kLifted3d:
-      return v1::RETARGET_METHOD_LIFTED_3D;
-    case RetargetMethod::kDecoder:
-      break;
+  for (const auto& [api, plain] : kMethods) {
+    if (plain == method) return api;
   }
-  return v1::RETARGET_METHOD_DECODER;
+  return kMethods[0].first;
+}
+
+ViewMode ViewModeFromProto(v1::ViewMode mode) {
+  for (const auto& [api, plain] : kViewModes) {
+    if (api == mode) return plain;
+  }
+  return kViewModes[0].second;
 }
 
 }  // namespace transmomo::server

@@ -20,17 +20,9 @@ RetargetPlan WithChoice(const ViewAndMethod& choice, PreparedClip source) {
 }  // namespace
 
 const char* ViewModeName(ViewMode mode) {
-  switch (mode) {
-    case ViewMode::kTarget:
-      return "VIEW_MODE_TARGET";
-    case ViewMode::kSource:
-      return "VIEW_MODE_SOURCE";
-    case ViewMode::kYaw:
-      return "VIEW_MODE_YAW";
-    case ViewMode::kUnspecified:
-      break;
-  }
-  return "VIEW_MODE_UNSPECIFIED";
+  static constexpr const char* kNames[] = {"VIEW_MODE_UNSPECIFIED", "VIEW_MODE_TARGET",
+                                           "VIEW_MODE_SOURCE", "VIEW_MODE_YAW"};
+  return kNames[static_cast<int>(mode)];  // in ViewMode's order
 }
 
 absl::StatusOr<ViewAndMethod> ChooseViewAndMethod(ViewMode view,

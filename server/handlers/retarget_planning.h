@@ -17,7 +17,7 @@
 
 namespace transmomo::server {
 
-// transmomo.v1.ViewMode.
+// transmomo.v1.ViewMode (ViewModeName relies on this order).
 enum class ViewMode { kUnspecified, kTarget, kSource, kYaw };
 // "VIEW_MODE_TARGET", ..., as the API names them.
 const char* ViewModeName(ViewMode mode);
