@@ -7,8 +7,8 @@
 // at once with RESOURCE_EXHAUSTED when
 //   - the calls already waiting, each taking the recent mean time between two slots freeing
 //     up while calls wait (the served rate under load, with everything else the process and
-//     the machine do), then its own model call (the recent mean time a slot is held), would not
-//     leave it time to run before its deadline; or
+//     the machine do), then its own model call (the recent mean time a slot is held), times
+//     kDeadlineMargin, would not end before its deadline; or
 //   - `max_waiting` calls already wait (a bound on the memory queued requests hold).
 // An admitted call waits in FIFO order among the waiters until its deadline, and is never
 // refused afterwards. The means are exponentially weighted (weight 1/16); before the first
@@ -150,6 +150,7 @@ class SlotPool {
           slots_, " inference slots, one freeing up every ",
           absl::FormatDuration(absl::Trunc(interval, absl::Microseconds(10))), " (about ",
           absl::FormatDuration(absl::Trunc(expected, absl::Milliseconds(1))), " for this one, ",
+          kDeadlineMargin, " times that asked for, ",
           absl::FormatDuration(absl::Trunc(deadline - now, absl::Milliseconds(1))),
           " left); retry later or with a longer deadline"));
     }
