@@ -1,7 +1,7 @@
 // Shared pieces of the subcommands; see command_support.h.
 #include "client/command_support.h"
 
-#include <initializer_list>
+#include <cstddef>
 #include <iostream>
 #include <utility>
 
@@ -12,14 +12,26 @@ namespace transmomo::client {
 namespace {
 
 // The value `name` stands for among `choices`, or INVALID_ARGUMENT `error`.
-template <typename T>
+template <typename T, size_t N>
 absl::StatusOr<T> Choice(const std::string& name, const char* error,
-                         std::initializer_list<std::pair<const char*, T>> choices) {
+                         const std::pair<const char*, T> (&choices)[N]) {
   for (const auto& [text, value] : choices) {
     if (name == text) return value;
   }
   return absl::InvalidArgumentError(error);
 }
+
+// --view: "" (no --view) is VIEW_MODE_UNSPECIFIED, the server picks the method's own default.
+constexpr std::pair<const char*, v1::ViewMode> kViews[] = {{"", v1::VIEW_MODE_UNSPECIFIED},
+                                                           {"target", v1::VIEW_MODE_TARGET},
+                                                           {"source", v1::VIEW_MODE_SOURCE},
+                                                           {"yaw", v1::VIEW_MODE_YAW}};
+// --method: auto is RETARGET_METHOD_UNSPECIFIED, the server picks the best method for the view.
+constexpr std::pair<const char*, v1::RetargetMethod> kMethods[] = {
+    {"auto", v1::RETARGET_METHOD_UNSPECIFIED},
+    {"lifted3d", v1::RETARGET_METHOD_LIFTED_3D},
+    {"decoder", v1::RETARGET_METHOD_DECODER},
+    {"lifted", v1::RETARGET_METHOD_LIFTED_LIMBS}};
 
 }  // namespace
 
@@ -86,22 +98,11 @@ absl::StatusOr<v1::RetargetRequest> BuildRetarget(const CliOptions& o, const std
     if (!tgt.ok()) return tgt.status();
     *req.mutable_target_sequence() = *std::move(tgt);
   }
-  // "" (no --view): VIEW_MODE_UNSPECIFIED, the server picks the method's own default.
-  auto view = Choice<v1::ViewMode>(o.view, "--view must be target, source or yaw",
-                                   {{"", v1::VIEW_MODE_UNSPECIFIED},
-                                    {"target", v1::VIEW_MODE_TARGET},
-                                    {"source", v1::VIEW_MODE_SOURCE},
-                                    {"yaw", v1::VIEW_MODE_YAW}});
+  auto view = Choice(o.view, "--view must be target, source or yaw", kViews);
   if (!view.ok()) return view.status();
   req.set_view(*view);
   if (*view == v1::VIEW_MODE_YAW) req.set_yaw(o.yaw);
-  // auto: RETARGET_METHOD_UNSPECIFIED, the server picks the best method for the view.
-  auto method =
-      Choice<v1::RetargetMethod>(o.method, "--method must be auto, lifted3d, decoder or lifted",
-                                 {{"auto", v1::RETARGET_METHOD_UNSPECIFIED},
-                                  {"lifted3d", v1::RETARGET_METHOD_LIFTED_3D},
-                                  {"decoder", v1::RETARGET_METHOD_DECODER},
-                                  {"lifted", v1::RETARGET_METHOD_LIFTED_LIMBS}});
+  auto method = Choice(o.method, "--method must be auto, lifted3d, decoder or lifted", kMethods);
   if (!method.ok()) return method.status();
   req.set_method(*method);
   req.set_smoothing_sigma(o.smoothing_sigma);

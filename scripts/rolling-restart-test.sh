@@ -12,13 +12,9 @@
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 seconds="${1:-40}"
-# shellcheck source=lib/server.sh
-source "$root/scripts/lib/server.sh"
-check_setup rolling-restart
 # shellcheck source=lib/replicas.sh
 source "$root/scripts/lib/replicas.sh"
-start_replicas 3
-echo "rolling-restart: redis on $redis_port, replicas on ${ports[*]} (logs in $work)"
+replica_check rolling-restart 3
 
 "$bin/transmomo" --server "$(replicas_target)" bench "$root/examples/dancer.json" \
   --target "$root/examples/walker.json" --callers 4 --seconds "$seconds" \

@@ -11,14 +11,10 @@
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 seconds="${1:-20}"
-# shellcheck source=lib/server.sh
-source "$root/scripts/lib/server.sh"
-check_setup scale-out
 # shellcheck source=lib/replicas.sh
 source "$root/scripts/lib/replicas.sh"
-start_replicas 3
+replica_check scale-out 3
 replica2_pid="${replica_pids[1]}"
-echo "scale-out: redis on $redis_port, replicas on ${ports[*]} (logs in $work)"
 
 c() { "$bin/transmomo" --quiet --server "$@"; }
 c "127.0.0.1:${ports[0]}" actor create shared-walker "$root/examples/walker.json" --overwrite >/dev/null

@@ -1,5 +1,6 @@
-# Sourced (after lib/server.sh and check_setup) by the checks that run several replicas on
-# loopback sharing one Redis profile store (scale-out-test.sh, rolling-restart-test.sh).
+# Sourced by the checks that run several replicas on loopback sharing one Redis profile store
+# (scale-out-test.sh, rolling-restart-test.sh); it sources lib/server.sh. Needs $root.
+#   replica_check NAME N check_setup NAME, then start_replicas N
 #   start_redis          a throw-away Redis on $redis_port (no persistence), its pid in $pids
 #   start_replica I      transmomo-server replica I (0-based) on ${ports[I]}, metrics on
 #                        ${metrics_ports[I]} (both picked on first start and kept on restarts),
@@ -8,6 +9,8 @@
 #   start_replicas N     start_redis, then replicas 0..N-1, all stopped when the script exits
 #   replicas_target      the client's --server value for every replica
 # Logs land in $work/redis.log and $work/serverI.log (appended across restarts).
+# shellcheck source=server.sh
+source "$root/scripts/lib/server.sh"
 pids=()
 ports=()
 metrics_ports=()
@@ -58,6 +61,12 @@ start_replicas() {
   start_redis
   local i
   for ((i = 0; i < $1; ++i)); do start_replica "$i"; done
+}
+
+replica_check() {
+  check_setup "$1"
+  start_replicas "$2"
+  echo "$1: redis on $redis_port, replicas on ${ports[*]} (logs in $work)"
 }
 
 replicas_target() {

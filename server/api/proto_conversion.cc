@@ -4,6 +4,7 @@
 #include <cmath>
 #include <string>
 #include <tuple>
+#include <utility>
 
 #include "absl/strings/str_cat.h"
 #include "formats/keypoint_layouts.h"
@@ -20,25 +21,21 @@ const char* NonFiniteName(float v) { return std::isnan(v) ? "NaN" : "infinite"; 
 using formats::KeypointLayout;
 
 absl::StatusOr<KeypointLayout> LayoutFromProto(v1::JointLayout layout, absl::string_view field) {
-  switch (layout) {
-    case v1::JOINT_LAYOUT_TRANSMOMO15:
-      return KeypointLayout::kTransmomo15;
-    case v1::JOINT_LAYOUT_BODY25:
-      return KeypointLayout::kBody25;
-    case v1::JOINT_LAYOUT_COCO17:
-      return KeypointLayout::kCoco17;
-    case v1::JOINT_LAYOUT_BODY25B:
-      return KeypointLayout::kBody25B;
-    case v1::JOINT_LAYOUT_COCO18:
-      return KeypointLayout::kCoco18;
-    case v1::JOINT_LAYOUT_MEDIAPIPE33:
-      return KeypointLayout::kMediaPipe33;
-    default:
-      return Invalid(field, absl::StrCat("unknown layout ", static_cast<int>(layout),
-                                         "; use JOINT_LAYOUT_TRANSMOMO15, JOINT_LAYOUT_BODY25, "
-                                         "JOINT_LAYOUT_BODY25B, JOINT_LAYOUT_COCO18, "
-                                         "JOINT_LAYOUT_COCO17 or JOINT_LAYOUT_MEDIAPIPE33"));
+  static constexpr std::pair<v1::JointLayout, KeypointLayout> kLayouts[] = {
+      {v1::JOINT_LAYOUT_TRANSMOMO15, KeypointLayout::kTransmomo15},
+      {v1::JOINT_LAYOUT_BODY25, KeypointLayout::kBody25},
+      {v1::JOINT_LAYOUT_COCO17, KeypointLayout::kCoco17},
+      {v1::JOINT_LAYOUT_BODY25B, KeypointLayout::kBody25B},
+      {v1::JOINT_LAYOUT_COCO18, KeypointLayout::kCoco18},
+      {v1::JOINT_LAYOUT_MEDIAPIPE33, KeypointLayout::kMediaPipe33},
+  };
+  for (const auto& [api, ours] : kLayouts) {
+    if (api == layout) return ours;
   }
+  return Invalid(field, absl::StrCat("unknown layout ", static_cast<int>(layout),
+                                     "; use JOINT_LAYOUT_TRANSMOMO15, JOINT_LAYOUT_BODY25, "
+                                     "JOINT_LAYOUT_BODY25B, JOINT_LAYOUT_COCO18, "
+                                     "JOINT_LAYOUT_COCO17 or JOINT_LAYOUT_MEDIAPIPE33"));
 }
 
 absl::Status CheckFrame(int width, int height, double fps, absl::string_view field,

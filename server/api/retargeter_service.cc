@@ -148,8 +148,8 @@ grpc::ServerUnaryReactor* RetargeterService::RunOnExecutor(grpc::CallbackServerC
   return reactor;
 }
 
-absl::Status RetargeterService::EncodeImpl(const CallContext& call, const v1::EncodeRequest* req,
-                                           v1::EncodeResponse* resp) {
+absl::Status RetargeterService::EncodeImpl(const CallContext& call, const std::string& /*tenant*/,
+                                           const v1::EncodeRequest* req, v1::EncodeResponse* resp) {
   if (!req->has_sequence()) return absl::InvalidArgumentError("sequence: required");
   auto prepared =
       PrepareSequence(req->sequence(), req->smoothing_sigma(), "sequence", "smoothing_sigma");
@@ -165,13 +165,11 @@ absl::Status RetargeterService::EncodeImpl(const CallContext& call, const v1::En
 grpc::ServerUnaryReactor* RetargeterService::Encode(grpc::CallbackServerContext* ctx,
                                                     const v1::EncodeRequest* req,
                                                     v1::EncodeResponse* resp) {
-  return RunOnExecutor(ctx, "Encode", [=](const std::string&, const CallContext& call) {
-    return EncodeImpl(call, req, resp);
-  });
+  return RunModelRpc(ctx, "Encode", req, resp, &RetargeterService::EncodeImpl);
 }
 
-absl::Status RetargeterService::DecodeImpl(const CallContext& call, const v1::DecodeRequest* req,
-                                           v1::DecodeResponse* resp) {
+absl::Status RetargeterService::DecodeImpl(const CallContext& call, const std::string& /*tenant*/,
+                                           const v1::DecodeRequest* req, v1::DecodeResponse* resp) {
   auto codes = DecodeCodesFromProto(*req, limits_);
   if (!codes.ok()) return codes.status();
   auto decoded = engine_->Decode(*codes, req->yaw(), call);
@@ -186,9 +184,7 @@ absl::Status RetargeterService::DecodeImpl(const CallContext& call, const v1::De
 grpc::ServerUnaryReactor* RetargeterService::Decode(grpc::CallbackServerContext* ctx,
                                                     const v1::DecodeRequest* req,
                                                     v1::DecodeResponse* resp) {
-  return RunOnExecutor(ctx, "Decode", [=](const std::string&, const CallContext& call) {
-    return DecodeImpl(call, req, resp);
-  });
+  return RunModelRpc(ctx, "Decode", req, resp, &RetargeterService::DecodeImpl);
 }
 
 absl::Status RetargeterService::RetargetImpl(const CallContext& call, const std::string& tenant,
@@ -211,9 +207,7 @@ absl::Status RetargeterService::RetargetImpl(const CallContext& call, const std:
 grpc::ServerUnaryReactor* RetargeterService::Retarget(grpc::CallbackServerContext* ctx,
                                                       const v1::RetargetRequest* req,
                                                       v1::RetargetResponse* resp) {
-  return RunOnExecutor(ctx, "Retarget", [=](const std::string& tenant, const CallContext& call) {
-    return RetargetImpl(call, tenant, req, resp);
-  });
+  return RunModelRpc(ctx, "Retarget", req, resp, &RetargeterService::RetargetImpl);
 }
 
 absl::Status RetargeterService::RenderViewImpl(grpc::ServerContext* ctx,

@@ -109,11 +109,11 @@ class RetargeterService final : public RetargeterServiceBase {
   int64_t profiles_reencoded() const { return actors_.reencoded(); }
 
  private:
-  // The bodies of the model RPCs, run on the executor.
-  absl::Status EncodeImpl(const CallContext& call, const v1::EncodeRequest* req,
-                          v1::EncodeResponse* resp);
-  absl::Status DecodeImpl(const CallContext& call, const v1::DecodeRequest* req,
-                          v1::DecodeResponse* resp);
+  // The bodies of the model RPCs, run on the executor (the caller's tenant, the call).
+  absl::Status EncodeImpl(const CallContext& call, const std::string& tenant,
+                          const v1::EncodeRequest* req, v1::EncodeResponse* resp);
+  absl::Status DecodeImpl(const CallContext& call, const std::string& tenant,
+                          const v1::DecodeRequest* req, v1::DecodeResponse* resp);
   absl::Status RetargetImpl(const CallContext& call, const std::string& tenant,
                             const v1::RetargetRequest* req, v1::RetargetResponse* resp);
   // An RPC's body, given the caller's tenant.
@@ -126,6 +126,16 @@ class RetargeterService final : public RetargeterServiceBase {
   // reactor with its status (Finish below).
   grpc::ServerUnaryReactor* RunOnExecutor(grpc::CallbackServerContext* ctx, const char* rpc,
                                           ModelRpcBody work);
+  // RunOnExecutor of the body `impl` (one of the *Impl above) on `req` and `resp`.
+  template <typename Request, typename Response>
+  grpc::ServerUnaryReactor* RunModelRpc(
+      grpc::CallbackServerContext* ctx, const char* rpc, const Request* req, Response* resp,
+      absl::Status (RetargeterService::*impl)(const CallContext&, const std::string&,
+                                              const Request*, Response*)) {
+    return RunOnExecutor(ctx, rpc, [=](const std::string& tenant, const CallContext& call) {
+      return (this->*impl)(call, tenant, req, resp);
+    });
+  }
   // A sync-API RPC: Authorized, then Finish.
   grpc::Status Serve(grpc::ServerContextBase* ctx, const char* rpc, const RpcBody& body);
   // body(the caller's tenant), or Authenticate's UNAUTHENTICATED without running it.
