@@ -10,25 +10,12 @@
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 seconds="${1:-15}"
-bin="$root/build/bin"
 model="${TRANSMOMO_MODEL:-$root/model/weights/transmomo.safetensors}"
-work="$(mktemp -d "${TMPDIR:-/tmp}/transmomo-bench-admission.XXXXXX")"
 # shellcheck source=lib/server.sh
 source "$root/scripts/lib/server.sh"
-
-python3 - "$root/examples/dancer.json" "$work/dancer64.json" <<'PY'
-import json, sys
-clip = json.load(open(sys.argv[1]))
-clip["frames"] = clip["frames"][:64]
-json.dump(clip, open(sys.argv[2], "w"))
-PY
 port="$(free_port)"
-(cd "$work" && exec "$bin/transmomo-server" --listen "127.0.0.1:$port" --model "$model" \
-   --store "sqlite:$work/profiles.db" --insecure-no-auth --metrics_port 0) >"$work/server.log" 2>&1 &
-server_pid=$!
-trap 'kill -TERM $server_pid 2>/dev/null || true; wait 2>/dev/null || true' EXIT
-wait_serving "127.0.0.1:$port" || { echo "bench-admission: no server (log: $work/server.log)" >&2; exit 1; }
-client=("$bin/transmomo" --server "127.0.0.1:$port")
+start_server >&2  # the README's flags: an SQLite store in its own folder, no API keys
+first_frames 64 "$root/examples/dancer.json" "$work/dancer64.json"
 hwm() { awk '/VmHWM/ {print $2}' "/proc/$server_pid/status"; }
 
 run() {  # NAME, then bench flags
@@ -41,6 +28,7 @@ run peak --callers 16 --mix retarget=1 --seconds "$seconds"
 run callers64 --callers 64 --seconds 30
 run callers512 --callers 512 --deadline_ms 100 --mix retarget=1 \
   --seconds "$seconds"
+stop_server >&2
 
 python3 - "$work" <<'PY'
 import json, os, sys

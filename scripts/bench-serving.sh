@@ -36,12 +36,7 @@ MALLOC_MMAP_THRESHOLD_=1073741824 MALLOC_TRIM_THRESHOLD_=1073741824 MALLOC_TOP_P
   reference "$work/reference_heap.json"
 
 # A 64-frame source (the first 64 frames of the example dance) and the example walker as actor.
-"$python" - "$root/examples/dancer.json" "$work/dancer64.json" <<'EOF'
-import json, sys
-clip = json.load(open(sys.argv[1]))
-clip["frames"] = clip["frames"][:64]
-json.dump(clip, open(sys.argv[2], "w"))
-EOF
+first_frames 64 "$root/examples/dancer.json" "$work/dancer64.json"
 port="$(free_port)"
 (cd "$work" && exec "$bin/transmomo-server" --listen "127.0.0.1:$port" --model "$model" \
    --metrics_port 0 --insecure-no-auth --warmup 1 --max_queued_calls 64 \

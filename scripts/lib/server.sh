@@ -5,7 +5,8 @@
 # --server) and $work. Needs: $root, $model, $port.
 # Also for scripts that run their own servers: free_port prints a free loopback TCP port;
 # wait_serving ADDR polls the health service of ADDR for up to 60 s (status 1 if it never
-# answers SERVING). Both need only $root. check_setup NAME sets what such a check starts from:
+# answers SERVING). Both need only $root. first_frames N SRC DST writes the first N frames of
+# our JSON clip SRC to DST. check_setup NAME sets what such a check starts from:
 # $bin (build/bin), $model ($TRANSMOMO_MODEL, default the shipped weights) and $work (a new
 # folder transmomo-NAME.XXXXXX under $TMPDIR).
 
@@ -13,6 +14,15 @@ check_setup() {
   bin="$root/build/bin"
   model="${TRANSMOMO_MODEL:-$root/model/weights/transmomo.safetensors}"
   work="$(mktemp -d "${TMPDIR:-/tmp}/transmomo-$1.XXXXXX")"
+}
+
+first_frames() {
+  python3 - "$1" "$2" "$3" <<'PY'
+import json, sys
+clip = json.load(open(sys.argv[2]))
+clip["frames"] = clip["frames"][:int(sys.argv[1])]
+json.dump(clip, open(sys.argv[3], "w"))
+PY
 }
 
 free_port() {

@@ -115,15 +115,10 @@ class SlotPool {
     return slots_ - free_;
   }
   int slots() const { return slots_; }
-  // The recent mean time a model call holds its slot, and between two slots freeing up while
-  // calls wait.
+  // The recent mean time a model call holds its slot.
   absl::Duration mean_hold() const {
     absl::MutexLock lock(&mu_);
     return mean_hold_;
-  }
-  absl::Duration mean_interval() const {
-    absl::MutexLock lock(&mu_);
-    return mean_interval_;
   }
 
  private:
