@@ -75,6 +75,7 @@ std::string ServiceConfigJson() {
   }
   return absl::StrCat(
       R"({"loadBalancingConfig":[{"round_robin":{}}],)",
+      R"("healthCheckConfig":{"serviceName":"transmomo.v1.Retargeter"},)",
       R"("retryThrottling":{"maxTokens":10,"tokenRatio":0.1},"methodConfig":[{"name":[)",
       absl::StrJoin(names, ","),
       R"(],"retryPolicy":{"maxAttempts":5,"initialBackoff":"0.05s","maxBackoff":"1s",)",

@@ -7,12 +7,14 @@
 //  * "dns:///NAME:PORT" or any other gRPC target URI: passed as it is (a DNS name with several
 //                                 addresses, such as a Kubernetes headless Service, is
 //                                 balanced round robin over all of them).
-// The service config selects the round_robin policy and retries calls that are safe to repeat
-// (Encode, Decode, Retarget, RenderView before its first frame, GetActor, ListActors, Health)
-// up to 5 attempts on UNAVAILABLE and RESOURCE_EXHAUSTED, within the call's deadline: gRPC
-// waits a random time up to a backoff that doubles from 50 ms (at most 1 s), or the server's
-// retry pushback (grpc-retry-pushback-ms) when it sends one, and each attempt goes to the next
-// replica. A replica that dies mid-call, or one too busy to serve a call within its deadline,
+// The service config selects the round_robin policy, over the replicas whose health service
+// answers SERVING for transmomo.v1.Retargeter (gRPC client-side health checking: a draining
+// replica drops out of the rotation as soon as it reports NOT_SERVING), and retries calls that are
+// safe to repeat (Encode, Decode, Retarget, RenderView before its first frame, GetActor,
+// ListActors, Health) up to 5 attempts on UNAVAILABLE and RESOURCE_EXHAUSTED, within the call's
+// deadline: gRPC waits a random time up to a backoff that doubles from 50 ms (at most 1 s), or the
+// server's retry pushback (grpc-retry-pushback-ms) when it sends one, and each attempt goes to the
+// next replica. A replica that dies mid-call, or one too busy to serve a call within its deadline,
 // is so absorbed by another. Retries are throttled per channel (gRPC's retryThrottling: 10
 // tokens, a failure takes 1, a success gives 0.1 back, no retries below 5), so that clients of
 // an overloaded service do not multiply its load. CreateActor and DeleteActor are not retried (a

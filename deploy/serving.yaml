@@ -114,7 +114,7 @@ spec:
         prometheus.io/port: "9464"
         prometheus.io/path: /metrics
     spec:
-      terminationGracePeriodSeconds: 30  # > --drain_seconds: in-flight calls finish
+      terminationGracePeriodSeconds: 30  # > lame duck + drain: in-flight calls finish
       securityContext:
         runAsNonRoot: true
         runAsUser: 10001
@@ -126,6 +126,7 @@ spec:
             - --listen=0.0.0.0:50051
             - --store=redis:transmomo-redis:6379
             - --profile_cache_ttl_ms=2000
+            - --lame_duck_seconds=5  # endpoints and DNS move away from a pod NOT_SERVING
             - --drain_seconds=20
             - --metrics_port=9464
             - --api-keys=/etc/transmomo/keys/api-keys

@@ -11,7 +11,8 @@
 //                               (in the working folder); redis: shared by every replica
 //   --profile_cache_ttl_ms MS  how long cached profiles are served (default 2000 redis, inf sqlite)
 //   --slots N --threads_per_slot N   concurrent model calls x LibTorch threads (<= cores)
-//   --max_frames N --max_message_bytes N --drain_seconds S --warmup N --log_level LEVEL
+//   --max_frames N --max_message_bytes N --warmup N --log_level LEVEL
+//   --lame_duck_seconds S --drain_seconds S   on SIGTERM: serve S more (default 1), drain S (10)
 //   --min_pollers N --max_pollers N   gRPC sync threads (RenderView, actor calls)
 //   --max_deadline_ms MS      deadline of calls that set none (default 300000)
 //   --max_concurrent_renders N  RenderView calls at once (default 16 x cores)
@@ -23,7 +24,8 @@
 //                               certificates signed by it (mTLS)
 //   --metrics_port N          Prometheus /metrics over HTTP (default 9464; 0 = off)
 //   --metrics_address ADDR    the address it binds, IPv4 or IPv6 (default 0.0.0.0)
-// SIGTERM / SIGINT: NOT_SERVING, drain in-flight calls for --drain_seconds, then exit 0.
+// SIGTERM / SIGINT: NOT_SERVING, still serving for --lame_duck_seconds while clients move
+// away, then drain in-flight calls for --drain_seconds, then exit 0.
 #include <spdlog/spdlog.h>
 
 #include <csignal>
@@ -68,6 +70,9 @@ ABSL_FLAG(int64_t, profile_cache_ttl_ms, -1,
           "how long a cached actor profile may be served, milliseconds (with several replicas on "
           "one Redis: how stale a replica may be); -1 = 2000 for redis, forever for sqlite; "
           "0 = no cache");
+ABSL_FLAG(double, lame_duck_seconds, 1,
+          "on SIGTERM/SIGINT, how long to keep serving after reporting NOT_SERVING, so that "
+          "clients and load balancers move away before the port closes");
 ABSL_FLAG(double, drain_seconds, 10, "on SIGTERM/SIGINT, how long in-flight calls may finish");
 ABSL_FLAG(int, warmup, 3, "warm-up passes before reporting SERVING");
 ABSL_FLAG(std::string, log_level, "info", "trace, debug, info, warn, error, critical, off");
@@ -176,6 +181,11 @@ int main(int argc, char** argv) {
     return 2;
   }
   const int metrics_port = absl::GetFlag(FLAGS_metrics_port);
+  if (!(absl::GetFlag(FLAGS_lame_duck_seconds) >= 0) ||
+      !(absl::GetFlag(FLAGS_drain_seconds) >= 0)) {
+    spdlog::error("--lame_duck_seconds and --drain_seconds must be >= 0 seconds");
+    return 2;
+  }
   if (metrics_port < 0 || metrics_port > 65535) {
     spdlog::error("--metrics_port must be in [0, 65535] (0 = no metrics)");
     return 2;
@@ -215,6 +225,7 @@ int main(int argc, char** argv) {
   int sig = 0;
   sigwait(&stop_signals, &sig);
   spdlog::info("received {}", sig == SIGTERM ? "SIGTERM" : "SIGINT");
-  (*server)->Shutdown(absl::Seconds(absl::GetFlag(FLAGS_drain_seconds)));
+  (*server)->Shutdown(absl::Seconds(absl::GetFlag(FLAGS_drain_seconds)),
+                      absl::Seconds(absl::GetFlag(FLAGS_lame_duck_seconds)));
   return 0;
 }

@@ -148,10 +148,15 @@ absl::Status TransmomoServer::StartMetrics(const std::string& listen) {
   return absl::OkStatus();
 }
 
-void TransmomoServer::Shutdown(absl::Duration drain) {
+void TransmomoServer::Shutdown(absl::Duration drain, absl::Duration lame_duck) {
   if (stopped_ || server_ == nullptr) return;
   stopped_ = true;
   server_->GetHealthCheckService()->Shutdown();  // health checks now answer NOT_SERVING
+  if (lame_duck > absl::ZeroDuration()) {
+    spdlog::info("NOT_SERVING: still serving for {} ms while clients move away",
+                 absl::ToInt64Milliseconds(lame_duck));
+    absl::SleepFor(lame_duck);
+  }
   spdlog::info("shutting down: draining in-flight calls for up to {} ms",
                absl::ToInt64Milliseconds(drain));
   server_->Shutdown(absl::ToChronoTime(absl::Now() + drain));

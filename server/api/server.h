@@ -85,10 +85,13 @@ class TransmomoServer {
   RetargeterService& service() { return *service_; }
   ProfileStore& store() { return *store_; }
 
-  // NOT_SERVING, then gRPC Shutdown with `drain` as the deadline for in-flight calls (those
-  // left are cancelled), then waits for the server to stop, then stops serving metrics (they
-  // stay scrapable while draining). Idempotent.
-  void Shutdown(absl::Duration drain);
+  // NOT_SERVING; then, for `lame_duck`, calls are still served while clients that watch the
+  // health service (client/channel_config.h) and load balancers move away; then gRPC Shutdown
+  // with `drain` as the deadline for in-flight calls (those left are cancelled), then waits for
+  // the server to stop, then stops serving metrics (they stay scrapable while draining).
+  // The lame-duck wait matters: gRPC fails the calls that reached a server but no handler when
+  // Shutdown begins with CANCELLED, which clients do not retry (grpc/grpc#41785). Idempotent.
+  void Shutdown(absl::Duration drain, absl::Duration lame_duck = absl::ZeroDuration());
 
  private:
   TransmomoServer() = default;

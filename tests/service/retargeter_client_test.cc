@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <string>
 #include <thread>
 #include <vector>
@@ -14,11 +15,13 @@
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
 #include "absl/time/clock.h"
+#include "grpc/health/v1/health.grpc.pb.h"
 #include "server/engine/slot_pool.h"
 #include "tests/service/shared_server_test.h"
 #include "tests/service/test_clips.h"
 #include "tests/service/test_model.h"
 #include "tests/service/test_server.h"
+#include "tests/service/wait_for.h"
 
 namespace transmomo::testing {
 namespace {
@@ -187,6 +190,56 @@ TEST(RetargeterClientRetryTest, ResourceExhaustedIsRetriedWithinTheDeadline) {
   release.join();
   ASSERT_TRUE(codes.ok()) << codes.status();
   EXPECT_EQ(codes->codes().motion().frames(), 40);
+}
+
+// The OK Encode calls `server` has answered, from its metrics.
+int EncodesServed(TestServer& server) {
+  const std::string text = server.server().metrics()->TextExposition();
+  const std::string series = "transmomo_rpc_total{code=\"OK\",method=\"Encode\"} ";
+  const size_t at = text.find(series);
+  return at == std::string::npos ? 0 : std::atoi(text.c_str() + at + series.size());
+}
+
+// Two replicas; one begins its shutdown with a lame-duck period. Once it answers NOT_SERVING,
+// the client's health watch takes it out of the rotation: every call goes to the other one,
+// although the first still serves (so no call can meet its gRPC Shutdown unanswered).
+TEST(RetargeterClientDrainTest, AReplicaInItsLameDuckPeriodGetsNoNewCalls) {
+  const std::string model = MakeTestModelFile();
+  server::ServerOptions options = TestServerOptions(model);
+  options.metrics_listen = "127.0.0.1:0";
+  TestServer leaving(options);
+  TestServer staying(options);
+  ClientOptions client_options;
+  client_options.server = absl::StrCat(leaving.address(), ",", staying.address());
+  client_options.deadline = absl::Seconds(30);
+  auto client = RetargeterClient::Connect(client_options);
+  ASSERT_TRUE(client.ok()) << client.status();
+  v1::EncodeRequest encode;
+  *encode.mutable_sequence() = MakeSequence(Figure::kDancer, 16);
+  for (int i = 0; i < 10; ++i) ASSERT_TRUE(client->Encode(encode).ok());
+  ASSERT_GT(EncodesServed(leaving), 0);
+  ASSERT_GT(EncodesServed(staying), 0);
+
+  std::thread shutdown([&] { leaving.server().Shutdown(absl::Seconds(5), absl::Seconds(4)); });
+  auto health = grpc::health::v1::Health::NewStub(leaving.channel());
+  ASSERT_TRUE(WaitFor(
+      [&] {
+        grpc::ClientContext ctx;
+        SetDeadline(&ctx, 5);
+        grpc::health::v1::HealthCheckRequest req;
+        req.set_service(server::kServiceName);
+        grpc::health::v1::HealthCheckResponse resp;
+        return health->Check(&ctx, req, &resp).ok() &&
+               resp.status() == grpc::health::v1::HealthCheckResponse::NOT_SERVING;
+      },
+      absl::Seconds(10)));
+  absl::SleepFor(absl::Milliseconds(500));  // the watch stream's update reaches the client
+  const int before = EncodesServed(leaving);
+  const int staying_before = EncodesServed(staying);
+  for (int i = 0; i < 20; ++i) EXPECT_TRUE(client->Encode(encode).ok());
+  EXPECT_EQ(EncodesServed(leaving), before);
+  EXPECT_EQ(EncodesServed(staying), staying_before + 20);
+  shutdown.join();
 }
 
 TEST(RetargeterClientConnectTest, RefusesOptionsThatCannotMakeAChannel) {
