@@ -42,6 +42,8 @@ void CopySharedFields(const From& from, To* to) {
   to->fps = from.fps;
   to->frames = from.frames;
   to->data = from.data;
+  to->hand_left = from.hand_left, to->hand_right = from.hand_right;
+  to->face = from.face, to->face_points = from.face_points;
   to->untracked_frames = from.untracked_frames;
   to->multi_person_frames = from.multi_person_frames;
 }
@@ -97,7 +99,11 @@ absl::Status ValidateClip(const ClipFile& clip) {
                                                    " numbers, not ", clip.frames, " frames of ",
                                                    joints, " joints x 3"));
   }
-  return absl::OkStatus();
+  formats::KeypointClip parts;  // the hand and face checks are the formats library's
+  parts.layout = *formats::LayoutFromName(clip.layout);
+  CopySharedFields(clip, &parts);
+  parts.width = parts.height = 1, parts.fps = 1;  // not this check's business
+  return formats::ValidateClip(parts);
 }
 
 ClipFile FromKeypointClip(const formats::KeypointClip& k) {

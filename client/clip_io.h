@@ -44,6 +44,10 @@ struct ClipFile {
   double fps = 0;
   int64_t frames = 0;
   std::vector<float> data;  // [frames, joints, 3] (x, y, confidence), frame-major
+  // Whole-body points beside the body (formats/body_parts.h), each [frames, points, 3] or empty.
+  std::vector<float> hand_left, hand_right;  // 21 points each
+  std::vector<float> face;                   // face_points (68 or 70) points
+  int face_points = 0;
   // Detector files only (0 otherwise): frames where the followed person was not found, and
   // frames where the detector saw two or more people.
   int64_t untracked_frames = 0;
@@ -61,8 +65,8 @@ using OpenPoseOptions = LoadOptions;  // the former name
 // Joints of a layout name, or 0 for an unknown name.
 int LayoutJoints(const std::string& layout);
 
-// InvalidArgument unless the layout is known, `joints` matches it and `data` holds
-// frames * joints * 3 numbers.
+// InvalidArgument unless the layout is known, `joints` matches it, `data` holds
+// frames * joints * 3 numbers, and the hands and face are empty or of their sizes.
 absl::Status ValidateClip(const ClipFile& clip);
 
 ClipFile FromKeypointClip(const formats::KeypointClip& clip);

@@ -44,6 +44,9 @@ void ClipToProto(const ClipFile& clip, v1::KeypointSequence* out) {
   out->set_width(clip.width);
   out->set_height(clip.height);
   out->set_fps(clip.fps);
+  out->mutable_hand_left()->Assign(clip.hand_left.begin(), clip.hand_left.end());
+  out->mutable_hand_right()->Assign(clip.hand_right.begin(), clip.hand_right.end());
+  out->mutable_face()->Assign(clip.face.begin(), clip.face.end());
 }
 
 ClipFile ClipFileFromProto(const v1::KeypointSequence& seq) {
@@ -56,6 +59,12 @@ ClipFile ClipFileFromProto(const v1::KeypointSequence& seq) {
   c.fps = seq.fps();
   c.frames = seq.frames();
   c.data.assign(seq.data().begin(), seq.data().end());
+  c.hand_left.assign(seq.hand_left().begin(), seq.hand_left().end());
+  c.hand_right.assign(seq.hand_right().begin(), seq.hand_right().end());
+  c.face.assign(seq.face().begin(), seq.face().end());
+  if (seq.frames() > 0 && !c.face.empty()) {
+    c.face_points = static_cast<int>(c.face.size() / (static_cast<size_t>(seq.frames()) * 3));
+  }
   return c;
 }
 

@@ -2,6 +2,7 @@
 # client CLI and the server.
 #   keypoint_layouts  detector layouts and the conversion to our 15 joints
 #   person_tracking   the main person of multi-person detections over time
+#   body_parts        eyes, ears, feet, hands and face beside our joints; BODY_25 / COCO-18
 #   keypoint_clip     the clip struct, read options, tracking + frame size for readers
 #   frame_size        the frame-size guess for files that record none
 #   file_io           whole-file reads, atomic writes, natural file-name order
@@ -13,6 +14,7 @@ add_library(transmomo_formats STATIC
   coco_results.cc
   file_io.cc
   frame_size.cc
+  body_parts.cc
   keypoint_clip.cc
   keypoint_layouts.cc
   mediapipe_json.cc

@@ -4,6 +4,7 @@
 #include <utility>
 
 #include "absl/strings/str_cat.h"
+#include "formats/body_parts.h"
 #include "formats/frame_size.h"
 
 namespace transmomo::formats {
@@ -14,6 +15,26 @@ absl::Status ValidateClip(const KeypointClip& clip) {
     return absl::InvalidArgumentError(absl::StrCat("clip data holds ", clip.data.size(),
                                                    " numbers; ", clip.frames, " frames of ", joints,
                                                    " joints need ", clip.frames * joints * 3));
+  }
+  const size_t hand = static_cast<size_t>(clip.frames) * kHandPoints * 3;
+  for (const auto* h : {&clip.hand_left, &clip.hand_right}) {
+    if (!h->empty() && h->size() != hand) {
+      return absl::InvalidArgumentError(absl::StrCat("a hand holds ", h->size(), " numbers; ",
+                                                     clip.frames, " frames of 21 points need ",
+                                                     hand));
+    }
+  }
+  if (!clip.face.empty() || clip.face_points != 0) {
+    if (clip.face_points != kFacePoints && clip.face_points != kFacePointsWithPupils) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("a face has ", clip.face_points, " points; 68 or 70 are read"));
+    }
+    const size_t face = static_cast<size_t>(clip.frames) * clip.face_points * 3;
+    if (clip.face.size() != face) {
+      return absl::InvalidArgumentError(absl::StrCat("the face holds ", clip.face.size(),
+                                                     " numbers; ", clip.frames, " frames of ",
+                                                     clip.face_points, " points need ", face));
+    }
   }
   if (clip.width <= 0 || clip.height <= 0 || !(clip.fps > 0)) {
     return absl::InvalidArgumentError(absl::StrCat("clip frame size ", clip.width, "x", clip.height,

@@ -20,6 +20,12 @@ struct KeypointClip {
   double fps = 0;             // frames per second
   int64_t frames = 0;
   std::vector<float> data;  // [frames, JointCount(layout), 3] (x, y, confidence), pixels
+  // Whole-body points beside the body (formats/body_parts.h orders), pixels, each
+  // [frames, points, 3] or empty when the file has none; missing points (0, 0, 0).
+  std::vector<float> hand_left;   // [frames, 21, 3]
+  std::vector<float> hand_right;  // [frames, 21, 3]
+  std::vector<float> face;        // [frames, face_points, 3]
+  int face_points = 0;            // 0 (no face), 68 or 70
   // Frames where the followed person was not found (files of one person: frames without any
   // point), and frames where the detector saw two or more people.
   int64_t untracked_frames = 0;
@@ -35,8 +41,9 @@ struct ReadOptions {
   TrackingOptions tracking;              // which person of multi-person files
 };
 
-// InvalidArgument unless data holds frames * JointCount(layout) * 3 numbers and the frame
-// size and rate are positive.
+// InvalidArgument unless data holds frames * JointCount(layout) * 3 numbers, each hand is empty
+// or frames * 21 * 3 numbers, the face is empty or frames * face_points * 3 with face_points 68
+// or 70, and the frame size and rate are positive.
 absl::Status ValidateClip(const KeypointClip& clip);
 
 // Sets the clip's rate (options.fps when > 0, else 30) and frame size (options' when both are

@@ -3,7 +3,8 @@
 # store; while the client's bench drives all three round robin, each replica in turn gets
 # SIGTERM (it reports NOT_SERVING, so the client's health watch takes it out of the rotation,
 # serves on for --lame_duck_seconds, finishes its calls in flight within --drain_seconds,
-# refuses new ones with UNAVAILABLE, exits 0) and is started again on the same port. The run must end
+# refuses new ones with UNAVAILABLE, exits 0) and is started again on the same port. The run
+# must end
 # with zero failed calls (the client retries UNAVAILABLE on the other replicas,
 # client/channel_config.h), every replica must exit 0, and each must have served calls before
 # its restart. Prints the bench figures as JSON.
