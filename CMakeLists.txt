@@ -38,6 +38,7 @@ add_subdirectory(tools)
 # The service: label-map rendering (no LibTorch), the gRPC API, the server and the client CLI.
 add_subdirectory(render)
 add_subdirectory(formats)
+add_subdirectory(pose)
 add_subdirectory(proto)
 add_subdirectory(server)
 add_subdirectory(client)

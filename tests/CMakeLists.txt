@@ -16,6 +16,7 @@ function(transmomo_data_tests name library)
 endfunction()
 
 add_subdirectory(formats)
+add_subdirectory(pose)
 add_subdirectory(mocap)
 add_subdirectory(service)
 add_subdirectory(fuzz)  # replays tests/fuzz/regressions/ through the fuzz/ targets
