@@ -3,6 +3,9 @@
 //   BM_EncodePng/<format>/<width>/<height>:    PNG encoding only, of frames drawn beforehand;
 //   BM_RenderFrame/<format>/<width>/<height>/<level>: both, what RenderView does per frame,
 //                                              with our encoder (level -1) or zlib level 1;
+//                                              format 2 is an OpenPose-style frame
+//                                              (render/openpose_drawing.h) of a whole-body
+//                                              pose: body 18, both hands, 68-point face;
 //   BM_RenderFrameLibpng/...:                  BM_RenderFrame with libpng + zlib set for label
 //   maps; BM_RenderFrameReused/...:                  both into an image and a PNG string reused
 //                                              from frame to frame;
@@ -10,12 +13,14 @@
 //                                              1 or 2 worker threads (frames/s to one caller).
 // All but BM_StreamPngFrames run on one thread. items_per_second is frames/s; png_bytes is the
 // mean PNG size. The poses are 64 frames of the synthetic dance in a 1280 x 720 frame, cycled,
-// as a RenderView of a clip.
+// as a RenderView of a clip (format 2: the same dance as whole-body OpenPose poses).
 #include <benchmark/benchmark.h>
 #include <png.h>
 
 #include <algorithm>
+#include <cmath>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "absl/status/status.h"
@@ -23,6 +28,7 @@
 #include "model/skeleton.h"
 #include "model/synthetic_motion.h"
 #include "render/label_map.h"
+#include "render/openpose_drawing.h"
 #include "render/png.h"
 #include "render/png_stream.h"
 
@@ -48,6 +54,50 @@ const std::vector<float>& DancePoses() {
   return *poses;
 }
 
+// The dance as whole-body OpenPose poses (frame pixels, confidence 0.9): our 15 joints mapped
+// to COCO-18 (mid-hip dropped), eyes and ears set around the nose, each hand fanned out from its
+// wrist along the forearm (5 fingers of 4 points, 12 px apart), 68 face points on an ellipse
+// around the nose: every part drawn, as a DWPose clip with everything detected.
+const std::vector<OpenPosePose>& OpenPoseDancePoses() {
+  static const std::vector<OpenPosePose>* poses = [] {
+    const std::vector<float>& dance = DancePoses();
+    auto* out = new std::vector<OpenPosePose>(kPoses);
+    // COCO-18 point -> our joint (BODY_25 order: 8 is the mid-hip, not in COCO-18).
+    constexpr int kFromOurs[14] = {0, 1, 2, 3, 4, 5, 6, 7, 9, 10, 11, 12, 13, 14};
+    for (int f = 0; f < kPoses; ++f) {
+      const float* j = &dance[f * kNumJoints * 2];
+      OpenPosePose& p = (*out)[f];
+      const auto add = [](std::vector<float>* v, float x, float y) {
+        v->insert(v->end(), {x, y, 0.9f});
+      };
+      for (int k = 0; k < 14; ++k) add(&p.body, j[2 * kFromOurs[k]], j[2 * kFromOurs[k] + 1]);
+      const float nx = j[0], ny = j[1];
+      add(&p.body, nx - 8, ny - 8);   // 14 right eye
+      add(&p.body, nx + 8, ny - 8);   // 15 left eye
+      add(&p.body, nx - 20, ny - 4);  // 16 right ear
+      add(&p.body, nx + 20, ny - 4);  // 17 left ear
+      for (const auto& [wrist, elbow, hand] :
+           {std::make_tuple(7, 6, &p.hand_left), std::make_tuple(4, 3, &p.hand_right)}) {
+        const float wx = j[2 * wrist], wy = j[2 * wrist + 1];
+        const float along = std::atan2(wy - j[2 * elbow + 1], wx - j[2 * elbow]);
+        add(hand, wx, wy);
+        for (int finger = 0; finger < 5; ++finger) {
+          const float a = along + 0.3f * static_cast<float>(finger - 2);
+          for (int k = 1; k <= 4; ++k) {
+            add(hand, wx + 12.f * k * std::cos(a), wy + 12.f * k * std::sin(a));
+          }
+        }
+      }
+      for (int k = 0; k < 68; ++k) {
+        const float a = 6.2831853f * static_cast<float>(k) / 68;
+        add(&p.face, nx + 18 * std::cos(a), ny + 4 + 24 * std::sin(a));
+      }
+    }
+    return out;
+  }();
+  return *poses;
+}
+
 cv::Mat Draw(bool class_index, const float* pose, const Canvas& canvas) {
   return class_index ? RenderClassIndexMap(pose, canvas) : RenderEdnLabelMap(pose, canvas);
 }
@@ -62,7 +112,7 @@ void DrawInto(bool class_index, const float* pose, const Canvas& canvas, cv::Mat
 }
 
 void SetLabel(benchmark::State& state) {
-  state.SetLabel(state.range(0) == 1 ? "class_index" : "edn");
+  state.SetLabel(state.range(0) == 2 ? "openpose" : state.range(0) == 1 ? "class_index" : "edn");
 }
 
 // The counters of the PNG cases: frames/s, the mean PNG size over `frames` frames, the label.
@@ -168,11 +218,19 @@ void BM_RenderFrameLibpng(benchmark::State& state) {
 }
 
 // BM_RenderFrame/<format>/<width>/<height>/<level>: level -1 is our label-map encoder
-// (kLabelMapPng), 1 libpng + zlib at level 1 through OpenCV (the packaged alternative).
+// (kLabelMapPng), 1 libpng + zlib at level 1 through OpenCV (the packaged alternative); format 0
+// EDN, 1 class index, 2 OpenPose-style whole-body frame.
 void BM_RenderFrame(benchmark::State& state) {
   const bool class_index = state.range(0) == 1;
   const Canvas canvas = CanvasFor(kFrameW, kFrameH, state.range(1), state.range(2));
   const int level = static_cast<int>(state.range(3));
+  if (state.range(0) == 2) {
+    const std::vector<OpenPosePose>& poses = OpenPoseDancePoses();
+    RunPngCase(state, [&](int64_t i, std::string* png) {
+      return EncodeNew(RenderOpenPoseFrame(poses[i % kPoses], canvas), level, png);
+    });
+    return;
+  }
   const std::vector<float>& poses = DancePoses();
   RunPngCase(state, [&](int64_t i, std::string* png) {
     return EncodeNew(Draw(class_index, &poses[(i % kPoses) * kNumJoints * 2], canvas), level, png);
@@ -234,7 +292,7 @@ void Sizes(benchmark::internal::Benchmark* b) {
 BENCHMARK(BM_DrawLabelMap)->Apply(Sizes);
 BENCHMARK(BM_EncodePng)->Apply(Sizes);
 BENCHMARK(BM_RenderFrame)
-    ->ArgsProduct({{0, 1}, {512, 1024}, {512}, {kLabelMapPng, 1}})
+    ->ArgsProduct({{0, 1, 2}, {512, 1024}, {512}, {kLabelMapPng, 1}})
     ->ArgNames({"format", "width", "height", "level"})
     ->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_RenderFrameReused)->Apply(Sizes);

@@ -1,7 +1,8 @@
-# Service tests: label-map goldens (render_tests, no LibTorch) and in-process gRPC tests of the
-# server (service_tests) with a random-weights model made at test time.
+# Service tests: label-map goldens and OpenPose-style frames (render_tests, no LibTorch) and
+# in-process gRPC tests of the server (service_tests) with a random-weights model made at test time.
 # Golden PNGs: tests/service/golden/; regenerate with TRANSMOMO_UPDATE_GOLDEN=1 build/bin/render_tests.
-add_executable(render_tests render_golden_test.cc label_map_png_test.cc video_test.cc)
+add_executable(render_tests render_golden_test.cc label_map_png_test.cc openpose_drawing_test.cc
+  video_test.cc)
 target_link_libraries(render_tests PRIVATE transmomo_render GTest::gtest_main)
 target_compile_definitions(render_tests PRIVATE
   TRANSMOMO_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden")
