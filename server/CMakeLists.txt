@@ -45,8 +45,8 @@ target_compile_options(transmomo_actors PRIVATE ${TRANSMOMO_WARNINGS})
 add_library(transmomo_handlers STATIC handlers/render_frames.cc handlers/retarget_planning.cc
   handlers/retarget_runner.cc handlers/yaw_projection.cc)
 target_include_directories(transmomo_handlers PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(transmomo_handlers PUBLIC transmomo_engine transmomo_actors absl::status
-  absl::statusor PRIVATE transmomo_render absl::strings absl::time)
+target_link_libraries(transmomo_handlers PUBLIC transmomo_engine transmomo_actors transmomo_pose
+  absl::status absl::statusor PRIVATE transmomo_render absl::strings absl::time)
 target_compile_options(transmomo_handlers PRIVATE ${TRANSMOMO_WARNINGS})
 
 add_library(transmomo_api_keys STATIC auth/api_keys.cc)
@@ -71,6 +71,8 @@ add_library(transmomo_service STATIC
   api/call_executor.cc
   api/enum_conversion.cc
   api/metrics_interceptor.cc
+  api/parts_conversion.cc
+  api/point_checks.cc
   api/proto_conversion.cc
   api/retargeter_service.cc
   api/security_flags.cc
@@ -79,7 +81,8 @@ add_library(transmomo_service STATIC
 )
 target_include_directories(transmomo_service PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(transmomo_service PUBLIC transmomo_proto transmomo_engine
-  transmomo_actors transmomo_handlers transmomo_profile_store transmomo_api_keys transmomo_metrics transmomo_render transmomo_formats
+  transmomo_actors transmomo_handlers transmomo_profile_store transmomo_api_keys transmomo_metrics
+  transmomo_render transmomo_formats transmomo_pose
   gRPC::grpc++ gRPC::grpc++_reflection spdlog::spdlog absl::strings absl::time
   PRIVATE OpenSSL::Crypto)
 target_compile_options(transmomo_service PRIVATE ${TRANSMOMO_WARNINGS})

@@ -94,7 +94,7 @@ absl::Status CheckStoredProfile(const ActorProfile& p, absl::string_view field) 
 namespace {
 
 // The body of `from` (ActorProfile or Codes: what a profile keeps of a sequence's codes) into
-// `to`: body and view codes, placement and its frame, limb lengths, lift geometry.
+// `to`: body and view codes, placement and its frame, limb lengths, lift geometry, hand size.
 template <typename From, typename To>
 void CopyBody(const From& from, To* to) {
   to->body = from.body;
@@ -105,6 +105,7 @@ void CopyBody(const From& from, To* to) {
   to->fps = from.fps;
   to->limb_lengths = from.limb_lengths;
   to->lift = from.lift;
+  to->hand_size = from.hand_size;
 }
 
 }  // namespace
@@ -200,6 +201,7 @@ absl::StatusOr<ActorProfile> ActorLibrary::Reencode(ActorProfile p, const std::s
                                                          codes.status().message())),
         field);
   }
+  codes->hand_size = p.hand_size;  // of the detection: the stored keypoints have no hands
   CopyBody(*codes, &p);
   p.model_version = model_version_;
   p.id = store_id;

@@ -8,6 +8,8 @@
 
 #include "absl/strings/str_cat.h"
 #include "formats/keypoint_layouts.h"
+#include "server/api/parts_conversion.h"
+#include "server/api/point_checks.h"
 
 namespace transmomo::server {
 namespace {
@@ -148,36 +150,6 @@ void SetStructure(const std::vector<float>& body, const std::vector<float>& view
   out->set_fps(fps);
 }
 
-// The first problem of one keypoint (x, y, confidence) of frame `f`, joint `j`, checked in
-// that order: finite, then within +-bound pixels (x, y) or [0, 1] (confidence).
-absl::Status BadPoint(const float* point, int64_t f, int j, const double bound[2],
-                      absl::string_view field, const RequestLimits& limits) {
-  static constexpr const char* kCoord[] = {"x", "y", "confidence"};
-  for (int d = 0; d < 3; ++d) {
-    const float v = point[d];
-    if (!std::isfinite(v)) {
-      return Invalid(
-          absl::StrCat(field, ".data"),
-          absl::StrCat("frame ", f, " joint ", j, " ", kCoord[d], " is ", NonFiniteName(v),
-                       "; send finite numbers (a point the detector missed as x = y = "
-                       "confidence = 0)"));
-    }
-    if (d < 2 && std::abs(v) > bound[d]) {
-      return Invalid(
-          absl::StrCat(field, ".data"),
-          absl::StrCat("frame ", f, " joint ", j, " ", kCoord[d], " = ", v, " is outside +-",
-                       bound[d], " pixels (", limits.max_coordinate_factor, " x the frame ",
-                       d == 0 ? "width" : "height", ")"));
-    }
-    if (d == 2 && (v < 0 || v > 1)) {
-      return Invalid(
-          absl::StrCat(field, ".data"),
-          absl::StrCat("frame ", f, " joint ", j, " confidence ", v, " is outside [0, 1]"));
-    }
-  }
-  return absl::InternalError("BadPoint called for a valid point");
-}
-
 }  // namespace
 
 absl::StatusOr<Clip> ClipFromProto(const v1::KeypointSequence& seq, absl::string_view field,
@@ -206,18 +178,12 @@ absl::StatusOr<Clip> ClipFromProto(const v1::KeypointSequence& seq, absl::string
                                 " x 3 = ", expected, " floats, got ", seq.data_size()));
   }
   if (auto s = CheckFrame(seq.width(), seq.height(), seq.fps(), field, limits); !s.ok()) return s;
-  // One pass with the bounds computed once; the message is built only for the first bad value.
-  const float* data = seq.data().data();
   const double bound[2] = {limits.max_coordinate_factor * seq.width(),
                            limits.max_coordinate_factor * seq.height()};
-  for (int64_t i = 0; i < expected; i += 3) {
-    const float x = data[i], y = data[i + 1], c = data[i + 2];
-    const bool fine = std::isfinite(x) && std::isfinite(y) && std::isfinite(c) &&
-                      std::abs(x) <= bound[0] && std::abs(y) <= bound[1] && c >= 0 && c <= 1;
-    if (!fine) {
-      return BadPoint(data + i, i / 3 / joints, static_cast<int>(i / 3 % joints), bound, field,
-                      limits);
-    }
+  if (auto s = CheckPoints(seq.data().data(), seq.frames(), joints, bound,
+                           absl::StrCat(field, ".data"), "joint", limits);
+      !s.ok()) {
+    return s;
   }
   Clip clip;
   clip.frames = seq.frames();
@@ -232,6 +198,9 @@ absl::StatusOr<Clip> ClipFromProto(const v1::KeypointSequence& seq, absl::string
     clip.xy[2 * i + 1] = ours[3 * i + 1];
     clip.confidence[i] = ours[3 * i + 2];
   }
+  auto parts = PartsFromProto(seq, *layout, field, limits);
+  if (!parts.ok()) return parts.status();
+  clip.parts = *std::move(parts);
   return clip;
 }
 
@@ -357,6 +326,9 @@ void ProfileToProto(const ActorProfile& p, v1::ActorProfile* out) {
     lift->mutable_lengths()->Assign(p.lift.lengths.begin(), p.lift.lengths.end());
     lift->mutable_depth_lengths()->Assign(p.lift.depth_lengths.begin(), p.lift.depth_lengths.end());
     lift->set_facing(p.lift.facing);
+  }
+  if (p.hand_size > 0) {
+    out->set_hand_size(p.hand_size);
   }
 }
 

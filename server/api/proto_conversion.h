@@ -17,7 +17,8 @@ namespace transmomo::server {
 // A keypoint sequence in any accepted layout -> our 15 joints. Checks layout and joint count,
 // frames (>= 1, <= limits.max_frames), data size, frame size, fps, finite coordinates within
 // limits.max_coordinate_factor frame sizes (|x| <= factor x width, |y| <= factor x height) and
-// confidences in [0, 1].
+// confidences in [0, 1]; the clip's parts (eyes, ears, feet, hands, face) are PartsFromProto's
+// (parts_conversion.h).
 absl::StatusOr<Clip> ClipFromProto(const v1::KeypointSequence& seq, absl::string_view field,
                                    const RequestLimits& limits);
 

@@ -80,10 +80,11 @@ absl::StatusOr<RetargeterService::RenderRequestPlan> RetargeterService::PlanRend
   }
   out.yaws.assign(req.yaws().begin(), req.yaws().end());
   out.format = req.format() == v1::LABEL_FORMAT_UNSPECIFIED ? v1::LABEL_FORMAT_EDN : req.format();
-  if (out.format != v1::LABEL_FORMAT_EDN && out.format != v1::LABEL_FORMAT_CLASS_INDEX) {
+  if (out.format != v1::LABEL_FORMAT_EDN && out.format != v1::LABEL_FORMAT_CLASS_INDEX &&
+      out.format != v1::LABEL_FORMAT_OPENPOSE) {
     return absl::InvalidArgumentError(
         absl::StrCat("format: unknown value ", req.format(),
-                     "; use LABEL_FORMAT_EDN or LABEL_FORMAT_CLASS_INDEX"));
+                     "; use LABEL_FORMAT_EDN, LABEL_FORMAT_CLASS_INDEX or LABEL_FORMAT_OPENPOSE"));
   }
   switch (req.input_case()) {
     case v1::RenderViewRequest::kSequence: {

@@ -11,8 +11,10 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/time/clock.h"
+#include "pose/part_transfer.h"
 #include "server/actors/actor_library.h"
 #include "server/api/enum_conversion.h"
+#include "server/api/parts_conversion.h"
 #include "server/api/proto_conversion.h"
 #include "server/api/status_util.h"
 #include "server/handlers/render_frames.h"
@@ -201,6 +203,10 @@ absl::Status RetargeterService::RetargetImpl(const CallContext& call, const std:
   resp->set_source_filled_points(static_cast<int32_t>(r->source_filled));
   resp->set_target_filled_points(static_cast<int32_t>(r->target_filled));
   resp->set_method(MethodToProto(plan->method));
+  if (!r->parts.empty()) {
+    WholeBodyToProto(r->decoded.frames, r->decoded.joints2d, r->parts, r->width, r->height, r->fps,
+                     resp->mutable_whole_body());
+  }
   return absl::OkStatus();
 }
 
@@ -248,10 +254,12 @@ absl::Status RetargeterService::RenderViewImpl(grpc::ServerContext* ctx,
   if (plan.has_value()) msg.set_method(MethodToProto(plan->method));
   RenderJob job;
   job.poses = std::move(drawn->poses);
+  job.parts = std::move(drawn->parts);
   job.frames = frames;
   job.frame_w = r->frame_w, job.frame_h = r->frame_h, job.out_w = r->out_w, job.out_h = r->out_h;
-  job.format =
-      r->format == v1::LABEL_FORMAT_CLASS_INDEX ? LabelFormat::kClassIndex : LabelFormat::kEdn;
+  job.format = r->format == v1::LABEL_FORMAT_CLASS_INDEX ? LabelFormat::kClassIndex
+               : r->format == v1::LABEL_FORMAT_OPENPOSE  ? LabelFormat::kOpenPose
+                                                         : LabelFormat::kEdn;
   const absl::Status rendered = RenderFrames(job, call, msg.mutable_png(), [&](int64_t t) {
     msg.set_frame_index(static_cast<int32_t>(t));
     msg.set_yaw(frame_yaws[t]);
@@ -289,6 +297,7 @@ grpc::Status RetargeterService::CreateActor(grpc::ServerContext* ctx,
     auto codes = engine_->Encode(*prepared, /*structure_only=*/true, Call(ctx),
                                  /*with_limb_lengths=*/true);
     if (!codes.ok()) return codes.status();
+    codes->hand_size = pose::HandSize(prepared->parts);  // what hands carried onto it scale to
     // The cleaned keypoints too, so that another model version can make the profile again.
     auto keypoints = PackKeypoints(prepared->xy, prepared->frames);
     if (!keypoints.ok()) return keypoints.status();

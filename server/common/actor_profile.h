@@ -31,13 +31,16 @@ struct ActorProfile {
   // with another model version can make it again; empty for a profile stored by a server older
   // than that (it cannot be re-encoded).
   std::string keypoints;
+  // Its detection's hand size, pixels of the frame above (Codes::hand_size); 0 = no hands.
+  float hand_size = 0;
 
   bool operator==(const ActorProfile& o) const {
     return id == o.id && body == o.body && view == o.view && placement.scale == o.placement.scale &&
            placement.start_x == o.placement.start_x && placement.start_y == o.placement.start_y &&
            width == o.width && height == o.height && fps == o.fps && frames == o.frames &&
            created_unix_ms == o.created_unix_ms && model_version == o.model_version &&
-           limb_lengths == o.limb_lengths && lift == o.lift && keypoints == o.keypoints;
+           limb_lengths == o.limb_lengths && lift == o.lift && keypoints == o.keypoints &&
+           hand_size == o.hand_size;
   }
 };
 

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "formats/body_parts.h"
 #include "model/code_sizes.h"
 #include "model/placement.h"
 #include "model/skeleton.h"
@@ -28,6 +29,9 @@ struct Clip {
   std::vector<float> confidence;  // [frames, 15] in [0, 1]
   int width = 0, height = 0;      // frame, pixels
   double fps = 0;
+  // Eyes, ears, feet, hands and face beside the 15 joints (formats/body_parts.h), pixels of the
+  // same frame; every part empty when the sequence has none.
+  formats::BodyParts parts;
 };
 
 // Cleaned keypoints: complete (missing points filled), neck / mid-hip recomputed.
@@ -37,6 +41,7 @@ struct PreparedClip {
   int64_t filled_points = 0;  // (frame, joint) points filled in
   int width = 0, height = 0;
   double fps = 0;
+  formats::BodyParts parts;  // the clip's, as they came (not cleaned)
 };
 
 // Placement: the model's one type (model/placement.h), transmomo::Placement.
@@ -88,6 +93,9 @@ struct Codes {
   // model/skeleton.h (left and right averaged), in body heights (pixels / placement.scale).
   std::vector<float> limb_lengths;  // [8] body heights; empty unless computed
   LiftGeometry lift;                // computed with limb_lengths
+  // The body's hand size in pixels of its frame (pose/part_transfer.h HandSize), what the
+  // hands carried onto it are scaled to; 0 when its detection had no hands.
+  float hand_size = 0;
 };
 
 // A decoded sequence in pixels of its frame.

@@ -159,6 +159,7 @@ absl::StatusOr<PreparedClip> Engine::Prepare(const Clip& clip, double smoothing_
   out.width = clip.width;
   out.height = clip.height;
   out.fps = clip.fps;
+  out.parts = clip.parts;
   return out;
 }
 
@@ -315,9 +316,9 @@ absl::StatusOr<Decoded> Engine::RetargetLifted3dInline(const PreparedClip& sourc
     auto codes = CodesOf(both[1], target, /*structure_only=*/true, /*with_limb_lengths=*/true);
     if (!codes.ok()) return codes.status();
     *target_codes = *std::move(codes);
-    return AtClipRate(
-        rate, Retargeter::RetargetLifted3d(joints, both[0], both[1], turn_to_target, yaw),
-        "retarget");
+    return AtClipRate(rate,
+                      Retargeter::RetargetLifted3d(joints, both[0], both[1], turn_to_target, yaw),
+                      "retarget");
   });
 }
 

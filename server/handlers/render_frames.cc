@@ -5,7 +5,9 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/time/clock.h"
+#include "pose/part_transfer.h"
 #include "render/label_map.h"
+#include "render/openpose_drawing.h"
 #include "render/png.h"
 #include "server/common/clip.h"
 #include "server/handlers/yaw_projection.h"
@@ -16,6 +18,8 @@ absl::StatusOr<RenderPoses> PosesToDraw(const Engine& engine, const PreparedClip
                                         const RetargetPlan* plan, const std::vector<double>& yaws,
                                         const CallContext& call) {
   RenderPoses out;
+  const PreparedClip& source = sequence != nullptr ? *sequence : plan->source;
+  float target_hand_size = pose::HandSize(source.parts);  // a clip keeps its own hands
   std::vector<float> joints3d;
   double base_yaw = 0;
   float yaw_axis_x = 0;
@@ -40,6 +44,7 @@ absl::StatusOr<RenderPoses> PosesToDraw(const Engine& engine, const PreparedClip
     if (!r.ok()) return r.status();
     out.fps = r->fps;
     out.filled_points = r->source_filled;
+    target_hand_size = r->target_hand_size;
     base_yaw = r->yaw;
     yaw_axis_x = r->start_x;
     if (yaws.empty()) {
@@ -55,8 +60,48 @@ absl::StatusOr<RenderPoses> PosesToDraw(const Engine& engine, const PreparedClip
     }
     out.poses = ProjectAtYaws(joints3d, frames, yaw_axis_x, out.frame_yaws);
   }
+  if (!source.parts.empty()) {
+    out.parts = pose::TransferParts(source.parts, source.xy.data(), out.poses.data(), frames,
+                                    {target_hand_size});
+  }
   return out;
 }
+
+namespace {
+
+// Frame t's points of a [frames, n, 3] part into *out, or none when the part is empty.
+void PartFrame(const std::vector<float>& part, int n, int64_t t, std::vector<float>* out) {
+  if (part.empty()) {
+    out->clear();
+  } else {
+    out->assign(part.begin() + t * n * 3, part.begin() + (t + 1) * n * 3);
+  }
+}
+
+// Frame t of `job` as OpenPose draws it: COCO-18 (our joints, confidence 1, and the eyes and
+// ears of the parts), the hands and the face.
+void OpenPoseFrame(const RenderJob& job, int64_t t, render::OpenPosePose* out) {
+  // COCO-18 point i is BODY_25 joint kFrom[i]: one of ours (< 15) or a head point (15-18).
+  static constexpr int kFrom[formats::kCoco18Joints] = {0,  1,  2,  3,  4,  5,  6,  7,  9,
+                                                        10, 11, 12, 13, 14, 15, 16, 17, 18};
+  out->body.assign(formats::kCoco18Joints * 3, 0.0f);
+  for (int i = 0; i < formats::kCoco18Joints; ++i) {
+    float* q = &out->body[i * 3];
+    if (kFrom[i] < kJoints) {
+      q[0] = job.poses[(t * kJoints + kFrom[i]) * 2];
+      q[1] = job.poses[(t * kJoints + kFrom[i]) * 2 + 1];
+      q[2] = 1;
+    } else if (!job.parts.head.empty()) {
+      const float* p = &job.parts.head[(t * formats::kHeadPoints + kFrom[i] - kJoints) * 3];
+      q[0] = p[0], q[1] = p[1], q[2] = p[2];
+    }
+  }
+  PartFrame(job.parts.hand_left, formats::kHandPoints, t, &out->hand_left);
+  PartFrame(job.parts.hand_right, formats::kHandPoints, t, &out->hand_right);
+  PartFrame(job.parts.face, job.parts.face_points, t, &out->face);
+}
+
+}  // namespace
 
 absl::Status RenderFrames(const RenderJob& job, const CallContext& call, std::string* png,
                           const std::function<bool(int64_t t)>& write) {
@@ -64,6 +109,7 @@ absl::Status RenderFrames(const RenderJob& job, const CallContext& call, std::st
   // Reused for every frame: under many concurrent renders, per-frame images fragment the heap
   // (glibc raises its mmap threshold after the first large free, so they stay resident).
   cv::Mat image;
+  render::OpenPosePose whole_body;  // kOpenPose's frame, its buffers reused
   for (int64_t t = 0; t < job.frames; ++t) {
     if (call.is_cancelled && call.is_cancelled()) {
       return absl::CancelledError(
@@ -76,6 +122,9 @@ absl::Status RenderFrames(const RenderJob& job, const CallContext& call, std::st
     const float* pose = &job.poses[t * kJoints * 2];
     if (job.format == LabelFormat::kClassIndex) {
       render::RenderClassIndexMap(pose, canvas, &image);
+    } else if (job.format == LabelFormat::kOpenPose) {
+      OpenPoseFrame(job, t, &whole_body);
+      render::RenderOpenPoseFrame(whole_body, canvas, {}, &image);
     } else {
       render::RenderEdnLabelMap(pose, canvas, &image);
     }

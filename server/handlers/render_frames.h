@@ -17,8 +17,9 @@
 
 namespace transmomo::server {
 
-// The label map's format (transmomo.v1.LabelFormat without UNSPECIFIED; render/label_map.h).
-enum class LabelFormat { kEdn, kClassIndex };
+// The label map's format (transmomo.v1.LabelFormat without UNSPECIFIED; render/label_map.h,
+// render/openpose_drawing.h).
+enum class LabelFormat { kEdn, kClassIndex, kOpenPose };
 
 // What RenderView draws, frame by frame: a clip's own cleaned 2D, or the result of a
 // retarget plan, and with turntable `yaws` (radians, spread over the frames: TurntableYaw) the
@@ -28,6 +29,9 @@ struct RenderPoses {
   std::vector<double> frame_yaws;  // per frame: the projection's yaw in radians
   double fps = 0;
   int64_t filled_points = 0;  // points the cleaning filled in (the source's)
+  // The eyes, ears, feet, hands and face of the clip (or the retarget's source) carried onto
+  // `poses` (pose/part_transfer.h); every part empty when it has none.
+  formats::BodyParts parts;
 };
 // Exactly one of `sequence` and `plan` is set; at most one yaw per frame.
 absl::StatusOr<RenderPoses> PosesToDraw(const Engine& engine, const PreparedClip* sequence,
@@ -36,6 +40,7 @@ absl::StatusOr<RenderPoses> PosesToDraw(const Engine& engine, const PreparedClip
 
 struct RenderJob {
   std::vector<float> poses;  // (frames, 15, 2), pixels of a frame_w x frame_h frame
+  formats::BodyParts parts;  // beside `poses`, same pixels; drawn by kOpenPose only
   int64_t frames = 0;
   int frame_w = 0, frame_h = 0;  // the poses' frame
   int out_w = 0, out_h = 0;      // the PNGs' size (the frame scaled to fit, centred)

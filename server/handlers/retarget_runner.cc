@@ -3,6 +3,8 @@
 
 #include <utility>
 
+#include "pose/part_transfer.h"
+
 namespace transmomo::server {
 
 absl::StatusOr<RetargetResult> RunRetarget(const Engine& engine, const RetargetPlan& plan,
@@ -39,6 +41,7 @@ absl::StatusOr<RetargetResult> RunRetarget(const Engine& engine, const RetargetP
     }
   }
   if (!decoded.ok()) return decoded.status();
+  if (plan.inline_target) encoded.hand_size = pose::HandSize(plan.target_clip.parts);
   result.decoded = *std::move(decoded);
   result.width = target->width;
   result.height = target->height;
@@ -46,6 +49,12 @@ absl::StatusOr<RetargetResult> RunRetarget(const Engine& engine, const RetargetP
   result.yaw = plan.yaw;
   result.start_x = target->placement.start_x;
   result.source_filled = plan.source.filled_points;
+  result.target_hand_size = target->hand_size;
+  if (!plan.source.parts.empty()) {
+    result.parts = pose::TransferParts(plan.source.parts, plan.source.xy.data(),
+                                       result.decoded.joints2d.data(), result.decoded.frames,
+                                       {target->hand_size});
+  }
   return result;
 }
 

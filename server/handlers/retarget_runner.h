@@ -40,11 +40,16 @@ struct RetargetResult {
   double yaw = 0;             // yaw the 2D projection was made at
   float start_x = 0;          // target's first-frame hip x (the yaw axis)
   int64_t source_filled = 0, target_filled = 0;  // points the cleaning filled in
+  // The source's eyes, ears, feet, hands and face carried onto decoded.joints2d
+  // (pose/part_transfer.h), target pixels; every part empty when the source has none.
+  formats::BodyParts parts;
+  float target_hand_size = 0;  // the target's (Codes::hand_size), pixels; 0 = none
 };
 
 // Runs `plan` on `engine` within `call`'s deadline and cancellation. An inline target of the
 // lifted 3D method shares the source's network pass (Engine::RetargetLifted3dInline); any other
-// inline target is encoded first.
+// inline target is encoded first. The source's parts are carried onto the result, scaled to the
+// target's hands (Codes::hand_size; an inline target's from its own parts).
 absl::StatusOr<RetargetResult> RunRetarget(const Engine& engine, const RetargetPlan& plan,
                                            const CallContext& call);
 

@@ -129,6 +129,10 @@ absl::StatusOr<std::string> EncodeProfile(const ActorProfile& p) {
   if (const std::string problem = LiftGeometryProblem(p.lift); !problem.empty()) {
     return absl::InvalidArgumentError(absl::StrCat("profile of actor \"", p.id, "\": ", problem));
   }
+  if (!(std::isfinite(p.hand_size) && p.hand_size >= 0)) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("profile of actor \"", p.id, "\": hand_size must be finite and >= 0"));
+  }
   Json j;
   j["format"] = kProfileFormat;
   j["version"] = kProfileFormatVersion;
@@ -151,6 +155,7 @@ absl::StatusOr<std::string> EncodeProfile(const ActorProfile& p) {
                  {"facing", p.lift.facing}};
   }
   if (!p.keypoints.empty()) j["keypoints_b64"] = absl::Base64Escape(p.keypoints);
+  if (p.hand_size > 0) j["hand_size"] = p.hand_size;
   try {
     return j.dump();
   } catch (const Json::exception& e) {  // text that is not UTF-8
@@ -250,6 +255,12 @@ absl::StatusOr<ActorProfile> DecodeProfile(absl::string_view id, absl::string_vi
     if (!absl::Base64Unescape(*text, &p.keypoints)) {
       return Corrupt(id, "\"keypoints_b64\" is not base64");
     }
+  }
+  if (j.contains("hand_size")) {  // absent without hands, and in values written before it
+    auto hand = r.Number("hand_size");
+    if (!hand.ok()) return hand.status();
+    if (!(*hand >= 0)) return Corrupt(id, "\"hand_size\" is negative");
+    p.hand_size = static_cast<float>(*hand);
   }
   return p;
 }

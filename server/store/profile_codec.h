@@ -5,13 +5,14 @@
 //    "placement": {"scale": 300.5, "start_x": 12.25, "start_y": -3},
 //    "width": 1280, "height": 720, "fps": 29.97, "frames": 77,
 //    "created_unix_ms": 1700000000123, "model_version": "m1",
-//    "limb_lengths_f32le": "<base64>", "lift": {...}, "keypoints_b64": "<base64>"}
+//    "limb_lengths_f32le": "<base64>", "lift": {...}, "keypoints_b64": "<base64>",
+//    "hand_size": 41.5}
 // The codes are float32 little-endian bytes in base64, so they come back bit for bit.
 // "limb_lengths_f32le" (8 floats) came later, within version 1: it is left out for a profile
 // without limb lengths, and a value written before it existed (without it) reads as a profile
 // with none; so do "lift" and "keypoints_b64" (the packed cleaned keypoints,
-// store/keypoint_pack.h). Readers ignore fields they do not know, so older servers read newer
-// values.
+// store/keypoint_pack.h) and "hand_size" (pixels; left out for a detection without hands). Readers
+// ignore fields they do not know, so older servers read newer values.
 #ifndef TRANSMOMO_SERVER_STORE_PROFILE_CODEC_H_
 #define TRANSMOMO_SERVER_STORE_PROFILE_CODEC_H_
 

@@ -1,11 +1,13 @@
 // SQLite profile store (libsqlite3, one connection under a mutex, WAL journal); see
 // profile_store.h. Each write is one transaction; codes are float32 BLOBs (host byte order,
-// little-endian on every supported machine). The columns limb_lengths, lift and keypoints came
-// later: NULL for a profile without them, and a database made before them gets them (ALTER
-// TABLE) when opened. lift holds LiftGeometry as 17 floats: lengths [8], depth_lengths [8],
-// facing; keypoints the packed cleaned keypoints (keypoint_pack.h).
+// little-endian on every supported machine). The columns limb_lengths, lift, keypoints and
+// hand_size came later: NULL for a profile without them, and a database made before them gets them
+// (ALTER TABLE) when opened. lift holds LiftGeometry as 17 floats: lengths [8], depth_lengths [8],
+// facing; keypoints the packed cleaned keypoints (keypoint_pack.h); hand_size the detection's
+// hand size in pixels (NULL: none).
 #include <sqlite3.h>
 
+#include <cmath>
 #include <cstring>
 #include <string>
 #include <vector>
@@ -25,12 +27,13 @@ constexpr char kSchema[] =
     " scale REAL NOT NULL, start_x REAL NOT NULL, start_y REAL NOT NULL,"
     " width INTEGER NOT NULL, height INTEGER NOT NULL, fps REAL NOT NULL,"
     " frames INTEGER NOT NULL, created_unix_ms INTEGER NOT NULL,"
-    " model_version TEXT NOT NULL, limb_lengths BLOB, lift BLOB, keypoints BLOB)";
+    " model_version TEXT NOT NULL, limb_lengths BLOB, lift BLOB, keypoints BLOB,"
+    " hand_size REAL)";
 // Columns that databases made before them lack (kSchema creates nothing for those).
-constexpr const char* kLaterColumns[] = {"limb_lengths", "lift", "keypoints"};
+constexpr const char* kLaterColumns[] = {"limb_lengths", "lift", "keypoints", "hand_size"};
 constexpr char kColumns[] =
     "id, body, view, scale, start_x, start_y, width, height, fps, frames, created_unix_ms, "
-    "model_version, limb_lengths, lift, keypoints";
+    "model_version, limb_lengths, lift, keypoints, hand_size";
 constexpr size_t kLiftFloats = 2 * kLimbGroups + 1;
 
 // A prepared statement, finalized on destruction.
@@ -119,6 +122,13 @@ absl::StatusOr<ActorProfile> ReadRow(sqlite3_stmt* s) {
     if (blob == nullptr || bytes <= 0) return Corrupt(p.id, "keypoints cannot be read");
     p.keypoints.assign(static_cast<const char*>(blob), static_cast<size_t>(bytes));
   }
+  if (sqlite3_column_type(s, 15) != SQLITE_NULL) {  // NULL: no hands (or an older profile)
+    const double hand = sqlite3_column_double(s, 15);
+    if (sqlite3_column_type(s, 15) != SQLITE_FLOAT || !std::isfinite(hand) || hand < 0) {
+      return Corrupt(p.id, "hand_size is not a non-negative number");
+    }
+    p.hand_size = static_cast<float>(hand);
+  }
   return p;
 }
 
@@ -180,7 +190,7 @@ class SqliteProfileStore : public ProfileStore {
     }
     {
       Statement st(db_, absl::StrCat("INSERT OR REPLACE INTO actor_profiles (", kColumns,
-                                     ") VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)")
+                                     ") VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)")
                             .c_str());
       if (!st.ok()) return Rollback("prepare insert");
       sqlite3_stmt* s = st.get();
@@ -217,6 +227,11 @@ class SqliteProfileStore : public ProfileStore {
       } else {
         sqlite3_bind_blob(s, 15, p.keypoints.data(), static_cast<int>(p.keypoints.size()),
                           SQLITE_TRANSIENT);
+      }
+      if (p.hand_size > 0) {
+        sqlite3_bind_double(s, 16, p.hand_size);
+      } else {
+        sqlite3_bind_null(s, 16);
       }
       if (sqlite3_step(s) != SQLITE_DONE) return Rollback("insert");
     }

@@ -31,6 +31,7 @@ add_executable(service_tests
   store_test.cc
   streaming_test.cc
   validation_test.cc
+  whole_body_test.cc
 )
 find_package(SQLite3 REQUIRED)  # store_test damages rows with the C API (and Redis values with hiredis)
 target_link_libraries(service_tests PRIVATE transmomo_service_test_support transmomo_service

@@ -1,0 +1,182 @@
+// Whole-body retargets over gRPC (a random-weights model): a source with hands and a face gets
+// RetargetResponse.whole_body (BODY_25 with its first 15 joints those of joints2d, each hand's
+// wrist point on the retargeted wrist, the face at the head); a source without parts gets none;
+// the hands take an actor's own hand size; wrong hand and face sizes are refused by field.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "absl/strings/match.h"
+#include "formats/body_parts.h"
+#include "pose/part_transfer.h"
+#include "tests/service/shared_server_test.h"
+#include "tests/service/test_clips.h"
+#include "tests/service/test_server.h"
+
+namespace transmomo::testing {
+namespace {
+
+constexpr int kHand = formats::kHandPoints;
+
+// A hand of 21 points for every frame of `seq` around joint `wrist` (TRANSMOMO15 layout),
+// `size` pixels from the wrist to the finger bases, point 0 on the wrist.
+std::vector<float> HandAt(const v1::KeypointSequence& seq, int wrist, float size) {
+  std::vector<float> out;
+  for (int t = 0; t < seq.frames(); ++t) {
+    const float wx = seq.data((t * 15 + wrist) * 3), wy = seq.data((t * 15 + wrist) * 3 + 1);
+    for (int i = 0; i < kHand; ++i) {
+      const float r = i == 0 ? 0 : size * (0.6f + 0.1f * static_cast<float>((i - 1) % 4 + 1));
+      out.push_back(wx + r * std::cos(0.3f * static_cast<float>(i)));
+      out.push_back(wy + r * std::sin(0.3f * static_cast<float>(i)));
+      out.push_back(0.8f);
+    }
+  }
+  return out;
+}
+
+std::vector<float> FaceAt(const v1::KeypointSequence& seq) {
+  std::vector<float> out;
+  for (int t = 0; t < seq.frames(); ++t) {
+    const float nx = seq.data(t * 45), ny = seq.data(t * 45 + 1);
+    for (int i = 0; i < formats::kFacePoints; ++i) {
+      out.push_back(nx + 8 * std::cos(0.1f * static_cast<float>(i)));
+      out.push_back(ny + 8 * std::sin(0.1f * static_cast<float>(i)));
+      out.push_back(0.7f);
+    }
+  }
+  return out;
+}
+
+v1::KeypointSequence WithHandsAndFace(v1::KeypointSequence seq, float hand_size) {
+  const std::vector<float> left = HandAt(seq, 7, hand_size), right = HandAt(seq, 4, hand_size);
+  const std::vector<float> face = FaceAt(seq);
+  seq.mutable_hand_left()->Assign(left.begin(), left.end());
+  seq.mutable_hand_right()->Assign(right.begin(), right.end());
+  seq.mutable_face()->Assign(face.begin(), face.end());
+  return seq;
+}
+
+// The HandSize of a sequence's hands (a response's whole body, a request's source).
+float HandSizeOf(const v1::KeypointSequence& body) {
+  formats::BodyParts parts;
+  parts.frames = body.frames();
+  parts.hand_left.assign(body.hand_left().begin(), body.hand_left().end());
+  parts.hand_right.assign(body.hand_right().begin(), body.hand_right().end());
+  return pose::HandSize(parts);
+}
+
+// RobustLength of both forearms (elbow -> wrist) of a TRANSMOMO15 sequence.
+float ForearmLength(const v1::KeypointSequence& seq) {
+  std::vector<float> lengths;
+  for (int t = 0; t < seq.frames(); ++t) {
+    for (auto [elbow, wrist] : {std::pair{3, 4}, std::pair{6, 7}}) {
+      lengths.push_back(
+          std::hypot(seq.data((t * 15 + wrist) * 3) - seq.data((t * 15 + elbow) * 3),
+                     seq.data((t * 15 + wrist) * 3 + 1) - seq.data((t * 15 + elbow) * 3 + 1)));
+    }
+  }
+  return pose::RobustLength(std::move(lengths));
+}
+
+class WholeBodyTest : public SharedServerTest {};
+
+TEST_F(WholeBodyTest, HandsAndFaceTravelWithTheRetargetedBody) {
+  auto stub = server_->stub();
+  v1::RetargetRequest req;
+  *req.mutable_source() = WithHandsAndFace(MakeSequence(Figure::kDancer, 40), 20);
+  *req.mutable_target_sequence() = MakeSequence(Figure::kWalker, 40);
+  v1::RetargetResponse resp;
+  ASSERT_TRUE(Call(stub.get(), &v1::Retargeter::Stub::Retarget, req, &resp).ok());
+  ASSERT_TRUE(resp.has_whole_body());
+  const v1::KeypointSequence& body = resp.whole_body();
+  EXPECT_EQ(body.layout(), v1::JOINT_LAYOUT_BODY25);
+  EXPECT_EQ(body.joints(), 25);
+  ASSERT_EQ(body.frames(), 40);
+  EXPECT_EQ(body.width(), resp.joints2d().width());
+  ASSERT_EQ(body.hand_left_size(), 40 * kHand * 3);
+  ASSERT_EQ(body.hand_right_size(), 40 * kHand * 3);
+  ASSERT_EQ(body.face_size(), 40 * 68 * 3);
+  for (int t = 0; t < 40; ++t) {
+    for (int j = 0; j < 15; ++j) {
+      EXPECT_EQ(body.data((t * 25 + j) * 3), resp.joints2d().data((t * 15 + j) * 3));
+      EXPECT_EQ(body.data((t * 25 + j) * 3 + 1), resp.joints2d().data((t * 15 + j) * 3 + 1));
+    }
+    for (int j = 15; j < 25; ++j) {
+      EXPECT_EQ(body.data((t * 25 + j) * 3 + 2), 0) << "the source has no eyes, ears or feet";
+    }
+    // Each hand's wrist point on the retargeted wrist (left 7, right 4).
+    EXPECT_NEAR(body.hand_left(t * 63), body.data((t * 25 + 7) * 3), 1e-3);
+    EXPECT_NEAR(body.hand_left(t * 63 + 1), body.data((t * 25 + 7) * 3 + 1), 1e-3);
+    EXPECT_NEAR(body.hand_right(t * 63), body.data((t * 25 + 4) * 3), 1e-3);
+    EXPECT_EQ(body.hand_right(t * 63 + 5 * 3 + 2), 0.8f) << "confidence kept";
+    // The face around the retargeted nose.
+    const float nx = body.data(t * 75), ny = body.data(t * 75 + 1);
+    for (int i = 0; i < 68; ++i) {
+      EXPECT_LT(std::hypot(body.face((t * 68 + i) * 3) - nx, body.face((t * 68 + i) * 3 + 1) - ny),
+                100)
+          << "frame " << t << " face point " << i;
+    }
+  }
+}
+
+TEST_F(WholeBodyTest, ASourceWithoutPartsGetsNoWholeBody) {
+  auto stub = server_->stub();
+  v1::RetargetRequest req;
+  *req.mutable_source() = MakeSequence(Figure::kDancer, 24);
+  *req.mutable_target_sequence() = MakeSequence(Figure::kWalker, 24);
+  v1::RetargetResponse resp;
+  ASSERT_TRUE(Call(stub.get(), &v1::Retargeter::Stub::Retarget, req, &resp).ok());
+  EXPECT_FALSE(resp.has_whole_body());
+}
+
+TEST_F(WholeBodyTest, HandsTakeTheActorsOwnHandSize) {
+  auto stub = server_->stub();
+  const v1::KeypointSequence walker = WithHandsAndFace(MakeSequence(Figure::kWalker, 32), 40);
+  v1::CreateActorResponse created;
+  ASSERT_TRUE(CreateActor(stub.get(), "big-hands", walker, true, &created).ok());
+  const float actor_hand = created.profile().hand_size();
+  ASSERT_GT(actor_hand, 20);
+  v1::RetargetRequest req;
+  *req.mutable_source() = WithHandsAndFace(MakeSequence(Figure::kDancer, 32), 10);
+  req.set_actor_id("big-hands");
+  v1::RetargetResponse resp;
+  ASSERT_TRUE(Call(stub.get(), &v1::Retargeter::Stub::Retarget, req, &resp).ok());
+  EXPECT_NEAR(HandSizeOf(resp.whole_body()), actor_hand, 0.01 * actor_hand);
+  // An actor without hands: scaled by the forearms instead (retargeted over source lengths).
+  ASSERT_TRUE(
+      CreateActor(stub.get(), "no-hands", MakeSequence(Figure::kWalker, 32), true, &created).ok());
+  EXPECT_EQ(created.profile().hand_size(), 0);
+  req.set_actor_id("no-hands");
+  ASSERT_TRUE(Call(stub.get(), &v1::Retargeter::Stub::Retarget, req, &resp).ok());
+  const float ratio = ForearmLength(resp.joints2d()) / ForearmLength(req.source());
+  EXPECT_NEAR(HandSizeOf(resp.whole_body()), ratio * HandSizeOf(req.source()), 0.01 * ratio * 7);
+}
+
+TEST_F(WholeBodyTest, WrongHandAndFaceSizesAreRefusedByField) {
+  auto stub = server_->stub();
+  v1::RetargetRequest req;
+  *req.mutable_source() = WithHandsAndFace(MakeSequence(Figure::kDancer, 24), 20);
+  *req.mutable_target_sequence() = MakeSequence(Figure::kWalker, 24);
+  req.mutable_source()->mutable_hand_left()->RemoveLast();
+  grpc::Status s = Call(stub.get(), &v1::Retargeter::Stub::Retarget, req);
+  EXPECT_EQ(s.error_code(), grpc::INVALID_ARGUMENT);
+  EXPECT_TRUE(absl::StartsWith(s.error_message(), "source.hand_left: expected"))
+      << s.error_message();
+  *req.mutable_source() = WithHandsAndFace(MakeSequence(Figure::kDancer, 24), 20);
+  req.mutable_source()->mutable_face()->Add(1);
+  s = Call(stub.get(), &v1::Retargeter::Stub::Retarget, req);
+  EXPECT_TRUE(absl::StartsWith(s.error_message(), "source.face: expected")) << s.error_message();
+  *req.mutable_source() = WithHandsAndFace(MakeSequence(Figure::kDancer, 24), 20);
+  req.mutable_target_sequence()->mutable_hand_right()->Add(NAN);
+  req.mutable_target_sequence()->mutable_hand_right()->Resize(24 * 63, 0.5f);
+  s = Call(stub.get(), &v1::Retargeter::Stub::Retarget, req);
+  EXPECT_TRUE(
+      absl::StartsWith(s.error_message(), "target_sequence.hand_right: frame 0 point 0 x is NaN"))
+      << s.error_message();
+}
+
+}  // namespace
+}  // namespace transmomo::testing
