@@ -8,7 +8,7 @@
 //     retarget SOURCE_CLIP (--actor ID | --target CLIP) [--method auto|lifted3d|decoder|lifted]
 //              [--view target|source|yaw] [--yaw RAD] [--out OUT]
 //     render CLIP [--actor ID | --target CLIP [--method auto|lifted3d|decoder|lifted]] --out DIR
-//            [--width W --height H] [--format edn|class] [--yaws A,B,...]
+//            [--width W --height H] [--format edn|class|openpose] [--yaws A,B,...]
 //                                                      writes DIR/000000.png, ...
 //     actor create ID CLIP [--overwrite] | actor get ID | actor list [--page_size N] |
 //     actor delete ID
@@ -77,7 +77,8 @@ ABSL_FLAG(double, yaw, 0, "yaw in radians (decode; retarget with --view yaw)");
 ABSL_FLAG(std::string, yaws, "", "render turntable: comma-separated yaws in radians");
 ABSL_FLAG(int, width, 0, "render width in pixels (16..4096); 0 = the frame width");
 ABSL_FLAG(int, height, 0, "render height in pixels (16..4096); 0 = the frame height");
-ABSL_FLAG(std::string, format, "edn", "render label format: edn or class");
+ABSL_FLAG(std::string, format, "edn",
+          "render label format: edn, class or openpose (OpenPose-style skeleton frames)");
 ABSL_FLAG(bool, overwrite, false, "actor create: replace an existing actor");
 ABSL_FLAG(int, page_size, 0, "actor list: page size (0 = the server's default)");
 ABSL_FLAG(double, smoothing_sigma, 0, "Gaussian smoothing of the input keypoints, frames");

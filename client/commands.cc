@@ -110,7 +110,9 @@ int RunRetarget(const CliOptions& o, const std::vector<std::string>& args) {
   j["method"] = MethodName(resp->method());
   j["source_filled_points"] = resp->source_filled_points();
   j["target_filled_points"] = resp->target_filled_points();
-  const absl::Status written = WriteSequenceOutput(o, ClipFileFromProto(resp->joints2d()), j);
+  // The whole body (BODY_25 with hands and face) when the source had parts beyond our joints.
+  const absl::Status written = WriteSequenceOutput(
+      o, ClipFileFromProto(resp->has_whole_body() ? resp->whole_body() : resp->joints2d()), j);
   return written.ok() ? 0 : Fail(written);
 }
 
@@ -119,7 +121,7 @@ int RunRender(const CliOptions& o, const std::vector<std::string>& args) {
     return Usage(
         "transmomo render CLIP [--actor ID | --target CLIP [--method "
         "auto|lifted3d|decoder|lifted]] --out DIR "
-        "[--width W --height H --format edn|class --yaws A,B,...]");
+        "[--width W --height H --format edn|class|openpose --yaws A,B,...]");
   }
   v1::RenderViewRequest req;
   if (o.actor.empty() && o.target.empty()) {
@@ -139,8 +141,10 @@ int RunRender(const CliOptions& o, const std::vector<std::string>& args) {
     req.set_format(v1::LABEL_FORMAT_EDN);
   } else if (o.format == "class") {
     req.set_format(v1::LABEL_FORMAT_CLASS_INDEX);
+  } else if (o.format == "openpose") {
+    req.set_format(v1::LABEL_FORMAT_OPENPOSE);
   } else {
-    return Usage("--format must be edn or class");
+    return Usage("--format must be edn, class or openpose");
   }
   // A render streams every frame: its deadline grows with the video's length.
   const int64_t frames =

@@ -1,10 +1,12 @@
 // Whole-body retargets over gRPC (a random-weights model): a source with hands and a face gets
 // RetargetResponse.whole_body (BODY_25 with its first 15 joints those of joints2d, each hand's
 // wrist point on the retargeted wrist, the face at the head); a source without parts gets none;
-// the hands take an actor's own hand size; wrong hand and face sizes are refused by field.
+// the hands take an actor's own hand size; wrong hand and face sizes are refused by field;
+// RenderView draws OpenPose-style frames with the hands and face.
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <opencv2/imgcodecs.hpp>
 #include <string>
 #include <utility>
 #include <vector>
@@ -12,6 +14,7 @@
 #include "absl/strings/match.h"
 #include "formats/body_parts.h"
 #include "pose/part_transfer.h"
+#include "render/openpose_drawing.h"
 #include "tests/service/shared_server_test.h"
 #include "tests/service/test_clips.h"
 #include "tests/service/test_server.h"
@@ -176,6 +179,47 @@ TEST_F(WholeBodyTest, WrongHandAndFaceSizesAreRefusedByField) {
   EXPECT_TRUE(
       absl::StartsWith(s.error_message(), "target_sequence.hand_right: frame 0 point 0 x is NaN"))
       << s.error_message();
+}
+
+// RenderView with LABEL_FORMAT_OPENPOSE on a sequence (drawn as it is): a black canvas, the
+// right upper arm in OpenPose's colour (at 0.6) at its midpoint, blue hand points, white face
+// points, as the decoded PNG has them.
+TEST_F(WholeBodyTest, RenderViewDrawsOpenPoseFramesWithHandsAndFace) {
+  auto stub = server_->stub();
+  v1::RenderViewRequest req;
+  *req.mutable_sequence() = WithHandsAndFace(MakeSequence(Figure::kDancer, 4), 25);
+  req.set_format(v1::LABEL_FORMAT_OPENPOSE);
+  std::vector<v1::RenderViewResponse> frames;
+  ASSERT_TRUE(RenderAll(stub.get(), req, &frames).ok());
+  ASSERT_EQ(frames.size(), 4u);
+  const v1::KeypointSequence& seq = req.sequence();
+  for (const v1::RenderViewResponse& f : frames) {
+    EXPECT_EQ(f.format(), v1::LABEL_FORMAT_OPENPOSE);
+    const std::string& png = f.png();
+    const cv::Mat image =
+        cv::imdecode(std::vector<uchar>(png.begin(), png.end()), cv::IMREAD_COLOR);
+    ASSERT_EQ(image.cols, seq.width());
+    const int t = f.frame_index();
+    auto rgb = [&](float x, float y) {
+      const cv::Vec3b bgr = image.at<cv::Vec3b>(static_cast<int>(y), static_cast<int>(x));
+      return cv::Vec3b(bgr[2], bgr[1], bgr[0]);
+    };
+    EXPECT_EQ(rgb(2, 2), cv::Vec3b(0, 0, 0)) << "black canvas";
+    EXPECT_EQ(rgb(static_cast<float>(seq.width() - 3), static_cast<float>(seq.height() - 3)),
+              cv::Vec3b(0, 0, 0));
+    // Limb 2 of controlnet_aux's limbSeq: RShoulder (our 2) -> RElbow (our 3), colour 2.
+    ASSERT_EQ(render::kOpenPoseLimbPairs[2], std::make_pair(2, 3));
+    const float mx = (seq.data((t * 15 + 2) * 3) + seq.data((t * 15 + 3) * 3)) / 2;
+    const float my = (seq.data((t * 15 + 2) * 3 + 1) + seq.data((t * 15 + 3) * 3 + 1)) / 2;
+    cv::Vec3b dim;
+    for (int c = 0; c < 3; ++c)
+      dim[c] = static_cast<uchar>(render::kOpenPoseColoursRgb[2][c] * 0.6);
+    EXPECT_EQ(rgb(mx, my), dim) << "frame " << t;
+    const float* tip = &seq.hand_left().data()[(t * 21 + 20) * 3];
+    EXPECT_EQ(rgb(tip[0], tip[1]), cv::Vec3b(0, 0, 255)) << "hand point, frame " << t;
+    const float* face = &seq.face().data()[(t * 68 + 30) * 3];
+    EXPECT_EQ(rgb(face[0], face[1]), cv::Vec3b(255, 255, 255)) << "face point, frame " << t;
+  }
 }
 
 }  // namespace
