@@ -7,5 +7,5 @@ add_library(transmomo_evaluation STATIC
   metrics.cc
   still_rules.cc
 )
-target_link_libraries(transmomo_evaluation PUBLIC transmomo_training transmomo_mocap)
+target_link_libraries(transmomo_evaluation PUBLIC transmomo_training transmomo_mocap PRIVATE transmomo_pose)
 target_compile_options(transmomo_evaluation PRIVATE ${TRANSMOMO_WARNINGS})

@@ -1,0 +1,113 @@
+// pose/musepose_rule.h: MusePose's alignment with parts. The calibration frame as the still
+// changes nothing; a still with hands twice the size scales the hands by MusePose's
+// scale_hand ((2 + arm + forearm) / 3); the face is not aligned; missing points stay missing.
+#include "pose/musepose_rule.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+namespace transmomo::pose {
+namespace {
+
+using formats::BodyParts;
+
+constexpr int kJoints = formats::kOurJoints;
+
+std::vector<float> Figure(int64_t frames) {
+  const float base[kJoints][2] = {{100, 40}, {100, 70},  {80, 72},   {72, 100},  {70, 128},
+                                  {120, 72}, {128, 100}, {130, 128}, {100, 140}, {90, 140},
+                                  {88, 180}, {86, 220},  {110, 140}, {112, 180}, {114, 220}};
+  std::vector<float> out;
+  for (int64_t t = 0; t < frames; ++t) {
+    for (const auto& p : base) {
+      out.push_back(p[0] + 2.0f * static_cast<float>(t) * (140 - p[1]) / 100);
+      out.push_back(p[1]);
+    }
+  }
+  return out;
+}
+
+// n points per frame at `size` around joint `anchor`, point 0 on it.
+std::vector<float> Around(const std::vector<float>& joints, int64_t frames, int anchor, int n,
+                          float size) {
+  std::vector<float> out;
+  for (int64_t t = 0; t < frames; ++t) {
+    const float ax = joints[(t * kJoints + anchor) * 2],
+                ay = joints[(t * kJoints + anchor) * 2 + 1];
+    for (int i = 0; i < n; ++i) {
+      const float r = i == 0 ? 0 : size;
+      out.push_back(ax + r * std::cos(0.5f * static_cast<float>(i)));
+      out.push_back(ay + r * std::sin(0.5f * static_cast<float>(i)));
+      out.push_back(1);
+    }
+  }
+  return out;
+}
+
+BodyParts PartsOf(const std::vector<float>& joints, int64_t frames, float hand) {
+  BodyParts p;
+  p.frames = frames;
+  p.head = Around(joints, frames, 0, formats::kHeadPoints, 5);
+  p.feet = Around(joints, frames, 14, formats::kFootPoints, 6);
+  p.hand_left = Around(joints, frames, 7, formats::kHandPoints, hand);
+  p.hand_right = Around(joints, frames, 4, formats::kHandPoints, hand);
+  p.face = Around(joints, frames, 0, formats::kFacePoints, 9);
+  p.face_points = formats::kFacePoints;
+  return p;
+}
+
+void ExpectNear(const std::vector<float>& a, const std::vector<float>& b, const char* what) {
+  ASSERT_EQ(a.size(), b.size()) << what;
+  for (size_t i = 0; i < a.size(); ++i) EXPECT_NEAR(a[i], b[i], 1e-3) << what << " value " << i;
+}
+
+TEST(MusePoseRuleTest, TheCalibrationFrameAsTheStillChangesNothing) {
+  const int64_t frames = 5;
+  const std::vector<float> walk = Figure(frames);
+  const BodyParts parts = PartsOf(walk, frames, 12);
+  BodyParts still = PartsOf(walk, 1, 12);
+  const AlignedPose out = MusePoseAlign(walk.data(), frames, parts, walk.data(), still, 0);
+  ExpectNear(out.joints, walk, "joints");
+  ExpectNear(out.parts.head, parts.head, "head");
+  ExpectNear(out.parts.feet, parts.feet, "feet");
+  ExpectNear(out.parts.hand_left, parts.hand_left, "left hand");
+  ExpectNear(out.parts.face, parts.face, "face");
+}
+
+TEST(MusePoseRuleTest, HandsTwiceTheSizeScaleByMusePosesHandRatio) {
+  const int64_t frames = 3;
+  const std::vector<float> walk = Figure(frames);
+  const BodyParts parts = PartsOf(walk, frames, 12);
+  const BodyParts still = PartsOf(walk, 1, 24);  // same body, hands twice the size
+  const AlignedPose out = MusePoseAlign(walk.data(), frames, parts, walk.data(), still, 0);
+  const float s = (2.0f + 1 + 1) / 3;
+  for (int64_t t = 0; t < frames; ++t) {
+    const float* w = &walk[(t * kJoints + 7) * 2];
+    for (int i = 0; i < formats::kHandPoints; ++i) {
+      const float* p = &parts.hand_left[(t * 21 + i) * 3];
+      const float* q = &out.parts.hand_left[(t * 21 + i) * 3];
+      EXPECT_NEAR(q[0] - w[0], s * (p[0] - w[0]), 1e-3) << "frame " << t << " point " << i;
+      EXPECT_NEAR(q[1] - w[1], s * (p[1] - w[1]), 1e-3) << "frame " << t << " point " << i;
+    }
+  }
+  ExpectNear(out.parts.face, parts.face, "face (not aligned)");
+}
+
+TEST(MusePoseRuleTest, MissingPointsStayMissing) {
+  const int64_t frames = 2;
+  const std::vector<float> walk = Figure(frames);
+  BodyParts parts = PartsOf(walk, frames, 12);
+  for (int k = 0; k < 3; ++k) parts.hand_right[(1 * 21 + 4) * 3 + k] = 0;
+  std::vector<float> longer = walk;  // a still with longer forearms moves the hands
+  for (int j : {4, 7}) longer[j * 2 + 1] += 20;
+  const AlignedPose out =
+      MusePoseAlign(walk.data(), frames, parts, longer.data(), PartsOf(longer, 1, 12), 0);
+  EXPECT_EQ(out.parts.hand_right[(1 * 21 + 4) * 3 + 2], 0);
+  EXPECT_EQ(out.parts.hand_right[(1 * 21 + 4) * 3], 0);
+  EXPECT_NE(out.parts.hand_right[(1 * 21 + 5) * 3 + 1], parts.hand_right[(1 * 21 + 5) * 3 + 1]);
+}
+
+}  // namespace
+}  // namespace transmomo::pose
