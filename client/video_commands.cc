@@ -1,5 +1,5 @@
 // The CLI's local commands (convert, video skeleton) and its videos made through the server
-// (side-by-side, turntable, interpolate); see commands.h.
+// (side-by-side, turntable, interpolate, versus-rule); see commands.h.
 #include <algorithm>
 #include <cmath>
 #include <iostream>
@@ -11,6 +11,7 @@
 #include "client/commands.h"
 #include "client/proto_json.h"
 #include "client/sequence_output.h"
+#include "client/still_comparison.h"
 
 namespace transmomo::client {
 namespace {
@@ -189,12 +190,14 @@ int RunVideo(const CliOptions& o, const std::vector<std::string>& args) {
       "auto|lifted3d|decoder|lifted] "
       "--out V.mp4 | "
       "video turntable CLIP [--target CLIP | --actor ID] [--views N] --out V.mp4 | "
-      "video interpolate CLIP_A CLIP_B [--steps N] --out V.mp4";
+      "video interpolate CLIP_A CLIP_B [--steps N] --out V.mp4 | "
+      "video versus-rule DANCE --target STILL --out V.mp4";
   if (args.empty()) return Usage(usage);
   const std::string& kind = args[0];
-  const bool known = (kind == "skeleton" || kind == "side-by-side" || kind == "turntable")
-                         ? args.size() == 2
-                         : kind == "interpolate" && args.size() == 3;
+  const bool known =
+      (kind == "skeleton" || kind == "side-by-side" || kind == "turntable" || kind == "versus-rule")
+          ? args.size() == 2
+          : kind == "interpolate" && args.size() == 3;
   if (!known) return Usage(usage);
   if (auto s = RequireVideoOut(o); !s.ok()) return Fail(s);
   if (o.panel_width < 16 || o.panel_height < 16 || o.panel_width % 2 || o.panel_height % 2) {
@@ -209,6 +212,8 @@ int RunVideo(const CliOptions& o, const std::vector<std::string>& args) {
     s = SideBySide(o, args[1]);
   } else if (kind == "turntable") {
     s = Turntable(o, args[1]);
+  } else if (kind == "versus-rule") {
+    s = VersusRule(o, args[1]);
   } else {
     s = Interpolate(o, args[1], args[2]);
   }

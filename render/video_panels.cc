@@ -79,6 +79,28 @@ std::vector<PanelFit> FitPanels(const std::vector<PanelTrack>& tracks, const Pan
   return fits;
 }
 
+namespace {
+
+// `pose` moved by `fit` (panel pixel = point * scale + offset) and drawn OpenPose-style into
+// *panel (CV_8UC3, black).
+void DrawWholeBody(const OpenPosePose& pose, const PanelFit& fit, cv::Mat* panel) {
+  OpenPosePose moved = pose;
+  for (std::vector<float>* part : {&moved.body, &moved.hand_left, &moved.hand_right, &moved.face}) {
+    for (size_t i = 0; i + 2 < part->size(); i += 3) {
+      (*part)[i] = (*part)[i] * fit.scale + fit.offset_x;
+      (*part)[i + 1] = (*part)[i + 1] * fit.scale + fit.offset_y;
+    }
+  }
+  Canvas canvas;
+  canvas.width = panel->cols;
+  canvas.height = panel->rows;
+  cv::Mat drawn;
+  RenderOpenPoseFrame(moved, canvas, {}, &drawn);
+  drawn.copyTo(*panel);
+}
+
+}  // namespace
+
 cv::Mat ComposePanelFrame(const std::vector<PanelTrack>& tracks, const std::vector<PanelFit>& fits,
                           const PanelLayout& layout, int64_t t) {
   const cv::Size size = PanelVideoSize(static_cast<int>(tracks.size()), layout);
@@ -97,7 +119,12 @@ cv::Mat ComposePanelFrame(const std::vector<PanelTrack>& tracks, const std::vect
         pose[2 * j] = track.xy[(f * kNumJoints + j) * 2] * fits[i].scale + fits[i].offset_x;
         pose[2 * j + 1] = track.xy[(f * kNumJoints + j) * 2 + 1] * fits[i].scale + fits[i].offset_y;
       }
-      DrawStickFigure(&panel, pose, thickness, /*faded=*/false);
+      if (track.whole_body.empty()) {
+        DrawStickFigure(&panel, pose, thickness, /*faded=*/false);
+      } else {
+        panel.setTo(cv::Scalar(0, 0, 0));
+        DrawWholeBody(track.whole_body[f], fits[i], &panel);
+      }
     }
     // The title shrinks to fit its panel.
     int baseline = 0;
@@ -106,8 +133,10 @@ cv::Mat ComposePanelFrame(const std::vector<PanelTrack>& tracks, const std::vect
     const double font = text_w > layout.panel_width - 16
                             ? 0.6 * (layout.panel_width - 16) / std::max(text_w, 1)
                             : 0.6;
+    const cv::Scalar ink =
+        track.whole_body.empty() ? cv::Scalar(40, 40, 40) : cv::Scalar(230, 230, 230);
     cv::putText(panel, track.title, cv::Point(8, kTitleBand - 8), cv::FONT_HERSHEY_SIMPLEX, font,
-                cv::Scalar(40, 40, 40), 1, cv::LINE_AA);
+                ink, 1, cv::LINE_AA);
     // Panel borders: a light grey line on the right and bottom edges.
     cv::rectangle(panel, cv::Rect(0, 0, layout.panel_width, layout.panel_height),
                   cv::Scalar(210, 210, 210), 1);
@@ -130,6 +159,11 @@ absl::StatusOr<int64_t> VideoFrames(const std::vector<PanelTrack>& tracks) {
       return absl::InvalidArgumentError(absl::StrCat("panel \"", t.title, "\": ", t.xy.size(),
                                                      " numbers for ", t.frames,
                                                      " frames of 15 joints (x, y)"));
+    }
+    if (!t.whole_body.empty() && t.whole_body.size() != static_cast<size_t>(t.frames)) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("panel \"", t.title, "\": ", t.whole_body.size(), " whole-body poses for ",
+                       t.frames, " frames"));
     }
     frames = std::max(frames, t.frames);
   }

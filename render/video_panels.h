@@ -18,6 +18,7 @@
 
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
+#include "render/openpose_drawing.h"
 #include "render/video_writer.h"
 
 namespace transmomo::render {
@@ -26,6 +27,10 @@ struct PanelTrack {
   std::string title;
   int64_t frames = 0;
   std::vector<float> xy;  // [frames, 15, 2], pixels of the track's frame; NaN = missing
+  // Optional, one per frame: the whole body in the same pixels. A track with it is drawn
+  // OpenPose-style (render/openpose_drawing.h) on a black panel instead of as a stick figure;
+  // `xy` still places it in its panel.
+  std::vector<OpenPosePose> whole_body;
 };
 
 struct PanelLayout {
@@ -53,8 +58,8 @@ std::vector<PanelFit> FitPanels(const std::vector<PanelTrack>& tracks, const Pan
 cv::Mat ComposePanelFrame(const std::vector<PanelTrack>& tracks, const std::vector<PanelFit>& fits,
                           const PanelLayout& layout, int64_t t);
 
-// Checks the tracks (non-empty, xy sized frames x 30), then writes every frame to `writer`
-// (opened with PanelVideoSize) and finishes it.
+// Checks the tracks (non-empty, xy sized frames x 30, whole_body empty or one per frame), then
+// writes every frame to `writer` (opened with PanelVideoSize) and finishes it.
 absl::Status WritePanelVideo(const std::vector<PanelTrack>& tracks, const PanelLayout& layout,
                              VideoFileWriter* writer);
 

@@ -77,6 +77,27 @@ TEST_F(ClientCommandsTest, SideBySideHasThreePanelsAndTheResultsLength) {
   EXPECT_EQ(v.height, 160);
 }
 
+// The still | dance | transmomo | MusePose rule panels, drawn OpenPose-style (black panels).
+TEST_F(ClientCommandsTest, VersusRuleHasFourOpenPosePanelsOnAOneFrameStill) {
+  options_.target = WriteClip("still.json", MakeSequence(Figure::kWalker, 1));
+  options_.out = (dir_ / "versus.mp4").string();
+  ASSERT_EQ(client::RunVideo(options_, {"versus-rule", source_}), 0);
+  const VideoFacts v = Inspect(options_.out);
+  EXPECT_EQ(v.frames, 40);  // the dance's length
+  EXPECT_EQ(v.width, 4 * 120);
+  EXPECT_EQ(v.height, 160);
+  cv::VideoCapture cap(options_.out);
+  cv::Mat frame;
+  ASSERT_TRUE(cap.read(frame));
+  for (int panel = 0; panel < 4; ++panel) {
+    const cv::Vec3b corner = frame.at<cv::Vec3b>(150, panel * 120 + 4);
+    EXPECT_LT(corner[0] + corner[1] + corner[2], 60) << "panel " << panel << " is not black";
+  }
+  options_.target.clear();
+  options_.actor = "anyone";
+  EXPECT_EQ(client::RunVideo(options_, {"versus-rule", source_}), 1) << "needs --target";
+}
+
 TEST_F(ClientCommandsTest, TurntableShowsEveryView) {
   options_.views = 6;
   options_.out = (dir_ / "turn.avi").string();
