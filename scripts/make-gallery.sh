@@ -13,6 +13,8 @@ pose2sim="$k/pose2sim_demo/Pose2Sim/S00_Demo_BatchSession/S00_P00_SingleParticip
 for d in "$chriswu/tall_man" "$chriswu/small_man" "$treadmill/27" "$pose2sim/cam01_json"; do
   [ -d "$d" ] || { echo "make-gallery: missing $d (set TRANSMOMO_DATA)" >&2; exit 1; }
 done
+# One frame of a side-on body: the still that per-limb aligners fail on.
+side_on_still="$chriswu/model/Model1-2_000000000059_keypoints.json"
 gallery="$root/docs/gallery"
 out="${1:-$root/out/gallery}"
 mkdir -p "$gallery" "$out"
@@ -36,6 +38,8 @@ for ext in png mp4; do
     --out "$dir/interpolate.$ext"
   "${client[@]}" video skeleton "$pose2sim/cam01_json" --clip_fps 60 "${small[@]}" \
     --sheet_frames 1 --out "$dir/pose2sim-cam01.$ext"
+  "${client[@]}" video versus-rule "$chriswu/tall_man" --target "$side_on_still" \
+    "${square[@]}" "${small[@]}" --sheet_frames 3 --out "$dir/versus-rule-side-on.$ext"
 done
 stop_server
 ls -la "$gallery"

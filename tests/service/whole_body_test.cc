@@ -181,6 +181,46 @@ TEST_F(WholeBodyTest, WrongHandAndFaceSizesAreRefusedByField) {
       << s.error_message();
 }
 
+// A body-height measure of frame t of a TRANSMOMO15 sequence: neck to the ankles' midpoint.
+float BodyHeight(const v1::KeypointSequence& seq, int t) {
+  auto at = [&](int j, int d) { return seq.data((t * 15 + j) * 3 + d); };
+  return std::hypot(at(1, 0) - (at(11, 0) + at(14, 0)) / 2, at(1, 1) - (at(11, 1) + at(14, 1)) / 2);
+}
+
+// One still as the target (an actor made of one frame, or the still inline): the result sits
+// in the still's framing: its canvas, its position (the first frame's mid-hip) and its scale.
+TEST_F(WholeBodyTest, AOneFrameStillIsATargetAndTheResultSitsInItsFraming) {
+  auto stub = server_->stub();
+  v1::KeypointSequence still = MakeSequence(Figure::kWalker, 1);
+  still.set_width(1000);
+  still.set_height(800);
+  for (int j = 0; j < 15; ++j) {  // half the size, at the right of a larger canvas
+    still.set_data(j * 3, 0.5f * still.data(j * 3) + 600);
+    still.set_data(j * 3 + 1, 0.5f * still.data(j * 3 + 1) + 300);
+  }
+  ASSERT_TRUE(CreateActor(stub.get(), "still", still, true).ok());
+  for (const bool inline_still : {false, true}) {
+    v1::RetargetRequest req;
+    *req.mutable_source() = MakeSequence(Figure::kDancer, 40);
+    if (inline_still) {
+      *req.mutable_target_sequence() = still;
+    } else {
+      req.set_actor_id("still");
+    }
+    v1::RetargetResponse resp;
+    ASSERT_TRUE(Call(stub.get(), &v1::Retargeter::Stub::Retarget, req, &resp).ok());
+    const v1::KeypointSequence& out = resp.joints2d();
+    EXPECT_EQ(out.width(), 1000);
+    EXPECT_EQ(out.height(), 800);
+    EXPECT_EQ(out.frames(), 40);
+    const float height = BodyHeight(still, 0);
+    EXPECT_NEAR(out.data(8 * 3), still.data(8 * 3), 0.1 * height)
+        << "mid-hip x, inline " << inline_still;
+    EXPECT_NEAR(out.data(8 * 3 + 1), still.data(8 * 3 + 1), 0.1 * height) << "mid-hip y";
+    EXPECT_NEAR(BodyHeight(out, 0), height, 0.35 * height) << "the still's scale";
+  }
+}
+
 // RenderView with LABEL_FORMAT_OPENPOSE on a sequence (drawn as it is): a black canvas, the
 // right upper arm in OpenPose's colour (at 0.6) at its midpoint, blue hand points, white face
 // points, as the decoded PNG has them.
