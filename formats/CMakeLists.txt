@@ -6,12 +6,16 @@
 #   keypoint_clip     the clip struct, read options, tracking + frame size for readers
 #   frame_size        the frame-size guess for files that record none
 #   file_io           whole-file reads, atomic writes, natural file-name order
-#   openpose_*        OpenPose JSON folders (BODY_25, BODY_25B, COCO-18) in and out
+#   person_parts      hands, face and feet of detected people; the tracked person's
+#   openpose_*        OpenPose JSON folders (BODY_25, BODY_25B, COCO-18; hands, face) in and out
 #   coco_results      COCO keypoint results arrays (Detectron2, MMPose)
+#   coco_wholebody    COCO-WholeBody 133-point results (MMPose) as BODY_25 + hands + face
+#   pose_keypoint     ComfyUI POSE_KEYPOINT JSON (DWPose / OpenPose nodes) in and out
 #   mediapipe_json    MediaPipe Pose landmark dumps
 #   npy_*             NumPy .npy joint arrays in and out
 add_library(transmomo_formats STATIC
   coco_results.cc
+  coco_wholebody.cc
   file_io.cc
   frame_size.cc
   body_parts.cc
@@ -22,7 +26,9 @@ add_library(transmomo_formats STATIC
   npy_writer.cc
   openpose_reader.cc
   openpose_writer.cc
+  person_parts.cc
   person_tracking.cc
+  pose_keypoint.cc
 )
 target_include_directories(transmomo_formats PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(transmomo_formats PUBLIC nlohmann_json::nlohmann_json absl::status

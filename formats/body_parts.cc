@@ -97,6 +97,11 @@ std::vector<float> AssembleBody25(int64_t frames, const float* ours, const BodyP
   return out;
 }
 
+std::vector<float> ToBody25(KeypointLayout layout, int64_t frames, const float* data) {
+  const std::vector<float> ours = ToTransmomo15(layout, frames, data);
+  return AssembleBody25(frames, ours.data(), PartsOfBody(layout, frames, data));
+}
+
 std::vector<float> Body25ToCoco18(int64_t frames, const float* body25) {
   // COCO-18 joint i is BODY_25 joint kFrom[i].
   static constexpr std::array<int, kCoco18Joints> kFrom = {0,  1,  2,  3,  4,  5,  6,  7,  9,

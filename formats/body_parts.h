@@ -62,6 +62,12 @@ BodyParts PartsOfBody(KeypointLayout layout, int64_t frames, const float* data);
 // `parts` (missing (0, 0, 0) where it has none).
 std::vector<float> AssembleBody25(int64_t frames, const float* ours, const BodyParts& parts);
 
+// BODY_25 [frames, 25, 3] of any layout's data [frames, JointCount(layout), 3]: our 15 joints
+// (ToTransmomo15, neck and mid-hip derived where the layout has none) then the head and feet
+// that the layout holds (PartsOfBody), (0, 0, 0) where it has none; BODY_25 data comes out as
+// it is, missing points as (0, 0, 0).
+std::vector<float> ToBody25(KeypointLayout layout, int64_t frames, const float* data);
+
 // OpenPose COCO-18 [frames, 18, 3] from BODY_25 [frames, 25, 3] (its joints 0-14 re-ordered
 // without the mid-hip, then the eyes and ears); the feet are dropped.
 std::vector<float> Body25ToCoco18(int64_t frames, const float* body25);

@@ -29,16 +29,26 @@ float Clip01(float v) { return std::clamp(v, 0.f, 1.f); }
 
 }  // namespace
 
+absl::StatusOr<std::vector<float>> CocoNumbers(const nlohmann::json& array,
+                                               const std::string& where, const std::string& key) {
+  std::vector<float> out(array.size());
+  for (size_t n = 0; n < array.size(); ++n) {
+    if (!array[n].is_number()) {
+      return absl::InvalidArgumentError(
+          absl::StrCat(where, ": ", key, "[", n, "] is not a number"));
+    }
+    out[n] = array[n].get<float>();
+  }
+  return out;
+}
+
 bool LooksLikeCocoResults(const nlohmann::json& j) {
   return j.is_array() && !j.empty() && j.front().is_object() && j.front().contains("keypoints");
 }
 
-absl::StatusOr<KeypointClip> ParseCocoResults(const nlohmann::json& j, const std::string& origin,
-                                              const ReadOptions& options) {
-  if (options.layout && *options.layout != KeypointLayout::kCoco17) {
-    return Bad(origin,
-               absl::StrCat("COCO keypoint results are coco17, not ", LayoutName(*options.layout)));
-  }
+absl::StatusOr<std::vector<Candidates>> CocoResultFrames(const nlohmann::json& j,
+                                                         const std::string& origin,
+                                                         const CocoKeypointsOf& keypoints_of) {
   if (!j.is_array()) return Bad(origin, "COCO keypoint results must be a JSON array");
   std::vector<Entry> entries;
   bool numeric_ids = true;
@@ -50,14 +60,6 @@ absl::StatusOr<KeypointClip> ParseCocoResults(const nlohmann::json& j, const std
     if (e.contains("category_id") && e["category_id"] != 1) continue;
     if (!e.contains("image_id") || !(e["image_id"].is_number() || e["image_id"].is_string())) {
       return Bad(origin, where + " has no image_id (a number or a string)");
-    }
-    if (!e.contains("keypoints") || !e["keypoints"].is_array()) {
-      return Bad(origin, where + " has no keypoints array");
-    }
-    const nlohmann::json& k = e["keypoints"];
-    if (k.size() != kNumbers) {
-      return Bad(origin, absl::StrCat(where, " has ", k.size(),
-                                      " keypoint numbers; COCO-17 needs 51 (17 x [x, y, v])"));
     }
     Entry entry;
     const nlohmann::json& id = e["image_id"];
@@ -72,22 +74,24 @@ absl::StatusOr<KeypointClip> ParseCocoResults(const nlohmann::json& j, const std
       if (!e["score"].is_number()) return Bad(origin, where + ": score is not a number");
       entry.score = e["score"].get<float>();
     }
-    entry.keypoints.resize(kNumbers);
-    for (size_t n = 0; n < kNumbers; ++n) {
-      if (!k[n].is_number())
-        return Bad(origin, absl::StrCat(where, ": keypoints[", n, "] is not a number"));
-      entry.keypoints[n] = k[n].get<float>();
-      if (n % 3 == 2) {
-        const float v = entry.keypoints[n];
-        flags_only = flags_only && (v == 0.f || v == 1.f || v == 2.f);
-      }
+    absl::StatusOr<std::vector<float>> keypoints = keypoints_of(e, where);
+    if (!keypoints.ok()) return Bad(origin, std::string(keypoints.status().message()));
+    entry.keypoints = *std::move(keypoints);
+    if (!entries.empty() && entry.keypoints.size() != entries.front().keypoints.size()) {
+      return Bad(origin, absl::StrCat(where, " has ", entry.keypoints.size() / 3,
+                                      " keypoints, earlier entries ",
+                                      entries.front().keypoints.size() / 3));
+    }
+    for (size_t n = 2; n < entry.keypoints.size(); n += 3) {
+      const float v = entry.keypoints[n];
+      flags_only = flags_only && (v == 0.f || v == 1.f || v == 2.f);
     }
     entries.push_back(std::move(entry));
   }
   if (entries.empty()) return Bad(origin, "no person (category_id 1) entries");
 
   for (Entry& e : entries) {
-    for (size_t n = 2; n < kNumbers; n += 3) {
+    for (size_t n = 2; n < e.keypoints.size(); n += 3) {
       float& c = e.keypoints[n];
       c = flags_only ? (c > 0 ? Clip01(e.score) : 0.f) : Clip01(c);
     }
@@ -109,7 +113,31 @@ absl::StatusOr<KeypointClip> ParseCocoResults(const nlohmann::json& j, const std
     for (size_t i : *members) people.push_back(std::move(entries[i].keypoints));
     frames.push_back(std::move(people));
   }
-  return ClipFromCandidates(KeypointLayout::kCoco17, frames, options);
+  return frames;
+}
+
+absl::StatusOr<KeypointClip> ParseCocoResults(const nlohmann::json& j, const std::string& origin,
+                                              const ReadOptions& options) {
+  if (options.layout && *options.layout != KeypointLayout::kCoco17) {
+    return Bad(origin,
+               absl::StrCat("COCO keypoint results are coco17, not ", LayoutName(*options.layout)));
+  }
+  absl::StatusOr<std::vector<Candidates>> frames = CocoResultFrames(
+      j, origin,
+      [](const nlohmann::json& e, const std::string& where) -> absl::StatusOr<std::vector<float>> {
+        if (!e.contains("keypoints") || !e["keypoints"].is_array()) {
+          return absl::InvalidArgumentError(where + " has no keypoints array");
+        }
+        const nlohmann::json& k = e["keypoints"];
+        if (k.size() != kNumbers) {
+          return absl::InvalidArgumentError(
+              absl::StrCat(where, " has ", k.size(), " keypoint numbers; COCO-17 needs 51 (17 x ",
+                           "[x, y, v]; 399 numbers, 133 points, are COCO-WholeBody results)"));
+        }
+        return CocoNumbers(k, where, "keypoints");
+      });
+  if (!frames.ok()) return frames.status();
+  return ClipFromCandidates(KeypointLayout::kCoco17, *frames, options);
 }
 
 }  // namespace transmomo::formats

@@ -18,11 +18,14 @@
 #ifndef TRANSMOMO_FORMATS_COCO_RESULTS_H_
 #define TRANSMOMO_FORMATS_COCO_RESULTS_H_
 
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include "absl/status/statusor.h"
 #include "formats/keypoint_clip.h"
+#include "formats/person_tracking.h"
 
 namespace transmomo::formats {
 
@@ -34,6 +37,22 @@ bool LooksLikeCocoResults(const nlohmann::json& j);
 // a layout option other than coco17, or no person entry at all.
 absl::StatusOr<KeypointClip> ParseCocoResults(const nlohmann::json& j, const std::string& origin,
                                               const ReadOptions& options);
+
+// The steps shared with the COCO-WholeBody reader (coco_wholebody.h): the person entries of a
+// results array as frames of candidates, each candidate the entry's numbers that `keypoints_of`
+// gives ([points, 3], the same count for every entry; it names `where`, "entry i", in its
+// errors), confidences made as above (flags or scores), frames ordered by image_id as above.
+// InvalidArgument for a malformed entry or no person entry at all.
+using CocoKeypointsOf = std::function<absl::StatusOr<std::vector<float>>(
+    const nlohmann::json& entry, const std::string& where)>;
+absl::StatusOr<std::vector<Candidates>> CocoResultFrames(const nlohmann::json& j,
+                                                         const std::string& origin,
+                                                         const CocoKeypointsOf& keypoints_of);
+
+// The numbers of the array `key` of entry `where`, for a CocoKeypointsOf; InvalidArgument
+// "<where>: <key>[n] is not a number".
+absl::StatusOr<std::vector<float>> CocoNumbers(const nlohmann::json& array,
+                                               const std::string& where, const std::string& key);
 
 }  // namespace transmomo::formats
 

@@ -56,7 +56,8 @@ void SetRateAndFrameSize(const ReadOptions& options, KeypointClip* clip) {
 
 absl::StatusOr<KeypointClip> ClipFromCandidates(KeypointLayout layout,
                                                 const std::vector<Candidates>& frames,
-                                                const ReadOptions& options) {
+                                                const ReadOptions& options,
+                                                std::vector<int>* chosen) {
   const int joints = JointCount(layout);
   absl::StatusOr<TrackedPerson> tracked = TrackPerson(frames, joints, options.tracking);
   if (!tracked.ok()) return tracked.status();
@@ -66,6 +67,7 @@ absl::StatusOr<KeypointClip> ClipFromCandidates(KeypointLayout layout,
   clip.data = std::move(tracked->data);
   clip.untracked_frames = tracked->untracked_frames;
   clip.multi_person_frames = tracked->multi_person_frames;
+  if (chosen != nullptr) *chosen = std::move(tracked->chosen);
   SetRateAndFrameSize(options, &clip);
   return clip;
 }

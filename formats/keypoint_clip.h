@@ -26,6 +26,11 @@ struct KeypointClip {
   std::vector<float> hand_right;  // [frames, 21, 3]
   std::vector<float> face;        // [frames, face_points, 3]
   int face_points = 0;            // 0 (no face), 68 or 70
+  // The file gave coordinates normalized to the frame ([0, 1], POSE_KEYPOINT of ComfyUI's
+  // OpenPose node) and the reader multiplied them by the frame size: `data` and the parts are
+  // pixels either way; writers of formats that can hold either kind (POSE_KEYPOINT) write
+  // normalized coordinates back for such a clip.
+  bool normalized_input = false;
   // Frames where the followed person was not found (files of one person: frames without any
   // point), and frames where the detector saw two or more people.
   int64_t untracked_frames = 0;
@@ -51,10 +56,13 @@ absl::Status ValidateClip(const KeypointClip& clip);
 void SetRateAndFrameSize(const ReadOptions& options, KeypointClip* clip);
 
 // Tracks options.tracking's person through `frames` (each candidate [JointCount(layout), 3])
-// and fills the frame size and rate (SetRateAndFrameSize).
+// and fills the frame size and rate (SetRateAndFrameSize). `chosen`, when given, receives the
+// person's candidate index in each frame (-1 = not found; TrackedPerson::chosen), for readers
+// that take more of that person than its body (hands, face: formats/person_parts.h).
 absl::StatusOr<KeypointClip> ClipFromCandidates(KeypointLayout layout,
                                                 const std::vector<Candidates>& frames,
-                                                const ReadOptions& options);
+                                                const ReadOptions& options,
+                                                std::vector<int>* chosen = nullptr);
 
 // The same clip with layout kTransmomo15 (ToTransmomo15 of the data).
 KeypointClip ToOurJoints(const KeypointClip& clip);

@@ -6,8 +6,10 @@
 #include <optional>
 
 #include "absl/strings/str_cat.h"
+#include "formats/body_parts.h"
 #include "formats/file_io.h"
 #include "formats/keypoint_layouts.h"
+#include "formats/person_parts.h"
 
 namespace transmomo::formats {
 namespace {
@@ -48,11 +50,12 @@ bool LooksLikeOpenPoseFrame(const nlohmann::json& j) {
   return j.is_object() && j.contains("people") && j["people"].is_array();
 }
 
-absl::StatusOr<Candidates> ParseOpenPoseFrame(const nlohmann::json& j, const std::string& origin) {
+absl::StatusOr<OpenPoseFrame> ParseOpenPoseFrameWithParts(const nlohmann::json& j,
+                                                          const std::string& origin) {
   if (!LooksLikeOpenPoseFrame(j)) {
     return Bad(origin, "not an OpenPose keypoint file (no \"people\" array)");
   }
-  Candidates people;
+  OpenPoseFrame frame;
   const nlohmann::json& list = j["people"];
   for (size_t i = 0; i < list.size(); ++i) {
     const nlohmann::json& person = list[i];
@@ -74,9 +77,19 @@ absl::StatusOr<Candidates> ParseOpenPoseFrame(const nlohmann::json& j, const std
       }
       pose[n] = k[n].get<float>();
     }
-    people.push_back(std::move(pose));
+    absl::StatusOr<PersonParts> parts =
+        ParseOpenPoseParts(person, origin, absl::StrCat("people[", i, "]"));
+    if (!parts.ok()) return parts.status();
+    frame.people.push_back(std::move(pose));
+    frame.parts.push_back(*std::move(parts));
   }
-  return people;
+  return frame;
+}
+
+absl::StatusOr<Candidates> ParseOpenPoseFrame(const nlohmann::json& j, const std::string& origin) {
+  absl::StatusOr<OpenPoseFrame> frame = ParseOpenPoseFrameWithParts(j, origin);
+  if (!frame.ok()) return frame.status();
+  return std::move(frame->people);
 }
 
 KeypointLayout DetectBody25Variant(const std::vector<Candidates>& frames) {
@@ -106,7 +119,11 @@ KeypointLayout DetectBody25Variant(const std::vector<Candidates>& frames) {
   return fits25b > fits25 ? KeypointLayout::kBody25B : KeypointLayout::kBody25;
 }
 
-absl::StatusOr<KeypointClip> ClipFromOpenPoseFrames(const std::vector<Candidates>& frames,
+namespace {
+
+// The clip of `frames` with the followed person's `parts` (parallel to frames, or empty).
+absl::StatusOr<KeypointClip> ClipFromBodiesAndParts(const std::vector<Candidates>& frames,
+                                                    const std::vector<FrameParts>& parts,
                                                     const std::vector<std::string>& origins,
                                                     const ReadOptions& options) {
   size_t numbers = 0;
@@ -141,7 +158,34 @@ absl::StatusOr<KeypointClip> ClipFromOpenPoseFrames(const std::vector<Candidates
   } else {
     layout = DetectBody25Variant(frames);
   }
-  return ClipFromCandidates(layout, frames, options);
+  std::vector<int> chosen;
+  absl::StatusOr<KeypointClip> clip = ClipFromCandidates(layout, frames, options, &chosen);
+  if (!clip.ok()) return clip.status();
+  SetHandsAndFace(TrackedParts(parts, chosen), &*clip);
+  SetRateAndFrameSizeWithParts(options, &*clip);
+  return clip;
+}
+
+}  // namespace
+
+absl::StatusOr<KeypointClip> ClipFromOpenPoseFrames(const std::vector<OpenPoseFrame>& files,
+                                                    const std::vector<std::string>& origins,
+                                                    const ReadOptions& options) {
+  std::vector<Candidates> frames;
+  std::vector<FrameParts> parts;
+  frames.reserve(files.size());
+  parts.reserve(files.size());
+  for (const OpenPoseFrame& file : files) {
+    frames.push_back(file.people);
+    parts.push_back(file.parts);
+  }
+  return ClipFromBodiesAndParts(frames, parts, origins, options);
+}
+
+absl::StatusOr<KeypointClip> ClipFromOpenPoseFrames(const std::vector<Candidates>& frames,
+                                                    const std::vector<std::string>& origins,
+                                                    const ReadOptions& options) {
+  return ClipFromBodiesAndParts(frames, {}, origins, options);
 }
 
 absl::StatusOr<KeypointClip> ReadOpenPoseFolder(const std::string& dir,
@@ -153,14 +197,14 @@ absl::StatusOr<KeypointClip> ReadOpenPoseFolder(const std::string& dir,
     if (!files.ok()) return files.status();
   }
   if (files->empty()) return Bad(dir, "no *.json files (an OpenPose output folder was expected)");
-  std::vector<Candidates> frames;
+  std::vector<OpenPoseFrame> frames;
   frames.reserve(files->size());
   for (const std::string& file : *files) {
     absl::StatusOr<nlohmann::json> j = ReadJsonFile(file);
     if (!j.ok()) return j.status();
-    absl::StatusOr<Candidates> people = ParseOpenPoseFrame(*j, file);
-    if (!people.ok()) return people.status();
-    frames.push_back(std::move(*people));
+    absl::StatusOr<OpenPoseFrame> frame = ParseOpenPoseFrameWithParts(*j, file);
+    if (!frame.ok()) return frame.status();
+    frames.push_back(*std::move(frame));
   }
   return ClipFromOpenPoseFrames(frames, *files, options);
 }

@@ -10,6 +10,7 @@
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
+#include "formats/body_parts.h"
 #include "formats/file_io.h"
 #include "formats/keypoint_layouts.h"
 
@@ -41,24 +42,40 @@ bool IsFrameFile(const std::string& name, const std::string& prefix) {
 }  // namespace
 
 nlohmann::json OpenPoseFrameJson(const float* joints15) {
-  std::vector<double> pose(75, 0.0);
+  const std::vector<float> body25 = AssembleBody25(1, joints15, BodyParts());
+  return OpenPoseBody25FrameJson(body25.data(), nullptr, nullptr, nullptr, 0);
+}
+
+nlohmann::json OpenPoseBody25FrameJson(const float* body25, const float* hand_left,
+                                       const float* hand_right, const float* face,
+                                       int face_points) {
   bool any = false;
-  for (int k = 0; k < kOurJoints; ++k) {
-    const float* p = joints15 + 3 * k;
-    if (IsMissing(p[0], p[1], p[2])) continue;
-    any = true;
-    pose[3 * k] = Round(p[0], 3);
-    pose[3 * k + 1] = Round(p[1], 3);
-    pose[3 * k + 2] = Round(p[2], 6);
-  }
+  // `points` points of `from` (nullptr: none, written []) as `write_points` triples.
+  auto part = [&](const float* from, int points, int write_points) {
+    if (from == nullptr) return std::vector<double>();
+    std::vector<double> out(static_cast<size_t>(write_points) * 3, 0.0);
+    for (int k = 0; k < points; ++k) {
+      const float* p = from + 3 * k;
+      if (IsMissing(p[0], p[1], p[2])) continue;
+      any = true;
+      out[3 * k] = Round(p[0], 3);
+      out[3 * k + 1] = Round(p[1], 3);
+      out[3 * k + 2] = Round(p[2], 6);
+    }
+    return out;
+  };
+  const std::vector<double> pose = part(body25, kBody25Joints, kBody25Joints);
+  const std::vector<double> left = part(hand_left, kHandPoints, kHandPoints);
+  const std::vector<double> right = part(hand_right, kHandPoints, kHandPoints);
+  const std::vector<double> face70 = part(face, face_points, kFacePointsWithPupils);
   nlohmann::json people = nlohmann::json::array();
   if (any) {
     const nlohmann::json empty = nlohmann::json::array();
     people.push_back({{"person_id", {-1}},
                       {"pose_keypoints_2d", pose},
-                      {"face_keypoints_2d", empty},
-                      {"hand_left_keypoints_2d", empty},
-                      {"hand_right_keypoints_2d", empty},
+                      {"face_keypoints_2d", face70},
+                      {"hand_left_keypoints_2d", left},
+                      {"hand_right_keypoints_2d", right},
                       {"pose_keypoints_3d", empty},
                       {"face_keypoints_3d", empty},
                       {"hand_left_keypoints_3d", empty},
@@ -69,11 +86,10 @@ nlohmann::json OpenPoseFrameJson(const float* joints15) {
 
 absl::Status WriteOpenPoseFolder(const KeypointClip& clip, const std::string& dir,
                                  const OpenPoseWriteOptions& options) {
-  const int joints = JointCount(clip.layout);
-  if (clip.frames < 0 || clip.data.size() != static_cast<size_t>(clip.frames) * joints * 3) {
-    return absl::InvalidArgumentError(absl::StrCat("clip data holds ", clip.data.size(),
-                                                   " numbers, not ", clip.frames, " frames of ",
-                                                   joints, " joints"));
+  {
+    KeypointClip sizes = clip;  // the frame size and rate are not this writer's business
+    sizes.width = sizes.height = 1, sizes.fps = 1;
+    if (absl::Status s = ValidateClip(sizes); !s.ok()) return s;
   }
   std::error_code ec;
   fs::create_directories(dir, ec);
@@ -99,10 +115,18 @@ absl::Status WriteOpenPoseFolder(const KeypointClip& clip, const std::string& di
                                                  ", ...); refusing to overwrite them"));
   }
 
-  const std::vector<float> ours = ToTransmomo15(clip.layout, clip.frames, clip.data.data());
+  const std::vector<float> body25 = clip.layout == KeypointLayout::kBody25
+                                        ? clip.data
+                                        : ToBody25(clip.layout, clip.frames, clip.data.data());
+  // Frame f of a part [frames, points, 3], or nullptr when the clip has none.
+  auto at = [&](const std::vector<float>& part, int points, int64_t f) -> const float* {
+    return part.empty() ? nullptr : part.data() + f * points * 3;
+  };
   for (int64_t f = 0; f < clip.frames; ++f) {
     const std::string name = absl::StrFormat("%s_%012d%s", prefix, f, kSuffix);
-    const nlohmann::json j = OpenPoseFrameJson(ours.data() + f * kOurJoints * 3);
+    const nlohmann::json j = OpenPoseBody25FrameJson(
+        body25.data() + f * kBody25Joints * 3, at(clip.hand_left, kHandPoints, f),
+        at(clip.hand_right, kHandPoints, f), at(clip.face, clip.face_points, f), clip.face_points);
     if (absl::Status s = WriteFileAtomically((fs::path(dir) / name).string(), j.dump()); !s.ok()) {
       return s;
     }

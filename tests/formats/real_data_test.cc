@@ -1,6 +1,7 @@
 // Real OpenPose output from $TRANSMOMO_DATA/keypoints2d (default <source>/../shared/data):
-// frame counts, layout detection (BODY_25 vs BODY_25B), and that the tracked person is the
-// main one and never jumps between people. Skips when the data folder is absent.
+// frame counts, layout detection (BODY_25 vs BODY_25B), that the tracked person is the main
+// one and never jumps between people, and the treadmill clip's hands (read, at the wrists,
+// through the POSE_KEYPOINT and OpenPose writers). Skips when the data folder is absent.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -12,6 +13,8 @@
 
 #include "formats/file_io.h"
 #include "formats/openpose_reader.h"
+#include "formats/openpose_writer.h"
+#include "formats/pose_keypoint.h"
 #include "tests/formats/test_util.h"
 
 namespace transmomo::formats {
@@ -110,6 +113,91 @@ TEST(RealDataTest, Treadmill27FollowsTheWalker) {
   const double jump = LargestMidHipJump(*clip);
   EXPECT_LT(jump, 0.15);
   PrintTracking("treadmill 27", *clip, jump);
+}
+
+// Frames of `clip` whose `hand` ([frames, 21, 3]) has at least `points` found points, each
+// found point inside the frame.
+int FramesWithHand(const KeypointClip& clip, const std::vector<float>& hand, int points) {
+  int frames = 0;
+  for (int64_t f = 0; f < clip.frames; ++f) {
+    int found = 0;
+    for (int k = 0; k < 21; ++k) {
+      const float* p = &hand[(f * 21 + k) * 3];
+      if (IsMissing(p[0], p[1], p[2])) continue;
+      ++found;
+      EXPECT_TRUE(p[0] >= 0 && p[0] < clip.width && p[1] >= 0 && p[1] < clip.height)
+          << "frame " << f << " hand point " << k << " at " << p[0] << ", " << p[1];
+    }
+    frames += found >= points;
+  }
+  return frames;
+}
+
+TEST(RealDataTest, Treadmill27HasTheWalkersHands) {
+  const std::string dir = KeypointsDir(kTreadmill27);
+  SKIP_WITHOUT(dir);
+  ReadOptions o;
+  o.width = 720, o.height = 720, o.fps = 23.976;
+  absl::StatusOr<KeypointClip> clip = ReadOpenPoseFolder(dir, o);
+  ASSERT_TRUE(clip.ok()) << clip.status();
+  ASSERT_EQ(clip->hand_left.size(), 90u * 21 * 3);
+  ASSERT_EQ(clip->hand_right.size(), 90u * 21 * 3);
+  EXPECT_TRUE(clip->face.empty());  // the files' faces are []
+  const int left = FramesWithHand(*clip, clip->hand_left, 5);
+  const int right = FramesWithHand(*clip, clip->hand_right, 5);
+  EXPECT_GE(left, 60);  // 83 and 68 of 90 frames have 5 or more points of the hand
+  EXPECT_GE(right, 60);
+  // The hands are the walker's: each hand's root lies near the body's wrist of that side.
+  int near = 0, compared = 0;
+  for (int64_t f = 0; f < clip->frames; ++f) {
+    for (auto [hand, wrist] : {std::pair{&clip->hand_left, 7}, std::pair{&clip->hand_right, 4}}) {
+      const float* root = &(*hand)[f * 63];
+      const float* w = &clip->data[(f * 25 + wrist) * 3];
+      if (IsMissing(root[0], root[1], root[2]) || IsMissing(w[0], w[1], w[2])) continue;
+      ++compared;
+      near += std::hypot(root[0] - w[0], root[1] - w[1]) < 25;
+    }
+  }
+  EXPECT_GE(compared, 120);
+  EXPECT_GE(near, compared * 9 / 10);
+  std::printf(
+      "treadmill 27: hands in %d (left) and %d (right) of 90 frames; %d of %d hand roots "
+      "within 25 px of the wrist\n",
+      left, right, near, compared);
+
+  // Through POSE_KEYPOINT (pixels, as read) and back: the same hands.
+  const std::string path = (testing::MakeTempDir() / "t27.pose.json").string();
+  ASSERT_TRUE(WritePoseKeypointFile(*clip, path).ok());
+  absl::StatusOr<nlohmann::json> j = ReadJsonFile(path);
+  ASSERT_TRUE(j.ok()) << j.status();
+  absl::StatusOr<KeypointClip> back = ParsePoseKeypoint(*j, path, o);
+  ASSERT_TRUE(back.ok()) << back.status();
+  EXPECT_FALSE(back->normalized_input);
+  ASSERT_EQ(back->hand_left.size(), clip->hand_left.size());
+  for (size_t i = 0; i < clip->hand_left.size(); i += 3) {
+    const bool missing =
+        IsMissing(clip->hand_left[i], clip->hand_left[i + 1], clip->hand_left[i + 2]);
+    EXPECT_NEAR(back->hand_left[i], missing ? 0.f : clip->hand_left[i], 1e-3) << i;
+  }
+  // Through an OpenPose folder and back: the 25 joints and the hands as they were.
+  const std::string folder = (testing::MakeTempDir() / "t27").string();
+  ASSERT_TRUE(WriteOpenPoseFolder(*clip, folder).ok());
+  back = ReadOpenPoseFolder(folder, o);
+  ASSERT_TRUE(back.ok()) << back.status();
+  EXPECT_EQ(back->layout, KeypointLayout::kBody25);
+  ASSERT_EQ(back->data.size(), clip->data.size());
+  ASSERT_EQ(back->hand_right.size(), clip->hand_right.size());
+  for (size_t i = 0; i < clip->data.size(); ++i) {
+    if (IsMissing(clip->data[i / 3 * 3], clip->data[i / 3 * 3 + 1], clip->data[i / 3 * 3 + 2])) {
+      continue;
+    }
+    EXPECT_NEAR(back->data[i], clip->data[i], 1e-3) << i;
+  }
+  for (size_t i = 0; i < clip->hand_right.size(); i += 3) {
+    if (IsMissing(clip->hand_right[i], clip->hand_right[i + 1], clip->hand_right[i + 2])) continue;
+    EXPECT_NEAR(back->hand_right[i], clip->hand_right[i], 1e-3) << i;
+    EXPECT_NEAR(back->hand_right[i + 2], clip->hand_right[i + 2], 1e-5) << i;
+  }
 }
 
 TEST(RealDataTest, Pose2SimIsBody25BAndFollowsTheMainPerson) {
