@@ -8,6 +8,8 @@
 #include <cmath>
 #include <vector>
 
+#include "tests/pose/test_figures.h"
+
 namespace transmomo::pose {
 namespace {
 
@@ -15,35 +17,13 @@ using formats::BodyParts;
 
 constexpr int kJoints = formats::kOurJoints;
 
-std::vector<float> Figure(int64_t frames) {
-  const float base[kJoints][2] = {{100, 40}, {100, 70},  {80, 72},   {72, 100},  {70, 128},
-                                  {120, 72}, {128, 100}, {130, 128}, {100, 140}, {90, 140},
-                                  {88, 180}, {86, 220},  {110, 140}, {112, 180}, {114, 220}};
-  std::vector<float> out;
-  for (int64_t t = 0; t < frames; ++t) {
-    for (const auto& p : base) {
-      out.push_back(p[0] + 2.0f * static_cast<float>(t) * (140 - p[1]) / 100);
-      out.push_back(p[1]);
-    }
-  }
-  return out;
-}
+std::vector<float> Figure(int64_t frames) { return LeaningFigure(frames, 2.0f); }
 
 // n points per frame at `size` around joint `anchor`, point 0 on it.
 std::vector<float> Around(const std::vector<float>& joints, int64_t frames, int anchor, int n,
                           float size) {
-  std::vector<float> out;
-  for (int64_t t = 0; t < frames; ++t) {
-    const float ax = joints[(t * kJoints + anchor) * 2],
-                ay = joints[(t * kJoints + anchor) * 2 + 1];
-    for (int i = 0; i < n; ++i) {
-      const float r = i == 0 ? 0 : size;
-      out.push_back(ax + r * std::cos(0.5f * static_cast<float>(i)));
-      out.push_back(ay + r * std::sin(0.5f * static_cast<float>(i)));
-      out.push_back(1);
-    }
-  }
-  return out;
+  return PointsAround(joints, frames, anchor, n, 0.5f, 1.0f,
+                      [size](int i) { return i == 0 ? 0.0f : size; });
 }
 
 BodyParts PartsOf(const std::vector<float>& joints, int64_t frames, float hand) {

@@ -8,6 +8,8 @@
 #include <cmath>
 #include <vector>
 
+#include "tests/pose/test_figures.h"
+
 namespace transmomo::pose {
 namespace {
 
@@ -15,35 +17,13 @@ using formats::BodyParts;
 
 constexpr int kJoints = formats::kOurJoints;
 
-// A standing figure, [15, 2] pixels, frame t leaning a little more each frame.
-std::vector<float> Figure(int64_t frames) {
-  const float base[kJoints][2] = {{100, 40}, {100, 70},  {80, 72},   {72, 100},  {70, 128},
-                                  {120, 72}, {128, 100}, {130, 128}, {100, 140}, {90, 140},
-                                  {88, 180}, {86, 220},  {110, 140}, {112, 180}, {114, 220}};
-  std::vector<float> out;
-  for (int64_t t = 0; t < frames; ++t) {
-    for (const auto& p : base) {
-      out.push_back(p[0] + 0.5f * static_cast<float>(t) * (140 - p[1]) / 100);
-      out.push_back(p[1]);
-    }
-  }
-  return out;
-}
+std::vector<float> Figure(int64_t frames) { return LeaningFigure(frames, 0.5f); }
 
 // n points per frame scattered around `anchor` joint of `joints`, confidence 0.9.
 std::vector<float> PointsAround(const std::vector<float>& joints, int64_t frames, int anchor, int n,
                                 float spread) {
-  std::vector<float> out;
-  for (int64_t t = 0; t < frames; ++t) {
-    const float ax = joints[(t * kJoints + anchor) * 2],
-                ay = joints[(t * kJoints + anchor) * 2 + 1];
-    for (int i = 0; i < n; ++i) {
-      out.push_back(ax + spread * std::cos(0.7f * static_cast<float>(i)) * (1 + 0.1f * i));
-      out.push_back(ay + spread * std::sin(0.7f * static_cast<float>(i)) * (1 + 0.1f * i));
-      out.push_back(0.9f);
-    }
-  }
-  return out;
+  return pose::PointsAround(joints, frames, anchor, n, 0.7f, 0.9f,
+                            [spread](int i) { return spread * (1 + 0.1f * i); });
 }
 
 BodyParts PartsOf(const std::vector<float>& joints, int64_t frames) {
