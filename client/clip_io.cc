@@ -1,9 +1,11 @@
 // Clip files: the dispatcher over formats/ and our JSON format; see clip_io.h.
 #include "client/clip_io.h"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <initializer_list>
 #include <limits>
 #include <optional>
 #include <utility>
@@ -11,7 +13,9 @@
 #include "absl/strings/ascii.h"
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
+#include "formats/body_parts.h"
 #include "formats/coco_results.h"
+#include "formats/coco_wholebody.h"
 #include "formats/file_io.h"
 #include "formats/keypoint_layouts.h"
 #include "formats/mediapipe_json.h"
@@ -19,6 +23,7 @@
 #include "formats/npy_writer.h"
 #include "formats/openpose_reader.h"
 #include "formats/openpose_writer.h"
+#include "formats/pose_keypoint.h"
 
 namespace transmomo::client {
 namespace fs = std::filesystem;
@@ -30,9 +35,11 @@ constexpr char kLayoutNames[] =
 
 constexpr char kAcceptedFormats[] =
     "accepted: our JSON {\"format\": \"transmomo.keypoints/1\", ...}; an OpenPose output folder "
-    "or one OpenPose frame file {\"people\": [...]}; COCO keypoint results [{\"image_id\", "
-    "\"keypoints\", \"score\"}, ...]; MediaPipe Pose landmarks {\"frames\": [...]} or [frame, "
-    "...]; a NumPy .npy file [15, 2, T], [T, 15, 2] or [T, 15, 3]";
+    "or one OpenPose frame file {\"people\": [...]}; POSE_KEYPOINT JSON [{\"people\": [...], "
+    "\"canvas_width\", \"canvas_height\"}, ...]; COCO keypoint results [{\"image_id\", "
+    "\"keypoints\", \"score\"}, ...] with 17 points (COCO) or 133 (COCO-WholeBody); MediaPipe "
+    "Pose landmarks {\"frames\": [...]} or [frame, ...]; a NumPy .npy file [15, 2, T], "
+    "[T, 15, 2] or [T, 15, 3]";
 
 // The fields that ClipFile and formats::KeypointClip share (all but the layout and joint count),
 // copied from `from` to `to`, either way.
@@ -44,6 +51,7 @@ void CopySharedFields(const From& from, To* to) {
   to->data = from.data;
   to->hand_left = from.hand_left, to->hand_right = from.hand_right;
   to->face = from.face, to->face_points = from.face_points;
+  to->normalized_input = from.normalized_input;
   to->untracked_frames = from.untracked_frames;
   to->multi_person_frames = from.multi_person_frames;
 }
@@ -70,6 +78,67 @@ absl::StatusOr<formats::ReadOptions> ToReadOptions(const LoadOptions& o) {
     }
   }
   return r;
+}
+
+// The optional part `key` of our JSON format: frames x points x [x, y, c], `points` one of
+// `allowed` and the same in every frame, into `out` ([frames, points, 3]); absent or null
+// leaves it empty.
+absl::Status ParsePart(const nlohmann::json& j, const char* key, int64_t frames,
+                       std::initializer_list<int> allowed, const std::string& origin,
+                       std::vector<float>* out, int* points) {
+  if (!j.contains(key) || j[key].is_null()) return absl::OkStatus();
+  const nlohmann::json& part = j[key];
+  if (!part.is_array() || static_cast<int64_t>(part.size()) != frames) {
+    return Bad(origin, absl::StrCat("\"", key, "\" must be an array of ", frames,
+                                    " frames (one per frame of \"frames\"), got ",
+                                    part.is_array() ? absl::StrCat(part.size(), " frames")
+                                                    : std::string(part.type_name())));
+  }
+  *points = 0;
+  out->reserve(static_cast<size_t>(frames) * *std::max_element(allowed.begin(), allowed.end()) * 3);
+  for (size_t f = 0; f < part.size(); ++f) {
+    const nlohmann::json& fr = part[f];
+    const int n = fr.is_array() ? static_cast<int>(fr.size()) : -1;
+    if (f == 0 && std::find(allowed.begin(), allowed.end(), n) != allowed.end()) *points = n;
+    if (n != *points || n <= 0) {
+      std::string expected;
+      for (int a : allowed) absl::StrAppend(&expected, expected.empty() ? "" : " or ", a);
+      return Bad(origin, absl::StrCat("\"", key, "\" frame ", f, " has ",
+                                      n < 0 ? std::string(fr.type_name()) : absl::StrCat(n),
+                                      " points; expected ", expected,
+                                      " [x, y, c], the same in every frame"));
+    }
+    for (size_t k = 0; k < fr.size(); ++k) {
+      const nlohmann::json& p = fr[k];
+      if (!p.is_array() || p.size() != 3 || !p[0].is_number() || !p[1].is_number() ||
+          !p[2].is_number()) {
+        return Bad(origin,
+                   absl::StrCat("\"", key, "\" frame ", f, " point ", k, " must be [x, y, c]"));
+      }
+      for (int d = 0; d < 3; ++d) out->push_back(p[d].get<float>());
+    }
+  }
+  return absl::OkStatus();
+}
+
+// A part [frames, points, 3] as our JSON: frames x points x [x, y, c], missing points
+// [0, 0, 0].
+nlohmann::json PartToJson(const std::vector<float>& part, int64_t frames, int points,
+                          int decimals) {
+  nlohmann::json out = nlohmann::json::array();
+  for (int64_t f = 0; f < frames; ++f) {
+    nlohmann::json row = nlohmann::json::array();
+    for (int k = 0; k < points; ++k) {
+      const float* p = &part[(f * points + k) * 3];
+      if (formats::IsMissing(p[0], p[1], p[2])) {
+        row.push_back({0, 0, 0});
+      } else {
+        row.push_back({Round(p[0], decimals), Round(p[1], decimals), Round(p[2], 3)});
+      }
+    }
+    out.push_back(std::move(row));
+  }
+  return out;
 }
 
 absl::StatusOr<ClipFile> Converted(absl::StatusOr<formats::KeypointClip> clip) {
@@ -186,6 +255,30 @@ absl::StatusOr<ClipFile> ParseClipJson(const nlohmann::json& j, const std::strin
         for (int d = 0; d < 3; ++d) c.data.push_back(p[d].get<float>());
       }
     }
+    int hand_points = 0;
+    for (auto [key, out] :
+         {std::pair{"hand_left", &c.hand_left}, std::pair{"hand_right", &c.hand_right}}) {
+      if (absl::Status s =
+              ParsePart(j, key, c.frames, {formats::kHandPoints}, origin, out, &hand_points);
+          !s.ok()) {
+        return s;
+      }
+    }
+    if (absl::Status s =
+            ParsePart(j, "face", c.frames, {formats::kFacePoints, formats::kFacePointsWithPupils},
+                      origin, &c.face, &c.face_points);
+        !s.ok()) {
+      return s;
+    }
+    if (c.face.empty()) c.face_points = 0;
+    if (j.contains("normalized_input")) {
+      const nlohmann::json& n = j["normalized_input"];
+      if (!n.is_boolean()) {
+        return Bad(origin,
+                   absl::StrCat("\"normalized_input\" must be true or false, got ", n.type_name()));
+      }
+      c.normalized_input = n.get<bool>();
+    }
     return c;
   } catch (const std::exception& e) {
     return Bad(origin, e.what());
@@ -198,12 +291,18 @@ absl::StatusOr<ClipFile> ParseAnyClipJson(const nlohmann::json& j, const std::st
   absl::StatusOr<formats::ReadOptions> r = ToReadOptions(options);
   if (!r.ok()) return r.status();
   try {
+    if (formats::LooksLikePoseKeypoint(j))
+      return Converted(formats::ParsePoseKeypoint(j, origin, *r));
+    if (formats::LooksLikeCocoWholeBody(j))
+      return Converted(formats::ParseCocoWholeBody(j, origin, *r));
     if (formats::LooksLikeCocoResults(j))
       return Converted(formats::ParseCocoResults(j, origin, *r));
     if (formats::LooksLikeOpenPoseFrame(j)) {
-      absl::StatusOr<formats::Candidates> people = formats::ParseOpenPoseFrame(j, origin);
-      if (!people.ok()) return people.status();
-      return Converted(formats::ClipFromOpenPoseFrames({*people}, {origin}, *r));
+      absl::StatusOr<formats::OpenPoseFrame> frame =
+          formats::ParseOpenPoseFrameWithParts(j, origin);
+      if (!frame.ok()) return frame.status();
+      const std::vector<formats::OpenPoseFrame> frames = {*std::move(frame)};
+      return Converted(formats::ClipFromOpenPoseFrames(frames, {origin}, *r));
     }
     if (formats::LooksLikeMediaPipe(j))
       return Converted(formats::ParseMediaPipeJson(j, origin, *r));
@@ -246,9 +345,22 @@ nlohmann::json ClipToJson(const ClipFile& clip, int decimals) {
     }
     frames.push_back(std::move(joints));
   }
-  return nlohmann::json{{"format", kClipFormat}, {"layout", clip.layout},
-                        {"width", clip.width},   {"height", clip.height},
-                        {"fps", clip.fps},       {"frames", std::move(frames)}};
+  nlohmann::json j{{"format", kClipFormat}, {"layout", clip.layout}, {"width", clip.width},
+                   {"height", clip.height}, {"fps", clip.fps},       {"frames", std::move(frames)}};
+  const size_t hand =
+      static_cast<size_t>(std::max<int64_t>(clip.frames, 0)) * formats::kHandPoints * 3;
+  for (auto [key, part] :
+       {std::pair{"hand_left", &clip.hand_left}, std::pair{"hand_right", &clip.hand_right}}) {
+    if (!part->empty() && part->size() == hand) {
+      j[key] = PartToJson(*part, clip.frames, formats::kHandPoints, decimals);
+    }
+  }
+  if (!clip.face.empty() && clip.face_points > 0 &&
+      clip.face.size() == static_cast<size_t>(clip.frames) * clip.face_points * 3) {
+    j["face"] = PartToJson(clip.face, clip.frames, clip.face_points, decimals);
+  }
+  if (clip.normalized_input) j["normalized_input"] = true;
+  return j;
 }
 
 absl::Status WriteOpenPoseFolder(const ClipFile& clip, const std::string& dir, bool overwrite) {
@@ -257,6 +369,12 @@ absl::Status WriteOpenPoseFolder(const ClipFile& clip, const std::string& dir, b
   formats::OpenPoseWriteOptions o;
   o.overwrite = overwrite;
   return formats::WriteOpenPoseFolder(*k, dir, o);
+}
+
+absl::Status WritePoseKeypoint(const ClipFile& clip, const std::string& path) {
+  absl::StatusOr<formats::KeypointClip> k = ToKeypointClip(clip);
+  if (!k.ok()) return k.status();
+  return formats::WritePoseKeypointFile(*k, path);
 }
 
 absl::Status WriteNpy(const ClipFile& clip, const std::string& path) {

@@ -1,24 +1,37 @@
 // Keypoint clips on disk, for the client (no LibTorch, no gRPC): LoadClip reads every format
-// below into a ClipFile; the writers turn one into OpenPose JSON or NumPy files. The parsing
-// itself lives in formats/ (one file per format); this is the dispatcher the CLI calls.
+// below into a ClipFile; the writers turn one into OpenPose JSON, POSE_KEYPOINT JSON or NumPy
+// files. The parsing itself lives in formats/ (one file per format); this is the dispatcher the
+// CLI calls.
 //
 // Readable formats (x, y in pixels of the W x H frame, x right, y down; c = confidence in
-// [0, 1]):
+// [0, 1]; hands and face in formats/body_parts.h's orders):
 //  * our JSON format "transmomo.keypoints/1" (docs/api.md):
 //      {"format": "transmomo.keypoints/1", "layout": <a layout name, see ClipFile::layout>,
 //       "width": W, "height": H, "fps": F,
-//       "frames": [[[x, y, c], ... one per joint], ... one per frame]}
+//       "frames": [[[x, y, c], ... one per joint], ... one per frame],
+//       "hand_left": [[[x, y, c] x 21], ... one per frame], "hand_right": (the same),
+//       "face": [[[x, y, c] x 68 or 70], ... one per frame], "normalized_input": true}
+//    the last four keys optional (absent or null = none; normalized_input: ClipFile's);
 //    other top-level keys are ignored (outputs add "model_version", "joints3d", ...);
 //  * an OpenPose JSON folder (formats/openpose_reader.h): one "*_keypoints.json" (or
 //    "*.json") file per frame in natural name order, BODY_25 or BODY_25B (auto-detected) or
-//    COCO-18; a single OpenPose frame file is a one-frame clip;
+//    COCO-18, with the hands and face when the files have them; a single OpenPose frame file
+//    is a one-frame clip;
+//  * POSE_KEYPOINT JSON of ComfyUI's DWPose / OpenPose nodes (formats/pose_keypoint.h):
+//    [{"people": [...], "canvas_width", "canvas_height"}, ...] or one such frame, coco18 with
+//    hands and face, pixel or normalized coordinates (recognised per clip, recorded in
+//    ClipFile::normalized_input);
+//  * COCO-WholeBody results of MMPose (formats/coco_wholebody.h): 133 points per entry (399
+//    numbers, or 51 with foot_kpts, face_kpts, lefthand_kpts, righthand_kpts), body25 with
+//    hands and the 68-point face;
 //  * COCO keypoint results of Detectron2 / MMPose (formats/coco_results.h), coco17;
 //  * MediaPipe Pose landmark dumps (formats/mediapipe_json.h), mediapipe33;
 //  * NumPy .npy joint arrays [15, 2, T], [T, 15, 2], [T, 15, 3] (formats/npy_reader.h).
 // Detector files with several people per frame follow one person (formats/person_tracking.h,
-// LoadOptions::person). Files without a frame size or rate get LoadOptions' (the size is
-// guessed from the points when not given, formats/frame_size.h). A loaded detector file keeps
-// its own layout; ToOurJoints converts any clip to our 15 joints.
+// LoadOptions::person), hands and face included. Files without a frame size or rate get
+// LoadOptions' (the size is guessed from the points when not given, formats/frame_size.h). A
+// loaded detector file keeps its own layout; ToOurJoints converts any clip to our 15 joints
+// (keeping its hands and face).
 #ifndef TRANSMOMO_CLIENT_CLIP_IO_H_
 #define TRANSMOMO_CLIENT_CLIP_IO_H_
 
@@ -48,6 +61,9 @@ struct ClipFile {
   std::vector<float> hand_left, hand_right;  // 21 points each
   std::vector<float> face;                   // face_points (68 or 70) points
   int face_points = 0;
+  // Read from normalized coordinates (POSE_KEYPOINT of ComfyUI's OpenPose node), now pixels:
+  // the POSE_KEYPOINT writer writes normalized ones back (formats::KeypointClip's field).
+  bool normalized_input = false;
   // Detector files only (0 otherwise): frames where the followed person was not found, and
   // frames where the detector saw two or more people.
   int64_t untracked_frames = 0;
@@ -83,21 +99,26 @@ ClipFile ToOurJoints(const ClipFile& clip);
 absl::StatusOr<ClipFile> LoadClip(const std::string& path, const LoadOptions& options);
 // Our JSON format only.
 absl::StatusOr<ClipFile> ParseClipJson(const nlohmann::json& j, const std::string& origin);
-// Any JSON format above (our format, COCO results, an OpenPose frame, MediaPipe).
+// Any JSON format above (our format, POSE_KEYPOINT, COCO-WholeBody and COCO results, an OpenPose
+// frame, MediaPipe), told apart by content in that order.
 absl::StatusOr<ClipFile> ParseAnyClipJson(const nlohmann::json& j, const std::string& origin,
                                           const LoadOptions& options);
 absl::StatusOr<ClipFile> LoadOpenPoseFolder(const std::string& dir, const LoadOptions& options);
 
-// Our JSON format; coordinates rounded to `decimals` (confidence to 3 decimals).
+// Our JSON format; coordinates rounded to `decimals` (confidence to 3 decimals); the hands and
+// face when the clip has them (missing points as [0, 0, 0]), "normalized_input": true when set.
 nlohmann::json ClipToJson(const ClipFile& clip, int decimals = 2);
 
+// The writers fail with InvalidArgument when ValidateClip does.
 // OpenPose BODY_25 JSON, one file per frame, "<folder name>_<frame>_keypoints.json"
-// (formats/openpose_writer.h); AlreadyExists when frame files are there and !overwrite.
+// (formats/openpose_writer.h): any layout as BODY_25 (a body25 clip's 25 joints as they are),
+// with the hands and face; AlreadyExists when frame files are there and !overwrite.
 absl::Status WriteOpenPoseFolder(const ClipFile& clip, const std::string& dir, bool overwrite);
-// NumPy [15, 2, T] float32, pixels (formats/npy_writer.h).
+// POSE_KEYPOINT JSON (formats/pose_keypoint.h): COCO-18 bodies, hands, 70-point faces,
+// normalized coordinates when the clip was read normalized, else pixels.
+absl::Status WritePoseKeypoint(const ClipFile& clip, const std::string& path);
+// NumPy [15, 2, T] float32, pixels (formats/npy_writer.h; our 15 joints, ToOurJoints).
 absl::Status WriteNpy(const ClipFile& clip, const std::string& path);
-// Both convert the clip with ToOurJoints first and fail with InvalidArgument when
-// ValidateClip does.
 
 absl::StatusOr<nlohmann::json> ReadJsonFile(const std::string& path);
 // Writes the file atomically (a temporary beside it, then a rename).

@@ -22,15 +22,18 @@ absl::StatusOr<OutputKind> OutputKindFor(const std::string& out) {
   if (absl::EndsWith(out, "/") || fs::is_directory(out) || ext.empty()) {
     return OutputKind::kOpenPoseFolder;
   }
-  if (ext == ".json") return OutputKind::kJson;
+  if (ext == ".json") {
+    return absl::EndsWithIgnoreCase(out, ".pose.json") ? OutputKind::kPoseKeypoint
+                                                       : OutputKind::kJson;
+  }
   if (ext == ".npy") return OutputKind::kNpy;
   if (render::IsVideoPath(out)) return OutputKind::kVideo;
   if (ext == ".png") return OutputKind::kSheet;
   return absl::InvalidArgumentError(absl::StrCat(
       "--out ", out, ": unknown output \"", ext,
-      "\"; use NAME.json (our JSON), NAME.npy ([15, 2, T] NumPy), NAME.mp4 or NAME.avi "
-      "(skeleton video), NAME.png (still of the video), a folder (OpenPose JSON per frame) or - "
-      "(stdout)"));
+      "\"; use NAME.json (our JSON), NAME.pose.json (POSE_KEYPOINT JSON), NAME.npy ([15, 2, T] "
+      "NumPy), NAME.mp4 or NAME.avi (skeleton video), NAME.png (still of the video), a folder "
+      "(OpenPose JSON per frame) or - (stdout)"));
 }
 
 render::PanelTrack TrackFromClip(const ClipFile& clip, const std::string& title) {
@@ -92,8 +95,11 @@ absl::Status WriteSequenceOutput(const CliOptions& o, const ClipFile& clip,
     case OutputKind::kNpy:
       if (auto s = WriteNpy(ToOurJoints(clip), o.out); !s.ok()) return s;
       break;
+    case OutputKind::kPoseKeypoint:
+      if (auto s = WritePoseKeypoint(clip, o.out); !s.ok()) return s;
+      break;
     case OutputKind::kOpenPoseFolder:
-      if (auto s = WriteOpenPoseFolder(ToOurJoints(clip), o.out, o.overwrite); !s.ok()) return s;
+      if (auto s = WriteOpenPoseFolder(clip, o.out, o.overwrite); !s.ok()) return s;
       break;
     case OutputKind::kVideo:
     case OutputKind::kSheet: {

@@ -1,12 +1,19 @@
 // Where a command's --out sends a 2D keypoint sequence, chosen by the name:
 //   "" or "-"      our JSON ("transmomo.keypoints/1") on stdout
-//   NAME.json      our JSON file
+//   NAME.pose.json POSE_KEYPOINT JSON (ComfyUI's controlnet_aux; formats/pose_keypoint.h):
+//                  COCO-18 bodies, hands and face, normalized coordinates when the clip was read
+//                  from normalized ones, else pixels
+//   NAME.json      our JSON file (any other .json name)
 //   NAME.npy       NumPy array [15, 2, T] float32, pixels (the reference implementation's layout)
 //   NAME.mp4/.avi  a skeleton video (one panel, the clip's frame rate)
 //   NAME.png       a still of that video: --sheet_frames frames, evenly spaced, top to bottom
 //   a folder       OpenPose JSON, one BODY_25 file per frame (NAME_000000000000_keypoints.json)
-//                  for EDN / pix2pixHD pipelines: an existing directory, a name ending in "/",
-//                  or a name without an extension
+//                  with the hands and face the clip has, for EDN / pix2pixHD pipelines: an
+//                  existing directory, a name ending in "/", or a name without an extension
+// The clip is written in its own layout where the format can hold it (a whole-body BODY_25
+// clip, e.g. a Retarget's whole_body, keeps its eyes, ears and feet in OpenPose folders and its
+// eyes and ears in POSE_KEYPOINT), with its hands and face in both; the JSON outputs write the
+// command's document (ClipToJson writes a clip's hands and face).
 // Any other extension is refused with the list above. Nothing is written under the final name
 // until the output is complete.
 #ifndef TRANSMOMO_CLIENT_SEQUENCE_OUTPUT_H_
@@ -22,7 +29,7 @@
 
 namespace transmomo::client {
 
-enum class OutputKind { kStdout, kJson, kNpy, kVideo, kSheet, kOpenPoseFolder };
+enum class OutputKind { kStdout, kJson, kPoseKeypoint, kNpy, kVideo, kSheet, kOpenPoseFolder };
 
 absl::StatusOr<OutputKind> OutputKindFor(const std::string& out);
 

@@ -1,7 +1,8 @@
-// The client's clip files (client/clip_io.h): our JSON format round trip, its errors,
-// OpenPose JSON folders (main person, frames without people, frame-size guess), the
-// dispatch of LoadClip over every format, LoadOptions, ToOurJoints, and the OpenPose / NumPy
-// writers read back through LoadClip.
+// The client's clip files (client/clip_io.h): our JSON format round trip (hands and face
+// included), its errors, OpenPose JSON folders (main person, frames without people,
+// frame-size guess), the dispatch of LoadClip over every format (POSE_KEYPOINT and
+// COCO-WholeBody included), LoadOptions, ToOurJoints, and the OpenPose / POSE_KEYPOINT /
+// NumPy writers read back through LoadClip.
 #include "client/clip_io.h"
 
 #include <gtest/gtest.h>
@@ -289,6 +290,232 @@ TEST(ClipIoTest, LoadOptionsLayoutAndPerson) {
   clip = LoadClip(dir, o);
   ASSERT_FALSE(clip.ok());
   EXPECT_NE(clip.status().message().find("unknown layout"), std::string::npos);
+}
+
+// A BODY_25 clip of `frames` frames with both hands and a `face_points` face, pixels of
+// 1280x720: point k of frame f of any part at (400 + 5 k + f, 200 + 3 k).
+ClipFile WholeBody(int frames, int face_points) {
+  ClipFile c;
+  c.layout = "body25";
+  c.joints = 25;
+  c.width = 1280, c.height = 720, c.fps = 25, c.frames = frames;
+  c.face_points = face_points;
+  auto fill = [&](std::vector<float>* part, int points, float dx, float c0) {
+    for (int f = 0; f < frames; ++f) {
+      for (int k = 0; k < points; ++k) {
+        part->insert(part->end(), {400.f + 5 * k + f + dx, 200.f + 3 * k, c0});
+      }
+    }
+  };
+  fill(&c.data, 25, 0, 0.9f);
+  fill(&c.hand_left, 21, 100, 0.6f);
+  fill(&c.hand_right, 21, -100, 0.7f);
+  fill(&c.face, face_points, 10, 0.5f);
+  return c;
+}
+
+void ExpectNearAll(const std::vector<float>& a, const std::vector<float>& b, float tolerance,
+                   const char* what) {
+  ASSERT_EQ(a.size(), b.size()) << what;
+  for (size_t i = 0; i < a.size(); ++i) EXPECT_NEAR(a[i], b[i], tolerance) << what << " " << i;
+}
+
+TEST(ClipIoWholeBodyTest, OurFormatCarriesHandsAndFace) {
+  ClipFile c = WholeBody(3, 68);
+  c.hand_right[63 + 5] = 0;  // frame 1, point 1 of the right hand: missing
+  c.normalized_input = true;
+  const nlohmann::json j = ClipToJson(c, 3);
+  ASSERT_TRUE(j.contains("hand_left"));
+  ASSERT_EQ(j["hand_left"].size(), 3u);
+  ASSERT_EQ(j["hand_left"][0].size(), 21u);
+  ASSERT_EQ(j["face"][2].size(), 68u);
+  EXPECT_EQ(j["hand_right"][1][1], nlohmann::json({0, 0, 0}));
+  EXPECT_EQ(j["normalized_input"], true);
+  auto back = ParseClipJson(j, "mem");
+  ASSERT_TRUE(back.ok()) << back.status();
+  EXPECT_EQ(back->layout, "body25");
+  EXPECT_EQ(back->face_points, 68);
+  EXPECT_TRUE(back->normalized_input);
+  ExpectNearAll(back->data, c.data, 1e-3f, "body");
+  ExpectNearAll(back->hand_left, c.hand_left, 1e-3f, "left hand");
+  EXPECT_FLOAT_EQ(back->hand_right[63 + 3], 0.f);  // the missing point: [0, 0, 0]
+  EXPECT_NEAR(back->hand_right[63 + 6], c.hand_right[63 + 6], 1e-3f);
+  ExpectNearAll(back->face, c.face, 1e-3f, "face");
+  EXPECT_TRUE(ValidateClip(*back).ok());
+
+  // Without parts the keys are absent, and absent keys read as no parts.
+  ClipFile bare = WholeBody(2, 70);
+  bare.hand_left.clear(), bare.hand_right.clear(), bare.face.clear(), bare.face_points = 0;
+  const nlohmann::json b = ClipToJson(bare);
+  EXPECT_FALSE(b.contains("hand_left"));
+  EXPECT_FALSE(b.contains("face"));
+  EXPECT_FALSE(b.contains("normalized_input"));
+  back = ParseClipJson(b, "mem");
+  ASSERT_TRUE(back.ok()) << back.status();
+  EXPECT_TRUE(back->hand_left.empty());
+  EXPECT_TRUE(back->face.empty());
+  EXPECT_EQ(back->face_points, 0);
+  EXPECT_FALSE(back->normalized_input);
+}
+
+TEST(ClipIoWholeBodyTest, OurFormatPartErrors) {
+  const nlohmann::json good = ClipToJson(WholeBody(2, 70));
+  auto expect_error = [](const nlohmann::json& j, const std::string& expected) {
+    auto clip = ParseClipJson(j, "clip.json");
+    ASSERT_FALSE(clip.ok()) << expected;
+    EXPECT_EQ(clip.status().code(), absl::StatusCode::kInvalidArgument);
+    EXPECT_NE(clip.status().message().find(expected), std::string::npos) << clip.status();
+  };
+  nlohmann::json j = good;
+  j["hand_left"][1].erase(0);
+  expect_error(j, "clip.json: \"hand_left\" frame 1 has 20 points; expected 21");
+  j = good;
+  j["face"][0].erase(0);
+  expect_error(j, "\"face\" frame 0 has 69 points; expected 68 or 70");
+  j = good;
+  j["hand_right"].erase(0);
+  expect_error(j, "\"hand_right\" must be an array of 2 frames");
+  j = good;
+  j["face"][1][3] = {1, 2};
+  expect_error(j, "\"face\" frame 1 point 3 must be [x, y, c]");
+  j = good;
+  j["normalized_input"] = "yes";
+  expect_error(j, "\"normalized_input\" must be true or false");
+}
+
+TEST(ClipIoWholeBodyTest, LoadClipReadsTheWholeBodyFormats) {
+  const std::string dir = TempDir("whole-body");
+  std::vector<float> body18, hand, face;
+  for (int k = 0; k < 18; ++k) body18.insert(body18.end(), {0.3f + 0.01f * k, 0.2f + 0.03f * k, 1});
+  for (int k = 0; k < 21; ++k) hand.insert(hand.end(), {0.5f + 0.002f * k, 0.5f, 1});
+  for (int k = 0; k < 70; ++k) face.insert(face.end(), {0.31f + 0.001f * k, 0.2f, 1});
+  // POSE_KEYPOINT, normalized, two frames.
+  nlohmann::json person = {{"pose_keypoints_2d", body18},
+                           {"face_keypoints_2d", face},
+                           {"hand_left_keypoints_2d", hand},
+                           {"hand_right_keypoints_2d", nullptr}};
+  nlohmann::json frame = {
+      {"people", nlohmann::json::array({person})}, {"canvas_width", 1000}, {"canvas_height", 500}};
+  std::ofstream(dir + "/comfy.json") << nlohmann::json::array({frame, frame}).dump();
+  auto clip = LoadClip(dir + "/comfy.json", {});
+  ASSERT_TRUE(clip.ok()) << clip.status();
+  EXPECT_EQ(clip->layout, "coco18");
+  EXPECT_EQ(clip->frames, 2);
+  EXPECT_EQ(clip->width, 1000);
+  EXPECT_EQ(clip->height, 500);
+  EXPECT_TRUE(clip->normalized_input);
+  EXPECT_NEAR(clip->data[0], 300.f, 1e-3);
+  ASSERT_EQ(clip->hand_left.size(), 2u * 63);
+  EXPECT_NEAR(clip->hand_left[1], 250.f, 1e-3);
+  EXPECT_TRUE(clip->hand_right.empty());
+  EXPECT_EQ(clip->face_points, 70);
+  // One frame object alone is a one-frame clip.
+  std::ofstream(dir + "/comfy1.json") << frame.dump();
+  clip = LoadClip(dir + "/comfy1.json", {});
+  ASSERT_TRUE(clip.ok()) << clip.status();
+  EXPECT_EQ(clip->layout, "coco18");
+  EXPECT_EQ(clip->frames, 1);
+
+  // COCO-WholeBody results: 133 points.
+  std::vector<float> k133;
+  for (int k = 0; k < 133; ++k) k133.insert(k133.end(), {100.f + k, 50.f + 2 * k, 0.8f});
+  std::ofstream(dir + "/wb.json")
+      << nlohmann::json::array(
+             {{{"image_id", 1}, {"category_id", 1}, {"keypoints", k133}, {"score", 0.9}}})
+             .dump();
+  clip = LoadClip(dir + "/wb.json", {});
+  ASSERT_TRUE(clip.ok()) << clip.status();
+  EXPECT_EQ(clip->layout, "body25");
+  EXPECT_EQ(clip->joints, 25);
+  EXPECT_EQ(clip->face_points, 68);
+  EXPECT_FLOAT_EQ(clip->data[19 * 3], 117.f);         // LBigToe = WholeBody 17
+  EXPECT_FLOAT_EQ(clip->hand_right[0], 100.f + 112);  // right hand root = WholeBody 112
+
+  // One OpenPose frame file with hands.
+  std::vector<float> body25(75, 0.f), hand63(63, 0.f);
+  for (int j = 0; j < 25; ++j)
+    body25[3 * j] = 200 + 3 * j, body25[3 * j + 1] = 40 + 9 * j, body25[3 * j + 2] = 0.8f;
+  for (int j = 0; j < 21; ++j)
+    hand63[3 * j] = 300 + j, hand63[3 * j + 1] = 100, hand63[3 * j + 2] = 0.5f;
+  std::ofstream(dir + "/one_keypoints.json")
+      << nlohmann::json{{"people",
+                         nlohmann::json::array({{{"pose_keypoints_2d", body25},
+                                                 {"hand_left_keypoints_2d", hand63},
+                                                 {"hand_right_keypoints_2d", hand63},
+                                                 {"face_keypoints_2d", nlohmann::json::array()}}})}}
+             .dump();
+  clip = LoadClip(dir + "/one_keypoints.json", {});
+  ASSERT_TRUE(clip.ok()) << clip.status();
+  EXPECT_EQ(clip->frames, 1);
+  ExpectNearAll(clip->hand_left, hand63, 0, "one frame's hand");
+  EXPECT_TRUE(clip->face.empty());
+
+  // A part of the wrong length names the field.
+  hand63.pop_back();
+  person["hand_left_keypoints_2d"] = hand63;
+  frame["people"] = nlohmann::json::array({person});
+  std::ofstream(dir + "/bad.json") << nlohmann::json::array({frame}).dump();
+  clip = LoadClip(dir + "/bad.json", {});
+  ASSERT_FALSE(clip.ok());
+  EXPECT_NE(
+      clip.status().message().find("frame 0: people[0].hand_left_keypoints_2d has 62 numbers"),
+      std::string::npos)
+      << clip.status();
+}
+
+TEST(ClipIoWholeBodyTest, WritersKeepHandsAndFaceThroughLoadClip) {
+  const std::string dir = TempDir("whole-body-write");
+  const ClipFile c = WholeBody(4, 70);
+  // OpenPose folder: the 25 joints, hands and face as they are.
+  ASSERT_TRUE(WriteOpenPoseFolder(c, dir + "/op", false).ok());
+  LoadOptions o;
+  o.width = 1280, o.height = 720, o.fps = 25;
+  auto back = LoadClip(dir + "/op", o);
+  ASSERT_TRUE(back.ok()) << back.status();
+  EXPECT_EQ(back->layout, "body25");
+  ExpectNearAll(back->data, c.data, 1e-3f, "body");
+  ExpectNearAll(back->hand_left, c.hand_left, 1e-3f, "left hand");
+  ExpectNearAll(back->hand_right, c.hand_right, 1e-3f, "right hand");
+  ExpectNearAll(back->face, c.face, 1e-3f, "face");
+
+  // POSE_KEYPOINT: pixels, then normalized as the clip was read; confidences become 1.
+  for (bool normalized : {false, true}) {
+    ClipFile in = c;
+    in.normalized_input = normalized;
+    const std::string path = dir + (normalized ? "/n.pose.json" : "/p.pose.json");
+    ASSERT_TRUE(WritePoseKeypoint(in, path).ok());
+    back = LoadClip(path, o);
+    ASSERT_TRUE(back.ok()) << back.status();
+    EXPECT_EQ(back->layout, "coco18");
+    EXPECT_EQ(back->normalized_input, normalized);
+    EXPECT_EQ(back->width, 1280);
+    EXPECT_EQ(back->height, 720);
+    ASSERT_EQ(back->hand_left.size(), c.hand_left.size());
+    for (size_t i = 0; i < c.hand_left.size(); i += 3) {
+      EXPECT_NEAR(back->hand_left[i], c.hand_left[i], normalized ? 2e-3f : 1e-3f) << i;
+      EXPECT_NEAR(back->hand_left[i + 1], c.hand_left[i + 1], 1e-3f) << i;
+      EXPECT_EQ(back->hand_left[i + 2], 1.f) << i;
+    }
+    ASSERT_EQ(back->face.size(), c.face.size());
+    // The 15 joints survive (COCO-18 has no mid-hip: derived again from the hips).
+    const ClipFile ours = ToOurJoints(*back);
+    EXPECT_NEAR(ours.data[3], c.data[3], 2e-3f);  // neck x
+  }
+  ClipFile broken = c;
+  broken.face.pop_back();
+  EXPECT_EQ(WritePoseKeypoint(broken, dir + "/x.pose.json").code(),
+            absl::StatusCode::kInvalidArgument);
+}
+
+TEST(ClipIoWholeBodyTest, ToOurJointsKeepsHandsFaceAndNormalization) {
+  ClipFile c = WholeBody(2, 68);
+  c.normalized_input = true;
+  const ClipFile ours = ToOurJoints(c);
+  EXPECT_EQ(ours.layout, "transmomo15");
+  EXPECT_EQ(ours.hand_left, c.hand_left);
+  EXPECT_EQ(ours.face, c.face);
+  EXPECT_EQ(ours.face_points, 68);
+  EXPECT_TRUE(ours.normalized_input);
 }
 
 }  // namespace
