@@ -1,0 +1,18 @@
+"""Python client of the transmomo motion-retargeting service (gRPC, transmomo.v1).
+
+The one call most users need::
+
+    from transmomo_client import retarget_onto_still
+    frames = retarget_onto_still(dance_pose_keypoint, still_pose_keypoint,
+                                 server="localhost:50051")          # POSE_KEYPOINT frames
+    pngs = retarget_onto_still(dance, still, output="png")          # OpenPose-style PNGs
+
+Stubs are generated from proto/transmomo/v1/retargeter.proto on first use (stubs.py).
+"""
+
+from .client import Client, TransmomoError, retarget_onto_still
+from .poses import Clip, load_clip, pose_keypoint_frames
+from .stubs import generate_stubs, load_stubs
+
+__all__ = ["Client", "Clip", "TransmomoError", "generate_stubs", "load_clip", "load_stubs",
+           "pose_keypoint_frames", "retarget_onto_still"]

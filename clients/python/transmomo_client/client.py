@@ -1,0 +1,215 @@
+"""The gRPC client of the transmomo service (transmomo.v1.Retargeter)."""
+
+import os
+
+import grpc
+
+from . import poses
+from .stubs import load_stubs
+
+_METHODS = {None: 0, "auto": 0, "decoder": 1, "lifted": 2, "lifted_limbs": 2, "lifted3d": 3,
+            "lifted_3d": 3}
+_VIEWS = {None: 0, "target": 1, "source": 2, "yaw": 3}
+_OUTPUTS = ("pose_keypoint", "png")
+_OPENPOSE = 3  # LabelFormat.LABEL_FORMAT_OPENPOSE
+
+
+class TransmomoError(Exception):
+    """A call the server answered with an error: ``code`` (a grpc.StatusCode, e.g.
+    grpc.StatusCode.INVALID_ARGUMENT), ``details`` (the server's message, which names the
+    offending field; docs/api.md lists the codes) and ``rpc`` (the method's name)."""
+
+    def __init__(self, rpc, code, details):
+        self.rpc = rpc
+        self.code = code
+        self.details = details
+        name = code.name if isinstance(code, grpc.StatusCode) else str(code)
+        super().__init__(f"{rpc} failed: {name}: {details}")
+
+
+def _enum(value, table, what):
+    if isinstance(value, int) and not isinstance(value, bool):
+        return value
+    key = value.lower() if isinstance(value, str) else value
+    if key not in table:
+        raise ValueError(f"{what}: unknown value {value!r}; use one of "
+                         f"{', '.join(k for k in table if k)}")
+    return table[key]
+
+
+class Client:
+    """A connection to a transmomo server.
+
+    server: "HOST:PORT". api_key: sent as "authorization: Bearer KEY" (default
+    $TRANSMOMO_API_KEY; none for a server started with --insecure-no-auth). tls_ca: a PEM file
+    of the CAs that sign the server's certificate (connects with TLS), else plaintext.
+    stubs_dir: where the stubs are generated (stubs.load_stubs). cli: the transmomo CLI used to
+    read detector files other than POSE_KEYPOINT and our JSON (default $TRANSMOMO_CLI, else
+    PATH). timeout: deadline of every call, seconds (a render gets 0.1 s more per frame).
+    """
+
+    def __init__(self, server="localhost:50051", *, api_key=None, tls_ca=None, stubs_dir=None,
+                 cli=None, timeout=120.0):
+        self.pb2, pb2_grpc = load_stubs(stubs_dir)
+        self.server = server
+        self.cli = cli
+        self.timeout = timeout
+        key = api_key if api_key is not None else os.environ.get("TRANSMOMO_API_KEY")
+        self._metadata = (("authorization", f"Bearer {key}"),) if key else ()
+        options = [("grpc.max_receive_message_length", -1),
+                   ("grpc.max_send_message_length", -1)]
+        if tls_ca:
+            with open(tls_ca, "rb") as fh:
+                creds = grpc.ssl_channel_credentials(root_certificates=fh.read())
+            self._channel = grpc.secure_channel(server, creds, options=options)
+        else:
+            self._channel = grpc.insecure_channel(server, options=options)
+        self._stub = pb2_grpc.RetargeterStub(self._channel)
+
+    def close(self):
+        self._channel.close()
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+
+    # ---- health ------------------------------------------------------------------------------
+
+    def health(self, timeout=2.0):
+        """True when the server's standard health service (grpc.health.v1.Health/Check, no key
+        needed) answers SERVING; False when it cannot be reached or answers otherwise."""
+        check = self._channel.unary_unary("/grpc.health.v1.Health/Check")
+        try:
+            # An empty HealthCheckRequest; the response is field 1, status (SERVING = 1).
+            reply = check(b"", timeout=timeout)
+        except grpc.RpcError:
+            return False
+        return reply == b"\x08\x01"
+
+    # ---- calls -------------------------------------------------------------------------------
+
+    def _call(self, name, request, timeout=None):
+        try:
+            return getattr(self._stub, name)(request, timeout=timeout or self.timeout,
+                                             metadata=self._metadata)
+        except grpc.RpcError as e:
+            raise TransmomoError(name, e.code(), e.details()) from None
+
+    def load(self, value, origin="clip", fps=30.0, person=0):
+        """poses.load_clip with this client's CLI."""
+        return poses.load_clip(value, origin=origin, cli=self.cli, fps=fps, person=person)
+
+    def retarget_request(self, dance, still=None, *, actor_id=None, method=None, view=None,
+                         yaw=0.0, smoothing_sigma=0.0, fps=30.0, person=0):
+        """The RetargetRequest of ``dance`` onto ``still`` (any input of poses.load_clip, all
+        its frames are the target) or onto the stored actor ``actor_id``; returns
+        (request, dance Clip)."""
+        if (still is None) == (actor_id is None):
+            raise ValueError("give exactly one target: still= or actor_id=")
+        source = self.load(dance, "dance", fps=fps, person=person)
+        req = self.pb2.RetargetRequest(
+            source=source.to_proto(self.pb2), view=_enum(view, _VIEWS, "view"), yaw=yaw,
+            smoothing_sigma=smoothing_sigma, method=_enum(method, _METHODS, "method"))
+        if actor_id is not None:
+            req.actor_id = actor_id
+        else:
+            target = self.load(still, "still", fps=fps, person=person)
+            req.target_sequence.CopyFrom(target.to_proto(self.pb2))
+        return req, source
+
+    def retarget(self, request, timeout=None):
+        """Retarget: the RetargetResponse of a RetargetRequest (TransmomoError on failure)."""
+        return self._call("Retarget", request, timeout)
+
+    def render(self, request, timeout=None):
+        """RenderView: the list of RenderViewResponse messages of a RenderViewRequest, in
+        frame order (TransmomoError on failure)."""
+        frames = []
+        try:
+            for reply in self._stub.RenderView(request, timeout=timeout or self.timeout,
+                                               metadata=self._metadata):
+                frames.append(reply)
+        except grpc.RpcError as e:
+            raise TransmomoError("RenderView", e.code(), e.details()) from None
+        frames.sort(key=lambda r: r.frame_index)
+        return frames
+
+    def create_actor(self, actor_id, still, *, overwrite=False, smoothing_sigma=0.0, fps=30.0):
+        """CreateActor from any input of poses.load_clip; returns the CreateActorResponse."""
+        seq = self.load(still, "still", fps=fps).to_proto(self.pb2)
+        return self._call("CreateActor", self.pb2.CreateActorRequest(
+            actor_id=actor_id, sequence=seq, overwrite=overwrite,
+            smoothing_sigma=smoothing_sigma))
+
+    def retarget_onto_still(self, dance, still=None, *, output="pose_keypoint", width=None,
+                            height=None, method=None, view=None, yaw=0.0, smoothing_sigma=0.0,
+                            fps=30.0, person=0, actor_id=None, normalized=None, timeout=None):
+        """The dance's motion on the still's body, in the still's frame; see
+        transmomo_client.retarget_onto_still (this client's server, key and CLI)."""
+        if output not in _OUTPUTS:
+            raise ValueError(f"output: {output!r}; use \"pose_keypoint\" or \"png\"")
+        for name, v in (("width", width), ("height", height)):
+            if v is not None and (not isinstance(v, int) or isinstance(v, bool) or v < 1):
+                raise ValueError(f"{name}: {v!r}; a positive whole number of pixels or None")
+        req, source = self.retarget_request(dance, still, actor_id=actor_id, method=method,
+                                            view=view, yaw=yaw, smoothing_sigma=smoothing_sigma,
+                                            fps=fps, person=person)
+        if output == "png":
+            render = self.pb2.RenderViewRequest(retarget=req, width=width or 0,
+                                                height=height or 0, format=_OPENPOSE)
+            t = timeout or self.timeout
+            replies = self.render(render, timeout=t + 0.1 * len(source))
+            return [r.png for r in replies]
+        reply = self.retarget(req, timeout)
+        seq = reply.whole_body if reply.whole_body.frames > 0 else reply.joints2d
+        if normalized is None:
+            normalized = source.normalized_input
+        return poses.pose_keypoint_frames(seq, normalized=normalized, width=width,
+                                          height=height)
+
+
+def retarget_onto_still(dance, still=None, *, server="localhost:50051", api_key=None,
+                        output="pose_keypoint", width=None, height=None, method=None,
+                        view=None, yaw=0.0, smoothing_sigma=0.0, fps=30.0, person=0,
+                        actor_id=None, normalized=None, cli=None, stubs_dir=None, tls_ca=None,
+                        timeout=120.0):
+    """Retargets a dance onto the body in a still: the dance's motion, the still's body
+    proportions, placed in the still's frame (its size, scale and first-frame hip position).
+
+    dance: POSE_KEYPOINT frames (a list of ComfyUI / controlnet_aux frame dicts, or a
+        POSE_KEYPOINT .json path), our "transmomo.keypoints/1" clip (dict or path), or a path of
+        any other file or folder the ``transmomo`` CLI reads (OpenPose JSON, COCO results,
+        COCO-WholeBody, MediaPipe, .npy), converted with ``transmomo convert``. Hands and face
+        travel with the body when the dance has them.
+    still: the target, the same kinds of input: one frame (a single POSE_KEYPOINT frame dict,
+        a one-frame list, one OpenPose frame file, ...). Several frames are allowed and are all
+        used as the target (the body is measured over them; the first frame places it).
+        Instead of a still, ``actor_id`` names an actor stored on the server (CreateActor).
+    output: "pose_keypoint": a list of POSE_KEYPOINT frame dicts, one per dance frame, one
+        person each, canvas = the still's frame (or width x height): the body as COCO-18, the
+        hands (21 points) and face (70 points) where the dance has them, present points
+        (x, y, 1.0) and missing ones (0, 0, 0) as the DWPose node writes them; coordinates
+        normalized to [0, 1] when the dance was normalized (``normalized`` overrides), else
+        pixels. "png": a list of PNG files (bytes), one per dance frame, OpenPose-style
+        skeleton frames as controlnet_aux draws them (black canvas; RenderView with
+        LABEL_FORMAT_OPENPOSE), width x height (default the still's frame).
+    method: None/"auto" (the server's best for the view), "lifted3d", "decoder" or "lifted";
+        view: None (the target's), "target", "source" or "yaw" (with ``yaw``, radians).
+    fps: the frame rate given to POSE_KEYPOINT input (which has none). person: which person to
+        follow in inputs with several (0 = the main one).
+    server, api_key (default $TRANSMOMO_API_KEY), tls_ca, stubs_dir, cli, timeout (seconds):
+        see Client.
+
+    Raises ValueError naming the input and what is wrong with it (before any call), and
+    TransmomoError (``.code`` a grpc.StatusCode, ``.details`` the server's message) when the
+    server refuses the call, e.g. INVALID_ARGUMENT "source: joint RWrist is missing in every
+    frame", NOT_FOUND for an unknown actor, UNAVAILABLE when no server answers.
+    """
+    with Client(server, api_key=api_key, tls_ca=tls_ca, stubs_dir=stubs_dir, cli=cli,
+                timeout=timeout) as client:
+        return client.retarget_onto_still(
+            dance, still, output=output, width=width, height=height, method=method, view=view,
+            yaw=yaw, smoothing_sigma=smoothing_sigma, fps=fps, person=person,
+            actor_id=actor_id, normalized=normalized)
