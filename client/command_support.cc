@@ -75,17 +75,20 @@ absl::StatusOr<ClipFile> LoadClipFile(const CliOptions& o, const std::string& pa
   return clip;
 }
 
-absl::StatusOr<v1::KeypointSequence> LoadSequence(const CliOptions& o, const std::string& path) {
+absl::StatusOr<v1::KeypointSequence> LoadSequence(const CliOptions& o, const std::string& path,
+                                                  bool* normalized) {
   auto clip = LoadClipFile(o, path);
   if (!clip.ok()) return clip.status();
+  if (normalized != nullptr) *normalized = clip->normalized_input;
   v1::KeypointSequence seq;
   ClipToProto(*clip, &seq);
   return seq;
 }
 
-absl::StatusOr<v1::RetargetRequest> BuildRetarget(const CliOptions& o, const std::string& source) {
+absl::StatusOr<v1::RetargetRequest> BuildRetarget(const CliOptions& o, const std::string& source,
+                                                  bool* source_normalized) {
   v1::RetargetRequest req;
-  auto src = LoadSequence(o, source);
+  auto src = LoadSequence(o, source, source_normalized);
   if (!src.ok()) return src.status();
   *req.mutable_source() = *std::move(src);
   if (!o.actor.empty() == !o.target.empty()) {

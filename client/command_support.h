@@ -28,13 +28,18 @@ absl::StatusOr<RetargeterClient> Connect(const CliOptions& o);
 // A clip file (any format clip_io reads) with --clip_width/--clip_height/--clip_fps,
 // --layout and --person.
 absl::StatusOr<ClipFile> LoadClipFile(const CliOptions& o, const std::string& path);
-absl::StatusOr<v1::KeypointSequence> LoadSequence(const CliOptions& o, const std::string& path);
+// The same as a wire sequence; *normalized (when given) says whether the file's coordinates
+// were normalized to its canvas (POSE_KEYPOINT), so that outputs can be written alike.
+absl::StatusOr<v1::KeypointSequence> LoadSequence(const CliOptions& o, const std::string& path,
+                                                  bool* normalized = nullptr);
 
 // Source from `source`, target from --actor or --target, view from --view/--yaw (unset
 // without --view: the target's view for the decoder, the source's for lifted limbs), method
 // from --method (auto: unset, the server's pick; lifted3d: RETARGET_METHOD_LIFTED_3D; decoder:
-// RETARGET_METHOD_DECODER; lifted: RETARGET_METHOD_LIFTED_LIMBS).
-absl::StatusOr<v1::RetargetRequest> BuildRetarget(const CliOptions& o, const std::string& source);
+// RETARGET_METHOD_DECODER; lifted: RETARGET_METHOD_LIFTED_LIMBS). *source_normalized: as
+// LoadSequence's *normalized, for the source.
+absl::StatusOr<v1::RetargetRequest> BuildRetarget(const CliOptions& o, const std::string& source,
+                                                  bool* source_normalized = nullptr);
 
 // The result of `req` must have been made by the method it asked for: a server older than
 // RetargetRequest.method ignores it and answers with the decoder (`used` unset), which is

@@ -31,9 +31,9 @@ int Emit(const CliOptions& o, const nlohmann::json& j, bool pretty = false) {
   return 0;
 }
 
-nlohmann::json PosesJson(const v1::KeypointSequence& seq, const v1::Sequence3d& joints3d,
+nlohmann::json PosesJson(const ClipFile& clip, const v1::Sequence3d& joints3d,
                          const std::string& model_version) {
-  nlohmann::json j = ClipToJson(ClipFileFromProto(seq), 3);
+  nlohmann::json j = ClipToJson(clip, 3);
   j["model_version"] = model_version;
   j["joints3d"] = Sequence3dToJson(joints3d);
   return j;
@@ -86,9 +86,9 @@ int RunDecode(const CliOptions& o, const std::vector<std::string>& args) {
   if (!client.ok()) return Fail(client.status());
   auto resp = client->Decode(req);
   if (!resp.ok()) return Fail(resp.status());
-  const absl::Status written =
-      WriteSequenceOutput(o, ClipFileFromProto(resp->joints2d()),
-                          PosesJson(resp->joints2d(), resp->joints3d(), resp->model_version()));
+  const absl::Status written = WriteSequenceOutput(
+      o, ClipFileFromProto(resp->joints2d()),
+      PosesJson(ClipFileFromProto(resp->joints2d()), resp->joints3d(), resp->model_version()));
   return written.ok() ? 0 : Fail(written);
 }
 
@@ -97,22 +97,26 @@ int RunRetarget(const CliOptions& o, const std::vector<std::string>& args) {
     return Usage(
         "transmomo retarget SOURCE_CLIP (--actor ID | --target CLIP) [--method "
         "auto|lifted3d|decoder|lifted] "
-        "--out OUT.json|.npy|.mp4|DIR");
+        "--out OUT.json|.pose.json|.npy|.mp4|DIR");
   }
-  auto req = BuildRetarget(o, args[0]);
+  bool normalized = false;
+  auto req = BuildRetarget(o, args[0], &normalized);
   if (!req.ok()) return Fail(req.status());
   auto client = Connect(o);
   if (!client.ok()) return Fail(client.status());
   auto resp = client->Retarget(*req);
   if (!resp.ok()) return Fail(resp.status());
   if (auto s = CheckMethodUsed(*req, resp->method()); !s.ok()) return Fail(s);
-  nlohmann::json j = PosesJson(resp->joints2d(), resp->joints3d(), resp->model_version());
+  // The whole body (BODY_25 with hands and face) when the source had parts beyond our joints,
+  // normalized to the target's canvas in a POSE_KEYPOINT file when the source's was.
+  ClipFile result =
+      ClipFileFromProto(resp->has_whole_body() ? resp->whole_body() : resp->joints2d());
+  result.normalized_input = normalized;
+  nlohmann::json j = PosesJson(result, resp->joints3d(), resp->model_version());
   j["method"] = MethodName(resp->method());
   j["source_filled_points"] = resp->source_filled_points();
   j["target_filled_points"] = resp->target_filled_points();
-  // The whole body (BODY_25 with hands and face) when the source had parts beyond our joints.
-  const absl::Status written = WriteSequenceOutput(
-      o, ClipFileFromProto(resp->has_whole_body() ? resp->whole_body() : resp->joints2d()), j);
+  const absl::Status written = WriteSequenceOutput(o, result, j);
   return written.ok() ? 0 : Fail(written);
 }
 

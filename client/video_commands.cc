@@ -172,14 +172,14 @@ absl::Status Interpolate(const CliOptions& o, const std::string& a, const std::s
 int RunConvert(const CliOptions& o, const std::vector<std::string>& args) {
   if (args.size() != 1 || o.out.empty()) {
     return Usage(
-        "transmomo convert INPUT --out OUTPUT   (INPUT: our JSON, OpenPose folder, COCO results "
-        "JSON, MediaPipe JSON, .npy; OUTPUT: .json, .npy, .mp4/.avi, or a folder for OpenPose "
-        "JSON)");
+        "transmomo convert INPUT --out OUTPUT   (INPUT: our JSON, OpenPose folder or file, COCO "
+        "(WholeBody) results JSON, POSE_KEYPOINT JSON, MediaPipe JSON, .npy; OUTPUT: .json, "
+        ".pose.json, .npy, .mp4/.avi, or a folder for OpenPose JSON)");
   }
   auto clip = LoadClipFile(o, args[0]);
   if (!clip.ok()) return Fail(clip.status());
-  const ClipFile ours = ToOurJoints(*clip);
-  if (auto s = WriteSequenceOutput(o, ours, ClipToJson(ours)); !s.ok()) return Fail(s);
+  // In its own layout, so that the eyes, ears, feet, hands and face come along.
+  if (auto s = WriteSequenceOutput(o, *clip, ClipToJson(*clip)); !s.ok()) return Fail(s);
   return 0;
 }
 

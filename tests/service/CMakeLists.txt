@@ -38,7 +38,8 @@ target_link_libraries(service_tests PRIVATE transmomo_service_test_support trans
   transmomo_client_commands transmomo_health_proto SQLite::SQLite3 PkgConfig::HIREDIS
   nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_options(service_tests PRIVATE ${TRANSMOMO_WARNINGS})
-target_compile_definitions(service_tests PRIVATE TRANSMOMO_VERSION="${PROJECT_VERSION}")  # build info
+target_compile_definitions(service_tests PRIVATE TRANSMOMO_VERSION="${PROJECT_VERSION}"  # build info
+  TRANSMOMO_DEFAULT_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")  # real-data tests (skip without)
 gtest_discover_tests(service_tests DISCOVERY_TIMEOUT 60)
 
 # The actor RPCs' logic on plain types, without gRPC (server/actors/).

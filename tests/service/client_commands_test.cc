@@ -98,6 +98,46 @@ TEST_F(ClientCommandsTest, VersusRuleHasFourOpenPosePanelsOnAOneFrameStill) {
   EXPECT_EQ(client::RunVideo(options_, {"versus-rule", source_}), 1) << "needs --target";
 }
 
+// POSE_KEYPOINT in (normalized, as ComfyUI's OpenPose node writes), POSE_KEYPOINT out:
+// normalized to the target's canvas, one frame per source frame, the canvas the target's.
+TEST_F(ClientCommandsTest, RetargetWritesPoseKeypointNormalizedLikeItsInput) {
+  client::ClipFile dance = client::ClipFileFromProto(MakeBody25Sequence(Figure::kDancer, 30));
+  dance.normalized_input = true;
+  const std::string dance_path = (dir_ / "dance.pose.json").string();
+  ASSERT_TRUE(client::WritePoseKeypoint(dance, dance_path).ok());
+  v1::KeypointSequence still = MakeSequence(Figure::kWalker, 1);
+  still.set_width(900);
+  still.set_height(700);
+  options_.target = WriteClip("still.json", still);
+  options_.out = (dir_ / "out.pose.json").string();
+  ASSERT_EQ(client::RunRetarget(options_, {dance_path}), 0);
+  auto out = client::LoadClip(options_.out, {});
+  ASSERT_TRUE(out.ok()) << out.status();
+  EXPECT_TRUE(out->normalized_input);
+  EXPECT_EQ(out->frames, 30);
+  EXPECT_EQ(out->width, 900);
+  EXPECT_EQ(out->height, 700);
+  EXPECT_EQ(out->layout, "coco18");
+  auto raw = client::ReadJsonFile(options_.out);
+  ASSERT_TRUE(raw.ok());
+  for (float v : (*raw)[0]["people"][0]["pose_keypoints_2d"].get<std::vector<float>>()) {
+    EXPECT_LE(std::abs(v), 1.0f) << "the file holds normalized coordinates";
+  }
+  // The same retarget in pixels when the input was in pixels (LoadClip reads both as pixels).
+  dance.normalized_input = false;
+  ASSERT_TRUE(client::WritePoseKeypoint(dance, dance_path).ok());
+  ASSERT_EQ(client::RunRetarget(options_, {dance_path}), 0);
+  auto pixels = client::LoadClip(options_.out, {});
+  ASSERT_TRUE(pixels.ok()) << pixels.status();
+  EXPECT_FALSE(pixels->normalized_input);
+  ASSERT_EQ(pixels->data.size(), out->data.size());
+  for (size_t i = 0; i < out->data.size(); i += 3) {
+    if (out->data[i + 2] == 0) continue;
+    EXPECT_NEAR(out->data[i], pixels->data[i], 1.0) << i;
+    EXPECT_NEAR(out->data[i + 1], pixels->data[i + 1], 1.0) << i;
+  }
+}
+
 TEST_F(ClientCommandsTest, TurntableShowsEveryView) {
   options_.views = 6;
   options_.out = (dir_ / "turn.avi").string();

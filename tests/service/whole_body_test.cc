@@ -2,16 +2,22 @@
 // RetargetResponse.whole_body (BODY_25 with its first 15 joints those of joints2d, each hand's
 // wrist point on the retargeted wrist, the face at the head); a source without parts gets none;
 // the hands take an actor's own hand size; wrong hand and face sizes are refused by field;
-// RenderView draws OpenPose-style frames with the hands and face.
+// a real OpenPose clip's hands come along frame by frame; RenderView draws OpenPose-style
+// frames with the hands and face.
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
+#include <filesystem>
 #include <opencv2/imgcodecs.hpp>
 #include <string>
+#include <tuple>
 #include <utility>
 #include <vector>
 
 #include "absl/strings/match.h"
+#include "client/clip_io.h"
+#include "client/proto_json.h"
 #include "formats/body_parts.h"
 #include "pose/part_transfer.h"
 #include "render/openpose_drawing.h"
@@ -219,6 +225,62 @@ TEST_F(WholeBodyTest, AOneFrameStillIsATargetAndTheResultSitsInItsFraming) {
     EXPECT_NEAR(out.data(8 * 3 + 1), still.data(8 * 3 + 1), 0.1 * height) << "mid-hip y";
     EXPECT_NEAR(BodyHeight(out, 0), height, 0.35 * height) << "the still's scale";
   }
+}
+
+std::string DataDir() {
+  const char* env = std::getenv("TRANSMOMO_DATA");
+  return env != nullptr && *env != '\0' ? env : TRANSMOMO_DEFAULT_DATA_DIR;
+}
+
+// A real OpenPose clip with hands (the treadmill walk, BODY_25 + 2 x 21 hand points) onto a
+// still: every frame where the source has a hand, the result has it, attached at the
+// retargeted wrist, with the source's confidences; where the source lacks it, so does the
+// result; the eyes and ears come along the same way.
+TEST_F(WholeBodyTest, RealOpenPoseHandsTravelWithTheBody) {
+  const std::string clip_dir = DataDir() +
+                               "/keypoints2d/deep_motion_editing_treadmill/style_transfer/data/"
+                               "treadmill/json_inputs/27";
+  if (!std::filesystem::is_directory(clip_dir)) {
+    GTEST_SKIP() << clip_dir << " is absent (set TRANSMOMO_DATA to the shared/data folder)";
+  }
+  client::LoadOptions load;
+  load.fps = 23.976;
+  auto clip = client::LoadClip(clip_dir, load);
+  ASSERT_TRUE(clip.ok()) << clip.status();
+  ASSERT_FALSE(clip->hand_left.empty());
+  v1::RetargetRequest req;
+  client::ClipToProto(*clip, req.mutable_source());
+  *req.mutable_target_sequence() = MakeSequence(Figure::kWalker, 1);
+  auto stub = server_->stub();
+  v1::RetargetResponse resp;
+  grpc::Status status = Call(stub.get(), &v1::Retargeter::Stub::Retarget, req, &resp);
+  ASSERT_TRUE(status.ok()) << status.error_message();
+  ASSERT_TRUE(resp.has_whole_body());
+  const v1::KeypointSequence& body = resp.whole_body();
+  const int frames = static_cast<int>(clip->frames);
+  ASSERT_EQ(body.frames(), frames);
+  int with_hands = 0;
+  for (const auto& [in, out, wrist] : {std::tuple{&clip->hand_left, &body.hand_left(), 7},
+                                       std::tuple{&clip->hand_right, &body.hand_right(), 4}}) {
+    ASSERT_EQ(out->size(), static_cast<int>(in->size()));
+    for (int t = 0; t < frames; ++t) {
+      for (int i = 0; i < 21; ++i) {
+        const float c_in = (*in)[(t * 21 + i) * 3 + 2], c_out = (*out)[(t * 21 + i) * 3 + 2];
+        const bool present =
+            formats::IsMissing((*in)[(t * 21 + i) * 3], (*in)[(t * 21 + i) * 3 + 1], c_in) == false;
+        EXPECT_EQ(c_out, present ? c_in : 0) << "frame " << t << " hand point " << i;
+      }
+      const float* w = &(*in)[t * 63];
+      if (formats::IsMissing(w[0], w[1], w[2])) continue;
+      ++with_hands;
+      EXPECT_NEAR((*out)[t * 63], body.data((t * 25 + wrist) * 3), 1e-3) << "frame " << t;
+      EXPECT_NEAR((*out)[t * 63 + 1], body.data((t * 25 + wrist) * 3 + 1), 1e-3) << "frame " << t;
+    }
+  }
+  EXPECT_GT(with_hands, frames / 4) << "the clip's hands were read";
+  int eyes = 0;
+  for (int t = 0; t < frames; ++t) eyes += body.data((t * 25 + 15) * 3 + 2) > 0;
+  EXPECT_GT(eyes, frames / 2) << "the right eye came along";
 }
 
 // RenderView with LABEL_FORMAT_OPENPOSE on a sequence (drawn as it is): a black canvas, the
