@@ -103,14 +103,12 @@ std::vector<float> ToBody25(KeypointLayout layout, int64_t frames, const float* 
 }
 
 std::vector<float> Body25ToCoco18(int64_t frames, const float* body25) {
-  // COCO-18 joint i is BODY_25 joint kFrom[i].
-  static constexpr std::array<int, kCoco18Joints> kFrom = {0,  1,  2,  3,  4,  5,  6,  7,  9,
-                                                           10, 11, 12, 13, 14, 15, 16, 17, 18};
   std::vector<float> out(static_cast<size_t>(frames) * kCoco18Joints * 3);
   for (int64_t t = 0; t < frames; ++t) {
     for (int i = 0; i < kCoco18Joints; ++i) {
       for (int c = 0; c < 3; ++c) {
-        out[(t * kCoco18Joints + i) * 3 + c] = body25[(t * kBody25Joints + kFrom[i]) * 3 + c];
+        out[(t * kCoco18Joints + i) * 3 + c] =
+            body25[(t * kBody25Joints + kCoco18FromBody25[i]) * 3 + c];
       }
     }
   }

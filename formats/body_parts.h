@@ -24,6 +24,7 @@
 #ifndef TRANSMOMO_FORMATS_BODY_PARTS_H_
 #define TRANSMOMO_FORMATS_BODY_PARTS_H_
 
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -67,6 +68,11 @@ std::vector<float> AssembleBody25(int64_t frames, const float* ours, const BodyP
 // that the layout holds (PartsOfBody), (0, 0, 0) where it has none; BODY_25 data comes out as
 // it is, missing points as (0, 0, 0).
 std::vector<float> ToBody25(KeypointLayout layout, int64_t frames, const float* data);
+
+// COCO-18 joint i is BODY_25 joint kCoco18FromBody25[i]: BODY_25's 0-14 without the mid-hip
+// (8), then the eyes and ears (15-18).
+inline constexpr std::array<int, kCoco18Joints> kCoco18FromBody25 = {
+    0, 1, 2, 3, 4, 5, 6, 7, 9, 10, 11, 12, 13, 14, 15, 16, 17, 18};
 
 // OpenPose COCO-18 [frames, 18, 3] from BODY_25 [frames, 25, 3] (its joints 0-14 re-ordered
 // without the mid-hip, then the eyes and ears); the feet are dropped.

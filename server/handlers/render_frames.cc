@@ -81,18 +81,18 @@ void PartFrame(const std::vector<float>& part, int n, int64_t t, std::vector<flo
 // Frame t of `job` as OpenPose draws it: COCO-18 (our joints, confidence 1, and the eyes and
 // ears of the parts), the hands and the face.
 void OpenPoseFrame(const RenderJob& job, int64_t t, render::OpenPosePose* out) {
-  // COCO-18 point i is BODY_25 joint kFrom[i]: one of ours (< 15) or a head point (15-18).
-  static constexpr int kFrom[formats::kCoco18Joints] = {0,  1,  2,  3,  4,  5,  6,  7,  9,
-                                                        10, 11, 12, 13, 14, 15, 16, 17, 18};
+  // COCO-18 point i is BODY_25 joint kCoco18FromBody25[i]: one of ours (< 15) or a head point
+  // (15-18).
+  const auto& from = formats::kCoco18FromBody25;
   out->body.assign(formats::kCoco18Joints * 3, 0.0f);
   for (int i = 0; i < formats::kCoco18Joints; ++i) {
     float* q = &out->body[i * 3];
-    if (kFrom[i] < kJoints) {
-      q[0] = job.poses[(t * kJoints + kFrom[i]) * 2];
-      q[1] = job.poses[(t * kJoints + kFrom[i]) * 2 + 1];
+    if (from[i] < kJoints) {
+      q[0] = job.poses[(t * kJoints + from[i]) * 2];
+      q[1] = job.poses[(t * kJoints + from[i]) * 2 + 1];
       q[2] = 1;
     } else if (!job.parts.head.empty()) {
-      const float* p = &job.parts.head[(t * formats::kHeadPoints + kFrom[i] - kJoints) * 3];
+      const float* p = &job.parts.head[(t * formats::kHeadPoints + from[i] - kJoints) * 3];
       q[0] = p[0], q[1] = p[1], q[2] = p[2];
     }
   }
