@@ -93,6 +93,7 @@ cleanup() {
   rm -rf "$out"
 }
 trap cleanup EXIT
+started_ns=$(date +%s%N)
 podman run -d --name "$name" -p "127.0.0.1:$port:50051" -p "127.0.0.1:$metrics_port:9464" \
   "$image" >/dev/null
 addr="127.0.0.1:$port"
@@ -101,7 +102,9 @@ if ! wait_serving "$addr"; then
   echo "container-test: the container never reported SERVING on $addr" >&2
   exit 1
 fi
-echo "container-test: container $name SERVING on $addr"
+tenths=$(( ($(date +%s%N) - started_ns) / 100000000 ))
+echo "container-test: container $name SERVING on $addr, $((tenths / 10)).$((tenths % 10)) s after" \
+  "podman run"
 
 fail() { echo "container-test: FAIL: $*" >&2; podman logs --tail 30 "$name" >&2 || true; exit 1; }
 uid=$(podman exec "$name" id -u)
