@@ -11,7 +11,9 @@
 // and deletes it afterwards. Calls: retarget = Retarget onto that actor (always the decoder
 // method: --method does not apply, so figures stay comparable); render = RenderView of
 // that retarget cut to its first --render_frames frames (every frame read); actor = GetActor or
-// ListActors (alternating).
+// ListActors (alternating). A caller whose call was refused with a retry-after
+// (transmomo-retry-after-ms, docs/api.md) waits that long, at most 1 s, before its next call.
+#include <grpcpp/alarm.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -221,14 +223,40 @@ class Caller {
 
   void Completed(std::unique_ptr<Pending> call, const grpc::Status& status) {
     const double ms = std::chrono::duration<double, std::milli>(Clock::now() - call->start).count();
+    int64_t retry_after_ms = 0;
     if (!status.ok()) {
       first_errors_.emplace(std::pair{static_cast<int>(call->method), status.error_code()},
                             status.error_message());
+      retry_after_ms = RetryAfterMs(call->ctx);
     }
     samples_.push_back({call->method, status.error_code(), ms});
     call.reset();
-    Next();
+    if (retry_after_ms <= 0) {
+      Next();
+      return;
+    }
+    // A refusal said when to come back: the next call waits that long (at most kMaxRetryAfter),
+    // as a client that heeds the server does, on an alarm rather than a blocked thread.
+    backoff_ = std::make_unique<grpc::Alarm>();
+    backoff_->Set(std::chrono::system_clock::now() +
+                      std::min<std::chrono::milliseconds>(std::chrono::milliseconds(retry_after_ms),
+                                                          kMaxRetryAfter),
+                  [this](bool) { Next(); });
   }
+
+  // The server's transmomo-retry-after-ms trailer of a finished call, or 0.
+  static int64_t RetryAfterMs(const grpc::ClientContext& ctx) {
+    const auto& trailers = ctx.GetServerTrailingMetadata();
+    const auto it = trailers.find("transmomo-retry-after-ms");
+    int64_t ms = 0;
+    if (it == trailers.end() ||
+        !absl::SimpleAtoi(absl::string_view(it->second.data(), it->second.size()), &ms)) {
+      return 0;
+    }
+    return ms;
+  }
+
+  static constexpr std::chrono::milliseconds kMaxRetryAfter{1000};
 
   const CliOptions& o_;
   const v1::RetargetRequest& retarget_;
@@ -241,6 +269,7 @@ class Caller {
   RetargeterClient client_;
   std::function<bool()> keep_going_;
   std::function<void()> done_;
+  std::unique_ptr<grpc::Alarm> backoff_;  // the wait before the next call after a refusal
   std::vector<Sample> samples_;
   std::map<std::pair<int, grpc::StatusCode>, std::string> first_errors_;
 };

@@ -76,7 +76,7 @@ std::string ServiceConfigJson() {
   return absl::StrCat(
       R"({"loadBalancingConfig":[{"round_robin":{}}],)",
       R"("healthCheckConfig":{"serviceName":"transmomo.v1.Retargeter"},)",
-      R"("retryThrottling":{"maxTokens":10,"tokenRatio":0.1},"methodConfig":[{"name":[)",
+      R"("methodConfig":[{"name":[)",
       absl::StrJoin(names, ","),
       R"(],"retryPolicy":{"maxAttempts":5,"initialBackoff":"0.05s","maxBackoff":"1s",)",
       R"("backoffMultiplier":2,"retryableStatusCodes":["UNAVAILABLE","RESOURCE_EXHAUSTED"]}}]})");

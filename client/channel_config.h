@@ -14,11 +14,15 @@
 // ListActors, Health) up to 5 attempts on UNAVAILABLE and RESOURCE_EXHAUSTED, within the call's
 // deadline: gRPC waits a random time up to a backoff that doubles from 50 ms (at most 1 s), or the
 // server's retry pushback (grpc-retry-pushback-ms) when it sends one, and each attempt goes to the
-// next replica. A replica that dies mid-call, or one too busy to serve a call within its deadline,
-// is so absorbed by another. Retries are throttled per channel (gRPC's retryThrottling: 10
-// tokens, a failure takes 1, a success gives 0.1 back, no retries below 5), so that clients of
-// an overloaded service do not multiply its load. CreateActor and DeleteActor are not retried (a
-// retry after an unseen success would answer ALREADY_EXISTS / NOT_FOUND).
+// next replica. A replica that dies mid-call, or one whose queue is full, is so absorbed by
+// another. The server paces the retries of refused calls: its pushback says when capacity frees
+// up, or is -1 when no retry could be served before the call's deadline (the call then fails at
+// once with the server's RESOURCE_EXHAUSTED and its message). There is no retryThrottling: once
+// failures outnumber successes it stops every retry, so under overload each refusal would be an
+// immediate failure, and callers that try again at once flood the server with refusals
+// (scripts/bench-admission.sh measured goodput at 0.6-0.7 of the peak with 512 callers that
+// way). CreateActor and DeleteActor are not retried (a retry after an unseen success would
+// answer ALREADY_EXISTS / NOT_FOUND).
 #ifndef TRANSMOMO_CLIENT_CHANNEL_CONFIG_H_
 #define TRANSMOMO_CLIENT_CHANNEL_CONFIG_H_
 

@@ -17,6 +17,7 @@
 #include "server/api/parts_conversion.h"
 #include "server/api/proto_conversion.h"
 #include "server/api/status_util.h"
+#include "server/common/retry_after.h"
 #include "server/handlers/render_frames.h"
 #include "server/store/actor_id.h"
 #include "server/store/keypoint_pack.h"
@@ -93,7 +94,7 @@ absl::Status RetargeterService::Authorized(const grpc::ServerContextBase& ctx,
 grpc::Status RetargeterService::Serve(grpc::ServerContextBase* ctx, const char* rpc,
                                       const RpcBody& body) {
   const absl::Time start = absl::Now();
-  return Finish(rpc, Authorized(*ctx, body), start);
+  return Finish(ctx, rpc, Authorized(*ctx, body), start);
 }
 
 CallContext RetargeterService::Call(grpc::ServerContextBase* ctx) const {
@@ -106,18 +107,31 @@ CallContext RetargeterService::Call(grpc::ServerContextBase* ctx) const {
   return call;
 }
 
-grpc::Status RetargeterService::Finish(const char* rpc, const absl::Status& s, absl::Time start) {
+grpc::Status RetargeterService::Finish(grpc::ServerContextBase* ctx, const char* rpc,
+                                       const absl::Status& s, absl::Time start) {
   const int64_t ms = absl::ToInt64Milliseconds(absl::Now() - start);
   if (s.ok()) {
     spdlog::debug("{} OK in {} ms", rpc, ms);
   } else if (HidesMessage(s)) {
     spdlog::error("{} failed in {} ms: {}", rpc, ms, s.ToString());  // the client gets less
-  } else {
-    spdlog::info("{} failed in {} ms: {}", rpc, ms, s.ToString());
+  } else if (int64_t held_back = 0; refusal_log_.ShouldLog(s.code(), &held_back)) {
+    if (held_back > 0) {
+      spdlog::info("{} failed in {} ms: {} ({} more {} since the last such line)", rpc, ms,
+                   s.ToString(absl::StatusToStringMode::kWithNoExtraData), held_back,
+                   absl::StatusCodeToString(s.code()));
+    } else {
+      spdlog::info("{} failed in {} ms: {}", rpc, ms,
+                   s.ToString(absl::StatusToStringMode::kWithNoExtraData));
+    }
   }
   if (absl::IsCancelled(s)) counters_.calls_cancelled.fetch_add(1);
   if (absl::IsDeadlineExceeded(s)) counters_.calls_past_deadline.fetch_add(1);
   if (absl::IsUnauthenticated(s)) counters_.calls_unauthenticated.fetch_add(1);
+  if (const std::optional<RetryAfter> after = RetryAfterOf(s); after.has_value()) {
+    ctx->AddTrailingMetadata(kRetryPushbackHeader,
+                             after->within_call ? std::to_string(after->ms) : "-1");
+    ctx->AddTrailingMetadata(kRetryAfterHeader, std::to_string(after->ms));
+  }
   return ToGrpcStatus(s);
 }
 
@@ -128,7 +142,7 @@ grpc::ServerUnaryReactor* RetargeterService::RunOnExecutor(grpc::CallbackServerC
   CallContext call = Call(ctx);
   auto admission = engine_->Admit(call.deadline);
   if (!admission.ok()) {
-    reactor->Finish(Finish(rpc, admission.status(), start));
+    reactor->Finish(Finish(ctx, rpc, admission.status(), start));
     return reactor;
   }
   call.admission = *std::move(admission);
@@ -144,7 +158,7 @@ grpc::ServerUnaryReactor* RetargeterService::RunOnExecutor(grpc::CallbackServerC
     } else {
       s = Authorized(*ctx, [&](const std::string& tenant) { return work(tenant, call); });
     }
-    reactor->Finish(Finish(rpc, s, start));
+    reactor->Finish(Finish(ctx, rpc, s, start));
   };
   if (!executor_.TryRunInline(task)) executor_.Submit(std::move(task));
   return reactor;

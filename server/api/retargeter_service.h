@@ -45,6 +45,7 @@
 #include "server/api/call_executor.h"
 #include "server/auth/api_keys.h"
 #include "server/common/actor_profile.h"
+#include "server/common/log_throttle.h"
 #include "server/common/request_limits.h"
 #include "server/engine/engine.h"
 #include "server/handlers/retarget_runner.h"
@@ -169,14 +170,18 @@ class RetargeterService final : public RetargeterServiceBase {
                               const std::string& tenant);
   // The call's deadline (limits_.max_deadline_ms from now if it has none) and cancellation.
   CallContext Call(grpc::ServerContextBase* ctx) const;
-  // Logs the outcome of an RPC, counts it and converts its status.
-  grpc::Status Finish(const char* rpc, const absl::Status& s, absl::Time start);
+  // Logs the outcome of an RPC (refusals of one code at most once a second, refusal_log_),
+  // counts it, gives a retry-after (retry_after.h) to the client as gRPC's retry pushback, and
+  // converts its status.
+  grpc::Status Finish(grpc::ServerContextBase* ctx, const char* rpc, const absl::Status& s,
+                      absl::Time start);
 
   const Engine* engine_;
   ActorLibrary actors_;  // the actor RPCs and actor targets, in the caller's namespace
   const RequestLimits limits_;
   const std::shared_ptr<const ApiKeys> api_keys_;
   ServiceCounters counters_;
+  LogThrottle refusal_log_{absl::Seconds(1)};
   std::atomic<int> renders_in_flight_{0};
   CallExecutor executor_;  // last: its workers stop (finishing queued calls) first
 };

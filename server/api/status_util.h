@@ -14,6 +14,12 @@
 
 namespace transmomo::server {
 
+// The trailers of a refusal with a retry-after (server/common/retry_after.h), in whole
+// milliseconds: when gRPC's retry policy may try the call again (-1: not within this call), and
+// when the caller should make its next call.
+inline constexpr char kRetryPushbackHeader[] = "grpc-retry-pushback-ms";
+inline constexpr char kRetryAfterHeader[] = "transmomo-retry-after-ms";
+
 inline constexpr char kInternalErrorMessage[] =
     "internal error in the server (the details are in its log)";
 

@@ -10,9 +10,13 @@
 //     the machine do), then its own model call (the recent mean time a slot is held), times
 //     kDeadlineMargin, would not end before its deadline; or
 //   - `max_waiting` calls already wait (a bound on the memory queued requests hold).
-// An admitted call waits in FIFO order among the waiters until its deadline, and is never
-// refused afterwards. The means are exponentially weighted (weight 1/16); before the first
-// measurement they are 0 (every call is admitted). Plain C++ + Abseil.
+// A refusal carries a retry-after (retry_after.h): the time until the calls waiting ahead of it
+// have all had a slot (at least kMinRetryAfter), and whether a retry of the same call then could
+// still be admitted (never for a call refused for its deadline: it would meet as long a queue with
+// less time left); none before the first measurement. An admitted call waits in FIFO order among
+// the waiters until its deadline, and is never refused afterwards. The means are exponentially
+// weighted (weight 1/16); before the first measurement they are 0 (every call is admitted). Plain
+// C++ + Abseil.
 #ifndef TRANSMOMO_SERVER_ENGINE_SLOT_POOL_H_
 #define TRANSMOMO_SERVER_ENGINE_SLOT_POOL_H_
 
@@ -27,6 +31,7 @@
 #include "absl/synchronization/mutex.h"
 #include "absl/time/clock.h"
 #include "absl/time/time.h"
+#include "server/common/retry_after.h"
 
 namespace transmomo::server {
 
@@ -53,6 +58,10 @@ class SlotPool {
   // leaves out the time a call spends in gRPC before and after its model call, which under
   // overload is of the same order.
   static constexpr double kDeadlineMargin = 1.5;
+  // The shortest retry-after a refusal gives: sooner, a retry would mostly meet the same
+  // calls still waiting (they start in steps of the poll interval below at worst), and each
+  // attempt costs a whole request.
+  static constexpr absl::Duration kMinRetryAfter = absl::Milliseconds(20);
   // How often a waiter looks at its cancellation check.
   static constexpr absl::Duration kCancelPollInterval = absl::Milliseconds(20);
 
@@ -131,25 +140,41 @@ class SlotPool {
       return absl::DeadlineExceededError("deadline passed before an inference slot was asked for");
     }
     if (free_ > waiting_) return absl::OkStatus();  // a slot is free for it now
-    if (max_waiting_ >= 0 && waiting_ >= max_waiting_) {
-      return absl::ResourceExhaustedError(
-          absl::StrCat("all ", slots_, " inference slots are busy and ", waiting_,
-                       " calls already wait for one (--max_queued_calls); retry later"));
-    }
     // The calls ahead of it (one slot frees up per interval), then its own model call.
     const absl::Duration interval = std::max(mean_interval_, mean_hold_ / slots_);
-    const absl::Duration expected = interval * (waiting_ - free_ + 1) + mean_hold_;
+    const absl::Duration ahead = interval * (waiting_ - free_ + 1);
+    if (max_waiting_ >= 0 && waiting_ >= max_waiting_) {
+      return Refused(absl::ResourceExhaustedError(absl::StrCat(
+                         "all ", slots_, " inference slots are busy and ", waiting_,
+                         " calls already wait for one (--max_queued_calls); retry later")),
+                     now, deadline, ahead);
+    }
+    const absl::Duration expected = ahead + mean_hold_;
     if (now + expected * kDeadlineMargin > deadline) {
-      return absl::ResourceExhaustedError(absl::StrCat(
-          "the server cannot serve this call within its deadline: ", waiting_, " calls wait for ",
-          slots_, " inference slots, one freeing up every ",
-          absl::FormatDuration(absl::Trunc(interval, absl::Microseconds(10))), " (about ",
-          absl::FormatDuration(absl::Trunc(expected, absl::Milliseconds(1))), " for this one, ",
-          kDeadlineMargin, " times that asked for, ",
-          absl::FormatDuration(absl::Trunc(deadline - now, absl::Milliseconds(1))),
-          " left); retry later or with a longer deadline"));
+      return Refused(
+          absl::ResourceExhaustedError(absl::StrCat(
+              "the server cannot serve this call within its deadline: ", waiting_,
+              " calls wait for ", slots_, " inference slots, one freeing up every ",
+              absl::FormatDuration(absl::Trunc(interval, absl::Microseconds(10))), " (about ",
+              absl::FormatDuration(absl::Trunc(expected, absl::Milliseconds(1))), " for this one, ",
+              kDeadlineMargin, " times that asked for, ",
+              absl::FormatDuration(absl::Trunc(deadline - now, absl::Milliseconds(1))),
+              " left); retry later or with a longer deadline")),
+          now, deadline, ahead);
     }
     return absl::OkStatus();
+  }
+
+  // How long a call refused at `now` should wait before it tries again: until the calls
+  // waiting ahead of it have had their slots (`ahead`), when the queue it met has drained. A
+  // retry of the same call then can help only when it would be admitted before the deadline
+  // even if it met a queue as long as this one (a saturated server keeps its queue full).
+  absl::Status Refused(absl::Status s, absl::Time now, absl::Time deadline,
+                       absl::Duration ahead) const ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_) {
+    if (mean_hold_ == absl::ZeroDuration()) return s;  // nothing measured yet: no estimate
+    const absl::Duration after = std::max(ahead, kMinRetryAfter);
+    const bool within_call = after + (ahead + mean_hold_) * kDeadlineMargin <= deadline - now;
+    return WithRetryAfter(std::move(s), after, within_call);
   }
 
   absl::Status Wait(absl::Time deadline, const std::function<bool()>& is_cancelled)

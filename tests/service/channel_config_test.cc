@@ -38,7 +38,9 @@ TEST(ServiceConfigTest, RoundRobinAndRetriesOnlyForRepeatableCalls) {
   EXPECT_EQ(method["retryPolicy"]["retryableStatusCodes"][0], "UNAVAILABLE");
   EXPECT_EQ(method["retryPolicy"]["retryableStatusCodes"][1], "RESOURCE_EXHAUSTED");
   EXPECT_EQ(method["retryPolicy"]["maxAttempts"], 5);
-  EXPECT_EQ(j["retryThrottling"]["maxTokens"], 10);
+  // No retryThrottling: under overload it turns every refusal into an immediate failure; the
+  // server paces retries with its pushback instead (channel_config.h).
+  EXPECT_FALSE(j.contains("retryThrottling"));
   std::vector<std::string> names;
   for (const auto& n : method["name"]) names.push_back(n["method"]);
   EXPECT_NE(std::find(names.begin(), names.end(), "Retarget"), names.end());

@@ -4,10 +4,13 @@
 
 #include <atomic>
 #include <cmath>
+#include <optional>
 #include <thread>
 
 #include "server/api/proto_conversion.h"
 #include "server/api/status_util.h"
+#include "server/common/log_throttle.h"
+#include "server/common/retry_after.h"
 #include "server/engine/engine.h"
 #include "server/engine/slot_pool.h"
 #include "server/handlers/yaw_projection.h"
@@ -244,6 +247,68 @@ TEST(SlotPoolTest, FullQueueIsRefusedAtOnce) {
   EXPECT_EQ(pool.Acquire(absl::Now() - absl::Milliseconds(1)).code(),
             absl::StatusCode::kDeadlineExceeded);
   EXPECT_TRUE(pool.Acquire(absl::InfiniteFuture()).ok());
+}
+
+// A refusal says when to come back (retry_after.h): once the calls waiting ahead of it have had
+// their slots. A call refused for its deadline could not be served by a retry either (it would
+// meet as long a queue with less time left); one refused by a full queue with time to spare
+// could. Before any measurement there is no estimate.
+TEST(SlotPoolTest, ARefusalSaysWhenToComeBack) {
+  SlotPool pool(1, /*max_waiting=*/1);
+  ASSERT_TRUE(pool.Acquire(absl::InfiniteFuture()).ok());  // the slot is taken
+  std::thread waiter([&] { (void)pool.Acquire(absl::Now() + absl::Seconds(30)); });
+  while (pool.waiting() < 1) absl::SleepFor(absl::Milliseconds(1));
+  const absl::Status unmeasured = pool.Acquire(absl::Now() + absl::Seconds(10));
+  EXPECT_EQ(unmeasured.code(), absl::StatusCode::kResourceExhausted);
+  EXPECT_FALSE(RetryAfterOf(unmeasured).has_value());
+  pool.Release(absl::Milliseconds(100));  // the waiter takes the slot; the hold is measured
+  waiter.join();
+  for (int i = 0; i < 64; ++i) {  // the mean hold converges on 100 ms
+    pool.Release(absl::Milliseconds(100));
+    ASSERT_TRUE(pool.Acquire(absl::InfiniteFuture()).ok());
+  }
+  // Busy, nobody waiting: ~100 ms ahead of a new call, then its own ~100 ms.
+  const absl::Status late = pool.Acquire(absl::Now() + absl::Milliseconds(250));
+  ASSERT_EQ(late.code(), absl::StatusCode::kResourceExhausted) << late;
+  std::optional<RetryAfter> after = RetryAfterOf(late);
+  ASSERT_TRUE(after.has_value());
+  EXPECT_GE(after->ms, 95);
+  EXPECT_LE(after->ms, 101);
+  EXPECT_FALSE(after->within_call);
+
+  std::thread second([&] { (void)pool.Acquire(absl::Now() + absl::Seconds(30)); });
+  while (pool.waiting() < 1) absl::SleepFor(absl::Milliseconds(1));
+  // The queue is full (one waiter): ~200 ms ahead, so a retry then with 10 s left could be
+  // served.
+  const absl::Status full = pool.Acquire(absl::Now() + absl::Seconds(10));
+  ASSERT_EQ(full.code(), absl::StatusCode::kResourceExhausted) << full;
+  after = RetryAfterOf(full);
+  ASSERT_TRUE(after.has_value());
+  EXPECT_GE(after->ms, 190);
+  EXPECT_LE(after->ms, 201);
+  EXPECT_TRUE(after->within_call);
+  pool.Release(absl::Milliseconds(100));
+  second.join();
+  pool.Release(absl::Milliseconds(100));
+}
+
+// Under overload one line per status code and interval reaches the log; the next one says how
+// many it stands for.
+TEST(LogThrottleTest, OneLinePerCodeAndIntervalWithTheCountHeldBack) {
+  LogThrottle throttle(absl::Milliseconds(200));
+  int64_t held_back = -1;
+  EXPECT_TRUE(throttle.ShouldLog(absl::StatusCode::kResourceExhausted, &held_back));
+  EXPECT_EQ(held_back, 0);
+  for (int i = 0; i < 5; ++i) {
+    EXPECT_FALSE(throttle.ShouldLog(absl::StatusCode::kResourceExhausted, &held_back));
+  }
+  // Another code has its own allowance.
+  EXPECT_TRUE(throttle.ShouldLog(absl::StatusCode::kDeadlineExceeded, &held_back));
+  EXPECT_EQ(held_back, 0);
+  absl::SleepFor(absl::Milliseconds(250));
+  EXPECT_TRUE(throttle.ShouldLog(absl::StatusCode::kResourceExhausted, &held_back));
+  EXPECT_EQ(held_back, 5);
+  EXPECT_FALSE(throttle.ShouldLog(absl::StatusCode::kResourceExhausted, &held_back));
 }
 
 // Admission by deadline: once model calls are known to hold a slot for about 100 ms, a call

@@ -594,6 +594,25 @@ TEST_F(AdmissionTest, FullQueueAnswersResourceExhaustedAtOnce) {
   EXPECT_TRUE(Encode().ok());
 }
 
+// A refusal tells the client when to come back: the transmomo-retry-after-ms trailer, and gRPC's
+// retry pushback with the same time, since with 30 s left a retry then could be served.
+TEST_F(AdmissionTest, ARefusalSaysWhenToComeBack) {
+  Start(/*max_queued_calls=*/0);
+  grpc::ClientContext ctx;
+  SetDeadline(&ctx, 30);
+  v1::EncodeResponse resp;
+  const grpc::Status s = stub_->Encode(&ctx, request_, &resp);
+  ASSERT_EQ(s.error_code(), grpc::RESOURCE_EXHAUSTED) << s.error_message();
+  const auto& trailers = ctx.GetServerTrailingMetadata();
+  const auto after = trailers.find("transmomo-retry-after-ms");
+  const auto pushback = trailers.find("grpc-retry-pushback-ms");
+  ASSERT_NE(after, trailers.end());
+  ASSERT_NE(pushback, trailers.end());
+  const std::string ms(after->second.data(), after->second.size());
+  EXPECT_GE(std::stoi(ms), 20);  // at least kMinRetryAfter
+  EXPECT_EQ(std::string(pushback->second.data(), pushback->second.size()), ms);
+}
+
 // One bound over both queues: call A runs and waits for the slot, B is admitted and waits for a
 // worker (server/api/call_executor.h), and with --max_queued_calls 2 (A and B wait) C is
 // refused at once. Both A and B go through once the slot frees.
