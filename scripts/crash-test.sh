@@ -2,8 +2,9 @@
 # Durability check (CI): a transmomo-server with its SQLite store (WAL, synchronous=FULL) is
 # killed with SIGKILL at a random instant while 4 concurrent writers create actor profiles,
 # round after round. After every restart on the same database every profile whose CreateActor
-# was acknowledged so far must be listed; at the end each must read back whole (no DATA_LOSS),
-# and the store must accept new writes. Prints the counts.
+# was acknowledged so far must be listed (ListActors decodes every stored row whole, so one
+# damaged profile fails the list with DATA_LOSS); at the end each must also read back one by one
+# (GetActor), and the store must accept new writes. Prints the counts.
 #
 # Usage: scripts/crash-test.sh [ROUNDS]   (default 20 kill/restart rounds; needs a build)
 set -euo pipefail
@@ -28,7 +29,7 @@ start() {
 }
 
 : >"$work/acknowledged"
-# Every acknowledged profile must be listed by the server running now.
+# Every acknowledged profile must be listed, whole, by the server running now.
 check_listed() {
   "${client[@]}" actor list >"$work/list.json"
   python3 - "$work/list.json" "$work/acknowledged" <<'PY'
