@@ -76,8 +76,7 @@ std::string ServiceConfigJson() {
   return absl::StrCat(
       R"({"loadBalancingConfig":[{"round_robin":{}}],)",
       R"("healthCheckConfig":{"serviceName":"transmomo.v1.Retargeter"},)",
-      R"("methodConfig":[{"name":[)",
-      absl::StrJoin(names, ","),
+      R"("methodConfig":[{"name":[)", absl::StrJoin(names, ","),
       R"(],"retryPolicy":{"maxAttempts":5,"initialBackoff":"0.05s","maxBackoff":"1s",)",
       R"("backoffMultiplier":2,"retryableStatusCodes":["UNAVAILABLE","RESOURCE_EXHAUSTED"]}}]})");
 }

@@ -124,6 +124,21 @@ absl::Status CheckMethodUsed(const v1::RetargetRequest& req, v1::RetargetMethod 
       "--method auto"));
 }
 
+absl::StatusOr<RetargetExchange> RetargetAsFlagsSay(const CliOptions& o, const std::string& source,
+                                                    bool* source_normalized) {
+  RetargetExchange x;
+  auto req = BuildRetarget(o, source, source_normalized);
+  if (!req.ok()) return req.status();
+  x.request = *std::move(req);
+  auto client = Connect(o);
+  if (!client.ok()) return client.status();
+  auto resp = client->Retarget(x.request);
+  if (!resp.ok()) return resp.status();
+  x.response = *std::move(resp);
+  if (auto s = CheckMethodUsed(x.request, x.response.method()); !s.ok()) return s;
+  return x;
+}
+
 const char* MethodName(v1::RetargetMethod method) {
   switch (method) {
     case v1::RETARGET_METHOD_LIFTED_3D:

@@ -45,6 +45,15 @@ absl::StatusOr<v1::RetargetRequest> BuildRetarget(const CliOptions& o, const std
 // RetargetRequest.method ignores it and answers with the decoder (`used` unset), which is
 // FAILED_PRECONDITION for a lifted-limbs request.
 absl::Status CheckMethodUsed(const v1::RetargetRequest& req, v1::RetargetMethod used);
+
+// A retarget of `source` as the flags ask: the request (BuildRetarget, *source_normalized as
+// its), sent to --server, and the answer, checked by CheckMethodUsed.
+struct RetargetExchange {
+  v1::RetargetRequest request;
+  v1::RetargetResponse response;
+};
+absl::StatusOr<RetargetExchange> RetargetAsFlagsSay(const CliOptions& o, const std::string& source,
+                                                    bool* source_normalized = nullptr);
 // "lifted3d", "decoder" or "lifted", as --method spells it (unset: "decoder", what a server
 // older than RetargetRequest.method always used).
 const char* MethodName(v1::RetargetMethod method);

@@ -100,13 +100,9 @@ int RunRetarget(const CliOptions& o, const std::vector<std::string>& args) {
         "--out OUT.json|.pose.json|.npy|.mp4|DIR");
   }
   bool normalized = false;
-  auto req = BuildRetarget(o, args[0], &normalized);
-  if (!req.ok()) return Fail(req.status());
-  auto client = Connect(o);
-  if (!client.ok()) return Fail(client.status());
-  auto resp = client->Retarget(*req);
-  if (!resp.ok()) return Fail(resp.status());
-  if (auto s = CheckMethodUsed(*req, resp->method()); !s.ok()) return Fail(s);
+  auto retargeted = RetargetAsFlagsSay(o, args[0], &normalized);
+  if (!retargeted.ok()) return Fail(retargeted.status());
+  const v1::RetargetResponse* resp = &retargeted->response;
   // The whole body (BODY_25 with hands and face) when the source had parts beyond our joints,
   // normalized to the target's canvas in a POSE_KEYPOINT file when the source's was.
   ClipFile result =

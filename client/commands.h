@@ -23,8 +23,8 @@ struct CliOptions {
   std::string out;
   std::string actor;
   std::string target;
-  std::string view;                // target | source | yaw; "" = the method's default view
-  std::string method = "auto";     // auto | lifted3d | decoder | lifted (retarget, render, video)
+  std::string view;             // target | source | yaw; "" = the method's default view
+  std::string method = "auto";  // auto | lifted3d | decoder | lifted (retarget, render, video)
   double yaw = 0;
   std::vector<double> yaws;    // render turntable
   int width = 0, height = 0;   // render size; 0 = the frame size

@@ -54,6 +54,7 @@ render::PanelTrack TrackFromClip(const ClipFile& clip, const std::string& title)
 
 absl::Status WriteTracksVideo(const CliOptions& o, const std::vector<render::PanelTrack>& tracks,
                               int columns, bool shared_scale, double fps) {
+  if (!(fps > 0 && fps <= 240)) fps = 30;
   render::PanelLayout layout;
   layout.panel_width = o.panel_width;
   layout.panel_height = o.panel_height;
@@ -102,10 +103,8 @@ absl::Status WriteSequenceOutput(const CliOptions& o, const ClipFile& clip,
       if (auto s = WriteOpenPoseFolder(clip, o.out, o.overwrite); !s.ok()) return s;
       break;
     case OutputKind::kVideo:
-    case OutputKind::kSheet: {
-      const double fps = clip.fps > 0 && clip.fps <= 240 ? clip.fps : 30;
-      return WriteTracksVideo(o, {TrackFromClip(clip, "")}, 1, false, fps);
-    }
+    case OutputKind::kSheet:
+      return WriteTracksVideo(o, {TrackFromClip(clip, "")}, 1, false, clip.fps);
   }
   if (!o.quiet) std::cerr << "wrote " << o.out << "\n";
   return absl::OkStatus();

@@ -43,7 +43,8 @@ absl::Status WriteSequenceOutput(const CliOptions& o, const ClipFile& clip,
 render::PanelTrack TrackFromClip(const ClipFile& clip, const std::string& title);
 
 // A video of `tracks` at --out (.mp4/.avi, or a still .png) with --panel_width x
-// --panel_height panels.
+// --panel_height panels, at `fps` frames per second (30 when `fps` is not in (0, 240]: a clip
+// that records no rate).
 absl::Status WriteTracksVideo(const CliOptions& o, const std::vector<render::PanelTrack>& tracks,
                               int columns, bool shared_scale, double fps);
 

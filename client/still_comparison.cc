@@ -123,12 +123,10 @@ absl::Status VersusRule(const CliOptions& o, const std::string& dance_path) {
     return absl::InvalidArgumentError(
         "video versus-rule needs --target STILL (a detection of the body; one frame is a still)");
   }
-  auto req = BuildRetarget(o, dance_path);
-  if (!req.ok()) return req.status();
-  auto client = Connect(o);
-  if (!client.ok()) return client.status();
-  auto resp = client->Retarget(*req);
-  if (!resp.ok()) return resp.status();
+  auto retargeted = RetargetAsFlagsSay(o, dance_path);
+  if (!retargeted.ok()) return retargeted.status();
+  const v1::RetargetRequest* req = &retargeted->request;
+  const v1::RetargetResponse* resp = &retargeted->response;
   auto dance = WholeBodyOf(req->source());
   if (!dance.ok()) return dance.status();
   auto still = WholeBodyOf(req->target_sequence());
@@ -140,9 +138,7 @@ absl::Status VersusRule(const CliOptions& o, const std::string& dance_path) {
   tracks.push_back(Track(*dance, "dance (motion)"));
   tracks.push_back(Track(*ours, "transmomo"));
   tracks.push_back(Track(MusePoseResult(*dance, *still), "MusePose rule"));
-  const double fps =
-      req->source().fps() > 0 && req->source().fps() <= 240 ? req->source().fps() : 30;
-  return WriteTracksVideo(o, tracks, 0, /*shared_scale=*/false, fps);
+  return WriteTracksVideo(o, tracks, 0, /*shared_scale=*/false, req->source().fps());
 }
 
 }  // namespace transmomo::client

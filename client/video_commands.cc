@@ -18,8 +18,6 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-double VideoFps(double fps) { return fps > 0 && fps <= 240 ? fps : 30; }
-
 // The retargeted (or decoded) poses the server returned, as a panel.
 render::PanelTrack TrackFromProto(const v1::KeypointSequence& seq, const std::string& title) {
   return TrackFromClip(ClipFileFromProto(seq), title);
@@ -51,13 +49,10 @@ absl::StatusOr<v1::Codes> Encode(const CliOptions& o, const RetargeterClient& cl
 // source | target | result (the paper's Fig. 6); source | result for an actor. As long as
 // the result (the source's length).
 absl::Status SideBySide(const CliOptions& o, const std::string& source) {
-  auto req = BuildRetarget(o, source);
-  if (!req.ok()) return req.status();
-  auto client = Connect(o);
-  if (!client.ok()) return client.status();
-  auto resp = client->Retarget(*req);
-  if (!resp.ok()) return resp.status();
-  if (auto s = CheckMethodUsed(*req, resp->method()); !s.ok()) return s;
+  auto retargeted = RetargetAsFlagsSay(o, source);
+  if (!retargeted.ok()) return retargeted.status();
+  const v1::RetargetRequest* req = &retargeted->request;
+  const v1::RetargetResponse* resp = &retargeted->response;
   std::vector<render::PanelTrack> tracks;
   tracks.push_back(TrackFromProto(req->source(), "source (motion)"));
   if (req->has_target_sequence()) {
@@ -69,7 +64,7 @@ absl::Status SideBySide(const CliOptions& o, const std::string& source) {
   }
   tracks.push_back(TrackFromProto(
       resp->joints2d(), o.actor.empty() ? "result" : absl::StrCat("result on ", o.actor)));
-  return WriteTracksVideo(o, tracks, 0, /*shared_scale=*/false, VideoFps(req->source().fps()));
+  return WriteTracksVideo(o, tracks, 0, /*shared_scale=*/false, req->source().fps());
 }
 
 // The clip (or its retarget) at --views yaws around the full circle (Fig. 7).
@@ -118,7 +113,7 @@ absl::Status Turntable(const CliOptions& o, const std::string& clip) {
     }
   }
   const int columns = std::min(o.views, 4);
-  return WriteTracksVideo(o, tracks, columns, /*shared_scale=*/true, VideoFps(fps));
+  return WriteTracksVideo(o, tracks, columns, /*shared_scale=*/true, fps);
 }
 
 // A --steps x --steps grid: motion blended from A to B down the rows, body across the columns,
@@ -164,7 +159,7 @@ absl::Status Interpolate(const CliOptions& o, const std::string& a, const std::s
           TrackFromProto(resp->joints2d(), absl::StrFormat("motion %.2f, body %.2f", wm, wb)));
     }
   }
-  return WriteTracksVideo(o, tracks, o.steps, /*shared_scale=*/true, VideoFps(sa->fps()));
+  return WriteTracksVideo(o, tracks, o.steps, /*shared_scale=*/true, sa->fps());
 }
 
 }  // namespace
@@ -207,7 +202,7 @@ int RunVideo(const CliOptions& o, const std::vector<std::string>& args) {
   if (kind == "skeleton") {
     auto clip = LoadClipFile(o, args[1]);
     if (!clip.ok()) return Fail(clip.status());
-    s = WriteTracksVideo(o, {TrackFromClip(*clip, "")}, 1, false, VideoFps(clip->fps));
+    s = WriteTracksVideo(o, {TrackFromClip(*clip, "")}, 1, false, clip->fps);
   } else if (kind == "side-by-side") {
     s = SideBySide(o, args[1]);
   } else if (kind == "turntable") {

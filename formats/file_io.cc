@@ -53,6 +53,10 @@ absl::Status WriteFileAtomically(const std::string& path, std::string_view bytes
       return absl::UnavailableError(absl::StrCat("cannot write ", temp));
     }
   }
+  return MoveIntoPlace(temp, path);
+}
+
+absl::Status MoveIntoPlace(const std::string& temp, const std::string& path) {
   std::error_code ec;
   fs::rename(temp, path, ec);
   if (ec) {

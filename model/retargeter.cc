@@ -63,8 +63,8 @@ torch::Tensor MedianGroupLengths(const torch::Tensor& joints) {
 
 torch::Tensor SetLimbLengths(const torch::Tensor& joints, const torch::Tensor& group_lengths) {
   const int64_t b = joints.size(0), t = joints.size(1), d = joints.size(3);
-  auto len = LimbLengthsPerFrame(joints);                  // [B, T, 14]
-  auto wanted = GroupToLimbFactors(group_lengths);         // [B, 14]
+  auto len = LimbLengthsPerFrame(joints);           // [B, T, 14]
+  auto wanted = GroupToLimbFactors(group_lengths);  // [B, 14]
   auto factors = (wanted.unsqueeze(1) / len.clamp_min(1e-6)).reshape({b * t, kNumLimbs});
   return ScaleLimbs(joints.reshape({b * t, 1, kNumJoints, d}), factors).view(joints.sizes());
 }
@@ -247,42 +247,32 @@ void Retargeter::StructureCodes(const torch::Tensor& x, torch::Tensor* body,
 
 EncodedSequence Retargeter::EncodeStructure(const torch::Tensor& joints,
                                             bool with_limb_lengths) const {
-  torch::InferenceMode guard;
-  EncodedSequence out;
-  out.frames = joints.size(0);
-  if (EncodesFast(out.frames)) {
-    EncodeFast(joints, &out, /*motion=*/with_limb_lengths, /*structure=*/true);
-    if (with_limb_lengths) {
-      SetLiftGeometry(joints, &out);
-      out.motion = torch::Tensor();  // EncodeStructure returns no motion code
-    }
-    return out;
-  }
-  auto x = ToNetwork(joints, &out.placement);
-  StructureCodes(x, &out.body, &out.view);
-  if (with_limb_lengths) {
-    out.motion = EncodeMotion(x).squeeze(0).t().contiguous();
-    SetLiftGeometry(joints, &out);
-    out.motion = torch::Tensor();
-  }
+  // The lift geometry needs the motion code (for the reconstruction); the codes alone do not.
+  EncodedSequence out = EncodeParts(joints, /*motion=*/with_limb_lengths, /*structure=*/true,
+                                    /*lift=*/with_limb_lengths);
+  out.motion = torch::Tensor();  // EncodeStructure returns no motion code
   return out;
 }
 
 EncodedSequence Retargeter::Encode(const torch::Tensor& joints, bool with_structure,
                                    bool with_limb_lengths) const {
+  return EncodeParts(joints, /*motion=*/true, with_structure,
+                     /*lift=*/with_structure && with_limb_lengths);
+}
+
+EncodedSequence Retargeter::EncodeParts(const torch::Tensor& joints, bool motion, bool structure,
+                                        bool lift) const {
   torch::InferenceMode guard;
   EncodedSequence out;
   out.frames = joints.size(0);
   if (EncodesFast(out.frames)) {
-    EncodeFast(joints, &out, /*motion=*/true, /*structure=*/with_structure);
-    if (with_structure && with_limb_lengths) SetLiftGeometry(joints, &out);
-    return out;
+    EncodeFast(joints, &out, motion, structure);
+  } else {
+    auto x = ToNetwork(joints, &out.placement);
+    if (motion) out.motion = EncodeMotion(x).squeeze(0).t().contiguous();
+    if (structure) StructureCodes(x, &out.body, &out.view);
   }
-  auto x = ToNetwork(joints, &out.placement);
-  out.motion = EncodeMotion(x).squeeze(0).t().contiguous();
-  if (!with_structure) return out;
-  StructureCodes(x, &out.body, &out.view);
-  if (with_limb_lengths) SetLiftGeometry(joints, &out);
+  if (lift) SetLiftGeometry(joints, &out);
   return out;
 }
 
@@ -358,19 +348,19 @@ DecodedSequence Retargeter::RetargetLiftedLimbs(const torch::Tensor& source_join
   const float size_ratio = target.placement.scale / source.placement.scale;
   // Pixels of the source -> pixels of the target, per limb group.
   auto ratio = (target.limb_lengths / source.limb_lengths.clamp_min(1e-6)) * size_ratio;
-  auto src = source_joints.to(torch::kFloat32).unsqueeze(0);  // [1, T, 15, 2]
+  auto src = source_joints.to(torch::kFloat32).unsqueeze(0);              // [1, T, 15, 2]
   auto scaled = ScaleLimbs(src, GroupToLimbFactors(ratio.unsqueeze(0)));  // the hip stays
   auto hip = src.narrow(2, kMidHip, 1);                                   // [1, T, 1, 2]
-  auto start = torch::tensor({target.placement.start_x, target.placement.start_y}).view({1, 1, 1, 2});
+  auto start =
+      torch::tensor({target.placement.start_x, target.placement.start_y}).view({1, 1, 1, 2});
   auto new_hip = start + (hip - hip.narrow(1, 0, 1)) * size_ratio;
   DecodedSequence result;
   result.joints2d = (scaled - hip + new_hip).squeeze(0);
   // 3D: the source's reconstruction in the target's placement, with the target's lengths.
   auto rec = Decode(source.motion, source.body, source.view, target.placement, source.frames);
-  result.joints3d =
-      SetLimbLengths(rec.joints3d.unsqueeze(0),
-                     (target.limb_lengths * target.placement.scale).unsqueeze(0))
-          .squeeze(0);
+  result.joints3d = SetLimbLengths(rec.joints3d.unsqueeze(0),
+                                   (target.limb_lengths * target.placement.scale).unsqueeze(0))
+                        .squeeze(0);
   return result;
 }
 

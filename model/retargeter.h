@@ -60,8 +60,8 @@ struct EncodedSequence {
   // [L, 128], L = ceil(padded frames / 8), time-major (step l's 128 channels contiguous): the
   // serving network's layout, and the service's and the proto's.
   torch::Tensor motion;
-  torch::Tensor body;    // [256]
-  torch::Tensor view;    // [8]
+  torch::Tensor body;  // [256]
+  torch::Tensor view;  // [8]
   Placement placement;
   int64_t frames = 0;  // frames of the input (the decode is cropped to it)
   // Per-limb-group 3D lengths [8] of the network's decoded reconstruction of this sequence
@@ -103,7 +103,8 @@ class Retargeter {
   // Only the body and view codes and the placement (what an actor profile keeps), and with
   // with_limb_lengths the limb lengths and the lift geometry (costs a motion encode and a
   // decode).
-  EncodedSequence EncodeStructure(const torch::Tensor& joints, bool with_limb_lengths = false) const;
+  EncodedSequence EncodeStructure(const torch::Tensor& joints,
+                                  bool with_limb_lengths = false) const;
 
   // Encode(sequence, /*with_structure=*/true, /*with_limb_lengths=*/true) of each sequence, the
   // network's passes shared by the sequences on the fast path that fit one pass
@@ -172,6 +173,10 @@ class Retargeter {
   static void SetLiftGeometry(const torch::Tensor& joints, const torch::Tensor& recon3d,
                               EncodedSequence* e);
 
+  // Encode and EncodeStructure: the codes asked for (the motion code, the body and view codes),
+  // and the lift geometry (which needs both).
+  EncodedSequence EncodeParts(const torch::Tensor& joints, bool motion, bool structure,
+                              bool lift) const;
   // The fast path (options_.fast_path): the motion code and/or the body and view codes of
   // joints [T, 15, 2] pixels, and the placement, into *out.
   void EncodeFast(const torch::Tensor& joints, EncodedSequence* out, bool motion,

@@ -8,26 +8,23 @@
 #include <vector>
 
 #include "model/skeleton.h"
+#include "render/openpose_drawing.h"
 
 namespace transmomo::render {
 
-const std::array<cv::Vec3b, kPoseJoints> kEdnJointColours = {{
-    {255, 0, 85},
-    {255, 0, 0},
-    {255, 85, 0},
-    {255, 170, 0},
-    {255, 255, 0},
-    {170, 255, 0},
-    {85, 255, 0},
-    {0, 255, 0},
-    {255, 0, 0},
-    {0, 255, 85},
-    {0, 255, 170},
-    {0, 255, 255},
-    {0, 170, 255},
-    {0, 85, 255},
-    {0, 0, 255},
-}};
+// EDN's code writes its triples with the numbers of OpenPose's 18-colour palette
+// (kOpenPoseColoursRgb): joint j has entry kEdnPaletteEntry[j] (the neck's and the mid-hip's
+// colour is the same).
+constexpr std::array<int, kPoseJoints> kEdnPaletteEntry = {17, 0, 1, 2, 3,  4,  5, 6,
+                                                           0,  7, 8, 9, 10, 11, 12};
+const std::array<cv::Vec3b, kPoseJoints> kEdnJointColours = [] {
+  std::array<cv::Vec3b, kPoseJoints> c;
+  for (int j = 0; j < kPoseJoints; ++j) {
+    const std::array<uint8_t, 3>& rgb = kOpenPoseColoursRgb[kEdnPaletteEntry[j]];
+    c[j] = cv::Vec3b(rgb[0], rgb[1], rgb[2]);
+  }
+  return c;
+}();
 
 const std::array<std::pair<int, int>, 14> kEdnLimbs = {{
     {0, 1},

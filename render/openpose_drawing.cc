@@ -8,27 +8,6 @@
 
 namespace transmomo::render {
 
-const std::array<cv::Vec3b, kOpenPoseBodyPoints> kOpenPoseColoursRgb = {{
-    {255, 0, 0},
-    {255, 85, 0},
-    {255, 170, 0},
-    {255, 255, 0},
-    {170, 255, 0},
-    {85, 255, 0},
-    {0, 255, 0},
-    {0, 255, 85},
-    {0, 255, 170},
-    {0, 255, 255},
-    {0, 170, 255},
-    {0, 85, 255},
-    {0, 0, 255},
-    {85, 0, 255},
-    {170, 0, 255},
-    {255, 0, 255},
-    {255, 0, 170},
-    {255, 0, 85},
-}};
-
 const std::array<std::pair<int, int>, kOpenPoseLimbs> kOpenPoseLimbPairs = {{
     {1, 2},    // neck - right shoulder
     {1, 5},    // neck - left shoulder
@@ -106,27 +85,19 @@ cv::Scalar HandEdgeColour(int edge) {
   const double h6 = h * 6.0;
   const int i = static_cast<int>(h6);
   const double f = h6 - i;
-  const double v = 1.0, p = 0.0, q = 1.0 - f, t = 1.0 - (1.0 - f);
-  double r = v, g = t, b = p;
-  switch (i % 6) {
-    case 1:
-      r = q, g = v, b = p;
-      break;
-    case 2:
-      r = p, g = v, b = t;
-      break;
-    case 3:
-      r = p, g = q, b = v;
-      break;
-    case 4:
-      r = t, g = p, b = v;
-      break;
-    case 5:
-      r = v, g = p, b = q;
-      break;
-    default:
-      break;
-  }
+  // colorsys's six sectors: which of v, p, q, t each of r, g, b is.
+  const std::array<double, 4> vpqt = {1.0, 0.0, 1.0 - f, 1.0 - (1.0 - f)};
+  constexpr int kV = 0, kP = 1, kQ = 2, kT = 3;
+  static constexpr std::array<std::array<int, 3>, 6> kSectors = {{
+      {kV, kT, kP},
+      {kQ, kV, kP},
+      {kP, kV, kT},
+      {kP, kQ, kV},
+      {kT, kP, kV},
+      {kV, kP, kQ},
+  }};
+  const std::array<int, 3>& sector = kSectors[i % 6];
+  const double r = vpqt[sector[0]], g = vpqt[sector[1]], b = vpqt[sector[2]];
   return Bgr(r * 255, g * 255, b * 255);
 }
 
@@ -134,7 +105,7 @@ const Palette& Colours() {
   static const Palette palette = [] {
     Palette p;
     for (int k = 0; k < kOpenPoseBodyPoints; ++k) {
-      const cv::Vec3b& c = kOpenPoseColoursRgb[k];
+      const std::array<uint8_t, 3>& c = kOpenPoseColoursRgb[k];
       p.joint[k] = Bgr(c[0], c[1], c[2]);
       // [int(float(c) * 0.6) for c in color]: truncated per channel.
       const auto dim = [](uint8_t v) {

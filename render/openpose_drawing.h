@@ -41,6 +41,7 @@
 #define TRANSMOMO_RENDER_OPENPOSE_DRAWING_H_
 
 #include <array>
+#include <cstdint>
 #include <opencv2/core.hpp>
 #include <utility>
 #include <vector>
@@ -56,7 +57,27 @@ inline constexpr int kOpenPoseHandEdges = 20;
 inline constexpr float kOpenPoseMinConfidence = 0.05f;
 
 // The Python's `colors`, as RGB (the order of the PNG); joint k and limb k use colour k.
-extern const std::array<cv::Vec3b, kOpenPoseBodyPoints> kOpenPoseColoursRgb;
+// (constexpr: tables of other files are made from it during static initialization)
+inline constexpr std::array<std::array<uint8_t, 3>, kOpenPoseBodyPoints> kOpenPoseColoursRgb = {{
+    {255, 0, 0},
+    {255, 85, 0},
+    {255, 170, 0},
+    {255, 255, 0},
+    {170, 255, 0},
+    {85, 255, 0},
+    {0, 255, 0},
+    {0, 255, 85},
+    {0, 255, 170},
+    {0, 255, 255},
+    {0, 170, 255},
+    {0, 85, 255},
+    {0, 0, 255},
+    {85, 0, 255},
+    {170, 0, 255},
+    {255, 0, 255},
+    {255, 0, 170},
+    {255, 0, 85},
+}};
 // The 17 drawn limbs, 0-based body points (limbSeq is 1-based in the Python).
 extern const std::array<std::pair<int, int>, kOpenPoseLimbs> kOpenPoseLimbPairs;
 // The 20 hand edges, 0-based hand points.

@@ -8,6 +8,7 @@
 
 #include "absl/strings/ascii.h"
 #include "absl/strings/str_cat.h"
+#include "formats/file_io.h"
 
 namespace transmomo::render {
 namespace fs = std::filesystem;
@@ -93,14 +94,7 @@ absl::Status VideoFileWriter::Finish() {
   if (finished_) return absl::FailedPreconditionError("video already finished");
   if (frames_ == 0) return absl::FailedPreconditionError(absl::StrCat(path_, ": no frames"));
   writer_.release();
-  std::error_code ec;
-  fs::rename(temp_path_, path_, ec);
-  if (ec) {
-    std::error_code ignored;
-    fs::remove(temp_path_, ignored);
-    return absl::UnavailableError(
-        absl::StrCat("cannot move the video to ", path_, ": ", ec.message()));
-  }
+  if (auto s = formats::MoveIntoPlace(temp_path_, path_); !s.ok()) return s;
   finished_ = true;
   return absl::OkStatus();
 }

@@ -28,25 +28,24 @@ namespace {
 
 using Rgb = std::array<int, 3>;
 
-// draw_bodypose's `colors`, RGB as the PNG holds them.
-constexpr std::array<Rgb, 18> kColours = {{{255, 0, 0},
-                                           {255, 85, 0},
-                                           {255, 170, 0},
-                                           {255, 255, 0},
-                                           {170, 255, 0},
-                                           {85, 255, 0},
-                                           {0, 255, 0},
-                                           {0, 255, 85},
-                                           {0, 255, 170},
-                                           {0, 255, 255},
-                                           {0, 170, 255},
-                                           {0, 85, 255},
-                                           {0, 0, 255},
-                                           {85, 0, 255},
-                                           {170, 0, 255},
-                                           {255, 0, 255},
-                                           {255, 0, 170},
-                                           {255, 0, 85}}};
+// draw_bodypose's `colors`, RGB as the PNG holds them: the hue wheel in 18 steps of 20 degrees
+// at full saturation and value (so every channel is 0, 85, 170 or 255), computed here with the
+// closed form of HSV to RGB, f(n) = 1 - max(0, min(k, 4 - k, 1)) with k = (n + H / 60) mod 6, for
+// an expectation independent of the drawing's table.
+Rgb PaletteColour(int k) {
+  const double h6 = k * 20.0 / 60.0;
+  auto channel = [h6](double n) {
+    const double x = std::fmod(n + h6, 6.0);
+    return static_cast<int>(std::lround(255 * (1 - std::max(0.0, std::min({x, 4 - x, 1.0})))));
+  };
+  return {channel(5), channel(3), channel(1)};
+}
+
+const std::array<Rgb, 18> kColours = [] {
+  std::array<Rgb, 18> c;
+  for (int k = 0; k < 18; ++k) c[k] = PaletteColour(k);
+  return c;
+}();
 
 // draw_bodypose's `limbSeq`, 1-based as in the Python (only these 17 are drawn).
 constexpr std::array<std::pair<int, int>, 17> kLimbSeq = {{{2, 3},
