@@ -11,8 +11,6 @@ namespace transmomo::pose {
 namespace {
 
 using formats::BodyParts;
-using formats::IsMissing;
-using formats::kFootPoints;
 using formats::kHandPoints;
 using formats::kHeadPoints;
 
@@ -48,7 +46,7 @@ void Rebuild(const float* base, const float* child, const float* parent, double 
 const float* PartPoint(const std::vector<float>& part, int n, int64_t t, int i) {
   if (part.empty()) return nullptr;
   const float* p = &part[(t * n + i) * 3];
-  return IsMissing(p[0], p[1], p[2]) ? nullptr : p;
+  return formats::IsMissing(p[0], p[1], p[2]) ? nullptr : p;
 }
 
 // Points [first, first + count) of frame t: each present point kept at its offset from
@@ -159,7 +157,7 @@ AlignedPose MusePoseAlign(const float* source, int64_t frames, const BodyParts& 
       Rebuild(Q(hip), P(knee), P(hip), leg_upper, Q(knee));
       Rebuild(Q(knee), P(ankle), P(knee), leg_lower, Q(ankle));
       if (!source_parts.feet.empty()) {  // 0-2 the left foot, 3-5 the right
-        Follow(source_parts.feet, kFootPoints, t, first, 3, P(ankle), Q(ankle), leg_lower,
+        Follow(source_parts.feet, formats::kFootPoints, t, first, 3, P(ankle), Q(ankle), leg_lower,
                &out.parts.feet);
       }
     }

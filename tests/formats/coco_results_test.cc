@@ -8,12 +8,14 @@
 #include <vector>
 
 #include "tests/formats/body_poses.h"
+#include "tests/formats/test_util.h"
 
 namespace transmomo::formats {
 namespace {
 
 using testing::Coco17;
 using testing::Ours;
+using testing::ReadAs;
 using testing::StandingBody;
 
 nlohmann::json Entry(nlohmann::json image_id, const std::vector<float>& keypoints, double score) {
@@ -29,10 +31,9 @@ TEST(CocoResultsTest, NumericIdsInValueOrderWithTracking) {
   j.push_back(Entry(2, Coco17(StandingBody(500, 10, 0.4f), 0.9f), 0.9));
   j.push_back(Entry(9, Coco17(StandingBody(500, 10, 0.4f), 0.9f), 0.9));
   j.push_back({{"image_id", 9}, {"category_id", 2}, {"keypoints", std::vector<float>(51, 1.f)}});
-  ASSERT_TRUE(LooksLikeCocoResults(j));
-  absl::StatusOr<KeypointClip> clip = ParseCocoResults(j, "results.json", {});
-  ASSERT_TRUE(clip.ok()) << clip.status();
-  EXPECT_EQ(clip->layout, KeypointLayout::kCoco17);
+  const std::optional<KeypointClip> clip = ReadAs(
+      LooksLikeCocoResults(j), ParseCocoResults(j, "results.json", {}), KeypointLayout::kCoco17);
+  ASSERT_TRUE(clip.has_value());
   EXPECT_EQ(clip->frames, 4);
   EXPECT_EQ(clip->multi_person_frames, 2);
   EXPECT_EQ(clip->untracked_frames, 0);

@@ -13,6 +13,7 @@
 #include "formats/body_parts.h"
 #include "formats/coco_results.h"
 #include "tests/formats/body_poses.h"
+#include "tests/formats/test_util.h"
 #include "tests/formats/whole_body_poses.h"
 
 namespace transmomo::formats {
@@ -23,6 +24,7 @@ using testing::Coco17;
 using testing::FaceAt;
 using testing::Feet;
 using testing::HandAt;
+using testing::ReadAs;
 using testing::StandingBody;
 
 // The 133 points of `b` in WholeBody order: body 17, feet 6, face 68, left hand, right hand.
@@ -72,10 +74,9 @@ void ExpectWholeBodyFrame(const KeypointClip& clip, int64_t f, const testing::Bo
 TEST(CocoWholeBodyTest, ReadsTheWholeBodyAsBody25WithHandsAndFace) {
   nlohmann::json j = nlohmann::json::array();
   for (int f = 0; f < 3; ++f) j.push_back(Entry(f, WholeBody(StandingBody(10.f * f, 0)), 0.9f));
-  EXPECT_TRUE(LooksLikeCocoWholeBody(j));
-  absl::StatusOr<KeypointClip> clip = ParseCocoWholeBody(j, "wb.json", {});
-  ASSERT_TRUE(clip.ok()) << clip.status();
-  EXPECT_EQ(clip->layout, KeypointLayout::kBody25);
+  const std::optional<KeypointClip> clip = ReadAs(
+      LooksLikeCocoWholeBody(j), ParseCocoWholeBody(j, "wb.json", {}), KeypointLayout::kBody25);
+  ASSERT_TRUE(clip.has_value());
   EXPECT_EQ(clip->frames, 3);
   EXPECT_EQ(clip->face_points, 68);
   ASSERT_TRUE(ValidateClip(*clip).ok()) << ValidateClip(*clip);
@@ -142,42 +143,30 @@ TEST(CocoWholeBodyTest, VisibilityFlagsAndAbsentParts) {
   EXPECT_FLOAT_EQ(clip->face[5], 0.6f);
 }
 
+// The reader refuses `j` with a message that contains `message`.
+void ExpectRefused(const nlohmann::json& j, const std::string& message) {
+  const absl::StatusOr<KeypointClip> clip = ParseCocoWholeBody(j, "wb.json", {});
+  ASSERT_FALSE(clip.ok()) << "accepted; expected: " << message;
+  EXPECT_NE(clip.status().message().find(message), std::string::npos) << clip.status();
+}
+
 TEST(CocoWholeBodyTest, Errors) {
   std::vector<float> k = WholeBody(StandingBody());
   k.pop_back();
-  absl::StatusOr<KeypointClip> clip =
-      ParseCocoWholeBody(nlohmann::json::array({Entry(0, k, 1)}), "wb.json", {});
-  ASSERT_FALSE(clip.ok());
-  EXPECT_NE(clip.status().message().find("wb.json: entry 0 has 398 keypoint numbers; "
-                                         "COCO-WholeBody needs 399"),
-            std::string::npos)
-      << clip.status();
+  ExpectRefused(nlohmann::json::array({Entry(0, k, 1)}),
+                "wb.json: entry 0 has 398 keypoint numbers; COCO-WholeBody needs 399");
 
   nlohmann::json split = nlohmann::json::array({SplitEntry(0, WholeBody(StandingBody()), 1)});
   split[0].erase("lefthand_kpts");
-  clip = ParseCocoWholeBody(split, "wb.json", {});
-  ASSERT_FALSE(clip.ok());
-  EXPECT_NE(clip.status().message().find("entry 0 has 51 keypoint numbers (the body) but no "
-                                         "lefthand_kpts array"),
-            std::string::npos)
-      << clip.status();
+  ExpectRefused(split, "entry 0 has 51 keypoint numbers (the body) but no lefthand_kpts array");
 
   split = nlohmann::json::array({SplitEntry(0, WholeBody(StandingBody()), 1)});
   split[0]["face_kpts"].erase(0);
-  clip = ParseCocoWholeBody(split, "wb.json", {});
-  ASSERT_FALSE(clip.ok());
-  EXPECT_NE(clip.status().message().find("entry 0: face_kpts has 203 numbers; expected 204"),
-            std::string::npos)
-      << clip.status();
+  ExpectRefused(split, "entry 0: face_kpts has 203 numbers; expected 204");
 
-  nlohmann::json mixed = nlohmann::json::array(
-      {Entry(0, WholeBody(StandingBody()), 1), Entry(1, Coco17(StandingBody()), 1)});
-  clip = ParseCocoWholeBody(mixed, "wb.json", {});
-  ASSERT_FALSE(clip.ok());
-  EXPECT_NE(clip.status().message().find("entry 1 has 51 keypoint numbers (the body) but no "
-                                         "foot_kpts"),
-            std::string::npos)
-      << clip.status();
+  ExpectRefused(nlohmann::json::array(
+                    {Entry(0, WholeBody(StandingBody()), 1), Entry(1, Coco17(StandingBody()), 1)}),
+                "entry 1 has 51 keypoint numbers (the body) but no foot_kpts");
 
   ReadOptions coco17;
   coco17.layout = KeypointLayout::kCoco17;
@@ -186,8 +175,8 @@ TEST(CocoWholeBodyTest, Errors) {
                    .ok());
 
   // The 17-point reader refuses 133 points, saying what they are.
-  clip = ParseCocoResults(nlohmann::json::array({Entry(0, WholeBody(StandingBody()), 1)}), "r.json",
-                          {});
+  const absl::StatusOr<KeypointClip> clip = ParseCocoResults(
+      nlohmann::json::array({Entry(0, WholeBody(StandingBody()), 1)}), "r.json", {});
   ASSERT_FALSE(clip.ok());
   EXPECT_NE(clip.status().message().find("COCO-WholeBody"), std::string::npos) << clip.status();
 }

@@ -7,8 +7,12 @@
 
 #include <nlohmann/json.hpp>
 
+#include "tests/formats/test_util.h"
+
 namespace transmomo::formats {
 namespace {
+
+using testing::ReadAs;
 
 // 33 landmarks; landmark k at (0.01 k + dx, 0.02 k + 0.1), visibility 0.9 (none when < 0).
 nlohmann::json Pose(double dx, double visibility = 0.9) {
@@ -36,10 +40,9 @@ TEST(MediaPipeJsonTest, ObjectWithFramesAndTheFrameShapes) {
       Pose(0.25, -1),                               // no visibility: 1
   });
   const nlohmann::json j = {{"width", 1000}, {"height", 500}, {"fps", 60}, {"frames", frames}};
-  ASSERT_TRUE(LooksLikeMediaPipe(j));
-  absl::StatusOr<KeypointClip> clip = ParseMediaPipeJson(j, "mp.json", {});
-  ASSERT_TRUE(clip.ok()) << clip.status();
-  EXPECT_EQ(clip->layout, KeypointLayout::kMediaPipe33);
+  const std::optional<KeypointClip> clip = ReadAs(
+      LooksLikeMediaPipe(j), ParseMediaPipeJson(j, "mp.json", {}), KeypointLayout::kMediaPipe33);
+  ASSERT_TRUE(clip.has_value());
   EXPECT_EQ(clip->width, 1000);
   EXPECT_EQ(clip->height, 500);
   EXPECT_EQ(clip->fps, 60);

@@ -13,11 +13,8 @@
 namespace transmomo::pose {
 namespace {
 
-using formats::BodyParts;
-
-constexpr int kJoints = formats::kOurJoints;
-
-std::vector<float> Figure(int64_t frames) { return LeaningFigure(frames, 2.0f); }
+// How far the figure leans each frame (LeaningFigure).
+constexpr float kLean = 2.0f;
 
 // n points per frame at `size` around joint `anchor`, point 0 on it.
 std::vector<float> Around(const std::vector<float>& joints, int64_t frames, int anchor, int n,
@@ -45,7 +42,7 @@ void ExpectNear(const std::vector<float>& a, const std::vector<float>& b, const 
 
 TEST(MusePoseRuleTest, TheCalibrationFrameAsTheStillChangesNothing) {
   const int64_t frames = 5;
-  const std::vector<float> walk = Figure(frames);
+  const std::vector<float> walk = LeaningFigure(frames, kLean);
   const BodyParts parts = PartsOf(walk, frames, 12);
   BodyParts still = PartsOf(walk, 1, 12);
   const AlignedPose out = MusePoseAlign(walk.data(), frames, parts, walk.data(), still, 0);
@@ -58,7 +55,7 @@ TEST(MusePoseRuleTest, TheCalibrationFrameAsTheStillChangesNothing) {
 
 TEST(MusePoseRuleTest, HandsTwiceTheSizeScaleByMusePosesHandRatio) {
   const int64_t frames = 3;
-  const std::vector<float> walk = Figure(frames);
+  const std::vector<float> walk = LeaningFigure(frames, kLean);
   const BodyParts parts = PartsOf(walk, frames, 12);
   const BodyParts still = PartsOf(walk, 1, 24);  // same body, hands twice the size
   const AlignedPose out = MusePoseAlign(walk.data(), frames, parts, walk.data(), still, 0);
@@ -77,7 +74,7 @@ TEST(MusePoseRuleTest, HandsTwiceTheSizeScaleByMusePosesHandRatio) {
 
 TEST(MusePoseRuleTest, MissingPointsStayMissing) {
   const int64_t frames = 2;
-  const std::vector<float> walk = Figure(frames);
+  const std::vector<float> walk = LeaningFigure(frames, kLean);
   BodyParts parts = PartsOf(walk, frames, 12);
   for (int k = 0; k < 3; ++k) parts.hand_right[(1 * 21 + 4) * 3 + k] = 0;
   std::vector<float> longer = walk;  // a still with longer forearms moves the hands

@@ -13,11 +13,8 @@
 namespace transmomo::pose {
 namespace {
 
-using formats::BodyParts;
-
-constexpr int kJoints = formats::kOurJoints;
-
-std::vector<float> Figure(int64_t frames) { return LeaningFigure(frames, 0.5f); }
+// How far the figure leans each frame (LeaningFigure).
+constexpr float kLean = 0.5f;
 
 // n points per frame scattered around `anchor` joint of `joints`, confidence 0.9.
 std::vector<float> PointsAround(const std::vector<float>& joints, int64_t frames, int anchor, int n,
@@ -69,7 +66,7 @@ void ExpectMovedBy(const std::vector<float>& in, const std::vector<float>& out, 
 
 TEST(PartTransferTest, ABodyMovedByASimilarityCarriesEveryPartByIt) {
   const int64_t frames = 12;
-  const std::vector<float> source = Figure(frames);
+  const std::vector<float> source = LeaningFigure(frames, kLean);
   const BodyParts parts = PartsOf(source, frames);
   const Similarity m{0.5f, 1.7f, 300, -20};
   std::vector<float> moved = source;
@@ -85,7 +82,7 @@ TEST(PartTransferTest, ABodyMovedByASimilarityCarriesEveryPartByIt) {
 
 TEST(PartTransferTest, AForearmTurnedAloneTurnsItsHandAboutTheWrist) {
   const int64_t frames = 4;
-  const std::vector<float> source = Figure(frames);
+  const std::vector<float> source = LeaningFigure(frames, kLean);
   const BodyParts parts = PartsOf(source, frames);
   std::vector<float> moved = source;
   for (int64_t t = 0; t < frames; ++t) {  // the left wrist a quarter turn about the elbow
@@ -110,7 +107,7 @@ TEST(PartTransferTest, AForearmTurnedAloneTurnsItsHandAboutTheWrist) {
 
 TEST(PartTransferTest, TheTargetsOwnHandSizeSetsTheHandsScale) {
   const int64_t frames = 6;
-  const std::vector<float> source = Figure(frames);
+  const std::vector<float> source = LeaningFigure(frames, kLean);
   const BodyParts parts = PartsOf(source, frames);
   const float source_hand = HandSize(parts);
   ASSERT_GT(source_hand, 5);
@@ -126,7 +123,7 @@ TEST(PartTransferTest, TheTargetsOwnHandSizeSetsTheHandsScale) {
 
 TEST(PartTransferTest, MissingPointsStayMissingAndAreNeverInvented) {
   const int64_t frames = 3;
-  const std::vector<float> source = Figure(frames);
+  const std::vector<float> source = LeaningFigure(frames, kLean);
   BodyParts parts = PartsOf(source, frames);
   for (int k = 0; k < 3; ++k) parts.hand_left[(1 * 21 + 8) * 3 + k] = 0;  // frame 1, index tip
   for (size_t i = 0; i < 21 * 3; ++i) parts.hand_left[2 * 63 + i] = 0;    // frame 2: no hand

@@ -11,9 +11,11 @@
 
 namespace transmomo::pose {
 
+using formats::BodyParts;
+inline constexpr int kJoints = formats::kOurJoints;
+
 // [frames, 15, 2]: frame t leans `lean` * t pixels per 100 px of height above the hips.
 inline std::vector<float> LeaningFigure(int64_t frames, float lean) {
-  constexpr int kJoints = formats::kOurJoints;
   const float base[kJoints][2] = {{100, 40}, {100, 70},  {80, 72},   {72, 100},  {70, 128},
                                   {120, 72}, {128, 100}, {130, 128}, {100, 140}, {90, 140},
                                   {88, 180}, {86, 220},  {110, 140}, {112, 180}, {114, 220}};
@@ -33,7 +35,6 @@ inline std::vector<float> LeaningFigure(int64_t frames, float lean) {
 template <typename Radius>
 std::vector<float> PointsAround(const std::vector<float>& joints, int64_t frames, int anchor, int n,
                                 float step, float confidence, Radius radius) {
-  constexpr int kJoints = formats::kOurJoints;
   std::vector<float> out;
   for (int64_t t = 0; t < frames; ++t) {
     const float ax = joints[(t * kJoints + anchor) * 2];
