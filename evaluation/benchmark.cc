@@ -4,8 +4,10 @@
 #include <algorithm>
 #include <cmath>
 #include <random>
+#include <utility>
 
 #include "absl/strings/str_cat.h"
+#include "absl/strings/str_join.h"
 #include "evaluation/baselines.h"
 #include "evaluation/still_rules.h"
 #include "mocap/clip_loader.h"
@@ -23,25 +25,30 @@ torch::Tensor ProjectAtYaw(const torch::Tensor& positions, double yaw) {
   return out;
 }
 
+namespace {
+
+constexpr std::pair<Protocol, absl::string_view> kProtocolNames[] = {
+    {Protocol::kSourceView, "source-view"},
+    {Protocol::kTargetView, "target-view"},
+    {Protocol::kNovelView, "novel-view"},
+    {Protocol::kReferenceStill, "reference-still"},
+};
+
+}  // namespace
+
 absl::StatusOr<Protocol> ParseProtocol(const std::string& name) {
-  if (name == "source-view") return Protocol::kSourceView;
-  if (name == "target-view") return Protocol::kTargetView;
-  if (name == "novel-view") return Protocol::kNovelView;
-  if (name == "reference-still") return Protocol::kReferenceStill;
-  return absl::InvalidArgumentError(absl::StrCat(
-      "unknown protocol '", name, "' (source-view, target-view, novel-view, reference-still)"));
+  std::vector<std::string> names;
+  for (const auto& [p, n] : kProtocolNames) {
+    if (name == n) return p;
+    names.emplace_back(n);
+  }
+  return absl::InvalidArgumentError(
+      absl::StrCat("unknown protocol '", name, "' (", absl::StrJoin(names, ", "), ")"));
 }
 
 std::string ProtocolName(Protocol protocol) {
-  switch (protocol) {
-    case Protocol::kSourceView:
-      return "source-view";
-    case Protocol::kTargetView:
-      return "target-view";
-    case Protocol::kNovelView:
-      return "novel-view";
-    case Protocol::kReferenceStill:
-      return "reference-still";
+  for (const auto& [p, n] : kProtocolNames) {
+    if (p == protocol) return std::string(n);
   }
   return "?";
 }

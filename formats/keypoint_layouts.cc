@@ -40,74 +40,57 @@ constexpr Table kMediaPipe33 = {{{0},
                                  {25},
                                  {27}}};
 
-const Table& TableOf(KeypointLayout layout) {
-  switch (layout) {
-    case KeypointLayout::kBody25B:
-      return kBody25B;
-    case KeypointLayout::kCoco18:
-      return kCoco18;
-    case KeypointLayout::kCoco17:
-      return kCoco17;
-    case KeypointLayout::kMediaPipe33:
-      return kMediaPipe33;
-    case KeypointLayout::kTransmomo15:
-    case KeypointLayout::kBody25:
-      break;
+// Each layout: its name (as --layout and our JSON spell it), its joint count, and where our
+// joints are in it.
+struct LayoutInfo {
+  KeypointLayout layout;
+  const char* name;
+  int joints;
+  const Table* table;
+};
+constexpr LayoutInfo kLayouts[] = {
+    {KeypointLayout::kTransmomo15, "transmomo15", 15, &kIdentity},
+    {KeypointLayout::kBody25, "body25", 25, &kIdentity},
+    {KeypointLayout::kBody25B, "body25b", 25, &kBody25B},
+    {KeypointLayout::kCoco18, "coco18", 18, &kCoco18},
+    {KeypointLayout::kCoco17, "coco17", 17, &kCoco17},
+    {KeypointLayout::kMediaPipe33, "mediapipe33", 33, &kMediaPipe33},
+};
+
+const LayoutInfo* InfoOf(KeypointLayout layout) {
+  for (const LayoutInfo& info : kLayouts) {
+    if (info.layout == layout) return &info;
   }
-  return kIdentity;
+  return nullptr;
 }
 
-constexpr KeypointLayout kAllLayouts[] = {
-    KeypointLayout::kTransmomo15, KeypointLayout::kBody25, KeypointLayout::kBody25B,
-    KeypointLayout::kCoco18,      KeypointLayout::kCoco17, KeypointLayout::kMediaPipe33};
+const Table& TableOf(KeypointLayout layout) {
+  const LayoutInfo* info = InfoOf(layout);
+  return info != nullptr ? *info->table : kIdentity;
+}
 
 bool MissingPoint(const float* p) { return IsMissing(p[0], p[1], p[2]); }
 
 }  // namespace
 
 int JointCount(KeypointLayout layout) {
-  switch (layout) {
-    case KeypointLayout::kTransmomo15:
-      return 15;
-    case KeypointLayout::kBody25:
-    case KeypointLayout::kBody25B:
-      return 25;
-    case KeypointLayout::kCoco18:
-      return 18;
-    case KeypointLayout::kCoco17:
-      return 17;
-    case KeypointLayout::kMediaPipe33:
-      return 33;
-  }
-  return 0;
+  const LayoutInfo* info = InfoOf(layout);
+  return info != nullptr ? info->joints : 0;
 }
 
 const char* LayoutName(KeypointLayout layout) {
-  switch (layout) {
-    case KeypointLayout::kTransmomo15:
-      return "transmomo15";
-    case KeypointLayout::kBody25:
-      return "body25";
-    case KeypointLayout::kBody25B:
-      return "body25b";
-    case KeypointLayout::kCoco18:
-      return "coco18";
-    case KeypointLayout::kCoco17:
-      return "coco17";
-    case KeypointLayout::kMediaPipe33:
-      return "mediapipe33";
-  }
-  return "";
+  const LayoutInfo* info = InfoOf(layout);
+  return info != nullptr ? info->name : "";
 }
 
 std::optional<KeypointLayout> LayoutFromName(std::string_view name) {
-  for (KeypointLayout layout : kAllLayouts) {
-    const std::string_view canonical = LayoutName(layout);
+  for (const LayoutInfo& info : kLayouts) {
+    const std::string_view canonical = info.name;
     if (canonical.size() == name.size() &&
         std::equal(name.begin(), name.end(), canonical.begin(), [](char x, char y) {
           return std::tolower(static_cast<unsigned char>(x)) == y;
         })) {
-      return layout;
+      return info.layout;
     }
   }
   return std::nullopt;

@@ -20,13 +20,15 @@
 namespace transmomo::mocap {
 namespace {
 
+// Each channel and its name as BVH files write it (they are read in any case).
+constexpr std::pair<BvhChannel, absl::string_view> kChannelNames[] = {
+    {BvhChannel::kXposition, "Xposition"}, {BvhChannel::kYposition, "Yposition"},
+    {BvhChannel::kZposition, "Zposition"}, {BvhChannel::kXrotation, "Xrotation"},
+    {BvhChannel::kYrotation, "Yrotation"}, {BvhChannel::kZrotation, "Zrotation"},
+};
+
 std::optional<BvhChannel> ChannelFromName(absl::string_view name) {
-  static constexpr std::pair<absl::string_view, BvhChannel> kNames[] = {
-      {"xposition", BvhChannel::kXposition}, {"yposition", BvhChannel::kYposition},
-      {"zposition", BvhChannel::kZposition}, {"xrotation", BvhChannel::kXrotation},
-      {"yrotation", BvhChannel::kYrotation}, {"zrotation", BvhChannel::kZrotation},
-  };
-  for (const auto& [n, c] : kNames) {
+  for (const auto& [c, n] : kChannelNames) {
     if (absl::EqualsIgnoreCase(name, n)) return c;
   }
   return std::nullopt;
@@ -334,19 +336,8 @@ struct JointChannels {
 }  // namespace
 
 absl::string_view BvhChannelName(BvhChannel channel) {
-  switch (channel) {
-    case BvhChannel::kXposition:
-      return "Xposition";
-    case BvhChannel::kYposition:
-      return "Yposition";
-    case BvhChannel::kZposition:
-      return "Zposition";
-    case BvhChannel::kXrotation:
-      return "Xrotation";
-    case BvhChannel::kYrotation:
-      return "Yrotation";
-    case BvhChannel::kZrotation:
-      return "Zrotation";
+  for (const auto& [c, n] : kChannelNames) {
+    if (c == channel) return n;
   }
   return "?";
 }

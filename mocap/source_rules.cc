@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <utility>
 #include <vector>
 
 #include "absl/strings/ascii.h"
@@ -36,19 +37,15 @@ constexpr double kCmuMetersPerUnit = 0.0254 / 0.45;
 }  // namespace
 
 absl::string_view FamilyName(SkeletonFamily family) {
-  switch (family) {
-    case SkeletonFamily::kAcclaimAsf:
-      return "acclaim_asf";
-    case SkeletonFamily::kCgspeedMotionBuilder:
-      return "cgspeed_motionbuilder";
-    case SkeletonFamily::kCmuDaz:
-      return "cmu_daz";
-    case SkeletonFamily::kCharacterCreator:
-      return "character_creator";
-    case SkeletonFamily::kBandaiNamco:
-      return "bandai_namco";
-    case SkeletonFamily::kUnknown:
-      break;
+  static constexpr std::pair<SkeletonFamily, absl::string_view> kNames[] = {
+      {SkeletonFamily::kAcclaimAsf, "acclaim_asf"},
+      {SkeletonFamily::kCgspeedMotionBuilder, "cgspeed_motionbuilder"},
+      {SkeletonFamily::kCmuDaz, "cmu_daz"},
+      {SkeletonFamily::kCharacterCreator, "character_creator"},
+      {SkeletonFamily::kBandaiNamco, "bandai_namco"},
+  };
+  for (const auto& [f, name] : kNames) {
+    if (f == family) return name;
   }
   return "unknown";
 }
