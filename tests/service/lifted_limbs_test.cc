@@ -74,6 +74,13 @@ class LiftedLimbsTest : public FreshServerTest {
   grpc::Status Retarget(const v1::RetargetRequest& req, v1::RetargetResponse* resp) {
     return Call(stub_.get(), &Stub::Retarget, req, resp);
   }
+  // `req` is refused with FAILED_PRECONDITION and exactly `message`.
+  void ExpectRefused(const v1::RetargetRequest& req, const std::string& message) {
+    v1::RetargetResponse resp;
+    const grpc::Status s = Retarget(req, &resp);
+    EXPECT_EQ(s.error_code(), grpc::FAILED_PRECONDITION) << s.error_message();
+    EXPECT_EQ(s.error_message(), message);
+  }
   static v1::RetargetRequest Lifted(const v1::KeypointSequence& source) {
     v1::RetargetRequest req;
     *req.mutable_source() = source;
@@ -262,12 +269,10 @@ TEST_F(LiftedLimbsTest, ActorStoredBeforeTheLiftGeometryFallsBackOrNeedsCreating
   ASSERT_TRUE(Retarget(req, &resp).ok());
   EXPECT_EQ(resp.method(), v1::RETARGET_METHOD_DECODER);
   req.set_method(v1::RETARGET_METHOD_LIFTED_3D);
-  grpc::Status s = Retarget(req, &resp);
-  EXPECT_EQ(s.error_code(), grpc::FAILED_PRECONDITION) << s.error_message();
-  EXPECT_EQ(s.error_message(),
-            "actor_id: actor \"veteran\" was created by an older server without its lift "
-            "geometry; create it again (CreateActor with overwrite) to retarget onto it with "
-            "RETARGET_METHOD_LIFTED_3D");
+  ExpectRefused(req,
+                "actor_id: actor \"veteran\" was created by an older server without its lift "
+                "geometry; create it again (CreateActor with overwrite) to retarget onto it with "
+                "RETARGET_METHOD_LIFTED_3D");
 }
 
 // A target whose network-decoded upper arms are twice and thighs 1.5 times the source's (its
@@ -406,26 +411,24 @@ TEST_F(LiftedLimbsTest, ActorStoredBeforeLimbLengthsNeedsCreatingAgain) {
 
   v1::RetargetRequest req = Lifted(MakeSequence(Fig::kDancer, 32));
   req.set_actor_id("veteran");
-  v1::RetargetResponse resp;
-  grpc::Status s = Retarget(req, &resp);
-  EXPECT_EQ(s.error_code(), grpc::FAILED_PRECONDITION) << s.error_message();
-  EXPECT_EQ(s.error_message(),
-            "actor_id: actor \"veteran\" was created by an older server without limb lengths; "
-            "create it again (CreateActor with overwrite) to retarget onto it with "
-            "RETARGET_METHOD_LIFTED_LIMBS");
+  ExpectRefused(req,
+                "actor_id: actor \"veteran\" was created by an older server without limb "
+                "lengths; create it again (CreateActor with overwrite) to retarget onto it with "
+                "RETARGET_METHOD_LIFTED_LIMBS");
   // The same through RenderView, with its field prefix.
   v1::RenderViewRequest render;
   *render.mutable_retarget() = req;
   render.set_width(64);
   render.set_height(48);
   std::vector<v1::RenderViewResponse> frames;
-  s = Render(render, &frames);
+  grpc::Status s = Render(render, &frames);
   EXPECT_EQ(s.error_code(), grpc::FAILED_PRECONDITION) << s.error_message();
   EXPECT_EQ(s.error_message().rfind("retarget.actor_id: actor \"veteran\"", 0), 0u)
       << s.error_message();
   EXPECT_TRUE(frames.empty());
 
   req.set_method(v1::RETARGET_METHOD_DECODER);
+  v1::RetargetResponse resp;
   EXPECT_TRUE(Retarget(req, &resp).ok());
 
   v1::CreateActorResponse created;

@@ -90,15 +90,23 @@ float ForearmLength(const v1::KeypointSequence& seq) {
   return pose::RobustLength(std::move(lengths));
 }
 
-class WholeBodyTest : public SharedServerTest {};
+class WholeBodyTest : public SharedServerTest {
+ protected:
+  // Retarget of `source` onto the inline `target`.
+  grpc::Status RetargetOnto(const v1::KeypointSequence& source, const v1::KeypointSequence& target,
+                            v1::RetargetResponse* resp) {
+    v1::RetargetRequest req;
+    *req.mutable_source() = source;
+    *req.mutable_target_sequence() = target;
+    return Call(server_->stub().get(), &v1::Retargeter::Stub::Retarget, req, resp);
+  }
+};
 
 TEST_F(WholeBodyTest, HandsAndFaceTravelWithTheRetargetedBody) {
-  auto stub = server_->stub();
-  v1::RetargetRequest req;
-  *req.mutable_source() = WithHandsAndFace(MakeSequence(Figure::kDancer, 40), 20);
-  *req.mutable_target_sequence() = MakeSequence(Figure::kWalker, 40);
   v1::RetargetResponse resp;
-  ASSERT_TRUE(Call(stub.get(), &v1::Retargeter::Stub::Retarget, req, &resp).ok());
+  ASSERT_TRUE(RetargetOnto(WithHandsAndFace(MakeSequence(Figure::kDancer, 40), 20),
+                           MakeSequence(Figure::kWalker, 40), &resp)
+                  .ok());
   ASSERT_TRUE(resp.has_whole_body());
   const v1::KeypointSequence& body = resp.whole_body();
   EXPECT_EQ(body.layout(), v1::JOINT_LAYOUT_BODY25);
@@ -132,12 +140,10 @@ TEST_F(WholeBodyTest, HandsAndFaceTravelWithTheRetargetedBody) {
 }
 
 TEST_F(WholeBodyTest, ASourceWithoutPartsGetsNoWholeBody) {
-  auto stub = server_->stub();
-  v1::RetargetRequest req;
-  *req.mutable_source() = MakeSequence(Figure::kDancer, 24);
-  *req.mutable_target_sequence() = MakeSequence(Figure::kWalker, 24);
   v1::RetargetResponse resp;
-  ASSERT_TRUE(Call(stub.get(), &v1::Retargeter::Stub::Retarget, req, &resp).ok());
+  ASSERT_TRUE(
+      RetargetOnto(MakeSequence(Figure::kDancer, 24), MakeSequence(Figure::kWalker, 24), &resp)
+          .ok());
   EXPECT_FALSE(resp.has_whole_body());
 }
 
