@@ -180,7 +180,8 @@ absl::StatusOr<ActorProfile> ActorLibrary::LoadUsable(const std::string& tenant,
 absl::StatusOr<ActorProfile> ActorLibrary::Reencode(ActorProfile p, const std::string& store_id,
                                                     const std::string& id,
                                                     const std::string& field) const {
-  const std::string from = p.model_version;
+  const StoredVersion read{p.model_version, p.created_unix_ms};
+  const std::string& from = read.model_version;
   PreparedClip clip;
   auto xy = UnpackKeypoints(p.keypoints, &clip.frames);
   if (!xy.ok()) {
@@ -205,15 +206,21 @@ absl::StatusOr<ActorProfile> ActorLibrary::Reencode(ActorProfile p, const std::s
   CopyBody(*codes, &p);
   p.model_version = model_version_;
   p.id = store_id;
-  const absl::Status stored = store_->Put(p, /*overwrite=*/true, nullptr);
+  // Only over the profile it was made from: one re-created or deleted meanwhile (by its owner,
+  // on any replica) stays as it is; this call is still served from what it read.
+  const absl::Status stored = store_->Replace(p, read);
   p.id = id;  // the caller's name for it from here
-  if (auto s = stored; !s.ok()) {
-    spdlog::warn("actor profile {}: made again for model {} but not stored: {}", store_id,
-                 model_version_, s.ToString());
-  }
   reencoded_.fetch_add(1);
-  spdlog::info("actor profile {} made again from its keypoints: model {} -> {}", store_id, from,
-               model_version_);
+  if (stored.ok()) {
+    spdlog::info("actor profile {} made again from its keypoints: model {} -> {}", store_id, from,
+                 model_version_);
+  } else if (absl::IsAborted(stored)) {
+    spdlog::info("actor profile {} made again for model {} but not stored: {}", store_id,
+                 model_version_, std::string(stored.message()));
+  } else {
+    spdlog::warn("actor profile {}: made again for model {} but not stored: {}", store_id,
+                 model_version_, stored.ToString());
+  }
   if (auto s = CheckStoredProfile(p, field); !s.ok()) return s;
   return p;
 }

@@ -60,9 +60,10 @@ class ActorLibrary {
   // The profile of a retarget target (`field` names it in errors). A profile made by another
   // model version, or without the lifted methods' limb lengths and lift geometry, is made
   // again from its stored keypoints with the Reencoder (logged, counted in reencoded()) and
-  // stored so (a failed store is logged; the call is served). FAILED_PRECONDITION when
-  // another model version made it and it cannot be made again (no keypoints: stored by an
-  // older server; no Reencoder); DATA_LOSS when it is damaged.
+  // stored so, over the very profile it was made from (ProfileStore::Replace: one re-created
+  // or deleted meanwhile stays as it is; a failed store is logged; the call is served).
+  // FAILED_PRECONDITION when another model version made it and it cannot be made again (no
+  // keypoints: stored by an older server; no Reencoder); DATA_LOSS when it is damaged.
   absl::StatusOr<ActorProfile> LoadUsable(const std::string& tenant, const std::string& id,
                                           const std::string& field) const;
   absl::Status Delete(const std::string& tenant, const std::string& id);

@@ -19,13 +19,14 @@ absl::StatusOr<RenderPoses> PosesToDraw(const Engine& engine, const PreparedClip
                                         const CallContext& call) {
   RenderPoses out;
   const PreparedClip& source = sequence != nullptr ? *sequence : plan->source;
-  float target_hand_size = pose::HandSize(source.parts);  // a clip keeps its own hands
+  float target_hand_size = 0;  // the hand size the parts are scaled to
   std::vector<float> joints3d;
   double base_yaw = 0;
   float yaw_axis_x = 0;
   int64_t frames = 0;
   if (sequence != nullptr) {
     frames = sequence->frames;
+    target_hand_size = pose::HandSize(sequence->parts);  // a clip keeps its own hands
     out.fps = sequence->fps;
     out.filled_points = sequence->filled_points;
     if (yaws.empty()) {

@@ -56,6 +56,17 @@ class CachedProfileStore : public ProfileStore {
     }
     return s;
   }
+  absl::Status Replace(const ActorProfile& profile, const StoredVersion& expected) override {
+    absl::WriterMutexLock write_lock(&rw_);
+    const absl::Time written_at = clock_();
+    auto s = backing_->Replace(profile, expected);
+    if (s.ok()) {
+      Remember(profile, written_at);
+    } else {
+      Forget(profile.id);  // ABORTED: the cached copy may be the one that changed
+    }
+    return s;
+  }
   absl::Status Delete(absl::string_view id) override {
     absl::WriterMutexLock write_lock(&rw_);
     auto s = backing_->Delete(id);

@@ -4,6 +4,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/synchronization/mutex.h"
 #include "server/store/profile_store.h"
+#include "server/store/stored_version.h"
 
 namespace transmomo::server {
 namespace {
@@ -26,6 +27,13 @@ class MemoryProfileStore : public ProfileStore {
     }
     profiles_[profile.id] = profile;
     if (replaced != nullptr) *replaced = exists;
+    return absl::OkStatus();
+  }
+  absl::Status Replace(const ActorProfile& profile, const StoredVersion& expected) override {
+    absl::MutexLock lock(&mu_);
+    auto it = profiles_.find(profile.id);
+    if (it == profiles_.end() || !IsVersion(it->second, expected)) return Changed(profile.id);
+    it->second = profile;
     return absl::OkStatus();
   }
   absl::Status Delete(absl::string_view id) override {

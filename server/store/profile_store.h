@@ -29,6 +29,12 @@ struct ProfileCacheStats {
   int64_t evictions = 0;  // entries dropped to stay within the capacity
 };
 
+// The stored profile a conditional write (ProfileStore::Replace) expects to find under its id.
+struct StoredVersion {
+  std::string model_version;
+  int64_t created_unix_ms = 0;
+};
+
 class ProfileStore {
  public:
   virtual ~ProfileStore() = default;
@@ -38,6 +44,11 @@ class ProfileStore {
   // Stores the profile under profile.id. ALREADY_EXISTS if the id exists and !overwrite.
   // *replaced (optional) tells whether an existing profile was overwritten.
   virtual absl::Status Put(const ActorProfile& profile, bool overwrite, bool* replaced) = 0;
+  // Stores `profile` over the one under profile.id only while that one is still `expected` (the
+  // same model version and creation time), atomically against every other write (from any
+  // replica): ABORTED, with nothing written, when the profile was re-created or deleted since it
+  // was read. For writes made from a profile read earlier, such as a re-encode for a new model.
+  virtual absl::Status Replace(const ActorProfile& profile, const StoredVersion& expected) = 0;
   // NOT_FOUND for an unknown id.
   virtual absl::Status Delete(absl::string_view id) = 0;
   // Up to `limit` profiles with ids strictly after `after_id` (byte order), ascending.

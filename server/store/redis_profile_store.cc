@@ -23,6 +23,7 @@
 #include "absl/time/time.h"
 #include "server/store/profile_codec.h"
 #include "server/store/profile_store.h"
+#include "server/store/stored_version.h"
 
 namespace transmomo::server {
 namespace {
@@ -37,6 +38,21 @@ if existed == 1 and ARGV[2] ~= '1' then return -1 end
 redis.call('ZADD', KEYS[2], 0, ARGV[3])
 redis.call('SET', KEYS[1], ARGV[1])
 return existed
+)lua";
+
+// KEYS[1] profile key; ARGV[1] value, ARGV[2] the model version and ARGV[3] the creation time
+// (ms) the stored value must still have. 1: replaced; 0: refused (gone, re-created, or not a
+// profile), nothing written. The index needs no change: the id is already in it.
+constexpr char kReplaceScript[] = R"lua(
+local old = redis.call('GET', KEYS[1])
+if not old then return 0 end
+local ok, p = pcall(cjson.decode, old)
+if not ok or type(p) ~= 'table' or p['model_version'] ~= ARGV[2] or
+   p['created_unix_ms'] ~= tonumber(ARGV[3]) then
+  return 0
+end
+redis.call('SET', KEYS[1], ARGV[1])
+return 1
 )lua";
 
 // KEYS[1] profile key, KEYS[2] id index; ARGV[1] id. The number of values deleted (0 or 1). The
@@ -144,6 +160,21 @@ class RedisProfileStore : public ProfileStore {
     }
     if (replaced != nullptr) *replaced = reply.integer == 1;
     return absl::OkStatus();
+  }
+
+  absl::Status Replace(const ActorProfile& p, const StoredVersion& expected) override {
+    auto value = EncodeProfile(p);
+    if (!value.ok()) return value.status();
+    auto r = Run({"EVAL", kReplaceScript, "1", ProfileKey(p.id), *value, expected.model_version,
+                  absl::StrCat(expected.created_unix_ms)},
+                 "replace");
+    if (!r.ok()) return r.status();
+    const redisReply& reply = **r;
+    if (reply.type == REDIS_REPLY_ERROR) return ReplyError(reply, "replace");
+    if (reply.type != REDIS_REPLY_INTEGER || reply.integer < 0 || reply.integer > 1) {
+      return Unexpected(reply, "replace");
+    }
+    return reply.integer == 1 ? absl::OkStatus() : Changed(p.id);
   }
 
   absl::Status Delete(absl::string_view id) override {

@@ -16,6 +16,7 @@
 #include "absl/synchronization/mutex.h"
 #include "server/common/clip.h"
 #include "server/store/profile_store.h"
+#include "server/store/stored_version.h"
 
 namespace transmomo::server {
 namespace {
@@ -150,6 +151,51 @@ class SqliteProfileStore : public ProfileStore {
   }
 
   absl::Status Put(const ActorProfile& p, bool overwrite, bool* replaced) override {
+    return Write(p, overwrite, replaced, nullptr);
+  }
+
+  absl::Status Replace(const ActorProfile& p, const StoredVersion& expected) override {
+    return Write(p, /*overwrite=*/true, nullptr, &expected);
+  }
+
+  absl::Status Delete(absl::string_view id) override {
+    absl::MutexLock lock(&mu_);
+    Statement st(db_, "DELETE FROM actor_profiles WHERE id = ?");
+    if (!st.ok()) return Error("prepare delete");
+    sqlite3_bind_text(st.get(), 1, id.data(), static_cast<int>(id.size()), SQLITE_TRANSIENT);
+    if (sqlite3_step(st.get()) != SQLITE_DONE) return Error("delete");
+    if (sqlite3_changes(db_) == 0)
+      return absl::NotFoundError(absl::StrCat("no actor \"", id, "\""));
+    return absl::OkStatus();
+  }
+
+  absl::StatusOr<std::vector<ActorProfile>> List(absl::string_view after_id, int limit) override {
+    absl::MutexLock lock(&mu_);
+    Statement st(db_, absl::StrCat("SELECT ", kColumns,
+                                   " FROM actor_profiles WHERE id > ? ORDER BY id LIMIT ?")
+                          .c_str());
+    if (!st.ok()) return Error("prepare list");
+    sqlite3_bind_text(st.get(), 1, after_id.data(), static_cast<int>(after_id.size()),
+                      SQLITE_TRANSIENT);
+    sqlite3_bind_int(st.get(), 2, limit);
+    std::vector<ActorProfile> out;
+    int rc;
+    while ((rc = sqlite3_step(st.get())) == SQLITE_ROW) {
+      auto p = ReadRow(st.get());
+      if (!p.ok()) return p.status();
+      out.push_back(*std::move(p));
+    }
+    if (rc != SQLITE_DONE) return Error("list");
+    return out;
+  }
+
+  std::string Describe() const override { return "sqlite:" + path_; }
+
+ private:
+  // Put, or with `expected` Replace: the checks and the existence test run in the write's own
+  // transaction.
+  absl::Status Write(const ActorProfile& p, bool overwrite, bool* replaced,
+                     const StoredVersion* expected) {
     if (p.body.size() != kBodyChannels || p.view.size() != kViewChannels) {
       return absl::InvalidArgumentError(absl::StrCat(
           "profile of actor \"", p.id, "\": body and view must have ", kBodyChannels, " and ",
@@ -176,12 +222,24 @@ class SqliteProfileStore : public ProfileStore {
     if (!Exec("BEGIN IMMEDIATE")) return Error("begin");
     bool exists = false;
     {
-      Statement st(db_, "SELECT 1 FROM actor_profiles WHERE id = ?");
+      Statement st(db_, "SELECT model_version, created_unix_ms FROM actor_profiles WHERE id = ?");
       if (!st.ok()) return Rollback("prepare exists");
       sqlite3_bind_text(st.get(), 1, p.id.data(), static_cast<int>(p.id.size()), SQLITE_TRANSIENT);
       const int rc = sqlite3_step(st.get());
       if (rc != SQLITE_ROW && rc != SQLITE_DONE) return Rollback("exists");
       exists = rc == SQLITE_ROW;
+      if (expected != nullptr) {
+        ActorProfile stored;
+        if (exists) {
+          const unsigned char* version = sqlite3_column_text(st.get(), 0);
+          stored.model_version = version != nullptr ? reinterpret_cast<const char*>(version) : "";
+          stored.created_unix_ms = sqlite3_column_int64(st.get(), 1);
+        }
+        if (!exists || !IsVersion(stored, *expected)) {
+          Exec("ROLLBACK");
+          return Changed(p.id);
+        }
+      }
     }
     if (exists && !overwrite) {
       Exec("ROLLBACK");
@@ -240,40 +298,6 @@ class SqliteProfileStore : public ProfileStore {
     return absl::OkStatus();
   }
 
-  absl::Status Delete(absl::string_view id) override {
-    absl::MutexLock lock(&mu_);
-    Statement st(db_, "DELETE FROM actor_profiles WHERE id = ?");
-    if (!st.ok()) return Error("prepare delete");
-    sqlite3_bind_text(st.get(), 1, id.data(), static_cast<int>(id.size()), SQLITE_TRANSIENT);
-    if (sqlite3_step(st.get()) != SQLITE_DONE) return Error("delete");
-    if (sqlite3_changes(db_) == 0)
-      return absl::NotFoundError(absl::StrCat("no actor \"", id, "\""));
-    return absl::OkStatus();
-  }
-
-  absl::StatusOr<std::vector<ActorProfile>> List(absl::string_view after_id, int limit) override {
-    absl::MutexLock lock(&mu_);
-    Statement st(db_, absl::StrCat("SELECT ", kColumns,
-                                   " FROM actor_profiles WHERE id > ? ORDER BY id LIMIT ?")
-                          .c_str());
-    if (!st.ok()) return Error("prepare list");
-    sqlite3_bind_text(st.get(), 1, after_id.data(), static_cast<int>(after_id.size()),
-                      SQLITE_TRANSIENT);
-    sqlite3_bind_int(st.get(), 2, limit);
-    std::vector<ActorProfile> out;
-    int rc;
-    while ((rc = sqlite3_step(st.get())) == SQLITE_ROW) {
-      auto p = ReadRow(st.get());
-      if (!p.ok()) return p.status();
-      out.push_back(*std::move(p));
-    }
-    if (rc != SQLITE_DONE) return Error("list");
-    return out;
-  }
-
-  std::string Describe() const override { return "sqlite:" + path_; }
-
- private:
   bool Exec(const char* sql) ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_) {
     return sqlite3_exec(db_, sql, nullptr, nullptr, nullptr) == SQLITE_OK;
   }

@@ -101,6 +101,40 @@ TEST_F(ActorLibraryTest, LoadUsableRefusesAnotherModelsAndDamagedProfiles) {
             "expected 256");
 }
 
+// A re-encode stores its result only over the profile it was made from: when the owner
+// re-creates the actor (from another replica, say) while the re-encode runs, the new profile
+// stays, and the call that asked is still served from what it read.
+TEST_F(ActorLibraryTest, AReencodeNeverOverwritesAProfileRecreatedMeanwhile) {
+  std::vector<float> xy(40 * kJoints * 2, 320.f);
+  bool replaced = false;
+  ASSERT_TRUE(
+      actors_.Create("acme", "walker", SomeCodes(1), 40, false, &replaced, *PackKeypoints(xy, 40))
+          .ok());
+  ActorProfile recreated = *store_->Get("acme/walker");
+  recreated.body.assign(kBodyChannels, 9.f);
+  recreated.created_unix_ms += 1000;
+  recreated.model_version = "model-b";
+  ActorLibrary newer(store_.get(), "model-b", 3, 10, [&](const PreparedClip&) {
+    EXPECT_TRUE(store_->Put(recreated, /*overwrite=*/true, nullptr).ok());  // meanwhile
+    return absl::StatusOr<Codes>(SomeCodes(7));
+  });
+  auto served = newer.LoadUsable("acme", "walker", "actor_id");
+  ASSERT_TRUE(served.ok()) << served.status();
+  EXPECT_EQ(served->body, std::vector<float>(kBodyChannels, 7.f));
+  EXPECT_EQ(store_->Get("acme/walker")->body, recreated.body);  // the owner's, kept
+
+  // Deleted meanwhile: not brought back.
+  ASSERT_TRUE(
+      actors_.Create("acme", "gone", SomeCodes(1), 40, false, &replaced, *PackKeypoints(xy, 40))
+          .ok());
+  ActorLibrary deleting(store_.get(), "model-b", 3, 10, [&](const PreparedClip&) {
+    EXPECT_TRUE(store_->Delete("acme/gone").ok());
+    return absl::StatusOr<Codes>(SomeCodes(7));
+  });
+  ASSERT_TRUE(deleting.LoadUsable("acme", "gone", "actor_id").ok());
+  EXPECT_EQ(store_->Get("acme/gone").status().code(), absl::StatusCode::kNotFound);
+}
+
 // A profile with stored keypoints that another model made, or that lacks the lifted methods'
 // geometry, is made again with the Reencoder from those keypoints (in the profile's frame),
 // stored for this model and counted; a Reencoder's error names the field and the actor.

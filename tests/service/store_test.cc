@@ -110,6 +110,36 @@ TEST_P(StoreContractTest, PutGetListDelete) {
   EXPECT_EQ(store_->Get("b").status().code(), absl::StatusCode::kNotFound);
 }
 
+// A write made from a profile read earlier (a re-encode for a new model) lands only over that
+// very profile: not over one re-created meanwhile, and it never brings back a deleted one.
+TEST_P(StoreContractTest, ReplaceWritesOnlyOverTheVersionItRead) {
+  ASSERT_TRUE(store_->Put(Profile("a", 1), false, nullptr).ok());
+  const StoredVersion read{"m1", 1700000000123};
+  ActorProfile reencoded = Profile("a", 2);
+  reencoded.model_version = "m2";
+  ASSERT_TRUE(store_->Replace(reencoded, read).ok());
+  EXPECT_EQ(*store_->Get("a"), reencoded);
+
+  // Re-created by its owner since it was read (another creation time): refused, kept.
+  ActorProfile recreated = Profile("a", 3);
+  recreated.created_unix_ms += 5000;
+  ASSERT_TRUE(store_->Put(recreated, true, nullptr).ok());
+  const absl::Status late = store_->Replace(reencoded, {"m2", 1700000000123});
+  EXPECT_EQ(late.code(), absl::StatusCode::kAborted) << late;
+  EXPECT_EQ(*store_->Get("a"), recreated);
+  // The creation time read, but another model version than the stored one (m1): refused too.
+  EXPECT_EQ(store_->Replace(reencoded, {"m2", recreated.created_unix_ms}).code(),
+            absl::StatusCode::kAborted);
+  EXPECT_EQ(*store_->Get("a"), recreated);
+
+  // Deleted since it was read: refused, and still gone (also from List).
+  ASSERT_TRUE(store_->Delete("a").ok());
+  EXPECT_EQ(store_->Replace(reencoded, {"m1", recreated.created_unix_ms}).code(),
+            absl::StatusCode::kAborted);
+  EXPECT_EQ(store_->Get("a").status().code(), absl::StatusCode::kNotFound);
+  EXPECT_TRUE(store_->List("", 10)->empty());
+}
+
 TEST_P(StoreContractTest, ListWalksIdsInByteOrder) {
   const std::vector<std::string> ids = {"b", "a-1", "a", "B", "a.", "0", "a_"};
   for (const auto& id : ids) ASSERT_TRUE(store_->Put(Profile(id, 1), false, nullptr).ok()) << id;
