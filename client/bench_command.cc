@@ -375,7 +375,7 @@ int RunBench(const CliOptions& o, const std::vector<std::string>& args) {
     }
   }
   nlohmann::json j = Summary(all, seconds);
-  j["server"] = o.server;
+  j["server"] = o.connection.server;
   j["callers"] = o.callers;
   j["seconds"] = seconds;
   nlohmann::json by_method = nlohmann::json::object();

@@ -118,13 +118,13 @@ int main(int argc, char** argv) {
     return 2;
   }
   transmomo::client::CliOptions o;
-  o.server = absl::GetFlag(FLAGS_server);
-  o.deadline_ms = absl::GetFlag(FLAGS_deadline_ms);
-  o.api_key = absl::GetFlag(FLAGS_api_key);
-  o.tls_ca = absl::GetFlag(FLAGS_tls_ca);
-  o.tls_cert = absl::GetFlag(FLAGS_tls_cert);
-  o.tls_key = absl::GetFlag(FLAGS_tls_key);
-  o.tls_server_name = absl::GetFlag(FLAGS_tls_server_name);
+  o.connection.server = absl::GetFlag(FLAGS_server);
+  o.connection.deadline = absl::Milliseconds(absl::GetFlag(FLAGS_deadline_ms));
+  o.connection.api_key = absl::GetFlag(FLAGS_api_key);
+  o.connection.tls_ca = absl::GetFlag(FLAGS_tls_ca);
+  o.connection.tls_cert = absl::GetFlag(FLAGS_tls_cert);
+  o.connection.tls_key = absl::GetFlag(FLAGS_tls_key);
+  o.connection.tls_server_name = absl::GetFlag(FLAGS_tls_server_name);
   o.render_deadline_ms = absl::GetFlag(FLAGS_render_deadline_ms);
   o.out = absl::GetFlag(FLAGS_out);
   o.actor = absl::GetFlag(FLAGS_actor);
@@ -168,7 +168,7 @@ int main(int argc, char** argv) {
     std::cerr << "transmomo: usage: " << client.status().message() << "\n";
     return 2;
   }
-  if (o.deadline_ms <= 0 || o.render_deadline_ms < 0) {
+  if (o.connection.deadline <= absl::ZeroDuration() || o.render_deadline_ms < 0) {
     std::cerr << "transmomo: usage: --deadline_ms must be > 0 and --render_deadline_ms >= 0\n";
     return 2;
   }

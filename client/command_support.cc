@@ -45,20 +45,8 @@ int Usage(const std::string& what) {
   return 2;
 }
 
-ClientOptions ClientOptionsOf(const CliOptions& o) {
-  ClientOptions options;
-  options.server = o.server;
-  options.api_key = o.api_key;
-  options.tls_ca = o.tls_ca;
-  options.tls_cert = o.tls_cert;
-  options.tls_key = o.tls_key;
-  options.tls_server_name = o.tls_server_name;
-  options.deadline = absl::Milliseconds(o.deadline_ms);
-  return options;
-}
-
 absl::StatusOr<RetargeterClient> Connect(const CliOptions& o) {
-  return RetargeterClient::Connect(ClientOptionsOf(o));
+  return RetargeterClient::Connect(o.connection);
 }
 
 absl::StatusOr<ClipFile> LoadClipFile(const CliOptions& o, const std::string& path) {

@@ -21,8 +21,7 @@ namespace transmomo::client {
 int Fail(const absl::Status& s);
 int Usage(const std::string& what);
 
-// The client library's options from the command line's flags, and a client with them.
-ClientOptions ClientOptionsOf(const CliOptions& o);
+// A client of the service with the command line's connection options (o.connection).
 absl::StatusOr<RetargeterClient> Connect(const CliOptions& o);
 
 // A clip file (any format clip_io reads) with --clip_width/--clip_height/--clip_fps,

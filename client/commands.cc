@@ -43,7 +43,8 @@ nlohmann::json PosesJson(const ClipFile& clip, const v1::Sequence3d& joints3d,
 
 int64_t RenderDeadlineMs(const CliOptions& o, int64_t frames) {
   if (o.render_deadline_ms > 0) return o.render_deadline_ms;
-  return o.deadline_ms + kRenderMsPerFrame * std::max<int64_t>(frames, 0);
+  return absl::ToInt64Milliseconds(o.connection.deadline) +
+         kRenderMsPerFrame * std::max<int64_t>(frames, 0);
 }
 
 int RunHealth(const CliOptions& o, const std::vector<std::string>& args) {

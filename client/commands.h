@@ -8,17 +8,14 @@
 #include <string>
 #include <vector>
 
+#include "client/client_options.h"
+
 namespace transmomo::client {
 
 // Options from the command line (flags in client_main.cc).
 struct CliOptions {
-  std::string server = "localhost:50051";
-  int deadline_ms = 120000;
-  std::string api_key;          // sent on every call; empty: $TRANSMOMO_API_KEY (ApiKey)
-  std::string tls_ca;           // PEM roots that sign the server's certificate: TLS
-  std::string tls_cert;         // PEM client certificate chain (mTLS; with tls_key): TLS
-  std::string tls_key;          // PEM private key of tls_cert
-  std::string tls_server_name;  // the name the server's certificate must carry, if not --server's
+  // --server, --deadline_ms, --api-key, --tls-*: how every command reaches the service.
+  ClientOptions connection;
   int64_t render_deadline_ms = 0;  // render; 0 = RenderDeadlineMs's default
   std::string out;
   std::string actor;

@@ -26,23 +26,11 @@
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
 #include "absl/time/time.h"
+#include "client/client_options.h"
 #include "grpc/health/v1/health.grpc.pb.h"
 #include "transmomo/v1/retargeter.grpc.pb.h"
 
 namespace transmomo::client {
-
-// How to reach the service. Errors name each option by the CLI flag that sets it.
-struct ClientOptions {
-  std::string server = "localhost:50051";  // --server: channel_config.h's forms
-  // --api-key, sent as "authorization: Bearer KEY" on every call; empty: $TRANSMOMO_API_KEY,
-  // else no key. Surrounding spaces are dropped.
-  std::string api_key;
-  std::string tls_ca;           // --tls-ca: PEM roots that sign the server's certificate
-  std::string tls_cert;         // --tls-cert: PEM client certificate chain (mTLS; with tls_key)
-  std::string tls_key;          // --tls-key: PEM private key of tls_cert
-  std::string tls_server_name;  // --tls-server-name: the name the certificate must carry
-  absl::Duration deadline = absl::Seconds(120);  // --deadline_ms: each call's default deadline
-};
 
 // The API key `options` sends: api_key, else $TRANSMOMO_API_KEY, else "" (none), trimmed.
 // INVALID_ARGUMENT for a key gRPC metadata cannot carry (not printable ASCII).

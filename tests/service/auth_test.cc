@@ -698,17 +698,17 @@ TEST_F(AuthTest, CliSendsTheKeyFromTheFlagOrTheEnvironment) {
           .ok());
   unsetenv("TRANSMOMO_API_KEY");
   client::CliOptions o;
-  o.server = server_->address();
+  o.connection.server = server_->address();
   o.quiet = true;
   o.out = *dir_ + "/cli-out.json";
 
   EXPECT_EQ(client::RunHealth(o, {}), 0);                             // no key needed
   EXPECT_EQ(client::RunActor(o, {"create", "cli-walker", clip}), 1);  // UNAUTHENTICATED
-  o.api_key = kErinKey;                                               // --api-key
+  o.connection.api_key = kErinKey;                                    // --api-key
   ASSERT_EQ(client::RunActor(o, {"create", "cli-walker", clip}), 0);
   EXPECT_TRUE(server_->server().store().Get("erin/cli-walker").ok());
 
-  o.api_key.clear();
+  o.connection.api_key.clear();
   EXPECT_EQ(client::RunActor(o, {"get", "cli-walker"}), 1);
   setenv("TRANSMOMO_API_KEY", (std::string(" ") + kErinKey + "\n").c_str(), 1);
   std::remove(o.out.c_str());
@@ -717,35 +717,33 @@ TEST_F(AuthTest, CliSendsTheKeyFromTheFlagOrTheEnvironment) {
   EXPECT_EQ(got["actor_id"], "cli-walker");
   EXPECT_EQ(got["frames"], 30);
   // --api-key wins over the environment: Frank has no cli-walker.
-  o.api_key = kFrankKey;
+  o.connection.api_key = kFrankKey;
   EXPECT_EQ(client::RunActor(o, {"get", "cli-walker"}), 1);
   // A key gRPC metadata cannot carry is a usage error before any call.
-  o.api_key = "two words";
-  EXPECT_FALSE(client::ApiKey(client::ClientOptionsOf(o)).ok());
+  o.connection.api_key = "two words";
+  EXPECT_FALSE(client::ApiKey(o.connection).ok());
   EXPECT_EQ(client::RunActor(o, {"get", "cli-walker"}), 1);
-  o.api_key.clear();
-  auto from_env = client::ApiKey(client::ClientOptionsOf(o));
+  o.connection.api_key.clear();
+  auto from_env = client::ApiKey(o.connection);
   ASSERT_TRUE(from_env.ok());
   EXPECT_EQ(*from_env, kErinKey);  // trimmed
   unsetenv("TRANSMOMO_API_KEY");
-  EXPECT_EQ(*client::ApiKey(client::ClientOptionsOf(o)), "");
+  EXPECT_EQ(*client::ApiKey(o.connection), "");
 }
 
 TEST(CliTlsOptionsTest, ChannelCredentialsRefuseHalfAKeyPairAndUnreadableFiles) {
   client::CliOptions o;
-  ASSERT_TRUE(client::ChannelCredentials(client::ClientOptionsOf(o)).ok());  // plain text
-  o.tls_server_name = "localhost";
-  EXPECT_TRUE(
-      absl::StrContains(client::ChannelCredentials(client::ClientOptionsOf(o)).status().message(),
-                        "--tls-server-name needs TLS"));
-  o.tls_server_name.clear();
-  o.tls_cert = "/nonexistent/client.pem";
-  EXPECT_TRUE(
-      absl::StrContains(client::ChannelCredentials(client::ClientOptionsOf(o)).status().message(),
-                        "--tls-cert and --tls-key go together"));
-  o.tls_cert.clear();
-  o.tls_ca = "/nonexistent/ca.pem";
-  auto s = client::ChannelCredentials(client::ClientOptionsOf(o));
+  ASSERT_TRUE(client::ChannelCredentials(o.connection).ok());  // plain text
+  o.connection.tls_server_name = "localhost";
+  EXPECT_TRUE(absl::StrContains(client::ChannelCredentials(o.connection).status().message(),
+                                "--tls-server-name needs TLS"));
+  o.connection.tls_server_name.clear();
+  o.connection.tls_cert = "/nonexistent/client.pem";
+  EXPECT_TRUE(absl::StrContains(client::ChannelCredentials(o.connection).status().message(),
+                                "--tls-cert and --tls-key go together"));
+  o.connection.tls_cert.clear();
+  o.connection.tls_ca = "/nonexistent/ca.pem";
+  auto s = client::ChannelCredentials(o.connection);
   ASSERT_FALSE(s.ok());
   EXPECT_TRUE(absl::StrContains(s.status().message(), "--tls-ca /nonexistent/ca.pem: cannot read"))
       << s.status();
@@ -918,27 +916,27 @@ TEST_F(TlsTest, MutualTlsNeedsAClientCertificateFromTheCa) {
 TEST_F(TlsTest, CliConnectsWithTlsFlags) {
   client::CliOptions o;
   o.quiet = true;
-  o.deadline_ms = 10000;
-  o.server = tls_server_->address();
+  o.connection.deadline = absl::Seconds(10);
+  o.connection.server = tls_server_->address();
   EXPECT_EQ(client::RunHealth(o, {}), 1);  // plain text to a TLS port
-  o.tls_ca = Path("ca.pem");
+  o.connection.tls_ca = Path("ca.pem");
   EXPECT_EQ(client::RunHealth(o, {}), 0);
-  o.tls_server_name = "elsewhere.example";
+  o.connection.tls_server_name = "elsewhere.example";
   EXPECT_EQ(client::RunHealth(o, {}), 1);
-  o.tls_server_name = "localhost";
+  o.connection.tls_server_name = "localhost";
   EXPECT_EQ(client::RunHealth(o, {}), 0);
-  o.tls_server_name.clear();
-  o.tls_ca = Path("other-ca.pem");
+  o.connection.tls_server_name.clear();
+  o.connection.tls_ca = Path("other-ca.pem");
   EXPECT_EQ(client::RunHealth(o, {}), 1);
 
   // mTLS with the API key: actor list works only with the client certificate.
-  o.server = mtls_server_->address();
-  o.tls_ca = Path("ca.pem");
-  o.api_key = kAliceKey;
+  o.connection.server = mtls_server_->address();
+  o.connection.tls_ca = Path("ca.pem");
+  o.connection.api_key = kAliceKey;
   o.out = Path("list.json");
   EXPECT_EQ(client::RunActor(o, {"list"}), 1);
-  o.tls_cert = Path("client.pem");
-  o.tls_key = Path("client.key");
+  o.connection.tls_cert = Path("client.pem");
+  o.connection.tls_key = Path("client.key");
   ASSERT_EQ(client::RunActor(o, {"list"}), 0);
   EXPECT_EQ(nlohmann::json::parse(ReadFile(o.out)), nlohmann::json::array());
 }

@@ -37,7 +37,7 @@ class ClientCommandsTest : public SharedServerTest {
     fs::create_directories(dir_);
     source_ = WriteClip("dancer.json", MakeSequence(Figure::kDancer, 40));
     target_ = WriteClip("walker.json", MakeSequence(Figure::kWalker, 50));
-    options_.server = server_->address();
+    options_.connection.server = server_->address();
     options_.quiet = true;
     options_.panel_width = 120;
     options_.panel_height = 160;
@@ -296,7 +296,7 @@ TEST(CheckMethodUsedTest, LiftedAnsweredByTheDecoderIsAnError) {
 }
 
 TEST_F(ClientCommandsTest, ConvertNeedsNoServer) {
-  options_.server = "127.0.0.1:1";  // nothing listens there
+  options_.connection.server = "127.0.0.1:1";  // nothing listens there
   options_.out = (dir_ / "walker.npy").string();
   ASSERT_EQ(client::RunConvert(options_, {target_}), 0);
   options_.out = (dir_ / "walker.avi").string();
@@ -314,7 +314,7 @@ TEST_F(ClientCommandsTest, BenchSummarizesFailuresOneLinePerMethodAndCode) {
   server::ServerOptions refusing = TestServerOptions(*model_);
   refusing.limits.max_concurrent_renders = 0;
   TestServer other(refusing);
-  options_.server = other.address();
+  options_.connection.server = other.address();
   options_.quiet = false;
   options_.callers = 2;
   options_.calls = 20;
@@ -379,7 +379,7 @@ TEST_F(ClientCommandsTest, BenchRefusesBadOptions) {
 // A replica list with a dead address: round robin and retries still answer every call.
 TEST_F(ClientCommandsTest, DeadReplicaIsAbsorbedByRetries) {
   const std::string dead = "127.0.0.1:1";  // nothing listens on port 1
-  options_.server = dead + "," + server_->address();
+  options_.connection.server = dead + "," + server_->address();
   options_.target = target_;
   options_.out = (dir_ / "r.json").string();
   for (int i = 0; i < 6; ++i) {
