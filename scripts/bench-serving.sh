@@ -4,8 +4,8 @@
 #   - end to end through gRPC on loopback, one caller, T = 64 retargets onto a cached actor
 #     (the client's bench), against the reference's in-process retarget at T = 64, 1 thread;
 #   - 16 callers, the same calls, against the reference's batch-64 throughput (T = 64, 2 threads).
-# The server runs the shipped model with its defaults (2 inference slots on 2 cores) and
-# --max_queued_calls 64 (16 callers must be able to wait); the client shares the machine.
+# The server runs the shipped model with its defaults (2 inference slots on 2 cores, admission
+# by deadline); the client shares the machine.
 # Prints one JSON object; the strictest of three reference measurements (before, after, and with
 # glibc's heap tunables) is used for each ratio (the faster retarget, the higher throughput).
 #
@@ -39,7 +39,7 @@ MALLOC_MMAP_THRESHOLD_=1073741824 MALLOC_TRIM_THRESHOLD_=1073741824 MALLOC_TOP_P
 first_frames 64 "$root/examples/dancer.json" "$work/dancer64.json"
 port="$(free_port)"
 (cd "$work" && exec "$bin/transmomo-server" --listen "127.0.0.1:$port" --model "$model" \
-   --metrics_port 0 --insecure-no-auth --warmup 1 --max_queued_calls 64 \
+   --metrics_port 0 --insecure-no-auth --warmup 1 \
    ${TRANSMOMO_SERVER_FLAGS:-}) >"$work/server.log" 2>&1 &
 server_pid=$!
 trap 'kill -TERM $server_pid 2>/dev/null || true; wait 2>/dev/null || true' EXIT
