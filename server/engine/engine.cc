@@ -342,7 +342,7 @@ absl::StatusOr<std::shared_ptr<Admission>> Engine::Admit(absl::Time deadline) co
 
 std::unique_ptr<SlotLease> Engine::HoldSlotForTesting() const {
   (void)impl_->slots.Acquire(absl::InfiniteFuture());
-  return std::make_unique<SlotLease>(&impl_->slots);
+  return std::make_unique<SlotLease>(&impl_->slots, /*measured=*/false);
 }
 
 absl::Status Engine::WarmUp(int iterations) const {

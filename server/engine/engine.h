@@ -135,7 +135,8 @@ class Engine {
   absl::StatusOr<std::shared_ptr<Admission>> Admit(absl::Time deadline) const;
 
   // Takes an inference slot and holds it until the lease is destroyed (blocks while none is
-  // free). For tests of callers waiting for a slot.
+  // free). For tests of callers waiting for a slot; the hold does not count as a model call in
+  // the admission means.
   std::unique_ptr<SlotLease> HoldSlotForTesting() const;
 
   // Runs `iterations` encode + decode passes on a synthetic clip (first calls are slow).

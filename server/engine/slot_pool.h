@@ -207,17 +207,20 @@ inline Admission::~Admission() {
   if (waiting_) --pool_->waiting_;
 }
 
-// Holds a slot for its lifetime (after a successful Acquire), and reports how long.
+// Holds a slot for its lifetime (after a successful Acquire), and reports how long (unless
+// `measured` is false: a hold that is no model call, such as a test's, leaves the means alone).
 class SlotLease {
  public:
-  explicit SlotLease(SlotPool* pool) : pool_(pool), start_(absl::Now()) {}
-  ~SlotLease() { pool_->Release(absl::Now() - start_); }
+  explicit SlotLease(SlotPool* pool, bool measured = true)
+      : pool_(pool), start_(absl::Now()), measured_(measured) {}
+  ~SlotLease() { pool_->Release(measured_ ? absl::Now() - start_ : absl::ZeroDuration()); }
   SlotLease(const SlotLease&) = delete;
   SlotLease& operator=(const SlotLease&) = delete;
 
  private:
   SlotPool* pool_;
   absl::Time start_;
+  bool measured_;
 };
 
 }  // namespace transmomo::server
