@@ -114,15 +114,13 @@ grpc::Status RetargeterService::Finish(grpc::ServerContextBase* ctx, const char*
     spdlog::debug("{} OK in {} ms", rpc, ms);
   } else if (HidesMessage(s)) {
     spdlog::error("{} failed in {} ms: {}", rpc, ms, s.ToString());  // the client gets less
-  } else if (int64_t held_back = 0; refusal_log_.ShouldLog(s.code(), &held_back)) {
-    if (held_back > 0) {
-      spdlog::info("{} failed in {} ms: {} ({} more {} since the last such line)", rpc, ms,
-                   s.ToString(absl::StatusToStringMode::kWithNoExtraData), held_back,
-                   absl::StatusCodeToString(s.code()));
-    } else {
-      spdlog::info("{} failed in {} ms: {}", rpc, ms,
-                   s.ToString(absl::StatusToStringMode::kWithNoExtraData));
-    }
+  } else if (int64_t held_back = 0; failure_log_.ShouldLog(s.code(), &held_back)) {
+    const std::string more =
+        held_back > 0 ? absl::StrCat(" (", held_back, " more ", absl::StatusCodeToString(s.code()),
+                                     " since the last such line)")
+                      : "";
+    spdlog::info("{} failed in {} ms: {}{}", rpc, ms,
+                 s.ToString(absl::StatusToStringMode::kWithNoExtraData), more);
   }
   if (absl::IsCancelled(s)) counters_.calls_cancelled.fetch_add(1);
   if (absl::IsDeadlineExceeded(s)) counters_.calls_past_deadline.fetch_add(1);

@@ -170,9 +170,9 @@ class RetargeterService final : public RetargeterServiceBase {
                               const std::string& tenant);
   // The call's deadline (limits_.max_deadline_ms from now if it has none) and cancellation.
   CallContext Call(grpc::ServerContextBase* ctx) const;
-  // Logs the outcome of an RPC (refusals of one code at most once a second, refusal_log_),
-  // counts it, gives a retry-after (retry_after.h) to the client as gRPC's retry pushback, and
-  // converts its status.
+  // Logs the outcome of an RPC (client-visible failures of one code at most once a second,
+  // failure_log_; internal errors every time), counts it, gives a retry-after (retry_after.h)
+  // to the client as gRPC's retry pushback, and converts its status.
   grpc::Status Finish(grpc::ServerContextBase* ctx, const char* rpc, const absl::Status& s,
                       absl::Time start);
 
@@ -181,7 +181,7 @@ class RetargeterService final : public RetargeterServiceBase {
   const RequestLimits limits_;
   const std::shared_ptr<const ApiKeys> api_keys_;
   ServiceCounters counters_;
-  LogThrottle refusal_log_{absl::Seconds(1)};
+  LogThrottle failure_log_{absl::Seconds(1)};
   std::atomic<int> renders_in_flight_{0};
   CallExecutor executor_;  // last: its workers stop (finishing queued calls) first
 };
