@@ -18,7 +18,7 @@ target_compile_options(transmomo_client PRIVATE ${TRANSMOMO_WARNINGS})
 
 add_library(transmomo_client_commands STATIC bench_command.cc command_support.cc
   commands.cc proto_json.cc
-  sequence_output.cc still_comparison.cc video_commands.cc)
+  sequence_output.cc shake.cc shake_command.cc still_comparison.cc video_commands.cc)
 target_include_directories(transmomo_client_commands PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(transmomo_client_commands PUBLIC transmomo_client transmomo_clip_io
   transmomo_render transmomo_pose absl::synchronization absl::str_format)

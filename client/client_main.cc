@@ -81,7 +81,12 @@ ABSL_FLAG(std::string, format, "edn",
           "render label format: edn, class or openpose (OpenPose-style skeleton frames)");
 ABSL_FLAG(bool, overwrite, false, "actor create: replace an existing actor");
 ABSL_FLAG(int, page_size, 0, "actor list: page size (0 = the server's default)");
-ABSL_FLAG(double, smoothing_sigma, 0, "Gaussian smoothing of the input keypoints, frames");
+ABSL_FLAG(std::string, smoothing, "auto",
+          "how the server cleans the input keypoints: auto (robust, or gaussian with "
+          "--smoothing_sigma), robust (swaps, outliers, gaps, adaptive smoothing), off (gaps "
+          "filled, nothing else) or gaussian (the repairs, then --smoothing_sigma)");
+ABSL_FLAG(double, smoothing_sigma, 0,
+          "Gaussian smoothing of the input keypoints, frames (--smoothing gaussian or auto)");
 ABSL_FLAG(int, clip_width, 0, "frame width of inputs that do not carry one (0 = guess)");
 ABSL_FLAG(int, clip_height, 0, "frame height of inputs that do not carry one (0 = guess)");
 ABSL_FLAG(double, clip_fps, 30, "frame rate of inputs that do not carry one");
@@ -145,6 +150,7 @@ int main(int argc, char** argv) {
   o.format = absl::GetFlag(FLAGS_format);
   o.overwrite = absl::GetFlag(FLAGS_overwrite);
   o.page_size = absl::GetFlag(FLAGS_page_size);
+  o.smoothing = absl::GetFlag(FLAGS_smoothing);
   o.smoothing_sigma = absl::GetFlag(FLAGS_smoothing_sigma);
   o.clip_width = absl::GetFlag(FLAGS_clip_width);
   o.clip_height = absl::GetFlag(FLAGS_clip_height);
@@ -185,6 +191,7 @@ int main(int argc, char** argv) {
   if (cmd == "convert") return RunConvert(o, rest);
   if (cmd == "video") return RunVideo(o, rest);
   if (cmd == "bench") return RunBench(o, rest);
+  if (cmd == "shake") return RunShake(o, rest);
   std::cerr << "transmomo: usage: unknown subcommand \"" << cmd << "\"\n";
   return 2;
 }

@@ -33,7 +33,17 @@ constexpr std::pair<const char*, v1::RetargetMethod> kMethods[] = {
     {"decoder", v1::RETARGET_METHOD_DECODER},
     {"lifted", v1::RETARGET_METHOD_LIFTED_LIMBS}};
 
+constexpr std::pair<const char*, v1::Smoothing> kSmoothings[] = {
+    {"auto", v1::SMOOTHING_UNSPECIFIED},
+    {"robust", v1::SMOOTHING_ROBUST},
+    {"off", v1::SMOOTHING_OFF},
+    {"gaussian", v1::SMOOTHING_GAUSSIAN}};
+
 }  // namespace
+
+absl::StatusOr<v1::Smoothing> SmoothingOf(const CliOptions& o) {
+  return Choice(o.smoothing, "--smoothing must be auto, robust, off or gaussian", kSmoothings);
+}
 
 int Fail(const absl::Status& s) {
   std::cerr << "transmomo: " << absl::StatusCodeToString(s.code()) << ": " << s.message() << "\n";
@@ -96,7 +106,7 @@ absl::StatusOr<v1::RetargetRequest> BuildRetarget(const CliOptions& o, const std
   auto method = Choice(o.method, "--method must be auto, lifted3d, decoder or lifted", kMethods);
   if (!method.ok()) return method.status();
   req.set_method(*method);
-  req.set_smoothing_sigma(o.smoothing_sigma);
+  if (auto s = SetCleaning(o, &req); !s.ok()) return s;
   return req;
 }
 

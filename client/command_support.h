@@ -45,6 +45,19 @@ absl::StatusOr<v1::RetargetRequest> BuildRetarget(const CliOptions& o, const std
 // FAILED_PRECONDITION for a lifted-limbs request.
 absl::Status CheckMethodUsed(const v1::RetargetRequest& req, v1::RetargetMethod used);
 
+// --smoothing and --smoothing_sigma as the request's Smoothing and sigma: "auto" leaves the
+// mode unset (the server's robust default, or its Gaussian where a sigma is given), "robust",
+// "off" or "gaussian" name it. INVALID_ARGUMENT for another name.
+absl::StatusOr<v1::Smoothing> SmoothingOf(const CliOptions& o);
+template <typename Request>
+absl::Status SetCleaning(const CliOptions& o, Request* req) {
+  auto smoothing = SmoothingOf(o);
+  if (!smoothing.ok()) return smoothing.status();
+  req->set_smoothing(*smoothing);
+  req->set_smoothing_sigma(o.smoothing_sigma);
+  return absl::OkStatus();
+}
+
 // A retarget of `source` as the flags ask: the request (BuildRetarget, *source_normalized as
 // its), sent to --server, and the answer, checked by CheckMethodUsed.
 struct RetargetExchange {

@@ -62,7 +62,7 @@ int RunEncode(const CliOptions& o, const std::vector<std::string>& args) {
   auto seq = LoadSequence(o, args[0]);
   if (!seq.ok()) return Fail(seq.status());
   *req.mutable_sequence() = *std::move(seq);
-  req.set_smoothing_sigma(o.smoothing_sigma);
+  if (auto s = SetCleaning(o, &req); !s.ok()) return Usage(std::string(s.message()));
   auto client = Connect(o);
   if (!client.ok()) return Fail(client.status());
   auto resp = client->Encode(req);
@@ -70,6 +70,7 @@ int RunEncode(const CliOptions& o, const std::vector<std::string>& args) {
   nlohmann::json j = CodesToJson(resp->codes());
   j["model_version"] = resp->model_version();
   j["filled_points"] = resp->filled_points();
+  j["cleaning"] = CleaningJson(resp->cleaning());
   return Emit(o, j);
 }
 
@@ -113,6 +114,8 @@ int RunRetarget(const CliOptions& o, const std::vector<std::string>& args) {
   j["method"] = MethodName(resp->method());
   j["source_filled_points"] = resp->source_filled_points();
   j["target_filled_points"] = resp->target_filled_points();
+  j["source_cleaning"] = CleaningJson(resp->source_cleaning());
+  if (resp->has_target_cleaning()) j["target_cleaning"] = CleaningJson(resp->target_cleaning());
   const absl::Status written = WriteSequenceOutput(o, result, j);
   return written.ok() ? 0 : Fail(written);
 }
@@ -130,6 +133,7 @@ int RunRender(const CliOptions& o, const std::vector<std::string>& args) {
     auto seq = LoadSequence(o, args[0]);
     if (!seq.ok()) return Fail(seq.status());
     *req.mutable_sequence() = *std::move(seq);
+    if (auto s = SetCleaning(o, &req); !s.ok()) return Usage(std::string(s.message()));
   } else {
     auto r = BuildRetarget(o, args[0]);
     if (!r.ok()) return Fail(r.status());
@@ -205,11 +209,12 @@ int RunActor(const CliOptions& o, const std::vector<std::string>& args) {
     if (!seq.ok()) return Fail(seq.status());
     *req.mutable_sequence() = *std::move(seq);
     req.set_overwrite(o.overwrite);
-    req.set_smoothing_sigma(o.smoothing_sigma);
+    if (auto s = SetCleaning(o, &req); !s.ok()) return Usage(std::string(s.message()));
     auto resp = client->CreateActor(req);
     if (!resp.ok()) return Fail(resp.status());
     nlohmann::json j = ProfileSummaryJson(resp->profile());
     j["filled_points"] = resp->filled_points();
+    j["cleaning"] = CleaningJson(resp->cleaning());
     j["replaced"] = resp->replaced();
     return Emit(o, j, /*pretty=*/true);
   }

@@ -28,6 +28,7 @@ struct CliOptions {
   std::string format = "edn";  // edn | class
   bool overwrite = false;
   int page_size = 0;
+  std::string smoothing = "auto";  // auto | robust | off | gaussian (command_support.h)
   double smoothing_sigma = 0;
   int clip_width = 0, clip_height = 0;  // for OpenPose folders
   double clip_fps = 30;
@@ -64,6 +65,8 @@ int RunConvert(const CliOptions& o, const std::vector<std::string>& args);
 int RunBench(const CliOptions& o, const std::vector<std::string>& args);
 // Skeleton videos: "skeleton" is local; side-by-side, turntable and interpolate call the server.
 int RunVideo(const CliOptions& o, const std::vector<std::string>& args);
+// How much a retarget shakes against its source (shake.h), one JSON line (shake_command.cc).
+int RunShake(const CliOptions& o, const std::vector<std::string>& args);
 
 }  // namespace transmomo::client
 

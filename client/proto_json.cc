@@ -145,4 +145,24 @@ nlohmann::json ProfileSummaryJson(const v1::ActorProfile& p) {
           {"limb_lengths", std::vector<float>(p.limb_lengths().begin(), p.limb_lengths().end())}};
 }
 
+nlohmann::json CleaningJson(const v1::Cleaning& c) {
+  nlohmann::json j;
+  switch (c.smoothing()) {
+    case v1::SMOOTHING_OFF:
+      j["smoothing"] = "off";
+      break;
+    case v1::SMOOTHING_GAUSSIAN:
+      j["smoothing"] = "gaussian";
+      j["smoothing_sigma"] = c.smoothing_sigma();
+      break;
+    default:  // a server older than the field cleaned with fill and optional Gaussian
+      j["smoothing"] = c.smoothing() == v1::SMOOTHING_ROBUST ? "robust" : "unreported";
+      break;
+  }
+  j["filled_points"] = c.filled_points();
+  j["outliers_dropped"] = c.outliers_dropped();
+  j["swaps_undone"] = c.swaps_undone();
+  return j;
+}
+
 }  // namespace transmomo::client

@@ -35,6 +35,10 @@ nlohmann::json Sequence3dToJson(const v1::Sequence3d& seq);
 // its limb lengths ([] for an actor created before them: re-create it for --method lifted).
 nlohmann::json ProfileSummaryJson(const v1::ActorProfile& p);
 
+// What the server's cleaning did: {"smoothing": "robust"|"off"|"gaussian", "smoothing_sigma"
+// (gaussian only), "filled_points", "outliers_dropped", "swaps_undone"}.
+nlohmann::json CleaningJson(const v1::Cleaning& c);
+
 }  // namespace transmomo::client
 
 #endif  // TRANSMOMO_CLIENT_PROTO_JSON_H_

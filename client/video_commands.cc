@@ -40,7 +40,7 @@ absl::StatusOr<v1::Codes> Encode(const CliOptions& o, const RetargeterClient& cl
                                  const v1::KeypointSequence& seq) {
   v1::EncodeRequest req;
   *req.mutable_sequence() = seq;
-  req.set_smoothing_sigma(o.smoothing_sigma);
+  if (auto s = SetCleaning(o, &req); !s.ok()) return s;
   auto resp = client.Encode(req);
   if (!resp.ok()) return resp.status();
   return resp->codes();

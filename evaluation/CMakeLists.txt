@@ -6,6 +6,7 @@ add_library(transmomo_evaluation STATIC
   characters.cc
   metrics.cc
   still_rules.cc
+  temporal_filters.cc
 )
 target_link_libraries(transmomo_evaluation PUBLIC transmomo_training transmomo_mocap PRIVATE transmomo_pose)
 target_compile_options(transmomo_evaluation PRIVATE ${TRANSMOMO_WARNINGS})

@@ -3,6 +3,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
+#include <tuple>
 #include <random>
 #include <utility>
 
@@ -10,10 +12,12 @@
 #include "absl/strings/str_join.h"
 #include "evaluation/baselines.h"
 #include "evaluation/still_rules.h"
+#include "evaluation/temporal_filters.h"
 #include "mocap/clip_loader.h"
 #include "model/lifting.h"
 #include "model/perturbation.h"
 #include "model/skeleton.h"
+#include "training/detector_noise.h"
 #include "training/mocap_sampler.h"
 
 namespace transmomo {
@@ -173,6 +177,68 @@ torch::Tensor PredictPair(const Retargeter& retargeter, const BenchmarkMotion& s
   return retargeter.Retarget(src, tgt, src.view).joints2d;
 }
 
+namespace {
+
+// Clip `view` [T, 15, 2] as a detector gives it: with faults of `strength` (seeded), or as it is
+// (no confidences) at strength 0.
+Keypoints2d Observed(const torch::Tensor& view, double height, double strength, uint64_t seed,
+                     double fps) {
+  auto v = view.contiguous();
+  Keypoints2d k;
+  k.frames = v.size(0);
+  k.xy.assign(v.data_ptr<float>(), v.data_ptr<float>() + v.numel());
+  if (strength > 0) {
+    DetectorNoiseOptions options;
+    options.strength = strength;
+    options.fps = fps;
+    auto noisy = AddDetectorNoise(k.xy, k.frames, height, seed, options);
+    TORCH_CHECK(noisy.ok(), std::string(noisy.status().message()));
+    k.xy = std::move(noisy->xy);
+    k.confidence = std::move(noisy->confidence);
+  }
+  return k;
+}
+
+// Frame `frame` of `clip` alone.
+Keypoints2d OneFrame(const Keypoints2d& clip, int64_t frame) {
+  Keypoints2d k;
+  k.frames = 1;
+  k.xy.assign(clip.xy.begin() + frame * kNumJoints * 2, clip.xy.begin() + (frame + 1) * kNumJoints * 2);
+  if (!clip.confidence.empty()) {
+    k.confidence.assign(clip.confidence.begin() + frame * kNumJoints,
+                        clip.confidence.begin() + (frame + 1) * kNumJoints);
+  }
+  return k;
+}
+
+// The first frame at or after `from` (wrapping) in which the 13 detected joints all have a
+// confidence of at least `min_confidence` and are not (0, 0): the still a user would pick.
+int64_t WellSeenFrame(const Keypoints2d& clip, int64_t from, float min_confidence) {
+  for (int64_t k = 0; k < clip.frames; ++k) {
+    const int64_t f = (from + k) % clip.frames;
+    bool ok = true;
+    for (int j = 0; j < kNumJoints && ok; ++j) {
+      if (j == kNeck || j == kMidHip) continue;
+      const float c = clip.confidence.empty() ? 1.0f : clip.confidence[f * kNumJoints + j];
+      const float* p = &clip.xy[(f * kNumJoints + j) * 2];
+      ok = c >= min_confidence && !(p[0] == 0 && p[1] == 0);
+    }
+    if (ok) return f;
+  }
+  return from;
+}
+
+torch::Tensor AsTensor(std::vector<float> xy, int64_t frames) {
+  return torch::from_blob(xy.data(), {frames, kNumJoints, 2}, torch::kFloat32).clone();
+}
+
+// What the rules see of one clip: the filled detections, and the same filtered.
+struct RuleInputs {
+  torch::Tensor raw, savitzky_golay, one_euro;
+};
+
+}  // namespace
+
 BenchmarkResult RunBenchmark(const std::vector<BenchmarkMotion>& motions,
                              const Retargeter* retargeter, const BenchmarkOptions& options) {
   const int nc = static_cast<int>(motions[0].views.size());
@@ -193,11 +259,71 @@ BenchmarkResult RunBenchmark(const std::vector<BenchmarkMotion>& motions,
   const bool novel = options.protocol == Protocol::kNovelView;
   const bool still = options.protocol == Protocol::kReferenceStill;
   const bool target_view = options.protocol == Protocol::kTargetView || novel;
-  // The target as the methods see it: the whole clip, or one frame of it.
-  auto target_of = [&](int c2, int j) {
-    const auto& clip = motions[j].views[c2];
-    if (!still) return clip;
-    return clip.narrow(0, StillFrameIndex(options.still_frame, clip.size(0), options.seed, j), 1);
+  BenchmarkResult result;
+  // Clips as the methods see them, per (character, motion, as a still): the detector's output
+  // (noisy or clean), prepared as the service does (learned methods) or filled (the rules).
+  // nullptr where the preparation refuses the clip.
+  std::map<std::tuple<int, int, bool>, Keypoints2d> observed_cache;
+  auto observed = [&](int c, int m, bool as_still) -> const Keypoints2d& {
+    auto key = std::make_tuple(c, m, as_still);
+    auto it = observed_cache.find(key);
+    if (it != observed_cache.end()) return it->second;
+    const uint64_t seed = options.seed * 7919ull + static_cast<uint64_t>(c) * 104729ull +
+                          static_cast<uint64_t>(m) * 15485863ull;
+    Keypoints2d clip = Observed(motions[m].views[c], motions[m].heights[c], options.input_noise,
+                                seed, motions[m].fps);
+    if (as_still) {
+      const int64_t f = WellSeenFrame(
+          clip, StillFrameIndex(options.still_frame, clip.frames, options.seed, m),
+          options.rule_min_confidence);
+      clip = OneFrame(clip, f);
+    }
+    return observed_cache.emplace(key, std::move(clip)).first->second;
+  };
+  std::map<std::tuple<int, int, bool>, std::optional<torch::Tensor>> learned_cache;
+  auto learned_input = [&](int c, int m, bool as_still) -> const torch::Tensor* {
+    auto key = std::make_tuple(c, m, as_still);
+    auto it = learned_cache.find(key);
+    if (it == learned_cache.end()) {
+      const Keypoints2d& clip = observed(c, m, as_still);
+      auto prepared = PrepareKeypointRows(clip, options.prepare);
+      std::optional<torch::Tensor> value;
+      if (prepared.ok()) {
+        value = AsTensor(std::move(prepared->xy), clip.frames);
+        result.filled_points += prepared->filled_points;
+        result.outliers_dropped += prepared->outliers_dropped;
+        result.swaps_undone += prepared->swaps_undone;
+        ++result.prepared_clips;
+      } else if (result.refusals.size() < 5) {
+        result.refusals.push_back(absl::StrCat(motions[m].name, " on character ", c, ": ",
+                                               prepared.status().message()));
+      }
+      it = learned_cache.emplace(key, std::move(value)).first;
+    }
+    return it->second ? &*it->second : nullptr;
+  };
+  std::map<std::tuple<int, int, bool>, std::optional<RuleInputs>> rule_cache;
+  auto rule_input = [&](int c, int m, bool as_still) -> const RuleInputs* {
+    auto key = std::make_tuple(c, m, as_still);
+    auto it = rule_cache.find(key);
+    if (it == rule_cache.end()) {
+      const Keypoints2d& clip = observed(c, m, as_still);
+      PrepareOptions fill;
+      fill.min_confidence = options.rule_min_confidence;
+      auto prepared = PrepareKeypointRows(clip, fill);
+      std::optional<RuleInputs> value;
+      if (prepared.ok()) {
+        RuleInputs r;
+        r.raw = AsTensor(std::move(prepared->xy), clip.frames);
+        r.savitzky_golay = SavitzkyGolay(r.raw);
+        OneEuroOptions euro;
+        euro.fps = motions[m].fps;
+        r.one_euro = OneEuro(r.raw, motions[m].heights[c], euro);
+        value = std::move(r);
+      }
+      it = rule_cache.emplace(key, std::move(value)).first;
+    }
+    return it->second ? &*it->second : nullptr;
   };
   // Codes are computed once per (character, motion).
   std::map<std::pair<int, int>, EncodedSequence> sources, targets;
@@ -214,13 +340,21 @@ BenchmarkResult RunBenchmark(const std::vector<BenchmarkMotion>& motions,
     return it->second;
   };
   const bool diagnose = lifted && options.diagnostics && !target_view && !still;
-  BenchmarkResult result;
-  result.pairs = static_cast<int64_t>(pairs.size());
   torch::InferenceMode guard;
   const double kDeg = 3.14159265358979323846 / 180.0;
   for (const auto& [c1, c2, i, j] : pairs) {
-    const auto& source = motions[i].views[c1];
-    const auto target = target_of(c2, j);
+    const torch::Tensor* source_in = learned_input(c1, i, false);
+    const torch::Tensor* target_in = learned_input(c2, j, still);
+    const RuleInputs* source_rules = rule_input(c1, i, false);
+    const RuleInputs* target_rules = rule_input(c2, j, still);
+    if (!source_in || !target_in || !source_rules || !target_rules) {
+      ++result.refused_pairs;
+      continue;
+    }
+    ++result.pairs;
+    // The learned methods' view of the pair; the rules' is source_rules / target_rules.
+    const torch::Tensor& source = *source_in;
+    const torch::Tensor& target = *target_in;
     const bool on_target_body = options.truth_on_target_body;
     const int truth_body = on_target_body ? j : i;  // the motion whose c2 body the truth has
     const double height = motions[truth_body].heights[c2];
@@ -282,7 +416,7 @@ BenchmarkResult RunBenchmark(const std::vector<BenchmarkMotion>& motions,
         auto true_source = MedianGroupLengths(motions[i].positions[c1].unsqueeze(0)).squeeze(0);
         scored.emplace_back(
             "diag_true_ratio",
-            ScaleLimbs(source.unsqueeze(0),
+            ScaleLimbs(motions[i].views[c1].unsqueeze(0),
                        GroupToLimbFactors((true_lengths / true_source).unsqueeze(0)))
                 .squeeze(0),
             truth);
@@ -293,13 +427,23 @@ BenchmarkResult RunBenchmark(const std::vector<BenchmarkMotion>& motions,
                                          tgt->limb_lengths * t_scale),
                             truth);
       }
-      scored.emplace_back("limb_norm", LimbNormalization(source, target), truth);
-      scored.emplace_back("edn_global", EdnGlobalNormalization(source, target), truth);
-      scored.emplace_back("identity", source, truth);
+      const auto& rs = *source_rules;
+      const auto& rt = *target_rules;
+      scored.emplace_back("limb_norm", LimbNormalization(rs.raw, rt.raw), truth);
+      scored.emplace_back("limb_norm_sg", LimbNormalization(rs.savitzky_golay, rt.savitzky_golay),
+                          truth);
+      scored.emplace_back("limb_norm_euro", LimbNormalization(rs.one_euro, rt.one_euro), truth);
+      scored.emplace_back("edn_global", EdnGlobalNormalization(rs.raw, rt.raw), truth);
+      scored.emplace_back("identity", rs.raw, truth);
       if (still) {
-        scored.emplace_back("musepose_rule", MusePoseAlign(source, target[0]), truth);
-        scored.emplace_back("unianimate_rule", UniAnimateAlign(source, target[0]), truth);
+        scored.emplace_back("musepose_rule", MusePoseAlign(rs.raw, rt.raw[0]), truth);
+        scored.emplace_back("unianimate_rule", UniAnimateAlign(rs.raw, rt.raw[0]), truth);
+        scored.emplace_back("musepose_rule_sg", MusePoseAlign(rs.savitzky_golay, rt.raw[0]),
+                            truth);
+        scored.emplace_back("unianimate_rule_sg", UniAnimateAlign(rs.savitzky_golay, rt.raw[0]),
+                            truth);
       }
+      result.truth_limb_cv += LimbLengthVariation(truth);
       if (target_view) {
         scored.emplace_back(
             "oracle_ln",
@@ -328,16 +472,25 @@ BenchmarkResult RunBenchmark(const std::vector<BenchmarkMotion>& motions,
                                               motions[truth_body].positions[c2], yaw);
         scored.emplace_back("oracle_ln" + suffix, oracle, truth);
         scored.emplace_back("oracle_ln", oracle, truth);
-        scored.emplace_back("limb_norm" + suffix, LimbNormalization(source, target), truth);
+        scored.emplace_back("limb_norm" + suffix,
+                            LimbNormalization(source_rules->raw, target_rules->raw), truth);
+        scored.emplace_back("limb_norm_sg" + suffix,
+                            LimbNormalization(source_rules->savitzky_golay,
+                                              target_rules->savitzky_golay),
+                            truth);
       }
     }
     for (const auto& [name, pred, truth] : scored) {
+      if (name.rfind("diag_", 0) != 0 && name != "identity") {
+        TORCH_CHECK(pred.sizes() == truth.sizes(), name, ": prediction and truth differ");
+      }
       const ErrorSums e = HipAlignedErrors(pred, truth, height);
       auto& r = result.methods[name];
       r.all.Add(e);
       (i == j ? r.same_motion : r.different_motion).Add(e);
     }
   }
+  if (result.pairs > 0) result.truth_limb_cv /= static_cast<double>(result.pairs);
   return result;
 }
 

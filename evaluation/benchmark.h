@@ -28,6 +28,7 @@
 #include "absl/status/statusor.h"
 #include "evaluation/characters.h"
 #include "evaluation/metrics.h"
+#include "model/keypoint_preparation.h"
 #include "model/network_rate.h"
 #include "model/retargeter.h"
 
@@ -70,8 +71,18 @@ struct MethodResult {
 
 struct BenchmarkResult {
   int64_t pairs = 0;
+  // Pairs left out because the service's preparation refuses a clip (e.g. too few points seen),
+  // with the first reasons.
+  int64_t refused_pairs = 0;
+  std::vector<std::string> refusals;
+  // What the learned methods' preparation repaired, summed over the clips it prepared.
+  int64_t filled_points = 0, outliers_dropped = 0, swaps_undone = 0, prepared_clips = 0;
+  double truth_limb_cv = 0;  // the truth's mean limb-length variation (metrics.h), per pair
   // "transmomo", "limb_norm", "edn_global", "identity", and "oracle_ln" in the view-changing
   // protocols; in novel-view, "transmomo@45" etc. per offset ("transmomo" is their mean).
+  // The filtered rules: "limb_norm_sg" and "limb_norm_euro" (the rule on inputs filtered by
+  // Savitzky-Golay 7/2 or One-Euro, temporal_filters.h), and in reference-still
+  // "musepose_rule_sg", "unianimate_rule_sg" (the dance filtered; a still cannot be).
   std::map<std::string, MethodResult> methods;
 };
 
@@ -92,6 +103,15 @@ struct BenchmarkOptions {
   // The truth on the target's body (TruthFor); false: on the source performer's skeleton with
   // the target character's changes, which no method can see when the performers differ.
   bool truth_on_target_body = true;
+  // Detector faults (training/detector_noise.h) of this strength added to every clip the
+  // methods see, sources and targets alike, seeded per character and motion (one detector run
+  // per video); the truth stays clean. 0: the clean clips.
+  double input_noise = 0;
+  // How the learned methods prepare what they see, as the service does by default.
+  PrepareOptions prepare = ServingPrepareOptions();
+  // The rules' preparation: points under this confidence are missing (DWPose draws only points
+  // above 0.3), filled by linear interpolation.
+  float rule_min_confidence = 0.3f;
 };
 
 // The still's frame index in a clip of `frames` frames (kRandom: seeded by seed and the clip).

@@ -15,7 +15,38 @@ ErrorSums HipAlignedErrors(const torch::Tensor& prediction, const torch::Tensor&
   s.squared = e.pow(2).sum().item<double>();
   s.absolute = e.abs().sum().item<double>();
   s.count = static_cast<double>(e.numel());
+  if (prediction.size(0) >= 3) {
+    auto accel = [](const torch::Tensor& x) {
+      auto d = x.to(torch::kFloat64);
+      return d.narrow(0, 2, d.size(0) - 2) - 2 * d.narrow(0, 1, d.size(0) - 2) +
+             d.narrow(0, 0, d.size(0) - 2);
+    };
+    auto a = (accel(prediction) - accel(truth)).norm(2, -1) / height;
+    s.acceleration = a.sum().item<double>();
+    s.acceleration_count = static_cast<double>(a.numel());
+  }
+  s.limb_variation = LimbLengthVariation(prediction);
+  s.pairs = 1;
   return s;
+}
+
+double MeanAcceleration(const torch::Tensor& joints, double height) {
+  if (joints.size(0) < 3) return 0;
+  auto d = joints.to(torch::kFloat64);
+  const int64_t n = d.size(0) - 2;
+  auto a = d.narrow(0, 2, n) - 2 * d.narrow(0, 1, n) + d.narrow(0, 0, n);
+  return a.norm(2, -1).mean().item<double>() / height;
+}
+
+double LimbLengthVariation(const torch::Tensor& joints) {
+  if (joints.size(0) < 2) return 0;
+  auto d = joints.to(torch::kFloat64);
+  double sum = 0;
+  for (const auto& limb : kLimbs) {
+    auto len = (d.select(1, limb.child) - d.select(1, limb.parent)).norm(2, -1);
+    sum += (len.std(/*unbiased=*/false) / len.mean().clamp_min(1e-12)).item<double>();
+  }
+  return sum / kNumLimbs;
 }
 
 }  // namespace transmomo

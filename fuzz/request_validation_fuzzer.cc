@@ -113,11 +113,22 @@ bool CheckActorId(const std::string& id, absl::string_view field) {
   return true;
 }
 
-bool CheckSmoothing(double sigma, absl::string_view field, const RequestLimits& limits) {
-  const absl::Status s = server::ValidateSmoothing(sigma, field, limits);
-  CheckRefusal(s, field);
-  FUZZ_CHECK(!s.ok() || (sigma >= 0 && sigma <= limits.max_smoothing_sigma), "sigma accepted");
-  return s.ok();
+// A request's cleaning (smoothing mode and sigma, CleaningFromProto): refusals name one of
+// the two fields; an accepted one has a sigma in range, and a Gaussian exactly when asked for
+// (or a positive sigma with the mode unset).
+bool CheckCleaning(int mode, double sigma, const std::string& prefix, const RequestLimits& limits) {
+  const auto c = server::CleaningFromProto(static_cast<v1::Smoothing>(mode), sigma, prefix, limits);
+  if (!c.ok()) {
+    const std::string m(c.status().message());
+    FUZZ_CHECK(c.status().code() == absl::StatusCode::kInvalidArgument, "cleaning code");
+    FUZZ_CHECK(absl::StartsWith(m, prefix + "smoothing"), absl::StrCat("cleaning field: ", m));
+    return false;
+  }
+  FUZZ_CHECK(sigma >= 0 && sigma <= limits.max_smoothing_sigma, "sigma accepted");
+  const bool gaussian = mode == v1::SMOOTHING_GAUSSIAN || (mode == 0 && sigma > 0);
+  FUZZ_CHECK(gaussian == (c->mode == server::Cleaning::Mode::kGaussian), "cleaning mode");
+  FUZZ_CHECK(!gaussian || c->sigma == sigma, "cleaning sigma");
+  return true;
 }
 
 bool CheckYaw(double yaw, absl::string_view field) {
@@ -178,7 +189,7 @@ bool CheckDecode(const v1::DecodeRequest& req, const RequestLimits& limits) {
 // The model-free checks of PlanRetarget (RetargetRequest, and RenderView's retarget).
 bool CheckRetarget(const v1::RetargetRequest& req, const std::string& prefix,
                    const RequestLimits& limits) {
-  bool ok = CheckSmoothing(req.smoothing_sigma(), prefix + "smoothing_sigma", limits);
+  bool ok = CheckCleaning(req.smoothing(), req.smoothing_sigma(), prefix, limits);
   ok &= CheckYaw(req.yaw(), prefix + "yaw");
   ok &= req.has_source() && CheckSequence(req.source(), prefix + "source", limits);
   switch (req.target_case()) {
@@ -220,7 +231,7 @@ bool Run(Kind kind, std::string_view payload, bool text, const RequestLimits& li
       v1::EncodeRequest req;
       if (!Parse(payload, text, &req)) return false;
       bool ok = req.has_sequence() && CheckSequence(req.sequence(), "sequence", limits);
-      return CheckSmoothing(req.smoothing_sigma(), "smoothing_sigma", limits) && ok;
+      return CheckCleaning(req.smoothing(), req.smoothing_sigma(), "", limits) && ok;
     }
     case kDecode: {
       v1::DecodeRequest req;
@@ -235,6 +246,7 @@ bool Run(Kind kind, std::string_view payload, bool text, const RequestLimits& li
       }
       if (req.has_sequence()) {
         ok &= CheckSequence(req.sequence(), "sequence", limits);
+        ok &= CheckCleaning(req.smoothing(), req.smoothing_sigma(), "", limits);
       } else if (req.has_retarget()) {
         ok &= CheckRetarget(req.retarget(), "retarget.", limits);
       } else {
@@ -247,7 +259,7 @@ bool Run(Kind kind, std::string_view payload, bool text, const RequestLimits& li
       if (!Parse(payload, text, &req)) return false;
       bool ok = CheckActorId(req.actor_id(), "actor_id");
       ok &= req.has_sequence() && CheckSequence(req.sequence(), "sequence", limits);
-      return CheckSmoothing(req.smoothing_sigma(), "smoothing_sigma", limits) && ok;
+      return CheckCleaning(req.smoothing(), req.smoothing_sigma(), "", limits) && ok;
     }
     case kGet: {
       v1::GetActorRequest req;

@@ -1,7 +1,9 @@
 // Missing-joint filling and smoothing; see keypoint_preparation.h.
 #include "model/keypoint_preparation.h"
 
+#include <algorithm>
 #include <cmath>
+#include <string>
 #include <utility>
 
 #include "absl/strings/str_cat.h"
@@ -49,6 +51,44 @@ torch::Tensor GaussianSmoothTime(const torch::Tensor& x, double sigma) {
   return torch::from_blob(rows.data(), flat.sizes(), torch::kFloat32).clone().view(x.sizes());
 }
 
+namespace {
+
+// InvalidArgument when fewer than `fraction` of the 13 detected joints' points are seen,
+// naming the joints missed most.
+absl::Status CheckDetectedFraction(const std::vector<char>& valid, int64_t frames,
+                                   double fraction) {
+  int64_t seen = 0;
+  std::vector<std::pair<int64_t, int>> missed;  // (frames missed, joint)
+  for (int j = 0; j < kNumJoints; ++j) {
+    if (j == kNeck || j == kMidHip) continue;
+    int64_t n = 0;
+    for (int64_t f = 0; f < frames; ++f) n += valid[f * kNumJoints + j] != 0;
+    seen += n;
+    if (n < frames) missed.emplace_back(frames - n, j);
+  }
+  const double got = static_cast<double>(seen) / static_cast<double>(frames * (kNumJoints - 2));
+  if (got >= fraction) return absl::OkStatus();
+  std::sort(missed.rbegin(), missed.rend());
+  std::string worst;
+  for (size_t i = 0; i < missed.size() && i < 4; ++i) {
+    absl::StrAppend(&worst, i ? ", " : "", std::string(kJointNames[missed[i].second]), " in ",
+                    missed[i].first);
+  }
+  return absl::InvalidArgumentError(absl::StrFormat(
+      "only %.0f %% of the keypoints were detected (missing most: %s of %d frames); at least "
+      "%.0f %% are needed, the rest would be invented motion",
+      100 * got, worst, frames, 100 * fraction));
+}
+
+}  // namespace
+
+PrepareOptions ServingPrepareOptions() {
+  PrepareOptions options;
+  options.cleanup = PrepareOptions::Cleanup::kRobust;
+  options.min_detected_fraction = 0.5;
+  return options;
+}
+
 absl::StatusOr<PreparedKeypoints> PrepareKeypoints(const Keypoints2d& input,
                                                    const PrepareOptions& options) {
   auto rows = PrepareKeypointRows(input, options);
@@ -57,6 +97,8 @@ absl::StatusOr<PreparedKeypoints> PrepareKeypoints(const Keypoints2d& input,
   out.joints =
       torch::from_blob(rows->xy.data(), {input.frames, kNumJoints, 2}, torch::kFloat32).clone();
   out.filled_points = rows->filled_points;
+  out.outliers_dropped = rows->outliers_dropped;
+  out.swaps_undone = rows->swaps_undone;
   return out;
 }
 
@@ -98,15 +140,31 @@ absl::StatusOr<PreparedKeypointRows> PrepareKeypointRows(Keypoints2d input,
                      " frames show both shoulders and both hips; the body cannot be placed"));
   }
   PreparedKeypointRows out;
+  if (options.min_detected_fraction > 0) {
+    if (auto s = CheckDetectedFraction(valid, t, options.min_detected_fraction); !s.ok()) return s;
+  }
   for (int j = 0; j < kNumJoints; ++j) {
     if (j == kNeck || j == kMidHip) continue;
-    std::vector<int64_t> seen;
-    for (int64_t f = 0; f < t; ++f)
-      if (valid[f * kNumJoints + j]) seen.push_back(f);
-    if (seen.empty()) {
+    bool any = false;
+    for (int64_t f = 0; f < t && !any; ++f) any = valid[f * kNumJoints + j];
+    if (!any) {
       return absl::InvalidArgumentError(
           absl::StrCat("joint ", std::string(kJointNames[j]), " is missing in every frame"));
     }
+  }
+  if (options.cleanup == PrepareOptions::Cleanup::kRobust) {
+    const TrackRepairReport report =
+        RepairTracks(&xy, valid, input.confidence, t, options.repair);
+    out.filled_points = report.filled_points;
+    out.outliers_dropped = report.outliers_dropped;
+    out.swaps_undone = report.swaps_undone;
+    out.exchanged = report.exchanged;
+  }
+  for (int j = 0; j < kNumJoints; ++j) {
+    if (j == kNeck || j == kMidHip || options.cleanup == PrepareOptions::Cleanup::kRobust) continue;
+    std::vector<int64_t> seen;
+    for (int64_t f = 0; f < t; ++f)
+      if (valid[f * kNumJoints + j]) seen.push_back(f);
     size_t k = 0;
     for (int64_t f = 0; f < t; ++f) {
       if (valid[f * kNumJoints + j]) continue;

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "model/skeleton.h"
+#include "model/track_repair.h"
 
 namespace transmomo {
 namespace {
@@ -101,6 +102,20 @@ torch::Tensor LiftRigid(const torch::Tensor& joints2d, const torch::Tensor& reco
       const float depth = std::sqrt(std::max(0.f, length[l] * length[l] - (dx * dx + dy * dy)));
       w[3 * j + 1] = w[3 * a + 1] + (dz < 0 ? -depth : depth);
     }
+  }
+  return out;
+}
+
+torch::Tensor SmoothDepth(const torch::Tensor& joints3d, double lambda) {
+  auto out = Floats(joints3d).clone();
+  const int64_t t = out.size(0);
+  if (t < 3 || lambda <= 0) return out;
+  float* p = out.data_ptr<float>();
+  std::vector<double> depth(t), weight(t, 1.0);
+  for (int j = 0; j < kNumJoints; ++j) {
+    for (int64_t f = 0; f < t; ++f) depth[f] = p[(f * kNumJoints + j) * 3 + 1];
+    const auto smooth = WhittakerSmooth(depth, weight, lambda);
+    for (int64_t f = 0; f < t; ++f) p[(f * kNumJoints + j) * 3 + 1] = static_cast<float>(smooth[f]);
   }
   return out;
 }

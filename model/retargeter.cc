@@ -13,6 +13,10 @@
 namespace transmomo {
 namespace {
 
+// The lift's depth smoothing (SmoothDepth, lifting.h): chosen on the ground-truth benchmark's
+// target-view protocol, clean and with detector noise.
+constexpr double kLiftDepthLambda = 100.0;
+
 // The windows of a time axis of `length` steps: cores [s, e) of `core` steps with `context`
 // steps each side, clipped at the true ends: fn(a, b, s, e) computes steps [a, b) and keeps
 // the core.
@@ -288,9 +292,10 @@ void Retargeter::SetLiftGeometry(const torch::Tensor& joints, const torch::Tenso
   e->limb_lengths = lengths.decoded / scale;
   e->lift.lengths = lengths.floored / scale;
   e->lift.depth_lengths = lengths.fused / scale;
-  e->lift.lifted3d = LiftRigid(joints, recon, lengths.fused);
+  const auto steady = SmoothDepth(recon, kLiftDepthLambda);
+  e->lift.lifted3d = SmoothDepth(LiftRigid(joints, steady, lengths.fused), kLiftDepthLambda);
   e->lift.facing = MeanFacing(e->lift.lifted3d);
-  e->lift.recon3d = recon;
+  e->lift.recon3d = steady;
 }
 
 std::vector<EncodedSequence> Retargeter::EncodeWithLift(

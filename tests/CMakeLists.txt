@@ -22,6 +22,7 @@ add_subdirectory(service)
 add_subdirectory(fuzz)  # replays tests/fuzz/regressions/ through the fuzz/ targets
 
 add_executable(model_tests
+  detector_noise_test.cc
   distributed_test.cc
   evaluation_test.cc
   learning_space_test.cc
@@ -35,6 +36,7 @@ add_executable(model_tests
   safetensors_test.cc
   still_rules_test.cc
   time_major_network_test.cc
+  track_repair_test.cc
   trainer_test.cc
   training_2d_test.cc
 )

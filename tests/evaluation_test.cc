@@ -204,7 +204,8 @@ TEST(BenchmarkTest, IdentityScoresZeroForIdenticalCharacters) {
   ASSERT_TRUE(motions.ok()) << motions.status();
   auto result = RunBenchmark(*motions, nullptr, BenchmarkOptions{});
   EXPECT_EQ(result.pairs, 2 * 2 * 2);  // ordered character pairs (2) x motions^2 (4)
-  EXPECT_EQ(result.methods["identity"].same_motion.mse(), 0.0);
+  // The rules' clips are the views with neck and mid-hip recomputed (float rounding only).
+  EXPECT_NEAR(result.methods["identity"].same_motion.mse(), 0.0, 1e-15);
   EXPECT_GT(result.methods["identity"].all.count, 0);
 }
 

@@ -61,6 +61,20 @@ ABSL_FLAG(std::string, still_frame, "middle",
 ABSL_FLAG(std::string, truth, "target-body",
           "target-body (motion i on the target's body) or source-performer (c2 on the source "
           "performer's skeleton, which differs from the target's body when the performers do)");
+ABSL_FLAG(std::string, input_noise, "none",
+          "none, or detector: seeded detector faults (jitter, drift, dropouts, outliers with low "
+          "confidence, left/right swaps; training/detector_noise.h) on every source and target "
+          "the methods see; the truth stays clean");
+ABSL_FLAG(double, noise_strength, 1.0, "--input_noise detector: the faults' strength (1 = typical)");
+ABSL_FLAG(std::string, cleanup, "robust",
+          "how the learned methods prepare their inputs: robust (the service's default front end) "
+          "or fill (gaps filled linearly, nothing else)");
+ABSL_FLAG(double, cleanup_gain, 1.5,
+          "--cleanup robust: the factor on each track's adaptive smoothing (its Wiener ratio)");
+ABSL_FLAG(bool, cleanup_outliers, true, "--cleanup robust: drop outliers");
+ABSL_FLAG(bool, cleanup_swaps, true, "--cleanup robust: undo left/right swaps");
+ABSL_FLAG(double, smoothing_sigma, 0,
+          "Gaussian smoothing of the learned methods' prepared inputs, frames (0 = off)");
 ABSL_FLAG(std::string, characters, "default",
           "benchmark character set: default (8 jittered presets) or limb-groups (one to three "
           "limb groups rescaled, and a child)");
@@ -240,7 +254,42 @@ int Run() {
                  absl::GetFlag(FLAGS_still_frame).c_str());
     return 2;
   }
+  if (absl::GetFlag(FLAGS_input_noise) == "detector") {
+    options.input_noise = absl::GetFlag(FLAGS_noise_strength);
+    if (!(options.input_noise > 0 && options.input_noise <= 10)) {
+      std::fprintf(stderr, "--noise_strength must lie in (0, 10], got %g\n", options.input_noise);
+      return 2;
+    }
+  } else if (absl::GetFlag(FLAGS_input_noise) != "none") {
+    std::fprintf(stderr, "--input_noise must be none or detector, got '%s'\n",
+                 absl::GetFlag(FLAGS_input_noise).c_str());
+    return 2;
+  }
+  if (absl::GetFlag(FLAGS_cleanup) == "fill") {
+    options.prepare.cleanup = PrepareOptions::Cleanup::kFillOnly;
+  } else if (absl::GetFlag(FLAGS_cleanup) != "robust") {
+    std::fprintf(stderr, "--cleanup must be robust or fill, got '%s'\n",
+                 absl::GetFlag(FLAGS_cleanup).c_str());
+    return 2;
+  }
+  options.prepare.repair.adaptive_gain = absl::GetFlag(FLAGS_cleanup_gain);
+  options.prepare.repair.drop_outliers = absl::GetFlag(FLAGS_cleanup_outliers);
+  options.prepare.repair.undo_swaps = absl::GetFlag(FLAGS_cleanup_swaps);
+  if (!(options.prepare.repair.adaptive_gain >= 0)) {
+    std::fprintf(stderr, "--cleanup_gain must be >= 0\n");
+    return 2;
+  }
+  options.prepare.smoothing_sigma = absl::GetFlag(FLAGS_smoothing_sigma);
+  if (!(options.prepare.smoothing_sigma >= 0 && options.prepare.smoothing_sigma <= 10)) {
+    std::fprintf(stderr, "--smoothing_sigma must lie in [0, 10]\n");
+    return 2;
+  }
   const BenchmarkResult result = RunBenchmark(*motions, retargeter.get(), options);
+  if (result.pairs == 0) {
+    std::fprintf(stderr, "every pair was refused by the preparation, e.g. %s\n",
+                 result.refusals.empty() ? "?" : result.refusals[0].c_str());
+    return 1;
+  }
 
   nlohmann::json j;
   j["pairs"] = result.pairs;
@@ -254,16 +303,38 @@ int Run() {
   if (options.protocol == Protocol::kReferenceStill)
     j["still_frame"] = absl::GetFlag(FLAGS_still_frame);
   j["unit"] = "target character height (rest ankle-to-head)";
+  j["input_noise"] = absl::GetFlag(FLAGS_input_noise);
+  if (options.input_noise > 0) j["noise_strength"] = options.input_noise;
+  j["cleanup"] = absl::GetFlag(FLAGS_cleanup);
+  j["smoothing_sigma"] = options.prepare.smoothing_sigma;
+  j["refused_pairs"] = result.refused_pairs;
+  j["refusals"] = result.refusals;
+  j["front_end"] = {{"prepared_clips", result.prepared_clips},
+                    {"filled_points", result.filled_points},
+                    {"outliers_dropped", result.outliers_dropped},
+                    {"swaps_undone", result.swaps_undone}};
+  j["truth_limb_cv"] = result.truth_limb_cv;
   std::printf(
-      "| method | MSE | MAE | MSE same motion | MSE different motion |\n|---|---|---|---|---|\n");
+      "| method | MSE | MAE | MSE same motion | MSE different motion | accel error | limb CV |\n"
+      "|---|---|---|---|---|---|---|\n");
   for (const auto& [name, r] : result.methods) {
     j["methods"][name] = {{"mse", r.all.mse()},
                           {"mae", r.all.mae()},
                           {"mse_same_motion", r.same_motion.mse()},
-                          {"mse_different_motion", r.different_motion.mse()}};
-    std::printf("| %s | %.6f | %.5f | %.6f | %.6f |\n", name.c_str(), r.all.mse(), r.all.mae(),
-                r.same_motion.mse(), r.different_motion.mse());
+                          {"mse_different_motion", r.different_motion.mse()},
+                          {"accel_error", r.all.acceleration_error()},
+                          {"limb_cv", r.all.limb_cv()}};
+    std::printf("| %s | %.6f | %.5f | %.6f | %.6f | %.5f | %.4f |\n", name.c_str(), r.all.mse(),
+                r.all.mae(), r.same_motion.mse(), r.different_motion.mse(),
+                r.all.acceleration_error(), r.all.limb_cv());
   }
+  std::printf("\ntruth limb CV %.4f; front end: %lld clips, %lld points filled, %lld outliers "
+              "dropped, %lld swaps undone; %lld pairs refused\n",
+              result.truth_limb_cv, static_cast<long long>(result.prepared_clips),
+              static_cast<long long>(result.filled_points),
+              static_cast<long long>(result.outliers_dropped),
+              static_cast<long long>(result.swaps_undone),
+              static_cast<long long>(result.refused_pairs));
   std::printf("\n%s protocol, %lld pairs, %zu motions x %zu characters, model %s\n",
               ProtocolName(options.protocol).c_str(), static_cast<long long>(result.pairs),
               motions->size(), (*motions)[0].views.size(), version.c_str());

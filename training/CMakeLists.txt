@@ -6,6 +6,7 @@ find_package(OpenMP REQUIRED)
 add_library(transmomo_training STATIC
   batch_mix.cc
   batch_queue.cc
+  detector_noise.cc
   distributed.cc
   heap_settings.cc
   losses.cc

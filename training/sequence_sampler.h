@@ -35,11 +35,21 @@ struct Clip2d {
   int64_t filled_points = 0;  // (frame, joint) points filled in by the preparation (source rate)
 };
 
+// PrepareOptions for 2D training clips: minimum confidence 0.05, the paper's smoothing (sigma 2
+// frames), at least half of the frames with the whole torso.
+inline PrepareOptions TrainingPrepareOptions() {
+  PrepareOptions o;
+  o.min_confidence = 0.05f;
+  o.smoothing_sigma = 2.0;
+  o.min_valid_fraction = 0.5;
+  return o;
+}
+
 struct Clip2dOptions {
   // What inference does (server: Engine::Prepare), with the paper's smoothing (sigma 2 frames
   // of the source rate) and a stricter validity rule: a sequence where fewer than half of the
   // frames show both shoulders and both hips is mostly interpolation and is rejected.
-  PrepareOptions prepare = {0.05f, 2.0, 0.5};
+  PrepareOptions prepare = TrainingPrepareOptions();
   double target_fps = 30;  // the rate of the mocap windows (Clip3d)
 };
 

@@ -212,6 +212,56 @@ absl::Status ValidateSmoothing(double sigma, absl::string_view field, const Requ
   return absl::OkStatus();
 }
 
+absl::StatusOr<Cleaning> CleaningFromProto(v1::Smoothing mode, double sigma,
+                                           absl::string_view prefix, const RequestLimits& limits) {
+  const std::string sigma_field = absl::StrCat(prefix, "smoothing_sigma");
+  if (auto s = ValidateSmoothing(sigma, sigma_field, limits); !s.ok()) return s;
+  Cleaning out;
+  switch (mode) {
+    case v1::SMOOTHING_UNSPECIFIED:
+      if (sigma > 0) out.mode = Cleaning::Mode::kGaussian, out.sigma = sigma;
+      return out;
+    case v1::SMOOTHING_GAUSSIAN:
+      if (!(sigma > 0)) {
+        return Invalid(sigma_field, absl::StrCat("SMOOTHING_GAUSSIAN needs a sigma in (0, ",
+                                                 limits.max_smoothing_sigma, "] frames, got 0"));
+      }
+      out.mode = Cleaning::Mode::kGaussian, out.sigma = sigma;
+      return out;
+    case v1::SMOOTHING_ROBUST:
+    case v1::SMOOTHING_OFF:
+      if (sigma != 0) {
+        return Invalid(sigma_field,
+                       absl::StrCat("must be 0 with ", v1::Smoothing_Name(mode),
+                                    " (it is the strength of SMOOTHING_GAUSSIAN), got ", sigma));
+      }
+      out.mode = mode == v1::SMOOTHING_OFF ? Cleaning::Mode::kOff : Cleaning::Mode::kRobust;
+      return out;
+    default:
+      return Invalid(absl::StrCat(prefix, "smoothing"),
+                     absl::StrCat("unknown value ", static_cast<int>(mode),
+                                  "; use SMOOTHING_ROBUST, SMOOTHING_OFF or SMOOTHING_GAUSSIAN"));
+  }
+}
+
+void CleaningToProto(const CleaningReport& report, v1::Cleaning* out) {
+  switch (report.cleaning.mode) {
+    case Cleaning::Mode::kRobust:
+      out->set_smoothing(v1::SMOOTHING_ROBUST);
+      break;
+    case Cleaning::Mode::kOff:
+      out->set_smoothing(v1::SMOOTHING_OFF);
+      break;
+    case Cleaning::Mode::kGaussian:
+      out->set_smoothing(v1::SMOOTHING_GAUSSIAN);
+      out->set_smoothing_sigma(report.cleaning.sigma);
+      break;
+  }
+  out->set_filled_points(static_cast<int32_t>(report.filled_points));
+  out->set_outliers_dropped(static_cast<int32_t>(report.outliers_dropped));
+  out->set_swaps_undone(static_cast<int32_t>(report.swaps_undone));
+}
+
 absl::Status ValidateYaw(double yaw, absl::string_view field) {
   if (!std::isfinite(yaw)) return Invalid(field, "must be finite (radians)");
   return absl::OkStatus();

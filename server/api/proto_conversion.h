@@ -24,6 +24,12 @@ absl::StatusOr<Clip> ClipFromProto(const v1::KeypointSequence& seq, absl::string
 
 // Smoothing sigma in [0, limits.max_smoothing_sigma] frames.
 absl::Status ValidateSmoothing(double sigma, absl::string_view field, const RequestLimits& limits);
+// A request's cleaning: its `smoothing` mode and `smoothing_sigma` (fields prefix + "smoothing"
+// and prefix + "smoothing_sigma"): UNSPECIFIED is kRobust, or kGaussian when sigma > 0; a sigma
+// only with SMOOTHING_GAUSSIAN, which needs one in (0, max]. INVALID_ARGUMENT naming the field.
+absl::StatusOr<Cleaning> CleaningFromProto(v1::Smoothing mode, double sigma,
+                                           absl::string_view prefix, const RequestLimits& limits);
+void CleaningToProto(const CleaningReport& report, v1::Cleaning* out);
 // A finite yaw (radians).
 absl::Status ValidateYaw(double yaw, absl::string_view field);
 

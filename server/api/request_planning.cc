@@ -15,13 +15,12 @@
 
 namespace transmomo::server {
 
-absl::StatusOr<PreparedClip> RetargeterService::PrepareSequence(
-    const v1::KeypointSequence& seq, double smoothing_sigma, const std::string& field,
-    const std::string& sigma_field) const {
+absl::StatusOr<PreparedClip> RetargeterService::PrepareSequence(const v1::KeypointSequence& seq,
+                                                                const Cleaning& cleaning,
+                                                                const std::string& field) const {
   auto clip = ClipFromProto(seq, field, limits_);
   if (!clip.ok()) return clip.status();
-  if (auto s = ValidateSmoothing(smoothing_sigma, sigma_field, limits_); !s.ok()) return s;
-  auto prepared = engine_->Prepare(*clip, smoothing_sigma);
+  auto prepared = engine_->Prepare(*clip, cleaning);
   if (!prepared.ok()) return WithField(prepared.status(), field);
   return prepared;
 }
@@ -33,10 +32,8 @@ absl::StatusOr<RetargetPlan> RetargeterService::PlanRetarget(const v1::RetargetR
     return absl::InvalidArgumentError(absl::StrCat(prefix, "source: required"));
   }
   // Cheap checks first: nothing is cleaned or loaded for a request with a bad field.
-  if (auto s = ValidateSmoothing(req.smoothing_sigma(), prefix + "smoothing_sigma", limits_);
-      !s.ok()) {
-    return s;
-  }
+  auto cleaning = CleaningFromProto(req.smoothing(), req.smoothing_sigma(), prefix, limits_);
+  if (!cleaning.ok()) return cleaning.status();
   if (auto s = ValidateYaw(req.yaw(), prefix + "yaw"); !s.ok()) return s;
   if (!v1::RetargetMethod_IsValid(req.method())) {
     return absl::InvalidArgumentError(
@@ -60,14 +57,12 @@ absl::StatusOr<RetargetPlan> RetargeterService::PlanRetarget(const v1::RetargetR
     return absl::InvalidArgumentError(
         absl::StrCat(prefix, "target: set actor_id or target_sequence"));
   }
-  auto source = PrepareSequence(req.source(), req.smoothing_sigma(), prefix + "source",
-                                prefix + "smoothing_sigma");
+  auto source = PrepareSequence(req.source(), *cleaning, prefix + "source");
   if (!source.ok()) return source.status();
   if (req.target_case() == v1::RetargetRequest::kActorId) {
     return PlanOntoActor(*choice, *std::move(source), actors_, tenant, req.actor_id(), prefix);
   }
-  auto target = PrepareSequence(req.target_sequence(), req.smoothing_sigma(),
-                                prefix + "target_sequence", prefix + "smoothing_sigma");
+  auto target = PrepareSequence(req.target_sequence(), *cleaning, prefix + "target_sequence");
   if (!target.ok()) return target.status();
   return PlanOntoClip(*choice, *std::move(source), *std::move(target));
 }
@@ -88,7 +83,9 @@ absl::StatusOr<RetargeterService::RenderRequestPlan> RetargeterService::PlanRend
   }
   switch (req.input_case()) {
     case v1::RenderViewRequest::kSequence: {
-      auto prepared = PrepareSequence(req.sequence(), 0, "sequence", "smoothing_sigma");
+      auto cleaning = CleaningFromProto(req.smoothing(), req.smoothing_sigma(), "", limits_);
+      if (!cleaning.ok()) return cleaning.status();
+      auto prepared = PrepareSequence(req.sequence(), *cleaning, "sequence");
       if (!prepared.ok()) return prepared.status();
       out.sequence = *std::move(prepared);
       out.frames = out.sequence->frames;

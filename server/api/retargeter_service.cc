@@ -165,14 +165,16 @@ grpc::ServerUnaryReactor* RetargeterService::RunOnExecutor(grpc::CallbackServerC
 absl::Status RetargeterService::EncodeImpl(const CallContext& call, const std::string& /*tenant*/,
                                            const v1::EncodeRequest* req, v1::EncodeResponse* resp) {
   if (!req->has_sequence()) return absl::InvalidArgumentError("sequence: required");
-  auto prepared =
-      PrepareSequence(req->sequence(), req->smoothing_sigma(), "sequence", "smoothing_sigma");
+  auto cleaning = CleaningFromProto(req->smoothing(), req->smoothing_sigma(), "", limits_);
+  if (!cleaning.ok()) return cleaning.status();
+  auto prepared = PrepareSequence(req->sequence(), *cleaning, "sequence");
   if (!prepared.ok()) return prepared.status();
   auto codes = engine_->Encode(*prepared, /*structure_only=*/false, call);
   if (!codes.ok()) return codes.status();
   resp->set_model_version(engine_->model_version());
   CodesToProto(*codes, resp->mutable_codes());
-  resp->set_filled_points(static_cast<int32_t>(prepared->filled_points));
+  resp->set_filled_points(static_cast<int32_t>(prepared->cleaning.filled_points));
+  CleaningToProto(prepared->cleaning, resp->mutable_cleaning());
   return absl::OkStatus();
 }
 
@@ -212,8 +214,12 @@ absl::Status RetargeterService::RetargetImpl(const CallContext& call, const std:
   PosesToProto(r->decoded.frames, r->decoded.joints2d, r->width, r->height, r->fps,
                resp->mutable_joints2d());
   Joints3dToProto(r->decoded.frames, r->decoded.joints3d, resp->mutable_joints3d());
-  resp->set_source_filled_points(static_cast<int32_t>(r->source_filled));
-  resp->set_target_filled_points(static_cast<int32_t>(r->target_filled));
+  resp->set_source_filled_points(static_cast<int32_t>(r->source_cleaning.filled_points));
+  CleaningToProto(r->source_cleaning, resp->mutable_source_cleaning());
+  if (r->target_cleaning) {
+    resp->set_target_filled_points(static_cast<int32_t>(r->target_cleaning->filled_points));
+    CleaningToProto(*r->target_cleaning, resp->mutable_target_cleaning());
+  }
   resp->set_method(MethodToProto(plan->method));
   if (!r->parts.empty()) {
     WholeBodyToProto(r->decoded.frames, r->decoded.joints2d, r->parts, r->width, r->height, r->fps,
@@ -253,7 +259,6 @@ absl::Status RetargeterService::RenderViewImpl(grpc::ServerContext* ctx,
   if (!drawn.ok()) return drawn.status();
   const std::vector<double>& frame_yaws = drawn->frame_yaws;
   const double fps = drawn->fps;
-  const int64_t filled = drawn->filled_points;
 
   v1::RenderViewResponse msg;
   msg.set_model_version(engine_->model_version());
@@ -262,7 +267,8 @@ absl::Status RetargeterService::RenderViewImpl(grpc::ServerContext* ctx,
   msg.set_height(r->out_h);
   msg.set_fps(fps);
   msg.set_format(r->format);
-  msg.set_filled_points(static_cast<int32_t>(filled));
+  msg.set_filled_points(static_cast<int32_t>(drawn->cleaning.filled_points));
+  CleaningToProto(drawn->cleaning, msg.mutable_cleaning());
   if (plan.has_value()) msg.set_method(MethodToProto(plan->method));
   RenderJob job;
   job.poses = std::move(drawn->poses);
@@ -302,8 +308,9 @@ grpc::Status RetargeterService::CreateActor(grpc::ServerContext* ctx,
   return Serve(ctx, "CreateActor", [&](const std::string& tenant) -> absl::Status {
     if (auto s = ValidateActorId(req->actor_id()); !s.ok()) return s;
     if (!req->has_sequence()) return absl::InvalidArgumentError("sequence: required");
-    auto prepared =
-        PrepareSequence(req->sequence(), req->smoothing_sigma(), "sequence", "smoothing_sigma");
+    auto cleaning = CleaningFromProto(req->smoothing(), req->smoothing_sigma(), "", limits_);
+    if (!cleaning.ok()) return cleaning.status();
+    auto prepared = PrepareSequence(req->sequence(), *cleaning, "sequence");
     if (!prepared.ok()) return prepared.status();
     // The limb lengths and lift geometry too, for the lifted methods' retargets onto it.
     auto codes = engine_->Encode(*prepared, /*structure_only=*/true, Call(ctx),
@@ -319,7 +326,8 @@ grpc::Status RetargeterService::CreateActor(grpc::ServerContext* ctx,
     if (!p.ok()) return p.status();
     resp->set_model_version(engine_->model_version());
     ProfileToProto(*p, resp->mutable_profile());
-    resp->set_filled_points(static_cast<int32_t>(prepared->filled_points));
+    resp->set_filled_points(static_cast<int32_t>(prepared->cleaning.filled_points));
+    CleaningToProto(prepared->cleaning, resp->mutable_cleaning());
     resp->set_replaced(replaced);
     return absl::OkStatus();
   });

@@ -161,10 +161,11 @@ class RetargeterService final : public RetargeterServiceBase {
   };
   absl::StatusOr<RenderRequestPlan> PlanRender(const v1::RenderViewRequest& req,
                                                const std::string& tenant);
-  // ClipFromProto + ValidateSmoothing + Engine::Prepare, errors prefixed with `field`.
+  // ClipFromProto + Engine::Prepare with `cleaning` (CleaningFromProto's), errors prefixed
+  // with `field`.
   absl::StatusOr<PreparedClip> PrepareSequence(const v1::KeypointSequence& seq,
-                                               double smoothing_sigma, const std::string& field,
-                                               const std::string& sigma_field) const;
+                                               const Cleaning& cleaning,
+                                               const std::string& field) const;
   absl::Status RenderViewImpl(grpc::ServerContext* ctx, const v1::RenderViewRequest& req,
                               grpc::ServerWriter<v1::RenderViewResponse>* writer,
                               const std::string& tenant);

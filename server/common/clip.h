@@ -34,11 +34,28 @@ struct Clip {
   formats::BodyParts parts;
 };
 
+// How a clip is cleaned (transmomo.v1.Smoothing, model/keypoint_preparation.h): the robust
+// front end, the points as detected (gaps filled linearly), or the front end's repairs and a
+// Gaussian of `sigma` frames.
+struct Cleaning {
+  enum class Mode { kRobust, kOff, kGaussian };
+  Mode mode = Mode::kRobust;
+  double sigma = 0;  // frames, for kGaussian
+};
+
+// What the cleaning did to one clip.
+struct CleaningReport {
+  Cleaning cleaning;
+  int64_t filled_points = 0;     // (frame, joint) points missing, filled in
+  int64_t outliers_dropped = 0;  // detected points dropped as outliers (and filled in)
+  int64_t swaps_undone = 0;      // (frame, arms or legs) left/right exchanges undone
+};
+
 // Cleaned keypoints: complete (missing points filled), neck / mid-hip recomputed.
 struct PreparedClip {
   int64_t frames = 0;
-  std::vector<float> xy;      // [frames, 15, 2] pixels
-  int64_t filled_points = 0;  // (frame, joint) points filled in
+  std::vector<float> xy;  // [frames, 15, 2] pixels
+  CleaningReport cleaning;
   int width = 0, height = 0;
   double fps = 0;
   formats::BodyParts parts;  // the clip's, as they came (not cleaned)

@@ -71,11 +71,13 @@ class Engine {
 
   const std::string& model_version() const;
 
-  // Cleans keypoints (model/keypoint_preparation.h): fills missing points, optional Gaussian
-  // smoothing of `smoothing_sigma` frames. INVALID_ARGUMENT with the reason, e.g. for a body
+  // Cleans keypoints (model/keypoint_preparation.h) as `cleaning` says: fills missing points,
+  // and unless kOff undoes left/right swaps (the hands and feet beside the body follow),
+  // drops outliers and smooths (adaptively, or a Gaussian of cleaning.sigma frames).
+  // INVALID_ARGUMENT with the reason, e.g. for fewer than half of the points detected or a body
   // under kMinBodyHeightFraction of the frame's larger side. Cheap O(frames) loops (no tensor
   // operations), so it runs outside the inference slots.
-  absl::StatusOr<PreparedClip> Prepare(const Clip& clip, double smoothing_sigma) const;
+  absl::StatusOr<PreparedClip> Prepare(const Clip& clip, const Cleaning& cleaning) const;
 
   // Model calls below: INTERNAL "<what>: the model produced non-finite values" (marked
   // client-visible, see public_error.h) when an output is NaN or infinite; a LibTorch exception

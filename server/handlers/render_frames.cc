@@ -28,7 +28,7 @@ absl::StatusOr<RenderPoses> PosesToDraw(const Engine& engine, const PreparedClip
     frames = sequence->frames;
     target_hand_size = pose::HandSize(sequence->parts);  // a clip keeps its own hands
     out.fps = sequence->fps;
-    out.filled_points = sequence->filled_points;
+    out.cleaning = sequence->cleaning;
     if (yaws.empty()) {
       out.poses = sequence->xy;
     } else {
@@ -44,7 +44,7 @@ absl::StatusOr<RenderPoses> PosesToDraw(const Engine& engine, const PreparedClip
     auto r = RunRetarget(engine, *plan, call);
     if (!r.ok()) return r.status();
     out.fps = r->fps;
-    out.filled_points = r->source_filled;
+    out.cleaning = r->source_cleaning;
     target_hand_size = r->target_hand_size;
     base_yaw = r->yaw;
     yaw_axis_x = r->start_x;

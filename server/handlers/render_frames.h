@@ -28,7 +28,7 @@ struct RenderPoses {
   std::vector<float> poses;        // (frames, 15, 2), pixels of the clip's or target's frame
   std::vector<double> frame_yaws;  // per frame: the projection's yaw in radians
   double fps = 0;
-  int64_t filled_points = 0;  // points the cleaning filled in (the source's)
+  CleaningReport cleaning;  // of the clip (the retarget's source)
   // The eyes, ears, feet, hands and face of the clip (or the retarget's source) carried onto
   // `poses` (pose/part_transfer.h); every part empty when it has none.
   formats::BodyParts parts;

@@ -13,7 +13,7 @@ absl::StatusOr<RetargetResult> RunRetarget(const Engine& engine, const RetargetP
   const Codes* target = &plan.target;
   Codes encoded;
   absl::StatusOr<Decoded> decoded;
-  if (plan.inline_target) result.target_filled = plan.target_clip.filled_points;
+  if (plan.inline_target) result.target_cleaning = plan.target_clip.cleaning;
   if (plan.inline_target && plan.method == RetargetMethod::kLifted3d) {
     // Both sequences through the network in one pass.
     decoded = engine.RetargetLifted3dInline(
@@ -48,7 +48,7 @@ absl::StatusOr<RetargetResult> RunRetarget(const Engine& engine, const RetargetP
   result.fps = plan.source.fps;
   result.yaw = plan.yaw;
   result.start_x = target->placement.start_x;
-  result.source_filled = plan.source.filled_points;
+  result.source_cleaning = plan.source.cleaning;
   result.target_hand_size = target->hand_size;
   if (!plan.source.parts.empty()) {
     result.parts = pose::TransferParts(plan.source.parts, plan.source.xy.data(),

@@ -6,6 +6,7 @@
 #define TRANSMOMO_SERVER_HANDLERS_RETARGET_RUNNER_H_
 
 #include <cstdint>
+#include <optional>
 
 #include "absl/status/statusor.h"
 #include "server/common/clip.h"
@@ -39,7 +40,8 @@ struct RetargetResult {
   double fps = 0;             // source fps
   double yaw = 0;             // yaw the 2D projection was made at
   float start_x = 0;          // target's first-frame hip x (the yaw axis)
-  int64_t source_filled = 0, target_filled = 0;  // points the cleaning filled in
+  CleaningReport source_cleaning;
+  std::optional<CleaningReport> target_cleaning;  // an inline target's
   // The source's eyes, ears, feet, hands and face carried onto decoded.joints2d
   // (pose/part_transfer.h), target pixels; every part empty when the source has none.
   formats::BodyParts parts;

@@ -206,6 +206,7 @@ TEST_F(ClientCommandsTest, RetargetOutputsReadBackAlike) {
 TEST_F(ClientCommandsTest, RetargetWithMethodLiftedOntoItselfGivesTheSourceBack) {
   options_.target = source_;
   options_.method = "lifted";
+  options_.smoothing = "off";  // the points as detected: the source comes back as it is
   options_.out = (dir_ / "lifted.json").string();
   ASSERT_EQ(client::RunRetarget(options_, {source_}), 0);
   auto json = client::ReadJsonFile(options_.out);

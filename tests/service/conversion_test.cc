@@ -97,7 +97,7 @@ class EngineTest : public ::testing::Test {
     engine_ = *std::move(e);
     auto clip = ClipFromProto(testing::MakeSequence(testing::Figure::kDancer, 45), "s", {});
     ASSERT_TRUE(clip.ok());
-    auto p = engine_->Prepare(*clip, 0);
+    auto p = engine_->Prepare(*clip, {Cleaning::Mode::kOff, 0});
     ASSERT_TRUE(p.ok());
     clip_ = *p;
   }

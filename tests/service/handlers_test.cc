@@ -49,7 +49,7 @@ class HandlersTest : public ::testing::Test {
     engine_ = engine->release();
   }
   static PreparedClip Prepared(int64_t frames, float scale, double phase) {
-    auto p = engine_->Prepare(Person(frames, scale, phase), 0);
+    auto p = engine_->Prepare(Person(frames, scale, phase), {Cleaning::Mode::kOff, 0});
     EXPECT_TRUE(p.ok()) << p.status();
     return *p;
   }

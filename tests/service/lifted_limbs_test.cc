@@ -25,22 +25,10 @@ namespace {
 using Fig = Figure;
 using Stub = v1::Retargeter::Stub;
 
-// What the server's cleaning makes of a MakeSequence clip (nothing missing, no smoothing): the
-// same points with neck and mid-hip recomputed as midpoints. [frames, 15, 2].
+// What the server's default cleaning (the robust front end) makes of a MakeSequence clip.
+// [frames, 15, 2].
 std::vector<float> Cleaned(const v1::KeypointSequence& seq) {
-  std::vector<float> xy(static_cast<size_t>(seq.frames()) * 15 * 2);
-  for (int i = 0; i < seq.frames() * 15; ++i) {
-    xy[2 * i] = seq.data(3 * i);
-    xy[2 * i + 1] = seq.data(3 * i + 1);
-  }
-  for (int f = 0; f < seq.frames(); ++f) {
-    float* p = &xy[f * 15 * 2];
-    for (int d = 0; d < 2; ++d) {
-      p[2 * kNeck + d] = 0.5f * (p[2 * kRShoulder + d] + p[2 * kLShoulder + d]);
-      p[2 * kMidHip + d] = 0.5f * (p[2 * kRHip + d] + p[2 * kLHip + d]);
-    }
-  }
-  return xy;
+  return transmomo::testing::DefaultCleaned({seq.data().begin(), seq.data().end()}, seq.frames());
 }
 
 std::vector<float> Xy(const v1::KeypointSequence& seq) {  // the x, y of every point

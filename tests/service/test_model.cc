@@ -7,6 +7,9 @@
 #include <cstdlib>
 #include <filesystem>
 
+#include <gtest/gtest.h>
+
+#include "model/keypoint_preparation.h"
 #include "model/model_file.h"
 
 namespace transmomo::testing {
@@ -30,6 +33,19 @@ std::string MakeTestModelFile(const std::string& version, uint64_t seed) {
     std::abort();
   }
   return path;
+}
+
+std::vector<float> DefaultCleaned(const std::vector<float>& data, int64_t frames) {
+  Keypoints2d in;
+  in.frames = frames;
+  for (int64_t i = 0; i < frames * 15; ++i) {
+    in.xy.push_back(data[3 * i]);
+    in.xy.push_back(data[3 * i + 1]);
+    in.confidence.push_back(data[3 * i + 2]);
+  }
+  auto rows = PrepareKeypointRows(std::move(in), ServingPrepareOptions());
+  EXPECT_TRUE(rows.ok()) << rows.status();
+  return rows.ok() ? std::move(rows->xy) : std::vector<float>();
 }
 
 }  // namespace transmomo::testing

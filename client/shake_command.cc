@@ -1,0 +1,44 @@
+// transmomo shake: a retarget as the flags ask, and how much its result shakes against its
+// source (shake.h), as one JSON line; see commands.h.
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "client/command_support.h"
+#include "client/commands.h"
+#include "client/proto_json.h"
+#include "client/shake.h"
+
+namespace transmomo::client {
+
+int RunShake(const CliOptions& o, const std::vector<std::string>& args) {
+  if (args.size() != 1) {
+    return Usage(
+        "transmomo shake SOURCE_CLIP (--actor ID | --target CLIP) [--method ...] [--smoothing "
+        "auto|robust|off|gaussian]: one JSON line, the source's and the result's mean "
+        "acceleration per body height and their ratio");
+  }
+  auto retargeted = RetargetAsFlagsSay(o, args[0]);
+  if (!retargeted.ok()) return Fail(retargeted.status());
+  const ClipFile source = ToOurJoints(ClipFileFromProto(retargeted->request.source()));
+  const ClipFile result = ClipFileFromProto(retargeted->response.joints2d());
+  const Shake in = ShakeOf(source.data, source.frames);
+  const Shake out = ShakeOf(result.data, result.frames);
+  if (in.body_height <= 0 || in.samples == 0) {
+    return Fail(absl::InvalidArgumentError(
+        "the source has no frame with the whole body or no joint seen in three frames running: "
+        "its shake cannot be measured"));
+  }
+  nlohmann::json j;
+  j["source"] = args[0];
+  j["target"] = o.actor.empty() ? o.target : o.actor;
+  j["frames"] = source.frames;
+  j["method"] = MethodName(retargeted->response.method());
+  j["source_shake"] = in.per_height();
+  j["result_shake"] = out.per_height();
+  j["ratio"] = out.per_height() / in.per_height();
+  j["source_cleaning"] = CleaningJson(retargeted->response.source_cleaning());
+  std::cout << j.dump() << "\n";
+  return 0;
+}
+
+}  // namespace transmomo::client
