@@ -380,11 +380,15 @@ DecodedSequence Retargeter::RetargetLifted3d(const torch::Tensor& source_joints,
               "RetargetLifted3d needs the lift geometry of both sequences");
   const float s_scale = source.placement.scale, t_scale = target.placement.scale;
   const float size_ratio = t_scale / s_scale;
-  // Target's view: every limb set to the target's length in its pixels; source's view: every
-  // limb scaled by the length ratio (its 2D then exactly so).
-  const auto lengths = turn_to_target
-                           ? target.lift.depth_lengths * t_scale
-                           : target.lift.lengths / source.lift.lengths.clamp_min(1e-6) * size_ratio;
+  // Every limb scaled by the ratio of the two bodies' lengths (in the target's view the fused
+  // lengths the lift was made with, so that a lifted limb of the source's length comes out the
+  // target's), in the target's pixels. A scale keeps each frame's 2D exactly the source's up to
+  // the ratio, where setting every frame's limb to one 3D length would move the 2D with every
+  // change of the lift's (smoothed) depth.
+  const auto lengths = turn_to_target ? target.lift.depth_lengths /
+                                           source.lift.depth_lengths.clamp_min(1e-6) * size_ratio
+                                     : target.lift.lengths / source.lift.lengths.clamp_min(1e-6) *
+                                           size_ratio;
   // The hip path (x, depth, y): the source's 2D hip with the reconstruction's hip depth,
   // relative to its first frame, in target pixels.
   const auto path = HipPath(source_joints, source.lift.recon3d, size_ratio);  // [T, 3]
@@ -393,7 +397,7 @@ DecodedSequence Retargeter::RetargetLifted3d(const torch::Tensor& source_joints,
   const float start[3] = {target.placement.start_x, 0.0f, target.placement.start_y};
   DecodedSequence result;
   RetargetLifted(source.lift.lifted3d, lengths,
-                 turn_to_target ? LimbChange::kSetLength : LimbChange::kScale, path, turn, start,
+                 LimbChange::kScale, path, turn, start,
                  &result.joints3d, &result.joints2d);
   return result;
 }

@@ -136,13 +136,13 @@ class Retargeter {
                                       const EncodedSequence& target) const;
 
   // Lifted 3D retarget (lifting.h): the source's own prepared 2D joints [T, 15, 2] (pixels, those
-  // it was encoded from) lifted to 3D with the depth of its reconstruction, every limb set to the
-  // target's length (target.lift; the source's computed at Encode with_limb_lengths), turned
-  // about the vertical axis and projected, in the target's pixels. With `turn_to_target` the
-  // body turns from the source's facing to the target's (the target's view; lengths from
-  // depth_lengths) and then by `yaw`; without, it keeps the source's view (lengths from
-  // `lengths`; the 2D is then the source's limbs scaled by the length ratio, exactly) turned
-  // by `yaw`. The hip path is scaled by target / source body height, turned with the body (its
+  // it was encoded from) lifted to 3D with the depth of its reconstruction (smoothed over time),
+  // every limb scaled by the ratio of the target's length to the source's (target.lift; the
+  // source's computed at Encode with_limb_lengths), turned about the vertical axis and
+  // projected, in the target's pixels. With `turn_to_target` the body turns from the source's
+  // facing to the target's (the target's view; lengths from depth_lengths) and then by `yaw`;
+  // without, it keeps the source's view (lengths from `lengths`) turned by `yaw`. Without a
+  // turn the 2D is the source's limbs scaled by the length ratio, exactly. The hip path is scaled by target / source body height, turned with the body (its
   // depth from the reconstruction) and started at the target's first-frame hip. joints3d: the
   // lifted, rescaled and turned 3D (x, depth, y), joints2d its projection.
   // No network call: the source's lift (its recon3d and lifted3d) was made by Encode.

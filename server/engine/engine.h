@@ -111,7 +111,7 @@ class Engine {
                                               const CallContext& call) const;
 
   // Lifted 3D retarget (transmomo::Retargeter::RetargetLifted3d): the source's own prepared 2D
-  // lifted with its reconstruction's depth, limbs set to the target's lengths (target.lift),
+  // lifted with its reconstruction's depth, limbs scaled to the target's lengths (target.lift),
   // turned from the source's facing to the target's when `turn_to_target` (the target's view),
   // then by `yaw` radians; in the target's pixels; joints2d is the projection of joints3d.
   // FAILED_PRECONDITION when target.lift is not 8 + 8 lengths (before any model call).
