@@ -2,15 +2,21 @@
 // body and view codes, decode, placement), one LibTorch thread, as the reference's measurement
 // (the authors' PyTorch code: 1.2 ms at T=64, 2.9 ms at T=256, 7.8 ms at T=1024).
 // BM_RetargetCached/<T>: the same with the target's codes cached (an actor profile).
-// BM_RetargetLifted3d/<T>: the service's default for the target's view, the lifted 3D retarget
-// (Retargeter::RetargetLifted3d) with the target encoded in the call, like BM_Retarget: the
-// codes and reconstructions of both sequences in one batched pass (EncodeWithLift, as the
-// service runs an inline target), the lift geometry of both and the turned projection.
-// BM_RetargetLifted3dCached/<T>: the target's lift geometry cached (an actor profile).
+// BM_RetargetLifted3d/<T>: the service's default path for the target's view: both sequences
+// cleaned by the robust front end (PrepareKeypointRows with ServingPrepareOptions, as
+// Engine::Prepare runs it), then the lifted 3D retarget (Retargeter::RetargetLifted3d) with the
+// target encoded in the call, like BM_Retarget: the codes and reconstructions of both sequences
+// in one batched pass (EncodeWithLift, as the service runs an inline target), the lift geometry
+// of both and the turned projection.
+// BM_RetargetLifted3dCached/<T>: the target's lift geometry cached (an actor profile): the
+// source's cleaning, its encode and the retarget.
 // The side-by-side figures against the PyTorch reference: scripts/bench-compare.sh.
 #include <benchmark/benchmark.h>
 
+#include <cstdlib>
+
 #include "bench/bench_fixtures.h"
+#include "model/keypoint_preparation.h"
 
 namespace transmomo {
 namespace {
@@ -18,6 +24,17 @@ namespace {
 const Retargeter& SharedRetargeter() {
   static const Retargeter* r = new Retargeter(BenchRetargetModel());
   return *r;
+}
+
+// `pixels` [T, 15, 2] cleaned as the service cleans a request by default.
+torch::Tensor ServedClean(const torch::Tensor& pixels) {
+  auto p = pixels.contiguous();
+  Keypoints2d in;
+  in.frames = p.size(0);
+  in.xy.assign(p.data_ptr<float>(), p.data_ptr<float>() + p.numel());
+  auto rows = PrepareKeypointRows(std::move(in), ServingPrepareOptions());
+  if (!rows.ok()) std::abort();
+  return torch::from_blob(rows->xy.data(), p.sizes(), torch::kFloat32).clone();
 }
 
 void BM_Retarget(benchmark::State& state) {
@@ -61,8 +78,10 @@ void BM_RetargetLifted3d(benchmark::State& state) {
     r.RetargetLifted3d(source, both[0], both[1], true);
   }
   for (auto _ : state) {
-    auto both = r.EncodeWithLift({source, target});  // one batched pass for both sequences
-    auto out = r.RetargetLifted3d(source, both[0], both[1], /*turn_to_target=*/true);
+    const auto clean_source = ServedClean(source), clean_target = ServedClean(target);
+    // One batched pass for both sequences.
+    auto both = r.EncodeWithLift({clean_source, clean_target});
+    auto out = r.RetargetLifted3d(clean_source, both[0], both[1], /*turn_to_target=*/true);
     benchmark::DoNotOptimize(out.joints2d.data_ptr<float>());
   }
   state.SetItemsProcessed(state.iterations() * state.range(0));
@@ -82,8 +101,9 @@ void BM_RetargetLifted3dCached(benchmark::State& state) {
   for (int i = 0; i < 3; ++i)
     r.RetargetLifted3d(source, r.Encode(source, true, true), target, true);
   for (auto _ : state) {
-    auto src = r.Encode(source, /*with_structure=*/true, /*with_limb_lengths=*/true);
-    auto out = r.RetargetLifted3d(source, src, target, /*turn_to_target=*/true);
+    const auto clean_source = ServedClean(source);
+    auto src = r.Encode(clean_source, /*with_structure=*/true, /*with_limb_lengths=*/true);
+    auto out = r.RetargetLifted3d(clean_source, src, target, /*turn_to_target=*/true);
     benchmark::DoNotOptimize(out.joints2d.data_ptr<float>());
   }
   state.SetItemsProcessed(state.iterations() * state.range(0));

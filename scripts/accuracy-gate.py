@@ -11,19 +11,33 @@ Usage: scripts/accuracy-gate.py EVAL_BIN [--data DIR] [--write]
   --write      measure and write the committed values instead of checking them.
 The ratios: transmomo_lifted3d (the service's default) and transmomo (the decoder) over LN in
 the source-view, target-view and novel-view protocols; over the best still rule (LN from the
-still, MusePose's, UniAnimate's) in the reference-still protocol."""
+still, MusePose's, UniAnimate's) in the reference-still protocol. With detector noise on the
+inputs (--input_noise detector; keys ".../detector"), for the source-view, target-view and
+reference-still protocols: the same methods over the best filtered rule (each rule on inputs
+filtered by Savitzky-Golay or One-Euro), and the default's jitter (acceleration error) over the
+filtered rules' lowest ("transmomo_lifted3d_jitter")."""
 import json
 import os
 import sys
 
-from eval_runs import ROOT, eval_command_line, has_mocap, run_eval
+from eval_runs import FILTERED_RULES, ROOT, eval_command_line, has_mocap, run_eval
 
 GATE = os.path.join(ROOT, "model", "weights", "eval", "accuracy-gate.json")
 PROTOCOLS = ["source-view", "target-view", "reference-still", "novel-view"]
+NOISY_PROTOCOLS = ["source-view", "target-view", "reference-still"]
 CHARACTERS = ["default", "limb-groups"]
 PAIRS = 200
 TOLERANCE = 1.05
 STILL_RULES = ["limb_norm", "musepose_rule", "unianimate_rule"]
+
+
+def noisy_ratios(eval_bin, data, protocol, characters):
+    m = run_eval(eval_bin, data, protocol, characters, PAIRS, noise="detector")["methods"]
+    base = min(m[r]["mse"] for r in FILTERED_RULES[protocol])
+    jitter = min(m[r]["accel_error"] for r in FILTERED_RULES[protocol])
+    out = {k: m[k]["mse"] / base for k in ["transmomo_lifted3d", "transmomo"]}
+    out["transmomo_lifted3d_jitter"] = m["transmomo_lifted3d"]["accel_error"] / jitter
+    return out
 
 
 def ratios(eval_bin, data, protocol, characters):
@@ -52,6 +66,8 @@ def main():
         print(msg + ": skipped")
         return 77
     measured = {f"{p}/{c}": ratios(eval_bin, data, p, c) for p in PROTOCOLS for c in CHARACTERS}
+    measured.update({f"{p}/{c}/detector": noisy_ratios(eval_bin, data, p, c)
+                     for p in NOISY_PROTOCOLS for c in CHARACTERS})
     if write:
         with open(GATE, "w") as f:
             json.dump({"pairs": PAIRS, "tolerance": TOLERANCE, "ratios": measured}, f, indent=2)

@@ -38,12 +38,24 @@ def has_mocap(data):
     return os.path.isdir(os.path.join(data, FOLDERS[0]))
 
 
-def run_eval(eval_bin, data, protocol, characters, pairs, truth="target-body"):
-    """transmomo-eval's JSON for one protocol and character set."""
+# The rules of each protocol as their users run them on clean input, and with the temporal
+# filters they add to detector output (transmomo-eval's *_sg and *_euro rows).
+RULES = {"source-view": ["limb_norm"], "target-view": ["limb_norm"],
+         "reference-still": ["limb_norm", "musepose_rule", "unianimate_rule"]}
+FILTERED_RULES = {"source-view": ["limb_norm_sg", "limb_norm_euro"],
+                  "target-view": ["limb_norm_sg", "limb_norm_euro"],
+                  "reference-still": ["limb_norm_sg", "limb_norm_euro", "musepose_rule_sg",
+                                      "unianimate_rule_sg"]}
+
+
+def run_eval(eval_bin, data, protocol, characters, pairs, truth="target-body", noise="none"):
+    """transmomo-eval's JSON for one protocol and character set, on clean input or with
+    `noise` ("detector": the seeded detector faults of --input_noise, strength 1)."""
     with tempfile.NamedTemporaryFile(suffix=".json") as out:
         subprocess.run([eval_bin, "--data", ",".join(os.path.join(data, f) for f in FOLDERS),
                         "--protocol", protocol, "--characters", characters, "--truth", truth,
-                        "--max_pairs", str(pairs), "--threads", "2", "--json", out.name],
+                        "--max_pairs", str(pairs), "--threads", "2", "--input_noise", noise,
+                        "--json", out.name],
                        check=True, stdout=subprocess.DEVNULL)
         with open(out.name) as f:
             return json.load(f)

@@ -1,8 +1,10 @@
 #!/usr/bin/env python3
-"""Prints the model card's main results table (markdown): transmomo-eval on the held-out
+"""Prints the model card's main results tables (markdown): transmomo-eval on the held-out
 performers for the source-view, target-view and reference-still protocols and both character
-sets, MSE of the service's default method (lifted 3D), the decoder, the lifted limbs, and the
-rule baselines, with the default's ratio to the best rule.
+sets, on clean input and with detector noise on every input (--input_noise detector), MSE of
+the service's default method (lifted 3D), the decoder, the lifted limbs and the rule baselines,
+with the default's ratio to the best rule; with noise also the rules with the temporal filters
+their users add (Savitzky-Golay, One-Euro) and the jitter (acceleration error).
 
 Usage: scripts/results-table.py EVAL_BIN [--data MOCAP_DIR] [--pairs 2000]
                                 [--truth target-body|source-performer] [--json-dir DIR]
@@ -11,12 +13,12 @@ import json
 import os
 import sys
 
-from eval_runs import eval_command_line, flag, run_eval
+from eval_runs import FILTERED_RULES, RULES, eval_command_line, flag, run_eval
 
 PROTOCOLS = ["source-view", "target-view", "reference-still"]
 CHARACTERS = ["default", "limb-groups"]
-RULES = {"source-view": ["limb_norm"], "target-view": ["limb_norm"],
-         "reference-still": ["limb_norm", "musepose_rule", "unianimate_rule"]}
+NAMES = {"limb_norm_sg": "LN + SG", "limb_norm_euro": "LN + One-Euro",
+         "musepose_rule_sg": "MusePose + SG", "unianimate_rule_sg": "UniAnimate + SG"}
 
 
 def main():
@@ -43,6 +45,26 @@ def main():
             print(f"| {p} | {c} | **{cell('transmomo_lifted3d')}** | {cell('transmomo')} | "
                   f"{cell('transmomo_lifted')} | {cell('limb_norm')} | {cell('musepose_rule')} | "
                   f"{cell('unianimate_rule')} | {m['transmomo_lifted3d']['mse'] / best:.2f}x |")
+    print(f"\nWith detector noise on every input (`--input_noise detector`, strength 1; the truth "
+          f"clean): MSE, and jitter = acceleration error in body heights per frame squared\n")
+    print("| protocol | characters | **lifted 3D (default)** | decoder | LN | best filtered rule | "
+          "default / best filtered | jitter: default | jitter: filtered rules' lowest | "
+          "jitter ratio |")
+    print("|---|---|---|---|---|---|---|---|---|---|")
+    for p in PROTOCOLS:
+        for c in CHARACTERS:
+            j = run_eval(eval_bin, data, p, c, pairs, truth, noise="detector")
+            if json_dir:
+                with open(os.path.join(json_dir, f"{p}.{c}.detector.json"), "w") as f:
+                    json.dump(j, f, indent=2)
+            m = j["methods"]
+            d = m["transmomo_lifted3d"]
+            best = min(FILTERED_RULES[p], key=lambda r: m[r]["mse"])
+            calm = min(m[r]["accel_error"] for r in FILTERED_RULES[p])
+            print(f"| {p} | {c} | **{d['mse']:.5f}** | {m['transmomo']['mse']:.5f} | "
+                  f"{m['limb_norm']['mse']:.5f} | {NAMES[best]} {m[best]['mse']:.5f} | "
+                  f"{d['mse'] / m[best]['mse']:.2f}x | {d['accel_error']:.5f} | {calm:.5f} | "
+                  f"{d['accel_error'] / calm:.2f}x |")
     return 0
 
 

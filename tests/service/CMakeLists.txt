@@ -19,6 +19,7 @@ add_executable(service_tests
   auth_test.cc
   call_executor_test.cc
   channel_config_test.cc
+  cleaning_test.cc
   client_commands_test.cc
   retargeter_client_test.cc
   conversion_test.cc

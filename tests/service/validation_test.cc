@@ -7,8 +7,11 @@
 //    RenderView retarget.*): layout and joint count, frames in [1, --max_frames], data size,
 //    frame size, frame rate, finite numbers, coordinates within 10 frame sizes, confidence in
 //    [0, 1], and the model's cleaning (a joint never seen, no visible torso);
-//  * Retarget: source and target required, view mode, yaw only with VIEW_MODE_YAW, finite yaw,
-//    smoothing sigma in [0, 10]; the method (known values; RETARGET_METHOD_LIFTED_LIMBS keeps
+//  * the cleaning of every sequence (Retarget, Encode, CreateActor, RenderView): smoothing mode
+//    (known values), sigma in [0, 10] and only with SMOOTHING_GAUSSIAN (which needs one), at
+//    least half of the points detected;
+//  * Retarget: source and target required, view mode, yaw only with VIEW_MODE_YAW, finite yaw;
+//    the method (known values; RETARGET_METHOD_LIFTED_LIMBS keeps
 //    the source's view: no VIEW_MODE_TARGET or VIEW_MODE_YAW, yaw 0, and an actor target must
 //    have limb lengths, FAILED_PRECONDITION for one created by an older server);
 //  * actor ids (actor_id of every RPC): empty, too long, leading '.', "../x", '/', NUL, non-ASCII;
@@ -327,6 +330,47 @@ TEST_F(ValidationTest, EveryRuleNamesTheFieldAndTheFix) {
       {"smoothing NaN",
        [&] { return Encode([](auto* r) { r->set_smoothing_sigma(std::nan("")); }); }, kInvalid,
        "smoothing_sigma", "must be in [0, 10] frames"},
+      {"robust smoothing with a sigma",
+       [&] {
+         return Retarget([](auto* r) {
+           r->set_smoothing(v1::SMOOTHING_ROBUST);
+           r->set_smoothing_sigma(2);
+         });
+       },
+       kInvalid, "smoothing_sigma", "must be 0 with SMOOTHING_ROBUST"},
+      {"smoothing off with a sigma",
+       [&] {
+         return Encode([](auto* r) {
+           r->set_smoothing(v1::SMOOTHING_OFF);
+           r->set_smoothing_sigma(1);
+         });
+       },
+       kInvalid, "smoothing_sigma", "must be 0 with SMOOTHING_OFF"},
+      {"Gaussian smoothing without a sigma",
+       [&] { return CreateActor([](auto* r) { r->set_smoothing(v1::SMOOTHING_GAUSSIAN); }); },
+       kInvalid, "smoothing_sigma", "SMOOTHING_GAUSSIAN needs a sigma in (0, 10] frames"},
+      {"smoothing out of range",
+       [&] { return Retarget([](auto* r) { r->set_smoothing(static_cast<v1::Smoothing>(9)); }); },
+       kInvalid, "smoothing",
+       "unknown value 9; use SMOOTHING_ROBUST, SMOOTHING_OFF or SMOOTHING_GAUSSIAN"},
+      {"render sequence smoothing",
+       [&] {
+         return RenderView([](auto* r) {
+           r->set_smoothing(v1::SMOOTHING_OFF);
+           r->set_smoothing_sigma(3);
+         });
+       },
+       kInvalid, "smoothing_sigma", "must be 0 with SMOOTHING_OFF"},
+      {"a source mostly missing",
+       [&] {
+         return Source([](auto* s) {
+           // Nine of the 13 detected joints lost in 28 of the 32 frames: 39 % detected.
+           for (int f = 4; f < 32; ++f) {
+             for (int j : {0, 3, 4, 6, 7, 10, 11, 13, 14}) s->set_data((f * 15 + j) * 3 + 2, 0);
+           }
+         });
+       },
+       kInvalid, "source", "only 39 % of the keypoints were detected"},
       // ---- actor ids ----
       {"actor id empty", [&] { return GetActor(""); }, kInvalid, "actor_id",
        "must not be empty (1-128 characters of [A-Za-z0-9._-])"},
