@@ -341,6 +341,11 @@ class PoseKeypointOnStill(unittest.TestCase):
         walker["frames"] = walker["frames"][:1]
         with tc.Client(_server["address"]) as client:
             out = client.retarget_onto_still(self.dance[:8], walker, method="decoder")
+            # The cleaning as named: the server says what ran.
+            req, _ = client.retarget_request(self.dance[:8], walker, smoothing="off")
+            self.assertEqual(client.retarget(req).source_cleaning.smoothing, 2)  # SMOOTHING_OFF
+            req, _ = client.retarget_request(self.dance[:8], walker)
+            self.assertEqual(client.retarget(req).source_cleaning.smoothing, 1)  # ROBUST
         self.assertEqual(len(out), 8)
         self.assertEqual((out[0]["canvas_width"], out[0]["canvas_height"]),
                          (walker["width"], walker["height"]))
@@ -406,6 +411,7 @@ class Errors(unittest.TestCase):
         self.assertValueError("dance", "frame 2", "14 points", dance=ours)
         self.assertValueError("output", "jpeg", output="jpeg")
         self.assertValueError("method", "fastest", method="fastest")
+        self.assertValueError("smoothing", "strong", smoothing="strong")
         self.assertValueError("width", width=0)
 
     def test_server_errors_carry_the_grpc_code(self):

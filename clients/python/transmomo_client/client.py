@@ -10,6 +10,8 @@ from .stubs import load_stubs
 _METHODS = {None: 0, "auto": 0, "decoder": 1, "lifted": 2, "lifted_limbs": 2, "lifted3d": 3,
             "lifted_3d": 3}
 _VIEWS = {None: 0, "target": 1, "source": 2, "yaw": 3}
+# Smoothing: None/"auto" leaves it to the server (robust, or Gaussian with a smoothing_sigma).
+_SMOOTHINGS = {None: 0, "auto": 0, "robust": 1, "off": 2, "gaussian": 3}
 _OUTPUTS = ("pose_keypoint", "png")
 _OPENPOSE = 3  # LabelFormat.LABEL_FORMAT_OPENPOSE
 
@@ -102,7 +104,7 @@ class Client:
         return poses.load_clip(value, origin=origin, cli=self.cli, fps=fps, person=person)
 
     def retarget_request(self, dance, still=None, *, actor_id=None, method=None, view=None,
-                         yaw=0.0, smoothing_sigma=0.0, fps=30.0, person=0):
+                         yaw=0.0, smoothing=None, smoothing_sigma=0.0, fps=30.0, person=0):
         """The RetargetRequest of ``dance`` onto ``still`` (any input of poses.load_clip, all
         its frames are the target) or onto the stored actor ``actor_id``; returns
         (request, dance Clip)."""
@@ -111,7 +113,8 @@ class Client:
         source = self.load(dance, "dance", fps=fps, person=person)
         req = self.pb2.RetargetRequest(
             source=source.to_proto(self.pb2), view=_enum(view, _VIEWS, "view"), yaw=yaw,
-            smoothing_sigma=smoothing_sigma, method=_enum(method, _METHODS, "method"))
+            smoothing=_enum(smoothing, _SMOOTHINGS, "smoothing"), smoothing_sigma=smoothing_sigma,
+            method=_enum(method, _METHODS, "method"))
         if actor_id is not None:
             req.actor_id = actor_id
         else:
@@ -136,16 +139,19 @@ class Client:
         frames.sort(key=lambda r: r.frame_index)
         return frames
 
-    def create_actor(self, actor_id, still, *, overwrite=False, smoothing_sigma=0.0, fps=30.0):
+    def create_actor(self, actor_id, still, *, overwrite=False, smoothing=None,
+                     smoothing_sigma=0.0, fps=30.0):
         """CreateActor from any input of poses.load_clip; returns the CreateActorResponse."""
         seq = self.load(still, "still", fps=fps).to_proto(self.pb2)
         return self._call("CreateActor", self.pb2.CreateActorRequest(
             actor_id=actor_id, sequence=seq, overwrite=overwrite,
+            smoothing=_enum(smoothing, _SMOOTHINGS, "smoothing"),
             smoothing_sigma=smoothing_sigma))
 
     def retarget_onto_still(self, dance, still=None, *, output="pose_keypoint", width=None,
-                            height=None, method=None, view=None, yaw=0.0, smoothing_sigma=0.0,
-                            fps=30.0, person=0, actor_id=None, normalized=None, timeout=None):
+                            height=None, method=None, view=None, yaw=0.0, smoothing=None,
+                            smoothing_sigma=0.0, fps=30.0, person=0, actor_id=None,
+                            normalized=None, timeout=None):
         """The dance's motion on the still's body, in the still's frame; see
         transmomo_client.retarget_onto_still (this client's server, key and CLI)."""
         if output not in _OUTPUTS:
@@ -154,8 +160,9 @@ class Client:
             if v is not None and (not isinstance(v, int) or isinstance(v, bool) or v < 1):
                 raise ValueError(f"{name}: {v!r}; a positive whole number of pixels or None")
         req, source = self.retarget_request(dance, still, actor_id=actor_id, method=method,
-                                            view=view, yaw=yaw, smoothing_sigma=smoothing_sigma,
-                                            fps=fps, person=person)
+                                            view=view, yaw=yaw, smoothing=smoothing,
+                                            smoothing_sigma=smoothing_sigma, fps=fps,
+                                            person=person)
         if output == "png":
             render = self.pb2.RenderViewRequest(retarget=req, width=width or 0,
                                                 height=height or 0, format=_OPENPOSE)
@@ -172,9 +179,9 @@ class Client:
 
 def retarget_onto_still(dance, still=None, *, server="localhost:50051", api_key=None,
                         output="pose_keypoint", width=None, height=None, method=None,
-                        view=None, yaw=0.0, smoothing_sigma=0.0, fps=30.0, person=0,
-                        actor_id=None, normalized=None, cli=None, stubs_dir=None, tls_ca=None,
-                        timeout=120.0):
+                        view=None, yaw=0.0, smoothing=None, smoothing_sigma=0.0, fps=30.0,
+                        person=0, actor_id=None, normalized=None, cli=None, stubs_dir=None,
+                        tls_ca=None, timeout=120.0):
     """Retargets a dance onto the body in a still: the dance's motion, the still's body
     proportions, placed in the still's frame (its size, scale and first-frame hip position).
 
@@ -197,6 +204,10 @@ def retarget_onto_still(dance, still=None, *, server="localhost:50051", api_key=
         LABEL_FORMAT_OPENPOSE), width x height (default the still's frame).
     method: None/"auto" (the server's best for the view), "lifted3d", "decoder" or "lifted";
         view: None (the target's), "target", "source" or "yaw" (with ``yaw``, radians).
+    smoothing: how the server cleans both inputs: None/"auto" (its robust front end: swaps
+        undone, outliers dropped, gaps filled, each joint smoothed as much as its shake calls
+        for; or a Gaussian when ``smoothing_sigma`` > 0), "robust", "off" (the points as
+        detected) or "gaussian" (the repairs, then a Gaussian of ``smoothing_sigma`` frames).
     fps: the frame rate given to POSE_KEYPOINT input (which has none). person: which person to
         follow in inputs with several (0 = the main one).
     server, api_key (default $TRANSMOMO_API_KEY), tls_ca, stubs_dir, cli, timeout (seconds):
@@ -211,5 +222,5 @@ def retarget_onto_still(dance, still=None, *, server="localhost:50051", api_key=
                 timeout=timeout) as client:
         return client.retarget_onto_still(
             dance, still, output=output, width=width, height=height, method=method, view=view,
-            yaw=yaw, smoothing_sigma=smoothing_sigma, fps=fps, person=person,
-            actor_id=actor_id, normalized=normalized)
+            yaw=yaw, smoothing=smoothing, smoothing_sigma=smoothing_sigma, fps=fps,
+            person=person, actor_id=actor_id, normalized=normalized)
