@@ -10,13 +10,24 @@ namespace {
 constexpr int kJoints = 15;
 // Our joint order (model/skeleton.h), without the client linking the model.
 enum : int {
-  kNose = 0, kNeck = 1, kRShoulder = 2, kLShoulder = 5, kMidHip = 8, kRHip = 9, kRKnee = 10,
-  kRAnkle = 11, kLHip = 12, kLKnee = 13, kLAnkle = 14
+  kNose = 0,
+  kNeck = 1,
+  kRShoulder = 2,
+  kLShoulder = 5,
+  kMidHip = 8,
+  kRHip = 9,
+  kRKnee = 10,
+  kRAnkle = 11,
+  kLHip = 12,
+  kLKnee = 13,
+  kLAnkle = 14
 };
 
 bool Seen(const float* p) { return p[2] >= 0.05f && !(p[0] == 0 && p[1] == 0); }
 
-double Distance(const double a[2], const double b[2]) { return std::hypot(a[0] - b[0], a[1] - b[1]); }
+double Distance(const double a[2], const double b[2]) {
+  return std::hypot(a[0] - b[0], a[1] - b[1]);
+}
 
 }  // namespace
 

@@ -4,8 +4,8 @@
 #include <algorithm>
 #include <cmath>
 #include <optional>
-#include <tuple>
 #include <random>
+#include <tuple>
 #include <utility>
 
 #include "absl/strings/str_cat.h"
@@ -203,7 +203,8 @@ Keypoints2d Observed(const torch::Tensor& view, double height, double strength, 
 Keypoints2d OneFrame(const Keypoints2d& clip, int64_t frame) {
   Keypoints2d k;
   k.frames = 1;
-  k.xy.assign(clip.xy.begin() + frame * kNumJoints * 2, clip.xy.begin() + (frame + 1) * kNumJoints * 2);
+  k.xy.assign(clip.xy.begin() + frame * kNumJoints * 2,
+              clip.xy.begin() + (frame + 1) * kNumJoints * 2);
   if (!clip.confidence.empty()) {
     k.confidence.assign(clip.confidence.begin() + frame * kNumJoints,
                         clip.confidence.begin() + (frame + 1) * kNumJoints);
@@ -273,9 +274,9 @@ BenchmarkResult RunBenchmark(const std::vector<BenchmarkMotion>& motions,
     Keypoints2d clip = Observed(motions[m].views[c], motions[m].heights[c], options.input_noise,
                                 seed, motions[m].fps);
     if (as_still) {
-      const int64_t f = WellSeenFrame(
-          clip, StillFrameIndex(options.still_frame, clip.frames, options.seed, m),
-          options.rule_min_confidence);
+      const int64_t f =
+          WellSeenFrame(clip, StillFrameIndex(options.still_frame, clip.frames, options.seed, m),
+                        options.rule_min_confidence);
       clip = OneFrame(clip, f);
     }
     return observed_cache.emplace(key, std::move(clip)).first->second;
@@ -295,8 +296,8 @@ BenchmarkResult RunBenchmark(const std::vector<BenchmarkMotion>& motions,
         result.swaps_undone += prepared->swaps_undone;
         ++result.prepared_clips;
       } else if (result.refusals.size() < 5) {
-        result.refusals.push_back(absl::StrCat(motions[m].name, " on character ", c, ": ",
-                                               prepared.status().message()));
+        result.refusals.push_back(
+            absl::StrCat(motions[m].name, " on character ", c, ": ", prepared.status().message()));
       }
       it = learned_cache.emplace(key, std::move(value)).first;
     }
@@ -438,8 +439,7 @@ BenchmarkResult RunBenchmark(const std::vector<BenchmarkMotion>& motions,
       if (still) {
         scored.emplace_back("musepose_rule", MusePoseAlign(rs.raw, rt.raw[0]), truth);
         scored.emplace_back("unianimate_rule", UniAnimateAlign(rs.raw, rt.raw[0]), truth);
-        scored.emplace_back("musepose_rule_sg", MusePoseAlign(rs.savitzky_golay, rt.raw[0]),
-                            truth);
+        scored.emplace_back("musepose_rule_sg", MusePoseAlign(rs.savitzky_golay, rt.raw[0]), truth);
         scored.emplace_back("unianimate_rule_sg", UniAnimateAlign(rs.savitzky_golay, rt.raw[0]),
                             truth);
       }
@@ -474,10 +474,9 @@ BenchmarkResult RunBenchmark(const std::vector<BenchmarkMotion>& motions,
         scored.emplace_back("oracle_ln", oracle, truth);
         scored.emplace_back("limb_norm" + suffix,
                             LimbNormalization(source_rules->raw, target_rules->raw), truth);
-        scored.emplace_back("limb_norm_sg" + suffix,
-                            LimbNormalization(source_rules->savitzky_golay,
-                                              target_rules->savitzky_golay),
-                            truth);
+        scored.emplace_back(
+            "limb_norm_sg" + suffix,
+            LimbNormalization(source_rules->savitzky_golay, target_rules->savitzky_golay), truth);
       }
     }
     for (const auto& [name, pred, truth] : scored) {

@@ -14,9 +14,9 @@
 namespace transmomo {
 
 struct ErrorSums {
-  double squared = 0;   // sum of squared normalized errors
-  double absolute = 0;  // sum of absolute normalized errors
-  double count = 0;     // joints x coordinates x frames
+  double squared = 0;             // sum of squared normalized errors
+  double absolute = 0;            // sum of absolute normalized errors
+  double count = 0;               // joints x coordinates x frames
   double acceleration = 0;        // sum of |a_pred - a_true| (body heights per frame squared)
   double acceleration_count = 0;  // joints x (frames - 2)
   double limb_variation = 0;      // sum over pairs of the prediction's mean limb-length CV

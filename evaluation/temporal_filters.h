@@ -23,7 +23,8 @@ struct OneEuroOptions {
   double d_cutoff = 1.0;
   double pixels_per_height = 500;  // a body in a 720p frame
 };
-torch::Tensor OneEuro(const torch::Tensor& joints, double height, const OneEuroOptions& options = {});
+torch::Tensor OneEuro(const torch::Tensor& joints, double height,
+                      const OneEuroOptions& options = {});
 
 }  // namespace transmomo
 

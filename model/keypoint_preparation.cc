@@ -153,8 +153,7 @@ absl::StatusOr<PreparedKeypointRows> PrepareKeypointRows(Keypoints2d input,
     }
   }
   if (options.cleanup == PrepareOptions::Cleanup::kRobust) {
-    const TrackRepairReport report =
-        RepairTracks(&xy, valid, input.confidence, t, options.repair);
+    const TrackRepairReport report = RepairTracks(&xy, valid, input.confidence, t, options.repair);
     out.filled_points = report.filled_points;
     out.outliers_dropped = report.outliers_dropped;
     out.swaps_undone = report.swaps_undone;

@@ -56,8 +56,8 @@ struct PreparedKeypoints {
 
 // The same as plain floats (no tensor operations: the server prepares every request with it).
 struct PreparedKeypointRows {
-  std::vector<float> xy;      // [frames, 15, 2] pixels, complete, midpoints recomputed
-  int64_t filled_points = 0;  // how many (frame, joint) points were filled in
+  std::vector<float> xy;         // [frames, 15, 2] pixels, complete, midpoints recomputed
+  int64_t filled_points = 0;     // how many (frame, joint) points were filled in
   int64_t outliers_dropped = 0;  // kRobust: detected points dropped as outliers (and refilled)
   int64_t swaps_undone = 0;      // kRobust: (frame, arms or legs) left/right exchanges undone
   // kRobust: per frame, the exchanges undone (track_repair.h's kArmsExchanged, kLegsExchanged),

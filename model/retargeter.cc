@@ -385,10 +385,10 @@ DecodedSequence Retargeter::RetargetLifted3d(const torch::Tensor& source_joints,
   // target's), in the target's pixels. A scale keeps each frame's 2D exactly the source's up to
   // the ratio, where setting every frame's limb to one 3D length would move the 2D with every
   // change of the lift's (smoothed) depth.
-  const auto lengths = turn_to_target ? target.lift.depth_lengths /
-                                           source.lift.depth_lengths.clamp_min(1e-6) * size_ratio
-                                     : target.lift.lengths / source.lift.lengths.clamp_min(1e-6) *
-                                           size_ratio;
+  const auto lengths =
+      turn_to_target
+          ? target.lift.depth_lengths / source.lift.depth_lengths.clamp_min(1e-6) * size_ratio
+          : target.lift.lengths / source.lift.lengths.clamp_min(1e-6) * size_ratio;
   // The hip path (x, depth, y): the source's 2D hip with the reconstruction's hip depth,
   // relative to its first frame, in target pixels.
   const auto path = HipPath(source_joints, source.lift.recon3d, size_ratio);  // [T, 3]
@@ -396,8 +396,7 @@ DecodedSequence Retargeter::RetargetLifted3d(const torch::Tensor& source_joints,
       (turn_to_target ? YawBetweenFacings(source.lift.facing, target.lift.facing) : 0.0) + yaw;
   const float start[3] = {target.placement.start_x, 0.0f, target.placement.start_y};
   DecodedSequence result;
-  RetargetLifted(source.lift.lifted3d, lengths,
-                 LimbChange::kScale, path, turn, start,
+  RetargetLifted(source.lift.lifted3d, lengths, LimbChange::kScale, path, turn, start,
                  &result.joints3d, &result.joints2d);
   return result;
 }

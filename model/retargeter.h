@@ -142,10 +142,11 @@ class Retargeter {
   // projected, in the target's pixels. With `turn_to_target` the body turns from the source's
   // facing to the target's (the target's view; lengths from depth_lengths) and then by `yaw`;
   // without, it keeps the source's view (lengths from `lengths`) turned by `yaw`. Without a
-  // turn the 2D is the source's limbs scaled by the length ratio, exactly. The hip path is scaled by target / source body height, turned with the body (its
-  // depth from the reconstruction) and started at the target's first-frame hip. joints3d: the
-  // lifted, rescaled and turned 3D (x, depth, y), joints2d its projection.
-  // No network call: the source's lift (its recon3d and lifted3d) was made by Encode.
+  // turn the 2D is the source's limbs scaled by the length ratio, exactly. The hip path is scaled
+  // by target / source body height, turned with the body (its depth from the reconstruction) and
+  // started at the target's first-frame hip. joints3d: the lifted, rescaled and turned 3D (x,
+  // depth, y), joints2d its projection. No network call: the source's lift (its recon3d and
+  // lifted3d) was made by Encode.
   static DecodedSequence RetargetLifted3d(const torch::Tensor& source_joints,
                                           const EncodedSequence& source,
                                           const EncodedSequence& target, bool turn_to_target,

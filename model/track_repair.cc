@@ -329,11 +329,10 @@ TrackRepairReport RepairTracks(std::vector<float>* xy, const std::vector<char>& 
   const double torso = TorsoLength(*xy, valid, frames);
   report.exchanged.assign(frames, 0);
   if (options.undo_swaps) {
-    report.swaps_undone +=
-        UndoSwaps(kSidePairs[0], torso, kArmsExchanged, xy, &valid, &weight, &report.exchanged,
-                  frames) +
-        UndoSwaps(kSidePairs[1], torso, kLegsExchanged, xy, &valid, &weight, &report.exchanged,
-                  frames);
+    report.swaps_undone += UndoSwaps(kSidePairs[0], torso, kArmsExchanged, xy, &valid, &weight,
+                                     &report.exchanged, frames) +
+                           UndoSwaps(kSidePairs[1], torso, kLegsExchanged, xy, &valid, &weight,
+                                     &report.exchanged, frames);
   }
   for (int j = 0; j < kNumJoints; ++j) {
     if (!IsRepaired(j)) continue;

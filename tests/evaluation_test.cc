@@ -187,8 +187,8 @@ TEST(BenchmarkTest, ClipsArePlayedAtTheAskedFrameRate) {
   // 40 frames at 30 fps span 39/30 s: 40 frames at 30 fps, 79 at 60, 20 at 15.
   const std::string path = WriteFixture("eval_fixture_fps.bvh", 40);
   std::vector<CharacterShape> one = {CharacterShape{"a"}};
-  for (const auto& [fps, frames] : std::vector<std::pair<double, int64_t>>{{30, 40}, {60, 79},
-                                                                           {15, 20}}) {
+  for (const auto& [fps, frames] :
+       std::vector<std::pair<double, int64_t>>{{30, 40}, {60, 79}, {15, 20}}) {
     std::vector<std::string> failures;
     auto motions = BuildBenchmark({path}, one, 5, &failures, fps);
     ASSERT_TRUE(motions.ok()) << motions.status();
@@ -254,7 +254,7 @@ TEST(BaselinesTest, LimbNormalizationIsExactForPlanarPosesFacingTheCamera) {
   auto group = torch::tensor({{1.2f, 0.8f, 1.5f, 0.7f, 1.1f, 1.3f, 0.6f, 1.4f}});
   auto factors = GroupToLimbFactors(group);
   // Use a motion where every limb keeps a constant length: rotate a fixed planar skeleton.
-  const float rest[kNumJoints][2] = {{0, -60}, {0, -50}, {-15, -50}, {-15, -25}, {-15, 0},
+  const float rest[kNumJoints][2] = {{0, -60},  {0, -50},  {-15, -50}, {-15, -25}, {-15, 0},
                                      {15, -50}, {15, -25}, {15, 0},    {0, 0},     {-8, 0},
                                      {-8, 40},  {-8, 80},  {8, 0},     {8, 40},    {8, 80}};
   auto sk = torch::empty({20, kNumJoints, 2});
@@ -274,8 +274,8 @@ TEST(BaselinesTest, LimbNormalizationIsExactForPlanarPosesFacingTheCamera) {
 TEST(MetricsTest, MatchesAHandComputation) {
   auto truth = torch::zeros({2, kNumJoints, 2});
   auto pred = torch::zeros({2, kNumJoints, 2});
-  pred[1][kNose][0] = 3.0;   // one coordinate off by 3 in frame 1
-  pred[0].select(1, 1) += 5; // frame 0 shifted as a whole: removed by hip alignment
+  pred[1][kNose][0] = 3.0;    // one coordinate off by 3 in frame 1
+  pred[0].select(1, 1) += 5;  // frame 0 shifted as a whole: removed by hip alignment
   ErrorSums e = HipAlignedErrors(pred, truth, /*height=*/2.0);
   EXPECT_DOUBLE_EQ(e.count, 2 * 15 * 2);
   EXPECT_DOUBLE_EQ(e.squared, 1.5 * 1.5);

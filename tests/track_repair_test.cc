@@ -89,7 +89,8 @@ TEST(WhittakerSmoothTest, SolvesTheNormalEquationsOfEveryOrder) {
     auto a = torch::diag(wt) + torch::matmul(d.t(), d);
     auto want = torch::linalg_solve(a, wt.unsqueeze(1) * yt).squeeze(1);
     const auto got = WhittakerSmooth(y, w, lambda, order);
-    for (int i = 0; i < n; ++i) EXPECT_NEAR(got[i], want[i].item<double>(), 1e-8) << order << " " << i;
+    for (int i = 0; i < n; ++i)
+      EXPECT_NEAR(got[i], want[i].item<double>(), 1e-8) << order << " " << i;
   }
 }
 
@@ -231,8 +232,7 @@ TEST(KeypointPreparationTest, AMostlyMissingClipIsRefusedWithWhatIsMissing) {
   EXPECT_EQ(rows.status().code(), absl::StatusCode::kInvalidArgument);
   EXPECT_NE(rows.status().message().find("of the keypoints were detected"), std::string::npos)
       << rows.status();
-  EXPECT_NE(rows.status().message().find("in 30 of 40 frames"), std::string::npos)
-      << rows.status();
+  EXPECT_NE(rows.status().message().find("in 30 of 40 frames"), std::string::npos) << rows.status();
   // Without the check (fill only, as training prepares) it is filled in.
   EXPECT_TRUE(PrepareKeypointRows(in, PrepareOptions{}).ok());
 }

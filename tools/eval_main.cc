@@ -65,7 +65,8 @@ ABSL_FLAG(std::string, input_noise, "none",
           "none, or detector: seeded detector faults (jitter, drift, dropouts, outliers with low "
           "confidence, left/right swaps; training/detector_noise.h) on every source and target "
           "the methods see; the truth stays clean");
-ABSL_FLAG(double, noise_strength, 1.0, "--input_noise detector: the faults' strength (1 = typical)");
+ABSL_FLAG(double, noise_strength, 1.0,
+          "--input_noise detector: the faults' strength (1 = typical)");
 ABSL_FLAG(std::string, cleanup, "robust",
           "how the learned methods prepare their inputs: robust (the service's default front end) "
           "or fill (gaps filled linearly, nothing else)");
@@ -328,13 +329,12 @@ int Run() {
                 r.all.mae(), r.same_motion.mse(), r.different_motion.mse(),
                 r.all.acceleration_error(), r.all.limb_cv());
   }
-  std::printf("\ntruth limb CV %.4f; front end: %lld clips, %lld points filled, %lld outliers "
-              "dropped, %lld swaps undone; %lld pairs refused\n",
-              result.truth_limb_cv, static_cast<long long>(result.prepared_clips),
-              static_cast<long long>(result.filled_points),
-              static_cast<long long>(result.outliers_dropped),
-              static_cast<long long>(result.swaps_undone),
-              static_cast<long long>(result.refused_pairs));
+  std::printf(
+      "\ntruth limb CV %.4f; front end: %lld clips, %lld points filled, %lld outliers "
+      "dropped, %lld swaps undone; %lld pairs refused\n",
+      result.truth_limb_cv, static_cast<long long>(result.prepared_clips),
+      static_cast<long long>(result.filled_points), static_cast<long long>(result.outliers_dropped),
+      static_cast<long long>(result.swaps_undone), static_cast<long long>(result.refused_pairs));
   std::printf("\n%s protocol, %lld pairs, %zu motions x %zu characters, model %s\n",
               ProtocolName(options.protocol).c_str(), static_cast<long long>(result.pairs),
               motions->size(), (*motions)[0].views.size(), version.c_str());

@@ -13,9 +13,9 @@ namespace {
 
 enum JointClass { kCore = 0, kMiddle = 1, kEnd = 2 };
 
-constexpr JointClass kClassOf[kNumJoints] = {
-    kCore, kCore, kCore, kMiddle, kEnd, kCore, kMiddle, kEnd,
-    kCore, kCore, kMiddle, kEnd, kCore, kMiddle, kEnd};
+constexpr JointClass kClassOf[kNumJoints] = {kCore,   kCore,   kCore, kMiddle, kEnd,
+                                             kCore,   kMiddle, kEnd,  kCore,   kCore,
+                                             kMiddle, kEnd,    kCore, kMiddle, kEnd};
 // Per class: confidence level, jitter std (body heights), single-dropout rate, burst rate.
 constexpr double kConfidenceLevel[] = {0.88, 0.78, 0.68};
 constexpr double kJitter[] = {0.005, 0.0065, 0.009};
@@ -45,7 +45,8 @@ std::vector<double> SideOnness(const std::vector<float>& xy, int64_t frames) {
                           0.5f * (p[kRHip * 2 + 1] + p[kLHip * 2 + 1])};
     const double torso = std::max(Distance(neck, hip), 1e-9);
     ratio[f] = 0.5 *
-               (Distance(p + kRShoulder * 2, p + kLShoulder * 2) + Distance(p + kRHip * 2, p + kLHip * 2)) /
+               (Distance(p + kRShoulder * 2, p + kLShoulder * 2) +
+                Distance(p + kRHip * 2, p + kLHip * 2)) /
                torso;
   }
   std::vector<double> sorted = ratio;
@@ -105,8 +106,7 @@ absl::StatusOr<NoisyKeypoints> AddDetectorNoise(const std::vector<float>& xy, in
     for (int j = 0; j < kNumJoints; ++j) {
       const JointClass k = kClassOf[j];
       conf_state[j] = conf_a * conf_state[j] + conf_b * normal(rng);
-      const double c =
-          std::clamp(kConfidenceLevel[k] + kConfidenceStd * conf_state[j], 0.2, 0.99);
+      const double c = std::clamp(kConfidenceLevel[k] + kConfidenceStd * conf_state[j], 0.2, 0.99);
       conf(f, j) = static_cast<float>(c);
       const double jitter =
           s * kJitter[k] * (0.4 + 0.6 * (1 - c) / (1 - kConfidenceLevel[k])) * height;

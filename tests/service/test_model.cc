@@ -1,13 +1,12 @@
 // Random-weights model files for tests; see test_model.h.
 #include "tests/service/test_model.h"
 
+#include <gtest/gtest.h>
 #include <unistd.h>
 
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
-
-#include <gtest/gtest.h>
 
 #include "model/keypoint_preparation.h"
 #include "model/model_file.h"

@@ -526,7 +526,8 @@ TEST_F(ValidationTest, EveryRuleNamesTheFieldAndTheFix) {
        kInvalid, "input", "set sequence or retarget"},
       {"render format unknown",
        [&] { return RenderView([](auto* r) { r->set_format(static_cast<v1::LabelFormat>(9)); }); },
-       kInvalid, "format", "use LABEL_FORMAT_EDN, LABEL_FORMAT_CLASS_INDEX or LABEL_FORMAT_OPENPOSE"},
+       kInvalid, "format",
+       "use LABEL_FORMAT_EDN, LABEL_FORMAT_CLASS_INDEX or LABEL_FORMAT_OPENPOSE"},
       {"render yaw NaN",
        [&] {
          return RenderView([](auto* r) {
