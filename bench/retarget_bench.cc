@@ -8,15 +8,19 @@
 // target encoded in the call, like BM_Retarget: the codes and reconstructions of both sequences
 // in one batched pass (EncodeWithLift, as the service runs an inline target), the lift geometry
 // of both and the turned projection.
+// BM_RetargetLifted3dDetected/<T>: the same on clips with a detector's faults.
 // BM_RetargetLifted3dCached/<T>: the target's lift geometry cached (an actor profile): the
 // source's cleaning, its encode and the retarget.
 // The side-by-side figures against the PyTorch reference: scripts/bench-compare.sh.
 #include <benchmark/benchmark.h>
 
 #include <cstdlib>
+#include <utility>
+#include <vector>
 
 #include "bench/bench_fixtures.h"
 #include "model/keypoint_preparation.h"
+#include "training/detector_noise.h"
 
 namespace transmomo {
 namespace {
@@ -26,15 +30,29 @@ const Retargeter& SharedRetargeter() {
   return *r;
 }
 
-// `pixels` [T, 15, 2] cleaned as the service cleans a request by default.
-torch::Tensor ServedClean(const torch::Tensor& pixels) {
-  auto p = pixels.contiguous();
+// `detected` [T, 15, 2] pixels (with `confidence` [T, 15], or none) cleaned as the service
+// cleans a request by default.
+torch::Tensor ServedClean(const torch::Tensor& detected, const std::vector<float>& confidence = {}) {
+  auto p = detected.contiguous();
   Keypoints2d in;
   in.frames = p.size(0);
   in.xy.assign(p.data_ptr<float>(), p.data_ptr<float>() + p.numel());
+  in.confidence = confidence;
   auto rows = PrepareKeypointRows(std::move(in), ServingPrepareOptions());
   if (!rows.ok()) std::abort();
   return torch::from_blob(rows->xy.data(), p.sizes(), torch::kFloat32).clone();
+}
+
+// BenchPixels with a detector's faults (training/detector_noise.h, strength 1, seeded): the
+// points [T, 15, 2] pixels and their confidences [T, 15].
+std::pair<torch::Tensor, std::vector<float>> DetectedPixels(int64_t frames, SyntheticStyle style,
+                                                            uint64_t seed) {
+  auto clean = BenchPixels(frames, style).contiguous();
+  std::vector<float> xy(clean.data_ptr<float>(), clean.data_ptr<float>() + clean.numel());
+  auto noisy = AddDetectorNoise(xy, frames, /*height=*/500, seed);
+  if (!noisy.ok()) std::abort();
+  auto points = torch::from_blob(noisy->xy.data(), clean.sizes(), torch::kFloat32).clone();
+  return {points, noisy->confidence};
 }
 
 void BM_Retarget(benchmark::State& state) {
@@ -95,6 +113,28 @@ BENCHMARK(BM_RetargetLifted3d)
     ->Arg(64)
     ->Arg(256)
     ->Arg(1024)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+// BM_RetargetLifted3d on detector-like input: both clips with a detector's faults (jitter,
+// dropouts, outliers, swaps; strength 1), so the front end repairs as much as real input asks.
+void BM_RetargetLifted3dDetected(benchmark::State& state) {
+  torch::set_num_threads(1);
+  const Retargeter& r = SharedRetargeter();
+  const auto [source, source_confidence] = DetectedPixels(state.range(0), SyntheticStyle::kDance, 1);
+  const auto [target, target_confidence] = DetectedPixels(state.range(0), SyntheticStyle::kWalk, 2);
+  for (auto _ : state) {
+    const auto clean_source = ServedClean(source, source_confidence);
+    const auto clean_target = ServedClean(target, target_confidence);
+    auto both = r.EncodeWithLift({clean_source, clean_target});
+    auto out = r.RetargetLifted3d(clean_source, both[0], both[1], /*turn_to_target=*/true);
+    benchmark::DoNotOptimize(out.joints2d.data_ptr<float>());
+  }
+  state.SetItemsProcessed(state.iterations() * state.range(0));
+}
+BENCHMARK(BM_RetargetLifted3dDetected)
+    ->Arg(64)
+    ->Arg(256)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 

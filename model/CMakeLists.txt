@@ -17,6 +17,7 @@ add_library(transmomo_model STATIC
   synthetic_motion.cc
   time_major_network.cc
   track_repair.cc
+  whittaker.cc
 )
 target_include_directories(transmomo_model PUBLIC ${PROJECT_SOURCE_DIR}
   PRIVATE ${TRANSMOMO_DNNL_INCLUDE})

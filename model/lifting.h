@@ -45,7 +45,8 @@ torch::Tensor LiftRigid(const torch::Tensor& joints2d, const torch::Tensor& reco
 // smoother of track_repair.h with this lambda; x and y kept). A lift's depth comes from a 2D
 // length near the limb's full length (where the square root amplifies any shake of the 2D)
 // and from the network's per-frame depth sign; people do not move in depth frame by frame.
-torch::Tensor SmoothDepth(const torch::Tensor& joints3d, double lambda);
+// With `only_joint` >= 0 only that joint's depth is smoothed.
+torch::Tensor SmoothDepth(const torch::Tensor& joints3d, double lambda, int only_joint = -1);
 
 // The mean facing of a 3D sequence [T, 15, 3] (x, depth, y), radians: the angle atan2(depth, x)
 // of its time-mean right-pointing axis ((RShoulder - LShoulder) + (RHip - LHip)) / 2. Turning

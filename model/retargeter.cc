@@ -292,10 +292,10 @@ void Retargeter::SetLiftGeometry(const torch::Tensor& joints, const torch::Tenso
   e->limb_lengths = lengths.decoded / scale;
   e->lift.lengths = lengths.floored / scale;
   e->lift.depth_lengths = lengths.fused / scale;
-  const auto steady = SmoothDepth(recon, kLiftDepthLambda);
-  e->lift.lifted3d = SmoothDepth(LiftRigid(joints, steady, lengths.fused), kLiftDepthLambda);
+  // The lifted depth smoothed, and the reconstruction's hip depth (the hip path's).
+  e->lift.lifted3d = SmoothDepth(LiftRigid(joints, recon, lengths.fused), kLiftDepthLambda);
   e->lift.facing = MeanFacing(e->lift.lifted3d);
-  e->lift.recon3d = steady;
+  e->lift.recon3d = SmoothDepth(recon, kLiftDepthLambda, kMidHip);
 }
 
 std::vector<EncodedSequence> Retargeter::EncodeWithLift(

@@ -11,8 +11,12 @@
 namespace transmomo {
 namespace {
 
-// The robust fit that finds outliers: a light smoother, refitted without what it rejects.
-constexpr double kOutlierLambda = 2.0;
+// The light fit of a track: the smoother that finds outliers (refitted without what it
+// rejects) and whose second differences measure the motion; of white noise of variance s^2,
+// kLightNoiseShare s^2 of its second differences' variance passes it (the integral over
+// frequency of ((2 - 2 cos w) / (1 + lambda (2 - 2 cos w)^2))^2 / pi).
+constexpr double kLightLambda = 2.0;
+constexpr double kLightNoiseShare = 0.0445;
 constexpr int kOutlierPasses = 3;
 constexpr double kOutlierDeviations = 4.5;
 constexpr double kOutlierFloor = 0.3;  // torso lengths
@@ -104,12 +108,18 @@ int64_t UndoSwaps(const std::array<std::array<int, 2>, 3>& pairs, double torso, 
   }
   for (int64_t f = 1; f + 1 < frames; ++f) {
     for (int next = 0; next < 4; ++next) best[f + 1][next] = kInf;
+    // Exchanging all three frames only swaps which side is which: the same cost.
+    double costs[8];
+    for (int abc = 0; abc < 4; ++abc) {
+      costs[abc] = costs[7 - abc] = cost(f, 0, abc >> 1, abc & 1);
+    }
     for (int st = 0; st < 4; ++st) {
       if (!std::isfinite(best[f][st])) continue;
       const int a = st >> 1, b = st & 1;
       for (int c = 0; c < 2; ++c) {
         const int next = b * 2 + c;
-        const double total = best[f][st] + cost(f, a, b, c) + c * per_frame + (b != c) * change;
+        const double total =
+            best[f][st] + costs[a * 4 + b * 2 + c] + c * per_frame + (b != c) * change;
         if (total < best[f + 1][next]) {
           best[f + 1][next] = total;
           from[f + 1][next] = static_cast<int8_t>(st);
@@ -145,180 +155,137 @@ int64_t UndoSwaps(const std::array<std::array<int, 2>, 3>& pairs, double torso, 
   return undone;
 }
 
-// The differences of `order` (<= 4) of y over points start .. start + order, or NaN where one
-// of them has weight 0.
-double Difference(const std::vector<double>& y, const std::vector<double>& w, int64_t start,
-                  int order) {
-  static constexpr double kCoefficients[5][5] = {
-      {1}, {-1, 1}, {1, -2, 1}, {-1, 3, -3, 1}, {1, -4, 6, -4, 1}};
-  double sum = 0;
-  for (int k = 0; k <= order; ++k) {
-    if (!(w[start + k] > 0)) return std::numeric_limits<double>::quiet_NaN();
-    sum += kCoefficients[order][k] * y[start + k];
+// The buffers of one track's repair, reused from joint to joint: the track y (x and y), its
+// weights w (0 = not kept), a fit z, scratch, and one factored smoother.
+struct Workspace {
+  explicit Workspace(int64_t n)
+      : w(n), distance(n), motion(n), local(n), y{std::vector<double>(n), std::vector<double>(n)},
+        z{std::vector<double>(n), std::vector<double>(n)} {
+    const int64_t radius = static_cast<int64_t>(std::ceil(2 * kLocalSpan));
+    double sum = 0;
+    for (int64_t k = -radius; k <= radius; ++k) {
+      kernel.push_back(std::exp(-0.5 * static_cast<double>(k * k) / (kLocalSpan * kLocalSpan)));
+      sum += kernel.back();
+    }
+    for (double& g : kernel) g /= sum;
   }
-  return sum;
+  int64_t size() const { return static_cast<int64_t>(w.size()); }
+  // z = the smoother of y for both coordinates, one factorization; lambda per frame
+  // (`per_frame`) or one for all.
+  void Smooth(const double* per_frame, double lambda) {
+    smoother.Factor(w.data(), size(), per_frame, lambda);
+    smoother.Smooth(y[0].data(), y[1].data(), z[0].data(), z[1].data());
+  }
+
+  std::vector<double> w, distance, motion, local, scratch, kernel;
+  std::vector<double> y[2], z[2];
+  WhittakerSmoother smoother;
+};
+
+// The median of `v` (reordered).
+double MedianInPlace(std::vector<double>* v) {
+  if (v->empty()) return 0;
+  auto mid = v->begin() + v->size() / 2;
+  std::nth_element(v->begin(), mid, v->end());
+  return *mid;
 }
 
 // A track's noise variance: robust, from the fourth differences over runs of kept points (of
 // white noise of variance s^2 they have variance 70 s^2; a smooth motion's are near 0). Both
 // coordinates pooled; 0 where there are fewer than 8 such runs.
-double NoiseVariance(const std::vector<double> (&y)[2], const std::vector<double>& w) {
-  const int64_t n = static_cast<int64_t>(w.size());
-  std::vector<double> fourth;
-  for (int d = 0; d < 2; ++d) {
-    for (int64_t t = 0; t + 4 < n; ++t) {
-      const double v = Difference(y[d], w, t, 4);
-      if (!std::isnan(v)) fourth.push_back(v * v);
+double NoiseVariance(Workspace* ws) {
+  const int64_t n = ws->size();
+  ws->scratch.clear();
+  const std::vector<double>& w = ws->w;
+  int64_t run = 0;  // kept points ending at t
+  for (int64_t t = 0; t < n; ++t) {
+    run = w[t] > 0 ? run + 1 : 0;
+    if (run < 5) continue;
+    for (int d = 0; d < 2; ++d) {
+      const double* y = ws->y[d].data() + t - 4;
+      const double v = y[0] - 4 * y[1] + 6 * y[2] - 4 * y[3] + y[4];
+      ws->scratch.push_back(v * v);
     }
   }
-  if (fourth.size() < 8) return 0;
-  return Median(std::move(fourth)) / (70 * kChi2Median);
+  if (ws->scratch.size() < 8) return 0;
+  return MedianInPlace(&ws->scratch) / (70 * kChi2Median);
 }
 
-// The Wiener lambda of a whole track: its noise variance over the variance of its motion's
-// second differences (their mean square over runs of kept points, less the noise's share).
-double TrackLambda(const std::vector<double> (&y)[2], const std::vector<double>& w, double noise,
-                   double gain) {
-  const int64_t n = static_cast<int64_t>(w.size());
-  double sum = 0;
-  int64_t count = 0;
-  for (int d = 0; d < 2; ++d) {
-    for (int64_t t = 0; t + 2 < n; ++t) {
-      const double v = Difference(y[d], w, t, 2);
-      if (std::isnan(v)) continue;
-      sum += v * v;
-      ++count;
-    }
-  }
-  if (count == 0) return kMinLambda;
-  const double mean_square = sum / static_cast<double>(count);
-  const double motion = std::max(mean_square - 6 * noise, 0.05 * mean_square);
-  if (!(motion > 0)) return kMinLambda;
-  return std::clamp(gain * noise / motion, kMinLambda, kMaxLambda);
-}
-
-// Drops (weight 0) the kept points of a track far from a light robust fit of it; returns how
-// many. A pass whose verdict would leave fewer than three points is undone.
-int64_t DropOutliers(const std::vector<double> (&y)[2], double floor, std::vector<double>* w) {
-  const int64_t n = static_cast<int64_t>(w->size());
+// Drops (weight 0) the kept points of the track far from the light fit of it (ws->z, the
+// smoother with kLightLambda, refitted without what it drops); returns how many. A pass whose
+// verdict would leave fewer than three points is undone. Leaves ws->z the light fit of the
+// kept points.
+int64_t DropOutliers(double floor, Workspace* ws) {
+  const int64_t n = ws->size();
+  std::vector<double>& w = ws->w;
   int64_t total = 0;
-  std::vector<double> z[2];
   for (int pass = 0; pass < kOutlierPasses; ++pass) {
-    for (int d = 0; d < 2; ++d) z[d] = WhittakerSmooth(y[d], *w, kOutlierLambda);
-    std::vector<double> distance(n, 0.0), residual;
+    ws->Smooth(nullptr, kLightLambda);
+    ws->scratch.clear();
     for (int64_t f = 0; f < n; ++f) {
-      if ((*w)[f] <= 0) continue;
-      distance[f] = std::hypot(y[0][f] - z[0][f], y[1][f] - z[1][f]);
-      residual.push_back(distance[f]);
+      ws->distance[f] = 0;
+      if (w[f] <= 0) continue;
+      const double dx = ws->y[0][f] - ws->z[0][f], dy = ws->y[1][f] - ws->z[1][f];
+      ws->distance[f] = std::sqrt(dx * dx + dy * dy);
+      ws->scratch.push_back(ws->distance[f]);
     }
+    const int64_t kept = static_cast<int64_t>(ws->scratch.size());
     // The median of a 2D Gaussian residual's length is 1.1774 standard deviations.
-    const double limit = std::max(kOutlierDeviations * Median(residual) / 1.1774, floor);
+    const double limit = std::max(kOutlierDeviations * MedianInPlace(&ws->scratch) / 1.1774, floor);
     int64_t dropped = 0;
-    for (int64_t f = 0; f < n; ++f) dropped += (*w)[f] > 0 && distance[f] > limit;
-    if (dropped == 0 || static_cast<int64_t>(residual.size()) - dropped < 3) break;
+    for (int64_t f = 0; f < n; ++f) dropped += w[f] > 0 && ws->distance[f] > limit;
+    if (dropped == 0 || kept - dropped < 3) break;
     for (int64_t f = 0; f < n; ++f) {
-      if ((*w)[f] > 0 && distance[f] > limit) (*w)[f] = 0;
+      if (w[f] > 0 && ws->distance[f] > limit) w[f] = 0;
     }
     total += dropped;
+    if (pass + 1 == kOutlierPasses) ws->Smooth(nullptr, kLightLambda);  // of what is kept
   }
   return total;
 }
 
-// The adaptive smoothing of a track: the Whittaker smoother with the track's Wiener lambda,
-// then again with a lambda per frame, the noise variance over the local mean square of that
-// first fit's second differences (Gaussian window of kLocalSpan frames): calm where the joint
-// is still, open where it moves fast.
-void SmoothAdaptively(const std::vector<double> (&y)[2], const std::vector<double>& w, double gain,
-                      std::vector<double> (&z)[2]) {
-  const int64_t n = static_cast<int64_t>(w.size());
-  const double noise = NoiseVariance(y, w);
-  const double lambda = TrackLambda(y, w, noise, gain);
-  for (int d = 0; d < 2; ++d) z[d] = WhittakerSmooth(y[d], w, lambda);
-  if (lambda <= kMinLambda || n < 3) return;
-  std::vector<double> motion(n, 0.0);
+// The adaptive smoothing of the track into ws->z, from its light fit in ws->z: the smoother
+// with a lambda per frame, the track's noise variance over the variance of its motion's second
+// differences there (the light fit's, their local mean square over a Gaussian window of
+// kLocalSpan frames, less the noise's share that passes the light fit): the Wiener ratio,
+// calm where the joint is still, open where it moves fast.
+void SmoothAdaptively(double gain, Workspace* ws) {
+  const int64_t n = ws->size();
+  const double noise = NoiseVariance(ws);
+  if (!(noise > 0) || n < 3) {  // nothing measurable to remove: keep the points
+    ws->Smooth(nullptr, kMinLambda);
+    return;
+  }
+  std::vector<double>& motion = ws->motion;
   for (int64_t t = 1; t + 1 < n; ++t) {
+    double m = 0;
     for (int d = 0; d < 2; ++d) {
-      const double a = z[d][t - 1] - 2 * z[d][t] + z[d][t + 1];
-      motion[t] += 0.5 * a * a;
+      const double a = ws->z[d][t - 1] - 2 * ws->z[d][t] + ws->z[d][t + 1];
+      m += 0.5 * a * a;
     }
+    motion[t] = m;
   }
   motion[0] = motion[1];
   motion[n - 1] = motion[n - 2];
-  const int64_t radius = static_cast<int64_t>(std::ceil(2 * kLocalSpan));
-  std::vector<double> kernel(2 * radius + 1);
-  for (int64_t k = -radius; k <= radius; ++k) {
-    kernel[k + radius] = std::exp(-0.5 * static_cast<double>(k * k) / (kLocalSpan * kLocalSpan));
-  }
-  std::vector<double> local(n);
+  const int64_t radius = static_cast<int64_t>(ws->kernel.size() / 2);
+  const double* g = ws->kernel.data() + radius;  // normalized, g[-radius .. radius]
   for (int64_t t = 0; t < n; ++t) {
-    double sum = 0, weight = 0;
-    for (int64_t k = -radius; k <= radius; ++k) {
-      sum += kernel[k + radius] * motion[std::clamp<int64_t>(t + k, 0, n - 1)];
-      weight += kernel[k + radius];
+    double mean_square = 0;
+    if (t >= radius && t + radius < n) {
+      const double* m = motion.data() + t;
+      for (int64_t k = -radius; k <= radius; ++k) mean_square += g[k] * m[k];
+    } else {  // the window's end frames held at the track's ends
+      for (int64_t k = -radius; k <= radius; ++k) {
+        mean_square += g[k] * motion[std::clamp<int64_t>(t + k, 0, n - 1)];
+      }
     }
-    local[t] = std::clamp(gain * noise / std::max(sum / weight, 1e-300), kMinLambda, kMaxLambda);
+    const double signal = std::max(mean_square - kLightNoiseShare * noise, 0.05 * mean_square);
+    ws->local[t] = std::clamp(gain * noise / std::max(signal, 1e-300), kMinLambda, kMaxLambda);
   }
-  for (int d = 0; d < 2; ++d) z[d] = WhittakerSmooth(y[d], w, local);
+  ws->Smooth(ws->local.data(), 0);
 }
 
 }  // namespace
-
-std::vector<double> WhittakerSmooth(const std::vector<double>& y, const std::vector<double>& w,
-                                    double lambda, int order) {
-  return WhittakerSmooth(y, w, std::vector<double>(y.size(), lambda), order);
-}
-
-std::vector<double> WhittakerSmooth(const std::vector<double>& y, const std::vector<double>& w,
-                                    const std::vector<double>& lambda, int order) {
-  const int64_t n = static_cast<int64_t>(y.size());
-  const int p = order;
-  if (n <= p) return y;
-  // The difference operator's coefficients: binomial with alternating signs.
-  std::vector<double> c(p + 1);
-  for (int k = 0; k <= p; ++k) {
-    double binomial = 1;
-    for (int i = 0; i < k; ++i) binomial = binomial * (p - i) / (i + 1);
-    c[k] = ((p - k) % 2 ? -1.0 : 1.0) * binomial;
-  }
-  // A = W + D' diag(lambda) D, symmetric with p bands: band[k][i] = A(i, i + k).
-  std::vector<std::vector<double>> band(p + 1, std::vector<double>(n, 0.0));
-  std::vector<double> b(n);
-  for (int64_t i = 0; i < n; ++i) {
-    band[0][i] = w[i] + 1e-12;
-    b[i] = w[i] * y[i];
-  }
-  for (int64_t r = 0; r + p < n; ++r) {
-    // Row r of D covers points r .. r + p; its weight is lambda at its centre.
-    const double l = lambda[r + p / 2];
-    for (int a = 0; a <= p; ++a)
-      for (int k = 0; a + k <= p; ++k) band[k][r + a] += l * c[a] * c[a + k];
-  }
-  // Banded Cholesky A = L L': low[k][i] = L(i, i - k).
-  std::vector<std::vector<double>> low(p + 1, std::vector<double>(n, 0.0));
-  for (int64_t i = 0; i < n; ++i) {
-    for (int k = std::min<int64_t>(p, i); k >= 1; --k) {
-      const int64_t j = i - k;  // L(i, j) = (A(j, i) - sum_m L(i, m) L(j, m)) / L(j, j)
-      double sum = band[k][j];
-      for (int m = k + 1; m <= p && i - m >= 0; ++m) sum -= low[m][i] * low[m - k][j];
-      low[k][i] = sum / low[0][j];
-    }
-    double d = band[0][i];
-    for (int k = 1; k <= p && k <= i; ++k) d -= low[k][i] * low[k][i];
-    low[0][i] = std::sqrt(std::max(d, 1e-12));
-  }
-  std::vector<double> z(n);
-  for (int64_t i = 0; i < n; ++i) {  // L u = b
-    double sum = b[i];
-    for (int k = 1; k <= p && k <= i; ++k) sum -= low[k][i] * z[i - k];
-    z[i] = sum / low[0][i];
-  }
-  for (int64_t i = n - 1; i >= 0; --i) {  // L' z = u
-    double sum = z[i];
-    for (int k = 1; k <= p && i + k < n; ++k) sum -= low[k][i + k] * z[i + k];
-    z[i] = sum / low[0][i];
-  }
-  return z;
-}
 
 TrackRepairReport RepairTracks(std::vector<float>* xy, const std::vector<char>& valid_in,
                                const std::vector<float>& weight_in, int64_t frames,
@@ -334,41 +301,40 @@ TrackRepairReport RepairTracks(std::vector<float>* xy, const std::vector<char>& 
                            UndoSwaps(kSidePairs[1], torso, kLegsExchanged, xy, &valid, &weight,
                                      &report.exchanged, frames);
   }
+  Workspace ws(frames);
   for (int j = 0; j < kNumJoints; ++j) {
     if (!IsRepaired(j)) continue;
-    std::vector<double> y[2] = {std::vector<double>(frames), std::vector<double>(frames)};
-    std::vector<double> w(frames, 0.0);
     int64_t kept = 0;
     for (int64_t f = 0; f < frames; ++f) {
       const int64_t i = f * kNumJoints + j;
-      for (int d = 0; d < 2; ++d) y[d][f] = (*xy)[i * 2 + d];
+      for (int d = 0; d < 2; ++d) ws.y[d][f] = (*xy)[i * 2 + d];
+      ws.w[f] = 0;
       if (!valid[i]) continue;
       const double c = weight.empty() ? 1.0 : std::clamp<double>(weight[i], 0.05, 1.0);
-      w[f] = c * c;
+      ws.w[f] = c * c;
       ++kept;
     }
     report.filled_points += frames - kept;
     if (kept == 0) continue;  // the caller refuses such a clip
     const bool fits = kept >= 3 && frames >= 5;
     if (fits && options.drop_outliers) {
-      report.outliers_dropped += DropOutliers(y, kOutlierFloor * torso, &w);
+      report.outliers_dropped += DropOutliers(kOutlierFloor * torso, &ws);
     }
-    std::vector<double> z[2];
     if (fits && options.lambda < 0) {
-      SmoothAdaptively(y, w, options.adaptive_gain, z);
+      if (!options.drop_outliers) ws.Smooth(nullptr, kLightLambda);
+      SmoothAdaptively(options.adaptive_gain, &ws);
     } else {
       // A fixed lambda; too little to fit: the points kept, the gaps interpolated.
-      const double lambda = fits ? std::max(options.lambda, kMinLambda) : kMinLambda;
-      for (int d = 0; d < 2; ++d) z[d] = WhittakerSmooth(y[d], w, lambda);
+      ws.Smooth(nullptr, fits ? std::max(options.lambda, kMinLambda) : kMinLambda);
     }
     // Before a joint's first and after its last kept point: held.
     int64_t first = 0, last = frames - 1;
-    while (w[first] <= 0) ++first;
-    while (w[last] <= 0) --last;
+    while (ws.w[first] <= 0) ++first;
+    while (ws.w[last] <= 0) --last;
     for (int64_t f = 0; f < frames; ++f) {
       const int64_t held = std::clamp(f, first, last);
       for (int d = 0; d < 2; ++d) {
-        (*xy)[(f * kNumJoints + j) * 2 + d] = static_cast<float>(z[d][held]);
+        (*xy)[(f * kNumJoints + j) * 2 + d] = static_cast<float>(ws.z[d][held]);
       }
     }
   }

@@ -24,6 +24,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "model/whittaker.h"
+
 namespace transmomo {
 
 struct TrackRepairOptions {
@@ -34,7 +36,7 @@ struct TrackRepairOptions {
   double lambda = -1;
   // Multiplies the adaptive lambdas (the Wiener ratios); chosen on the ground-truth benchmark
   // with detector noise (transmomo-eval --input_noise detector --cleanup_gain).
-  double adaptive_gain = 1.5;
+  double adaptive_gain = 0.5;
 };
 
 struct TrackRepairReport {
@@ -54,15 +56,6 @@ inline constexpr uint8_t kLegsExchanged = 2;  // hips, knees and ankles
 TrackRepairReport RepairTracks(std::vector<float>* xy, const std::vector<char>& valid,
                                const std::vector<float>& weight, int64_t frames,
                                const TrackRepairOptions& options = {});
-
-// The weighted Whittaker smoother of one track y [n] with weights w [n] (>= 0; at least
-// `order` positive where n > order): z [n] minimizing sum w (y - z)^2 + lambda sum (D z)^2, D the
-// differences of `order` (2: second differences). Points of weight 0 are interpolated. The
-// second form weighs each difference by the lambda of its centre frame. O(n order^2).
-std::vector<double> WhittakerSmooth(const std::vector<double>& y, const std::vector<double>& w,
-                                    double lambda, int order = 2);
-std::vector<double> WhittakerSmooth(const std::vector<double>& y, const std::vector<double>& w,
-                                    const std::vector<double>& lambda, int order = 2);
 
 }  // namespace transmomo
 

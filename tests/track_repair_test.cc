@@ -94,6 +94,35 @@ TEST(WhittakerSmoothTest, SolvesTheNormalEquationsOfEveryOrder) {
   }
 }
 
+TEST(WhittakerSmoothTest, TheFactoredSmootherEqualsTheReference) {
+  std::mt19937 rng(5);
+  std::normal_distribution<double> normal;
+  std::uniform_real_distribution<double> uniform(0, 1);
+  const int n = 64;
+  std::vector<double> y(n), w(n), lambda(n), z(n);
+  for (int i = 0; i < n; ++i) {
+    y[i] = normal(rng);
+    w[i] = i % 7 == 3 ? 0.0 : uniform(rng);
+    lambda[i] = 20 * uniform(rng);
+  }
+  WhittakerSmoother(w.data(), n, lambda.data(), 0).Smooth(y.data(), z.data());
+  const auto want = WhittakerSmooth(y, w, lambda);
+  for (int i = 0; i < n; ++i) EXPECT_NEAR(z[i], want[i], 1e-9) << i;
+  WhittakerSmoother(w.data(), n, nullptr, 7.5).Smooth(y.data(), z.data());
+  const auto one = WhittakerSmooth(y, w, 7.5);
+  for (int i = 0; i < n; ++i) EXPECT_NEAR(z[i], one[i], 1e-9) << i;
+  // Two tracks at once: each as alone.
+  std::vector<double> y2(n), z1(n), z2(n);
+  for (int i = 0; i < n; ++i) y2[i] = normal(rng);
+  const WhittakerSmoother both(w.data(), n, lambda.data(), 0);
+  both.Smooth(y.data(), y2.data(), z1.data(), z2.data());
+  const auto second = WhittakerSmooth(y2, w, lambda);
+  for (int i = 0; i < n; ++i) {
+    EXPECT_NEAR(z1[i], want[i], 1e-9) << i;
+    EXPECT_NEAR(z2[i], second[i], 1e-9) << i;
+  }
+}
+
 TEST(WhittakerSmoothTest, KeepsALineAndFillsItsGaps) {
   std::vector<double> y(20), w(20, 1.0);
   for (int i = 0; i < 20; ++i) y[i] = 3.0 + 0.5 * i;

@@ -70,7 +70,7 @@ ABSL_FLAG(double, noise_strength, 1.0,
 ABSL_FLAG(std::string, cleanup, "robust",
           "how the learned methods prepare their inputs: robust (the service's default front end) "
           "or fill (gaps filled linearly, nothing else)");
-ABSL_FLAG(double, cleanup_gain, 1.5,
+ABSL_FLAG(double, cleanup_gain, 0.5,
           "--cleanup robust: the factor on each track's adaptive smoothing (its Wiener ratio)");
 ABSL_FLAG(bool, cleanup_outliers, true, "--cleanup robust: drop outliers");
 ABSL_FLAG(bool, cleanup_swaps, true, "--cleanup robust: undo left/right swaps");
