@@ -32,7 +32,8 @@ const Retargeter& SharedRetargeter() {
 
 // `detected` [T, 15, 2] pixels (with `confidence` [T, 15], or none) cleaned as the service
 // cleans a request by default.
-torch::Tensor ServedClean(const torch::Tensor& detected, const std::vector<float>& confidence = {}) {
+torch::Tensor ServedClean(const torch::Tensor& detected,
+                          const std::vector<float>& confidence = {}) {
   auto p = detected.contiguous();
   Keypoints2d in;
   in.frames = p.size(0);
@@ -121,7 +122,8 @@ BENCHMARK(BM_RetargetLifted3d)
 void BM_RetargetLifted3dDetected(benchmark::State& state) {
   torch::set_num_threads(1);
   const Retargeter& r = SharedRetargeter();
-  const auto [source, source_confidence] = DetectedPixels(state.range(0), SyntheticStyle::kDance, 1);
+  const auto [source, source_confidence] =
+      DetectedPixels(state.range(0), SyntheticStyle::kDance, 1);
   const auto [target, target_confidence] = DetectedPixels(state.range(0), SyntheticStyle::kWalk, 2);
   for (auto _ : state) {
     const auto clean_source = ServedClean(source, source_confidence);

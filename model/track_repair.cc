@@ -27,9 +27,9 @@ constexpr double kSwapFrameCost = 0.02;
 constexpr double kSwapAccelerationCap = 1.0;
 // Adaptive lambda bounds.
 constexpr double kMinLambda = 1e-3;
+constexpr double kMaxLambda = 1e4;
 // The window of the per-frame lambda's local motion estimate, frames (Gaussian sigma).
 constexpr double kLocalSpan = 3.0;
-constexpr double kMaxLambda = 1e4;
 // Median of chi-squared with one degree of freedom; 4th differences of white noise of variance
 // s^2 have variance 70 s^2, 2nd differences 6 s^2.
 constexpr double kChi2Median = 0.4549364;
@@ -42,10 +42,11 @@ constexpr std::array<std::array<std::array<int, 2>, 3>, 2> kSidePairs = {{
     {{{kRHip, kLHip}, {kRKnee, kLKnee}, {kRAnkle, kLAnkle}}},
 }};
 
-double Median(std::vector<double> v) {
-  if (v.empty()) return 0;
-  auto mid = v.begin() + v.size() / 2;
-  std::nth_element(v.begin(), mid, v.end());
+// The median of `v` (reordered); 0 for none.
+double MedianInPlace(std::vector<double>* v) {
+  if (v->empty()) return 0;
+  auto mid = v->begin() + v->size() / 2;
+  std::nth_element(v->begin(), mid, v->end());
   return *mid;
 }
 
@@ -61,7 +62,7 @@ double TorsoLength(const std::vector<float>& xy, const std::vector<char>& valid,
         0.5 * (p[kRShoulder * 2 + 1] + p[kLShoulder * 2 + 1] - p[kRHip * 2 + 1] - p[kLHip * 2 + 1]);
     lengths.push_back(std::hypot(dx, dy));
   }
-  return std::max(Median(lengths), 1e-6);
+  return std::max(MedianInPlace(&lengths), 1e-6);
 }
 
 // Chooses, for one side pair group (arms or legs), which frames have left and right exchanged,
@@ -159,7 +160,11 @@ int64_t UndoSwaps(const std::array<std::array<int, 2>, 3>& pairs, double torso, 
 // weights w (0 = not kept), a fit z, scratch, and one factored smoother.
 struct Workspace {
   explicit Workspace(int64_t n)
-      : w(n), distance(n), motion(n), local(n), y{std::vector<double>(n), std::vector<double>(n)},
+      : w(n),
+        distance(n),
+        motion(n),
+        local(n),
+        y{std::vector<double>(n), std::vector<double>(n)},
         z{std::vector<double>(n), std::vector<double>(n)} {
     const int64_t radius = static_cast<int64_t>(std::ceil(2 * kLocalSpan));
     double sum = 0;
@@ -181,14 +186,6 @@ struct Workspace {
   std::vector<double> y[2], z[2];
   WhittakerSmoother smoother;
 };
-
-// The median of `v` (reordered).
-double MedianInPlace(std::vector<double>* v) {
-  if (v->empty()) return 0;
-  auto mid = v->begin() + v->size() / 2;
-  std::nth_element(v->begin(), mid, v->end());
-  return *mid;
-}
 
 // A track's noise variance: robust, from the fourth differences over runs of kept points (of
 // white noise of variance s^2 they have variance 70 s^2; a smooth motion's are near 0). Both

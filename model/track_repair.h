@@ -5,18 +5,18 @@
 //      dynamic programming over the whole clip so that the joints' accelerations are smallest,
 //      with a cost per change of assignment and per exchanged frame (the detector is right
 //      most of the time); crossings stay crossings, since a bounce accelerates more;
-//   2. outliers: a point far from a robust light fit of its joint's track (more than 4.5
-//      robust deviations of that joint and more than 20 % of the torso length: a point that
+//   2. outliers: a point far from the light fit (lambda 2) of its joint's track (more than 4.5
+//      robust deviations of that joint and more than 30 % of the torso length: a point that
 //      jumps and comes back) is dropped;
 //   3. gaps and smoothing: each joint's track (x and y) is the weighted Whittaker smoother of
-//      its kept points (least squares to the points, weighted by confidence squared, plus
-//      lambda times the squared second differences: a banded solve), which also interpolates
-//      the gaps; points before a joint's first or after its last kept point hold its value.
-//      Lambda is the Wiener ratio of the track's noise variance (from its fourth differences)
-//      to the variance of its motion's second differences, first over the whole track, then
-//      per frame (the motion's local mean square, from that first fit): a clean track stays
-//      (nearly) as it is, a shaky one is calmed as much as its noise calls for, more where the
-//      joint is still than where it moves fast.
+//      its kept points (whittaker.h: least squares to the points, weighted by confidence
+//      squared, plus lambda times the squared second differences), which also interpolates the
+//      gaps; points before a joint's first or after its last kept point hold its value. Lambda
+//      is set per frame to the Wiener ratio of the track's noise variance (from its fourth
+//      differences) to the variance of its motion's second differences there (their local mean
+//      square in the light fit of step 2, less the noise that passes that fit): a clean track
+//      stays (nearly) as it is, a shaky one is calmed as much as its noise calls for, more
+//      where the joint is still than where it moves fast.
 // Neck and mid-hip are not repaired (PrepareKeypoints recomputes them as midpoints).
 #ifndef TRANSMOMO_MODEL_TRACK_REPAIR_H_
 #define TRANSMOMO_MODEL_TRACK_REPAIR_H_

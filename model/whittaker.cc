@@ -24,11 +24,11 @@ void WhittakerSmoother::Factor(const double* w, int64_t n, const double* lambda_
   // A = L D L' (no square roots): L(i, i-2) = A(i-2, i) / D(i-2);
   // L(i, i-1) = (A(i-1, i) - L(i, i-2) D(i-2) L(i-1, i-2)) / D(i-1);
   // D(i) = A(i, i) - L(i, i-1)^2 D(i-1) - L(i, i-2)^2 D(i-2).
-  double d1 = 0, d2 = 0;                         // D(i-1), D(i-2)
-  double lm1 = 0, l0 = at(0), lp1 = at(1);       // L(i-1), L(i), L(i+1)
-  double inv1 = 0, inv2 = 0, prev_l1 = 0;        // 1 / D(i-1), 1 / D(i-2), L(i-1, i-2)
+  double d1 = 0, d2 = 0;                    // D(i-1), D(i-2)
+  double lm1 = 0, l0 = at(0), lp1 = at(1);  // L(i-1), L(i), L(i+1)
+  double inv1 = 0, inv2 = 0, prev_l1 = 0;   // 1 / D(i-1), 1 / D(i-2), L(i-1, i-2)
   for (int64_t i = 0; i < n; ++i) {
-    const double li2 = lm1 * inv2;                                  // A(i-2, i) = L(i-1)
+    const double li2 = lm1 * inv2;                                     // A(i-2, i) = L(i-1)
     const double li1 = (-2 * (lm1 + l0) - li2 * d2 * prev_l1) * inv1;  // A(i-1, i)
     const double di =
         std::max(w[i] + 1e-12 + lm1 + 4 * l0 + lp1 - li1 * li1 * d1 - li2 * li2 * d2, 1e-12);
@@ -61,8 +61,7 @@ void WhittakerSmoother::Smooth(const double* y, double* z) const {
   for (int64_t i = n - 3; i >= 0; --i) z[i] -= l1_[i + 1] * z[i + 1] + l2_[i + 2] * z[i + 2];
 }
 
-void WhittakerSmoother::Smooth(const double* y0, const double* y1, double* z0,
-                               double* z1) const {
+void WhittakerSmoother::Smooth(const double* y0, const double* y1, double* z0, double* z1) const {
   const int64_t n = n_;
   if (n <= 2) {
     std::copy(y0, y0 + n, z0);
