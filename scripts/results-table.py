@@ -4,7 +4,9 @@ performers for the source-view, target-view and reference-still protocols and bo
 sets, on clean input and with detector noise on every input (--input_noise detector), MSE of
 the service's default method (lifted 3D), the decoder, the lifted limbs and the rule baselines,
 with the default's ratio to the best rule; with noise also the rules with the temporal filters
-their users add (Savitzky-Golay, One-Euro) and the jitter (acceleration error).
+their users add (Savitzky-Golay, One-Euro), the jitter (acceleration error) and the limb-length
+variation (the mean coefficient of variation of the 2D limb lengths over time; the truth's own
+varies with foreshortening).
 
 Usage: scripts/results-table.py EVAL_BIN [--data MOCAP_DIR] [--pairs 2000]
                                 [--truth target-body|source-performer] [--json-dir DIR]
@@ -49,8 +51,8 @@ def main():
           f"clean): MSE, and jitter = acceleration error in body heights per frame squared\n")
     print("| protocol | characters | **lifted 3D (default)** | decoder | LN | best filtered rule | "
           "default / best filtered | jitter: default | jitter: filtered rules' lowest | "
-          "jitter ratio |")
-    print("|---|---|---|---|---|---|---|---|---|---|")
+          "jitter ratio | limb CV: default / best filtered / truth |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|")
     for p in PROTOCOLS:
         for c in CHARACTERS:
             j = run_eval(eval_bin, data, p, c, pairs, truth, noise="detector")
@@ -64,7 +66,8 @@ def main():
             print(f"| {p} | {c} | **{d['mse']:.5f}** | {m['transmomo']['mse']:.5f} | "
                   f"{m['limb_norm']['mse']:.5f} | {NAMES[best]} {m[best]['mse']:.5f} | "
                   f"{d['mse'] / m[best]['mse']:.2f}x | {d['accel_error']:.5f} | {calm:.5f} | "
-                  f"{d['accel_error'] / calm:.2f}x |")
+                  f"{d['accel_error'] / calm:.2f}x | {d['limb_cv']:.3f} / {m[best]['limb_cv']:.3f} / "
+                  f"{j['truth_limb_cv']:.3f} |")
     return 0
 
 
