@@ -39,9 +39,9 @@ torch::Tensor ServedClean(const torch::Tensor& detected,
   in.frames = p.size(0);
   in.xy.assign(p.data_ptr<float>(), p.data_ptr<float>() + p.numel());
   in.confidence = confidence;
-  auto rows = PrepareKeypointRows(std::move(in), ServingPrepareOptions());
-  if (!rows.ok()) std::abort();
-  return torch::from_blob(rows->xy.data(), p.sizes(), torch::kFloat32).clone();
+  auto prepared = PrepareKeypoints(in, ServingPrepareOptions());
+  if (!prepared.ok()) std::abort();
+  return std::move(prepared->joints);
 }
 
 // BenchPixels with a detector's faults (training/detector_noise.h, strength 1, seeded): the

@@ -229,13 +229,14 @@ int64_t WellSeenFrame(const Keypoints2d& clip, int64_t from, float min_confidenc
   return from;
 }
 
-torch::Tensor AsTensor(std::vector<float> xy, int64_t frames) {
-  return torch::from_blob(xy.data(), {frames, kNumJoints, 2}, torch::kFloat32).clone();
-}
-
-// What the rules see of one clip: the filled detections, and the same filtered.
-struct RuleInputs {
-  torch::Tensor raw, savitzky_golay, one_euro;
+// One clip as the methods see it: prepared as the service does (the learned methods), and
+// filled, then filtered (the rules); each unset where its preparation refuses the clip.
+struct ClipInputs {
+  std::optional<torch::Tensor> learned;  // [T, 15, 2]
+  struct Rules {
+    torch::Tensor raw, savitzky_golay, one_euro;  // [T, 15, 2] each
+  };
+  std::optional<Rules> rules;
 };
 
 }  // namespace
@@ -261,14 +262,13 @@ BenchmarkResult RunBenchmark(const std::vector<BenchmarkMotion>& motions,
   const bool still = options.protocol == Protocol::kReferenceStill;
   const bool target_view = options.protocol == Protocol::kTargetView || novel;
   BenchmarkResult result;
-  // Clips as the methods see them, per (character, motion, as a still): the detector's output
-  // (noisy or clean), prepared as the service does (learned methods) or filled (the rules).
-  // nullptr where the preparation refuses the clip.
-  std::map<std::tuple<int, int, bool>, Keypoints2d> observed_cache;
-  auto observed = [&](int c, int m, bool as_still) -> const Keypoints2d& {
+  // Clips as the methods see them, per (character, motion, as a still), made on first use from
+  // the detector's output (noisy or clean; a still: its best-seen frame).
+  std::map<std::tuple<int, int, bool>, ClipInputs> inputs_cache;
+  auto inputs_of = [&](int c, int m, bool as_still) -> const ClipInputs& {
     auto key = std::make_tuple(c, m, as_still);
-    auto it = observed_cache.find(key);
-    if (it != observed_cache.end()) return it->second;
+    auto it = inputs_cache.find(key);
+    if (it != inputs_cache.end()) return it->second;
     const uint64_t seed = options.seed * 7919ull + static_cast<uint64_t>(c) * 104729ull +
                           static_cast<uint64_t>(m) * 15485863ull;
     Keypoints2d clip = Observed(motions[m].views[c], motions[m].heights[c], options.input_noise,
@@ -279,52 +279,29 @@ BenchmarkResult RunBenchmark(const std::vector<BenchmarkMotion>& motions,
                         options.rule_min_confidence);
       clip = OneFrame(clip, f);
     }
-    return observed_cache.emplace(key, std::move(clip)).first->second;
-  };
-  std::map<std::tuple<int, int, bool>, std::optional<torch::Tensor>> learned_cache;
-  auto learned_input = [&](int c, int m, bool as_still) -> const torch::Tensor* {
-    auto key = std::make_tuple(c, m, as_still);
-    auto it = learned_cache.find(key);
-    if (it == learned_cache.end()) {
-      const Keypoints2d& clip = observed(c, m, as_still);
-      auto prepared = PrepareKeypointRows(clip, options.prepare);
-      std::optional<torch::Tensor> value;
-      if (prepared.ok()) {
-        value = AsTensor(std::move(prepared->xy), clip.frames);
-        result.filled_points += prepared->filled_points;
-        result.outliers_dropped += prepared->outliers_dropped;
-        result.swaps_undone += prepared->swaps_undone;
-        ++result.prepared_clips;
-      } else if (result.refusals.size() < 5) {
-        result.refusals.push_back(
-            absl::StrCat(motions[m].name, " on character ", c, ": ", prepared.status().message()));
-      }
-      it = learned_cache.emplace(key, std::move(value)).first;
+    ClipInputs in;
+    if (auto prepared = PrepareKeypoints(clip, options.prepare); prepared.ok()) {
+      in.learned = std::move(prepared->joints);
+      result.filled_points += prepared->filled_points;
+      result.outliers_dropped += prepared->outliers_dropped;
+      result.swaps_undone += prepared->swaps_undone;
+      ++result.prepared_clips;
+    } else if (result.refusals.size() < 5) {
+      result.refusals.push_back(
+          absl::StrCat(motions[m].name, " on character ", c, ": ", prepared.status().message()));
     }
-    return it->second ? &*it->second : nullptr;
-  };
-  std::map<std::tuple<int, int, bool>, std::optional<RuleInputs>> rule_cache;
-  auto rule_input = [&](int c, int m, bool as_still) -> const RuleInputs* {
-    auto key = std::make_tuple(c, m, as_still);
-    auto it = rule_cache.find(key);
-    if (it == rule_cache.end()) {
-      const Keypoints2d& clip = observed(c, m, as_still);
-      PrepareOptions fill;
-      fill.min_confidence = options.rule_min_confidence;
-      auto prepared = PrepareKeypointRows(clip, fill);
-      std::optional<RuleInputs> value;
-      if (prepared.ok()) {
-        RuleInputs r;
-        r.raw = AsTensor(std::move(prepared->xy), clip.frames);
-        r.savitzky_golay = SavitzkyGolay(r.raw);
-        OneEuroOptions euro;
-        euro.fps = motions[m].fps;
-        r.one_euro = OneEuro(r.raw, motions[m].heights[c], euro);
-        value = std::move(r);
-      }
-      it = rule_cache.emplace(key, std::move(value)).first;
+    PrepareOptions fill;
+    fill.min_confidence = options.rule_min_confidence;
+    if (auto filled = PrepareKeypoints(clip, fill); filled.ok()) {
+      ClipInputs::Rules r;
+      r.raw = std::move(filled->joints);
+      r.savitzky_golay = SavitzkyGolay(r.raw);
+      OneEuroOptions euro;
+      euro.fps = motions[m].fps;
+      r.one_euro = OneEuro(r.raw, motions[m].heights[c], euro);
+      in.rules = std::move(r);
     }
-    return it->second ? &*it->second : nullptr;
+    return inputs_cache.emplace(key, std::move(in)).first->second;
   };
   // Codes are computed once per (character, motion).
   std::map<std::pair<int, int>, EncodedSequence> sources, targets;
@@ -344,18 +321,18 @@ BenchmarkResult RunBenchmark(const std::vector<BenchmarkMotion>& motions,
   torch::InferenceMode guard;
   const double kDeg = 3.14159265358979323846 / 180.0;
   for (const auto& [c1, c2, i, j] : pairs) {
-    const torch::Tensor* source_in = learned_input(c1, i, false);
-    const torch::Tensor* target_in = learned_input(c2, j, still);
-    const RuleInputs* source_rules = rule_input(c1, i, false);
-    const RuleInputs* target_rules = rule_input(c2, j, still);
-    if (!source_in || !target_in || !source_rules || !target_rules) {
+    const ClipInputs& source_in = inputs_of(c1, i, false);
+    const ClipInputs& target_in = inputs_of(c2, j, still);
+    if (!source_in.learned || !target_in.learned || !source_in.rules || !target_in.rules) {
       ++result.refused_pairs;
       continue;
     }
     ++result.pairs;
     // The learned methods' view of the pair; the rules' is source_rules / target_rules.
-    const torch::Tensor& source = *source_in;
-    const torch::Tensor& target = *target_in;
+    const torch::Tensor& source = *source_in.learned;
+    const torch::Tensor& target = *target_in.learned;
+    const ClipInputs::Rules* source_rules = &*source_in.rules;
+    const ClipInputs::Rules* target_rules = &*target_in.rules;
     const bool on_target_body = options.truth_on_target_body;
     const int truth_body = on_target_body ? j : i;  // the motion whose c2 body the truth has
     const double height = motions[truth_body].heights[c2];

@@ -4,6 +4,16 @@
 #include "model/skeleton.h"
 
 namespace transmomo {
+namespace {
+
+// The accelerations x[t+1] - 2 x[t] + x[t-1] of [T, 15, 2] (T >= 3): [T - 2, 15, 2], doubles.
+torch::Tensor Accelerations(const torch::Tensor& x) {
+  auto d = x.to(torch::kFloat64);
+  const int64_t n = d.size(0) - 2;
+  return d.narrow(0, 2, n) - 2 * d.narrow(0, 1, n) + d.narrow(0, 0, n);
+}
+
+}  // namespace
 
 ErrorSums HipAlignedErrors(const torch::Tensor& prediction, const torch::Tensor& truth,
                            double height) {
@@ -16,12 +26,7 @@ ErrorSums HipAlignedErrors(const torch::Tensor& prediction, const torch::Tensor&
   s.absolute = e.abs().sum().item<double>();
   s.count = static_cast<double>(e.numel());
   if (prediction.size(0) >= 3) {
-    auto accel = [](const torch::Tensor& x) {
-      auto d = x.to(torch::kFloat64);
-      return d.narrow(0, 2, d.size(0) - 2) - 2 * d.narrow(0, 1, d.size(0) - 2) +
-             d.narrow(0, 0, d.size(0) - 2);
-    };
-    auto a = (accel(prediction) - accel(truth)).norm(2, -1) / height;
+    auto a = (Accelerations(prediction) - Accelerations(truth)).norm(2, -1) / height;
     s.acceleration = a.sum().item<double>();
     s.acceleration_count = static_cast<double>(a.numel());
   }
@@ -32,10 +37,7 @@ ErrorSums HipAlignedErrors(const torch::Tensor& prediction, const torch::Tensor&
 
 double MeanAcceleration(const torch::Tensor& joints, double height) {
   if (joints.size(0) < 3) return 0;
-  auto d = joints.to(torch::kFloat64);
-  const int64_t n = d.size(0) - 2;
-  auto a = d.narrow(0, 2, n) - 2 * d.narrow(0, 1, n) + d.narrow(0, 0, n);
-  return a.norm(2, -1).mean().item<double>() / height;
+  return Accelerations(joints).norm(2, -1).mean().item<double>() / height;
 }
 
 double LimbLengthVariation(const torch::Tensor& joints) {

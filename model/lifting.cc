@@ -111,27 +111,14 @@ torch::Tensor SmoothDepth(const torch::Tensor& joints3d, double lambda, int only
   const int64_t t = out.size(0);
   if (t < 3 || lambda <= 0) return out;
   float* p = out.data_ptr<float>();
-  if (only_joint >= 0) {
-    std::vector<double> depth(t), smooth(t), weight(t, 1.0);
-    for (int64_t f = 0; f < t; ++f) depth[f] = p[(f * kNumJoints + only_joint) * 3 + 1];
-    WhittakerSmoother(weight.data(), t, nullptr, lambda).Smooth(depth.data(), smooth.data());
-    for (int64_t f = 0; f < t; ++f) {
-      p[(f * kNumJoints + only_joint) * 3 + 1] = static_cast<float>(smooth[f]);
-    }
-    return out;
+  std::vector<double> depth(t), smooth(t), weight(t, 1.0);
+  const WhittakerSmoother smoother(weight.data(), t, nullptr, lambda);  // one for every joint
+  for (int j = 0; j < kNumJoints; ++j) {
+    if (only_joint >= 0 && j != only_joint) continue;
+    for (int64_t f = 0; f < t; ++f) depth[f] = p[(f * kNumJoints + j) * 3 + 1];
+    smoother.Smooth(depth.data(), smooth.data());
+    for (int64_t f = 0; f < t; ++f) p[(f * kNumJoints + j) * 3 + 1] = static_cast<float>(smooth[f]);
   }
-  // Every joint's depth track, [15][T], smoothed two at a time by one factorization.
-  std::vector<double> depth(kNumJoints * t), smooth(kNumJoints * t), weight(t, 1.0);
-  for (int64_t f = 0; f < t; ++f)
-    for (int j = 0; j < kNumJoints; ++j) depth[j * t + f] = p[(f * kNumJoints + j) * 3 + 1];
-  const WhittakerSmoother smoother(weight.data(), t, nullptr, lambda);
-  for (int j = 0; j + 1 < kNumJoints; j += 2) {
-    smoother.Smooth(&depth[j * t], &depth[(j + 1) * t], &smooth[j * t], &smooth[(j + 1) * t]);
-  }
-  smoother.Smooth(&depth[(kNumJoints - 1) * t], &smooth[(kNumJoints - 1) * t]);
-  for (int64_t f = 0; f < t; ++f)
-    for (int j = 0; j < kNumJoints; ++j)
-      p[(f * kNumJoints + j) * 3 + 1] = static_cast<float>(smooth[j * t + f]);
   return out;
 }
 
