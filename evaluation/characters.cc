@@ -22,15 +22,15 @@ int LowestCommonAncestor(const mocap::Skeleton& s, int a, int b) {
 std::vector<CharacterShape> BenchmarkCharacters(uint64_t seed) {
   //                     neck  shld  arm   fore  spine pelv  thigh shin
   std::vector<CharacterShape> presets = {
-      {"original", {1, 1, 1, 1, 1, 1, 1, 1}},
-      {"long_legs", {1, 1, 1, 1, 0.95, 1, 1.3, 1.3}},
-      {"short_arms", {1, 1, 0.7, 0.7, 1, 1, 1, 1}},
-      {"child", {1.15, 0.8, 0.75, 0.75, 0.75, 0.8, 0.7, 0.7}},
-      {"tall_thin", {1.05, 0.8, 1.1, 1.1, 1.15, 0.8, 1.2, 1.2}},
-      {"short_broad", {0.9, 1.35, 0.9, 0.9, 0.85, 1.3, 0.8, 0.8}},
-      {"long_torso", {1.1, 1.05, 1, 1, 1.3, 1.1, 0.9, 0.9}},
-      {"long_arms", {1, 1.1, 1.3, 1.3, 1, 1, 1, 1}},
-      {"extreme", {1.3, 1.25, 1.45, 1.4, 1.2, 0.7, 0.6, 0.65}},
+      {"original", {1, 1, 1, 1, 1, 1, 1, 1}, std::nullopt},
+      {"long_legs", {1, 1, 1, 1, 0.95, 1, 1.3, 1.3}, std::nullopt},
+      {"short_arms", {1, 1, 0.7, 0.7, 1, 1, 1, 1}, std::nullopt},
+      {"child", {1.15, 0.8, 0.75, 0.75, 0.75, 0.8, 0.7, 0.7}, std::nullopt},
+      {"tall_thin", {1.05, 0.8, 1.1, 1.1, 1.15, 0.8, 1.2, 1.2}, std::nullopt},
+      {"short_broad", {0.9, 1.35, 0.9, 0.9, 0.85, 1.3, 0.8, 0.8}, std::nullopt},
+      {"long_torso", {1.1, 1.05, 1, 1, 1.3, 1.1, 0.9, 0.9}, std::nullopt},
+      {"long_arms", {1, 1.1, 1.3, 1.3, 1, 1, 1, 1}, std::nullopt},
+      {"extreme", {1.3, 1.25, 1.45, 1.4, 1.2, 0.7, 0.6, 0.65}, std::nullopt},
   };
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> jitter(0.95, 1.05);
@@ -43,27 +43,62 @@ std::vector<CharacterShape> BenchmarkCharacters(uint64_t seed) {
 std::vector<CharacterShape> LimbGroupCharacters() {
   //                     neck  shld  arm   fore  spine pelv  thigh shin
   return {
-      {"original", {1, 1, 1, 1, 1, 1, 1, 1}},
-      {"legs_long", {1, 1, 1, 1, 1, 1, 1.35, 1.35}},
-      {"arms_short", {1, 1, 0.65, 0.65, 1, 1, 1, 1}},
-      {"torso_long", {1, 1, 1, 1, 1.4, 1, 1, 1}},
-      {"head_big", {1.5, 1, 1, 1, 1, 1, 1, 1}},
-      {"shoulders_broad_hips_narrow", {1, 1.45, 1, 1, 1, 0.7, 1, 1}},
-      {"legs_short_arms_long", {1, 1, 1.3, 1.3, 1, 1, 0.7, 0.7}},
-      {"hips_wide_torso_short", {1, 1, 1, 1, 0.75, 1.4, 1, 1}},
-      {"child", {1.2, 0.75, 0.7, 0.7, 0.7, 0.8, 0.65, 0.65}},
+      {"original", {1, 1, 1, 1, 1, 1, 1, 1}, std::nullopt},
+      {"legs_long", {1, 1, 1, 1, 1, 1, 1.35, 1.35}, std::nullopt},
+      {"arms_short", {1, 1, 0.65, 0.65, 1, 1, 1, 1}, std::nullopt},
+      {"torso_long", {1, 1, 1, 1, 1.4, 1, 1, 1}, std::nullopt},
+      {"head_big", {1.5, 1, 1, 1, 1, 1, 1, 1}, std::nullopt},
+      {"shoulders_broad_hips_narrow", {1, 1.45, 1, 1, 1, 0.7, 1, 1}, std::nullopt},
+      {"legs_short_arms_long", {1, 1, 1.3, 1.3, 1, 1, 0.7, 0.7}, std::nullopt},
+      {"hips_wide_torso_short", {1, 1, 1, 1, 0.75, 1.4, 1, 1}, std::nullopt},
+      {"child", {1.2, 0.75, 0.7, 0.7, 0.7, 0.8, 0.65, 0.65}, std::nullopt},
   };
 }
 
-absl::StatusOr<std::vector<CharacterShape>> CharacterSet(const std::string& name, uint64_t seed) {
+std::vector<CharacterShape> SubjectCharacters(const std::vector<mocap::SubjectBody>& bodies) {
+  std::vector<CharacterShape> out;
+  for (const auto& b : bodies) {
+    if (b.calibration != b.subject) continue;  // counted once, as its first subject
+    CharacterShape c;
+    c.name = absl::StrCat("cmu/", b.subject);
+    c.body = b.body;
+    out.push_back(std::move(c));
+  }
+  return out;
+}
+
+absl::StatusOr<std::vector<CharacterShape>> CharacterSet(const std::string& name, uint64_t seed,
+                                                         const SubjectSetOptions& subjects) {
   if (name == "default") return BenchmarkCharacters(seed);
   if (name == "limb-groups") return LimbGroupCharacters();
+  if (name == "cmu-subjects") {
+    auto bodies = mocap::LoadSubjectBodies(subjects.folder);
+    if (!bodies.ok()) return bodies.status();
+    auto side = mocap::SplitBodies(*bodies, subjects.split, mocap::kBodyValidationFraction,
+                                   mocap::kBodySplitSeed);
+    auto set = SubjectCharacters(side);
+    if (set.size() < 2) {
+      return absl::InvalidArgumentError(absl::StrCat(
+          "cmu-subjects: ", set.size(), " distinct bodies on that side of the split, need 2"));
+    }
+    return set;
+  }
   return absl::InvalidArgumentError(
-      absl::StrCat("unknown character set '", name, "' (default, limb-groups)"));
+      absl::StrCat("unknown character set '", name, "' (default, limb-groups, cmu-subjects)"));
 }
 
 absl::StatusOr<mocap::Clip15> PlayOnCharacter(const mocap::MotionClip& clip,
                                               const CharacterShape& shape, double fps) {
+  if (shape.body.has_value()) {
+    mocap::LoadOptions options;
+    options.target_fps = fps;
+    auto c = mocap::MotionClipToClip15(clip, options);
+    if (!c.ok()) return c.status();
+    c->positions = mocap::TransferClipToBody(c->positions, c->num_frames, *shape.body);
+    c->skeleton_id = absl::StrCat("body:", shape.name);
+    c->ankle_to_head_m = shape.body->AnkleToHead();
+    return c;
+  }
   auto map = mocap::MapJoints15(clip.skeleton);
   if (!map.ok()) return map.status();
   mocap::MotionClip scaled = clip;

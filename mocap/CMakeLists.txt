@@ -2,6 +2,7 @@
 # our 15 OpenPose-order joints in metres. Plain C++17 + Abseil (no LibTorch).
 add_library(transmomo_mocap STATIC
   asf_amc_reader.cc
+  body_transfer.cc
   bone_chains.cc
   bvh_reader.cc
   clip_loader.cc
@@ -11,8 +12,9 @@ add_library(transmomo_mocap STATIC
   motion_clip.cc
   skeleton.cc
   source_rules.cc
+  subject_bodies.cc
   text_scanner.cc
 )
 target_include_directories(transmomo_mocap PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(transmomo_mocap PUBLIC transmomo_resample absl::status absl::statusor absl::strings)
+target_link_libraries(transmomo_mocap PUBLIC transmomo_resample absl::status absl::statusor absl::strings absl::str_format)
 target_compile_options(transmomo_mocap PRIVATE ${TRANSMOMO_WARNINGS})

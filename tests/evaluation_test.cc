@@ -183,10 +183,16 @@ TEST(CharactersTest, GroundTruthIsForwardKinematicsWithTheCharactersBones) {
   EXPECT_NEAR(b->At(5, kNose).y - b->At(5, kNeck).y, a->At(5, kNose).y - a->At(5, kNeck).y, 1e-6);
 }
 
+CharacterShape Named(const std::string& name) {
+  CharacterShape c;
+  c.name = name;
+  return c;
+}
+
 TEST(BenchmarkTest, ClipsArePlayedAtTheAskedFrameRate) {
   // 40 frames at 30 fps span 39/30 s: 40 frames at 30 fps, 79 at 60, 20 at 15.
   const std::string path = WriteFixture("eval_fixture_fps.bvh", 40);
-  std::vector<CharacterShape> one = {CharacterShape{"a"}};
+  std::vector<CharacterShape> one = {Named("a")};
   for (const auto& [fps, frames] :
        std::vector<std::pair<double, int64_t>>{{30, 40}, {60, 79}, {15, 20}}) {
     std::vector<std::string> failures;
@@ -198,7 +204,7 @@ TEST(BenchmarkTest, ClipsArePlayedAtTheAskedFrameRate) {
 
 TEST(BenchmarkTest, IdentityScoresZeroForIdenticalCharacters) {
   const std::string path = WriteFixture("eval_fixture2.bvh", 40);
-  std::vector<CharacterShape> same = {CharacterShape{"a"}, CharacterShape{"b"}};
+  std::vector<CharacterShape> same = {Named("a"), Named("b")};
   std::vector<std::string> failures;
   auto motions = BuildBenchmark({path, path}, same, 5, &failures);
   ASSERT_TRUE(motions.ok()) << motions.status();

@@ -77,11 +77,23 @@ ABSL_FLAG(bool, cleanup_swaps, true, "--cleanup robust: undo left/right swaps");
 ABSL_FLAG(double, smoothing_sigma, 0,
           "Gaussian smoothing of the learned methods' prepared inputs, frames (0 = off)");
 ABSL_FLAG(std::string, characters, "default",
-          "benchmark character set: default (8 jittered presets) or limb-groups (one to three "
-          "limb groups rescaled, and a child)");
+          "benchmark character set: default (8 jittered presets), limb-groups (one to three "
+          "limb groups rescaled, and a child) or cmu-subjects (real CMU subjects' bodies, "
+          "--skeletons, --bodies)");
+ABSL_FLAG(std::string, skeletons, "",
+          "--characters cmu-subjects: the subject skeleton folder (default: "
+          "$TRANSMOMO_DATA/skeletons/cmu_subjects, TRANSMOMO_DATA defaulting to ../shared/data)");
+ABSL_FLAG(std::string, bodies, "validation",
+          "--characters cmu-subjects: validation (the bodies transmomo-train never sees), train "
+          "or all");
 
 namespace transmomo {
 namespace {
+
+std::string DefaultSkeletonFolder() {
+  const char* env = std::getenv("TRANSMOMO_DATA");
+  return std::string(env != nullptr ? env : "../shared/data") + "/skeletons/cmu_subjects";
+}
 
 std::string DefaultModelPath() {
   if (const char* env = std::getenv("TRANSMOMO_MODEL")) return env;
@@ -201,7 +213,19 @@ int Run() {
     std::fprintf(stderr, "--fps must lie in [1, 480], got %g\n", fps);
     return 2;
   }
-  auto characters = CharacterSet(absl::GetFlag(FLAGS_characters), seed);
+  SubjectSetOptions subjects;
+  subjects.folder = absl::GetFlag(FLAGS_skeletons).empty() ? DefaultSkeletonFolder()
+                                                           : absl::GetFlag(FLAGS_skeletons);
+  const std::string bodies = absl::GetFlag(FLAGS_bodies);
+  if (bodies == "train") {
+    subjects.split = mocap::BodySplit::kTrain;
+  } else if (bodies == "all") {
+    subjects.split = mocap::BodySplit::kAll;
+  } else if (bodies != "validation") {
+    std::fprintf(stderr, "--bodies must be validation, train or all, got '%s'\n", bodies.c_str());
+    return 2;
+  }
+  auto characters = CharacterSet(absl::GetFlag(FLAGS_characters), seed, subjects);
   if (!characters.ok()) {
     std::fprintf(stderr, "--characters: %s\n", characters.status().message().data());
     return 2;

@@ -67,6 +67,11 @@ ABSL_FLAG(std::optional<double>, lr, std::nullopt,
 ABSL_FLAG(std::optional<int64_t>, lr_step, std::nullopt,
           "StepLR period in steps, 0 = steps / 10; default 0, with --init --steps (a constant "
           "rate)");
+ABSL_FLAG(std::string, bodies, "",
+          "a folder of real subjects' rest skeletons (e.g. $TRANSMOMO_DATA/skeletons/"
+          "cmu_subjects; mocap/subject_bodies.h): --body_fraction of the mocap windows are moved "
+          "onto its training bodies, the validation bodies kept for validation");
+ABSL_FLAG(double, body_fraction, 0.5, "--bodies: share of the mocap windows on a real body");
 ABSL_FLAG(double, validation_fraction, 0.1, "share of mocap frames (whole performers) held out");
 ABSL_FLAG(int64_t, log_every, 50, "steps between progress lines and CSV rows");
 ABSL_FLAG(int64_t, validate_every, 500, "steps between validation passes");
@@ -117,6 +122,12 @@ absl::StatusOr<TrainingRunOptions> OptionsFromFlags() {
   o.lr = absl::GetFlag(FLAGS_lr);
   o.lr_step = absl::GetFlag(FLAGS_lr_step);
   o.validation_fraction = absl::GetFlag(FLAGS_validation_fraction);
+  o.bodies = absl::GetFlag(FLAGS_bodies);
+  o.body_fraction = absl::GetFlag(FLAGS_body_fraction);
+  if (!(o.body_fraction >= 0 && o.body_fraction <= 1)) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("--body_fraction must lie in [0, 1], got ", o.body_fraction));
+  }
   o.log_every = absl::GetFlag(FLAGS_log_every);
   o.validate_every = absl::GetFlag(FLAGS_validate_every);
   o.checkpoint_every = absl::GetFlag(FLAGS_checkpoint_every);

@@ -22,6 +22,7 @@
 #include "training/batch_mix.h"
 #include "training/batch_queue.h"
 #include "training/distributed.h"
+#include "mocap/subject_bodies.h"
 #include "training/mocap_corpus.h"
 #include "training/mocap_sampler.h"
 #include "training/sequence_sampler.h"
@@ -223,9 +224,28 @@ absl::Status RunTraining(const TrainingRunOptions& o, const std::atomic<bool>* s
     std::vector<Clip3d> train, validation;
     SplitByPerformer(*clips, o.validation_fraction, seed, &train, &validation);
     for (const auto& c : validation) val_performers.insert(c.performer);
-    train_sampler = std::make_unique<MocapSampler>(std::move(train), SamplerOptions{},
+    SamplerOptions train_options, val_options;
+    if (!o.bodies.empty()) {
+      auto bodies = mocap::LoadSubjectBodies(o.bodies);
+      if (!bodies.ok()) {
+        return absl::Status(bodies.status().code(),
+                            absl::StrCat("--bodies: ", bodies.status().message()));
+      }
+      for (auto [side, options] : {std::pair{mocap::BodySplit::kTrain, &train_options},
+                                   std::pair{mocap::BodySplit::kValidation, &val_options}}) {
+        for (const auto& b : mocap::SplitBodies(*bodies, side, mocap::kBodyValidationFraction,
+                                                mocap::kBodySplitSeed)) {
+          options->bodies.push_back(b.body);
+        }
+        options->body_fraction = o.body_fraction;
+      }
+      spdlog::info("real bodies from {}: {} for training, {} for validation, {} of the windows",
+                   o.bodies, train_options.bodies.size(), val_options.bodies.size(),
+                   o.body_fraction);
+    }
+    train_sampler = std::make_unique<MocapSampler>(std::move(train), train_options,
                                                    seed + 7919 * static_cast<uint64_t>(rank));
-    val_sampler = std::make_unique<MocapSampler>(std::move(validation), SamplerOptions{}, seed + 1);
+    val_sampler = std::make_unique<MocapSampler>(std::move(validation), val_options, seed + 1);
     spdlog::info("loaded {} clips of {} files in {:.1f} s: train {} clips / {} frames, validation "
                  "{} clips / {} frames (performers: {})",
                  report.loaded, report.files, absl::ToDoubleSeconds(absl::Now() - t_load),
@@ -361,6 +381,10 @@ absl::Status RunTraining(const TrainingRunOptions& o, const std::atomic<bool>* s
                           " data_2d_fraction=%g rows_2d=%d data_2d_fps=%g data_2d_fps_by_path=%s "
                           "smoothing=%g min_valid=%g", o.data_2d_fraction, rows_2d, o.data_2d_fps,
                           absl::StrJoin(rules, ";"), o.data_2d_smoothing, o.data_2d_min_valid);
+  }
+  if (!o.bodies.empty()) {
+    absl::StrAppendFormat(&model.metadata["train_options"], " bodies=%s body_fraction=%g",
+                          o.bodies, o.body_fraction);
   }
   if (fine_tune) absl::StrAppend(&model.metadata["train_options"], " init=", o.init);
 

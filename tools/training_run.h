@@ -49,6 +49,11 @@ struct TrainingRunOptions {
   std::optional<double> lr;          // default 2e-4; 5e-5 with init
   std::optional<int64_t> lr_step;    // StepLR period; default 0 (= steps / 10); steps with init
   double validation_fraction = 0.1;  // mocap frames (whole performers) held out
+  // Real bodies (mocap/subject_bodies.h): a skeleton folder, empty = none. The default body
+  // split's training side is what training windows are moved onto (a share body_fraction of
+  // them); its validation side, the validation windows.
+  std::string bodies;
+  double body_fraction = 0.5;
   int64_t log_every = 50, validate_every = 500, checkpoint_every = 500;
   int64_t stats_windows = 20000;     // windows for the learning-space statistics (not with init)
   std::string model_version;         // default derived (DefaultModelVersion)

@@ -132,7 +132,13 @@ MocapSampler::MocapSampler(std::vector<Clip3d> clips, SamplerOptions options, ui
     total_frames_ += clips_[i].frames;
     by_skeleton[clips_[i].skeleton_id].push_back(static_cast<int>(i));
   }
-  for (const auto& c : clips_) same_body_.push_back(by_skeleton[c.skeleton_id]);
+  for (const auto& c : clips_) {
+    same_body_.push_back(by_skeleton[c.skeleton_id]);
+    mocap::SourceFrame frame;
+    frame.ground_y = mocap::GroundHeight(c.xyz.data(), c.frames);
+    frame.leg_length = mocap::MedianBody(c.xyz.data(), c.frames).LegLength();
+    frames_.push_back(frame);
+  }
 }
 
 MocapSampler::RawBatch MocapSampler::SampleRaw(int64_t batch, uint64_t index) const {
@@ -155,26 +161,47 @@ MocapSampler::RawBatch MocapSampler::SampleRaw(int64_t batch, uint64_t index) co
         kPi / 180.0;
     return View{yaw, pitch};
   };
-  auto draw = [&](const Clip3d& clip, int64_t start, const View& view, bool mirror, float* out) {
-    const float* xyz = clip.xyz.data() + start * kNumJoints * 3;
+  // The window of clip `c` from `start`, on real body `body` (-1: the clip's own).
+  std::vector<float> moved(static_cast<size_t>(t * kNumJoints * 3));
+  auto window = [&](size_t c, int64_t start, int body) -> const float* {
+    const float* xyz = clips_[c].xyz.data() + start * kNumJoints * 3;
+    if (body < 0) return xyz;
+    mocap::TransferToBody(xyz, t, frames_[c], options_.bodies[body], moved.data());
+    return moved.data();
+  };
+  auto draw = [&](const float* xyz, const View& view, bool mirror, float* out) {
     ProjectWindow(xyz, t, WindowHeading(xyz, t, mirror) + view.yaw, view.pitch, mirror, out);
+  };
+  auto pick_body = [&]() -> int {
+    if (options_.bodies.empty() || unit(rng) >= options_.body_fraction) return -1;
+    return static_cast<int>(unit(rng) * options_.bodies.size()) %
+           static_cast<int>(options_.bodies.size());
   };
   for (int64_t b = 0; b < batch; ++b) {
     const int64_t r = static_cast<int64_t>(unit(rng) * static_cast<double>(cumulative_.back()));
     const size_t c =
         std::upper_bound(cumulative_.begin(), cumulative_.end(), r) - cumulative_.begin();
-    const Clip3d& clip = clips_[c];
     const int64_t start = r - (c == 0 ? 0 : cumulative_[c - 1]);
     const View view_a = random_view(), view_b = random_view();
     const bool mirror = options_.mirror && unit(rng) < 0.5;
-    draw(clip, start, view_a, mirror, raw.x[b].data_ptr<float>());
-    draw(clip, start, view_b, mirror, raw.xv[b].data_ptr<float>());
-    const auto& same = same_body_[c];
-    const Clip3d& other = clips_[same[static_cast<size_t>(unit(rng) * same.size()) % same.size()]];
+    const int body = pick_body();
+    const float* x = window(c, start, body);
+    draw(x, view_a, mirror, raw.x[b].data_ptr<float>());
+    draw(x, view_b, mirror, raw.xv[b].data_ptr<float>());
+    // y': another window of the same body: any clip moved onto the real body, or a clip of
+    // the same skeleton.
+    size_t o = 0;
+    if (body >= 0) {
+      o = static_cast<size_t>(unit(rng) * clips_.size()) % clips_.size();
+    } else {
+      const auto& same = same_body_[c];
+      o = same[static_cast<size_t>(unit(rng) * same.size()) % same.size()];
+    }
+    const Clip3d& other = clips_[o];
     const int64_t other_start =
         static_cast<int64_t>(unit(rng) * static_cast<double>(other.frames - t + 1));
     const bool other_mirror = options_.mirror && unit(rng) < 0.5;
-    draw(other, std::min(other_start, other.frames - t), view_b, other_mirror,
+    draw(window(o, std::min(other_start, other.frames - t), body), view_b, other_mirror,
          raw.y[b].data_ptr<float>());
     DrawGroupFactors(options_, &rng, group[b].data_ptr<float>());
   }

@@ -4,6 +4,9 @@
 //   xv: the same window seen from a second view b (the truth of a view change), and
 //   y': a window of the same body (same bone lengths, another motion) seen from view b,
 //       limb-scaled with x''s factors (the cross-motion and cross-view targets).
+// With real bodies (SamplerOptions::bodies), a share of the windows is first moved onto one of
+// them (mocap/body_transfer.h: limb directions kept, the body's lengths), and y' is then a
+// window of any clip moved onto the same body: a real body, then the paper's limb scaling.
 //
 // Every batch is a pure function of (seed, batch index): a resumed run draws exactly the
 // batches an uninterrupted one would, whatever thread produces them.
@@ -18,6 +21,7 @@
 #include <string>
 #include <vector>
 
+#include "mocap/body_transfer.h"
 #include "model/learning_space.h"
 #include "model/synthetic_motion.h"
 #include "training/trainer.h"
@@ -45,6 +49,10 @@ struct SamplerOptions {
   bool mirror = true;    // left/right mirror half of the windows
   double limb_lo = 0.5;  // limb factors U(lo, hi), global x local (paper §3.1)
   double limb_hi = 2.0;
+  // Real bodies (metres) that a share `body_fraction` of the windows is moved onto, one drawn
+  // uniformly per window; empty: every window on its clip's own body.
+  std::vector<mocap::Body15> bodies;
+  double body_fraction = 0.5;
 };
 
 // Projects a window [T, 15, 3] (metres, Y up) to image-like 2D [T, 15, 2] (x right, y down,
@@ -92,6 +100,7 @@ class MocapSampler {
   std::vector<Clip3d> clips_;        // only clips with at least `window` frames
   std::vector<int64_t> cumulative_;  // cumulative usable start positions, for weighted picks
   std::vector<std::vector<int>> same_body_;  // per clip: clips with the same skeleton_id
+  std::vector<mocap::SourceFrame> frames_;   // per clip: its ground and leg length
   SamplerOptions options_;
   uint64_t seed_;
   int64_t total_frames_ = 0;
