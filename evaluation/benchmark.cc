@@ -170,6 +170,18 @@ absl::StatusOr<std::vector<BenchmarkMotion>> BuildBenchmark(
   return motions;
 }
 
+double BenchmarkResult::LengthErrors::mean() const {
+  double total = 0;
+  for (int g = 0; g < 8; ++g) total += group_mean(g);
+  return total / 8;
+}
+
+double BenchmarkResult::LengthErrors::proportions_mean() const {
+  double total = 0;
+  for (double v : proportions_sum) total += v;
+  return clips > 0 ? total / (8.0 * static_cast<double>(clips)) : 0;
+}
+
 torch::Tensor PredictPair(const Retargeter& retargeter, const BenchmarkMotion& source_motion,
                           int c1, const BenchmarkMotion& target_motion, int c2) {
   auto src = retargeter.Encode(source_motion.views[c1]);
@@ -467,6 +479,27 @@ BenchmarkResult RunBenchmark(const std::vector<BenchmarkMotion>& motions,
     }
   }
   if (result.pairs > 0) result.truth_limb_cv /= static_cast<double>(result.pairs);
+  for (const auto& [key, tgt] : targets) {
+    const auto& [c2, j] = key;
+    const auto& truth = motions[j].group_lengths[c2];
+    auto add = [&](const std::string& name, const torch::Tensor& estimate) {
+      auto& e = result.length_errors[name];
+      const auto errors = LengthErrors(estimate, truth);
+      const auto proportions = ProportionErrors(estimate, truth);
+      for (int g = 0; g < 8; ++g) {
+        e.sum[g] += errors[g];
+        e.proportions_sum[g] += proportions[g];
+      }
+      ++e.clips;
+    };
+    // In the clip's units: body heights times its placement's scale.
+    const double scale = tgt.placement.scale;
+    add("transmomo_floored", tgt.lift.lengths * scale);
+    add("transmomo_fused", tgt.lift.depth_lengths * scale);
+    add("transmomo_decoded", tgt.limb_lengths * scale);
+    const auto& rules = inputs_of(c2, j, still).rules;
+    add("limb_norm", MaxGroupLengths2d(rules->raw));
+  }
   return result;
 }
 

@@ -84,6 +84,22 @@ struct BenchmarkResult {
   // Savitzky-Golay 7/2 or One-Euro, temporal_filters.h), and in reference-still
   // "musepose_rule_sg", "unianimate_rule_sg" (the dance filtered; a still cannot be).
   std::map<std::string, MethodResult> methods;
+  // How well each method knows the target's body: the LengthErrors (metrics.h) of its
+  // per-limb-group length estimate of each target clip (or still), in the clip's units (body
+  // heights x Placement::scale), against the target character's median 3D lengths, and their
+  // ProportionErrors (the common scale removed), summed over the distinct targets of the pairs.
+  //   "transmomo_floored": Lift::lengths (the rescale in the source's view),
+  //   "transmomo_fused": Lift::depth_lengths (the lift's depth, the rescale when it turns),
+  //   "transmomo_decoded": EncodedSequence::limb_lengths (the network's 3D reconstruction),
+  //   "limb_norm": LN's, the maximum over frames of each group's 2D length (MaxGroupLengths2d).
+  struct LengthErrors {
+    std::array<double, 8> sum{}, proportions_sum{};
+    int64_t clips = 0;
+    double group_mean(int g) const { return clips > 0 ? sum[g] / clips : 0; }
+    double mean() const;              // over the groups
+    double proportions_mean() const;  // over the groups
+  };
+  std::map<std::string, LengthErrors> length_errors;
 };
 
 struct BenchmarkOptions {

@@ -11,6 +11,8 @@
 
 #include <torch/torch.h>
 
+#include <array>
+
 namespace transmomo {
 
 struct ErrorSums {
@@ -48,6 +50,14 @@ double MeanAcceleration(const torch::Tensor& joints, double height);
 
 // The mean over the 14 limbs of the coefficient of variation over time of their 2D lengths.
 double LimbLengthVariation(const torch::Tensor& joints);
+
+// The proportions error of a per-limb-group length estimate [8] against the true lengths [8]
+// (any units, positive): per group |estimate / (s x truth) - 1|, s the geometric mean of
+// estimate / truth over the groups (the common scale, which the placement carries, removed).
+std::array<double, 8> ProportionErrors(const torch::Tensor& estimate, const torch::Tensor& truth);
+
+// The same without removing the scale: per group |estimate / truth - 1| (one unit for both).
+std::array<double, 8> LengthErrors(const torch::Tensor& estimate, const torch::Tensor& truth);
 
 }  // namespace transmomo
 

@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """The accuracy gate: runs transmomo-eval with the shipped weights on a few pairs of the real
-mocap, for every protocol and both character sets, and compares each method's MSE ratio to its
+mocap, for every protocol and the three character sets (cmu-subjects on its validation bodies), and compares each method's MSE ratio to its
 rule baseline with the committed values (model/weights/eval/accuracy-gate.json, also printed in
 model/MODEL.md). Fails when a ratio rises above its committed value by more than 5 %.
 
@@ -25,7 +25,7 @@ from eval_runs import FILTERED_RULES, ROOT, eval_command_line, has_mocap, run_ev
 GATE = os.path.join(ROOT, "model", "weights", "eval", "accuracy-gate.json")
 PROTOCOLS = ["source-view", "target-view", "reference-still", "novel-view"]
 NOISY_PROTOCOLS = ["source-view", "target-view", "reference-still"]
-CHARACTERS = ["default", "limb-groups"]
+CHARACTERS = ["default", "limb-groups", "cmu-subjects"]
 PAIRS = 200
 TOLERANCE = 1.05
 STILL_RULES = ["limb_norm", "musepose_rule", "unianimate_rule"]

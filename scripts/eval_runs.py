@@ -50,12 +50,15 @@ FILTERED_RULES = {"source-view": ["limb_norm_sg", "limb_norm_euro"],
 
 def run_eval(eval_bin, data, protocol, characters, pairs, truth="target-body", noise="none"):
     """transmomo-eval's JSON for one protocol and character set, on clean input or with
-    `noise` ("detector": the seeded detector faults of --input_noise, strength 1)."""
+    `noise` ("detector": the seeded detector faults of --input_noise, strength 1); the
+    cmu-subjects set on its validation bodies, read from DATA/../skeletons/cmu_subjects."""
+    # The real bodies of --characters cmu-subjects sit beside the mocap folder.
+    skeletons = os.path.join(data, "..", "skeletons", "cmu_subjects")
     with tempfile.NamedTemporaryFile(suffix=".json") as out:
         subprocess.run([eval_bin, "--data", ",".join(os.path.join(data, f) for f in FOLDERS),
                         "--protocol", protocol, "--characters", characters, "--truth", truth,
                         "--max_pairs", str(pairs), "--threads", "2", "--input_noise", noise,
-                        "--json", out.name],
+                        "--skeletons", skeletons, "--json", out.name],
                        check=True, stdout=subprocess.DEVNULL)
         with open(out.name) as f:
             return json.load(f)

@@ -353,6 +353,27 @@ int Run() {
                 r.all.mae(), r.same_motion.mse(), r.different_motion.mse(),
                 r.all.acceleration_error(), r.all.limb_cv());
   }
+  if (!result.length_errors.empty()) {
+    std::printf("\nlength estimates of the targets: error per limb group against the truth, %%, "
+                "and of the proportions (the common scale removed)\n"
+                "| estimate | mean |");
+    for (const auto& g : kLimbGroupNames) std::printf(" %s |", std::string(g).c_str());
+    std::printf(" proportions | clips |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+    for (const auto& [name, e] : result.length_errors) {
+      std::vector<double> groups;
+      std::printf("| %s | %.2f |", name.c_str(), 100 * e.mean());
+      for (int g = 0; g < kNumLimbGroups; ++g) {
+        groups.push_back(e.group_mean(g));
+        std::printf(" %.2f |", 100 * e.group_mean(g));
+      }
+      std::printf(" %.2f | %lld |\n", 100 * e.proportions_mean(),
+                  static_cast<long long>(e.clips));
+      j["length_errors"][name] = {{"mean", e.mean()},
+                                  {"groups", groups},
+                                  {"proportions_mean", e.proportions_mean()},
+                                  {"clips", e.clips}};
+    }
+  }
   std::printf(
       "\ntruth limb CV %.4f; front end: %lld clips, %lld points filled, %lld outliers "
       "dropped, %lld swaps undone; %lld pairs refused\n",

@@ -127,6 +127,8 @@ TEST(SubjectBodiesTest, RealCmuSubjects) {
   const auto val = SplitBodies(*bodies, BodySplit::kValidation, kBodyValidationFraction,
                                kBodySplitSeed);
   EXPECT_EQ(CountCalibrations(val), 16);  // round(0.2 x 79)
+  // Subject 01's own skeleton moves in a training clip (mocap/cmu_fairmotion): a training body.
+  for (const auto& b : val) EXPECT_NE(b.calibration, "001");
 }
 
 }  // namespace
