@@ -162,6 +162,7 @@ absl::StatusOr<std::vector<BenchmarkMotion>> BuildBenchmark(
       m.positions.push_back(positions);
       m.heights.push_back(c->ankle_to_head_m);
       if (m.skeleton_id.empty()) m.skeleton_id = c->skeleton_id;
+      if (m.family.empty()) m.family = shape.body.has_value() ? "real_bodies" : clip->info.family;
       m.group_lengths.push_back(MedianGroupLengths(positions.unsqueeze(0)).squeeze(0));
     }
     if (ok && !m.views.empty() && m.views[0].size(0) > 0) motions.push_back(std::move(m));
@@ -476,6 +477,7 @@ BenchmarkResult RunBenchmark(const std::vector<BenchmarkMotion>& motions,
       auto& r = result.methods[name];
       r.all.Add(e);
       (i == j ? r.same_motion : r.different_motion).Add(e);
+      r.by_family[motions[truth_body].family].Add(e);
     }
   }
   if (result.pairs > 0) result.truth_limb_cv /= static_cast<double>(result.pairs);

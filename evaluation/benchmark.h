@@ -45,6 +45,9 @@ struct BenchmarkMotion {
   // Equal for motions whose performers have the same skeleton (mocap::Clip15::skeleton_id of
   // the original character).
   std::string skeleton_id;
+  // The skeleton family of the bodies it is played on: the performer's (mocap::ClipInfo::family,
+  // e.g. "cmu_daz", "bandai_namco"), or "real_bodies" for characters that are real bodies.
+  std::string family;
   std::vector<torch::Tensor> group_lengths;  // per character: [8] median 3D lengths, metres
 };
 
@@ -67,6 +70,8 @@ absl::StatusOr<std::vector<BenchmarkMotion>> BuildBenchmark(
 
 struct MethodResult {
   ErrorSums all, same_motion, different_motion;
+  // By the skeleton family of the truth's body (BenchmarkMotion::family).
+  std::map<std::string, ErrorSums> by_family;
 };
 
 struct BenchmarkResult {

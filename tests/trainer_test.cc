@@ -7,6 +7,7 @@
 
 #include <filesystem>
 
+#include "mocap/body_transfer.h"
 #include "model/perturbation.h"
 #include "model/skeleton.h"
 #include "model/synthetic_motion.h"
@@ -96,6 +97,51 @@ TEST(MocapSamplerTest, SameBodyPairsComeFromTheSameSkeleton) {
   auto hx = RobustBodyHeight(raw.x), hy = RobustBodyHeight(raw.y);
   // Tall is ~1.6 m, small ~1.3 m: a mixed pair would differ by ~20 %.
   EXPECT_LT(((hx - hy).abs() / hx).max().item<float>(), 0.1);
+}
+
+// A body 1.5x the tall synthetic one, limb by limb.
+mocap::Body15 GiantBody(const std::vector<Clip3d>& clips) {
+  mocap::Body15 b = mocap::MedianBody(clips[0].xyz.data(), clips[0].frames);
+  for (double& l : b.limb_lengths) l *= 1.5;
+  return b;
+}
+
+TEST(MocapSamplerTest, RealBodiesCarryEveryWindowOfAPairWhenChosen) {
+  auto clips = TinyClips();
+  SamplerOptions o;
+  o.bodies = {GiantBody(clips)};
+  o.body_fraction = 1.0;
+  MocapSampler giant(clips, o, 3);
+  MocapSampler plain(clips, SamplerOptions{}, 3);
+  auto raw = giant.SampleRaw(16, 0), own = plain.SampleRaw(16, 0);
+  // x, its second view and y' are all on the giant: 1.5x the tall body, whichever clip they
+  // came from (the small clips too).
+  auto hx = RobustBodyHeight(raw.x), hy = RobustBodyHeight(raw.y), hv = RobustBodyHeight(raw.xv);
+  auto tall = RobustBodyHeight(own.x).max();
+  EXPECT_GT(hx.min().item<float>(), 1.2 * tall.item<float>());
+  EXPECT_LT(((hx - hy).abs() / hx).max().item<float>(), 0.25);
+  EXPECT_LT(((hx - hv).abs() / hx).max().item<float>(), 0.25);
+  // No share, no change: the same stream as a sampler without bodies.
+  o.body_fraction = 0.0;
+  MocapSampler none(clips, o, 3);
+  EXPECT_TRUE(torch::equal(none.SampleRaw(16, 0).x, own.x));
+}
+
+TEST(MocapSamplerTest, BlendedBodiesLieBetweenTheClipsAndTheRealOne) {
+  auto clips = TinyClips();
+  SamplerOptions o;
+  o.bodies = {GiantBody(clips)};
+  o.body_fraction = 1.0;
+  o.body_blend = true;
+  MocapSampler blended(clips, o, 5);
+  MocapSampler plain(clips, SamplerOptions{}, 5);
+  auto h = RobustBodyHeight(blended.SampleRaw(64, 1).x);
+  auto own = RobustBodyHeight(plain.SampleRaw(64, 1).x);
+  const float giant = 1.5f * own.max().item<float>();
+  EXPECT_LT(h.max().item<float>(), 1.1f * giant);
+  EXPECT_GT(h.min().item<float>(), 0.9f * own.min().item<float>());
+  // Spread over the range, not all at one end.
+  EXPECT_GT((h.max() - h.min()).item<float>(), 0.3f * (giant - own.min().item<float>()));
 }
 
 TEST(TrainerTest, TotalLossFallsOnTinyData) {

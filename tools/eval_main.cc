@@ -353,6 +353,22 @@ int Run() {
                 r.all.mae(), r.same_motion.mse(), r.different_motion.mse(),
                 r.all.acceleration_error(), r.all.limb_cv());
   }
+  for (const auto& [name, r] : result.methods) {
+    for (const auto& [family, e] : r.by_family) {
+      j["methods"][name]["by_family"][family] = {{"mse", e.mse()}, {"count", e.count}};
+    }
+  }
+  if (result.methods.count("transmomo_lifted3d") && result.methods.count("limb_norm")) {
+    std::printf("\nby the skeleton family of the truth's body: MSE\n"
+                "| family | lifted 3D | LN | lifted 3D / LN |\n|---|---|---|---|\n");
+    const auto& ln = result.methods.at("limb_norm").by_family;
+    for (const auto& [family, e] : result.methods.at("transmomo_lifted3d").by_family) {
+      if (!ln.count(family)) continue;
+      const double rule = ln.at(family).mse();
+      std::printf("| %s | %.6f | %.6f | %.2fx |\n", family.c_str(), e.mse(), rule,
+                  rule > 0 ? e.mse() / rule : 0.0);
+    }
+  }
   if (!result.length_errors.empty()) {
     std::printf("\nlength estimates of the targets: error per limb group against the truth, %%, "
                 "and of the proportions (the common scale removed)\n"

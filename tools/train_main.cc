@@ -72,6 +72,9 @@ ABSL_FLAG(std::string, bodies, "",
           "cmu_subjects; mocap/subject_bodies.h): --body_fraction of the mocap windows are moved "
           "onto its training bodies, the validation bodies kept for validation");
 ABSL_FLAG(double, body_fraction, 0.5, "--bodies: share of the mocap windows on a real body");
+ABSL_FLAG(bool, body_blend, false,
+          "--bodies: blend each real body with the window's own, limb by limb, by a uniform "
+          "share");
 ABSL_FLAG(double, validation_fraction, 0.1, "share of mocap frames (whole performers) held out");
 ABSL_FLAG(int64_t, log_every, 50, "steps between progress lines and CSV rows");
 ABSL_FLAG(int64_t, validate_every, 500, "steps between validation passes");
@@ -124,6 +127,7 @@ absl::StatusOr<TrainingRunOptions> OptionsFromFlags() {
   o.validation_fraction = absl::GetFlag(FLAGS_validation_fraction);
   o.bodies = absl::GetFlag(FLAGS_bodies);
   o.body_fraction = absl::GetFlag(FLAGS_body_fraction);
+  o.body_blend = absl::GetFlag(FLAGS_body_blend);
   if (!(o.body_fraction >= 0 && o.body_fraction <= 1)) {
     return absl::InvalidArgumentError(
         absl::StrCat("--body_fraction must lie in [0, 1], got ", o.body_fraction));

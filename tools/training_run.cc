@@ -238,6 +238,7 @@ absl::Status RunTraining(const TrainingRunOptions& o, const std::atomic<bool>* s
           options->bodies.push_back(b.body);
         }
         options->body_fraction = o.body_fraction;
+        options->body_blend = o.body_blend;
       }
       spdlog::info("real bodies from {}: {} for training, {} for validation, {} of the windows",
                    o.bodies, train_options.bodies.size(), val_options.bodies.size(),
@@ -383,8 +384,9 @@ absl::Status RunTraining(const TrainingRunOptions& o, const std::atomic<bool>* s
                           absl::StrJoin(rules, ";"), o.data_2d_smoothing, o.data_2d_min_valid);
   }
   if (!o.bodies.empty()) {
-    absl::StrAppendFormat(&model.metadata["train_options"], " bodies=%s body_fraction=%g",
-                          o.bodies, o.body_fraction);
+    absl::StrAppendFormat(&model.metadata["train_options"],
+                          " bodies=%s body_fraction=%g body_blend=%d", o.bodies, o.body_fraction,
+                          o.body_blend);
   }
   if (fine_tune) absl::StrAppend(&model.metadata["train_options"], " init=", o.init);
 

@@ -54,6 +54,7 @@ struct TrainingRunOptions {
   // them); its validation side, the validation windows.
   std::string bodies;
   double body_fraction = 0.5;
+  bool body_blend = false;  // SamplerOptions::body_blend
   int64_t log_every = 50, validate_every = 500, checkpoint_every = 500;
   int64_t stats_windows = 20000;     // windows for the learning-space statistics (not with init)
   std::string model_version;         // default derived (DefaultModelVersion)

@@ -136,7 +136,8 @@ MocapSampler::MocapSampler(std::vector<Clip3d> clips, SamplerOptions options, ui
     same_body_.push_back(by_skeleton[c.skeleton_id]);
     mocap::SourceFrame frame;
     frame.ground_y = mocap::GroundHeight(c.xyz.data(), c.frames);
-    frame.leg_length = mocap::MedianBody(c.xyz.data(), c.frames).LegLength();
+    own_bodies_.push_back(mocap::MedianBody(c.xyz.data(), c.frames));
+    frame.leg_length = own_bodies_.back().LegLength();
     frames_.push_back(frame);
   }
 }
@@ -161,21 +162,35 @@ MocapSampler::RawBatch MocapSampler::SampleRaw(int64_t batch, uint64_t index) co
         kPi / 180.0;
     return View{yaw, pitch};
   };
-  // The window of clip `c` from `start`, on real body `body` (-1: the clip's own).
+  // The window of clip `c` from `start`, on `body` (null: the clip's own).
   std::vector<float> moved(static_cast<size_t>(t * kNumJoints * 3));
-  auto window = [&](size_t c, int64_t start, int body) -> const float* {
+  auto window = [&](size_t c, int64_t start, const mocap::Body15* body) -> const float* {
     const float* xyz = clips_[c].xyz.data() + start * kNumJoints * 3;
-    if (body < 0) return xyz;
-    mocap::TransferToBody(xyz, t, frames_[c], options_.bodies[body], moved.data());
+    if (body == nullptr) return xyz;
+    mocap::TransferToBody(xyz, t, frames_[c], *body, moved.data());
     return moved.data();
   };
   auto draw = [&](const float* xyz, const View& view, bool mirror, float* out) {
     ProjectWindow(xyz, t, WindowHeading(xyz, t, mirror) + view.yaw, view.pitch, mirror, out);
   };
-  auto pick_body = [&]() -> int {
-    if (options_.bodies.empty() || unit(rng) >= options_.body_fraction) return -1;
-    return static_cast<int>(unit(rng) * options_.bodies.size()) %
-           static_cast<int>(options_.bodies.size());
+  // The real body of the window of clip `c`, or false for its own.
+  mocap::Body15 chosen;
+  auto pick_body = [&](size_t c) -> bool {
+    if (options_.bodies.empty() || options_.body_fraction <= 0 ||
+        unit(rng) >= options_.body_fraction) {
+      return false;
+    }
+    const size_t k = static_cast<size_t>(unit(rng) * options_.bodies.size()) %
+                     options_.bodies.size();
+    chosen = options_.bodies[k];
+    if (options_.body_blend) {
+      const double u = unit(rng);
+      for (int l = 0; l < kNumLimbs; ++l) {
+        chosen.limb_lengths[l] = std::pow(own_bodies_[c].limb_lengths[l], 1 - u) *
+                                 std::pow(chosen.limb_lengths[l], u);
+      }
+    }
+    return true;
   };
   for (int64_t b = 0; b < batch; ++b) {
     const int64_t r = static_cast<int64_t>(unit(rng) * static_cast<double>(cumulative_.back()));
@@ -184,14 +199,14 @@ MocapSampler::RawBatch MocapSampler::SampleRaw(int64_t batch, uint64_t index) co
     const int64_t start = r - (c == 0 ? 0 : cumulative_[c - 1]);
     const View view_a = random_view(), view_b = random_view();
     const bool mirror = options_.mirror && unit(rng) < 0.5;
-    const int body = pick_body();
+    const mocap::Body15* body = pick_body(c) ? &chosen : nullptr;
     const float* x = window(c, start, body);
     draw(x, view_a, mirror, raw.x[b].data_ptr<float>());
     draw(x, view_b, mirror, raw.xv[b].data_ptr<float>());
     // y': another window of the same body: any clip moved onto the real body, or a clip of
     // the same skeleton.
     size_t o = 0;
-    if (body >= 0) {
+    if (body != nullptr) {
       o = static_cast<size_t>(unit(rng) * clips_.size()) % clips_.size();
     } else {
       const auto& same = same_body_[c];

@@ -53,6 +53,9 @@ struct SamplerOptions {
   // uniformly per window; empty: every window on its clip's own body.
   std::vector<mocap::Body15> bodies;
   double body_fraction = 0.5;
+  // Each chosen body blended with the window's own, limb by limb: own^(1-u) x real^u, u
+  // uniform in [0, 1] per window (bodies between the clip's skeleton and the real one).
+  bool body_blend = false;
 };
 
 // Projects a window [T, 15, 3] (metres, Y up) to image-like 2D [T, 15, 2] (x right, y down,
@@ -101,6 +104,7 @@ class MocapSampler {
   std::vector<int64_t> cumulative_;  // cumulative usable start positions, for weighted picks
   std::vector<std::vector<int>> same_body_;  // per clip: clips with the same skeleton_id
   std::vector<mocap::SourceFrame> frames_;   // per clip: its ground and leg length
+  std::vector<mocap::Body15> own_bodies_;     // per clip: its median body
   SamplerOptions options_;
   uint64_t seed_;
   int64_t total_frames_ = 0;
