@@ -81,13 +81,13 @@ void TransferToBody(const float* xyz, int64_t frames, const SourceFrame& source,
       const double length = Distance(in + p * 3, in + j * 3);
       const double scale = length > 1e-9 ? body.limb_lengths[l] / length : 0.0;
       for (int d = 0; d < 3; ++d) {
-        pose[j * 3 + d] = static_cast<float>(pose[p * 3 + d] + scale * (in[j * 3 + d] - in[p * 3 + d]));
+        pose[j * 3 + d] =
+            static_cast<float>(pose[p * 3 + d] + scale * (in[j * 3 + d] - in[p * 3 + d]));
       }
     }
     // Place the rebuilt pose: the root's horizontal path scaled about the first frame's root,
     // the lowest ankle at `ratio` times its height above the ground.
-    const double source_low =
-        std::min(in[kRAnkle * 3 + 1], in[kLAnkle * 3 + 1]) - source.ground_y;
+    const double source_low = std::min(in[kRAnkle * 3 + 1], in[kLAnkle * 3 + 1]) - source.ground_y;
     const double built_low = std::min(pose[kRAnkle * 3 + 1], pose[kLAnkle * 3 + 1]);
     const double shift[3] = {
         first_root[0] + ratio * (in[kMidHip * 3 + 0] - first_root[0]),

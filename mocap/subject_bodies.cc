@@ -20,7 +20,8 @@ namespace fs = std::filesystem;
 std::string OffsetsKey(const Skeleton& skeleton) {
   std::string key;
   for (const auto& j : skeleton.joints) {
-    absl::StrAppend(&key, j.name, absl::StrFormat(":%.17g,%.17g,%.17g;", j.offset.x, j.offset.y, j.offset.z));
+    absl::StrAppend(&key, j.name,
+                    absl::StrFormat(":%.17g,%.17g,%.17g;", j.offset.x, j.offset.y, j.offset.z));
   }
   return key;
 }
@@ -55,11 +56,13 @@ absl::StatusOr<std::vector<SubjectBody>> LoadSubjectBodies(const std::string& fo
     auto path = FirstSkeletonFile(dir);
     if (!path.ok()) return path.status();
     auto clip = LoadMotionClip(*path);
-    if (!clip.ok()) return absl::Status(clip.status().code(), absl::StrCat(*path, ": ", clip.status().message()));
+    if (!clip.ok())
+      return absl::Status(clip.status().code(), absl::StrCat(*path, ": ", clip.status().message()));
     LoadOptions options;
     options.target_fps = 0;  // the rest frame as it is
     auto c15 = MotionClipToClip15(*clip, options);
-    if (!c15.ok()) return absl::Status(c15.status().code(), absl::StrCat(*path, ": ", c15.status().message()));
+    if (!c15.ok())
+      return absl::Status(c15.status().code(), absl::StrCat(*path, ": ", c15.status().message()));
     if (c15->num_frames < 1) return absl::InvalidArgumentError(absl::StrCat(*path, ": no frame"));
     SubjectBody b;
     b.subject = dir.filename().string();

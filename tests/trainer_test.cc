@@ -69,7 +69,9 @@ TEST(MocapSamplerTest, SecondViewIsTheSameWindowTurned) {
   // The pair window y shares xv's body-relative view: a synthetic figure facing one way shows
   // the same left-right order of the shoulders in xv and y.
   auto side = [](const torch::Tensor& j) {
-    return (j.select(2, kRShoulder).select(2, 0) - j.select(2, kLShoulder).select(2, 0)).mean(1).sign();
+    return (j.select(2, kRShoulder).select(2, 0) - j.select(2, kLShoulder).select(2, 0))
+        .mean(1)
+        .sign();
   };
   EXPECT_TRUE(torch::equal(side(raw.xv), side(raw.y)));
 }

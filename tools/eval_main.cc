@@ -359,8 +359,9 @@ int Run() {
     }
   }
   if (result.methods.count("transmomo_lifted3d") && result.methods.count("limb_norm")) {
-    std::printf("\nby the skeleton family of the truth's body: MSE\n"
-                "| family | lifted 3D | LN | lifted 3D / LN |\n|---|---|---|---|\n");
+    std::printf(
+        "\nby the skeleton family of the truth's body: MSE\n"
+        "| family | lifted 3D | LN | lifted 3D / LN |\n|---|---|---|---|\n");
     const auto& ln = result.methods.at("limb_norm").by_family;
     for (const auto& [family, e] : result.methods.at("transmomo_lifted3d").by_family) {
       if (!ln.count(family)) continue;
@@ -370,9 +371,10 @@ int Run() {
     }
   }
   if (!result.length_errors.empty()) {
-    std::printf("\nlength estimates of the targets: error per limb group against the truth, %%, "
-                "and of the proportions (the common scale removed)\n"
-                "| estimate | mean |");
+    std::printf(
+        "\nlength estimates of the targets: error per limb group against the truth, %%, "
+        "and of the proportions (the common scale removed)\n"
+        "| estimate | mean |");
     for (const auto& g : kLimbGroupNames) std::printf(" %s |", std::string(g).c_str());
     std::printf(" proportions | clips |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n");
     for (const auto& [name, e] : result.length_errors) {
@@ -382,8 +384,7 @@ int Run() {
         groups.push_back(e.group_mean(g));
         std::printf(" %.2f |", 100 * e.group_mean(g));
       }
-      std::printf(" %.2f | %lld |\n", 100 * e.proportions_mean(),
-                  static_cast<long long>(e.clips));
+      std::printf(" %.2f | %lld |\n", 100 * e.proportions_mean(), static_cast<long long>(e.clips));
       j["length_errors"][name] = {{"mean", e.mean()},
                                   {"groups", groups},
                                   {"proportions_mean", e.proportions_mean()},

@@ -180,14 +180,14 @@ MocapSampler::RawBatch MocapSampler::SampleRaw(int64_t batch, uint64_t index) co
         unit(rng) >= options_.body_fraction) {
       return false;
     }
-    const size_t k = static_cast<size_t>(unit(rng) * options_.bodies.size()) %
-                     options_.bodies.size();
+    const size_t k =
+        static_cast<size_t>(unit(rng) * options_.bodies.size()) % options_.bodies.size();
     chosen = options_.bodies[k];
     if (options_.body_blend) {
       const double u = unit(rng);
       for (int l = 0; l < kNumLimbs; ++l) {
-        chosen.limb_lengths[l] = std::pow(own_bodies_[c].limb_lengths[l], 1 - u) *
-                                 std::pow(chosen.limb_lengths[l], u);
+        chosen.limb_lengths[l] =
+            std::pow(own_bodies_[c].limb_lengths[l], 1 - u) * std::pow(chosen.limb_lengths[l], u);
       }
     }
     return true;

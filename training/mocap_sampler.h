@@ -104,7 +104,7 @@ class MocapSampler {
   std::vector<int64_t> cumulative_;  // cumulative usable start positions, for weighted picks
   std::vector<std::vector<int>> same_body_;  // per clip: clips with the same skeleton_id
   std::vector<mocap::SourceFrame> frames_;   // per clip: its ground and leg length
-  std::vector<mocap::Body15> own_bodies_;     // per clip: its median body
+  std::vector<mocap::Body15> own_bodies_;    // per clip: its median body
   SamplerOptions options_;
   uint64_t seed_;
   int64_t total_frames_ = 0;

@@ -16,14 +16,17 @@ constexpr int64_t kFrames = 40;
 
 Body15 AdultBody() {
   Body15 b;
-  //               neck  rsh   rarm  rfore lsh   larm  lfore spine rpel  rthi  rshin lpel  lthi  lshin
-  b.limb_lengths = {0.25, 0.18, 0.29, 0.26, 0.18, 0.30, 0.25, 0.50, 0.10, 0.44, 0.42, 0.10, 0.45, 0.41};
+  //               neck  rsh   rarm  rfore lsh   larm  lfore spine rpel  rthi  rshin lpel  lthi
+  //               lshin
+  b.limb_lengths = {0.25, 0.18, 0.29, 0.26, 0.18, 0.30, 0.25,
+                    0.50, 0.10, 0.44, 0.42, 0.10, 0.45, 0.41};
   return b;
 }
 
 Body15 ChildBody() {
   Body15 b;
-  b.limb_lengths = {0.20, 0.13, 0.20, 0.18, 0.13, 0.20, 0.18, 0.35, 0.08, 0.30, 0.28, 0.08, 0.30, 0.28};
+  b.limb_lengths = {0.20, 0.13, 0.20, 0.18, 0.13, 0.20, 0.18,
+                    0.35, 0.08, 0.30, 0.28, 0.08, 0.30, 0.28};
   return b;
 }
 
@@ -118,7 +121,8 @@ TEST(BodyTransferTest, AnotherBodyKeepsDirectionsAndTakesItsLengths) {
       }
     }
     for (int d = 0; d < 3; ++d) {
-      EXPECT_NEAR(out[kNeck * 3 + d], 0.5 * (out[kRShoulder * 3 + d] + out[kLShoulder * 3 + d]), 1e-5);
+      EXPECT_NEAR(out[kNeck * 3 + d], 0.5 * (out[kRShoulder * 3 + d] + out[kLShoulder * 3 + d]),
+                  1e-5);
       EXPECT_NEAR(out[kMidHip * 3 + d], 0.5 * (out[kRHip * 3 + d] + out[kLHip * 3 + d]), 1e-5);
     }
     // Feet on the floor stay on it; a hop is scaled with the legs; so is the walk.

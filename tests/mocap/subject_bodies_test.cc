@@ -33,7 +33,8 @@ std::string WriteSubjects() {
     std::filesystem::create_directories(dir);
     const int shin = s <= 2 ? 40 : 40 + s;
     testing::WriteFile(dir + "/0" + std::to_string(s) + "_01.skeleton.bvh",
-                       absl::StrReplaceAll(base, {{"OFFSET 0 -40 0", "OFFSET 0 -" + std::to_string(shin) + " 0"}}));
+                       absl::StrReplaceAll(
+                           base, {{"OFFSET 0 -40 0", "OFFSET 0 -" + std::to_string(shin) + " 0"}}));
   }
   return root;
 }
@@ -124,8 +125,8 @@ TEST(SubjectBodiesTest, RealCmuSubjects) {
       {"018", "020"}, {"074", "084"}, {"078", "102"}, {"091", "105"}, {"077", "139"},
       {"083", "122"}, {"085", "117"}, {"090", "121"}, {"106", "141"}};
   EXPECT_EQ(same, expected);
-  const auto val = SplitBodies(*bodies, BodySplit::kValidation, kBodyValidationFraction,
-                               kBodySplitSeed);
+  const auto val =
+      SplitBodies(*bodies, BodySplit::kValidation, kBodyValidationFraction, kBodySplitSeed);
   EXPECT_EQ(CountCalibrations(val), 16);  // round(0.2 x 79)
   // Subject 01's own skeleton moves in a training clip (mocap/cmu_fairmotion): a training body.
   for (const auto& b : val) EXPECT_NE(b.calibration, "001");
