@@ -11,6 +11,7 @@
 #include "evaluation/benchmark.h"
 #include "evaluation/characters.h"
 #include "evaluation/metrics.h"
+#include "mocap/body_transfer.h"
 #include "mocap/clip_loader.h"
 #include "model/perturbation.h"
 #include "model/skeleton.h"
@@ -213,6 +214,81 @@ TEST(BenchmarkTest, IdentityScoresZeroForIdenticalCharacters) {
   // The rules' clips are the views with neck and mid-hip recomputed (float rounding only).
   EXPECT_NEAR(result.methods["identity"].same_motion.mse(), 0.0, 1e-15);
   EXPECT_GT(result.methods["identity"].all.count, 0);
+}
+
+// The fixture's own body with every limb 1.2x and the pelvis 0.8x.
+CharacterShape RealBodyLike(const mocap::Clip15& own, const std::string& name) {
+  CharacterShape c = Named(name);
+  c.body = mocap::MedianBody(own.positions.data(), own.num_frames);
+  for (double& l : c.body->limb_lengths) l *= 1.2;
+  c.body->limb_lengths[8] = c.body->limb_lengths[11] = 0.8 * c.body->limb_lengths[8] / 1.2;
+  return c;
+}
+
+TEST(RealBodyCharactersTest, EveryMotionTakesTheBodysLengths) {
+  const std::string path = WriteFixture("eval_fixture_body.bvh", 40);
+  auto clip = mocap::LoadMotionClip(path);
+  ASSERT_TRUE(clip.ok()) << clip.status();
+  auto own = PlayOnCharacter(*clip, Named("own"));
+  ASSERT_TRUE(own.ok()) << own.status();
+  const CharacterShape real = RealBodyLike(*own, "cmu/900");
+  auto played = PlayOnCharacter(*clip, real);
+  ASSERT_TRUE(played.ok()) << played.status();
+  EXPECT_EQ(played->skeleton_id, "body:cmu/900");
+  EXPECT_NEAR(played->ankle_to_head_m, real.body->AnkleToHead(), 1e-12);
+  const mocap::Body15 measured = mocap::MedianBody(played->positions.data(), played->num_frames);
+  for (int l = 0; l < kNumLimbs; ++l) {
+    EXPECT_NEAR(measured.limb_lengths[l], real.body->limb_lengths[l], 1e-4) << l;
+  }
+}
+
+TEST(RealBodyCharactersTest, MotionsOnOneRealBodyShareItAndAreScoredByFamily) {
+  const std::string path = WriteFixture("eval_fixture_body2.bvh", 40);
+  auto clip = mocap::LoadMotionClip(path);
+  ASSERT_TRUE(clip.ok()) << clip.status();
+  auto own = PlayOnCharacter(*clip, Named("own"));
+  ASSERT_TRUE(own.ok()) << own.status();
+  std::vector<CharacterShape> same = {RealBodyLike(*own, "a"), RealBodyLike(*own, "b")};
+  std::vector<std::string> failures;
+  auto motions = BuildBenchmark({path, path}, same, 5, &failures);
+  ASSERT_TRUE(motions.ok()) << motions.status();
+  for (const auto& m : *motions) {
+    EXPECT_EQ(m.skeleton_id, "body:a");
+    EXPECT_EQ(m.family, "real_bodies");
+  }
+  auto result = RunBenchmark(*motions, nullptr, BenchmarkOptions{});
+  EXPECT_NEAR(result.methods["identity"].same_motion.mse(), 0.0, 1e-15);
+  ASSERT_EQ(result.methods["identity"].by_family.size(), 1u);
+  EXPECT_EQ(result.methods["identity"].by_family.count("real_bodies"), 1u);
+  EXPECT_EQ(result.methods["identity"].by_family["real_bodies"].count,
+            result.methods["identity"].all.count);
+}
+
+TEST(CharacterSetTest, CmuSubjectsNeedsItsFolderAndUnknownNamesListTheSets) {
+  SubjectSetOptions subjects;
+  subjects.folder = "/nonexistent/skeletons";
+  auto missing = CharacterSet("cmu-subjects", 1, subjects);
+  EXPECT_EQ(missing.status().code(), absl::StatusCode::kNotFound);
+  auto unknown = CharacterSet("giants", 1);
+  EXPECT_EQ(unknown.status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_NE(unknown.status().message().find("cmu-subjects"), std::string::npos);
+}
+
+TEST(MetricsTest, LengthErrorsKeepTheScaleAndProportionErrorsRemoveIt) {
+  auto truth = torch::tensor({1.0, 2.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0});
+  auto doubled = 2 * truth;
+  for (double e : ProportionErrors(doubled, truth)) EXPECT_NEAR(e, 0.0, 1e-6);
+  for (double e : LengthErrors(doubled, truth)) EXPECT_NEAR(e, 1.0, 1e-6);
+  auto one_off = truth.clone();
+  one_off[1] = 2.2;  // 10 % long
+  const auto errors = LengthErrors(one_off, truth);
+  EXPECT_NEAR(errors[1], 0.1, 1e-6);
+  EXPECT_NEAR(errors[0], 0.0, 1e-6);
+  // The common scale is the geometric mean of the ratios, 1.1^(1/8).
+  const double s = std::pow(1.1, 1.0 / 8);
+  const auto proportions = ProportionErrors(one_off, truth);
+  EXPECT_NEAR(proportions[1], 1.1 / s - 1, 1e-6);
+  EXPECT_NEAR(proportions[0], 1 - 1 / s, 1e-6);
 }
 
 TEST(ProtocolTest, TargetViewTruthEqualsSourceViewTruthWhenTheViewsAgree) {
