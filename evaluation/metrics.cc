@@ -51,21 +51,18 @@ double LimbLengthVariation(const torch::Tensor& joints) {
   return sum / kNumLimbs;
 }
 
-std::array<double, 8> ProportionErrors(const torch::Tensor& estimate, const torch::Tensor& truth) {
-  auto ratio = (estimate.to(torch::kDouble) / truth.to(torch::kDouble)).contiguous();
-  const double scale = std::exp(ratio.log().mean().item<double>());
-  std::array<double, 8> out{};
-  const double* r = ratio.data_ptr<double>();
-  for (int g = 0; g < 8; ++g) out[g] = std::abs(r[g] / scale - 1.0);
-  return out;
-}
-
 std::array<double, 8> LengthErrors(const torch::Tensor& estimate, const torch::Tensor& truth) {
   auto ratio = (estimate.to(torch::kDouble) / truth.to(torch::kDouble)).contiguous();
   std::array<double, 8> out{};
   const double* r = ratio.data_ptr<double>();
   for (int g = 0; g < 8; ++g) out[g] = std::abs(r[g] - 1.0);
   return out;
+}
+
+std::array<double, 8> ProportionErrors(const torch::Tensor& estimate, const torch::Tensor& truth) {
+  const auto e = estimate.to(torch::kDouble), t = truth.to(torch::kDouble);
+  const double scale = std::exp((e / t).log().mean().item<double>());
+  return LengthErrors(e / scale, t);
 }
 
 }  // namespace transmomo

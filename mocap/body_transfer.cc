@@ -26,9 +26,8 @@ void AverageHalves(Body15* body) {
 
 double Body15::AnkleToHead() const {
   const auto& l = limb_lengths;
-  const double legs = 0.5 * (l[9] + l[10] + l[12] + l[13]);
   const double pelvis = 0.5 * (l[kRPelvisLimb] + l[kLPelvisLimb]);
-  return legs + pelvis + l[7] + l[0];
+  return LegLength() + pelvis + l[7] + l[0];
 }
 
 double Body15::LegLength() const {

@@ -38,6 +38,12 @@ absl::StatusOr<std::string> FirstSkeletonFile(const fs::path& dir) {
   return files.front();
 }
 
+std::set<std::string> CalibrationsOf(const std::vector<SubjectBody>& bodies) {
+  std::set<std::string> ids;
+  for (const auto& b : bodies) ids.insert(b.calibration);
+  return ids;
+}
+
 }  // namespace
 
 absl::StatusOr<std::vector<SubjectBody>> LoadSubjectBodies(const std::string& folder) {
@@ -55,14 +61,15 @@ absl::StatusOr<std::vector<SubjectBody>> LoadSubjectBodies(const std::string& fo
   for (const auto& dir : dirs) {
     auto path = FirstSkeletonFile(dir);
     if (!path.ok()) return path.status();
+    auto with_path = [&](const absl::Status& s) {
+      return absl::Status(s.code(), absl::StrCat(*path, ": ", s.message()));
+    };
     auto clip = LoadMotionClip(*path);
-    if (!clip.ok())
-      return absl::Status(clip.status().code(), absl::StrCat(*path, ": ", clip.status().message()));
+    if (!clip.ok()) return with_path(clip.status());
     LoadOptions options;
     options.target_fps = 0;  // the rest frame as it is
     auto c15 = MotionClipToClip15(*clip, options);
-    if (!c15.ok())
-      return absl::Status(c15.status().code(), absl::StrCat(*path, ": ", c15.status().message()));
+    if (!c15.ok()) return with_path(c15.status());
     if (c15->num_frames < 1) return absl::InvalidArgumentError(absl::StrCat(*path, ": no frame"));
     SubjectBody b;
     b.subject = dir.filename().string();
@@ -76,16 +83,13 @@ absl::StatusOr<std::vector<SubjectBody>> LoadSubjectBodies(const std::string& fo
 }
 
 int CountCalibrations(const std::vector<SubjectBody>& bodies) {
-  std::set<std::string> ids;
-  for (const auto& b : bodies) ids.insert(b.calibration);
-  return static_cast<int>(ids.size());
+  return static_cast<int>(CalibrationsOf(bodies).size());
 }
 
 std::vector<SubjectBody> SplitBodies(const std::vector<SubjectBody>& bodies, BodySplit side,
                                      double validation_fraction, uint64_t seed) {
   if (side == BodySplit::kAll) return bodies;
-  std::set<std::string> ids;
-  for (const auto& b : bodies) ids.insert(b.calibration);
+  const std::set<std::string> ids = CalibrationsOf(bodies);
   std::vector<std::string> order(ids.begin(), ids.end());
   std::mt19937_64 rng(seed);
   std::shuffle(order.begin(), order.end(), rng);

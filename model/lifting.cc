@@ -4,7 +4,6 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <cstdlib>
 #include <vector>
 
 #include "model/skeleton.h"
@@ -59,19 +58,7 @@ GroupLengthEstimates EstimateGroupLengths(const torch::Tensor& joints2d,
       fused[f] = std::sqrt(flat[f] * flat[f] + dz * dz);
       decoded[f] = std::sqrt(rx * rx + dz * dz + ry * ry);
     }
-    static const double top = std::getenv("TM_TOP") ? std::atof(std::getenv("TM_TOP")) : -1;
-    if (top >= 0) {
-      std::vector<float> sorted_flat = flat;
-      const size_t k =
-          static_cast<size_t>(std::clamp<int64_t>(static_cast<int64_t>(top * (t - 1)), 0, t - 1));
-      const float cut = KthSmallest(&sorted_flat, k);
-      std::vector<float> sel;
-      for (int64_t f = 0; f < t; ++f)
-        if (flat[f] >= cut) sel.push_back(fused[f]);
-      sum[g] += KthSmallest(&sel, (sel.size() - 1) / 2);
-    } else {
-      sum[g] += KthSmallest(&fused, median);
-    }
+    sum[g] += KthSmallest(&fused, median);
     sum3d[g] += KthSmallest(&decoded, median);
     count[g] += 1;
     floor[g] = std::max(floor[g], KthSmallest(&flat, p90));

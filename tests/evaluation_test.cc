@@ -216,6 +216,25 @@ TEST(BenchmarkTest, IdentityScoresZeroForIdenticalCharacters) {
   EXPECT_GT(result.methods["identity"].all.count, 0);
 }
 
+// The fixture written as `name`, loaded, and played on its own skeleton.
+struct LoadedFixture {
+  std::string path;
+  mocap::MotionClip clip;
+  mocap::Clip15 own;
+};
+LoadedFixture LoadFixture(const std::string& name) {
+  LoadedFixture f;
+  f.path = WriteFixture(name, 40);
+  auto clip = mocap::LoadMotionClip(f.path);
+  EXPECT_TRUE(clip.ok()) << clip.status();
+  if (!clip.ok()) return f;
+  f.clip = *std::move(clip);
+  auto own = PlayOnCharacter(f.clip, Named("own"));
+  EXPECT_TRUE(own.ok()) << own.status();
+  if (own.ok()) f.own = *std::move(own);
+  return f;
+}
+
 // The fixture's own body with every limb 1.2x and the pelvis 0.8x.
 CharacterShape RealBodyLike(const mocap::Clip15& own, const std::string& name) {
   CharacterShape c = Named(name);
@@ -226,13 +245,10 @@ CharacterShape RealBodyLike(const mocap::Clip15& own, const std::string& name) {
 }
 
 TEST(RealBodyCharactersTest, EveryMotionTakesTheBodysLengths) {
-  const std::string path = WriteFixture("eval_fixture_body.bvh", 40);
-  auto clip = mocap::LoadMotionClip(path);
-  ASSERT_TRUE(clip.ok()) << clip.status();
-  auto own = PlayOnCharacter(*clip, Named("own"));
-  ASSERT_TRUE(own.ok()) << own.status();
-  const CharacterShape real = RealBodyLike(*own, "cmu/900");
-  auto played = PlayOnCharacter(*clip, real);
+  const LoadedFixture f = LoadFixture("eval_fixture_body.bvh");
+  ASSERT_GT(f.own.num_frames, 0);
+  const CharacterShape real = RealBodyLike(f.own, "cmu/900");
+  auto played = PlayOnCharacter(f.clip, real);
   ASSERT_TRUE(played.ok()) << played.status();
   EXPECT_EQ(played->skeleton_id, "body:cmu/900");
   EXPECT_NEAR(played->ankle_to_head_m, real.body->AnkleToHead(), 1e-12);
@@ -243,14 +259,11 @@ TEST(RealBodyCharactersTest, EveryMotionTakesTheBodysLengths) {
 }
 
 TEST(RealBodyCharactersTest, MotionsOnOneRealBodyShareItAndAreScoredByFamily) {
-  const std::string path = WriteFixture("eval_fixture_body2.bvh", 40);
-  auto clip = mocap::LoadMotionClip(path);
-  ASSERT_TRUE(clip.ok()) << clip.status();
-  auto own = PlayOnCharacter(*clip, Named("own"));
-  ASSERT_TRUE(own.ok()) << own.status();
-  std::vector<CharacterShape> same = {RealBodyLike(*own, "a"), RealBodyLike(*own, "b")};
+  const LoadedFixture f = LoadFixture("eval_fixture_body2.bvh");
+  ASSERT_GT(f.own.num_frames, 0);
+  std::vector<CharacterShape> same = {RealBodyLike(f.own, "a"), RealBodyLike(f.own, "b")};
   std::vector<std::string> failures;
-  auto motions = BuildBenchmark({path, path}, same, 5, &failures);
+  auto motions = BuildBenchmark({f.path, f.path}, same, 5, &failures);
   ASSERT_TRUE(motions.ok()) << motions.status();
   for (const auto& m : *motions) {
     EXPECT_EQ(m.skeleton_id, "body:a");

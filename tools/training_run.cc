@@ -40,34 +40,13 @@ constexpr uint64_t kSeed2d = 104729;
 constexpr uint64_t kFixedBatchIndex = 1000000;  // fixed validation / evaluation batches
 constexpr int64_t kFixedBatchRows = 64;
 
-const std::vector<std::string> kColumns = {"total",
-                                           "recon",
-                                           "cross",
-                                           "cross_motion",
-                                           "cross_motion_inv",
-                                           "cross_view",
-                                           "inv_motion_view",
-                                           "inv_view_ls",
-                                           "inv_motion_ls",
-                                           "inv_body_rot",
-                                           "inv_motion_rot",
-                                           "triplet_body",
-                                           "triplet_view",
-                                           "gan",
-                                           "disc",
-                                           "lr",
-                                           "steps_per_s",
-                                           "comm_ms_per_step",
-                                           "val_mse_same_motion",
-                                           "val_mse_different_motion",
-                                           "val_recon",
-                                           "val_cross",
-                                           "val_cross_motion",
-                                           "val_cross_view",
-                                           "val_recon_error_bh",
-                                           "fit2d_recon",
-                                           "fit2d_cross",
-                                           "fit2d_recon_error_bh"};
+const std::vector<std::string> kColumns = {
+    "total", "recon", "cross", "cross_motion", "cross_motion_inv", "cross_view", "inv_motion_view",
+    "inv_view_ls", "inv_motion_ls",
+    "inv_body_rot", "inv_motion_rot", "triplet_body", "triplet_view", "gan", "disc", "lr",
+    "steps_per_s", "comm_ms_per_step", "val_mse_same_motion", "val_mse_different_motion",
+    "val_recon", "val_cross", "val_cross_motion", "val_cross_view", "val_recon_error_bh",
+    "fit2d_recon", "fit2d_cross", "fit2d_recon_error_bh"};
 
 std::string FormatLosses(const LossValues& v) {
   std::vector<std::string> parts;
@@ -96,12 +75,11 @@ void LogData2d(const TrainingData& data) {
   for (const auto& s : r.skipped_short) {
     spdlog::info("2D sequence shorter than a window, skipped: {}", s);
   }
-  spdlog::info(
-      "2D sequences: {} found, {} used ({} frames at 30 fps, {} points filled in, {} "
-      "frames without the person), {} skipped as unusable, {} skipped as shorter than "
-      "a window, {} excluded; {} JSON files below --data hold no keypoints",
-      r.sequences, r.used, r.frames, r.filled_points, r.untracked_frames, r.skipped_invalid.size(),
-      r.skipped_short.size(), r.excluded, r.ignored_files);
+  spdlog::info("2D sequences: {} found, {} used ({} frames at 30 fps, {} points filled in, {} "
+               "frames without the person), {} skipped as unusable, {} skipped as shorter than "
+               "a window, {} excluded; {} JSON files below --data hold no keypoints",
+               r.sequences, r.used, r.frames, r.filled_points, r.untracked_frames,
+               r.skipped_invalid.size(), r.skipped_short.size(), r.excluded, r.ignored_files);
 }
 
 void CopyParameters(torch::nn::Module& from, torch::nn::Module& to) {
@@ -140,8 +118,8 @@ LossValues MeanOver(Trainer& trainer, const std::vector<TrainBatch>& batches) {
 
 }  // namespace
 
-std::string DefaultModelVersion(const std::map<std::string, std::string>& metadata, int64_t steps,
-                                uint64_t seed) {
+std::string DefaultModelVersion(const std::map<std::string, std::string>& metadata,
+                                int64_t steps, uint64_t seed) {
   auto it = metadata.find("init_model_version");
   if (it != metadata.end()) return absl::StrCat(it->second, "-ft", steps, "steps-seed", seed);
   return absl::StrCat("transmomo-", steps, "steps-seed", seed);
@@ -152,9 +130,9 @@ absl::Status ExportModel(const std::string& checkpoint, const std::string& path,
   auto model = LoadModel(checkpoint);
   if (!model.ok()) return model.status();
   const std::string steps = model->metadata.count("steps") ? model->metadata["steps"] : "0";
-  model->metadata["model_version"] =
-      model_version.empty() ? DefaultModelVersion(model->metadata, std::stoll(steps), seed)
-                            : model_version;
+  model->metadata["model_version"] = model_version.empty()
+      ? DefaultModelVersion(model->metadata, std::stoll(steps), seed)
+      : model_version;
   if (auto s = SaveModel(path, *model); !s.ok()) return s;
   spdlog::info("wrote {} ({}, {} steps)", path, model->metadata["model_version"], steps);
   return absl::OkStatus();
@@ -269,23 +247,23 @@ absl::Status RunTraining(const TrainingRunOptions& o, const std::atomic<bool>* s
     train_sampler = std::make_unique<MocapSampler>(std::move(train), train_options,
                                                    seed + 7919 * static_cast<uint64_t>(rank));
     val_sampler = std::make_unique<MocapSampler>(std::move(validation), val_options, seed + 1);
-    spdlog::info(
-        "loaded {} clips of {} files in {:.1f} s: train {} clips / {} frames, validation "
-        "{} clips / {} frames (performers: {})",
-        report.loaded, report.files, absl::ToDoubleSeconds(absl::Now() - t_load),
-        train_sampler->num_clips(), train_sampler->num_frames(), val_sampler->num_clips(),
-        val_sampler->num_frames(), absl::StrJoin(val_performers, " "));
+    spdlog::info("loaded {} clips of {} files in {:.1f} s: train {} clips / {} frames, validation "
+                 "{} clips / {} frames (performers: {})",
+                 report.loaded, report.files, absl::ToDoubleSeconds(absl::Now() - t_load),
+                 train_sampler->num_clips(), train_sampler->num_frames(),
+                 val_sampler->num_clips(), val_sampler->num_frames(),
+                 absl::StrJoin(val_performers, " "));
     if (train_sampler->num_clips() == 0) {
-      return absl::InvalidArgumentError(absl::StrCat("no training mocap clip has a full window (",
-                                                     SamplerOptions{}.window, " frames)"));
+      return absl::InvalidArgumentError(absl::StrCat(
+          "no training mocap clip has a full window (", SamplerOptions{}.window, " frames)"));
     }
   }
   std::unique_ptr<Sequence2dSampler> seq_sampler;
   const int64_t sequences_2d = static_cast<int64_t>(data->clips_2d.size());
   if (!data->clips_2d.empty()) {
-    seq_sampler =
-        std::make_unique<Sequence2dSampler>(std::move(data->clips_2d), SamplerOptions{},
-                                            seed + kSeed2d + 7919 * static_cast<uint64_t>(rank));
+    seq_sampler = std::make_unique<Sequence2dSampler>(
+        std::move(data->clips_2d), SamplerOptions{},
+        seed + kSeed2d + 7919 * static_cast<uint64_t>(rank));
   }
   if (!train_sampler && !seq_sampler) {
     return absl::InvalidArgumentError(absl::StrCat(
@@ -293,10 +271,8 @@ absl::Status RunTraining(const TrainingRunOptions& o, const std::atomic<bool>* s
   }
   MixedSampler mix(train_sampler.get(), seq_sampler.get(), o.data_2d_fraction);
   const int64_t rows_2d = mix.Rows2d(batch);
-  spdlog::info(
-      "every batch: {} mocap rows + {} 2D rows (2D rows get the paper's losses only; "
-      "cross-motion / cross-view use the mocap rows)",
-      batch - rows_2d, rows_2d);
+  spdlog::info("every batch: {} mocap rows + {} 2D rows (2D rows get the paper's losses only; "
+               "cross-motion / cross-view use the mocap rows)", batch - rows_2d, rows_2d);
   if (mix.has_mocap() && mix.has_2d() && (rows_2d == 0 || rows_2d == batch)) {
     spdlog::warn("--data_2d_fraction {} with a batch of {}: the {} data is not used",
                  o.data_2d_fraction, batch, rows_2d == 0 ? "2D" : "mocap");
@@ -331,8 +307,7 @@ absl::Status RunTraining(const TrainingRunOptions& o, const std::atomic<bool>* s
     model.metadata["init_model_steps"] = get("steps");
     model.metadata["init_model_training_data"] = get("training_data");
     model.metadata["lineage"] = get("lineage").empty()
-                                    ? init->version()
-                                    : absl::StrCat(get("lineage"), ", ", init->version());
+        ? init->version() : absl::StrCat(get("lineage"), ", ", init->version());
   }
   Trainer trainer(&model, options, seed);
   double wall_before = 0;
@@ -349,10 +324,9 @@ absl::Status RunTraining(const TrainingRunOptions& o, const std::atomic<bool>* s
   } else {
     if (o.resume) spdlog::warn("--resume: no {}, starting fresh", ckpt);
     if (fine_tune) {
-      spdlog::info(
-          "fine-tuning {} ({}): its weights and learning-space statistics, lr {:g}, "
-          "{} steps, lr halved every {} steps",
-          o.init, init->version(), options.lr, total_steps, trainer.options().lr_step);
+      spdlog::info("fine-tuning {} ({}): its weights and learning-space statistics, lr {:g}, "
+                   "{} steps, lr halved every {} steps", o.init, init->version(), options.lr,
+                   total_steps, trainer.options().lr_step);
     } else {
       model.stats = mix.ComputeStats(o.stats_windows);
     }
@@ -366,15 +340,14 @@ absl::Status RunTraining(const TrainingRunOptions& o, const std::atomic<bool>* s
       params.push_back(model.stats.mean);
       params.push_back(model.stats.std);
       group->Broadcast(params);
-      auto step =
-          torch::tensor({static_cast<double>(trainer.step())}, torch::kFloat64).to(torch::kFloat32);
+      auto step = torch::tensor({static_cast<double>(trainer.step())}, torch::kFloat64)
+                      .to(torch::kFloat32);
       auto leader_step = step.clone();
       group->Broadcast({leader_step});
       if (!torch::equal(step, leader_step)) {
         return absl::FailedPreconditionError(absl::StrFormat(
             "rank %d is at step %d but rank 0 at %g: every rank must resume from the same "
-            "checkpoint (share --out)",
-            rank, trainer.step(), leader_step.item<float>()));
+            "checkpoint (share --out)", rank, trainer.step(), leader_step.item<float>()));
       }
     } catch (const std::exception& e) {
       return absl::UnavailableError(
@@ -407,9 +380,8 @@ absl::Status RunTraining(const TrainingRunOptions& o, const std::atomic<bool>* s
     }
     absl::StrAppendFormat(&model.metadata["train_options"],
                           " data_2d_fraction=%g rows_2d=%d data_2d_fps=%g data_2d_fps_by_path=%s "
-                          "smoothing=%g min_valid=%g",
-                          o.data_2d_fraction, rows_2d, o.data_2d_fps, absl::StrJoin(rules, ";"),
-                          o.data_2d_smoothing, o.data_2d_min_valid);
+                          "smoothing=%g min_valid=%g", o.data_2d_fraction, rows_2d, o.data_2d_fps,
+                          absl::StrJoin(rules, ";"), o.data_2d_smoothing, o.data_2d_min_valid);
   }
   if (!o.bodies.empty()) {
     absl::StrAppendFormat(&model.metadata["train_options"],
@@ -444,10 +416,9 @@ absl::Status RunTraining(const TrainingRunOptions& o, const std::atomic<bool>* s
       spdlog::info("validation at {}: {}", step, FormatLosses(val));
       if (val.count("retarget_mse_same_motion")) {
         // The cross-motion term: the body code should not care which motion the target shows.
-        spdlog::info(
-            "validation at {}: retarget MSE (body heights) with a same-motion target "
-            "{:.5f}, with a different-motion target {:.5f}",
-            step, val["retarget_mse_same_motion"], val["retarget_mse_different_motion"]);
+        spdlog::info("validation at {}: retarget MSE (body heights) with a same-motion target "
+                     "{:.5f}, with a different-motion target {:.5f}",
+                     step, val["retarget_mse_same_motion"], val["retarget_mse_different_motion"]);
         (*row)["val_mse_same_motion"] = val["retarget_mse_same_motion"];
         (*row)["val_mse_different_motion"] = val["retarget_mse_different_motion"];
       }
@@ -479,25 +450,25 @@ absl::Status RunTraining(const TrainingRunOptions& o, const std::atomic<bool>* s
   LossValues window_mean;
   auto save = [&](bool final_model) {
     if (!leader) return;
-    const double wall =
-        wall_before + std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double wall = wall_before +
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     model.metadata["wall_time_s"] = absl::StrFormat("%.0f", wall);
     model.metadata["steps"] = std::to_string(trainer.step());
     if (auto s = trainer.SaveCheckpoint(ckpt); !s.ok()) {
       spdlog::error("checkpoint: {}", s.ToString());
     }
-    if (auto s =
-            log->Plot(out + "/loss.png", {"total", "recon", "cross", "cross_motion", "cross_view",
-                                          "val_recon", "val_cross_view", "fit2d_recon"});
+    if (auto s = log->Plot(out + "/loss.png", {"total", "recon", "cross", "cross_motion",
+                                              "cross_view", "val_recon", "val_cross_view",
+                                              "fit2d_recon"});
         !s.ok()) {
       spdlog::warn("loss plot: {}", s.ToString());
     }
     if (final_model) {
       ModelBundle shipped = model;
       if (model.metadata.count("model_version") == 0 || !o.model_version.empty()) {
-        shipped.metadata["model_version"] =
-            o.model_version.empty() ? DefaultModelVersion(model.metadata, trainer.step(), seed)
-                                    : o.model_version;
+        shipped.metadata["model_version"] = o.model_version.empty()
+            ? DefaultModelVersion(model.metadata, trainer.step(), seed)
+            : o.model_version;
       }
       if (auto s = SaveModel(out + "/model.safetensors", shipped); !s.ok()) {
         spdlog::error("model: {}", s.ToString());
@@ -536,12 +507,12 @@ absl::Status RunTraining(const TrainingRunOptions& o, const std::atomic<bool>* s
       }
       if (step % o.validate_every == 0 || step == total_steps) validate(step, &window_mean);
       const double eta_min = (total_steps - step) / std::max(rate, 1e-9) / 60.0;
-      spdlog::info(
-          "step {}/{} {:.2f} steps/s ({:.0f} samples/s{}) ETA {:.0f} min lr {:.2e} | {}", step,
-          total_steps, rate, rate * batch * world,
-          group ? absl::StrFormat(", all-reduce %.1f ms/step", window_mean["comm_ms_per_step"])
-                : std::string(),
-          eta_min, trainer.learning_rate(), FormatLosses(window_mean));
+      spdlog::info("step {}/{} {:.2f} steps/s ({:.0f} samples/s{}) ETA {:.0f} min lr {:.2e} | {}",
+                   step, total_steps, rate, rate * batch * world,
+                   group ? absl::StrFormat(", all-reduce %.1f ms/step",
+                                           window_mean["comm_ms_per_step"])
+                         : std::string(),
+                   eta_min, trainer.learning_rate(), FormatLosses(window_mean));
       if (auto s = log->Append(step, window_mean); !s.ok()) spdlog::warn("{}", s.ToString());
       window_mean.clear();
       window_steps = 0;

@@ -56,15 +56,15 @@ struct TrainingRunOptions {
   double body_fraction = 0.5;
   bool body_blend = false;  // SamplerOptions::body_blend
   int64_t log_every = 50, validate_every = 500, checkpoint_every = 500;
-  int64_t stats_windows = 20000;  // windows for the learning-space statistics (not with init)
-  std::string model_version;      // default derived (DefaultModelVersion)
-  std::string init;               // model file to fine-tune from (LoadModel); empty = fresh
+  int64_t stats_windows = 20000;     // windows for the learning-space statistics (not with init)
+  std::string model_version;         // default derived (DefaultModelVersion)
+  std::string init;                  // model file to fine-tune from (LoadModel); empty = fresh
   // 2D sources.
-  double data_2d_fraction = 0.5;  // share of each batch from 2D when both kinds are present
-  double data_2d_fps = 30;        // rate of 2D files that record none
+  double data_2d_fraction = 0.5;     // share of each batch from 2D when both kinds are present
+  double data_2d_fps = 30;           // rate of 2D files that record none
   std::vector<std::pair<std::string, double>> data_2d_fps_by_path;  // (substring, fps)
-  double data_2d_smoothing = 2;    // Gaussian sigma, frames of the source rate (paper: 2)
-  double data_2d_min_valid = 0.5;  // reject sequences with fewer frames showing a torso
+  double data_2d_smoothing = 2;      // Gaussian sigma, frames of the source rate (paper: 2)
+  double data_2d_min_valid = 0.5;    // reject sequences with fewer frames showing a torso
 };
 
 // Trains; returns when the step budget is reached or `stop` becomes true (checkpoint saved).
@@ -77,8 +77,8 @@ absl::Status ExportModel(const std::string& checkpoint, const std::string& path,
 
 // "transmomo-<steps>steps-seed<seed>", or for a fine-tuned model (metadata with
 // init_model_version) "<init version>-ft<steps>steps-seed<seed>".
-std::string DefaultModelVersion(const std::map<std::string, std::string>& metadata, int64_t steps,
-                                uint64_t seed);
+std::string DefaultModelVersion(const std::map<std::string, std::string>& metadata,
+                                int64_t steps, uint64_t seed);
 
 // Mean losses of the model file on `batches` fixed batches of 64 windows drawn from the 2D
 // sequences of options.data (same preparation, limb scaling and seed rule as training, so two
