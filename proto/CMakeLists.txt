@@ -1,8 +1,8 @@
-# proto/: the wire API. transmomo_proto = transmomo/v1/retargeter.proto (messages + gRPC
-# stubs), generated into the build dir. transmomo_health_proto = grpc-proto's standard health
-# API, for clients only (the server uses libgrpc++'s built-in health service). grpc's
-# reflection.proto is never compiled here: linking gRPC::grpc++_reflection provides it, and a
-# second copy aborts at startup.
+# proto/: the wire API and the stored profile. transmomo_proto = transmomo/v1/retargeter.proto
+# (messages + gRPC stubs), generated into the build dir. transmomo_health_proto = grpc-proto's
+# standard health API, for clients only (the server uses libgrpc++'s built-in health service).
+# grpc's reflection.proto is never compiled here: linking gRPC::grpc++_reflection provides it,
+# and a second copy aborts at startup. transmomo_store_proto (below): the profile stores' value.
 find_package(Protobuf REQUIRED GLOBAL)
 find_package(gRPC CONFIG REQUIRED GLOBAL)
 
@@ -34,3 +34,18 @@ transmomo_generate_grpc(/usr/share/grpc-proto grpc/health/v1/health.proto HEALTH
 add_library(transmomo_health_proto STATIC ${HEALTH_SRCS})
 target_include_directories(transmomo_health_proto SYSTEM PUBLIC ${TRANSMOMO_PROTO_GEN_DIR})
 target_link_libraries(transmomo_health_proto PUBLIC protobuf::libprotobuf gRPC::grpc++)
+
+# transmomo_store_proto: the actor profile as the profile stores keep it (messages only, no
+# gRPC): transmomo/store/v1/stored_profile.proto.
+set(STORE_PROTO transmomo/store/v1/stored_profile.proto)
+set(STORE_GEN ${TRANSMOMO_PROTO_GEN_DIR}/transmomo/store/v1/stored_profile)
+add_custom_command(
+  OUTPUT ${STORE_GEN}.pb.cc ${STORE_GEN}.pb.h
+  COMMAND protobuf::protoc
+  ARGS --proto_path=${CMAKE_CURRENT_SOURCE_DIR} --cpp_out=${TRANSMOMO_PROTO_GEN_DIR}
+       ${CMAKE_CURRENT_SOURCE_DIR}/${STORE_PROTO}
+  DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${STORE_PROTO} protobuf::protoc
+  COMMENT "protoc ${STORE_PROTO}")
+add_library(transmomo_store_proto STATIC ${STORE_GEN}.pb.cc)
+target_include_directories(transmomo_store_proto SYSTEM PUBLIC ${TRANSMOMO_PROTO_GEN_DIR})
+target_link_libraries(transmomo_store_proto PUBLIC protobuf::libprotobuf)

@@ -2,7 +2,7 @@
 #   common/   the plain types every library shares (Clip, ActorProfile, limits, client-visible
 #             errors); headers only
 #   store/    transmomo_profile_store: actor ids + profile stores (memory, SQLite, Redis, LRU
-#             cache); no torch, no gRPC
+#             cache), each holding a profile as one StoredProfile message; no torch, no gRPC
 #   actors/   transmomo_actors: the actor RPCs' logic on plain types (profiles in the caller's
 #             namespace, pages); no gRPC
 #   handlers/ transmomo_handlers: Retarget's and RenderView's work on plain types (the view and
@@ -24,16 +24,18 @@ add_library(transmomo_profile_store STATIC
   store/actor_id.cc
   store/cached_profile_store.cc
   store/keypoint_pack.cc
+  store/legacy_json_profile.cc
   store/memory_profile_store.cc
   store/profile_codec.cc
   store/profile_store.cc
   store/redis_profile_store.cc
+  store/sqlite_legacy_table.cc
   store/sqlite_profile_store.cc
 )
 target_include_directories(transmomo_profile_store PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(transmomo_profile_store PUBLIC absl::status absl::statusor absl::strings
-  absl::synchronization absl::time PRIVATE SQLite::SQLite3 PkgConfig::HIREDIS
-  nlohmann_json::nlohmann_json)
+  absl::synchronization absl::time PRIVATE transmomo_store_proto SQLite::SQLite3
+  PkgConfig::HIREDIS nlohmann_json::nlohmann_json)
 target_compile_options(transmomo_profile_store PRIVATE ${TRANSMOMO_WARNINGS})
 
 add_library(transmomo_actors STATIC actors/actor_library.cc)

@@ -1,267 +1,138 @@
-// Actor profiles as versioned JSON (nlohmann_json); see profile_codec.h.
+// Actor profiles as StoredProfile bytes; see profile_codec.h.
 #include "server/store/profile_codec.h"
 
 #include <cmath>
-#include <cstdint>
-#include <cstring>
-#include <limits>
-#include <nlohmann/json.hpp>
 #include <vector>
 
-#include "absl/strings/escaping.h"
 #include "absl/strings/str_cat.h"
 #include "server/common/clip.h"
+#include "transmomo/store/v1/stored_profile.pb.h"
 
 namespace transmomo::server {
 namespace {
 
-using Json = nlohmann::ordered_json;
+using store::v1::StoredProfile;
 
-std::string PackFloats(const std::vector<float>& values) {
-  std::string bytes(values.size() * 4, '\0');
-  for (size_t i = 0; i < values.size(); ++i) {
-    uint32_t bits;
-    std::memcpy(&bits, &values[i], sizeof(bits));
-    for (int b = 0; b < 4; ++b) bytes[4 * i + b] = static_cast<char>((bits >> (8 * b)) & 0xff);
-  }
-  return absl::Base64Escape(bytes);
+absl::Status Refused(const ActorProfile& p, absl::string_view what) {
+  return absl::InvalidArgumentError(absl::StrCat("profile of actor \"", p.id, "\": ", what));
 }
 
-std::vector<float> UnpackFloats(const std::string& bytes) {
-  std::vector<float> values(bytes.size() / 4);
-  for (size_t i = 0; i < values.size(); ++i) {
-    uint32_t bits = 0;
-    for (int b = 0; b < 4; ++b) {
-      bits |= static_cast<uint32_t>(static_cast<unsigned char>(bytes[4 * i + b])) << (8 * b);
-    }
-    std::memcpy(&values[i], &bits, sizeof(bits));
+bool AllFinite(const std::vector<float>& values) {
+  for (float v : values) {
+    if (!std::isfinite(v)) return false;
   }
-  return values;
+  return true;
 }
 
-absl::Status Corrupt(absl::string_view id, absl::string_view what) {
+template <typename Repeated>
+std::vector<float> ToVector(const Repeated& values) {
+  return std::vector<float>(values.begin(), values.end());
+}
+
+}  // namespace
+
+absl::Status CorruptProfile(absl::string_view id, absl::string_view what) {
   return absl::DataLossError(
       absl::StrCat("the stored profile of actor \"", id, "\" is corrupt: ", what));
 }
 
-// Typed fields of one stored object; every failure is DATA_LOSS naming the id.
-class FieldReader {
- public:
-  FieldReader(absl::string_view id, const Json& object) : id_(id), object_(object) {}
-
-  absl::StatusOr<const Json*> Field(const char* name) const {
-    auto it = object_.find(name);
-    if (it == object_.end()) return Corrupt(id_, absl::StrCat("field \"", name, "\" is missing"));
-    return &*it;
-  }
-  absl::StatusOr<std::string> String(const char* name) const {
-    auto f = Field(name);
-    if (!f.ok()) return f.status();
-    if (!(*f)->is_string()) return Mistyped(name, "a string");
-    return (*f)->get<std::string>();
-  }
-  absl::StatusOr<int64_t> Integer(const char* name, int64_t lo, int64_t hi) const {
-    auto f = Field(name);
-    if (!f.ok()) return f.status();
-    if (!(*f)->is_number_integer()) return Mistyped(name, "an integer");
-    if ((*f)->is_number_unsigned() &&
-        (*f)->get<uint64_t>() > static_cast<uint64_t>(std::numeric_limits<int64_t>::max())) {
-      return Corrupt(id_, absl::StrCat("field \"", name, "\" is out of range"));
-    }
-    const int64_t v = (*f)->get<int64_t>();
-    if (v < lo || v > hi) return Corrupt(id_, absl::StrCat("field \"", name, "\" is out of range"));
-    return v;
-  }
-  absl::StatusOr<double> Number(const char* name) const {
-    auto f = Field(name);
-    if (!f.ok()) return f.status();
-    if (!(*f)->is_number()) return Mistyped(name, "a number");
-    return (*f)->get<double>();
-  }
-  // Base64 of exactly `expected` float32 values.
-  absl::StatusOr<std::vector<float>> Floats(const char* name, size_t expected) const {
-    auto text = String(name);
-    if (!text.ok()) return text.status();
-    std::string bytes;
-    if (!absl::Base64Unescape(*text, &bytes)) {
-      return Corrupt(id_, absl::StrCat("field \"", name, "\" is not base64"));
-    }
-    if (bytes.size() != expected * 4) {
-      return Corrupt(id_, absl::StrCat(name, " has ", bytes.size(), " bytes, expected ",
-                                       expected * 4, " (", expected, " floats)"));
-    }
-    return UnpackFloats(bytes);
-  }
-
- private:
-  absl::Status Mistyped(const char* name, const char* want) const {
-    return Corrupt(id_, absl::StrCat("field \"", name, "\" is not ", want));
-  }
-
-  absl::string_view id_;
-  const Json& object_;
-};
-
-}  // namespace
-
-absl::StatusOr<std::string> EncodeProfile(const ActorProfile& p) {
+absl::Status CheckStorable(const ActorProfile& p) {
   if (p.body.size() != kBodyChannels || p.view.size() != kViewChannels) {
-    return absl::InvalidArgumentError(absl::StrCat(
-        "profile of actor \"", p.id, "\": body and view must have ", kBodyChannels, " and ",
-        kViewChannels, " floats, got ", p.body.size(), " and ", p.view.size()));
+    return Refused(p,
+                   absl::StrCat("body and view must have ", kBodyChannels, " and ", kViewChannels,
+                                " floats, got ", p.body.size(), " and ", p.view.size()));
   }
   if (!std::isfinite(p.placement.scale) || !std::isfinite(p.placement.start_x) ||
       !std::isfinite(p.placement.start_y) || !std::isfinite(p.fps)) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("profile of actor \"", p.id, "\": placement and fps must be finite"));
+    return Refused(p, "placement and fps must be finite");
   }
   if (!p.limb_lengths.empty() && p.limb_lengths.size() != kLimbGroups) {
-    return absl::InvalidArgumentError(absl::StrCat("profile of actor \"", p.id,
-                                                   "\": limb_lengths must have ", kLimbGroups,
-                                                   " floats or none, got ", p.limb_lengths.size()));
+    return Refused(p, absl::StrCat("limb_lengths must have ", kLimbGroups, " floats or none, got ",
+                                   p.limb_lengths.size()));
   }
-  for (float v : p.limb_lengths) {
-    if (!std::isfinite(v)) {
-      return absl::InvalidArgumentError(
-          absl::StrCat("profile of actor \"", p.id, "\": limb_lengths must be finite"));
-    }
-  }
+  if (!AllFinite(p.limb_lengths)) return Refused(p, "limb_lengths must be finite");
   if (const std::string problem = LiftGeometryProblem(p.lift); !problem.empty()) {
-    return absl::InvalidArgumentError(absl::StrCat("profile of actor \"", p.id, "\": ", problem));
+    return Refused(p, problem);
   }
   if (!(std::isfinite(p.hand_size) && p.hand_size >= 0)) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("profile of actor \"", p.id, "\": hand_size must be finite and >= 0"));
+    return Refused(p, "hand_size must be finite and >= 0");
   }
-  Json j;
-  j["format"] = kProfileFormat;
-  j["version"] = kProfileFormatVersion;
-  j["id"] = p.id;
-  j["body_f32le"] = PackFloats(p.body);
-  j["view_f32le"] = PackFloats(p.view);
-  j["placement"] = {{"scale", p.placement.scale},
-                    {"start_x", p.placement.start_x},
-                    {"start_y", p.placement.start_y}};
-  j["width"] = p.width;
-  j["height"] = p.height;
-  j["fps"] = p.fps;
-  j["frames"] = p.frames;
-  j["created_unix_ms"] = p.created_unix_ms;
-  j["model_version"] = p.model_version;
-  if (!p.limb_lengths.empty()) j["limb_lengths_f32le"] = PackFloats(p.limb_lengths);
+  return absl::OkStatus();
+}
+
+absl::StatusOr<std::string> EncodeProfile(const ActorProfile& p) {
+  if (absl::Status s = CheckStorable(p); !s.ok()) return s;
+  StoredProfile m;
+  m.set_id(p.id);
+  m.mutable_body()->Add(p.body.begin(), p.body.end());
+  m.mutable_view()->Add(p.view.begin(), p.view.end());
+  m.mutable_placement()->set_scale(p.placement.scale);
+  m.mutable_placement()->set_start_x(p.placement.start_x);
+  m.mutable_placement()->set_start_y(p.placement.start_y);
+  m.set_width(p.width);
+  m.set_height(p.height);
+  m.set_fps(p.fps);
+  m.set_frames(p.frames);
+  m.set_created_unix_ms(p.created_unix_ms);
+  m.set_model_version(p.model_version);
+  m.mutable_limb_lengths()->Add(p.limb_lengths.begin(), p.limb_lengths.end());
   if (!p.lift.empty()) {
-    j["lift"] = {{"lengths_f32le", PackFloats(p.lift.lengths)},
-                 {"depth_lengths_f32le", PackFloats(p.lift.depth_lengths)},
-                 {"facing", p.lift.facing}};
+    m.mutable_lift()->mutable_lengths()->Add(p.lift.lengths.begin(), p.lift.lengths.end());
+    m.mutable_lift()->mutable_depth_lengths()->Add(p.lift.depth_lengths.begin(),
+                                                   p.lift.depth_lengths.end());
+    m.mutable_lift()->set_facing(p.lift.facing);
   }
-  if (!p.keypoints.empty()) j["keypoints_b64"] = absl::Base64Escape(p.keypoints);
-  if (p.hand_size > 0) j["hand_size"] = p.hand_size;
-  try {
-    return j.dump();
-  } catch (const Json::exception& e) {  // text that is not UTF-8
-    return absl::InvalidArgumentError(
-        absl::StrCat("profile of actor \"", p.id, "\" cannot be stored: ", e.what()));
-  }
+  m.set_keypoints(p.keypoints);
+  m.set_hand_size(p.hand_size);
+  std::string bytes;
+  if (!m.SerializeToString(&bytes)) return Refused(p, "it cannot be serialized");
+  return bytes;
 }
 
 absl::StatusOr<ActorProfile> DecodeProfile(absl::string_view id, absl::string_view bytes) {
-  const Json j = Json::parse(bytes.begin(), bytes.end(), nullptr, /*allow_exceptions=*/false);
-  if (j.is_discarded()) return Corrupt(id, "it is not JSON");
-  if (!j.is_object()) return Corrupt(id, "it is not a JSON object");
-  FieldReader r(id, j);
-  auto format = r.String("format");
-  if (!format.ok()) return format.status();
-  if (*format != kProfileFormat) {
-    return Corrupt(id,
-                   absl::StrCat("its format is \"", *format, "\", not \"", kProfileFormat, "\""));
+  StoredProfile m;
+  if (bytes.empty() || !m.ParseFromArray(bytes.data(), static_cast<int>(bytes.size()))) {
+    return CorruptProfile(id, absl::StrCat("its ", bytes.size(),
+                                           " bytes are not a transmomo.store.v1.StoredProfile"));
   }
-  auto version = r.Integer("version", std::numeric_limits<int64_t>::min(),
-                           std::numeric_limits<int64_t>::max());
-  if (!version.ok()) return version.status();
-  if (*version != kProfileFormatVersion) {
-    return Corrupt(id, absl::StrCat("it has format version ", *version, "; this server reads ",
-                                    kProfileFormatVersion));
+  if (m.id() != id)
+    return CorruptProfile(id, absl::StrCat("it holds the profile of \"", m.id(), "\""));
+  if (m.body_size() != kBodyChannels || m.view_size() != kViewChannels) {
+    return CorruptProfile(
+        id, absl::StrCat("it has ", m.body_size(), " body and ", m.view_size(),
+                         " view floats, expected ", kBodyChannels, " and ", kViewChannels));
+  }
+  if (m.limb_lengths_size() != 0 && m.limb_lengths_size() != kLimbGroups) {
+    return CorruptProfile(id, absl::StrCat("it has ", m.limb_lengths_size(),
+                                           " limb lengths, expected ", kLimbGroups, " or none"));
+  }
+  if (m.hand_size() < 0 || !std::isfinite(m.hand_size())) {
+    return CorruptProfile(id, "its hand size is not a non-negative number");
   }
   ActorProfile p;
-  auto stored_id = r.String("id");
-  if (!stored_id.ok()) return stored_id.status();
-  if (*stored_id != id) {
-    return Corrupt(id, absl::StrCat("it holds the profile of \"", *stored_id, "\""));
-  }
-  p.id = *std::move(stored_id);
-  auto body = r.Floats("body_f32le", kBodyChannels);
-  if (!body.ok()) return body.status();
-  p.body = *std::move(body);
-  auto view = r.Floats("view_f32le", kViewChannels);
-  if (!view.ok()) return view.status();
-  p.view = *std::move(view);
-
-  auto placement = r.Field("placement");
-  if (!placement.ok()) return placement.status();
-  if (!(*placement)->is_object()) return Corrupt(id, "field \"placement\" is not an object");
-  FieldReader pr(id, **placement);
-  auto scale = pr.Number("scale");
-  auto start_x = pr.Number("start_x");
-  auto start_y = pr.Number("start_y");
-  for (const auto* v : {&scale, &start_x, &start_y}) {
-    if (!v->ok()) return v->status();
-  }
-  p.placement.scale = static_cast<float>(*scale);
-  p.placement.start_x = static_cast<float>(*start_x);
-  p.placement.start_y = static_cast<float>(*start_y);
-
-  constexpr int64_t kIntMin = std::numeric_limits<int>::min();
-  constexpr int64_t kIntMax = std::numeric_limits<int>::max();
-  constexpr int64_t kI64Min = std::numeric_limits<int64_t>::min();
-  constexpr int64_t kI64Max = std::numeric_limits<int64_t>::max();
-  auto width = r.Integer("width", kIntMin, kIntMax);
-  auto height = r.Integer("height", kIntMin, kIntMax);
-  auto frames = r.Integer("frames", kI64Min, kI64Max);
-  auto created = r.Integer("created_unix_ms", kI64Min, kI64Max);
-  for (const auto* v : {&width, &height, &frames, &created}) {
-    if (!v->ok()) return v->status();
-  }
-  p.width = static_cast<int>(*width);
-  p.height = static_cast<int>(*height);
-  p.frames = *frames;
-  p.created_unix_ms = *created;
-  auto fps = r.Number("fps");
-  if (!fps.ok()) return fps.status();
-  p.fps = *fps;
-  auto model_version = r.String("model_version");
-  if (!model_version.ok()) return model_version.status();
-  p.model_version = *std::move(model_version);
-  if (j.contains("limb_lengths_f32le")) {  // absent in values written before it existed
-    auto limb_lengths = r.Floats("limb_lengths_f32le", kLimbGroups);
-    if (!limb_lengths.ok()) return limb_lengths.status();
-    p.limb_lengths = *std::move(limb_lengths);
-  }
-  if (j.contains("lift")) {  // absent in values written before it existed
-    if (!j["lift"].is_object()) return Corrupt(id, "\"lift\" is not an object");
-    FieldReader lift(id, j["lift"]);
-    auto lengths = lift.Floats("lengths_f32le", kLimbGroups);
-    if (!lengths.ok()) return lengths.status();
-    auto depth_lengths = lift.Floats("depth_lengths_f32le", kLimbGroups);
-    if (!depth_lengths.ok()) return depth_lengths.status();
-    auto facing = lift.Number("facing");
-    if (!facing.ok()) return facing.status();
-    p.lift.lengths = *std::move(lengths);
-    p.lift.depth_lengths = *std::move(depth_lengths);
-    p.lift.facing = static_cast<float>(*facing);
-  }
-  if (j.contains("keypoints_b64")) {  // absent in values written before it existed
-    auto text = r.String("keypoints_b64");
-    if (!text.ok()) return text.status();
-    if (!absl::Base64Unescape(*text, &p.keypoints)) {
-      return Corrupt(id, "\"keypoints_b64\" is not base64");
+  p.id = m.id();
+  p.body = ToVector(m.body());
+  p.view = ToVector(m.view());
+  p.placement.scale = m.placement().scale();
+  p.placement.start_x = m.placement().start_x();
+  p.placement.start_y = m.placement().start_y();
+  p.width = m.width();
+  p.height = m.height();
+  p.fps = m.fps();
+  p.frames = m.frames();
+  p.created_unix_ms = m.created_unix_ms();
+  p.model_version = m.model_version();
+  p.limb_lengths = ToVector(m.limb_lengths());
+  if (m.has_lift()) {
+    p.lift.lengths = ToVector(m.lift().lengths());
+    p.lift.depth_lengths = ToVector(m.lift().depth_lengths());
+    p.lift.facing = m.lift().facing();
+    if (const std::string problem = LiftGeometryProblem(p.lift); !problem.empty()) {
+      return CorruptProfile(id, problem);
     }
   }
-  if (j.contains("hand_size")) {  // absent without hands, and in values written before it
-    auto hand = r.Number("hand_size");
-    if (!hand.ok()) return hand.status();
-    if (!(*hand >= 0)) return Corrupt(id, "\"hand_size\" is negative");
-    p.hand_size = static_cast<float>(*hand);
-  }
+  p.keypoints = m.keypoints();
+  p.hand_size = m.hand_size();
   return p;
 }
 

@@ -2,6 +2,7 @@
 // "memory" (in-process, lost at exit), "sqlite:PATH" (durable, embedded) or
 // "redis:HOST:PORT[/PREFIX]" (durable, shared by many server replicas), the durable ones with an
 // LRU cache in front (with a bounded staleness for Redis, see NewCachedProfileStore).
+// Every store keeps a profile as the same bytes, one StoredProfile message (profile_codec.h).
 // Implementations are thread-safe; every write is atomic.
 #ifndef TRANSMOMO_SERVER_STORE_PROFILE_STORE_H_
 #define TRANSMOMO_SERVER_STORE_PROFILE_STORE_H_
@@ -60,12 +61,16 @@ class ProfileStore {
 };
 
 std::unique_ptr<ProfileStore> NewMemoryProfileStore();
-// Opens (creating if needed) an SQLite database file.
+// Opens (creating if needed) an SQLite database file; one of an older release has its profiles
+// moved into the current table first (sqlite_profile_store.cc), and DATA_LOSS naming the actor,
+// with the file unchanged, when one of them is damaged.
 absl::StatusOr<std::unique_ptr<ProfileStore>> OpenSqliteProfileStore(const std::string& path);
 
 // A Redis server holding the profiles of every replica that names it.
 //
-// Keys: PREFIX:profile:ID holds one profile (profile_codec.h, versioned JSON) and the sorted set
+// Keys: PREFIX:profile:ID holds one profile, a hash of its StoredProfile bytes (profile_codec.h)
+// beside the model version and creation time Replace checks (or, written by an older release,
+// the JSON string of legacy_json_profile.h, read as it is), and the sorted set
 // PREFIX:ids every id (all scores 0, so List walks it in byte order). Put and Delete are each one
 // Lua script, so the value and its index entry change together and a refused overwrite is
 // refused even against another replica writing at the same moment.

@@ -21,6 +21,7 @@
 #include "absl/strings/strip.h"
 #include "absl/synchronization/mutex.h"
 #include "absl/time/time.h"
+#include "server/store/legacy_json_profile.h"
 #include "server/store/profile_codec.h"
 #include "server/store/profile_store.h"
 #include "server/store/stored_version.h"
@@ -28,30 +29,57 @@
 namespace transmomo::server {
 namespace {
 
-// KEYS[1] profile key, KEYS[2] id index; ARGV[1] value, ARGV[2] "1" to overwrite, ARGV[3] id.
-// -1: refused (exists, no overwrite); 0: created; 1: replaced. The index is written first: ZADD
-// is the only call that can fail (the index key holding another type), and then nothing at all
-// has been written.
+// A profile key holds a hash: "profile" (the StoredProfile bytes, profile_codec.h) beside the
+// "model_version" and "created_unix_ms" that kReplaceScript checks. Keys written by older
+// releases hold a string instead, the JSON of legacy_json_profile.h: the scripts read both, and
+// every write leaves a hash.
+
+// KEYS[1] profile key. {kind, bytes}: kind "p" with the StoredProfile bytes of a hash, "j" with
+// the JSON of a string, "x" with the key's type for anything else; {} when there is no key.
+constexpr char kGetScript[] = R"lua(
+local t = redis.call('TYPE', KEYS[1]).ok
+if t == 'none' then return {} end
+if t == 'hash' then return {'p', redis.call('HGET', KEYS[1], 'profile') or ''} end
+if t == 'string' then return {'j', redis.call('GET', KEYS[1])} end
+return {'x', t}
+)lua";
+
+// KEYS[1] profile key, KEYS[2] id index; ARGV[1] StoredProfile bytes, ARGV[2] "1" to overwrite,
+// ARGV[3] id, ARGV[4] model version, ARGV[5] creation time (ms). -1: refused (exists, no
+// overwrite); 0: created; 1: replaced. The index is written first: ZADD is the only call that
+// can fail (the index key holding another type), and then nothing at all has been written.
 constexpr char kPutScript[] = R"lua(
 local existed = redis.call('EXISTS', KEYS[1])
 if existed == 1 and ARGV[2] ~= '1' then return -1 end
 redis.call('ZADD', KEYS[2], 0, ARGV[3])
-redis.call('SET', KEYS[1], ARGV[1])
+redis.call('DEL', KEYS[1])
+redis.call('HSET', KEYS[1], 'profile', ARGV[1], 'model_version', ARGV[4],
+           'created_unix_ms', ARGV[5])
 return existed
 )lua";
 
-// KEYS[1] profile key; ARGV[1] value, ARGV[2] the model version and ARGV[3] the creation time
-// (ms) the stored value must still have. 1: replaced; 0: refused (gone, re-created, or not a
-// profile), nothing written. The index needs no change: the id is already in it.
+// KEYS[1] profile key; ARGV[1] StoredProfile bytes, ARGV[2] the model version and ARGV[3] the
+// creation time (ms) the stored profile must still have, ARGV[4] and ARGV[5] those of the new
+// one. 1: replaced; 0: refused (gone, re-created, or not a profile), nothing written. The index
+// needs no change: the id is already in it.
 constexpr char kReplaceScript[] = R"lua(
-local old = redis.call('GET', KEYS[1])
-if not old then return 0 end
-local ok, p = pcall(cjson.decode, old)
-if not ok or type(p) ~= 'table' or p['model_version'] ~= ARGV[2] or
-   p['created_unix_ms'] ~= tonumber(ARGV[3]) then
+local t = redis.call('TYPE', KEYS[1]).ok
+local version, created
+if t == 'hash' then
+  version = redis.call('HGET', KEYS[1], 'model_version')
+  created = tonumber(redis.call('HGET', KEYS[1], 'created_unix_ms'))
+elseif t == 'string' then
+  local ok, p = pcall(cjson.decode, redis.call('GET', KEYS[1]))
+  if not ok or type(p) ~= 'table' then return 0 end
+  version = p['model_version']
+  created = p['created_unix_ms']
+else
   return 0
 end
-redis.call('SET', KEYS[1], ARGV[1])
+if version ~= ARGV[2] or created ~= tonumber(ARGV[3]) then return 0 end
+redis.call('DEL', KEYS[1])
+redis.call('HSET', KEYS[1], 'profile', ARGV[1], 'model_version', ARGV[4],
+           'created_unix_ms', ARGV[5])
 return 1
 )lua";
 
@@ -63,17 +91,26 @@ redis.call('ZREM', KEYS[2], ARGV[1])
 return redis.call('DEL', KEYS[1])
 )lua";
 
-// KEYS[1] id index; ARGV[1] ZRANGEBYLEX min, ARGV[2] limit, ARGV[3] profile key prefix. Pairs
-// id, value (nil for a missing value or one that is not a string), read in one atomic step so
-// that a concurrent Delete cannot fall between the index and the values.
+// KEYS[1] id index; ARGV[1] ZRANGEBYLEX min, ARGV[2] limit, ARGV[3] profile key prefix. Triples
+// id, kind, bytes as in kGetScript (kind "" for an id without a key), read in one atomic step
+// so that a concurrent Delete cannot fall between the index and the values.
 constexpr char kListScript[] = R"lua(
 local ids = redis.call('ZRANGEBYLEX', KEYS[1], ARGV[1], '+', 'LIMIT', 0, tonumber(ARGV[2]))
 local out = {}
 for i, id in ipairs(ids) do
-  local value = redis.pcall('GET', ARGV[3] .. id)
-  if type(value) ~= 'string' then value = false end
-  out[2 * i - 1] = id
-  out[2 * i] = value
+  local key = ARGV[3] .. id
+  local t = redis.call('TYPE', key).ok
+  local kind, value = '', ''
+  if t == 'hash' then
+    kind, value = 'p', redis.call('HGET', key, 'profile') or ''
+  elseif t == 'string' then
+    kind, value = 'j', redis.call('GET', key)
+  elseif t ~= 'none' then
+    kind, value = 'x', t
+  end
+  out[3 * i - 2] = id
+  out[3 * i - 1] = kind
+  out[3 * i] = value
 end
 return out
 )lua";
@@ -98,9 +135,15 @@ bool StillOpen(const redisContext& c) {
   return n < 0 && (errno == EAGAIN || errno == EWOULDBLOCK);
 }
 
-absl::Status Corrupt(absl::string_view id, absl::string_view what) {
-  return absl::DataLossError(
-      absl::StrCat("the stored profile of actor \"", id, "\" is corrupt: ", what));
+// The profile of a kGetScript / kListScript answer: `kind` and `value` for `id`.
+absl::StatusOr<ActorProfile> ProfileOf(absl::string_view id, absl::string_view kind,
+                                       absl::string_view value) {
+  if (kind == "p") return DecodeProfile(id, value);
+  if (kind == "j") return DecodeLegacyJsonProfile(id, value);
+  if (kind == "x") {
+    return CorruptProfile(id, absl::StrCat("its Redis key holds a ", value, ", not a profile"));
+  }
+  return CorruptProfile(id, "it is listed but its Redis key is missing");
 }
 
 std::string Address(const RedisStoreOptions& o) {
@@ -124,30 +167,25 @@ class RedisProfileStore : public ProfileStore {
   }
 
   absl::StatusOr<ActorProfile> Get(absl::string_view id) override {
-    auto r = Run({"GET", ProfileKey(id)}, "get");
+    auto r = Run({"EVAL", kGetScript, "1", ProfileKey(id)}, "get");
     if (!r.ok()) return r.status();
     const redisReply& reply = **r;
-    switch (reply.type) {
-      case REDIS_REPLY_NIL:
-        return absl::NotFoundError(absl::StrCat("no actor \"", id, "\""));
-      case REDIS_REPLY_STRING:
-        return DecodeProfile(id, Text(reply));
-      case REDIS_REPLY_ERROR:
-        if (absl::StartsWith(Text(reply), "WRONGTYPE")) {
-          return Corrupt(id, "its Redis key holds something other than a string");
-        }
-        return ReplyError(reply, "get");
-      default:
-        return Unexpected(reply, "get");
+    if (reply.type == REDIS_REPLY_ERROR) return ReplyError(reply, "get");
+    if (reply.type != REDIS_REPLY_ARRAY || (reply.elements != 0 && reply.elements != 2) ||
+        (reply.elements == 2 && (reply.element[0]->type != REDIS_REPLY_STRING ||
+                                 reply.element[1]->type != REDIS_REPLY_STRING))) {
+      return Unexpected(reply, "get");
     }
+    if (reply.elements == 0) return absl::NotFoundError(absl::StrCat("no actor \"", id, "\""));
+    return ProfileOf(id, Text(*reply.element[0]), Text(*reply.element[1]));
   }
 
   absl::Status Put(const ActorProfile& p, bool overwrite, bool* replaced) override {
-    auto value = EncodeProfile(p);  // INVALID_ARGUMENT for the wrong code sizes
+    auto value = EncodeProfile(p);  // INVALID_ARGUMENT for a profile no store should hold
     if (!value.ok()) return value.status();
-    auto r = Run(
-        {"EVAL", kPutScript, "2", ProfileKey(p.id), ids_key_, *value, overwrite ? "1" : "0", p.id},
-        "put");
+    auto r = Run({"EVAL", kPutScript, "2", ProfileKey(p.id), ids_key_, *value,
+                  overwrite ? "1" : "0", p.id, p.model_version, absl::StrCat(p.created_unix_ms)},
+                 "put");
     if (!r.ok()) return r.status();
     const redisReply& reply = **r;
     if (reply.type == REDIS_REPLY_ERROR) return ReplyError(reply, "put");
@@ -165,9 +203,10 @@ class RedisProfileStore : public ProfileStore {
   absl::Status Replace(const ActorProfile& p, const StoredVersion& expected) override {
     auto value = EncodeProfile(p);
     if (!value.ok()) return value.status();
-    auto r = Run({"EVAL", kReplaceScript, "1", ProfileKey(p.id), *value, expected.model_version,
-                  absl::StrCat(expected.created_unix_ms)},
-                 "replace");
+    auto r = Run(
+        {"EVAL", kReplaceScript, "1", ProfileKey(p.id), *value, expected.model_version,
+         absl::StrCat(expected.created_unix_ms), p.model_version, absl::StrCat(p.created_unix_ms)},
+        "replace");
     if (!r.ok()) return r.status();
     const redisReply& reply = **r;
     if (reply.type == REDIS_REPLY_ERROR) return ReplyError(reply, "replace");
@@ -197,17 +236,15 @@ class RedisProfileStore : public ProfileStore {
     if (!r.ok()) return r.status();
     const redisReply& reply = **r;
     if (reply.type == REDIS_REPLY_ERROR) return ReplyError(reply, "list");
-    if (reply.type != REDIS_REPLY_ARRAY || reply.elements % 2 != 0)
+    if (reply.type != REDIS_REPLY_ARRAY || reply.elements % 3 != 0) {
       return Unexpected(reply, "list");
-    for (size_t i = 0; i < reply.elements; i += 2) {
-      const redisReply& id = *reply.element[i];
-      const redisReply& value = *reply.element[i + 1];
-      if (id.type != REDIS_REPLY_STRING) return Unexpected(reply, "list");
-      if (value.type != REDIS_REPLY_STRING) {
-        return Corrupt(Text(id),
-                       absl::StrCat("it is listed in ", ids_key_, " but has no string value"));
-      }
-      auto p = DecodeProfile(Text(id), Text(value));
+    }
+    for (size_t i = 0; i < reply.elements; ++i) {
+      if (reply.element[i]->type != REDIS_REPLY_STRING) return Unexpected(reply, "list");
+    }
+    for (size_t i = 0; i < reply.elements; i += 3) {
+      auto p = ProfileOf(Text(*reply.element[i]), Text(*reply.element[i + 1]),
+                         Text(*reply.element[i + 2]));
       if (!p.ok()) return p.status();
       out.push_back(*std::move(p));
     }

@@ -6,12 +6,11 @@
 #include "absl/status/status.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/string_view.h"
-#include "server/common/actor_profile.h"
 #include "server/store/profile_store.h"
 
 namespace transmomo::server {
 
-inline bool IsVersion(const ActorProfile& stored, const StoredVersion& expected) {
+inline bool IsVersion(const StoredVersion& stored, const StoredVersion& expected) {
   return stored.model_version == expected.model_version &&
          stored.created_unix_ms == expected.created_unix_ms;
 }

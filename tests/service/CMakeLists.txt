@@ -36,11 +36,12 @@ add_executable(service_tests
 )
 find_package(SQLite3 REQUIRED)  # store_test damages rows with the C API (and Redis values with hiredis)
 target_link_libraries(service_tests PRIVATE transmomo_service_test_support transmomo_service
-  transmomo_client_commands transmomo_health_proto SQLite::SQLite3 PkgConfig::HIREDIS
-  nlohmann_json::nlohmann_json GTest::gtest_main)
+  transmomo_client_commands transmomo_health_proto transmomo_store_proto SQLite::SQLite3
+  PkgConfig::HIREDIS nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_options(service_tests PRIVATE ${TRANSMOMO_WARNINGS})
 target_compile_definitions(service_tests PRIVATE TRANSMOMO_VERSION="${PROJECT_VERSION}"  # build info
-  TRANSMOMO_DEFAULT_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")  # real-data tests (skip without)
+  TRANSMOMO_DEFAULT_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data"  # real-data tests (skip without)
+  TRANSMOMO_RELEASE_STORES_DIR="${CMAKE_CURRENT_SOURCE_DIR}/testdata/release_stores")
 gtest_discover_tests(service_tests DISCOVERY_TIMEOUT 60)
 
 # The actor RPCs' logic on plain types, without gRPC (server/actors/).

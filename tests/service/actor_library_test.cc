@@ -92,13 +92,13 @@ TEST_F(ActorLibraryTest, LoadUsableRefusesAnotherModelsAndDamagedProfiles) {
   // A profile damaged in the store: DATA_LOSS naming the actor by the caller's id.
   ActorProfile damaged = *actors_.Get("", "walker");
   damaged.id = "t/broken";
-  damaged.body.resize(3);
+  damaged.body[3] = std::nanf("");
   ASSERT_TRUE(store_->Put(damaged, false, nullptr).ok());
   auto bad = actors_.LoadUsable("t", "broken", "actor_id");
   EXPECT_EQ(bad.status().code(), absl::StatusCode::kDataLoss);
   EXPECT_EQ(bad.status().message(),
-            "actor_id: the stored profile of actor \"broken\" is corrupt: body has 3 values, "
-            "expected 256");
+            "actor_id: the stored profile of actor \"broken\" is corrupt: its codes are not "
+            "finite");
 }
 
 // A re-encode stores its result only over the profile it was made from: when the owner

@@ -7,13 +7,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
 #include "absl/strings/str_cat.h"
 #include "model/skeleton.h"
-#include "server/store/profile_codec.h"
 #include "tests/service/shared_server_test.h"
 #include "tests/service/test_clips.h"
 #include "tests/service/test_model.h"
@@ -379,23 +377,20 @@ TEST_F(LiftedLimbsTest, RenderViewHonoursTheMethod) {
   EXPECT_EQ(got[0].method(), v1::RETARGET_METHOD_DECODER);
 }
 
-// A profile stored as JSON before limb lengths existed (the value a Redis store holds for it):
-// it decodes, decoder retargets onto it work, and a lifted retarget is FAILED_PRECONDITION
+// A profile stored before limb lengths existed (what an older release's value reads back as):
+// decoder retargets onto it work, and a lifted retarget is FAILED_PRECONDITION
 // saying to create it again. Created again, the lifted retarget works.
 TEST_F(LiftedLimbsTest, ActorStoredBeforeLimbLengthsNeedsCreatingAgain) {
   const v1::KeypointSequence clip = MakeSequence(Fig::kWalker, 32);
   ASSERT_TRUE(CreateActor("veteran", clip).ok());
   auto current = server_->server().store().Get("veteran");
   ASSERT_TRUE(current.ok());
-  auto bytes = server::EncodeProfile(*current);
-  ASSERT_TRUE(bytes.ok()) << bytes.status();
-  nlohmann::json old = nlohmann::json::parse(*bytes);
-  ASSERT_EQ(old.erase("limb_lengths_f32le"), 1u);
-  ASSERT_EQ(old.erase("keypoints_b64"), 1u);  // nor keypoints, which came after them
-  auto decoded = server::DecodeProfile("veteran", old.dump());
-  ASSERT_TRUE(decoded.ok()) << decoded.status();
-  EXPECT_TRUE(decoded->limb_lengths.empty());
-  ASSERT_TRUE(server_->server().store().Put(*decoded, /*overwrite=*/true, nullptr).ok());
+  // What such a profile reads back as (legacy_json_profile.h): no limb lengths, and no
+  // keypoints either, which came after them.
+  server::ActorProfile older = *current;
+  older.limb_lengths.clear();
+  older.keypoints.clear();
+  ASSERT_TRUE(server_->server().store().Put(older, /*overwrite=*/true, nullptr).ok());
 
   v1::RetargetRequest req = Lifted(MakeSequence(Fig::kDancer, 32));
   req.set_actor_id("veteran");

@@ -772,7 +772,7 @@ TEST(DamagedStoreTest, CorruptProfileIsDataLossNamingTheActor) {
   ASSERT_TRUE(CreateActor(stub.get(), "broken", MakeSequence(Fig::kWalker, 32)).ok());
   sqlite3* db = nullptr;
   ASSERT_EQ(sqlite3_open(db_path.c_str(), &db), SQLITE_OK);
-  ASSERT_EQ(sqlite3_exec(db, "UPDATE actor_profiles SET body = zeroblob(40) WHERE id = 'broken'",
+  ASSERT_EQ(sqlite3_exec(db, "UPDATE stored_profiles SET profile = zeroblob(40) WHERE id = 'broken'",
                          nullptr, nullptr, nullptr),
             SQLITE_OK);
   sqlite3_close(db);

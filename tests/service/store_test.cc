@@ -1,8 +1,8 @@
 // Profile stores (memory, SQLite, Redis, LRU cache) against the same contract; the Redis store
-// across replicas, outages and damaged values; the cache's bounded staleness; the profile codec;
-// limb lengths (optional: profiles stored before them, JSON or an SQLite table without the
-// column, still load); actor id rules. The Redis tests run a throw-away redis-server and skip
-// without one.
+// across replicas, outages and damaged values; the cache's bounded staleness; the stored profile
+// (StoredProfile bytes) and the older releases' formats (an SQLite database and Redis JSON values
+// of the last release, testdata/release_stores/, read back whole); actor id rules. The Redis
+// tests run a throw-away redis-server and skip without one.
 #include <gtest/gtest.h>
 #include <sqlite3.h>
 
@@ -11,6 +11,8 @@
 #include <cfloat>
 #include <cmath>
 #include <cstring>
+#include <filesystem>
+#include <fstream>
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <random>
@@ -20,10 +22,14 @@
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
 #include "server/store/actor_id.h"
+#include "server/store/keypoint_pack.h"
+#include "server/store/legacy_json_profile.h"
 #include "server/store/profile_codec.h"
 #include "server/store/profile_store.h"
 #include "tests/service/redis_test_server.h"
+#include "tests/service/release_profiles.h"
 #include "tests/service/test_model.h"
+#include "transmomo/store/v1/stored_profile.pb.h"
 
 namespace transmomo::server {
 namespace {
@@ -347,29 +353,32 @@ TEST_P(CacheRaceTest, CacheAgreesWithTheDatabaseAfterConcurrentWrites) {
 
 INSTANTIATE_TEST_SUITE_P(Stores, CacheRaceTest, ::testing::Values("sqlite", "redis"), ParamName);
 
-// Rows damaged behind the store's back (wrong BLOB sizes, wrong types) are DATA_LOSS naming
-// the actor, never a crash or a profile with the wrong number of codes.
+// Rows damaged behind the store's back (bytes that are not a StoredProfile, a text value, the
+// profile of another actor) are DATA_LOSS naming the actor, never a crash or a profile with the
+// wrong number of codes.
 TEST(StoreTest, CorruptRowsAreDataLoss) {
   const std::string path = testing::MakeTempDir("corrupt") + "/p.db";
   auto store = OpenSqliteProfileStore(path);
   ASSERT_TRUE(store.ok()) << store.status();
-  for (const char* id : {"short-body", "odd-view", "text-body", "odd-limbs", "fine"}) {
+  for (const char* id : {"zeros", "truncated", "text", "other-id", "fine"}) {
     ASSERT_TRUE((*store)->Put(Profile(id, 1), false, nullptr).ok());
   }
   sqlite3* db = nullptr;
   ASSERT_EQ(sqlite3_open(path.c_str(), &db), SQLITE_OK);
   for (const char* sql :
-       {"UPDATE actor_profiles SET body = zeroblob(12) WHERE id = 'short-body'",
-        "UPDATE actor_profiles SET view = x'0102030405' WHERE id = 'odd-view'",
-        "UPDATE actor_profiles SET body = 'not a blob' WHERE id = 'text-body'",
-        "UPDATE actor_profiles SET limb_lengths = x'010203' WHERE id = 'odd-limbs'"}) {
+       {"UPDATE stored_profiles SET profile = zeroblob(12) WHERE id = 'zeros'",
+        "UPDATE stored_profiles SET profile = substr(profile, 1, 500) WHERE id = 'truncated'",
+        "UPDATE stored_profiles SET profile = 'not a blob' WHERE id = 'text'",
+        "UPDATE stored_profiles SET profile = (SELECT profile FROM stored_profiles WHERE id = "
+        "'fine') WHERE id = 'other-id'"}) {
     ASSERT_EQ(sqlite3_exec(db, sql, nullptr, nullptr, nullptr), SQLITE_OK) << sqlite3_errmsg(db);
   }
   sqlite3_close(db);
-  for (const char* id : {"short-body", "odd-view", "text-body", "odd-limbs"}) {
+  for (const char* id : {"zeros", "truncated", "text", "other-id"}) {
     auto p = (*store)->Get(id);
     EXPECT_EQ(p.status().code(), absl::StatusCode::kDataLoss) << id << ": " << p.status();
-    EXPECT_NE(p.status().message().find(id), absl::string_view::npos) << p.status();
+    EXPECT_NE(p.status().message().find(absl::StrCat("\"", id, "\"")), absl::string_view::npos)
+        << p.status();
   }
   EXPECT_TRUE((*store)->Get("fine").ok());
   EXPECT_EQ((*store)->List("", 10).status().code(), absl::StatusCode::kDataLoss);
@@ -487,54 +496,27 @@ TEST(CachedStoreTest, InfiniteTtlKeepsEntriesUntilEvicted) {
   EXPECT_EQ(cached->Get("a")->body[0], 2);  // evicted (capacity 2), so read again
 }
 
-TEST(ProfileStoreCodecTest, RoundTripsAndSaysWhatItIs) {
-  const ActorProfile p = Profile("bob", 0.25f);
-  auto bytes = EncodeProfile(p);
-  ASSERT_TRUE(bytes.ok()) << bytes.status();
-  const auto j = nlohmann::json::parse(*bytes);
-  EXPECT_EQ(j.at("format"), "transmomo.actor_profile");
-  EXPECT_EQ(j.at("version"), 1);
-  EXPECT_EQ(j.at("id"), "bob");
-  auto back = DecodeProfile("bob", *bytes);
-  ASSERT_TRUE(back.ok()) << back.status();
-  EXPECT_EQ(*back, p);
-}
-
-TEST(ProfileStoreCodecTest, RoundTripsLimbLengths) {
-  ActorProfile p = Profile("bob", 0.25f);
+TEST(ProfileStoreCodecTest, RoundTripsAsAStoredProfile) {
+  ActorProfile p = Profile("tenant/bob", 0.25f);
   p.limb_lengths = {0.05f, 0.1f, 0.15f, 0.14f, 0.3f, 0.06f, 0.25f, 1e-40f};
+  p.lift.lengths.assign(8, 0.125f);
+  p.lift.depth_lengths.assign(8, -0.0f);
+  p.lift.facing = 1.5f;
+  p.hand_size = 12.5f;
+  p.model_version = "\xff\xfe any bytes";
   auto bytes = EncodeProfile(p);
   ASSERT_TRUE(bytes.ok()) << bytes.status();
-  EXPECT_EQ(nlohmann::json::parse(*bytes).at("version"), 1);  // an optional field, same version
-  auto back = DecodeProfile("bob", *bytes);
+  auto back = DecodeProfile("tenant/bob", *bytes);
   ASSERT_TRUE(back.ok()) << back.status();
   EXPECT_EQ(*back, p);
   EXPECT_EQ(back->limb_lengths[7], 1e-40f);
-  // Without limb lengths the field is left out: the value is what older servers wrote.
-  auto plain = EncodeProfile(Profile("bob", 0.25f));
-  ASSERT_TRUE(plain.ok());
-  EXPECT_FALSE(nlohmann::json::parse(*plain).contains("limb_lengths_f32le"));
-}
-
-// A value exactly as servers wrote it before limb lengths (typed out, not made by
-// EncodeProfile): it loads, with no limb lengths.
-TEST(ProfileStoreCodecTest, OldValuesWithoutLimbLengthsLoad) {
-  const std::string body = absl::Base64Escape(std::string(256 * 4, '\0'));
-  const std::string view = absl::Base64Escape(std::string(8 * 4, '\0'));
-  const std::string old = absl::StrCat(
-      R"({"format": "transmomo.actor_profile", "version": 1, "id": "bob", "body_f32le": ")", body,
-      R"(", "view_f32le": ")", view,
-      R"(", "placement": {"scale": 300.5, "start_x": 12.25, "start_y": -3}, "width": 1280, )"
-      R"("height": 720, "fps": 29.97, "frames": 77, "created_unix_ms": 1700000000123, )"
-      R"("model_version": "m1"})");
-  auto p = DecodeProfile("bob", old);
-  ASSERT_TRUE(p.ok()) << p.status();
-  EXPECT_TRUE(p->limb_lengths.empty());
-  EXPECT_TRUE(p->keypoints.empty());  // nor keypoints to be made again from
-  EXPECT_EQ(p->body, std::vector<float>(256, 0.f));
-  EXPECT_EQ(p->placement.scale, 300.5f);
-  EXPECT_EQ(p->frames, 77);
-  EXPECT_EQ(p->model_version, "m1");
+  EXPECT_TRUE(std::signbit(back->lift.depth_lengths[3]));
+  // Without the optional parts they come back absent.
+  auto plain = DecodeProfile("bob", *EncodeProfile(Profile("bob", 0.25f)));
+  ASSERT_TRUE(plain.ok()) << plain.status();
+  EXPECT_EQ(*plain, Profile("bob", 0.25f));
+  EXPECT_TRUE(plain->limb_lengths.empty());
+  EXPECT_TRUE(plain->lift.empty());
 }
 
 TEST(ProfileStoreCodecTest, RefusesProfilesNoStoreShouldHold) {
@@ -544,9 +526,6 @@ TEST(ProfileStoreCodecTest, RefusesProfilesNoStoreShouldHold) {
   ActorProfile nan_fps = Profile("a", 1);
   nan_fps.fps = std::nan("");
   EXPECT_EQ(EncodeProfile(nan_fps).status().code(), absl::StatusCode::kInvalidArgument);
-  ActorProfile not_utf8 = Profile("a", 1);
-  not_utf8.model_version = "\xff\xfe";
-  EXPECT_EQ(EncodeProfile(not_utf8).status().code(), absl::StatusCode::kInvalidArgument);
   ActorProfile short_limbs = Profile("a", 1);
   short_limbs.limb_lengths.assign(3, 1.f);
   EXPECT_EQ(EncodeProfile(short_limbs).status().code(), absl::StatusCode::kInvalidArgument);
@@ -568,10 +547,65 @@ TEST(ProfileStoreCodecTest, RefusesProfilesNoStoreShouldHold) {
   nan_limbs.limb_lengths.assign(8, 1.f);
   nan_limbs.limb_lengths[5] = std::nanf("");
   EXPECT_EQ(EncodeProfile(nan_limbs).status().code(), absl::StatusCode::kInvalidArgument);
+  ActorProfile negative_hands = Profile("a", 1);
+  negative_hands.hand_size = -1;
+  EXPECT_EQ(EncodeProfile(negative_hands).status().code(), absl::StatusCode::kInvalidArgument);
 }
 
-TEST(ProfileStoreCodecTest, DamagedValuesAreDataLossNamingTheActor) {
+TEST(ProfileStoreCodecTest, DamagedBytesAreDataLossNamingTheActor) {
   const std::string good = *EncodeProfile(Profile("bob", 1));
+  // Messages EncodeProfile never writes, made field by field.
+  auto edited = [&](auto edit) {
+    store::v1::StoredProfile m;
+    EXPECT_TRUE(m.ParseFromString(good));
+    edit(&m);
+    return m.SerializeAsString();
+  };
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"empty", ""},
+      {"garbage", "not a profile {"},
+      {"truncated", good.substr(0, good.size() / 2)},
+      {"other id", *EncodeProfile(Profile("alice", 1))},
+      {"legacy JSON", R"({"format": "transmomo.actor_profile", "version": 1, "id": "bob"})"},
+      {"short body", edited([](auto* m) { m->mutable_body()->RemoveLast(); })},
+      {"long view", edited([](auto* m) { m->add_view(1); })},
+      {"seven limb lengths", edited([](auto* m) { m->mutable_limb_lengths()->Resize(7, 0.5f); })},
+      {"half a lift", edited([](auto* m) { m->mutable_lift()->add_lengths(1); })},
+      {"negative hands", edited([](auto* m) { m->set_hand_size(-2); })},
+  };
+  for (const auto& [name, bytes] : cases) {
+    auto p = DecodeProfile("bob", bytes);
+    EXPECT_EQ(p.status().code(), absl::StatusCode::kDataLoss) << name << ": " << p.status();
+    EXPECT_TRUE(absl::StrContains(p.status().message(), "\"bob\"")) << name << ": " << p.status();
+  }
+}
+
+// A Redis value exactly as servers wrote it before limb lengths (typed out): it loads, with no
+// limb lengths.
+std::string LegacyJsonOfBob() {
+  const std::string body = absl::Base64Escape(std::string(256 * 4, '\0'));
+  const std::string view = absl::Base64Escape(std::string(8 * 4, '\0'));
+  return absl::StrCat(
+      R"({"format": "transmomo.actor_profile", "version": 1, "id": "bob", "body_f32le": ")", body,
+      R"(", "view_f32le": ")", view,
+      R"(", "placement": {"scale": 300.5, "start_x": 12.25, "start_y": -3}, "width": 1280, )"
+      R"("height": 720, "fps": 29.97, "frames": 77, "created_unix_ms": 1700000000123, )"
+      R"("model_version": "m1"})");
+}
+
+TEST(LegacyJsonProfileTest, ValuesWithoutLimbLengthsLoad) {
+  auto p = DecodeLegacyJsonProfile("bob", LegacyJsonOfBob());
+  ASSERT_TRUE(p.ok()) << p.status();
+  EXPECT_TRUE(p->limb_lengths.empty());
+  EXPECT_TRUE(p->keypoints.empty());  // nor keypoints to be made again from
+  EXPECT_EQ(p->body, std::vector<float>(256, 0.f));
+  EXPECT_EQ(p->placement.scale, 300.5f);
+  EXPECT_EQ(p->frames, 77);
+  EXPECT_EQ(p->model_version, "m1");
+}
+
+TEST(LegacyJsonProfileTest, DamagedValuesAreDataLossNamingTheActor) {
+  const std::string good = LegacyJsonOfBob();
   auto with = [&](const char* field, nlohmann::json value) {
     auto j = nlohmann::json::parse(good);
     j[field] = std::move(value);
@@ -605,10 +639,104 @@ TEST(ProfileStoreCodecTest, DamagedValuesAreDataLossNamingTheActor) {
       {"limb lengths null", with("limb_lengths_f32le", nullptr)},
   };
   for (const auto& [name, bytes] : cases) {
-    auto p = DecodeProfile("bob", bytes);
+    auto p = DecodeLegacyJsonProfile("bob", bytes);
     EXPECT_EQ(p.status().code(), absl::StatusCode::kDataLoss) << name << ": " << p.status();
     EXPECT_TRUE(absl::StrContains(p.status().message(), "\"bob\"")) << name << ": " << p.status();
   }
+}
+
+// ---- What the last release wrote: testdata/release_stores/ --------------------------------
+
+std::string FixturePath(const std::string& name) {
+  return std::string(TRANSMOMO_RELEASE_STORES_DIR) + "/" + name;
+}
+
+std::string ReadFixture(const std::string& name) {
+  std::ifstream in(FixturePath(name), std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+// The profiles the fixtures hold (release_profiles.h), with the packed keypoints they were
+// written with.
+std::vector<ActorProfile> ExpectedReleaseProfiles() {
+  auto packed = PackKeypoints(testing::ReleaseKeypoints(96), 96);
+  EXPECT_TRUE(packed.ok()) << packed.status();
+  return testing::ReleaseProfiles(packed.ok() ? *packed : "");
+}
+
+void ExpectSameProfiles(const std::vector<ActorProfile>& got,
+                        const std::vector<ActorProfile>& want) {
+  ASSERT_EQ(got.size(), want.size());
+  for (size_t i = 0; i < want.size(); ++i) {
+    EXPECT_EQ(got[i], want[i]) << want[i].id;
+    ASSERT_EQ(got[i].body.size(), want[i].body.size());
+    EXPECT_EQ(std::memcmp(got[i].body.data(), want[i].body.data(), want[i].body.size() * 4), 0);
+  }
+}
+
+// The last release's database opens: every profile comes back whole (every field, bit for bit),
+// its table is moved into the current one, and the file reopens and takes writes as any other.
+TEST(ReleaseStoresTest, SqliteDatabaseOfTheLastReleaseReadsBackWhole) {
+  const std::string path = testing::MakeTempDir("release-sqlite") + "/profiles.db";
+  std::filesystem::copy_file(FixturePath("profiles.db"), path);
+  const std::vector<ActorProfile> want = ExpectedReleaseProfiles();
+  ASSERT_FALSE(want[0].keypoints.empty());
+  for (int open = 0; open < 2; ++open) {
+    auto store = OpenSqliteProfileStore(path);
+    ASSERT_TRUE(store.ok()) << store.status();
+    auto listed = (*store)->List("", 10);
+    ASSERT_TRUE(listed.ok()) << listed.status();
+    ExpectSameProfiles(*listed, want);
+    for (const ActorProfile& p : want) EXPECT_EQ(*(*store)->Get(p.id), p);
+    if (open == 0) {
+      // A conditional replace checks the version the moved row kept.
+      ActorProfile newer = want[1];
+      newer.model_version = "next";
+      EXPECT_TRUE((*store)->Replace(newer, {want[1].model_version, want[1].created_unix_ms}).ok());
+      EXPECT_EQ((*store)->Replace(newer, {want[1].model_version, want[1].created_unix_ms}).code(),
+                absl::StatusCode::kAborted);
+      ASSERT_TRUE((*store)->Replace(want[1], {"next", want[1].created_unix_ms}).ok());
+    }
+  }
+  sqlite3* db = nullptr;
+  ASSERT_EQ(sqlite3_open(path.c_str(), &db), SQLITE_OK);
+  sqlite3_stmt* st = nullptr;
+  ASSERT_EQ(sqlite3_prepare_v2(db, "SELECT name FROM sqlite_master WHERE type = 'table'", -1, &st,
+                               nullptr),
+            SQLITE_OK);
+  std::vector<std::string> tables;
+  while (sqlite3_step(st) == SQLITE_ROW) {
+    tables.push_back(reinterpret_cast<const char*>(sqlite3_column_text(st, 0)));
+  }
+  sqlite3_finalize(st);
+  sqlite3_close(db);
+  EXPECT_EQ(tables, std::vector<std::string>{"stored_profiles"});
+}
+
+// A damaged row of an older table: the database does not open, the error names the actor and
+// says nothing was changed, and the older table is still there whole.
+TEST(ReleaseStoresTest, ADamagedRowOfTheLastReleaseStopsTheMoveAndChangesNothing) {
+  const std::string path = testing::MakeTempDir("release-damaged") + "/profiles.db";
+  std::filesystem::copy_file(FixturePath("profiles.db"), path);
+  sqlite3* db = nullptr;
+  ASSERT_EQ(sqlite3_open(path.c_str(), &db), SQLITE_OK);
+  ASSERT_EQ(sqlite3_exec(db, "UPDATE actor_profiles SET view = x'0102' WHERE id = 'old-timer'",
+                         nullptr, nullptr, nullptr),
+            SQLITE_OK);
+  sqlite3_close(db);
+  auto store = OpenSqliteProfileStore(path);
+  ASSERT_EQ(store.status().code(), absl::StatusCode::kDataLoss) << store.status();
+  EXPECT_TRUE(absl::StrContains(store.status().message(), "\"old-timer\"")) << store.status();
+  EXPECT_TRUE(absl::StrContains(store.status().message(), "the database is unchanged"))
+      << store.status();
+  ASSERT_EQ(sqlite3_open(path.c_str(), &db), SQLITE_OK);
+  sqlite3_stmt* st = nullptr;
+  ASSERT_EQ(sqlite3_prepare_v2(db, "SELECT count(*) FROM actor_profiles", -1, &st, nullptr),
+            SQLITE_OK);
+  ASSERT_EQ(sqlite3_step(st), SQLITE_ROW);
+  EXPECT_EQ(sqlite3_column_int(st, 0), 2);
+  sqlite3_finalize(st);
+  sqlite3_close(db);
 }
 
 // The Redis store against a throw-away redis-server (skipped without one).
@@ -852,13 +980,11 @@ TEST_F(RedisStoreTest, DamagedValuesAreDataLoss) {
   for (const char* id : {"garbage", "short-body", "list-value", "other-id", "fine"}) {
     ASSERT_TRUE(store->Put(Profile(id, 1), false, nullptr).ok()) << id;
   }
-  auto j = nlohmann::json::parse(*EncodeProfile(Profile("short-body", 1)));
-  j["body_f32le"] = "AAAAAAAAAAAAAAAA";  // 3 floats
-  Redis({"SET", "transmomo:profile:garbage", "\x01\x02 not a profile"});
-  Redis({"SET", "transmomo:profile:short-body", j.dump()});
+  Redis({"SET", "transmomo:profile:garbage", "\x01\x02 not a profile"});  // read as older JSON
+  Redis({"HSET", "transmomo:profile:short-body", "profile", "\x0a\x0ashort-body\x15"});
   Redis({"DEL", "transmomo:profile:list-value"});
   Redis({"RPUSH", "transmomo:profile:list-value", "x"});
-  Redis({"SET", "transmomo:profile:other-id", *EncodeProfile(Profile("fine", 1))});
+  Redis({"HSET", "transmomo:profile:other-id", "profile", *EncodeProfile(Profile("fine", 1))});
   for (const char* id : {"garbage", "short-body", "list-value", "other-id"}) {
     auto p = store->Get(id);
     EXPECT_EQ(p.status().code(), absl::StatusCode::kDataLoss) << id << ": " << p.status();
@@ -886,6 +1012,43 @@ TEST_F(RedisStoreTest, DamagedValuesAreDataLoss) {
   EXPECT_TRUE(store->Put(Profile("garbage", 2), true, nullptr).ok());
   EXPECT_EQ(store->Get("garbage")->body[0], 2);
   EXPECT_TRUE(store->Delete("list-value").ok());
+}
+
+// The values the last release wrote (JSON strings, testdata/release_stores/) read back whole, a
+// conditional replace checks the version they hold, and what replaces them is the current form.
+TEST_F(RedisStoreTest, ValuesOfTheLastReleaseReadBackWhole) {
+  auto store = Replica();
+  ASSERT_TRUE(store);
+  const std::vector<ActorProfile> want = ExpectedReleaseProfiles();
+  for (const ActorProfile& p : want) {
+    std::string file = "redis-" + p.id + ".json";
+    std::replace(file.begin(), file.end(), '/', '_');
+    const std::string value = ReadFixture(file);
+    ASSERT_FALSE(value.empty()) << file;
+    // What the last release's Put wrote: the value, and the id in the index.
+    Redis({"SET", "transmomo:profile:" + p.id, value});
+    Redis({"ZADD", "transmomo:ids", "0", p.id});
+  }
+  auto listed = store->List("", 10);
+  ASSERT_TRUE(listed.ok()) << listed.status();
+  ExpectSameProfiles(*listed, want);
+  for (const ActorProfile& p : want) EXPECT_EQ(*store->Get(p.id), p);
+
+  const ActorProfile& old = want[1];
+  EXPECT_EQ(store->Put(old, /*overwrite=*/false, nullptr).code(), absl::StatusCode::kAlreadyExists);
+  ActorProfile newer = old;
+  newer.model_version = "next";
+  EXPECT_EQ(store->Replace(newer, {"other", old.created_unix_ms}).code(),
+            absl::StatusCode::kAborted);
+  EXPECT_EQ(store->Replace(newer, {old.model_version, old.created_unix_ms + 1}).code(),
+            absl::StatusCode::kAborted);
+  ASSERT_TRUE(store->Replace(newer, {old.model_version, old.created_unix_ms}).ok());
+  EXPECT_EQ(Redis({"TYPE", "transmomo:profile:" + old.id}), std::vector<std::string>{"hash"});
+  EXPECT_EQ(*store->Get(old.id), newer);
+  EXPECT_EQ(store->Replace(newer, {old.model_version, old.created_unix_ms}).code(),
+            absl::StatusCode::kAborted);
+  EXPECT_TRUE(store->Replace(old, {"next", old.created_unix_ms}).ok());
+  EXPECT_EQ(*store->Get(old.id), old);
 }
 
 TEST(ActorIdTest, Rules) {
