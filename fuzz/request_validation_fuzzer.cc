@@ -150,11 +150,11 @@ bool CheckCodesValues(const std::vector<float>& v, size_t expected, const char* 
 }
 
 bool CheckDecode(const v1::DecodeRequest& req, const RequestLimits& limits) {
-  absl::StatusOr<server::Codes> codes = server::DecodeCodesFromProto(req, limits);
-  if (!codes.ok()) {
-    FUZZ_CHECK(codes.status().code() == absl::StatusCode::kInvalidArgument,
-               codes.status().ToString());
-    const absl::string_view msg = codes.status().message();
+  absl::StatusOr<server::DecodeInput> input = server::DecodeInputFromProto(req, limits);
+  if (!input.ok()) {
+    FUZZ_CHECK(input.status().code() == absl::StatusCode::kInvalidArgument,
+               input.status().ToString());
+    const absl::string_view msg = input.status().message();
     bool named = false;
     for (const char* field :
          {"codes", "blend_with", "yaw", "motion_weight", "body_weight", "view_weight"}) {
@@ -163,6 +163,10 @@ bool CheckDecode(const v1::DecodeRequest& req, const RequestLimits& limits) {
     FUZZ_CHECK(named, absl::StrCat("message names no field: ", msg));
     return false;
   }
+  // What Decode runs: the codes blended as asked.
+  const server::Codes blended =
+      server::BlendedCodes(input->codes, input->blend_with, input->weights);
+  const server::Codes* codes = &blended;
   FUZZ_CHECK(codes->motion.length >= 3, "motion length");
   FUZZ_CHECK(codes->motion.frames >= 1 && codes->motion.frames <= 8 * codes->motion.length &&
                  codes->motion.frames <= limits.max_frames,

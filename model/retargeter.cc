@@ -436,8 +436,4 @@ DecodedSequence Retargeter::Retarget(const EncodedSequence& source, const Encode
   return Decode(source.motion, target.body, view, target.placement, source.frames, yaw);
 }
 
-torch::Tensor Retargeter::Interpolate(const torch::Tensor& a, const torch::Tensor& b, double w) {
-  return a * (1 - w) + b * w;
-}
-
 }  // namespace transmomo

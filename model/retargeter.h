@@ -1,7 +1,7 @@
 // The operations the service offers, on prepared keypoints in pixels: encode a sequence into
 // motion / body / view codes and its placement, decode any mix of codes to 3D and to 2D at any
-// yaw, retarget the motion of one sequence onto the body (and by default the view) of another,
-// and interpolate codes. Any length of 1 frame or more is accepted: sequences are padded by
+// yaw, retarget the motion of one sequence onto the body (and by default the view) of another
+// (codes are blended with code_blending.h). Any length of 1 frame or more is accepted: sequences are padded by
 // reflection to a valid length (a multiple of 8, at least 24) and cropped back; sequences longer
 // than `max_single_pass_frames` run in windows with 48 frames of context each side, with the body
 // and view codes computed once for the whole clip, which reproduces the single pass.
@@ -151,9 +151,6 @@ class Retargeter {
                                           const EncodedSequence& source,
                                           const EncodedSequence& target, bool turn_to_target,
                                           double yaw = 0);
-
-  // Linear interpolation of two codes of the same shape: (1 - w) a + w b.
-  static torch::Tensor Interpolate(const torch::Tensor& a, const torch::Tensor& b, double w);
 
   // The padded length used for T frames: max(24, T rounded up to a multiple of 8).
   static int64_t PaddedLength(int64_t frames);

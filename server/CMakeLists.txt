@@ -7,7 +7,7 @@
 #             namespace, pages); no gRPC
 #   handlers/ transmomo_handlers: Retarget's and RenderView's work on plain types (the view and
 #             method, the plan onto an actor or a clip, the plan run on the engine, the frame
-#             loop, turntable projection); no gRPC
+#             loop, turntable projection) and the one way an actor's codes are made; no gRPC
 #   auth/     transmomo_api_keys: the --api-keys file and key -> tenant (no gRPC; OpenSSL SHA-256)
 #   engine/   transmomo_engine: the model behind plain C++ types (the only LibTorch code here)
 #   metrics/  transmomo_metrics: Prometheus metric families (prometheus-cpp core) and the HTTP
@@ -44,8 +44,8 @@ target_link_libraries(transmomo_actors PUBLIC transmomo_profile_store absl::stat
   absl::strings PRIVATE absl::time spdlog::spdlog)
 target_compile_options(transmomo_actors PRIVATE ${TRANSMOMO_WARNINGS})
 
-add_library(transmomo_handlers STATIC handlers/render_frames.cc handlers/retarget_planning.cc
-  handlers/retarget_runner.cc handlers/yaw_projection.cc)
+add_library(transmomo_handlers STATIC handlers/actor_encoding.cc handlers/render_frames.cc
+  handlers/retarget_planning.cc handlers/retarget_runner.cc handlers/yaw_projection.cc)
 target_include_directories(transmomo_handlers PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(transmomo_handlers PUBLIC transmomo_engine transmomo_actors transmomo_pose
   absl::status absl::statusor PRIVATE transmomo_render absl::strings absl::time)

@@ -117,12 +117,11 @@ Codes ProfileCodes(const ActorProfile& p) {
 }
 
 ActorLibrary::ActorLibrary(ProfileStore* store, std::string model_version, int default_page_size,
-                           int max_page_size, Reencoder reencode)
+                           int max_page_size)
     : store_(store),
       model_version_(std::move(model_version)),
       default_page_size_(default_page_size),
-      max_page_size_(max_page_size),
-      reencode_(std::move(reencode)) {}
+      max_page_size_(max_page_size) {}
 
 absl::StatusOr<ActorProfile> ActorLibrary::Create(const std::string& tenant, const std::string& id,
                                                   const Codes& codes, int64_t frames,
@@ -155,15 +154,16 @@ absl::StatusOr<ActorProfile> ActorLibrary::Get(const std::string& tenant,
 
 absl::StatusOr<ActorProfile> ActorLibrary::LoadUsable(const std::string& tenant,
                                                       const std::string& id,
-                                                      const std::string& field) const {
+                                                      const std::string& field,
+                                                      const Reencoder& reencode) const {
   if (auto s = ValidateActorId(id, field); !s.ok()) return s;
   const std::string store_id = StoreId(tenant, id);
   auto profile = store_->Get(store_id);
   if (!profile.ok()) return WithField(InCallerTerms(profile.status(), store_id, id), field);
   const bool stale = profile->model_version != model_version_;
   const bool incomplete = profile->limb_lengths.empty() || profile->lift.empty();
-  if ((stale || incomplete) && reencode_ && !profile->keypoints.empty()) {
-    return Reencode(*std::move(profile), store_id, id, field);
+  if ((stale || incomplete) && reencode && !profile->keypoints.empty()) {
+    return Reencode(*std::move(profile), store_id, id, field, reencode);
   }
   if (stale) {
     return absl::FailedPreconditionError(absl::StrCat(
@@ -178,8 +178,8 @@ absl::StatusOr<ActorProfile> ActorLibrary::LoadUsable(const std::string& tenant,
 }
 
 absl::StatusOr<ActorProfile> ActorLibrary::Reencode(ActorProfile p, const std::string& store_id,
-                                                    const std::string& id,
-                                                    const std::string& field) const {
+                                                    const std::string& id, const std::string& field,
+                                                    const Reencoder& reencode) const {
   const StoredVersion read{p.model_version, p.created_unix_ms};
   const std::string& from = read.model_version;
   PreparedClip clip;
@@ -193,7 +193,7 @@ absl::StatusOr<ActorProfile> ActorLibrary::Reencode(ActorProfile p, const std::s
   clip.width = p.width;
   clip.height = p.height;
   clip.fps = p.fps;
-  auto codes = reencode_(clip);
+  auto codes = reencode(clip);
   if (!codes.ok()) {
     return WithField(
         absl::Status(codes.status().code(), absl::StrCat("actor \"", id,

@@ -38,14 +38,14 @@ Codes ProfileCodes(const ActorProfile& profile);
 class ActorLibrary {
  public:
   // Makes a profile's codes again from the cleaned clip it was made from, with this server's
-  // model (an Encode with structure_only and limb lengths).
+  // model, as CreateActor makes them (handlers/actor_encoding.h), within the deadline and
+  // cancellation of the call that needs it.
   using Reencoder = std::function<absl::StatusOr<Codes>(const PreparedClip& clip)>;
 
   // `store` must outlive the library. `model_version`: the codes this server can use.
-  // Page sizes of List: 0 asks for `default_page_size`, at most `max_page_size`. `reencode`
-  // (optional): how LoadUsable brings a profile with stored keypoints up to this model.
+  // Page sizes of List: 0 asks for `default_page_size`, at most `max_page_size`.
   ActorLibrary(ProfileStore* store, std::string model_version, int default_page_size,
-               int max_page_size, Reencoder reencode = {});
+               int max_page_size);
 
   // Stores the profile of actor `id` made from `codes` (an Encode with structure_only and
   // limb lengths of a `frames`-frame clip), replacing an existing one only with `overwrite`
@@ -59,13 +59,15 @@ class ActorLibrary {
   absl::StatusOr<ActorProfile> Get(const std::string& tenant, const std::string& id) const;
   // The profile of a retarget target (`field` names it in errors). A profile made by another
   // model version, or without the lifted methods' limb lengths and lift geometry, is made
-  // again from its stored keypoints with the Reencoder (logged, counted in reencoded()) and
+  // again from its stored keypoints with `reencode` (logged, counted in reencoded()) and
   // stored so, over the very profile it was made from (ProfileStore::Replace: one re-created
   // or deleted meanwhile stays as it is; a failed store is logged; the call is served).
   // FAILED_PRECONDITION when another model version made it and it cannot be made again (no
-  // keypoints: stored by an older server; no Reencoder); DATA_LOSS when it is damaged.
+  // keypoints: stored by an older server; no `reencode`); DATA_LOSS when it is damaged; the
+  // Reencoder's errors (its deadline, its cancellation) naming the field and the actor.
   absl::StatusOr<ActorProfile> LoadUsable(const std::string& tenant, const std::string& id,
-                                          const std::string& field) const;
+                                          const std::string& field,
+                                          const Reencoder& reencode = {}) const;
   absl::Status Delete(const std::string& tenant, const std::string& id);
 
   struct Page {
@@ -86,15 +88,15 @@ class ActorLibrary {
                                                       const std::string& after, int size,
                                                       bool* more) const;
 
-  // `p` (stored as `store_id`, the caller's `id`) made again with reencode_ and stored; errors
+  // `p` (stored as `store_id`, the caller's `id`) made again with `reencode` and stored; errors
   // name `field` and `id`.
   absl::StatusOr<ActorProfile> Reencode(ActorProfile p, const std::string& store_id,
-                                        const std::string& id, const std::string& field) const;
+                                        const std::string& id, const std::string& field,
+                                        const Reencoder& reencode) const;
 
   ProfileStore* store_;
   const std::string model_version_;
   const int default_page_size_, max_page_size_;
-  const Reencoder reencode_;
   mutable std::atomic<int64_t> reencoded_{0};
 };
 

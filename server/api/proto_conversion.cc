@@ -126,16 +126,6 @@ absl::Status CheckMotion(const v1::MotionCode& m, absl::string_view field,
                      absl::StrCat(field, ".values"), limits);
 }
 
-std::vector<float> Lerp(const google::protobuf::RepeatedField<float>& a,
-                        const google::protobuf::RepeatedField<float>* b, double w) {
-  std::vector<float> out(a.begin(), a.end());
-  if (b == nullptr || w == 0) return out;
-  for (size_t i = 0; i < out.size(); ++i) {
-    out[i] = static_cast<float>((1 - w) * a[i] + w * (*b)[i]);
-  }
-  return out;
-}
-
 // The fields v1::Codes and v1::ActorProfile share: body, view, placement and frame.
 template <typename Message>
 void SetStructure(const std::vector<float>& body, const std::vector<float>& view,
@@ -267,8 +257,8 @@ absl::Status ValidateYaw(double yaw, absl::string_view field) {
   return absl::OkStatus();
 }
 
-absl::StatusOr<Codes> DecodeCodesFromProto(const v1::DecodeRequest& request,
-                                           const RequestLimits& limits) {
+absl::StatusOr<DecodeInput> DecodeInputFromProto(const v1::DecodeRequest& request,
+                                                 const RequestLimits& limits) {
   const v1::Codes& a = request.codes();
   if (!request.has_codes()) return Invalid("codes", "required");
   if (!a.has_motion()) return Invalid("codes.motion", "required");
@@ -317,17 +307,23 @@ absl::StatusOr<Codes> DecodeCodesFromProto(const v1::DecodeRequest& request,
       return s;
     }
   }
-  Codes out;
-  out.motion.frames = a.motion().frames();
-  out.motion.length = a.motion().length();
-  out.motion.values = Lerp(a.motion().values(), blend_motion ? &b.motion().values() : nullptr,
-                           request.motion_weight());
-  out.body = Lerp(a.body(), blend_body ? &b.body() : nullptr, request.body_weight());
-  out.view = Lerp(a.view(), blend_view ? &b.view() : nullptr, request.view_weight());
-  out.placement = {p.scale(), p.start_x(), p.start_y()};
-  out.width = a.width();
-  out.height = a.height();
-  out.fps = a.fps();
+  DecodeInput out;
+  Codes& codes = out.codes;
+  codes.motion.frames = a.motion().frames();
+  codes.motion.length = a.motion().length();
+  codes.motion.values.assign(a.motion().values().begin(), a.motion().values().end());
+  codes.body.assign(a.body().begin(), a.body().end());
+  codes.view.assign(a.view().begin(), a.view().end());
+  codes.placement = {p.scale(), p.start_x(), p.start_y()};
+  codes.width = a.width();
+  codes.height = a.height();
+  codes.fps = a.fps();
+  if (blend_motion) {
+    out.blend_with.motion.values.assign(b.motion().values().begin(), b.motion().values().end());
+  }
+  if (blend_body) out.blend_with.body.assign(b.body().begin(), b.body().end());
+  if (blend_view) out.blend_with.view.assign(b.view().begin(), b.view().end());
+  out.weights = {request.motion_weight(), request.body_weight(), request.view_weight()};
   return out;
 }
 

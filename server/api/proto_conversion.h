@@ -33,12 +33,18 @@ void CleaningToProto(const CleaningReport& report, v1::Cleaning* out);
 // A finite yaw (radians).
 absl::Status ValidateYaw(double yaw, absl::string_view field);
 
-// The codes of a DecodeRequest, validated (shapes, finite values of at most
+// A DecodeRequest's codes, the codes they are blended with (parts left empty where blend_with
+// has none) and the weights, validated (shapes, finite values of at most
 // limits.max_code_magnitude, placement scale in (0, limits.max_placement_scale], start within
 // max_coordinate_factor frame sizes, weights in [0, 1] and only for parts present in
-// blend_with), with the interpolation applied.
-absl::StatusOr<Codes> DecodeCodesFromProto(const v1::DecodeRequest& request,
-                                           const RequestLimits& limits);
+// blend_with).
+struct DecodeInput {
+  Codes codes;
+  Codes blend_with;  // motion, body and view only
+  CodeWeights weights;
+};
+absl::StatusOr<DecodeInput> DecodeInputFromProto(const v1::DecodeRequest& request,
+                                                 const RequestLimits& limits);
 
 // Poses [frames, 15, 2] pixels -> a TRANSMOMO15 sequence with confidence 1.
 void PosesToProto(int64_t frames, const std::vector<float>& xy, int width, int height, double fps,

@@ -11,6 +11,7 @@
 #include "server/api/enum_conversion.h"
 #include "server/api/proto_conversion.h"
 #include "server/api/retargeter_service.h"
+#include "server/handlers/actor_encoding.h"
 #include "server/handlers/retarget_planning.h"
 
 namespace transmomo::server {
@@ -27,7 +28,8 @@ absl::StatusOr<PreparedClip> RetargeterService::PrepareSequence(const v1::Keypoi
 
 absl::StatusOr<RetargetPlan> RetargeterService::PlanRetarget(const v1::RetargetRequest& req,
                                                              const std::string& prefix,
-                                                             const std::string& tenant) {
+                                                             const std::string& tenant,
+                                                             const CallContext& call) {
   if (!req.has_source()) {
     return absl::InvalidArgumentError(absl::StrCat(prefix, "source: required"));
   }
@@ -60,7 +62,8 @@ absl::StatusOr<RetargetPlan> RetargeterService::PlanRetarget(const v1::RetargetR
   auto source = PrepareSequence(req.source(), *cleaning, prefix + "source");
   if (!source.ok()) return source.status();
   if (req.target_case() == v1::RetargetRequest::kActorId) {
-    return PlanOntoActor(*choice, *std::move(source), actors_, tenant, req.actor_id(), prefix);
+    return PlanOntoActor(*choice, *std::move(source), actors_, tenant, req.actor_id(), prefix,
+                         ActorReencoder(*engine_, call));
   }
   auto target = PrepareSequence(req.target_sequence(), *cleaning, prefix + "target_sequence");
   if (!target.ok()) return target.status();
@@ -68,7 +71,7 @@ absl::StatusOr<RetargetPlan> RetargeterService::PlanRetarget(const v1::RetargetR
 }
 
 absl::StatusOr<RetargeterService::RenderRequestPlan> RetargeterService::PlanRender(
-    const v1::RenderViewRequest& req, const std::string& tenant) {
+    const v1::RenderViewRequest& req, const std::string& tenant, const CallContext& call) {
   RenderRequestPlan out;
   for (int i = 0; i < req.yaws_size(); ++i) {
     if (auto s = ValidateYaw(req.yaws(i), absl::StrCat("yaws[", i, "]")); !s.ok()) return s;
@@ -93,7 +96,7 @@ absl::StatusOr<RetargeterService::RenderRequestPlan> RetargeterService::PlanRend
       break;
     }
     case v1::RenderViewRequest::kRetarget: {
-      auto p = PlanRetarget(req.retarget(), "retarget.", tenant);
+      auto p = PlanRetarget(req.retarget(), "retarget.", tenant, call);
       if (!p.ok()) return p.status();
       out.plan = *std::move(p);
       out.frames = out.plan->source.frames;  // a retarget has the source's length

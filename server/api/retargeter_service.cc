@@ -11,13 +11,13 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/time/clock.h"
-#include "pose/part_transfer.h"
 #include "server/actors/actor_library.h"
 #include "server/api/enum_conversion.h"
 #include "server/api/parts_conversion.h"
 #include "server/api/proto_conversion.h"
 #include "server/api/status_util.h"
 #include "server/common/retry_after.h"
+#include "server/handlers/actor_encoding.h"
 #include "server/handlers/render_frames.h"
 #include "server/store/actor_id.h"
 #include "server/store/keypoint_pack.h"
@@ -59,14 +59,7 @@ class RenderSlot {
 RetargeterService::RetargeterService(const Engine* engine, ProfileStore* store,
                                      RequestLimits limits, std::shared_ptr<const ApiKeys> api_keys)
     : engine_(engine),
-      actors_(store, engine->model_version(), limits.default_page_size, limits.max_page_size,
-              [engine, limits](const PreparedClip& clip) {
-                // A profile made again on its first use: as CreateActor encodes it.
-                CallContext call;
-                call.deadline = absl::Now() + absl::Milliseconds(limits.max_deadline_ms);
-                return engine->Encode(clip, /*structure_only=*/true, call,
-                                      /*with_limb_lengths=*/true);
-              }),
+      actors_(store, engine->model_version(), limits.default_page_size, limits.max_page_size),
       limits_(limits),
       api_keys_(std::move(api_keys)),
       executor_(engine->slot_usage().slots, /*max_inline=*/1) {}
@@ -186,12 +179,13 @@ grpc::ServerUnaryReactor* RetargeterService::Encode(grpc::CallbackServerContext*
 
 absl::Status RetargeterService::DecodeImpl(const CallContext& call, const std::string& /*tenant*/,
                                            const v1::DecodeRequest* req, v1::DecodeResponse* resp) {
-  auto codes = DecodeCodesFromProto(*req, limits_);
-  if (!codes.ok()) return codes.status();
-  auto decoded = engine_->Decode(*codes, req->yaw(), call);
+  auto input = DecodeInputFromProto(*req, limits_);
+  if (!input.ok()) return input.status();
+  const Codes codes = BlendedCodes(input->codes, input->blend_with, input->weights);
+  auto decoded = engine_->Decode(codes, req->yaw(), call);
   if (!decoded.ok()) return decoded.status();
   resp->set_model_version(engine_->model_version());
-  PosesToProto(decoded->frames, decoded->joints2d, codes->width, codes->height, codes->fps,
+  PosesToProto(decoded->frames, decoded->joints2d, codes.width, codes.height, codes.fps,
                resp->mutable_joints2d());
   Joints3dToProto(decoded->frames, decoded->joints3d, resp->mutable_joints3d());
   return absl::OkStatus();
@@ -206,7 +200,7 @@ grpc::ServerUnaryReactor* RetargeterService::Decode(grpc::CallbackServerContext*
 absl::Status RetargeterService::RetargetImpl(const CallContext& call, const std::string& tenant,
                                              const v1::RetargetRequest* req,
                                              v1::RetargetResponse* resp) {
-  auto plan = PlanRetarget(*req, "", tenant);
+  auto plan = PlanRetarget(*req, "", tenant, call);
   if (!plan.ok()) return plan.status();
   auto r = RunRetarget(*engine_, *plan, call);
   if (!r.ok()) return r.status();
@@ -238,7 +232,8 @@ absl::Status RetargeterService::RenderViewImpl(grpc::ServerContext* ctx,
                                                const v1::RenderViewRequest& req,
                                                grpc::ServerWriter<v1::RenderViewResponse>* writer,
                                                const std::string& tenant) {
-  auto r = PlanRender(req, tenant);  // everything is validated before the model runs
+  const CallContext call = Call(ctx);
+  auto r = PlanRender(req, tenant, call);  // everything is validated before the model runs
   if (!r.ok()) return r.status();
   const std::optional<PreparedClip>& sequence = r->sequence;
   const std::optional<RetargetPlan>& plan = r->plan;
@@ -253,7 +248,6 @@ absl::Status RetargeterService::RenderViewImpl(grpc::ServerContext* ctx,
   }
   counters_.renders_admitted.fetch_add(1);
 
-  const CallContext call = Call(ctx);
   auto drawn =
       PosesToDraw(*engine_, sequence ? &*sequence : nullptr, plan ? &*plan : nullptr, yaws, call);
   if (!drawn.ok()) return drawn.status();
@@ -312,11 +306,8 @@ grpc::Status RetargeterService::CreateActor(grpc::ServerContext* ctx,
     if (!cleaning.ok()) return cleaning.status();
     auto prepared = PrepareSequence(req->sequence(), *cleaning, "sequence");
     if (!prepared.ok()) return prepared.status();
-    // The limb lengths and lift geometry too, for the lifted methods' retargets onto it.
-    auto codes = engine_->Encode(*prepared, /*structure_only=*/true, Call(ctx),
-                                 /*with_limb_lengths=*/true);
+    auto codes = EncodeActor(*engine_, *prepared, Call(ctx));
     if (!codes.ok()) return codes.status();
-    codes->hand_size = pose::HandSize(prepared->parts);  // what hands carried onto it scale to
     // The cleaned keypoints too, so that another model version can make the profile again.
     auto keypoints = PackKeypoints(prepared->xy, prepared->frames);
     if (!keypoints.ok()) return keypoints.status();

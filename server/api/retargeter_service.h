@@ -145,10 +145,12 @@ class RetargeterService final : public RetargeterServiceBase {
   // reads the key from the call's metadata.
   absl::StatusOr<std::string> Authenticate(const grpc::ServerContextBase& ctx) const;
   // The plan of a request (request_planning.cc): every field checked, the source and an inline
-  // target cleaned, an actor target loaded. Fields of `req` are named with `prefix` ("" or
-  // "retarget."); an actor target is looked up in the namespace of `tenant`.
+  // target cleaned, an actor target loaded (and made again for this model within `call`, its
+  // deadline and cancellation). Fields of `req` are named with `prefix` ("" or "retarget."); an
+  // actor target is looked up in the namespace of `tenant`.
   absl::StatusOr<RetargetPlan> PlanRetarget(const v1::RetargetRequest& req,
-                                            const std::string& prefix, const std::string& tenant);
+                                            const std::string& prefix, const std::string& tenant,
+                                            const CallContext& call);
   // A validated RenderView request: exactly one of sequence (cleaned) and plan, the turntable
   // yaws, the label format, the frame and the output size.
   struct RenderRequestPlan {
@@ -160,7 +162,7 @@ class RetargeterService final : public RetargeterServiceBase {
     int frame_w = 0, frame_h = 0, out_w = 0, out_h = 0;
   };
   absl::StatusOr<RenderRequestPlan> PlanRender(const v1::RenderViewRequest& req,
-                                               const std::string& tenant);
+                                               const std::string& tenant, const CallContext& call);
   // ClipFromProto + Engine::Prepare with `cleaning` (CleaningFromProto's), errors prefixed
   // with `field`.
   absl::StatusOr<PreparedClip> PrepareSequence(const v1::KeypointSequence& seq,

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "formats/body_parts.h"
+#include "model/code_blending.h"
 #include "model/code_sizes.h"
 #include "model/placement.h"
 #include "model/skeleton.h"
@@ -114,6 +115,15 @@ struct Codes {
   // hands carried onto it are scaled to; 0 when its detection had no hands.
   float hand_size = 0;
 };
+
+// `codes` with its motion, body and view codes moved toward those of `with` by `weights`
+// (model/code_blending.h); a part that `with` lacks stays as it is.
+inline Codes BlendedCodes(Codes codes, const Codes& with, const CodeWeights& weights) {
+  codes.motion.values = BlendCodes(codes.motion.values, with.motion.values, weights.motion);
+  codes.body = BlendCodes(codes.body, with.body, weights.body);
+  codes.view = BlendCodes(codes.view, with.view, weights.view);
+  return codes;
+}
 
 // A decoded sequence in pixels of its frame.
 struct Decoded {

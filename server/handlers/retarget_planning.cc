@@ -57,8 +57,9 @@ absl::StatusOr<ViewAndMethod> ChooseViewAndMethod(ViewMode view,
 
 absl::StatusOr<RetargetPlan> PlanOntoActor(const ViewAndMethod& choice, PreparedClip source,
                                            const ActorLibrary& actors, const std::string& tenant,
-                                           const std::string& actor_id, const std::string& prefix) {
-  auto profile = actors.LoadUsable(tenant, actor_id, prefix + "actor_id");
+                                           const std::string& actor_id, const std::string& prefix,
+                                           const ActorLibrary::Reencoder& reencode) {
+  auto profile = actors.LoadUsable(tenant, actor_id, prefix + "actor_id", reencode);
   if (!profile.ok()) return profile.status();
   ViewAndMethod used = choice;
   if (used.method == RetargetMethod::kLiftedLimbs && profile->limb_lengths.empty()) {

@@ -39,13 +39,16 @@ absl::StatusOr<ViewAndMethod> ChooseViewAndMethod(ViewMode view,
                                                   std::optional<RetargetMethod> method, double yaw,
                                                   const std::string& prefix);
 
-// The plan of `source` onto actor `actor_id` of `tenant` (ActorLibrary::LoadUsable). Lifted
+// The plan of `source` onto actor `actor_id` of `tenant` (ActorLibrary::LoadUsable, which makes
+// a profile of another model again with `reencode`, within the caller's call; without one such a
+// profile is FAILED_PRECONDITION). Lifted
 // limbs need the profile's limb lengths and an asked-for lifted 3D its lift geometry
 // (FAILED_PRECONDITION saying to create it again); the default lifted 3D falls back to the
 // decoder (the plan's method says so).
 absl::StatusOr<RetargetPlan> PlanOntoActor(const ViewAndMethod& choice, PreparedClip source,
                                            const ActorLibrary& actors, const std::string& tenant,
-                                           const std::string& actor_id, const std::string& prefix);
+                                           const std::string& actor_id, const std::string& prefix,
+                                           const ActorLibrary::Reencoder& reencode = {});
 
 // The plan of `source` onto the inline clip `target` (encoded when the plan runs).
 RetargetPlan PlanOntoClip(const ViewAndMethod& choice, PreparedClip source, PreparedClip target);

@@ -114,11 +114,12 @@ TEST_F(ActorLibraryTest, AReencodeNeverOverwritesAProfileRecreatedMeanwhile) {
   recreated.body.assign(kBodyChannels, 9.f);
   recreated.created_unix_ms += 1000;
   recreated.model_version = "model-b";
-  ActorLibrary newer(store_.get(), "model-b", 3, 10, [&](const PreparedClip&) {
+  ActorLibrary newer(store_.get(), "model-b", 3, 10);
+  auto recreating = [&](const PreparedClip&) {
     EXPECT_TRUE(store_->Put(recreated, /*overwrite=*/true, nullptr).ok());  // meanwhile
     return absl::StatusOr<Codes>(SomeCodes(7));
-  });
-  auto served = newer.LoadUsable("acme", "walker", "actor_id");
+  };
+  auto served = newer.LoadUsable("acme", "walker", "actor_id", recreating);
   ASSERT_TRUE(served.ok()) << served.status();
   EXPECT_EQ(served->body, std::vector<float>(kBodyChannels, 7.f));
   EXPECT_EQ(store_->Get("acme/walker")->body, recreated.body);  // the owner's, kept
@@ -127,17 +128,18 @@ TEST_F(ActorLibraryTest, AReencodeNeverOverwritesAProfileRecreatedMeanwhile) {
   ASSERT_TRUE(
       actors_.Create("acme", "gone", SomeCodes(1), 40, false, &replaced, *PackKeypoints(xy, 40))
           .ok());
-  ActorLibrary deleting(store_.get(), "model-b", 3, 10, [&](const PreparedClip&) {
+  auto deleting = [&](const PreparedClip&) {
     EXPECT_TRUE(store_->Delete("acme/gone").ok());
     return absl::StatusOr<Codes>(SomeCodes(7));
-  });
-  ASSERT_TRUE(deleting.LoadUsable("acme", "gone", "actor_id").ok());
+  };
+  ASSERT_TRUE(newer.LoadUsable("acme", "gone", "actor_id", deleting).ok());
   EXPECT_EQ(store_->Get("acme/gone").status().code(), absl::StatusCode::kNotFound);
 }
 
 // A profile with stored keypoints that another model made, or that lacks the lifted methods'
-// geometry, is made again with the Reencoder from those keypoints (in the profile's frame),
-// stored for this model and counted; a Reencoder's error names the field and the actor.
+// geometry, is made again with the caller's Reencoder from those keypoints (in the profile's
+// frame), stored for this model and counted; the Reencoder's error (its call's deadline, say)
+// names the field and the actor.
 TEST_F(ActorLibraryTest, LoadUsableMakesAProfileAgainFromItsKeypoints) {
   std::vector<float> xy(40 * kJoints * 2, 320.f);
   xy[1] = 200.f;
@@ -147,12 +149,13 @@ TEST_F(ActorLibraryTest, LoadUsableMakesAProfileAgainFromItsKeypoints) {
           .ok());
   int calls = 0;
   PreparedClip seen;
-  ActorLibrary newer(store_.get(), "model-b", 3, 10, [&](const PreparedClip& clip) {
+  ActorLibrary newer(store_.get(), "model-b", 3, 10);
+  const ActorLibrary::Reencoder counting = [&](const PreparedClip& clip) {
     ++calls;
     seen = clip;
     return absl::StatusOr<Codes>(SomeCodes(7));
-  });
-  auto made = newer.LoadUsable("acme", "walker", "actor_id");
+  };
+  auto made = newer.LoadUsable("acme", "walker", "actor_id", counting);
   ASSERT_TRUE(made.ok()) << made.status();
   EXPECT_EQ(made->id, "walker");
   EXPECT_EQ(made->model_version, "model-b");
@@ -165,22 +168,22 @@ TEST_F(ActorLibraryTest, LoadUsableMakesAProfileAgainFromItsKeypoints) {
   EXPECT_NEAR(seen.xy[2], 320.f, 0.01f);
   EXPECT_EQ(newer.reencoded(), 1);
   EXPECT_EQ(store_->Get("acme/walker")->model_version, "model-b");  // stored so
-  ASSERT_TRUE(newer.LoadUsable("acme", "walker", "actor_id").ok());
+  ASSERT_TRUE(newer.LoadUsable("acme", "walker", "actor_id", counting).ok());
   EXPECT_EQ(calls, 1);  // once
 
   // Same model, no lift geometry (stored before the lifted methods): made again too.
   ActorProfile old = *store_->Get("acme/walker");
   old.lift = LiftGeometry();
   ASSERT_TRUE(store_->Put(old, true, nullptr).ok());
-  ASSERT_TRUE(newer.LoadUsable("acme", "walker", "actor_id").ok());
+  ASSERT_TRUE(newer.LoadUsable("acme", "walker", "actor_id", counting).ok());
   EXPECT_EQ(calls, 2);
   EXPECT_FALSE(store_->Get("acme/walker")->lift.empty());
 
-  ActorLibrary failing(store_.get(), "model-c", 3, 10, [](const PreparedClip&) {
-    return absl::StatusOr<Codes>(absl::UnavailableError("no slot"));
+  ActorLibrary failing(store_.get(), "model-c", 3, 10);
+  auto refused = failing.LoadUsable("acme", "walker", "retarget.actor_id", [](const PreparedClip&) {
+    return absl::StatusOr<Codes>(absl::DeadlineExceededError("the caller's deadline passed"));
   });
-  auto refused = failing.LoadUsable("acme", "walker", "retarget.actor_id");
-  EXPECT_EQ(refused.status().code(), absl::StatusCode::kUnavailable);
+  EXPECT_EQ(refused.status().code(), absl::StatusCode::kDeadlineExceeded);
   EXPECT_TRUE(absl::StartsWith(refused.status().message(), "retarget.actor_id: actor \"walker\""))
       << refused.status();
   EXPECT_EQ(refused.status().message().find("acme"), std::string::npos) << refused.status();

@@ -1,7 +1,7 @@
 // Retarget's and RenderView's work on plain types (server/handlers/), without gRPC, on an
 // engine with a random-weights model: a plan run on the engine (an inline lifted 3D target in
-// one pass equals encoding it first), the poses RenderView draws, and the frame loop's PNGs,
-// writer refusal, cancellation and deadline.
+// one pass equals encoding it first), an actor made again within its caller's call, the poses
+// RenderView draws, and the frame loop's PNGs, writer refusal, cancellation and deadline.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -11,9 +11,11 @@
 
 #include "absl/time/clock.h"
 #include "server/engine/engine.h"
+#include "server/handlers/actor_encoding.h"
 #include "server/handlers/render_frames.h"
 #include "server/handlers/retarget_planning.h"
 #include "server/handlers/retarget_runner.h"
+#include "server/store/keypoint_pack.h"
 #include "tests/service/test_model.h"
 
 namespace transmomo::server {
@@ -173,6 +175,53 @@ TEST(RetargetPlanningTest, ViewAndMethodDefaultsAndRefusals) {
   auto stray_yaw = ChooseViewAndMethod(ViewMode::kTarget, std::nullopt, 1, "");
   EXPECT_EQ(stray_yaw.status().message(),
             "yaw: only used with view = VIEW_MODE_YAW (got VIEW_MODE_TARGET)");
+}
+
+// An actor profile of another model is made again from its stored keypoints with
+// ActorReencoder, within the call that needs it: an expired deadline or a cancelled caller stops
+// it (the stored profile stays as it was), and otherwise it is made as EncodeActor makes it,
+// with the limb lengths and lift geometry, and stored for this model.
+TEST_F(HandlersTest, AReencodeRunsWithinTheCallersDeadlineAndCancellation) {
+  auto store = NewMemoryProfileStore();
+  ActorLibrary actors(store.get(), engine_->model_version(), 10, 100);
+  const PreparedClip clip = Prepared(40, 1.1f, 0.3);
+  auto codes = EncodeActor(*engine_, clip, CallContext());
+  ASSERT_TRUE(codes.ok()) << codes.status();
+  EXPECT_EQ(codes->limb_lengths.size(), static_cast<size_t>(kLimbGroups));
+  EXPECT_FALSE(codes->lift.empty());
+  EXPECT_EQ(codes->hand_size, 0);  // no hands in this clip
+  bool replaced = false;
+  ASSERT_TRUE(actors.Create("", "old", *codes, 40, false, &replaced,
+                            *PackKeypoints(clip.xy, clip.frames))
+                  .ok());
+  ActorProfile stale = *store->Get("old");
+  stale.model_version = "an-older-model";
+  ASSERT_TRUE(store->Put(stale, /*overwrite=*/true, nullptr).ok());
+  const ViewAndMethod by_default =
+      *ChooseViewAndMethod(ViewMode::kUnspecified, std::nullopt, 0, "");
+
+  CallContext expired;
+  expired.deadline = absl::Now() - absl::Seconds(1);
+  auto late = PlanOntoActor(by_default, Prepared(32, 1, 0), actors, "", "old", "",
+                            ActorReencoder(*engine_, expired));
+  EXPECT_EQ(late.status().code(), absl::StatusCode::kDeadlineExceeded) << late.status();
+  EXPECT_EQ(late.status().message().rfind("actor_id: actor \"old\"", 0), 0u) << late.status();
+  CallContext cancelled;
+  cancelled.is_cancelled = [] { return true; };
+  auto gone = PlanOntoActor(by_default, Prepared(32, 1, 0), actors, "", "old", "",
+                            ActorReencoder(*engine_, cancelled));
+  EXPECT_EQ(gone.status().code(), absl::StatusCode::kCancelled) << gone.status();
+  EXPECT_EQ(store->Get("old")->model_version, "an-older-model");
+  EXPECT_EQ(actors.reencoded(), 0);
+
+  auto made = PlanOntoActor(by_default, Prepared(32, 1, 0), actors, "", "old", "",
+                            ActorReencoder(*engine_, CallContext()));
+  ASSERT_TRUE(made.ok()) << made.status();
+  EXPECT_EQ(made->method, RetargetMethod::kLifted3d);
+  EXPECT_EQ(store->Get("old")->model_version, engine_->model_version());
+  EXPECT_EQ(actors.reencoded(), 1);
+  // From the packed keypoints (under 0.02 px off): the same codes up to that rounding.
+  EXPECT_LT(MaxAbsDiff(made->target.body, codes->body), 1e-3f);
 }
 
 // Onto an actor: the profile's frame and codes; the default lifted 3D falls back to the decoder
