@@ -20,8 +20,7 @@
 // once with the server's RESOURCE_EXHAUSTED and its message). There is no retryThrottling: once
 // failures outnumber successes it stops every retry, so under overload each refusal would be an
 // immediate failure, and callers that try again at once flood the server with refusals
-// (scripts/bench-admission.sh measured goodput at 0.6-0.7 of the peak with 512 callers that
-// way). CreateActor and DeleteActor are not retried (a retry after an unseen success would
+// (docs/performance.md, "Admission under load"). CreateActor and DeleteActor are not retried (a retry after an unseen success would
 // answer ALREADY_EXISTS / NOT_FOUND).
 #ifndef TRANSMOMO_CLIENT_CHANNEL_CONFIG_H_
 #define TRANSMOMO_CLIENT_CHANNEL_CONFIG_H_

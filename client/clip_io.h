@@ -76,7 +76,6 @@ struct LoadOptions {
   std::string layout = "auto";  // "auto" or a layout name (see ClipFile::layout)
   int person = 0;               // which person of multi-person files (0 = the main one)
 };
-using OpenPoseOptions = LoadOptions;  // the former name
 
 // Joints of a layout name, or 0 for an unknown name.
 int LayoutJoints(const std::string& layout);

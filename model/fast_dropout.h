@@ -1,7 +1,6 @@
 // Inverted dropout with a cheaper mask than LibTorch's: torch::nn::Dropout draws one Mersenne
-// Twister number per element in a serial loop (bernoulli_ on CPU without MKL), 30 ms of a
-// 420 ms training step for the decoder's two dropouts (6.4 M elements; LibTorch profiler).
-// Here one SplitMix64 word gives four 16-bit uniforms, filled in parallel chunks of 64 K
+// Twister number per element in a serial loop (bernoulli_ on CPU without MKL; its share of a
+// training step: docs/performance.md, "Measurements behind design choices"). Here one SplitMix64 word gives four 16-bit uniforms, filled in parallel chunks of 64 K
 // elements, each chunk seeded from one draw of LibTorch's default CPU generator, so a run stays
 // reproducible from the seed, independent of the thread count, and resumes with the checkpointed
 // generator state. Same semantics as torch::nn::Dropout in training mode: each element is kept

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 
+#include "model/code_sizes.h"
 #include "model/learning_space.h"
 #include "model/learning_space_buffers.h"
 #include "model/lifting.h"
@@ -12,6 +13,8 @@
 
 namespace transmomo {
 namespace {
+
+constexpr int64_t kStep = kTemporalDownsampling;  // frames per motion-code step
 
 // The lift's depth smoothing (SmoothDepth, lifting.h): chosen on the ground-truth benchmark's
 // target-view protocol, clean and with detector noise.
@@ -97,7 +100,7 @@ bool Retargeter::DecodesFast(int64_t /*code_steps*/) const {
 
 void Retargeter::EncodeFast(const torch::Tensor& joints, EncodedSequence* out, bool motion,
                             bool structure) const {
-  const int64_t t = joints.size(0), tp = PaddedLength(t), l = tp / 8;
+  const int64_t t = joints.size(0), tp = PaddedLength(t), l = tp / kStep;
   const auto pixels = joints.to(torch::kFloat32).contiguous();
   thread_local std::vector<float> x;
   FastInput(pixels.data_ptr<float>(), t, &out->placement, &x);
@@ -108,11 +111,11 @@ void Retargeter::EncodeFast(const torch::Tensor& joints, EncodedSequence* out, b
       fast_network_->EncodeMotion(x.data(), tp, rows);
     } else {
       thread_local std::vector<float> window;
-      ForEachWindow(l, options_.window_core_frames / 8, options_.window_context_frames / 8,
+      ForEachWindow(l, options_.window_core_frames / kStep, options_.window_context_frames / kStep,
                     [&](int64_t a, int64_t b, int64_t s, int64_t e) {
                       window.resize((b - a) * kMotionCodeChannels);
-                      fast_network_->EncodeMotion(x.data() + 8 * a * kInputChannels, 8 * (b - a),
-                                                  window.data());
+                      fast_network_->EncodeMotion(x.data() + kStep * a * kInputChannels,
+                                                  kStep * (b - a), window.data());
                       std::copy(window.begin() + (s - a) * kMotionCodeChannels,
                                 window.begin() + (e - a) * kMotionCodeChannels,
                                 rows + s * kMotionCodeChannels);
@@ -136,23 +139,23 @@ DecodedSequence Retargeter::DecodeFast(const torch::Tensor& motion, const torch:
   const float* rows = m.data_ptr<float>();  // time-major, as the network takes it
   const auto b = body.to(torch::kFloat32).contiguous(), v = view.to(torch::kFloat32).contiguous();
   thread_local std::vector<float> decoded;
-  decoded.resize(8 * l * kOutputChannels);
-  if (8 * l <= options_.max_single_pass_frames) {
+  decoded.resize(kStep * l * kOutputChannels);
+  if (kStep * l <= options_.max_single_pass_frames) {
     fast_network_->Decode(rows, l, b.data_ptr<float>(), v.data_ptr<float>(), decoded.data());
   } else {
     thread_local std::vector<float> window;
-    ForEachWindow(l, options_.window_core_frames / 8, options_.window_context_frames / 8,
+    ForEachWindow(l, options_.window_core_frames / kStep, options_.window_context_frames / kStep,
                   [&](int64_t a, int64_t e2, int64_t s, int64_t e) {
-                    window.resize(8 * (e2 - a) * kOutputChannels);
+                    window.resize(kStep * (e2 - a) * kOutputChannels);
                     fast_network_->Decode(rows + a * kMotionCodeChannels, e2 - a,
                                           b.data_ptr<float>(), v.data_ptr<float>(), window.data());
-                    std::copy(window.begin() + 8 * (s - a) * kOutputChannels,
-                              window.begin() + 8 * (e - a) * kOutputChannels,
-                              decoded.begin() + 8 * s * kOutputChannels);
+                    std::copy(window.begin() + kStep * (s - a) * kOutputChannels,
+                              window.begin() + kStep * (e - a) * kOutputChannels,
+                              decoded.begin() + kStep * s * kOutputChannels);
                   });
   }
   DecodedSequence result =
-      FastOutput(decoded.data(), std::min<int64_t>(frames, 8 * l), placement, yaw);
+      FastOutput(decoded.data(), std::min<int64_t>(frames, kStep * l), placement, yaw);
   TrimScratchBuffer(&decoded);
   return result;
 }
@@ -179,7 +182,7 @@ DecodedSequence Retargeter::FastOutput(const float* decoded, int64_t frames,
 }
 
 int64_t Retargeter::PaddedLength(int64_t frames) {
-  return std::max<int64_t>(kMinFrames, (frames + 7) / 8 * 8);
+  return std::max<int64_t>(kMinFrames, (frames + kStep - 1) / kStep * kStep);
 }
 
 torch::Tensor Retargeter::PadTime(const torch::Tensor& x, int64_t length) {
@@ -212,9 +215,9 @@ torch::Tensor Retargeter::EncodeMotion(const torch::Tensor& x) const {
   const int64_t tp = x.size(2);
   if (tp <= options_.max_single_pass_frames) return enc.forward(x);
   const int64_t c = options_.window_context_frames;
-  return Windowed(tp / 8, options_.window_core_frames / 8, c / 8, 1, [&](int64_t a, int64_t b) {
-    return enc.forward(x.narrow(2, 8 * a, 8 * (b - a)));
-  });
+  return Windowed(
+      tp / kStep, options_.window_core_frames / kStep, c / kStep, 1,
+      [&](int64_t a, int64_t b) { return enc.forward(x.narrow(2, kStep * a, kStep * (b - a))); });
 }
 
 torch::Tensor Retargeter::DecodeLearning(const torch::Tensor& motion, const torch::Tensor& body,
@@ -223,9 +226,9 @@ torch::Tensor Retargeter::DecodeLearning(const torch::Tensor& motion, const torc
   auto b = body.view({1, kBodyCodeChannels}), v = view.view({1, kViewCodeChannels});
   const int64_t l = motion.size(0);  // [L, 128] -> the modules' [1, 128, L]
   auto m = motion.t().reshape({1, kMotionCodeChannels, l});
-  if (8 * l <= options_.max_single_pass_frames) return dec.forward(m, b, v);
+  if (kStep * l <= options_.max_single_pass_frames) return dec.forward(m, b, v);
   const int64_t c = options_.window_context_frames;
-  return Windowed(l, options_.window_core_frames / 8, c / 8, 8,
+  return Windowed(l, options_.window_core_frames / kStep, c / kStep, kStep,
                   [&](int64_t a, int64_t e) { return dec.forward(m.narrow(2, a, e - a), b, v); });
 }
 
@@ -307,7 +310,7 @@ std::vector<EncodedSequence> Retargeter::EncodeWithLift(
   std::vector<size_t> batch;
   for (size_t i = 0; i < n; ++i) {
     const int64_t frames = sequences[i].size(0), tp = PaddedLength(frames);
-    if (EncodesFast(frames) && DecodesFast(tp / 8) && tp <= options_.max_single_pass_frames) {
+    if (EncodesFast(frames) && DecodesFast(tp / kStep) && tp <= options_.max_single_pass_frames) {
       batch.push_back(i);
     } else {
       out[i] = Encode(sequences[i], /*with_structure=*/true, /*with_limb_lengths=*/true);
@@ -322,7 +325,7 @@ std::vector<EncodedSequence> Retargeter::EncodeWithLift(
   for (size_t b = 0; b < m; ++b) {
     EncodedSequence& e = out[batch[b]];
     pixels[b] = sequences[batch[b]].to(torch::kFloat32).contiguous();
-    const int64_t t = pixels[b].size(0), tp = PaddedLength(t), l = tp / 8;
+    const int64_t t = pixels[b].size(0), tp = PaddedLength(t), l = tp / kStep;
     e.frames = t;
     FastInput(pixels[b].data_ptr<float>(), t, &e.placement, &x[b]);
     e.motion = torch::empty({l, kMotionCodeChannels});  // EncodedSequence's [L, 128]
@@ -338,7 +341,7 @@ std::vector<EncodedSequence> Retargeter::EncodeWithLift(
   fast_network_->Decode(decode.data(), static_cast<int64_t>(m));
   for (size_t b = 0; b < m; ++b) {
     EncodedSequence& e = out[batch[b]];
-    const int64_t l = decode[b].l, f = std::min<int64_t>(e.frames, 8 * l);
+    const int64_t l = decode[b].l, f = std::min<int64_t>(e.frames, kStep * l);
     SetLiftGeometry(pixels[b], FastOutput(decoded[b].data(), f, e.placement, 0.0).joints3d, &e);
   }
   return out;

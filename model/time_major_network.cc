@@ -8,6 +8,8 @@
 #include <map>
 #include <string>
 
+#include "model/code_sizes.h"
+
 namespace transmomo {
 namespace {
 
@@ -327,7 +329,7 @@ void TimeMajorNetwork::Encode(const EncodeJob* jobs, int64_t count) const {
     float* y1 = Ensure(&s.b, (frames / 4 + count) * motion_[1].out);
     RunConv(motion_[1], 3, in, motion_[0].out, true, y1, &out);
     in = out;
-    float* y2 = Ensure(&s.a, (frames / 8 + count) * motion_[2].out);
+    float* y2 = Ensure(&s.a, (frames / kTemporalDownsampling + count) * motion_[2].out);
     RunConv(motion_[2], 3, in, motion_[1].out, true, y2, &out);
     for (int64_t i = 0; i < count; ++i) {
       if (jobs[i].motion == nullptr) continue;

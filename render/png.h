@@ -9,15 +9,8 @@
 // only compresses worse than with zlib). Other images, and a zlib level 0-9, go through
 // OpenCV (libpng + zlib).
 //
-// Why our own and not the packaged libpng + zlib, measured per 512 x 512 frame drawn and encoded
-// (`build/bin/transmomo-bench --benchmark_filter='BM_RenderFrame(Libpng)?/'`, one core):
-//   EDN map:          ours 0.20 ms (4,970 frames/s, 6.4 KB); libpng + zlib set for label maps
-//                     (filter None, level 1: BM_RenderFrameLibpng) 1.49 ms (670/s, 10.1 KB);
-//                     OpenCV's libpng at zlib level 1 (adaptive filters) 4.3 ms (230/s, 8.1 KB);
-//   class-index map:  ours 0.12 ms (8,530/s); libpng set for label maps 0.52 ms (1,940/s);
-//                     OpenCV at level 1 1.66 ms (600/s).
-// The tuned libpng clears 500 frames/s, but at 7x the cost per frame RenderView's serial
-// stream to one caller would drop from about 5,000 to 670 frames/s, so ours stays.
+// Ours is several times cheaper per frame than the packaged libpng + zlib tuned for label maps
+// (docs/performance.md, "Measurements behind design choices").
 #ifndef TRANSMOMO_RENDER_PNG_H_
 #define TRANSMOMO_RENDER_PNG_H_
 

@@ -3,8 +3,8 @@
 // glibc hands blocks above its mmap threshold back to the kernel on free and trims the heap's
 // top, so every step page-faults most of its activations in again. Three glibc tunables keep
 // freed blocks in the heap for the next step instead: MALLOC_MMAP_THRESHOLD_ (1 GB),
-// MALLOC_TRIM_THRESHOLD_ (1 GB), MALLOC_TOP_PAD_ (256 MB). Measured on BM_TrainStep: 507-578 ->
-// 428-439 ms in A/B runs (docs/performance.md). glibc reads them when the process starts; the
+// MALLOC_TRIM_THRESHOLD_ (1 GB), MALLOC_TOP_PAD_ (256 MB); their gain on BM_TrainStep is in
+// docs/performance.md ("The heap"). glibc reads them when the process starts; the
 // same values set later with mallopt() gave only about half the gain, so a training binary
 // re-executes itself once with them set. The cost: the process keeps its peak heap. Not for the
 // server (small allocations; its soak test measures memory with glibc's defaults).

@@ -5,8 +5,8 @@
 //   - TryRunInline runs a task at once on the calling thread (one of gRPC's callback threads)
 //     when capacity is free, nothing is queued and fewer than `max_inline` tasks already run
 //     inline. A lightly loaded server so answers a call on the thread that received it: a
-//     hand-off to another thread costs more than a whole T = 64 retarget on this VM (measured:
-//     0.2-0.3 ms of CPU and 0.25 ms of latency per call, docs/performance.md).
+//     hand-off to another thread can cost more than a whole T = 64 retarget
+//     (docs/performance.md, "Measurements behind design choices").
 //   - Otherwise Submit queues it for `capacity` worker threads. max_inline = 1 keeps gRPC's
 //     other callback thread free to take new calls and admit, queue or refuse them while one
 //     computes.

@@ -111,7 +111,7 @@ absl::Status CheckMotion(const v1::MotionCode& m, absl::string_view field,
     return Invalid(absl::StrCat(field, ".length"),
                    absl::StrCat("must be >= 3 (24 frames), got ", m.length()));
   }
-  if (m.length() > (limits.max_frames + 7) / 8 + 3) {
+  if (m.length() > (limits.max_frames + kTemporalDownsampling - 1) / kTemporalDownsampling + 3) {
     return Invalid(absl::StrCat(field, ".length"),
                    absl::StrCat(m.length(), " steps is more than the server's limit of ",
                                 limits.max_frames, " frames (--max_frames)"));
