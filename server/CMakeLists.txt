@@ -29,6 +29,7 @@ add_library(transmomo_profile_store STATIC
   store/profile_codec.cc
   store/profile_store.cc
   store/redis_profile_store.cc
+  store/redis_spec.cc
   store/sqlite_legacy_table.cc
   store/sqlite_profile_store.cc
 )
@@ -57,7 +58,7 @@ target_link_libraries(transmomo_api_keys PUBLIC absl::status absl::statusor absl
   PRIVATE OpenSSL::Crypto)
 target_compile_options(transmomo_api_keys PRIVATE ${TRANSMOMO_WARNINGS})
 
-add_library(transmomo_engine STATIC engine/engine.cc)
+add_library(transmomo_engine STATIC engine/engine.cc engine/engine_prepare.cc)
 target_include_directories(transmomo_engine PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(transmomo_engine PUBLIC absl::status absl::statusor absl::time
   absl::synchronization PRIVATE transmomo_model)

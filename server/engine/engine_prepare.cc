@@ -1,0 +1,65 @@
+// Engine::Prepare: a clip's keypoints cleaned for the network (model/keypoint_preparation.h,
+// whose header includes torch; no tensor operations run); see engine.h.
+#include <algorithm>
+#include <utility>
+
+#include "model/keypoint_preparation.h"
+#include "model/track_repair.h"
+#include "server/engine/engine.h"
+
+namespace transmomo::server {
+
+namespace {
+
+// Exchanges left and right hands (arms) and feet (legs) in the frames where the cleaning undid
+// a swap of the body's, so that they stay with their wrists and ankles.
+void FollowExchanges(const std::vector<uint8_t>& exchanged, formats::BodyParts* parts) {
+  constexpr int64_t kHand = formats::kHandPoints * 3, kFoot = formats::kFootPoints * 3;
+  for (size_t f = 0; f < exchanged.size(); ++f) {
+    if ((exchanged[f] & kArmsExchanged) && !parts->hand_left.empty() &&
+        !parts->hand_right.empty()) {
+      std::swap_ranges(parts->hand_left.begin() + f * kHand,
+                       parts->hand_left.begin() + (f + 1) * kHand,
+                       parts->hand_right.begin() + f * kHand);
+    }
+    if ((exchanged[f] & kLegsExchanged) && !parts->feet.empty()) {
+      auto foot = parts->feet.begin() + f * kFoot;  // 0-2 the left foot, 3-5 the right
+      std::swap_ranges(foot, foot + kFoot / 2, foot + kFoot / 2);
+    }
+  }
+}
+
+}  // namespace
+
+absl::StatusOr<PreparedClip> Engine::Prepare(const Clip& clip, const Cleaning& cleaning) const {
+  Keypoints2d in;
+  in.frames = clip.frames;
+  in.xy = clip.xy;
+  in.confidence = clip.confidence;
+  PrepareOptions options = ServingPrepareOptions();
+  if (cleaning.mode == Cleaning::Mode::kOff) {
+    options.cleanup = PrepareOptions::Cleanup::kFillOnly;
+  } else if (cleaning.mode == Cleaning::Mode::kGaussian) {
+    options.repair.lambda = 0;  // repairs and gaps only; the Gaussian smooths
+    options.smoothing_sigma = cleaning.sigma;
+  }
+  options.min_body_height = kMinBodyHeightFraction * std::max(clip.width, clip.height);
+  // Plain loops, no tensor operations; `in`'s coordinates become the result's.
+  auto prepared = PrepareKeypointRows(std::move(in), options);
+  if (!prepared.ok()) return prepared.status();
+  PreparedClip out;
+  out.frames = clip.frames;
+  out.xy = std::move(prepared->xy);
+  out.cleaning.cleaning = cleaning;
+  out.cleaning.filled_points = prepared->filled_points;
+  out.cleaning.outliers_dropped = prepared->outliers_dropped;
+  out.cleaning.swaps_undone = prepared->swaps_undone;
+  out.width = clip.width;
+  out.height = clip.height;
+  out.fps = clip.fps;
+  out.parts = clip.parts;
+  FollowExchanges(prepared->exchanged, &out.parts);
+  return out;
+}
+
+}  // namespace transmomo::server
