@@ -36,6 +36,7 @@
 
 #include "absl/flags/flag.h"
 #include "absl/flags/usage.h"
+#include "absl/status/statusor.h"
 #include "absl/strings/str_cat.h"
 #include "absl/synchronization/mutex.h"
 #include "common/program_usage.h"
@@ -98,33 +99,40 @@ ABSL_FLAG(std::string, metrics_address, "0.0.0.0",
           "address the metrics port binds: IPv4 (0.0.0.0: every interface, 127.0.0.1: this "
           "host) or IPv6 ([::] or ::)");
 
-int main(int argc, char** argv) {
-  // Debian builds Abseil without NDEBUG, so every absl::Mutex lock (gRPC takes many per call)
-  // would run the deadlock detector's graph bookkeeping: measured at about 7 % of the server's
-  // CPU under 16 callers.
-  absl::SetMutexDeadlockDetectionMode(absl::OnDeadlockCycle::kIgnore);
-  transmomo::ParseProgramFlags(
-      argc, argv,
-      "transmomo-server --listen HOST:PORT --model FILE "
-      "--store sqlite:PATH|redis:HOST:PORT|memory (--api-keys FILE | --insecure-no-auth) "
-      "[--tls-cert PEM --tls-key PEM [--tls-client-ca PEM]] [--metrics_port N]");
-  const std::string log_level = absl::GetFlag(FLAGS_log_level);
-  const spdlog::level::level_enum level = spdlog::level::from_str(log_level);
-  if (level == spdlog::level::off && log_level != "off") {  // from_str's answer to unknown names
-    spdlog::error("--log_level \"{}\" is not one of trace, debug, info, warn, error, critical, off",
-                  log_level);
-    return 2;
+namespace {
+
+using transmomo::server::ServerOptions;
+
+absl::Status Invalid(absl::string_view message) { return absl::InvalidArgumentError(message); }
+
+// The spdlog level that --log_level names.
+absl::StatusOr<spdlog::level::level_enum> LogLevelFromFlag() {
+  const std::string name = absl::GetFlag(FLAGS_log_level);
+  const spdlog::level::level_enum level = spdlog::level::from_str(name);
+  if (level == spdlog::level::off && name != "off") {  // from_str's answer to unknown names
+    return Invalid(absl::StrCat("--log_level \"", name,
+                                "\" is not one of trace, debug, info, warn, error, critical, off"));
   }
-  spdlog::set_level(level);
+  return level;
+}
 
-  // Block the stop signals in every thread; the main thread waits for them with sigwait.
-  sigset_t stop_signals;
-  sigemptyset(&stop_signals);
-  sigaddset(&stop_signals, SIGTERM);
-  sigaddset(&stop_signals, SIGINT);
-  pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);
+// HOST:PORT of the metrics endpoint ("" for port 0: none), IPv6 hosts in brackets.
+absl::StatusOr<std::string> MetricsListenFromFlags() {
+  const int port = absl::GetFlag(FLAGS_metrics_port);
+  if (port < 0 || port > 65535)
+    return Invalid("--metrics_port must be in [0, 65535] (0 = no metrics)");
+  if (port == 0) return std::string();
+  std::string address = absl::GetFlag(FLAGS_metrics_address);
+  if (address.find(':') != std::string::npos && address.front() != '[') {
+    address = absl::StrCat("[", address, "]");
+  }
+  return absl::StrCat(address, ":", port);
+}
 
-  transmomo::server::ServerOptions options;
+// The server's options from its flags (and $TRANSMOMO_MODEL), checked and resolved for this
+// machine (ResolveServerOptions); INVALID_ARGUMENT naming the flag otherwise.
+absl::StatusOr<ServerOptions> OptionsFromFlags() {
+  ServerOptions options;
   options.listen = absl::GetFlag(FLAGS_listen);
   options.model_path = absl::GetFlag(FLAGS_model);
   if (options.model_path.empty()) {
@@ -136,77 +144,41 @@ int main(int argc, char** argv) {
   if (const int64_t ttl_ms = absl::GetFlag(FLAGS_profile_cache_ttl_ms); ttl_ms >= 0) {
     options.profile_cache_ttl = absl::Milliseconds(ttl_ms);
   } else if (ttl_ms != -1) {
-    spdlog::error("--profile_cache_ttl_ms must be >= 0, or -1 for the store's default");
-    return 2;
+    return Invalid("--profile_cache_ttl_ms must be >= 0, or -1 for the store's default");
   }
-  const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   options.engine.threads_per_slot = absl::GetFlag(FLAGS_threads_per_slot);
   options.engine.slots = absl::GetFlag(FLAGS_slots);
-  if (options.engine.threads_per_slot < 1) {
-    spdlog::error("--threads_per_slot must be >= 1");
-    return 2;
-  }
-  if (options.engine.slots == 0) {
-    options.engine.slots = std::max(1, cores / options.engine.threads_per_slot);
-  }
-  if (options.engine.slots < 1 || options.engine.slots * options.engine.threads_per_slot > cores) {
-    spdlog::error("--slots {} x --threads_per_slot {} must be >= 1 and <= the {} cores",
-                  options.engine.slots, options.engine.threads_per_slot, cores);
-    return 2;
-  }
   options.engine.max_queued_calls = absl::GetFlag(FLAGS_max_queued_calls);
-  if (options.engine.max_queued_calls < -1) {
-    spdlog::error("--max_queued_calls must be >= -1");
-    return 2;
-  }
   options.limits.max_frames = absl::GetFlag(FLAGS_max_frames);
+  options.limits.max_deadline_ms = absl::GetFlag(FLAGS_max_deadline_ms);
+  options.limits.max_concurrent_renders = absl::GetFlag(FLAGS_max_concurrent_renders);
   options.max_message_bytes = absl::GetFlag(FLAGS_max_message_bytes);
   options.warmup_iterations = absl::GetFlag(FLAGS_warmup);
   options.min_pollers = absl::GetFlag(FLAGS_min_pollers);
   options.max_pollers = absl::GetFlag(FLAGS_max_pollers);
-  if (options.min_pollers < 1 || options.max_pollers < options.min_pollers) {
-    spdlog::error("--min_pollers must be >= 1 and --max_pollers >= --min_pollers");
-    return 2;
+  const double lame_duck = absl::GetFlag(FLAGS_lame_duck_seconds);
+  const double drain = absl::GetFlag(FLAGS_drain_seconds);
+  if (!(lame_duck >= 0) || !(drain >= 0)) {  // NaN too
+    return Invalid("--lame_duck_seconds and --drain_seconds must be >= 0 seconds");
   }
-  if (options.limits.max_frames < 1 || options.max_message_bytes < 1024) {
-    spdlog::error("--max_frames must be >= 1 and --max_message_bytes >= 1024");
-    return 2;
-  }
-  options.limits.max_deadline_ms = absl::GetFlag(FLAGS_max_deadline_ms);
-  options.limits.max_concurrent_renders = absl::GetFlag(FLAGS_max_concurrent_renders);
-  if (options.limits.max_concurrent_renders == 0)
-    options.limits.max_concurrent_renders = 16 * cores;
-  if (options.limits.max_deadline_ms < 1 || options.limits.max_concurrent_renders < 1) {
-    spdlog::error("--max_deadline_ms and --max_concurrent_renders must be >= 1");
-    return 2;
-  }
-  const int metrics_port = absl::GetFlag(FLAGS_metrics_port);
-  if (!(absl::GetFlag(FLAGS_lame_duck_seconds) >= 0) ||
-      !(absl::GetFlag(FLAGS_drain_seconds) >= 0)) {
-    spdlog::error("--lame_duck_seconds and --drain_seconds must be >= 0 seconds");
-    return 2;
-  }
-  if (metrics_port < 0 || metrics_port > 65535) {
-    spdlog::error("--metrics_port must be in [0, 65535] (0 = no metrics)");
-    return 2;
-  }
-  if (metrics_port != 0) {
-    std::string address = absl::GetFlag(FLAGS_metrics_address);
-    if (address.find(':') != std::string::npos && address.front() != '[') {
-      address = absl::StrCat("[", address, "]");  // IPv6
-    }
-    options.metrics_listen = absl::StrCat(address, ":", metrics_port);
-  }
+  options.lame_duck = absl::Seconds(lame_duck);
+  options.drain = absl::Seconds(drain);
+  auto metrics = MetricsListenFromFlags();
+  if (!metrics.ok()) return metrics.status();
+  options.metrics_listen = *std::move(metrics);
+  const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  if (auto s = transmomo::server::ResolveServerOptions(cores, &options); !s.ok()) return s;
   transmomo::server::SecurityFlags security;
   security.api_keys_file = absl::GetFlag(FLAGS_api_keys);
   security.insecure_no_auth = absl::GetFlag(FLAGS_insecure_no_auth);
   security.tls_cert_file = absl::GetFlag(FLAGS_tls_cert);
   security.tls_key_file = absl::GetFlag(FLAGS_tls_key);
   security.tls_client_ca_file = absl::GetFlag(FLAGS_tls_client_ca);
-  if (auto s = transmomo::server::ApplySecurityFlags(security, &options); !s.ok()) {
-    spdlog::error("{}", std::string(s.message()));
-    return 2;
-  }
+  if (auto s = transmomo::server::ApplySecurityFlags(security, &options); !s.ok()) return s;
+  return options;
+}
+
+void WarnAboutSecurity(const ServerOptions& options) {
   if (options.api_keys == nullptr) {
     spdlog::warn(
         "AUTHENTICATION IS OFF (--insecure-no-auth): every caller can read and change every "
@@ -216,8 +188,40 @@ int main(int argc, char** argv) {
         "API keys travel in plain text without --tls-cert and --tls-key: anyone on the network "
         "path can read them");
   }
+}
 
-  auto server = transmomo::server::TransmomoServer::Start(options);
+}  // namespace
+
+int main(int argc, char** argv) {
+  // Debian builds Abseil without NDEBUG, so every absl::Mutex lock (gRPC takes many per call)
+  // would run the deadlock detector's graph bookkeeping (docs/performance.md).
+  absl::SetMutexDeadlockDetectionMode(absl::OnDeadlockCycle::kIgnore);
+  transmomo::ParseProgramFlags(
+      argc, argv,
+      "transmomo-server --listen HOST:PORT --model FILE "
+      "--store sqlite:PATH|redis:HOST:PORT|memory (--api-keys FILE | --insecure-no-auth) "
+      "[--tls-cert PEM --tls-key PEM [--tls-client-ca PEM]] [--metrics_port N]");
+  auto level = LogLevelFromFlag();
+  if (!level.ok()) {
+    spdlog::error("{}", std::string(level.status().message()));
+    return 2;
+  }
+  spdlog::set_level(*level);
+
+  // Block the stop signals in every thread; the main thread waits for them with sigwait.
+  sigset_t stop_signals;
+  sigemptyset(&stop_signals);
+  sigaddset(&stop_signals, SIGTERM);
+  sigaddset(&stop_signals, SIGINT);
+  pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);
+
+  auto options = OptionsFromFlags();
+  if (!options.ok()) {
+    spdlog::error("{}", std::string(options.status().message()));
+    return 2;
+  }
+  WarnAboutSecurity(*options);
+  auto server = transmomo::server::TransmomoServer::Start(*options);
   if (!server.ok()) {
     spdlog::error("{}", server.status().ToString());
     return 1;
@@ -225,7 +229,6 @@ int main(int argc, char** argv) {
   int sig = 0;
   sigwait(&stop_signals, &sig);
   spdlog::info("received {}", sig == SIGTERM ? "SIGTERM" : "SIGINT");
-  (*server)->Shutdown(absl::Seconds(absl::GetFlag(FLAGS_drain_seconds)),
-                      absl::Seconds(absl::GetFlag(FLAGS_lame_duck_seconds)));
+  (*server)->Shutdown(options->drain, options->lame_duck);
   return 0;
 }

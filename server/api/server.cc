@@ -7,6 +7,7 @@
 #include <grpcpp/server_builder.h>
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <chrono>
 #include <string>
 #include <utility>
@@ -48,6 +49,32 @@ absl::StatusOr<std::shared_ptr<grpc::ServerCredentials>> ListenCredentials(const
 }
 
 }  // namespace
+
+absl::Status ResolveServerOptions(int cores, ServerOptions* o) {
+  auto invalid = [](auto... parts) { return absl::InvalidArgumentError(absl::StrCat(parts...)); };
+  EngineOptions& e = o->engine;
+  if (e.threads_per_slot < 1) return invalid("--threads_per_slot must be >= 1");
+  if (e.slots == 0) e.slots = std::max(1, cores / e.threads_per_slot);
+  if (e.slots < 1 || e.slots * e.threads_per_slot > cores) {
+    return invalid("--slots ", e.slots, " x --threads_per_slot ", e.threads_per_slot,
+                   " must be >= 1 and <= the ", cores, " cores");
+  }
+  if (e.max_queued_calls < -1) return invalid("--max_queued_calls must be >= -1");
+  if (o->min_pollers < 1 || o->max_pollers < o->min_pollers) {
+    return invalid("--min_pollers must be >= 1 and --max_pollers >= --min_pollers");
+  }
+  if (o->limits.max_frames < 1 || o->max_message_bytes < 1024) {
+    return invalid("--max_frames must be >= 1 and --max_message_bytes >= 1024");
+  }
+  if (o->limits.max_concurrent_renders == 0) o->limits.max_concurrent_renders = 16 * cores;
+  if (o->limits.max_deadline_ms < 1 || o->limits.max_concurrent_renders < 1) {
+    return invalid("--max_deadline_ms and --max_concurrent_renders must be >= 1");
+  }
+  if (o->lame_duck < absl::ZeroDuration() || o->drain < absl::ZeroDuration()) {
+    return invalid("--lame_duck_seconds and --drain_seconds must be >= 0 seconds");
+  }
+  return absl::OkStatus();
+}
 
 absl::StatusOr<std::unique_ptr<TransmomoServer>> TransmomoServer::Start(
     const ServerOptions& options) {

@@ -67,7 +67,19 @@ struct ServerOptions {
   // IPV4:PORT or [IPV6]:PORT of the HTTP /metrics endpoint (port 0 picks a free port; see
   // metrics_exposer.h); empty: no metrics.
   std::string metrics_listen;
+  // On a stop signal: how long to keep serving after NOT_SERVING, then how long in-flight calls
+  // may finish (TransmomoServer::Shutdown).
+  absl::Duration lame_duck = absl::Seconds(1);
+  absl::Duration drain = absl::Seconds(10);
 };
+
+// `options` with the defaults that depend on the machine resolved for `cores` cores (0 slots:
+// cores / threads_per_slot; 0 concurrent renders: 16 x cores), then checked: INVALID_ARGUMENT
+// naming transmomo-server's flag for a value out of range (threads_per_slot < 1; slots x
+// threads_per_slot over the cores; max_queued_calls < -1; pollers; max_frames < 1;
+// max_message_bytes < 1024; max_deadline_ms or max_concurrent_renders < 1; a negative
+// lame-duck or drain time).
+absl::Status ResolveServerOptions(int cores, ServerOptions* options);
 
 class TransmomoServer {
  public:

@@ -28,6 +28,7 @@ add_executable(service_tests
   model_upgrade_test.cc
   redis_test_server.cc
   restart_test.cc
+  server_options_test.cc
   service_rpc_test.cc
   store_test.cc
   streaming_test.cc
