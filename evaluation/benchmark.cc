@@ -254,255 +254,326 @@ struct ClipInputs {
 
 }  // namespace
 
-BenchmarkResult RunBenchmark(const std::vector<BenchmarkMotion>& motions,
-                             const Retargeter* retargeter, const BenchmarkOptions& options) {
-  const int nc = static_cast<int>(motions[0].views.size());
-  const int nm = static_cast<int>(motions.size());
-  // All (c1, c2, i, j) with c1 != c2, sampled down to max_pairs.
+namespace {
+
+using Scored = std::vector<std::tuple<std::string, torch::Tensor, torch::Tensor>>;
+using CodeCache = std::map<std::pair<int, int>, EncodedSequence>;
+
+// Every (c1, c2, i, j) with c1 != c2: the motion of motion i on character c1 onto the body of
+// character c2 (in motion j), sampled down to `max_pairs` with `seed`, in order.
+std::vector<std::array<int, 4>> BenchmarkPairs(int characters, int motions, int64_t max_pairs,
+                                               uint64_t seed) {
   std::vector<std::array<int, 4>> pairs;
-  for (int c1 = 0; c1 < nc; ++c1)
-    for (int c2 = 0; c2 < nc; ++c2)
+  for (int c1 = 0; c1 < characters; ++c1)
+    for (int c2 = 0; c2 < characters; ++c2)
       if (c1 != c2)
-        for (int i = 0; i < nm; ++i)
-          for (int j = 0; j < nm; ++j) pairs.push_back({c1, c2, i, j});
-  std::mt19937_64 rng(options.seed);
-  if (static_cast<int64_t>(pairs.size()) > options.max_pairs) {
+        for (int i = 0; i < motions; ++i)
+          for (int j = 0; j < motions; ++j) pairs.push_back({c1, c2, i, j});
+  std::mt19937_64 rng(seed);
+  if (static_cast<int64_t>(pairs.size()) > max_pairs) {
     std::shuffle(pairs.begin(), pairs.end(), rng);
-    pairs.resize(options.max_pairs);
+    pairs.resize(max_pairs);
     std::sort(pairs.begin(), pairs.end());
   }
-  const bool novel = options.protocol == Protocol::kNovelView;
-  const bool still = options.protocol == Protocol::kReferenceStill;
-  const bool target_view = options.protocol == Protocol::kTargetView || novel;
-  BenchmarkResult result;
+  return pairs;
+}
+
+// One pair as the methods see it.
+struct PairView {
+  int c1, c2, i, j;
+  const torch::Tensor* source;  // the learned methods' clips, [T, 15, 2]
+  const torch::Tensor* target;
+  const ClipInputs::Rules* source_rules;
+  const ClipInputs::Rules* target_rules;
+  const NetworkRate* source_rate;
+  const EncodedSequence* src = nullptr;  // codes, with a model
+  const EncodedSequence* tgt = nullptr;
+  int truth_body = 0;  // the motion whose c2 body the truth has
+  // A network-rate result of the source back at the source's frames.
+  torch::Tensor Back(const torch::Tensor& x) const { return source_rate->FromNetwork(x); }
+};
+
+// One benchmark run: the clips as the methods see them and the codes, each made on first use,
+// the pairs scored into the result.
+class BenchmarkRun {
+ public:
+  BenchmarkRun(const std::vector<BenchmarkMotion>& motions, const Retargeter* retargeter,
+               const BenchmarkOptions& options)
+      : motions_(motions),
+        retargeter_(retargeter),
+        o_(options),
+        novel_(options.protocol == Protocol::kNovelView),
+        still_(options.protocol == Protocol::kReferenceStill),
+        target_view_(options.protocol == Protocol::kTargetView || novel_),
+        lifted_(retargeter != nullptr),
+        diagnose_(lifted_ && options.diagnostics && !target_view_ && !still_) {}
+
+  BenchmarkResult Run() {
+    torch::InferenceMode guard;
+    const int nc = static_cast<int>(motions_[0].views.size());
+    const int nm = static_cast<int>(motions_.size());
+    for (const auto& [c1, c2, i, j] : BenchmarkPairs(nc, nm, o_.max_pairs, o_.seed)) {
+      ScorePair(c1, c2, i, j);
+    }
+    if (result_.pairs > 0) result_.truth_limb_cv /= static_cast<double>(result_.pairs);
+    AddLengthErrors();
+    return std::move(result_);
+  }
+
+ private:
+  static constexpr double kDeg = 3.14159265358979323846 / 180.0;
+
   // Clips as the methods see them, per (character, motion, as a still), made on first use from
   // the detector's output (noisy or clean; a still: its best-seen frame).
-  std::map<std::tuple<int, int, bool>, ClipInputs> inputs_cache;
-  auto inputs_of = [&](int c, int m, bool as_still) -> const ClipInputs& {
+  const ClipInputs& InputsOf(int c, int m, bool as_still) {
     auto key = std::make_tuple(c, m, as_still);
-    auto it = inputs_cache.find(key);
-    if (it != inputs_cache.end()) return it->second;
-    const uint64_t seed = options.seed * 7919ull + static_cast<uint64_t>(c) * 104729ull +
+    auto it = inputs_.find(key);
+    if (it != inputs_.end()) return it->second;
+    const uint64_t seed = o_.seed * 7919ull + static_cast<uint64_t>(c) * 104729ull +
                           static_cast<uint64_t>(m) * 15485863ull;
-    Keypoints2d clip = Observed(motions[m].views[c], motions[m].heights[c], options.input_noise,
-                                seed, motions[m].fps);
+    Keypoints2d clip = Observed(motions_[m].views[c], motions_[m].heights[c], o_.input_noise, seed,
+                                motions_[m].fps);
     if (as_still) {
-      const int64_t f =
-          WellSeenFrame(clip, StillFrameIndex(options.still_frame, clip.frames, options.seed, m),
-                        options.rule_min_confidence);
+      const int64_t f = WellSeenFrame(
+          clip, StillFrameIndex(o_.still_frame, clip.frames, o_.seed, m), o_.rule_min_confidence);
       clip = OneFrame(clip, f);
     }
     ClipInputs in;
-    if (auto prepared = PrepareKeypoints(clip, options.prepare); prepared.ok()) {
+    if (auto prepared = PrepareKeypoints(clip, o_.prepare); prepared.ok()) {
       in.learned = std::move(prepared->joints);
-      result.filled_points += prepared->filled_points;
-      result.outliers_dropped += prepared->outliers_dropped;
-      result.swaps_undone += prepared->swaps_undone;
-      ++result.prepared_clips;
-    } else if (result.refusals.size() < 5) {
-      result.refusals.push_back(
-          absl::StrCat(motions[m].name, " on character ", c, ": ", prepared.status().message()));
+      result_.filled_points += prepared->filled_points;
+      result_.outliers_dropped += prepared->outliers_dropped;
+      result_.swaps_undone += prepared->swaps_undone;
+      ++result_.prepared_clips;
+    } else if (result_.refusals.size() < 5) {
+      result_.refusals.push_back(
+          absl::StrCat(motions_[m].name, " on character ", c, ": ", prepared.status().message()));
     }
     PrepareOptions fill;
-    fill.min_confidence = options.rule_min_confidence;
+    fill.min_confidence = o_.rule_min_confidence;
     if (auto filled = PrepareKeypoints(clip, fill); filled.ok()) {
       ClipInputs::Rules r;
       r.raw = std::move(filled->joints);
       r.savitzky_golay = SavitzkyGolay(r.raw);
       OneEuroOptions euro;
-      euro.fps = motions[m].fps;
-      r.one_euro = OneEuro(r.raw, motions[m].heights[c], euro);
+      euro.fps = motions_[m].fps;
+      r.one_euro = OneEuro(r.raw, motions_[m].heights[c], euro);
       in.rules = std::move(r);
     }
-    return inputs_cache.emplace(key, std::move(in)).first->second;
-  };
-  // Codes are computed once per (character, motion).
-  std::map<std::pair<int, int>, EncodedSequence> sources, targets;
-  // The lifted methods need the limb lengths and lift geometry of sources and targets.
-  const bool lifted = retargeter != nullptr;
-  // The codes of `joints` (at the network rate) under `key`, encoded on first use.
-  auto encoded = [&](std::map<std::pair<int, int>, EncodedSequence>* cache, std::pair<int, int> key,
-                     const NetworkRate& rate,
-                     const torch::Tensor& joints) -> const EncodedSequence& {
+    return inputs_.emplace(key, std::move(in)).first->second;
+  }
+
+  // The codes of `joints` (at the network rate) under `key`, encoded on first use; the lifted
+  // methods need the limb lengths and lift geometry of sources and targets.
+  const EncodedSequence& Encoded(CodeCache* cache, std::pair<int, int> key, const NetworkRate& rate,
+                                 const torch::Tensor& joints) {
     auto it = cache->find(key);
     if (it == cache->end()) {
-      it = cache->emplace(key, retargeter->Encode(rate.ToNetwork(joints), true, lifted)).first;
+      it = cache->emplace(key, retargeter_->Encode(rate.ToNetwork(joints), true, lifted_)).first;
     }
     return it->second;
-  };
-  const bool diagnose = lifted && options.diagnostics && !target_view && !still;
-  torch::InferenceMode guard;
-  const double kDeg = 3.14159265358979323846 / 180.0;
-  for (const auto& [c1, c2, i, j] : pairs) {
-    const ClipInputs& source_in = inputs_of(c1, i, false);
-    const ClipInputs& target_in = inputs_of(c2, j, still);
+  }
+
+  void ScorePair(int c1, int c2, int i, int j) {
+    const ClipInputs& source_in = InputsOf(c1, i, false);
+    const ClipInputs& target_in = InputsOf(c2, j, still_);
     if (!source_in.learned || !target_in.learned || !source_in.rules || !target_in.rules) {
-      ++result.refused_pairs;
-      continue;
+      ++result_.refused_pairs;
+      return;
     }
-    ++result.pairs;
-    // The learned methods' view of the pair; the rules' is source_rules / target_rules.
-    const torch::Tensor& source = *source_in.learned;
-    const torch::Tensor& target = *target_in.learned;
-    const ClipInputs::Rules* source_rules = &*source_in.rules;
-    const ClipInputs::Rules* target_rules = &*target_in.rules;
-    const bool on_target_body = options.truth_on_target_body;
-    const int truth_body = on_target_body ? j : i;  // the motion whose c2 body the truth has
-    const double height = motions[truth_body].heights[c2];
-    // Slow clips go through the network at its training rate (network_rate.h); `back` returns
-    // a network-rate result of the source to the source's frames.
-    const NetworkRate source_rate(source.size(0), motions[i].fps, options.min_native_fps);
-    const NetworkRate target_rate(target.size(0), motions[j].fps, options.min_native_fps);
-    auto back = [&](const torch::Tensor& x) { return source_rate.FromNetwork(x); };
-    // (name, prediction, truth) triples of this pair.
-    std::vector<std::tuple<std::string, torch::Tensor, torch::Tensor>> scored;
-    const EncodedSequence* src = nullptr;
-    const EncodedSequence* tgt = nullptr;
-    if (retargeter != nullptr) {
-      src = &encoded(&sources, {c1, i}, source_rate, source);
-      tgt = &encoded(&targets, {c2, j}, target_rate, target);
+    ++result_.pairs;
+    // Slow clips go through the network at its training rate (network_rate.h).
+    const NetworkRate source_rate(source_in.learned->size(0), motions_[i].fps, o_.min_native_fps);
+    const NetworkRate target_rate(target_in.learned->size(0), motions_[j].fps, o_.min_native_fps);
+    PairView p{c1,
+               c2,
+               i,
+               j,
+               &*source_in.learned,
+               &*target_in.learned,
+               &*source_in.rules,
+               &*target_in.rules,
+               &source_rate};
+    p.truth_body = o_.truth_on_target_body ? j : i;
+    if (retargeter_ != nullptr) {
+      p.src = &Encoded(&sources_, {c1, i}, source_rate, *p.source);
+      p.tgt = &Encoded(&targets_, {c2, j}, target_rate, *p.target);
     }
-    if (!novel) {
-      const auto truth = TruthFor(options.protocol, motions, c2, i, j, 0, on_target_body);
-      if (src != nullptr) {
-        const auto& view = target_view ? tgt->view : src->view;
-        scored.emplace_back("transmomo", back(retargeter->Retarget(*src, *tgt, view).joints2d),
-                            truth);
-      }
-      if (lifted) {
-        if (!target_view) {
-          scored.emplace_back(
-              "transmomo_lifted",
-              back(retargeter->RetargetLiftedLimbs(source_rate.ToNetwork(source), *src, *tgt)
-                       .joints2d),
-              truth);
-        }
-        // The service's default method: the source's 2D lifted with the network's depth.
-        const auto lifted3d = [&](double extra_yaw) {
-          return back(retargeter
-                          ->RetargetLifted3d(source_rate.ToNetwork(source), *src, *tgt, target_view,
-                                             extra_yaw)
-                          .joints2d);
-        };
-        scored.emplace_back("transmomo_lifted3d", lifted3d(0), truth);
-        if (target_view && options.diagnostics) {
-          // The lifted-3D retarget turned by the true view difference instead of the facings'.
-          const double turn = YawBetweenFacings(src->lift.facing, tgt->lift.facing);
-          const double true_turn = motions[i].yaw - motions[j].yaw;
-          scored.emplace_back("diag_lifted3d_true_turn", lifted3d(true_turn - turn), truth);
-        }
-      }
-      if (diagnose) {
-        // Which input of the lifted limb normalization carries its error: the decoded source
-        // (its 3D directions) with the target's true lengths, and the true source 3D with the
-        // decoded target lengths.
-        const double t_scale = tgt->placement.scale;
-        auto project = [](const torch::Tensor& j3) {
-          return torch::stack({j3.select(2, 0), j3.select(2, 2)}, 2);
-        };
-        auto with_lengths = [&](const torch::Tensor& j3, const torch::Tensor& lengths) {
-          return project(SetLimbLengths(j3.unsqueeze(0), lengths.unsqueeze(0)).squeeze(0));
-        };
-        auto true_lengths = MedianGroupLengths(motions[j].positions[c2].unsqueeze(0)).squeeze(0);
-        auto true_source = MedianGroupLengths(motions[i].positions[c1].unsqueeze(0)).squeeze(0);
-        scored.emplace_back(
-            "diag_true_ratio",
-            ScaleLimbs(motions[i].views[c1].unsqueeze(0),
-                       GroupToLimbFactors((true_lengths / true_source).unsqueeze(0)))
-                .squeeze(0),
-            truth);
-        scored.emplace_back("diag_decoded_source_true_lengths",
-                            back(with_lengths(src->lift.recon3d, true_lengths)), truth);
-        scored.emplace_back("diag_true_source_decoded_lengths",
-                            with_lengths(SourceIn3d(motions[i].positions[c1], motions[i].yaw),
-                                         tgt->limb_lengths * t_scale),
-                            truth);
-      }
-      const auto& rs = *source_rules;
-      const auto& rt = *target_rules;
-      scored.emplace_back("limb_norm", LimbNormalization(rs.raw, rt.raw), truth);
-      scored.emplace_back("limb_norm_sg", LimbNormalization(rs.savitzky_golay, rt.savitzky_golay),
-                          truth);
-      scored.emplace_back("limb_norm_euro", LimbNormalization(rs.one_euro, rt.one_euro), truth);
-      scored.emplace_back("edn_global", EdnGlobalNormalization(rs.raw, rt.raw), truth);
-      scored.emplace_back("identity", rs.raw, truth);
-      if (still) {
-        scored.emplace_back("musepose_rule", MusePoseAlign(rs.raw, rt.raw[0]), truth);
-        scored.emplace_back("unianimate_rule", UniAnimateAlign(rs.raw, rt.raw[0]), truth);
-        scored.emplace_back("musepose_rule_sg", MusePoseAlign(rs.savitzky_golay, rt.raw[0]), truth);
-        scored.emplace_back("unianimate_rule_sg", UniAnimateAlign(rs.savitzky_golay, rt.raw[0]),
-                            truth);
-      }
-      result.truth_limb_cv += LimbLengthVariation(truth);
-      if (target_view) {
-        scored.emplace_back(
-            "oracle_ln",
-            OracleLimbNormalization(motions[i].positions[c1], motions[truth_body].positions[c2],
-                                    motions[j].yaw),
-            truth);
-      }
+    Scored scored;
+    if (novel_) {
+      ScoreNovelViews(p, &scored);
     } else {
-      for (double deg : kNovelViewDegrees) {
-        const double yaw = motions[j].yaw + deg * kDeg;
-        const auto truth =
-            TruthFor(options.protocol, motions, c2, i, j, deg * kDeg, on_target_body);
-        const std::string suffix = absl::StrCat("@", static_cast<int>(deg));
-        if (src != nullptr) {
-          auto pred = back(retargeter->Retarget(*src, *tgt, tgt->view, deg * kDeg).joints2d);
-          scored.emplace_back("transmomo" + suffix, pred, truth);
-          scored.emplace_back("transmomo", pred, truth);
-          auto lifted3d = back(
-              retargeter
-                  ->RetargetLifted3d(source_rate.ToNetwork(source), *src, *tgt, true, deg * kDeg)
-                  .joints2d);
-          scored.emplace_back("transmomo_lifted3d" + suffix, lifted3d, truth);
-          scored.emplace_back("transmomo_lifted3d", lifted3d, truth);
-        }
-        auto oracle = OracleLimbNormalization(motions[i].positions[c1],
-                                              motions[truth_body].positions[c2], yaw);
-        scored.emplace_back("oracle_ln" + suffix, oracle, truth);
-        scored.emplace_back("oracle_ln", oracle, truth);
-        scored.emplace_back("limb_norm" + suffix,
-                            LimbNormalization(source_rules->raw, target_rules->raw), truth);
-        scored.emplace_back(
-            "limb_norm_sg" + suffix,
-            LimbNormalization(source_rules->savitzky_golay, target_rules->savitzky_golay), truth);
-      }
+      const auto truth = TruthFor(o_.protocol, motions_, c2, i, j, 0, o_.truth_on_target_body);
+      ScoreLearned(p, truth, &scored);
+      if (diagnose_) ScoreDiagnostics(p, truth, &scored);
+      ScoreRules(p, truth, &scored);
+      result_.truth_limb_cv += LimbLengthVariation(truth);
     }
+    Tally(scored, i, j, motions_[p.truth_body].heights[c2], motions_[p.truth_body].family);
+  }
+
+  // The network's methods in the source's or the target's view, or from a still.
+  void ScoreLearned(const PairView& p, const torch::Tensor& truth, Scored* scored) const {
+    if (p.src == nullptr) return;
+    const Retargeter& r = *retargeter_;
+    const auto& view = target_view_ ? p.tgt->view : p.src->view;
+    scored->emplace_back("transmomo", p.Back(r.Retarget(*p.src, *p.tgt, view).joints2d), truth);
+    if (!lifted_) return;
+    const torch::Tensor source = p.source_rate->ToNetwork(*p.source);
+    if (!target_view_) {
+      scored->emplace_back("transmomo_lifted",
+                           p.Back(r.RetargetLiftedLimbs(source, *p.src, *p.tgt).joints2d), truth);
+    }
+    // The service's default method: the source's 2D lifted with the network's depth.
+    const auto lifted3d = [&](double extra_yaw) {
+      return p.Back(r.RetargetLifted3d(source, *p.src, *p.tgt, target_view_, extra_yaw).joints2d);
+    };
+    scored->emplace_back("transmomo_lifted3d", lifted3d(0), truth);
+    if (target_view_ && o_.diagnostics) {
+      // The lifted-3D retarget turned by the true view difference instead of the facings'.
+      const double turn = YawBetweenFacings(p.src->lift.facing, p.tgt->lift.facing);
+      const double true_turn = motions_[p.i].yaw - motions_[p.j].yaw;
+      scored->emplace_back("diag_lifted3d_true_turn", lifted3d(true_turn - turn), truth);
+    }
+  }
+
+  // Which input of the lifted limb normalization carries its error: the decoded source (its 3D
+  // directions) with the target's true lengths, and the true source 3D with the decoded target
+  // lengths.
+  void ScoreDiagnostics(const PairView& p, const torch::Tensor& truth, Scored* scored) const {
+    const double t_scale = p.tgt->placement.scale;
+    auto project = [](const torch::Tensor& j3) {
+      return torch::stack({j3.select(2, 0), j3.select(2, 2)}, 2);
+    };
+    auto with_lengths = [&](const torch::Tensor& j3, const torch::Tensor& lengths) {
+      return project(SetLimbLengths(j3.unsqueeze(0), lengths.unsqueeze(0)).squeeze(0));
+    };
+    const BenchmarkMotion& mi = motions_[p.i];
+    auto true_lengths = MedianGroupLengths(motions_[p.j].positions[p.c2].unsqueeze(0)).squeeze(0);
+    auto true_source = MedianGroupLengths(mi.positions[p.c1].unsqueeze(0)).squeeze(0);
+    scored->emplace_back("diag_true_ratio",
+                         ScaleLimbs(mi.views[p.c1].unsqueeze(0),
+                                    GroupToLimbFactors((true_lengths / true_source).unsqueeze(0)))
+                             .squeeze(0),
+                         truth);
+    scored->emplace_back("diag_decoded_source_true_lengths",
+                         p.Back(with_lengths(p.src->lift.recon3d, true_lengths)), truth);
+    scored->emplace_back(
+        "diag_true_source_decoded_lengths",
+        with_lengths(SourceIn3d(mi.positions[p.c1], mi.yaw), p.tgt->limb_lengths * t_scale), truth);
+  }
+
+  // The per-limb rules (raw and filtered), the still rules and the oracle.
+  void ScoreRules(const PairView& p, const torch::Tensor& truth, Scored* scored) const {
+    const auto& rs = *p.source_rules;
+    const auto& rt = *p.target_rules;
+    scored->emplace_back("limb_norm", LimbNormalization(rs.raw, rt.raw), truth);
+    scored->emplace_back("limb_norm_sg", LimbNormalization(rs.savitzky_golay, rt.savitzky_golay),
+                         truth);
+    scored->emplace_back("limb_norm_euro", LimbNormalization(rs.one_euro, rt.one_euro), truth);
+    scored->emplace_back("edn_global", EdnGlobalNormalization(rs.raw, rt.raw), truth);
+    scored->emplace_back("identity", rs.raw, truth);
+    if (still_) {
+      scored->emplace_back("musepose_rule", MusePoseAlign(rs.raw, rt.raw[0]), truth);
+      scored->emplace_back("unianimate_rule", UniAnimateAlign(rs.raw, rt.raw[0]), truth);
+      scored->emplace_back("musepose_rule_sg", MusePoseAlign(rs.savitzky_golay, rt.raw[0]), truth);
+      scored->emplace_back("unianimate_rule_sg", UniAnimateAlign(rs.savitzky_golay, rt.raw[0]),
+                           truth);
+    }
+    if (target_view_) {
+      scored->emplace_back(
+          "oracle_ln",
+          OracleLimbNormalization(motions_[p.i].positions[p.c1],
+                                  motions_[p.truth_body].positions[p.c2], motions_[p.j].yaw),
+          truth);
+    }
+  }
+
+  // The novel-view protocol: every method at each of kNovelViewDegrees from the target's view,
+  // per angle ("NAME@DEG") and over all of them ("NAME").
+  void ScoreNovelViews(const PairView& p, Scored* scored) const {
+    for (double deg : kNovelViewDegrees) {
+      const double yaw = motions_[p.j].yaw + deg * kDeg;
+      const auto truth =
+          TruthFor(o_.protocol, motions_, p.c2, p.i, p.j, deg * kDeg, o_.truth_on_target_body);
+      const std::string suffix = absl::StrCat("@", static_cast<int>(deg));
+      if (p.src != nullptr) {
+        const Retargeter& r = *retargeter_;
+        auto pred = p.Back(r.Retarget(*p.src, *p.tgt, p.tgt->view, deg * kDeg).joints2d);
+        scored->emplace_back("transmomo" + suffix, pred, truth);
+        scored->emplace_back("transmomo", pred, truth);
+        auto lifted3d = p.Back(r.RetargetLifted3d(p.source_rate->ToNetwork(*p.source), *p.src,
+                                                  *p.tgt, true, deg * kDeg)
+                                   .joints2d);
+        scored->emplace_back("transmomo_lifted3d" + suffix, lifted3d, truth);
+        scored->emplace_back("transmomo_lifted3d", lifted3d, truth);
+      }
+      auto oracle = OracleLimbNormalization(motions_[p.i].positions[p.c1],
+                                            motions_[p.truth_body].positions[p.c2], yaw);
+      scored->emplace_back("oracle_ln" + suffix, oracle, truth);
+      scored->emplace_back("oracle_ln", oracle, truth);
+      scored->emplace_back("limb_norm" + suffix,
+                           LimbNormalization(p.source_rules->raw, p.target_rules->raw), truth);
+      scored->emplace_back(
+          "limb_norm_sg" + suffix,
+          LimbNormalization(p.source_rules->savitzky_golay, p.target_rules->savitzky_golay), truth);
+    }
+  }
+
+  // The errors of a pair's predictions, in the truth body's heights, into every group they
+  // count in.
+  void Tally(const Scored& scored, int i, int j, double height, const std::string& family) {
     for (const auto& [name, pred, truth] : scored) {
       if (name.rfind("diag_", 0) != 0 && name != "identity") {
         TORCH_CHECK(pred.sizes() == truth.sizes(), name, ": prediction and truth differ");
       }
       const ErrorSums e = HipAlignedErrors(pred, truth, height);
-      auto& r = result.methods[name];
+      auto& r = result_.methods[name];
       r.all.Add(e);
       (i == j ? r.same_motion : r.different_motion).Add(e);
-      r.by_family[motions[truth_body].family].Add(e);
+      r.by_family[family].Add(e);
     }
   }
-  if (result.pairs > 0) result.truth_limb_cv /= static_cast<double>(result.pairs);
-  for (const auto& [key, tgt] : targets) {
-    const auto& [c2, j] = key;
-    const auto& truth = motions[j].group_lengths[c2];
-    auto add = [&](const std::string& name, const torch::Tensor& estimate) {
-      auto& e = result.length_errors[name];
-      const auto errors = LengthErrors(estimate, truth);
-      const auto proportions = ProportionErrors(estimate, truth);
-      for (int g = 0; g < 8; ++g) {
-        e.sum[g] += errors[g];
-        e.proportions_sum[g] += proportions[g];
-      }
-      ++e.clips;
-    };
-    // In the clip's units: body heights times its placement's scale.
-    const double scale = tgt.placement.scale;
-    add("transmomo_floored", tgt.lift.lengths * scale);
-    add("transmomo_fused", tgt.lift.depth_lengths * scale);
-    add("transmomo_decoded", tgt.limb_lengths * scale);
-    const auto& rules = inputs_of(c2, j, still).rules;
-    add("limb_norm", MaxGroupLengths2d(rules->raw));
+
+  // The targets' per-group 3D length estimates against their truth (each target once).
+  void AddLengthErrors() {
+    for (const auto& [key, tgt] : targets_) {
+      const auto& [c2, j] = key;
+      const auto& truth = motions_[j].group_lengths[c2];
+      auto add = [&](const std::string& name, const torch::Tensor& estimate) {
+        auto& e = result_.length_errors[name];
+        const auto errors = LengthErrors(estimate, truth);
+        const auto proportions = ProportionErrors(estimate, truth);
+        for (int g = 0; g < 8; ++g) {
+          e.sum[g] += errors[g];
+          e.proportions_sum[g] += proportions[g];
+        }
+        ++e.clips;
+      };
+      // In the clip's units: body heights times its placement's scale.
+      const double scale = tgt.placement.scale;
+      add("transmomo_floored", tgt.lift.lengths * scale);
+      add("transmomo_fused", tgt.lift.depth_lengths * scale);
+      add("transmomo_decoded", tgt.limb_lengths * scale);
+      const auto& rules = InputsOf(c2, j, still_).rules;
+      add("limb_norm", MaxGroupLengths2d(rules->raw));
+    }
   }
-  return result;
+
+  const std::vector<BenchmarkMotion>& motions_;
+  const Retargeter* retargeter_;
+  const BenchmarkOptions& o_;
+  const bool novel_, still_, target_view_, lifted_, diagnose_;
+  BenchmarkResult result_;
+  std::map<std::tuple<int, int, bool>, ClipInputs> inputs_;
+  CodeCache sources_, targets_;
+};
+
+}  // namespace
+
+BenchmarkResult RunBenchmark(const std::vector<BenchmarkMotion>& motions,
+                             const Retargeter* retargeter, const BenchmarkOptions& options) {
+  return BenchmarkRun(motions, retargeter, options).Run();
 }
 
 }  // namespace transmomo
