@@ -182,36 +182,36 @@ void WriteCurve(const std::string& path, const BenchmarkResult& result) {
   WriteFileAtomically(path, std::string(png.begin(), png.end())).IgnoreError();
 }
 
-int Run() {
-  torch::set_num_threads(absl::GetFlag(FLAGS_threads));
-  if (absl::GetFlag(FLAGS_data).empty()) {
-    std::fprintf(stderr, "--data is required\n");
-    return 2;
-  }
+absl::Status Invalid(absl::string_view message) { return absl::InvalidArgumentError(message); }
+
+// The clips the benchmark plays: --data minus --exclude, the validation performers of the
+// training run's split (--split validation) or all of them.
+absl::StatusOr<std::vector<std::string>> BenchmarkClipPaths() {
+  if (absl::GetFlag(FLAGS_data).empty()) return Invalid("--data is required");
+  const std::string split = absl::GetFlag(FLAGS_split);
+  if (split != "validation" && split != "all") return Invalid("--split must be validation or all");
   CorpusReport report;
   auto clips = LoadMocapCorpus(absl::GetFlag(FLAGS_data), absl::GetFlag(FLAGS_exclude), &report);
-  if (!clips.ok()) {
-    std::fprintf(stderr, "%s\n", clips.status().ToString().c_str());
-    return 1;
-  }
+  if (!clips.ok()) return clips.status();
   std::vector<Clip3d> chosen = *clips;
-  if (absl::GetFlag(FLAGS_split) == "validation") {
+  if (split == "validation") {
     std::vector<Clip3d> train;
     chosen.clear();
     SplitByPerformer(*clips, absl::GetFlag(FLAGS_validation_fraction),
                      absl::GetFlag(FLAGS_split_seed), &train, &chosen);
-  } else if (absl::GetFlag(FLAGS_split) != "all") {
-    std::fprintf(stderr, "--split must be validation or all\n");
-    return 2;
   }
   std::vector<std::string> paths;
   for (const auto& c : chosen) paths.push_back(c.name);
-  std::vector<std::string> failures;
-  const uint64_t seed = absl::GetFlag(FLAGS_seed);
+  return paths;
+}
+
+// The characters of --characters (the real bodies of --skeletons and --bodies for
+// cmu-subjects), each motion played on each, at --fps.
+absl::StatusOr<std::vector<BenchmarkMotion>> BenchmarkMotionsFromFlags(
+    const std::vector<std::string>& paths, uint64_t seed) {
   const double fps = absl::GetFlag(FLAGS_fps);
   if (!(fps >= 1 && fps <= 480)) {
-    std::fprintf(stderr, "--fps must lie in [1, 480], got %g\n", fps);
-    return 2;
+    return Invalid(absl::StrFormat("--fps must lie in [1, 480], got %g", fps));
   }
   SubjectSetOptions subjects;
   subjects.folder = absl::GetFlag(FLAGS_skeletons).empty() ? DefaultSkeletonFolder()
@@ -222,111 +222,103 @@ int Run() {
   } else if (bodies == "all") {
     subjects.split = mocap::BodySplit::kAll;
   } else if (bodies != "validation") {
-    std::fprintf(stderr, "--bodies must be validation, train or all, got '%s'\n", bodies.c_str());
-    return 2;
+    return Invalid(absl::StrCat("--bodies must be validation, train or all, got '", bodies, "'"));
   }
   auto characters = CharacterSet(absl::GetFlag(FLAGS_characters), seed, subjects);
-  if (!characters.ok()) {
-    std::fprintf(stderr, "--characters: %s\n", characters.status().message().data());
-    return 2;
-  }
+  if (!characters.ok())
+    return Invalid(absl::StrCat("--characters: ", characters.status().message()));
+  std::vector<std::string> failures;
   auto motions = BuildBenchmark(paths, *characters, seed, &failures, fps);
   for (const auto& f : failures) std::fprintf(stderr, "skipped %s\n", f.c_str());
-  if (!motions.ok()) {
-    std::fprintf(stderr, "%s\n", motions.status().ToString().c_str());
-    return 1;
+  return motions;
+}
+
+// The model of --model (null with --baselines_only); *version its version, "none" without.
+absl::StatusOr<std::unique_ptr<Retargeter>> RetargeterFromFlags(std::string* version) {
+  *version = "none";
+  if (absl::GetFlag(FLAGS_baselines_only)) return std::unique_ptr<Retargeter>();
+  const std::string path =
+      absl::GetFlag(FLAGS_model).empty() ? DefaultModelPath() : absl::GetFlag(FLAGS_model);
+  auto model = LoadModel(path);
+  if (!model.ok()) return model.status();
+  *version = model->version();
+  RetargeterOptions ropts;
+  ropts.rigid_bones = absl::GetFlag(FLAGS_rigid_bones);
+  ropts.structure_window_frames = absl::GetFlag(FLAGS_structure_window);
+  return std::make_unique<Retargeter>(std::move(*model), ropts);
+}
+
+// --cleanup and its tuning: the front end the learned methods' inputs go through.
+absl::Status CleanupFromFlags(PrepareOptions* prepare) {
+  if (absl::GetFlag(FLAGS_cleanup) == "fill") {
+    prepare->cleanup = PrepareOptions::Cleanup::kFillOnly;
+  } else if (absl::GetFlag(FLAGS_cleanup) != "robust") {
+    return Invalid(
+        absl::StrCat("--cleanup must be robust or fill, got '", absl::GetFlag(FLAGS_cleanup), "'"));
   }
-  std::unique_ptr<Retargeter> retargeter;
-  std::string version = "none";
-  if (!absl::GetFlag(FLAGS_baselines_only)) {
-    const std::string path =
-        absl::GetFlag(FLAGS_model).empty() ? DefaultModelPath() : absl::GetFlag(FLAGS_model);
-    auto model = LoadModel(path);
-    if (!model.ok()) {
-      std::fprintf(stderr, "%s\n", model.status().ToString().c_str());
-      return 1;
-    }
-    version = model->version();
-    RetargeterOptions ropts;
-    ropts.rigid_bones = absl::GetFlag(FLAGS_rigid_bones);
-    ropts.structure_window_frames = absl::GetFlag(FLAGS_structure_window);
-    retargeter = std::make_unique<Retargeter>(std::move(*model), ropts);
+  prepare->repair.adaptive_gain = absl::GetFlag(FLAGS_cleanup_gain);
+  prepare->repair.drop_outliers = absl::GetFlag(FLAGS_cleanup_outliers);
+  prepare->repair.undo_swaps = absl::GetFlag(FLAGS_cleanup_swaps);
+  if (!(prepare->repair.adaptive_gain >= 0)) return Invalid("--cleanup_gain must be >= 0");
+  prepare->smoothing_sigma = absl::GetFlag(FLAGS_smoothing_sigma);
+  if (!(prepare->smoothing_sigma >= 0 && prepare->smoothing_sigma <= 10)) {
+    return Invalid("--smoothing_sigma must lie in [0, 10]");
   }
+  return absl::OkStatus();
+}
+
+absl::StatusOr<BenchmarkOptions> BenchmarkOptionsFromFlags(uint64_t seed) {
   BenchmarkOptions options;
   auto protocol = ParseProtocol(absl::GetFlag(FLAGS_protocol));
-  if (!protocol.ok()) {
-    std::fprintf(stderr, "%s\n", protocol.status().ToString().c_str());
-    return 2;
-  }
+  if (!protocol.ok()) return protocol.status();
   options.protocol = *protocol;
   options.max_pairs = absl::GetFlag(FLAGS_max_pairs);
   options.seed = seed;
   options.diagnostics = absl::GetFlag(FLAGS_diagnostics);
   options.min_native_fps = absl::GetFlag(FLAGS_min_native_fps);
-  if (absl::GetFlag(FLAGS_truth) != "target-body" &&
-      absl::GetFlag(FLAGS_truth) != "source-performer") {
-    std::fprintf(stderr, "--truth must be target-body or source-performer, got '%s'\n",
-                 absl::GetFlag(FLAGS_truth).c_str());
-    return 2;
+  const std::string truth = absl::GetFlag(FLAGS_truth);
+  if (truth != "target-body" && truth != "source-performer") {
+    return Invalid(
+        absl::StrCat("--truth must be target-body or source-performer, got '", truth, "'"));
   }
-  options.truth_on_target_body = absl::GetFlag(FLAGS_truth) == "target-body";
-  if (absl::GetFlag(FLAGS_still_frame) == "middle") {
+  options.truth_on_target_body = truth == "target-body";
+  const std::string still = absl::GetFlag(FLAGS_still_frame);
+  if (still == "middle") {
     options.still_frame = BenchmarkOptions::StillFrame::kMiddle;
-  } else if (absl::GetFlag(FLAGS_still_frame) == "random") {
+  } else if (still == "random") {
     options.still_frame = BenchmarkOptions::StillFrame::kRandom;
   } else {
-    std::fprintf(stderr, "--still_frame must be middle or random, got '%s'\n",
-                 absl::GetFlag(FLAGS_still_frame).c_str());
-    return 2;
+    return Invalid(absl::StrCat("--still_frame must be middle or random, got '", still, "'"));
   }
-  if (absl::GetFlag(FLAGS_input_noise) == "detector") {
+  const std::string noise = absl::GetFlag(FLAGS_input_noise);
+  if (noise == "detector") {
     options.input_noise = absl::GetFlag(FLAGS_noise_strength);
     if (!(options.input_noise > 0 && options.input_noise <= 10)) {
-      std::fprintf(stderr, "--noise_strength must lie in (0, 10], got %g\n", options.input_noise);
-      return 2;
+      return Invalid(
+          absl::StrFormat("--noise_strength must lie in (0, 10], got %g", options.input_noise));
     }
-  } else if (absl::GetFlag(FLAGS_input_noise) != "none") {
-    std::fprintf(stderr, "--input_noise must be none or detector, got '%s'\n",
-                 absl::GetFlag(FLAGS_input_noise).c_str());
-    return 2;
+  } else if (noise != "none") {
+    return Invalid(absl::StrCat("--input_noise must be none or detector, got '", noise, "'"));
   }
-  if (absl::GetFlag(FLAGS_cleanup) == "fill") {
-    options.prepare.cleanup = PrepareOptions::Cleanup::kFillOnly;
-  } else if (absl::GetFlag(FLAGS_cleanup) != "robust") {
-    std::fprintf(stderr, "--cleanup must be robust or fill, got '%s'\n",
-                 absl::GetFlag(FLAGS_cleanup).c_str());
-    return 2;
-  }
-  options.prepare.repair.adaptive_gain = absl::GetFlag(FLAGS_cleanup_gain);
-  options.prepare.repair.drop_outliers = absl::GetFlag(FLAGS_cleanup_outliers);
-  options.prepare.repair.undo_swaps = absl::GetFlag(FLAGS_cleanup_swaps);
-  if (!(options.prepare.repair.adaptive_gain >= 0)) {
-    std::fprintf(stderr, "--cleanup_gain must be >= 0\n");
-    return 2;
-  }
-  options.prepare.smoothing_sigma = absl::GetFlag(FLAGS_smoothing_sigma);
-  if (!(options.prepare.smoothing_sigma >= 0 && options.prepare.smoothing_sigma <= 10)) {
-    std::fprintf(stderr, "--smoothing_sigma must lie in [0, 10]\n");
-    return 2;
-  }
-  const BenchmarkResult result = RunBenchmark(*motions, retargeter.get(), options);
-  if (result.pairs == 0) {
-    std::fprintf(stderr, "every pair was refused by the preparation, e.g. %s\n",
-                 result.refusals.empty() ? "?" : result.refusals[0].c_str());
-    return 1;
-  }
+  if (auto s = CleanupFromFlags(&options.prepare); !s.ok()) return s;
+  return options;
+}
 
+// The run's JSON: what was measured and every method's errors.
+nlohmann::json ResultJson(const BenchmarkResult& result, const BenchmarkOptions& options,
+                          const std::vector<BenchmarkMotion>& motions, const std::string& version) {
   nlohmann::json j;
   j["pairs"] = result.pairs;
-  j["motions"] = motions->size();
-  j["characters"] = (*motions)[0].views.size();
+  j["motions"] = motions.size();
+  j["characters"] = motions[0].views.size();
   j["model_version"] = version;
   j["split"] = absl::GetFlag(FLAGS_split);
   j["protocol"] = ProtocolName(options.protocol);
   j["character_set"] = absl::GetFlag(FLAGS_characters);
   j["truth"] = absl::GetFlag(FLAGS_truth);
-  if (options.protocol == Protocol::kReferenceStill)
+  if (options.protocol == Protocol::kReferenceStill) {
     j["still_frame"] = absl::GetFlag(FLAGS_still_frame);
+  }
   j["unit"] = "target character height (rest ankle-to-head)";
   j["input_noise"] = absl::GetFlag(FLAGS_input_noise);
   if (options.input_noise > 0) j["noise_strength"] = options.input_noise;
@@ -339,9 +331,6 @@ int Run() {
                     {"outliers_dropped", result.outliers_dropped},
                     {"swaps_undone", result.swaps_undone}};
   j["truth_limb_cv"] = result.truth_limb_cv;
-  std::printf(
-      "| method | MSE | MAE | MSE same motion | MSE different motion | accel error | limb CV |\n"
-      "|---|---|---|---|---|---|---|\n");
   for (const auto& [name, r] : result.methods) {
     j["methods"][name] = {{"mse", r.all.mse()},
                           {"mae", r.all.mae()},
@@ -349,14 +338,32 @@ int Run() {
                           {"mse_different_motion", r.different_motion.mse()},
                           {"accel_error", r.all.acceleration_error()},
                           {"limb_cv", r.all.limb_cv()}};
-    std::printf("| %s | %.6f | %.5f | %.6f | %.6f | %.5f | %.4f |\n", name.c_str(), r.all.mse(),
-                r.all.mae(), r.same_motion.mse(), r.different_motion.mse(),
-                r.all.acceleration_error(), r.all.limb_cv());
-  }
-  for (const auto& [name, r] : result.methods) {
     for (const auto& [family, e] : r.by_family) {
       j["methods"][name]["by_family"][family] = {{"mse", e.mse()}, {"count", e.count}};
     }
+  }
+  for (const auto& [name, e] : result.length_errors) {
+    std::vector<double> groups;
+    for (int g = 0; g < kNumLimbGroups; ++g) groups.push_back(e.group_mean(g));
+    j["length_errors"][name] = {{"mean", e.mean()},
+                                {"groups", groups},
+                                {"proportions_mean", e.proportions_mean()},
+                                {"clips", e.clips}};
+  }
+  return j;
+}
+
+// The run's tables on stdout: the methods, lifted 3D against LN by skeleton family, the
+// targets' length estimates, and a summary.
+void PrintResult(const BenchmarkResult& result, const BenchmarkOptions& options,
+                 const std::vector<BenchmarkMotion>& motions, const std::string& version) {
+  std::printf(
+      "| method | MSE | MAE | MSE same motion | MSE different motion | accel error | limb CV |\n"
+      "|---|---|---|---|---|---|---|\n");
+  for (const auto& [name, r] : result.methods) {
+    std::printf("| %s | %.6f | %.5f | %.6f | %.6f | %.5f | %.4f |\n", name.c_str(), r.all.mse(),
+                r.all.mae(), r.same_motion.mse(), r.different_motion.mse(),
+                r.all.acceleration_error(), r.all.limb_cv());
   }
   if (result.methods.count("transmomo_lifted3d") && result.methods.count("limb_norm")) {
     std::printf(
@@ -378,17 +385,9 @@ int Run() {
     for (const auto& g : kLimbGroupNames) std::printf(" %s |", std::string(g).c_str());
     std::printf(" proportions | clips |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n");
     for (const auto& [name, e] : result.length_errors) {
-      std::vector<double> groups;
       std::printf("| %s | %.2f |", name.c_str(), 100 * e.mean());
-      for (int g = 0; g < kNumLimbGroups; ++g) {
-        groups.push_back(e.group_mean(g));
-        std::printf(" %.2f |", 100 * e.group_mean(g));
-      }
+      for (int g = 0; g < kNumLimbGroups; ++g) std::printf(" %.2f |", 100 * e.group_mean(g));
       std::printf(" %.2f | %lld |\n", 100 * e.proportions_mean(), static_cast<long long>(e.clips));
-      j["length_errors"][name] = {{"mean", e.mean()},
-                                  {"groups", groups},
-                                  {"proportions_mean", e.proportions_mean()},
-                                  {"clips", e.clips}};
     }
   }
   std::printf(
@@ -399,15 +398,43 @@ int Run() {
       static_cast<long long>(result.swaps_undone), static_cast<long long>(result.refused_pairs));
   std::printf("\n%s protocol, %lld pairs, %zu motions x %zu characters, model %s\n",
               ProtocolName(options.protocol).c_str(), static_cast<long long>(result.pairs),
-              motions->size(), (*motions)[0].views.size(), version.c_str());
-  if (!absl::GetFlag(FLAGS_json).empty()) {
-    std::ofstream(absl::GetFlag(FLAGS_json)) << j.dump(2) << "\n";
+              motions.size(), motions[0].views.size(), version.c_str());
+}
+
+// 2 for a bad flag, 1 for anything else, with its message on stderr.
+int Fail(const absl::Status& s) {
+  std::fprintf(stderr, "%s\n", std::string(s.message()).c_str());
+  return s.code() == absl::StatusCode::kInvalidArgument ? 2 : 1;
+}
+
+int Run() {
+  torch::set_num_threads(absl::GetFlag(FLAGS_threads));
+  const uint64_t seed = absl::GetFlag(FLAGS_seed);
+  auto paths = BenchmarkClipPaths();
+  if (!paths.ok()) return Fail(paths.status());
+  auto motions = BenchmarkMotionsFromFlags(*paths, seed);
+  if (!motions.ok()) return Fail(motions.status());
+  std::string version;
+  auto retargeter = RetargeterFromFlags(&version);
+  if (!retargeter.ok()) return Fail(retargeter.status());
+  auto options = BenchmarkOptionsFromFlags(seed);
+  if (!options.ok()) return Fail(options.status());
+  const BenchmarkResult result = RunBenchmark(*motions, retargeter->get(), *options);
+  if (result.pairs == 0) {
+    std::fprintf(stderr, "every pair was refused by the preparation, e.g. %s\n",
+                 result.refusals.empty() ? "?" : result.refusals[0].c_str());
+    return 1;
   }
-  if (!absl::GetFlag(FLAGS_curve).empty() && options.protocol == Protocol::kNovelView) {
+  PrintResult(result, *options, *motions, version);
+  if (!absl::GetFlag(FLAGS_json).empty()) {
+    std::ofstream(absl::GetFlag(FLAGS_json))
+        << ResultJson(result, *options, *motions, version).dump(2) << "\n";
+  }
+  if (!absl::GetFlag(FLAGS_curve).empty() && options->protocol == Protocol::kNovelView) {
     WriteCurve(absl::GetFlag(FLAGS_curve), result);
   }
-  if (!absl::GetFlag(FLAGS_figure).empty() && retargeter) {
-    WriteFigure(absl::GetFlag(FLAGS_figure), *motions, *retargeter);
+  if (!absl::GetFlag(FLAGS_figure).empty() && *retargeter) {
+    WriteFigure(absl::GetFlag(FLAGS_figure), *motions, **retargeter);
   }
   return 0;
 }
