@@ -71,6 +71,76 @@ struct Trainer::Forward {
   torch::Tensor reals;  // x, the real windows [B, 30, T]
 };
 
+namespace {
+
+// The decoder's one batched pass over every (motion, body, view) mix a step scores: self
+// (x, x'), cross (x' from x's motion, x from x''s), cross-motion and cross-view rows when on.
+// Returns the decoded 3D [rows, 45, T] and its learning-space projection split per mix.
+std::pair<torch::Tensor, std::vector<torch::Tensor>> DecodePairs(
+    AutoEncoderImpl& ae, bool use_cross, bool cms, bool cvw, int64_t b, int64_t p,
+    const std::vector<torch::Tensor>& motions, const std::vector<torch::Tensor>& bodies,
+    const std::vector<torch::Tensor>& views,
+    const std::function<torch::Tensor(const torch::Tensor&)>& paired) {
+  const auto &m = motions[0], &ms = motions[1], &bd = bodies[0], &bs = bodies[1];
+  const auto &v = views[0], &vs = views[1];
+  std::vector<torch::Tensor> dm{m, ms}, db{bd, bs}, dv{v, vs};
+  std::vector<int64_t> rows{b, b};
+  if (use_cross) {
+    dm.insert(dm.end(), {m, ms});
+    db.insert(db.end(), {bs, bd});
+    dv.insert(dv.end(), {vs, v});
+    rows.insert(rows.end(), {b, b});
+  }
+  if (cms) {
+    dm.push_back(paired(m));
+    db.push_back(bodies[2]);
+    dv.push_back(paired(v));
+    rows.push_back(p);
+  }
+  if (cvw) {
+    dm.push_back(paired(m));
+    db.push_back(paired(bd));
+    dv.push_back(views[2]);
+    rows.push_back(p);
+  }
+  auto decoded = ae.decoder->forward(torch::cat(dm, 0), torch::cat(db, 0), torch::cat(dv, 0));
+  auto projected = p == b || p == 0 ? ProjectLearning(decoded).split(b, 0)
+                                    : ProjectLearning(decoded).split_with_sizes(rows, 0);
+  return {decoded, projected};
+}
+
+// The rotation terms: the 3D reconstructions of x and x' (the first 2B decoded rows) turned by
+// `yaws` (K views each) and re-encoded, their motion and body codes held to the unturned ones,
+// the turned views' triplet, and the generator's adversarial term; *fakes gets the turned
+// reconstructions of x, [B*K, 30, T], for the discriminator.
+template <typename Add>
+void AddRotationLosses(AutoEncoderImpl& ae, ModelBundle& model, const TrainOptions& o,
+                       const torch::Tensor& decoded, const torch::Tensor& yaws, int64_t b,
+                       const torch::Tensor& m, const torch::Tensor& ms, const torch::Tensor& bd,
+                       const torch::Tensor& bs, const torch::Tensor& view_seq_x, const Add& add,
+                       torch::Tensor* fakes) {
+  const auto& w = o.weights;
+  const int64_t k = yaws.size(0);
+  auto recon3d = decoded.split_with_sizes({2 * b, decoded.size(0) - 2 * b}, 0)[0];
+  auto rotated = RotateAndProject(recon3d, yaws, model.stats);  // [2BK, 30, T]
+  const int64_t bk = b * k;
+  auto rot_motion = ae.motion_encoder->forward(rotated).split(bk, 0);
+  auto rot_body = ae.body_encoder->forward(rotated).split(bk, 0);
+  auto rep = [k](const torch::Tensor& t) { return t.repeat_interleave(k, 0); };
+  add("inv_motion_rot", w.inv_motion_rot,
+      0.5 * L1(rot_motion[0], rep(m)) + 0.5 * L1(rot_motion[1], rep(ms)));
+  add("inv_body_rot", w.inv_body_rot,
+      0.5 * L1(rot_body[0], rep(bd)) + 0.5 * L1(rot_body[1], rep(bs)));
+  *fakes = rotated.split(bk, 0)[0];
+  if (o.use_triplet) {
+    auto rot_view_seq = ae.view_encoder->ForwardSequence(*fakes);
+    add("triplet_view", w.triplet_view, TemporalTripletLoss(rep(view_seq_x), rot_view_seq));
+  }
+  if (o.use_adversarial) add("gan", w.gan, LsganGenerator(model.discriminator->forward(*fakes)));
+}
+
+}  // namespace
+
 Trainer::Trainer(ModelBundle* model, const TrainOptions& options, uint64_t seed)
     : model_(model), options_(options), generator_(at::make_generator<at::CPUGeneratorImpl>(seed)) {
   if (options_.lr_step <= 0) options_.lr_step = std::max<int64_t>(1, options_.total_steps / 10);
@@ -95,7 +165,6 @@ Trainer::Forward Trainer::RunForward(const TrainBatch& batch, const torch::Tenso
   auto& ae = *model_->autoencoder;
   const auto& w = options_.weights;
   const int64_t b = batch.x.size(0);
-  const int64_t k = yaws.size(0);
   // Rows [0, p) carry mocap pairs (ys, and xv when defined); the rest are 2D-only (batch_mix.h).
   const int64_t p = batch.ys.defined() ? batch.ys.size(0) : 0;
   TORCH_CHECK(p <= b, "TrainBatch: ys has ", p, " rows, x only ", b);
@@ -128,29 +197,8 @@ Trainer::Forward Trainer::RunForward(const TrainBatch& batch, const torch::Tenso
   auto v = views[0], vs = views[1];
 
   // Decoder, batched: self (x, x'), cross (x' from x's motion, x from x''s motion), cross-motion.
-  std::vector<torch::Tensor> dm{m, ms}, db{bd, bs}, dv{v, vs};
-  std::vector<int64_t> rows{b, b};
-  if (options_.use_cross) {
-    dm.insert(dm.end(), {m, ms});
-    db.insert(db.end(), {bs, bd});
-    dv.insert(dv.end(), {vs, v});
-    rows.insert(rows.end(), {b, b});
-  }
-  if (cms) {
-    dm.push_back(paired(m));
-    db.push_back(bodies[2]);
-    dv.push_back(paired(v));
-    rows.push_back(p);
-  }
-  if (cvw) {
-    dm.push_back(paired(m));
-    db.push_back(paired(bd));
-    dv.push_back(views[2]);
-    rows.push_back(p);
-  }
-  auto decoded = ae.decoder->forward(torch::cat(dm, 0), torch::cat(db, 0), torch::cat(dv, 0));
-  auto projected = p == b || p == 0 ? ProjectLearning(decoded).split(b, 0)
-                                    : ProjectLearning(decoded).split_with_sizes(rows, 0);
+  auto [decoded, projected] =
+      DecodePairs(ae, options_.use_cross, cms, cvw, b, p, motions, bodies, views, paired);
   auto part = [&](int i) { return projected[i]; };
   add("recon", w.recon, 0.5 * L1(part(0), batch.x) + 0.5 * L1(part(1), batch.xs));
   int next = 2;
@@ -194,27 +242,11 @@ Trainer::Forward Trainer::RunForward(const TrainBatch& batch, const torch::Tenso
   }
 
   // Rotations of the 3D reconstructions of x and x' (K views each), re-encoded.
-  auto recon3d = decoded.split_with_sizes({2 * b, decoded.size(0) - 2 * b}, 0)[0];
-  auto rotated = RotateAndProject(recon3d, yaws, model_->stats);  // [2BK, 30, T]
-  const int64_t bk = b * k;
-  auto rot_motion = ae.motion_encoder->forward(rotated).split(bk, 0);
-  auto rot_body = ae.body_encoder->forward(rotated).split(bk, 0);
-  auto rep = [k](const torch::Tensor& t) { return t.repeat_interleave(k, 0); };
-  add("inv_motion_rot", w.inv_motion_rot,
-      0.5 * L1(rot_motion[0], rep(m)) + 0.5 * L1(rot_motion[1], rep(ms)));
-  add("inv_body_rot", w.inv_body_rot,
-      0.5 * L1(rot_body[0], rep(bd)) + 0.5 * L1(rot_body[1], rep(bs)));
-  f.fakes = rotated.split(bk, 0)[0];
-  if (options_.use_triplet) {
-    auto rot_view_seq = ae.view_encoder->ForwardSequence(f.fakes);
-    add("triplet_view", w.triplet_view, TemporalTripletLoss(rep(view_seqs[0]), rot_view_seq));
-  }
-  if (options_.use_adversarial) {
-    add("gan", w.gan, LsganGenerator(model_->discriminator->forward(f.fakes)));
-    // The real windows once, not repeated K times like the fakes: the mean of K identical
-    // copies is the mean of one, in value and in gradient.
-    f.reals = batch.x;
-  }
+  AddRotationLosses(ae, *model_, options_, decoded, yaws, b, m, ms, bd, bs, view_seqs[0], add,
+                    &f.fakes);
+  // The real windows once, not repeated K times like the fakes: the mean of K identical copies
+  // is the mean of one, in value and in gradient.
+  if (options_.use_adversarial) f.reals = batch.x;
   f.values["total"] = f.total.item<double>();
   return f;
 }
