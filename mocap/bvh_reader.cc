@@ -96,6 +96,53 @@ class BvhParser {
     return ParseJointBody(parent, std::string(name), /*is_end_site=*/false, line, brace_consumed);
   }
 
+  // The 3 numbers after OFFSET.
+  absl::Status ParseOffset(BvhJoint* joint) {
+    Vec3 v;
+    for (int k = 0; k < 3; ++k) {
+      absl::string_view num = scanner_.NextToken();
+      if (!ParseDouble(num, &v[k])) {
+        return Error(scanner_.token_line(),
+                     absl::StrCat("OFFSET of '", joint->name,
+                                  "': expected 3 finite numbers, found '", num, "'"));
+      }
+    }
+    joint->offset = v;
+    return absl::OkStatus();
+  }
+
+  // The count and names after CHANNELS (0..6 distinct channels).
+  absl::Status ParseChannels(BvhJoint* joint) {
+    absl::string_view count_tok = scanner_.NextToken();
+    int count = 0;
+    if (!ParseInt(count_tok, &count) || count < 0 || count > 6) {
+      return Error(scanner_.token_line(), absl::StrCat("CHANNELS: expected a channel count 0..6, "
+                                                       "found '",
+                                                       count_tok, "'"));
+    }
+    bool seen[6] = {false, false, false, false, false, false};
+    for (int k = 0; k < count; ++k) {
+      absl::string_view ch_tok = scanner_.NextToken();
+      std::optional<BvhChannel> ch = ChannelFromName(ch_tok);
+      if (!ch.has_value()) {
+        return Error(
+            scanner_.token_line(),
+            absl::StrCat("CHANNELS of '", joint->name, "': expected channel ", k + 1, " of ", count,
+                         " (Xposition Yposition Zposition Xrotation Yrotation "
+                         "Zrotation), found '",
+                         ch_tok, "'"));
+      }
+      if (seen[static_cast<int>(*ch)]) {
+        return Error(scanner_.token_line(),
+                     absl::StrCat("CHANNELS of '", joint->name, "': duplicate '", ch_tok, "'"));
+      }
+      seen[static_cast<int>(*ch)] = true;
+      joint->channels.push_back(*ch);
+    }
+    data_.num_channels += count;
+    return absl::OkStatus();
+  }
+
   absl::Status ParseJointBody(int parent, std::string name, bool is_end_site, int open_line,
                               bool brace_consumed) {
     if (!brace_consumed) {
@@ -130,16 +177,7 @@ class BvhParser {
         if (has_children) {
           return Error(line, absl::StrCat("OFFSET of '", joint().name, "' after its children"));
         }
-        Vec3 v;
-        for (int k = 0; k < 3; ++k) {
-          absl::string_view num = scanner_.NextToken();
-          if (!ParseDouble(num, &v[k])) {
-            return Error(scanner_.token_line(),
-                         absl::StrCat("OFFSET of '", joint().name,
-                                      "': expected 3 finite numbers, found '", num, "'"));
-          }
-        }
-        joint().offset = v;
+        if (absl::Status s = ParseOffset(&joint()); !s.ok()) return s;
         has_offset = true;
       } else if (absl::EqualsIgnoreCase(tok, "CHANNELS")) {
         if (is_end_site) return Error(line, "an End Site cannot have CHANNELS");
@@ -149,33 +187,7 @@ class BvhParser {
         if (has_children) {
           return Error(line, absl::StrCat("CHANNELS of '", joint().name, "' after its children"));
         }
-        absl::string_view count_tok = scanner_.NextToken();
-        int count = 0;
-        if (!ParseInt(count_tok, &count) || count < 0 || count > 6) {
-          return Error(
-              scanner_.token_line(),
-              absl::StrCat("CHANNELS: expected a channel count 0..6, found '", count_tok, "'"));
-        }
-        bool seen[6] = {false, false, false, false, false, false};
-        for (int k = 0; k < count; ++k) {
-          absl::string_view ch_tok = scanner_.NextToken();
-          std::optional<BvhChannel> ch = ChannelFromName(ch_tok);
-          if (!ch.has_value()) {
-            return Error(scanner_.token_line(),
-                         absl::StrCat("CHANNELS of '", joint().name, "': expected channel ", k + 1,
-                                      " of ", count,
-                                      " (Xposition Yposition Zposition Xrotation Yrotation "
-                                      "Zrotation), found '",
-                                      ch_tok, "'"));
-          }
-          if (seen[static_cast<int>(*ch)]) {
-            return Error(scanner_.token_line(), absl::StrCat("CHANNELS of '", joint().name,
-                                                             "': duplicate '", ch_tok, "'"));
-          }
-          seen[static_cast<int>(*ch)] = true;
-          joint().channels.push_back(*ch);
-        }
-        data_.num_channels += count;
+        if (absl::Status s = ParseChannels(&joint()); !s.ok()) return s;
         has_channels = true;
       } else if (absl::EqualsIgnoreCase(tok, "JOINT")) {
         if (is_end_site) return Error(line, "an End Site cannot have child joints");
