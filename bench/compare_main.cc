@@ -153,33 +153,9 @@ int WriteInputs(const std::string& path, const std::vector<int64_t>& frames) {
   return 0;
 }
 
-int TimeOurs(const std::string& path, const std::vector<int64_t>& frames,
-             const std::vector<int64_t>& threads) {
-  auto file = ReadSafetensors(path);
-  if (!file.ok()) {
-    std::cerr << "transmomo-bench-compare: " << file.status() << "\n";
-    return 1;
-  }
-  auto input = [&](const std::string& key) {
-    auto it = file->tensors.find(key);
-    if (it == file->tensors.end()) {
-      std::cerr << "transmomo-bench-compare: " << path << " has no '" << key
-                << "' (write it with --write_inputs and the same --frames)\n";
-      std::exit(1);
-    }
-    return it->second;
-  };
-  const Protocol p{absl::GetFlag(FLAGS_warmup), absl::GetFlag(FLAGS_min_reps),
-                   absl::GetFlag(FLAGS_max_reps), absl::GetFlag(FLAGS_min_time_s)};
-  const Protocol train{absl::GetFlag(FLAGS_train_warmup), absl::GetFlag(FLAGS_train_reps),
-                       absl::GetFlag(FLAGS_train_reps), 0.0};
-  at::set_num_interop_threads(1);  // eager mode never uses the inter-op pool (as the server)
-  const bool flush = absl::GetFlag(FLAGS_flush_denormal);
-  const bool flush_ok = at::globalContext().setFlushDenormal(flush);
-
-  Json out;
-  out["implementation"] = "ours: C++17 / LibTorch (model/, bench/compare_main.cc)";
-  out["what"] = {
+// What each figure of the JSON times.
+Json WhatIsTimed() {
+  return {
       {"retarget_ms",
        "Retargeter::Encode(source pixels [T,15,2], with_structure=false) + "
        "Retargeter::EncodeStructure(target pixels) + Retargeter::Retarget(source, target, target "
@@ -204,56 +180,61 @@ int TimeOurs(const std::string& path, const std::vector<int64_t>& frames,
       {"train_step_paper_losses_ms",
        "the same with the paper's losses alone (the reference's objective); the work of "
        "BM_TrainStepPaperLosses"}};
-  out["libtorch"] = {{"version", TORCH_VERSION},
-                     {"parallel_info", at::get_parallel_info()},
-                     {"config", at::show_config()},
-                     {"mkldnn_enabled", at::globalContext().userEnabledMkldnn()},
-                     {"num_interop_threads", at::get_num_interop_threads()},
-                     {"flush_denormal", flush && flush_ok}};
+}
 
-  // Retarget, batch 1: the full path, and the network alone on prepared tensors.
-  const Retargeter r(BenchRetargetModel());
-  out["parameters"] = {{"autoencoder", CountParameters(*r.model().autoencoder)},
-                       {"discriminator", CountParameters(*r.model().discriminator)}};
-  AutoEncoder ae = r.model().autoencoder;  // shares the eval-mode modules
-  const TimeMajorNetwork net(ae);          // what Retargeter's fast path runs
-  // cross2d(source, target, source) of the reference on one sequence: [30,T] x2 -> [30,T],
-  // on TimeMajorNetwork (the service's path): the inputs laid out time-major, the motion,
-  // body and view encoders, the decoder, and the depth dropped back into [30,T].
-  auto cross2d_one = [&](const float* source, const float* target, int64_t t, float* out) {
+// The reference's cross2d(source, target, source) on TimeMajorNetwork (the service's path), one
+// sequence [30, T] x2 -> [30, T]: the inputs laid out time-major, the motion, body and view
+// encoders, the decoder, and the depth dropped back into [30, T]; and the same for a batch
+// [B, 30, T] through the LibTorch modules (batched convolutions; the training path), faster
+// per sequence than B single-sequence passes.
+class CrossPass {
+ public:
+  explicit CrossPass(AutoEncoder ae) : ae_(ae), net_(ae_) {}
+
+  void One(const torch::Tensor& source, const torch::Tensor& target) const {
+    const int64_t t = source.size(2);
+    auto y = torch::empty_like(source);
     thread_local std::vector<float> xs, xt, motion, decoded;
     xs.resize(t * kInputChannels), xt.resize(t * kInputChannels);
-    TransposeInto(source, kInputChannels, t, xs.data());
-    TransposeInto(target, kInputChannels, t, xt.data());
-    motion.resize((t / 8) * kMotionCodeChannels), decoded.resize(t * kOutputChannels);
+    TransposeInto(source.data_ptr<float>(), kInputChannels, t, xs.data());
+    TransposeInto(target.data_ptr<float>(), kInputChannels, t, xt.data());
+    const int64_t steps = t / kTemporalDownsampling;
+    motion.resize(steps * kMotionCodeChannels), decoded.resize(t * kOutputChannels);
     float body[kBodyCodeChannels], view[kViewCodeChannels];
-    net.EncodeMotion(xs.data(), t, motion.data());
-    net.EncodeStructure(xt.data(), t, body, nullptr);
-    net.EncodeStructure(xs.data(), t, nullptr, view);
-    net.Decode(motion.data(), t / 8, body, view, decoded.data());
+    net_.EncodeMotion(xs.data(), t, motion.data());
+    net_.EncodeStructure(xt.data(), t, body, nullptr);
+    net_.EncodeStructure(xs.data(), t, nullptr, view);
+    net_.Decode(motion.data(), steps, body, view, decoded.data());
+    float* out = y.data_ptr<float>();
     for (int64_t j = 0; j < kNumJoints; ++j) {
       for (int64_t i = 0; i < t; ++i) {
         out[(2 * j) * t + i] = decoded[i * kOutputChannels + 3 * j];
         out[(2 * j + 1) * t + i] = decoded[i * kOutputChannels + 3 * j + 2];
       }
     }
-  };
-  // [1,30,T] x2 -> [1,30,T] on TimeMajorNetwork.
-  auto cross2d = [&](const torch::Tensor& source, const torch::Tensor& target) {
-    auto y = torch::empty_like(source);
-    cross2d_one(source.data_ptr<float>(), target.data_ptr<float>(), source.size(2),
-                y.data_ptr<float>());
-  };
-  // A batch [B,30,T] x2 -> [B,30,T] through the LibTorch modules (batched convolutions; the
-  // training path): faster per sequence than B single-sequence passes.
-  auto cross2d_batched = [&](const torch::Tensor& source, const torch::Tensor& target) {
+  }
+
+  void Batched(const torch::Tensor& source, const torch::Tensor& target) {
     torch::InferenceMode guard;
-    auto motion = ae->motion_encoder->forward(source);
-    auto body = ae->body_encoder->forward(target);
-    auto view = ae->view_encoder->forward(source);
-    auto y = ProjectLearning(ae->decoder->forward(motion, body, view));
+    auto motion = ae_->motion_encoder->forward(source);
+    auto body = ae_->body_encoder->forward(target);
+    auto view = ae_->view_encoder->forward(source);
+    auto y = ProjectLearning(ae_->decoder->forward(motion, body, view));
     if (y.size(2) != source.size(2)) std::abort();
-  };
+  }
+
+ private:
+  AutoEncoder ae_;  // shares the eval-mode modules (forward is not const)
+  const TimeMajorNetwork net_;
+};
+
+using Inputs = std::function<torch::Tensor(const std::string&)>;
+
+// Retarget, batch 1: the full path ("retarget_ms") and the network alone on prepared tensors
+// ("retarget_network_ms"), per thread count and T.
+void TimeRetargets(const Retargeter& r, const CrossPass& cross, const Inputs& input,
+                   const std::vector<int64_t>& frames, const std::vector<int64_t>& threads,
+                   const Protocol& p, Json* out) {
   Json retarget, network;
   for (int64_t n : threads) {
     at::set_num_threads(static_cast<int>(n));
@@ -271,29 +252,35 @@ int TimeOurs(const std::string& path, const std::vector<int64_t>& frames,
           p);
       const auto x_src = ToLearningSpace(source.unsqueeze(0), r.model().stats, nullptr);
       const auto x_tgt = ToLearningSpace(target.unsqueeze(0), r.model().stats, nullptr);
-      network_t[absl::StrCat("T=", t)] = TimeCalls([&] { cross2d(x_src, x_tgt); }, p);
+      network_t[absl::StrCat("T=", t)] = TimeCalls([&] { cross.One(x_src, x_tgt); }, p);
     }
     retarget[absl::StrCat("threads=", n)] = per_t;
     network[absl::StrCat("threads=", n)] = network_t;
   }
-  out["retarget_ms"] = retarget;
-  out["retarget_network_ms"] = network;
+  (*out)["retarget_ms"] = retarget;
+  (*out)["retarget_network_ms"] = network;
+}
 
-  // Throughput: one batched network call.
-  {
-    const auto source = input("batch.source"), target = input("batch.target");
-    Json tp{{"batch", source.size(0)}, {"T", source.size(2)}};
-    for (int64_t n : threads) {
-      at::set_num_threads(static_cast<int>(n));
-      Json timing = TimeCalls([&] { cross2d_batched(source, target); }, p);
-      timing["seq_per_s"] = 1000.0 * source.size(0) / timing["median_ms"].get<double>();
-      timing["seq_per_s_best"] = 1000.0 * source.size(0) / timing["min_ms"].get<double>();
-      tp[absl::StrCat("threads=", n)] = timing;
-    }
-    out["batch_throughput"] = tp;
+// Throughput: one batched network call per thread count.
+Json TimeThroughput(CrossPass& cross, const Inputs& input, const std::vector<int64_t>& threads,
+                    const Protocol& p) {
+  const auto source = input("batch.source"), target = input("batch.target");
+  Json tp{{"batch", source.size(0)}, {"T", source.size(2)}};
+  for (int64_t n : threads) {
+    at::set_num_threads(static_cast<int>(n));
+    Json timing = TimeCalls([&] { cross.Batched(source, target); }, p);
+    timing["seq_per_s"] = 1000.0 * source.size(0) / timing["median_ms"].get<double>();
+    timing["seq_per_s_best"] = 1000.0 * source.size(0) / timing["min_ms"].get<double>();
+    tp[absl::StrCat("threads=", n)] = timing;
   }
+  return tp;
+}
 
-  // Training steps (the set-up of BM_TrainStep; the threads are set before it, as there).
+// Training steps (the set-up of BM_TrainStep; the threads are set before it, as there), with
+// the shipped recipe's losses and with the paper's alone.
+void TimeTrainSteps(Json* out) {
+  const Protocol train{absl::GetFlag(FLAGS_train_warmup), absl::GetFlag(FLAGS_train_reps),
+                       absl::GetFlag(FLAGS_train_reps), 0.0};
   const int64_t train_batch = absl::GetFlag(FLAGS_train_batch);
   const int64_t train_threads = absl::GetFlag(FLAGS_train_threads);
   for (bool extra : {true, false}) {
@@ -304,8 +291,48 @@ int TimeOurs(const std::string& path, const std::vector<int64_t>& frames,
     timing["batch"] = train_batch;
     timing["T"] = f.batches[0].x.size(2);
     timing["threads"] = train_threads;
-    out[extra ? "train_step_ms" : "train_step_paper_losses_ms"] = timing;
+    (*out)[extra ? "train_step_ms" : "train_step_paper_losses_ms"] = timing;
   }
+}
+
+int TimeOurs(const std::string& path, const std::vector<int64_t>& frames,
+             const std::vector<int64_t>& threads) {
+  auto file = ReadSafetensors(path);
+  if (!file.ok()) {
+    std::cerr << "transmomo-bench-compare: " << file.status() << "\n";
+    return 1;
+  }
+  const Inputs input = [&](const std::string& key) {
+    auto it = file->tensors.find(key);
+    if (it == file->tensors.end()) {
+      std::cerr << "transmomo-bench-compare: " << path << " has no '" << key
+                << "' (write it with --write_inputs and the same --frames)\n";
+      std::exit(1);
+    }
+    return it->second;
+  };
+  const Protocol p{absl::GetFlag(FLAGS_warmup), absl::GetFlag(FLAGS_min_reps),
+                   absl::GetFlag(FLAGS_max_reps), absl::GetFlag(FLAGS_min_time_s)};
+  at::set_num_interop_threads(1);  // eager mode never uses the inter-op pool (as the server)
+  const bool flush = absl::GetFlag(FLAGS_flush_denormal);
+  const bool flush_ok = at::globalContext().setFlushDenormal(flush);
+
+  Json out;
+  out["implementation"] = "ours: C++17 / LibTorch (model/, bench/compare_main.cc)";
+  out["what"] = WhatIsTimed();
+  out["libtorch"] = {{"version", TORCH_VERSION},
+                     {"parallel_info", at::get_parallel_info()},
+                     {"config", at::show_config()},
+                     {"mkldnn_enabled", at::globalContext().userEnabledMkldnn()},
+                     {"num_interop_threads", at::get_num_interop_threads()},
+                     {"flush_denormal", flush && flush_ok}};
+  const Retargeter r(BenchRetargetModel());
+  out["parameters"] = {{"autoencoder", CountParameters(*r.model().autoencoder)},
+                       {"discriminator", CountParameters(*r.model().discriminator)}};
+  CrossPass cross(r.model().autoencoder);
+  TimeRetargets(r, cross, input, frames, threads, p, &out);
+  out["batch_throughput"] = TimeThroughput(cross, input, threads, p);
+  TimeTrainSteps(&out);
   out["native_libraries"] = NativeLibraries();
   std::cout << out.dump(2) << std::endl;
   return 0;
