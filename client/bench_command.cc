@@ -276,6 +276,106 @@ class Caller {
 
 }  // namespace
 
+namespace {
+
+// The requests every caller sends: a retarget of the source onto `actor` (the decoder method,
+// whatever --method says) and its render cut to --render_frames.
+absl::Status BenchRequests(const CliOptions& o, const std::string& source, const std::string& actor,
+                           v1::RetargetRequest* retarget, v1::RenderViewRequest* render) {
+  CliOptions with_actor = o;
+  with_actor.target.clear();
+  with_actor.actor = actor;
+  with_actor.method = "decoder";
+  auto request = BuildRetarget(with_actor, source);
+  if (!request.ok()) return request.status();
+  *retarget = *std::move(request);
+  *render->mutable_retarget() = *retarget;
+  v1::KeypointSequence* src = render->mutable_retarget()->mutable_source();
+  const int frames = std::min(src->frames(), o.render_frames);
+  src->mutable_data()->Truncate(frames * src->joints() * 3);
+  src->set_frames(frames);
+  return absl::OkStatus();
+}
+
+// Runs --callers callers (one channel each) until --seconds pass or --calls are issued; their
+// samples and first errors per (method, code) in *all and *first_errors. The seconds it took.
+absl::StatusOr<double> RunCallers(
+    const CliOptions& o, const v1::RetargetRequest& retarget, const v1::RenderViewRequest& render,
+    const Mix& mix, std::vector<Sample>* all,
+    std::map<std::pair<int, grpc::StatusCode>, std::string>* first_errors) {
+  std::vector<RetargeterClient> clients;
+  for (int i = 0; i < o.callers; ++i) {
+    auto c = Connect(o);
+    if (!c.ok()) return c.status();
+    clients.push_back(*std::move(c));
+  }
+  std::atomic<int64_t> issued{0};
+  absl::Mutex mu;
+  int running = o.callers;
+  const auto start = Clock::now();
+  const auto end = start + std::chrono::milliseconds(static_cast<int64_t>(o.seconds * 1000));
+  auto keep_going = [&] {
+    return o.calls > 0 ? issued.fetch_add(1) < o.calls : Clock::now() < end;
+  };
+  auto done = [&] {
+    absl::MutexLock lock(&mu);
+    --running;
+  };
+  std::vector<std::unique_ptr<Caller>> callers;
+  for (int i = 0; i < o.callers; ++i) {
+    callers.push_back(
+        std::make_unique<Caller>(o, clients[i], retarget, render, mix, i, keep_going, done));
+  }
+  for (auto& caller : callers) caller->Start();
+  {
+    absl::MutexLock lock(&mu);
+    mu.Await(absl::Condition(
+        +[](int* n) { return *n == 0; }, &running));
+  }
+  const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
+  for (const auto& c : callers) {
+    all->insert(all->end(), c->samples().begin(), c->samples().end());
+    first_errors->insert(c->first_errors().begin(), c->first_errors().end());
+  }
+  return seconds;
+}
+
+// One line per method and status code on stderr, never one per call.
+void ReportErrors(const std::vector<Sample>& all,
+                  const std::map<std::pair<int, grpc::StatusCode>, std::string>& first_errors) {
+  for (const auto& [key, message] : first_errors) {
+    int64_t failed = 0, calls = 0;
+    for (const Sample& s : all) {
+      if (s.method != key.first) continue;
+      ++calls;
+      if (s.code == key.second) ++failed;
+    }
+    std::cerr << "bench: " << kMethodNames[key.first] << " "
+              << absl::StatusCodeToString(static_cast<absl::StatusCode>(key.second)) << ": "
+              << failed << " of " << calls << " calls, first: " << message << "\n";
+  }
+}
+
+// The bench's JSON: the summary of every call and of each method's.
+nlohmann::json BenchJson(const CliOptions& o, const std::vector<Sample>& all, double seconds) {
+  nlohmann::json j = Summary(all, seconds);
+  j["server"] = o.connection.server;
+  j["callers"] = o.callers;
+  j["seconds"] = seconds;
+  nlohmann::json by_method = nlohmann::json::object();
+  for (int m = 0; m < kMethods; ++m) {
+    std::vector<Sample> mine;
+    for (const Sample& s : all) {
+      if (s.method == m) mine.push_back(s);
+    }
+    if (!mine.empty()) by_method[kMethodNames[m]] = Summary(mine, seconds);
+  }
+  j["by_method"] = by_method;
+  return j;
+}
+
+}  // namespace
+
 int RunBench(const CliOptions& o, const std::vector<std::string>& args) {
   if (args.size() != 1) {
     return Usage(
@@ -303,90 +403,19 @@ int RunBench(const CliOptions& o, const std::vector<std::string>& args) {
     *req.mutable_sequence() = *target;
     if (auto resp = client->CreateActor(req); !resp.ok()) return Fail(resp.status());
   }
-  CliOptions with_actor = o;
-  with_actor.target.clear();
-  with_actor.actor = actor;
-  with_actor.method = "decoder";  // the bench measures the decoder method whatever --method says
-  auto retarget = BuildRetarget(with_actor, args[0]);
-  if (!retarget.ok()) return Fail(retarget.status());
+  v1::RetargetRequest retarget;
   v1::RenderViewRequest render;
-  *render.mutable_retarget() = *retarget;
-  {  // the render's source cut to --render_frames
-    v1::KeypointSequence* src = render.mutable_retarget()->mutable_source();
-    const int frames = std::min(src->frames(), o.render_frames);
-    src->mutable_data()->Truncate(frames * src->joints() * 3);
-    src->set_frames(frames);
-  }
-
-  std::vector<RetargeterClient> clients;  // one channel per caller
-  for (int i = 0; i < o.callers; ++i) {
-    auto c = Connect(o);
-    if (!c.ok()) return Fail(c.status());
-    clients.push_back(*std::move(c));
-  }
-  std::atomic<int64_t> issued{0};
-  absl::Mutex mu;
-  int running = o.callers;
-  const auto start = Clock::now();
-  const auto end = start + std::chrono::milliseconds(static_cast<int64_t>(o.seconds * 1000));
-  auto keep_going = [&] {
-    return o.calls > 0 ? issued.fetch_add(1) < o.calls : Clock::now() < end;
-  };
-  auto done = [&] {
-    absl::MutexLock lock(&mu);
-    --running;
-  };
-  std::vector<std::unique_ptr<Caller>> callers;
-  for (int i = 0; i < o.callers; ++i) {
-    callers.push_back(
-        std::make_unique<Caller>(o, clients[i], *retarget, render, *mix, i, keep_going, done));
-  }
-  for (auto& caller : callers) caller->Start();
-  {
-    absl::MutexLock lock(&mu);
-    mu.Await(absl::Condition(
-        +[](int* n) { return *n == 0; }, &running));
-  }
-  const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
-
+  if (auto s = BenchRequests(o, args[0], actor, &retarget, &render); !s.ok()) return Fail(s);
+  std::vector<Sample> all;
+  std::map<std::pair<int, grpc::StatusCode>, std::string> first_errors;
+  auto seconds = RunCallers(o, retarget, render, *mix, &all, &first_errors);
+  if (!seconds.ok()) return Fail(seconds.status());
   if (auto resp = client->DeleteActor(actor); !resp.ok() && !o.quiet) {
     std::cerr << "bench: could not delete the actor " << actor << ": " << resp.status().message()
               << "\n";
   }
-
-  std::vector<Sample> all;
-  std::map<std::pair<int, grpc::StatusCode>, std::string> first_errors;
-  for (const auto& c : callers) {
-    all.insert(all.end(), c->samples().begin(), c->samples().end());
-    first_errors.insert(c->first_errors().begin(), c->first_errors().end());
-  }
-  if (!o.quiet) {
-    // One line per method and status code, never one per call.
-    for (const auto& [key, message] : first_errors) {
-      int64_t failed = 0, calls = 0;
-      for (const Sample& s : all) {
-        if (s.method != key.first) continue;
-        ++calls;
-        if (s.code == key.second) ++failed;
-      }
-      std::cerr << "bench: " << kMethodNames[key.first] << " "
-                << absl::StatusCodeToString(static_cast<absl::StatusCode>(key.second)) << ": "
-                << failed << " of " << calls << " calls, first: " << message << "\n";
-    }
-  }
-  nlohmann::json j = Summary(all, seconds);
-  j["server"] = o.connection.server;
-  j["callers"] = o.callers;
-  j["seconds"] = seconds;
-  nlohmann::json by_method = nlohmann::json::object();
-  for (int m = 0; m < kMethods; ++m) {
-    std::vector<Sample> mine;
-    for (const Sample& s : all) {
-      if (s.method == m) mine.push_back(s);
-    }
-    if (!mine.empty()) by_method[kMethodNames[m]] = Summary(mine, seconds);
-  }
-  j["by_method"] = by_method;
+  if (!o.quiet) ReportErrors(all, first_errors);
+  const nlohmann::json j = BenchJson(o, all, *seconds);
   std::cout << j.dump(o.json ? -1 : 2) << "\n";
   return j["ok"].get<int64_t>() == static_cast<int64_t>(all.size()) ? 0 : 1;
 }
