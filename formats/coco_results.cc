@@ -7,6 +7,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "formats/file_io.h"
+#include "formats/json_numbers.h"
 #include "formats/keypoint_layouts.h"
 
 namespace transmomo::formats {
@@ -28,19 +29,6 @@ struct Entry {
 float Clip01(float v) { return std::clamp(v, 0.f, 1.f); }
 
 }  // namespace
-
-absl::StatusOr<std::vector<float>> CocoNumbers(const nlohmann::json& array,
-                                               const std::string& where, const std::string& key) {
-  std::vector<float> out(array.size());
-  for (size_t n = 0; n < array.size(); ++n) {
-    if (!array[n].is_number()) {
-      return absl::InvalidArgumentError(
-          absl::StrCat(where, ": ", key, "[", n, "] is not a number"));
-    }
-    out[n] = array[n].get<float>();
-  }
-  return out;
-}
 
 bool LooksLikeCocoResults(const nlohmann::json& j) {
   return j.is_array() && !j.empty() && j.front().is_object() && j.front().contains("keypoints");
@@ -134,7 +122,7 @@ absl::StatusOr<KeypointClip> ParseCocoResults(const nlohmann::json& j, const std
               absl::StrCat(where, " has ", k.size(), " keypoint numbers; COCO-17 needs 51 (17 x ",
                            "[x, y, v]; 399 numbers, 133 points, are COCO-WholeBody results)"));
         }
-        return CocoNumbers(k, where, "keypoints");
+        return JsonNumbers(k, where, "keypoints");
       });
   if (!frames.ok()) return frames.status();
   return ClipFromCandidates(KeypointLayout::kCoco17, *frames, options);

@@ -49,11 +49,6 @@ absl::StatusOr<std::vector<Candidates>> CocoResultFrames(const nlohmann::json& j
                                                          const std::string& origin,
                                                          const CocoKeypointsOf& keypoints_of);
 
-// The numbers of the array `key` of entry `where`, for a CocoKeypointsOf; InvalidArgument
-// "<where>: <key>[n] is not a number".
-absl::StatusOr<std::vector<float>> CocoNumbers(const nlohmann::json& array,
-                                               const std::string& where, const std::string& key);
-
 }  // namespace transmomo::formats
 
 #endif  // TRANSMOMO_FORMATS_COCO_RESULTS_H_

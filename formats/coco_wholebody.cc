@@ -7,6 +7,7 @@
 #include "absl/strings/str_cat.h"
 #include "formats/body_parts.h"
 #include "formats/coco_results.h"
+#include "formats/json_numbers.h"
 #include "formats/keypoint_layouts.h"
 #include "formats/person_parts.h"
 
@@ -37,14 +38,14 @@ absl::StatusOr<std::vector<float>> WholeBodyNumbers(const nlohmann::json& e,
     return absl::InvalidArgumentError(where + " has no keypoints array");
   }
   const nlohmann::json& k = e["keypoints"];
-  if (k.size() == kAllNumbers) return CocoNumbers(k, where, "keypoints");
+  if (k.size() == kAllNumbers) return JsonNumbers(k, where, "keypoints");
   if (k.size() != kBodyPoints * 3) {
     return absl::InvalidArgumentError(absl::StrCat(
         where, " has ", k.size(),
         " keypoint numbers; COCO-WholeBody needs 399 (133 x [x, y, c]), or 51 (the body) with "
         "foot_kpts, face_kpts, lefthand_kpts and righthand_kpts"));
   }
-  absl::StatusOr<std::vector<float>> out = CocoNumbers(k, where, "keypoints");
+  absl::StatusOr<std::vector<float>> out = JsonNumbers(k, where, "keypoints");
   if (!out.ok()) return out.status();
   for (const PartRange& part : kParts) {
     if (!e.contains(part.key) || !e[part.key].is_array()) {
@@ -59,7 +60,7 @@ absl::StatusOr<std::vector<float>> WholeBodyNumbers(const nlohmann::json& e,
                                                      " numbers; expected ", part.points * 3, " (",
                                                      part.points, " x [x, y, c])"));
     }
-    absl::StatusOr<std::vector<float>> numbers = CocoNumbers(a, where, part.key);
+    absl::StatusOr<std::vector<float>> numbers = JsonNumbers(a, where, part.key);
     if (!numbers.ok()) return numbers.status();
     out->insert(out->end(), numbers->begin(), numbers->end());
   }

@@ -7,6 +7,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
 #include "formats/frame_size.h"
+#include "formats/json_numbers.h"
 #include "formats/keypoint_layouts.h"
 
 namespace transmomo::formats {
@@ -64,15 +65,7 @@ absl::StatusOr<std::vector<float>> ParsePartArray(const nlohmann::json& array,
         absl::StrCat(origin, ": ", field, " has ", array.size(), " numbers; expected ",
                      absl::StrJoin(expected, " or "), " of [x, y, c], or [] / null for none"));
   }
-  std::vector<float> out(array.size());
-  for (size_t n = 0; n < array.size(); ++n) {
-    if (!array[n].is_number()) {
-      return absl::InvalidArgumentError(
-          absl::StrCat(origin, ": ", field, "[", n, "] is not a number"));
-    }
-    out[n] = array[n].get<float>();
-  }
-  return out;
+  return JsonNumbers(array, origin, field);
 }
 
 absl::StatusOr<PersonParts> ParseOpenPoseParts(const nlohmann::json& person,

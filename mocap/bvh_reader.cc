@@ -96,6 +96,19 @@ class BvhParser {
     return ParseJointBody(parent, std::string(name), /*is_end_site=*/false, line, brace_consumed);
   }
 
+  // An OFFSET or CHANNELS `section` of `joint` at `line` (*seen: whether it had one, set once
+  // read): refused when it had one already or its children came first.
+  absl::Status ParseSection(const std::string& section, bool* seen, bool has_children, int line,
+                            BvhJoint* joint) {
+    if (*seen) return Error(line, absl::StrCat("second ", section, " in '", joint->name, "'"));
+    if (has_children) {
+      return Error(line, absl::StrCat(section, " of '", joint->name, "' after its children"));
+    }
+    absl::Status s = section == "OFFSET" ? ParseOffset(joint) : ParseChannels(joint);
+    *seen = s.ok();
+    return s;
+  }
+
   // The 3 numbers after OFFSET.
   absl::Status ParseOffset(BvhJoint* joint) {
     Vec3 v;
@@ -173,22 +186,12 @@ class BvhParser {
                                         "' opened at line ", open_line, " is missing '}'"));
       }
       if (absl::EqualsIgnoreCase(tok, "OFFSET")) {
-        if (has_offset) return Error(line, absl::StrCat("second OFFSET in '", joint().name, "'"));
-        if (has_children) {
-          return Error(line, absl::StrCat("OFFSET of '", joint().name, "' after its children"));
-        }
-        if (absl::Status s = ParseOffset(&joint()); !s.ok()) return s;
-        has_offset = true;
+        absl::Status s = ParseSection("OFFSET", &has_offset, has_children, line, &joint());
+        if (!s.ok()) return s;
       } else if (absl::EqualsIgnoreCase(tok, "CHANNELS")) {
         if (is_end_site) return Error(line, "an End Site cannot have CHANNELS");
-        if (has_channels) {
-          return Error(line, absl::StrCat("second CHANNELS in '", joint().name, "'"));
-        }
-        if (has_children) {
-          return Error(line, absl::StrCat("CHANNELS of '", joint().name, "' after its children"));
-        }
-        if (absl::Status s = ParseChannels(&joint()); !s.ok()) return s;
-        has_channels = true;
+        absl::Status s = ParseSection("CHANNELS", &has_channels, has_children, line, &joint());
+        if (!s.ok()) return s;
       } else if (absl::EqualsIgnoreCase(tok, "JOINT")) {
         if (is_end_site) return Error(line, "an End Site cannot have child joints");
         if (!has_offset || !has_channels) {

@@ -126,11 +126,7 @@ absl::StatusOr<std::optional<std::vector<ActorProfile>>> ReadLegacyProfiles(sqli
   if (!select.ok()) return SqliteError(db, "prepare");
   std::vector<ActorProfile> profiles;
   int rc;
-  while ((rc = sqlite3_step(select.get())) == SQLITE_ROW) {
-    auto p = ReadRow(select.get());
-    if (!p.ok()) return p.status();
-    profiles.push_back(*std::move(p));
-  }
+  if (absl::Status s = ReadRows(select.get(), ReadRow, &profiles, &rc); !s.ok()) return s;
   if (rc != SQLITE_DONE) return SqliteError(db, "read");
   return profiles;
 }

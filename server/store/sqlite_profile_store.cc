@@ -90,11 +90,7 @@ class SqliteProfileStore : public ProfileStore {
     sqlite3_bind_int(st.get(), 2, limit);
     std::vector<ActorProfile> out;
     int rc;
-    while ((rc = sqlite3_step(st.get())) == SQLITE_ROW) {
-      auto p = ReadRow(st.get());
-      if (!p.ok()) return p.status();
-      out.push_back(*std::move(p));
-    }
+    if (absl::Status s = ReadRows(st.get(), ReadRow, &out, &rc); !s.ok()) return s;
     if (rc != SQLITE_DONE) return Error("list");
     return out;
   }

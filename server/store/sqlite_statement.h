@@ -1,12 +1,15 @@
-// A prepared SQLite statement that finalizes itself, and the column readers the SQLite profile
-// store shares with its reader of older tables. Plain C++ + libsqlite3.
+// A prepared SQLite statement that finalizes itself, and the column and row readers the SQLite
+// profile store shares with its reader of older tables. Plain C++ + libsqlite3.
 #ifndef TRANSMOMO_SERVER_STORE_SQLITE_STATEMENT_H_
 #define TRANSMOMO_SERVER_STORE_SQLITE_STATEMENT_H_
 
 #include <sqlite3.h>
 
 #include <string>
+#include <utility>
+#include <vector>
 
+#include "absl/status/status.h"
 #include "absl/strings/string_view.h"
 
 namespace transmomo::server {
@@ -45,6 +48,18 @@ inline absl::string_view ColumnBlob(sqlite3_stmt* s, int col) {
   const int bytes = sqlite3_column_bytes(s, col);
   if (blob == nullptr || bytes <= 0) return {};
   return absl::string_view(static_cast<const char*>(blob), static_cast<size_t>(bytes));
+}
+
+// Steps `s` through its rows, appending read(s) of each to *out: the first error of `read`, or
+// OK with *rc the last sqlite3_step result (SQLITE_DONE unless SQLite failed).
+template <typename T, typename Read>
+absl::Status ReadRows(sqlite3_stmt* s, const Read& read, std::vector<T>* out, int* rc) {
+  while ((*rc = sqlite3_step(s)) == SQLITE_ROW) {
+    auto row = read(s);
+    if (!row.ok()) return row.status();
+    out->push_back(*std::move(row));
+  }
+  return absl::OkStatus();
 }
 
 }  // namespace transmomo::server

@@ -191,9 +191,9 @@ TEST_F(HandlersTest, AReencodeRunsWithinTheCallersDeadlineAndCancellation) {
   EXPECT_FALSE(codes->lift.empty());
   EXPECT_EQ(codes->hand_size, 0);  // no hands in this clip
   bool replaced = false;
-  ASSERT_TRUE(actors.Create("", "old", *codes, 40, false, &replaced,
-                            *PackKeypoints(clip.xy, clip.frames))
-                  .ok());
+  ASSERT_TRUE(
+      actors.Create("", "old", *codes, 40, false, &replaced, *PackKeypoints(clip.xy, clip.frames))
+          .ok());
   ActorProfile stale = *store->Get("old");
   stale.model_version = "an-older-model";
   ASSERT_TRUE(store->Put(stale, /*overwrite=*/true, nullptr).ok());

@@ -4,7 +4,6 @@
 #include <netinet/in.h>
 #include <spdlog/sinks/base_sink.h>
 #include <spdlog/spdlog.h>
-#include <sqlite3.h>
 #include <sys/socket.h>
 #include <unistd.h>
 
@@ -25,6 +24,7 @@
 #include "render/png.h"
 #include "server/engine/slot_pool.h"
 #include "tests/service/shared_server_test.h"
+#include "tests/service/sqlite_edit.h"
 #include "tests/service/test_clips.h"
 #include "tests/service/test_model.h"
 #include "tests/service/test_server.h"
@@ -770,12 +770,9 @@ TEST(DamagedStoreTest, CorruptProfileIsDataLossNamingTheActor) {
   TestServer server(options);
   auto stub = server.stub();
   ASSERT_TRUE(CreateActor(stub.get(), "broken", MakeSequence(Fig::kWalker, 32)).ok());
-  sqlite3* db = nullptr;
-  ASSERT_EQ(sqlite3_open(db_path.c_str(), &db), SQLITE_OK);
-  ASSERT_EQ(sqlite3_exec(db, "UPDATE stored_profiles SET profile = zeroblob(40) WHERE id = 'broken'",
-                         nullptr, nullptr, nullptr),
-            SQLITE_OK);
-  sqlite3_close(db);
+  ASSERT_TRUE(testing::ExecSql(
+                  db_path, "UPDATE stored_profiles SET profile = zeroblob(40) WHERE id = 'broken'")
+                  .ok());
 
   auto s = RetargetDancerOnto(stub.get(), "broken");
   EXPECT_EQ(s.error_code(), grpc::DATA_LOSS) << s.error_message();

@@ -28,6 +28,7 @@
 #include "server/store/profile_store.h"
 #include "tests/service/redis_test_server.h"
 #include "tests/service/release_profiles.h"
+#include "tests/service/sqlite_edit.h"
 #include "tests/service/test_model.h"
 #include "transmomo/store/v1/stored_profile.pb.h"
 
@@ -363,17 +364,14 @@ TEST(StoreTest, CorruptRowsAreDataLoss) {
   for (const char* id : {"zeros", "truncated", "text", "other-id", "fine"}) {
     ASSERT_TRUE((*store)->Put(Profile(id, 1), false, nullptr).ok());
   }
-  sqlite3* db = nullptr;
-  ASSERT_EQ(sqlite3_open(path.c_str(), &db), SQLITE_OK);
   for (const char* sql :
        {"UPDATE stored_profiles SET profile = zeroblob(12) WHERE id = 'zeros'",
         "UPDATE stored_profiles SET profile = substr(profile, 1, 500) WHERE id = 'truncated'",
         "UPDATE stored_profiles SET profile = 'not a blob' WHERE id = 'text'",
         "UPDATE stored_profiles SET profile = (SELECT profile FROM stored_profiles WHERE id = "
         "'fine') WHERE id = 'other-id'"}) {
-    ASSERT_EQ(sqlite3_exec(db, sql, nullptr, nullptr, nullptr), SQLITE_OK) << sqlite3_errmsg(db);
+    ASSERT_TRUE(testing::ExecSql(path, sql).ok()) << sql;
   }
-  sqlite3_close(db);
   for (const char* id : {"zeros", "truncated", "text", "other-id"}) {
     auto p = (*store)->Get(id);
     EXPECT_EQ(p.status().code(), absl::StatusCode::kDataLoss) << id << ": " << p.status();
@@ -698,19 +696,8 @@ TEST(ReleaseStoresTest, SqliteDatabaseOfTheLastReleaseReadsBackWhole) {
       ASSERT_TRUE((*store)->Replace(want[1], {"next", want[1].created_unix_ms}).ok());
     }
   }
-  sqlite3* db = nullptr;
-  ASSERT_EQ(sqlite3_open(path.c_str(), &db), SQLITE_OK);
-  sqlite3_stmt* st = nullptr;
-  ASSERT_EQ(sqlite3_prepare_v2(db, "SELECT name FROM sqlite_master WHERE type = 'table'", -1, &st,
-                               nullptr),
-            SQLITE_OK);
-  std::vector<std::string> tables;
-  while (sqlite3_step(st) == SQLITE_ROW) {
-    tables.push_back(reinterpret_cast<const char*>(sqlite3_column_text(st, 0)));
-  }
-  sqlite3_finalize(st);
-  sqlite3_close(db);
-  EXPECT_EQ(tables, std::vector<std::string>{"stored_profiles"});
+  EXPECT_EQ(*testing::QueryColumn(path, "SELECT name FROM sqlite_master WHERE type = 'table'"),
+            std::vector<std::string>{"stored_profiles"});
 }
 
 // A damaged row of an older table: the database does not open, the error names the actor and
@@ -718,25 +705,16 @@ TEST(ReleaseStoresTest, SqliteDatabaseOfTheLastReleaseReadsBackWhole) {
 TEST(ReleaseStoresTest, ADamagedRowOfTheLastReleaseStopsTheMoveAndChangesNothing) {
   const std::string path = testing::MakeTempDir("release-damaged") + "/profiles.db";
   std::filesystem::copy_file(FixturePath("profiles.db"), path);
-  sqlite3* db = nullptr;
-  ASSERT_EQ(sqlite3_open(path.c_str(), &db), SQLITE_OK);
-  ASSERT_EQ(sqlite3_exec(db, "UPDATE actor_profiles SET view = x'0102' WHERE id = 'old-timer'",
-                         nullptr, nullptr, nullptr),
-            SQLITE_OK);
-  sqlite3_close(db);
+  ASSERT_TRUE(
+      testing::ExecSql(path, "UPDATE actor_profiles SET view = x'0102' WHERE id = 'old-timer'")
+          .ok());
   auto store = OpenSqliteProfileStore(path);
   ASSERT_EQ(store.status().code(), absl::StatusCode::kDataLoss) << store.status();
   EXPECT_TRUE(absl::StrContains(store.status().message(), "\"old-timer\"")) << store.status();
   EXPECT_TRUE(absl::StrContains(store.status().message(), "the database is unchanged"))
       << store.status();
-  ASSERT_EQ(sqlite3_open(path.c_str(), &db), SQLITE_OK);
-  sqlite3_stmt* st = nullptr;
-  ASSERT_EQ(sqlite3_prepare_v2(db, "SELECT count(*) FROM actor_profiles", -1, &st, nullptr),
-            SQLITE_OK);
-  ASSERT_EQ(sqlite3_step(st), SQLITE_ROW);
-  EXPECT_EQ(sqlite3_column_int(st, 0), 2);
-  sqlite3_finalize(st);
-  sqlite3_close(db);
+  EXPECT_EQ(*testing::QueryColumn(path, "SELECT count(*) FROM actor_profiles"),
+            std::vector<std::string>{"2"});
 }
 
 // The Redis store against a throw-away redis-server (skipped without one).
