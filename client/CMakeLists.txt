@@ -1,30 +1,34 @@
-# client/: the `transmomo` CLI. No LibTorch and nothing from model/ that pulls it in.
-#   transmomo_clip_io          clip files: our JSON format, and detector formats via formats/
-#   transmomo_client           the client library (retargeter_client.h): channel, deadline, API
-#                              key, TLS and retries in one place, a StatusOr call per RPC
-#   transmomo_client_commands  the subcommands, on transmomo_client (convert and video skeleton
-#                              are local)
-add_library(transmomo_clip_io STATIC clip_io.cc)
+# client/: the clients of the service. No LibTorch and nothing from model/ that pulls it in.
+#   lib/     transmomo_client           the C++ client library (retargeter_client.h): channel,
+#                                       deadline, API key, TLS and retries in one place, a
+#                                       StatusOr call per RPC
+#   cli/     transmomo_clip_io          the CLI's clip files: our JSON format, and detector
+#                                       formats via formats/
+#            transmomo_client_commands  the subcommands, on transmomo_client (convert and video
+#                                       skeleton are local)
+#            transmomo                  the CLI (build/bin)
+#   python/  the Python client (its own CMakeLists: the test against a real server)
+add_library(transmomo_clip_io STATIC cli/clip_io.cc)
 target_include_directories(transmomo_clip_io PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(transmomo_clip_io PUBLIC transmomo_formats nlohmann_json::nlohmann_json
   absl::status absl::statusor absl::strings)
 target_compile_options(transmomo_clip_io PRIVATE ${TRANSMOMO_WARNINGS})
 
-add_library(transmomo_client STATIC channel_config.cc retargeter_client.cc)
+add_library(transmomo_client STATIC lib/channel_config.cc lib/retargeter_client.cc)
 target_include_directories(transmomo_client PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(transmomo_client PUBLIC transmomo_proto transmomo_health_proto gRPC::grpc++
   absl::status absl::statusor absl::time PRIVATE absl::strings)
 target_compile_options(transmomo_client PRIVATE ${TRANSMOMO_WARNINGS})
 
-add_library(transmomo_client_commands STATIC bench_command.cc command_support.cc
-  commands.cc proto_json.cc
-  sequence_output.cc shake.cc shake_command.cc still_comparison.cc video_commands.cc)
+add_library(transmomo_client_commands STATIC cli/bench_command.cc cli/command_support.cc
+  cli/commands.cc cli/proto_json.cc cli/sequence_output.cc cli/shake.cc cli/shake_command.cc
+  cli/still_comparison.cc cli/video_commands.cc)
 target_include_directories(transmomo_client_commands PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(transmomo_client_commands PUBLIC transmomo_client transmomo_clip_io
   transmomo_render transmomo_pose absl::synchronization absl::str_format)
 target_compile_options(transmomo_client_commands PRIVATE ${TRANSMOMO_WARNINGS})
 
-add_executable(transmomo client_main.cc)
+add_executable(transmomo cli/client_main.cc)
 target_link_libraries(transmomo PRIVATE transmomo_common transmomo_client_commands absl::flags absl::flags_parse
   absl::flags_usage absl::strings)
 target_compile_options(transmomo PRIVATE ${TRANSMOMO_WARNINGS})

@@ -1,5 +1,5 @@
 // transmomo-make-examples: writes the example clips of examples/ in our JSON format
-// (client/clip_io.h) from the project's own procedural motion (model/synthetic_motion.h),
+// (client/cli/clip_io.h) from the project's own procedural motion (model/synthetic_motion.h),
 // seen by a pinhole camera into a 1280x720 frame at 30 fps:
 //   walker.json  a tall, long-legged figure walking across the frame (TRANSMOMO15 layout)
 //   dancer.json  a shorter, stockier figure dancing on the spot (BODY_25 layout, the extra
@@ -13,7 +13,7 @@
 
 #include "absl/flags/flag.h"
 #include "absl/flags/parse.h"
-#include "client/clip_io.h"
+#include "client/cli/clip_io.h"
 #include "common/program_usage.h"
 #include "model/synthetic_motion.h"
 

@@ -1,7 +1,7 @@
 // libFuzzer target "clip_json": the JSON keypoint files of the `transmomo` CLI
-// (client/clip_io.h): ParseAnyClipJson, the step of LoadClip after the file is read, which takes
-// our format "transmomo.keypoints/1" and dispatches COCO results, OpenPose frames and MediaPipe
-// dumps to formats/. Input: an optional options line "@ WIDTH HEIGHT FPS PERSON LAYOUT"
+// (client/cli/clip_io.h): ParseAnyClipJson, the step of LoadClip after the file is read, which
+// takes our format "transmomo.keypoints/1" and dispatches COCO results, OpenPose frames and
+// MediaPipe dumps to formats/. Input: an optional options line "@ WIDTH HEIGHT FPS PERSON LAYOUT"
 // (fuzz_support.h), then the file's bytes.
 //
 // Invariants: a refusal is INVALID_ARGUMENT; an accepted clip passes ValidateClip and converts
@@ -9,7 +9,7 @@
 // through ClipToJson (what `transmomo convert` writes) with its layout, frame count and frame.
 #include <cmath>
 
-#include "client/clip_io.h"
+#include "client/cli/clip_io.h"
 #include "fuzz/fuzz_support.h"
 
 namespace {

@@ -24,7 +24,7 @@ check_packages=(
   redis-server                 # tests and the scale-out check run a real Redis
   openssl                      # TLS tests make throw-away certificates
   python3                      # scripts (free ports, small checks)
-  python3-grpcio python3-protobuf  # the Python client (clients/python) and its test
+  python3-grpcio python3-protobuf  # the Python client (client/python) and its test
   python3-torch                # the eager-PyTorch reference of scripts/bench-compare.sh (ctest bench_compare_smoke)
   clang-14 libclang-rt-14-dev  # libFuzzer targets (-DTRANSMOMO_FUZZ=ON, scripts/fuzz.sh)
   podman buildah debootstrap runc  # CI builds and runs the Dockerfile (scripts/container-test.sh)

@@ -4,7 +4,7 @@
 # and 32, Pose2Sim's four lab cameras of the balancing trial) retargeted onto every other one
 # (an inline target; no method named: the server's default) by a server with the shipped
 # model, and for each pair the result's mean acceleration per body height over the source's
-# (`transmomo shake`, client/shake.h). Prints a markdown table per source (mean and largest
+# (`transmomo shake`, client/cli/shake.h). Prints a markdown table per source (mean and largest
 # ratio over its targets) for each --smoothing mode asked for; --json FILE writes every pair.
 #
 # Usage: scripts/real-clip-shake.sh [--smoothing auto,off] [--json FILE]

@@ -6,7 +6,7 @@
 # refuses new ones with UNAVAILABLE, exits 0) and is started again on the same port. The run
 # must end
 # with zero failed calls (the client retries UNAVAILABLE on the other replicas,
-# client/channel_config.h), every replica must exit 0, and each must have served calls before
+# client/lib/channel_config.h), every replica must exit 0, and each must have served calls before
 # its restart. Prints the bench figures as JSON.
 # The mix is Retarget and actor calls, as in scale-out-test.sh.
 #

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Scale-out check (CI): three transmomo-server replicas on loopback share one Redis profile
 # store. An actor created through replica 1 is used through replica 2 and 3; then the client's
-# bench drives all three round robin (client/channel_config.h) and replica 2 is killed with
+# bench drives all three round robin (client/lib/channel_config.h) and replica 2 is killed with
 # SIGKILL in the middle of the run: the run must end with zero failed calls (gRPC retries send
 # the calls that hit the dead replica to the others). Prints the bench figures as JSON.
 # The mix is Retarget and actor calls: a RenderView stream that has already delivered frames

@@ -12,7 +12,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_split.h"
-#include "client/clip_io.h"
+#include "client/cli/clip_io.h"
 #include "formats/coco_results.h"
 #include "formats/file_io.h"
 #include "formats/mediapipe_json.h"
@@ -72,9 +72,9 @@ class Loader {
       for (const auto& f : *mocap) *has_mocap |= !Excluded(f, exclude_);
       if (auto s = ScanFolder(path); !s.ok()) return s;
       if (!*has_mocap && out_->report_2d.sequences == before && excluded_in_entry_ == 0) {
-        return absl::InvalidArgumentError(absl::StrCat(
-            path, ": neither motion capture (.bvh, .amc files) nor ", kWhat2d,
-            " was found in this folder"));
+        return absl::InvalidArgumentError(
+            absl::StrCat(path, ": neither motion capture (.bvh, .amc files) nor ", kWhat2d,
+                         " was found in this folder"));
       }
     } else {
       const std::string ext = Extension(path);

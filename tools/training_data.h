@@ -1,6 +1,6 @@
 // What transmomo-train's --data entries hold, told apart by content: motion-capture folders
 // (.bvh / .amc files anywhere below, loaded by LoadMocapCorpus) and 2D keypoint sequences in
-// every input format the client reads (client/clip_io.h):
+// every input format the client reads (client/cli/clip_io.h):
 //   * a folder of per-frame OpenPose JSON files (its first frame file, in natural name order,
 //     has a "people" array): one sequence, multi-person frames tracked (formats/);
 //   * a folder of such folders, at any depth;
@@ -31,19 +31,19 @@ namespace transmomo {
 struct Data2dOptions {
   double default_fps = 30;  // frames per second of 2D files that record none
   std::vector<std::pair<std::string, double>> fps_by_path;  // (path substring, fps), first wins
-  Clip2dOptions prepare;    // smoothing, validity rule, target rate
-  int64_t window = 64;      // shorter sequences (after resampling) are skipped
+  Clip2dOptions prepare;                                    // smoothing, validity rule, target rate
+  int64_t window = 64;  // shorter sequences (after resampling) are skipped
 };
 
 struct Data2dReport {
-  int sequences = 0;   // 2D sequences found, --exclude applied
-  int used = 0;        // prepared and at least one window long
-  int excluded = 0;    // 2D sequences skipped by --exclude
+  int sequences = 0;      // 2D sequences found, --exclude applied
+  int used = 0;           // prepared and at least one window long
+  int excluded = 0;       // 2D sequences skipped by --exclude
   int ignored_files = 0;  // JSON files below a --data folder that hold no keypoint format
   std::vector<std::string> skipped_invalid;  // "path: reason"
   std::vector<std::string> skipped_short;    // "path: N frames at 30 fps, a window is 64"
-  int64_t frames = 0;          // frames of the used sequences, at the target rate
-  int64_t filled_points = 0;   // (frame, joint) points filled in the used sequences
+  int64_t frames = 0;                        // frames of the used sequences, at the target rate
+  int64_t filled_points = 0;                 // (frame, joint) points filled in the used sequences
   int64_t untracked_frames = 0;  // frames of the used sequences without the followed person
 };
 

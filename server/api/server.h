@@ -98,7 +98,7 @@ class TransmomoServer {
   ProfileStore& store() { return *store_; }
 
   // NOT_SERVING; then, for `lame_duck`, calls are still served while clients that watch the
-  // health service (client/channel_config.h) and load balancers move away; then gRPC Shutdown
+  // health service (client/lib/channel_config.h) and load balancers move away; then gRPC Shutdown
   // with `drain` as the deadline for in-flight calls (those left are cancelled), then waits for
   // the server to stop, then stops serving metrics (they stay scrapable while draining).
   // The lame-duck wait matters: gRPC fails the calls that reached a server but no handler when

@@ -1,6 +1,6 @@
-// The CLI's --server parsing (client/channel_config.h): one address, IP replica lists, URIs,
+// The CLI's --server parsing (client/lib/channel_config.h): one address, IP replica lists, URIs,
 // and the refusals that say what to write instead.
-#include "client/channel_config.h"
+#include "client/lib/channel_config.h"
 
 #include <gtest/gtest.h>
 

@@ -1,9 +1,9 @@
-// The client's clip files (client/clip_io.h): our JSON format round trip (hands and face
+// The client's clip files (client/cli/clip_io.h): our JSON format round trip (hands and face
 // included), its errors, OpenPose JSON folders (main person, frames without people,
 // frame-size guess), the dispatch of LoadClip over every format (POSE_KEYPOINT and
 // COCO-WholeBody included), LoadOptions, ToOurJoints, and the OpenPose / POSE_KEYPOINT /
 // NumPy writers read back through LoadClip.
-#include "client/clip_io.h"
+#include "client/cli/clip_io.h"
 
 #include <gtest/gtest.h>
 #include <unistd.h>

@@ -1,9 +1,9 @@
-// The client library (client/retargeter_client.h) against an in-process server with a
+// The client library (client/lib/retargeter_client.h) against an in-process server with a
 // random-weights model: every RPC answers with the server's result or its status (code and
 // message), ListAllActors walks every page, RenderView hands each frame to the sink in order
 // and a sink's error cancels the stream, RESOURCE_EXHAUSTED is retried within the deadline, and
 // Connect refuses options that cannot make a channel.
-#include "client/retargeter_client.h"
+#include "client/lib/retargeter_client.h"
 
 #include <gtest/gtest.h>
 

@@ -16,8 +16,8 @@
 #include <vector>
 
 #include "absl/strings/match.h"
-#include "client/clip_io.h"
-#include "client/proto_json.h"
+#include "client/cli/clip_io.h"
+#include "client/cli/proto_json.h"
 #include "formats/body_parts.h"
 #include "pose/part_transfer.h"
 #include "render/openpose_drawing.h"

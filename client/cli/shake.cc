@@ -1,5 +1,5 @@
 // The shake measure; see shake.h.
-#include "client/shake.h"
+#include "client/cli/shake.h"
 
 #include <algorithm>
 #include <cmath>

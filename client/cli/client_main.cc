@@ -42,13 +42,13 @@
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_split.h"
 #include "absl/synchronization/mutex.h"
-#include "client/command_support.h"
-#include "client/commands.h"
+#include "client/cli/command_support.h"
+#include "client/cli/commands.h"
 #include "common/program_usage.h"
 
 ABSL_FLAG(std::string, server, "localhost:50051",
           "server HOST:PORT; replicas A:P,B:Q (IP addresses) or dns:///NAME:PORT, balanced "
-          "round robin with retries (client/channel_config.h)");
+          "round robin with retries (client/lib/channel_config.h)");
 ABSL_FLAG(int, deadline_ms, 120000, "deadline of every call, milliseconds");
 ABSL_FLAG(std::string, api_key, "",
           "API key sent with every call (authorization: Bearer KEY); default $TRANSMOMO_API_KEY");

@@ -1,5 +1,5 @@
 // Channel targets and service config; see channel_config.h.
-#include "client/channel_config.h"
+#include "client/lib/channel_config.h"
 
 #include <arpa/inet.h>
 

@@ -29,8 +29,8 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_split.h"
 #include "absl/synchronization/mutex.h"
-#include "client/command_support.h"
-#include "client/commands.h"
+#include "client/cli/command_support.h"
+#include "client/cli/commands.h"
 
 namespace transmomo::client {
 namespace {

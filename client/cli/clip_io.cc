@@ -1,5 +1,5 @@
 // Clip files: the dispatcher over formats/ and our JSON format; see clip_io.h.
-#include "client/clip_io.h"
+#include "client/cli/clip_io.h"
 
 #include <algorithm>
 #include <cmath>

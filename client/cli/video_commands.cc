@@ -6,12 +6,12 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
-#include "client/clip_io.h"
-#include "client/command_support.h"
-#include "client/commands.h"
-#include "client/proto_json.h"
-#include "client/sequence_output.h"
-#include "client/still_comparison.h"
+#include "client/cli/clip_io.h"
+#include "client/cli/command_support.h"
+#include "client/cli/commands.h"
+#include "client/cli/proto_json.h"
+#include "client/cli/sequence_output.h"
+#include "client/cli/still_comparison.h"
 
 namespace transmomo::client {
 namespace {

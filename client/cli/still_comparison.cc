@@ -1,13 +1,13 @@
 // The dance on one still: the service's retarget beside MusePose's rule; see still_comparison.h.
-#include "client/still_comparison.h"
+#include "client/cli/still_comparison.h"
 
 #include <utility>
 #include <vector>
 
 #include "absl/strings/str_cat.h"
-#include "client/clip_io.h"
-#include "client/proto_json.h"
-#include "client/sequence_output.h"
+#include "client/cli/clip_io.h"
+#include "client/cli/proto_json.h"
+#include "client/cli/sequence_output.h"
 #include "formats/body_parts.h"
 #include "formats/keypoint_layouts.h"
 #include "pose/musepose_rule.h"

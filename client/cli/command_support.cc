@@ -1,12 +1,12 @@
 // Shared pieces of the subcommands; see command_support.h.
-#include "client/command_support.h"
+#include "client/cli/command_support.h"
 
 #include <cstddef>
 #include <iostream>
 #include <utility>
 
 #include "absl/strings/str_cat.h"
-#include "client/proto_json.h"
+#include "client/cli/proto_json.h"
 
 namespace transmomo::client {
 namespace {

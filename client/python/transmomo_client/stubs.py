@@ -30,7 +30,7 @@ _loaded = None  # (pb2, pb2_grpc, folder) once imported: a process imports one c
 
 def default_proto_dir():
     """The folder holding transmomo/v1/retargeter.proto: $TRANSMOMO_PROTO_DIR, else the
-    repository's proto/ (this package lives in clients/python/transmomo_client/)."""
+    repository's proto/ (this package lives in client/python/transmomo_client/)."""
     env = os.environ.get("TRANSMOMO_PROTO_DIR")
     if env:
         return env

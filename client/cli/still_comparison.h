@@ -6,13 +6,13 @@
 // pixels over its frame height), with MusePose's global offset (the still's neck minus the
 // calibration frame's, frame 0), back in the still's pixels. The rule gets the detections as
 // they are (a missing point is (0, 0), as MusePose gets DWPose's), the service its cleaning.
-#ifndef TRANSMOMO_CLIENT_STILL_COMPARISON_H_
-#define TRANSMOMO_CLIENT_STILL_COMPARISON_H_
+#ifndef TRANSMOMO_CLIENT_CLI_STILL_COMPARISON_H_
+#define TRANSMOMO_CLIENT_CLI_STILL_COMPARISON_H_
 
 #include <string>
 
 #include "absl/status/status.h"
-#include "client/command_support.h"
+#include "client/cli/command_support.h"
 
 namespace transmomo::client {
 
@@ -20,4 +20,4 @@ absl::Status VersusRule(const CliOptions& o, const std::string& dance);
 
 }  // namespace transmomo::client
 
-#endif  // TRANSMOMO_CLIENT_STILL_COMPARISON_H_
+#endif  // TRANSMOMO_CLIENT_CLI_STILL_COMPARISON_H_

@@ -32,8 +32,8 @@
 // LoadOptions' (the size is guessed from the points when not given, formats/frame_size.h). A
 // loaded detector file keeps its own layout; ToOurJoints converts any clip to our 15 joints
 // (keeping its hands and face).
-#ifndef TRANSMOMO_CLIENT_CLIP_IO_H_
-#define TRANSMOMO_CLIENT_CLIP_IO_H_
+#ifndef TRANSMOMO_CLIENT_CLI_CLIP_IO_H_
+#define TRANSMOMO_CLIENT_CLI_CLIP_IO_H_
 
 #include <cstdint>
 #include <nlohmann/json.hpp>
@@ -125,4 +125,4 @@ absl::Status WriteTextFile(const std::string& path, const std::string& text);
 
 }  // namespace transmomo::client
 
-#endif  // TRANSMOMO_CLIENT_CLIP_IO_H_
+#endif  // TRANSMOMO_CLIENT_CLI_CLIP_IO_H_

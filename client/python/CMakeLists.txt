@@ -1,4 +1,4 @@
-# The Python client (clients/python/transmomo_client) and its test against a real server:
+# The Python client (client/python/transmomo_client) and its test against a real server:
 # ctest -R python_client. It needs Debian's python3-grpcio and python3-protobuf at
 # /usr/bin/python3 (scripts/install-deps.sh), and protoc with gRPC's Python plugin
 # (protobuf-compiler, protobuf-compiler-grpc) to generate the stubs at test time; without them

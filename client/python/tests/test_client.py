@@ -1,9 +1,9 @@
-"""Tests of the Python client (clients/python/transmomo_client) against a real transmomo-server.
+"""Tests of the Python client (client/python/transmomo_client) against a real transmomo-server.
 
-Run: /usr/bin/python3 -m unittest discover -s clients/python/tests -v (ctest: python_client).
+Run: /usr/bin/python3 -m unittest discover -s client/python/tests -v (ctest: python_client).
 Environment: TRANSMOMO_SERVER (the server binary; default <repo>/build/bin/transmomo-server),
 TRANSMOMO_CLI (the CLI; default <repo>/build/bin/transmomo), TRANSMOMO_ROOT (the repository;
-default two folders above clients/python), TRANSMOMO_MODEL (default the shipped weights),
+default two folders above client/python), TRANSMOMO_MODEL (default the shipped weights),
 TRANSMOMO_DATA (real detector output; default $TRANSMOMO_DEFAULT_DATA, else <repo>/../shared/data;
 the tests that need it skip without it). A binary named by the environment must exist (the
 test fails otherwise); without the environment a missing binary skips the tests that need it.
@@ -23,7 +23,7 @@ import unittest
 import zlib
 
 HERE = os.path.dirname(os.path.abspath(__file__))
-sys.path.insert(0, os.path.dirname(HERE))  # clients/python
+sys.path.insert(0, os.path.dirname(HERE))  # client/python
 
 import grpc  # noqa: E402
 

@@ -1,12 +1,12 @@
 // The client's conversions between files and the wire API: clips <-> KeypointSequence,
 // codes <-> the "transmomo.codes/1" JSON (docs/api.md), 3D sequences and profiles -> JSON.
-#ifndef TRANSMOMO_CLIENT_PROTO_JSON_H_
-#define TRANSMOMO_CLIENT_PROTO_JSON_H_
+#ifndef TRANSMOMO_CLIENT_CLI_PROTO_JSON_H_
+#define TRANSMOMO_CLIENT_CLI_PROTO_JSON_H_
 
 #include <nlohmann/json.hpp>
 
 #include "absl/status/statusor.h"
-#include "client/clip_io.h"
+#include "client/cli/clip_io.h"
 #include "transmomo/v1/retargeter.pb.h"
 
 namespace transmomo::client {
@@ -41,4 +41,4 @@ nlohmann::json CleaningJson(const v1::Cleaning& c);
 
 }  // namespace transmomo::client
 
-#endif  // TRANSMOMO_CLIENT_PROTO_JSON_H_
+#endif  // TRANSMOMO_CLIENT_CLI_PROTO_JSON_H_

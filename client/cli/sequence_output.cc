@@ -1,5 +1,5 @@
 // Sequence outputs; see sequence_output.h.
-#include "client/sequence_output.h"
+#include "client/cli/sequence_output.h"
 
 #include <cmath>
 #include <filesystem>

@@ -1,5 +1,5 @@
 // The client library; see retargeter_client.h.
-#include "client/retargeter_client.h"
+#include "client/lib/retargeter_client.h"
 
 #include <grpcpp/support/client_interceptor.h>
 
@@ -12,7 +12,7 @@
 
 #include "absl/strings/ascii.h"
 #include "absl/strings/str_cat.h"
-#include "client/channel_config.h"
+#include "client/lib/channel_config.h"
 
 namespace transmomo::client {
 namespace {

@@ -1,5 +1,5 @@
 // The CLI subcommands; see commands.h.
-#include "client/commands.h"
+#include "client/cli/commands.h"
 
 #include <unistd.h>
 
@@ -10,11 +10,11 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
-#include "client/clip_io.h"
-#include "client/command_support.h"
-#include "client/proto_json.h"
-#include "client/retargeter_client.h"
-#include "client/sequence_output.h"
+#include "client/cli/clip_io.h"
+#include "client/cli/command_support.h"
+#include "client/cli/proto_json.h"
+#include "client/cli/sequence_output.h"
+#include "client/lib/retargeter_client.h"
 
 namespace transmomo::client {
 namespace {

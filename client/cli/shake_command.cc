@@ -3,10 +3,10 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
-#include "client/command_support.h"
-#include "client/commands.h"
-#include "client/proto_json.h"
-#include "client/shake.h"
+#include "client/cli/command_support.h"
+#include "client/cli/commands.h"
+#include "client/cli/proto_json.h"
+#include "client/cli/shake.h"
 
 namespace transmomo::client {
 

@@ -20,10 +20,10 @@
 // once with the server's RESOURCE_EXHAUSTED and its message). There is no retryThrottling: once
 // failures outnumber successes it stops every retry, so under overload each refusal would be an
 // immediate failure, and callers that try again at once flood the server with refusals
-// (docs/performance.md, "Admission under load"). CreateActor and DeleteActor are not retried (a retry after an unseen success would
-// answer ALREADY_EXISTS / NOT_FOUND).
-#ifndef TRANSMOMO_CLIENT_CHANNEL_CONFIG_H_
-#define TRANSMOMO_CLIENT_CHANNEL_CONFIG_H_
+// (docs/performance.md, "Admission under load"). CreateActor and DeleteActor are not retried (a
+// retry after an unseen success would answer ALREADY_EXISTS / NOT_FOUND).
+#ifndef TRANSMOMO_CLIENT_LIB_CHANNEL_CONFIG_H_
+#define TRANSMOMO_CLIENT_LIB_CHANNEL_CONFIG_H_
 
 #include <string>
 
@@ -38,4 +38,4 @@ std::string ServiceConfigJson();
 
 }  // namespace transmomo::client
 
-#endif  // TRANSMOMO_CLIENT_CHANNEL_CONFIG_H_
+#endif  // TRANSMOMO_CLIENT_LIB_CHANNEL_CONFIG_H_

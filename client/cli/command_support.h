@@ -1,8 +1,8 @@
 // What every CLI subcommand shares: error printing ("transmomo: CODE_NAME: message"), the
 // client library (retargeter_client.h) set up from the flags, loading clips with the command
 // line's options, and the Retarget request the flags describe.
-#ifndef TRANSMOMO_CLIENT_COMMAND_SUPPORT_H_
-#define TRANSMOMO_CLIENT_COMMAND_SUPPORT_H_
+#ifndef TRANSMOMO_CLIENT_CLI_COMMAND_SUPPORT_H_
+#define TRANSMOMO_CLIENT_CLI_COMMAND_SUPPORT_H_
 
 #include <cstdint>
 #include <memory>
@@ -10,9 +10,9 @@
 
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
-#include "client/clip_io.h"
-#include "client/commands.h"
-#include "client/retargeter_client.h"
+#include "client/cli/clip_io.h"
+#include "client/cli/commands.h"
+#include "client/lib/retargeter_client.h"
 #include "transmomo/v1/retargeter.grpc.pb.h"
 
 namespace transmomo::client {
@@ -72,4 +72,4 @@ const char* MethodName(v1::RetargetMethod method);
 
 }  // namespace transmomo::client
 
-#endif  // TRANSMOMO_CLIENT_COMMAND_SUPPORT_H_
+#endif  // TRANSMOMO_CLIENT_CLI_COMMAND_SUPPORT_H_

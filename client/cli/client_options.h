@@ -1,8 +1,8 @@
 // ClientOptions: how a client reaches the service (server or replicas, API key, TLS files, the
 // default deadline), shared by the client library (retargeter_client.h) and the CLI's options
 // (commands.h). Plain C++ + Abseil, no gRPC.
-#ifndef TRANSMOMO_CLIENT_CLIENT_OPTIONS_H_
-#define TRANSMOMO_CLIENT_CLIENT_OPTIONS_H_
+#ifndef TRANSMOMO_CLIENT_CLI_CLIENT_OPTIONS_H_
+#define TRANSMOMO_CLIENT_CLI_CLIENT_OPTIONS_H_
 
 #include <string>
 
@@ -25,4 +25,4 @@ struct ClientOptions {
 
 }  // namespace transmomo::client
 
-#endif  // TRANSMOMO_CLIENT_CLIENT_OPTIONS_H_
+#endif  // TRANSMOMO_CLIENT_CLI_CLIENT_OPTIONS_H_

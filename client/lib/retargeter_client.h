@@ -13,8 +13,8 @@
 //
 // A RetargeterClient is cheap to copy (copies share the channel) and safe to use from several
 // threads at once.
-#ifndef TRANSMOMO_CLIENT_RETARGETER_CLIENT_H_
-#define TRANSMOMO_CLIENT_RETARGETER_CLIENT_H_
+#ifndef TRANSMOMO_CLIENT_LIB_RETARGETER_CLIENT_H_
+#define TRANSMOMO_CLIENT_LIB_RETARGETER_CLIENT_H_
 
 #include <grpcpp/grpcpp.h>
 
@@ -26,7 +26,7 @@
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
 #include "absl/time/time.h"
-#include "client/client_options.h"
+#include "client/cli/client_options.h"
 #include "grpc/health/v1/health.grpc.pb.h"
 #include "transmomo/v1/retargeter.grpc.pb.h"
 
@@ -98,4 +98,4 @@ class RetargeterClient {
 
 }  // namespace transmomo::client
 
-#endif  // TRANSMOMO_CLIENT_RETARGETER_CLIENT_H_
+#endif  // TRANSMOMO_CLIENT_LIB_RETARGETER_CLIENT_H_

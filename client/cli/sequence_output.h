@@ -16,15 +16,15 @@
 // command's document (ClipToJson writes a clip's hands and face).
 // Any other extension is refused with the list above. Nothing is written under the final name
 // until the output is complete.
-#ifndef TRANSMOMO_CLIENT_SEQUENCE_OUTPUT_H_
-#define TRANSMOMO_CLIENT_SEQUENCE_OUTPUT_H_
+#ifndef TRANSMOMO_CLIENT_CLI_SEQUENCE_OUTPUT_H_
+#define TRANSMOMO_CLIENT_CLI_SEQUENCE_OUTPUT_H_
 
 #include <nlohmann/json.hpp>
 #include <string>
 
 #include "absl/status/status.h"
-#include "client/clip_io.h"
-#include "client/commands.h"
+#include "client/cli/clip_io.h"
+#include "client/cli/commands.h"
 #include "render/video_panels.h"
 
 namespace transmomo::client {
@@ -50,4 +50,4 @@ absl::Status WriteTracksVideo(const CliOptions& o, const std::vector<render::Pan
 
 }  // namespace transmomo::client
 
-#endif  // TRANSMOMO_CLIENT_SEQUENCE_OUTPUT_H_
+#endif  // TRANSMOMO_CLIENT_CLI_SEQUENCE_OUTPUT_H_

@@ -3,8 +3,8 @@
 // jitter measure without a truth). For the 13 joints a detector gives (neck and mid-hip, which
 // the service recomputes, left out), counting only points seen (confidence >= 0.05 and not
 // (0, 0)) in all three frames. Plain C++ on [frames, 15, 3] (x, y, confidence) pixels.
-#ifndef TRANSMOMO_CLIENT_SHAKE_H_
-#define TRANSMOMO_CLIENT_SHAKE_H_
+#ifndef TRANSMOMO_CLIENT_CLI_SHAKE_H_
+#define TRANSMOMO_CLIENT_CLI_SHAKE_H_
 
 #include <cstdint>
 #include <vector>
@@ -23,4 +23,4 @@ Shake ShakeOf(const std::vector<float>& joints, int64_t frames);
 
 }  // namespace transmomo::client
 
-#endif  // TRANSMOMO_CLIENT_SHAKE_H_
+#endif  // TRANSMOMO_CLIENT_CLI_SHAKE_H_

@@ -1,14 +1,14 @@
 // The transmomo CLI's subcommands. Each returns the process exit code: 0 on success, 1 when the
 // server (or a file) reports an error, 2 on a usage error. Errors go to stderr as
 // "transmomo: CODE_NAME: message".
-#ifndef TRANSMOMO_CLIENT_COMMANDS_H_
-#define TRANSMOMO_CLIENT_COMMANDS_H_
+#ifndef TRANSMOMO_CLIENT_CLI_COMMANDS_H_
+#define TRANSMOMO_CLIENT_CLI_COMMANDS_H_
 
 #include <cstdint>
 #include <string>
 #include <vector>
 
-#include "client/client_options.h"
+#include "client/cli/client_options.h"
 
 namespace transmomo::client {
 
@@ -70,4 +70,4 @@ int RunShake(const CliOptions& o, const std::vector<std::string>& args);
 
 }  // namespace transmomo::client
 
-#endif  // TRANSMOMO_CLIENT_COMMANDS_H_
+#endif  // TRANSMOMO_CLIENT_CLI_COMMANDS_H_

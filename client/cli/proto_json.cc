@@ -1,5 +1,5 @@
 // Client-side proto <-> JSON; see proto_json.h.
-#include "client/proto_json.h"
+#include "client/cli/proto_json.h"
 
 #include <vector>
 
