@@ -15,7 +15,7 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
 option(TRANSMOMO_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(TRANSMOMO_BUILD_BENCH "Build the Google Benchmark binary" ON)
-option(TRANSMOMO_FUZZ "Build the libFuzzer targets of fuzz/ (clang; scripts/fuzz.sh)" OFF)
+option(TRANSMOMO_FUZZ "Build the libFuzzer targets of fuzz/ (clang; scripts/ci/fuzz.sh)" OFF)
 
 # Warnings for our own targets only (third-party headers are system includes).
 set(TRANSMOMO_WARNINGS -Wall -Wextra -Wno-unused-parameter)

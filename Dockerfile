@@ -1,19 +1,19 @@
 # transmomo-server image: multi-stage on Debian 12.
-#   build stage: the -dev packages and the same CMake build as CI (scripts/build.sh);
+#   build stage: the -dev packages and the same CMake build as CI (scripts/ci/build.sh);
 #   runtime stage: the shared libraries the binaries load and nothing else, the server, the
 #   client and the shipped model,
 #   a non-root user, thread settings from the CPU limit, and a health check.
 # Build: podman build --target runtime -t transmomo . (or docker build); run:
 #   podman run -p 50051:50051 -p 9464:9464 transmomo. The "training" stage adds transmomo-train.
-# CI builds and runs this file with podman: scripts/container-test.sh.
+# CI builds and runs this file with podman: scripts/ci/container-test.sh.
 FROM debian:12 AS build
 WORKDIR /src
 # The libraries the base image has, before anything is installed: the runtime stage (the same
 # base) needs none of them copied.
 RUN find /usr/lib /usr/lib64 /usr/local/lib \( -name '*.so' -o -name '*.so.*' \) \
       -exec readlink -f {} \; 2>/dev/null | sort -u > /base-libraries.txt
-COPY scripts/install-deps.sh scripts/install-deps.sh
-RUN scripts/install-deps.sh --build && rm -rf /var/lib/apt/lists/*
+COPY scripts/ci/install-deps.sh scripts/ci/install-deps.sh
+RUN scripts/ci/install-deps.sh --build && rm -rf /var/lib/apt/lists/*
 COPY . .
 # TARGETS: the runtime stage needs transmomo-server and transmomo; the training stage also
 # transmomo-train (CI builds only the runtime, with --build-arg TARGETS="transmomo-server transmomo").

@@ -14,7 +14,7 @@ target_compile_options(transmomo_bench_fixtures PRIVATE ${TRANSMOMO_WARNINGS})
 target_link_libraries(transmomo-bench PRIVATE transmomo_bench_fixtures)
 
 # transmomo-bench-compare: our half of the side-by-side comparison with the eager-PyTorch
-# reference (bench/reference/transmomo_reference.py); run both with scripts/bench-compare.sh.
+# reference (bench/reference/transmomo_reference.py); run both with scripts/bench/bench-compare.sh.
 add_executable(transmomo-bench-compare compare_main.cc)
 target_link_libraries(transmomo-bench-compare PRIVATE transmomo_common transmomo_bench_fixtures
   absl::flags absl::flags_parse nlohmann_json::nlohmann_json)

@@ -1,5 +1,5 @@
 // transmomo-bench-compare: our half of the side-by-side comparison with the eager-PyTorch
-// reference network (bench/reference/transmomo_reference.py). scripts/bench-compare.sh runs
+// reference network (bench/reference/transmomo_reference.py). scripts/bench/bench-compare.sh runs
 // both on the same inputs, the same thread settings and the same timing protocol, and merges
 // their JSON. Two modes:
 //   --write_inputs=FILE  writes the inputs both sides time (a safetensors file: pixel clips for
@@ -346,7 +346,7 @@ int main(int argc, char** argv) {
   transmomo::RestartWithTrainingHeapSettings(argv);
   transmomo::SetProgramUsage(
       "transmomo-bench-compare [--frames ...] [--threads ...]: our side of "
-      "scripts/bench-compare.sh (one JSON object of timings on stdout).");
+      "scripts/bench/bench-compare.sh (one JSON object of timings on stdout).");
   absl::ParseCommandLine(argc, argv);
   const auto frames = transmomo::ParseInts(absl::GetFlag(FLAGS_frames), "frames");
   const auto threads = transmomo::ParseInts(absl::GetFlag(FLAGS_threads), "threads");
@@ -362,7 +362,7 @@ int main(int argc, char** argv) {
   }
   if (absl::GetFlag(FLAGS_inputs).empty()) {
     std::cerr << "usage: transmomo-bench-compare --write_inputs=FILE | --inputs=FILE [flags]\n"
-                 "(scripts/bench-compare.sh runs both and the PyTorch reference)\n";
+                 "(scripts/bench/bench-compare.sh runs both and the PyTorch reference)\n";
     return 2;
   }
   return transmomo::TimeOurs(absl::GetFlag(FLAGS_inputs), frames, threads);

@@ -11,7 +11,7 @@
 // BM_RetargetLifted3dDetected/<T>: the same on clips with a detector's faults.
 // BM_RetargetLifted3dCached/<T>: the target's lift geometry cached (an actor profile): the
 // source's cleaning, its encode and the retarget.
-// The side-by-side figures against the PyTorch reference: scripts/bench-compare.sh.
+// The side-by-side figures against the PyTorch reference: scripts/bench/bench-compare.sh.
 #include <benchmark/benchmark.h>
 
 #include <cstdlib>

@@ -1,4 +1,4 @@
-# fuzz/: libFuzzer targets (-DTRANSMOMO_FUZZ=ON, clang only; run them with scripts/fuzz.sh).
+# fuzz/: libFuzzer targets (-DTRANSMOMO_FUZZ=ON, clang only; run them with scripts/ci/fuzz.sh).
 # Each fuzz_<name> (<tree>/bin) links libFuzzer, ASan and UBSan (-fsanitize=fuzzer,address,
 # undefined; UB aborts, so libFuzzer records it); the libraries under test are compiled in this
 # tree with -fsanitize=fuzzer-no-link,address,undefined and assertions on. The targets and

@@ -47,9 +47,9 @@ target_compile_definitions(model_tests PRIVATE
 target_compile_options(model_tests PRIVATE ${TRANSMOMO_WARNINGS})
 gtest_discover_tests(model_tests DISCOVERY_TIMEOUT 60)
 
-# The side-by-side comparison with the eager-PyTorch reference (scripts/bench-compare.sh
+# The side-by-side comparison with the eager-PyTorch reference (scripts/bench/bench-compare.sh
 # --smoke: one call per case, tiny T): the JSON parses and has every key. It checks the
-# harness, not the speed. Needs Debian's python3-torch (scripts/install-deps.sh installs it).
+# harness, not the speed. Needs Debian's python3-torch (scripts/ci/install-deps.sh installs it).
 if(TARGET transmomo-bench-compare)
   add_test(NAME bench_compare_smoke
     COMMAND ${PROJECT_SOURCE_DIR}/bench/compare_smoke_test.sh
@@ -62,7 +62,7 @@ endif()
 # 5 % above model/weights/eval/accuracy-gate.json. Skips without the data, except where
 # TRANSMOMO_REQUIRE_DATA=1 (CI), where it fails.
 add_test(NAME accuracy_gate
-  COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/accuracy-gate.py $<TARGET_FILE:transmomo-eval>)
+  COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/eval/accuracy-gate.py $<TARGET_FILE:transmomo-eval>)
 set_tests_properties(accuracy_gate PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 1200 LABELS accuracy)
 
 # --help of every binary prints its usage line and its own flags (exit code aside: Abseil's

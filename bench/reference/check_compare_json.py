@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-# Checks one scripts/bench-compare.sh JSON object (a file, or "-" for stdin): it parses, every
+# Checks one scripts/bench/bench-compare.sh JSON object (a file, or "-" for stdin): it parses, every
 # section and key is there for every T and thread count the run was given (settings.flags),
 # every time and ratio is a finite positive number, both sides built the same network (the
 # parameter counts of model-reference.md §2) and mapped the same LibTorch/oneDNN/BLAS files.

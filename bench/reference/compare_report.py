@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 # Merges the two halves of the side-by-side comparison (transmomo_reference.py's JSON and
-# transmomo-bench-compare's JSON) into the one object scripts/bench-compare.sh prints:
+# transmomo-bench-compare's JSON) into the one object scripts/bench/bench-compare.sh prints:
 #   {"machine": ..., "settings": ..., "reference": ..., "ours": ..., "ratio": ...,
 #    "ratio_of_fastest": ..., "targets": [...]}
 # ratio = ours / reference time for times, ours / reference rate for throughput, from the

@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 # The TransMoMo network, its retarget call and its training step in eager PyTorch: the reference
-# half of the side-by-side comparison (scripts/bench-compare.sh; our half is
+# half of the side-by-side comparison (scripts/bench/bench-compare.sh; our half is
 # bench/compare_main.cc). Written by us from ../shared/notes/model-reference.md: §2 (the layers,
 # the initialisation), §3 (the training step: dis_update then ae_update, the paper's losses, Adam,
 # StepLR), §4.1 (the official retarget call, infer_pair.py: numpy pre-processing of both clips,

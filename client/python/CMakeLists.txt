@@ -1,6 +1,6 @@
 # The Python client (client/python/transmomo_client) and its test against a real server:
 # ctest -R python_client. It needs Debian's python3-grpcio and python3-protobuf at
-# /usr/bin/python3 (scripts/install-deps.sh), and protoc with gRPC's Python plugin
+# /usr/bin/python3 (scripts/ci/install-deps.sh), and protoc with gRPC's Python plugin
 # (protobuf-compiler, protobuf-compiler-grpc) to generate the stubs at test time; without them
 # the test is not registered (the C++ build does not need any of it).
 set(TRANSMOMO_CLIENT_PYTHON /usr/bin/python3 CACHE FILEPATH

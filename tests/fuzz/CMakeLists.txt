@@ -1,7 +1,7 @@
 # Regression replay of the libFuzzer targets (fuzz/) in the normal build: one fuzz_replay_<name>
 # per target (its fuzz/<name>_fuzzer.cc + replay_main.cc, no libFuzzer, no sanitizers) and one
 # ctest fuzz_replay.<name> replaying tests/fuzz/regressions/<name>/ (hand-made ok-* / bad-* seeds
-# and the crashers scripts/fuzz.sh found). The targets: fuzz/targets.cmake.
+# and the crashers scripts/ci/fuzz.sh found). The targets: fuzz/targets.cmake.
 include(${PROJECT_SOURCE_DIR}/fuzz/targets.cmake)
 
 add_library(transmomo_fuzz_replay_main OBJECT replay_main.cc)

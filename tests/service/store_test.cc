@@ -50,7 +50,7 @@ ActorProfile Profile(const std::string& id, float v) {
 }
 
 constexpr char kNoRedis[] =
-    "redis-server is not installed (scripts/install-deps.sh installs it; CI runs these tests)";
+    "redis-server is not installed (scripts/ci/install-deps.sh installs it; CI runs these tests)";
 
 bool HaveRedis() { return !testing::RedisTestServer::FindBinary().empty(); }
 

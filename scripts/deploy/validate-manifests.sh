@@ -2,7 +2,7 @@
 # Validates deploy/*.yaml offline (schemas from npm kubernetes-models; installs it into
 # build/manifest-validator on first use). Exit 0 when every manifest is valid.
 set -euo pipefail
-root="$(cd "$(dirname "$0")/.." && pwd)"
+root="$(cd "$(dirname "$0")/../.." && pwd)"
 tool="$root/build/manifest-validator"
 if ! command -v node >/dev/null || ! command -v npm >/dev/null; then
   SUDO=""; [ "$(id -u)" -ne 0 ] && SUDO="sudo"
@@ -14,5 +14,5 @@ if [ ! -d "$tool/node_modules/kubernetes-models" ]; then
   (cd "$tool" && npm init -y >/dev/null && \
    npm install --silent --no-audit --no-fund kubernetes-models@5 @kubernetes-models/validate js-yaml >/dev/null)
 fi
-cp "$root/scripts/validate-manifests.mjs" "$tool/validate.mjs"
+cp "$root/scripts/deploy/validate-manifests.mjs" "$tool/validate.mjs"
 node "$tool/validate.mjs" "$root/deploy"

@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Installs every Debian 12 package the project needs to build, test and run.
 # Idempotent; needs root (or sudo).
-# Usage: scripts/install-deps.sh          everything: build, tests, CI checks (fuzzing, container)
-#        scripts/install-deps.sh --build  only what compiling the project needs (the Dockerfile's
+# Usage: scripts/ci/install-deps.sh          everything: build, tests, CI checks (fuzzing, container)
+#        scripts/ci/install-deps.sh --build  only what compiling the project needs (the Dockerfile's
 #                                         build stage)
 set -euo pipefail
 
@@ -25,9 +25,9 @@ check_packages=(
   openssl                      # TLS tests make throw-away certificates
   python3                      # scripts (free ports, small checks)
   python3-grpcio python3-protobuf  # the Python client (client/python) and its test
-  python3-torch                # the eager-PyTorch reference of scripts/bench-compare.sh (ctest bench_compare_smoke)
-  clang-14 libclang-rt-14-dev  # libFuzzer targets (-DTRANSMOMO_FUZZ=ON, scripts/fuzz.sh)
-  podman buildah debootstrap runc  # CI builds and runs the Dockerfile (scripts/container-test.sh)
+  python3-torch                # the eager-PyTorch reference of scripts/bench/bench-compare.sh (ctest bench_compare_smoke)
+  clang-14 libclang-rt-14-dev  # libFuzzer targets (-DTRANSMOMO_FUZZ=ON, scripts/ci/fuzz.sh)
+  podman buildah debootstrap runc  # CI builds and runs the Dockerfile (scripts/ci/container-test.sh)
 )
 
 packages=("${build_packages[@]}")

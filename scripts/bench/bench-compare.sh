@@ -9,7 +9,7 @@
 # T = 64, 256, 1024, 4096, batch 1, 1 and 2 threads; batch-64 throughput at T = 64, 1 and 2
 # threads; one training step at batch 64, T = 64, 2 threads. See docs/performance.md.
 #
-# Usage: scripts/bench-compare.sh [--smoke] [--markdown] [--json FILE] [--bin PATH]
+# Usage: scripts/bench/bench-compare.sh [--smoke] [--markdown] [--json FILE] [--bin PATH]
 #                                 [--python PY] [--flush-denormal]
 #   --smoke           one call per case, T = 24 and 64, batches of 8 (CI: checks the harness)
 #   --markdown        print a Markdown table instead of the JSON (--json FILE keeps the JSON)
@@ -19,7 +19,7 @@
 #   --flush-denormal  torch.set_flush_denormal(True) on both sides (default off on both)
 # Both processes share one machine: stop other CPU-heavy work first for figures worth quoting.
 set -euo pipefail
-root="$(cd "$(dirname "$0")/.." && pwd)"
+root="$(cd "$(dirname "$0")/../.." && pwd)"
 
 smoke=0
 markdown=0
@@ -55,7 +55,7 @@ if [ -z "$python" ]; then
 fi
 if [ -z "$python" ] || ! "$python" -c 'import torch, numpy' 2>/dev/null; then
   echo "bench-compare: no python3 with torch and numpy (Debian's python3-torch; run" \
-       "scripts/install-deps.sh)" >&2
+       "scripts/ci/install-deps.sh)" >&2
   exit 1
 fi
 if [ ! -x "$bin" ]; then

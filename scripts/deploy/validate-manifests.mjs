@@ -1,5 +1,5 @@
 // Validates every manifest under deploy/ offline against the Kubernetes OpenAPI schemas of the
-// npm package kubernetes-models (no API server needed). Usage: scripts/validate-manifests.sh
+// npm package kubernetes-models (no API server needed). Usage: scripts/deploy/validate-manifests.sh
 import fs from "node:fs";
 import path from "node:path";
 import * as yaml from "js-yaml";

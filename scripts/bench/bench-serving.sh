@@ -9,11 +9,11 @@
 # Prints one JSON object; the strictest of three reference measurements (before, after, and with
 # glibc's heap tunables) is used for each ratio (the faster retarget, the higher throughput).
 #
-# Usage: scripts/bench-serving.sh [SECONDS per load run, default 10]   (needs a build and
+# Usage: scripts/bench/bench-serving.sh [SECONDS per load run, default 10]   (needs a build and
 #        Debian's python3-torch; stop other CPU-heavy work first)
 # Env: TRANSMOMO_SERVER_FLAGS: more server flags (e.g. "--min_pollers 16 --max_pollers 32").
 set -euo pipefail
-root="$(cd "$(dirname "$0")/.." && pwd)"
+root="$(cd "$(dirname "$0")/../.." && pwd)"
 seconds="${1:-10}"
 python=/usr/bin/python3
 # shellcheck source=lib/server.sh

@@ -1,14 +1,14 @@
 """Runs transmomo-eval on the held-out performers of the shipped model's mocap (the five folders
 it was trained on) and returns its JSON, and reads the command line the two callers share
-(EVAL_BIN [--data MOCAP_DIR] ...); shared by scripts/accuracy-gate.py and
-scripts/results-table.py."""
+(EVAL_BIN [--data MOCAP_DIR] ...); shared by scripts/eval/accuracy-gate.py and
+scripts/eval/results-table.py."""
 import json
 import os
 import subprocess
 import sys
 import tempfile
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 FOLDERS = ["cmu_daz_przestr", "cmu_daz_salsa_beemsoft", "cmu_iclone_ccrig", "cmu_fairmotion",
            "bandai_namco_ds1"]
 

@@ -2,9 +2,9 @@
 # Makes the README gallery (docs/gallery/*.png) from the real detector output in
 # $TRANSMOMO_DATA/keypoints2d (default ../shared/data) with the project's own commands: starts a
 # server with the shipped model, writes stills of the videos (and the videos themselves under
-# OUT_DIR, default out/gallery), stops the server. Needs a build (scripts/build.sh).
+# OUT_DIR, default out/gallery), stops the server. Needs a build (scripts/ci/build.sh).
 set -euo pipefail
-root="$(cd "$(dirname "$0")/.." && pwd)"
+root="$(cd "$(dirname "$0")/../.." && pwd)"
 data="${TRANSMOMO_DATA:-$root/../shared/data}"
 k="$data/keypoints2d"
 chriswu="$k/chriswu_2d_motion_retargeting/examples"

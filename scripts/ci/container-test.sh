@@ -11,11 +11,11 @@
 # $TRANSMOMO_CONTAINER_CACHE (default ~/.cache/transmomo-container) and rebuilt when missing;
 # apt downloads inside the build reuse the host's /var/cache/apt/archives when it exists.
 #
-# Usage: scripts/container-test.sh          (needs root, podman, buildah, debootstrap, runc and
-#                                            build/bin/transmomo: run after scripts/build.sh)
+# Usage: scripts/ci/container-test.sh          (needs root, podman, buildah, debootstrap, runc and
+#                                            build/bin/transmomo: run after scripts/ci/build.sh)
 # Env: TRANSMOMO_IMAGE (default localhost/transmomo:ci), KEEP_CONTAINER=1 (leave it running).
 set -euo pipefail
-root="$(cd "$(dirname "$0")/.." && pwd)"
+root="$(cd "$(dirname "$0")/../.." && pwd)"
 cd "$root"
 # shellcheck source=lib/server.sh
 source "$root/scripts/lib/server.sh"
@@ -23,7 +23,7 @@ cache="${TRANSMOMO_CONTAINER_CACHE:-$HOME/.cache/transmomo-container}"
 image="${TRANSMOMO_IMAGE:-localhost/transmomo:ci}"
 client="$root/build/bin/transmomo"
 mkdir -p "$cache"
-[ -x "$client" ] || { echo "container-test: no $client (run scripts/build.sh first)" >&2; exit 1; }
+[ -x "$client" ] || { echo "container-test: no $client (run scripts/ci/build.sh first)" >&2; exit 1; }
 
 # podman configuration for this host (see ../shared/notes/toolchain.md).
 conf="$cache/conf"

@@ -9,9 +9,9 @@
 # minute, flattening near 305 MB after about two minutes; with MALLOC_ARENA_MAX=2 it was flat
 # (within 1 %) from the first 5 s, at 10-15 % fewer calls/s. A leak keeps growing; this does not.
 #
-# Usage: scripts/soak-test.sh [SECONDS]   (needs a build)
+# Usage: scripts/ci/soak-test.sh [SECONDS]   (needs a build)
 set -euo pipefail
-root="$(cd "$(dirname "$0")/.." && pwd)"
+root="$(cd "$(dirname "$0")/../.." && pwd)"
 seconds="${1:-60}"
 # shellcheck source=lib/server.sh
 source "$root/scripts/lib/server.sh"

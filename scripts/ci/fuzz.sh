@@ -8,15 +8,15 @@
 # build-fuzz/logs/<target>.log. Reproduce one input: build-fuzz/bin/fuzz_<target> FILE.
 # After fixing a crash, copy the input to tests/fuzz/regressions/<target>/ (ctest replays it).
 #
-# Usage: scripts/fuzz.sh [SECONDS] [TARGET...]   (default: every target of fuzz/targets.cmake)
+# Usage: scripts/ci/fuzz.sh [SECONDS] [TARGET...]   (default: every target of fuzz/targets.cmake)
 # Environment: FUZZ_BUILD_JOBS (default nproc), FUZZ_BUILD_DIR (default build-fuzz).
 set -euo pipefail
-cd "$(dirname "$0")/.."
+cd "$(dirname "$0")/../.."
 
 seconds="${1:-60}"
 shift || true
 if ! [[ "$seconds" =~ ^[0-9]+$ ]] || [ "$seconds" -lt 1 ]; then
-  echo "usage: scripts/fuzz.sh [SECONDS] [TARGET...]" >&2
+  echo "usage: scripts/ci/fuzz.sh [SECONDS] [TARGET...]" >&2
   exit 2
 fi
 build="${FUZZ_BUILD_DIR:-build-fuzz}"
@@ -36,7 +36,7 @@ done
 
 for tool in clang-14 clang++-14; do
   command -v "$tool" >/dev/null || {
-    echo "$tool is missing: scripts/install-deps.sh installs clang-14 and libclang-rt-14-dev" >&2
+    echo "$tool is missing: scripts/ci/install-deps.sh installs clang-14 and libclang-rt-14-dev" >&2
     exit 1
   }
 done

@@ -10,7 +10,7 @@ varies with foreshortening); then how well each method knows the target's body (
 per-limb-group 3D length estimates of the targets against the truth, transmomo-eval's
 length_errors) in the source-view (a clip target) and reference-still (one still) protocols.
 
-Usage: scripts/results-table.py EVAL_BIN [--data MOCAP_DIR] [--pairs 2000]
+Usage: scripts/eval/results-table.py EVAL_BIN [--data MOCAP_DIR] [--pairs 2000]
                                 [--truth target-body|source-performer] [--json-dir DIR]
 (MOCAP_DIR default: $TRANSMOMO_DATA/mocap, TRANSMOMO_DATA defaulting to ../shared/data.)"""
 import json

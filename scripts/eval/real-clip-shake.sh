@@ -7,12 +7,12 @@
 # (`transmomo shake`, client/cli/shake.h). Prints a markdown table per source (mean and largest
 # ratio over its targets) for each --smoothing mode asked for; --json FILE writes every pair.
 #
-# Usage: scripts/real-clip-shake.sh [--smoothing auto,off] [--json FILE]
+# Usage: scripts/eval/real-clip-shake.sh [--smoothing auto,off] [--json FILE]
 #   (modes: the CLI's --smoothing values; auto is the server's default)
 # Needs build/bin/transmomo-server and build/bin/transmomo; TRANSMOMO_DATA (default
 # ../shared/data), TRANSMOMO_MODEL, TRANSMOMO_PORT (default 50561).
 set -euo pipefail
-root="$(cd "$(dirname "$0")/.." && pwd)"
+root="$(cd "$(dirname "$0")/../.." && pwd)"
 cd "$root"
 modes="auto,off"
 json=""

@@ -6,9 +6,9 @@
 # damaged profile fails the list with DATA_LOSS); at the end each must also read back one by one
 # (GetActor), and the store must accept new writes. Prints the counts.
 #
-# Usage: scripts/crash-test.sh [ROUNDS]   (default 20 kill/restart rounds; needs a build)
+# Usage: scripts/ci/crash-test.sh [ROUNDS]   (default 20 kill/restart rounds; needs a build)
 set -euo pipefail
-root="$(cd "$(dirname "$0")/.." && pwd)"
+root="$(cd "$(dirname "$0")/../.." && pwd)"
 rounds="${1:-20}"
 writers=4
 # shellcheck source=lib/server.sh

@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
 # Trains (or resumes) the shipped model: CMU and Bandai Namco clips only, the recipe recorded
-# in model/MODEL.md. Usage: scripts/train-shipped-model.sh [RUN_DIR] [extra transmomo-train flags]
+# in model/MODEL.md. Usage: scripts/training/train-shipped-model.sh [RUN_DIR] [extra transmomo-train flags]
 # Runs under nice with passive OpenMP waiting so that builds on the same two cores stay usable.
 set -euo pipefail
-root="$(cd "$(dirname "$0")/.." && pwd)"
+root="$(cd "$(dirname "$0")/../.." && pwd)"
 # shellcheck source=lib/training-data.sh
 source "$root/scripts/lib/training-data.sh"
 data="$(shipped_mocap_data)"

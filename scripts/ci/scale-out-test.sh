@@ -7,9 +7,9 @@
 # The mix is Retarget and actor calls: a RenderView stream that has already delivered frames
 # when its replica dies cannot be retried by gRPC, so streams are left out of this check.
 #
-# Usage: scripts/scale-out-test.sh [SECONDS]   (default 20; needs a build and redis-server)
+# Usage: scripts/ci/scale-out-test.sh [SECONDS]   (default 20; needs a build and redis-server)
 set -euo pipefail
-root="$(cd "$(dirname "$0")/.." && pwd)"
+root="$(cd "$(dirname "$0")/../.." && pwd)"
 seconds="${1:-20}"
 # shellcheck source=lib/replicas.sh
 source "$root/scripts/lib/replicas.sh"

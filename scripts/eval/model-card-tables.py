@@ -1,10 +1,10 @@
 #!/usr/bin/env python3
 """Prints the model card's result tables (markdown) from transmomo-eval's JSON files.
 
-Usage: scripts/model-card-tables.py [EVAL_DIR]   (default model/weights/eval: source-view.json,
+Usage: scripts/eval/model-card-tables.py [EVAL_DIR]   (default model/weights/eval: source-view.json,
 target-view.json, novel-view.json as written by the commands in model/MODEL.md).
-       scripts/model-card-tables.py --ablation DIR   (the ablation table from
-<variant>-<steps>.<protocol>.json files written by scripts/eval-ablations.sh)."""
+       scripts/eval/model-card-tables.py --ablation DIR   (the ablation table from
+<variant>-<steps>.<protocol>.json files written by scripts/training/eval-ablations.sh)."""
 import json
 import os
 import sys

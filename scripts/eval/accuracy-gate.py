@@ -4,7 +4,7 @@ mocap, for every protocol and the three character sets (cmu-subjects on its vali
 rule baseline with the committed values (model/weights/eval/accuracy-gate.json, also printed in
 model/MODEL.md). Fails when a ratio rises above its committed value by more than 5 %.
 
-Usage: scripts/accuracy-gate.py EVAL_BIN [--data DIR] [--write]
+Usage: scripts/eval/accuracy-gate.py EVAL_BIN [--data DIR] [--write]
   --data DIR   the mocap folder (default $TRANSMOMO_DATA/mocap, TRANSMOMO_DATA defaulting to
                ../shared/data); without it the gate skips (exit 77) unless
                TRANSMOMO_REQUIRE_DATA=1 (CI), where it fails.

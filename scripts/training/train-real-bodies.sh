@@ -1,14 +1,14 @@
 #!/usr/bin/env bash
 # The shipped model's second stage (model/MODEL.md, "Recipe"): the mocap-only weights
-# (model/weights/transmomo-mocap.safetensors, which scripts/train-shipped-model.sh trains)
+# (model/weights/transmomo-mocap.safetensors, which scripts/training/train-shipped-model.sh trains)
 # fine-tuned with real people's bodies: 30 % of the windows moved onto a CMU subject's body
 # blended with the clip's own (the training side of the subject split; the validation bodies of
 # `transmomo-eval --characters cmu-subjects` are never used), at the base's final learning rate.
-# Usage: scripts/train-real-bodies.sh [RUN_DIR] [extra transmomo-train flags]; then
+# Usage: scripts/training/train-real-bodies.sh [RUN_DIR] [extra transmomo-train flags]; then
 #   build/bin/transmomo-train --out RUN_DIR --export_model model/weights/transmomo.safetensors
 # Runs under nice with passive OpenMP waiting so that builds on the same two cores stay usable.
 set -euo pipefail
-root="$(cd "$(dirname "$0")/.." && pwd)"
+root="$(cd "$(dirname "$0")/../.." && pwd)"
 # shellcheck source=lib/training-data.sh
 source "$root/scripts/lib/training-data.sh"
 run="${1:-$root/runs/real-bodies}"

@@ -7,19 +7,19 @@
 # retarget as EDN label-map frames (out/frames/000000.png, ...), writes a side-by-side skeleton
 # video (out/side-by-side.mp4), stops the server with SIGTERM and prints where the outputs are.
 #
-# Usage: scripts/run-example.sh [OUT_DIR]     (default: ./out)
+# Usage: scripts/examples/run-example.sh [OUT_DIR]     (default: ./out)
 # Environment: TRANSMOMO_MODEL (default model/weights/transmomo.safetensors),
 #   TRANSMOMO_PORT (default 50551), TRANSMOMO_SKIP_BUILD=1 (skip install + build).
 set -euo pipefail
-root="$(cd "$(dirname "$0")/.." && pwd)"
+root="$(cd "$(dirname "$0")/../.." && pwd)"
 cd "$root"
 out="$(mkdir -p "${1:-$root/out}" && cd "${1:-$root/out}" && pwd)"
 port="${TRANSMOMO_PORT:-50551}"
 model="${TRANSMOMO_MODEL:-$root/model/weights/transmomo.safetensors}"
 
 if [ "${TRANSMOMO_SKIP_BUILD:-0}" != 1 ]; then
-  scripts/install-deps.sh --build  # what compiling needs; the tests' extra tools are not used here
-  scripts/build.sh transmomo-server transmomo  # only what the main job runs
+  scripts/ci/install-deps.sh --build  # what compiling needs; the tests' extra tools are not used here
+  scripts/ci/build.sh transmomo-server transmomo  # only what the main job runs
 fi
 if [ ! -f "$model" ]; then
   echo "run-example: no model file at $model (set TRANSMOMO_MODEL to one)" >&2

@@ -7,11 +7,11 @@
 #   shipped          the shipped recipe (paper + cross-motion structure + cross-view losses)
 # Same data, seed, batch and schedule shape as the shipped recipe (learning rate halved every
 # quarter of the budget). Each run resumes from its own checkpoint, so a stopped set continues.
-# Usage: scripts/train-ablations.sh [STEPS] [VARIANT...]   (default 2000 steps, all variants)
+# Usage: scripts/training/train-ablations.sh [STEPS] [VARIANT...]   (default 2000 steps, all variants)
 # Env: ABLATION_ROOT (default runs/ablation), PARALLEL (runs at a time, default 2, one thread
 # each), TRANSMOMO_TRAIN_BIN.
 set -euo pipefail
-root="$(cd "$(dirname "$0")/.." && pwd)"
+root="$(cd "$(dirname "$0")/../.." && pwd)"
 # shellcheck source=lib/training-data.sh
 source "$root/scripts/lib/training-data.sh"
 data="$(shipped_mocap_data)"

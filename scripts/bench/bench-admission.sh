@@ -6,9 +6,9 @@
 #     peak, the p99 of the calls served against the deadline, the refusals by code;
 #   - the server's peak resident memory (VmHWM) after each run.
 # Prints one JSON object. The client shares the machine with the server.
-# Usage: scripts/bench-admission.sh [SECONDS for the peak and the 512-caller runs, default 15]
+# Usage: scripts/bench/bench-admission.sh [SECONDS for the peak and the 512-caller runs, default 15]
 set -euo pipefail
-root="$(cd "$(dirname "$0")/.." && pwd)"
+root="$(cd "$(dirname "$0")/../.." && pwd)"
 seconds="${1:-15}"
 model="${TRANSMOMO_MODEL:-$root/model/weights/transmomo.safetensors}"
 # shellcheck source=lib/server.sh

@@ -10,9 +10,9 @@
 # its restart. Prints the bench figures as JSON.
 # The mix is Retarget and actor calls, as in scale-out-test.sh.
 #
-# Usage: scripts/rolling-restart-test.sh [SECONDS]   (default 40; needs a build and redis-server)
+# Usage: scripts/ci/rolling-restart-test.sh [SECONDS]   (default 40; needs a build and redis-server)
 set -euo pipefail
-root="$(cd "$(dirname "$0")/.." && pwd)"
+root="$(cd "$(dirname "$0")/../.." && pwd)"
 seconds="${1:-40}"
 # shellcheck source=lib/replicas.sh
 source "$root/scripts/lib/replicas.sh"

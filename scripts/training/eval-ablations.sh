@@ -1,13 +1,13 @@
 #!/usr/bin/env bash
-# Scores the ablation runs of scripts/train-ablations.sh on the ground-truth benchmark: exports
+# Scores the ablation runs of scripts/training/train-ablations.sh on the ground-truth benchmark: exports
 # each finished run's model and runs transmomo-eval with the source-view and target-view
 # protocols (2,000 pairs, the held-out performers), writing
 # model/weights/eval/ablation/<variant>-<steps>.<protocol>.json; then prints the table
-# (scripts/model-card-tables.py --ablation).
-# Usage: scripts/eval-ablations.sh [STEPS] [VARIANT...]   (default 2000, every finished run)
+# (scripts/eval/model-card-tables.py --ablation).
+# Usage: scripts/training/eval-ablations.sh [STEPS] [VARIANT...]   (default 2000, every finished run)
 # Env: ABLATION_ROOT (default runs/ablation), TRANSMOMO_TRAIN_BIN, TRANSMOMO_EVAL_BIN, THREADS (2).
 set -euo pipefail
-root="$(cd "$(dirname "$0")/.." && pwd)"
+root="$(cd "$(dirname "$0")/../.." && pwd)"
 cd "$root"
 # shellcheck source=lib/training-data.sh
 source "$root/scripts/lib/training-data.sh"
@@ -31,4 +31,4 @@ for v in "${variants[@]}"; do
   done
   echo "eval-ablations: $v scored"
 done
-python3 "$root/scripts/model-card-tables.py" --ablation "$out"
+python3 "$root/scripts/eval/model-card-tables.py" --ablation "$out"
