@@ -11,7 +11,7 @@
 // DecoderImpl::forward; polyphase kernels for every output, on x padded by symmetry, which gets
 // all but 2 outputs at each end right, and those 4 are fixed by 4 extra rows in the same products
 // (the reflection padding of the upsampled signal differs there in one sample). The results
-// equal the network's forward() up to float rounding (tests/time_major_network_test.cc checks
+// equal the network's forward() up to float rounding (tests/model/time_major_network_test.cc checks
 // this).
 //
 // Shapes (Tp = padded frames, a multiple of 8 and at least 24; L = Tp / 8):

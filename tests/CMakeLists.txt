@@ -15,37 +15,17 @@ function(transmomo_data_tests name library)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
 
+# One folder per source folder, each with its own test binary.
+add_subdirectory(model)
+add_subdirectory(training)
+add_subdirectory(tools)
+add_subdirectory(evaluation)
 add_subdirectory(formats)
 add_subdirectory(pose)
 add_subdirectory(mocap)
 add_subdirectory(service)
 add_subdirectory(fuzz)  # replays tests/fuzz/regressions/ through the fuzz/ targets
 
-add_executable(model_tests
-  detector_noise_test.cc
-  distributed_test.cc
-  evaluation_test.cc
-  learning_space_test.cc
-  lifting_test.cc
-  fast_dropout_test.cc
-  losses_test.cc
-  network_test.cc
-  perturbation_test.cc
-  network_rate_test.cc
-  retargeter_test.cc
-  safetensors_test.cc
-  still_rules_test.cc
-  time_major_network_test.cc
-  track_repair_test.cc
-  trainer_test.cc
-  training_2d_test.cc
-)
-target_link_libraries(model_tests PRIVATE transmomo_evaluation transmomo_training_run
-  GTest::gtest_main)
-target_compile_definitions(model_tests PRIVATE
-  TRANSMOMO_SHIPPED_MODEL="${PROJECT_SOURCE_DIR}/model/weights/transmomo.safetensors")
-target_compile_options(model_tests PRIVATE ${TRANSMOMO_WARNINGS})
-gtest_discover_tests(model_tests DISCOVERY_TIMEOUT 60)
 
 # The side-by-side comparison with the eager-PyTorch reference (scripts/bench/bench-compare.sh
 # --smoke: one call per case, tiny T): the JSON parses and has every key. It checks the

@@ -19,7 +19,7 @@
 #include "model/skeleton.h"
 #include "model/synthetic_motion.h"
 #include "tests/mocap/test_util.h"
-#include "tests/synthetic_clips.h"
+#include "tests/training/synthetic_clips.h"
 #include "tools/loss_log.h"
 #include "tools/training_data.h"
 #include "tools/training_run.h"

@@ -1,7 +1,7 @@
 // Training data for the model tests: synthetic mocap clips of the default body, one per motion
 // style, as MocapSampler takes them.
-#ifndef TRANSMOMO_TESTS_SYNTHETIC_CLIPS_H_
-#define TRANSMOMO_TESTS_SYNTHETIC_CLIPS_H_
+#ifndef TRANSMOMO_TESTS_TRAINING_SYNTHETIC_CLIPS_H_
+#define TRANSMOMO_TESTS_TRAINING_SYNTHETIC_CLIPS_H_
 
 #include <cstdint>
 #include <initializer_list>
@@ -28,4 +28,4 @@ inline std::vector<Clip3d> SyntheticClips(std::initializer_list<SyntheticStyle> 
 
 }  // namespace transmomo::testing
 
-#endif  // TRANSMOMO_TESTS_SYNTHETIC_CLIPS_H_
+#endif  // TRANSMOMO_TESTS_TRAINING_SYNTHETIC_CLIPS_H_

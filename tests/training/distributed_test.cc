@@ -12,7 +12,7 @@
 #include "model/synthetic_motion.h"
 #include "training/mocap_sampler.h"
 #include "training/trainer.h"
-#include "tests/synthetic_clips.h"
+#include "tests/training/synthetic_clips.h"
 
 namespace transmomo {
 namespace {
