@@ -1,5 +1,5 @@
 // The sizes of the network's inputs, outputs and codes, declared once for every layer of the
-// project: the model (network.h), the server's plain types (server/common/clip.h) and the
+// project: the model (network.h), the server's plain types (server/types/clip.h) and the
 // tools. Plain C++ (no LibTorch).
 #ifndef TRANSMOMO_MODEL_CODE_SIZES_H_
 #define TRANSMOMO_MODEL_CODE_SIZES_H_

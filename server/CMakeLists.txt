@@ -1,5 +1,5 @@
 # server/: the transmomo.v1.Retargeter gRPC server, one folder per library.
-#   common/   the plain types every library shares (Clip, ActorProfile, limits, client-visible
+#   types/    the plain types every library shares (Clip, ActorProfile, limits, client-visible
 #             errors); headers only
 #   store/    transmomo_profile_store: actor ids + profile stores (memory, SQLite, Redis, LRU
 #             cache), each holding a profile as one StoredProfile message; no torch, no gRPC

@@ -19,9 +19,9 @@
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
 #include "absl/strings/string_view.h"
-#include "server/common/actor_profile.h"
-#include "server/common/clip.h"
 #include "server/store/profile_store.h"
+#include "server/types/actor_profile.h"
+#include "server/types/clip.h"
 
 namespace transmomo::server {
 

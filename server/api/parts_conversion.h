@@ -11,7 +11,7 @@
 #include "absl/strings/string_view.h"
 #include "formats/body_parts.h"
 #include "formats/keypoint_layouts.h"
-#include "server/common/request_limits.h"
+#include "server/types/request_limits.h"
 #include "transmomo/v1/retargeter.pb.h"
 
 namespace transmomo::server {

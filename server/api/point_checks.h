@@ -9,7 +9,7 @@
 
 #include "absl/status/status.h"
 #include "absl/strings/string_view.h"
-#include "server/common/request_limits.h"
+#include "server/types/request_limits.h"
 
 namespace transmomo::server {
 

@@ -1,5 +1,5 @@
 // The conversion layer between the wire API (transmomo.v1 protos) and the service's plain
-// types (server/common/clip.h, server/common/actor_profile.h), with request validation: every error
+// types (server/types/clip.h, server/types/actor_profile.h), with request validation: every error
 // is INVALID_ARGUMENT and its message starts with the offending field's path (e.g. "source.data:
 // frame 3 joint 7 x is NaN"). No LibTorch here.
 #ifndef TRANSMOMO_SERVER_API_PROTO_CONVERSION_H_
@@ -7,9 +7,9 @@
 
 #include "absl/status/statusor.h"
 #include "absl/strings/string_view.h"
-#include "server/common/actor_profile.h"
-#include "server/common/clip.h"
-#include "server/common/request_limits.h"
+#include "server/types/actor_profile.h"
+#include "server/types/clip.h"
+#include "server/types/request_limits.h"
 #include "transmomo/v1/retargeter.pb.h"
 
 namespace transmomo::server {

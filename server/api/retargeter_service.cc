@@ -16,11 +16,11 @@
 #include "server/api/parts_conversion.h"
 #include "server/api/proto_conversion.h"
 #include "server/api/status_util.h"
-#include "server/common/retry_after.h"
 #include "server/handlers/actor_encoding.h"
 #include "server/handlers/render_frames.h"
 #include "server/store/actor_id.h"
 #include "server/store/keypoint_pack.h"
+#include "server/types/retry_after.h"
 
 namespace transmomo::server {
 namespace {

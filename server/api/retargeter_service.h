@@ -44,12 +44,12 @@
 #include "server/actors/actor_library.h"
 #include "server/api/call_executor.h"
 #include "server/auth/api_keys.h"
-#include "server/common/actor_profile.h"
-#include "server/common/log_throttle.h"
-#include "server/common/request_limits.h"
 #include "server/engine/engine.h"
 #include "server/handlers/retarget_runner.h"
 #include "server/store/profile_store.h"
+#include "server/types/actor_profile.h"
+#include "server/types/log_throttle.h"
+#include "server/types/request_limits.h"
 #include "transmomo/v1/retargeter.grpc.pb.h"
 
 namespace transmomo::server {

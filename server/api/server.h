@@ -26,11 +26,11 @@
 #include "absl/time/time.h"
 #include "server/api/retargeter_service.h"
 #include "server/auth/api_keys.h"
-#include "server/common/request_limits.h"
 #include "server/engine/engine.h"
 #include "server/metrics/metrics.h"
 #include "server/metrics/metrics_exposer.h"
 #include "server/store/profile_store.h"
+#include "server/types/request_limits.h"
 
 namespace transmomo::server {
 

@@ -10,11 +10,11 @@
 #include <string>
 
 #include "absl/status/status.h"
-#include "server/common/public_error.h"
+#include "server/types/public_error.h"
 
 namespace transmomo::server {
 
-// The trailers of a refusal with a retry-after (server/common/retry_after.h), in whole
+// The trailers of a refusal with a retry-after (server/types/retry_after.h), in whole
 // milliseconds: when gRPC's retry policy may try the call again (-1: not within this call), and
 // when the caller should make its next call.
 inline constexpr char kRetryPushbackHeader[] = "grpc-retry-pushback-ms";

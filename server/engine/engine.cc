@@ -14,8 +14,8 @@
 #include "model/network_rate.h"
 #include "model/retargeter.h"
 #include "model/synthetic_motion.h"
-#include "server/common/public_error.h"
 #include "server/engine/slot_pool.h"
+#include "server/types/public_error.h"
 
 namespace transmomo::server {
 

@@ -16,7 +16,7 @@
 #include "absl/status/statusor.h"
 #include "absl/strings/string_view.h"
 #include "absl/time/time.h"
-#include "server/common/clip.h"
+#include "server/types/clip.h"
 
 namespace transmomo::server {
 

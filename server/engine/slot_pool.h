@@ -31,7 +31,7 @@
 #include "absl/synchronization/mutex.h"
 #include "absl/time/clock.h"
 #include "absl/time/time.h"
-#include "server/common/retry_after.h"
+#include "server/types/retry_after.h"
 
 namespace transmomo::server {
 

@@ -7,8 +7,8 @@
 
 #include "absl/status/statusor.h"
 #include "server/actors/actor_library.h"
-#include "server/common/clip.h"
 #include "server/engine/engine.h"
+#include "server/types/clip.h"
 
 namespace transmomo::server {
 

@@ -9,8 +9,8 @@
 #include "render/label_map.h"
 #include "render/openpose_drawing.h"
 #include "render/png.h"
-#include "server/common/clip.h"
 #include "server/handlers/yaw_projection.h"
+#include "server/types/clip.h"
 
 namespace transmomo::server {
 

@@ -12,8 +12,8 @@
 
 #include "absl/status/statusor.h"
 #include "server/actors/actor_library.h"
-#include "server/common/clip.h"
 #include "server/handlers/retarget_runner.h"
+#include "server/types/clip.h"
 
 namespace transmomo::server {
 

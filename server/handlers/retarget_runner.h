@@ -9,8 +9,8 @@
 #include <optional>
 
 #include "absl/status/statusor.h"
-#include "server/common/clip.h"
 #include "server/engine/engine.h"
+#include "server/types/clip.h"
 
 namespace transmomo::server {
 

@@ -3,7 +3,7 @@
 
 #include <cmath>
 
-#include "server/common/clip.h"
+#include "server/types/clip.h"
 
 namespace transmomo::server {
 

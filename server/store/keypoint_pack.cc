@@ -6,7 +6,7 @@
 #include <cstring>
 
 #include "absl/strings/str_cat.h"
-#include "server/common/clip.h"
+#include "server/types/clip.h"
 
 namespace transmomo::server {
 namespace {

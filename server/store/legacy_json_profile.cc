@@ -10,8 +10,8 @@
 
 #include "absl/strings/escaping.h"
 #include "absl/strings/str_cat.h"
-#include "server/common/clip.h"
 #include "server/store/profile_codec.h"
+#include "server/types/clip.h"
 
 namespace transmomo::server {
 namespace {

@@ -15,7 +15,7 @@
 
 #include "absl/status/statusor.h"
 #include "absl/strings/string_view.h"
-#include "server/common/actor_profile.h"
+#include "server/types/actor_profile.h"
 
 namespace transmomo::server {
 

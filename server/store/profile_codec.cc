@@ -5,7 +5,7 @@
 #include <vector>
 
 #include "absl/strings/str_cat.h"
-#include "server/common/clip.h"
+#include "server/types/clip.h"
 #include "transmomo/store/v1/stored_profile.pb.h"
 
 namespace transmomo::server {

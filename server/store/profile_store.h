@@ -19,7 +19,7 @@
 #include "absl/strings/string_view.h"
 #include "absl/time/clock.h"
 #include "absl/time/time.h"
-#include "server/common/actor_profile.h"
+#include "server/types/actor_profile.h"
 
 namespace transmomo::server {
 

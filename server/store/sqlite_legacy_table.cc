@@ -7,9 +7,9 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
-#include "server/common/clip.h"
 #include "server/store/profile_codec.h"
 #include "server/store/sqlite_statement.h"
+#include "server/types/clip.h"
 
 namespace transmomo::server {
 namespace {

@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "absl/status/statusor.h"
-#include "server/common/actor_profile.h"
+#include "server/types/actor_profile.h"
 
 namespace transmomo::server {
 

@@ -8,8 +8,8 @@
 #include <cmath>
 #include <vector>
 
-#include "server/common/clip.h"
 #include "server/engine/engine.h"
+#include "server/types/clip.h"
 #include "tests/service/shared_server_test.h"
 #include "tests/service/test_clips.h"
 #include "tests/service/test_model.h"

@@ -9,11 +9,11 @@
 
 #include "server/api/proto_conversion.h"
 #include "server/api/status_util.h"
-#include "server/common/log_throttle.h"
-#include "server/common/retry_after.h"
 #include "server/engine/engine.h"
 #include "server/engine/slot_pool.h"
 #include "server/handlers/yaw_projection.h"
+#include "server/types/log_throttle.h"
+#include "server/types/retry_after.h"
 #include "tests/service/test_clips.h"
 #include "tests/service/test_model.h"
 

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "server/common/actor_profile.h"
+#include "server/types/actor_profile.h"
 
 namespace transmomo::testing {
 

@@ -14,7 +14,7 @@
 #include <vector>
 
 #include "server/api/server.h"
-#include "server/common/actor_profile.h"
+#include "server/types/actor_profile.h"
 #include "transmomo/v1/retargeter.grpc.pb.h"
 
 namespace transmomo::testing {

@@ -9,8 +9,8 @@
 //   - `transmomo-retry-after-ms`: the time, always: how long a caller should wait before its
 //     next call (the CLI's bench does).
 // Plain Abseil.
-#ifndef TRANSMOMO_SERVER_COMMON_RETRY_AFTER_H_
-#define TRANSMOMO_SERVER_COMMON_RETRY_AFTER_H_
+#ifndef TRANSMOMO_SERVER_TYPES_RETRY_AFTER_H_
+#define TRANSMOMO_SERVER_TYPES_RETRY_AFTER_H_
 
 #include <algorithm>
 #include <cstdint>
@@ -57,4 +57,4 @@ inline std::optional<RetryAfter> RetryAfterOf(const absl::Status& s) {
 
 }  // namespace transmomo::server
 
-#endif  // TRANSMOMO_SERVER_COMMON_RETRY_AFTER_H_
+#endif  // TRANSMOMO_SERVER_TYPES_RETRY_AFTER_H_

@@ -2,8 +2,8 @@
 // calls a second for the same reason, and a line for each costs CPU the served calls need and
 // buries every other line. ShouldLog lets the first line of a code through, then one per
 // `interval`, and says how many it held back in between. Thread-safe; plain C++ + Abseil.
-#ifndef TRANSMOMO_SERVER_COMMON_LOG_THROTTLE_H_
-#define TRANSMOMO_SERVER_COMMON_LOG_THROTTLE_H_
+#ifndef TRANSMOMO_SERVER_TYPES_LOG_THROTTLE_H_
+#define TRANSMOMO_SERVER_TYPES_LOG_THROTTLE_H_
 
 #include <array>
 #include <cstdint>
@@ -49,4 +49,4 @@ class LogThrottle {
 
 }  // namespace transmomo::server
 
-#endif  // TRANSMOMO_SERVER_COMMON_LOG_THROTTLE_H_
+#endif  // TRANSMOMO_SERVER_TYPES_LOG_THROTTLE_H_

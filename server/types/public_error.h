@@ -2,8 +2,8 @@
 // and UNKNOWN errors are logged and replaced by a generic message, since they can carry server
 // details (database paths, LibTorch exception texts); an error marked with ClientVisible keeps
 // its message. Plain Abseil: usable below the gRPC edge (the engine, the stores).
-#ifndef TRANSMOMO_SERVER_COMMON_PUBLIC_ERROR_H_
-#define TRANSMOMO_SERVER_COMMON_PUBLIC_ERROR_H_
+#ifndef TRANSMOMO_SERVER_TYPES_PUBLIC_ERROR_H_
+#define TRANSMOMO_SERVER_TYPES_PUBLIC_ERROR_H_
 
 #include "absl/status/status.h"
 #include "absl/strings/cord.h"
@@ -23,4 +23,4 @@ inline bool IsClientVisible(const absl::Status& s) {
 
 }  // namespace transmomo::server
 
-#endif  // TRANSMOMO_SERVER_COMMON_PUBLIC_ERROR_H_
+#endif  // TRANSMOMO_SERVER_TYPES_PUBLIC_ERROR_H_

@@ -1,13 +1,13 @@
 // An actor profile: what the service keeps of a target sequence so that later retargets onto
 // it need only the source. Plain C++.
-#ifndef TRANSMOMO_SERVER_COMMON_ACTOR_PROFILE_H_
-#define TRANSMOMO_SERVER_COMMON_ACTOR_PROFILE_H_
+#ifndef TRANSMOMO_SERVER_TYPES_ACTOR_PROFILE_H_
+#define TRANSMOMO_SERVER_TYPES_ACTOR_PROFILE_H_
 
 #include <cstdint>
 #include <string>
 #include <vector>
 
-#include "server/common/clip.h"
+#include "server/types/clip.h"
 
 namespace transmomo::server {
 
@@ -46,4 +46,4 @@ struct ActorProfile {
 
 }  // namespace transmomo::server
 
-#endif  // TRANSMOMO_SERVER_COMMON_ACTOR_PROFILE_H_
+#endif  // TRANSMOMO_SERVER_TYPES_ACTOR_PROFILE_H_

@@ -1,7 +1,7 @@
 // The service's plain (no LibTorch, no protobuf) value types at the model boundary:
 // a 15-joint keypoint clip, codes, placement, decoded sequences.
-#ifndef TRANSMOMO_SERVER_COMMON_CLIP_H_
-#define TRANSMOMO_SERVER_COMMON_CLIP_H_
+#ifndef TRANSMOMO_SERVER_TYPES_CLIP_H_
+#define TRANSMOMO_SERVER_TYPES_CLIP_H_
 
 #include <cmath>
 #include <cstdint>
@@ -134,4 +134,4 @@ struct Decoded {
 
 }  // namespace transmomo::server
 
-#endif  // TRANSMOMO_SERVER_COMMON_CLIP_H_
+#endif  // TRANSMOMO_SERVER_TYPES_CLIP_H_

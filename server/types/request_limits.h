@@ -1,6 +1,6 @@
 // Bounds the service enforces on requests (set from the server's flags).
-#ifndef TRANSMOMO_SERVER_COMMON_REQUEST_LIMITS_H_
-#define TRANSMOMO_SERVER_COMMON_REQUEST_LIMITS_H_
+#ifndef TRANSMOMO_SERVER_TYPES_REQUEST_LIMITS_H_
+#define TRANSMOMO_SERVER_TYPES_REQUEST_LIMITS_H_
 
 #include <cstdint>
 
@@ -25,4 +25,4 @@ struct RequestLimits {
 
 }  // namespace transmomo::server
 
-#endif  // TRANSMOMO_SERVER_COMMON_REQUEST_LIMITS_H_
+#endif  // TRANSMOMO_SERVER_TYPES_REQUEST_LIMITS_H_
