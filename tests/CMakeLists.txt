@@ -3,8 +3,8 @@
 include(GoogleTest)
 
 # transmomo_data_tests(NAME LIBRARY SOURCE...): the GoogleTest binary NAME of LIBRARY's unit
-# tests, registered with ctest; its real-data tests read TRANSMOMO_DATA, defaulting to
-# TRANSMOMO_DEFAULT_DATA_DIR (<source>/../shared/data).
+# tests, registered with ctest; its real-data tests (where it has any) read TRANSMOMO_DATA,
+# defaulting to TRANSMOMO_DEFAULT_DATA_DIR (<source>/../shared/data).
 function(transmomo_data_tests name library)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE ${library} GTest::gtest_main)

@@ -1,12 +1,8 @@
 # The model library's tests (model/): the network and its file, the learning space, the
 # perturbations, the network rate, the retargeter and its fast path, the lifting, the track
 # repair of the front end.
-add_executable(model_tests fast_dropout_test.cc learning_space_test.cc lifting_test.cc
-  network_rate_test.cc network_test.cc perturbation_test.cc retargeter_test.cc
+transmomo_data_tests(model_tests transmomo_model fast_dropout_test.cc learning_space_test.cc
+  lifting_test.cc network_rate_test.cc network_test.cc perturbation_test.cc retargeter_test.cc
   safetensors_test.cc time_major_network_test.cc track_repair_test.cc)
-target_link_libraries(model_tests PRIVATE transmomo_model GTest::gtest_main)
-target_include_directories(model_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(model_tests PRIVATE
   TRANSMOMO_SHIPPED_MODEL="${PROJECT_SOURCE_DIR}/model/weights/transmomo.safetensors")
-target_compile_options(model_tests PRIVATE ${TRANSMOMO_WARNINGS})
-gtest_discover_tests(model_tests DISCOVERY_TIMEOUT 60)
