@@ -4,13 +4,9 @@
 // to kNetworkFps (linearly in time, ResampleLinear) before the network, and the result is
 // resampled back to the clip's own frames.
 //
-// Measured on the ground-truth benchmark (transmomo-eval --fps F --min_native_fps 0 or 29,
-// the shipped model, the same 2,000 pairs at every rate), decoder MSE at the clip's rate ->
-// converted: source view 15 fps 0.00275 -> 0.00170, 24 fps 0.00181 -> 0.00169 (30 fps:
-// 0.00170); target view 15 fps 0.00702 -> 0.00677, 24 fps 0.00675 -> 0.00679 (30 fps:
-// 0.00680); lifted limbs 15 fps 0.00113 -> 0.00103. Faster clips are left at their rate: at 60
-// and 120 fps converting helps the target view (1,000 pairs: 0.00732 -> 0.00705, 0.00757 ->
-// 0.00705) but costs the source view and the lifted-limbs method 1-6 %.
+// What it gains on the ground-truth benchmark at 15, 24, 60 and 120 fps, and why faster clips
+// are left at their rate: model/MODEL.md (the frame-rate table, transmomo-eval --fps F
+// --min_native_fps 0 or 29).
 //
 // Shapes: joints [frames, 15, D] (any unit, any D) in and out; times: frame k of a clip at fps
 // lies at k / fps seconds.

@@ -56,8 +56,7 @@ struct ServerOptions {
   int max_message_bytes = 64 << 20;  // receive and send limit per message
   // gRPC sync-server threads kept polling for calls (at least / at most); the defaults are
   // gRPC's. They serve RenderView and the actor RPCs; the model RPCs are on the callback API
-  // (retargeter_service.h). Measured when Retarget was still on the sync API: 16 / 32 gave 16
-  // callers 15-30 % more calls/s and one caller 20-70 % more latency (docs/performance.md).
+  // (retargeter_service.h), so more pollers buy nothing there (docs/performance.md).
   int min_pollers = 1;
   int max_pollers = 2;
   int warmup_iterations = 3;
