@@ -166,26 +166,25 @@ bool CheckDecode(const v1::DecodeRequest& req, const RequestLimits& limits) {
   // What Decode runs: the codes blended as asked.
   const server::Codes blended =
       server::BlendedCodes(input->codes, input->blend_with, input->weights);
-  const server::Codes* codes = &blended;
-  FUZZ_CHECK(codes->motion.length >= 3, "motion length");
-  FUZZ_CHECK(codes->motion.frames >= 1 && codes->motion.frames <= 8 * codes->motion.length &&
-                 codes->motion.frames <= limits.max_frames,
+  FUZZ_CHECK(blended.motion.length >= 3, "motion length");
+  FUZZ_CHECK(blended.motion.frames >= 1 && blended.motion.frames <= 8 * blended.motion.length &&
+                 blended.motion.frames <= limits.max_frames,
              "motion frames");
-  CheckCodesValues(codes->motion.values,
-                   static_cast<size_t>(codes->motion.length) * server::kMotionChannels, "motion",
+  CheckCodesValues(blended.motion.values,
+                   static_cast<size_t>(blended.motion.length) * server::kMotionChannels, "motion",
                    limits);
-  CheckCodesValues(codes->body, server::kBodyChannels, "body", limits);
-  CheckCodesValues(codes->view, server::kViewChannels, "view", limits);
-  FUZZ_CHECK(codes->placement.scale > 0 && codes->placement.scale <= limits.max_placement_scale,
+  CheckCodesValues(blended.body, server::kBodyChannels, "body", limits);
+  CheckCodesValues(blended.view, server::kViewChannels, "view", limits);
+  FUZZ_CHECK(blended.placement.scale > 0 && blended.placement.scale <= limits.max_placement_scale,
              "placement scale");
-  FUZZ_CHECK(std::isfinite(codes->placement.start_x) && std::isfinite(codes->placement.start_y),
+  FUZZ_CHECK(std::isfinite(blended.placement.start_x) && std::isfinite(blended.placement.start_y),
              "placement start");
-  FUZZ_CHECK(codes->width >= 1 && codes->height >= 1 && codes->fps > 0, "codes frame");
+  FUZZ_CHECK(blended.width >= 1 && blended.height >= 1 && blended.fps > 0, "codes frame");
   FUZZ_CHECK(std::isfinite(req.yaw()), "yaw accepted");
   // The response side of Decode: codes back to the wire.
   v1::Codes back;
-  server::CodesToProto(*codes, &back);
-  FUZZ_CHECK(back.motion().values_size() == static_cast<int>(codes->motion.values.size()),
+  server::CodesToProto(blended, &back);
+  FUZZ_CHECK(back.motion().values_size() == static_cast<int>(blended.motion.values.size()),
              "CodesToProto");
   return true;
 }
