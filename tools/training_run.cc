@@ -104,12 +104,6 @@ void LogData2d(const TrainingData& data) {
       r.skipped_short.size(), r.excluded, r.ignored_files);
 }
 
-void CopyParameters(const torch::nn::Module& from, torch::nn::Module& to) {
-  torch::NoGradGuard no_grad;
-  auto src = from.named_parameters(true);
-  for (auto& item : to.named_parameters(true)) item.value().copy_(src[item.key()]);
-}
-
 absl::Status Validate(const TrainingRunOptions& o) {
   if (o.out.empty() || o.data.empty()) {
     return absl::InvalidArgumentError("--data and --out are required (see --help)");

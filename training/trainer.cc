@@ -56,13 +56,13 @@ absl::Status LoadAdam(torch::optim::Adam& opt, const torch::nn::Module& module,
   return absl::OkStatus();
 }
 
-void CopyParameters(torch::nn::Module& from, torch::nn::Module& to) {
+}  // namespace
+
+void CopyParameters(const torch::nn::Module& from, torch::nn::Module& to) {
   torch::NoGradGuard no_grad;
   auto src = from.named_parameters(true);
   for (auto& item : to.named_parameters(true)) item.value().copy_(src[item.key()]);
 }
-
-}  // namespace
 
 struct Trainer::Forward {
   LossValues values;

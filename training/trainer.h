@@ -78,6 +78,10 @@ struct TrainBatch {
 
 using LossValues = std::map<std::string, double>;
 
+// Copies each parameter of `from` into the parameter of the same name of `to` (modules of the
+// same architecture), outside autograd: a checkpoint's weights, or a fine-tune's init model.
+void CopyParameters(const torch::nn::Module& from, torch::nn::Module& to);
+
 class Trainer {
  public:
   Trainer(ModelBundle* model, const TrainOptions& options, uint64_t seed);

@@ -76,10 +76,8 @@ absl::Status CheckStoredProfile(const ActorProfile& p, absl::string_view field) 
   if (const std::string problem = LiftGeometryProblem(p.lift); !problem.empty()) {
     return corrupt(problem);
   }
-  for (const auto* codes : {&p.body, &p.view, &p.limb_lengths}) {
-    for (float v : *codes) {
-      if (!std::isfinite(v)) return corrupt("its codes are not finite");
-    }
+  if (!AllFinite(p.body) || !AllFinite(p.view) || !AllFinite(p.limb_lengths)) {
+    return corrupt("its codes are not finite");
   }
   if (!(p.placement.scale > 0) || !std::isfinite(p.placement.scale) ||
       !std::isfinite(p.placement.start_x) || !std::isfinite(p.placement.start_y)) {

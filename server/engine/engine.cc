@@ -54,10 +54,6 @@ Decoded FromModel(const DecodedSequence& d) {
   return out;
 }
 
-bool AllFinite(const std::vector<float>& v) {
-  return std::all_of(v.begin(), v.end(), [](float x) { return std::isfinite(x); });
-}
-
 absl::Status NonFinite(const char* what) {
   return ClientVisible(
       absl::InternalError(absl::StrCat(what, ": the model produced non-finite values")));

@@ -33,10 +33,6 @@ std::vector<float> UnpackFloats(const std::string& bytes) {
   return values;
 }
 
-absl::Status Corrupt(absl::string_view id, absl::string_view what) {
-  return CorruptProfile(id, what);
-}
-
 // Typed fields of one stored object; every failure is DATA_LOSS naming the id.
 class FieldReader {
  public:
@@ -44,7 +40,8 @@ class FieldReader {
 
   absl::StatusOr<const Json*> Field(const char* name) const {
     auto it = object_.find(name);
-    if (it == object_.end()) return Corrupt(id_, absl::StrCat("field \"", name, "\" is missing"));
+    if (it == object_.end())
+      return CorruptProfile(id_, absl::StrCat("field \"", name, "\" is missing"));
     return &*it;
   }
   absl::StatusOr<std::string> String(const char* name) const {
@@ -59,10 +56,11 @@ class FieldReader {
     if (!(*f)->is_number_integer()) return Mistyped(name, "an integer");
     if ((*f)->is_number_unsigned() &&
         (*f)->get<uint64_t>() > static_cast<uint64_t>(std::numeric_limits<int64_t>::max())) {
-      return Corrupt(id_, absl::StrCat("field \"", name, "\" is out of range"));
+      return CorruptProfile(id_, absl::StrCat("field \"", name, "\" is out of range"));
     }
     const int64_t v = (*f)->get<int64_t>();
-    if (v < lo || v > hi) return Corrupt(id_, absl::StrCat("field \"", name, "\" is out of range"));
+    if (v < lo || v > hi)
+      return CorruptProfile(id_, absl::StrCat("field \"", name, "\" is out of range"));
     return v;
   }
   absl::StatusOr<double> Number(const char* name) const {
@@ -77,18 +75,18 @@ class FieldReader {
     if (!text.ok()) return text.status();
     std::string bytes;
     if (!absl::Base64Unescape(*text, &bytes)) {
-      return Corrupt(id_, absl::StrCat("field \"", name, "\" is not base64"));
+      return CorruptProfile(id_, absl::StrCat("field \"", name, "\" is not base64"));
     }
     if (bytes.size() != expected * 4) {
-      return Corrupt(id_, absl::StrCat(name, " has ", bytes.size(), " bytes, expected ",
-                                       expected * 4, " (", expected, " floats)"));
+      return CorruptProfile(id_, absl::StrCat(name, " has ", bytes.size(), " bytes, expected ",
+                                              expected * 4, " (", expected, " floats)"));
     }
     return UnpackFloats(bytes);
   }
 
  private:
   absl::Status Mistyped(const char* name, const char* want) const {
-    return Corrupt(id_, absl::StrCat("field \"", name, "\" is not ", want));
+    return CorruptProfile(id_, absl::StrCat("field \"", name, "\" is not ", want));
   }
 
   absl::string_view id_;
@@ -100,27 +98,27 @@ class FieldReader {
 absl::StatusOr<ActorProfile> DecodeLegacyJsonProfile(absl::string_view id,
                                                      absl::string_view bytes) {
   const Json j = Json::parse(bytes.begin(), bytes.end(), nullptr, /*allow_exceptions=*/false);
-  if (j.is_discarded()) return Corrupt(id, "it is not JSON");
-  if (!j.is_object()) return Corrupt(id, "it is not a JSON object");
+  if (j.is_discarded()) return CorruptProfile(id, "it is not JSON");
+  if (!j.is_object()) return CorruptProfile(id, "it is not a JSON object");
   FieldReader r(id, j);
   auto format = r.String("format");
   if (!format.ok()) return format.status();
   if (*format != kProfileFormat) {
-    return Corrupt(id,
-                   absl::StrCat("its format is \"", *format, "\", not \"", kProfileFormat, "\""));
+    return CorruptProfile(
+        id, absl::StrCat("its format is \"", *format, "\", not \"", kProfileFormat, "\""));
   }
   auto version = r.Integer("version", std::numeric_limits<int64_t>::min(),
                            std::numeric_limits<int64_t>::max());
   if (!version.ok()) return version.status();
   if (*version != kProfileFormatVersion) {
-    return Corrupt(id, absl::StrCat("it has format version ", *version, "; this server reads ",
-                                    kProfileFormatVersion));
+    return CorruptProfile(id, absl::StrCat("it has format version ", *version,
+                                           "; this server reads ", kProfileFormatVersion));
   }
   ActorProfile p;
   auto stored_id = r.String("id");
   if (!stored_id.ok()) return stored_id.status();
   if (*stored_id != id) {
-    return Corrupt(id, absl::StrCat("it holds the profile of \"", *stored_id, "\""));
+    return CorruptProfile(id, absl::StrCat("it holds the profile of \"", *stored_id, "\""));
   }
   p.id = *std::move(stored_id);
   auto body = r.Floats("body_f32le", kBodyChannels);
@@ -132,7 +130,7 @@ absl::StatusOr<ActorProfile> DecodeLegacyJsonProfile(absl::string_view id,
 
   auto placement = r.Field("placement");
   if (!placement.ok()) return placement.status();
-  if (!(*placement)->is_object()) return Corrupt(id, "field \"placement\" is not an object");
+  if (!(*placement)->is_object()) return CorruptProfile(id, "field \"placement\" is not an object");
   FieldReader pr(id, **placement);
   auto scale = pr.Number("scale");
   auto start_x = pr.Number("start_x");
@@ -171,7 +169,7 @@ absl::StatusOr<ActorProfile> DecodeLegacyJsonProfile(absl::string_view id,
     p.limb_lengths = *std::move(limb_lengths);
   }
   if (j.contains("lift")) {  // absent in values written before it existed
-    if (!j["lift"].is_object()) return Corrupt(id, "\"lift\" is not an object");
+    if (!j["lift"].is_object()) return CorruptProfile(id, "\"lift\" is not an object");
     FieldReader lift(id, j["lift"]);
     auto lengths = lift.Floats("lengths_f32le", kLimbGroups);
     if (!lengths.ok()) return lengths.status();
@@ -187,13 +185,13 @@ absl::StatusOr<ActorProfile> DecodeLegacyJsonProfile(absl::string_view id,
     auto text = r.String("keypoints_b64");
     if (!text.ok()) return text.status();
     if (!absl::Base64Unescape(*text, &p.keypoints)) {
-      return Corrupt(id, "\"keypoints_b64\" is not base64");
+      return CorruptProfile(id, "\"keypoints_b64\" is not base64");
     }
   }
   if (j.contains("hand_size")) {  // absent without hands, and in values written before it
     auto hand = r.Number("hand_size");
     if (!hand.ok()) return hand.status();
-    if (!(*hand >= 0)) return Corrupt(id, "\"hand_size\" is negative");
+    if (!(*hand >= 0)) return CorruptProfile(id, "\"hand_size\" is negative");
     p.hand_size = static_cast<float>(*hand);
   }
   return p;

@@ -17,13 +17,6 @@ absl::Status Refused(const ActorProfile& p, absl::string_view what) {
   return absl::InvalidArgumentError(absl::StrCat("profile of actor \"", p.id, "\": ", what));
 }
 
-bool AllFinite(const std::vector<float>& values) {
-  for (float v : values) {
-    if (!std::isfinite(v)) return false;
-  }
-  return true;
-}
-
 template <typename Repeated>
 std::vector<float> ToVector(const Repeated& values) {
   return std::vector<float>(values.begin(), values.end());

@@ -28,6 +28,15 @@ constexpr char kInsert[] =
     "INSERT OR REPLACE INTO stored_profiles (id, model_version, created_unix_ms, profile) "
     "VALUES (?, ?, ?, ?)";
 
+// Runs `sql`; false with SQLite's message in *error when it fails.
+bool Exec(sqlite3* db, const std::string& sql, std::string* error) {
+  char* err = nullptr;
+  const bool ok = sqlite3_exec(db, sql.c_str(), nullptr, nullptr, &err) == SQLITE_OK;
+  if (!ok) *error = err != nullptr ? err : sqlite3_errmsg(db);
+  sqlite3_free(err);
+  return ok;
+}
+
 // The profile of a row whose columns are id, profile.
 absl::StatusOr<ActorProfile> ReadRow(sqlite3_stmt* s) {
   const char* id = ColumnText(s, 0);
@@ -137,7 +146,8 @@ class SqliteProfileStore : public ProfileStore {
   }
 
   bool Exec(const char* sql) ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_) {
-    return sqlite3_exec(db_, sql, nullptr, nullptr, nullptr) == SQLITE_OK;
+    std::string ignored;  // Error() reads SQLite's message itself
+    return transmomo::server::Exec(db_, sql, &ignored);
   }
   absl::Status Error(const char* what) ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_) {
     return absl::InternalError(
@@ -153,14 +163,6 @@ class SqliteProfileStore : public ProfileStore {
   sqlite3* db_ ABSL_GUARDED_BY(mu_);
   const std::string path_;
 };
-
-bool Exec(sqlite3* db, const std::string& sql, std::string* error) {
-  char* err = nullptr;
-  const bool ok = sqlite3_exec(db, sql.c_str(), nullptr, nullptr, &err) == SQLITE_OK;
-  if (!ok) *error = err != nullptr ? err : sqlite3_errmsg(db);
-  sqlite3_free(err);
-  return ok;
-}
 
 // Moves the profiles of an older release's table into stored_profiles and drops that table, in
 // one transaction (another process opening the file at the same moment waits for it, then

@@ -82,6 +82,14 @@ struct LiftGeometry {
   }
 };
 
+// Whether every value is finite (no NaN, no infinity).
+inline bool AllFinite(const std::vector<float>& values) {
+  for (float v : values) {
+    if (!std::isfinite(v)) return false;
+  }
+  return true;
+}
+
 // What is wrong with `lift` for storing or using it, "" when nothing: lengths other than none or
 // kLimbGroups + kLimbGroups, or a value that is not finite.
 inline std::string LiftGeometryProblem(const LiftGeometry& lift) {
@@ -92,10 +100,8 @@ inline std::string LiftGeometryProblem(const LiftGeometry& lift) {
            std::to_string(lift.depth_lengths.size()) + " values, expected " + std::to_string(n) +
            " each or none";
   }
-  bool finite = std::isfinite(lift.facing);
-  for (const auto* values : {&lift.lengths, &lift.depth_lengths}) {
-    for (float v : *values) finite = finite && std::isfinite(v);
-  }
+  const bool finite =
+      std::isfinite(lift.facing) && AllFinite(lift.lengths) && AllFinite(lift.depth_lengths);
   return finite ? "" : "its lift geometry is not finite";
 }
 
