@@ -60,6 +60,15 @@ foreach(pair "transmomo-server:--listen" "transmomo:--server" "transmomo-train:-
   endif()
 endforeach()
 
+# The CLI refuses a flag that its subcommand would ignore (client/cli/flag_scope.h), before it
+# reads a file or calls a server.
+if(TARGET transmomo)
+  add_test(NAME cli_refuses_a_flag_of_another_command
+    COMMAND transmomo retarget dance.json --target walker.json --views 12)
+  set_tests_properties(cli_refuses_a_flag_of_another_command PROPERTIES PASS_REGULAR_EXPRESSION
+    "^transmomo: usage: --views is not an option of retarget \\(it is read by: video\\)\n$")
+endif()
+
 # Layering: the server links the serving network only (no training, mocap reading or
 # evaluation), and the client links no LibTorch.
 add_test(NAME server_links_no_training_mocap_or_evaluation

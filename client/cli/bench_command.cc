@@ -123,7 +123,7 @@ nlohmann::json Summary(const std::vector<Sample>& samples, double seconds) {
 class Caller {
  public:
   // `keep_going` says whether to issue another call; `done` is told once the last completed.
-  Caller(const CliOptions& o, RetargeterClient client, const v1::RetargetRequest& retarget,
+  Caller(const BenchCommand& o, RetargeterClient client, const v1::RetargetRequest& retarget,
          const v1::RenderViewRequest& render, const Mix& mix, int index,
          std::function<bool()> keep_going, std::function<void()> done)
       : o_(o),
@@ -195,10 +195,12 @@ class Caller {
     } else {
       call->method = actor_turn_++ % 2 == 0 ? kGetActor : kListActors;
     }
-    client_.PrepareContext(&call->ctx,
-                           call->method == kRender
-                               ? absl::Milliseconds(RenderDeadlineMs(o_, o_.render_frames))
-                               : absl::ZeroDuration());
+    client_.PrepareContext(
+        &call->ctx,
+        call->method == kRender
+            ? absl::Milliseconds(RenderDeadlineMs(
+                  o_.connection.deadline, o_.bench.render_deadline_ms, o_.bench.render_frames))
+            : absl::ZeroDuration());
     call->start = Clock::now();
     Pending* p = call.release();  // owned by the completion from here on
     auto complete = [this, p](grpc::Status status) {
@@ -258,7 +260,7 @@ class Caller {
 
   static constexpr std::chrono::milliseconds kMaxRetryAfter{1000};
 
-  const CliOptions& o_;
+  const BenchCommand& o_;
   const v1::RetargetRequest& retarget_;
   const v1::RenderViewRequest& render_;
   v1::GetActorRequest get_actor_;
@@ -280,9 +282,10 @@ namespace {
 
 // The requests every caller sends: a retarget of the source onto `actor` (the decoder method,
 // whatever --method says) and its render cut to --render_frames.
-absl::Status BenchRequests(const CliOptions& o, const std::string& source, const std::string& actor,
-                           v1::RetargetRequest* retarget, v1::RenderViewRequest* render) {
-  CliOptions with_actor = o;
+absl::Status BenchRequests(const BenchCommand& o, const std::string& source,
+                           const std::string& actor, v1::RetargetRequest* retarget,
+                           v1::RenderViewRequest* render) {
+  RetargetOptions with_actor = o.retarget;
   with_actor.target.clear();
   with_actor.actor = actor;
   with_actor.method = "decoder";
@@ -291,7 +294,7 @@ absl::Status BenchRequests(const CliOptions& o, const std::string& source, const
   *retarget = *std::move(request);
   *render->mutable_retarget() = *retarget;
   v1::KeypointSequence* src = render->mutable_retarget()->mutable_source();
-  const int frames = std::min(src->frames(), o.render_frames);
+  const int frames = std::min(src->frames(), o.bench.render_frames);
   src->mutable_data()->Truncate(frames * src->joints() * 3);
   src->set_frames(frames);
   return absl::OkStatus();
@@ -300,29 +303,29 @@ absl::Status BenchRequests(const CliOptions& o, const std::string& source, const
 // Runs --callers callers (one channel each) until --seconds pass or --calls are issued; their
 // samples and first errors per (method, code) in *all and *first_errors. The seconds it took.
 absl::StatusOr<double> RunCallers(
-    const CliOptions& o, const v1::RetargetRequest& retarget, const v1::RenderViewRequest& render,
+    const BenchCommand& o, const v1::RetargetRequest& retarget, const v1::RenderViewRequest& render,
     const Mix& mix, std::vector<Sample>* all,
     std::map<std::pair<int, grpc::StatusCode>, std::string>* first_errors) {
   std::vector<RetargeterClient> clients;
-  for (int i = 0; i < o.callers; ++i) {
-    auto c = Connect(o);
+  for (int i = 0; i < o.bench.callers; ++i) {
+    auto c = RetargeterClient::Connect(o.connection);
     if (!c.ok()) return c.status();
     clients.push_back(*std::move(c));
   }
   std::atomic<int64_t> issued{0};
   absl::Mutex mu;
-  int running = o.callers;
+  int running = o.bench.callers;
   const auto start = Clock::now();
-  const auto end = start + std::chrono::milliseconds(static_cast<int64_t>(o.seconds * 1000));
+  const auto end = start + std::chrono::milliseconds(static_cast<int64_t>(o.bench.seconds * 1000));
   auto keep_going = [&] {
-    return o.calls > 0 ? issued.fetch_add(1) < o.calls : Clock::now() < end;
+    return o.bench.calls > 0 ? issued.fetch_add(1) < o.bench.calls : Clock::now() < end;
   };
   auto done = [&] {
     absl::MutexLock lock(&mu);
     --running;
   };
   std::vector<std::unique_ptr<Caller>> callers;
-  for (int i = 0; i < o.callers; ++i) {
+  for (int i = 0; i < o.bench.callers; ++i) {
     callers.push_back(
         std::make_unique<Caller>(o, clients[i], retarget, render, mix, i, keep_going, done));
   }
@@ -357,10 +360,10 @@ void ReportErrors(const std::vector<Sample>& all,
 }
 
 // The bench's JSON: the summary of every call and of each method's.
-nlohmann::json BenchJson(const CliOptions& o, const std::vector<Sample>& all, double seconds) {
+nlohmann::json BenchJson(const BenchCommand& o, const std::vector<Sample>& all, double seconds) {
   nlohmann::json j = Summary(all, seconds);
   j["server"] = o.connection.server;
-  j["callers"] = o.callers;
+  j["callers"] = o.bench.callers;
   j["seconds"] = seconds;
   nlohmann::json by_method = nlohmann::json::object();
   for (int m = 0; m < kMethods; ++m) {
@@ -376,28 +379,38 @@ nlohmann::json BenchJson(const CliOptions& o, const std::vector<Sample>& all, do
 
 }  // namespace
 
-int RunBench(const CliOptions& o, const std::vector<std::string>& args) {
+int RunBench(const BenchCommand& o, const std::vector<std::string>& args) {
+  const BenchOptions& b = o.bench;
   if (args.size() != 1) {
     return Usage(
-        "transmomo bench SOURCE_CLIP [--target CLIP] [--callers N] [--seconds S | --calls N] "
+        "transmomo bench SOURCE_CLIP [--target CLIP | --actor ID] [--callers N] [--seconds S | "
+        "--calls N] "
         "[--mix retarget=6,render=1,actor=3] [--render_frames F]");
   }
-  if (o.callers < 1 || o.callers > 1024) return Usage("--callers must lie in [1, 1024]");
-  if ((o.seconds > 0) == (o.calls > 0)) return Usage("give one of --seconds S and --calls N");
-  if (o.render_frames < 1) return Usage("--render_frames must be >= 1");
-  auto mix = ParseMix(o.mix);
+  if (b.callers < 1 || b.callers > 1024) return Usage("--callers must lie in [1, 1024]");
+  if ((b.seconds > 0) == (b.calls > 0)) return Usage("give one of --seconds S and --calls N");
+  if (b.render_frames < 1) return Usage("--render_frames must be >= 1");
+  auto mix = ParseMix(b.mix);
   if (!mix.ok()) return Fail(mix.status());
 
-  // The actor every caller retargets onto.
-  auto target = LoadSequence(o, o.target.empty() ? args[0] : o.target);
-  if (!target.ok()) return Fail(target.status());
-  const std::string actor = absl::StrCat("bench-", getpid(), "-",
-                                         std::chrono::duration_cast<std::chrono::milliseconds>(
-                                             std::chrono::system_clock::now().time_since_epoch())
-                                             .count());
-  auto client = Connect(o);
+  if (!o.retarget.actor.empty() && !o.retarget.target.empty()) {
+    return Usage("give at most one of --actor ID and --target CLIP");
+  }
+  auto client = RetargeterClient::Connect(o.connection);
   if (!client.ok()) return Fail(client.status());
-  {
+  // The actor every caller retargets onto: --actor, else a throw-away one made from --target (or
+  // the source).
+  const bool own_actor = o.retarget.actor.empty();
+  const std::string actor =
+      own_actor ? absl::StrCat("bench-", getpid(), "-",
+                               std::chrono::duration_cast<std::chrono::milliseconds>(
+                                   std::chrono::system_clock::now().time_since_epoch())
+                                   .count())
+                : o.retarget.actor;
+  if (own_actor) {
+    auto target =
+        LoadSequence(o.retarget.input, o.retarget.target.empty() ? args[0] : o.retarget.target);
+    if (!target.ok()) return Fail(target.status());
     v1::CreateActorRequest req;
     req.set_actor_id(actor);
     *req.mutable_sequence() = *target;
@@ -410,13 +423,15 @@ int RunBench(const CliOptions& o, const std::vector<std::string>& args) {
   std::map<std::pair<int, grpc::StatusCode>, std::string> first_errors;
   auto seconds = RunCallers(o, retarget, render, *mix, &all, &first_errors);
   if (!seconds.ok()) return Fail(seconds.status());
-  if (auto resp = client->DeleteActor(actor); !resp.ok() && !o.quiet) {
-    std::cerr << "bench: could not delete the actor " << actor << ": " << resp.status().message()
-              << "\n";
+  if (own_actor) {
+    if (auto resp = client->DeleteActor(actor); !resp.ok() && !b.quiet) {
+      std::cerr << "bench: could not delete the actor " << actor << ": " << resp.status().message()
+                << "\n";
+    }
   }
-  if (!o.quiet) ReportErrors(all, first_errors);
+  if (!b.quiet) ReportErrors(all, first_errors);
   const nlohmann::json j = BenchJson(o, all, *seconds);
-  std::cout << j.dump(o.json ? -1 : 2) << "\n";
+  std::cout << j.dump(b.json ? -1 : 2) << "\n";
   return j["ok"].get<int64_t>() == static_cast<int64_t>(all.size()) ? 0 : 1;
 }
 

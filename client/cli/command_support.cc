@@ -41,7 +41,7 @@ constexpr std::pair<const char*, v1::Smoothing> kSmoothings[] = {
 
 }  // namespace
 
-absl::StatusOr<v1::Smoothing> SmoothingOf(const CliOptions& o) {
+absl::StatusOr<v1::Smoothing> SmoothingOf(const CleaningOptions& o) {
   return Choice(o.smoothing, "--smoothing must be auto, robust, off or gaussian", kSmoothings);
 }
 
@@ -55,17 +55,13 @@ int Usage(const std::string& what) {
   return 2;
 }
 
-absl::StatusOr<RetargeterClient> Connect(const CliOptions& o) {
-  return RetargeterClient::Connect(o.connection);
-}
-
-absl::StatusOr<ClipFile> LoadClipFile(const CliOptions& o, const std::string& path) {
+absl::StatusOr<ClipFile> LoadClipFile(const InputOptions& input, const std::string& path) {
   LoadOptions options;
-  options.width = o.clip_width, options.height = o.clip_height, options.fps = o.clip_fps;
-  options.layout = o.layout;
-  options.person = o.person;
+  options.width = input.width, options.height = input.height, options.fps = input.fps;
+  options.layout = input.layout;
+  options.person = input.person;
   auto clip = LoadClip(path, options);
-  if (clip.ok() && clip->untracked_frames > 0 && !o.quiet) {
+  if (clip.ok() && clip->untracked_frames > 0 && !input.quiet) {
     std::cerr << "transmomo: note: " << path << ": the person was not found in "
               << clip->untracked_frames << " of " << clip->frames
               << " frames (their points count as missing)\n";
@@ -73,9 +69,9 @@ absl::StatusOr<ClipFile> LoadClipFile(const CliOptions& o, const std::string& pa
   return clip;
 }
 
-absl::StatusOr<v1::KeypointSequence> LoadSequence(const CliOptions& o, const std::string& path,
-                                                  bool* normalized) {
-  auto clip = LoadClipFile(o, path);
+absl::StatusOr<v1::KeypointSequence> LoadSequence(const InputOptions& input,
+                                                  const std::string& path, bool* normalized) {
+  auto clip = LoadClipFile(input, path);
   if (!clip.ok()) return clip.status();
   if (normalized != nullptr) *normalized = clip->normalized_input;
   v1::KeypointSequence seq;
@@ -83,10 +79,11 @@ absl::StatusOr<v1::KeypointSequence> LoadSequence(const CliOptions& o, const std
   return seq;
 }
 
-absl::StatusOr<v1::RetargetRequest> BuildRetarget(const CliOptions& o, const std::string& source,
+absl::StatusOr<v1::RetargetRequest> BuildRetarget(const RetargetOptions& o,
+                                                  const std::string& source,
                                                   bool* source_normalized) {
   v1::RetargetRequest req;
-  auto src = LoadSequence(o, source, source_normalized);
+  auto src = LoadSequence(o.input, source, source_normalized);
   if (!src.ok()) return src.status();
   *req.mutable_source() = *std::move(src);
   if (!o.actor.empty() == !o.target.empty()) {
@@ -95,7 +92,7 @@ absl::StatusOr<v1::RetargetRequest> BuildRetarget(const CliOptions& o, const std
   if (!o.actor.empty()) {
     req.set_actor_id(o.actor);
   } else {
-    auto tgt = LoadSequence(o, o.target);
+    auto tgt = LoadSequence(o.input, o.target);
     if (!tgt.ok()) return tgt.status();
     *req.mutable_target_sequence() = *std::move(tgt);
   }
@@ -106,7 +103,7 @@ absl::StatusOr<v1::RetargetRequest> BuildRetarget(const CliOptions& o, const std
   auto method = Choice(o.method, "--method must be auto, lifted3d, decoder or lifted", kMethods);
   if (!method.ok()) return method.status();
   req.set_method(*method);
-  if (auto s = SetCleaning(o, &req); !s.ok()) return s;
+  if (auto s = SetCleaning(o.cleaning, &req); !s.ok()) return s;
   return req;
 }
 
@@ -122,13 +119,15 @@ absl::Status CheckMethodUsed(const v1::RetargetRequest& req, v1::RetargetMethod 
       "--method auto"));
 }
 
-absl::StatusOr<RetargetExchange> RetargetAsFlagsSay(const CliOptions& o, const std::string& source,
+absl::StatusOr<RetargetExchange> RetargetAsFlagsSay(const ClientOptions& connection,
+                                                    const RetargetOptions& o,
+                                                    const std::string& source,
                                                     bool* source_normalized) {
   RetargetExchange x;
   auto req = BuildRetarget(o, source, source_normalized);
   if (!req.ok()) return req.status();
   x.request = *std::move(req);
-  auto client = Connect(o);
+  auto client = RetargeterClient::Connect(connection);
   if (!client.ok()) return client.status();
   auto resp = client->Retarget(x.request);
   if (!resp.ok()) return resp.status();

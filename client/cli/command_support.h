@@ -1,6 +1,6 @@
-// What every CLI subcommand shares: error printing ("transmomo: CODE_NAME: message"), the
-// client library (retargeter_client.h) set up from the flags, loading clips with the command
-// line's options, and the Retarget request the flags describe.
+// What the CLI's subcommands share: error printing ("transmomo: CODE_NAME: message"), loading
+// clips as the input options say, and the Retarget request the retarget options describe
+// (command_options.h).
 #ifndef TRANSMOMO_CLIENT_CLI_COMMAND_SUPPORT_H_
 #define TRANSMOMO_CLIENT_CLI_COMMAND_SUPPORT_H_
 
@@ -21,23 +21,23 @@ namespace transmomo::client {
 int Fail(const absl::Status& s);
 int Usage(const std::string& what);
 
-// A client of the service with the command line's connection options (o.connection).
-absl::StatusOr<RetargeterClient> Connect(const CliOptions& o);
-
-// A clip file (any format clip_io reads) with --clip_width/--clip_height/--clip_fps,
-// --layout and --person.
-absl::StatusOr<ClipFile> LoadClipFile(const CliOptions& o, const std::string& path);
+// A clip file (any format clip_io reads) read as `input` says (--clip_width, --clip_height,
+// --clip_fps, --layout, --person); a note on stderr, unless input.quiet, when the person was not
+// found in some frames.
+absl::StatusOr<ClipFile> LoadClipFile(const InputOptions& input, const std::string& path);
 // The same as a wire sequence; *normalized (when given) says whether the file's coordinates
 // were normalized to its canvas (POSE_KEYPOINT), so that outputs can be written alike.
-absl::StatusOr<v1::KeypointSequence> LoadSequence(const CliOptions& o, const std::string& path,
+absl::StatusOr<v1::KeypointSequence> LoadSequence(const InputOptions& input,
+                                                  const std::string& path,
                                                   bool* normalized = nullptr);
 
 // Source from `source`, target from --actor or --target, view from --view/--yaw (unset
 // without --view: the target's view for the decoder, the source's for lifted limbs), method
 // from --method (auto: unset, the server's pick; lifted3d: RETARGET_METHOD_LIFTED_3D; decoder:
-// RETARGET_METHOD_DECODER; lifted: RETARGET_METHOD_LIFTED_LIMBS). *source_normalized: as
-// LoadSequence's *normalized, for the source.
-absl::StatusOr<v1::RetargetRequest> BuildRetarget(const CliOptions& o, const std::string& source,
+// RETARGET_METHOD_DECODER; lifted: RETARGET_METHOD_LIFTED_LIMBS), cleaning from --smoothing.
+// *source_normalized: as LoadSequence's *normalized, for the source.
+absl::StatusOr<v1::RetargetRequest> BuildRetarget(const RetargetOptions& o,
+                                                  const std::string& source,
                                                   bool* source_normalized = nullptr);
 
 // The result of `req` must have been made by the method it asked for: a server older than
@@ -48,23 +48,25 @@ absl::Status CheckMethodUsed(const v1::RetargetRequest& req, v1::RetargetMethod 
 // --smoothing and --smoothing_sigma as the request's Smoothing and sigma: "auto" leaves the
 // mode unset (the server's robust default, or its Gaussian where a sigma is given), "robust",
 // "off" or "gaussian" name it. INVALID_ARGUMENT for another name.
-absl::StatusOr<v1::Smoothing> SmoothingOf(const CliOptions& o);
+absl::StatusOr<v1::Smoothing> SmoothingOf(const CleaningOptions& o);
 template <typename Request>
-absl::Status SetCleaning(const CliOptions& o, Request* req) {
+absl::Status SetCleaning(const CleaningOptions& o, Request* req) {
   auto smoothing = SmoothingOf(o);
   if (!smoothing.ok()) return smoothing.status();
   req->set_smoothing(*smoothing);
-  req->set_smoothing_sigma(o.smoothing_sigma);
+  req->set_smoothing_sigma(o.sigma);
   return absl::OkStatus();
 }
 
 // A retarget of `source` as the flags ask: the request (BuildRetarget, *source_normalized as
-// its), sent to --server, and the answer, checked by CheckMethodUsed.
+// its), sent through `connection`, and the answer, checked by CheckMethodUsed.
 struct RetargetExchange {
   v1::RetargetRequest request;
   v1::RetargetResponse response;
 };
-absl::StatusOr<RetargetExchange> RetargetAsFlagsSay(const CliOptions& o, const std::string& source,
+absl::StatusOr<RetargetExchange> RetargetAsFlagsSay(const ClientOptions& connection,
+                                                    const RetargetOptions& o,
+                                                    const std::string& source,
                                                     bool* source_normalized = nullptr);
 // "lifted3d", "decoder" or "lifted", as --method spells it (unset: "decoder", what a server
 // older than RetargetRequest.method always used).

@@ -20,14 +20,14 @@ namespace transmomo::client {
 namespace {
 
 // Writes JSON to --out, or stdout without it; indented when `pretty` (small summaries).
-int Emit(const CliOptions& o, const nlohmann::json& j, bool pretty = false) {
+int Emit(const OutputOptions& o, const nlohmann::json& j, bool pretty = false) {
   const std::string text = pretty ? j.dump(2) : j.dump();
-  if (o.out.empty() || o.out == "-") {
+  if (o.path.empty() || o.path == "-") {
     std::cout << text << "\n";
     return 0;
   }
-  if (auto s = WriteTextFile(o.out, text + "\n"); !s.ok()) return Fail(s);
-  if (!o.quiet) std::cerr << "wrote " << o.out << "\n";
+  if (auto s = WriteTextFile(o.path, text + "\n"); !s.ok()) return Fail(s);
+  if (!o.quiet) std::cerr << "wrote " << o.path << "\n";
   return 0;
 }
 
@@ -41,14 +41,14 @@ nlohmann::json PosesJson(const ClipFile& clip, const v1::Sequence3d& joints3d,
 
 }  // namespace
 
-int64_t RenderDeadlineMs(const CliOptions& o, int64_t frames) {
-  if (o.render_deadline_ms > 0) return o.render_deadline_ms;
-  return absl::ToInt64Milliseconds(o.connection.deadline) +
+int64_t RenderDeadlineMs(absl::Duration call_deadline, int64_t render_deadline_ms, int64_t frames) {
+  if (render_deadline_ms > 0) return render_deadline_ms;
+  return absl::ToInt64Milliseconds(call_deadline) +
          kRenderMsPerFrame * std::max<int64_t>(frames, 0);
 }
 
-int RunHealth(const CliOptions& o, const std::vector<std::string>& args) {
-  auto client = Connect(o);
+int RunHealth(const HealthCommand& o, const std::vector<std::string>& args) {
+  auto client = RetargeterClient::Connect(o.connection);
   if (!client.ok()) return Fail(client.status());
   auto status = client->Health(args.empty() ? "" : args[0]);
   if (!status.ok()) return Fail(status.status());
@@ -56,14 +56,14 @@ int RunHealth(const CliOptions& o, const std::vector<std::string>& args) {
   return *status == grpc::health::v1::HealthCheckResponse::SERVING ? 0 : 1;
 }
 
-int RunEncode(const CliOptions& o, const std::vector<std::string>& args) {
+int RunEncode(const EncodeCommand& o, const std::vector<std::string>& args) {
   if (args.size() != 1) return Usage("transmomo encode CLIP [--out CODES.json]");
   v1::EncodeRequest req;
-  auto seq = LoadSequence(o, args[0]);
+  auto seq = LoadSequence(o.input, args[0]);
   if (!seq.ok()) return Fail(seq.status());
   *req.mutable_sequence() = *std::move(seq);
-  if (auto s = SetCleaning(o, &req); !s.ok()) return Usage(std::string(s.message()));
-  auto client = Connect(o);
+  if (auto s = SetCleaning(o.cleaning, &req); !s.ok()) return Usage(std::string(s.message()));
+  auto client = RetargeterClient::Connect(o.connection);
   if (!client.ok()) return Fail(client.status());
   auto resp = client->Encode(req);
   if (!resp.ok()) return Fail(resp.status());
@@ -71,10 +71,10 @@ int RunEncode(const CliOptions& o, const std::vector<std::string>& args) {
   j["model_version"] = resp->model_version();
   j["filled_points"] = resp->filled_points();
   j["cleaning"] = CleaningJson(resp->cleaning());
-  return Emit(o, j);
+  return Emit(o.output, j);
 }
 
-int RunDecode(const CliOptions& o, const std::vector<std::string>& args) {
+int RunDecode(const DecodeCommand& o, const std::vector<std::string>& args) {
   if (args.size() != 1)
     return Usage("transmomo decode CODES.json [--yaw RAD] [--out OUT.json|.npy|.mp4|DIR]");
   auto j = ReadJsonFile(args[0]);
@@ -84,17 +84,17 @@ int RunDecode(const CliOptions& o, const std::vector<std::string>& args) {
   v1::DecodeRequest req;
   *req.mutable_codes() = *std::move(codes);
   req.set_yaw(o.yaw);
-  auto client = Connect(o);
+  auto client = RetargeterClient::Connect(o.connection);
   if (!client.ok()) return Fail(client.status());
   auto resp = client->Decode(req);
   if (!resp.ok()) return Fail(resp.status());
   const absl::Status written = WriteSequenceOutput(
-      o, ClipFileFromProto(resp->joints2d()),
+      o.output, ClipFileFromProto(resp->joints2d()),
       PosesJson(ClipFileFromProto(resp->joints2d()), resp->joints3d(), resp->model_version()));
   return written.ok() ? 0 : Fail(written);
 }
 
-int RunRetarget(const CliOptions& o, const std::vector<std::string>& args) {
+int RunRetarget(const RetargetCommand& o, const std::vector<std::string>& args) {
   if (args.size() != 1) {
     return Usage(
         "transmomo retarget SOURCE_CLIP (--actor ID | --target CLIP) [--method "
@@ -102,7 +102,7 @@ int RunRetarget(const CliOptions& o, const std::vector<std::string>& args) {
         "--out OUT.json|.pose.json|.npy|.mp4|DIR");
   }
   bool normalized = false;
-  auto retargeted = RetargetAsFlagsSay(o, args[0], &normalized);
+  auto retargeted = RetargetAsFlagsSay(o.connection, o.retarget, args[0], &normalized);
   if (!retargeted.ok()) return Fail(retargeted.status());
   const v1::RetargetResponse* resp = &retargeted->response;
   // The whole body (BODY_25 with hands and face) when the source had parts beyond our joints,
@@ -116,37 +116,43 @@ int RunRetarget(const CliOptions& o, const std::vector<std::string>& args) {
   j["target_filled_points"] = resp->target_filled_points();
   j["source_cleaning"] = CleaningJson(resp->source_cleaning());
   if (resp->has_target_cleaning()) j["target_cleaning"] = CleaningJson(resp->target_cleaning());
-  const absl::Status written = WriteSequenceOutput(o, result, j);
+  const absl::Status written = WriteSequenceOutput(o.output, result, j);
   return written.ok() ? 0 : Fail(written);
 }
 
-int RunRender(const CliOptions& o, const std::vector<std::string>& args) {
-  if (args.size() != 1 || o.out.empty()) {
+int RunRender(const RenderCommand& o, const std::vector<std::string>& args) {
+  const OutputOptions& out = o.output;
+  const RetargetOptions& retarget = o.retarget;
+  if (args.size() != 1 || out.path.empty()) {
     return Usage(
         "transmomo render CLIP [--actor ID | --target CLIP [--method "
         "auto|lifted3d|decoder|lifted]] --out DIR "
         "[--width W --height H --format edn|class|openpose --yaws A,B,...]");
   }
   v1::RenderViewRequest req;
-  if (o.actor.empty() && o.target.empty()) {
-    if (o.method != "auto") return Usage("--method is for a retarget (--actor or --target)");
-    auto seq = LoadSequence(o, args[0]);
+  if (retarget.actor.empty() && retarget.target.empty()) {
+    if (retarget.method != "auto") {
+      return Usage("--method is for a retarget (--actor or --target)");
+    }
+    auto seq = LoadSequence(retarget.input, args[0]);
     if (!seq.ok()) return Fail(seq.status());
     *req.mutable_sequence() = *std::move(seq);
-    if (auto s = SetCleaning(o, &req); !s.ok()) return Usage(std::string(s.message()));
+    if (auto s = SetCleaning(retarget.cleaning, &req); !s.ok()) {
+      return Usage(std::string(s.message()));
+    }
   } else {
-    auto r = BuildRetarget(o, args[0]);
+    auto r = BuildRetarget(retarget, args[0]);
     if (!r.ok()) return Fail(r.status());
     *req.mutable_retarget() = *std::move(r);
   }
-  req.set_width(o.width);
-  req.set_height(o.height);
-  for (double y : o.yaws) req.add_yaws(y);
-  if (o.format == "edn") {
+  req.set_width(o.render.width);
+  req.set_height(o.render.height);
+  for (double y : o.render.yaws) req.add_yaws(y);
+  if (o.render.format == "edn") {
     req.set_format(v1::LABEL_FORMAT_EDN);
-  } else if (o.format == "class") {
+  } else if (o.render.format == "class") {
     req.set_format(v1::LABEL_FORMAT_CLASS_INDEX);
-  } else if (o.format == "openpose") {
+  } else if (o.render.format == "openpose") {
     req.set_format(v1::LABEL_FORMAT_OPENPOSE);
   } else {
     return Usage("--format must be edn, class or openpose");
@@ -154,13 +160,15 @@ int RunRender(const CliOptions& o, const std::vector<std::string>& args) {
   // A render streams every frame: its deadline grows with the video's length.
   const int64_t frames =
       req.has_sequence() ? req.sequence().frames() : req.retarget().source().frames();
-  const int64_t deadline_ms = RenderDeadlineMs(o, frames);
+  const int64_t deadline_ms = RenderDeadlineMs(o.connection.deadline, o.render.deadline_ms, frames);
   std::error_code ec;
-  std::filesystem::create_directories(o.out, ec);
-  if (ec)
-    return Fail(absl::UnavailableError(absl::StrCat("cannot create ", o.out, ": ", ec.message())));
+  std::filesystem::create_directories(out.path, ec);
+  if (ec) {
+    return Fail(
+        absl::UnavailableError(absl::StrCat("cannot create ", out.path, ": ", ec.message())));
+  }
 
-  auto client = Connect(o);
+  auto client = RetargeterClient::Connect(o.connection);
   if (!client.ok()) return Fail(client.status());
   int64_t written = 0;
   std::string model_version;
@@ -170,11 +178,11 @@ int RunRender(const CliOptions& o, const std::vector<std::string>& args) {
       if (auto s = CheckMethodUsed(req.retarget(), msg.method()); !s.ok()) return s;
     }
     const std::string path =
-        (std::filesystem::path(o.out) / absl::StrFormat("%06d.png", msg.frame_index())).string();
+        (std::filesystem::path(out.path) / absl::StrFormat("%06d.png", msg.frame_index())).string();
     if (auto s = WriteTextFile(path, msg.png()); !s.ok()) return s;
     ++written;
     model_version = msg.model_version();
-    if (!o.quiet) {  // a live counter on a terminal, a line per 10% otherwise
+    if (!out.quiet) {  // a live counter on a terminal, a line per 10% otherwise
       const int64_t total = std::max(1, msg.total_frames());
       if (tty) {
         std::cerr << "\rrender: " << written << "/" << total << " frames" << std::flush;
@@ -186,53 +194,53 @@ int RunRender(const CliOptions& o, const std::vector<std::string>& args) {
   };
   const absl::Status streamed =
       client->RenderView(req, absl::Milliseconds(deadline_ms), write_frame);
-  if (!o.quiet && tty && written > 0) std::cerr << "\n";
+  if (!out.quiet && tty && written > 0) std::cerr << "\n";
   if (!streamed.ok()) return Fail(streamed);
-  if (!o.quiet) {
-    std::cerr << "wrote " << written << " frames to " << o.out << " (model " << model_version
+  if (!out.quiet) {
+    std::cerr << "wrote " << written << " frames to " << out.path << " (model " << model_version
               << ")\n";
   }
   return 0;
 }
 
-int RunActor(const CliOptions& o, const std::vector<std::string>& args) {
+int RunActor(const ActorCommand& o, const std::vector<std::string>& args) {
   const std::string usage =
       "transmomo actor create ID CLIP [--overwrite] | get ID | list [--page_size N] | delete ID";
   if (args.empty()) return Usage(usage);
-  auto client = Connect(o);
+  auto client = RetargeterClient::Connect(o.connection);
   if (!client.ok()) return Fail(client.status());
   const std::string& verb = args[0];
   if (verb == "create" && args.size() == 3) {
     v1::CreateActorRequest req;
     req.set_actor_id(args[1]);
-    auto seq = LoadSequence(o, args[2]);
+    auto seq = LoadSequence(o.input, args[2]);
     if (!seq.ok()) return Fail(seq.status());
     *req.mutable_sequence() = *std::move(seq);
-    req.set_overwrite(o.overwrite);
-    if (auto s = SetCleaning(o, &req); !s.ok()) return Usage(std::string(s.message()));
+    req.set_overwrite(o.output.overwrite);
+    if (auto s = SetCleaning(o.cleaning, &req); !s.ok()) return Usage(std::string(s.message()));
     auto resp = client->CreateActor(req);
     if (!resp.ok()) return Fail(resp.status());
     nlohmann::json j = ProfileSummaryJson(resp->profile());
     j["filled_points"] = resp->filled_points();
     j["cleaning"] = CleaningJson(resp->cleaning());
     j["replaced"] = resp->replaced();
-    return Emit(o, j, /*pretty=*/true);
+    return Emit(o.output, j, /*pretty=*/true);
   }
   if (verb == "get" && args.size() == 2) {
     auto resp = client->GetActor(args[1]);
     if (!resp.ok()) return Fail(resp.status());
-    return Emit(o, ProfileSummaryJson(resp->profile()), /*pretty=*/true);
+    return Emit(o.output, ProfileSummaryJson(resp->profile()), /*pretty=*/true);
   }
   if (verb == "list" && args.size() == 1) {
     auto actors = client->ListAllActors(o.page_size);
     if (!actors.ok()) return Fail(actors.status());
     nlohmann::json all = nlohmann::json::array();
     for (const auto& p : *actors) all.push_back(ProfileSummaryJson(p));
-    return Emit(o, all, /*pretty=*/true);
+    return Emit(o.output, all, /*pretty=*/true);
   }
   if (verb == "delete" && args.size() == 2) {
     if (auto resp = client->DeleteActor(args[1]); !resp.ok()) return Fail(resp.status());
-    if (!o.quiet) std::cerr << "deleted " << args[1] << "\n";
+    if (!o.output.quiet) std::cerr << "deleted " << args[1] << "\n";
     return 0;
   }
   return Usage(usage);

@@ -52,7 +52,7 @@ render::PanelTrack TrackFromClip(const ClipFile& clip, const std::string& title)
   return t;
 }
 
-absl::Status WriteTracksVideo(const CliOptions& o, const std::vector<render::PanelTrack>& tracks,
+absl::Status WriteTracksVideo(const OutputOptions& o, const std::vector<render::PanelTrack>& tracks,
                               int columns, bool shared_scale, double fps) {
   if (!(fps > 0 && fps <= 240)) fps = 30;
   render::PanelLayout layout;
@@ -61,52 +61,52 @@ absl::Status WriteTracksVideo(const CliOptions& o, const std::vector<render::Pan
   layout.columns = columns;
   layout.shared_scale = shared_scale;
   const cv::Size size = render::PanelVideoSize(static_cast<int>(tracks.size()), layout);
-  if (absl::EndsWithIgnoreCase(o.out, ".png")) {
+  if (absl::EndsWithIgnoreCase(o.path, ".png")) {
     auto sheet = render::ComposeContactSheet(tracks, layout, o.sheet_frames);
     if (!sheet.ok()) return sheet.status();
     auto png = render::EncodePng(*sheet, 6);
     if (!png.ok()) return png.status();
-    if (auto s = WriteTextFile(o.out, *png); !s.ok()) return s;
+    if (auto s = WriteTextFile(o.path, *png); !s.ok()) return s;
     if (!o.quiet) {
-      std::cerr << "wrote " << o.out << " (" << sheet->cols << "x" << sheet->rows << ")\n";
+      std::cerr << "wrote " << o.path << " (" << sheet->cols << "x" << sheet->rows << ")\n";
     }
     return absl::OkStatus();
   }
-  auto writer = render::VideoFileWriter::Open(o.out, size.width, size.height, fps);
+  auto writer = render::VideoFileWriter::Open(o.path, size.width, size.height, fps);
   if (!writer.ok()) return writer.status();
   if (auto s = render::WritePanelVideo(tracks, layout, writer->get()); !s.ok()) return s;
   if (!o.quiet) {
-    std::cerr << "wrote " << o.out << " (" << (*writer)->frames_written() << " frames, "
+    std::cerr << "wrote " << o.path << " (" << (*writer)->frames_written() << " frames, "
               << size.width << "x" << size.height << ", " << fps << " fps)\n";
   }
   return absl::OkStatus();
 }
 
-absl::Status WriteSequenceOutput(const CliOptions& o, const ClipFile& clip,
+absl::Status WriteSequenceOutput(const OutputOptions& o, const ClipFile& clip,
                                  const nlohmann::json& json) {
-  auto kind = OutputKindFor(o.out);
+  auto kind = OutputKindFor(o.path);
   if (!kind.ok()) return kind.status();
   switch (*kind) {
     case OutputKind::kStdout:
       std::cout << json.dump() << "\n";
       return absl::OkStatus();
     case OutputKind::kJson:
-      if (auto s = WriteTextFile(o.out, json.dump() + "\n"); !s.ok()) return s;
+      if (auto s = WriteTextFile(o.path, json.dump() + "\n"); !s.ok()) return s;
       break;
     case OutputKind::kNpy:
-      if (auto s = WriteNpy(ToOurJoints(clip), o.out); !s.ok()) return s;
+      if (auto s = WriteNpy(ToOurJoints(clip), o.path); !s.ok()) return s;
       break;
     case OutputKind::kPoseKeypoint:
-      if (auto s = WritePoseKeypoint(clip, o.out); !s.ok()) return s;
+      if (auto s = WritePoseKeypoint(clip, o.path); !s.ok()) return s;
       break;
     case OutputKind::kOpenPoseFolder:
-      if (auto s = WriteOpenPoseFolder(clip, o.out, o.overwrite); !s.ok()) return s;
+      if (auto s = WriteOpenPoseFolder(clip, o.path, o.overwrite); !s.ok()) return s;
       break;
     case OutputKind::kVideo:
     case OutputKind::kSheet:
       return WriteTracksVideo(o, {TrackFromClip(clip, "")}, 1, false, clip.fps);
   }
-  if (!o.quiet) std::cerr << "wrote " << o.out << "\n";
+  if (!o.quiet) std::cerr << "wrote " << o.path << "\n";
   return absl::OkStatus();
 }
 

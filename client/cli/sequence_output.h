@@ -24,7 +24,7 @@
 
 #include "absl/status/status.h"
 #include "client/cli/clip_io.h"
-#include "client/cli/commands.h"
+#include "client/cli/command_options.h"
 #include "render/video_panels.h"
 
 namespace transmomo::client {
@@ -35,17 +35,18 @@ absl::StatusOr<OutputKind> OutputKindFor(const std::string& out);
 
 // clip: any layout clip_io knows (converted to our 15 joints where the format needs it).
 // json: the document for the JSON outputs (ClipToJson(clip) plus extra keys).
-// Reports "wrote ..." on stderr unless o.quiet.
-absl::Status WriteSequenceOutput(const CliOptions& o, const ClipFile& clip,
+// Written where o.path names (--out), replacing an OpenPose folder's files only with
+// o.overwrite; reports "wrote ..." on stderr unless o.quiet.
+absl::Status WriteSequenceOutput(const OutputOptions& o, const ClipFile& clip,
                                  const nlohmann::json& json);
 
 // The clip as a panel of a skeleton video: our 15 joints, missing points NaN.
 render::PanelTrack TrackFromClip(const ClipFile& clip, const std::string& title);
 
-// A video of `tracks` at --out (.mp4/.avi, or a still .png) with --panel_width x
-// --panel_height panels, at `fps` frames per second (30 when `fps` is not in (0, 240]: a clip
-// that records no rate).
-absl::Status WriteTracksVideo(const CliOptions& o, const std::vector<render::PanelTrack>& tracks,
+// A video of `tracks` at o.path (.mp4/.avi, or a still .png of o.sheet_frames frames) with
+// o.panel_width x o.panel_height panels, at `fps` frames per second (30 when `fps` is not in
+// (0, 240]: a clip that records no rate).
+absl::Status WriteTracksVideo(const OutputOptions& o, const std::vector<render::PanelTrack>& tracks,
                               int columns, bool shared_scale, double fps);
 
 }  // namespace transmomo::client

@@ -10,14 +10,14 @@
 
 namespace transmomo::client {
 
-int RunShake(const CliOptions& o, const std::vector<std::string>& args) {
+int RunShake(const ShakeCommand& o, const std::vector<std::string>& args) {
   if (args.size() != 1) {
     return Usage(
         "transmomo shake SOURCE_CLIP (--actor ID | --target CLIP) [--method ...] [--smoothing "
         "auto|robust|off|gaussian]: one JSON line, the source's and the result's mean "
         "acceleration per body height and their ratio");
   }
-  auto retargeted = RetargetAsFlagsSay(o, args[0]);
+  auto retargeted = RetargetAsFlagsSay(o.connection, o.retarget, args[0]);
   if (!retargeted.ok()) return Fail(retargeted.status());
   const ClipFile source = ToOurJoints(ClipFileFromProto(retargeted->request.source()));
   const ClipFile result = ClipFileFromProto(retargeted->response.joints2d());
@@ -30,7 +30,7 @@ int RunShake(const CliOptions& o, const std::vector<std::string>& args) {
   }
   nlohmann::json j;
   j["source"] = args[0];
-  j["target"] = o.actor.empty() ? o.target : o.actor;
+  j["target"] = o.retarget.actor.empty() ? o.retarget.target : o.retarget.actor;
   j["frames"] = source.frames;
   j["method"] = MethodName(retargeted->response.method());
   j["source_shake"] = in.per_height();

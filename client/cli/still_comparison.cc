@@ -118,12 +118,12 @@ WholeBody MusePoseResult(const WholeBody& dance, const WholeBody& still) {
 
 }  // namespace
 
-absl::Status VersusRule(const CliOptions& o, const std::string& dance_path) {
-  if (o.target.empty() || !o.actor.empty()) {
+absl::Status VersusRule(const VideoCommand& o, const std::string& dance_path) {
+  if (o.retarget.target.empty() || !o.retarget.actor.empty()) {
     return absl::InvalidArgumentError(
         "video versus-rule needs --target STILL (a detection of the body; one frame is a still)");
   }
-  auto retargeted = RetargetAsFlagsSay(o, dance_path);
+  auto retargeted = RetargetAsFlagsSay(o.connection, o.retarget, dance_path);
   if (!retargeted.ok()) return retargeted.status();
   const v1::RetargetRequest* req = &retargeted->request;
   const v1::RetargetResponse* resp = &retargeted->response;
@@ -138,7 +138,7 @@ absl::Status VersusRule(const CliOptions& o, const std::string& dance_path) {
   tracks.push_back(Track(*dance, "dance (motion)"));
   tracks.push_back(Track(*ours, "transmomo"));
   tracks.push_back(Track(MusePoseResult(*dance, *still), "MusePose rule"));
-  return WriteTracksVideo(o, tracks, 0, /*shared_scale=*/false, req->source().fps());
+  return WriteTracksVideo(o.output, tracks, 0, /*shared_scale=*/false, req->source().fps());
 }
 
 }  // namespace transmomo::client

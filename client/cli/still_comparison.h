@@ -16,7 +16,7 @@
 
 namespace transmomo::client {
 
-absl::Status VersusRule(const CliOptions& o, const std::string& dance);
+absl::Status VersusRule(const VideoCommand& o, const std::string& dance);
 
 }  // namespace transmomo::client
 

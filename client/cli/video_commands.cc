@@ -23,24 +23,24 @@ render::PanelTrack TrackFromProto(const v1::KeypointSequence& seq, const std::st
   return TrackFromClip(ClipFileFromProto(seq), title);
 }
 
-absl::Status RequireVideoOut(const CliOptions& o) {
-  auto kind = OutputKindFor(o.out);
+absl::Status RequireVideoOut(const OutputOptions& o) {
+  auto kind = OutputKindFor(o.path);
   if (!kind.ok()) return kind.status();
   if (*kind != OutputKind::kVideo && *kind != OutputKind::kSheet) {
     return absl::InvalidArgumentError(absl::StrCat(
-        "--out must name a video file (.mp4 or .avi) or a still (.png), got \"", o.out, "\""));
+        "--out must name a video file (.mp4 or .avi) or a still (.png), got \"", o.path, "\""));
   }
   return absl::OkStatus();
 }
 
 std::string Degrees(double radians) { return absl::StrFormat("%.0f deg", radians * 180 / kPi); }
 
-// Encodes `seq` on the server.
-absl::StatusOr<v1::Codes> Encode(const CliOptions& o, const RetargeterClient& client,
+// Encodes `seq` on the server, cleaned as `cleaning` says.
+absl::StatusOr<v1::Codes> Encode(const CleaningOptions& cleaning, const RetargeterClient& client,
                                  const v1::KeypointSequence& seq) {
   v1::EncodeRequest req;
   *req.mutable_sequence() = seq;
-  if (auto s = SetCleaning(o, &req); !s.ok()) return s;
+  if (auto s = SetCleaning(cleaning, &req); !s.ok()) return s;
   auto resp = client.Encode(req);
   if (!resp.ok()) return resp.status();
   return resp->codes();
@@ -48,8 +48,8 @@ absl::StatusOr<v1::Codes> Encode(const CliOptions& o, const RetargeterClient& cl
 
 // source | target | result (the paper's Fig. 6); source | result for an actor. As long as
 // the result (the source's length).
-absl::Status SideBySide(const CliOptions& o, const std::string& source) {
-  auto retargeted = RetargetAsFlagsSay(o, source);
+absl::Status SideBySide(const VideoCommand& o, const std::string& source) {
+  auto retargeted = RetargetAsFlagsSay(o.connection, o.retarget, source);
   if (!retargeted.ok()) return retargeted.status();
   const v1::RetargetRequest* req = &retargeted->request;
   const v1::RetargetResponse* resp = &retargeted->response;
@@ -63,21 +63,22 @@ absl::Status SideBySide(const CliOptions& o, const std::string& source) {
     tracks.push_back(std::move(target));
   }
   tracks.push_back(TrackFromProto(
-      resp->joints2d(), o.actor.empty() ? "result" : absl::StrCat("result on ", o.actor)));
-  return WriteTracksVideo(o, tracks, 0, /*shared_scale=*/false, req->source().fps());
+      resp->joints2d(),
+      o.retarget.actor.empty() ? "result" : absl::StrCat("result on ", o.retarget.actor)));
+  return WriteTracksVideo(o.output, tracks, 0, /*shared_scale=*/false, req->source().fps());
 }
 
 // The clip (or its retarget) at --views yaws around the full circle (Fig. 7).
-absl::Status Turntable(const CliOptions& o, const std::string& clip) {
+absl::Status Turntable(const VideoCommand& o, const std::string& clip) {
   if (o.views < 1 || o.views > 36) {
     return absl::InvalidArgumentError(absl::StrCat("--views must lie in [1, 36], got ", o.views));
   }
-  auto client = Connect(o);
+  auto client = RetargeterClient::Connect(o.connection);
   if (!client.ok()) return client.status();
   std::vector<render::PanelTrack> tracks;
   double fps = 30;
-  const bool retarget = !o.actor.empty() || !o.target.empty();
-  if (o.method == "lifted") {
+  const bool retarget = !o.retarget.actor.empty() || !o.retarget.target.empty();
+  if (o.retarget.method == "lifted") {
     return absl::InvalidArgumentError(
         "--method lifted keeps the source's view, so it cannot turn; video turntable uses the "
         "decoder (leave out --method)");
@@ -85,15 +86,15 @@ absl::Status Turntable(const CliOptions& o, const std::string& clip) {
   v1::RetargetRequest rreq;
   v1::DecodeRequest dreq;
   if (retarget) {
-    auto r = BuildRetarget(o, clip);
+    auto r = BuildRetarget(o.retarget, clip);
     if (!r.ok()) return r.status();
     rreq = *std::move(r);
     rreq.set_view(v1::VIEW_MODE_YAW);
     fps = rreq.source().fps();
   } else {
-    auto seq = LoadSequence(o, clip);
+    auto seq = LoadSequence(o.retarget.input, clip);
     if (!seq.ok()) return seq.status();
-    auto codes = Encode(o, *client, *seq);
+    auto codes = Encode(o.retarget.cleaning, *client, *seq);
     if (!codes.ok()) return codes.status();
     *dreq.mutable_codes() = *std::move(codes);
     fps = seq->fps();
@@ -113,34 +114,34 @@ absl::Status Turntable(const CliOptions& o, const std::string& clip) {
     }
   }
   const int columns = std::min(o.views, 4);
-  return WriteTracksVideo(o, tracks, columns, /*shared_scale=*/true, fps);
+  return WriteTracksVideo(o.output, tracks, columns, /*shared_scale=*/true, fps);
 }
 
 // A --steps x --steps grid: motion blended from A to B down the rows, body across the columns,
 // A's view (Fig. 8). Both clips are cut to the shorter one's frames (motion codes must match).
-absl::Status Interpolate(const CliOptions& o, const std::string& a, const std::string& b) {
+absl::Status Interpolate(const VideoCommand& o, const std::string& a, const std::string& b) {
   if (o.steps < 2 || o.steps > 8) {
     return absl::InvalidArgumentError(absl::StrCat("--steps must lie in [2, 8], got ", o.steps));
   }
-  auto sa = LoadSequence(o, a);
+  auto sa = LoadSequence(o.retarget.input, a);
   if (!sa.ok()) return sa.status();
-  auto sb = LoadSequence(o, b);
+  auto sb = LoadSequence(o.retarget.input, b);
   if (!sb.ok()) return sb.status();
   const int frames = std::min(sa->frames(), sb->frames());
   for (v1::KeypointSequence* s : {&*sa, &*sb}) {
     if (s->frames() == frames) continue;
-    if (!o.quiet) {
+    if (!o.output.quiet) {
       std::cerr << "transmomo: note: cutting a clip from " << s->frames() << " to " << frames
                 << " frames (interpolated motions need equal lengths)\n";
     }
     s->mutable_data()->Truncate(frames * s->joints() * 3);
     s->set_frames(frames);
   }
-  auto client = Connect(o);
+  auto client = RetargeterClient::Connect(o.connection);
   if (!client.ok()) return client.status();
-  auto ca = Encode(o, *client, *sa);
+  auto ca = Encode(o.retarget.cleaning, *client, *sa);
   if (!ca.ok()) return ca.status();
-  auto cb = Encode(o, *client, *sb);
+  auto cb = Encode(o.retarget.cleaning, *client, *sb);
   if (!cb.ok()) return cb.status();
   v1::DecodeRequest req;
   *req.mutable_codes() = *ca;
@@ -159,26 +160,26 @@ absl::Status Interpolate(const CliOptions& o, const std::string& a, const std::s
           TrackFromProto(resp->joints2d(), absl::StrFormat("motion %.2f, body %.2f", wm, wb)));
     }
   }
-  return WriteTracksVideo(o, tracks, o.steps, /*shared_scale=*/true, sa->fps());
+  return WriteTracksVideo(o.output, tracks, o.steps, /*shared_scale=*/true, sa->fps());
 }
 
 }  // namespace
 
-int RunConvert(const CliOptions& o, const std::vector<std::string>& args) {
-  if (args.size() != 1 || o.out.empty()) {
+int RunConvert(const ConvertCommand& o, const std::vector<std::string>& args) {
+  if (args.size() != 1 || o.output.path.empty()) {
     return Usage(
         "transmomo convert INPUT --out OUTPUT   (INPUT: our JSON, OpenPose folder or file, COCO "
         "(WholeBody) results JSON, POSE_KEYPOINT JSON, MediaPipe JSON, .npy; OUTPUT: .json, "
         ".pose.json, .npy, .mp4/.avi, or a folder for OpenPose JSON)");
   }
-  auto clip = LoadClipFile(o, args[0]);
+  auto clip = LoadClipFile(o.input, args[0]);
   if (!clip.ok()) return Fail(clip.status());
   // In its own layout, so that the eyes, ears, feet, hands and face come along.
-  if (auto s = WriteSequenceOutput(o, *clip, ClipToJson(*clip)); !s.ok()) return Fail(s);
+  if (auto s = WriteSequenceOutput(o.output, *clip, ClipToJson(*clip)); !s.ok()) return Fail(s);
   return 0;
 }
 
-int RunVideo(const CliOptions& o, const std::vector<std::string>& args) {
+int RunVideo(const VideoCommand& o, const std::vector<std::string>& args) {
   const std::string usage =
       "transmomo video skeleton CLIP --out V.mp4 | "
       "video side-by-side SOURCE (--target CLIP | --actor ID) [--method "
@@ -194,15 +195,17 @@ int RunVideo(const CliOptions& o, const std::vector<std::string>& args) {
           ? args.size() == 2
           : kind == "interpolate" && args.size() == 3;
   if (!known) return Usage(usage);
-  if (auto s = RequireVideoOut(o); !s.ok()) return Fail(s);
-  if (o.panel_width < 16 || o.panel_height < 16 || o.panel_width % 2 || o.panel_height % 2) {
+  const OutputOptions& out = o.output;
+  if (auto s = RequireVideoOut(out); !s.ok()) return Fail(s);
+  if (out.panel_width < 16 || out.panel_height < 16 || out.panel_width % 2 ||
+      out.panel_height % 2) {
     return Usage("--panel_width and --panel_height must be even and at least 16");
   }
   absl::Status s;
   if (kind == "skeleton") {
-    auto clip = LoadClipFile(o, args[1]);
+    auto clip = LoadClipFile(o.retarget.input, args[1]);
     if (!clip.ok()) return Fail(clip.status());
-    s = WriteTracksVideo(o, {TrackFromClip(*clip, "")}, 1, false, clip->fps);
+    s = WriteTracksVideo(out, {TrackFromClip(*clip, "")}, 1, false, clip->fps);
   } else if (kind == "side-by-side") {
     s = SideBySide(o, args[1]);
   } else if (kind == "turntable") {

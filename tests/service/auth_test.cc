@@ -697,12 +697,12 @@ TEST_F(AuthTest, CliSendsTheKeyFromTheFlagOrTheEnvironment) {
           client::ClipToJson(client::ClipFileFromProto(MakeSequence(Figure::kWalker, 30))).dump())
           .ok());
   unsetenv("TRANSMOMO_API_KEY");
-  client::CliOptions o;
+  client::ActorCommand o;
   o.connection.server = server_->address();
-  o.quiet = true;
-  o.out = *dir_ + "/cli-out.json";
+  o.input.quiet = o.output.quiet = true;
+  o.output.path = *dir_ + "/cli-out.json";
 
-  EXPECT_EQ(client::RunHealth(o, {}), 0);                             // no key needed
+  EXPECT_EQ(client::RunHealth({o.connection}, {}), 0);                // no key needed
   EXPECT_EQ(client::RunActor(o, {"create", "cli-walker", clip}), 1);  // UNAUTHENTICATED
   o.connection.api_key = kErinKey;                                    // --api-key
   ASSERT_EQ(client::RunActor(o, {"create", "cli-walker", clip}), 0);
@@ -711,9 +711,9 @@ TEST_F(AuthTest, CliSendsTheKeyFromTheFlagOrTheEnvironment) {
   o.connection.api_key.clear();
   EXPECT_EQ(client::RunActor(o, {"get", "cli-walker"}), 1);
   setenv("TRANSMOMO_API_KEY", (std::string(" ") + kErinKey + "\n").c_str(), 1);
-  std::remove(o.out.c_str());
+  std::remove(o.output.path.c_str());
   ASSERT_EQ(client::RunActor(o, {"get", "cli-walker"}), 0);
-  const nlohmann::json got = nlohmann::json::parse(ReadFile(o.out));
+  const nlohmann::json got = nlohmann::json::parse(ReadFile(o.output.path));
   EXPECT_EQ(got["actor_id"], "cli-walker");
   EXPECT_EQ(got["frames"], 30);
   // --api-key wins over the environment: Frank has no cli-walker.
@@ -732,7 +732,7 @@ TEST_F(AuthTest, CliSendsTheKeyFromTheFlagOrTheEnvironment) {
 }
 
 TEST(CliTlsOptionsTest, ChannelCredentialsRefuseHalfAKeyPairAndUnreadableFiles) {
-  client::CliOptions o;
+  client::HealthCommand o;
   ASSERT_TRUE(client::ChannelCredentials(o.connection).ok());  // plain text
   o.connection.tls_server_name = "localhost";
   EXPECT_TRUE(absl::StrContains(client::ChannelCredentials(o.connection).status().message(),
@@ -747,7 +747,7 @@ TEST(CliTlsOptionsTest, ChannelCredentialsRefuseHalfAKeyPairAndUnreadableFiles) 
   ASSERT_FALSE(s.ok());
   EXPECT_TRUE(absl::StrContains(s.status().message(), "--tls-ca /nonexistent/ca.pem: cannot read"))
       << s.status();
-  EXPECT_EQ(client::RunHealth(o, {}), 1);
+  EXPECT_EQ(client::RunHealth({o.connection}, {}), 1);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -914,31 +914,31 @@ TEST_F(TlsTest, MutualTlsNeedsAClientCertificateFromTheCa) {
 }
 
 TEST_F(TlsTest, CliConnectsWithTlsFlags) {
-  client::CliOptions o;
-  o.quiet = true;
+  client::ActorCommand o;
+  o.input.quiet = o.output.quiet = true;
   o.connection.deadline = absl::Seconds(10);
   o.connection.server = tls_server_->address();
-  EXPECT_EQ(client::RunHealth(o, {}), 1);  // plain text to a TLS port
+  EXPECT_EQ(client::RunHealth({o.connection}, {}), 1);  // plain text to a TLS port
   o.connection.tls_ca = Path("ca.pem");
-  EXPECT_EQ(client::RunHealth(o, {}), 0);
+  EXPECT_EQ(client::RunHealth({o.connection}, {}), 0);
   o.connection.tls_server_name = "elsewhere.example";
-  EXPECT_EQ(client::RunHealth(o, {}), 1);
+  EXPECT_EQ(client::RunHealth({o.connection}, {}), 1);
   o.connection.tls_server_name = "localhost";
-  EXPECT_EQ(client::RunHealth(o, {}), 0);
+  EXPECT_EQ(client::RunHealth({o.connection}, {}), 0);
   o.connection.tls_server_name.clear();
   o.connection.tls_ca = Path("other-ca.pem");
-  EXPECT_EQ(client::RunHealth(o, {}), 1);
+  EXPECT_EQ(client::RunHealth({o.connection}, {}), 1);
 
   // mTLS with the API key: actor list works only with the client certificate.
   o.connection.server = mtls_server_->address();
   o.connection.tls_ca = Path("ca.pem");
   o.connection.api_key = kAliceKey;
-  o.out = Path("list.json");
+  o.output.path = Path("list.json");
   EXPECT_EQ(client::RunActor(o, {"list"}), 1);
   o.connection.tls_cert = Path("client.pem");
   o.connection.tls_key = Path("client.key");
   ASSERT_EQ(client::RunActor(o, {"list"}), 0);
-  EXPECT_EQ(nlohmann::json::parse(ReadFile(o.out)), nlohmann::json::array());
+  EXPECT_EQ(nlohmann::json::parse(ReadFile(o.output.path)), nlohmann::json::array());
 }
 
 TEST_F(TlsTest, FlagsRefuseAKeyOfAnotherCertificate) {

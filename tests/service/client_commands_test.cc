@@ -37,11 +37,20 @@ class ClientCommandsTest : public SharedServerTest {
     fs::create_directories(dir_);
     source_ = WriteClip("dancer.json", MakeSequence(Figure::kDancer, 40));
     target_ = WriteClip("walker.json", MakeSequence(Figure::kWalker, 50));
-    options_.connection.server = server_->address();
-    options_.quiet = true;
-    options_.panel_width = 120;
-    options_.panel_height = 160;
+    connection_.server = server_->address();
+    retarget_.input.quiet = true;
+    output_.quiet = true;
+    bench_.quiet = true;
+    output_.panel_width = 120;
+    output_.panel_height = 160;
   }
+
+  // Each command's options from the fixture's groups, as cli_flags.h fills them from the flags.
+  client::RetargetCommand Retarget() const { return {connection_, retarget_, output_}; }
+  client::RenderCommand Render() const { return {connection_, retarget_, render_, output_}; }
+  client::ConvertCommand Convert() const { return {retarget_.input, output_}; }
+  client::VideoCommand Video() const { return {connection_, retarget_, output_, views_, steps_}; }
+  client::BenchCommand Bench() const { return {connection_, retarget_, bench_}; }
 
   std::string WriteClip(const std::string& name, const v1::KeypointSequence& seq) {
     const std::string path = (dir_ / name).string();
@@ -64,14 +73,19 @@ class ClientCommandsTest : public SharedServerTest {
 
   fs::path dir_;
   std::string source_, target_;
-  client::CliOptions options_;
+  client::ClientOptions connection_;
+  client::RetargetOptions retarget_;
+  client::OutputOptions output_;
+  client::RenderOptions render_;
+  client::BenchOptions bench_;
+  int views_ = 8, steps_ = 3;
 };
 
 TEST_F(ClientCommandsTest, SideBySideHasThreePanelsAndTheResultsLength) {
-  options_.target = target_;
-  options_.out = (dir_ / "side.mp4").string();
-  ASSERT_EQ(client::RunVideo(options_, {"side-by-side", source_}), 0);
-  const VideoFacts v = Inspect(options_.out);
+  retarget_.target = target_;
+  output_.path = (dir_ / "side.mp4").string();
+  ASSERT_EQ(client::RunVideo(Video(), {"side-by-side", source_}), 0);
+  const VideoFacts v = Inspect(output_.path);
   EXPECT_EQ(v.frames, 40);  // the result's length (the 50-frame target is cut)
   EXPECT_EQ(v.width, 3 * 120);
   EXPECT_EQ(v.height, 160);
@@ -79,23 +93,23 @@ TEST_F(ClientCommandsTest, SideBySideHasThreePanelsAndTheResultsLength) {
 
 // The still | dance | transmomo | MusePose rule panels, drawn OpenPose-style (black panels).
 TEST_F(ClientCommandsTest, VersusRuleHasFourOpenPosePanelsOnAOneFrameStill) {
-  options_.target = WriteClip("still.json", MakeSequence(Figure::kWalker, 1));
-  options_.out = (dir_ / "versus.mp4").string();
-  ASSERT_EQ(client::RunVideo(options_, {"versus-rule", source_}), 0);
-  const VideoFacts v = Inspect(options_.out);
+  retarget_.target = WriteClip("still.json", MakeSequence(Figure::kWalker, 1));
+  output_.path = (dir_ / "versus.mp4").string();
+  ASSERT_EQ(client::RunVideo(Video(), {"versus-rule", source_}), 0);
+  const VideoFacts v = Inspect(output_.path);
   EXPECT_EQ(v.frames, 40);  // the dance's length
   EXPECT_EQ(v.width, 4 * 120);
   EXPECT_EQ(v.height, 160);
-  cv::VideoCapture cap(options_.out);
+  cv::VideoCapture cap(output_.path);
   cv::Mat frame;
   ASSERT_TRUE(cap.read(frame));
   for (int panel = 0; panel < 4; ++panel) {
     const cv::Vec3b corner = frame.at<cv::Vec3b>(150, panel * 120 + 4);
     EXPECT_LT(corner[0] + corner[1] + corner[2], 60) << "panel " << panel << " is not black";
   }
-  options_.target.clear();
-  options_.actor = "anyone";
-  EXPECT_EQ(client::RunVideo(options_, {"versus-rule", source_}), 1) << "needs --target";
+  retarget_.target.clear();
+  retarget_.actor = "anyone";
+  EXPECT_EQ(client::RunVideo(Video(), {"versus-rule", source_}), 1) << "needs --target";
 }
 
 // POSE_KEYPOINT in (normalized, as ComfyUI's OpenPose node writes), POSE_KEYPOINT out:
@@ -108,17 +122,17 @@ TEST_F(ClientCommandsTest, RetargetWritesPoseKeypointNormalizedLikeItsInput) {
   v1::KeypointSequence still = MakeSequence(Figure::kWalker, 1);
   still.set_width(900);
   still.set_height(700);
-  options_.target = WriteClip("still.json", still);
-  options_.out = (dir_ / "out.pose.json").string();
-  ASSERT_EQ(client::RunRetarget(options_, {dance_path}), 0);
-  auto out = client::LoadClip(options_.out, {});
+  retarget_.target = WriteClip("still.json", still);
+  output_.path = (dir_ / "out.pose.json").string();
+  ASSERT_EQ(client::RunRetarget(Retarget(), {dance_path}), 0);
+  auto out = client::LoadClip(output_.path, {});
   ASSERT_TRUE(out.ok()) << out.status();
   EXPECT_TRUE(out->normalized_input);
   EXPECT_EQ(out->frames, 30);
   EXPECT_EQ(out->width, 900);
   EXPECT_EQ(out->height, 700);
   EXPECT_EQ(out->layout, "coco18");
-  auto raw = client::ReadJsonFile(options_.out);
+  auto raw = client::ReadJsonFile(output_.path);
   ASSERT_TRUE(raw.ok());
   for (float v : (*raw)[0]["people"][0]["pose_keypoints_2d"].get<std::vector<float>>()) {
     EXPECT_LE(std::abs(v), 1.0f) << "the file holds normalized coordinates";
@@ -126,8 +140,8 @@ TEST_F(ClientCommandsTest, RetargetWritesPoseKeypointNormalizedLikeItsInput) {
   // The same retarget in pixels when the input was in pixels (LoadClip reads both as pixels).
   dance.normalized_input = false;
   ASSERT_TRUE(client::WritePoseKeypoint(dance, dance_path).ok());
-  ASSERT_EQ(client::RunRetarget(options_, {dance_path}), 0);
-  auto pixels = client::LoadClip(options_.out, {});
+  ASSERT_EQ(client::RunRetarget(Retarget(), {dance_path}), 0);
+  auto pixels = client::LoadClip(output_.path, {});
   ASSERT_TRUE(pixels.ok()) << pixels.status();
   EXPECT_FALSE(pixels->normalized_input);
   ASSERT_EQ(pixels->data.size(), out->data.size());
@@ -139,45 +153,45 @@ TEST_F(ClientCommandsTest, RetargetWritesPoseKeypointNormalizedLikeItsInput) {
 }
 
 TEST_F(ClientCommandsTest, TurntableShowsEveryView) {
-  options_.views = 6;
-  options_.out = (dir_ / "turn.avi").string();
-  ASSERT_EQ(client::RunVideo(options_, {"turntable", source_}), 0);
-  const VideoFacts v = Inspect(options_.out);
+  views_ = 6;
+  output_.path = (dir_ / "turn.avi").string();
+  ASSERT_EQ(client::RunVideo(Video(), {"turntable", source_}), 0);
+  const VideoFacts v = Inspect(output_.path);
   EXPECT_EQ(v.frames, 40);
   EXPECT_EQ(v.width, 4 * 120);  // 4 columns, 2 rows
   EXPECT_EQ(v.height, 2 * 160);
 }
 
 TEST_F(ClientCommandsTest, InterpolateGridCutsToTheShorterClip) {
-  options_.steps = 3;
-  options_.out = (dir_ / "grid.mp4").string();
-  ASSERT_EQ(client::RunVideo(options_, {"interpolate", source_, target_}), 0);
-  const VideoFacts v = Inspect(options_.out);
+  steps_ = 3;
+  output_.path = (dir_ / "grid.mp4").string();
+  ASSERT_EQ(client::RunVideo(Video(), {"interpolate", source_, target_}), 0);
+  const VideoFacts v = Inspect(output_.path);
   EXPECT_EQ(v.frames, 40);
   EXPECT_EQ(v.width, 3 * 120);
   EXPECT_EQ(v.height, 3 * 160);
 }
 
 TEST_F(ClientCommandsTest, VideoRefusesANonVideoOutAndLeavesNothing) {
-  options_.target = target_;
-  options_.out = (dir_ / "side.gif").string();
-  EXPECT_EQ(client::RunVideo(options_, {"side-by-side", source_}), 1);
-  EXPECT_FALSE(fs::exists(options_.out));
-  options_.out = (dir_ / "side.mp4").string();
-  EXPECT_EQ(client::RunVideo(options_, {"side-by-side"}), 2);  // usage
-  options_.target = (dir_ / "missing.json").string();
-  EXPECT_EQ(client::RunVideo(options_, {"side-by-side", source_}), 1);
-  EXPECT_FALSE(fs::exists(options_.out));
+  retarget_.target = target_;
+  output_.path = (dir_ / "side.gif").string();
+  EXPECT_EQ(client::RunVideo(Video(), {"side-by-side", source_}), 1);
+  EXPECT_FALSE(fs::exists(output_.path));
+  output_.path = (dir_ / "side.mp4").string();
+  EXPECT_EQ(client::RunVideo(Video(), {"side-by-side"}), 2);  // usage
+  retarget_.target = (dir_ / "missing.json").string();
+  EXPECT_EQ(client::RunVideo(Video(), {"side-by-side", source_}), 1);
+  EXPECT_FALSE(fs::exists(output_.path));
 }
 
 TEST_F(ClientCommandsTest, RetargetOutputsReadBackAlike) {
-  options_.target = target_;
-  options_.out = (dir_ / "result.json").string();
-  ASSERT_EQ(client::RunRetarget(options_, {source_}), 0);
-  options_.out = (dir_ / "result.npy").string();
-  ASSERT_EQ(client::RunRetarget(options_, {source_}), 0);
-  options_.out = (dir_ / "result_openpose").string();
-  ASSERT_EQ(client::RunRetarget(options_, {source_}), 0);
+  retarget_.target = target_;
+  output_.path = (dir_ / "result.json").string();
+  ASSERT_EQ(client::RunRetarget(Retarget(), {source_}), 0);
+  output_.path = (dir_ / "result.npy").string();
+  ASSERT_EQ(client::RunRetarget(Retarget(), {source_}), 0);
+  output_.path = (dir_ / "result_openpose").string();
+  ASSERT_EQ(client::RunRetarget(Retarget(), {source_}), 0);
 
   client::LoadOptions load;
   load.width = 640, load.height = 480, load.fps = 30;
@@ -204,16 +218,16 @@ TEST_F(ClientCommandsTest, RetargetOutputsReadBackAlike) {
 // (the lifted method keeps the source's own keypoints when the bodies are equal; the file keeps
 // 3 decimals). The default (--method decoder) gives something else.
 TEST_F(ClientCommandsTest, RetargetWithMethodLiftedOntoItselfGivesTheSourceBack) {
-  options_.target = source_;
-  options_.method = "lifted";
-  options_.smoothing = "off";  // the points as detected: the source comes back as it is
-  options_.out = (dir_ / "lifted.json").string();
-  ASSERT_EQ(client::RunRetarget(options_, {source_}), 0);
-  auto json = client::ReadJsonFile(options_.out);
+  retarget_.target = source_;
+  retarget_.method = "lifted";
+  retarget_.cleaning.smoothing = "off";  // the points as detected: the source comes back as it is
+  output_.path = (dir_ / "lifted.json").string();
+  ASSERT_EQ(client::RunRetarget(Retarget(), {source_}), 0);
+  auto json = client::ReadJsonFile(output_.path);
   ASSERT_TRUE(json.ok()) << json.status();
   EXPECT_EQ(json->at("method"), "lifted");
   client::LoadOptions load;
-  auto result = client::LoadClip(options_.out, load);
+  auto result = client::LoadClip(output_.path, load);
   auto source = client::LoadClip(source_, load);
   ASSERT_TRUE(result.ok()) << result.status();
   ASSERT_TRUE(source.ok()) << source.status();
@@ -230,49 +244,49 @@ TEST_F(ClientCommandsTest, RetargetWithMethodLiftedOntoItselfGivesTheSourceBack)
   };
   EXPECT_LT(max_diff(*result), 2e-3f);
 
-  options_.method = "decoder";
-  options_.out = (dir_ / "decoder.json").string();
-  ASSERT_EQ(client::RunRetarget(options_, {source_}), 0);
-  json = client::ReadJsonFile(options_.out);
+  retarget_.method = "decoder";
+  output_.path = (dir_ / "decoder.json").string();
+  ASSERT_EQ(client::RunRetarget(Retarget(), {source_}), 0);
+  json = client::ReadJsonFile(output_.path);
   ASSERT_TRUE(json.ok()) << json.status();
   EXPECT_EQ(json->at("method"), "decoder");
-  auto decoded = client::LoadClip(options_.out, load);
+  auto decoded = client::LoadClip(output_.path, load);
   ASSERT_TRUE(decoded.ok());
   EXPECT_GT(max_diff(*decoded), 1.f);
 }
 
 TEST_F(ClientCommandsTest, MethodLiftedRendersAndMakesASideBySide) {
-  options_.target = target_;
-  options_.method = "lifted";
-  options_.out = (dir_ / "frames").string();
-  options_.width = 64, options_.height = 48;
-  ASSERT_EQ(client::RunRender(options_, {source_}), 0);
+  retarget_.target = target_;
+  retarget_.method = "lifted";
+  output_.path = (dir_ / "frames").string();
+  render_.width = 64, render_.height = 48;
+  ASSERT_EQ(client::RunRender(Render(), {source_}), 0);
   EXPECT_TRUE(fs::exists(dir_ / "frames" / "000039.png"));
   EXPECT_FALSE(fs::exists(dir_ / "frames" / "000040.png"));
-  options_.out = (dir_ / "side.mp4").string();
-  ASSERT_EQ(client::RunVideo(options_, {"side-by-side", source_}), 0);
-  const VideoFacts v = Inspect(options_.out);
+  output_.path = (dir_ / "side.mp4").string();
+  ASSERT_EQ(client::RunVideo(Video(), {"side-by-side", source_}), 0);
+  const VideoFacts v = Inspect(output_.path);
   EXPECT_EQ(v.frames, 40);
   EXPECT_EQ(v.width, 3 * 120);
 }
 
 TEST_F(ClientCommandsTest, MethodLiftedIsRefusedWhereItCannotApply) {
-  options_.target = target_;
-  options_.out = (dir_ / "r.json").string();
-  options_.method = "sideways";  // not a method
-  EXPECT_EQ(client::RunRetarget(options_, {source_}), 1);
-  options_.method = "lifted";
-  options_.view = "target";  // the server: it keeps the source's view
-  EXPECT_EQ(client::RunRetarget(options_, {source_}), 1);
-  options_.view = "source";  // the one view it has
-  EXPECT_EQ(client::RunRetarget(options_, {source_}), 0);
-  options_.view.clear();
-  options_.out = (dir_ / "turn.mp4").string();  // a turntable turns: not with lifted limbs
-  EXPECT_EQ(client::RunVideo(options_, {"turntable", source_}), 1);
-  EXPECT_FALSE(fs::exists(options_.out));
-  options_.target.clear();  // a plain render is no retarget
-  options_.out = (dir_ / "frames").string();
-  EXPECT_EQ(client::RunRender(options_, {source_}), 2);
+  retarget_.target = target_;
+  output_.path = (dir_ / "r.json").string();
+  retarget_.method = "sideways";  // not a method
+  EXPECT_EQ(client::RunRetarget(Retarget(), {source_}), 1);
+  retarget_.method = "lifted";
+  retarget_.view = "target";  // the server: it keeps the source's view
+  EXPECT_EQ(client::RunRetarget(Retarget(), {source_}), 1);
+  retarget_.view = "source";  // the one view it has
+  EXPECT_EQ(client::RunRetarget(Retarget(), {source_}), 0);
+  retarget_.view.clear();
+  output_.path = (dir_ / "turn.mp4").string();  // a turntable turns: not with lifted limbs
+  EXPECT_EQ(client::RunVideo(Video(), {"turntable", source_}), 1);
+  EXPECT_FALSE(fs::exists(output_.path));
+  retarget_.target.clear();  // a plain render is no retarget
+  output_.path = (dir_ / "frames").string();
+  EXPECT_EQ(client::RunRender(Render(), {source_}), 2);
 }
 
 // A server older than RetargetRequest.method ignores it and answers with the decoder (method
@@ -297,12 +311,12 @@ TEST(CheckMethodUsedTest, LiftedAnsweredByTheDecoderIsAnError) {
 }
 
 TEST_F(ClientCommandsTest, ConvertNeedsNoServer) {
-  options_.connection.server = "127.0.0.1:1";  // nothing listens there
-  options_.out = (dir_ / "walker.npy").string();
-  ASSERT_EQ(client::RunConvert(options_, {target_}), 0);
-  options_.out = (dir_ / "walker.avi").string();
-  ASSERT_EQ(client::RunVideo(options_, {"skeleton", target_}), 0);
-  EXPECT_EQ(Inspect(options_.out).frames, 50);
+  connection_.server = "127.0.0.1:1";  // nothing listens there
+  output_.path = (dir_ / "walker.npy").string();
+  ASSERT_EQ(client::RunConvert(Convert(), {target_}), 0);
+  output_.path = (dir_ / "walker.avi").string();
+  ASSERT_EQ(client::RunVideo(Video(), {"skeleton", target_}), 0);
+  EXPECT_EQ(Inspect(output_.path).frames, 50);
   client::LoadOptions load;
   load.width = 640, load.height = 480;
   auto back = client::LoadClip((dir_ / "walker.npy").string(), load);
@@ -315,16 +329,16 @@ TEST_F(ClientCommandsTest, BenchSummarizesFailuresOneLinePerMethodAndCode) {
   server::ServerOptions refusing = TestServerOptions(*model_);
   refusing.limits.max_concurrent_renders = 0;
   TestServer other(refusing);
-  options_.connection.server = other.address();
-  options_.quiet = false;
-  options_.callers = 2;
-  options_.calls = 20;
-  options_.mix = "retarget=1,render=1";
-  options_.target = target_;
-  options_.json = true;
+  connection_.server = other.address();
+  bench_.quiet = false;
+  bench_.callers = 2;
+  bench_.calls = 20;
+  bench_.mix = "retarget=1,render=1";
+  retarget_.target = target_;
+  bench_.json = true;
   ::testing::internal::CaptureStdout();
   ::testing::internal::CaptureStderr();
-  const int rc = client::RunBench(options_, {source_});
+  const int rc = client::RunBench(Bench(), {source_});
   const std::string err = ::testing::internal::GetCapturedStderr();
   const std::string out = ::testing::internal::GetCapturedStdout();
   EXPECT_EQ(rc, 1) << out;
@@ -342,12 +356,12 @@ TEST_F(ClientCommandsTest, BenchSummarizesFailuresOneLinePerMethodAndCode) {
 }
 
 TEST_F(ClientCommandsTest, BenchReportsEveryCallAndCleansUp) {
-  options_.callers = 2;
-  options_.calls = 24;
-  options_.target = target_;
-  options_.json = true;
+  bench_.callers = 2;
+  bench_.calls = 24;
+  retarget_.target = target_;
+  bench_.json = true;
   ::testing::internal::CaptureStdout();
-  const int rc = client::RunBench(options_, {source_});
+  const int rc = client::RunBench(Bench(), {source_});
   const std::string out = ::testing::internal::GetCapturedStdout();
   ASSERT_EQ(rc, 0) << out;
   const nlohmann::json j = nlohmann::json::parse(out);
@@ -368,23 +382,57 @@ TEST_F(ClientCommandsTest, BenchReportsEveryCallAndCleansUp) {
   EXPECT_EQ(list.actors_size(), 0);
 }
 
+// --actor: every caller retargets onto the stored actor, which the bench leaves in place.
+TEST_F(ClientCommandsTest, BenchOntoAStoredActorKeepsIt) {
+  client::ActorCommand create;
+  create.connection = connection_;
+  create.input.quiet = create.output.quiet = true;
+  create.output.path = (dir_ / "actor.json").string();
+  ASSERT_EQ(client::RunActor(create, {"create", "bench-target", target_}), 0);
+  retarget_.actor = "bench-target";
+  bench_.callers = 2;
+  bench_.calls = 8;
+  bench_.mix = "retarget=1,actor=1";
+  bench_.json = true;
+  ::testing::internal::CaptureStdout();
+  const int rc = client::RunBench(Bench(), {source_});
+  const std::string out = ::testing::internal::GetCapturedStdout();
+  ASSERT_EQ(rc, 0) << out;
+  const nlohmann::json j = nlohmann::json::parse(out);
+  EXPECT_EQ(j["calls"], 8);
+  EXPECT_EQ(j["ok"], 8);
+  auto stub = server_->stub();
+  grpc::ClientContext ctx;
+  SetDeadline(&ctx);
+  v1::ListActorsResponse list;
+  ASSERT_TRUE(stub->ListActors(&ctx, v1::ListActorsRequest(), &list).ok());
+  ASSERT_EQ(list.actors_size(), 1);
+  EXPECT_EQ(list.actors(0).actor_id(), "bench-target");
+  retarget_.target = target_;  // both: a usage error
+  EXPECT_EQ(client::RunBench(Bench(), {source_}), 2);
+  retarget_.target.clear();
+  retarget_.actor = "nobody";  // an actor that does not exist: every retarget fails
+  EXPECT_EQ(client::RunBench(Bench(), {source_}), 1);
+  EXPECT_EQ(client::RunActor(create, {"delete", "bench-target"}), 0);  // as the other tests expect
+}
+
 TEST_F(ClientCommandsTest, BenchRefusesBadOptions) {
-  options_.calls = 5;
-  options_.mix = "retarget=1,teleport=2";
-  EXPECT_EQ(client::RunBench(options_, {source_}), 1);
-  options_.mix = "retarget=1";
-  options_.seconds = 1;  // both --seconds and --calls
-  EXPECT_EQ(client::RunBench(options_, {source_}), 2);
+  bench_.calls = 5;
+  bench_.mix = "retarget=1,teleport=2";
+  EXPECT_EQ(client::RunBench(Bench(), {source_}), 1);
+  bench_.mix = "retarget=1";
+  bench_.seconds = 1;  // both --seconds and --calls
+  EXPECT_EQ(client::RunBench(Bench(), {source_}), 2);
 }
 
 // A replica list with a dead address: round robin and retries still answer every call.
 TEST_F(ClientCommandsTest, DeadReplicaIsAbsorbedByRetries) {
   const std::string dead = "127.0.0.1:1";  // nothing listens on port 1
-  options_.connection.server = dead + "," + server_->address();
-  options_.target = target_;
-  options_.out = (dir_ / "r.json").string();
+  connection_.server = dead + "," + server_->address();
+  retarget_.target = target_;
+  output_.path = (dir_ / "r.json").string();
   for (int i = 0; i < 6; ++i) {
-    ASSERT_EQ(client::RunRetarget(options_, {source_}), 0) << "call " << i;
+    ASSERT_EQ(client::RunRetarget(Retarget(), {source_}), 0) << "call " << i;
   }
 }
 
