@@ -139,42 +139,22 @@ absl::StatusOr<ClientOptions> ConnectionFromFlags() {
   return o;
 }
 
-HealthCommand HealthFromFlags(const ClientOptions& connection) {
-  HealthCommand o;
-  o.connection = connection;
-  return o;
-}
+HealthCommand HealthFromFlags(const ClientOptions& connection) { return {connection}; }
 
 EncodeCommand EncodeFromFlags(const ClientOptions& connection) {
-  EncodeCommand o;
-  o.connection = connection;
-  o.input = InputFromFlags();
-  o.cleaning = CleaningFromFlags();
-  o.output = OutputFromFlags();
-  return o;
+  return {connection, InputFromFlags(), CleaningFromFlags(), OutputFromFlags()};
 }
 
 DecodeCommand DecodeFromFlags(const ClientOptions& connection) {
-  DecodeCommand o;
-  o.connection = connection;
-  o.yaw = absl::GetFlag(FLAGS_yaw);
-  o.output = OutputFromFlags();
-  return o;
+  return {connection, absl::GetFlag(FLAGS_yaw), OutputFromFlags()};
 }
 
 RetargetCommand RetargetFromFlags(const ClientOptions& connection) {
-  RetargetCommand o;
-  o.connection = connection;
-  o.retarget = RetargetOptionsFromFlags();
-  o.output = OutputFromFlags();
-  return o;
+  return {connection, RetargetOptionsFromFlags(), OutputFromFlags()};
 }
 
 ShakeCommand ShakeFromFlags(const ClientOptions& connection) {
-  ShakeCommand o;
-  o.connection = connection;
-  o.retarget = RetargetOptionsFromFlags();
-  return o;
+  return {connection, RetargetOptionsFromFlags()};
 }
 
 absl::StatusOr<RenderCommand> RenderFromFlags(const ClientOptions& connection) {
@@ -199,30 +179,15 @@ absl::StatusOr<RenderCommand> RenderFromFlags(const ClientOptions& connection) {
 }
 
 ActorCommand ActorFromFlags(const ClientOptions& connection) {
-  ActorCommand o;
-  o.connection = connection;
-  o.input = InputFromFlags();
-  o.cleaning = CleaningFromFlags();
-  o.output = OutputFromFlags();
-  o.page_size = absl::GetFlag(FLAGS_page_size);
-  return o;
+  return {connection, InputFromFlags(), CleaningFromFlags(), OutputFromFlags(),
+          absl::GetFlag(FLAGS_page_size)};
 }
 
-ConvertCommand ConvertFromFlags() {
-  ConvertCommand o;
-  o.input = InputFromFlags();
-  o.output = OutputFromFlags();
-  return o;
-}
+ConvertCommand ConvertFromFlags() { return {InputFromFlags(), OutputFromFlags()}; }
 
 VideoCommand VideoFromFlags(const ClientOptions& connection) {
-  VideoCommand o;
-  o.connection = connection;
-  o.retarget = RetargetOptionsFromFlags();
-  o.output = OutputFromFlags();
-  o.views = absl::GetFlag(FLAGS_views);
-  o.steps = absl::GetFlag(FLAGS_steps);
-  return o;
+  return {connection, RetargetOptionsFromFlags(), OutputFromFlags(), absl::GetFlag(FLAGS_views),
+          absl::GetFlag(FLAGS_steps)};
 }
 
 absl::StatusOr<BenchCommand> BenchFromFlags(const ClientOptions& connection) {

@@ -11,6 +11,8 @@
 # one LibTorch thread and passive OpenMP waiting.
 set -euo pipefail
 root="$(cd "$(dirname "$0")/../.." && pwd)"
+# shellcheck source=lib/training-data.sh
+source "$root/scripts/lib/training-data.sh"
 family="${1:?usage: train-leave-family-out.sh cmu_daz|bandai_namco [RUN_DIR] [flags]}"
 shift
 d="${TRANSMOMO_DATA:-$root/../shared/data}/mocap"
@@ -23,12 +25,6 @@ run="${1:-$root/runs/leave-out-$family}"
 shift || true
 mkdir -p "$run"
 committed="$root/model/weights/leave-out/$family"
-if [ ! -f "$run/checkpoint.safetensors" ] && [ -f "$committed/training-checkpoint.safetensors" ]; then
-  cp "$committed/training-checkpoint.safetensors" "$run/checkpoint.safetensors"
-  [ -f "$committed/loss.csv" ] && cp "$committed/loss.csv" "$run/loss.csv"
-  echo "resuming from the committed checkpoint $committed"
-fi
-export OMP_WAIT_POLICY=PASSIVE
-exec nice -n 19 "${TRANSMOMO_TRAIN_BIN:-$root/build/bin/transmomo-train}" \
-  --data "$data" --exclude '/data/02/,/data/05/,/data/08/,subjects/005/,_giant_,_masculinity_' \
-  --out "$run" --steps 20000 --lr_step 5000 --batch 64 --threads 1 --seed 1 --resume "$@"
+resume_from_committed "$run" "$committed/training-checkpoint.safetensors" "$committed/loss.csv"
+train_stage1 "$data" "$run" 1 \
+  --exclude '/data/02/,/data/05/,/data/08/,subjects/005/,_giant_,_masculinity_' "$@"

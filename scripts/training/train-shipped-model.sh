@@ -10,15 +10,6 @@ data="$(shipped_mocap_data)"
 run="${1:-$root/runs/shipped}"
 shift || true
 mkdir -p "$run"
-# A fresh machine resumes from the committed training checkpoint (weights, optimizer moments,
-# step and random state), so successive sessions continue one run.
-committed="$root/model/weights/training-checkpoint.safetensors"
-if [ ! -f "$run/checkpoint.safetensors" ] && [ -f "$committed" ]; then
-  cp "$committed" "$run/checkpoint.safetensors"
-  [ -f "$root/model/weights/loss.csv" ] && cp "$root/model/weights/loss.csv" "$run/loss.csv"
-  echo "resuming from the committed checkpoint $committed"
-fi
-export OMP_WAIT_POLICY=PASSIVE
-exec nice -n 19 "${TRANSMOMO_TRAIN_BIN:-$root/build/bin/transmomo-train}" \
-  --data "$data" \
-  --out "$run" --steps 20000 --lr_step 5000 --batch 64 --threads 2 --seed 1 --resume "$@"
+resume_from_committed "$run" "$root/model/weights/training-checkpoint.safetensors" \
+  "$root/model/weights/loss.csv"
+train_stage1 "$data" "$run" 2 "$@"

@@ -62,6 +62,14 @@ class CleaningTest : public FreshServerTest {
     EXPECT_TRUE(s.ok()) << s.error_message();
     return resp;
   }
+  // What `c` reports: the mode it ran, and the points filled, outliers dropped and swaps undone.
+  static void ExpectCleaning(const v1::Cleaning& c, v1::Smoothing smoothing, int filled,
+                             int outliers, int swaps) {
+    EXPECT_EQ(c.smoothing(), smoothing);
+    EXPECT_EQ(c.filled_points(), filled);
+    EXPECT_EQ(c.outliers_dropped(), outliers);
+    EXPECT_EQ(c.swaps_undone(), swaps);
+  }
   // Distance of the result's left wrist in the outlier's frame from the clean dancer's.
   static double OutlierError(const v1::RetargetResponse& resp) {
     const v1::KeypointSequence clean = MakeSequence(Figure::kDancer, kFrames);
@@ -73,32 +81,23 @@ class CleaningTest : public FreshServerTest {
 
 TEST_F(CleaningTest, TheRobustDefaultRepairsAndReportsWhatItDid) {
   const v1::RetargetResponse robust = OntoItself(Faulty(), v1::SMOOTHING_UNSPECIFIED);
-  const v1::Cleaning& c = robust.source_cleaning();
-  EXPECT_EQ(c.smoothing(), v1::SMOOTHING_ROBUST);
-  EXPECT_EQ(c.filled_points(), 1);
+  ExpectCleaning(robust.source_cleaning(), v1::SMOOTHING_ROBUST, 1, 1, 3);
   EXPECT_EQ(robust.source_filled_points(), 1);
-  EXPECT_EQ(c.outliers_dropped(), 1);
-  EXPECT_EQ(c.swaps_undone(), 3);
   ASSERT_TRUE(robust.has_target_cleaning());  // an inline target is cleaned the same way
   EXPECT_EQ(robust.target_cleaning().swaps_undone(), 3);
   EXPECT_LT(OutlierError(robust), 5.0);
 
   // Off: the points as detected, the outlier kept.
   const v1::RetargetResponse off = OntoItself(Faulty(), v1::SMOOTHING_OFF);
-  EXPECT_EQ(off.source_cleaning().smoothing(), v1::SMOOTHING_OFF);
-  EXPECT_EQ(off.source_cleaning().filled_points(), 1);
-  EXPECT_EQ(off.source_cleaning().outliers_dropped(), 0);
-  EXPECT_EQ(off.source_cleaning().swaps_undone(), 0);
+  ExpectCleaning(off.source_cleaning(), v1::SMOOTHING_OFF, 1, 0, 0);
   EXPECT_GT(OutlierError(off), 80.0);
 }
 
 TEST_F(CleaningTest, AGaussianByNameOrBySigmaAloneRepairsThenSmooths) {
   for (v1::Smoothing mode : {v1::SMOOTHING_GAUSSIAN, v1::SMOOTHING_UNSPECIFIED}) {
     const v1::RetargetResponse r = OntoItself(Faulty(), mode, 2.0);
-    EXPECT_EQ(r.source_cleaning().smoothing(), v1::SMOOTHING_GAUSSIAN);
+    ExpectCleaning(r.source_cleaning(), v1::SMOOTHING_GAUSSIAN, 1, 1, 3);
     EXPECT_EQ(r.source_cleaning().smoothing_sigma(), 2.0);
-    EXPECT_EQ(r.source_cleaning().outliers_dropped(), 1);
-    EXPECT_EQ(r.source_cleaning().swaps_undone(), 3);
     EXPECT_LT(OutlierError(r), 10.0);
   }
 }
@@ -110,8 +109,7 @@ TEST_F(CleaningTest, EncodeCreateActorAndRenderViewReportTheirCleaning) {
     v1::EncodeResponse resp;
     grpc::ClientContext ctx;
     ASSERT_TRUE(stub_->Encode(&ctx, req, &resp).ok());
-    EXPECT_EQ(resp.cleaning().smoothing(), v1::SMOOTHING_ROBUST);
-    EXPECT_EQ(resp.cleaning().outliers_dropped(), 1);
+    ExpectCleaning(resp.cleaning(), v1::SMOOTHING_ROBUST, 1, 1, 3);
     EXPECT_EQ(resp.filled_points(), resp.cleaning().filled_points());
   }
   {
@@ -122,8 +120,7 @@ TEST_F(CleaningTest, EncodeCreateActorAndRenderViewReportTheirCleaning) {
     v1::CreateActorResponse resp;
     grpc::ClientContext ctx;
     ASSERT_TRUE(stub_->CreateActor(&ctx, req, &resp).ok());
-    EXPECT_EQ(resp.cleaning().smoothing(), v1::SMOOTHING_OFF);
-    EXPECT_EQ(resp.cleaning().filled_points(), 1);
+    ExpectCleaning(resp.cleaning(), v1::SMOOTHING_OFF, 1, 0, 0);
   }
   {
     v1::RenderViewRequest req;

@@ -11,6 +11,8 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/videoio.hpp>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
@@ -51,6 +53,26 @@ class ClientCommandsTest : public SharedServerTest {
   client::ConvertCommand Convert() const { return {retarget_.input, output_}; }
   client::VideoCommand Video() const { return {connection_, retarget_, output_, views_, steps_}; }
   client::BenchCommand Bench() const { return {connection_, retarget_, bench_}; }
+
+  // RunBench's exit code and its stdout, parsed (the bench with --json).
+  std::pair<int, nlohmann::json> RunBenchForJson() const {
+    ::testing::internal::CaptureStdout();
+    const int rc = client::RunBench(Bench(), {source_});
+    const std::string out = ::testing::internal::GetCapturedStdout();
+    return {rc, nlohmann::json::parse(out)};
+  }
+
+  // The ids of the actors the server stores.
+  std::vector<std::string> StoredActors() const {
+    auto stub = server_->stub();
+    grpc::ClientContext ctx;
+    SetDeadline(&ctx);
+    v1::ListActorsResponse list;
+    EXPECT_TRUE(stub->ListActors(&ctx, v1::ListActorsRequest(), &list).ok());
+    std::vector<std::string> ids;
+    for (const auto& actor : list.actors()) ids.push_back(actor.actor_id());
+    return ids;
+  }
 
   std::string WriteClip(const std::string& name, const v1::KeypointSequence& seq) {
     const std::string path = (dir_ / name).string();
@@ -360,11 +382,8 @@ TEST_F(ClientCommandsTest, BenchReportsEveryCallAndCleansUp) {
   bench_.calls = 24;
   retarget_.target = target_;
   bench_.json = true;
-  ::testing::internal::CaptureStdout();
-  const int rc = client::RunBench(Bench(), {source_});
-  const std::string out = ::testing::internal::GetCapturedStdout();
-  ASSERT_EQ(rc, 0) << out;
-  const nlohmann::json j = nlohmann::json::parse(out);
+  const auto [rc, j] = RunBenchForJson();
+  ASSERT_EQ(rc, 0) << j;
   EXPECT_EQ(j["calls"], 24);
   EXPECT_EQ(j["ok"], 24);
   EXPECT_TRUE(j["errors"].empty());
@@ -373,13 +392,7 @@ TEST_F(ClientCommandsTest, BenchReportsEveryCallAndCleansUp) {
   int64_t by_method = 0;
   for (const auto& [name, m] : j["by_method"].items()) by_method += m["calls"].get<int64_t>();
   EXPECT_EQ(by_method, 24);
-  // The bench actor is gone afterwards.
-  auto stub = server_->stub();
-  grpc::ClientContext ctx;
-  SetDeadline(&ctx);
-  v1::ListActorsResponse list;
-  ASSERT_TRUE(stub->ListActors(&ctx, v1::ListActorsRequest(), &list).ok());
-  EXPECT_EQ(list.actors_size(), 0);
+  EXPECT_TRUE(StoredActors().empty()) << "the bench actor is gone afterwards";
 }
 
 // --actor: every caller retargets onto the stored actor, which the bench leaves in place.
@@ -394,20 +407,11 @@ TEST_F(ClientCommandsTest, BenchOntoAStoredActorKeepsIt) {
   bench_.calls = 8;
   bench_.mix = "retarget=1,actor=1";
   bench_.json = true;
-  ::testing::internal::CaptureStdout();
-  const int rc = client::RunBench(Bench(), {source_});
-  const std::string out = ::testing::internal::GetCapturedStdout();
-  ASSERT_EQ(rc, 0) << out;
-  const nlohmann::json j = nlohmann::json::parse(out);
+  const auto [rc, j] = RunBenchForJson();
+  ASSERT_EQ(rc, 0) << j;
   EXPECT_EQ(j["calls"], 8);
   EXPECT_EQ(j["ok"], 8);
-  auto stub = server_->stub();
-  grpc::ClientContext ctx;
-  SetDeadline(&ctx);
-  v1::ListActorsResponse list;
-  ASSERT_TRUE(stub->ListActors(&ctx, v1::ListActorsRequest(), &list).ok());
-  ASSERT_EQ(list.actors_size(), 1);
-  EXPECT_EQ(list.actors(0).actor_id(), "bench-target");
+  EXPECT_EQ(StoredActors(), std::vector<std::string>{"bench-target"});
   retarget_.target = target_;  // both: a usage error
   EXPECT_EQ(client::RunBench(Bench(), {source_}), 2);
   retarget_.target.clear();
