@@ -25,6 +25,8 @@ check_packages=(
   openssl                      # TLS tests make throw-away certificates
   python3                      # scripts (free ports, small checks)
   python3-grpcio python3-protobuf  # the Python client (client/python) and its test
+  python3-pip python3-setuptools python3-wheel  # its wheel, built and installed offline
+  python3-numpy python3-pil    # the ComfyUI node pack's IMAGE batches (client/comfyui), with torch
   python3-torch                # the eager-PyTorch reference of scripts/bench/bench-compare.sh (ctest bench_compare_smoke)
   clang-14 libclang-rt-14-dev  # libFuzzer targets (-DTRANSMOMO_FUZZ=ON, scripts/ci/fuzz.sh)
   podman buildah debootstrap runc  # CI builds and runs the Dockerfile (scripts/ci/container-test.sh)

@@ -1,191 +1,41 @@
-"""Tests of the Python client (client/python/transmomo_client) against a real transmomo-server.
+"""Tests of the installed Python client (the transmomo-client wheel of client/python) against a
+real transmomo-server.
 
-Run: /usr/bin/python3 -m unittest discover -s client/python/tests -v (ctest: python_client).
-Environment: TRANSMOMO_SERVER (the server binary; default <repo>/build/bin/transmomo-server),
-TRANSMOMO_CLI (the CLI; default <repo>/build/bin/transmomo), TRANSMOMO_ROOT (the repository;
-default two folders above client/python), TRANSMOMO_MODEL (default the shipped weights),
-TRANSMOMO_DATA (real detector output; default $TRANSMOMO_DEFAULT_DATA, else <repo>/../shared/data;
-the tests that need it skip without it). A binary named by the environment must exist (the
-test fails otherwise); without the environment a missing binary skips the tests that need it.
+Run: scripts/ci/python-wheel-test.sh (ctest: python_client), which builds the wheel offline,
+installs it into a clean folder and runs these tests from another directory with that folder on
+PYTHONPATH; the tests import the installed package, never the source folder. The environment
+they read: fixtures.py.
 """
 
 import json
 import math
 import os
-import shutil
-import socket
 import struct
-import subprocess
-import sys
 import tempfile
-import time
 import unittest
 import zlib
 
 HERE = os.path.dirname(os.path.abspath(__file__))
-sys.path.insert(0, os.path.dirname(HERE))  # client/python
 
 import grpc  # noqa: E402
 
 import transmomo_client as tc  # noqa: E402
 
-ROOT = os.environ.get("TRANSMOMO_ROOT") or os.path.normpath(os.path.join(HERE, "..", "..", ".."))
-DATA = (os.environ.get("TRANSMOMO_DATA") or os.environ.get("TRANSMOMO_DEFAULT_DATA")
-        or os.path.join(ROOT, "..", "shared", "data"))
-TREADMILL = os.path.join(DATA, "keypoints2d", "deep_motion_editing_treadmill", "style_transfer",
-                         "data", "treadmill", "json_inputs")
+from fixtures import (CLI_BIN, CLI_MISSING, DANCE_CANVAS, L_HIP, L_WRIST, R_HIP,  # noqa: E402
+                      R_WRIST, ROOT, STILL_CANVAS, TREADMILL, RunningServer, dance_frames,
+                      free_port, hand, load_example, still_frame)
 
-# COCO-18 point i = BODY_25 joint BODY25_OF_COCO18[i].
-BODY25_OF_COCO18 = (0, 1, 2, 3, 4, 5, 6, 7, 9, 10, 11, 12, 13, 14, 15, 16, 17, 18)
-R_WRIST, L_WRIST, R_HIP, L_HIP = 4, 7, 8, 11  # COCO-18
-DANCE_CANVAS = (1280, 720)
-STILL_CANVAS = (720, 960)
-
-
-def binary(env, default):
-    """(path, reason): the binary named by `env` (must exist) or `default` (may be absent)."""
-    path = os.environ.get(env)
-    if path:
-        if not os.access(path, os.X_OK):
-            raise AssertionError(f"{env}={path} is not an executable file")
-        return path, None
-    path = os.path.join(ROOT, default)
-    if os.access(path, os.X_OK):
-        return path, None
-    return None, f"{path} is not built (or set {env})"
-
-
-SERVER_BIN, SERVER_MISSING = binary("TRANSMOMO_SERVER", "build/bin/transmomo-server")
-CLI_BIN, CLI_MISSING = binary("TRANSMOMO_CLI", "build/bin/transmomo")
-
-_server = {}  # address, process, work folder, stubs folder
-
-
-def free_port():
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
+_server = {}  # address
 
 
 def setUpModule():
-    if SERVER_BIN is None:
-        raise unittest.SkipTest(SERVER_MISSING)
-    work = tempfile.mkdtemp(prefix="transmomo-pyclient-")
-    _server["work"] = work
-    # Stubs generated from the proto at test time, into the test's own folder.
-    tc.load_stubs(os.path.join(work, "stubs"))
-    model = os.environ.get("TRANSMOMO_MODEL") or os.path.join(
-        ROOT, "model", "weights", "transmomo.safetensors")
-    for attempt in range(3):
-        address = f"127.0.0.1:{free_port()}"
-        log = open(os.path.join(work, f"server{attempt}.log"), "w")
-        proc = subprocess.Popen(
-            [SERVER_BIN, "--listen", address, "--model", model, "--store", "memory",
-             "--insecure-no-auth", "--metrics_port", "0"],
-            cwd=work, stdout=log, stderr=subprocess.STDOUT)
-        log.close()
-        with tc.Client(address) as client:
-            deadline = time.monotonic() + 60
-            while proc.poll() is None and time.monotonic() < deadline:
-                if client.health(timeout=1.0):
-                    _server.update(address=address, process=proc)
-                    return
-                time.sleep(0.2)
-        if proc.poll() is None:
-            proc.kill()
-            proc.wait()
-        with open(os.path.join(work, f"server{attempt}.log")) as fh:
-            text = fh.read()
-        if "address" not in text.lower() or attempt == 2:  # not a lost port race: give up
-            raise RuntimeError(f"transmomo-server did not start SERVING on {address}:\n{text}")
+    _server["running"] = RunningServer()
+    _server["address"] = _server["running"].address
 
 
 def tearDownModule():
-    proc = _server.get("process")
-    if proc is not None and proc.poll() is None:
-        proc.terminate()
-        try:
-            proc.wait(timeout=30)
-        except subprocess.TimeoutExpired:
-            proc.kill()
-            proc.wait()
-    if "work" in _server:
-        shutil.rmtree(_server["work"], ignore_errors=True)
-
-
-# ---- inputs made here --------------------------------------------------------------------------
-
-def load_example(name):
-    with open(os.path.join(ROOT, "examples", name)) as fh:
-        return json.load(fh)
-
-
-def hand(wrist, elbow, size):
-    """21 points of a synthetic open hand at `wrist`, pointing away from `elbow`."""
-    dx, dy = wrist[0] - elbow[0], wrist[1] - elbow[1]
-    n = math.hypot(dx, dy) or 1.0
-    ux, uy = dx / n, dy / n
-    points = [[wrist[0], wrist[1]]]
-    for finger in range(5):
-        a = (finger - 2) * 0.35
-        fx, fy = ux * math.cos(a) - uy * math.sin(a), ux * math.sin(a) + uy * math.cos(a)
-        for k in range(1, 5):
-            r = size * (0.3 + 0.18 * k)
-            points.append([wrist[0] + fx * r, wrist[1] + fy * r])
-    return points
-
-
-def face68(nose, size):
-    return [[nose[0] + size * math.cos(2 * math.pi * k / 68),
-             nose[1] + size * 0.8 * math.sin(2 * math.pi * k / 68)] for k in range(68)]
-
-
-def flat(points_xy, scale=(1.0, 1.0)):
-    out = []
-    for x, y in points_xy:
-        out += [x / scale[0], y / scale[1], 1.0]
-    return out
-
-
-def dance_frames(frames=48, no_right_hand=range(10, 20)):
-    """POSE_KEYPOINT frames (DWPose-like, normalized to the 1280x720 canvas) of
-    examples/dancer.json: its body as COCO-18, synthetic hands at the wrists (the right hand
-    null in `no_right_hand`), a 68-point face at the nose."""
-    clip = load_example("dancer.json")
-    assert clip["layout"] == "body25"
-    W, H = DANCE_CANVAS
-    assert (clip["width"], clip["height"]) == (W, H)
-    out = []
-    for t, body in enumerate(clip["frames"][:frames]):
-        def found(*joints):
-            return all(body[j][2] >= 0.05 and body[j][:2] != [0, 0] for j in joints)
-        pose = []
-        for j in BODY25_OF_COCO18:
-            x, y, c = body[j]
-            pose += [x / W, y / H, 1.0] if c >= 0.05 and (x, y) != (0, 0) else [0, 0, 0]
-        person = {"pose_keypoints_2d": pose,
-                  "face_keypoints_2d": flat(face68(body[0], 14), (W, H)),
-                  "hand_left_keypoints_2d": flat(hand(body[7], body[6], 40), (W, H))
-                  if found(6, 7) else None,
-                  "hand_right_keypoints_2d": None if t in no_right_hand or not found(3, 4)
-                  else flat(hand(body[4], body[3], 40), (W, H))}
-        out.append({"people": [person], "canvas_width": W, "canvas_height": H})
-    return out
-
-
-def still_frame():
-    """One POSE_KEYPOINT frame in pixels of a 720x960 canvas: examples/walker.json's first
-    frame (our 15 joints) as COCO-18, moved and scaled by 1.2, with hands."""
-    clip = load_example("walker.json")
-    ours = [[1.2 * x + 150, 1.2 * y + 60, c] for x, y, c in clip["frames"][0]]
-    pose = []
-    for j in BODY25_OF_COCO18:
-        pose += [ours[j][0], ours[j][1], 1.0] if j < 15 else [0, 0, 0]
-    W, H = STILL_CANVAS
-    return {"people": [{"pose_keypoints_2d": pose, "face_keypoints_2d": None,
-                        "hand_left_keypoints_2d": flat(hand(ours[7], ours[6], 30)),
-                        "hand_right_keypoints_2d": flat(hand(ours[4], ours[3], 30))}],
-            "canvas_width": W, "canvas_height": H}
+    if "running" in _server:
+        _server["running"].stop()
 
 
 def triples(numbers):
@@ -240,6 +90,47 @@ def png_info(png):
     lit = sum(1 for row in rows for x in range(width)
               if any(row[x * channels:(x + 1) * channels]))
     return width, height, colour, rows[0][:channels], lit, rows
+
+
+class Installed(unittest.TestCase):
+    """The package as installed from the wheel: its stubs were generated when it was built."""
+
+    def test_imported_from_the_install_not_the_source(self):
+        source = os.path.normpath(os.path.join(HERE, ".."))
+        pb2, pb2_grpc = tc.load_stubs()
+        for module in (tc, pb2, pb2_grpc):
+            self.assertFalse(os.path.abspath(module.__file__).startswith(source + os.sep),
+                             f"{module.__name__} imported from the source tree: {module.__file__}")
+        install = os.path.dirname(os.path.dirname(os.path.abspath(tc.__file__)))
+        self.assertTrue(os.path.abspath(pb2.__file__).startswith(install + os.sep),
+                        f"the stubs are not the package's: {pb2.__file__}")
+        self.assertFalse(hasattr(tc, "generate_stubs"))
+
+    def test_raw_rpcs(self):
+        pb2, _ = tc.load_stubs()
+        with tc.Client(_server["address"]) as client:
+            client.create_actor("raw-rpcs", still_frame(), overwrite=True)
+            self.assertEqual(client.get_actor("raw-rpcs").profile.actor_id, "raw-rpcs")
+            self.assertIn("raw-rpcs", [a.actor_id for a in client.list_actors(page_size=1)])
+            seq = client.load(still_frame(), "still").to_proto(pb2)
+            codes = client.encode(pb2.EncodeRequest(sequence=seq)).codes
+            decoded = client.decode(pb2.DecodeRequest(codes=codes))
+            self.assertEqual(decoded.joints2d.frames, 1)
+            client.delete_actor("raw-rpcs")
+            with self.assertRaises(tc.TransmomoError) as e:
+                client.get_actor("raw-rpcs")
+            self.assertEqual(e.exception.code, grpc.StatusCode.NOT_FOUND)
+
+    def test_tls_options_are_checked_before_any_call(self):
+        with self.assertRaises(ValueError) as e:
+            tc.Client(_server["address"], tls_cert="client.pem")
+        self.assertIn("tls_cert and tls_key go together", str(e.exception))
+        with self.assertRaises(ValueError) as e:
+            tc.Client(_server["address"], tls_server_name="localhost")
+        self.assertIn("tls_server_name needs TLS", str(e.exception))
+        with self.assertRaises(ValueError) as e:
+            tc.Client(_server["address"], tls_ca="/nonexistent/ca.pem")
+        self.assertIn("tls_ca /nonexistent/ca.pem: cannot read", str(e.exception))
 
 
 class PoseKeypointOnStill(unittest.TestCase):

@@ -7,12 +7,12 @@ The one call most users need::
                                  server="localhost:50051")          # POSE_KEYPOINT frames
     pngs = retarget_onto_still(dance, still, output="png")          # OpenPose-style PNGs
 
-Stubs are generated from proto/transmomo/v1/retargeter.proto on first use (stubs.py).
+The gRPC stubs (transmomo.v1) come with the package, generated when the wheel was built.
 """
 
 from .client import Client, TransmomoError, retarget_onto_still
 from .poses import Clip, load_clip, pose_keypoint_frames
-from .stubs import generate_stubs, load_stubs
+from .stubs import load_stubs
 
-__all__ = ["Client", "Clip", "TransmomoError", "generate_stubs", "load_clip", "load_stubs",
+__all__ = ["Client", "Clip", "TransmomoError", "load_clip", "load_stubs",
            "pose_keypoint_frames", "retarget_onto_still"]

@@ -1,6 +1,7 @@
 """The gRPC client of the transmomo service (transmomo.v1.Retargeter)."""
 
 import os
+from typing import Any, List, Optional, Tuple, Union
 
 import grpc
 
@@ -29,6 +30,16 @@ class TransmomoError(Exception):
         super().__init__(f"{rpc} failed: {name}: {details}")
 
 
+def _read_pem(path, what):
+    if path is None:
+        return None
+    try:
+        with open(path, "rb") as fh:
+            return fh.read()
+    except OSError as e:
+        raise ValueError(f"{what} {path}: cannot read: {e.strerror}") from None
+
+
 def _enum(value, table, what):
     if isinstance(value, int) and not isinstance(value, bool):
         return value
@@ -40,46 +51,63 @@ def _enum(value, table, what):
 
 
 class Client:
-    """A connection to a transmomo server.
+    """A connection to a transmomo server, reused by every call made through it.
 
-    server: "HOST:PORT". api_key: sent as "authorization: Bearer KEY" (default
-    $TRANSMOMO_API_KEY; none for a server started with --insecure-no-auth). tls_ca: a PEM file
-    of the CAs that sign the server's certificate (connects with TLS), else plaintext.
-    stubs_dir: where the stubs are generated (stubs.load_stubs). cli: the transmomo CLI used to
+    server: "HOST:PORT" (or any gRPC target, e.g. "dns:///NAME:PORT"). api_key: sent as
+    "authorization: Bearer KEY" (default $TRANSMOMO_API_KEY; none for a server started with
+    --insecure-no-auth). TLS: tls_ca, a PEM file of the CAs that sign the server's certificate
+    (connects with TLS; else plaintext), tls_cert and tls_key, the client's PEM certificate chain
+    and key for a server that asks for one (mTLS), tls_server_name, the name the server's
+    certificate carries when it is not the host of ``server``. cli: the transmomo CLI used to
     read detector files other than POSE_KEYPOINT and our JSON (default $TRANSMOMO_CLI, else
     PATH). timeout: deadline of every call, seconds (a render gets 0.1 s more per frame).
+
+    Every call raises TransmomoError (``.code`` a grpc.StatusCode, ``.details`` the server's
+    message) when the server refuses it or cannot be reached.
     """
 
-    def __init__(self, server="localhost:50051", *, api_key=None, tls_ca=None, stubs_dir=None,
-                 cli=None, timeout=120.0):
-        self.pb2, pb2_grpc = load_stubs(stubs_dir)
+    def __init__(self, server: str = "localhost:50051", *, api_key: Optional[str] = None,
+                 tls_ca: Optional[str] = None, tls_cert: Optional[str] = None,
+                 tls_key: Optional[str] = None, tls_server_name: Optional[str] = None,
+                 cli: Optional[str] = None, timeout: float = 120.0):
+        self.pb2, pb2_grpc = load_stubs()
         self.server = server
         self.cli = cli
         self.timeout = timeout
         key = api_key if api_key is not None else os.environ.get("TRANSMOMO_API_KEY")
+        key = key.strip() if key else key
         self._metadata = (("authorization", f"Bearer {key}"),) if key else ()
         options = [("grpc.max_receive_message_length", -1),
                    ("grpc.max_send_message_length", -1)]
-        if tls_ca:
-            with open(tls_ca, "rb") as fh:
-                creds = grpc.ssl_channel_credentials(root_certificates=fh.read())
+        if (tls_cert is None) != (tls_key is None):
+            raise ValueError("tls_cert and tls_key go together (the client's certificate and "
+                             "its private key)")
+        if tls_server_name and not (tls_ca or tls_cert):
+            raise ValueError("tls_server_name needs TLS (tls_ca, or tls_cert and tls_key)")
+        if tls_ca or tls_cert:
+            creds = grpc.ssl_channel_credentials(
+                root_certificates=_read_pem(tls_ca, "tls_ca"),
+                private_key=_read_pem(tls_key, "tls_key"),
+                certificate_chain=_read_pem(tls_cert, "tls_cert"))
+            if tls_server_name:
+                options.append(("grpc.ssl_target_name_override", tls_server_name))
             self._channel = grpc.secure_channel(server, creds, options=options)
         else:
             self._channel = grpc.insecure_channel(server, options=options)
         self._stub = pb2_grpc.RetargeterStub(self._channel)
 
-    def close(self):
+    def close(self) -> None:
         self._channel.close()
 
-    def __enter__(self):
+    def __enter__(self) -> "Client":
         return self
 
-    def __exit__(self, *exc):
+    def __exit__(self, *exc) -> None:
         self.close()
 
     # ---- health ------------------------------------------------------------------------------
 
-    def health(self, timeout=2.0):
+    def health(self, timeout: float = 2.0) -> bool:
         """True when the server's standard health service (grpc.health.v1.Health/Check, no key
         needed) answers SERVING; False when it cannot be reached or answers otherwise."""
         check = self._channel.unary_unary("/grpc.health.v1.Health/Check")
@@ -99,12 +127,47 @@ class Client:
         except grpc.RpcError as e:
             raise TransmomoError(name, e.code(), e.details()) from None
 
-    def load(self, value, origin="clip", fps=30.0, person=0):
+    # The raw RPCs of transmomo.v1.Retargeter (proto/transmomo/v1/retargeter.proto): a request
+    # message of self.pb2 in, the response message out.
+
+    def encode(self, request: Any, timeout: Optional[float] = None) -> Any:
+        """Encode: the EncodeResponse (motion, body and view codes) of an EncodeRequest."""
+        return self._call("Encode", request, timeout)
+
+    def decode(self, request: Any, timeout: Optional[float] = None) -> Any:
+        """Decode: the DecodeResponse (2D and 3D poses) of a DecodeRequest."""
+        return self._call("Decode", request, timeout)
+
+    def get_actor(self, actor_id: str, timeout: Optional[float] = None) -> Any:
+        """GetActor: the GetActorResponse (the stored profile) of ``actor_id``."""
+        return self._call("GetActor", self.pb2.GetActorRequest(actor_id=actor_id), timeout)
+
+    def list_actors(self, page_size: int = 0, timeout: Optional[float] = None) -> List[Any]:
+        """ListActors, every page: the stored ActorProfile messages, ordered by actor_id."""
+        actors, token = [], ""
+        while True:
+            reply = self._call("ListActors", self.pb2.ListActorsRequest(
+                page_size=page_size, page_token=token), timeout)
+            actors.extend(reply.actors)
+            token = reply.next_page_token
+            if not token:
+                return actors
+
+    def delete_actor(self, actor_id: str, timeout: Optional[float] = None) -> Any:
+        """DeleteActor: removes the stored actor (NOT_FOUND when there is none)."""
+        return self._call("DeleteActor", self.pb2.DeleteActorRequest(actor_id=actor_id),
+                          timeout)
+
+    def load(self, value: Any, origin: str = "clip", fps: float = 30.0,
+             person: int = 0) -> "poses.Clip":
         """poses.load_clip with this client's CLI."""
         return poses.load_clip(value, origin=origin, cli=self.cli, fps=fps, person=person)
 
-    def retarget_request(self, dance, still=None, *, actor_id=None, method=None, view=None,
-                         yaw=0.0, smoothing=None, smoothing_sigma=0.0, fps=30.0, person=0):
+    def retarget_request(self, dance: Any, still: Any = None, *, actor_id: Optional[str] = None,
+                         method: Optional[str] = None, view: Optional[str] = None,
+                         yaw: float = 0.0, smoothing: Optional[str] = None,
+                         smoothing_sigma: float = 0.0, fps: float = 30.0,
+                         person: int = 0) -> Tuple[Any, "poses.Clip"]:
         """The RetargetRequest of ``dance`` onto ``still`` (any input of poses.load_clip, all
         its frames are the target) or onto the stored actor ``actor_id``; returns
         (request, dance Clip)."""
@@ -122,11 +185,11 @@ class Client:
             req.target_sequence.CopyFrom(target.to_proto(self.pb2))
         return req, source
 
-    def retarget(self, request, timeout=None):
+    def retarget(self, request: Any, timeout: Optional[float] = None) -> Any:
         """Retarget: the RetargetResponse of a RetargetRequest (TransmomoError on failure)."""
         return self._call("Retarget", request, timeout)
 
-    def render(self, request, timeout=None):
+    def render(self, request: Any, timeout: Optional[float] = None) -> List[Any]:
         """RenderView: the list of RenderViewResponse messages of a RenderViewRequest, in
         frame order (TransmomoError on failure)."""
         frames = []
@@ -139,8 +202,27 @@ class Client:
         frames.sort(key=lambda r: r.frame_index)
         return frames
 
-    def create_actor(self, actor_id, still, *, overwrite=False, smoothing=None,
-                     smoothing_sigma=0.0, fps=30.0):
+    def render_openpose(self, poses_in: Any, *, width: Optional[int] = None,
+                        height: Optional[int] = None, fps: float = 30.0,
+                        timeout: Optional[float] = None) -> List[bytes]:
+        """OpenPose-style skeleton frames of poses as they are (RenderView of the sequence with
+        LABEL_FORMAT_OPENPOSE, no cleaning beyond filling gaps): one PNG file (bytes) per
+        frame, black canvas, body, hands and face in OpenPose's colours, as controlnet_aux
+        draws them. poses_in: any input of poses.load_clip (POSE_KEYPOINT frames, e.g. a
+        retarget_onto_still result); width x height in pixels (default the poses' canvas)."""
+        for name, v in (("width", width), ("height", height)):
+            if v is not None and (not isinstance(v, int) or isinstance(v, bool) or v < 1):
+                raise ValueError(f"{name}: {v!r}; a positive whole number of pixels or None")
+        clip = self.load(poses_in, "poses", fps=fps)
+        request = self.pb2.RenderViewRequest(
+            sequence=clip.to_proto(self.pb2), width=width or 0, height=height or 0,
+            format=_OPENPOSE, smoothing=_SMOOTHINGS["off"])
+        t = timeout or self.timeout
+        return [r.png for r in self.render(request, timeout=t + 0.1 * len(clip))]
+
+    def create_actor(self, actor_id: str, still: Any, *, overwrite: bool = False,
+                     smoothing: Optional[str] = None, smoothing_sigma: float = 0.0,
+                     fps: float = 30.0) -> Any:
         """CreateActor from any input of poses.load_clip; returns the CreateActorResponse."""
         seq = self.load(still, "still", fps=fps).to_proto(self.pb2)
         return self._call("CreateActor", self.pb2.CreateActorRequest(
@@ -148,10 +230,14 @@ class Client:
             smoothing=_enum(smoothing, _SMOOTHINGS, "smoothing"),
             smoothing_sigma=smoothing_sigma))
 
-    def retarget_onto_still(self, dance, still=None, *, output="pose_keypoint", width=None,
-                            height=None, method=None, view=None, yaw=0.0, smoothing=None,
-                            smoothing_sigma=0.0, fps=30.0, person=0, actor_id=None,
-                            normalized=None, timeout=None):
+    def retarget_onto_still(self, dance: Any, still: Any = None, *,
+                            output: str = "pose_keypoint", width: Optional[int] = None,
+                            height: Optional[int] = None, method: Optional[str] = None,
+                            view: Optional[str] = None, yaw: float = 0.0,
+                            smoothing: Optional[str] = None, smoothing_sigma: float = 0.0,
+                            fps: float = 30.0, person: int = 0,
+                            actor_id: Optional[str] = None, normalized: Optional[bool] = None,
+                            timeout: Optional[float] = None) -> Union[List[dict], List[bytes]]:
         """The dance's motion on the still's body, in the still's frame; see
         transmomo_client.retarget_onto_still (this client's server, key and CLI)."""
         if output not in _OUTPUTS:
@@ -177,11 +263,15 @@ class Client:
                                           height=height)
 
 
-def retarget_onto_still(dance, still=None, *, server="localhost:50051", api_key=None,
-                        output="pose_keypoint", width=None, height=None, method=None,
-                        view=None, yaw=0.0, smoothing=None, smoothing_sigma=0.0, fps=30.0,
-                        person=0, actor_id=None, normalized=None, cli=None, stubs_dir=None,
-                        tls_ca=None, timeout=120.0):
+def retarget_onto_still(dance: Any, still: Any = None, *, server: str = "localhost:50051",
+                        api_key: Optional[str] = None, output: str = "pose_keypoint",
+                        width: Optional[int] = None, height: Optional[int] = None,
+                        method: Optional[str] = None, view: Optional[str] = None,
+                        yaw: float = 0.0, smoothing: Optional[str] = None,
+                        smoothing_sigma: float = 0.0, fps: float = 30.0, person: int = 0,
+                        actor_id: Optional[str] = None, normalized: Optional[bool] = None,
+                        cli: Optional[str] = None, tls_ca: Optional[str] = None,
+                        timeout: float = 120.0) -> Union[List[dict], List[bytes]]:
     """Retargets a dance onto the body in a still: the dance's motion, the still's body
     proportions, placed in the still's frame (its size, scale and first-frame hip position).
 
@@ -210,16 +300,14 @@ def retarget_onto_still(dance, still=None, *, server="localhost:50051", api_key=
         detected) or "gaussian" (the repairs, then a Gaussian of ``smoothing_sigma`` frames).
     fps: the frame rate given to POSE_KEYPOINT input (which has none). person: which person to
         follow in inputs with several (0 = the main one).
-    server, api_key (default $TRANSMOMO_API_KEY), tls_ca, stubs_dir, cli, timeout (seconds):
-        see Client.
+    server, api_key (default $TRANSMOMO_API_KEY), tls_ca, cli, timeout (seconds): see Client.
 
     Raises ValueError naming the input and what is wrong with it (before any call), and
     TransmomoError (``.code`` a grpc.StatusCode, ``.details`` the server's message) when the
     server refuses the call, e.g. INVALID_ARGUMENT "source: joint RWrist is missing in every
     frame", NOT_FOUND for an unknown actor, UNAVAILABLE when no server answers.
     """
-    with Client(server, api_key=api_key, tls_ca=tls_ca, stubs_dir=stubs_dir, cli=cli,
-                timeout=timeout) as client:
+    with Client(server, api_key=api_key, tls_ca=tls_ca, cli=cli, timeout=timeout) as client:
         return client.retarget_onto_still(
             dance, still, output=output, width=width, height=height, method=method, view=view,
             yaw=yaw, smoothing=smoothing, smoothing_sigma=smoothing_sigma, fps=fps,
