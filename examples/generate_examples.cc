@@ -60,12 +60,13 @@ transmomo::SyntheticOptions Motion(transmomo::SyntheticStyle style, int64_t fram
 
 // A figure of `body` moving as `motion`, filmed from offset_x metres beside the camera axis, as
 // a clip of `layout` (`joints` points, those beyond our 15 missing).
-transmomo::client::ClipFile Film(const transmomo::BodyShape& body,
-                                 const transmomo::SyntheticOptions& motion, const char* layout,
-                                 int joints, double offset_x, unsigned seed) {
-  transmomo::client::ClipFile clip;
+transmomo::formats::KeypointClip Film(const transmomo::BodyShape& body,
+                                      const transmomo::SyntheticOptions& motion,
+                                      transmomo::formats::KeypointLayout layout, double offset_x,
+                                      unsigned seed) {
+  const int joints = transmomo::formats::JointCount(layout);
+  transmomo::formats::KeypointClip clip;
   clip.layout = layout;
-  clip.joints = joints;
   clip.width = kWidth, clip.height = kHeight, clip.fps = kFps;
   clip.frames = motion.frames;
   clip.data =
@@ -73,7 +74,7 @@ transmomo::client::ClipFile Film(const transmomo::BodyShape& body,
   return clip;
 }
 
-bool Write(const transmomo::client::ClipFile& clip, const std::string& path) {
+bool Write(const transmomo::formats::KeypointClip& clip, const std::string& path) {
   auto s =
       transmomo::client::WriteTextFile(path, transmomo::client::ClipToJson(clip).dump() + "\n");
   if (!s.ok()) {
@@ -81,7 +82,7 @@ bool Write(const transmomo::client::ClipFile& clip, const std::string& path) {
     return false;
   }
   std::printf("wrote %s (%lld frames, %s)\n", path.c_str(), static_cast<long long>(clip.frames),
-              clip.layout.c_str());
+              transmomo::formats::LayoutName(clip.layout));
   return true;
 }
 
@@ -96,14 +97,14 @@ int main(int argc, char** argv) {
 
   const transmomo::BodyShape tall{{0.26, 0.19, 0.32, 0.29, 0.52, 0.11, 0.49, 0.47}};
   const transmomo::BodyShape stocky{{0.21, 0.22, 0.26, 0.24, 0.44, 0.14, 0.39, 0.37}};
-  const transmomo::client::ClipFile walker =
+  const transmomo::formats::KeypointClip walker =
       Film(tall,
            // walking to the right, slightly towards the camera
            Motion(transmomo::SyntheticStyle::kWalk, 96, /*tempo=*/0.9, /*heading=*/1.25),
-           "transmomo15", 15, /*offset_x=*/-1.7, /*seed=*/7);
-  transmomo::client::ClipFile dancer =
+           transmomo::formats::KeypointLayout::kTransmomo15, /*offset_x=*/-1.7, /*seed=*/7);
+  transmomo::formats::KeypointClip dancer =
       Film(stocky, Motion(transmomo::SyntheticStyle::kDance, 120, /*tempo=*/0.75, /*heading=*/0.35),
-           "body25", 25, /*offset_x=*/0.2, /*seed=*/11);
+           transmomo::formats::KeypointLayout::kBody25, /*offset_x=*/0.2, /*seed=*/11);
   for (int64_t f = 40; f < 44; ++f) {  // a detector missing the left wrist for 4 frames
     float* q = &dancer.data[(f * 25 + 7) * 3];
     q[0] = q[1] = q[2] = 0.f;

@@ -75,6 +75,13 @@ absl::StatusOr<KeypointClip> ClipFromCandidates(KeypointLayout layout,
 KeypointClip ToOurJoints(const KeypointClip& clip) {
   KeypointClip out = clip;
   out.layout = KeypointLayout::kTransmomo15;
+  if (clip.frames < 0 ||
+      clip.data.size() != static_cast<size_t>(clip.frames) * JointCount(clip.layout) * 3) {
+    out.frames = 0;  // data that does not fit its layout: nothing to convert
+    out.data.clear(), out.hand_left.clear(), out.hand_right.clear(), out.face.clear();
+    out.face_points = 0;
+    return out;
+  }
   out.data = ToTransmomo15(clip.layout, clip.frames, clip.data.data());
   return out;
 }

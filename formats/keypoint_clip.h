@@ -64,7 +64,8 @@ absl::StatusOr<KeypointClip> ClipFromCandidates(KeypointLayout layout,
                                                 const ReadOptions& options,
                                                 std::vector<int>* chosen = nullptr);
 
-// The same clip with layout kTransmomo15 (ToTransmomo15 of the data).
+// The same clip with layout kTransmomo15 (ToTransmomo15 of the data); a clip whose data does not
+// hold frames x JointCount(layout) x 3 numbers gives 0 frames (its frame and rate kept).
 KeypointClip ToOurJoints(const KeypointClip& clip);
 
 }  // namespace transmomo::formats

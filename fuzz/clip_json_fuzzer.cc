@@ -14,7 +14,7 @@
 
 namespace {
 
-bool AllFinite(const transmomo::client::ClipFile& clip) {
+bool AllFinite(const transmomo::formats::KeypointClip& clip) {
   if (!std::isfinite(clip.fps)) return false;
   for (float v : clip.data) {
     if (!std::isfinite(v)) return false;
@@ -38,23 +38,26 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     fuzz::SetOutcome(false);
     return 0;
   }
-  absl::StatusOr<client::ClipFile> clip = client::ParseAnyClipJson(j, "fuzz.json", options);
+  absl::StatusOr<transmomo::formats::KeypointClip> clip =
+      client::ParseAnyClipJson(j, "fuzz.json", options);
   if (!clip.ok()) {
     fuzz::CheckReaderRefusal(clip.status());
     fuzz::SetOutcome(false);
     return 0;
   }
-  const absl::Status valid = client::ValidateClip(*clip);
+  const absl::Status valid = transmomo::formats::ValidateClip(*clip);
   FUZZ_CHECK(valid.ok(), valid.ToString());
-  const client::ClipFile ours = client::ToOurJoints(*clip);
-  FUZZ_CHECK(ours.layout == "transmomo15" && ours.joints == 15 && ours.frames == clip->frames &&
+  const transmomo::formats::KeypointClip ours = transmomo::formats::ToOurJoints(*clip);
+  FUZZ_CHECK(ours.layout == transmomo::formats::KeypointLayout::kTransmomo15 &&
+                 ours.frames == clip->frames &&
                  ours.data.size() == static_cast<size_t>(clip->frames) * 15 * 3,
              "ToOurJoints");
   if (j.is_object() && j.contains("format") && AllFinite(*clip)) {
     const std::string written = client::ClipToJson(*clip).dump();
     nlohmann::json again;
     FUZZ_CHECK(fuzz::ParseJson(written, &again), written);
-    absl::StatusOr<client::ClipFile> back = client::ParseClipJson(again, "written.json");
+    absl::StatusOr<transmomo::formats::KeypointClip> back =
+        client::ParseClipJson(again, "written.json");
     FUZZ_CHECK(back.ok(), back.status().ToString());
     FUZZ_CHECK(back->layout == clip->layout && back->frames == clip->frames &&
                    back->width == clip->width && back->height == clip->height,

@@ -178,13 +178,13 @@ class Loader {
     return absl::OkStatus();
   }
 
-  void Add(const std::string& path, absl::StatusOr<client::ClipFile> clip) {
+  void Add(const std::string& path, absl::StatusOr<formats::KeypointClip> clip) {
     Data2dReport& r = out_->report_2d;
     if (!clip.ok()) {
       r.skipped_invalid.push_back(std::string(clip.status().message()));
       return;
     }
-    const client::ClipFile ours = client::ToOurJoints(*clip);
+    const formats::KeypointClip ours = formats::ToOurJoints(*clip);
     Keypoints2d input;
     input.frames = ours.frames;
     input.xy.reserve(ours.frames * kNumJoints * 2);

@@ -41,21 +41,6 @@ constexpr char kAcceptedFormats[] =
     "Pose landmarks {\"frames\": [...]} or [frame, ...]; a NumPy .npy file [15, 2, T], "
     "[T, 15, 2] or [T, 15, 3]";
 
-// The fields that ClipFile and formats::KeypointClip share (all but the layout and joint count),
-// copied from `from` to `to`, either way.
-template <typename From, typename To>
-void CopySharedFields(const From& from, To* to) {
-  to->width = from.width, to->height = from.height;
-  to->fps = from.fps;
-  to->frames = from.frames;
-  to->data = from.data;
-  to->hand_left = from.hand_left, to->hand_right = from.hand_right;
-  to->face = from.face, to->face_points = from.face_points;
-  to->normalized_input = from.normalized_input;
-  to->untracked_frames = from.untracked_frames;
-  to->multi_person_frames = from.multi_person_frames;
-}
-
 double Round(double v, int decimals) {
   const double k = std::pow(10.0, decimals);
   return std::round(v * k) / k;
@@ -141,65 +126,7 @@ nlohmann::json PartToJson(const std::vector<float>& part, int64_t frames, int po
   return out;
 }
 
-absl::StatusOr<ClipFile> Converted(absl::StatusOr<formats::KeypointClip> clip) {
-  if (!clip.ok()) return clip.status();
-  return FromKeypointClip(*clip);
-}
-
 }  // namespace
-
-int LayoutJoints(const std::string& layout) {
-  const std::optional<formats::KeypointLayout> l = formats::LayoutFromName(layout);
-  return l ? formats::JointCount(*l) : 0;
-}
-
-absl::Status ValidateClip(const ClipFile& clip) {
-  const int joints = LayoutJoints(clip.layout);
-  if (joints == 0) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("unknown layout \"", clip.layout, "\"; known: ", kLayoutNames));
-  }
-  if (clip.joints != joints) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("layout ", clip.layout, " has ", joints, " joints, not ", clip.joints));
-  }
-  if (clip.frames < 0 || clip.data.size() != static_cast<size_t>(clip.frames) * joints * 3) {
-    return absl::InvalidArgumentError(absl::StrCat("clip data holds ", clip.data.size(),
-                                                   " numbers, not ", clip.frames, " frames of ",
-                                                   joints, " joints x 3"));
-  }
-  formats::KeypointClip parts;  // the hand and face checks are the formats library's
-  parts.layout = *formats::LayoutFromName(clip.layout);
-  CopySharedFields(clip, &parts);
-  parts.width = parts.height = 1, parts.fps = 1;  // not this check's business
-  return formats::ValidateClip(parts);
-}
-
-ClipFile FromKeypointClip(const formats::KeypointClip& k) {
-  ClipFile c;
-  c.layout = formats::LayoutName(k.layout);
-  c.joints = formats::JointCount(k.layout);
-  CopySharedFields(k, &c);
-  return c;
-}
-
-absl::StatusOr<formats::KeypointClip> ToKeypointClip(const ClipFile& c) {
-  if (absl::Status s = ValidateClip(c); !s.ok()) return s;
-  formats::KeypointClip k;
-  k.layout = *formats::LayoutFromName(c.layout);
-  CopySharedFields(c, &k);
-  return k;
-}
-
-ClipFile ToOurJoints(const ClipFile& clip) {
-  absl::StatusOr<formats::KeypointClip> k = ToKeypointClip(clip);
-  if (!k.ok()) {
-    ClipFile empty;
-    empty.width = clip.width, empty.height = clip.height, empty.fps = clip.fps;
-    return empty;
-  }
-  return FromKeypointClip(formats::ToOurJoints(*k));
-}
 
 absl::StatusOr<nlohmann::json> ReadJsonFile(const std::string& path) {
   return formats::ReadJsonFile(path);
@@ -209,17 +136,19 @@ absl::Status WriteTextFile(const std::string& path, const std::string& text) {
   return formats::WriteFileAtomically(path, text);
 }
 
-absl::StatusOr<ClipFile> ParseClipJson(const nlohmann::json& j, const std::string& origin) {
+absl::StatusOr<formats::KeypointClip> ParseClipJson(const nlohmann::json& j,
+                                                    const std::string& origin) {
   try {
     if (!j.is_object()) return Bad(origin, "not a JSON object");
     if (j.value("format", "") != kClipFormat) {
       return Bad(origin, absl::StrCat("\"format\" must be \"", kClipFormat, "\""));
     }
-    ClipFile c;
-    c.layout = j.value("layout", "");
-    c.joints = LayoutJoints(c.layout);
-    if (c.joints == 0) return Bad(origin, absl::StrCat("\"layout\" must be ", kLayoutNames));
-    c.layout = formats::LayoutName(*formats::LayoutFromName(c.layout));  // canonical spelling
+    formats::KeypointClip c;
+    const std::optional<formats::KeypointLayout> layout =
+        formats::LayoutFromName(j.value("layout", ""));
+    if (!layout) return Bad(origin, absl::StrCat("\"layout\" must be ", kLayoutNames));
+    c.layout = *layout;
+    const int joints = formats::JointCount(c.layout);
     for (auto [key, out] : {std::pair{"width", &c.width}, std::pair{"height", &c.height}}) {
       // Checked first: nlohmann's get<int>() of a number beyond int is undefined behaviour.
       const nlohmann::json& v = j.at(key);
@@ -240,12 +169,12 @@ absl::StatusOr<ClipFile> ParseClipJson(const nlohmann::json& j, const std::strin
     const auto& frames = j.at("frames");
     if (!frames.is_array()) return Bad(origin, "\"frames\" must be an array");
     c.frames = static_cast<int64_t>(frames.size());
-    c.data.reserve(c.frames * c.joints * 3);
+    c.data.reserve(c.frames * joints * 3);
     for (size_t f = 0; f < frames.size(); ++f) {
       const auto& fr = frames[f];
-      if (!fr.is_array() || static_cast<int>(fr.size()) != c.joints) {
-        return Bad(origin,
-                   absl::StrCat("frame ", f, " must have ", c.joints, " joints (", c.layout, ")"));
+      if (!fr.is_array() || static_cast<int>(fr.size()) != joints) {
+        return Bad(origin, absl::StrCat("frame ", f, " must have ", joints, " joints (",
+                                        formats::LayoutName(c.layout), ")"));
       }
       for (size_t k = 0; k < fr.size(); ++k) {
         const auto& p = fr[k];
@@ -285,68 +214,69 @@ absl::StatusOr<ClipFile> ParseClipJson(const nlohmann::json& j, const std::strin
   }
 }
 
-absl::StatusOr<ClipFile> ParseAnyClipJson(const nlohmann::json& j, const std::string& origin,
-                                          const LoadOptions& options) {
+absl::StatusOr<formats::KeypointClip> ParseAnyClipJson(const nlohmann::json& j,
+                                                       const std::string& origin,
+                                                       const LoadOptions& options) {
   if (j.is_object() && j.contains("format")) return ParseClipJson(j, origin);
   absl::StatusOr<formats::ReadOptions> r = ToReadOptions(options);
   if (!r.ok()) return r.status();
   try {
-    if (formats::LooksLikePoseKeypoint(j))
-      return Converted(formats::ParsePoseKeypoint(j, origin, *r));
-    if (formats::LooksLikeCocoWholeBody(j))
-      return Converted(formats::ParseCocoWholeBody(j, origin, *r));
-    if (formats::LooksLikeCocoResults(j))
-      return Converted(formats::ParseCocoResults(j, origin, *r));
+    if (formats::LooksLikePoseKeypoint(j)) return (formats::ParsePoseKeypoint(j, origin, *r));
+    if (formats::LooksLikeCocoWholeBody(j)) return (formats::ParseCocoWholeBody(j, origin, *r));
+    if (formats::LooksLikeCocoResults(j)) return (formats::ParseCocoResults(j, origin, *r));
     if (formats::LooksLikeOpenPoseFrame(j)) {
       absl::StatusOr<formats::OpenPoseFrame> frame =
           formats::ParseOpenPoseFrameWithParts(j, origin);
       if (!frame.ok()) return frame.status();
       const std::vector<formats::OpenPoseFrame> frames = {*std::move(frame)};
-      return Converted(formats::ClipFromOpenPoseFrames(frames, {origin}, *r));
+      return (formats::ClipFromOpenPoseFrames(frames, {origin}, *r));
     }
-    if (formats::LooksLikeMediaPipe(j))
-      return Converted(formats::ParseMediaPipeJson(j, origin, *r));
+    if (formats::LooksLikeMediaPipe(j)) return (formats::ParseMediaPipeJson(j, origin, *r));
   } catch (const std::exception& e) {  // a JSON value of an unexpected type
     return Bad(origin, e.what());
   }
   return Bad(origin, absl::StrCat("unrecognized keypoint file; ", kAcceptedFormats));
 }
 
-absl::StatusOr<ClipFile> LoadOpenPoseFolder(const std::string& dir, const LoadOptions& options) {
+absl::StatusOr<formats::KeypointClip> LoadOpenPoseFolder(const std::string& dir,
+                                                         const LoadOptions& options) {
   absl::StatusOr<formats::ReadOptions> r = ToReadOptions(options);
   if (!r.ok()) return r.status();
   try {
-    return Converted(formats::ReadOpenPoseFolder(dir, *r));
+    return (formats::ReadOpenPoseFolder(dir, *r));
   } catch (const std::exception& e) {
     return Bad(dir, e.what());
   }
 }
 
-absl::StatusOr<ClipFile> LoadClip(const std::string& path, const LoadOptions& options) {
+absl::StatusOr<formats::KeypointClip> LoadClip(const std::string& path,
+                                               const LoadOptions& options) {
   std::error_code ec;
   if (fs::is_directory(path, ec)) return LoadOpenPoseFolder(path, options);
   if (absl::EndsWithIgnoreCase(path, ".npy")) {
     absl::StatusOr<formats::ReadOptions> r = ToReadOptions(options);
     if (!r.ok()) return r.status();
-    return Converted(formats::ReadNpy(path, *r));
+    return (formats::ReadNpy(path, *r));
   }
   absl::StatusOr<nlohmann::json> j = ReadJsonFile(path);
   if (!j.ok()) return j.status();
   return ParseAnyClipJson(*j, path, options);
 }
 
-nlohmann::json ClipToJson(const ClipFile& clip, int decimals) {
+nlohmann::json ClipToJson(const formats::KeypointClip& clip, int decimals) {
+  const int count = formats::JointCount(clip.layout);
   nlohmann::json frames = nlohmann::json::array();
   for (int64_t f = 0; f < clip.frames; ++f) {
     nlohmann::json joints = nlohmann::json::array();
-    for (int k = 0; k < clip.joints; ++k) {
-      const float* p = &clip.data[(f * clip.joints + k) * 3];
+    for (int k = 0; k < count; ++k) {
+      const float* p = &clip.data[(f * count + k) * 3];
       joints.push_back({Round(p[0], decimals), Round(p[1], decimals), Round(p[2], 3)});
     }
     frames.push_back(std::move(joints));
   }
-  nlohmann::json j{{"format", kClipFormat}, {"layout", clip.layout}, {"width", clip.width},
-                   {"height", clip.height}, {"fps", clip.fps},       {"frames", std::move(frames)}};
+  nlohmann::json j{{"format", kClipFormat}, {"layout", formats::LayoutName(clip.layout)},
+                   {"width", clip.width},   {"height", clip.height},
+                   {"fps", clip.fps},       {"frames", std::move(frames)}};
   const size_t hand =
       static_cast<size_t>(std::max<int64_t>(clip.frames, 0)) * formats::kHandPoints * 3;
   for (auto [key, part] :
@@ -363,24 +293,22 @@ nlohmann::json ClipToJson(const ClipFile& clip, int decimals) {
   return j;
 }
 
-absl::Status WriteOpenPoseFolder(const ClipFile& clip, const std::string& dir, bool overwrite) {
-  absl::StatusOr<formats::KeypointClip> k = ToKeypointClip(clip);
-  if (!k.ok()) return k.status();
+absl::Status WriteOpenPoseFolder(const formats::KeypointClip& clip, const std::string& dir,
+                                 bool overwrite) {
+  if (absl::Status s = formats::ValidateClip(clip); !s.ok()) return s;
   formats::OpenPoseWriteOptions o;
   o.overwrite = overwrite;
-  return formats::WriteOpenPoseFolder(*k, dir, o);
+  return formats::WriteOpenPoseFolder(clip, dir, o);
 }
 
-absl::Status WritePoseKeypoint(const ClipFile& clip, const std::string& path) {
-  absl::StatusOr<formats::KeypointClip> k = ToKeypointClip(clip);
-  if (!k.ok()) return k.status();
-  return formats::WritePoseKeypointFile(*k, path);
+absl::Status WritePoseKeypoint(const formats::KeypointClip& clip, const std::string& path) {
+  if (absl::Status s = formats::ValidateClip(clip); !s.ok()) return s;
+  return formats::WritePoseKeypointFile(clip, path);
 }
 
-absl::Status WriteNpy(const ClipFile& clip, const std::string& path) {
-  absl::StatusOr<formats::KeypointClip> k = ToKeypointClip(clip);
-  if (!k.ok()) return k.status();
-  return formats::WriteNpy(*k, path);
+absl::Status WriteNpy(const formats::KeypointClip& clip, const std::string& path) {
+  if (absl::Status s = formats::ValidateClip(clip); !s.ok()) return s;
+  return formats::WriteNpy(clip, path);
 }
 
 }  // namespace transmomo::client

@@ -1,17 +1,17 @@
 // Keypoint clips on disk, for the client (no LibTorch, no gRPC): LoadClip reads every format
-// below into a ClipFile; the writers turn one into OpenPose JSON, POSE_KEYPOINT JSON or NumPy
-// files. The parsing itself lives in formats/ (one file per format); this is the dispatcher the
-// CLI calls.
+// below into a formats::KeypointClip (the pose type of formats/ and the client); the writers turn
+// one into our JSON, OpenPose JSON, POSE_KEYPOINT JSON or NumPy files. The parsing itself lives in
+// formats/ (one file per format); this is the dispatcher the CLI calls.
 //
 // Readable formats (x, y in pixels of the W x H frame, x right, y down; c = confidence in
 // [0, 1]; hands and face in formats/body_parts.h's orders):
 //  * our JSON format "transmomo.keypoints/1" (docs/api.md):
-//      {"format": "transmomo.keypoints/1", "layout": <a layout name, see ClipFile::layout>,
+//      {"format": "transmomo.keypoints/1", "layout": <a layout name, formats::LayoutName>,
 //       "width": W, "height": H, "fps": F,
 //       "frames": [[[x, y, c], ... one per joint], ... one per frame],
 //       "hand_left": [[[x, y, c] x 21], ... one per frame], "hand_right": (the same),
 //       "face": [[[x, y, c] x 68 or 70], ... one per frame], "normalized_input": true}
-//    the last four keys optional (absent or null = none; normalized_input: ClipFile's);
+//    the last four keys optional (absent or null = none; normalized_input: KeypointClip's);
 //    other top-level keys are ignored (outputs add "model_version", "joints3d", ...);
 //  * an OpenPose JSON folder (formats/openpose_reader.h): one "*_keypoints.json" (or
 //    "*.json") file per frame in natural name order, BODY_25 or BODY_25B (auto-detected) or
@@ -20,7 +20,7 @@
 //  * POSE_KEYPOINT JSON of ComfyUI's DWPose / OpenPose nodes (formats/pose_keypoint.h):
 //    [{"people": [...], "canvas_width", "canvas_height"}, ...] or one such frame, coco18 with
 //    hands and face, pixel or normalized coordinates (recognised per clip, recorded in
-//    ClipFile::normalized_input);
+//    formats::KeypointClip::normalized_input);
 //  * COCO-WholeBody results of MMPose (formats/coco_wholebody.h): 133 points per entry (399
 //    numbers, or 51 with foot_kpts, face_kpts, lefthand_kpts, righthand_kpts), body25 with
 //    hands and the 68-point face;
@@ -48,76 +48,43 @@ namespace transmomo::client {
 
 inline constexpr char kClipFormat[] = "transmomo.keypoints/1";
 
-struct ClipFile {
-  // "transmomo15" | "body25" | "body25b" | "coco18" | "coco17" | "mediapipe33"
-  // (formats/keypoint_layouts.h).
-  std::string layout = "transmomo15";
-  int joints = 15;            // 15 | 25 | 25 | 18 | 17 | 33
-  int width = 0, height = 0;  // frame, pixels
-  double fps = 0;
-  int64_t frames = 0;
-  std::vector<float> data;  // [frames, joints, 3] (x, y, confidence), frame-major
-  // Whole-body points beside the body (formats/body_parts.h), each [frames, points, 3] or empty.
-  std::vector<float> hand_left, hand_right;  // 21 points each
-  std::vector<float> face;                   // face_points (68 or 70) points
-  int face_points = 0;
-  // Read from normalized coordinates (POSE_KEYPOINT of ComfyUI's OpenPose node), now pixels:
-  // the POSE_KEYPOINT writer writes normalized ones back (formats::KeypointClip's field).
-  bool normalized_input = false;
-  // Detector files only (0 otherwise): frames where the followed person was not found, and
-  // frames where the detector saw two or more people.
-  int64_t untracked_frames = 0;
-  int64_t multi_person_frames = 0;
-};
-
 struct LoadOptions {
   int width = 0, height = 0;    // frame size, pixels, for files without one (0 = guessed)
   double fps = 30;              // frame rate for files without one
-  std::string layout = "auto";  // "auto" or a layout name (see ClipFile::layout)
+  std::string layout = "auto";  // "auto" or a layout name (formats::LayoutName)
   int person = 0;               // which person of multi-person files (0 = the main one)
 };
-
-// Joints of a layout name, or 0 for an unknown name.
-int LayoutJoints(const std::string& layout);
-
-// InvalidArgument unless the layout is known, `joints` matches it, `data` holds
-// frames * joints * 3 numbers, and the hands and face are empty or of their sizes.
-absl::Status ValidateClip(const ClipFile& clip);
-
-ClipFile FromKeypointClip(const formats::KeypointClip& clip);
-// InvalidArgument when ValidateClip fails.
-absl::StatusOr<formats::KeypointClip> ToKeypointClip(const ClipFile& clip);
-
-// The clip in our 15 joints (layout "transmomo15"; formats::ToTransmomo15). A clip failing
-// ValidateClip (never one that LoadClip or ParseClipJson returned) gives a clip of 0 frames.
-ClipFile ToOurJoints(const ClipFile& clip);
 
 // Any format above: a folder is read as OpenPose output, a ".npy" file as NumPy, any other
 // file as JSON, told apart by its content. An unknown JSON shape is an InvalidArgument that
 // lists the accepted formats.
-absl::StatusOr<ClipFile> LoadClip(const std::string& path, const LoadOptions& options);
+absl::StatusOr<formats::KeypointClip> LoadClip(const std::string& path, const LoadOptions& options);
 // Our JSON format only.
-absl::StatusOr<ClipFile> ParseClipJson(const nlohmann::json& j, const std::string& origin);
+absl::StatusOr<formats::KeypointClip> ParseClipJson(const nlohmann::json& j,
+                                                    const std::string& origin);
 // Any JSON format above (our format, POSE_KEYPOINT, COCO-WholeBody and COCO results, an OpenPose
 // frame, MediaPipe), told apart by content in that order.
-absl::StatusOr<ClipFile> ParseAnyClipJson(const nlohmann::json& j, const std::string& origin,
-                                          const LoadOptions& options);
-absl::StatusOr<ClipFile> LoadOpenPoseFolder(const std::string& dir, const LoadOptions& options);
+absl::StatusOr<formats::KeypointClip> ParseAnyClipJson(const nlohmann::json& j,
+                                                       const std::string& origin,
+                                                       const LoadOptions& options);
+absl::StatusOr<formats::KeypointClip> LoadOpenPoseFolder(const std::string& dir,
+                                                         const LoadOptions& options);
 
 // Our JSON format; coordinates rounded to `decimals` (confidence to 3 decimals); the hands and
 // face when the clip has them (missing points as [0, 0, 0]), "normalized_input": true when set.
-nlohmann::json ClipToJson(const ClipFile& clip, int decimals = 2);
+nlohmann::json ClipToJson(const formats::KeypointClip& clip, int decimals = 2);
 
-// The writers fail with InvalidArgument when ValidateClip does.
+// The writers fail with InvalidArgument when formats::ValidateClip does.
 // OpenPose BODY_25 JSON, one file per frame, "<folder name>_<frame>_keypoints.json"
 // (formats/openpose_writer.h): any layout as BODY_25 (a body25 clip's 25 joints as they are),
 // with the hands and face; AlreadyExists when frame files are there and !overwrite.
-absl::Status WriteOpenPoseFolder(const ClipFile& clip, const std::string& dir, bool overwrite);
+absl::Status WriteOpenPoseFolder(const formats::KeypointClip& clip, const std::string& dir,
+                                 bool overwrite);
 // POSE_KEYPOINT JSON (formats/pose_keypoint.h): COCO-18 bodies, hands, 70-point faces,
 // normalized coordinates when the clip was read normalized, else pixels.
-absl::Status WritePoseKeypoint(const ClipFile& clip, const std::string& path);
-// NumPy [15, 2, T] float32, pixels (formats/npy_writer.h; our 15 joints, ToOurJoints).
-absl::Status WriteNpy(const ClipFile& clip, const std::string& path);
+absl::Status WritePoseKeypoint(const formats::KeypointClip& clip, const std::string& path);
+// NumPy [15, 2, T] float32, pixels (formats/npy_writer.h; our 15 joints, formats::ToOurJoints).
+absl::Status WriteNpy(const formats::KeypointClip& clip, const std::string& path);
 
 absl::StatusOr<nlohmann::json> ReadJsonFile(const std::string& path);
 // Writes the file atomically (a temporary beside it, then a rename).

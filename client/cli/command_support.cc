@@ -55,7 +55,8 @@ int Usage(const std::string& what) {
   return 2;
 }
 
-absl::StatusOr<ClipFile> LoadClipFile(const InputOptions& input, const std::string& path) {
+absl::StatusOr<formats::KeypointClip> LoadClipFile(const InputOptions& input,
+                                                   const std::string& path) {
   LoadOptions options;
   options.width = input.width, options.height = input.height, options.fps = input.fps;
   options.layout = input.layout;

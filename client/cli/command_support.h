@@ -24,7 +24,8 @@ int Usage(const std::string& what);
 // A clip file (any format clip_io reads) read as `input` says (--clip_width, --clip_height,
 // --clip_fps, --layout, --person); a note on stderr, unless input.quiet, when the person was not
 // found in some frames.
-absl::StatusOr<ClipFile> LoadClipFile(const InputOptions& input, const std::string& path);
+absl::StatusOr<formats::KeypointClip> LoadClipFile(const InputOptions& input,
+                                                   const std::string& path);
 // The same as a wire sequence; *normalized (when given) says whether the file's coordinates
 // were normalized to its canvas (POSE_KEYPOINT), so that outputs can be written alike.
 absl::StatusOr<v1::KeypointSequence> LoadSequence(const InputOptions& input,

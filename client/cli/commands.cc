@@ -31,7 +31,7 @@ int Emit(const OutputOptions& o, const nlohmann::json& j, bool pretty = false) {
   return 0;
 }
 
-nlohmann::json PosesJson(const ClipFile& clip, const v1::Sequence3d& joints3d,
+nlohmann::json PosesJson(const formats::KeypointClip& clip, const v1::Sequence3d& joints3d,
                          const std::string& model_version) {
   nlohmann::json j = ClipToJson(clip, 3);
   j["model_version"] = model_version;
@@ -89,8 +89,8 @@ int RunDecode(const DecodeCommand& o, const std::vector<std::string>& args) {
   auto resp = client->Decode(req);
   if (!resp.ok()) return Fail(resp.status());
   const absl::Status written = WriteSequenceOutput(
-      o.output, ClipFileFromProto(resp->joints2d()),
-      PosesJson(ClipFileFromProto(resp->joints2d()), resp->joints3d(), resp->model_version()));
+      o.output, KeypointClipFromProto(resp->joints2d()),
+      PosesJson(KeypointClipFromProto(resp->joints2d()), resp->joints3d(), resp->model_version()));
   return written.ok() ? 0 : Fail(written);
 }
 
@@ -107,8 +107,8 @@ int RunRetarget(const RetargetCommand& o, const std::vector<std::string>& args) 
   const v1::RetargetResponse* resp = &retargeted->response;
   // The whole body (BODY_25 with hands and face) when the source had parts beyond our joints,
   // normalized to the target's canvas in a POSE_KEYPOINT file when the source's was.
-  ClipFile result =
-      ClipFileFromProto(resp->has_whole_body() ? resp->whole_body() : resp->joints2d());
+  formats::KeypointClip result =
+      KeypointClipFromProto(resp->has_whole_body() ? resp->whole_body() : resp->joints2d());
   result.normalized_input = normalized;
   nlohmann::json j = PosesJson(result, resp->joints3d(), resp->model_version());
   j["method"] = MethodName(resp->method());

@@ -9,37 +9,30 @@ namespace transmomo::client {
 
 namespace {
 
+// formats/keypoint_layouts.h's layouts <-> the wire enum.
 struct LayoutEntry {
-  const char* name;
-  v1::JointLayout layout;
+  formats::KeypointLayout layout;
+  v1::JointLayout wire;
 };
-// The one table of layout names.
 constexpr LayoutEntry kLayouts[] = {
-    {"transmomo15", v1::JOINT_LAYOUT_TRANSMOMO15}, {"body25", v1::JOINT_LAYOUT_BODY25},
-    {"coco17", v1::JOINT_LAYOUT_COCO17},           {"body25b", v1::JOINT_LAYOUT_BODY25B},
-    {"coco18", v1::JOINT_LAYOUT_COCO18},           {"mediapipe33", v1::JOINT_LAYOUT_MEDIAPIPE33},
+    {formats::KeypointLayout::kTransmomo15, v1::JOINT_LAYOUT_TRANSMOMO15},
+    {formats::KeypointLayout::kBody25, v1::JOINT_LAYOUT_BODY25},
+    {formats::KeypointLayout::kCoco17, v1::JOINT_LAYOUT_COCO17},
+    {formats::KeypointLayout::kBody25B, v1::JOINT_LAYOUT_BODY25B},
+    {formats::KeypointLayout::kCoco18, v1::JOINT_LAYOUT_COCO18},
+    {formats::KeypointLayout::kMediaPipe33, v1::JOINT_LAYOUT_MEDIAPIPE33},
 };
 
 }  // namespace
 
-v1::JointLayout LayoutFromName(const std::string& name) {
+void ClipToProto(const formats::KeypointClip& clip, v1::KeypointSequence* out) {
+  v1::JointLayout wire = v1::JOINT_LAYOUT_UNSPECIFIED;
   for (const auto& e : kLayouts) {
-    if (name == e.name) return e.layout;
+    if (e.layout == clip.layout) wire = e.wire;
   }
-  return v1::JOINT_LAYOUT_UNSPECIFIED;
-}
-
-std::string LayoutName(v1::JointLayout layout) {
-  for (const auto& e : kLayouts) {
-    if (layout == e.layout) return e.name;
-  }
-  return "";
-}
-
-void ClipToProto(const ClipFile& clip, v1::KeypointSequence* out) {
-  out->set_layout(LayoutFromName(clip.layout));
+  out->set_layout(wire);
   out->set_frames(static_cast<int32_t>(clip.frames));
-  out->set_joints(clip.joints);
+  out->set_joints(formats::JointCount(clip.layout));
   out->mutable_data()->Assign(clip.data.begin(), clip.data.end());
   out->set_width(clip.width);
   out->set_height(clip.height);
@@ -49,11 +42,11 @@ void ClipToProto(const ClipFile& clip, v1::KeypointSequence* out) {
   out->mutable_face()->Assign(clip.face.begin(), clip.face.end());
 }
 
-ClipFile ClipFileFromProto(const v1::KeypointSequence& seq) {
-  ClipFile c;
-  c.layout = LayoutName(seq.layout());
-  if (c.layout.empty()) c.layout = "transmomo15";  // the server's outputs are always ours
-  c.joints = seq.joints();
+formats::KeypointClip KeypointClipFromProto(const v1::KeypointSequence& seq) {
+  formats::KeypointClip c;
+  for (const auto& e : kLayouts) {
+    if (e.wire == seq.layout()) c.layout = e.layout;
+  }
   c.width = seq.width();
   c.height = seq.height();
   c.fps = seq.fps();

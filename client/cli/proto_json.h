@@ -1,4 +1,5 @@
-// The client's conversions between files and the wire API: clips <-> KeypointSequence,
+// The client's conversions between files and the wire API: clips (formats::KeypointClip) <->
+// KeypointSequence,
 // codes <-> the "transmomo.codes/1" JSON (docs/api.md), 3D sequences and profiles -> JSON.
 #ifndef TRANSMOMO_CLIENT_CLI_PROTO_JSON_H_
 #define TRANSMOMO_CLIENT_CLI_PROTO_JSON_H_
@@ -13,15 +14,11 @@ namespace transmomo::client {
 
 inline constexpr char kCodesFormat[] = "transmomo.codes/1";
 
-// The layout names of our clip files (formats/keypoint_layouts.h: "transmomo15", "body25",
-// "body25b", "coco18", "coco17", "mediapipe33") <-> the wire enum:
-// JOINT_LAYOUT_UNSPECIFIED for an unknown name, "" for an unknown value.
-v1::JointLayout LayoutFromName(const std::string& name);
-std::string LayoutName(v1::JointLayout layout);
-
-void ClipToProto(const ClipFile& clip, v1::KeypointSequence* out);
-// (Not ClipFromProto: the server has a function of that name for its own types.)
-ClipFile ClipFileFromProto(const v1::KeypointSequence& seq);
+// A clip as the wire's KeypointSequence (its layout, frame, rate, body and whole-body points),
+// and back. A sequence of a layout the client does not know (JOINT_LAYOUT_UNSPECIFIED, or a
+// value newer than it) comes back as our 15 joints, the layout of every server output.
+void ClipToProto(const formats::KeypointClip& clip, v1::KeypointSequence* out);
+formats::KeypointClip KeypointClipFromProto(const v1::KeypointSequence& seq);
 
 // {"format": "transmomo.codes/1", "motion": {"frames", "length", "values": [[128] x length]},
 //  "body": [256], "view": [8], "placement": {"scale", "start_x", "start_y"},

@@ -36,8 +36,8 @@ absl::StatusOr<OutputKind> OutputKindFor(const std::string& out) {
       "(OpenPose JSON per frame) or - (stdout)"));
 }
 
-render::PanelTrack TrackFromClip(const ClipFile& clip, const std::string& title) {
-  const ClipFile ours = ToOurJoints(clip);
+render::PanelTrack TrackFromClip(const formats::KeypointClip& clip, const std::string& title) {
+  const formats::KeypointClip ours = formats::ToOurJoints(clip);
   render::PanelTrack t;
   t.title = title;
   t.frames = ours.frames;
@@ -82,7 +82,7 @@ absl::Status WriteTracksVideo(const OutputOptions& o, const std::vector<render::
   return absl::OkStatus();
 }
 
-absl::Status WriteSequenceOutput(const OutputOptions& o, const ClipFile& clip,
+absl::Status WriteSequenceOutput(const OutputOptions& o, const formats::KeypointClip& clip,
                                  const nlohmann::json& json) {
   auto kind = OutputKindFor(o.path);
   if (!kind.ok()) return kind.status();
@@ -94,7 +94,7 @@ absl::Status WriteSequenceOutput(const OutputOptions& o, const ClipFile& clip,
       if (auto s = WriteTextFile(o.path, json.dump() + "\n"); !s.ok()) return s;
       break;
     case OutputKind::kNpy:
-      if (auto s = WriteNpy(ToOurJoints(clip), o.path); !s.ok()) return s;
+      if (auto s = WriteNpy(formats::ToOurJoints(clip), o.path); !s.ok()) return s;
       break;
     case OutputKind::kPoseKeypoint:
       if (auto s = WritePoseKeypoint(clip, o.path); !s.ok()) return s;

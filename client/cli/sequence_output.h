@@ -37,11 +37,11 @@ absl::StatusOr<OutputKind> OutputKindFor(const std::string& out);
 // json: the document for the JSON outputs (ClipToJson(clip) plus extra keys).
 // Written where o.path names (--out), replacing an OpenPose folder's files only with
 // o.overwrite; reports "wrote ..." on stderr unless o.quiet.
-absl::Status WriteSequenceOutput(const OutputOptions& o, const ClipFile& clip,
+absl::Status WriteSequenceOutput(const OutputOptions& o, const formats::KeypointClip& clip,
                                  const nlohmann::json& json);
 
 // The clip as a panel of a skeleton video: our 15 joints, missing points NaN.
-render::PanelTrack TrackFromClip(const ClipFile& clip, const std::string& title);
+render::PanelTrack TrackFromClip(const formats::KeypointClip& clip, const std::string& title);
 
 // A video of `tracks` at o.path (.mp4/.avi, or a still .png of o.sheet_frames frames) with
 // o.panel_width x o.panel_height panels, at `fps` frames per second (30 when `fps` is not in

@@ -19,8 +19,9 @@ int RunShake(const ShakeCommand& o, const std::vector<std::string>& args) {
   }
   auto retargeted = RetargetAsFlagsSay(o.connection, o.retarget, args[0]);
   if (!retargeted.ok()) return Fail(retargeted.status());
-  const ClipFile source = ToOurJoints(ClipFileFromProto(retargeted->request.source()));
-  const ClipFile result = ClipFileFromProto(retargeted->response.joints2d());
+  const formats::KeypointClip source =
+      formats::ToOurJoints(KeypointClipFromProto(retargeted->request.source()));
+  const formats::KeypointClip result = KeypointClipFromProto(retargeted->response.joints2d());
   const Shake in = ShakeOf(source.data, source.frames);
   const Shake out = ShakeOf(result.data, result.frames);
   if (in.body_height <= 0 || in.samples == 0) {

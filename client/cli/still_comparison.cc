@@ -27,14 +27,14 @@ struct WholeBody {
 };
 
 absl::StatusOr<WholeBody> WholeBodyOf(const v1::KeypointSequence& seq) {
-  auto clip = ToKeypointClip(ClipFileFromProto(seq));
-  if (!clip.ok()) return clip.status();
+  const formats::KeypointClip clip = KeypointClipFromProto(seq);
+  if (absl::Status s = formats::ValidateClip(clip); !s.ok()) return s;
   WholeBody w;
-  w.frames = clip->frames, w.width = clip->width, w.height = clip->height;
-  w.joints = formats::ToTransmomo15(clip->layout, clip->frames, clip->data.data());
-  w.parts = formats::PartsOfBody(clip->layout, clip->frames, clip->data.data());
-  w.parts.hand_left = clip->hand_left, w.parts.hand_right = clip->hand_right;
-  w.parts.face = clip->face, w.parts.face_points = clip->face_points;
+  w.frames = clip.frames, w.width = clip.width, w.height = clip.height;
+  w.joints = formats::ToTransmomo15(clip.layout, clip.frames, clip.data.data());
+  w.parts = formats::PartsOfBody(clip.layout, clip.frames, clip.data.data());
+  w.parts.hand_left = clip.hand_left, w.parts.hand_right = clip.hand_right;
+  w.parts.face = clip.face, w.parts.face_points = clip.face_points;
   return w;
 }
 
@@ -46,7 +46,7 @@ std::vector<float> Slice(const std::vector<float>& part, int n, int64_t t) {
 
 // The panel of a whole body: its joints place it, every point is drawn OpenPose-style.
 render::PanelTrack Track(const WholeBody& w, const std::string& title) {
-  ClipFile joints;
+  formats::KeypointClip joints;
   joints.frames = w.frames, joints.width = w.width, joints.height = w.height, joints.fps = 30;
   joints.data = w.joints;
   render::PanelTrack track = TrackFromClip(joints, title);

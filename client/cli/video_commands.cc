@@ -20,7 +20,7 @@ constexpr double kPi = 3.14159265358979323846;
 
 // The retargeted (or decoded) poses the server returned, as a panel.
 render::PanelTrack TrackFromProto(const v1::KeypointSequence& seq, const std::string& title) {
-  return TrackFromClip(ClipFileFromProto(seq), title);
+  return TrackFromClip(KeypointClipFromProto(seq), title);
 }
 
 absl::Status RequireVideoOut(const OutputOptions& o) {

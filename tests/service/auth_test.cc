@@ -691,11 +691,10 @@ TEST(NoAuthTest, ListsOnlyIdsWithoutANamespace) {
 
 TEST_F(AuthTest, CliSendsTheKeyFromTheFlagOrTheEnvironment) {
   const std::string clip = *dir_ + "/cli-walker.json";
-  ASSERT_TRUE(
-      client::WriteTextFile(
-          clip,
-          client::ClipToJson(client::ClipFileFromProto(MakeSequence(Figure::kWalker, 30))).dump())
-          .ok());
+  ASSERT_TRUE(client::WriteTextFile(clip, client::ClipToJson(client::KeypointClipFromProto(
+                                                                 MakeSequence(Figure::kWalker, 30)))
+                                              .dump())
+                  .ok());
   unsetenv("TRANSMOMO_API_KEY");
   client::ActorCommand o;
   o.connection.server = server_->address();

@@ -77,7 +77,7 @@ class ClientCommandsTest : public SharedServerTest {
   std::string WriteClip(const std::string& name, const v1::KeypointSequence& seq) {
     const std::string path = (dir_ / name).string();
     EXPECT_TRUE(
-        client::WriteTextFile(path, client::ClipToJson(client::ClipFileFromProto(seq)).dump())
+        client::WriteTextFile(path, client::ClipToJson(client::KeypointClipFromProto(seq)).dump())
             .ok());
     return path;
   }
@@ -137,7 +137,8 @@ TEST_F(ClientCommandsTest, VersusRuleHasFourOpenPosePanelsOnAOneFrameStill) {
 // POSE_KEYPOINT in (normalized, as ComfyUI's OpenPose node writes), POSE_KEYPOINT out:
 // normalized to the target's canvas, one frame per source frame, the canvas the target's.
 TEST_F(ClientCommandsTest, RetargetWritesPoseKeypointNormalizedLikeItsInput) {
-  client::ClipFile dance = client::ClipFileFromProto(MakeBody25Sequence(Figure::kDancer, 30));
+  formats::KeypointClip dance =
+      client::KeypointClipFromProto(MakeBody25Sequence(Figure::kDancer, 30));
   dance.normalized_input = true;
   const std::string dance_path = (dir_ / "dance.pose.json").string();
   ASSERT_TRUE(client::WritePoseKeypoint(dance, dance_path).ok());
@@ -153,7 +154,7 @@ TEST_F(ClientCommandsTest, RetargetWritesPoseKeypointNormalizedLikeItsInput) {
   EXPECT_EQ(out->frames, 30);
   EXPECT_EQ(out->width, 900);
   EXPECT_EQ(out->height, 700);
-  EXPECT_EQ(out->layout, "coco18");
+  EXPECT_EQ(out->layout, formats::KeypointLayout::kCoco18);
   auto raw = client::ReadJsonFile(output_.path);
   ASSERT_TRUE(raw.ok());
   for (float v : (*raw)[0]["people"][0]["pose_keypoints_2d"].get<std::vector<float>>()) {
@@ -223,8 +224,8 @@ TEST_F(ClientCommandsTest, RetargetOutputsReadBackAlike) {
   ASSERT_TRUE(json.ok()) << json.status();
   ASSERT_TRUE(npy.ok()) << npy.status();
   ASSERT_TRUE(openpose.ok()) << openpose.status();
-  const client::ClipFile a = client::ToOurJoints(*json), b = client::ToOurJoints(*npy),
-                         c = client::ToOurJoints(*openpose);
+  const formats::KeypointClip a = formats::ToOurJoints(*json), b = formats::ToOurJoints(*npy),
+                              c = formats::ToOurJoints(*openpose);
   ASSERT_EQ(a.frames, 40);
   ASSERT_EQ(b.frames, a.frames);
   ASSERT_EQ(c.frames, a.frames);
@@ -255,7 +256,7 @@ TEST_F(ClientCommandsTest, RetargetWithMethodLiftedOntoItselfGivesTheSourceBack)
   ASSERT_TRUE(source.ok()) << source.status();
   ASSERT_EQ(result->frames, 40);
   ASSERT_EQ(result->data.size(), source->data.size());
-  auto max_diff = [&](const client::ClipFile& a) {
+  auto max_diff = [&](const formats::KeypointClip& a) {
     float m = 0;
     for (size_t i = 0; i < a.data.size(); i += 3) {
       const int joint = static_cast<int>(i / 3 % 15);

@@ -33,17 +33,16 @@ nlohmann::json OpenPosePerson(float x0, float scale) {
 }
 
 TEST(ClipIoTest, OurFormatRoundTrips) {
-  ClipFile c;
-  c.layout = "coco17";
-  c.joints = 17;
+  formats::KeypointClip c;
+  c.layout = formats::KeypointLayout::kCoco17;
   c.width = 1920, c.height = 1080, c.fps = 25, c.frames = 2;
   for (int i = 0; i < 2 * 17; ++i) {
     c.data.insert(c.data.end(), {100.25f + i, 50.5f + i, 0.875f});
   }
   auto parsed = ParseClipJson(ClipToJson(c), "mem");
   ASSERT_TRUE(parsed.ok()) << parsed.status();
-  EXPECT_EQ(parsed->layout, "coco17");
-  EXPECT_EQ(parsed->joints, 17);
+  EXPECT_EQ(parsed->layout, formats::KeypointLayout::kCoco17);
+  EXPECT_EQ(formats::JointCount(parsed->layout), 17);
   EXPECT_EQ(parsed->frames, 2);
   EXPECT_EQ(parsed->width, 1920);
   EXPECT_EQ(parsed->data, c.data);
@@ -87,7 +86,7 @@ TEST(ClipIoTest, OpenPoseFolderTakesTheMainPerson) {
   std::ofstream(dir + "/notes.json") << "{}";  // ignored: *_keypoints.json files exist
   auto clip = LoadClip(dir, {});
   ASSERT_TRUE(clip.ok()) << clip.status();
-  EXPECT_EQ(clip->layout, "body25");
+  EXPECT_EQ(clip->layout, formats::KeypointLayout::kBody25);
   EXPECT_EQ(clip->frames, 2);
   EXPECT_FLOAT_EQ(clip->data[3 * 1], 120.f);  // the larger person's joint 1
   EXPECT_FLOAT_EQ(clip->data[75 + 2], 0.f);   // no people: missing
@@ -102,8 +101,8 @@ TEST(ClipIoTest, OpenPoseFolderTakesTheMainPerson) {
 }
 
 // A walking figure in our 15 joints: joint j at (300 + 4 f + 9 j, 100 + 25 j).
-ClipFile Walker(int frames) {
-  ClipFile c;
+formats::KeypointClip Walker(int frames) {
+  formats::KeypointClip c;
   c.width = 1280, c.height = 720, c.fps = 25, c.frames = frames;
   for (int f = 0; f < frames; ++f) {
     for (int j = 0; j < 15; ++j) {
@@ -113,7 +112,8 @@ ClipFile Walker(int frames) {
   return c;
 }
 
-void ExpectSameJoints(const ClipFile& a, const ClipFile& b, float tolerance) {
+void ExpectSameJoints(const formats::KeypointClip& a, const formats::KeypointClip& b,
+                      float tolerance) {
   ASSERT_EQ(a.frames, b.frames);
   ASSERT_EQ(a.data.size(), b.data.size());
   for (size_t i = 0; i < a.data.size(); ++i) {
@@ -123,54 +123,47 @@ void ExpectSameJoints(const ClipFile& a, const ClipFile& b, float tolerance) {
 }
 
 TEST(ClipIoTest, OurFormatAcceptsTheNewLayoutNames) {
-  ClipFile c;
-  c.layout = "mediapipe33";
-  c.joints = 33;
+  formats::KeypointClip c;
+  c.layout = formats::KeypointLayout::kMediaPipe33;
   c.width = 640, c.height = 480, c.fps = 30, c.frames = 1;
   c.data.assign(33 * 3, 0.5f);
   nlohmann::json j = ClipToJson(c);
   j["layout"] = "MediaPipe33";
   auto parsed = ParseClipJson(j, "mem");
   ASSERT_TRUE(parsed.ok()) << parsed.status();
-  EXPECT_EQ(parsed->layout, "mediapipe33");
-  EXPECT_EQ(parsed->joints, 33);
-  EXPECT_EQ(LayoutJoints("body25b"), 25);
-  EXPECT_EQ(LayoutJoints("coco18"), 18);
-  EXPECT_EQ(LayoutJoints("nope"), 0);
+  EXPECT_EQ(parsed->layout, formats::KeypointLayout::kMediaPipe33);
+  EXPECT_EQ(formats::JointCount(parsed->layout), 33);
 }
 
 TEST(ClipIoTest, ValidateAndToOurJoints) {
-  ClipFile coco;
-  coco.layout = "coco17";
-  coco.joints = 17;
+  formats::KeypointClip coco;
+  coco.layout = formats::KeypointLayout::kCoco17;
   coco.width = 640, coco.height = 480, coco.fps = 30, coco.frames = 1;
   for (int j = 0; j < 17; ++j)
     coco.data.insert(coco.data.end(), {10.f * j + 10, 5.f * j + 5, 0.9f});
-  ASSERT_TRUE(ValidateClip(coco).ok());
-  const ClipFile ours = ToOurJoints(coco);
-  EXPECT_EQ(ours.layout, "transmomo15");
-  EXPECT_EQ(ours.joints, 15);
+  ASSERT_TRUE(formats::ValidateClip(coco).ok());
+  const formats::KeypointClip ours = formats::ToOurJoints(coco);
+  EXPECT_EQ(ours.layout, formats::KeypointLayout::kTransmomo15);
+  EXPECT_EQ(formats::JointCount(ours.layout), 15);
   EXPECT_EQ(ours.frames, 1);
   EXPECT_EQ(ours.width, 640);
   ASSERT_EQ(ours.data.size(), 45u);
   EXPECT_FLOAT_EQ(ours.data[3 * 1], 0.5f * (60.f + 70.f));  // neck: between the shoulders
   EXPECT_FLOAT_EQ(ours.data[3 * 2], 70.f);                  // right shoulder = COCO 6
 
-  ClipFile bad = coco;
+  formats::KeypointClip bad = coco;
   bad.data.pop_back();
-  EXPECT_FALSE(ValidateClip(bad).ok());
-  EXPECT_EQ(ToOurJoints(bad).frames, 0);
+  EXPECT_FALSE(formats::ValidateClip(bad).ok());
+  EXPECT_EQ(formats::ToOurJoints(bad).frames, 0);
   bad = coco;
-  bad.layout = "body26";
-  EXPECT_FALSE(ValidateClip(bad).ok());
-  bad = coco;
-  bad.joints = 25;
-  EXPECT_FALSE(ValidateClip(bad).ok());
+  bad.layout = formats::KeypointLayout::kBody25;  // 17 joints' numbers in a 25-joint layout
+  EXPECT_FALSE(formats::ValidateClip(bad).ok());
+  EXPECT_EQ(formats::ToOurJoints(bad).frames, 0);
 }
 
 TEST(ClipIoTest, OpenPoseWriterRoundTripsThroughLoadClip) {
   const std::string dir = TempDir("write-openpose") + "/walker";
-  const ClipFile walker = Walker(10);
+  const formats::KeypointClip walker = Walker(10);
   ASSERT_TRUE(WriteOpenPoseFolder(walker, dir, false).ok());
   EXPECT_TRUE(std::filesystem::exists(dir + "/walker_000000000009_keypoints.json"));
   const absl::Status again = WriteOpenPoseFolder(walker, dir, false);
@@ -181,27 +174,27 @@ TEST(ClipIoTest, OpenPoseWriterRoundTripsThroughLoadClip) {
   o.width = 1280, o.height = 720, o.fps = 25;
   auto back = LoadClip(dir, o);
   ASSERT_TRUE(back.ok()) << back.status();
-  EXPECT_EQ(back->layout, "body25");
-  EXPECT_EQ(back->joints, 25);
-  const ClipFile ours = ToOurJoints(*back);
+  EXPECT_EQ(back->layout, formats::KeypointLayout::kBody25);
+  EXPECT_EQ(formats::JointCount(back->layout), 25);
+  const formats::KeypointClip ours = formats::ToOurJoints(*back);
   ExpectSameJoints(ours, walker, 1e-3f);
   EXPECT_NEAR(ours.data[2], 0.85f, 1e-6);
 
-  ClipFile broken = walker;
-  broken.joints = 17;
+  formats::KeypointClip broken = walker;
+  broken.layout = formats::KeypointLayout::kCoco17;  // 25 joints' numbers
   EXPECT_EQ(WriteOpenPoseFolder(broken, dir + "2", false).code(),
             absl::StatusCode::kInvalidArgument);
 }
 
 TEST(ClipIoTest, NpyWriterRoundTripsThroughLoadClip) {
   const std::string path = TempDir("write-npy") + "/walker.npy";
-  const ClipFile walker = Walker(6);
+  const formats::KeypointClip walker = Walker(6);
   ASSERT_TRUE(WriteNpy(walker, path).ok());
   LoadOptions o;
   o.fps = 25;
   auto back = LoadClip(path, o);
   ASSERT_TRUE(back.ok()) << back.status();
-  EXPECT_EQ(back->layout, "transmomo15");
+  EXPECT_EQ(back->layout, formats::KeypointLayout::kTransmomo15);
   EXPECT_EQ(back->fps, 25);
   EXPECT_EQ(back->width, 640);  // guessed: max (446, 450)
   EXPECT_EQ(back->height, 480);
@@ -221,7 +214,7 @@ TEST(ClipIoTest, LoadClipDispatchesOnContent) {
   std::ofstream(dir + "/coco.json") << coco.dump();
   auto clip = LoadClip(dir + "/coco.json", {});
   ASSERT_TRUE(clip.ok()) << clip.status();
-  EXPECT_EQ(clip->layout, "coco17");
+  EXPECT_EQ(clip->layout, formats::KeypointLayout::kCoco17);
   EXPECT_EQ(clip->frames, 2);
   EXPECT_FLOAT_EQ(clip->data[0], 103.f);  // image 3 first
 
@@ -234,8 +227,8 @@ TEST(ClipIoTest, LoadClipDispatchesOnContent) {
       {"frames", {pose, pose, pose}}}.dump();
   clip = LoadClip(dir + "/mp.json", {});
   ASSERT_TRUE(clip.ok()) << clip.status();
-  EXPECT_EQ(clip->layout, "mediapipe33");
-  EXPECT_EQ(clip->joints, 33);
+  EXPECT_EQ(clip->layout, formats::KeypointLayout::kMediaPipe33);
+  EXPECT_EQ(formats::JointCount(clip->layout), 33);
   EXPECT_EQ(clip->frames, 3);
   EXPECT_EQ(clip->width, 200);
   EXPECT_NEAR(clip->data[0], 80.f, 1e-4);
@@ -248,7 +241,7 @@ TEST(ClipIoTest, LoadClipDispatchesOnContent) {
       << nlohmann::json{{"people", {{{"pose_keypoints_2d", body}}}}}.dump();
   clip = LoadClip(dir + "/frame_keypoints.json", {});
   ASSERT_TRUE(clip.ok()) << clip.status();
-  EXPECT_EQ(clip->layout, "body25");
+  EXPECT_EQ(clip->layout, formats::KeypointLayout::kBody25);
   EXPECT_EQ(clip->frames, 1);
 
   // Unknown shapes and broken files.
@@ -283,7 +276,7 @@ TEST(ClipIoTest, LoadOptionsLayoutAndPerson) {
   o.layout = "BODY25B";
   clip = LoadClip(dir, o);
   ASSERT_TRUE(clip.ok()) << clip.status();
-  EXPECT_EQ(clip->layout, "body25b");
+  EXPECT_EQ(clip->layout, formats::KeypointLayout::kBody25B);
   o.layout = "coco17";
   EXPECT_FALSE(LoadClip(dir, o).ok());
   o.layout = "sideways";
@@ -294,10 +287,9 @@ TEST(ClipIoTest, LoadOptionsLayoutAndPerson) {
 
 // A BODY_25 clip of `frames` frames with both hands and a `face_points` face, pixels of
 // 1280x720: point k of frame f of any part at (400 + 5 k + f, 200 + 3 k).
-ClipFile WholeBody(int frames, int face_points) {
-  ClipFile c;
-  c.layout = "body25";
-  c.joints = 25;
+formats::KeypointClip WholeBody(int frames, int face_points) {
+  formats::KeypointClip c;
+  c.layout = formats::KeypointLayout::kBody25;
   c.width = 1280, c.height = 720, c.fps = 25, c.frames = frames;
   c.face_points = face_points;
   auto fill = [&](std::vector<float>* part, int points, float dx, float c0) {
@@ -321,7 +313,7 @@ void ExpectNearAll(const std::vector<float>& a, const std::vector<float>& b, flo
 }
 
 TEST(ClipIoWholeBodyTest, OurFormatCarriesHandsAndFace) {
-  ClipFile c = WholeBody(3, 68);
+  formats::KeypointClip c = WholeBody(3, 68);
   c.hand_right[63 + 5] = 0;  // frame 1, point 1 of the right hand: missing
   c.normalized_input = true;
   const nlohmann::json j = ClipToJson(c, 3);
@@ -333,7 +325,7 @@ TEST(ClipIoWholeBodyTest, OurFormatCarriesHandsAndFace) {
   EXPECT_EQ(j["normalized_input"], true);
   auto back = ParseClipJson(j, "mem");
   ASSERT_TRUE(back.ok()) << back.status();
-  EXPECT_EQ(back->layout, "body25");
+  EXPECT_EQ(back->layout, formats::KeypointLayout::kBody25);
   EXPECT_EQ(back->face_points, 68);
   EXPECT_TRUE(back->normalized_input);
   ExpectNearAll(back->data, c.data, 1e-3f, "body");
@@ -341,10 +333,10 @@ TEST(ClipIoWholeBodyTest, OurFormatCarriesHandsAndFace) {
   EXPECT_FLOAT_EQ(back->hand_right[63 + 3], 0.f);  // the missing point: [0, 0, 0]
   EXPECT_NEAR(back->hand_right[63 + 6], c.hand_right[63 + 6], 1e-3f);
   ExpectNearAll(back->face, c.face, 1e-3f, "face");
-  EXPECT_TRUE(ValidateClip(*back).ok());
+  EXPECT_TRUE(formats::ValidateClip(*back).ok());
 
   // Without parts the keys are absent, and absent keys read as no parts.
-  ClipFile bare = WholeBody(2, 70);
+  formats::KeypointClip bare = WholeBody(2, 70);
   bare.hand_left.clear(), bare.hand_right.clear(), bare.face.clear(), bare.face_points = 0;
   const nlohmann::json b = ClipToJson(bare);
   EXPECT_FALSE(b.contains("hand_left"));
@@ -399,7 +391,7 @@ TEST(ClipIoWholeBodyTest, LoadClipReadsTheWholeBodyFormats) {
   std::ofstream(dir + "/comfy.json") << nlohmann::json::array({frame, frame}).dump();
   auto clip = LoadClip(dir + "/comfy.json", {});
   ASSERT_TRUE(clip.ok()) << clip.status();
-  EXPECT_EQ(clip->layout, "coco18");
+  EXPECT_EQ(clip->layout, formats::KeypointLayout::kCoco18);
   EXPECT_EQ(clip->frames, 2);
   EXPECT_EQ(clip->width, 1000);
   EXPECT_EQ(clip->height, 500);
@@ -413,7 +405,7 @@ TEST(ClipIoWholeBodyTest, LoadClipReadsTheWholeBodyFormats) {
   std::ofstream(dir + "/comfy1.json") << frame.dump();
   clip = LoadClip(dir + "/comfy1.json", {});
   ASSERT_TRUE(clip.ok()) << clip.status();
-  EXPECT_EQ(clip->layout, "coco18");
+  EXPECT_EQ(clip->layout, formats::KeypointLayout::kCoco18);
   EXPECT_EQ(clip->frames, 1);
 
   // COCO-WholeBody results: 133 points.
@@ -425,8 +417,8 @@ TEST(ClipIoWholeBodyTest, LoadClipReadsTheWholeBodyFormats) {
              .dump();
   clip = LoadClip(dir + "/wb.json", {});
   ASSERT_TRUE(clip.ok()) << clip.status();
-  EXPECT_EQ(clip->layout, "body25");
-  EXPECT_EQ(clip->joints, 25);
+  EXPECT_EQ(clip->layout, formats::KeypointLayout::kBody25);
+  EXPECT_EQ(formats::JointCount(clip->layout), 25);
   EXPECT_EQ(clip->face_points, 68);
   EXPECT_FLOAT_EQ(clip->data[19 * 3], 117.f);         // LBigToe = WholeBody 17
   EXPECT_FLOAT_EQ(clip->hand_right[0], 100.f + 112);  // right hand root = WholeBody 112
@@ -465,14 +457,14 @@ TEST(ClipIoWholeBodyTest, LoadClipReadsTheWholeBodyFormats) {
 
 TEST(ClipIoWholeBodyTest, WritersKeepHandsAndFaceThroughLoadClip) {
   const std::string dir = TempDir("whole-body-write");
-  const ClipFile c = WholeBody(4, 70);
+  const formats::KeypointClip c = WholeBody(4, 70);
   // OpenPose folder: the 25 joints, hands and face as they are.
   ASSERT_TRUE(WriteOpenPoseFolder(c, dir + "/op", false).ok());
   LoadOptions o;
   o.width = 1280, o.height = 720, o.fps = 25;
   auto back = LoadClip(dir + "/op", o);
   ASSERT_TRUE(back.ok()) << back.status();
-  EXPECT_EQ(back->layout, "body25");
+  EXPECT_EQ(back->layout, formats::KeypointLayout::kBody25);
   ExpectNearAll(back->data, c.data, 1e-3f, "body");
   ExpectNearAll(back->hand_left, c.hand_left, 1e-3f, "left hand");
   ExpectNearAll(back->hand_right, c.hand_right, 1e-3f, "right hand");
@@ -480,13 +472,13 @@ TEST(ClipIoWholeBodyTest, WritersKeepHandsAndFaceThroughLoadClip) {
 
   // POSE_KEYPOINT: pixels, then normalized as the clip was read; confidences become 1.
   for (bool normalized : {false, true}) {
-    ClipFile in = c;
+    formats::KeypointClip in = c;
     in.normalized_input = normalized;
     const std::string path = dir + (normalized ? "/n.pose.json" : "/p.pose.json");
     ASSERT_TRUE(WritePoseKeypoint(in, path).ok());
     back = LoadClip(path, o);
     ASSERT_TRUE(back.ok()) << back.status();
-    EXPECT_EQ(back->layout, "coco18");
+    EXPECT_EQ(back->layout, formats::KeypointLayout::kCoco18);
     EXPECT_EQ(back->normalized_input, normalized);
     EXPECT_EQ(back->width, 1280);
     EXPECT_EQ(back->height, 720);
@@ -498,20 +490,20 @@ TEST(ClipIoWholeBodyTest, WritersKeepHandsAndFaceThroughLoadClip) {
     }
     ASSERT_EQ(back->face.size(), c.face.size());
     // The 15 joints survive (COCO-18 has no mid-hip: derived again from the hips).
-    const ClipFile ours = ToOurJoints(*back);
+    const formats::KeypointClip ours = formats::ToOurJoints(*back);
     EXPECT_NEAR(ours.data[3], c.data[3], 2e-3f);  // neck x
   }
-  ClipFile broken = c;
+  formats::KeypointClip broken = c;
   broken.face.pop_back();
   EXPECT_EQ(WritePoseKeypoint(broken, dir + "/x.pose.json").code(),
             absl::StatusCode::kInvalidArgument);
 }
 
 TEST(ClipIoWholeBodyTest, ToOurJointsKeepsHandsFaceAndNormalization) {
-  ClipFile c = WholeBody(2, 68);
+  formats::KeypointClip c = WholeBody(2, 68);
   c.normalized_input = true;
-  const ClipFile ours = ToOurJoints(c);
-  EXPECT_EQ(ours.layout, "transmomo15");
+  const formats::KeypointClip ours = formats::ToOurJoints(c);
+  EXPECT_EQ(ours.layout, formats::KeypointLayout::kTransmomo15);
   EXPECT_EQ(ours.hand_left, c.hand_left);
   EXPECT_EQ(ours.face, c.face);
   EXPECT_EQ(ours.face_points, 68);
