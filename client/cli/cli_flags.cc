@@ -44,7 +44,9 @@ ABSL_FLAG(int, width, 0, "render width in pixels (16..4096); 0 = the frame width
 ABSL_FLAG(int, height, 0, "render height in pixels (16..4096); 0 = the frame height");
 ABSL_FLAG(std::string, format, "edn",
           "render label format: edn, class or openpose (OpenPose-style skeleton frames)");
-ABSL_FLAG(bool, overwrite, false, "actor create: replace an existing actor");
+ABSL_FLAG(bool, overwrite, false,
+          "replace an existing actor (actor create) or the frame files of an OpenPose output "
+          "folder (--out DIR)");
 ABSL_FLAG(int, page_size, 0, "actor list: page size (0 = the server's default)");
 ABSL_FLAG(std::string, smoothing, "auto",
           "how the server cleans the input keypoints: auto (robust, or gaussian with "
