@@ -15,6 +15,7 @@
 #include "absl/flags/parse.h"
 #include "client/cli/clip_io.h"
 #include "common/program_usage.h"
+#include "formats/transmomo_json.h"
 #include "model/synthetic_motion.h"
 
 ABSL_FLAG(std::string, out_dir, "examples", "folder to write walker.json and dancer.json into");
@@ -76,7 +77,7 @@ transmomo::formats::KeypointClip Film(const transmomo::BodyShape& body,
 
 bool Write(const transmomo::formats::KeypointClip& clip, const std::string& path) {
   auto s =
-      transmomo::client::WriteTextFile(path, transmomo::client::ClipToJson(clip).dump() + "\n");
+      transmomo::client::WriteTextFile(path, transmomo::formats::TransmomoJson(clip).dump() + "\n");
   if (!s.ok()) {
     std::fprintf(stderr, "%s\n", s.ToString().c_str());
     return false;

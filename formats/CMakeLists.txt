@@ -13,11 +13,15 @@
 #   pose_keypoint     ComfyUI POSE_KEYPOINT JSON (DWPose / OpenPose nodes) in and out
 #   mediapipe_json    MediaPipe Pose landmark dumps
 #   npy_*             NumPy .npy joint arrays in and out
+#   transmomo_json    our JSON clip format "transmomo.keypoints/1" in and out
+#   tar_archive       the files of a tar archive in memory (OpenPose frame files as one archive)
+#   keypoint_file     any of these from a path or from bytes, told apart by content
 add_library(transmomo_formats STATIC
   coco_results.cc
   coco_wholebody.cc
   file_io.cc
   frame_size.cc
+  keypoint_file.cc
   body_parts.cc
   keypoint_clip.cc
   keypoint_layouts.cc
@@ -28,6 +32,8 @@ add_library(transmomo_formats STATIC
   openpose_writer.cc
   person_parts.cc
   person_tracking.cc
+  tar_archive.cc
+  transmomo_json.cc
   pose_keypoint.cc
 )
 target_include_directories(transmomo_formats PUBLIC ${PROJECT_SOURCE_DIR})

@@ -4,7 +4,7 @@
 # sources against the same libraries.
 set(TRANSMOMO_FUZZ_TARGETS
   request_validation  # server request checks (proto_conversion, actor ids)
-  clip_json           # the CLI's JSON keypoint files (our format + dispatch)
+  keypoint_file       # any keypoint file from its bytes (our JSON, detector JSON, .npy, tar)
   openpose_json       # OpenPose frame files (one or more, "---" between)
   coco_results        # COCO keypoint results
   mediapipe_json      # MediaPipe Pose landmark dumps
@@ -13,7 +13,7 @@ set(TRANSMOMO_FUZZ_TARGETS
   asf_amc             # ASF + AMC -> MotionClip -> Clip15
 )
 set(TRANSMOMO_FUZZ_LIBS_request_validation transmomo_fuzz_conversion)
-set(TRANSMOMO_FUZZ_LIBS_clip_json transmomo_clip_io)
+set(TRANSMOMO_FUZZ_LIBS_keypoint_file transmomo_formats)
 set(TRANSMOMO_FUZZ_LIBS_openpose_json transmomo_formats)
 set(TRANSMOMO_FUZZ_LIBS_coco_results transmomo_formats)
 set(TRANSMOMO_FUZZ_LIBS_mediapipe_json transmomo_formats)

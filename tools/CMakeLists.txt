@@ -5,12 +5,12 @@ target_link_libraries(transmomo_tool_support PUBLIC transmomo_model ${OpenCV_LIB
 target_compile_options(transmomo_tool_support PRIVATE ${TRANSMOMO_WARNINGS})
 
 # The trainer's work (data discovery incl. 2D detector output, runs, fine-tuning, export) as a
-# library, so that tests drive it without the binary. 2D files are read through the client's
-# clip dispatcher (transmomo_clip_io: formats/ only, no gRPC).
+# library, so that tests drive it without the binary. 2D files are read by formats/
+# (keypoint_file.h, the readers the CLI and the server use).
 add_library(transmomo_training_run STATIC training_data.cc training_run.cc)
 target_include_directories(transmomo_training_run PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(transmomo_training_run PUBLIC transmomo_training transmomo_tool_support
-  transmomo_clip_io absl::status absl::statusor absl::strings absl::str_format absl::time
+  transmomo_formats absl::status absl::statusor absl::strings absl::str_format absl::time
   spdlog::spdlog)
 target_compile_options(transmomo_training_run PRIVATE ${TRANSMOMO_WARNINGS})
 

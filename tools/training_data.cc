@@ -12,9 +12,9 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_split.h"
-#include "client/cli/clip_io.h"
 #include "formats/coco_results.h"
 #include "formats/file_io.h"
+#include "formats/keypoint_file.h"
 #include "formats/mediapipe_json.h"
 #include "formats/openpose_reader.h"
 #include "mocap/clip_loader.h"
@@ -40,7 +40,7 @@ std::string Extension(const std::string& path) {
   return absl::AsciiStrToLower(fs::path(path).extension().string());
 }
 
-// A JSON value in one of the keypoint formats ParseAnyClipJson reads.
+// A JSON value in one of the keypoint formats formats::ParseKeypointJson reads.
 bool LooksLikeKeypoints(const nlohmann::json& j) {
   return (j.is_object() && j.contains("format")) || formats::LooksLikeCocoResults(j) ||
          formats::LooksLikeOpenPoseFrame(j) || formats::LooksLikeMediaPipe(j);
@@ -92,8 +92,8 @@ class Loader {
   }
 
  private:
-  client::LoadOptions ReadOptionsFor(const std::string& path) const {
-    client::LoadOptions o;
+  formats::ReadOptions ReadOptionsFor(const std::string& path) const {
+    formats::ReadOptions o;
     o.fps = FpsForPath(path, options_);
     return o;
   }
@@ -127,7 +127,7 @@ class Loader {
         openpose = first.ok() && formats::LooksLikeOpenPoseFrame(*first);
       }
       if (openpose) {
-        if (Take(dir)) Add(dir, client::LoadOpenPoseFolder(dir, ReadOptionsFor(dir)));
+        if (Take(dir)) Add(dir, formats::ReadKeypointFile(dir, ReadOptionsFor(dir)));
       } else {
         auto json = formats::ListFiles(dir, ".json");
         for (const auto& f : json.ok() ? *json : std::vector<std::string>{}) {
@@ -152,7 +152,7 @@ class Loader {
   absl::Status File(const std::string& path, bool direct) {
     if (Extension(path) == ".npy") {
       if (!Take(path)) return absl::OkStatus();
-      auto clip = client::LoadClip(path, ReadOptionsFor(path));
+      auto clip = formats::ReadKeypointFile(path, ReadOptionsFor(path));
       if (!clip.ok() && direct) return clip.status();
       Add(path, std::move(clip));
       return absl::OkStatus();
@@ -172,7 +172,7 @@ class Loader {
       return absl::OkStatus();
     }
     if (!Take(path)) return absl::OkStatus();
-    auto clip = client::ParseAnyClipJson(*j, path, ReadOptionsFor(path));
+    auto clip = formats::ParseKeypointJson(*j, path, ReadOptionsFor(path));
     if (!clip.ok() && direct) return clip.status();
     Add(path, std::move(clip));
     return absl::OkStatus();

@@ -15,6 +15,7 @@
 #include "client/cli/proto_json.h"
 #include "client/cli/sequence_output.h"
 #include "client/lib/retargeter_client.h"
+#include "formats/transmomo_json.h"
 
 namespace transmomo::client {
 namespace {
@@ -33,7 +34,7 @@ int Emit(const OutputOptions& o, const nlohmann::json& j, bool pretty = false) {
 
 nlohmann::json PosesJson(const formats::KeypointClip& clip, const v1::Sequence3d& joints3d,
                          const std::string& model_version) {
-  nlohmann::json j = ClipToJson(clip, 3);
+  nlohmann::json j = formats::TransmomoJson(clip, 3);
   j["model_version"] = model_version;
   j["joints3d"] = Sequence3dToJson(joints3d);
   return j;

@@ -13,7 +13,7 @@
 // The clip is written in its own layout where the format can hold it (a whole-body BODY_25
 // clip, e.g. a Retarget's whole_body, keeps its eyes, ears and feet in OpenPose folders and its
 // eyes and ears in POSE_KEYPOINT), with its hands and face in both; the JSON outputs write the
-// command's document (ClipToJson writes a clip's hands and face).
+// command's document (formats::TransmomoJson writes a clip's hands and face).
 // Any other extension is refused with the list above. Nothing is written under the final name
 // until the output is complete.
 #ifndef TRANSMOMO_CLIENT_CLI_SEQUENCE_OUTPUT_H_
@@ -34,7 +34,7 @@ enum class OutputKind { kStdout, kJson, kPoseKeypoint, kNpy, kVideo, kSheet, kOp
 absl::StatusOr<OutputKind> OutputKindFor(const std::string& out);
 
 // clip: any layout clip_io knows (converted to our 15 joints where the format needs it).
-// json: the document for the JSON outputs (ClipToJson(clip) plus extra keys).
+// json: the document for the JSON outputs (formats::TransmomoJson(clip) plus extra keys).
 // Written where o.path names (--out), replacing an OpenPose folder's files only with
 // o.overwrite; reports "wrote ..." on stderr unless o.quiet.
 absl::Status WriteSequenceOutput(const OutputOptions& o, const formats::KeypointClip& clip,

@@ -12,6 +12,7 @@
 #include "client/cli/proto_json.h"
 #include "client/cli/sequence_output.h"
 #include "client/cli/still_comparison.h"
+#include "formats/transmomo_json.h"
 
 namespace transmomo::client {
 namespace {
@@ -175,7 +176,8 @@ int RunConvert(const ConvertCommand& o, const std::vector<std::string>& args) {
   auto clip = LoadClipFile(o.input, args[0]);
   if (!clip.ok()) return Fail(clip.status());
   // In its own layout, so that the eyes, ears, feet, hands and face come along.
-  if (auto s = WriteSequenceOutput(o.output, *clip, ClipToJson(*clip)); !s.ok()) return Fail(s);
+  if (auto s = WriteSequenceOutput(o.output, *clip, formats::TransmomoJson(*clip)); !s.ok())
+    return Fail(s);
   return 0;
 }
 

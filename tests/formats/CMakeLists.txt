@@ -5,6 +5,7 @@ transmomo_data_tests(formats_tests transmomo_formats
   coco_results_test.cc
   coco_wholebody_test.cc
   file_io_test.cc
+  keypoint_file_test.cc
   keypoint_layouts_test.cc
   mediapipe_json_test.cc
   npy_test.cc

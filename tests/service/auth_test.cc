@@ -30,6 +30,7 @@
 #include "client/cli/command_support.h"
 #include "client/cli/commands.h"
 #include "client/cli/proto_json.h"
+#include "formats/transmomo_json.h"
 #include "grpc/health/v1/health.grpc.pb.h"
 #include "server/api/security_flags.h"
 #include "server/auth/api_keys.h"
@@ -691,9 +692,10 @@ TEST(NoAuthTest, ListsOnlyIdsWithoutANamespace) {
 
 TEST_F(AuthTest, CliSendsTheKeyFromTheFlagOrTheEnvironment) {
   const std::string clip = *dir_ + "/cli-walker.json";
-  ASSERT_TRUE(client::WriteTextFile(clip, client::ClipToJson(client::KeypointClipFromProto(
-                                                                 MakeSequence(Figure::kWalker, 30)))
-                                              .dump())
+  ASSERT_TRUE(client::WriteTextFile(
+                  clip, formats::TransmomoJson(
+                            client::KeypointClipFromProto(MakeSequence(Figure::kWalker, 30)))
+                            .dump())
                   .ok());
   unsetenv("TRANSMOMO_API_KEY");
   client::ActorCommand o;

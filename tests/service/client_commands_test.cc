@@ -20,6 +20,7 @@
 #include "client/cli/command_support.h"
 #include "client/cli/commands.h"
 #include "client/cli/proto_json.h"
+#include "formats/transmomo_json.h"
 #include "tests/service/shared_server_test.h"
 #include "tests/service/test_clips.h"
 #include "tests/service/test_model.h"
@@ -76,9 +77,9 @@ class ClientCommandsTest : public SharedServerTest {
 
   std::string WriteClip(const std::string& name, const v1::KeypointSequence& seq) {
     const std::string path = (dir_ / name).string();
-    EXPECT_TRUE(
-        client::WriteTextFile(path, client::ClipToJson(client::KeypointClipFromProto(seq)).dump())
-            .ok());
+    EXPECT_TRUE(client::WriteTextFile(
+                    path, formats::TransmomoJson(client::KeypointClipFromProto(seq)).dump())
+                    .ok());
     return path;
   }
 

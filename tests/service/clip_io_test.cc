@@ -13,6 +13,8 @@
 #include <string>
 #include <vector>
 
+#include "formats/transmomo_json.h"
+
 namespace transmomo::client {
 namespace {
 
@@ -39,7 +41,7 @@ TEST(ClipIoTest, OurFormatRoundTrips) {
   for (int i = 0; i < 2 * 17; ++i) {
     c.data.insert(c.data.end(), {100.25f + i, 50.5f + i, 0.875f});
   }
-  auto parsed = ParseClipJson(ClipToJson(c), "mem");
+  auto parsed = formats::ParseTransmomoJson(formats::TransmomoJson(c), "mem");
   ASSERT_TRUE(parsed.ok()) << parsed.status();
   EXPECT_EQ(parsed->layout, formats::KeypointLayout::kCoco17);
   EXPECT_EQ(formats::JointCount(parsed->layout), 17);
@@ -55,26 +57,27 @@ TEST(ClipIoTest, OurFormatErrors) {
                       {"height", 10},
                       {"fps", 30},
                       {"frames", {{{1, 2, 1}}}}};
-  auto bad = ParseClipJson(j, "clip.json");
+  auto bad = formats::ParseTransmomoJson(j, "clip.json");
   ASSERT_FALSE(bad.ok());
   EXPECT_NE(bad.status().message().find("25 joints"), std::string::npos) << bad.status();
   j["layout"] = "mystery";
-  EXPECT_FALSE(ParseClipJson(j, "clip.json").ok());
+  EXPECT_FALSE(formats::ParseTransmomoJson(j, "clip.json").ok());
   // Frame size and rate: the server refuses them, so reading the file does too, and says why.
   j["layout"] = "coco17";
   j["frames"] = nlohmann::json::array();
-  ASSERT_TRUE(ParseClipJson(j, "clip.json").ok()) << ParseClipJson(j, "clip.json").status();
+  ASSERT_TRUE(formats::ParseTransmomoJson(j, "clip.json").ok())
+      << formats::ParseTransmomoJson(j, "clip.json").status();
   for (const auto& [key, value] : std::vector<std::pair<std::string, nlohmann::json>>{
            {"width", 0}, {"height", -4}, {"fps", 0}, {"fps", -3.5}, {"fps", "30"}}) {
     nlohmann::json k = j;
     k[key] = value;
-    auto refused = ParseClipJson(k, "clip.json");
+    auto refused = formats::ParseTransmomoJson(k, "clip.json");
     ASSERT_FALSE(refused.ok()) << key << " " << value.dump();
     EXPECT_NE(refused.status().message().find("\"" + key + "\" must be"), std::string::npos)
         << refused.status();
   }
   j["format"] = "other";
-  EXPECT_FALSE(ParseClipJson(j, "clip.json").ok());
+  EXPECT_FALSE(formats::ParseTransmomoJson(j, "clip.json").ok());
 }
 
 TEST(ClipIoTest, OpenPoseFolderTakesTheMainPerson) {
@@ -127,9 +130,9 @@ TEST(ClipIoTest, OurFormatAcceptsTheNewLayoutNames) {
   c.layout = formats::KeypointLayout::kMediaPipe33;
   c.width = 640, c.height = 480, c.fps = 30, c.frames = 1;
   c.data.assign(33 * 3, 0.5f);
-  nlohmann::json j = ClipToJson(c);
+  nlohmann::json j = formats::TransmomoJson(c);
   j["layout"] = "MediaPipe33";
-  auto parsed = ParseClipJson(j, "mem");
+  auto parsed = formats::ParseTransmomoJson(j, "mem");
   ASSERT_TRUE(parsed.ok()) << parsed.status();
   EXPECT_EQ(parsed->layout, formats::KeypointLayout::kMediaPipe33);
   EXPECT_EQ(formats::JointCount(parsed->layout), 33);
@@ -316,14 +319,14 @@ TEST(ClipIoWholeBodyTest, OurFormatCarriesHandsAndFace) {
   formats::KeypointClip c = WholeBody(3, 68);
   c.hand_right[63 + 5] = 0;  // frame 1, point 1 of the right hand: missing
   c.normalized_input = true;
-  const nlohmann::json j = ClipToJson(c, 3);
+  const nlohmann::json j = formats::TransmomoJson(c, 3);
   ASSERT_TRUE(j.contains("hand_left"));
   ASSERT_EQ(j["hand_left"].size(), 3u);
   ASSERT_EQ(j["hand_left"][0].size(), 21u);
   ASSERT_EQ(j["face"][2].size(), 68u);
   EXPECT_EQ(j["hand_right"][1][1], nlohmann::json({0, 0, 0}));
   EXPECT_EQ(j["normalized_input"], true);
-  auto back = ParseClipJson(j, "mem");
+  auto back = formats::ParseTransmomoJson(j, "mem");
   ASSERT_TRUE(back.ok()) << back.status();
   EXPECT_EQ(back->layout, formats::KeypointLayout::kBody25);
   EXPECT_EQ(back->face_points, 68);
@@ -338,11 +341,11 @@ TEST(ClipIoWholeBodyTest, OurFormatCarriesHandsAndFace) {
   // Without parts the keys are absent, and absent keys read as no parts.
   formats::KeypointClip bare = WholeBody(2, 70);
   bare.hand_left.clear(), bare.hand_right.clear(), bare.face.clear(), bare.face_points = 0;
-  const nlohmann::json b = ClipToJson(bare);
+  const nlohmann::json b = formats::TransmomoJson(bare);
   EXPECT_FALSE(b.contains("hand_left"));
   EXPECT_FALSE(b.contains("face"));
   EXPECT_FALSE(b.contains("normalized_input"));
-  back = ParseClipJson(b, "mem");
+  back = formats::ParseTransmomoJson(b, "mem");
   ASSERT_TRUE(back.ok()) << back.status();
   EXPECT_TRUE(back->hand_left.empty());
   EXPECT_TRUE(back->face.empty());
@@ -351,9 +354,9 @@ TEST(ClipIoWholeBodyTest, OurFormatCarriesHandsAndFace) {
 }
 
 TEST(ClipIoWholeBodyTest, OurFormatPartErrors) {
-  const nlohmann::json good = ClipToJson(WholeBody(2, 70));
+  const nlohmann::json good = formats::TransmomoJson(WholeBody(2, 70));
   auto expect_error = [](const nlohmann::json& j, const std::string& expected) {
-    auto clip = ParseClipJson(j, "clip.json");
+    auto clip = formats::ParseTransmomoJson(j, "clip.json");
     ASSERT_FALSE(clip.ok()) << expected;
     EXPECT_EQ(clip.status().code(), absl::StatusCode::kInvalidArgument);
     EXPECT_NE(clip.status().message().find(expected), std::string::npos) << clip.status();

@@ -1,0 +1,155 @@
+// The keypoint-file dispatcher; see keypoint_file.h.
+#include "formats/keypoint_file.h"
+
+#include <algorithm>
+#include <exception>
+#include <filesystem>
+#include <utility>
+#include <vector>
+
+#include "absl/strings/match.h"
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_join.h"
+#include "formats/coco_results.h"
+#include "formats/coco_wholebody.h"
+#include "formats/file_io.h"
+#include "formats/mediapipe_json.h"
+#include "formats/npy_reader.h"
+#include "formats/openpose_reader.h"
+#include "formats/pose_keypoint.h"
+#include "formats/tar_archive.h"
+#include "formats/transmomo_json.h"
+
+namespace transmomo::formats {
+
+const char kAcceptedKeypointFormats[] =
+    "accepted: our JSON {\"format\": \"transmomo.keypoints/1\", ...}; an OpenPose output folder "
+    "(or a tar archive of its frame files) or one OpenPose frame file {\"people\": [...]}; "
+    "POSE_KEYPOINT JSON [{\"people\": [...], \"canvas_width\", \"canvas_height\"}, ...]; COCO "
+    "keypoint results [{\"image_id\", \"keypoints\", \"score\"}, ...] with 17 points (COCO) or "
+    "133 (COCO-WholeBody); MediaPipe Pose landmarks {\"frames\": [...]} or [frame, ...]; a "
+    "NumPy .npy file [15, 2, T], [T, 15, 2] or [T, 15, 3]";
+
+namespace {
+
+absl::Status Bad(const std::string& origin, const std::string& what) {
+  return absl::InvalidArgumentError(absl::StrCat(origin, ": ", what));
+}
+
+bool EndsWith(std::string_view s, std::string_view suffix) {
+  return s.size() >= suffix.size() && s.substr(s.size() - suffix.size()) == suffix;
+}
+
+bool StartsWith(std::string_view s, std::string_view prefix) {
+  return s.substr(0, prefix.size()) == prefix;
+}
+
+std::string_view Basename(std::string_view path) {
+  const size_t slash = path.rfind('/');
+  return slash == std::string_view::npos ? path : path.substr(slash + 1);
+}
+
+std::string_view Folder(std::string_view path) {
+  const size_t slash = path.rfind('/');
+  return slash == std::string_view::npos ? std::string_view() : path.substr(0, slash);
+}
+
+// The OpenPose frame files of a tar archive, as a folder's would be read.
+absl::StatusOr<KeypointClip> ParseOpenPoseTar(std::string_view bytes, const std::string& origin,
+                                              const ReadOptions& options) {
+  absl::StatusOr<std::vector<ArchiveFile>> files = ReadTarArchive(bytes, origin);
+  if (!files.ok()) return files.status();
+  std::vector<const ArchiveFile*> frames;
+  for (const char* suffix : {"_keypoints.json", ".json"}) {
+    for (const ArchiveFile& f : *files) {
+      const std::string_view base = Basename(f.name);
+      if (EndsWith(base, suffix) && !StartsWith(base, "._")) frames.push_back(&f);
+    }
+    if (!frames.empty()) break;
+  }
+  if (frames.empty()) {
+    return Bad(origin,
+               "the tar archive holds no *.json files (OpenPose frame files were "
+               "expected)");
+  }
+  std::vector<std::string> folders;
+  for (const ArchiveFile* f : frames) {
+    const std::string folder(Folder(f->name));
+    if (std::find(folders.begin(), folders.end(), folder) == folders.end()) {
+      folders.push_back(folder);
+    }
+  }
+  if (folders.size() > 1) {
+    for (std::string& f : folders) {
+      if (f.empty()) f = "(top)";
+    }
+    return Bad(origin,
+               absl::StrCat("the tar archive holds frame files in ", folders.size(), " folders (",
+                            absl::StrJoin(folders, ", "), "); send the frame files of one clip"));
+  }
+  std::sort(frames.begin(), frames.end(), [](const ArchiveFile* a, const ArchiveFile* b) {
+    return NaturalLess(Basename(a->name), Basename(b->name));
+  });
+  std::vector<OpenPoseFrame> parsed;
+  std::vector<std::string> origins;
+  parsed.reserve(frames.size());
+  for (const ArchiveFile* f : frames) {
+    origins.push_back(absl::StrCat(origin, ":", f->name));
+    const nlohmann::json j = nlohmann::json::parse(f->data, nullptr, /*allow_exceptions=*/false);
+    if (j.is_discarded()) return Bad(origins.back(), "not valid JSON");
+    absl::StatusOr<OpenPoseFrame> frame = ParseOpenPoseFrameWithParts(j, origins.back());
+    if (!frame.ok()) return frame.status();
+    parsed.push_back(*std::move(frame));
+  }
+  return ClipFromOpenPoseFrames(parsed, origins, options);
+}
+
+}  // namespace
+
+absl::StatusOr<KeypointClip> ParseKeypointJson(const nlohmann::json& j, const std::string& origin,
+                                               const ReadOptions& options) {
+  try {
+    if (j.is_object() && j.contains("format")) return ParseTransmomoJson(j, origin);
+    if (LooksLikePoseKeypoint(j)) return ParsePoseKeypoint(j, origin, options);
+    if (LooksLikeCocoWholeBody(j)) return ParseCocoWholeBody(j, origin, options);
+    if (LooksLikeCocoResults(j)) return ParseCocoResults(j, origin, options);
+    if (LooksLikeOpenPoseFrame(j)) {
+      absl::StatusOr<OpenPoseFrame> frame = ParseOpenPoseFrameWithParts(j, origin);
+      if (!frame.ok()) return frame.status();
+      const std::vector<OpenPoseFrame> frames = {*std::move(frame)};
+      return ClipFromOpenPoseFrames(frames, {origin}, options);
+    }
+    if (LooksLikeMediaPipe(j)) return ParseMediaPipeJson(j, origin, options);
+  } catch (const std::exception& e) {  // a JSON value of an unexpected type
+    return Bad(origin, e.what());
+  }
+  return Bad(origin, absl::StrCat("unrecognized keypoint file; ", kAcceptedKeypointFormats));
+}
+
+absl::StatusOr<KeypointClip> ReadKeypointFile(const std::string& path, const ReadOptions& options) {
+  std::error_code ec;
+  try {
+    if (std::filesystem::is_directory(path, ec)) return ReadOpenPoseFolder(path, options);
+    if (absl::EndsWithIgnoreCase(path, ".npy")) return ReadNpy(path, options);
+  } catch (const std::exception& e) {
+    return Bad(path, e.what());
+  }
+  absl::StatusOr<nlohmann::json> j = ReadJsonFile(path);
+  if (!j.ok()) return j.status();
+  return ParseKeypointJson(*j, path, options);
+}
+
+absl::StatusOr<KeypointClip> ParseKeypointBytes(std::string_view bytes, const std::string& origin,
+                                                const ReadOptions& options) {
+  if (StartsWith(bytes, "\x93NUMPY")) return ParseNpyClip(bytes, origin, options);
+  if (LooksLikeTar(bytes)) return ParseOpenPoseTar(bytes, origin, options);
+  const nlohmann::json j = nlohmann::json::parse(bytes, nullptr, /*allow_exceptions=*/false);
+  if (j.is_discarded()) {
+    return Bad(origin, absl::StrCat("neither JSON, a NumPy .npy file nor a tar archive of "
+                                    "OpenPose frame files (",
+                                    bytes.size(), " bytes); ", kAcceptedKeypointFormats));
+  }
+  return ParseKeypointJson(j, origin, options);
+}
+
+}  // namespace transmomo::formats
