@@ -95,8 +95,12 @@ absl::StatusOr<KeypointClip> ParseOpenPoseTar(std::string_view bytes, const std:
   parsed.reserve(frames.size());
   for (const ArchiveFile* f : frames) {
     origins.push_back(absl::StrCat(origin, ":", f->name));
-    const nlohmann::json j = nlohmann::json::parse(f->data, nullptr, /*allow_exceptions=*/false);
-    if (j.is_discarded()) return Bad(origins.back(), "not valid JSON");
+    nlohmann::json j;
+    try {
+      j = nlohmann::json::parse(f->data);
+    } catch (const std::exception& e) {
+      return Bad(origins.back(), absl::StrCat("not valid JSON: ", e.what()));
+    }
     absl::StatusOr<OpenPoseFrame> frame = ParseOpenPoseFrameWithParts(j, origins.back());
     if (!frame.ok()) return frame.status();
     parsed.push_back(*std::move(frame));
@@ -126,7 +130,8 @@ absl::StatusOr<KeypointClip> ParseKeypointJson(const nlohmann::json& j, const st
   return Bad(origin, absl::StrCat("unrecognized keypoint file; ", kAcceptedKeypointFormats));
 }
 
-absl::StatusOr<KeypointClip> ReadKeypointFile(const std::string& path, const ReadOptions& options) {
+absl::StatusOr<KeypointClip> ReadKeypointFile(const std::string& path,
+                                              const ReadOptions& options) {
   std::error_code ec;
   try {
     if (std::filesystem::is_directory(path, ec)) return ReadOpenPoseFolder(path, options);
@@ -134,20 +139,23 @@ absl::StatusOr<KeypointClip> ReadKeypointFile(const std::string& path, const Rea
   } catch (const std::exception& e) {
     return Bad(path, e.what());
   }
-  absl::StatusOr<nlohmann::json> j = ReadJsonFile(path);
-  if (!j.ok()) return j.status();
-  return ParseKeypointJson(*j, path, options);
+  absl::StatusOr<std::string> bytes = ReadFileBytes(path);
+  if (!bytes.ok()) return bytes.status();
+  return ParseKeypointBytes(*bytes, path, options);
 }
 
 absl::StatusOr<KeypointClip> ParseKeypointBytes(std::string_view bytes, const std::string& origin,
                                                 const ReadOptions& options) {
   if (StartsWith(bytes, "\x93NUMPY")) return ParseNpyClip(bytes, origin, options);
   if (LooksLikeTar(bytes)) return ParseOpenPoseTar(bytes, origin, options);
-  const nlohmann::json j = nlohmann::json::parse(bytes, nullptr, /*allow_exceptions=*/false);
-  if (j.is_discarded()) {
-    return Bad(origin, absl::StrCat("neither JSON, a NumPy .npy file nor a tar archive of "
-                                    "OpenPose frame files (",
-                                    bytes.size(), " bytes); ", kAcceptedKeypointFormats));
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(bytes);
+  } catch (const std::exception& e) {
+    return Bad(origin, absl::StrCat("not valid JSON (", e.what(),
+                                    "), nor a NumPy .npy file or a tar archive of OpenPose frame "
+                                    "files; ",
+                                    kAcceptedKeypointFormats));
   }
   return ParseKeypointJson(j, origin, options);
 }

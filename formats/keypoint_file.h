@@ -32,8 +32,8 @@ extern const char kAcceptedKeypointFormats[];
 absl::StatusOr<KeypointClip> ParseKeypointJson(const nlohmann::json& j, const std::string& origin,
                                                const ReadOptions& options);
 
-// A folder (OpenPose output), a ".npy" file, or any other file as JSON. NotFound for a path
-// that is not there.
+// A folder (OpenPose output), a ".npy" file, or any other file as ParseKeypointBytes reads
+// it (JSON, or a tar archive of OpenPose frame files). NotFound for a path that is not there.
 absl::StatusOr<KeypointClip> ReadKeypointFile(const std::string& path, const ReadOptions& options);
 
 // The bytes of a file: NumPy by its magic, a tar archive of OpenPose frame files by its ustar

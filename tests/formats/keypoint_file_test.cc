@@ -216,6 +216,19 @@ TEST(KeypointFileTest, AnOpenPoseFolderAndATarOfItsFramesGiveOneClip) {
   }
 }
 
+// The CLI reads a tar archive of frame files given as a path too.
+TEST(KeypointFileTest, ATarArchiveIsReadFromItsPath) {
+  const std::string path = (MakeTempDir() / "frames.tar").string();
+  WriteFile(path, Tar({{"x_0_keypoints.json", OpenPoseFrame(1)},
+                       {"x_1_keypoints.json", OpenPoseFrame(2)}}));
+  ReadOptions options;
+  options.width = 640, options.height = 480;
+  absl::StatusOr<KeypointClip> clip = ReadKeypointFile(path, options);
+  ASSERT_TRUE(clip.ok()) << clip.status();
+  EXPECT_EQ(clip->frames, 2);
+  EXPECT_EQ(clip->layout, KeypointLayout::kBody25);
+}
+
 TEST(KeypointFileTest, NumpyFromBytesIsTheFilesClip) {
   KeypointClip clip;
   clip.width = 640, clip.height = 480, clip.fps = 30, clip.frames = 2;
@@ -237,7 +250,9 @@ TEST(KeypointFileTest, NumpyFromBytesIsTheFilesClip) {
 TEST(KeypointFileTest, BytesOfNoFormatAndDamagedArchivesAreRefusedWithWhatIsWrong) {
   absl::StatusOr<KeypointClip> s = ParseKeypointBytes("GIF89a...", "upload", {});
   EXPECT_EQ(s.status().code(), absl::StatusCode::kInvalidArgument);
-  EXPECT_TRUE(absl::StartsWith(s.status().message(), "upload: neither JSON")) << s.status();
+  EXPECT_TRUE(absl::StartsWith(s.status().message(), "upload: not valid JSON (")) << s.status();
+  EXPECT_TRUE(absl::StrContains(s.status().message(), "nor a NumPy .npy file or a tar archive"))
+      << s.status();
   EXPECT_TRUE(absl::StrContains(s.status().message(), "accepted: our JSON")) << s.status();
   s = ParseKeypointBytes(R"({"shape": "unknown"})", "upload", {});
   EXPECT_TRUE(absl::StrContains(s.status().message(), "unrecognized keypoint file")) << s.status();
