@@ -26,6 +26,7 @@ add_library(transmomo_client_commands STATIC cli/bench_command.cc cli/command_su
   cli/still_comparison.cc cli/video_commands.cc)
 target_include_directories(transmomo_client_commands PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(transmomo_client_commands PUBLIC transmomo_client transmomo_clip_io
+  transmomo_clip_wire
   transmomo_render transmomo_pose absl::synchronization absl::str_format)
 target_compile_options(transmomo_client_commands PRIVATE ${TRANSMOMO_WARNINGS})
 

@@ -9,11 +9,11 @@
 // encoding (what the server receives).
 //
 // Every field goes through the conversion / validation function the service calls on it
-// (server/api/proto_conversion.h, server/store/actor_id.h), with the server's default limits and
-// with tight ones. The RPC-level checks written inline in server/api/retargeter_service.cc (view
-// mode, yaw without VIEW_MODE_YAW, render sizes and pixels, yaws per frame, page size and page
-// token) are in an anonymous namespace or need the model: they are tested by
-// tests/service/validation_test.cc, not here.
+// (server/api/proto_conversion.h, file_conversion.h for the keypoint files,
+// server/store/actor_id.h), with the server's default limits and with tight ones. The RPC-level
+// checks written inline in server/api/retargeter_service.cc (view mode, yaw without VIEW_MODE_YAW,
+// render sizes and pixels, yaws per frame, page size and page token) are in an anonymous namespace
+// or need the model: they are tested by tests/service/validation_test.cc, not here.
 //
 // Invariants checked (a failure aborts): every error is INVALID_ARGUMENT and its message starts
 // with the field's path; an accepted sequence gives a clip of the promised sizes with finite
@@ -30,6 +30,7 @@
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
 #include "fuzz/fuzz_support.h"
+#include "server/api/file_conversion.h"
 #include "server/api/proto_conversion.h"
 #include "server/store/actor_id.h"
 #include "transmomo/v1/retargeter.pb.h"
@@ -91,6 +92,24 @@ bool CheckSequence(const v1::KeypointSequence& seq, absl::string_view field,
     FUZZ_CHECK(c >= 0 && c <= 1, absl::StrCat("confidence ", i, " = ", c));
   }
   return true;
+}
+
+// Runs SequenceOrFile, then CheckSequence on what it gives; true when accepted. The file's
+// refusals name `file_field`; the sequence read from it is checked as that field's.
+bool CheckSequenceOrFile(bool has_sequence, const v1::KeypointSequence& seq, bool has_file,
+                         const v1::KeypointFile& file, const std::string& field,
+                         const std::string& file_field, const RequestLimits& limits) {
+  absl::StatusOr<v1::KeypointSequence> got =
+      server::SequenceOrFile(has_sequence, seq, has_file, file, field, file_field, limits);
+  if (!got.ok()) {
+    FUZZ_CHECK(got.status().code() == absl::StatusCode::kInvalidArgument, got.status().ToString());
+    const std::string msg(got.status().message());
+    FUZZ_CHECK(absl::StartsWith(msg, field) || absl::StartsWith(msg, file_field) ||
+                   absl::StartsWith(msg, "set "),
+               absl::StrCat("message names no field: ", msg));
+    return false;
+  }
+  return CheckSequence(*got, has_file ? file_field : field, limits);
 }
 
 bool IsIdChar(char c) {
@@ -194,13 +213,18 @@ bool CheckRetarget(const v1::RetargetRequest& req, const std::string& prefix,
                    const RequestLimits& limits) {
   bool ok = CheckCleaning(req.smoothing(), req.smoothing_sigma(), prefix, limits);
   ok &= CheckYaw(req.yaw(), prefix + "yaw");
-  ok &= req.has_source() && CheckSequence(req.source(), prefix + "source", limits);
+  ok &= CheckSequenceOrFile(req.has_source(), req.source(), req.has_source_file(),
+                            req.source_file(), prefix + "source", prefix + "source_file", limits);
   switch (req.target_case()) {
     case v1::RetargetRequest::kActorId:
       ok &= CheckActorId(req.actor_id(), prefix + "actor_id");
       break;
     case v1::RetargetRequest::kTargetSequence:
       ok &= CheckSequence(req.target_sequence(), prefix + "target_sequence", limits);
+      break;
+    case v1::RetargetRequest::kTargetFile:
+      ok &= CheckSequenceOrFile(false, req.target_sequence(), true, req.target_file(),
+                                prefix + "target_sequence", prefix + "target_file", limits);
       break;
     default:
       ok = false;
@@ -233,7 +257,8 @@ bool Run(Kind kind, std::string_view payload, bool text, const RequestLimits& li
     case kEncode: {
       v1::EncodeRequest req;
       if (!Parse(payload, text, &req)) return false;
-      bool ok = req.has_sequence() && CheckSequence(req.sequence(), "sequence", limits);
+      bool ok = CheckSequenceOrFile(req.has_sequence(), req.sequence(), req.has_sequence_file(),
+                                    req.sequence_file(), "sequence", "sequence_file", limits);
       return CheckCleaning(req.smoothing(), req.smoothing_sigma(), "", limits) && ok;
     }
     case kDecode: {
@@ -247,8 +272,9 @@ bool Run(Kind kind, std::string_view payload, bool text, const RequestLimits& li
       for (int i = 0; i < req.yaws_size(); ++i) {
         ok &= CheckYaw(req.yaws(i), absl::StrCat("yaws[", i, "]"));
       }
-      if (req.has_sequence()) {
-        ok &= CheckSequence(req.sequence(), "sequence", limits);
+      if (req.has_sequence() || req.has_sequence_file()) {
+        ok &= CheckSequenceOrFile(req.has_sequence(), req.sequence(), req.has_sequence_file(),
+                                  req.sequence_file(), "sequence", "sequence_file", limits);
         ok &= CheckCleaning(req.smoothing(), req.smoothing_sigma(), "", limits);
       } else if (req.has_retarget()) {
         ok &= CheckRetarget(req.retarget(), "retarget.", limits);
@@ -261,7 +287,8 @@ bool Run(Kind kind, std::string_view payload, bool text, const RequestLimits& li
       v1::CreateActorRequest req;
       if (!Parse(payload, text, &req)) return false;
       bool ok = CheckActorId(req.actor_id(), "actor_id");
-      ok &= req.has_sequence() && CheckSequence(req.sequence(), "sequence", limits);
+      ok &= CheckSequenceOrFile(req.has_sequence(), req.sequence(), req.has_sequence_file(),
+                                req.sequence_file(), "sequence", "sequence_file", limits);
       return CheckCleaning(req.smoothing(), req.smoothing_sigma(), "", limits) && ok;
     }
     case kGet: {

@@ -25,6 +25,8 @@ set(TRANSMOMO_FUZZ_LIBS_asf_amc transmomo_mocap transmomo_formats)
 # rest of transmomo_service (which links the engine, hence LibTorch).
 if(NOT TARGET transmomo_fuzz_conversion)
   add_library(transmomo_fuzz_conversion STATIC
+    ${PROJECT_SOURCE_DIR}/server/api/file_conversion.cc
+    ${PROJECT_SOURCE_DIR}/proto/wire/keypoint_clip_wire.cc
     ${PROJECT_SOURCE_DIR}/server/api/parts_conversion.cc
     ${PROJECT_SOURCE_DIR}/server/api/point_checks.cc
     ${PROJECT_SOURCE_DIR}/server/api/proto_conversion.cc

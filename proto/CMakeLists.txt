@@ -49,3 +49,10 @@ add_custom_command(
 add_library(transmomo_store_proto STATIC ${STORE_GEN}.pb.cc)
 target_include_directories(transmomo_store_proto SYSTEM PUBLIC ${TRANSMOMO_PROTO_GEN_DIR})
 target_link_libraries(transmomo_store_proto PUBLIC protobuf::libprotobuf)
+
+# transmomo_clip_wire: formats::KeypointClip <-> KeypointSequence (wire/keypoint_clip_wire.h),
+# shared by the client and the server.
+add_library(transmomo_clip_wire STATIC wire/keypoint_clip_wire.cc)
+target_include_directories(transmomo_clip_wire PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(transmomo_clip_wire PUBLIC transmomo_proto transmomo_formats)
+target_compile_options(transmomo_clip_wire PRIVATE ${TRANSMOMO_WARNINGS})

@@ -73,6 +73,7 @@ target_compile_options(transmomo_metrics PRIVATE ${TRANSMOMO_WARNINGS})
 add_library(transmomo_service STATIC
   api/call_executor.cc
   api/enum_conversion.cc
+  api/file_conversion.cc
   api/metrics_interceptor.cc
   api/parts_conversion.cc
   api/point_checks.cc
@@ -85,7 +86,7 @@ add_library(transmomo_service STATIC
 target_include_directories(transmomo_service PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(transmomo_service PUBLIC transmomo_proto transmomo_engine
   transmomo_actors transmomo_handlers transmomo_profile_store transmomo_api_keys transmomo_metrics
-  transmomo_render transmomo_formats transmomo_pose
+  transmomo_render transmomo_formats transmomo_clip_wire transmomo_pose
   gRPC::grpc++ gRPC::grpc++_reflection spdlog::spdlog absl::strings absl::time
   PRIVATE OpenSSL::Crypto)
 target_compile_options(transmomo_service PRIVATE ${TRANSMOMO_WARNINGS})

@@ -11,7 +11,7 @@
 //                               (in the working folder); redis: shared by every replica
 //   --profile_cache_ttl_ms MS  how long cached profiles are served (default 2000 redis, inf sqlite)
 //   --slots N --threads_per_slot N   concurrent model calls x LibTorch threads (<= cores)
-//   --max_frames N --max_message_bytes N --warmup N --log_level LEVEL
+//   --max_frames N --max_file_bytes N --max_message_bytes N --warmup N --log_level LEVEL
 //   --lame_duck_seconds S --drain_seconds S   on SIGTERM: serve S more (default 1), drain S (10)
 //   --min_pollers N --max_pollers N   gRPC sync threads (RenderView, actor calls)
 //   --max_deadline_ms MS      deadline of calls that set none (default 300000)
@@ -61,6 +61,8 @@ ABSL_FLAG(int, max_queued_calls, 1024,
           "still be served within its deadline, else refused with RESOURCE_EXHAUSTED at once "
           "(-1 = unbounded)");
 ABSL_FLAG(int64_t, max_frames, 20000, "most frames accepted in one sequence");
+ABSL_FLAG(int64_t, max_file_bytes, 32 << 20,
+          "largest keypoint file a request may carry (KeypointFile.content), bytes");
 ABSL_FLAG(int, max_message_bytes, 64 << 20, "largest request or response message, bytes");
 ABSL_FLAG(int, min_pollers, 1,
           "gRPC sync-API threads kept ready for RenderView and actor calls (gRPC's default)");
@@ -150,6 +152,7 @@ absl::StatusOr<ServerOptions> OptionsFromFlags() {
   options.engine.slots = absl::GetFlag(FLAGS_slots);
   options.engine.max_queued_calls = absl::GetFlag(FLAGS_max_queued_calls);
   options.limits.max_frames = absl::GetFlag(FLAGS_max_frames);
+  options.limits.max_file_bytes = absl::GetFlag(FLAGS_max_file_bytes);
   options.limits.max_deadline_ms = absl::GetFlag(FLAGS_max_deadline_ms);
   options.limits.max_concurrent_renders = absl::GetFlag(FLAGS_max_concurrent_renders);
   options.max_message_bytes = absl::GetFlag(FLAGS_max_message_bytes);

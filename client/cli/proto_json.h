@@ -1,6 +1,6 @@
-// The client's conversions between files and the wire API: clips (formats::KeypointClip) <->
-// KeypointSequence,
-// codes <-> the "transmomo.codes/1" JSON (docs/api.md), 3D sequences and profiles -> JSON.
+// The client's conversions between files and the wire API: codes <-> the "transmomo.codes/1"
+// JSON (docs/api.md), 3D sequences, profiles and cleanings -> JSON (clips <-> KeypointSequence:
+// proto/wire/keypoint_clip_wire.h).
 #ifndef TRANSMOMO_CLIENT_CLI_PROTO_JSON_H_
 #define TRANSMOMO_CLIENT_CLI_PROTO_JSON_H_
 
@@ -8,17 +8,12 @@
 
 #include "absl/status/statusor.h"
 #include "client/cli/clip_io.h"
+#include "proto/wire/keypoint_clip_wire.h"
 #include "transmomo/v1/retargeter.pb.h"
 
 namespace transmomo::client {
 
 inline constexpr char kCodesFormat[] = "transmomo.codes/1";
-
-// A clip as the wire's KeypointSequence (its layout, frame, rate, body and whole-body points),
-// and back. A sequence of a layout the client does not know (JOINT_LAYOUT_UNSPECIFIED, or a
-// value newer than it) comes back as our 15 joints, the layout of every server output.
-void ClipToProto(const formats::KeypointClip& clip, v1::KeypointSequence* out);
-formats::KeypointClip KeypointClipFromProto(const v1::KeypointSequence& seq);
 
 // {"format": "transmomo.codes/1", "motion": {"frames", "length", "values": [[128] x length]},
 //  "body": [256], "view": [8], "placement": {"scale", "start_x", "start_y"},

@@ -9,6 +9,7 @@
 #include "absl/strings/str_cat.h"
 #include "server/actors/actor_library.h"
 #include "server/api/enum_conversion.h"
+#include "server/api/file_conversion.h"
 #include "server/api/proto_conversion.h"
 #include "server/api/retargeter_service.h"
 #include "server/handlers/actor_encoding.h"
@@ -26,12 +27,21 @@ absl::StatusOr<PreparedClip> RetargeterService::PrepareSequence(const v1::Keypoi
   return prepared;
 }
 
+absl::StatusOr<PreparedClip> RetargeterService::PrepareSequenceOrFile(
+    bool has_sequence, const v1::KeypointSequence& sequence, bool has_file,
+    const v1::KeypointFile& file, const Cleaning& cleaning) const {
+  auto seq =
+      SequenceOrFile(has_sequence, sequence, has_file, file, "sequence", "sequence_file", limits_);
+  if (!seq.ok()) return seq.status();
+  return PrepareSequence(*seq, cleaning, has_file ? "sequence_file" : "sequence");
+}
+
 absl::StatusOr<RetargetPlan> RetargeterService::PlanRetarget(const v1::RetargetRequest& req,
                                                              const std::string& prefix,
                                                              const std::string& tenant,
                                                              const CallContext& call) {
-  if (!req.has_source()) {
-    return absl::InvalidArgumentError(absl::StrCat(prefix, "source: required"));
+  if (!req.has_source() && !req.has_source_file()) {
+    return absl::InvalidArgumentError(absl::StrCat(prefix, "source: required (or source_file)"));
   }
   // Cheap checks first: nothing is cleaned or loaded for a request with a bad field.
   auto cleaning = CleaningFromProto(req.smoothing(), req.smoothing_sigma(), prefix, limits_);
@@ -57,17 +67,32 @@ absl::StatusOr<RetargetPlan> RetargeterService::PlanRetarget(const v1::RetargetR
   if (!choice.ok()) return choice.status();
   if (req.target_case() == v1::RetargetRequest::TARGET_NOT_SET) {
     return absl::InvalidArgumentError(
-        absl::StrCat(prefix, "target: set actor_id or target_sequence"));
+        absl::StrCat(prefix, "target: set actor_id, target_sequence or target_file"));
   }
-  auto source = PrepareSequence(req.source(), *cleaning, prefix + "source");
+  bool normalized = false;
+  auto source_seq =
+      SequenceOrFile(req.has_source(), req.source(), req.has_source_file(), req.source_file(),
+                     prefix + "source", prefix + "source_file", limits_, &normalized);
+  if (!source_seq.ok()) return source_seq.status();
+  auto source = PrepareSequence(*source_seq, *cleaning,
+                                prefix + (req.has_source_file() ? "source_file" : "source"));
   if (!source.ok()) return source.status();
+  absl::StatusOr<RetargetPlan> plan;
   if (req.target_case() == v1::RetargetRequest::kActorId) {
-    return PlanOntoActor(*choice, *std::move(source), actors_, tenant, req.actor_id(), prefix,
+    plan = PlanOntoActor(*choice, *std::move(source), actors_, tenant, req.actor_id(), prefix,
                          ActorReencoder(*engine_, call));
+  } else {
+    const bool file = req.target_case() == v1::RetargetRequest::kTargetFile;
+    auto target_seq = SequenceOrFile(!file, req.target_sequence(), file, req.target_file(),
+                                     prefix + "target_sequence", prefix + "target_file", limits_);
+    if (!target_seq.ok()) return target_seq.status();
+    auto target = PrepareSequence(*target_seq, *cleaning,
+                                  prefix + (file ? "target_file" : "target_sequence"));
+    if (!target.ok()) return target.status();
+    plan = PlanOntoClip(*choice, *std::move(source), *std::move(target));
   }
-  auto target = PrepareSequence(req.target_sequence(), *cleaning, prefix + "target_sequence");
-  if (!target.ok()) return target.status();
-  return PlanOntoClip(*choice, *std::move(source), *std::move(target));
+  if (plan.ok()) plan->source_normalized = normalized;
+  return plan;
 }
 
 absl::StatusOr<RetargeterService::RenderRequestPlan> RetargeterService::PlanRender(
@@ -85,10 +110,15 @@ absl::StatusOr<RetargeterService::RenderRequestPlan> RetargeterService::PlanRend
                      "; use LABEL_FORMAT_EDN, LABEL_FORMAT_CLASS_INDEX or LABEL_FORMAT_OPENPOSE"));
   }
   switch (req.input_case()) {
-    case v1::RenderViewRequest::kSequence: {
+    case v1::RenderViewRequest::kSequence:
+    case v1::RenderViewRequest::kSequenceFile: {
       auto cleaning = CleaningFromProto(req.smoothing(), req.smoothing_sigma(), "", limits_);
       if (!cleaning.ok()) return cleaning.status();
-      auto prepared = PrepareSequence(req.sequence(), *cleaning, "sequence");
+      const bool file = req.input_case() == v1::RenderViewRequest::kSequenceFile;
+      auto seq = SequenceOrFile(!file, req.sequence(), file, req.sequence_file(), "sequence",
+                                "sequence_file", limits_);
+      if (!seq.ok()) return seq.status();
+      auto prepared = PrepareSequence(*seq, *cleaning, file ? "sequence_file" : "sequence");
       if (!prepared.ok()) return prepared.status();
       out.sequence = *std::move(prepared);
       out.frames = out.sequence->frames;
@@ -104,7 +134,7 @@ absl::StatusOr<RetargeterService::RenderRequestPlan> RetargeterService::PlanRend
       break;
     }
     default:
-      return absl::InvalidArgumentError("input: set sequence or retarget");
+      return absl::InvalidArgumentError("input: set sequence, sequence_file or retarget");
   }
   if (static_cast<int64_t>(out.yaws.size()) > out.frames) {
     return absl::InvalidArgumentError(absl::StrCat("yaws: ", out.yaws.size(), " yaws for ",

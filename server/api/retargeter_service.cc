@@ -157,10 +157,10 @@ grpc::ServerUnaryReactor* RetargeterService::RunOnExecutor(grpc::CallbackServerC
 
 absl::Status RetargeterService::EncodeImpl(const CallContext& call, const std::string& /*tenant*/,
                                            const v1::EncodeRequest* req, v1::EncodeResponse* resp) {
-  if (!req->has_sequence()) return absl::InvalidArgumentError("sequence: required");
   auto cleaning = CleaningFromProto(req->smoothing(), req->smoothing_sigma(), "", limits_);
   if (!cleaning.ok()) return cleaning.status();
-  auto prepared = PrepareSequence(req->sequence(), *cleaning, "sequence");
+  auto prepared = PrepareSequenceOrFile(req->has_sequence(), req->sequence(),
+                                        req->has_sequence_file(), req->sequence_file(), *cleaning);
   if (!prepared.ok()) return prepared.status();
   auto codes = engine_->Encode(*prepared, /*structure_only=*/false, call);
   if (!codes.ok()) return codes.status();
@@ -215,6 +215,7 @@ absl::Status RetargeterService::RetargetImpl(const CallContext& call, const std:
     CleaningToProto(*r->target_cleaning, resp->mutable_target_cleaning());
   }
   resp->set_method(MethodToProto(plan->method));
+  resp->set_source_normalized(plan->source_normalized);
   if (!r->parts.empty()) {
     WholeBodyToProto(r->decoded.frames, r->decoded.joints2d, r->parts, r->width, r->height, r->fps,
                      resp->mutable_whole_body());
@@ -301,10 +302,11 @@ grpc::Status RetargeterService::CreateActor(grpc::ServerContext* ctx,
                                             v1::CreateActorResponse* resp) {
   return Serve(ctx, "CreateActor", [&](const std::string& tenant) -> absl::Status {
     if (auto s = ValidateActorId(req->actor_id()); !s.ok()) return s;
-    if (!req->has_sequence()) return absl::InvalidArgumentError("sequence: required");
     auto cleaning = CleaningFromProto(req->smoothing(), req->smoothing_sigma(), "", limits_);
     if (!cleaning.ok()) return cleaning.status();
-    auto prepared = PrepareSequence(req->sequence(), *cleaning, "sequence");
+    auto prepared =
+        PrepareSequenceOrFile(req->has_sequence(), req->sequence(), req->has_sequence_file(),
+                              req->sequence_file(), *cleaning);
     if (!prepared.ok()) return prepared.status();
     auto codes = EncodeActor(*engine_, *prepared, Call(ctx));
     if (!codes.ok()) return codes.status();

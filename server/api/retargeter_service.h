@@ -168,6 +168,11 @@ class RetargeterService final : public RetargeterServiceBase {
   absl::StatusOr<PreparedClip> PrepareSequence(const v1::KeypointSequence& seq,
                                                const Cleaning& cleaning,
                                                const std::string& field) const;
+  // The same for a request's "sequence" or "sequence_file" (file_conversion.h's SequenceOrFile).
+  absl::StatusOr<PreparedClip> PrepareSequenceOrFile(bool has_sequence,
+                                                     const v1::KeypointSequence& sequence,
+                                                     bool has_file, const v1::KeypointFile& file,
+                                                     const Cleaning& cleaning) const;
   absl::Status RenderViewImpl(grpc::ServerContext* ctx, const v1::RenderViewRequest& req,
                               grpc::ServerWriter<v1::RenderViewResponse>* writer,
                               const std::string& tenant);

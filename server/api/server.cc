@@ -63,8 +63,9 @@ absl::Status ResolveServerOptions(int cores, ServerOptions* o) {
   if (o->min_pollers < 1 || o->max_pollers < o->min_pollers) {
     return invalid("--min_pollers must be >= 1 and --max_pollers >= --min_pollers");
   }
-  if (o->limits.max_frames < 1 || o->max_message_bytes < 1024) {
-    return invalid("--max_frames must be >= 1 and --max_message_bytes >= 1024");
+  if (o->limits.max_frames < 1 || o->max_message_bytes < 1024 || o->limits.max_file_bytes < 1) {
+    return invalid(
+        "--max_frames and --max_file_bytes must be >= 1 and --max_message_bytes >= 1024");
   }
   if (o->limits.max_concurrent_renders == 0) o->limits.max_concurrent_renders = 16 * cores;
   if (o->limits.max_deadline_ms < 1 || o->limits.max_concurrent_renders < 1) {

@@ -75,9 +75,9 @@ struct ServerOptions {
 // `options` with the defaults that depend on the machine resolved for `cores` cores (0 slots:
 // cores / threads_per_slot; 0 concurrent renders: 16 x cores), then checked: INVALID_ARGUMENT
 // naming transmomo-server's flag for a value out of range (threads_per_slot < 1; slots x
-// threads_per_slot over the cores; max_queued_calls < -1; pollers; max_frames < 1;
-// max_message_bytes < 1024; max_deadline_ms or max_concurrent_renders < 1; a negative
-// lame-duck or drain time).
+// threads_per_slot over the cores; max_queued_calls < -1; pollers; max_frames or max_file_bytes <
+// 1; max_message_bytes < 1024; max_deadline_ms or max_concurrent_renders < 1; a negative lame-duck
+// or drain time).
 absl::Status ResolveServerOptions(int cores, ServerOptions* options);
 
 class TransmomoServer {

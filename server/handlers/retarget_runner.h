@@ -32,6 +32,9 @@ struct RetargetPlan {
   double yaw = 0;  // the projection's yaw in radians (a turn), else 0
   // kLifted3d needs a target with its lift geometry; kLiftedLimbs view kSource and yaw 0.
   RetargetMethod method = RetargetMethod::kDecoder;
+  // The source came as a file holding coordinates normalized to its canvas
+  // (RetargetResponse.source_normalized).
+  bool source_normalized = false;
 };
 
 struct RetargetResult {

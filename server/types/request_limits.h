@@ -8,6 +8,7 @@ namespace transmomo::server {
 
 struct RequestLimits {
   int64_t max_frames = 20000;  // frames per sequence (--max_frames)
+  int64_t max_file_bytes = 32 << 20;  // KeypointFile.content (--max_file_bytes)
   int min_render_size = 16;    // RenderView width / height, pixels
   int max_render_size = 4096;
   int64_t max_render_pixels = 4096 * 2048;  // RenderView width x height (8 megapixels)

@@ -23,6 +23,7 @@ add_executable(service_tests
   client_commands_test.cc
   retargeter_client_test.cc
   conversion_test.cc
+  file_input_test.cc
   flag_scope_test.cc
   lifted_limbs_test.cc
   metrics_test.cc

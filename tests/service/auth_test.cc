@@ -694,7 +694,7 @@ TEST_F(AuthTest, CliSendsTheKeyFromTheFlagOrTheEnvironment) {
   const std::string clip = *dir_ + "/cli-walker.json";
   ASSERT_TRUE(client::WriteTextFile(
                   clip, formats::TransmomoJson(
-                            client::KeypointClipFromProto(MakeSequence(Figure::kWalker, 30)))
+                            KeypointClipFromProto(MakeSequence(Figure::kWalker, 30)))
                             .dump())
                   .ok());
   unsetenv("TRANSMOMO_API_KEY");

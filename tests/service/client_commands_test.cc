@@ -78,7 +78,7 @@ class ClientCommandsTest : public SharedServerTest {
   std::string WriteClip(const std::string& name, const v1::KeypointSequence& seq) {
     const std::string path = (dir_ / name).string();
     EXPECT_TRUE(client::WriteTextFile(
-                    path, formats::TransmomoJson(client::KeypointClipFromProto(seq)).dump())
+                    path, formats::TransmomoJson(KeypointClipFromProto(seq)).dump())
                     .ok());
     return path;
   }
@@ -139,7 +139,7 @@ TEST_F(ClientCommandsTest, VersusRuleHasFourOpenPosePanelsOnAOneFrameStill) {
 // normalized to the target's canvas, one frame per source frame, the canvas the target's.
 TEST_F(ClientCommandsTest, RetargetWritesPoseKeypointNormalizedLikeItsInput) {
   formats::KeypointClip dance =
-      client::KeypointClipFromProto(MakeBody25Sequence(Figure::kDancer, 30));
+      KeypointClipFromProto(MakeBody25Sequence(Figure::kDancer, 30));
   dance.normalized_input = true;
   const std::string dance_path = (dir_ / "dance.pose.json").string();
   ASSERT_TRUE(client::WritePoseKeypoint(dance, dance_path).ok());

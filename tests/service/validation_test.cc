@@ -256,7 +256,7 @@ TEST_F(ValidationTest, EveryRuleNamesTheFieldAndTheFix) {
       {"Retarget without source", [&] { return Retarget([](auto* r) { r->clear_source(); }); },
        kInvalid, "source", "required"},
       {"Retarget without target", [&] { return Retarget([](auto* r) { r->clear_target(); }); },
-       kInvalid, "target", "set actor_id or target_sequence"},
+       kInvalid, "target", "set actor_id, target_sequence or target_file"},
       {"Encode without sequence", [&] { return Encode([](auto* r) { r->clear_sequence(); }); },
        kInvalid, "sequence", "required"},
       {"CreateActor without sequence",
@@ -523,7 +523,7 @@ TEST_F(ValidationTest, EveryRuleNamesTheFieldAndTheFix) {
        "blend_with.view", "expected 8 floats, got 1"},
       // ---- RenderView ----
       {"render input unset", [&] { return RenderView([](auto* r) { r->clear_input(); }); },
-       kInvalid, "input", "set sequence or retarget"},
+       kInvalid, "input", "set sequence, sequence_file or retarget"},
       {"render format unknown",
        [&] { return RenderView([](auto* r) { r->set_format(static_cast<v1::LabelFormat>(9)); }); },
        kInvalid, "format",

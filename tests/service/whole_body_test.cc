@@ -255,7 +255,7 @@ TEST_F(WholeBodyTest, RealOpenPoseHandsTravelWithTheBody) {
   ASSERT_TRUE(clip.ok()) << clip.status();
   ASSERT_FALSE(clip->hand_left.empty());
   v1::RetargetRequest req;
-  client::ClipToProto(*clip, req.mutable_source());
+  ClipToProto(*clip, req.mutable_source());
   *req.mutable_target_sequence() = MakeSequence(Figure::kWalker, 1);
   auto stub = server_->stub();
   v1::RetargetResponse resp;
