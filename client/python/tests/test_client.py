@@ -21,9 +21,9 @@ import grpc  # noqa: E402
 
 import transmomo_client as tc  # noqa: E402
 
-from fixtures import (CLI_BIN, CLI_MISSING, DANCE_CANVAS, L_HIP, L_WRIST, R_HIP,  # noqa: E402
-                      R_WRIST, ROOT, STILL_CANVAS, TREADMILL, RunningServer, dance_frames,
-                      free_port, hand, load_example, still_frame)
+from fixtures import (DANCE_CANVAS, L_HIP, L_WRIST, R_HIP, R_WRIST, ROOT,  # noqa: E402
+                      STILL_CANVAS, TREADMILL, RunningServer, dance_frames, free_port, hand,
+                      load_example, still_frame)
 
 _server = {}  # address
 
@@ -112,8 +112,8 @@ class Installed(unittest.TestCase):
             client.create_actor("raw-rpcs", still_frame(), overwrite=True)
             self.assertEqual(client.get_actor("raw-rpcs").profile.actor_id, "raw-rpcs")
             self.assertIn("raw-rpcs", [a.actor_id for a in client.list_actors(page_size=1)])
-            seq = client.load(still_frame(), "still").to_proto(pb2)
-            codes = client.encode(pb2.EncodeRequest(sequence=seq)).codes
+            codes = client.encode(pb2.EncodeRequest(
+                sequence_file=client.file(still_frame(), "still"))).codes
             decoded = client.decode(pb2.DecodeRequest(codes=codes))
             self.assertEqual(decoded.joints2d.frames, 1)
             client.delete_actor("raw-rpcs")
@@ -233,9 +233,9 @@ class PoseKeypointOnStill(unittest.TestCase):
         with tc.Client(_server["address"]) as client:
             out = client.retarget_onto_still(self.dance[:8], walker, method="decoder")
             # The cleaning as named: the server says what ran.
-            req, _ = client.retarget_request(self.dance[:8], walker, smoothing="off")
+            req = client.retarget_request(self.dance[:8], walker, smoothing="off")
             self.assertEqual(client.retarget(req).source_cleaning.smoothing, 2)  # SMOOTHING_OFF
-            req, _ = client.retarget_request(self.dance[:8], walker)
+            req = client.retarget_request(self.dance[:8], walker)
             self.assertEqual(client.retarget(req).source_cleaning.smoothing, 1)  # ROBUST
         self.assertEqual(len(out), 8)
         self.assertEqual((out[0]["canvas_width"], out[0]["canvas_height"]),
@@ -269,41 +269,47 @@ class PngOnStill(unittest.TestCase):
 
 
 class Errors(unittest.TestCase):
-    def assertValueError(self, *words, **call):
+    def assertRefused(self, error, *words, **call):
         dance = call.pop("dance", dance_frames(frames=8))
         still = call.pop("still", still_frame())
-        with self.assertRaises(ValueError) as e:
+        with self.assertRaises(error) as e:
             tc.retarget_onto_still(dance, still, server=_server["address"], **call)
         for w in words:
             self.assertIn(w, str(e.exception))
+        if error is tc.TransmomoError:
+            self.assertEqual(e.exception.code, grpc.StatusCode.INVALID_ARGUMENT)
         return str(e.exception)
 
     def test_bad_inputs_name_what_is_wrong(self):
+        # What is wrong inside a file: the server's readers say it, naming the field and file.
         bad = dance_frames(frames=8)
         bad[3]["people"][0]["pose_keypoints_2d"] = bad[3]["people"][0]["pose_keypoints_2d"][:51]
-        self.assertValueError("dance", "frame 3", "pose_keypoints_2d", "51", dance=bad)
-        still = still_frame()
-        del still["canvas_width"]
-        self.assertValueError("still", "canvas_width", still=still)
+        self.assertRefused(tc.TransmomoError, "source_file: dance: frame 3",
+                           "pose_keypoints_2d has 51 numbers", dance=bad)
         hand_bad = still_frame()
         hand_bad["people"][0]["hand_left_keypoints_2d"] = [1, 2, 3]
-        self.assertValueError("still", "hand_left_keypoints_2d", "3 numbers", still=hand_bad)
-        self.assertValueError("dance", "empty list", dance=[])
-        self.assertValueError("dance", "no person", dance=[{"people": [], "canvas_width": 64,
-                                                            "canvas_height": 64}])
-        self.assertValueError("dance", "no such file", dance="/nonexistent/dance.json")
-        self.assertValueError("dance", "int", dance=42)
-        self.assertValueError("still", "neither", still={"foo": 1})
+        self.assertRefused(tc.TransmomoError, "target_file: still", "hand_left_keypoints_2d",
+                           "3 numbers", still=hand_bad)
+        self.assertRefused(tc.TransmomoError, "source_file",
+                           dance=[{"people": [], "canvas_width": 64, "canvas_height": 64}])
+        self.assertRefused(tc.TransmomoError, "target_file: still", "unrecognized keypoint file",
+                           still={"foo": 1})
         ours = load_example("walker.json")
         ours["layout"] = "body99"
-        self.assertValueError("still", "unknown layout", "body99", still=ours)
+        self.assertRefused(tc.TransmomoError, "target_file: still", "\"layout\" must be",
+                           still=ours)
         ours = load_example("walker.json")
         ours["frames"][2] = ours["frames"][2][:14]
-        self.assertValueError("dance", "frame 2", "14 points", dance=ours)
-        self.assertValueError("output", "jpeg", output="jpeg")
-        self.assertValueError("method", "fastest", method="fastest")
-        self.assertValueError("smoothing", "strong", smoothing="strong")
-        self.assertValueError("width", width=0)
+        self.assertRefused(tc.TransmomoError, "source_file: dance: frame 2", "15 joints",
+                           dance=ours)
+        # No keypoint input at all, or a bad option: before any call.
+        self.assertRefused(ValueError, "dance", "empty list", dance=[])
+        self.assertRefused(ValueError, "dance", "No such file", dance="/nonexistent/dance.json")
+        self.assertRefused(ValueError, "dance", "int", dance=42)
+        self.assertRefused(ValueError, "output", "jpeg", output="jpeg")
+        self.assertRefused(ValueError, "method", "fastest", method="fastest")
+        self.assertRefused(ValueError, "smoothing", "strong", smoothing="strong")
+        self.assertRefused(ValueError, "width", width=0)
 
     def test_server_errors_carry_the_grpc_code(self):
         dance = dance_frames(frames=8)
@@ -339,41 +345,62 @@ class Errors(unittest.TestCase):
 
 
 class ReadingInputs(unittest.TestCase):
-    """The readers alone (no server)."""
+    """Inputs go to the server as files: it reads and tracks them; the client parses nothing."""
 
-    def test_openpose_node_quirks_and_tracking(self):
+    def test_openpose_node_quirks_and_tracking_by_the_server(self):
         W, H = 512, 512
         body = [v for j in range(18) for v in (0.3 + 0.01 * j, 0.2 + 0.03 * j, 1.0)]
+        body[3 * 8:3 * 8 + 2] = [0.32, 0.5]  # the hips below the shoulders: a placeable body
+        body[3 * 11:3 * 11 + 2] = [0.38, 0.5]
         quirk = [-1 / W, -1 / H, 1.0] * 21
         small = {"pose_keypoints_2d": [0.1, 0.1, 1.0] * 2 + [0, 0, 0] * 16}
-        frame = {"people": [small, {"pose_keypoints_2d": body, "hand_left_keypoints_2d": quirk,
-                                    "face_keypoints_2d": [0.5, 0.5, 1.0] * 70}],
-                 "canvas_width": W, "canvas_height": H}
-        clip = tc.load_clip([frame, frame])
-        self.assertTrue(clip.normalized_input)
-        self.assertEqual(clip.layout, "coco18")
-        self.assertEqual(clip.frames[0][0], [0.3 * W, 0.2 * H, 1.0])  # the bigger person
-        self.assertEqual(clip.hand_left[0], [[0.0, 0.0, 0.0]] * 21)  # (-1/W, -1/H, 1): missing
-        self.assertEqual(len(clip.face[1]), 70)
-        self.assertIsNone(clip.hand_right)
+        frames = []
+        for t in range(8):
+            moved = list(body)
+            moved[0::3] = [x + 0.002 * t for x in moved[0::3]]
+            frames.append({"people": [small, {"pose_keypoints_2d": moved,
+                                              "hand_left_keypoints_2d": quirk,
+                                              "face_keypoints_2d": [0.5, 0.5, 1.0] * 70}],
+                           "canvas_width": W, "canvas_height": H})
+        out = tc.retarget_onto_still(frames, frames[0], server=_server["address"],
+                                     method="lifted3d", view="source", smoothing="off")
+        self.assertEqual(len(out), 8)
+        pose = triples(out[0]["people"][0]["pose_keypoints_2d"])
+        self.assertTrue(all(v <= 1.0 for p in pose for v in p[:2]), "normalized like the input")
+        # The bigger person was followed (onto itself, in its own view): its nose, not the small
+        # figure's at (0.1, 0.1).
+        self.assertAlmostEqual(pose[0][0], 0.3, delta=0.02)
+        self.assertAlmostEqual(pose[0][1], 0.2, delta=0.02)
+        # The OpenPose node's (-1/W, -1/H, 1) hand points are missing, not a hand at the corner.
+        self.assertIsNone(out[0]["people"][0]["hand_left_keypoints_2d"])
 
     def test_path_inputs(self):
         with tempfile.TemporaryDirectory() as tmp:
             pk = os.path.join(tmp, "dance.json")
             with open(pk, "w") as fh:
                 json.dump(dance_frames(frames=4), fh)
-            clip = tc.load_clip(pk)
-            self.assertEqual((len(clip), clip.width, clip.height), (4, *DANCE_CANVAS))
-            self.assertEqual(len(clip.hand_right[0]), 21)
-            self.assertEqual(len(clip.face[0]), 68)  # as given (DWPose nodes give 70)
-            clip = tc.load_clip(os.path.join(ROOT, "examples", "dancer.json"))
-            self.assertEqual((clip.layout, len(clip)), ("body25", 120))
+            out = tc.retarget_onto_still(pk, still_frame(), server=_server["address"])
+            self.assertEqual(len(out), 4)
+            out = tc.retarget_onto_still(os.path.join(ROOT, "examples", "dancer.json"),
+                                         still_frame(), server=_server["address"])
+            self.assertEqual(len(out), 120)
             broken = os.path.join(tmp, "broken.json")
             with open(broken, "w") as fh:
                 fh.write("[{")
+            with self.assertRaises(tc.TransmomoError) as e:
+                tc.retarget_onto_still(broken, still_frame(), server=_server["address"])
+            self.assertIn(f"source_file: {broken}: not valid JSON", e.exception.details)
+
+    def test_packed_as_files(self):
+        pb2, _ = tc.load_stubs()
+        f = tc.keypoint_file(dance_frames(frames=2), pb2, origin="dance", fps=24, person=1)
+        self.assertEqual((f.name, f.fps, f.person), ("dance", 24.0, 1))
+        self.assertEqual(len(json.loads(f.content)), 2)
+        self.assertEqual(tc.keypoint_file(b"\x93NUMPY...", pb2).content, b"\x93NUMPY...")
+        with tempfile.TemporaryDirectory() as tmp:
             with self.assertRaises(ValueError) as e:
-                tc.load_clip(broken, origin="dance")
-            self.assertIn("broken.json", str(e.exception))
+                tc.keypoint_file(tmp, pb2, origin="dance")
+            self.assertIn("holds no *.json files", str(e.exception))
 
     def test_output_conversion(self):
         pb2, _ = tc.load_stubs()
@@ -390,12 +417,8 @@ class ReadingInputs(unittest.TestCase):
         self.assertEqual(frame["people"], [])
 
 
-class ThroughTheCli(unittest.TestCase):
-    """Inputs in other formats, converted with the transmomo CLI."""
-
-    def setUp(self):
-        if CLI_BIN is None:
-            self.skipTest(CLI_MISSING)
+class FoldersAndDetectorFiles(unittest.TestCase):
+    """OpenPose folders (sent as tar archives) and single frame files, read by the server."""
 
     def test_openpose_folder_dance(self):
         # examples/dancer.json (BODY_25) written as an OpenPose output folder, one file a frame.
@@ -407,26 +430,19 @@ class ThroughTheCli(unittest.TestCase):
                 with open(os.path.join(folder, f"dance_{t:012d}_keypoints.json"), "w") as fh:
                     json.dump({"version": 1.3, "people": [
                         {"pose_keypoints_2d": [v for p in body for v in p]}]}, fh)
-            with self.assertRaises(ValueError) as e:  # no CLI to read it with
-                tc.retarget_onto_still(folder, still_frame(), server=_server["address"],
-                                       cli=os.path.join(tmp, "no-such-cli"))
-            self.assertIn("dance", str(e.exception))
-            out = tc.retarget_onto_still(folder, still_frame(), server=_server["address"],
-                                         cli=CLI_BIN)
+            out = tc.retarget_onto_still(folder, still_frame(), server=_server["address"])
             self.assertEqual(len(out), 24)
             self.assertEqual((out[0]["canvas_width"], out[0]["canvas_height"]), STILL_CANVAS)
             x, y, c = out[0]["people"][0]["pose_keypoints_2d"][:3]
             self.assertEqual(c, 1.0)
             self.assertGreater(max(x, y), 1.0)  # pixels in, pixels out
-            # A file the CLI refuses: ValueError carrying its message.
+            # A frame file the server's reader refuses: its message, naming the file.
             bad = os.path.join(tmp, "bad.json")
             with open(bad, "w") as fh:
                 json.dump({"people": [{"pose_keypoints_2d": [1, 2, 3]}]}, fh)
-            with self.assertRaises(ValueError) as e:
-                tc.retarget_onto_still(bad, still_frame(), server=_server["address"],
-                                       cli=CLI_BIN)
-            self.assertIn("bad.json", str(e.exception))
-            self.assertIn("convert failed", str(e.exception))
+            with self.assertRaises(tc.TransmomoError) as e:
+                tc.retarget_onto_still(bad, still_frame(), server=_server["address"])
+            self.assertIn("bad.json", e.exception.details)
 
     def test_treadmill_openpose_frame_as_still(self):
         if not os.path.isdir(TREADMILL):
@@ -434,36 +450,31 @@ class ThroughTheCli(unittest.TestCase):
         clips = sorted(os.listdir(TREADMILL))
         still_path = os.path.join(TREADMILL, clips[0], sorted(os.listdir(
             os.path.join(TREADMILL, clips[0])))[0])
-        still = tc.load_clip(still_path, cli=CLI_BIN)
-        self.assertEqual(len(still), 1)
-        dance = os.path.join(ROOT, "examples", "dancer.json")  # our format, read natively
-        with tc.Client(_server["address"], cli=CLI_BIN) as client:
+        dance = os.path.join(ROOT, "examples", "dancer.json")
+        with tc.Client(_server["address"]) as client:
             out = client.retarget_onto_still(dance, still_path)
             pngs = client.retarget_onto_still(dance, still_path, output="png")
         self.assertEqual(len(out), 120)
-        self.assertEqual((out[0]["canvas_width"], out[0]["canvas_height"]),
-                         (still.width, still.height))
+        canvas = (out[0]["canvas_width"], out[0]["canvas_height"])  # the still's, guessed
+        self.assertIn(canvas, [(640, 480), (1280, 720), (1920, 1080)])
         body = triples(out[0]["people"][0]["pose_keypoints_2d"])
         self.assertTrue(all(c == 1.0 for _, _, c in body[:14]))
         self.assertEqual(len(pngs), 120)
-        self.assertEqual(struct.unpack(">II", pngs[0][16:24]), (still.width, still.height))
+        self.assertEqual(struct.unpack(">II", pngs[0][16:24]), canvas)
 
     def test_treadmill_openpose_folder_dance(self):
         if not os.path.isdir(TREADMILL):
             self.skipTest(f"no real data at {TREADMILL} (set TRANSMOMO_DATA)")
         clips = sorted(os.listdir(TREADMILL))
         folder = os.path.join(TREADMILL, clips[0])  # BODY_25 + hands, one file a frame
-        dance = tc.load_clip(folder, cli=CLI_BIN)
+        files = [n for n in os.listdir(folder) if n.endswith(".json")]
         frames = tc.retarget_onto_still(folder, still_frame(), server=_server["address"],
-                                        cli=CLI_BIN)
-        self.assertEqual(len(frames), len(dance))
+                                        fps=23.976)
+        self.assertEqual(len(frames), len(files))
         self.assertEqual((frames[0]["canvas_width"], frames[0]["canvas_height"]), STILL_CANVAS)
         with_hands = sum(1 for f in frames if f["people"] and
                          f["people"][0]["hand_left_keypoints_2d"] is not None)
-        if dance.hand_left is None:  # a CLI that does not read hands yet
-            self.assertEqual(with_hands, 0)
-        else:
-            self.assertGreater(with_hands, len(frames) // 2)
+        self.assertGreater(with_hands, len(frames) // 2)
 
 
 if __name__ == "__main__":

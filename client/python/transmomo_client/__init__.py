@@ -11,8 +11,8 @@ The gRPC stubs (transmomo.v1) come with the package, generated when the wheel wa
 """
 
 from .client import Client, TransmomoError, retarget_onto_still
-from .poses import Clip, load_clip, pose_keypoint_frames
+from .poses import keypoint_file, pose_keypoint_frames
 from .stubs import load_stubs
 
-__all__ = ["Client", "Clip", "TransmomoError", "load_clip", "load_stubs",
+__all__ = ["Client", "TransmomoError", "keypoint_file", "load_stubs",
            "pose_keypoint_frames", "retarget_onto_still"]

@@ -40,6 +40,11 @@ def _read_pem(path, what):
         raise ValueError(f"{what} {path}: cannot read: {e.strerror}") from None
 
 
+def _frames_hint(value):
+    """The frames of a POSE_KEYPOINT list (for a render's deadline); 0 for other inputs."""
+    return len(value) if isinstance(value, (list, tuple)) else 0
+
+
 def _enum(value, table, what):
     if isinstance(value, int) and not isinstance(value, bool):
         return value
@@ -58,9 +63,8 @@ class Client:
     --insecure-no-auth). TLS: tls_ca, a PEM file of the CAs that sign the server's certificate
     (connects with TLS; else plaintext), tls_cert and tls_key, the client's PEM certificate chain
     and key for a server that asks for one (mTLS), tls_server_name, the name the server's
-    certificate carries when it is not the host of ``server``. cli: the transmomo CLI used to
-    read detector files other than POSE_KEYPOINT and our JSON (default $TRANSMOMO_CLI, else
-    PATH). timeout: deadline of every call, seconds (a render gets 0.1 s more per frame).
+    certificate carries when it is not the host of ``server``. timeout: deadline of every call,
+    seconds (a render of a POSE_KEYPOINT list gets 0.1 s more per frame).
 
     Every call raises TransmomoError (``.code`` a grpc.StatusCode, ``.details`` the server's
     message) when the server refuses it or cannot be reached.
@@ -69,10 +73,9 @@ class Client:
     def __init__(self, server: str = "localhost:50051", *, api_key: Optional[str] = None,
                  tls_ca: Optional[str] = None, tls_cert: Optional[str] = None,
                  tls_key: Optional[str] = None, tls_server_name: Optional[str] = None,
-                 cli: Optional[str] = None, timeout: float = 120.0):
+                 timeout: float = 120.0):
         self.pb2, pb2_grpc = load_stubs()
         self.server = server
-        self.cli = cli
         self.timeout = timeout
         key = api_key if api_key is not None else os.environ.get("TRANSMOMO_API_KEY")
         key = key.strip() if key else key
@@ -158,32 +161,30 @@ class Client:
         return self._call("DeleteActor", self.pb2.DeleteActorRequest(actor_id=actor_id),
                           timeout)
 
-    def load(self, value: Any, origin: str = "clip", fps: float = 30.0,
-             person: int = 0) -> "poses.Clip":
-        """poses.load_clip with this client's CLI."""
-        return poses.load_clip(value, origin=origin, cli=self.cli, fps=fps, person=person)
+    def file(self, value: Any, origin: str = "clip", fps: float = 0.0, person: int = 0) -> Any:
+        """poses.keypoint_file with this client's stubs: any input as a KeypointFile."""
+        return poses.keypoint_file(value, self.pb2, origin=origin, fps=fps, person=person)
 
     def retarget_request(self, dance: Any, still: Any = None, *, actor_id: Optional[str] = None,
                          method: Optional[str] = None, view: Optional[str] = None,
                          yaw: float = 0.0, smoothing: Optional[str] = None,
-                         smoothing_sigma: float = 0.0, fps: float = 30.0,
-                         person: int = 0) -> Tuple[Any, "poses.Clip"]:
-        """The RetargetRequest of ``dance`` onto ``still`` (any input of poses.load_clip, all
-        its frames are the target) or onto the stored actor ``actor_id``; returns
-        (request, dance Clip)."""
+                         smoothing_sigma: float = 0.0, fps: float = 0.0,
+                         person: int = 0) -> Any:
+        """The RetargetRequest of ``dance`` onto ``still`` (any input of poses.keypoint_file; all
+        its frames are the target) or onto the stored actor ``actor_id``, both sent as files
+        that the server reads."""
         if (still is None) == (actor_id is None):
             raise ValueError("give exactly one target: still= or actor_id=")
-        source = self.load(dance, "dance", fps=fps, person=person)
         req = self.pb2.RetargetRequest(
-            source=source.to_proto(self.pb2), view=_enum(view, _VIEWS, "view"), yaw=yaw,
+            source_file=self.file(dance, "dance", fps=fps, person=person),
+            view=_enum(view, _VIEWS, "view"), yaw=yaw,
             smoothing=_enum(smoothing, _SMOOTHINGS, "smoothing"), smoothing_sigma=smoothing_sigma,
             method=_enum(method, _METHODS, "method"))
         if actor_id is not None:
             req.actor_id = actor_id
         else:
-            target = self.load(still, "still", fps=fps, person=person)
-            req.target_sequence.CopyFrom(target.to_proto(self.pb2))
-        return req, source
+            req.target_file.CopyFrom(self.file(still, "still", fps=fps, person=person))
+        return req
 
     def retarget(self, request: Any, timeout: Optional[float] = None) -> Any:
         """Retarget: the RetargetResponse of a RetargetRequest (TransmomoError on failure)."""
@@ -203,30 +204,29 @@ class Client:
         return frames
 
     def render_openpose(self, poses_in: Any, *, width: Optional[int] = None,
-                        height: Optional[int] = None, fps: float = 30.0,
+                        height: Optional[int] = None, fps: float = 0.0,
                         timeout: Optional[float] = None) -> List[bytes]:
         """OpenPose-style skeleton frames of poses as they are (RenderView of the sequence with
         LABEL_FORMAT_OPENPOSE, no cleaning beyond filling gaps): one PNG file (bytes) per
         frame, black canvas, body, hands and face in OpenPose's colours, as controlnet_aux
-        draws them. poses_in: any input of poses.load_clip (POSE_KEYPOINT frames, e.g. a
+        draws them. poses_in: any input of poses.keypoint_file (POSE_KEYPOINT frames, e.g. a
         retarget_onto_still result); width x height in pixels (default the poses' canvas)."""
         for name, v in (("width", width), ("height", height)):
             if v is not None and (not isinstance(v, int) or isinstance(v, bool) or v < 1):
                 raise ValueError(f"{name}: {v!r}; a positive whole number of pixels or None")
-        clip = self.load(poses_in, "poses", fps=fps)
         request = self.pb2.RenderViewRequest(
-            sequence=clip.to_proto(self.pb2), width=width or 0, height=height or 0,
-            format=_OPENPOSE, smoothing=_SMOOTHINGS["off"])
+            sequence_file=self.file(poses_in, "poses", fps=fps), width=width or 0,
+            height=height or 0, format=_OPENPOSE, smoothing=_SMOOTHINGS["off"])
         t = timeout or self.timeout
-        return [r.png for r in self.render(request, timeout=t + 0.1 * len(clip))]
+        return [r.png for r in self.render(request, timeout=t + 0.1 * _frames_hint(poses_in))]
 
     def create_actor(self, actor_id: str, still: Any, *, overwrite: bool = False,
                      smoothing: Optional[str] = None, smoothing_sigma: float = 0.0,
-                     fps: float = 30.0) -> Any:
-        """CreateActor from any input of poses.load_clip; returns the CreateActorResponse."""
-        seq = self.load(still, "still", fps=fps).to_proto(self.pb2)
+                     fps: float = 0.0) -> Any:
+        """CreateActor from any input of poses.keypoint_file; returns the CreateActorResponse."""
         return self._call("CreateActor", self.pb2.CreateActorRequest(
-            actor_id=actor_id, sequence=seq, overwrite=overwrite,
+            actor_id=actor_id, sequence_file=self.file(still, "still", fps=fps),
+            overwrite=overwrite,
             smoothing=_enum(smoothing, _SMOOTHINGS, "smoothing"),
             smoothing_sigma=smoothing_sigma))
 
@@ -235,30 +235,29 @@ class Client:
                             height: Optional[int] = None, method: Optional[str] = None,
                             view: Optional[str] = None, yaw: float = 0.0,
                             smoothing: Optional[str] = None, smoothing_sigma: float = 0.0,
-                            fps: float = 30.0, person: int = 0,
+                            fps: float = 0.0, person: int = 0,
                             actor_id: Optional[str] = None, normalized: Optional[bool] = None,
                             timeout: Optional[float] = None) -> Union[List[dict], List[bytes]]:
         """The dance's motion on the still's body, in the still's frame; see
-        transmomo_client.retarget_onto_still (this client's server, key and CLI)."""
+        transmomo_client.retarget_onto_still (this client's server and key)."""
         if output not in _OUTPUTS:
             raise ValueError(f"output: {output!r}; use \"pose_keypoint\" or \"png\"")
         for name, v in (("width", width), ("height", height)):
             if v is not None and (not isinstance(v, int) or isinstance(v, bool) or v < 1):
                 raise ValueError(f"{name}: {v!r}; a positive whole number of pixels or None")
-        req, source = self.retarget_request(dance, still, actor_id=actor_id, method=method,
-                                            view=view, yaw=yaw, smoothing=smoothing,
-                                            smoothing_sigma=smoothing_sigma, fps=fps,
-                                            person=person)
+        req = self.retarget_request(dance, still, actor_id=actor_id, method=method, view=view,
+                                    yaw=yaw, smoothing=smoothing,
+                                    smoothing_sigma=smoothing_sigma, fps=fps, person=person)
         if output == "png":
             render = self.pb2.RenderViewRequest(retarget=req, width=width or 0,
                                                 height=height or 0, format=_OPENPOSE)
             t = timeout or self.timeout
-            replies = self.render(render, timeout=t + 0.1 * len(source))
+            replies = self.render(render, timeout=t + 0.1 * _frames_hint(dance))
             return [r.png for r in replies]
         reply = self.retarget(req, timeout)
         seq = reply.whole_body if reply.whole_body.frames > 0 else reply.joints2d
         if normalized is None:
-            normalized = source.normalized_input
+            normalized = reply.source_normalized
         return poses.pose_keypoint_frames(seq, normalized=normalized, width=width,
                                           height=height)
 
@@ -268,18 +267,18 @@ def retarget_onto_still(dance: Any, still: Any = None, *, server: str = "localho
                         width: Optional[int] = None, height: Optional[int] = None,
                         method: Optional[str] = None, view: Optional[str] = None,
                         yaw: float = 0.0, smoothing: Optional[str] = None,
-                        smoothing_sigma: float = 0.0, fps: float = 30.0, person: int = 0,
+                        smoothing_sigma: float = 0.0, fps: float = 0.0, person: int = 0,
                         actor_id: Optional[str] = None, normalized: Optional[bool] = None,
-                        cli: Optional[str] = None, tls_ca: Optional[str] = None,
+                        tls_ca: Optional[str] = None,
                         timeout: float = 120.0) -> Union[List[dict], List[bytes]]:
     """Retargets a dance onto the body in a still: the dance's motion, the still's body
     proportions, placed in the still's frame (its size, scale and first-frame hip position).
 
-    dance: POSE_KEYPOINT frames (a list of ComfyUI / controlnet_aux frame dicts, or a
-        POSE_KEYPOINT .json path), our "transmomo.keypoints/1" clip (dict or path), or a path of
-        any other file or folder the ``transmomo`` CLI reads (OpenPose JSON, COCO results,
-        COCO-WholeBody, MediaPipe, .npy), converted with ``transmomo convert``. Hands and face
-        travel with the body when the dance has them.
+    dance: POSE_KEYPOINT frames (a list of ComfyUI / controlnet_aux frame dicts), our
+        "transmomo.keypoints/1" clip (a dict), a file's bytes, or a path of any keypoint file or
+        folder (POSE_KEYPOINT, our JSON, OpenPose JSON frames and folders, COCO results,
+        COCO-WholeBody, MediaPipe, .npy): sent as a file that the server reads and tracks
+        (poses.keypoint_file). Hands and face travel with the body when the dance has them.
     still: the target, the same kinds of input: one frame (a single POSE_KEYPOINT frame dict,
         a one-frame list, one OpenPose frame file, ...). Several frames are allowed and are all
         used as the target (the body is measured over them; the first frame places it).
@@ -298,16 +297,18 @@ def retarget_onto_still(dance: Any, still: Any = None, *, server: str = "localho
         undone, outliers dropped, gaps filled, each joint smoothed as much as its shake calls
         for; or a Gaussian when ``smoothing_sigma`` > 0), "robust", "off" (the points as
         detected) or "gaussian" (the repairs, then a Gaussian of ``smoothing_sigma`` frames).
-    fps: the frame rate given to POSE_KEYPOINT input (which has none). person: which person to
-        follow in inputs with several (0 = the main one).
-    server, api_key (default $TRANSMOMO_API_KEY), tls_ca, cli, timeout (seconds): see Client.
+    fps: the frame rate of inputs that have none (POSE_KEYPOINT, OpenPose; 0 = 30). person:
+        which person to follow in inputs with several (0 = the main one).
+    server, api_key (default $TRANSMOMO_API_KEY), tls_ca, timeout (seconds): see Client.
 
-    Raises ValueError naming the input and what is wrong with it (before any call), and
-    TransmomoError (``.code`` a grpc.StatusCode, ``.details`` the server's message) when the
-    server refuses the call, e.g. INVALID_ARGUMENT "source: joint RWrist is missing in every
-    frame", NOT_FOUND for an unknown actor, UNAVAILABLE when no server answers.
+    Raises ValueError for an option or an input that is no keypoint input at all (a path that
+    is not there, a number; before any call), and TransmomoError (``.code`` a grpc.StatusCode,
+    ``.details`` the server's message) when the server refuses the call, e.g. INVALID_ARGUMENT
+    "source_file: dance: frame 3: people[0].pose_keypoints_2d ..." or "source: joint RWrist is
+    missing in every frame", NOT_FOUND for an unknown actor, UNAVAILABLE when no server
+    answers.
     """
-    with Client(server, api_key=api_key, tls_ca=tls_ca, cli=cli, timeout=timeout) as client:
+    with Client(server, api_key=api_key, tls_ca=tls_ca, timeout=timeout) as client:
         return client.retarget_onto_still(
             dance, still, output=output, width=width, height=height, method=method, view=view,
             yaw=yaw, smoothing=smoothing, smoothing_sigma=smoothing_sigma, fps=fps,
