@@ -15,6 +15,7 @@
 #   npy_*             NumPy .npy joint arrays in and out
 #   transmomo_json    our JSON clip format "transmomo.keypoints/1" in and out
 #   tar_archive       the files of a tar archive in memory (OpenPose frame files as one archive)
+#   zip_archive       the files of a zip archive in memory (stored or deflated; zlib)
 #   keypoint_file     any of these from a path or from bytes, told apart by content
 add_library(transmomo_formats STATIC
   coco_results.cc
@@ -34,9 +35,11 @@ add_library(transmomo_formats STATIC
   person_tracking.cc
   tar_archive.cc
   transmomo_json.cc
+  zip_archive.cc
   pose_keypoint.cc
 )
 target_include_directories(transmomo_formats PUBLIC ${PROJECT_SOURCE_DIR})
+find_package(ZLIB REQUIRED)
 target_link_libraries(transmomo_formats PUBLIC nlohmann_json::nlohmann_json absl::status
-  absl::statusor absl::strings absl::str_format)
+  absl::statusor absl::strings absl::str_format ZLIB::ZLIB)
 target_compile_options(transmomo_formats PRIVATE ${TRANSMOMO_WARNINGS})

@@ -19,12 +19,13 @@
 #include "formats/pose_keypoint.h"
 #include "formats/tar_archive.h"
 #include "formats/transmomo_json.h"
+#include "formats/zip_archive.h"
 
 namespace transmomo::formats {
 
 const char kAcceptedKeypointFormats[] =
     "accepted: our JSON {\"format\": \"transmomo.keypoints/1\", ...}; an OpenPose output folder "
-    "(or a tar archive of its frame files) or one OpenPose frame file {\"people\": [...]}; "
+    "(or a tar or zip archive of its frame files) or one OpenPose frame file {\"people\": [...]}; "
     "POSE_KEYPOINT JSON [{\"people\": [...], \"canvas_width\", \"canvas_height\"}, ...]; COCO "
     "keypoint results [{\"image_id\", \"keypoints\", \"score\"}, ...] with 17 points (COCO) or "
     "133 (COCO-WholeBody); MediaPipe Pose landmarks {\"frames\": [...]} or [frame, ...]; a "
@@ -54,23 +55,22 @@ std::string_view Folder(std::string_view path) {
   return slash == std::string_view::npos ? std::string_view() : path.substr(0, slash);
 }
 
-// The OpenPose frame files of a tar archive, as a folder's would be read.
-absl::StatusOr<KeypointClip> ParseOpenPoseTar(std::string_view bytes, const std::string& origin,
-                                              const ReadOptions& options) {
-  absl::StatusOr<std::vector<ArchiveFile>> files = ReadTarArchive(bytes, origin);
-  if (!files.ok()) return files.status();
+// The OpenPose frame files of an archive (`kind`: "tar" or "zip"), as a folder's would be read.
+absl::StatusOr<KeypointClip> ClipFromArchive(const std::vector<ArchiveFile>& files,
+                                             const std::string& origin, const char* kind,
+                                             const ReadOptions& options) {
   std::vector<const ArchiveFile*> frames;
   for (const char* suffix : {"_keypoints.json", ".json"}) {
-    for (const ArchiveFile& f : *files) {
+    for (const ArchiveFile& f : files) {
       const std::string_view base = Basename(f.name);
       if (EndsWith(base, suffix) && !StartsWith(base, "._")) frames.push_back(&f);
     }
     if (!frames.empty()) break;
   }
   if (frames.empty()) {
-    return Bad(origin,
-               "the tar archive holds no *.json files (OpenPose frame files were "
-               "expected)");
+    return Bad(origin, absl::StrCat("the ", kind,
+                                    " archive holds no *.json files (OpenPose frame "
+                                    "files were expected)"));
   }
   std::vector<std::string> folders;
   for (const ArchiveFile* f : frames) {
@@ -83,9 +83,9 @@ absl::StatusOr<KeypointClip> ParseOpenPoseTar(std::string_view bytes, const std:
     for (std::string& f : folders) {
       if (f.empty()) f = "(top)";
     }
-    return Bad(origin,
-               absl::StrCat("the tar archive holds frame files in ", folders.size(), " folders (",
-                            absl::StrJoin(folders, ", "), "); send the frame files of one clip"));
+    return Bad(origin, absl::StrCat("the ", kind, " archive holds frame files in ", folders.size(),
+                                    " folders (", absl::StrJoin(folders, ", "),
+                                    "); send the frame files of one clip"));
   }
   std::sort(frames.begin(), frames.end(), [](const ArchiveFile* a, const ArchiveFile* b) {
     return NaturalLess(Basename(a->name), Basename(b->name));
@@ -130,8 +130,7 @@ absl::StatusOr<KeypointClip> ParseKeypointJson(const nlohmann::json& j, const st
   return Bad(origin, absl::StrCat("unrecognized keypoint file; ", kAcceptedKeypointFormats));
 }
 
-absl::StatusOr<KeypointClip> ReadKeypointFile(const std::string& path,
-                                              const ReadOptions& options) {
+absl::StatusOr<KeypointClip> ReadKeypointFile(const std::string& path, const ReadOptions& options) {
   std::error_code ec;
   try {
     if (std::filesystem::is_directory(path, ec)) return ReadOpenPoseFolder(path, options);
@@ -147,15 +146,27 @@ absl::StatusOr<KeypointClip> ReadKeypointFile(const std::string& path,
 absl::StatusOr<KeypointClip> ParseKeypointBytes(std::string_view bytes, const std::string& origin,
                                                 const ReadOptions& options) {
   if (StartsWith(bytes, "\x93NUMPY")) return ParseNpyClip(bytes, origin, options);
-  if (LooksLikeTar(bytes)) return ParseOpenPoseTar(bytes, origin, options);
+  if (LooksLikeTar(bytes)) {
+    absl::StatusOr<std::vector<ArchiveFile>> files = ReadTarArchive(bytes, origin);
+    if (!files.ok()) return files.status();
+    return ClipFromArchive(*files, origin, "tar", options);
+  }
+  if (LooksLikeZip(bytes)) {
+    absl::StatusOr<std::vector<ZipFile>> zipped = ReadZipArchive(bytes, origin);
+    if (!zipped.ok()) return zipped.status();
+    std::vector<ArchiveFile> files;
+    for (const ZipFile& f : *zipped) files.push_back({f.name, f.data});
+    return ClipFromArchive(files, origin, "zip", options);
+  }
   nlohmann::json j;
   try {
     j = nlohmann::json::parse(bytes);
   } catch (const std::exception& e) {
-    return Bad(origin, absl::StrCat("not valid JSON (", e.what(),
-                                    "), nor a NumPy .npy file or a tar archive of OpenPose frame "
-                                    "files; ",
-                                    kAcceptedKeypointFormats));
+    return Bad(origin,
+               absl::StrCat("not valid JSON (", e.what(),
+                            "), nor a NumPy .npy file or a tar or zip archive of OpenPose frame "
+                            "files; ",
+                            kAcceptedKeypointFormats));
   }
   return ParseKeypointJson(j, origin, options);
 }

@@ -5,8 +5,8 @@
 //  * COCO-WholeBody results (coco_wholebody.h), then COCO keypoint results (coco_results.h);
 //  * one OpenPose frame file, a one-frame clip, or an OpenPose output folder: one
 //    "*_keypoints.json" (else "*.json") file per frame in natural name order
-//    (openpose_reader.h); as bytes, a tar archive of those frame files (tar_archive.h), all in
-//    one folder of the archive;
+//    (openpose_reader.h); a tar or zip archive of those frame files (tar_archive.h,
+//    zip_archive.h), all in one folder of the archive;
 //  * MediaPipe Pose landmark dumps (mediapipe_json.h);
 //  * NumPy .npy joint arrays (npy_reader.h): a path ending in ".npy", or bytes starting with
 //    the NumPy magic.
@@ -33,11 +33,11 @@ absl::StatusOr<KeypointClip> ParseKeypointJson(const nlohmann::json& j, const st
                                                const ReadOptions& options);
 
 // A folder (OpenPose output), a ".npy" file, or any other file as ParseKeypointBytes reads
-// it (JSON, or a tar archive of OpenPose frame files). NotFound for a path that is not there.
+// it (JSON, or an archive of OpenPose frame files). NotFound for a path that is not there.
 absl::StatusOr<KeypointClip> ReadKeypointFile(const std::string& path, const ReadOptions& options);
 
-// The bytes of a file: NumPy by its magic, a tar archive of OpenPose frame files by its ustar
-// header, else JSON. InvalidArgument for bytes that are none of these.
+// The bytes of a file: NumPy by its magic, a tar or zip archive of OpenPose frame files by its
+// ustar header or "PK\3\4", else JSON. InvalidArgument for bytes that are none of these.
 absl::StatusOr<KeypointClip> ParseKeypointBytes(std::string_view bytes, const std::string& origin,
                                                 const ReadOptions& options);
 

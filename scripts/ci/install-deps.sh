@@ -19,6 +19,7 @@ build_packages=(
   libgloo-dev                  # c10d ProcessGroupGloo headers (data-parallel training)
   libgtest-dev libgmock-dev libbenchmark-dev
   libpng-dev                   # BM_RenderFrameLibpng: the packaged PNG encoder beside ours
+  zlib1g-dev                   # zip archives of OpenPose frame files (formats/zip_archive.h)
 )
 check_packages=(
   redis-server                 # tests and the scale-out check run a real Redis

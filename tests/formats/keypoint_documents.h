@@ -4,6 +4,8 @@
 #ifndef TRANSMOMO_TESTS_FORMATS_KEYPOINT_DOCUMENTS_H_
 #define TRANSMOMO_TESTS_FORMATS_KEYPOINT_DOCUMENTS_H_
 
+#include <zlib.h>
+
 #include <algorithm>
 #include <cstdio>
 #include <nlohmann/json.hpp>
@@ -130,15 +132,55 @@ inline std::string TarArchive(const std::vector<std::pair<std::string, std::stri
   return out + std::string(1024, '\0');
 }
 
-// An OpenPose output folder of `frames` frame files ("clip/clip_<t>_keypoints.json") as a tar
-// archive, in archive order t = 0, 1, ...
-inline std::string OpenPoseTarDocument(int frames) {
-  std::vector<std::pair<std::string, std::string>> files;
-  for (int t = 0; t < frames; ++t) {
-    files.emplace_back("clip/clip_" + std::to_string(t) + "_keypoints.json",
-                       OpenPoseFrameDocument(50 + 3 * t));
+// A zip archive of `files` (name, bytes) as zip(1) writes one: each entry deflated when
+// `deflated`, else stored, with its CRC-32, then the central directory.
+inline std::string ZipArchive(const std::vector<std::pair<std::string, std::string>>& files,
+                              bool deflated = true) {
+  auto le = [](std::string* out, uint32_t v, int bytes) {
+    for (int i = 0; i < bytes; ++i) out->push_back(static_cast<char>((v >> (8 * i)) & 0xFF));
+  };
+  std::string out, directory;
+  for (const auto& [name, data] : files) {
+    std::string packed = data;
+    if (deflated) {
+      z_stream z{};
+      deflateInit2(&z, Z_BEST_COMPRESSION, Z_DEFLATED, -MAX_WBITS, 8, Z_DEFAULT_STRATEGY);
+      packed.assign(deflateBound(&z, data.size()), '\0');
+      z.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(data.data()));
+      z.avail_in = static_cast<uInt>(data.size());
+      z.next_out = reinterpret_cast<Bytef*>(packed.data());
+      z.avail_out = static_cast<uInt>(packed.size());
+      deflate(&z, Z_FINISH);
+      packed.resize(z.total_out);
+      deflateEnd(&z);
+    }
+    const uint32_t crc = static_cast<uint32_t>(
+        crc32(0L, reinterpret_cast<const Bytef*>(data.data()), static_cast<uInt>(data.size())));
+    const uint32_t offset = static_cast<uint32_t>(out.size());
+    const uint32_t method = deflated ? 8 : 0;
+    out += std::string("PK\3\4", 4);
+    le(&out, 20, 2), le(&out, 0, 2), le(&out, method, 2), le(&out, 0, 4), le(&out, crc, 4);
+    le(&out, static_cast<uint32_t>(packed.size()), 4),
+        le(&out, static_cast<uint32_t>(data.size()), 4);
+    le(&out, static_cast<uint32_t>(name.size()), 2), le(&out, 0, 2);
+    out += name + packed;
+    directory += std::string("PK\1\2", 4);
+    le(&directory, 20, 2), le(&directory, 20, 2), le(&directory, 0, 2), le(&directory, method, 2);
+    le(&directory, 0, 4), le(&directory, crc, 4);
+    le(&directory, static_cast<uint32_t>(packed.size()), 4);
+    le(&directory, static_cast<uint32_t>(data.size()), 4);
+    le(&directory, static_cast<uint32_t>(name.size()), 2), le(&directory, 0, 2),
+        le(&directory, 0, 2);
+    le(&directory, 0, 2), le(&directory, 0, 2), le(&directory, 0, 4), le(&directory, offset, 4);
+    directory += name;
   }
-  return TarArchive(files);
+  const uint32_t dir_offset = static_cast<uint32_t>(out.size());
+  out += directory + std::string("PK\5\6", 4);
+  le(&out, 0, 2), le(&out, 0, 2);
+  le(&out, static_cast<uint32_t>(files.size()), 2),
+      le(&out, static_cast<uint32_t>(files.size()), 2);
+  le(&out, static_cast<uint32_t>(directory.size()), 4), le(&out, dir_offset, 4), le(&out, 0, 2);
+  return out;
 }
 
 }  // namespace transmomo::formats::testing

@@ -1,8 +1,8 @@
 // formats/keypoint_file.h: every format read from its bytes gives the same clip as read from its
 // file (the CLI's path), one test per format: our JSON, POSE_KEYPOINT, COCO and COCO-WholeBody
 // results, MediaPipe, one OpenPose frame file, an OpenPose folder against a tar archive of its
-// frame files (ustar, pax and GNU long names), and NumPy; and bytes that are none of them, or
-// a damaged archive, refused with what is wrong.
+// frame files (tar: ustar, pax and GNU long names; zip: deflated and stored), and NumPy; and
+// bytes that are none of them, or a damaged archive, refused with what is wrong.
 #include "formats/keypoint_file.h"
 
 #include <gtest/gtest.h>
@@ -108,6 +108,12 @@ TEST(KeypointFileTest, AnOpenPoseFolderAndATarOfItsFramesGiveOneClip) {
   absl::StatusOr<KeypointClip> folder = ReadKeypointFile(dir, options);
   ASSERT_TRUE(folder.ok()) << folder.status();
   EXPECT_EQ(folder->frames, 12);
+  for (bool deflate : {true, false}) {
+    absl::StatusOr<KeypointClip> zip =
+        ParseKeypointBytes(ZipArchive(files, deflate), "clip.zip", options);
+    ASSERT_TRUE(zip.ok()) << zip.status() << " deflate " << deflate;
+    ExpectSameClip(*zip, *folder);
+  }
   for (const auto& [pax, gnu] : {std::pair{false, false}, {true, false}, {false, true}}) {
     absl::StatusOr<KeypointClip> tar =
         ParseKeypointBytes(TarArchive(files, pax, gnu), "clip.tar", options);
@@ -151,7 +157,8 @@ TEST(KeypointFileTest, BytesOfNoFormatAndDamagedArchivesAreRefusedWithWhatIsWron
   absl::StatusOr<KeypointClip> s = ParseKeypointBytes("GIF89a...", "upload", {});
   EXPECT_EQ(s.status().code(), absl::StatusCode::kInvalidArgument);
   EXPECT_TRUE(absl::StartsWith(s.status().message(), "upload: not valid JSON (")) << s.status();
-  EXPECT_TRUE(absl::StrContains(s.status().message(), "nor a NumPy .npy file or a tar archive"))
+  EXPECT_TRUE(
+      absl::StrContains(s.status().message(), "nor a NumPy .npy file or a tar or zip archive"))
       << s.status();
   EXPECT_TRUE(absl::StrContains(s.status().message(), "accepted: our JSON")) << s.status();
   s = ParseKeypointBytes(R"({"shape": "unknown"})", "upload", {});
@@ -169,6 +176,19 @@ TEST(KeypointFileTest, BytesOfNoFormatAndDamagedArchivesAreRefusedWithWhatIsWron
   damaged[10] ^= 0x55;  // the header's checksum no longer matches
   s = ParseKeypointBytes(damaged, "damaged.tar", {});
   EXPECT_TRUE(absl::StrContains(s.status().message(), "bad header checksum")) << s.status();
+  std::string zip = ZipArchive({{"x_0_keypoints.json", OpenPoseFrameDocument(1)}});
+  zip[30 + 18 + 5] ^= 0x55;  // the deflated data of the one entry (after its header and name)
+  s = ParseKeypointBytes(zip, "damaged.zip", {});
+  EXPECT_TRUE(absl::StartsWith(s.status().message(), "damaged.zip:x_0_keypoints.json: "))
+      << s.status();
+  s = ParseKeypointBytes(zip.substr(0, zip.size() - 30), "cut.zip", {});
+  EXPECT_TRUE(absl::StrContains(s.status().message(), "no end of the zip's central directory"))
+      << s.status();
+  s = ParseKeypointBytes(ZipArchive({{"a/x_0_keypoints.json", OpenPoseFrameDocument(1)},
+                                     {"b/x_0_keypoints.json", OpenPoseFrameDocument(2)}}),
+                         "two.zip", {});
+  EXPECT_TRUE(absl::StrContains(s.status().message(), "zip archive holds frame files in 2"))
+      << s.status();
   s = ParseKeypointBytes(TarArchive({{"notes.txt", "hello"}}), "notes.tar", {});
   EXPECT_TRUE(absl::StrContains(s.status().message(), "no *.json files")) << s.status();
   s = ParseKeypointBytes(TarArchive({{"x_0_keypoints.json", "{not json"}}), "bad.tar", {});

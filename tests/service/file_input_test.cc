@@ -1,9 +1,10 @@
 // Keypoint files sent as bytes (KeypointFile: the *_file fields of Encode, Retarget, RenderView
-// and CreateActor) over gRPC, against a random-weights model: for every format the CLI reads,
-// the server's answer to the file is the answer to the sequence the CLI's reader makes of the
-// same file (a test per format); the fields are checked by name (both or neither given, an
-// empty or oversized file, bad options), a file the readers refuse is INVALID_ARGUMENT naming
-// the field and the file, and a POSE_KEYPOINT source of normalized coordinates says so.
+// and CreateActor) over gRPC, against a random-weights model: for every format the CLI reads
+// (OpenPose folders as tar and zip archives), the server's answer to the file is the answer to
+// the sequence the CLI's reader makes of the same file (a test per format); the fields are checked
+// by name (both or neither given, an empty or oversized file, bad options), a file the readers
+// refuse is INVALID_ARGUMENT naming the field and the file, and a POSE_KEYPOINT source of
+// normalized coordinates says so.
 #include <gtest/gtest.h>
 
 #include <string>
@@ -26,7 +27,6 @@ namespace {
 using formats::testing::CocoResultsDocument;
 using formats::testing::MediaPipeDocument;
 using formats::testing::OpenPoseFrameDocument;
-using formats::testing::OpenPoseTarDocument;
 using formats::testing::OurJsonDocument;
 using formats::testing::PoseKeypointDocument;
 
@@ -113,31 +113,39 @@ TEST_F(FileInputTest, NumpyFileIsServedAsTheCliReadsIt) {
   ExpectEncodeAlike({"dancer.npy", NpyDocument(), 640, 480});
 }
 
-// A tar archive of an OpenPose folder against the folder itself, as the CLI reads it.
-TEST_F(FileInputTest, OpenPoseTarIsServedAsTheCliReadsTheFolder) {
+// Tar and zip archives of an OpenPose folder against the folder itself, as the CLI reads it.
+TEST_F(FileInputTest, OpenPoseArchivesAreServedAsTheCliReadsTheFolder) {
   const std::string dir = (MakeTempDir() / "clip").string();
+  std::vector<std::pair<std::string, std::string>> files;
   for (int t = 0; t < 12; ++t) {
-    WriteFile(dir + "/clip_" + std::to_string(t) + "_keypoints.json",
-              OpenPoseFrameDocument(50 + 3 * t));
+    const std::string name = "clip_" + std::to_string(t) + "_keypoints.json";
+    WriteFile(dir + "/" + name, OpenPoseFrameDocument(50 + 3 * t));
+    files.emplace_back("clip/" + name, OpenPoseFrameDocument(50 + 3 * t));
   }
   client::LoadOptions load;
   load.width = 640, load.height = 480;
   auto folder = client::LoadClip(dir, load);
   ASSERT_TRUE(folder.ok()) << folder.status();
-  v1::RetargetRequest by_file, by_sequence;
-  *by_file.mutable_source_file() = FileOf({"clip.tar", OpenPoseTarDocument(12), 640, 480});
+  v1::RetargetRequest by_sequence;
   ClipToProto(*folder, by_sequence.mutable_source());
-  for (auto* req : {&by_file, &by_sequence}) {
-    *req->mutable_target_sequence() = MakeSequence(Figure::kWalker, 20);
+  *by_sequence.mutable_target_sequence() = MakeSequence(Figure::kWalker, 20);
+  v1::RetargetResponse want;
+  const grpc::Status sw = Send(&v1::Retargeter::Stub::Retarget, by_sequence, &want);
+  ASSERT_TRUE(sw.ok()) << sw.error_message();
+  for (const FormatCase& c :
+       {FormatCase{"clip.tar", formats::testing::TarArchive(files), 640, 480},
+        FormatCase{"clip.zip", formats::testing::ZipArchive(files), 640, 480}}) {
+    v1::RetargetRequest by_file = by_sequence;
+    by_file.clear_source();
+    *by_file.mutable_source_file() = FileOf(c);
+    v1::RetargetResponse got;
+    const grpc::Status s = Send(&v1::Retargeter::Stub::Retarget, by_file, &got);
+    ASSERT_TRUE(s.ok()) << c.name << ": " << s.error_message();
+    EXPECT_EQ(got.joints2d().SerializeAsString(), want.joints2d().SerializeAsString()) << c.name;
+    EXPECT_EQ(got.whole_body().SerializeAsString(), want.whole_body().SerializeAsString())
+        << c.name;
+    EXPECT_FALSE(got.source_normalized());
   }
-  v1::RetargetResponse a, b;
-  const grpc::Status sa = Send(&v1::Retargeter::Stub::Retarget, by_file, &a);
-  const grpc::Status sb = Send(&v1::Retargeter::Stub::Retarget, by_sequence, &b);
-  ASSERT_TRUE(sa.ok()) << sa.error_message();
-  ASSERT_TRUE(sb.ok()) << sb.error_message();
-  EXPECT_EQ(a.joints2d().SerializeAsString(), b.joints2d().SerializeAsString());
-  EXPECT_EQ(a.whole_body().SerializeAsString(), b.whole_body().SerializeAsString());
-  EXPECT_FALSE(a.source_normalized());
 }
 
 // Every *_file field, the target of a retarget and RenderView's input included.
