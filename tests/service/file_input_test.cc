@@ -253,5 +253,21 @@ TEST(FileInputLimitTest, AFileOverTheLimitIsRefused) {
             "of 1048576 bytes per file");
 }
 
+// With the default limits: a file over --max_file_bytes (32 MiB) is INVALID_ARGUMENT, and a
+// 64 MiB one, over the message limit (--max_message_bytes, 64 MiB), is refused by gRPC.
+TEST_F(FileInputTest, LargeFilesAreRefusedWithTheLimitThatStoppedThem) {
+  v1::EncodeRequest req;
+  req.mutable_sequence_file()->set_content(std::string(40 << 20, ' '));
+  v1::EncodeResponse resp;
+  grpc::Status s = Send(&v1::Retargeter::Stub::Encode, req, &resp);
+  EXPECT_EQ(s.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_TRUE(absl::StrContains(s.error_message(), "over the server's limit of 33554432"))
+      << s.error_message();
+  req.mutable_sequence_file()->set_content(std::string(64 << 20, ' '));
+  s = Send(&v1::Retargeter::Stub::Encode, req, &resp);
+  EXPECT_EQ(s.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED) << s.error_message();
+  EXPECT_TRUE(absl::StrContains(s.error_message(), "larger than max")) << s.error_message();
+}
+
 }  // namespace
 }  // namespace transmomo::testing
