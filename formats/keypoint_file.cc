@@ -144,14 +144,18 @@ absl::StatusOr<KeypointClip> ReadKeypointFile(const std::string& path, const Rea
 }
 
 absl::StatusOr<KeypointClip> ParseKeypointBytes(std::string_view bytes, const std::string& origin,
-                                                const ReadOptions& options) {
-  if (StartsWith(bytes, "\x93NUMPY")) return ParseNpyClip(bytes, origin, options);
-  if (LooksLikeTar(bytes)) {
-    absl::StatusOr<std::vector<ArchiveFile>> files = ReadTarArchive(bytes, origin);
-    if (!files.ok()) return files.status();
-    return ClipFromArchive(*files, origin, "tar", options);
+                                                const ReadOptions& options,
+                                                std::optional<KeypointFileFormat> format) {
+  const bool archive = LooksLikeTar(bytes) || LooksLikeZip(bytes);
+  if (format == KeypointFileFormat::kNpy || (!format && StartsWith(bytes, "\x93NUMPY"))) {
+    return ParseNpyClip(bytes, origin, options);
   }
-  if (LooksLikeZip(bytes)) {
+  if (archive && (!format || format == KeypointFileFormat::kOpenPose)) {
+    if (LooksLikeTar(bytes)) {
+      absl::StatusOr<std::vector<ArchiveFile>> files = ReadTarArchive(bytes, origin);
+      if (!files.ok()) return files.status();
+      return ClipFromArchive(*files, origin, "tar", options);
+    }
     absl::StatusOr<std::vector<ZipFile>> zipped = ReadZipArchive(bytes, origin);
     if (!zipped.ok()) return zipped.status();
     std::vector<ArchiveFile> files;
@@ -162,13 +166,37 @@ absl::StatusOr<KeypointClip> ParseKeypointBytes(std::string_view bytes, const st
   try {
     j = nlohmann::json::parse(bytes);
   } catch (const std::exception& e) {
-    return Bad(origin,
-               absl::StrCat("not valid JSON (", e.what(),
-                            "), nor a NumPy .npy file or a tar or zip archive of OpenPose frame "
-                            "files; ",
-                            kAcceptedKeypointFormats));
+    return Bad(origin, absl::StrCat("not valid JSON (", e.what(),
+                                    format ? ")"
+                                           : "), nor a NumPy .npy file or a tar or zip archive of "
+                                             "OpenPose frame files; ",
+                                    format ? "" : kAcceptedKeypointFormats));
   }
-  return ParseKeypointJson(j, origin, options);
+  if (!format) return ParseKeypointJson(j, origin, options);
+  try {
+    switch (*format) {
+      case KeypointFileFormat::kTransmomoJson:
+        return ParseTransmomoJson(j, origin);
+      case KeypointFileFormat::kPoseKeypoint:
+        return ParsePoseKeypoint(j, origin, options);
+      case KeypointFileFormat::kCocoResults:
+        return ParseCocoResults(j, origin, options);
+      case KeypointFileFormat::kCocoWholeBody:
+        return ParseCocoWholeBody(j, origin, options);
+      case KeypointFileFormat::kMediaPipe:
+        return ParseMediaPipeJson(j, origin, options);
+      case KeypointFileFormat::kOpenPose:
+      case KeypointFileFormat::kNpy: {  // (kNpy went to its reader above)
+        absl::StatusOr<OpenPoseFrame> frame = ParseOpenPoseFrameWithParts(j, origin);
+        if (!frame.ok()) return frame.status();
+        const std::vector<OpenPoseFrame> frames = {*std::move(frame)};
+        return ClipFromOpenPoseFrames(frames, {origin}, options);
+      }
+    }
+  } catch (const std::exception& e) {  // a JSON value of an unexpected type
+    return Bad(origin, e.what());
+  }
+  return Bad(origin, "unknown format");
 }
 
 }  // namespace transmomo::formats

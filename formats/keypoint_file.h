@@ -18,6 +18,7 @@
 #define TRANSMOMO_FORMATS_KEYPOINT_FILE_H_
 
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <string_view>
 
@@ -27,6 +28,17 @@
 namespace transmomo::formats {
 
 extern const char kAcceptedKeypointFormats[];
+
+// A format named by the caller instead of told apart by content.
+enum class KeypointFileFormat {
+  kTransmomoJson,  // our JSON
+  kPoseKeypoint,   // ComfyUI's POSE_KEYPOINT
+  kCocoResults,    // COCO keypoint results (17 points)
+  kCocoWholeBody,  // COCO-WholeBody results (133 points)
+  kOpenPose,       // one OpenPose frame file, or a tar or zip archive of frame files
+  kMediaPipe,      // MediaPipe Pose landmarks
+  kNpy,            // NumPy .npy
+};
 
 // A parsed JSON document of any JSON format above.
 absl::StatusOr<KeypointClip> ParseKeypointJson(const nlohmann::json& j, const std::string& origin,
@@ -38,8 +50,11 @@ absl::StatusOr<KeypointClip> ReadKeypointFile(const std::string& path, const Rea
 
 // The bytes of a file: NumPy by its magic, a tar or zip archive of OpenPose frame files by its
 // ustar header or "PK\3\4", else JSON. InvalidArgument for bytes that are none of these.
-absl::StatusOr<KeypointClip> ParseKeypointBytes(std::string_view bytes, const std::string& origin,
-                                                const ReadOptions& options);
+// With `format` named, the bytes go to that format's reader whatever they look like (its error
+// when they are not of the format).
+absl::StatusOr<KeypointClip> ParseKeypointBytes(
+    std::string_view bytes, const std::string& origin, const ReadOptions& options,
+    std::optional<KeypointFileFormat> format = std::nullopt);
 
 }  // namespace transmomo::formats
 

@@ -2,6 +2,7 @@
 #include "server/api/file_conversion.h"
 
 #include <cmath>
+#include <optional>
 
 #include "absl/strings/str_cat.h"
 #include "formats/keypoint_file.h"
@@ -52,9 +53,37 @@ absl::StatusOr<SequenceFromFileResult> SequenceFromFile(const v1::KeypointFile& 
       return Bad(field, absl::StrCat("layout: unknown value ", file.layout()));
     }
   }
+  std::optional<formats::KeypointFileFormat> format;
+  switch (file.format()) {
+    case v1::KEYPOINT_FILE_FORMAT_UNSPECIFIED:
+      break;
+    case v1::KEYPOINT_FILE_FORMAT_TRANSMOMO_JSON:
+      format = formats::KeypointFileFormat::kTransmomoJson;
+      break;
+    case v1::KEYPOINT_FILE_FORMAT_POSE_KEYPOINT:
+      format = formats::KeypointFileFormat::kPoseKeypoint;
+      break;
+    case v1::KEYPOINT_FILE_FORMAT_COCO:
+      format = formats::KeypointFileFormat::kCocoResults;
+      break;
+    case v1::KEYPOINT_FILE_FORMAT_COCO_WHOLEBODY:
+      format = formats::KeypointFileFormat::kCocoWholeBody;
+      break;
+    case v1::KEYPOINT_FILE_FORMAT_OPENPOSE:
+      format = formats::KeypointFileFormat::kOpenPose;
+      break;
+    case v1::KEYPOINT_FILE_FORMAT_MEDIAPIPE:
+      format = formats::KeypointFileFormat::kMediaPipe;
+      break;
+    case v1::KEYPOINT_FILE_FORMAT_NPY:
+      format = formats::KeypointFileFormat::kNpy;
+      break;
+    default:
+      return Bad(field, absl::StrCat("format: unknown value ", file.format()));
+  }
   const std::string origin = file.name().empty() ? "the file" : file.name();
   absl::StatusOr<formats::KeypointClip> clip =
-      formats::ParseKeypointBytes(file.content(), origin, options);
+      formats::ParseKeypointBytes(file.content(), origin, options, format);
   if (!clip.ok()) {
     return absl::Status(clip.status().code(), absl::StrCat(field, ": ", clip.status().message()));
   }

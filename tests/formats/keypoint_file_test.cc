@@ -153,6 +153,26 @@ TEST(KeypointFileTest, NumpyFromBytesIsTheFilesClip) {
   EXPECT_EQ(read.frames, 2);
 }
 
+// A named format goes to its reader: the same clip as detected, or that reader's error.
+TEST(KeypointFileTest, ANamedFormatIsReadByItsReader) {
+  const std::string coco = CocoResultsDocument(2);
+  absl::StatusOr<KeypointClip> detected = ParseKeypointBytes(coco, "coco.json", {});
+  absl::StatusOr<KeypointClip> named =
+      ParseKeypointBytes(coco, "coco.json", {}, KeypointFileFormat::kCocoResults);
+  ASSERT_TRUE(detected.ok() && named.ok()) << named.status();
+  ExpectSameClip(*named, *detected);
+  absl::StatusOr<KeypointClip> wrong =
+      ParseKeypointBytes(coco, "coco.json", {}, KeypointFileFormat::kMediaPipe);
+  EXPECT_EQ(wrong.status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_TRUE(absl::StartsWith(wrong.status().message(), "coco.json: ")) << wrong.status();
+  EXPECT_FALSE(ParseKeypointBytes(coco, "coco.json", {}, KeypointFileFormat::kNpy).ok());
+  const std::string tar = TarArchive({{"x_0_keypoints.json", OpenPoseFrameDocument(1)}});
+  ReadOptions options;
+  options.width = 640, options.height = 480;
+  EXPECT_TRUE(ParseKeypointBytes(tar, "x.tar", options, KeypointFileFormat::kOpenPose).ok());
+  EXPECT_FALSE(ParseKeypointBytes(tar, "x.tar", options, KeypointFileFormat::kPoseKeypoint).ok());
+}
+
 TEST(KeypointFileTest, BytesOfNoFormatAndDamagedArchivesAreRefusedWithWhatIsWrong) {
   absl::StatusOr<KeypointClip> s = ParseKeypointBytes("GIF89a...", "upload", {});
   EXPECT_EQ(s.status().code(), absl::StatusCode::kInvalidArgument);

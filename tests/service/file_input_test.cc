@@ -226,6 +226,14 @@ TEST_F(FileInputTest, BadFilesAndFieldsAreRefusedByName) {
   req.mutable_sequence_file()->set_layout(static_cast<v1::JointLayout>(99));
   expect_refused(req, "sequence_file.layout: unknown value 99");
   req.mutable_sequence_file()->set_layout(v1::JOINT_LAYOUT_UNSPECIFIED);
+  req.mutable_sequence_file()->set_format(static_cast<v1::KeypointFileFormat>(99));
+  expect_refused(req, "sequence_file.format: unknown value 99");
+  // A named format goes to its reader: our JSON named POSE_KEYPOINT gets that reader's error.
+  req.mutable_sequence_file()->set_format(v1::KEYPOINT_FILE_FORMAT_POSE_KEYPOINT);
+  expect_refused(req, "sequence_file: ours.json: ");
+  req.mutable_sequence_file()->set_format(v1::KEYPOINT_FILE_FORMAT_TRANSMOMO_JSON);
+  ASSERT_TRUE(encode(req).ok());
+  req.mutable_sequence_file()->set_format(v1::KEYPOINT_FILE_FORMAT_UNSPECIFIED);
   req.mutable_sequence_file()->set_name("");
   req.mutable_sequence_file()->set_content(R"({"frames": 3})");
   expect_refused(req, "sequence_file: the file: ");
