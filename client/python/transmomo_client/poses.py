@@ -13,13 +13,14 @@ import json
 import math
 import os
 import tarfile
+from typing import Any, List, Optional
 
 # COCO-18 point i is BODY_25 joint BODY25_OF_COCO18[i].
 BODY25_OF_COCO18 = (0, 1, 2, 3, 4, 5, 6, 7, 9, 10, 11, 12, 13, 14, 15, 16, 17, 18)
 HAND_POINTS = 21
 
 
-def is_missing(x, y, c):
+def is_missing(x: float, y: float, c: float) -> bool:
     """The server's rule: confidence under 0.05, exactly (0, 0), or not finite."""
     if not (math.isfinite(x) and math.isfinite(y) and math.isfinite(c)):
         return True
@@ -33,7 +34,7 @@ def _json_value(v):
     raise TypeError(f"{type(v).__name__} is not JSON")
 
 
-def _folder_as_tar(folder, origin):
+def _folder_as_tar(folder: str, origin: str) -> bytes:
     names = sorted(n for n in os.listdir(folder)
                    if n.lower().endswith(".json") and os.path.isfile(os.path.join(folder, n)))
     if not names:
@@ -47,7 +48,8 @@ def _folder_as_tar(folder, origin):
     return buf.getvalue()
 
 
-def keypoint_file(value, pb2, *, origin="clip", fps=0.0, person=0, width=0, height=0):
+def keypoint_file(value: Any, pb2: Any, *, origin: str = "clip", fps: float = 0.0,
+                  person: int = 0, width: int = 0, height: int = 0) -> Any:
     """A transmomo.v1.KeypointFile (of the stubs ``pb2``) holding ``value``:
 
     * a list of POSE_KEYPOINT frame dicts, one frame dict, or our JSON clip as a dict: sent as
@@ -90,7 +92,8 @@ def keypoint_file(value, pb2, *, origin="clip", fps=0.0, person=0, width=0, heig
                             width=int(width), height=int(height))
 
 
-def pose_keypoint_frames(seq, *, normalized, width=None, height=None):
+def pose_keypoint_frames(seq: Any, *, normalized: bool, width: Optional[int] = None,
+                         height: Optional[int] = None) -> List[dict]:
     """POSE_KEYPOINT frames of a transmomo.v1.KeypointSequence (BODY_25 whole body with hands
     and face, or our 15 joints): one person per frame, the body as COCO-18, hands as they come,
     a face as 70 points (a 68-point face gets (0, 0, 0) pupils); present points (x, y, 1.0),
