@@ -108,26 +108,57 @@ absl::StatusOr<KeypointClip> ClipFromArchive(const std::vector<ArchiveFile>& fil
   return ClipFromOpenPoseFrames(parsed, origins, options);
 }
 
+absl::StatusOr<KeypointClip> OneOpenPoseFrame(const nlohmann::json& j, const std::string& origin,
+                                              const ReadOptions& options) {
+  absl::StatusOr<OpenPoseFrame> frame = ParseOpenPoseFrameWithParts(j, origin);
+  if (!frame.ok()) return frame.status();
+  const std::vector<OpenPoseFrame> frames = {*std::move(frame)};
+  return ClipFromOpenPoseFrames(frames, {origin}, options);
+}
+
+absl::StatusOr<KeypointClip> OurJson(const nlohmann::json& j, const std::string& origin,
+                                     const ReadOptions& /*options*/) {
+  return ParseTransmomoJson(j, origin);
+}
+
+bool HasFormatKey(const nlohmann::json& j) { return j.is_object() && j.contains("format"); }
+
+// The JSON formats in the order they are told apart, each with its test and its reader.
+struct JsonFormat {
+  KeypointFileFormat format;
+  bool (*looks_like)(const nlohmann::json&);
+  absl::StatusOr<KeypointClip> (*read)(const nlohmann::json&, const std::string&,
+                                       const ReadOptions&);
+};
+const JsonFormat kJsonFormats[] = {
+    {KeypointFileFormat::kTransmomoJson, HasFormatKey, OurJson},
+    {KeypointFileFormat::kPoseKeypoint, LooksLikePoseKeypoint, ParsePoseKeypoint},
+    {KeypointFileFormat::kCocoWholeBody, LooksLikeCocoWholeBody, ParseCocoWholeBody},
+    {KeypointFileFormat::kCocoResults, LooksLikeCocoResults, ParseCocoResults},
+    {KeypointFileFormat::kOpenPose, LooksLikeOpenPoseFrame, OneOpenPoseFrame},
+    {KeypointFileFormat::kMediaPipe, LooksLikeMediaPipe, ParseMediaPipeJson},
+};
+
+// The clip of a JSON document: the named format's reader, else the first format it looks like.
+absl::StatusOr<KeypointClip> ParseJsonAs(const nlohmann::json& j, const std::string& origin,
+                                         const ReadOptions& options,
+                                         std::optional<KeypointFileFormat> format) {
+  try {
+    for (const JsonFormat& f : kJsonFormats) {
+      if (format ? f.format == *format : f.looks_like(j)) return f.read(j, origin, options);
+    }
+  } catch (const std::exception& e) {  // a JSON value of an unexpected type
+    return Bad(origin, e.what());
+  }
+  if (format) return Bad(origin, "not a JSON format");  // kNpy: its reader runs before JSON
+  return Bad(origin, absl::StrCat("unrecognized keypoint file; ", kAcceptedKeypointFormats));
+}
+
 }  // namespace
 
 absl::StatusOr<KeypointClip> ParseKeypointJson(const nlohmann::json& j, const std::string& origin,
                                                const ReadOptions& options) {
-  try {
-    if (j.is_object() && j.contains("format")) return ParseTransmomoJson(j, origin);
-    if (LooksLikePoseKeypoint(j)) return ParsePoseKeypoint(j, origin, options);
-    if (LooksLikeCocoWholeBody(j)) return ParseCocoWholeBody(j, origin, options);
-    if (LooksLikeCocoResults(j)) return ParseCocoResults(j, origin, options);
-    if (LooksLikeOpenPoseFrame(j)) {
-      absl::StatusOr<OpenPoseFrame> frame = ParseOpenPoseFrameWithParts(j, origin);
-      if (!frame.ok()) return frame.status();
-      const std::vector<OpenPoseFrame> frames = {*std::move(frame)};
-      return ClipFromOpenPoseFrames(frames, {origin}, options);
-    }
-    if (LooksLikeMediaPipe(j)) return ParseMediaPipeJson(j, origin, options);
-  } catch (const std::exception& e) {  // a JSON value of an unexpected type
-    return Bad(origin, e.what());
-  }
-  return Bad(origin, absl::StrCat("unrecognized keypoint file; ", kAcceptedKeypointFormats));
+  return ParseJsonAs(j, origin, options, std::nullopt);
 }
 
 absl::StatusOr<KeypointClip> ReadKeypointFile(const std::string& path, const ReadOptions& options) {
@@ -172,31 +203,7 @@ absl::StatusOr<KeypointClip> ParseKeypointBytes(std::string_view bytes, const st
                                              "OpenPose frame files; ",
                                     format ? "" : kAcceptedKeypointFormats));
   }
-  if (!format) return ParseKeypointJson(j, origin, options);
-  try {
-    switch (*format) {
-      case KeypointFileFormat::kTransmomoJson:
-        return ParseTransmomoJson(j, origin);
-      case KeypointFileFormat::kPoseKeypoint:
-        return ParsePoseKeypoint(j, origin, options);
-      case KeypointFileFormat::kCocoResults:
-        return ParseCocoResults(j, origin, options);
-      case KeypointFileFormat::kCocoWholeBody:
-        return ParseCocoWholeBody(j, origin, options);
-      case KeypointFileFormat::kMediaPipe:
-        return ParseMediaPipeJson(j, origin, options);
-      case KeypointFileFormat::kOpenPose:
-      case KeypointFileFormat::kNpy: {  // (kNpy went to its reader above)
-        absl::StatusOr<OpenPoseFrame> frame = ParseOpenPoseFrameWithParts(j, origin);
-        if (!frame.ok()) return frame.status();
-        const std::vector<OpenPoseFrame> frames = {*std::move(frame)};
-        return ClipFromOpenPoseFrames(frames, {origin}, options);
-      }
-    }
-  } catch (const std::exception& e) {  // a JSON value of an unexpected type
-    return Bad(origin, e.what());
-  }
-  return Bad(origin, "unknown format");
+  return ParseJsonAs(j, origin, options, format);
 }
 
 }  // namespace transmomo::formats

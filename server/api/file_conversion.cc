@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <optional>
+#include <utility>
 
 #include "absl/strings/str_cat.h"
 #include "formats/keypoint_file.h"
@@ -13,6 +14,16 @@ namespace {
 
 constexpr double kMaxFileFps = 1000;
 constexpr int kMaxPerson = 100;
+
+constexpr std::pair<v1::KeypointFileFormat, formats::KeypointFileFormat> kFormats[] = {
+    {v1::KEYPOINT_FILE_FORMAT_TRANSMOMO_JSON, formats::KeypointFileFormat::kTransmomoJson},
+    {v1::KEYPOINT_FILE_FORMAT_POSE_KEYPOINT, formats::KeypointFileFormat::kPoseKeypoint},
+    {v1::KEYPOINT_FILE_FORMAT_COCO, formats::KeypointFileFormat::kCocoResults},
+    {v1::KEYPOINT_FILE_FORMAT_COCO_WHOLEBODY, formats::KeypointFileFormat::kCocoWholeBody},
+    {v1::KEYPOINT_FILE_FORMAT_OPENPOSE, formats::KeypointFileFormat::kOpenPose},
+    {v1::KEYPOINT_FILE_FORMAT_MEDIAPIPE, formats::KeypointFileFormat::kMediaPipe},
+    {v1::KEYPOINT_FILE_FORMAT_NPY, formats::KeypointFileFormat::kNpy},
+};
 
 absl::Status Bad(const std::string& field, const std::string& what) {
   return absl::InvalidArgumentError(absl::StrCat(field, ".", what));
@@ -54,32 +65,11 @@ absl::StatusOr<SequenceFromFileResult> SequenceFromFile(const v1::KeypointFile& 
     }
   }
   std::optional<formats::KeypointFileFormat> format;
-  switch (file.format()) {
-    case v1::KEYPOINT_FILE_FORMAT_UNSPECIFIED:
-      break;
-    case v1::KEYPOINT_FILE_FORMAT_TRANSMOMO_JSON:
-      format = formats::KeypointFileFormat::kTransmomoJson;
-      break;
-    case v1::KEYPOINT_FILE_FORMAT_POSE_KEYPOINT:
-      format = formats::KeypointFileFormat::kPoseKeypoint;
-      break;
-    case v1::KEYPOINT_FILE_FORMAT_COCO:
-      format = formats::KeypointFileFormat::kCocoResults;
-      break;
-    case v1::KEYPOINT_FILE_FORMAT_COCO_WHOLEBODY:
-      format = formats::KeypointFileFormat::kCocoWholeBody;
-      break;
-    case v1::KEYPOINT_FILE_FORMAT_OPENPOSE:
-      format = formats::KeypointFileFormat::kOpenPose;
-      break;
-    case v1::KEYPOINT_FILE_FORMAT_MEDIAPIPE:
-      format = formats::KeypointFileFormat::kMediaPipe;
-      break;
-    case v1::KEYPOINT_FILE_FORMAT_NPY:
-      format = formats::KeypointFileFormat::kNpy;
-      break;
-    default:
-      return Bad(field, absl::StrCat("format: unknown value ", file.format()));
+  if (file.format() != v1::KEYPOINT_FILE_FORMAT_UNSPECIFIED) {
+    for (const auto& [wire, named] : kFormats) {
+      if (wire == file.format()) format = named;
+    }
+    if (!format) return Bad(field, absl::StrCat("format: unknown value ", file.format()));
   }
   const std::string origin = file.name().empty() ? "the file" : file.name();
   absl::StatusOr<formats::KeypointClip> clip =

@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <tuple>
 #include <utility>
 #include <vector>
 
@@ -23,19 +24,16 @@ namespace transmomo::formats::testing {
 namespace {
 
 void ExpectSameClip(const KeypointClip& a, const KeypointClip& b) {
-  EXPECT_EQ(a.layout, b.layout);
-  EXPECT_EQ(a.width, b.width);
-  EXPECT_EQ(a.height, b.height);
-  EXPECT_EQ(a.fps, b.fps);
-  EXPECT_EQ(a.frames, b.frames);
-  EXPECT_EQ(a.data, b.data);
-  EXPECT_EQ(a.hand_left, b.hand_left);
-  EXPECT_EQ(a.hand_right, b.hand_right);
-  EXPECT_EQ(a.face, b.face);
-  EXPECT_EQ(a.face_points, b.face_points);
-  EXPECT_EQ(a.normalized_input, b.normalized_input);
-  EXPECT_EQ(a.untracked_frames, b.untracked_frames);
-  EXPECT_EQ(a.multi_person_frames, b.multi_person_frames);
+  auto scalars = [](const KeypointClip& c) {
+    return std::make_tuple(static_cast<int>(c.layout), c.width, c.height, c.fps, c.frames,
+                           c.face_points, c.normalized_input, c.untracked_frames,
+                           c.multi_person_frames);
+  };
+  EXPECT_EQ(scalars(a), scalars(b));  // layout, frame, rate, frames, face, normalized, counters
+  for (auto [x, y] : {std::pair{&a.data, &b.data}, std::pair{&a.hand_left, &b.hand_left},
+                      std::pair{&a.hand_right, &b.hand_right}, std::pair{&a.face, &b.face}}) {
+    EXPECT_EQ(*x, *y);
+  }
 }
 
 // The clip of `name` (holding `bytes`) read from its file, checked against the same bytes
