@@ -6,9 +6,9 @@
 # the only Character-Creator performer, so that family is left out of both runs.
 # Usage: scripts/training/train-leave-family-out.sh FAMILY [RUN_DIR] [extra transmomo-train flags]
 # Then score RUN_DIR/model.safetensors with transmomo-eval (default characters, by_family).
-# A run folder without a checkpoint resumes from the committed one under
-# model/weights/leave-out/FAMILY/, so successive sessions continue one run. Runs under nice with
-# one LibTorch thread and passive OpenMP waiting.
+# A run folder without a checkpoint resumes from a committed one under
+# model/weights/leave-out/FAMILY/ when there is one, so successive sessions continue one run.
+# Runs under nice with one LibTorch thread and passive OpenMP waiting.
 set -euo pipefail
 root="$(cd "$(dirname "$0")/../.." && pwd)"
 # shellcheck source=lib/training-data.sh
