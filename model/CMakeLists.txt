@@ -4,6 +4,7 @@
 # their own that build on this one; the server links none of them. No protobuf or gRPC here.
 add_library(transmomo_model STATIC
   fast_dropout.cc
+  inference.cc
   keypoint_preparation.cc
   learning_space.cc
   learning_space_buffers.cc

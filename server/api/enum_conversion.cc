@@ -1,6 +1,7 @@
 // Enum conversions between the API and the handlers; see enum_conversion.h.
 #include "server/api/enum_conversion.h"
 
+#include <optional>
 #include <utility>
 
 namespace transmomo::server {
@@ -13,7 +14,6 @@ constexpr std::pair<v1::RetargetMethod, RetargetMethod> kMethods[] = {
     {v1::RETARGET_METHOD_LIFTED_3D, RetargetMethod::kLifted3d},
 };
 constexpr std::pair<v1::ViewMode, ViewMode> kViewModes[] = {
-    {v1::VIEW_MODE_UNSPECIFIED, ViewMode::kUnspecified},
     {v1::VIEW_MODE_TARGET, ViewMode::kTarget},
     {v1::VIEW_MODE_SOURCE, ViewMode::kSource},
     {v1::VIEW_MODE_YAW, ViewMode::kYaw},
@@ -35,11 +35,11 @@ v1::RetargetMethod MethodToProto(RetargetMethod method) {
   return kMethods[0].first;
 }
 
-ViewMode ViewModeFromProto(v1::ViewMode mode) {
+std::optional<ViewMode> ViewModeFromProto(v1::ViewMode mode) {
   for (const auto& [api, plain] : kViewModes) {
     if (api == mode) return plain;
   }
-  return kViewModes[0].second;
+  return std::nullopt;
 }
 
 }  // namespace transmomo::server

@@ -1,11 +1,11 @@
-// The API's enums and the handlers' plain ones: transmomo.v1.RetargetMethod <-> RetargetMethod
-// (server/handlers/retarget_runner.h) and transmomo.v1.ViewMode -> ViewMode
-// (server/handlers/retarget_planning.h).
+// The API's enums and the model's plain ones (model/inference.h): transmomo.v1.RetargetMethod <->
+// RetargetMethod and transmomo.v1.ViewMode -> ViewMode.
 #ifndef TRANSMOMO_SERVER_API_ENUM_CONVERSION_H_
 #define TRANSMOMO_SERVER_API_ENUM_CONVERSION_H_
 
-#include "server/handlers/retarget_planning.h"
-#include "server/handlers/retarget_runner.h"
+#include <optional>
+
+#include "model/inference.h"
 #include "transmomo/v1/retargeter.pb.h"
 
 namespace transmomo::server {
@@ -14,8 +14,8 @@ namespace transmomo::server {
 // and the response's method of a plan's.
 RetargetMethod MethodFromProto(v1::RetargetMethod method);
 v1::RetargetMethod MethodToProto(RetargetMethod method);
-// The view mode of a valid v1::ViewMode (an unknown value is VIEW_MODE_UNSPECIFIED's).
-ViewMode ViewModeFromProto(v1::ViewMode mode);
+// The view mode of a v1::ViewMode; nullopt for VIEW_MODE_UNSPECIFIED (and an unknown value).
+std::optional<ViewMode> ViewModeFromProto(v1::ViewMode mode);
 
 }  // namespace transmomo::server
 

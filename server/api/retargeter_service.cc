@@ -162,7 +162,7 @@ absl::Status RetargeterService::EncodeImpl(const CallContext& call, const std::s
   auto prepared = PrepareSequenceOrFile(req->has_sequence(), req->sequence(),
                                         req->has_sequence_file(), req->sequence_file(), *cleaning);
   if (!prepared.ok()) return prepared.status();
-  auto codes = engine_->Encode(*prepared, /*structure_only=*/false, call);
+  auto codes = engine_->Encode(prepared->rows(), CodeSet::kMotionAndStructure, call);
   if (!codes.ok()) return codes.status();
   resp->set_model_version(engine_->model_version());
   CodesToProto(*codes, resp->mutable_codes());

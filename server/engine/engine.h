@@ -1,8 +1,7 @@
-// The model behind the service: transmomo::Retargeter (LibTorch) wrapped in plain C++ types so
-// that no gRPC or conversion code includes <torch/torch.h>. Bounded inference slots, LibTorch
-// intra-op threads per slot, torch::InferenceMode, the call's deadline and cancellation checked
-// before, while waiting for a slot, and after each model call, non-finite outputs refused, and a
-// warm-up. For monitoring: the slots' use (slot_usage) and an observer told the duration of
+// The model behind the service: the model's inference entry (model/inference.h, plain C++ types)
+// run under the server's rules. Bounded inference slots, LibTorch intra-op threads per slot, the
+// call's deadline and cancellation checked before, while waiting for a slot, and after each model
+// call, non-finite outputs refused, and a warm-up. For monitoring: the slots' use (slot_usage) and an observer told the duration of
 // every model call (SetInferenceObserver), both plain C++.
 //
 // Thread-safe: every method but SetInferenceObserver is const (the Retargeter is).
@@ -16,6 +15,7 @@
 #include "absl/status/statusor.h"
 #include "absl/strings/string_view.h"
 #include "absl/time/time.h"
+#include "model/inference.h"
 #include "server/types/clip.h"
 
 namespace transmomo::server {
@@ -48,9 +48,6 @@ struct CallContext {
 // (every keypoint at one point), which the model would blow up by the inverse of its height.
 inline constexpr double kMinBodyHeightFraction = 1.0 / 200;
 
-// Which view code a retarget decodes with.
-enum class ViewChoice { kTarget, kSource };
-
 // The inference slots at one moment.
 struct SlotUsage {
   int slots = 0;    // configured (EngineOptions::slots)
@@ -79,56 +76,22 @@ class Engine {
   // operations), so it runs outside the inference slots.
   absl::StatusOr<PreparedClip> Prepare(const Clip& clip, const Cleaning& cleaning) const;
 
-  // Model calls below: INTERNAL "<what>: the model produced non-finite values" (marked
-  // client-visible, see public_error.h) when an output is NaN or infinite; a LibTorch exception
-  // is INTERNAL with its text, for the server log only.
+  // The model calls (model/inference.h), each in an inference slot: INTERNAL "<what>: the model
+  // produced non-finite values" (marked client-visible, see public_error.h) when an output is
+  // NaN or infinite; a LibTorch exception is INTERNAL with its text, for the server log only.
+  // Reported to the observer as "encode", "decode" and "retarget".
 
-  // Codes of a prepared clip; `structure_only` skips the motion code (actor profiles). With
-  // `with_limb_lengths` also Codes::limb_lengths (the model decodes the clip's reconstruction
-  // once more; a structure-only encode then also runs the motion encoder).
-  absl::StatusOr<Codes> Encode(const PreparedClip& clip, bool structure_only,
-                               const CallContext& call, bool with_limb_lengths = false) const;
+  // The codes `set` names of a prepared clip.
+  absl::StatusOr<Codes> Encode(const PoseRows& clip, CodeSet set, const CallContext& call) const;
 
   // Decodes codes.motion with codes.body / codes.view, placed with codes.placement,
   // projected at `yaw` radians. Shapes must be valid (the conversion layer checks them).
   absl::StatusOr<Decoded> Decode(const Codes& codes, double yaw, const CallContext& call) const;
 
-  // Motion of `source` on the body of `target` (its body code and placement), with the view
-  // code of the target or the source, projected at `yaw`; in the target's pixels. The source's
-  // body and view encoders run only for ViewChoice::kSource.
-  absl::StatusOr<Decoded> Retarget(const PreparedClip& source, const Codes& target, ViewChoice view,
-                                   double yaw, const CallContext& call) const;
-
-  // Lifted limb normalization (transmomo::Retargeter::RetargetLiftedLimbs): the source's own
-  // prepared 2D keypoints with every limb scaled by target / source 3D limb length of its group
-  // (the source's computed here, the target's from target.limb_lengths) times target / source
-  // body height, the hip path scaled by the height ratio and started at the target's
-  // first-frame hip; in the target's pixels, the source's view (joints2d is not a projection of
-  // joints3d: joints3d is the source's 3D reconstruction with the target's limb lengths).
-  // FAILED_PRECONDITION when target.limb_lengths is not 8 values (before any model call).
-  // Reported to the observer as "retarget".
-  absl::StatusOr<Decoded> RetargetLiftedLimbs(const PreparedClip& source, const Codes& target,
-                                              const CallContext& call) const;
-
-  // Lifted 3D retarget (transmomo::Retargeter::RetargetLifted3d): the source's own prepared 2D
-  // lifted with its reconstruction's depth, limbs scaled to the target's lengths (target.lift),
-  // turned from the source's facing to the target's when `turn_to_target` (the target's view),
-  // then by `yaw` radians; in the target's pixels; joints2d is the projection of joints3d.
-  // FAILED_PRECONDITION when target.lift is not 8 + 8 lengths (before any model call).
-  // Reported to the observer as "retarget".
-  absl::StatusOr<Decoded> RetargetLifted3d(const PreparedClip& source, const Codes& target,
-                                           bool turn_to_target, double yaw,
-                                           const CallContext& call) const;
-
-  // RetargetLifted3d onto an inline target clip, in one inference slot: both sequences'
-  // codes and reconstructions in one batched pass of the network (Retargeter::EncodeWithLift),
-  // about 0.9x the cost of Encode(target, structure_only, with_limb_lengths) followed by
-  // RetargetLifted3d. *target_codes gets the target's codes as that Encode gives them.
-  // Reported to the observer as "retarget".
-  absl::StatusOr<Decoded> RetargetLifted3dInline(const PreparedClip& source,
-                                                 const PreparedClip& target, bool turn_to_target,
-                                                 double yaw, const CallContext& call,
-                                                 Codes* target_codes) const;
+  // One retarget as `spec` says (Inference::Retarget): an inline target is encoded in the same
+  // slot, with the source in one batched pass for the lifted 3D method. FAILED_PRECONDITION
+  // with RetargetSpecProblem's reason before any model call.
+  absl::StatusOr<RetargetOutcome> Retarget(const RetargetSpec& spec, const CallContext& call) const;
 
   // The server's one admission gate (slot_pool.h): admits a call that must end by `deadline`
   // ahead of its model calls (pass it in CallContext::admission), or RESOURCE_EXHAUSTED at once

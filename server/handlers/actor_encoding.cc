@@ -9,7 +9,7 @@ namespace transmomo::server {
 
 absl::StatusOr<Codes> EncodeActor(const Engine& engine, const PreparedClip& clip,
                                   const CallContext& call) {
-  auto codes = engine.Encode(clip, /*structure_only=*/true, call, /*with_limb_lengths=*/true);
+  auto codes = engine.Encode(clip.rows(), CodeSet::kProfile, call);
   if (!codes.ok()) return codes.status();
   codes->hand_size = pose::HandSize(clip.parts);
   return codes;

@@ -32,7 +32,7 @@ absl::StatusOr<RenderPoses> PosesToDraw(const Engine& engine, const PreparedClip
     if (yaws.empty()) {
       out.poses = sequence->xy;
     } else {
-      auto codes = engine.Encode(*sequence, /*structure_only=*/false, call);
+      auto codes = engine.Encode(sequence->rows(), CodeSet::kMotionAndStructure, call);
       if (!codes.ok()) return codes.status();
       auto decoded = engine.Decode(*codes, 0, call);
       if (!decoded.ok()) return decoded.status();

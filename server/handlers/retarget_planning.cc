@@ -12,7 +12,7 @@ RetargetPlan WithChoice(const ViewAndMethod& choice, PreparedClip source) {
   RetargetPlan plan;
   plan.source = std::move(source);
   plan.yaw = choice.yaw;
-  plan.view = choice.view == ViewMode::kTarget ? ViewChoice::kTarget : ViewChoice::kSource;
+  plan.view = choice.view;
   plan.method = choice.method;
   return plan;
 }
@@ -20,18 +20,24 @@ RetargetPlan WithChoice(const ViewAndMethod& choice, PreparedClip source) {
 }  // namespace
 
 const char* ViewModeName(ViewMode mode) {
-  static constexpr const char* kNames[] = {"VIEW_MODE_UNSPECIFIED", "VIEW_MODE_TARGET",
-                                           "VIEW_MODE_SOURCE", "VIEW_MODE_YAW"};
-  return kNames[static_cast<int>(mode)];  // in ViewMode's order
+  switch (mode) {
+    case ViewMode::kTarget:
+      return "VIEW_MODE_TARGET";
+    case ViewMode::kSource:
+      return "VIEW_MODE_SOURCE";
+    case ViewMode::kYaw:
+      return "VIEW_MODE_YAW";
+  }
+  return "VIEW_MODE_UNSPECIFIED";
 }
 
-absl::StatusOr<ViewAndMethod> ChooseViewAndMethod(ViewMode view,
+absl::StatusOr<ViewAndMethod> ChooseViewAndMethod(std::optional<ViewMode> view,
                                                   std::optional<RetargetMethod> method, double yaw,
                                                   const std::string& prefix) {
   ViewAndMethod out;
   out.method_asked = method.has_value();
   const bool lifted = method == RetargetMethod::kLiftedLimbs;
-  out.view = view != ViewMode::kUnspecified ? view : lifted ? ViewMode::kSource : ViewMode::kTarget;
+  out.view = view.value_or(lifted ? ViewMode::kSource : ViewMode::kTarget);
   out.method = method.value_or(out.view == ViewMode::kYaw ? RetargetMethod::kDecoder
                                                           : RetargetMethod::kLifted3d);
   if (lifted && out.view != ViewMode::kSource) {

@@ -17,14 +17,12 @@
 
 namespace transmomo::server {
 
-// transmomo.v1.ViewMode (ViewModeName relies on this order).
-enum class ViewMode { kUnspecified, kTarget, kSource, kYaw };
-// "VIEW_MODE_TARGET", ..., as the API names them.
+// "VIEW_MODE_TARGET", ..., as the API names the model's ViewMode (model/inference.h).
 const char* ViewModeName(ViewMode mode);
 
 // A request's view and method, resolved.
 struct ViewAndMethod {
-  ViewMode view = ViewMode::kTarget;  // never kUnspecified
+  ViewMode view = ViewMode::kTarget;
   RetargetMethod method = RetargetMethod::kLifted3d;
   bool method_asked = false;  // the request named the method (no fallback then)
   double yaw = 0;             // radians; 0 unless view is kYaw
@@ -35,7 +33,7 @@ struct ViewAndMethod {
 // in the target's and the source's view, the decoder for a turn by `yaw` (the lifted depth is
 // less accurate seen from the side). INVALID_ARGUMENT for lifted limbs in another view than the
 // source's or with a yaw, and for a yaw without kYaw. Cheap: no clip is cleaned or loaded first.
-absl::StatusOr<ViewAndMethod> ChooseViewAndMethod(ViewMode view,
+absl::StatusOr<ViewAndMethod> ChooseViewAndMethod(std::optional<ViewMode> view,
                                                   std::optional<RetargetMethod> method, double yaw,
                                                   const std::string& prefix);
 

@@ -14,13 +14,6 @@
 
 namespace transmomo::server {
 
-// How a retarget makes its result (transmomo.v1.RetargetMethod without UNSPECIFIED; docs/api.md).
-enum class RetargetMethod {
-  kDecoder,      // Engine::Retarget: the network's decode in the chosen view
-  kLiftedLimbs,  // Engine::RetargetLiftedLimbs: the source's 2D, limbs by 3D ratios; its view
-  kLifted3d,     // Engine::RetargetLifted3d(Inline): the source's 2D lifted, target's lengths
-};
-
 // A validated retarget with its inputs cleaned, before any model call.
 struct RetargetPlan {
   PreparedClip source;
@@ -28,9 +21,10 @@ struct RetargetPlan {
   PreparedClip target_clip;    // inline_target
   Codes target;                // from an actor profile (!inline_target)
   int width = 0, height = 0;   // the target's frame, pixels
-  ViewChoice view = ViewChoice::kTarget;
-  double yaw = 0;  // the projection's yaw in radians (a turn), else 0
-  // kLifted3d needs a target with its lift geometry; kLiftedLimbs view kSource and yaw 0.
+  // As model/inference.h's RetargetSpec: kLifted3d needs a target with its lift geometry,
+  // kLiftedLimbs view kSource; a yaw (radians) only with ViewMode::kYaw.
+  ViewMode view = ViewMode::kTarget;
+  double yaw = 0;
   RetargetMethod method = RetargetMethod::kDecoder;
   // The source came as a file holding coordinates normalized to its canvas
   // (RetargetResponse.source_normalized).
@@ -51,10 +45,9 @@ struct RetargetResult {
   float target_hand_size = 0;  // the target's (Codes::hand_size), pixels; 0 = none
 };
 
-// Runs `plan` on `engine` within `call`'s deadline and cancellation. An inline target of the
-// lifted 3D method shares the source's network pass (Engine::RetargetLifted3dInline); any other
-// inline target is encoded first. The source's parts are carried onto the result, scaled to the
-// target's hands (Codes::hand_size; an inline target's from its own parts).
+// Runs `plan` on `engine` as one model call (Engine::Retarget) within `call`'s deadline and
+// cancellation. The source's parts are carried onto the result, scaled to the target's hands
+// (Codes::hand_size; an inline target's from its own parts).
 absl::StatusOr<RetargetResult> RunRetarget(const Engine& engine, const RetargetPlan& plan,
                                            const CallContext& call);
 

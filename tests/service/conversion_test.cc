@@ -106,7 +106,7 @@ class EngineTest : public ::testing::Test {
 };
 
 TEST_F(EngineTest, PerFrameProjectionMatchesDecodeAtYaw) {
-  auto codes = engine_->Encode(clip_, false, CallContext());
+  auto codes = engine_->Encode(clip_.rows(), CodeSet::kMotionAndStructure, CallContext());
   ASSERT_TRUE(codes.ok());
   auto flat = engine_->Decode(*codes, 0, CallContext());
   ASSERT_TRUE(flat.ok());
@@ -126,8 +126,7 @@ TEST_F(EngineTest, PerFrameProjectionMatchesDecodeAtYaw) {
 // has the source's frames, and they are the even frames of the same motion given at 30 fps
 // (its midpoints in between), for both methods.
 TEST_F(EngineTest, SlowSourceRunsAtTheNetworksRateAndComesBackWhole) {
-  auto target = engine_->Encode(clip_, /*structure_only=*/true, CallContext(),
-                                /*with_limb_lengths=*/true);
+  auto target = engine_->Encode(clip_.rows(), CodeSet::kProfile, CallContext());
   ASSERT_TRUE(target.ok()) << target.status();
   PreparedClip slow = clip_;
   slow.fps = 15;
@@ -144,8 +143,13 @@ TEST_F(EngineTest, SlowSourceRunsAtTheNetworksRateAndComesBackWhole) {
   for (bool lifted : {false, true}) {
     SCOPED_TRACE(lifted ? "lifted limbs" : "decoder");
     auto run = [&](const PreparedClip& source) {
-      return lifted ? engine_->RetargetLiftedLimbs(source, *target, CallContext())
-                    : engine_->Retarget(source, *target, ViewChoice::kTarget, 0, CallContext());
+      RetargetSpec spec;
+      spec.source = source.rows();
+      spec.target_codes = &*target;
+      spec.method = lifted ? RetargetMethod::kLiftedLimbs : RetargetMethod::kDecoder;
+      spec.view = lifted ? ViewMode::kSource : ViewMode::kTarget;
+      auto r = engine_->Retarget(spec, CallContext());
+      return r.ok() ? absl::StatusOr<Decoded>(r->decoded) : r.status();
     };
     auto a = run(slow);
     auto b = run(at30);
@@ -168,23 +172,50 @@ TEST_F(EngineTest, SlowSourceRunsAtTheNetworksRateAndComesBackWhole) {
 
 TEST_F(EngineTest, DeadlineCheckedBeforeInference) {
   auto codes =
-      engine_->Encode(clip_, false, CallContext{absl::Now() - absl::Seconds(1), {}, nullptr});
+      engine_->Encode(clip_.rows(), CodeSet::kMotionAndStructure, CallContext{absl::Now() - absl::Seconds(1), {}, nullptr});
   EXPECT_EQ(codes.status().code(), absl::StatusCode::kDeadlineExceeded);
   EXPECT_NE(codes.status().message().find("before inference"), std::string::npos);
 }
 
-TEST_F(EngineTest, StructureOnlyHasNoMotion) {
-  auto codes = engine_->Encode(clip_, true, CallContext());
+TEST_F(EngineTest, AProfilesCodesHaveTheirGeometryButNoMotion) {
+  auto codes = engine_->Encode(clip_.rows(), CodeSet::kProfile, CallContext());
   ASSERT_TRUE(codes.ok());
   EXPECT_TRUE(codes->motion.values.empty());
   EXPECT_EQ(codes->body.size(), 256u);
   EXPECT_EQ(codes->view.size(), 8u);
+  EXPECT_EQ(codes->limb_lengths.size(), 8u);
+  EXPECT_EQ(LiftGeometryProblem(codes->lift), "");
+  EXPECT_FALSE(codes->lift.empty());
+}
+
+// A spec the model cannot run is refused before any model call, with the reason.
+TEST_F(EngineTest, ASpecWithoutWhatItsMethodNeedsIsRefusedBeforeInference) {
+  auto codes = engine_->Encode(clip_.rows(), CodeSet::kMotionAndStructure, CallContext());
+  ASSERT_TRUE(codes.ok());
+  int calls = 0;
+  engine_->SetInferenceObserver([&](absl::string_view, absl::Duration) { ++calls; });
+  RetargetSpec spec;
+  spec.source = clip_.rows();
+  spec.target_codes = &*codes;  // no limb lengths, no lift
+  for (RetargetMethod method : {RetargetMethod::kLiftedLimbs, RetargetMethod::kLifted3d}) {
+    spec.method = method;
+    spec.view = method == RetargetMethod::kLiftedLimbs ? ViewMode::kSource : ViewMode::kTarget;
+    auto r = engine_->Retarget(spec, CallContext());
+    EXPECT_EQ(r.status().code(), absl::StatusCode::kFailedPrecondition) << r.status();
+    EXPECT_NE(r.status().message().find("needs the target's"), std::string::npos) << r.status();
+  }
+  spec.method = RetargetMethod::kDecoder;
+  spec.target_pose = clip_.rows();  // and target codes: two targets
+  EXPECT_EQ(engine_->Retarget(spec, CallContext()).status().code(),
+            absl::StatusCode::kFailedPrecondition);
+  EXPECT_EQ(calls, 0);
+  engine_->SetInferenceObserver({});
 }
 
 // Codes far outside anything the conversion layer lets through: the engine itself must not
 // report the model's NaN / infinite output as a result.
 TEST_F(EngineTest, NonFiniteModelOutputIsInternal) {
-  auto codes = engine_->Encode(clip_, false, CallContext());
+  auto codes = engine_->Encode(clip_.rows(), CodeSet::kMotionAndStructure, CallContext());
   ASSERT_TRUE(codes.ok());
   for (float& v : codes->body) v = 3e38f;
   auto decoded = engine_->Decode(*codes, 0, CallContext());
@@ -196,7 +227,7 @@ TEST_F(EngineTest, NonFiniteModelOutputIsInternal) {
 }
 
 TEST_F(EngineTest, CancelledBeforeInference) {
-  auto codes = engine_->Encode(clip_, false,
+  auto codes = engine_->Encode(clip_.rows(), CodeSet::kMotionAndStructure,
                                CallContext{absl::InfiniteFuture(), [] { return true; }, nullptr});
   EXPECT_EQ(codes.status().code(), absl::StatusCode::kCancelled) << codes.status();
 }

@@ -73,21 +73,24 @@ TEST_F(HandlersTest, AnInlineLifted3dTargetInOnePassEqualsEncodingItFirst) {
   plan.target_clip = Prepared(40, 1.2f, 1.0);
   plan.width = 640, plan.height = 480;
   plan.method = RetargetMethod::kLifted3d;
-  for (ViewChoice view : {ViewChoice::kTarget, ViewChoice::kSource}) {
+  for (ViewMode view : {ViewMode::kTarget, ViewMode::kSource}) {
     plan.view = view;
     auto got = RunRetarget(*engine_, plan, CallContext());
     ASSERT_TRUE(got.ok()) << got.status();
     EXPECT_EQ(got->decoded.frames, 48);
     EXPECT_EQ(got->width, 640);
     EXPECT_EQ(got->fps, 30);
-    auto target = engine_->Encode(plan.target_clip, /*structure_only=*/true, CallContext(),
-                                  /*with_limb_lengths=*/true);
+    auto target = engine_->Encode(plan.target_clip.rows(), CodeSet::kProfile, CallContext());
     ASSERT_TRUE(target.ok()) << target.status();
     EXPECT_FLOAT_EQ(got->start_x, target->placement.start_x);
-    auto want = engine_->RetargetLifted3d(plan.source, *target, view == ViewChoice::kTarget, 0,
-                                          CallContext());
+    RetargetSpec onto_codes;
+    onto_codes.source = plan.source.rows();
+    onto_codes.target_codes = &*target;
+    onto_codes.method = RetargetMethod::kLifted3d;
+    onto_codes.view = view;
+    auto want = engine_->Retarget(onto_codes, CallContext());
     ASSERT_TRUE(want.ok()) << want.status();
-    EXPECT_LT(MaxAbsDiff(got->decoded.joints2d, want->joints2d), 0.05f);
+    EXPECT_LT(MaxAbsDiff(got->decoded.joints2d, want->decoded.joints2d), 0.05f);
   }
   // The decoder onto the same inline target: the source's length in the target's frame.
   plan.method = RetargetMethod::kDecoder;
@@ -145,7 +148,7 @@ TEST_F(HandlersTest, RenderFramesWritesOnePngPerFrameAndStopsWhenTold) {
 
 // The view and method a request gets, and the combinations refused before any clip is cleaned.
 TEST(RetargetPlanningTest, ViewAndMethodDefaultsAndRefusals) {
-  auto plain = ChooseViewAndMethod(ViewMode::kUnspecified, std::nullopt, 0, "");
+  auto plain = ChooseViewAndMethod(std::nullopt, std::nullopt, 0, "");
   ASSERT_TRUE(plain.ok()) << plain.status();
   EXPECT_EQ(plain->view, ViewMode::kTarget);
   EXPECT_EQ(plain->method, RetargetMethod::kLifted3d);
@@ -154,7 +157,7 @@ TEST(RetargetPlanningTest, ViewAndMethodDefaultsAndRefusals) {
   ASSERT_TRUE(turn.ok()) << turn.status();
   EXPECT_EQ(turn->method, RetargetMethod::kDecoder);  // the default for a turn
   EXPECT_EQ(turn->yaw, 0.5);
-  auto lifted = ChooseViewAndMethod(ViewMode::kUnspecified, RetargetMethod::kLiftedLimbs, 0, "");
+  auto lifted = ChooseViewAndMethod(std::nullopt, RetargetMethod::kLiftedLimbs, 0, "");
   ASSERT_TRUE(lifted.ok()) << lifted.status();
   EXPECT_EQ(lifted->view, ViewMode::kSource);  // its only view
   EXPECT_TRUE(lifted->method_asked);
@@ -198,7 +201,7 @@ TEST_F(HandlersTest, AReencodeRunsWithinTheCallersDeadlineAndCancellation) {
   stale.model_version = "an-older-model";
   ASSERT_TRUE(store->Put(stale, /*overwrite=*/true, nullptr).ok());
   const ViewAndMethod by_default =
-      *ChooseViewAndMethod(ViewMode::kUnspecified, std::nullopt, 0, "");
+      *ChooseViewAndMethod(std::nullopt, std::nullopt, 0, "");
 
   CallContext expired;
   expired.deadline = absl::Now() - absl::Seconds(1);
@@ -230,8 +233,7 @@ TEST_F(HandlersTest, AReencodeRunsWithinTheCallersDeadlineAndCancellation) {
 TEST_F(HandlersTest, PlansOntoAnActorFallBackOrRefuseWhereTheProfileLacksGeometry) {
   auto store = NewMemoryProfileStore();
   ActorLibrary actors(store.get(), engine_->model_version(), 10, 100);
-  auto codes = engine_->Encode(Prepared(40, 1.1f, 0.3), /*structure_only=*/true, CallContext(),
-                               /*with_limb_lengths=*/true);
+  auto codes = engine_->Encode(Prepared(40, 1.1f, 0.3).rows(), CodeSet::kProfile, CallContext());
   ASSERT_TRUE(codes.ok()) << codes.status();
   bool replaced = false;
   ASSERT_TRUE(actors.Create("", "full", *codes, 40, false, &replaced).ok());
@@ -241,7 +243,7 @@ TEST_F(HandlersTest, PlansOntoAnActorFallBackOrRefuseWhereTheProfileLacksGeometr
   ASSERT_TRUE(actors.Create("", "bare", bare, 40, false, &replaced).ok());
 
   const ViewAndMethod by_default =
-      *ChooseViewAndMethod(ViewMode::kUnspecified, std::nullopt, 0, "");
+      *ChooseViewAndMethod(std::nullopt, std::nullopt, 0, "");
   auto full = PlanOntoActor(by_default, Prepared(32, 1, 0), actors, "", "full", "");
   ASSERT_TRUE(full.ok()) << full.status();
   EXPECT_EQ(full->method, RetargetMethod::kLifted3d);
@@ -253,13 +255,13 @@ TEST_F(HandlersTest, PlansOntoAnActorFallBackOrRefuseWhereTheProfileLacksGeometr
   EXPECT_EQ(fallback->method, RetargetMethod::kDecoder);
 
   const ViewAndMethod asked =
-      *ChooseViewAndMethod(ViewMode::kUnspecified, RetargetMethod::kLifted3d, 0, "");
+      *ChooseViewAndMethod(std::nullopt, RetargetMethod::kLifted3d, 0, "");
   auto refused = PlanOntoActor(asked, Prepared(32, 1, 0), actors, "", "bare", "retarget.");
   EXPECT_EQ(refused.status().code(), absl::StatusCode::kFailedPrecondition);
   EXPECT_EQ(refused.status().message().rfind("retarget.actor_id: actor \"bare\"", 0), 0u)
       << refused.status();
   const ViewAndMethod limbs =
-      *ChooseViewAndMethod(ViewMode::kUnspecified, RetargetMethod::kLiftedLimbs, 0, "");
+      *ChooseViewAndMethod(std::nullopt, RetargetMethod::kLiftedLimbs, 0, "");
   EXPECT_EQ(PlanOntoActor(limbs, Prepared(32, 1, 0), actors, "", "bare", "").status().code(),
             absl::StatusCode::kFailedPrecondition);
   EXPECT_EQ(PlanOntoActor(by_default, Prepared(32, 1, 0), actors, "", "nobody", "").status().code(),
@@ -269,7 +271,7 @@ TEST_F(HandlersTest, PlansOntoAnActorFallBackOrRefuseWhereTheProfileLacksGeometr
       PlanOntoClip(by_default, Prepared(32, 1, 0), Prepared(40, 1.2f, 1));
   EXPECT_TRUE(onto_clip.inline_target);
   EXPECT_EQ(onto_clip.target_clip.frames, 40);
-  EXPECT_EQ(onto_clip.view, ViewChoice::kTarget);
+  EXPECT_EQ(onto_clip.view, ViewMode::kTarget);
 }
 
 }  // namespace
