@@ -1,9 +1,8 @@
 // BM_TrainStep: one full training step (every loss, auto-encoder and discriminator updates) at
-// batch 64, T = 64, 2 LibTorch threads. Reference on this machine (the authors' PyTorch step):
-// 0.48-0.52 s (scripts/bench/bench-compare.sh). BM_TrainStep runs the shipped recipe (the paper's
-// losses plus the cross-motion and cross-view terms); BM_TrainStepPaperLosses the paper's losses
-// alone, the reference's work. The side-by-side figures against the PyTorch reference:
-// scripts/bench/bench-compare.sh.
+// batch 64, T = 64, 2 LibTorch threads. BM_TrainStep runs the shipped recipe (the paper's losses
+// plus the cross-motion and cross-view terms); BM_TrainStepPaperLosses the paper's losses alone,
+// the reference's work. The side-by-side figures against the authors' PyTorch step:
+// scripts/bench/bench-compare.sh (docs/performance.md).
 #include <benchmark/benchmark.h>
 
 #include "bench/bench_fixtures.h"

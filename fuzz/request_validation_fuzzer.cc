@@ -29,6 +29,8 @@
 
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
+#include "formats/keypoint_clip.h"
+#include "formats/keypoint_layouts.h"
 #include "fuzz/fuzz_support.h"
 #include "server/api/file_conversion.h"
 #include "server/api/proto_conversion.h"
@@ -69,38 +71,46 @@ void CheckRefusal(const absl::Status& s, absl::string_view field) {
              absl::StrCat("message does not start with \"", field, "\": ", msg));
 }
 
-// Runs ClipFromProto; true when the sequence is accepted.
-bool CheckSequence(const v1::KeypointSequence& seq, absl::string_view field,
-                   const RequestLimits& limits) {
-  absl::StatusOr<server::Clip> clip = server::ClipFromProto(seq, field, limits);
-  CheckRefusal(clip.status(), field);
-  if (!clip.ok()) return false;
+// What an accepted clip must be: within the limits, its shapes valid, our 15 joints of it (what
+// the engine cleans) finite and within the coordinate bound.
+void CheckAcceptedClip(const formats::KeypointClip* clip, const RequestLimits& limits) {
   FUZZ_CHECK(clip->frames >= 1 && clip->frames <= limits.max_frames, "frames");
   FUZZ_CHECK(clip->width >= 1 && clip->width <= limits.max_frame_size, "width");
   FUZZ_CHECK(clip->height >= 1 && clip->height <= limits.max_frame_size, "height");
   FUZZ_CHECK(clip->fps > 0 && std::isfinite(clip->fps), "fps");
+  FUZZ_CHECK(formats::ValidateClip(*clip).ok(), "the clip's shapes");
+  // What the engine cleans: our 15 joints of the clip's layout (joints or midpoints of joints:
+  // still within the bound).
+  const std::vector<float> ours =
+      formats::ToTransmomo15(clip->layout, clip->frames, clip->data.data());
   const size_t points = static_cast<size_t>(clip->frames) * server::kJoints;
-  FUZZ_CHECK(clip->xy.size() == 2 * points, "xy size");
-  FUZZ_CHECK(clip->confidence.size() == points, "confidence size");
+  FUZZ_CHECK(ours.size() == 3 * points, "our joints' size");
   for (size_t i = 0; i < points; ++i) {
-    const float x = clip->xy[2 * i], y = clip->xy[2 * i + 1], c = clip->confidence[i];
+    const float x = ours[3 * i], y = ours[3 * i + 1], c = ours[3 * i + 2];
     FUZZ_CHECK(std::isfinite(x) && std::isfinite(y), absl::StrCat("point ", i, " not finite"));
-    // ToTransmomo15 takes joints or midpoints of joints: still within the bound.
     FUZZ_CHECK(std::abs(x) <= limits.max_coordinate_factor * clip->width &&
                    std::abs(y) <= limits.max_coordinate_factor * clip->height,
                absl::StrCat("point ", i, " outside the coordinate bound: ", x, ", ", y));
     FUZZ_CHECK(c >= 0 && c <= 1, absl::StrCat("confidence ", i, " = ", c));
   }
+}
+
+// Runs ClipFromProto; true when the sequence is accepted.
+bool CheckSequence(const v1::KeypointSequence& seq, absl::string_view field,
+                   const RequestLimits& limits) {
+  absl::StatusOr<formats::KeypointClip> clip = server::ClipFromProto(seq, field, limits);
+  CheckRefusal(clip.status(), field);
+  if (!clip.ok()) return false;
+  CheckAcceptedClip(&*clip, limits);
   return true;
 }
 
-// Runs SequenceOrFile, then CheckSequence on what it gives; true when accepted. The file's
-// refusals name `file_field`; the sequence read from it is checked as that field's.
+// Runs ClipOrFile; true when accepted. The file's refusals name `file_field`.
 bool CheckSequenceOrFile(bool has_sequence, const v1::KeypointSequence& seq, bool has_file,
                          const v1::KeypointFile& file, const std::string& field,
                          const std::string& file_field, const RequestLimits& limits) {
-  absl::StatusOr<v1::KeypointSequence> got =
-      server::SequenceOrFile(has_sequence, seq, has_file, file, field, file_field, limits);
+  absl::StatusOr<formats::KeypointClip> got =
+      server::ClipOrFile(has_sequence, seq, has_file, file, field, file_field, limits);
   if (!got.ok()) {
     FUZZ_CHECK(got.status().code() == absl::StatusCode::kInvalidArgument, got.status().ToString());
     const std::string msg(got.status().message());
@@ -109,7 +119,8 @@ bool CheckSequenceOrFile(bool has_sequence, const v1::KeypointSequence& seq, boo
                absl::StrCat("message names no field: ", msg));
     return false;
   }
-  return CheckSequence(*got, has_file ? file_field : field, limits);
+  CheckAcceptedClip(&*got, limits);
+  return true;
 }
 
 bool IsIdChar(char c) {

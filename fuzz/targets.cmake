@@ -28,7 +28,7 @@ if(NOT TARGET transmomo_fuzz_conversion)
     ${PROJECT_SOURCE_DIR}/server/api/file_conversion.cc
     ${PROJECT_SOURCE_DIR}/proto/wire/keypoint_clip_wire.cc
     ${PROJECT_SOURCE_DIR}/server/api/parts_conversion.cc
-    ${PROJECT_SOURCE_DIR}/server/api/point_checks.cc
+    ${PROJECT_SOURCE_DIR}/server/api/clip_checks.cc
     ${PROJECT_SOURCE_DIR}/server/api/proto_conversion.cc
     ${PROJECT_SOURCE_DIR}/server/store/actor_id.cc)
   target_include_directories(transmomo_fuzz_conversion PUBLIC ${PROJECT_SOURCE_DIR})

@@ -109,8 +109,8 @@ class Retargeter {
   // Encode(sequence, /*with_structure=*/true, /*with_limb_lengths=*/true) of each sequence, the
   // network's passes shared by the sequences on the fast path that fit one pass
   // (TimeMajorNetwork's batches: each layer one product over all their rows). A lifted 3D
-  // retarget onto an inline target needs exactly this of both: at T = 64 about 1.4x the cost
-  // of one sequence instead of 2x (BM_RetargetLifted3d against BM_RetargetLifted3dCached).
+  // retarget onto an inline target needs exactly this of both (its cost against one sequence's:
+  // BM_RetargetLifted3d and BM_RetargetLifted3dCached, docs/performance.md).
   std::vector<EncodedSequence> EncodeWithLift(const std::vector<torch::Tensor>& sequences) const;
 
   // Decodes motion [L, 128] with body [256] and view [8], cropped to `frames` (<= 8L), placed

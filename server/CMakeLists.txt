@@ -1,6 +1,7 @@
 # server/: the transmomo.v1.Retargeter gRPC server, one folder per library.
-#   types/    the plain types every library shares (Clip, ActorProfile, limits, client-visible
-#             errors); headers only
+#   types/    the plain types every library shares (PreparedClip, ActorProfile, limits,
+#             client-visible errors); headers only (the engine, which makes PreparedClips,
+#             defines PreparedClip::parts)
 #   store/    transmomo_profile_store: actor ids + profile stores (memory, SQLite, Redis, LRU
 #             cache), each holding a profile as one StoredProfile message; no torch, no gRPC
 #   actors/   transmomo_actors: the actor RPCs' logic on plain types (profiles in the caller's
@@ -76,7 +77,7 @@ add_library(transmomo_service STATIC
   api/file_conversion.cc
   api/metrics_interceptor.cc
   api/parts_conversion.cc
-  api/point_checks.cc
+  api/clip_checks.cc
   api/proto_conversion.cc
   api/retargeter_service.cc
   api/security_flags.cc

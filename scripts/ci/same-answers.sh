@@ -4,7 +4,8 @@
 # byte for byte. The calls: Encode; Retarget of the dancer onto the walker inline and onto a
 # stored actor with every method and view (a yaw included), at the clips' 30 fps and with the
 # source at 15 fps (the network-rate path), with the robust and the Gaussian cleaning; RenderView
-# onto the actor as OpenPose-style frames and as a turntable. Prints one JSON object
+# onto the actor as OpenPose-style frames and as a turntable; a real OpenPose detection with hands
+# and face ($TRANSMOMO_DATA, default ../shared/data, when present). Prints one JSON object
 #   {"calls": N, "identical": N, "different": ["name", ...]}
 # and exits 1 when any answer differs. For changes that must not change what the server says.
 #
@@ -69,6 +70,14 @@ for src in "$dancer" "$work/dancer15.json"; do
   calls+=("retarget-$rate-gaussian|retarget $src --target $walker --smoothing gaussian --smoothing_sigma 2")
 done
 calls+=("render-openpose|render $dancer --actor walker --format openpose --width 256 --height 256")
+# A real detection with hands and face (OpenPose BODY_25 frame files), when the data is here.
+data="${TRANSMOMO_DATA:-$root/../shared/data}"
+treadmill="$data/keypoints2d/deep_motion_editing_treadmill/style_transfer/data/treadmill/json_inputs/27"
+if [ -d "$treadmill" ]; then
+  calls+=("retarget-treadmill-whole-body|retarget $treadmill --actor walker")
+  calls+=("retarget-treadmill-robust-decoder|retarget $treadmill --target $dancer --method decoder")
+  calls+=("render-treadmill-openpose|render $treadmill --actor walker --format openpose --width 320 --height 240")
+fi
 calls+=("render-turntable|render $dancer --actor walker --yaws 0,1.5,3 --width 128 --height 128")
 
 for i in 0 1; do

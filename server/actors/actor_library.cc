@@ -180,17 +180,24 @@ absl::StatusOr<ActorProfile> ActorLibrary::Reencode(ActorProfile p, const std::s
                                                     const Reencoder& reencode) const {
   const StoredVersion read{p.model_version, p.created_unix_ms};
   const std::string& from = read.model_version;
-  PreparedClip clip;
-  auto xy = UnpackKeypoints(p.keypoints, &clip.frames);
+  PreparedClip clip;  // the stored cleaned joints, as the pose and as what the cleaning made
+  formats::KeypointClip& pose = clip.pose;
+  auto xy = UnpackKeypoints(p.keypoints, &pose.frames);
   if (!xy.ok()) {
     return WithField(absl::DataLossError(absl::StrCat("the stored profile of actor \"", id,
                                                       "\" is corrupt: ", xy.status().message())),
                      field);
   }
   clip.xy = *std::move(xy);
-  clip.width = p.width;
-  clip.height = p.height;
-  clip.fps = p.fps;
+  pose.layout = formats::KeypointLayout::kTransmomo15;
+  pose.width = p.width;
+  pose.height = p.height;
+  pose.fps = p.fps;
+  pose.data.resize(static_cast<size_t>(pose.frames) * kJoints * 3, 1.f);
+  for (int64_t i = 0; i < pose.frames * kJoints; ++i) {
+    pose.data[3 * i] = clip.xy[2 * i];
+    pose.data[3 * i + 1] = clip.xy[2 * i + 1];
+  }
   auto codes = reencode(clip);
   if (!codes.ok()) {
     return WithField(

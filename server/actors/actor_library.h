@@ -47,8 +47,8 @@ class ActorLibrary {
   ActorLibrary(ProfileStore* store, std::string model_version, int default_page_size,
                int max_page_size);
 
-  // Stores the profile of actor `id` made from `codes` (an Encode with structure_only and
-  // limb lengths of a `frames`-frame clip), replacing an existing one only with `overwrite`
+  // Stores the profile of actor `id` made from `codes` (an Encode of CodeSet::kProfile of a
+  // `frames`-frame clip), replacing an existing one only with `overwrite`
   // (*replaced says which). `keypoints`: that clip's cleaned keypoints, packed
   // (store/keypoint_pack.h), kept so that another model version can make the profile again.
   // Returns it under the caller's id.

@@ -1,4 +1,4 @@
-// KeypointFile -> KeypointSequence; see file_conversion.h.
+// A request's clip from its KeypointSequence or its KeypointFile; see file_conversion.h.
 #include "server/api/file_conversion.h"
 
 #include <cmath>
@@ -8,6 +8,8 @@
 #include "absl/strings/str_cat.h"
 #include "formats/keypoint_file.h"
 #include "proto/wire/keypoint_clip_wire.h"
+#include "server/api/clip_checks.h"
+#include "server/api/proto_conversion.h"
 
 namespace transmomo::server {
 namespace {
@@ -31,9 +33,9 @@ absl::Status Bad(const std::string& field, const std::string& what) {
 
 }  // namespace
 
-absl::StatusOr<SequenceFromFileResult> SequenceFromFile(const v1::KeypointFile& file,
-                                                        const std::string& field,
-                                                        const RequestLimits& limits) {
+absl::StatusOr<formats::KeypointClip> ClipFromFile(const v1::KeypointFile& file,
+                                                    const std::string& field,
+                                                    const RequestLimits& limits) {
   if (file.content().empty()) return Bad(field, "content: empty (the file's bytes)");
   if (static_cast<int64_t>(file.content().size()) > limits.max_file_bytes) {
     return Bad(field, absl::StrCat("content: ", file.content().size(),
@@ -77,31 +79,23 @@ absl::StatusOr<SequenceFromFileResult> SequenceFromFile(const v1::KeypointFile& 
   if (!clip.ok()) {
     return absl::Status(clip.status().code(), absl::StrCat(field, ": ", clip.status().message()));
   }
-  SequenceFromFileResult out;
-  ClipToProto(*clip, &out.sequence);
-  out.normalized = clip->normalized_input;
-  return out;
+  if (auto s = CheckClip(*clip, field, limits); !s.ok()) return s;
+  return clip;
 }
 
-absl::StatusOr<v1::KeypointSequence> SequenceOrFile(bool has_sequence,
-                                                    const v1::KeypointSequence& sequence,
-                                                    bool has_file, const v1::KeypointFile& file,
-                                                    const std::string& field,
-                                                    const std::string& file_field,
-                                                    const RequestLimits& limits, bool* normalized) {
-  if (normalized != nullptr) *normalized = false;
+absl::StatusOr<formats::KeypointClip> ClipOrFile(bool has_sequence,
+                                                 const v1::KeypointSequence& sequence,
+                                                 bool has_file, const v1::KeypointFile& file,
+                                                 const std::string& field,
+                                                 const std::string& file_field,
+                                                 const RequestLimits& limits) {
   if (has_sequence && has_file) {
     return absl::InvalidArgumentError(
         absl::StrCat("set ", field, " or ", file_field, ", not both"));
   }
-  if (!has_file) {
-    if (!has_sequence) return absl::InvalidArgumentError(absl::StrCat(field, ": required"));
-    return sequence;
-  }
-  absl::StatusOr<SequenceFromFileResult> read = SequenceFromFile(file, file_field, limits);
-  if (!read.ok()) return read.status();
-  if (normalized != nullptr) *normalized = read->normalized;
-  return std::move(read->sequence);
+  if (has_file) return ClipFromFile(file, file_field, limits);
+  if (!has_sequence) return absl::InvalidArgumentError(absl::StrCat(field, ": required"));
+  return ClipFromProto(sequence, field, limits);
 }
 
 }  // namespace transmomo::server

@@ -2,14 +2,15 @@
 #include "server/api/proto_conversion.h"
 
 #include <cmath>
+#include <optional>
 #include <string>
 #include <tuple>
 #include <utility>
 
 #include "absl/strings/str_cat.h"
 #include "formats/keypoint_layouts.h"
-#include "server/api/parts_conversion.h"
-#include "server/api/point_checks.h"
+#include "proto/wire/keypoint_clip_wire.h"
+#include "server/api/clip_checks.h"
 
 namespace transmomo::server {
 namespace {
@@ -23,40 +24,11 @@ const char* NonFiniteName(float v) { return std::isnan(v) ? "NaN" : "infinite"; 
 using formats::KeypointLayout;
 
 absl::StatusOr<KeypointLayout> LayoutFromProto(v1::JointLayout layout, absl::string_view field) {
-  static constexpr std::pair<v1::JointLayout, KeypointLayout> kLayouts[] = {
-      {v1::JOINT_LAYOUT_TRANSMOMO15, KeypointLayout::kTransmomo15},
-      {v1::JOINT_LAYOUT_BODY25, KeypointLayout::kBody25},
-      {v1::JOINT_LAYOUT_COCO17, KeypointLayout::kCoco17},
-      {v1::JOINT_LAYOUT_BODY25B, KeypointLayout::kBody25B},
-      {v1::JOINT_LAYOUT_COCO18, KeypointLayout::kCoco18},
-      {v1::JOINT_LAYOUT_MEDIAPIPE33, KeypointLayout::kMediaPipe33},
-  };
-  for (const auto& [api, ours] : kLayouts) {
-    if (api == layout) return ours;
-  }
+  if (std::optional<KeypointLayout> ours = LayoutFromWire(layout)) return *ours;
   return Invalid(field, absl::StrCat("unknown layout ", static_cast<int>(layout),
                                      "; use JOINT_LAYOUT_TRANSMOMO15, JOINT_LAYOUT_BODY25, "
                                      "JOINT_LAYOUT_BODY25B, JOINT_LAYOUT_COCO18, "
                                      "JOINT_LAYOUT_COCO17 or JOINT_LAYOUT_MEDIAPIPE33"));
-}
-
-absl::Status CheckFrame(int width, int height, double fps, absl::string_view field,
-                        const RequestLimits& limits) {
-  if (width <= 0 || width > limits.max_frame_size) {
-    return Invalid(absl::StrCat(field, ".width"),
-                   absl::StrCat("frame width must be in [1, ", limits.max_frame_size,
-                                "] pixels, got ", width));
-  }
-  if (height <= 0 || height > limits.max_frame_size) {
-    return Invalid(absl::StrCat(field, ".height"),
-                   absl::StrCat("frame height must be in [1, ", limits.max_frame_size,
-                                "] pixels, got ", height));
-  }
-  if (!(fps > 0) || !std::isfinite(fps)) {
-    return Invalid(absl::StrCat(field, ".fps"),
-                   absl::StrCat("must be finite and > 0 (frames per second), got ", fps));
-  }
-  return absl::OkStatus();
 }
 
 absl::Status CheckFloats(const google::protobuf::RepeatedField<float>& v, size_t expected,
@@ -142,8 +114,9 @@ void SetStructure(const std::vector<float>& body, const std::vector<float>& view
 
 }  // namespace
 
-absl::StatusOr<Clip> ClipFromProto(const v1::KeypointSequence& seq, absl::string_view field,
-                                   const RequestLimits& limits) {
+absl::StatusOr<formats::KeypointClip> ClipFromProto(const v1::KeypointSequence& seq,
+                                                    absl::string_view field,
+                                                    const RequestLimits& limits) {
   auto layout = LayoutFromProto(seq.layout(), absl::StrCat(field, ".layout"));
   if (!layout.ok()) return layout.status();
   const int joints = formats::JointCount(*layout);
@@ -152,14 +125,10 @@ absl::StatusOr<Clip> ClipFromProto(const v1::KeypointSequence& seq, absl::string
                    absl::StrCat("layout ", v1::JointLayout_Name(seq.layout()), " has ", joints,
                                 " joints, got ", seq.joints()));
   }
-  if (seq.frames() <= 0) {
-    return Invalid(absl::StrCat(field, ".frames"),
-                   absl::StrCat("must be >= 1, got ", seq.frames(), " (zero frames)"));
-  }
-  if (seq.frames() > limits.max_frames) {
-    return Invalid(absl::StrCat(field, ".frames"),
-                   absl::StrCat(seq.frames(), " frames is more than the server's limit of ",
-                                limits.max_frames, " (--max_frames); split the clip"));
+  if (seq.frames() <= 0 || seq.frames() > limits.max_frames) {
+    formats::KeypointClip length_only;
+    length_only.frames = seq.frames();
+    return CheckClip(length_only, field, limits);  // says what is wrong with the length
   }
   const int64_t expected = static_cast<int64_t>(seq.frames()) * joints * 3;
   if (seq.data_size() != expected) {
@@ -167,30 +136,8 @@ absl::StatusOr<Clip> ClipFromProto(const v1::KeypointSequence& seq, absl::string
                    absl::StrCat("expected frames x joints x 3 = ", seq.frames(), " x ", joints,
                                 " x 3 = ", expected, " floats, got ", seq.data_size()));
   }
-  if (auto s = CheckFrame(seq.width(), seq.height(), seq.fps(), field, limits); !s.ok()) return s;
-  const double bound[2] = {limits.max_coordinate_factor * seq.width(),
-                           limits.max_coordinate_factor * seq.height()};
-  if (auto s = CheckPoints(seq.data().data(), seq.frames(), joints, bound,
-                           absl::StrCat(field, ".data"), "joint", limits);
-      !s.ok()) {
-    return s;
-  }
-  Clip clip;
-  clip.frames = seq.frames();
-  clip.width = seq.width();
-  clip.height = seq.height();
-  clip.fps = seq.fps();
-  const std::vector<float> ours = formats::ToTransmomo15(*layout, clip.frames, seq.data().data());
-  clip.xy.resize(static_cast<size_t>(clip.frames) * kJoints * 2);
-  clip.confidence.resize(static_cast<size_t>(clip.frames) * kJoints);
-  for (int64_t i = 0; i < clip.frames * kJoints; ++i) {
-    clip.xy[2 * i] = ours[3 * i];
-    clip.xy[2 * i + 1] = ours[3 * i + 1];
-    clip.confidence[i] = ours[3 * i + 2];
-  }
-  auto parts = PartsFromProto(seq, *layout, field, limits);
-  if (!parts.ok()) return parts.status();
-  clip.parts = *std::move(parts);
+  formats::KeypointClip clip = KeypointClipFromProto(seq);
+  if (auto s = CheckClip(clip, field, limits); !s.ok()) return s;
   return clip;
 }
 

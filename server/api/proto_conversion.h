@@ -7,6 +7,7 @@
 
 #include "absl/status/statusor.h"
 #include "absl/strings/string_view.h"
+#include "formats/keypoint_clip.h"
 #include "server/types/actor_profile.h"
 #include "server/types/clip.h"
 #include "server/types/request_limits.h"
@@ -14,13 +15,12 @@
 
 namespace transmomo::server {
 
-// A keypoint sequence in any accepted layout -> our 15 joints. Checks layout and joint count,
-// frames (>= 1, <= limits.max_frames), data size, frame size, fps, finite coordinates within
-// limits.max_coordinate_factor frame sizes (|x| <= factor x width, |y| <= factor x height) and
-// confidences in [0, 1]; the clip's parts (eyes, ears, feet, hands, face) are PartsFromProto's
-// (parts_conversion.h).
-absl::StatusOr<Clip> ClipFromProto(const v1::KeypointSequence& seq, absl::string_view field,
-                                   const RequestLimits& limits);
+// A keypoint sequence in any accepted layout as the one pose type, its layout kept: the layout
+// and joint count, the frames and the data's size checked here, the rest by CheckClip
+// (clip_checks.h: limits, frame, rate, every point's values, the hands and face).
+absl::StatusOr<formats::KeypointClip> ClipFromProto(const v1::KeypointSequence& seq,
+                                                    absl::string_view field,
+                                                    const RequestLimits& limits);
 
 // Smoothing sigma in [0, limits.max_smoothing_sigma] frames.
 absl::Status ValidateSmoothing(double sigma, absl::string_view field, const RequestLimits& limits);

@@ -17,23 +17,15 @@
 
 namespace transmomo::server {
 
-absl::StatusOr<PreparedClip> RetargeterService::PrepareSequence(const v1::KeypointSequence& seq,
-                                                                const Cleaning& cleaning,
-                                                                const std::string& field) const {
-  auto clip = ClipFromProto(seq, field, limits_);
-  if (!clip.ok()) return clip.status();
-  auto prepared = engine_->Prepare(*clip, cleaning);
-  if (!prepared.ok()) return WithField(prepared.status(), field);
-  return prepared;
-}
-
-absl::StatusOr<PreparedClip> RetargeterService::PrepareSequenceOrFile(
+absl::StatusOr<PreparedClip> RetargeterService::PrepareClip(
     bool has_sequence, const v1::KeypointSequence& sequence, bool has_file,
-    const v1::KeypointFile& file, const Cleaning& cleaning) const {
-  auto seq =
-      SequenceOrFile(has_sequence, sequence, has_file, file, "sequence", "sequence_file", limits_);
-  if (!seq.ok()) return seq.status();
-  return PrepareSequence(*seq, cleaning, has_file ? "sequence_file" : "sequence");
+    const v1::KeypointFile& file, const std::string& field, const std::string& file_field,
+    const Cleaning& cleaning) const {
+  auto clip = ClipOrFile(has_sequence, sequence, has_file, file, field, file_field, limits_);
+  if (!clip.ok()) return clip.status();
+  auto prepared = engine_->Prepare(*std::move(clip), cleaning);
+  if (!prepared.ok()) return WithField(prepared.status(), has_file ? file_field : field);
+  return prepared;
 }
 
 absl::StatusOr<RetargetPlan> RetargeterService::PlanRetarget(const v1::RetargetRequest& req,
@@ -69,13 +61,8 @@ absl::StatusOr<RetargetPlan> RetargeterService::PlanRetarget(const v1::RetargetR
     return absl::InvalidArgumentError(
         absl::StrCat(prefix, "target: set actor_id, target_sequence or target_file"));
   }
-  bool normalized = false;
-  auto source_seq =
-      SequenceOrFile(req.has_source(), req.source(), req.has_source_file(), req.source_file(),
-                     prefix + "source", prefix + "source_file", limits_, &normalized);
-  if (!source_seq.ok()) return source_seq.status();
-  auto source = PrepareSequence(*source_seq, *cleaning,
-                                prefix + (req.has_source_file() ? "source_file" : "source"));
+  auto source = PrepareClip(req.has_source(), req.source(), req.has_source_file(),
+                            req.source_file(), prefix + "source", prefix + "source_file", *cleaning);
   if (!source.ok()) return source.status();
   absl::StatusOr<RetargetPlan> plan;
   if (req.target_case() == v1::RetargetRequest::kActorId) {
@@ -83,15 +70,11 @@ absl::StatusOr<RetargetPlan> RetargeterService::PlanRetarget(const v1::RetargetR
                          ActorReencoder(*engine_, call));
   } else {
     const bool file = req.target_case() == v1::RetargetRequest::kTargetFile;
-    auto target_seq = SequenceOrFile(!file, req.target_sequence(), file, req.target_file(),
-                                     prefix + "target_sequence", prefix + "target_file", limits_);
-    if (!target_seq.ok()) return target_seq.status();
-    auto target = PrepareSequence(*target_seq, *cleaning,
-                                  prefix + (file ? "target_file" : "target_sequence"));
+    auto target = PrepareClip(!file, req.target_sequence(), file, req.target_file(),
+                              prefix + "target_sequence", prefix + "target_file", *cleaning);
     if (!target.ok()) return target.status();
     plan = PlanOntoClip(*choice, *std::move(source), *std::move(target));
   }
-  if (plan.ok()) plan->source_normalized = normalized;
   return plan;
 }
 
@@ -115,21 +98,19 @@ absl::StatusOr<RetargeterService::RenderRequestPlan> RetargeterService::PlanRend
       auto cleaning = CleaningFromProto(req.smoothing(), req.smoothing_sigma(), "", limits_);
       if (!cleaning.ok()) return cleaning.status();
       const bool file = req.input_case() == v1::RenderViewRequest::kSequenceFile;
-      auto seq = SequenceOrFile(!file, req.sequence(), file, req.sequence_file(), "sequence",
-                                "sequence_file", limits_);
-      if (!seq.ok()) return seq.status();
-      auto prepared = PrepareSequence(*seq, *cleaning, file ? "sequence_file" : "sequence");
+      auto prepared = PrepareClip(!file, req.sequence(), file, req.sequence_file(), "sequence",
+                                  "sequence_file", *cleaning);
       if (!prepared.ok()) return prepared.status();
       out.sequence = *std::move(prepared);
-      out.frames = out.sequence->frames;
-      out.frame_w = out.sequence->width, out.frame_h = out.sequence->height;
+      out.frames = out.sequence->frames();
+      out.frame_w = out.sequence->pose.width, out.frame_h = out.sequence->pose.height;
       break;
     }
     case v1::RenderViewRequest::kRetarget: {
       auto p = PlanRetarget(req.retarget(), "retarget.", tenant, call);
       if (!p.ok()) return p.status();
       out.plan = *std::move(p);
-      out.frames = out.plan->source.frames;  // a retarget has the source's length
+      out.frames = out.plan->source.frames();  // a retarget has the source's length
       out.frame_w = out.plan->width, out.frame_h = out.plan->height;
       break;
     }

@@ -159,8 +159,8 @@ absl::Status RetargeterService::EncodeImpl(const CallContext& call, const std::s
                                            const v1::EncodeRequest* req, v1::EncodeResponse* resp) {
   auto cleaning = CleaningFromProto(req->smoothing(), req->smoothing_sigma(), "", limits_);
   if (!cleaning.ok()) return cleaning.status();
-  auto prepared = PrepareSequenceOrFile(req->has_sequence(), req->sequence(),
-                                        req->has_sequence_file(), req->sequence_file(), *cleaning);
+  auto prepared = PrepareClip(req->has_sequence(), req->sequence(), req->has_sequence_file(),
+                              req->sequence_file(), "sequence", "sequence_file", *cleaning);
   if (!prepared.ok()) return prepared.status();
   auto codes = engine_->Encode(prepared->rows(), CodeSet::kMotionAndStructure, call);
   if (!codes.ok()) return codes.status();
@@ -215,7 +215,7 @@ absl::Status RetargeterService::RetargetImpl(const CallContext& call, const std:
     CleaningToProto(*r->target_cleaning, resp->mutable_target_cleaning());
   }
   resp->set_method(MethodToProto(plan->method));
-  resp->set_source_normalized(plan->source_normalized);
+  resp->set_source_normalized(plan->source.pose.normalized_input);
   if (!r->parts.empty()) {
     WholeBodyToProto(r->decoded.frames, r->decoded.joints2d, r->parts, r->width, r->height, r->fps,
                      resp->mutable_whole_body());
@@ -304,17 +304,16 @@ grpc::Status RetargeterService::CreateActor(grpc::ServerContext* ctx,
     if (auto s = ValidateActorId(req->actor_id()); !s.ok()) return s;
     auto cleaning = CleaningFromProto(req->smoothing(), req->smoothing_sigma(), "", limits_);
     if (!cleaning.ok()) return cleaning.status();
-    auto prepared =
-        PrepareSequenceOrFile(req->has_sequence(), req->sequence(), req->has_sequence_file(),
-                              req->sequence_file(), *cleaning);
+    auto prepared = PrepareClip(req->has_sequence(), req->sequence(), req->has_sequence_file(),
+                                req->sequence_file(), "sequence", "sequence_file", *cleaning);
     if (!prepared.ok()) return prepared.status();
     auto codes = EncodeActor(*engine_, *prepared, Call(ctx));
     if (!codes.ok()) return codes.status();
     // The cleaned keypoints too, so that another model version can make the profile again.
-    auto keypoints = PackKeypoints(prepared->xy, prepared->frames);
+    auto keypoints = PackKeypoints(prepared->xy, prepared->frames());
     if (!keypoints.ok()) return keypoints.status();
     bool replaced = false;
-    auto p = actors_.Create(tenant, req->actor_id(), *codes, prepared->frames, req->overwrite(),
+    auto p = actors_.Create(tenant, req->actor_id(), *codes, prepared->frames(), req->overwrite(),
                             &replaced, *std::move(keypoints));
     if (!p.ok()) return p.status();
     resp->set_model_version(engine_->model_version());

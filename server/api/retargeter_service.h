@@ -163,16 +163,13 @@ class RetargeterService final : public RetargeterServiceBase {
   };
   absl::StatusOr<RenderRequestPlan> PlanRender(const v1::RenderViewRequest& req,
                                                const std::string& tenant, const CallContext& call);
-  // ClipFromProto + Engine::Prepare with `cleaning` (CleaningFromProto's), errors prefixed
-  // with `field`.
-  absl::StatusOr<PreparedClip> PrepareSequence(const v1::KeypointSequence& seq,
-                                               const Cleaning& cleaning,
-                                               const std::string& field) const;
-  // The same for a request's "sequence" or "sequence_file" (file_conversion.h's SequenceOrFile).
-  absl::StatusOr<PreparedClip> PrepareSequenceOrFile(bool has_sequence,
-                                                     const v1::KeypointSequence& sequence,
-                                                     bool has_file, const v1::KeypointFile& file,
-                                                     const Cleaning& cleaning) const;
+  // A request's clip as its `field` or `file_field` holds it (file_conversion.h ClipOrFile)
+  // cleaned by Engine::Prepare with `cleaning` (CleaningFromProto's), errors prefixed with the
+  // field that held it.
+  absl::StatusOr<PreparedClip> PrepareClip(bool has_sequence, const v1::KeypointSequence& sequence,
+                                           bool has_file, const v1::KeypointFile& file,
+                                           const std::string& field, const std::string& file_field,
+                                           const Cleaning& cleaning) const;
   absl::Status RenderViewImpl(grpc::ServerContext* ctx, const v1::RenderViewRequest& req,
                               grpc::ServerWriter<v1::RenderViewResponse>* writer,
                               const std::string& tenant);

@@ -68,13 +68,15 @@ class Engine {
 
   const std::string& model_version() const;
 
-  // Cleans keypoints (model/keypoint_preparation.h) as `cleaning` says: fills missing points,
-  // and unless kOff undoes left/right swaps (the hands and feet beside the body follow),
-  // drops outliers and smooths (adaptively, or a Gaussian of cleaning.sigma frames).
-  // INVALID_ARGUMENT with the reason, e.g. for fewer than half of the points detected or a body
-  // under kMinBodyHeightFraction of the frame's larger side. Cheap O(frames) loops (no tensor
-  // operations), so it runs outside the inference slots.
-  absl::StatusOr<PreparedClip> Prepare(const Clip& clip, const Cleaning& cleaning) const;
+  // Cleans a clip's keypoints (model/keypoint_preparation.h) as `cleaning` says: our 15 joints
+  // of any layout (formats::ToTransmomo15), missing points filled, and unless kOff left/right
+  // swaps undone (the clip's hands and feet follow: PreparedClip::parts), outliers dropped and
+  // smoothed (adaptively, or a Gaussian of cleaning.sigma frames). INVALID_ARGUMENT with the
+  // reason, e.g. for fewer than half of the points detected or a body under
+  // kMinBodyHeightFraction of the frame's larger side. Cheap O(frames) loops (no tensor
+  // operations), so it runs outside the inference slots. `clip` is valid (the conversion layer
+  // checks it).
+  absl::StatusOr<PreparedClip> Prepare(formats::KeypointClip clip, const Cleaning& cleaning) const;
 
   // The model calls (model/inference.h), each in an inference slot: INTERNAL "<what>: the model
   // produced non-finite values" (marked client-visible, see public_error.h) when an output is

@@ -1,8 +1,10 @@
 // Engine::Prepare: a clip's keypoints cleaned for the network (model/keypoint_preparation.h,
-// whose header includes torch; no tensor operations run); see engine.h.
+// whose header includes torch; no tensor operations run), and the parts of the clip it makes;
+// see engine.h and server/types/clip.h.
 #include <algorithm>
 #include <utility>
 
+#include "formats/keypoint_layouts.h"
 #include "model/keypoint_preparation.h"
 #include "model/track_repair.h"
 #include "server/engine/engine.h"
@@ -31,11 +33,29 @@ void FollowExchanges(const std::vector<uint8_t>& exchanged, formats::BodyParts* 
 
 }  // namespace
 
-absl::StatusOr<PreparedClip> Engine::Prepare(const Clip& clip, const Cleaning& cleaning) const {
+formats::BodyParts PreparedClip::parts() const {
+  formats::BodyParts parts = formats::PartsOfBody(pose.layout, pose.frames, pose.data.data());
+  parts.hand_left = pose.hand_left;
+  parts.hand_right = pose.hand_right;
+  parts.face = pose.face;
+  parts.face_points = pose.face_points;
+  FollowExchanges(exchanged, &parts);
+  return parts;
+}
+
+absl::StatusOr<PreparedClip> Engine::Prepare(formats::KeypointClip clip,
+                                             const Cleaning& cleaning) const {
+  const std::vector<float> ours =
+      formats::ToTransmomo15(clip.layout, clip.frames, clip.data.data());  // [frames, 15, 3]
   Keypoints2d in;
   in.frames = clip.frames;
-  in.xy = clip.xy;
-  in.confidence = clip.confidence;
+  in.xy.resize(static_cast<size_t>(clip.frames) * kJoints * 2);
+  in.confidence.resize(static_cast<size_t>(clip.frames) * kJoints);
+  for (int64_t i = 0; i < clip.frames * kJoints; ++i) {
+    in.xy[2 * i] = ours[3 * i];
+    in.xy[2 * i + 1] = ours[3 * i + 1];
+    in.confidence[i] = ours[3 * i + 2];
+  }
   PrepareOptions options = ServingPrepareOptions();
   if (cleaning.mode == Cleaning::Mode::kOff) {
     options.cleanup = PrepareOptions::Cleanup::kFillOnly;
@@ -48,17 +68,13 @@ absl::StatusOr<PreparedClip> Engine::Prepare(const Clip& clip, const Cleaning& c
   auto prepared = PrepareKeypointRows(std::move(in), options);
   if (!prepared.ok()) return prepared.status();
   PreparedClip out;
-  out.frames = clip.frames;
+  out.pose = std::move(clip);
   out.xy = std::move(prepared->xy);
   out.cleaning.cleaning = cleaning;
   out.cleaning.filled_points = prepared->filled_points;
   out.cleaning.outliers_dropped = prepared->outliers_dropped;
   out.cleaning.swaps_undone = prepared->swaps_undone;
-  out.width = clip.width;
-  out.height = clip.height;
-  out.fps = clip.fps;
-  out.parts = clip.parts;
-  FollowExchanges(prepared->exchanged, &out.parts);
+  out.exchanged = std::move(prepared->exchanged);
   return out;
 }
 

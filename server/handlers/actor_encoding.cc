@@ -11,7 +11,7 @@ absl::StatusOr<Codes> EncodeActor(const Engine& engine, const PreparedClip& clip
                                   const CallContext& call) {
   auto codes = engine.Encode(clip.rows(), CodeSet::kProfile, call);
   if (!codes.ok()) return codes.status();
-  codes->hand_size = pose::HandSize(clip.parts);
+  codes->hand_size = pose::HandSize(clip.parts());
   return codes;
 }
 

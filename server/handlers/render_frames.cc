@@ -25,9 +25,9 @@ absl::StatusOr<RenderPoses> PosesToDraw(const Engine& engine, const PreparedClip
   float yaw_axis_x = 0;
   int64_t frames = 0;
   if (sequence != nullptr) {
-    frames = sequence->frames;
-    target_hand_size = pose::HandSize(sequence->parts);  // a clip keeps its own hands
-    out.fps = sequence->fps;
+    frames = sequence->frames();
+    target_hand_size = pose::HandSize(sequence->parts());  // a clip keeps its own hands
+    out.fps = sequence->pose.fps;
     out.cleaning = sequence->cleaning;
     if (yaws.empty()) {
       out.poses = sequence->xy;
@@ -40,7 +40,7 @@ absl::StatusOr<RenderPoses> PosesToDraw(const Engine& engine, const PreparedClip
       yaw_axis_x = codes->placement.start_x;
     }
   } else {
-    frames = plan->source.frames;  // a retarget has the source's length
+    frames = plan->source.frames();  // a retarget has the source's length
     auto r = RunRetarget(engine, *plan, call);
     if (!r.ok()) return r.status();
     out.fps = r->fps;
@@ -61,9 +61,9 @@ absl::StatusOr<RenderPoses> PosesToDraw(const Engine& engine, const PreparedClip
     }
     out.poses = ProjectAtYaws(joints3d, frames, yaw_axis_x, out.frame_yaws);
   }
-  if (!source.parts.empty()) {
-    out.parts = pose::TransferParts(source.parts, source.xy.data(), out.poses.data(), frames,
-                                    {target_hand_size});
+  if (const formats::BodyParts parts = source.parts(); !parts.empty()) {
+    out.parts =
+        pose::TransferParts(parts, source.xy.data(), out.poses.data(), frames, {target_hand_size});
   }
   return out;
 }

@@ -94,8 +94,8 @@ RetargetPlan PlanOntoClip(const ViewAndMethod& choice, PreparedClip source, Prep
   RetargetPlan plan = WithChoice(choice, std::move(source));
   plan.inline_target = true;
   plan.target_clip = std::move(target);
-  plan.width = plan.target_clip.width;
-  plan.height = plan.target_clip.height;
+  plan.width = plan.target_clip.pose.width;
+  plan.height = plan.target_clip.pose.height;
   return plan;
 }
 

@@ -22,20 +22,20 @@ absl::StatusOr<RetargetResult> RunRetarget(const Engine& engine, const RetargetP
   auto outcome = engine.Retarget(spec, call);
   if (!outcome.ok()) return outcome.status();
   Codes& encoded = outcome->target_codes;
-  if (plan.inline_target) encoded.hand_size = pose::HandSize(plan.target_clip.parts);
+  if (plan.inline_target) encoded.hand_size = pose::HandSize(plan.target_clip.parts());
   const Codes& target = plan.inline_target ? encoded : plan.target;
   RetargetResult result;
   result.decoded = std::move(outcome->decoded);
   result.width = target.width;
   result.height = target.height;
-  result.fps = plan.source.fps;
+  result.fps = plan.source.pose.fps;
   result.yaw = plan.yaw;
   result.start_x = target.placement.start_x;
   result.source_cleaning = plan.source.cleaning;
   if (plan.inline_target) result.target_cleaning = plan.target_clip.cleaning;
   result.target_hand_size = target.hand_size;
-  if (!plan.source.parts.empty()) {
-    result.parts = pose::TransferParts(plan.source.parts, plan.source.xy.data(),
+  if (const formats::BodyParts parts = plan.source.parts(); !parts.empty()) {
+    result.parts = pose::TransferParts(parts, plan.source.xy.data(),
                                        result.decoded.joints2d.data(), result.decoded.frames,
                                        {target.hand_size});
   }

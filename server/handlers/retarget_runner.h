@@ -26,9 +26,6 @@ struct RetargetPlan {
   ViewMode view = ViewMode::kTarget;
   double yaw = 0;
   RetargetMethod method = RetargetMethod::kDecoder;
-  // The source came as a file holding coordinates normalized to its canvas
-  // (RetargetResponse.source_normalized).
-  bool source_normalized = false;
 };
 
 struct RetargetResult {

@@ -1,5 +1,6 @@
-// The service's plain (no LibTorch, no protobuf) value types at the model boundary:
-// a 15-joint keypoint clip, codes, placement, decoded sequences.
+// The service's plain (no LibTorch, no protobuf) value types at the model boundary: how a clip
+// is cleaned and the clip cleaned (a formats::KeypointClip, the one pose type of the project,
+// and what the cleaning made of it); the codes and results are the model's (model/codes.h).
 #ifndef TRANSMOMO_SERVER_TYPES_CLIP_H_
 #define TRANSMOMO_SERVER_TYPES_CLIP_H_
 
@@ -9,6 +10,7 @@
 #include <vector>
 
 #include "formats/body_parts.h"
+#include "formats/keypoint_clip.h"
 #include "model/code_sizes.h"
 #include "model/codes.h"
 #include "model/inference.h"
@@ -22,18 +24,6 @@ inline constexpr int kMotionChannels = kMotionCodeChannels;
 inline constexpr int kBodyChannels = kBodyCodeChannels;
 inline constexpr int kViewChannels = kViewCodeChannels;
 inline constexpr int kLimbGroups = kNumLimbGroups;  // limb-length groups
-
-// A 2D sequence of our 15 joints in pixels of a width x height frame (x right, y down).
-struct Clip {
-  int64_t frames = 0;
-  std::vector<float> xy;          // [frames, 15, 2] pixels
-  std::vector<float> confidence;  // [frames, 15] in [0, 1]
-  int width = 0, height = 0;      // frame, pixels
-  double fps = 0;
-  // Eyes, ears, feet, hands and face beside the 15 joints (formats/body_parts.h), pixels of the
-  // same frame; every part empty when the sequence has none.
-  formats::BodyParts parts;
-};
 
 // How a clip is cleaned (transmomo.v1.Smoothing, model/keypoint_preparation.h): the robust
 // front end, the points as detected (gaps filled linearly), or the front end's repairs and a
@@ -52,17 +42,23 @@ struct CleaningReport {
   int64_t swaps_undone = 0;      // (frame, arms or legs) left/right exchanges undone
 };
 
-// Cleaned keypoints: complete (missing points filled), neck / mid-hip recomputed.
+// A clip cleaned for the model: the pose as it came and what the cleaning made of it.
 struct PreparedClip {
-  int64_t frames = 0;
-  std::vector<float> xy;  // [frames, 15, 2] pixels
+  // The clip as sent or read (its layout, frame, rate and whole-body parts), not cleaned.
+  formats::KeypointClip pose;
+  std::vector<float> xy;  // [pose.frames, 15, 2] pixels: our 15 joints cleaned, every point filled
   CleaningReport cleaning;
-  int width = 0, height = 0;
-  double fps = 0;
-  formats::BodyParts parts;  // the clip's, as they came (not cleaned)
+  // Per frame, the left/right exchanges the cleaning undid (model/track_repair.h kArmsExchanged,
+  // kLegsExchanged), or empty.
+  std::vector<uint8_t> exchanged;
 
+  int64_t frames() const { return pose.frames; }
   // The cleaned joints as the model takes them (valid while this clip lives).
-  PoseRows rows() const { return {frames, xy.data(), fps, width, height}; }
+  PoseRows rows() const { return {pose.frames, xy.data(), pose.fps, pose.width, pose.height}; }
+  // The pose's eyes, ears, feet, hands and face (formats/body_parts.h), pixels; the hands and
+  // feet exchanged where the cleaning undid a swap, so that they stay with their wrists and
+  // ankles. Every part empty when the pose has none.
+  formats::BodyParts parts() const;
 };
 
 // The codes, the decoded sequences and the retarget spec are the model's plain types

@@ -15,7 +15,7 @@
 namespace transmomo::server {
 namespace {
 
-// Codes as Engine::Encode(structure_only, with_limb_lengths) gives them, marked by `mark`.
+// Codes as Engine::Encode(CodeSet::kProfile) gives them, marked by `mark`.
 Codes SomeCodes(float mark) {
   Codes c;
   c.body.assign(kBodyChannels, mark);
@@ -161,8 +161,8 @@ TEST_F(ActorLibraryTest, LoadUsableMakesAProfileAgainFromItsKeypoints) {
   EXPECT_EQ(made->model_version, "model-b");
   EXPECT_EQ(made->body, std::vector<float>(kBodyChannels, 7.f));
   EXPECT_EQ(calls, 1);
-  EXPECT_EQ(seen.frames, 40);
-  EXPECT_EQ(seen.width, 1280);
+  EXPECT_EQ(seen.frames(), 40);
+  EXPECT_EQ(seen.pose.width, 1280);
   ASSERT_EQ(seen.xy.size(), xy.size());
   EXPECT_NEAR(seen.xy[1], 200.f, 0.01f);
   EXPECT_NEAR(seen.xy[2], 320.f, 0.01f);

@@ -8,6 +8,8 @@
 #include <cmath>
 #include <vector>
 
+#include "formats/body_parts.h"
+#include "formats/keypoint_clip.h"
 #include "server/engine/engine.h"
 #include "server/types/clip.h"
 #include "tests/service/shared_server_test.h"
@@ -140,26 +142,23 @@ TEST(EngineCleaningTest, HandsAndFeetFollowAnUndoneSwap) {
   auto engine = server::Engine::Load(MakeTestModelFile(), {});
   ASSERT_TRUE(engine.ok()) << engine.status();
   const v1::KeypointSequence seq = Faulty();
-  server::Clip clip;
+  // BODY_25: our 15 joints, the head missing, the feet marked by side: x = 1 on the left
+  // foot's points (19-21), 2 on the right's (22-24).
+  formats::KeypointClip clip;
+  clip.layout = formats::KeypointLayout::kBody25;
   clip.frames = kFrames;
   clip.width = 640, clip.height = 480, clip.fps = 30;
-  for (int i = 0; i < kFrames * 15; ++i) {
-    clip.xy.push_back(seq.data(3 * i));
-    clip.xy.push_back(seq.data(3 * i + 1));
-    clip.confidence.push_back(seq.data(3 * i + 2));
-  }
-  // Feet marked by side: x = 1 on the left foot's points, 2 on the right's.
-  clip.parts.frames = kFrames;
   for (int f = 0; f < kFrames; ++f) {
-    for (int p = 0; p < 6; ++p) {
-      clip.parts.feet.insert(clip.parts.feet.end(), {p < 3 ? 1.0f : 2.0f, 1.0f, 0.9f});
-    }
+    clip.data.insert(clip.data.end(), seq.data().begin() + f * 45, seq.data().begin() + (f + 1) * 45);
+    clip.data.insert(clip.data.end(), 4 * 3, 0.f);
+    for (int p = 0; p < 6; ++p) clip.data.insert(clip.data.end(), {p < 3 ? 1.0f : 2.0f, 1.0f, 0.9f});
   }
   auto prepared = (*engine)->Prepare(clip, {});
   ASSERT_TRUE(prepared.ok()) << prepared.status();
   EXPECT_EQ(prepared->cleaning.swaps_undone, 3);
+  const formats::BodyParts parts = prepared->parts();
   for (int f : {19, 20, 22, 23}) {
-    const float left = prepared->parts.feet[f * 18];
+    const float left = parts.feet[f * 18];
     EXPECT_EQ(left, f >= 20 && f < 23 ? 2.0f : 1.0f) << "frame " << f;
   }
 }

@@ -7,6 +7,7 @@
 #include <optional>
 #include <thread>
 
+#include "formats/keypoint_layouts.h"
 #include "server/api/proto_conversion.h"
 #include "server/api/status_util.h"
 #include "server/engine/engine.h"
@@ -47,18 +48,21 @@ struct WireLayoutCase {
 
 class WireLayoutTest : public ::testing::TestWithParam<WireLayoutCase> {};
 
-// The server maps every wire layout through formats/keypoint_layouts (its own tests check
-// each table entry); here: the enum reaches the right table and the joint count is enforced.
+// The server keeps a clip in its wire layout and takes our joints of it through
+// formats/keypoint_layouts when it cleans it (Engine::Prepare; the formats tests check each
+// table entry); here: the enum reaches the right table and the joint count is enforced.
 TEST_P(WireLayoutTest, MapsToOurJoints) {
   const WireLayoutCase c = GetParam();
   auto clip = ClipFromProto(NumberedFrame(c.layout, c.joints), "source", {});
   ASSERT_TRUE(clip.ok()) << clip.status();
-  EXPECT_FLOAT_EQ(clip->xy[2 * 2], 10.f * c.r_shoulder + 5);
-  EXPECT_FLOAT_EQ(clip->xy[2 * 14], 10.f * c.l_ankle + 5);
+  ASSERT_EQ(formats::JointCount(clip->layout), c.joints);
+  const std::vector<float> ours = formats::ToTransmomo15(clip->layout, 1, clip->data.data());
+  EXPECT_FLOAT_EQ(ours[3 * 2], 10.f * c.r_shoulder + 5);
+  EXPECT_FLOAT_EQ(ours[3 * 14], 10.f * c.l_ankle + 5);
   const float mid = c.mid_hip_b < 0 ? 10.f * c.mid_hip_a + 5
                                     : 0.5f * (10.f * c.mid_hip_a + 5 + 10.f * c.mid_hip_b + 5);
-  EXPECT_FLOAT_EQ(clip->xy[2 * 8], mid);
-  EXPECT_FLOAT_EQ(clip->confidence[8], 0.9f);
+  EXPECT_FLOAT_EQ(ours[3 * 8], mid);
+  EXPECT_FLOAT_EQ(ours[3 * 8 + 2], 0.9f);
   auto wrong = ClipFromProto(NumberedFrame(c.layout, c.joints + 1), "source", {});
   ASSERT_FALSE(wrong.ok());
   EXPECT_NE(wrong.status().message().find("source.joints"), std::string::npos);
@@ -129,12 +133,12 @@ TEST_F(EngineTest, SlowSourceRunsAtTheNetworksRateAndComesBackWhole) {
   auto target = engine_->Encode(clip_.rows(), CodeSet::kProfile, CallContext());
   ASSERT_TRUE(target.ok()) << target.status();
   PreparedClip slow = clip_;
-  slow.fps = 15;
+  slow.pose.fps = 15;
   PreparedClip at30 = clip_;
-  at30.fps = 30;
-  at30.frames = 2 * clip_.frames - 1;
-  at30.xy.assign(at30.frames * 30, 0.f);
-  for (int64_t f = 0; f < at30.frames; ++f) {
+  at30.pose.fps = 30;
+  at30.pose.frames = 2 * clip_.frames() - 1;
+  at30.xy.assign(at30.frames() * 30, 0.f);
+  for (int64_t f = 0; f < at30.frames(); ++f) {
     for (int i = 0; i < 30; ++i) {
       const float a = clip_.xy[(f / 2) * 30 + i];
       at30.xy[f * 30 + i] = f % 2 == 0 ? a : 0.5f * (a + clip_.xy[(f / 2 + 1) * 30 + i]);
@@ -155,8 +159,8 @@ TEST_F(EngineTest, SlowSourceRunsAtTheNetworksRateAndComesBackWhole) {
     auto b = run(at30);
     ASSERT_TRUE(a.ok()) << a.status();
     ASSERT_TRUE(b.ok()) << b.status();
-    ASSERT_EQ(a->frames, clip_.frames);
-    ASSERT_EQ(b->frames, at30.frames);
+    ASSERT_EQ(a->frames, clip_.frames());
+    ASSERT_EQ(b->frames, at30.frames());
     for (int64_t f = 0; f < a->frames; ++f) {
       for (int i = 0; i < 30; ++i) {
         ASSERT_NEAR(a->joints2d[f * 30 + i], b->joints2d[2 * f * 30 + i], 1e-3)

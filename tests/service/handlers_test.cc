@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "absl/time/clock.h"
+#include "formats/keypoint_clip.h"
 #include "server/engine/engine.h"
 #include "server/handlers/actor_encoding.h"
 #include "server/handlers/render_frames.h"
@@ -22,12 +23,12 @@ namespace transmomo::server {
 namespace {
 
 // A person about 300 px tall swaying in a 640 x 480 frame, arms swinging with `phase`:
-// (frames, 15, 2) in BODY_25's first 15 joints.
-Clip Person(int64_t frames, float scale, double phase) {
+// our 15 joints (TRANSMOMO15), confidence 1.
+formats::KeypointClip Person(int64_t frames, float scale, double phase) {
   const float base[kJoints][2] = {{0, -150},  {0, -120},  {-30, -120}, {-40, -80}, {-45, -40},
                                   {30, -120}, {40, -80},  {45, -40},   {0, -20},   {-15, -20},
                                   {-17, 50},  {-18, 120}, {15, -20},   {17, 50},   {18, 120}};
-  Clip c;
+  formats::KeypointClip c;
   c.frames = frames;
   c.width = 640, c.height = 480, c.fps = 30;
   for (int64_t t = 0; t < frames; ++t) {
@@ -35,9 +36,7 @@ Clip Person(int64_t frames, float scale, double phase) {
     for (int j = 0; j < kJoints; ++j) {
       float dx = base[j][0], dy = base[j][1];
       if (j == 4 || j == 7) dx += (j == 4 ? -1 : 1) * sway;  // wrists
-      c.xy.push_back(320 + sway + scale * dx);
-      c.xy.push_back(300 + scale * dy);
-      c.confidence.push_back(1);
+      c.data.insert(c.data.end(), {320 + sway + scale * dx, 300 + scale * dy, 1.f});
     }
   }
   return c;
@@ -195,7 +194,7 @@ TEST_F(HandlersTest, AReencodeRunsWithinTheCallersDeadlineAndCancellation) {
   EXPECT_EQ(codes->hand_size, 0);  // no hands in this clip
   bool replaced = false;
   ASSERT_TRUE(
-      actors.Create("", "old", *codes, 40, false, &replaced, *PackKeypoints(clip.xy, clip.frames))
+      actors.Create("", "old", *codes, 40, false, &replaced, *PackKeypoints(clip.xy, clip.frames()))
           .ok());
   ActorProfile stale = *store->Get("old");
   stale.model_version = "an-older-model";
@@ -270,7 +269,7 @@ TEST_F(HandlersTest, PlansOntoAnActorFallBackOrRefuseWhereTheProfileLacksGeometr
   const RetargetPlan onto_clip =
       PlanOntoClip(by_default, Prepared(32, 1, 0), Prepared(40, 1.2f, 1));
   EXPECT_TRUE(onto_clip.inline_target);
-  EXPECT_EQ(onto_clip.target_clip.frames, 40);
+  EXPECT_EQ(onto_clip.target_clip.frames(), 40);
   EXPECT_EQ(onto_clip.view, ViewMode::kTarget);
 }
 
