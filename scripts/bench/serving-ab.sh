@@ -13,7 +13,7 @@ root="$(cd "$(dirname "$0")/../.." && pwd)"
 # shellcheck source=../lib/server.sh
 source "$root/scripts/lib/server.sh"
 [ $# -ge 1 ] || { sed -n '2,10p' "$0"; exit 2; }
-servers=("$1" "${2:-$root/build/bin/transmomo-server}")
+servers=("$(realpath "$1")" "$(realpath "${2:-$root/build/bin/transmomo-server}")")
 seconds="${3:-10}"
 check_setup serving-ab
 trap 'rm -rf "$work"' EXIT
@@ -52,7 +52,7 @@ for label in "AB":
              ["by_method"]["Retarget"] for k in (1, 2)]
         runs[f"callers{callers}"] = {"p50_ms": [x["latency_ms"]["p50"] for x in r],
                                      "calls_per_s": [x["throughput_per_s"] for x in r],
-                                     "errors": sum(x["errors"] for x in r)}
+                                     "errors": sum(sum(x["errors"].values()) for x in r)}
     out[label] = runs
 med = statistics.median
 out["b_over_a"] = {

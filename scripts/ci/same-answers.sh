@@ -19,7 +19,7 @@ root="$(cd "$(dirname "$0")/../.." && pwd)"
 # shellcheck source=../lib/server.sh
 . "$root/scripts/lib/server.sh"
 [ $# -ge 1 ] || { sed -n '2,15p' "$0"; exit 2; }
-servers=("$1" "${2:-$root/build/bin/transmomo-server}")
+servers=("$(realpath "$1")" "$(realpath "${2:-$root/build/bin/transmomo-server}")")
 check_setup same-answers
 [ -z "${KEEP_WORK:-}" ] || echo "same-answers: answers in $work" >&2
 cli="$bin/transmomo"
