@@ -194,8 +194,7 @@ bool CheckDecode(const v1::DecodeRequest& req, const RequestLimits& limits) {
     return false;
   }
   // What Decode runs: the codes blended as asked.
-  const Codes blended =
-      BlendedCodes(input->codes, input->blend_with, input->weights);
+  const Codes blended = BlendedCodes(input->codes, input->blend_with, input->weights);
   FUZZ_CHECK(blended.motion.length >= 3, "motion length");
   FUZZ_CHECK(blended.motion.frames >= 1 && blended.motion.frames <= 8 * blended.motion.length &&
                  blended.motion.frames <= limits.max_frames,

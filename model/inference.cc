@@ -146,16 +146,16 @@ Codes Inference::Encode(const PoseRows& clip, CodeSet set) const {
   // The structure of a slow clip is taken from it at the network's rate.
   const NetworkRate rate(clip.frames, clip.fps);
   return CodesOf(
-      retargeter_->EncodeStructure(rate.ToNetwork(Joints(clip)), /*with_limb_lengths=*/true),
-      clip, /*with_motion=*/false, /*with_lift=*/true);
+      retargeter_->EncodeStructure(rate.ToNetwork(Joints(clip)), /*with_limb_lengths=*/true), clip,
+      /*with_motion=*/false, /*with_lift=*/true);
 }
 
 Decoded Inference::Decode(const Codes& codes, double yaw) const {
   torch::InferenceMode guard;
   const DecodedSequence d = retargeter_->Decode(
       Over(codes.motion.values, {codes.motion.length, kMotionCodeChannels}),
-      Over(codes.body, {kBodyCodeChannels}), Over(codes.view, {kViewCodeChannels}),
-      codes.placement, codes.motion.frames, yaw);
+      Over(codes.body, {kBodyCodeChannels}), Over(codes.view, {kViewCodeChannels}), codes.placement,
+      codes.motion.frames, yaw);
   Decoded out;
   out.frames = d.joints2d.size(0);
   out.joints3d = ToVector(d.joints3d);
@@ -181,9 +181,10 @@ RetargetOutcome Inference::Retarget(const RetargetSpec& spec) const {
   if (inline_target && spec.method == RetargetMethod::kLifted3d) {
     // Both sequences' codes and reconstructions in one batched pass.
     const std::vector<EncodedSequence> both = r.EncodeWithLift({source, target});
-    out.target_codes = CodesOf(both[1], spec.target_pose, /*with_motion=*/false, /*with_lift=*/true);
-    out.decoded =
-        AtClipRate(rate, Retargeter::RetargetLifted3d(source, both[0], both[1], turn_to_target, yaw));
+    out.target_codes =
+        CodesOf(both[1], spec.target_pose, /*with_motion=*/false, /*with_lift=*/true);
+    out.decoded = AtClipRate(
+        rate, Retargeter::RetargetLifted3d(source, both[0], both[1], turn_to_target, yaw));
     return out;
   }
   if (inline_target) {
@@ -206,7 +207,8 @@ RetargetOutcome Inference::Retarget(const RetargetSpec& spec) const {
     }
     case RetargetMethod::kLifted3d: {
       const EncodedSequence s = r.Encode(source, true, /*with_limb_lengths=*/true);
-      out.decoded = AtClipRate(rate, Retargeter::RetargetLifted3d(source, s, t, turn_to_target, yaw));
+      out.decoded =
+          AtClipRate(rate, Retargeter::RetargetLifted3d(source, s, t, turn_to_target, yaw));
       break;
     }
   }

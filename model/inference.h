@@ -23,10 +23,10 @@ class Retargeter;
 
 // A cleaned 2D clip as the network takes it: every point present (keypoint_preparation.h).
 struct PoseRows {
-  int64_t frames = 0;          // >= 1
-  const float* xy = nullptr;   // [frames, 15, 2] pixels; must outlive the call
-  double fps = 0;              // frames per second, > 0
-  int width = 0, height = 0;   // its frame, pixels (the frame of the codes made of it)
+  int64_t frames = 0;         // >= 1
+  const float* xy = nullptr;  // [frames, 15, 2] pixels; must outlive the call
+  double fps = 0;             // frames per second, > 0
+  int width = 0, height = 0;  // its frame, pixels (the frame of the codes made of it)
 };
 
 // Which codes Encode makes.

@@ -1,10 +1,11 @@
 // The operations the service offers, on prepared keypoints in pixels: encode a sequence into
 // motion / body / view codes and its placement, decode any mix of codes to 3D and to 2D at any
 // yaw, retarget the motion of one sequence onto the body (and by default the view) of another
-// (codes are blended with code_blending.h). Any length of 1 frame or more is accepted: sequences are padded by
-// reflection to a valid length (a multiple of 8, at least 24) and cropped back; sequences longer
-// than `max_single_pass_frames` run in windows with 48 frames of context each side, with the body
-// and view codes computed once for the whole clip, which reproduces the single pass.
+// (codes are blended with code_blending.h). Any length of 1 frame or more is accepted: sequences
+// are padded by reflection to a valid length (a multiple of 8, at least 24) and cropped back;
+// sequences longer than `max_single_pass_frames` run in windows with 48 frames of context each
+// side, with the body and view codes computed once for the whole clip, which reproduces the single
+// pass.
 //
 // Thread-safe: every method is const and runs under torch::InferenceMode.
 #ifndef TRANSMOMO_MODEL_RETARGETER_H_

@@ -63,55 +63,31 @@ absl::Status CheckStoredProfile(const ActorProfile& p, absl::string_view field) 
     return absl::DataLossError(
         absl::StrCat(field, ": the stored profile of actor \"", p.id, "\" is corrupt: ", what));
   };
-  if (p.body.size() != kBodyChannels) {
-    return corrupt(absl::StrCat("body has ", p.body.size(), " values, expected ", kBodyChannels));
+  const Codes& c = p.codes;
+  if (c.body.size() != kBodyChannels) {
+    return corrupt(absl::StrCat("body has ", c.body.size(), " values, expected ", kBodyChannels));
   }
-  if (p.view.size() != kViewChannels) {
-    return corrupt(absl::StrCat("view has ", p.view.size(), " values, expected ", kViewChannels));
+  if (c.view.size() != kViewChannels) {
+    return corrupt(absl::StrCat("view has ", c.view.size(), " values, expected ", kViewChannels));
   }
-  if (!p.limb_lengths.empty() && p.limb_lengths.size() != kLimbGroups) {
-    return corrupt(absl::StrCat("limb_lengths has ", p.limb_lengths.size(), " values, expected ",
+  if (!c.limb_lengths.empty() && c.limb_lengths.size() != kLimbGroups) {
+    return corrupt(absl::StrCat("limb_lengths has ", c.limb_lengths.size(), " values, expected ",
                                 kLimbGroups, " or none"));
   }
-  if (const std::string problem = LiftGeometryProblem(p.lift); !problem.empty()) {
+  if (const std::string problem = LiftGeometryProblem(c.lift); !problem.empty()) {
     return corrupt(problem);
   }
-  if (!AllFinite(p.body) || !AllFinite(p.view) || !AllFinite(p.limb_lengths)) {
+  if (!AllFinite(c.body) || !AllFinite(c.view) || !AllFinite(c.limb_lengths)) {
     return corrupt("its codes are not finite");
   }
-  if (!(p.placement.scale > 0) || !std::isfinite(p.placement.scale) ||
-      !std::isfinite(p.placement.start_x) || !std::isfinite(p.placement.start_y)) {
+  if (!(c.placement.scale > 0) || !std::isfinite(c.placement.scale) ||
+      !std::isfinite(c.placement.start_x) || !std::isfinite(c.placement.start_y)) {
     return corrupt("its placement is not finite or not positive");
   }
-  if (p.width <= 0 || p.height <= 0 || !(p.fps > 0) || !std::isfinite(p.fps)) {
-    return corrupt(absl::StrCat("its frame is ", p.width, " x ", p.height, " at ", p.fps, " fps"));
+  if (c.width <= 0 || c.height <= 0 || !(c.fps > 0) || !std::isfinite(c.fps)) {
+    return corrupt(absl::StrCat("its frame is ", c.width, " x ", c.height, " at ", c.fps, " fps"));
   }
   return absl::OkStatus();
-}
-
-namespace {
-
-// The body of `from` (ActorProfile or Codes: what a profile keeps of a sequence's codes) into
-// `to`: body and view codes, placement and its frame, limb lengths, lift geometry, hand size.
-template <typename From, typename To>
-void CopyBody(const From& from, To* to) {
-  to->body = from.body;
-  to->view = from.view;
-  to->placement = from.placement;
-  to->width = from.width;
-  to->height = from.height;
-  to->fps = from.fps;
-  to->limb_lengths = from.limb_lengths;
-  to->lift = from.lift;
-  to->hand_size = from.hand_size;
-}
-
-}  // namespace
-
-Codes ProfileCodes(const ActorProfile& p) {
-  Codes c;
-  CopyBody(p, &c);
-  return c;
 }
 
 ActorLibrary::ActorLibrary(ProfileStore* store, std::string model_version, int default_page_size,
@@ -128,7 +104,8 @@ absl::StatusOr<ActorProfile> ActorLibrary::Create(const std::string& tenant, con
   if (auto s = ValidateActorId(id); !s.ok()) return s;
   ActorProfile p;
   p.id = StoreId(tenant, id);
-  CopyBody(codes, &p);
+  p.codes = codes;
+  p.codes.motion = {};  // a profile keeps the body, not a motion
   p.frames = frames;
   p.created_unix_ms = absl::ToUnixMillis(absl::Now());
   p.model_version = model_version_;
@@ -159,7 +136,7 @@ absl::StatusOr<ActorProfile> ActorLibrary::LoadUsable(const std::string& tenant,
   auto profile = store_->Get(store_id);
   if (!profile.ok()) return WithField(InCallerTerms(profile.status(), store_id, id), field);
   const bool stale = profile->model_version != model_version_;
-  const bool incomplete = profile->limb_lengths.empty() || profile->lift.empty();
+  const bool incomplete = profile->codes.limb_lengths.empty() || profile->codes.lift.empty();
   if ((stale || incomplete) && reencode && !profile->keypoints.empty()) {
     return Reencode(*std::move(profile), store_id, id, field, reencode);
   }
@@ -190,9 +167,9 @@ absl::StatusOr<ActorProfile> ActorLibrary::Reencode(ActorProfile p, const std::s
   }
   clip.xy = *std::move(xy);
   pose.layout = formats::KeypointLayout::kTransmomo15;
-  pose.width = p.width;
-  pose.height = p.height;
-  pose.fps = p.fps;
+  pose.width = p.codes.width;
+  pose.height = p.codes.height;
+  pose.fps = p.codes.fps;
   pose.data.resize(static_cast<size_t>(pose.frames) * kJoints * 3, 1.f);
   for (int64_t i = 0; i < pose.frames * kJoints; ++i) {
     pose.data[3 * i] = clip.xy[2 * i];
@@ -207,8 +184,8 @@ absl::StatusOr<ActorProfile> ActorLibrary::Reencode(ActorProfile p, const std::s
                                                          codes.status().message())),
         field);
   }
-  codes->hand_size = p.hand_size;  // of the detection: the stored keypoints have no hands
-  CopyBody(*codes, &p);
+  codes->hand_size = p.codes.hand_size;  // of the detection: the stored keypoints have no hands
+  p.codes = *std::move(codes);
   p.model_version = model_version_;
   p.id = store_id;
   // Only over the profile it was made from: one re-created or deleted meanwhile (by its owner,

@@ -32,9 +32,6 @@ absl::Status WithField(const absl::Status& s, absl::string_view field);
 // placement or frame cannot be used as they are (a damaged store).
 absl::Status CheckStoredProfile(const ActorProfile& p, absl::string_view field);
 
-// The codes of a stored profile, as a retarget onto it uses them (no motion code).
-Codes ProfileCodes(const ActorProfile& profile);
-
 class ActorLibrary {
  public:
   // Makes a profile's codes again from the cleaned clip it was made from, with this server's

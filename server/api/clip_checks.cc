@@ -5,10 +5,9 @@
 #include <string>
 #include <tuple>
 
+#include "absl/strings/str_cat.h"
 #include "formats/body_parts.h"
 #include "formats/keypoint_layouts.h"
-
-#include "absl/strings/str_cat.h"
 
 namespace transmomo::server {
 namespace {
@@ -77,14 +76,16 @@ absl::Status CheckParts(const formats::KeypointClip& clip, absl::string_view fie
   using formats::kHandPoints;
   const int64_t frames = clip.frames;
   const int64_t hand_values = frames * kHandPoints * 3;
-  for (auto [values, name] : {std::tuple{&clip.hand_left, "hand_left"},
-                              std::tuple{&clip.hand_right, "hand_right"}}) {
+  for (auto [values, name] :
+       {std::tuple{&clip.hand_left, "hand_left"}, std::tuple{&clip.hand_right, "hand_right"}}) {
     if (values->empty()) continue;
     const std::string path = absl::StrCat(field, ".", name);
     if (static_cast<int64_t>(values->size()) != hand_values) {
-      return Invalid(path, absl::StrCat("expected frames x 21 x 3 = ", frames, " x 21 x 3 = ",
-                                        hand_values, " floats (OpenPose's 21 hand points per "
-                                        "frame), got ", values->size()));
+      return Invalid(
+          path, absl::StrCat("expected frames x 21 x 3 = ", frames, " x 21 x 3 = ", hand_values,
+                             " floats (OpenPose's 21 hand points per "
+                             "frame), got ",
+                             values->size()));
     }
     if (auto s = CheckPoints(values->data(), frames, kHandPoints, bound, path, "point", limits);
         !s.ok()) {

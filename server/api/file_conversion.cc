@@ -34,8 +34,8 @@ absl::Status Bad(const std::string& field, const std::string& what) {
 }  // namespace
 
 absl::StatusOr<formats::KeypointClip> ClipFromFile(const v1::KeypointFile& file,
-                                                    const std::string& field,
-                                                    const RequestLimits& limits) {
+                                                   const std::string& field,
+                                                   const RequestLimits& limits) {
   if (file.content().empty()) return Bad(field, "content: empty (the file's bytes)");
   if (static_cast<int64_t>(file.content().size()) > limits.max_file_bytes) {
     return Bad(field, absl::StrCat("content: ", file.content().size(),

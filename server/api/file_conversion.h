@@ -19,8 +19,8 @@ namespace transmomo::server {
 // layout or person out of range, anything the readers refuse (naming the file too), and a clip
 // CheckClip refuses.
 absl::StatusOr<formats::KeypointClip> ClipFromFile(const v1::KeypointFile& file,
-                                                    const std::string& field,
-                                                    const RequestLimits& limits);
+                                                   const std::string& field,
+                                                   const RequestLimits& limits);
 
 // The clip a request gives either as `sequence` (set: has_sequence; ClipFromProto) or as `file`
 // (has_file; ClipFromFile); INVALID_ARGUMENT "FIELD: required" when neither is set and "set

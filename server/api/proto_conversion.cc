@@ -100,16 +100,15 @@ absl::Status CheckMotion(const v1::MotionCode& m, absl::string_view field,
 
 // The fields v1::Codes and v1::ActorProfile share: body, view, placement and frame.
 template <typename Message>
-void SetStructure(const std::vector<float>& body, const std::vector<float>& view,
-                  const Placement& placement, int width, int height, double fps, Message* out) {
-  out->mutable_body()->Assign(body.begin(), body.end());
-  out->mutable_view()->Assign(view.begin(), view.end());
-  out->mutable_placement()->set_scale(placement.scale);
-  out->mutable_placement()->set_start_x(placement.start_x);
-  out->mutable_placement()->set_start_y(placement.start_y);
-  out->set_width(width);
-  out->set_height(height);
-  out->set_fps(fps);
+void SetStructure(const Codes& codes, Message* out) {
+  out->mutable_body()->Assign(codes.body.begin(), codes.body.end());
+  out->mutable_view()->Assign(codes.view.begin(), codes.view.end());
+  out->mutable_placement()->set_scale(codes.placement.scale);
+  out->mutable_placement()->set_start_x(codes.placement.start_x);
+  out->mutable_placement()->set_start_y(codes.placement.start_y);
+  out->set_width(codes.width);
+  out->set_height(codes.height);
+  out->set_fps(codes.fps);
 }
 
 }  // namespace
@@ -304,24 +303,25 @@ void CodesToProto(const Codes& codes, v1::Codes* out) {
     m->set_length(static_cast<int32_t>(codes.motion.length));
     m->mutable_values()->Assign(codes.motion.values.begin(), codes.motion.values.end());
   }
-  SetStructure(codes.body, codes.view, codes.placement, codes.width, codes.height, codes.fps, out);
+  SetStructure(codes, out);
 }
 
 void ProfileToProto(const ActorProfile& p, v1::ActorProfile* out) {
+  const Codes& c = p.codes;
   out->set_actor_id(p.id);
-  SetStructure(p.body, p.view, p.placement, p.width, p.height, p.fps, out);
+  SetStructure(c, out);
   out->set_frames(static_cast<int32_t>(p.frames));
   out->set_created_unix_ms(p.created_unix_ms);
   out->set_model_version(p.model_version);
-  out->mutable_limb_lengths()->Assign(p.limb_lengths.begin(), p.limb_lengths.end());
-  if (!p.lift.empty()) {
+  out->mutable_limb_lengths()->Assign(c.limb_lengths.begin(), c.limb_lengths.end());
+  if (!c.lift.empty()) {
     v1::LiftGeometry* lift = out->mutable_lift();
-    lift->mutable_lengths()->Assign(p.lift.lengths.begin(), p.lift.lengths.end());
-    lift->mutable_depth_lengths()->Assign(p.lift.depth_lengths.begin(), p.lift.depth_lengths.end());
-    lift->set_facing(p.lift.facing);
+    lift->mutable_lengths()->Assign(c.lift.lengths.begin(), c.lift.lengths.end());
+    lift->mutable_depth_lengths()->Assign(c.lift.depth_lengths.begin(), c.lift.depth_lengths.end());
+    lift->set_facing(c.lift.facing);
   }
-  if (p.hand_size > 0) {
-    out->set_hand_size(p.hand_size);
+  if (c.hand_size > 0) {
+    out->set_hand_size(c.hand_size);
   }
 }
 

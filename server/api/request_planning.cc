@@ -61,8 +61,9 @@ absl::StatusOr<RetargetPlan> RetargeterService::PlanRetarget(const v1::RetargetR
     return absl::InvalidArgumentError(
         absl::StrCat(prefix, "target: set actor_id, target_sequence or target_file"));
   }
-  auto source = PrepareClip(req.has_source(), req.source(), req.has_source_file(),
-                            req.source_file(), prefix + "source", prefix + "source_file", *cleaning);
+  auto source =
+      PrepareClip(req.has_source(), req.source(), req.has_source_file(), req.source_file(),
+                  prefix + "source", prefix + "source_file", *cleaning);
   if (!source.ok()) return source.status();
   absl::StatusOr<RetargetPlan> plan;
   if (req.target_case() == v1::RetargetRequest::kActorId) {

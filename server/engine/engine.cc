@@ -77,8 +77,8 @@ absl::StatusOr<std::unique_ptr<Engine>> Engine::Load(const std::string& model_pa
   }
   auto model = Inference::Load(model_path);
   if (!model.ok()) {
-    return absl::Status(model.status().code(), absl::StrCat("loading model ", model_path, ": ",
-                                                            model.status().message()));
+    return absl::Status(model.status().code(),
+                        absl::StrCat("loading model ", model_path, ": ", model.status().message()));
   }
   return std::unique_ptr<Engine>(new Engine(std::make_unique<Impl>(*std::move(model), options)));
 }

@@ -1,8 +1,8 @@
 // The model behind the service: the model's inference entry (model/inference.h, plain C++ types)
 // run under the server's rules. Bounded inference slots, LibTorch intra-op threads per slot, the
 // call's deadline and cancellation checked before, while waiting for a slot, and after each model
-// call, non-finite outputs refused, and a warm-up. For monitoring: the slots' use (slot_usage) and an observer told the duration of
-// every model call (SetInferenceObserver), both plain C++.
+// call, non-finite outputs refused, and a warm-up. For monitoring: the slots' use (slot_usage) and
+// an observer told the duration of every model call (SetInferenceObserver), both plain C++.
 //
 // Thread-safe: every method but SetInferenceObserver is const (the Retargeter is).
 #ifndef TRANSMOMO_SERVER_ENGINE_ENGINE_H_

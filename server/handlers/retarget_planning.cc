@@ -68,13 +68,13 @@ absl::StatusOr<RetargetPlan> PlanOntoActor(const ViewAndMethod& choice, Prepared
   auto profile = actors.LoadUsable(tenant, actor_id, prefix + "actor_id", reencode);
   if (!profile.ok()) return profile.status();
   ViewAndMethod used = choice;
-  if (used.method == RetargetMethod::kLiftedLimbs && profile->limb_lengths.empty()) {
+  if (used.method == RetargetMethod::kLiftedLimbs && profile->codes.limb_lengths.empty()) {
     return absl::FailedPreconditionError(absl::StrCat(
         prefix, "actor_id: actor \"", profile->id,
         "\" was created by an older server without limb lengths; create it again (CreateActor "
         "with overwrite) to retarget onto it with RETARGET_METHOD_LIFTED_LIMBS"));
   }
-  if (used.method == RetargetMethod::kLifted3d && profile->lift.empty()) {
+  if (used.method == RetargetMethod::kLifted3d && profile->codes.lift.empty()) {
     if (used.method_asked) {
       return absl::FailedPreconditionError(absl::StrCat(
           prefix, "actor_id: actor \"", profile->id,
@@ -84,7 +84,7 @@ absl::StatusOr<RetargetPlan> PlanOntoActor(const ViewAndMethod& choice, Prepared
     used.method = RetargetMethod::kDecoder;  // the default falls back; the response says so
   }
   RetargetPlan plan = WithChoice(used, std::move(source));
-  plan.target = ProfileCodes(*profile);
+  plan.target = profile->codes;
   plan.width = plan.target.width;
   plan.height = plan.target.height;
   return plan;

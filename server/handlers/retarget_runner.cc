@@ -35,9 +35,8 @@ absl::StatusOr<RetargetResult> RunRetarget(const Engine& engine, const RetargetP
   if (plan.inline_target) result.target_cleaning = plan.target_clip.cleaning;
   result.target_hand_size = target.hand_size;
   if (const formats::BodyParts parts = plan.source.parts(); !parts.empty()) {
-    result.parts = pose::TransferParts(parts, plan.source.xy.data(),
-                                       result.decoded.joints2d.data(), result.decoded.frames,
-                                       {target.hand_size});
+    result.parts = pose::TransferParts(parts, plan.source.xy.data(), result.decoded.joints2d.data(),
+                                       result.decoded.frames, {target.hand_size});
   }
   return result;
 }

@@ -123,10 +123,10 @@ absl::StatusOr<ActorProfile> DecodeLegacyJsonProfile(absl::string_view id,
   p.id = *std::move(stored_id);
   auto body = r.Floats("body_f32le", kBodyChannels);
   if (!body.ok()) return body.status();
-  p.body = *std::move(body);
+  p.codes.body = *std::move(body);
   auto view = r.Floats("view_f32le", kViewChannels);
   if (!view.ok()) return view.status();
-  p.view = *std::move(view);
+  p.codes.view = *std::move(view);
 
   auto placement = r.Field("placement");
   if (!placement.ok()) return placement.status();
@@ -138,9 +138,9 @@ absl::StatusOr<ActorProfile> DecodeLegacyJsonProfile(absl::string_view id,
   for (const auto* v : {&scale, &start_x, &start_y}) {
     if (!v->ok()) return v->status();
   }
-  p.placement.scale = static_cast<float>(*scale);
-  p.placement.start_x = static_cast<float>(*start_x);
-  p.placement.start_y = static_cast<float>(*start_y);
+  p.codes.placement.scale = static_cast<float>(*scale);
+  p.codes.placement.start_x = static_cast<float>(*start_x);
+  p.codes.placement.start_y = static_cast<float>(*start_y);
 
   constexpr int64_t kIntMin = std::numeric_limits<int>::min();
   constexpr int64_t kIntMax = std::numeric_limits<int>::max();
@@ -153,20 +153,20 @@ absl::StatusOr<ActorProfile> DecodeLegacyJsonProfile(absl::string_view id,
   for (const auto* v : {&width, &height, &frames, &created}) {
     if (!v->ok()) return v->status();
   }
-  p.width = static_cast<int>(*width);
-  p.height = static_cast<int>(*height);
+  p.codes.width = static_cast<int>(*width);
+  p.codes.height = static_cast<int>(*height);
   p.frames = *frames;
   p.created_unix_ms = *created;
   auto fps = r.Number("fps");
   if (!fps.ok()) return fps.status();
-  p.fps = *fps;
+  p.codes.fps = *fps;
   auto model_version = r.String("model_version");
   if (!model_version.ok()) return model_version.status();
   p.model_version = *std::move(model_version);
   if (j.contains("limb_lengths_f32le")) {  // absent in values written before it existed
     auto limb_lengths = r.Floats("limb_lengths_f32le", kLimbGroups);
     if (!limb_lengths.ok()) return limb_lengths.status();
-    p.limb_lengths = *std::move(limb_lengths);
+    p.codes.limb_lengths = *std::move(limb_lengths);
   }
   if (j.contains("lift")) {  // absent in values written before it existed
     if (!j["lift"].is_object()) return CorruptProfile(id, "\"lift\" is not an object");
@@ -177,9 +177,9 @@ absl::StatusOr<ActorProfile> DecodeLegacyJsonProfile(absl::string_view id,
     if (!depth_lengths.ok()) return depth_lengths.status();
     auto facing = lift.Number("facing");
     if (!facing.ok()) return facing.status();
-    p.lift.lengths = *std::move(lengths);
-    p.lift.depth_lengths = *std::move(depth_lengths);
-    p.lift.facing = static_cast<float>(*facing);
+    p.codes.lift.lengths = *std::move(lengths);
+    p.codes.lift.depth_lengths = *std::move(depth_lengths);
+    p.codes.lift.facing = static_cast<float>(*facing);
   }
   if (j.contains("keypoints_b64")) {  // absent in values written before it existed
     auto text = r.String("keypoints_b64");
@@ -192,7 +192,7 @@ absl::StatusOr<ActorProfile> DecodeLegacyJsonProfile(absl::string_view id,
     auto hand = r.Number("hand_size");
     if (!hand.ok()) return hand.status();
     if (!(*hand >= 0)) return CorruptProfile(id, "\"hand_size\" is negative");
-    p.hand_size = static_cast<float>(*hand);
+    p.codes.hand_size = static_cast<float>(*hand);
   }
   return p;
 }

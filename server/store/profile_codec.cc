@@ -30,24 +30,24 @@ absl::Status CorruptProfile(absl::string_view id, absl::string_view what) {
 }
 
 absl::Status CheckStorable(const ActorProfile& p) {
-  if (p.body.size() != kBodyChannels || p.view.size() != kViewChannels) {
-    return Refused(p,
-                   absl::StrCat("body and view must have ", kBodyChannels, " and ", kViewChannels,
-                                " floats, got ", p.body.size(), " and ", p.view.size()));
+  if (p.codes.body.size() != kBodyChannels || p.codes.view.size() != kViewChannels) {
+    return Refused(
+        p, absl::StrCat("body and view must have ", kBodyChannels, " and ", kViewChannels,
+                        " floats, got ", p.codes.body.size(), " and ", p.codes.view.size()));
   }
-  if (!std::isfinite(p.placement.scale) || !std::isfinite(p.placement.start_x) ||
-      !std::isfinite(p.placement.start_y) || !std::isfinite(p.fps)) {
+  if (!std::isfinite(p.codes.placement.scale) || !std::isfinite(p.codes.placement.start_x) ||
+      !std::isfinite(p.codes.placement.start_y) || !std::isfinite(p.codes.fps)) {
     return Refused(p, "placement and fps must be finite");
   }
-  if (!p.limb_lengths.empty() && p.limb_lengths.size() != kLimbGroups) {
+  if (!p.codes.limb_lengths.empty() && p.codes.limb_lengths.size() != kLimbGroups) {
     return Refused(p, absl::StrCat("limb_lengths must have ", kLimbGroups, " floats or none, got ",
-                                   p.limb_lengths.size()));
+                                   p.codes.limb_lengths.size()));
   }
-  if (!AllFinite(p.limb_lengths)) return Refused(p, "limb_lengths must be finite");
-  if (const std::string problem = LiftGeometryProblem(p.lift); !problem.empty()) {
+  if (!AllFinite(p.codes.limb_lengths)) return Refused(p, "limb_lengths must be finite");
+  if (const std::string problem = LiftGeometryProblem(p.codes.lift); !problem.empty()) {
     return Refused(p, problem);
   }
-  if (!(std::isfinite(p.hand_size) && p.hand_size >= 0)) {
+  if (!(std::isfinite(p.codes.hand_size) && p.codes.hand_size >= 0)) {
     return Refused(p, "hand_size must be finite and >= 0");
   }
   return absl::OkStatus();
@@ -57,26 +57,27 @@ absl::StatusOr<std::string> EncodeProfile(const ActorProfile& p) {
   if (absl::Status s = CheckStorable(p); !s.ok()) return s;
   StoredProfile m;
   m.set_id(p.id);
-  m.mutable_body()->Add(p.body.begin(), p.body.end());
-  m.mutable_view()->Add(p.view.begin(), p.view.end());
-  m.mutable_placement()->set_scale(p.placement.scale);
-  m.mutable_placement()->set_start_x(p.placement.start_x);
-  m.mutable_placement()->set_start_y(p.placement.start_y);
-  m.set_width(p.width);
-  m.set_height(p.height);
-  m.set_fps(p.fps);
+  m.mutable_body()->Add(p.codes.body.begin(), p.codes.body.end());
+  m.mutable_view()->Add(p.codes.view.begin(), p.codes.view.end());
+  m.mutable_placement()->set_scale(p.codes.placement.scale);
+  m.mutable_placement()->set_start_x(p.codes.placement.start_x);
+  m.mutable_placement()->set_start_y(p.codes.placement.start_y);
+  m.set_width(p.codes.width);
+  m.set_height(p.codes.height);
+  m.set_fps(p.codes.fps);
   m.set_frames(p.frames);
   m.set_created_unix_ms(p.created_unix_ms);
   m.set_model_version(p.model_version);
-  m.mutable_limb_lengths()->Add(p.limb_lengths.begin(), p.limb_lengths.end());
-  if (!p.lift.empty()) {
-    m.mutable_lift()->mutable_lengths()->Add(p.lift.lengths.begin(), p.lift.lengths.end());
-    m.mutable_lift()->mutable_depth_lengths()->Add(p.lift.depth_lengths.begin(),
-                                                   p.lift.depth_lengths.end());
-    m.mutable_lift()->set_facing(p.lift.facing);
+  m.mutable_limb_lengths()->Add(p.codes.limb_lengths.begin(), p.codes.limb_lengths.end());
+  if (!p.codes.lift.empty()) {
+    m.mutable_lift()->mutable_lengths()->Add(p.codes.lift.lengths.begin(),
+                                             p.codes.lift.lengths.end());
+    m.mutable_lift()->mutable_depth_lengths()->Add(p.codes.lift.depth_lengths.begin(),
+                                                   p.codes.lift.depth_lengths.end());
+    m.mutable_lift()->set_facing(p.codes.lift.facing);
   }
   m.set_keypoints(p.keypoints);
-  m.set_hand_size(p.hand_size);
+  m.set_hand_size(p.codes.hand_size);
   std::string bytes;
   if (!m.SerializeToString(&bytes)) return Refused(p, "it cannot be serialized");
   return bytes;
@@ -104,28 +105,28 @@ absl::StatusOr<ActorProfile> DecodeProfile(absl::string_view id, absl::string_vi
   }
   ActorProfile p;
   p.id = m.id();
-  p.body = ToVector(m.body());
-  p.view = ToVector(m.view());
-  p.placement.scale = m.placement().scale();
-  p.placement.start_x = m.placement().start_x();
-  p.placement.start_y = m.placement().start_y();
-  p.width = m.width();
-  p.height = m.height();
-  p.fps = m.fps();
+  p.codes.body = ToVector(m.body());
+  p.codes.view = ToVector(m.view());
+  p.codes.placement.scale = m.placement().scale();
+  p.codes.placement.start_x = m.placement().start_x();
+  p.codes.placement.start_y = m.placement().start_y();
+  p.codes.width = m.width();
+  p.codes.height = m.height();
+  p.codes.fps = m.fps();
   p.frames = m.frames();
   p.created_unix_ms = m.created_unix_ms();
   p.model_version = m.model_version();
-  p.limb_lengths = ToVector(m.limb_lengths());
+  p.codes.limb_lengths = ToVector(m.limb_lengths());
   if (m.has_lift()) {
-    p.lift.lengths = ToVector(m.lift().lengths());
-    p.lift.depth_lengths = ToVector(m.lift().depth_lengths());
-    p.lift.facing = m.lift().facing();
-    if (const std::string problem = LiftGeometryProblem(p.lift); !problem.empty()) {
+    p.codes.lift.lengths = ToVector(m.lift().lengths());
+    p.codes.lift.depth_lengths = ToVector(m.lift().depth_lengths());
+    p.codes.lift.facing = m.lift().facing();
+    if (const std::string problem = LiftGeometryProblem(p.codes.lift); !problem.empty()) {
       return CorruptProfile(id, problem);
     }
   }
   p.keypoints = m.keypoints();
-  p.hand_size = m.hand_size();
+  p.codes.hand_size = m.hand_size();
   return p;
 }
 

@@ -49,14 +49,14 @@ absl::Status ReadLaterColumns(sqlite3_stmt* s, ActorProfile* p) {
   if (sqlite3_column_type(s, limbs) != SQLITE_NULL) {
     auto v = ReadFloats(s, limbs, kLimbGroups, p->id, "limb_lengths");
     if (!v.ok()) return v.status();
-    p->limb_lengths = *std::move(v);
+    p->codes.limb_lengths = *std::move(v);
   }
   if (sqlite3_column_type(s, lift) != SQLITE_NULL) {
     auto v = ReadFloats(s, lift, kLiftFloats, p->id, "lift");
     if (!v.ok()) return v.status();
-    p->lift.lengths.assign(v->begin(), v->begin() + kLimbGroups);
-    p->lift.depth_lengths.assign(v->begin() + kLimbGroups, v->begin() + 2 * kLimbGroups);
-    p->lift.facing = (*v)[2 * kLimbGroups];
+    p->codes.lift.lengths.assign(v->begin(), v->begin() + kLimbGroups);
+    p->codes.lift.depth_lengths.assign(v->begin() + kLimbGroups, v->begin() + 2 * kLimbGroups);
+    p->codes.lift.facing = (*v)[2 * kLimbGroups];
   }
   if (sqlite3_column_type(s, keypoints) != SQLITE_NULL) {
     const absl::string_view blob = ColumnBlob(s, keypoints);
@@ -70,7 +70,7 @@ absl::Status ReadLaterColumns(sqlite3_stmt* s, ActorProfile* p) {
     if (sqlite3_column_type(s, hand) != SQLITE_FLOAT || !std::isfinite(v) || v < 0) {
       return CorruptProfile(p->id, "hand_size is not a non-negative number");
     }
-    p->hand_size = static_cast<float>(v);
+    p->codes.hand_size = static_cast<float>(v);
   }
   return absl::OkStatus();
 }
@@ -82,16 +82,16 @@ absl::StatusOr<ActorProfile> ReadRow(sqlite3_stmt* s) {
   p.id = id;
   auto body = ReadFloats(s, 1, kBodyChannels, p.id, "body");
   if (!body.ok()) return body.status();
-  p.body = *std::move(body);
+  p.codes.body = *std::move(body);
   auto view = ReadFloats(s, 2, kViewChannels, p.id, "view");
   if (!view.ok()) return view.status();
-  p.view = *std::move(view);
-  p.placement.scale = static_cast<float>(sqlite3_column_double(s, 3));
-  p.placement.start_x = static_cast<float>(sqlite3_column_double(s, 4));
-  p.placement.start_y = static_cast<float>(sqlite3_column_double(s, 5));
-  p.width = sqlite3_column_int(s, 6);
-  p.height = sqlite3_column_int(s, 7);
-  p.fps = sqlite3_column_double(s, 8);
+  p.codes.view = *std::move(view);
+  p.codes.placement.scale = static_cast<float>(sqlite3_column_double(s, 3));
+  p.codes.placement.start_x = static_cast<float>(sqlite3_column_double(s, 4));
+  p.codes.placement.start_y = static_cast<float>(sqlite3_column_double(s, 5));
+  p.codes.width = sqlite3_column_int(s, 6);
+  p.codes.height = sqlite3_column_int(s, 7);
+  p.codes.fps = sqlite3_column_double(s, 8);
   p.frames = sqlite3_column_int64(s, 9);
   p.created_unix_ms = sqlite3_column_int64(s, 10);
   const char* version = ColumnText(s, 11);

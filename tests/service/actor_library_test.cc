@@ -51,10 +51,10 @@ TEST_F(ActorLibraryTest, CreateStoresUnderTheNamespaceAndAnswersInTheCallersIds)
   auto got = actors_.Get("acme", "dancer");
   ASSERT_TRUE(got.ok()) << got.status();
   EXPECT_EQ(got->id, "dancer");
-  EXPECT_EQ(got->body, std::vector<float>(kBodyChannels, 1.5f));
+  EXPECT_EQ(got->codes.body, std::vector<float>(kBodyChannels, 1.5f));
   EXPECT_EQ(got->model_version, "model-a");
   EXPECT_EQ(got->frames, 40);
-  EXPECT_EQ(got->lift, SomeCodes(1.5f).lift);
+  EXPECT_EQ(got->codes.lift, SomeCodes(1.5f).lift);
   EXPECT_GT(got->created_unix_ms, 0);
   EXPECT_TRUE(store_->Get("acme/dancer").ok());  // stored under TENANT/ID
   // Another tenant, or none: exactly the answer for an id that never existed.
@@ -75,7 +75,7 @@ TEST_F(ActorLibraryTest, ASecondCreateNeedsOverwriteAndNamesNoNamespace) {
   auto replace = actors_.Create("acme", "dancer", SomeCodes(2), 40, /*overwrite=*/true, &replaced);
   ASSERT_TRUE(replace.ok()) << replace.status();
   EXPECT_TRUE(replaced);
-  EXPECT_EQ(actors_.Get("acme", "dancer")->body[0], 2);
+  EXPECT_EQ(actors_.Get("acme", "dancer")->codes.body[0], 2);
   EXPECT_EQ(actors_.Create("acme", "bad id!", SomeCodes(1), 40, false, &replaced).status().code(),
             absl::StatusCode::kInvalidArgument);
 }
@@ -92,7 +92,7 @@ TEST_F(ActorLibraryTest, LoadUsableRefusesAnotherModelsAndDamagedProfiles) {
   // A profile damaged in the store: DATA_LOSS naming the actor by the caller's id.
   ActorProfile damaged = *actors_.Get("", "walker");
   damaged.id = "t/broken";
-  damaged.body[3] = std::nanf("");
+  damaged.codes.body[3] = std::nanf("");
   ASSERT_TRUE(store_->Put(damaged, false, nullptr).ok());
   auto bad = actors_.LoadUsable("t", "broken", "actor_id");
   EXPECT_EQ(bad.status().code(), absl::StatusCode::kDataLoss);
@@ -111,7 +111,7 @@ TEST_F(ActorLibraryTest, AReencodeNeverOverwritesAProfileRecreatedMeanwhile) {
       actors_.Create("acme", "walker", SomeCodes(1), 40, false, &replaced, *PackKeypoints(xy, 40))
           .ok());
   ActorProfile recreated = *store_->Get("acme/walker");
-  recreated.body.assign(kBodyChannels, 9.f);
+  recreated.codes.body.assign(kBodyChannels, 9.f);
   recreated.created_unix_ms += 1000;
   recreated.model_version = "model-b";
   ActorLibrary newer(store_.get(), "model-b", 3, 10);
@@ -121,8 +121,8 @@ TEST_F(ActorLibraryTest, AReencodeNeverOverwritesAProfileRecreatedMeanwhile) {
   };
   auto served = newer.LoadUsable("acme", "walker", "actor_id", recreating);
   ASSERT_TRUE(served.ok()) << served.status();
-  EXPECT_EQ(served->body, std::vector<float>(kBodyChannels, 7.f));
-  EXPECT_EQ(store_->Get("acme/walker")->body, recreated.body);  // the owner's, kept
+  EXPECT_EQ(served->codes.body, std::vector<float>(kBodyChannels, 7.f));
+  EXPECT_EQ(store_->Get("acme/walker")->codes.body, recreated.codes.body);  // the owner's, kept
 
   // Deleted meanwhile: not brought back.
   ASSERT_TRUE(
@@ -159,7 +159,7 @@ TEST_F(ActorLibraryTest, LoadUsableMakesAProfileAgainFromItsKeypoints) {
   ASSERT_TRUE(made.ok()) << made.status();
   EXPECT_EQ(made->id, "walker");
   EXPECT_EQ(made->model_version, "model-b");
-  EXPECT_EQ(made->body, std::vector<float>(kBodyChannels, 7.f));
+  EXPECT_EQ(made->codes.body, std::vector<float>(kBodyChannels, 7.f));
   EXPECT_EQ(calls, 1);
   EXPECT_EQ(seen.frames(), 40);
   EXPECT_EQ(seen.pose.width, 1280);
@@ -173,11 +173,11 @@ TEST_F(ActorLibraryTest, LoadUsableMakesAProfileAgainFromItsKeypoints) {
 
   // Same model, no lift geometry (stored before the lifted methods): made again too.
   ActorProfile old = *store_->Get("acme/walker");
-  old.lift = LiftGeometry();
+  old.codes.lift = LiftGeometry();
   ASSERT_TRUE(store_->Put(old, true, nullptr).ok());
   ASSERT_TRUE(newer.LoadUsable("acme", "walker", "actor_id", counting).ok());
   EXPECT_EQ(calls, 2);
-  EXPECT_FALSE(store_->Get("acme/walker")->lift.empty());
+  EXPECT_FALSE(store_->Get("acme/walker")->codes.lift.empty());
 
   ActorLibrary failing(store_.get(), "model-c", 3, 10);
   auto refused = failing.LoadUsable("acme", "walker", "retarget.actor_id", [](const PreparedClip&) {

@@ -149,9 +149,11 @@ TEST(EngineCleaningTest, HandsAndFeetFollowAnUndoneSwap) {
   clip.frames = kFrames;
   clip.width = 640, clip.height = 480, clip.fps = 30;
   for (int f = 0; f < kFrames; ++f) {
-    clip.data.insert(clip.data.end(), seq.data().begin() + f * 45, seq.data().begin() + (f + 1) * 45);
+    clip.data.insert(clip.data.end(), seq.data().begin() + f * 45,
+                     seq.data().begin() + (f + 1) * 45);
     clip.data.insert(clip.data.end(), 4 * 3, 0.f);
-    for (int p = 0; p < 6; ++p) clip.data.insert(clip.data.end(), {p < 3 ? 1.0f : 2.0f, 1.0f, 0.9f});
+    for (int p = 0; p < 6; ++p)
+      clip.data.insert(clip.data.end(), {p < 3 ? 1.0f : 2.0f, 1.0f, 0.9f});
   }
   auto prepared = (*engine)->Prepare(clip, {});
   ASSERT_TRUE(prepared.ok()) << prepared.status();

@@ -175,8 +175,8 @@ TEST_F(EngineTest, SlowSourceRunsAtTheNetworksRateAndComesBackWhole) {
 }
 
 TEST_F(EngineTest, DeadlineCheckedBeforeInference) {
-  auto codes =
-      engine_->Encode(clip_.rows(), CodeSet::kMotionAndStructure, CallContext{absl::Now() - absl::Seconds(1), {}, nullptr});
+  auto codes = engine_->Encode(clip_.rows(), CodeSet::kMotionAndStructure,
+                               CallContext{absl::Now() - absl::Seconds(1), {}, nullptr});
   EXPECT_EQ(codes.status().code(), absl::StatusCode::kDeadlineExceeded);
   EXPECT_NE(codes.status().message().find("before inference"), std::string::npos);
 }

@@ -199,8 +199,7 @@ TEST_F(HandlersTest, AReencodeRunsWithinTheCallersDeadlineAndCancellation) {
   ActorProfile stale = *store->Get("old");
   stale.model_version = "an-older-model";
   ASSERT_TRUE(store->Put(stale, /*overwrite=*/true, nullptr).ok());
-  const ViewAndMethod by_default =
-      *ChooseViewAndMethod(std::nullopt, std::nullopt, 0, "");
+  const ViewAndMethod by_default = *ChooseViewAndMethod(std::nullopt, std::nullopt, 0, "");
 
   CallContext expired;
   expired.deadline = absl::Now() - absl::Seconds(1);
@@ -241,8 +240,7 @@ TEST_F(HandlersTest, PlansOntoAnActorFallBackOrRefuseWhereTheProfileLacksGeometr
   bare.limb_lengths.clear();
   ASSERT_TRUE(actors.Create("", "bare", bare, 40, false, &replaced).ok());
 
-  const ViewAndMethod by_default =
-      *ChooseViewAndMethod(std::nullopt, std::nullopt, 0, "");
+  const ViewAndMethod by_default = *ChooseViewAndMethod(std::nullopt, std::nullopt, 0, "");
   auto full = PlanOntoActor(by_default, Prepared(32, 1, 0), actors, "", "full", "");
   ASSERT_TRUE(full.ok()) << full.status();
   EXPECT_EQ(full->method, RetargetMethod::kLifted3d);
@@ -253,8 +251,7 @@ TEST_F(HandlersTest, PlansOntoAnActorFallBackOrRefuseWhereTheProfileLacksGeometr
   ASSERT_TRUE(fallback.ok()) << fallback.status();
   EXPECT_EQ(fallback->method, RetargetMethod::kDecoder);
 
-  const ViewAndMethod asked =
-      *ChooseViewAndMethod(std::nullopt, RetargetMethod::kLifted3d, 0, "");
+  const ViewAndMethod asked = *ChooseViewAndMethod(std::nullopt, RetargetMethod::kLifted3d, 0, "");
   auto refused = PlanOntoActor(asked, Prepared(32, 1, 0), actors, "", "bare", "retarget.");
   EXPECT_EQ(refused.status().code(), absl::StatusCode::kFailedPrecondition);
   EXPECT_EQ(refused.status().message().rfind("retarget.actor_id: actor \"bare\"", 0), 0u)

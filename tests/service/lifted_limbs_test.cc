@@ -97,8 +97,8 @@ TEST_F(LiftedLimbsTest, CreateActorStoresEightPositiveLimbLengths) {
   }
   auto stored = server_->server().store().Get("dancer");
   ASSERT_TRUE(stored.ok()) << stored.status();
-  EXPECT_EQ(stored->limb_lengths, std::vector<float>(created.profile().limb_lengths().begin(),
-                                                     created.profile().limb_lengths().end()));
+  EXPECT_EQ(stored->codes.limb_lengths, std::vector<float>(created.profile().limb_lengths().begin(),
+                                                           created.profile().limb_lengths().end()));
   v1::GetActorRequest get;
   get.set_actor_id("dancer");
   v1::GetActorResponse got;
@@ -108,11 +108,11 @@ TEST_F(LiftedLimbsTest, CreateActorStoresEightPositiveLimbLengths) {
   ASSERT_TRUE(got.profile().has_lift());
   EXPECT_EQ(std::vector<float>(got.profile().lift().lengths().begin(),
                                got.profile().lift().lengths().end()),
-            stored->lift.lengths);
+            stored->codes.lift.lengths);
   EXPECT_EQ(std::vector<float>(got.profile().lift().depth_lengths().begin(),
                                got.profile().lift().depth_lengths().end()),
-            stored->lift.depth_lengths);
-  EXPECT_EQ(got.profile().lift().facing(), stored->lift.facing);
+            stored->codes.lift.depth_lengths);
+  EXPECT_EQ(got.profile().lift().facing(), stored->codes.lift.facing);
   EXPECT_EQ(got.profile().lift().lengths_size(), 8);
 }
 
@@ -212,9 +212,9 @@ TEST_F(LiftedLimbsTest, Lifted3dScalesTheLimbsByTheStoredLengthRatio) {
   ASSERT_TRUE(CreateActor("self", clip).ok());
   auto tall = server_->server().store().Get("self");
   ASSERT_TRUE(tall.ok()) << tall.status();
-  ASSERT_EQ(tall->lift.lengths.size(), 8u);
+  ASSERT_EQ(tall->codes.lift.lengths.size(), 8u);
   tall->id = "long-armed";
-  tall->lift.lengths[2] *= 2.f;  // arms
+  tall->codes.lift.lengths[2] *= 2.f;  // arms
   ASSERT_TRUE(server_->server().store().Put(*tall, false, nullptr).ok());
   v1::RetargetRequest req;
   *req.mutable_source() = clip;
@@ -245,7 +245,7 @@ TEST_F(LiftedLimbsTest, ActorStoredBeforeTheLiftGeometryFallsBackOrNeedsCreating
   ASSERT_TRUE(CreateActor("veteran", clip).ok());
   auto old = server_->server().store().Get("veteran");
   ASSERT_TRUE(old.ok());
-  old->lift = {};
+  old->codes.lift = {};
   old->keypoints.clear();  // nor the keypoints (model_upgrade_test.cc: with them it is made again)
   ASSERT_TRUE(server_->server().store().Put(*old, /*overwrite=*/true, nullptr).ok());
   v1::RetargetRequest req;
@@ -270,12 +270,12 @@ TEST_F(LiftedLimbsTest, LongerTargetLimbsGiveLongerLimbsAndTheDecoderStillWorks)
   ASSERT_TRUE(CreateActor("self", clip).ok());
   auto tall = server_->server().store().Get("self");
   ASSERT_TRUE(tall.ok()) << tall.status();
-  ASSERT_EQ(tall->limb_lengths.size(), 8u);
+  ASSERT_EQ(tall->codes.limb_lengths.size(), 8u);
   tall->id = "long-limbed";
   std::vector<float> factor(kNumLimbGroups, 1.f);
   factor[2] = 2.f;   // arms
   factor[6] = 1.5f;  // thighs
-  for (int g = 0; g < kNumLimbGroups; ++g) tall->limb_lengths[g] *= factor[g];
+  for (int g = 0; g < kNumLimbGroups; ++g) tall->codes.limb_lengths[g] *= factor[g];
   ASSERT_TRUE(server_->server().store().Put(*tall, false, nullptr).ok());
 
   v1::RetargetRequest req = Lifted(clip);
@@ -388,7 +388,7 @@ TEST_F(LiftedLimbsTest, ActorStoredBeforeLimbLengthsNeedsCreatingAgain) {
   // What such a profile reads back as (legacy_json_profile.h): no limb lengths, and no
   // keypoints either, which came after them.
   server::ActorProfile older = *current;
-  older.limb_lengths.clear();
+  older.codes.limb_lengths.clear();
   older.keypoints.clear();
   ASSERT_TRUE(server_->server().store().Put(older, /*overwrite=*/true, nullptr).ok());
 

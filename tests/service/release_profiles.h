@@ -18,25 +18,25 @@ namespace transmomo::testing {
 inline std::vector<server::ActorProfile> ReleaseProfiles(const std::string& keypoints) {
   server::ActorProfile full;
   full.id = "acme/dancer";
-  for (int i = 0; i < 256; ++i) full.body.push_back(std::sin(0.37f * i) * (1.f + i / 64.f));
-  for (int i = 0; i < 8; ++i) full.view.push_back(std::cos(1.3f * i) - 0.25f);
-  full.placement = {412.75f, 640.5f, 188.125f};
-  full.width = 1920, full.height = 1080, full.fps = 29.97, full.frames = 96;
+  for (int i = 0; i < 256; ++i) full.codes.body.push_back(std::sin(0.37f * i) * (1.f + i / 64.f));
+  for (int i = 0; i < 8; ++i) full.codes.view.push_back(std::cos(1.3f * i) - 0.25f);
+  full.codes.placement = {412.75f, 640.5f, 188.125f};
+  full.codes.width = 1920, full.codes.height = 1080, full.codes.fps = 29.97, full.frames = 96;
   full.created_unix_ms = 1766500000123;
   full.model_version = "transmomo-release-fixture";
-  for (int i = 0; i < 8; ++i) full.limb_lengths.push_back(0.11f + 0.013f * i);
-  for (int i = 0; i < 8; ++i) full.lift.lengths.push_back(0.12f + 0.011f * i);
-  for (int i = 0; i < 8; ++i) full.lift.depth_lengths.push_back(0.02f * i - 0.05f);
-  full.lift.facing = -0.4375f;
+  for (int i = 0; i < 8; ++i) full.codes.limb_lengths.push_back(0.11f + 0.013f * i);
+  for (int i = 0; i < 8; ++i) full.codes.lift.lengths.push_back(0.12f + 0.011f * i);
+  for (int i = 0; i < 8; ++i) full.codes.lift.depth_lengths.push_back(0.02f * i - 0.05f);
+  full.codes.lift.facing = -0.4375f;
   full.keypoints = keypoints;
-  full.hand_size = 41.5f;
+  full.codes.hand_size = 41.5f;
 
   server::ActorProfile old;
   old.id = "old-timer";
-  for (int i = 0; i < 256; ++i) old.body.push_back(1e-3f * (i - 128));
-  for (int i = 0; i < 8; ++i) old.view.push_back(-0.5f * i);
-  old.placement = {300.5f, 12.25f, -3.f};
-  old.width = 1280, old.height = 720, old.fps = 25, old.frames = 77;
+  for (int i = 0; i < 256; ++i) old.codes.body.push_back(1e-3f * (i - 128));
+  for (int i = 0; i < 8; ++i) old.codes.view.push_back(-0.5f * i);
+  old.codes.placement = {300.5f, 12.25f, -3.f};
+  old.codes.width = 1280, old.codes.height = 720, old.codes.fps = 25, old.frames = 77;
   old.created_unix_ms = 1700000000123;
   old.model_version = "m1";
   return {full, old};

@@ -38,10 +38,10 @@ namespace {
 ActorProfile Profile(const std::string& id, float v) {
   ActorProfile p;
   p.id = id;
-  p.body.assign(256, v);
-  p.view.assign(8, -v);
-  p.placement = {300.5f, 12.25f, -3.f};
-  p.width = 1280, p.height = 720, p.fps = 29.97, p.frames = 77;
+  p.codes.body.assign(256, v);
+  p.codes.view.assign(8, -v);
+  p.codes.placement = {300.5f, 12.25f, -3.f};
+  p.codes.width = 1280, p.codes.height = 720, p.codes.fps = 29.97, p.frames = 77;
   p.created_unix_ms = 1700000000123;
   p.model_version = "m1";
   // Packed keypoints are opaque bytes to a store: every byte value must come back.
@@ -92,7 +92,7 @@ TEST_P(StoreContractTest, PutGetListDelete) {
   ASSERT_TRUE(store_->Put(Profile("a", 2), false, nullptr).ok());
   ASSERT_TRUE(store_->Put(Profile("c", 3), false, nullptr).ok());
   EXPECT_EQ(store_->Put(Profile("a", 9), false, nullptr).code(), absl::StatusCode::kAlreadyExists);
-  EXPECT_EQ(store_->Get("a")->body[0], 2);  // unchanged by the refused write
+  EXPECT_EQ(store_->Get("a")->codes.body[0], 2);  // unchanged by the refused write
   ASSERT_TRUE(store_->Put(Profile("a", 4), true, &replaced).ok());
   EXPECT_TRUE(replaced);
   auto a = store_->Get("a");
@@ -170,10 +170,10 @@ TEST_P(StoreContractTest, CodesComeBackBitForBit) {
   ActorProfile p = Profile("bits", 1);
   const std::vector<float> awkward = {
       0.1f, -0.0f, 1e-40f /* subnormal */, FLT_MAX, -FLT_MIN, 1.f / 3.f, 16777217.f};
-  for (size_t i = 0; i < awkward.size(); ++i) p.body[i] = awkward[i];
-  p.view[7] = 0.2f;
-  p.placement = {0.1f, -1e-30f, 123456.789f};
-  p.fps = 1.0 / 3.0;
+  for (size_t i = 0; i < awkward.size(); ++i) p.codes.body[i] = awkward[i];
+  p.codes.view[7] = 0.2f;
+  p.codes.placement = {0.1f, -1e-30f, 123456.789f};
+  p.codes.fps = 1.0 / 3.0;
   p.frames = std::numeric_limits<int64_t>::max();
   p.created_unix_ms = -1;
   ASSERT_TRUE(store_->Put(p, false, nullptr).ok());
@@ -182,18 +182,20 @@ TEST_P(StoreContractTest, CodesComeBackBitForBit) {
   ASSERT_EQ(got->size(), 1u);
   const ActorProfile& q = (*got)[0];
   EXPECT_EQ(q, p);
-  ASSERT_EQ(q.body.size(), p.body.size());
-  EXPECT_EQ(std::memcmp(q.body.data(), p.body.data(), p.body.size() * sizeof(float)), 0);
-  EXPECT_TRUE(std::signbit(q.body[1]));  // -0 stays -0
+  ASSERT_EQ(q.codes.body.size(), p.codes.body.size());
+  EXPECT_EQ(
+      std::memcmp(q.codes.body.data(), p.codes.body.data(), p.codes.body.size() * sizeof(float)),
+      0);
+  EXPECT_TRUE(std::signbit(q.codes.body[1]));  // -0 stays -0
 }
 
 // Limb lengths come back bit for bit, and a profile without them comes back without them.
 TEST_P(StoreContractTest, LimbLengthsComeBackBitForBitOrNotAtAll) {
   ActorProfile with = Profile("with", 1);
-  with.limb_lengths = {0.1f, 0.2f, 1e-40f, 1.f / 3.f, -0.0f, 0.25f, 0.5f, FLT_MAX};
-  with.lift.lengths = {0.11f, 0.21f, 0.31f, 0.41f, 0.51f, 0.61f, 0.71f, 0.81f};
-  with.lift.depth_lengths = {0.12f, 0.22f, 0.32f, 0.42f, 0.52f, 0.62f, 0.72f, 0.82f};
-  with.lift.facing = -2.75f;
+  with.codes.limb_lengths = {0.1f, 0.2f, 1e-40f, 1.f / 3.f, -0.0f, 0.25f, 0.5f, FLT_MAX};
+  with.codes.lift.lengths = {0.11f, 0.21f, 0.31f, 0.41f, 0.51f, 0.61f, 0.71f, 0.81f};
+  with.codes.lift.depth_lengths = {0.12f, 0.22f, 0.32f, 0.42f, 0.52f, 0.62f, 0.72f, 0.82f};
+  with.codes.lift.facing = -2.75f;
   const ActorProfile without = Profile("without", 2);
   ASSERT_TRUE(store_->Put(with, false, nullptr).ok());
   ASSERT_TRUE(store_->Put(without, false, nullptr).ok());
@@ -201,17 +203,18 @@ TEST_P(StoreContractTest, LimbLengthsComeBackBitForBitOrNotAtAll) {
   ASSERT_TRUE(rows.ok()) << rows.status();
   ASSERT_EQ(rows->size(), 2u);
   EXPECT_EQ((*rows)[0], with);
-  ASSERT_EQ((*rows)[0].limb_lengths.size(), 8u);
-  EXPECT_EQ(std::memcmp((*rows)[0].limb_lengths.data(), with.limb_lengths.data(), 8 * 4), 0);
-  EXPECT_TRUE(std::signbit((*rows)[0].limb_lengths[4]));
+  ASSERT_EQ((*rows)[0].codes.limb_lengths.size(), 8u);
+  EXPECT_EQ(
+      std::memcmp((*rows)[0].codes.limb_lengths.data(), with.codes.limb_lengths.data(), 8 * 4), 0);
+  EXPECT_TRUE(std::signbit((*rows)[0].codes.limb_lengths[4]));
   EXPECT_EQ((*rows)[1], without);
-  EXPECT_TRUE((*rows)[1].limb_lengths.empty());
+  EXPECT_TRUE((*rows)[1].codes.limb_lengths.empty());
   // Overwritten without them: gone (not left from the previous value).
   ActorProfile replaced = Profile("with", 3);
   ASSERT_TRUE(store_->Put(replaced, true, nullptr).ok());
-  EXPECT_TRUE(store_->Get("with")->limb_lengths.empty());
-  EXPECT_TRUE(store_->Get("with")->lift.empty());
-  EXPECT_TRUE(store_->List("", 1)->at(0).limb_lengths.empty());
+  EXPECT_TRUE(store_->Get("with")->codes.limb_lengths.empty());
+  EXPECT_TRUE(store_->Get("with")->codes.lift.empty());
+  EXPECT_TRUE(store_->List("", 1)->at(0).codes.limb_lengths.empty());
 }
 
 std::string ParamName(const ::testing::TestParamInfo<std::string>& info) { return info.param; }
@@ -264,21 +267,21 @@ TEST(StoreTest, SqliteFromBeforeLimbLengthsOpensAndKeepsItsProfiles) {
                                  -1, &st, nullptr),
               SQLITE_OK);
     sqlite3_bind_text(st, 1, "old", -1, SQLITE_STATIC);
-    sqlite3_bind_blob(st, 2, old_profile.body.data(), 256 * 4, SQLITE_STATIC);
-    sqlite3_bind_blob(st, 3, old_profile.view.data(), 8 * 4, SQLITE_STATIC);
+    sqlite3_bind_blob(st, 2, old_profile.codes.body.data(), 256 * 4, SQLITE_STATIC);
+    sqlite3_bind_blob(st, 3, old_profile.codes.view.data(), 8 * 4, SQLITE_STATIC);
     ASSERT_EQ(sqlite3_step(st), SQLITE_DONE) << sqlite3_errmsg(db);
     sqlite3_finalize(st);
     sqlite3_close(db);
   }
   ActorProfile fresh = Profile("fresh", 2);
-  fresh.limb_lengths.assign(8, 0.125f);
+  fresh.codes.limb_lengths.assign(8, 0.125f);
   for (int open = 0; open < 2; ++open) {
     auto store = OpenSqliteProfileStore(path);
     ASSERT_TRUE(store.ok()) << store.status();
     auto p = (*store)->Get("old");
     ASSERT_TRUE(p.ok()) << p.status();
     EXPECT_EQ(*p, old_profile);
-    EXPECT_TRUE(p->limb_lengths.empty());
+    EXPECT_TRUE(p->codes.limb_lengths.empty());
     if (open == 0) {
       ASSERT_TRUE((*store)->Put(fresh, false, nullptr).ok());
     }
@@ -382,10 +385,10 @@ TEST(StoreTest, CorruptRowsAreDataLoss) {
   EXPECT_EQ((*store)->List("", 10).status().code(), absl::StatusCode::kDataLoss);
   // Profiles of the wrong shape are refused on the way in.
   ActorProfile bad = Profile("bad", 1);
-  bad.body.resize(3);
+  bad.codes.body.resize(3);
   EXPECT_EQ((*store)->Put(bad, false, nullptr).code(), absl::StatusCode::kInvalidArgument);
   bad = Profile("bad", 1);
-  bad.limb_lengths.assign(7, 1.f);
+  bad.codes.limb_lengths.assign(7, 1.f);
   EXPECT_EQ((*store)->Put(bad, false, nullptr).code(), absl::StatusCode::kInvalidArgument);
 }
 
@@ -460,9 +463,9 @@ TEST(CachedStoreTest, EntriesAreServedForAtMostTtlAfterTheyWereCached) {
   ASSERT_TRUE(cached->Put(Profile("a", 1), false, nullptr).ok());  // cached at t0
   ASSERT_TRUE(behind->Put(Profile("a", 2), true, nullptr).ok());   // changed elsewhere
   clock.now += ttl - absl::Milliseconds(1);
-  EXPECT_EQ(cached->Get("a")->body[0], 1);  // still the cached copy
+  EXPECT_EQ(cached->Get("a")->codes.body[0], 1);  // still the cached copy
   clock.now += absl::Milliseconds(1);
-  EXPECT_EQ(cached->Get("a")->body[0], 2);  // ttl after caching: read again (and cached)
+  EXPECT_EQ(cached->Get("a")->codes.body[0], 2);  // ttl after caching: read again (and cached)
   ASSERT_TRUE(behind->Delete("a").ok());
   clock.now += ttl - absl::Milliseconds(1);
   EXPECT_TRUE(cached->Get("a").ok());
@@ -471,14 +474,14 @@ TEST(CachedStoreTest, EntriesAreServedForAtMostTtlAfterTheyWereCached) {
   // Its own writes are seen at once, whatever the clock says.
   ASSERT_TRUE(cached->Put(Profile("b", 3), false, nullptr).ok());
   ASSERT_TRUE(cached->Put(Profile("b", 4), true, nullptr).ok());
-  EXPECT_EQ(cached->Get("b")->body[0], 4);
+  EXPECT_EQ(cached->Get("b")->codes.body[0], 4);
   ASSERT_TRUE(cached->Delete("b").ok());
   EXPECT_EQ(cached->Get("b").status().code(), absl::StatusCode::kNotFound);
   // ALREADY_EXISTS means someone re-created the id: the cached copy is dropped.
   ASSERT_TRUE(cached->Put(Profile("c", 5), false, nullptr).ok());
   ASSERT_TRUE(behind->Put(Profile("c", 6), true, nullptr).ok());
   EXPECT_EQ(cached->Put(Profile("c", 7), false, nullptr).code(), absl::StatusCode::kAlreadyExists);
-  EXPECT_EQ(cached->Get("c")->body[0], 6);
+  EXPECT_EQ(cached->Get("c")->codes.body[0], 6);
 }
 
 TEST(CachedStoreTest, InfiniteTtlKeepsEntriesUntilEvicted) {
@@ -489,64 +492,64 @@ TEST(CachedStoreTest, InfiniteTtlKeepsEntriesUntilEvicted) {
   ASSERT_TRUE(cached->Put(Profile("a", 1), false, nullptr).ok());
   ASSERT_TRUE(behind->Put(Profile("a", 2), true, nullptr).ok());
   clock.now += absl::Hours(24 * 365);
-  EXPECT_EQ(cached->Get("a")->body[0], 1);
+  EXPECT_EQ(cached->Get("a")->codes.body[0], 1);
   for (const char* id : {"x", "y"}) ASSERT_TRUE(cached->Put(Profile(id, 0), false, nullptr).ok());
-  EXPECT_EQ(cached->Get("a")->body[0], 2);  // evicted (capacity 2), so read again
+  EXPECT_EQ(cached->Get("a")->codes.body[0], 2);  // evicted (capacity 2), so read again
 }
 
 TEST(ProfileStoreCodecTest, RoundTripsAsAStoredProfile) {
   ActorProfile p = Profile("tenant/bob", 0.25f);
-  p.limb_lengths = {0.05f, 0.1f, 0.15f, 0.14f, 0.3f, 0.06f, 0.25f, 1e-40f};
-  p.lift.lengths.assign(8, 0.125f);
-  p.lift.depth_lengths.assign(8, -0.0f);
-  p.lift.facing = 1.5f;
-  p.hand_size = 12.5f;
+  p.codes.limb_lengths = {0.05f, 0.1f, 0.15f, 0.14f, 0.3f, 0.06f, 0.25f, 1e-40f};
+  p.codes.lift.lengths.assign(8, 0.125f);
+  p.codes.lift.depth_lengths.assign(8, -0.0f);
+  p.codes.lift.facing = 1.5f;
+  p.codes.hand_size = 12.5f;
   p.model_version = "\xff\xfe any bytes";
   auto bytes = EncodeProfile(p);
   ASSERT_TRUE(bytes.ok()) << bytes.status();
   auto back = DecodeProfile("tenant/bob", *bytes);
   ASSERT_TRUE(back.ok()) << back.status();
   EXPECT_EQ(*back, p);
-  EXPECT_EQ(back->limb_lengths[7], 1e-40f);
-  EXPECT_TRUE(std::signbit(back->lift.depth_lengths[3]));
+  EXPECT_EQ(back->codes.limb_lengths[7], 1e-40f);
+  EXPECT_TRUE(std::signbit(back->codes.lift.depth_lengths[3]));
   // Without the optional parts they come back absent.
   auto plain = DecodeProfile("bob", *EncodeProfile(Profile("bob", 0.25f)));
   ASSERT_TRUE(plain.ok()) << plain.status();
   EXPECT_EQ(*plain, Profile("bob", 0.25f));
-  EXPECT_TRUE(plain->limb_lengths.empty());
-  EXPECT_TRUE(plain->lift.empty());
+  EXPECT_TRUE(plain->codes.limb_lengths.empty());
+  EXPECT_TRUE(plain->codes.lift.empty());
 }
 
 TEST(ProfileStoreCodecTest, RefusesProfilesNoStoreShouldHold) {
   ActorProfile short_body = Profile("a", 1);
-  short_body.body.resize(255);
+  short_body.codes.body.resize(255);
   EXPECT_EQ(EncodeProfile(short_body).status().code(), absl::StatusCode::kInvalidArgument);
   ActorProfile nan_fps = Profile("a", 1);
-  nan_fps.fps = std::nan("");
+  nan_fps.codes.fps = std::nan("");
   EXPECT_EQ(EncodeProfile(nan_fps).status().code(), absl::StatusCode::kInvalidArgument);
   ActorProfile short_limbs = Profile("a", 1);
-  short_limbs.limb_lengths.assign(3, 1.f);
+  short_limbs.codes.limb_lengths.assign(3, 1.f);
   EXPECT_EQ(EncodeProfile(short_limbs).status().code(), absl::StatusCode::kInvalidArgument);
   ActorProfile short_lift = Profile("a", 1);
-  short_lift.lift.lengths.assign(8, 1.f);
-  short_lift.lift.depth_lengths.assign(3, 1.f);
+  short_lift.codes.lift.lengths.assign(8, 1.f);
+  short_lift.codes.lift.depth_lengths.assign(3, 1.f);
   auto refused = EncodeProfile(short_lift);
   EXPECT_EQ(refused.status().code(), absl::StatusCode::kInvalidArgument);
   EXPECT_EQ(
       refused.status().message(),
       "profile of actor \"a\": its lift lengths have 8 and 3 values, expected 8 each or none");
   ActorProfile nan_facing = Profile("a", 1);
-  nan_facing.lift.lengths.assign(8, 1.f);
-  nan_facing.lift.depth_lengths.assign(8, 1.f);
-  nan_facing.lift.facing = std::nanf("");
+  nan_facing.codes.lift.lengths.assign(8, 1.f);
+  nan_facing.codes.lift.depth_lengths.assign(8, 1.f);
+  nan_facing.codes.lift.facing = std::nanf("");
   EXPECT_EQ(EncodeProfile(nan_facing).status().message(),
             "profile of actor \"a\": its lift geometry is not finite");
   ActorProfile nan_limbs = Profile("a", 1);
-  nan_limbs.limb_lengths.assign(8, 1.f);
-  nan_limbs.limb_lengths[5] = std::nanf("");
+  nan_limbs.codes.limb_lengths.assign(8, 1.f);
+  nan_limbs.codes.limb_lengths[5] = std::nanf("");
   EXPECT_EQ(EncodeProfile(nan_limbs).status().code(), absl::StatusCode::kInvalidArgument);
   ActorProfile negative_hands = Profile("a", 1);
-  negative_hands.hand_size = -1;
+  negative_hands.codes.hand_size = -1;
   EXPECT_EQ(EncodeProfile(negative_hands).status().code(), absl::StatusCode::kInvalidArgument);
 }
 
@@ -594,10 +597,10 @@ std::string LegacyJsonOfBob() {
 TEST(LegacyJsonProfileTest, ValuesWithoutLimbLengthsLoad) {
   auto p = DecodeLegacyJsonProfile("bob", LegacyJsonOfBob());
   ASSERT_TRUE(p.ok()) << p.status();
-  EXPECT_TRUE(p->limb_lengths.empty());
+  EXPECT_TRUE(p->codes.limb_lengths.empty());
   EXPECT_TRUE(p->keypoints.empty());  // nor keypoints to be made again from
-  EXPECT_EQ(p->body, std::vector<float>(256, 0.f));
-  EXPECT_EQ(p->placement.scale, 300.5f);
+  EXPECT_EQ(p->codes.body, std::vector<float>(256, 0.f));
+  EXPECT_EQ(p->codes.placement.scale, 300.5f);
   EXPECT_EQ(p->frames, 77);
   EXPECT_EQ(p->model_version, "m1");
 }
@@ -667,8 +670,10 @@ void ExpectSameProfiles(const std::vector<ActorProfile>& got,
   ASSERT_EQ(got.size(), want.size());
   for (size_t i = 0; i < want.size(); ++i) {
     EXPECT_EQ(got[i], want[i]) << want[i].id;
-    ASSERT_EQ(got[i].body.size(), want[i].body.size());
-    EXPECT_EQ(std::memcmp(got[i].body.data(), want[i].body.data(), want[i].body.size() * 4), 0);
+    ASSERT_EQ(got[i].codes.body.size(), want[i].codes.body.size());
+    EXPECT_EQ(std::memcmp(got[i].codes.body.data(), want[i].codes.body.data(),
+                          want[i].codes.body.size() * 4),
+              0);
   }
 }
 
@@ -753,7 +758,7 @@ TEST_F(RedisStoreTest, ReplicasSeeEachOthersWrites) {
   bool replaced = false;
   ASSERT_TRUE(two->Put(Profile("a", 3), true, &replaced).ok());
   EXPECT_TRUE(replaced);
-  EXPECT_EQ(one->Get("a")->body[0], 3);
+  EXPECT_EQ(one->Get("a")->codes.body[0], 3);
   ASSERT_TRUE(two->Put(Profile("b", 4), false, &replaced).ok());
   EXPECT_FALSE(replaced);
   auto rows = one->List("", 10);
@@ -778,19 +783,19 @@ TEST_F(RedisStoreTest, ACachedReplicaServesAnotherOnesChangeForLessThanTheTtl) {
   auto one = NewCachedProfileStore(Replica(), 16, ttl, clock.Fn());
   auto two = NewCachedProfileStore(Replica(), 16, ttl, clock.Fn());
   ASSERT_TRUE(one->Put(Profile("a", 1), false, nullptr).ok());
-  EXPECT_EQ(two->Get("a")->body[0], 1);  // two caches it now
+  EXPECT_EQ(two->Get("a")->codes.body[0], 1);  // two caches it now
 
   clock.now += absl::Milliseconds(500);
   ASSERT_TRUE(one->Put(Profile("a", 2), true, nullptr).ok());  // the change
-  EXPECT_EQ(one->Get("a")->body[0], 2);                        // its own write, at once
+  EXPECT_EQ(one->Get("a")->codes.body[0], 2);                  // its own write, at once
   clock.now += ttl - absl::Milliseconds(501);
-  EXPECT_EQ(two->Get("a")->body[0], 1);  // stale, within the bound
+  EXPECT_EQ(two->Get("a")->codes.body[0], 1);  // stale, within the bound
   clock.now += absl::Milliseconds(1);
-  EXPECT_EQ(two->Get("a")->body[0], 2);  // ttl after two cached it (< ttl after the change)
+  EXPECT_EQ(two->Get("a")->codes.body[0], 2);  // ttl after two cached it (< ttl after the change)
 
   clock.now += absl::Seconds(10);
-  EXPECT_EQ(two->Get("a")->body[0], 2);  // cached again, now
-  ASSERT_TRUE(one->Delete("a").ok());    // the change, at the same moment
+  EXPECT_EQ(two->Get("a")->codes.body[0], 2);  // cached again, now
+  ASSERT_TRUE(one->Delete("a").ok());          // the change, at the same moment
   EXPECT_EQ(one->Get("a").status().code(), absl::StatusCode::kNotFound);
   clock.now += ttl - absl::Milliseconds(1);
   EXPECT_TRUE(two->Get("a").ok());  // still served: the staleness the bound allows
@@ -821,7 +826,7 @@ TEST_F(RedisStoreTest, KeyPrefixesSeparateStoresOnOneRedis) {
   EXPECT_EQ((*beta)->Get("a").status().code(), absl::StatusCode::kNotFound);
   EXPECT_TRUE((*beta)->List("", 10)->empty());
   ASSERT_TRUE((*beta)->Put(Profile("a", 2), false, nullptr).ok());
-  EXPECT_EQ((*alpha)->Get("a")->body[0], 1);
+  EXPECT_EQ((*alpha)->Get("a")->codes.body[0], 1);
   EXPECT_EQ(Redis({"ZRANGE", "alpha:ids", "0", "-1"}), std::vector<std::string>{"a"});
   EXPECT_EQ(Redis({"EXISTS", "beta:profile:a"}), std::vector<std::string>{"1"});
 }
@@ -853,7 +858,7 @@ TEST_F(RedisStoreTest, RacingCreatesAndDeletesThroughTwoReplicasAreAtomic) {
   for (auto& t : threads) t.join();
   for (int k = 0; k < kIds; ++k) {
     EXPECT_EQ(wins[k].load(), 1) << id_of(k);
-    EXPECT_EQ(one->Get(id_of(k))->body[0], static_cast<float>(winner[k].load())) << id_of(k);
+    EXPECT_EQ(one->Get(id_of(k))->codes.body[0], static_cast<float>(winner[k].load())) << id_of(k);
   }
   EXPECT_EQ(Redis({"ZCARD", "transmomo:ids"}), std::vector<std::string>{"20"});
   EXPECT_EQ(Redis({"KEYS", "transmomo:profile:*"}).size(), 20u);
@@ -905,7 +910,7 @@ TEST_F(RedisStoreTest, UnavailableWhileRedisIsDownThenWorksAgainWithoutReopening
   // The new server is empty (no persistence in the test): the old profile is gone.
   EXPECT_EQ(store->Get("a").status().code(), absl::StatusCode::kNotFound);
   ASSERT_TRUE(store->Put(Profile("b", 2), false, nullptr).ok());
-  EXPECT_EQ(store->Get("b")->body[0], 2);
+  EXPECT_EQ(store->Get("b")->codes.body[0], 2);
   EXPECT_EQ(store->List("", 10)->size(), 1u);
 
   // Restarted with no call in between: the idle connection to the old server is noticed and
@@ -988,7 +993,7 @@ TEST_F(RedisStoreTest, DamagedValuesAreDataLoss) {
   EXPECT_EQ(Redis({"ZSCORE", "transmomo:ids", "fine"}), std::vector<std::string>{"(nil)"});
   // Damaged values can be replaced or deleted like any other.
   EXPECT_TRUE(store->Put(Profile("garbage", 2), true, nullptr).ok());
-  EXPECT_EQ(store->Get("garbage")->body[0], 2);
+  EXPECT_EQ(store->Get("garbage")->codes.body[0], 2);
   EXPECT_TRUE(store->Delete("list-value").ok());
 }
 

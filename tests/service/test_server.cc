@@ -108,10 +108,10 @@ std::vector<v1::ListActorsResponse> ListActorPages(const ListActorsCall& list, i
 server::ActorProfile StoredProfile(const std::string& id, const std::string& model_version) {
   server::ActorProfile p;
   p.id = id;
-  p.body.assign(256, 0.f);
-  p.view.assign(8, 0.f);
-  p.placement = {300, 320, 300};
-  p.width = 640, p.height = 480, p.fps = 30, p.frames = 32;
+  p.codes.body.assign(256, 0.f);
+  p.codes.view.assign(8, 0.f);
+  p.codes.placement = {300, 320, 300};
+  p.codes.width = 640, p.codes.height = 480, p.codes.fps = 30, p.frames = 32;
   p.model_version = model_version;
   return p;
 }
