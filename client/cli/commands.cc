@@ -20,6 +20,11 @@
 namespace transmomo::client {
 namespace {
 
+constexpr char kRetargetUsage[] =
+    "transmomo retarget SOURCE_CLIP (--actor ID | --target CLIP) [--method "
+    "auto|lifted3d|decoder|lifted] --out OUT.json|.pose.json|.npy|.mp4|DIR";
+
+
 // Writes JSON to --out, or stdout without it; indented when `pretty` (small summaries).
 int Emit(const OutputOptions& o, const nlohmann::json& j, bool pretty = false) {
   const std::string text = pretty ? j.dump(2) : j.dump();
@@ -96,12 +101,7 @@ int RunDecode(const DecodeCommand& o, const std::vector<std::string>& args) {
 }
 
 int RunRetarget(const RetargetCommand& o, const std::vector<std::string>& args) {
-  if (args.size() != 1) {
-    return Usage(
-        "transmomo retarget SOURCE_CLIP (--actor ID | --target CLIP) [--method "
-        "auto|lifted3d|decoder|lifted] "
-        "--out OUT.json|.pose.json|.npy|.mp4|DIR");
-  }
+  if (args.size() != 1) return Usage(kRetargetUsage);
   bool normalized = false;
   auto retargeted = RetargetAsFlagsSay(o.connection, o.retarget, args[0], &normalized);
   if (!retargeted.ok()) return Fail(retargeted.status());

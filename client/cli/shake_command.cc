@@ -9,14 +9,17 @@
 #include "client/cli/shake.h"
 
 namespace transmomo::client {
+namespace {
+
+constexpr char kShakeUsage[] =
+    "transmomo shake SOURCE_CLIP (--actor ID | --target CLIP) [--method ...] [--smoothing "
+    "auto|robust|off|gaussian]: one JSON line, the source's and the result's mean acceleration "
+    "per body height and their ratio";
+
+}  // namespace
 
 int RunShake(const ShakeCommand& o, const std::vector<std::string>& args) {
-  if (args.size() != 1) {
-    return Usage(
-        "transmomo shake SOURCE_CLIP (--actor ID | --target CLIP) [--method ...] [--smoothing "
-        "auto|robust|off|gaussian]: one JSON line, the source's and the result's mean "
-        "acceleration per body height and their ratio");
-  }
+  if (args.size() != 1) return Usage(kShakeUsage);
   auto retargeted = RetargetAsFlagsSay(o.connection, o.retarget, args[0]);
   if (!retargeted.ok()) return Fail(retargeted.status());
   const formats::KeypointClip source =

@@ -37,12 +37,17 @@ absl::Status Stopped(const CallContext& call, const char* what, const char* when
   return absl::OkStatus();
 }
 
-// Runs fn() (returning a StatusOr) in an inference slot with the deadline and cancellation
-// checked before, while waiting for the slot and after, the slot's intra-op threads set for this
-// thread, exceptions (LibTorch's) turned into INTERNAL.
+bool AllFinite(const RetargetOutcome& o) {
+  return transmomo::AllFinite(o.decoded) && transmomo::AllFinite(o.target_codes);
+}
+
+// Runs fn() (a model call returning its result) in an inference slot with the deadline and
+// cancellation checked before, while waiting for the slot and after, the slot's intra-op threads
+// set for this thread, exceptions (LibTorch's) turned into INTERNAL, a result that is not
+// finite refused (NonFinite).
 template <typename Fn>
 auto RunModel(const Engine::Impl& impl, const CallContext& call, const char* what, Fn fn)
-    -> decltype(fn()) {
+    -> absl::StatusOr<decltype(fn())> {
   if (auto s = Stopped(call, what, "before inference"); !s.ok()) return s;
   if (auto s = impl.slots.Acquire(call.deadline, call.is_cancelled, call.admission.get());
       !s.ok()) {
@@ -58,6 +63,7 @@ auto RunModel(const Engine::Impl& impl, const CallContext& call, const char* wha
     const std::string when =
         absl::StrCat("during inference (", absl::ToInt64Milliseconds(took), " ms)");
     if (auto s = Stopped(call, what, when.c_str()); !s.ok()) return s;
+    if (!AllFinite(result)) return NonFinite(what);
     return result;
   } catch (const std::exception& e) {
     if (impl.observer) impl.observer(what, absl::Now() - start);
@@ -87,20 +93,12 @@ const std::string& Engine::model_version() const { return impl_->model->version(
 
 absl::StatusOr<Codes> Engine::Encode(const PoseRows& clip, CodeSet set,
                                      const CallContext& call) const {
-  return RunModel(*impl_, call, "encode", [&]() -> absl::StatusOr<Codes> {
-    Codes codes = impl_->model->Encode(clip, set);
-    if (!AllFinite(codes)) return NonFinite("encode");
-    return codes;
-  });
+  return RunModel(*impl_, call, "encode", [&] { return impl_->model->Encode(clip, set); });
 }
 
 absl::StatusOr<Decoded> Engine::Decode(const Codes& codes, double yaw,
                                        const CallContext& call) const {
-  return RunModel(*impl_, call, "decode", [&]() -> absl::StatusOr<Decoded> {
-    Decoded decoded = impl_->model->Decode(codes, yaw);
-    if (!AllFinite(decoded)) return NonFinite("decode");
-    return decoded;
-  });
+  return RunModel(*impl_, call, "decode", [&] { return impl_->model->Decode(codes, yaw); });
 }
 
 absl::StatusOr<RetargetOutcome> Engine::Retarget(const RetargetSpec& spec,
@@ -108,11 +106,7 @@ absl::StatusOr<RetargetOutcome> Engine::Retarget(const RetargetSpec& spec,
   if (const std::string problem = RetargetSpecProblem(spec); !problem.empty()) {
     return absl::FailedPreconditionError(absl::StrCat("retarget: ", problem));
   }
-  return RunModel(*impl_, call, "retarget", [&]() -> absl::StatusOr<RetargetOutcome> {
-    RetargetOutcome out = impl_->model->Retarget(spec);
-    if (!AllFinite(out.decoded) || !AllFinite(out.target_codes)) return NonFinite("retarget");
-    return out;
-  });
+  return RunModel(*impl_, call, "retarget", [&] { return impl_->model->Retarget(spec); });
 }
 
 SlotUsage Engine::slot_usage() const {
