@@ -177,12 +177,12 @@ absl::StatusOr<KeypointClip> ReadKeypointFile(const std::string& path, const Rea
 absl::StatusOr<KeypointClip> ParseKeypointBytes(std::string_view bytes, const std::string& origin,
                                                 const ReadOptions& options,
                                                 std::optional<KeypointFileFormat> format) {
-  const bool archive = LooksLikeTar(bytes) || LooksLikeZip(bytes);
+  const bool tar = LooksLikeTar(bytes), zip = !tar && LooksLikeZip(bytes);
   if (format == KeypointFileFormat::kNpy || (!format && StartsWith(bytes, "\x93NUMPY"))) {
     return ParseNpyClip(bytes, origin, options);
   }
-  if (archive && (!format || format == KeypointFileFormat::kOpenPose)) {
-    if (LooksLikeTar(bytes)) {
+  if ((tar || zip) && (!format || format == KeypointFileFormat::kOpenPose)) {
+    if (tar) {
       absl::StatusOr<std::vector<ArchiveFile>> files = ReadTarArchive(bytes, origin);
       if (!files.ok()) return files.status();
       return ClipFromArchive(*files, origin, "tar", options);

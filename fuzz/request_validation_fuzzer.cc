@@ -13,7 +13,7 @@
 // server/store/actor_id.h), with the server's default limits and with tight ones. The RPC-level
 // checks written inline in server/api/retargeter_service.cc (view mode, yaw without VIEW_MODE_YAW,
 // render sizes and pixels, yaws per frame, page size and page token) are in an anonymous namespace
-// or need the model: they are tested by tests/service/validation_test.cc, not here.
+// or need the model: they are tested by tests/server/validation_test.cc, not here.
 //
 // Invariants checked (a failure aborts): every error is INVALID_ARGUMENT and its message starts
 // with the field's path; an accepted sequence gives a clip of the promised sizes with finite

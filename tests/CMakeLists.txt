@@ -23,7 +23,9 @@ add_subdirectory(evaluation)
 add_subdirectory(formats)
 add_subdirectory(pose)
 add_subdirectory(mocap)
-add_subdirectory(service)
+add_subdirectory(render)
+add_subdirectory(server)
+add_subdirectory(client)  # after server: its RPC tests use the server tests' fixtures
 add_subdirectory(fuzz)  # replays tests/fuzz/regressions/ through the fuzz/ targets
 
 

@@ -57,8 +57,7 @@ absl::Status WriteOpenPoseFolder(const formats::KeypointClip& clip, const std::s
 }
 
 absl::Status WritePoseKeypoint(const formats::KeypointClip& clip, const std::string& path) {
-  if (absl::Status s = formats::ValidateClip(clip); !s.ok()) return s;
-  return formats::WritePoseKeypointFile(clip, path);
+  return formats::WritePoseKeypointFile(clip, path);  // which validates the clip
 }
 
 absl::Status WriteNpy(const formats::KeypointClip& clip, const std::string& path) {

@@ -1,6 +1,6 @@
 // Keypoint files made at test time, one per format that formats/keypoint_file.h reads, as their
 // bytes: standing figures (test_util.h's Figure) that move a little from frame to frame. Shared
-// by the formats tests and the service's file-input tests (tests/service/file_input_test.cc).
+// by the formats tests and the service's file-input tests (tests/server/file_input_test.cc).
 #ifndef TRANSMOMO_TESTS_FORMATS_KEYPOINT_DOCUMENTS_H_
 #define TRANSMOMO_TESTS_FORMATS_KEYPOINT_DOCUMENTS_H_
 
