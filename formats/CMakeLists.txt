@@ -2,6 +2,7 @@
 # client CLI and the server.
 #   keypoint_layouts  detector layouts and the conversion to our 15 joints
 #   person_tracking   the main person of multi-person detections over time
+#   people_tracking   every person of multi-person detections over time, one track each
 #   body_parts        eyes, ears, feet, hands and face beside our joints; BODY_25 / COCO-18
 #   keypoint_clip     the clip struct, read options, tracking + frame size for readers
 #   frame_size        the frame-size guess for files that record none
@@ -32,6 +33,7 @@ add_library(transmomo_formats STATIC
   openpose_reader.cc
   openpose_writer.cc
   person_parts.cc
+  people_tracking.cc
   person_tracking.cc
   tar_archive.cc
   transmomo_json.cc

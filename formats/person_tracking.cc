@@ -31,17 +31,19 @@ Box BoxOf(const float* pose, int joints) {
   return b;
 }
 
-int SharedJoints(const float* a, const float* b, int joints) {
-  int shared = 0;
-  for (int j = 0; j < joints; ++j) shared += Confident(a + 3 * j) && Confident(b + 3 * j);
-  return shared;
-}
-
 bool HasConfidentPoint(const std::vector<float>& pose, int joints) {
   return BoxOf(pose.data(), joints).points > 0;
 }
 
 }  // namespace
+
+int ConfidentJoints(const float* pose, int joints) { return BoxOf(pose, joints).points; }
+
+int SharedJoints(const float* a, const float* b, int joints) {
+  int shared = 0;
+  for (int j = 0; j < joints; ++j) shared += Confident(a + 3 * j) && Confident(b + 3 * j);
+  return shared;
+}
 
 double MainPersonScore(const float* pose, int joints) {
   const Box b = BoxOf(pose, joints);

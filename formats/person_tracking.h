@@ -53,6 +53,11 @@ double MainPersonScore(const float* pose, int joints);
 // confident in both.
 double PoseDistance(const float* previous, const float* candidate, int joints);
 
+// The joints of `pose` [joints, 3] that are confident (!IsMissing), and those confident in both
+// `a` and `b`.
+int ConfidentJoints(const float* pose, int joints);
+int SharedJoints(const float* a, const float* b, int joints);
+
 // Every candidate must hold joints * 3 numbers (InvalidArgument otherwise); `joints` > 0.
 absl::StatusOr<TrackedPerson> TrackPerson(const std::vector<Candidates>& frames, int joints,
                                           const TrackingOptions& options);

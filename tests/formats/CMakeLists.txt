@@ -11,6 +11,7 @@ transmomo_data_tests(formats_tests transmomo_formats
   npy_test.cc
   openpose_test.cc
   openpose_whole_body_test.cc
+  people_tracking_test.cc
   person_tracking_test.cc
   pose_keypoint_test.cc
   real_data_test.cc

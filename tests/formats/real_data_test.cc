@@ -14,6 +14,8 @@
 #include "formats/file_io.h"
 #include "formats/openpose_reader.h"
 #include "formats/openpose_writer.h"
+#include "formats/people_tracking.h"
+#include "formats/person_tracking.h"
 #include "formats/pose_keypoint.h"
 #include "tests/formats/test_util.h"
 
@@ -277,6 +279,54 @@ TEST(RealDataTest, EveryCameraAndClipLoads) {
                 static_cast<long long>(clip->multi_person_frames),
                 static_cast<long long>(clip->untracked_frames));
   }
+}
+
+// Every person of the real multi-person clips tracked (people_tracking.h): track 0 is the person
+// the single-person reader follows (TrackPerson, person 0) in every frame it finds them.
+TEST(RealDataTest, TrackZeroOfEveryPersonIsTheMainPerson) {
+  const std::string p2s =
+      "pose2sim_demo/Pose2Sim/S00_Demo_BatchSession/S00_P00_SingleParticipant/"
+      "S00_P00_T01_BalancingTrial/pose/";
+  int clips = 0;
+  for (const std::string relative : {std::string(kTreadmill27), std::string(kPose2SimCam01),
+                                     p2s + "cam02_json", p2s + "cam03_json", p2s + "cam04_json"}) {
+    const std::string dir = KeypointsDir(relative);
+    if (!std::filesystem::is_directory(dir)) continue;
+    SCOPED_TRACE(relative);
+    absl::StatusOr<std::vector<std::string>> files = ListFiles(dir, ".json");
+    ASSERT_TRUE(files.ok()) << files.status();
+    std::vector<Candidates> frames;
+    for (const std::string& f : *files) {
+      absl::StatusOr<nlohmann::json> j = ReadJsonFile(f);
+      ASSERT_TRUE(j.ok()) << j.status();
+      absl::StatusOr<Candidates> people = ParseOpenPoseFrame(*j, f);
+      ASSERT_TRUE(people.ok()) << people.status();
+      frames.push_back(*std::move(people));
+    }
+    constexpr int kJoints = 25;  // BODY_25 and BODY_25B
+    absl::StatusOr<TrackedPeople> people = TrackPeople(frames, kJoints);
+    absl::StatusOr<TrackedPerson> main = TrackPerson(frames, kJoints, {});
+    ASSERT_TRUE(people.ok()) << people.status();
+    ASSERT_TRUE(main.ok()) << main.status();
+    ASSERT_FALSE(people->tracks.empty());
+    const PersonTrack& zero = people->tracks[0];
+    int64_t agree = 0, followed = 0;
+    for (size_t f = 0; f < frames.size(); ++f) {
+      if (main->chosen[f] < 0) continue;
+      ++followed;
+      agree += zero.chosen[f] == main->chosen[f];
+    }
+    EXPECT_EQ(agree, followed);
+    std::printf("%s: %zu tracks;", relative.c_str(), people->tracks.size());
+    for (const PersonTrack& t : people->tracks) {
+      std::printf(" %d: frames %lld-%lld (%lld seen)", t.id, static_cast<long long>(t.first_frame),
+                  static_cast<long long>(t.last_frame), static_cast<long long>(t.seen_frames));
+    }
+    std::printf("; track 0 = the main person in %lld of %lld frames\n",
+                static_cast<long long>(agree), static_cast<long long>(followed));
+    ++clips;
+  }
+  if (clips == 0) GTEST_SKIP() << "no real multi-person clip found under " << testing::DataDir();
 }
 
 }  // namespace
