@@ -6,6 +6,7 @@
 #include "absl/strings/str_cat.h"
 #include "formats/body_parts.h"
 #include "formats/frame_size.h"
+#include "formats/people_tracking.h"
 
 namespace transmomo::formats {
 
@@ -67,6 +68,11 @@ absl::StatusOr<KeypointClip> ClipFromCandidates(KeypointLayout layout,
   clip.data = std::move(tracked->data);
   clip.untracked_frames = tracked->untracked_frames;
   clip.multi_person_frames = tracked->multi_person_frames;
+  absl::StatusOr<TrackedPeople> people = TrackPeople(frames, joints);
+  if (!people.ok()) return people.status();
+  for (const PersonTrack& t : people->tracks) {
+    clip.people.push_back({t.id, t.first_frame, t.last_frame, t.seen_frames});
+  }
   if (chosen != nullptr) *chosen = std::move(tracked->chosen);
   SetRateAndFrameSize(options, &clip);
   return clip;

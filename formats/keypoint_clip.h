@@ -14,6 +14,15 @@
 
 namespace transmomo::formats {
 
+// One person of a file's detections as formats/people_tracking.h tracks them.
+struct PersonSpan {
+  int track = 0;            // track k is the person ReadOptions::tracking.person = k follows when
+                            // they are in the first frame with people
+  int64_t first_frame = 0;  // the first and last frames they are seen in, inclusive
+  int64_t last_frame = 0;
+  int64_t seen_frames = 0;  // frames they are seen in
+};
+
 struct KeypointClip {
   KeypointLayout layout = KeypointLayout::kTransmomo15;
   int width = 0, height = 0;  // video frame, pixels
@@ -35,6 +44,9 @@ struct KeypointClip {
   // point), and frames where the detector saw two or more people.
   int64_t untracked_frames = 0;
   int64_t multi_person_frames = 0;
+  // Every person the detections show, by track (TrackPeople); empty for files of one person
+  // (our JSON, NumPy) and files without people.
+  std::vector<PersonSpan> people;
 };
 
 struct ReadOptions {

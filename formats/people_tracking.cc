@@ -2,6 +2,8 @@
 #include "formats/people_tracking.h"
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
 #include <numeric>
 #include <tuple>
 #include <utility>
@@ -12,12 +14,43 @@
 namespace transmomo::formats {
 namespace {
 
+// The box of a pose's confident points, pixels.
+struct Bounds {
+  float x0 = 0, y0 = 0, x1 = -1, y1 = -1;  // empty: x1 < x0
+};
+
+Bounds BoundsOf(const float* pose, int joints) {
+  Bounds b;
+  bool any = false;
+  for (int j = 0; j < joints; ++j) {
+    const float* p = pose + 3 * j;
+    if (IsMissing(p[0], p[1], p[2])) continue;
+    if (!any) b = {p[0], p[1], p[0], p[1]}, any = true;
+    b.x0 = std::min(b.x0, p[0]), b.x1 = std::max(b.x1, p[0]);
+    b.y0 = std::min(b.y0, p[1]), b.y1 = std::max(b.y1, p[1]);
+  }
+  return b;
+}
+
+// Whether PoseDistance(reference, candidate) must exceed `gate`: every joint of either lies in
+// its box, so when the boxes stand apart by more than gate x the reference's diagonal (at least
+// 1 px, as PoseDistance divides by), so does every shared joint. Exact, and cheap.
+bool SurelyBeyond(const Bounds& reference, const Bounds& candidate, double gate) {
+  const double diagonal = std::max(
+      1.0, std::hypot(double(reference.x1) - reference.x0, double(reference.y1) - reference.y0));
+  const double apart_x = std::max(candidate.x0 - reference.x1, reference.x0 - candidate.x1);
+  const double apart_y = std::max(candidate.y0 - reference.y1, reference.y0 - candidate.y1);
+  return std::max(apart_x, apart_y) > gate * diagonal;
+}
+
 // What a track knows between frames.
 struct TrackState {
-  std::vector<float> last;  // its last pose [joints, 3]
-  int last_confident = 0;   // that pose's confident joints
-  int64_t last_seen = 0;    // its frame
-  double vx = 0, vy = 0;    // its velocity, pixels per frame
+  std::vector<float> last;       // its last pose [joints, 3]
+  int last_confident = 0;        // that pose's confident joints
+  int64_t last_seen = -1;        // its frame
+  double vx = 0, vy = 0;         // its velocity, pixels per frame
+  std::vector<float> predicted;  // its pose predicted for the frame being matched
+  Bounds predicted_bounds, last_bounds;
   bool seen_twice = false;
 };
 
@@ -66,8 +99,12 @@ void See(PersonTrack* track, TrackState* state, const std::vector<float>& pose, 
   state->last_seen = f;
   track->last_frame = f;
   ++track->seen_frames;
-  track->chosen[f] = pick;
-  std::copy(pose.begin(), pose.end(), track->data.begin() + f * pose.size());
+  // The track's frames grow to f, those it was not seen in (-1, zeros).
+  const size_t span = static_cast<size_t>(f - track->first_frame) + 1;
+  track->chosen.resize(span, -1);
+  track->data.resize(span * pose.size(), 0.f);
+  track->chosen[span - 1] = pick;
+  std::copy(pose.begin(), pose.end(), track->data.end() - pose.size());
 }
 
 // The joints of `piece` [joints, 3] that `pose` lacks, copied into it.
@@ -82,11 +119,10 @@ void FillMissing(const std::vector<float>& piece, int joints, float* pose) {
 // Ids as people_tracking.h numbers them: the tracks of the first frame with people by their
 // MainPersonScore there, then the others by their first frame (ties by score).
 void Number(int64_t first_people_frame, int joints, std::vector<PersonTrack>* tracks) {
-  const size_t pose_size = static_cast<size_t>(joints) * 3;
   std::vector<double> score(tracks->size());
   for (size_t i = 0; i < tracks->size(); ++i) {
     const PersonTrack& t = (*tracks)[i];
-    score[i] = MainPersonScore(t.data.data() + t.first_frame * pose_size, joints);
+    score[i] = MainPersonScore(t.data.data(), joints);  // its first frame
   }
   std::vector<size_t> order(tracks->size());
   std::iota(order.begin(), order.end(), 0);
@@ -134,11 +170,10 @@ absl::StatusOr<TrackedPeople> TrackPeople(const std::vector<Candidates>& frames,
   std::vector<TrackState> states;
   auto start_track = [&] {
     tracks.emplace_back();
-    tracks.back().chosen.assign(frames.size(), -1);
-    tracks.back().data.assign(frames.size() * pose_size, 0.f);
     states.emplace_back();
     return tracks.size() - 1;
   };
+  std::vector<size_t> live;  // tracks that may still continue
   int64_t first_people_frame = -1;
   for (size_t f = 0; f < frames.size(); ++f) {
     const int64_t frame = static_cast<int64_t>(f);
@@ -149,37 +184,57 @@ absl::StatusOr<TrackedPeople> TrackPeople(const std::vector<Candidates>& frames,
       See(&tracks[t], &states[t], frames[f][people[f][0]], frame, people[f][0], joints);
       continue;
     }
+    // The live tracks (ended ones stay ended), each with its prediction for this frame.
+    live.erase(std::remove_if(live.begin(), live.end(),
+                              [&](size_t t) {
+                                return frame - states[t].last_seen - 1 > options.max_gap_frames;
+                              }),
+               live.end());
+    for (size_t t : live) {
+      TrackState& s = states[t];
+      s.predicted = Predicted(s, frame, joints);
+      s.predicted_bounds = BoundsOf(s.predicted.data(), joints);
+      s.last_bounds = BoundsOf(s.last.data(), joints);
+    }
+    std::vector<Bounds> bounds(frames[f].size());
+    for (int i : people[f]) bounds[i] = BoundsOf(frames[f][i].data(), joints);
+    // How near candidate i is to track t: its prediction, or where it was last seen when that
+    // is nearer (the prediction is off); +infinity when both are surely beyond the gate.
+    auto distance = [&](size_t t, int i) {
+      const TrackState& s = states[t];
+      const float* candidate = frames[f][i].data();
+      double d = std::numeric_limits<double>::infinity();
+      if (!SurelyBeyond(s.predicted_bounds, bounds[i], options.gate)) {
+        d = PoseDistance(s.predicted.data(), candidate, joints);
+      }
+      if (!SurelyBeyond(s.last_bounds, bounds[i], options.gate)) {
+        d = std::min(d, PoseDistance(s.last.data(), candidate, joints));
+      }
+      return d;
+    };
     // Every acceptable (distance, frames unseen, track, candidate), cheapest first; at equal
     // distance (one person in front of the other) the track seen last goes first.
     std::vector<std::tuple<double, int64_t, size_t, int>> pairs;
-    std::vector<std::vector<float>> predicted(tracks.size());
-    // How near `candidate` is to track t: its prediction, or where it was last seen when that
-    // is nearer (the prediction is off).
-    auto distance = [&](size_t t, const float* candidate) {
-      return std::min(PoseDistance(predicted[t].data(), candidate, joints),
-                      PoseDistance(states[t].last.data(), candidate, joints));
-    };
-    for (size_t t = 0; t < tracks.size(); ++t) {
+    for (size_t t : live) {
       const TrackState& s = states[t];
-      if (frame - s.last_seen - 1 > options.max_gap_frames) continue;  // ended
-      predicted[t] = Predicted(s, frame, joints);
       for (int i : people[f]) {
-        const float* candidate = frames[f][i].data();
-        if (SharedJoints(s.last.data(), candidate, joints) <
+        const double d = distance(t, i);
+        if (!(d <= options.gate)) continue;
+        if (SharedJoints(s.last.data(), frames[f][i].data(), joints) <
             options.min_shared * s.last_confident) {
           continue;
         }
-        const double d = distance(t, candidate);
-        if (d <= options.gate) pairs.emplace_back(d, frame - s.last_seen, t, i);
+        pairs.emplace_back(d, frame - s.last_seen, t, i);
       }
     }
     std::sort(pairs.begin(), pairs.end());
-    std::vector<bool> track_taken(tracks.size(), false);
     std::vector<bool> candidate_taken(frames[f].size(), false);
+    auto taken = [&](size_t t) { return states[t].last_seen == frame; };
     for (const auto& [d, unseen, t, i] : pairs) {
-      if (track_taken[t] || candidate_taken[i]) continue;
-      track_taken[t] = candidate_taken[i] = true;
+      if (taken(t) || candidate_taken[i]) continue;
+      candidate_taken[i] = true;
       See(&tracks[t], &states[t], frames[f][i], frame, i, joints);
+      states[t].last_bounds = bounds[i];
     }
     // A candidate left over that lies on a track taken in this frame (within the gate, however
     // few joints they share) is a piece of that person (a detector that split one body in two,
@@ -189,21 +244,23 @@ absl::StatusOr<TrackedPeople> TrackPeople(const std::vector<Candidates>& frames,
       if (candidate_taken[i]) continue;
       size_t nearest = tracks.size();
       double best = options.gate;
-      for (size_t t = 0; t < tracks.size(); ++t) {
-        if (!track_taken[t]) continue;
-        const double d = distance(t, frames[f][i].data());
+      for (size_t t : live) {
+        if (!taken(t)) continue;
+        const double d = distance(t, i);
         if (d <= best) best = d, nearest = t;
       }
       if (nearest == tracks.size()) continue;
       candidate_taken[i] = true;
-      float* pose = tracks[nearest].data.data() + f * pose_size;
+      float* pose = tracks[nearest].data.data() + tracks[nearest].data.size() - pose_size;
       FillMissing(frames[f][i], joints, pose);
       std::copy(pose, pose + pose_size, states[nearest].last.begin());
       states[nearest].last_confident = ConfidentJoints(pose, joints);
+      states[nearest].last_bounds = BoundsOf(pose, joints);
     }
     for (int i : people[f]) {
       if (candidate_taken[i]) continue;
       const size_t t = start_track();
+      live.push_back(t);
       See(&tracks[t], &states[t], frames[f][i], frame, i, joints);
     }
   }

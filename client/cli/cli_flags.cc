@@ -187,6 +187,8 @@ ActorCommand ActorFromFlags(const ClientOptions& connection) {
 
 ConvertCommand ConvertFromFlags() { return {InputFromFlags(), OutputFromFlags()}; }
 
+PeopleCommand PeopleFromFlags() { return {InputFromFlags()}; }
+
 VideoCommand VideoFromFlags(const ClientOptions& connection) {
   return {connection, RetargetOptionsFromFlags(), OutputFromFlags(), absl::GetFlag(FLAGS_views),
           absl::GetFlag(FLAGS_steps)};

@@ -20,6 +20,7 @@ ShakeCommand ShakeFromFlags(const ClientOptions& connection);
 absl::StatusOr<RenderCommand> RenderFromFlags(const ClientOptions& connection);
 ActorCommand ActorFromFlags(const ClientOptions& connection);
 ConvertCommand ConvertFromFlags();
+PeopleCommand PeopleFromFlags();
 VideoCommand VideoFromFlags(const ClientOptions& connection);
 // INVALID_ARGUMENT for a negative --render_deadline_ms.
 absl::StatusOr<BenchCommand> BenchFromFlags(const ClientOptions& connection);

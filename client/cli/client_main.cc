@@ -13,6 +13,7 @@
 //     actor create ID CLIP [--overwrite] | actor get ID | actor list [--page_size N] |
 //     actor delete ID
 //     convert CLIP --out OUT                               (local, no server)
+//     people CLIP                  every detected person, one track each, as JSON (local)
 //     video skeleton CLIP --out V.mp4                      (local, no server)
 //     (every video command also writes a still: --out V.png, --sheet_frames N)
 //     video side-by-side SOURCE (--target CLIP | --actor ID) [--method
@@ -49,7 +50,7 @@
 namespace {
 
 constexpr char kSubcommands[] =
-    "health|encode|decode|retarget|render|actor|convert|video|bench|shake";
+    "health|encode|decode|retarget|render|actor|convert|people|video|bench|shake";
 
 // Runs subcommand `cmd` with the options its flags give.
 int RunSubcommand(const std::string& cmd, const transmomo::client::ClientOptions& connection,
@@ -61,6 +62,7 @@ int RunSubcommand(const std::string& cmd, const transmomo::client::ClientOptions
   if (cmd == "retarget") return RunRetarget(RetargetFromFlags(connection), args);
   if (cmd == "actor") return RunActor(ActorFromFlags(connection), args);
   if (cmd == "convert") return RunConvert(ConvertFromFlags(), args);
+  if (cmd == "people") return RunPeople(PeopleFromFlags(), args);
   if (cmd == "video") return RunVideo(VideoFromFlags(connection), args);
   if (cmd == "shake") return RunShake(ShakeFromFlags(connection), args);
   if (cmd == "render") {

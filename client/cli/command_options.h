@@ -125,6 +125,9 @@ struct ConvertCommand {
   InputOptions input;
   OutputOptions output;
 };
+struct PeopleCommand {
+  InputOptions input;
+};
 struct VideoCommand {
   ClientOptions connection;  // unused by video skeleton
   RetargetOptions retarget;  // the clips read; the retarget of side-by-side, turntable, versus-rule

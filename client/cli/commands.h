@@ -28,6 +28,9 @@ int RunRender(const RenderCommand& o, const std::vector<std::string>& args);
 int RunActor(const ActorCommand& o, const std::vector<std::string>& args);
 // Local (no server): any input format to any output (sequence_output.h).
 int RunConvert(const ConvertCommand& o, const std::vector<std::string>& args);
+// Local (no server): every person of a clip file's detections, one JSON object
+// (people_command.cc).
+int RunPeople(const PeopleCommand& o, const std::vector<std::string>& args);
 // Load: concurrent callers, JSON figures (bench_command.cc).
 int RunBench(const BenchCommand& o, const std::vector<std::string>& args);
 // Skeleton videos: "skeleton" is local; side-by-side, turntable and interpolate call the server.

@@ -13,7 +13,7 @@ namespace transmomo::client {
 namespace {
 
 // The subcommands by what they read (command_options.h).
-constexpr char kReadClips[] = "encode retarget render actor convert video bench shake";
+constexpr char kReadClips[] = "encode retarget render actor convert people video bench shake";
 constexpr char kSendClips[] = "encode retarget render actor video bench shake";
 constexpr char kRetarget[] = "retarget render video shake";
 constexpr char kTargets[] = "retarget render video shake bench";

@@ -2,12 +2,13 @@
 // videos (side-by-side, turntable, interpolate) open again with OpenCV with the right frame
 // count and size, a retarget written as .npy / an OpenPose folder reads back to the same
 // sequence as its JSON output, and --method lifted reaches the server (retarget, render,
-// side-by-side) and is refused where it cannot apply.
+// side-by-side) and is refused where it cannot apply; `people` lists a file's tracked people.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
 #include <opencv2/videoio.hpp>
 #include <string>
@@ -21,6 +22,7 @@
 #include "client/cli/commands.h"
 #include "client/cli/proto_json.h"
 #include "formats/transmomo_json.h"
+#include "tests/formats/keypoint_documents.h"
 #include "tests/server/shared_server_test.h"
 #include "tests/server/test_clips.h"
 #include "tests/server/test_model.h"
@@ -77,9 +79,9 @@ class ClientCommandsTest : public SharedServerTest {
 
   std::string WriteClip(const std::string& name, const v1::KeypointSequence& seq) {
     const std::string path = (dir_ / name).string();
-    EXPECT_TRUE(client::WriteTextFile(
-                    path, formats::TransmomoJson(KeypointClipFromProto(seq)).dump())
-                    .ok());
+    EXPECT_TRUE(
+        client::WriteTextFile(path, formats::TransmomoJson(KeypointClipFromProto(seq)).dump())
+            .ok());
     return path;
   }
 
@@ -138,8 +140,7 @@ TEST_F(ClientCommandsTest, VersusRuleHasFourOpenPosePanelsOnAOneFrameStill) {
 // POSE_KEYPOINT in (normalized, as ComfyUI's OpenPose node writes), POSE_KEYPOINT out:
 // normalized to the target's canvas, one frame per source frame, the canvas the target's.
 TEST_F(ClientCommandsTest, RetargetWritesPoseKeypointNormalizedLikeItsInput) {
-  formats::KeypointClip dance =
-      KeypointClipFromProto(MakeBody25Sequence(Figure::kDancer, 30));
+  formats::KeypointClip dance = KeypointClipFromProto(MakeBody25Sequence(Figure::kDancer, 30));
   dance.normalized_input = true;
   const std::string dance_path = (dir_ / "dance.pose.json").string();
   ASSERT_TRUE(client::WritePoseKeypoint(dance, dance_path).ok());
@@ -346,6 +347,38 @@ TEST_F(ClientCommandsTest, ConvertNeedsNoServer) {
   auto back = client::LoadClip((dir_ / "walker.npy").string(), load);
   ASSERT_TRUE(back.ok()) << back.status();
   EXPECT_EQ(back->frames, 50);
+}
+
+// `people` (local): a POSE_KEYPOINT file of two dancers, the second entering at frame 10 and
+// larger, lists both tracks with their frames; --person follows the first frame's people.
+TEST_F(ClientCommandsTest, PeopleListsEveryTrackWithItsFrames) {
+  connection_.server = "127.0.0.1:1";  // nothing listens there
+  nlohmann::json frames = nlohmann::json::array();
+  for (int t = 0; t < 30; ++t) {
+    nlohmann::json people = {{{"pose_keypoints_2d", formats::testing::Triples(18, 100 + t, 50)}}};
+    if (t >= 10) {
+      std::vector<float> big = formats::testing::Figure(18, 400 - t, 60, 1.3f);
+      people.push_back({{"pose_keypoints_2d", big}});
+    }
+    frames.push_back({{"people", people}, {"canvas_width", 720}, {"canvas_height", 960}});
+  }
+  const std::string path = (dir_ / "duet.pose.json").string();
+  std::ofstream(path) << frames.dump();
+  client::PeopleCommand o{retarget_.input};
+  ::testing::internal::CaptureStdout();
+  ASSERT_EQ(client::RunPeople(o, {path}), 0);
+  const nlohmann::json j = nlohmann::json::parse(::testing::internal::GetCapturedStdout());
+  EXPECT_EQ(j["frames"], 30);
+  EXPECT_EQ(j["multi_person_frames"], 20);
+  EXPECT_EQ(j["followed_person"], 0);
+  ASSERT_EQ(j["people"].size(), 2u) << j.dump();
+  EXPECT_EQ(j["people"][0]["first_frame"], 0);
+  EXPECT_EQ(j["people"][0]["seen_frames"], 30);
+  EXPECT_EQ(j["people"][1]["track"], 1);
+  EXPECT_EQ(j["people"][1]["first_frame"], 10);
+  EXPECT_EQ(j["people"][1]["last_frame"], 29);
+  EXPECT_EQ(j["people"][1]["seen_frames"], 20);
+  EXPECT_EQ(client::RunPeople(o, {}), 2);  // a usage error
 }
 
 TEST_F(ClientCommandsTest, BenchSummarizesFailuresOneLinePerMethodAndCode) {

@@ -16,8 +16,9 @@ using testing::Figure;
 
 constexpr int kJoints = 15;
 
-// The track's joint 0 x in frame f (0 where not seen).
-float X(const PersonTrack& t, int64_t f) { return t.data[f * kJoints * 3]; }
+// The track's joint 0 x in frame f (0 where not seen), and whether it is seen there.
+float X(const PersonTrack& t, int64_t f) { return t.data[(f - t.first_frame) * kJoints * 3]; }
+bool Seen(const PersonTrack& t, int64_t f) { return t.chosen[f - t.first_frame] >= 0; }
 
 // Two people of one size at one height walk toward each other and pass: A from the left, B from
 // the right, 12 px a frame each, their poses the same shape. Around the middle they overlap
@@ -44,7 +45,7 @@ void ExpectEachTrackMovesOneWay(const TrackedPeople& people) {
     float previous = X(t, t.first_frame);
     const float direction = X(t, t.last_frame) - previous;
     for (int64_t f = t.first_frame + 1; f <= t.last_frame; ++f) {
-      if (t.chosen[f] < 0) continue;
+      if (!Seen(t, f)) continue;
       EXPECT_GT((X(t, f) - previous) * direction, 0) << "frame " << f;
       previous = X(t, f);
     }
@@ -134,6 +135,8 @@ TEST(PeopleTrackingTest, TrackKIsThePersonTrackPersonFollowsAsK) {
     EXPECT_EQ(people->tracks[k].data, one->data);
   }
   EXPECT_EQ(people->tracks[3].first_frame, 5);  // the largest, but it came later
+  EXPECT_EQ(people->tracks[3].chosen.size(), 15u);     // frames 5-19
+  EXPECT_EQ(people->tracks[3].data.size(), 15u * kJoints * 3);
 }
 
 TEST(PeopleTrackingTest, OnePersonIsOneTrackWithoutGateOrGap) {

@@ -288,7 +288,7 @@ TEST(RealDataTest, TrackZeroOfEveryPersonIsTheMainPerson) {
       "pose2sim_demo/Pose2Sim/S00_Demo_BatchSession/S00_P00_SingleParticipant/"
       "S00_P00_T01_BalancingTrial/pose/";
   int clips = 0;
-  for (const std::string relative : {std::string(kTreadmill27), std::string(kPose2SimCam01),
+  for (const std::string& relative : {std::string(kTreadmill27), std::string(kPose2SimCam01),
                                      p2s + "cam02_json", p2s + "cam03_json", p2s + "cam04_json"}) {
     const std::string dir = KeypointsDir(relative);
     if (!std::filesystem::is_directory(dir)) continue;
@@ -314,7 +314,9 @@ TEST(RealDataTest, TrackZeroOfEveryPersonIsTheMainPerson) {
     for (size_t f = 0; f < frames.size(); ++f) {
       if (main->chosen[f] < 0) continue;
       ++followed;
-      agree += zero.chosen[f] == main->chosen[f];
+      const int64_t at = static_cast<int64_t>(f) - zero.first_frame;
+      agree += at >= 0 && at < static_cast<int64_t>(zero.chosen.size()) &&
+               zero.chosen[at] == main->chosen[f];
     }
     EXPECT_EQ(agree, followed);
     std::printf("%s: %zu tracks;", relative.c_str(), people->tracks.size());
