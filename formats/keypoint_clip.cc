@@ -1,6 +1,7 @@
 // Clip checks and assembly from tracked candidates; see keypoint_clip.h.
 #include "formats/keypoint_clip.h"
 
+#include <algorithm>
 #include <utility>
 
 #include "absl/strings/str_cat.h"
@@ -60,7 +61,30 @@ absl::StatusOr<KeypointClip> ClipFromCandidates(KeypointLayout layout,
                                                 const ReadOptions& options,
                                                 std::vector<int>* chosen) {
   const int joints = JointCount(layout);
+  absl::StatusOr<TrackedPeople> people = TrackPeople(frames, joints);
+  if (!people.ok()) return people.status();
   absl::StatusOr<TrackedPerson> tracked = TrackPerson(frames, joints, options.tracking);
+  const int person = options.tracking.person;
+  if (!tracked.ok() && person > 0) {
+    // Not among the first frame's people: a person who appears later is their track.
+    const int count = static_cast<int>(people->tracks.size());
+    if (person >= count) {
+      return absl::InvalidArgumentError(absl::StrCat(
+          "person ", person, " was asked for (0 = the main one), but the detections show ", count,
+          count == 1 ? " person" : " people", " (`transmomo people` lists them)"));
+    }
+    tracked = TrackedPerson{};
+    const PersonTrack& track = people->tracks[person];
+    const size_t pose_size = static_cast<size_t>(joints) * 3;
+    tracked->data.assign(frames.size() * pose_size, 0.f);
+    tracked->chosen.assign(frames.size(), -1);
+    std::copy(track.data.begin(), track.data.end(),
+              tracked->data.begin() + track.first_frame * pose_size);
+    std::copy(track.chosen.begin(), track.chosen.end(),
+              tracked->chosen.begin() + track.first_frame);
+    tracked->untracked_frames = std::count(tracked->chosen.begin(), tracked->chosen.end(), -1);
+    tracked->multi_person_frames = people->multi_person_frames;
+  }
   if (!tracked.ok()) return tracked.status();
   KeypointClip clip;
   clip.layout = layout;
@@ -68,8 +92,6 @@ absl::StatusOr<KeypointClip> ClipFromCandidates(KeypointLayout layout,
   clip.data = std::move(tracked->data);
   clip.untracked_frames = tracked->untracked_frames;
   clip.multi_person_frames = tracked->multi_person_frames;
-  absl::StatusOr<TrackedPeople> people = TrackPeople(frames, joints);
-  if (!people.ok()) return people.status();
   for (const PersonTrack& t : people->tracks) {
     clip.people.push_back({t.id, t.first_frame, t.last_frame, t.seen_frames});
   }

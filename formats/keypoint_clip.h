@@ -68,9 +68,12 @@ absl::Status ValidateClip(const KeypointClip& clip);
 void SetRateAndFrameSize(const ReadOptions& options, KeypointClip* clip);
 
 // Tracks options.tracking's person through `frames` (each candidate [JointCount(layout), 3])
-// and fills the frame size and rate (SetRateAndFrameSize). `chosen`, when given, receives the
-// person's candidate index in each frame (-1 = not found; TrackedPerson::chosen), for readers
-// that take more of that person than its body (hands, face: formats/person_parts.h).
+// and fills the frame size and rate (SetRateAndFrameSize) and `people` (TrackPeople). A person
+// among the first frame's people follows TrackPerson's rule; a higher number is that track of
+// TrackPeople (someone who appears later); InvalidArgument beyond the last track. `chosen`, when
+// given, receives the person's candidate index in each frame (-1 = not found;
+// TrackedPerson::chosen), for readers that take more of that person than its body (hands, face:
+// formats/person_parts.h).
 absl::StatusOr<KeypointClip> ClipFromCandidates(KeypointLayout layout,
                                                 const std::vector<Candidates>& frames,
                                                 const ReadOptions& options,

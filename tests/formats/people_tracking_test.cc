@@ -7,6 +7,7 @@
 
 #include <vector>
 
+#include "formats/keypoint_clip.h"
 #include "tests/formats/test_util.h"
 
 namespace transmomo::formats {
@@ -134,9 +135,41 @@ TEST(PeopleTrackingTest, TrackKIsThePersonTrackPersonFollowsAsK) {
     EXPECT_EQ(people->tracks[k].chosen, one->chosen);
     EXPECT_EQ(people->tracks[k].data, one->data);
   }
-  EXPECT_EQ(people->tracks[3].first_frame, 5);  // the largest, but it came later
-  EXPECT_EQ(people->tracks[3].chosen.size(), 15u);     // frames 5-19
+  EXPECT_EQ(people->tracks[3].first_frame, 5);      // the largest, but it came later
+  EXPECT_EQ(people->tracks[3].chosen.size(), 15u);  // frames 5-19
   EXPECT_EQ(people->tracks[3].data.size(), 15u * kJoints * 3);
+}
+
+// A reader's clip (ClipFromCandidates) lists the tracks, and a person number past the first
+// frame's people follows someone who appears later.
+TEST(PeopleTrackingTest, AReaderFollowsAPersonWhoAppearsLater) {
+  std::vector<Candidates> frames;
+  for (int f = 0; f < 20; ++f) {
+    Candidates c = {Figure(kJoints, 100 + f, 100)};
+    if (f >= 8) c.push_back(Figure(kJoints, 600 - f, 100, 0.9f));
+    frames.push_back(c);
+  }
+  ReadOptions o;
+  o.width = 1280, o.height = 720;
+  auto main = ClipFromCandidates(KeypointLayout::kTransmomo15, frames, o);
+  ASSERT_TRUE(main.ok()) << main.status();
+  ASSERT_EQ(main->people.size(), 2u);
+  EXPECT_EQ(main->people[1].track, 1);
+  EXPECT_EQ(main->people[1].first_frame, 8);
+  EXPECT_EQ(main->people[1].seen_frames, 12);
+  o.tracking.person = 1;
+  std::vector<int> chosen;
+  auto later = ClipFromCandidates(KeypointLayout::kTransmomo15, frames, o, &chosen);
+  ASSERT_TRUE(later.ok()) << later.status();
+  EXPECT_EQ(later->untracked_frames, 8);
+  EXPECT_EQ(later->data[0], 0.f);  // not there yet
+  EXPECT_FLOAT_EQ(later->data[8 * kJoints * 3], 600 - 8);
+  EXPECT_EQ(chosen[7], -1);
+  EXPECT_EQ(chosen[8], 1);
+  o.tracking.person = 2;
+  auto none = ClipFromCandidates(KeypointLayout::kTransmomo15, frames, o);
+  ASSERT_FALSE(none.ok());
+  EXPECT_NE(none.status().message().find("show 2 people"), std::string::npos) << none.status();
 }
 
 TEST(PeopleTrackingTest, OnePersonIsOneTrackWithoutGateOrGap) {
