@@ -14,28 +14,12 @@
 namespace transmomo::formats {
 namespace {
 
-// The box of a pose's confident points, pixels.
-struct Bounds {
-  float x0 = 0, y0 = 0, x1 = -1, y1 = -1;  // empty: x1 < x0
-};
-
-Bounds BoundsOf(const float* pose, int joints) {
-  Bounds b;
-  bool any = false;
-  for (int j = 0; j < joints; ++j) {
-    const float* p = pose + 3 * j;
-    if (IsMissing(p[0], p[1], p[2])) continue;
-    if (!any) b = {p[0], p[1], p[0], p[1]}, any = true;
-    b.x0 = std::min(b.x0, p[0]), b.x1 = std::max(b.x1, p[0]);
-    b.y0 = std::min(b.y0, p[1]), b.y1 = std::max(b.y1, p[1]);
-  }
-  return b;
-}
-
 // Whether PoseDistance(reference, candidate) must exceed `gate`: every joint of either lies in
 // its box, so when the boxes stand apart by more than gate x the reference's diagonal (at least
 // 1 px, as PoseDistance divides by), so does every shared joint. Exact, and cheap.
-bool SurelyBeyond(const Bounds& reference, const Bounds& candidate, double gate) {
+bool SurelyBeyond(const PoseBox& reference, const PoseBox& candidate, double gate) {
+  // Without a confident point in either there is no shared joint: PoseDistance is +infinity.
+  if (reference.points == 0 || candidate.points == 0) return true;
   const double diagonal = std::max(
       1.0, std::hypot(double(reference.x1) - reference.x0, double(reference.y1) - reference.y0));
   const double apart_x = std::max(candidate.x0 - reference.x1, reference.x0 - candidate.x1);
@@ -46,11 +30,11 @@ bool SurelyBeyond(const Bounds& reference, const Bounds& candidate, double gate)
 // What a track knows between frames.
 struct TrackState {
   std::vector<float> last;       // its last pose [joints, 3]
-  int last_confident = 0;        // that pose's confident joints
+  PoseBox last_box;              // that pose's confident points (last_box.points of them)
   int64_t last_seen = -1;        // its frame
   double vx = 0, vy = 0;         // its velocity, pixels per frame
   std::vector<float> predicted;  // its pose predicted for the frame being matched
-  Bounds predicted_bounds, last_bounds;
+  PoseBox predicted_box;
   bool seen_twice = false;
 };
 
@@ -95,7 +79,7 @@ void See(PersonTrack* track, TrackState* state, const std::vector<float>& pose, 
     state->seen_twice = true;
   }
   state->last = pose;
-  state->last_confident = ConfidentJoints(pose.data(), joints);
+  state->last_box = ConfidentBox(pose.data(), joints);
   state->last_seen = f;
   track->last_frame = f;
   ++track->seen_frames;
@@ -193,21 +177,20 @@ absl::StatusOr<TrackedPeople> TrackPeople(const std::vector<Candidates>& frames,
     for (size_t t : live) {
       TrackState& s = states[t];
       s.predicted = Predicted(s, frame, joints);
-      s.predicted_bounds = BoundsOf(s.predicted.data(), joints);
-      s.last_bounds = BoundsOf(s.last.data(), joints);
+      s.predicted_box = ConfidentBox(s.predicted.data(), joints);
     }
-    std::vector<Bounds> bounds(frames[f].size());
-    for (int i : people[f]) bounds[i] = BoundsOf(frames[f][i].data(), joints);
+    std::vector<PoseBox> boxes(frames[f].size());
+    for (int i : people[f]) boxes[i] = ConfidentBox(frames[f][i].data(), joints);
     // How near candidate i is to track t: its prediction, or where it was last seen when that
     // is nearer (the prediction is off); +infinity when both are surely beyond the gate.
     auto distance = [&](size_t t, int i) {
       const TrackState& s = states[t];
       const float* candidate = frames[f][i].data();
       double d = std::numeric_limits<double>::infinity();
-      if (!SurelyBeyond(s.predicted_bounds, bounds[i], options.gate)) {
+      if (!SurelyBeyond(s.predicted_box, boxes[i], options.gate)) {
         d = PoseDistance(s.predicted.data(), candidate, joints);
       }
-      if (!SurelyBeyond(s.last_bounds, bounds[i], options.gate)) {
+      if (!SurelyBeyond(s.last_box, boxes[i], options.gate)) {
         d = std::min(d, PoseDistance(s.last.data(), candidate, joints));
       }
       return d;
@@ -221,7 +204,7 @@ absl::StatusOr<TrackedPeople> TrackPeople(const std::vector<Candidates>& frames,
         const double d = distance(t, i);
         if (!(d <= options.gate)) continue;
         if (SharedJoints(s.last.data(), frames[f][i].data(), joints) <
-            options.min_shared * s.last_confident) {
+            options.min_shared * s.last_box.points) {
           continue;
         }
         pairs.emplace_back(d, frame - s.last_seen, t, i);
@@ -234,7 +217,6 @@ absl::StatusOr<TrackedPeople> TrackPeople(const std::vector<Candidates>& frames,
       if (taken(t) || candidate_taken[i]) continue;
       candidate_taken[i] = true;
       See(&tracks[t], &states[t], frames[f][i], frame, i, joints);
-      states[t].last_bounds = bounds[i];
     }
     // A candidate left over that lies on a track taken in this frame (within the gate, however
     // few joints they share) is a piece of that person (a detector that split one body in two,
@@ -254,8 +236,7 @@ absl::StatusOr<TrackedPeople> TrackPeople(const std::vector<Candidates>& frames,
       float* pose = tracks[nearest].data.data() + tracks[nearest].data.size() - pose_size;
       FillMissing(frames[f][i], joints, pose);
       std::copy(pose, pose + pose_size, states[nearest].last.begin());
-      states[nearest].last_confident = ConfidentJoints(pose, joints);
-      states[nearest].last_bounds = BoundsOf(pose, joints);
+      states[nearest].last_box = ConfidentBox(pose, joints);
     }
     for (int i : people[f]) {
       if (candidate_taken[i]) continue;

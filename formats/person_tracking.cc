@@ -11,16 +11,16 @@
 namespace transmomo::formats {
 namespace {
 
-struct Box {
-  float x0 = std::numeric_limits<float>::max(), y0 = std::numeric_limits<float>::max();
-  float x1 = std::numeric_limits<float>::lowest(), y1 = std::numeric_limits<float>::lowest();
-  int points = 0;
-};
-
 bool Confident(const float* p) { return !IsMissing(p[0], p[1], p[2]); }
 
-Box BoxOf(const float* pose, int joints) {
-  Box b;
+bool HasConfidentPoint(const std::vector<float>& pose, int joints) {
+  return ConfidentBox(pose.data(), joints).points > 0;
+}
+
+}  // namespace
+
+PoseBox ConfidentBox(const float* pose, int joints) {
+  PoseBox b;
   for (int j = 0; j < joints; ++j) {
     const float* p = pose + 3 * j;
     if (!Confident(p)) continue;
@@ -31,13 +31,7 @@ Box BoxOf(const float* pose, int joints) {
   return b;
 }
 
-bool HasConfidentPoint(const std::vector<float>& pose, int joints) {
-  return BoxOf(pose.data(), joints).points > 0;
-}
-
-}  // namespace
-
-int ConfidentJoints(const float* pose, int joints) { return BoxOf(pose, joints).points; }
+int ConfidentJoints(const float* pose, int joints) { return ConfidentBox(pose, joints).points; }
 
 int SharedJoints(const float* a, const float* b, int joints) {
   int shared = 0;
@@ -46,7 +40,7 @@ int SharedJoints(const float* a, const float* b, int joints) {
 }
 
 double MainPersonScore(const float* pose, int joints) {
-  const Box b = BoxOf(pose, joints);
+  const PoseBox b = ConfidentBox(pose, joints);
   if (b.points == 0) return 0;
   double confidence = 0;
   for (int j = 0; j < joints; ++j) {
@@ -57,7 +51,7 @@ double MainPersonScore(const float* pose, int joints) {
 }
 
 double PoseDistance(const float* previous, const float* candidate, int joints) {
-  const Box b = BoxOf(previous, joints);
+  const PoseBox b = ConfidentBox(previous, joints);
   double sum = 0;
   int shared = 0;
   for (int j = 0; j < joints; ++j) {
@@ -136,7 +130,7 @@ absl::StatusOr<TrackedPerson> TrackPerson(const std::vector<Candidates>& frames,
     if (pick < 0) continue;
     out.chosen[f] = pick;
     last = frames[f][pick];
-    last_confident = BoxOf(last.data(), joints).points;
+    last_confident = ConfidentBox(last.data(), joints).points;
     std::copy(last.begin(), last.end(), out.data.begin() + f * pose_size);
   }
   if (last.empty() && options.person > 0) {

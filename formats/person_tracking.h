@@ -22,6 +22,7 @@
 #define TRANSMOMO_FORMATS_PERSON_TRACKING_H_
 
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 #include "absl/status/statusor.h"
@@ -52,6 +53,15 @@ double MainPersonScore(const float* pose, int joints);
 // diagonal of `previous`'s confident points (at least 1 px); +infinity when no joint is
 // confident in both.
 double PoseDistance(const float* previous, const float* candidate, int joints);
+
+// The box of the confident points of `pose` [joints, 3], pixels; points = 0 (and an empty box)
+// when it has none.
+struct PoseBox {
+  float x0 = std::numeric_limits<float>::max(), y0 = std::numeric_limits<float>::max();
+  float x1 = std::numeric_limits<float>::lowest(), y1 = std::numeric_limits<float>::lowest();
+  int points = 0;
+};
+PoseBox ConfidentBox(const float* pose, int joints);
 
 // The joints of `pose` [joints, 3] that are confident (!IsMissing), and those confident in both
 // `a` and `b`.

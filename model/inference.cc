@@ -13,7 +13,7 @@
 namespace transmomo {
 namespace {
 
-// A tensor over `n` floats at `data` without a copy. Model calls only read their inputs
+// A tensor of `shape` over the floats at `data`, without a copy. Model calls only read their inputs
 // (Retargeter's methods are const on theirs), and every tensor made here lives only inside the
 // call that reads it, while the caller's buffer outlives it.
 torch::Tensor Over(const float* data, std::vector<int64_t> shape) {
