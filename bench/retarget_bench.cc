@@ -11,6 +11,11 @@
 // BM_RetargetLifted3dDetected/<T>: the same on clips with a detector's faults.
 // BM_RetargetLifted3dCached/<T>: the target's lift geometry cached (an actor profile): the
 // source's cleaning, its encode and the retarget.
+// BM_RetargetScene/<people>: a scene of that many dancers at T = 64, each onto their own cached
+// actor: every source's cleaning, the codes and reconstructions of all of them in one batched
+// pass and each lifted 3D retarget on the stage (Retargeter::RetargetScene, what a scene
+// retarget runs). BM_RetargetSceneOneByOne/<people>: the same people retargeted one call each
+// (people x BM_RetargetLifted3dCached/64, the source view): what the batch saves.
 // The side-by-side figures against the PyTorch reference: scripts/bench/bench-compare.sh.
 #include <benchmark/benchmark.h>
 
@@ -159,6 +164,67 @@ BENCHMARK(BM_RetargetLifted3dCached)
     ->Arg(64)
     ->Arg(256)
     ->Arg(1024)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+// `people` dancers of one scene (different synthetic styles and seeds' offsets) [64, 15, 2]
+// pixels, and one cached actor each.
+struct SceneFixture {
+  std::vector<torch::Tensor> sources;
+  std::vector<EncodedSequence> actors;
+  SceneFixture(const Retargeter& r, int people) {
+    const SyntheticStyle styles[] = {SyntheticStyle::kDance, SyntheticStyle::kWalk};
+    for (int k = 0; k < people; ++k) {
+      auto clip = BenchPixels(64, styles[k % 2]);
+      clip.select(2, 0) += 300.0f * static_cast<float>(k);  // side by side
+      sources.push_back(clip);
+      actors.push_back(r.EncodeStructure(BenchPixels(64, styles[(k + 1) % 2]), true));
+    }
+  }
+};
+
+void BM_RetargetScene(benchmark::State& state) {
+  torch::set_num_threads(1);
+  const Retargeter& r = SharedRetargeter();
+  const SceneFixture scene(r, static_cast<int>(state.range(0)));
+  for (auto _ : state) {
+    std::vector<Retargeter::ScenePerson> people(scene.sources.size());
+    for (size_t k = 0; k < people.size(); ++k) {
+      people[k].source = ServedClean(scene.sources[k]);
+      people[k].target = &scene.actors[k];
+    }
+    auto out = r.RetargetScene(people);
+    benchmark::DoNotOptimize(out.people.back().joints2d.data_ptr<float>());
+  }
+  state.SetItemsProcessed(state.iterations() * state.range(0) * 64);
+}
+BENCHMARK(BM_RetargetScene)
+    ->ArgName("people")
+    ->Arg(1)
+    ->Arg(2)
+    ->Arg(4)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+void BM_RetargetSceneOneByOne(benchmark::State& state) {
+  torch::set_num_threads(1);
+  const Retargeter& r = SharedRetargeter();
+  const SceneFixture scene(r, static_cast<int>(state.range(0)));
+  for (auto _ : state) {
+    for (size_t k = 0; k < scene.sources.size(); ++k) {
+      const auto clean = ServedClean(scene.sources[k]);
+      auto src = r.Encode(clean, /*with_structure=*/true, /*with_limb_lengths=*/true);
+      auto out = r.RetargetLifted3d(clean, src, scene.actors[k], /*turn_to_target=*/false);
+      benchmark::DoNotOptimize(out.joints2d.data_ptr<float>());
+    }
+  }
+  state.SetItemsProcessed(state.iterations() * state.range(0) * 64);
+}
+BENCHMARK(BM_RetargetSceneOneByOne)
+    ->ArgName("people")
+    ->Arg(1)
+    ->Arg(2)
+    ->Arg(4)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 

@@ -110,6 +110,22 @@ std::string RetargetSpecProblem(const RetargetSpec& spec) {
   return "";
 }
 
+std::string SceneSpecProblem(const SceneSpec& spec) {
+  if (spec.people.empty()) return "no people";
+  for (size_t k = 0; k < spec.people.size(); ++k) {
+    RetargetSpec one;
+    one.source = spec.people[k].source;
+    one.target_pose = spec.people[k].target_pose;
+    one.target_codes = spec.people[k].target_codes;
+    one.method = spec.method;
+    one.view = ViewMode::kSource;
+    if (std::string problem = RetargetSpecProblem(one); !problem.empty()) {
+      return "person " + std::to_string(k) + ": " + problem;
+    }
+  }
+  return "";
+}
+
 absl::StatusOr<std::unique_ptr<Inference>> Inference::Load(const std::string& model_path) {
   auto bundle = LoadModel(model_path);
   if (!bundle.ok()) return bundle.status();
@@ -211,6 +227,71 @@ RetargetOutcome Inference::Retarget(const RetargetSpec& spec) const {
           AtClipRate(rate, Retargeter::RetargetLifted3d(source, s, t, turn_to_target, yaw));
       break;
     }
+  }
+  return out;
+}
+
+std::vector<RetargetOutcome> Inference::RetargetScene(const SceneSpec& spec) const {
+  torch::InferenceMode guard;
+  const size_t n = spec.people.size();
+  std::vector<RetargetOutcome> out(n);
+  if (spec.method != RetargetMethod::kLifted3d) {
+    for (size_t k = 0; k < n; ++k) out[k] = RetargetOnStage(spec.people[k], spec.method);
+    return out;
+  }
+  // Every clip at the network's rate; each result comes back to its source's frames.
+  std::vector<NetworkRate> rates;
+  std::vector<Retargeter::ScenePerson> people(n);
+  std::vector<EncodedSequence> stored(n);
+  rates.reserve(n);
+  for (size_t k = 0; k < n; ++k) {
+    const ScenePerson& p = spec.people[k];
+    rates.emplace_back(p.source.frames, p.source.fps);
+    people[k].source = rates[k].ToNetwork(Joints(p.source));
+    if (p.target_codes != nullptr) {
+      stored[k] = TargetOf(*p.target_codes);
+      people[k].target = &stored[k];
+    } else {
+      people[k].target_joints =
+          NetworkRate(p.target_pose.frames, p.target_pose.fps).ToNetwork(Joints(p.target_pose));
+    }
+  }
+  const Retargeter::SceneResult scene = retargeter_->RetargetScene(people);
+  for (size_t k = 0; k < n; ++k) {
+    out[k].decoded = AtClipRate(rates[k], scene.people[k]);
+    if (people[k].target == nullptr) {
+      out[k].target_codes = CodesOf(scene.inline_targets[k], spec.people[k].target_pose,
+                                    /*with_motion=*/false, /*with_lift=*/true);
+    }
+  }
+  return out;
+}
+
+RetargetOutcome Inference::RetargetOnStage(const ScenePerson& person, RetargetMethod method) const {
+  const Retargeter& r = *retargeter_;
+  const NetworkRate rate(person.source.frames, person.source.fps);
+  const torch::Tensor source = rate.ToNetwork(Joints(person.source));
+  const bool lift = method != RetargetMethod::kDecoder;
+  RetargetOutcome out;
+  if (person.target_codes == nullptr) {
+    const torch::Tensor target = NetworkRate(person.target_pose.frames, person.target_pose.fps)
+                                     .ToNetwork(Joints(person.target_pose));
+    out.target_codes = CodesOf(r.EncodeStructure(target, /*with_limb_lengths=*/lift),
+                               person.target_pose, /*with_motion=*/false, lift);
+  }
+  const EncodedSequence s = r.Encode(source, /*with_structure=*/true, lift);
+  const EncodedSequence t = Retargeter::OnSourceStage(
+      TargetOf(person.target_codes != nullptr ? *person.target_codes : out.target_codes), s);
+  switch (method) {
+    case RetargetMethod::kDecoder:
+      out.decoded = AtClipRate(rate, r.Retarget(s, t, s.view));
+      break;
+    case RetargetMethod::kLiftedLimbs:
+      out.decoded = AtClipRate(rate, r.RetargetLiftedLimbs(source, s, t));
+      break;
+    case RetargetMethod::kLifted3d:
+      out.decoded = AtClipRate(rate, Retargeter::RetargetLifted3d(source, s, t, false));
+      break;
   }
   return out;
 }

@@ -13,6 +13,7 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "absl/status/statusor.h"
 #include "model/codes.h"
@@ -75,6 +76,25 @@ struct RetargetOutcome {
   Codes target_codes;
 };
 
+// A scene: several people of one clip (one track each), each onto their own body, in one call.
+// Each person is retargeted in their own view (the formation's facings kept) and placed on the
+// scene's stage: where their source stood, at their source's size, on their source's hip path
+// (Retargeter::OnSourceStage), so the people keep their places, relative sizes and depth
+// order; their targets give the bodies' proportions. Results are in the scene's pixels.
+struct ScenePerson {
+  PoseRows source;       // this person's frames of the scene, [frames, 15, 2] scene pixels
+  PoseRows target_pose;  // an inline target (frames > 0), or
+  const Codes* target_codes = nullptr;  // stored codes (must outlive the call)
+};
+struct SceneSpec {
+  std::vector<ScenePerson> people;  // at least one
+  RetargetMethod method = RetargetMethod::kLifted3d;
+};
+
+// What is wrong with `spec`, "" when nothing: no people, or a person's target as
+// RetargetSpecProblem finds it in the source's view ("person 2: no target").
+std::string SceneSpecProblem(const SceneSpec& spec);
+
 class Inference {
  public:
   // Loads a model file (model_file.h format).
@@ -90,11 +110,18 @@ class Inference {
   // `spec` must have no RetargetSpecProblem.
   RetargetOutcome Retarget(const RetargetSpec& spec) const;
 
+  // `spec` must have no SceneSpecProblem. One outcome per person, in `spec.people`'s order, at
+  // that person's frames. With kLifted3d (the default) every source's and inline target's codes
+  // come from one batched pass; the other methods run person by person.
+  std::vector<RetargetOutcome> RetargetScene(const SceneSpec& spec) const;
+
   // The intra-op threads LibTorch runs this thread's calls on.
   static void SetThreadsOfThisThread(int threads);
 
  private:
   explicit Inference(std::unique_ptr<const Retargeter> retargeter);
+  // One person of a scene by a method other than the batched lifted 3D.
+  RetargetOutcome RetargetOnStage(const ScenePerson& person, RetargetMethod method) const;
   std::unique_ptr<const Retargeter> retargeter_;
 };
 

@@ -404,6 +404,40 @@ DecodedSequence Retargeter::RetargetLifted3d(const torch::Tensor& source_joints,
   return result;
 }
 
+EncodedSequence Retargeter::OnSourceStage(const EncodedSequence& target,
+                                          const EncodedSequence& source) {
+  EncodedSequence staged = target;
+  staged.placement = source.placement;
+  return staged;
+}
+
+Retargeter::SceneResult Retargeter::RetargetScene(const std::vector<ScenePerson>& people) const {
+  torch::InferenceMode guard;
+  // One batch: every source, then the inline targets.
+  std::vector<torch::Tensor> batch;
+  std::vector<int64_t> inline_row(people.size(), -1);
+  for (const ScenePerson& p : people) batch.push_back(p.source);
+  for (size_t k = 0; k < people.size(); ++k) {
+    TORCH_CHECK((people[k].target != nullptr) != people[k].target_joints.defined(),
+                "RetargetScene: person ", k, " needs exactly one of a target and target joints");
+    if (people[k].target == nullptr) {
+      inline_row[k] = static_cast<int64_t>(batch.size());
+      batch.push_back(people[k].target_joints);
+    }
+  }
+  std::vector<EncodedSequence> encoded = EncodeWithLift(batch);
+  SceneResult out;
+  out.inline_targets.resize(people.size());
+  for (size_t k = 0; k < people.size(); ++k) {
+    if (inline_row[k] >= 0) out.inline_targets[k] = std::move(encoded[inline_row[k]]);
+    const EncodedSequence& target = inline_row[k] >= 0 ? out.inline_targets[k] : *people[k].target;
+    out.people.push_back(RetargetLifted3d(people[k].source, encoded[k],
+                                          OnSourceStage(target, encoded[k]),
+                                          /*turn_to_target=*/false));
+  }
+  return out;
+}
+
 DecodedSequence Retargeter::Decode(const torch::Tensor& motion, const torch::Tensor& body,
                                    const torch::Tensor& view, const Placement& placement,
                                    int64_t frames, double yaw) const {

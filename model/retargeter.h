@@ -153,6 +153,36 @@ class Retargeter {
                                           const EncodedSequence& target, bool turn_to_target,
                                           double yaw = 0);
 
+  // The stage of a scene (several people of one clip, each onto its own body): `target`'s
+  // codes and lift geometry on `source`'s placement (its body height and first-frame mid-hip,
+  // in the scene's pixels). A retarget onto it stands where the source stood, at the source's
+  // size, on the source's hip path (a size ratio of 1): the people of a scene keep their
+  // places, their sizes relative to each other (a child beside an adult stays smaller, people
+  // further back stay higher and smaller) and so their depth order; the target gives the body's
+  // proportions.
+  static EncodedSequence OnSourceStage(const EncodedSequence& target,
+                                       const EncodedSequence& source);
+
+  // One person of a scene: their prepared joints [T, 15, 2] in the scene's pixels, and the body
+  // to put them on: stored codes with the lift geometry (`target`, which must outlive the
+  // call) or a prepared clip encoded in the call (`target_joints` [T', 15, 2], its pixels).
+  struct ScenePerson {
+    torch::Tensor source;
+    const EncodedSequence* target = nullptr;
+    torch::Tensor target_joints;
+  };
+  struct SceneResult {
+    std::vector<DecodedSequence> people;  // per person: [T, 15, *] in the scene's pixels
+    // Per person: the inline target's codes and lift geometry (undefined tensors for stored
+    // targets).
+    std::vector<EncodedSequence> inline_targets;
+  };
+  // The lifted 3D retarget (RetargetLifted3d) of every person onto their target in their own
+  // view, on the stage (OnSourceStage). The codes and reconstructions of every source and
+  // inline target come from one batched pass (EncodeWithLift): N people cost one pass of N
+  // rows, not N passes (BM_RetargetScene).
+  SceneResult RetargetScene(const std::vector<ScenePerson>& people) const;
+
   // The padded length used for T frames: max(24, T rounded up to a multiple of 8).
   static int64_t PaddedLength(int64_t frames);
   // Pads [T, ...] along time to `length` by reflection (repeated for very short inputs).
