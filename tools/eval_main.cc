@@ -20,6 +20,7 @@
 #include "absl/strings/str_format.h"
 #include "common/program_usage.h"
 #include "evaluation/benchmark.h"
+#include "evaluation/multi_person.h"
 #include "model/model_file.h"
 #include "model/safetensors.h"
 #include "model/skeleton.h"
@@ -55,7 +56,9 @@ ABSL_FLAG(int64_t, structure_window, 0,
           "body/view codes as the mean over windows of this many frames (0 = whole clip)");
 ABSL_FLAG(std::string, protocol, "source-view",
           "source-view (the paper's), target-view, novel-view, reference-still (the target is "
-          "one frame of its clip)");
+          "one frame of its clip), multi-person (performers composed into one camera, each onto "
+          "its own body: evaluation/multi_person.h)");
+ABSL_FLAG(int, scenes, 40, "multi-person: scenes composed (the four layouts in turn)");
 ABSL_FLAG(std::string, still_frame, "middle",
           "reference-still: which frame of the target clip is the still (middle or random)");
 ABSL_FLAG(std::string, truth, "target-body",
@@ -269,8 +272,12 @@ absl::Status CleanupFromFlags(PrepareOptions* prepare) {
 
 absl::StatusOr<BenchmarkOptions> BenchmarkOptionsFromFlags(uint64_t seed) {
   BenchmarkOptions options;
-  auto protocol = ParseProtocol(absl::GetFlag(FLAGS_protocol));
-  if (!protocol.ok()) return protocol.status();
+  // The multi-person protocol's truth is in the source's view (multi_person.h).
+  const std::string name = absl::GetFlag(FLAGS_protocol);
+  auto protocol = ParseProtocol(name == "multi-person" ? "source-view" : name);
+  if (!protocol.ok()) {
+    return Invalid(absl::StrCat(protocol.status().message(), " or multi-person"));
+  }
   options.protocol = *protocol;
   options.max_pairs = absl::GetFlag(FLAGS_max_pairs);
   options.seed = seed;
@@ -401,6 +408,60 @@ void PrintResult(const BenchmarkResult& result, const BenchmarkOptions& options,
               motions.size(), motions[0].views.size(), version.c_str());
 }
 
+nlohmann::json LayoutJson(const LayoutResult& r) {
+  nlohmann::json j;
+  j["scenes"] = r.scenes;
+  j["people"] = r.people;
+  j["refused_people"] = r.refused_people;
+  j["tracks"] = r.tracks;
+  j["person_frames"] = r.person_frames;
+  j["identity_switches"] = r.identity_switches;
+  j["switches_per_1000_person_frames"] = r.switches_per_1000();
+  for (const auto& [name, e] : r.errors) {
+    j["per_person"][name] = {{"mse", e.mse()}, {"mae", e.mae()}, {"people", e.pairs}};
+  }
+  for (const auto& [name, p] : r.placement) {
+    j["placement"][name] = {{"distance_error", p.distance_error()},
+                            {"size_ratio_log_error", p.size_ratio_error()},
+                            {"depth_order_kept", p.order_kept_fraction()},
+                            {"pair_frames", p.frames}};
+  }
+  return j;
+}
+
+// The multi-person protocol's JSON (multi_person.h): every layout and all of them.
+nlohmann::json MultiPersonJson(const MultiPersonResult& result, const MultiPersonOptions& options,
+                               const std::vector<BenchmarkMotion>& motions,
+                               const std::string& version) {
+  nlohmann::json j = LayoutJson(result.all);
+  j["protocol"] = "multi-person";
+  j["model_version"] = version;
+  j["motions"] = motions.size();
+  j["characters"] = motions[0].views.size();
+  j["character_set"] = absl::GetFlag(FLAGS_characters);
+  j["input_noise"] = absl::GetFlag(FLAGS_input_noise);
+  if (options.input_noise > 0) j["noise_strength"] = options.input_noise;
+  j["unit"] = "the truth's height (per person); the pair's mean truth height (distance)";
+  j["refusals"] = result.refusals;
+  for (const auto& [name, r] : result.by_layout) j["by_layout"][name] = LayoutJson(r);
+  return j;
+}
+
+// The multi-person protocol on `motions`: its JSON on stdout and in --json.
+int RunMultiPerson(const std::vector<BenchmarkMotion>& motions, const Retargeter& retargeter,
+                   const BenchmarkOptions& benchmark, const std::string& version) {
+  MultiPersonOptions options;
+  options.scenes = absl::GetFlag(FLAGS_scenes);
+  options.seed = benchmark.seed;
+  options.input_noise = benchmark.input_noise;
+  options.prepare = benchmark.prepare;
+  const auto result = RunMultiPersonBenchmark(motions, retargeter, options);
+  const std::string json = MultiPersonJson(result, options, motions, version).dump(2);
+  std::printf("%s\n", json.c_str());
+  if (!absl::GetFlag(FLAGS_json).empty()) std::ofstream(absl::GetFlag(FLAGS_json)) << json << "\n";
+  return 0;
+}
+
 // 2 for a bad flag, 1 for anything else, with its message on stderr.
 int Fail(const absl::Status& s) {
   std::fprintf(stderr, "%s\n", std::string(s.message()).c_str());
@@ -417,8 +478,13 @@ int Run() {
   std::string version;
   auto retargeter = RetargeterFromFlags(&version);
   if (!retargeter.ok()) return Fail(retargeter.status());
+  const bool multi_person = absl::GetFlag(FLAGS_protocol) == "multi-person";
+  if (multi_person) {
+    if (!*retargeter) return Fail(Invalid("--protocol multi-person needs a model"));
+  }
   auto options = BenchmarkOptionsFromFlags(seed);
   if (!options.ok()) return Fail(options.status());
+  if (multi_person) return RunMultiPerson(*motions, **retargeter, *options, version);
   const BenchmarkResult result = RunBenchmark(*motions, retargeter->get(), *options);
   if (result.pairs == 0) {
     std::fprintf(stderr, "every pair was refused by the preparation, e.g. %s\n",
