@@ -71,6 +71,20 @@ std::vector<float> Slice(const std::vector<float>& all, int first, int points) {
   return std::vector<float>(all.begin() + first * 3, all.begin() + (first + points) * 3);
 }
 
+// A COCO-17 clip of one person as BODY_25 with its feet, hands and face: parts[f][chosen[f]].
+KeypointClip WholeBody(KeypointClip coco17, const std::vector<FrameParts>& parts,
+                       const std::vector<int>& chosen) {
+  BodyParts tracked = TrackedParts(parts, chosen);
+  tracked.head = PartsOfBody(KeypointLayout::kCoco17, coco17.frames, coco17.data.data()).head;
+  const std::vector<float> ours =
+      ToTransmomo15(KeypointLayout::kCoco17, coco17.frames, coco17.data.data());
+  KeypointClip clip = std::move(coco17);
+  clip.layout = KeypointLayout::kBody25;
+  clip.data = AssembleBody25(clip.frames, ours.data(), tracked);
+  SetHandsAndFace(tracked, &clip);
+  return clip;
+}
+
 }  // namespace
 
 bool LooksLikeCocoWholeBody(const nlohmann::json& j) {
@@ -108,18 +122,18 @@ absl::StatusOr<KeypointClip> ParseCocoWholeBody(const nlohmann::json& j, const s
     }
   }
   std::vector<int> chosen;
+  std::vector<std::vector<int>> chosen_by_track;
   absl::StatusOr<KeypointClip> coco17 =
-      ClipFromCandidates(KeypointLayout::kCoco17, bodies, options, &chosen);
+      ClipFromCandidates(KeypointLayout::kCoco17, bodies, options, &chosen, &chosen_by_track);
   if (!coco17.ok()) return coco17.status();
-  BodyParts tracked = TrackedParts(parts, chosen);
-  tracked.head = PartsOfBody(KeypointLayout::kCoco17, coco17->frames, coco17->data.data()).head;
-  const std::vector<float> ours =
-      ToTransmomo15(KeypointLayout::kCoco17, coco17->frames, coco17->data.data());
-  KeypointClip clip = *std::move(coco17);
-  clip.layout = KeypointLayout::kBody25;
-  clip.data = AssembleBody25(clip.frames, ours.data(), tracked);
-  SetHandsAndFace(tracked, &clip);
+  KeypointClip clip = WholeBody(*std::move(coco17), parts, chosen);
   SetRateAndFrameSizeWithParts(options, &clip);
+  for (size_t k = 0; k < clip.everyone.size(); ++k) {
+    KeypointClip& one = clip.everyone[k];
+    one = WholeBody(std::move(one), PartsOfFrames(parts, clip.people[k].first_frame, one.frames),
+                    chosen_by_track[k]);
+    one.width = clip.width, one.height = clip.height;
+  }
   return clip;
 }
 

@@ -59,7 +59,8 @@ void SetRateAndFrameSize(const ReadOptions& options, KeypointClip* clip) {
 absl::StatusOr<KeypointClip> ClipFromCandidates(KeypointLayout layout,
                                                 const std::vector<Candidates>& frames,
                                                 const ReadOptions& options,
-                                                std::vector<int>* chosen) {
+                                                std::vector<int>* chosen,
+                                                std::vector<std::vector<int>>* chosen_by_track) {
   const int joints = JointCount(layout);
   absl::StatusOr<TrackedPeople> people = TrackPeople(frames, joints);
   if (!people.ok()) return people.status();
@@ -97,6 +98,18 @@ absl::StatusOr<KeypointClip> ClipFromCandidates(KeypointLayout layout,
   }
   if (chosen != nullptr) *chosen = std::move(tracked->chosen);
   SetRateAndFrameSize(options, &clip);
+  if (options.every_person) {
+    for (PersonTrack& t : people->tracks) {
+      KeypointClip one;
+      one.layout = layout;
+      one.width = clip.width, one.height = clip.height, one.fps = clip.fps;
+      one.frames = t.last_frame - t.first_frame + 1;
+      one.data = std::move(t.data);
+      one.untracked_frames = one.frames - t.seen_frames;
+      clip.everyone.push_back(std::move(one));
+      if (chosen_by_track != nullptr) chosen_by_track->push_back(std::move(t.chosen));
+    }
+  }
   return clip;
 }
 

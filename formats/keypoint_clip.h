@@ -47,6 +47,10 @@ struct KeypointClip {
   // Every person the detections show, by track (TrackPeople); empty for files of one person
   // (our JSON, NumPy) and files without people.
   std::vector<PersonSpan> people;
+  // With ReadOptions::every_person, each of `people` as a clip of its own (in the same order):
+  // the frames [first_frame, last_frame] of that track, (0, 0, 0) where it is not seen, its
+  // hands and face where the file has them, the frame and rate of this clip; else empty.
+  std::vector<KeypointClip> everyone;
 };
 
 struct ReadOptions {
@@ -56,6 +60,7 @@ struct ReadOptions {
   double fps = 30;                       // frames per second for files that do not record one
   std::optional<KeypointLayout> layout;  // nullopt = the reader decides (auto-detect)
   TrackingOptions tracking;              // which person of multi-person files
+  bool every_person = false;             // also KeypointClip::everyone (multi-person files)
 };
 
 // InvalidArgument unless data holds frames * JointCount(layout) * 3 numbers, each hand is empty
@@ -73,11 +78,11 @@ void SetRateAndFrameSize(const ReadOptions& options, KeypointClip* clip);
 // TrackPeople (someone who appears later); InvalidArgument beyond the last track. `chosen`, when
 // given, receives the person's candidate index in each frame (-1 = not found;
 // TrackedPerson::chosen), for readers that take more of that person than its body (hands, face:
-// formats/person_parts.h).
-absl::StatusOr<KeypointClip> ClipFromCandidates(KeypointLayout layout,
-                                                const std::vector<Candidates>& frames,
-                                                const ReadOptions& options,
-                                                std::vector<int>* chosen = nullptr);
+// formats/person_parts.h). With options.every_person also `everyone` (bodies only), and
+// `chosen_by_track`, when given, each track's candidate index in each frame of its span.
+absl::StatusOr<KeypointClip> ClipFromCandidates(
+    KeypointLayout layout, const std::vector<Candidates>& frames, const ReadOptions& options,
+    std::vector<int>* chosen = nullptr, std::vector<std::vector<int>>* chosen_by_track = nullptr);
 
 // The same clip with layout kTransmomo15 (ToTransmomo15 of the data); a clip whose data does not
 // hold frames x JointCount(layout) x 3 numbers gives 0 frames (its frame and rate kept).

@@ -159,10 +159,13 @@ absl::StatusOr<KeypointClip> ClipFromBodiesAndParts(const std::vector<Candidates
     layout = DetectBody25Variant(frames);
   }
   std::vector<int> chosen;
-  absl::StatusOr<KeypointClip> clip = ClipFromCandidates(layout, frames, options, &chosen);
+  std::vector<std::vector<int>> chosen_by_track;
+  absl::StatusOr<KeypointClip> clip =
+      ClipFromCandidates(layout, frames, options, &chosen, &chosen_by_track);
   if (!clip.ok()) return clip.status();
   SetHandsAndFace(TrackedParts(parts, chosen), &*clip);
   SetRateAndFrameSizeWithParts(options, &*clip);
+  SetEveryonesHandsAndFace(parts, chosen_by_track, &*clip);
   return clip;
 }
 

@@ -111,6 +111,26 @@ BodyParts TrackedParts(const std::vector<FrameParts>& parts, const std::vector<i
   return out;
 }
 
+std::vector<FrameParts> PartsOfFrames(const std::vector<FrameParts>& parts, int64_t first,
+                                      int64_t count) {
+  const int64_t size = static_cast<int64_t>(parts.size());
+  const int64_t begin = std::clamp<int64_t>(first, 0, size);
+  const int64_t end = std::clamp<int64_t>(first + count, begin, size);
+  return std::vector<FrameParts>(parts.begin() + begin, parts.begin() + end);
+}
+
+void SetEveryonesHandsAndFace(const std::vector<FrameParts>& parts,
+                              const std::vector<std::vector<int>>& chosen_by_track,
+                              KeypointClip* clip) {
+  for (size_t k = 0; k < clip->everyone.size() && k < chosen_by_track.size(); ++k) {
+    KeypointClip& one = clip->everyone[k];
+    const PersonSpan& span = clip->people[k];
+    SetHandsAndFace(
+        TrackedParts(PartsOfFrames(parts, span.first_frame, one.frames), chosen_by_track[k]), &one);
+    one.width = clip->width, one.height = clip->height, one.fps = clip->fps;
+  }
+}
+
 void SetHandsAndFace(const BodyParts& parts, KeypointClip* clip) {
   clip->hand_left = parts.hand_left;
   clip->hand_right = parts.hand_right;

@@ -51,6 +51,17 @@ absl::StatusOr<PersonParts> ParseOpenPoseParts(const nlohmann::json& person,
 // (0, 0, 0)), else 68.
 BodyParts TrackedParts(const std::vector<FrameParts>& parts, const std::vector<int>& chosen);
 
+// The frames [first, first + count) of `parts` (fewer where `parts` is shorter): those of one
+// track, for TrackedParts with that track's chosen (KeypointClip::everyone).
+std::vector<FrameParts> PartsOfFrames(const std::vector<FrameParts>& parts, int64_t first,
+                                      int64_t count);
+
+// Sets the hands and face of every clip of clip->everyone from `parts` and chosen_by_track
+// (ClipFromCandidates'), and their frame to clip's (which the parts may have set).
+void SetEveryonesHandsAndFace(const std::vector<FrameParts>& parts,
+                              const std::vector<std::vector<int>>& chosen_by_track,
+                              KeypointClip* clip);
+
 // Sets clip's hand_left, hand_right, face and face_points from `parts` (its feet are the
 // body's business: AssembleBody25).
 void SetHandsAndFace(const BodyParts& parts, KeypointClip* clip);

@@ -206,11 +206,14 @@ absl::StatusOr<KeypointClip> ParsePoseKeypoint(const nlohmann::json& j, const st
   ReadOptions sized = options;
   sized.width = width, sized.height = height;
   std::vector<int> chosen;
+  std::vector<std::vector<int>> chosen_by_track;
   absl::StatusOr<KeypointClip> clip =
-      ClipFromCandidates(KeypointLayout::kCoco18, bodies, sized, &chosen);
+      ClipFromCandidates(KeypointLayout::kCoco18, bodies, sized, &chosen, &chosen_by_track);
   if (!clip.ok()) return clip.status();
   SetHandsAndFace(TrackedParts(parts, chosen), &*clip);
   clip->normalized_input = normalized;
+  SetEveryonesHandsAndFace(parts, chosen_by_track, &*clip);
+  for (KeypointClip& one : clip->everyone) one.normalized_input = normalized;
   return clip;
 }
 

@@ -106,6 +106,50 @@ TEST(OpenPoseWholeBodyTest, ReadsTheFollowedPersonsHandsAndFace) {
   }
 }
 
+// ReadOptions::every_person: each person a clip of their own with their hands and face, the
+// same as reading that person alone (--person k), and the frame and rate of the file.
+TEST(OpenPoseWholeBodyTest, EveryPersonIsAClipOfTheirOwnWithTheirHandsAndFace) {
+  const fs::path dir = MakeTempDir();
+  const int frames = 6;
+  for (int f = 0; f < frames; ++f) {
+    const Person main = WholePerson(StandingBody(200.f + 5.f * f, 100));
+    const Person side = WholePerson(StandingBody(-250, 150, 0.5f), 68);
+    std::vector<Person> people = f % 2 ? std::vector{side, main} : std::vector{main, side};
+    if (f >= 4) people.push_back(WholePerson(StandingBody(700, 120, 0.8f)));  // enters late
+    WriteFile(dir / ("take_" + std::to_string(f) + "_keypoints.json"), FrameJson(people));
+  }
+  ReadOptions o;
+  o.width = 1280, o.height = 720;
+  o.every_person = true;
+  absl::StatusOr<KeypointClip> all = ReadOpenPoseFolder(dir.string(), o);
+  ASSERT_TRUE(all.ok()) << all.status();
+  ASSERT_EQ(all->people.size(), 3u);
+  ASSERT_EQ(all->everyone.size(), 3u);
+  o.every_person = false;
+  for (int k = 0; k < 3; ++k) {
+    SCOPED_TRACE(k);
+    o.tracking.person = k;
+    absl::StatusOr<KeypointClip> alone = ReadOpenPoseFolder(dir.string(), o);
+    ASSERT_TRUE(alone.ok()) << alone.status();
+    const KeypointClip& one = all->everyone[k];
+    EXPECT_TRUE(ValidateClip(one).ok()) << ValidateClip(one);
+    EXPECT_EQ(one.layout, alone->layout);
+    EXPECT_EQ(one.width, 1280);
+    EXPECT_EQ(one.fps, alone->fps);
+    const int64_t first = all->people[k].first_frame;
+    EXPECT_EQ(one.frames, all->people[k].last_frame - first + 1);
+    const size_t pose = 25 * 3, hand = 21 * 3;
+    auto span = [&](const std::vector<float>& v, size_t size) {
+      return std::vector<float>(v.begin() + first * size, v.begin() + (first + one.frames) * size);
+    };
+    EXPECT_EQ(one.data, span(alone->data, pose));
+    EXPECT_EQ(one.hand_left, span(alone->hand_left, hand));
+    EXPECT_EQ(one.face_points, alone->face_points);
+    EXPECT_EQ(one.face, span(alone->face, alone->face_points * 3));
+  }
+  EXPECT_EQ(all->everyone[2].frames, 2);  // frames 4 and 5
+}
+
 TEST(OpenPoseWholeBodyTest, PartsWithoutAFoundPointLeaveTheFieldEmpty) {
   const fs::path dir = MakeTempDir();
   for (int f = 0; f < 3; ++f) {
