@@ -4,6 +4,7 @@
 #include <torch/torch.h>
 
 #include <exception>
+#include <map>
 #include <utility>
 
 #include "model/model_file.h"
@@ -243,6 +244,7 @@ std::vector<RetargetOutcome> Inference::RetargetScene(const SceneSpec& spec) con
   std::vector<NetworkRate> rates;
   std::vector<Retargeter::ScenePerson> people(n);
   std::vector<EncodedSequence> stored(n);
+  std::map<const float*, torch::Tensor> inline_targets;
   rates.reserve(n);
   for (size_t k = 0; k < n; ++k) {
     const ScenePerson& p = spec.people[k];
@@ -251,9 +253,12 @@ std::vector<RetargetOutcome> Inference::RetargetScene(const SceneSpec& spec) con
     if (p.target_codes != nullptr) {
       stored[k] = TargetOf(*p.target_codes);
       people[k].target = &stored[k];
+    } else if (auto it = inline_targets.find(p.target_pose.xy); it != inline_targets.end()) {
+      people[k].target_joints = it->second;  // one target for several people: one encode
     } else {
       people[k].target_joints =
           NetworkRate(p.target_pose.frames, p.target_pose.fps).ToNetwork(Joints(p.target_pose));
+      inline_targets.emplace(p.target_pose.xy, people[k].target_joints);
     }
   }
   const Retargeter::SceneResult scene = retargeter_->RetargetScene(people);

@@ -2,6 +2,7 @@
 #include "model/retargeter.h"
 
 #include <algorithm>
+#include <map>
 
 #include "model/code_sizes.h"
 #include "model/learning_space.h"
@@ -417,19 +418,21 @@ Retargeter::SceneResult Retargeter::RetargetScene(const std::vector<ScenePerson>
   std::vector<torch::Tensor> batch;
   std::vector<int64_t> inline_row(people.size(), -1);
   for (const ScenePerson& p : people) batch.push_back(p.source);
+  std::map<const void*, int64_t> row_of;  // an inline target shared by people: one row
   for (size_t k = 0; k < people.size(); ++k) {
     TORCH_CHECK((people[k].target != nullptr) != people[k].target_joints.defined(),
                 "RetargetScene: person ", k, " needs exactly one of a target and target joints");
-    if (people[k].target == nullptr) {
-      inline_row[k] = static_cast<int64_t>(batch.size());
-      batch.push_back(people[k].target_joints);
-    }
+    if (people[k].target != nullptr) continue;
+    const void* data = people[k].target_joints.data_ptr();
+    auto [it, added] = row_of.emplace(data, static_cast<int64_t>(batch.size()));
+    if (added) batch.push_back(people[k].target_joints);
+    inline_row[k] = it->second;
   }
   std::vector<EncodedSequence> encoded = EncodeWithLift(batch);
   SceneResult out;
   out.inline_targets.resize(people.size());
   for (size_t k = 0; k < people.size(); ++k) {
-    if (inline_row[k] >= 0) out.inline_targets[k] = std::move(encoded[inline_row[k]]);
+    if (inline_row[k] >= 0) out.inline_targets[k] = encoded[inline_row[k]];
     const EncodedSequence& target = inline_row[k] >= 0 ? out.inline_targets[k] : *people[k].target;
     out.people.push_back(RetargetLifted3d(people[k].source, encoded[k],
                                           OnSourceStage(target, encoded[k]),

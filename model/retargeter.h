@@ -165,7 +165,8 @@ class Retargeter {
 
   // One person of a scene: their prepared joints [T, 15, 2] in the scene's pixels, and the body
   // to put them on: stored codes with the lift geometry (`target`, which must outlive the
-  // call) or a prepared clip encoded in the call (`target_joints` [T', 15, 2], its pixels).
+  // call) or a prepared clip encoded in the call (`target_joints` [T', 15, 2], its pixels;
+  // people given the same tensor share one encode).
   struct ScenePerson {
     torch::Tensor source;
     const EncodedSequence* target = nullptr;

@@ -47,7 +47,8 @@ target_link_libraries(transmomo_actors PUBLIC transmomo_profile_store absl::stat
 target_compile_options(transmomo_actors PRIVATE ${TRANSMOMO_WARNINGS})
 
 add_library(transmomo_handlers STATIC handlers/actor_encoding.cc handlers/render_frames.cc
-  handlers/retarget_planning.cc handlers/retarget_runner.cc handlers/yaw_projection.cc)
+  handlers/retarget_planning.cc handlers/retarget_runner.cc handlers/scene_casting.cc
+  handlers/scene_runner.cc handlers/yaw_projection.cc)
 target_include_directories(transmomo_handlers PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(transmomo_handlers PUBLIC transmomo_engine transmomo_actors transmomo_pose
   absl::status absl::statusor PRIVATE transmomo_render absl::strings absl::time)
@@ -83,6 +84,7 @@ add_library(transmomo_service STATIC
   api/security_flags.cc
   api/server.cc
   api/request_planning.cc
+  api/scene_request.cc
 )
 target_include_directories(transmomo_service PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(transmomo_service PUBLIC transmomo_proto transmomo_engine

@@ -16,6 +16,7 @@
 //   --min_pollers N --max_pollers N   gRPC sync threads (RenderView, actor calls)
 //   --max_deadline_ms MS      deadline of calls that set none (default 300000)
 //   --max_concurrent_renders N  RenderView calls at once (default 16 x cores)
+//   --max_scene_people N      people one RetargetScene call retargets (default 16)
 //   --api-keys FILE           lines "KEY TENANT" or "sha256:HEX TENANT" (server/auth/api_keys.h):
 //                               every Retargeter call needs a key; each tenant its own actors
 //   --insecure-no-auth        no authentication (every caller is one tenant); one of the two
@@ -84,6 +85,9 @@ ABSL_FLAG(int64_t, max_deadline_ms, 300000,
 ABSL_FLAG(int, max_concurrent_renders, 0,
           "RenderView calls streaming at once, a bound on the threads and memory they hold (more "
           "get RESOURCE_EXHAUSTED); 0 = 16 x cores");
+ABSL_FLAG(int, max_scene_people, 16,
+          "people one RetargetScene call retargets, a bound on its model call's size (more get "
+          "INVALID_ARGUMENT)");
 ABSL_FLAG(std::string, api_keys, "",
           "API key file: lines \"KEY TENANT\" or \"sha256:HEX TENANT\" (# comments); every "
           "Retargeter call then needs \"authorization: Bearer KEY\" or \"x-api-key: KEY\", and "
@@ -155,6 +159,8 @@ absl::StatusOr<ServerOptions> OptionsFromFlags() {
   options.limits.max_file_bytes = absl::GetFlag(FLAGS_max_file_bytes);
   options.limits.max_deadline_ms = absl::GetFlag(FLAGS_max_deadline_ms);
   options.limits.max_concurrent_renders = absl::GetFlag(FLAGS_max_concurrent_renders);
+  options.limits.max_scene_people = absl::GetFlag(FLAGS_max_scene_people);
+  if (options.limits.max_scene_people < 1) return Invalid("--max_scene_people must be >= 1");
   options.max_message_bytes = absl::GetFlag(FLAGS_max_message_bytes);
   options.warmup_iterations = absl::GetFlag(FLAGS_warmup);
   options.min_pollers = absl::GetFlag(FLAGS_min_pollers);

@@ -35,7 +35,7 @@ absl::Status Bad(const std::string& field, const std::string& what) {
 
 absl::StatusOr<formats::KeypointClip> ClipFromFile(const v1::KeypointFile& file,
                                                    const std::string& field,
-                                                   const RequestLimits& limits) {
+                                                   const RequestLimits& limits, bool every_person) {
   if (file.content().empty()) return Bad(field, "content: empty (the file's bytes)");
   if (static_cast<int64_t>(file.content().size()) > limits.max_file_bytes) {
     return Bad(field, absl::StrCat("content: ", file.content().size(),
@@ -60,6 +60,7 @@ absl::StatusOr<formats::KeypointClip> ClipFromFile(const v1::KeypointFile& file,
   options.width = file.width(), options.height = file.height();
   options.fps = file.fps() > 0 ? file.fps() : 30;
   options.tracking.person = file.person();
+  options.every_person = every_person;
   if (file.layout() != v1::JOINT_LAYOUT_UNSPECIFIED) {
     options.layout = LayoutFromWire(file.layout());
     if (!options.layout) {

@@ -18,9 +18,11 @@ namespace transmomo::server {
 // "source_file") for empty content, content over limits.max_file_bytes, a frame size, rate,
 // layout or person out of range, anything the readers refuse (naming the file too), and a clip
 // CheckClip refuses.
+// With `every_person` the clip also holds every tracked person's clip (formats::ReadOptions).
 absl::StatusOr<formats::KeypointClip> ClipFromFile(const v1::KeypointFile& file,
                                                    const std::string& field,
-                                                   const RequestLimits& limits);
+                                                   const RequestLimits& limits,
+                                                   bool every_person = false);
 
 // The clip a request gives either as `sequence` (set: has_sequence; ClipFromProto) or as `file`
 // (has_file; ClipFromFile); INVALID_ARGUMENT "FIELD: required" when neither is set and "set

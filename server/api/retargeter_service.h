@@ -46,6 +46,8 @@
 #include "server/auth/api_keys.h"
 #include "server/engine/engine.h"
 #include "server/handlers/retarget_runner.h"
+#include "server/handlers/scene_casting.h"
+#include "server/handlers/scene_runner.h"
 #include "server/store/profile_store.h"
 #include "server/types/actor_profile.h"
 #include "server/types/log_throttle.h"
@@ -67,9 +69,9 @@ struct ServiceCounters {
 };
 
 // The model RPCs on the callback API, the others on the sync API.
-using RetargeterServiceBase =
-    v1::Retargeter::WithCallbackMethod_Encode<v1::Retargeter::WithCallbackMethod_Decode<
-        v1::Retargeter::WithCallbackMethod_Retarget<v1::Retargeter::Service>>>;
+using RetargeterServiceBase = v1::Retargeter::WithCallbackMethod_Encode<
+    v1::Retargeter::WithCallbackMethod_Decode<v1::Retargeter::WithCallbackMethod_Retarget<
+        v1::Retargeter::WithCallbackMethod_RetargetScene<v1::Retargeter::Service>>>>;
 
 class RetargeterService final : public RetargeterServiceBase {
  public:
@@ -90,6 +92,9 @@ class RetargeterService final : public RetargeterServiceBase {
   grpc::ServerUnaryReactor* Retarget(grpc::CallbackServerContext* ctx,
                                      const v1::RetargetRequest* req,
                                      v1::RetargetResponse* resp) override;
+  grpc::ServerUnaryReactor* RetargetScene(grpc::CallbackServerContext* ctx,
+                                          const v1::RetargetSceneRequest* req,
+                                          v1::RetargetSceneResponse* resp) override;
   grpc::Status RenderView(grpc::ServerContext* ctx, const v1::RenderViewRequest* req,
                           grpc::ServerWriter<v1::RenderViewResponse>* writer) override;
   grpc::Status CreateActor(grpc::ServerContext* ctx, const v1::CreateActorRequest* req,
@@ -117,6 +122,9 @@ class RetargeterService final : public RetargeterServiceBase {
                           const v1::DecodeRequest* req, v1::DecodeResponse* resp);
   absl::Status RetargetImpl(const CallContext& call, const std::string& tenant,
                             const v1::RetargetRequest* req, v1::RetargetResponse* resp);
+  absl::Status RetargetSceneImpl(const CallContext& call, const std::string& tenant,
+                                 const v1::RetargetSceneRequest* req,
+                                 v1::RetargetSceneResponse* resp);
   // An RPC's body, given the caller's tenant.
   using RpcBody = std::function<absl::Status(const std::string& tenant)>;
   // A model RPC's body, given the caller's tenant and the call (its deadline, cancellation and
@@ -151,6 +159,20 @@ class RetargeterService final : public RetargeterServiceBase {
   absl::StatusOr<RetargetPlan> PlanRetarget(const v1::RetargetRequest& req,
                                             const std::string& prefix, const std::string& tenant,
                                             const CallContext& call);
+  // A RetargetScene request's plan (scene_request.cc): every field checked, the source's
+  // people read, cast onto the targets and cleaned, the targets loaded or cleaned; with the
+  // source's frame and people, and the people left out.
+  struct ScenePlanAndSource {
+    ScenePlan plan;
+    std::vector<formats::PersonSpan> people;  // every person of the source, by track
+    std::vector<SceneCast::LeftOut> left_out;
+    int64_t frames = 0;
+    int width = 0, height = 0;
+    double fps = 0;
+    bool normalized_input = false;
+  };
+  absl::StatusOr<ScenePlanAndSource> PlanScene(const v1::RetargetSceneRequest& req,
+                                               const std::string& tenant, const CallContext& call);
   // A validated RenderView request: exactly one of sequence (cleaned) and plan, the turntable
   // yaws, the label format, the frame and the output size.
   struct RenderRequestPlan {

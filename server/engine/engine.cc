@@ -40,6 +40,12 @@ absl::Status Stopped(const CallContext& call, const char* what, const char* when
 bool AllFinite(const RetargetOutcome& o) {
   return transmomo::AllFinite(o.decoded) && transmomo::AllFinite(o.target_codes);
 }
+bool AllFinite(const std::vector<RetargetOutcome>& people) {
+  for (const RetargetOutcome& o : people) {
+    if (!AllFinite(o)) return false;
+  }
+  return true;
+}
 
 // Runs fn() (a model call returning its result) in an inference slot with the deadline and
 // cancellation checked before, while waiting for the slot and after, the slot's intra-op threads
@@ -107,6 +113,14 @@ absl::StatusOr<RetargetOutcome> Engine::Retarget(const RetargetSpec& spec,
     return absl::FailedPreconditionError(absl::StrCat("retarget: ", problem));
   }
   return RunModel(*impl_, call, "retarget", [&] { return impl_->model->Retarget(spec); });
+}
+
+absl::StatusOr<std::vector<RetargetOutcome>> Engine::RetargetScene(const SceneSpec& spec,
+                                                                   const CallContext& call) const {
+  if (const std::string problem = SceneSpecProblem(spec); !problem.empty()) {
+    return absl::FailedPreconditionError(absl::StrCat("retarget scene: ", problem));
+  }
+  return RunModel(*impl_, call, "retarget", [&] { return impl_->model->RetargetScene(spec); });
 }
 
 SlotUsage Engine::slot_usage() const {

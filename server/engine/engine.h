@@ -11,6 +11,7 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "absl/status/statusor.h"
 #include "absl/strings/string_view.h"
@@ -94,6 +95,12 @@ class Engine {
   // slot, with the source in one batched pass for the lifted 3D method. FAILED_PRECONDITION
   // with RetargetSpecProblem's reason before any model call.
   absl::StatusOr<RetargetOutcome> Retarget(const RetargetSpec& spec, const CallContext& call) const;
+
+  // Every person of a scene onto their target (Inference::RetargetScene): one model call, the
+  // people's encodes batched. FAILED_PRECONDITION with SceneSpecProblem's reason before any
+  // model call. Reported as "retarget".
+  absl::StatusOr<std::vector<RetargetOutcome>> RetargetScene(const SceneSpec& spec,
+                                                             const CallContext& call) const;
 
   // The server's one admission gate (slot_pool.h): admits a call that must end by `deadline`
   // ahead of its model calls (pass it in CallContext::admission), or RESOURCE_EXHAUSTED at once

@@ -22,6 +22,7 @@ struct RequestLimits {
   double max_code_magnitude = 1e4;   // |value| of motion / body / view codes
   double max_placement_scale = 1e6;  // placement.scale in (0, this], pixels
   int64_t max_deadline_ms = 300000;  // the deadline of calls that set none (--max_deadline_ms)
+  int max_scene_people = 16;         // people a RetargetScene call retargets (--max_scene_people)
 };
 
 }  // namespace transmomo::server

@@ -19,6 +19,7 @@ add_executable(server_tests
   model_upgrade_test.cc
   redis_test_server.cc
   restart_test.cc
+  scene_test.cc
   server_options_test.cc
   service_rpc_test.cc
   store_test.cc
