@@ -113,6 +113,29 @@ absl::StatusOr<KeypointClip> ClipFromCandidates(KeypointLayout layout,
   return clip;
 }
 
+absl::StatusOr<std::vector<PersonToWrite>> PeopleToWrite(const KeypointClip& clip) {
+  if (clip.everyone.empty()) return std::vector<PersonToWrite>{{&clip, 0}};
+  if (clip.everyone.size() != clip.people.size()) {
+    return absl::InvalidArgumentError(absl::StrCat("a scene of ", clip.everyone.size(),
+                                                   " people has ", clip.people.size(), " spans"));
+  }
+  std::vector<PersonToWrite> out;
+  for (size_t k = 0; k < clip.everyone.size(); ++k) {
+    const KeypointClip& one = clip.everyone[k];
+    const int64_t first = clip.people[k].first_frame;
+    if (absl::Status s = ValidateClip(one); !s.ok()) {
+      return absl::InvalidArgumentError(absl::StrCat("person ", k, ": ", s.message()));
+    }
+    if (first < 0 || first + one.frames > clip.frames) {
+      return absl::InvalidArgumentError(absl::StrCat("person ", k, " spans frames ", first, "-",
+                                                     first + one.frames - 1, " of a clip of ",
+                                                     clip.frames));
+    }
+    out.push_back({&one, first});
+  }
+  return out;
+}
+
 KeypointClip ToOurJoints(const KeypointClip& clip) {
   KeypointClip out = clip;
   out.layout = KeypointLayout::kTransmomo15;

@@ -50,8 +50,22 @@ struct KeypointClip {
   // With ReadOptions::every_person, each of `people` as a clip of its own (in the same order):
   // the frames [first_frame, last_frame] of that track, (0, 0, 0) where it is not seen, its
   // hands and face where the file has them, the frame and rate of this clip; else empty.
+  // A scene to write (a RetargetScene result) is a clip with `everyone` and their `people`
+  // spans: the multi-person writers (OpenPose folders, POSE_KEYPOINT) write all of them.
   std::vector<KeypointClip> everyone;
 };
+
+// One person a writer writes and the clip frame of its frame 0.
+struct PersonToWrite {
+  const KeypointClip* clip = nullptr;
+  int64_t first_frame = 0;
+};
+
+// The people of `clip` a multi-person writer writes, in track order: its `everyone` with their
+// spans' first frames (a scene), or the clip itself from frame 0. InvalidArgument when a
+// person's clip fails ValidateClip, when `everyone` and `people` differ in size, or when a
+// person reaches past the clip's frames.
+absl::StatusOr<std::vector<PersonToWrite>> PeopleToWrite(const KeypointClip& clip);
 
 struct ReadOptions {
   // Frame size in pixels for files that do not record one (0 = InferFrameSize()), and the

@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <optional>
 #include <set>
 #include <vector>
 
@@ -46,9 +47,9 @@ nlohmann::json OpenPoseFrameJson(const float* joints15) {
   return OpenPoseBody25FrameJson(body25.data(), nullptr, nullptr, nullptr, 0);
 }
 
-nlohmann::json OpenPoseBody25FrameJson(const float* body25, const float* hand_left,
-                                       const float* hand_right, const float* face,
-                                       int face_points) {
+std::optional<nlohmann::json> OpenPosePersonJson(const float* body25, const float* hand_left,
+                                                 const float* hand_right, const float* face,
+                                                 int face_points) {
   bool any = false;
   // `points` points of `from` (nullptr: none, written []) as `write_points` triples.
   auto part = [&](const float* from, int points, int write_points) {
@@ -68,29 +69,39 @@ nlohmann::json OpenPoseBody25FrameJson(const float* body25, const float* hand_le
   const std::vector<double> left = part(hand_left, kHandPoints, kHandPoints);
   const std::vector<double> right = part(hand_right, kHandPoints, kHandPoints);
   const std::vector<double> face70 = part(face, face_points, kFacePointsWithPupils);
+  if (!any) return std::nullopt;
+  const nlohmann::json empty = nlohmann::json::array();
+  return nlohmann::json{{"person_id", {-1}},
+                        {"pose_keypoints_2d", pose},
+                        {"face_keypoints_2d", face70},
+                        {"hand_left_keypoints_2d", left},
+                        {"hand_right_keypoints_2d", right},
+                        {"pose_keypoints_3d", empty},
+                        {"face_keypoints_3d", empty},
+                        {"hand_left_keypoints_3d", empty},
+                        {"hand_right_keypoints_3d", empty}};
+}
+
+nlohmann::json OpenPoseBody25FrameJson(const float* body25, const float* hand_left,
+                                       const float* hand_right, const float* face,
+                                       int face_points) {
   nlohmann::json people = nlohmann::json::array();
-  if (any) {
-    const nlohmann::json empty = nlohmann::json::array();
-    people.push_back({{"person_id", {-1}},
-                      {"pose_keypoints_2d", pose},
-                      {"face_keypoints_2d", face70},
-                      {"hand_left_keypoints_2d", left},
-                      {"hand_right_keypoints_2d", right},
-                      {"pose_keypoints_3d", empty},
-                      {"face_keypoints_3d", empty},
-                      {"hand_left_keypoints_3d", empty},
-                      {"hand_right_keypoints_3d", empty}});
+  if (auto person = OpenPosePersonJson(body25, hand_left, hand_right, face, face_points)) {
+    people.push_back(*std::move(person));
   }
   return {{"version", 1.3}, {"people", std::move(people)}};
 }
 
 absl::Status WriteOpenPoseFolder(const KeypointClip& clip, const std::string& dir,
                                  const OpenPoseWriteOptions& options) {
-  {
-    KeypointClip sizes = clip;  // the frame size and rate are not this writer's business
-    sizes.width = sizes.height = 1, sizes.fps = 1;
-    if (absl::Status s = ValidateClip(sizes); !s.ok()) return s;
-  }
+  // Every person of a scene, or the clip; the frame size and rate are not this writer's
+  // business.
+  KeypointClip sized = clip;
+  sized.width = sized.height = 1, sized.fps = 1;
+  for (KeypointClip& one : sized.everyone) one.width = one.height = 1, one.fps = 1;
+  if (absl::Status s = ValidateClip(sized); !s.ok()) return s;
+  absl::StatusOr<std::vector<PersonToWrite>> people = PeopleToWrite(sized);
+  if (!people.ok()) return people.status();
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec || !fs::is_directory(dir)) {
@@ -115,18 +126,29 @@ absl::Status WriteOpenPoseFolder(const KeypointClip& clip, const std::string& di
                                                  ", ...); refusing to overwrite them"));
   }
 
-  const std::vector<float> body25 = clip.layout == KeypointLayout::kBody25
-                                        ? clip.data
-                                        : ToBody25(clip.layout, clip.frames, clip.data.data());
+  std::vector<std::vector<float>> body25;
+  for (const PersonToWrite& p : *people) {
+    const KeypointClip& c = *p.clip;
+    body25.push_back(
+        c.layout == KeypointLayout::kBody25 ? c.data : ToBody25(c.layout, c.frames, c.data.data()));
+  }
   // Frame f of a part [frames, points, 3], or nullptr when the clip has none.
   auto at = [&](const std::vector<float>& part, int points, int64_t f) -> const float* {
     return part.empty() ? nullptr : part.data() + f * points * 3;
   };
   for (int64_t f = 0; f < clip.frames; ++f) {
     const std::string name = absl::StrFormat("%s_%012d%s", prefix, f, kSuffix);
-    const nlohmann::json j = OpenPoseBody25FrameJson(
-        body25.data() + f * kBody25Joints * 3, at(clip.hand_left, kHandPoints, f),
-        at(clip.hand_right, kHandPoints, f), at(clip.face, clip.face_points, f), clip.face_points);
+    nlohmann::json persons = nlohmann::json::array();
+    for (size_t k = 0; k < people->size(); ++k) {
+      const KeypointClip& c = *(*people)[k].clip;
+      const int64_t i = f - (*people)[k].first_frame;
+      if (i < 0 || i >= c.frames) continue;
+      auto person = OpenPosePersonJson(
+          body25[k].data() + i * kBody25Joints * 3, at(c.hand_left, kHandPoints, i),
+          at(c.hand_right, kHandPoints, i), at(c.face, c.face_points, i), c.face_points);
+      if (person) persons.push_back(*std::move(person));
+    }
+    const nlohmann::json j = {{"version", 1.3}, {"people", std::move(persons)}};
     if (absl::Status s = WriteFileAtomically((fs::path(dir) / name).string(), j.dump()); !s.ok()) {
       return s;
     }

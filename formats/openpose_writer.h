@@ -13,12 +13,14 @@
 // (0, 0, 0)) are written when the clip has them, every frame (a frame without them: zeros, as
 // OpenPose writes an undetected hand), and are [] when the clip has none, as OpenPose writes a
 // disabled part. x, y in pixels rounded to 0.001, confidence to 1e-6; missing points are
-// (0, 0, 0). A frame with every point missing has "people": [].
+// (0, 0, 0). A frame with every point missing has "people": []. A scene (a clip with
+// `everyone`, keypoint_clip.h) is written with every person a frame holds, in track order.
 #ifndef TRANSMOMO_FORMATS_OPENPOSE_WRITER_H_
 #define TRANSMOMO_FORMATS_OPENPOSE_WRITER_H_
 
 #include <cstdint>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 
 #include "absl/status/status.h"
@@ -35,6 +37,11 @@ struct OpenPoseWriteOptions {
 // and the parts empty).
 nlohmann::json OpenPoseFrameJson(const float* joints15);
 
+// One person of a frame (the objects of "people" above), or nullopt when every point is
+// missing; arguments as OpenPoseBody25FrameJson's.
+std::optional<nlohmann::json> OpenPosePersonJson(const float* body25, const float* hand_left,
+                                                 const float* hand_right, const float* face,
+                                                 int face_points);
 // One frame: `body25` [25, 3]; `hand_left`, `hand_right` [21, 3] and `face` [face_points, 3]
 // (68 or 70), each nullptr for a part the clip has none of.
 nlohmann::json OpenPoseBody25FrameJson(const float* body25, const float* hand_left,

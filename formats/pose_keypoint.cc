@@ -220,26 +220,36 @@ absl::StatusOr<KeypointClip> ParsePoseKeypoint(const nlohmann::json& j, const st
 absl::StatusOr<nlohmann::json> PoseKeypointJson(const KeypointClip& clip,
                                                 const PoseKeypointWriteOptions& options) {
   if (absl::Status s = ValidateClip(clip); !s.ok()) return s;
+  absl::StatusOr<std::vector<PersonToWrite>> everyone = PeopleToWrite(clip);
+  if (!everyone.ok()) return everyone.status();
   const bool normalized = options.normalized.value_or(clip.normalized_input);
-  const std::vector<float> body = clip.layout == KeypointLayout::kBody25
-                                      ? clip.data
-                                      : ToBody25(clip.layout, clip.frames, clip.data.data());
-  const std::vector<float> coco18 = Body25ToCoco18(clip.frames, body.data());
+  std::vector<std::vector<float>> coco18;
+  for (const PersonToWrite& p : *everyone) {
+    const KeypointClip& c = *p.clip;
+    const std::vector<float> body =
+        c.layout == KeypointLayout::kBody25 ? c.data : ToBody25(c.layout, c.frames, c.data.data());
+    coco18.push_back(Body25ToCoco18(c.frames, body.data()));
+  }
   nlohmann::json frames = nlohmann::json::array();
   for (int64_t f = 0; f < clip.frames; ++f) {
-    std::vector<double> pose;
-    pose.reserve(kCoco18Joints * 3);
-    bool any = AppendPoints(coco18.data() + f * kCoco18Joints * 3, kCoco18Joints, normalized,
-                            clip.width, clip.height, &pose);
-    nlohmann::json person = {{"pose_keypoints_2d", pose}};
-    person["face_keypoints_2d"] = PartJson(clip.face, clip.face_points, kFacePointsWithPupils, f,
-                                           normalized, clip.width, clip.height, &any);
-    person["hand_left_keypoints_2d"] = PartJson(clip.hand_left, kHandPoints, kHandPoints, f,
-                                                normalized, clip.width, clip.height, &any);
-    person["hand_right_keypoints_2d"] = PartJson(clip.hand_right, kHandPoints, kHandPoints, f,
-                                                 normalized, clip.width, clip.height, &any);
     nlohmann::json people = nlohmann::json::array();
-    if (any) people.push_back(std::move(person));
+    for (size_t k = 0; k < everyone->size(); ++k) {
+      const KeypointClip& c = *(*everyone)[k].clip;
+      const int64_t i = f - (*everyone)[k].first_frame;
+      if (i < 0 || i >= c.frames) continue;
+      std::vector<double> pose;
+      pose.reserve(kCoco18Joints * 3);
+      bool any = AppendPoints(coco18[k].data() + i * kCoco18Joints * 3, kCoco18Joints, normalized,
+                              clip.width, clip.height, &pose);
+      nlohmann::json person = {{"pose_keypoints_2d", pose}};
+      person["face_keypoints_2d"] = PartJson(c.face, c.face_points, kFacePointsWithPupils, i,
+                                             normalized, clip.width, clip.height, &any);
+      person["hand_left_keypoints_2d"] = PartJson(c.hand_left, kHandPoints, kHandPoints, i,
+                                                  normalized, clip.width, clip.height, &any);
+      person["hand_right_keypoints_2d"] = PartJson(c.hand_right, kHandPoints, kHandPoints, i,
+                                                   normalized, clip.width, clip.height, &any);
+      if (any) people.push_back(std::move(person));
+    }
     frames.push_back({{"people", std::move(people)},
                       {"canvas_width", clip.width},
                       {"canvas_height", clip.height}});

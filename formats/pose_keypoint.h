@@ -72,7 +72,9 @@ struct PoseKeypointWriteOptions {
   std::optional<bool> normalized;  // nullopt = as the clip was read (normalized_input)
 };
 
-// The POSE_KEYPOINT document of `clip` (any layout); InvalidArgument when ValidateClip fails.
+// The POSE_KEYPOINT document of `clip` (any layout; a scene, a clip with `everyone`
+// (keypoint_clip.h), with every person a frame holds, in track order); InvalidArgument when
+// ValidateClip fails (for the clip or one of its people).
 absl::StatusOr<nlohmann::json> PoseKeypointJson(const KeypointClip& clip,
                                                 const PoseKeypointWriteOptions& options = {});
 

@@ -148,6 +148,23 @@ TEST(OpenPoseWholeBodyTest, EveryPersonIsAClipOfTheirOwnWithTheirHandsAndFace) {
     EXPECT_EQ(one.face, span(alone->face, alone->face_points * 3));
   }
   EXPECT_EQ(all->everyone[2].frames, 2);  // frames 4 and 5
+
+  // A clip with everyone is a scene: written with every person, it reads back the same.
+  const fs::path out = MakeTempDir() / "scene";
+  ASSERT_TRUE(WriteOpenPoseFolder(*all, out.string()).ok());
+  o.tracking.person = 0;
+  o.every_person = true;
+  absl::StatusOr<KeypointClip> back = ReadOpenPoseFolder(out.string(), o);
+  ASSERT_TRUE(back.ok()) << back.status();
+  ASSERT_EQ(back->everyone.size(), 3u);
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_EQ(back->people[k].first_frame, all->people[k].first_frame) << k;
+    ASSERT_EQ(back->everyone[k].data.size(), all->everyone[k].data.size()) << k;
+    for (size_t i = 0; i < back->everyone[k].data.size(); ++i) {
+      ASSERT_NEAR(back->everyone[k].data[i], all->everyone[k].data[i], 1e-3) << k << " " << i;
+    }
+    EXPECT_EQ(back->everyone[k].face_points, 70) << k;  // 68-point faces are written as 70
+  }
 }
 
 TEST(OpenPoseWholeBodyTest, PartsWithoutAFoundPointLeaveTheFieldEmpty) {

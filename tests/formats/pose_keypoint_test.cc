@@ -183,6 +183,33 @@ TEST(PoseKeypointTest, FollowsTheMainPersonWithItsParts) {
   }
 }
 
+TEST(PoseKeypointTest, ASceneIsWrittenWithEveryPersonAndReadsBack) {
+  nlohmann::json list = nlohmann::json::array();
+  const testing::Body side = StandingBody(700, 200, 0.5f);
+  for (int f = 0; f < 5; ++f) {
+    nlohmann::json people = nlohmann::json::array({PersonJson(Walker(f), false)});
+    if (f >= 2) people.push_back(PersonJson(side, false));  // enters in frame 2
+    list.push_back(FrameJson(people));
+  }
+  ReadOptions o;
+  o.every_person = true;
+  absl::StatusOr<KeypointClip> scene = ParsePoseKeypoint(list, "pk.json", o);
+  ASSERT_TRUE(scene.ok()) << scene.status();
+  ASSERT_EQ(scene->everyone.size(), 2u);
+  absl::StatusOr<nlohmann::json> written = PoseKeypointJson(*scene);
+  ASSERT_TRUE(written.ok()) << written.status();
+  EXPECT_EQ((*written)[0]["people"].size(), 1u);
+  EXPECT_EQ((*written)[4]["people"].size(), 2u);
+  absl::StatusOr<KeypointClip> back = ParsePoseKeypoint(*written, "back.json", o);
+  ASSERT_TRUE(back.ok()) << back.status();
+  ASSERT_EQ(back->everyone.size(), 2u);
+  EXPECT_EQ(back->people[1].first_frame, 2);
+  for (int k = 0; k < 2; ++k) {
+    ExpectNear(back->everyone[k].data, 0, scene->everyone[k].data, 1e-3, "body");
+    ExpectNear(back->everyone[k].face, 0, scene->everyone[k].face, 1e-3, "face");
+  }
+}
+
 void ExpectError(const nlohmann::json& j, const std::string& expected,
                  const ReadOptions& options = {}) {
   absl::StatusOr<KeypointClip> clip = ParsePoseKeypoint(j, "pk.json", options);
