@@ -22,7 +22,8 @@ target_link_libraries(transmomo_client PUBLIC transmomo_proto transmomo_health_p
 target_compile_options(transmomo_client PRIVATE ${TRANSMOMO_WARNINGS})
 
 add_library(transmomo_client_commands STATIC cli/bench_command.cc cli/command_support.cc
-  cli/commands.cc cli/flag_scope.cc cli/people_command.cc cli/proto_json.cc cli/sequence_output.cc
+  cli/commands.cc cli/flag_scope.cc cli/people_command.cc cli/proto_json.cc cli/scene_request.cc
+  cli/sequence_output.cc
   cli/shake.cc cli/shake_command.cc cli/still_comparison.cc cli/video_commands.cc)
 target_include_directories(transmomo_client_commands PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(transmomo_client_commands PUBLIC transmomo_client transmomo_clip_io

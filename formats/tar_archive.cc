@@ -3,6 +3,8 @@
 #include "formats/tar_archive.h"
 
 #include <cstdint>
+#include <cstdio>
+#include <cstring>
 #include <optional>
 
 #include "absl/strings/str_cat.h"
@@ -136,6 +138,37 @@ absl::StatusOr<std::vector<ArchiveFile>> ReadTarArchive(std::string_view bytes,
     }
   }
   return files;
+}
+
+absl::StatusOr<std::string> WriteTarArchive(
+    const std::vector<std::pair<std::string, std::string>>& files) {
+  std::string out;
+  for (const auto& [name, data] : files) {
+    if (name.empty() || name.size() > 99) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("a tar entry's name must have 1 to 99 bytes, got \"", name, "\""));
+    }
+    std::string h(512, '\0');
+    name.copy(&h[0], name.size());
+    std::snprintf(&h[100], 8, "%07o", 0644);
+    std::snprintf(&h[108], 8, "%07o", 0);
+    std::snprintf(&h[116], 8, "%07o", 0);
+    std::snprintf(&h[124], 12, "%011llo", static_cast<unsigned long long>(data.size()));
+    std::snprintf(&h[136], 12, "%011o", 0);
+    h[156] = '0';
+    std::memcpy(&h[257], "ustar", 6);
+    std::memcpy(&h[263], "00", 2);
+    std::memset(&h[148], ' ', 8);
+    unsigned sum = 0;
+    for (unsigned char c : h) sum += c;
+    std::snprintf(&h[148], 8, "%06o", sum);
+    h[155] = ' ';
+    out += h;
+    out += data;
+    out.append((512 - data.size() % 512) % 512, '\0');
+  }
+  out.append(1024, '\0');
+  return out;
 }
 
 }  // namespace transmomo::formats

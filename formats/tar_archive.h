@@ -7,6 +7,7 @@
 
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "absl/status/statusor.h"
@@ -27,6 +28,11 @@ bool LooksLikeTar(std::string_view bytes);
 inline constexpr int kMaxArchiveFiles = 100000;
 absl::StatusOr<std::vector<ArchiveFile>> ReadTarArchive(std::string_view bytes,
                                                         const std::string& origin);
+
+// A ustar archive of `files` (name, bytes) in the given order, as ReadTarArchive reads it
+// (regular files, mode 0644; names of up to 99 bytes: InvalidArgument for a longer one).
+absl::StatusOr<std::string> WriteTarArchive(
+    const std::vector<std::pair<std::string, std::string>>& files);
 
 }  // namespace transmomo::formats
 

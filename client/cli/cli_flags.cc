@@ -29,6 +29,13 @@ ABSL_FLAG(std::string, out, "",
           "output file (JSON) or folder (render); JSON goes to stdout without it");
 ABSL_FLAG(std::string, actor, "", "target actor id (retarget, render, video, shake, bench)");
 ABSL_FLAG(std::string, target, "", "target clip instead of --actor");
+ABSL_FLAG(bool, scene, false,
+          "retarget: every person of the source (a multi-person detection file), each on the "
+          "scene's stage, onto --target/--actor (one body for everyone) or the --targets list");
+ABSL_FLAG(std::string, targets, "",
+          "retarget --scene: the people's bodies, comma-separated, each CLIP or actor:ID: one per "
+          "person in track order (`transmomo people` lists them), or TRACK=CLIP / TRACK=actor:ID "
+          "for only the named people");
 ABSL_FLAG(std::string, view, "",
           "view of a retarget: target, source or yaw; default the target's (the source's with "
           "--method lifted, its only view)");
@@ -104,6 +111,8 @@ RetargetOptions RetargetOptionsFromFlags() {
   o.view = absl::GetFlag(FLAGS_view);
   o.method = absl::GetFlag(FLAGS_method);
   o.yaw = absl::GetFlag(FLAGS_yaw);
+  o.scene = absl::GetFlag(FLAGS_scene);
+  o.targets = absl::GetFlag(FLAGS_targets);
   return o;
 }
 

@@ -52,6 +52,10 @@ struct RetargetOptions {
   std::string view;             // --view: target | source | yaw; "" = the method's default view
   std::string method = "auto";  // --method: auto | lifted3d | decoder | lifted
   double yaw = 0;               // --yaw, radians (with --view yaw)
+  // A scene (scene_request.h): every person of the source onto --target / --actor (one for
+  // everyone) or onto the --targets list.
+  bool scene = false;   // --scene
+  std::string targets;  // --targets: [TRACK=]CLIP or [TRACK=]actor:ID, comma-separated
 };
 
 // Where a result goes (sequence_output.h).

@@ -45,6 +45,10 @@ absl::StatusOr<v1::Smoothing> SmoothingOf(const CleaningOptions& o) {
   return Choice(o.smoothing, "--smoothing must be auto, robust, off or gaussian", kSmoothings);
 }
 
+absl::StatusOr<v1::RetargetMethod> MethodOf(const std::string& name) {
+  return Choice(name, "--method must be auto, lifted3d, decoder or lifted", kMethods);
+}
+
 int Fail(const absl::Status& s) {
   std::cerr << "transmomo: " << absl::StatusCodeToString(s.code()) << ": " << s.message() << "\n";
   return 1;
@@ -101,7 +105,7 @@ absl::StatusOr<v1::RetargetRequest> BuildRetarget(const RetargetOptions& o,
   if (!view.ok()) return view.status();
   req.set_view(*view);
   if (*view == v1::VIEW_MODE_YAW) req.set_yaw(o.yaw);
-  auto method = Choice(o.method, "--method must be auto, lifted3d, decoder or lifted", kMethods);
+  auto method = MethodOf(o.method);
   if (!method.ok()) return method.status();
   req.set_method(*method);
   if (auto s = SetCleaning(o.cleaning, &req); !s.ok()) return s;

@@ -41,6 +41,10 @@ absl::StatusOr<v1::RetargetRequest> BuildRetarget(const RetargetOptions& o,
                                                   const std::string& source,
                                                   bool* source_normalized = nullptr);
 
+// --method's name as the request's method: auto (unset, the server's pick), lifted3d, decoder,
+// lifted; INVALID_ARGUMENT for another.
+absl::StatusOr<v1::RetargetMethod> MethodOf(const std::string& name);
+
 // The result of `req` must have been made by the method it asked for: a server older than
 // RetargetRequest.method ignores it and answers with the decoder (`used` unset), which is
 // FAILED_PRECONDITION for a lifted-limbs request.

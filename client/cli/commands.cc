@@ -13,6 +13,7 @@
 #include "client/cli/clip_io.h"
 #include "client/cli/command_support.h"
 #include "client/cli/proto_json.h"
+#include "client/cli/scene_request.h"
 #include "client/cli/sequence_output.h"
 #include "client/lib/retargeter_client.h"
 #include "formats/transmomo_json.h"
@@ -22,8 +23,9 @@ namespace {
 
 constexpr char kRetargetUsage[] =
     "transmomo retarget SOURCE_CLIP (--actor ID | --target CLIP) [--method "
-    "auto|lifted3d|decoder|lifted] --out OUT.json|.pose.json|.npy|.mp4|DIR";
-
+    "auto|lifted3d|decoder|lifted] --out OUT.json|.pose.json|.npy|.mp4|DIR\n"
+    "       transmomo retarget SCENE_FILE --scene (--actor ID | --target CLIP | --targets "
+    "[TRACK=]CLIP|actor:ID,...) --out OUT.json|.pose.json|DIR";
 
 // Writes JSON to --out, or stdout without it; indented when `pretty` (small summaries).
 int Emit(const OutputOptions& o, const nlohmann::json& j, bool pretty = false) {
@@ -100,8 +102,33 @@ int RunDecode(const DecodeCommand& o, const std::vector<std::string>& args) {
   return written.ok() ? 0 : Fail(written);
 }
 
+// retarget --scene: RetargetScene, everyone written (scene_request.h).
+int RunRetargetScene(const RetargetCommand& o, const std::string& source) {
+  auto kind = OutputKindFor(o.output.path);
+  if (!kind.ok()) return Fail(kind.status());
+  if (*kind == OutputKind::kNpy || *kind == OutputKind::kVideo || *kind == OutputKind::kSheet) {
+    return Usage("a scene is written to OUT.json, OUT.pose.json or an OpenPose folder (DIR)");
+  }
+  auto req = BuildSceneRequest(o.retarget, source);
+  if (!req.ok()) return Fail(req.status());
+  auto client = RetargeterClient::Connect(o.connection);
+  if (!client.ok()) return Fail(client.status());
+  auto resp = client->RetargetScene(*req);
+  if (!resp.ok()) return Fail(resp.status());
+  if (!o.output.quiet) {
+    for (const v1::LeftOutPerson& l : resp->left_out()) {
+      std::cerr << "transmomo: left out track " << l.track() << ": " << l.reason() << "\n";
+    }
+  }
+  const absl::Status written =
+      WriteSequenceOutput(o.output, SceneClip(*resp, resp->source_normalized()), SceneJson(*resp));
+  return written.ok() ? 0 : Fail(written);
+}
+
 int RunRetarget(const RetargetCommand& o, const std::vector<std::string>& args) {
   if (args.size() != 1) return Usage(kRetargetUsage);
+  if (o.retarget.scene) return RunRetargetScene(o, args[0]);
+  if (!o.retarget.targets.empty()) return Usage("--targets is for a scene: add --scene");
   bool normalized = false;
   auto retargeted = RetargetAsFlagsSay(o.connection, o.retarget, args[0], &normalized);
   if (!retargeted.ok()) return Fail(retargeted.status());

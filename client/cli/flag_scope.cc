@@ -35,6 +35,8 @@ const FlagUse kFlagUses[] = {
     {"smoothing_sigma", kSendClips},
     {"actor", kTargets},
     {"target", kTargets},
+    {"scene", "retarget", true},
+    {"targets", "retarget"},
     {"view", kRetarget},
     {"method", kRetarget},
     {"yaw", "decode retarget render video shake"},

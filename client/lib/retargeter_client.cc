@@ -176,6 +176,12 @@ absl::StatusOr<v1::RetargetResponse> RetargeterClient::Retarget(
   return Unary<v1::RetargetRequest, v1::RetargetResponse>(&v1::Retargeter::Stub::Retarget, request);
 }
 
+absl::StatusOr<v1::RetargetSceneResponse> RetargeterClient::RetargetScene(
+    const v1::RetargetSceneRequest& request) const {
+  return Unary<v1::RetargetSceneRequest, v1::RetargetSceneResponse>(
+      &v1::Retargeter::Stub::RetargetScene, request);
+}
+
 absl::StatusOr<v1::CreateActorResponse> RetargeterClient::CreateActor(
     const v1::CreateActorRequest& request) const {
   return Unary<v1::CreateActorRequest, v1::CreateActorResponse>(&v1::Retargeter::Stub::CreateActor,

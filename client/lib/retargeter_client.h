@@ -61,6 +61,8 @@ class RetargeterClient {
   absl::StatusOr<v1::EncodeResponse> Encode(const v1::EncodeRequest& request) const;
   absl::StatusOr<v1::DecodeResponse> Decode(const v1::DecodeRequest& request) const;
   absl::StatusOr<v1::RetargetResponse> Retarget(const v1::RetargetRequest& request) const;
+  absl::StatusOr<v1::RetargetSceneResponse> RetargetScene(
+      const v1::RetargetSceneRequest& request) const;
 
   absl::StatusOr<v1::CreateActorResponse> CreateActor(const v1::CreateActorRequest& request) const;
   absl::StatusOr<v1::GetActorResponse> GetActor(const std::string& actor_id) const;

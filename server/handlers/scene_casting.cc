@@ -91,10 +91,10 @@ absl::StatusOr<SceneCast> CastScene(const std::vector<std::vector<int>>& target_
     }
   } else {
     if (static_cast<int>(target_tracks.size()) != n) {
-      return Bad("targets", absl::StrCat(target_tracks.size(), " targets for ", PeopleShown(people),
-                                         " (", shown,
-                                         "); give one per person in track order, one for everyone, "
-                                         "or name each target's tracks"));
+      return Bad("targets",
+                 absl::StrCat(target_tracks.size(), " targets for ", PeopleShown(people),
+                              "; give one per person in track order, one for everyone, or name "
+                              "each target's tracks (`transmomo people` lists them)"));
     }
     for (int k = 0; k < n; ++k) {
       if (std::string why = TooShort(people[k]); !why.empty()) {

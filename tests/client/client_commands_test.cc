@@ -21,6 +21,7 @@
 #include "client/cli/command_support.h"
 #include "client/cli/commands.h"
 #include "client/cli/proto_json.h"
+#include "formats/openpose_reader.h"
 #include "formats/transmomo_json.h"
 #include "tests/formats/keypoint_documents.h"
 #include "tests/server/shared_server_test.h"
@@ -379,6 +380,64 @@ TEST_F(ClientCommandsTest, PeopleListsEveryTrackWithItsFrames) {
   EXPECT_EQ(j["people"][1]["last_frame"], 29);
   EXPECT_EQ(j["people"][1]["seen_frames"], 20);
   EXPECT_EQ(client::RunPeople(o, {}), 2);  // a usage error
+}
+
+// retarget --scene on an OpenPose folder of a duet: every person in every output, each where
+// they stood; --targets by track order or by name; the flags that do not fit a scene refused.
+TEST_F(ClientCommandsTest, RetargetSceneWritesEveryPersonWhereTheyStood) {
+  const fs::path duet = dir_ / "duet";
+  fs::create_directories(duet);
+  const v1::KeypointSequence dancer = MakeBody25Sequence(Figure::kDancer, 24);
+  for (int f = 0; f < 24; ++f) {
+    std::vector<float> a(dancer.data().begin() + f * 75, dancer.data().begin() + (f + 1) * 75);
+    std::vector<float> b = a;
+    for (size_t i = 0; i < b.size(); i += 3) b[i] += 500;  // the same dance, 500 px to the right
+    const nlohmann::json frame = {
+        {"people", {{{"pose_keypoints_2d", a}}, {{"pose_keypoints_2d", b}}}}};
+    std::ofstream((duet / ("duet_" + std::to_string(f) + "_keypoints.json")).string())
+        << frame.dump();
+  }
+  retarget_.input.width = 1280, retarget_.input.height = 720;
+  retarget_.scene = true;
+  retarget_.target = target_;
+  output_.path = (dir_ / "scene_out").string() + "/";
+  ASSERT_EQ(client::RunRetarget(Retarget(), {duet.string()}), 0);
+  formats::ReadOptions every;
+  every.every_person = true;
+  auto back = formats::ReadOpenPoseFolder(output_.path, every);
+  ASSERT_TRUE(back.ok()) << back.status();
+  EXPECT_EQ(back->frames, 24);
+  ASSERT_EQ(back->everyone.size(), 2u);
+  const float hip0 = back->everyone[0].data[8 * 3], hip1 = back->everyone[1].data[8 * 3];
+  EXPECT_NEAR(hip1 - hip0, 500, 3);  // where they stood
+
+  // Named tracks, into our JSON: only track 1, track 0 left out.
+  retarget_.target.clear();
+  retarget_.targets = "1=" + target_;
+  output_.path = (dir_ / "scene.json").string();
+  ASSERT_EQ(client::RunRetarget(Retarget(), {duet.string()}), 0);
+  auto j = client::ReadJsonFile(output_.path);
+  ASSERT_TRUE(j.ok()) << j.status();
+  EXPECT_EQ((*j)["format"], "transmomo.scene/1");
+  ASSERT_EQ((*j)["people"].size(), 1u);
+  EXPECT_EQ((*j)["people"][0]["track"], 1);
+  EXPECT_EQ((*j)["left_out"][0]["track"], 0);
+
+  // What does not fit a scene.
+  retarget_.targets = "x=" + target_;
+  EXPECT_EQ(client::RunRetarget(Retarget(), {duet.string()}), 1);
+  retarget_.targets = target_ + "," + target_ + "," + target_;  // 3 targets for 2 people
+  EXPECT_EQ(client::RunRetarget(Retarget(), {duet.string()}), 1);
+  retarget_.targets = target_;
+  retarget_.view = "source";
+  EXPECT_EQ(client::RunRetarget(Retarget(), {duet.string()}), 1);
+  retarget_.view.clear();
+  output_.path = (dir_ / "scene.mp4").string();
+  EXPECT_EQ(client::RunRetarget(Retarget(), {duet.string()}), 2);
+  EXPECT_FALSE(fs::exists(output_.path));
+  retarget_.scene = false;
+  output_.path = (dir_ / "one.json").string();
+  EXPECT_EQ(client::RunRetarget(Retarget(), {duet.string()}), 2);  // --targets without --scene
 }
 
 TEST_F(ClientCommandsTest, BenchSummarizesFailuresOneLinePerMethodAndCode) {

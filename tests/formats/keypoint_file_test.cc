@@ -17,6 +17,7 @@
 #include "absl/strings/match.h"
 #include "formats/file_io.h"
 #include "formats/npy_writer.h"
+#include "formats/tar_archive.h"
 #include "tests/formats/keypoint_documents.h"
 #include "tests/formats/test_util.h"
 
@@ -118,6 +119,13 @@ TEST(KeypointFileTest, AnOpenPoseFolderAndATarOfItsFramesGiveOneClip) {
     ASSERT_TRUE(tar.ok()) << tar.status() << " pax " << pax << " gnu " << gnu;
     ExpectSameClip(*tar, *folder);
   }
+  // Our own tar writer's archive (what the CLI sends for a folder) reads the same.
+  absl::StatusOr<std::string> ours = WriteTarArchive(files);
+  ASSERT_TRUE(ours.ok()) << ours.status();
+  absl::StatusOr<KeypointClip> tar = ParseKeypointBytes(*ours, "ours.tar", options);
+  ASSERT_TRUE(tar.ok()) << tar.status();
+  ExpectSameClip(*tar, *folder);
+  EXPECT_FALSE(WriteTarArchive({{std::string(100, 'a'), "x"}}).ok());
 }
 
 // The CLI reads a tar archive of frame files given as a path too.
