@@ -344,6 +344,66 @@ class Errors(unittest.TestCase):
         self.assertEqual((out[0]["canvas_width"], out[0]["canvas_height"]), STILL_CANVAS)
 
 
+class GroupClips(unittest.TestCase):
+    """retarget_group: every person of a duet onto their own body, where they stood."""
+
+    @staticmethod
+    def duet(frames=24):
+        """POSE_KEYPOINT frames of two dancers: the dance and, to its right, the same dance at
+        0.6 times the size, higher in the frame (further back); normalized like the dance."""
+        out = []
+        for frame in dance_frames(frames=frames):
+            front = frame["people"][0]
+            back = {"pose_keypoints_2d": [], "face_keypoints_2d": None,
+                    "hand_left_keypoints_2d": None, "hand_right_keypoints_2d": None}
+            for x, y, c in triples(front["pose_keypoints_2d"]):
+                back["pose_keypoints_2d"] += ([0.6 * x + 0.45, 0.6 * y, c] if c > 0
+                                              else [0, 0, 0])
+            out.append(dict(frame, people=[front, back]))
+        return out
+
+    def test_everyone_onto_one_body_keeps_places_and_sizes(self):
+        duet = self.duet()
+        out = tc.retarget_group(duet, still_frame(), server=_server["address"])
+        self.assertEqual(len(out), len(duet))
+        self.assertEqual((out[0]["canvas_width"], out[0]["canvas_height"]), DANCE_CANVAS)
+        for frame, source in zip(out, duet):
+            self.assertEqual(len(frame["people"]), 2)
+            for got, want in zip(frame["people"], source["people"]):
+                gx, gy = mid_hip(got["pose_keypoints_2d"])
+                wx, wy = mid_hip(want["pose_keypoints_2d"])
+                self.assertAlmostEqual(gx, wx, delta=0.01)
+                self.assertAlmostEqual(gy, wy, delta=0.01)
+
+        def height(person):
+            ys = [p[1] for p in triples(person["pose_keypoints_2d"]) if p[2] > 0]
+            return max(ys) - min(ys)
+
+        front, back = out[0]["people"]
+        self.assertLess(height(back), 0.8 * height(front))
+
+    def test_a_body_each_or_only_the_named_people(self):
+        with tc.Client(_server["address"]) as client:
+            client.create_actor("group-actor", still_frame(), overwrite=True)
+            each = client.retarget_group(self.duet(), [tc.Actor("group-actor"), still_frame()])
+            self.assertEqual([len(f["people"]) for f in each], [2] * 24)
+            named = client.retarget_scene(
+                client.retarget_scene_request(self.duet(), {1: still_frame()}))
+            self.assertEqual([p.track for p in named.people], [1])
+            self.assertEqual([p.track for p in named.left_out], [0])
+            with self.assertRaises(tc.TransmomoError) as e:
+                client.retarget_group(self.duet(), [still_frame()] * 3)
+            self.assertEqual(e.exception.code, grpc.StatusCode.INVALID_ARGUMENT)
+            self.assertIn("targets: 3 targets for 2 people", e.exception.details)
+            with self.assertRaises(tc.TransmomoError) as e:
+                client.retarget_group(self.duet(), {5: still_frame()})
+            self.assertIn("track 5 does not exist", e.exception.details)
+            with self.assertRaises(ValueError):
+                client.retarget_group(self.duet(), {-1: still_frame()})
+            with self.assertRaises(ValueError):
+                tc.Actor("")
+
+
 class ReadingInputs(unittest.TestCase):
     """Inputs go to the server as files: it reads and tracks them; the client parses nothing."""
 

@@ -262,6 +262,75 @@ class Client:
                                           height=height)
 
 
+    def _scene_target(self, value: Any, what: str) -> Any:
+        if isinstance(value, Actor):
+            return self.pb2.SceneTarget(actor_id=value.actor_id)
+        return self.pb2.SceneTarget(target_file=self.file(value, what))
+
+    def retarget_scene_request(self, scene: Any, targets: Any, *, method: Optional[str] = None,
+                               smoothing: Optional[str] = None, smoothing_sigma: float = 0.0,
+                               fps: float = 0.0) -> Any:
+        """The RetargetSceneRequest of every person of ``scene`` (any input of
+        poses.keypoint_file with several people) onto ``targets``: one target (any input of
+        poses.keypoint_file but a list, or Actor("id")) for everyone; a list of them, one per
+        person in track order (a list of one is one for everyone, so a target that is a list of
+        POSE_KEYPOINT frames goes in a list of its own: [frames]); or a dict {track: target}
+        (whole-number keys) for only the named people."""
+        req = self.pb2.RetargetSceneRequest(
+            source_file=self.file(scene, "scene", fps=fps),
+            method=_enum(method, _METHODS, "method"),
+            smoothing=_enum(smoothing, _SMOOTHINGS, "smoothing"),
+            smoothing_sigma=smoothing_sigma)
+        if isinstance(targets, dict) and not targets:
+            raise ValueError("targets: an empty dict; name at least one track")
+        if isinstance(targets, dict) and all(isinstance(k, int) for k in targets):
+            # {track: target} (a dict with other keys is one target: a frame or our JSON clip)
+            for track, target in sorted(targets.items()):
+                if not isinstance(track, int) or isinstance(track, bool) or track < 0:
+                    raise ValueError(f"targets: track {track!r}; tracks are numbers 0, 1, ...")
+                t = self._scene_target(target, f"target of track {track}")
+                t.tracks.append(track)
+                req.targets.append(t)
+        elif isinstance(targets, (list, tuple)):
+            if not targets:
+                raise ValueError("targets: an empty list; give one target per person")
+            for k, target in enumerate(targets):
+                req.targets.append(self._scene_target(target, f"target {k}"))
+        else:
+            req.targets.append(self._scene_target(targets, "target"))
+        return req
+
+    def retarget_scene(self, request: Any, timeout: Optional[float] = None) -> Any:
+        """RetargetScene: the RetargetSceneResponse of a RetargetSceneRequest (TransmomoError
+        on failure)."""
+        return self._call("RetargetScene", request, timeout)
+
+    def retarget_group(self, scene: Any, targets: Any, *, method: Optional[str] = None,
+                       smoothing: Optional[str] = None, smoothing_sigma: float = 0.0,
+                       fps: float = 0.0, normalized: Optional[bool] = None,
+                       timeout: Optional[float] = None) -> List[dict]:
+        """Every person of a group clip, each onto their own body, in the scene's frame; see
+        transmomo_client.retarget_group (this client's server and key)."""
+        reply = self.retarget_scene(
+            self.retarget_scene_request(scene, targets, method=method, smoothing=smoothing,
+                                        smoothing_sigma=smoothing_sigma, fps=fps), timeout)
+        if normalized is None:
+            normalized = reply.source_normalized
+        return poses.scene_pose_keypoint_frames(reply, normalized=normalized)
+
+
+class Actor:
+    """A target stored on the server (CreateActor), for retarget_group's targets."""
+
+    def __init__(self, actor_id: str):
+        if not isinstance(actor_id, str) or not actor_id:
+            raise ValueError(f"Actor: {actor_id!r}; an actor id is a non-empty string")
+        self.actor_id = actor_id
+
+    def __repr__(self) -> str:
+        return f"Actor({self.actor_id!r})"
+
+
 def retarget_onto_still(dance: Any, still: Any = None, *, server: str = "localhost:50051",
                         api_key: Optional[str] = None, output: str = "pose_keypoint",
                         width: Optional[int] = None, height: Optional[int] = None,
@@ -313,3 +382,36 @@ def retarget_onto_still(dance: Any, still: Any = None, *, server: str = "localho
             dance, still, output=output, width=width, height=height, method=method, view=view,
             yaw=yaw, smoothing=smoothing, smoothing_sigma=smoothing_sigma, fps=fps,
             person=person, actor_id=actor_id, normalized=normalized)
+
+
+def retarget_group(scene: Any, targets: Any, *, server: str = "localhost:50051",
+                   api_key: Optional[str] = None, method: Optional[str] = None,
+                   smoothing: Optional[str] = None, smoothing_sigma: float = 0.0,
+                   fps: float = 0.0, normalized: Optional[bool] = None,
+                   tls_ca: Optional[str] = None, timeout: float = 120.0) -> List[dict]:
+    """Retargets every person of a group clip (a duet, a group dance), each onto their own body,
+    in one call: each stays where they stood, at their size (people further back stay smaller
+    and higher), in their own view, in the scene's frame (RetargetScene, docs/api.md).
+
+    scene: any input of retarget_onto_still's ``dance`` with several people (POSE_KEYPOINT
+        frames, OpenPose frames or folders, COCO or COCO-WholeBody results, ...); the server
+        tracks everyone (``transmomo people`` lists the tracks).
+    targets: one target for everyone (any input of retarget_onto_still's ``still`` but a list,
+        or Actor("id") for a stored actor); a list of targets, one per person in track order (a
+        list of one target is one for everyone: put a target that is a list of POSE_KEYPOINT
+        frames in a list of its own); or a dict {track: target} (whole-number keys) to
+        retarget only the named people.
+    Returns POSE_KEYPOINT frames, one per scene frame, with every retargeted person the frame
+    holds (in track order; as retarget_onto_still writes one), canvas = the scene's frame,
+    normalized when the scene was (``normalized`` overrides).
+    method, smoothing, smoothing_sigma, fps, server, api_key, tls_ca, timeout: as
+    retarget_onto_still's.
+
+    Raises ValueError for an option or input that is not one, and TransmomoError for what the
+    server refuses, e.g. INVALID_ARGUMENT "targets: 3 targets for 2 people (tracks 0-1); ..."
+    or "targets[0].tracks[0]: track 5 does not exist; ...".
+    """
+    with Client(server, api_key=api_key, tls_ca=tls_ca, timeout=timeout) as client:
+        return client.retarget_group(scene, targets, method=method, smoothing=smoothing,
+                                     smoothing_sigma=smoothing_sigma, fps=fps,
+                                     normalized=normalized)

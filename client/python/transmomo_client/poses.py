@@ -5,7 +5,8 @@
   "Keypoint files in requests"): ComfyUI's POSE_KEYPOINT, our "transmomo.keypoints/1" JSON,
   OpenPose frame files and folders, COCO and COCO-WholeBody results, MediaPipe, NumPy ``.npy``;
   it also tracks the person to follow. Nothing is parsed here.
-* ``pose_keypoint_frames``: the server's KeypointSequence as POSE_KEYPOINT frames.
+* ``pose_keypoint_frames``: the server's KeypointSequence as POSE_KEYPOINT frames;
+  ``scene_pose_keypoint_frames``: a RetargetScene answer's people as POSE_KEYPOINT frames.
 """
 
 import io
@@ -158,4 +159,19 @@ def pose_keypoint_frames(seq: Any, *, normalized: bool, width: Optional[int] = N
                 person[out_key] = None
         frames.append({"people": [person] if any_point else [], "canvas_width": W,
                        "canvas_height": H})
+    return frames
+
+
+def scene_pose_keypoint_frames(reply: Any, *, normalized: bool) -> List[dict]:
+    """POSE_KEYPOINT frames of a transmomo.v1.RetargetSceneResponse: one per scene frame, with
+    every retargeted person the frame holds (in track order; each written as
+    pose_keypoint_frames writes one), canvas = the scene's frame."""
+    frames = [{"people": [], "canvas_width": reply.width, "canvas_height": reply.height}
+              for _ in range(reply.frames)]
+    for person in reply.people:
+        seq = person.whole_body if person.whole_body.frames > 0 else person.joints2d
+        for i, frame in enumerate(pose_keypoint_frames(seq, normalized=normalized)):
+            f = person.first_frame + i
+            if 0 <= f < len(frames):
+                frames[f]["people"].extend(frame["people"])
     return frames
