@@ -107,13 +107,35 @@ Canvas CanvasFor(int frame_w, int frame_h, int out_w, int out_h) {
   return c;
 }
 
+std::array<cv::Vec3b, kPoseJoints> EdnColourSet(int person) {
+  if (person <= 0) return kEdnJointColours;
+  std::array<cv::Vec3b, kPoseJoints> out;
+  for (int j = 0; j < kPoseJoints; ++j) {
+    // Each triple as an OpenCV BGR pixel turned about the hue circle (OpenCV's hue: 0-179).
+    cv::Mat bgr(1, 1, CV_8UC3,
+                cv::Scalar(kEdnJointColours[j][0], kEdnJointColours[j][1], kEdnJointColours[j][2]));
+    cv::Mat hsv;
+    cv::cvtColor(bgr, hsv, cv::COLOR_BGR2HSV);
+    cv::Vec3b& h = hsv.at<cv::Vec3b>(0, 0);
+    h[0] = static_cast<uint8_t>((h[0] + person * kEdnHueStepPerPerson) % 180);
+    cv::cvtColor(hsv, bgr, cv::COLOR_HSV2BGR);
+    out[j] = bgr.at<cv::Vec3b>(0, 0);
+  }
+  return out;
+}
+
 void RenderEdnLabelMap(const float* pose, const Canvas& canvas, cv::Mat* image) {
   Blank(canvas.height, canvas.width, CV_8UC3, 255, image);
+  DrawEdnPerson(pose, canvas, kEdnJointColours, image);
+}
+
+void DrawEdnPerson(const float* pose, const Canvas& canvas,
+                   const std::array<cv::Vec3b, kPoseJoints>& colours, cv::Mat* image) {
   cv::Mat& img = *image;
   const auto pts = MapPose(pose, canvas);
   for (int j = 0; j < kPoseJoints; ++j) {
     if (!pts[j].ok) continue;
-    const cv::Vec3b& col = kEdnJointColours[j];
+    const cv::Vec3b& col = colours[j];
     cv::circle(img, cv::Point(static_cast<int>(pts[j].x), static_cast<int>(pts[j].y)), kJointRadius,
                cv::Scalar(col[0], col[1], col[2]), cv::FILLED);
   }
@@ -136,7 +158,7 @@ void RenderEdnLabelMap(const float* pose, const Canvas& canvas, cv::Mat* image) 
     s.mask.assign(static_cast<size_t>(box.area()), 0);
     cv::Mat mask(box.height, box.width, CV_8UC1, s.mask.data());
     cv::fillConvexPoly(mask, s.shifted, cv::Scalar(1));
-    const cv::Vec3b& col = kEdnJointColours[a];
+    const cv::Vec3b& col = colours[a];
     const int add[3] = {6 * col[0] + 5, 6 * col[1] + 5, 6 * col[2] + 5};
     for (int y = 0; y < box.height; ++y) {
       const uint8_t* m = mask.ptr<uint8_t>(y);
@@ -159,13 +181,25 @@ cv::Mat RenderEdnLabelMap(const float* pose, const Canvas& canvas) {
 
 void RenderClassIndexMap(const float* pose, const Canvas& canvas, cv::Mat* image) {
   Blank(canvas.height, canvas.width, CV_8UC1, 0, image);
+  DrawClassIndexPerson(pose, canvas, 0, image);
+}
+
+void DrawClassIndexPerson(const float* pose, const Canvas& canvas, int person, cv::Mat* image) {
   const auto pts = MapPose(pose, canvas);
   DrawScratch& s = Scratch();
   for (int l = 0; l < kNumLimbs; ++l) {
     const auto& limb = kLimbs[l];
     if (!pts[limb.parent].ok || !pts[limb.child].ok) continue;
     LimbPolygon(pts[limb.parent], pts[limb.child], &s.poly);
-    cv::fillConvexPoly(*image, s.poly, cv::Scalar(l + 1));
+    cv::fillConvexPoly(*image, s.poly, cv::Scalar(person * kNumLimbs + l + 1));
+  }
+}
+
+void BlankLabelMap(const Canvas& canvas, bool class_index, cv::Mat* image) {
+  if (class_index) {
+    Blank(canvas.height, canvas.width, CV_8UC1, 0, image);
+  } else {
+    Blank(canvas.height, canvas.width, CV_8UC3, 255, image);
   }
 }
 

@@ -27,8 +27,8 @@
 namespace transmomo::render {
 
 inline constexpr int kPoseJoints = kNumJoints;  // model/skeleton.h (plain, no LibTorch)
-inline constexpr int kStickHalfWidth = 4;  // pixels of the output image
-inline constexpr int kJointRadius = 8;     // pixels of the output image
+inline constexpr int kStickHalfWidth = 4;       // pixels of the output image
+inline constexpr int kJointRadius = 8;          // pixels of the output image
 inline constexpr double kLimbAlpha = 0.6;
 
 // EDN colour triples of our 15 joints, as written in EDN's code (OpenCV B, G, R order).
@@ -57,6 +57,20 @@ cv::Mat RenderClassIndexMap(const float* pose, const Canvas& canvas);
 // and type (one image per thread or stream: no allocation per frame).
 void RenderEdnLabelMap(const float* pose, const Canvas& canvas, cv::Mat* image);
 void RenderClassIndexMap(const float* pose, const Canvas& canvas, cv::Mat* image);
+
+// Several people on one map (a scene), drawn one after the other onto a blank map
+// (BlankLabelMap: white for EDN, 0 for class indices), so that a later person covers an
+// earlier one:
+//  * EDN: person k in colour set k (EdnColourSet): set 0 is EDN's own, set k every colour's
+//    hue turned by k x kEdnHueStepPerPerson (OpenCV's 0-179 hue), saturation and value kept;
+//  * class index: person k's limb i has value 14 k + i + 1 (people 0-17 fit a byte).
+inline constexpr int kEdnHueStepPerPerson = 41;
+inline constexpr int kMaxClassIndexPeople = 18;
+std::array<cv::Vec3b, kPoseJoints> EdnColourSet(int person);
+void BlankLabelMap(const Canvas& canvas, bool class_index, cv::Mat* image);
+void DrawEdnPerson(const float* pose, const Canvas& canvas,
+                   const std::array<cv::Vec3b, kPoseJoints>& colours, cv::Mat* image);
+void DrawClassIndexPerson(const float* pose, const Canvas& canvas, int person, cv::Mat* image);
 
 }  // namespace transmomo::render
 

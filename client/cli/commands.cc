@@ -155,10 +155,24 @@ int RunRender(const RenderCommand& o, const std::vector<std::string>& args) {
     return Usage(
         "transmomo render CLIP [--actor ID | --target CLIP [--method "
         "auto|lifted3d|decoder|lifted]] --out DIR "
-        "[--width W --height H --format edn|class|openpose --yaws A,B,...]");
+        "[--width W --height H --format edn|class|openpose --yaws A,B,...]\n"
+        "       transmomo render SCENE_FILE --scene (--actor ID | --target CLIP | --targets "
+        "LIST) --out DIR [--width W --height H --format edn|class|openpose]");
   }
   v1::RenderViewRequest req;
-  if (retarget.actor.empty() && retarget.target.empty()) {
+  int64_t scene_frames = 0;  // a scene's length, for the render's deadline
+  if (retarget.scene) {
+    auto scene = BuildSceneRequest(retarget, args[0]);
+    if (!scene.ok()) return Fail(scene.status());
+    *req.mutable_scene() = *std::move(scene);
+    InputOptions quiet = retarget.input;
+    quiet.quiet = true;
+    auto clip = LoadClipFile(quiet, args[0]);
+    if (!clip.ok()) return Fail(clip.status());
+    scene_frames = clip->frames;
+  } else if (!retarget.targets.empty()) {
+    return Usage("--targets is for a scene: add --scene");
+  } else if (retarget.actor.empty() && retarget.target.empty()) {
     if (retarget.method != "auto") {
       return Usage("--method is for a retarget (--actor or --target)");
     }
@@ -186,8 +200,9 @@ int RunRender(const RenderCommand& o, const std::vector<std::string>& args) {
     return Usage("--format must be edn, class or openpose");
   }
   // A render streams every frame: its deadline grows with the video's length.
-  const int64_t frames =
-      req.has_sequence() ? req.sequence().frames() : req.retarget().source().frames();
+  const int64_t frames = req.has_sequence()   ? req.sequence().frames()
+                         : req.has_retarget() ? req.retarget().source().frames()
+                                              : scene_frames;
   const int64_t deadline_ms = RenderDeadlineMs(o.connection.deadline, o.render.deadline_ms, frames);
   std::error_code ec;
   std::filesystem::create_directories(out.path, ec);

@@ -7,6 +7,7 @@
 #include <utility>
 
 #include "absl/strings/str_cat.h"
+#include "render/label_map.h"
 #include "server/actors/actor_library.h"
 #include "server/api/enum_conversion.h"
 #include "server/api/file_conversion.h"
@@ -115,8 +116,28 @@ absl::StatusOr<RetargeterService::RenderRequestPlan> RetargeterService::PlanRend
       out.frame_w = out.plan->width, out.frame_h = out.plan->height;
       break;
     }
+    case v1::RenderViewRequest::kScene: {
+      if (!out.yaws.empty()) {
+        return absl::InvalidArgumentError(
+            "yaws: a scene is drawn in its people's own views; leave yaws empty");
+      }
+      auto scene = PlanScene(req.scene(), tenant, call, "scene.");
+      if (!scene.ok()) return scene.status();
+      const int people = static_cast<int>(scene->plan.people.size());
+      if (out.format == v1::LABEL_FORMAT_CLASS_INDEX && people > render::kMaxClassIndexPeople) {
+        return absl::InvalidArgumentError(absl::StrCat(
+            "format: LABEL_FORMAT_CLASS_INDEX holds ", render::kMaxClassIndexPeople,
+            " people per frame, the scene retargets ", people, "; use LABEL_FORMAT_EDN"));
+      }
+      out.frames = scene->frames;
+      out.frame_w = scene->width, out.frame_h = scene->height;
+      out.scene = *std::move(scene);
+      break;
+    }
     default:
-      return absl::InvalidArgumentError("input: set sequence, sequence_file or retarget");
+      return absl::InvalidArgumentError(
+          "input: set sequence, sequence_file or retarget (or scene, every person of a "
+          "multi-person clip)");
   }
   if (static_cast<int64_t>(out.yaws.size()) > out.frames) {
     return absl::InvalidArgumentError(absl::StrCat("yaws: ", out.yaws.size(), " yaws for ",

@@ -249,6 +249,7 @@ absl::Status RetargeterService::RenderViewImpl(grpc::ServerContext* ctx,
   }
   counters_.renders_admitted.fetch_add(1);
 
+  if (r->scene) return RenderScene(call, *r, writer);
   auto drawn =
       PosesToDraw(*engine_, sequence ? &*sequence : nullptr, plan ? &*plan : nullptr, yaws, call);
   if (!drawn.ok()) return drawn.status();
@@ -265,19 +266,31 @@ absl::Status RetargeterService::RenderViewImpl(grpc::ServerContext* ctx,
   msg.set_filled_points(static_cast<int32_t>(drawn->cleaning.filled_points));
   CleaningToProto(drawn->cleaning, msg.mutable_cleaning());
   if (plan.has_value()) msg.set_method(MethodToProto(plan->method));
-  RenderJob job;
+  RenderJob job = JobOf(*r);
   job.poses = std::move(drawn->poses);
   job.parts = std::move(drawn->parts);
-  job.frames = frames;
-  job.frame_w = r->frame_w, job.frame_h = r->frame_h, job.out_w = r->out_w, job.out_h = r->out_h;
-  job.format = r->format == v1::LABEL_FORMAT_CLASS_INDEX ? LabelFormat::kClassIndex
-               : r->format == v1::LABEL_FORMAT_OPENPOSE  ? LabelFormat::kOpenPose
-                                                         : LabelFormat::kEdn;
-  const absl::Status rendered = RenderFrames(job, call, msg.mutable_png(), [&](int64_t t) {
-    msg.set_frame_index(static_cast<int32_t>(t));
-    msg.set_yaw(frame_yaws[t]);
+  return StreamRender(job, call, frame_yaws, &msg, writer);
+}
+
+RenderJob RetargeterService::JobOf(const RenderRequestPlan& r) {
+  RenderJob job;
+  job.frames = r.frames;
+  job.frame_w = r.frame_w, job.frame_h = r.frame_h, job.out_w = r.out_w, job.out_h = r.out_h;
+  job.format = r.format == v1::LABEL_FORMAT_CLASS_INDEX ? LabelFormat::kClassIndex
+               : r.format == v1::LABEL_FORMAT_OPENPOSE  ? LabelFormat::kOpenPose
+                                                        : LabelFormat::kEdn;
+  return job;
+}
+
+absl::Status RetargeterService::StreamRender(const RenderJob& job, const CallContext& call,
+                                             const std::vector<double>& frame_yaws,
+                                             v1::RenderViewResponse* msg,
+                                             grpc::ServerWriter<v1::RenderViewResponse>* writer) {
+  const absl::Status rendered = RenderFrames(job, call, msg->mutable_png(), [&](int64_t t) {
+    msg->set_frame_index(static_cast<int32_t>(t));
+    msg->set_yaw(frame_yaws[t]);
     // Blocks while the client's flow-control window is full: one frame in flight at a time.
-    if (!writer->Write(msg)) return false;
+    if (!writer->Write(*msg)) return false;
     counters_.frames_streamed.fetch_add(1);
     return true;
   });

@@ -45,6 +45,7 @@
 #include "server/api/call_executor.h"
 #include "server/auth/api_keys.h"
 #include "server/engine/engine.h"
+#include "server/handlers/render_frames.h"
 #include "server/handlers/retarget_runner.h"
 #include "server/handlers/scene_casting.h"
 #include "server/handlers/scene_runner.h"
@@ -161,7 +162,8 @@ class RetargeterService final : public RetargeterServiceBase {
                                             const CallContext& call);
   // A RetargetScene request's plan (scene_request.cc): every field checked, the source's
   // people read, cast onto the targets and cleaned, the targets loaded or cleaned; with the
-  // source's frame and people, and the people left out.
+  // source's frame and people, and the people left out. Errors name the fields with `prefix`
+  // ("" or "scene.").
   struct ScenePlanAndSource {
     ScenePlan plan;
     std::vector<formats::PersonSpan> people;  // every person of the source, by track
@@ -172,12 +174,18 @@ class RetargeterService final : public RetargeterServiceBase {
     bool normalized_input = false;
   };
   absl::StatusOr<ScenePlanAndSource> PlanScene(const v1::RetargetSceneRequest& req,
-                                               const std::string& tenant, const CallContext& call);
-  // A validated RenderView request: exactly one of sequence (cleaned) and plan, the turntable
-  // yaws, the label format, the frame and the output size.
+                                               const std::string& tenant, const CallContext& call,
+                                               const std::string& prefix = "");
+  // PlanScene's work, errors naming the request's own fields.
+  absl::StatusOr<ScenePlanAndSource> PlanSceneFields(const v1::RetargetSceneRequest& req,
+                                                     const std::string& tenant,
+                                                     const CallContext& call);
+  // A validated RenderView request: exactly one of sequence (cleaned), plan and scene, the
+  // turntable yaws, the label format, the frame and the output size.
   struct RenderRequestPlan {
     std::optional<PreparedClip> sequence;
     std::optional<RetargetPlan> plan;
+    std::optional<ScenePlanAndSource> scene;
     std::vector<double> yaws;
     v1::LabelFormat format = v1::LABEL_FORMAT_EDN;
     int64_t frames = 0;
@@ -195,6 +203,15 @@ class RetargeterService final : public RetargeterServiceBase {
   absl::Status RenderViewImpl(grpc::ServerContext* ctx, const v1::RenderViewRequest& req,
                               grpc::ServerWriter<v1::RenderViewResponse>* writer,
                               const std::string& tenant);
+  // RenderView of a scene (scene_request.cc): its one model call, then every person drawn.
+  absl::Status RenderScene(const CallContext& call, const RenderRequestPlan& r,
+                           grpc::ServerWriter<v1::RenderViewResponse>* writer);
+  // The job of a render plan: its frame, size and format (no poses yet).
+  static RenderJob JobOf(const RenderRequestPlan& r);
+  // Draws `job` frame by frame into `msg` (the stream's fields set), writing each, counted.
+  absl::Status StreamRender(const RenderJob& job, const CallContext& call,
+                            const std::vector<double>& frame_yaws, v1::RenderViewResponse* msg,
+                            grpc::ServerWriter<v1::RenderViewResponse>* writer);
   // The call's deadline (limits_.max_deadline_ms from now if it has none) and cancellation.
   CallContext Call(grpc::ServerContextBase* ctx) const;
   // Logs the outcome of an RPC (client-visible failures of one code at most once a second,

@@ -43,6 +43,18 @@ std::string MissingForMethod(const ActorProfile& profile, RetargetMethod method)
 }  // namespace
 
 absl::StatusOr<RetargeterService::ScenePlanAndSource> RetargeterService::PlanScene(
+    const v1::RetargetSceneRequest& req, const std::string& tenant, const CallContext& call,
+    const std::string& prefix) {
+  auto plan = PlanSceneFields(req, tenant, call);
+  if (plan.ok() || prefix.empty()) return plan;
+  // Every message starts with its field's path: RenderView's scene names it "scene.<path>".
+  absl::Status prefixed(plan.status().code(), prefix + std::string(plan.status().message()));
+  plan.status().ForEachPayload(
+      [&](absl::string_view url, const absl::Cord& payload) { prefixed.SetPayload(url, payload); });
+  return prefixed;
+}
+
+absl::StatusOr<RetargeterService::ScenePlanAndSource> RetargeterService::PlanSceneFields(
     const v1::RetargetSceneRequest& req, const std::string& tenant, const CallContext& call) {
   // Cheap checks first: nothing is read, cleaned or loaded for a request with a bad field.
   auto cleaning = CleaningFromProto(req.smoothing(), req.smoothing_sigma(), "", limits_);
@@ -190,6 +202,34 @@ absl::Status RetargeterService::RetargetSceneImpl(const CallContext& call,
   resp->set_method(MethodToProto(scene->plan.method));
   resp->set_source_normalized(scene->normalized_input);
   return absl::OkStatus();
+}
+
+absl::Status RetargeterService::RenderScene(const CallContext& call, const RenderRequestPlan& r,
+                                            grpc::ServerWriter<v1::RenderViewResponse>* writer) {
+  const ScenePlanAndSource& scene = *r.scene;
+  auto results = RunScene(*engine_, scene.plan, call);
+  if (!results.ok()) return results.status();
+  RenderJob job = JobOf(r);
+  CleaningReport cleaning = scene.plan.people.front().source.cleaning;
+  cleaning.filled_points = cleaning.outliers_dropped = cleaning.swaps_undone = 0;
+  for (ScenePersonResult& p : *results) {
+    cleaning.filled_points += p.source_cleaning.filled_points;
+    cleaning.outliers_dropped += p.source_cleaning.outliers_dropped;
+    cleaning.swaps_undone += p.source_cleaning.swaps_undone;
+    job.scene.push_back(
+        {p.first_frame, p.decoded.frames, std::move(p.decoded.joints2d), std::move(p.parts)});
+  }
+  v1::RenderViewResponse msg;
+  msg.set_model_version(engine_->model_version());
+  msg.set_total_frames(static_cast<int32_t>(r.frames));
+  msg.set_width(r.out_w);
+  msg.set_height(r.out_h);
+  msg.set_fps(scene.fps);
+  msg.set_format(r.format);
+  msg.set_filled_points(static_cast<int32_t>(cleaning.filled_points));
+  CleaningToProto(cleaning, msg.mutable_cleaning());
+  msg.set_method(MethodToProto(scene.plan.method));
+  return StreamRender(job, call, std::vector<double>(r.frames, 0.0), &msg, writer);
 }
 
 grpc::ServerUnaryReactor* RetargeterService::RetargetScene(grpc::CallbackServerContext* ctx,

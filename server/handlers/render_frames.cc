@@ -1,6 +1,7 @@
 // RenderView's frame loop; see render_frames.h.
 #include "server/handlers/render_frames.h"
 
+#include <algorithm>
 #include <utility>
 
 #include "absl/strings/str_cat.h"
@@ -79,9 +80,10 @@ void PartFrame(const std::vector<float>& part, int n, int64_t t, std::vector<flo
   }
 }
 
-// Frame t of `job` as OpenPose draws it: COCO-18 (our joints, confidence 1, and the eyes and
-// ears of the parts), the hands and the face.
-void OpenPoseFrame(const RenderJob& job, int64_t t, render::OpenPosePose* out) {
+// A pose [15, 2] with its parts' frame t as OpenPose draws it: COCO-18 (our joints,
+// confidence 1, and the eyes and ears of the parts), the hands and the face.
+void OpenPoseFrame(const float* pose, const formats::BodyParts& parts, int64_t t,
+                   render::OpenPosePose* out) {
   // COCO-18 point i is BODY_25 joint kCoco18FromBody25[i]: one of ours (< 15) or a head point
   // (15-18).
   const auto& from = formats::kCoco18FromBody25;
@@ -89,17 +91,54 @@ void OpenPoseFrame(const RenderJob& job, int64_t t, render::OpenPosePose* out) {
   for (int i = 0; i < formats::kCoco18Joints; ++i) {
     float* q = &out->body[i * 3];
     if (from[i] < kJoints) {
-      q[0] = job.poses[(t * kJoints + from[i]) * 2];
-      q[1] = job.poses[(t * kJoints + from[i]) * 2 + 1];
+      q[0] = pose[from[i] * 2];
+      q[1] = pose[from[i] * 2 + 1];
       q[2] = 1;
-    } else if (!job.parts.head.empty()) {
-      const float* p = &job.parts.head[(t * formats::kHeadPoints + from[i] - kJoints) * 3];
+    } else if (!parts.head.empty()) {
+      const float* p = &parts.head[(t * formats::kHeadPoints + from[i] - kJoints) * 3];
       q[0] = p[0], q[1] = p[1], q[2] = p[2];
     }
   }
-  PartFrame(job.parts.hand_left, formats::kHandPoints, t, &out->hand_left);
-  PartFrame(job.parts.hand_right, formats::kHandPoints, t, &out->hand_right);
-  PartFrame(job.parts.face, job.parts.face_points, t, &out->face);
+  PartFrame(parts.hand_left, formats::kHandPoints, t, &out->hand_left);
+  PartFrame(parts.hand_right, formats::kHandPoints, t, &out->hand_right);
+  PartFrame(parts.face, parts.face_points, t, &out->face);
+}
+
+// The lower ankle's y of a pose [15, 2] (larger: nearer the camera).
+float FeetY(const float* pose) { return std::max(pose[kLAnkle * 2 + 1], pose[kRAnkle * 2 + 1]); }
+
+// Frame t of a scene: everyone in it, back to front.
+void DrawScene(const RenderJob& job, int64_t t, const render::Canvas& canvas,
+               std::vector<render::OpenPosePose>* people, cv::Mat* image) {
+  std::vector<std::pair<float, int>> order;  // (feet y, person)
+  for (size_t k = 0; k < job.scene.size(); ++k) {
+    const ScenePersonPoses& p = job.scene[k];
+    const int64_t i = t - p.first_frame;
+    if (i < 0 || i >= p.frames) continue;
+    order.emplace_back(FeetY(&p.poses[i * kJoints * 2]), static_cast<int>(k));
+  }
+  std::sort(order.begin(), order.end());
+  if (job.format == LabelFormat::kOpenPose) {
+    people->resize(order.size());
+    for (size_t n = 0; n < order.size(); ++n) {
+      const ScenePersonPoses& p = job.scene[order[n].second];
+      const int64_t i = t - p.first_frame;
+      OpenPoseFrame(&p.poses[i * kJoints * 2], p.parts, i, &(*people)[n]);
+    }
+    render::RenderOpenPoseFrame(*people, canvas, {}, image);
+    return;
+  }
+  const bool class_index = job.format == LabelFormat::kClassIndex;
+  render::BlankLabelMap(canvas, class_index, image);
+  for (const auto& [feet, k] : order) {
+    const ScenePersonPoses& p = job.scene[k];
+    const float* pose = &p.poses[(t - p.first_frame) * kJoints * 2];
+    if (class_index) {
+      render::DrawClassIndexPerson(pose, canvas, k, image);
+    } else {
+      render::DrawEdnPerson(pose, canvas, render::EdnColourSet(k), image);
+    }
+  }
 }
 
 }  // namespace
@@ -110,7 +149,8 @@ absl::Status RenderFrames(const RenderJob& job, const CallContext& call, std::st
   // Reused for every frame: under many concurrent renders, per-frame images fragment the heap
   // (glibc raises its mmap threshold after the first large free, so they stay resident).
   cv::Mat image;
-  render::OpenPosePose whole_body;  // kOpenPose's frame, its buffers reused
+  render::OpenPosePose whole_body;           // kOpenPose's frame, its buffers reused
+  std::vector<render::OpenPosePose> people;  // a scene's, reused
   for (int64_t t = 0; t < job.frames; ++t) {
     if (call.is_cancelled && call.is_cancelled()) {
       return absl::CancelledError(
@@ -120,11 +160,13 @@ absl::Status RenderFrames(const RenderJob& job, const CallContext& call, std::st
       return absl::DeadlineExceededError(
           absl::StrCat("deadline passed after ", t, " of ", job.frames, " frames"));
     }
-    const float* pose = &job.poses[t * kJoints * 2];
-    if (job.format == LabelFormat::kClassIndex) {
+    const float* pose = job.scene.empty() ? &job.poses[t * kJoints * 2] : nullptr;
+    if (!job.scene.empty()) {
+      DrawScene(job, t, canvas, &people, &image);
+    } else if (job.format == LabelFormat::kClassIndex) {
       render::RenderClassIndexMap(pose, canvas, &image);
     } else if (job.format == LabelFormat::kOpenPose) {
-      OpenPoseFrame(job, t, &whole_body);
+      OpenPoseFrame(pose, job.parts, t, &whole_body);
       render::RenderOpenPoseFrame(whole_body, canvas, {}, &image);
     } else {
       render::RenderEdnLabelMap(pose, canvas, &image);

@@ -38,9 +38,21 @@ absl::StatusOr<RenderPoses> PosesToDraw(const Engine& engine, const PreparedClip
                                         const RetargetPlan* plan, const std::vector<double>& yaws,
                                         const CallContext& call);
 
+// One person of a scene to draw: their poses from `first_frame` on.
+struct ScenePersonPoses {
+  int64_t first_frame = 0;
+  int64_t frames = 0;
+  std::vector<float> poses;  // (frames, 15, 2), pixels of the job's frame
+  formats::BodyParts parts;  // beside `poses`; drawn by kOpenPose only
+};
+
 struct RenderJob {
   std::vector<float> poses;  // (frames, 15, 2), pixels of a frame_w x frame_h frame
   formats::BodyParts parts;  // beside `poses`, same pixels; drawn by kOpenPose only
+  // A scene instead of `poses`: everyone in each frame they are in, back to front (the one
+  // whose lower ankle is higher in the frame first), person k of `scene` in EDN colour set k or
+  // class values 14 k + i + 1 (render/label_map.h), OpenPose in DWPose's order.
+  std::vector<ScenePersonPoses> scene;
   int64_t frames = 0;
   int frame_w = 0, frame_h = 0;  // the poses' frame
   int out_w = 0, out_h = 0;      // the PNGs' size (the frame scaled to fit, centred)

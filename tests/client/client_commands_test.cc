@@ -423,6 +423,16 @@ TEST_F(ClientCommandsTest, RetargetSceneWritesEveryPersonWhereTheyStood) {
   EXPECT_EQ((*j)["people"][0]["track"], 1);
   EXPECT_EQ((*j)["left_out"][0]["track"], 0);
 
+  // Rendered with everyone: one OpenPose frame per source frame.
+  retarget_.targets.clear();
+  retarget_.target = target_;
+  output_.path = (dir_ / "scene_frames").string();
+  render_.format = "openpose";
+  ASSERT_EQ(client::RunRender(Render(), {duet.string()}), 0);
+  EXPECT_EQ(std::distance(fs::directory_iterator(output_.path), fs::directory_iterator()), 24);
+  retarget_.target.clear();
+  retarget_.targets = target_;
+
   // What does not fit a scene.
   retarget_.targets = "x=" + target_;
   EXPECT_EQ(client::RunRetarget(Retarget(), {duet.string()}), 1);

@@ -6,11 +6,13 @@
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "absl/strings/match.h"
+#include "render/label_map.h"
 #include "tests/formats/keypoint_documents.h"
 #include "tests/server/shared_server_test.h"
 #include "tests/server/test_clips.h"
@@ -169,6 +171,47 @@ TEST_F(SceneTest, EachPersonOntoTheirOwnBodyOrOnlyTheNamedOnes) {
   const auto& b = both.people(1).joints2d().data();
   ASSERT_EQ(a.size(), b.size());
   for (int i = 0; i < a.size(); ++i) ASSERT_NEAR(a[i], b[i], 1e-2) << i;
+}
+
+// RenderView of a scene draws everyone: EDN person k in colour set k, OpenPose every body.
+TEST_F(SceneTest, RenderViewDrawsEveryoneInTheirOwnColours) {
+  v1::RenderViewRequest req;
+  *req.mutable_scene()->mutable_source_file() = DuetFile();
+  *req.mutable_scene()->add_targets() = InlineTarget();
+  auto stub = server_->stub();
+  std::vector<v1::RenderViewResponse> frames;
+  const grpc::Status s = RenderAll(stub.get(), req, &frames);
+  ASSERT_TRUE(s.ok()) << s.error_message();
+  ASSERT_EQ(frames.size(), static_cast<size_t>(kFrames));
+  EXPECT_EQ(frames[0].width(), 1280);
+  EXPECT_EQ(frames[0].method(), v1::RETARGET_METHOD_LIFTED_3D);
+  const std::string& png = frames[0].png();
+  const cv::Mat image = cv::imdecode(std::vector<uchar>(png.begin(), png.end()), cv::IMREAD_COLOR);
+  ASSERT_FALSE(image.empty());
+  // The neck's disc of each person in its own colour set (imdecode gives BGR, as drawn).
+  auto has = [&](const cv::Vec3b& colour) {
+    for (int y = 0; y < image.rows; ++y) {
+      for (int x = 0; x < image.cols; ++x) {
+        if (image.at<cv::Vec3b>(y, x) == colour) return true;
+      }
+    }
+    return false;
+  };
+  EXPECT_TRUE(has(render::EdnColourSet(0)[1]));
+  EXPECT_TRUE(has(render::EdnColourSet(1)[1]));
+  EXPECT_NE(render::EdnColourSet(0)[1], render::EdnColourSet(1)[1]);
+
+  req.mutable_scene()->set_method(v1::RETARGET_METHOD_DECODER);
+  req.add_yaws(0.5);
+  const grpc::Status turned = RenderAll(stub.get(), req, nullptr);
+  EXPECT_EQ(turned.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_TRUE(absl::StrContains(turned.error_message(), "yaws: a scene is drawn"))
+      << turned.error_message();
+  req.clear_yaws();
+  req.mutable_scene()->mutable_targets(0)->add_tracks(7);
+  const grpc::Status bad = RenderAll(stub.get(), req, nullptr);
+  EXPECT_TRUE(absl::StrContains(bad.error_message(), "scene.targets[0].tracks[0]: track 7"))
+      << bad.error_message();
 }
 
 TEST_F(SceneTest, ASequenceIsASceneOfOne) {
