@@ -115,13 +115,15 @@ cv::Mat ComposePanelFrame(const std::vector<PanelTrack>& tracks, const std::vect
     if (track.frames > 0) {
       const int64_t f = t % track.frames;
       float pose[2 * kNumJoints];
-      for (int j = 0; j < kNumJoints; ++j) {
-        pose[2 * j] = track.xy[(f * kNumJoints + j) * 2] * fits[i].scale + fits[i].offset_x;
-        pose[2 * j + 1] = track.xy[(f * kNumJoints + j) * 2 + 1] * fits[i].scale + fits[i].offset_y;
-      }
-      if (track.whole_body.empty()) {
+      for (int k = 0; k < track.people && track.whole_body.empty(); ++k) {
+        const float* from = &track.xy[((f * track.people + k) * kNumJoints) * 2];
+        for (int j = 0; j < kNumJoints; ++j) {
+          pose[2 * j] = from[2 * j] * fits[i].scale + fits[i].offset_x;
+          pose[2 * j + 1] = from[2 * j + 1] * fits[i].scale + fits[i].offset_y;
+        }
         DrawStickFigure(&panel, pose, thickness, /*faded=*/false);
-      } else {
+      }
+      if (!track.whole_body.empty()) {
         panel.setTo(cv::Scalar(0, 0, 0));
         DrawWholeBody(track.whole_body[f], fits[i], &panel);
       }
@@ -155,10 +157,15 @@ absl::StatusOr<int64_t> VideoFrames(const std::vector<PanelTrack>& tracks) {
   if (tracks.empty()) return absl::InvalidArgumentError("a video needs at least one panel");
   int64_t frames = 0;
   for (const PanelTrack& t : tracks) {
-    if (t.frames < 1 || t.xy.size() != static_cast<size_t>(t.frames) * kNumJoints * 2) {
+    if (t.frames < 1 || t.people < 1 ||
+        t.xy.size() != static_cast<size_t>(t.frames) * t.people * kNumJoints * 2) {
       return absl::InvalidArgumentError(absl::StrCat("panel \"", t.title, "\": ", t.xy.size(),
-                                                     " numbers for ", t.frames,
-                                                     " frames of 15 joints (x, y)"));
+                                                     " numbers for ", t.frames, " frames of ",
+                                                     t.people, " x 15 joints (x, y)"));
+    }
+    if (t.people > 1 && !t.whole_body.empty()) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("panel \"", t.title, "\": whole-body poses are for one person"));
     }
     if (!t.whole_body.empty() && t.whole_body.size() != static_cast<size_t>(t.frames)) {
       return absl::InvalidArgumentError(

@@ -26,10 +26,13 @@ namespace transmomo::render {
 struct PanelTrack {
   std::string title;
   int64_t frames = 0;
-  std::vector<float> xy;  // [frames, 15, 2], pixels of the track's frame; NaN = missing
-  // Optional, one per frame: the whole body in the same pixels. A track with it is drawn
-  // OpenPose-style (render/openpose_drawing.h) on a black panel instead of as a stick figure;
-  // `xy` still places it in its panel.
+  // [frames, people, 15, 2], pixels of the track's frame; NaN = missing (a person of a scene
+  // not in a frame: all NaN). One person but for a scene, whose people are all drawn.
+  int people = 1;
+  std::vector<float> xy;
+  // Optional, one per frame: the whole body in the same pixels (one person only). A track with
+  // it is drawn OpenPose-style (render/openpose_drawing.h) on a black panel instead of as a
+  // stick figure; `xy` still places it in its panel.
   std::vector<OpenPosePose> whole_body;
 };
 

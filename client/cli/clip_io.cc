@@ -22,6 +22,7 @@ absl::StatusOr<formats::ReadOptions> ToReadOptions(const LoadOptions& o) {
   formats::ReadOptions r;
   r.width = o.width, r.height = o.height, r.fps = o.fps;
   r.tracking.person = o.person;
+  r.every_person = o.every_person;
   if (o.person < 0) return absl::InvalidArgumentError("person must be 0 or more");
   if (!o.layout.empty() && !absl::EqualsIgnoreCase(o.layout, "auto")) {
     r.layout = formats::LayoutFromName(o.layout);

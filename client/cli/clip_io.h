@@ -26,6 +26,7 @@ struct LoadOptions {
   double fps = 30;              // frame rate for files without one
   std::string layout = "auto";  // "auto" or a layout name (formats::LayoutName)
   int person = 0;               // which person of multi-person files (0 = the main one)
+  bool every_person = false;    // also every person (formats::KeypointClip::everyone: a scene)
 };
 
 // LoadOptions as the readers' options: InvalidArgument for an unknown layout name or a

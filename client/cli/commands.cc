@@ -25,7 +25,7 @@ constexpr char kRetargetUsage[] =
     "transmomo retarget SOURCE_CLIP (--actor ID | --target CLIP) [--method "
     "auto|lifted3d|decoder|lifted] --out OUT.json|.pose.json|.npy|.mp4|DIR\n"
     "       transmomo retarget SCENE_FILE --scene (--actor ID | --target CLIP | --targets "
-    "[TRACK=]CLIP|actor:ID,...) --out OUT.json|.pose.json|DIR";
+    "[TRACK=]CLIP|actor:ID,...) --out OUT.json|.pose.json|.mp4|DIR";
 
 // Writes JSON to --out, or stdout without it; indented when `pretty` (small summaries).
 int Emit(const OutputOptions& o, const nlohmann::json& j, bool pretty = false) {
@@ -106,8 +106,10 @@ int RunDecode(const DecodeCommand& o, const std::vector<std::string>& args) {
 int RunRetargetScene(const RetargetCommand& o, const std::string& source) {
   auto kind = OutputKindFor(o.output.path);
   if (!kind.ok()) return Fail(kind.status());
-  if (*kind == OutputKind::kNpy || *kind == OutputKind::kVideo || *kind == OutputKind::kSheet) {
-    return Usage("a scene is written to OUT.json, OUT.pose.json or an OpenPose folder (DIR)");
+  if (*kind == OutputKind::kNpy) {
+    return Usage(
+        "a .npy holds one person; write a scene to OUT.json, OUT.pose.json, an OpenPose "
+        "folder (DIR) or a video");
   }
   auto req = BuildSceneRequest(o.retarget, source);
   if (!req.ok()) return Fail(req.status());

@@ -1,6 +1,7 @@
 // Sequence outputs; see sequence_output.h.
 #include "client/cli/sequence_output.h"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <iostream>
@@ -34,6 +35,25 @@ absl::StatusOr<OutputKind> OutputKindFor(const std::string& out) {
       "\"; use NAME.json (our JSON), NAME.pose.json (POSE_KEYPOINT JSON), NAME.npy ([15, 2, T] "
       "NumPy), NAME.mp4 or NAME.avi (skeleton video), NAME.png (still of the video), a folder "
       "(OpenPose JSON per frame) or - (stdout)"));
+}
+
+render::PanelTrack TrackFromScene(const formats::KeypointClip& scene, const std::string& title) {
+  render::PanelTrack t;
+  t.title = title;
+  t.frames = scene.frames;
+  t.people = static_cast<int>(scene.everyone.size());
+  t.xy.assign(static_cast<size_t>(scene.frames) * t.people * 15 * 2,
+              std::numeric_limits<float>::quiet_NaN());
+  for (int k = 0; k < t.people; ++k) {
+    const render::PanelTrack one = TrackFromClip(scene.everyone[k], "");
+    const int64_t first =
+        k < static_cast<int>(scene.people.size()) ? scene.people[k].first_frame : 0;
+    for (int64_t i = 0; i < one.frames && first + i < scene.frames; ++i) {
+      std::copy(one.xy.begin() + i * 30, one.xy.begin() + (i + 1) * 30,
+                t.xy.begin() + ((first + i) * t.people + k) * 30);
+    }
+  }
+  return t;
 }
 
 render::PanelTrack TrackFromClip(const formats::KeypointClip& clip, const std::string& title) {
@@ -94,6 +114,10 @@ absl::Status WriteSequenceOutput(const OutputOptions& o, const formats::Keypoint
       if (auto s = WriteTextFile(o.path, json.dump() + "\n"); !s.ok()) return s;
       break;
     case OutputKind::kNpy:
+      if (!clip.everyone.empty()) {
+        return absl::InvalidArgumentError(
+            "a .npy holds one person; write a scene to .json, .pose.json, a folder or a video");
+      }
       if (auto s = WriteNpy(formats::ToOurJoints(clip), o.path); !s.ok()) return s;
       break;
     case OutputKind::kPoseKeypoint:
@@ -104,7 +128,9 @@ absl::Status WriteSequenceOutput(const OutputOptions& o, const formats::Keypoint
       break;
     case OutputKind::kVideo:
     case OutputKind::kSheet:
-      return WriteTracksVideo(o, {TrackFromClip(clip, "")}, 1, false, clip.fps);
+      return WriteTracksVideo(
+          o, {clip.everyone.empty() ? TrackFromClip(clip, "") : TrackFromScene(clip, "")}, 1, false,
+          clip.fps);
   }
   if (!o.quiet) std::cerr << "wrote " << o.path << "\n";
   return absl::OkStatus();

@@ -10,6 +10,8 @@
 //   a folder       OpenPose JSON, one BODY_25 file per frame (NAME_000000000000_keypoints.json)
 //                  with the hands and face the clip has, for EDN / pix2pixHD pipelines: an
 //                  existing directory, a name ending in "/", or a name without an extension
+// A scene (a clip with `everyone`, a RetargetScene result) is written with every person by the
+// OpenPose folder, POSE_KEYPOINT and video outputs; .npy refuses it.
 // The clip is written in its own layout where the format can hold it (a whole-body BODY_25
 // clip, e.g. a Retarget's whole_body, keeps its eyes, ears and feet in OpenPose folders and its
 // eyes and ears in POSE_KEYPOINT), with its hands and face in both; the JSON outputs write the
@@ -42,6 +44,9 @@ absl::Status WriteSequenceOutput(const OutputOptions& o, const formats::Keypoint
 
 // The clip as a panel of a skeleton video: our 15 joints, missing points NaN.
 render::PanelTrack TrackFromClip(const formats::KeypointClip& clip, const std::string& title);
+// A scene (a clip with `everyone`) as one panel with every person, each in the frames of their
+// span (people[k].first_frame on).
+render::PanelTrack TrackFromScene(const formats::KeypointClip& scene, const std::string& title);
 
 // A video of `tracks` at o.path (.mp4/.avi, or a still .png of o.sheet_frames frames) with
 // o.panel_width x o.panel_height panels, at `fps` frames per second (30 when `fps` is not in

@@ -10,6 +10,7 @@
 #include "client/cli/command_support.h"
 #include "client/cli/commands.h"
 #include "client/cli/proto_json.h"
+#include "client/cli/scene_request.h"
 #include "client/cli/sequence_output.h"
 #include "client/cli/still_comparison.h"
 #include "formats/transmomo_json.h"
@@ -67,6 +68,30 @@ absl::Status SideBySide(const VideoCommand& o, const std::string& source) {
       resp->joints2d(),
       o.retarget.actor.empty() ? "result" : absl::StrCat("result on ", o.retarget.actor)));
   return WriteTracksVideo(o.output, tracks, 0, /*shared_scale=*/false, req->source().fps());
+}
+
+// A scene: the source with everyone | the result with everyone, on one scale (one frame).
+absl::Status SceneSideBySide(const VideoCommand& o, const std::string& source) {
+  auto req = BuildSceneRequest(o.retarget, source);
+  if (!req.ok()) return req.status();
+  LoadOptions load;
+  load.width = o.retarget.input.width, load.height = o.retarget.input.height;
+  load.fps = o.retarget.input.fps, load.layout = o.retarget.input.layout;
+  load.every_person = true;
+  auto scene = LoadClip(source, load);
+  if (!scene.ok()) return scene.status();
+  auto client = RetargeterClient::Connect(o.connection);
+  if (!client.ok()) return client.status();
+  auto resp = client->RetargetScene(*req);
+  if (!resp.ok()) return resp.status();
+  if (scene->everyone.empty()) {  // a file of one person: the scene of one
+    scene->everyone.push_back(*scene);
+    scene->people = {{0, 0, scene->frames - 1, scene->frames}};
+  }
+  std::vector<render::PanelTrack> tracks = {
+      TrackFromScene(*scene, "source (everyone)"),
+      TrackFromScene(SceneClip(*resp, false), "result (everyone)")};
+  return WriteTracksVideo(o.output, tracks, 0, /*shared_scale=*/true, resp->fps());
 }
 
 // The clip (or its retarget) at --views yaws around the full circle (Fig. 7).
@@ -187,6 +212,8 @@ int RunVideo(const VideoCommand& o, const std::vector<std::string>& args) {
       "video side-by-side SOURCE (--target CLIP | --actor ID) [--method "
       "auto|lifted3d|decoder|lifted] "
       "--out V.mp4 | "
+      "video side-by-side SCENE --scene (--target CLIP | --actor ID | --targets LIST) "
+      "--out V.mp4 | "
       "video turntable CLIP [--target CLIP | --actor ID] [--views N] --out V.mp4 | "
       "video interpolate CLIP_A CLIP_B [--steps N] --out V.mp4 | "
       "video versus-rule DANCE --target STILL --out V.mp4";
@@ -197,6 +224,9 @@ int RunVideo(const VideoCommand& o, const std::vector<std::string>& args) {
           ? args.size() == 2
           : kind == "interpolate" && args.size() == 3;
   if (!known) return Usage(usage);
+  if ((o.retarget.scene || !o.retarget.targets.empty()) && kind != "side-by-side") {
+    return Usage("--scene and --targets are for video side-by-side");
+  }
   const OutputOptions& out = o.output;
   if (auto s = RequireVideoOut(out); !s.ok()) return Fail(s);
   if (out.panel_width < 16 || out.panel_height < 16 || out.panel_width % 2 ||
@@ -209,7 +239,7 @@ int RunVideo(const VideoCommand& o, const std::vector<std::string>& args) {
     if (!clip.ok()) return Fail(clip.status());
     s = WriteTracksVideo(out, {TrackFromClip(*clip, "")}, 1, false, clip->fps);
   } else if (kind == "side-by-side") {
-    s = SideBySide(o, args[1]);
+    s = o.retarget.scene ? SceneSideBySide(o, args[1]) : SideBySide(o, args[1]);
   } else if (kind == "turntable") {
     s = Turntable(o, args[1]);
   } else if (kind == "versus-rule") {

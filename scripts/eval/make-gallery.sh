@@ -24,6 +24,23 @@ model="${TRANSMOMO_MODEL:-$root/model/weights/transmomo.safetensors}"
 source "$root/scripts/lib/server.sh"
 start_server
 square=(--clip_width 720 --clip_height 720)
+# A duet: tall_man and small_man side by side in one 1280 x 720 frame (each frame file holds
+# both people; the data has no real clip of two whole people).
+duet="$out/duet"
+rm -rf "$duet" && mkdir -p "$duet"
+python3 - "$chriswu/tall_man" "$chriswu/small_man" "$duet" <<'PY'
+import glob, json, os, sys
+a, b = (sorted(glob.glob(os.path.join(d, "*.json"))) for d in sys.argv[1:3])
+for i, (fa, fb) in enumerate(zip(a, b)):
+    people = json.load(open(fa))["people"]
+    for p in json.load(open(fb))["people"]:
+        k = p["pose_keypoints_2d"]
+        p["pose_keypoints_2d"] = [v + 300 if j % 3 == 0 and k[j + 2] > 0 else v
+                                  for j, v in enumerate(k)]
+        people.append(p)
+    json.dump({"version": 1.3, "people": people},
+              open(os.path.join(sys.argv[3], "duet_%012d_keypoints.json" % i), "w"))
+PY
 small=(--panel_width 240 --panel_height 320 --quiet)
 for ext in png mp4; do
   dir="$gallery"; [ "$ext" = mp4 ] && dir="$out"
@@ -38,6 +55,9 @@ for ext in png mp4; do
     --out "$dir/interpolate.$ext"
   "${client[@]}" video skeleton "$pose2sim/cam01_json" --clip_fps 60 "${small[@]}" \
     --sheet_frames 1 --out "$dir/pose2sim-cam01.$ext"
+  "${client[@]}" video side-by-side "$duet" --scene \
+    --targets "$chriswu/small_man,$chriswu/tall_man" --clip_width 1280 --clip_height 720 \
+    --panel_width 480 --panel_height 320 --quiet --sheet_frames 3 --out "$dir/scene-duet.$ext"
   "${client[@]}" video versus-rule "$chriswu/tall_man" --target "$side_on_still" \
     "${square[@]}" "${small[@]}" --sheet_frames 3 --out "$dir/versus-rule-side-on.$ext"
 done

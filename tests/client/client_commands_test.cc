@@ -442,9 +442,19 @@ TEST_F(ClientCommandsTest, RetargetSceneWritesEveryPersonWhereTheyStood) {
   retarget_.view = "source";
   EXPECT_EQ(client::RunRetarget(Retarget(), {duet.string()}), 1);
   retarget_.view.clear();
-  output_.path = (dir_ / "scene.mp4").string();
-  EXPECT_EQ(client::RunRetarget(Retarget(), {duet.string()}), 2);
+  output_.path = (dir_ / "scene.npy").string();
+  EXPECT_EQ(client::RunRetarget(Retarget(), {duet.string()}), 2);  // .npy holds one person
   EXPECT_FALSE(fs::exists(output_.path));
+  // Videos: the retarget alone, and the source beside it, everyone in one panel each.
+  output_.path = (dir_ / "scene.mp4").string();
+  ASSERT_EQ(client::RunRetarget(Retarget(), {duet.string()}), 0);
+  EXPECT_EQ(Inspect(output_.path).frames, 24);
+  output_.path = (dir_ / "scene-side-by-side.mp4").string();
+  ASSERT_EQ(client::RunVideo(Video(), {"side-by-side", duet.string()}), 0);
+  const VideoFacts both = Inspect(output_.path);
+  EXPECT_EQ(both.frames, 24);
+  EXPECT_EQ(both.width, 2 * output_.panel_width);
+  EXPECT_EQ(client::RunVideo(Video(), {"turntable", duet.string()}), 2);
   retarget_.scene = false;
   output_.path = (dir_ / "one.json").string();
   EXPECT_EQ(client::RunRetarget(Retarget(), {duet.string()}), 2);  // --targets without --scene
