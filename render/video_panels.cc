@@ -51,8 +51,14 @@ std::vector<PanelFit> FitPanels(const std::vector<PanelTrack>& tracks, const Pan
   const float avail_h = layout.panel_height - kTitleBand - 2 * margin;
   std::vector<Box> boxes;
   std::vector<float> scales;
+  Box all;  // every track's points (shared_frame)
   for (const PanelTrack& t : tracks) {
-    boxes.push_back(Bounds(t));
+    const Box b = Bounds(t);
+    all.x0 = std::min(all.x0, b.x0), all.x1 = std::max(all.x1, b.x1);
+    all.y0 = std::min(all.y0, b.y0), all.y1 = std::max(all.y1, b.y1);
+  }
+  for (const PanelTrack& t : tracks) {
+    boxes.push_back(layout.shared_frame ? all : Bounds(t));
     const Box& b = boxes.back();
     float s = 1;
     if (!b.empty()) {

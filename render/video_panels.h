@@ -43,6 +43,9 @@ struct PanelLayout {
   // One scale for every panel (views or blends of one body keep their relative size) instead
   // of each track filling its own panel.
   bool shared_scale = false;
+  // One scale and one placement for every panel: tracks in one frame (a scene and its
+  // retarget) stay where they are relative to each other from panel to panel.
+  bool shared_frame = false;
 };
 
 // Where a track lands in its panel: panel pixel = point * scale + offset.

@@ -73,13 +73,14 @@ render::PanelTrack TrackFromClip(const formats::KeypointClip& clip, const std::s
 }
 
 absl::Status WriteTracksVideo(const OutputOptions& o, const std::vector<render::PanelTrack>& tracks,
-                              int columns, bool shared_scale, double fps) {
+                              int columns, bool shared_scale, double fps, bool shared_frame) {
   if (!(fps > 0 && fps <= 240)) fps = 30;
   render::PanelLayout layout;
   layout.panel_width = o.panel_width;
   layout.panel_height = o.panel_height;
   layout.columns = columns;
   layout.shared_scale = shared_scale;
+  layout.shared_frame = shared_frame;
   const cv::Size size = render::PanelVideoSize(static_cast<int>(tracks.size()), layout);
   if (absl::EndsWithIgnoreCase(o.path, ".png")) {
     auto sheet = render::ComposeContactSheet(tracks, layout, o.sheet_frames);

@@ -50,9 +50,10 @@ render::PanelTrack TrackFromScene(const formats::KeypointClip& scene, const std:
 
 // A video of `tracks` at o.path (.mp4/.avi, or a still .png of o.sheet_frames frames) with
 // o.panel_width x o.panel_height panels, at `fps` frames per second (30 when `fps` is not in
-// (0, 240]: a clip that records no rate).
+// (0, 240]: a clip that records no rate); shared_scale, shared_frame: render::PanelLayout's.
 absl::Status WriteTracksVideo(const OutputOptions& o, const std::vector<render::PanelTrack>& tracks,
-                              int columns, bool shared_scale, double fps);
+                              int columns, bool shared_scale, double fps,
+                              bool shared_frame = false);
 
 }  // namespace transmomo::client
 

@@ -70,7 +70,8 @@ absl::Status SideBySide(const VideoCommand& o, const std::string& source) {
   return WriteTracksVideo(o.output, tracks, 0, /*shared_scale=*/false, req->source().fps());
 }
 
-// A scene: the source with everyone | the result with everyone, on one scale (one frame).
+// A scene: the source with everyone | the result with everyone, in one frame (one scale and
+// placement for both panels).
 absl::Status SceneSideBySide(const VideoCommand& o, const std::string& source) {
   auto req = BuildSceneRequest(o.retarget, source);
   if (!req.ok()) return req.status();
@@ -91,7 +92,8 @@ absl::Status SceneSideBySide(const VideoCommand& o, const std::string& source) {
   std::vector<render::PanelTrack> tracks = {
       TrackFromScene(*scene, "source (everyone)"),
       TrackFromScene(SceneClip(*resp, false), "result (everyone)")};
-  return WriteTracksVideo(o.output, tracks, 0, /*shared_scale=*/true, resp->fps());
+  return WriteTracksVideo(o.output, tracks, 0, /*shared_scale=*/true, resp->fps(),
+                          /*shared_frame=*/true);
 }
 
 // The clip (or its retarget) at --views yaws around the full circle (Fig. 7).

@@ -4,6 +4,8 @@
 
 #include <cmath>
 #include <filesystem>
+#include <limits>
+#include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 #include <string>
 #include <vector>
@@ -143,6 +145,44 @@ TEST(VideoPanelsTest, SharedScaleKeepsRelativeSizes) {
   layout.shared_scale = false;
   const std::vector<PanelFit> own = FitPanels({Walker("big", 5), small}, layout);
   EXPECT_NEAR(own[1].scale, 2 * own[0].scale, 1e-4);
+}
+
+TEST(VideoPanelsTest, SharedFramePlacesEveryPanelAlikeAndAScenePanelDrawsEveryone) {
+  PanelLayout layout;
+  layout.shared_frame = true;
+  PanelTrack moved = Walker("moved", 5);
+  for (size_t k = 0; k < moved.xy.size(); k += 2) moved.xy[k] += 300;  // 300 px to the right
+  const std::vector<PanelFit> fits = FitPanels({Walker("here", 5), moved}, layout);
+  EXPECT_FLOAT_EQ(fits[0].scale, fits[1].scale);
+  EXPECT_FLOAT_EQ(fits[0].offset_x, fits[1].offset_x);  // the shift stays visible
+  EXPECT_FLOAT_EQ(fits[0].offset_y, fits[1].offset_y);
+
+  // Two people in one panel: [frames, 2, 15, 2], the second absent (NaN) in frame 1.
+  const PanelTrack a = Walker("a", 2);
+  PanelTrack scene;
+  scene.title = "scene";
+  scene.frames = 2;
+  scene.people = 2;
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  for (int64_t f = 0; f < 2; ++f) {
+    scene.xy.insert(scene.xy.end(), a.xy.begin() + f * 30, a.xy.begin() + (f + 1) * 30);
+    for (int i = 0; i < 30; ++i) {
+      scene.xy.push_back(f == 1 ? nan : a.xy[f * 30 + i] + (i % 2 == 0 ? 300.f : 0.f));
+    }
+  }
+  layout.shared_frame = false;
+  const std::vector<PanelFit> fit = FitPanels({scene}, layout);
+  auto inked = [&](int64_t t) {
+    const cv::Mat frame = ComposePanelFrame({scene}, fit, layout, t);
+    cv::Mat grey, mask;
+    cv::cvtColor(frame, grey, cv::COLOR_BGR2GRAY);
+    cv::threshold(grey, mask, 200, 255, cv::THRESH_BINARY_INV);
+    return cv::countNonZero(mask(cv::Rect(0, 30, frame.cols, frame.rows - 40)));
+  };
+  EXPECT_GT(inked(0), 1.6 * inked(1));  // two figures, then one
+  PanelTrack wrong = scene;
+  wrong.xy.resize(wrong.xy.size() - 2);
+  EXPECT_FALSE(ComposeContactSheet({wrong}, layout, 1).ok());
 }
 
 TEST(VideoPanelsTest, DrawsTheFigureAndSkipsMissingJoints) {
