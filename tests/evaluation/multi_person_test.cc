@@ -8,9 +8,12 @@
 #include "model/learning_space.h"
 #include "model/skeleton.h"
 #include "model/synthetic_motion.h"
+#include "tests/model/random_retargeter.h"
 
 namespace transmomo {
 namespace {
+
+using testing::RandomRetargeter;
 
 // Synthetic motions on three body shapes (characters), each seen at its own yaw: what
 // BuildBenchmark makes of mocap clips.
@@ -46,16 +49,9 @@ std::vector<BenchmarkMotion> SyntheticMotions() {
   return motions;
 }
 
-Retargeter MakeRetargeter() {
-  ModelBundle m = NewModel(3);
-  m.stats.mean = torch::zeros({15, 2});
-  m.stats.std = torch::full({15, 2}, 0.2);
-  return Retargeter(std::move(m));
-}
-
 TEST(MultiPersonTest, TheSceneKeepsIdentitiesPlacesSizesAndDepthOrder) {
   const auto motions = SyntheticMotions();
-  const Retargeter r = MakeRetargeter();
+  const Retargeter r = RandomRetargeter();
   MultiPersonOptions options;
   options.scenes = 8;  // every layout twice
   const MultiPersonResult result = RunMultiPersonBenchmark(motions, r, options);

@@ -10,9 +10,9 @@ namespace {
 
 // A walking-ish stick figure in pixels, 180 px tall, moving right by 2 px per frame.
 torch::Tensor StickFigure(int64_t t) {
-  const float base[kNumJoints][2] = {{0, -170}, {0, -150}, {-20, -150}, {-25, -120}, {-28, -90},
-                                     {20, -150}, {25, -120}, {28, -90},  {0, -90},    {-10, -90},
-                                     {-12, -45}, {-12, 0},   {10, -90},  {12, -45},   {12, 0}};
+  const float base[kNumJoints][2] = {{0, -170},  {0, -150},  {-20, -150}, {-25, -120}, {-28, -90},
+                                     {20, -150}, {25, -120}, {28, -90},   {0, -90},    {-10, -90},
+                                     {-12, -45}, {-12, 0},   {10, -90},   {12, -45},   {12, 0}};
   auto j = torch::empty({1, t, kNumJoints, 2});
   auto a = j.accessor<float, 4>();
   for (int64_t f = 0; f < t; ++f) {
@@ -39,7 +39,8 @@ TEST(LearningSpaceTest, RoundTripBackToPixels) {
 
 TEST(LearningSpaceTest, RobustHeightIsTheLimbChainLength) {
   auto joints = StickFigure(30);
-  joints.select(2, kNeck).copy_(0.5 * (joints.select(2, kRShoulder) + joints.select(2, kLShoulder)));
+  joints.select(2, kNeck).copy_(0.5 *
+                                (joints.select(2, kRShoulder) + joints.select(2, kLShoulder)));
   joints.select(2, kMidHip).copy_(0.5 * (joints.select(2, kRHip) + joints.select(2, kLHip)));
   const float h = RobustBodyHeight(joints).item<float>();
   EXPECT_GT(h, 150);

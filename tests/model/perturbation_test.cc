@@ -35,9 +35,9 @@ TEST(PerturbationTest, LimbScalingKeepsDirectionsAndMultipliesLengths) {
 TEST(PerturbationTest, LeftAndRightLimbsShareAGroupFactor) {
   auto groups = torch::arange(1, 9, torch::kFloat32).view({1, 8});
   auto limbs = GroupToLimbFactors(groups);
-  EXPECT_EQ(limbs[0][2].item<float>(), limbs[0][5].item<float>());    // arms
-  EXPECT_EQ(limbs[0][9].item<float>(), limbs[0][12].item<float>());   // thighs
-  EXPECT_EQ(limbs[0][7].item<float>(), 5.0f);                         // spine is group 4
+  EXPECT_EQ(limbs[0][2].item<float>(), limbs[0][5].item<float>());   // arms
+  EXPECT_EQ(limbs[0][9].item<float>(), limbs[0][12].item<float>());  // thighs
+  EXPECT_EQ(limbs[0][7].item<float>(), 5.0f);                        // spine is group 4
 }
 
 TEST(PerturbationTest, ScalingIsDifferentiable) {

@@ -12,9 +12,12 @@
 #include "model/learning_space_buffers.h"
 #include "model/skeleton.h"
 #include "model/synthetic_motion.h"
+#include "tests/model/random_retargeter.h"
 
 namespace transmomo {
 namespace {
+
+using testing::RandomRetargeter;
 
 // Synthetic dance projected to pixels: [T, 15, 2], a person ~ 300 px tall.
 torch::Tensor DancePixels(int64_t frames, double phase = 0) {
@@ -43,13 +46,6 @@ RetargeterOptions Windowed() {
   return options;
 }
 
-Retargeter MakeRetargeter(RetargeterOptions options = {}) {
-  ModelBundle m = NewModel(3);
-  m.stats.mean = torch::zeros({15, 2});
-  m.stats.std = torch::full({15, 2}, 0.2);
-  return Retargeter(std::move(m), options);
-}
-
 TEST(RetargeterTest, PaddedLengths) {
   EXPECT_EQ(Retargeter::PaddedLength(1), 24);
   EXPECT_EQ(Retargeter::PaddedLength(24), 24);
@@ -62,7 +58,7 @@ TEST(RetargeterTest, PaddedLengths) {
 }
 
 TEST(RetargeterTest, EveryLengthComesBackWithEveryFrame) {
-  Retargeter r = MakeRetargeter();
+  Retargeter r = RandomRetargeter();
   auto target = r.EncodeStructure(DancePixels(64, 1.0));
   for (int64_t t : {1, 2, 7, 23, 24, 25, 63, 100, 1001, 5000}) {
     auto src = r.Encode(DancePixels(t));
@@ -77,7 +73,7 @@ TEST(RetargeterTest, EveryLengthComesBackWithEveryFrame) {
 TEST(RetargeterTest, WindowedEqualsSinglePassAwayFromTheEnds) {
   RetargeterOptions single;
   single.max_single_pass_frames = 100000;
-  Retargeter a = MakeRetargeter(Windowed()), b = MakeRetargeter(single);
+  Retargeter a = RandomRetargeter(Windowed()), b = RandomRetargeter(single);
   auto joints = DancePixels(1000);
   auto ea = a.Encode(joints), eb = b.Encode(joints);
   EXPECT_LT((ea.motion - eb.motion).abs().max().item<float>(), 1e-4);
@@ -91,7 +87,7 @@ TEST(RetargeterTest, WindowedEqualsSinglePassAwayFromTheEnds) {
 TEST(RetargeterTest, FastPathEqualsTheLibTorchModules) {
   RetargeterOptions slow_options;
   slow_options.fast_path = false;
-  Retargeter fast = MakeRetargeter(), slow = MakeRetargeter(slow_options);
+  Retargeter fast = RandomRetargeter(), slow = RandomRetargeter(slow_options);
   const auto target = DancePixels(90, 1.3) * 0.7 + 40;
   auto max_diff = [](const torch::Tensor& a, const torch::Tensor& b) {
     EXPECT_EQ(a.sizes(), b.sizes());
@@ -125,7 +121,7 @@ TEST(RetargeterTest, FastPathWindowsLikeTheLibTorchModules) {
   const RetargeterOptions fast_options = Windowed();
   RetargeterOptions slow_options = fast_options;
   slow_options.fast_path = false;
-  Retargeter fast = MakeRetargeter(fast_options), slow = MakeRetargeter(slow_options);
+  Retargeter fast = RandomRetargeter(fast_options), slow = RandomRetargeter(slow_options);
   auto joints = DancePixels(1000);
   auto ef = fast.Encode(joints), es = slow.Encode(joints);
   EXPECT_LT((ef.motion - es.motion).abs().max().item<float>(), 1e-4);
@@ -142,7 +138,7 @@ TEST(RetargeterTest, FastPathWindowsLikeTheLibTorchModules) {
 TEST(RetargeterTest, StructureWindowsAverageTheCodesOfWindows) {
   RetargeterOptions windowed;
   windowed.structure_window_frames = 64;
-  Retargeter a = MakeRetargeter(windowed), whole = MakeRetargeter();
+  Retargeter a = RandomRetargeter(windowed), whole = RandomRetargeter();
   // Up to the window length both pool over the whole clip.
   auto short_clip = DancePixels(64);
   EXPECT_TRUE(
@@ -167,7 +163,7 @@ TEST(RetargeterTest, StructureWindowsAverageTheCodesOfWindows) {
 }
 
 TEST(RetargeterTest, InferenceIsDeterministic) {
-  Retargeter r = MakeRetargeter();
+  Retargeter r = RandomRetargeter();
   auto joints = DancePixels(77);
   auto a = r.Encode(joints), b = r.Encode(joints);
   EXPECT_TRUE(torch::equal(a.motion, b.motion));
@@ -177,7 +173,7 @@ TEST(RetargeterTest, InferenceIsDeterministic) {
 }
 
 TEST(RetargeterTest, DecodeIsPlacedAtTheTargetAndYawZeroMatchesThe3dProjection) {
-  Retargeter r = MakeRetargeter();
+  Retargeter r = RandomRetargeter();
   auto src = r.Encode(DancePixels(64));
   auto tgt = r.EncodeStructure(DancePixels(64, 2.0) * 0.5 + 100);
   auto out = r.Retarget(src, tgt, tgt.view);
@@ -217,7 +213,7 @@ TEST(LimbLengthsTest, MedianGroupLengthsAndSetLimbLengthsByHand) {
 }
 
 TEST(RetargeterTest, LiftedLimbsScalesTheSourcesOwn2dLimbsByTheLengthRatio) {
-  Retargeter r = MakeRetargeter();
+  Retargeter r = RandomRetargeter();
   const auto joints = DancePixels(40);
   auto source = r.Encode(joints, /*with_structure=*/true, /*with_limb_lengths=*/true);
   ASSERT_TRUE(source.limb_lengths.defined());
@@ -251,7 +247,7 @@ TEST(RetargeterTest, LiftedLimbsScalesTheSourcesOwn2dLimbsByTheLengthRatio) {
 }
 
 TEST(RetargeterTest, LimbLengthsOnlyWhenAskedFor) {
-  Retargeter r = MakeRetargeter();
+  Retargeter r = RandomRetargeter();
   EXPECT_FALSE(r.Encode(DancePixels(32)).limb_lengths.defined());
   EXPECT_FALSE(r.EncodeStructure(DancePixels(32)).limb_lengths.defined());
   auto a = r.EncodeStructure(DancePixels(32), /*with_limb_lengths=*/true);
@@ -266,7 +262,7 @@ TEST(RetargeterTest, EncodeWithLiftEqualsOneEncodePerSequence) {
   options.max_single_pass_frames = 96;
   options.window_core_frames = 48;
   options.window_context_frames = 24;
-  Retargeter r = MakeRetargeter(options);
+  Retargeter r = RandomRetargeter(options);
   const std::vector<torch::Tensor> clips = {DancePixels(64), DancePixels(24, 0.5) * 0.8,
                                             DancePixels(41, 1.0), DancePixels(130, 1.5)};
   const auto batch = r.EncodeWithLift(clips);

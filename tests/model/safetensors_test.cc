@@ -34,8 +34,7 @@ TEST(SafetensorsTest, CorruptBytesAreRejected) {
   std::string bytes = *EncodeSafetensors(f);
   auto truncated = DecodeSafetensors(bytes.substr(0, bytes.size() - 10));
   ASSERT_FALSE(truncated.ok());
-  EXPECT_NE(truncated.status().message().find("outside"), std::string::npos)
-      << truncated.status();
+  EXPECT_NE(truncated.status().message().find("outside"), std::string::npos) << truncated.status();
   std::string bad_header = bytes;
   bad_header[8] = '#';  // the JSON's opening brace
   EXPECT_FALSE(DecodeSafetensors(bad_header).ok());
@@ -72,8 +71,10 @@ TEST(ModelFileTest, MismatchedFileSaysWhatDiffers) {
   auto loaded = ModelFromFile(f);
   ASSERT_FALSE(loaded.ok());
   const std::string msg(loaded.status().message());
-  EXPECT_NE(msg.find("'autoencoder.decoder.conv0.weight' has shape [10, 10, 7], expected [256, 392, 7]"),
-            std::string::npos) << msg;
+  EXPECT_NE(
+      msg.find("'autoencoder.decoder.conv0.weight' has shape [10, 10, 7], expected [256, 392, 7]"),
+      std::string::npos)
+      << msg;
   EXPECT_NE(msg.find("missing tensor 'autoencoder.view_encoder.conv2.bias'"), std::string::npos)
       << msg;
   EXPECT_NE(msg.find("unexpected tensor 'autoencoder.extra.weight'"), std::string::npos) << msg;

@@ -8,9 +8,12 @@
 #include "model/retargeter.h"
 #include "model/skeleton.h"
 #include "model/synthetic_motion.h"
+#include "tests/model/random_retargeter.h"
 
 namespace transmomo {
 namespace {
+
+using testing::RandomRetargeter;
 
 // A synthetic clip [T, 15, 2] pixels: `style`, `height_px` tall, its hip starting near (x, y).
 torch::Tensor Person(SyntheticStyle style, int64_t frames, double height_px, double x, double y,
@@ -27,15 +30,8 @@ torch::Tensor Person(SyntheticStyle style, int64_t frames, double height_px, dou
   return torch::stack({u, v}, 2);
 }
 
-Retargeter MakeRetargeter() {
-  ModelBundle m = NewModel(3);
-  m.stats.mean = torch::zeros({15, 2});
-  m.stats.std = torch::full({15, 2}, 0.2);
-  return Retargeter(std::move(m));
-}
-
 TEST(SceneRetargetTest, EveryPersonGetsWhatTheyGetAloneOnTheStage) {
-  const Retargeter r = MakeRetargeter();
+  const Retargeter r = RandomRetargeter();
   // Three people of different lengths (one track each), two stored actors and an inline body.
   const std::vector<torch::Tensor> sources = {
       Person(SyntheticStyle::kDance, 64, 400, 400, 800),
@@ -66,7 +62,7 @@ TEST(SceneRetargetTest, EveryPersonGetsWhatTheyGetAloneOnTheStage) {
 }
 
 TEST(SceneRetargetTest, TheStageKeepsEachPersonsPlacePathAndSize) {
-  const Retargeter r = MakeRetargeter();
+  const Retargeter r = RandomRetargeter();
   // An adult in front and a child further back (higher in the frame, smaller), both put on the
   // same large body: each keeps their own hip path and height, so the child stays smaller.
   const auto adult = Person(SyntheticStyle::kDance, 64, 500, 500, 900);
