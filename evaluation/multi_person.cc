@@ -370,6 +370,11 @@ class SceneRun {
       const auto s = r_.Encode(scene[b].source, true, true);
       per_person_[k] = Flat(rates[b].FromNetwork(
           Retargeter::RetargetLifted3d(scene[b].source, s, *scene[b].target, false).joints2d));
+      // The same track retargeted alone lands in the target's picture, scaled by the bodies'
+      // size ratio: the truth scaled alike (the errors are hip-aligned).
+      const float ratio = scene[b].target->placement.scale / s.placement.scale;
+      result_->errors["per_person"].Add(
+          HipAlignedErrors(per_person_[k], truth * ratio, truth_height_[k] * ratio));
       ScoreSinglePerson(k, hidden_points_[k] == 0);
     }
   }

@@ -28,8 +28,10 @@
 //   per person: the hip-aligned errors of metrics.h over the track's frames, in units of the
 //     truth's height ("scene"); beside them "single_person", the single-person protocol on the
 //     same pairs (the performer's view alone, with the same detector faults, onto the same
-//     target in its picture, the source view); "scene_unoccluded" and "single_person_unoccluded"
-//     the same over the people none of whose points a nearer person hid;
+//     target in its picture, the source view); "per_person" the baseline's (the same track
+//     retargeted alone, against the truth scaled into its target's picture: the scene's input);
+//     "scene_unoccluded" and "single_person_unoccluded" the same over the people none of whose
+//     points a nearer person hid;
 //   identity: the switches of the track a performer's detections are assigned to, per 1,000
 //     person-frames;
 //   placement, every frame two people are both retargeted: the error of the distance between
@@ -78,8 +80,9 @@ struct PlacementSums {
 
 struct LayoutResult {
   int64_t scenes = 0, people = 0, person_frames = 0, identity_switches = 0, tracks = 0;
-  int64_t refused_people = 0;                      // performers whose track the preparation refused
-  std::map<std::string, ErrorSums> errors;         // "scene", "single_person"
+  int64_t refused_people = 0;  // performers whose track the preparation refused
+  // "scene", "per_person", "single_person", "scene_unoccluded", "single_person_unoccluded"
+  std::map<std::string, ErrorSums> errors;
   std::map<std::string, PlacementSums> placement;  // "scene", "per_person"
   void Add(const LayoutResult& o);
   double switches_per_1000() const {
