@@ -45,7 +45,7 @@ gtest_discover_tests(actors_tests DISCOVERY_TIMEOUT 60)
 
 # Retarget's and RenderView's work on plain types, without gRPC (server/handlers/), on an
 # engine with a random-weights model.
-add_executable(handlers_tests handlers_test.cc test_model.cc)
+add_executable(handlers_tests handlers_test.cc scene_casting_test.cc test_model.cc)
 target_include_directories(handlers_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(handlers_tests PRIVATE transmomo_handlers transmomo_model GTest::gtest_main)
 target_compile_options(handlers_tests PRIVATE ${TRANSMOMO_WARNINGS})
