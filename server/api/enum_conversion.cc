@@ -4,6 +4,8 @@
 #include <optional>
 #include <utility>
 
+#include "absl/strings/str_cat.h"
+
 namespace transmomo::server {
 namespace {
 
@@ -20,6 +22,14 @@ constexpr std::pair<v1::ViewMode, ViewMode> kViewModes[] = {
 };
 
 }  // namespace
+
+absl::Status ValidateMethod(v1::RetargetMethod method, const std::string& prefix) {
+  if (v1::RetargetMethod_IsValid(method)) return absl::OkStatus();
+  return absl::InvalidArgumentError(
+      absl::StrCat(prefix, "method: unknown value ", method,
+                   "; use RETARGET_METHOD_LIFTED_3D, RETARGET_METHOD_DECODER or "
+                   "RETARGET_METHOD_LIFTED_LIMBS"));
+}
 
 RetargetMethod MethodFromProto(v1::RetargetMethod method) {
   for (const auto& [api, plain] : kMethods) {

@@ -40,12 +40,7 @@ absl::StatusOr<RetargetPlan> RetargeterService::PlanRetarget(const v1::RetargetR
   auto cleaning = CleaningFromProto(req.smoothing(), req.smoothing_sigma(), prefix, limits_);
   if (!cleaning.ok()) return cleaning.status();
   if (auto s = ValidateYaw(req.yaw(), prefix + "yaw"); !s.ok()) return s;
-  if (!v1::RetargetMethod_IsValid(req.method())) {
-    return absl::InvalidArgumentError(
-        absl::StrCat(prefix, "method: unknown value ", req.method(),
-                     "; use RETARGET_METHOD_LIFTED_3D, RETARGET_METHOD_DECODER or "
-                     "RETARGET_METHOD_LIFTED_LIMBS"));
-  }
+  if (auto s = ValidateMethod(req.method(), prefix); !s.ok()) return s;
   if (!v1::ViewMode_IsValid(req.view())) {
     return absl::InvalidArgumentError(
         absl::StrCat(prefix, "view: unknown value ", req.view(),

@@ -59,12 +59,7 @@ absl::StatusOr<RetargeterService::ScenePlanAndSource> RetargeterService::PlanSce
   // Cheap checks first: nothing is read, cleaned or loaded for a request with a bad field.
   auto cleaning = CleaningFromProto(req.smoothing(), req.smoothing_sigma(), "", limits_);
   if (!cleaning.ok()) return cleaning.status();
-  if (!v1::RetargetMethod_IsValid(req.method())) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("method: unknown value ", req.method(),
-                     "; use RETARGET_METHOD_LIFTED_3D, RETARGET_METHOD_DECODER or "
-                     "RETARGET_METHOD_LIFTED_LIMBS"));
-  }
+  if (auto s = ValidateMethod(req.method(), ""); !s.ok()) return s;
   ScenePlanAndSource out;
   ScenePlan& plan = out.plan;
   plan.method = req.method() == v1::RETARGET_METHOD_UNSPECIFIED ? RetargetMethod::kLifted3d
