@@ -190,12 +190,8 @@ torch::Tensor PredictPair(const Retargeter& retargeter, const BenchmarkMotion& s
   return retargeter.Retarget(src, tgt, src.view).joints2d;
 }
 
-namespace {
-
-// Clip `view` [T, 15, 2] as a detector gives it: with faults of `strength` (seeded), or as it is
-// (no confidences) at strength 0.
-Keypoints2d Observed(const torch::Tensor& view, double height, double strength, uint64_t seed,
-                     double fps) {
+Keypoints2d ObservedByDetector(const torch::Tensor& view, double height, double strength,
+                               uint64_t seed, double fps) {
   auto v = view.contiguous();
   Keypoints2d k;
   k.frames = v.size(0);
@@ -211,6 +207,8 @@ Keypoints2d Observed(const torch::Tensor& view, double height, double strength, 
   }
   return k;
 }
+
+namespace {
 
 // Frame `frame` of `clip` alone.
 Keypoints2d OneFrame(const Keypoints2d& clip, int64_t frame) {
@@ -331,8 +329,8 @@ class BenchmarkRun {
     if (it != inputs_.end()) return it->second;
     const uint64_t seed = o_.seed * 7919ull + static_cast<uint64_t>(c) * 104729ull +
                           static_cast<uint64_t>(m) * 15485863ull;
-    Keypoints2d clip = Observed(motions_[m].views[c], motions_[m].heights[c], o_.input_noise, seed,
-                                motions_[m].fps);
+    Keypoints2d clip = ObservedByDetector(motions_[m].views[c], motions_[m].heights[c],
+                                          o_.input_noise, seed, motions_[m].fps);
     if (as_still) {
       const int64_t f = WellSeenFrame(
           clip, StillFrameIndex(o_.still_frame, clip.frames, o_.seed, m), o_.rule_min_confidence);

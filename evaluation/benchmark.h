@@ -139,6 +139,12 @@ struct BenchmarkOptions {
 int64_t StillFrameIndex(BenchmarkOptions::StillFrame how, int64_t frames, uint64_t seed,
                         int motion);
 
+// Clip `view` [T, 15, 2] (float, in `height`'s units) as a detector gives it: with faults of
+// `strength` (training/detector_noise.h, seeded) and their confidences, or as it is (no
+// confidences) at strength 0.
+Keypoints2d ObservedByDetector(const torch::Tensor& view, double height, double strength,
+                               uint64_t seed, double fps);
+
 // The oracle-view limb normalization: [T, 15, 3] source positions rescaled per limb group to
 // the target's time-mean 3D lengths (left and right averaged), then seen at `yaw`.
 torch::Tensor OracleLimbNormalization(const torch::Tensor& source3d, const torch::Tensor& target3d,

@@ -12,7 +12,6 @@
 #include "model/learning_space.h"
 #include "model/network_rate.h"
 #include "model/skeleton.h"
-#include "training/detector_noise.h"
 
 namespace transmomo {
 namespace {
@@ -117,27 +116,13 @@ bool Covered(const float* q, const float* pose, double s) {
   return false;
 }
 
-// A performer's points as the detector gives them: [T, 15, 2] scene pixels and confidences
-// [T, 15], with faults of `strength` (seeded) or as they are.
-struct Detected {
-  std::vector<float> xy, confidence;
-};
-Detected Detect(const torch::Tensor& pixels, double height_px, double strength, uint64_t seed,
-                double fps) {
-  const int64_t t = pixels.size(0);
-  Detected d;
-  d.xy.assign(pixels.data_ptr<float>(), pixels.data_ptr<float>() + pixels.numel());
-  d.confidence.assign(t * kNumJoints, 0.9f);
-  if (strength > 0) {
-    DetectorNoiseOptions options;
-    options.strength = strength;
-    options.fps = fps;
-    auto noisy = AddDetectorNoise(d.xy, t, height_px, seed, options);
-    TORCH_CHECK(noisy.ok(), std::string(noisy.status().message()));
-    d.xy = std::move(noisy->xy);
-    d.confidence = std::move(noisy->confidence);
-  }
-  return d;
+// A performer's points as the detector gives them (ObservedByDetector), [T, 15, 2] scene pixels
+// and confidences [T, 15]: 0.9 for every point when no faults are added.
+Keypoints2d Detect(const torch::Tensor& pixels, double height_px, double strength, uint64_t seed,
+                   double fps) {
+  Keypoints2d k = ObservedByDetector(pixels, height_px, strength, seed, fps);
+  if (k.confidence.empty()) k.confidence.assign(k.frames * kNumJoints, 0.9f);
+  return k;
 }
 
 // The RMS distance of the joints [15, 2] from their centroid: a person's size in a frame.
@@ -149,15 +134,9 @@ double Feet(const torch::Tensor& pose) {
   return std::max(pose[kLAnkle][1].item<double>(), pose[kRAnkle][1].item<double>());
 }
 
-// A clip [T, 15, 2] prepared as the service prepares one, or an error.
-absl::StatusOr<torch::Tensor> Prepared(const std::vector<float>& xy,
-                                       const std::vector<float>& confidence, int64_t frames,
-                                       const PrepareOptions& options) {
-  Keypoints2d k;
-  k.frames = frames;
-  k.xy = xy;
-  k.confidence = confidence;
-  auto prepared = PrepareKeypoints(k, options);
+// Points prepared as the service prepares a clip: [T, 15, 2], or an error.
+absl::StatusOr<torch::Tensor> Prepared(const Keypoints2d& points, const PrepareOptions& options) {
+  auto prepared = PrepareKeypoints(points, options);
   if (!prepared.ok()) return prepared.status();
   return std::move(prepared->joints);
 }
@@ -201,7 +180,7 @@ class SceneRun {
     truth_.resize(n);
     truth_height_.resize(n);
     hidden_points_.assign(n, 0);
-    std::vector<Detected> detected(n);
+    std::vector<Keypoints2d> detected(n);
     for (int k = 0; k < n; ++k) {
       const Performer& p = people_[k];
       const BenchmarkMotion& m = motions_[p.motion];
@@ -319,10 +298,9 @@ class SceneRun {
     const float s = static_cast<float>(kTargetHeightPx / motions_[p.target_motion].heights[p.c2]);
     auto u = kCentreX + s * (view.select(2, 0) - ground.first);
     auto v = kTargetFeetY + s * (view.select(2, 1) - ground.second);
-    const auto pixels = Flat(torch::stack({u, v}, 2));
-    const std::vector<float> xy(pixels.data_ptr<float>(),
-                                pixels.data_ptr<float>() + pixels.numel());
-    auto prepared = Prepared(xy, {}, pixels.size(0), o_.prepare);
+    // The clean points as they are (no faults: strength 0).
+    auto prepared = Prepared(
+        ObservedByDetector(Flat(torch::stack({u, v}, 2)), kTargetHeightPx, 0, 0, 30), o_.prepare);
     TORCH_CHECK(prepared.ok(), std::string(prepared.status().message()));
     const NetworkRate rate(prepared->size(0), motions_[p.target_motion].fps);
     return targets_->emplace(key, r_.EncodeStructure(rate.ToNetwork(*prepared), true))
@@ -343,7 +321,7 @@ class SceneRun {
       ++result_->people;
       const PersonTrackView track = MainTrack(k);
       if (track.track == nullptr) continue;
-      auto prepared = Prepared(track.xy, track.confidence, track.frames, o_.prepare);
+      auto prepared = Prepared(track.points, o_.prepare);
       if (!prepared.ok()) {
         ++result_->refused_people;
         if (refusals_->size() < 5) refusals_->push_back(std::string(prepared.status().message()));
@@ -385,9 +363,9 @@ class SceneRun {
     const Performer& p = people_[k];
     const BenchmarkMotion& m = motions_[p.motion];
     // The same detector faults as in the scene (the same seed, relative to the height).
-    const Detected d = Detect(Flat(m.views[p.c1].narrow(0, 0, frames_)), m.heights[p.c1],
-                              o_.input_noise, DetectorSeed(k), m.fps);
-    auto prepared = Prepared(d.xy, d.confidence, frames_, o_.prepare);
+    auto prepared = Prepared(Detect(Flat(m.views[p.c1].narrow(0, 0, frames_)), m.heights[p.c1],
+                                    o_.input_noise, DetectorSeed(k), m.fps),
+                             o_.prepare);
     if (!prepared.ok()) return;
     const NetworkRate rate(frames_, m.fps);
     const auto source = rate.ToNetwork(*prepared);
@@ -406,20 +384,20 @@ class SceneRun {
 
   struct PersonTrackView {
     const formats::PersonTrack* track = nullptr;
-    int64_t frames = 0;
-    std::vector<float> xy, confidence;  // [frames, 15, 2], [frames, 15]
+    Keypoints2d points;  // the track's frames [first_frame, last_frame]
   };
   PersonTrackView MainTrack(int k) const {
     PersonTrackView v;
     if (main_track_[k] < 0) return v;
     v.track = &tracks_[main_track_[k]];
-    v.frames = v.track->last_frame - v.track->first_frame + 1;
-    v.xy.resize(v.frames * kNumJoints * 2);
-    v.confidence.resize(v.frames * kNumJoints);
-    for (int64_t i = 0; i < v.frames * kNumJoints; ++i) {
-      v.xy[2 * i] = v.track->data[3 * i];
-      v.xy[2 * i + 1] = v.track->data[3 * i + 1];
-      v.confidence[i] = v.track->data[3 * i + 2];
+    Keypoints2d& p = v.points;
+    p.frames = v.track->last_frame - v.track->first_frame + 1;
+    p.xy.resize(p.frames * kNumJoints * 2);
+    p.confidence.resize(p.frames * kNumJoints);
+    for (int64_t i = 0; i < p.frames * kNumJoints; ++i) {
+      p.xy[2 * i] = v.track->data[3 * i];
+      p.xy[2 * i + 1] = v.track->data[3 * i + 1];
+      p.confidence[i] = v.track->data[3 * i + 2];
     }
     return v;
   }
