@@ -59,13 +59,33 @@ int Usage(const std::string& what) {
   return 2;
 }
 
-absl::StatusOr<formats::KeypointClip> LoadClipFile(const InputOptions& input,
-                                                   const std::string& path) {
+namespace {
+
+LoadOptions LoadOptionsOf(const InputOptions& input) {
   LoadOptions options;
   options.width = input.width, options.height = input.height, options.fps = input.fps;
   options.layout = input.layout;
   options.person = input.person;
-  auto clip = LoadClip(path, options);
+  return options;
+}
+
+}  // namespace
+
+absl::StatusOr<formats::KeypointClip> LoadSceneFile(const InputOptions& input,
+                                                    const std::string& path) {
+  LoadOptions options = LoadOptionsOf(input);
+  options.every_person = true;
+  auto scene = LoadClip(path, options);
+  if (scene.ok() && scene->everyone.empty()) {  // a file of one person: a scene of one
+    scene->everyone.push_back(*scene);
+    scene->people = {{0, 0, scene->frames - 1, scene->frames - scene->untracked_frames}};
+  }
+  return scene;
+}
+
+absl::StatusOr<formats::KeypointClip> LoadClipFile(const InputOptions& input,
+                                                   const std::string& path) {
+  auto clip = LoadClip(path, LoadOptionsOf(input));
   if (clip.ok() && clip->untracked_frames > 0 && !input.quiet) {
     std::cerr << "transmomo: note: " << path << ": the person was not found in "
               << clip->untracked_frames << " of " << clip->frames

@@ -26,6 +26,11 @@ int Usage(const std::string& what);
 // found in some frames.
 absl::StatusOr<formats::KeypointClip> LoadClipFile(const InputOptions& input,
                                                    const std::string& path);
+// Every person of a clip file (LoadClip with every_person, `input`'s frame, rate and layout): a
+// scene to draw, its people in `everyone` with their spans; a file of one person is a scene of
+// one.
+absl::StatusOr<formats::KeypointClip> LoadSceneFile(const InputOptions& input,
+                                                    const std::string& path);
 // The same as a wire sequence; *normalized (when given) says whether the file's coordinates
 // were normalized to its canvas (POSE_KEYPOINT), so that outputs can be written alike.
 absl::StatusOr<v1::KeypointSequence> LoadSequence(const InputOptions& input,

@@ -167,9 +167,7 @@ int RunRender(const RenderCommand& o, const std::vector<std::string>& args) {
     auto scene = BuildSceneRequest(retarget, args[0]);
     if (!scene.ok()) return Fail(scene.status());
     *req.mutable_scene() = *std::move(scene);
-    InputOptions quiet = retarget.input;
-    quiet.quiet = true;
-    auto clip = LoadClipFile(quiet, args[0]);
+    auto clip = LoadSceneFile(retarget.input, args[0]);
     if (!clip.ok()) return Fail(clip.status());
     scene_frames = clip->frames;
   } else if (!retarget.targets.empty()) {

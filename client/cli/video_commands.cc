@@ -75,20 +75,12 @@ absl::Status SideBySide(const VideoCommand& o, const std::string& source) {
 absl::Status SceneSideBySide(const VideoCommand& o, const std::string& source) {
   auto req = BuildSceneRequest(o.retarget, source);
   if (!req.ok()) return req.status();
-  LoadOptions load;
-  load.width = o.retarget.input.width, load.height = o.retarget.input.height;
-  load.fps = o.retarget.input.fps, load.layout = o.retarget.input.layout;
-  load.every_person = true;
-  auto scene = LoadClip(source, load);
+  auto scene = LoadSceneFile(o.retarget.input, source);
   if (!scene.ok()) return scene.status();
   auto client = RetargeterClient::Connect(o.connection);
   if (!client.ok()) return client.status();
   auto resp = client->RetargetScene(*req);
   if (!resp.ok()) return resp.status();
-  if (scene->everyone.empty()) {  // a file of one person: the scene of one
-    scene->everyone.push_back(*scene);
-    scene->people = {{0, 0, scene->frames - 1, scene->frames}};
-  }
   std::vector<render::PanelTrack> tracks = {
       TrackFromScene(*scene, "source (everyone)"),
       TrackFromScene(SceneClip(*resp, false), "result (everyone)")};
