@@ -2,6 +2,7 @@
 #include "server/handlers/render_frames.h"
 
 #include <algorithm>
+#include <array>
 #include <utility>
 
 #include "absl/strings/str_cat.h"
@@ -107,8 +108,9 @@ void OpenPoseFrame(const float* pose, const formats::BodyParts& parts, int64_t t
 // The lower ankle's y of a pose [15, 2] (larger: nearer the camera).
 float FeetY(const float* pose) { return std::max(pose[kLAnkle * 2 + 1], pose[kRAnkle * 2 + 1]); }
 
-// Frame t of a scene: everyone in it, back to front.
+// Frame t of a scene: everyone in it, back to front; `colours`: person k's EDN colour set.
 void DrawScene(const RenderJob& job, int64_t t, const render::Canvas& canvas,
+               const std::vector<std::array<cv::Vec3b, kJoints>>& colours,
                std::vector<render::OpenPosePose>* people, cv::Mat* image) {
   std::vector<std::pair<float, int>> order;  // (feet y, person)
   for (size_t k = 0; k < job.scene.size(); ++k) {
@@ -136,7 +138,7 @@ void DrawScene(const RenderJob& job, int64_t t, const render::Canvas& canvas,
     if (class_index) {
       render::DrawClassIndexPerson(pose, canvas, k, image);
     } else {
-      render::DrawEdnPerson(pose, canvas, render::EdnColourSet(k), image);
+      render::DrawEdnPerson(pose, canvas, colours[k], image);
     }
   }
 }
@@ -151,6 +153,13 @@ absl::Status RenderFrames(const RenderJob& job, const CallContext& call, std::st
   cv::Mat image;
   render::OpenPosePose whole_body;           // kOpenPose's frame, its buffers reused
   std::vector<render::OpenPosePose> people;  // a scene's, reused
+  // A scene's EDN colour sets, made once (each is a colour conversion per joint).
+  std::vector<std::array<cv::Vec3b, kJoints>> colours;
+  if (job.format == LabelFormat::kEdn) {
+    for (size_t k = 0; k < job.scene.size(); ++k) {
+      colours.push_back(render::EdnColourSet(static_cast<int>(k)));
+    }
+  }
   for (int64_t t = 0; t < job.frames; ++t) {
     if (call.is_cancelled && call.is_cancelled()) {
       return absl::CancelledError(
@@ -162,7 +171,7 @@ absl::Status RenderFrames(const RenderJob& job, const CallContext& call, std::st
     }
     const float* pose = job.scene.empty() ? &job.poses[t * kJoints * 2] : nullptr;
     if (!job.scene.empty()) {
-      DrawScene(job, t, canvas, &people, &image);
+      DrawScene(job, t, canvas, colours, &people, &image);
     } else if (job.format == LabelFormat::kClassIndex) {
       render::RenderClassIndexMap(pose, canvas, &image);
     } else if (job.format == LabelFormat::kOpenPose) {
