@@ -111,16 +111,27 @@ std::string RetargetSpecProblem(const RetargetSpec& spec) {
   return "";
 }
 
+namespace {
+
+// One person of a scene as a retarget: in the source's view, on its stage.
+RetargetSpec OnStage(const ScenePerson& person, RetargetMethod method) {
+  RetargetSpec one;
+  one.source = person.source;
+  one.target_pose = person.target_pose;
+  one.target_codes = person.target_codes;
+  one.method = method;
+  one.view = ViewMode::kSource;
+  one.on_source_stage = true;
+  return one;
+}
+
+}  // namespace
+
 std::string SceneSpecProblem(const SceneSpec& spec) {
   if (spec.people.empty()) return "no people";
   for (size_t k = 0; k < spec.people.size(); ++k) {
-    RetargetSpec one;
-    one.source = spec.people[k].source;
-    one.target_pose = spec.people[k].target_pose;
-    one.target_codes = spec.people[k].target_codes;
-    one.method = spec.method;
-    one.view = ViewMode::kSource;
-    if (std::string problem = RetargetSpecProblem(one); !problem.empty()) {
+    if (std::string problem = RetargetSpecProblem(OnStage(spec.people[k], spec.method));
+        !problem.empty()) {
       return "person " + std::to_string(k) + ": " + problem;
     }
   }
@@ -194,14 +205,19 @@ RetargetOutcome Inference::Retarget(const RetargetSpec& spec) const {
     target = NetworkRate(spec.target_pose.frames, spec.target_pose.fps)
                  .ToNetwork(Joints(spec.target_pose));
   }
+  // The target as the result is placed: in its picture, or on the source's stage.
+  const auto placed = [&](const EncodedSequence& t, const EncodedSequence& s) {
+    return spec.on_source_stage ? Retargeter::OnSourceStage(t, s) : t;
+  };
   RetargetOutcome out;
   if (inline_target && spec.method == RetargetMethod::kLifted3d) {
     // Both sequences' codes and reconstructions in one batched pass.
     const std::vector<EncodedSequence> both = r.EncodeWithLift({source, target});
     out.target_codes =
         CodesOf(both[1], spec.target_pose, /*with_motion=*/false, /*with_lift=*/true);
-    out.decoded = AtClipRate(
-        rate, Retargeter::RetargetLifted3d(source, both[0], both[1], turn_to_target, yaw));
+    out.decoded =
+        AtClipRate(rate, Retargeter::RetargetLifted3d(source, both[0], placed(both[1], both[0]),
+                                                      turn_to_target, yaw));
     return out;
   }
   if (inline_target) {
@@ -209,23 +225,25 @@ RetargetOutcome Inference::Retarget(const RetargetSpec& spec) const {
     out.target_codes = CodesOf(r.EncodeStructure(target, /*with_limb_lengths=*/lift),
                                spec.target_pose, /*with_motion=*/false, lift);
   }
-  const EncodedSequence t = TargetOf(inline_target ? out.target_codes : *spec.target_codes);
+  const EncodedSequence target_codes =
+      TargetOf(inline_target ? out.target_codes : *spec.target_codes);
   switch (spec.method) {
     case RetargetMethod::kDecoder: {
       // The source's body code is never used, its view code only outside the target's view.
       const EncodedSequence s = r.Encode(source, /*with_structure=*/!turn_to_target);
+      const EncodedSequence t = placed(target_codes, s);
       out.decoded = AtClipRate(rate, r.Retarget(s, t, turn_to_target ? t.view : s.view, yaw));
       break;
     }
     case RetargetMethod::kLiftedLimbs: {
       const EncodedSequence s = r.Encode(source, true, /*with_limb_lengths=*/true);
-      out.decoded = AtClipRate(rate, r.RetargetLiftedLimbs(source, s, t));
+      out.decoded = AtClipRate(rate, r.RetargetLiftedLimbs(source, s, placed(target_codes, s)));
       break;
     }
     case RetargetMethod::kLifted3d: {
       const EncodedSequence s = r.Encode(source, true, /*with_limb_lengths=*/true);
-      out.decoded =
-          AtClipRate(rate, Retargeter::RetargetLifted3d(source, s, t, turn_to_target, yaw));
+      out.decoded = AtClipRate(rate, Retargeter::RetargetLifted3d(
+                                         source, s, placed(target_codes, s), turn_to_target, yaw));
       break;
     }
   }
@@ -237,7 +255,7 @@ std::vector<RetargetOutcome> Inference::RetargetScene(const SceneSpec& spec) con
   const size_t n = spec.people.size();
   std::vector<RetargetOutcome> out(n);
   if (spec.method != RetargetMethod::kLifted3d) {
-    for (size_t k = 0; k < n; ++k) out[k] = RetargetOnStage(spec.people[k], spec.method);
+    for (size_t k = 0; k < n; ++k) out[k] = Retarget(OnStage(spec.people[k], spec.method));
     return out;
   }
   // Every clip at the network's rate; each result comes back to its source's frames.
@@ -268,35 +286,6 @@ std::vector<RetargetOutcome> Inference::RetargetScene(const SceneSpec& spec) con
       out[k].target_codes = CodesOf(scene.inline_targets[k], spec.people[k].target_pose,
                                     /*with_motion=*/false, /*with_lift=*/true);
     }
-  }
-  return out;
-}
-
-RetargetOutcome Inference::RetargetOnStage(const ScenePerson& person, RetargetMethod method) const {
-  const Retargeter& r = *retargeter_;
-  const NetworkRate rate(person.source.frames, person.source.fps);
-  const torch::Tensor source = rate.ToNetwork(Joints(person.source));
-  const bool lift = method != RetargetMethod::kDecoder;
-  RetargetOutcome out;
-  if (person.target_codes == nullptr) {
-    const torch::Tensor target = NetworkRate(person.target_pose.frames, person.target_pose.fps)
-                                     .ToNetwork(Joints(person.target_pose));
-    out.target_codes = CodesOf(r.EncodeStructure(target, /*with_limb_lengths=*/lift),
-                               person.target_pose, /*with_motion=*/false, lift);
-  }
-  const EncodedSequence s = r.Encode(source, /*with_structure=*/true, lift);
-  const EncodedSequence t = Retargeter::OnSourceStage(
-      TargetOf(person.target_codes != nullptr ? *person.target_codes : out.target_codes), s);
-  switch (method) {
-    case RetargetMethod::kDecoder:
-      out.decoded = AtClipRate(rate, r.Retarget(s, t, s.view));
-      break;
-    case RetargetMethod::kLiftedLimbs:
-      out.decoded = AtClipRate(rate, r.RetargetLiftedLimbs(source, s, t));
-      break;
-    case RetargetMethod::kLifted3d:
-      out.decoded = AtClipRate(rate, Retargeter::RetargetLifted3d(source, s, t, false));
-      break;
   }
   return out;
 }

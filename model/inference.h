@@ -62,6 +62,9 @@ struct RetargetSpec {
   RetargetMethod method = RetargetMethod::kLifted3d;
   ViewMode view = ViewMode::kTarget;
   double yaw = 0;  // radians; only with ViewMode::kYaw
+  // Placed on the source's stage (Retargeter::OnSourceStage: where the source stood, at its
+  // size; a scene's people) instead of in the target's picture.
+  bool on_source_stage = false;
 };
 
 // What is wrong with `spec`, "" when nothing: no target or two, a method without what it needs
@@ -112,7 +115,7 @@ class Inference {
 
   // `spec` must have no SceneSpecProblem. One outcome per person, in `spec.people`'s order, at
   // that person's frames. With kLifted3d (the default) every source's and inline target's codes
-  // come from one batched pass; the other methods run person by person.
+  // come from one batched pass; the other methods run person by person (Retarget on the stage).
   std::vector<RetargetOutcome> RetargetScene(const SceneSpec& spec) const;
 
   // The intra-op threads LibTorch runs this thread's calls on.
@@ -120,8 +123,6 @@ class Inference {
 
  private:
   explicit Inference(std::unique_ptr<const Retargeter> retargeter);
-  // One person of a scene by a method other than the batched lifted 3D.
-  RetargetOutcome RetargetOnStage(const ScenePerson& person, RetargetMethod method) const;
   std::unique_ptr<const Retargeter> retargeter_;
 };
 

@@ -141,6 +141,32 @@ TEST_F(SceneTest, OneBodyForEveryoneKeepsWhereAndHowBigEachPersonStood) {
   EXPECT_LT(extent[1], 0.85 * extent[0]);
 }
 
+// The person-by-person methods stand on the stage too: the first frame's mid-hip where the
+// source person's was.
+TEST_F(SceneTest, EveryMethodStandsOnTheStage) {
+  const v1::KeypointSequence dancer = MakeBody25Sequence(Figure::kDancer, kFrames);
+  const v1::KeypointSequence walker = MakeBody25Sequence(Figure::kWalker, kFrames);
+  for (v1::RetargetMethod method :
+       {v1::RETARGET_METHOD_DECODER, v1::RETARGET_METHOD_LIFTED_LIMBS}) {
+    SCOPED_TRACE(v1::RetargetMethod_Name(method));
+    v1::RetargetSceneRequest req;
+    *req.mutable_source_file() = DuetFile();
+    *req.add_targets() = InlineTarget();
+    req.set_method(method);
+    v1::RetargetSceneResponse resp;
+    const grpc::Status s = Scene(req, &resp);
+    ASSERT_TRUE(s.ok()) << s.error_message();
+    EXPECT_EQ(resp.method(), method);
+    ASSERT_EQ(resp.people_size(), 2);
+    for (int k = 0; k < 2; ++k) {
+      const std::vector<float> source = DuetPerson(dancer, walker, k, 0);
+      const auto hip = At(resp.people(k).joints2d(), 0, 8);
+      EXPECT_NEAR(hip.first, (source[9 * 3] + source[12 * 3]) / 2, 2.0) << k;
+      EXPECT_NEAR(hip.second, (source[9 * 3 + 1] + source[12 * 3 + 1]) / 2, 2.0) << k;
+    }
+  }
+}
+
 TEST_F(SceneTest, EachPersonOntoTheirOwnBodyOrOnlyTheNamedOnes) {
   auto stub = server_->stub();
   ASSERT_TRUE(CreateActor(stub.get(), "scene-walker", MakeSequence(Figure::kWalker, 48)).ok());
