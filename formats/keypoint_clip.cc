@@ -113,6 +113,15 @@ absl::StatusOr<KeypointClip> ClipFromCandidates(KeypointLayout layout,
   return clip;
 }
 
+KeypointClip AsScene(KeypointClip clip) {
+  if (!clip.everyone.empty()) return clip;
+  clip.people = {{0, 0, clip.frames - 1, clip.frames - clip.untracked_frames}};
+  KeypointClip one = clip;
+  one.people.clear();
+  clip.everyone.push_back(std::move(one));
+  return clip;
+}
+
 absl::StatusOr<std::vector<PersonToWrite>> PeopleToWrite(const KeypointClip& clip) {
   if (clip.everyone.empty()) return std::vector<PersonToWrite>{{&clip, 0}};
   if (clip.everyone.size() != clip.people.size()) {

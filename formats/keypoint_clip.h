@@ -55,6 +55,11 @@ struct KeypointClip {
   std::vector<KeypointClip> everyone;
 };
 
+// `clip` as a scene: as it is when it has `everyone`; else (a clip of one person: our JSON,
+// NumPy, a sequence) a scene of one: `everyone` the clip itself, `people` track 0 over every
+// frame, seen where it was tracked.
+KeypointClip AsScene(KeypointClip clip);
+
 // One person a writer writes and the clip frame of its frame 0.
 struct PersonToWrite {
   const KeypointClip* clip = nullptr;

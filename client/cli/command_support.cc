@@ -76,11 +76,8 @@ absl::StatusOr<formats::KeypointClip> LoadSceneFile(const InputOptions& input,
   LoadOptions options = LoadOptionsOf(input);
   options.every_person = true;
   auto scene = LoadClip(path, options);
-  if (scene.ok() && scene->everyone.empty()) {  // a file of one person: a scene of one
-    scene->everyone.push_back(*scene);
-    scene->people = {{0, 0, scene->frames - 1, scene->frames - scene->untracked_frames}};
-  }
-  return scene;
+  if (!scene.ok()) return scene.status();
+  return formats::AsScene(*std::move(scene));
 }
 
 absl::StatusOr<formats::KeypointClip> LoadClipFile(const InputOptions& input,

@@ -22,13 +22,6 @@
 namespace transmomo::server {
 namespace {
 
-// The source's people: every track of a multi-person file, or the clip itself as one person
-// (a single-person file or sequence).
-std::vector<formats::PersonSpan> PeopleOf(const formats::KeypointClip& source) {
-  if (!source.everyone.empty()) return source.people;
-  return {{0, 0, source.frames - 1, source.frames - source.untracked_frames}};
-}
-
 // What the actor `profile` lacks for `method`, "" when nothing.
 std::string MissingForMethod(const ActorProfile& profile, RetargetMethod method) {
   if (method == RetargetMethod::kLiftedLimbs && profile.codes.limb_lengths.empty()) {
@@ -83,7 +76,8 @@ absl::StatusOr<RetargeterService::ScenePlanAndSource> RetargeterService::PlanSce
                        "source", "source_file", limits_);
   if (!source.ok()) return source.status();
   const std::string source_field = req.has_source_file() ? "source_file" : "source";
-  out.people = PeopleOf(*source);
+  *source = formats::AsScene(*std::move(source));  // a single-person source: a scene of one
+  out.people = source->people;
   std::vector<std::vector<int>> target_tracks;
   for (const v1::SceneTarget& t : req.targets()) {
     target_tracks.emplace_back(t.tracks().begin(), t.tracks().end());
@@ -95,11 +89,8 @@ absl::StatusOr<RetargeterService::ScenePlanAndSource> RetargeterService::PlanSce
   // Every cast person cleaned; with one target for everyone, a person the cleaning refuses is
   // left out (with its reason) rather than failing the scene.
   for (const SceneRole& role : cast->roles) {
-    formats::KeypointClip clip =
-        source->everyone.empty() ? *source : std::move(source->everyone[role.track]);
+    formats::KeypointClip clip = std::move(source->everyone[role.track]);
     const std::string field = absl::StrCat(source_field, ": track ", role.track);
-    clip.everyone.clear();
-    clip.people.clear();
     absl::StatusOr<PreparedClip> prepared;
     if (absl::Status checked = CheckClip(clip, field, limits_); !checked.ok()) {
       prepared = checked;

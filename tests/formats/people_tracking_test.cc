@@ -172,6 +172,24 @@ TEST(PeopleTrackingTest, AReaderFollowsAPersonWhoAppearsLater) {
   EXPECT_NE(none.status().message().find("show 2 people"), std::string::npos) << none.status();
 }
 
+// AsScene: a clip of one person is a scene of one (track 0 over every frame, seen where it was
+// tracked); a scene stays as it is.
+TEST(PeopleTrackingTest, AClipOfOnePersonIsASceneOfOne) {
+  KeypointClip one;
+  one.layout = KeypointLayout::kTransmomo15;
+  one.frames = 4, one.width = 640, one.height = 480, one.fps = 30;
+  one.data.assign(4 * kJoints * 3, 1.f);
+  one.untracked_frames = 1;
+  const KeypointClip scene = AsScene(one);
+  ASSERT_EQ(scene.everyone.size(), 1u);
+  ASSERT_EQ(scene.people.size(), 1u);
+  EXPECT_EQ(scene.people[0].last_frame, 3);
+  EXPECT_EQ(scene.people[0].seen_frames, 3);
+  EXPECT_EQ(scene.everyone[0].data, one.data);
+  EXPECT_TRUE(scene.everyone[0].people.empty());
+  EXPECT_EQ(AsScene(scene).everyone.size(), 1u);  // already a scene
+}
+
 TEST(PeopleTrackingTest, OnePersonIsOneTrackWithoutGateOrGap) {
   std::vector<Candidates> frames;
   for (int f = 0; f < 100; ++f) {
