@@ -15,6 +15,7 @@ add_library(transmomo_model STATIC
   perturbation.cc
   retargeter.cc
   safetensors.cc
+  seen_joint_fill.cc
   synthetic_motion.cc
   time_major_network.cc
   track_repair.cc

@@ -9,6 +9,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "model/learning_space_buffers.h"
+#include "model/seen_joint_fill.h"
 #include "model/skeleton.h"
 
 namespace transmomo {
@@ -86,6 +87,7 @@ PrepareOptions ServingPrepareOptions() {
   PrepareOptions options;
   options.cleanup = PrepareOptions::Cleanup::kRobust;
   options.min_detected_fraction = 0.5;
+  options.fill_from_seen_joints = true;
   return options;
 }
 
@@ -153,11 +155,12 @@ absl::StatusOr<PreparedKeypointRows> PrepareKeypointRows(Keypoints2d input,
     }
   }
   if (options.cleanup == PrepareOptions::Cleanup::kRobust) {
-    const TrackRepairReport report = RepairTracks(&xy, valid, input.confidence, t, options.repair);
+    TrackRepairReport report = RepairTracks(&xy, valid, input.confidence, t, options.repair);
     out.filled_points = report.filled_points;
     out.outliers_dropped = report.outliers_dropped;
     out.swaps_undone = report.swaps_undone;
     out.exchanged = report.exchanged;
+    valid = std::move(report.kept);
   }
   for (int j = 0; j < kNumJoints; ++j) {
     if (j == kNeck || j == kMidHip || options.cleanup == PrepareOptions::Cleanup::kRobust) continue;
@@ -179,6 +182,7 @@ absl::StatusOr<PreparedKeypointRows> PrepareKeypointRows(Keypoints2d input,
       }
     }
   }
+  if (options.fill_from_seen_joints) FillFromSeenJoints(&xy, valid, t);
   for (int64_t f = 0; f < t; ++f) {
     float* p = xy.data() + f * kNumJoints * 2;
     for (int d = 0; d < 2; ++d) {

@@ -40,10 +40,14 @@ struct PrepareOptions {
   // Reject a sequence in which fewer than this fraction of the 13 detected joints' (frame,
   // joint) points were seen: the rest would be invented motion (0 = off).
   double min_detected_fraction = 0.0;
+  // After each track's own fill, a missing point in a frame where other joints were seen is
+  // estimated again from them (seen_joint_fill.h).
+  bool fill_from_seen_joints = false;
 };
 
 // What the service prepares a detector's clip with unless told otherwise: the robust front end
-// (Cleanup::kRobust, adaptive smoothing) and at least half of the points detected.
+// (Cleanup::kRobust, adaptive smoothing), missing points refilled from the joints seen in their
+// frames, and at least half of the points detected.
 // min_body_height is the caller's (the server's comes from the frame size).
 PrepareOptions ServingPrepareOptions();
 

@@ -299,6 +299,7 @@ TrackRepairReport RepairTracks(std::vector<float>* xy, const std::vector<char>& 
                                      &report.exchanged, frames);
   }
   Workspace ws(frames);
+  report.kept = valid;
   for (int j = 0; j < kNumJoints; ++j) {
     if (!IsRepaired(j)) continue;
     int64_t kept = 0;
@@ -324,6 +325,7 @@ TrackRepairReport RepairTracks(std::vector<float>* xy, const std::vector<char>& 
       // A fixed lambda; too little to fit: the points kept, the gaps interpolated.
       ws.Smooth(nullptr, fits ? std::max(options.lambda, kMinLambda) : kMinLambda);
     }
+    for (int64_t f = 0; f < frames; ++f) report.kept[f * kNumJoints + j] = ws.w[f] > 0;
     // Before a joint's first and after its last kept point: held.
     int64_t first = 0, last = frames - 1;
     while (ws.w[first] <= 0) ++first;

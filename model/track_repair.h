@@ -45,6 +45,9 @@ struct TrackRepairReport {
   int64_t swaps_undone = 0;      // (frame, arms or legs) left/right exchanges undone
   // Per frame, which exchanges were undone: bit kArmsExchanged, bit kLegsExchanged.
   std::vector<uint8_t> exchanged;
+  // [frames, 15]: nonzero where a detected point was kept (after the swaps undone, outliers
+  // dropped), i.e. not filled in; neck and mid-hip as given.
+  std::vector<char> kept;
 };
 inline constexpr uint8_t kArmsExchanged = 1;  // shoulders, elbows and wrists
 inline constexpr uint8_t kLegsExchanged = 2;  // hips, knees and ankles

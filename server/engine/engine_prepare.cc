@@ -58,7 +58,8 @@ absl::StatusOr<PreparedClip> Engine::Prepare(formats::KeypointClip clip,
   }
   PrepareOptions options = ServingPrepareOptions();
   if (cleaning.mode == Cleaning::Mode::kOff) {
-    options.cleanup = PrepareOptions::Cleanup::kFillOnly;
+    options.cleanup = PrepareOptions::Cleanup::kFillOnly;  // the points as detected
+    options.fill_from_seen_joints = false;                 // gaps along each track, linearly
   } else if (cleaning.mode == Cleaning::Mode::kGaussian) {
     options.repair.lambda = 0;  // repairs and gaps only; the Gaussian smooths
     options.smoothing_sigma = cleaning.sigma;
