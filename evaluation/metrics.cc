@@ -15,12 +15,17 @@ torch::Tensor Accelerations(const torch::Tensor& x) {
 
 }  // namespace
 
-ErrorSums HipAlignedErrors(const torch::Tensor& prediction, const torch::Tensor& truth,
-                           double height) {
+torch::Tensor HipAlignedDeviations(const torch::Tensor& prediction, const torch::Tensor& truth,
+                                   double height) {
   TORCH_CHECK(prediction.sizes() == truth.sizes(), "prediction and truth differ in shape");
   auto p = prediction - prediction.narrow(1, kMidHip, 1);
   auto t = truth - truth.narrow(1, kMidHip, 1);
-  auto e = (p - t).to(torch::kFloat64) / height;
+  return (p - t).to(torch::kFloat64) / height;
+}
+
+ErrorSums HipAlignedErrors(const torch::Tensor& prediction, const torch::Tensor& truth,
+                           double height) {
+  auto e = HipAlignedDeviations(prediction, truth, height);
   ErrorSums s;
   s.squared = e.pow(2).sum().item<double>();
   s.absolute = e.abs().sum().item<double>();

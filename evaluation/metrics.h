@@ -40,6 +40,11 @@ struct ErrorSums {
   double limb_cv() const { return pairs > 0 ? limb_variation / pairs : 0; }
 };
 
+// Each point's error [T, 15, 2] (float64) of a prediction against its truth ([T, 15, 2] each),
+// both taken relative to their own mid-hip in every frame, divided by `height`.
+torch::Tensor HipAlignedDeviations(const torch::Tensor& prediction, const torch::Tensor& truth,
+                                   double height);
+
 // All the measures of one prediction against its truth, [T, 15, 2] each.
 ErrorSums HipAlignedErrors(const torch::Tensor& prediction, const torch::Tensor& truth,
                            double height);

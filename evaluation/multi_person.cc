@@ -180,6 +180,7 @@ class SceneRun {
     truth_.resize(n);
     truth_height_.resize(n);
     hidden_points_.assign(n, 0);
+    visibility_.assign(n, std::vector<Visibility>(frames_ * kNumJoints, Visibility::kSeen));
     std::vector<Keypoints2d> detected(n);
     for (int k = 0; k < n; ++k) {
       const Performer& p = people_[k];
@@ -214,21 +215,28 @@ class SceneRun {
         for (int j = 0; j < kNumJoints; ++j) {
           const float* q = &detected[k].xy[(f * kNumJoints + j) * 2];
           const float c = detected[k].confidence[f * kNumJoints + j];
-          bool hidden = c <= 0;
-          for (int b = 0; b < a && !hidden; ++b) {
+          bool covered = false;
+          for (int b = 0; b < a && !covered; ++b) {
             const int front = near_first[b];
-            hidden = Covered(q, pixels_[front][f].data_ptr<float>(), Scale(people_[front]));
+            covered = Covered(q, pixels_[front][f].data_ptr<float>(), Scale(people_[front]));
           }
-          if (hidden) {
+          if (covered) {
+            visibility_[k][f * kNumJoints + j] = Visibility::kHidden;
             if (c > 0) ++hidden_points_[k];
-            continue;
           }
+          if (covered || c <= 0) continue;
           candidate[j * 3] = q[0];
           candidate[j * 3 + 1] = q[1];
           candidate[j * 3 + 2] = c;
           ++seen;
         }
-        if (seen >= kMinSeenJoints) frame.emplace_back(k, std::move(candidate));
+        if (seen >= kMinSeenJoints) {
+          frame.emplace_back(k, std::move(candidate));
+        } else {
+          for (int j = 0; j < kNumJoints; ++j) {
+            visibility_[k][f * kNumJoints + j] = Visibility::kUndetected;
+          }
+        }
       }
       std::shuffle(frame.begin(), frame.end(), rng);
       for (auto& [k, candidate] : frame) {
@@ -344,6 +352,7 @@ class SceneRun {
       const ErrorSums errors = HipAlignedErrors(scene_[k], truth, truth_height_[k]);
       result_->errors["scene"].Add(errors);
       if (hidden_points_[k] == 0) result_->errors["scene_unoccluded"].Add(errors);
+      ScoreByVisibility(k, "scene", scene_[k], truth, truth_height_[k]);
 
       const auto s = r_.Encode(scene[b].source, true, true);
       per_person_[k] = Flat(rates[b].FromNetwork(
@@ -380,6 +389,39 @@ class SceneRun {
         HipAlignedErrors(prediction, truth, motions_[p.target_motion].heights[p.c2] * px);
     result_->errors["single_person"].Add(errors);
     if (unoccluded) result_->errors["single_person_unoccluded"].Add(errors);
+    // On the same points as the scene's track.
+    const int64_t t = scene_[k].size(0);
+    ScoreByVisibility(k, "single_person", prediction.narrow(0, first_[k], t),
+                      truth.narrow(0, first_[k], t), motions_[p.target_motion].heights[p.c2] * px);
+  }
+
+  // The hip-aligned errors of `prediction` against `truth` ([T, 15, 2] over performer k's track,
+  // from first_[k]; `height` the truth's height) split by what the camera showed of each point:
+  // "<method>_seen", "<method>_hidden" (behind a nearer person in a frame the person was
+  // detected in), "<method>_undetected" (frames the person was not detected in at all).
+  void ScoreByVisibility(int k, const std::string& method, const torch::Tensor& prediction,
+                         const torch::Tensor& truth, double height) {
+    const auto e = HipAlignedDeviations(prediction, truth, height).contiguous();  // [T, 15, 2]
+    const double* err = e.data_ptr<double>();
+    ErrorSums sums[3];
+    for (int64_t f = 0; f < e.size(0); ++f) {
+      for (int j = 0; j < kNumJoints; ++j) {
+        const auto v = visibility_[k][(first_[k] + f) * kNumJoints + j];
+        ErrorSums& s = sums[static_cast<int>(v)];
+        for (int c = 0; c < 2; ++c) {
+          const double x = err[(f * kNumJoints + j) * 2 + c];
+          s.squared += x * x;
+          s.absolute += std::abs(x);
+          s.count += 1;
+        }
+      }
+    }
+    const char* names[3] = {"_seen", "_hidden", "_undetected"};
+    for (int v = 0; v < 3; ++v) {
+      if (sums[v].count == 0) continue;
+      sums[v].pairs = 1;
+      result_->errors[method + names[v]].Add(sums[v]);
+    }
   }
 
   struct PersonTrackView {
@@ -449,6 +491,9 @@ class SceneRun {
   std::vector<torch::Tensor> pixels_, truth_;  // per performer [frames, 15, 2] scene pixels
   std::vector<double> truth_height_;           // per performer: the truth's rest height, pixels
   std::vector<int64_t> hidden_points_;         // per performer: points hidden by nearer people
+  // Per performer [frames_, 15]: what the camera showed of each point.
+  enum class Visibility : uint8_t { kSeen, kHidden, kUndetected };
+  std::vector<std::vector<Visibility>> visibility_;
   std::vector<formats::Candidates> candidates_;
   std::vector<std::vector<int>> owner_;  // per frame, the performer of each candidate
   std::vector<formats::PersonTrack> tracks_;

@@ -31,7 +31,11 @@
 //     target in its picture, the source view); "per_person" the baseline's (the same track
 //     retargeted alone, against the truth scaled into its target's picture: the scene's input);
 //     "scene_unoccluded" and "single_person_unoccluded" the same over the people none of whose
-//     points a nearer person hid;
+//     points a nearer person hid; "scene_seen", "scene_hidden", "scene_undetected" (and the
+//     same for "single_person", on the same points) every person's points split by what the
+//     camera showed: seen (a detector's own dropouts included), hidden behind a nearer person
+//     in a frame the person was detected in, or in a frame the person was not detected in at
+//     all (the track's gaps);
 //   identity: the switches of the track a performer's detections are assigned to, per 1,000
 //     person-frames;
 //   placement, every frame two people are both retargeted: the error of the distance between
@@ -81,7 +85,8 @@ struct PlacementSums {
 struct LayoutResult {
   int64_t scenes = 0, people = 0, person_frames = 0, identity_switches = 0, tracks = 0;
   int64_t refused_people = 0;  // performers whose track the preparation refused
-  // "scene", "per_person", "single_person", "scene_unoccluded", "single_person_unoccluded"
+  // "scene", "per_person", "single_person", "scene_unoccluded", "single_person_unoccluded",
+  // "scene_seen", "single_person_seen", "scene_hidden", ..., "single_person_undetected"
   std::map<std::string, ErrorSums> errors;
   std::map<std::string, PlacementSums> placement;  // "scene", "per_person"
   void Add(const LayoutResult& o);

@@ -77,6 +77,9 @@ ABSL_FLAG(double, cleanup_gain, 0.5,
           "--cleanup robust: the factor on each track's adaptive smoothing (its Wiener ratio)");
 ABSL_FLAG(bool, cleanup_outliers, true, "--cleanup robust: drop outliers");
 ABSL_FLAG(bool, cleanup_swaps, true, "--cleanup robust: undo left/right swaps");
+ABSL_FLAG(bool, cleanup_seen_joints, true,
+          "--cleanup robust: refill each missing point from the joints seen in its frame "
+          "(model/seen_joint_fill.h)");
 ABSL_FLAG(double, smoothing_sigma, 0,
           "Gaussian smoothing of the learned methods' prepared inputs, frames (0 = off)");
 ABSL_FLAG(std::string, characters, "default",
@@ -255,6 +258,7 @@ absl::StatusOr<std::unique_ptr<Retargeter>> RetargeterFromFlags(std::string* ver
 absl::Status CleanupFromFlags(PrepareOptions* prepare) {
   if (absl::GetFlag(FLAGS_cleanup) == "fill") {
     prepare->cleanup = PrepareOptions::Cleanup::kFillOnly;
+    prepare->fill_from_seen_joints = false;
   } else if (absl::GetFlag(FLAGS_cleanup) != "robust") {
     return Invalid(
         absl::StrCat("--cleanup must be robust or fill, got '", absl::GetFlag(FLAGS_cleanup), "'"));
@@ -262,6 +266,7 @@ absl::Status CleanupFromFlags(PrepareOptions* prepare) {
   prepare->repair.adaptive_gain = absl::GetFlag(FLAGS_cleanup_gain);
   prepare->repair.drop_outliers = absl::GetFlag(FLAGS_cleanup_outliers);
   prepare->repair.undo_swaps = absl::GetFlag(FLAGS_cleanup_swaps);
+  if (!absl::GetFlag(FLAGS_cleanup_seen_joints)) prepare->fill_from_seen_joints = false;
   if (!(prepare->repair.adaptive_gain >= 0)) return Invalid("--cleanup_gain must be >= 0");
   prepare->smoothing_sigma = absl::GetFlag(FLAGS_smoothing_sigma);
   if (!(prepare->smoothing_sigma >= 0 && prepare->smoothing_sigma <= 10)) {
@@ -418,7 +423,8 @@ nlohmann::json LayoutJson(const LayoutResult& r) {
   j["identity_switches"] = r.identity_switches;
   j["switches_per_1000_person_frames"] = r.switches_per_1000();
   for (const auto& [name, e] : r.errors) {
-    j["per_person"][name] = {{"mse", e.mse()}, {"mae", e.mae()}, {"people", e.pairs}};
+    j["per_person"][name] = {
+        {"mse", e.mse()}, {"mae", e.mae()}, {"people", e.pairs}, {"points", e.count / 2}};
   }
   for (const auto& [name, p] : r.placement) {
     j["placement"][name] = {{"distance_error", p.distance_error()},

@@ -79,8 +79,23 @@ TEST(MultiPersonTest, TheSceneKeepsIdentitiesPlacesSizesAndDepthOrder) {
   ASSERT_GT(side.errors.at("scene_unoccluded").count, 0);
   EXPECT_LT(side.errors.at("scene_unoccluded").mse(), 1.1 * alone);
   // One behind the other: the one behind is hidden in part.
-  EXPECT_LT(result.by_layout.at("one_behind").errors.at("scene_unoccluded").pairs,
-            result.by_layout.at("one_behind").errors.at("scene").pairs);
+  const LayoutResult& behind = result.by_layout.at("one_behind");
+  EXPECT_LT(behind.errors.at("scene_unoccluded").pairs, behind.errors.at("scene").pairs);
+  // Every point of every person is seen, hidden or in a frame the person is not detected in,
+  // for the scene and the single-person protocol alike (the same points).
+  for (const auto& [name, layout] : result.by_layout) {
+    for (const std::string method : {"scene", "single_person"}) {
+      double points = 0;
+      for (const char* part : {"_seen", "_hidden", "_undetected"}) {
+        const auto it = layout.errors.find(method + part);
+        if (it != layout.errors.end()) points += it->second.count;
+      }
+      EXPECT_EQ(points, layout.errors.at("scene").count) << name << " " << method;
+    }
+  }
+  ASSERT_GT(behind.errors.at("scene_hidden").count, 0);
+  // What nobody saw is guessed: worse than what the camera showed.
+  EXPECT_GT(behind.errors.at("scene_hidden").mse(), behind.errors.at("scene_seen").mse());
 }
 
 }  // namespace
