@@ -3,23 +3,28 @@
 //
 // Input: either a first line naming the message ("RetargetRequest", "EncodeRequest",
 // "DecodeRequest", "RenderViewRequest", "CreateActorRequest", "GetActorRequest",
-// "ListActorsRequest", "DeleteActorRequest") followed by the message in protobuf text format
-// (how the seeds in tests/fuzz/regressions/request_validation/ are written), or a first byte
-// below 0x20 whose value modulo 8 picks the message in that order, followed by its binary wire
-// encoding (what the server receives).
+// "ListActorsRequest", "DeleteActorRequest", "RetargetSceneRequest") followed by the message in
+// protobuf text format (how the seeds in tests/fuzz/regressions/request_validation/ are
+// written), or a first byte below 0x20 whose value modulo 9 picks the message in that order,
+// followed by its binary wire encoding (what the server receives).
 //
 // Every field goes through the conversion / validation function the service calls on it
 // (server/api/proto_conversion.h, file_conversion.h for the keypoint files,
-// server/store/actor_id.h), with the server's default limits and with tight ones. The RPC-level
-// checks written inline in server/api/retargeter_service.cc (view mode, yaw without VIEW_MODE_YAW,
-// render sizes and pixels, yaws per frame, page size and page token) are in an anonymous namespace
-// or need the model: they are tested by tests/server/validation_test.cc, not here.
+// server/store/actor_id.h, a scene's casting server/handlers/scene_casting.h), with the server's
+// default limits and with tight ones. The RPC-level checks written inline in
+// server/api/retargeter_service.cc (view mode, yaw without VIEW_MODE_YAW, render sizes and
+// pixels, yaws per frame, page size and page token, a retarget method) are in an anonymous
+// namespace or need the model: they are tested by tests/server/validation_test.cc and
+// scene_test.cc, not here.
 //
 // Invariants checked (a failure aborts): every error is INVALID_ARGUMENT and its message starts
 // with the field's path; an accepted sequence gives a clip of the promised sizes with finite
 // pixels within the coordinate bound and confidences in [0, 1]; accepted codes have the right
 // sizes and finite values within the magnitude limit; an accepted actor id obeys the id rules
-// (re-checked here independently) and its store id stays within the tenant's namespace.
+// (re-checked here independently) and its store id stays within the tenant's namespace; an
+// accepted scene's cast gives each of its people (each an accepted clip) at most one existing
+// target, only to people seen in enough frames, within the people limit, and leaves out only
+// people the source shows.
 #include <google/protobuf/io/tokenizer.h>
 #include <google/protobuf/text_format.h>
 
@@ -32,8 +37,10 @@
 #include "formats/keypoint_clip.h"
 #include "formats/keypoint_layouts.h"
 #include "fuzz/fuzz_support.h"
+#include "server/api/clip_checks.h"
 #include "server/api/file_conversion.h"
 #include "server/api/proto_conversion.h"
+#include "server/handlers/scene_casting.h"
 #include "server/store/actor_id.h"
 #include "transmomo/v1/retargeter.pb.h"
 
@@ -58,6 +65,7 @@ RequestLimits TightLimits() {
   l.max_coordinate_factor = 1.5;
   l.max_code_magnitude = 3;
   l.max_placement_scale = 100;
+  l.max_scene_people = 1;
   return l;
 }
 
@@ -105,10 +113,12 @@ bool CheckSequence(const v1::KeypointSequence& seq, absl::string_view field,
   return true;
 }
 
-// Runs ClipOrFile; true when accepted. The file's refusals name `file_field`.
+// Runs ClipOrFile; true when accepted, the clip then in *accepted (when given). The file's
+// refusals name `file_field`.
 bool CheckSequenceOrFile(bool has_sequence, const v1::KeypointSequence& seq, bool has_file,
                          const v1::KeypointFile& file, const std::string& field,
-                         const std::string& file_field, const RequestLimits& limits) {
+                         const std::string& file_field, const RequestLimits& limits,
+                         formats::KeypointClip* accepted = nullptr) {
   absl::StatusOr<formats::KeypointClip> got =
       server::ClipOrFile(has_sequence, seq, has_file, file, field, file_field, limits);
   if (!got.ok()) {
@@ -120,6 +130,7 @@ bool CheckSequenceOrFile(bool has_sequence, const v1::KeypointSequence& seq, boo
     return false;
   }
   CheckAcceptedClip(&*got, limits);
+  if (accepted != nullptr) *accepted = *std::move(got);
   return true;
 }
 
@@ -218,6 +229,23 @@ bool CheckDecode(const v1::DecodeRequest& req, const RequestLimits& limits) {
   return true;
 }
 
+// The target of a RetargetRequest or a SceneTarget (the same three fields): an actor id, an
+// inline sequence or a file; false when unset or refused.
+template <typename WithTarget>
+bool CheckTarget(const WithTarget& t, const std::string& prefix, const RequestLimits& limits) {
+  switch (t.target_case()) {
+    case WithTarget::kActorId:
+      return CheckActorId(t.actor_id(), prefix + "actor_id");
+    case WithTarget::kTargetSequence:
+      return CheckSequence(t.target_sequence(), prefix + "target_sequence", limits);
+    case WithTarget::kTargetFile:
+      return CheckSequenceOrFile(false, t.target_sequence(), true, t.target_file(),
+                                 prefix + "target_sequence", prefix + "target_file", limits);
+    default:
+      return false;
+  }
+}
+
 // The model-free checks of PlanRetarget (RetargetRequest, and RenderView's retarget).
 bool CheckRetarget(const v1::RetargetRequest& req, const std::string& prefix,
                    const RequestLimits& limits) {
@@ -225,27 +253,100 @@ bool CheckRetarget(const v1::RetargetRequest& req, const std::string& prefix,
   ok &= CheckYaw(req.yaw(), prefix + "yaw");
   ok &= CheckSequenceOrFile(req.has_source(), req.source(), req.has_source_file(),
                             req.source_file(), prefix + "source", prefix + "source_file", limits);
-  switch (req.target_case()) {
-    case v1::RetargetRequest::kActorId:
-      ok &= CheckActorId(req.actor_id(), prefix + "actor_id");
-      break;
-    case v1::RetargetRequest::kTargetSequence:
-      ok &= CheckSequence(req.target_sequence(), prefix + "target_sequence", limits);
-      break;
-    case v1::RetargetRequest::kTargetFile:
-      ok &= CheckSequenceOrFile(false, req.target_sequence(), true, req.target_file(),
-                                prefix + "target_sequence", prefix + "target_file", limits);
-      break;
-    default:
-      ok = false;
+  return CheckTarget(req, prefix, limits) && ok;
+}
+
+// The model-free checks of PlanSceneFields (RetargetSceneRequest, and RenderView's scene): the
+// cleaning, every target's field, source_file.person unset, the source read with everyone, and
+// the cast of its tracks onto the targets (CastScene).
+bool CheckScene(const v1::RetargetSceneRequest& req, const std::string& prefix,
+                const RequestLimits& limits) {
+  bool ok = CheckCleaning(req.smoothing(), req.smoothing_sigma(), prefix, limits);
+  std::vector<std::vector<int>> target_tracks;
+  for (int i = 0; i < req.targets_size(); ++i) {
+    const v1::SceneTarget& t = req.targets(i);
+    const std::string field = absl::StrCat(prefix, "targets[", i, "].");
+    ok &= CheckTarget(t, field, limits);
+    target_tracks.emplace_back(t.tracks().begin(), t.tracks().end());
+  }
+  ok &= !(req.has_source_file() && req.source_file().person() != 0);
+  formats::KeypointClip source;
+  if (req.has_source_file() && !req.has_source()) {
+    auto everyone = server::ClipFromFile(req.source_file(), prefix + "source_file", limits,
+                                         /*every_person=*/true);
+    CheckRefusal(everyone.status(), prefix + "source_file");
+    if (!everyone.ok()) return false;
+    CheckAcceptedClip(&*everyone, limits);
+    source = *std::move(everyone);
+  } else if (!CheckSequenceOrFile(req.has_source(), req.source(), req.has_source_file(),
+                                  req.source_file(), prefix + "source", prefix + "source_file",
+                                  limits, &source)) {
+    return false;
+  }
+  const formats::KeypointClip scene = formats::AsScene(std::move(source));
+  FUZZ_CHECK(scene.everyone.size() == scene.people.size(), "a clip per person");
+  auto cast = server::CastScene(target_tracks, scene.people, limits.max_scene_people);
+  if (!cast.ok()) {
+    FUZZ_CHECK(cast.status().code() == absl::StatusCode::kInvalidArgument, "cast code");
+    FUZZ_CHECK(absl::StartsWith(cast.status().message(), "targets"),
+               absl::StrCat("cast message names no target: ", cast.status().message()));
+    return false;
+  }
+  FUZZ_CHECK(
+      !cast->roles.empty() && static_cast<int>(cast->roles.size()) <= limits.max_scene_people,
+      "cast size");
+  std::vector<int> cast_times(scene.people.size(), 0);
+  auto index_of = [&](int track) {
+    for (size_t p = 0; p < scene.people.size(); ++p) {
+      if (scene.people[p].track == track) return static_cast<int>(p);
+    }
+    return -1;
+  };
+  const bool everyone_onto_one = req.targets_size() == 1 && req.targets(0).tracks_size() == 0;
+  int cleaned = 0;
+  for (const server::SceneRole& role : cast->roles) {
+    const int p = index_of(role.track);
+    FUZZ_CHECK(p >= 0, absl::StrCat("cast track ", role.track, " does not exist"));
+    FUZZ_CHECK(++cast_times[p] == 1, absl::StrCat("track ", role.track, " cast twice"));
+    FUZZ_CHECK(scene.people[p].seen_frames >= server::kMinScenePersonFrames, "cast too short");
+    FUZZ_CHECK(role.target >= 0 && role.target < req.targets_size(), "cast target");
+    // Each cast person's clip is checked as the service checks it before cleaning it.
+    const std::string field = absl::StrCat(prefix, req.has_source_file() ? "source_file" : "source",
+                                           ": track ", role.track);
+    const absl::Status checked = server::CheckClip(scene.everyone[p], field, limits);
+    CheckRefusal(checked, field);
+    if (checked.ok()) {
+      CheckAcceptedClip(&scene.everyone[p], limits);
+      ++cleaned;
+    } else if (!everyone_onto_one) {
+      ok = false;  // with one target for everyone such a person is left out instead
+    }
+  }
+  ok &= cleaned > 0;
+  for (const auto& left : cast->left_out) {
+    const int p = index_of(left.track);
+    FUZZ_CHECK(p >= 0 && cast_times[p] == 0, absl::StrCat("left out track ", left.track));
+    FUZZ_CHECK(!left.reason.empty(), "left out without a reason");
   }
   return ok;
 }
 
-enum Kind { kRetarget, kEncode, kDecode, kRenderView, kCreate, kGet, kList, kDelete, kKinds };
+enum Kind {
+  kRetarget,
+  kEncode,
+  kDecode,
+  kRenderView,
+  kCreate,
+  kGet,
+  kList,
+  kDelete,
+  kScene,
+  kKinds
+};
 constexpr const char* kNames[kKinds] = {
-    "RetargetRequest",    "EncodeRequest",   "DecodeRequest",     "RenderViewRequest",
-    "CreateActorRequest", "GetActorRequest", "ListActorsRequest", "DeleteActorRequest"};
+    "RetargetRequest",   "EncodeRequest",      "DecodeRequest",
+    "RenderViewRequest", "CreateActorRequest", "GetActorRequest",
+    "ListActorsRequest", "DeleteActorRequest", "RetargetSceneRequest"};
 
 template <typename Message>
 bool Parse(std::string_view payload, bool text, Message* m) {
@@ -288,6 +389,8 @@ bool Run(Kind kind, std::string_view payload, bool text, const RequestLimits& li
         ok &= CheckCleaning(req.smoothing(), req.smoothing_sigma(), "", limits);
       } else if (req.has_retarget()) {
         ok &= CheckRetarget(req.retarget(), "retarget.", limits);
+      } else if (req.has_scene()) {
+        ok &= CheckScene(req.scene(), "scene.", limits);
       } else {
         ok = false;
       }
@@ -314,6 +417,10 @@ bool Run(Kind kind, std::string_view payload, bool text, const RequestLimits& li
     case kDelete: {
       v1::DeleteActorRequest req;
       return Parse(payload, text, &req) && CheckActorId(req.actor_id(), "actor_id");
+    }
+    case kScene: {
+      v1::RetargetSceneRequest req;
+      return Parse(payload, text, &req) && CheckScene(req, "", limits);
     }
     default:
       return false;

@@ -3,7 +3,7 @@
 # tests/fuzz/CMakeLists.txt (the regression replay of the normal build), so both build the same
 # sources against the same libraries.
 set(TRANSMOMO_FUZZ_TARGETS
-  request_validation  # server request checks (proto_conversion, actor ids)
+  request_validation  # server request checks (proto_conversion, actor ids, scene casting)
   keypoint_file       # any keypoint file from its bytes (our JSON, detector JSON, .npy, tar)
   openpose_json       # OpenPose frame files (one or more, "---" between)
   coco_results        # COCO keypoint results
@@ -30,6 +30,7 @@ if(NOT TARGET transmomo_fuzz_conversion)
     ${PROJECT_SOURCE_DIR}/server/api/parts_conversion.cc
     ${PROJECT_SOURCE_DIR}/server/api/clip_checks.cc
     ${PROJECT_SOURCE_DIR}/server/api/proto_conversion.cc
+    ${PROJECT_SOURCE_DIR}/server/handlers/scene_casting.cc
     ${PROJECT_SOURCE_DIR}/server/store/actor_id.cc)
   target_include_directories(transmomo_fuzz_conversion PUBLIC ${PROJECT_SOURCE_DIR})
   target_link_libraries(transmomo_fuzz_conversion PUBLIC transmomo_proto transmomo_formats
