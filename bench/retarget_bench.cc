@@ -9,6 +9,8 @@
 // in one batched pass (EncodeWithLift, as the service runs an inline target), the lift geometry
 // of both and the turned projection.
 // BM_RetargetLifted3dDetected/<T>: the same on clips with a detector's faults.
+// BM_PrepareDetected/<T>/<refill>: the front end alone on such a clip, without (0) and with (1)
+// the refill from the joints seen.
 // BM_RetargetLifted3dCached/<T>: the target's lift geometry cached (an actor profile): the
 // source's cleaning, its encode and the retarget.
 // BM_RetargetScene/<people>: a scene of that many dancers at T = 64, each onto their own cached
@@ -35,16 +37,21 @@ const Retargeter& SharedRetargeter() {
   return *r;
 }
 
-// `detected` [T, 15, 2] pixels (with `confidence` [T, 15], or none) cleaned as the service
-// cleans a request by default.
-torch::Tensor ServedClean(const torch::Tensor& detected,
-                          const std::vector<float>& confidence = {}) {
+// `detected` [T, 15, 2] pixels (with `confidence` [T, 15], or none) as the front end takes it.
+Keypoints2d AsKeypoints(const torch::Tensor& detected, const std::vector<float>& confidence) {
   auto p = detected.contiguous();
   Keypoints2d in;
   in.frames = p.size(0);
   in.xy.assign(p.data_ptr<float>(), p.data_ptr<float>() + p.numel());
   in.confidence = confidence;
-  auto prepared = PrepareKeypoints(in, ServingPrepareOptions());
+  return in;
+}
+
+// `detected` [T, 15, 2] pixels (with `confidence` [T, 15], or none) cleaned as the service
+// cleans a request by default.
+torch::Tensor ServedClean(const torch::Tensor& detected,
+                          const std::vector<float>& confidence = {}) {
+  auto prepared = PrepareKeypoints(AsKeypoints(detected, confidence), ServingPrepareOptions());
   if (!prepared.ok()) std::abort();
   return std::move(prepared->joints);
 }
@@ -142,6 +149,29 @@ void BM_RetargetLifted3dDetected(benchmark::State& state) {
 BENCHMARK(BM_RetargetLifted3dDetected)
     ->Arg(64)
     ->Arg(256)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+// The front end alone on a clip with a detector's faults (PrepareKeypointRows with
+// ServingPrepareOptions), second argument 1 with the refill from the joints seen (the serving
+// default), 0 without it: what the refill costs.
+void BM_PrepareDetected(benchmark::State& state) {
+  const auto [points, confidence] = DetectedPixels(state.range(0), SyntheticStyle::kDance, 1);
+  const Keypoints2d in = AsKeypoints(points, confidence);
+  PrepareOptions options = ServingPrepareOptions();
+  options.fill_from_seen_joints = state.range(1) != 0;
+  for (auto _ : state) {
+    auto prepared = PrepareKeypointRows(in, options);
+    if (!prepared.ok()) std::abort();
+    benchmark::DoNotOptimize(prepared->xy.data());
+  }
+  state.SetItemsProcessed(state.iterations() * state.range(0));
+}
+BENCHMARK(BM_PrepareDetected)
+    ->Args({64, 0})
+    ->Args({64, 1})
+    ->Args({256, 0})
+    ->Args({256, 1})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
