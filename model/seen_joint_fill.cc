@@ -6,6 +6,7 @@
 #include <cmath>
 #include <map>
 #include <utility>
+#include <vector>
 
 #include "model/skeleton.h"
 
@@ -36,39 +37,81 @@ class Clip {
   int64_t frames_;
 };
 
-// Offset(., j, d) over the clip, and where both joints were seen.
-struct PairTrack {
-  std::vector<char> both;      // [frames]
-  std::vector<double> offset;  // [frames, 2]
+// A predictor of joint j's point: its own track's fill (d1 == j), j's offset from one joint d1
+// (d2 < 0), or j's place in the frame of two joints d1 and d2 (a triad): the complex ratio
+// (j - d1) / (d2 - d1), which stays nearly the same where a limb swings or the body turns.
+struct Predictor {
+  int j, d1, d2;
+  bool own() const { return d1 == j; }
+  bool triad() const { return d2 >= 0; }
 };
 
-void TrackPair(const Clip& clip, int j, int d, PairTrack* p) {
+// A triad is read only where its base d2 - d1 is at least this fraction of its mean square
+// length (over the frames both were seen): a base seen end on turns the ratio into noise.
+constexpr double kShortestBase = 0.1;
+
+// A predictor's value over the clip: `base_ok` where the joints it reads from were seen (and a
+// triad's base is long enough), `both` where j was seen too; `value` [frames, 2] (for a triad
+// the ratio, else the offset or the point); `base` [frames, 2] (a triad's d2 - d1).
+struct PredictorTrack {
+  std::vector<char> base_ok, both;
+  std::vector<double> value, base;
+};
+
+void TrackPredictor(const Clip& clip, const Predictor& p, PredictorTrack* out) {
   const int64_t t = clip.frames();
-  p->both.resize(t);
-  p->offset.resize(2 * t);
+  out->base_ok.assign(t, 0);
+  out->both.assign(t, 0);
+  out->value.assign(2 * t, 0);
+  out->base.assign(2 * t, 0);
+  double mean_square = 0;
+  int64_t n = 0;
   for (int64_t f = 0; f < t; ++f) {
-    p->both[f] = clip.Seen(f, j) && clip.Seen(f, d);
-    for (int c = 0; c < 2; ++c) p->offset[2 * f + c] = clip.Offset(f, j, d, c);
+    out->base_ok[f] = p.own() || (clip.Seen(f, p.d1) && (!p.triad() || clip.Seen(f, p.d2)));
+    if (!p.triad()) {
+      for (int c = 0; c < 2; ++c) out->value[2 * f + c] = clip.Offset(f, p.j, p.d1, c);
+      continue;
+    }
+    const double bx = clip.At(f, p.d2, 0) - clip.At(f, p.d1, 0);
+    const double by = clip.At(f, p.d2, 1) - clip.At(f, p.d1, 1);
+    out->base[2 * f] = bx;
+    out->base[2 * f + 1] = by;
+    if (out->base_ok[f]) mean_square += bx * bx + by * by, ++n;
+  }
+  const double shortest = n > 0 ? kShortestBase * mean_square / static_cast<double>(n) : 0;
+  for (int64_t f = 0; f < t; ++f) {
+    if (p.triad()) {
+      const double bx = out->base[2 * f], by = out->base[2 * f + 1];
+      const double b2 = bx * bx + by * by;
+      out->base_ok[f] = out->base_ok[f] && b2 > 0 && b2 >= shortest;
+      if (out->base_ok[f]) {  // (j - d1) / (d2 - d1), complex
+        const double ox = clip.Offset(f, p.j, p.d1, 0), oy = clip.Offset(f, p.j, p.d1, 1);
+        out->value[2 * f] = (ox * bx + oy * by) / b2;
+        out->value[2 * f + 1] = (oy * bx - ox * by) / b2;
+      }
+    }
+    out->both[f] = out->base_ok[f] && clip.Seen(f, p.j);
   }
 }
 
-// How well a pair's offset is carried across a gap, measured on the frames where both joints
-// were seen: per lag 2^k (k < levels), `held` the mean squared change (both coordinates) over
-// the lag (a value held from one end), and `bridged` the mean squared distance of the midpoint
-// of a gap of 2^k frames from the straight line between its ends (a value interpolated across
-// it; for a track's own fill, `own`, from the cubic through the ends and one lag beyond each,
-// since its smoother bends with the motion); < 0 where no such frames exist or not measured.
+// How well a predictor's value is carried across a gap, measured on the frames where all of its
+// joints were seen (in the value's units: a triad's ratio has none): per lag 2^k (k < levels),
+// `held` the mean squared change (both coordinates) over the lag (a value held from one end), and
+// `bridged` the mean squared distance of the midpoint of a gap of 2^k frames from the straight line
+// between its ends (a value interpolated across it; for a track's own fill, `own`, from the cubic
+// through the ends and one lag beyond each, since its smoother bends with the motion); < 0 where no
+// such frames exist or not measured.
 struct CarryErrors {
   std::array<double, kLags> held, bridged;
 };
 
-CarryErrors MeasureCarry(const PairTrack& p, bool own, int levels) {
+CarryErrors MeasureCarry(const PredictorTrack& p, bool own, int levels) {
   CarryErrors out;
   out.held.fill(-1);
   out.bridged.fill(-1);
   const int64_t t = static_cast<int64_t>(p.both.size());
   const char* both = p.both.data();
-  const double* o = p.offset.data();
+  const double* o = p.value.data();
   for (int k = 0; k < std::min(levels, kLags); ++k) {
     const int64_t lag = int64_t{1} << k;
     if (lag >= t) break;
@@ -138,6 +181,178 @@ int LevelsFor(int64_t lag) {
   return std::min(k + 2, kLags);
 }
 
+// The joints next to each other on the body (limbs, the torso's sides and diagonals, the nose
+// beside the shoulders), among the 13 detected.
+constexpr std::array<std::pair<int, int>, 16> kNeighbours = {{
+    {kNose, kRShoulder},
+    {kNose, kLShoulder},
+    {kRShoulder, kLShoulder},
+    {kRShoulder, kRElbow},
+    {kRElbow, kRWrist},
+    {kLShoulder, kLElbow},
+    {kLElbow, kLWrist},
+    {kRShoulder, kRHip},
+    {kLShoulder, kLHip},
+    {kRShoulder, kLHip},
+    {kLShoulder, kRHip},
+    {kRHip, kLHip},
+    {kRHip, kRKnee},
+    {kRKnee, kRAnkle},
+    {kLHip, kLKnee},
+    {kLKnee, kLAnkle},
+}};
+
+bool Neighbours(int a, int b) {
+  for (const auto& [x, y] : kNeighbours) {
+    if ((x == a && y == b) || (x == b && y == a)) return true;
+  }
+  return false;
+}
+
+// Every predictor of joint j: its own fill, the offset from each other detected joint, and the
+// triads (d1, d2) with d1 next to j and d2 next to j or to d1, each pair once.
+std::vector<Predictor> PredictorsOf(int j) {
+  std::vector<Predictor> out;
+  for (int d = 0; d < kNumJoints; ++d) {
+    if (IsDetected(d)) out.push_back({j, d, -1});  // d == j: its own fill
+  }
+  for (int d1 = 0; d1 < kNumJoints; ++d1) {
+    if (!IsDetected(d1) || d1 == j || !Neighbours(j, d1)) continue;
+    for (int d2 = 0; d2 < kNumJoints; ++d2) {
+      if (!IsDetected(d2) || d2 == j || d2 == d1) continue;
+      if (!Neighbours(j, d2) && !Neighbours(d1, d2)) continue;
+      if (Neighbours(j, d2) && d2 < d1) continue;  // (d2, d1) is there already
+      out.push_back({j, d1, d2});
+    }
+  }
+  return out;
+}
+
+// Predictor p's estimate of j at frame f from its value carried to f (`carried`).
+void Estimate(const Clip& clip, const Predictor& p, const PredictorTrack& track, int64_t f,
+              const double carried[2], double estimate[2]) {
+  if (p.own()) {
+    for (int c = 0; c < 2; ++c) estimate[c] = clip.At(f, p.j, c);
+    return;
+  }
+  double offset[2] = {carried[0], carried[1]};
+  if (p.triad()) {
+    const double bx = track.base[2 * f], by = track.base[2 * f + 1];
+    offset[0] = carried[0] * bx - carried[1] * by;
+    offset[1] = carried[0] * by + carried[1] * bx;
+  }
+  for (int c = 0; c < 2; ++c) estimate[c] = clip.At(f, p.d1, c) + offset[c];
+}
+
+// The predictors' estimates of one joint's points to refill, by family: within a family
+// (its own fill, the offsets, the triads) the inverse-variance mean; the families then weighed
+// by their best member's inverse variance, since a family's members share most of their
+// errors (a dozen offsets carried from joints that move together are not a dozen witnesses).
+class Votes {
+ public:
+  enum Family { kOwn, kOffsets, kTriads, kFamilies };
+
+  void Reset(size_t points) {
+    for (auto& f : families_) f.assign(points, Sums{});
+  }
+  void Add(Family family, size_t point, double weight, const double estimate[2]) {
+    Sums& s = families_[family][point];
+    s.w += weight;
+    s.x += weight * estimate[0];
+    s.y += weight * estimate[1];
+    s.best = std::max(s.best, weight);
+  }
+  // The estimate of `point`; false when no predictor reached it.
+  bool Result(size_t point, double out[2]) const {
+    double w = 0, x = 0, y = 0;
+    for (const auto& family : families_) {
+      const Sums& s = family[point];
+      if (s.w <= 0) continue;
+      w += s.best;
+      x += s.best * s.x / s.w;
+      y += s.best * s.y / s.w;
+    }
+    if (w <= 0) return false;
+    out[0] = x / w;
+    out[1] = y / w;
+    return true;
+  }
+
+ private:
+  struct Sums {
+    double w = 0, x = 0, y = 0, best = 0;
+  };
+  std::array<std::vector<Sums>, kFamilies> families_;
+};
+
+// MeasureCarry of each predictor, with the levels measured; an offset's carry is the same both
+// ways, so the pair (j, d) is kept once.
+class CarryCache {
+ public:
+  const CarryErrors& Of(const Predictor& p, const PredictorTrack& track, int levels) {
+    const std::array<int, 3> key =
+        p.triad() ? std::array<int, 3>{p.j, p.d1, p.d2}
+                  : std::array<int, 3>{std::min(p.j, p.d1), std::max(p.j, p.d1), -1};
+    auto& entry = carried_[key];
+    if (entry.first < levels) entry = {levels, MeasureCarry(track, p.own(), levels)};
+    return entry.second;
+  }
+
+ private:
+  std::map<std::array<int, 3>, std::pair<int, CarryErrors>> carried_;
+};
+
+// Adds predictor p's estimates of j's points `to_refill` (frames) to `votes`, each weighed by
+// 1 / (its variance from the carry measured on the clip + `floor`); `scratch` holds its track.
+void Vote(const Clip& clip, const Predictor& p, const std::vector<int64_t>& to_refill, double floor,
+          CarryCache* cache, PredictorTrack* scratch, Votes* votes) {
+  const int64_t frames = clip.frames();
+  PredictorTrack& track = *scratch;
+  TrackPredictor(clip, p, &track);
+  struct Use {
+    size_t target;  // the index of the frame in to_refill
+    int64_t a, b;   // the nearest frames before and after it where the predictor was read
+  };
+  std::vector<Use> uses;
+  int64_t longest = 1;  // the longest lag read below
+  for (size_t t = 0; t < to_refill.size(); ++t) {
+    const int64_t f = to_refill[t];
+    if (!track.base_ok[f]) continue;
+    int64_t a = f - 1, b = f + 1;
+    while (a >= 0 && !track.both[a]) --a;
+    while (b < frames && !track.both[b]) ++b;
+    if (a < 0 && b >= frames) continue;
+    uses.push_back({t, a, b});
+    longest = std::max(longest, a < 0 ? b - f : (b >= frames ? f - a : b - a));
+  }
+  if (uses.empty()) return;
+  const CarryErrors& carry = cache->Of(p, track, LevelsFor(longest));
+  const Votes::Family family = p.own() ? Votes::kOwn : p.triad() ? Votes::kTriads : Votes::kOffsets;
+  for (const auto& [t, a, b] : uses) {
+    const int64_t f = to_refill[t];
+    double variance, w_after;
+    if (a < 0 || b >= frames) {  // held from the one end there is
+      w_after = a < 0 ? 1 : 0;
+      variance = ErrorAt(carry.held, static_cast<double>(a < 0 ? b - f : f - a));
+    } else {  // interpolated: the midpoint's error, less towards the ends
+      w_after = static_cast<double>(f - a) / static_cast<double>(b - a);
+      variance = ErrorAt(carry.bridged, static_cast<double>(b - a)) * 4 * w_after * (1 - w_after);
+    }
+    if (variance < 0) continue;
+    if (p.triad()) {  // the ratio's error in the units of the points: times |d2 - d1|^2
+      variance *=
+          track.base[2 * f] * track.base[2 * f] + track.base[2 * f + 1] * track.base[2 * f + 1];
+    }
+    double value[2], estimate[2];
+    const int64_t from = a >= 0 ? a : b, to = b < frames ? b : from;
+    for (int c = 0; c < 2; ++c) {
+      value[c] = (1 - w_after) * track.value[2 * from + c] + w_after * track.value[2 * to + c];
+    }
+    Estimate(clip, p, track, f, value, estimate);
+    votes->Add(family, t, 1.0 / (variance + floor), estimate);
+  }
+}
+
 }  // namespace
 
 int64_t FillFromSeenJoints(std::vector<float>* xy, const std::vector<char>& seen, int64_t frames) {
@@ -161,79 +376,21 @@ int64_t FillFromSeenJoints(std::vector<float>* xy, const std::vector<char>& seen
 
   std::vector<float> out = *xy;
   int64_t rewritten = 0;
-  // MeasureCarry of each pair (its offset's carry is the same both ways), with its levels.
-  std::map<std::pair<int, int>, std::pair<int, CarryErrors>> carried;
-  PairTrack pair;
-  auto carry_of = [&](int j, int d, int levels) -> const CarryErrors& {
-    auto& entry = carried[{std::min(j, d), std::max(j, d)}];
-    if (entry.first < levels) {
-      TrackPair(clip, j, d, &pair);
-      entry = {levels, MeasureCarry(pair, d == j, levels)};
-    }
-    return entry.second;
-  };
-  auto both = [&](int64_t f, int j, int d) { return clip.Seen(f, j) && clip.Seen(f, d); };
-  struct Use {
-    size_t target;  // the index of the frame in targets[j]
-    int64_t a, b;   // the nearest frames before and after it with both joints seen
-  };
-  std::vector<Use> uses;
-  std::vector<double> sum_w, sum_x, sum_y;
+  CarryCache cache;
+  PredictorTrack scratch;
+  Votes votes;
   for (int j = 0; j < kNumJoints; ++j) {
     const std::vector<int64_t>& to_refill = targets[j];
     if (to_refill.empty()) continue;
-    sum_w.assign(to_refill.size(), 0);
-    sum_x.assign(to_refill.size(), 0);
-    sum_y.assign(to_refill.size(), 0);
-    for (int d = 0; d < kNumJoints; ++d) {
-      if (!IsDetected(d)) continue;
-      uses.clear();
-      int64_t longest = 1;  // the longest lag read below
-      for (size_t t = 0; t < to_refill.size(); ++t) {
-        const int64_t f = to_refill[t];
-        if (d != j && !clip.Seen(f, d)) continue;
-        int64_t a = f - 1, b = f + 1;
-        while (a >= 0 && !both(a, j, d)) --a;
-        while (b < frames && !both(b, j, d)) ++b;
-        if (a < 0 && b >= frames) continue;
-        uses.push_back({t, a, b});
-        longest = std::max(longest, a < 0 ? b - f : (b >= frames ? f - a : b - a));
-      }
-      if (uses.empty()) continue;
-      const CarryErrors& carry = carry_of(j, d, LevelsFor(longest));
-      for (const auto& [t, a, b] : uses) {
-        const int64_t f = to_refill[t];
-        double variance, w_after;
-        if (a < 0 || b >= frames) {  // held from the one end there is
-          w_after = a < 0 ? 1 : 0;
-          variance = ErrorAt(carry.held, static_cast<double>(a < 0 ? b - f : f - a));
-        } else {  // interpolated: the midpoint's error, less towards the ends
-          w_after = static_cast<double>(f - a) / static_cast<double>(b - a);
-          variance =
-              ErrorAt(carry.bridged, static_cast<double>(b - a)) * 4 * w_after * (1 - w_after);
-        }
-        if (variance < 0) continue;
-        const double w = 1.0 / (variance + floor);
-        double estimate[2];
-        for (int c = 0; c < 2; ++c) {
-          if (d == j) {
-            estimate[c] = clip.At(f, j, c);  // its own track's fill
-          } else {
-            const double from = clip.Offset(a >= 0 ? a : b, j, d, c);
-            const double to = b < frames ? clip.Offset(b, j, d, c) : from;
-            estimate[c] = clip.At(f, d, c) + (1 - w_after) * from + w_after * to;
-          }
-        }
-        sum_w[t] += w;
-        sum_x[t] += w * estimate[0];
-        sum_y[t] += w * estimate[1];
-      }
-    }
+    votes.Reset(to_refill.size());
+    for (const Predictor& p : PredictorsOf(j))
+      Vote(clip, p, to_refill, floor, &cache, &scratch, &votes);
     for (size_t t = 0; t < to_refill.size(); ++t) {
-      if (sum_w[t] <= 0) continue;
+      double estimate[2];
+      if (!votes.Result(t, estimate)) continue;
       const int64_t f = to_refill[t];
-      out[(f * kNumJoints + j) * 2] = static_cast<float>(sum_x[t] / sum_w[t]);
-      out[(f * kNumJoints + j) * 2 + 1] = static_cast<float>(sum_y[t] / sum_w[t]);
+      out[(f * kNumJoints + j) * 2] = static_cast<float>(estimate[0]);
+      out[(f * kNumJoints + j) * 2 + 1] = static_cast<float>(estimate[1]);
       ++rewritten;
     }
   }

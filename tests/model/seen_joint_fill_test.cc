@@ -128,6 +128,31 @@ TEST(SeenJointFillTest, SeenPointsAndFramesWithNothingSeenAreLeftAlone) {
   EXPECT_GT(changed, 0);
 }
 
+TEST(SeenJointFillTest, AJointHiddenWhileTheBodyTurnsIsFoundFromTheJointsAroundIt) {
+  // A still pose turned about its mid-hip in the image plane, 1.5 degrees a frame (a cartwheel):
+  // every offset between two joints turns with it, so an offset carried across a gap cuts the
+  // arc's chord; a joint's place in the frame of two others stays the same.
+  const int64_t frames = 120;
+  const auto still = SwayingDancer(1);
+  std::vector<float> xy(frames * kNumJoints * 2);
+  const float cx = still[kMidHip * 2], cy = still[kMidHip * 2 + 1];
+  for (int64_t f = 0; f < frames; ++f) {
+    const double a = M_PI / 4 * std::sin(2 * M_PI * static_cast<double>(f) / 60.0);
+    for (int j = 0; j < kNumJoints; ++j) {
+      const double x = still[j * 2] - cx, y = still[j * 2 + 1] - cy;
+      xy[(f * kNumJoints + j) * 2] = static_cast<float>(cx + x * std::cos(a) - y * std::sin(a));
+      xy[(f * kNumJoints + j) * 2 + 1] = static_cast<float>(cy + x * std::sin(a) + y * std::cos(a));
+    }
+  }
+  std::vector<std::pair<int64_t, int>> hidden;
+  for (int64_t f = 30; f < 70; ++f) hidden.push_back({f, kRElbow});
+  const auto k = Detected(xy, frames, hidden);
+  const double own = RmsOver(Prepared(k, false), xy, hidden);
+  const double refilled = RmsOver(Prepared(k, true), xy, hidden);
+  EXPECT_GT(own, 30.0);  // pixels; the body is about 500 px tall
+  EXPECT_LT(refilled, 2.0);
+}
+
 TEST(SeenJointFillTest, TheUnitDoesNotMatter) {
   const int64_t frames = 120;
   const auto pixels = SwayingDancer(frames);
