@@ -52,10 +52,13 @@ constexpr double kShortestBase = 0.1;
 
 // A predictor's value over the clip: `base_ok` where the joints it reads from were seen (and a
 // triad's base is long enough), `both` where j was seen too; `value` [frames, 2] (for a triad
-// the ratio, else the offset or the point); `base` [frames, 2] (a triad's d2 - d1).
+// the ratio, else the offset or the point); `base` [frames, 2] (a triad's d2 - d1); `before`
+// and `after` [frames], the nearest frame before and after each where `both` holds (-1 and
+// frames where there is none).
 struct PredictorTrack {
   std::vector<char> base_ok, both;
   std::vector<double> value, base;
+  std::vector<int64_t> before, after;
 };
 
 void TrackPredictor(const Clip& clip, const Predictor& p, PredictorTrack* out) {
@@ -91,6 +94,16 @@ void TrackPredictor(const Clip& clip, const Predictor& p, PredictorTrack* out) {
       }
     }
     out->both[f] = out->base_ok[f] && clip.Seen(f, p.j);
+  }
+  out->before.resize(t);
+  out->after.resize(t);
+  for (int64_t f = 0, last = -1; f < t; ++f) {
+    out->before[f] = last;
+    if (out->both[f]) last = f;
+  }
+  for (int64_t f = t - 1, next = t; f >= 0; --f) {
+    out->after[f] = next;
+    if (out->both[f]) next = f;
   }
 }
 
@@ -318,9 +331,7 @@ void Vote(const Clip& clip, const Predictor& p, const std::vector<int64_t>& to_r
   for (size_t t = 0; t < to_refill.size(); ++t) {
     const int64_t f = to_refill[t];
     if (!track.base_ok[f]) continue;
-    int64_t a = f - 1, b = f + 1;
-    while (a >= 0 && !track.both[a]) --a;
-    while (b < frames && !track.both[b]) ++b;
+    const int64_t a = track.before[f], b = track.after[f];
     if (a < 0 && b >= frames) continue;
     uses.push_back({t, a, b});
     longest = std::max(longest, a < 0 ? b - f : (b >= frames ? f - a : b - a));
